@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(janssen_silo VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the engine is only useful optimised. Debug/RelWithDebInfo stay available.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(JANSSEN_BUILD_TESTS "Build the test suite" ON)
+option(JANSSEN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(JANSSEN_BUILD_FIT "Build the fitter (src/fit, needs Ceres)" ON)
+option(JANSSEN_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(JANSSEN_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Ceres REQUIRED)
+
+if(NOT CLI11_FOUND)
+  # Debian's libcli11-dev ships the header; its CMake config is optional across versions.
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+
+# Program version recorded in every output file: the project version plus the git commit when known.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE JANSSEN_GIT_VERSION
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT JANSSEN_GIT_VERSION)
+  set(JANSSEN_GIT_VERSION "unknown")
+endif()
+set(JANSSEN_VERSION_STRING "${PROJECT_VERSION}+${JANSSEN_GIT_VERSION}")
+
+add_subdirectory(src/h5)
+add_subdirectory(src/dem)
+if(JANSSEN_BUILD_FIT AND EXISTS ${CMAKE_SOURCE_DIR}/src/fit/CMakeLists.txt)
+  add_subdirectory(src/fit)
+endif()
+add_subdirectory(src/app)
+
+if(JANSSEN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(JANSSEN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

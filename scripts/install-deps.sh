@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the project needs, only those that are missing.
+# Usage: scripts/install-deps.sh [build|pipeline|all]   (default: build)
+#   build    : compiler, CMake and the C++ libraries (what `make test` needs)
+#   pipeline : adds Snakemake, Python figure libraries and LaTeX (what `make all` needs)
+set -euo pipefail
+what=${1:-build}
+build_pkgs=(g++ cmake make pkg-config libeigen3-dev libgsl-dev libhdf5-dev libceres-dev
+            libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev hdf5-tools)
+pipeline_pkgs=(snakemake python3-matplotlib python3-h5py python3-numpy python3-yaml python3-jsonschema
+               texlive-latex-base texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended
+               texlive-science latexmk poppler-utils)
+pkgs=("${build_pkgs[@]}")
+if [ "$what" = pipeline ] || [ "$what" = all ]; then pkgs+=("${pipeline_pkgs[@]}"); fi
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

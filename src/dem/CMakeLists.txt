@@ -1,0 +1,12 @@
+# The DEM engine library. It does not link Ceres (the fitter is separate).
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+add_library(janssen_dem STATIC
+  forces.cpp
+  neighbor_list.cpp
+  run_file.cpp
+  scales.cpp
+  scene.cpp
+  scene_reader.cpp
+  system.cpp)
+target_include_directories(janssen_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(janssen_dem PUBLIC Eigen3::Eigen GSL::gsl yaml-cpp janssen_h5 OpenMP::OpenMP_CXX)

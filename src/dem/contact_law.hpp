@@ -1,0 +1,256 @@
+// The contact law: pure functions of the contact geometry, the relative motion and the contact's history.
+//
+// A law is composed at compile time of three independent pieces (the LIGGGHTS/LAMMPS sub-model idea):
+//   Normal     : HertzViscoelastic (Kuwabara-Kono/Brilliantov) | HertzRestitution (Tsuji-type, LIGGGHTS "hertz")
+//   Tangential : MindlinDeresiewicz (simplified, Yu group)      | MindlinLinearSpring (LIGGGHTS "tangential history")
+//   Rolling    : NoRolling | RollingOwnOmega (Zhou model A)     | RollingRelativeOmega (LIGGGHTS "cdt")
+// Particle-particle and particle-wall contacts use the same code: a wall is the j side with infinite radius,
+// mass and inertia and zero velocity (physics.md §2.6; LAMMPS granular_model.h ContactType PAIR/WALL).
+//
+// Conventions (physics.md §2.1, with the tangential sign fixed so that friction opposes slip):
+//   n               unit normal from i towards j (towards the wall)
+//   overlap         delta_n = R_i + R_j - |r_j - r_i| > 0
+//   slip velocity   u = (v_i + w_i x R_i n) - (v_j - w_j x R_j n): velocity of i's surface relative to j's
+//   overlap rate    d(delta_n)/dt = u . n  (positive while approaching)
+//   all outputs are the force/torques on i from j; j receives the opposite force.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "material.hpp"
+#include "types.hpp"
+
+namespace dem {
+
+struct ContactInput {
+  double overlap_m = 0;      // delta_n > 0
+  Vec3 normal{0, 0, 1};      // unit, from i towards j
+  Vec3 slip_velocity{0, 0, 0};  // u (m/s), see above
+  Vec3 omega_i{0, 0, 0};     // rad/s
+  Vec3 omega_j{0, 0, 0};     // rad/s (zero for a wall)
+  double radius_eff_m = 0;   // R* = R_i R_j/(R_i+R_j), R_i for a wall
+  double mass_eff_kg = 0;    // m* likewise
+  double inertia_i = 0;      // kg m^2
+  double inertia_j = 0;      // kg m^2, +infinity for a wall
+  double dt_s = 0;           // time step, used by the rolling-torque limiter and the history increment
+};
+
+// Named history slot of one contact; zeroed when the contact opens (LIGGGHTS tangential_model_history).
+struct ContactHistory {
+  Vec3 tangential_displacement_m{0, 0, 0};  // delta_t = integral of the tangential slip velocity
+};
+
+struct NormalForce {
+  double elastic_N = 0;  // Hertz part k_H delta^{3/2}
+  double total_N = 0;    // elastic + damping (clamped at 0 where the law says so)
+};
+
+struct ContactOutput {
+  Vec3 normal_force{0, 0, 0};      // on i: -f_n n
+  Vec3 tangential_force{0, 0, 0};  // on i
+  Vec3 rolling_torque_i{0, 0, 0};
+  Vec3 rolling_torque_j{0, 0, 0};
+  NormalForce normal;
+  bool sliding = false;
+};
+
+// ---------------------------------------------------------------- normal models
+// Hertz stiffness k_H = (4/3) E* sqrt(R*), F = k_H delta^{3/2} (physics.md §2.2).
+inline double hertz_constant(const PairCoefficients& c, double radius_eff_m) {
+  return 4.0 / 3.0 * c.effective_modulus_Pa * std::sqrt(radius_eff_m);
+}
+
+// Viscoelastic Hertz (Kuwabara & Kono 1987; Brilliantov et al. 1996, PRE 53, 5382), physics.md §2.3:
+//   f_n = k_H (delta^{3/2} + p A sqrt(delta) d(delta)/dt),  f_n >= 0,
+// with the dissipative constant A in seconds and p = 3/2 (Brilliantov, MercuryDPM, Yade) or 1 (Poeschel &
+// Schwager's convention). The force is clamped at zero: no attraction on separation (Mueller & Poeschel 2011).
+struct HertzViscoelastic {
+  double dissipation_time_s = 2e-5;  // A
+  double prefactor = 1.5;            // p
+
+  NormalForce operator()(const PairCoefficients& c, const ContactInput& in, double overlap_rate) const {
+    const double k = hertz_constant(c, in.radius_eff_m);
+    const double sqrt_delta = std::sqrt(in.overlap_m);
+    NormalForce f;
+    f.elastic_N = k * in.overlap_m * sqrt_delta;
+    f.total_N = std::max(0.0, f.elastic_N + k * prefactor * dissipation_time_s * sqrt_delta * overlap_rate);
+    return f;
+  }
+};
+
+// Hertz with a damping that gives a velocity-independent restitution coefficient e (Tsuji et al. 1992 form,
+// as LIGGGHTS-PUBLIC src/normal_model_hertz.h; physics.md §2.8):
+//   S_n = 2 E* sqrt(R* delta),  gamma_n = 2 sqrt(5/6) |beta| sqrt(S_n m*),  beta = ln e / sqrt(ln^2 e + pi^2),
+//   f_n = k_H delta^{3/2} + gamma_n d(delta)/dt.  Not clamped, as LIGGGHTS' default (limitForce off).
+struct HertzRestitution {
+  double damping_beta = 0;  // |beta|, computed from e when the scene is read
+
+  static double beta_from_restitution(double e) {
+    const double log_e = std::log(e);
+    return std::abs(log_e) / std::sqrt(log_e * log_e + M_PI * M_PI);
+  }
+
+  NormalForce operator()(const PairCoefficients& c, const ContactInput& in, double overlap_rate) const {
+    const double k = hertz_constant(c, in.radius_eff_m);
+    const double sqrt_delta = std::sqrt(in.overlap_m);
+    const double stiffness = 2.0 * c.effective_modulus_Pa * std::sqrt(in.radius_eff_m) * sqrt_delta;  // S_n
+    const double gamma = 2.0 * std::sqrt(5.0 / 6.0) * damping_beta * std::sqrt(stiffness * in.mass_eff_kg);
+    NormalForce f;
+    f.elastic_N = k * in.overlap_m * sqrt_delta;
+    f.total_N = f.elastic_N + gamma * overlap_rate;
+    return f;
+  }
+};
+
+// ---------------------------------------------------------------- tangential models
+// Both receive the history already rotated into the tangent plane and incremented by u_t dt.
+
+// Simplified Mindlin-Deresiewicz (Langston, Tuezuen & Heyes 1994; Yu group), physics.md §2.4:
+//   delta_t,max = mu E*/(4 G*) delta_n   [= mu (2-nu)/(2(1-nu)) delta_n for like materials; this general form
+//                                         keeps the initial slope equal to Mindlin's 8 G* sqrt(R* delta_n)]
+//   |delta_t| < delta_t,max : F = -mu F_cn [1 - (1 - |delta_t|/delta_t,max)^{3/2}] t_hat
+//                                 - gamma_t sqrt(6 mu m* F_cn sqrt(1-|delta_t|/delta_t,max)/delta_t,max) u_t
+//   otherwise (sliding)     : F = -mu F_cn t_hat, history capped at delta_t,max.
+// F_cn is the elastic normal force (Yu's form); gamma_t is a dimensionless damping ratio: the damping
+// prefactor equals 2 gamma_t sqrt(m* k_t,tan) with k_t,tan the tangent stiffness.
+struct MindlinDeresiewicz {
+  double damping_ratio = 0;  // gamma_t
+
+  Vec3 operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn, const Vec3& slip_t,
+                  ContactHistory& h, bool& sliding) const {
+    const double mu = c.sliding_friction;
+    const double limit_N = mu * fn.elastic_N;
+    const double max_displacement_m =
+        mu * c.effective_modulus_Pa / (4.0 * c.effective_shear_modulus_Pa) * in.overlap_m;
+    Vec3& dt_vec = h.tangential_displacement_m;
+    const double displacement = dt_vec.norm();
+    if (displacement >= max_displacement_m) {
+      sliding = true;
+      if (displacement == 0) return Vec3::Zero();
+      dt_vec *= max_displacement_m / displacement;
+      return -limit_N / max_displacement_m * dt_vec;
+    }
+    const double xi = 1.0 - displacement / max_displacement_m;
+    Vec3 force = Vec3::Zero();
+    if (displacement > 0) force = -limit_N * (1.0 - xi * std::sqrt(xi)) / displacement * dt_vec;
+    if (damping_ratio > 0) {
+      const double tangent_stiffness = 1.5 * limit_N * std::sqrt(xi) / max_displacement_m;
+      force -= 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;
+    }
+    const double magnitude = force.norm();
+    if (magnitude > limit_N) {  // damping pushed it past Coulomb: cap it
+      sliding = true;
+      force *= limit_N / magnitude;
+    }
+    return force;
+  }
+};
+
+// Linear Mindlin spring with Coulomb cap (LIGGGHTS-PUBLIC src/tangential_model_history.h; physics.md §2.8):
+//   k_t = 8 G* sqrt(R* delta_n),  F = -k_t delta_t - 2 gamma_t sqrt(k_t m*) u_t,
+//   sliding when k_t |delta_t| > mu |F_n|: history rescaled to mu |F_n| / k_t, F = -mu |F_n| t_hat (no damping).
+// LIGGGHTS' default tangential damping corresponds to gamma_t = sqrt(5/6) |beta| (beta from the restitution).
+struct MindlinLinearSpring {
+  double damping_ratio = 0;  // gamma_t
+
+  Vec3 operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn, const Vec3& slip_t,
+                  ContactHistory& h, bool& sliding) const {
+    const double stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(in.radius_eff_m * in.overlap_m);
+    const double limit_N = c.sliding_friction * std::abs(fn.total_N);
+    Vec3& dt_vec = h.tangential_displacement_m;
+    const double spring_N = stiffness * dt_vec.norm();
+    if (spring_N > limit_N) {
+      sliding = true;
+      dt_vec *= limit_N / spring_N;
+      return -stiffness * dt_vec;
+    }
+    return -stiffness * dt_vec - 2.0 * damping_ratio * std::sqrt(stiffness * in.mass_eff_kg) * slip_t;
+  }
+};
+
+// ---------------------------------------------------------------- rolling models
+// Constant directional torque M = -mu_r |F_n| w_hat with mu_r a length (physics.md §2.5). The limiter keeps
+// |M| dt <= I |w| so that one step never reverses the rotation it resists (Ai et al. 2011 on model-A chatter).
+inline Vec3 limited_rolling_torque(double magnitude_Nm, const Vec3& omega, double inertia, double dt_s) {
+  const double w = omega.norm();
+  if (w == 0 || magnitude_Nm == 0) return Vec3::Zero();
+  const double cap = std::isinf(inertia) ? magnitude_Nm : inertia * w / dt_s;
+  return -std::min(magnitude_Nm, cap) / w * omega;
+}
+
+struct NoRolling {
+  static constexpr bool active = false;
+  void operator()(const PairCoefficients&, const ContactInput&, const NormalForce&, Vec3&, Vec3&) const {}
+};
+
+// Zhou et al. 1999 "model A": each particle feels -mu_r |F_cn| w_hat of its own angular velocity
+// (MFiX calc_force_dem.f). Uses the elastic normal force, as the Yu-group papers write it.
+struct RollingOwnOmega {
+  static constexpr bool active = true;
+  void operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn, Vec3& torque_i,
+                  Vec3& torque_j) const {
+    const double magnitude = c.rolling_friction_m * fn.elastic_N;
+    torque_i = limited_rolling_torque(magnitude, in.omega_i, in.inertia_i, in.dt_s);
+    torque_j = std::isinf(in.inertia_j) ? Vec3::Zero()
+                                        : limited_rolling_torque(magnitude, in.omega_j, in.inertia_j, in.dt_s);
+  }
+};
+
+// Relative form (LIGGGHTS-PUBLIC src/rolling_model_cdt.h): the torque opposes the relative rolling velocity
+// w_r = w_i - w_j projected on the tangent plane (torsion excluded), equal and opposite on i and j.
+// LIGGGHTS' dimensionless coefficient mu_cdt corresponds to the length mu_r = mu_cdt R*.
+// The limiter uses the reduced inertia I_i I_j/(I_i + I_j) of the relative rotation.
+struct RollingRelativeOmega {
+  static constexpr bool active = true;
+  void operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn, Vec3& torque_i,
+                  Vec3& torque_j) const {
+    Vec3 relative = in.omega_i - in.omega_j;
+    relative -= relative.dot(in.normal) * in.normal;
+    const double magnitude = c.rolling_friction_m * std::abs(fn.total_N);
+    torque_i = limited_rolling_torque(magnitude, relative, reduced(in.inertia_i, in.inertia_j), in.dt_s);
+    torque_j = -torque_i;
+  }
+};
+
+// ---------------------------------------------------------------- the composed law
+// Rotates the tangential history into the current tangent plane keeping its length (LAMMPS pair_granular,
+// after Luding 2008), so that a rigid rotation of the pair does not load the spring.
+inline void rotate_history_into_plane(ContactHistory& h, const Vec3& n) {
+  Vec3& d = h.tangential_displacement_m;
+  const double length = d.norm();
+  if (length == 0) return;
+  d -= d.dot(n) * n;
+  const double projected = d.norm();
+  d = projected > 0 ? Vec3(d * (length / projected)) : Vec3(Vec3::Zero());
+}
+
+template <class Normal, class Tangential, class Rolling>
+struct ContactLaw {
+  Normal normal;
+  Tangential tangential;
+  Rolling rolling;
+
+  // One evaluation per contact and time step: updates the history (rotation, increment, Coulomb cap) and
+  // returns the force and rolling torques on i. Call only for overlap > 0; reset the history when it opens.
+  ContactOutput operator()(const PairCoefficients& c, const ContactInput& in, ContactHistory& h) const {
+    ContactOutput out;
+    const Vec3& n = in.normal;
+    const double overlap_rate = in.slip_velocity.dot(n);
+    out.normal = normal(c, in, overlap_rate);
+    out.normal_force = -out.normal.total_N * n;
+
+    if (c.sliding_friction > 0) {
+      const Vec3 slip_t = in.slip_velocity - overlap_rate * n;
+      rotate_history_into_plane(h, n);
+      h.tangential_displacement_m += slip_t * in.dt_s;
+      out.tangential_force = tangential(c, in, out.normal, slip_t, h, out.sliding);
+    } else {
+      h.tangential_displacement_m.setZero();  // frictionless: no tangential force, nothing to remember
+    }
+    if constexpr (Rolling::active) rolling(c, in, out.normal, out.rolling_torque_i, out.rolling_torque_j);
+    return out;
+  }
+};
+
+}  // namespace dem

@@ -1,0 +1,225 @@
+// Force computation: one compiled kernel per (contact law, boundary set) combination.
+//
+// "Model only what a scene requires": the scene picks the sub-models and boundaries once (make_force_model);
+// the time loop then runs a kernel in which unused laws and walls do not exist (template parameters, not
+// run-time flags). The list of combinations is the registration table at the bottom of this file: to add a
+// sub-model, add its type there.
+//
+// Determinism: every pair writes only its own slot; every particle then sums its pairs in a fixed order
+// (its own row, then its reverse index), adds its wall contacts and gravity. No atomics, no reductions
+// whose order depends on the thread count, so 1 and N threads give bitwise identical results.
+#include <limits>
+#include <string>
+
+#include "contact_law.hpp"
+#include "system.hpp"
+
+namespace dem {
+
+template <class Law, bool Periodic, bool Floor, bool Cylinder>
+class CompiledForceModel final : public ForceModel {
+ public:
+  CompiledForceModel(const Law& law, std::string name) : law_(law), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+
+  void compute(System& s) override {
+    compute_pairs(s);
+    gather(s);
+  }
+
+ private:
+  void compute_pairs(System& s) const {
+    Particles& p = s.particles_;
+    NeighborList& nl = s.neighbors_;
+    PairForces& out = s.pair_forces_;
+    const Container& box = s.settings_.container;
+    const PairCoefficients& coeffs = s.particle_particle_;
+    const double dt = s.settings_.dt_s;
+    const std::size_t n = p.size();
+#pragma omp parallel for schedule(dynamic, 128)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = p.position[i];
+      const double ri = p.radius[i];
+      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+        const std::uint32_t j = nl.partner[k];
+        Vec3 d = p.position[j] - xi;
+        if constexpr (Periodic) d = box.minimum_image(d);
+        const double reach = ri + p.radius[j];
+        const double dist_sq = d.squaredNorm();
+        if (dist_sq >= reach * reach) {
+          nl.history[k] = ContactHistory{};  // contact open: forget the tangential spring
+          out.in_contact[k] = 0;
+          out.force_on_i[k].setZero();
+          out.tangential_on_i[k].setZero();
+          out.torque_on_i[k].setZero();
+          out.torque_on_j[k].setZero();
+          out.normal_N[k] = 0;
+          out.sliding[k] = 0;
+          continue;
+        }
+        const double dist = std::sqrt(dist_sq);
+        const double rj = p.radius[j];
+        ContactInput in;
+        in.overlap_m = reach - dist;
+        in.normal = d / dist;
+        in.omega_i = p.angular_velocity[i];
+        in.omega_j = p.angular_velocity[j];
+        in.slip_velocity = p.velocity[i] - p.velocity[j] + (ri * in.omega_i + rj * in.omega_j).cross(in.normal);
+        in.radius_eff_m = ri * rj / reach;
+        in.mass_eff_kg = reduced(p.mass[i], p.mass[j]);
+        in.inertia_i = p.inertia[i];
+        in.inertia_j = p.inertia[j];
+        in.dt_s = dt;
+        const ContactOutput c = law_(coeffs, in, nl.history[k]);
+        const Vec3 arm_cross_ft = in.normal.cross(c.tangential_force);  // n x F_t
+        out.in_contact[k] = 1;
+        out.force_on_i[k] = c.normal_force + c.tangential_force;
+        out.tangential_on_i[k] = c.tangential_force;
+        out.torque_on_i[k] = ri * arm_cross_ft + c.rolling_torque_i;
+        out.torque_on_j[k] = rj * arm_cross_ft + c.rolling_torque_j;
+        out.normal_N[k] = c.normal.total_N;
+        out.sliding[k] = c.sliding ? 1 : 0;
+      }
+    }
+  }
+
+  // One wall contact of particle i, with the wall on the j side (infinite radius, mass and inertia).
+  void wall_contact(System& s, std::size_t i, int wall, double overlap, const Vec3& normal, Vec3& force,
+                    Vec3& torque) const {
+    Particles& p = s.particles_;
+    WallContacts& wc = s.wall_contacts_;
+    if (overlap <= 0) {
+      wc.history[wall][i] = ContactHistory{};
+      wc.force[wall][i].setZero();
+      wc.tangential[wall][i].setZero();
+      wc.normal_N[wall][i] = 0;
+      wc.overlap_m[wall][i] = 0;
+      wc.sliding[wall][i] = 0;
+      return;
+    }
+    const double ri = p.radius[i];
+    ContactInput in;
+    in.overlap_m = overlap;
+    in.normal = normal;
+    in.omega_i = p.angular_velocity[i];
+    in.omega_j = Vec3::Zero();
+    in.slip_velocity = p.velocity[i] + (ri * in.omega_i).cross(normal);
+    in.radius_eff_m = ri;
+    in.mass_eff_kg = p.mass[i];
+    in.inertia_i = p.inertia[i];
+    in.inertia_j = std::numeric_limits<double>::infinity();
+    in.dt_s = s.settings_.dt_s;
+    const ContactOutput c = law_(s.particle_wall_, in, wc.history[wall][i]);
+    const Vec3 f = c.normal_force + c.tangential_force;
+    force += f;
+    torque += ri * normal.cross(c.tangential_force) + c.rolling_torque_i;
+    wc.force[wall][i] = f;
+    wc.tangential[wall][i] = c.tangential_force;
+    wc.normal_N[wall][i] = c.normal.total_N;
+    wc.overlap_m[wall][i] = overlap;
+    wc.sliding[wall][i] = c.sliding ? 1 : 0;
+  }
+
+  void gather(System& s) const {
+    Particles& p = s.particles_;
+    const NeighborList& nl = s.neighbors_;
+    const PairForces& pf = s.pair_forces_;
+    const Container& box = s.settings_.container;
+    const Vec3 g = s.settings_.gravity_m_s2;
+    const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 force = p.mass[i] * g;
+      Vec3 torque = Vec3::Zero();
+      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+        force += pf.force_on_i[k];
+        torque += pf.torque_on_i[k];
+      }
+      for (std::uint32_t r = nl.reverse_start[i]; r < nl.reverse_start[i + 1]; ++r) {
+        const std::uint32_t k = nl.reverse_pair[r];
+        force -= pf.force_on_i[k];
+        torque += pf.torque_on_j[k];
+      }
+      const Vec3& x = p.position[i];
+      if constexpr (Floor) {
+        const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
+        wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
+      }
+      if constexpr (Cylinder) {
+        const double rho = std::hypot(x.x(), x.y());
+        const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
+        const Vec3 normal = rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0);
+        wall_contact(s, i, WallContacts::Cylinder, overlap, normal, force, torque);
+      }
+      p.force[i] = force;
+      p.torque[i] = torque;
+    }
+  }
+
+  Law law_;
+  std::string name_;
+};
+
+// ---------------------------------------------------------------- registration table
+namespace {
+
+template <class Law>
+std::unique_ptr<ForceModel> with_boundaries(const Law& law, const Container& c, const std::string& law_name) {
+  std::string walls = c.periodic() ? "periodic" : c.cylinder() ? "cylinder" : "open";
+  if (c.floor) walls += "+floor";
+  const std::string name = law_name + " | " + walls;
+  if (c.periodic()) {
+    if (c.floor) return std::make_unique<CompiledForceModel<Law, true, true, false>>(law, name);
+    return std::make_unique<CompiledForceModel<Law, true, false, false>>(law, name);
+  }
+  if (c.cylinder()) {
+    if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, true>>(law, name);
+    return std::make_unique<CompiledForceModel<Law, false, false, true>>(law, name);
+  }
+  if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, false>>(law, name);
+  return std::make_unique<CompiledForceModel<Law, false, false, false>>(law, name);
+}
+
+template <class Normal, class Tangential>
+std::unique_ptr<ForceModel> with_rolling(const Normal& nm, const Tangential& tm, const SystemSettings& s,
+                                         const std::string& name) {
+  switch (s.contact.rolling) {
+    case RollingModel::None:
+      return with_boundaries(ContactLaw<Normal, Tangential, NoRolling>{nm, tm, {}}, s.container, name + "+no_rolling");
+    case RollingModel::OwnOmega:
+      return with_boundaries(ContactLaw<Normal, Tangential, RollingOwnOmega>{nm, tm, {}}, s.container,
+                             name + "+rolling_own_omega");
+    case RollingModel::RelativeOmega:
+      return with_boundaries(ContactLaw<Normal, Tangential, RollingRelativeOmega>{nm, tm, {}}, s.container,
+                             name + "+rolling_relative_omega");
+  }
+  throw std::logic_error("unknown rolling model");
+}
+
+template <class Normal>
+std::unique_ptr<ForceModel> with_tangential(const Normal& nm, const SystemSettings& s, const std::string& name) {
+  const double gamma = s.contact.tangential_damping_ratio;
+  switch (s.contact.tangential) {
+    case TangentialModel::MindlinDeresiewicz:
+      return with_rolling(nm, MindlinDeresiewicz{gamma}, s, name + "+mindlin_deresiewicz");
+    case TangentialModel::LinearSpring:
+      return with_rolling(nm, MindlinLinearSpring{gamma}, s, name + "+linear_spring");
+  }
+  throw std::logic_error("unknown tangential model");
+}
+
+}  // namespace
+
+std::unique_ptr<ForceModel> make_force_model(const SystemSettings& s) {
+  switch (s.contact.normal) {
+    case NormalModel::Viscoelastic:
+      return with_tangential(HertzViscoelastic{s.contact.dissipation_time_s, s.contact.damping_prefactor}, s,
+                             "viscoelastic");
+    case NormalModel::Restitution:
+      return with_tangential(HertzRestitution{HertzRestitution::beta_from_restitution(s.contact.restitution)}, s,
+                             "restitution");
+  }
+  throw std::logic_error("unknown normal model");
+}
+
+}  // namespace dem

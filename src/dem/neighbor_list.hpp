@@ -1,0 +1,64 @@
+// Neighbour search: a cell grid builds a Verlet list (half list, i < j) with a skin; the list is rebuilt when
+// any particle has moved more than half the skin since the last build, which guarantees that no pair can
+// come into contact unseen (two particles approach by at most the skin between builds).
+//
+// The list is stored row-wise (CSR): the partners of i are partner[row_start[i] .. row_start[i+1]), sorted.
+// Each pair owns its contact history; a rebuild carries the history of every surviving pair over, so
+// histories survive rebuilds and periodic wrapping (pairs are keyed by particle indices, not positions).
+// A reverse index (pairs in which a particle is the partner) lets each particle gather its forces in a fixed
+// order, so that results do not depend on the number of threads.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "contact_law.hpp"
+#include "container.hpp"
+#include "particles.hpp"
+
+namespace dem {
+
+class NeighborList {
+ public:
+  // Builds the list for the current positions; histories of pairs present before are kept.
+  void build(const Particles& particles, const Container& container, double skin_m);
+  // True when some particle has moved more than skin/2 since the last build (or none was made).
+  bool needs_rebuild(const Particles& particles) const;
+
+  std::size_t pair_count() const { return partner.size(); }
+  std::size_t builds() const { return builds_; }
+  double skin_m() const { return skin_m_; }
+
+  std::vector<std::uint32_t> row_start;      // size n+1
+  std::vector<std::uint32_t> partner;        // j of each pair, j > i
+  std::vector<ContactHistory> history;       // one per pair
+  std::vector<std::uint32_t> reverse_start;  // size n+1
+  std::vector<std::uint32_t> reverse_pair;   // pair indices in which the particle is the partner, ascending
+
+ private:
+  void bin_particles(const Particles& particles, const Container& container, double cell_min_m);
+  void carry_history_over();
+
+  double skin_m_ = 0;
+  std::size_t builds_ = 0;
+  std::vector<Vec3> reference_position_;
+  // cell grid
+  int cells_[3] = {1, 1, 1};
+  Vec3 origin_{0, 0, 0};
+  Vec3 cell_size_{1, 1, 1};
+  bool wrap_[3] = {false, false, false};
+  std::vector<std::uint32_t> cell_of_;
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> cell_particles_;
+  // previous list, for carrying histories over
+  std::vector<std::uint32_t> old_row_start_;
+  std::vector<std::uint32_t> old_partner_;
+  std::vector<ContactHistory> old_history_;
+  std::vector<std::uint32_t> count_;
+};
+
+// Reference implementation for tests: every pair closer than R_i + R_j + skin (minimum image), i < j.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& particles,
+                                                                       const Container& container, double skin_m);
+
+}  // namespace dem

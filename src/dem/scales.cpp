@@ -1,0 +1,73 @@
+#include "scales.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <gsl/gsl_sf_gamma.h>
+
+#include "scene.hpp"
+
+namespace dem {
+
+double hertz_max_overlap(double m, double k, double v) { return std::pow(5.0 * m * v * v / (4.0 * k), 0.4); }
+
+double hertz_collision_time(double m, double k, double v) {
+  const double integral = 0.4 * gsl_sf_beta(0.4, 0.5);
+  return 2.0 * integral * hertz_max_overlap(m, k, v) / v;
+}
+
+namespace {
+ContactScales contact_scales(const PairCoefficients& c, double reff, double meff, double v) {
+  ContactScales s;
+  s.radius_eff_m = reff;
+  s.mass_eff_kg = meff;
+  s.hertz_constant = hertz_constant(c, reff);
+  s.collision_time_s = hertz_collision_time(meff, s.hertz_constant, v);
+  s.max_overlap_m = hertz_max_overlap(meff, s.hertz_constant, v);
+  const double stiffness = 1.5 * s.hertz_constant * std::sqrt(s.max_overlap_m);
+  s.critical_dt_s = 2.0 / std::sqrt(stiffness / meff);
+  return s;
+}
+}  // namespace
+
+DerivedScales derived_scales(const Scene& scene) {
+  DerivedScales d;
+  const Material& mat = scene.system.particle_material;
+  double radius = 0.5 * scene.particle_diameter_m * (1 - scene.diameter_spread);
+  for (const auto& q : scene.particles) radius = std::min(radius, q.radius_m);
+  const double shear_modulus = mat.youngs_modulus_Pa / (2 * (1 + mat.poisson_ratio));
+  d.rayleigh_time_s = M_PI * radius * std::sqrt(scene.particle_density_kg_m3 / shear_modulus) /
+                      (0.1631 * mat.poisson_ratio + 0.8766);
+  d.dt_over_rayleigh = scene.system.dt_s / d.rayleigh_time_s;
+  d.impact_speed_m_s = scene.impact_speed_m_s;
+  const double mass = scene.particle_density_kg_m3 * 4.0 / 3.0 * M_PI * radius * radius * radius;
+  const PairCoefficients pp = mix(mat, mat, mat);
+  const PairCoefficients pw = mix(mat, scene.system.wall_material, scene.system.wall_material);
+  d.particle_particle = contact_scales(pp, radius / 2, mass / 2, scene.impact_speed_m_s);
+  d.particle_wall = contact_scales(pw, radius, mass, scene.impact_speed_m_s);
+  d.critical_dt_s = std::min(d.particle_particle.critical_dt_s, d.particle_wall.critical_dt_s);
+  d.static_floor_overlap_m =
+      std::pow(mass * scene.system.gravity_m_s2.norm() / d.particle_wall.hertz_constant, 2.0 / 3.0);
+  return d;
+}
+
+std::string describe_scales(const Scene& scene, const DerivedScales& s) {
+  std::ostringstream o;
+  o.precision(4);
+  o << "time step dt                 " << scene.system.dt_s << " s\n"
+    << "Rayleigh time T_R            " << s.rayleigh_time_s << " s   (dt/T_R = " << s.dt_over_rayleigh << ")\n"
+    << "stability limit of dt        " << s.critical_dt_s << " s   (at impact speed " << s.impact_speed_m_s << " m/s)\n";
+  auto line = [&](const char* name, const ContactScales& c) {
+    o << name << ": R* = " << c.radius_eff_m << " m, m* = " << c.mass_eff_kg << " kg, k_H = " << c.hertz_constant
+      << " N/m^1.5\n"
+      << "    Hertz collision time " << c.collision_time_s << " s (" << c.collision_time_s / scene.system.dt_s
+      << " steps), max overlap " << c.max_overlap_m << " m (" << c.max_overlap_m / scene.particle_diameter_m
+      << " d)\n";
+  };
+  line("particle-particle", s.particle_particle);
+  line("particle-wall    ", s.particle_wall);
+  o << "static overlap on the floor  " << s.static_floor_overlap_m << " m\n";
+  return o.str();
+}
+
+}  // namespace dem

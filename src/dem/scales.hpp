@@ -1,0 +1,41 @@
+// Derived time and length scales of a scene (physics.md §3), computed, never guessed.
+#pragma once
+
+#include <string>
+
+namespace dem {
+
+struct Scene;
+
+struct ContactScales {
+  double radius_eff_m = 0;
+  double mass_eff_kg = 0;
+  double hertz_constant = 0;       // k_H = (4/3) E* sqrt(R*)  (N m^-3/2)
+  double collision_time_s = 0;     // elastic Hertz contact duration at the impact speed
+  double max_overlap_m = 0;        // elastic maximum overlap at the impact speed
+  double critical_dt_s = 0;        // 2/omega with omega^2 = (3/2) k_H sqrt(delta_max) / m*
+};
+
+struct DerivedScales {
+  double rayleigh_time_s = 0;  // T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766)
+  double dt_over_rayleigh = 0;
+  double impact_speed_m_s = 0;
+  ContactScales particle_particle;
+  ContactScales particle_wall;
+  double static_floor_overlap_m = 0;  // (m g / k_H,wall)^{2/3}: one sphere resting on the floor
+  double critical_dt_s = 0;           // the smaller of the two contacts'
+};
+
+// Scales for two spheres of the scene's nominal diameter and for a sphere against the wall.
+DerivedScales derived_scales(const Scene& scene);
+
+// Hertz (elastic) contact duration t_c = 2 I (delta_max / v), with
+// delta_max = (5 m* v^2 / (4 k_H))^{2/5} and I = int_0^1 (1 - x^{5/2})^{-1/2} dx = (2/5) B(2/5, 1/2)
+// (Johnson, Contact Mechanics §11.4; physics.md §3).
+double hertz_collision_time(double mass_eff_kg, double hertz_constant, double speed_m_s);
+double hertz_max_overlap(double mass_eff_kg, double hertz_constant, double speed_m_s);
+
+// Human-readable report for `dem check`.
+std::string describe_scales(const Scene& scene, const DerivedScales& s);
+
+}  // namespace dem

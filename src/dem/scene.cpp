@@ -1,0 +1,332 @@
+#include "scene.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "scales.hpp"
+
+namespace dem {
+
+namespace {
+
+Material read_material(MapReader m, const Material& fallback) {
+  Material mat;
+  mat.youngs_modulus_Pa = m.number("youngs_modulus", fallback.youngs_modulus_Pa, positive(), "Pa");
+  mat.poisson_ratio = m.number("poisson_ratio", fallback.poisson_ratio, in_open_interval(-1, 0.5), "1");
+  mat.sliding_friction = m.number("sliding_friction", fallback.sliding_friction, non_negative(), "1");
+  mat.rolling_friction_m = m.number("rolling_friction", fallback.rolling_friction_m, non_negative(), "m");
+  m.finish();
+  return mat;
+}
+
+void read_contact(MapReader c, ContactModelSettings& s) {
+  {
+    MapReader n = c.map("normal");
+    const std::string model = n.choice("model", "viscoelastic", {"viscoelastic", "restitution"});
+    s.normal = model == "viscoelastic" ? NormalModel::Viscoelastic : NormalModel::Restitution;
+    s.dissipation_time_s = n.number("dissipation_time", s.dissipation_time_s, non_negative(), "s");
+    s.damping_prefactor = n.number("damping_prefactor", s.damping_prefactor, positive(), "1");
+    s.restitution = n.number("restitution", s.restitution, in_half_open(0, 1), "1");
+    n.finish();
+  }
+  {
+    MapReader t = c.map("tangential");
+    const std::string model =
+        t.choice("model", "mindlin_deresiewicz", {"mindlin_deresiewicz", "linear_spring"});
+    s.tangential = model == "mindlin_deresiewicz" ? TangentialModel::MindlinDeresiewicz : TangentialModel::LinearSpring;
+    s.tangential_damping_ratio = t.number("damping_ratio", s.tangential_damping_ratio, non_negative(), "1");
+    t.finish();
+  }
+  {
+    MapReader r = c.map("rolling");
+    const std::string model = r.choice("model", "own_omega", {"none", "own_omega", "relative_omega"});
+    s.rolling = model == "none" ? RollingModel::None
+                : model == "own_omega" ? RollingModel::OwnOmega
+                                       : RollingModel::RelativeOmega;
+    r.finish();
+  }
+  c.finish();
+}
+
+void read_settle(MapReader m, SettleSettings& s) {
+  s.kinetic_energy_per_mgd = m.number("kinetic_energy", s.kinetic_energy_per_mgd, positive(), "m g d per particle");
+  s.force_tolerance = m.number("force_tolerance", s.force_tolerance, positive(), "1");
+  s.window_s = m.number("window", s.window_s, positive(), "s");
+  s.min_time_s = m.number("min_time", s.min_time_s, non_negative(), "s");
+  s.max_time_s = m.number("max_time", s.max_time_s, positive(), "s");
+  s.check_interval_s = m.number("check_interval", s.check_interval_s, positive(), "s");
+  if (s.max_time_s < s.min_time_s)
+    m.fail("max_time", std::to_string(s.max_time_s), "a time >= settle.min_time (" + std::to_string(s.min_time_s) + " s)");
+  m.finish();
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+Scene parse_scene(const YAML::Node& root_node) {
+  Scene s;
+  MapReader root(root_node, "");
+  s.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, std::int64_t{1} << 53));
+
+  {
+    MapReader t = root.map("time");
+    s.system.dt_s = t.number("step", s.system.dt_s, positive(), "s");
+    s.duration_s = t.number("duration", 0.0, non_negative(), "s");
+    s.allow_unstable_dt = t.boolean("allow_unstable", false);
+    t.finish();
+  }
+  s.system.gravity_m_s2 = root.vec3("gravity", s.system.gravity_m_s2, "m/s^2");
+
+  {
+    MapReader p = root.map("particles");
+    s.particle_density_kg_m3 = p.number("density", s.particle_density_kg_m3, positive(), "kg/m^3");
+    s.particle_diameter_m = p.number("diameter", s.particle_diameter_m, positive(), "m");
+    s.diameter_spread = p.number("diameter_spread", 0.0, in_interval(0, 0.9), "1");
+    s.system.particle_material = read_material(p.map("material"), Material{});
+    p.list_of_maps("list", [&](MapReader& e, std::size_t) {
+      ExplicitParticle q;
+      q.position_m = e.vec3("position", Vec3::Zero(), "m");
+      if (!e.has("position")) e.fail("position", "(nothing)", "a list of 3 numbers (m); the key is required");
+      q.velocity_m_s = e.vec3("velocity", Vec3::Zero(), "m/s");
+      q.angular_velocity_rad_s = e.vec3("angular_velocity", Vec3::Zero(), "rad/s");
+      q.radius_m = e.number("radius", 0.5 * s.particle_diameter_m, positive(), "m");
+      s.particles.push_back(q);
+    });
+    p.finish();
+  }
+  {
+    MapReader w = root.map("walls");
+    s.system.wall_material = read_material(w.map("material"), s.system.particle_material);
+    w.finish();
+  }
+  double max_radius = 0.5 * s.particle_diameter_m * (1 + s.diameter_spread);
+  for (const auto& q : s.particles) max_radius = std::max(max_radius, q.radius_m);
+  {
+    MapReader n = root.map("neighbor");
+    s.system.skin_m = n.number("skin", 0.2 * s.particle_diameter_m, positive(), "m");
+    n.finish();
+  }
+  {
+    MapReader c = root.map("container");
+    Container& box = s.system.container;
+    box.floor = c.boolean("floor", true);
+    box.floor_height_m = 0;
+    const std::string side = c.choice("side", "none", {"none", "cylinder", "periodic"});
+    if (side == "cylinder") {
+      box.side = SideWall::Cylinder;
+      const double d = c.required_number("diameter", positive(), "m");
+      if (d <= 2 * max_radius)
+        c.fail("diameter", fmt(d), "a diameter larger than the largest particle (" + fmt(2 * max_radius) + " m)");
+      box.cylinder_radius_m = 0.5 * d;
+    } else if (c.has("diameter")) {
+      c.fail("diameter", fmt(c.number("diameter", 0, positive(), "m")), "no diameter unless container.side is cylinder");
+    }
+    if (side == "periodic") {
+      box.side = SideWall::Periodic;
+      const std::vector<double> sides = c.numbers("box", positive(), "m");
+      if (sides.size() != 2) c.fail("box", std::to_string(sides.size()) + " values", "two box sides [lx, ly] (m)");
+      const double period_z = c.number("period_z", 0.0, non_negative(), "m");
+      const double need = 2 * (2 * max_radius + s.system.skin_m);
+      // Minimum image is only unambiguous when a box side exceeds twice the interaction reach.
+      for (int a = 0; a < 2; ++a)
+        if (sides[a] <= need)
+          c.fail("box", fmt(sides[a]), "sides larger than 2 (d_max + skin) = " + fmt(need) + " m");
+      if (period_z > 0 && period_z <= need)
+        c.fail("period_z", fmt(period_z), "0 (not periodic) or a length larger than " + fmt(need) + " m");
+      if (period_z > 0 && box.floor)
+        c.fail("period_z", fmt(period_z), "0 when container.floor is true (a floor cannot be periodic in z)");
+      box.set_period(Vec3(sides[0], sides[1], period_z));
+    } else if (c.has("box") || c.has("period_z")) {
+      c.fail(c.has("box") ? "box" : "period_z", "a value", "no box unless container.side is periodic");
+    }
+    c.finish();
+  }
+  read_contact(root.map("contact"), s.system.contact);
+  {
+    MapReader ch = root.map("check");
+    s.impact_speed_m_s = ch.number("impact_speed", s.impact_speed_m_s, positive(), "m/s");
+    ch.finish();
+  }
+  {
+    MapReader f = root.map("feeding");
+    FeedingSettings& fd = s.feeding;
+    fd.enabled = f.has("particles");
+    fd.total_particles = f.integer("particles", 0, 0, 10'000'000);
+    fd.batches = f.integer("batches", 1, 1, 100'000);
+    if (fd.enabled && fd.batches > fd.total_particles)
+      f.fail("batches", std::to_string(fd.batches), "at most feeding.particles (" + std::to_string(fd.total_particles) + ")");
+    fd.insertion_gap_m = f.number("insertion_gap", 2 * s.particle_diameter_m, non_negative(), "m");
+    fd.packing_of_insertion = f.number("insertion_packing", fd.packing_of_insertion, in_half_open(0, 0.5), "1");
+    fd.initial_velocity_m_s = f.vec3("initial_velocity", Vec3::Zero(), "m/s");
+    read_settle(f.map("settle"), fd.settle);
+    if (fd.enabled && s.system.container.side == SideWall::None)
+      f.fail("particles", std::to_string(fd.total_particles), "a container with a side wall (cylinder or periodic) to feed into");
+    if (fd.enabled && !s.system.container.floor)
+      f.fail("particles", std::to_string(fd.total_particles), "a container with a floor (container.floor: true)");
+    f.finish();
+  }
+  {
+    MapReader m = root.map("measure");
+    s.measure.slab_height_m = m.number("slab_height", 3 * s.particle_diameter_m, positive(), "m");
+    m.finish();
+  }
+  {
+    MapReader o = root.map("output");
+    s.output.sample_interval_s = o.number("sample_interval", 0.0, non_negative(), "s");
+    s.output.sample_times_s = o.numbers("sample_times", non_negative(), "s");
+    o.finish();
+  }
+  root.finish();
+
+  // Explicit particles must lie inside the container (a small initial wall overlap is allowed: it is how
+  // static-contact tests start; a large one would launch the particle).
+  const Container& box = s.system.container;
+  for (std::size_t k = 0; k < s.particles.size(); ++k) {
+    const auto& q = s.particles[k];
+    const std::string key = "particles.list[" + std::to_string(k) + "].position";
+    std::ostringstream pos;
+    pos << "[" << q.position_m.x() << ", " << q.position_m.y() << ", " << q.position_m.z() << "]";
+    if (box.floor && q.position_m.z() - box.floor_height_m < 0.5 * q.radius_m)
+      throw SceneError("scene key '" + key + "': got " + pos.str() + ", expected a centre at least half a radius above the floor at z = 0");
+    if (box.cylinder() && std::hypot(q.position_m.x(), q.position_m.y()) + 0.5 * q.radius_m > box.cylinder_radius_m)
+      throw SceneError("scene key '" + key + "': got " + pos.str() + ", expected a centre inside the cylinder (radius " +
+                       fmt(box.cylinder_radius_m) + " m) by at least half a radius");
+  }
+
+  // Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced.
+  const DerivedScales sc = derived_scales(s);
+  if (s.system.dt_s >= sc.critical_dt_s && !s.allow_unstable_dt) {
+    throw SceneError("scene key 'time.step': got " + fmt(s.system.dt_s) + " s, expected a step below the stability limit " +
+                     fmt(sc.critical_dt_s) + " s (2/omega of the stiffest contact at check.impact_speed = " +
+                     fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " + fmt(sc.rayleigh_time_s) +
+                     " s); set time.allow_unstable: true to run anyway");
+  }
+  return s;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = load_yaml_file(path);
+  for (const auto& o : overrides) apply_override(root, o);
+  try {
+    return parse_scene(root);
+  } catch (const SceneError& e) {
+    throw SceneError(path + ": " + e.what());
+  }
+}
+
+namespace {
+YAML::Node vec_node(const Vec3& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (int a = 0; a < 3; ++a) n.push_back(v[a]);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+YAML::Node material_node(const Material& m) {
+  YAML::Node n;
+  n["youngs_modulus"] = m.youngs_modulus_Pa;
+  n["poisson_ratio"] = m.poisson_ratio;
+  n["sliding_friction"] = m.sliding_friction;
+  n["rolling_friction"] = m.rolling_friction_m;
+  return n;
+}
+}  // namespace
+
+std::string scene_to_yaml(const Scene& s) {
+  YAML::Node root;
+  root["seed"] = s.seed;
+  root["time"]["step"] = s.system.dt_s;
+  root["time"]["duration"] = s.duration_s;
+  root["time"]["allow_unstable"] = s.allow_unstable_dt;
+  root["gravity"] = vec_node(s.system.gravity_m_s2);
+  YAML::Node p;
+  p["density"] = s.particle_density_kg_m3;
+  p["diameter"] = s.particle_diameter_m;
+  p["diameter_spread"] = s.diameter_spread;
+  p["material"] = material_node(s.system.particle_material);
+  if (!s.particles.empty()) {
+    YAML::Node list(YAML::NodeType::Sequence);
+    for (const auto& q : s.particles) {
+      YAML::Node e;
+      e["position"] = vec_node(q.position_m);
+      e["velocity"] = vec_node(q.velocity_m_s);
+      e["angular_velocity"] = vec_node(q.angular_velocity_rad_s);
+      e["radius"] = q.radius_m;
+      list.push_back(e);
+    }
+    p["list"] = list;
+  }
+  root["particles"] = p;
+  root["walls"]["material"] = material_node(s.system.wall_material);
+  root["neighbor"]["skin"] = s.system.skin_m;
+  const Container& box = s.system.container;
+  YAML::Node c;
+  c["floor"] = box.floor;
+  c["side"] = box.cylinder() ? "cylinder" : box.periodic() ? "periodic" : "none";
+  if (box.cylinder()) c["diameter"] = 2 * box.cylinder_radius_m;
+  if (box.periodic()) {
+    YAML::Node b(YAML::NodeType::Sequence);
+    b.push_back(box.period_m.x());
+    b.push_back(box.period_m.y());
+    b.SetStyle(YAML::EmitterStyle::Flow);
+    c["box"] = b;
+    c["period_z"] = box.period_m.z();
+  }
+  root["container"] = c;
+  const ContactModelSettings& cm = s.system.contact;
+  YAML::Node contact;
+  contact["normal"]["model"] = cm.normal == NormalModel::Viscoelastic ? "viscoelastic" : "restitution";
+  contact["normal"]["dissipation_time"] = cm.dissipation_time_s;
+  contact["normal"]["damping_prefactor"] = cm.damping_prefactor;
+  contact["normal"]["restitution"] = cm.restitution;
+  contact["tangential"]["model"] =
+      cm.tangential == TangentialModel::MindlinDeresiewicz ? "mindlin_deresiewicz" : "linear_spring";
+  contact["tangential"]["damping_ratio"] = cm.tangential_damping_ratio;
+  contact["rolling"]["model"] = cm.rolling == RollingModel::None       ? "none"
+                                : cm.rolling == RollingModel::OwnOmega ? "own_omega"
+                                                                       : "relative_omega";
+  root["contact"] = contact;
+  root["check"]["impact_speed"] = s.impact_speed_m_s;
+  if (s.feeding.enabled) {
+    const FeedingSettings& f = s.feeding;
+    YAML::Node fd;
+    fd["particles"] = f.total_particles;
+    fd["batches"] = f.batches;
+    fd["insertion_gap"] = f.insertion_gap_m;
+    fd["insertion_packing"] = f.packing_of_insertion;
+    fd["initial_velocity"] = vec_node(f.initial_velocity_m_s);
+    fd["settle"]["kinetic_energy"] = f.settle.kinetic_energy_per_mgd;
+    fd["settle"]["force_tolerance"] = f.settle.force_tolerance;
+    fd["settle"]["window"] = f.settle.window_s;
+    fd["settle"]["min_time"] = f.settle.min_time_s;
+    fd["settle"]["max_time"] = f.settle.max_time_s;
+    fd["settle"]["check_interval"] = f.settle.check_interval_s;
+    root["feeding"] = fd;
+  }
+  root["measure"]["slab_height"] = s.measure.slab_height_m;
+  root["output"]["sample_interval"] = s.output.sample_interval_s;
+  YAML::Node times(YAML::NodeType::Sequence);
+  for (double t : s.output.sample_times_s) times.push_back(t);
+  times.SetStyle(YAML::EmitterStyle::Flow);
+  root["output"]["sample_times"] = times;
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << root;
+  return std::string(e.c_str()) + "\n";
+}
+
+System make_system(const Scene& scene) {
+  System system(scene.system);
+  system.particles().reserve(scene.particles.size() + static_cast<std::size_t>(scene.feeding.total_particles));
+  for (const auto& q : scene.particles)
+    system.add_particle(q.position_m, q.velocity_m_s, q.angular_velocity_rad_s, q.radius_m,
+                        scene.particle_density_kg_m3);
+  return system;
+}
+
+}  // namespace dem

@@ -1,0 +1,266 @@
+#include "scene_reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace dem {
+
+namespace {
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+NumberRule any_finite() { return {[](double) { return true; }, "a finite number"}; }
+NumberRule positive() { return {[](double v) { return v > 0; }, "a number > 0"}; }
+NumberRule non_negative() { return {[](double v) { return v >= 0; }, "a number >= 0"}; }
+NumberRule in_open_interval(double lo, double hi) {
+  return {[=](double v) { return v > lo && v < hi; }, "a number in (" + fmt(lo) + ", " + fmt(hi) + ")"};
+}
+NumberRule in_interval(double lo, double hi) {
+  return {[=](double v) { return v >= lo && v <= hi; }, "a number in [" + fmt(lo) + ", " + fmt(hi) + "]"};
+}
+NumberRule in_half_open(double lo, double hi) {
+  return {[=](double v) { return v > lo && v <= hi; }, "a number in (" + fmt(lo) + ", " + fmt(hi) + "]"};
+}
+
+std::string yaml_value_text(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "(nothing)";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return e.c_str();
+}
+
+MapReader::MapReader(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
+    throw SceneError("scene key '" + (path_.empty() ? std::string("(root)") : path_) + "': got " +
+                     yaml_value_text(node_) + ", expected a map of keys");
+}
+
+void MapReader::fail(const std::string& key, const std::string& value, const std::string& expected) const {
+  throw SceneError("scene key '" + key_path(key) + "': got " + value + ", expected " + expected);
+}
+
+bool MapReader::has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+MapReader MapReader::map(const std::string& key) {
+  read_.insert(key);
+  return MapReader(node_.IsMap() ? node_[key] : YAML::Node(), key_path(key));
+}
+
+namespace {
+bool parse_double(const YAML::Node& n, double& out) {
+  if (!n.IsScalar()) return false;
+  const std::string& s = n.Scalar();
+  // yaml-cpp accepts YAML's .inf/.nan spellings; we reject non-finite values below anyway.
+  try {
+    out = n.as<double>();
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+  return !s.empty();
+}
+}  // namespace
+
+double MapReader::number(const std::string& key, double fallback, const NumberRule& rule, const std::string& unit) {
+  read_.insert(key);
+  if (!has(key)) return fallback;
+  return required_number(key, rule, unit);
+}
+
+double MapReader::required_number(const std::string& key, const NumberRule& rule, const std::string& unit) {
+  read_.insert(key);
+  const std::string units = unit.empty() ? "" : " (" + unit + ")";
+  if (!has(key)) fail(key, "(nothing)", rule.expected + units + "; the key is required");
+  double v = 0;
+  const YAML::Node n = node_[key];
+  if (!parse_double(n, v)) fail(key, yaml_value_text(n), rule.expected + units);
+  if (!std::isfinite(v)) fail(key, yaml_value_text(n), "a finite number" + units);
+  if (!rule.ok(v)) fail(key, yaml_value_text(n), rule.expected + units);
+  return v;
+}
+
+std::int64_t MapReader::integer(const std::string& key, std::int64_t fallback, std::int64_t min, std::int64_t max) {
+  read_.insert(key);
+  if (!has(key)) return fallback;
+  const YAML::Node n = node_[key];
+  const std::string expected = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  std::int64_t v = 0;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "not scalar");
+    v = n.as<std::int64_t>();
+  } catch (const YAML::Exception&) {
+    fail(key, yaml_value_text(n), expected);
+  }
+  if (v < min || v > max) fail(key, yaml_value_text(n), expected);
+  return v;
+}
+
+bool MapReader::boolean(const std::string& key, bool fallback) {
+  read_.insert(key);
+  if (!has(key)) return fallback;
+  const YAML::Node n = node_[key];
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    if (s == "true") return true;
+    if (s == "false") return false;
+  }
+  fail(key, yaml_value_text(n), "true or false");
+}
+
+std::string MapReader::choice(const std::string& key, const std::string& fallback,
+                              const std::vector<std::string>& options) {
+  read_.insert(key);
+  if (!has(key)) return fallback;
+  const YAML::Node n = node_[key];
+  if (n.IsScalar())
+    for (const auto& o : options)
+      if (n.Scalar() == o) return o;
+  std::string list;
+  for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+  fail(key, yaml_value_text(n), "one of: " + list);
+}
+
+Vec3 MapReader::vec3(const std::string& key, const Vec3& fallback, const std::string& unit) {
+  read_.insert(key);
+  if (!has(key)) return fallback;
+  const YAML::Node n = node_[key];
+  const std::string expected = "a list of 3 finite numbers (" + unit + ")";
+  if (!n.IsSequence() || n.size() != 3) fail(key, yaml_value_text(n), expected);
+  Vec3 v;
+  for (std::size_t a = 0; a < 3; ++a) {
+    double x = 0;
+    if (!parse_double(n[a], x) || !std::isfinite(x)) fail(key, yaml_value_text(n), expected);
+    v[static_cast<int>(a)] = x;
+  }
+  return v;
+}
+
+std::vector<double> MapReader::numbers(const std::string& key, const NumberRule& rule, const std::string& unit) {
+  read_.insert(key);
+  std::vector<double> out;
+  if (!has(key)) return out;
+  const YAML::Node n = node_[key];
+  const std::string expected = "a list of numbers, each " + rule.expected + " (" + unit + ")";
+  if (!n.IsSequence()) fail(key, yaml_value_text(n), expected);
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    double x = 0;
+    if (!parse_double(n[k], x) || !std::isfinite(x) || !rule.ok(x))
+      fail(key + "[" + std::to_string(k) + "]", yaml_value_text(n[k]), rule.expected + " (" + unit + ")");
+    out.push_back(x);
+  }
+  return out;
+}
+
+void MapReader::list_of_maps(const std::string& key, const std::function<void(MapReader&, std::size_t)>& read) {
+  read_.insert(key);
+  if (!has(key)) return;
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence()) fail(key, yaml_value_text(n), "a list");
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    MapReader element(n[k], key_path(key) + "[" + std::to_string(k) + "]");
+    read(element, k);
+    element.finish();
+  }
+}
+
+void MapReader::finish() const {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (!read_.count(key)) throw SceneError("scene key '" + key_path(key) + "': unknown key (see docs/scene.md)");
+  }
+}
+
+void apply_override(YAML::Node& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError("--set '" + assignment + "': expected key.path=value");
+  const std::string path = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw SceneError("--set '" + assignment + "': the value is not valid YAML (" + e.msg + ")");
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw SceneError("--set '" + assignment + "': empty component in key path '" + path + "'");
+    parts.push_back(part);
+  }
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  YAML::Node cur = root;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const bool last = k + 1 == parts.size();
+    const std::string& part = parts[k];
+    if (cur.IsSequence()) {
+      std::size_t index = 0;
+      try {
+        index = std::stoul(part);
+      } catch (const std::exception&) {
+        throw SceneError("--set '" + assignment + "': '" + part + "' indexes a list, expected a number");
+      }
+      if (index >= cur.size())
+        throw SceneError("--set '" + assignment + "': index " + part + " is past the end of the list");
+      if (last) {
+        cur[index] = value;
+        return;
+      }
+      YAML::Node next = cur[index];
+      cur.reset(next);
+      continue;
+    }
+    if (!cur.IsMap()) throw SceneError("--set '" + assignment + "': '" + part + "' is inside a value that is not a map");
+    if (last) {
+      cur[part] = value;
+      return;
+    }
+    if (!cur[part].IsDefined() || cur[part].IsNull()) cur[part] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next = cur[part];
+    cur.reset(next);
+  }
+}
+
+namespace {
+// yaml-cpp keeps the last of duplicate keys silently; a duplicated key in a scene is almost always a mistake.
+void reject_duplicates(const YAML::Node& n, const std::string& path, const std::string& file) {
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : yaml_value_text(kv.first);
+      const std::string key_path = path.empty() ? key : path + "." + key;
+      if (!seen.insert(key).second) throw SceneError(file + ": scene key '" + key_path + "' appears twice");
+      reject_duplicates(kv.second, key_path, file);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t k = 0; k < n.size(); ++k) reject_duplicates(n[k], path + "[" + std::to_string(k) + "]", file);
+  }
+}
+}  // namespace
+
+YAML::Node load_yaml_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path + ": cannot read the scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(buffer.str());
+  } catch (const YAML::Exception& e) {
+    throw SceneError(path + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsDefined() || root.IsNull()) throw SceneError(path + ": the scene is empty");
+  if (!root.IsMap()) throw SceneError(path + ": a scene is a map of keys, got " + yaml_value_text(root));
+  reject_duplicates(root, "", path);
+  return root;
+}
+
+}  // namespace dem

@@ -1,0 +1,164 @@
+#include "system.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace dem {
+
+void WallContacts::resize(std::size_t n) {
+  for (int w = 0; w < Count; ++w) {
+    history[w].resize(n);
+    force[w].resize(n, Vec3::Zero());
+    tangential[w].resize(n, Vec3::Zero());
+    normal_N[w].resize(n, 0.0);
+    overlap_m[w].resize(n, 0.0);
+    sliding[w].resize(n, 0);
+  }
+}
+
+System::System(const SystemSettings& settings)
+    : settings_(settings),
+      particle_particle_(mix(settings.particle_material, settings.particle_material, settings.particle_material)),
+      particle_wall_(mix(settings.particle_material, settings.wall_material, settings.wall_material)),
+      force_model_(make_force_model(settings)) {}
+
+void System::add_particle(const Vec3& x, const Vec3& v, const Vec3& w, double radius_m, double density_kg_m3) {
+  particles_.add(x, v, w, radius_m, density_kg_m3);
+  wall_contacts_.resize(particles_.size());
+  rebuild_pending_ = true;
+}
+
+void System::update_neighbors() {
+  if (!rebuild_pending_ && !neighbors_.needs_rebuild(particles_)) return;
+  check_state();
+  if (settings_.container.periodic())
+    for (auto& x : particles_.position) x = settings_.container.wrap(x);
+  neighbors_.build(particles_, settings_.container, settings_.skin_m);
+  const std::size_t pairs = neighbors_.pair_count();
+  for (auto* v : {&pair_forces_.force_on_i, &pair_forces_.tangential_on_i, &pair_forces_.torque_on_i,
+                  &pair_forces_.torque_on_j})
+    v->resize(pairs);
+  pair_forces_.normal_N.resize(pairs);
+  pair_forces_.in_contact.resize(pairs);
+  pair_forces_.sliding.resize(pairs);
+  rebuild_pending_ = false;
+}
+
+void System::compute_forces() {
+  update_neighbors();
+  force_model_->compute(*this);
+}
+
+void System::prepare() { compute_forces(); }
+
+void System::step() {
+  const double dt = settings_.dt_s;
+  const double half = 0.5 * dt;
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  // Velocity Verlet: half kick, drift, new forces, half kick. Forces that depend on velocity (damping)
+  // see the half-step velocity, the usual DEM choice (LAMMPS fix nve/sphere).
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half / p.mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
+    p.position[i] += dt * p.velocity[i];
+  }
+  compute_forces();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half / p.mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
+  }
+  ++steps_;
+  time_s_ = static_cast<double>(steps_) * dt;
+}
+
+void System::run_for(double duration_s) {
+  const auto steps = static_cast<std::uint64_t>(std::llround(duration_s / settings_.dt_s));
+  for (std::uint64_t s = 0; s < steps; ++s) step();
+}
+
+// Checked at each neighbour rebuild (cheap there): a non-finite value or a particle that left the container
+// means the run can no longer be trusted, so it stops with a message naming the particle.
+void System::check_state() const {
+  const Particles& p = particles_;
+  const Container& c = settings_.container;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    if (!x.allFinite() || !p.velocity[i].allFinite() || !p.angular_velocity[i].allFinite()) {
+      std::ostringstream msg;
+      msg << "particle " << i << " has a non-finite position or velocity at t = " << time_s_
+          << " s: the integration blew up (time step too large for the stiffness?)";
+      throw SimulationError(msg.str());
+    }
+    const double r = p.radius[i];
+    bool left = false;
+    std::string where;
+    if (c.floor && x.z() < c.floor_height_m - r) {
+      left = true;
+      where = "fell through the floor";
+    }
+    if (c.cylinder() && std::hypot(x.x(), x.y()) > c.cylinder_radius_m + r) {
+      left = true;
+      where = "passed through the cylinder wall";
+    }
+    if (left) {
+      std::ostringstream msg;
+      msg << "particle " << i << " " << where << " at t = " << time_s_ << " s (position " << x.transpose()
+          << " m): the time step is too large for the stiffness or the impact speed";
+      throw SimulationError(msg.str());
+    }
+  }
+}
+
+double System::translational_energy_J() const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) e += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm();
+  return e;
+}
+
+double System::kinetic_energy_J() const {
+  double e = translational_energy_J();
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    e += 0.5 * particles_.inertia[i] * particles_.angular_velocity[i].squaredNorm();
+  return e;
+}
+
+double System::potential_energy_J() const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    e -= particles_.mass[i] * settings_.gravity_m_s2.dot(particles_.position[i]);
+  return e;
+}
+
+// Hertz elastic energy (2/5) k_H delta^{5/2} (integral of k_H delta^{3/2}); tangential springs are not included.
+double System::elastic_energy_J() const {
+  const Particles& p = particles_;
+  const NeighborList& nl = neighbors_;
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::uint32_t j = nl.partner[k];
+      const Vec3 d = settings_.container.minimum_image(p.position[j] - p.position[i]);
+      const double overlap = p.radius[i] + p.radius[j] - d.norm();
+      if (overlap > 0) {
+        const double reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+        e += 0.4 * hertz_constant(particle_particle_, reff) * std::pow(overlap, 2.5);
+      }
+    }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int w = 0; w < WallContacts::Count; ++w) {
+      const double overlap = wall_contacts_.overlap_m[w][i];
+      if (overlap > 0) e += 0.4 * hertz_constant(particle_wall_, p.radius[i]) * std::pow(overlap, 2.5);
+    }
+  return e;
+}
+
+Vec3 System::total_momentum() const {
+  Vec3 m = Vec3::Zero();
+  for (std::size_t i = 0; i < particles_.size(); ++i) m += particles_.mass[i] * particles_.velocity[i];
+  return m;
+}
+
+}  // namespace dem

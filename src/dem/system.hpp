@@ -1,0 +1,130 @@
+// The simulated system: particle state, container, neighbour list, contact law and the integrator.
+// The time loop (step) allocates nothing once the list has reached its working size.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "contact_models.hpp"
+#include "container.hpp"
+#include "material.hpp"
+#include "neighbor_list.hpp"
+#include "particles.hpp"
+
+namespace dem {
+
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SystemSettings {
+  double dt_s = 1.69e-5;
+  Vec3 gravity_m_s2{0, 0, -9.81};
+  double skin_m = 2e-4;
+  Material particle_material;
+  Material wall_material;
+  Container container;
+  ContactModelSettings contact;
+};
+
+// Per-pair results of the last force evaluation, aligned with the neighbour list (observers read them).
+struct PairForces {
+  std::vector<Vec3> force_on_i;       // total contact force on i (N); j receives the opposite
+  std::vector<Vec3> tangential_on_i;  // tangential part (N)
+  std::vector<Vec3> torque_on_i;      // N m (tangential + rolling)
+  std::vector<Vec3> torque_on_j;
+  std::vector<double> normal_N;       // |F_n| (0 when not in contact)
+  std::vector<std::uint8_t> in_contact;
+  std::vector<std::uint8_t> sliding;
+};
+
+// Per-particle results and histories of the wall contacts (at most one per wall and particle).
+struct WallContacts {
+  enum Wall { Floor = 0, Cylinder = 1, Count = 2 };
+  std::vector<ContactHistory> history[Count];
+  std::vector<Vec3> force[Count];       // on the particle (N)
+  std::vector<Vec3> tangential[Count];  // tangential part (N)
+  std::vector<double> normal_N[Count];
+  std::vector<double> overlap_m[Count];
+  std::vector<std::uint8_t> sliding[Count];
+  void resize(std::size_t n);
+};
+
+class System;
+
+// The compiled force computation for one law and one set of boundaries (see forces.cpp).
+class ForceModel {
+ public:
+  virtual ~ForceModel() = default;
+  virtual void compute(System& system) = 0;
+  virtual std::string name() const = 0;
+};
+std::unique_ptr<ForceModel> make_force_model(const SystemSettings& settings);
+
+class System {
+ public:
+  explicit System(const SystemSettings& settings);
+
+  // Adds a particle; the neighbour list is rebuilt at the next step.
+  void add_particle(const Vec3& x, const Vec3& v, const Vec3& w, double radius_m, double density_kg_m3);
+
+  // Computes forces for the current state (call once after adding particles, before the first step).
+  void prepare();
+  // One velocity-Verlet step (translation and rotation; Allen & Tildesley, as LAMMPS fix nve/sphere).
+  void step();
+  // Steps until `duration_s` of simulated time has passed (rounded to whole steps).
+  void run_for(double duration_s);
+
+  double kinetic_energy_J() const;       // translational + rotational
+  double translational_energy_J() const;
+  double potential_energy_J() const;     // gravitational, relative to z = 0
+  double elastic_energy_J() const;       // Hertz normal springs, (2/5) k_H delta^{5/2} per contact
+  Vec3 total_momentum() const;
+
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  const PairForces& pair_forces() const { return pair_forces_; }
+  const WallContacts& wall_contacts() const { return wall_contacts_; }
+  const SystemSettings& settings() const { return settings_; }
+  const Container& container() const { return settings_.container; }
+  const PairCoefficients& particle_particle() const { return particle_particle_; }
+  const PairCoefficients& particle_wall() const { return particle_wall_; }
+  double time_s() const { return time_s_; }
+  std::uint64_t step_count() const { return steps_; }
+  std::string force_model_name() const { return force_model_->name(); }
+  // For restarts: restore the clock and step counter.
+  void set_clock(double time_s, std::uint64_t steps) { time_s_ = time_s; steps_ = steps; }
+  // Histories of the neighbour list and the wall contacts, for checkpoints.
+  NeighborList& mutable_neighbors() { return neighbors_; }
+  WallContacts& mutable_wall_contacts() { return wall_contacts_; }
+  // Forces the neighbour list to be rebuilt (e.g. after particles were added or restored).
+  void invalidate_neighbors() { rebuild_pending_ = true; }
+
+ private:
+  friend class ForceModelAccess;
+  template <class Law, bool Periodic, bool Floor, bool Cylinder>
+  friend class CompiledForceModel;
+
+  void update_neighbors();
+  void compute_forces();
+  void check_state() const;
+
+  SystemSettings settings_;
+  PairCoefficients particle_particle_;
+  PairCoefficients particle_wall_;
+  Particles particles_;
+  NeighborList neighbors_;
+  PairForces pair_forces_;
+  WallContacts wall_contacts_;
+  std::unique_ptr<ForceModel> force_model_;
+  double time_s_ = 0;
+  std::uint64_t steps_ = 0;
+  bool rebuild_pending_ = true;
+};
+
+}  // namespace dem

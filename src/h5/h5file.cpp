@@ -1,0 +1,266 @@
+#include "h5file.hpp"
+
+#include <algorithm>
+#include <mutex>
+
+namespace h5 {
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    if (id_ >= 0 && closer_) closer_(id_);
+    id_ = o.id_;
+    closer_ = o.closer_;
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+Handle::~Handle() {
+  if (id_ >= 0 && closer_) closer_(id_);
+}
+
+void silence_library_errors() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+namespace {
+
+Handle check(hid_t id, herr_t (*closer)(hid_t), const std::string& what) {
+  if (id < 0) throw Error(what);
+  return Handle(id, closer);
+}
+
+void check_status(herr_t status, const std::string& what) {
+  if (status < 0) throw Error(what);
+}
+
+Handle scalar_space() { return check(H5Screate(H5S_SCALAR), H5Sclose, "HDF5: cannot create dataspace"); }
+
+Handle string_type(std::size_t size) {
+  Handle t = check(H5Tcopy(H5T_C_S1), H5Tclose, "HDF5: cannot create string type");
+  H5Tset_size(t.id(), std::max<std::size_t>(size, 1));
+  H5Tset_strpad(t.id(), H5T_STR_NULLPAD);
+  H5Tset_cset(t.id(), H5T_CSET_UTF8);
+  return t;
+}
+
+template <class T>
+hid_t native_type();
+template <>
+hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
+template <>
+hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+
+}  // namespace
+
+std::string Group::where(const std::string& name) const {
+  std::string p = path_ == "/" ? "/" + name : path_ + "/" + name;
+  return "'" + p + "' in " + file_;
+}
+
+bool Group::has(const std::string& name) const {
+  // Check each component so that a missing intermediate group is not an error.
+  std::string prefix;
+  std::size_t start = 0;
+  while (start <= name.size()) {
+    std::size_t slash = name.find('/', start);
+    std::string part = name.substr(0, slash == std::string::npos ? name.size() : slash);
+    if (H5Lexists(h_.id(), part.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  return true;
+}
+
+bool Group::has_attribute(const std::string& name) const { return H5Aexists(h_.id(), name.c_str()) > 0; }
+
+Group Group::create_group(const std::string& name) {
+  Handle g = check(H5Gcreate2(h_.id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                   "HDF5: cannot create group " + where(name));
+  return Group(std::move(g), file_, path_ == "/" ? "/" + name : path_ + "/" + name);
+}
+
+Group Group::open_group(const std::string& name) const {
+  if (!has(name)) throw Error("HDF5: missing group " + where(name));
+  Handle g = check(H5Gopen2(h_.id(), name.c_str(), H5P_DEFAULT), H5Gclose, "HDF5: cannot open group " + where(name));
+  return Group(std::move(g), file_, path_ == "/" ? "/" + name : path_ + "/" + name);
+}
+
+Group Group::require_group(const std::string& name) { return has(name) ? open_group(name) : create_group(name); }
+
+void Group::remove(const std::string& name) {
+  if (has(name)) check_status(H5Ldelete(h_.id(), name.c_str(), H5P_DEFAULT), "HDF5: cannot remove " + where(name));
+}
+
+namespace {
+void write_attribute_raw(hid_t obj, const std::string& name, hid_t type, const void* data, const std::string& where) {
+  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  Handle space = scalar_space();
+  Handle a = check(H5Acreate2(obj, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                   "HDF5: cannot create attribute '" + name + "' on " + where);
+  check_status(H5Awrite(a.id(), type, data), "HDF5: cannot write attribute '" + name + "' on " + where);
+}
+
+std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& where) {
+  if (H5Aexists(obj, name.c_str()) <= 0) throw Error("HDF5: missing attribute '" + name + "' on " + where);
+  Handle a = check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "HDF5: cannot open attribute '" + name + "'");
+  Handle t = check(H5Aget_type(a.id()), H5Tclose, "HDF5: attribute type");
+  if (H5Tget_class(t.id()) != H5T_STRING) throw Error("HDF5: attribute '" + name + "' on " + where + " is not a string");
+  if (H5Tis_variable_str(t.id()) > 0) {
+    char* buf = nullptr;
+    Handle mt = check(H5Tcopy(H5T_C_S1), H5Tclose, "HDF5: type");
+    H5Tset_size(mt.id(), H5T_VARIABLE);
+    check_status(H5Aread(a.id(), mt.id(), &buf), "HDF5: cannot read attribute '" + name + "'");
+    std::string s = buf ? buf : "";
+    H5free_memory(buf);
+    return s;
+  }
+  std::size_t size = H5Tget_size(t.id());
+  std::string s(size, '\0');
+  check_status(H5Aread(a.id(), t.id(), s.data()), "HDF5: cannot read attribute '" + name + "'");
+  s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
+  return s;
+}
+}  // namespace
+
+void Group::set_attribute(const std::string& name, double value) {
+  write_attribute_raw(h_.id(), name, H5T_NATIVE_DOUBLE, &value, "'" + path_ + "' in " + file_);
+}
+void Group::set_attribute(const std::string& name, std::int64_t value) {
+  write_attribute_raw(h_.id(), name, H5T_NATIVE_INT64, &value, "'" + path_ + "' in " + file_);
+}
+void Group::set_attribute(const std::string& name, const std::string& value) {
+  Handle t = string_type(value.size());
+  write_attribute_raw(h_.id(), name, t.id(), value.data(), "'" + path_ + "' in " + file_);
+}
+
+double Group::attribute_double(const std::string& name) const {
+  if (!has_attribute(name)) throw Error("HDF5: missing attribute '" + name + "' on '" + path_ + "' in " + file_);
+  Handle a = check(H5Aopen(h_.id(), name.c_str(), H5P_DEFAULT), H5Aclose, "HDF5: cannot open attribute " + name);
+  double v = 0;
+  check_status(H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v), "HDF5: attribute '" + name + "' on '" + path_ + "' is not a number");
+  return v;
+}
+std::int64_t Group::attribute_int(const std::string& name) const {
+  if (!has_attribute(name)) throw Error("HDF5: missing attribute '" + name + "' on '" + path_ + "' in " + file_);
+  Handle a = check(H5Aopen(h_.id(), name.c_str(), H5P_DEFAULT), H5Aclose, "HDF5: cannot open attribute " + name);
+  std::int64_t v = 0;
+  check_status(H5Aread(a.id(), H5T_NATIVE_INT64, &v), "HDF5: attribute '" + name + "' on '" + path_ + "' is not an integer");
+  return v;
+}
+std::string Group::attribute_string(const std::string& name) const {
+  return read_string_attribute(h_.id(), name, "'" + path_ + "' in " + file_);
+}
+
+namespace {
+template <class T>
+void write_dataset(Group& g, hid_t gid, const std::string& name, const T* data, std::size_t rows, std::size_t cols,
+                   int rank, const std::string& where) {
+  g.remove(name);
+  hsize_t dims[2] = {rows, cols};
+  Handle space = check(H5Screate_simple(rank, dims, nullptr), H5Sclose, "HDF5: dataspace for " + where);
+  Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "HDF5: property list");
+  if (rows * (rank == 2 ? cols : 1) >= 4096) {
+    // Large arrays are chunked and compressed: particle snapshots dominate file size.
+    hsize_t chunk[2] = {std::min<hsize_t>(rows, 65536), rank == 2 ? cols : 1};
+    H5Pset_chunk(dcpl.id(), rank, chunk);
+    H5Pset_deflate(dcpl.id(), 1);
+  }
+  Handle d = check(H5Dcreate2(gid, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+                   H5Dclose, "HDF5: cannot create dataset " + where);
+  if (rows > 0) check_status(H5Dwrite(d.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "HDF5: cannot write " + where);
+}
+
+template <class T>
+std::vector<T> read_dataset(hid_t gid, const std::string& name, const std::string& where) {
+  if (H5Lexists(gid, name.c_str(), H5P_DEFAULT) <= 0) throw Error("HDF5: missing dataset " + where);
+  Handle d = check(H5Dopen2(gid, name.c_str(), H5P_DEFAULT), H5Dclose, "HDF5: cannot open dataset " + where);
+  Handle space = check(H5Dget_space(d.id()), H5Sclose, "HDF5: dataspace of " + where);
+  hssize_t n = H5Sget_simple_extent_npoints(space.id());
+  if (n < 0) throw Error("HDF5: bad extent of " + where);
+  std::vector<T> out(static_cast<std::size_t>(n));
+  if (n > 0) check_status(H5Dread(d.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "HDF5: cannot read " + where);
+  return out;
+}
+}  // namespace
+
+void Group::write(const std::string& name, const std::vector<double>& data) {
+  write_dataset(*this, h_.id(), name, data.data(), data.size(), 1, 1, where(name));
+}
+void Group::write(const std::string& name, const std::vector<std::int64_t>& data) {
+  write_dataset(*this, h_.id(), name, data.data(), data.size(), 1, 1, where(name));
+}
+void Group::write(const std::string& name, const std::vector<double>& flat, std::size_t rows, std::size_t cols) {
+  if (flat.size() != rows * cols) throw Error("HDF5: size mismatch writing " + where(name));
+  write_dataset(*this, h_.id(), name, flat.data(), rows, cols, 2, where(name));
+}
+void Group::write(const std::string& name, const std::vector<std::int64_t>& flat, std::size_t rows, std::size_t cols) {
+  if (flat.size() != rows * cols) throw Error("HDF5: size mismatch writing " + where(name));
+  write_dataset(*this, h_.id(), name, flat.data(), rows, cols, 2, where(name));
+}
+std::vector<double> Group::read_doubles(const std::string& name) const { return read_dataset<double>(h_.id(), name, where(name)); }
+std::vector<std::int64_t> Group::read_ints(const std::string& name) const {
+  return read_dataset<std::int64_t>(h_.id(), name, where(name));
+}
+
+std::vector<std::size_t> Group::shape(const std::string& name) const {
+  if (H5Lexists(h_.id(), name.c_str(), H5P_DEFAULT) <= 0) throw Error("HDF5: missing dataset " + where(name));
+  Handle d = check(H5Dopen2(h_.id(), name.c_str(), H5P_DEFAULT), H5Dclose, "HDF5: cannot open dataset " + where(name));
+  Handle space = check(H5Dget_space(d.id()), H5Sclose, "HDF5: dataspace");
+  int rank = H5Sget_simple_extent_ndims(space.id());
+  if (rank < 0) throw Error("HDF5: bad rank of " + where(name));
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  return std::vector<std::size_t>(dims.begin(), dims.end());
+}
+
+void Group::set_dataset_attribute(const std::string& dataset, const std::string& name, const std::string& value) {
+  Handle d = check(H5Dopen2(h_.id(), dataset.c_str(), H5P_DEFAULT), H5Dclose, "HDF5: cannot open dataset " + where(dataset));
+  Handle t = string_type(value.size());
+  write_attribute_raw(d.id(), name, t.id(), value.data(), where(dataset));
+}
+
+std::string Group::dataset_attribute_string(const std::string& dataset, const std::string& name) const {
+  Handle d = check(H5Dopen2(h_.id(), dataset.c_str(), H5P_DEFAULT), H5Dclose, "HDF5: cannot open dataset " + where(dataset));
+  return read_string_attribute(d.id(), name, where(dataset));
+}
+
+std::vector<std::string> Group::children() const {
+  std::vector<std::string> names;
+  auto cb = [](hid_t, const char* name, const H5L_info_t*, void* op) -> herr_t {
+    static_cast<std::vector<std::string>*>(op)->emplace_back(name);
+    return 0;
+  };
+  H5Literate(h_.id(), H5_INDEX_NAME, H5_ITER_INC, nullptr, cb, &names);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+File::File(const std::string& path, Mode mode) : path_(path) {
+  silence_library_errors();
+  hid_t id = -1;
+  if (mode == Mode::Truncate) {
+    id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (id < 0) throw Error("HDF5: cannot create file " + path + " (is the directory writable?)");
+  } else {
+    if (H5Fis_hdf5(path.c_str()) <= 0)
+      throw Error("HDF5: cannot open " + path + ": missing, unreadable or not an HDF5 file");
+    id = H5Fopen(path.c_str(), mode == Mode::Read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
+    if (id < 0) throw Error("HDF5: cannot open " + path + " (corrupt or truncated?)");
+  }
+  h_ = Handle(id, H5Fclose);
+}
+
+Group File::root() {
+  Handle g = check(H5Gopen2(h_.id(), "/", H5P_DEFAULT), H5Gclose, "HDF5: cannot open root of " + path_);
+  return Group(std::move(g), path_, "/");
+}
+Group File::root() const {
+  Handle g = check(H5Gopen2(h_.id(), "/", H5P_DEFAULT), H5Gclose, "HDF5: cannot open root of " + path_);
+  return Group(std::move(g), path_, "/");
+}
+
+void File::flush() { H5Fflush(h_.id(), H5F_SCOPE_GLOBAL); }
+
+}  // namespace h5
