@@ -1,0 +1,39 @@
+// One case of the study: all repeats (run files) of one parameter set. Fits every model to the bottom-gauged
+// curve and to the internal slab profile of each repeat and of the pooled repeats, fits k(s), and
+// summarises the repeats (mean and standard deviation). The result is the case JSON (docs/fit.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fit.hpp"
+#include "run_file.hpp"
+
+namespace janssen::fit {
+
+inline constexpr const char* case_schema = "janssen-fit/case/1";
+
+struct CaseSettings {
+  std::string assignment = "branch";
+  DensityMode density = DensityMode::Fixed;
+  SaturationCriterion saturation;
+  Criterion criterion = Criterion::AICc;
+  double selection_threshold = 2.0;
+  std::size_t min_points = 5;        // fewest points of any fitted curve
+  double min_profile_depth_m = 0.0;  // slabs with depth <= this are left out of the profile and k(s) fits
+};
+
+struct CaseResult {
+  nlohmann::json json;
+  std::vector<std::string> unconverged;  // one line per fit that did not converge
+};
+
+// Throws InputError when the repeats disagree on geometry or friction, or a curve has too few points.
+CaseResult analyse_case(const std::string& name, const std::vector<RunData>& runs, const CaseSettings& settings);
+
+// JSON number, or NaN for null (nlohmann writes NaN as null).
+double number_or_nan(const nlohmann::json& j);
+
+}  // namespace janssen::fit

@@ -1,0 +1,385 @@
+#include "fit.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+namespace janssen::fit {
+namespace {
+
+constexpr std::size_t max_parameters = 3;
+
+// One scalar parameter of a fit. The solver works in scaled units (physical = scaled * scale) so that
+// every parameter and residual is of order one and Ceres' absolute tolerances mean the same for all curves.
+struct Parameter {
+  double start = 0.0;  // physical units
+  double lower = -HUGE_VAL;
+  double upper = HUGE_VAL;
+  bool fixed = false;
+  double scale = 1.0;
+};
+
+struct Solution {
+  std::array<double, max_parameters> values{};                          // physical units
+  std::array<std::array<double, max_parameters>, max_parameters> cov{};  // physical units, scaled by residual variance
+  SolverReport report;
+  FitStatistics statistics;
+};
+
+// A residual model(x) - y at one point. Model: template <class T> T operator()(double x, const T* const* p) const,
+// with p[i][0] the i-th parameter in scaled units and x in scaled units.
+template <class Model>
+struct PointResidual {
+  Model model;
+  double x;
+  double y;
+  template <class T>
+  bool operator()(T const* const* p, T* residual) const {
+    residual[0] = model(x, p) - T(y);
+    return true;
+  }
+};
+
+// Ceres logs an ERROR line through glog when the covariance is rank deficient. The fitter reports that
+// itself (covariance_ok = false, standard errors null), so the message is held back while computing it.
+class QuietGlog {
+ public:
+  QuietGlog() : saved_(FLAGS_minloglevel) { FLAGS_minloglevel = google::GLOG_FATAL; }
+  ~QuietGlog() { FLAGS_minloglevel = saved_; }
+  QuietGlog(const QuietGlog&) = delete;
+  QuietGlog& operator=(const QuietGlog&) = delete;
+
+ private:
+  decltype(FLAGS_minloglevel) saved_;
+};
+
+std::size_t count_free(const std::array<Parameter, max_parameters>& params) {
+  return static_cast<std::size_t>(std::count_if(params.begin(), params.end(), [](const Parameter& p) { return !p.fixed; }));
+}
+
+FitStatistics statistics_of(const std::vector<double>& residuals, std::size_t n_free) {
+  FitStatistics s;
+  s.n_points = residuals.size();
+  s.n_free_parameters = n_free;
+  double ssr = 0.0;
+  for (double r : residuals) ssr += r * r;
+  const double n = static_cast<double>(s.n_points);
+  s.sum_squared_residuals = ssr;
+  if (s.n_points > n_free) s.residual_variance = ssr / (n - static_cast<double>(n_free));
+  s.rms_residual = std::sqrt(ssr / n);
+  if (ssr > 0.0) {
+    // Burnham & Anderson (2002) §2.2: least squares with Gaussian errors, K includes the variance.
+    const double k = static_cast<double>(n_free + 1);
+    const double log_likelihood_term = n * std::log(ssr / n);
+    s.aic = log_likelihood_term + 2.0 * k;
+    if (n - k - 1.0 > 0.0) s.aicc = s.aic + 2.0 * k * (k + 1.0) / (n - k - 1.0);
+    s.bic = log_likelihood_term + k * std::log(n);
+  }
+  return s;
+}
+
+template <class Model>
+Solution solve(const Curve& curve, double x_scale, double y_scale, const std::array<Parameter, max_parameters>& params,
+               const Model& model) {
+  std::array<double, max_parameters> scaled{};
+  for (std::size_t i = 0; i < max_parameters; ++i) scaled[i] = params[i].start / params[i].scale;
+
+  ceres::Problem problem;
+  std::vector<double*> blocks;
+  for (std::size_t i = 0; i < max_parameters; ++i) {
+    problem.AddParameterBlock(&scaled[i], 1);
+    blocks.push_back(&scaled[i]);
+  }
+  for (std::size_t k = 0; k < curve.depth_m.size(); ++k) {
+    auto* functor = new PointResidual<Model>{model, curve.depth_m[k] / x_scale, curve.value[k] / y_scale};
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<PointResidual<Model>, 4>(functor);
+    for (std::size_t i = 0; i < max_parameters; ++i) cost->AddParameterBlock(1);
+    cost->SetNumResiduals(1);
+    problem.AddResidualBlock(cost, nullptr, blocks);
+  }
+  for (std::size_t i = 0; i < max_parameters; ++i) {
+    const Parameter& p = params[i];
+    if (p.fixed) {
+      problem.SetParameterBlockConstant(&scaled[i]);
+      continue;
+    }
+    if (std::isfinite(p.lower)) problem.SetParameterLowerBound(&scaled[i], 0, p.lower / p.scale);
+    if (std::isfinite(p.upper)) problem.SetParameterUpperBound(&scaled[i], 0, p.upper / p.scale);
+  }
+
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 1000;
+  // Scaled units: residuals and parameters are O(1), so these tolerances are relative to the curve.
+  options.function_tolerance = 1e-15;
+  options.gradient_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-13;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+
+  Solution out;
+  out.report.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.report.iterations = static_cast<int>(summary.iterations.size());
+  out.report.message = summary.message;
+  for (std::size_t i = 0; i < max_parameters; ++i) out.values[i] = scaled[i] * params[i].scale;
+
+  std::vector<double> residuals;
+  std::array<const double*, max_parameters> p_ptr{};
+  for (std::size_t i = 0; i < max_parameters; ++i) p_ptr[i] = &scaled[i];
+  for (std::size_t k = 0; k < curve.depth_m.size(); ++k)
+    residuals.push_back((model(curve.depth_m[k] / x_scale, p_ptr.data()) - curve.value[k] / y_scale) * y_scale);
+  const std::size_t n_free = count_free(params);
+  out.statistics = statistics_of(residuals, n_free);
+
+  // Covariance of the free parameters: Ceres gives (J^T J)^-1 for unit residual variance; scale by the
+  // estimated variance SSR / (n - p) (in scaled units), then convert to physical units.
+  ceres::Covariance::Options cov_options;
+  cov_options.algorithm_type = ceres::DENSE_SVD;  // detects rank deficiency instead of returning garbage
+  ceres::Covariance covariance(cov_options);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (std::size_t i = 0; i < max_parameters; ++i)
+    for (std::size_t j = i; j < max_parameters; ++j)
+      if (!params[i].fixed && !params[j].fixed) pairs.emplace_back(&scaled[i], &scaled[j]);
+  const double scaled_variance = out.statistics.residual_variance / (y_scale * y_scale);
+  for (auto& row : out.cov) row.fill(0.0);
+  {
+    const QuietGlog quiet;
+    out.report.covariance_ok = std::isfinite(scaled_variance) && covariance.Compute(pairs, &problem);
+  }
+  if (out.report.covariance_ok) {
+    for (std::size_t i = 0; i < max_parameters; ++i) {
+      for (std::size_t j = i; j < max_parameters; ++j) {
+        if (params[i].fixed || params[j].fixed) continue;
+        double c = 0.0;
+        covariance.GetCovarianceBlock(&scaled[i], &scaled[j], &c);
+        out.cov[i][j] = out.cov[j][i] = c * scaled_variance * params[i].scale * params[j].scale;
+      }
+    }
+  }
+  return out;
+}
+
+// Standard error of f(p) from its gradient: sqrt(g^T C g) (first-order propagation).
+double propagated_error(const Solution& s, const std::array<double, max_parameters>& gradient) {
+  if (!s.report.covariance_ok) return not_available;
+  double var = 0.0;
+  for (std::size_t i = 0; i < max_parameters; ++i)
+    for (std::size_t j = 0; j < max_parameters; ++j) var += gradient[i] * s.cov[i][j] * gradient[j];
+  return std::sqrt(std::max(var, 0.0));
+}
+
+Estimate parameter_estimate(const Solution& s, std::size_t i) {
+  return {s.values[i], s.report.covariance_ok ? std::sqrt(std::max(s.cov[i][i], 0.0)) : not_available};
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::fabs(x));
+  return m;
+}
+
+std::vector<double> log_spaced(double from, double to, std::size_t count) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < count; ++i)
+    out.push_back(from * std::pow(to / from, static_cast<double>(i) / static_cast<double>(count - 1)));
+  return out;
+}
+
+// ---- stress models: parameters (gamma, l, lambda) ----
+constexpr std::size_t i_gamma = 0, i_depth = 1, i_lambda = 2;
+
+struct StressModelFunctor {
+  StressModel model;
+  template <class T>
+  T operator()(double x, const T* const* p) const {
+    return model_stress(model, x, p[i_gamma][0], p[i_depth][0], p[i_lambda][0]);
+  }
+};
+
+struct Start {
+  double gamma;
+  double depth;
+  double lambda;
+};
+
+// Coarse grid over (l, lambda), gamma by linear least squares when free (every model is linear in gamma):
+// a start in the right basin, so that the local solver does not depend on a hand-made guess.
+Start grid_start(const Curve& c, StressModel model, const StressFitSettings& s, double z_max) {
+  std::vector<double> depths{0.0};
+  if (has_hydrostatic_depth(model)) {
+    depths.clear();
+    for (double f = 0.005; f < 0.95; f += 0.03) depths.push_back(f * z_max);
+  }
+  Start best{s.fixed_weight_density_Pa_m, depths.front(), z_max};
+  double best_ssr = HUGE_VAL;
+  for (double l : depths) {
+    for (double lambda : log_spaced(0.01 * z_max, 1e3 * z_max, 80)) {
+      double ff = 0.0, fy = 0.0;
+      for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
+        const double f = model_stress(model, c.depth_m[k], 1.0, l, lambda);
+        ff += f * f;
+        fy += f * c.value[k];
+      }
+      const double gamma = s.density == DensityMode::Free ? (ff > 0.0 ? std::max(fy / ff, 1e-12) : 1.0)
+                                                          : s.fixed_weight_density_Pa_m;
+      double ssr = 0.0;
+      for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
+        const double r = gamma * model_stress(model, c.depth_m[k], 1.0, l, lambda) - c.value[k];
+        ssr += r * r;
+      }
+      if (ssr < best_ssr) {
+        best_ssr = ssr;
+        best = {gamma, l, lambda};
+      }
+    }
+  }
+  return best;
+}
+
+void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& s) {
+  const double gamma = sol.values[i_gamma], l = sol.values[i_depth], lambda = sol.values[i_lambda];
+  fit.weight_density_Pa_m = parameter_estimate(sol, i_gamma);
+  if (s.density == DensityMode::Fixed) fit.weight_density_Pa_m.std_error = 0.0;
+  fit.bulk_density_kg_m3 = {gamma / s.gravity_m_s2, fit.weight_density_Pa_m.std_error / s.gravity_m_s2};
+  fit.lambda_m = parameter_estimate(sol, i_lambda);
+  if (has_hydrostatic_depth(fit.model)) fit.hydrostatic_depth_m = parameter_estimate(sol, i_depth);
+
+  // sigma_sat = gamma lambda (physics.md §5.1, §5.2 first form) or gamma (l + lambda) (§5.2 slope form).
+  if (fit.model == StressModel::ModifiedSlope) {
+    fit.saturation_stress_Pa = {gamma * (l + lambda), propagated_error(sol, {l + lambda, gamma, gamma})};
+  } else {
+    fit.saturation_stress_Pa = {gamma * lambda, propagated_error(sol, {lambda, 0.0, gamma})};
+  }
+  // k = D / (4 mu_w lambda), physics.md §5.1.
+  const double k = s.diameter_m / (4.0 * s.wall_friction * lambda);
+  fit.janssen_k = {k, k * fit.lambda_m.std_error / lambda};
+
+  fit.depth_over_lambda = fit.max_depth_m / lambda;
+  fit.lambda_relative_error = fit.lambda_m.std_error / lambda;
+  fit.saturated = fit.depth_over_lambda >= s.saturation.min_depth_over_lambda &&
+                  fit.lambda_relative_error <= s.saturation.max_lambda_relative_error;  // false when NaN
+}
+
+}  // namespace
+
+void check_curve(const Curve& curve, std::size_t min_points, const std::string& what) {
+  if (curve.depth_m.size() != curve.value.size())
+    throw std::invalid_argument(what + ": depth and value arrays differ in length");
+  if (curve.depth_m.size() < min_points)
+    throw std::invalid_argument(what + ": " + std::to_string(curve.depth_m.size()) + " points, at least " +
+                                std::to_string(min_points) + " needed");
+  for (std::size_t k = 0; k < curve.depth_m.size(); ++k)
+    if (!std::isfinite(curve.depth_m[k]) || !std::isfinite(curve.value[k]))
+      throw std::invalid_argument(what + ": non-finite value at point " + std::to_string(k));
+}
+
+StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFitSettings& s) {
+  const std::size_t n_free = (s.density == DensityMode::Free ? 1 : 0) + (has_hydrostatic_depth(model) ? 2 : 1);
+  check_curve(curve, n_free + 1, "stress curve for " + model_key(model));
+  if (s.density == DensityMode::Fixed && !(s.fixed_weight_density_Pa_m > 0.0))
+    throw std::invalid_argument("fixed bulk density requested but no positive rho_b g given");
+
+  const double z_max = max_abs(curve.depth_m);
+  const double sigma_max = max_abs(curve.value);
+  if (!(z_max > 0.0) || !(sigma_max > 0.0)) throw std::invalid_argument("stress curve is identically zero");
+  const Start start = grid_start(curve, model, s, z_max);
+
+  std::array<Parameter, max_parameters> params{};
+  params[i_gamma] = {start.gamma, 1e-9 * sigma_max / z_max, HUGE_VAL, s.density == DensityMode::Fixed, sigma_max / z_max};
+  params[i_depth] = {start.depth, 0.0, z_max, !has_hydrostatic_depth(model), z_max};
+  params[i_lambda] = {start.lambda, 1e-4 * z_max, 1e4 * z_max, false, z_max};
+
+  const Solution sol = solve(curve, z_max, sigma_max, params, StressModelFunctor{model});
+  StressFit fit;
+  fit.model = model;
+  fit.density = s.density;
+  fit.solver = sol.report;
+  fit.statistics = sol.statistics;
+  fit.max_depth_m = z_max;
+  fill_derived(fit, sol, s);
+  return fit;
+}
+
+namespace {
+// ---- stress-ratio profile: parameters (k_inf, k_0, ell) ----
+constexpr std::size_t i_k_inf = 0, i_k_0 = 1, i_decay = 2;
+
+struct StressRatioFunctor {
+  template <class T>
+  T operator()(double x, const T* const* p) const {
+    return stress_ratio_profile(x, p[i_k_inf][0], p[i_k_0][0], p[i_decay][0]);
+  }
+};
+
+// Grid over ell with (k_inf, k_0) by linear least squares on the basis {1 - e^(-s/ell), e^(-s/ell)}.
+std::array<double, max_parameters> stress_ratio_start(const Curve& c, double z_max) {
+  std::array<double, max_parameters> best{0.0, 0.0, z_max};
+  double best_ssr = HUGE_VAL;
+  for (double ell : log_spaced(0.005 * z_max, 10.0 * z_max, 80)) {
+    double aa = 0, ab = 0, bb = 0, ay = 0, by = 0;
+    for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
+      const double b = std::exp(-c.depth_m[k] / ell), a = 1.0 - b;
+      aa += a * a; ab += a * b; bb += b * b; ay += a * c.value[k]; by += b * c.value[k];
+    }
+    const double det = aa * bb - ab * ab;
+    if (!(std::fabs(det) > 1e-300)) continue;
+    const double k_inf = (ay * bb - by * ab) / det, k_0 = (by * aa - ay * ab) / det;
+    double ssr = 0.0;
+    for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
+      const double r = stress_ratio_profile(c.depth_m[k], k_inf, k_0, ell) - c.value[k];
+      ssr += r * r;
+    }
+    if (ssr < best_ssr) {
+      best_ssr = ssr;
+      best = {k_inf, k_0, ell};
+    }
+  }
+  return best;
+}
+}  // namespace
+
+StressRatioFit fit_stress_ratio_profile(const Curve& curve) {
+  check_curve(curve, 4, "stress-ratio profile");
+  const double z_max = max_abs(curve.depth_m);
+  const double k_scale = max_abs(curve.value);
+  if (!(z_max > 0.0) || !(k_scale > 0.0)) throw std::invalid_argument("stress-ratio profile is identically zero");
+  const auto start = stress_ratio_start(curve, z_max);
+  std::array<Parameter, max_parameters> params{};
+  params[i_k_inf] = {start[i_k_inf], -HUGE_VAL, HUGE_VAL, false, k_scale};
+  params[i_k_0] = {start[i_k_0], -HUGE_VAL, HUGE_VAL, false, k_scale};
+  params[i_decay] = {start[i_decay], 1e-4 * z_max, 1e2 * z_max, false, z_max};
+  const Solution sol = solve(curve, z_max, k_scale, params, StressRatioFunctor{});
+  StressRatioFit fit;
+  fit.solver = sol.report;
+  fit.statistics = sol.statistics;
+  fit.k_inf = parameter_estimate(sol, i_k_inf);
+  fit.k_0 = parameter_estimate(sol, i_k_0);
+  fit.decay_length_m = parameter_estimate(sol, i_decay);
+  return fit;
+}
+
+double criterion_value(const FitStatistics& s, Criterion c) {
+  switch (c) {
+    case Criterion::AIC: return s.aic;
+    case Criterion::AICc: return s.aicc;
+    case Criterion::BIC: return s.bic;
+  }
+  return not_available;
+}
+
+Selection compare_to_janssen(const StressFit& janssen, const StressFit& modified, Criterion c, double threshold) {
+  Selection sel;
+  sel.delta = criterion_value(janssen.statistics, c) - criterion_value(modified.statistics, c);
+  sel.modified_justified = sel.delta > threshold;  // false when NaN
+  return sel;
+}
+
+}  // namespace janssen::fit

@@ -1,0 +1,117 @@
+// Least-squares fits of the stress models (models.hpp) to a curve sigma(z), and of the stress-ratio profile
+// k(s), with Ceres. Uncertainties are Ceres' covariance (J^T J)^-1 scaled by the residual variance
+// SSR / (n - p): the points carry no individual errors, so their scatter about the model estimates them.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "models.hpp"
+
+namespace janssen::fit {
+
+inline constexpr double not_available = std::numeric_limits<double>::quiet_NaN();
+
+// A fitted or derived quantity. std_error is NaN when it could not be determined (rank-deficient covariance).
+struct Estimate {
+  double value = not_available;
+  double std_error = not_available;
+};
+
+// Points of one curve: x is depth below the free surface [m], y is a stress [Pa] or a stress ratio [1].
+struct Curve {
+  std::vector<double> depth_m;
+  std::vector<double> value;
+};
+
+// Goodness of fit and information criteria for Gaussian errors of unknown variance
+// (Burnham & Anderson 2002, §2.2): with K = free parameters + 1 (the variance),
+// AIC = n ln(SSR/n) + 2K, AICc = AIC + 2K(K+1)/(n-K-1), BIC = n ln(SSR/n) + K ln n.
+struct FitStatistics {
+  std::size_t n_points = 0;
+  std::size_t n_free_parameters = 0;
+  double sum_squared_residuals = not_available;
+  double residual_variance = not_available;  // SSR / (n - p): the "reduced chi^2" for unit weights
+  double rms_residual = not_available;       // sqrt(SSR / n)
+  double aic = not_available;
+  double aicc = not_available;
+  double bic = not_available;
+};
+
+struct SolverReport {
+  bool converged = false;
+  bool covariance_ok = false;
+  int iterations = 0;
+  std::string message;
+};
+
+enum class DensityMode { Fixed, Free };
+inline std::string density_key(DensityMode d) { return d == DensityMode::Fixed ? "fixed" : "free"; }
+
+// When the fitted lambda counts as determined ("saturated"): the data reach deep enough, and lambda's
+// relative standard error is small enough. Both thresholds are options of the program (docs/fit.md).
+struct SaturationCriterion {
+  double min_depth_over_lambda = 2.0;  // max depth / lambda: sigma has reached 1 - e^-2 = 86% of sigma_sat
+  double max_lambda_relative_error = 0.2;
+};
+
+struct StressFitSettings {
+  DensityMode density = DensityMode::Fixed;
+  double fixed_weight_density_Pa_m = not_available;  // gamma = rho_b g, used when density is Fixed
+  double gravity_m_s2 = 9.81;                         // to report rho_b = gamma / g
+  double diameter_m = not_available;                  // to report k = D / (4 mu_w lambda)
+  double wall_friction = not_available;
+  SaturationCriterion saturation;
+};
+
+struct StressFit {
+  StressModel model = StressModel::Janssen;
+  DensityMode density = DensityMode::Fixed;
+  SolverReport solver;
+  FitStatistics statistics;
+  Estimate weight_density_Pa_m;   // gamma = rho_b g (std_error 0 when fixed)
+  Estimate bulk_density_kg_m3;    // rho_b = gamma / g
+  Estimate lambda_m;
+  Estimate hydrostatic_depth_m;   // l; NaN for Janssen
+  Estimate saturation_stress_Pa;  // gamma lambda (Janssen, hydrostatic variant) or gamma (l + lambda) (slope variant)
+  Estimate janssen_k;             // D / (4 mu_w lambda)
+  double max_depth_m = not_available;
+  double depth_over_lambda = not_available;
+  double lambda_relative_error = not_available;
+  bool saturated = false;
+};
+
+StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFitSettings& settings);
+
+struct StressRatioFit {
+  SolverReport solver;
+  FitStatistics statistics;
+  Estimate k_inf;
+  Estimate k_0;
+  Estimate decay_length_m;
+};
+
+// k(s) = k_inf + (k_0 - k_inf) exp(-s / ell) fitted to (depth, k); non-finite points must be removed first.
+StressRatioFit fit_stress_ratio_profile(const Curve& curve);
+
+enum class Criterion { AIC, AICc, BIC };
+inline std::string criterion_key(Criterion c) {
+  return c == Criterion::AIC ? "aic" : c == Criterion::AICc ? "aicc" : "bic";
+}
+double criterion_value(const FitStatistics& s, Criterion c);
+
+// Model selection between Janssen and a modified model: the modified model (one more parameter) is
+// justified when its criterion is lower than Janssen's by more than `threshold` (2 is the usual
+// "substantially better" margin, Burnham & Anderson 2002, §2.6).
+struct Selection {
+  double delta = not_available;  // criterion(Janssen) - criterion(modified): positive favours the modified model
+  bool modified_justified = false;
+};
+Selection compare_to_janssen(const StressFit& janssen, const StressFit& modified, Criterion c, double threshold);
+
+// Throws std::invalid_argument for curves too short for the model or with non-finite values.
+void check_curve(const Curve& curve, std::size_t min_points, const std::string& what);
+
+}  // namespace janssen::fit

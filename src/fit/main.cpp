@@ -1,0 +1,157 @@
+// janssen-fit: fits the Janssen and modified Janssen models to DEM run files (docs/fit.md).
+//   janssen-fit case --name NAME --out DIR RUN.h5...   per-repeat and pooled fits of one case -> DIR/NAME.json
+//   janssen-fit study --out DIR CASE.json...           trends across cases, LaTeX tables and macros
+// Exit codes: 0 success, 1 bad input (file, schema, too few points), 2 usage error,
+// 3 a fit did not converge (the JSON is still written), 4 output could not be written.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include <CLI/CLI.hpp>
+
+#include "case_analysis.hpp"
+#include "latex.hpp"
+#include "run_file.hpp"
+#include "study.hpp"
+
+namespace {
+
+using namespace janssen::fit;
+
+constexpr int exit_bad_input = 1;
+constexpr int exit_usage = 2;
+constexpr int exit_not_converged = 3;
+constexpr int exit_output = 4;
+
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  out.close();
+  if (!out) throw OutputError("cannot write " + path.string());
+}
+
+std::filesystem::path output_directory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw OutputError("cannot create output directory " + dir + ": " + ec.message());
+  return dir;
+}
+
+struct CaseOptions {
+  std::string name;
+  std::string out_dir;
+  std::vector<std::string> run_files;
+  CaseSettings settings;
+};
+
+int run_case(const CaseOptions& o) {
+  if (o.name.find('/') != std::string::npos) throw CLI::ValidationError("--name", "a case name may not contain '/'");
+  try {
+    janssen::fit::latex::letters_only(o.name);  // the study needs a macro spelling; fail early
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--name", e.what());
+  }
+  std::vector<RunData> runs;
+  for (const std::string& f : o.run_files) runs.push_back(read_run_file(f, o.settings.assignment, o.settings.min_points));
+  const CaseResult result = analyse_case(o.name, runs, o.settings);
+  const auto path = output_directory(o.out_dir) / (o.name + ".json");
+  write_text(path, result.json.dump(2) + "\n");
+  if (!result.unconverged.empty()) {
+    std::cerr << "janssen-fit: " << result.unconverged.size() << " fit(s) did not converge (results in " << path.string()
+              << " are marked converged: false):\n";
+    for (const std::string& line : result.unconverged) std::cerr << "  " << line << '\n';
+    return exit_not_converged;
+  }
+  std::cout << "janssen-fit: wrote " << path.string() << '\n';
+  return 0;
+}
+
+int run_study(const std::string& out_dir, const std::vector<std::string>& case_files) {
+  std::vector<CaseFile> cases;
+  for (const std::string& f : case_files) cases.push_back(read_case_file(f));
+  const StudyOutput study = analyse_study(cases);
+  const auto dir = output_directory(out_dir);
+  write_text(dir / "study.json", study.json.dump(2) + "\n");
+  write_text(dir / "macros.tex", study.macros);
+  for (const auto& [name, text] : study.tables) write_text(dir / name, text);
+  std::cout << "janssen-fit: wrote study.json, macros.tex and " << study.tables.size() << " tables in " << dir.string()
+            << '\n';
+  return 0;
+}
+
+void add_case_options(CLI::App& cmd, CaseOptions& o) {
+  static const std::map<std::string, DensityMode> densities{{"fixed", DensityMode::Fixed}, {"free", DensityMode::Free}};
+  static const std::map<std::string, Criterion> criteria{
+      {"aic", Criterion::AIC}, {"aicc", Criterion::AICc}, {"bic", Criterion::BIC}};
+  CaseSettings& s = o.settings;
+  cmd.add_option("--name", o.name, "case name (letters, digits, '.', '+', '-', '_'); output DIR/NAME.json")->required();
+  cmd.add_option("--out", o.out_dir, "output directory")->required();
+  cmd.add_option("runs", o.run_files, "run files (HDF5, docs/run-file.md), one per repeat")
+      ->required();  // missing files are reported by the reader (exit 1), not as a usage error
+  cmd.add_option("--assignment", s.assignment, "slab profile: branch (reference) or centre")
+      ->check(CLI::IsMember({"branch", "centre"}))
+      ->capture_default_str();
+  cmd.add_option("--density", s.density, "rho_b fixed from the measured packing fraction, or free")
+      ->transform(CLI::CheckedTransformer(densities))
+      ->default_str("fixed");
+  cmd.add_option("--criterion", s.criterion, "model-selection criterion: aicc, aic or bic")
+      ->transform(CLI::CheckedTransformer(criteria))
+      ->default_str("aicc");
+  cmd.add_option("--selection-threshold", s.selection_threshold,
+                 "criterion margin by which a modified model must beat Janssen")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--min-points", s.min_points, "fewest points of any fitted curve")
+      ->check(CLI::Range(5, 1000000))
+      ->capture_default_str();
+  cmd.add_option("--min-profile-depth", s.min_profile_depth_m, "leave out slabs with depth <= this [m]")
+      ->capture_default_str();
+  cmd.add_option("--saturation-depth-ratio", s.saturation.min_depth_over_lambda,
+                 "saturated needs max depth / lambda >= this")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--saturation-max-rel-error", s.saturation.max_lambda_relative_error,
+                 "saturated needs se(lambda)/lambda <= this")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"janssen-fit: Janssen and modified Janssen fits of DEM silo runs (docs/fit.md)"};
+  app.require_subcommand(1);
+  CaseOptions case_options;
+  CLI::App* case_cmd = app.add_subcommand("case", "fit every repeat of one case and the pooled repeats");
+  add_case_options(*case_cmd, case_options);
+  std::string study_out;
+  std::vector<std::string> case_files;
+  CLI::App* study_cmd = app.add_subcommand("study", "trends across cases, LaTeX tables and macros");
+  study_cmd->add_option("--out", study_out, "output directory")->required();
+  study_cmd->add_option("cases", case_files, "case JSON files written by janssen-fit case")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : exit_usage;
+  }
+  try {
+    if (case_cmd->parsed()) return run_case(case_options);
+    return run_study(study_out, case_files);
+  } catch (const InputError& e) {
+    std::cerr << "janssen-fit: error: " << e.what() << '\n';
+    return exit_bad_input;
+  } catch (const CLI::ValidationError& e) {
+    std::cerr << "janssen-fit: error: " << e.what() << '\n';
+    return exit_usage;
+  } catch (const OutputError& e) {
+    std::cerr << "janssen-fit: error: " << e.what() << '\n';
+    return exit_output;
+  }
+}

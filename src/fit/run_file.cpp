@@ -1,0 +1,179 @@
+#include "run_file.hpp"
+
+#include <cmath>
+
+#include "h5file.hpp"
+
+namespace janssen::fit {
+namespace {
+
+// Names the object the way docs/run-file.md does: "/batches/fill_height_m".
+std::string object_path(const h5::Group& g, const std::string& name) {
+  return g.path() == "/" ? "/" + name : g.path() + "/" + name;
+}
+
+// Built by appending: GCC 12 gives a false -Wrestrict for "'" + std::string (GCC bug 105329).
+std::string quoted(const std::string& s) {
+  std::string q(1, '\'');
+  q.append(s).push_back('\'');
+  return q;
+}
+
+[[noreturn]] void fail(const std::string& file, const std::string& what) {
+  throw InputError(file + ": " + what + " (see docs/run-file.md, schema version 1)");
+}
+
+h5::Group open_group(const h5::Group& parent, const std::string& name, const std::string& what) {
+  if (!parent.has(name)) fail(parent.file(), "missing group '" + object_path(parent, name) + "' (" + what + ")");
+  return parent.open_group(name);
+}
+
+void require_attribute(const h5::Group& g, const std::string& name) {
+  if (!g.has_attribute(name)) fail(g.file(), "missing attribute '" + name + "' on '" + g.path() + "'");
+}
+
+double positive_attribute(const h5::Group& g, const std::string& name) {
+  require_attribute(g, name);
+  const double v = g.attribute_double(name);
+  if (!(std::isfinite(v) && v > 0.0))
+    fail(g.file(), "attribute '" + name + "' on '" + g.path() + "' must be positive, is " + std::to_string(v));
+  return v;
+}
+
+double non_negative_attribute(const h5::Group& g, const std::string& name) {
+  require_attribute(g, name);
+  const double v = g.attribute_double(name);
+  if (!(std::isfinite(v) && v >= 0.0))
+    fail(g.file(), "attribute '" + name + "' on '" + g.path() + "' must be non-negative, is " + std::to_string(v));
+  return v;
+}
+
+// Checks existence, rank 1, the expected length (if any) and the "unit" attribute of a dataset.
+void check_dataset(const h5::Group& g, const std::string& name, const std::string& unit, std::size_t expected_length) {
+  const std::string where = quoted(object_path(g, name));
+  if (!g.has(name)) fail(g.file(), "missing dataset " + where);
+  const auto shape = g.shape(name);
+  if (shape.size() != 1) fail(g.file(), "dataset " + where + " must be 1-D");
+  if (expected_length != 0 && shape[0] != expected_length)
+    fail(g.file(), "dataset " + where + " has " + std::to_string(shape[0]) + " entries, expected " +
+                       std::to_string(expected_length) + " like the other datasets of its group");
+  std::string actual_unit;
+  try {
+    actual_unit = g.dataset_attribute_string(name, "unit");
+  } catch (const h5::Error&) {
+    fail(g.file(), "dataset " + where + " has no 'unit' attribute");
+  }
+  if (actual_unit != unit) fail(g.file(), "dataset " + where + " has unit '" + actual_unit + "', expected '" + unit + "'");
+}
+
+std::vector<double> read_doubles(const h5::Group& g, const std::string& name, const std::string& unit,
+                                 std::size_t expected_length, bool require_finite) {
+  check_dataset(g, name, unit, expected_length);
+  auto v = g.read_doubles(name);
+  if (require_finite)
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v[k]))
+        fail(g.file(), "dataset '" + object_path(g, name) + "' has a non-finite value at index " + std::to_string(k));
+  return v;
+}
+
+std::vector<std::int64_t> read_ints(const h5::Group& g, const std::string& name, std::size_t expected_length) {
+  check_dataset(g, name, "1", expected_length);
+  return g.read_ints(name);
+}
+
+void check_root(const h5::Group& root) {
+  const std::string& file = root.file();
+  require_attribute(root, "schema_version");
+  const std::int64_t version = root.attribute_int("schema_version");
+  if (version != supported_schema_version)
+    fail(file, "schema_version is " + std::to_string(version) + ", this janssen-fit reads only version " +
+                   std::to_string(supported_schema_version));
+  require_attribute(root, "status");
+  const std::string status = root.attribute_string("status");
+  if (status != "finished") {
+    std::string why = "run is not finished: root attribute status = '" + status + "'";
+    if (status == "failed" && root.has_attribute("failure")) why += " (failure: " + root.attribute_string("failure") + ")";
+    fail(file, why + "; only finished runs are results");
+  }
+  for (const char* name : {"program", "program_version", "scene_yaml", "seed"}) require_attribute(root, name);
+}
+
+void read_container(const h5::Group& root, RunData& run) {
+  const h5::Group c = open_group(root, "container", "container geometry");
+  require_attribute(c, "side");
+  const std::string side = c.attribute_string("side");
+  if (side != "cylinder")
+    fail(run.file, "/container side is '" + side + "': Janssen fits need a cylinder (D and wall friction)");
+  require_attribute(c, "floor");
+  if (c.attribute_int("floor") != 1) fail(run.file, "/container floor is not 1: no bottom stress to fit");
+  run.diameter_m = positive_attribute(c, "diameter_m");
+  run.cross_section_m2 = positive_attribute(c, "cross_section_m2");
+}
+
+void read_material(const h5::Group& root, RunData& run) {
+  const h5::Group m = open_group(root, "material", "material parameters");
+  run.particle_density_kg_m3 = positive_attribute(m, "particle_density_kg_m3");
+  run.particle_diameter_m = positive_attribute(m, "particle_diameter_m");
+  run.particle_friction = non_negative_attribute(m, "particle_sliding_friction");
+  run.wall_friction = positive_attribute(m, "wall_sliding_friction");  // lambda = D/(4 mu_w k) needs mu_w > 0
+  run.gravity_m_s2 = positive_attribute(m, "gravity_m_s2");
+}
+
+void read_batches(const h5::Group& root, RunData& run, std::size_t min_batches) {
+  const h5::Group b = open_group(root, "batches", "the batch table");
+  check_dataset(b, "index", "1", 0);
+  const std::size_t n = b.shape("index")[0];
+  if (n < min_batches)
+    fail(run.file, "/batches has " + std::to_string(n) + " rows, at least " + std::to_string(min_batches) +
+                       " are needed for the fits (too few points)");
+  run.batches.fill_height_m = read_doubles(b, "fill_height_m", "m", n, true);
+  run.batches.bottom_stress_Pa = read_doubles(b, "bottom_stress_Pa", "Pa", n, true);
+  run.batches.n_particles = read_ints(b, "n_particles", n);
+  run.batches.settled = read_ints(b, "settled", n);
+}
+
+void read_profile(const h5::Group& root, RunData& run, const std::string& assignment) {
+  const h5::Group profiles = open_group(root, "profile", "slab stress profiles");
+  const h5::Group p = open_group(profiles, assignment, "slab profile with '" + assignment + "' assignment");
+  SlabProfile& out = run.profile;
+  out.assignment = assignment;
+  out.slab_height_m = positive_attribute(p, "slab_height_m");
+  out.surface_height_m = positive_attribute(p, "surface_height_m");
+  out.bulk_packing_fraction = positive_attribute(p, "bulk_packing_fraction");
+  if (out.bulk_packing_fraction >= 1.0)
+    fail(run.file, "bulk_packing_fraction on '" + p.path() + "' must be below 1");
+  check_dataset(p, "depth_m", "m", 0);
+  const std::size_t n = p.shape("depth_m")[0];
+  out.depth_m = read_doubles(p, "depth_m", "m", n, true);
+  out.sigma_zz_Pa = read_doubles(p, "sigma_zz_Pa", "Pa", n, true);
+  out.k_mean = read_doubles(p, "k_mean", "1", n, false);
+  out.k_rr = read_doubles(p, "k_rr", "1", n, false);
+  out.k_wall = read_doubles(p, "k_wall", "1", n, false);
+}
+
+}  // namespace
+
+RunData read_run_file(const std::string& path, const std::string& assignment, std::size_t min_batches) {
+  if (assignment != "branch" && assignment != "centre")
+    throw InputError("profile assignment must be 'branch' or 'centre', not '" + assignment + "'");
+  try {
+    const h5::File file(path, h5::Mode::Read);
+    const h5::Group root = file.root();
+    RunData run;
+    run.file = path;
+    check_root(root);
+    run.seed = root.attribute_int("seed");
+    run.program_version = root.attribute_string("program_version");
+    read_container(root, run);
+    read_material(root, run);
+    read_batches(root, run, min_batches);
+    read_profile(root, run, assignment);
+    return run;
+  } catch (const h5::Error& e) {
+    // The wrapper's messages already name the file and the object.
+    throw InputError(std::string(e.what()));
+  }
+}
+
+}  // namespace janssen::fit

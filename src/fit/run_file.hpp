@@ -1,0 +1,59 @@
+// Reader for the run files the engine writes (docs/run-file.md, schema version 1). It reads only what the
+// fitter needs and checks it strictly: schema version, status, the attributes and datasets used, their
+// "unit" attributes, equal lengths and finite values. Every problem throws InputError naming the file and
+// the missing or wrong item.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace janssen::fit {
+
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::int64_t supported_schema_version = 1;
+
+struct BatchTable {
+  std::vector<double> fill_height_m;
+  std::vector<double> bottom_stress_Pa;
+  std::vector<std::int64_t> n_particles;
+  std::vector<std::int64_t> settled;
+};
+
+// /profile/<assignment>; the k ratios may be non-finite where sigma_zz vanishes (top slabs).
+struct SlabProfile {
+  std::string assignment;
+  double slab_height_m = 0.0;
+  double surface_height_m = 0.0;
+  double bulk_packing_fraction = 0.0;
+  std::vector<double> depth_m;
+  std::vector<double> sigma_zz_Pa;
+  std::vector<double> k_mean;
+  std::vector<double> k_rr;
+  std::vector<double> k_wall;
+};
+
+struct RunData {
+  std::string file;
+  std::int64_t seed = 0;
+  std::string program_version;
+  double diameter_m = 0.0;
+  double cross_section_m2 = 0.0;
+  double particle_density_kg_m3 = 0.0;
+  double particle_diameter_m = 0.0;
+  double particle_friction = 0.0;
+  double wall_friction = 0.0;
+  double gravity_m_s2 = 0.0;
+  BatchTable batches;
+  SlabProfile profile;
+};
+
+// assignment: "branch" or "centre". min_batches: fewest rows of /batches accepted.
+RunData read_run_file(const std::string& path, const std::string& assignment, std::size_t min_batches);
+
+}  // namespace janssen::fit

@@ -1,0 +1,34 @@
+// The study across cases: reads case JSON files (case_analysis.hpp), tabulates sigma_sat, lambda, k, l and
+// k_inf per case, fits the trends sigma_sat(D) at fixed wall friction and sigma_sat(1/mu_w) at fixed D with
+// weighted linear least squares (gsl_fit_wlinear, weights 1/se^2), and produces the study JSON, LaTeX
+// tables and the LaTeX macro file (naming scheme: docs/fit.md).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace janssen::fit {
+
+inline constexpr const char* study_schema = "janssen-fit/study/1";
+
+struct CaseFile {
+  std::string path;
+  nlohmann::json json;
+};
+
+// Reads and checks a case JSON; throws InputError naming the file and the problem.
+CaseFile read_case_file(const std::string& path);
+
+struct StudyOutput {
+  nlohmann::json json;
+  std::string macros;                         // contents of macros.tex
+  std::map<std::string, std::string> tables;  // file name -> LaTeX tabular
+};
+
+// Throws InputError for missing fields (naming the file and the JSON pointer) or clashing case names.
+StudyOutput analyse_study(const std::vector<CaseFile>& cases);
+
+}  // namespace janssen::fit

@@ -1,0 +1,223 @@
+#include "synthetic.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include <gsl/gsl_randist.h>
+
+#include "h5file.hpp"
+
+namespace synthetic {
+
+double janssen(double z, double gamma, double lambda) { return gamma * lambda * (1.0 - std::exp(-z / lambda)); }
+
+double modified_hydrostatic(double z, double gamma, double l, double lambda) {
+  return z <= l ? gamma * z : gamma * (lambda + (l - lambda) * std::exp(-(z - l) / lambda));
+}
+
+double modified_slope(double z, double gamma, double l, double lambda) {
+  return z <= l ? gamma * z : gamma * (l + lambda * (1.0 - std::exp(-(z - l) / lambda)));
+}
+
+double stress_ratio(double s, double k_inf, double k_0, double ell) { return k_inf + (k_0 - k_inf) * std::exp(-s / ell); }
+
+std::vector<double> depths(std::size_t n, double max_depth) {
+  std::vector<double> z;
+  for (std::size_t i = 1; i <= n; ++i) z.push_back(max_depth * static_cast<double>(i) / static_cast<double>(n));
+  return z;
+}
+
+Rng::Rng(unsigned long seed) : r_(gsl_rng_alloc(gsl_rng_mt19937)) { gsl_rng_set(r_, seed); }
+Rng::~Rng() { gsl_rng_free(r_); }
+double Rng::gaussian(double sd) { return gsl_ran_gaussian(r_, sd); }
+
+namespace {
+
+void dataset(h5::Group& g, const std::string& name, const std::vector<double>& v, const std::string& unit, bool with_units) {
+  g.write(name, v);
+  if (with_units) g.set_dataset_attribute(name, "unit", unit);
+}
+void dataset(h5::Group& g, const std::string& name, const std::vector<std::int64_t>& v, const std::string& unit,
+             bool with_units) {
+  g.write(name, v);
+  if (with_units) g.set_dataset_attribute(name, "unit", unit);
+}
+
+void write_root(h5::Group& root, const RunFileSpec& s) {
+  root.set_attribute("schema_version", s.schema_version);
+  root.set_attribute("program", "dem");
+  root.set_attribute("program_version", "0.1.0+synthetic");
+  root.set_attribute("status", s.status);
+  if (s.status == "failed") root.set_attribute("failure", "synthetic failure");
+  root.set_attribute("scene_yaml", "# synthetic run written by tests/fit\nseed: " + std::to_string(s.seed) + "\n");
+  root.set_attribute("seed", static_cast<std::int64_t>(s.seed));
+  root.set_attribute("threads", std::int64_t{1});
+  root.set_attribute("wall_time_s", 1.0);
+  root.set_attribute("steps", std::int64_t{1000});
+}
+
+void write_container_and_material(h5::Group& root, const Silo& silo) {
+  h5::Group c = root.create_group("container");
+  c.set_attribute("side", "cylinder");
+  c.set_attribute("floor", std::int64_t{1});
+  c.set_attribute("diameter_m", silo.diameter_m);
+  c.set_attribute("cross_section_m2", std::numbers::pi * silo.diameter_m * silo.diameter_m / 4.0);
+  h5::Group m = root.create_group("material");
+  m.set_attribute("particle_density_kg_m3", silo.particle_density_kg_m3);
+  m.set_attribute("particle_diameter_m", silo.particle_diameter_m);
+  m.set_attribute("particle_sliding_friction", silo.wall_friction);
+  m.set_attribute("wall_sliding_friction", silo.wall_friction);
+  m.set_attribute("particle_rolling_friction_m", 3e-6);
+  m.set_attribute("wall_rolling_friction_m", 3e-6);
+  m.set_attribute("gravity_m_s2", silo.gravity_m_s2);
+}
+
+void write_batches(h5::Group& root, const RunFileSpec& s, Rng& rng) {
+  const Silo& silo = s.silo;
+  const double area = std::numbers::pi * silo.diameter_m * silo.diameter_m / 4.0;
+  const double particle_mass = silo.particle_density_kg_m3 * std::numbers::pi * std::pow(silo.particle_diameter_m, 3) / 6.0;
+  std::vector<std::int64_t> index, n_particles, settled;
+  std::vector<double> time, mass, fill, top, force, stress, wall_z, wall_n, energy, settle_time;
+  for (std::size_t b = 0; b < s.n_batches; ++b) {
+    const double h = s.max_fill_m * static_cast<double>(b + 1) / static_cast<double>(s.n_batches);
+    const double m = silo.packing_fraction * silo.particle_density_kg_m3 * area * h;
+    const double sigma = modified_hydrostatic(h, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) + rng.gaussian(s.noise_Pa);
+    index.push_back(static_cast<std::int64_t>(b));
+    n_particles.push_back(static_cast<std::int64_t>(m / particle_mass));
+    settled.push_back(1);
+    time.push_back(0.5 * static_cast<double>(b + 1));
+    mass.push_back(m);
+    fill.push_back(h);
+    top.push_back(h + silo.particle_diameter_m);
+    force.push_back(sigma * area);
+    stress.push_back(sigma);
+    wall_z.push_back(m * silo.gravity_m_s2 - sigma * area);
+    wall_n.push_back((m * silo.gravity_m_s2 - sigma * area) / silo.wall_friction);
+    energy.push_back(1e-9);
+    settle_time.push_back(0.4);
+  }
+  h5::Group g = root.create_group("batches");
+  const bool u = s.with_units;
+  dataset(g, "index", index, "1", u);
+  dataset(g, "time_s", time, "s", u);
+  dataset(g, "n_particles", n_particles, "1", u);
+  dataset(g, "mass_kg", mass, "kg", u);
+  dataset(g, "fill_height_m", fill, "m", u);
+  dataset(g, "max_top_m", top, "m", u);
+  dataset(g, "bottom_force_z_N", force, "N", u);
+  dataset(g, "bottom_stress_Pa", stress, "Pa", u);
+  dataset(g, "wall_force_z_N", wall_z, "N", u);
+  dataset(g, "wall_force_normal_N", wall_n, "N", u);
+  dataset(g, "kinetic_energy_J", energy, "J", u);
+  dataset(g, "settled", settled, "1", u);
+  dataset(g, "settle_time_s", settle_time, "s", u);
+}
+
+// One slab profile; `offset` separates the two assignments a little, as in a real run.
+void write_profile(h5::Group& profiles, const std::string& assignment, const RunFileSpec& s, double offset, Rng& rng) {
+  const Silo& silo = s.silo;
+  const double slab = s.max_fill_m / static_cast<double>(s.n_slabs);
+  h5::Group p = profiles.create_group(assignment);
+  p.set_attribute("slab_height_m", slab);
+  p.set_attribute("surface_height_m", s.max_fill_m);
+  p.set_attribute("bulk_packing_fraction", silo.packing_fraction);
+  std::map<std::string, std::vector<double>> c;
+  std::vector<std::int64_t> n_particles;
+  for (std::size_t i = 0; i < s.n_slabs; ++i) {
+    const double zb = slab * static_cast<double>(i), zt = zb + slab, zc = 0.5 * (zb + zt);
+    const double depth = s.max_fill_m - zc;
+    const double szz = modified_hydrostatic(depth, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) +
+                       offset + rng.gaussian(s.noise_Pa);
+    const double kw = stress_ratio(depth, k_wall_inf, k_wall_0, k_wall_decay_m) + rng.gaussian(s.k_noise);
+    const double km = kw + 0.05 + rng.gaussian(s.k_noise), krr = kw + 0.02 + rng.gaussian(s.k_noise);
+    const double sh = km * szz;
+    c["z_bottom_m"].push_back(zb);
+    c["z_top_m"].push_back(zt);
+    c["z_centre_m"].push_back(zc);
+    c["depth_m"].push_back(depth);
+    c["sigma_zz_Pa"].push_back(szz);
+    c["sigma_rr_Pa"].push_back(krr * szz);
+    c["sigma_tt_Pa"].push_back(2.0 * sh - krr * szz);
+    c["sigma_rz_Pa"].push_back(0.0);
+    c["sigma_xx_Pa"].push_back(sh);
+    c["sigma_yy_Pa"].push_back(sh);
+    c["sigma_xy_Pa"].push_back(0.0);
+    c["sigma_xz_Pa"].push_back(0.0);
+    c["sigma_yz_Pa"].push_back(0.0);
+    c["sigma_h_Pa"].push_back(sh);
+    c["antisymmetric_norm_Pa"].push_back(0.0);
+    c["packing_fraction"].push_back(silo.packing_fraction);
+    c["coordination"].push_back(5.5);
+    c["wall_pressure_Pa"].push_back(kw * szz);
+    c["wall_shear_Pa"].push_back(silo.wall_friction * kw * szz);
+    c["k_mean"].push_back(km);
+    c["k_rr"].push_back(krr);
+    c["k_wall"].push_back(kw);
+    c["mobilisation"].push_back(1.0);
+    n_particles.push_back(1000);
+  }
+  for (const auto& [name, values] : c) {
+    const bool pascal = name.find("_Pa") != std::string::npos, metre = name.size() > 2 && name.ends_with("_m");
+    dataset(p, name, values, pascal ? "Pa" : metre ? "m" : "1", s.with_units);
+  }
+  dataset(p, "n_particles", n_particles, "1", s.with_units);
+}
+
+}  // namespace
+
+void write_run_file(const std::string& path, const RunFileSpec& s) {
+  Rng rng(s.seed);
+  h5::File file(path, h5::Mode::Truncate);
+  h5::Group root = file.root();
+  write_root(root, s);
+  write_container_and_material(root, s.silo);
+  if (s.with_batches) write_batches(root, s, rng);
+  if (s.with_profile) {
+    h5::Group profiles = root.create_group("profile");
+    write_profile(profiles, "branch", s, 0.0, rng);
+    write_profile(profiles, "centre", s, 1.0, rng);
+  }
+}
+
+namespace {
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+ProgramResult run_program(const std::vector<std::string>& args) {
+  const std::string dir = temporary_directory("program-output");
+  std::string command = shell_quote(JANSSEN_FIT_EXE);
+  for (const std::string& a : args) command += " " + shell_quote(a);
+  command += " >" + shell_quote(dir + "/stdout") + " 2>" + shell_quote(dir + "/stderr");
+  const int status = std::system(command.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return {code, slurp(dir + "/stdout"), slurp(dir + "/stderr")};
+}
+
+std::string temporary_directory(const std::string& label) {
+  static int counter = 0;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("janssen-fit-test-" + std::to_string(::getpid()) + "-" + label + "-" + std::to_string(counter++));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+}  // namespace synthetic

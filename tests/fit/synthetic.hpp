@@ -1,0 +1,98 @@
+// Synthetic data for the fitter's tests. The model formulas are written out again here from physics.md §5
+// (not taken from src/fit/models.hpp), so a wrong formula in the fitter cannot pass by generating its own data.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <gsl/gsl_rng.h>
+
+#include "fit.hpp"
+
+namespace synthetic {
+
+// physics.md §5.1: sigma = gamma lambda (1 - e^{-z/lambda}).
+double janssen(double z, double gamma, double lambda);
+// physics.md §5.2: gamma z above l; gamma [lambda + (l - lambda) e^{-(z-l)/lambda}] below.
+double modified_hydrostatic(double z, double gamma, double l, double lambda);
+// physics.md §5.2 (continuous slope): gamma z above l; gamma [l + lambda (1 - e^{-(z-l)/lambda})] below.
+double modified_slope(double z, double gamma, double l, double lambda);
+// k(s) = k_inf + (k_0 - k_inf) e^{-s/ell}.
+double stress_ratio(double s, double k_inf, double k_0, double ell);
+
+// n depths evenly spaced in (0, max_depth].
+std::vector<double> depths(std::size_t n, double max_depth);
+
+// Owns a seeded gsl_rng_mt19937.
+class Rng {
+ public:
+  explicit Rng(unsigned long seed);
+  ~Rng();
+  Rng(const Rng&) = delete;
+  Rng& operator=(const Rng&) = delete;
+  double gaussian(double sd);
+
+ private:
+  gsl_rng* r_;
+};
+
+// Curve with y = f(depth) + N(0, noise_sd).
+template <class F>
+janssen::fit::Curve curve(const std::vector<double>& z, F f, double noise_sd, Rng& rng) {
+  janssen::fit::Curve c;
+  for (double x : z) {
+    c.depth_m.push_back(x);
+    c.value.push_back(f(x) + (noise_sd > 0.0 ? rng.gaussian(noise_sd) : 0.0));
+  }
+  return c;
+}
+
+// Physical set-up of the synthetic silo: physics.md §1 and §5.7 (D = 20 d, mu_w = 0.3, phi = 0.6, k = 0.5).
+struct Silo {
+  double particle_diameter_m = 2e-3;
+  double diameter_m = 40e-3;
+  double particle_density_kg_m3 = 2500.0;
+  double packing_fraction = 0.6;
+  double wall_friction = 0.3;
+  double gravity_m_s2 = 9.81;
+  double janssen_k = 0.5;
+  double gamma() const { return particle_density_kg_m3 * packing_fraction * gravity_m_s2; }
+  double lambda() const { return diameter_m / (4.0 * wall_friction * janssen_k); }
+};
+
+// A run file following docs/run-file.md (schema version 1). The defaults write a complete, finished run
+// whose bottom curve and slab profile follow the modified (hydrostatic-top) Janssen law with the given
+// noise; the switches break one thing each, for the bad-input tests.
+struct RunFileSpec {
+  Silo silo;
+  double hydrostatic_depth_m = 0.0;
+  std::size_t n_batches = 20;
+  std::size_t n_slabs = 40;
+  double max_fill_m = 0.25;
+  double noise_Pa = 2.0;
+  double k_noise = 0.005;
+  unsigned long seed = 1;
+  std::int64_t schema_version = 1;
+  std::string status = "finished";
+  bool with_batches = true;
+  bool with_profile = true;
+  bool with_units = true;
+};
+void write_run_file(const std::string& path, const RunFileSpec& spec);
+
+// True k(s) of the synthetic profiles (k_wall; k_mean and k_rr are offset from it).
+inline constexpr double k_wall_inf = 0.5, k_wall_0 = 0.9, k_wall_decay_m = 0.02;
+
+struct ProgramResult {
+  int exit_code;
+  std::string standard_output;
+  std::string standard_error;
+};
+// Runs the built janssen-fit with the arguments (each shell-quoted).
+ProgramResult run_program(const std::vector<std::string>& args);
+
+// A fresh empty directory under the system temporary directory.
+std::string temporary_directory(const std::string& label);
+
+}  // namespace synthetic
