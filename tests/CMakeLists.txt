@@ -1,9 +1,41 @@
-# Test suite. Labels: unit (fast, isolated), physics (validation against analytic results and
-# conservation laws), program (runs the built programs on scene files).
-add_executable(dem_tests
-  test_contact_law.cpp)
-target_link_libraries(dem_tests PRIVATE janssen_dem GTest::gtest_main)
-gtest_discover_tests(dem_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+# Test suite of the engine. One executable per CTest label, so that each test carries the right label:
+#   unit     fast, isolated checks of one piece (contact law, neighbour list, scene reader)
+#   physics  validation against analytic solutions and conservation laws (physics.md §4, V1-V9)
+#   program  runs the built `dem` program on the scene files in tests/scenes and reads its run files
+# Run e.g. `ctest -L physics` from the build directory.
+
+add_executable(dem_unit_tests
+  test_contact_law.cpp
+  test_neighbor_list.cpp
+  test_scene.cpp)
+target_link_libraries(dem_unit_tests PRIVATE janssen_dem GTest::gtest_main)
+target_compile_definitions(dem_unit_tests PRIVATE JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# One OpenMP thread unless a test sets its own (the determinism tests do): the systems are tiny, and on
+# a shared machine spinning OpenMP threads slow small runs down by an order of magnitude.
+gtest_discover_tests(dem_unit_tests PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
+
+add_executable(dem_physics_tests
+  test_collisions.cpp
+  test_walls_friction.cpp
+  test_conservation.cpp)
+target_link_libraries(dem_physics_tests PRIVATE janssen_dem GTest::gtest_main OpenMP::OpenMP_CXX)
+gtest_discover_tests(dem_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
+
+if(TARGET dem)
+  add_executable(dem_program_tests test_program.cpp)
+  target_link_libraries(dem_program_tests PRIVATE janssen_h5 GTest::gtest_main)
+  target_compile_definitions(dem_program_tests PRIVATE
+    DEM_EXE="$<TARGET_FILE:dem>"
+    DEM_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+    JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(dem_program_tests dem)
+  gtest_discover_tests(dem_program_tests PROPERTIES LABELS "program" DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+
 if(JANSSEN_BUILD_FIT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fit/CMakeLists.txt)
   add_subdirectory(fit)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/protocol/CMakeLists.txt)
+  add_subdirectory(protocol)
 endif()

@@ -1,0 +1,232 @@
+// Physics validation of normal contacts through System (physics.md §4):
+//   V1 elastic head-on collision: contact time and energy
+//   V2 viscoelastic collision: restitution eps(v) against Mueller & Poeschel, contact time
+//   V3 particle-wall impact
+//   V4 static overlap of a sphere resting on the floor
+// The contact time is checked against hertz_collision_time (Beta function, scales.hpp) AND against a direct
+// RK4 integration of the two-body ODE done here, so that the test is not circular.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "contact_law.hpp"
+#include "dem_test_support.hpp"
+#include "scales.hpp"
+#include "scene.hpp"
+
+namespace dem {
+namespace {
+
+using test::kRadius;
+using test::sphere_mass;
+
+// Direct integration of m* d2(delta)/dt2 = -f_n, f_n = k (delta^{3/2} + p A sqrt(delta) d(delta)/dt), f_n >= 0,
+// from delta = 0 with d(delta)/dt = v, by RK4 with 2e5 steps per contact (step error ~ (h/t_c)^4, far below
+// every tolerance used here). Returns the contact duration (delta back to 0, interpolated) and the
+// restitution -d(delta)/dt / v at that moment.
+struct OdeResult {
+  double contact_time_s;
+  double restitution;
+};
+OdeResult integrate_contact_ode(double mass_eff, double k, double A, double p, double v) {
+  const double h = hertz_collision_time(mass_eff, k, v) / 2e5;
+  auto accel = [&](double d, double rate) {
+    if (d <= 0) return 0.0;
+    const double f = std::max(0.0, k * (d * std::sqrt(d) + p * A * std::sqrt(d) * rate));
+    return -f / mass_eff;
+  };
+  double t = 0, d = 0, r = v;
+  for (;;) {
+    const double k1d = r, k1r = accel(d, r);
+    const double k2d = r + 0.5 * h * k1r, k2r = accel(d + 0.5 * h * k1d, r + 0.5 * h * k1r);
+    const double k3d = r + 0.5 * h * k2r, k3r = accel(d + 0.5 * h * k2d, r + 0.5 * h * k2r);
+    const double k4d = r + h * k3r, k4r = accel(d + h * k3d, r + h * k3r);
+    const double d_new = d + h / 6 * (k1d + 2 * k2d + 2 * k3d + k4d);
+    const double r_new = r + h / 6 * (k1r + 2 * k2r + 2 * k3r + k4r);
+    if (t > 0 && d_new <= 0) {
+      const double frac = d / (d - d_new);
+      return {t + frac * h, -(r + frac * (r_new - r)) / v};
+    }
+    t += h;
+    d = d_new;
+    r = r_new;
+  }
+}
+
+struct Collision {
+  double contact_time_s = 0;
+  double restitution = 0;            // relative normal speed after / before
+  double max_energy_error = 0;       // max |E_kin + E_el - E_0| / E_0 during the run
+  double final_energy_ratio = 0;     // E_kin after / before
+};
+
+// Steps a system whose first particle approaches something (particle 1 or a wall) until contact ended.
+// `gap` returns the surface separation, `normal_speed` the approach speed (> 0 approaching).
+Collision run_collision(System& sys, const std::function<double()>& gap, const std::function<double()>& normal_speed,
+                        double expected_duration_s) {
+  Collision c;
+  sys.prepare();
+  const double e0 = sys.kinetic_energy_J();
+  const double v0 = normal_speed();
+  const double dt = sys.settings().dt_s;
+  double g_prev = gap(), t_start = -1, t_end = -1;
+  const auto max_steps = static_cast<long>(5 * expected_duration_s / dt) + 100;
+  for (long s = 0; s < max_steps && t_end < 0; ++s) {
+    const double t_prev = sys.time_s();
+    sys.step();
+    const double g = gap();
+    if (t_start < 0 && g_prev > 0 && g <= 0) t_start = t_prev + dt * g_prev / (g_prev - g);
+    if (t_start >= 0 && g_prev <= 0 && g > 0) t_end = t_prev + dt * (-g_prev) / (g - g_prev);
+    c.max_energy_error =
+        std::max(c.max_energy_error, std::abs(sys.kinetic_energy_J() + sys.elastic_energy_J() - e0) / e0);
+    g_prev = g;
+  }
+  EXPECT_GE(t_start, 0) << "no contact";
+  EXPECT_GE(t_end, 0) << "contact did not end";
+  c.contact_time_s = t_end - t_start;
+  c.restitution = -normal_speed() / v0;
+  c.final_energy_ratio = sys.kinetic_energy_J() / e0;
+  return c;
+}
+
+// Two equal spheres approaching head-on along x at relative speed v, no gravity, no walls.
+// dt = t_c / steps_per_contact; the spheres start a few steps apart.
+Collision pair_collision(SystemSettings s, double v, double steps_per_contact) {
+  const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
+  const double tc = hertz_collision_time(sphere_mass() / 2, k, v);
+  s.dt_s = tc / steps_per_contact;
+  System sys(s);
+  const double gap0 = 5 * v * s.dt_s;
+  sys.add_particle(Vec3(-kRadius - gap0 / 2, 0, 0), Vec3(v / 2, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
+  sys.add_particle(Vec3(kRadius + gap0 / 2, 0, 0), Vec3(-v / 2, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
+  const Particles& p = sys.particles();
+  return run_collision(
+      sys, [&] { return (p.position[1] - p.position[0]).norm() - 2 * kRadius; },
+      [&] { return p.velocity[0].x() - p.velocity[1].x(); }, tc);
+}
+
+// Sphere falling onto the floor at speed v, gravity off so the impact speed is exactly v.
+Collision wall_collision(SystemSettings s, double v, double steps_per_contact) {
+  const double k = hertz_constant(mix(s.particle_material, s.wall_material, s.wall_material), kRadius);
+  const double tc = hertz_collision_time(sphere_mass(), k, v);
+  s.dt_s = tc / steps_per_contact;
+  s.container.floor = true;
+  System sys(s);
+  const double gap0 = 5 * v * s.dt_s;
+  sys.add_particle(Vec3(0, 0, kRadius + gap0), Vec3(0, 0, -v), Vec3::Zero(), kRadius, test::kDensity);
+  const Particles& p = sys.particles();
+  return run_collision(
+      sys, [&] { return p.position[0].z() - kRadius; }, [&] { return -p.velocity[0].z(); }, tc);
+}
+
+// V1. physics.md asks t_c +-2% and eps = 1 +- 1e-3. With dt = t_c/200 velocity Verlet's phase error is
+// ~(pi/200)^2/24 ~ 1e-5 and the interpolated entry/exit times are exact to O(dt^2) (the force vanishes
+// there), so the contact time is held to 1e-3 of both references. The Beta-function t_c and the ODE must
+// agree to 1e-6 (RK4 error). Verlet is symplectic: the energy error oscillates at O((omega dt)^2) ~ 2e-4
+// during the contact and returns after it; eps = 1 to 1e-4.
+TEST(V1_ElasticCollision, ContactTimeAndEnergy) {
+  const SystemSettings s = test::free_space_settings();
+  const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
+  for (double v : {0.1, 1.0}) {
+    SCOPED_TRACE("v = " + std::to_string(v));
+    const double tc_beta = hertz_collision_time(sphere_mass() / 2, k, v);
+    const OdeResult ode = integrate_contact_ode(sphere_mass() / 2, k, 0, 1.5, v);
+    EXPECT_NEAR(ode.contact_time_s / tc_beta, 1.0, 1e-6);
+    EXPECT_NEAR(ode.restitution, 1.0, 1e-6);
+    const Collision c = pair_collision(s, v, 200);
+    EXPECT_NEAR(c.contact_time_s / tc_beta, 1.0, 1e-3);
+    EXPECT_NEAR(c.contact_time_s / ode.contact_time_s, 1.0, 1e-3);
+    EXPECT_NEAR(c.restitution, 1.0, 1e-4);
+    EXPECT_NEAR(c.final_energy_ratio, 1.0, 2e-4);
+    EXPECT_LT(c.max_energy_error, 1e-3);
+  }
+}
+
+// V2. eps(v) of the viscoelastic law (A = 2e-5 s, prefactor 3/2) against the Mueller-Poeschel Pade formula
+// computed from beta = (3/2) A (k_H/m*)^{2/5}: the tolerance 1%, which also covers the quoted
+// accuracy of the Pade fit (4 decimals). dt = t_c/100: Verlet with the damping evaluated at the half-step
+// velocity has a second-order error ~ 1e-4 in the dissipated energy. The contact time is compared with the
+// ODE (same law, RK4) at 0.5%, and the ODE's eps with the Pade formula at 1e-3.
+TEST(V2_ViscoelasticCollision, RestitutionFollowsMuellerPoeschel) {
+  SystemSettings s = test::free_space_settings();
+  s.contact.dissipation_time_s = 2e-5;
+  s.contact.damping_prefactor = 1.5;
+  const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
+  const double m = sphere_mass() / 2;
+  for (double v : {0.05, 0.1, 0.5, 1.0, 3.0}) {
+    SCOPED_TRACE("v = " + std::to_string(v));
+    const double expected = test::mueller_poeschel_restitution(v, 2e-5, 1.5, k, m);
+    const OdeResult ode = integrate_contact_ode(m, k, 2e-5, 1.5, v);
+    EXPECT_NEAR(ode.restitution / expected, 1.0, 1e-3);
+    const Collision c = pair_collision(s, v, 100);
+    EXPECT_NEAR(c.restitution / expected, 1.0, 0.01);
+    EXPECT_NEAR(c.contact_time_s / ode.contact_time_s, 1.0, 5e-3);
+    EXPECT_NEAR(c.final_energy_ratio, c.restitution * c.restitution, 1e-9);  // head-on, equal masses
+  }
+  // physics.md §3: damping lengthens the 1 m/s contact to 2.18e-4 s (3 digits: tolerance 1%).
+  EXPECT_NEAR(integrate_contact_ode(m, k, 2e-5, 1.5, 1.0).contact_time_s / 2.18e-4, 1.0, 0.01);
+}
+
+// The Poeschel-Schwager convention (prefactor 1) dissipates less: eps from the same formula with p = 1.
+TEST(V2_ViscoelasticCollision, PrefactorOneVariant) {
+  SystemSettings s = test::free_space_settings();
+  s.contact.dissipation_time_s = 2e-5;
+  s.contact.damping_prefactor = 1.0;
+  const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
+  const double expected = test::mueller_poeschel_restitution(0.5, 2e-5, 1.0, k, sphere_mass() / 2);
+  EXPECT_NEAR(pair_collision(s, 0.5, 100).restitution / expected, 1.0, 0.01);
+}
+
+// V3. Particle-wall impact (wall of the same material: R* = R, m* = m), eps against Mueller-Poeschel with
+// the wall's k_H; same tolerances and reasons as V2. Plus the elastic wall contact time (as V1).
+TEST(V3_WallImpact, RestitutionAndContactTime) {
+  SystemSettings s = test::free_space_settings();
+  s.contact.dissipation_time_s = 2e-5;
+  const double k = hertz_constant(mix(s.particle_material, s.wall_material, s.wall_material), kRadius);
+  for (double v : {0.1, 1.0, 2.0}) {
+    SCOPED_TRACE("v = " + std::to_string(v));
+    const double expected = test::mueller_poeschel_restitution(v, 2e-5, 1.5, k, sphere_mass());
+    const Collision c = wall_collision(s, v, 100);
+    EXPECT_NEAR(c.restitution / expected, 1.0, 0.01);
+    EXPECT_NEAR(c.contact_time_s / integrate_contact_ode(sphere_mass(), k, 2e-5, 1.5, v).contact_time_s, 1.0, 5e-3);
+  }
+  SystemSettings elastic = test::free_space_settings();
+  const Collision c = wall_collision(elastic, 1.0, 200);
+  EXPECT_NEAR(c.contact_time_s / hertz_collision_time(sphere_mass(), k, 1.0), 1.0, 1e-3);
+  EXPECT_NEAR(c.restitution, 1.0, 1e-4);
+}
+
+// V4. A sphere put on the floor (touching, at rest) settles, with damping, at delta = (m g / k_H,wall)^{2/3}
+// and the floor carries m g. Velocity Verlet's fixed point is the exact force balance, and after 0.3 s the
+// initial oscillation (damping time ~4 ms) has decayed by far more than e^-50, so the tolerance is 1e-6
+// relative. The rigid-wall value is checked against physics.md's 3.68e-7 m (3 digits: 1%).
+TEST(V4_StaticOverlap, SphereRestingOnTheFloor) {
+  for (bool rigid : {false, true}) {
+    SCOPED_TRACE(rigid ? "rigid wall" : "same-material wall");
+    SystemSettings s;  // paper defaults: gravity, damping A = 2e-5 s, friction, rolling friction
+    s.container.floor = true;
+    if (rigid) s.wall_material.youngs_modulus_Pa = 1e16;  // E*/E = 1/(1-nu^2) to 1e-9
+    System sys(s);
+    sys.add_particle(Vec3(0, 0, kRadius), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.prepare();
+    sys.run_for(0.3);
+    const double m = sphere_mass();
+    const double k = hertz_constant(sys.particle_wall(), kRadius);
+    const double expected = std::pow(m * test::kGravity / k, 2.0 / 3.0);
+    const double delta = kRadius - sys.particles().position[0].z();
+    EXPECT_NEAR(delta / expected, 1.0, 1e-6);
+    EXPECT_NEAR(sys.wall_contacts().normal_N[WallContacts::Floor][0] / (m * test::kGravity), 1.0, 1e-6);
+    EXPECT_LT(sys.particles().velocity[0].norm(), 1e-9);
+    EXPECT_NEAR(delta / (rigid ? 3.68e-7 : 5.84e-7), 1.0, 0.01);  // physics.md §3/§4 (3 digits)
+  }
+  // The derived scale that `dem check` prints is the same formula.
+  const Scene scene = parse_scene(YAML::Load("{}"));
+  const double k = hertz_constant(mix(scene.system.particle_material, scene.system.wall_material,
+                                      scene.system.wall_material), kRadius);
+  EXPECT_NEAR(derived_scales(scene).static_floor_overlap_m / std::pow(sphere_mass() * 9.81 / k, 2.0 / 3.0), 1.0,
+              1e-12);
+}
+
+}  // namespace
+}  // namespace dem

@@ -1,0 +1,199 @@
+// Conservation and determinism through System:
+//   total momentum of a colliding cloud (all dissipative laws on) conserved to round-off
+//   energy of a colliding cloud with damping and friction off conserved to the integrator's accuracy
+//   a sticking contact carried across a periodic boundary through many list rebuilds keeps its history
+//   1-thread and 2-thread runs bitwise identical
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <random>
+
+#include "dem_test_support.hpp"
+
+namespace dem {
+namespace {
+
+using test::kRadius;
+
+// per_side^3 spheres on a cubic lattice of spacing 2.15 R (jitter +-0.05 R) around `centre`, with random velocities
+// of rms `speed` and (optionally) random spins; the mean velocity is removed.
+void add_cloud(System& sys, int per_side, const Vec3& centre, double speed, double spin, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0, 1);
+  std::uniform_real_distribution<double> jitter(-0.05 * kRadius, 0.05 * kRadius);
+  const double spacing = 2.15 * kRadius;
+  std::vector<Vec3> x, v, w;
+  for (int a = 0; a < per_side; ++a)
+    for (int b = 0; b < per_side; ++b)
+      for (int c = 0; c < per_side; ++c) {
+        x.push_back(centre + spacing * (Vec3(a, b, c) - Vec3::Constant(0.5 * (per_side - 1))) +
+                    Vec3(jitter(rng), jitter(rng), jitter(rng)));
+        v.push_back(speed * Vec3(gauss(rng), gauss(rng), gauss(rng)));
+        w.push_back(spin * Vec3(gauss(rng), gauss(rng), gauss(rng)));
+      }
+  Vec3 mean = Vec3::Zero();
+  for (const auto& u : v) mean += u;
+  mean /= static_cast<double>(v.size());
+  for (std::size_t i = 0; i < x.size(); ++i) sys.add_particle(x[i], v[i] - mean, w[i], kRadius, test::kDensity);
+}
+
+std::size_t contacts_now(const System& sys) {
+  std::size_t n = 0;
+  for (auto c : sys.pair_forces().in_contact) n += c;
+  return n;
+}
+
+// Momentum: every pair force enters i and j as the same number with opposite signs, so the total
+// momentum changes only by the rounding of m v + (dt/2) F per particle and step: relative to sum m|v|
+// that is ~1e-16 per step, ~1e-13 after 2000 steps of random-walk rounding. Tolerance 1e-12 of sum m|v|.
+TEST(Conservation, MomentumOfACollidingCloud) {
+  SystemSettings s;  // paper law: viscoelastic damping, Mindlin friction, rolling friction
+  s.gravity_m_s2 = Vec3::Zero();
+  s.container = Container{};
+  s.dt_s = 2e-6;
+  System sys(s);
+  add_cloud(sys, 6, Vec3::Zero(), 0.5, 200.0, 1);
+  sys.prepare();
+  double scale = 0;
+  for (std::size_t i = 0; i < sys.particles().size(); ++i)
+    scale += sys.particles().mass[i] * sys.particles().velocity[i].norm();
+  const Vec3 p0 = sys.total_momentum();
+  std::size_t max_contacts = 0;
+  for (int k = 0; k < 2000; ++k) {
+    sys.step();
+    max_contacts = std::max(max_contacts, contacts_now(sys));
+  }
+  EXPECT_GT(max_contacts, 50u) << "the cloud did not collide";
+  EXPECT_LT((sys.total_momentum() - p0).norm(), 1e-12 * scale);
+}
+
+// Energy with damping, friction and rolling friction off: E_kin + E_Hertz is conserved by the exact
+// dynamics. Velocity Verlet does not conserve it exactly while contacts are closed: its error oscillates
+// with amplitude ~ (omega dt)^2/8 per contact, with omega ~ pi/t_c. At dt = 2e-6 s and t_c >= 2e-4 s
+// (relative speeds <= 1 m/s) that is ~1.2e-5 per contact; a few tens of simultaneous contacts of the
+// 216 particles carry a small share of the energy each. Tolerance: 1e-4 relative, at every step.
+TEST(Conservation, EnergyWithoutDissipation) {
+  SystemSettings s = test::free_space_settings();
+  s.dt_s = 2e-6;
+  System sys(s);
+  add_cloud(sys, 6, Vec3::Zero(), 0.3, 0.0, 2);
+  sys.prepare();
+  const double e0 = sys.kinetic_energy_J() + sys.elastic_energy_J();
+  double worst = 0;
+  std::size_t max_contacts = 0;
+  for (int k = 0; k < 2000; ++k) {
+    sys.step();
+    worst = std::max(worst, std::abs(sys.kinetic_energy_J() + sys.elastic_energy_J() - e0) / e0);
+    max_contacts = std::max(max_contacts, contacts_now(sys));
+  }
+  EXPECT_GT(max_contacts, 30u) << "the cloud did not collide";
+  EXPECT_LT(worst, 1e-4);
+}
+
+// A sticking frictional collision whose contact point sits on the periodic boundary x = L/2: both spheres
+// drift through the boundary during the contact while the list (skin 20 um) is rebuilt every ~10 um of
+// motion, wrapping the positions. The reference is the same collision in open space, away from any
+// boundary, with a skin so large that the list is never rebuilt during the contact. The tangential
+// history, and through it the outcome, must agree: 1e-9 relative (the runs differ only by the rounding
+// of the shifted coordinates, ~1e-16 m on 1e-2 m). A history lost at a rebuild or a wrap would change
+// delta_t by 100%.
+TEST(PeriodicHistory, StickingContactAcrossTheBoundaryKeepsItsHistory) {
+  const double L = 0.01;
+  SystemSettings s = test::free_space_settings();
+  s.particle_material.sliding_friction = 0.5;
+  s.dt_s = 2e-6;
+  const double gap = 2e-6;
+  const Vec3 drift(0.4, 0, 0);
+  const Vec3 v0 = drift + Vec3(0.01, 0.05, 0), v1 = drift + Vec3(-0.01, -0.05, 0);
+
+  SystemSettings periodic = s;
+  periodic.container.side = SideWall::Periodic;
+  periodic.container.set_period(Vec3(L, L, 0));
+  periodic.skin_m = 2e-5;
+  System a(periodic);
+  const Vec3 start(0.5 * L - 6e-5, 0, 0);  // 60 um before the boundary; the drift carries it ~240 um
+  a.add_particle(start + Vec3(0, -kRadius - gap / 2, 0), v0, Vec3::Zero(), kRadius, test::kDensity);
+  a.add_particle(start + Vec3(0, kRadius + gap / 2, 0), v1, Vec3::Zero(), kRadius, test::kDensity);
+
+  SystemSettings open = s;
+  open.skin_m = 1e-3;
+  System b(open);
+  b.add_particle(Vec3(0, -kRadius - gap / 2, 0), v0, Vec3::Zero(), kRadius, test::kDensity);
+  b.add_particle(Vec3(0, kRadius + gap / 2, 0), v1, Vec3::Zero(), kRadius, test::kDensity);
+
+  a.prepare();
+  b.prepare();
+  auto history = [](const System& sys) {
+    const NeighborList& nl = sys.neighbors();
+    return nl.pair_count() == 1 ? nl.history[0].tangential_displacement_m : Vec3(Vec3::Zero());
+  };
+  double max_history = 0;
+  int sticking_steps = 0;
+  const std::size_t builds_before = a.neighbors().builds();
+  for (int k = 0; k < 300; ++k) {  // 600 us: the whole contact (t_c ~ 3.3e-4 s)
+    a.step();
+    b.step();
+    const Vec3 ha = history(a), hb = history(b);
+    max_history = std::max(max_history, hb.norm());
+    EXPECT_NEAR((ha - hb).norm(), 0.0, 1e-9 * std::max(max_history, 1e-12)) << "step " << k;
+    if (b.pair_forces().in_contact.size() == 1 && b.pair_forces().in_contact[0] && !b.pair_forces().sliding[0])
+      ++sticking_steps;
+  }
+  EXPECT_GT(max_history, 1e-7);      // the spring was really loaded (delta_t,max ~ 0.6 delta_n ~ 6 um at peak)
+  EXPECT_GT(sticking_steps, 50);     // and mostly sticking, where the history is the force
+  EXPECT_GT(a.neighbors().builds() - builds_before, 5u);
+  EXPECT_LT(a.particles().position[0].x(), 0.0);  // wrapped to the other side of the box
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR((a.particles().velocity[i] - b.particles().velocity[i]).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((a.particles().angular_velocity[i] - b.particles().angular_velocity[i]).norm(), 0.0,
+                1e-9 * b.particles().angular_velocity[i].norm());
+  }
+  EXPECT_GT(b.particles().angular_velocity[0].norm(), 1.0);  // friction did spin the spheres up
+}
+
+// Determinism (DESIGN.md): forces are gathered in a fixed order, so 1 and 2 threads must give bitwise
+// identical states. 512 particles: more than the chunk sizes of the parallel loops (128 and 256), so
+// both threads get work; walls, friction, rolling friction, gravity and list rebuilds all take part.
+void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    System sys(s);
+    add_cloud(sys, 8, centre, 0.5, 100.0, 3);
+    sys.prepare();
+    for (int k = 0; k < 400; ++k) sys.step();
+    EXPECT_GT(sys.neighbors().builds(), 1u);
+    return sys.particles();
+  };
+  const int saved = omp_get_max_threads();
+  const Particles one = run(1);
+  const Particles two = run(2);
+  omp_set_num_threads(saved);
+  ASSERT_EQ(one.size(), two.size());
+  const std::size_t bytes = one.size() * sizeof(Vec3);
+  EXPECT_EQ(std::memcmp(one.position.data(), two.position.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(one.velocity.data(), two.velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(one.angular_velocity.data(), two.angular_velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(one.force.data(), two.force.data(), bytes), 0);
+}
+
+TEST(Determinism, OneAndTwoThreadsBitwiseIdenticalInACylinder) {
+  SystemSettings s;
+  s.dt_s = 5e-6;
+  s.container.floor = true;
+  s.container.side = SideWall::Cylinder;
+  s.container.cylinder_radius_m = 0.012;  // the 8x8 lattice (corners at 10.7 mm) fits inside; walls get hit
+  expect_thread_independent(s, Vec3(0, 0, 0.009));
+}
+
+TEST(Determinism, OneAndTwoThreadsBitwiseIdenticalInAPeriodicBox) {
+  SystemSettings s;
+  s.dt_s = 5e-6;
+  s.container.floor = true;
+  s.container.side = SideWall::Periodic;
+  s.container.set_period(Vec3(0.0172, 0.0172, 0));  // = 8 lattice spacings: pairs across the boundary
+  expect_thread_independent(s, Vec3(0, 0, 0.009));
+}
+
+}  // namespace
+}  // namespace dem

@@ -1,0 +1,244 @@
+// Unit tests of the pure contact law (contact_law.hpp), the mixing rules and the derived scales.
+// V5 (Mindlin initial stiffness) and V6 (the F_t(delta_t) curve) of physics.md §4 are checked here on the
+// law itself; the collision and wall cases run through System in the physics tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "contact_law.hpp"
+#include "dem_test_support.hpp"
+#include "scales.hpp"
+
+namespace dem {
+namespace {
+
+using test::kRadius;
+using test::sphere_mass;
+
+// Material of physics.md §1: E = 1e7 Pa, nu = 0.29, mu_s = 0.3, mu_r = 3 um.
+const Material kGlassLike{};
+
+PairCoefficients particle_pair() { return mix(kGlassLike, kGlassLike, kGlassLike); }
+
+ContactInput pair_input(double overlap, const Vec3& slip = Vec3::Zero(), double dt = 1e-6) {
+  ContactInput in;
+  in.overlap_m = overlap;
+  in.normal = Vec3(0, 0, 1);
+  in.slip_velocity = slip;
+  in.radius_eff_m = kRadius / 2;
+  in.mass_eff_kg = sphere_mass() / 2;
+  in.inertia_i = in.inertia_j = 0.4 * sphere_mass() * kRadius * kRadius;
+  in.dt_s = dt;
+  return in;
+}
+
+using ElasticMindlin = ContactLaw<HertzViscoelastic, MindlinDeresiewicz, NoRolling>;
+
+// Mixing rule against the closed forms of physics.md §1 (like materials): E* = E/(2(1-nu^2)),
+// G* = E/(4(2-nu)(1+nu)); k_H = (4/3) E* sqrt(R*). Round-off tolerance (1e-14 relative): same formulas.
+TEST(MixingRule, LikeMaterialsGiveTheClosedForms) {
+  const PairCoefficients c = particle_pair();
+  const double E = kGlassLike.youngs_modulus_Pa, nu = kGlassLike.poisson_ratio;
+  EXPECT_NEAR(c.effective_modulus_Pa, E / (2 * (1 - nu * nu)), 1e-14 * E);
+  EXPECT_NEAR(c.effective_shear_modulus_Pa, E / (4 * (2 - nu) * (1 + nu)), 1e-14 * E);
+  // physics.md §1 quotes k_H = 1.6276e5 N m^-3/2 for a particle pair (4 digits given: tolerance 1e-4).
+  EXPECT_NEAR(hertz_constant(c, kRadius / 2) / 1.6276e5, 1.0, 1e-4);
+  // Friction of a wall contact comes from the wall material.
+  Material wall = kGlassLike;
+  wall.sliding_friction = 0.5;
+  EXPECT_EQ(mix(kGlassLike, wall, wall).sliding_friction, 0.5);
+  EXPECT_EQ(reduced(2.0, std::numeric_limits<double>::infinity()), 2.0);
+  EXPECT_DOUBLE_EQ(reduced(2.0, 2.0), 1.0);
+}
+
+// Hertz + Brilliantov damping: f = k_H (delta^{3/2} + (3/2) A sqrt(delta) rate), clamped at 0.
+// Tolerances: 1e-12 relative, the law evaluates the same expression in another order.
+TEST(NormalLaw, ViscoelasticForceAndClamp) {
+  const PairCoefficients c = particle_pair();
+  const HertzViscoelastic law{2e-5, 1.5};
+  const double k = hertz_constant(c, kRadius / 2);
+  const double delta = 1e-6, rate = 0.3;
+  const NormalForce loading = law(c, pair_input(delta), rate);
+  EXPECT_NEAR(loading.elastic_N, k * std::pow(delta, 1.5), 1e-12 * loading.elastic_N);
+  EXPECT_NEAR(loading.total_N, k * (std::pow(delta, 1.5) + 1.5 * 2e-5 * std::sqrt(delta) * rate),
+              1e-12 * loading.total_N);
+  // Fast separation: the damping would make the force attractive; it is clamped at zero.
+  const NormalForce unloading = law(c, pair_input(delta), -10.0);
+  EXPECT_EQ(unloading.total_N, 0.0);
+  EXPECT_GT(unloading.elastic_N, 0.0);
+  // The composed law returns the force on i pointing away from j (-f n).
+  ContactHistory h;
+  const ElasticMindlin full{law, {}, {}};
+  ContactInput in = pair_input(delta, Vec3(0, 0, rate));
+  const ContactOutput out = full(c, in, h);
+  EXPECT_NEAR(out.normal_force.z(), -loading.total_N, 1e-12 * loading.total_N);
+}
+
+// Tsuji-type restitution damping (LIGGGHTS hertz): beta = ln e / sqrt(ln^2 e + pi^2), e = 1 gives no damping.
+TEST(NormalLaw, RestitutionModelBeta) {
+  EXPECT_EQ(HertzRestitution::beta_from_restitution(1.0), 0.0);
+  const double e = 0.5;
+  EXPECT_NEAR(HertzRestitution::beta_from_restitution(e),
+              -std::log(e) / std::sqrt(std::log(e) * std::log(e) + M_PI * M_PI), 1e-15);
+}
+
+// V5: the initial tangential stiffness equals Mindlin's no-slip stiffness 8 G* sqrt(R* delta_n)
+// = 4 G sqrt(R* delta_n)/(2 - nu) for like materials. A displacement of 1e-8 delta_t,max makes the secant
+// differ from the tangent by a relative 2.5e-9 (the curve is 1-(1-x)^{3/2} = 1.5x - 0.375x^2 ...),
+// hence the tolerance 1e-7 ("exact" up to that curvature and round-off).
+TEST(TangentialLaw, MindlinInitialStiffness) {
+  const PairCoefficients c = particle_pair();
+  const double delta_n = 1e-6;
+  const double E = kGlassLike.youngs_modulus_Pa, nu = kGlassLike.poisson_ratio;
+  const double G = E / (2 * (1 + nu));
+  const double expected = 4 * G * std::sqrt(kRadius / 2 * delta_n) / (2 - nu);
+  const double delta_t_max = c.sliding_friction * (2 - nu) / (2 * (1 - nu)) * delta_n;
+  const double delta_t = 1e-8 * delta_t_max;
+  const HertzViscoelastic normal{0, 1.5};
+  const ContactInput in = pair_input(delta_n);
+  const NormalForce fn = normal(c, in, 0);
+  ContactHistory h;
+  h.tangential_displacement_m = Vec3(delta_t, 0, 0);
+  bool sliding = false;
+  const Vec3 f = MindlinDeresiewicz{0}(c, in, fn, Vec3::Zero(), h, sliding);
+  EXPECT_FALSE(sliding);
+  EXPECT_NEAR(-f.x() / delta_t / expected, 1.0, 1e-7);
+  EXPECT_EQ(f.y(), 0.0);
+  // physics.md §2.4 quotes 2.027e2 N/m at delta_n = 1 um (4 digits: tolerance 1e-3).
+  EXPECT_NEAR(expected / 2.027e2, 1.0, 1e-3);
+  // The linear spring (LIGGGHTS) has the same stiffness 8 G* sqrt(R* delta_n) at every displacement.
+  ContactHistory h2;
+  h2.tangential_displacement_m = Vec3(delta_t, 0, 0);
+  const Vec3 f2 = MindlinLinearSpring{0}(c, in, fn, Vec3::Zero(), h2, sliding);
+  EXPECT_NEAR(-f2.x() / delta_t / expected, 1.0, 1e-12);
+}
+
+// V6: monotonic loading at fixed delta_n through the composed law, which integrates delta_t = int u_t dt
+// itself: F_t = mu F_n [1 - (1 - delta_t/delta_t,max)^{3/2}] below delta_t,max, then flat at mu F_n.
+// physics.md asks for 0.5%; the history is an exact sum of equal increments, so the curve is matched to
+// 1e-9 relative (round-off of 2000 additions), far tighter than needed.
+TEST(TangentialLaw, MindlinDeresiewiczLoadingCurve) {
+  const PairCoefficients c = particle_pair();
+  const double delta_n = 1e-6;
+  const double mu = c.sliding_friction;
+  const ElasticMindlin law{{0, 1.5}, {0}, {}};
+  const double k = hertz_constant(c, kRadius / 2);
+  const double fn = k * std::pow(delta_n, 1.5);
+  const double delta_t_max = mu * c.effective_modulus_Pa / (4 * c.effective_shear_modulus_Pa) * delta_n;
+  const int steps = 2000;
+  const double dt = 1e-6;
+  const double speed = 1.5 * delta_t_max / (steps * dt);  // reaches 1.5 delta_t,max at the end
+  ContactHistory h;
+  int sliding_steps = 0;
+  for (int s = 1; s <= steps; ++s) {
+    const ContactOutput out = law(c, pair_input(delta_n, Vec3(speed, 0, 0), dt), h);
+    const double displacement = s * speed * dt;
+    const double x = std::min(displacement / delta_t_max, 1.0);
+    const double expected = mu * fn * (1 - std::pow(1 - x, 1.5));
+    ASSERT_NEAR(-out.tangential_force.x(), expected, 1e-9 * mu * fn) << "step " << s;
+    EXPECT_NEAR(out.tangential_force.y(), 0.0, 1e-20);
+    // Sliding is declared once delta_t reaches delta_t,max; allow the one step where round-off decides.
+    if (displacement > delta_t_max * (1 + 1e-9)) {
+      EXPECT_TRUE(out.sliding) << "step " << s;
+      // The history is capped at delta_t,max while sliding.
+      EXPECT_NEAR(h.tangential_displacement_m.norm(), delta_t_max, 1e-12 * delta_t_max);
+      ++sliding_steps;
+    } else if (displacement < delta_t_max * (1 - 1e-9)) {
+      EXPECT_FALSE(out.sliding) << "step " << s;
+    }
+  }
+  EXPECT_GT(sliding_steps, 600);
+}
+
+// Friction opposes slip in any direction of the tangent plane (the sign convention of contact_law.hpp).
+TEST(TangentialLaw, FrictionOpposesSlip) {
+  const PairCoefficients c = particle_pair();
+  for (const auto& model : {TangentialModel::MindlinDeresiewicz, TangentialModel::LinearSpring}) {
+    const Vec3 slip(0.3, -0.4, 0);
+    ContactHistory h;
+    ContactOutput out;
+    if (model == TangentialModel::MindlinDeresiewicz)
+      out = ElasticMindlin{{0, 1.5}, {0}, {}}(c, pair_input(1e-6, slip), h);
+    else
+      out = ContactLaw<HertzViscoelastic, MindlinLinearSpring, NoRolling>{{0, 1.5}, {0}, {}}(c, pair_input(1e-6, slip), h);
+    EXPECT_LT(out.tangential_force.dot(slip), 0.0);
+    EXPECT_NEAR(out.tangential_force.cross(slip).norm(), 0.0, 1e-12 * out.tangential_force.norm() * slip.norm());
+  }
+}
+
+// The history is rotated into the current tangent plane keeping its length; a frictionless law forgets it.
+TEST(TangentialLaw, HistoryRotationAndFrictionless) {
+  ContactHistory h;
+  h.tangential_displacement_m = Vec3(3e-7, 0, 4e-7);
+  rotate_history_into_plane(h, Vec3(0, 0, 1));
+  EXPECT_NEAR(h.tangential_displacement_m.x(), 5e-7, 1e-22);
+  EXPECT_EQ(h.tangential_displacement_m.z(), 0.0);
+
+  PairCoefficients c = particle_pair();
+  c.sliding_friction = 0;
+  ContactHistory g;
+  g.tangential_displacement_m = Vec3(1e-7, 0, 0);
+  const ContactOutput out = ElasticMindlin{{0, 1.5}, {0}, {}}(c, pair_input(1e-6, Vec3(1, 0, 0)), g);
+  EXPECT_EQ(out.tangential_force.norm(), 0.0);
+  EXPECT_EQ(g.tangential_displacement_m.norm(), 0.0);
+}
+
+// Rolling model A: M = -mu_r F_cn w_hat on each particle, limited so that one step cannot reverse w.
+TEST(RollingLaw, OwnOmegaTorqueAndLimiter) {
+  const PairCoefficients c = particle_pair();
+  ContactInput in = pair_input(1e-6);
+  in.omega_i = Vec3(0, 10, 0);
+  in.omega_j = Vec3(0, 0, -5);
+  const NormalForce fn = HertzViscoelastic{0, 1.5}(c, in, 0);
+  Vec3 ti, tj;
+  RollingOwnOmega{}(c, in, fn, ti, tj);
+  const double m_r = c.rolling_friction_m * fn.elastic_N;
+  EXPECT_NEAR(ti.y(), -m_r, 1e-15 * m_r);
+  EXPECT_NEAR(tj.z(), m_r, 1e-15 * m_r);
+  // Nearly at rest: the torque is capped at I |w| / dt.
+  in.omega_i = Vec3(0, 1e-9, 0);
+  RollingOwnOmega{}(c, in, fn, ti, tj);
+  EXPECT_NEAR(ti.y(), -in.inertia_i * 1e-9 / in.dt_s, 1e-12 * in.inertia_i * 1e-9 / in.dt_s);
+  // A wall (infinite inertia) gets no torque.
+  in.inertia_j = std::numeric_limits<double>::infinity();
+  RollingOwnOmega{}(c, in, fn, ti, tj);
+  EXPECT_EQ(tj.norm(), 0.0);
+  EXPECT_EQ(limited_rolling_torque(1.0, Vec3::Zero(), 1.0, 1.0).norm(), 0.0);
+}
+
+// Relative model (LIGGGHTS cdt): torques equal and opposite, against the tangential relative rotation only.
+TEST(RollingLaw, RelativeOmegaIsEqualAndOppositeAndIgnoresTorsion) {
+  const PairCoefficients c = particle_pair();
+  ContactInput in = pair_input(1e-6);
+  in.omega_i = Vec3(0, 10, 7);  // the z part (about the normal) is torsion
+  in.omega_j = Vec3(0, -10, 0);
+  const NormalForce fn = HertzViscoelastic{0, 1.5}(c, in, 0);
+  Vec3 ti, tj;
+  RollingRelativeOmega{}(c, in, fn, ti, tj);
+  EXPECT_EQ((ti + tj).norm(), 0.0);
+  EXPECT_EQ(ti.z(), 0.0);
+  EXPECT_NEAR(ti.y(), -c.rolling_friction_m * fn.total_N, 1e-15);
+}
+
+// Derived scales: the Beta-function collision time against the closed form of physics.md §3,
+// t_c = C (m*/k_H)^{2/5} v^{-1/5}. The exact constant is C = 2 (2/5) B(2/5, 1/2) (5/4)^{2/5} = 3.2180
+// (Gamma functions evaluated here with std::tgamma, independently of GSL); physics.md quotes 3.2145, which
+// is 0.11% low, so the comparison with the quoted value uses 0.2%. The collision tests check t_c against a
+// direct ODE integration, which is the non-circular check. The maximum overlap is
+// (5 m* v^2 / (4 k_H))^{2/5} = (15 m* v^2 / (16 E* sqrt(R*)))^{2/5} (round-off).
+TEST(Scales, HertzCollisionTimeClosedForm) {
+  const PairCoefficients c = particle_pair();
+  const double k = hertz_constant(c, kRadius / 2), m = sphere_mass() / 2;
+  for (double v : {0.05, 0.1, 1.0, 3.0}) {
+    const double exact = 2 * 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9) * std::pow(1.25, 0.4);
+    EXPECT_NEAR(hertz_collision_time(m, k, v) / (exact * std::pow(m / k, 0.4) * std::pow(v, -0.2)), 1.0, 1e-12);
+    EXPECT_NEAR(hertz_collision_time(m, k, v) / (3.2145 * std::pow(m / k, 0.4) * std::pow(v, -0.2)), 1.0, 2e-3);
+    EXPECT_NEAR(hertz_max_overlap(m, k, v) /
+                    std::pow(15 * m * v * v / (16 * c.effective_modulus_Pa * std::sqrt(kRadius / 2)), 0.4),
+                1.0, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace dem

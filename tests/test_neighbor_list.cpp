@@ -1,0 +1,143 @@
+// Unit tests of the neighbour search: the cell-grid Verlet list equals brute force (minimum image) on random
+// configurations, open and periodic, and contact histories survive rebuilds keyed by the particle pair.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "neighbor_list.hpp"
+
+namespace dem {
+namespace {
+
+using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+PairSet list_pairs(const NeighborList& nl) {
+  PairSet out;
+  for (std::uint32_t i = 0; i + 1 < nl.row_start.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      EXPECT_GT(nl.partner[k], i);
+      out.emplace(i, nl.partner[k]);
+    }
+  return out;
+}
+
+// Random polydisperse spheres in a box [lo, hi]^3 (overlaps allowed: the list does not care).
+Particles random_particles(std::mt19937_64& rng, std::size_t n, const Vec3& lo, const Vec3& hi, double r_min,
+                           double r_max) {
+  Particles p;
+  std::uniform_real_distribution<double> u(0, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 x;
+    for (int a = 0; a < 3; ++a) x[a] = lo[a] + (hi[a] - lo[a]) * u(rng);
+    p.add(x, Vec3::Zero(), Vec3::Zero(), r_min + (r_max - r_min) * u(rng), 2500);
+  }
+  return p;
+}
+
+void expect_matches_brute_force(const Particles& p, const Container& c, double skin) {
+  NeighborList nl;
+  nl.build(p, c, skin);
+  const auto brute = brute_force_pairs(p, c, skin);
+  const PairSet expected(brute.begin(), brute.end());
+  const PairSet got = list_pairs(nl);
+  EXPECT_EQ(got.size(), nl.pair_count()) << "duplicate pairs in the list";
+  EXPECT_EQ(got, expected);
+  // Reverse index: every pair appears once under its partner, in ascending pair order.
+  std::size_t reverse_total = 0;
+  for (std::size_t j = 0; j + 1 < nl.reverse_start.size(); ++j)
+    for (std::uint32_t r = nl.reverse_start[j]; r < nl.reverse_start[j + 1]; ++r) {
+      EXPECT_EQ(nl.partner[nl.reverse_pair[r]], j);
+      if (r > nl.reverse_start[j]) {
+        EXPECT_LT(nl.reverse_pair[r - 1], nl.reverse_pair[r]);
+      }
+      ++reverse_total;
+    }
+  EXPECT_EQ(reverse_total, nl.pair_count());
+}
+
+TEST(NeighborList, OpenRandomConfigurationsEqualBruteForce) {
+  std::mt19937_64 rng(12345);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Particles p = random_particles(rng, 400, Vec3(-0.01, -0.01, 0), Vec3(0.01, 0.01, 0.03), 0.8e-3, 1.2e-3);
+    expect_matches_brute_force(p, Container{}, 2e-4);
+  }
+  // A sparse cloud with a far outlier (exercises the cell enlargement) and a flat layer (one cell in z).
+  Particles sparse = random_particles(rng, 50, Vec3(-0.005, -0.005, 0), Vec3(0.005, 0.005, 0.005), 1e-3, 1e-3);
+  sparse.add(Vec3(10, -10, 5), Vec3::Zero(), Vec3::Zero(), 1e-3, 2500);
+  expect_matches_brute_force(sparse, Container{}, 2e-4);
+  const Particles flat = random_particles(rng, 300, Vec3(-0.02, -0.02, 0.001), Vec3(0.02, 0.02, 0.001), 1e-3, 1e-3);
+  expect_matches_brute_force(flat, Container{}, 2e-4);
+}
+
+TEST(NeighborList, PeriodicRandomConfigurationsEqualBruteForce) {
+  std::mt19937_64 rng(777);
+  // Periodic x/y (the validation column). Cells are >= d_max + skin = 2.4 mm wide, so the sides give 2
+  // cells (6 mm: a neighbour cell would be visited twice without de-duplication), 3, 8 and 16 cells.
+  // Positions spill past the box by up to L/4 to check that the list wraps them itself (System wraps
+  // only at rebuilds). All sides exceed 2 (d_max + skin), where minimum image is unambiguous.
+  for (double side : {0.006, 0.008, 0.02, 0.04}) {
+    Container c;
+    c.side = SideWall::Periodic;
+    c.floor = true;
+    c.set_period(Vec3(side, side, 0));
+    for (int trial = 0; trial < 3; ++trial) {
+      const Particles p = random_particles(rng, 300, Vec3(-0.75 * side, -0.75 * side, 0),
+                                           Vec3(0.75 * side, 0.75 * side, 0.02), 0.9e-3, 1.1e-3);
+      expect_matches_brute_force(p, c, 2e-4);
+    }
+  }
+  // Fully periodic (x, y and z), e.g. the cloud of the conservation tests.
+  Container c;
+  c.side = SideWall::Periodic;
+  c.set_period(Vec3(0.015, 0.02, 0.0125));
+  const Particles p = random_particles(rng, 250, Vec3(-0.0075, -0.01, -0.00625), Vec3(0.0075, 0.01, 0.00625),
+                                       1e-3, 1e-3);
+  expect_matches_brute_force(p, c, 2e-4);
+}
+
+// Rebuild after every particle moved: surviving pairs keep their history, new pairs start at zero,
+// whatever the pair's position in the list (other pairs appear and vanish around it).
+TEST(NeighborList, HistoriesSurviveRebuilds) {
+  std::mt19937_64 rng(99);
+  Container c;
+  c.side = SideWall::Periodic;
+  c.set_period(Vec3(0.02, 0.02, 0));
+  Particles p = random_particles(rng, 300, Vec3(-0.01, -0.01, 0), Vec3(0.01, 0.01, 0.02), 1e-3, 1e-3);
+  NeighborList nl;
+  const double skin = 3e-4;
+  nl.build(p, c, skin);
+  EXPECT_FALSE(nl.needs_rebuild(p));
+  // Tag every pair's history with its particle indices.
+  auto tag = [](std::uint32_t i, std::uint32_t j) { return Vec3(i, j, 1); };
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
+      nl.history[k].tangential_displacement_m = tag(i, nl.partner[k]);
+  const PairSet before = list_pairs(nl);
+  std::normal_distribution<double> jitter(0, 2e-4);
+  for (auto& x : p.position) x += Vec3(jitter(rng), jitter(rng), jitter(rng));
+  EXPECT_TRUE(nl.needs_rebuild(p));
+  nl.build(p, c, skin);
+  const PairSet after = list_pairs(nl);
+  std::size_t survived = 0, fresh = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::uint32_t j = nl.partner[k];
+      if (before.count({i, j})) {
+        EXPECT_EQ(nl.history[k].tangential_displacement_m, tag(i, j));
+        ++survived;
+      } else {
+        EXPECT_EQ(nl.history[k].tangential_displacement_m, Vec3::Zero());
+        ++fresh;
+      }
+    }
+  EXPECT_GT(survived, 100u);
+  EXPECT_GT(fresh, 0u);
+  EXPECT_LT(survived, before.size());  // some pairs left the list, so the merge had gaps to skip
+}
+
+}  // namespace
+}  // namespace dem

@@ -1,0 +1,1 @@
+// Program tests of dem (label program): written next.

@@ -1,0 +1,167 @@
+// Unit tests of the strict scene reader: defaults, validation errors that name the key path, overrides,
+// and the resolved-scene round trip (the program tests check the same errors through `dem`).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "scene.hpp"
+
+namespace dem {
+namespace {
+
+Scene parse(const std::string& yaml) { return parse_scene(YAML::Load(yaml)); }
+
+// Expects a SceneError whose message contains the key path (quoted as the reader quotes it) and `also`.
+void expect_error(const std::string& yaml, const std::string& key_path, const std::string& also = "") {
+  try {
+    parse(yaml);
+    ADD_FAILURE() << "no error for:\n" << yaml;
+  } catch (const SceneError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("'" + key_path + "'"), std::string::npos) << msg;
+    if (!also.empty()) {
+      EXPECT_NE(msg.find(also), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(Scene, EmptySceneHasThePaperDefaults) {
+  const Scene s = parse("{}");
+  EXPECT_EQ(s.system.dt_s, 1.69e-5);
+  EXPECT_EQ(s.system.gravity_m_s2, Vec3(0, 0, -9.81));
+  EXPECT_EQ(s.particle_density_kg_m3, 2500);
+  EXPECT_EQ(s.particle_diameter_m, 2e-3);
+  EXPECT_EQ(s.system.particle_material.youngs_modulus_Pa, 1e7);
+  EXPECT_EQ(s.system.particle_material.poisson_ratio, 0.29);
+  EXPECT_EQ(s.system.particle_material.sliding_friction, 0.3);
+  EXPECT_EQ(s.system.particle_material.rolling_friction_m, 3e-6);
+  EXPECT_EQ(s.system.wall_material.sliding_friction, 0.3);  // walls default to the particle material
+  EXPECT_EQ(s.system.contact.dissipation_time_s, 2e-5);
+  EXPECT_EQ(s.system.contact.damping_prefactor, 1.5);
+  EXPECT_EQ(s.system.contact.rolling, RollingModel::OwnOmega);
+  EXPECT_TRUE(s.system.container.floor);
+  EXPECT_EQ(s.system.container.side, SideWall::None);
+  EXPECT_DOUBLE_EQ(s.system.skin_m, 0.2 * 2e-3);
+  EXPECT_FALSE(s.feeding.enabled);
+  EXPECT_DOUBLE_EQ(s.measure.slab_height_m, 6e-3);
+}
+
+TEST(Scene, ReadsAFullScene) {
+  const Scene s = parse(R"(
+seed: 7
+time: {step: 1.0e-6, duration: 0.01}
+gravity: [0, 0, 0]
+particles:
+  density: 2000
+  material: {youngs_modulus: 2.0e7, poisson_ratio: 0.25, sliding_friction: 0.5, rolling_friction: 0}
+  list:
+    - {position: [0, 0, 0.01], velocity: [0.1, 0, 0], radius: 0.5e-3}
+    - {position: [0.002, 0, 0.01]}
+walls:
+  material: {sliding_friction: 0.1}
+container: {floor: true, side: cylinder, diameter: 0.04}
+contact:
+  normal: {model: restitution, restitution: 0.8}
+  tangential: {model: linear_spring, damping_ratio: 0.2}
+  rolling: {model: relative_omega}
+output: {sample_times: [0, 0.005]}
+)");
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.duration_s, 0.01);
+  ASSERT_EQ(s.particles.size(), 2u);
+  EXPECT_EQ(s.particles[0].radius_m, 0.5e-3);
+  EXPECT_EQ(s.particles[1].radius_m, 1e-3);  // half the default diameter
+  EXPECT_EQ(s.particles[0].velocity_m_s, Vec3(0.1, 0, 0));
+  EXPECT_EQ(s.system.wall_material.sliding_friction, 0.1);
+  EXPECT_EQ(s.system.wall_material.youngs_modulus_Pa, 2e7);  // unspecified wall keys come from the particles
+  EXPECT_EQ(s.system.container.side, SideWall::Cylinder);
+  EXPECT_EQ(s.system.container.cylinder_radius_m, 0.02);
+  EXPECT_EQ(s.system.contact.normal, NormalModel::Restitution);
+  EXPECT_EQ(s.system.contact.tangential, TangentialModel::LinearSpring);
+  EXPECT_EQ(s.system.contact.rolling, RollingModel::RelativeOmega);
+  EXPECT_EQ(s.output.sample_times_s.size(), 2u);
+  const System sys = make_system(s);
+  EXPECT_EQ(sys.particles().size(), 2u);
+}
+
+TEST(Scene, ErrorsNameTheKeyPath) {
+  expect_error("colour: red", "colour", "unknown key");
+  expect_error("particles: {materal: {}}", "particles.materal", "unknown key");
+  expect_error("time: {step: fast}", "time.step", "'fast'");
+  expect_error("time: {allow_unstable: 3}", "time.allow_unstable", "true or false");
+  expect_error("gravity: [0, -9.81]", "gravity", "3");
+  expect_error("particles: {material: {youngs_modulus: 0}}", "particles.material.youngs_modulus", "> 0");
+  expect_error("particles: {material: {youngs_modulus: -1e7}}", "particles.material.youngs_modulus");
+  expect_error("particles: {material: {poisson_ratio: 0.5}}", "particles.material.poisson_ratio", "(-1, 0.5)");
+  expect_error("particles: {material: {poisson_ratio: -1}}", "particles.material.poisson_ratio");
+  expect_error("particles: {material: {sliding_friction: -0.1}}", "particles.material.sliding_friction", ">= 0");
+  expect_error("walls: {material: {sliding_friction: -0.1}}", "walls.material.sliding_friction");
+  expect_error("time: {step: 0}", "time.step", "> 0");
+  expect_error("time: {step: -1e-6}", "time.step");
+  expect_error("contact: {normal: {model: hooke}}", "contact.normal.model", "viscoelastic");
+  expect_error("contact: {normal: {restitution: 1.5}}", "contact.normal.restitution");
+  expect_error("container: {side: cylinder}", "container.diameter", "required");
+  expect_error("container: {side: periodic, box: [0.001, 0.02]}", "container.box");
+  expect_error("container: {diameter: 0.02}", "container.diameter");
+  expect_error("particles: {list: [{velocity: [0, 0, 0]}]}", "particles.list[0].position", "required");
+  expect_error("particles: {list: [{position: [0, 0, 0.01], mass: 1}]}", "particles.list[0].mass", "unknown key");
+  expect_error("feeding: {particles: 100}", "feeding.particles", "side wall");
+  expect_error("feeding: {settle: {min_time: 1, max_time: 0.5}}", "feeding.settle.max_time");
+}
+
+TEST(Scene, ParticleOutsideTheContainerIsRefused) {
+  expect_error("particles: {list: [{position: [0, 0, -0.01]}]}", "particles.list[0].position", "floor");
+  expect_error("container: {side: cylinder, diameter: 0.02}\nparticles: {list: [{position: [0.0099, 0, 0.01]}]}",
+               "particles.list[0].position", "cylinder");
+  // Inside by a little: accepted.
+  EXPECT_NO_THROW(parse("container: {side: cylinder, diameter: 0.02}\nparticles: {list: [{position: [0.008, 0, 0.01]}]}"));
+}
+
+// The stability limit 2/omega of the stiffest contact (particle-wall at check.impact_speed) is ~1.2e-4 s
+// for the paper's material at 1 m/s; 2e-4 s is above it.
+TEST(Scene, UnstableStepIsRefusedUnlessAllowed) {
+  expect_error("time: {step: 2.0e-4}", "time.step", "stability limit");
+  EXPECT_NO_THROW(parse("time: {step: 2.0e-4, allow_unstable: true}"));
+  // A higher impact speed lowers the limit: 1.0e-4 s passes at 1 m/s but not at 10 m/s.
+  EXPECT_NO_THROW(parse("time: {step: 1.0e-4}"));
+  expect_error("time: {step: 1.0e-4}\ncheck: {impact_speed: 10}", "time.step");
+}
+
+TEST(Scene, OverridesEditTheTree) {
+  YAML::Node root = YAML::Load("time: {step: 1.0e-5}\nparticles: {list: [{position: [0, 0, 0.01]}]}");
+  apply_override(root, "time.duration=0.5");
+  apply_override(root, "particles.material.sliding_friction=0.4");  // creates the missing map
+  apply_override(root, "particles.list.0.velocity=[1, 0, 0]");
+  const Scene s = parse_scene(root);
+  EXPECT_EQ(s.duration_s, 0.5);
+  EXPECT_EQ(s.system.particle_material.sliding_friction, 0.4);
+  EXPECT_EQ(s.particles[0].velocity_m_s, Vec3(1, 0, 0));
+  EXPECT_THROW(apply_override(root, "no_equals_sign"), SceneError);
+  EXPECT_THROW(apply_override(root, "time..step=1"), SceneError);
+  EXPECT_THROW(apply_override(root, "particles.list.5.radius=1"), SceneError);
+  // An override to a bad value is caught by the reader with the key path.
+  YAML::Node bad = YAML::Load("{}");
+  apply_override(bad, "particles.material.poisson_ratio=0.7");
+  EXPECT_THROW(parse_scene(bad), SceneError);
+}
+
+// The resolved scene written to run files reads back to the same scene.
+TEST(Scene, ResolvedYamlRoundTrips) {
+  const Scene a = parse(R"(
+time: {step: 1.0e-6, duration: 0.002}
+container: {side: periodic, box: [0.02, 0.03]}
+particles: {list: [{position: [0, 0, 0.01], angular_velocity: [1, 2, 3]}]}
+feeding: {particles: 10, batches: 2, settle: {max_time: 0.1}}
+output: {sample_interval: 0.001}
+)");
+  const std::string yaml = scene_to_yaml(a);
+  const Scene b = parse_scene(YAML::Load(yaml));
+  EXPECT_EQ(scene_to_yaml(b), yaml);
+  EXPECT_EQ(b.system.container.period_m, Vec3(0.02, 0.03, 0));
+  EXPECT_EQ(b.particles[0].angular_velocity_rad_s, Vec3(1, 2, 3));
+  EXPECT_EQ(b.feeding.total_particles, 10);
+  EXPECT_EQ(b.feeding.settle.max_time_s, 0.1);
+}
+
+}  // namespace
+}  // namespace dem

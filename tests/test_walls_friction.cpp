@@ -1,0 +1,210 @@
+// Physics validation of friction and walls through System (physics.md §4):
+//   V7 slide-to-roll transition on a flat floor
+//   V8 rolling-friction deceleration (Zhou model A, own omega)
+//   V9 sphere on an incline (gravity tilted over the floor): rolling, held, sliding
+//   particle impact on the cylinder wall (same law as the floor, curved normal)
+// Each sphere starts at the static overlap of its load, so the normal force is m g cos(theta) from step one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "contact_law.hpp"
+#include "dem_test_support.hpp"
+
+namespace dem {
+namespace {
+
+using test::kGravity;
+using test::kRadius;
+using test::sphere_mass;
+
+// Paper material and time step, floor at z = 0, gravity tilted by theta about y (down-slope = +x).
+SystemSettings floor_settings(double theta_rad, RollingModel rolling, double rolling_friction_m) {
+  SystemSettings s;
+  s.gravity_m_s2 = kGravity * Vec3(std::sin(theta_rad), 0, -std::cos(theta_rad));
+  s.container.floor = true;
+  s.contact.rolling = rolling;
+  s.particle_material.rolling_friction_m = rolling_friction_m;
+  s.wall_material = s.particle_material;  // mu_w = mu_s = 0.3
+  return s;
+}
+
+// A sphere resting on the floor at the static overlap of its normal load m g cos(theta).
+System sphere_on_floor(const SystemSettings& s, const Vec3& v, const Vec3& w) {
+  System sys(s);
+  const double k = hertz_constant(mix(s.particle_material, s.wall_material, s.wall_material), kRadius);
+  const double load = sphere_mass() * std::abs(s.gravity_m_s2.z());
+  const double delta = std::pow(load / k, 2.0 / 3.0);
+  sys.add_particle(Vec3(0, 0, kRadius - delta), v, w, kRadius, test::kDensity);
+  sys.prepare();
+  return sys;
+}
+
+// Slip velocity of the contact point along x: v_x + (w x R n)_x with n = -e_z, i.e. v_x - R w_y.
+double slip_x(const System& sys) {
+  const Particles& p = sys.particles();
+  return p.velocity[0].x() - kRadius * p.angular_velocity[0].y();
+}
+
+// Least-squares slope of y(t).
+double slope(const std::vector<double>& t, const std::vector<double>& y) {
+  double mt = 0, my = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) mt += t[k], my += y[k];
+  mt /= static_cast<double>(t.size());
+  my /= static_cast<double>(y.size());
+  double num = 0, den = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) num += (t[k] - mt) * (y[k] - my), den += (t[k] - mt) * (t[k] - mt);
+  return num / den;
+}
+
+// V7. Launched sliding (v0 = 0.1 m/s, w0 = 0, mu = 0.3, mu_r = 0): Coulomb friction mu m g decelerates the
+// centre and spins the sphere up until the slip vanishes at t* = 2 v0/(7 mu g), after
+// v0 t* - mu g t*^2/2 = (12/49) v0^2/(mu g); then it rolls at (5/7) v0. The slip decreases linearly and its
+// zero crossing is interpolated between steps, so t* and the distance are exact up to the one step
+// (1.7e-5 s of 9.7e-3 s) in which the Mindlin spring turns from sliding to sticking: tolerance 0.5%
+// (physics.md: 1%). After t* the undamped tangential spring (gamma_t = 0) rings with an amplitude of
+// ~3e-4 m/s about the rolling speed; averaged over 10 ms (~14 periods) the mean is held to 0.2%.
+TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
+  const double v0 = 0.1, mu = 0.3;
+  System sys = sphere_on_floor(floor_settings(0, RollingModel::None, 0), Vec3(v0, 0, 0), Vec3::Zero());
+  const double t_star = 2 * v0 / (7 * mu * kGravity);
+  const double distance = 12.0 / 49.0 * v0 * v0 / (mu * kGravity);
+  double t_cross = -1, x_cross = 0;
+  double u_prev = slip_x(sys), x_prev = sys.particles().position[0].x(), t_prev = 0;
+  double sum_v = 0, sum_rw = 0;
+  int count = 0;
+  while (sys.time_s() < 3 * t_star) {
+    sys.step();
+    const double u = slip_x(sys), x = sys.particles().position[0].x(), t = sys.time_s();
+    if (t_cross < 0) {
+      EXPECT_NEAR(sys.particles().velocity[0].x(), v0 - mu * kGravity * t, 1e-3 * v0) << "t = " << t;
+      if (u <= 0) {
+        const double f = u_prev / (u_prev - u);
+        t_cross = t_prev + f * (t - t_prev);
+        x_cross = x_prev + f * (x - x_prev);
+      }
+    }
+    if (t > 1.9 * t_star) {
+      sum_v += sys.particles().velocity[0].x();
+      sum_rw += kRadius * sys.particles().angular_velocity[0].y();
+      ++count;
+    }
+    u_prev = u, x_prev = x, t_prev = t;
+  }
+  ASSERT_GT(t_cross, 0);
+  EXPECT_NEAR(t_cross / t_star, 1.0, 5e-3);
+  EXPECT_NEAR(x_cross / distance, 1.0, 5e-3);
+  EXPECT_NEAR(sum_v / count / (5.0 / 7.0 * v0), 1.0, 2e-3);
+  EXPECT_NEAR(sum_rw / count / (5.0 / 7.0 * v0), 1.0, 2e-3);  // rolls without slip
+  // The expected numbers of physics.md §4 (3 digits).
+  EXPECT_NEAR(t_star / 9.71e-3, 1.0, 1e-3);
+  EXPECT_NEAR(distance / 8.32e-4, 1.0, 1e-3);
+}
+
+// V8. Rolling without slip at v0 with model A (mu_r = 3 um on particle and wall): the torque mu_r m g
+// against w decelerates the sphere at (5/7)(mu_r/R) g = 2.10e-2 m/s^2. The slope of v(t) over 0.4 s is
+// fitted; the only error is the ringing of the undamped tangential spring (relative ~1e-3 of a), so the
+// tolerance is 1% (physics.md: 2%).
+TEST(V8_RollingFriction, ConstantDeceleration) {
+  const double v0 = 0.1, mu_r = 3e-6;
+  System sys = sphere_on_floor(floor_settings(0, RollingModel::OwnOmega, mu_r), Vec3(v0, 0, 0),
+                               Vec3(0, v0 / kRadius, 0));
+  const double a = 5.0 / 7.0 * mu_r / kRadius * kGravity;
+  std::vector<double> t, v;
+  for (int s = 1; sys.time_s() < 0.4; ++s) {
+    sys.step();
+    if (s % 50 == 0) t.push_back(sys.time_s()), v.push_back(sys.particles().velocity[0].x());
+  }
+  EXPECT_NEAR(-slope(t, v) / a, 1.0, 0.01);
+  EXPECT_NEAR(a / 2.10e-2, 1.0, 2e-3);  // physics.md's number (3 digits)
+  EXPECT_NEAR(slip_x(sys), 0.0, 1e-3 * v0);
+}
+
+// V8 continued: a slow roller (v0 = 2 mm/s) stops after v0^2/(2a) and stays stopped: the limiter keeps
+// the constant-direction torque from reversing w (no chatter). Distance to 2% (the deceleration law
+// holds to 1%, the last step of the stop adds little); at rest |v| < 1e-6 m/s (the undamped tangential
+// spring keeps ringing at ~1e-9 m/s).
+TEST(V8_RollingFriction, StopsAndStaysStopped) {
+  const double v0 = 2e-3, mu_r = 3e-6;
+  System sys = sphere_on_floor(floor_settings(0, RollingModel::OwnOmega, mu_r), Vec3(v0, 0, 0),
+                               Vec3(0, v0 / kRadius, 0));
+  const double a = 5.0 / 7.0 * mu_r / kRadius * kGravity;
+  sys.run_for(1.5 * v0 / a);
+  const Particles& p = sys.particles();
+  EXPECT_NEAR(p.position[0].x() / (v0 * v0 / (2 * a)), 1.0, 0.02);
+  EXPECT_LT(p.velocity[0].norm(), 1e-6);
+  EXPECT_LT(kRadius * p.angular_velocity[0].norm(), 1e-6);
+}
+
+// V9. Incline, released at rest.
+//  * theta = 10 deg: tan(theta) = 0.18 < (7/2) mu = 1.05, so it rolls without slip at
+//    a = (5/7) g (sin(theta) - (mu_r/R) cos(theta)); slope of v(t) over 0.1 s, 1% (physics.md) — the
+//    error is the spring ringing as in V8.
+//  * theta = 0.1 deg < theta_c = atan(mu_r/R) = 0.172 deg: rolling friction holds it; it moves less than
+//    1% of the distance a frictionless roller would cover.
+//  * theta = 50 deg: tan(theta) = 1.19 > 1.05, so it slides: the centre accelerates at
+//    g (sin(theta) - mu cos(theta)) exactly (Coulomb force mu m g cos(theta)); 1%.
+TEST(V9_Incline, RollsAtTheAnalyticAcceleration) {
+  const double theta = 10 * M_PI / 180, mu_r = 3e-6;
+  System sys = sphere_on_floor(floor_settings(theta, RollingModel::OwnOmega, mu_r), Vec3::Zero(), Vec3::Zero());
+  const double a = 5.0 / 7.0 * kGravity * (std::sin(theta) - mu_r / kRadius * std::cos(theta));
+  std::vector<double> t, v;
+  for (int s = 1; sys.time_s() < 0.1; ++s) {
+    sys.step();
+    if (s % 20 == 0) t.push_back(sys.time_s()), v.push_back(sys.particles().velocity[0].x());
+  }
+  EXPECT_NEAR(slope(t, v) / a, 1.0, 0.01);
+  EXPECT_NEAR(slip_x(sys), 0.0, 1e-3 * v.back());
+  EXPECT_EQ(sys.wall_contacts().sliding[WallContacts::Floor][0], 0);
+}
+
+TEST(V9_Incline, HeldBelowTheRollingFrictionAngle) {
+  const double theta = 0.1 * M_PI / 180, mu_r = 3e-6;
+  ASSERT_LT(std::tan(theta), mu_r / kRadius);
+  System sys = sphere_on_floor(floor_settings(theta, RollingModel::OwnOmega, mu_r), Vec3::Zero(), Vec3::Zero());
+  const double duration = 0.2;
+  sys.run_for(duration);
+  const double free_roll = 0.5 * 5.0 / 7.0 * kGravity * std::sin(theta) * duration * duration;
+  EXPECT_LT(std::abs(sys.particles().position[0].x()), 0.01 * free_roll);
+}
+
+TEST(V9_Incline, SlidesAboveTheFrictionLimit) {
+  const double theta = 50 * M_PI / 180, mu = 0.3, mu_r = 3e-6;
+  ASSERT_GT(std::tan(theta), 3.5 * mu);
+  System sys = sphere_on_floor(floor_settings(theta, RollingModel::OwnOmega, mu_r), Vec3::Zero(), Vec3::Zero());
+  const double a = kGravity * (std::sin(theta) - mu * std::cos(theta));
+  std::vector<double> t, v;
+  for (int s = 1; sys.time_s() < 0.05; ++s) {
+    sys.step();
+    if (s % 20 == 0) t.push_back(sys.time_s()), v.push_back(sys.particles().velocity[0].x());
+  }
+  EXPECT_NEAR(slope(t, v) / a, 1.0, 0.01);
+  EXPECT_EQ(sys.wall_contacts().sliding[WallContacts::Floor][0], 1);
+}
+
+// Impact on the cylinder wall: the same law as the floor with the normal e_r, so eps equals the
+// Mueller-Poeschel value for the wall's k_H (1%, as V3), the sphere comes back along the incoming line
+// (no tangential force on a normal impact: 1e-9 relative), and no floor or gravity acts.
+TEST(CylinderWall, ObliqueRadialImpact) {
+  SystemSettings s = test::free_space_settings();
+  s.contact.dissipation_time_s = 2e-5;
+  s.container.side = SideWall::Cylinder;
+  s.container.cylinder_radius_m = 0.02;
+  s.dt_s = 2e-6;  // t_c ~ 2.4e-4 s at 1 m/s: 120 steps per contact, as the collision tests
+  const double v = 1.0;
+  const Vec3 dir(std::cos(0.5), std::sin(0.5), 0);
+  System sys(s);
+  sys.add_particle(0.017 * dir, v * dir, Vec3::Zero(), kRadius, test::kDensity);
+  sys.prepare();
+  sys.run_for(0.01);  // 2 mm to the wall and back inside
+  const Particles& p = sys.particles();
+  const double k = hertz_constant(sys.particle_wall(), kRadius);
+  const double expected = test::mueller_poeschel_restitution(v, 2e-5, 1.5, k, sphere_mass());
+  EXPECT_NEAR(-p.velocity[0].dot(dir) / (v * expected), 1.0, 0.01);
+  EXPECT_NEAR(p.velocity[0].cross(dir).norm(), 0.0, 1e-9 * v);
+  EXPECT_LT(p.position[0].norm(), 0.019);
+}
+
+}  // namespace
+}  // namespace dem
