@@ -148,7 +148,7 @@ json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSetti
   json ratios;
   for (const auto& [key, curve] : {std::pair{"k_mean", &c.k_mean}, {"k_rr", &c.k_rr}, {"k_wall", &c.k_wall}}) {
     require_points(*curve, cs.min_points, log.where, profile_name + "/" + key);
-    const StressRatioFit f = fit_stress_ratio_profile(*curve);
+    const StressRatioFit f = fit_stress_ratio_profile(*curve, cs.max_iterations);
     log.check(f.solver, std::string("stress_ratio/") + key);
     ratios[key] = stress_ratio_fit_json(f);
   }
@@ -164,6 +164,7 @@ StressFitSettings stress_settings(const RunData& run, double weight_density, con
   fs.diameter_m = run.diameter_m;
   fs.wall_friction = run.wall_friction;
   fs.saturation = cs.saturation;
+  fs.max_iterations = cs.max_iterations;
   return fs;
 }
 
@@ -225,6 +226,7 @@ json settings_json(const CaseSettings& cs) {
           {"selection_threshold", cs.selection_threshold},
           {"min_points", cs.min_points},
           {"min_profile_depth_m", cs.min_profile_depth_m},
+          {"max_iterations", cs.max_iterations},
           {"saturation",
            {{"min_depth_over_lambda", cs.saturation.min_depth_over_lambda},
             {"max_lambda_relative_error", cs.saturation.max_lambda_relative_error}}}};

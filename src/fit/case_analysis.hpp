@@ -23,6 +23,7 @@ struct CaseSettings {
   double selection_threshold = 2.0;
   std::size_t min_points = 5;        // fewest points of any fitted curve
   double min_profile_depth_m = 0.0;  // slabs with depth <= this are left out of the profile and k(s) fits
+  int max_iterations = 1000;         // per fit; a fit that needs more is reported as not converged
 };
 
 struct CaseResult {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <ceres/ceres.h>
@@ -85,7 +86,7 @@ FitStatistics statistics_of(const std::vector<double>& residuals, std::size_t n_
 
 template <class Model>
 Solution solve(const Curve& curve, double x_scale, double y_scale, const std::array<Parameter, max_parameters>& params,
-               const Model& model) {
+               const Model& model, int max_iterations) {
   std::array<double, max_parameters> scaled{};
   for (std::size_t i = 0; i < max_parameters; ++i) scaled[i] = params[i].start / params[i].scale;
 
@@ -116,7 +117,7 @@ Solution solve(const Curve& curve, double x_scale, double y_scale, const std::ar
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 1000;
+  options.max_num_iterations = max_iterations;
   // Scaled units: residuals and parameters are O(1), so these tolerances are relative to the curve.
   options.function_tolerance = 1e-15;
   options.gradient_tolerance = 1e-14;
@@ -210,14 +211,10 @@ struct Start {
   double lambda;
 };
 
-// Coarse grid over (l, lambda), gamma by linear least squares when free (every model is linear in gamma):
-// a start in the right basin, so that the local solver does not depend on a hand-made guess.
-Start grid_start(const Curve& c, StressModel model, const StressFitSettings& s, double z_max) {
-  std::vector<double> depths{0.0};
-  if (has_hydrostatic_depth(model)) {
-    depths.clear();
-    for (double f = 0.005; f < 0.95; f += 0.03) depths.push_back(f * z_max);
-  }
+// Coarse grid over lambda for each candidate l, gamma by linear least squares when free (every model is
+// linear in gamma): a start in the right basin, so that the local solver does not depend on a hand-made guess.
+Start grid_start(const Curve& c, StressModel model, const StressFitSettings& s, const std::vector<double>& depths,
+                 double z_max) {
   Start best{s.fixed_weight_density_Pa_m, depths.front(), z_max};
   double best_ssr = HUGE_VAL;
   for (double l : depths) {
@@ -242,6 +239,26 @@ Start grid_start(const Curve& c, StressModel model, const StressFitSettings& s, 
     }
   }
   return best;
+}
+
+// The modified models are piecewise in l: the cost has a kink wherever l crosses a data depth (a point
+// switches between the hydrostatic and the exponential branch), and a local solver stalls at such kinks.
+// Between two consecutive depths the model is smooth, so l is solved in each interval [z_i, z_i+1]
+// (and [0, z_0]) with bounds, and the lowest cost wins: the global least-squares solution in l.
+std::vector<std::pair<double, double>> depth_intervals(const Curve& c) {
+  std::vector<double> edges{0.0};
+  for (double z : c.depth_m)
+    if (z > 0.0) edges.push_back(z);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<std::pair<double, double>> intervals;
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) intervals.emplace_back(edges[i], edges[i + 1]);
+  return intervals;
+}
+
+bool better(const Solution& a, const Solution& b) {
+  if (a.report.converged != b.report.converged) return a.report.converged;
+  return a.statistics.sum_squared_residuals < b.statistics.sum_squared_residuals;
 }
 
 void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& s) {
@@ -290,14 +307,24 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   const double z_max = max_abs(curve.depth_m);
   const double sigma_max = max_abs(curve.value);
   if (!(z_max > 0.0) || !(sigma_max > 0.0)) throw std::invalid_argument("stress curve is identically zero");
-  const Start start = grid_start(curve, model, s, z_max);
-
-  std::array<Parameter, max_parameters> params{};
-  params[i_gamma] = {start.gamma, 1e-9 * sigma_max / z_max, HUGE_VAL, s.density == DensityMode::Fixed, sigma_max / z_max};
-  params[i_depth] = {start.depth, 0.0, z_max, !has_hydrostatic_depth(model), z_max};
-  params[i_lambda] = {start.lambda, 1e-4 * z_max, 1e4 * z_max, false, z_max};
-
-  const Solution sol = solve(curve, z_max, sigma_max, params, StressModelFunctor{model});
+  auto solve_with_depth_bounds = [&](double l_low, double l_high) {
+    const Start start = grid_start(curve, model, s, {0.5 * (l_low + l_high)}, z_max);
+    std::array<Parameter, max_parameters> params{};
+    params[i_gamma] = {start.gamma, 1e-9 * sigma_max / z_max, HUGE_VAL, s.density == DensityMode::Fixed, sigma_max / z_max};
+    params[i_depth] = {start.depth, l_low, l_high, !has_hydrostatic_depth(model), z_max};
+    params[i_lambda] = {start.lambda, 1e-4 * z_max, 1e4 * z_max, false, z_max};
+    return solve(curve, z_max, sigma_max, params, StressModelFunctor{model}, s.max_iterations);
+  };
+  std::optional<Solution> best;
+  if (!has_hydrostatic_depth(model)) {
+    best = solve_with_depth_bounds(0.0, 0.0);
+  } else {
+    for (const auto& [low, high] : depth_intervals(curve)) {
+      Solution candidate = solve_with_depth_bounds(low, high);
+      if (!best || better(candidate, *best)) best = std::move(candidate);
+    }
+  }
+  const Solution& sol = *best;
   StressFit fit;
   fit.model = model;
   fit.density = s.density;
@@ -346,7 +373,7 @@ std::array<double, max_parameters> stress_ratio_start(const Curve& c, double z_m
 }
 }  // namespace
 
-StressRatioFit fit_stress_ratio_profile(const Curve& curve) {
+StressRatioFit fit_stress_ratio_profile(const Curve& curve, int max_iterations) {
   check_curve(curve, 4, "stress-ratio profile");
   const double z_max = max_abs(curve.depth_m);
   const double k_scale = max_abs(curve.value);
@@ -356,7 +383,7 @@ StressRatioFit fit_stress_ratio_profile(const Curve& curve) {
   params[i_k_inf] = {start[i_k_inf], -HUGE_VAL, HUGE_VAL, false, k_scale};
   params[i_k_0] = {start[i_k_0], -HUGE_VAL, HUGE_VAL, false, k_scale};
   params[i_decay] = {start[i_decay], 1e-4 * z_max, 1e2 * z_max, false, z_max};
-  const Solution sol = solve(curve, z_max, k_scale, params, StressRatioFunctor{});
+  const Solution sol = solve(curve, z_max, k_scale, params, StressRatioFunctor{}, max_iterations);
   StressRatioFit fit;
   fit.solver = sol.report;
   fit.statistics = sol.statistics;

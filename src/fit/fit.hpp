@@ -64,6 +64,7 @@ struct StressFitSettings {
   double diameter_m = not_available;                  // to report k = D / (4 mu_w lambda)
   double wall_friction = not_available;
   SaturationCriterion saturation;
+  int max_iterations = 1000;  // solver iterations before giving up (reported as not converged)
 };
 
 struct StressFit {
@@ -94,7 +95,7 @@ struct StressRatioFit {
 };
 
 // k(s) = k_inf + (k_0 - k_inf) exp(-s / ell) fitted to (depth, k); non-finite points must be removed first.
-StressRatioFit fit_stress_ratio_profile(const Curve& curve);
+StressRatioFit fit_stress_ratio_profile(const Curve& curve, int max_iterations = 1000);
 
 enum class Criterion { AIC, AICc, BIC };
 inline std::string criterion_key(Criterion c) {

@@ -111,6 +111,9 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
       ->capture_default_str();
   cmd.add_option("--min-profile-depth", s.min_profile_depth_m, "leave out slabs with depth <= this [m]")
       ->capture_default_str();
+  cmd.add_option("--max-iterations", s.max_iterations, "solver iterations per fit before it counts as not converged")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd.add_option("--saturation-depth-ratio", s.saturation.min_depth_over_lambda,
                  "saturated needs max depth / lambda >= this")
       ->check(CLI::PositiveNumber)

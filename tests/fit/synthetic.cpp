@@ -204,8 +204,8 @@ std::string slurp(const std::string& path) {
 ProgramResult run_program(const std::vector<std::string>& args) {
   const std::string dir = temporary_directory("program-output");
   std::string command = shell_quote(JANSSEN_FIT_EXE);
-  for (const std::string& a : args) command += " " + shell_quote(a);
-  command += " >" + shell_quote(dir + "/stdout") + " 2>" + shell_quote(dir + "/stderr");
+  for (const std::string& a : args) command.append(" ").append(shell_quote(a));
+  command.append(" >").append(shell_quote(dir + "/stdout")).append(" 2>").append(shell_quote(dir + "/stderr"));
   const int status = std::system(command.c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return {code, slurp(dir + "/stdout"), slurp(dir + "/stderr")};

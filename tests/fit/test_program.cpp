@@ -1,0 +1,283 @@
+// The janssen-fit program on synthetic run files written with janssen_h5 exactly as docs/run-file.md
+// describes them: good files are fitted, bad ones give exit code 1 and a message naming the file and the
+// missing item. Then the study step on several cases.
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "h5file.hpp"
+#include "synthetic.hpp"
+
+namespace {
+
+using nlohmann::json;
+using synthetic::RunFileSpec;
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+std::string write_run(const std::string& dir, const std::string& name, const RunFileSpec& spec) {
+  const std::string path = dir + "/" + name + ".h5";
+  synthetic::write_run_file(path, spec);
+  return path;
+}
+
+// |estimate - truth| <= 4 standard errors: a correct fit fails this with probability 6e-5 per check.
+void expect_within_errors(const json& estimate, double truth, const std::string& what) {
+  const double value = estimate.at("value").get<double>(), se = estimate.at("std_error").get<double>();
+  EXPECT_GT(se, 0.0) << what;
+  EXPECT_LE(std::fabs(value - truth), 4.0 * se) << what << ": " << value << " +- " << se << ", truth " << truth;
+}
+
+class ProgramCase : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = synthetic::temporary_directory("case");
+    spec.hydrostatic_depth_m = 0.75 * spec.silo.diameter_m;  // physics.md §5.2: l ~ 0.5-1 D
+    for (unsigned long seed = 1; seed <= 3; ++seed) {
+      spec.seed = seed;
+      runs.push_back(write_run(dir, "repeat" + std::to_string(seed), spec));
+    }
+  }
+  std::vector<std::string> case_args(const std::string& name, std::vector<std::string> extra = {}) const {
+    std::vector<std::string> args{"case", "--name", name, "--out", dir + "/out"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.insert(args.end(), runs.begin(), runs.end());
+    return args;
+  }
+  std::string dir;
+  RunFileSpec spec;
+  std::vector<std::string> runs;
+};
+
+TEST_F(ProgramCase, FitsSchemaConformingRunFiles) {
+  const auto r = synthetic::run_program(case_args("D20_mu0.3"));
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/out/D20_mu0.3.json");
+  EXPECT_EQ(j.at("schema"), "janssen-fit/case/1");
+  EXPECT_EQ(j.at("repeats").size(), 3u);
+  EXPECT_EQ(j.at("settings").at("profile_assignment"), "branch");
+  EXPECT_TRUE(j.at("converged").get<bool>());
+  const double l = spec.hydrostatic_depth_m, lambda = spec.silo.lambda();
+  for (const char* source : {"bottom", "profile"}) {
+    const json& fits = j.at("pooled").at("fits").at(source);
+    const json& hydro = fits.at("modified_hydrostatic").at("estimates");
+    expect_within_errors(hydro.at("hydrostatic_depth_m"), l, std::string(source) + " l");
+    expect_within_errors(hydro.at("lambda_m"), lambda, std::string(source) + " lambda");
+    expect_within_errors(hydro.at("janssen_k"), spec.silo.janssen_k, std::string(source) + " k");
+    expect_within_errors(hydro.at("saturation_stress_Pa"), spec.silo.gamma() * lambda, std::string(source) + " sigma_sat");
+    EXPECT_NE(fits.at("selection").at("preferred"), "janssen") << source;
+    EXPECT_TRUE(fits.at("selection").at("modified_hydrostatic").at("justified").get<bool>()) << source;
+  }
+  const json& k_wall = j.at("pooled").at("fits").at("stress_ratio").at("k_wall").at("estimates");
+  expect_within_errors(k_wall.at("k_inf"), synthetic::k_wall_inf, "k_wall k_inf");
+  expect_within_errors(k_wall.at("k_0"), synthetic::k_wall_0, "k_wall k_0");
+  expect_within_errors(k_wall.at("decay_length_m"), synthetic::k_wall_decay_m, "k_wall decay length");
+  // Mean and sd over repeats: three repeats, sd from GSL with n - 1.
+  const json& rep = j.at("over_repeats").at("bottom").at("modified_hydrostatic").at("lambda_m");
+  EXPECT_EQ(rep.at("n"), 3);
+  EXPECT_GT(rep.at("sd").get<double>(), 0.0);
+  // The fixed density comes from the measured packing fraction: rho_p phi g.
+  EXPECT_NEAR(j.at("pooled").at("measured_weight_density_Pa_m").get<double>(), spec.silo.gamma(), 1e-9 * spec.silo.gamma());
+}
+
+TEST_F(ProgramCase, CentreAssignmentAndFreeDensityAreOptions) {
+  const auto r = synthetic::run_program(case_args("centre", {"--assignment", "centre", "--density", "free"}));
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/out/centre.json");
+  EXPECT_EQ(j.at("settings").at("profile_assignment"), "centre");
+  const json& bottom = j.at("pooled").at("fits").at("bottom").at("modified_hydrostatic");
+  EXPECT_EQ(bottom.at("density"), "free");
+  expect_within_errors(bottom.at("estimates").at("bulk_density_kg_m3"),
+                       spec.silo.particle_density_kg_m3 * spec.silo.packing_fraction, "free rho_b");
+}
+
+TEST_F(ProgramCase, NonConvergenceIsReportedWithExitCode3) {
+  const auto r = synthetic::run_program(case_args("capped", {"--max-iterations", "1"}));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.standard_error.find("did not converge"), std::string::npos) << r.standard_error;
+  EXPECT_FALSE(read_json(dir + "/out/capped.json").at("converged").get<bool>());
+}
+
+// ---- bad input: exit code 1, stderr names the file and what is wrong ----
+struct BadInput {
+  const char* label;
+  RunFileSpec spec;
+  const char* expected_message;
+};
+
+RunFileSpec with(void (*change)(RunFileSpec&)) {
+  RunFileSpec s;
+  change(s);
+  return s;
+}
+
+class ProgramBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(ProgramBadInput, ExitsWithCode1NamingFileAndItem) {
+  const std::string dir = synthetic::temporary_directory(GetParam().label);
+  const std::string path = write_run(dir, GetParam().label, GetParam().spec);
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir + "/out", path});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path), std::string::npos) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(GetParam().expected_message), std::string::npos) << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/bad.json"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, ProgramBadInput,
+    ::testing::Values(BadInput{"no_batches", with([](RunFileSpec& s) { s.with_batches = false; }), "missing group '/batches'"},
+                      BadInput{"no_profile", with([](RunFileSpec& s) { s.with_profile = false; }), "missing group '/profile'"},
+                      BadInput{"running", with([](RunFileSpec& s) { s.status = "running"; }), "status = 'running'"},
+                      BadInput{"failed", with([](RunFileSpec& s) { s.status = "failed"; }), "synthetic failure"},
+                      BadInput{"schema2", with([](RunFileSpec& s) { s.schema_version = 2; }), "schema_version is 2"},
+                      BadInput{"three_batches", with([](RunFileSpec& s) { s.n_batches = 3; }), "too few points"},
+                      BadInput{"three_slabs", with([](RunFileSpec& s) { s.n_slabs = 3; }), "too few points"},
+                      BadInput{"no_units", with([](RunFileSpec& s) { s.with_units = false; }), "no 'unit' attribute"}),
+    [](const ::testing::TestParamInfo<BadInput>& param_info) { return std::string(param_info.param.label); });
+
+TEST(ProgramBadInputFiles, MissingFileIsNamed) {
+  const std::string dir = synthetic::temporary_directory("missing");
+  const std::string path = dir + "/does-not-exist.h5";
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path), std::string::npos) << r.standard_error;
+}
+
+TEST(ProgramBadInputFiles, MissingRootAttributeIsNamed) {
+  const std::string dir = synthetic::temporary_directory("noscene");
+  const std::string path = write_run(dir, "run", RunFileSpec{});
+  {
+    h5::File f(path, h5::Mode::ReadWrite);
+    H5Adelete(f.root().id(), "scene_yaml");
+  }
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find("missing attribute 'scene_yaml'"), std::string::npos) << r.standard_error;
+}
+
+TEST(ProgramBadInputFiles, NotAnHdf5FileIsNamed) {
+  const std::string dir = synthetic::temporary_directory("text");
+  const std::string path = dir + "/notes.h5";
+  std::ofstream(path) << "not hdf5\n";
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path), std::string::npos) << r.standard_error;
+}
+
+// ---- the study across cases ----
+class ProgramStudy : public ::testing::Test {
+ protected:
+  // Janssen-law cases (l = 0) at D = 16, 20, 24 d (mu_w = 0.3) and mu_w = 0.25, 0.4, 0.5 (D = 20 d).
+  void SetUp() override {
+    dir = synthetic::temporary_directory("study");
+    add_case(16, 0.3);
+    add_case(20, 0.3);
+    add_case(24, 0.3);
+    add_case(20, 0.25);
+    add_case(20, 0.4);
+    add_case(20, 0.5);
+  }
+  void add_case(int diameter_in_d, double mu) {
+    RunFileSpec s;
+    s.silo.diameter_m = diameter_in_d * s.silo.particle_diameter_m;
+    s.silo.wall_friction = mu;
+    s.max_fill_m = 5.0 * s.silo.lambda();
+    std::vector<std::string> args{"case", "--name", "D" + std::to_string(diameter_in_d) + "_mu" + synthetic_label(mu), "--out",
+                                  dir + "/cases"};
+    for (unsigned long seed = 1; seed <= 2; ++seed) {
+      s.seed = seed + 10 * static_cast<unsigned long>(diameter_in_d);
+      args.push_back(write_run(dir, args[2] + "_" + std::to_string(seed), s));
+    }
+    const auto r = synthetic::run_program(args);
+    ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+    case_files.push_back(dir + "/cases/" + args[2] + ".json");
+  }
+  static std::string synthetic_label(double mu) {
+    std::ostringstream s;
+    s << mu;
+    return s.str();
+  }
+  std::string dir;
+  std::vector<std::string> case_files;
+};
+
+TEST_F(ProgramStudy, TrendsTablesAndMacros) {
+  std::vector<std::string> args{"study", "--out", dir + "/study"};
+  args.insert(args.end(), case_files.begin(), case_files.end());
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/study/study.json");
+  ASSERT_EQ(j.at("cases").size(), 6u);
+  const synthetic::Silo silo;  // gamma and k shared by all cases
+  bool saw_d_trend = false, saw_mu_trend = false;
+  for (const json& t : j.at("trends")) {
+    if (t.at("source") != "bottom") continue;
+    if (t.at("relation") == "saturation_stress_vs_diameter" && t.at("group") == "0.3") {
+      saw_d_trend = true;
+      // sigma_sat = gamma D / (4 mu_w k): slope gamma / (4 mu_w k), intercept 0 (physics.md §5.1, §5.7).
+      expect_within_errors(t.at("fit").at("slope"), silo.gamma() / (4.0 * 0.3 * silo.janssen_k), "slope in D");
+      expect_within_errors(t.at("fit").at("intercept"), 0.0, "intercept in D");
+      EXPECT_EQ(t.at("fit").at("n_points"), 3);
+    }
+    if (t.at("relation") == "saturation_stress_vs_inverse_wall_friction" && t.at("group") == "20") {
+      saw_mu_trend = true;
+      expect_within_errors(t.at("fit").at("slope"), silo.gamma() * silo.diameter_m / (4.0 * silo.janssen_k), "slope in 1/mu");
+      EXPECT_EQ(t.at("fit").at("n_points"), 4);
+    }
+  }
+  EXPECT_TRUE(saw_d_trend);
+  EXPECT_TRUE(saw_mu_trend);
+
+  std::ifstream macros_in(dir + "/study/macros.tex");
+  std::stringstream macros;
+  macros << macros_in.rdbuf();
+  const std::string text = macros.str();
+  EXPECT_NE(text.find("\\newcommand{\\BottomJanssenSatStressCaseDTwoZeroMuZeroPointThree}{"), std::string::npos);
+  EXPECT_NE(text.find("\\newcommand{\\TrendBottomSatStressVsDiameterSlopeGroupMuZeroPointThree}{"), std::string::npos);
+  EXPECT_NE(text.find("\\newcommand{\\KWallInfPMCaseDTwoFourMuZeroPointThree}{"), std::string::npos);
+  // Every macro name is letters only, and none is defined twice.
+  const std::regex definition(R"(\\newcommand\{\\([^}]*)\})");
+  std::set<std::string> names;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), definition); it != std::sregex_iterator(); ++it) {
+    const std::string name = (*it)[1];
+    EXPECT_TRUE(std::regex_match(name, std::regex("[A-Za-z]+"))) << name;
+    EXPECT_TRUE(names.insert(name).second) << name;
+  }
+  EXPECT_GT(names.size(), 100u);
+  for (const char* table : {"table-saturation.tex", "table-modified.tex", "table-stress-ratio.tex", "table-trends.tex"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/study/" + table)) << table;
+}
+
+TEST_F(ProgramStudy, MissingOrClashingCaseFilesAreErrors) {
+  const std::string missing = dir + "/cases/none.json";
+  auto r = synthetic::run_program({"study", "--out", dir + "/s1", case_files[0], missing});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(missing), std::string::npos) << r.standard_error;
+
+  // "D2_0" and "D20" spell the same macro letters (DTwoZero): the study refuses the pair.
+  json a = read_json(case_files[0]), b = a;
+  a["case"] = "D2_0";
+  b["case"] = "D20";
+  std::ofstream(dir + "/a.json") << a.dump();
+  std::ofstream(dir + "/b.json") << b.dump();
+  r = synthetic::run_program({"study", "--out", dir + "/s2", dir + "/a.json", dir + "/b.json"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find("DTwoZero"), std::string::npos) << r.standard_error;
+
+  json truncated = read_json(case_files[0]);
+  truncated["pooled"]["fits"].erase("profile");
+  std::ofstream(dir + "/t.json") << truncated.dump();
+  r = synthetic::run_program({"study", "--out", dir + "/s3", dir + "/t.json"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find("/pooled/fits/profile"), std::string::npos) << r.standard_error;
+}
+
+}  // namespace
