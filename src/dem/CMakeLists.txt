@@ -2,7 +2,10 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
 add_library(janssen_dem STATIC
   forces.cpp
+  measure.cpp
+  protocol.cpp
   neighbor_list.cpp
+  parallel.cpp
   run_file.cpp
   scales.cpp
   scene.cpp

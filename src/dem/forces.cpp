@@ -11,6 +11,7 @@
 #include <limits>
 #include <string>
 
+#include "parallel.hpp"
 #include "contact_law.hpp"
 #include "system.hpp"
 
@@ -36,7 +37,7 @@ class CompiledForceModel final : public ForceModel {
     const PairCoefficients& coeffs = s.particle_particle_;
     const double dt = s.settings_.dt_s;
     const std::size_t n = p.size();
-#pragma omp parallel for schedule(dynamic, 128)
+#pragma omp parallel for schedule(dynamic, 128) if (n >= min_parallel_particles())
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 xi = p.position[i];
       const double ri = p.radius[i];
@@ -127,7 +128,7 @@ class CompiledForceModel final : public ForceModel {
     const Container& box = s.settings_.container;
     const Vec3 g = s.settings_.gravity_m_s2;
     const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 force = p.mass[i] * g;
       Vec3 torque = Vec3::Zero();

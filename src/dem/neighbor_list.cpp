@@ -1,3 +1,4 @@
+#include "parallel.hpp"
 #include "neighbor_list.hpp"
 
 #include <algorithm>
@@ -115,7 +116,7 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
 
   // Pass 1: count partners per particle. Pass 2: fill and sort each row. Both are independent per row.
   row_start.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t count = 0;
     for_each_neighbor_cell(cell_of_[i], [&](std::uint32_t cell) {
@@ -128,7 +129,7 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
   }
   for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
   partner.resize(row_start[n]);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t fill = row_start[i];
     for_each_neighbor_cell(cell_of_[i], [&](std::uint32_t cell) {
@@ -140,8 +141,28 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
     std::sort(partner.begin() + row_start[i], partner.begin() + row_start[i + 1]);
   }
   carry_history_over();
+  build_reverse_index();
+  reference_position_ = p.position;
+  ++builds_;
+}
 
-  // Reverse index, in ascending pair order (serial, deterministic).
+void NeighborList::restore(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
+                           std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions,
+                           double skin_m) {
+  if (rows.empty() || rows.back() != partners.size() || histories.size() != partners.size() ||
+      reference_positions.size() + 1 != rows.size())
+    throw std::invalid_argument("NeighborList::restore: inconsistent arrays");
+  row_start = std::move(rows);
+  partner = std::move(partners);
+  history = std::move(histories);
+  reference_position_ = std::move(reference_positions);
+  skin_m_ = skin_m;
+  build_reverse_index();
+}
+
+// Reverse index, in ascending pair order (serial, deterministic).
+void NeighborList::build_reverse_index() {
+  const std::size_t n = row_start.size() - 1;
   reverse_start.assign(n + 1, 0);
   for (std::uint32_t j : partner) ++reverse_start[j + 1];
   for (std::size_t i = 0; i < n; ++i) reverse_start[i + 1] += reverse_start[i];
@@ -152,9 +173,6 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
       const std::uint32_t j = partner[k];
       reverse_pair[reverse_start[j] + count_[j]++] = k;
     }
-
-  reference_position_ = p.position;
-  ++builds_;
 }
 
 void NeighborList::carry_history_over() {
@@ -162,7 +180,7 @@ void NeighborList::carry_history_over() {
   history.assign(partner.size(), ContactHistory{});
   if (old_row_start_.empty()) return;
   const std::size_t old_n = old_row_start_.size() - 1;
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < std::min(n, old_n); ++i) {
     // Both rows are sorted by partner: merge.
     std::uint32_t a = old_row_start_[i];
@@ -179,7 +197,7 @@ bool NeighborList::needs_rebuild(const Particles& p) const {
   const double limit_sq = 0.25 * skin_m_ * skin_m_;
   const std::size_t n = p.size();
   bool rebuild = false;
-#pragma omp parallel for reduction(|| : rebuild)
+#pragma omp parallel for reduction(|| : rebuild) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i)
     if ((p.position[i] - reference_position_[i]).squaredNorm() > limit_sq) rebuild = true;
   return rebuild;

@@ -26,6 +26,11 @@ class NeighborList {
   bool needs_rebuild(const Particles& particles) const;
 
   std::size_t pair_count() const { return partner.size(); }
+  // Restores a list saved by a checkpoint (rows, partners, histories and the positions of the last build),
+  // so that a resumed run rebuilds at the same steps as an uninterrupted one.
+  void restore(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
+               std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions, double skin_m);
+  const std::vector<Vec3>& reference_positions() const { return reference_position_; }
   std::size_t builds() const { return builds_; }
   double skin_m() const { return skin_m_; }
 
@@ -36,6 +41,7 @@ class NeighborList {
   std::vector<std::uint32_t> reverse_pair;   // pair indices in which the particle is the partner, ascending
 
  private:
+  void build_reverse_index();
   void bin_particles(const Particles& particles, const Container& container, double cell_min_m);
   void carry_history_over();
 

@@ -65,7 +65,7 @@ void write_contacts(h5::Group& g, const System& s) {
       Vec3 n = w == WallContacts::Floor ? Vec3(0, 0, -1) : Vec3(x.x(), x.y(), 0).normalized();
       ci.push_back(static_cast<std::int64_t>(i));
       cj.push_back(w == WallContacts::Floor ? -1 : -2);
-      point.push_back(x + (p.radius[i] - 0.5 * delta) * n);
+      point.push_back(x + (p.radius[i] - delta) * n);  // wall contacts: the point on the wall's surface
       normal.push_back(n);
       force.push_back(wc.force[w][i]);
       tangential.push_back(wc.tangential[w][i]);

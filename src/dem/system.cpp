@@ -1,3 +1,4 @@
+#include "parallel.hpp"
 #include "system.hpp"
 
 #include <cmath>
@@ -34,13 +35,7 @@ void System::update_neighbors() {
   if (settings_.container.periodic())
     for (auto& x : particles_.position) x = settings_.container.wrap(x);
   neighbors_.build(particles_, settings_.container, settings_.skin_m);
-  const std::size_t pairs = neighbors_.pair_count();
-  for (auto* v : {&pair_forces_.force_on_i, &pair_forces_.tangential_on_i, &pair_forces_.torque_on_i,
-                  &pair_forces_.torque_on_j})
-    v->resize(pairs);
-  pair_forces_.normal_N.resize(pairs);
-  pair_forces_.in_contact.resize(pairs);
-  pair_forces_.sliding.resize(pairs);
+  resize_pair_buffers();
   rebuild_pending_ = false;
 }
 
@@ -51,6 +46,24 @@ void System::compute_forces() {
 
 void System::prepare() { compute_forces(); }
 
+void System::restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
+                               std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions) {
+  neighbors_.restore(std::move(rows), std::move(partners), std::move(histories), std::move(reference_positions),
+                     settings_.skin_m);
+  resize_pair_buffers();
+  rebuild_pending_ = false;
+}
+
+void System::resize_pair_buffers() {
+  const std::size_t pairs = neighbors_.pair_count();
+  for (auto* v : {&pair_forces_.force_on_i, &pair_forces_.tangential_on_i, &pair_forces_.torque_on_i,
+                  &pair_forces_.torque_on_j})
+    v->resize(pairs);
+  pair_forces_.normal_N.resize(pairs);
+  pair_forces_.in_contact.resize(pairs);
+  pair_forces_.sliding.resize(pairs);
+}
+
 void System::step() {
   const double dt = settings_.dt_s;
   const double half = 0.5 * dt;
@@ -58,14 +71,14 @@ void System::step() {
   const std::size_t n = p.size();
   // Velocity Verlet: half kick, drift, new forces, half kick. Forces that depend on velocity (damping)
   // see the half-step velocity, the usual DEM choice (LAMMPS fix nve/sphere).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (half / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
     p.position[i] += dt * p.velocity[i];
   }
   compute_forces();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (half / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];

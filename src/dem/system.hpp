@@ -73,7 +73,12 @@ class System {
   void add_particle(const Vec3& x, const Vec3& v, const Vec3& w, double radius_m, double density_kg_m3);
 
   // Computes forces for the current state (call once after adding particles, before the first step).
+  // Also used to refresh the observers' per-contact forces; it advances the tangential histories by one
+  // increment, exactly as a step's force evaluation does.
   void prepare();
+  // Restores a checkpointed state: the neighbour list as saved, no rebuild pending.
+  void restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
+                         std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions);
   // One velocity-Verlet step (translation and rotation; Allen & Tildesley, as LAMMPS fix nve/sphere).
   void step();
   // Steps until `duration_s` of simulated time has passed (rounded to whole steps).
@@ -111,6 +116,7 @@ class System {
   friend class CompiledForceModel;
 
   void update_neighbors();
+  void resize_pair_buffers();
   void compute_forces();
   void check_state() const;
 
