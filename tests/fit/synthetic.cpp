@@ -211,12 +211,30 @@ ProgramResult run_program(const std::vector<std::string>& args) {
   return {code, slurp(dir + "/stdout"), slurp(dir + "/stderr")};
 }
 
+namespace {
+// Removes the test's temporary directories when the test program ends, unless JANSSEN_FIT_KEEP_TEST_FILES
+// is set (to inspect the files a failing test wrote).
+struct TemporaryDirectories {
+  std::vector<std::filesystem::path> paths;
+  ~TemporaryDirectories() {
+    if (std::getenv("JANSSEN_FIT_KEEP_TEST_FILES")) return;
+    std::error_code ignored;
+    for (const auto& p : paths) std::filesystem::remove_all(p, ignored);
+  }
+};
+TemporaryDirectories& temporary_directories() {
+  static TemporaryDirectories dirs;
+  return dirs;
+}
+}  // namespace
+
 std::string temporary_directory(const std::string& label) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path() /
                    ("janssen-fit-test-" + std::to_string(::getpid()) + "-" + label + "-" + std::to_string(counter++));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  temporary_directories().paths.push_back(dir);
   return dir.string();
 }
 

@@ -193,7 +193,7 @@ class ProgramStudy : public ::testing::Test {
     std::vector<std::string> args{"case", "--name", "D" + std::to_string(diameter_in_d) + "_mu" + synthetic_label(mu), "--out",
                                   dir + "/cases"};
     for (unsigned long seed = 1; seed <= 2; ++seed) {
-      s.seed = seed + 10 * static_cast<unsigned long>(diameter_in_d);
+      s.seed = seed + 10 * case_files.size();  // independent noise in every case
       args.push_back(write_run(dir, args[2] + "_" + std::to_string(seed), s));
     }
     const auto r = synthetic::run_program(args);
