@@ -1,6 +1,7 @@
 // dem: the command-line front end of the engine.
 //   dem check SCENE [--set key=value ...]             validate a scene and print its derived scales
 //   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume]
+//   dem profile RUN.h5 [--slab-height H] [--out PROFILE.h5]  recompute the final packing's slab profile
 // Exit codes: 0 success, 1 bad input (scene, options, files), 2 the simulation failed (blow-up, particle lost).
 #include <omp.h>
 
@@ -11,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "measure.hpp"
 #include "protocol.hpp"
 #include "run_file.hpp"
 #include "scales.hpp"
@@ -92,6 +94,52 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
   }
 }
 
+// Recomputes /profile and /statistics of a finished run from its /particles and /contacts.
+int profile_command(const std::string& run_path, double slab_height_m, const std::string& out_path, bool quiet) {
+  dem::Scene scene;
+  dem::Snapshot snapshot;
+  {
+    const h5::File run(run_path, h5::Mode::Read);
+    const h5::Group root = run.root();
+    const std::int64_t version = root.has_attribute("schema_version") ? root.attribute_int("schema_version") : -1;
+    if (version != dem::kRunFileSchemaVersion)
+      throw h5::Error(run_path + ": run-file schema_version " + std::to_string(version) + ", expected " +
+                      std::to_string(dem::kRunFileSchemaVersion) + " (is it a run file written by dem?)");
+    const std::string status = root.attribute_string("status");
+    if (status != "finished")
+      throw h5::Error(run_path + ": the run is not finished (status '" + status + "'); resume it with dem run --resume");
+    scene = dem::parse_scene(YAML::Load(root.attribute_string("scene_yaml")));
+    if (!root.has("contacts") || !root.has("particles"))
+      throw h5::Error(run_path + ": no /particles and /contacts (only feeding runs store the final packing)");
+    snapshot = dem::read_snapshot(run, scene);
+  }
+  if (slab_height_m <= 0) slab_height_m = scene.measure.slab_height_m;
+  const bool in_place = out_path.empty() || out_path == run_path;
+  h5::File out(in_place ? run_path : out_path, in_place ? h5::Mode::ReadWrite : h5::Mode::Truncate);
+  h5::Group root = out.root();
+  if (!in_place) {
+    root.set_attribute("schema_version", static_cast<std::int64_t>(dem::kRunFileSchemaVersion));
+    root.set_attribute("program", "dem profile");
+    root.set_attribute("program_version", dem::kProgramVersion);
+    root.set_attribute("source_run", run_path);
+    root.set_attribute("status", "finished");
+  }
+  dem::write_packing_measurements(root, snapshot, slab_height_m, scene.particle_diameter_m);
+  out.flush();
+  if (!quiet) {
+    const dem::Surface surface = dem::free_surface(snapshot, scene.particle_diameter_m);
+    const dem::SlabProfile prof = dem::stress_profile(snapshot, slab_height_m, surface, dem::SlabAssignment::Branch);
+    std::printf("# %s: %zu slabs of %.4g m, free surface at %.4g m, bulk packing fraction %.4f\n", run_path.c_str(),
+                prof.depth_m.size(), slab_height_m, surface.height_m, surface.bulk_packing_fraction);
+    std::printf("# %10s %10s %12s %12s %8s %8s %8s\n", "z_centre_m", "depth_m", "sigma_zz_Pa", "sigma_h_Pa", "phi",
+                "k_mean", "k_wall");
+    for (std::size_t k = 0; k < prof.depth_m.size(); ++k)
+      std::printf("  %10.4g %10.4g %12.5g %12.5g %8.4f %8.4f %8.4f\n", prof.z_centre_m[k], prof.depth_m[k],
+                  prof.sigma_zz[k], prof.sigma_h[k], prof.packing_fraction[k], prof.k_mean[k], prof.k_wall[k]);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,6 +166,15 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
   run->add_flag("--resume", resume, "continue a killed feeding run from its last finished batch");
 
+  std::string run_path;
+  double slab_height_m = 0;
+  CLI::App* profile = app.add_subcommand("profile", "recompute the slab profile of a finished run");
+  profile->add_option("run", run_path, "run file (HDF5) written by dem run")->required()->check(CLI::ExistingFile);
+  profile->add_option("--slab-height", slab_height_m, "slab height in m (default: the scene's measure.slab_height)")
+      ->check(CLI::PositiveNumber);
+  profile->add_option("--out,-o", out_path, "write the profile to this file instead of updating the run file");
+  profile->add_flag("--quiet,-q", quiet, "do not print the profile table");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -126,6 +183,7 @@ int main(int argc, char** argv) {
   try {
     if (*check) return check_command(scene_path, overrides, quiet);
     if (*run) return run_command(scene_path, overrides, out_path, threads, quiet, resume);
+    if (*profile) return profile_command(run_path, slab_height_m, out_path, quiet);
   } catch (const dem::SceneError& e) {
     std::cerr << "dem: error: " << e.what() << "\n";
     return 1;

@@ -30,32 +30,38 @@ BoundaryForces boundary_forces(const System& s) {
 
 double max_particle_top(const System& s) {
   const Particles& p = s.particles();
-  double top = s.container().floor ? s.container().floor_height_m : std::numeric_limits<double>::lowest();
+  double top = 0;
   for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z() + p.radius[i]);
-  return p.size() == 0 ? 0.0 : top;
+  return top;
 }
 
-PackingProfile packing_profile(const System& s, double bin_m) {
+double max_particle_top(const Snapshot& s) {
+  double top = 0;
+  for (std::size_t i = 0; i < s.position.size(); ++i) top = std::max(top, s.position[i].z() + s.radius[i]);
+  return top;
+}
+
+PackingProfile packing_profile(const Snapshot& s, double bin_m) {
   PackingProfile prof;
   prof.bin_m = bin_m;
-  const Particles& p = s.particles();
-  const double area = s.container().cross_section_m2();
+  const double area = s.container.cross_section_m2();
   const double top = max_particle_top(s);
-  const auto bins = static_cast<std::size_t>(std::ceil(std::max(top, 0.0) / bin_m));
+  const auto bins = static_cast<std::size_t>(std::ceil(top / bin_m));
   prof.packing_fraction.assign(bins, 0.0);
   for (std::size_t k = 0; k < bins; ++k) prof.z_bottom_m.push_back(static_cast<double>(k) * bin_m);
   if (area <= 0) return prof;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double z = p.position[i].z(), r = p.radius[i];
+  for (std::size_t i = 0; i < s.position.size(); ++i) {
+    const double z = s.position[i].z(), r = s.radius[i];
     const auto first = static_cast<std::size_t>(std::max(0.0, std::floor((z - r) / bin_m)));
     for (std::size_t k = first; k < bins && static_cast<double>(k) * bin_m < z + r; ++k)
-      prof.packing_fraction[k] += sphere_slab_volume(z, r, static_cast<double>(k) * bin_m, static_cast<double>(k + 1) * bin_m);
+      prof.packing_fraction[k] +=
+          sphere_slab_volume(z, r, static_cast<double>(k) * bin_m, static_cast<double>(k + 1) * bin_m);
   }
   for (double& phi : prof.packing_fraction) phi /= area * bin_m;
   return prof;
 }
 
-Surface free_surface(const System& s, double d) {
+Surface free_surface(const Snapshot& s, double d) {
   Surface surf;
   const PackingProfile prof = packing_profile(s, 0.25 * d);
   if (prof.packing_fraction.empty()) return surf;
@@ -73,15 +79,13 @@ Surface free_surface(const System& s, double d) {
   surf.bulk_packing_fraction =
       count > 0 ? sum / count : *std::max_element(prof.packing_fraction.begin(), prof.packing_fraction.end());
   const double half = 0.5 * surf.bulk_packing_fraction;
-  // Scan down from the top for the first bin centre that reaches half the bulk value; interpolate.
-  surf.height_m = 0;
+  // Scan down from the top for the first bin that reaches half the bulk value; interpolate between bin centres.
   for (std::size_t k = prof.packing_fraction.size(); k-- > 0;) {
     if (prof.packing_fraction[k] >= half) {
       const double zc = prof.z_bottom_m[k] + 0.5 * prof.bin_m;
       if (k + 1 < prof.packing_fraction.size()) {
         const double above = prof.packing_fraction[k + 1];
-        const double frac = (prof.packing_fraction[k] - half) / (prof.packing_fraction[k] - above);
-        surf.height_m = zc + frac * prof.bin_m;
+        surf.height_m = zc + (prof.packing_fraction[k] - half) / (prof.packing_fraction[k] - above) * prof.bin_m;
       } else {
         surf.height_m = zc + 0.5 * prof.bin_m;
       }
@@ -113,7 +117,8 @@ struct SlabAccumulator {
   double wall_count = 0, wall_sliding = 0;
 };
 
-// Adds a contribution tensor T = f (x) l (force index first, as physics.md §6.1) located at x.
+// Adds weight * T, T = f (x) l (force index first, physics.md §6.1), with cylindrical components taken
+// with the radial direction at x (physics.md §6.3).
 void add_tensor(SlabAccumulator& acc, const Tensor& t, const Vec3& x, double weight) {
   acc.cartesian += weight * t;
   const double rho = std::hypot(x.x(), x.y());
@@ -127,17 +132,13 @@ void add_tensor(SlabAccumulator& acc, const Tensor& t, const Vec3& x, double wei
 
 }  // namespace
 
-SlabProfile stress_profile(const System& s, double h, const Surface& surface, SlabAssignment assignment) {
+SlabProfile stress_profile(const Snapshot& s, double h, const Surface& surface, SlabAssignment assignment) {
   SlabProfile prof;
   prof.assignment = assignment;
   prof.slab_height_m = h;
   prof.surface_height_m = surface.height_m;
   prof.bulk_packing_fraction = surface.bulk_packing_fraction;
-  const Particles& p = s.particles();
-  const Container& box = s.container();
-  const NeighborList& nl = s.neighbors();
-  const PairForces& pf = s.pair_forces();
-  const WallContacts& wc = s.wall_contacts();
+  const Container& box = s.container;
   const double area = box.cross_section_m2();
   const double top = max_particle_top(s);
   const auto slabs = static_cast<std::size_t>(std::max(1.0, std::ceil(top / h)));
@@ -146,85 +147,71 @@ SlabProfile stress_profile(const System& s, double h, const Surface& surface, Sl
     const long k = static_cast<long>(std::floor(z / h));
     return (k >= 0 && k < static_cast<long>(slabs)) ? k : -1;
   };
+  auto slab = [&](long k) -> SlabAccumulator& { return acc[static_cast<std::size_t>(k)]; };
+  // Branch assignment: the contribution is shared among the slabs its branch crosses, by length.
   auto add_spread = [&](const Tensor& t, const Vec3& from, const Vec3& to, const Vec3& where) {
-    // Branch assignment: the contribution is shared among the slabs its branch crosses.
-    const long k0 = slab_of(std::min(from.z(), to.z())), k1 = slab_of(std::max(from.z(), to.z()));
-    for (long k = std::max(0L, k0 < 0 ? 0L : k0); k <= (k1 < 0 ? static_cast<long>(slabs) - 1 : k1); ++k) {
+    const long lo = std::max(0L, static_cast<long>(std::floor(std::min(from.z(), to.z()) / h)));
+    const long hi = std::min(static_cast<long>(slabs) - 1, static_cast<long>(std::floor(std::max(from.z(), to.z()) / h)));
+    for (long k = lo; k <= hi; ++k) {
       const double f = segment_fraction(from.z(), to.z(), static_cast<double>(k) * h, static_cast<double>(k + 1) * h);
-      if (f > 0) add_tensor(acc[static_cast<std::size_t>(k)], t, where, f);
+      if (f > 0) add_tensor(slab(k), t, where, f);
     }
   };
 
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& xi = p.position[i];
+  std::vector<int> contacts_of(s.position.size(), 0);
+  for (const ContactRecord& c : s.contacts) {
+    const Vec3& xi = s.position[static_cast<std::size_t>(c.i)];
     const long ki = slab_of(xi.z());
-    int contacts_i = 0;
-    // Pair contacts in which i is the first particle.
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      if (!pf.in_contact[k]) continue;
-      const std::uint32_t j = nl.partner[k];
-      const Vec3 d = box.minimum_image(p.position[j] - xi);
-      const double dist = d.norm();
-      const Vec3 n = d / dist;
-      const double overlap = p.radius[i] + p.radius[j] - dist;
-      const Vec3 xc = xi + (p.radius[i] - 0.5 * overlap) * n;
-      const Vec3 xj = xi + d;  // image of j next to i
-      const Vec3& f = pf.force_on_i[k];
-      const long kc = slab_of(xc.z());
+    const long kc = slab_of(c.point.z());
+    ++contacts_of[static_cast<std::size_t>(c.i)];
+    if (!c.is_wall()) {
+      ++contacts_of[static_cast<std::size_t>(c.j)];
+      const double ri = s.radius[static_cast<std::size_t>(c.i)], rj = s.radius[static_cast<std::size_t>(c.j)];
+      const Vec3 xj = xi + (ri + rj - c.overlap_m) * c.normal;  // image of j next to i
       if (kc >= 0) {
-        auto& a = acc[static_cast<std::size_t>(kc)];
-        a.pair_normal_sum += pf.normal_N[k];
-        a.pair_count += 1;
-        a.pair_sliding += pf.sliding[k];
+        slab(kc).pair_normal_sum += c.normal_force_N;
+        slab(kc).pair_count += 1;
+        slab(kc).pair_sliding += c.sliding ? 1 : 0;
       }
       if (assignment == SlabAssignment::Centre) {
-        if (ki >= 0) add_tensor(acc[static_cast<std::size_t>(ki)], f * (xi - xc).transpose(), xi, 1.0);
-        const long kj = slab_of(p.position[j].z());
-        if (kj >= 0) add_tensor(acc[static_cast<std::size_t>(kj)], (-f) * (xj - xc).transpose(), p.position[j], 1.0);
+        if (ki >= 0) add_tensor(slab(ki), c.force * (xi - c.point).transpose(), xi, 1.0);
+        const Vec3& xj_own = s.position[static_cast<std::size_t>(c.j)];
+        const long kj = slab_of(xj_own.z());
+        if (kj >= 0) add_tensor(slab(kj), (-c.force) * (xj - c.point).transpose(), xj_own, 1.0);
       } else {
-        add_spread(f * (xi - xj).transpose(), xj, xi, xc);
+        add_spread(c.force * (xi - xj).transpose(), xj, xi, c.point);
       }
+      continue;
     }
-    // Contacts counted per particle: its own row, its reverse entries, its walls.
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) contacts_i += pf.in_contact[k];
-    for (std::uint32_t r = nl.reverse_start[i]; r < nl.reverse_start[i + 1]; ++r) contacts_i += pf.in_contact[nl.reverse_pair[r]];
-    for (int w = 0; w < WallContacts::Count; ++w) {
-      const double overlap = wc.overlap_m[w][i];
-      if (overlap <= 0) continue;
-      ++contacts_i;
-      const Vec3 n = w == WallContacts::Floor ? Vec3(0, 0, -1) : Vec3(xi.x(), xi.y(), 0).normalized();
-      const Vec3 xc = xi + (p.radius[i] - overlap) * n;  // on the wall's surface, so the floor's lever is z_i
-      const Vec3& f = wc.force[w][i];
-      const Tensor t = f * (xi - xc).transpose();
-      if (assignment == SlabAssignment::Centre) {
-        if (ki >= 0) add_tensor(acc[static_cast<std::size_t>(ki)], t, xi, 1.0);
-      } else {
-        add_spread(t, xc, xi, xc);
-      }
-      if (w == WallContacts::Cylinder) {
-        const long kc = slab_of(xc.z());
-        if (kc >= 0) {
-          auto& a = acc[static_cast<std::size_t>(kc)];
-          a.wall_normal += wc.normal_N[w][i];
-          a.wall_z += f.z();
-          a.wall_count += 1;
-          a.wall_sliding += wc.sliding[w][i];
-        }
-      }
+    const Tensor t = c.force * (xi - c.point).transpose();
+    if (assignment == SlabAssignment::Centre) {
+      if (ki >= 0) add_tensor(slab(ki), t, xi, 1.0);
+    } else {
+      add_spread(t, c.point, xi, c.point);
     }
+    if (c.j == ContactRecord::kSideWall && kc >= 0) {
+      slab(kc).wall_normal += c.normal_force_N;
+      slab(kc).wall_z += c.force.z();
+      slab(kc).wall_count += 1;
+      slab(kc).wall_sliding += c.sliding ? 1 : 0;
+    }
+  }
+  for (std::size_t i = 0; i < s.position.size(); ++i) {
+    const double z = s.position[i].z(), r = s.radius[i];
+    const long ki = slab_of(z);
     if (ki >= 0) {
-      acc[static_cast<std::size_t>(ki)].particles += 1;
-      acc[static_cast<std::size_t>(ki)].contacts += contacts_i;
+      slab(ki).particles += 1;
+      slab(ki).contacts += contacts_of[i];
     }
     // Exact volume of the sphere in each slab it crosses.
-    const double z = xi.z(), r = p.radius[i];
-    for (long k = std::max(0L, static_cast<long>(std::floor((z - r) / h))); k < static_cast<long>(slabs) && static_cast<double>(k) * h < z + r; ++k)
-      acc[static_cast<std::size_t>(k)].volume_m3 += sphere_slab_volume(z, r, static_cast<double>(k) * h, static_cast<double>(k + 1) * h);
+    for (long k = std::max(0L, static_cast<long>(std::floor((z - r) / h)));
+         k < static_cast<long>(slabs) && static_cast<double>(k) * h < z + r; ++k)
+      slab(k).volume_m3 += sphere_slab_volume(z, r, static_cast<double>(k) * h, static_cast<double>(k + 1) * h);
   }
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double wall_area = box.cylinder() ? 2 * M_PI * box.cylinder_radius_m * h : 0.0;
-  const double mu_w = s.settings().wall_material.sliding_friction;
+  const double mu_w = s.wall_friction;
   auto ratio = [nan](double a, double b) { return b != 0 ? a / b : nan; };
   for (std::size_t k = 0; k < slabs; ++k) {
     const SlabAccumulator& a = acc[k];
@@ -334,25 +321,21 @@ void write_force_pdf(h5::Group& g, const std::string& name, const std::vector<do
 }
 }  // namespace
 
-void write_contact_statistics(h5::Group& g, const System& s, const Surface& surface, double d) {
-  const Particles& p = s.particles();
-  const NeighborList& nl = s.neighbors();
-  const PairForces& pf = s.pair_forces();
-  const WallContacts& wc = s.wall_contacts();
-  // Interior bands: four equal depth bands between 2 d below the surface and 2 d above the floor.
+void write_contact_statistics(h5::Group& g, const Snapshot& s, const Surface& surface, double d) {
+  // Interior bands: four equal depth bands between 2 d above the floor and 2 d below the surface.
   constexpr int kBands = 4;
   const double z_lo = 2 * d, z_hi = surface.height_m - 2 * d;
-  std::vector<double> band[kBands], floor_forces, wall_forces;
   const double band_h = (z_hi - z_lo) / kBands;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      if (!pf.in_contact[k] || pf.normal_N[k] <= 0) continue;
-      const double z = 0.5 * (p.position[i].z() + p.position[nl.partner[k]].z());
-      if (band_h <= 0 || z < z_lo || z >= z_hi) continue;
-      band[std::min(kBands - 1, static_cast<int>((z - z_lo) / band_h))].push_back(pf.normal_N[k]);
+  std::vector<double> band[kBands], floor_forces, wall_forces;
+  for (const ContactRecord& c : s.contacts) {
+    if (c.normal_force_N <= 0) continue;
+    if (c.j == ContactRecord::kFloor) {
+      floor_forces.push_back(c.normal_force_N);
+    } else if (c.j == ContactRecord::kSideWall) {
+      wall_forces.push_back(c.normal_force_N);
+    } else if (band_h > 0 && c.point.z() >= z_lo && c.point.z() < z_hi) {
+      band[std::min(kBands - 1, static_cast<int>((c.point.z() - z_lo) / band_h))].push_back(c.normal_force_N);
     }
-    if (wc.normal_N[WallContacts::Floor][i] > 0) floor_forces.push_back(wc.normal_N[WallContacts::Floor][i]);
-    if (wc.normal_N[WallContacts::Cylinder][i] > 0) wall_forces.push_back(wc.normal_N[WallContacts::Cylinder][i]);
   }
   for (int b = 0; b < kBands; ++b) {
     const std::string name = "interior_band_" + std::to_string(b);
@@ -364,6 +347,19 @@ void write_contact_statistics(h5::Group& g, const System& s, const Surface& surf
   }
   write_force_pdf(g, "floor", floor_forces);
   write_force_pdf(g, "side_wall", wall_forces);
+}
+
+void write_packing_measurements(h5::Group& root, const Snapshot& snapshot, double slab_height_m, double d) {
+  const Surface surface = free_surface(snapshot, d);
+  root.remove("profile");
+  root.remove("statistics");
+  h5::Group profile = root.create_group("profile");
+  for (SlabAssignment a : {SlabAssignment::Centre, SlabAssignment::Branch}) {
+    h5::Group g = profile.create_group(a == SlabAssignment::Centre ? "centre" : "branch");
+    write_profile(g, stress_profile(snapshot, slab_height_m, surface, a));
+  }
+  h5::Group stats = root.create_group("statistics");
+  write_contact_statistics(stats, snapshot, surface, d);
 }
 
 }  // namespace dem

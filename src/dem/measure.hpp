@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "h5file.hpp"
+#include "snapshot.hpp"
 #include "system.hpp"
 
 namespace dem {
@@ -23,6 +24,7 @@ struct BoundaryForces {
 BoundaryForces boundary_forces(const System& system);
 
 double max_particle_top(const System& system);
+double max_particle_top(const Snapshot& snapshot);
 
 // Packing fraction in thin horizontal bins of the container's cross-section, from z = 0 to the highest top.
 struct PackingProfile {
@@ -30,7 +32,7 @@ struct PackingProfile {
   std::vector<double> z_bottom_m;
   std::vector<double> packing_fraction;
 };
-PackingProfile packing_profile(const System& system, double bin_m);
+PackingProfile packing_profile(const Snapshot& snapshot, double bin_m);
 
 // Free-surface height z_s: the highest height where the packing fraction (in bins of d/4) still reaches half
 // the bulk value (the mean over bins from 2 d above the floor to 3 d below the highest top; physics.md §6.1).
@@ -38,7 +40,7 @@ struct Surface {
   double height_m = 0;
   double bulk_packing_fraction = 0;
 };
-Surface free_surface(const System& system, double particle_diameter_m);
+Surface free_surface(const Snapshot& snapshot, double particle_diameter_m);
 
 enum class SlabAssignment { Centre, Branch };
 
@@ -58,14 +60,19 @@ struct SlabProfile {
 
 // Slabs of height h from the floor (z = 0) up to the highest particle top. `wall_friction` is mu_w (for the
 // mobilisation). `surface` gives the depth reference.
-SlabProfile stress_profile(const System& system, double slab_height_m, const Surface& surface,
+SlabProfile stress_profile(const Snapshot& snapshot, double slab_height_m, const Surface& surface,
                            SlabAssignment assignment);
 
 void write_profile(h5::Group& group, const SlabProfile& profile);
 
 // Normal-force distributions P(f/<f>) on log-spaced bins for interior depth bands, the floor and the side
 // wall, each normalised by its own mean; written to /statistics.
-void write_contact_statistics(h5::Group& group, const System& system, const Surface& surface,
+void write_contact_statistics(h5::Group& group, const Snapshot& snapshot, const Surface& surface,
                               double particle_diameter_m);
+
+// The final-packing measurements of a run: /profile/centre, /profile/branch and /statistics (replaced if
+// present). Used by the run itself and by `dem profile`.
+void write_packing_measurements(h5::Group& root, const Snapshot& snapshot, double slab_height_m,
+                                double particle_diameter_m);
 
 }  // namespace dem

@@ -213,7 +213,7 @@ BatchRecord record_batch(const System& system, const Scene& scene, const SettleR
   r.time_s = system.time_s();
   r.n_particles = static_cast<std::int64_t>(p.size());
   for (double m : p.mass) r.mass_kg += m;
-  r.fill_height_m = free_surface(system, scene.particle_diameter_m).height_m;
+  r.fill_height_m = free_surface(take_snapshot(system), scene.particle_diameter_m).height_m;
   r.max_top_m = max_particle_top(system);
   const BoundaryForces b = boundary_forces(system);
   r.bottom_force_z_N = b.floor_force_z_N;
@@ -335,17 +335,8 @@ ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* r
 void write_final_measurements(RunFile& out, System& system, const Scene& scene) {
   // Refresh the per-contact forces the observers read (same call in a resumed run: results stay identical).
   system.prepare();
-  const Surface surface = free_surface(system, scene.particle_diameter_m);
   h5::Group root = out.root();
-  root.remove("profile");
-  root.remove("statistics");
-  h5::Group profile = root.create_group("profile");
-  for (SlabAssignment a : {SlabAssignment::Centre, SlabAssignment::Branch}) {
-    h5::Group g = profile.create_group(a == SlabAssignment::Centre ? "centre" : "branch");
-    write_profile(g, stress_profile(system, scene.measure.slab_height_m, surface, a));
-  }
-  h5::Group stats = root.create_group("statistics");
-  write_contact_statistics(stats, system, surface, scene.particle_diameter_m);
+  write_packing_measurements(root, take_snapshot(system), scene.measure.slab_height_m, scene.particle_diameter_m);
   out.write_final_state(system);
 }
 

@@ -32,47 +32,20 @@ void write_particle_arrays(h5::Group& g, const Particles& p) {
   write_with_unit(g, "mass_kg", p.mass, "kg");
 }
 
-void write_contacts(h5::Group& g, const System& s) {
-  const Particles& p = s.particles();
-  const NeighborList& nl = s.neighbors();
-  const PairForces& pf = s.pair_forces();
-  const WallContacts& wc = s.wall_contacts();
+void write_contacts(h5::Group& g, const Snapshot& snap) {
   std::vector<std::int64_t> ci, cj, sliding;
   std::vector<Vec3> point, normal, force, tangential;
   std::vector<double> fn, overlap;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      if (!pf.in_contact[k]) continue;
-      const std::uint32_t j = nl.partner[k];
-      const Vec3 d = s.container().minimum_image(p.position[j] - p.position[i]);
-      const double dist = d.norm();
-      const Vec3 n = d / dist;
-      const double delta = p.radius[i] + p.radius[j] - dist;
-      ci.push_back(static_cast<std::int64_t>(i));
-      cj.push_back(j);
-      point.push_back(p.position[i] + (p.radius[i] - 0.5 * delta) * n);
-      normal.push_back(n);
-      force.push_back(pf.force_on_i[k]);
-      tangential.push_back(pf.tangential_on_i[k]);
-      fn.push_back(pf.normal_N[k]);
-      overlap.push_back(delta);
-      sliding.push_back(pf.sliding[k]);
-    }
-    for (int w = 0; w < WallContacts::Count; ++w) {
-      const double delta = wc.overlap_m[w][i];
-      if (delta <= 0) continue;
-      const Vec3& x = p.position[i];
-      Vec3 n = w == WallContacts::Floor ? Vec3(0, 0, -1) : Vec3(x.x(), x.y(), 0).normalized();
-      ci.push_back(static_cast<std::int64_t>(i));
-      cj.push_back(w == WallContacts::Floor ? -1 : -2);
-      point.push_back(x + (p.radius[i] - delta) * n);  // wall contacts: the point on the wall's surface
-      normal.push_back(n);
-      force.push_back(wc.force[w][i]);
-      tangential.push_back(wc.tangential[w][i]);
-      fn.push_back(wc.normal_N[w][i]);
-      overlap.push_back(delta);
-      sliding.push_back(wc.sliding[w][i]);
-    }
+  for (const ContactRecord& c : snap.contacts) {
+    ci.push_back(c.i);
+    cj.push_back(c.j);
+    point.push_back(c.point);
+    normal.push_back(c.normal);
+    force.push_back(c.force);
+    tangential.push_back(c.tangential);
+    fn.push_back(c.normal_force_N);
+    overlap.push_back(c.overlap_m);
+    sliding.push_back(c.sliding ? 1 : 0);
   }
   g.write("i", ci);
   g.write("j", cj);
@@ -83,6 +56,45 @@ void write_contacts(h5::Group& g, const System& s) {
   write_vectors(g, "tangential_force_N", tangential, "N");
   write_with_unit(g, "overlap_m", overlap, "m");
   g.write("sliding", sliding);
+}
+
+namespace {
+std::vector<Vec3> read_vectors(const h5::Group& g, const std::string& name) {
+  const std::vector<double> flat = g.read_doubles(name);
+  const auto shape = g.shape(name);
+  if (flat.size() % 3 != 0 || (shape.size() == 2 && shape[1] != 3))
+    throw h5::Error("HDF5: dataset '" + name + "' in " + g.file() + " is not an n x 3 array");
+  std::vector<Vec3> v(flat.size() / 3);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  return v;
+}
+}  // namespace
+
+Snapshot read_snapshot(const h5::File& file, const Scene& scene) {
+  Snapshot snap;
+  snap.container = scene.system.container;
+  snap.wall_friction = scene.system.wall_material.sliding_friction;
+  const h5::Group root = file.root();
+  const h5::Group p = root.open_group("particles");
+  snap.position = read_vectors(p, "position_m");
+  snap.radius = p.read_doubles("radius_m");
+  const h5::Group c = root.open_group("contacts");
+  const auto ci = c.read_ints("i"), cj = c.read_ints("j"), sliding = c.read_ints("sliding");
+  const auto point = read_vectors(c, "point_m"), normal = read_vectors(c, "normal");
+  const auto force = read_vectors(c, "force_N"), tangential = read_vectors(c, "tangential_force_N");
+  const auto fn = c.read_doubles("normal_force_N"), overlap = c.read_doubles("overlap_m");
+  const std::size_t n = ci.size();
+  for (std::size_t size : {cj.size(), sliding.size(), point.size(), normal.size(), force.size(), tangential.size(),
+                           fn.size(), overlap.size()})
+    if (size != n) throw h5::Error("HDF5: the /contacts datasets of " + file.path() + " differ in length");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (ci[k] < 0 || static_cast<std::size_t>(ci[k]) >= snap.position.size() || cj[k] < ContactRecord::kSideWall ||
+        (cj[k] >= 0 && static_cast<std::size_t>(cj[k]) >= snap.position.size()))
+      throw h5::Error("HDF5: contact " + std::to_string(k) + " of " + file.path() + " names a particle that does not exist");
+    snap.contacts.push_back(
+        {ci[k], cj[k], point[k], normal[k], force[k], tangential[k], fn[k], overlap[k], sliding[k] != 0});
+  }
+  return snap;
 }
 
 RunFile::RunFile(const std::string& path, const Scene& scene, int threads) : file_(path, h5::Mode::Truncate) {
@@ -147,7 +159,7 @@ void RunFile::write_final_state(const System& system) {
   h5::Group p = root.create_group("particles");
   write_particle_arrays(p, system.particles());
   h5::Group c = root.create_group("contacts");
-  write_contacts(c, system);
+  write_contacts(c, take_snapshot(system));
 }
 
 void RunFile::finish(const System& system, double wall_time_s) {

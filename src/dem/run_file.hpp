@@ -6,6 +6,7 @@
 
 #include "h5file.hpp"
 #include "scene.hpp"
+#include "snapshot.hpp"
 #include "system.hpp"
 
 namespace dem {
@@ -34,8 +35,11 @@ class RunFile {
 
 // Writes particle arrays (positions, velocities, ...) into a group.
 void write_particle_arrays(h5::Group& g, const Particles& p);
-// Writes the contacts of the current state into a group (see docs/run-file.md, /contacts).
-void write_contacts(h5::Group& g, const System& system);
+// Writes the contacts of a snapshot into a group (see docs/run-file.md, /contacts).
+void write_contacts(h5::Group& g, const Snapshot& snapshot);
+// Reads the final packing of a run file (/particles and /contacts) as a snapshot; the container and wall
+// friction come from the run's scene.
+Snapshot read_snapshot(const h5::File& file, const Scene& scene);
 
 // Flattens a vector of Vec3 into n x 3 row-major doubles.
 std::vector<double> flatten(const std::vector<Vec3>& v);
