@@ -23,13 +23,13 @@ gtest_discover_tests(dem_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "
 
 if(TARGET dem)
   add_executable(dem_program_tests test_program.cpp)
-  target_link_libraries(dem_program_tests PRIVATE janssen_h5 GTest::gtest_main)
+  target_link_libraries(dem_program_tests PRIVATE janssen_dem janssen_h5 GTest::gtest_main)
   target_compile_definitions(dem_program_tests PRIVATE
     DEM_EXE="$<TARGET_FILE:dem>"
     DEM_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
     JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(dem_program_tests dem)
-  gtest_discover_tests(dem_program_tests PROPERTIES LABELS "program" DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(dem_program_tests PROPERTIES LABELS "program" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 

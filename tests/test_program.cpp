@@ -1,1 +1,367 @@
-// Program tests of dem (label program): written next.
+// Program tests (label program): the built `dem` on the scene files of tests/scenes.
+//   * `dem check` accepts the good scenes and the repository's scenes; bad scenes get exit code 1 and an
+//     error on stderr that names the key path; --set overrides are applied and validated
+//   * `dem run` reproduces V1, V2, V4 and V7 (read back from the run file through src/h5)
+//   * `dem run --threads 1` and `--threads 2` write bitwise identical datasets
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "contact_law.hpp"
+#include "dem_test_support.hpp"
+#include "h5file.hpp"
+#include "scales.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using dem::test::kRadius;
+using dem::test::sphere_mass;
+
+const std::string kScenes = DEM_TEST_SCENES;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+// Runs `dem ARGS` (arguments quoted for the shell), capturing exit code, stdout and stderr.
+Result dem(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const fs::path out = fs::temp_directory_path() / ("dem_test_out_" + tag);
+  const fs::path err = fs::temp_directory_path() / ("dem_test_err_" + tag);
+  std::string cmd = quote(DEM_EXE);
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+std::string scene(const std::string& name) { return kScenes + "/" + name; }
+
+// A run file in the test's working directory, removed at the end of the test.
+struct RunPath {
+  std::string path;
+  explicit RunPath(const std::string& name) : path((fs::current_path() / (name + ".h5")).string()) {
+    fs::remove(path);
+  }
+  ~RunPath() { fs::remove(path); }
+};
+
+// Runs a scene and opens the finished run file.
+h5::File run_scene(const RunPath& out, const std::string& scene_path, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"run", scene_path, "--out", out.path, "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const Result r = dem(args);
+  EXPECT_EQ(r.code, 0) << r.err;
+  h5::File f(out.path, h5::Mode::Read);
+  EXPECT_EQ(f.root().attribute_string("status"), "finished");
+  EXPECT_EQ(f.root().attribute_int("schema_version"), 1);
+  return f;
+}
+
+dem::Vec3 row(const std::vector<double>& flat, std::size_t i) {
+  return dem::Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+}
+
+// ------------------------------------------------------------------ dem check
+
+TEST(DemCheck, AcceptsTheTestScenes) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(kScenes)) {
+    if (e.path().extension() != ".yaml") continue;
+    const Result r = dem({"check", e.path().string()});
+    EXPECT_EQ(r.code, 0) << e.path() << "\n" << r.err;
+    EXPECT_NE(r.out.find("valid scene"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Hertz collision time"), std::string::npos) << r.out;
+    ++count;
+  }
+  EXPECT_GE(count, 4);
+}
+
+// Every scene shipped elsewhere in the repository (scenes/, study/) must pass `dem check`.
+TEST(DemCheck, AcceptsTheRepositoryScenes) {
+  for (const char* dir : {"scenes", "study"}) {
+    const fs::path root = fs::path(JANSSEN_SOURCE_DIR) / dir;
+    if (!fs::exists(root)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+      if (e.path().extension() != ".yaml" || e.path().filename() == "config.yaml") continue;
+      const std::string text = read_text(e.path());
+      if (text.find("time") == std::string::npos && text.find("particles") == std::string::npos) continue;
+      const Result r = dem({"check", "--quiet", e.path().string()});
+      EXPECT_EQ(r.code, 0) << e.path() << "\n" << r.err;
+    }
+  }
+}
+
+// A bad scene: exit code 1, nothing on stdout, and stderr names the key path and the problem.
+void expect_rejected(const std::vector<std::string>& args, const std::string& key_path, const std::string& also) {
+  const Result r = dem(args);
+  EXPECT_EQ(r.code, 1) << args[1] << "\n" << r.err;
+  EXPECT_NE(r.err.find("'" + key_path + "'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(also), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+}
+
+TEST(DemCheck, BadScenesGetExitCodeOneAndNameTheKey) {
+  struct Case {
+    const char* file;
+    const char* key;
+    const char* also;
+  };
+  const Case cases[] = {
+      {"unknown_key.yaml", "particles.materail", "unknown key"},
+      {"wrong_type.yaml", "time.step", "'small'"},
+      {"youngs_modulus_zero.yaml", "particles.material.youngs_modulus", "> 0"},
+      {"poisson_out_of_range.yaml", "walls.material.poisson_ratio", "(-1, 0.5)"},
+      {"negative_friction.yaml", "particles.material.sliding_friction", ">= 0"},
+      {"dt_zero.yaml", "time.step", "> 0"},
+      {"particle_outside.yaml", "particles.list[1].position", "cylinder"},
+      {"unstable_dt.yaml", "time.step", "stability limit"},
+      {"duplicate_key.yaml", "time", "twice"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.file);
+    const std::string path = scene(std::string("bad/") + c.file);
+    expect_rejected({"check", path}, c.key, c.also);
+    // The error names the file too.
+    EXPECT_NE(dem({"check", path}).err.find(c.file), std::string::npos);
+  }
+  // `dem run` refuses them the same way, before writing anything.
+  RunPath out("bad_run");
+  expect_rejected({"run", scene("bad/youngs_modulus_zero.yaml"), "--out", out.path}, "particles.material.youngs_modulus",
+                  "> 0");
+  EXPECT_FALSE(fs::exists(out.path));
+}
+
+TEST(DemCheck, MissingOrBrokenFilesAndBadOptions) {
+  Result r = dem({"check", scene("does_not_exist.yaml")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("does_not_exist.yaml"), std::string::npos) << r.err;
+  const fs::path broken = fs::current_path() / "broken_scene.yaml";
+  std::ofstream(broken) << "time: {step: [1, 2\n";
+  r = dem({"check", broken.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("YAML"), std::string::npos) << r.err;
+  fs::remove(broken);
+  EXPECT_EQ(dem({"frobnicate"}).code, 1);
+  EXPECT_EQ(dem({"run", scene("v4_static_overlap.yaml")}).code, 1);  // --out missing
+}
+
+TEST(DemCheck, OverridesAreAppliedAndValidated) {
+  // --set can rescue a scene ...
+  Result r = dem({"check", scene("bad/unstable_dt.yaml"), "--set", "time.allow_unstable=true"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  // ... or break one, and the error names the overridden key.
+  expect_rejected({"check", scene("v4_static_overlap.yaml"), "--set", "particles.material.poisson_ratio=0.7"},
+                  "particles.material.poisson_ratio", "(-1, 0.5)");
+  expect_rejected({"check", scene("v4_static_overlap.yaml"), "--set", "contact.normal.modle=restitution"},
+                  "contact.normal.modle", "unknown key");
+  r = dem({"check", scene("v4_static_overlap.yaml"), "--set", "no_equals_sign"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--set"), std::string::npos) << r.err;
+  // A changed value shows in the report.
+  r = dem({"check", scene("v1_elastic_collision.yaml"), "--set", "time.step=1.0e-6"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("1e-06 s"), std::string::npos) << r.out;
+}
+
+// ------------------------------------------------------------------ dem run: V1, V2, V4, V7
+
+// Relative speed and contact time from the per-step samples of a two-sphere collision along x.
+TEST(DemRun, V1_ElasticCollision) {
+  RunPath out("v1");
+  h5::File f = run_scene(out, scene("v1_elastic_collision.yaml"));
+  const h5::Group samples = f.root().open_group("samples");
+  const auto count = static_cast<std::size_t>(samples.attribute_int("count"));
+  ASSERT_GT(count, 100u);
+  double t_prev = 0, g_prev = 1, t_start = -1, t_end = -1;
+  for (std::size_t k = 0; k < count; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06zu", k);
+    const h5::Group s = samples.open_group(name);
+    const double t = s.attribute_double("time_s");
+    const auto x = s.read_doubles("position_m");
+    const double g = (row(x, 1) - row(x, 0)).norm() - 2 * kRadius;
+    if (k > 0 && t_start < 0 && g_prev > 0 && g <= 0) t_start = t_prev + (t - t_prev) * g_prev / (g_prev - g);
+    if (t_start >= 0 && t_end < 0 && g_prev <= 0 && g > 0) t_end = t_prev + (t - t_prev) * (-g_prev) / (g - g_prev);
+    t_prev = t, g_prev = g;
+  }
+  ASSERT_GT(t_start, 0);
+  ASSERT_GT(t_end, t_start);
+  const dem::Material mat;
+  const double k = dem::hertz_constant(dem::mix(mat, mat, mat), kRadius / 2);
+  const double tc = dem::hertz_collision_time(sphere_mass() / 2, k, 1.0);
+  // dt = t_c/100, interpolated entry and exit: 1e-3 (the library test holds 1e-3 at t_c/200 too;
+  // Verlet's phase error grows as dt^2, ~4e-5 here).
+  EXPECT_NEAR((t_end - t_start) / tc, 1.0, 1e-3);
+  const auto v = f.root().open_group("particles").read_doubles("velocity_m_s");
+  EXPECT_NEAR((row(v, 1) - row(v, 0)).x() / 1.0, 1.0, 1e-4);  // eps = 1 (physics.md: 1e-3)
+  EXPECT_NEAR(row(v, 0).x() + row(v, 1).x(), 0.0, 1e-15);      // momentum
+  EXPECT_EQ(f.root().attribute_int("steps"), 150);
+}
+
+// eps(v) at several speeds, set on the command line, against Mueller-Poeschel (1%, as the library test).
+TEST(DemRun, V2_RestitutionAtSeveralSpeeds) {
+  const dem::Material mat;
+  const double k = dem::hertz_constant(dem::mix(mat, mat, mat), kRadius / 2);
+  for (double v : {0.1, 1.0, 3.0}) {
+    SCOPED_TRACE("v = " + std::to_string(v));
+    RunPath out("v2_" + std::to_string(v));
+    std::ostringstream v0, v1;
+    v0.precision(17);
+    v1.precision(17);
+    v0 << "particles.list.0.velocity=[" << v / 2 << ", 0, 0]";
+    v1 << "particles.list.1.velocity=[" << -v / 2 << ", 0, 0]";
+    h5::File f = run_scene(out, scene("v2_viscoelastic_collision.yaml"), {"--set", v0.str(), "--set", v1.str()});
+    const auto vel = f.root().open_group("particles").read_doubles("velocity_m_s");
+    const double eps = (row(vel, 1) - row(vel, 0)).x() / v;
+    EXPECT_NEAR(eps / dem::test::mueller_poeschel_restitution(v, 2e-5, 1.5, k, sphere_mass() / 2), 1.0, 0.01);
+    // The resolved scene stored in the file carries the override.
+    EXPECT_NE(f.root().attribute_string("scene_yaml").find("velocity"), std::string::npos);
+  }
+}
+
+// The settled sphere: overlap (m g / k_H,w)^{2/3} and floor force m g, 1e-6 as the library test (exact
+// force balance after ~75 damping times).
+TEST(DemRun, V4_StaticOverlap) {
+  RunPath out("v4");
+  h5::File f = run_scene(out, scene("v4_static_overlap.yaml"));
+  const dem::Material mat;
+  const double k = dem::hertz_constant(dem::mix(mat, mat, mat), kRadius);
+  const double mg = sphere_mass() * 9.81;
+  const double expected = std::pow(mg / k, 2.0 / 3.0);
+  const auto x = f.root().open_group("particles").read_doubles("position_m");
+  EXPECT_NEAR((kRadius - x[2]) / expected, 1.0, 1e-6);
+  const h5::Group c = f.root().open_group("contacts");
+  const auto j = c.read_ints("j");
+  const auto fn = c.read_doubles("normal_force_N");
+  const auto overlap = c.read_doubles("overlap_m");
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0], -1);  // the floor
+  EXPECT_NEAR(fn[0] / mg, 1.0, 1e-6);
+  EXPECT_NEAR(overlap[0] / expected, 1.0, 1e-6);
+}
+
+// Slide to roll from the samples: the slip v_x - R w_y falls linearly while sliding; a straight-line fit
+// over the samples with slip > 0.1 v0 extrapolated to zero gives t*, and the mean speed over the last third
+// of the run the rolling speed (5/7) v0. Tolerances 0.5% and 0.2% as the library test (samples every
+// 1e-4 s replace the per-step record; the fit uses only the linear part).
+TEST(DemRun, V7_SlideToRoll) {
+  RunPath out("v7");
+  h5::File f = run_scene(out, scene("v7_slide_to_roll.yaml"));
+  const double v0 = 0.1, mu = 0.3, g = 9.81;
+  const h5::Group samples = f.root().open_group("samples");
+  const auto count = static_cast<std::size_t>(samples.attribute_int("count"));
+  std::vector<double> t_fit, u_fit;
+  double sum_v = 0;
+  int n_roll = 0;
+  double t_last = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06zu", k);
+    const h5::Group s = samples.open_group(name);
+    const double t = s.attribute_double("time_s");
+    const auto v = s.read_doubles("velocity_m_s");
+    const auto w = s.read_doubles("angular_velocity_rad_s");
+    const double slip = v[0] - kRadius * w[1];
+    if (slip > 0.1 * v0) t_fit.push_back(t), u_fit.push_back(slip);
+    if (t > 0.02) sum_v += v[0], ++n_roll;
+    t_last = t;
+  }
+  ASSERT_GT(t_fit.size(), 10u);
+  ASSERT_GT(n_roll, 10);
+  EXPECT_NEAR(t_last, 0.03, 1.1e-4);  // samples every 6 steps (1.014e-4 s)
+  double mt = 0, mu_ = 0;
+  for (std::size_t k = 0; k < t_fit.size(); ++k) mt += t_fit[k], mu_ += u_fit[k];
+  mt /= static_cast<double>(t_fit.size());
+  mu_ /= static_cast<double>(t_fit.size());
+  double num = 0, den = 0;
+  for (std::size_t k = 0; k < t_fit.size(); ++k) num += (t_fit[k] - mt) * (u_fit[k] - mu_), den += (t_fit[k] - mt) * (t_fit[k] - mt);
+  const double slope = num / den;
+  const double t_star = mt - mu_ / slope;
+  EXPECT_NEAR(slope / (-3.5 * mu * g), 1.0, 1e-3);  // d(slip)/dt = -(7/2) mu g while sliding
+  EXPECT_NEAR(t_star / (2 * v0 / (7 * mu * g)), 1.0, 5e-3);
+  EXPECT_NEAR(sum_v / n_roll / (5.0 / 7.0 * v0), 1.0, 2e-3);
+}
+
+// ------------------------------------------------------------------ threads
+
+// A cloud of 216 spheres dropped into a cylinder (walls, friction, rolling friction, many rebuilds), run
+// with 1 and 2 threads: every dataset of /particles and /contacts must be bitwise identical. 216 > 128, the
+// chunk of the parallel force loop, so both threads compute forces. (Not more: the resolved scene is stored
+// as one HDF5 attribute, which run_file.cpp cannot write beyond 64 KiB, ~300 listed particles.)
+TEST(DemRun, OneAndTwoThreadsWriteIdenticalFiles) {
+  const fs::path scene_path = fs::current_path() / "thread_cloud.yaml";
+  {
+    std::ofstream s(scene_path);
+    s.precision(17);
+    s << "# generated by test_program.cpp\n"
+         "time: {step: 5.0e-6, duration: 0.002}\n"
+         "container: {floor: true, side: cylinder, diameter: 0.018}\n"
+         "particles:\n  list:\n";
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> gauss(0, 0.3);
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b < 6; ++b)
+        for (int c = 0; c < 6; ++c) {
+          const double x = 2.15e-3 * (a - 2.5), y = 2.15e-3 * (b - 2.5), z = 2e-3 + 2.15e-3 * c;
+          s << "    - {position: [" << x << ", " << y << ", " << z << "], velocity: [" << gauss(rng) << ", "
+            << gauss(rng) << ", " << gauss(rng) << "]}\n";
+        }
+  }
+  RunPath one("threads_1"), two("threads_2");
+  h5::File f1 = run_scene(one, scene_path.string(), {"--threads", "1"});
+  h5::File f2 = run_scene(two, scene_path.string(), {"--threads", "2"});
+  EXPECT_EQ(f1.root().attribute_int("threads"), 1);
+  EXPECT_EQ(f2.root().attribute_int("threads"), 2);
+  const h5::Group c1 = f1.root().open_group("contacts");
+  EXPECT_GT(c1.read_ints("i").size(), 20u);  // contacts exist in the final state (31 when written)
+  for (const char* group : {"particles", "contacts"}) {
+    const h5::Group a = f1.root().open_group(group), b = f2.root().open_group(group);
+    ASSERT_EQ(a.children(), b.children());
+    for (const auto& name : a.children()) {
+      SCOPED_TRACE(std::string(group) + "/" + name);
+      std::vector<double> da, db;
+      try {
+        da = a.read_doubles(name);
+        db = b.read_doubles(name);
+      } catch (const h5::Error&) {  // integer datasets (indices, flags)
+        EXPECT_EQ(a.read_ints(name), b.read_ints(name));
+        continue;
+      }
+      ASSERT_EQ(da.size(), db.size());
+      EXPECT_EQ(std::memcmp(da.data(), db.data(), da.size() * sizeof(double)), 0);
+    }
+  }
+  fs::remove(scene_path);
+}
+
+}  // namespace

@@ -1,0 +1,2 @@
+# Bad: a number is expected.
+time: {step: small}
