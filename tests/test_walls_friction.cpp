@@ -155,7 +155,10 @@ TEST(V9_Incline, RollsAtTheAnalyticAcceleration) {
     if (s % 20 == 0) t.push_back(sys.time_s()), v.push_back(sys.particles().velocity[0].x());
   }
   EXPECT_NEAR(slope(t, v) / a, 1.0, 0.01);
-  EXPECT_NEAR(slip_x(sys), 0.0, 1e-3 * v.back());
+  // No slip: the contact point stays put up to the ringing of the undamped tangential spring, which is
+  // loaded to F_t = (2/7) m g sin(theta) = 5e-6 N at release and oscillates with slip amplitude
+  // F_t / sqrt(k_t (2/7) m) ~ 2e-4 m/s (k_t ~ 218 N/m); the bound is 1.5 times that, 0.25% of v.
+  EXPECT_LT(std::abs(slip_x(sys)), 3e-4);
   EXPECT_EQ(sys.wall_contacts().sliding[WallContacts::Floor][0], 0);
 }
 
