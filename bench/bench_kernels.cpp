@@ -1,0 +1,105 @@
+// Micro-benchmarks of the engine's kernels: the contact law on one contact, the whole force evaluation
+// per contact, one neighbour-list rebuild per particle, and one time step per particle.
+// Run: bench/run-benchmarks.sh (figures go to bench/BENCHMARKS.md by hand, with the machine they came from).
+#include <benchmark/benchmark.h>
+
+#include <gsl/gsl_rng.h>
+
+#include "contact_law.hpp"
+#include "system.hpp"
+
+namespace {
+
+using namespace dem;
+
+// A dense periodic packing: a simple-cubic lattice of spacing 0.995 d with a small random jitter, so that
+// every particle touches its six neighbours (about 3 contacts per particle), at rest.
+System make_lattice(int side, bool periodic, RollingModel rolling) {
+  SystemSettings s;
+  s.dt_s = 1.69e-5;
+  s.gravity_m_s2 = Vec3::Zero();
+  s.skin_m = 4e-4;
+  s.contact.rolling = rolling;
+  const double d = 2e-3, spacing = 0.995 * d;
+  if (periodic) {
+    s.container.side = SideWall::Periodic;
+    s.container.set_period(Vec3(side * spacing, side * spacing, side * spacing));
+  }
+  System sys(s);
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 1);
+  for (int z = 0; z < side; ++z)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        const Vec3 jitter(gsl_rng_uniform(rng) - 0.5, gsl_rng_uniform(rng) - 0.5, gsl_rng_uniform(rng) - 0.5);
+        const Vec3 pos = (Vec3(x, y, z) - Vec3::Constant(0.5 * side)) * spacing + 1e-6 * jitter;
+        sys.add_particle(pos, Vec3::Zero(), Vec3::Zero(), 0.5 * d, 2500);
+      }
+  gsl_rng_free(rng);
+  sys.prepare();
+  return sys;
+}
+
+std::size_t contacts(const System& sys) {
+  std::size_t c = 0;
+  for (auto v : sys.pair_forces().in_contact) c += v;
+  return c;
+}
+
+void BM_ContactLawOneContact(benchmark::State& state) {
+  ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega> law{{2e-5, 1.5}, {0.0}, {}};
+  const Material m;
+  const PairCoefficients c = mix(m, m, m);
+  ContactInput in;
+  in.overlap_m = 1e-5;
+  in.normal = Vec3(0, 0, 1);
+  in.slip_velocity = Vec3(1e-3, 2e-4, -1e-3);
+  in.omega_i = Vec3(0.1, 0.2, 0.0);
+  in.omega_j = Vec3(-0.1, 0.0, 0.3);
+  in.radius_eff_m = 5e-4;
+  in.mass_eff_kg = 5.2e-6;
+  in.inertia_i = in.inertia_j = 4.2e-12;
+  in.dt_s = 1.69e-5;
+  ContactHistory h;
+  for (auto _ : state) {
+    ContactOutput out = law(c, in, h);
+    benchmark::DoNotOptimize(out);
+    h.tangential_displacement_m *= 0.5;  // keep it in the elastic branch
+  }
+  state.counters["time_per_contact"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ContactLawOneContact);
+
+void BM_ForceEvaluation(benchmark::State& state) {
+  System sys = make_lattice(static_cast<int>(state.range(0)), true, RollingModel::OwnOmega);
+  const double n_contacts = static_cast<double>(contacts(sys));
+  for (auto _ : state) sys.prepare();
+  state.counters["contacts"] = n_contacts;
+  state.counters["time_per_contact"] = benchmark::Counter(static_cast<double>(state.iterations()) * n_contacts,
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ForceEvaluation)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
+
+void BM_NeighborRebuild(benchmark::State& state) {
+  System sys = make_lattice(static_cast<int>(state.range(0)), true, RollingModel::OwnOmega);
+  NeighborList list;
+  const double n = static_cast<double>(sys.particles().size());
+  for (auto _ : state) list.build(sys.particles(), sys.container(), sys.settings().skin_m);
+  state.counters["time_per_particle"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
+                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_NeighborRebuild)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
+
+void BM_TimeStep(benchmark::State& state) {
+  System sys = make_lattice(static_cast<int>(state.range(0)), true, RollingModel::OwnOmega);
+  const double n = static_cast<double>(sys.particles().size());
+  for (auto _ : state) sys.step();
+  state.counters["time_per_particle_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
+                                                              benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TimeStep)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
