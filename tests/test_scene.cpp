@@ -2,6 +2,9 @@
 // and the resolved-scene round trip (the program tests check the same errors through `dem`).
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <functional>
+#include <sstream>
 #include <string>
 
 #include "scene.hpp"
@@ -161,6 +164,39 @@ output: {sample_interval: 0.001}
   EXPECT_EQ(b.particles[0].angular_velocity_rad_s, Vec3(1, 2, 3));
   EXPECT_EQ(b.feeding.total_particles, 10);
   EXPECT_EQ(b.feeding.settle.max_time_s, 0.1);
+}
+
+// docs/scene.md documents every key: every key of a resolved scene (scene_to_yaml writes them all, feeding
+// included) appears in the page, either as its full dotted path or as its own name in the table of its
+// parent (materials, list elements).
+TEST(Scene, EveryKeyIsDocumented) {
+  std::ifstream in(std::string(JANSSEN_SOURCE_DIR) + "/docs/scene.md");
+  ASSERT_TRUE(in) << "docs/scene.md missing";
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string doc = buffer.str();
+  auto documented = [&](const std::string& s) { return doc.find("`" + s + "`") != std::string::npos; };
+  const Scene full = parse(R"(
+container: {side: cylinder, diameter: 0.04}
+particles: {list: [{position: [0, 0, 0.01]}]}
+feeding: {particles: 10}
+)");
+  int keys = 0;
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n, const std::string& path) {
+    if (n.IsMap()) {
+      for (const auto& kv : n) {
+        const std::string key = kv.first.as<std::string>();
+        const std::string child = path.empty() ? key : path + "." + key;
+        ++keys;
+        EXPECT_TRUE(documented(child) || (documented(key) && documented(path))) << child << " is not in docs/scene.md";
+        walk(kv.second, child);
+      }
+    } else if (n.IsSequence()) {
+      for (const auto& e : n) if (e.IsMap()) walk(e, path);
+    }
+  };
+  walk(YAML::Load(scene_to_yaml(full)), "");
+  EXPECT_GT(keys, 50);
 }
 
 }  // namespace
