@@ -113,6 +113,8 @@ struct BadInput {
   const char* expected_message;
 };
 
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.label; }
+
 RunFileSpec with(void (*change)(RunFileSpec&)) {
   RunFileSpec s;
   change(s);

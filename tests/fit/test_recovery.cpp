@@ -7,6 +7,11 @@
 #include "fit.hpp"
 #include "synthetic.hpp"
 
+namespace janssen::fit {
+// Readable test names in CTest.
+void PrintTo(DensityMode d, std::ostream* os) { *os << density_key(d); }
+}  // namespace janssen::fit
+
 namespace {
 
 using namespace janssen::fit;
@@ -52,6 +57,8 @@ struct ModifiedCase {
   StressModel model;
   DensityMode density;
 };
+
+void PrintTo(const ModifiedCase& c, std::ostream* os) { *os << model_key(c.model) << ", " << density_key(c.density); }
 
 class NoiseFreeModified : public ::testing::TestWithParam<ModifiedCase> {};
 

@@ -4,6 +4,11 @@
 #include "fit.hpp"
 #include "synthetic.hpp"
 
+namespace janssen::fit {
+// Readable test names in CTest ("GetParam() = modified_slope").
+void PrintTo(StressModel m, std::ostream* os) { *os << model_key(m); }
+}  // namespace janssen::fit
+
 namespace {
 
 using namespace janssen::fit;
