@@ -52,8 +52,14 @@ Result dem(const std::vector<std::string>& args) {
   const fs::path out = fs::temp_directory_path() / ("dem_test_out_" + tag);
   const fs::path err = fs::temp_directory_path() / ("dem_test_err_" + tag);
   std::string cmd = quote(DEM_EXE);
-  for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
+  for (const auto& a : args) {
+    cmd += ' ';
+    cmd += quote(a);
+  }
+  cmd += " >";
+  cmd += quote(out.string());
+  cmd += " 2>";
+  cmd += quote(err.string());
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -106,15 +112,13 @@ TEST(DemCheck, AcceptsTheTestScenes) {
   EXPECT_GE(count, 4);
 }
 
-// Every scene shipped elsewhere in the repository (scenes/, study/) must pass `dem check`.
+// Every scene shipped elsewhere in the repository (scenes/, study/scenes/) must pass `dem check`.
 TEST(DemCheck, AcceptsTheRepositoryScenes) {
-  for (const char* dir : {"scenes", "study"}) {
+  for (const char* dir : {"scenes", "study/scenes"}) {
     const fs::path root = fs::path(JANSSEN_SOURCE_DIR) / dir;
     if (!fs::exists(root)) continue;
     for (const auto& e : fs::recursive_directory_iterator(root)) {
-      if (e.path().extension() != ".yaml" || e.path().filename() == "config.yaml") continue;
-      const std::string text = read_text(e.path());
-      if (text.find("time") == std::string::npos && text.find("particles") == std::string::npos) continue;
+      if (e.path().extension() != ".yaml") continue;
       const Result r = dem({"check", "--quiet", e.path().string()});
       EXPECT_EQ(r.code, 0) << e.path() << "\n" << r.err;
     }
