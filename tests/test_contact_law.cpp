@@ -1,6 +1,8 @@
 // Unit tests of the pure contact law (contact_law.hpp), the mixing rules and the derived scales.
 // V5 (Mindlin initial stiffness) and V6 (the F_t(delta_t) curve) of physics.md §4 are checked here on the
 // law itself; the collision and wall cases run through System in the physics tests.
+// Tolerances without their own comment are round-off (1e-12 relative or tighter): the test evaluates the
+// same closed form as the law, possibly in another order.
 #include <gtest/gtest.h>
 
 #include <cmath>
