@@ -44,6 +44,7 @@ void write_batches(h5::Group& g, const std::vector<BatchRecord>& rows) {
   std::vector<std::int64_t> index(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) index[k] = static_cast<std::int64_t>(k);
   g.write("index", index);
+  g.set_dataset_attribute("index", "unit", "1");
   column("time_s", "s", [](const BatchRecord& r) { return r.time_s; });
   int_column("n_particles", [](const BatchRecord& r) { return r.n_particles; });
   column("mass_kg", "kg", [](const BatchRecord& r) { return r.mass_kg; });

@@ -48,7 +48,9 @@ void write_contacts(h5::Group& g, const Snapshot& snap) {
     sliding.push_back(c.sliding ? 1 : 0);
   }
   g.write("i", ci);
+  g.set_dataset_attribute("i", "unit", "1");
   g.write("j", cj);
+  g.set_dataset_attribute("j", "unit", "1");
   write_vectors(g, "point_m", point, "m");
   write_vectors(g, "normal", normal, "1");
   write_with_unit(g, "normal_force_N", fn, "N");
@@ -56,6 +58,7 @@ void write_contacts(h5::Group& g, const Snapshot& snap) {
   write_vectors(g, "tangential_force_N", tangential, "N");
   write_with_unit(g, "overlap_m", overlap, "m");
   g.write("sliding", sliding);
+  g.set_dataset_attribute("sliding", "unit", "1");
 }
 
 namespace {

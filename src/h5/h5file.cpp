@@ -111,6 +111,7 @@ std::string read_string_attribute(hid_t obj, const std::string& name, const std:
     char* buf = nullptr;
     Handle mt = check(H5Tcopy(H5T_C_S1), H5Tclose, "HDF5: type");
     H5Tset_size(mt.id(), H5T_VARIABLE);
+    H5Tset_cset(mt.id(), H5Tget_cset(t.id()));  // ASCII and UTF-8 strings do not convert into each other
     check_status(H5Aread(a.id(), mt.id(), &buf), "HDF5: cannot read attribute '" + name + "'");
     std::string s = buf ? buf : "";
     H5free_memory(buf);
@@ -241,7 +242,13 @@ File::File(const std::string& path, Mode mode) : path_(path) {
   silence_library_errors();
   hid_t id = -1;
   if (mode == Mode::Truncate) {
-    id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    // Dense attribute storage on the root group: compact attributes stop at 64 KiB, and a run's resolved
+    // scene (a root attribute) can be longer when it lists particles.
+    Handle fcpl = check(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "HDF5: property list");
+    H5Pset_attr_phase_change(fcpl.id(), 0, 0);
+    Handle fapl = check(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "HDF5: property list");
+    H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
     if (id < 0) throw Error("HDF5: cannot create file " + path + " (is the directory writable?)");
   } else {
     if (H5Fis_hdf5(path.c_str()) <= 0)
