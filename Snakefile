@@ -1,0 +1,20 @@
+# The Janssen silo study: simulate every case x repeat, recompute profiles, fit, draw, tabulate, write the paper.
+#   snakemake --cores all                          quick profile (study/config.yaml: profile)
+#   snakemake --cores all --config profile=paper   the real reproduction
+#   snakemake -n --config profile=paper            dry run: every case x repeat of the paper
+# Rules are short and declare their inputs (programs, scenes, configuration) and outputs; physics lives in
+# src/, plotting in figures/, numbers in the fitter's generated macros.
+
+configfile: "study/config.yaml"
+
+
+include: "study/rules/common.smk"
+include: "study/rules/simulate.smk"
+include: "study/rules/fit.smk"
+include: "study/rules/figures.smk"
+include: "study/rules/paper.smk"
+
+
+rule all:
+    input:
+        f"{OUT}/paper/paper.pdf",

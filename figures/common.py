@@ -1,0 +1,112 @@
+"""Shared helpers of the figure scripts: reading run files and fit results, the models, the house style.
+
+Every figure script runs under Snakemake (`script:` directive) with Debian's Python (numpy, h5py,
+matplotlib) and reads only files the pipeline made: HDF5 run files (docs/run-file.md) and the fitter's
+JSON (docs/fit.md). Units are SI in the files; figures show depths and lengths in particle diameters d.
+"""
+import json
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+plt.rcParams.update({
+    "font.size": 9, "axes.labelsize": 9, "legend.fontsize": 7.5, "xtick.labelsize": 8, "ytick.labelsize": 8,
+    "figure.dpi": 150, "savefig.dpi": 200, "axes.grid": True, "grid.alpha": 0.3, "lines.linewidth": 1.2,
+})
+COLORS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+
+
+def read_run(path, profile_path=None):
+    """The parts of a run file the figures use, as numpy arrays (SI units). With `profile_path` (a file
+    written by `dem profile --out`), /profile and /statistics come from that file instead."""
+    with h5py.File(path, "r") as f:
+        status = f.attrs["status"]
+        status = status.decode() if isinstance(status, bytes) else status
+        if status != "finished":
+            raise SystemExit(f"{path}: run not finished (status {status})")
+        run = {"path": path, "batches": {k: f["batches"][k][()] for k in f["batches"]}}
+        run["container"] = {k: f["container"].attrs[k] for k in f["container"].attrs}
+        run["material"] = {k: f["material"].attrs[k] for k in f["material"].attrs}
+    with h5py.File(profile_path or path, "r") as f:
+        run["profile"] = {}
+        for assignment in f["profile"]:
+            g = f["profile"][assignment]
+            run["profile"][assignment] = {k: g[k][()] for k in g}
+            run["profile"][assignment].update({k: g.attrs[k] for k in g.attrs})
+        run["statistics"] = {}
+        if "statistics" in f:
+            s = f["statistics"]
+            run["statistics"]["bin_edges"] = s["bin_edges"][()]
+            for name in s:
+                if isinstance(s[name], h5py.Group):
+                    run["statistics"][name] = {"pdf": s[name]["pdf"][()], **{k: s[name].attrs[k] for k in s[name].attrs}}
+    return run
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def value(estimate):
+    """(value, std_error) of a fitter estimate; NaN where the fitter wrote null."""
+    v = estimate.get("value")
+    e = estimate.get("std_error")
+    return (np.nan if v is None else v), (np.nan if e is None else e)
+
+
+def janssen(z, gamma, lam):
+    """Janssen (1895): sigma = gamma lambda (1 - exp(-z / lambda)); physics.md §5.1."""
+    return gamma * lam * (1 - np.exp(-z / lam))
+
+
+def modified_hydrostatic(z, gamma, lam, l):
+    """Hydrostatic down to l, then the Janssen asymptote (Vanel et al. 2000); physics.md §5.2."""
+    return np.where(z <= l, gamma * z, gamma * (lam + (l - lam) * np.exp(-(z - l) / lam)))
+
+
+def modified_slope(z, gamma, lam, l):
+    """Hydrostatic down to l, then an exponential with continuous slope; physics.md §5.2."""
+    return np.where(z <= l, gamma * z, gamma * (l + lam * (1 - np.exp(-(z - l) / lam))))
+
+
+def model_curve(fit, z):
+    """Evaluates a fitted model (the fitter's JSON M object) on depths z (m)."""
+    e = fit["estimates"]
+    gamma = value(e["weight_density_Pa_m"])[0]
+    lam = value(e["lambda_m"])[0]
+    if fit["model"] == "janssen":
+        return janssen(z, gamma, lam)
+    l = value(e["hydrostatic_depth_m"])[0]
+    if fit["model"] == "modified_hydrostatic":
+        return modified_hydrostatic(z, gamma, lam, l)
+    return modified_slope(z, gamma, lam, l)
+
+
+def stress_ratio_curve(fit, s):
+    """k(s) = k_inf + (k_0 - k_inf) exp(-s / ell) (the asymptotic decrease fitted by janssen-fit)."""
+    e = fit["estimates"]
+    k_inf, k_0, ell = (value(e[k])[0] for k in ("k_inf", "k_0", "decay_length_m"))
+    return k_inf + (k_0 - k_inf) * np.exp(-s / ell)
+
+
+def mean_sd(arrays):
+    """Mean and standard deviation over repeats of equally long arrays (shortest length used)."""
+    n = min(len(a) for a in arrays)
+    stack = np.array([np.asarray(a[:n], dtype=float) for a in arrays])
+    sd = stack.std(axis=0, ddof=1) if len(arrays) > 1 else np.zeros(n)
+    return np.nanmean(stack, axis=0), sd
+
+
+def save(fig, snakemake):
+    """Writes the figure as vector PDF and PNG (the rule's outputs named pdf and png) and logs what it read."""
+    fig.savefig(snakemake.output.pdf, bbox_inches="tight")
+    fig.savefig(snakemake.output.png, bbox_inches="tight")
+    plt.close(fig)
+    with open(snakemake.log[0], "w") as log:
+        log.write("inputs:\n" + "".join(f"  {p}\n" for p in snakemake.input))
+        log.write("outputs:\n" + "".join(f"  {p}\n" for p in snakemake.output))

@@ -1,0 +1,33 @@
+"""Fig. 1: the periodic box. Bottom stress after each batch (against fill height) and the internal slab
+stress of the final packing (against depth), with the hydrostatic line rho_p phi g z; error bars are the
+standard deviation over the repeats (the paper's Fig. 1)."""
+import sys
+
+import numpy as np
+
+sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
+from common import mean_sd, plt, read_run, save
+
+snakemake = globals()["snakemake"]
+runs = [read_run(p) for p in snakemake.input.runs]
+d = runs[0]["material"]["particle_diameter_m"]
+rho_p = runs[0]["material"]["particle_density_kg_m3"]
+g = runs[0]["material"]["gravity_m_s2"]
+phi = np.mean([r["profile"]["branch"]["bulk_packing_fraction"] for r in runs])
+
+fig, ax = plt.subplots(figsize=(3.4, 2.8))
+h, h_sd = mean_sd([r["batches"]["fill_height_m"] for r in runs])
+s, s_sd = mean_sd([r["batches"]["bottom_stress_Pa"] for r in runs])
+ax.errorbar(h / d, s, xerr=h_sd / d, yerr=s_sd, fmt="o", ms=4, label="bottom, after each batch")
+for assignment, marker in (("branch", "s"), ("centre", "^")):
+    depth, _ = mean_sd([r["profile"][assignment]["depth_m"] for r in runs])
+    szz, szz_sd = mean_sd([r["profile"][assignment]["sigma_zz_Pa"] for r in runs])
+    keep = depth > 0
+    ax.errorbar(depth[keep] / d, szz[keep], yerr=szz_sd[keep], fmt=marker, ms=3, mfc="none",
+                label=f"internal slabs ({assignment})")
+z = np.linspace(0, max(h.max(), 1e-9), 50)
+ax.plot(z / d, rho_p * phi * g * z, "k--", label=rf"$\rho_p \phi g z$, $\phi$ = {phi:.3f}")
+ax.set_xlabel("depth below the free surface, $z/d$")
+ax.set_ylabel(r"vertical stress $\sigma_{zz}$ (Pa)")
+ax.legend()
+save(fig, snakemake)

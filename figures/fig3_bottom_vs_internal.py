@@ -1,0 +1,28 @@
+"""Fig. 3: the bottom-gauged curve (bottom stress against fill height while filling) against the internal
+sigma_zz profile of the final packing (against depth), one panel per diameter."""
+import sys
+
+import numpy as np
+
+sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
+from common import mean_sd, plt, read_run, save
+
+snakemake = globals()["snakemake"]
+cases = snakemake.params.cases
+fig, axes = plt.subplots(1, len(cases), figsize=(1.9 * len(cases) + 0.6, 2.6), sharey=False, squeeze=False)
+for ax, case in zip(axes[0], cases):
+    runs = [read_run(p) for p in case["runs"]]
+    d = runs[0]["material"]["particle_diameter_m"]
+    h, _ = mean_sd([r["batches"]["fill_height_m"] for r in runs])
+    s, s_sd = mean_sd([r["batches"]["bottom_stress_Pa"] for r in runs])
+    depth, _ = mean_sd([r["profile"]["branch"]["depth_m"] for r in runs])
+    szz, szz_sd = mean_sd([r["profile"]["branch"]["sigma_zz_Pa"] for r in runs])
+    keep = depth > 0
+    ax.errorbar(h / d, s, yerr=s_sd, fmt="o", ms=3.5, label="bottom (filling)")
+    ax.errorbar(depth[keep] / d, szz[keep], yerr=szz_sd[keep], fmt="s", ms=3, mfc="none", label="internal (final)")
+    ax.set_title(case["label"], fontsize=8.5)
+    ax.set_xlabel("depth $z/d$")
+axes[0][0].set_ylabel(r"$\sigma_{zz}$ (Pa)")
+axes[0][0].legend()
+fig.tight_layout()
+save(fig, snakemake)

@@ -1,0 +1,48 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+description: study/config.yaml of the Janssen silo study
+type: object
+required: [profile, particle_diameter_m, profiles, seeds, slab_heights_d, threads_per_run]
+additionalProperties: false
+properties:
+  profile: {type: string}
+  particle_diameter_m: {type: number, exclusiveMinimum: 0}
+  seeds:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: integer, minimum: 0}
+  slab_heights_d:
+    type: array
+    minItems: 1
+    items: {type: number, exclusiveMinimum: 0}
+  threads_per_run: {type: integer, minimum: 1}
+  results_dir: {type: string, description: "where results/<profile>/ goes (default results)"}
+  build_dir: {type: string, description: "CMake build directory of the programs (default build)"}
+  profiles:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [description, repeats, base_diameter_d, diameters_d, frictions, fill_height_d,
+                 deep_fill_height_d, periodic_box_d, batches, deep_batches, settle_max_time_s]
+      properties:
+        description: {type: string}
+        repeats: {type: integer, minimum: 1}
+        base_diameter_d: {type: number, exclusiveMinimum: 1}
+        diameters_d:
+          type: array
+          minItems: 2
+          uniqueItems: true
+          items: {type: number, exclusiveMinimum: 1}
+        frictions:
+          type: array
+          minItems: 2
+          uniqueItems: true
+          items: {type: number, minimum: 0}
+        fill_height_d: {type: number, exclusiveMinimum: 0}
+        deep_fill_height_d: {type: number, exclusiveMinimum: 0}
+        periodic_box_d: {type: number, exclusiveMinimum: 2}
+        batches: {type: integer, minimum: 5}
+        deep_batches: {type: integer, minimum: 5}
+        settle_max_time_s: {type: number, exclusiveMinimum: 0}

@@ -1,0 +1,112 @@
+# One rule per figure of the paper; each declares the data and the script (and the shared helpers) it reads.
+FIG = f"{OUT}/figures"
+FIG_COMMON = "figures/common.py"
+
+
+rule fig1_periodic:
+    input:
+        runs=case_info("periodic")["runs"],
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig1_periodic.pdf",
+        png=f"{FIG}/fig1_periodic.png",
+    log:
+        f"{OUT}/logs/figures/fig1_periodic.log",
+    script:
+        "../../figures/fig1_periodic.py"
+
+
+rule fig2_bottom_diameter:
+    input:
+        data=inputs_of(diameter_series() + [deep_case()], "runs", "fit"),
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig2_bottom_diameter.pdf",
+        png=f"{FIG}/fig2_bottom_diameter.png",
+    log:
+        f"{OUT}/logs/figures/fig2_bottom_diameter.log",
+    params:
+        cases=diameter_series() + [deep_case()],
+    script:
+        "../../figures/fig_bottom_series.py"
+
+
+rule fig3_bottom_vs_internal:
+    input:
+        data=inputs_of(diameter_series(), "runs"),
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig3_bottom_vs_internal.pdf",
+        png=f"{FIG}/fig3_bottom_vs_internal.png",
+    log:
+        f"{OUT}/logs/figures/fig3_bottom_vs_internal.log",
+    params:
+        cases=diameter_series(),
+    script:
+        "../../figures/fig3_bottom_vs_internal.py"
+
+
+rule fig4_bottom_friction:
+    input:
+        data=inputs_of(friction_series(), "runs", "fit"),
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig4_bottom_friction.pdf",
+        png=f"{FIG}/fig4_bottom_friction.png",
+    log:
+        f"{OUT}/logs/figures/fig4_bottom_friction.log",
+    params:
+        cases=friction_series(),
+    script:
+        "../../figures/fig_bottom_series.py"
+
+
+rule fig5_saturation:
+    input:
+        study=f"{OUT}/study/study.json",
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig5_saturation.pdf",
+        png=f"{FIG}/fig5_saturation.png",
+    log:
+        f"{OUT}/logs/figures/fig5_saturation.log",
+    params:
+        diameter_series=diameter_series(),
+        friction_series=friction_series(),
+        particle_diameter_m=D_PARTICLE,
+    script:
+        "../../figures/fig5_saturation.py"
+
+
+rule fig6_stress_ratio:
+    input:
+        data=inputs_of(diameter_series() + friction_series(), "runs", "profiles", "fit"),
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig6_stress_ratio.pdf",
+        png=f"{FIG}/fig6_stress_ratio.png",
+    log:
+        f"{OUT}/logs/figures/fig6_stress_ratio.log",
+    params:
+        diameter_series=diameter_series(),
+        friction_series=friction_series(),
+    script:
+        "../../figures/fig6_stress_ratio.py"
+
+
+rule fig7_contacts:
+    input:
+        runs=base_case()["runs"],
+        profiles=base_case()["profiles"],
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig7_contacts.pdf",
+        png=f"{FIG}/fig7_contacts.png",
+    log:
+        f"{OUT}/logs/figures/fig7_contacts.log",
+    script:
+        "../../figures/fig7_contacts.py"
+
+
+FIGURES = ["fig1_periodic", "fig2_bottom_diameter", "fig3_bottom_vs_internal", "fig4_bottom_friction",
+           "fig5_saturation", "fig6_stress_ratio", "fig7_contacts"]

@@ -1,0 +1,85 @@
+# Generated tables and statements, then the paper. Every number of the text comes from a generated file.
+GEN = f"{OUT}/generated"
+
+
+rule table1:
+    log:
+        f"{OUT}/logs/generated/table1.log",
+    input:
+        scene=SCENES["cylinder"],
+        config="study/config.yaml",
+    output:
+        table=f"{GEN}/table1.tex",
+        profile=f"{GEN}/profile.tex",
+    params:
+        profile=PROFILE,
+        cases=CASES,
+    script:
+        "../scripts/table1.py"
+
+
+rule cases_table:
+    log:
+        f"{OUT}/logs/generated/cases_table.log",
+    input:
+        config="study/config.yaml",
+    output:
+        f"{GEN}/cases.tex",
+    params:
+        cases=CASES,
+        repeats=len(SEEDS),
+    script:
+        "../scripts/cases_table.py"
+
+
+rule study_info:
+    log:
+        f"{OUT}/logs/generated/study_info.log",
+    input:
+        runs=all_runs(),
+    output:
+        f"{GEN}/info.tex",
+    params:
+        version=git_version(),
+        cores=workflow.cores,
+    script:
+        "../scripts/study_info.py"
+
+
+rule claims:
+    log:
+        f"{OUT}/logs/generated/claims.log",
+    input:
+        study=f"{OUT}/study/study.json",
+        periodic=case_info("periodic")["runs"],
+        base_profiles=base_case()["profiles"],
+    output:
+        f"{GEN}/claims.tex",
+    params:
+        diameter_cases=[c["name"] for c in diameter_series()],
+        all_cylinder_cases=[n for n in CASES if CASES[n]["scene"] == "cylinder"],
+        base_case=base_case()["name"],
+        deep_case=deep_case()["name"],
+    script:
+        "../scripts/claims.py"
+
+
+rule paper:
+    input:
+        tex="paper/paper.tex",
+        figures=expand(f"{FIG}/{{fig}}.pdf", fig=FIGURES),
+        study=rules.fit_study.output,
+        generated=[f"{GEN}/table1.tex", f"{GEN}/profile.tex", f"{GEN}/cases.tex", f"{GEN}/info.tex",
+                   f"{GEN}/claims.tex"],
+    output:
+        f"{OUT}/paper/paper.pdf",
+    log:
+        f"{OUT}/logs/paper.log",
+    params:
+        build=f"{OUT}/paper/build",
+    shell:
+        "rm -rf {params.build} && mkdir -p {params.build}/figures {params.build}/generated && "
+        "cp {input.tex} {params.build}/ && cp {input.figures} {params.build}/figures/ && "
+        "cp {input.generated} {input.study} {params.build}/generated/ && "
+        "(cd {params.build} && latexmk -pdf -interaction=nonstopmode -halt-on-error paper.tex) > {log} 2>&1 && "
+        "cp {params.build}/paper.pdf {output}"
