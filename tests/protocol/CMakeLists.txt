@@ -1,0 +1,29 @@
+# Tests of the feeding protocol and the stress measurements (project issue 3).
+#   protocol_physics_tests  (label physics)  V10-V13 and the Janssen effect on packings poured by `dem run`,
+#                                            isotropic stress of a compressed periodic packing (in process)
+#   protocol_program_tests  (label program)  kill -9 and --resume bitwise, seeds, the base scenes through
+#                                            `dem run` and `dem profile`
+# The poured packings are cached in <build>/tests/protocol/protocol_runs (see protocol_support.hpp), so
+# each simulation runs once per build of `dem` even though ctest starts one process per test.
+
+if(NOT TARGET dem)
+  return()
+endif()
+
+set(_protocol_defs
+  DEM_EXE="$<TARGET_FILE:dem>"
+  JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(protocol_physics_tests test_feeding_physics.cpp test_isotropic.cpp)
+target_link_libraries(protocol_physics_tests PRIVATE janssen_dem janssen_h5 GTest::gtest_main)
+target_compile_definitions(protocol_physics_tests PRIVATE ${_protocol_defs})
+add_dependencies(protocol_physics_tests dem)
+gtest_discover_tests(protocol_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1"
+                     TIMEOUT 300 DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+add_executable(protocol_program_tests test_feeding_program.cpp)
+target_link_libraries(protocol_program_tests PRIVATE janssen_dem janssen_h5 GTest::gtest_main)
+target_compile_definitions(protocol_program_tests PRIVATE ${_protocol_defs})
+add_dependencies(protocol_program_tests dem)
+gtest_discover_tests(protocol_program_tests PROPERTIES LABELS "program" ENVIRONMENT "OMP_NUM_THREADS=1"
+                     TIMEOUT 300 DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,206 @@
+// Program tests of the feeding protocol (label program), on the built `dem`:
+//   * a feeding run killed with SIGKILL after its first checkpoint and resumed with --resume writes the same
+//     run file, bit for bit, as an uninterrupted run (/batches, /profile, /particles, /contacts)
+//   * the same seed gives the same numbers, another seed another packing
+//   * the two base scenes of the study (scaled down) run through `dem run` and `dem profile`; the profile file
+//     has the documented datasets; `dem profile` on an unfinished or a missing file exits 1 with a message
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "protocol_support.hpp"
+
+namespace {
+
+using namespace protocol_test;
+
+// A small feeding scene with several batches: the paper's cylinder at D = 6 d, 240 spheres in 4 batches,
+// each batch given 0.12 s to settle (so the run is a few seconds; whether the batches meet the criterion
+// does not matter for determinism).
+std::vector<std::string> small_feeding(const std::vector<std::string>& extra = {}) {
+  return sets(concat({"container.diameter=0.012", "feeding.particles=240", "feeding.batches=4",
+                      "feeding.settle.min_time=0.02", "feeding.settle.max_time=0.12"},
+                     extra));
+}
+
+const std::vector<std::string> kCompared = {"/batches", "/profile", "/particles", "/contacts", "/statistics"};
+
+std::string temp_path(const std::string& name) {
+  const fs::path dir = fs::current_path() / "protocol_tmp";
+  fs::create_directories(dir);
+  const std::string p = (dir / (name + "-" + std::to_string(::getpid()) + ".h5")).string();
+  fs::remove(p);
+  fs::remove(p + ".ckpt");
+  return p;
+}
+
+void expect_identical(const std::string& a, const std::string& b) {
+  for (const std::string& group : kCompared) {
+    const auto da = datasets(a, group);
+    EXPECT_FALSE(da.empty()) << group << " missing in " << a;
+    const auto diff = differing_datasets(a, b, group);
+    EXPECT_TRUE(diff.empty()) << group << ": " << diff.size() << " datasets differ, first " << (diff.empty() ? "" : diff[0]);
+  }
+}
+
+TEST(KillAndResume, ResumedRunIsBitwiseTheUninterruptedRun) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string killed = temp_path("killed");
+  std::vector<std::string> args = {"run", kCylinderScene, "--out", killed, "--threads", "1", "--quiet"};
+  const auto overrides = small_feeding();
+  args.insert(args.end(), overrides.begin(), overrides.end());
+  const fs::path out = killed + ".stdout", err = killed + ".stderr";
+  const pid_t pid = spawn_dem(args, out, err);
+  // Kill as soon as the first checkpoint is in place (it is renamed into place, so it exists whole or not at
+  // all), i.e. in the middle of batch 2 of 4.
+  const auto start = std::chrono::steady_clock::now();
+  bool exited = false;
+  while (!fs::exists(killed + ".ckpt")) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(120)) << "no checkpoint appeared";
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_FALSE(exited) << "dem exited before its first checkpoint: " << read_text(err);
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(wait_code(pid), -SIGKILL);
+  ASSERT_TRUE(fs::exists(killed + ".ckpt"));
+  EXPECT_NE(status_of(killed), "finished") << "the run finished before the kill: the test did not interrupt it";
+  {
+    const h5::File ck(killed + ".ckpt", h5::Mode::Read);
+    const std::int64_t done = ck.root().attribute_int("batches_done");
+    EXPECT_GE(done, 1);
+    EXPECT_LT(done, 4);
+  }
+
+  // An unfinished run file is refused by `dem profile` with exit 1 and a message saying why.
+  const Result refused = run_dem({"profile", killed, "--quiet"});
+  EXPECT_EQ(refused.code, 1);
+  EXPECT_NE(refused.err.find("not finished"), std::string::npos) << refused.err;
+
+  std::vector<std::string> resume = args;
+  resume.erase(std::find(resume.begin(), resume.end(), "--quiet"));
+  resume.push_back("--resume");
+  const Result r = run_dem(resume);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("resuming"), std::string::npos) << r.err;
+  EXPECT_EQ(status_of(killed), "finished");
+  EXPECT_FALSE(fs::exists(killed + ".ckpt")) << "the checkpoint of a finished run should be removed";
+  expect_identical(reference, killed);
+  // Resuming a finished run does nothing and leaves the file as it is.
+  const Result again = run_dem(resume);
+  EXPECT_EQ(again.code, 0) << again.err;
+  expect_identical(reference, killed);
+  fs::remove(killed);
+  fs::remove(out);
+  fs::remove(err);
+}
+
+TEST(Seeds, SameSeedSameNumbersOtherSeedOtherPacking) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string same = temp_path("same-seed");
+  const std::string other = temp_path("other-seed");
+  for (const auto& [path, extra] : {std::pair{same, std::vector<std::string>{}},
+                                    std::pair{other, std::vector<std::string>{"seed=2"}}}) {
+    std::vector<std::string> args = {"run", kCylinderScene, "--out", path, "--threads", "1", "--quiet"};
+    const auto o = small_feeding(extra);
+    args.insert(args.end(), o.begin(), o.end());
+    const Result r = run_dem(args);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  expect_identical(reference, same);
+  // Another seed: the same number of spheres, but placed elsewhere, so another packing and other forces.
+  {
+    const h5::File f(other, h5::Mode::Read);
+    EXPECT_EQ(f.root().attribute_int("seed"), 2);
+  }
+  const auto x1 = read_doubles(reference, "particles", "position_m");
+  const auto x2 = read_doubles(other, "particles", "position_m");
+  ASSERT_EQ(x1.size(), x2.size());
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < x1.size(); ++k) moved += std::abs(x1[k] - x2[k]) > 1e-4 ? 1 : 0;
+  EXPECT_GT(moved, x1.size() / 2) << "most coordinates should differ by more than 0.05 d";
+  const auto b1 = read_doubles(reference, "batches", "bottom_force_z_N");
+  const auto b2 = read_doubles(other, "batches", "bottom_force_z_N");
+  ASSERT_EQ(b1.size(), b2.size());
+  EXPECT_NE(b1.back(), b2.back());
+  EXPECT_FALSE(differing_datasets(reference, other, "/contacts").empty());
+  fs::remove(same);
+  fs::remove(other);
+}
+
+// The documented datasets of a slab profile (docs/run-file.md, /profile/<assignment>).
+const std::vector<std::string> kProfileDatasets = {
+    "z_bottom_m", "z_top_m", "z_centre_m", "depth_m", "sigma_zz_Pa", "sigma_rr_Pa", "sigma_tt_Pa", "sigma_rz_Pa",
+    "sigma_xx_Pa", "sigma_yy_Pa", "sigma_xy_Pa", "sigma_xz_Pa", "sigma_yz_Pa", "sigma_h_Pa", "antisymmetric_norm_Pa",
+    "packing_fraction", "coordination", "n_particles", "wall_pressure_Pa", "wall_shear_Pa", "k_mean", "k_rr",
+    "k_wall", "mobilisation"};
+const std::vector<std::string> kBatchDatasets = {
+    "index", "time_s", "n_particles", "mass_kg", "fill_height_m", "max_top_m", "bottom_force_z_N",
+    "bottom_stress_Pa", "wall_force_z_N", "wall_force_normal_N", "kinetic_energy_J", "settled", "settle_time_s"};
+
+void check_base_scene(const std::string& run, const std::string& side) {
+  const h5::File f(run, h5::Mode::Read);
+  const h5::Group root = f.root();
+  EXPECT_EQ(root.attribute_int("schema_version"), 1);
+  EXPECT_EQ(root.attribute_string("status"), "finished");
+  EXPECT_EQ(root.open_group("container").attribute_string("side"), side);
+  const h5::Group batches = root.open_group("batches");
+  for (const auto& name : kBatchDatasets) EXPECT_TRUE(batches.has(name)) << "/batches/" << name;
+  const std::size_t n_batches = batches.read_doubles("time_s").size();
+  EXPECT_GE(n_batches, 3u);
+  for (const auto& name : kBatchDatasets) EXPECT_EQ(batches.shape(name), std::vector<std::size_t>{n_batches}) << name;
+
+  // `dem profile --out` recomputes the final packing's profile from /particles and /contacts: it has the
+  // documented datasets, and it is exactly what the run measured itself.
+  const std::string prof = temp_path("profile-" + side);
+  const Result r = run_dem({"profile", run, "--out", prof});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("free surface at"), std::string::npos) << r.out;
+  const h5::File pf(prof, h5::Mode::Read);
+  const h5::Group proot = pf.root();
+  EXPECT_EQ(proot.attribute_string("status"), "finished");
+  for (const std::string assignment : {"centre", "branch"}) {
+    ASSERT_TRUE(proot.has("profile/" + assignment)) << assignment;
+    const h5::Group g = proot.open_group("profile").open_group(assignment);
+    for (const std::string attr : {"slab_height_m", "surface_height_m", "bulk_packing_fraction"})
+      EXPECT_TRUE(g.has_attribute(attr)) << assignment << " @" << attr;
+    const std::size_t slabs = g.read_doubles("z_bottom_m").size();
+    EXPECT_GE(slabs, 3u);
+    for (const auto& name : kProfileDatasets) {
+      ASSERT_TRUE(g.has(name)) << "/profile/" << assignment << "/" << name;
+      EXPECT_EQ(g.read_doubles(name).size(), slabs) << name;
+      EXPECT_FALSE(g.dataset_attribute_string(name, "unit").empty()) << name;
+    }
+    EXPECT_NEAR(g.attribute_double("slab_height_m"), 6e-3, 1e-15);  // the base scenes' 3 d
+  }
+  EXPECT_TRUE(proot.has("statistics"));
+  EXPECT_TRUE(differing_datasets(run, prof, "/profile").empty());
+  EXPECT_TRUE(differing_datasets(run, prof, "/statistics").empty());
+  // Another slab height gives another slab count (ceil(top / h) slabs of h = d).
+  const std::string thin_prof = temp_path("thin-profile-" + side);
+  const Result thin = run_dem({"profile", run, "--slab-height", "0.002", "--out", thin_prof, "--quiet"});
+  ASSERT_EQ(thin.code, 0) << thin.err;
+  const auto top = read_doubles(run, "batches", "max_top_m").back();
+  EXPECT_EQ(read_doubles(thin_prof, "profile/branch", "z_bottom_m").size(),
+            static_cast<std::size_t>(std::ceil(top / 0.002)));
+  fs::remove(prof);
+  fs::remove(thin_prof);
+}
+
+TEST(BaseScenes, ScaledPeriodicSceneRunsThroughRunAndProfile) { check_base_scene(periodic_run(), "periodic"); }
+TEST(BaseScenes, ScaledCylinderSceneRunsThroughRunAndProfile) { check_base_scene(cylinder_run(), "cylinder"); }
+
+TEST(BaseScenes, ProfileOfAMissingFileExitsOne) {
+  const std::string missing = (fs::current_path() / "protocol_tmp" / "no-such-run.h5").string();
+  fs::remove(missing);
+  const Result r = run_dem({"profile", missing});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("no-such-run.h5"), std::string::npos) << r.err;
+}
+
+}  // namespace
