@@ -14,11 +14,11 @@ using namespace dem;
 
 // A dense periodic packing: a simple-cubic lattice of spacing 0.995 d with a small random jitter, so that
 // every particle touches its six neighbours (about 3 contacts per particle), at rest.
-System make_lattice(int side, bool periodic, RollingModel rolling) {
+System make_lattice(int side, bool periodic, RollingModel rolling, double skin_m = 4e-4) {
   SystemSettings s;
   s.dt_s = 1.69e-5;
   s.gravity_m_s2 = Vec3::Zero();
-  s.skin_m = 4e-4;
+  s.skin_m = skin_m;
   s.contact.rolling = rolling;
   const double d = 2e-3, spacing = 0.995 * d;
   if (periodic) {
@@ -99,6 +99,19 @@ void BM_TimeStep(benchmark::State& state) {
                                                               benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TimeStep)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
+
+// The same lattice with a skin of 0.45 d: the list also holds the 12 edge neighbours at sqrt(2) spacing,
+// so two thirds of its pairs are open (9 listed pairs, 3 contacts per particle), as in a loose packing.
+void BM_TimeStepOpenPairs(benchmark::State& state) {
+  System sys = make_lattice(static_cast<int>(state.range(0)), true, RollingModel::OwnOmega, 9e-4);
+  const double n = static_cast<double>(sys.particles().size());
+  for (auto _ : state) sys.step();
+  state.counters["pairs"] = static_cast<double>(sys.neighbors().pair_count());
+  state.counters["contacts"] = static_cast<double>(contacts(sys));
+  state.counters["time_per_particle_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
+                                                              benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TimeStepOpenPairs)->Arg(20)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,6 +1,8 @@
 #include "parallel.hpp"
 #include "neighbor_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -64,9 +66,14 @@ void NeighborList::bin_particles(const Particles& p, const Container& c, double 
   for (std::size_t k = 0; k < total; ++k) cell_start_[k + 1] += cell_start_[k];
   cell_particles_.resize(n);
   count_.assign(total, 0);
+  cell_position_.resize(n);
+  cell_radius_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {  // serial: keeps particles in index order within a cell
     const std::uint32_t cc = cell_of_[i];
-    cell_particles_[cell_start_[cc] + count_[cc]++] = static_cast<std::uint32_t>(i);
+    const std::uint32_t slot = cell_start_[cc] + count_[cc]++;
+    cell_particles_[slot] = static_cast<std::uint32_t>(i);
+    cell_position_[slot] = p.position[i];
+    cell_radius_[slot] = p.radius[i];
   }
 }
 
@@ -82,63 +89,73 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
   old_partner_.swap(partner);
   old_history_.swap(history);
 
-  // Neighbour cells of a cell: offsets -1..1, wrapped where periodic, clamped otherwise, de-duplicated
-  // (a periodic direction with fewer than 3 cells would otherwise visit a cell twice).
-  auto for_each_neighbor_cell = [&](std::uint32_t cell, auto&& visit) {
+  // Neighbour cells of a cell: offsets -1..1 along each axis, wrapped where periodic, dropped outside
+  // otherwise, de-duplicated per axis (a periodic direction with fewer than 3 cells would otherwise visit a
+  // cell twice). The product of the per-axis sets is the set of distinct neighbour cells.
+  auto axis_cells = [&](int a, int centre, int* out) {
+    int m = 0;
+    for (int d = -1; d <= 1; ++d) {
+      int q = centre + d;
+      if (q < 0 || q >= cells_[a]) {
+        if (!wrap_[a]) continue;
+        q = (q + cells_[a]) % cells_[a];
+      }
+      bool seen = false;
+      for (int t = 0; t < m; ++t) seen = seen || out[t] == q;
+      if (!seen) out[m++] = q;
+    }
+    return m;
+  };
+  const bool periodic = c.period_m.x() > 0 || c.period_m.y() > 0 || c.period_m.z() > 0;
+  // Appends the partners j > i of particle i to `row`, sorted (one pass: count and fill at once).
+  auto collect_row = [&](std::size_t i, std::vector<std::uint32_t>& row) {
+    const std::size_t first = row.size();
+    const std::uint32_t cell = cell_of_[i];
     const int cx = static_cast<int>(cell % cells_[0]);
     const int cy = static_cast<int>((cell / cells_[0]) % cells_[1]);
     const int cz = static_cast<int>(cell / (cells_[0] * cells_[1]));
-    int list[27];
-    int count = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          int q[3] = {cx + dx, cy + dy, cz + dz};
-          bool inside = true;
-          for (int a = 0; a < 3; ++a) {
-            if (q[a] < 0 || q[a] >= cells_[a]) {
-              if (wrap_[a]) q[a] = (q[a] + cells_[a]) % cells_[a];
-              else inside = false;
-            }
+    int qx[3], qy[3], qz[3];
+    const int nx = axis_cells(0, cx, qx), ny = axis_cells(1, cy, qy), nz = axis_cells(2, cz, qz);
+    const Vec3 xi = p.position[i];
+    const double ri = p.radius[i];
+    for (int a = 0; a < nz; ++a)
+      for (int b = 0; b < ny; ++b)
+        for (int e = 0; e < nx; ++e) {
+          const std::uint32_t q = static_cast<std::uint32_t>((qz[a] * cells_[1] + qy[b]) * cells_[0] + qx[e]);
+          for (std::uint32_t k = cell_start_[q]; k < cell_start_[q + 1]; ++k) {
+            const std::uint32_t j = cell_particles_[k];
+            if (j <= i) continue;
+            Vec3 d = cell_position_[k] - xi;
+            if (periodic) d = fast_minimum_image(c, d);
+            const double reach = ri + cell_radius_[k] + skin_m;  // same order as brute_force_pairs
+            if (d.squaredNorm() < reach * reach) row.push_back(j);
           }
-          if (!inside) continue;
-          const int id = (q[2] * cells_[1] + q[1]) * cells_[0] + q[0];
-          if (std::find(list, list + count, id) == list + count) list[count++] = id;
         }
-    for (int k = 0; k < count; ++k) visit(static_cast<std::uint32_t>(list[k]));
+    std::sort(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
+    return static_cast<std::uint32_t>(row.size() - first);
   };
 
-  auto is_candidate = [&](std::size_t i, std::uint32_t j) {
-    const Vec3 d = c.minimum_image(p.position[j] - p.position[i]);
-    const double reach = p.radius[i] + p.radius[j] + skin_m;
-    return d.squaredNorm() < reach * reach;
-  };
-
-  // Pass 1: count partners per particle. Pass 2: fill and sort each row. Both are independent per row.
+  // Rows are independent: each thread collects a contiguous block of rows into its own buffer, then the
+  // blocks are copied into place after a prefix sum. The result does not depend on the thread count.
   row_start.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    for_each_neighbor_cell(cell_of_[i], [&](std::uint32_t cell) {
-      for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-        const std::uint32_t j = cell_particles_[k];
-        if (j > i && is_candidate(i, j)) ++count;
-      }
-    });
-    row_start[i + 1] = count;
-  }
-  for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
-  partner.resize(row_start[n]);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t fill = row_start[i];
-    for_each_neighbor_cell(cell_of_[i], [&](std::uint32_t cell) {
-      for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-        const std::uint32_t j = cell_particles_[k];
-        if (j > i && is_candidate(i, j)) partner[fill++] = j;
-      }
-    });
-    std::sort(partner.begin() + row_start[i], partner.begin() + row_start[i + 1]);
+  const bool threaded = n >= min_parallel_particles();
+  const std::size_t max_threads = threaded ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
+  if (thread_partners_.size() < max_threads) thread_partners_.resize(max_threads);
+#pragma omp parallel if (threaded)
+  {
+    const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t begin = n * t / threads, end = n * (t + 1) / threads;
+    std::vector<std::uint32_t>& rows = thread_partners_[t];
+    rows.clear();
+    for (std::size_t i = begin; i < end; ++i) row_start[i + 1] = collect_row(i, rows);
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+      partner.resize(row_start[n]);
+    }
+    std::copy(rows.begin(), rows.end(), partner.begin() + row_start[begin]);
   }
   carry_history_over();
   build_reverse_index();

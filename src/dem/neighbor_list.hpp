@@ -56,12 +56,26 @@ class NeighborList {
   std::vector<std::uint32_t> cell_of_;
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> cell_particles_;
+  std::vector<Vec3> cell_position_;  // positions and radii in cell order (contiguous candidate scans)
+  std::vector<double> cell_radius_;
+  std::vector<std::vector<std::uint32_t>> thread_partners_;  // per-thread rows of one build, reused
   // previous list, for carrying histories over
   std::vector<std::uint32_t> old_row_start_;
   std::vector<std::uint32_t> old_partner_;
   std::vector<ContactHistory> old_history_;
   std::vector<std::uint32_t> count_;
 };
+
+// Container::minimum_image with a cheaper rounding: (x + 1.5*2^52) - 1.5*2^52 rounds to nearest-even exactly
+// like std::nearbyint for |x| < 2^51 (the default rounding mode is never changed here), but is two additions
+// instead of a library call that forces every vector register to be spilled in the pair loops. The only
+// possible difference is the sign of a component that is exactly zero when x_j - x_i is -0.0, which the
+// squared distance and the forces cannot see.
+inline Vec3 fast_minimum_image(const Container& c, Vec3 d) {
+  constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52
+  for (int a = 0; a < 3; ++a) d[a] -= c.period_m[a] * ((d[a] * c.inverse_period[a] + kRound) - kRound);
+  return d;
+}
 
 // Reference implementation for tests: every pair closer than R_i + R_j + skin (minimum image), i < j.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& particles,
