@@ -23,9 +23,10 @@ class CompiledForceModel final : public ForceModel {
   CompiledForceModel(const Law& law, std::string name) : law_(law), name_(std::move(name)) {}
   std::string name() const override { return name_; }
 
-  void compute(System& s) override {
+  void compute(System& s, double half_kick_s) override {
     compute_pairs(s);
-    gather(s);
+    if (half_kick_s != 0) gather<true>(s, half_kick_s);
+    else gather<false>(s, 0);
   }
 
  private:
@@ -44,18 +45,14 @@ class CompiledForceModel final : public ForceModel {
       for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
         const std::uint32_t j = nl.partner[k];
         Vec3 d = p.position[j] - xi;
-        if constexpr (Periodic) d = box.minimum_image(d);
+        if constexpr (Periodic) d = fast_minimum_image(box, d);
         const double reach = ri + p.radius[j];
         const double dist_sq = d.squaredNorm();
         if (dist_sq >= reach * reach) {
-          nl.history[k] = ContactHistory{};  // contact open: forget the tangential spring
+          // Contact open: forget the tangential spring. Only the flag is written; the other per-pair
+          // results are meaningful only where in_contact is set (see PairForces).
+          nl.history[k] = ContactHistory{};
           out.in_contact[k] = 0;
-          out.force_on_i[k].setZero();
-          out.tangential_on_i[k].setZero();
-          out.torque_on_i[k].setZero();
-          out.torque_on_j[k].setZero();
-          out.normal_N[k] = 0;
-          out.sliding[k] = 0;
           continue;
         }
         const double dist = std::sqrt(dist_sq);
@@ -121,7 +118,10 @@ class CompiledForceModel final : public ForceModel {
     wc.sliding[wall][i] = c.sliding ? 1 : 0;
   }
 
-  void gather(System& s) const {
+  // Sums the forces of each particle in a fixed order; with Kick, also applies the second half kick of the
+  // velocity-Verlet step (v += dt/2 F/m, w += dt/2 T/I) in the same pass, exactly as System::step would.
+  template <bool Kick>
+  void gather(System& s, double half_dt) const {
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
     const PairForces& pf = s.pair_forces_;
@@ -133,11 +133,13 @@ class CompiledForceModel final : public ForceModel {
       Vec3 force = p.mass[i] * g;
       Vec3 torque = Vec3::Zero();
       for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+        if (!pf.in_contact[k]) continue;
         force += pf.force_on_i[k];
         torque += pf.torque_on_i[k];
       }
       for (std::uint32_t r = nl.reverse_start[i]; r < nl.reverse_start[i + 1]; ++r) {
         const std::uint32_t k = nl.reverse_pair[r];
+        if (!pf.in_contact[k]) continue;
         force -= pf.force_on_i[k];
         torque += pf.torque_on_j[k];
       }
@@ -154,6 +156,10 @@ class CompiledForceModel final : public ForceModel {
       }
       p.force[i] = force;
       p.torque[i] = torque;
+      if constexpr (Kick) {
+        p.velocity[i] += (half_dt / p.mass[i]) * force;
+        p.angular_velocity[i] += (half_dt / p.inertia[i]) * torque;
+      }
     }
   }
 

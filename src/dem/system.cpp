@@ -29,8 +29,8 @@ void System::add_particle(const Vec3& x, const Vec3& v, const Vec3& w, double ra
   rebuild_pending_ = true;
 }
 
-void System::update_neighbors() {
-  if (!rebuild_pending_ && !neighbors_.needs_rebuild(particles_)) return;
+void System::update_neighbors(bool moved_past_half_skin) {
+  if (!rebuild_pending_ && !moved_past_half_skin) return;
   check_state();
   if (settings_.container.periodic())
     for (auto& x : particles_.position) x = settings_.container.wrap(x);
@@ -40,8 +40,8 @@ void System::update_neighbors() {
 }
 
 void System::compute_forces() {
-  update_neighbors();
-  force_model_->compute(*this);
+  update_neighbors(neighbors_.needs_rebuild(particles_));
+  force_model_->compute(*this, 0.0);
 }
 
 void System::prepare() { compute_forces(); }
@@ -71,18 +71,21 @@ void System::step() {
   const std::size_t n = p.size();
   // Velocity Verlet: half kick, drift, new forces, half kick. Forces that depend on velocity (damping)
   // see the half-step velocity, the usual DEM choice (LAMMPS fix nve/sphere).
-#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
+  // The drift loop also does the neighbour list's displacement check (NeighborList::needs_rebuild) and the
+  // force gather applies the second half kick, so that a step has three passes over the particles.
+  const std::vector<Vec3>& reference = neighbors_.reference_positions();
+  const bool have_reference = reference.size() == n;
+  const double limit_sq = 0.25 * neighbors_.skin_m() * neighbors_.skin_m();
+  bool moved = !have_reference;
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (half / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
     p.position[i] += dt * p.velocity[i];
+    if (have_reference && (p.position[i] - reference[i]).squaredNorm() > limit_sq) moved = true;
   }
-  compute_forces();
-#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half / p.mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
-  }
+  update_neighbors(moved);
+  force_model_->compute(*this, half);
   ++steps_;
   time_s_ = static_cast<double>(steps_) * dt;
 }

@@ -32,12 +32,14 @@ struct SystemSettings {
 };
 
 // Per-pair results of the last force evaluation, aligned with the neighbour list (observers read them).
+// Only in_contact is written for every pair: the other fields of pair k are meaningful only where
+// in_contact[k] != 0 (the time loop does not clear them for open pairs). Consumers must check the flag.
 struct PairForces {
   std::vector<Vec3> force_on_i;       // total contact force on i (N); j receives the opposite
   std::vector<Vec3> tangential_on_i;  // tangential part (N)
   std::vector<Vec3> torque_on_i;      // N m (tangential + rolling)
   std::vector<Vec3> torque_on_j;
-  std::vector<double> normal_N;       // |F_n| (0 when not in contact)
+  std::vector<double> normal_N;       // |F_n|
   std::vector<std::uint8_t> in_contact;
   std::vector<std::uint8_t> sliding;
 };
@@ -60,7 +62,9 @@ class System;
 class ForceModel {
  public:
   virtual ~ForceModel() = default;
-  virtual void compute(System& system) = 0;
+  // Computes the contact forces and torques of every particle. A non-zero half_kick_s also applies the
+  // second half kick of a velocity-Verlet step (v += half_kick_s F/m, w += half_kick_s T/I) in the same pass.
+  virtual void compute(System& system, double half_kick_s) = 0;
   virtual std::string name() const = 0;
 };
 std::unique_ptr<ForceModel> make_force_model(const SystemSettings& settings);
@@ -115,7 +119,7 @@ class System {
   template <class Law, bool Periodic, bool Floor, bool Cylinder>
   friend class CompiledForceModel;
 
-  void update_neighbors();
+  void update_neighbors(bool moved_past_half_skin);
   void resize_pair_buffers();
   void compute_forces();
   void check_state() const;
