@@ -1,23 +1,32 @@
 # The two commands of the README, and a few conveniences. Each target installs what it needs first.
-#   make all    the main job (see README)
-#   make test   build and pass the whole test suite
+#   make all    the main job: the quick reproduction of the paper -> results/quick/paper/paper.pdf
+#   make test   build and pass the whole test suite (it includes the ci profile of the pipeline, end to end)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+PROFILE ?= quick
 DEM = $(BUILD)/src/app/dem
 
-.PHONY: all test build deps demo bench clean
+.PHONY: all paper test build deps deps-pipeline demo bench clean
 
-all: demo
+all: paper
 
 deps:
 	scripts/install-deps.sh build
+
+deps-pipeline:
+	scripts/install-deps.sh all
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j$(JOBS)
 
-test: build
+# The study pipeline on one profile (quick by default; make paper PROFILE=paper for the real reproduction).
+paper: deps-pipeline build
+	snakemake --cores $(JOBS) --config profile=$(PROFILE) build_dir=$(BUILD)
+	@echo "paper: results/$(PROFILE)/paper/paper.pdf"
+
+test: deps-pipeline build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
 # A small silo filled batch-wise, then its slab profile (results/demo/).

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The ci profile end to end: simulate every case, fit, draw the seven figures, write the tables and build
+# the paper's PDF, with the programs of this build (no rebuild). Then check what it made.
+set -euo pipefail
+cd "$SOURCE_DIR"
+out="$WORK_DIR/ci-results"
+rm -rf "$out"
+"$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" > "$WORK_DIR/ci-profile.log" 2>&1 || {
+  tail -40 "$WORK_DIR/ci-profile.log"; exit 1; }
+status=0
+pdf="$out/ci/paper/paper.pdf"
+[ -s "$pdf" ] || { echo "no paper PDF at $pdf"; exit 1; }
+for fig in fig1_periodic fig2_bottom_diameter fig3_bottom_vs_internal fig4_bottom_friction fig5_saturation \
+           fig6_stress_ratio fig7_contacts; do
+  [ -s "$out/ci/figures/$fig.pdf" ] && [ -s "$out/ci/figures/$fig.png" ] || { echo "missing figure $fig"; status=1; }
+done
+# Every number of the text is generated: the LaTeX log has no undefined control sequence or reference.
+log="$out/ci/paper/build/paper.log"
+if grep -q "Undefined control sequence\|There were undefined references" "$log"; then
+  echo "paper: undefined macros or references"; grep -A2 "Undefined control sequence" "$log" | head; status=1
+fi
+pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
+[ "$pages" -ge 4 ] || { echo "paper has only $pages pages"; status=1; }
+# A second run has nothing to do: the pipeline reruns only what is not finished.
+"$SNAKEMAKE" -n --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1 | grep -q "Nothing to be done" || {
+  echo "a second run would redo work"; status=1; }
+[ $status -eq 0 ] && echo "ci profile: paper with $pages pages and seven figures"
+exit $status
