@@ -130,6 +130,11 @@ inline std::string cached_run(const std::string& name, const std::string& scene,
   ::flock(lock, LOCK_EX);
   std::string failure;
   if (status_of(path) != "finished") {
+    // Runs of the same name made by an older dem build are stale: remove them (they only take disk space).
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string f = e.path().filename().string();
+      if (f.rfind(name + "-", 0) == 0 && e.path().extension() == ".h5" && e.path().string() != path) fs::remove(e.path());
+    }
     std::vector<std::string> full = {"run", scene, "--out", path, "--threads", "1", "--quiet"};
     full.insert(full.end(), args.begin(), args.end());
     const Result r = run_dem(full);
