@@ -388,15 +388,18 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     out.flush();
   }
   const double wall_before = st.wall_time_s;
-  const std::int64_t total = scene.feeding.total_particles;
-  const std::int64_t batches = scene.feeding.batches;
+  const FeedingSettings& feed = scene.feeding;
+  const std::int64_t batches = feed.batches;
   const std::int64_t first_batch = st.batches_done;
+  // Fill-height mode: done once the free surface has reached the target.
+  auto target_reached = [&] {
+    return feed.by_fill_height() && !st.batches.empty() && st.batches.back().fill_height_m >= feed.fill_height_m;
+  };
   try {
-    for (std::int64_t b = first_batch; b < batches; ++b) {
+    for (std::int64_t b = first_batch; b < batches && !target_reached(); ++b) {
       const auto batch_start = Clock::now();
       const std::uint64_t steps_before = system.step_count();
-      // Batch sizes differ by at most one: the first (total mod batches) batches take one more.
-      const std::int64_t count = total / batches + (b < total % batches ? 1 : 0);
+      const std::int64_t count = feed.batch_particles(b);
       insert_batch(system, scene, rng.get(), static_cast<std::size_t>(count));
       const SettleResult settled = settle(system, scene);
       st.batches.push_back(record_batch(system, scene, settled));
@@ -412,20 +415,33 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
       const double batch_wall = std::chrono::duration<double>(Clock::now() - batch_start).count();
       const double steps_per_s = static_cast<double>(system.step_count() - steps_before) / std::max(batch_wall, 1e-9);
       const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-      const double left = elapsed / static_cast<double>(b + 1 - first_batch) * static_cast<double>(batches - b - 1);
+      // A batch costs about as much as the particles it settles, so batch k weighs k: the time left is the
+      // elapsed time scaled by the weights of the batches to come over those done in this process.
+      const BatchRecord& last = st.batches.back();
+      const double expected_batches =
+          feed.by_fill_height() && last.fill_height_m > 0
+              ? std::min<double>(static_cast<double>(batches),
+                                 std::ceil(feed.fill_height_m / (last.fill_height_m / static_cast<double>(b + 1))))
+              : static_cast<double>(batches);
+      auto weight = [](double from, double to) { return 0.5 * (to * (to + 1) - from * (from + 1)); };  // sum k, from < k <= to
+      const double done_weight = weight(static_cast<double>(first_batch), static_cast<double>(b + 1));
+      const double left = done_weight > 0 ? elapsed * weight(static_cast<double>(b + 1), expected_batches) / done_weight : 0;
       if (!settled.settled)
-        std::cerr << "dem: warning: batch " << b + 1 << " of " << batches << " did not meet the settling criterion within "
+        std::cerr << "dem: warning: batch " << b + 1 << " did not meet the settling criterion within "
                   << scene.feeding.settle.max_time_s << " s (feeding.settle.max_time); recorded as unsettled\n";
       if (!quiet) {
-        const BatchRecord& r = st.batches.back();
+        const BatchRecord& r = last;
         std::fprintf(stderr,
-                     "dem: batch %lld/%lld  N=%lld  t=%.3f s  %s after %.3f s  bottom %.1f Pa  fill %.1f mm  "
+                     "dem: batch %lld/%.0f  N=%lld  t=%.3f s  %s after %.3f s  bottom %.1f Pa  fill %.1f mm  "
                      "%.0f steps/s  left ~%s\n",
-                     static_cast<long long>(b + 1), static_cast<long long>(batches), static_cast<long long>(r.n_particles),
+                     static_cast<long long>(b + 1), expected_batches, static_cast<long long>(r.n_particles),
                      r.time_s, settled.settled ? "settled" : "time limit", r.settle_time_s, r.bottom_stress_Pa,
                      1e3 * r.fill_height_m, steps_per_s, format_duration(std::max(0.0, left)).c_str());
       }
     }
+    if (feed.by_fill_height() && !target_reached())
+      std::cerr << "dem: warning: the fill height " << feed.fill_height_m << " m was not reached in feeding.max_batches = "
+                << batches << " batches\n";
     write_final_measurements(out, system, scene);
   } catch (const SimulationError& e) {
     out.fail(e.what());

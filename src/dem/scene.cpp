@@ -156,19 +156,40 @@ Scene parse_scene(const YAML::Node& root_node) {
   {
     MapReader f = root.map("feeding");
     FeedingSettings& fd = s.feeding;
-    fd.enabled = f.has("particles");
-    fd.total_particles = f.integer("particles", 0, 0, 10'000'000);
-    fd.batches = f.integer("batches", 1, 1, 100'000);
-    if (fd.enabled && fd.batches > fd.total_particles)
-      f.fail("batches", std::to_string(fd.batches), "at most feeding.particles (" + std::to_string(fd.total_particles) + ")");
+    fd.enabled = f.has("particles") || f.has("fill_height");
+    if (f.has("particles") && f.has("fill_height"))
+      f.fail("fill_height", "a value", "either feeding.particles or feeding.fill_height, not both");
+    if (f.has("batches") && f.has("batch_size"))
+      f.fail("batch_size", "a value", "either feeding.batches or feeding.batch_size, not both");
+    fd.total_particles = f.integer("particles", 0, 1, 10'000'000);
+    fd.fill_height_m = f.number("fill_height", 0.0, positive(), "m");
+    fd.batch_size = f.integer("batch_size", 0, 1, 10'000'000);
+    if (fd.by_fill_height()) {
+      if (fd.batch_size == 0)
+        f.fail("fill_height", fmt(fd.fill_height_m), "a feeding.batch_size to go with it (batches of that size are fed until the free surface reaches the height)");
+      if (f.has("batches"))
+        f.fail("batches", "a value", "no feeding.batches with feeding.fill_height (batches of feeding.batch_size are fed until the height is reached; bound them with feeding.max_batches)");
+      fd.batches = f.integer("max_batches", 1000, 1, 100'000);
+    } else {
+      if (f.has("max_batches")) f.fail("max_batches", "a value", "max_batches only with feeding.fill_height");
+      if (fd.batch_size > 0) {
+        fd.batches = (fd.total_particles + fd.batch_size - 1) / fd.batch_size;
+      } else {
+        fd.batches = f.integer("batches", 1, 1, 100'000);
+        if (fd.enabled && fd.batches > fd.total_particles)
+          f.fail("batches", std::to_string(fd.batches), "at most feeding.particles (" + std::to_string(fd.total_particles) + ")");
+      }
+    }
     fd.insertion_gap_m = f.number("insertion_gap", 2 * s.particle_diameter_m, non_negative(), "m");
     fd.packing_of_insertion = f.number("insertion_packing", fd.packing_of_insertion, in_half_open(0, 0.5), "1");
     fd.initial_velocity_m_s = f.vec3("initial_velocity", Vec3::Zero(), "m/s");
     read_settle(f.map("settle"), fd.settle);
+    const std::string what = fd.by_fill_height() ? "fill_height" : "particles";
+    const std::string amount = fd.by_fill_height() ? fmt(fd.fill_height_m) : std::to_string(fd.total_particles);
     if (fd.enabled && s.system.container.side == SideWall::None)
-      f.fail("particles", std::to_string(fd.total_particles), "a container with a side wall (cylinder or periodic) to feed into");
+      f.fail(what, amount, "a container with a side wall (cylinder or periodic) to feed into");
     if (fd.enabled && !s.system.container.floor)
-      f.fail("particles", std::to_string(fd.total_particles), "a container with a floor (container.floor: true)");
+      f.fail(what, amount, "a container with a floor (container.floor: true)");
     f.finish();
   }
   {
@@ -295,8 +316,14 @@ std::string scene_to_yaml(const Scene& s) {
   if (s.feeding.enabled) {
     const FeedingSettings& f = s.feeding;
     YAML::Node fd;
-    fd["particles"] = f.total_particles;
-    fd["batches"] = f.batches;
+    if (f.by_fill_height()) {
+      fd["fill_height"] = f.fill_height_m;
+      fd["max_batches"] = f.batches;
+    } else {
+      fd["particles"] = f.total_particles;
+    }
+    if (f.batch_size > 0) fd["batch_size"] = f.batch_size;
+    else fd["batches"] = f.batches;
     fd["insertion_gap"] = f.insertion_gap_m;
     fd["insertion_packing"] = f.packing_of_insertion;
     fd["initial_velocity"] = vec_node(f.initial_velocity_m_s);
@@ -322,7 +349,8 @@ std::string scene_to_yaml(const Scene& s) {
 
 System make_system(const Scene& scene) {
   System system(scene.system);
-  system.particles().reserve(scene.particles.size() + static_cast<std::size_t>(scene.feeding.total_particles));
+  const std::int64_t fed = scene.feeding.by_fill_height() ? scene.feeding.batch_size : scene.feeding.total_particles;
+  system.particles().reserve(scene.particles.size() + static_cast<std::size_t>(fed));
   for (const auto& q : scene.particles)
     system.add_particle(q.position_m, q.velocity_m_s, q.angular_velocity_rad_s, q.radius_m,
                         scene.particle_density_kg_m3);

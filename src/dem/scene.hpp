@@ -31,10 +31,23 @@ struct SettleSettings {
   double check_interval_s = 0.002;  // how often the criterion is evaluated
 };
 
+// How much is fed: a number of particles (`particles`) or a target fill height (`fill_height`), in a
+// number of batches (`batches`) or in batches of a size (`batch_size`). A fill-height run feeds batches of
+// batch_size until the free surface reaches the target, at most max_batches of them.
 struct FeedingSettings {
   bool enabled = false;
-  std::int64_t total_particles = 0;
-  std::int64_t batches = 1;
+  std::int64_t total_particles = 0;   // 0 in fill-height mode
+  double fill_height_m = 0;           // 0 in particle-count mode
+  std::int64_t batches = 1;           // count mode: number of batches; height mode: the upper bound max_batches
+  std::int64_t batch_size = 0;        // 0 when `batches` was given
+  bool by_fill_height() const { return fill_height_m > 0; }
+  // Particles in batch b (0-based): equal batches differing by at most one, or batch_size (the last one
+  // takes the remainder in count mode).
+  std::int64_t batch_particles(std::int64_t b) const {
+    if (batch_size > 0)
+      return by_fill_height() ? batch_size : std::min(batch_size, total_particles - b * batch_size);
+    return total_particles / batches + (b < total_particles % batches ? 1 : 0);
+  }
   double insertion_gap_m = 0;     // bottom of the insertion region above the highest particle top
   double packing_of_insertion = 0.3;  // packing fraction of the inserted cloud (sets the region's height)
   Vec3 initial_velocity_m_s{0, 0, 0};

@@ -175,6 +175,7 @@ void MapReader::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
+    if (kv.second.IsNull()) continue;  // "key: null" (or --set key=null) means the key is absent
     if (!read_.count(key)) throw SceneError("scene key '" + key_path(key) + "': unknown key (see docs/scene.md)");
   }
 }
