@@ -8,7 +8,7 @@ sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
 from common import COLORS, mean_sd, model_curve, plt, read_json, read_run, save
 
 snakemake = globals()["snakemake"]
-fig, ax = plt.subplots(figsize=(3.6, 3.0))
+fig, ax = plt.subplots(figsize=(4.2, 3.4))
 for k, case in enumerate(snakemake.params.cases):
     runs = [read_run(p) for p in case["runs"]]
     fit = read_json(case["fit"])["pooled"]["fits"]["bottom"]
@@ -25,5 +25,5 @@ ax.plot([], [], "k--", lw=1, label="Janssen fit")
 ax.plot([], [], "k:", lw=1.2, label="modified Janssen fit")
 ax.set_xlabel("fill height $H/d$")
 ax.set_ylabel(r"bottom stress $\sigma_z$ (Pa)")
-ax.legend(ncol=2)
+ax.legend(ncol=1, loc="lower right", framealpha=0.9)
 save(fig, snakemake)
