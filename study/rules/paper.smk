@@ -41,7 +41,9 @@ rule study_info:
         f"{GEN}/info.tex",
     params:
         version=git_version(),
-        cores=workflow.cores,
+    # The cores Snakemake was given, read from the job's threads (a param would make a rerun with another
+    # --cores redo the paper).
+    threads: workflow.cores
     script:
         "../scripts/study_info.py"
 

@@ -22,7 +22,7 @@ fi
 pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 [ "$pages" -ge 4 ] || { echo "paper has only $pages pages"; status=1; }
 # A second run has nothing to do: the pipeline reruns only what is not finished.
-"$SNAKEMAKE" -n --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1 | grep -q "Nothing to be done" || {
+"$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1 | grep -q "Nothing to be done" || {
   echo "a second run would redo work"; status=1; }
 [ $status -eq 0 ] && echo "ci profile: paper with $pages pages and seven figures"
 exit $status
