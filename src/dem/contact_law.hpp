@@ -23,6 +23,14 @@
 
 namespace dem {
 
+// The pieces below are small and called once per contact from the pair loop: inlining them all keeps the
+// contact's values in registers (an out-of-line call spills every vector register on x86-64).
+#if defined(__GNUC__)
+#define DEM_LAW_INLINE [[gnu::always_inline]] inline
+#else
+#define DEM_LAW_INLINE inline
+#endif
+
 struct ContactInput {
   double overlap_m = 0;      // delta_n > 0
   Vec3 normal{0, 0, 1};      // unit, from i towards j
@@ -117,8 +125,8 @@ struct HertzRestitution {
 struct MindlinDeresiewicz {
   double damping_ratio = 0;  // gamma_t
 
-  Vec3 operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn, const Vec3& slip_t,
-                  ContactHistory& h, bool& sliding) const {
+  DEM_LAW_INLINE Vec3 operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn,
+                                 const Vec3& slip_t, ContactHistory& h, bool& sliding) const {
     const double mu = c.sliding_friction;
     const double limit_N = mu * fn.elastic_N;
     const double max_displacement_m =
@@ -154,8 +162,8 @@ struct MindlinDeresiewicz {
 struct MindlinLinearSpring {
   double damping_ratio = 0;  // gamma_t
 
-  Vec3 operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn, const Vec3& slip_t,
-                  ContactHistory& h, bool& sliding) const {
+  DEM_LAW_INLINE Vec3 operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn,
+                                 const Vec3& slip_t, ContactHistory& h, bool& sliding) const {
     const double stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(in.radius_eff_m * in.overlap_m);
     const double limit_N = c.sliding_friction * std::abs(fn.total_N);
     Vec3& dt_vec = h.tangential_displacement_m;
@@ -172,7 +180,7 @@ struct MindlinLinearSpring {
 // ---------------------------------------------------------------- rolling models
 // Constant directional torque M = -mu_r |F_n| w_hat with mu_r a length (physics.md §2.5). The limiter keeps
 // |M| dt <= I |w| so that one step never reverses the rotation it resists (Ai et al. 2011 on model-A chatter).
-inline Vec3 limited_rolling_torque(double magnitude_Nm, const Vec3& omega, double inertia, double dt_s) {
+DEM_LAW_INLINE Vec3 limited_rolling_torque(double magnitude_Nm, const Vec3& omega, double inertia, double dt_s) {
   const double w = omega.norm();
   if (w == 0 || magnitude_Nm == 0) return Vec3::Zero();
   const double cap = std::isinf(inertia) ? magnitude_Nm : inertia * w / dt_s;
@@ -216,7 +224,7 @@ struct RollingRelativeOmega {
 // ---------------------------------------------------------------- the composed law
 // Rotates the tangential history into the current tangent plane keeping its length (LAMMPS pair_granular,
 // after Luding 2008), so that a rigid rotation of the pair does not load the spring.
-inline void rotate_history_into_plane(ContactHistory& h, const Vec3& n) {
+DEM_LAW_INLINE void rotate_history_into_plane(ContactHistory& h, const Vec3& n) {
   Vec3& d = h.tangential_displacement_m;
   const double length = d.norm();
   if (length == 0) return;
@@ -233,7 +241,7 @@ struct ContactLaw {
 
   // One evaluation per contact and time step: updates the history (rotation, increment, Coulomb cap) and
   // returns the force and rolling torques on i. Call only for overlap > 0; reset the history when it opens.
-  ContactOutput operator()(const PairCoefficients& c, const ContactInput& in, ContactHistory& h) const {
+  DEM_LAW_INLINE ContactOutput operator()(const PairCoefficients& c, const ContactInput& in, ContactHistory& h) const {
     ContactOutput out;
     const Vec3& n = in.normal;
     const double overlap_rate = in.slip_velocity.dot(n);
