@@ -109,10 +109,14 @@ def all_runs():
     return expand(f"{OUT}/runs/{{case}}/seed{{seed}}.h5", case=list(CASES), seed=SEEDS)
 
 
-def engine_sources():
+def sources(*directories):
+    """The files a program is built from: its source directories and the top-level CMakeLists.txt."""
     import glob
-    return sorted(glob.glob("src/**/*.[ch]pp", recursive=True) + glob.glob("src/**/*.in", recursive=True)
-                  + glob.glob("src/**/CMakeLists.txt", recursive=True) + ["CMakeLists.txt"])
+    files = ["CMakeLists.txt"]
+    for d in directories:
+        files += glob.glob(f"{d}/**/*.[ch]pp", recursive=True) + glob.glob(f"{d}/**/*.in", recursive=True)
+        files += glob.glob(f"{d}/**/CMakeLists.txt", recursive=True)
+    return sorted(files)
 
 
 def git_version():

@@ -1,27 +1,43 @@
 # Build the programs, run every case x repeat, recompute the final packings' profiles.
 
 
-rule build:
+rule build_dem:
     input:
-        engine_sources(),
+        sources("src/dem", "src/h5", "src/app"),
     output:
-        dem=DEM,
-        fit=FIT,
+        DEM,
     log:
-        f"{BUILD}/build.log",
+        f"{BUILD}/build-dem.log",
     params:
-        build=lambda wildcards, output: os.path.dirname(os.path.dirname(os.path.dirname(output.dem))),
+        build=lambda wildcards, output: os.path.dirname(os.path.dirname(os.path.dirname(output[0]))),
     threads: workflow.cores
     shell:
         "(cmake -S . -B {params.build} -DCMAKE_BUILD_TYPE=Release && "
-        "cmake --build {params.build} -j{threads} --target dem janssen-fit) > {log} 2>&1"
+        "cmake --build {params.build} -j{threads} --target dem) > {log} 2>&1"
+
+
+# Separate from build_dem so that a change to the fitter alone does not rerun the simulations; it waits for
+# build_dem (its input) because two builds must not run in one build tree at once.
+rule build_fit:
+    input:
+        sources("src/fit", "src/h5"),
+        dem=DEM,
+    output:
+        FIT,
+    log:
+        f"{BUILD}/build-fit.log",
+    params:
+        build=lambda wildcards, output: os.path.dirname(os.path.dirname(os.path.dirname(output[0]))),
+    threads: workflow.cores
+    shell:
+        "(cmake -S . -B {params.build} -DCMAKE_BUILD_TYPE=Release && "
+        "cmake --build {params.build} -j{threads} --target janssen-fit) > {log} 2>&1"
 
 
 rule simulate:
     input:
         dem=DEM,
         scene=case_scene,
-        config="study/config.yaml",
     output:
         f"{OUT}/runs/{{case}}/seed{{seed}}.h5",
     log:
@@ -32,6 +48,7 @@ rule simulate:
     resources:
         runtime=240,
         mem_mb=2000,
+    # The case's overrides are params: changing a case in study/config.yaml reruns that case only.
     # --resume continues from the last checkpointed batch if an earlier attempt was killed.
     shell:
         "{input.dem} run {input.scene} --out {output} --resume --threads {threads} {params.overrides} > {log} 2>&1"
