@@ -9,6 +9,8 @@
 #include <memory>
 #include <unordered_map>
 
+#include <csignal>
+
 #include <gsl/gsl_rng.h>
 
 #include "measure.hpp"
@@ -17,6 +19,37 @@
 namespace dem {
 
 namespace {
+
+// SIGTERM / SIGINT: the handler only records the signal; the run stops at the next settling check (never in
+// the middle of writing a checkpoint), keeps its last checkpoint and can be resumed.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void request_stop(int signal) { stop_signal = signal; }
+
+struct Interrupted {
+  int signal;
+};
+
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGTERM, &action, &old_term_);
+    sigaction(SIGINT, &action, &old_int_);
+  }
+  ~StopSignals() {
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGINT, &old_int_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_term_ {};
+  struct sigaction old_int_ {};
+};
 
 // ---------------------------------------------------------------- the batch table
 struct BatchRecord {
@@ -185,6 +218,7 @@ SettleResult settle(System& system, const Scene& scene) {
   std::vector<std::pair<double, double>> window;  // (time, floor force)
   for (;;) {
     for (std::uint64_t s = 0; s < steps_per_check; ++s) system.step();
+    if (stop_signal != 0) throw Interrupted{stop_signal};
     const double elapsed = system.time_s() - t0;
     const double force = boundary_forces(system).floor_force_z_N;
     window.emplace_back(system.time_s(), force);
@@ -354,6 +388,7 @@ std::string format_duration(double seconds) {
 int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
+  const StopSignals stop_signals;
   System system = make_system(scene);
   Rng rng = make_rng(scene.seed);
   ProtocolState st;
@@ -446,6 +481,12 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
   } catch (const SimulationError& e) {
     out.fail(e.what());
     throw;
+  } catch (const Interrupted& stop) {
+    out.root().set_attribute("status", "interrupted");
+    out.flush();
+    std::cerr << "dem: stopped by signal " << stop.signal << " after batch " << st.batches_done
+              << "; the checkpoint " << checkpoint_path(out_path) << " is kept: continue with dem run --resume\n";
+    return 128 + stop.signal;
   }
   st.wall_time_s = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
   out.finish(system, st.wall_time_s);
