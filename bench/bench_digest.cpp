@@ -114,8 +114,8 @@ int main(int argc, char** argv) {
           for (int k = 0; k < steps; ++k) sys.step();
           const std::uint64_t h = digest(sys);
           all = all * 31 + h;
-          std::printf("%-60s builds %4zu  %016llx\n", sys.force_model_name().c_str(), sys.neighbors().builds(),
-                      static_cast<unsigned long long>(h));
+          std::printf("%-60s builds %4zu  %016llx  E_kin %.17g J\n", sys.force_model_name().c_str(),
+                      sys.neighbors().builds(), static_cast<unsigned long long>(h), sys.kinetic_energy_J());
         }
   std::printf("all %016llx\n", static_cast<unsigned long long>(all));
   return 0;

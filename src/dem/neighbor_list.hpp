@@ -71,10 +71,15 @@ class NeighborList {
 // instead of a library call that forces every vector register to be spilled in the pair loops. The only
 // possible difference is the sign of a component that is exactly zero when x_j - x_i is -0.0, which the
 // squared distance and the forces cannot see.
+// (-ffast-math would fold the two additions away, so that build keeps the library call.)
 inline Vec3 fast_minimum_image(const Container& c, Vec3 d) {
+#if defined(__FAST_MATH__)
+  return c.minimum_image(d);
+#else
   constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52
   for (int a = 0; a < 3; ++a) d[a] -= c.period_m[a] * ((d[a] * c.inverse_period[a] + kRound) - kRound);
   return d;
+#endif
 }
 
 // Reference implementation for tests: every pair closer than R_i + R_j + skin (minimum image), i < j.
