@@ -1,6 +1,8 @@
 // Micro-benchmarks of the engine's kernels: the contact law on one contact, the whole force evaluation
 // per contact, one neighbour-list rebuild per particle, and one time step per particle.
 // Run: bench/run-benchmarks.sh (figures go to bench/BENCHMARKS.md by hand, with the machine they came from).
+#include <cmath>
+
 #include <benchmark/benchmark.h>
 
 #include <gsl/gsl_rng.h>
@@ -112,6 +114,37 @@ void BM_TimeStepOpenPairs(benchmark::State& state) {
                                                               benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TimeStepOpenPairs)->Arg(20)->Unit(benchmark::kMillisecond);
+
+// A feeding-like column: a side x side x 2 side lattice at 1.0 d spacing in a cylinder with a floor, under
+// gravity, so that the wall kernels run for every particle (few of them touch a wall) and the pile settles.
+void BM_TimeStepColumn(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0));
+  SystemSettings s;
+  s.dt_s = 1.69e-5;
+  s.skin_m = 2e-4;
+  const double d = 2e-3;
+  s.container.side = SideWall::Cylinder;
+  s.container.cylinder_radius_m = std::sqrt(2.0) * 0.5 * (side - 1) * d + 0.55 * d;
+  s.container.floor = true;
+  s.container.floor_height_m = -0.5 * d;
+  System sys(s);
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 1);
+  for (int z = 0; z < 2 * side; ++z)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        const Vec3 jitter(gsl_rng_uniform(rng) - 0.5, gsl_rng_uniform(rng) - 0.5, gsl_rng_uniform(rng) - 0.5);
+        const Vec3 pos = Vec3(x - 0.5 * (side - 1), y - 0.5 * (side - 1), z) * d + 1e-5 * jitter;
+        sys.add_particle(pos, Vec3::Zero(), Vec3::Zero(), 0.5 * d, 2500);
+      }
+  gsl_rng_free(rng);
+  sys.prepare();
+  const double n = static_cast<double>(sys.particles().size());
+  for (auto _ : state) sys.step();
+  state.counters["time_per_particle_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
+                                                              benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TimeStepColumn)->Arg(16)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

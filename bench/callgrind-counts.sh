@@ -6,6 +6,7 @@
 #   step_open     : the same with a skin that lists open pairs (BM_TimeStepOpenPairs), per particle
 #   rebuild       : NeighborList::build on the 20^3 lattice, per particle (2 builds: setup + 1 iteration)
 #   force         : ForceModel::compute on the 20^3 lattice, per contact (2 calls: setup + 1 iteration)
+#   step_column   : one step of BM_TimeStepColumn/16 (8192 particles in a cylinder with a floor), per particle
 set -euo pipefail
 build=${1:-build}
 bin="$build/bench/bench_kernels"
@@ -22,3 +23,4 @@ count BM_TimeStepOpenPairs/20 'dem::System::step()' 8000 "step_open per particle
 count BM_NeighborRebuild/20 'dem::NeighborList::build(dem::Particles const&, dem::Container const&, double)' 16000 \
   "rebuild per particle"
 count BM_ForceEvaluation/20 '*CompiledForceModel*::compute(dem::System&*' 48000 "force per contact"
+count BM_TimeStepColumn/16 'dem::System::step()' 8192 "step_column (cylinder + floor, gravity) per particle"

@@ -88,11 +88,15 @@ class CompiledForceModel final : public ForceModel {
     WallContacts& wc = s.wall_contacts_;
     if (overlap <= 0) {
       wc.history[wall][i] = ContactHistory{};
-      wc.force[wall][i].setZero();
-      wc.tangential[wall][i].setZero();
-      wc.normal_N[wall][i] = 0;
-      wc.overlap_m[wall][i] = 0;
-      wc.sliding[wall][i] = 0;
+      // The results are cleared once, when the contact opens: a contact stores its overlap (> 0), so an
+      // overlap of exactly 0 means every result of this slot is already zero (they start zeroed).
+      if (wc.overlap_m[wall][i] != 0) {
+        wc.force[wall][i].setZero();
+        wc.tangential[wall][i].setZero();
+        wc.normal_N[wall][i] = 0;
+        wc.overlap_m[wall][i] = 0;
+        wc.sliding[wall][i] = 0;
+      }
       return;
     }
     const double ri = p.radius[i];
