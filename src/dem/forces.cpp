@@ -8,6 +8,8 @@
 // Determinism: every pair writes only its own slot; every particle then sums its pairs in a fixed order
 // (its own row, then its reverse index), adds its wall contacts and gravity. No atomics, no reductions
 // whose order depends on the thread count, so 1 and N threads give bitwise identical results.
+#include <bit>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -16,6 +18,17 @@
 #include "system.hpp"
 
 namespace dem {
+
+namespace {
+// All ones for a contact, zero for an open pair (in_contact is 0 or 1).
+inline std::uint64_t contact_mask(std::uint8_t in_contact) { return std::uint64_t{0} - in_contact; }
+// v where the mask is all ones, +0 where it is zero: a select on the bits, without a branch.
+inline Vec3 masked(const Vec3& v, std::uint64_t mask) {
+  return Vec3(std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.x()) & mask),
+              std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.y()) & mask),
+              std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.z()) & mask));
+}
+}  // namespace
 
 template <class Law, bool Periodic, bool Floor, bool Cylinder>
 class CompiledForceModel final : public ForceModel {
@@ -136,16 +149,19 @@ class CompiledForceModel final : public ForceModel {
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 force = p.mass[i] * g;
       Vec3 torque = Vec3::Zero();
+      // Open pairs contribute +0 (their slots hold stale values, masked out without a branch: contacts
+      // and open pairs alternate unpredictably in a loose packing). Adding +0 is what the gather did when
+      // open pairs stored zeros, so the sums are bitwise unchanged.
       for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-        if (!pf.in_contact[k]) continue;
-        force += pf.force_on_i[k];
-        torque += pf.torque_on_i[k];
+        const std::uint64_t mask = contact_mask(pf.in_contact[k]);
+        force += masked(pf.force_on_i[k], mask);
+        torque += masked(pf.torque_on_i[k], mask);
       }
       for (std::uint32_t r = nl.reverse_start[i]; r < nl.reverse_start[i + 1]; ++r) {
         const std::uint32_t k = nl.reverse_pair[r];
-        if (!pf.in_contact[k]) continue;
-        force -= pf.force_on_i[k];
-        torque += pf.torque_on_j[k];
+        const std::uint64_t mask = contact_mask(pf.in_contact[k]);
+        force -= masked(pf.force_on_i[k], mask);
+        torque += masked(pf.torque_on_j[k], mask);
       }
       const Vec3& x = p.position[i];
       if constexpr (Floor) {
