@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 
 #include <CLI/CLI.hpp>
 
@@ -71,10 +72,11 @@ int run_case(const CaseOptions& o) {
   return 0;
 }
 
-int run_study(const std::string& out_dir, const std::vector<std::string>& case_files) {
+int run_study(const std::string& out_dir, const std::vector<std::string>& case_files,
+              const std::vector<std::string>& trend_exclude) {
   std::vector<CaseFile> cases;
   for (const std::string& f : case_files) cases.push_back(read_case_file(f));
-  const StudyOutput study = analyse_study(cases);
+  const StudyOutput study = analyse_study(cases, std::set<std::string>(trend_exclude.begin(), trend_exclude.end()));
   const auto dir = output_directory(out_dir);
   write_text(dir / "study.json", study.json.dump(2) + "\n");
   write_text(dir / "macros.tex", study.macros);
@@ -137,6 +139,11 @@ int main(int argc, char** argv) {
   CLI::App* study_cmd = app.add_subcommand("study", "trends across cases, LaTeX tables and macros");
   study_cmd->add_option("--out", study_out, "output directory")->required();
   study_cmd->add_option("cases", case_files, "case JSON files written by janssen-fit case")->required();
+  std::vector<std::string> trend_exclude;
+  study_cmd->add_option("--trend-exclude", trend_exclude,
+                        "case names tabulated but left out of the trend fits (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false);
 
   try {
     app.parse(argc, argv);
@@ -146,7 +153,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (case_cmd->parsed()) return run_case(case_options);
-    return run_study(study_out, case_files);
+    return run_study(study_out, case_files, trend_exclude);
   } catch (const InputError& e) {
     std::cerr << "janssen-fit: error: " << e.what() << '\n';
     return exit_bad_input;

@@ -1,5 +1,8 @@
 #include "study.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -345,7 +348,7 @@ json case_summary_json(const CaseRow& r) {
 
 }  // namespace
 
-StudyOutput analyse_study(const std::vector<CaseFile>& cases) {
+StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std::string>& trend_exclude) {
   if (cases.empty()) throw InputError("study: no case files given");
   std::vector<CaseRow> rows;
   std::map<std::string, std::string> letters_to_file;
@@ -356,7 +359,13 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases) {
       throw InputError(c.path + ": case '" + rows.back().name + "' gives the macro letters '" + rows.back().letters +
                        "' already used by " + it->second);
   }
-  const std::vector<Trend> trends = all_trends(rows);
+  for (const std::string& name : trend_exclude)
+    if (std::none_of(rows.begin(), rows.end(), [&](const CaseRow& r) { return r.name == name; }))
+      throw InputError("study: --trend-exclude names '" + name + "', which is not one of the cases given");
+  std::vector<CaseRow> trend_rows;
+  std::copy_if(rows.begin(), rows.end(), std::back_inserter(trend_rows),
+               [&](const CaseRow& r) { return trend_exclude.count(r.name) == 0; });
+  const std::vector<Trend> trends = all_trends(trend_rows);
 
   StudyOutput out;
   out.json["schema"] = study_schema;

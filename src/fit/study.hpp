@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ struct StudyOutput {
 };
 
 // Throws InputError for missing fields (naming the file and the JSON pointer) or clashing case names.
-StudyOutput analyse_study(const std::vector<CaseFile>& cases);
+// Cases named in `trend_exclude` are tabulated and get their macros but are left out of the trends (e.g. a
+// deeper fill of a case already in the series, which would count the same D and mu twice).
+StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std::string>& trend_exclude = {});
 
 }  // namespace janssen::fit

@@ -27,5 +27,7 @@ rule fit_study:
         f"{OUT}/logs/fits/study.log",
     params:
         outdir=lambda wildcards, output: os.path.dirname(output.json),
+        # The deep fill repeats the base case's D and mu at another height: tabulated, not a trend point.
+        exclude=f"--trend-exclude {deep_case()['name']}",
     shell:
-        "{input.fit} study --out {params.outdir} {input.cases} > {log} 2>&1"
+        "{input.fit} study --out {params.outdir} {params.exclude} {input.cases} > {log} 2>&1"

@@ -258,6 +258,33 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/study/" + table)) << table;
 }
 
+// --trend-exclude leaves a case out of the trends but keeps it in the tables and macros; an unknown name is
+// bad input.
+TEST_F(ProgramStudy, TrendExcludeDropsACaseFromTheTrendsOnly) {
+  std::vector<std::string> args{"study", "--out", dir + "/excluded", "--trend-exclude", "D24_mu0.3"};
+  args.insert(args.end(), case_files.begin(), case_files.end());
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/excluded/study.json");
+  EXPECT_EQ(j.at("cases").size(), 6u);
+  bool saw_d_trend = false;
+  for (const json& t : j.at("trends"))
+    if (t.at("relation") == "saturation_stress_vs_diameter" && t.at("group") == "0.3") {
+      saw_d_trend = true;
+      EXPECT_EQ(t.at("fit").at("n_points"), 2);  // D = 16 and 20 d; 24 d excluded
+    }
+  EXPECT_TRUE(saw_d_trend);
+  std::ifstream macros_in(dir + "/excluded/macros.tex");
+  std::stringstream macros;
+  macros << macros_in.rdbuf();
+  EXPECT_NE(macros.str().find("CaseDTwoFourMuZeroPointThree}{"), std::string::npos);
+  std::vector<std::string> bad{"study", "--out", dir + "/bad", "--trend-exclude", "nonexistent"};
+  bad.insert(bad.end(), case_files.begin(), case_files.end());
+  const auto rb = synthetic::run_program(bad);
+  EXPECT_EQ(rb.exit_code, 1);
+  EXPECT_NE(rb.standard_error.find("nonexistent"), std::string::npos) << rb.standard_error;
+}
+
 TEST_F(ProgramStudy, MissingOrClashingCaseFilesAreErrors) {
   const std::string missing = dir + "/cases/none.json";
   auto r = synthetic::run_program({"study", "--out", dir + "/s1", case_files[0], missing});
