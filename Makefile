@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 PROFILE ?= quick
 DEM = $(BUILD)/src/app/dem
 
-.PHONY: all paper test build deps deps-pipeline demo bench clean
+.PHONY: all paper test build deps deps-pipeline demo bench sanitize clean
 
 all: paper
 
@@ -35,6 +35,13 @@ demo: build
 	$(DEM) check scenes/demo-silo.yaml
 	$(DEM) run scenes/demo-silo.yaml --out results/demo/silo.h5
 	$(DEM) profile results/demo/silo.h5
+
+# The unit, physics and program tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/).
+sanitize: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DJANSSEN_SANITIZE=ON -DJANSSEN_BUILD_BENCHMARKS=OFF
+	cmake --build build-asan -j$(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) -L "unit|physics|program"
 
 bench: build
 	bench/run-benchmarks.sh $(BUILD)
