@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 PROFILE ?= quick
 DEM = $(BUILD)/src/app/dem
 
-.PHONY: all paper test build deps deps-pipeline demo bench sanitize clean
+.PHONY: all paper test build programs deps deps-pipeline demo bench sanitize clean
 
 all: paper
 
@@ -21,8 +21,13 @@ build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j$(JOBS)
 
+# Only the two programs the pipeline runs (faster than the whole build with its tests).
+programs: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j$(JOBS) --target dem janssen-fit
+
 # The study pipeline on one profile (quick by default; make paper PROFILE=paper for the real reproduction).
-paper: deps-pipeline build
+paper: deps-pipeline programs
 	snakemake --cores $(JOBS) --config profile=$(PROFILE) build_dir=$(BUILD)
 	@echo "paper: results/$(PROFILE)/paper/paper.pdf"
 
