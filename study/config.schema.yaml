@@ -42,6 +42,7 @@ properties:
           items: {type: number, minimum: 0}
         fill_height_d: {type: number, exclusiveMinimum: 0}
         deep_fill_height_d: {type: number, exclusiveMinimum: 0}
+        deep_particles: {type: integer, minimum: 1}
         periodic_box_d: {type: number, exclusiveMinimum: 2}
         batches: {type: integer, minimum: 5}
         deep_batches: {type: integer, minimum: 5}

@@ -6,7 +6,8 @@
 # cylinder of diameter D to fill_height_d diameters at a packing fraction of 0.6 (0.9 = 1.5 * 0.6).
 # The deep case fills the base diameter to deep_fill_height_d. The periodic box is filled to the same
 # height as the base case over its own area. The paper's Table 1 basic value (45,000 at D = 20 d) fixes
-# the paper profile's fill height: 45000 / (0.9 * 20^2) = 125 d.
+# the paper profile's fill height: 45000 / (0.9 * 20^2) = 125 d. A profile may give deep_particles to fix
+# the deep fill's N directly (the paper profile does: Table 1's largest N, 80,000).
 
 profile: quick            # which profile runs; override with: snakemake --config profile=paper
 
@@ -20,7 +21,8 @@ profiles:
     diameters_d: [8, 12, 16, 20, 24]
     frictions: [0.25, 0.3, 0.4, 0.5]
     fill_height_d: 125
-    deep_fill_height_d: 222     # 80,000 spheres at D = 20 d
+    deep_fill_height_d: 222     # about 80,000 spheres at D = 20 d ...
+    deep_particles: 80000       # ... exactly Table 1's largest N (overrides the fill-height rule)
     periodic_box_d: 20
     batches: 9
     deep_batches: 16

@@ -78,8 +78,8 @@ def make_cases():
             continue  # the base case is already in the diameter series
         cylinder(f"D{base_d:g}_mu{fmt_mu(mu)}", base_d, mu, particles_in_cylinder(base_d, P["fill_height_d"]),
                  P["batches"], "friction")
-    cylinder(f"D{base_d:g}_deep", base_d, BASE_FRICTION, particles_in_cylinder(base_d, P["deep_fill_height_d"]),
-             P["deep_batches"], "deep")
+    deep_n = P.get("deep_particles", particles_in_cylinder(base_d, P["deep_fill_height_d"]))
+    cylinder(f"D{base_d:g}_deep", base_d, BASE_FRICTION, deep_n, P["deep_batches"], "deep")
     return cases
 
 

@@ -77,6 +77,12 @@ with open(snakemake.output.profile, "w") as f:
     f.write(f"\\newcommand{{\\ProfileRepeats}}{{{prof['repeats']}}}\n")
     f.write(f"\\newcommand{{\\ProfileCases}}{{{len(cases)}}}\n")
     f.write(f"\\newcommand{{\\ProfileRuns}}{{{len(cases) * prof['repeats']}}}\n")
+    settle = scene["feeding"]["settle"]
+    f.write(f"\\newcommand{{\\SettleKineticEnergy}}{{{tex_number(settle['kinetic_energy'])}}}\n")
+    f.write(f"\\newcommand{{\\SettleForceTolerance}}{{{tex_number(settle['force_tolerance'])}}}\n")
+    f.write(f"\\newcommand{{\\SettleWindow}}{{{float(settle['window']):g}}}\n")
+    f.write(f"\\newcommand{{\\SettleMaxTime}}{{{prof['settle_max_time_s']:g}}}\n")
+    f.write(f"\\newcommand{{\\InsertionGapD}}{{{float(scene['feeding']['insertion_gap']) / d:g}}}\n")
     if changed:
         items = "; ".join(f"{labels[k]}: {show(prof[k])} instead of {show(paper[k])}" for k in changed)
         f.write(f"\\newcommand{{\\ProfileScaling}}{{This report was made with the \\emph{{{name}}} profile, which "
