@@ -2,6 +2,7 @@
 //   dem check SCENE [--set key=value ...]             validate a scene and print its derived scales
 //   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume]
 //   dem profile RUN.h5 [--slab-height H] [--out PROFILE.h5]  recompute the final packing's slab profile
+//   dem xdmf RUN.h5                                       (re)write RUN.xdmf for ParaView (dem run writes it too)
 // Exit codes: 0 success, 1 bad input (scene, options, files), 2 the simulation failed (blow-up, particle lost).
 #include <omp.h>
 
@@ -18,6 +19,7 @@
 #include "scales.hpp"
 #include "scene.hpp"
 #include "version.hpp"
+#include "xdmf.hpp"
 
 namespace {
 
@@ -83,15 +85,24 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
   const dem::Scene scene = dem::load_scene(scene_path, overrides);
   if (threads > 0) omp_set_num_threads(threads);
   const int used_threads = omp_get_max_threads();
-  if (scene.feeding.enabled) return dem::run_feeding(scene, out_path, used_threads, quiet, resume);
-  if (resume) std::cerr << "dem: --resume ignored: the scene has no feeding protocol (nothing to resume)\n";
-  dem::RunFile out(out_path, scene, used_threads);
-  try {
-    return plain_run(scene, out, used_threads, quiet);
-  } catch (const dem::SimulationError& e) {
-    out.fail(e.what());
-    throw;
+  int code = 0;
+  if (scene.feeding.enabled) {
+    code = dem::run_feeding(scene, out_path, used_threads, quiet, resume);
+  } else {
+    if (resume) std::cerr << "dem: --resume ignored: the scene has no feeding protocol (nothing to resume)\n";
+    dem::RunFile out(out_path, scene, used_threads);
+    try {
+      code = plain_run(scene, out, used_threads, quiet);
+    } catch (const dem::SimulationError& e) {
+      out.fail(e.what());
+      throw;
+    }
   }
+  if (code == 0) {
+    const std::string xdmf = dem::write_xdmf(out_path);
+    if (!quiet) std::cerr << "dem: ParaView description " << xdmf << "\n";
+  }
+  return code;
 }
 
 // Recomputes /profile and /statistics of a finished run from its /particles and /contacts.
@@ -175,6 +186,9 @@ int main(int argc, char** argv) {
   profile->add_option("--out,-o", out_path, "write the profile to this file instead of updating the run file");
   profile->add_flag("--quiet,-q", quiet, "do not print the profile table");
 
+  CLI::App* xdmf = app.add_subcommand("xdmf", "write RUN.xdmf beside a run file, for ParaView");
+  xdmf->add_option("run", run_path, "run file (HDF5) written by dem run")->required()->check(CLI::ExistingFile);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -184,6 +198,10 @@ int main(int argc, char** argv) {
     if (*check) return check_command(scene_path, overrides, quiet);
     if (*run) return run_command(scene_path, overrides, out_path, threads, quiet, resume);
     if (*profile) return profile_command(run_path, slab_height_m, out_path, quiet);
+    if (*xdmf) {
+      std::cout << dem::write_xdmf(run_path) << "\n";
+      return 0;
+    }
   } catch (const dem::SceneError& e) {
     std::cerr << "dem: error: " << e.what() << "\n";
     return 1;

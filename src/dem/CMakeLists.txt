@@ -11,6 +11,7 @@ add_library(janssen_dem STATIC
   scene.cpp
   scene_reader.cpp
   snapshot.cpp
-  system.cpp)
+  system.cpp
+  xdmf.cpp)
 target_include_directories(janssen_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(janssen_dem PUBLIC Eigen3::Eigen GSL::gsl yaml-cpp janssen_h5 OpenMP::OpenMP_CXX)

@@ -252,6 +252,25 @@ SlabProfile stress_profile(const Snapshot& s, double h, const Surface& surface, 
   return prof;
 }
 
+std::vector<Eigen::Matrix3d> particle_stress(const Snapshot& s) {
+  std::vector<Eigen::Matrix3d> stress(s.position.size(), Eigen::Matrix3d::Zero());
+  for (const ContactRecord& c : s.contacts) {
+    const auto i = static_cast<std::size_t>(c.i);
+    const Vec3& xi = s.position[i];
+    stress[i] += c.force * (xi - c.point).transpose();
+    if (!c.is_wall()) {
+      const auto j = static_cast<std::size_t>(c.j);
+      const Vec3 xj = xi + (s.radius[i] + s.radius[j] - c.overlap_m) * c.normal;  // image of j next to i
+      stress[j] += (-c.force) * (xj - c.point).transpose();
+    }
+  }
+  for (std::size_t i = 0; i < stress.size(); ++i) {
+    const double volume = 4.0 / 3.0 * M_PI * s.radius[i] * s.radius[i] * s.radius[i];
+    stress[i] = 0.5 * (stress[i] + stress[i].transpose()) / volume;
+  }
+  return stress;
+}
+
 void write_profile(h5::Group& g, const SlabProfile& prof) {
   g.set_attribute("slab_height_m", prof.slab_height_m);
   g.set_attribute("surface_height_m", prof.surface_height_m);

@@ -65,6 +65,11 @@ SlabProfile stress_profile(const Snapshot& snapshot, double slab_height_m, const
 
 void write_profile(h5::Group& group, const SlabProfile& profile);
 
+// Per-particle Love-Weber stress (Pa, compression positive, symmetric part), over the particle's own volume:
+// sigma_i = sym( sum_c f_c (x) (r_i - x_c) ) / (4/3 pi R_i^3), wall contacts included. Summed with the
+// volumes as weights it gives the packing's total virial (physics.md §6.1, particle form).
+std::vector<Eigen::Matrix3d> particle_stress(const Snapshot& snapshot);
+
 // Normal-force distributions P(f/<f>) on log-spaced bins for interior depth bands, the floor and the side
 // wall, each normalised by its own mean; written to /statistics.
 void write_contact_statistics(h5::Group& group, const Snapshot& snapshot, const Surface& surface,

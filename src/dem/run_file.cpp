@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "measure.hpp"
 #include "version.hpp"
 
 namespace dem {
@@ -161,8 +162,17 @@ void RunFile::write_final_state(const System& system) {
   root.remove("contacts");
   h5::Group p = root.create_group("particles");
   write_particle_arrays(p, system.particles());
+  const Snapshot snapshot = take_snapshot(system);
+  const std::vector<Eigen::Matrix3d> stress = particle_stress(snapshot);
+  std::vector<double> flat;
+  flat.reserve(9 * stress.size());
+  for (const auto& m : stress)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) flat.push_back(m(a, b));
+  p.write("stress_Pa", flat, stress.size(), 9);
+  p.set_dataset_attribute("stress_Pa", "unit", "Pa");
   h5::Group c = root.create_group("contacts");
-  write_contacts(c, take_snapshot(system));
+  write_contacts(c, snapshot);
 }
 
 void RunFile::finish(const System& system, double wall_time_s) {

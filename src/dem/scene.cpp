@@ -1,5 +1,6 @@
 #include "scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -205,20 +206,45 @@ Scene parse_scene(const YAML::Node& root_node) {
   }
   root.finish();
 
-  // Explicit particles must lie inside the container (a small initial wall overlap is allowed: it is how
-  // static-contact tests start; a large one would launch the particle).
+  // Explicit particles must lie inside the container and must not overlap a wall or each other by more than
+  // kMaxInitialOverlap of the (smaller) radius: a static contact starts at ~0.03% of d (physics.md §3), so
+  // that allows any resting start, while a larger initial overlap would launch the particles (and
+  // System::max_overlap_fraction, 25%, would stop the run). Such scenes are rejected, not resolved.
+  constexpr double kMaxInitialOverlap = 0.05;
   const Container& box = s.system.container;
+  auto position_text = [](const Vec3& x) {
+    std::ostringstream pos;
+    pos << "[" << x.x() << ", " << x.y() << ", " << x.z() << "]";
+    return pos.str();
+  };
   for (std::size_t k = 0; k < s.particles.size(); ++k) {
     const auto& q = s.particles[k];
     const std::string key = "particles.list[" + std::to_string(k) + "].position";
-    std::ostringstream pos;
-    pos << "[" << q.position_m.x() << ", " << q.position_m.y() << ", " << q.position_m.z() << "]";
-    if (box.floor && q.position_m.z() - box.floor_height_m < 0.5 * q.radius_m)
-      throw SceneError("scene key '" + key + "': got " + pos.str() + ", expected a centre at least half a radius above the floor at z = 0");
-    if (box.cylinder() && std::hypot(q.position_m.x(), q.position_m.y()) + 0.5 * q.radius_m > box.cylinder_radius_m)
-      throw SceneError("scene key '" + key + "': got " + pos.str() + ", expected a centre inside the cylinder (radius " +
-                       fmt(box.cylinder_radius_m) + " m) by at least half a radius");
+    const std::string pos = position_text(q.position_m);
+    if (box.floor && q.position_m.z() - box.floor_height_m < (1 - kMaxInitialOverlap) * q.radius_m)
+      throw SceneError("scene key '" + key + "': got " + pos + ", expected a centre at least " +
+                       fmt(1 - kMaxInitialOverlap) + " radius above the floor at z = 0 (an initial overlap of at most " +
+                       fmt(100 * kMaxInitialOverlap) + "% of the radius)");
+    if (box.cylinder() &&
+        std::hypot(q.position_m.x(), q.position_m.y()) + (1 - kMaxInitialOverlap) * q.radius_m > box.cylinder_radius_m)
+      throw SceneError("scene key '" + key + "': got " + pos + ", expected a centre inside the cylinder (radius " +
+                       fmt(box.cylinder_radius_m) + " m) by at least " + fmt(1 - kMaxInitialOverlap) +
+                       " radius (an initial wall overlap of at most " + fmt(100 * kMaxInitialOverlap) + "% of the radius)");
   }
+  // Pairs: O(n^2) over the explicit list (a few hundred particles at most; a scene's list is stored whole
+  // in the run file).
+  for (std::size_t a = 0; a < s.particles.size(); ++a)
+    for (std::size_t b = a + 1; b < s.particles.size(); ++b) {
+      const auto& p = s.particles[a];
+      const auto& q = s.particles[b];
+      const double overlap = p.radius_m + q.radius_m - box.minimum_image(q.position_m - p.position_m).norm();
+      const double fraction = overlap / std::min(p.radius_m, q.radius_m);
+      if (fraction > kMaxInitialOverlap)
+        throw SceneError("scene key 'particles.list[" + std::to_string(b) + "].position': got " +
+                         position_text(q.position_m) + ", which overlaps particles.list[" + std::to_string(a) +
+                         "] by " + fmt(100 * fraction) + "% of the smaller radius; expected at most " +
+                         fmt(100 * kMaxInitialOverlap) + "% (overlapping particles are rejected, not resolved)");
+    }
 
   // Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced.
   const DerivedScales sc = derived_scales(s);

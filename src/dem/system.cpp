@@ -1,6 +1,7 @@
 #include "parallel.hpp"
 #include "system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -37,6 +38,7 @@ void System::update_neighbors(bool moved_past_half_skin) {
   neighbors_.build(particles_, settings_.container, settings_.skin_m);
   resize_pair_buffers();
   rebuild_pending_ = false;
+  check_overlaps();
 }
 
 void System::compute_forces() {
@@ -83,12 +85,14 @@ void System::step() {
     p.velocity[i] += (half / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
     p.position[i] += dt * p.velocity[i];
-    if (have_reference && (p.position[i] - reference[i]).squaredNorm() > limit_sq) moved = true;
+    // Written as !(d <= limit) so that a non-finite position also forces a rebuild, and with it check_state.
+    if (have_reference && !((p.position[i] - reference[i]).squaredNorm() <= limit_sq)) moved = true;
   }
-  update_neighbors(moved);
-  force_model_->compute(*this, half);
+  // The clock advances before the checks at a rebuild, so that their messages give the time of the drifted state.
   ++steps_;
   time_s_ = static_cast<double>(steps_) * dt;
+  update_neighbors(moved);
+  force_model_->compute(*this, half);
 }
 
 void System::run_for(double duration_s) {
@@ -96,8 +100,25 @@ void System::run_for(double duration_s) {
   for (std::uint64_t s = 0; s < steps; ++s) step();
 }
 
+namespace {
+// Rayleigh time of one particle, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (physics.md §3), and the
+// clause every blow-up message ends with.
+std::string likely_cause(const Particles& p, std::size_t i, const Material& m, double dt_s) {
+  const double r = p.radius[i];
+  const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
+  const double shear = m.youngs_modulus_Pa / (2 * (1 + m.poisson_ratio));
+  const double rayleigh = M_PI * r * std::sqrt(rho / shear) / (0.1631 * m.poisson_ratio + 0.8766);
+  std::ostringstream s;
+  s << "time step too large for the stiffness or impact speed (dt/T_R = " << dt_s / rayleigh << ", dt = " << dt_s
+    << " s, T_R = " << rayleigh << " s)";
+  return s.str();
+}
+}  // namespace
+
 // Checked at each neighbour rebuild (cheap there): a non-finite value or a particle that left the container
-// means the run can no longer be trusted, so it stops with a message naming the particle.
+// means the run can no longer be trusted, so it stops with a message naming the particle. The drift loop
+// treats a non-finite displacement as "moved past half the skin", so a NaN forces a rebuild, and this check,
+// in the step it appears.
 void System::check_state() const {
   const Particles& p = particles_;
   const Container& c = settings_.container;
@@ -106,7 +127,7 @@ void System::check_state() const {
     if (!x.allFinite() || !p.velocity[i].allFinite() || !p.angular_velocity[i].allFinite()) {
       std::ostringstream msg;
       msg << "particle " << i << " has a non-finite position or velocity at t = " << time_s_
-          << " s: the integration blew up (time step too large for the stiffness?)";
+          << " s: the integration blew up; " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
       throw SimulationError(msg.str());
     }
     const double r = p.radius[i];
@@ -123,8 +144,46 @@ void System::check_state() const {
     if (left) {
       std::ostringstream msg;
       msg << "particle " << i << " " << where << " at t = " << time_s_ << " s (position " << x.transpose()
-          << " m): the time step is too large for the stiffness or the impact speed";
+          << " m, left the container): " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
       throw SimulationError(msg.str());
+    }
+  }
+}
+
+// Overlaps beyond max_overlap_fraction of the smaller radius, checked right after each rebuild with the new
+// (complete) list. Why this bounds the detection: between two rebuilds no particle moves more than half the
+// skin, so no pair overlap can grow by more than the skin (and no wall overlap by more than half of it)
+// without a rebuild; an overlap that passes max_overlap_fraction * R + skin therefore always meets this
+// check, in the step the rebuild happens. A blow-up (energy growing each step) moves particles by more than
+// half a skin within a few steps, so it is caught then; a NaN forces a rebuild at once (see step()).
+// Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s < 6% d (physics.md §3).
+void System::check_overlaps() const {
+  const Particles& p = particles_;
+  const Container& c = settings_.container;
+  const NeighborList& nl = neighbors_;
+  auto fail = [&](std::size_t i, const std::string& with, double fraction) {
+    std::ostringstream msg;
+    msg << "particle " << i << " overlaps " << with << " by " << 100 * fraction
+        << "% of the smaller radius at t = " << time_s_ << " s (limit " << 100 * max_overlap_fraction
+        << "%): " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
+    throw SimulationError(msg.str());
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double ri = p.radius[i];
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::uint32_t j = nl.partner[k];
+      const double overlap = ri + p.radius[j] - c.minimum_image(p.position[j] - p.position[i]).norm();
+      const double fraction = overlap / std::min(ri, p.radius[j]);
+      if (fraction > max_overlap_fraction) fail(i, "particle " + std::to_string(j), fraction);
+    }
+    const Vec3& x = p.position[i];
+    if (c.floor) {
+      const double fraction = (ri - (x.z() - c.floor_height_m)) / ri;
+      if (fraction > max_overlap_fraction) fail(i, "the floor", fraction);
+    }
+    if (c.cylinder()) {
+      const double fraction = (std::hypot(x.x(), x.y()) + ri - c.cylinder_radius_m) / ri;
+      if (fraction > max_overlap_fraction) fail(i, "the cylinder wall", fraction);
     }
   }
 }

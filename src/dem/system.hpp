@@ -71,6 +71,10 @@ std::unique_ptr<ForceModel> make_force_model(const SystemSettings& settings);
 
 class System {
  public:
+  // A pair or wall overlap above this fraction of the smaller radius stops the run (SimulationError) at the
+  // next neighbour rebuild: the time step is too large for the stiffness or the impact speed.
+  static constexpr double max_overlap_fraction = 0.25;
+
   explicit System(const SystemSettings& settings);
 
   // Adds a particle; the neighbour list is rebuilt at the next step.
@@ -123,6 +127,7 @@ class System {
   void resize_pair_buffers();
   void compute_forces();
   void check_state() const;
+  void check_overlaps() const;
 
   SystemSettings settings_;
   PairCoefficients particle_particle_;

@@ -14,6 +14,8 @@ if(TARGET janssen-fit)
   add_test(NAME program_fit_real_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_real_run.sh)
   set_tests_properties(program_fit_real_run PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}")
 endif()
+add_test(NAME program_xdmf_paraview COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/xdmf_paraview.sh)
+set_tests_properties(program_xdmf_paraview PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}")
 add_test(NAME program_sigterm_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_resume.sh)
 set_tests_properties(program_sigterm_resume PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}")
 # The ci profile runs the programs: build them first, and give it the machine (it runs jobs on all cores).

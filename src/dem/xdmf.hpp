@@ -1,0 +1,13 @@
+// XDMF descriptions of a run file's particle snapshots, so that ParaView (or VisIt) opens them directly:
+// `paraview RUN.xdmf`. The XML only points into the HDF5 file; no data is copied.
+#pragma once
+
+#include <string>
+
+namespace dem {
+
+// Writes RUN.xdmf beside RUN.h5 (same stem) describing /samples/* as a time series and /particles (the
+// final state) as its own grid; returns the path written. Throws h5::Error if the run file cannot be read.
+std::string write_xdmf(const std::string& run_path);
+
+}  // namespace dem
