@@ -108,5 +108,24 @@ rule fig7_contacts:
         "../../figures/fig7_contacts.py"
 
 
+def smallest_case():
+    return diameter_series()[0]
+
+
+rule fig8_packing:
+    input:
+        runs=[base_case()["runs"][0], smallest_case()["runs"][0]],
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig8_packing.pdf",
+        png=f"{FIG}/fig8_packing.png",
+    log:
+        f"{OUT}/logs/figures/fig8_packing.log",
+    params:
+        labels=[base_case()["label"] + " (base case)", smallest_case()["label"] + " (smallest)"],
+    script:
+        "../../figures/fig8_packing.py"
+
+
 FIGURES = ["fig1_periodic", "fig2_bottom_diameter", "fig3_bottom_vs_internal", "fig4_bottom_friction",
-           "fig5_saturation", "fig6_stress_ratio", "fig7_contacts"]
+           "fig5_saturation", "fig6_stress_ratio", "fig7_contacts", "fig8_packing"]

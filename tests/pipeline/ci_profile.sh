@@ -11,7 +11,7 @@ status=0
 pdf="$out/ci/paper/paper.pdf"
 [ -s "$pdf" ] || { echo "no paper PDF at $pdf"; exit 1; }
 for fig in fig1_periodic fig2_bottom_diameter fig3_bottom_vs_internal fig4_bottom_friction fig5_saturation \
-           fig6_stress_ratio fig7_contacts; do
+           fig6_stress_ratio fig7_contacts fig8_packing; do
   [ -s "$out/ci/figures/$fig.pdf" ] && [ -s "$out/ci/figures/$fig.png" ] || { echo "missing figure $fig"; status=1; }
 done
 # Every number of the text is generated: the LaTeX log has no undefined control sequence or reference.
@@ -24,5 +24,5 @@ pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 # A second run has nothing to do: the pipeline reruns only what is not finished.
 "$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1 | grep -q "Nothing to be done" || {
   echo "a second run would redo work"; status=1; }
-[ $status -eq 0 ] && echo "ci profile: paper with $pages pages and seven figures"
+[ $status -eq 0 ] && echo "ci profile: paper with $pages pages and eight figures"
 exit $status
