@@ -117,9 +117,12 @@ BENCHMARK(BM_TimeStepOpenPairs)->Arg(20)->Unit(benchmark::kMillisecond);
 
 // A feeding-like column: a side x side x 2 side lattice at 1.0 d spacing in a cylinder with a floor, under
 // gravity, so that the wall kernels run for every particle (few of them touch a wall) and the pile settles.
+// The second argument picks the rolling model (0 none, 1 own omega = the paper's, 2 relative omega): the same
+// packing with and without rolling friction shows that an unused sub-model costs nothing in the time loop.
 void BM_TimeStepColumn(benchmark::State& state) {
   const int side = static_cast<int>(state.range(0));
   SystemSettings s;
+  s.contact.rolling = static_cast<RollingModel>(state.range(1));
   s.dt_s = 1.69e-5;
   s.skin_m = 2e-4;
   const double d = 2e-3;
@@ -144,7 +147,7 @@ void BM_TimeStepColumn(benchmark::State& state) {
   state.counters["time_per_particle_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
                                                               benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_TimeStepColumn)->Arg(16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeStepColumn)->Args({16, 1})->Args({16, 0})->Args({16, 2})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
