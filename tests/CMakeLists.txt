@@ -22,7 +22,7 @@ target_link_libraries(dem_physics_tests PRIVATE janssen_dem GTest::gtest_main Op
 gtest_discover_tests(dem_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
 
 if(TARGET dem)
-  add_executable(dem_program_tests test_program.cpp)
+  add_executable(dem_program_tests test_program.cpp test_extremes.cpp)
   target_link_libraries(dem_program_tests PRIVATE janssen_dem janssen_h5 GTest::gtest_main)
   target_compile_definitions(dem_program_tests PRIVATE
     DEM_EXE="$<TARGET_FILE:dem>"

@@ -1,0 +1,427 @@
+// Numerical stability at the extremes (issue 6), label program (it runs the built `dem` as test_program.cpp):
+//   * a time step of 3 and 10 Rayleigh times: exit code 2, a message naming the cause, status "failed",
+//     and every dataset of the run file finite
+//   * a particle launched through the floor or the cylinder wall: exit code 2, the message names it
+//   * explicit particles that overlap each other or a wall by more than 5% of the radius: rejected by the
+//     scene validation, naming both list entries
+//   * mu = 0 and mu = 1 on a 30 degree incline: a = g sin(theta) without spin, a = (5/7) g sin(theta) rolling
+//   * E = 1e9 with dt = 0.2 T_R: contact time and restitution as for the paper's material
+//   * D = 8 d: a short feeding run balances the weight by floor and wall forces
+//   * settling that cannot meet its criterion: /batches/settled = 0 and a warning per batch
+//   * no damping, mu = 0, in a D = 8 d cylinder under gravity: energy conserved to the integrator error (dt^2)
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "contact_law.hpp"
+#include "dem_test_support.hpp"
+#include "h5file.hpp"
+#include "scales.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using dem::test::kDensity;
+using dem::test::kGravity;
+using dem::test::kRadius;
+using dem::test::sphere_mass;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+Result dem_exe(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const std::string tag = std::to_string(::getpid()) + "_x" + std::to_string(counter++);
+  const fs::path out = fs::temp_directory_path() / ("dem_extreme_out_" + tag);
+  const fs::path err = fs::temp_directory_path() / ("dem_extreme_err_" + tag);
+  std::string cmd = quote(DEM_EXE);
+  for (const auto& a : args) cmd += ' ' + quote(a);
+  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+// A generated scene and its run file in the working directory, removed at the end of the test.
+struct Files {
+  fs::path scene, run;
+  Files(const std::string& name, const std::string& yaml)
+      : scene(fs::current_path() / ("extreme_" + name + ".yaml")), run(fs::current_path() / ("extreme_" + name + ".h5")) {
+    std::ofstream(scene) << yaml;
+    fs::remove(run);
+  }
+  ~Files() {
+    fs::remove(scene);
+    fs::remove(run);
+    fs::remove(run.string() + ".checkpoint");
+  }
+};
+
+// Visits every dataset of the file (recursively); doubles are passed to `visit`, integer datasets skipped.
+void for_each_double_dataset(const h5::Group& g, const std::function<void(const std::string&, const std::vector<double>&)>& visit,
+                             int& datasets) {
+  for (const auto& name : g.children()) {
+    try {
+      const h5::Group child = g.open_group(name);
+      for_each_double_dataset(child, visit, datasets);
+      continue;
+    } catch (const h5::Error&) {
+    }
+    ++datasets;
+    std::vector<double> d;
+    try {
+      d = g.read_doubles(name);
+    } catch (const h5::Error&) {
+      continue;  // integer datasets: always finite
+    }
+    visit(g.path() + "/" + name, d);
+  }
+}
+
+// Rayleigh time of the paper's material (physics.md §3) for Young's modulus E.
+double rayleigh_time(double youngs_modulus_Pa) {
+  const double nu = dem::Material{}.poisson_ratio;
+  const double shear = youngs_modulus_Pa / (2 * (1 + nu));
+  return M_PI * kRadius * std::sqrt(kDensity / shear) / (0.1631 * nu + 0.8766);
+}
+
+// ------------------------------------------------------------------ dt beyond the stability limit
+
+// Two spheres meet at 2 m/s in a floored cylinder under gravity, every step sampled. At dt = 3 and 10 T_R
+// the first contact step overlaps them by ~1-3 R: the run must stop (exit 2) naming the time step, leave
+// status "failed" and write no non-finite number anywhere.
+TEST(Extremes, UnstableTimeStepFailsLoudlyAndWritesNoNaN) {
+  const double tr = rayleigh_time(dem::Material{}.youngs_modulus_Pa);
+  for (double ratio : {3.0, 10.0}) {
+    SCOPED_TRACE("dt/T_R = " + std::to_string(ratio));
+    std::ostringstream y;
+    y.precision(17);
+    y << "time: {step: " << ratio * tr << ", duration: " << 200 * ratio * tr << ", allow_unstable: true}\n"
+      << "container: {floor: true, side: cylinder, diameter: 0.02}\n"
+         "particles:\n  list:\n"
+         "    - {position: [-0.0015, 0, 0.00101], velocity: [1.0, 0, 0]}\n"
+         "    - {position: [0.0015, 0, 0.00101], velocity: [-1.0, 0, 0]}\n"
+      << "output: {sample_interval: " << ratio * tr << "}\n";
+    Files f("unstable_" + std::to_string(static_cast<int>(ratio)), y.str());
+    const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("simulation failed"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("time step too large"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("dt/T_R = "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("particle "), std::string::npos) << r.err;
+    ASSERT_TRUE(fs::exists(f.run));
+    h5::File file(f.run.string(), h5::Mode::Read);
+    EXPECT_EQ(file.root().attribute_string("status"), "failed");
+    EXPECT_NE(file.root().attribute_string("failure").find("time step too large"), std::string::npos);
+    int datasets = 0, values = 0;
+    for_each_double_dataset(
+        file.root(),
+        [&](const std::string& path, const std::vector<double>& d) {
+          for (double v : d) {
+            ++values;
+            ASSERT_TRUE(std::isfinite(v)) << path;
+          }
+        },
+        datasets);
+    EXPECT_GT(datasets, 0);
+    EXPECT_GT(values, 0);
+  }
+}
+
+// ------------------------------------------------------------------ a particle leaving the container
+
+// At 200 m/s a sphere crosses 3.4 mm, more than its diameter, in one step of 1.69e-5 s: it is behind the
+// wall before any contact force acts. check_state must name it (particle 1: the other one rests).
+TEST(Extremes, ParticleLaunchedThroughAWallIsDetected) {
+  struct Case {
+    const char* name;
+    const char* velocity;
+    const char* where;
+  };
+  for (const Case c : {Case{"floor", "[0, 0, -200]", "fell through the floor"},
+                       Case{"wall", "[200, 0, 0]", "passed through the cylinder wall"}}) {
+    SCOPED_TRACE(c.name);
+    const std::string yaml = std::string("time: {duration: 0.001}\n") +
+                             "container: {floor: true, side: cylinder, diameter: 0.02}\n"
+                             "particles:\n  list:\n"
+                             "    - {position: [-0.005, 0, 0.001]}\n"
+                             "    - {position: [0.005, 0, 0.0015], velocity: " + c.velocity + "}\n";
+    Files f(std::string("leave_") + c.name, yaml);
+    const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("particle 1 " + std::string(c.where)), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("left the container"), std::string::npos) << r.err;
+    h5::File file(f.run.string(), h5::Mode::Read);
+    EXPECT_EQ(file.root().attribute_string("status"), "failed");
+  }
+}
+
+// ------------------------------------------------------------------ particles inserted overlapping
+
+TEST(Extremes, OverlappingExplicitParticlesAreRejected) {
+  // Centres 1.8 mm apart: overlap 0.2 mm = 20% of R > 5%. The error names both entries.
+  {
+    Files f("overlap_pair",
+            "container: {floor: true}\nparticles:\n  list:\n"
+            "    - {position: [0, 0, 0.005]}\n    - {position: [0.01, 0, 0.005]}\n"
+            "    - {position: [0.0018, 0, 0.005]}\n");
+    const Result r = dem_exe({"check", f.scene.string()});
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("'particles.list[2].position'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("particles.list[0]"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("20% of the smaller radius"), std::string::npos) << r.err;
+  }
+  // 1% overlap (0.01 mm) is a resting start: accepted, and it runs.
+  {
+    Files f("overlap_small",
+            "time: {duration: 0.001}\ncontainer: {floor: true}\nparticles:\n  list:\n"
+            "    - {position: [0, 0, 0.001]}\n    - {position: [0.00199, 0, 0.001]}\n");
+    EXPECT_EQ(dem_exe({"check", f.scene.string()}).code, 0);
+    const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
+  // 10% of R into the floor or the cylinder wall: rejected, naming the entry.
+  for (const char* pos : {"[0, 0, 0.0009]", "[0.0091, 0, 0.005]"}) {
+    SCOPED_TRACE(pos);
+    Files f("overlap_wall", std::string("container: {floor: true, side: cylinder, diameter: 0.02}\n"
+                                        "particles:\n  list:\n    - {position: ") + pos + "}\n");
+    const Result r = dem_exe({"check", f.scene.string()});
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("'particles.list[0].position'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("5% of the radius"), std::string::npos) << r.err;
+  }
+}
+
+// ------------------------------------------------------------------ mu = 0 and mu = 1 on an incline
+
+// A sphere resting on the floor with gravity tilted by 30 degrees (down-slope = +x), paper material and
+// time step, no rolling resistance. Acceleration from the velocity change between t = 0.01 s and 0.03 s
+// (after the start-up transient of the tangential spring), 0.5%.
+struct InclineResult {
+  double accel, slip, spin;
+  bool slid;
+};
+InclineResult incline(double mu) {
+  const double theta = M_PI / 6;
+  dem::SystemSettings s;
+  s.gravity_m_s2 = kGravity * dem::Vec3(std::sin(theta), 0, -std::cos(theta));
+  s.container.floor = true;
+  s.contact.rolling = dem::RollingModel::None;
+  s.particle_material.sliding_friction = mu;
+  s.particle_material.rolling_friction_m = 0;
+  s.wall_material = s.particle_material;
+  dem::System sys(s);
+  const double k = dem::hertz_constant(dem::mix(s.particle_material, s.wall_material, s.wall_material), kRadius);
+  const double delta = std::pow(sphere_mass() * kGravity * std::cos(theta) / k, 2.0 / 3.0);
+  sys.add_particle(dem::Vec3(0, 0, kRadius - delta), dem::Vec3::Zero(), dem::Vec3::Zero(), kRadius, kDensity);
+  sys.prepare();
+  sys.run_for(0.01);
+  const double t1 = sys.time_s(), v1 = sys.particles().velocity[0].x();
+  bool slid = false;
+  while (sys.time_s() < 0.03 - 0.5 * s.dt_s) {
+    sys.step();
+    slid = slid || sys.wall_contacts().sliding[dem::WallContacts::Floor][0] != 0;
+  }
+  const dem::Particles& p = sys.particles();
+  return {(p.velocity[0].x() - v1) / (sys.time_s() - t1), p.velocity[0].x() - kRadius * p.angular_velocity[0].y(),
+          p.angular_velocity[0].norm(), slid};
+}
+
+TEST(Extremes, FrictionlessSphereSlidesWithGSinTheta) {
+  const InclineResult r = incline(0.0);
+  EXPECT_NEAR(r.accel / (kGravity * 0.5), 1.0, 5e-3);
+  EXPECT_EQ(r.spin, 0.0);  // no tangential force, no torque: exactly no spin
+}
+
+TEST(Extremes, FullFrictionSphereRollsWithFiveSevenths) {
+  // tan 30 = 0.577 < (7/2) mu = 3.5: rolls without slipping.
+  const InclineResult r = incline(1.0);
+  EXPECT_NEAR(r.accel / (5.0 / 7.0 * kGravity * 0.5), 1.0, 5e-3);
+  // No slip up to the ringing of the undamped tangential spring: loaded to F_t = (2/7) m g sin(theta) =
+  // 1.44e-5 N at release, slip amplitude F_t / sqrt(k_t (2/7) m) ~ 5.8e-4 m/s (k_t ~ 208 N/m, as V9 at
+  // 10 degrees); the bound is 1.5 times that, 0.9% of v = 0.105 m/s. And the contact never slid.
+  EXPECT_LT(std::abs(r.slip), 9e-4);
+  EXPECT_FALSE(r.slid);
+}
+
+// ------------------------------------------------------------------ very stiff particles
+
+// E = 1e9 Pa (100 times the paper's), dt = 0.2 T_R (T_R is 10 times shorter): a head-on collision at 1 m/s
+// keeps t_c within 2% and eps = 1 within 1e-3 (elastic, V1) and eps within 1% of Mueller-Poeschel (V2, with
+// the damping time scaled to the stiffness). The contact lasts ~19 steps.
+void stiff_collision(double dissipation_time_s, double& contact_time, double& eps, double& tc, double& eps_expected) {
+  dem::SystemSettings s = dem::test::free_space_settings();
+  s.particle_material.youngs_modulus_Pa = 1e9;
+  s.wall_material = s.particle_material;
+  s.contact.dissipation_time_s = dissipation_time_s;
+  s.dt_s = 0.2 * rayleigh_time(1e9);
+  dem::System sys(s);
+  const double v = 1.0;
+  sys.add_particle(dem::Vec3(-kRadius - 2e-6, 0, 0), dem::Vec3(v / 2, 0, 0), dem::Vec3::Zero(), kRadius, kDensity);
+  sys.add_particle(dem::Vec3(kRadius + 2e-6, 0, 0), dem::Vec3(-v / 2, 0, 0), dem::Vec3::Zero(), kRadius, kDensity);
+  sys.prepare();
+  const auto gap = [&] { return (sys.particles().position[1] - sys.particles().position[0]).norm() - 2 * kRadius; };
+  double t_prev = 0, g_prev = gap(), t_start = -1, t_end = -1;
+  for (int k = 0; k < 400 && t_end < 0; ++k) {
+    sys.step();
+    const double t = sys.time_s(), g = gap();
+    if (t_start < 0 && g_prev > 0 && g <= 0) t_start = t_prev + (t - t_prev) * g_prev / (g_prev - g);
+    if (t_start >= 0 && t_end < 0 && g_prev <= 0 && g > 0) t_end = t_prev + (t - t_prev) * (-g_prev) / (g - g_prev);
+    t_prev = t, g_prev = g;
+  }
+  sys.run_for(10 * s.dt_s);
+  contact_time = t_end - t_start;
+  eps = (sys.particles().velocity[1] - sys.particles().velocity[0]).x() / v;
+  const double k = dem::hertz_constant(dem::mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
+  tc = dem::hertz_collision_time(sphere_mass() / 2, k, v);
+  eps_expected = dissipation_time_s > 0
+                     ? dem::test::mueller_poeschel_restitution(v, dissipation_time_s, 1.5, k, sphere_mass() / 2)
+                     : 1.0;
+  ASSERT_GT(t_start, 0);
+  ASSERT_GT(t_end, t_start);
+}
+
+TEST(Extremes, StiffParticlesWithTheRayleighTimeStep) {
+  double contact_time, eps, tc, eps_expected;
+  stiff_collision(0.0, contact_time, eps, tc, eps_expected);
+  EXPECT_NEAR(contact_time / tc, 1.0, 0.02);
+  EXPECT_NEAR(eps, 1.0, 1e-3);
+  // The damping time scaled with the contact time, A ~ E^{-2/5}, keeps beta, and so eps(v), as for the paper's
+  // material (0.611 at 1 m/s). (With A = 2e-5 s itself the collision is nearly critically damped at this
+  // stiffness, eps ~ 0.13, and Verlet's half-step damping velocity is off Mueller-Poeschel by 7% at 19 steps.)
+  stiff_collision(2e-5 * std::pow(1e7 / 1e9, 0.4), contact_time, eps, tc, eps_expected);
+  EXPECT_NEAR(eps / eps_expected, 1.0, 0.01);
+}
+
+// ------------------------------------------------------------------ the smallest container, D = 8 d
+
+// 60 particles fed in 2 batches into a cylinder of D = 8 d = 16 mm; at the end of each settled batch the
+// floor and wall forces carry the weight to 0.5%.
+TEST(Extremes, SmallestContainerBalancesTheWeight) {
+  Files f("silo_8d",
+          "seed: 7\n"
+          "container: {floor: true, side: cylinder, diameter: 0.016}\n"
+          "feeding:\n  particles: 60\n  batches: 2\n  initial_velocity: [0, 0, -0.3]\n"
+          "  settle: {min_time: 0.05, max_time: 0.6}\n");
+  const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  h5::File file(f.run.string(), h5::Mode::Read);
+  EXPECT_EQ(file.root().attribute_string("status"), "finished");
+  const h5::Group b = file.root().open_group("batches");
+  const auto mass = b.read_doubles("mass_kg");
+  const auto bottom = b.read_doubles("bottom_force_z_N");
+  const auto wall = b.read_doubles("wall_force_z_N");
+  const auto settled = b.read_ints("settled");
+  ASSERT_EQ(mass.size(), 2u);
+  for (std::size_t k = 0; k < mass.size(); ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_EQ(settled[k], 1);
+    EXPECT_NEAR((bottom[k] + wall[k]) / (mass[k] * kGravity), 1.0, 5e-3);
+  }
+}
+
+// ------------------------------------------------------------------ settling that never meets its criterion
+
+// max_time = min_time = 2 ms: the particles are still falling, so no batch can settle. Each batch is
+// flagged 0 in /batches/settled and gets a warning on stderr; the run still finishes.
+TEST(Extremes, UnsettledBatchesAreFlaggedAndWarned) {
+  Files f("unsettled",
+          "seed: 3\n"
+          "container: {floor: true, side: cylinder, diameter: 0.02}\n"
+          "feeding:\n  particles: 20\n  batches: 2\n"
+          "  settle: {min_time: 0.0, max_time: 0.002, check_interval: 0.001, window: 0.001}\n");
+  const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* batch : {"batch 1 ", "batch 2 "})
+    EXPECT_NE(r.err.find(std::string("dem: warning: ") + batch + "did not meet the settling criterion"), std::string::npos)
+        << r.err;
+  h5::File file(f.run.string(), h5::Mode::Read);
+  EXPECT_EQ(file.root().attribute_string("status"), "finished");
+  const auto settled = file.root().open_group("batches").read_ints("settled");
+  ASSERT_EQ(settled.size(), 2u);
+  EXPECT_EQ(settled[0], 0);
+  EXPECT_EQ(settled[1], 0);
+}
+
+}  // namespace
+
+namespace {
+
+// ------------------------------------------------------------------ no damping: energy conserved in a container
+
+// 27 spheres dropped into a D = 8 d cylinder with a floor under gravity, no damping (A = 0, no tangential
+// damping), frictionless (mu = 0 on particles and walls), no rolling resistance: kinetic + potential + Hertz
+// elastic energy is conserved up to the integrator's error over 0.1 s (~6000 steps at the paper's dt, many
+// particle and wall impacts). Measured against the energy available to the motion (sum of m g (z - R) at the
+// start): 7.8e-4 at the paper's dt (bound 1.5e-3), and the error falls as dt^2 (measured 6.5x at dt/2;
+// bound > 3x), which a missing or spurious force would not do.
+struct EnergyError {
+  double worst_relative, max_kinetic_relative;
+};
+EnergyError undamped_container_energy_error(double dt_scale) {
+  dem::SystemSettings s;
+  s.dt_s *= dt_scale;
+  s.container.floor = true;
+  s.container.side = dem::SideWall::Cylinder;
+  s.container.cylinder_radius_m = 8 * kRadius;
+  s.contact.dissipation_time_s = 0;
+  s.contact.rolling = dem::RollingModel::None;
+  s.particle_material.sliding_friction = 0;
+  s.particle_material.rolling_friction_m = 0;
+  s.wall_material = s.particle_material;
+  dem::System sys(s);
+  double available = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 3; ++c) {
+        const dem::Vec3 x(2.6e-3 * (a - 1) + 1e-4 * c, 2.6e-3 * (b - 1) - 1e-4 * a, 3e-3 + 2.6e-3 * c);
+        sys.add_particle(x, dem::Vec3(0.05 * (b - 1), 0.05 * (c - 1), 0), dem::Vec3::Zero(), kRadius, kDensity);
+        available += sphere_mass() * kGravity * (x.z() - kRadius);
+      }
+  sys.prepare();
+  const auto energy = [&] { return sys.kinetic_energy_J() + sys.potential_energy_J() + sys.elastic_energy_J(); };
+  const double e0 = energy();
+  double worst = 0, max_kinetic = 0;
+  for (int k = 0; k < 60; ++k) {
+    sys.run_for(100 * 1.69e-5);
+    worst = std::max(worst, std::abs(energy() - e0));
+    max_kinetic = std::max(max_kinetic, sys.kinetic_energy_J());
+  }
+  return {worst / available, max_kinetic / available};
+}
+
+TEST(Extremes, NoDampingConservesEnergyInTheSmallestContainer) {
+  const EnergyError full = undamped_container_energy_error(1.0);
+  const EnergyError half = undamped_container_energy_error(0.5);
+  EXPECT_GT(full.max_kinetic_relative, 0.3);  // the particles did fall and collide
+  EXPECT_LT(full.worst_relative, 1.5e-3);
+  EXPECT_GT(full.worst_relative / half.worst_relative, 3.0);
+}
+
+}  // namespace
