@@ -292,7 +292,7 @@ struct ProtocolState {
 void write_checkpoint(const std::string& out, const System& system, const gsl_rng* rng, const ProtocolState& st) {
   const std::string final_path = checkpoint_path(out);
   const std::string tmp = final_path + ".tmp";
-  {
+  try {
     h5::File f(tmp, h5::Mode::Truncate);
     h5::Group root = f.root();
     root.set_attribute("batches_done", st.batches_done);
@@ -325,6 +325,9 @@ void write_checkpoint(const std::string& out, const System& system, const gsl_rn
     h5::Group bg = root.create_group("batches");
     write_batches(bg, st.batches);
     f.flush();
+  } catch (const h5::Error&) {
+    std::filesystem::remove(tmp);  // a half-written checkpoint must not be left behind; the previous one stays
+    throw;
   }
   std::filesystem::rename(tmp, final_path);
 }

@@ -21,7 +21,12 @@ Handle::~Handle() {
 
 void silence_library_errors() {
   static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  std::call_once(once, [] {
+    // No library shutdown at exit: every file is closed by its Handle, and after a failed write (a full disk)
+    // HDF5's own atexit clean-up crashed closing the half-closed file, turning a clean error into a segfault.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  });
 }
 
 namespace {
@@ -268,6 +273,9 @@ Group File::root() const {
   return Group(std::move(g), path_, "/");
 }
 
-void File::flush() { H5Fflush(h_.id(), H5F_SCOPE_GLOBAL); }
+void File::flush() {
+  if (H5Fflush(h_.id(), H5F_SCOPE_GLOBAL) < 0)
+    throw Error("HDF5: cannot write " + path_ + " (disk full, quota exceeded or file-size limit?)");
+}
 
 }  // namespace h5
