@@ -487,8 +487,11 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
   } catch (const Interrupted& stop) {
     out.root().set_attribute("status", "interrupted");
     out.flush();
-    std::cerr << "dem: stopped by signal " << stop.signal << " after batch " << st.batches_done
-              << "; the checkpoint " << checkpoint_path(out_path) << " is kept: continue with dem run --resume\n";
+    if (st.batches_done > 0)
+      std::cerr << "dem: stopped by signal " << stop.signal << " after batch " << st.batches_done << "; the checkpoint "
+                << checkpoint_path(out_path) << " is kept: continue with dem run --resume\n";
+    else
+      std::cerr << "dem: stopped by signal " << stop.signal << " before the first batch finished; nothing to keep\n";
     return 128 + stop.signal;
   }
   st.wall_time_s = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
