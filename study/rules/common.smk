@@ -155,6 +155,10 @@ def deep_case():
     return case_info(f"D{P['base_diameter_d']:g}_deep")
 
 
+def smallest_case():
+    return diameter_series()[0]
+
+
 def base_case():
     return case_info(f"D{P['base_diameter_d']:g}")
 

@@ -108,10 +108,6 @@ rule fig7_contacts:
         "../../figures/fig7_contacts.py"
 
 
-def smallest_case():
-    return diameter_series()[0]
-
-
 rule fig8_packing:
     input:
         runs=[base_case()["runs"][0], smallest_case()["runs"][0]],
