@@ -1,0 +1,83 @@
+// A table of hand-written bad scenes (issue 7): each is refused with an error that names the key (or the file
+// problem) and says what was expected. The expected words are written from the scene reference
+// (docs/scene.md), not copied from the program's output.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "scene.hpp"
+
+namespace {
+
+struct BadScene {
+  const char* name;
+  std::string text;
+  std::vector<std::string> expected;  // every one must appear in the message
+};
+
+void PrintTo(const BadScene& b, std::ostream* os) { *os << b.name; }
+
+class BadScenes : public ::testing::TestWithParam<BadScene> {};
+
+TEST_P(BadScenes, AreRefusedNamingTheKeyAndWhatWasExpected) {
+  const BadScene& bad = GetParam();
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("bad-scene-" + std::string(bad.name) + "-" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << bad.text;
+  }
+  try {
+    (void)dem::load_scene(path.string());
+    ADD_FAILURE() << bad.name << ": accepted";
+  } catch (const dem::SceneError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    for (const std::string& word : bad.expected) EXPECT_NE(message.find(word), std::string::npos) << message;
+  }
+  std::filesystem::remove(path);
+}
+
+const std::string kBinary("\x00\x01\xff\xfe\x89PNG\r\n\x1a\n\x00\x00garbage", 24);
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, BadScenes,
+    ::testing::Values(
+        BadScene{"wrong_type", "particles: {density: heavy}\n", {"particles.density", "a number > 0"}},
+        BadScene{"negative", "particles: {density: -2500}\n", {"particles.density", "-2500", "> 0"}},
+        BadScene{"zero_step", "time: {step: 0}\n", {"time.step", "> 0"}},
+        BadScene{"nan", "particles: {density: .nan}\n", {"particles.density", "finite"}},
+        BadScene{"infinity", "particles: {material: {youngs_modulus: .inf}}\n",
+                 {"particles.material.youngs_modulus", "finite"}},
+        BadScene{"poisson_out_of_range", "particles: {material: {poisson_ratio: 0.5}}\n",
+                 {"particles.material.poisson_ratio", "(-1, 0.5)"}},
+        BadScene{"negative_friction", "walls: {material: {sliding_friction: -0.1}}\n",
+                 {"walls.material.sliding_friction", ">= 0"}},
+        BadScene{"container_smaller_than_a_particle", "container: {side: cylinder, diameter: 0.0015}\n",
+                 {"container.diameter", "larger than the largest particle"}},
+        BadScene{"periodic_box_too_small", "container: {side: periodic, box: [0.003, 0.04]}\n",
+                 {"container.box", "larger than"}},
+        BadScene{"more_batches_than_particles",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 3, batches: 5}\n",
+                 {"feeding.batches", "at most feeding.particles"}},
+        BadScene{"particles_on_top_of_each_other",
+                 "particles:\n  list:\n    - {position: [0, 0, 0.01]}\n    - {position: [0, 0, 0.0101]}\n",
+                 {"particles.list[1]", "particles.list[0]"}},
+        BadScene{"particle_outside_the_cylinder",
+                 "container: {side: cylinder, diameter: 0.02}\nparticles:\n  list:\n    - {position: [0.05, 0, 0.01]}\n",
+                 {"particles.list[0].position"}},
+        BadScene{"unknown_key", "colour: blue\n", {"'colour'", "unknown key"}},
+        BadScene{"unknown_nested_key", "contact: {normal: {modle: viscoelastic}}\n",
+                 {"contact.normal.modle", "unknown key"}},
+        BadScene{"unknown_model", "contact: {normal: {model: hooke}}\n",
+                 {"contact.normal.model", "viscoelastic", "restitution"}},
+        BadScene{"duplicate_key", "seed: 1\nseed: 2\n", {"'seed'", "twice"}},
+        BadScene{"empty_file", "", {"empty"}},
+        BadScene{"only_a_comment", "# nothing here\n", {"empty"}},
+        BadScene{"a_list_not_a_map", "- seed\n- 1\n", {"a map of keys"}},
+        BadScene{"binary_garbage", kBinary, {}}));
+
+}  // namespace
