@@ -5,6 +5,8 @@ matplotlib) and reads only files the pipeline made: HDF5 run files (docs/run-fil
 JSON (docs/fit.md). Units are SI in the files; figures show depths and lengths in particle diameters d.
 """
 import json
+import os
+import sys
 
 import h5py
 import matplotlib
@@ -104,8 +106,13 @@ def mean_sd(arrays):
 
 def save(fig, snakemake):
     """Writes the figure as vector PDF and PNG (the rule's outputs named pdf and png) and logs what it read."""
-    fig.savefig(snakemake.output.pdf, bbox_inches="tight")
-    fig.savefig(snakemake.output.png, bbox_inches="tight")
+    # Provenance inside the files: the inputs the figure was drawn from (each run file holds its seed,
+    # program version and resolved scene, so a figure can be traced to what made it).
+    inputs = ", ".join(str(p) for p in snakemake.input)
+    fig.savefig(snakemake.output.pdf, bbox_inches="tight",
+                metadata={"Creator": "janssen-silo figures/" + os.path.basename(sys.argv[0] or "figure"),
+                          "Subject": "inputs: " + inputs})
+    fig.savefig(snakemake.output.png, bbox_inches="tight", metadata={"Source": "inputs: " + inputs})
     plt.close(fig)
     with open(snakemake.log[0], "w") as log:
         log.write("inputs:\n" + "".join(f"  {p}\n" for p in snakemake.input))
