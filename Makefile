@@ -41,12 +41,13 @@ demo: build
 	$(DEM) run scenes/demo-silo.yaml --out results/demo/silo.h5
 	$(DEM) profile results/demo/silo.h5
 
-# The unit, physics and program tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/).
+# The unit, physics and program tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/);
+# the simulations run about 10 times slower there, hence the long per-test timeout.
 sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DJANSSEN_SANITIZE=ON -DJANSSEN_BUILD_BENCHMARKS=OFF
 	cmake --build build-asan -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) -L "unit|physics|program"
+	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) --timeout 3600 -L "unit|physics|program"
 
 bench: build
 	bench/run-benchmarks.sh $(BUILD)
