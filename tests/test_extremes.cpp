@@ -24,6 +24,7 @@
 
 #include "contact_law.hpp"
 #include "dem_test_support.hpp"
+#include "program_support.hpp"
 #include "h5file.hpp"
 #include "scales.hpp"
 
@@ -36,37 +37,10 @@ using dem::test::kGravity;
 using dem::test::kRadius;
 using dem::test::sphere_mass;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = dem::test::ProgramResult;
+using dem::test::read_text;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quote(const std::string& s) { return "'" + s + "'"; }
-
-Result dem_exe(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const std::string tag = std::to_string(::getpid()) + "_x" + std::to_string(counter++);
-  const fs::path out = fs::temp_directory_path() / ("dem_extreme_out_" + tag);
-  const fs::path err = fs::temp_directory_path() / ("dem_extreme_err_" + tag);
-  std::string cmd = quote(DEM_EXE);
-  for (const auto& a : args) cmd += ' ' + quote(a);
-  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
+Result dem_exe(const std::vector<std::string>& args) { return dem::test::run_program(DEM_EXE, args); }
 
 // A generated scene and its run file in the working directory, removed at the end of the test.
 struct Files {
