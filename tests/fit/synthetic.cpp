@@ -238,4 +238,14 @@ std::string temporary_directory(const std::string& label) {
   return dir.string();
 }
 
+janssen::fit::StressFitSettings settings_for(const Silo& silo, janssen::fit::DensityMode density) {
+  janssen::fit::StressFitSettings s;
+  s.density = density;
+  s.fixed_weight_density_Pa_m = silo.gamma();
+  s.gravity_m_s2 = silo.gravity_m_s2;
+  s.diameter_m = silo.diameter_m;
+  s.wall_friction = silo.wall_friction;
+  return s;
+}
+
 }  // namespace synthetic

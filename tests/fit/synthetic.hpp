@@ -95,4 +95,8 @@ ProgramResult run_program(const std::vector<std::string>& args);
 // A fresh empty directory under the system temporary directory.
 std::string temporary_directory(const std::string& label);
 
+// Fit settings for a synthetic silo: its geometry, and the fixed weight density set to the true gamma.
+janssen::fit::StressFitSettings settings_for(const Silo& silo,
+                                             janssen::fit::DensityMode density = janssen::fit::DensityMode::Fixed);
+
 }  // namespace synthetic

@@ -18,6 +18,7 @@ namespace {
 
 using namespace janssen::fit;
 using synthetic::Silo;
+using synthetic::settings_for;
 
 constexpr int trials = 200;
 constexpr int min_covered = 180;
@@ -29,16 +30,6 @@ bool covers(const Estimate& e, double truth) { return std::fabs(e.value - truth)
 struct CoverageCount {
   int lambda = 0, depth = 0, gamma = 0, converged = 0;
 };
-
-StressFitSettings settings_for(const Silo& silo, DensityMode density) {
-  StressFitSettings s;
-  s.density = density;
-  s.fixed_weight_density_Pa_m = silo.gamma();
-  s.gravity_m_s2 = silo.gravity_m_s2;
-  s.diameter_m = silo.diameter_m;
-  s.wall_friction = silo.wall_friction;
-  return s;
-}
 
 CoverageCount count_coverage(StressModel model, DensityMode density, double l,
                              const std::function<double(double)>& truth) {

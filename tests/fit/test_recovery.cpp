@@ -16,18 +16,9 @@ namespace {
 
 using namespace janssen::fit;
 using synthetic::Silo;
+using synthetic::settings_for;
 
 constexpr double recovery_tolerance = 1e-6;
-
-StressFitSettings settings_for(const Silo& silo, DensityMode density) {
-  StressFitSettings s;
-  s.density = density;
-  s.fixed_weight_density_Pa_m = silo.gamma();
-  s.gravity_m_s2 = silo.gravity_m_s2;
-  s.diameter_m = silo.diameter_m;
-  s.wall_friction = silo.wall_friction;
-  return s;
-}
 
 void expect_relative(double actual, double expected, const char* what) {
   EXPECT_NEAR(actual / expected, 1.0, recovery_tolerance) << what << ": " << actual << " vs " << expected;

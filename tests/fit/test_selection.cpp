@@ -13,19 +13,10 @@ namespace {
 
 using namespace janssen::fit;
 using synthetic::Silo;
+using synthetic::settings_for;
 
 constexpr int trials = 100;
 constexpr double selection_threshold = 2.0;
-
-StressFitSettings settings_for(const Silo& silo) {
-  StressFitSettings s;
-  s.density = DensityMode::Fixed;
-  s.fixed_weight_density_Pa_m = silo.gamma();
-  s.gravity_m_s2 = silo.gravity_m_s2;
-  s.diameter_m = silo.diameter_m;
-  s.wall_friction = silo.wall_friction;
-  return s;
-}
 
 // Counts the seeds for which `model` is justified over Janssen on curves drawn from `truth`.
 template <class F>
