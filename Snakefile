@@ -11,6 +11,7 @@ configfile: "study/config.yaml"
 include: "study/rules/common.smk"
 include: "study/rules/simulate.smk"
 include: "study/rules/fit.smk"
+include: "study/rules/trade.smk"
 include: "study/rules/figures.smk"
 include: "study/rules/paper.smk"
 

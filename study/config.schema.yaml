@@ -1,7 +1,7 @@
 $schema: "http://json-schema.org/draft-07/schema#"
 description: study/config.yaml of the Janssen silo study
 type: object
-required: [profile, particle_diameter_m, profiles, seeds, slab_heights_d, threads_per_run]
+required: [profile, particle_diameter_m, profiles, seeds, slab_heights_d, threads_per_run, trade]
 additionalProperties: false
 properties:
   profile: {type: string}
@@ -47,3 +47,56 @@ properties:
         batches: {type: integer, minimum: 5}
         deep_batches: {type: integer, minimum: 5}
         settle_max_time_s: {type: number, exclusiveMinimum: 0}
+  trade:
+    description: "the speed-accuracy trade (study/rules/trade.smk): a reference case per profile and its knobs"
+    type: object
+    additionalProperties: false
+    required: [safe_sigma, profiles]
+    properties:
+      safe_sigma: {type: number, exclusiveMinimum: 0, description: "safe when |mean - reference| < safe_sigma x repeat sd"}
+      profiles:
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [diameter_d, fill_height_d, batches, settle_max_time_s, repeats, knobs]
+          properties:
+            diameter_d: {type: number, exclusiveMinimum: 1}
+            fill_height_d: {type: number, exclusiveMinimum: 0}
+            batches: {type: integer, minimum: 5}
+            settle_max_time_s: {type: number, exclusiveMinimum: 0}
+            repeats: {type: integer, minimum: 2, description: "at least two: the error is in units of their scatter"}
+            knobs:
+              type: object
+              minProperties: 1
+              additionalProperties: false
+              properties:
+                dt_over_rayleigh: {$ref: "#/definitions/positive_list"}
+                youngs_modulus_Pa: {$ref: "#/definitions/positive_list"}
+                settle_kinetic_energy: {$ref: "#/definitions/positive_list"}
+                settle_max_time_s: {$ref: "#/definitions/positive_list"}
+                fill_height_d: {$ref: "#/definitions/positive_list"}
+                rolling_friction_m:
+                  type: array
+                  minItems: 1
+                  uniqueItems: true
+                  items: {type: number, minimum: 0}
+                damping_prefactor: {$ref: "#/definitions/positive_list"}
+                slab_height_d: {$ref: "#/definitions/positive_list"}
+                assignment:
+                  type: array
+                  minItems: 1
+                  uniqueItems: true
+                  items: {enum: [centre, branch]}
+                repeats:
+                  type: array
+                  minItems: 1
+                  uniqueItems: true
+                  items: {type: integer, minimum: 1}
+definitions:
+  positive_list:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, exclusiveMinimum: 0}

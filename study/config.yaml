@@ -58,3 +58,68 @@ seeds: [11, 12, 13, 14]    # repeat r of every case uses seeds[r]; the paper use
 slab_heights_d: [3]
 
 threads_per_run: 1         # runs are independent: Snakemake runs one per core
+
+# The speed-accuracy trade (issue #6; study/rules/trade.smk): one small case, the reference settings of the
+# base scene, and one knob at a time moved away from them. Every trade case runs the reference's repeats
+# (seeds[0:repeats] above); its error in an output is |mean - reference mean| / (sd of the reference's
+# repeats), and a shortcut is "safe" for that output when the error is below safe_sigma.
+# Knobs (the values are what the knob is set to; the reference value is the base scene's):
+#   dt_over_rayleigh       time.step = value x T_R (T_R from the material, src/dem/scales.cpp), with
+#                          time.allow_unstable: true so that the engine runs any step and its blow-up
+#                          detector decides; a run that blows up is recorded as "unstable"
+#   youngs_modulus_Pa      E of particles and walls; dt stays the reference's fraction of T_R(E), and the
+#                          damping time A scales as E^(-2/5) so that the restitution coefficient is kept
+#   settle_kinetic_energy  feeding.settle.kinetic_energy (per particle, in m g d)
+#   settle_max_time_s      feeding.settle.max_time
+#   fill_height_d          the column height (N as in the study: 0.9 (D/d)^2 fill_height_d)
+#   rolling_friction_m     mu_r of particles and walls (3 um reference, 6 um reading of physics.md 2.5)
+#   damping_prefactor      p of the viscoelastic law (1.5 Brilliantov reference, 1 Poeschel-Schwager)
+#   slab_height_d          no new run: dem profile --slab-height on copies of the reference runs
+#   assignment             no new run: janssen-fit --assignment on the reference runs (branch reference)
+#   repeats                no new run: the first r of the reference repeats
+trade:
+  safe_sigma: 2.0
+  profiles:
+    paper:
+      diameter_d: 12
+      fill_height_d: 60
+      batches: 9
+      settle_max_time_s: 2.0
+      repeats: 4
+      knobs:
+        dt_over_rayleigh: [0.05, 0.1, 0.3, 0.4, 0.6, 0.8, 1.0, 1.5]
+        youngs_modulus_Pa: [1.0e+6, 1.0e+8]
+        settle_kinetic_energy: [1.0e-3, 1.0e-2]
+        settle_max_time_s: [0.5, 1.0]
+        fill_height_d: [30, 90]
+        rolling_friction_m: [6.0e-6]
+        damping_prefactor: [1.0]
+        slab_height_d: [1, 2]
+        assignment: [centre]
+        repeats: [1, 2, 3]
+    quick:
+      diameter_d: 6
+      fill_height_d: 24
+      batches: 8
+      settle_max_time_s: 1.0
+      repeats: 3
+      knobs:
+        dt_over_rayleigh: [0.1, 0.4, 0.8, 1.2]
+        youngs_modulus_Pa: [1.0e+6, 1.0e+8]
+        settle_kinetic_energy: [1.0e-2]
+        settle_max_time_s: [0.3]
+        fill_height_d: [16]
+        rolling_friction_m: [6.0e-6]
+        damping_prefactor: [1.0]
+        slab_height_d: [1, 2]
+        assignment: [centre]
+        repeats: [1, 2]
+    ci:
+      diameter_d: 6
+      fill_height_d: 20
+      batches: 5
+      settle_max_time_s: 0.6
+      repeats: 2
+      knobs:
+        dt_over_rayleigh: [0.4]
+        slab_height_d: [2]

@@ -165,3 +165,164 @@ def base_case():
 
 def inputs_of(infos, *keys):
     return [path for info in infos for key in keys for path in (info[key] if isinstance(info[key], list) else [info[key]])]
+
+
+# --- The speed-accuracy trade (study/rules/trade.smk): one reference case and one knob at a time. ---
+TRADE = f"{OUT}/trade"
+if PROFILE not in config["trade"]["profiles"]:
+    raise ValueError(f"study/config.yaml: trade has no entry for profile '{PROFILE}'")
+TP = config["trade"]["profiles"][PROFILE]
+if TP["repeats"] > len(config["seeds"]):
+    raise ValueError(f"study/config.yaml: trade profile '{PROFILE}' asks for {TP['repeats']} repeats "
+                     f"but only {len(config['seeds'])} seeds are listed")
+TRADE_SEEDS = config["seeds"][: TP["repeats"]]
+with open(SCENES["cylinder"]) as f:
+    TRADE_SCENE = yaml.safe_load(f)
+
+
+def rayleigh_time(youngs_modulus, poisson_ratio, density, radius):
+    """T_R = pi R sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)): src/dem/scales.cpp's formula."""
+    shear = youngs_modulus / (2 * (1 + poisson_ratio))
+    return math.pi * radius * math.sqrt(density / shear) / (0.1631 * poisson_ratio + 0.8766)
+
+
+def trade_reference():
+    """The reference's physics, from the base scene (PyYAML reads 1.0e7 as a string: float() throughout)."""
+    s = TRADE_SCENE
+    mat = s["particles"]["material"]
+    radius = 0.5 * float(s["particles"]["diameter"]) * (1 - float(s["particles"].get("diameter_spread", 0)))
+    ref = dict(youngs_modulus=float(mat["youngs_modulus"]), poisson_ratio=float(mat["poisson_ratio"]),
+               density=float(s["particles"]["density"]), radius=radius, dt=float(s["time"]["step"]),
+               dissipation_time=float(s["contact"]["normal"]["dissipation_time"]),
+               damping_prefactor=float(s["contact"]["normal"]["damping_prefactor"]),
+               settle_kinetic_energy=float(s["feeding"]["settle"]["kinetic_energy"]),
+               rolling_friction=float(mat["rolling_friction"]))
+    ref["rayleigh_time"] = rayleigh_time(ref["youngs_modulus"], ref["poisson_ratio"], ref["density"], radius)
+    ref["dt_over_rayleigh"] = ref["dt"] / ref["rayleigh_time"]
+    return ref
+
+
+TRADE_REF = trade_reference()
+
+
+def trade_geometry(fill_height_d):
+    n = particles_in_cylinder(TP["diameter_d"], fill_height_d)
+    return {"container.diameter": TP["diameter_d"] * D_PARTICLE, "feeding.particles": n,
+            "feeding.batches": TP["batches"], "feeding.settle.max_time": TP["settle_max_time_s"]}
+
+
+def trade_knob_overrides(knob, v):
+    """The scene overrides (beyond the reference's) that set one knob to v; None for the knobs that need no run."""
+    ref = TRADE_REF
+    if knob == "dt_over_rayleigh":
+        return {"time.step": f"{v * ref['rayleigh_time']:.6g}", "time.allow_unstable": "true"}
+    if knob == "youngs_modulus_Pa":
+        t_r = rayleigh_time(v, ref["poisson_ratio"], ref["density"], ref["radius"])
+        # beta = p A (k_H / m*)^(2/5) fixes the restitution (physics.md 2.3); k_H ~ E, so A ~ E^(-2/5).
+        a = ref["dissipation_time"] * (v / ref["youngs_modulus"]) ** -0.4
+        return {"particles.material.youngs_modulus": f"{v:g}", "walls.material.youngs_modulus": f"{v:g}",
+                "time.step": f"{ref['dt_over_rayleigh'] * t_r:.6g}", "contact.normal.dissipation_time": f"{a:.6g}"}
+    if knob == "settle_kinetic_energy":
+        return {"feeding.settle.kinetic_energy": f"{v:g}"}
+    if knob == "settle_max_time_s":
+        return {"feeding.settle.max_time": f"{v:g}"}
+    if knob == "fill_height_d":
+        return {"feeding.particles": particles_in_cylinder(TP["diameter_d"], v)}
+    if knob == "rolling_friction_m":
+        return {"particles.material.rolling_friction": f"{v:g}", "walls.material.rolling_friction": f"{v:g}"}
+    if knob == "damping_prefactor":
+        return {"contact.normal.damping_prefactor": f"{v:g}"}
+    return None
+
+
+TRADE_PREFIX = {"dt_over_rayleigh": "dt", "youngs_modulus_Pa": "E", "settle_kinetic_energy": "ke",
+                "settle_max_time_s": "maxt", "fill_height_d": "fill", "rolling_friction_m": "mur",
+                "damping_prefactor": "damp", "slab_height_d": "slab", "assignment": "assign-", "repeats": "rep"}
+
+
+def trade_reference_value(knob):
+    ref = TRADE_REF
+    return {"dt_over_rayleigh": ref["dt_over_rayleigh"], "youngs_modulus_Pa": ref["youngs_modulus"],
+            "settle_kinetic_energy": ref["settle_kinetic_energy"], "settle_max_time_s": TP["settle_max_time_s"],
+            "fill_height_d": TP["fill_height_d"], "rolling_friction_m": ref["rolling_friction"],
+            "damping_prefactor": ref["damping_prefactor"], "slab_height_d": config["slab_heights_d"][0],
+            "assignment": "branch", "repeats": TP["repeats"]}[knob]
+
+
+def trade_value_name(knob, v):
+    """The value's part of a trade case name: 0.4, 1e6, 6e-6, 2d (slab heights), centre."""
+    if isinstance(v, str):
+        return v
+    text = f"{v:g}"
+    if "e" in text:
+        mantissa, exponent = text.split("e")
+        text = f"{mantissa}e{int(exponent)}"
+    return f"{text}d" if knob == "slab_height_d" else text
+
+
+def make_trade_cases():
+    """name -> knob, value, kind (run: own simulations; reslab: copies of the reference runs re-profiled;
+    refit: the reference runs fitted otherwise), the run overrides and the fit's options."""
+    base = trade_geometry(TP["fill_height_d"])
+    cases = {"ref": dict(knob="reference", value="", kind="run", overrides=base, seeds=TRADE_SEEDS)}
+    for knob, values in TP["knobs"].items():
+        for v in values:
+            name = f"{TRADE_PREFIX[knob]}{trade_value_name(knob, v)}"
+            case = dict(knob=knob, value=v, kind="run", seeds=TRADE_SEEDS, overrides=None)
+            extra = trade_knob_overrides(knob, v)
+            if extra is not None:
+                case["overrides"] = {**base, **extra}
+            elif knob == "slab_height_d":
+                case["kind"] = "reslab"
+            else:
+                case["kind"] = "refit"
+                if knob == "repeats":
+                    if v >= TP["repeats"]:
+                        raise ValueError(f"study/config.yaml: trade knob repeats {v} is not below the reference's {TP['repeats']}")
+                    case["seeds"] = TRADE_SEEDS[:v]
+            cases[name] = case
+    return cases
+
+
+TRADE_CASES = make_trade_cases()
+TRADE_RUN_CASES = [n for n, c in TRADE_CASES.items() if c["kind"] == "run"]
+
+
+def trade_overrides(wildcards):
+    case = TRADE_CASES[wildcards.tcase]
+    return [f"{k}={v}" for k, v in case["overrides"].items()] + [f"seed={int(wildcards.seed)}"]
+
+
+def trade_statuses(wildcards):
+    """The simulations whose cost a trade case carries: its own, or the reference's it reuses."""
+    case = TRADE_CASES[wildcards.tcase]
+    source = wildcards.tcase if case["kind"] == "run" else "ref"
+    return [f"{TRADE}/runs/{source}/seed{s}.json" for s in case["seeds"]]
+
+
+def trade_fit_runs(wildcards):
+    case = TRADE_CASES[wildcards.tcase]
+    if case["kind"] == "reslab":
+        return [f"{TRADE}/reslab/{wildcards.tcase}/seed{s}.h5" for s in case["seeds"]]
+    source = wildcards.tcase if case["kind"] == "run" else "ref"
+    return [f"{TRADE}/runs/{source}/seed{s}.h5" for s in case["seeds"]]
+
+
+def trade_fit_options(wildcards):
+    case = TRADE_CASES[wildcards.tcase]
+    return ["--assignment", case["value"]] if case["knob"] == "assignment" else []
+
+
+def trade_all_statuses():
+    return [f"{TRADE}/runs/{n}/seed{s}.json" for n in TRADE_RUN_CASES for s in TRADE_CASES[n]["seeds"]]
+
+
+def trade_fits():
+    return [f"{TRADE}/fits/{n}.json" for n in TRADE_CASES]
+
+
+def trade_cases_info():
+    """What the table and figure need of each trade case (plain values, so that a change reruns them)."""
+    return {n: dict(knob=c["knob"], value=c["value"], kind=c["kind"], repeats=len(c["seeds"]),
+                    reference=(trade_reference_value(c["knob"]) if c["knob"] != "reference" else ""))
+            for n, c in TRADE_CASES.items()}

@@ -123,5 +123,19 @@ rule fig8_packing:
         "../../figures/fig8_packing.py"
 
 
+# The speed-accuracy trade (study/rules/trade.smk): cost against error per output.
+rule fig_trade:
+    input:
+        trade=f"{TRADE}/trade.json",
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig_trade.pdf",
+        png=f"{FIG}/fig_trade.png",
+    log:
+        f"{OUT}/logs/figures/fig_trade.log",
+    script:
+        "../../figures/fig_trade.py"
+
+
 FIGURES = ["fig1_periodic", "fig2_bottom_diameter", "fig3_bottom_vs_internal", "fig4_bottom_friction",
-           "fig5_saturation", "fig6_stress_ratio", "fig7_contacts", "fig8_packing"]
+           "fig5_saturation", "fig6_stress_ratio", "fig7_contacts", "fig8_packing", "fig_trade"]

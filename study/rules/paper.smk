@@ -72,7 +72,7 @@ rule paper:
         figures=expand(f"{FIG}/{{fig}}.pdf", fig=FIGURES),
         study=rules.fit_study.output,
         generated=[f"{GEN}/table1.tex", f"{GEN}/profile.tex", f"{GEN}/cases.tex", f"{GEN}/info.tex",
-                   f"{GEN}/claims.tex"],
+                   f"{GEN}/claims.tex", f"{GEN}/trade.tex", f"{GEN}/settling.tex"],
     output:
         f"{OUT}/paper/paper.pdf",
     log:

@@ -6,7 +6,7 @@ if(NOT SNAKEMAKE)
 endif()
 set(PIPELINE_ENV "SNAKEMAKE=${SNAKEMAKE}" "SOURCE_DIR=${CMAKE_SOURCE_DIR}" "BUILD_DIR=${CMAKE_BINARY_DIR}"
     "WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}")
-foreach(name lint paper_dry_run bad_config ci_profile)
+foreach(name lint paper_dry_run bad_config ci_profile trade_table)
   add_test(NAME pipeline_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh)
   set_tests_properties(pipeline_${name} PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}")
 endforeach()
@@ -22,5 +22,13 @@ foreach(name full_disk corrupt_run_files kill_loop)
 endforeach()
 add_test(NAME program_sigterm_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_resume.sh)
 set_tests_properties(program_sigterm_resume PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}")
+# The SLURM profile on a one-node SLURM cluster of this machine (root, Debian's slurm-wlm; about 10 minutes):
+# only in builds configured with -DJANSSEN_SLURM_TEST=ON (then ctest -L slurm), not in the default make test.
+option(JANSSEN_SLURM_TEST "register the one-node SLURM cluster test (label slurm)" OFF)
+if(JANSSEN_SLURM_TEST)
+  add_test(NAME pipeline_slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster.sh)
+  set_tests_properties(pipeline_slurm_cluster PROPERTIES LABELS slurm ENVIRONMENT "${PIPELINE_ENV}"
+                       TIMEOUT 2400 RUN_SERIAL TRUE)
+endif()
 # The ci profile runs the programs: build them first, and give it the machine (it runs jobs on all cores).
 set_tests_properties(pipeline_ci_profile PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)

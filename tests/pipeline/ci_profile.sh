@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The ci profile end to end: simulate every case, fit, draw the seven figures, write the tables and build
-# the paper's PDF, with the programs of this build (no rebuild). Then check what it made.
+# The ci profile end to end: simulate every case and the trade study's, fit, draw the nine figures, write
+# the tables and build the paper's PDF, with the programs of this build (no rebuild). Then check what it made.
 set -euo pipefail
 cd "$SOURCE_DIR"
 out="$WORK_DIR/ci-results"
@@ -11,9 +11,14 @@ status=0
 pdf="$out/ci/paper/paper.pdf"
 [ -s "$pdf" ] || { echo "no paper PDF at $pdf"; exit 1; }
 for fig in fig1_periodic fig2_bottom_diameter fig3_bottom_vs_internal fig4_bottom_friction fig5_saturation \
-           fig6_stress_ratio fig7_contacts fig8_packing; do
+           fig6_stress_ratio fig7_contacts fig8_packing fig_trade; do
   [ -s "$out/ci/figures/$fig.pdf" ] && [ -s "$out/ci/figures/$fig.png" ] || { echo "missing figure $fig"; status=1; }
 done
+# The speed-accuracy trade: its table and settling report are generated and in the paper's build.
+for gen in trade settling; do
+  [ -s "$out/ci/paper/build/generated/$gen.tex" ] || { echo "missing generated/$gen.tex"; status=1; }
+done
+grep -q '\\newcommand{\\TradeTable}' "$out/ci/generated/trade.tex" || { echo "trade.tex has no table"; status=1; }
 # Every number of the text is generated: the LaTeX log has no undefined control sequence or reference.
 log="$out/ci/paper/build/paper.log"
 if grep -q "Undefined control sequence\|There were undefined references" "$log"; then
@@ -24,5 +29,5 @@ pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 # A second run has nothing to do: the pipeline reruns only what is not finished.
 "$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1 | grep -q "Nothing to be done" || {
   echo "a second run would redo work"; status=1; }
-[ $status -eq 0 ] && echo "ci profile: paper with $pages pages and eight figures"
+[ $status -eq 0 ] && echo "ci profile: paper with $pages pages and nine figures (the trade's included)"
 exit $status

@@ -1,0 +1,91 @@
+"""The speed-accuracy trade: for each output, the cost of a case (CPU seconds of its simulations) against its
+error (|mean - reference mean| in units of the reference's repeat-to-repeat scatter), one point per knob
+value, the reference at zero error, the Pareto front (the cheapest case for each level of error) and the
+band below the safe threshold. Reads trade.json (study/scripts/trade_table.py)."""
+import math
+import sys
+
+from matplotlib.ticker import FuncFormatter
+
+sys.path.insert(0, snakemake.scriptdir)  # noqa: F821 (Snakemake defines snakemake)
+from common import COLORS, plt, read_json, save  # noqa: E402
+
+snakemake = globals()["snakemake"]
+trade = read_json(snakemake.input.trade)
+safe = trade["safe_sigma"]
+cases = trade["cases"]
+knobs = [k for k in dict.fromkeys(c["knob"] for c in cases.values()) if k != "reference"]
+color = {k: COLORS[i % len(COLORS)] for i, k in enumerate(knobs)}
+markers = "osD^v<>pPX*h"
+marker = {k: markers[i % len(markers)] for i, k in enumerate(knobs)}
+labels = trade["knob_labels"]
+
+
+def label(c):
+    v = c["value"]
+    if c["knob"] == "rolling_friction_m":
+        v = f"{1e6 * float(v):g} µm"
+    elif not isinstance(v, str):
+        v = f"{float(v):g}"
+    return f"{labels[c['knob']]}={v}"
+
+
+outputs = trade["outputs"]
+ncols = 3
+nrows = math.ceil((len(outputs) + 1) / ncols)
+fig, axes = plt.subplots(nrows, ncols, figsize=(10, 3.1 * nrows), squeeze=False)
+for ax, out in zip(axes.flat, outputs):
+    key = out["key"]
+    errors = [c["outputs"][key]["error"] for c in cases.values() if c["knob"] != "reference"]
+    finite = [e for e in errors if e is not None]
+    top = max(3 * safe, min(max(finite, default=0) * 1.1, 4 * safe)) if finite else 3 * safe
+    ax.axhspan(0, safe, color="tab:green", alpha=0.12, lw=0, label=f"safe: < {safe:g} σ_repeat")
+    ax.axhline(1, color="tab:green", lw=0.8, ls=":", label="1 σ_repeat")
+    points = [(trade["reference_cpu_s"], 0.0)]
+    ax.plot(trade["reference_cpu_s"], 0, "k*", ms=10, zorder=5, label="reference")
+    for c in cases.values():
+        if c["knob"] == "reference":
+            continue
+        o = c["outputs"][key]
+        x = c["cpu_s"]
+        if o["verdict"] == "unstable":
+            ax.plot(x, top, "x", color="tab:red", ms=8, mew=2, zorder=4)
+            ax.annotate(label(c) + " unstable", (x, top), fontsize=6, rotation=30, xytext=(3, -10),
+                        textcoords="offset points", color="tab:red")
+            continue
+        if o["error"] is None:
+            continue
+        y = min(o["error"], top)
+        points.append((x, o["error"]))
+        ax.plot(x, y, marker[c["knob"]] if o["error"] <= top else "^", color=color[c["knob"]], ms=5, zorder=4,
+                mfc=color[c["knob"]] if o["verdict"] == "safe" else "none")
+        ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
+    # Pareto front: going up in cost, the points that lower the error below every cheaper point's.
+    front, best = [], math.inf
+    for x, e in sorted(points):
+        if e < best:
+            front.append((x, e))
+            best = e
+    fx = [p[0] for p in front]
+    fy = [min(p[1], top) for p in front]
+    ax.step(fx, fy, where="post", color="0.3", lw=1, ls="--", label="Pareto front")
+    ax.set_xscale("log")
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
+    ax.xaxis.set_minor_formatter(FuncFormatter(lambda x, _: f"{x:g}" if f"{x:.1g}"[0] in "25" else ""))
+    ax.margins(x=0.15)
+    ax.set_ylim(-0.05 * top, top * 1.05)
+    ax.set_xlabel("cost: CPU seconds of the case's runs")
+    ax.set_ylabel("error / σ_repeat")
+    ax.set_title(out["label"], fontsize=9)
+# The last panel: the legend of the knobs and of the marks.
+legend_ax = axes.flat[len(outputs)]
+legend_ax.axis("off")
+handles = [plt.Line2D([], [], color=color[k], marker=marker[k], ls="", label=labels[k]) for k in knobs]
+handles += axes.flat[0].get_legend_handles_labels()[0]
+handles += [plt.Line2D([], [], color="tab:red", marker="x", ls="", mew=2, label="unstable (blew up)"),
+            plt.Line2D([], [], color="0.4", marker="o", mfc="none", ls="", label="open: not safe")]
+legend_ax.legend(handles=handles, loc="center", fontsize=7.5, frameon=False)
+for ax in list(axes.flat)[len(outputs) + 1:]:
+    ax.axis("off")
+fig.tight_layout()
+save(fig, snakemake)

@@ -1,0 +1,91 @@
+# The speed-accuracy trade (issue #6): the reference case of study/config.yaml's trade entry for this
+# profile, and one knob at a time moved from it. Cases and their overrides are made in common.smk
+# (make_trade_cases); what each run cost and how it ended is in its status file (study/scripts/trade_run.py),
+# so a run that blows up is recorded as unstable instead of stopping the workflow.
+import re
+
+
+wildcard_constraints:
+    tcase="|".join(re.escape(n) for n in TRADE_CASES),
+
+
+rule trade_simulate:
+    input:
+        dem=DEM,
+        scene=SCENES["cylinder"],
+    output:
+        run=f"{TRADE}/runs/{{tcase}}/seed{{seed}}.h5",
+        status=f"{TRADE}/runs/{{tcase}}/seed{{seed}}.json",
+    log:
+        f"{OUT}/logs/trade/runs/{{tcase}}/seed{{seed}}.log",
+    params:
+        overrides=trade_overrides,
+    threads: config["threads_per_run"]
+    resources:
+        runtime=240,
+        mem_mb=2000,
+    script:
+        "../scripts/trade_run.py"
+
+
+# Slab height: no new simulation; a copy of a reference run gets its profile recomputed in place.
+rule trade_reslab:
+    input:
+        dem=DEM,
+        run=f"{TRADE}/runs/ref/seed{{seed}}.h5",
+    output:
+        f"{TRADE}/reslab/{{tcase}}/seed{{seed}}.h5",
+    log:
+        f"{OUT}/logs/trade/reslab/{{tcase}}/seed{{seed}}.log",
+    params:
+        slab_height=lambda w: float(TRADE_CASES[w.tcase]["value"]) * D_PARTICLE,
+    shell:
+        "cp {input.run} {output} && {input.dem} profile {output} --slab-height {params.slab_height} > {log} 2>&1"
+
+
+rule trade_fit:
+    input:
+        fit=FIT,
+        statuses=trade_statuses,
+        runs=trade_fit_runs,
+    output:
+        f"{TRADE}/fits/{{tcase}}.json",
+    log:
+        f"{OUT}/logs/trade/fits/{{tcase}}.log",
+    params:
+        options=trade_fit_options,
+    script:
+        "../scripts/trade_fit.py"
+
+
+rule trade_table:
+    input:
+        fits=trade_fits(),
+    output:
+        tex=f"{OUT}/generated/trade.tex",
+        json=f"{TRADE}/trade.json",
+    log:
+        f"{OUT}/logs/generated/trade_table.log",
+    params:
+        cases=trade_cases_info(),
+        safe_sigma=config["trade"]["safe_sigma"],
+        seeds=TRADE_SEEDS,
+        diameter_d=TP["diameter_d"],
+        particles=TRADE_CASES["ref"]["overrides"]["feeding.particles"],
+        particle_diameter_m=D_PARTICLE,
+        reference_dt_over_rayleigh=TRADE_REF["dt_over_rayleigh"],
+    script:
+        "../scripts/trade_table.py"
+
+
+# Batches that ended at the maximum settling time, over every run of the study and of the trade.
+rule settling_report:
+    input:
+        runs=all_runs(),
+        statuses=trade_all_statuses(),
+    output:
+        f"{OUT}/generated/settling.tex",
+    log:
+        f"{OUT}/logs/generated/settling.log",
+    script:
+        "../scripts/trade_settling.py"

@@ -1,0 +1,271 @@
+"""The speed-accuracy trade's verdicts (rule trade_table): which shortcut is safe for which result, and what
+it saves. Reads the trade cases' summaries (study/scripts/trade_fit.py) and writes
+
+* trade.tex: macros for the text and the table \\TradeTable (knob, value, CPU seconds, cost saved, and per
+  output the error in units of the reference's repeat scatter with its verdict);
+* trade.json: the same numbers for figures/fig_trade.py.
+
+The rule, stated once: an output of a trade case is the mean over its repeats; its error is
+|mean - reference mean| / sd, with sd the standard deviation (n - 1) of the reference's repeats; the
+shortcut is *safe* for that output when the error is below safe_sigma (study/config.yaml, trade.safe_sigma),
+*not safe* otherwise, *unstable* when a run of the case blew up, and n/a when the fitter gave no value.
+Cost is the CPU time (user + system) of the case's simulations, summed over its repeats; the saving is the
+reference's cost over the case's. Cases that reuse the reference runs (slab height, assignment) cost what the
+reference costs; the repeats knob costs the first r of them.
+
+Also runs outside Snakemake, for tests: trade_table.py SPEC.json OUT.tex OUT.json, where SPEC holds
+{"fits": [summary paths], "cases": {...}, "safe_sigma": x, "seeds": [...], "diameter_d": D,
+"particles": N, "particle_diameter_m": d,
+"reference_dt_over_rayleigh": x}, as the rule's params."""
+import json
+import math
+import sys
+
+OUTPUTS = [  # key, table heading, figure label
+    ("sigma_sat", r"$\sigma_\mathrm{sat}$", "saturation stress σ_sat (bottom)"),
+    ("lambda", r"$\lambda$", "Janssen length λ (bottom)"),
+    ("k_inf", r"$k_\infty$", "k_wall,∞"),
+    ("phi", r"$\phi$", "bulk packing fraction φ"),
+    ("agreement", r"$\Delta_{b/i}$", "bottom vs internal σ_sat"),
+]
+KNOB_LABELS = {
+    "reference": "reference", "dt_over_rayleigh": r"$\Delta t/T_R$", "youngs_modulus_Pa": r"$E$ (Pa)",
+    "settle_kinetic_energy": r"settling $E_k/(mgd)$", "settle_max_time_s": r"settling $t_\mathrm{max}$ (s)",
+    "fill_height_d": r"fill height $H/d$", "rolling_friction_m": r"$\mu_r$ ($\mu$m)",
+    "damping_prefactor": r"damping prefactor $p$", "slab_height_d": r"slab height $h/d$",
+    "assignment": "slab assignment", "repeats": "repeats",
+}
+KNOB_SHORT = {
+    "dt_over_rayleigh": "dt/T_R", "youngs_modulus_Pa": "E", "settle_kinetic_energy": "E_k", "settle_max_time_s": "t_max",
+    "fill_height_d": "H/d", "rolling_friction_m": "μ_r", "damping_prefactor": "p", "slab_height_d": "h/d",
+    "assignment": "assign.", "repeats": "repeats", "reference": "reference",
+}
+
+
+def number(x):
+    return math.nan if x is None else float(x)
+
+
+def estimate(fits, *path):
+    e = fits
+    for key in path:
+        if not isinstance(e, dict) or key not in e or e[key] is None:
+            return math.nan
+        e = e[key]
+    return number(e.get("value")) if isinstance(e, dict) else number(e)
+
+
+def repeat_values(fit, particle_diameter):
+    """Per repeat of a janssen-fit case JSON: the five outputs (NaN where the fitter wrote null)."""
+    out = {k: [] for k, _, _ in OUTPUTS}
+    for rep in fit["repeats"]:
+        f = rep["fits"]
+        bottom = estimate(f, "bottom", "janssen", "estimates", "saturation_stress_Pa")
+        profile = estimate(f, "profile", "janssen", "estimates", "saturation_stress_Pa")
+        out["sigma_sat"].append(bottom)
+        out["lambda"].append(estimate(f, "bottom", "janssen", "estimates", "lambda_m") / particle_diameter)
+        out["k_inf"].append(estimate(f, "stress_ratio", "k_wall", "estimates", "k_inf"))
+        out["phi"].append(number(rep.get("bulk_packing_fraction")))
+        out["agreement"].append((profile - bottom) / bottom if bottom else math.nan)
+    return out
+
+
+def mean(xs):
+    return sum(xs) / len(xs) if xs and all(math.isfinite(x) for x in xs) else math.nan
+
+
+def sd(xs):
+    if len(xs) < 2 or not all(math.isfinite(x) for x in xs):
+        return math.nan
+    m = mean(xs)
+    return math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1))
+
+
+def verdict(error, safe_sigma):
+    if not math.isfinite(error):
+        return "n/a"
+    return "safe" if error < safe_sigma else "not safe"
+
+
+def analyse(summaries, cases, safe_sigma, particle_diameter):
+    """summaries: case name -> trade_fit.py summary; cases: case name -> {knob, value, kind, repeats, reference}.
+    Returns the reference's statistics and, per case, cost, saving, and per output mean, error and verdict."""
+    ref = summaries["ref"]
+    if ref["status"] != "ok":
+        raise SystemExit("trade: the reference case did not run to the end: " +
+                         "; ".join(str(r.get("failure")) for r in ref["runs"]))
+    ref_values = repeat_values(ref["fit"], particle_diameter)
+    reference = {k: dict(mean=mean(v), sd=sd(v), values=v) for k, v in ref_values.items()}
+    ref_cost = sum(r["cpu_s"] for r in ref["runs"])
+    result = dict(safe_sigma=safe_sigma, reference=reference, reference_cpu_s=ref_cost,
+                  reference_steps=sum(r["steps"] for r in ref["runs"]), cases={})
+    for name, info in cases.items():
+        s = summaries[name]
+        cost = sum(r["cpu_s"] for r in s["runs"])
+        c = dict(info, status=s["status"], cpu_s=cost, steps=sum(r["steps"] for r in s["runs"]),
+                 saving=ref_cost / cost if cost > 0 else math.nan,
+                 unstable_runs=sum(1 for r in s["runs"] if r["status"] != "finished"),
+                 failure=next((r["failure"] for r in s["runs"] if r["status"] != "finished"), None),
+                 converged=bool(s["fit"]["converged"]) if s["fit"] else None, outputs={})
+        values = repeat_values(s["fit"], particle_diameter) if s["status"] == "ok" else None
+        for key, _, _ in OUTPUTS:
+            if values is None:
+                c["outputs"][key] = dict(mean=math.nan, error=math.nan, verdict="unstable")
+                continue
+            m = mean(values[key])
+            r = reference[key]
+            err = abs(m - r["mean"]) / r["sd"] if r["sd"] > 0 else math.nan
+            c["outputs"][key] = dict(mean=m, error=err, verdict=verdict(err, safe_sigma))
+        verdicts = [o["verdict"] for o in c["outputs"].values()]
+        c["safe_for_all"] = all(v == "safe" for v in verdicts)
+        result["cases"][name] = c
+    return result
+
+
+def fmt_value(knob, v):
+    if knob == "reference":
+        return "--"
+    if knob == "youngs_modulus_Pa":
+        return rf"$10^{{{math.log10(float(v)):.3g}}}$"
+    if knob == "rolling_friction_m":
+        return f"{1e6 * float(v):g}"
+    if isinstance(v, str):
+        return v
+    return f"{float(v):.3g}"
+
+
+def tex_num(x, digits=2):
+    if not math.isfinite(x):
+        return "--"
+    return f"{x:.{digits}f}"
+
+
+def cell(o):
+    if o["verdict"] == "unstable":
+        return "unstable"
+    if o["verdict"] == "n/a":
+        return "n/a"
+    text = f"{o['error']:.1f}"
+    return text + (" safe" if o["verdict"] == "safe" else r" \textbf{not safe}")
+
+
+def dt_macros(result, ref_dt):
+    dts = sorted((c for c in result["cases"].values() if c["knob"] == "dt_over_rayleigh"), key=lambda c: c["value"])
+    m = {"TradeReferenceDt": f"{ref_dt:.3g}"}
+    if not dts:
+        return {**m, "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
+                "TradeDtValues": "none"}
+    points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["safe_for_all"]) for c in dts]
+    m["TradeLargestSafeDt"] = f"{max(v for v, ok, safe in points if ok and safe):.3g}"
+    m["TradeLargestStableDt"] = f"{max(v for v, ok, safe in points if ok):.3g}"
+    unstable = [v for v, ok, _ in points if not ok]
+    m["TradeSmallestUnstableDt"] = f"{min(unstable):.3g}" if unstable else "none of those tested"
+    m["TradeDtValues"] = ", ".join(f"{float(c['value']):g}" for c in dts)
+    return m
+
+
+def macros(result, params):
+    cases = result["cases"]
+    shortcuts = {n: c for n, c in cases.items() if c["knob"] != "reference"}
+    safe = {n: c for n, c in shortcuts.items() if c["safe_for_all"]}
+    saving = {n: c for n, c in safe.items() if math.isfinite(c["saving"]) and c["saving"] > 1.05}
+    best = max(saving, key=lambda n: saving[n]["saving"]) if saving else None
+    sims = [c for c in cases.values() if c["kind"] == "run"]
+    m = {
+        "TradeSafeSigma": f"{result['safe_sigma']:g}",
+        "TradeCaseDiameter": f"{params['diameter_d']:g}",
+        "TradeCaseParticles": f"{params['particles']:,}".replace(",", "{,}"),
+        "TradeRepeats": f"{len(params['seeds'])}",
+        "TradeSeeds": ", ".join(str(s) for s in params["seeds"]),
+        "TradeReferenceCpu": f"{result['reference_cpu_s']:.0f}",
+        "TradeShortcuts": f"{len(shortcuts)}",
+        "TradeSafeCount": f"{len(safe)}",
+        "TradeSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}" for c in safe.values()) or "none",
+        "TradeNotSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
+                                      for c in shortcuts.values() if not c["safe_for_all"]) or "none",
+        "TradeBestSaving": f"{saving[best]['saving']:.1f}" if best else "1",
+        "TradeBestSavingCase": (f"{KNOB_LABELS[saving[best]['knob']]} = {fmt_value(saving[best]['knob'], saving[best]['value'])}"
+                                if best else "none"),
+        "TradeSimulations": f"{sum(c['repeats'] for c in sims)}",
+        "TradeUnstableRuns": f"{sum(c['unstable_runs'] for c in sims)}",
+        "TradeCpuMinutes": f"{sum(c['cpu_s'] for c in sims) / 60:.1f}",
+    }
+    for key, _, _ in OUTPUTS:
+        name = {"sigma_sat": "SatStress", "lambda": "Lambda", "k_inf": "KInf", "phi": "Phi", "agreement": "Agreement"}[key]
+        r = result["reference"][key]
+        digits = {"sigma_sat": 1, "lambda": 2, "k_inf": 3, "phi": 4, "agreement": 3}[key]
+        m[f"TradeRef{name}"] = tex_num(r["mean"], digits)
+        m[f"TradeRef{name}Sd"] = tex_num(r["sd"], digits + 1)
+    m.update(dt_macros(result, float(params["reference_dt_over_rayleigh"])))
+    return m
+
+
+def table(result):
+    heads = " & ".join(h for _, h, _ in OUTPUTS)
+    lines = [r"\begin{tabular}{llrr" + "l" * len(OUTPUTS) + "}", r"\hline",
+             rf"knob & value & CPU s & saved $\times$ & {heads} \\", r"\hline"]
+    ref = result["reference"]
+    lines.append(r"reference & -- & " + f"{result['reference_cpu_s']:.0f} & 1 & " +
+                 " & ".join(f"${tex_num(ref[k]['mean'], 3)}$" for k, _, _ in OUTPUTS) + r" \\")
+    lines.append(r"repeat scatter $\sigma$ & & & & " +
+                 " & ".join(f"${tex_num(ref[k]['sd'], 3)}$" for k, _, _ in OUTPUTS) + r" \\")
+    lines.append(r"\hline")
+    last = None
+    for c in result["cases"].values():
+        if c["knob"] == "reference":
+            continue
+        knob = KNOB_LABELS[c["knob"]] if c["knob"] != last else ""
+        last = c["knob"]
+        saving = f"{c['saving']:.2g}" if math.isfinite(c["saving"]) else "--"
+        mark = "" if c["converged"] in (True, None) else r"$^\dagger$"
+        lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {c['cpu_s']:.0f} & {saving} & " +
+                     " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")
+    lines += [r"\hline", r"\end{tabular}"]
+    return "\n".join(lines)
+
+
+def finite_or_null(x):
+    """JSON has no NaN: undetermined numbers become null."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: finite_or_null(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [finite_or_null(v) for v in x]
+    return x
+
+
+def write(result, params, tex_path, json_path):
+    with open(tex_path, "w") as f:
+        f.write("% Generated by study/scripts/trade_table.py from the trade cases' fits.\n")
+        for k, v in macros(result, params).items():
+            f.write(f"\\newcommand{{\\{k}}}{{{v}}}\n")
+        f.write("\\newcommand{\\TradeTable}{%\n" + table(result) + "}\n")
+    with open(json_path, "w") as f:
+        json.dump(finite_or_null(dict(result, outputs=[dict(key=k, label=l) for k, _, l in OUTPUTS],
+                                      knob_labels=KNOB_SHORT)), f, indent=1, allow_nan=False)
+
+
+def main(fit_paths, cases, params, tex_path, json_path):
+    summaries = {}
+    for p in fit_paths:
+        with open(p) as f:
+            s = json.load(f)
+        summaries[s["case"]] = s
+    result = analyse(summaries, cases, float(params["safe_sigma"]), float(params["particle_diameter_m"]))
+    write(result, params, tex_path, json_path)
+
+
+if "snakemake" in globals():
+    sm = globals()["snakemake"]
+    main(list(sm.input.fits), dict(sm.params.cases),
+         dict(safe_sigma=sm.params.safe_sigma, seeds=list(sm.params.seeds), diameter_d=sm.params.diameter_d,
+              particles=sm.params.particles, particle_diameter_m=sm.params.particle_diameter_m,
+              reference_dt_over_rayleigh=sm.params.reference_dt_over_rayleigh),
+         sm.output.tex, sm.output.json)
+    with open(sm.log[0], "w") as log:
+        log.write("inputs:\n" + "".join(f"  {p}\n" for p in sm.input.fits))
+elif __name__ == "__main__":
+    with open(sys.argv[1]) as f:
+        spec = json.load(f)
+    main(spec["fits"], spec["cases"], spec, sys.argv[2], sys.argv[3])

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# The speed-accuracy trade's verdicts (study/scripts/trade_table.py) on synthetic case summaries whose
+# answers are known: a reference of three repeats with sigma_sat = 100, 102, 104 Pa (mean 102, sd 2), a
+# time step whose mean is 105 Pa (1.5 sd: safe at 2 sd), one whose mean is 110 Pa (4 sd: not safe), one that
+# blew up (unstable), and the repeats knob at r = 1 (cost a third: saved 3x). Checks the errors, the
+# verdicts, the savings, the dt macros and that a NaN never reaches the JSON.
+set -euo pipefail
+cd "$SOURCE_DIR"
+work="$WORK_DIR/trade-table"
+rm -rf "$work" && mkdir -p "$work"
+/usr/bin/python3 - "$work" <<'PY'
+import json, os, sys
+work = sys.argv[1]
+d = 2e-3
+
+
+def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, profile=None):
+    est = lambda v: {"value": v, "std_error": 0.1}
+    fits = {"bottom": {"janssen": {"estimates": {"saturation_stress_Pa": est(sigma), "lambda_m": est(lam)}}},
+            "profile": {"janssen": {"estimates": {"saturation_stress_Pa": est(profile or sigma)}}},
+            "stress_ratio": {"k_wall": {"estimates": {"k_inf": est(k_inf)}}}}
+    return {"bulk_packing_fraction": phi, "fits": fits}
+
+
+def summary(name, sigmas, cpu, status="ok", **kw):
+    runs = [{"seed": 11 + i, "status": "finished" if status == "ok" else "unstable", "cpu_s": cpu, "steps": 1000,
+             "failure": None if status == "ok" else "time step too large"} for i in range(len(sigmas))]
+    fit = {"converged": True, "repeats": [repeat(s, **kw) for s in sigmas]} if status == "ok" else None
+    path = os.path.join(work, name + ".json")
+    json.dump({"case": name, "status": status, "runs": runs, "fit": fit}, open(path, "w"))
+    return path
+
+
+fits = [summary("ref", [100, 102, 104], 10.0, profile=None),
+        summary("dt0.3", [105, 104, 106], 5.0),
+        summary("dt0.6", [110, 109, 111], 2.5),
+        summary("dt1.5", [0, 0, 0], 1.0, status="unstable"),
+        summary("rep1", [100], 10.0)]
+info = lambda knob, value, repeats=3: {"knob": knob, "value": value, "kind": "run", "repeats": repeats, "reference": 0.2}
+cases = {"ref": {"knob": "reference", "value": "", "kind": "run", "repeats": 3, "reference": ""},
+         "dt0.3": info("dt_over_rayleigh", 0.3), "dt0.6": info("dt_over_rayleigh", 0.6),
+         "dt1.5": info("dt_over_rayleigh", 1.5), "rep1": info("repeats", 1, 1)}
+spec = {"fits": fits, "cases": cases, "safe_sigma": 2.0, "seeds": [11, 12, 13], "diameter_d": 6, "particles": 650,
+        "particle_diameter_m": d, "reference_dt_over_rayleigh": 0.196}
+json.dump(spec, open(os.path.join(work, "spec.json"), "w"))
+PY
+/usr/bin/python3 study/scripts/trade_table.py "$work/spec.json" "$work/trade.tex" "$work/trade.json"
+/usr/bin/python3 - "$work" <<'PY'
+import json, math, re, sys
+work = sys.argv[1]
+text = open(f"{work}/trade.json").read()
+assert "NaN" not in text, "NaN in trade.json"
+t = json.loads(text)
+fail = []
+def check(what, got, want):
+    ok = (abs(got - want) < 1e-9) if isinstance(want, float) else got == want
+    if not ok:
+        fail.append(f"{what}: got {got!r}, expected {want!r}")
+c = t["cases"]
+check("reference sd", t["reference"]["sigma_sat"]["sd"], 2.0)
+check("dt0.3 error", c["dt0.3"]["outputs"]["sigma_sat"]["error"], 1.5)
+check("dt0.3 verdict", c["dt0.3"]["outputs"]["sigma_sat"]["verdict"], "safe")
+check("dt0.6 error", c["dt0.6"]["outputs"]["sigma_sat"]["error"], 4.0)
+check("dt0.6 verdict", c["dt0.6"]["outputs"]["sigma_sat"]["verdict"], "not safe")
+check("dt0.6 safe for all", c["dt0.6"]["safe_for_all"], False)
+check("dt1.5 verdict", c["dt1.5"]["outputs"]["sigma_sat"]["verdict"], "unstable")
+check("dt0.3 saving", c["dt0.3"]["saving"], 2.0)
+check("rep1 saving", c["rep1"]["saving"], 3.0)
+check("rep1 error", c["rep1"]["outputs"]["sigma_sat"]["error"], 1.0)
+# phi and k_inf are identical in every repeat: sd 0, so their error is undetermined, never "safe".
+check("phi verdict", c["dt0.3"]["outputs"]["phi"]["verdict"], "n/a")
+check("phi error is null", c["dt0.3"]["outputs"]["phi"]["error"], None)
+tex = open(f"{work}/trade.tex").read()
+macros = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", tex))
+check("largest stable dt", macros.get("TradeLargestStableDt"), "0.6")
+check("smallest unstable dt", macros.get("TradeSmallestUnstableDt"), "1.5")
+check("largest safe dt", macros.get("TradeLargestSafeDt"), "0.196")  # dt0.3's phi is n/a, so not safe for all
+check("unstable runs", macros.get("TradeUnstableRuns"), "3")
+for needed in ("\\TradeTable", "not safe", "unstable"):
+    if needed not in tex:
+        fail.append(f"trade.tex lacks {needed}")
+print("\n".join(fail) if fail else "trade table: errors, verdicts, savings and dt macros as expected")
+sys.exit(1 if fail else 0)
+PY
