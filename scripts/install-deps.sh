@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs, only those that are missing.
-# Usage: scripts/install-deps.sh [build|pipeline|all]   (default: build)
+# Usage: scripts/install-deps.sh [build|pipeline|all|slurm]   (default: build)
 #   build    : compiler, CMake and the C++ libraries (what `make test` needs)
 #   pipeline : adds Snakemake, Python figure libraries and LaTeX (what `make all` needs)
+#   slurm    : adds a one-node SLURM cluster with accounting (what `make slurm-test` needs; not part of all)
 set -euo pipefail
 what=${1:-build}
 build_pkgs=(g++ cmake make pkg-config libeigen3-dev libgsl-dev libhdf5-dev libceres-dev
@@ -10,8 +11,10 @@ build_pkgs=(g++ cmake make pkg-config libeigen3-dev libgsl-dev libhdf5-dev libce
 pipeline_pkgs=(snakemake python3-matplotlib python3-h5py python3-numpy python3-yaml python3-jsonschema
                texlive-latex-base texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended
                texlive-science latexmk poppler-utils)
+slurm_pkgs=(slurm-wlm slurmdbd munge mariadb-server)
 pkgs=("${build_pkgs[@]}")
-if [ "$what" = pipeline ] || [ "$what" = all ]; then pkgs+=("${pipeline_pkgs[@]}"); fi
+if [ "$what" = pipeline ] || [ "$what" = all ] || [ "$what" = slurm ]; then pkgs+=("${pipeline_pkgs[@]}"); fi
+if [ "$what" = slurm ]; then pkgs+=("${slurm_pkgs[@]}"); fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
