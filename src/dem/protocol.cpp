@@ -395,29 +395,31 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
   System system = make_system(scene);
   Rng rng = make_rng(scene.seed);
   ProtocolState st;
-  const bool have_checkpoint = resume && std::filesystem::exists(checkpoint_path(out_path));
-  if (resume && !have_checkpoint) {
-    if (std::filesystem::exists(out_path)) {
-      try {
-        h5::File f(out_path, h5::Mode::Read);
-        if (f.root().attribute_string("status") == "finished") {
-          if (!quiet) std::cerr << "dem: " << out_path << " is already finished; nothing to resume\n";
-          return 0;
-        }
-      } catch (const h5::Error&) {
-        // unreadable: start again below
+  // A file at out_path is always a finished run (RunFile renames it into place only when it is complete).
+  // Resuming it does nothing, even if a kill between that rename and the checkpoint's removal left one behind.
+  if (resume && std::filesystem::exists(out_path)) {
+    try {
+      h5::File f(out_path, h5::Mode::Read);
+      if (f.root().attribute_string("status") == "finished") {
+        std::filesystem::remove(checkpoint_path(out_path));
+        if (!quiet) std::cerr << "dem: " << out_path << " is already finished; nothing to resume\n";
+        return 0;
       }
+    } catch (const h5::Error&) {
+      // unreadable: run it again below
     }
-    if (!quiet) std::cerr << "dem: no checkpoint for " << out_path << ": starting from the beginning\n";
   }
+  const bool have_checkpoint = resume && std::filesystem::exists(checkpoint_path(out_path));
+  if (resume && !have_checkpoint && !quiet)
+    std::cerr << "dem: no checkpoint for " << out_path << ": starting from the beginning\n";
   if (have_checkpoint) {
     st = read_checkpoint(out_path, system, rng.get());
     if (!quiet) std::cerr << "dem: resuming " << out_path << " after batch " << st.batches_done << " of " << scene.feeding.batches << "\n";
   } else {
     system.prepare();
   }
-  // The run file is rewritten from the checkpoint on resume: it can always be regenerated, whatever state a
-  // kill left it in.
+  // The run file (out_path.part until it is finished) is rewritten from the checkpoint on resume: it can
+  // always be regenerated, whatever state a kill left it in.
   RunFile out(out_path, scene, threads);
   {
     h5::Group root = out.root();

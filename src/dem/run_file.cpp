@@ -1,6 +1,7 @@
 #include "run_file.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "measure.hpp"
 #include "version.hpp"
@@ -101,17 +102,10 @@ Snapshot read_snapshot(const h5::File& file, const Scene& scene) {
   return snap;
 }
 
-RunFile::RunFile(const std::string& path, const Scene& scene, int threads) : file_(path, h5::Mode::Truncate) {
+RunFile::RunFile(const std::string& path, const Scene& scene, int threads)
+    : path_(path), file_(partial_path(path), h5::Mode::Truncate) {
+  std::filesystem::remove(path_);
   write_header(scene, threads);
-}
-
-RunFile::RunFile(const std::string& path, const Scene& scene, int threads, bool)
-    : file_(path, h5::Mode::ReadWrite) {
-  h5::Group root = file_.root();
-  root.set_attribute("status", "running");
-  root.set_attribute("threads", static_cast<std::int64_t>(threads));
-  (void)scene;
-  if (root.has("samples")) samples_ = static_cast<std::size_t>(root.open_group("samples").attribute_int("count"));
 }
 
 void RunFile::write_header(const Scene& scene, int threads) {
@@ -180,7 +174,8 @@ void RunFile::finish(const System& system, double wall_time_s) {
   root.set_attribute("steps", static_cast<std::int64_t>(system.step_count()));
   root.set_attribute("wall_time_s", wall_time_s);
   root.set_attribute("status", "finished");
-  file_.flush();
+  file_.close();
+  std::filesystem::rename(partial_path(path_), path_);
 }
 
 void RunFile::fail(const std::string& message) {

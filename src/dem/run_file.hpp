@@ -1,5 +1,7 @@
-// Writes the run file (docs/run-file.md, schema version 1). The file says status = "running" from its
-// creation until finish(); a reader must take only "finished" files as results.
+// Writes the run file (docs/run-file.md, schema version 1). While the run goes on, the file is PATH.part with
+// status = "running"; finish() marks it "finished", closes it and renames it to PATH. So a file at PATH is
+// always a complete, finished run: a kill, a full disk or a blow-up leaves only PATH.part (status "running",
+// "interrupted" or "failed"), never a file that looks complete.
 #pragma once
 
 #include <string>
@@ -13,15 +15,17 @@ namespace dem {
 
 class RunFile {
  public:
-  // Creates (truncates) the file and writes the scene, container and material descriptions.
+  // Creates (truncates) PATH.part and writes the scene, container and material descriptions; removes an
+  // older PATH, which this run replaces (it must not stand for this run's result while it goes on).
   RunFile(const std::string& path, const Scene& scene, int threads);
-  // Reopens an existing run file to continue it (resume).
-  RunFile(const std::string& path, const Scene& scene, int threads, bool reopen);
 
   void write_sample(const System& system);
   void write_final_state(const System& system);  // /particles and /contacts
+  // Marks the file finished, closes it and renames PATH.part to PATH. Nothing may be written after it.
   void finish(const System& system, double wall_time_s);
   void fail(const std::string& message);
+  // Where the file is while the run goes on.
+  static std::string partial_path(const std::string& path) { return path + ".part"; }
 
   h5::Group root() { return file_.root(); }
   h5::File& file() { return file_; }
@@ -29,6 +33,7 @@ class RunFile {
 
  private:
   void write_header(const Scene& scene, int threads);
+  std::string path_;
   h5::File file_;
   std::size_t samples_ = 0;
 };

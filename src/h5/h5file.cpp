@@ -278,4 +278,10 @@ void File::flush() {
     throw Error("HDF5: cannot write " + path_ + " (disk full, quota exceeded or file-size limit?)");
 }
 
+void File::close() {
+  flush();
+  if (H5Fclose(h_.release()) < 0)
+    throw Error("HDF5: cannot close " + path_ + " (disk full, quota exceeded or file-size limit?)");
+}
+
 }  // namespace h5

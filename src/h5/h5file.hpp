@@ -29,6 +29,12 @@ class Handle {
   ~Handle();
   hid_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  // Gives up ownership: the caller closes the id (File::close, which must see the close's error).
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
 
  private:
   hid_t id_ = -1;
@@ -96,6 +102,9 @@ class File {
   Group root() const;
   const std::string& path() const { return path_; }
   void flush();
+  // Flushes and closes the file now (instead of at destruction), throwing Error if that fails: a file is
+  // renamed into place only once it is completely on disk. Any later use of this File is an error.
+  void close();
 
  private:
   Handle h_;

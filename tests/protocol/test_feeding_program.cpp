@@ -69,7 +69,10 @@ TEST(KillAndResume, ResumedRunIsBitwiseTheUninterruptedRun) {
   ::kill(pid, SIGKILL);
   EXPECT_EQ(wait_code(pid), -SIGKILL);
   ASSERT_TRUE(fs::exists(killed + ".ckpt"));
-  EXPECT_NE(status_of(killed), "finished") << "the run finished before the kill: the test did not interrupt it";
+  // Killed mid-run: nothing at the run file's own path (it is renamed into place only when finished), the
+  // unfinished file under its temporary name.
+  EXPECT_FALSE(fs::exists(killed)) << "a killed run left a file at its final path";
+  EXPECT_EQ(status_of(killed + ".part"), "running");
   {
     const h5::File ck(killed + ".ckpt", h5::Mode::Read);
     const std::int64_t done = ck.root().attribute_int("batches_done");
@@ -78,7 +81,7 @@ TEST(KillAndResume, ResumedRunIsBitwiseTheUninterruptedRun) {
   }
 
   // An unfinished run file is refused by `dem profile` with exit 1 and a message saying why.
-  const Result refused = run_dem({"profile", killed, "--quiet"});
+  const Result refused = run_dem({"profile", killed + ".part", "--quiet"});
   EXPECT_EQ(refused.code, 1);
   EXPECT_NE(refused.err.find("not finished"), std::string::npos) << refused.err;
 
@@ -90,6 +93,7 @@ TEST(KillAndResume, ResumedRunIsBitwiseTheUninterruptedRun) {
   EXPECT_NE(r.err.find("resuming"), std::string::npos) << r.err;
   EXPECT_EQ(status_of(killed), "finished");
   EXPECT_FALSE(fs::exists(killed + ".ckpt")) << "the checkpoint of a finished run should be removed";
+  EXPECT_FALSE(fs::exists(killed + ".part")) << "the temporary run file should have been renamed";
   expect_identical(reference, killed);
   // Resuming a finished run does nothing and leaves the file as it is.
   const Result again = run_dem(resume);
