@@ -1,6 +1,9 @@
 // Numerical stability at the extremes (issue 6), label program (it runs the built `dem` as test_program.cpp):
 //   * a time step of 3 and 10 Rayleigh times: exit code 2, a message naming the cause, status "failed",
 //     and every dataset of the run file finite
+//   * a time step of 2 Rayleigh times on a small resting heap with one spinning sphere: the rotational mode of
+//     the tangential spring grows without moving the particles far (no rebuild, no large overlap); the
+//     energy-growth check stops it
 //   * a particle launched through the floor or the cylinder wall: exit code 2, the message names it
 //   * explicit particles that overlap each other or a wall by more than 5% of the radius: rejected by the
 //     scene validation, naming both list entries
@@ -53,7 +56,9 @@ struct Files {
   ~Files() {
     fs::remove(scene);
     fs::remove(run);
-    fs::remove(run.string() + ".checkpoint");
+    fs::remove(run.string() + ".part");
+    fs::remove(run.string() + ".ckpt");
+    fs::remove(fs::path(run).replace_extension(".xdmf"));
   }
 };
 
@@ -109,8 +114,10 @@ TEST(Extremes, UnstableTimeStepFailsLoudlyAndWritesNoNaN) {
     EXPECT_NE(r.err.find("time step too large"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("dt/T_R = "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("particle "), std::string::npos) << r.err;
-    ASSERT_TRUE(fs::exists(f.run));
-    h5::File file(f.run.string(), h5::Mode::Read);
+    // A failed run leaves its file under the temporary name only (RUN.h5.part), never at RUN.h5.
+    EXPECT_FALSE(fs::exists(f.run));
+    ASSERT_TRUE(fs::exists(f.run.string() + ".part"));
+    h5::File file(f.run.string() + ".part", h5::Mode::Read);
     EXPECT_EQ(file.root().attribute_string("status"), "failed");
     EXPECT_NE(file.root().attribute_string("failure").find("time step too large"), std::string::npos);
     int datasets = 0, values = 0;
@@ -126,6 +133,58 @@ TEST(Extremes, UnstableTimeStepFailsLoudlyAndWritesNoNaN) {
     EXPECT_GT(datasets, 0);
     EXPECT_GT(values, 0);
   }
+}
+
+// Three spheres resting on the floor, one spinning, at dt = 2 T_R: the tangential spring's rotational mode is
+// unstable there and spins the spheres up (|w| ~ 100 rad/s) while they move a few micrometres, so neither
+// the overlap check nor the non-finite check at a rebuild sees it. The mechanical energy, which friction and
+// damping can only lower, grows: check_energy_growth must stop the run (exit 2) within the 0.2 s simulated
+// (1160 steps, 23 checks), naming the growth, the most energetic particle and the time step, and leave a
+// failed, finite, temporary run file only. (At dt = 1.6 T_R the same heap runs the 0.2 s without alarm,
+// which EnergyCheckNoFalseAlarmOnAStableRun checks: the check does not fire on a stable run.)
+std::string spinning_heap(double dt_over_tr) {
+  const double tr = rayleigh_time(dem::Material{}.youngs_modulus_Pa);
+  std::ostringstream y;
+  y.precision(17);
+  y << "time: {step: " << dt_over_tr * tr << ", duration: 0.2, allow_unstable: true}\n"
+    << "container: {floor: true, side: cylinder, diameter: 0.02}\n"
+       "particles:\n  list:\n"
+       "    - {position: [0, 0, 0.00099], angular_velocity: [0, 50, 0]}\n"
+       "    - {position: [0.0025, 0, 0.00099]}\n"
+       "    - {position: [0.00125, 0, 0.0027]}\n";
+  return y.str();
+}
+
+TEST(Extremes, EnergyGrowthWithNoSourceStopsTheRun) {
+  Files f("energy_growth", spinning_heap(2.0));
+  const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("mechanical energy grew"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("with no source"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("most energetic"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("time step too large"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(f.run));
+  ASSERT_TRUE(fs::exists(f.run.string() + ".part"));
+  h5::File file(f.run.string() + ".part", h5::Mode::Read);
+  EXPECT_EQ(file.root().attribute_string("status"), "failed");
+  int datasets = 0, values = 0;
+  for_each_double_dataset(
+      file.root(),
+      [&](const std::string& path, const std::vector<double>& d) {
+        for (double v : d) {
+          ++values;
+          ASSERT_TRUE(std::isfinite(v)) << path;
+        }
+      },
+      datasets);
+}
+
+TEST(Extremes, EnergyCheckNoFalseAlarmOnAStableRun) {
+  Files f("energy_stable", spinning_heap(1.6));
+  const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  h5::File file(f.run.string(), h5::Mode::Read);
+  EXPECT_EQ(file.root().attribute_string("status"), "finished");
 }
 
 // ------------------------------------------------------------------ a particle leaving the container
@@ -151,7 +210,8 @@ TEST(Extremes, ParticleLaunchedThroughAWallIsDetected) {
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("particle 1 " + std::string(c.where)), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("left the container"), std::string::npos) << r.err;
-    h5::File file(f.run.string(), h5::Mode::Read);
+    EXPECT_FALSE(fs::exists(f.run));
+    h5::File file(f.run.string() + ".part", h5::Mode::Read);
     EXPECT_EQ(file.root().attribute_string("status"), "failed");
   }
 }

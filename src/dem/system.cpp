@@ -93,6 +93,7 @@ void System::step() {
   time_s_ = static_cast<double>(steps_) * dt;
   update_neighbors(moved);
   force_model_->compute(*this, half);
+  if (steps_ % energy_check_interval == 0) check_energy_growth();
 }
 
 void System::run_for(double duration_s) {
@@ -148,6 +149,59 @@ void System::check_state() const {
       throw SimulationError(msg.str());
     }
   }
+}
+
+// Kinetic energy growth with no source. The walls are fixed and every contact force is conservative (Hertz
+// spring, the tangential spring below its Coulomb limit) or dissipative (damping, sliding, rolling
+// friction), so the mechanical energy E = kinetic + gravitational + Hertz elastic can only fall, except for
+// the tangential springs' stored energy, which E leaves out. That energy is at most 0.5 mu^2 of the normal
+// elastic energy of the same contacts (a spring loaded to its Coulomb limit mu F_n with stiffness
+// k_t = 8 G* a holds (mu F_n)^2 / 2 k_t against (2/5) F_n delta in the normal spring, Mindlin 1949; with
+// G* ~ E*/2.5 their ratio is about mu^2 / 2), so at most the elastic energy for mu <= 1. Hence: between two
+// checks (energy_check_interval steps apart) E cannot rise by more than the free energy (kinetic + elastic)
+// of the earlier check. A rise beyond it, plus a floor of 0.1 % of m g d per particle for round-off, is an
+// instability of the integration (dt too large for a contact's stiffness, as in the rotational mode of
+// the tangential spring, which spins a particle up without moving it and so never triggers the rebuild
+// checks). Growth is exponential in a blow-up, so it is caught within a few intervals. Adding particles is
+// a source: the check then starts again from the new state.
+void System::check_energy_growth() {
+  const Particles& p = particles_;
+  const std::size_t n = p.size();
+  const double kinetic = kinetic_energy_J();
+  const double elastic = elastic_energy_J();
+  const double mechanical = kinetic + potential_energy_J() + elastic;
+  if (n == energy_check_particles_ && n > 0 && std::isfinite(mechanical)) {
+    double mass = 0, diameter = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      mass += p.mass[i];
+      diameter += 2 * p.radius[i];
+    }
+    const double floor_J = 1e-3 * mass * settings_.gravity_m_s2.norm() * diameter / static_cast<double>(n);
+    const double allowed = energy_check_mechanical_J_ + energy_check_free_J_ + floor_J;
+    if (mechanical > allowed) {
+      std::size_t fastest = 0;
+      double most = -1;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double e = p.mass[i] * p.velocity[i].squaredNorm() + p.inertia[i] * p.angular_velocity[i].squaredNorm();
+        if (e > most) {
+          most = e;
+          fastest = i;
+        }
+      }
+      std::ostringstream msg;
+      msg << "the mechanical energy grew from " << energy_check_mechanical_J_ << " J (step " << energy_check_step_
+          << ") to " << mechanical << " J (step " << steps_ << ", t = " << time_s_
+          << " s) with no source, more than the free energy " << energy_check_free_J_
+          << " J allows (kinetic energy growth: particle " << fastest << " is the most energetic, |v| = "
+          << p.velocity[fastest].norm() << " m/s, |w| = " << p.angular_velocity[fastest].norm()
+          << " rad/s): " << likely_cause(p, fastest, settings_.particle_material, settings_.dt_s);
+      throw SimulationError(msg.str());
+    }
+  }
+  energy_check_particles_ = n;
+  energy_check_mechanical_J_ = mechanical;
+  energy_check_free_J_ = kinetic + elastic;
+  energy_check_step_ = steps_;
 }
 
 // Overlaps beyond max_overlap_fraction of the smaller radius, checked right after each rebuild with the new

@@ -74,6 +74,10 @@ class System {
   // A pair or wall overlap above this fraction of the smaller radius stops the run (SimulationError) at the
   // next neighbour rebuild: the time step is too large for the stiffness or the impact speed.
   static constexpr double max_overlap_fraction = 0.25;
+  // Every this many steps the mechanical energy (kinetic + gravitational + Hertz elastic) is compared with
+  // the previous check's (check_energy_growth). Cheap: two passes over the particles and one over the
+  // pairs per 50 steps, about 1 % of the stepping.
+  static constexpr std::uint64_t energy_check_interval = 50;
 
   explicit System(const SystemSettings& settings);
 
@@ -128,6 +132,7 @@ class System {
   void compute_forces();
   void check_state() const;
   void check_overlaps() const;
+  void check_energy_growth();
 
   SystemSettings settings_;
   PairCoefficients particle_particle_;
@@ -140,6 +145,11 @@ class System {
   double time_s_ = 0;
   std::uint64_t steps_ = 0;
   bool rebuild_pending_ = true;
+  // The previous energy check (check_energy_growth): particle count, mechanical and free energy, step.
+  std::size_t energy_check_particles_ = 0;
+  double energy_check_mechanical_J_ = 0;
+  double energy_check_free_J_ = 0;
+  std::uint64_t energy_check_step_ = 0;
 };
 
 }  // namespace dem
