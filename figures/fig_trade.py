@@ -25,6 +25,8 @@ def label(c):
     v = c["value"]
     if c["knob"] == "rolling_friction_m":
         v = f"{1e6 * float(v):g} µm"
+    elif c["knob"] == "youngs_modulus_Pa":
+        v = f"1e{math.log10(float(v)):g}"
     elif not isinstance(v, str):
         v = f"{float(v):g}"
     return f"{labels[c['knob']]}={v}"
@@ -43,23 +45,16 @@ for ax, out in zip(axes.flat, outputs):
     ax.axhline(1, color="tab:green", lw=0.8, ls=":", label="1 σ_repeat")
     points = [(trade["reference_cpu_s"], 0.0)]
     ax.plot(trade["reference_cpu_s"], 0, "k*", ms=10, zorder=5, label="reference")
+    drawn = []
     for c in cases.values():
-        if c["knob"] == "reference":
-            continue
         o = c["outputs"][key]
-        x = c["cpu_s"]
-        if o["verdict"] == "unstable":
-            ax.plot(x, top, "x", color="tab:red", ms=8, mew=2, zorder=4)
-            ax.annotate(label(c) + " unstable", (x, top), fontsize=6, rotation=30, xytext=(3, -10),
-                        textcoords="offset points", color="tab:red")
-            continue
-        if o["error"] is None:
-            continue
-        y = min(o["error"], top)
+        if c["knob"] == "reference" or o["verdict"] == "unstable" or o["error"] is None:
+            continue  # unstable cases have no outputs: they are listed in the legend panel
+        x, y = c["cpu_s"], min(o["error"], top)
         points.append((x, o["error"]))
+        drawn.append((c, x, y, o))
         ax.plot(x, y, marker[c["knob"]] if o["error"] <= top else "^", color=color[c["knob"]], ms=5, zorder=4,
                 mfc=color[c["knob"]] if o["verdict"] == "safe" else "none")
-        ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
     # Pareto front: going up in cost, the points that lower the error below every cheaper point's.
     front, best = [], math.inf
     for x, e in sorted(points):
@@ -69,6 +64,11 @@ for ax, out in zip(axes.flat, outputs):
     fx = [p[0] for p in front]
     fy = [min(p[1], top) for p in front]
     ax.step(fx, fy, where="post", color="0.3", lw=1, ls="--", label="Pareto front")
+    # Labels only where they say something: the points on the front and those that are not safe.
+    for c, x, y, o in drawn:
+        same_as_reference = c["kind"] != "run" and c["knob"] != "repeats" and o["error"] < 0.05
+        if ((x, o["error"]) in front and not same_as_reference) or o["verdict"] != "safe":
+            ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
     ax.set_xscale("log")
     ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
     ax.xaxis.set_minor_formatter(FuncFormatter(lambda x, _: f"{x:g}" if f"{x:.1g}"[0] in "25" else ""))
@@ -82,8 +82,12 @@ legend_ax = axes.flat[len(outputs)]
 legend_ax.axis("off")
 handles = [plt.Line2D([], [], color=color[k], marker=marker[k], ls="", label=labels[k]) for k in knobs]
 handles += axes.flat[0].get_legend_handles_labels()[0]
-handles += [plt.Line2D([], [], color="tab:red", marker="x", ls="", mew=2, label="unstable (blew up)"),
-            plt.Line2D([], [], color="0.4", marker="o", mfc="none", ls="", label="open: not safe")]
+handles += [plt.Line2D([], [], color="0.4", marker="o", mfc="none", ls="", label="open: not safe"),
+            plt.Line2D([], [], color="0.4", marker="^", ls="", label="above the axis")]
+unstable = [label(c) for c in cases.values() if c["status"] != "ok"]
+if unstable:
+    handles.append(plt.Line2D([], [], color="tab:red", marker="x", ls="", mew=2,
+                              label="unstable (blew up, no outputs):\n" + "\n".join(unstable)))
 legend_ax.legend(handles=handles, loc="center", fontsize=7.5, frameon=False)
 for ax in list(axes.flat)[len(outputs) + 1:]:
     ax.axis("off")

@@ -99,7 +99,7 @@ trade:
         repeats: [1, 2, 3]
     quick:
       diameter_d: 6
-      fill_height_d: 24
+      fill_height_d: 30
       batches: 8
       settle_max_time_s: 1.0
       repeats: 3
@@ -108,7 +108,7 @@ trade:
         youngs_modulus_Pa: [1.0e+6, 1.0e+8]
         settle_kinetic_energy: [1.0e-2]
         settle_max_time_s: [0.3]
-        fill_height_d: [16]
+        fill_height_d: [15]
         rolling_friction_m: [6.0e-6]
         damping_prefactor: [1.0]
         slab_height_d: [1, 2]

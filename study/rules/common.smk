@@ -308,6 +308,11 @@ def trade_fit_runs(wildcards):
     return [f"{TRADE}/runs/{source}/seed{s}.h5" for s in case["seeds"]]
 
 
+def trade_reslab_runs(wildcards):
+    """The re-profiled copies a slab-height case fits (made by rule trade_reslab); none for the others."""
+    return trade_fit_runs(wildcards) if TRADE_CASES[wildcards.tcase]["kind"] == "reslab" else []
+
+
 def trade_fit_options(wildcards):
     case = TRADE_CASES[wildcards.tcase]
     return ["--assignment", case["value"]] if case["knob"] == "assignment" else []

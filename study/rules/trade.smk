@@ -13,13 +13,14 @@ rule trade_simulate:
     input:
         dem=DEM,
         scene=SCENES["cylinder"],
+    # The status file is the output: a run that blows up leaves no run file (params.run), only its status.
     output:
-        run=f"{TRADE}/runs/{{tcase}}/seed{{seed}}.h5",
         status=f"{TRADE}/runs/{{tcase}}/seed{{seed}}.json",
     log:
         f"{OUT}/logs/trade/runs/{{tcase}}/seed{{seed}}.log",
     params:
         overrides=trade_overrides,
+        run=lambda w: f"{TRADE}/runs/{w.tcase}/seed{w.seed}.h5",
     threads: config["threads_per_run"]
     resources:
         runtime=240,
@@ -32,27 +33,29 @@ rule trade_simulate:
 rule trade_reslab:
     input:
         dem=DEM,
-        run=f"{TRADE}/runs/ref/seed{{seed}}.h5",
+        status=f"{TRADE}/runs/ref/seed{{seed}}.json",
     output:
         f"{TRADE}/reslab/{{tcase}}/seed{{seed}}.h5",
     log:
         f"{OUT}/logs/trade/reslab/{{tcase}}/seed{{seed}}.log",
     params:
+        run=lambda w: f"{TRADE}/runs/ref/seed{w.seed}.h5",
         slab_height=lambda w: float(TRADE_CASES[w.tcase]["value"]) * D_PARTICLE,
     shell:
-        "cp {input.run} {output} && {input.dem} profile {output} --slab-height {params.slab_height} > {log} 2>&1"
+        "cp {params.run} {output} && {input.dem} profile {output} --slab-height {params.slab_height} > {log} 2>&1"
 
 
 rule trade_fit:
     input:
         fit=FIT,
         statuses=trade_statuses,
-        runs=trade_fit_runs,
+        reslab=trade_reslab_runs,
     output:
         f"{TRADE}/fits/{{tcase}}.json",
     log:
         f"{OUT}/logs/trade/fits/{{tcase}}.log",
     params:
+        runs=trade_fit_runs,
         options=trade_fit_options,
     script:
         "../scripts/trade_fit.py"

@@ -1,7 +1,7 @@
 """Fits one case of the speed-accuracy trade (rule trade_fit) and writes its summary JSON.
 
-Inputs: the status files of the simulations the case carries (trade_run.py) and the run files to fit (the
-case's own, copies of the reference runs re-profiled at another slab height, or the reference runs).
+Inputs: the status files of the simulations the case carries (trade_run.py); params.runs: the run files to
+fit (the case's own, copies of the reference runs re-profiled at another slab height, or the reference runs).
 If every run finished, `janssen-fit case` fits them (exit 3, a fit that did not converge, still gives the
 case JSON, whose `converged` flag is kept); if any run blew up, nothing is fitted and the case is
 "unstable". Summary: {case, status (ok | unstable), runs: [status records], fit: janssen-fit case JSON or null}."""
@@ -22,7 +22,7 @@ with open(snakemake.log[0], "w") as log:
     else:
         with tempfile.TemporaryDirectory() as tmp:
             cmd = [snakemake.input.fit, "case", "--name", name, "--out", tmp, *snakemake.params.options,
-                   *snakemake.input.runs]
+                   *snakemake.params.runs]
             log.write(" ".join(cmd) + "\n")
             log.flush()
             rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode

@@ -1,14 +1,16 @@
 """One simulation of the speed-accuracy trade (rule trade_simulate): runs `dem run` like rule simulate does,
 measures its CPU time, and writes a status file beside the run file.
 
-A run that blows up (dem exits 2, run file status `failed`, docs/scene.md "Blow-up detection") is a result of
-the trade study, not an error of the workflow: the status file says "unstable" with the engine's message and
-the job succeeds. Any other exit code (a refused scene, a write error) fails the job as usual.
+A run that blows up (dem exits 2, docs/scene.md "Blow-up detection") is a result of the trade study, not an
+error of the workflow: the status file says "unstable" with the engine's message and the job succeeds. Any
+other exit code (a refused scene, a write error) fails the job as usual. The status file is the rule's
+output; the run file, which exists only for a finished run, is named in it (`run`) and read from there.
 
-Status file (JSON): case, seed, exit_code, status (finished | unstable), failure, cpu_s (user + system of the
-child, from getrusage), wall_s, steps, dt_s, batches, unsettled_batches (indices whose settling criterion
-was not met: they ended at feeding.settle.max_time), run (the run file)."""
+Status file (JSON): case, seed, exit_code, status (finished | unstable), failure (dem's message), cpu_s
+(user + system of the child, from getrusage), wall_s, steps, dt_s, batches, unsettled_batches (indices of
+the batches whose settling criterion was not met: they ended at feeding.settle.max_time), run."""
 import json
+import os
 import resource
 import subprocess
 import time
@@ -17,7 +19,20 @@ import h5py
 import yaml
 
 snakemake = globals()["snakemake"]
-out_run, out_status = snakemake.output.run, snakemake.output.status
+out_run, out_status = snakemake.params.run, snakemake.output.status
+
+
+def text(x):
+    return x.decode() if isinstance(x, bytes) else str(x)
+
+
+# The job runs because its status is missing or out of date: a run file that ended (finished or failed)
+# belongs to an earlier version of the case and is not resumed; one that was interrupted is (--resume).
+if os.path.exists(out_run):
+    with h5py.File(out_run, "r") as f:
+        ended = text(f.attrs.get("status", "")) in ("finished", "failed")
+    if ended:
+        os.remove(out_run)
 cmd = [snakemake.input.dem, "run", snakemake.input.scene, "--out", out_run, "--resume",
        "--threads", str(snakemake.threads)]
 for kv in snakemake.params.overrides:
@@ -31,24 +46,21 @@ wall = time.monotonic() - start
 usage = resource.getrusage(resource.RUSAGE_CHILDREN)
 if rc not in (0, 2):
     raise SystemExit(f"dem run exited {rc} (see {snakemake.log[0]})")
-
-
-def text(x):
-    return x.decode() if isinstance(x, bytes) else str(x)
-
-
-with h5py.File(out_run, "r") as f:
-    status = text(f.attrs["status"])
-    if (rc == 0) != (status == "finished"):
-        raise SystemExit(f"{out_run}: exit code {rc} but run file status '{status}'")
-    settled = f["batches"]["settled"][()] if "batches" in f and "settled" in f["batches"] else []
-    record = dict(
-        case=snakemake.wildcards.tcase, seed=int(snakemake.wildcards.seed), exit_code=rc,
-        status="finished" if rc == 0 else "unstable",
-        failure=text(f.attrs["failure"]) if "failure" in f.attrs else None,
-        cpu_s=usage.ru_utime + usage.ru_stime, wall_s=wall, run_wall_time_s=float(f.attrs["wall_time_s"]),
-        steps=int(f.attrs.get("steps", 0)),
-        dt_s=float(yaml.safe_load(text(f.attrs["scene_yaml"]))["time"]["step"]), batches=len(settled),
-        unsettled_batches=[i for i, s in enumerate(settled) if not s], run=out_run)
+record = dict(case=snakemake.wildcards.tcase, seed=int(snakemake.wildcards.seed), exit_code=rc,
+              status="finished" if rc == 0 else "unstable", failure=None,
+              cpu_s=usage.ru_utime + usage.ru_stime, wall_s=wall, steps=None, dt_s=None, batches=0,
+              unsettled_batches=[], run=out_run)
+if rc == 0:
+    with h5py.File(out_run, "r") as f:
+        if text(f.attrs["status"]) != "finished":
+            raise SystemExit(f"{out_run}: dem exited 0 but the run file's status is '{text(f.attrs['status'])}'")
+        settled = f["batches"]["settled"][()]
+        record.update(steps=int(f.attrs["steps"]), run_wall_time_s=float(f.attrs["wall_time_s"]),
+                      dt_s=float(yaml.safe_load(text(f.attrs["scene_yaml"]))["time"]["step"]),
+                      batches=len(settled), unsettled_batches=[i for i, s in enumerate(settled) if not s])
+else:
+    with open(snakemake.log[0]) as log:
+        messages = [line.strip() for line in log if line.startswith("dem: simulation failed")]
+    record["failure"] = messages[-1].removeprefix("dem: simulation failed: ") if messages else "exit code 2"
 with open(out_status, "w") as f:
     json.dump(record, f, indent=1)

@@ -98,11 +98,11 @@ def analyse(summaries, cases, safe_sigma, particle_diameter):
     reference = {k: dict(mean=mean(v), sd=sd(v), values=v) for k, v in ref_values.items()}
     ref_cost = sum(r["cpu_s"] for r in ref["runs"])
     result = dict(safe_sigma=safe_sigma, reference=reference, reference_cpu_s=ref_cost,
-                  reference_steps=sum(r["steps"] for r in ref["runs"]), cases={})
+                  reference_steps=sum(r["steps"] or 0 for r in ref["runs"]), cases={})
     for name, info in cases.items():
         s = summaries[name]
         cost = sum(r["cpu_s"] for r in s["runs"])
-        c = dict(info, status=s["status"], cpu_s=cost, steps=sum(r["steps"] for r in s["runs"]),
+        c = dict(info, status=s["status"], cpu_s=cost, steps=sum(r["steps"] or 0 for r in s["runs"]),
                  saving=ref_cost / cost if cost > 0 else math.nan,
                  unstable_runs=sum(1 for r in s["runs"] if r["status"] != "finished"),
                  failure=next((r["failure"] for r in s["runs"] if r["status"] != "finished"), None),
@@ -149,11 +149,18 @@ def cell(o):
     return text + (" safe" if o["verdict"] == "safe" else r" \textbf{not safe}")
 
 
+def poorly_determined(key, ref):
+    """The reference's repeats scatter by more than half the output's scale (|mean|; 1 for the agreement,
+    itself a fraction): there the verdicts are weak, since a large sd makes every shortcut look safe."""
+    scale = 1.0 if key == "agreement" else abs(ref["mean"])
+    return not math.isfinite(ref["sd"]) or ref["sd"] > 0.5 * scale
+
+
 def dt_macros(result, ref_dt):
     dts = sorted((c for c in result["cases"].values() if c["knob"] == "dt_over_rayleigh"), key=lambda c: c["value"])
     m = {"TradeReferenceDt": f"{ref_dt:.3g}"}
     if not dts:
-        return {**m, "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
+        return {**m, "TradeCheapestSafeDt": f"{ref_dt:.3g}", "TradeCheapestSafeDtSaving": "1", "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
                 "TradeDtValues": "none"}
     points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["safe_for_all"]) for c in dts]
     m["TradeLargestSafeDt"] = f"{max(v for v, ok, safe in points if ok and safe):.3g}"
@@ -161,6 +168,15 @@ def dt_macros(result, ref_dt):
     unstable = [v for v, ok, _ in points if not ok]
     m["TradeSmallestUnstableDt"] = f"{min(unstable):.3g}" if unstable else "none of those tested"
     m["TradeDtValues"] = ", ".join(f"{float(c['value']):g}" for c in dts)
+    # The cheapest safe step (a larger step is not always cheaper: it may stop settling within max_time).
+    safe = [c for c in dts if c["status"] == "ok" and c["safe_for_all"]]
+    cheapest = min(safe, key=lambda c: c["cpu_s"]) if safe else None
+    if cheapest is None or cheapest["saving"] <= 1:
+        m["TradeCheapestSafeDt"] = f"{ref_dt:.3g}"
+        m["TradeCheapestSafeDtSaving"] = "1"
+    else:
+        m["TradeCheapestSafeDt"] = f"{float(cheapest['value']):.3g}"
+        m["TradeCheapestSafeDtSaving"] = f"{cheapest['saving']:.2g}"
     return m
 
 
@@ -168,7 +184,9 @@ def macros(result, params):
     cases = result["cases"]
     shortcuts = {n: c for n, c in cases.items() if c["knob"] != "reference"}
     safe = {n: c for n, c in shortcuts.items() if c["safe_for_all"]}
-    saving = {n: c for n, c in safe.items() if math.isfinite(c["saving"]) and c["saving"] > 1.05}
+    # The repeats knob is left out: its repeats are a subset of the reference's, so it is near by construction.
+    saving = {n: c for n, c in safe.items()
+              if c["knob"] != "repeats" and math.isfinite(c["saving"]) and c["saving"] > 1.05}
     best = max(saving, key=lambda n: saving[n]["saving"]) if saving else None
     sims = [c for c in cases.values() if c["kind"] == "run"]
     m = {
@@ -196,6 +214,9 @@ def macros(result, params):
         digits = {"sigma_sat": 1, "lambda": 2, "k_inf": 3, "phi": 4, "agreement": 3}[key]
         m[f"TradeRef{name}"] = tex_num(r["mean"], digits)
         m[f"TradeRef{name}Sd"] = tex_num(r["sd"], digits + 1)
+    poor = [head for key, head, _ in OUTPUTS if poorly_determined(key, result["reference"][key])]
+    m["TradePoorOutputs"] = ", ".join(poor) if poor else "none"
+    m["TradePoorCount"] = f"{len(poor)}"
     m.update(dt_macros(result, float(params["reference_dt_over_rayleigh"])))
     return m
 
@@ -216,7 +237,7 @@ def table(result):
             continue
         knob = KNOB_LABELS[c["knob"]] if c["knob"] != last else ""
         last = c["knob"]
-        saving = f"{c['saving']:.2g}" if math.isfinite(c["saving"]) else "--"
+        saving = f"{c['saving']:.2g}" if math.isfinite(c["saving"]) and c["status"] == "ok" else "--"
         mark = "" if c["converged"] in (True, None) else r"$^\dagger$"
         lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {c['cpu_s']:.0f} & {saving} & " +
                      " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")

@@ -30,7 +30,7 @@ PY
 trade_runs=$(grep -c "^rule trade_simulate:" <<<"$listing" || true)
 [ "$trade_runs" -eq "$expected_trade" ] || { echo "paper dry run: $trade_runs trade_simulate jobs, expected $expected_trade"; status=1; }
 for seed in 11 12 13 14; do
-  grep -q "output: $WORK_DIR/dry/paper/trade/runs/ref/seed$seed.h5" <<<"$listing" || {
+  grep -q "output: $WORK_DIR/dry/paper/trade/runs/ref/seed$seed.json" <<<"$listing" || {
     echo "paper dry run: missing the trade reference, seed $seed"; status=1; }
 done
 grep -q "^rule fig_trade:" <<<"$listing" || { echo "paper dry run: no trade figure job"; status=1; }
