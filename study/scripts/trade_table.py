@@ -211,9 +211,10 @@ def macros(result, params):
     for key, _, _ in OUTPUTS:
         name = {"sigma_sat": "SatStress", "lambda": "Lambda", "k_inf": "KInf", "phi": "Phi", "agreement": "Agreement"}[key]
         r = result["reference"][key]
-        digits = {"sigma_sat": 1, "lambda": 2, "k_inf": 3, "phi": 4, "agreement": 3}[key]
+        # The sd keeps two significant digits and the mean the same decimals (as janssen-fit's macros).
+        digits = max(0, 1 - math.floor(math.log10(r["sd"]))) if math.isfinite(r["sd"]) and r["sd"] > 0 else 3
         m[f"TradeRef{name}"] = tex_num(r["mean"], digits)
-        m[f"TradeRef{name}Sd"] = tex_num(r["sd"], digits + 1)
+        m[f"TradeRef{name}Sd"] = tex_num(r["sd"], digits)
     poor = [head for key, head, _ in OUTPUTS if poorly_determined(key, result["reference"][key])]
     m["TradePoorOutputs"] = ", ".join(poor) if poor else "none"
     m["TradePoorCount"] = f"{len(poor)}"
@@ -223,12 +224,12 @@ def macros(result, params):
 
 def table(result):
     heads = " & ".join(h for _, h, _ in OUTPUTS)
-    lines = [r"\begin{tabular}{llrr" + "l" * len(OUTPUTS) + "}", r"\hline",
-             rf"knob & value & CPU s & saved $\times$ & {heads} \\", r"\hline"]
+    lines = [r"\begin{tabular}{llrrr" + "l" * len(OUTPUTS) + "}", r"\hline",
+             rf"knob & value & CPU s & steps & saved $\times$ & {heads} \\", r"\hline"]
     ref = result["reference"]
-    lines.append(r"reference & -- & " + f"{result['reference_cpu_s']:.0f} & 1 & " +
+    lines.append(r"reference & -- & " + f"{result['reference_cpu_s']:.0f} & {result['reference_steps']:,} & 1 & ".replace(",", "{,}") +
                  " & ".join(f"${tex_num(ref[k]['mean'], 3)}$" for k, _, _ in OUTPUTS) + r" \\")
-    lines.append(r"repeat scatter $\sigma$ & & & & " +
+    lines.append(r"repeat scatter $\sigma$ & & & & & " +
                  " & ".join(f"${tex_num(ref[k]['sd'], 3)}$" for k, _, _ in OUTPUTS) + r" \\")
     lines.append(r"\hline")
     last = None
@@ -239,7 +240,8 @@ def table(result):
         last = c["knob"]
         saving = f"{c['saving']:.2g}" if math.isfinite(c["saving"]) and c["status"] == "ok" else "--"
         mark = "" if c["converged"] in (True, None) else r"$^\dagger$"
-        lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {c['cpu_s']:.0f} & {saving} & " +
+        steps = f"{c['steps']:,}".replace(",", "{,}")
+        lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {c['cpu_s']:.0f} & {steps} & {saving} & " +
                      " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")
     lines += [r"\hline", r"\end{tabular}"]
     return "\n".join(lines)
