@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 PROFILE ?= quick
 DEM = $(BUILD)/src/app/dem
 
-.PHONY: all paper test build programs deps deps-pipeline demo bench sanitize clean
+.PHONY: all paper test build programs deps deps-pipeline demo bench sanitize slurm-test clean
 
 all: paper
 
@@ -48,6 +48,13 @@ sanitize: deps
 	cmake --build build-asan -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) --timeout 3600 -L "unit|physics|program"
+
+# The SLURM profile on a real one-node SLURM cluster started on this machine (as root; installs slurm-wlm,
+# slurmdbd, munge, mariadb-server): the ci profile through sbatch, compared with a local run (about 10 min).
+slurm-test: programs
+	scripts/install-deps.sh slurm
+	SNAKEMAKE=/usr/bin/snakemake SOURCE_DIR=$(CURDIR) BUILD_DIR=$(abspath $(BUILD)) \
+	  WORK_DIR=$(abspath $(BUILD))/slurm-test bash tests/pipeline/slurm_cluster.sh
 
 bench: build
 	bench/run-benchmarks.sh $(BUILD)

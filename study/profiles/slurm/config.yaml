@@ -1,8 +1,13 @@
 # Snakemake profile for a SLURM cluster (Snakemake 7's built-in --slurm executor).
 # Use:  snakemake --profile study/profiles/slurm --config profile=paper
 # Per-rule resources (runtime in minutes, memory, cores) are declared in the rules (study/rules/*.smk);
-# site details go here: set slurm_account and slurm_partition to your site's values.
+# site details go here: set slurm_account and slurm_partition to your site's values (or give them on the
+# command line: --default-resources replaces this list, so give all four).
+# Tested on a one-node SLURM 22.05 cluster by tests/pipeline/slurm_cluster.sh (make slurm-test).
 slurm: true
+# The builds and study_info take "all cores" (workflow.cores), which --slurm leaves undefined unless set:
+# this is the --cpus-per-task of those jobs (a node must have as many); simulations take threads_per_run.
+cores: 8
 jobs: 100
 latency-wait: 60
 retries: 1
