@@ -5,3 +5,6 @@ target_link_libraries(bench_digest PRIVATE janssen_dem GSL::gsl)
 # Side-by-side timing against LIGGGHTS on a settled packing (bench/liggghts/compare.sh)
 add_executable(bench_packing liggghts/bench_packing.cpp)
 target_link_libraries(bench_packing PRIVATE janssen_dem)
+# Memory bandwidth, clock and flop rate of the machine, for the floor estimate in BENCHMARKS.md
+add_executable(bench_stream bench_stream.cpp)
+target_link_libraries(bench_stream PRIVATE OpenMP::OpenMP_CXX)

@@ -119,15 +119,22 @@ BENCHMARK(BM_TimeStepOpenPairs)->Arg(20)->Unit(benchmark::kMillisecond);
 // gravity, so that the wall kernels run for every particle (few of them touch a wall) and the pile settles.
 // The second argument picks the rolling model (0 none, 1 own omega = the paper's, 2 relative omega): the same
 // packing with and without rolling friction shows that an unused sub-model costs nothing in the time loop.
-void BM_TimeStepColumn(benchmark::State& state) {
-  const int side = static_cast<int>(state.range(0));
+// With periodic sides the same lattice sits in a periodic box of side (side + 0.05) d instead of the cylinder
+// (the images of the outermost columns 0.05 d apart, as the cylinder is 0.05 d from the corner columns), so
+// that the kernel has the minimum image on every pair and no cylinder wall.
+System make_column(int side, RollingModel rolling, bool periodic) {
   SystemSettings s;
-  s.contact.rolling = static_cast<RollingModel>(state.range(1));
+  s.contact.rolling = rolling;
   s.dt_s = 1.69e-5;
   s.skin_m = 2e-4;
   const double d = 2e-3;
-  s.container.side = SideWall::Cylinder;
-  s.container.cylinder_radius_m = std::sqrt(2.0) * 0.5 * (side - 1) * d + 0.55 * d;
+  if (periodic) {
+    s.container.side = SideWall::Periodic;
+    s.container.set_period(Vec3((side + 0.05) * d, (side + 0.05) * d, 0));
+  } else {
+    s.container.side = SideWall::Cylinder;
+    s.container.cylinder_radius_m = std::sqrt(2.0) * 0.5 * (side - 1) * d + 0.55 * d;
+  }
   s.container.floor = true;
   s.container.floor_height_m = -0.5 * d;
   System sys(s);
@@ -142,12 +149,33 @@ void BM_TimeStepColumn(benchmark::State& state) {
       }
   gsl_rng_free(rng);
   sys.prepare();
+  return sys;
+}
+
+void BM_TimeStepColumn(benchmark::State& state) {
+  System sys = make_column(static_cast<int>(state.range(0)), static_cast<RollingModel>(state.range(1)), false);
   const double n = static_cast<double>(sys.particles().size());
   for (auto _ : state) sys.step();
   state.counters["time_per_particle_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
                                                               benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TimeStepColumn)->Args({16, 1})->Args({16, 0})->Args({16, 2})->Unit(benchmark::kMillisecond);
+
+// Cylinder (second argument 0: the cylinder+floor kernel) against periodic sides (1: periodic+floor) on the
+// same initial column, the paper's law, a fixed 300 steps from the same start, so that each variant times the
+// same trajectory in every run (issue #6: a scene is not slowed by the code of features it does not use). The
+// two trajectories differ (the periodic box keeps the lattice's sides in place, the cylinder lets them spread
+// into its segments), so the counters give the listed pairs and contacts at the end.
+void BM_TimeStepColumnSides(benchmark::State& state) {
+  System sys = make_column(static_cast<int>(state.range(0)), RollingModel::OwnOmega, state.range(1) == 1);
+  const double n = static_cast<double>(sys.particles().size());
+  for (auto _ : state) sys.step();
+  state.counters["pairs"] = static_cast<double>(sys.neighbors().pair_count());
+  state.counters["contacts"] = static_cast<double>(contacts(sys));
+  state.counters["time_per_particle_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
+                                                              benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TimeStepColumnSides)->Args({16, 0})->Args({16, 1})->Iterations(300)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -145,7 +145,9 @@ int main(int argc, char** argv) {
     std::printf("skin_m = %.6g\nrebuilds = %zu\nlisted_pairs = %zu\nlisted_pairs_per_particle = %.3f\n",
                 sys.settings().skin_m, sys.neighbors().builds() - builds0, sys.neighbors().pair_count(),
                 static_cast<double>(sys.neighbors().pair_count()) / n);
-    std::printf("start_floor_force_N = %.10g\nstart_pair_contacts = %zu\n", c0.floor_force_N, c0.pair_contacts);
+    std::printf("start_floor_force_N = %.10g\nstart_pair_contacts = %zu\nstart_floor_contacts = %zu\n"
+                "start_cylinder_contacts = %zu\n", c0.floor_force_N, c0.pair_contacts, c0.floor_contacts,
+                c0.cylinder_contacts);
     std::printf("floor_force_N = %.10g\npair_contacts = %zu\nfloor_contacts = %zu\ncylinder_contacts = %zu\n",
                 c1.floor_force_N, c1.pair_contacts, c1.floor_contacts, c1.cylinder_contacts);
     std::printf("contacts_per_particle = %.4f\n",

@@ -66,6 +66,9 @@ def main():
                     help="speed at which the restitution is matched (default: the scene's check.impact_speed)")
     ap.add_argument("--scene-from", help="take the scene from this run file (for a checkpoint)")
     ap.add_argument("--stack-to", type=int, default=0, help="stack copies of the packing up to this many particles")
+    ap.add_argument("--sort", action="store_true",
+                    help="write the particles in spatial order (cells of one diameter, z then y then x), as LIGGGHTS "
+                         "keeps them (atom_modify sort); default: the run's order (insertion order)")
     ap.add_argument("--duration", type=float, default=0.05, help="time.duration of table1-list.yaml (s)")
     a = ap.parse_args()
 
@@ -97,6 +100,11 @@ def main():
             rs.append(r[take])
             total += len(take)
         x, r = np.concatenate(xs), np.concatenate(rs)
+    if a.sort:
+        d0 = float(scene["particles"]["diameter"])
+        cell = np.floor((x - x.min(axis=0)) / d0).astype(np.int64)
+        order = np.lexsort((cell[:, 0], cell[:, 1], cell[:, 2]))
+        x, r = x[order], r[order]
     if side != "cylinder" or not scene["container"]["floor"]:
         sys.exit("convert: needs a packing in a cylinder with a floor")
 
