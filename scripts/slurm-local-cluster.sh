@@ -172,6 +172,8 @@ sinfo_state() { sinfo -h -N -n "$NODE" -o %T 2>/dev/null; }
 node_idle() { [ "$(sinfo_state)" = idle ]; }
 
 cmd_start() {
+  # The munge and MariaDB sockets live in the state directory; a Unix socket path has at most 107 bytes.
+  [ ${#S} -le 80 ] || die "state directory path too long for its sockets (${#S} > 80 bytes): $S (set JANSSEN_SLURM_DIR)"
   command -v slurmctld > /dev/null 2>&1 && command -v mariadbd > /dev/null 2>&1 && command -v munged > /dev/null 2>&1 \
     && command -v slurmdbd > /dev/null 2>&1 || "$here/install-deps.sh" slurm
   if [ -f "$PIDS" ]; then

@@ -168,7 +168,8 @@ import h5py, sys
 with h5py.File(sys.argv[1], 'r+') as f:
     d = f['particles/position_m']; x = d[()]; x[0, 0] = x[0, 0] + 1e-12; d[...] = x
 " "$(find "$control/ci/runs" -name 'seed*.h5' | sort | head -n1)"
-if same_results "$local_out" "$control" > "$WORK_DIR/control.txt"; then
+# (The copy's JSON names the SLURM results dir, so it differs too: the check is on the run file's line.)
+if same_results "$local_out" "$control" > "$WORK_DIR/control.txt" || ! grep -q "particles/position_m: data differ" "$WORK_DIR/control.txt"; then
   echo "(b) the comparison did not notice a changed particle position"; status=1
 fi
 rm -rf "$control"
