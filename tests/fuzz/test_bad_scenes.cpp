@@ -41,7 +41,10 @@ TEST_P(BadScenes, AreRefusedNamingTheKeyAndWhatWasExpected) {
   std::filesystem::remove(path);
 }
 
-const std::string kBinary("\x00\x01\xff\xfe\x89PNG\r\n\x1a\n\x00\x00garbage", 24);
+// Binary garbage with embedded NULs: the length is the literal's size less its terminator (a hand-counted
+// length read past the literal's end; AddressSanitizer found it).
+constexpr char kBinaryBytes[] = "\x00\x01\xff\xfe\x89PNG\r\n\x1a\n\x00\x00garbage";
+const std::string kBinary(kBinaryBytes, sizeof kBinaryBytes - 1);
 
 INSTANTIATE_TEST_SUITE_P(
     Table, BadScenes,
