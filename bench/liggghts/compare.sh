@@ -2,7 +2,7 @@
 # Side-by-side timing of our engine and LIGGGHTS-PUBLIC 3.8 on one settled packing, at rest, same walls, dt, skin.
 #
 # Usage: bench/liggghts/compare.sh RUN.h5 [--steps N] [--reps R] [--build DIR] [--out DIR] [--scene-from RUN2.h5]
-#                                   [--no-liggghts] [--no-table1]
+#                                   [--no-liggghts] [--no-table1] [--sort]
 #   RUN.h5   a finished run (or checkpoint) of a packing in a cylinder with a floor, e.g. the base case:
 #            build/src/app/dem run study/scenes/cylinder.yaml --out base.h5 --threads 2
 #   --steps  timed steps (default 2000); --reps: repetitions of the whole sequence (default 1; the lowest time
@@ -17,7 +17,7 @@
 # The machine may be shared: `uptime` is printed before every timed run; compare figures of one invocation only.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-run=""; steps=2000; reps=1; build=build; out=""; scene_from=""; liggghts=1; table1=1
+run=""; steps=2000; reps=1; build=build; out=""; scene_from=""; liggghts=1; table1=1; sort=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
@@ -27,7 +27,8 @@ while [ $# -gt 0 ]; do
     --scene-from) scene_from="--scene-from $2"; shift 2 ;;
     --no-liggghts) liggghts=0; shift ;;
     --no-table1) table1=0; shift ;;
-    -h|--help) sed -n 2,17p "$0"; exit 0 ;;
+    --sort) sort=--sort; shift ;;
+    -h|--help) sed -n 2,18p "$0"; exit 0 ;;
     *) run=$1; shift ;;
   esac
 done
@@ -40,7 +41,7 @@ if [ "$liggghts" = 1 ]; then
 fi
 out=${out:-$(mktemp -d /tmp/dem-vs-liggghts.XXXXXX)}
 mkdir -p "$out"
-/usr/bin/python3 "$here/convert.py" "$run" "$out" --steps "$steps" $scene_from
+/usr/bin/python3 "$here/convert.py" "$run" "$out" --steps "$steps" $scene_from $sort
 cd "$out"
 results=results.txt
 : > "$results"
