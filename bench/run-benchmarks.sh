@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
-# Runs the engine's micro-benchmarks with 1 and 2 threads and prints their figures.
-# Usage: bench/run-benchmarks.sh [BUILD_DIR]   (default build). Copy the figures into bench/BENCHMARKS.md.
+# Runs the engine's micro-benchmarks with 1 and 2 threads and prints their figures, with the load average
+# before each (the development machine is shared: figures taken under load are not comparable).
+# Usage: bench/run-benchmarks.sh [BUILD_DIR] [RUN.h5]   (default build). With RUN.h5 (a finished run of a
+# packing in a cylinder, e.g. the base case), also the side-by-side timing against LIGGGHTS on its final
+# packing (bench/liggghts/compare.sh; needs liggghts and mpirun). Copy the figures into bench/BENCHMARKS.md.
 set -euo pipefail
 build=${1:-build}
 bin="$build/bench/bench_kernels"
 [ -x "$bin" ] || { echo "run-benchmarks: $bin not built (make build)" >&2; exit 1; }
 echo "# machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%d)"
 for threads in 1 2; do
-  echo "# OMP_NUM_THREADS=$threads"
+  echo "# OMP_NUM_THREADS=$threads, $(date -u +%H:%M:%S) load average $(cut -d' ' -f1-3 /proc/loadavg)"
   OMP_NUM_THREADS=$threads "$bin" --benchmark_min_time=0.5 --benchmark_counters_tabular=true
 done
+if [ $# -ge 2 ]; then
+  "$(dirname "$0")/liggghts/compare.sh" "$2" --build "$build"
+fi
