@@ -3,11 +3,20 @@
 // then measure the final packing. See docs/scene.md (feeding) and docs/run-file.md (/batches, /checkpoint).
 #pragma once
 
+#include <cstddef>
 #include <string>
 
+#include <gsl/gsl_rng.h>
+
 #include "scene.hpp"
+#include "system.hpp"
 
 namespace dem {
+
+// Inserts one batch of `count` spheres (diameters and positions drawn from `rng`) without overlaps in a
+// region above the pile (see protocol.cpp) and adds them to `system` in spatial order: layers of one
+// largest diameter from the bottom of the region, then rows in y, then x. Deterministic for a given rng state.
+void insert_batch(System& system, const Scene& scene, gsl_rng* rng, std::size_t count);
 
 // Runs a feeding scene to the end, writing `out_path`. With `resume`, continues from the last checkpoint
 // in an existing run file. Returns the process exit code (0).
