@@ -169,7 +169,9 @@ class CompiledForceModel final : public ForceModel {
         wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
       }
       if constexpr (Cylinder) {
-        const double rho = std::hypot(x.x(), x.y());
+        // sqrt(x^2 + y^2) rather than std::hypot, whose guards against overflow and underflow are moot for a
+        // container's coordinates (1e-150 < |x| < 1e150 m); hypot was 3-6 % of the step's samples in perf.
+        const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
         const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
         const Vec3 normal = rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0);
         wall_contact(s, i, WallContacts::Cylinder, overlap, normal, force, torque);

@@ -262,8 +262,17 @@ namespace protocol_test {
 // "At rest" in the sense of physics.md §4: kinetic energy below 1e-6 N m g d (the settle criterion's
 // kinetic_energy is per particle, in m g d) and the bottom force constant to 1e-4 over 1000 steps
 // (window = 1000 dt = 1000 x 1.69e-5 s).
+// "At rest" for the balance tests (physics.md §4: bottom force constant to 1e-4 over 1000 steps), with the
+// kinetic energy taken down to 1e-8 m g d per particle instead of physics.md's 1e-6. Why: the balances
+// (V10, V11) hold up to the packing's net inertia sum(m a), and the floor-force criterion does not see a
+// vibration that the side wall carries. A coherent vertical mode of angular frequency w with momentum
+// |P| <= M sqrt(2 eps g d) (all the kinetic energy in it) gives |sum m a| / (M g) <= w sqrt(2 eps d / g).
+// For the test silo (D = 8 d, about 40 d of packing) the quarter-wave mode is near 55 Hz (sound speed
+// ~18 m/s at 1 kPa for E = 1e7 Pa), so eps = 1e-6 would allow 0.7 % and eps = 1e-8 allows 0.07 %, inside
+// the tests' 0.1 %. Seen: with 1e-6 one realisation of the cylinder run left 0.16 % in its first batch; with
+// 1e-8 the largest residual over four seeds was 0.025 %, for about 3 % more settling time.
 inline std::vector<std::string> at_rest_settle() {
-  return {"feeding.settle.kinetic_energy=1e-6", "feeding.settle.force_tolerance=1e-4", "feeding.settle.window=0.0169"};
+  return {"feeding.settle.kinetic_energy=1e-8", "feeding.settle.force_tolerance=1e-4", "feeding.settle.window=0.0169"};
 }
 
 inline std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
