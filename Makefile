@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 PROFILE ?= quick
 DEM = $(BUILD)/src/app/dem
 
-.PHONY: all paper test build programs deps deps-pipeline demo bench sanitize slurm-test clean
+.PHONY: all paper test build programs deps deps-pipeline demo bench performance sanitize slurm-test clean
 
 all: paper
 
@@ -58,6 +58,11 @@ slurm-test: programs
 
 bench: build
 	bench/run-benchmarks.sh $(BUILD)
+
+# Every benchmark of the performance issue: the base case end to end, ours against LIGGGHTS, cost against size
+# (needs liggghts and openmpi-bin; about 35 min on 2 cores; figures in /tmp/janssen-performance).
+performance: build
+	bench/run-performance.sh --build $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

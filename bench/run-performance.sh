@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Every benchmark of the performance issue (#9) in one command, in the order they build on each other:
+#   1. the whole base case end to end (study/scenes/cylinder.yaml, 2 threads): wall time, CPU, peak memory
+#   2. smaller fills of the same silo (5,000 in one batch, 20,000 in 4) and an 80,000-particle packing
+#      (the base packing with a copy stacked on top, settled for 0.1 s) for the cost against size
+#   3. ours against LIGGGHTS on the settled base packing, 1 and 2 threads/ranks, interleaved repetitions,
+#      agreement checks, the ratio ours/LIGGGHTS last (bench/liggghts/compare.sh)
+#   4. the cost against size, 1 and 2 threads (bench/liggghts/scaling.sh)
+#   5. the kernel micro-benchmarks (bench/run-benchmarks.sh) and the memory/arithmetic rates (bench_stream)
+# Usage: bench/run-performance.sh [--build DIR] [--out DIR] [--particles N --batches B] [--steps S] [--reps R]
+#   defaults: build, /tmp/janssen-performance, the base case (45,000 in 9 batches), 1000 steps, 3 repetitions.
+#   A smaller --particles (e.g. 5000 --batches 1) checks the whole chain in a few minutes.
+# Needs: a Release build with the benchmarks (make build), liggghts and mpirun (apt-get install liggghts
+# openmpi-bin), /usr/bin/python3 with h5py, numpy, yaml. About 35 min on the idle 2-core development machine.
+# Figures go to OUT/*.log; copy them, with the machine and the load printed in them, into bench/BENCHMARKS.md.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+src=$(cd "$here/.." && pwd)
+build=build; out=/tmp/janssen-performance; particles=45000; batches=9; steps=1000; reps=3
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --particles) particles=$2; shift 2 ;;
+    --batches) batches=$2; shift 2 ;;
+    --steps) steps=$2; shift 2 ;;
+    --reps) reps=$2; shift 2 ;;
+    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
+    *) echo "run-performance: unknown argument '$1' (see --help)" >&2; exit 1 ;;
+  esac
+done
+build=$(cd "$build" && pwd)
+dem="$build/src/app/dem"
+for exe in "$dem" "$build/bench/bench_packing" "$build/bench/bench_stream" "$build/bench/bench_kernels"; do
+  [ -x "$exe" ] || { echo "run-performance: $exe not built (make build)" >&2; exit 1; }
+done
+mkdir -p "$out"
+scene="$src/study/scenes/cylinder.yaml"
+stamp() { echo "# $(date -u +%H:%M:%S) load $(cut -d' ' -f1-3 /proc/loadavg): $*"; }
+fill() {  # fill NAME PARTICLES BATCHES THREADS
+  stamp "fill $1: $2 particles in $3 batches, $4 thread(s)"
+  /usr/bin/time -v "$dem" run "$scene" --set "feeding.particles=$2" --set "feeding.batches=$3" \
+    --out "$out/$1.h5" --threads "$4" > "$out/$1.log" 2>&1
+  grep -E "finished|Elapsed|User time|Maximum resident" "$out/$1.log"
+}
+
+echo "# machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%d), commit $(git -C "$src" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+fill base "$particles" "$batches" 2
+small=$(( particles < 5000 ? particles : 5000 ))
+fill fill-small "$small" 1 2
+fill fill-medium $(( 4 * small )) 4 2
+stamp "stack the base packing to $(( 16 * small )) particles and settle it for 0.1 s"
+/usr/bin/python3 "$here/liggghts/convert.py" "$out/base.h5" "$out/stacked" --stack-to $(( 16 * small )) > /dev/null
+"$dem" run "$out/stacked/table1-list.yaml" --set time.duration=0.1 --out "$out/stacked.h5" --threads 2 \
+  > "$out/stacked.log" 2>&1
+tail -2 "$out/stacked.log"
+
+stamp "ours against LIGGGHTS on the settled base packing"
+"$here/liggghts/compare.sh" "$out/base.h5" --build "$build" --steps "$steps" --reps "$reps" --out "$out/compare" \
+  | tee "$out/compare.log"
+stamp "cost against size"
+OUT="$out/scaling" "$here/liggghts/scaling.sh" --build "$build" --steps "$(( steps / 2 ))" --reps 2 \
+  "$out/fill-small.h5" "$out/fill-medium.h5" "$out/base.h5" "$out/stacked.h5" | tee "$out/scaling.log"
+stamp "kernels"
+"$here/run-benchmarks.sh" "$build" | tee "$out/kernels.log"
+stamp "memory bandwidth and arithmetic rate"
+"$build/bench/bench_stream" 256 | tee "$out/stream.log"
+echo "# all figures in $out"
