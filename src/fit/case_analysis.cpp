@@ -60,6 +60,8 @@ json stress_ratio_fit_json(const StressRatioFit& f) {
           {"estimates",
            {{"k_inf", estimate_json(f.k_inf)}, {"k_0", estimate_json(f.k_0)},
             {"decay_length_m", estimate_json(f.decay_length_m)}}},
+          {"decay_length_bound_m", f.decay_length_bound_m},
+          {"decay_resolved", f.decay_resolved},
           {"statistics", statistics_json(f.statistics)}};
 }
 

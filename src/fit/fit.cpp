@@ -346,30 +346,42 @@ struct StressRatioFunctor {
   }
 };
 
-// Grid over ell with (k_inf, k_0) by linear least squares on the basis {1 - e^(-s/ell), e^(-s/ell)}.
+// For a fixed ell, (k_inf, k_0) by linear least squares on the basis {1 - e^(-s/ell), e^(-s/ell)}; returns
+// {k_inf, k_0, ell} and the sum of squared residuals (HUGE_VAL when the basis is degenerate).
+std::pair<std::array<double, max_parameters>, double> stress_ratio_linear(const Curve& c, double ell) {
+  double aa = 0, ab = 0, bb = 0, ay = 0, by = 0;
+  for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
+    const double b = std::exp(-c.depth_m[k] / ell), a = 1.0 - b;
+    aa += a * a; ab += a * b; bb += b * b; ay += a * c.value[k]; by += b * c.value[k];
+  }
+  const double det = aa * bb - ab * ab;
+  if (!(std::fabs(det) > 1e-300)) return {{0.0, 0.0, ell}, HUGE_VAL};
+  const double k_inf = (ay * bb - by * ab) / det, k_0 = (by * aa - ay * ab) / det;
+  double ssr = 0.0;
+  for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
+    const double r = stress_ratio_profile(c.depth_m[k], k_inf, k_0, ell) - c.value[k];
+    ssr += r * r;
+  }
+  return {{k_inf, k_0, ell}, ssr};
+}
+
+// Grid over ell, each with its linear (k_inf, k_0).
 std::array<double, max_parameters> stress_ratio_start(const Curve& c, double z_max) {
   std::array<double, max_parameters> best{0.0, 0.0, z_max};
   double best_ssr = HUGE_VAL;
   for (double ell : log_spaced(0.005 * z_max, 10.0 * z_max, 80)) {
-    double aa = 0, ab = 0, bb = 0, ay = 0, by = 0;
-    for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
-      const double b = std::exp(-c.depth_m[k] / ell), a = 1.0 - b;
-      aa += a * a; ab += a * b; bb += b * b; ay += a * c.value[k]; by += b * c.value[k];
-    }
-    const double det = aa * bb - ab * ab;
-    if (!(std::fabs(det) > 1e-300)) continue;
-    const double k_inf = (ay * bb - by * ab) / det, k_0 = (by * aa - ay * ab) / det;
-    double ssr = 0.0;
-    for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
-      const double r = stress_ratio_profile(c.depth_m[k], k_inf, k_0, ell) - c.value[k];
-      ssr += r * r;
-    }
+    const auto [p, ssr] = stress_ratio_linear(c, ell);
     if (ssr < best_ssr) {
       best_ssr = ssr;
-      best = {k_inf, k_0, ell};
+      best = p;
     }
   }
   return best;
+}
+
+std::array<double, max_parameters> stress_ratio_start_at(const Curve& c, double ell) {
+  const auto [p, ssr] = stress_ratio_linear(c, ell);
+  return ssr < HUGE_VAL ? p : std::array<double, max_parameters>{0.0, 0.0, ell};
 }
 }  // namespace
 
@@ -378,11 +390,23 @@ StressRatioFit fit_stress_ratio_profile(const Curve& curve, int max_iterations) 
   const double z_max = max_abs(curve.depth_m);
   const double k_scale = max_abs(curve.value);
   if (!(z_max > 0.0) || !(k_scale > 0.0)) throw std::invalid_argument("stress-ratio profile is identically zero");
-  const auto start = stress_ratio_start(curve, z_max);
+  // A decay shorter than the spacing of the depths is not measurable: below it, (k_0, ell) slide along a
+  // valley k_0 exp(-s_1/ell) = const that only the top point pins, and the solver crawls along it to its
+  // iteration limit (seen on a quick-profile silo with a high top slab). So ell >= the closest spacing.
+  std::vector<double> depths = curve.depth_m;
+  std::sort(depths.begin(), depths.end());
+  double spacing = HUGE_VAL;
+  for (std::size_t k = 1; k < depths.size(); ++k)
+    if (depths[k] > depths[k - 1]) spacing = std::min(spacing, depths[k] - depths[k - 1]);
+  const double ell_min = std::max(1e-4 * z_max, std::isfinite(spacing) ? spacing : 0.0);
+  auto start = stress_ratio_start(curve, z_max);
+  if (start[i_decay] < ell_min) {  // the grid's best lies below the bound: refit the linear part there
+    start = stress_ratio_start_at(curve, ell_min);
+  }
   std::array<Parameter, max_parameters> params{};
   params[i_k_inf] = {start[i_k_inf], -HUGE_VAL, HUGE_VAL, false, k_scale};
   params[i_k_0] = {start[i_k_0], -HUGE_VAL, HUGE_VAL, false, k_scale};
-  params[i_decay] = {start[i_decay], 1e-4 * z_max, 1e2 * z_max, false, z_max};
+  params[i_decay] = {start[i_decay], ell_min, 1e2 * z_max, false, z_max};
   const Solution sol = solve(curve, z_max, k_scale, params, StressRatioFunctor{}, max_iterations);
   StressRatioFit fit;
   fit.solver = sol.report;
@@ -390,6 +414,9 @@ StressRatioFit fit_stress_ratio_profile(const Curve& curve, int max_iterations) 
   fit.k_inf = parameter_estimate(sol, i_k_inf);
   fit.k_0 = parameter_estimate(sol, i_k_0);
   fit.decay_length_m = parameter_estimate(sol, i_decay);
+  fit.decay_length_bound_m = ell_min;
+  // At the bound to within the solver's relative tolerance on the parameters.
+  fit.decay_resolved = !(fit.decay_length_m.value <= ell_min * (1 + 1e-6));
   return fit;
 }
 

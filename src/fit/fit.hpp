@@ -92,9 +92,15 @@ struct StressRatioFit {
   Estimate k_inf;
   Estimate k_0;
   Estimate decay_length_m;
+  // The smallest decay length the data can resolve (the closest spacing of their depths, m), the fit's lower
+  // bound on it. A fit that ends there has a decay too short to measure: k_0 then only extrapolates the top
+  // point, and only k_inf is meaningful.
+  double decay_length_bound_m = 0;
+  bool decay_resolved = true;
 };
 
 // k(s) = k_inf + (k_0 - k_inf) exp(-s / ell) fitted to (depth, k); non-finite points must be removed first.
+// ell is bounded below by the data's closest depth spacing (see StressRatioFit::decay_resolved).
 StressRatioFit fit_stress_ratio_profile(const Curve& curve, int max_iterations = 1000);
 
 enum class Criterion { AIC, AICc, BIC };
