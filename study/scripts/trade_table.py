@@ -8,7 +8,10 @@ it saves. Reads the trade cases' summaries (study/scripts/trade_fit.py) and writ
 The rule, stated once: an output of a trade case is the mean over its repeats; its error is
 |mean - reference mean| / sd, with sd the standard deviation (n - 1) of the reference's repeats; the
 shortcut is *safe* for that output when the error is below safe_sigma (study/config.yaml, trade.safe_sigma),
-*not safe* otherwise, *unstable* when a run of the case blew up, and n/a when the fitter gave no value.
+*not safe* otherwise, *unstable* when a run of the case blew up, and n/a when the fitter gave no value. A
+case is *safe for every output* only if every output is safe and every batch of its runs met the settling
+criterion: a batch that ran to the maximum settling time was measured before it came to rest, whatever the
+numbers say (such cases are marked with a double dagger in the table).
 Cost is the CPU time (user + system) of the case's simulations, summed over its repeats; the saving is the
 reference's cost over the case's. Cases that reuse the reference runs (slab height, assignment) cost what the
 reference costs; the repeats knob costs the first r of them.
@@ -105,6 +108,7 @@ def analyse(summaries, cases, safe_sigma, particle_diameter):
         c = dict(info, status=s["status"], cpu_s=cost, steps=sum(r["steps"] or 0 for r in s["runs"]),
                  saving=ref_cost / cost if cost > 0 else math.nan,
                  unstable_runs=sum(1 for r in s["runs"] if r["status"] != "finished"),
+                 unsettled_batches=sum(len(r.get("unsettled_batches") or []) for r in s["runs"]),
                  failure=next((r["failure"] for r in s["runs"] if r["status"] != "finished"), None),
                  converged=bool(s["fit"]["converged"]) if s["fit"] else None, outputs={})
         values = repeat_values(s["fit"], particle_diameter) if s["status"] == "ok" else None
@@ -117,7 +121,7 @@ def analyse(summaries, cases, safe_sigma, particle_diameter):
             err = abs(m - r["mean"]) / r["sd"] if r["sd"] > 0 else math.nan
             c["outputs"][key] = dict(mean=m, error=err, verdict=verdict(err, safe_sigma))
         verdicts = [o["verdict"] for o in c["outputs"].values()]
-        c["safe_for_all"] = all(v == "safe" for v in verdicts)
+        c["safe_for_all"] = all(v == "safe" for v in verdicts) and c["unsettled_batches"] == 0
         result["cases"][name] = c
     return result
 
@@ -200,7 +204,11 @@ def macros(result, params):
         "TradeSafeCount": f"{len(safe)}",
         "TradeSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}" for c in safe.values()) or "none",
         "TradeNotSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
-                                      for c in shortcuts.values() if not c["safe_for_all"]) or "none",
+                                      for c in shortcuts.values()
+                                      if any(o["verdict"] != "safe" for o in c["outputs"].values())) or "none",
+        "TradeUnsettledList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
+                                        f" ({c['unsettled_batches']} batches)"
+                                        for c in shortcuts.values() if c["unsettled_batches"]) or "none",
         "TradeBestSaving": f"{saving[best]['saving']:.1f}" if best else "1",
         "TradeBestSavingCase": (f"{KNOB_LABELS[saving[best]['knob']]} = {fmt_value(saving[best]['knob'], saving[best]['value'])}"
                                 if best else "none"),
@@ -240,6 +248,7 @@ def table(result):
         last = c["knob"]
         saving = f"{c['saving']:.2g}" if math.isfinite(c["saving"]) and c["status"] == "ok" else "--"
         mark = "" if c["converged"] in (True, None) else r"$^\dagger$"
+        mark += r"$^\ddagger$" if c["unsettled_batches"] else ""
         steps = f"{c['steps']:,}".replace(",", "{,}")
         lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {c['cpu_s']:.0f} & {steps} & {saving} & " +
                      " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")

@@ -2,8 +2,9 @@
 # The speed-accuracy trade's verdicts (study/scripts/trade_table.py) on synthetic case summaries whose
 # answers are known: a reference of three repeats with sigma_sat = 100, 102, 104 Pa (mean 102, sd 2), a
 # time step whose mean is 105 Pa (1.5 sd: safe at 2 sd), one whose mean is 110 Pa (4 sd: not safe), one that
-# blew up (unstable), and the repeats knob at r = 1 (cost a third: saved 3x). Checks the errors, the
-# verdicts, the savings, the dt macros and that a NaN never reaches the JSON.
+# blew up (unstable), the repeats knob at r = 1 (cost a third: saved 3x), and a time step within the scatter
+# whose batches did not all settle (marked, never counted safe). Checks the errors, the verdicts, the savings,
+# the dt macros and that a NaN never reaches the JSON.
 set -euo pipefail
 cd "$SOURCE_DIR"
 work="$WORK_DIR/trade-table"
@@ -22,9 +23,10 @@ def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, profile=None):
     return {"bulk_packing_fraction": phi, "fits": fits}
 
 
-def summary(name, sigmas, cpu, status="ok", **kw):
+def summary(name, sigmas, cpu, status="ok", unsettled=(), **kw):
     runs = [{"seed": 11 + i, "status": "finished" if status == "ok" else "unstable", "cpu_s": cpu, "steps": 1000,
-             "failure": None if status == "ok" else "time step too large"} for i in range(len(sigmas))]
+             "failure": None if status == "ok" else "time step too large",
+             "unsettled_batches": list(unsettled) if i == 0 else []} for i in range(len(sigmas))]
     fit = {"converged": True, "repeats": [repeat(s, **kw) for s in sigmas]} if status == "ok" else None
     path = os.path.join(work, name + ".json")
     json.dump({"case": name, "status": status, "runs": runs, "fit": fit}, open(path, "w"))
@@ -35,11 +37,13 @@ fits = [summary("ref", [100, 102, 104], 10.0, profile=None),
         summary("dt0.3", [105, 104, 106], 5.0),
         summary("dt0.6", [110, 109, 111], 2.5),
         summary("dt1.5", [0, 0, 0], 1.0, status="unstable"),
-        summary("rep1", [100], 10.0)]
+        summary("rep1", [100], 10.0),
+        summary("dt0.4", [103, 104, 102], 4.0, unsettled=(2, 3))]
 info = lambda knob, value, repeats=3: {"knob": knob, "value": value, "kind": "run", "repeats": repeats, "reference": 0.2}
 cases = {"ref": {"knob": "reference", "value": "", "kind": "run", "repeats": 3, "reference": ""},
          "dt0.3": info("dt_over_rayleigh", 0.3), "dt0.6": info("dt_over_rayleigh", 0.6),
-         "dt1.5": info("dt_over_rayleigh", 1.5), "rep1": info("repeats", 1, 1)}
+         "dt1.5": info("dt_over_rayleigh", 1.5), "rep1": info("repeats", 1, 1),
+         "dt0.4": info("dt_over_rayleigh", 0.4)}
 spec = {"fits": fits, "cases": cases, "safe_sigma": 2.0, "seeds": [11, 12, 13], "diameter_d": 6, "particles": 650,
         "particle_diameter_m": d, "reference_dt_over_rayleigh": 0.196}
 json.dump(spec, open(os.path.join(work, "spec.json"), "w"))
@@ -76,6 +80,12 @@ check("largest stable dt", macros.get("TradeLargestStableDt"), "0.6")
 check("smallest unstable dt", macros.get("TradeSmallestUnstableDt"), "1.5")
 check("largest safe dt", macros.get("TradeLargestSafeDt"), "0.196")  # dt0.3's phi is n/a, so not safe for all
 check("unstable runs", macros.get("TradeUnstableRuns"), "3")
+# dt0.4 is within the scatter (error 0.5) but two batches of one run did not settle: counted, marked, listed.
+check("dt0.4 error", c["dt0.4"]["outputs"]["sigma_sat"]["error"], 0.5)
+check("dt0.4 unsettled batches", c["dt0.4"]["unsettled_batches"], 2)
+check("unsettled list", macros.get("TradeUnsettledList"), r"$\Delta t/T_R$ = 0.4 (2 batches)")
+if not re.search(r"& 0\.4\$\^\\ddagger\$ &", tex):
+    fail.append("trade.tex: the dt 0.4 row lacks its double dagger")
 for needed in ("\\TradeTable", "not safe", "unstable"):
     if needed not in tex:
         fail.append(f"trade.tex lacks {needed}")
