@@ -11,6 +11,14 @@ if(NOT TARGET dem)
   return()
 endif()
 
+# The poured packings take about a minute each in a Release build and about ten times longer under the
+# sanitizers (make sanitize), where ctest's --timeout cannot lift a per-test TIMEOUT.
+if(JANSSEN_SANITIZE)
+  set(_protocol_timeout 3600)
+else()
+  set(_protocol_timeout 300)
+endif()
+
 set(_protocol_defs
   DEM_EXE="$<TARGET_FILE:dem>"
   JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -20,11 +28,11 @@ target_link_libraries(protocol_physics_tests PRIVATE janssen_dem janssen_h5 GTes
 target_compile_definitions(protocol_physics_tests PRIVATE ${_protocol_defs})
 add_dependencies(protocol_physics_tests dem)
 gtest_discover_tests(protocol_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1"
-                     TIMEOUT 300 DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+                     TIMEOUT ${_protocol_timeout} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 add_executable(protocol_program_tests test_feeding_program.cpp)
 target_link_libraries(protocol_program_tests PRIVATE janssen_dem janssen_h5 GTest::gtest_main)
 target_compile_definitions(protocol_program_tests PRIVATE ${_protocol_defs})
 add_dependencies(protocol_program_tests dem)
 gtest_discover_tests(protocol_program_tests PROPERTIES LABELS "program" ENVIRONMENT "OMP_NUM_THREADS=1"
-                     TIMEOUT 300 DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+                     TIMEOUT ${_protocol_timeout} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
