@@ -43,7 +43,6 @@ std::uint64_t digest(const System& sys) {
     if (!pf.in_contact[k]) continue;  // only contacts carry meaningful per-pair results
     d.vec(pf.force_on_i[k]);
     d.vec(pf.tangential_on_i[k]);
-    d.vec(pf.torque_on_i[k]);
     d.vec(pf.torque_on_j[k]);
     d.num(pf.normal_N[k]);
     d.bytes(&pf.sliding[k], 1);

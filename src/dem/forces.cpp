@@ -5,9 +5,10 @@
 // run-time flags). The list of combinations is the registration table at the bottom of this file: to add a
 // sub-model, add its type there.
 //
-// Determinism: every pair writes only its own slot; every particle then sums its pairs in a fixed order
-// (its own row, then its reverse index), adds its wall contacts and gravity. No atomics, no reductions
-// whose order depends on the thread count, so 1 and N threads give bitwise identical results.
+// Determinism: every particle's force is summed in a fixed order: gravity, then its own row of the half list
+// (in the pair loop, by the thread that owns the row), then its reverse index (in the gather, from the slots
+// the pairs wrote), then its wall contacts. No atomics, no reductions whose order depends on the thread
+// count, so 1 and N threads give bitwise identical results.
 #include <bit>
 #include <cstdint>
 #include <limits>
@@ -50,11 +51,16 @@ class CompiledForceModel final : public ForceModel {
     const Container& box = s.settings_.container;
     const PairCoefficients& coeffs = s.particle_particle_;
     const double dt = s.settings_.dt_s;
+    const Vec3 g = s.settings_.gravity_m_s2;
     const std::size_t n = p.size();
 #pragma omp parallel for schedule(dynamic, 128) if (n >= min_parallel_particles())
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 xi = p.position[i];
       const double ri = p.radius[i];
+      // The row's own share of i's force and torque is summed here, while the contact's values are in
+      // registers: the gather then reads back only the reverse side (pairs in which i is the partner).
+      Vec3 force = p.mass[i] * g;
+      Vec3 torque = Vec3::Zero();
       for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
         const std::uint32_t j = nl.partner[k];
         Vec3 d = p.position[j] - xi;
@@ -83,14 +89,19 @@ class CompiledForceModel final : public ForceModel {
         in.dt_s = dt;
         const ContactOutput c = law_(coeffs, in, nl.history[k]);
         const Vec3 arm_cross_ft = in.normal.cross(c.tangential_force);  // n x F_t
+        const Vec3 force_on_i = c.normal_force + c.tangential_force;
         out.in_contact[k] = 1;
-        out.force_on_i[k] = c.normal_force + c.tangential_force;
+        out.force_on_i[k] = force_on_i;
         out.tangential_on_i[k] = c.tangential_force;
-        out.torque_on_i[k] = ri * arm_cross_ft + c.rolling_torque_i;
         out.torque_on_j[k] = rj * arm_cross_ft + c.rolling_torque_j;
         out.normal_N[k] = c.normal.total_N;
         out.sliding[k] = c.sliding ? 1 : 0;
+        force += force_on_i;
+        torque += ri * arm_cross_ft + c.rolling_torque_i;
       }
+      // Partial sums (gravity and the row); the gather adds the reverse side and the walls.
+      p.force[i] = force;
+      p.torque[i] = torque;
     }
   }
 
@@ -135,28 +146,25 @@ class CompiledForceModel final : public ForceModel {
     wc.sliding[wall][i] = c.sliding ? 1 : 0;
   }
 
-  // Sums the forces of each particle in a fixed order; with Kick, also applies the second half kick of the
-  // velocity-Verlet step (v += dt/2 F/m, w += dt/2 T/I) in the same pass, exactly as System::step would.
+  // Completes the forces of each particle (the pair loop left gravity plus its own row in p.force and
+  // p.torque) in a fixed order; with Kick, also applies the second half kick of the velocity-Verlet step
+  // (v += dt/2 F/m, w += dt/2 T/I) in the same pass, exactly as System::step would.
+  // Dynamic schedule: the cost per particle varies along the arrays (a dense, walled pile at the start, the
+  // falling batch with few pairs at the end), and a static split left one thread waiting at the barrier.
   template <bool Kick>
   void gather(System& s, double half_dt) const {
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
     const PairForces& pf = s.pair_forces_;
     const Container& box = s.settings_.container;
-    const Vec3 g = s.settings_.gravity_m_s2;
     const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
+#pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
     for (std::size_t i = 0; i < n; ++i) {
-      Vec3 force = p.mass[i] * g;
-      Vec3 torque = Vec3::Zero();
+      Vec3 force = p.force[i];
+      Vec3 torque = p.torque[i];
       // Open pairs contribute +0 (their slots hold stale values, masked out without a branch: contacts
-      // and open pairs alternate unpredictably in a loose packing). Adding +0 is what the gather did when
-      // open pairs stored zeros, so the sums are bitwise unchanged.
-      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-        const std::uint64_t mask = contact_mask(pf.in_contact[k]);
-        force += masked(pf.force_on_i[k], mask);
-        torque += masked(pf.torque_on_i[k], mask);
-      }
+      // and open pairs alternate unpredictably in a loose packing). Adding +0 leaves a sum bitwise as it is
+      // unless the sum is -0, which only a gravity component written as -0 could start.
       for (std::uint32_t r = nl.reverse_start[i]; r < nl.reverse_start[i + 1]; ++r) {
         const std::uint32_t k = nl.reverse_pair[r];
         const std::uint64_t mask = contact_mask(pf.in_contact[k]);

@@ -59,8 +59,7 @@ void System::restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std:
 void System::resize_pair_buffers() {
   const std::size_t pairs = neighbors_.pair_count();
   // New slots start at zero: open pairs are not cleared each step, and the gather reads (and masks) them.
-  for (auto* v : {&pair_forces_.force_on_i, &pair_forces_.tangential_on_i, &pair_forces_.torque_on_i,
-                  &pair_forces_.torque_on_j})
+  for (auto* v : {&pair_forces_.force_on_i, &pair_forces_.tangential_on_i, &pair_forces_.torque_on_j})
     v->resize(pairs, Vec3::Zero());
   pair_forces_.normal_N.resize(pairs, 0.0);
   pair_forces_.in_contact.resize(pairs);

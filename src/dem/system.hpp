@@ -37,8 +37,7 @@ struct SystemSettings {
 struct PairForces {
   std::vector<Vec3> force_on_i;       // total contact force on i (N); j receives the opposite
   std::vector<Vec3> tangential_on_i;  // tangential part (N)
-  std::vector<Vec3> torque_on_i;      // N m (tangential + rolling)
-  std::vector<Vec3> torque_on_j;
+  std::vector<Vec3> torque_on_j;      // N m (tangential + rolling) on j; i's share goes straight into its sum
   std::vector<double> normal_N;       // |F_n|
   std::vector<std::uint8_t> in_contact;
   std::vector<std::uint8_t> sliding;
