@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstring>
+#include <memory>
 #include <random>
 
 #include "dem_test_support.hpp"
+#include "parallel.hpp"
 
 namespace dem {
 namespace {
@@ -152,10 +155,34 @@ TEST(PeriodicHistory, StickingContactAcrossTheBoundaryKeepsItsHistory) {
   EXPECT_GT(b.particles().angular_velocity[0].norm(), 1.0);  // friction did spin the spheres up
 }
 
-// Determinism (DESIGN.md): forces are gathered in a fixed order, so 1 and 2 threads must give bitwise
-// identical states. 512 particles: more than the chunk sizes of the parallel loops (128 and 256), so
-// both threads get work; walls, friction, rolling friction, gravity and list rebuilds all take part.
+// Determinism (DESIGN.md): forces are summed in a fixed order, so 1 and 2 threads must give bitwise
+// identical states. The thresholds are lowered so that 512 particles really run threaded: every loop is
+// parallel (min_parallel_particles 1, not 4096) and the force sweep has 8 blocks of 64, so that both threads
+// sweep blocks and the reverse pairs that reach into an earlier block (the second pass) occur. Walls,
+// friction, rolling friction, gravity and list rebuilds all take part.
+struct ThreadedThresholds {
+  ThreadedThresholds(std::size_t block) : parallel(min_parallel_particles()), sweep(sweep_block_particles()) {
+    set_min_parallel_particles(1);
+    set_sweep_block_particles(block);
+  }
+  ~ThreadedThresholds() {
+    set_min_parallel_particles(parallel);
+    set_sweep_block_particles(sweep);
+  }
+  std::size_t parallel, sweep;
+};
+
+// Listed pairs whose row lies in an earlier sweep block than their partner (summed in the second pass).
+std::size_t cross_block_pairs(const System& sys, std::size_t block) {
+  const NeighborList& nl = sys.neighbors();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + 1 < nl.row_start.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) n += nl.partner[k] / block != i / block;
+  return n;
+}
+
 void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
+  const ThreadedThresholds threaded(64);
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     System sys(s);
@@ -163,6 +190,7 @@ void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
     sys.prepare();
     for (int k = 0; k < 400; ++k) sys.step();
     EXPECT_GT(sys.neighbors().builds(), 1u);
+    EXPECT_GT(cross_block_pairs(sys, 64), 100u);  // the second pass has work (about 1,000 of ~2,400 pairs)
     return sys.particles();
   };
   const int saved = omp_get_max_threads();
@@ -175,6 +203,47 @@ void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
   EXPECT_EQ(std::memcmp(one.velocity.data(), two.velocity.data(), bytes), 0);
   EXPECT_EQ(std::memcmp(one.angular_velocity.data(), two.angular_velocity.data(), bytes), 0);
   EXPECT_EQ(std::memcmp(one.force.data(), two.force.data(), bytes), 0);
+}
+
+// The block size only reorders the sums: forces on one state with blocks of 64 (8 blocks, about 40 % of the
+// reverse pairs in the second pass) and with one block of all particles agree to round-off. A reverse pair
+// lost or counted twice by the two passes would be off by a whole contact force, ~1e-3 of the largest.
+// Tolerance: each component is a sum of at most ~15 terms of size <= max|F|, so reordering changes it by
+// at most ~15 * 2^-52 max|F| ~ 4e-15 max|F|; 1e-12 max|F| leaves room and is still 1e9 below a lost pair.
+TEST(Determinism, SweepBlockSizeOnlyReordersTheSums) {
+  SystemSettings s;
+  s.dt_s = 5e-6;
+  s.container.floor = true;
+  s.container.side = SideWall::Cylinder;
+  s.container.cylinder_radius_m = 0.012;
+  const ThreadedThresholds threaded(64);
+  // Two systems on the same (bitwise) trajectory with blocks of 64; then one more force evaluation of that
+  // state in each, with blocks of 64 and with a single block.
+  auto make = [&] {
+    auto sys = std::make_unique<System>(s);
+    add_cloud(*sys, 8, Vec3(0, 0, 0.009), 0.5, 100.0, 3);
+    sys->prepare();
+    for (int k = 0; k < 200; ++k) sys->step();
+    return sys;
+  };
+  const auto blocks = make();
+  const auto single = make();
+  ASSERT_GT(cross_block_pairs(*blocks, 64), 100u);
+  blocks->prepare();
+  set_sweep_block_particles(1u << 30);
+  single->prepare();
+  const Particles& a = blocks->particles();
+  const Particles& b = single->particles();
+  double scale_f = 0, scale_t = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    scale_f = std::max(scale_f, a.force[i].norm());
+    scale_t = std::max(scale_t, a.torque[i].norm());
+  }
+  ASSERT_GT(scale_t, 0);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_LE((a.force[i] - b.force[i]).norm(), 1e-12 * scale_f) << "particle " << i;
+    EXPECT_LE((a.torque[i] - b.torque[i]).norm(), 1e-12 * scale_t) << "particle " << i;
+  }
 }
 
 TEST(Determinism, OneAndTwoThreadsBitwiseIdenticalInACylinder) {

@@ -286,10 +286,22 @@ TEST(DemRun, V7_SlideToRoll) {
 // ------------------------------------------------------------------ threads
 
 // A cloud of 216 spheres dropped into a cylinder (walls, friction, rolling friction, many rebuilds), run
-// with 1 and 2 threads: every dataset of /particles and /contacts must be bitwise identical. 216 > 128, the
-// chunk of the parallel force loop, so both threads compute forces. (Not more: the resolved scene is stored
-// as one HDF5 attribute, which run_file.cpp cannot write beyond 64 KiB, ~300 listed particles.)
+// with 1 and 2 threads: every dataset of /particles and /contacts must be bitwise identical. (Not more
+// spheres: the resolved scene is stored as one HDF5 attribute, which run_file.cpp cannot write beyond
+// 64 KiB, ~300 listed particles.) So few particles would run serially with any thread count: the
+// environment lowers the threading threshold to 1 and the force sweep's block to 32 particles (7 blocks),
+// so that both threads share every loop and the sweep's second pass (reverse pairs from earlier blocks) runs.
 TEST(DemRun, OneAndTwoThreadsWriteIdenticalFiles) {
+  struct Threaded {
+    Threaded() {
+      setenv("DEM_MIN_PARALLEL_PARTICLES", "1", 1);
+      setenv("DEM_SWEEP_BLOCK_PARTICLES", "32", 1);
+    }
+    ~Threaded() {
+      unsetenv("DEM_MIN_PARALLEL_PARTICLES");
+      unsetenv("DEM_SWEEP_BLOCK_PARTICLES");
+    }
+  } threaded;
   const fs::path scene_path = fs::current_path() / "thread_cloud.yaml";
   {
     std::ofstream s(scene_path);

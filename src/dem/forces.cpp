@@ -5,14 +5,23 @@
 // run-time flags). The list of combinations is the registration table at the bottom of this file: to add a
 // sub-model, add its type there.
 //
-// Determinism: every particle's force is summed in a fixed order: gravity, then its own row of the half list
-// (in the pair loop, by the thread that owns the row), then its reverse index (in the gather, from the slots
-// the pairs wrote), then its wall contacts. No atomics, no reductions whose order depends on the thread
-// count, so 1 and N threads give bitwise identical results.
+// Determinism: every particle's force is summed in a fixed order that does not depend on the thread count:
+// gravity; its own row of the half list (ascending); the reverse pairs (i is the partner) whose row lies in
+// i's own block of sweep_block_particles() particles (ascending); its wall contacts; then the reverse pairs from earlier
+// blocks (ascending). No atomics and no reductions whose order depends on the threads, so 1 and N threads
+// give bitwise identical results. The blocks are fixed slices of the particle arrays, not the threads' shares.
+//
+// Why blocks: one thread sweeps a block's rows in order, so when it reaches particle i the pairs of the rows
+// before i in the block have just been written and are still in the cache; summing i's reverse side there
+// replaces most of the gather's scattered reads from memory (70 % of its time was spent waiting on them).
+// Only the reverse pairs that reach back into an earlier block (written by another thread, maybe not yet)
+// are left to the second pass, together with the half kick.
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "parallel.hpp"
 #include "contact_law.hpp"
@@ -38,13 +47,22 @@ class CompiledForceModel final : public ForceModel {
   std::string name() const override { return name_; }
 
   void compute(System& s, double half_kick_s) override {
-    compute_pairs(s);
-    if (half_kick_s != 0) gather<true>(s, half_kick_s);
-    else gather<false>(s, 0);
+    sweep(s);
+    if (half_kick_s != 0) finish<true>(s, half_kick_s);
+    else finish<false>(s, 0);
   }
 
  private:
-  void compute_pairs(System& s) const {
+  // Particles per sweep block: sweep_block_particles() (parallel.hpp), 2048 unless a test lowers it. It is
+  // part of the summation order. 2048 leaves about 15 % of the reverse pairs to the second pass in a packing
+  // in spatial order (partners within about two layers, ~700 places, of each other) and gives two threads 10
+  // or more blocks each from 45,000 particles up, enough for the dynamic schedule to even them out (512,
+  // 1024 and 2048 timed the same on a 10,000-particle packing, 1 and 2 threads).
+
+  // Pairs, the reverse side within the block and the walls, block by block (see the top of the file). Leaves
+  // in p.force/p.torque everything but the reverse pairs from earlier blocks, and in cross_end_[i] where i's
+  // reverse entries from the block start.
+  void sweep(System& s) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
     PairForces& out = s.pair_forces_;
@@ -53,56 +71,88 @@ class CompiledForceModel final : public ForceModel {
     const double dt = s.settings_.dt_s;
     const Vec3 g = s.settings_.gravity_m_s2;
     const std::size_t n = p.size();
-#pragma omp parallel for schedule(dynamic, 128) if (n >= min_parallel_particles())
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 xi = p.position[i];
-      const double ri = p.radius[i];
-      // The row's own share of i's force and torque is summed here, while the contact's values are in
-      // registers: the gather then reads back only the reverse side (pairs in which i is the partner).
-      Vec3 force = p.mass[i] * g;
-      Vec3 torque = Vec3::Zero();
-      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-        const std::uint32_t j = nl.partner[k];
-        Vec3 d = p.position[j] - xi;
-        if constexpr (Periodic) d = fast_minimum_image(box, d);
-        const double reach = ri + p.radius[j];
-        const double dist_sq = d.squaredNorm();
-        if (dist_sq >= reach * reach) {
-          // Contact open: forget the tangential spring. Only the flag is written; the other per-pair
-          // results are meaningful only where in_contact is set (see PairForces).
-          nl.history[k] = ContactHistory{};
-          out.in_contact[k] = 0;
-          continue;
+    cross_end_.resize(n);
+    const std::size_t block = sweep_block_particles();
+    const std::size_t blocks = (n + block - 1) / block;
+#pragma omp parallel for schedule(dynamic, 1) if (n >= min_parallel_particles())
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t begin = b * block, end = std::min(n, begin + block);
+      const std::uint32_t block_first_pair = nl.row_start[begin];
+      for (std::size_t i = begin; i < end; ++i) {
+        const Vec3 xi = p.position[i];
+        const double ri = p.radius[i];
+        Vec3 force = p.mass[i] * g;
+        Vec3 torque = Vec3::Zero();
+        for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+          const std::uint32_t j = nl.partner[k];
+          Vec3 d = p.position[j] - xi;
+          if constexpr (Periodic) d = fast_minimum_image(box, d);
+          const double reach = ri + p.radius[j];
+          const double dist_sq = d.squaredNorm();
+          if (dist_sq >= reach * reach) {
+            // Contact open: forget the tangential spring. Only the flag is written; the other per-pair
+            // results are meaningful only where in_contact is set (see PairForces).
+            nl.history[k] = ContactHistory{};
+            out.in_contact[k] = 0;
+            continue;
+          }
+          const double dist = std::sqrt(dist_sq);
+          const double rj = p.radius[j];
+          ContactInput in;
+          in.overlap_m = reach - dist;
+          in.normal = d / dist;
+          in.omega_i = p.angular_velocity[i];
+          in.omega_j = p.angular_velocity[j];
+          in.slip_velocity = p.velocity[i] - p.velocity[j] + (ri * in.omega_i + rj * in.omega_j).cross(in.normal);
+          in.radius_eff_m = ri * rj / reach;
+          in.mass_eff_kg = reduced(p.mass[i], p.mass[j]);
+          in.inertia_i = p.inertia[i];
+          in.inertia_j = p.inertia[j];
+          in.dt_s = dt;
+          const ContactOutput c = law_(coeffs, in, nl.history[k]);
+          const Vec3 arm_cross_ft = in.normal.cross(c.tangential_force);  // n x F_t
+          const Vec3 force_on_i = c.normal_force + c.tangential_force;
+          out.in_contact[k] = 1;
+          out.force_on_i[k] = force_on_i;
+          out.tangential_on_i[k] = c.tangential_force;
+          out.torque_on_j[k] = rj * arm_cross_ft + c.rolling_torque_j;
+          out.normal_N[k] = c.normal.total_N;
+          out.sliding[k] = c.sliding ? 1 : 0;
+          force += force_on_i;
+          torque += ri * arm_cross_ft + c.rolling_torque_i;
         }
-        const double dist = std::sqrt(dist_sq);
-        const double rj = p.radius[j];
-        ContactInput in;
-        in.overlap_m = reach - dist;
-        in.normal = d / dist;
-        in.omega_i = p.angular_velocity[i];
-        in.omega_j = p.angular_velocity[j];
-        in.slip_velocity = p.velocity[i] - p.velocity[j] + (ri * in.omega_i + rj * in.omega_j).cross(in.normal);
-        in.radius_eff_m = ri * rj / reach;
-        in.mass_eff_kg = reduced(p.mass[i], p.mass[j]);
-        in.inertia_i = p.inertia[i];
-        in.inertia_j = p.inertia[j];
-        in.dt_s = dt;
-        const ContactOutput c = law_(coeffs, in, nl.history[k]);
-        const Vec3 arm_cross_ft = in.normal.cross(c.tangential_force);  // n x F_t
-        const Vec3 force_on_i = c.normal_force + c.tangential_force;
-        out.in_contact[k] = 1;
-        out.force_on_i[k] = force_on_i;
-        out.tangential_on_i[k] = c.tangential_force;
-        out.torque_on_j[k] = rj * arm_cross_ft + c.rolling_torque_j;
-        out.normal_N[k] = c.normal.total_N;
-        out.sliding[k] = c.sliding ? 1 : 0;
-        force += force_on_i;
-        torque += ri * arm_cross_ft + c.rolling_torque_i;
+        // The reverse side from this block's rows (all before i, so already computed by this thread).
+        // Open pairs contribute +0 (their slots hold stale values, masked out without a branch: contacts
+        // and open pairs alternate unpredictably in a loose packing).
+        std::uint32_t r = nl.reverse_start[i];
+        const std::uint32_t r_end = nl.reverse_start[i + 1];
+        while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
+        cross_end_[i] = r;
+        for (; r < r_end; ++r) add_reverse(out, nl.reverse_pair[r], force, torque);
+        const Vec3& x = p.position[i];
+        if constexpr (Floor) {
+          const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
+          wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
+        }
+        if constexpr (Cylinder) {
+          // sqrt(x^2 + y^2) rather than std::hypot, whose guards against overflow and underflow are moot for a
+          // container's coordinates (1e-150 < |x| < 1e150 m); hypot was 3-6 % of the step's samples in perf.
+          const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
+          const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
+          const Vec3 normal = rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0);
+          wall_contact(s, i, WallContacts::Cylinder, overlap, normal, force, torque);
+        }
+        p.force[i] = force;
+        p.torque[i] = torque;
       }
-      // Partial sums (gravity and the row); the gather adds the reverse side and the walls.
-      p.force[i] = force;
-      p.torque[i] = torque;
     }
+  }
+
+  // Pair k's reaction on its partner j, masked to +0 for an open pair.
+  static void add_reverse(const PairForces& pf, std::uint32_t k, Vec3& force, Vec3& torque) {
+    const std::uint64_t mask = contact_mask(pf.in_contact[k]);
+    force -= masked(pf.force_on_i[k], mask);
+    torque += masked(pf.torque_on_j[k], mask);
   }
 
   // One wall contact of particle i, with the wall on the j side (infinite radius, mass and inertia).
@@ -146,44 +196,19 @@ class CompiledForceModel final : public ForceModel {
     wc.sliding[wall][i] = c.sliding ? 1 : 0;
   }
 
-  // Completes the forces of each particle (the pair loop left gravity plus its own row in p.force and
-  // p.torque) in a fixed order; with Kick, also applies the second half kick of the velocity-Verlet step
-  // (v += dt/2 F/m, w += dt/2 T/I) in the same pass, exactly as System::step would.
-  // Dynamic schedule: the cost per particle varies along the arrays (a dense, walled pile at the start, the
-  // falling batch with few pairs at the end), and a static split left one thread waiting at the barrier.
+  // Adds the reverse pairs from earlier blocks; with Kick, also applies the second half kick of the
+  // velocity-Verlet step (v += dt/2 F/m, w += dt/2 T/I) in the same pass, exactly as System::step would.
   template <bool Kick>
-  void gather(System& s, double half_dt) const {
+  void finish(System& s, double half_dt) const {
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
     const PairForces& pf = s.pair_forces_;
-    const Container& box = s.settings_.container;
     const std::size_t n = p.size();
-#pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
+#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 force = p.force[i];
       Vec3 torque = p.torque[i];
-      // Open pairs contribute +0 (their slots hold stale values, masked out without a branch: contacts
-      // and open pairs alternate unpredictably in a loose packing). Adding +0 leaves a sum bitwise as it is
-      // unless the sum is -0, which only a gravity component written as -0 could start.
-      for (std::uint32_t r = nl.reverse_start[i]; r < nl.reverse_start[i + 1]; ++r) {
-        const std::uint32_t k = nl.reverse_pair[r];
-        const std::uint64_t mask = contact_mask(pf.in_contact[k]);
-        force -= masked(pf.force_on_i[k], mask);
-        torque += masked(pf.torque_on_j[k], mask);
-      }
-      const Vec3& x = p.position[i];
-      if constexpr (Floor) {
-        const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
-        wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
-      }
-      if constexpr (Cylinder) {
-        // sqrt(x^2 + y^2) rather than std::hypot, whose guards against overflow and underflow are moot for a
-        // container's coordinates (1e-150 < |x| < 1e150 m); hypot was 3-6 % of the step's samples in perf.
-        const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
-        const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
-        const Vec3 normal = rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0);
-        wall_contact(s, i, WallContacts::Cylinder, overlap, normal, force, torque);
-      }
+      for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) add_reverse(pf, nl.reverse_pair[r], force, torque);
       p.force[i] = force;
       p.torque[i] = torque;
       if constexpr (Kick) {
@@ -195,6 +220,7 @@ class CompiledForceModel final : public ForceModel {
 
   Law law_;
   std::string name_;
+  std::vector<std::uint32_t> cross_end_;  // per particle: end of its reverse entries from earlier blocks
 };
 
 // ---------------------------------------------------------------- registration table
