@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -244,6 +245,97 @@ TEST(Determinism, SweepBlockSizeOnlyReordersTheSums) {
     EXPECT_LE((a.force[i] - b.force[i]).norm(), 1e-12 * scale_f) << "particle " << i;
     EXPECT_LE((a.torque[i] - b.torque[i]).norm(), 1e-12 * scale_t) << "particle " << i;
   }
+}
+
+// Renumbering (System::reorder, sort_spatially) stores the same system in another order. Two systems on the
+// same trajectory; one is renumbered by a random permutation, then both evaluate their forces and run on.
+// Pair histories are carried (negated where a pair is stored from the other side), so the tangential and
+// rolling forces of the renumbered one agree to round-off (1e-12 of the largest, as above: only the order
+// of the sums changed); a lost, misplaced or wrong-signed history would be off by a whole friction force.
+// After 100 more steps the list has been rebuilt at the same steps, and the positions agree to 1e-12 m:
+// the round-off differences (1e-16 relative) grow by at most a few orders over 100 steps of a dilute cloud.
+void expect_same_system_reordered(bool spatial) {
+  SystemSettings s;
+  s.dt_s = 5e-6;
+  s.container.floor = true;
+  s.container.side = SideWall::Cylinder;
+  s.container.cylinder_radius_m = 0.012;
+  s.particle_material.rolling_friction_m = 1e-5;
+  auto make = [&] {
+    auto sys = std::make_unique<System>(s);
+    add_cloud(*sys, 8, Vec3(0, 0, 0.009), 0.5, 100.0, 3);
+    sys->prepare();
+    for (int k = 0; k < 300; ++k) sys->step();
+    return sys;
+  };
+  const auto a = make();
+  const auto b = make();
+  const std::size_t n = a->particles().size();
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t q = 0; q < n; ++q) order[q] = static_cast<std::uint32_t>(q);
+  if (spatial) {
+    b->sort_spatially();
+    // recover the permutation from the (distinct) positions
+    for (std::size_t q = 0; q < n; ++q)
+      for (std::size_t i = 0; i < n; ++i)
+        if (b->particles().position[q] == a->particles().position[i]) order[q] = static_cast<std::uint32_t>(i);
+    const double cell = 2 * kRadius;
+    Vec3 lo = Vec3::Constant(1e9);
+    for (const Vec3& x : b->particles().position) lo = lo.cwiseMin(x);
+    auto key = [&](const Vec3& x) {
+      const Vec3 c = (x - lo) / cell;
+      return std::array<double, 3>{std::floor(c.z()), std::floor(c.y()), std::floor(c.x())};
+    };
+    for (std::size_t q = 1; q < n; ++q)
+      EXPECT_LE(key(b->particles().position[q - 1]), key(b->particles().position[q])) << "index " << q;
+  } else {
+    std::mt19937_64 rng(11);
+    std::shuffle(order.begin(), order.end(), rng);
+    b->reorder(order);
+  }
+  std::size_t moved = 0;
+  for (std::size_t q = 0; q < n; ++q) moved += order[q] != q;
+  ASSERT_GT(moved, n / 2);
+  std::size_t sticking_histories = 0;
+  for (const auto& h : a->neighbors().history) sticking_histories += h.tangential_displacement_m.norm() > 0;
+  ASSERT_GT(sticking_histories, 50u);  // the comparison below does depend on the histories
+  EXPECT_EQ(b->neighbors().pair_count(), a->neighbors().pair_count());
+  a->prepare();
+  b->prepare();
+  double scale_f = 0, scale_t = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    scale_f = std::max(scale_f, a->particles().force[i].norm());
+    scale_t = std::max(scale_t, a->particles().torque[i].norm());
+  }
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t i = order[q];
+    EXPECT_LE((b->particles().force[q] - a->particles().force[i]).norm(), 1e-12 * scale_f) << "particle " << i;
+    EXPECT_LE((b->particles().torque[q] - a->particles().torque[i]).norm(), 1e-12 * scale_t) << "particle " << i;
+  }
+  const std::size_t builds_a = a->neighbors().builds(), builds_b = b->neighbors().builds();
+  for (int k = 0; k < 100; ++k) {
+    a->step();
+    b->step();
+  }
+  EXPECT_GT(a->neighbors().builds(), builds_a);
+  EXPECT_EQ(b->neighbors().builds() - builds_b, a->neighbors().builds() - builds_a);
+  for (std::size_t q = 0; q < n; ++q)
+    EXPECT_LE((b->particles().position[q] - a->particles().position[order[q]]).norm(), 1e-12) << "particle " << order[q];
+}
+
+TEST(Reorder, ARandomRenumberingIsTheSameSystem) { expect_same_system_reordered(false); }
+TEST(Reorder, SortSpatiallyOrdersByLayerRowAndColumnAndIsTheSameSystem) { expect_same_system_reordered(true); }
+
+TEST(Reorder, RefusesAnOrderThatIsNotAPermutation) {
+  SystemSettings s;
+  System sys(s);
+  sys.add_particle(Vec3(0, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+  sys.add_particle(Vec3(0, 0, 0.01), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+  EXPECT_THROW(sys.reorder({0, 0}), std::invalid_argument);
+  EXPECT_THROW(sys.reorder({0}), std::invalid_argument);
+  EXPECT_THROW(sys.reorder({0, 2}), std::invalid_argument);
+  EXPECT_NO_THROW(sys.reorder({1, 0}));
+  EXPECT_EQ(sys.particles().position[0].z(), 0.01);
 }
 
 TEST(Determinism, OneAndTwoThreadsBitwiseIdenticalInACylinder) {

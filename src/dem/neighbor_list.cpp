@@ -177,6 +177,54 @@ void NeighborList::restore(std::vector<std::uint32_t> rows, std::vector<std::uin
   build_reverse_index();
 }
 
+void NeighborList::renumber(const std::vector<std::uint32_t>& new_index) {
+  const std::size_t n = row_start.size() - 1;
+  if (new_index.size() != n) throw std::invalid_argument("NeighborList::renumber: wrong number of particles");
+  // Counting sort by the new row, then each (short) row by partner.
+  std::vector<std::uint32_t> rows(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k)
+      ++rows[std::min(new_index[i], new_index[partner[k]]) + 1];
+  for (std::size_t i = 0; i < n; ++i) rows[i + 1] += rows[i];
+  std::vector<std::uint32_t> partners(partner.size());
+  std::vector<ContactHistory> histories(history.size());
+  count_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+      std::uint32_t a = new_index[i], b = new_index[partner[k]];
+      ContactHistory h = history[k];
+      if (a > b) {
+        std::swap(a, b);
+        h.tangential_displacement_m = -h.tangential_displacement_m;
+      }
+      const std::uint32_t slot = rows[a] + count_[a]++;
+      partners[slot] = b;
+      histories[slot] = h;
+    }
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::uint32_t k = rows[a] + 1; k < rows[a + 1]; ++k) {  // insertion sort: rows hold a few pairs
+      const std::uint32_t b = partners[k];
+      const ContactHistory h = histories[k];
+      std::uint32_t m = k;
+      for (; m > rows[a] && partners[m - 1] > b; --m) {
+        partners[m] = partners[m - 1];
+        histories[m] = histories[m - 1];
+      }
+      partners[m] = b;
+      histories[m] = h;
+    }
+  }
+  row_start = std::move(rows);
+  partner = std::move(partners);
+  history = std::move(histories);
+  if (reference_position_.size() == n) {
+    std::vector<Vec3> reference(n);
+    for (std::size_t i = 0; i < n; ++i) reference[new_index[i]] = reference_position_[i];
+    reference_position_ = std::move(reference);
+  }
+  build_reverse_index();
+}
+
 // Reverse index, in ascending pair order (serial, deterministic).
 void NeighborList::build_reverse_index() {
   const std::size_t n = row_start.size() - 1;

@@ -30,6 +30,10 @@ class NeighborList {
   // so that a resumed run rebuilds at the same steps as an uninterrupted one.
   void restore(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
                std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions, double skin_m);
+  // Follows a renumbering of the particles (new_index[old] is the new index of particle old): the same pairs,
+  // histories and reference positions, stored for the new indices. A pair whose two particles swap order is
+  // stored from the other side, with its history negated (the history is i's displacement relative to j).
+  void renumber(const std::vector<std::uint32_t>& new_index);
   const std::vector<Vec3>& reference_positions() const { return reference_position_; }
   std::size_t builds() const { return builds_; }
   double skin_m() const { return skin_m_; }

@@ -464,6 +464,11 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
       insert_batch(system, scene, rng.get(), static_cast<std::size_t>(count));
       const SettleResult settled = settle(system, scene);
       st.batches.push_back(record_batch(system, scene, settled));
+      // Renumber the whole packing in spatial order. Each batch goes in spatially ordered (insert_batch), but
+      // the particles move while they fall and settle, and a settled packing in its own order cost 1.2x the
+      // time per step of the same packing sorted (bench/BENCHMARKS.md). Before the checkpoint, so that a
+      // resumed run starts from the same arrays as one that was never stopped.
+      system.sort_spatially();
       st.batches_done = b + 1;
       st.wall_time_s = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
       write_checkpoint(out_path, system, rng.get(), st);

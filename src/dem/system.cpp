@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 namespace dem {
 
@@ -54,6 +57,74 @@ void System::restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std:
                      settings_.skin_m);
   resize_pair_buffers();
   rebuild_pending_ = false;
+}
+
+void System::reorder(const std::vector<std::uint32_t>& order) {
+  const std::size_t n = particles_.size();
+  if (order.size() != n) throw std::invalid_argument("System::reorder: the order must list every particle once");
+  std::vector<std::uint32_t> new_index(n, std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t q = 0; q < n; ++q) {
+    if (order[q] >= n || new_index[order[q]] != std::numeric_limits<std::uint32_t>::max())
+      throw std::invalid_argument("System::reorder: the order must list every particle once");
+    new_index[order[q]] = static_cast<std::uint32_t>(q);
+  }
+  auto permute = [&](auto& v) {
+    if (v.size() != n) return;
+    std::remove_reference_t<decltype(v)> w(n);
+    for (std::size_t q = 0; q < n; ++q) w[q] = v[order[q]];
+    v = std::move(w);
+  };
+  Particles& p = particles_;
+  for (auto* v : {&p.position, &p.velocity, &p.angular_velocity, &p.force, &p.torque}) permute(*v);
+  for (auto* v : {&p.radius, &p.mass, &p.inertia}) permute(*v);
+  for (int w = 0; w < WallContacts::Count; ++w) {
+    permute(wall_contacts_.history[w]);
+    permute(wall_contacts_.force[w]);
+    permute(wall_contacts_.tangential[w]);
+    permute(wall_contacts_.normal_N[w]);
+    permute(wall_contacts_.overlap_m[w]);
+    permute(wall_contacts_.sliding[w]);
+  }
+  if (neighbors_.row_start.size() == n + 1) {
+    neighbors_.renumber(new_index);
+    std::fill(pair_forces_.in_contact.begin(), pair_forces_.in_contact.end(), std::uint8_t{0});
+  }
+}
+
+void System::sort_spatially() {
+  const Particles& p = particles_;
+  const std::size_t n = p.size();
+  if (n == 0) return;
+  double max_radius = 0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
+  for (std::size_t i = 0; i < n; ++i) {
+    max_radius = std::max(max_radius, p.radius[i]);
+    lo = lo.cwiseMin(p.position[i]);
+  }
+  const double cell = 2 * max_radius;
+  struct Key {
+    std::int64_t z, y, x;
+    std::uint32_t index;
+  };
+  std::vector<Key> keys(n);
+  // A non-finite coordinate (a blown-up run, stopped at the next rebuild) sorts last instead of overflowing.
+  auto cell_of = [&](double x) {
+    const double c = std::floor(x / cell);
+    return std::isfinite(c) && std::abs(c) < 1e15 ? static_cast<std::int64_t>(c) : std::numeric_limits<std::int64_t>::max();
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = p.position[i] - lo;
+    keys[i] = {cell_of(d.z()), cell_of(d.y()), cell_of(d.x()), static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    if (a.z != b.z) return a.z < b.z;
+    if (a.y != b.y) return a.y < b.y;
+    if (a.x != b.x) return a.x < b.x;
+    return a.index < b.index;
+  });
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t q = 0; q < n; ++q) order[q] = keys[q].index;
+  reorder(order);
 }
 
 void System::resize_pair_buffers() {

@@ -121,6 +121,17 @@ class System {
   // Forces the neighbour list to be rebuilt (e.g. after particles were added or restored).
   void invalidate_neighbors() { rebuild_pending_ = true; }
 
+  // Renumbers the particles: the particle at new index q is the one at old index order[q] (a permutation).
+  // Every per-particle array, the wall contacts and the neighbour list (pairs, histories, the positions of the
+  // last build) follow, so the simulated system is the same and the list is rebuilt at the same steps; only
+  // the order of the force sums, and so the last bits, change. The per-pair results read no contact
+  // (in_contact = 0) until the next force evaluation.
+  void reorder(const std::vector<std::uint32_t>& order);
+  // Renumbers the particles in spatial order: layers one largest diameter thick from the bottom, rows in y
+  // within a layer, then x (ties keep their order). Neighbours then lie close in the arrays, so the force
+  // sweep reads their state from the caches; see bench/BENCHMARKS.md for what it buys.
+  void sort_spatially();
+
  private:
   friend class ForceModelAccess;
   template <class Law, bool Periodic, bool Floor, bool Cylinder>
