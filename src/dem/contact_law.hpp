@@ -139,17 +139,20 @@ struct MindlinDeresiewicz {
       dt_vec *= max_displacement_m / displacement;
       return -limit_N / max_displacement_m * dt_vec;
     }
-    const double xi = 1.0 - displacement / max_displacement_m;
+    // The reciprocals are taken apart from the chain sqrt -> xi -> sqrt(xi) that the force waits on, so
+    // that the divisions overlap with it (perf: this chain was a third of the pair loop's samples).
+    const double xi = 1.0 - displacement * (1.0 / max_displacement_m);
     Vec3 force = Vec3::Zero();
-    if (displacement > 0) force = -limit_N * (1.0 - xi * std::sqrt(xi)) / displacement * dt_vec;
+    if (displacement > 0) force = (-limit_N * (1.0 - xi * std::sqrt(xi)) * (1.0 / displacement)) * dt_vec;
+    // Without damping |F| = mu F_cn (1 - xi^{3/2}) < mu F_cn: only the damping can push it past Coulomb.
     if (damping_ratio > 0) {
       const double tangent_stiffness = 1.5 * limit_N * std::sqrt(xi) / max_displacement_m;
       force -= 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;
-    }
-    const double magnitude = force.norm();
-    if (magnitude > limit_N) {  // damping pushed it past Coulomb: cap it
-      sliding = true;
-      force *= limit_N / magnitude;
+      const double magnitude = force.norm();
+      if (magnitude > limit_N) {  // damping pushed it past Coulomb: cap it
+        sliding = true;
+        force *= limit_N / magnitude;
+      }
     }
     return force;
   }
@@ -224,13 +227,14 @@ struct RollingRelativeOmega {
 // ---------------------------------------------------------------- the composed law
 // Rotates the tangential history into the current tangent plane keeping its length (LAMMPS pair_granular,
 // after Luding 2008), so that a rigid rotation of the pair does not load the spring.
+// The scale is sqrt(|d|^2 / |d_projected|^2): one square root instead of two in the chain the force waits on.
 DEM_LAW_INLINE void rotate_history_into_plane(ContactHistory& h, const Vec3& n) {
   Vec3& d = h.tangential_displacement_m;
-  const double length = d.norm();
-  if (length == 0) return;
+  const double length_sq = d.squaredNorm();
+  if (length_sq == 0) return;
   d -= d.dot(n) * n;
-  const double projected = d.norm();
-  d = projected > 0 ? Vec3(d * (length / projected)) : Vec3(Vec3::Zero());
+  const double projected_sq = d.squaredNorm();
+  d = projected_sq > 0 ? Vec3(d * std::sqrt(length_sq / projected_sq)) : Vec3(Vec3::Zero());
 }
 
 template <class Normal, class Tangential, class Rolling>
