@@ -206,9 +206,9 @@ void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
   EXPECT_EQ(std::memcmp(one.force.data(), two.force.data(), bytes), 0);
 }
 
-// The block size only reorders the sums: forces on one state with blocks of 64 (8 blocks, about 40 % of the
-// reverse pairs in the second pass) and with one block of all particles agree to round-off. A reverse pair
-// lost or counted twice by the two passes would be off by a whole contact force, ~1e-3 of the largest.
+// The block size only reorders the sums: forces on one state swept in blocks of 64 (8 blocks, about 40 % of
+// the reverse pairs in the second pass) and of 256 (2 blocks) agree to round-off. A reverse pair lost or
+// counted twice by the two passes would be off by a whole contact force, ~1e-3 of the largest.
 // Tolerance: each component is a sum of at most ~15 terms of size <= max|F|, so reordering changes it by
 // at most ~15 * 2^-52 max|F| ~ 4e-15 max|F|; 1e-12 max|F| leaves room and is still 1e9 below a lost pair.
 TEST(Determinism, SweepBlockSizeOnlyReordersTheSums) {
@@ -219,7 +219,7 @@ TEST(Determinism, SweepBlockSizeOnlyReordersTheSums) {
   s.container.cylinder_radius_m = 0.012;
   const ThreadedThresholds threaded(64);
   // Two systems on the same (bitwise) trajectory with blocks of 64; then one more force evaluation of that
-  // state in each, with blocks of 64 and with a single block.
+  // state in each, with blocks of 64 and of 256 (sweep_block_for(512) once the largest block is lifted).
   auto make = [&] {
     auto sys = std::make_unique<System>(s);
     add_cloud(*sys, 8, Vec3(0, 0, 0.009), 0.5, 100.0, 3);
@@ -232,6 +232,7 @@ TEST(Determinism, SweepBlockSizeOnlyReordersTheSums) {
   ASSERT_GT(cross_block_pairs(*blocks, 64), 100u);
   blocks->prepare();
   set_sweep_block_particles(1u << 30);
+  ASSERT_EQ(sweep_block_for(512), 256u);
   single->prepare();
   const Particles& a = blocks->particles();
   const Particles& b = single->particles();
@@ -336,6 +337,18 @@ TEST(Reorder, RefusesAnOrderThatIsNotAPermutation) {
   EXPECT_THROW(sys.reorder({0, 2}), std::invalid_argument);
   EXPECT_NO_THROW(sys.reorder({1, 0}));
   EXPECT_EQ(sys.particles().position[0].z(), 0.01);
+}
+
+// The block rule: n/8 rounded up, between 256 and the largest block (2048 by default).
+TEST(Determinism, SweepBlocksAreAnEighthOfTheSystemBetween256And2048) {
+  ASSERT_EQ(sweep_block_particles(), 2048u);
+  EXPECT_EQ(sweep_block_for(1000), 256u);
+  EXPECT_EQ(sweep_block_for(5000), 625u);
+  EXPECT_EQ(sweep_block_for(10001), 1251u);
+  EXPECT_EQ(sweep_block_for(45000), 2048u);
+  const ThreadedThresholds threaded(64);
+  EXPECT_EQ(sweep_block_for(45000), 64u);
+  EXPECT_EQ(sweep_block_for(100), 64u);
 }
 
 TEST(Determinism, OneAndTwoThreadsBitwiseIdenticalInACylinder) {

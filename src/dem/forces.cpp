@@ -7,7 +7,7 @@
 //
 // Determinism: every particle's force is summed in a fixed order that does not depend on the thread count:
 // gravity; its own row of the half list (ascending); the reverse pairs (i is the partner) whose row lies in
-// i's own block of sweep_block_particles() particles (ascending); its wall contacts; then the reverse pairs from earlier
+// i's own block of sweep_block_for(n) particles (ascending); its wall contacts; then the reverse pairs from earlier
 // blocks (ascending). No atomics and no reductions whose order depends on the threads, so 1 and N threads
 // give bitwise identical results. The blocks are fixed slices of the particle arrays, not the threads' shares.
 //
@@ -53,11 +53,12 @@ class CompiledForceModel final : public ForceModel {
   }
 
  private:
-  // Particles per sweep block: sweep_block_particles() (parallel.hpp), 2048 unless a test lowers it. It is
-  // part of the summation order. 2048 leaves about 15 % of the reverse pairs to the second pass in a packing
-  // in spatial order (partners within about two layers, ~700 places, of each other) and gives two threads 10
-  // or more blocks each from 45,000 particles up, enough for the dynamic schedule to even them out (512,
-  // 1024 and 2048 timed the same on a 10,000-particle packing, 1 and 2 threads).
+  // Particles per sweep block: sweep_block_for(n) (parallel.hpp), 2048 from 16,384 particles up, n/8 below.
+  // It is part of the summation order. 2048 leaves about 15 % of the reverse pairs to the second pass in a
+  // packing in spatial order (partners within about two layers, ~700 places, of each other); on a settled
+  // 20,000-sphere packing 2048 was 5-13 % faster than 1024 and 512 (1 and 2 threads). Smaller systems get 8
+  // blocks, so that two threads can share them evenly: on 10,000 spheres, 8 blocks of 1250 were 8 % faster
+  // on 2 threads than 5 of 2048.
 
   // Pairs, the reverse side within the block and the walls, block by block (see the top of the file). Leaves
   // in p.force/p.torque everything but the reverse pairs from earlier blocks, and in cross_end_[i] where i's
@@ -72,7 +73,7 @@ class CompiledForceModel final : public ForceModel {
     const Vec3 g = s.settings_.gravity_m_s2;
     const std::size_t n = p.size();
     cross_end_.resize(n);
-    const std::size_t block = sweep_block_particles();
+    const std::size_t block = sweep_block_for(n);
     const std::size_t blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(dynamic, 1) if (n >= min_parallel_particles())
     for (std::size_t b = 0; b < blocks; ++b) {

@@ -22,6 +22,9 @@ std::size_t sweep_block = initial_sweep_block();
 std::size_t min_parallel_particles() { return threshold; }
 void set_min_parallel_particles(std::size_t n) { threshold = n; }
 std::size_t sweep_block_particles() { return sweep_block; }
+std::size_t sweep_block_for(std::size_t n) {
+  return std::clamp<std::size_t>((n + 7) / 8, std::min<std::size_t>(256, sweep_block), sweep_block);
+}
 void set_sweep_block_particles(std::size_t n) {
   if (n == 0) throw std::invalid_argument("set_sweep_block_particles: a block holds at least one particle");
   sweep_block = n;

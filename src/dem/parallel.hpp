@@ -11,11 +11,14 @@ namespace dem {
 std::size_t min_parallel_particles();
 void set_min_parallel_particles(std::size_t n);
 
-// Particles per block of the force sweep (forces.cpp: a block's rows and the reverse pairs within it are
-// summed by one thread). Part of the summation order: for a given value the results are bitwise the same
-// with any number of threads; another value changes their last bits, not their physics. Default 2048; tests
-// lower it so that small systems span several blocks (set_sweep_block_particles, >= 1, or the environment
-// variable DEM_SWEEP_BLOCK_PARTICLES).
+// Blocks of the force sweep (forces.cpp: a block's rows and the reverse pairs within it are summed by one
+// thread). sweep_block_particles() is the largest block, 2048 by default; a system of n particles is swept
+// in blocks of sweep_block_for(n) = n/8 rounded up, at least 256 and at most the largest, so that a small
+// system still has 8 blocks to share between the threads. Part of the summation order: it depends on n,
+// never on the thread count, so the results are bitwise the same with any number of threads; another
+// largest block changes their last bits, not their physics. Tests lower it so that small systems span
+// several blocks (set_sweep_block_particles, >= 1, or the environment variable DEM_SWEEP_BLOCK_PARTICLES).
 std::size_t sweep_block_particles();
+std::size_t sweep_block_for(std::size_t n);
 void set_sweep_block_particles(std::size_t n);
 }  // namespace dem
