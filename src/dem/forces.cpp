@@ -133,15 +133,16 @@ class CompiledForceModel final : public ForceModel {
         const Vec3& x = p.position[i];
         if constexpr (Floor) {
           const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
-          wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
+          wall_contact(s, i, WallContacts::Floor, overlap, [] { return Vec3(0, 0, -1); }, force, torque);
         }
         if constexpr (Cylinder) {
           // sqrt(x^2 + y^2) rather than std::hypot, whose guards against overflow and underflow are moot for a
           // container's coordinates (1e-150 < |x| < 1e150 m); hypot was 3-6 % of the step's samples in perf.
           const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
           const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
-          const Vec3 normal = rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0);
-          wall_contact(s, i, WallContacts::Cylinder, overlap, normal, force, torque);
+          // The normal (two divisions) only for a particle that touches the wall.
+          wall_contact(s, i, WallContacts::Cylinder, overlap,
+                       [&] { return rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0); }, force, torque);
         }
         p.force[i] = force;
         p.torque[i] = torque;
@@ -157,7 +158,9 @@ class CompiledForceModel final : public ForceModel {
   }
 
   // One wall contact of particle i, with the wall on the j side (infinite radius, mass and inertia).
-  void wall_contact(System& s, std::size_t i, int wall, double overlap, const Vec3& normal, Vec3& force,
+  // normal_of() gives the unit normal towards the wall; it is evaluated only for a contact (overlap > 0).
+  template <class NormalOf>
+  void wall_contact(System& s, std::size_t i, int wall, double overlap, const NormalOf& normal_of, Vec3& force,
                     Vec3& torque) const {
     Particles& p = s.particles_;
     WallContacts& wc = s.wall_contacts_;
@@ -175,6 +178,7 @@ class CompiledForceModel final : public ForceModel {
       return;
     }
     const double ri = p.radius[i];
+    const Vec3 normal = normal_of();
     ContactInput in;
     in.overlap_m = overlap;
     in.normal = normal;
