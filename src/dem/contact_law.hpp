@@ -129,8 +129,7 @@ struct MindlinDeresiewicz {
                                  const Vec3& slip_t, ContactHistory& h, bool& sliding) const {
     const double mu = c.sliding_friction;
     const double limit_N = mu * fn.elastic_N;
-    const double max_displacement_m =
-        mu * c.effective_modulus_Pa / (4.0 * c.effective_shear_modulus_Pa) * in.overlap_m;
+    const double max_displacement_m = c.sliding_displacement_per_overlap * in.overlap_m;  // mu E*/(4 G*) delta_n
     Vec3& dt_vec = h.tangential_displacement_m;
     const double displacement = dt_vec.norm();
     if (displacement >= max_displacement_m) {
@@ -253,10 +252,14 @@ struct ContactLaw {
     out.normal_force = -out.normal.total_N * n;
 
     if (c.sliding_friction > 0) {
+      // Work on a local copy of the history and store it once: through the reference every update would go
+      // to memory and back (the compiler cannot rule out that the caller's stores alias it).
+      ContactHistory local = h;
       const Vec3 slip_t = in.slip_velocity - overlap_rate * n;
-      rotate_history_into_plane(h, n);
-      h.tangential_displacement_m += slip_t * in.dt_s;
-      out.tangential_force = tangential(c, in, out.normal, slip_t, h, out.sliding);
+      rotate_history_into_plane(local, n);
+      local.tangential_displacement_m += slip_t * in.dt_s;
+      out.tangential_force = tangential(c, in, out.normal, slip_t, local, out.sliding);
+      h = local;
     } else {
       h.tangential_displacement_m.setZero();  // frictionless: no tangential force, nothing to remember
     }

@@ -20,6 +20,10 @@ struct PairCoefficients {
   double effective_shear_modulus_Pa = 0;  // G*: 1/G* = 2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j
   double sliding_friction = 0;            // mu
   double rolling_friction_m = 0;          // mu_r (length)
+  // Derived by mix(), not a free parameter: mu E* / (4 G*), the Mindlin-Deresiewicz sliding displacement per
+  // unit normal overlap (contact_law.hpp). Kept here so that the pair loop does not divide per contact
+  // (perf: that division was 6 % of the loop's samples).
+  double sliding_displacement_per_overlap = 0;
 };
 
 // Mixing rule. The moduli mix as in Hertz/Mindlin theory; the friction coefficients are a property of the
@@ -34,6 +38,7 @@ inline PairCoefficients mix(const Material& a, const Material& b, const Material
              2 * (2 - b.poisson_ratio) * (1 + b.poisson_ratio) / b.youngs_modulus_Pa);
   c.sliding_friction = friction_from.sliding_friction;
   c.rolling_friction_m = friction_from.rolling_friction_m;
+  c.sliding_displacement_per_overlap = c.sliding_friction * c.effective_modulus_Pa / (4.0 * c.effective_shear_modulus_Pa);
   return c;
 }
 
