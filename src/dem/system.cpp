@@ -129,7 +129,7 @@ void System::sort_spatially() {
 
 void System::resize_pair_buffers() {
   const std::size_t pairs = neighbors_.pair_count();
-  // New slots start at zero: open pairs are not cleared each step, and the gather reads (and masks) them.
+  // New slots start at zero: open pairs are not cleared each step, and the force sweep reads (and masks) them.
   for (auto* v : {&pair_forces_.force_on_i, &pair_forces_.tangential_on_i, &pair_forces_.torque_on_j})
     v->resize(pairs, Vec3::Zero());
   pair_forces_.normal_N.resize(pairs, 0.0);
@@ -145,7 +145,8 @@ void System::step() {
   // Velocity Verlet: half kick, drift, new forces, half kick. Forces that depend on velocity (damping)
   // see the half-step velocity, the usual DEM choice (LAMMPS fix nve/sphere).
   // The drift loop also does the neighbour list's displacement check (NeighborList::needs_rebuild) and the
-  // force gather applies the second half kick, so that a step has three passes over the particles.
+  // force evaluation's second pass applies the second half kick, so that a step has three passes over the
+  // particles (drift, force sweep, second pass).
   const std::vector<Vec3>& reference = neighbors_.reference_positions();
   const bool have_reference = reference.size() == n;
   const double limit_sq = 0.25 * neighbors_.skin_m() * neighbors_.skin_m();
