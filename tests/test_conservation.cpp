@@ -337,6 +337,13 @@ TEST(Reorder, RefusesAnOrderThatIsNotAPermutation) {
   EXPECT_THROW(sys.reorder({0, 2}), std::invalid_argument);
   EXPECT_NO_THROW(sys.reorder({1, 0}));
   EXPECT_EQ(sys.particles().position[0].z(), 0.01);
+  // After a build, adding a particle makes the list stale until the next step: refused, not silently wrong.
+  sys.prepare();
+  sys.add_particle(Vec3(0, 0, 0.02), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+  EXPECT_THROW(sys.reorder({2, 1, 0}), std::logic_error);
+  sys.prepare();
+  EXPECT_NO_THROW(sys.reorder({2, 1, 0}));
+  EXPECT_EQ(sys.particles().position[0].z(), 0.02);
 }
 
 // The block rule: n/8 rounded up, between 256 and the largest block (2048 by default).

@@ -62,6 +62,10 @@ void System::restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std:
 void System::reorder(const std::vector<std::uint32_t>& order) {
   const std::size_t n = particles_.size();
   if (order.size() != n) throw std::invalid_argument("System::reorder: the order must list every particle once");
+  // A list built before particles were added would carry its histories over by the old indices at the next
+  // rebuild: renumber only once it covers every particle (after prepare() or a step).
+  if (!neighbors_.row_start.empty() && neighbors_.row_start.size() != n + 1)
+    throw std::logic_error("System::reorder: particles were added since the last neighbour build; call prepare() first");
   std::vector<std::uint32_t> new_index(n, std::numeric_limits<std::uint32_t>::max());
   for (std::size_t q = 0; q < n; ++q) {
     if (order[q] >= n || new_index[order[q]] != std::numeric_limits<std::uint32_t>::max())

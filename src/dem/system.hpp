@@ -125,7 +125,8 @@ class System {
   // Every per-particle array, the wall contacts and the neighbour list (pairs, histories, the positions of the
   // last build) follow, so the simulated system is the same and the list is rebuilt at the same steps; only
   // the order of the force sums, and so the last bits, change. The per-pair results read no contact
-  // (in_contact = 0) until the next force evaluation.
+  // (in_contact = 0) until the next force evaluation. Call it with the list up to date (after prepare() or
+  // a step, not between add_particle and the next step): otherwise it throws std::logic_error.
   void reorder(const std::vector<std::uint32_t>& order);
   // Renumbers the particles in spatial order: layers one largest diameter thick from the bottom, rows in y
   // within a layer, then x (ties keep their order). Neighbours then lie close in the arrays, so the force
