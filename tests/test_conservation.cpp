@@ -206,29 +206,36 @@ void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
   EXPECT_EQ(std::memcmp(one.force.data(), two.force.data(), bytes), 0);
 }
 
+// The 8x8x8 cloud of the tests below in a cylinder with a floor (corners at 10.7 mm: the walls get hit),
+// stepped `steps` times from its random start; the same call gives the same trajectory bit for bit.
+SystemSettings cloud_in_cylinder() {
+  SystemSettings s;
+  s.dt_s = 5e-6;
+  s.container.floor = true;
+  s.container.side = SideWall::Cylinder;
+  s.container.cylinder_radius_m = 0.012;
+  return s;
+}
+std::unique_ptr<System> stepped_cloud(const SystemSettings& s, int steps) {
+  auto sys = std::make_unique<System>(s);
+  add_cloud(*sys, 8, Vec3(0, 0, 0.009), 0.5, 100.0, 3);
+  sys->prepare();
+  for (int k = 0; k < steps; ++k) sys->step();
+  return sys;
+}
+
 // The block size only reorders the sums: forces on one state swept in blocks of 64 (8 blocks, about 40 % of
 // the reverse pairs in the second pass) and of 256 (2 blocks) agree to round-off. A reverse pair lost or
 // counted twice by the two passes would be off by a whole contact force, ~1e-3 of the largest.
 // Tolerance: each component is a sum of at most ~15 terms of size <= max|F|, so reordering changes it by
 // at most ~15 * 2^-52 max|F| ~ 4e-15 max|F|; 1e-12 max|F| leaves room and is still 1e9 below a lost pair.
 TEST(Determinism, SweepBlockSizeOnlyReordersTheSums) {
-  SystemSettings s;
-  s.dt_s = 5e-6;
-  s.container.floor = true;
-  s.container.side = SideWall::Cylinder;
-  s.container.cylinder_radius_m = 0.012;
   const ThreadedThresholds threaded(64);
   // Two systems on the same (bitwise) trajectory with blocks of 64; then one more force evaluation of that
   // state in each, with blocks of 64 and of 256 (sweep_block_for(512) once the largest block is lifted).
-  auto make = [&] {
-    auto sys = std::make_unique<System>(s);
-    add_cloud(*sys, 8, Vec3(0, 0, 0.009), 0.5, 100.0, 3);
-    sys->prepare();
-    for (int k = 0; k < 200; ++k) sys->step();
-    return sys;
-  };
-  const auto blocks = make();
-  const auto single = make();
+  const SystemSettings s = cloud_in_cylinder();
+  const auto blocks = stepped_cloud(s, 200);
+  const auto single = stepped_cloud(s, 200);
   ASSERT_GT(cross_block_pairs(*blocks, 64), 100u);
   blocks->prepare();
   set_sweep_block_particles(1u << 30);
@@ -256,21 +263,10 @@ TEST(Determinism, SweepBlockSizeOnlyReordersTheSums) {
 // After 100 more steps the list has been rebuilt at the same steps, and the positions agree to 1e-12 m:
 // the round-off differences (1e-16 relative) grow by at most a few orders over 100 steps of a dilute cloud.
 void expect_same_system_reordered(bool spatial) {
-  SystemSettings s;
-  s.dt_s = 5e-6;
-  s.container.floor = true;
-  s.container.side = SideWall::Cylinder;
-  s.container.cylinder_radius_m = 0.012;
+  SystemSettings s = cloud_in_cylinder();
   s.particle_material.rolling_friction_m = 1e-5;
-  auto make = [&] {
-    auto sys = std::make_unique<System>(s);
-    add_cloud(*sys, 8, Vec3(0, 0, 0.009), 0.5, 100.0, 3);
-    sys->prepare();
-    for (int k = 0; k < 300; ++k) sys->step();
-    return sys;
-  };
-  const auto a = make();
-  const auto b = make();
+  const auto a = stepped_cloud(s, 300);
+  const auto b = stepped_cloud(s, 300);
   const std::size_t n = a->particles().size();
   std::vector<std::uint32_t> order(n);
   for (std::size_t q = 0; q < n; ++q) order[q] = static_cast<std::uint32_t>(q);
