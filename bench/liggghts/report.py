@@ -113,7 +113,10 @@ if ("liggghts", 1) in best:
     for t in (1, 2):
         if ("ours-matched", t) in best and ("liggghts", t) in best:
             o, lg = best[("ours-matched", t)], best[("liggghts", t)]
+            # LIGGGHTS' CPU time is its process time less that of a 0-step run: on a tiny check case (a few
+            # hundred particles, 100 steps) the difference can round to 0, so the ratio is then not given.
+            cpu_ratio = f"{o['cpu_ns'] / lg['cpu_ns']:.3f}" if lg['cpu_ns'] > 0 else "n/a (timed steps too short)"
             print(f"ratio ours/LIGGGHTS, {t} thread(s)/rank(s): {o['ns']:.1f} / {lg['ns']:.1f} ns per particle-step "
                   f"= {o['ns'] / lg['ns']:.3f}  (LIGGGHTS {lg['ns'] / o['ns']:.2f}x the time; CPU time ratio "
-                  f"{o['cpu_ns'] / lg['cpu_ns']:.3f})")
+                  f"{cpu_ratio})")
 sys.exit(0 if ok else 1)
