@@ -1,7 +1,10 @@
 // Bitwise digest of a few short simulations, for checking that an optimisation leaves the trajectory
 // unchanged: build it before and after the change and compare the printed hashes (they must match exactly).
 // Covers every normal/tangential/rolling sub-model and every boundary set, with rebuilds and moving contacts.
-// Usage: bench_digest [steps]   (default 400). Not a test: the reference is whatever the previous build printed.
+// Usage: bench_digest [steps [chunk]]   (default 400 steps, one step() at a time; with a chunk, System::advance
+// of that many steps at a time, which must print the same digests). Not a test: the reference is whatever the
+// previous build printed.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -101,6 +104,7 @@ System make_scene(NormalModel normal, TangentialModel tangential, RollingModel r
 
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::stoi(argv[1]) : 400;
+  const int chunk = argc > 2 ? std::stoi(argv[2]) : 0;
   const NormalModel normals[] = {NormalModel::Viscoelastic, NormalModel::Restitution};
   const TangentialModel tangentials[] = {TangentialModel::MindlinDeresiewicz, TangentialModel::LinearSpring};
   const RollingModel rollings[] = {RollingModel::None, RollingModel::OwnOmega, RollingModel::RelativeOmega};
@@ -110,7 +114,10 @@ int main(int argc, char** argv) {
       for (auto tm : tangentials)
         for (auto rm : rollings) {
           System sys = make_scene(nm, tm, rm, walls, 8);
-          for (int k = 0; k < steps; ++k) sys.step();
+          if (chunk > 0)
+            for (int k = 0; k < steps; k += chunk) sys.advance(static_cast<std::uint64_t>(std::min(chunk, steps - k)));
+          else
+            for (int k = 0; k < steps; ++k) sys.step();
           const std::uint64_t h = digest(sys);
           all = all * 31 + h;
           std::printf("%-60s builds %4zu  %016llx  E_kin %.17g J\n", sys.force_model_name().c_str(),

@@ -14,6 +14,7 @@
 
 #include "dem_test_support.hpp"
 #include "parallel.hpp"
+#include "snapshot.hpp"
 
 namespace dem {
 namespace {
@@ -189,7 +190,7 @@ void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
     System sys(s);
     add_cloud(sys, 8, centre, 0.5, 100.0, 3);
     sys.prepare();
-    for (int k = 0; k < 400; ++k) sys.step();
+    for (int k = 0; k < 400; k += 100) sys.advance(100);  // fused steps, plain ones at the energy checks
     EXPECT_GT(sys.neighbors().builds(), 1u);
     EXPECT_GT(cross_block_pairs(sys, 64), 100u);  // the second pass has work (about 1,000 of ~2,400 pairs)
     return sys.particles();
@@ -340,6 +341,109 @@ TEST(Reorder, RefusesAnOrderThatIsNotAPermutation) {
   sys.prepare();
   EXPECT_NO_THROW(sys.reorder({2, 1, 0}));
   EXPECT_EQ(sys.particles().position[0].z(), 0.02);
+}
+
+// System::advance(n) folds each drift into the previous step's last pass and skips the observers' details on
+// all but its last step; the state must be bitwise that of n calls to step(). Run threaded (both threads in
+// every loop, 8 sweep blocks) with friction, rolling friction, walls and rebuilds, in chunks that cross the
+// energy checks (every 50 steps, where advance does not fuse) at different points.
+TEST(Advance, IsBitwiseTheSameAsOneStepAtATime) {
+  const ThreadedThresholds threaded(64);
+  SystemSettings s = cloud_in_cylinder();
+  s.particle_material.rolling_friction_m = 1e-5;
+  s.contact.tangential_damping_ratio = 0.2;
+  const auto stepped = stepped_cloud(s, 0);
+  const auto advanced = stepped_cloud(s, 0);
+  for (int k = 0; k < 300; ++k) stepped->step();
+  for (std::uint64_t chunk : {1u, 137u, 62u, 100u}) {
+    advanced->advance(chunk);
+    EXPECT_TRUE(advanced->contact_details_current());
+  }
+  ASSERT_EQ(advanced->step_count(), stepped->step_count());
+  EXPECT_EQ(advanced->time_s(), stepped->time_s());
+  EXPECT_GT(stepped->neighbors().builds(), 2u);
+  EXPECT_EQ(advanced->neighbors().builds(), stepped->neighbors().builds());
+  const Particles& a = advanced->particles();
+  const Particles& b = stepped->particles();
+  const std::size_t bytes = a.size() * sizeof(Vec3);
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.force.data(), b.force.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.torque.data(), b.torque.data(), bytes), 0);
+  // The last step's per-contact results, details included, and every history.
+  const NeighborList& nl = stepped->neighbors();
+  const PairForces& pa = advanced->pair_forces();
+  const PairForces& pb = stepped->pair_forces();
+  ASSERT_EQ(advanced->neighbors().pair_count(), nl.pair_count());
+  std::size_t contacts = 0, sticking = 0;
+  for (std::size_t k = 0; k < nl.pair_count(); ++k) {
+    ASSERT_EQ(advanced->neighbors().partner[k], nl.partner[k]);
+    EXPECT_EQ(advanced->neighbors().history[k].tangential_displacement_m, nl.history[k].tangential_displacement_m);
+    sticking += nl.history[k].tangential_displacement_m.norm() > 0;
+    ASSERT_EQ(pa.in_contact[k], pb.in_contact[k]) << "pair " << k;
+    if (!pb.in_contact[k]) continue;
+    ++contacts;
+    EXPECT_EQ(pa.force_on_i[k], pb.force_on_i[k]);
+    EXPECT_EQ(pa.tangential_on_i[k], pb.tangential_on_i[k]);
+    EXPECT_EQ(pa.torque_on_j[k], pb.torque_on_j[k]);
+    EXPECT_EQ(pa.normal_N[k], pb.normal_N[k]);
+    EXPECT_EQ(pa.sliding[k], pb.sliding[k]);
+  }
+  EXPECT_GT(contacts, 20u);
+  EXPECT_GT(sticking, 20u);
+  const WallContacts& wa = advanced->wall_contacts();
+  const WallContacts& wb = stepped->wall_contacts();
+  std::size_t wall_contacts = 0;
+  for (int w = 0; w < WallContacts::Count; ++w)
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(wa.overlap_m[w][i], wb.overlap_m[w][i]);
+      EXPECT_EQ(wa.force[w][i], wb.force[w][i]);
+      EXPECT_EQ(wa.history[w][i].tangential_displacement_m, wb.history[w][i].tangential_displacement_m);
+      wall_contacts += wb.overlap_m[w][i] > 0;
+    }
+  EXPECT_GT(wall_contacts, 5u);
+}
+
+// A snapshot needs the per-contact results of the current state: after a renumbering they belong to no
+// evaluation (every pair reads open), so take_snapshot refuses instead of reporting no contacts.
+TEST(Advance, SnapshotRefusesPerContactResultsOfNoEvaluation) {
+  const auto sys = stepped_cloud(cloud_in_cylinder(), 300);
+  ASSERT_TRUE(sys->contact_details_current());
+  const std::size_t contacts = take_snapshot(*sys).contacts.size();
+  EXPECT_GT(contacts, 20u);
+  sys->sort_spatially();
+  EXPECT_FALSE(sys->contact_details_current());
+  EXPECT_THROW(take_snapshot(*sys), std::logic_error);
+  sys->prepare();
+  EXPECT_EQ(take_snapshot(*sys).contacts.size(), contacts);  // the same state: the same contacts
+}
+
+// The sweep clears a wall slot only where the last evaluation recorded a contact. A history written through
+// mutable_wall_contacts (as a checkpoint restore does) into a slot without a contact must still be cleared
+// by the next evaluation, or a later contact there would start from it. And a contact that opens leaves a
+// cleared slot (history, force, overlap).
+TEST(Advance, WallSlotsOfOpenContactsAreClearedEvenAfterARestore) {
+  SystemSettings s;
+  s.dt_s = 5e-6;
+  s.container.floor = true;
+  System sys(s);
+  sys.add_particle(Vec3(0, 0, 0.99 * kRadius), Vec3(0.1, 0, 0), Vec3::Zero(), kRadius, test::kDensity);  // on the floor
+  sys.add_particle(Vec3(0, 0, 0.01), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);               // above it
+  sys.prepare();
+  const WallContacts& wc = sys.wall_contacts();
+  ASSERT_GT(wc.overlap_m[WallContacts::Floor][0], 0);
+  ASSERT_GT(wc.history[WallContacts::Floor][0].tangential_displacement_m.norm(), 0);
+  sys.mutable_wall_contacts().history[WallContacts::Floor][1].tangential_displacement_m = Vec3(1e-6, 0, 0);
+  sys.step();
+  EXPECT_EQ(wc.history[WallContacts::Floor][1].tangential_displacement_m, Vec3::Zero());
+  // Lift particle 0 off the floor: its slot is cleared at the next evaluation.
+  sys.particles().position[0].z() = 0.005;
+  sys.particles().velocity[0].setZero();
+  sys.step();
+  EXPECT_EQ(wc.overlap_m[WallContacts::Floor][0], 0);
+  EXPECT_EQ(wc.force[WallContacts::Floor][0], Vec3::Zero());
+  EXPECT_EQ(wc.history[WallContacts::Floor][0].tangential_displacement_m, Vec3::Zero());
 }
 
 // The block rule: n/8 rounded up, between 256 and the largest block (2048 by default).

@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
     const Checks c0 = checks(sys);
     const std::size_t builds0 = sys.neighbors().builds();
     const double w0 = now_s(), c0_cpu = cpu_s();
-    for (long s = 0; s < steps; ++s) sys.step();
+    sys.advance(static_cast<std::uint64_t>(steps));  // as the protocol steps (System::advance)
     const double wall = now_s() - w0, cpu = cpu_s() - c0_cpu;
     const Checks c1 = checks(sys);
     const double rss_after = rss_bytes();

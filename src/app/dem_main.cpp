@@ -64,13 +64,16 @@ int plain_run(const dem::Scene& scene, dem::RunFile& out, int threads, bool quie
   const auto total = static_cast<std::uint64_t>(std::llround(scene.duration_s / scene.system.dt_s));
   const std::set<std::uint64_t> samples = sample_steps(scene, total);
   auto next = samples.begin();
-  for (std::uint64_t s = 0;; ++s) {
+  for (std::uint64_t s = 0;;) {
     if (next != samples.end() && *next == s) {
       out.write_sample(system);
       ++next;
     }
     if (s == total) break;
-    system.step();
+    // Straight on to the next sample (or the end): System::advance fuses the steps in between.
+    const std::uint64_t until = next != samples.end() ? std::min(*next, total) : total;
+    system.advance(until - s);
+    s = until;
   }
   out.write_final_state(system);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

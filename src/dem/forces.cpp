@@ -46,10 +46,12 @@ class CompiledForceModel final : public ForceModel {
   CompiledForceModel(const Law& law, std::string name) : law_(law), name_(std::move(name)) {}
   std::string name() const override { return name_; }
 
-  void compute(System& s, double half_kick_s) override {
-    sweep(s);
-    if (half_kick_s != 0) finish<true>(s, half_kick_s);
-    else finish<false>(s, 0);
+  bool compute(System& s, const ForcePass& pass) override {
+    if (pass.record_details) sweep<true>(s);
+    else sweep<false>(s);
+    if (pass.half_kick_s == 0) return finish<false, false>(s, 0);
+    if (pass.drift_next_step) return finish<true, true>(s, pass.half_kick_s);
+    return finish<true, false>(s, pass.half_kick_s);
   }
 
  private:
@@ -62,7 +64,9 @@ class CompiledForceModel final : public ForceModel {
 
   // Pairs, the reverse side within the block and the walls, block by block (see the top of the file). Leaves
   // in p.force/p.torque everything but the reverse pairs from earlier blocks, and in cross_end_[i] where i's
-  // reverse entries from the block start.
+  // reverse entries from the block start. RecordDetails: also the per-pair results only observers read
+  // (a third of the bytes written per contact).
+  template <bool RecordDetails>
   void sweep(System& s) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
@@ -75,6 +79,8 @@ class CompiledForceModel final : public ForceModel {
     cross_end_.resize(n);
     const std::size_t block = sweep_block_for(n);
     const std::size_t blocks = (n + block - 1) / block;
+    WallContacts& wc = s.wall_contacts_;
+    const bool check_every_wall_slot = s.wall_slots_unchecked_;
 #pragma omp parallel for schedule(dynamic, 1) if (n >= min_parallel_particles())
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t begin = b * block, end = std::min(n, begin + block);
@@ -115,10 +121,12 @@ class CompiledForceModel final : public ForceModel {
           const Vec3 force_on_i = c.normal_force + c.tangential_force;
           out.in_contact[k] = 1;
           out.force_on_i[k] = force_on_i;
-          out.tangential_on_i[k] = c.tangential_force;
           out.torque_on_j[k] = rj * arm_cross_ft + c.rolling_torque_j;
-          out.normal_N[k] = c.normal.total_N;
-          out.sliding[k] = c.sliding ? 1 : 0;
+          if constexpr (RecordDetails) {
+            out.tangential_on_i[k] = c.tangential_force;
+            out.normal_N[k] = c.normal.total_N;
+            out.sliding[k] = c.sliding ? 1 : 0;
+          }
           force += force_on_i;
           torque += ri * arm_cross_ft + c.rolling_torque_i;
         }
@@ -130,10 +138,14 @@ class CompiledForceModel final : public ForceModel {
         while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
         cross_end_[i] = r;
         for (; r < r_end; ++r) add_reverse(out, nl.reverse_pair[r], force, torque);
+        // Walls: most particles touch none, and their slots were cleared when their contact opened, so the
+        // common case reads one value and writes nothing (see open_wall_slot).
         const Vec3& x = p.position[i];
         if constexpr (Floor) {
           const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
-          wall_contact(s, i, WallContacts::Floor, overlap, [] { return Vec3(0, 0, -1); }, force, torque);
+          if (overlap > 0) wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
+          else if (check_every_wall_slot || wc.overlap_m[WallContacts::Floor][i] != 0)
+            open_wall_slot(wc, WallContacts::Floor, i);
         }
         if constexpr (Cylinder) {
           // sqrt(x^2 + y^2) rather than std::hypot, whose guards against overflow and underflow are moot for a
@@ -141,8 +153,11 @@ class CompiledForceModel final : public ForceModel {
           const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
           const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
           // The normal (two divisions) only for a particle that touches the wall.
-          wall_contact(s, i, WallContacts::Cylinder, overlap,
-                       [&] { return rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0); }, force, torque);
+          if (overlap > 0)
+            wall_contact(s, i, WallContacts::Cylinder, overlap,
+                         rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0), force, torque);
+          else if (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0)
+            open_wall_slot(wc, WallContacts::Cylinder, i);
         }
         p.force[i] = force;
         p.torque[i] = torque;
@@ -157,28 +172,26 @@ class CompiledForceModel final : public ForceModel {
     torque += masked(pf.torque_on_j[k], mask);
   }
 
-  // One wall contact of particle i, with the wall on the j side (infinite radius, mass and inertia).
-  // normal_of() gives the unit normal towards the wall; it is evaluated only for a contact (overlap > 0).
-  template <class NormalOf>
-  void wall_contact(System& s, std::size_t i, int wall, double overlap, const NormalOf& normal_of, Vec3& force,
-                    Vec3& torque) const {
+  // A wall slot whose contact is open: the history is forgotten and the results cleared. A contact stores
+  // its overlap (> 0), so a slot with overlap exactly 0 is already clear (slots start zeroed); only after
+  // mutable_wall_contacts() may a slot hold a history without a contact, and the next sweep clears them all.
+  static void open_wall_slot(WallContacts& wc, int wall, std::size_t i) {
+    wc.history[wall][i] = ContactHistory{};
+    wc.force[wall][i].setZero();
+    wc.tangential[wall][i].setZero();
+    wc.normal_N[wall][i] = 0;
+    wc.overlap_m[wall][i] = 0;
+    wc.sliding[wall][i] = 0;
+  }
+
+  // One wall contact of particle i (overlap > 0), with the wall on the j side (infinite radius, mass and
+  // inertia); `normal` is the unit normal towards the wall. Out of line: 1 particle in 8 touches a wall, and
+  // the sweep's registers stay its own.
+  [[gnu::noinline]] void wall_contact(System& s, std::size_t i, int wall, double overlap, const Vec3& normal,
+                                      Vec3& force, Vec3& torque) const {
     Particles& p = s.particles_;
     WallContacts& wc = s.wall_contacts_;
-    if (overlap <= 0) {
-      wc.history[wall][i] = ContactHistory{};
-      // The results are cleared once, when the contact opens: a contact stores its overlap (> 0), so an
-      // overlap of exactly 0 means every result of this slot is already zero (they start zeroed).
-      if (wc.overlap_m[wall][i] != 0) {
-        wc.force[wall][i].setZero();
-        wc.tangential[wall][i].setZero();
-        wc.normal_N[wall][i] = 0;
-        wc.overlap_m[wall][i] = 0;
-        wc.sliding[wall][i] = 0;
-      }
-      return;
-    }
     const double ri = p.radius[i];
-    const Vec3 normal = normal_of();
     ContactInput in;
     in.overlap_m = overlap;
     in.normal = normal;
@@ -202,14 +215,22 @@ class CompiledForceModel final : public ForceModel {
   }
 
   // Adds the reverse pairs from earlier blocks; with Kick, also applies the second half kick of the
-  // velocity-Verlet step (v += dt/2 F/m, w += dt/2 T/I) in the same pass, exactly as System::step would.
-  template <bool Kick>
-  void finish(System& s, double half_dt) const {
+  // velocity-Verlet step (v += dt/2 F/m, w += dt/2 T/I) in the same pass, exactly as System::step would; with
+  // Drift, then the next step's first half kick and drift, exactly as System::drift would, and returns its
+  // displacement check.
+  template <bool Kick, bool Drift>
+  bool finish(System& s, double half_dt) const {
+    static_assert(Kick || !Drift);
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
     const PairForces& pf = s.pair_forces_;
     const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
+    const double dt = s.settings_.dt_s;
+    const std::vector<Vec3>& reference = nl.reference_positions();
+    const bool have_reference = reference.size() == n;
+    const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
+    bool moved = Drift && !have_reference;
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (n >= min_parallel_particles())
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 force = p.force[i];
       Vec3 torque = p.torque[i];
@@ -220,7 +241,14 @@ class CompiledForceModel final : public ForceModel {
         p.velocity[i] += (half_dt / p.mass[i]) * force;
         p.angular_velocity[i] += (half_dt / p.inertia[i]) * torque;
       }
+      if constexpr (Drift) {  // the same expressions as System::drift, so the same bits
+        p.velocity[i] += (half_dt / p.mass[i]) * force;
+        p.angular_velocity[i] += (half_dt / p.inertia[i]) * torque;
+        p.position[i] += dt * p.velocity[i];
+        if (have_reference && !((p.position[i] - reference[i]).squaredNorm() <= limit_sq)) moved = true;
+      }
     }
+    return moved;
   }
 
   Law law_;

@@ -134,7 +134,7 @@ SettleResult settle(System& system, const Scene& scene) {
   const double t0 = system.time_s();
   std::vector<std::pair<double, double>> window;  // (time, floor force)
   for (;;) {
-    for (std::uint64_t s = 0; s < steps_per_check; ++s) system.step();
+    system.advance(steps_per_check);
     if (stop_signal != 0) throw Interrupted{stop_signal};
     const double elapsed = system.time_s() - t0;
     const double force = boundary_forces(system).floor_force_z_N;

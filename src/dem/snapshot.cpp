@@ -1,10 +1,17 @@
 #include "snapshot.hpp"
 
+#include <stdexcept>
+
 #include "system.hpp"
 
 namespace dem {
 
 Snapshot take_snapshot(const System& s) {
+  // After a renumbering or a restore the per-pair results belong to no evaluation yet (and during
+  // System::advance only its last step writes them): a snapshot then would silently miss contacts.
+  if (!s.contact_details_current())
+    throw std::logic_error("take_snapshot: the per-contact results are not those of the current state; "
+                           "evaluate the forces first (System::prepare or a step)");
   Snapshot snap;
   snap.container = s.container();
   snap.wall_friction = s.settings().wall_material.sliding_friction;

@@ -46,7 +46,9 @@ void System::update_neighbors(bool moved_past_half_skin) {
 
 void System::compute_forces() {
   update_neighbors(neighbors_.needs_rebuild(particles_));
-  force_model_->compute(*this, 0.0);
+  force_model_->compute(*this, ForcePass{});
+  contact_details_current_ = true;
+  wall_slots_unchecked_ = false;
 }
 
 void System::prepare() { compute_forces(); }
@@ -57,6 +59,7 @@ void System::restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std:
                      settings_.skin_m);
   resize_pair_buffers();
   rebuild_pending_ = false;
+  contact_details_current_ = false;
 }
 
 void System::reorder(const std::vector<std::uint32_t>& order) {
@@ -92,6 +95,7 @@ void System::reorder(const std::vector<std::uint32_t>& order) {
   if (neighbors_.row_start.size() == n + 1) {
     neighbors_.renumber(new_index);
     std::fill(pair_forces_.in_contact.begin(), pair_forces_.in_contact.end(), std::uint8_t{0});
+    contact_details_current_ = false;
   }
 }
 
@@ -141,16 +145,16 @@ void System::resize_pair_buffers() {
   pair_forces_.sliding.resize(pairs);
 }
 
-void System::step() {
+// Velocity Verlet: half kick, drift, new forces, half kick. Forces that depend on velocity (damping) see the
+// half-step velocity, the usual DEM choice (LAMMPS fix nve/sphere). The drift loop also does the neighbour
+// list's displacement check (NeighborList::needs_rebuild), and the force evaluation's second pass applies
+// the second half kick, so that a step has three passes over the particles (drift, force sweep, second
+// pass); advance() folds the drift into the previous step's second pass.
+bool System::drift() {
   const double dt = settings_.dt_s;
   const double half = 0.5 * dt;
   Particles& p = particles_;
   const std::size_t n = p.size();
-  // Velocity Verlet: half kick, drift, new forces, half kick. Forces that depend on velocity (damping)
-  // see the half-step velocity, the usual DEM choice (LAMMPS fix nve/sphere).
-  // The drift loop also does the neighbour list's displacement check (NeighborList::needs_rebuild) and the
-  // force evaluation's second pass applies the second half kick, so that a step has three passes over the
-  // particles (drift, force sweep, second pass).
   const std::vector<Vec3>& reference = neighbors_.reference_positions();
   const bool have_reference = reference.size() == n;
   const double limit_sq = 0.25 * neighbors_.skin_m() * neighbors_.skin_m();
@@ -163,17 +167,37 @@ void System::step() {
     // Written as !(d <= limit) so that a non-finite position also forces a rebuild, and with it check_state.
     if (have_reference && !((p.position[i] - reference[i]).squaredNorm() <= limit_sq)) moved = true;
   }
-  // The clock advances before the checks at a rebuild, so that their messages give the time of the drifted state.
-  ++steps_;
-  time_s_ = static_cast<double>(steps_) * dt;
-  update_neighbors(moved);
-  force_model_->compute(*this, half);
-  if (steps_ % energy_check_interval == 0) check_energy_growth();
+  return moved;
+}
+
+void System::step() { advance(1); }
+
+void System::advance(std::uint64_t steps) {
+  const double half = 0.5 * settings_.dt_s;
+  bool drifted = false, moved = false;
+  for (std::uint64_t s = 0; s < steps; ++s) {
+    if (!drifted) moved = drift();
+    // The clock advances before the checks at a rebuild, so that their messages give the time of the drifted state.
+    ++steps_;
+    time_s_ = static_cast<double>(steps_) * settings_.dt_s;
+    update_neighbors(moved);
+    const bool last = s + 1 == steps;
+    const bool energy_check = steps_ % energy_check_interval == 0;
+    ForcePass pass;
+    pass.half_kick_s = half;
+    pass.record_details = last;
+    pass.drift_next_step = !last && !energy_check;
+    contact_details_current_ = false;
+    moved = force_model_->compute(*this, pass);
+    contact_details_current_ = last;
+    wall_slots_unchecked_ = false;
+    drifted = pass.drift_next_step;
+    if (energy_check) check_energy_growth();
+  }
 }
 
 void System::run_for(double duration_s) {
-  const auto steps = static_cast<std::uint64_t>(std::llround(duration_s / settings_.dt_s));
-  for (std::uint64_t s = 0; s < steps; ++s) step();
+  advance(static_cast<std::uint64_t>(std::llround(duration_s / settings_.dt_s)));
 }
 
 namespace {
@@ -198,32 +222,32 @@ std::string likely_cause(const Particles& p, std::size_t i, const Material& m, d
 void System::check_state() const {
   const Particles& p = particles_;
   const Container& c = settings_.container;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& x = p.position[i];
-    if (!x.allFinite() || !p.velocity[i].allFinite() || !p.angular_velocity[i].allFinite()) {
-      std::ostringstream msg;
-      msg << "particle " << i << " has a non-finite position or velocity at t = " << time_s_
-          << " s: the integration blew up; " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
-      throw SimulationError(msg.str());
-    }
-    const double r = p.radius[i];
-    bool left = false;
-    std::string where;
-    if (c.floor && x.z() < c.floor_height_m - r) {
-      left = true;
-      where = "fell through the floor";
-    }
-    if (c.cylinder() && std::hypot(x.x(), x.y()) > c.cylinder_radius_m + r) {
-      left = true;
-      where = "passed through the cylinder wall";
-    }
-    if (left) {
-      std::ostringstream msg;
-      msg << "particle " << i << " " << where << " at t = " << time_s_ << " s (position " << x.transpose()
-          << " m, left the container): " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
-      throw SimulationError(msg.str());
-    }
+  const std::size_t n = p.size();
+  // The first particle in index order that fails, found in parallel (the message is the same with any
+  // number of threads), then described.
+  auto non_finite = [&](std::size_t i) {
+    return !p.position[i].allFinite() || !p.velocity[i].allFinite() || !p.angular_velocity[i].allFinite();
+  };
+  auto fell_through_floor = [&](std::size_t i) { return c.floor && p.position[i].z() < c.floor_height_m - p.radius[i]; };
+  auto passed_cylinder = [&](std::size_t i) {
+    return c.cylinder() && std::hypot(p.position[i].x(), p.position[i].y()) > c.cylinder_radius_m + p.radius[i];
+  };
+  std::size_t first = n;
+#pragma omp parallel for reduction(min : first) if (n >= min_parallel_particles())
+  for (std::size_t i = 0; i < n; ++i)
+    if (non_finite(i) || fell_through_floor(i) || passed_cylinder(i)) first = std::min(first, i);
+  if (first == n) return;
+  const std::size_t i = first;
+  std::ostringstream msg;
+  if (non_finite(i)) {
+    msg << "particle " << i << " has a non-finite position or velocity at t = " << time_s_
+        << " s: the integration blew up; " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
+  } else {
+    const std::string where = passed_cylinder(i) ? "passed through the cylinder wall" : "fell through the floor";
+    msg << "particle " << i << " " << where << " at t = " << time_s_ << " s (position " << p.position[i].transpose()
+        << " m, left the container): " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
   }
+  throw SimulationError(msg.str());
 }
 
 // Kinetic energy growth with no source. The walls are fixed and every contact force is conservative (Hertz
@@ -297,24 +321,42 @@ void System::check_overlaps() const {
         << "%): " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
     throw SimulationError(msg.str());
   };
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // Particle i's first excess (its pairs in order, then the floor, then the cylinder); with report, it throws.
+  auto check = [&](std::size_t i, bool report) {
     const double ri = p.radius[i];
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const std::uint32_t j = nl.partner[k];
       const double overlap = ri + p.radius[j] - c.minimum_image(p.position[j] - p.position[i]).norm();
       const double fraction = overlap / std::min(ri, p.radius[j]);
-      if (fraction > max_overlap_fraction) fail(i, "particle " + std::to_string(j), fraction);
+      if (fraction > max_overlap_fraction) {
+        if (report) fail(i, "particle " + std::to_string(j), fraction);
+        return true;
+      }
     }
     const Vec3& x = p.position[i];
     if (c.floor) {
       const double fraction = (ri - (x.z() - c.floor_height_m)) / ri;
-      if (fraction > max_overlap_fraction) fail(i, "the floor", fraction);
+      if (fraction > max_overlap_fraction) {
+        if (report) fail(i, "the floor", fraction);
+        return true;
+      }
     }
     if (c.cylinder()) {
       const double fraction = (std::hypot(x.x(), x.y()) + ri - c.cylinder_radius_m) / ri;
-      if (fraction > max_overlap_fraction) fail(i, "the cylinder wall", fraction);
+      if (fraction > max_overlap_fraction) {
+        if (report) fail(i, "the cylinder wall", fraction);
+        return true;
+      }
     }
-  }
+    return false;
+  };
+  // Searched in parallel for the first particle in index order, so the message does not depend on the threads.
+  const std::size_t n = p.size();
+  std::size_t first = n;
+#pragma omp parallel for schedule(dynamic, 1024) reduction(min : first) if (n >= min_parallel_particles())
+  for (std::size_t i = 0; i < n; ++i)
+    if (check(i, false)) first = std::min(first, i);
+  if (first < n) check(first, true);
 }
 
 double System::translational_energy_J() const {
@@ -338,25 +380,38 @@ double System::potential_energy_J() const {
 }
 
 // Hertz elastic energy (2/5) k_H delta^{5/2} (integral of k_H delta^{3/2}); tangential springs are not included.
+// Each particle's share (its row of pairs, then its wall contacts) is computed in parallel and the shares are
+// summed in index order: the same bits with any number of threads.
 double System::elastic_energy_J() const {
   const Particles& p = particles_;
   const NeighborList& nl = neighbors_;
-  double e = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      const std::uint32_t j = nl.partner[k];
-      const Vec3 d = settings_.container.minimum_image(p.position[j] - p.position[i]);
-      const double overlap = p.radius[i] + p.radius[j] - d.norm();
-      if (overlap > 0) {
-        const double reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-        e += 0.4 * hertz_constant(particle_particle_, reff) * std::pow(overlap, 2.5);
+  const std::size_t n = p.size();
+  const bool listed = nl.row_start.size() == n + 1;
+  auto hertz_energy = [](double k_hertz, double overlap) {  // (2/5) k delta^{5/2}, without std::pow's cost
+    return 0.4 * k_hertz * (overlap * overlap * std::sqrt(overlap));
+  };
+  std::vector<double> share(n, 0.0);
+#pragma omp parallel for schedule(dynamic, 1024) if (n >= min_parallel_particles())
+  for (std::size_t i = 0; i < n; ++i) {
+    double e = 0;
+    if (listed)
+      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+        const std::uint32_t j = nl.partner[k];
+        const Vec3 d = settings_.container.minimum_image(p.position[j] - p.position[i]);
+        const double overlap = p.radius[i] + p.radius[j] - d.norm();
+        if (overlap > 0) {
+          const double reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+          e += hertz_energy(hertz_constant(particle_particle_, reff), overlap);
+        }
       }
-    }
-  for (std::size_t i = 0; i < p.size(); ++i)
     for (int w = 0; w < WallContacts::Count; ++w) {
       const double overlap = wall_contacts_.overlap_m[w][i];
-      if (overlap > 0) e += 0.4 * hertz_constant(particle_wall_, p.radius[i]) * std::pow(overlap, 2.5);
+      if (overlap > 0) e += hertz_energy(hertz_constant(particle_wall_, p.radius[i]), overlap);
     }
+    share[i] = e;
+  }
+  double e = 0;
+  for (double x : share) e += x;
   return e;
 }
 

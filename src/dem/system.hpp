@@ -34,13 +34,15 @@ struct SystemSettings {
 // Per-pair results of the last force evaluation, aligned with the neighbour list (observers read them).
 // Only in_contact is written for every pair: the other fields of pair k are meaningful only where
 // in_contact[k] != 0 (the time loop does not clear them for open pairs). Consumers must check the flag.
+// The details (tangential_on_i, normal_N, sliding) are for observers only: System::advance leaves them out
+// on all but its last step (System::contact_details_current says whether they belong to the last step).
 struct PairForces {
   std::vector<Vec3> force_on_i;       // total contact force on i (N); j receives the opposite
-  std::vector<Vec3> tangential_on_i;  // tangential part (N)
+  std::vector<Vec3> tangential_on_i;  // detail: tangential part (N)
   std::vector<Vec3> torque_on_j;      // N m (tangential + rolling) on j; i's share goes straight into its sum
-  std::vector<double> normal_N;       // |F_n|
+  std::vector<double> normal_N;       // detail: |F_n|
   std::vector<std::uint8_t> in_contact;
-  std::vector<std::uint8_t> sliding;
+  std::vector<std::uint8_t> sliding;  // detail
 };
 
 // Per-particle results and histories of the wall contacts (at most one per wall and particle).
@@ -57,13 +59,25 @@ struct WallContacts {
 
 class System;
 
+// What one force evaluation does besides the forces (see System::step and System::advance).
+struct ForcePass {
+  // Non-zero: also the second half kick of a velocity-Verlet step, v += half_kick_s F/m, w += half_kick_s T/I.
+  double half_kick_s = 0;
+  // Also write the per-pair details the observers read (PairForces: tangential_on_i, normal_N, sliding).
+  bool record_details = true;
+  // After the half kick, also the next step's first half kick and drift (v += half_kick_s F/m again,
+  // x += dt v) and its displacement check; needs half_kick_s != 0. compute() then returns whether some
+  // particle moved more than half the skin since the last neighbour build (or a position is not finite).
+  bool drift_next_step = false;
+};
+
 // The compiled force computation for one law and one set of boundaries (see forces.cpp).
 class ForceModel {
  public:
   virtual ~ForceModel() = default;
-  // Computes the contact forces and torques of every particle. A non-zero half_kick_s also applies the
-  // second half kick of a velocity-Verlet step (v += half_kick_s F/m, w += half_kick_s T/I) in the same pass.
-  virtual void compute(System& system, double half_kick_s) = 0;
+  // Computes the contact forces and torques of every particle, then what `pass` asks for. Returns the
+  // displacement check of the drift when pass.drift_next_step is set, false otherwise.
+  virtual bool compute(System& system, const ForcePass& pass) = 0;
   virtual std::string name() const = 0;
 };
 std::unique_ptr<ForceModel> make_force_model(const SystemSettings& settings);
@@ -92,8 +106,16 @@ class System {
                          std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions);
   // One velocity-Verlet step (translation and rotation; Allen & Tildesley, as LAMMPS fix nve/sphere).
   void step();
+  // `steps` steps, bitwise the same state as calling step() that many times, but faster: the drift of each
+  // step is done in the previous step's last pass over the particles (not across an energy check, which
+  // needs the full-step velocities), and the observers' per-contact details (PairForces) are written on
+  // the last step only. Between the calls the state is complete, as after step().
+  void advance(std::uint64_t steps);
   // Steps until `duration_s` of simulated time has passed (rounded to whole steps).
   void run_for(double duration_s);
+  // True when the per-contact details (PairForces) belong to the last force evaluation; take_snapshot
+  // refuses a state where they do not.
+  bool contact_details_current() const { return contact_details_current_; }
 
   double kinetic_energy_J() const;       // translational + rotational
   double translational_energy_J() const;
@@ -117,7 +139,12 @@ class System {
   void set_clock(double time_s, std::uint64_t steps) { time_s_ = time_s; steps_ = steps; }
   // Histories of the neighbour list and the wall contacts, for checkpoints.
   NeighborList& mutable_neighbors() { return neighbors_; }
-  WallContacts& mutable_wall_contacts() { return wall_contacts_; }
+  // (Whoever writes wall histories through it may leave a history in a slot that records no contact: the
+  // next force evaluation then checks every slot, not only the ones in contact at the last step.)
+  WallContacts& mutable_wall_contacts() {
+    wall_slots_unchecked_ = true;
+    return wall_contacts_;
+  }
   // Forces the neighbour list to be rebuilt (e.g. after particles were added or restored).
   void invalidate_neighbors() { rebuild_pending_ = true; }
 
@@ -138,6 +165,7 @@ class System {
   template <class Law, bool Periodic, bool Floor, bool Cylinder>
   friend class CompiledForceModel;
 
+  bool drift();  // first half kick and drift of step(); returns the displacement check
   void update_neighbors(bool moved_past_half_skin);
   void resize_pair_buffers();
   void compute_forces();
@@ -156,6 +184,10 @@ class System {
   double time_s_ = 0;
   std::uint64_t steps_ = 0;
   bool rebuild_pending_ = true;
+  bool contact_details_current_ = false;
+  // A wall slot holds a history only if it recorded a contact (overlap_m > 0) at the last evaluation, so a
+  // sweep clears only those; false once a full sweep has checked every slot (see mutable_wall_contacts).
+  bool wall_slots_unchecked_ = true;
   // The previous energy check (check_energy_growth): particle count, mechanical and free energy, step.
   std::size_t energy_check_particles_ = 0;
   double energy_check_mechanical_J_ = 0;
