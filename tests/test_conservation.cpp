@@ -446,6 +446,40 @@ TEST(Advance, WallSlotsOfOpenContactsAreClearedEvenAfterARestore) {
   EXPECT_EQ(wc.history[WallContacts::Floor][0].tangential_displacement_m, Vec3::Zero());
 }
 
+// Equal spheres: the pair loop then takes R_i + R_j, R*, sqrt(R*), m* and I once per neighbour build instead
+// of per contact (System::EqualSpheres). It must be a pure shortcut: the same cloud of equal spheres, once
+// alone and once with one more sphere of another radius far above it (which switches the shortcut off and
+// touches nothing), gives bitwise the same trajectory for the cloud. Blocks of 64 keep the summation order of
+// the first 512 particles the same in both.
+TEST(Determinism, EqualSpheresShortcutGivesTheSameBits) {
+  const ThreadedThresholds threaded(64);
+  SystemSettings s = cloud_in_cylinder();
+  s.particle_material.rolling_friction_m = 1e-5;
+  s.contact.tangential_damping_ratio = 0.2;
+  auto run = [&](bool odd_one) {
+    auto sys = std::make_unique<System>(s);
+    add_cloud(*sys, 8, Vec3(0, 0, 0.009), 0.5, 100.0, 3);
+    if (odd_one) sys->add_particle(Vec3(0, 0, 0.05), Vec3::Zero(), Vec3::Zero(), 1.1 * kRadius, test::kDensity);
+    sys->prepare();
+    sys->advance(300);
+    return sys;
+  };
+  const auto equal = run(false);
+  const auto mixed = run(true);
+  EXPECT_GT(equal->neighbors().builds(), 2u);
+  EXPECT_EQ(mixed->neighbors().builds(), equal->neighbors().builds());
+  const Particles& a = equal->particles();
+  const Particles& b = mixed->particles();
+  ASSERT_EQ(b.size(), a.size() + 1);
+  const std::size_t bytes = a.size() * sizeof(Vec3);
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.force.data(), b.force.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.torque.data(), b.torque.data(), bytes), 0);
+  EXPECT_EQ(b.force.back(), b.mass.back() * s.gravity_m_s2);  // the odd one touched nothing
+}
+
 // The block rule: n/8 rounded up, between 256 and the largest block (2048 by default).
 TEST(Determinism, SweepBlocksAreAnEighthOfTheSystemBetween256And2048) {
   ASSERT_EQ(sweep_block_particles(), 2048u);

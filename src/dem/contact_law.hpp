@@ -38,6 +38,7 @@ struct ContactInput {
   Vec3 omega_i{0, 0, 0};     // rad/s
   Vec3 omega_j{0, 0, 0};     // rad/s (zero for a wall)
   double radius_eff_m = 0;   // R* = R_i R_j/(R_i+R_j), R_i for a wall
+  double sqrt_radius_eff = 0;  // sqrt(R*) (m^1/2), given with R*: the pair loop takes it once for equal spheres
   double mass_eff_kg = 0;    // m* likewise
   double inertia_i = 0;      // kg m^2
   double inertia_j = 0;      // kg m^2, +infinity for a wall
@@ -65,8 +66,11 @@ struct ContactOutput {
 
 // ---------------------------------------------------------------- normal models
 // Hertz stiffness k_H = (4/3) E* sqrt(R*), F = k_H delta^{3/2} (physics.md §2.2).
+inline double hertz_constant_from_sqrt(const PairCoefficients& c, double sqrt_radius_eff) {
+  return 4.0 / 3.0 * c.effective_modulus_Pa * sqrt_radius_eff;
+}
 inline double hertz_constant(const PairCoefficients& c, double radius_eff_m) {
-  return 4.0 / 3.0 * c.effective_modulus_Pa * std::sqrt(radius_eff_m);
+  return hertz_constant_from_sqrt(c, std::sqrt(radius_eff_m));
 }
 
 // Viscoelastic Hertz (Kuwabara & Kono 1987; Brilliantov et al. 1996, PRE 53, 5382), physics.md §2.3:
@@ -78,7 +82,7 @@ struct HertzViscoelastic {
   double prefactor = 1.5;            // p
 
   NormalForce operator()(const PairCoefficients& c, const ContactInput& in, double overlap_rate) const {
-    const double k = hertz_constant(c, in.radius_eff_m);
+    const double k = hertz_constant_from_sqrt(c, in.sqrt_radius_eff);
     const double sqrt_delta = std::sqrt(in.overlap_m);
     NormalForce f;
     f.elastic_N = k * in.overlap_m * sqrt_delta;
@@ -100,9 +104,9 @@ struct HertzRestitution {
   }
 
   NormalForce operator()(const PairCoefficients& c, const ContactInput& in, double overlap_rate) const {
-    const double k = hertz_constant(c, in.radius_eff_m);
+    const double k = hertz_constant_from_sqrt(c, in.sqrt_radius_eff);
     const double sqrt_delta = std::sqrt(in.overlap_m);
-    const double stiffness = 2.0 * c.effective_modulus_Pa * std::sqrt(in.radius_eff_m) * sqrt_delta;  // S_n
+    const double stiffness = 2.0 * c.effective_modulus_Pa * in.sqrt_radius_eff * sqrt_delta;  // S_n
     const double gamma = 2.0 * std::sqrt(5.0 / 6.0) * damping_beta * std::sqrt(stiffness * in.mass_eff_kg);
     NormalForce f;
     f.elastic_N = k * in.overlap_m * sqrt_delta;

@@ -81,6 +81,7 @@ class CompiledForceModel final : public ForceModel {
     const std::size_t blocks = (n + block - 1) / block;
     WallContacts& wc = s.wall_contacts_;
     const bool check_every_wall_slot = s.wall_slots_unchecked_;
+    const System::EqualSpheres equal = s.equal_spheres_;
 #pragma omp parallel for schedule(dynamic, 1) if (n >= min_parallel_particles())
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t begin = b * block, end = std::min(n, begin + block);
@@ -94,7 +95,7 @@ class CompiledForceModel final : public ForceModel {
           const std::uint32_t j = nl.partner[k];
           Vec3 d = p.position[j] - xi;
           if constexpr (Periodic) d = fast_minimum_image(box, d);
-          const double reach = ri + p.radius[j];
+          const double reach = equal.all_equal ? equal.reach_m : ri + p.radius[j];
           const double dist_sq = d.squaredNorm();
           if (dist_sq >= reach * reach) {
             // Contact open: forget the tangential spring. Only the flag is written; the other per-pair
@@ -104,17 +105,25 @@ class CompiledForceModel final : public ForceModel {
             continue;
           }
           const double dist = std::sqrt(dist_sq);
-          const double rj = p.radius[j];
+          const double rj = equal.all_equal ? ri : p.radius[j];
           ContactInput in;
           in.overlap_m = reach - dist;
           in.normal = d / dist;
           in.omega_i = p.angular_velocity[i];
           in.omega_j = p.angular_velocity[j];
           in.slip_velocity = p.velocity[i] - p.velocity[j] + (ri * in.omega_i + rj * in.omega_j).cross(in.normal);
-          in.radius_eff_m = ri * rj / reach;
-          in.mass_eff_kg = reduced(p.mass[i], p.mass[j]);
-          in.inertia_i = p.inertia[i];
-          in.inertia_j = p.inertia[j];
+          if (equal.all_equal) {  // the same values as below, computed once per build (System::EqualSpheres)
+            in.radius_eff_m = equal.radius_eff_m;
+            in.sqrt_radius_eff = equal.sqrt_radius_eff;
+            in.mass_eff_kg = equal.mass_eff_kg;
+            in.inertia_i = in.inertia_j = equal.inertia;
+          } else {
+            in.radius_eff_m = ri * rj / reach;
+            in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
+            in.mass_eff_kg = reduced(p.mass[i], p.mass[j]);
+            in.inertia_i = p.inertia[i];
+            in.inertia_j = p.inertia[j];
+          }
           in.dt_s = dt;
           const ContactOutput c = law_(coeffs, in, nl.history[k]);
           const Vec3 arm_cross_ft = in.normal.cross(c.tangential_force);  // n x F_t
@@ -199,6 +208,7 @@ class CompiledForceModel final : public ForceModel {
     in.omega_j = Vec3::Zero();
     in.slip_velocity = p.velocity[i] + (ri * in.omega_i).cross(normal);
     in.radius_eff_m = ri;
+    in.sqrt_radius_eff = std::sqrt(ri);
     in.mass_eff_kg = p.mass[i];
     in.inertia_i = p.inertia[i];
     in.inertia_j = std::numeric_limits<double>::infinity();

@@ -40,8 +40,28 @@ void System::update_neighbors(bool moved_past_half_skin) {
     for (auto& x : particles_.position) x = settings_.container.wrap(x);
   neighbors_.build(particles_, settings_.container, settings_.skin_m);
   resize_pair_buffers();
+  refresh_equal_spheres();
   rebuild_pending_ = false;
   check_overlaps();
+}
+
+void System::refresh_equal_spheres() {
+  const Particles& p = particles_;
+  EqualSpheres e;
+  e.all_equal = p.size() > 0;
+  if (e.all_equal) {
+    e.radius_m = p.radius[0];
+    e.mass_kg = p.mass[0];
+    e.inertia = p.inertia[0];
+    for (std::size_t i = 1; i < p.size() && e.all_equal; ++i)
+      e.all_equal = p.radius[i] == e.radius_m && p.mass[i] == e.mass_kg && p.inertia[i] == e.inertia;
+    // The pair loop's own expressions (forces.cpp), evaluated once.
+    e.reach_m = e.radius_m + e.radius_m;
+    e.radius_eff_m = e.radius_m * e.radius_m / e.reach_m;
+    e.sqrt_radius_eff = std::sqrt(e.radius_eff_m);
+    e.mass_eff_kg = reduced(e.mass_kg, e.mass_kg);
+  }
+  equal_spheres_ = e;
 }
 
 void System::compute_forces() {
