@@ -17,10 +17,12 @@
 // Only the reverse pairs that reach back into an earlier block (written by another thread, maybe not yet)
 // are left to the second pass, together with the half kick.
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "parallel.hpp"
@@ -47,11 +49,8 @@ class CompiledForceModel final : public ForceModel {
   std::string name() const override { return name_; }
 
   bool compute(System& s, const ForcePass& pass) override {
-    if (pass.record_details) sweep<true>(s);
-    else sweep<false>(s);
-    if (pass.half_kick_s == 0) return finish<false, false>(s, 0);
-    if (pass.drift_next_step) return finish<true, true>(s, pass.half_kick_s);
-    return finish<true, false>(s, pass.half_kick_s);
+    if (pass.record_details) return passes<true>(s, pass);
+    return passes<false>(s, pass);
   }
 
  private:
@@ -66,8 +65,55 @@ class CompiledForceModel final : public ForceModel {
   // in p.force/p.torque everything but the reverse pairs from earlier blocks, and in cross_end_[i] where i's
   // reverse entries from the block start. RecordDetails: also the per-pair results only observers read
   // (a third of the bytes written per contact).
+  // One parallel region per force evaluation: the threads take the blocks in ascending order and sweep
+  // them; then each takes the blocks again, in ascending order, for the second pass, which for block b
+  // waits only until blocks 0..b are swept (its reverse pairs from earlier blocks are written then). A
+  // thread that runs out of blocks to sweep so starts on the second pass at once instead of waiting at a
+  // barrier for the last block (the wait was most of the 5-8 % of samples in OpenMP). Safe to overlap: a
+  // block's sweep reads the state of its own particles and of partners j > i, so never of an earlier block,
+  // which is the only kind the second pass (kick, drift) can be writing at the time. Each particle's sums
+  // keep their fixed order, so the bits do not depend on the threads.
   template <bool RecordDetails>
-  void sweep(System& s) {
+  bool passes(System& s, const ForcePass& pass) {
+    if (pass.half_kick_s == 0) return passes<RecordDetails, false, false>(s, 0);
+    if (pass.drift_next_step) return passes<RecordDetails, true, true>(s, pass.half_kick_s);
+    return passes<RecordDetails, true, false>(s, pass.half_kick_s);
+  }
+
+  template <bool RecordDetails, bool Kick, bool Drift>
+  bool passes(System& s, double half_dt) {
+    const std::size_t n = s.particles_.size();
+    cross_end_.resize(n);
+    const std::size_t block = sweep_block_for(n);
+    const std::size_t blocks = (n + block - 1) / block;
+    swept_.assign(blocks, 0);
+    std::atomic<std::size_t> next_sweep{0}, next_finish{0};
+    const bool have_reference = s.neighbors_.reference_positions().size() == n;
+    bool moved = Drift && !have_reference;
+#pragma omp parallel if (n >= min_parallel_particles()) reduction(|| : moved)
+    {
+      for (std::size_t b; (b = next_sweep.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+        sweep_block<RecordDetails>(s, b, block);
+        std::atomic_ref<std::uint8_t>(swept_[b]).store(1, std::memory_order_release);
+      }
+      std::size_t ready = 0;  // blocks 0..ready-1 are known to be swept
+      for (std::size_t b; (b = next_finish.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+        for (unsigned spins = 0; ready <= b;) {
+          if (std::atomic_ref<std::uint8_t>(swept_[ready]).load(std::memory_order_acquire)) {
+            ++ready;
+          } else if (++spins % 1024 == 0) {
+            std::this_thread::yield();  // more threads than cores: let the sweeping one run
+          }
+        }
+        if (finish_block<Kick, Drift>(s, b * block, std::min(n, (b + 1) * block), half_dt, have_reference))
+          moved = true;
+      }
+    }
+    return moved;
+  }
+
+  template <bool RecordDetails>
+  void sweep_block(System& s, std::size_t b, std::size_t block) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
     PairForces& out = s.pair_forces_;
@@ -76,14 +122,10 @@ class CompiledForceModel final : public ForceModel {
     const double dt = s.settings_.dt_s;
     const Vec3 g = s.settings_.gravity_m_s2;
     const std::size_t n = p.size();
-    cross_end_.resize(n);
-    const std::size_t block = sweep_block_for(n);
-    const std::size_t blocks = (n + block - 1) / block;
     WallContacts& wc = s.wall_contacts_;
     const bool check_every_wall_slot = s.wall_slots_unchecked_;
     const System::EqualSpheres equal = s.equal_spheres_;
-#pragma omp parallel for schedule(dynamic, 1) if (n >= min_parallel_particles())
-    for (std::size_t b = 0; b < blocks; ++b) {
+    {
       const std::size_t begin = b * block, end = std::min(n, begin + block);
       const std::uint32_t block_first_pair = nl.row_start[begin];
       for (std::size_t i = begin; i < end; ++i) {
@@ -224,24 +266,21 @@ class CompiledForceModel final : public ForceModel {
     wc.sliding[wall][i] = c.sliding ? 1 : 0;
   }
 
-  // Adds the reverse pairs from earlier blocks; with Kick, also applies the second half kick of the
-  // velocity-Verlet step (v += dt/2 F/m, w += dt/2 T/I) in the same pass, exactly as System::step would; with
-  // Drift, then the next step's first half kick and drift, exactly as System::drift would, and returns its
-  // displacement check.
+  // Particles begin..end of the second pass: adds the reverse pairs from earlier blocks; with Kick, also
+  // applies the second half kick of the velocity-Verlet step (v += dt/2 F/m, w += dt/2 T/I), exactly as
+  // System::step would; with Drift, then the next step's first half kick and drift, exactly as System::drift
+  // would, and returns its displacement check.
   template <bool Kick, bool Drift>
-  bool finish(System& s, double half_dt) const {
+  bool finish_block(System& s, std::size_t begin, std::size_t end, double half_dt, bool have_reference) const {
     static_assert(Kick || !Drift);
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
     const PairForces& pf = s.pair_forces_;
-    const std::size_t n = p.size();
     const double dt = s.settings_.dt_s;
     const std::vector<Vec3>& reference = nl.reference_positions();
-    const bool have_reference = reference.size() == n;
     const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
-    bool moved = Drift && !have_reference;
-#pragma omp parallel for schedule(static) reduction(|| : moved) if (n >= min_parallel_particles())
-    for (std::size_t i = 0; i < n; ++i) {
+    bool moved = false;
+    for (std::size_t i = begin; i < end; ++i) {
       Vec3 force = p.force[i];
       Vec3 torque = p.torque[i];
       for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) add_reverse(pf, nl.reverse_pair[r], force, torque);
@@ -264,6 +303,7 @@ class CompiledForceModel final : public ForceModel {
   Law law_;
   std::string name_;
   std::vector<std::uint32_t> cross_end_;  // per particle: end of its reverse entries from earlier blocks
+  std::vector<std::uint8_t> swept_;       // per block: 1 once its sweep is written (atomic_ref, release/acquire)
 };
 
 // ---------------------------------------------------------------- registration table
