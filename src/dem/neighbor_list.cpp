@@ -51,6 +51,9 @@ void NeighborList::bin_particles(const Particles& p, const Container& c, double 
   const std::size_t total = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
   cell_of_.resize(n);
   cell_start_.assign(total + 1, 0);
+  // Each particle's cell in parallel (three divisions and floors each: the serial loop was a tenth of a
+  // rebuild on two threads), then the counts in order.
+#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     int idx[3];
     for (int a = 0; a < 3; ++a) {
@@ -58,11 +61,9 @@ void NeighborList::bin_particles(const Particles& p, const Container& c, double 
       if (wrap_[a]) x -= c.period_m[a] * std::floor((x - lo[a]) * c.inverse_period[a]);
       idx[a] = std::clamp(static_cast<int>(std::floor((x - origin_[a]) / cell_size_[a])), 0, cells_[a] - 1);
     }
-    const std::uint32_t cell_index =
-        static_cast<std::uint32_t>((idx[2] * cells_[1] + idx[1]) * cells_[0] + idx[0]);
-    cell_of_[i] = cell_index;
-    ++cell_start_[cell_index + 1];
+    cell_of_[i] = static_cast<std::uint32_t>((idx[2] * cells_[1] + idx[1]) * cells_[0] + idx[0]);
   }
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t k = 0; k < total; ++k) cell_start_[k + 1] += cell_start_[k];
   cell_particles_.resize(n);
   count_.assign(total, 0);
@@ -118,21 +119,36 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
     const int nx = axis_cells(0, cx, qx), ny = axis_cells(1, cy, qy), nz = axis_cells(2, cz, qz);
     const Vec3 xi = p.position[i];
     const double ri = p.radius[i];
+    std::uint32_t cell_ids[27];
+    std::size_t candidates = 0;
+    int cells = 0;
     for (int a = 0; a < nz; ++a)
       for (int b = 0; b < ny; ++b)
         for (int e = 0; e < nx; ++e) {
           const std::uint32_t q = static_cast<std::uint32_t>((qz[a] * cells_[1] + qy[b]) * cells_[0] + qx[e]);
-          for (std::uint32_t k = cell_start_[q]; k < cell_start_[q + 1]; ++k) {
-            const std::uint32_t j = cell_particles_[k];
-            if (j <= i) continue;
-            Vec3 d = cell_position_[k] - xi;
-            if (periodic) d = fast_minimum_image(c, d);
-            const double reach = ri + cell_radius_[k] + skin_m;  // same order as brute_force_pairs
-            if (d.squaredNorm() < reach * reach) row.push_back(j);
-          }
+          cell_ids[cells++] = q;
+          candidates += cell_start_[q + 1] - cell_start_[q];
         }
+    // Every candidate is written and kept only if j > i and within reach: no branch on the two tests, which
+    // are true about half and a quarter of the time in no predictable order (their mispredictions were most
+    // of a rebuild's time).
+    row.resize(first + candidates);
+    std::uint32_t* out = row.data() + first;
+    std::size_t kept = 0;
+    for (int m = 0; m < cells; ++m) {
+      const std::uint32_t q = cell_ids[m];
+      for (std::uint32_t k = cell_start_[q]; k < cell_start_[q + 1]; ++k) {
+        const std::uint32_t j = cell_particles_[k];
+        Vec3 d = cell_position_[k] - xi;
+        if (periodic) d = fast_minimum_image(c, d);
+        const double reach = ri + cell_radius_[k] + skin_m;  // same order as brute_force_pairs
+        out[kept] = j;
+        kept += static_cast<std::size_t>(j > i) & static_cast<std::size_t>(d.squaredNorm() < reach * reach);
+      }
+    }
+    row.resize(first + kept);
     std::sort(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
-    return static_cast<std::uint32_t>(row.size() - first);
+    return static_cast<std::uint32_t>(kept);
   };
 
   // Rows are independent: each thread collects a contiguous block of rows into its own buffer, then the
@@ -159,7 +175,9 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
   }
   carry_history_over();
   build_reverse_index();
-  reference_position_ = p.position;
+  reference_position_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= min_parallel_particles())
+  for (std::size_t i = 0; i < n; ++i) reference_position_[i] = p.position[i];
   ++builds_;
 }
 
@@ -242,11 +260,13 @@ void NeighborList::build_reverse_index() {
 
 void NeighborList::carry_history_over() {
   const std::size_t n = row_start.size() - 1;
-  history.assign(partner.size(), ContactHistory{});
-  if (old_row_start_.empty()) return;
-  const std::size_t old_n = old_row_start_.size() - 1;
+  history.resize(partner.size());
+  const std::size_t old_n = old_row_start_.empty() ? 0 : old_row_start_.size() - 1;
+  // Every row in parallel: zero its histories, then carry over those of the pairs it had before.
 #pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
-  for (std::size_t i = 0; i < std::min(n, old_n); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) history[k] = ContactHistory{};
+    if (i >= old_n) continue;
     // Both rows are sorted by partner: merge.
     std::uint32_t a = old_row_start_[i];
     const std::uint32_t a_end = old_row_start_[i + 1];
