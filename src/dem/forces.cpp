@@ -49,8 +49,9 @@ class CompiledForceModel final : public ForceModel {
   std::string name() const override { return name_; }
 
   bool compute(System& s, const ForcePass& pass) override {
-    if (pass.record_details) return passes<true>(s, pass);
-    return passes<false>(s, pass);
+    if (pass.half_kick_s == 0) return passes<false, false>(s, pass);
+    if (pass.drift_next_step) return passes<true, true>(s, pass);
+    return passes<true, false>(s, pass);
   }
 
  private:
@@ -61,10 +62,6 @@ class CompiledForceModel final : public ForceModel {
   // blocks, so that two threads can share them evenly: on 10,000 spheres, 8 blocks of 1250 were 8 % faster
   // on 2 threads than 5 of 2048.
 
-  // Pairs, the reverse side within the block and the walls, block by block (see the top of the file). Leaves
-  // in p.force/p.torque everything but the reverse pairs from earlier blocks, and in cross_end_[i] where i's
-  // reverse entries from the block start. RecordDetails: also the per-pair results only observers read
-  // (a third of the bytes written per contact).
   // One parallel region per force evaluation: the threads take the blocks in ascending order and sweep
   // them; then each takes the blocks again, in ascending order, for the second pass, which for block b
   // waits only until blocks 0..b are swept (its reverse pairs from earlier blocks are written then). A
@@ -73,15 +70,9 @@ class CompiledForceModel final : public ForceModel {
   // block's sweep reads the state of its own particles and of partners j > i, so never of an earlier block,
   // which is the only kind the second pass (kick, drift) can be writing at the time. Each particle's sums
   // keep their fixed order, so the bits do not depend on the threads.
-  template <bool RecordDetails>
+  template <bool Kick, bool Drift>
   bool passes(System& s, const ForcePass& pass) {
-    if (pass.half_kick_s == 0) return passes<RecordDetails, false, false>(s, 0);
-    if (pass.drift_next_step) return passes<RecordDetails, true, true>(s, pass.half_kick_s);
-    return passes<RecordDetails, true, false>(s, pass.half_kick_s);
-  }
-
-  template <bool RecordDetails, bool Kick, bool Drift>
-  bool passes(System& s, double half_dt) {
+    const double half_dt = pass.half_kick_s;
     const std::size_t n = s.particles_.size();
     cross_end_.resize(n);
     const std::size_t block = sweep_block_for(n);
@@ -93,7 +84,7 @@ class CompiledForceModel final : public ForceModel {
 #pragma omp parallel if (n >= min_parallel_particles()) reduction(|| : moved)
     {
       for (std::size_t b; (b = next_sweep.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-        sweep_block<RecordDetails>(s, b, block);
+        sweep_block(s, b, block, pass.record_details);
         std::atomic_ref<std::uint8_t>(swept_[b]).store(1, std::memory_order_release);
       }
       std::size_t ready = 0;  // blocks 0..ready-1 are known to be swept
@@ -112,8 +103,11 @@ class CompiledForceModel final : public ForceModel {
     return moved;
   }
 
-  template <bool RecordDetails>
-  void sweep_block(System& s, std::size_t b, std::size_t block) {
+  // Pairs, the reverse side within the block and the walls, for block b (see the top of the file). Leaves
+  // in p.force/p.torque everything but the reverse pairs from earlier blocks, and in cross_end_[i] where i's
+  // reverse entries from the block start. record_details: also the per-pair results only observers read
+  // (a third of the bytes written per contact).
+  void sweep_block(System& s, std::size_t b, std::size_t block, bool record_details) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
     PairForces& out = s.pair_forces_;
@@ -173,7 +167,7 @@ class CompiledForceModel final : public ForceModel {
           out.in_contact[k] = 1;
           out.force_on_i[k] = force_on_i;
           out.torque_on_j[k] = rj * arm_cross_ft + c.rolling_torque_j;
-          if constexpr (RecordDetails) {
+          if (record_details) {  // uniform over the sweep: predicted, and one kernel instead of two
             out.tangential_on_i[k] = c.tangential_force;
             out.normal_N[k] = c.normal.total_N;
             out.sliding[k] = c.sliding ? 1 : 0;
