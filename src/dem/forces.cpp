@@ -8,8 +8,9 @@
 // Determinism: every particle's force is summed in a fixed order that does not depend on the thread count:
 // gravity; its own row of the half list (ascending); the reverse pairs (i is the partner) whose row lies in
 // i's own block of sweep_block_for(n) particles (ascending); its wall contacts; then the reverse pairs from earlier
-// blocks (ascending). No atomics and no reductions whose order depends on the threads, so 1 and N threads
-// give bitwise identical results. The blocks are fixed slices of the particle arrays, not the threads' shares.
+// blocks (ascending). No atomic additions and no reductions whose order depends on the threads (the atomics
+// below only hand out blocks and say which are swept), so 1 and N threads give bitwise identical results.
+// The blocks are fixed slices of the particle arrays, not the threads' shares.
 //
 // Why blocks: one thread sweeps a block's rows in order, so when it reaches particle i the pairs of the rows
 // before i in the block have just been written and are still in the cache; summing i's reverse side there
