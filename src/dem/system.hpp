@@ -123,6 +123,8 @@ class System {
   double elastic_energy_J() const;       // Hertz normal springs, (2/5) k_H delta^{5/2} per contact
   Vec3 total_momentum() const;
 
+  // Positions and velocities may be changed freely between steps. Radii, masses and inertias enter the
+  // neighbour list and the equal-sphere constants at a build: after changing them call invalidate_neighbors().
   Particles& particles() { return particles_; }
   const Particles& particles() const { return particles_; }
   const NeighborList& neighbors() const { return neighbors_; }
