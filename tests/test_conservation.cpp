@@ -183,6 +183,17 @@ std::size_t cross_block_pairs(const System& sys, std::size_t block) {
   return n;
 }
 
+// The first `count` particles of a and b hold bitwise the same state (position, velocities, force, torque).
+void expect_same_particle_bits(const Particles& a, const Particles& b, std::size_t count) {
+  ASSERT_LE(count, std::min(a.size(), b.size()));
+  const std::size_t bytes = count * sizeof(Vec3);
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.force.data(), b.force.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.torque.data(), b.torque.data(), bytes), 0);
+}
+
 void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
   const ThreadedThresholds threaded(64);
   auto run = [&](int threads) {
@@ -200,11 +211,7 @@ void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
   const Particles two = run(2);
   omp_set_num_threads(saved);
   ASSERT_EQ(one.size(), two.size());
-  const std::size_t bytes = one.size() * sizeof(Vec3);
-  EXPECT_EQ(std::memcmp(one.position.data(), two.position.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(one.velocity.data(), two.velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(one.angular_velocity.data(), two.angular_velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(one.force.data(), two.force.data(), bytes), 0);
+  expect_same_particle_bits(one, two, one.size());
 }
 
 // The 8x8x8 cloud of the tests below in a cylinder with a floor (corners at 10.7 mm: the walls get hit),
@@ -365,12 +372,8 @@ TEST(Advance, IsBitwiseTheSameAsOneStepAtATime) {
   EXPECT_EQ(advanced->neighbors().builds(), stepped->neighbors().builds());
   const Particles& a = advanced->particles();
   const Particles& b = stepped->particles();
-  const std::size_t bytes = a.size() * sizeof(Vec3);
-  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.force.data(), b.force.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.torque.data(), b.torque.data(), bytes), 0);
+  ASSERT_EQ(a.size(), b.size());
+  expect_same_particle_bits(a, b, a.size());
   // The last step's per-contact results, details included, and every history.
   const NeighborList& nl = stepped->neighbors();
   const PairForces& pa = advanced->pair_forces();
@@ -471,12 +474,7 @@ TEST(Determinism, EqualSpheresShortcutGivesTheSameBits) {
   const Particles& a = equal->particles();
   const Particles& b = mixed->particles();
   ASSERT_EQ(b.size(), a.size() + 1);
-  const std::size_t bytes = a.size() * sizeof(Vec3);
-  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.force.data(), b.force.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.torque.data(), b.torque.data(), bytes), 0);
+  expect_same_particle_bits(a, b, a.size());
   EXPECT_EQ(b.force.back(), b.mass.back() * s.gravity_m_s2);  // the odd one touched nothing
 }
 
