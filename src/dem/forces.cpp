@@ -281,15 +281,11 @@ class CompiledForceModel final : public ForceModel {
       for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) add_reverse(pf, nl.reverse_pair[r], force, torque);
       p.force[i] = force;
       p.torque[i] = torque;
-      if constexpr (Kick) {
-        p.velocity[i] += (half_dt / p.mass[i]) * force;
-        p.angular_velocity[i] += (half_dt / p.inertia[i]) * torque;
-      }
-      if constexpr (Drift) {  // the same expressions as System::drift, so the same bits
-        p.velocity[i] += (half_dt / p.mass[i]) * force;
-        p.angular_velocity[i] += (half_dt / p.inertia[i]) * torque;
-        p.position[i] += dt * p.velocity[i];
-        if (have_reference && !((p.position[i] - reference[i]).squaredNorm() <= limit_sq)) moved = true;
+      if constexpr (Kick) System::half_kick(p, i, half_dt);
+      if constexpr (Drift) {  // the same as System::drift, so the same bits
+        System::half_kick(p, i, half_dt);
+        System::drift_particle(p, i, dt);
+        if (have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
       }
     }
     return moved;

@@ -181,11 +181,10 @@ bool System::drift() {
   bool moved = !have_reference;
 #pragma omp parallel for schedule(static) reduction(|| : moved) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half / p.mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
-    p.position[i] += dt * p.velocity[i];
-    // Written as !(d <= limit) so that a non-finite position also forces a rebuild, and with it check_state.
-    if (have_reference && !((p.position[i] - reference[i]).squaredNorm() <= limit_sq)) moved = true;
+    half_kick(p, i, half);
+    drift_particle(p, i, dt);
+    // A non-finite position also forces a rebuild, and with it check_state.
+    if (have_reference && past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
   }
   return moved;
 }
@@ -410,7 +409,8 @@ double System::elastic_energy_J() const {
   auto hertz_energy = [](double k_hertz, double overlap) {  // (2/5) k delta^{5/2}, without std::pow's cost
     return 0.4 * k_hertz * (overlap * overlap * std::sqrt(overlap));
   };
-  std::vector<double> share(n, 0.0);
+  std::vector<double>& share = energy_share_;  // reused: the time loop allocates nothing
+  share.assign(n, 0.0);
 #pragma omp parallel for schedule(dynamic, 1024) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     double e = 0;
