@@ -17,6 +17,11 @@ option(JANSSEN_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
 option(JANSSEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# -ffp-contract=off: never fuse a*b + c into one rounding (FMA), so that the contact kernels compiled for
+# AVX2/AVX-512 (contact_batch.hpp) give the bits of the portable ones (ISO mode's default; said explicitly).
+# -fno-math-errno: std::sqrt need not set errno for a negative argument, which lets the kernels use the SIMD
+# square root; the engine never reads errno, and the results are the same bits.
+add_compile_options(-ffp-contract=off -fno-math-errno)
 if(JANSSEN_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -62,12 +62,12 @@ TEST(NormalLaw, ViscoelasticForceAndClamp) {
   const HertzViscoelastic law{2e-5, 1.5};
   const double k = hertz_constant(c, kRadius / 2);
   const double delta = 1e-6, rate = 0.3;
-  const NormalForce loading = law(c, pair_input(delta), rate);
+  const NormalForce loading = law(c, pair_input(delta).plain(), rate);
   EXPECT_NEAR(loading.elastic_N, k * std::pow(delta, 1.5), 1e-12 * loading.elastic_N);
   EXPECT_NEAR(loading.total_N, k * (std::pow(delta, 1.5) + 1.5 * 2e-5 * std::sqrt(delta) * rate),
               1e-12 * loading.total_N);
   // Fast separation: the damping would make the force attractive; it is clamped at zero.
-  const NormalForce unloading = law(c, pair_input(delta), -10.0);
+  const NormalForce unloading = law(c, pair_input(delta).plain(), -10.0);
   EXPECT_EQ(unloading.total_N, 0.0);
   EXPECT_GT(unloading.elastic_N, 0.0);
   // The composed law returns the force on i pointing away from j (-f n).
@@ -100,21 +100,19 @@ TEST(TangentialLaw, MindlinInitialStiffness) {
   const double delta_t = 1e-8 * delta_t_max;
   const HertzViscoelastic normal{0, 1.5};
   const ContactInput in = pair_input(delta_n);
-  const NormalForce fn = normal(c, in, 0);
-  ContactHistory h;
-  h.tangential_displacement_m = Vec3(delta_t, 0, 0);
+  const NormalForce fn = normal(c, in.plain(), 0);
+  PlainVec3 h{delta_t, 0, 0};
   bool sliding = false;
-  const Vec3 f = MindlinDeresiewicz{0}(c, in, fn, Vec3::Zero(), h, sliding);
+  const PlainVec3 f = MindlinDeresiewicz{0}(c, in.plain(), fn, PlainVec3{}, h, sliding);
   EXPECT_FALSE(sliding);
-  EXPECT_NEAR(-f.x() / delta_t / expected, 1.0, 1e-7);
-  EXPECT_EQ(f.y(), 0.0);
+  EXPECT_NEAR(-f.x / delta_t / expected, 1.0, 1e-7);
+  EXPECT_EQ(f.y, 0.0);
   // physics.md §2.4 quotes 2.027e2 N/m at delta_n = 1 um (4 digits: tolerance 1e-3).
   EXPECT_NEAR(expected / 2.027e2, 1.0, 1e-3);
   // The linear spring (LIGGGHTS) has the same stiffness 8 G* sqrt(R* delta_n) at every displacement.
-  ContactHistory h2;
-  h2.tangential_displacement_m = Vec3(delta_t, 0, 0);
-  const Vec3 f2 = MindlinLinearSpring{0}(c, in, fn, Vec3::Zero(), h2, sliding);
-  EXPECT_NEAR(-f2.x() / delta_t / expected, 1.0, 1e-12);
+  PlainVec3 h2{delta_t, 0, 0};
+  const PlainVec3 f2 = MindlinLinearSpring{0}(c, in.plain(), fn, PlainVec3{}, h2, sliding);
+  EXPECT_NEAR(-f2.x / delta_t / expected, 1.0, 1e-12);
 }
 
 // V6: monotonic loading at fixed delta_n through the composed law, which integrates delta_t = int u_t dt
@@ -193,21 +191,21 @@ TEST(RollingLaw, OwnOmegaTorqueAndLimiter) {
   ContactInput in = pair_input(1e-6);
   in.omega_i = Vec3(0, 10, 0);
   in.omega_j = Vec3(0, 0, -5);
-  const NormalForce fn = HertzViscoelastic{0, 1.5}(c, in, 0);
-  Vec3 ti, tj;
-  RollingOwnOmega{}(c, in, fn, ti, tj);
+  const NormalForce fn = HertzViscoelastic{0, 1.5}(c, in.plain(), 0);
+  PlainVec3 ti, tj;
+  RollingOwnOmega{}(c, in.plain(), fn, ti, tj);
   const double m_r = c.rolling_friction_m * fn.elastic_N;
-  EXPECT_NEAR(ti.y(), -m_r, 1e-15 * m_r);
-  EXPECT_NEAR(tj.z(), m_r, 1e-15 * m_r);
+  EXPECT_NEAR(ti.y, -m_r, 1e-15 * m_r);
+  EXPECT_NEAR(tj.z, m_r, 1e-15 * m_r);
   // Nearly at rest: the torque is capped at I |w| / dt.
   in.omega_i = Vec3(0, 1e-9, 0);
-  RollingOwnOmega{}(c, in, fn, ti, tj);
-  EXPECT_NEAR(ti.y(), -in.inertia_i * 1e-9 / in.dt_s, 1e-12 * in.inertia_i * 1e-9 / in.dt_s);
+  RollingOwnOmega{}(c, in.plain(), fn, ti, tj);
+  EXPECT_NEAR(ti.y, -in.inertia_i * 1e-9 / in.dt_s, 1e-12 * in.inertia_i * 1e-9 / in.dt_s);
   // A wall (infinite inertia) gets no torque.
   in.inertia_j = std::numeric_limits<double>::infinity();
-  RollingOwnOmega{}(c, in, fn, ti, tj);
-  EXPECT_EQ(tj.norm(), 0.0);
-  EXPECT_EQ(limited_rolling_torque(1.0, Vec3::Zero(), 1.0, 1.0).norm(), 0.0);
+  RollingOwnOmega{}(c, in.plain(), fn, ti, tj);
+  EXPECT_EQ(norm(tj), 0.0);
+  EXPECT_EQ(norm(limited_rolling_torque(1.0, PlainVec3{}, 1.0, 1.0)), 0.0);
 }
 
 // Relative model (LIGGGHTS cdt): torques equal and opposite, against the tangential relative rotation only.
@@ -216,12 +214,12 @@ TEST(RollingLaw, RelativeOmegaIsEqualAndOppositeAndIgnoresTorsion) {
   ContactInput in = pair_input(1e-6);
   in.omega_i = Vec3(0, 10, 7);  // the z part (about the normal) is torsion
   in.omega_j = Vec3(0, -10, 0);
-  const NormalForce fn = HertzViscoelastic{0, 1.5}(c, in, 0);
-  Vec3 ti, tj;
-  RollingRelativeOmega{}(c, in, fn, ti, tj);
-  EXPECT_EQ((ti + tj).norm(), 0.0);
-  EXPECT_EQ(ti.z(), 0.0);
-  EXPECT_NEAR(ti.y(), -c.rolling_friction_m * fn.total_N, 1e-15);
+  const NormalForce fn = HertzViscoelastic{0, 1.5}(c, in.plain(), 0);
+  PlainVec3 ti, tj;
+  RollingRelativeOmega{}(c, in.plain(), fn, ti, tj);
+  EXPECT_EQ(norm(ti + tj), 0.0);
+  EXPECT_EQ(ti.z, 0.0);
+  EXPECT_NEAR(ti.y, -c.rolling_friction_m * fn.total_N, 1e-15);
 }
 
 // Derived scales: the Beta-function collision time against the closed form of physics.md §3,

@@ -13,6 +13,13 @@
 //   slip velocity   u = (v_i + w_i x R_i n) - (v_j - w_j x R_j n): velocity of i's surface relative to j's
 //   overlap rate    d(delta_n)/dt = u . n  (positive while approaching)
 //   all outputs are the force/torques on i from j; j receives the opposite force.
+//
+// Why plain doubles and no branches: the pair loop evaluates the law over a batch of contacts at a time in a
+// loop that the compiler turns into SIMD lanes (contact_batch.hpp). That needs arithmetic it can see through
+// (PlainVec3, not Eigen's expression templates and SSE intrinsics) and selects instead of branches (every
+// lane computes both sides; the unselected one may hold an inf or a NaN, which no one reads). The scalar
+// calls (walls, tests) run the very same code, so both give the same bits. Each select keeps the value the
+// branchy form gave, signed zeros included.
 #pragma once
 
 #include <algorithm>
@@ -31,6 +38,51 @@ namespace dem {
 #define DEM_LAW_INLINE inline
 #endif
 
+// ---------------------------------------------------------------- plain 3-vectors
+// The law's own vector type: three doubles and the few operations the law needs, each written as Eigen
+// evaluates it for a Vector3d (component by component; dot and squared norm summed x, y, then z; Eigen's
+// cross-product formula), so that a law written with it gives the bits the Eigen form gave.
+struct PlainVec3 {
+  double x = 0, y = 0, z = 0;
+  PlainVec3() = default;
+  constexpr PlainVec3(double a, double b, double c) : x(a), y(b), z(c) {}
+  explicit PlainVec3(const Vec3& v) : x(v.x()), y(v.y()), z(v.z()) {}
+  Vec3 eigen() const { return Vec3(x, y, z); }
+};
+DEM_LAW_INLINE PlainVec3 operator+(const PlainVec3& a, const PlainVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+DEM_LAW_INLINE PlainVec3 operator-(const PlainVec3& a, const PlainVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+DEM_LAW_INLINE PlainVec3 operator-(const PlainVec3& a) { return {-a.x, -a.y, -a.z}; }
+DEM_LAW_INLINE PlainVec3 operator*(double s, const PlainVec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+DEM_LAW_INLINE PlainVec3 operator*(const PlainVec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+DEM_LAW_INLINE double dot(const PlainVec3& a, const PlainVec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+DEM_LAW_INLINE double squared_norm(const PlainVec3& a) { return dot(a, a); }
+DEM_LAW_INLINE double norm(const PlainVec3& a) { return std::sqrt(squared_norm(a)); }
+DEM_LAW_INLINE PlainVec3 cross(const PlainVec3& a, const PlainVec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+// cond ? a : b on both sides computed: a select, not a branch, in a SIMD lane.
+DEM_LAW_INLINE double select(bool cond, double a, double b) { return cond ? a : b; }
+DEM_LAW_INLINE PlainVec3 select(bool cond, const PlainVec3& a, const PlainVec3& b) {
+  return {cond ? a.x : b.x, cond ? a.y : b.y, cond ? a.z : b.z};
+}
+
+// ---------------------------------------------------------------- inputs and outputs
+// What the law sees of one contact, in plain doubles (LawInput) or, for callers that work with Eigen
+// vectors, as ContactInput (converted on entry; the same values).
+struct LawInput {
+  double overlap_m = 0;       // delta_n > 0
+  PlainVec3 normal{0, 0, 1};  // unit, from i towards j
+  PlainVec3 slip_velocity;    // u (m/s), see above
+  PlainVec3 omega_i;          // rad/s
+  PlainVec3 omega_j;          // rad/s (zero for a wall)
+  double radius_eff_m = 0;    // R* = R_i R_j/(R_i+R_j), R_i for a wall
+  double sqrt_radius_eff = 0; // sqrt(R*) (m^1/2), given with R*: the pair loop takes it once for equal spheres
+  double mass_eff_kg = 0;     // m* likewise
+  double inertia_i = 0;       // kg m^2
+  double inertia_j = 0;       // kg m^2, +infinity for a wall
+  double dt_s = 0;            // time step, used by the rolling-torque limiter and the history increment
+};
+
 struct ContactInput {
   double overlap_m = 0;      // delta_n > 0
   Vec3 normal{0, 0, 1};      // unit, from i towards j
@@ -38,11 +90,17 @@ struct ContactInput {
   Vec3 omega_i{0, 0, 0};     // rad/s
   Vec3 omega_j{0, 0, 0};     // rad/s (zero for a wall)
   double radius_eff_m = 0;   // R* = R_i R_j/(R_i+R_j), R_i for a wall
-  double sqrt_radius_eff = 0;  // sqrt(R*) (m^1/2), given with R*: the pair loop takes it once for equal spheres
-  double mass_eff_kg = 0;    // m* likewise
+  double sqrt_radius_eff = 0;  // sqrt(R*) (m^1/2)
+  double mass_eff_kg = 0;    // m*
   double inertia_i = 0;      // kg m^2
   double inertia_j = 0;      // kg m^2, +infinity for a wall
-  double dt_s = 0;           // time step, used by the rolling-torque limiter and the history increment
+  double dt_s = 0;           // time step
+
+  LawInput plain() const {
+    return {overlap_m,    PlainVec3(normal), PlainVec3(slip_velocity), PlainVec3(omega_i), PlainVec3(omega_j),
+            radius_eff_m, sqrt_radius_eff,   mass_eff_kg,              inertia_i,          inertia_j,
+            dt_s};
+  }
 };
 
 // Named history slot of one contact; zeroed when the contact opens (LIGGGHTS tangential_model_history).
@@ -55,6 +113,15 @@ struct NormalForce {
   double total_N = 0;    // elastic + damping (clamped at 0 where the law says so)
 };
 
+struct LawOutput {
+  PlainVec3 normal_force;      // on i: -f_n n
+  PlainVec3 tangential_force;  // on i
+  PlainVec3 rolling_torque_i;
+  PlainVec3 rolling_torque_j;
+  NormalForce normal;
+  bool sliding = false;
+};
+
 struct ContactOutput {
   Vec3 normal_force{0, 0, 0};      // on i: -f_n n
   Vec3 tangential_force{0, 0, 0};  // on i
@@ -62,11 +129,16 @@ struct ContactOutput {
   Vec3 rolling_torque_j{0, 0, 0};
   NormalForce normal;
   bool sliding = false;
+
+  static ContactOutput from(const LawOutput& o) {
+    return {o.normal_force.eigen(), o.tangential_force.eigen(), o.rolling_torque_i.eigen(),
+            o.rolling_torque_j.eigen(), o.normal, o.sliding};
+  }
 };
 
 // ---------------------------------------------------------------- normal models
 // Hertz stiffness k_H = (4/3) E* sqrt(R*), F = k_H delta^{3/2} (physics.md §2.2).
-inline double hertz_constant_from_sqrt(const PairCoefficients& c, double sqrt_radius_eff) {
+DEM_LAW_INLINE double hertz_constant_from_sqrt(const PairCoefficients& c, double sqrt_radius_eff) {
   return 4.0 / 3.0 * c.effective_modulus_Pa * sqrt_radius_eff;
 }
 inline double hertz_constant(const PairCoefficients& c, double radius_eff_m) {
@@ -81,7 +153,7 @@ struct HertzViscoelastic {
   double dissipation_time_s = 2e-5;  // A
   double prefactor = 1.5;            // p
 
-  NormalForce operator()(const PairCoefficients& c, const ContactInput& in, double overlap_rate) const {
+  DEM_LAW_INLINE NormalForce operator()(const PairCoefficients& c, const LawInput& in, double overlap_rate) const {
     const double k = hertz_constant_from_sqrt(c, in.sqrt_radius_eff);
     const double sqrt_delta = std::sqrt(in.overlap_m);
     NormalForce f;
@@ -103,7 +175,7 @@ struct HertzRestitution {
     return std::abs(log_e) / std::sqrt(log_e * log_e + M_PI * M_PI);
   }
 
-  NormalForce operator()(const PairCoefficients& c, const ContactInput& in, double overlap_rate) const {
+  DEM_LAW_INLINE NormalForce operator()(const PairCoefficients& c, const LawInput& in, double overlap_rate) const {
     const double k = hertz_constant_from_sqrt(c, in.sqrt_radius_eff);
     const double sqrt_delta = std::sqrt(in.overlap_m);
     const double stiffness = 2.0 * c.effective_modulus_Pa * in.sqrt_radius_eff * sqrt_delta;  // S_n
@@ -116,7 +188,8 @@ struct HertzRestitution {
 };
 
 // ---------------------------------------------------------------- tangential models
-// Both receive the history already rotated into the tangent plane and incremented by u_t dt.
+// Both receive the history already rotated into the tangent plane and incremented by u_t dt, update it
+// (the cap when sliding) and return the tangential force on i.
 
 // Simplified Mindlin-Deresiewicz (Langston, Tuezuen & Heyes 1994; Yu group), physics.md §2.4:
 //   delta_t,max = mu E*/(4 G*) delta_n   [= mu (2-nu)/(2(1-nu)) delta_n for like materials; this general form
@@ -129,35 +202,35 @@ struct HertzRestitution {
 struct MindlinDeresiewicz {
   double damping_ratio = 0;  // gamma_t
 
-  DEM_LAW_INLINE Vec3 operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn,
-                                 const Vec3& slip_t, ContactHistory& h, bool& sliding) const {
+  DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
+                                      const PlainVec3& slip_t, PlainVec3& history, bool& sliding) const {
     const double mu = c.sliding_friction;
     const double limit_N = mu * fn.elastic_N;
     const double max_displacement_m = c.sliding_displacement_per_overlap * in.overlap_m;  // mu E*/(4 G*) delta_n
-    Vec3& dt_vec = h.tangential_displacement_m;
-    const double displacement = dt_vec.norm();
-    if (displacement >= max_displacement_m) {
-      sliding = true;
-      if (displacement == 0) return Vec3::Zero();
-      dt_vec *= max_displacement_m / displacement;
-      return -limit_N / max_displacement_m * dt_vec;
-    }
-    // The reciprocals are taken apart from the chain sqrt -> xi -> sqrt(xi) that the force waits on, so
-    // that the divisions overlap with it (perf: this chain was a third of the pair loop's samples).
+    const PlainVec3 d = history;
+    const double displacement = norm(d);
+    // Sliding: the history is capped at delta_t,max and F = -mu F_cn t_hat (nothing to cap at |d| = 0).
+    const bool slides = displacement >= max_displacement_m;
+    const bool empty = displacement == 0;
+    const PlainVec3 capped = d * (max_displacement_m / displacement);
+    const PlainVec3 sliding_force = -limit_N / max_displacement_m * capped;
+    // Sticking. The reciprocals are taken apart from the chain sqrt -> xi -> sqrt(xi) that the force waits
+    // on, so that the divisions overlap with it (perf: this chain was a third of the pair loop's samples).
     const double xi = 1.0 - displacement * (1.0 / max_displacement_m);
-    Vec3 force = Vec3::Zero();
-    if (displacement > 0) force = (-limit_N * (1.0 - xi * std::sqrt(xi)) * (1.0 / displacement)) * dt_vec;
+    PlainVec3 force = select(displacement > 0,
+                             (-limit_N * (1.0 - xi * std::sqrt(xi)) * (1.0 / displacement)) * d, PlainVec3{});
     // Without damping |F| = mu F_cn (1 - xi^{3/2}) < mu F_cn: only the damping can push it past Coulomb.
-    if (damping_ratio > 0) {
+    bool damped_past_coulomb = false;
+    if (damping_ratio > 0) {  // the same for every contact of a law
       const double tangent_stiffness = 1.5 * limit_N * std::sqrt(xi) / max_displacement_m;
-      force -= 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;
-      const double magnitude = force.norm();
-      if (magnitude > limit_N) {  // damping pushed it past Coulomb: cap it
-        sliding = true;
-        force *= limit_N / magnitude;
-      }
+      force = force - 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;
+      const double magnitude = norm(force);
+      damped_past_coulomb = magnitude > limit_N;  // cap it
+      force = select(damped_past_coulomb, force * (limit_N / magnitude), force);
     }
-    return force;
+    sliding = slides || damped_past_coulomb;
+    history = select(slides && !empty, capped, d);
+    return select(slides, select(empty, PlainVec3{}, sliding_force), force);
   }
 };
 
@@ -168,46 +241,46 @@ struct MindlinDeresiewicz {
 struct MindlinLinearSpring {
   double damping_ratio = 0;  // gamma_t
 
-  DEM_LAW_INLINE Vec3 operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn,
-                                 const Vec3& slip_t, ContactHistory& h, bool& sliding) const {
+  DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
+                                      const PlainVec3& slip_t, PlainVec3& history, bool& sliding) const {
     const double stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(in.radius_eff_m * in.overlap_m);
     const double limit_N = c.sliding_friction * std::abs(fn.total_N);
-    Vec3& dt_vec = h.tangential_displacement_m;
-    const double spring_N = stiffness * dt_vec.norm();
-    if (spring_N > limit_N) {
-      sliding = true;
-      dt_vec *= limit_N / spring_N;
-      return -stiffness * dt_vec;
-    }
-    return -stiffness * dt_vec - 2.0 * damping_ratio * std::sqrt(stiffness * in.mass_eff_kg) * slip_t;
+    const PlainVec3 d = history;
+    const double spring_N = stiffness * norm(d);
+    sliding = spring_N > limit_N;
+    const PlainVec3 capped = d * (limit_N / spring_N);
+    history = select(sliding, capped, d);
+    return select(sliding, -stiffness * capped,
+                  -stiffness * d - 2.0 * damping_ratio * std::sqrt(stiffness * in.mass_eff_kg) * slip_t);
   }
 };
 
 // ---------------------------------------------------------------- rolling models
 // Constant directional torque M = -mu_r |F_n| w_hat with mu_r a length (physics.md §2.5). The limiter keeps
 // |M| dt <= I |w| so that one step never reverses the rotation it resists (Ai et al. 2011 on model-A chatter).
-DEM_LAW_INLINE Vec3 limited_rolling_torque(double magnitude_Nm, const Vec3& omega, double inertia, double dt_s) {
-  const double w = omega.norm();
-  if (w == 0 || magnitude_Nm == 0) return Vec3::Zero();
+DEM_LAW_INLINE PlainVec3 limited_rolling_torque(double magnitude_Nm, const PlainVec3& omega, double inertia,
+                                                double dt_s) {
+  const double w = norm(omega);
   const double cap = std::isinf(inertia) ? magnitude_Nm : inertia * w / dt_s;
-  return -std::min(magnitude_Nm, cap) / w * omega;
+  return select(w == 0 || magnitude_Nm == 0, PlainVec3{}, -std::min(magnitude_Nm, cap) / w * omega);
 }
 
 struct NoRolling {
   static constexpr bool active = false;
-  void operator()(const PairCoefficients&, const ContactInput&, const NormalForce&, Vec3&, Vec3&) const {}
+  DEM_LAW_INLINE void operator()(const PairCoefficients&, const LawInput&, const NormalForce&, PlainVec3&,
+                                 PlainVec3&) const {}
 };
 
 // Zhou et al. 1999 "model A": each particle feels -mu_r |F_cn| w_hat of its own angular velocity
 // (MFiX calc_force_dem.f). Uses the elastic normal force, as the Yu-group papers write it.
 struct RollingOwnOmega {
   static constexpr bool active = true;
-  void operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn, Vec3& torque_i,
-                  Vec3& torque_j) const {
+  DEM_LAW_INLINE void operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
+                                 PlainVec3& torque_i, PlainVec3& torque_j) const {
     const double magnitude = c.rolling_friction_m * fn.elastic_N;
     torque_i = limited_rolling_torque(magnitude, in.omega_i, in.inertia_i, in.dt_s);
-    torque_j = std::isinf(in.inertia_j) ? Vec3::Zero()
-                                        : limited_rolling_torque(magnitude, in.omega_j, in.inertia_j, in.dt_s);
+    torque_j = select(std::isinf(in.inertia_j), PlainVec3{},
+                      limited_rolling_torque(magnitude, in.omega_j, in.inertia_j, in.dt_s));
   }
 };
 
@@ -217,10 +290,10 @@ struct RollingOwnOmega {
 // The limiter uses the reduced inertia I_i I_j/(I_i + I_j) of the relative rotation.
 struct RollingRelativeOmega {
   static constexpr bool active = true;
-  void operator()(const PairCoefficients& c, const ContactInput& in, const NormalForce& fn, Vec3& torque_i,
-                  Vec3& torque_j) const {
-    Vec3 relative = in.omega_i - in.omega_j;
-    relative -= relative.dot(in.normal) * in.normal;
+  DEM_LAW_INLINE void operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
+                                 PlainVec3& torque_i, PlainVec3& torque_j) const {
+    PlainVec3 relative = in.omega_i - in.omega_j;
+    relative = relative - dot(relative, in.normal) * in.normal;
     const double magnitude = c.rolling_friction_m * std::abs(fn.total_N);
     torque_i = limited_rolling_torque(magnitude, relative, reduced(in.inertia_i, in.inertia_j), in.dt_s);
     torque_j = -torque_i;
@@ -231,13 +304,17 @@ struct RollingRelativeOmega {
 // Rotates the tangential history into the current tangent plane keeping its length (LAMMPS pair_granular,
 // after Luding 2008), so that a rigid rotation of the pair does not load the spring.
 // The scale is sqrt(|d|^2 / |d_projected|^2): one square root instead of two in the chain the force waits on.
-DEM_LAW_INLINE void rotate_history_into_plane(ContactHistory& h, const Vec3& n) {
-  Vec3& d = h.tangential_displacement_m;
-  const double length_sq = d.squaredNorm();
-  if (length_sq == 0) return;
-  d -= d.dot(n) * n;
-  const double projected_sq = d.squaredNorm();
-  d = projected_sq > 0 ? Vec3(d * std::sqrt(length_sq / projected_sq)) : Vec3(Vec3::Zero());
+// A zero history stays as it is (signed zeros included).
+DEM_LAW_INLINE PlainVec3 history_rotated_into_plane(const PlainVec3& d, const PlainVec3& n) {
+  const double length_sq = squared_norm(d);
+  const PlainVec3 projected = d - dot(d, n) * n;
+  const double projected_sq = squared_norm(projected);
+  const PlainVec3 rotated = select(projected_sq > 0, projected * std::sqrt(length_sq / projected_sq), PlainVec3{});
+  return select(length_sq == 0, d, rotated);
+}
+inline void rotate_history_into_plane(ContactHistory& h, const Vec3& n) {
+  h.tangential_displacement_m =
+      history_rotated_into_plane(PlainVec3(h.tangential_displacement_m), PlainVec3(n)).eigen();
 }
 
 template <class Normal, class Tangential, class Rolling>
@@ -248,26 +325,31 @@ struct ContactLaw {
 
   // One evaluation per contact and time step: updates the history (rotation, increment, Coulomb cap) and
   // returns the force and rolling torques on i. Call only for overlap > 0; reset the history when it opens.
-  DEM_LAW_INLINE ContactOutput operator()(const PairCoefficients& c, const ContactInput& in, ContactHistory& h) const {
-    ContactOutput out;
-    const Vec3& n = in.normal;
-    const double overlap_rate = in.slip_velocity.dot(n);
+  DEM_LAW_INLINE LawOutput evaluate(const PairCoefficients& c, const LawInput& in, PlainVec3& history) const {
+    LawOutput out;
+    const PlainVec3& n = in.normal;
+    const double overlap_rate = dot(in.slip_velocity, n);
     out.normal = normal(c, in, overlap_rate);
     out.normal_force = -out.normal.total_N * n;
 
-    if (c.sliding_friction > 0) {
-      // Work on a local copy of the history and store it once: through the reference every update would go
-      // to memory and back (the compiler cannot rule out that the caller's stores alias it).
-      ContactHistory local = h;
-      const Vec3 slip_t = in.slip_velocity - overlap_rate * n;
-      rotate_history_into_plane(local, n);
-      local.tangential_displacement_m += slip_t * in.dt_s;
-      out.tangential_force = tangential(c, in, out.normal, slip_t, local, out.sliding);
-      h = local;
+    if (c.sliding_friction > 0) {  // the same for every contact of a kind (pair or wall)
+      const PlainVec3 slip_t = in.slip_velocity - overlap_rate * n;
+      PlainVec3 h = history_rotated_into_plane(history, n);
+      h = h + slip_t * in.dt_s;
+      out.tangential_force = tangential(c, in, out.normal, slip_t, h, out.sliding);
+      history = h;
     } else {
-      h.tangential_displacement_m.setZero();  // frictionless: no tangential force, nothing to remember
+      history = PlainVec3{};  // frictionless: no tangential force, nothing to remember
     }
     if constexpr (Rolling::active) rolling(c, in, out.normal, out.rolling_torque_i, out.rolling_torque_j);
+    return out;
+  }
+
+  // The same for callers with Eigen vectors (walls, tests).
+  ContactOutput operator()(const PairCoefficients& c, const ContactInput& in, ContactHistory& h) const {
+    PlainVec3 history(h.tangential_displacement_m);
+    const ContactOutput out = ContactOutput::from(evaluate(c, in.plain(), history));
+    h.tangential_displacement_m = history.eigen();
     return out;
   }
 };
