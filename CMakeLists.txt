@@ -21,7 +21,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 # AVX2/AVX-512 (contact_batch.hpp) give the bits of the portable ones (ISO mode's default; said explicitly).
 # -fno-math-errno: std::sqrt need not set errno for a negative argument, which lets the kernels use the SIMD
 # square root; the engine never reads errno, and the results are the same bits.
-add_compile_options(-ffp-contract=off -fno-math-errno)
+# -fno-trapping-math: the engine never unmasks FP exceptions, so a division may be computed where its
+# result is then not selected; without it the compiler keeps such divisions behind branches, and AVX2 and
+# SSE2 cannot vectorise the kernel (IEEE results are unchanged: same bits).
+add_compile_options(-ffp-contract=off -fno-math-errno -fno-trapping-math)
 if(JANSSEN_NATIVE)
   add_compile_options(-march=native)
 endif()

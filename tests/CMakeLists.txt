@@ -5,6 +5,7 @@
 # Run e.g. `ctest -L physics` from the build directory.
 
 add_executable(dem_unit_tests
+  test_contact_batch.cpp
   test_contact_law.cpp
   test_neighbor_list.cpp
   test_scene.cpp)

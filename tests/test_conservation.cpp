@@ -12,6 +12,7 @@
 #include <memory>
 #include <random>
 
+#include "contact_batch.hpp"
 #include "dem_test_support.hpp"
 #include "parallel.hpp"
 #include "snapshot.hpp"
@@ -476,6 +477,34 @@ TEST(Determinism, EqualSpheresShortcutGivesTheSameBits) {
   ASSERT_EQ(b.size(), a.size() + 1);
   expect_same_particle_bits(a, b, a.size());
   EXPECT_EQ(b.force.back(), b.mass.back() * s.gravity_m_s2);  // the odd one touched nothing
+}
+
+// The SIMD level of the contact kernel (contact_batch.hpp) changes the speed, never the bits: the cloud in
+// the cylinder, 300 steps with the baseline kernel and with the best this CPU has, threaded, in blocks of 64.
+TEST(Determinism, SimdLevelGivesTheSameBits) {
+  if (best_simd_level() == SimdLevel::Baseline) GTEST_SKIP() << "this CPU has only the baseline kernel";
+  const ThreadedThresholds threaded(64);
+  SystemSettings s = cloud_in_cylinder();
+  s.particle_material.rolling_friction_m = 1e-5;
+  s.contact.tangential_damping_ratio = 0.2;
+  const SimdLevel saved = simd_level();
+  auto run = [&](SimdLevel level) {
+    set_simd_level(level);
+    auto sys = std::make_unique<System>(s);
+    add_cloud(*sys, 8, Vec3(0, 0, 0.009), 0.5, 100.0, 3);
+    sys->prepare();
+    sys->advance(300);
+    return sys;
+  };
+  const auto baseline = run(SimdLevel::Baseline);
+  const auto best = run(best_simd_level());
+  set_simd_level(saved);
+  EXPECT_GT(baseline->neighbors().builds(), 2u);
+  expect_same_particle_bits(baseline->particles(), best->particles(), baseline->particles().size());
+  const NeighborList& a = baseline->neighbors();
+  const NeighborList& b = best->neighbors();
+  ASSERT_EQ(a.history.size(), b.history.size());
+  EXPECT_EQ(std::memcmp(a.history.data(), b.history.data(), a.history.size() * sizeof(ContactHistory)), 0);
 }
 
 // The block rule: n/8 rounded up, between 256 and the largest block (2048 by default).

@@ -5,6 +5,7 @@ add_library(janssen_dem STATIC
   measure.cpp
   protocol.cpp
   neighbor_list.cpp
+  contact_batch.cpp
   parallel.cpp
   run_file.cpp
   scales.cpp

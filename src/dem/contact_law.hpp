@@ -19,7 +19,8 @@
 // (PlainVec3, not Eigen's expression templates and SSE intrinsics) and selects instead of branches (every
 // lane computes both sides; the unselected one may hold an inf or a NaN, which no one reads). The scalar
 // calls (walls, tests) run the very same code, so both give the same bits. Each select keeps the value the
-// branchy form gave, signed zeros included.
+// branchy form gave, signed zeros included. Conditions combine with & and |, not && and ||: an ordered
+// comparison may raise an FP exception, so the compiler keeps a short circuit over it as a branch.
 #pragma once
 
 #include <algorithm>
@@ -220,16 +221,14 @@ struct MindlinDeresiewicz {
     PlainVec3 force = select(displacement > 0,
                              (-limit_N * (1.0 - xi * std::sqrt(xi)) * (1.0 / displacement)) * d, PlainVec3{});
     // Without damping |F| = mu F_cn (1 - xi^{3/2}) < mu F_cn: only the damping can push it past Coulomb.
-    bool damped_past_coulomb = false;
-    if (damping_ratio > 0) {  // the same for every contact of a law
-      const double tangent_stiffness = 1.5 * limit_N * std::sqrt(xi) / max_displacement_m;
-      force = force - 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;
-      const double magnitude = norm(force);
-      damped_past_coulomb = magnitude > limit_N;  // cap it
-      force = select(damped_past_coulomb, force * (limit_N / magnitude), force);
-    }
-    sliding = slides || damped_past_coulomb;
-    history = select(slides && !empty, capped, d);
+    // (Computed whether or not the law has damping, and selected: a branch would stop the vectoriser.)
+    const double tangent_stiffness = 1.5 * limit_N * std::sqrt(xi) / max_displacement_m;
+    const PlainVec3 damped = force - 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;
+    const double magnitude = norm(damped);
+    const bool damped_past_coulomb = (damping_ratio > 0) & (magnitude > limit_N);  // cap it
+    force = select(damping_ratio > 0, select(damped_past_coulomb, damped * (limit_N / magnitude), damped), force);
+    sliding = slides | damped_past_coulomb;
+    history = select(slides & !empty, capped, d);
     return select(slides, select(empty, PlainVec3{}, sliding_force), force);
   }
 };
@@ -261,8 +260,8 @@ struct MindlinLinearSpring {
 DEM_LAW_INLINE PlainVec3 limited_rolling_torque(double magnitude_Nm, const PlainVec3& omega, double inertia,
                                                 double dt_s) {
   const double w = norm(omega);
-  const double cap = std::isinf(inertia) ? magnitude_Nm : inertia * w / dt_s;
-  return select(w == 0 || magnitude_Nm == 0, PlainVec3{}, -std::min(magnitude_Nm, cap) / w * omega);
+  const double cap = select(std::isinf(inertia), magnitude_Nm, inertia * w / dt_s);
+  return select((w == 0) | (magnitude_Nm == 0), PlainVec3{}, -std::min(magnitude_Nm, cap) / w * omega);
 }
 
 struct NoRolling {
@@ -295,7 +294,10 @@ struct RollingRelativeOmega {
     PlainVec3 relative = in.omega_i - in.omega_j;
     relative = relative - dot(relative, in.normal) * in.normal;
     const double magnitude = c.rolling_friction_m * std::abs(fn.total_N);
-    torque_i = limited_rolling_torque(magnitude, relative, reduced(in.inertia_i, in.inertia_j), in.dt_s);
+    // reduced(I_i, I_j) with the division outside the condition (material.hpp; a select for the vectoriser)
+    const double inertia = select(std::isinf(in.inertia_j), in.inertia_i,
+                                  in.inertia_i * in.inertia_j / (in.inertia_i + in.inertia_j));
+    torque_i = limited_rolling_torque(magnitude, relative, inertia, in.dt_s);
     torque_j = -torque_i;
   }
 };
@@ -332,15 +334,17 @@ struct ContactLaw {
     out.normal = normal(c, in, overlap_rate);
     out.normal_force = -out.normal.total_N * n;
 
-    if (c.sliding_friction > 0) {  // the same for every contact of a kind (pair or wall)
-      const PlainVec3 slip_t = in.slip_velocity - overlap_rate * n;
-      PlainVec3 h = history_rotated_into_plane(history, n);
-      h = h + slip_t * in.dt_s;
-      out.tangential_force = tangential(c, in, out.normal, slip_t, h, out.sliding);
-      history = h;
-    } else {
-      history = PlainVec3{};  // frictionless: no tangential force, nothing to remember
-    }
+    // With friction (the same for every contact of a kind, pair or wall; computed either way and selected,
+    // since a branch would stop the vectoriser). Frictionless: no tangential force, nothing to remember.
+    const bool friction = c.sliding_friction > 0;
+    const PlainVec3 slip_t = in.slip_velocity - overlap_rate * n;
+    PlainVec3 h = history_rotated_into_plane(history, n);
+    h = h + slip_t * in.dt_s;
+    bool sliding = false;
+    const PlainVec3 tangential_force = tangential(c, in, out.normal, slip_t, h, sliding);
+    out.tangential_force = select(friction, tangential_force, PlainVec3{});
+    out.sliding = friction & sliding;
+    history = select(friction, h, PlainVec3{});
     if constexpr (Rolling::active) rolling(c, in, out.normal, out.rolling_torque_i, out.rolling_torque_j);
     return out;
   }

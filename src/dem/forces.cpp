@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "parallel.hpp"
+#include "contact_batch.hpp"
 #include "contact_law.hpp"
 #include "system.hpp"
 
@@ -81,11 +82,12 @@ class CompiledForceModel final : public ForceModel {
     swept_.assign(blocks, 0);
     std::atomic<std::size_t> next_sweep{0}, next_finish{0};
     const bool have_reference = s.neighbors_.reference_positions().size() == n;
+    const SimdLevel level = simd_level();  // here, not in the parallel region: a bad DEM_SIMD throws
     bool moved = Drift && !have_reference;
 #pragma omp parallel if (n >= min_parallel_particles()) reduction(|| : moved)
     {
       for (std::size_t b; (b = next_sweep.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-        sweep_block(s, b, block, pass.record_details);
+        sweep_block(s, b, block, pass.record_details, level);
         std::atomic_ref<std::uint8_t>(swept_[b]).store(1, std::memory_order_release);
       }
       std::size_t ready = 0;  // blocks 0..ready-1 are known to be swept
@@ -108,107 +110,138 @@ class CompiledForceModel final : public ForceModel {
   // in p.force/p.torque everything but the reverse pairs from earlier blocks, and in cross_end_[i] where i's
   // reverse entries from the block start. record_details: also the per-pair results only observers read
   // (a third of the bytes written per contact).
-  void sweep_block(System& s, std::size_t b, std::size_t block, bool record_details) {
+  //
+  // The rows are walked in order; each contact's inputs go to a batch, which is evaluated in SIMD lanes
+  // when full (contact_batch.hpp) and then added to its particles in the order the contacts were found, so
+  // that particle i's sum is still gravity, then its row in ascending order.
+  void sweep_block(System& s, std::size_t b, std::size_t block, bool record_details, SimdLevel level) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
     PairForces& out = s.pair_forces_;
     const Container& box = s.settings_.container;
-    const PairCoefficients& coeffs = s.particle_particle_;
-    const double dt = s.settings_.dt_s;
     const Vec3 g = s.settings_.gravity_m_s2;
     const std::size_t n = p.size();
     WallContacts& wc = s.wall_contacts_;
     const bool check_every_wall_slot = s.wall_slots_unchecked_;
     const System::EqualSpheres equal = s.equal_spheres_;
-    {
-      const std::size_t begin = b * block, end = std::min(n, begin + block);
-      const std::uint32_t block_first_pair = nl.row_start[begin];
-      for (std::size_t i = begin; i < end; ++i) {
-        const Vec3 xi = p.position[i];
-        const double ri = p.radius[i];
-        Vec3 force = p.mass[i] * g;
-        Vec3 torque = Vec3::Zero();
-        for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-          const std::uint32_t j = nl.partner[k];
-          Vec3 d = p.position[j] - xi;
-          if constexpr (Periodic) d = fast_minimum_image(box, d);
-          const double reach = equal.all_equal ? equal.reach_m : ri + p.radius[j];
-          const double dist_sq = d.squaredNorm();
-          if (dist_sq >= reach * reach) {
-            // Contact open: forget the tangential spring. Only the flag is written; the other per-pair
-            // results are meaningful only where in_contact is set (see PairForces).
-            nl.history[k] = ContactHistory{};
-            out.in_contact[k] = 0;
-            continue;
-          }
-          const double dist = std::sqrt(dist_sq);
-          const double rj = equal.all_equal ? ri : p.radius[j];
-          ContactInput in;
-          in.overlap_m = reach - dist;
-          in.normal = d / dist;
-          in.omega_i = p.angular_velocity[i];
-          in.omega_j = p.angular_velocity[j];
-          in.slip_velocity = p.velocity[i] - p.velocity[j] + (ri * in.omega_i + rj * in.omega_j).cross(in.normal);
-          if (equal.all_equal) {  // the same values as below, computed once per build (System::EqualSpheres)
-            in.radius_eff_m = equal.radius_eff_m;
-            in.sqrt_radius_eff = equal.sqrt_radius_eff;
-            in.mass_eff_kg = equal.mass_eff_kg;
-            in.inertia_i = in.inertia_j = equal.inertia;
-          } else {
-            in.radius_eff_m = ri * rj / reach;
-            in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
-            in.mass_eff_kg = reduced(p.mass[i], p.mass[j]);
-            in.inertia_i = p.inertia[i];
-            in.inertia_j = p.inertia[j];
-          }
-          in.dt_s = dt;
-          const ContactOutput c = law_(coeffs, in, nl.history[k]);
-          const Vec3 arm_cross_ft = in.normal.cross(c.tangential_force);  // n x F_t
-          const Vec3 force_on_i = c.normal_force + c.tangential_force;
-          out.in_contact[k] = 1;
-          out.force_on_i[k] = force_on_i;
-          out.torque_on_j[k] = rj * arm_cross_ft + c.rolling_torque_j;
-          if (record_details) {  // uniform over the sweep: predicted, and one kernel instead of two
-            out.tangential_on_i[k] = c.tangential_force;
-            out.normal_N[k] = c.normal.total_N;
-            out.sliding[k] = c.sliding ? 1 : 0;
-          }
-          force += force_on_i;
-          torque += ri * arm_cross_ft + c.rolling_torque_i;
+    static thread_local ContactBatch batch;
+    batch.count = 0;
+    const std::size_t begin = b * block, end = std::min(n, begin + block);
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 xi = p.position[i];
+      const double ri = p.radius[i];
+      p.force[i] = p.mass[i] * g;
+      p.torque[i] = Vec3::Zero();
+      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+        const std::uint32_t j = nl.partner[k];
+        Vec3 d = p.position[j] - xi;
+        if constexpr (Periodic) d = fast_minimum_image(box, d);
+        const double reach = equal.all_equal ? equal.reach_m : ri + p.radius[j];
+        const double dist_sq = d.squaredNorm();
+        if (dist_sq >= reach * reach) {
+          // Contact open: forget the tangential spring. Only the flag is written; the other per-pair
+          // results are meaningful only where in_contact is set (see PairForces).
+          nl.history[k] = ContactHistory{};
+          out.in_contact[k] = 0;
+          continue;
         }
-        // The reverse side from this block's rows (all before i, so already computed by this thread).
-        // Open pairs contribute +0 (their slots hold stale values, masked out without a branch: contacts
-        // and open pairs alternate unpredictably in a loose packing).
-        std::uint32_t r = nl.reverse_start[i];
-        const std::uint32_t r_end = nl.reverse_start[i + 1];
-        while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
-        cross_end_[i] = r;
-        for (; r < r_end; ++r) add_reverse(out, nl.reverse_pair[r], force, torque);
-        // Walls: most particles touch none, and their slots were cleared when their contact opened, so the
-        // common case reads one value and writes nothing (see open_wall_slot).
-        const Vec3& x = p.position[i];
-        if constexpr (Floor) {
-          const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
-          if (overlap > 0) wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
-          else if (check_every_wall_slot || wc.overlap_m[WallContacts::Floor][i] != 0)
-            open_wall_slot(wc, WallContacts::Floor, i);
+        const int l = batch.count;
+        batch.dx[l] = d.x(), batch.dy[l] = d.y(), batch.dz[l] = d.z();
+        batch.dist_sq[l] = dist_sq;
+        batch.reach[l] = reach;
+        const double rj = equal.all_equal ? ri : p.radius[j];
+        batch.radius_i[l] = ri;
+        batch.radius_j[l] = rj;
+        const Vec3 v = p.velocity[i] - p.velocity[j];
+        batch.vx[l] = v.x(), batch.vy[l] = v.y(), batch.vz[l] = v.z();
+        const Vec3& wi = p.angular_velocity[i];
+        const Vec3& wj = p.angular_velocity[j];
+        batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
+        batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
+        const Vec3& h = nl.history[k].tangential_displacement_m;
+        batch.hx[l] = h.x(), batch.hy[l] = h.y(), batch.hz[l] = h.z();
+        if (equal.all_equal) {  // the same values as below, computed once per build (System::EqualSpheres)
+          batch.radius_eff[l] = equal.radius_eff_m;
+          batch.sqrt_radius_eff[l] = equal.sqrt_radius_eff;
+          batch.mass_eff[l] = equal.mass_eff_kg;
+          batch.inertia_i[l] = batch.inertia_j[l] = equal.inertia;
+        } else {
+          batch.radius_eff[l] = ri * rj / reach;
+          batch.sqrt_radius_eff[l] = std::sqrt(batch.radius_eff[l]);
+          batch.mass_eff[l] = reduced(p.mass[i], p.mass[j]);
+          batch.inertia_i[l] = p.inertia[i];
+          batch.inertia_j[l] = p.inertia[j];
         }
-        if constexpr (Cylinder) {
-          // sqrt(x^2 + y^2) rather than std::hypot, whose guards against overflow and underflow are moot for a
-          // container's coordinates (1e-150 < |x| < 1e150 m); hypot was 3-6 % of the step's samples in perf.
-          const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
-          const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
-          // The normal (two divisions) only for a particle that touches the wall.
-          if (overlap > 0)
-            wall_contact(s, i, WallContacts::Cylinder, overlap,
-                         rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0), force, torque);
-          else if (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0)
-            open_wall_slot(wc, WallContacts::Cylinder, i);
-        }
-        p.force[i] = force;
-        p.torque[i] = torque;
+        batch.pair[l] = k;
+        batch.particle[l] = static_cast<std::uint32_t>(i);
+        if (++batch.count == ContactBatch::kCapacity) flush(s, batch, record_details, level);
       }
     }
+    flush(s, batch, record_details, level);
+
+    const std::uint32_t block_first_pair = nl.row_start[begin];
+    for (std::size_t i = begin; i < end; ++i) {
+      Vec3 force = p.force[i];
+      Vec3 torque = p.torque[i];
+      // The reverse side from this block's rows (all before i, so already computed by this thread).
+      // Open pairs contribute +0 (their slots hold stale values, masked out without a branch: contacts
+      // and open pairs alternate unpredictably in a loose packing).
+      std::uint32_t r = nl.reverse_start[i];
+      const std::uint32_t r_end = nl.reverse_start[i + 1];
+      while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
+      cross_end_[i] = r;
+      for (; r < r_end; ++r) add_reverse(out, nl.reverse_pair[r], force, torque);
+      // Walls: most particles touch none, and their slots were cleared when their contact opened, so the
+      // common case reads one value and writes nothing (see open_wall_slot).
+      const Vec3& x = p.position[i];
+      if constexpr (Floor) {
+        const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
+        if (overlap > 0) wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
+        else if (check_every_wall_slot || wc.overlap_m[WallContacts::Floor][i] != 0)
+          open_wall_slot(wc, WallContacts::Floor, i);
+      }
+      if constexpr (Cylinder) {
+        // sqrt(x^2 + y^2) rather than std::hypot, whose guards against overflow and underflow are moot for a
+        // container's coordinates (1e-150 < |x| < 1e150 m); hypot was 3-6 % of the step's samples in perf.
+        const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
+        const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
+        // The normal (two divisions) only for a particle that touches the wall.
+        if (overlap > 0)
+          wall_contact(s, i, WallContacts::Cylinder, overlap,
+                       rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0), force, torque);
+        else if (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0)
+          open_wall_slot(wc, WallContacts::Cylinder, i);
+      }
+      p.force[i] = force;
+      p.torque[i] = torque;
+    }
+  }
+
+  // Evaluates the batch and writes its results: the per-pair slots and histories, and each contact's share
+  // of its particle i's force and torque, in the order the contacts were found.
+  void flush(System& s, ContactBatch& batch, bool record_details, SimdLevel level) const {
+    if (batch.count == 0) return;
+    evaluate_batch(law_, s.particle_particle_, s.settings_.dt_s, batch, level);
+    Particles& p = s.particles_;
+    PairForces& out = s.pair_forces_;
+    std::vector<ContactHistory>& history = s.neighbors_.history;
+    for (int l = 0; l < batch.count; ++l) {
+      const std::uint32_t k = batch.pair[l];
+      const std::uint32_t i = batch.particle[l];
+      const Vec3 force_on_i(batch.fx[l], batch.fy[l], batch.fz[l]);
+      out.in_contact[k] = 1;
+      out.force_on_i[k] = force_on_i;
+      out.torque_on_j[k] = Vec3(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
+      history[k].tangential_displacement_m = Vec3(batch.hx[l], batch.hy[l], batch.hz[l]);
+      if (record_details) {  // uniform over the sweep: predicted, and one kernel instead of two
+        out.tangential_on_i[k] = Vec3(batch.ftx[l], batch.fty[l], batch.ftz[l]);
+        out.normal_N[k] = batch.normal_N[l];
+        out.sliding[k] = batch.sliding[l] != 0 ? 1 : 0;
+      }
+      p.force[i] += force_on_i;
+      p.torque[i] += Vec3(batch.tix[l], batch.tiy[l], batch.tiz[l]);
+    }
+    batch.count = 0;
   }
 
   // Pair k's reaction on its partner j, masked to +0 for an open pair.

@@ -1,0 +1,127 @@
+// The pair loop's contact kernel: the contact law evaluated over a batch of contacts in SIMD lanes.
+//
+// The force sweep (forces.cpp) walks the neighbour list, tests each listed pair and copies each contact's
+// geometry and state into a ContactBatch (structure of arrays); when the batch is full it calls
+// evaluate_batch, whose loop the compiler vectorises (#pragma omp simd over plain doubles, the law's selects
+// as blends), and then adds the results to the particles in the pair loop's own order. In a settled packing
+// contacts and open pairs alternate unpredictably along a row, so a loop over the listed pairs could not be
+// vectorised; the batch holds contacts only.
+//
+// One source, three compilations: baseline x86-64 (SSE2, two lanes), AVX2 (four) and AVX-512 (eight), picked
+// once at run time by what the CPU supports (simd_level). Square root and division are correctly rounded in
+// every instruction set and nothing is fused into an FMA (-ffp-contract=off), so every lane gives the bits
+// the scalar law gives: the choice changes the speed, never the results (ContactBatch tests check it).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "contact_law.hpp"
+
+namespace dem {
+
+enum class SimdLevel { Baseline = 0, Avx2 = 1, Avx512 = 2 };
+// The best level this CPU supports (AVX-512 needs F, DQ and VL).
+SimdLevel best_simd_level();
+// The level in use: the best, unless lowered by set_simd_level or the environment variable DEM_SIMD
+// (baseline, avx2 or avx512; a level the CPU lacks is refused with an error naming it).
+SimdLevel simd_level();
+void set_simd_level(SimdLevel level);  // throws std::invalid_argument above best_simd_level()
+const char* simd_level_name(SimdLevel level);
+
+struct ContactBatch {
+  static constexpr int kCapacity = 64;  // 20 KB: the batch stays in the L1 cache between its three passes
+  int count = 0;
+  // In: per contact, from the pair loop.
+  alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity];  // r_j - r_i (minimum image), m
+  alignas(64) double dist_sq[kCapacity];                           // |r_j - r_i|^2 < reach^2
+  alignas(64) double reach[kCapacity];                             // R_i + R_j
+  alignas(64) double radius_i[kCapacity], radius_j[kCapacity];
+  alignas(64) double vx[kCapacity], vy[kCapacity], vz[kCapacity];  // v_i - v_j
+  alignas(64) double wix[kCapacity], wiy[kCapacity], wiz[kCapacity];
+  alignas(64) double wjx[kCapacity], wjy[kCapacity], wjz[kCapacity];
+  alignas(64) double hx[kCapacity], hy[kCapacity], hz[kCapacity];  // tangential history, in and out
+  alignas(64) double radius_eff[kCapacity], sqrt_radius_eff[kCapacity], mass_eff[kCapacity];
+  alignas(64) double inertia_i[kCapacity], inertia_j[kCapacity];
+  // Out: force on i, torques on j and on i, the tangential force and |F_n| (for observers), sliding.
+  alignas(64) double fx[kCapacity], fy[kCapacity], fz[kCapacity];
+  alignas(64) double tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
+  alignas(64) double tix[kCapacity], tiy[kCapacity], tiz[kCapacity];
+  alignas(64) double ftx[kCapacity], fty[kCapacity], ftz[kCapacity];
+  alignas(64) double normal_N[kCapacity];
+  alignas(64) double sliding[kCapacity];  // 1 or 0 (a double: a byte store would halve the SIMD width)
+  // Where each contact came from: its pair index and particle i.
+  std::uint32_t pair[kCapacity], particle[kCapacity];
+};
+
+// Lane l of the batch: the geometry (distance, normal, overlap, slip velocity) and the law, exactly as the
+// scalar pair loop wrote it before the batches (same expressions, same order).
+template <class Law>
+DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients& c_in, double dt_s, ContactBatch& b) {
+  const Law law = law_in;  // local copies: provably not aliased by the batch's arrays
+  const PairCoefficients c = c_in;
+  const int count = b.count;
+#pragma GCC ivdep
+  for (int l = 0; l < count; ++l) {
+    const double dist = std::sqrt(b.dist_sq[l]);
+    LawInput in;
+    in.overlap_m = b.reach[l] - dist;
+    in.normal = PlainVec3(b.dx[l] / dist, b.dy[l] / dist, b.dz[l] / dist);
+    in.omega_i = PlainVec3(b.wix[l], b.wiy[l], b.wiz[l]);
+    in.omega_j = PlainVec3(b.wjx[l], b.wjy[l], b.wjz[l]);
+    const double ri = b.radius_i[l], rj = b.radius_j[l];
+    in.slip_velocity =
+        PlainVec3(b.vx[l], b.vy[l], b.vz[l]) + cross(ri * in.omega_i + rj * in.omega_j, in.normal);
+    in.radius_eff_m = b.radius_eff[l];
+    in.sqrt_radius_eff = b.sqrt_radius_eff[l];
+    in.mass_eff_kg = b.mass_eff[l];
+    in.inertia_i = b.inertia_i[l];
+    in.inertia_j = b.inertia_j[l];
+    in.dt_s = dt_s;
+    PlainVec3 h(b.hx[l], b.hy[l], b.hz[l]);
+    const LawOutput o = law.evaluate(c, in, h);
+    const PlainVec3 arm_cross_ft = cross(in.normal, o.tangential_force);  // n x F_t
+    const PlainVec3 force_on_i = o.normal_force + o.tangential_force;
+    const PlainVec3 torque_on_j = rj * arm_cross_ft + o.rolling_torque_j;
+    const PlainVec3 torque_on_i = ri * arm_cross_ft + o.rolling_torque_i;
+    b.hx[l] = h.x, b.hy[l] = h.y, b.hz[l] = h.z;
+    b.fx[l] = force_on_i.x, b.fy[l] = force_on_i.y, b.fz[l] = force_on_i.z;
+    b.tjx[l] = torque_on_j.x, b.tjy[l] = torque_on_j.y, b.tjz[l] = torque_on_j.z;
+    b.tix[l] = torque_on_i.x, b.tiy[l] = torque_on_i.y, b.tiz[l] = torque_on_i.z;
+    b.ftx[l] = o.tangential_force.x, b.fty[l] = o.tangential_force.y, b.ftz[l] = o.tangential_force.z;
+    b.normal_N[l] = o.normal.total_N;
+    b.sliding[l] = o.sliding ? 1.0 : 0.0;
+  }
+}
+
+// The three compilations of the kernel (the attribute widens the instruction set; the law inlined into it
+// is compiled with it).
+template <class Law>
+void evaluate_batch_baseline(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b) {
+  evaluate_contacts(law, c, dt_s, b);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+#define DEM_HAVE_X86_SIMD_LEVELS 1
+template <class Law>
+[[gnu::target("avx2")]] void evaluate_batch_avx2(const Law& law, const PairCoefficients& c, double dt_s,
+                                                  ContactBatch& b) {
+  evaluate_contacts(law, c, dt_s, b);
+}
+template <class Law>
+[[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void evaluate_batch_avx512(const Law& law, const PairCoefficients& c,
+                                                                         double dt_s, ContactBatch& b) {
+  evaluate_contacts(law, c, dt_s, b);
+}
+#endif
+
+template <class Law>
+void evaluate_batch(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b, SimdLevel level) {
+#if defined(DEM_HAVE_X86_SIMD_LEVELS)
+  if (level == SimdLevel::Avx512) return evaluate_batch_avx512(law, c, dt_s, b);
+  if (level == SimdLevel::Avx2) return evaluate_batch_avx2(law, c, dt_s, b);
+#endif
+  (void)level;
+  evaluate_batch_baseline(law, c, dt_s, b);
+}
+
+}  // namespace dem

@@ -1,0 +1,187 @@
+// The pair loop's SIMD contact kernel (contact_batch.hpp) against the scalar law, bit for bit.
+//
+// The kernel must give exactly what the pair loop computed one contact at a time with Eigen before the
+// batches: the same square roots, divisions and products in the same order, no FMA. The reference below is
+// that scalar form, written with Eigen vectors (not with the kernel's PlainVec3), and every output of every
+// lane is compared bitwise (signed zeros included), at every SIMD level this CPU supports. The random
+// contacts cover sticking and sliding, zero histories (some with negative zeros), spins of zero (the rolling
+// limiter's early exit), unequal spheres and a batch length that leaves a remainder to the vector loop.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "contact_batch.hpp"
+#include "dem_test_support.hpp"
+
+namespace dem {
+namespace {
+
+using test::kRadius;
+using test::sphere_mass;
+
+struct Contact {
+  Vec3 d, v, wi, wj, h;
+  double ri, rj, mi, mj;
+};
+
+std::vector<Contact> random_contacts(int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), positive(0.0, 1.0);
+  std::vector<Contact> out;
+  for (int l = 0; l < count; ++l) {
+    Contact c;
+    c.ri = kRadius * (l % 3 == 0 ? 1.0 : 0.8 + 0.4 * positive(rng));
+    c.rj = kRadius * (l % 3 == 0 ? 1.0 : 0.8 + 0.4 * positive(rng));
+    c.mi = sphere_mass() * c.ri * c.ri * c.ri / (kRadius * kRadius * kRadius);
+    c.mj = sphere_mass() * c.rj * c.rj * c.rj / (kRadius * kRadius * kRadius);
+    // Overlaps from 1e-7 to 1e-2 of the radius, in a random direction.
+    const double overlap = kRadius * std::pow(10.0, -7.0 + 5.0 * positive(rng));
+    const Vec3 n = Vec3(unit(rng), unit(rng), unit(rng)).normalized();
+    c.d = (c.ri + c.rj - overlap) * n;
+    c.v = std::pow(10.0, -6.0 + 5.0 * positive(rng)) * Vec3(unit(rng), unit(rng), unit(rng));  // 1 um/s to 0.1 m/s
+    c.wi = l % 5 == 0 ? Vec3(Vec3::Zero()) : Vec3(20.0 * Vec3(unit(rng), unit(rng), unit(rng)));
+    c.wj = l % 7 == 0 ? Vec3(Vec3::Zero()) : Vec3(20.0 * Vec3(unit(rng), unit(rng), unit(rng)));
+    // Histories: none, a negative-zero one, small (sticking) and large (sliding) ones.
+    const int kind = l % 4;
+    const Vec3 direction(unit(rng), unit(rng), unit(rng));
+    c.h = kind == 0 ? Vec3(Vec3::Zero())
+        : kind == 1 ? Vec3(-0.0, 0.0, -0.0)
+        : kind == 2 ? Vec3(1e-3 * overlap * direction)
+                    : Vec3(3.0 * overlap * direction);
+    out.push_back(c);
+  }
+  return out;
+}
+
+void fill(ContactBatch& b, const std::vector<Contact>& contacts) {
+  b.count = static_cast<int>(contacts.size());
+  for (int l = 0; l < b.count; ++l) {
+    const Contact& c = contacts[l];
+    b.dx[l] = c.d.x(), b.dy[l] = c.d.y(), b.dz[l] = c.d.z();
+    b.dist_sq[l] = c.d.squaredNorm();
+    b.reach[l] = c.ri + c.rj;
+    b.radius_i[l] = c.ri, b.radius_j[l] = c.rj;
+    b.vx[l] = c.v.x(), b.vy[l] = c.v.y(), b.vz[l] = c.v.z();
+    b.wix[l] = c.wi.x(), b.wiy[l] = c.wi.y(), b.wiz[l] = c.wi.z();
+    b.wjx[l] = c.wj.x(), b.wjy[l] = c.wj.y(), b.wjz[l] = c.wj.z();
+    b.hx[l] = c.h.x(), b.hy[l] = c.h.y(), b.hz[l] = c.h.z();
+    b.radius_eff[l] = c.ri * c.rj / (c.ri + c.rj);
+    b.sqrt_radius_eff[l] = std::sqrt(b.radius_eff[l]);
+    b.mass_eff[l] = reduced(c.mi, c.mj);
+    b.inertia_i[l] = 0.4 * c.mi * c.ri * c.ri;
+    b.inertia_j[l] = 0.4 * c.mj * c.rj * c.rj;
+  }
+}
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+#define EXPECT_SAME_BITS(a, b) EXPECT_EQ(bits(a), bits(b)) << #a << " = " << (a) << ", " << #b << " = " << (b)
+
+// Returns how many of the contacts slide, so that the caller can check that both regimes were covered.
+template <class Law>
+int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& coeffs) {
+  const double dt = 2e-6;
+  const std::vector<Contact> contacts = random_contacts(61, 20261215);  // 61 = 7 x 8 + 5: a remainder
+  int sliding = 0;
+  for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
+    if (level > best_simd_level()) continue;
+    SCOPED_TRACE(simd_level_name(level));
+    ContactBatch b;
+    fill(b, contacts);
+    evaluate_batch(law, coeffs, dt, b, level);
+    sliding = 0;
+    for (int l = 0; l < b.count; ++l) {
+      SCOPED_TRACE("contact " + std::to_string(l));
+      const Contact& c = contacts[l];
+      // The pair loop's scalar form (Eigen), as forces.cpp wrote it before the batches.
+      const double dist = std::sqrt(c.d.squaredNorm());
+      ContactInput in;
+      in.overlap_m = (c.ri + c.rj) - dist;
+      in.normal = c.d / dist;
+      in.omega_i = c.wi;
+      in.omega_j = c.wj;
+      in.slip_velocity = c.v + (c.ri * c.wi + c.rj * c.wj).cross(in.normal);
+      in.radius_eff_m = b.radius_eff[l];
+      in.sqrt_radius_eff = b.sqrt_radius_eff[l];
+      in.mass_eff_kg = b.mass_eff[l];
+      in.inertia_i = b.inertia_i[l];
+      in.inertia_j = b.inertia_j[l];
+      in.dt_s = dt;
+      ContactHistory h{c.h};
+      const ContactOutput o = law(coeffs, in, h);
+      const Vec3 arm = in.normal.cross(o.tangential_force);
+      const Vec3 f = o.normal_force + o.tangential_force;
+      const Vec3 tj = c.rj * arm + o.rolling_torque_j;
+      const Vec3 ti = c.ri * arm + o.rolling_torque_i;
+      for (int a = 0; a < 3; ++a) {
+        const double* force[3] = {b.fx, b.fy, b.fz};
+        const double* torque_j[3] = {b.tjx, b.tjy, b.tjz};
+        const double* torque_i[3] = {b.tix, b.tiy, b.tiz};
+        const double* tangential[3] = {b.ftx, b.fty, b.ftz};
+        const double* history[3] = {b.hx, b.hy, b.hz};
+        EXPECT_SAME_BITS(force[a][l], f[a]);
+        EXPECT_SAME_BITS(torque_j[a][l], tj[a]);
+        EXPECT_SAME_BITS(torque_i[a][l], ti[a]);
+        EXPECT_SAME_BITS(tangential[a][l], o.tangential_force[a]);
+        EXPECT_SAME_BITS(history[a][l], h.tangential_displacement_m[a]);
+      }
+      EXPECT_SAME_BITS(b.normal_N[l], o.normal.total_N);
+      EXPECT_EQ(b.sliding[l] != 0, o.sliding);
+      sliding += o.sliding;
+    }
+  }
+  return sliding;
+}
+
+PairCoefficients glass_pair() {
+  const Material m{};
+  return mix(m, m, m);
+}
+
+// LIGGGHTS' law (the benchmark's): the linear spring's cap and the relative rolling torque.
+TEST(ContactBatch, LiggghtsLawGivesTheScalarBitsAtEverySimdLevel) {
+  const ContactLaw<HertzRestitution, MindlinLinearSpring, RollingRelativeOmega> law{
+      {HertzRestitution::beta_from_restitution(0.7)}, {0.3}, {}};
+  const int sliding = expect_batch_gives_the_scalar_bits(law, glass_pair());
+  EXPECT_GT(sliding, 5);   // both regimes compared (31 of the 61 slide with this seed)
+  EXPECT_LT(sliding, 55);
+}
+
+// Table 1's law, with and without tangential damping (the damping's Coulomb cap is a select of its own).
+TEST(ContactBatch, MindlinDeresiewiczLawGivesTheScalarBitsAtEverySimdLevel) {
+  for (double damping : {0.0, 0.4}) {
+    SCOPED_TRACE("damping " + std::to_string(damping));
+    const ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega> law{{2e-5, 1.5}, {damping}, {}};
+    const int sliding = expect_batch_gives_the_scalar_bits(law, glass_pair());
+    EXPECT_GE(sliding, 3);  // both regimes compared (40 and 57 of the 61 slide with this seed)
+    EXPECT_LE(sliding, 58);
+  }
+}
+
+// Frictionless contacts: no tangential force, the history forgotten.
+TEST(ContactBatch, FrictionlessLawGivesTheScalarBitsAtEverySimdLevel) {
+  PairCoefficients c = glass_pair();
+  c.sliding_friction = 0;
+  c.sliding_displacement_per_overlap = 0;
+  const ContactLaw<HertzViscoelastic, MindlinDeresiewicz, NoRolling> law{{2e-5, 1.5}, {0}, {}};
+  EXPECT_EQ(expect_batch_gives_the_scalar_bits(law, c), 0);
+}
+
+// The level in use can be lowered (the tests of System below do) and never raised above the CPU's.
+TEST(ContactBatch, SimdLevelCanBeLoweredButNotRaisedAboveTheCpus) {
+  const SimdLevel saved = simd_level();
+  set_simd_level(SimdLevel::Baseline);
+  EXPECT_EQ(simd_level(), SimdLevel::Baseline);
+  if (best_simd_level() < SimdLevel::Avx512) {
+    EXPECT_THROW(set_simd_level(SimdLevel::Avx512), std::invalid_argument);
+    EXPECT_EQ(simd_level(), SimdLevel::Baseline);
+  }
+  set_simd_level(saved);
+  EXPECT_EQ(simd_level(), saved);
+}
+
+}  // namespace
+}  // namespace dem
