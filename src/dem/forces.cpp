@@ -137,44 +137,17 @@ class CompiledForceModel final : public ForceModel {
         Vec3 d = p.position[j] - xi;
         if constexpr (Periodic) d = fast_minimum_image(box, d);
         const double reach = equal.all_equal ? equal.reach_m : ri + p.radius[j];
-        const double dist_sq = d.squaredNorm();
-        if (dist_sq >= reach * reach) {
-          // Contact open: forget the tangential spring. Only the flag is written; the other per-pair
-          // results are meaningful only where in_contact is set (see PairForces).
-          nl.history[k] = ContactHistory{};
-          out.in_contact[k] = 0;
-          continue;
-        }
-        const int l = batch.count;
-        batch.dx[l] = d.x(), batch.dy[l] = d.y(), batch.dz[l] = d.z();
-        batch.dist_sq[l] = dist_sq;
-        batch.reach[l] = reach;
-        const double rj = equal.all_equal ? ri : p.radius[j];
-        batch.radius_i[l] = ri;
-        batch.radius_j[l] = rj;
-        const Vec3 v = p.velocity[i] - p.velocity[j];
-        batch.vx[l] = v.x(), batch.vy[l] = v.y(), batch.vz[l] = v.z();
-        const Vec3& wi = p.angular_velocity[i];
-        const Vec3& wj = p.angular_velocity[j];
-        batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
-        batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
-        const Vec3& h = nl.history[k].tangential_displacement_m;
-        batch.hx[l] = h.x(), batch.hy[l] = h.y(), batch.hz[l] = h.z();
-        if (equal.all_equal) {  // the same values as below, computed once per build (System::EqualSpheres)
-          batch.radius_eff[l] = equal.radius_eff_m;
-          batch.sqrt_radius_eff[l] = equal.sqrt_radius_eff;
-          batch.mass_eff[l] = equal.mass_eff_kg;
-          batch.inertia_i[l] = batch.inertia_j[l] = equal.inertia;
-        } else {
-          batch.radius_eff[l] = ri * rj / reach;
-          batch.sqrt_radius_eff[l] = std::sqrt(batch.radius_eff[l]);
-          batch.mass_eff[l] = reduced(p.mass[i], p.mass[j]);
-          batch.inertia_i[l] = p.inertia[i];
-          batch.inertia_j[l] = p.inertia[j];
-        }
-        batch.pair[l] = k;
-        batch.particle[l] = static_cast<std::uint32_t>(i);
-        if (++batch.count == ContactBatch::kCapacity) flush(s, batch, record_details, level);
+        const std::uint8_t touching = d.squaredNorm() < reach * reach;
+        // Without a branch (contacts and open pairs alternate unpredictably in a packing): every pair is
+        // written into the next batch slot, which only a contact keeps. An open pair forgets its tangential
+        // spring; only its flag is written, the other per-pair results are meaningful only where in_contact
+        // is set (see PairForces).
+        out.in_contact[k] = touching;
+        nl.history[k].tangential_displacement_m = masked(nl.history[k].tangential_displacement_m, contact_mask(touching));
+        batch.pair[batch.count] = k;
+        batch.particle[batch.count] = static_cast<std::uint32_t>(i);
+        batch.count += touching;
+        if (batch.count == ContactBatch::kCapacity) flush(s, batch, record_details, level);
       }
     }
     flush(s, batch, record_details, level);
@@ -217,14 +190,53 @@ class CompiledForceModel final : public ForceModel {
     }
   }
 
-  // Evaluates the batch and writes its results: the per-pair slots and histories, and each contact's share
-  // of its particle i's force and torque, in the order the contacts were found.
+  // Gathers the batch's inputs (the sweep kept only its contacts' pair indices), evaluates it and writes
+  // its results: the per-pair slots and histories, and each contact's share of its particle i's force and
+  // torque, in the order the contacts were found.
   void flush(System& s, ContactBatch& batch, bool record_details, SimdLevel level) const {
     if (batch.count == 0) return;
-    evaluate_batch(law_, s.particle_particle_, s.settings_.dt_s, batch, level);
     Particles& p = s.particles_;
     PairForces& out = s.pair_forces_;
     std::vector<ContactHistory>& history = s.neighbors_.history;
+    const std::vector<std::uint32_t>& partner = s.neighbors_.partner;
+    const Container& box = s.settings_.container;
+    const System::EqualSpheres equal = s.equal_spheres_;
+    for (int l = 0; l < batch.count; ++l) {  // the same d and reach as the sweep's test
+      const std::uint32_t k = batch.pair[l];
+      const std::uint32_t i = batch.particle[l];
+      const std::uint32_t j = partner[k];
+      const double ri = p.radius[i];
+      Vec3 d = p.position[j] - p.position[i];
+      if constexpr (Periodic) d = fast_minimum_image(box, d);
+      const double reach = equal.all_equal ? equal.reach_m : ri + p.radius[j];
+      batch.dx[l] = d.x(), batch.dy[l] = d.y(), batch.dz[l] = d.z();
+      batch.dist_sq[l] = d.squaredNorm();
+      batch.reach[l] = reach;
+      const double rj = equal.all_equal ? ri : p.radius[j];
+      batch.radius_i[l] = ri;
+      batch.radius_j[l] = rj;
+      const Vec3 v = p.velocity[i] - p.velocity[j];
+      batch.vx[l] = v.x(), batch.vy[l] = v.y(), batch.vz[l] = v.z();
+      const Vec3& wi = p.angular_velocity[i];
+      const Vec3& wj = p.angular_velocity[j];
+      batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
+      batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
+      const Vec3& h = history[k].tangential_displacement_m;
+      batch.hx[l] = h.x(), batch.hy[l] = h.y(), batch.hz[l] = h.z();
+      if (equal.all_equal) {  // the same values as below, computed once per build (System::EqualSpheres)
+        batch.radius_eff[l] = equal.radius_eff_m;
+        batch.sqrt_radius_eff[l] = equal.sqrt_radius_eff;
+        batch.mass_eff[l] = equal.mass_eff_kg;
+        batch.inertia_i[l] = batch.inertia_j[l] = equal.inertia;
+      } else {
+        batch.radius_eff[l] = ri * rj / reach;
+        batch.sqrt_radius_eff[l] = std::sqrt(batch.radius_eff[l]);
+        batch.mass_eff[l] = reduced(p.mass[i], p.mass[j]);
+        batch.inertia_i[l] = p.inertia[i];
+        batch.inertia_j[l] = p.inertia[j];
+      }
+    }
+    evaluate_batch(law_, s.particle_particle_, s.settings_.dt_s, batch, level);
     for (int l = 0; l < batch.count; ++l) {
       const std::uint32_t k = batch.pair[l];
       const std::uint32_t i = batch.particle[l];
