@@ -6,17 +6,17 @@
 // sub-model, add its type there.
 //
 // Determinism: every particle's force is summed in a fixed order that does not depend on the thread count:
-// gravity; its own row of the half list (ascending); the reverse pairs (i is the partner) whose row lies in
-// i's own block of sweep_block_for(n) particles (ascending); its wall contacts; then the reverse pairs from earlier
-// blocks (ascending). No atomic additions and no reductions whose order depends on the threads (the atomics
-// below only hand out blocks and say which are swept), so 1 and N threads give bitwise identical results.
-// The blocks are fixed slices of the particle arrays, not the threads' shares.
+// gravity; the contacts within its own block of sweep_block_for(n) particles in the order the sweep finds
+// them (rows ascending, each row's partners ascending: so first the reverse pairs whose row lies before it,
+// then its own row); its wall contacts; then the reverse pairs from earlier blocks (ascending). No atomic
+// additions and no reductions whose order depends on the threads (the atomics below only hand out blocks
+// and say which are swept), so 1 and N threads give bitwise identical results. The blocks are fixed slices
+// of the particle arrays, not the threads' shares.
 //
-// Why blocks: one thread sweeps a block's rows in order, so when it reaches particle i the pairs of the rows
-// before i in the block have just been written and are still in the cache; summing i's reverse side there
-// replaces most of the gather's scattered reads from memory (70 % of its time was spent waiting on them).
-// Only the reverse pairs that reach back into an earlier block (written by another thread, maybe not yet)
-// are left to the second pass, together with the half kick.
+// Why blocks: one thread sweeps a block's rows in order, and a contact whose two particles both lie in the
+// block adds its force to both at once (85 % of the contacts of a packing in spatial order with blocks of
+// 2048). Only the reverse pairs that reach back into an earlier block (swept by another thread, maybe not
+// yet) are stored per pair and left to the second pass, together with the half kick.
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -106,10 +106,9 @@ class CompiledForceModel final : public ForceModel {
     return moved;
   }
 
-  // Pairs, the reverse side within the block and the walls, for block b (see the top of the file). Leaves
-  // in p.force/p.torque everything but the reverse pairs from earlier blocks, and in cross_end_[i] where i's
-  // reverse entries from the block start. record_details: also the per-pair results only observers read
-  // (a third of the bytes written per contact).
+  // Pairs and walls of block b (see the top of the file). Leaves in p.force/p.torque everything but the
+  // reverse pairs from earlier blocks, and in cross_end_[i] where i's reverse entries from the block start.
+  // record_details: also the per-pair results only observers read.
   //
   // The rows are walked in order; each contact's inputs go to a batch, which is evaluated in SIMD lanes
   // when full (contact_batch.hpp) and then added to its particles in the order the contacts were found, so
@@ -127,11 +126,15 @@ class CompiledForceModel final : public ForceModel {
     static thread_local ContactBatch batch;
     batch.count = 0;
     const std::size_t begin = b * block, end = std::min(n, begin + block);
+    // Every particle of the block starts from gravity: a contact adds to both its particles as soon as it
+    // is evaluated when the partner lies in the block too (flush).
+    for (std::size_t i = begin; i < end; ++i) {
+      p.force[i] = p.mass[i] * g;
+      p.torque[i] = Vec3::Zero();
+    }
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 xi = p.position[i];
       const double ri = p.radius[i];
-      p.force[i] = p.mass[i] * g;
-      p.torque[i] = Vec3::Zero();
       for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
         const std::uint32_t j = nl.partner[k];
         Vec3 d = p.position[j] - xi;
@@ -147,23 +150,21 @@ class CompiledForceModel final : public ForceModel {
         batch.pair[batch.count] = k;
         batch.particle[batch.count] = static_cast<std::uint32_t>(i);
         batch.count += touching;
-        if (batch.count == ContactBatch::kCapacity) flush(s, batch, record_details, level);
+        if (batch.count == ContactBatch::kCapacity) flush(s, batch, end, record_details, level);
       }
     }
-    flush(s, batch, record_details, level);
+    flush(s, batch, end, record_details, level);
 
     const std::uint32_t block_first_pair = nl.row_start[begin];
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 force = p.force[i];
       Vec3 torque = p.torque[i];
-      // The reverse side from this block's rows (all before i, so already computed by this thread).
-      // Open pairs contribute +0 (their slots hold stale values, masked out without a branch: contacts
-      // and open pairs alternate unpredictably in a loose packing).
+      // The reverse pairs from this block's rows are in already (flush); those from earlier blocks, which
+      // come first in i's reverse entries, are left to the second pass.
       std::uint32_t r = nl.reverse_start[i];
       const std::uint32_t r_end = nl.reverse_start[i + 1];
       while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
       cross_end_[i] = r;
-      for (; r < r_end; ++r) add_reverse(out, nl.reverse_pair[r], force, torque);
       // Walls: most particles touch none, and their slots were cleared when their contact opened, so the
       // common case reads one value and writes nothing (see open_wall_slot).
       const Vec3& x = p.position[i];
@@ -193,7 +194,7 @@ class CompiledForceModel final : public ForceModel {
   // Gathers the batch's inputs (the sweep kept only its contacts' pair indices), evaluates it and writes
   // its results: the per-pair slots and histories, and each contact's share of its particle i's force and
   // torque, in the order the contacts were found.
-  void flush(System& s, ContactBatch& batch, bool record_details, SimdLevel level) const {
+  void flush(System& s, ContactBatch& batch, std::size_t block_end, bool record_details, SimdLevel level) const {
     if (batch.count == 0) return;
     Particles& p = s.particles_;
     PairForces& out = s.pair_forces_;
@@ -240,18 +241,25 @@ class CompiledForceModel final : public ForceModel {
     for (int l = 0; l < batch.count; ++l) {
       const std::uint32_t k = batch.pair[l];
       const std::uint32_t i = batch.particle[l];
+      const std::uint32_t j = partner[k];
       const Vec3 force_on_i(batch.fx[l], batch.fy[l], batch.fz[l]);
-      out.in_contact[k] = 1;
-      out.force_on_i[k] = force_on_i;
-      out.torque_on_j[k] = Vec3(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
+      const Vec3 torque_on_j(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
       history[k].tangential_displacement_m = Vec3(batch.hx[l], batch.hy[l], batch.hz[l]);
+      p.force[i] += force_on_i;
+      p.torque[i] += Vec3(batch.tix[l], batch.tiy[l], batch.tiz[l]);
+      if (j < block_end) {  // the partner is this block's too: its reaction goes straight into its sum
+        p.force[j] -= force_on_i;
+        p.torque[j] += torque_on_j;
+      } else {  // a later block's: its second pass will read it
+        out.force_on_i[k] = force_on_i;
+        out.torque_on_j[k] = torque_on_j;
+      }
       if (record_details) {  // uniform over the sweep: predicted, and one kernel instead of two
+        out.force_on_i[k] = force_on_i;
         out.tangential_on_i[k] = Vec3(batch.ftx[l], batch.fty[l], batch.ftz[l]);
         out.normal_N[k] = batch.normal_N[l];
         out.sliding[k] = batch.sliding[l] != 0 ? 1 : 0;
       }
-      p.force[i] += force_on_i;
-      p.torque[i] += Vec3(batch.tix[l], batch.tiy[l], batch.tiz[l]);
     }
     batch.count = 0;
   }

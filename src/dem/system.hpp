@@ -34,12 +34,14 @@ struct SystemSettings {
 // Per-pair results of the last force evaluation, aligned with the neighbour list (observers read them).
 // Only in_contact is written for every pair: the other fields of pair k are meaningful only where
 // in_contact[k] != 0 (the time loop does not clear them for open pairs). Consumers must check the flag.
-// The details (tangential_on_i, normal_N, sliding) are for observers only: System::advance leaves them out
-// on all but its last step (System::contact_details_current says whether they belong to the last step).
+// The details (force_on_i, tangential_on_i, normal_N, sliding) are for observers only: System::advance
+// leaves them out on all but its last step (System::contact_details_current says whether they belong to the
+// last step). The time loop itself stores force_on_i and torque_on_j only for a pair whose partner lies in a
+// later sweep block (forces.cpp), whose second pass adds them to the partner; torque_on_j is not an output.
 struct PairForces {
-  std::vector<Vec3> force_on_i;       // total contact force on i (N); j receives the opposite
+  std::vector<Vec3> force_on_i;       // detail: total contact force on i (N); j receives the opposite
   std::vector<Vec3> tangential_on_i;  // detail: tangential part (N)
-  std::vector<Vec3> torque_on_j;      // N m (tangential + rolling) on j; i's share goes straight into its sum
+  std::vector<Vec3> torque_on_j;      // internal: N m (tangential + rolling) on j
   std::vector<double> normal_N;       // detail: |F_n|
   std::vector<std::uint8_t> in_contact;
   std::vector<std::uint8_t> sliding;  // detail
