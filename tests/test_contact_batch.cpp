@@ -5,11 +5,13 @@
 // that scalar form, written with Eigen vectors (not with the kernel's PlainVec3), and every output of every
 // lane is compared bitwise (signed zeros included), at every SIMD level this CPU supports. The random
 // contacts cover sticking and sliding, zero histories (some with negative zeros), spins of zero (the rolling
-// limiter's early exit), unequal spheres and a batch length that leaves a remainder to the vector loop.
+// limiter's early exit), unequal spheres and a batch length that leaves a remainder to the vector loop;
+// wall contacts likewise.
 #include <gtest/gtest.h>
 
 #include <bit>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -136,6 +138,71 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
   return sliding;
 }
 
+// The same for wall contacts (evaluate_batch<Law, true>): the wall is the j side, its normal and overlap
+// given, against the scalar form of the sweep's wall contact before the batches.
+template <class Law>
+void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& coeffs) {
+  const double dt = 2e-6;
+  const std::vector<Contact> contacts = random_contacts(37, 7);  // 37 = 4 x 8 + 5
+  for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
+    if (level > best_simd_level()) continue;
+    SCOPED_TRACE(simd_level_name(level));
+    ContactBatch b;
+    b.count = static_cast<int>(contacts.size());
+    std::vector<Vec3> normals;
+    for (int l = 0; l < b.count; ++l) {
+      const Contact& c = contacts[l];
+      const Vec3 n = c.d.normalized();
+      normals.push_back(n);
+      b.overlap[l] = (c.ri + c.rj) - c.d.norm();
+      b.dx[l] = n.x(), b.dy[l] = n.y(), b.dz[l] = n.z();
+      b.radius_i[l] = c.ri, b.radius_j[l] = 0;
+      b.vx[l] = c.v.x(), b.vy[l] = c.v.y(), b.vz[l] = c.v.z();
+      b.wix[l] = c.wi.x(), b.wiy[l] = c.wi.y(), b.wiz[l] = c.wi.z();
+      b.hx[l] = c.h.x(), b.hy[l] = c.h.y(), b.hz[l] = c.h.z();
+      b.radius_eff[l] = c.ri;
+      b.sqrt_radius_eff[l] = std::sqrt(c.ri);
+      b.mass_eff[l] = c.mi;
+      b.inertia_i[l] = 0.4 * c.mi * c.ri * c.ri;
+      b.inertia_j[l] = std::numeric_limits<double>::infinity();
+    }
+    evaluate_batch<Law, true>(law, coeffs, dt, b, level);
+    for (int l = 0; l < b.count; ++l) {
+      SCOPED_TRACE("contact " + std::to_string(l));
+      const Contact& c = contacts[l];
+      const Vec3& n = normals[l];
+      ContactInput in;
+      in.overlap_m = b.overlap[l];
+      in.normal = n;
+      in.omega_i = c.wi;
+      in.omega_j = Vec3::Zero();
+      in.slip_velocity = c.v + (c.ri * c.wi).cross(n);
+      in.radius_eff_m = c.ri;
+      in.sqrt_radius_eff = std::sqrt(c.ri);
+      in.mass_eff_kg = c.mi;
+      in.inertia_i = b.inertia_i[l];
+      in.inertia_j = std::numeric_limits<double>::infinity();
+      in.dt_s = dt;
+      ContactHistory h{c.h};
+      const ContactOutput o = law(coeffs, in, h);
+      const Vec3 f = o.normal_force + o.tangential_force;
+      const Vec3 t = c.ri * n.cross(o.tangential_force) + o.rolling_torque_i;
+      const double* force[3] = {b.fx, b.fy, b.fz};
+      const double* torque[3] = {b.tix, b.tiy, b.tiz};
+      const double* tangential[3] = {b.ftx, b.fty, b.ftz};
+      const double* history[3] = {b.hx, b.hy, b.hz};
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_SAME_BITS(force[a][l], f[a]);
+        EXPECT_SAME_BITS(torque[a][l], t[a]);
+        EXPECT_SAME_BITS(tangential[a][l], o.tangential_force[a]);
+        EXPECT_SAME_BITS(history[a][l], h.tangential_displacement_m[a]);
+      }
+      EXPECT_SAME_BITS(b.normal_N[l], o.normal.total_N);
+      EXPECT_EQ(b.sliding[l] != 0, o.sliding);
+    }
+  }
+}
+
 PairCoefficients glass_pair() {
   const Material m{};
   return mix(m, m, m);
@@ -159,6 +226,17 @@ TEST(ContactBatch, MindlinDeresiewiczLawGivesTheScalarBitsAtEverySimdLevel) {
     EXPECT_GE(sliding, 3);  // both regimes compared (40 and 57 of the 61 slide with this seed)
     EXPECT_LE(sliding, 58);
   }
+}
+
+TEST(ContactBatch, WallContactsGiveTheScalarBitsAtEverySimdLevel) {
+  const Material m{};
+  const PairCoefficients wall = mix(m, m, Material{1e7, 0.29, 0.5, 2e-6});  // the wall's own friction
+  expect_wall_batch_gives_the_scalar_bits(
+      ContactLaw<HertzRestitution, MindlinLinearSpring, RollingRelativeOmega>{
+          {HertzRestitution::beta_from_restitution(0.7)}, {0.3}, {}},
+      wall);
+  expect_wall_batch_gives_the_scalar_bits(
+      ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega>{{2e-5, 1.5}, {0.2}, {}}, wall);
 }
 
 // Frictionless contacts: no tangential force, the history forgotten.

@@ -2,8 +2,9 @@
 //
 // The force sweep (forces.cpp) walks the neighbour list, tests each listed pair and copies each contact's
 // geometry and state into a ContactBatch (structure of arrays); when the batch is full it calls
-// evaluate_batch, whose loop the compiler vectorises (#pragma omp simd over plain doubles, the law's selects
-// as blends), and then adds the results to the particles in the pair loop's own order. In a settled packing
+// evaluate_batch, whose loop the compiler vectorises (plain doubles, no aliasing: #pragma GCC ivdep; the
+// law's selects as blends), and then adds the results to the particles in the pair loop's own order. The
+// wall contacts go through the same kernel in a batch of their own. In a settled packing
 // contacts and open pairs alternate unpredictably along a row, so a loop over the listed pairs could not be
 // vectorised; the batch holds contacts only.
 //
@@ -50,28 +51,38 @@ struct ContactBatch {
   alignas(64) double ftx[kCapacity], fty[kCapacity], ftz[kCapacity];
   alignas(64) double normal_N[kCapacity];
   alignas(64) double sliding[kCapacity];  // 1 or 0 (a double: a byte store would halve the SIMD width)
-  // Where each contact came from: its pair index and particle i.
+  // Wall contacts only (evaluate_batch<Law, true>): the overlap, given by the wall; d above holds the unit
+  // normal towards the wall, and the j side is the wall (no radius, spin or finite inertia).
+  alignas(64) double overlap[kCapacity];
+  // Where each contact came from: its pair index (or, for a wall contact, the wall) and particle i.
   std::uint32_t pair[kCapacity], particle[kCapacity];
 };
 
 // Lane l of the batch: the geometry (distance, normal, overlap, slip velocity) and the law, exactly as the
-// scalar pair loop wrote it before the batches (same expressions, same order).
-template <class Law>
+// scalar pair loop and wall contact wrote it before the batches (same expressions, same order).
+template <class Law, bool Wall>
 DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients& c_in, double dt_s, ContactBatch& b) {
   const Law law = law_in;  // local copies: provably not aliased by the batch's arrays
   const PairCoefficients c = c_in;
   const int count = b.count;
 #pragma GCC ivdep
   for (int l = 0; l < count; ++l) {
-    const double dist = std::sqrt(b.dist_sq[l]);
     LawInput in;
-    in.overlap_m = b.reach[l] - dist;
-    in.normal = PlainVec3(b.dx[l] / dist, b.dy[l] / dist, b.dz[l] / dist);
-    in.omega_i = PlainVec3(b.wix[l], b.wiy[l], b.wiz[l]);
-    in.omega_j = PlainVec3(b.wjx[l], b.wjy[l], b.wjz[l]);
     const double ri = b.radius_i[l], rj = b.radius_j[l];
-    in.slip_velocity =
-        PlainVec3(b.vx[l], b.vy[l], b.vz[l]) + cross(ri * in.omega_i + rj * in.omega_j, in.normal);
+    in.omega_i = PlainVec3(b.wix[l], b.wiy[l], b.wiz[l]);
+    if constexpr (Wall) {
+      in.overlap_m = b.overlap[l];
+      in.normal = PlainVec3(b.dx[l], b.dy[l], b.dz[l]);
+      in.omega_j = PlainVec3{};
+      in.slip_velocity = PlainVec3(b.vx[l], b.vy[l], b.vz[l]) + cross(ri * in.omega_i, in.normal);
+    } else {
+      const double dist = std::sqrt(b.dist_sq[l]);
+      in.overlap_m = b.reach[l] - dist;
+      in.normal = PlainVec3(b.dx[l] / dist, b.dy[l] / dist, b.dz[l] / dist);
+      in.omega_j = PlainVec3(b.wjx[l], b.wjy[l], b.wjz[l]);
+      in.slip_velocity =
+          PlainVec3(b.vx[l], b.vy[l], b.vz[l]) + cross(ri * in.omega_i + rj * in.omega_j, in.normal);
+    }
     in.radius_eff_m = b.radius_eff[l];
     in.sqrt_radius_eff = b.sqrt_radius_eff[l];
     in.mass_eff_kg = b.mass_eff[l];
@@ -95,33 +106,33 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
 }
 
 // The three compilations of the kernel (the attribute widens the instruction set; the law inlined into it
-// is compiled with it).
-template <class Law>
+// is compiled with it). Wall: the batch holds wall contacts (see ContactBatch::overlap).
+template <class Law, bool Wall>
 void evaluate_batch_baseline(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b) {
-  evaluate_contacts(law, c, dt_s, b);
+  evaluate_contacts<Law, Wall>(law, c, dt_s, b);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 #define DEM_HAVE_X86_SIMD_LEVELS 1
-template <class Law>
+template <class Law, bool Wall>
 [[gnu::target("avx2")]] void evaluate_batch_avx2(const Law& law, const PairCoefficients& c, double dt_s,
                                                   ContactBatch& b) {
-  evaluate_contacts(law, c, dt_s, b);
+  evaluate_contacts<Law, Wall>(law, c, dt_s, b);
 }
-template <class Law>
-[[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void evaluate_batch_avx512(const Law& law, const PairCoefficients& c,
-                                                                         double dt_s, ContactBatch& b) {
-  evaluate_contacts(law, c, dt_s, b);
+template <class Law, bool Wall>
+[[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void evaluate_batch_avx512(
+    const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b) {
+  evaluate_contacts<Law, Wall>(law, c, dt_s, b);
 }
 #endif
 
-template <class Law>
+template <class Law, bool Wall = false>
 void evaluate_batch(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b, SimdLevel level) {
 #if defined(DEM_HAVE_X86_SIMD_LEVELS)
-  if (level == SimdLevel::Avx512) return evaluate_batch_avx512(law, c, dt_s, b);
-  if (level == SimdLevel::Avx2) return evaluate_batch_avx2(law, c, dt_s, b);
+  if (level == SimdLevel::Avx512) return evaluate_batch_avx512<Law, Wall>(law, c, dt_s, b);
+  if (level == SimdLevel::Avx2) return evaluate_batch_avx2<Law, Wall>(law, c, dt_s, b);
 #endif
   (void)level;
-  evaluate_batch_baseline(law, c, dt_s, b);
+  evaluate_batch_baseline<Law, Wall>(law, c, dt_s, b);
 }
 
 }  // namespace dem

@@ -156,9 +156,9 @@ class CompiledForceModel final : public ForceModel {
     flush(s, batch, end, record_details, level);
 
     const std::uint32_t block_first_pair = nl.row_start[begin];
+    static thread_local ContactBatch walls;
+    walls.count = 0;
     for (std::size_t i = begin; i < end; ++i) {
-      Vec3 force = p.force[i];
-      Vec3 torque = p.torque[i];
       // The reverse pairs from this block's rows are in already (flush); those from earlier blocks, which
       // come first in i's reverse entries, are left to the second pass.
       std::uint32_t r = nl.reverse_start[i];
@@ -166,11 +166,12 @@ class CompiledForceModel final : public ForceModel {
       while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
       cross_end_[i] = r;
       // Walls: most particles touch none, and their slots were cleared when their contact opened, so the
-      // common case reads one value and writes nothing (see open_wall_slot).
+      // common case reads one value and writes nothing (see open_wall_slot). A contact goes to a batch of
+      // wall contacts (floor before cylinder: that is the order of the sums).
       const Vec3& x = p.position[i];
       if constexpr (Floor) {
         const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
-        if (overlap > 0) wall_contact(s, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), force, torque);
+        if (overlap > 0) add_wall_contact(s, walls, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), level);
         else if (check_every_wall_slot || wc.overlap_m[WallContacts::Floor][i] != 0)
           open_wall_slot(wc, WallContacts::Floor, i);
       }
@@ -181,14 +182,13 @@ class CompiledForceModel final : public ForceModel {
         const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
         // The normal (two divisions) only for a particle that touches the wall.
         if (overlap > 0)
-          wall_contact(s, i, WallContacts::Cylinder, overlap,
-                       rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0), force, torque);
+          add_wall_contact(s, walls, i, WallContacts::Cylinder, overlap,
+                           rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0), level);
         else if (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0)
           open_wall_slot(wc, WallContacts::Cylinder, i);
       }
-      p.force[i] = force;
-      p.torque[i] = torque;
     }
+    flush_walls(s, walls, level);
   }
 
   // Gathers the batch's inputs (the sweep kept only its contacts' pair indices), evaluates it and writes
@@ -284,34 +284,52 @@ class CompiledForceModel final : public ForceModel {
   }
 
   // One wall contact of particle i (overlap > 0), with the wall on the j side (infinite radius, mass and
-  // inertia); `normal` is the unit normal towards the wall. Out of line: 1 particle in 8 touches a wall, and
-  // the sweep's registers stay its own.
-  [[gnu::noinline]] void wall_contact(System& s, std::size_t i, int wall, double overlap, const Vec3& normal,
-                                      Vec3& force, Vec3& torque) const {
+  // inertia); `normal` is the unit normal towards the wall. Its inputs go to the wall batch.
+  void add_wall_contact(System& s, ContactBatch& walls, std::size_t i, int wall, double overlap,
+                        const Vec3& normal, SimdLevel level) const {
+    const Particles& p = s.particles_;
+    const int l = walls.count;
+    const double ri = p.radius[i];
+    walls.overlap[l] = overlap;
+    walls.dx[l] = normal.x(), walls.dy[l] = normal.y(), walls.dz[l] = normal.z();
+    walls.radius_i[l] = ri;
+    walls.radius_j[l] = 0;
+    const Vec3& v = p.velocity[i];
+    walls.vx[l] = v.x(), walls.vy[l] = v.y(), walls.vz[l] = v.z();
+    const Vec3& w = p.angular_velocity[i];
+    walls.wix[l] = w.x(), walls.wiy[l] = w.y(), walls.wiz[l] = w.z();
+    const Vec3& h = s.wall_contacts_.history[wall][i].tangential_displacement_m;
+    walls.hx[l] = h.x(), walls.hy[l] = h.y(), walls.hz[l] = h.z();
+    walls.radius_eff[l] = ri;
+    walls.sqrt_radius_eff[l] = std::sqrt(ri);
+    walls.mass_eff[l] = p.mass[i];
+    walls.inertia_i[l] = p.inertia[i];
+    walls.inertia_j[l] = std::numeric_limits<double>::infinity();
+    walls.pair[l] = static_cast<std::uint32_t>(wall);
+    walls.particle[l] = static_cast<std::uint32_t>(i);
+    if (++walls.count == ContactBatch::kCapacity) flush_walls(s, walls, level);
+  }
+
+  // Evaluates the wall batch; writes the wall slots and adds each contact to its particle, in order.
+  void flush_walls(System& s, ContactBatch& walls, SimdLevel level) const {
+    if (walls.count == 0) return;
+    evaluate_batch<Law, true>(law_, s.particle_wall_, s.settings_.dt_s, walls, level);
     Particles& p = s.particles_;
     WallContacts& wc = s.wall_contacts_;
-    const double ri = p.radius[i];
-    ContactInput in;
-    in.overlap_m = overlap;
-    in.normal = normal;
-    in.omega_i = p.angular_velocity[i];
-    in.omega_j = Vec3::Zero();
-    in.slip_velocity = p.velocity[i] + (ri * in.omega_i).cross(normal);
-    in.radius_eff_m = ri;
-    in.sqrt_radius_eff = std::sqrt(ri);
-    in.mass_eff_kg = p.mass[i];
-    in.inertia_i = p.inertia[i];
-    in.inertia_j = std::numeric_limits<double>::infinity();
-    in.dt_s = s.settings_.dt_s;
-    const ContactOutput c = law_(s.particle_wall_, in, wc.history[wall][i]);
-    const Vec3 f = c.normal_force + c.tangential_force;
-    force += f;
-    torque += ri * normal.cross(c.tangential_force) + c.rolling_torque_i;
-    wc.force[wall][i] = f;
-    wc.tangential[wall][i] = c.tangential_force;
-    wc.normal_N[wall][i] = c.normal.total_N;
-    wc.overlap_m[wall][i] = overlap;
-    wc.sliding[wall][i] = c.sliding ? 1 : 0;
+    for (int l = 0; l < walls.count; ++l) {
+      const int wall = static_cast<int>(walls.pair[l]);
+      const std::uint32_t i = walls.particle[l];
+      const Vec3 f(walls.fx[l], walls.fy[l], walls.fz[l]);
+      p.force[i] += f;
+      p.torque[i] += Vec3(walls.tix[l], walls.tiy[l], walls.tiz[l]);
+      wc.history[wall][i].tangential_displacement_m = Vec3(walls.hx[l], walls.hy[l], walls.hz[l]);
+      wc.force[wall][i] = f;
+      wc.tangential[wall][i] = Vec3(walls.ftx[l], walls.fty[l], walls.ftz[l]);
+      wc.normal_N[wall][i] = walls.normal_N[l];
+      wc.overlap_m[wall][i] = walls.overlap[l];
+      wc.sliding[wall][i] = walls.sliding[l] != 0 ? 1 : 0;
+    }
+    walls.count = 0;
   }
 
   // Particles begin..end of the second pass: adds the reverse pairs from earlier blocks; with Kick, also
