@@ -4,7 +4,11 @@
 //                     the write-allocate read of a store is not counted, as in STREAM);
 //   clock           : a chain of dependent integer additions (1 cycle each on x86-64) gives cycles per second;
 //   flop rate       : 8 independent multiply-add chains of doubles (the portable build has no FMA: a
-//                     multiplication and an addition each), the core's double-precision scalar/SSE2 rate.
+//                     multiplication and an addition each), the core's double-precision scalar/SSE2 rate;
+//   SIMD flop rate  : 12 independent chains of 8-lane multiply-adds (AVX-512, where the CPU has it; the
+//                     contact kernel's instruction set), bound by the vector units' throughput, not by
+//                     latency: what a second thread adds to such code (a second core with its own vector
+//                     units: 2x; a core shared with another guest or a lower clock with both busy: less).
 // Usage: bench_stream [MiB per array, default 256]. Best of 5 repetitions of each loop.
 #include <omp.h>
 
@@ -15,6 +19,29 @@
 #include <vector>
 
 namespace {
+#if defined(__x86_64__) && defined(__GNUC__)
+// Gflop/s of one thread running 12 chains of 8-lane y = y * m + k (16 flops per lane-pair).
+[[gnu::target("avx512f")]] double simd_flop_rate(long iters) {
+  typedef double v8 __attribute__((vector_size(64)));
+  v8 y[12];
+  for (int c = 0; c < 12; ++c) {
+    const v8 start = {1.0 + c, 2, 3, 4, 5, 6, 7, 8};
+    y[c] = start;
+  }
+  const double mv = 0.999999999, kv = 1e-9;
+  const v8 m = {mv, mv, mv, mv, mv, mv, mv, mv}, k = {kv, kv, kv, kv, kv, kv, kv, kv};
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long i = 0; i < iters; ++i) {
+    for (v8& v : y) v = v * m + k;
+    asm volatile("" : "+v"(y[0]), "+v"(y[1]), "+v"(y[2]), "+v"(y[3]));
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double check = 0;
+  for (const v8& v : y) check += v[0];
+  return 12.0 * 8 * 2 * static_cast<double>(iters) / s * 1e-9 + 0 * check;
+}
+#endif
+
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 template <class F>
@@ -100,5 +127,21 @@ int main(int argc, char** argv) {
     std::printf("flops, %d thread(s) at once: %.2f Gflop/s in all, slowest thread %.2f (8 chains of multiply + add, "
                 "doubles; %.1f s)\n", threads, total, worst, now_s() - t0);
   }
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx512f")) {
+    for (int threads : {1, 2}) {
+      double total = 0, worst = 1e30;
+      omp_set_num_threads(threads);
+#pragma omp parallel reduction(+ : total) reduction(min : worst)
+      {
+        const double rate = simd_flop_rate(50000000);
+        total += rate;
+        worst = std::min(worst, rate);
+      }
+      std::printf("SIMD flops, %d thread(s) at once: %.1f Gflop/s in all, slowest thread %.1f (12 chains of 8-lane "
+                  "multiply + add, AVX-512)\n", threads, total, worst);
+    }
+  }
+#endif
   return 0;
 }
