@@ -507,13 +507,14 @@ TEST(Determinism, SimdLevelGivesTheSameBits) {
   EXPECT_EQ(std::memcmp(a.history.data(), b.history.data(), a.history.size() * sizeof(ContactHistory)), 0);
 }
 
-// The block rule: n/8 rounded up, between 256 and the largest block (2048 by default).
-TEST(Determinism, SweepBlocksAreAnEighthOfTheSystemBetween256And2048) {
-  ASSERT_EQ(sweep_block_particles(), 2048u);
+// The block rule: n/8 rounded up, between 256 and the largest block (8192 by default).
+TEST(Determinism, SweepBlocksAreAnEighthOfTheSystemBetween256And8192) {
+  ASSERT_EQ(sweep_block_particles(), 8192u);
   EXPECT_EQ(sweep_block_for(1000), 256u);
   EXPECT_EQ(sweep_block_for(5000), 625u);
   EXPECT_EQ(sweep_block_for(10001), 1251u);
-  EXPECT_EQ(sweep_block_for(45000), 2048u);
+  EXPECT_EQ(sweep_block_for(45000), 5625u);
+  EXPECT_EQ(sweep_block_for(80000), 8192u);
   const ThreadedThresholds threaded(64);
   EXPECT_EQ(sweep_block_for(45000), 64u);
   EXPECT_EQ(sweep_block_for(100), 64u);

@@ -14,8 +14,8 @@
 // of the particle arrays, not the threads' shares.
 //
 // Why blocks: one thread sweeps a block's rows in order, and a contact whose two particles both lie in the
-// block adds its force to both at once (85 % of the contacts of a packing in spatial order with blocks of
-// 2048). Only the reverse pairs that reach back into an earlier block (swept by another thread, maybe not
+// block adds its force to both at once (97 % of the contacts of the base case's packing in spatial order,
+// in its blocks of 5625). Only the reverse pairs that reach back into an earlier block (swept by another thread, maybe not
 // yet) are stored per pair and left to the second pass, together with the half kick.
 #include <algorithm>
 #include <atomic>
@@ -57,12 +57,12 @@ class CompiledForceModel final : public ForceModel {
   }
 
  private:
-  // Particles per sweep block: sweep_block_for(n) (parallel.hpp), 2048 from 16,384 particles up, n/8 below.
-  // It is part of the summation order. 2048 leaves about 15 % of the reverse pairs to the second pass in a
-  // packing in spatial order (partners within about two layers, ~700 places, of each other); on a settled
-  // 20,000-sphere packing 2048 was 5-13 % faster than 1024 and 512 (1 and 2 threads). Smaller systems get 8
-  // blocks, so that two threads can share them evenly: on 10,000 spheres, 8 blocks of 1250 were 8 % faster
-  // on 2 threads than 5 of 2048.
+  // Particles per sweep block: sweep_block_for(n) (parallel.hpp), n/8 up to 65,536 particles, 8192 above.
+  // It is part of the summation order. The contacts of a packing in spatial order join particles at most
+  // ~530 places apart (the base case's packing), so few cross a block boundary: 9.1 % with blocks of 2048,
+  // 3.0 % with the base case's 5625 (n/8). On the base packing (45,000) n/8 was 1.05-1.15x faster than
+  // blocks of 2048 on 1 and 2 threads, since a contact within a block adds its reaction at once (sweep_block)
+  // and a block's particles stay in the L2 cache. Eight blocks still let two threads share them evenly.
 
   // One parallel region per force evaluation: the threads take the blocks in ascending order and sweep
   // them; then each takes the blocks again, in ascending order, for the second pass, which for block b

@@ -14,7 +14,7 @@ std::size_t initial_threshold() {
 std::size_t threshold = initial_threshold();
 std::size_t initial_sweep_block() {
   if (const char* env = std::getenv("DEM_SWEEP_BLOCK_PARTICLES")) return std::max<std::size_t>(1, std::stoul(env));
-  return 2048;
+  return 8192;
 }
 std::size_t sweep_block = initial_sweep_block();
 }  // namespace

@@ -12,7 +12,7 @@ std::size_t min_parallel_particles();
 void set_min_parallel_particles(std::size_t n);
 
 // Blocks of the force sweep (forces.cpp: a block's rows and the reverse pairs within it are summed by one
-// thread). sweep_block_particles() is the largest block, 2048 by default; a system of n particles is swept
+// thread). sweep_block_particles() is the largest block, 8192 by default; a system of n particles is swept
 // in blocks of sweep_block_for(n) = n/8 rounded up, at least 256 and at most the largest, so that a small
 // system still has 8 blocks to share between the threads. Part of the summation order: it depends on n,
 // never on the thread count, so the results are bitwise the same with any number of threads; another
