@@ -146,6 +146,20 @@ TEST(DemCheck, MissingOrBrokenFilesAndBadOptions) {
   EXPECT_EQ(dem({"run", scene("v4_static_overlap.yaml")}).code, 1);  // --out missing
 }
 
+// DEM_SIMD picks the contact kernel's instruction set (contact_batch.hpp); a value that is not one exits 1
+// and names the variable, the value and what was expected.
+TEST(DemCheck, BadSimdLevelIsRefused) {
+  setenv("DEM_SIMD", "sse9", 1);
+  const Result r = dem({"check", scene("v4_static_overlap.yaml")});
+  unsetenv("DEM_SIMD");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("DEM_SIMD = 'sse9'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expected baseline, avx2 or avx512"), std::string::npos) << r.err;
+  setenv("DEM_SIMD", "baseline", 1);
+  EXPECT_EQ(dem({"check", scene("v4_static_overlap.yaml")}).code, 0);
+  unsetenv("DEM_SIMD");
+}
+
 TEST(DemCheck, OverridesAreAppliedAndValidated) {
   // --set can rescue a scene ...
   Result r = dem({"check", scene("bad/unstable_dt.yaml"), "--set", "time.allow_unstable=true"});

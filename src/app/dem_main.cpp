@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <iostream>
 #include <set>
+#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
+#include "contact_batch.hpp"
 #include "measure.hpp"
 #include "protocol.hpp"
 #include "run_file.hpp"
@@ -196,6 +198,13 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 1;
+  }
+  try {
+    // The contact kernel's instruction set (DEM_SIMD may lower it): a bad value stops here, before any work.
+    (void)dem::simd_level();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "dem: error: " << e.what() << "\n";
+    return 1;
   }
   try {
     if (*check) return check_command(scene_path, overrides, quiet);
