@@ -15,8 +15,8 @@
 //
 // Why blocks: one thread sweeps a block's rows in order, and a contact whose two particles both lie in the
 // block adds its force to both at once (97 % of the contacts of the base case's packing in spatial order,
-// in its blocks of 5625). Only the reverse pairs that reach back into an earlier block (swept by another thread, maybe not
-// yet) are stored per pair and left to the second pass, together with the half kick.
+// in its blocks of 5625). Only the reverse pairs that reach back into an earlier block (swept by another
+// thread, maybe not yet) are stored per pair and left to the second pass, together with the half kick.
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -110,9 +110,9 @@ class CompiledForceModel final : public ForceModel {
   // reverse pairs from earlier blocks, and in cross_end_[i] where i's reverse entries from the block start.
   // record_details: also the per-pair results only observers read.
   //
-  // The rows are walked in order; each contact's inputs go to a batch, which is evaluated in SIMD lanes
-  // when full (contact_batch.hpp) and then added to its particles in the order the contacts were found, so
-  // that particle i's sum is still gravity, then its row in ascending order.
+  // The rows are walked in order; each contact goes to a batch, which is evaluated in SIMD lanes when full
+  // (contact_batch.hpp) and then added to its particles in the order the contacts were found, so that a
+  // particle's sum is gravity, then its block's contacts in that order (see the top of the file).
   void sweep_block(System& s, std::size_t b, std::size_t block, bool record_details, SimdLevel level) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
