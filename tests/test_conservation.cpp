@@ -158,6 +158,44 @@ TEST(PeriodicHistory, StickingContactAcrossTheBoundaryKeepsItsHistory) {
   EXPECT_GT(b.particles().angular_velocity[0].norm(), 1.0);  // friction did spin the spheres up
 }
 
+// A contact that opens forgets its tangential spring at once, and an open pair keeps a zero history: the
+// sweep clears a history only where the pair was a contact at the last evaluation (forces.cpp), so a history
+// planted on an open pair through mutable_neighbors() must be cleared by the next evaluation too. The
+// oblique, frictional collision of the test above in open space, with a skin that never rebuilds the list.
+TEST(PairHistory, AContactThatOpensForgetsItsSpringAndAPlantedOneIsCleared) {
+  SystemSettings s = test::free_space_settings();
+  s.particle_material.sliding_friction = 0.5;
+  s.dt_s = 2e-6;
+  s.skin_m = 1e-3;
+  System sys(s);
+  const double gap = 2e-6;
+  sys.add_particle(Vec3(0, -kRadius - gap / 2, 0), Vec3(0.01, 0.05, 0), Vec3::Zero(), kRadius, test::kDensity);
+  sys.add_particle(Vec3(0, kRadius + gap / 2, 0), Vec3(-0.01, -0.05, 0), Vec3::Zero(), kRadius, test::kDensity);
+  sys.prepare();
+  ASSERT_EQ(sys.neighbors().pair_count(), 1u);
+  const std::size_t builds = sys.neighbors().builds();
+  bool touched = false, opened = false;
+  double max_history = 0;
+  for (int k = 0; k < 600 && !opened; ++k) {
+    sys.step();
+    const Vec3& h = sys.neighbors().history[0].tangential_displacement_m;
+    if (sys.pair_forces().in_contact[0]) {
+      touched = true;
+      max_history = std::max(max_history, h.norm());
+    } else if (touched) {
+      opened = true;
+      EXPECT_EQ(h, Vec3::Zero()) << "step " << k;  // exactly: forgotten, not relaxed
+    }
+  }
+  ASSERT_TRUE(opened);
+  EXPECT_GT(max_history, 1e-7);  // the spring had been loaded
+  EXPECT_EQ(sys.neighbors().builds(), builds);  // the same list throughout: no rebuild cleared it
+  sys.mutable_neighbors().history[0].tangential_displacement_m = Vec3(1e-6, -2e-6, 0);
+  sys.step();
+  EXPECT_EQ(sys.pair_forces().in_contact[0], 0);
+  EXPECT_EQ(sys.neighbors().history[0].tangential_displacement_m, Vec3::Zero());
+}
+
 // Determinism (DESIGN.md): forces are summed in a fixed order, so 1 and 2 threads must give bitwise
 // identical states. The thresholds are lowered so that 512 particles really run threaded: every loop is
 // parallel (min_parallel_particles 1, not 4096) and the force sweep has 8 blocks of 64, so that both threads

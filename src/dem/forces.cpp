@@ -122,6 +122,7 @@ class CompiledForceModel final : public ForceModel {
     const std::size_t n = p.size();
     WallContacts& wc = s.wall_contacts_;
     const bool check_every_wall_slot = s.wall_slots_unchecked_;
+    const bool clear_every_open_pair = s.pair_histories_unchecked_;
     const System::EqualSpheres equal = s.equal_spheres_;
     static thread_local ContactBatch batch;
     batch.count = 0;
@@ -144,9 +145,16 @@ class CompiledForceModel final : public ForceModel {
         // Without a branch (contacts and open pairs alternate unpredictably in a packing): every pair is
         // written into the next batch slot, which only a contact keeps. An open pair forgets its tangential
         // spring; only its flag is written, the other per-pair results are meaningful only where in_contact
-        // is set (see PairForces).
+        // is set (see PairForces). Its history is already zero unless it was a contact at the last
+        // evaluation (System::pair_histories_unchecked_), so only a contact that opens clears it: a rare,
+        // predicted branch instead of reading and writing every listed pair's history.
+        const std::uint8_t was_touching = out.in_contact[k];
         out.in_contact[k] = touching;
-        nl.history[k].tangential_displacement_m = masked(nl.history[k].tangential_displacement_m, contact_mask(touching));
+        if (clear_every_open_pair) {
+          nl.history[k].tangential_displacement_m = masked(nl.history[k].tangential_displacement_m, contact_mask(touching));
+        } else if (was_touching > touching) {
+          nl.history[k] = ContactHistory{};
+        }
         batch.pair[batch.count] = k;
         batch.particle[batch.count] = static_cast<std::uint32_t>(i);
         batch.count += touching;

@@ -69,6 +69,7 @@ void System::compute_forces() {
   force_model_->compute(*this, ForcePass{});
   contact_details_current_ = true;
   wall_slots_unchecked_ = false;
+  pair_histories_unchecked_ = false;
 }
 
 void System::prepare() { compute_forces(); }
@@ -116,6 +117,7 @@ void System::reorder(const std::vector<std::uint32_t>& order) {
     neighbors_.renumber(new_index);
     std::fill(pair_forces_.in_contact.begin(), pair_forces_.in_contact.end(), std::uint8_t{0});
     contact_details_current_ = false;
+    pair_histories_unchecked_ = true;
   }
 }
 
@@ -163,6 +165,7 @@ void System::resize_pair_buffers() {
   pair_forces_.normal_N.resize(pairs, 0.0);
   pair_forces_.in_contact.resize(pairs);
   pair_forces_.sliding.resize(pairs);
+  pair_histories_unchecked_ = true;  // the flags belong to the old list
 }
 
 // Velocity Verlet: half kick, drift, new forces, half kick. Forces that depend on velocity (damping) see the
@@ -210,6 +213,7 @@ void System::advance(std::uint64_t steps) {
     moved = force_model_->compute(*this, pass);
     contact_details_current_ = last;
     wall_slots_unchecked_ = false;
+    pair_histories_unchecked_ = false;
     drifted = pass.drift_next_step;
     if (energy_check) check_energy_growth();
   }

@@ -142,7 +142,12 @@ class System {
   // For restarts: restore the clock and step counter.
   void set_clock(double time_s, std::uint64_t steps) { time_s_ = time_s; steps_ = steps; }
   // Histories of the neighbour list and the wall contacts, for checkpoints.
-  NeighborList& mutable_neighbors() { return neighbors_; }
+  // (Whoever writes pair histories through it may leave a history on a pair that records no contact: the
+  // next force evaluation then clears every open pair's history, not only those of contacts that opened.)
+  NeighborList& mutable_neighbors() {
+    pair_histories_unchecked_ = true;
+    return neighbors_;
+  }
   // (Whoever writes wall histories through it may leave a history in a slot that records no contact: the
   // next force evaluation then checks every slot, not only the ones in contact at the last step.)
   WallContacts& mutable_wall_contacts() {
@@ -213,6 +218,10 @@ class System {
   // A wall slot holds a history only if it recorded a contact (overlap_m > 0) at the last evaluation, so a
   // sweep clears only those; false once a full sweep has checked every slot (see mutable_wall_contacts).
   bool wall_slots_unchecked_ = true;
+  // Likewise for the pairs: an open pair's history is zero (the sweep clears it when its contact opens, and
+  // in_contact says which pairs were contacts), except after a rebuild, a restore, a renumbering or
+  // mutable_neighbors(), which leave in_contact stale; then the next sweep clears every open pair's history.
+  bool pair_histories_unchecked_ = true;
   // The previous energy check (check_energy_growth): particle count, mechanical and free energy, step.
   std::size_t energy_check_particles_ = 0;
   double energy_check_mechanical_J_ = 0;
