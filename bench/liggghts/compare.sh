@@ -56,16 +56,23 @@ ours() {  # label scene threads
 lig() {  # ranks
   local log="liggghts-$1.rep$rep.log"
   echo "# $(date -u +%H:%M:%S) load $(cut -d' ' -f1-3 /proc/loadavg): LIGGGHTS, $1 MPI rank(s)"
+  # Each rank's /usr/bin/time line is appended to a file of its own (one write each) and copied into the
+  # log afterwards: through mpirun's forwarded stderr the two ranks' lines could interleave mid-line.
+  rm -f "$log.time"
   OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --allow-run-as-root --oversubscribe -np "$1" \
-    /usr/bin/time -f "time_maxrss_kb = %M time_cpu_s = %U %S" liggghts -in in.packing -var steps "$steps" -echo none \
-    -log none > "$log" 2>&1 || { tail -20 "$log"; exit 1; }
+    /usr/bin/time -a -o "$log.time" -f "time_maxrss_kb = %M time_cpu_s = %U %S" liggghts -in in.packing \
+    -var steps "$steps" -echo none -log none > "$log" 2>&1 || { tail -20 "$log"; exit 1; }
+  cat "$log.time" >> "$log" && rm -f "$log.time"
   echo "case liggghts $1 rep$rep $log load=$(cut -d' ' -f1 /proc/loadavg)" >> "$results"
 }
 if [ "$liggghts" = 1 ]; then  # CPU time of LIGGGHTS' setup (read_data, first neighbour list), not timed by ours
   for ranks in 1 2; do
+    setup_log=liggghts-setup-$ranks.log
+    rm -f "$setup_log.time"
     OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --allow-run-as-root --oversubscribe -np $ranks \
-      /usr/bin/time -f "time_maxrss_kb = %M time_cpu_s = %U %S" liggghts -in in.packing -var steps 0 -echo none \
-      -log none > liggghts-setup-$ranks.log 2>&1 || { tail -20 liggghts-setup-$ranks.log; exit 1; }
+      /usr/bin/time -a -o "$setup_log.time" -f "time_maxrss_kb = %M time_cpu_s = %U %S" liggghts -in in.packing \
+      -var steps 0 -echo none -log none > "$setup_log" 2>&1 || { tail -20 "$setup_log"; exit 1; }
+    cat "$setup_log.time" >> "$setup_log" && rm -f "$setup_log.time"
   done
 fi
 for rep in $(seq 1 "$reps"); do
