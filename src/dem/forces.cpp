@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include <omp.h>
+
 #include "parallel.hpp"
 #include "contact_batch.hpp"
 #include "contact_law.hpp"
@@ -83,11 +85,15 @@ class CompiledForceModel final : public ForceModel {
     std::atomic<std::size_t> next_sweep{0}, next_finish{0};
     const bool have_reference = s.neighbors_.reference_positions().size() == n;
     const SimdLevel level = simd_level();  // here, not in the parallel region: a bad DEM_SIMD throws
+    // Two batches per thread (contacts, wall contacts), reused from one evaluation to the next.
+    const std::size_t threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
+    if (batches_.size() < 2 * threads) batches_.resize(2 * threads);
     bool moved = Drift && !have_reference;
 #pragma omp parallel if (n >= min_parallel_particles()) reduction(|| : moved)
     {
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
       for (std::size_t b; (b = next_sweep.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-        sweep_block(s, b, block, pass.record_details, level);
+        sweep_block(s, b, block, pass.record_details, level, batches_[2 * t], batches_[2 * t + 1]);
         std::atomic_ref<std::uint8_t>(swept_[b]).store(1, std::memory_order_release);
       }
       std::size_t ready = 0;  // blocks 0..ready-1 are known to be swept
@@ -113,7 +119,8 @@ class CompiledForceModel final : public ForceModel {
   // The rows are walked in order; each contact goes to a batch, which is evaluated in SIMD lanes when full
   // (contact_batch.hpp) and then added to its particles in the order the contacts were found, so that a
   // particle's sum is gravity, then its block's contacts in that order (see the top of the file).
-  void sweep_block(System& s, std::size_t b, std::size_t block, bool record_details, SimdLevel level) {
+  void sweep_block(System& s, std::size_t b, std::size_t block, bool record_details, SimdLevel level,
+                   ContactBatch& batch, ContactBatch& walls) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
     PairForces& out = s.pair_forces_;
@@ -124,7 +131,6 @@ class CompiledForceModel final : public ForceModel {
     const bool check_every_wall_slot = s.wall_slots_unchecked_;
     const bool clear_every_open_pair = s.pair_histories_unchecked_;
     const System::EqualSpheres equal = s.equal_spheres_;
-    static thread_local ContactBatch batch;
     batch.count = 0;
     const std::size_t begin = b * block, end = std::min(n, begin + block);
     // Every particle of the block starts from gravity: a contact adds to both its particles as soon as it
@@ -164,7 +170,6 @@ class CompiledForceModel final : public ForceModel {
     flush(s, batch, end, record_details, level);
 
     const std::uint32_t block_first_pair = nl.row_start[begin];
-    static thread_local ContactBatch walls;
     walls.count = 0;
     for (std::size_t i = begin; i < end; ++i) {
       // The reverse pairs from this block's rows are in already (flush); those from earlier blocks, which
@@ -374,6 +379,7 @@ class CompiledForceModel final : public ForceModel {
   std::string name_;
   std::vector<std::uint32_t> cross_end_;  // per particle: end of its reverse entries from earlier blocks
   std::vector<std::uint8_t> swept_;       // per block: 1 once its sweep is written (atomic_ref, release/acquire)
+  std::vector<ContactBatch> batches_;     // per thread: its contact batch and its wall batch
 };
 
 // ---------------------------------------------------------------- registration table
