@@ -2,18 +2,21 @@
 # A/B timing of two bench_packing binaries (e.g. the previous commit's and this one's) on one packing,
 # alternated so that the machine's drift hits both alike; prints every run and the lowest of each.
 # Usage: bench/ab-packing.sh OLD_BENCH NEW_BENCH PACKING_DIR [--reps R] [--steps S] [--threads "1 2"]
-#   PACKING_DIR: a folder written by bench/liggghts/convert.py (table1.yaml and packing.data), e.g.
+#                            [--scene table1.yaml|matched.yaml]   (Table 1's law, default, or LIGGGHTS')
+#   PACKING_DIR: a folder written by bench/liggghts/convert.py (table1.yaml and packing.data; compare.sh --out DIR
+#   also writes matched.yaml there), e.g.
 #     /usr/bin/python3 bench/liggghts/convert.py RUN.h5 /tmp/pk --steps 300
 #   Build OLD_BENCH from the previous commit in a worktree (cmake --build DIR --target bench_packing).
 set -euo pipefail
-[ $# -ge 3 ] || { sed -n 2,7p "$0"; exit 1; }
+[ $# -ge 3 ] || { sed -n 2,9p "$0"; exit 1; }
 old=$1; new=$2; dir=$3; shift 3
-reps=6; steps=300; threads="1"
+reps=6; steps=300; threads="1"; scene=table1.yaml
 while [ $# -gt 0 ]; do
   case "$1" in
     --reps) reps=$2; shift 2 ;;
     --steps) steps=$2; shift 2 ;;
     --threads) threads=$2; shift 2 ;;
+    --scene) scene=$2; shift 2 ;;
     *) echo "ab-packing: unknown option $1" >&2; exit 1 ;;
   esac
 done
@@ -24,7 +27,7 @@ for r in $(seq "$reps"); do
   for t in $threads; do
     for label in old new; do
       bin=$old; [ "$label" = new ] && bin=$new
-      ns=$("$bin" table1.yaml packing.data --steps "$steps" --threads "$t" | awk '/^ns_per_particle_step/ {print $3}')
+      ns=$("$bin" "$scene" packing.data --steps "$steps" --threads "$t" | awk '/^ns_per_particle_step/ {print $3}')
       key="$label t=$t"
       all[$key]="${all[$key]:-} $ns"
       if [ -z "${best[$key]:-}" ] || awk -v a="$ns" -v b="${best[$key]}" 'BEGIN {exit !(a < b)}'; then best[$key]=$ns; fi

@@ -62,7 +62,7 @@ class CompiledForceModel final : public ForceModel {
   // Particles per sweep block: sweep_block_for(n) (parallel.hpp), n/8 up to 65,536 particles, 8192 above.
   // It is part of the summation order. The contacts of a packing in spatial order join particles at most
   // ~530 places apart (the base case's packing), so few cross a block boundary: 9.1 % with blocks of 2048,
-  // 3.0 % with the base case's 5625 (n/8). On the base packing (45,000) n/8 was 1.05-1.15x faster than
+  // 3.0 % with the base case's 5625 (n/8; bench/cross-block.py counts them). On the base packing (45,000) n/8 was 1.05-1.15x faster than
   // blocks of 2048 on 1 and 2 threads, since a contact within a block adds its reaction at once (sweep_block)
   // and a block's particles stay in the L2 cache. Eight blocks still let two threads share them evenly.
 
