@@ -11,12 +11,15 @@
 
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "contact_batch.hpp"
 #include "dem_test_support.hpp"
+#include "neighbor_list.hpp"
 
 namespace dem {
 namespace {
@@ -260,6 +263,138 @@ TEST(ContactBatch, SimdLevelCanBeLoweredButNotRaisedAboveTheCpus) {
   set_simd_level(saved);
   EXPECT_EQ(simd_level(), saved);
 }
+
+#if defined(DEM_HAVE_X86_SIMD_LEVELS)
+// The AVX-512 pair test (sweep_pairs_avx512) against the force sweep's scalar test, written here with Eigen
+// and fast_minimum_image: the same flags, the same histories cleared (only where a contact just opened), and
+// the same contacts, bit for bit and in the same order. A random cloud, dense enough that about half of the
+// listed pairs touch, with random old flags; pairs at exactly their reach (not a contact: the test is
+// d^2 < reach^2) and at a hair less; periodic or not, equal or unequal spheres.
+void expect_pair_sweep_gives_the_scalar_results(bool periodic, bool equal) {
+  std::mt19937_64 rng(periodic * 2 + equal + 7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int n = 300;
+  const double box = 14 * kRadius;
+  std::vector<Vec3> x(n);
+  std::vector<double> r(n);
+  for (int i = 0; i < n; ++i) {
+    x[i] = box * Vec3(unit(rng), unit(rng), unit(rng)) - 0.5 * box * Vec3::Ones();
+    r[i] = equal ? kRadius : kRadius * (0.7 + 0.6 * unit(rng));
+  }
+  // Two pairs at exactly their reach along x and one just inside it. Anchors at 0 and -2^-8 m keep the
+  // sums and differences exact (checked below).
+  x[0] = Vec3(0, 0, 0);
+  x[2] = Vec3(-0.00390625, 0, 0);
+  x[4] = Vec3(0, -0.00390625, 0);
+  x[1] = x[0] + Vec3(r[0] + r[1], 0, 0);
+  x[3] = x[2] + Vec3(r[2] + r[3], 0, 0);
+  x[5] = x[4] + Vec3(std::nextafter(r[4] + r[5], 0.0), 0, 0);
+  for (int i : {0, 2}) ASSERT_EQ((x[i + 1] - x[i]).squaredNorm(), (r[i] + r[i + 1]) * (r[i] + r[i + 1]));
+  ASSERT_LT((x[5] - x[4]).squaredNorm(), (r[4] + r[5]) * (r[4] + r[5]));
+  Container c;
+  if (periodic) c.set_period(Vec3(box, box, box));
+  // Every pair within reach + skin, row by row (the neighbour list's CSR order).
+  std::vector<std::uint32_t> partner, pair_row;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Vec3 d = fast_minimum_image(c, Vec3(x[j] - x[i]));
+      if (d.norm() < r[i] + r[j] + 0.5 * kRadius) partner.push_back(j), pair_row.push_back(i);
+    }
+  const std::size_t pairs = partner.size();
+  std::vector<std::uint8_t> flags(pairs);
+  std::vector<ContactHistory> histories(pairs);
+  for (std::size_t k = 0; k < pairs; ++k) {
+    flags[k] = unit(rng) < 0.5;
+    histories[k].tangential_displacement_m = Vec3(unit(rng), unit(rng), -unit(rng));
+  }
+  // The scalar test.
+  struct Found {
+    std::uint32_t pair, particle;
+    double dx, dy, dz, dist_sq, reach;
+  };
+  std::vector<std::uint8_t> expected_flags = flags;
+  std::vector<ContactHistory> expected_histories = histories;
+  std::vector<Found> expected;
+  int opened = 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const std::uint32_t i = pair_row[k], j = partner[k];
+    Vec3 d = x[j] - x[i];
+    if (periodic) d = fast_minimum_image(c, d);
+    const double reach = r[i] + r[j];
+    const std::uint8_t touching = d.squaredNorm() < reach * reach;
+    if (expected_flags[k] > touching) expected_histories[k] = ContactHistory{}, ++opened;
+    expected_flags[k] = touching;
+    if (touching) expected.push_back({static_cast<std::uint32_t>(k), i, d.x(), d.y(), d.z(), d.squaredNorm(), reach});
+  }
+  ASSERT_GT(expected.size(), pairs / 4);  // both outcomes well represented
+  ASSERT_LT(expected.size(), 3 * pairs / 4);
+  ASSERT_GT(opened, 10);
+  // The lanes, flushing the batch (here: collecting it) whenever it has fewer than eight free lanes.
+  PairSweep in;
+  in.position = x[0].data();
+  in.radius = equal ? nullptr : r.data();
+  in.reach = 2 * kRadius;
+  in.partner = partner.data();
+  in.pair_row = pair_row.data();
+  in.in_contact = flags.data();
+  in.history = histories.data();
+  in.periodic = periodic;
+  for (int a = 0; a < 3; ++a) in.period[a] = c.period_m[a], in.inverse_period[a] = c.inverse_period[a];
+  std::vector<Found> found;
+  ContactBatch b;
+  auto collect = [&] {
+    for (int l = 0; l < b.count; ++l)
+      found.push_back({b.pair[l], b.particle[l], b.dx[l], b.dy[l], b.dz[l], b.dist_sq[l], equal ? 2 * kRadius : b.reach[l]});
+    b.count = 0;
+  };
+  int flushes = 0;
+  for (std::uint32_t k = 0; k < pairs;) {
+    k = sweep_pairs_avx512(in, k, static_cast<std::uint32_t>(pairs), b);
+    if (b.count > ContactBatch::kCapacity - 8) collect(), ++flushes;
+  }
+  collect();
+  EXPECT_GT(flushes, 3);
+  EXPECT_EQ(flags, expected_flags);
+  EXPECT_EQ(std::memcmp(histories.data(), expected_histories.data(), pairs * sizeof(ContactHistory)), 0);
+  ASSERT_EQ(found.size(), expected.size());
+  for (std::size_t l = 0; l < found.size(); ++l) {
+    SCOPED_TRACE("contact " + std::to_string(l));
+    EXPECT_EQ(found[l].pair, expected[l].pair);
+    EXPECT_EQ(found[l].particle, expected[l].particle);
+    EXPECT_SAME_BITS(found[l].dx, expected[l].dx);
+    EXPECT_SAME_BITS(found[l].dy, expected[l].dy);
+    EXPECT_SAME_BITS(found[l].dz, expected[l].dz);
+    EXPECT_SAME_BITS(found[l].dist_sq, expected[l].dist_sq);
+    EXPECT_SAME_BITS(found[l].reach, expected[l].reach);
+  }
+  // The pairs at exactly their reach are open; the one a hair inside is a contact.
+  int at_reach = 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (pair_row[k] == 0 && partner[k] == 1) {
+      ++at_reach;
+      EXPECT_EQ(flags[k], 0);
+    }
+    if (pair_row[k] == 2 && partner[k] == 3) {
+      ++at_reach;
+      EXPECT_EQ(flags[k], 0);
+    }
+    if (pair_row[k] == 4 && partner[k] == 5) {
+      ++at_reach;
+      EXPECT_EQ(flags[k], 1);
+    }
+  }
+  EXPECT_EQ(at_reach, 3);
+}
+
+TEST(PairSweep, Avx512LanesGiveTheScalarTestsResults) {
+  if (best_simd_level() < SimdLevel::Avx512) GTEST_SKIP() << "this CPU has no AVX-512";
+  for (bool periodic : {false, true})
+    for (bool equal : {true, false}) {
+      SCOPED_TRACE(std::string(periodic ? "periodic" : "open") + (equal ? ", equal spheres" : ", unequal spheres"));
+      expect_pair_sweep_gives_the_scalar_results(periodic, equal);
+    }
+}
+#endif
 
 }  // namespace
 }  // namespace dem

@@ -1,15 +1,21 @@
 #include "contact_batch.hpp"
 
+#include <bit>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+
+#if defined(DEM_HAVE_X86_SIMD_LEVELS)
+#include <immintrin.h>
+#endif
 
 namespace dem {
 namespace {
 SimdLevel detect() {
 #if defined(DEM_HAVE_X86_SIMD_LEVELS)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512bw"))
     return SimdLevel::Avx512;
   if (__builtin_cpu_supports("avx2")) return SimdLevel::Avx2;
 #endif
@@ -52,6 +58,108 @@ void set_simd_level(SimdLevel level) {
                                 simd_level_name(best_simd_level()) + "', not '" + simd_level_name(level) + "'");
   level_in_use() = level;
 }
+
+#if defined(DEM_HAVE_X86_SIMD_LEVELS)
+namespace {
+// One pair, in scalar arithmetic: the lanes' expressions (and the scalar sweep's: Vec3 subtraction,
+// fast_minimum_image, squaredNorm = (x^2 + y^2) + z^2).
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] inline void sweep_one_pair(const PairSweep& in, std::uint32_t k,
+                                                                               ContactBatch& b, int& count) {
+  const std::uint32_t i = in.pair_row[k], j = in.partner[k];
+  double d[3];
+  for (int a = 0; a < 3; ++a) {
+    d[a] = in.position[3 * std::size_t{j} + a] - in.position[3 * std::size_t{i} + a];
+    if (in.periodic) {
+      constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52, as fast_minimum_image
+      d[a] -= in.period[a] * ((d[a] * in.inverse_period[a] + kRound) - kRound);
+    }
+  }
+  const double dist_sq = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+  const double reach = in.radius ? in.radius[i] + in.radius[j] : in.reach;
+  const std::uint8_t touching = dist_sq < reach * reach;
+  const std::uint8_t was_touching = in.in_contact[k];
+  in.in_contact[k] = touching;
+  if (was_touching > touching) in.history[k] = ContactHistory{};
+  b.dx[count] = d[0], b.dy[count] = d[1], b.dz[count] = d[2];
+  b.dist_sq[count] = dist_sq;
+  if (in.radius) b.reach[count] = reach;
+  b.pair[count] = k;
+  b.particle[count] = i;
+  count += touching;
+}
+
+// 8 doubles from base[index[l]] (scale 8). The masked form with a zero source: the plain intrinsic starts from
+// an undefined register, which GCC 12 warns about.
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw"), gnu::always_inline]] inline __m512d gather(__m256i index,
+                                                                                             const double* base) {
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
+}
+
+// fast_minimum_image in lanes: d - L ((d / L + 1.5 2^52) - 1.5 2^52).
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw"), gnu::always_inline]] inline __m512d minimum_image(
+    __m512d d, double period, double inverse_period, __m512d round) {
+  const __m512d wraps = _mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(d, _mm512_set1_pd(inverse_period)), round), round);
+  return _mm512_sub_pd(d, _mm512_mul_pd(_mm512_set1_pd(period), wraps));
+}
+}  // namespace
+
+// Each group of eight: gather both particles' positions (Vec3 arrays, so index 3i and scale 8), the test as
+// a mask, the flags as bytes, and the contacts packed to the front of the lanes (compress, in order) and
+// stored at the batch's end; a group may write eight lanes, so it needs eight free. Compress into a register
+// and an ordinary store rather than a compressing store to memory, which is slow on AMD's cores.
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] std::uint32_t sweep_pairs_avx512(const PairSweep& in,
+                                                                                    std::uint32_t k,
+                                                                                    std::uint32_t k_end,
+                                                                                    ContactBatch& b) {
+  int count = b.count;
+  const __m512d reach_equal = _mm512_set1_pd(in.reach);
+  const __m512d round = _mm512_set1_pd(6755399441055744.0);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m128i one = _mm_set1_epi8(1);
+  for (; k + 8 <= k_end && count <= ContactBatch::kCapacity - 8; k += 8) {
+    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.partner + k));
+    const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.pair_row + k));
+    const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));
+    const __m256i i3 = _mm256_add_epi32(i, _mm256_add_epi32(i, i));
+    __m512d dx = _mm512_sub_pd(gather(j3, in.position), gather(i3, in.position));
+    __m512d dy =
+        _mm512_sub_pd(gather(j3, in.position + 1), gather(i3, in.position + 1));
+    __m512d dz =
+        _mm512_sub_pd(gather(j3, in.position + 2), gather(i3, in.position + 2));
+    if (in.periodic) {
+      dx = minimum_image(dx, in.period[0], in.inverse_period[0], round);
+      dy = minimum_image(dy, in.period[1], in.inverse_period[1], round);
+      dz = minimum_image(dz, in.period[2], in.inverse_period[2], round);
+    }
+    const __m512d dist_sq =
+        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    __m512d reach = reach_equal;
+    if (in.radius)
+      reach = _mm512_add_pd(gather(i, in.radius), gather(j, in.radius));
+    const __mmask8 touching = _mm512_cmp_pd_mask(dist_sq, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+    // The flags: the old ones say which contacts just opened (rare: a scalar loop clears their histories).
+    const __m128i was = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(in.in_contact + k));
+    const __mmask8 was_touching = static_cast<__mmask8>(_mm_test_epi8_mask(was, was));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(in.in_contact + k), _mm_maskz_mov_epi8(touching, one));
+    for (unsigned opened = was_touching & ~touching & 0xffu; opened != 0; opened &= opened - 1)
+      in.history[k + static_cast<std::uint32_t>(std::countr_zero(opened))] = ContactHistory{};
+    _mm512_storeu_pd(b.dx + count, _mm512_maskz_compress_pd(touching, dx));
+    _mm512_storeu_pd(b.dy + count, _mm512_maskz_compress_pd(touching, dy));
+    _mm512_storeu_pd(b.dz + count, _mm512_maskz_compress_pd(touching, dz));
+    _mm512_storeu_pd(b.dist_sq + count, _mm512_maskz_compress_pd(touching, dist_sq));
+    if (in.radius) _mm512_storeu_pd(b.reach + count, _mm512_maskz_compress_pd(touching, reach));
+    const __m256i pair = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + count), _mm256_maskz_compress_epi32(touching, pair));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.particle + count), _mm256_maskz_compress_epi32(touching, i));
+    count += std::popcount(static_cast<unsigned>(touching));
+  }
+  // Fewer than eight pairs left (and at least eight lanes free): one at a time.
+  if (count <= ContactBatch::kCapacity - 8)
+    for (; k < k_end; ++k) sweep_one_pair(in, k, b, count);
+  b.count = count;
+  return k;
+}
+#endif
 
 const char* simd_level_name(SimdLevel level) {
   switch (level) {

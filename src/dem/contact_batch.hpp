@@ -22,7 +22,7 @@
 namespace dem {
 
 enum class SimdLevel { Baseline = 0, Avx2 = 1, Avx512 = 2 };
-// The best level this CPU supports (AVX-512 needs F, DQ and VL).
+// The best level this CPU supports (AVX-512 needs F, DQ, VL and BW).
 SimdLevel best_simd_level();
 // The level in use: the best, unless lowered by set_simd_level or the environment variable DEM_SIMD
 // (baseline, avx2 or avx512; a level the CPU lacks is refused with an error naming it).
@@ -56,6 +56,29 @@ struct ContactBatch {
   alignas(64) double overlap[kCapacity];
   // Where each contact came from: its pair index (or, for a wall contact, the wall) and particle i.
   std::uint32_t pair[kCapacity], particle[kCapacity];
+
+  // Equal spheres: every contact has the same reach, radii, effective radius, mass and inertias, so they are
+  // written into all lanes once (fill_equal_spheres) instead of per contact; `equal_filled` says whether the
+  // lanes hold them (a batch filled per contact no longer does).
+  struct EqualSpheres {
+    double radius = 0, reach = 0, radius_eff = 0, sqrt_radius_eff = 0, mass_eff = 0, inertia = 0;
+    bool operator==(const EqualSpheres&) const = default;
+  };
+  bool equal_filled = false;
+  EqualSpheres equal;
+  void fill_equal_spheres(const EqualSpheres& e) {
+    if (equal_filled && equal == e) return;
+    for (int l = 0; l < kCapacity; ++l) {
+      reach[l] = e.reach;
+      radius_i[l] = radius_j[l] = e.radius;
+      radius_eff[l] = e.radius_eff;
+      sqrt_radius_eff[l] = e.sqrt_radius_eff;
+      mass_eff[l] = e.mass_eff;
+      inertia_i[l] = inertia_j[l] = e.inertia;
+    }
+    equal = e;
+    equal_filled = true;
+  }
 };
 
 // Lane l of the batch: the geometry (distance, normal, overlap, slip velocity) and the law, exactly as the
@@ -123,6 +146,27 @@ template <class Law, bool Wall>
     const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b) {
   evaluate_contacts<Law, Wall>(law, c, dt_s, b);
 }
+#endif
+
+// The force sweep's pair test (forces.cpp) over listed pairs k .. k_end of a neighbour list, eight pairs at a
+// time in AVX-512 lanes: the same arithmetic as the scalar test, so the same contacts. For each pair it sets
+// in_contact[k] (0 or 1) and, where a contact has just opened, clears its history; each contact goes to the
+// batch (pair, particle, separation, squared distance and, for unequal spheres, reach), in the order of k.
+struct PairSweep {
+  const double* position = nullptr;         // x, y, z of each particle, consecutive (Vec3's layout), m
+  const double* radius = nullptr;           // per particle; nullptr: equal spheres, every pair of reach `reach`
+  double reach = 0;                         // m
+  const std::uint32_t* partner = nullptr;   // NeighborList::partner
+  const std::uint32_t* pair_row = nullptr;  // NeighborList::pair_row
+  std::uint8_t* in_contact = nullptr;       // PairForces::in_contact
+  ContactHistory* history = nullptr;        // NeighborList::history
+  bool periodic = false;                    // minimum image with period and 1/period, as fast_minimum_image
+  double period[3] = {0, 0, 0}, inverse_period[3] = {0, 0, 0};
+};
+// Tests pairs from k on until k_end, or until the batch has fewer than 8 free lanes, and returns the next k.
+// The caller flushes the batch when it is that full. Needs SimdLevel::Avx512 (and 3 * particles < 2^31).
+#if defined(__x86_64__) && defined(__GNUC__)
+std::uint32_t sweep_pairs_avx512(const PairSweep& in, std::uint32_t k, std::uint32_t k_end, ContactBatch& b);
 #endif
 
 template <class Law, bool Wall = false>

@@ -139,33 +139,84 @@ class CompiledForceModel final : public ForceModel {
       p.force[i] = p.mass[i] * g;
       p.torque[i] = Vec3::Zero();
     }
-    for (std::size_t i = begin; i < end; ++i) {
-      const Vec3 xi = p.position[i];
-      const double ri = p.radius[i];
-      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-        const std::uint32_t j = nl.partner[k];
-        Vec3 d = p.position[j] - xi;
-        if constexpr (Periodic) d = fast_minimum_image(box, d);
-        const double reach = equal.all_equal ? equal.reach_m : ri + p.radius[j];
-        const std::uint8_t touching = d.squaredNorm() < reach * reach;
-        // Without a branch (contacts and open pairs alternate unpredictably in a packing): every pair is
-        // written into the next batch slot, which only a contact keeps. An open pair forgets its tangential
-        // spring; only its flag is written, the other per-pair results are meaningful only where in_contact
-        // is set (see PairForces). Its history is already zero unless it was a contact at the last
-        // evaluation (System::pair_histories_unchecked_), so only a contact that opens clears it: a rare,
-        // predicted branch instead of reading and writing every listed pair's history.
-        const std::uint8_t was_touching = out.in_contact[k];
-        out.in_contact[k] = touching;
-        if (clear_every_open_pair) {
-          nl.history[k].tangential_displacement_m = masked(nl.history[k].tangential_displacement_m, contact_mask(touching));
-        } else if (was_touching > touching) {
-          nl.history[k] = ContactHistory{};
-        }
-        batch.pair[batch.count] = k;
-        batch.particle[batch.count] = static_cast<std::uint32_t>(i);
-        batch.count += touching;
-        if (batch.count == ContactBatch::kCapacity) flush(s, batch, end, record_details, level);
+    // The pair loop reads through local pointers and keeps the batch's count in a register: a store to
+    // in_contact (bytes, which may alias anything) would otherwise make the compiler reload every vector's
+    // data pointer and the count after each pair.
+    const Vec3* const position = p.position.data();
+    const double* const radius = p.radius.data();
+    const std::uint32_t* const row_start = nl.row_start.data();
+    const std::uint32_t* const partner = nl.partner.data();
+    std::uint8_t* const in_contact = out.in_contact.data();
+    ContactHistory* const history = nl.history.data();
+    [[maybe_unused]] const Container image = box;  // a local copy, for the same reason
+    if (equal.all_equal) {
+      batch.fill_equal_spheres({equal.radius_m, equal.reach_m, equal.radius_eff_m, equal.sqrt_radius_eff,
+                                equal.mass_eff_kg, equal.inertia});
+    } else {
+      batch.equal_filled = false;
+    }
+#if defined(DEM_HAVE_X86_SIMD_LEVELS)
+    // AVX-512: the pair test in lanes, over the block's pairs in order (contact_batch.hpp), with the same
+    // results. Not while every open pair's history is to be cleared (the first sweep of a new list).
+    if (level == SimdLevel::Avx512 && !clear_every_open_pair && nl.pair_row.size() == nl.pair_count() &&
+        3 * n < std::size_t{1} << 31) {
+      PairSweep in;
+      in.position = position->data();
+      in.radius = equal.all_equal ? nullptr : radius;
+      in.reach = equal.reach_m;
+      in.partner = partner;
+      in.pair_row = nl.pair_row.data();
+      in.in_contact = in_contact;
+      in.history = history;
+      in.periodic = Periodic;
+      for (int a = 0; a < 3; ++a) in.period[a] = image.period_m[a], in.inverse_period[a] = image.inverse_period[a];
+      const std::uint32_t k_end = row_start[end];
+      for (std::uint32_t k = row_start[begin]; k < k_end;) {
+        k = sweep_pairs_avx512(in, k, k_end, batch);
+        if (batch.count > ContactBatch::kCapacity - 8) flush(s, batch, end, record_details, level);
       }
+    } else
+#endif
+    {
+    int count = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 xi = position[i];
+      const double ri = radius[i];
+      for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+        const std::uint32_t j = partner[k];
+        Vec3 d = position[j] - xi;
+        if constexpr (Periodic) d = fast_minimum_image(image, d);
+        const double reach = equal.all_equal ? equal.reach_m : ri + radius[j];
+        const double dist_sq = d.squaredNorm();
+        const std::uint8_t touching = dist_sq < reach * reach;
+        // Without a branch (contacts and open pairs alternate unpredictably in a packing): every pair is
+        // written into the next batch slot, with the separation the test computed, and only a contact keeps
+        // it. An open pair forgets its tangential spring; only its flag is written, the other per-pair
+        // results are meaningful only where in_contact is set (see PairForces). Its history is already zero
+        // unless it was a contact at the last evaluation (System::pair_histories_unchecked_), so only a
+        // contact that opens clears it: a rare, predicted branch instead of reading and writing every listed
+        // pair's history.
+        const std::uint8_t was_touching = in_contact[k];
+        in_contact[k] = touching;
+        if (clear_every_open_pair) {
+          history[k].tangential_displacement_m = masked(history[k].tangential_displacement_m, contact_mask(touching));
+        } else if (was_touching > touching) {
+          history[k] = ContactHistory{};
+        }
+        batch.dx[count] = d.x(), batch.dy[count] = d.y(), batch.dz[count] = d.z();
+        batch.dist_sq[count] = dist_sq;
+        if (!equal.all_equal) batch.reach[count] = reach;  // else in every lane already
+        batch.pair[count] = k;
+        batch.particle[count] = static_cast<std::uint32_t>(i);
+        count += touching;
+        if (count == ContactBatch::kCapacity) {
+          batch.count = count;
+          flush(s, batch, end, record_details, level);
+          count = 0;
+        }
+      }
+    }
+    batch.count = count;
     }
     flush(s, batch, end, record_details, level);
 
@@ -182,6 +233,7 @@ class CompiledForceModel final : public ForceModel {
       // common case reads one value and writes nothing (see open_wall_slot). A contact goes to a batch of
       // wall contacts (floor before cylinder: that is the order of the sums).
       const Vec3& x = p.position[i];
+      prefetch_wall_slots(wc, i, n);
       if constexpr (Floor) {
         const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
         if (overlap > 0) add_wall_contact(s, walls, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), level);
@@ -204,31 +256,21 @@ class CompiledForceModel final : public ForceModel {
     flush_walls(s, walls, level);
   }
 
-  // Gathers the batch's inputs (the sweep kept only its contacts' pair indices), evaluates it and writes
-  // its results: the per-pair slots and histories, and each contact's share of its particle i's force and
-  // torque, in the order the contacts were found.
-  void flush(System& s, ContactBatch& batch, std::size_t block_end, bool record_details, SimdLevel level) const {
+  // Gathers the rest of the batch's inputs (the sweep wrote each contact's pair, particle, separation and
+  // reach), evaluates it and writes its results: the per-pair slots and histories, and each contact's share
+  // of its particle i's force and torque, in the order the contacts were found.
+  // Not inlined: one copy serves both sweeps (lanes and scalar), and it keeps its own line in a profile.
+  [[gnu::noinline]] void flush(System& s, ContactBatch& batch, std::size_t block_end, bool record_details, SimdLevel level) const {
     if (batch.count == 0) return;
     Particles& p = s.particles_;
     PairForces& out = s.pair_forces_;
     std::vector<ContactHistory>& history = s.neighbors_.history;
     const std::vector<std::uint32_t>& partner = s.neighbors_.partner;
-    const Container& box = s.settings_.container;
     const System::EqualSpheres equal = s.equal_spheres_;
-    for (int l = 0; l < batch.count; ++l) {  // the same d and reach as the sweep's test
+    for (int l = 0; l < batch.count; ++l) {  // d, dist_sq and reach are the sweep's
       const std::uint32_t k = batch.pair[l];
       const std::uint32_t i = batch.particle[l];
       const std::uint32_t j = partner[k];
-      const double ri = p.radius[i];
-      Vec3 d = p.position[j] - p.position[i];
-      if constexpr (Periodic) d = fast_minimum_image(box, d);
-      const double reach = equal.all_equal ? equal.reach_m : ri + p.radius[j];
-      batch.dx[l] = d.x(), batch.dy[l] = d.y(), batch.dz[l] = d.z();
-      batch.dist_sq[l] = d.squaredNorm();
-      batch.reach[l] = reach;
-      const double rj = equal.all_equal ? ri : p.radius[j];
-      batch.radius_i[l] = ri;
-      batch.radius_j[l] = rj;
       const Vec3 v = p.velocity[i] - p.velocity[j];
       batch.vx[l] = v.x(), batch.vy[l] = v.y(), batch.vz[l] = v.z();
       const Vec3& wi = p.angular_velocity[i];
@@ -237,12 +279,11 @@ class CompiledForceModel final : public ForceModel {
       batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
       const Vec3& h = history[k].tangential_displacement_m;
       batch.hx[l] = h.x(), batch.hy[l] = h.y(), batch.hz[l] = h.z();
-      if (equal.all_equal) {  // the same values as below, computed once per build (System::EqualSpheres)
-        batch.radius_eff[l] = equal.radius_eff_m;
-        batch.sqrt_radius_eff[l] = equal.sqrt_radius_eff;
-        batch.mass_eff[l] = equal.mass_eff_kg;
-        batch.inertia_i[l] = batch.inertia_j[l] = equal.inertia;
-      } else {
+      if (!equal.all_equal) {  // equal spheres: the same values in every lane already (fill_equal_spheres)
+        const double ri = p.radius[i], rj = p.radius[j];
+        const double reach = batch.reach[l];
+        batch.radius_i[l] = ri;
+        batch.radius_j[l] = rj;
         batch.radius_eff[l] = ri * rj / reach;
         batch.sqrt_radius_eff[l] = std::sqrt(batch.radius_eff[l]);
         batch.mass_eff[l] = reduced(p.mass[i], p.mass[j]);
@@ -282,6 +323,28 @@ class CompiledForceModel final : public ForceModel {
     const std::uint64_t mask = contact_mask(pf.in_contact[k]);
     force -= masked(pf.force_on_i[k], mask);
     torque += masked(pf.torque_on_j[k], mask);
+  }
+
+  // Particles touch a wall sparsely along the arrays (the cylinder: one in eight of the base packing, spread
+  // over the whole block), so a wall contact's history and results lie on cache lines the hardware does not
+  // fetch ahead, and each contact waited for its history (9 % of the step's samples in perf). A slot that
+  // was a contact at the last evaluation (overlap != 0) will most likely be one again, so its lines are
+  // fetched a few particles ahead; for the others the particle's own, cached, slot is named instead, so that
+  // there is no branch. (always_inline: GCC counts prefetches as no side effect, so it took a function of
+  // them for pure and dropped the call.)
+  [[gnu::always_inline]] static void prefetch_wall_slots(const WallContacts& wc, std::size_t i, std::size_t n) {
+    constexpr std::size_t kAhead = 16;
+    const std::size_t ahead = std::min(i + kAhead, n - 1);
+    for (int wall = 0; wall < WallContacts::Count; ++wall) {
+      if constexpr (!(Floor || Cylinder)) continue;
+      if ((wall == WallContacts::Floor && !Floor) || (wall == WallContacts::Cylinder && !Cylinder)) continue;
+      const std::size_t slot = wc.overlap_m[wall][ahead] != 0 ? ahead : i;
+      __builtin_prefetch(&wc.history[wall][slot]);
+      __builtin_prefetch(&wc.force[wall][slot]);
+      __builtin_prefetch(&wc.tangential[wall][slot]);
+      __builtin_prefetch(&wc.normal_N[wall][slot], 1);
+      __builtin_prefetch(&wc.sliding[wall][slot]);
+    }
   }
 
   // A wall slot whose contact is open: the history is forgotten and the results cleared. A contact stores

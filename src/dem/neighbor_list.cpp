@@ -250,11 +250,13 @@ void NeighborList::build_reverse_index() {
   for (std::uint32_t j : partner) ++reverse_start[j + 1];
   for (std::size_t i = 0; i < n; ++i) reverse_start[i + 1] += reverse_start[i];
   reverse_pair.resize(partner.size());
+  pair_row.resize(partner.size());
   count_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
       const std::uint32_t j = partner[k];
       reverse_pair[reverse_start[j] + count_[j]++] = k;
+      pair_row[k] = static_cast<std::uint32_t>(i);
     }
 }
 

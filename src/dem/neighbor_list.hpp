@@ -43,6 +43,7 @@ class NeighborList {
   std::vector<ContactHistory> history;       // one per pair
   std::vector<std::uint32_t> reverse_start;  // size n+1
   std::vector<std::uint32_t> reverse_pair;   // pair indices in which the particle is the partner, ascending
+  std::vector<std::uint32_t> pair_row;       // i of each pair (the row it lies in): lets a sweep run over pairs
 
  private:
   void build_reverse_index();
