@@ -16,7 +16,8 @@
 // Why blocks: one thread sweeps a block's rows in order, and a contact whose two particles both lie in the
 // block adds its force to both at once (97 % of the contacts of the base case's packing in spatial order,
 // in its blocks of 5625). Only the reverse pairs that reach back into an earlier block (swept by another
-// thread, maybe not yet) are stored per pair and left to the second pass, together with the half kick.
+// thread, maybe not yet) are stored per pair and left to the second pass, together with the half kick and
+// drift of the particles they reach; the block's sweep finishes every other particle itself.
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -62,18 +63,28 @@ class CompiledForceModel final : public ForceModel {
   // Particles per sweep block: sweep_block_for(n) (parallel.hpp), n/8 up to 65,536 particles, 8192 above.
   // It is part of the summation order. The contacts of a packing in spatial order join particles at most
   // ~530 places apart (the base case's packing), so few cross a block boundary: 9.1 % with blocks of 2048,
-  // 3.0 % with the base case's 5625 (n/8; bench/cross-block.py counts them). On the base packing (45,000) n/8 was 1.05-1.15x faster than
-  // blocks of 2048 on 1 and 2 threads, since a contact within a block adds its reaction at once (sweep_block)
-  // and a block's particles stay in the L2 cache. Eight blocks still let two threads share them evenly.
+  // 3.0 % with the base case's 5625 (n/8; bench/cross-block.py counts them). On the base packing (45,000)
+  // n/8 was 1.05-1.15x faster than blocks of 2048 on 1 and 2 threads, since a contact within a block adds
+  // its reaction at once (sweep_block) and a block's particles stay in the L2 cache. Eight blocks still let
+  // two threads share them evenly.
+
+  // What the sweep does to a particle once its sums are complete (see complete_particles).
+  struct Finish {
+    double half_dt = 0;
+    bool kick = false, drift = false, have_reference = false;
+  };
 
   // One parallel region per force evaluation: the threads take the blocks in ascending order and sweep
-  // them; then each takes the blocks again, in ascending order, for the second pass, which for block b
-  // waits only until blocks 0..b are swept (its reverse pairs from earlier blocks are written then). A
-  // thread that runs out of blocks to sweep so starts on the second pass at once instead of waiting at a
-  // barrier for the last block (the wait was most of the 5-8 % of samples in OpenMP). Safe to overlap: a
-  // block's sweep reads the state of its own particles and of partners j > i, so never of an earlier block,
-  // which is the only kind the second pass (kick, drift) can be writing at the time. Each particle's sums
-  // keep their fixed order, so the bits do not depend on the threads.
+  // them, and a block's sweep finishes (kicks and drifts) every particle of it that no earlier block reaches
+  // (complete_particles); then each thread takes the blocks again, in ascending order, for the second pass
+  // over the few others, which for block b waits only until blocks 0..b are swept (its reverse pairs from
+  // earlier blocks are written then). A thread that runs out of blocks to sweep so starts on the second
+  // pass at once instead of waiting at a barrier for the last block. Safe to overlap: a block's sweep reads
+  // the state of its own particles and of partners j > i, so never of an earlier block, which is the only
+  // kind the second pass (kick, drift) can be writing at the time; and the particles a sweep finishes are
+  // read by no other block's rows. Each particle's sums keep their fixed order, so the bits do not depend on
+  // the threads. (Finishing in the sweep: 1.14-1.16x on 2 threads on the base packing; the second pass and
+  // its wait had been a sixth of the step.)
   template <bool Kick, bool Drift>
   bool passes(System& s, const ForcePass& pass) {
     const double half_dt = pass.half_kick_s;
@@ -88,12 +99,14 @@ class CompiledForceModel final : public ForceModel {
     // Two batches per thread (contacts, wall contacts), reused from one evaluation to the next.
     const std::size_t threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
     if (batches_.size() < 2 * threads) batches_.resize(2 * threads);
+    const Finish finish{half_dt, Kick, Drift, have_reference};
     bool moved = Drift && !have_reference;
 #pragma omp parallel if (n >= min_parallel_particles()) reduction(|| : moved)
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
       for (std::size_t b; (b = next_sweep.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-        sweep_block(s, b, block, pass.record_details, level, batches_[2 * t], batches_[2 * t + 1]);
+        if (sweep_block(s, b, block, pass.record_details, level, batches_[2 * t], batches_[2 * t + 1], finish))
+          moved = true;
         std::atomic_ref<std::uint8_t>(swept_[b]).store(1, std::memory_order_release);
       }
       std::size_t ready = 0;  // blocks 0..ready-1 are known to be swept
@@ -113,26 +126,27 @@ class CompiledForceModel final : public ForceModel {
   }
 
   // Pairs and walls of block b (see the top of the file). Leaves in p.force/p.torque everything but the
-  // reverse pairs from earlier blocks, and in cross_end_[i] where i's reverse entries from the block start.
-  // record_details: also the per-pair results only observers read.
+  // reverse pairs from earlier blocks, and in cross_end_[i] where i's reverse entries from the block start;
+  // finishes the particles that have none (complete_particles) and returns whether one moved past half the
+  // skin. record_details: also the per-pair results only observers read.
   //
   // The rows are walked in order; each contact goes to a batch, which is evaluated in SIMD lanes when full
   // (contact_batch.hpp) and then added to its particles in the order the contacts were found, so that a
   // particle's sum is gravity, then its block's contacts in that order (see the top of the file).
-  void sweep_block(System& s, std::size_t b, std::size_t block, bool record_details, SimdLevel level,
-                   ContactBatch& batch, ContactBatch& walls) {
+  bool sweep_block(System& s, std::size_t b, std::size_t block, bool record_details, SimdLevel level,
+                   ContactBatch& batch, ContactBatch& walls, const Finish& finish) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
     PairForces& out = s.pair_forces_;
     const Container& box = s.settings_.container;
     const Vec3 g = s.settings_.gravity_m_s2;
     const std::size_t n = p.size();
-    WallContacts& wc = s.wall_contacts_;
-    const bool check_every_wall_slot = s.wall_slots_unchecked_;
     const bool clear_every_open_pair = s.pair_histories_unchecked_;
     const System::EqualSpheres equal = s.equal_spheres_;
     batch.count = 0;
+    walls.count = 0;
     const std::size_t begin = b * block, end = std::min(n, begin + block);
+    const std::uint32_t block_first_pair = nl.row_start[begin];
     // Every particle of the block starts from gravity: a contact adds to both its particles as soon as it
     // is evaluated when the partner lies in the block too (flush).
     for (std::size_t i = begin; i < end; ++i) {
@@ -219,10 +233,27 @@ class CompiledForceModel final : public ForceModel {
     batch.count = count;
     }
     flush(s, batch, end, record_details, level);
+    // Every row of the block is in: its particles' wall contacts, and the rest of the step for those that
+    // no earlier block reaches.
+    return complete_particles(s, begin, end, block_first_pair, walls, level, finish);
+  }
 
-    const std::uint32_t block_first_pair = nl.row_start[begin];
-    walls.count = 0;
-    for (std::size_t i = begin; i < end; ++i) {
+  // Particles from..to-1 of a block whose rows are all evaluated (so their contacts within the block are
+  // in): where their reverse pairs from earlier blocks start (cross_end_), their wall contacts, and then,
+  // for a particle that no earlier block reaches (no such reverse pair), the second half kick and, with
+  // drift, the next step's first half kick and drift (finish_block's arithmetic, in the same order); the
+  // others wait for the second pass. Safe with other threads: a particle that no earlier block lists is read
+  // only by its own block's rows, all done, since rows after it list only partners j > i.
+  // Returns whether one of them moved past half the skin.
+  bool complete_particles(System& s, std::size_t from, std::size_t to, std::uint32_t block_first_pair,
+                          ContactBatch& walls, SimdLevel level, const Finish& finish) {
+    Particles& p = s.particles_;
+    const NeighborList& nl = s.neighbors_;
+    const Container& box = s.settings_.container;
+    const std::size_t n = p.size();
+    WallContacts& wc = s.wall_contacts_;
+    const bool check_every_wall_slot = s.wall_slots_unchecked_;
+    for (std::size_t i = from; i < to; ++i) {
       // The reverse pairs from this block's rows are in already (flush); those from earlier blocks, which
       // come first in i's reverse entries, are left to the second pass.
       std::uint32_t r = nl.reverse_start[i];
@@ -254,6 +285,21 @@ class CompiledForceModel final : public ForceModel {
       }
     }
     flush_walls(s, walls, level);
+    if (!finish.kick) return false;
+    const std::vector<Vec3>& reference = nl.reference_positions();
+    const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
+    const double dt = s.settings_.dt_s;
+    bool moved = false;
+    for (std::size_t i = from; i < to; ++i) {
+      if (cross_end_[i] != nl.reverse_start[i]) continue;  // an earlier block reaches it: the second pass
+      System::half_kick(p, i, finish.half_dt);
+      if (finish.drift) {
+        System::half_kick(p, i, finish.half_dt);
+        System::drift_particle(p, i, dt);
+        if (finish.have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
+      }
+    }
+    return moved;
   }
 
   // Gathers the rest of the batch's inputs (the sweep wrote each contact's pair, particle, separation and
@@ -423,6 +469,7 @@ class CompiledForceModel final : public ForceModel {
     const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
     bool moved = false;
     for (std::size_t i = begin; i < end; ++i) {
+      if (cross_end_[i] == nl.reverse_start[i]) continue;  // no earlier block reaches it: the sweep finished it
       Vec3 force = p.force[i];
       Vec3 torque = p.torque[i];
       for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) add_reverse(pf, nl.reverse_pair[r], force, torque);
