@@ -117,6 +117,11 @@ namespace {
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i one = _mm_set1_epi8(1);
   for (; k + 8 <= k_end && count <= ContactBatch::kCapacity - 8; k += 8) {
+    // The flush reads these pairs' histories soon (those of the contacts, more than half): fetch their
+    // lines now. The hardware did not (they were the flush's costliest loads in perf). The eight span 192
+    // bytes, so at most four lines: the ones holding bytes 0, 64, 128 and 191.
+    const char* h = reinterpret_cast<const char*>(in.history + k);
+    for (int offset : {0, 64, 128, 191}) _mm_prefetch(h + offset, _MM_HINT_T0);
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.partner + k));
     const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.pair_row + k));
     const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));
