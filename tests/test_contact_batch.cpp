@@ -332,6 +332,8 @@ void expect_pair_sweep_gives_the_scalar_results(bool periodic, bool equal) {
   // The lanes, flushing the batch (here: collecting it) whenever it has fewer than eight free lanes.
   PairSweep in;
   in.position = x[0].data();
+  in.particles = n;
+  in.prefetch_ahead = 16;
   in.radius = equal ? nullptr : r.data();
   in.reach = 2 * kRadius;
   in.partner = partner.data();

@@ -1,5 +1,6 @@
 #include "contact_batch.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstdlib>
 #include <stdexcept>
@@ -122,6 +123,10 @@ namespace {
     // bytes, so at most four lines: the ones holding bytes 0, 64, 128 and 191.
     const char* h = reinterpret_cast<const char*>(in.history + k);
     for (int offset : {0, 64, 128, 191}) _mm_prefetch(h + offset, _MM_HINT_T0);
+    // Likewise the positions of the partners to come: a particle's position is first gathered as the
+    // partner of a row up to prefetch_ahead places before it.
+    const std::uint32_t ahead = std::min(in.pair_row[k] + in.prefetch_ahead, in.particles - 1);
+    _mm_prefetch(reinterpret_cast<const char*>(in.position + 3 * std::size_t{ahead}), _MM_HINT_T0);
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.partner + k));
     const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.pair_row + k));
     const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));

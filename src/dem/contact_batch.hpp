@@ -154,6 +154,8 @@ template <class Law, bool Wall>
 // batch (pair, particle, separation, squared distance and, for unequal spheres, reach), in the order of k.
 struct PairSweep {
   const double* position = nullptr;         // x, y, z of each particle, consecutive (Vec3's layout), m
+  std::uint32_t particles = 0;              // how many
+  std::uint32_t prefetch_ahead = 0;         // positions are fetched this many particles ahead of a row
   const double* radius = nullptr;           // per particle; nullptr: equal spheres, every pair of reach `reach`
   double reach = 0;                         // m
   const std::uint32_t* partner = nullptr;   // NeighborList::partner

@@ -68,6 +68,10 @@ class CompiledForceModel final : public ForceModel {
   // its reaction at once (sweep_block) and a block's particles stay in the L2 cache. Eight blocks still let
   // two threads share them evenly.
 
+  // How far ahead of a row its partners' state is fetched (flush): a little more than the largest j - i of
+  // the base packing in spatial order (~530).
+  static constexpr std::size_t kPartnerReach = 640;
+
   // What the sweep does to a particle once its sums are complete (see complete_particles).
   struct Finish {
     double half_dt = 0;
@@ -176,6 +180,8 @@ class CompiledForceModel final : public ForceModel {
         3 * n < std::size_t{1} << 31) {
       PairSweep in;
       in.position = position->data();
+      in.particles = static_cast<std::uint32_t>(n);
+      in.prefetch_ahead = kPartnerReach;
       in.radius = equal.all_equal ? nullptr : radius;
       in.reach = equal.reach_m;
       in.partner = partner;
@@ -313,10 +319,16 @@ class CompiledForceModel final : public ForceModel {
     std::vector<ContactHistory>& history = s.neighbors_.history;
     const std::vector<std::uint32_t>& partner = s.neighbors_.partner;
     const System::EqualSpheres equal = s.equal_spheres_;
+    const std::size_t last = p.size() - 1;
     for (int l = 0; l < batch.count; ++l) {  // d, dist_sq and reach are the sweep's
       const std::uint32_t k = batch.pair[l];
       const std::uint32_t i = batch.particle[l];
       const std::uint32_t j = partner[k];
+      // A particle's velocities are first read here as the partner of a row up to ~530 places before it
+      // (the base packing in spatial order), long after the last step wrote them: fetch them that far ahead.
+      const std::size_t ahead = std::min<std::size_t>(i + kPartnerReach, last);
+      __builtin_prefetch(&p.velocity[ahead]);
+      __builtin_prefetch(&p.angular_velocity[ahead]);
       const Vec3 v = p.velocity[i] - p.velocity[j];
       batch.vx[l] = v.x(), batch.vy[l] = v.y(), batch.vz[l] = v.z();
       const Vec3& wi = p.angular_velocity[i];
