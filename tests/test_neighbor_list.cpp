@@ -38,6 +38,13 @@ Particles random_particles(std::mt19937_64& rng, std::size_t n, const Vec3& lo, 
   return p;
 }
 
+// pair_row names the row of every pair (the force sweep's AVX-512 pair test runs over pairs, not rows).
+void expect_pair_rows(const NeighborList& nl) {
+  ASSERT_EQ(nl.pair_row.size(), nl.pair_count());
+  for (std::uint32_t i = 0; i + 1 < nl.row_start.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) EXPECT_EQ(nl.pair_row[k], i) << "pair " << k;
+}
+
 void expect_matches_brute_force(const Particles& p, const Container& c, double skin) {
   NeighborList nl;
   nl.build(p, c, skin);
@@ -57,6 +64,27 @@ void expect_matches_brute_force(const Particles& p, const Container& c, double s
       ++reverse_total;
     }
   EXPECT_EQ(reverse_total, nl.pair_count());
+  expect_pair_rows(nl);
+}
+
+// The rows of the pairs follow a restore (a checkpoint) and a renumbering of the particles.
+TEST(NeighborList, PairRowsFollowARestoreAndARenumbering) {
+  std::mt19937_64 rng(99);
+  const Particles p = random_particles(rng, 300, Vec3(-0.006, -0.006, 0), Vec3(0.006, 0.006, 0.012), 0.8e-3, 1.2e-3);
+  NeighborList built;
+  built.build(p, Container{}, 2e-4);
+  ASSERT_GT(built.pair_count(), 600u);  // a dense cloud: rows of several pairs
+  expect_pair_rows(built);
+  NeighborList restored;
+  restored.restore(built.row_start, built.partner, built.history, built.reference_positions(), 2e-4);
+  expect_pair_rows(restored);
+  EXPECT_EQ(restored.pair_row, built.pair_row);
+  std::vector<std::uint32_t> new_index(p.size());
+  for (std::uint32_t q = 0; q < new_index.size(); ++q) new_index[q] = q;
+  std::shuffle(new_index.begin(), new_index.end(), rng);
+  built.renumber(new_index);
+  expect_pair_rows(built);
+  EXPECT_NE(restored.pair_row, built.pair_row);  // the renumbering moved the pairs to other rows
 }
 
 TEST(NeighborList, OpenRandomConfigurationsEqualBruteForce) {
