@@ -61,6 +61,10 @@ void set_simd_level(SimdLevel level) {
 }
 
 #if defined(DEM_HAVE_X86_SIMD_LEVELS)
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd(), which its -Wmaybe-uninitialized reports at
+// every inlined use (GCC bug 105593, fixed in later releases); nothing here reads an undefined value.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 namespace {
 // One pair, in scalar arithmetic: the lanes' expressions (and the scalar sweep's: Vec3 subtraction,
 // fast_minimum_image, squaredNorm = (x^2 + y^2) + z^2).
@@ -96,6 +100,28 @@ namespace {
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
 }
 
+// The positions of eight particles (index[0..7]) as x, y and z lanes: eight loads of three doubles (the
+// fourth masked off, so the last particle's does not read past the array) and a transposition. Faster than
+// three gathers on this machine's AMD cores, where a gather of eight costs about as much as eight loads and
+// their shuffles together (measured: an AVX-512 gather in the flush made the step 8 % slower).
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw"), gnu::always_inline]] inline void load_positions(
+    const double* position, const std::uint32_t* index, __m512d& x, __m512d& y, __m512d& z) {
+  __m512d two[4];  // particles 2q and 2q + 1: x y z 0 x y z 0
+  for (int q = 0; q < 4; ++q) {
+    const __m256d first = _mm256_maskz_loadu_pd(0x7, position + 3 * std::size_t{index[2 * q]});
+    const __m256d second = _mm256_maskz_loadu_pd(0x7, position + 3 * std::size_t{index[2 * q + 1]});
+    two[q] = _mm512_insertf64x4(_mm512_zextpd256_pd512(first), second, 1);
+  }
+  // a = x0 x2 z0 z2 x1 x3 z1 z3, b = y0 y2 0 0 y1 y3 0 0; c and d likewise for particles 4-7.
+  const __m512d a = _mm512_unpacklo_pd(two[0], two[1]), b = _mm512_unpackhi_pd(two[0], two[1]);
+  const __m512d c = _mm512_unpacklo_pd(two[2], two[3]), d = _mm512_unpackhi_pd(two[2], two[3]);
+  const __m512i first_half = _mm512_setr_epi64(0, 4, 1, 5, 8, 12, 9, 13);
+  const __m512i second_half = _mm512_setr_epi64(2, 6, 3, 7, 10, 14, 11, 15);
+  x = _mm512_permutex2var_pd(a, first_half, c);
+  y = _mm512_permutex2var_pd(b, first_half, d);
+  z = _mm512_permutex2var_pd(a, second_half, c);
+}
+
 // fast_minimum_image in lanes: d - L ((d / L + 1.5 2^52) - 1.5 2^52).
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw"), gnu::always_inline]] inline __m512d minimum_image(
     __m512d d, double period, double inverse_period, __m512d round) {
@@ -129,13 +155,12 @@ namespace {
     _mm_prefetch(reinterpret_cast<const char*>(in.position + 3 * std::size_t{ahead}), _MM_HINT_T0);
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.partner + k));
     const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.pair_row + k));
-    const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));
-    const __m256i i3 = _mm256_add_epi32(i, _mm256_add_epi32(i, i));
-    __m512d dx = _mm512_sub_pd(gather(j3, in.position), gather(i3, in.position));
-    __m512d dy =
-        _mm512_sub_pd(gather(j3, in.position + 1), gather(i3, in.position + 1));
-    __m512d dz =
-        _mm512_sub_pd(gather(j3, in.position + 2), gather(i3, in.position + 2));
+    __m512d xj, yj, zj, xi, yi, zi;
+    load_positions(in.position, in.partner + k, xj, yj, zj);
+    load_positions(in.position, in.pair_row + k, xi, yi, zi);
+    __m512d dx = _mm512_sub_pd(xj, xi);
+    __m512d dy = _mm512_sub_pd(yj, yi);
+    __m512d dz = _mm512_sub_pd(zj, zi);
     if (in.periodic) {
       dx = minimum_image(dx, in.period[0], in.inverse_period[0], round);
       dy = minimum_image(dy, in.period[1], in.inverse_period[1], round);
@@ -169,6 +194,7 @@ namespace {
   b.count = count;
   return k;
 }
+#pragma GCC diagnostic pop
 #endif
 
 const char* simd_level_name(SimdLevel level) {
