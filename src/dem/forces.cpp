@@ -386,10 +386,11 @@ class CompiledForceModel final : public ForceModel {
   // Particles touch a wall sparsely along the arrays (the cylinder: one in eight of the base packing, spread
   // over the whole block), so a wall contact's history and results lie on cache lines the hardware does not
   // fetch ahead, and each contact waited for its history (9 % of the step's samples in perf). A slot that
-  // was a contact at the last evaluation (overlap != 0) will most likely be one again, so its lines are
-  // fetched a few particles ahead; for the others the particle's own, cached, slot is named instead, so that
-  // there is no branch. (always_inline: GCC counts prefetches as no side effect, so it took a function of
-  // them for pure and dropped the call.)
+  // was a contact at the last evaluation (overlap != 0) will most likely be one again, so its history and
+  // force are fetched a few particles ahead (the results written only were no slower without; fetching
+  // them too cost 2 %); for the others the particle's own, cached, slot is named instead, so that there is
+  // no branch. (always_inline: GCC counts prefetches as no side effect, so it took a function of them for
+  // pure and dropped the call.)
   [[gnu::always_inline]] static void prefetch_wall_slots(const WallContacts& wc, std::size_t i, std::size_t n) {
     constexpr std::size_t kAhead = 16;
     const std::size_t ahead = std::min(i + kAhead, n - 1);
@@ -399,9 +400,6 @@ class CompiledForceModel final : public ForceModel {
       const std::size_t slot = wc.overlap_m[wall][ahead] != 0 ? ahead : i;
       __builtin_prefetch(&wc.history[wall][slot]);
       __builtin_prefetch(&wc.force[wall][slot]);
-      __builtin_prefetch(&wc.tangential[wall][slot]);
-      __builtin_prefetch(&wc.normal_N[wall][slot], 1);
-      __builtin_prefetch(&wc.sliding[wall][slot]);
     }
   }
 
