@@ -6,6 +6,7 @@ add_library(janssen_dem STATIC
   protocol.cpp
   neighbor_list.cpp
   contact_batch.cpp
+  kick_lanes.cpp
   parallel.cpp
   run_file.cpp
   scales.cpp

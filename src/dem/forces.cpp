@@ -32,6 +32,7 @@
 #include "parallel.hpp"
 #include "contact_batch.hpp"
 #include "contact_law.hpp"
+#include "kick_lanes.hpp"
 #include "system.hpp"
 
 namespace dem {
@@ -295,6 +296,26 @@ class CompiledForceModel final : public ForceModel {
     const std::vector<Vec3>& reference = nl.reference_positions();
     const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
     const double dt = s.settings_.dt_s;
+#if defined(DEM_HAVE_X86_SIMD_LEVELS)
+    if (level == SimdLevel::Avx512) {  // eight particles at a time, the same bits (kick_lanes.hpp)
+      KickLanes lanes;
+      lanes.velocity = p.velocity.data()->data();
+      lanes.angular_velocity = p.angular_velocity.data()->data();
+      lanes.position = p.position.data()->data();
+      lanes.force = p.force.data()->data();
+      lanes.torque = p.torque.data()->data();
+      lanes.mass = p.mass.data();
+      lanes.inertia = p.inertia.data();
+      lanes.reference = finish.have_reference ? reference.data()->data() : nullptr;
+      lanes.half_dt_s = finish.half_dt;
+      lanes.dt_s = dt;
+      lanes.drift = finish.drift;
+      lanes.half_skin_sq = limit_sq;
+      lanes.finish_if = cross_end_.data();
+      lanes.equal_to = nl.reverse_start.data();
+      return kick_drift_avx512(lanes, from, to);
+    }
+#endif
     bool moved = false;
     for (std::size_t i = from; i < to; ++i) {
       if (cross_end_[i] != nl.reverse_start[i]) continue;  // an earlier block reaches it: the second pass

@@ -1,0 +1,139 @@
+// The kicks and drift in AVX-512 lanes (kick_lanes.hpp) against the scalar velocity-Verlet updates that
+// System uses (half_kick: v += (dt/2m) F, w += (dt/2I) T; drift: x += dt v; the displacement check
+// !((x - x_ref)^2 <= (skin/2)^2)), written here with Eigen: every value bit for bit, the skipped particles
+// untouched, and the check's answer. Counts that leave a partial last group of eight; random masses (so
+// that each lane's factor is its own), skipped particles, a particle past half the skin and a NaN.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "contact_batch.hpp"
+#include "kick_lanes.hpp"
+#include "particles.hpp"
+
+namespace dem {
+namespace {
+
+#if defined(DEM_HAVE_X86_SIMD_LEVELS)
+struct State {
+  std::vector<Vec3> x, v, w, f, t, ref;
+  std::vector<double> m, inertia;
+  std::vector<std::uint32_t> finish_if, equal_to;
+};
+
+State random_state(std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), positive(0.5, 2);
+  auto vec = [&](double scale) { return Vec3(scale * u(rng), scale * u(rng), scale * u(rng)); };
+  State s;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x.push_back(vec(0.01));
+    s.ref.push_back(s.x.back() + vec(1e-5));
+    s.v.push_back(vec(0.1));
+    s.w.push_back(vec(30));
+    s.f.push_back(vec(1e-3));
+    s.t.push_back(vec(1e-6));
+    s.m.push_back(1e-5 * positive(rng));
+    s.inertia.push_back(4e-12 * positive(rng));
+    s.equal_to.push_back(static_cast<std::uint32_t>(rng() % 50));
+    s.finish_if.push_back(s.equal_to.back() + (i % 7 == 3 ? 1u : 0u));  // every seventh particle skipped
+  }
+  return s;
+}
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+void expect_same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(bits(a[i][c]), bits(b[i][c])) << what << " of particle " << i << ", component " << c;
+}
+
+// Returns the scalar check's answer; `s` is updated as System does it.
+bool scalar_kick_drift(State& s, std::size_t begin, std::size_t end, double half_dt, double dt, bool drift,
+                       bool reference, double half_skin_sq) {
+  bool moved = false;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (s.finish_if[i] != s.equal_to[i]) continue;
+    s.v[i] += (half_dt / s.m[i]) * s.f[i];
+    s.w[i] += (half_dt / s.inertia[i]) * s.t[i];
+    if (!drift) continue;
+    s.v[i] += (half_dt / s.m[i]) * s.f[i];
+    s.w[i] += (half_dt / s.inertia[i]) * s.t[i];
+    s.x[i] += dt * s.v[i];
+    if (reference && !((s.x[i] - s.ref[i]).squaredNorm() <= half_skin_sq)) moved = true;
+  }
+  return moved;
+}
+
+bool lane_kick_drift(State& s, std::size_t begin, std::size_t end, double half_dt, double dt, bool drift,
+                     bool reference, double half_skin_sq) {
+  KickLanes in;
+  in.velocity = s.v.data()->data();
+  in.angular_velocity = s.w.data()->data();
+  in.position = s.x.data()->data();
+  in.force = s.f.data()->data();
+  in.torque = s.t.data()->data();
+  in.mass = s.m.data();
+  in.inertia = s.inertia.data();
+  in.reference = reference ? s.ref.data()->data() : nullptr;
+  in.half_dt_s = half_dt;
+  in.dt_s = dt;
+  in.drift = drift;
+  in.half_skin_sq = half_skin_sq;
+  in.finish_if = s.finish_if.data();
+  in.equal_to = s.equal_to.data();
+  return kick_drift_avx512(in, begin, end);
+}
+
+TEST(KickLanes, Avx512LanesGiveTheScalarUpdatesBits) {
+  if (best_simd_level() < SimdLevel::Avx512) GTEST_SKIP() << "this CPU has no AVX-512";
+  const double dt = 2e-6, half_dt = 0.5 * dt;
+  const double half_skin_sq = 1e-10;  // (10 um)^2: the random 1e-5 offsets straddle it
+  int moved_cases = 0, still_cases = 0;
+  for (std::size_t n : {std::size_t{8}, std::size_t{37}, std::size_t{64}})
+    for (std::size_t begin : {std::size_t{0}, std::size_t{3}})
+      for (bool drift : {false, true})
+        for (bool reference : {false, true}) {
+          SCOPED_TRACE("n " + std::to_string(n) + ", from " + std::to_string(begin) + (drift ? ", drift" : "") +
+                       (reference ? ", reference" : ""));
+          State scalar = random_state(n, n * 10 + begin);
+          // Only one particle past half the skin in most cases, so that a lane that missed it would show.
+          for (std::size_t i = 0; i < n; ++i) scalar.ref[i] = scalar.x[i];
+          if (n == 37) scalar.ref[begin + 20] = scalar.x[begin + 20] + Vec3(2e-5, 0, 0);
+          State lanes = scalar;
+          const bool expected = scalar_kick_drift(scalar, begin, n, half_dt, dt, drift, reference, half_skin_sq);
+          const bool got = lane_kick_drift(lanes, begin, n, half_dt, dt, drift, reference, half_skin_sq);
+          EXPECT_EQ(got, expected);
+          (expected ? moved_cases : still_cases) += 1;
+          expect_same_bits(lanes.v, scalar.v, "velocity");
+          expect_same_bits(lanes.w, scalar.w, "spin");
+          expect_same_bits(lanes.x, scalar.x, "position");
+        }
+  EXPECT_GT(moved_cases, 0);
+  EXPECT_GT(still_cases, 0);
+}
+
+// A particle whose position is not finite counts as moved (System's rule: it forces a rebuild and the
+// state check), in any lane.
+TEST(KickLanes, ANonFinitePositionCountsAsMoved) {
+  if (best_simd_level() < SimdLevel::Avx512) GTEST_SKIP() << "this CPU has no AVX-512";
+  for (std::size_t lane = 0; lane < 8; ++lane) {
+    State s = random_state(16, 5);
+    for (std::size_t i = 0; i < 16; ++i) s.ref[i] = s.x[i], s.finish_if[i] = s.equal_to[i];
+    s.x[8 + lane].y() = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(lane_kick_drift(s, 0, 16, 1e-6, 2e-6, true, true, 1e-10)) << "lane " << lane;
+  }
+}
+#endif
+
+}  // namespace
+}  // namespace dem
