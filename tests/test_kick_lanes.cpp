@@ -1,8 +1,9 @@
 // The kicks and drift in AVX-512 lanes (kick_lanes.hpp) against the scalar velocity-Verlet updates that
 // System uses (half_kick: v += (dt/2m) F, w += (dt/2I) T; drift: x += dt v; the displacement check
-// !((x - x_ref)^2 <= (skin/2)^2)), written here with Eigen: every value bit for bit, the skipped particles
-// untouched, and the check's answer. Counts that leave a partial last group of eight; random masses (so
-// that each lane's factor is its own), skipped particles, a particle past half the skin and a NaN.
+// !((x - x_ref)^2 <= (skin/2)^2)), written here with Eigen: every value bit for bit, the particles outside
+// the range untouched, and the check's answer. Ranges that start inside a group of eight and leave a
+// partial last group; random masses (so that each lane's factor is its own), a particle past half the skin
+// and a NaN.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -25,7 +26,6 @@ namespace {
 struct State {
   std::vector<Vec3> x, v, w, f, t, ref;
   std::vector<double> m, inertia;
-  std::vector<std::uint32_t> finish_if, equal_to;
 };
 
 State random_state(std::size_t n, std::uint64_t seed) {
@@ -42,8 +42,6 @@ State random_state(std::size_t n, std::uint64_t seed) {
     s.t.push_back(vec(1e-6));
     s.m.push_back(1e-5 * positive(rng));
     s.inertia.push_back(4e-12 * positive(rng));
-    s.equal_to.push_back(static_cast<std::uint32_t>(rng() % 50));
-    s.finish_if.push_back(s.equal_to.back() + (i % 7 == 3 ? 1u : 0u));  // every seventh particle skipped
   }
   return s;
 }
@@ -62,7 +60,6 @@ bool scalar_kick_drift(State& s, std::size_t begin, std::size_t end, double half
                        bool reference, double half_skin_sq) {
   bool moved = false;
   for (std::size_t i = begin; i < end; ++i) {
-    if (s.finish_if[i] != s.equal_to[i]) continue;
     s.v[i] += (half_dt / s.m[i]) * s.f[i];
     s.w[i] += (half_dt / s.inertia[i]) * s.t[i];
     if (!drift) continue;
@@ -89,8 +86,6 @@ bool lane_kick_drift(State& s, std::size_t begin, std::size_t end, double half_d
   in.dt_s = dt;
   in.drift = drift;
   in.half_skin_sq = half_skin_sq;
-  in.finish_if = s.finish_if.data();
-  in.equal_to = s.equal_to.data();
   return kick_drift_avx512(in, begin, end);
 }
 
@@ -110,8 +105,9 @@ TEST(KickLanes, Avx512LanesGiveTheScalarUpdatesBits) {
           for (std::size_t i = 0; i < n; ++i) scalar.ref[i] = scalar.x[i];
           if (n == 37) scalar.ref[begin + 20] = scalar.x[begin + 20] + Vec3(2e-5, 0, 0);
           State lanes = scalar;
-          const bool expected = scalar_kick_drift(scalar, begin, n, half_dt, dt, drift, reference, half_skin_sq);
-          const bool got = lane_kick_drift(lanes, begin, n, half_dt, dt, drift, reference, half_skin_sq);
+          const std::size_t end = n - begin / 3;  // 0 or 1 short of the end: the range's own last group
+          const bool expected = scalar_kick_drift(scalar, begin, end, half_dt, dt, drift, reference, half_skin_sq);
+          const bool got = lane_kick_drift(lanes, begin, end, half_dt, dt, drift, reference, half_skin_sq);
           EXPECT_EQ(got, expected);
           (expected ? moved_cases : still_cases) += 1;
           expect_same_bits(lanes.v, scalar.v, "velocity");
@@ -128,7 +124,7 @@ TEST(KickLanes, ANonFinitePositionCountsAsMoved) {
   if (best_simd_level() < SimdLevel::Avx512) GTEST_SKIP() << "this CPU has no AVX-512";
   for (std::size_t lane = 0; lane < 8; ++lane) {
     State s = random_state(16, 5);
-    for (std::size_t i = 0; i < 16; ++i) s.ref[i] = s.x[i], s.finish_if[i] = s.equal_to[i];
+    for (std::size_t i = 0; i < 16; ++i) s.ref[i] = s.x[i];
     s.x[8 + lane].y() = std::numeric_limits<double>::quiet_NaN();
     EXPECT_TRUE(lane_kick_drift(s, 0, 16, 1e-6, 2e-6, true, true, 1e-10)) << "lane " << lane;
   }

@@ -17,7 +17,7 @@
 // block adds its force to both at once (97 % of the contacts of the base case's packing in spatial order,
 // in its blocks of 5625). Only the reverse pairs that reach back into an earlier block (swept by another
 // thread, maybe not yet) are stored per pair and left to the second pass, together with the half kick and
-// drift of the particles they reach; the block's sweep finishes every other particle itself.
+// drift of the block's particles up to the last one they reach; the block's sweep finishes the rest itself.
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -80,10 +80,10 @@ class CompiledForceModel final : public ForceModel {
   };
 
   // One parallel region per force evaluation: the threads take the blocks in ascending order and sweep
-  // them, and a block's sweep finishes (kicks and drifts) every particle of it that no earlier block reaches
-  // (complete_particles); then each thread takes the blocks again, in ascending order, for the second pass
-  // over the few others, which for block b waits only until blocks 0..b are swept (its reverse pairs from
-  // earlier blocks are written then). A thread that runs out of blocks to sweep so starts on the second
+  // them, and a block's sweep finishes (kicks and drifts) its particles after the last one an earlier block
+  // reaches (complete_particles); then each thread takes the blocks again, in ascending order, for the
+  // second pass over the first ones, which for block b waits only until blocks 0..b are swept (its reverse
+  // pairs from earlier blocks are written then). A thread that runs out of blocks to sweep so starts on the second
   // pass at once instead of waiting at a barrier for the last block. Safe to overlap: a block's sweep reads
   // the state of its own particles and of partners j > i, so never of an earlier block, which is the only
   // kind the second pass (kick, drift) can be writing at the time; and the particles a sweep finishes are
@@ -98,6 +98,7 @@ class CompiledForceModel final : public ForceModel {
     const std::size_t block = sweep_block_for(n);
     const std::size_t blocks = (n + block - 1) / block;
     swept_.assign(blocks, 0);
+    finished_from_.assign(blocks, 0);
     std::atomic<std::size_t> next_sweep{0}, next_finish{0};
     const bool have_reference = s.neighbors_.reference_positions().size() == n;
     const SimdLevel level = simd_level();  // here, not in the parallel region: a bad DEM_SIMD throws
@@ -110,7 +111,8 @@ class CompiledForceModel final : public ForceModel {
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
       for (std::size_t b; (b = next_sweep.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-        if (sweep_block(s, b, block, pass.record_details, level, batches_[2 * t], batches_[2 * t + 1], finish))
+        if (sweep_block(s, b, block, pass.record_details, level, batches_[2 * t], batches_[2 * t + 1], finish,
+                        finished_from_[b]))
           moved = true;
         std::atomic_ref<std::uint8_t>(swept_[b]).store(1, std::memory_order_release);
       }
@@ -123,7 +125,7 @@ class CompiledForceModel final : public ForceModel {
             std::this_thread::yield();  // more threads than cores: let the sweeping one run
           }
         }
-        if (finish_block<Kick, Drift>(s, b * block, std::min(n, (b + 1) * block), half_dt, have_reference))
+        if (finish_block<Kick, Drift>(s, b * block, finished_from_[b], half_dt, have_reference))
           moved = true;
       }
     }
@@ -139,7 +141,7 @@ class CompiledForceModel final : public ForceModel {
   // (contact_batch.hpp) and then added to its particles in the order the contacts were found, so that a
   // particle's sum is gravity, then its block's contacts in that order (see the top of the file).
   bool sweep_block(System& s, std::size_t b, std::size_t block, bool record_details, SimdLevel level,
-                   ContactBatch& batch, ContactBatch& walls, const Finish& finish) {
+                   ContactBatch& batch, ContactBatch& walls, const Finish& finish, std::size_t& finished_from) {
     Particles& p = s.particles_;
     NeighborList& nl = s.neighbors_;
     PairForces& out = s.pair_forces_;
@@ -242,24 +244,25 @@ class CompiledForceModel final : public ForceModel {
     flush(s, batch, end, record_details, level);
     // Every row of the block is in: its particles' wall contacts, and the rest of the step for those that
     // no earlier block reaches.
-    return complete_particles(s, begin, end, block_first_pair, walls, level, finish);
+    return complete_particles(s, begin, end, block_first_pair, walls, level, finish, finished_from);
   }
 
   // Particles from..to-1 of a block whose rows are all evaluated (so their contacts within the block are
   // in): where their reverse pairs from earlier blocks start (cross_end_), their wall contacts, and then,
-  // for a particle that no earlier block reaches (no such reverse pair), the second half kick and, with
-  // drift, the next step's first half kick and drift (finish_block's arithmetic, in the same order); the
-  // others wait for the second pass. Safe with other threads: a particle that no earlier block lists is read
-  // only by its own block's rows, all done, since rows after it list only partners j > i.
+  // for the particles after the last one an earlier block reaches (finished_from on), the second half kick
+  // and, with drift, the next step's first half kick and drift (finish_block's arithmetic, in the same
+  // order); the others wait for the second pass. Safe with other threads: a particle that no earlier block
+  // lists is read only by its own block's rows, all done, since rows after it list only partners j > i.
   // Returns whether one of them moved past half the skin.
   bool complete_particles(System& s, std::size_t from, std::size_t to, std::uint32_t block_first_pair,
-                          ContactBatch& walls, SimdLevel level, const Finish& finish) {
+                          ContactBatch& walls, SimdLevel level, const Finish& finish, std::size_t& finished_from) {
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
     const Container& box = s.settings_.container;
     const std::size_t n = p.size();
     WallContacts& wc = s.wall_contacts_;
     const bool check_every_wall_slot = s.wall_slots_unchecked_;
+    std::size_t last_reached = from;  // one past the last particle an earlier block reaches
     for (std::size_t i = from; i < to; ++i) {
       // The reverse pairs from this block's rows are in already (flush); those from earlier blocks, which
       // come first in i's reverse entries, are left to the second pass.
@@ -267,6 +270,7 @@ class CompiledForceModel final : public ForceModel {
       const std::uint32_t r_end = nl.reverse_start[i + 1];
       while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
       cross_end_[i] = r;
+      if (r != nl.reverse_start[i]) last_reached = i + 1;
       // Walls: most particles touch none, and their slots were cleared when their contact opened, so the
       // common case reads one value and writes nothing (see open_wall_slot). A contact goes to a batch of
       // wall contacts (floor before cylinder: that is the order of the sums).
@@ -292,6 +296,13 @@ class CompiledForceModel final : public ForceModel {
       }
     }
     flush_walls(s, walls, level);
+    // The particles up to the last one an earlier block reaches are the second pass's, and a few more: the
+    // other threads read those, and a particle's Vec3s share 64-byte lines with up to three neighbours'
+    // on each side, whose writing would take the lines from the readers' caches (at 5,000 particles that
+    // made 2 threads no faster than 1).
+    constexpr std::size_t kLineNeighbours = 3;
+    finished_from = last_reached == from ? from : std::min(to, last_reached + kLineNeighbours);
+    from = finished_from;
     if (!finish.kick) return false;
     const std::vector<Vec3>& reference = nl.reference_positions();
     const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
@@ -311,14 +322,11 @@ class CompiledForceModel final : public ForceModel {
       lanes.dt_s = dt;
       lanes.drift = finish.drift;
       lanes.half_skin_sq = limit_sq;
-      lanes.finish_if = cross_end_.data();
-      lanes.equal_to = nl.reverse_start.data();
       return kick_drift_avx512(lanes, from, to);
     }
 #endif
     bool moved = false;
     for (std::size_t i = from; i < to; ++i) {
-      if (cross_end_[i] != nl.reverse_start[i]) continue;  // an earlier block reaches it: the second pass
       System::half_kick(p, i, finish.half_dt);
       if (finish.drift) {
         System::half_kick(p, i, finish.half_dt);
@@ -485,7 +493,8 @@ class CompiledForceModel final : public ForceModel {
     walls.count = 0;
   }
 
-  // Particles begin..end of the second pass: adds the reverse pairs from earlier blocks; with Kick, also
+  // Particles begin..end of the second pass (a block's first particles, up to where its sweep finished the
+  // rest: finished_from_): adds the reverse pairs from earlier blocks; with Kick, also
   // applies the second half kick of the velocity-Verlet step (v += dt/2 F/m, w += dt/2 T/I), exactly as
   // System::step would; with Drift, then the next step's first half kick and drift, exactly as System::drift
   // would, and returns its displacement check.
@@ -500,7 +509,6 @@ class CompiledForceModel final : public ForceModel {
     const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
     bool moved = false;
     for (std::size_t i = begin; i < end; ++i) {
-      if (cross_end_[i] == nl.reverse_start[i]) continue;  // no earlier block reaches it: the sweep finished it
       Vec3 force = p.force[i];
       Vec3 torque = p.torque[i];
       for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) add_reverse(pf, nl.reverse_pair[r], force, torque);
@@ -520,6 +528,7 @@ class CompiledForceModel final : public ForceModel {
   std::string name_;
   std::vector<std::uint32_t> cross_end_;  // per particle: end of its reverse entries from earlier blocks
   std::vector<std::uint8_t> swept_;       // per block: 1 once its sweep is written (atomic_ref, release/acquire)
+  std::vector<std::size_t> finished_from_;  // per block: the sweep finished its particles from here on
   std::vector<ContactBatch> batches_;     // per thread: its contact batch and its wall batch
 };
 

@@ -36,11 +36,7 @@ inline __mmask8 lanes(unsigned particles, int part) {
   bool moved = false;
   for (std::size_t i = begin; i < end; i += 8) {
     const unsigned count = end - i >= 8 ? 8u : static_cast<unsigned>(end - i);
-    const __mmask8 present = static_cast<__mmask8>((1u << count) - 1);
-    const __m256i mine = _mm256_maskz_loadu_epi32(present, in.finish_if + i);
-    const __m256i expected = _mm256_maskz_loadu_epi32(present, in.equal_to + i);
-    const __mmask8 finish = static_cast<__mmask8>(_mm256_mask_cmpeq_epi32_mask(present, mine, expected));
-    if (finish == 0) continue;
+    const __mmask8 finish = static_cast<__mmask8>((1u << count) - 1);  // the last group may be partial
     // System::half_kick: v += (half_dt / m) F, w += (half_dt / I) T.
     const __m512d kv = _mm512_div_pd(half_dt, _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), finish, in.mass + i));
     const __m512d kw = _mm512_div_pd(half_dt, _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), finish, in.inertia + i));

@@ -9,7 +9,6 @@
 #pragma once
 
 #include <cstddef>
-#include <cstdint>
 
 namespace dem {
 
@@ -25,10 +24,6 @@ struct KickLanes {
   double half_dt_s = 0, dt_s = 0;
   bool drift = false;                  // after the half kick: the next first half kick and the drift
   double half_skin_sq = 0;             // (skin/2)^2, m^2: the displacement check against `reference`
-  // Particle i is finished only where finish_if[i] == equal_to[i]: the force sweep leaves the particles
-  // whose sums are not complete yet (cross_end_[i] != reverse_start[i]) to its second pass.
-  const std::uint32_t* finish_if = nullptr;
-  const std::uint32_t* equal_to = nullptr;
 };
 
 #if defined(__x86_64__) && defined(__GNUC__)
