@@ -346,7 +346,8 @@ void expect_pair_sweep_gives_the_scalar_results(bool periodic, bool equal) {
   ContactBatch b;
   auto collect = [&] {
     for (int l = 0; l < b.count; ++l)
-      found.push_back({b.pair[l], b.particle[l], b.dx[l], b.dy[l], b.dz[l], b.dist_sq[l], equal ? 2 * kRadius : b.reach[l]});
+      found.push_back({b.pair[l], b.particle[l], b.dx[l], b.dy[l], b.dz[l], b.dist_sq[l],
+                       equal ? 2 * kRadius : b.reach[l]});
     b.count = 0;
   };
   int flushes = 0;

@@ -83,8 +83,8 @@ class CompiledForceModel final : public ForceModel {
   // them, and a block's sweep finishes (kicks and drifts) its particles after the last one an earlier block
   // reaches (complete_particles); then each thread takes the blocks again, in ascending order, for the
   // second pass over the first ones, which for block b waits only until blocks 0..b are swept (its reverse
-  // pairs from earlier blocks are written then). A thread that runs out of blocks to sweep so starts on the second
-  // pass at once instead of waiting at a barrier for the last block. Safe to overlap: a block's sweep reads
+  // pairs from earlier blocks are written then). A thread that runs out of blocks to sweep so starts on the
+  // second pass at once instead of waiting at a barrier for the last block. Safe to overlap: a block's sweep reads
   // the state of its own particles and of partners j > i, so never of an earlier block, which is the only
   // kind the second pass (kick, drift) can be writing at the time; and the particles a sweep finishes are
   // read by no other block's rows. Each particle's sums keep their fixed order, so the bits do not depend on
@@ -134,8 +134,8 @@ class CompiledForceModel final : public ForceModel {
 
   // Pairs and walls of block b (see the top of the file). Leaves in p.force/p.torque everything but the
   // reverse pairs from earlier blocks, and in cross_end_[i] where i's reverse entries from the block start;
-  // finishes the particles that have none (complete_particles) and returns whether one moved past half the
-  // skin. record_details: also the per-pair results only observers read.
+  // finishes the particles after the last one an earlier block reaches (complete_particles) and returns
+  // whether one moved past half the skin. record_details: also the per-pair results only observers read.
   //
   // The rows are walked in order; each contact goes to a batch, which is evaluated in SIMD lanes when full
   // (contact_batch.hpp) and then added to its particles in the order the contacts were found, so that a
@@ -201,49 +201,49 @@ class CompiledForceModel final : public ForceModel {
     } else
 #endif
     {
-    int count = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const Vec3 xi = position[i];
-      const double ri = radius[i];
-      for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-        const std::uint32_t j = partner[k];
-        Vec3 d = position[j] - xi;
-        if constexpr (Periodic) d = fast_minimum_image(image, d);
-        const double reach = equal.all_equal ? equal.reach_m : ri + radius[j];
-        const double dist_sq = d.squaredNorm();
-        const std::uint8_t touching = dist_sq < reach * reach;
-        // Without a branch (contacts and open pairs alternate unpredictably in a packing): every pair is
-        // written into the next batch slot, with the separation the test computed, and only a contact keeps
-        // it. An open pair forgets its tangential spring; only its flag is written, the other per-pair
-        // results are meaningful only where in_contact is set (see PairForces). Its history is already zero
-        // unless it was a contact at the last evaluation (System::pair_histories_unchecked_), so only a
-        // contact that opens clears it: a rare, predicted branch instead of reading and writing every listed
-        // pair's history.
-        const std::uint8_t was_touching = in_contact[k];
-        in_contact[k] = touching;
-        if (clear_every_open_pair) {
-          history[k].tangential_displacement_m = masked(history[k].tangential_displacement_m, contact_mask(touching));
-        } else if (was_touching > touching) {
-          history[k] = ContactHistory{};
-        }
-        batch.dx[count] = d.x(), batch.dy[count] = d.y(), batch.dz[count] = d.z();
-        batch.dist_sq[count] = dist_sq;
-        if (!equal.all_equal) batch.reach[count] = reach;  // else in every lane already
-        batch.pair[count] = k;
-        batch.particle[count] = static_cast<std::uint32_t>(i);
-        count += touching;
-        if (count == ContactBatch::kCapacity) {
-          batch.count = count;
-          flush(s, batch, end, record_details, level);
-          count = 0;
+      int count = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        const Vec3 xi = position[i];
+        const double ri = radius[i];
+        for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+          const std::uint32_t j = partner[k];
+          Vec3 d = position[j] - xi;
+          if constexpr (Periodic) d = fast_minimum_image(image, d);
+          const double reach = equal.all_equal ? equal.reach_m : ri + radius[j];
+          const double dist_sq = d.squaredNorm();
+          const std::uint8_t touching = dist_sq < reach * reach;
+          // Without a branch (contacts and open pairs alternate unpredictably in a packing): every pair is
+          // written into the next batch slot, with the separation the test computed, and only a contact keeps
+          // it. An open pair forgets its tangential spring; only its flag is written, the other per-pair
+          // results are meaningful only where in_contact is set (see PairForces). Its history is already zero
+          // unless it was a contact at the last evaluation (System::pair_histories_unchecked_), so only a
+          // contact that opens clears it: a rare, predicted branch instead of reading and writing every listed
+          // pair's history.
+          const std::uint8_t was_touching = in_contact[k];
+          in_contact[k] = touching;
+          if (clear_every_open_pair) {
+            history[k].tangential_displacement_m = masked(history[k].tangential_displacement_m, contact_mask(touching));
+          } else if (was_touching > touching) {
+            history[k] = ContactHistory{};
+          }
+          batch.dx[count] = d.x(), batch.dy[count] = d.y(), batch.dz[count] = d.z();
+          batch.dist_sq[count] = dist_sq;
+          if (!equal.all_equal) batch.reach[count] = reach;  // else in every lane already
+          batch.pair[count] = k;
+          batch.particle[count] = static_cast<std::uint32_t>(i);
+          count += touching;
+          if (count == ContactBatch::kCapacity) {
+            batch.count = count;
+            flush(s, batch, end, record_details, level);
+            count = 0;
+          }
         }
       }
-    }
-    batch.count = count;
+      batch.count = count;
     }
     flush(s, batch, end, record_details, level);
-    // Every row of the block is in: its particles' wall contacts, and the rest of the step for those that
-    // no earlier block reaches.
+    // Every row of the block is in: its particles' wall contacts, and the rest of the step for those after
+    // the last one an earlier block reaches.
     return complete_particles(s, begin, end, block_first_pair, walls, level, finish, finished_from);
   }
 
@@ -341,7 +341,8 @@ class CompiledForceModel final : public ForceModel {
   // reach), evaluates it and writes its results: the per-pair slots and histories, and each contact's share
   // of its particle i's force and torque, in the order the contacts were found.
   // Not inlined: one copy serves both sweeps (lanes and scalar), and it keeps its own line in a profile.
-  [[gnu::noinline]] void flush(System& s, ContactBatch& batch, std::size_t block_end, bool record_details, SimdLevel level) const {
+  [[gnu::noinline]] void flush(System& s, ContactBatch& batch, std::size_t block_end, bool record_details,
+                               SimdLevel level) const {
     if (batch.count == 0) return;
     Particles& p = s.particles_;
     PairForces& out = s.pair_forces_;

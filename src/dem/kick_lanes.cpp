@@ -29,10 +29,13 @@ inline __mmask8 lanes(unsigned particles, int part) {
   const __m512d half_dt = _mm512_set1_pd(in.half_dt_s), dt = _mm512_set1_pd(in.dt_s);
   const __m512d limit = _mm512_set1_pd(in.half_skin_sq);
   // Deinterleaving the squared displacements (x y z per particle over three parts) into x, y and z lanes.
-  const __m512i from01_x = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), from01_y = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0),
-                from01_z = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0);
-  const __m512i with2_x = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13), with2_y = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14),
-                with2_z = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
+  // First from parts 0 and 1 (the first five or six particles), then the rest from part 2.
+  const __m512i from01_x = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0);
+  const __m512i from01_y = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0);
+  const __m512i from01_z = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0);
+  const __m512i with2_x = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);
+  const __m512i with2_y = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14);
+  const __m512i with2_z = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
   bool moved = false;
   for (std::size_t i = begin; i < end; i += 8) {
     const unsigned count = end - i >= 8 ? 8u : static_cast<unsigned>(end - i);
