@@ -130,10 +130,10 @@ namespace {
 }
 }  // namespace
 
-// Each group of eight: gather both particles' positions (Vec3 arrays, so index 3i and scale 8), the test as
-// a mask, the flags as bytes, and the contacts packed to the front of the lanes (compress, in order) and
-// stored at the batch's end; a group may write eight lanes, so it needs eight free. Compress into a register
-// and an ordinary store rather than a compressing store to memory, which is slow on AMD's cores.
+// Each group of eight: both particles' positions (load_positions), the test as a mask, the flags as bytes,
+// and the contacts packed to the front of the lanes (compress, in order) and stored at the batch's end; a
+// group may write eight lanes, so it needs eight free. Compress into a register and an ordinary store rather
+// than a compressing store to memory, which is slow on AMD's cores.
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] std::uint32_t sweep_pairs_avx512(const PairSweep& in,
                                                                                     std::uint32_t k,
                                                                                     std::uint32_t k_end,

@@ -425,7 +425,6 @@ class CompiledForceModel final : public ForceModel {
     constexpr std::size_t kAhead = 16;
     const std::size_t ahead = std::min(i + kAhead, n - 1);
     for (int wall = 0; wall < WallContacts::Count; ++wall) {
-      if constexpr (!(Floor || Cylinder)) continue;
       if ((wall == WallContacts::Floor && !Floor) || (wall == WallContacts::Cylinder && !Cylinder)) continue;
       const std::size_t slot = wc.overlap_m[wall][ahead] != 0 ? ahead : i;
       __builtin_prefetch(&wc.history[wall][slot]);

@@ -18,6 +18,7 @@ namespace {
   return _mm512_permutexvar_pd(_mm512_loadu_si512(index[part]), per_particle);
 }
 inline __mmask8 lanes(unsigned particles, int part) {
+  if (particles == 0xffu) return 0xff;  // every group but a range's last
   unsigned bits = 0;  // three bits per particle
   for (int p = 0; p < 8; ++p)
     if (particles >> p & 1u) bits |= 7u << (3 * p);
