@@ -1,0 +1,235 @@
+#!/usr/bin/python3
+"""Writes the reproduction record of a finished profile run (docs/reproduction.md):
+
+    /usr/bin/python3 study/scripts/record_reproduction.py --profile ci --results results/ci --record reproduction/ci
+
+The record holds only small products, never run files:
+  paper.pdf                  the generated paper
+  fits/<case>.json           the fitter's case JSON (janssen-fit/case/1): what check_reproduction.py compares
+  study/                     study.json and the fitter's generated tables and macros (macros.tex, table-*.tex)
+  generated/                 the pipeline's other generated tables and macros (claims, Table 1, cases, ...)
+  trade/trade.json           the speed-accuracy trade's summary
+  runs.csv, batches.csv      one row per run, one row per batch of every run (study/scripts/export_runs.py)
+  README.md                  commit, machine, date, time taken, the claims with their verdicts, the key numbers
+                             with the smallest move of each that check_reproduction.py detects
+Whatever the record directory held before is replaced.
+"""
+import argparse
+import csv
+import datetime
+import glob
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_reproduction  # noqa: E402  (the key numbers and the check's rule)
+import export_runs  # noqa: E402
+
+SIMD_FLAGS = ["sse2", "sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512bw", "avx512vl"]
+
+
+def git(*args):
+    try:
+        return subprocess.run(["git", *args], capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def machine():
+    """CPU model, cores, memory and flags of this machine (Linux /proc)."""
+    info = dict(model=platform.processor() or "unknown", flags=[], cores=os.cpu_count(), memory_gib=None)
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                if key.strip() == "model name":
+                    info["model"] = value.strip()
+                elif key.strip() == "flags" and not info["flags"]:
+                    info["flags"] = value.split()
+        with open("/proc/meminfo") as f:
+            kib = int(next(line for line in f if line.startswith("MemTotal")).split()[1])
+            info["memory_gib"] = kib / 2 ** 20
+    except (OSError, StopIteration, ValueError):
+        pass
+    try:
+        with open("/etc/debian_version") as f:
+            info["os"] = f"Debian {f.read().strip()}"
+    except OSError:
+        info["os"] = platform.platform()
+    return info
+
+
+def claims_rows(claims_tex):
+    """The rows (claim, measured, verdict, rule) of the \\ClaimsTable that study/scripts/claims.py writes."""
+    with open(claims_tex) as f:
+        text = f.read()
+    body = text[text.index("\\newcommand{\\ClaimsTable}"):] if "\\newcommand{\\ClaimsTable}" in text else ""
+    rows = []
+    for line in body.splitlines():
+        line = line.strip()
+        if not line.endswith("\\\\") or line.startswith("claim of the seed paper"):
+            continue
+        cells = [c.strip() for c in line[:-2].split(" & ")]
+        if len(cells) >= 3:
+            rows.append(cells)
+    return rows
+
+
+def latex_to_markdown(text):
+    """Enough of LaTeX for the claims' cells to read in Markdown: math stays as $...$, commands are dropped."""
+    text = re.sub(r"\\textbf\{([^}]*)\}", r"**\1**", text)
+    text = re.sub(r"\\(?:mathrm|text|texttt|emph)\{([^}]*)\}", r"\1", text)
+    text = text.replace("\\%", "%").replace("~", " ").replace("\\_", "_").replace("$\\ge", "$\\geq")
+    return text.replace("|", "\\|")
+
+
+def fmt(x, digits=4):
+    return "n/a" if x is None else f"{x:.{digits}g}"
+
+
+def key_number_table(profile_fits, record):
+    """Per case and key number: mean and sd over repeats (n), and the least move the check flags."""
+    rows = check_reproduction.compare(record, record)
+    detect = {}
+    for r in rows:
+        if "t" in r:
+            move = r["t_crit"] * r["scatter"] * (2 / r["n_record"]) ** 0.5
+            detect[(r["case"], r["key"])] = move
+    lines = ["| case | key number | mean | sd | n | least move the check flags |", "|---|---|---|---|---|---|"]
+    for case in sorted(record):
+        for key, spec in check_reproduction.KEY_NUMBERS.items():
+            values = record[case][key]
+            status = check_reproduction.status(values)
+            if status != "resolved":
+                lines.append(f"| {case} | {key} | {status} | | {len(values)} | the status changes |")
+                continue
+            m = sum(values) / len(values)
+            sd = (sum((v - m) ** 2 for v in values) / (len(values) - 1)) ** 0.5 if len(values) > 1 else None
+            move = detect.get((case, key))
+            if move is None:
+                what = "n/a"
+            elif spec["scale"] == "log":
+                what = f"x{2.718281828459045 ** move:.3g} or /{2.718281828459045 ** move:.3g}"
+            else:
+                what = f"+-{move:.3g}"
+            lines.append(f"| {case} | {key} | {fmt(m)} | {fmt(sd, 2)} | {len(values)} | {what} |")
+    return "\n".join(lines)
+
+
+def pipeline_times(path):
+    """The `make paper` invocations that wrote results (Makefile: one tab-separated line each)."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [line.rstrip("\n").split("\t") for line in f if line.strip() and not line.startswith("#")]
+
+
+def write_readme(args, record_dir, runs, info):
+    cases = [r for r in runs if r["part"] == "study"]
+    trade = [r for r in runs if r["part"] == "trade"]
+    versions = sorted({r["program_version"] for r in runs})
+    wall_study = sum(float(r["wall_time_s"]) for r in cases)
+    wall_trade = sum(float(r["wall_time_s"]) for r in trade)
+    times = pipeline_times(os.path.join(args.results, "pipeline-times.tsv"))
+    flags = set(info["flags"])
+    record = check_reproduction.read_results(record_dir)
+    lines = [f"# Reproduction record: the `{args.profile}` profile", "",
+             f"Written by `make record-reproduction PROFILE={args.profile}` (study/scripts/record_reproduction.py) "
+             f"from `{args.results}`. `make check-reproduction PROFILE={args.profile}` checks a new run against it "
+             "(docs/reproduction.md gives the rule).", "",
+             "## Provenance", "",
+             f"- commit that wrote the record: `{git('rev-parse', 'HEAD')}` (`{git('describe', '--always', '--dirty', '--abbrev=12')}`)",
+             f"- program version in the run files (the build that simulated): {', '.join(f'`{v}`' for v in versions)}",
+             f"- date of the record: {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}",
+             f"- machine: {info['model']}, {info['cores']} cores"
+             + (f", {info['memory_gib']:.0f} GiB" if info["memory_gib"] else "") + f", {info.get('os', '')}",
+             f"- SIMD flags: {', '.join(f for f in SIMD_FLAGS if f in flags) or 'none found'} "
+             f"(absent: {', '.join(f for f in SIMD_FLAGS if f not in flags) or 'none'})",
+             f"- all CPU flags: `{' '.join(info['flags'])}`", "",
+             "## Time taken", "",
+             f"- simulations, summed over the runs' `wall_time_s`: study {wall_study / 60:.1f} min ({len(cases)} runs), "
+             f"trade {wall_trade / 60:.1f} min ({len(trade)} runs); each run on "
+             f"{', '.join(sorted({r['threads'] for r in runs}))} thread(s)"]
+    if times:
+        total = sum(float(t[2]) for t in times)
+        lines.append(f"- the pipeline (`make paper`), wall clock: {total / 60:.1f} min over {len(times)} invocation(s):")
+        lines += [f"  - {t[0]} to {t[1]}: {float(t[2]) / 60:.1f} min, {t[3]} cores, exit status {t[4]}" for t in times]
+    else:
+        lines.append("- the pipeline's wall clock: not recorded (the run was not made with `make paper`)")
+    lines += ["", "Per case (minutes of simulation, summed over its repeats):", "", "| case | runs | minutes |", "|---|---|---|"]
+    by_case = {}
+    for r in cases:
+        by_case.setdefault(r["case"], []).append(float(r["wall_time_s"]))
+    lines += [f"| {c} | {len(w)} | {sum(w) / 60:.1f} |" for c, w in sorted(by_case.items())]
+    claims_tex = os.path.join(record_dir, "generated", "claims.tex")
+    if os.path.exists(claims_tex):
+        lines += ["", "## The seed paper's claims", "",
+                  "Verdicts by the stated rules of study/scripts/claims.py, copied from the generated claims table.", "",
+                  "| claim | this reproduction | verdict | rule |", "|---|---|---|---|"]
+        for cells in claims_rows(claims_tex):
+            cells = [latex_to_markdown(c) for c in cells] + [""] * (4 - len(cells))
+            lines.append("| " + " | ".join(cells[:4]) + " |")
+    lines += ["", "## Key numbers", "",
+              "What `make check-reproduction` compares: per case, the mean over repeats of each repeat's own value. "
+              "The last column is the smallest move of the mean (both runs with this record's repeats) that the check "
+              "reports as outside the record's scatter.", "",
+              key_number_table(None, record), "",
+              "## Files", "",
+              "`paper.pdf`; `fits/` (case JSON, docs/fit.md); `study/` (study.json, macros.tex, table-*.tex); "
+              "`generated/` (the pipeline's other tables and macros); `trade/trade.json`; "
+              "`runs.csv` (one row per run), `batches.csv` (one row per batch of every run; docs/run-file.md names the columns)."]
+    with open(os.path.join(record_dir, "README.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def copy(src, dst):
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    shutil.copyfile(src, dst)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--profile", required=True)
+    parser.add_argument("--results", required=True, help="the finished profile run, e.g. results/ci")
+    parser.add_argument("--record", required=True, help="the record to (re)write, e.g. reproduction/ci")
+    args = parser.parse_args(argv)
+    needed = [os.path.join(args.results, p) for p in ("paper/paper.pdf", "study/study.json", "study/macros.tex")]
+    missing = [p for p in needed if not os.path.exists(p)]
+    fits = sorted(glob.glob(os.path.join(args.results, "fits", "*.json")))
+    if missing or not fits:
+        print(f"record-reproduction: {args.results} is not a finished profile run: missing "
+              f"{', '.join(missing) or 'fits/*.json'} (run make paper PROFILE={args.profile} first)", file=sys.stderr)
+        return 2
+    staging = args.record.rstrip("/") + ".tmp"
+    shutil.rmtree(staging, ignore_errors=True)
+    copy(needed[0], os.path.join(staging, "paper.pdf"))
+    for path in fits:
+        copy(path, os.path.join(staging, "fits", os.path.basename(path)))
+    for path in sorted(glob.glob(os.path.join(args.results, "study", "*"))):
+        if path.endswith((".json", ".tex")):
+            copy(path, os.path.join(staging, "study", os.path.basename(path)))
+    for path in sorted(glob.glob(os.path.join(args.results, "generated", "*.tex"))):
+        copy(path, os.path.join(staging, "generated", os.path.basename(path)))
+    trade = os.path.join(args.results, "trade", "trade.json")
+    if os.path.exists(trade):
+        copy(trade, os.path.join(staging, "trade", "trade.json"))
+    runs, _ = export_runs.export(args.results, staging)
+    try:
+        write_readme(args, staging, runs, machine())
+    except check_reproduction.BadInput as e:
+        print(f"record-reproduction: {e}", file=sys.stderr)
+        shutil.rmtree(staging, ignore_errors=True)
+        return 2
+    # Replace the old record only now, so that a failure above leaves it as it was.
+    shutil.rmtree(args.record, ignore_errors=True)
+    os.rename(staging, args.record)
+    print(f"record-reproduction: {args.results} -> {args.record} ({len(runs)} runs)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
