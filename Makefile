@@ -1,13 +1,20 @@
 # The two commands of the README, and a few conveniences. Each target installs what it needs first.
 #   make all    the main job: the quick reproduction of the paper -> results/quick/paper/paper.pdf
 #   make test   build and pass the whole test suite (it includes the ci profile of the pipeline, end to end)
+#   make check-reproduction PROFILE=ci    a run of a profile against its record in reproduction/PROFILE/
+#   make record-reproduction PROFILE=paper   writes that record from a run of the profile
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 PROFILE ?= quick
 DEM = $(BUILD)/src/app/dem
 
-.PHONY: all paper test build programs deps deps-pipeline demo bench performance sanitize slurm-test clean
+RESULTS = results/$(PROFILE)
+RECORD = reproduction/$(PROFILE)
+PYTHON = /usr/bin/python3
+
+.PHONY: all paper test build programs deps deps-pipeline demo bench performance sanitize slurm-test clean \
+        check-reproduction record-reproduction
 
 all: paper
 
@@ -27,9 +34,24 @@ programs: deps
 	cmake --build $(BUILD) -j$(JOBS) --target dem janssen-fit
 
 # The study pipeline on one profile (quick by default; make paper PROFILE=paper for the real reproduction).
+# Each invocation appends its wall time to results/PROFILE/pipeline-times.tsv (start, end, seconds, cores,
+# exit status), which the reproduction record reports as the time taken.
 paper: deps-pipeline programs
-	snakemake --cores $(JOBS) --config profile=$(PROFILE) build_dir=$(BUILD)
+	@mkdir -p $(RESULTS)
+	@start=$$(date -u +%s); snakemake --cores $(JOBS) --config profile=$(PROFILE) build_dir=$(BUILD); rc=$$?; \
+	  end=$$(date -u +%s); printf '%s\t%s\t%s\t%s\t%s\n' "$$(date -u -d @$$start '+%F %T UTC')" \
+	  "$$(date -u -d @$$end '+%F %T UTC')" $$((end - start)) $(JOBS) $$rc >> $(RESULTS)/pipeline-times.tsv; exit $$rc
 	@echo "paper: results/$(PROFILE)/paper/paper.pdf"
+
+# Runs the profile (if not done) and checks its key numbers against the committed record reproduction/PROFILE/
+# (docs/reproduction.md): fails on any number outside the record's repeat scatter.
+check-reproduction: paper
+	$(PYTHON) study/scripts/check_reproduction.py --record $(RECORD) --results $(RESULTS)
+
+# Runs the profile (if not done) and writes its reproduction record reproduction/PROFILE/ (the paper PDF, the
+# fits, the generated tables and macros, the runs as CSV, a README with commit, machine, time and claims).
+record-reproduction: paper
+	$(PYTHON) study/scripts/record_reproduction.py --profile $(PROFILE) --results $(RESULTS) --record $(RECORD)
 
 test: deps-pipeline build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)

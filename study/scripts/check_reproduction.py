@@ -225,7 +225,8 @@ def report(rows, alpha=ALPHA):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(description="Checks a new run of a study profile against its reproduction "
+                                     "record (docs/reproduction.md).")
     parser.add_argument("--record", required=True, help="the record directory, e.g. reproduction/ci")
     parser.add_argument("--results", required=True, help="the new run's results directory, e.g. results/ci")
     parser.add_argument("--report", help="also write the report to this file")
@@ -250,4 +251,12 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    smk = globals().get("snakemake")
+    if smk is None:
+        sys.exit(main())
+    # Run by Snakemake's script directive (study/rules/reproduction.smk): the report goes to the rule's log.
+    import contextlib
+    with open(smk.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+        code = main(["--record", smk.params.record, "--results", smk.params.results, "--report", smk.output[0]])
+    if code:
+        raise SystemExit(f"check-reproduction failed (exit {code}): see {smk.log[0]}")

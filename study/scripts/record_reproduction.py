@@ -142,7 +142,7 @@ def write_readme(args, record_dir, runs, info):
              f"from `{args.results}`. `make check-reproduction PROFILE={args.profile}` checks a new run against it "
              "(docs/reproduction.md gives the rule).", "",
              "## Provenance", "",
-             f"- commit that wrote the record: `{git('rev-parse', 'HEAD')}` (`{git('describe', '--always', '--dirty', '--abbrev=12')}`)",
+             f"- commit whose code wrote the record (the record is committed after it): `{git('rev-parse', 'HEAD')}` (`{git('describe', '--always', '--dirty', '--abbrev=12')}`)",
              f"- program version in the run files (the build that simulated): {', '.join(f'`{v}`' for v in versions)}",
              f"- date of the record: {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}",
              f"- machine: {info['model']}, {info['cores']} cores"

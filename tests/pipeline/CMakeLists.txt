@@ -31,4 +31,12 @@ if(JANSSEN_SLURM_TEST)
                        TIMEOUT 2400 RUN_SERIAL TRUE)
 endif()
 # The ci profile runs the programs: build them first, and give it the machine (it runs jobs on all cores).
-set_tests_properties(pipeline_ci_profile PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
+# Its results are the fixture of the reproduction check, which compares them with reproduction/ci/.
+set_tests_properties(pipeline_ci_profile PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE FIXTURES_SETUP ci_results)
+add_test(NAME pipeline_check_reproduction COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.sh)
+set_tests_properties(pipeline_check_reproduction PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}"
+                     FIXTURES_REQUIRED ci_results)
+# The check's rule (synthetic studies) and its verdicts on the committed record, numbers moved and not.
+add_test(NAME pipeline_check_reproduction_rule
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_check_reproduction.py -v)
+set_tests_properties(pipeline_check_reproduction_rule PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}")

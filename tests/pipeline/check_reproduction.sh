@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The ci profile's fresh results (written by pipeline_ci_profile, a fixture of this test) against the committed
+# record reproduction/ci/ (docs/reproduction.md): every key number must be within the record's repeat scatter.
+# Then the check must fail on a copy of the same results with one number moved beyond that scatter.
+set -euo pipefail
+cd "$SOURCE_DIR"
+results="$WORK_DIR/ci-results/ci"
+[ -d "$results/fits" ] || { echo "no ci results at $results (pipeline_ci_profile writes them)"; exit 1; }
+/usr/bin/python3 study/scripts/check_reproduction.py --record reproduction/ci --results "$results" \
+  --report "$WORK_DIR/check-reproduction.txt" || {
+  echo "the ci profile's results are not within the record reproduction/ci/: if the change is meant to move"
+  echo "the physics or the fit, rewrite the record (make record-reproduction PROFILE=ci) and say so"; exit 1; }
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+cp -r "$results/fits" "$tmp/"
+# Move the bottom sigma_sat of the first case by 1.5 times the check's own threshold, in every repeat.
+/usr/bin/python3 - "$tmp" <<'PY'
+import glob, json, math, os, sys
+sys.path.insert(0, "study/scripts")
+import check_reproduction as cr
+record = cr.read_results("reproduction/ci")
+rows = {(r["case"], r["key"]): r for r in cr.compare(record, record)}
+key = "sigma_sat_bottom_Pa"
+case = next(c for c in sorted(record) if "t" in rows[(c, key)])
+path = os.path.join(sys.argv[1], "fits", f"{case}.json")
+doc = json.load(open(path))
+factor = math.exp(1.5 * rows[(case, key)]["t_crit"] * rows[(case, key)]["std_error"])
+for repeat in doc["repeats"]:
+    estimate = repeat["fits"]["bottom"]["janssen"]["estimates"]["saturation_stress_Pa"]
+    estimate["value"] *= factor
+json.dump(doc, open(path, "w"))
+print(f"moved {case} {key} by a factor {factor:.3f}")
+PY
+if /usr/bin/python3 study/scripts/check_reproduction.py --record reproduction/ci --results "$tmp" > "$tmp/out.txt"; then
+  echo "the check passed with a number moved beyond the record's scatter"; cat "$tmp/out.txt"; exit 1
+fi
+grep -q "sigma_sat_bottom_Pa: OUTSIDE" "$tmp/out.txt" || { echo "the check failed without naming the moved number"; cat "$tmp/out.txt"; exit 1; }
+echo "check-reproduction: the ci results are within the record; a moved number fails the check"

@@ -1,0 +1,243 @@
+"""Tests of study/scripts/check_reproduction.py (the reproduction check, docs/reproduction.md).
+
+Run: SOURCE_DIR=. /usr/bin/python3 -m unittest tests/pipeline/test_check_reproduction.py
+
+1. The rule's calibration on synthetic studies: two samples of the same physics (the same Gaussian per case)
+   fail the check in about alpha = 5 % of studies at most; one number moved far outside the scatter fails
+   it nearly always.
+2. The committed ci record (reproduction/ci/): against itself the check passes with every value identical;
+   with a recorded number moved beyond the detection threshold it fails and names that number; moved
+   within the threshold it passes; a resolved number that becomes "not resolved" fails as a changed status;
+   bad input exits 2 with the file and key named.
+"""
+import glob
+import json
+import math
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SOURCE_DIR = os.environ.get("SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SCRIPT = os.path.join(SOURCE_DIR, "study", "scripts", "check_reproduction.py")
+RECORD = os.path.join(SOURCE_DIR, "reproduction", "ci")
+sys.path.insert(0, os.path.dirname(SCRIPT))
+import check_reproduction as cr  # noqa: E402
+
+
+def synthetic_study(rng, cases, repeats, means, sds, shift=None):
+    """{case: {key: [values]}} drawn as mean * exp(N(0, sd)) on log keys and mean + N(0, sd) on linear ones;
+    shift = (case, key, amount on the key's scale) moves one true mean."""
+    out = {}
+    for c in cases:
+        out[c] = {}
+        for key, spec in cr.KEY_NUMBERS.items():
+            centre = means[key][c] + (shift[2] if shift and shift[:2] == (c, key) else 0.0)
+            draws = [rng.gauss(centre, sds[key]) for _ in range(repeats)]
+            out[c][key] = [math.exp(x) for x in draws] if spec["scale"] == "log" else draws
+    return out
+
+
+class RuleCalibration(unittest.TestCase):
+    """The rule's false-alarm and detection rates, measured on synthetic studies of known truth."""
+    cases = ["A", "B", "C", "D"]      # as many cylinder cases as the ci profile has
+    repeats = 2                       # the ci profile's repeats
+    # True values (log of the value on log keys) and repeat scatter, of the order of the ci profile's.
+    sds = {k: (0.05 if s["scale"] == "log" else 0.01) for k, s in cr.KEY_NUMBERS.items()}
+
+    def means(self, rng):
+        return {k: {c: rng.uniform(0, 5) for c in self.cases} for k in cr.KEY_NUMBERS}
+
+    def failure_rate(self, studies, shift_in_sd=None, seed=1):
+        rng = random.Random(seed)
+        failed = 0
+        for _ in range(studies):
+            means = self.means(rng)
+            shift = None
+            if shift_in_sd is not None:
+                shift = ("B", "lambda_bottom_m", shift_in_sd * self.sds["lambda_bottom_m"])
+            record = synthetic_study(rng, self.cases, self.repeats, means, self.sds)
+            new = synthetic_study(rng, self.cases, self.repeats, means, self.sds, shift)
+            rows = cr.compare(record, new)
+            if shift is None:
+                failed += any(r["failed"] for r in rows)
+            else:
+                failed += any(r["failed"] and (r["case"], r["key"]) == shift[:2] for r in rows)
+        return failed / studies
+
+    def test_same_physics_fails_at_most_alpha(self):
+        # 1000 studies of 28 numbers each. Bonferroni bounds the family-wise rate by alpha = 0.05 (it is
+        # conservative when the numbers share a pooled scatter: 2.9 % measured with this seed); 3 binomial s.e.
+        # at p = 0.05 and n = 1000 is 0.021. The lower bound shows the threshold is not so wide that nothing
+        # could ever fail.
+        rate = self.failure_rate(1000, seed=11)
+        self.assertLessEqual(rate, 0.05 + 0.021)
+        self.assertGreaterEqual(rate, 0.005)
+
+    def test_moved_number_is_detected(self):
+        # A true move of 60 sd of the repeat scatter: with nu = 4 pooled degrees of freedom, 28 numbers and
+        # alpha = 0.05, t_crit = 7.39, so the detection threshold is 7.39 s sqrt(1/2 + 1/2) = 7.39 s; a move of
+        # 60 sd (less the sampling noise of the two means, sd at most a few) is missed only if the estimated s
+        # exceeds about 7 sd, which with 4 dof (s^2 ~ sd^2 chi2_4 / 4) has probability P(chi2_4 > 196) < 1e-40.
+        # So every study must fail. (Measured: a move of 8 sd is caught in 67 % of studies, 15 sd in 99.7 %.)
+        self.assertEqual(self.failure_rate(200, shift_in_sd=60, seed=12), 1.0)
+
+    def test_move_below_threshold_is_accepted(self):
+        # A true move of 1 sd with the same numbers: expected |t| ~ 1 against t_crit 7.39; the number itself
+        # is flagged in well under 5 % of studies (the same Bonferroni bound applies to it alone).
+        self.assertLessEqual(self.failure_rate(300, shift_in_sd=1, seed=13), 0.05)
+
+
+class Statuses(unittest.TestCase):
+    def study(self, k_inf_values):
+        base = {k: [1.0, 1.1] for k in cr.KEY_NUMBERS}
+        return {"A": dict(base, k_inf_wall=k_inf_values), "B": dict(base)}
+
+    def verdict(self, record, new):
+        rows = cr.compare(record, new)
+        return next(r for r in rows if (r["case"], r["key"]) == ("A", "k_inf_wall"))
+
+    def test_not_resolved_kept_passes(self):
+        row = self.verdict(self.study([None, None]), self.study([None, None]))
+        self.assertFalse(row["failed"])
+        self.assertIn("status kept", row["verdict"])
+
+    def test_not_resolved_becoming_a_number_fails(self):
+        row = self.verdict(self.study([None, None]), self.study([0.4, 0.41]))
+        self.assertTrue(row["failed"])
+        self.assertIn("status changed", row["verdict"])
+
+    def test_partly_resolved_compared_as_status(self):
+        self.assertFalse(self.verdict(self.study([None, 0.4]), self.study([0.3, None]))["failed"])
+        self.assertTrue(self.verdict(self.study([None, 0.4]), self.study([None, None]))["failed"])
+
+    def test_missing_case_fails(self):
+        record = self.study([1.0, 1.1])
+        new = {"A": record["A"]}
+        self.assertTrue(any(r["failed"] and r["case"] == "B" for r in cr.compare(record, new)))
+
+    def test_record_without_scatter_is_bad_input(self):
+        one = {"A": {k: [1.0] for k in cr.KEY_NUMBERS}}
+        with self.assertRaises(cr.BadInput):
+            cr.compare(one, one)
+
+
+def set_path(document, path, value):
+    node = document
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+
+
+class CommittedRecord(unittest.TestCase):
+    """The check on the committed ci record, with numbers moved in a copy of its case JSON files."""
+
+    def setUp(self):
+        self.assertTrue(glob.glob(os.path.join(RECORD, "fits", "*.json")), f"no record at {RECORD}/fits")
+        self.tmp = tempfile.mkdtemp(prefix="check-reproduction-")
+        self.moved = os.path.join(self.tmp, "moved")
+        shutil.copytree(os.path.join(RECORD, "fits"), os.path.join(self.moved, "fits"))
+        self.record = cr.read_results(RECORD)
+        self.rows = {(r["case"], r["key"]): r for r in cr.compare(self.record, self.record)}
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def run_check(self, results):
+        return subprocess.run([sys.executable, SCRIPT, "--record", RECORD, "--results", results],
+                              capture_output=True, text=True)
+
+    def move(self, case, key, amount):
+        """Moves one key number of one case by `amount` on its scale, in every repeat of the copy."""
+        spec = cr.KEY_NUMBERS[key]
+        path = os.path.join(self.moved, "fits", f"{case}.json")
+        with open(path) as f:
+            doc = json.load(f)
+        for repeat in doc["repeats"]:
+            old = cr.lookup(repeat, spec["path"], path)
+            set_path(repeat, spec["path"], old * math.exp(amount) if spec["scale"] == "log" else old + amount)
+        with open(path, "w") as f:
+            json.dump(doc, f)
+
+    def threshold(self, case, key):
+        """The smallest move of the mean on the key's scale that the check flags (both sides this record's n)."""
+        r = self.rows[(case, key)]
+        return r["t_crit"] * r["std_error"]
+
+    def resolved_case(self, key):
+        return next(c for c in sorted(self.record) if "t" in self.rows[(c, key)])
+
+    def test_unmoved_record_passes_identical(self):
+        result = self.run_check(RECORD)
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        self.assertTrue(all(r["identical"] for r in self.rows.values() if "t" in r))
+        self.assertFalse(any(r["failed"] for r in self.rows.values()))
+
+    def test_number_moved_beyond_scatter_fails_and_is_named(self):
+        key = "sigma_sat_bottom_Pa"
+        case = self.resolved_case(key)
+        self.move(case, key, 1.5 * self.threshold(case, key))
+        result = self.run_check(self.moved)
+        self.assertEqual(result.returncode, 1, result.stdout + result.stderr)
+        failed = [(r["case"], r["key"]) for r in cr.compare(self.record, cr.read_results(self.moved)) if r["failed"]]
+        self.assertIn((case, key), failed)
+        # Only that case moved (its bottom-internal agreement may move with it, being derived from it).
+        self.assertEqual({c for c, _ in failed}, {case})
+        self.assertIn(f"{case} {key}: OUTSIDE", result.stdout)
+
+    def test_number_moved_downwards_fails(self):
+        key = "phi_bulk"
+        case = self.resolved_case(key)
+        self.move(case, key, -1.5 * self.threshold(case, key))
+        self.assertEqual(self.run_check(self.moved).returncode, 1)
+
+    def test_number_moved_within_scatter_passes(self):
+        key = "lambda_bottom_m"     # no other key number is derived from it
+        case = self.resolved_case(key)
+        self.move(case, key, 0.5 * self.threshold(case, key))
+        result = self.run_check(self.moved)
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        row = next(r for r in cr.compare(self.record, cr.read_results(self.moved)) if (r["case"], r["key"]) == (case, key))
+        self.assertEqual(row["verdict"], "within the record's scatter")
+
+    def test_resolved_number_becoming_unresolved_fails(self):
+        key = "k_inf_wall"
+        spec = cr.KEY_NUMBERS[key]
+        case = self.resolved_case(key) if any("t" in self.rows[(c, key)] for c in self.record) else None
+        if case is None:
+            self.skipTest("no case of the record resolves k_inf")
+        path = os.path.join(self.moved, "fits", f"{case}.json")
+        with open(path) as f:
+            doc = json.load(f)
+        for repeat in doc["repeats"]:
+            set_path(repeat, spec["path"], None)
+        with open(path, "w") as f:
+            json.dump(doc, f)
+        result = self.run_check(self.moved)
+        self.assertEqual(result.returncode, 1)
+        self.assertIn("status changed", result.stdout)
+
+    def test_missing_key_is_bad_input(self):
+        path = sorted(glob.glob(os.path.join(self.moved, "fits", "*.json")))[0]
+        with open(path) as f:
+            doc = json.load(f)
+        del doc["repeats"][0]["bulk_packing_fraction"]
+        with open(path, "w") as f:
+            json.dump(doc, f)
+        result = self.run_check(self.moved)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("bulk_packing_fraction", result.stderr)
+        self.assertIn(os.path.basename(path), result.stderr)
+
+    def test_missing_record_is_bad_input(self):
+        result = subprocess.run([sys.executable, SCRIPT, "--record", os.path.join(self.tmp, "none"),
+                                 "--results", RECORD], capture_output=True, text=True)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("no such directory", result.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
