@@ -50,8 +50,10 @@ check-reproduction: paper
 
 # Runs the profile (if not done) and writes its reproduction record reproduction/PROFILE/ (the paper PDF, the
 # fits, the generated tables and macros, the runs as CSV, a README with commit, machine, time and claims).
+# COMPARE_WITH=reproduction/quick sets another record's verdicts beside this one's in the README.
 record-reproduction: paper
-	$(PYTHON) study/scripts/record_reproduction.py --profile $(PROFILE) --results $(RESULTS) --record $(RECORD)
+	$(PYTHON) study/scripts/record_reproduction.py --profile $(PROFILE) --results $(RESULTS) --record $(RECORD) \
+	  $(if $(COMPARE_WITH),--compare-with $(COMPARE_WITH))
 
 test: deps-pipeline build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)

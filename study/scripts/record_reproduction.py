@@ -87,6 +87,20 @@ def latex_to_markdown(text):
     return text.replace("|", "\\|")
 
 
+def compare_claims(ours_tex, theirs_tex, theirs_name):
+    """The claims' verdicts of this record beside another's (e.g. paper against quick): which survive."""
+    if not (os.path.exists(ours_tex) and os.path.exists(theirs_tex)):
+        return [f"(no claims table in {theirs_tex if os.path.exists(ours_tex) else ours_tex})"]
+    theirs = {row[0]: row for row in claims_rows(theirs_tex)}
+    lines = [f"| claim | verdict here | verdict in {theirs_name} | same |", "|---|---|---|---|"]
+    for row in claims_rows(ours_tex):
+        other = theirs.get(row[0])
+        there = latex_to_markdown(other[2]) if other else "(not in that record)"
+        lines.append(f"| {latex_to_markdown(row[0])} | {latex_to_markdown(row[2])} | {there} | "
+                     f"{'yes' if other and other[2] == row[2] else 'no'} |")
+    return lines
+
+
 def fmt(x, digits=4):
     return "n/a" if x is None else f"{x:.{digits}g}"
 
@@ -173,6 +187,9 @@ def write_readme(args, record_dir, runs, info):
         for cells in claims_rows(claims_tex):
             cells = [latex_to_markdown(c) for c in cells] + [""] * (4 - len(cells))
             lines.append("| " + " | ".join(cells[:4]) + " |")
+    if args.compare_with:
+        lines += ["", f"## Comparison with the record `{args.compare_with}`", ""] + compare_claims(
+            claims_tex, os.path.join(args.compare_with, "generated", "claims.tex"), args.compare_with)
     lines += ["", "## Key numbers", "",
               "What `make check-reproduction` compares: per case, the mean over repeats of each repeat's own value. "
               "The last column is the smallest move of the mean (both runs with this record's repeats) that the check "
@@ -196,6 +213,8 @@ def main(argv=None):
     parser.add_argument("--profile", required=True)
     parser.add_argument("--results", required=True, help="the finished profile run, e.g. results/ci")
     parser.add_argument("--record", required=True, help="the record to (re)write, e.g. reproduction/ci")
+    parser.add_argument("--compare-with", help="another record whose claims' verdicts the README sets beside "
+                        "these, e.g. reproduction/quick for the paper profile")
     args = parser.parse_args(argv)
     needed = [os.path.join(args.results, p) for p in ("paper/paper.pdf", "study/study.json", "study/macros.tex")]
     missing = [p for p in needed if not os.path.exists(p)]
