@@ -10,14 +10,17 @@ mean over repeats with the record's. The rule (docs/reproduction.md gives its re
   For key number q of case c, with record repeats x_1..x_n and new repeats y_1..y_m (on the key's scale:
   the logarithm for the positive, multiplicative quantities sigma_sat and lambda, the value itself otherwise),
       t = (mean(y) - mean(x)) / max(s_q * sqrt(1/n + 1/m), floor)
-  where s_q is the record's repeat scatter of q pooled over its cases,
-      s_q^2 = sum_c sum_r (x_cr - mean_c)^2 / nu_q,   nu_q = sum_c (n_c - 1),
+  where s_q is the repeat scatter of q pooled over the cases of both runs,
+      s_q^2 = (SS_record + SS_new) / (nu_record + nu_new),  SS = sum_c sum_r (x_cr - mean_c)^2,
+      nu = sum_c (n_c - 1),
   and floor = 1e-6 (on the key's scale). The number is OUTSIDE the record's scatter when
-      |t| > t_crit = Student-t quantile at 1 - alpha / (2 M) with nu_q degrees of freedom,
-  with M the number of values compared in the whole check and alpha = 0.05: a new run whose physics is the
-  record's (another realisation of the same packings) fails the check with probability at most alpha
-  (Bonferroni over the M numbers). A number the record gives a status for ("not resolved" in every repeat,
-  or resolved in only some) is compared as that status: the new run must give the same one.
+      |t| > t_crit = Student-t quantile at 1 - alpha / (2 M) with nu_record + nu_new degrees of freedom.
+  The scatter itself must agree: F = (SS_new / nu_new) / (SS_record / nu_record) within the F(nu_new,
+  nu_record) quantiles at alpha / (2 M) and 1 - alpha / (2 M). M is the number of value and scatter
+  comparisons of the whole check and alpha = 0.05: a new run whose physics is the record's (another
+  realisation of the same packings) fails the check with probability at most alpha (Bonferroni). A number
+  the record gives a status for ("not resolved" in every repeat, or resolved in only some) is compared as
+  that status: the new run must give the same one.
 
 Exit status: 0 every number is within the record's scatter; 1 at least one is outside it, changed status,
 or a case is missing on one side; 2 bad input (a missing directory or file, a file that is not a case JSON,
@@ -147,22 +150,26 @@ def mean(xs):
     return sum(xs) / len(xs)
 
 
-def pooled_scatter(record, name):
-    """The record's repeat scatter of one key number, pooled over its cases: (s, degrees of freedom)."""
+def sum_of_squares(results, name, cases):
+    """The repeat scatter of one key number pooled over cases: (sum of squared deviations from each case's
+    mean, degrees of freedom), over the cases that resolve it in every one of at least two repeats."""
     squares, dof = 0.0, 0
-    for case, keys in record.items():
-        values = keys[name]
+    for case in cases:
+        values = results[case][name]
         if status(values) != "resolved" or len(values) < 2:
             continue
-        xs = [on_scale(name, v, f"record {case}") for v in values]
+        xs = [on_scale(name, v, case) for v in values]
         m = mean(xs)
         squares += sum((x - m) ** 2 for x in xs)
         dof += len(xs) - 1
-    return (math.sqrt(squares / dof) if dof else math.nan), dof
+    return squares, dof
 
 
 def compare(record, new, alpha=ALPHA, floor=FLOOR):
-    """Every comparison of the check: a list of dicts (case, key, verdict, and the numbers behind it)."""
+    """Every comparison of the check: a list of dicts (case, key, verdict, and the numbers behind it).
+    Values: a two-sample t test of the case means with the repeat variance pooled over the cases of both
+    runs. Scatter: per key number, an F test of the new run's pooled repeat variance against the record's.
+    Both at the Bonferroni level alpha / (2 M), M the number of value and scatter comparisons."""
     rows = []
     for case in sorted(set(record) | set(new)):
         if case not in new:
@@ -170,8 +177,13 @@ def compare(record, new, alpha=ALPHA, floor=FLOOR):
         elif case not in record:
             rows.append(dict(case=case, key="(case)", verdict="not in the record", failed=True))
     common = sorted(set(record) & set(new))
-    scatter = {name: pooled_scatter(record, name) for name in KEY_NUMBERS}
-    value_rows = []
+    pooled = {}
+    for name in KEY_NUMBERS:
+        ss_record, dof_record = sum_of_squares(record, name, common)
+        ss_new, dof_new = sum_of_squares(new, name, common)
+        pooled[name] = dict(ss_record=ss_record, dof_record=dof_record, ss_new=ss_new, dof_new=dof_new,
+                            s=math.sqrt((ss_record + ss_new) / (dof_record + dof_new)) if dof_record + dof_new else math.nan)
+    value_rows, scatter_rows = [], []
     for case in common:
         for name in KEY_NUMBERS:
             x, y = record[case][name], new[case][name]
@@ -183,43 +195,64 @@ def compare(record, new, alpha=ALPHA, floor=FLOOR):
                                   f"status changed: {row['record_status']} -> {row['new_status']}")
                 rows.append(row)
                 continue
-            s, dof = scatter[name]
-            if dof == 0:
-                raise BadInput(f"record: no repeat scatter for {name} (no case has two resolved repeats); "
+            p = pooled[name]
+            if p["dof_record"] == 0:
+                raise BadInput(f"record: no repeat scatter for {name} (no case resolves it in two repeats); "
                                "a record needs at least 2 repeats per case")
             xs = [on_scale(name, v, f"record {case}") for v in x]
             ys = [on_scale(name, v, f"new run {case}") for v in y]
-            se = max(s * math.sqrt(1 / len(xs) + 1 / len(ys)), floor)
+            se = max(p["s"] * math.sqrt(1 / len(xs) + 1 / len(ys)), floor)
             row.update(record_mean=mean(x), new_mean=mean(y), difference=mean(ys) - mean(xs), std_error=se,
-                       scatter=s, dof=dof, identical=(x == y))
+                       scatter=p["s"], dof=p["dof_record"] + p["dof_new"], identical=(x == y))
             value_rows.append(row)
             rows.append(row)
-    m = len(value_rows)
+    for name, p in pooled.items():
+        if p["dof_record"] and p["dof_new"]:
+            var_record = max(p["ss_record"] / p["dof_record"], floor ** 2)
+            var_new = max(p["ss_new"] / p["dof_new"], floor ** 2)
+            row = dict(case="(all cases)", key=name, sd_record=math.sqrt(var_record), sd_new=math.sqrt(var_new),
+                       f=var_new / var_record, dof_record=p["dof_record"], dof_new=p["dof_new"],
+                       identical=(p["ss_record"] == p["ss_new"]))
+            scatter_rows.append(row)
+            rows.append(row)
+    m = len(value_rows) + len(scatter_rows)
     for row in value_rows:
         row["t_crit"] = float(stats.t.ppf(1 - alpha / (2 * m), row["dof"]))
         row["t"] = row["difference"] / row["std_error"]
         row["failed"] = abs(row["t"]) > row["t_crit"]
         row["verdict"] = ("identical" if row["identical"] else
                           "OUTSIDE the record's scatter" if row["failed"] else "within the record's scatter")
+    for row in scatter_rows:
+        row["f_low"] = float(stats.f.ppf(alpha / (2 * m), row["dof_new"], row["dof_record"]))
+        row["f_high"] = float(stats.f.ppf(1 - alpha / (2 * m), row["dof_new"], row["dof_record"]))
+        row["failed"] = not (row["f_low"] <= row["f"] <= row["f_high"])
+        row["verdict"] = ("scatter identical" if row["identical"] else
+                          f"SCATTER CHANGED (F = {row['f']:.3g})" if row["failed"] else "scatter alike")
     return rows
 
 
 def report(rows, alpha=ALPHA):
     lines = []
     values = [r for r in rows if "t" in r]
-    if values:
-        lines.append(f"rule: |t| = |mean(new) - mean(record)| / (s_pooled sqrt(1/n + 1/m)) > t_crit "
-                     f"(Student t, 1 - {alpha:g}/(2 x {len(values)}) quantile); log scale for sigma_sat and lambda")
-    lines.append(f"{'case':<16} {'key number':<26} {'record':>12} {'new':>12} {'|t|':>7} {'t_crit':>6}  verdict")
+    scatters = [r for r in rows if "f" in r]
+    m = len(values) + len(scatters)
+    lines.append(f"rule (docs/reproduction.md): |t| = |mean(new) - mean(record)| / (s sqrt(1/n + 1/m)) > t_crit, s the "
+                 f"repeat sd pooled over the cases of both runs; F = s_new^2 / s_record^2 outside its two-sided "
+                 f"interval; both at the level {alpha:g}/(2 x {m}); log scale for sigma_sat and lambda")
+    lines.append(f"{'case':<12} {'key number':<26} {'record':>12} {'new':>12} {'|t| or F':>9} {'limit':>13}  verdict")
     for r in rows:
         if "t" in r:
-            lines.append(f"{r['case']:<16} {r['key']:<26} {r['record_mean']:>12.6g} {r['new_mean']:>12.6g} "
-                         f"{abs(r['t']):>7.2f} {r['t_crit']:>6.2f}  {r['verdict']}")
+            lines.append(f"{r['case']:<12} {r['key']:<26} {r['record_mean']:>12.6g} {r['new_mean']:>12.6g} "
+                         f"{abs(r['t']):>9.3g} {r['t_crit']:>13.3g}  {r['verdict']}")
+        elif "f" in r:
+            lines.append(f"{'sd':<12} {r['key']:<26} {r['sd_record']:>12.4g} {r['sd_new']:>12.4g} {r['f']:>9.3g} "
+                         f"{r['f_low']:>6.3g}-{r['f_high']:<6.3g}  {r['verdict']}")
         else:
-            lines.append(f"{r['case']:<16} {r['key']:<26} {'':>12} {'':>12} {'':>7} {'':>6}  {r['verdict']}")
+            lines.append(f"{r['case']:<12} {r['key']:<26} {'':>12} {'':>12} {'':>9} {'':>13}  {r['verdict']}")
     failed = [r for r in rows if r["failed"]]
     identical = sum(1 for r in values if r["identical"])
-    lines.append(f"{len(rows)} numbers compared: {len(failed)} outside the record's scatter or changed; "
+    lines.append(f"{len(rows)} comparisons ({len(values)} values, {len(scatters)} scatters, "
+                 f"{len(rows) - len(values) - len(scatters)} statuses or cases): {len(failed)} failed; "
                  f"{identical} of {len(values)} values identical to the record")
     return "\n".join(lines), failed
 

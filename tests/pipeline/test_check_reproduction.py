@@ -51,16 +51,18 @@ class RuleCalibration(unittest.TestCase):
     def means(self, rng):
         return {k: {c: rng.uniform(0, 5) for c in self.cases} for k in cr.KEY_NUMBERS}
 
-    def failure_rate(self, studies, shift_in_sd=None, seed=1):
+    def failure_rate(self, studies, shift_in_sd=None, seed=1, new_sd_factor=1.0):
+        """The fraction of synthetic studies the check fails: all numbers (no shift), or the shifted number."""
         rng = random.Random(seed)
         failed = 0
+        new_sds = {k: v * new_sd_factor for k, v in self.sds.items()}
         for _ in range(studies):
             means = self.means(rng)
             shift = None
             if shift_in_sd is not None:
                 shift = ("B", "lambda_bottom_m", shift_in_sd * self.sds["lambda_bottom_m"])
             record = synthetic_study(rng, self.cases, self.repeats, means, self.sds)
-            new = synthetic_study(rng, self.cases, self.repeats, means, self.sds, shift)
+            new = synthetic_study(rng, self.cases, self.repeats, means, new_sds, shift)
             rows = cr.compare(record, new)
             if shift is None:
                 failed += any(r["failed"] for r in rows)
@@ -69,26 +71,39 @@ class RuleCalibration(unittest.TestCase):
         return failed / studies
 
     def test_same_physics_fails_at_most_alpha(self):
-        # 1000 studies of 28 numbers each. Bonferroni bounds the family-wise rate by alpha = 0.05 (it is
-        # conservative when the numbers share a pooled scatter: 2.9 % measured with this seed); 3 binomial s.e.
-        # at p = 0.05 and n = 1000 is 0.021. The lower bound shows the threshold is not so wide that nothing
-        # could ever fail.
+        # 1000 studies of 28 values and 7 scatters each. Bonferroni bounds the family-wise rate by
+        # alpha = 0.05 (4.8 % measured with this seed); 3 binomial s.e. at p = 0.05 and n = 1000 is 0.021.
+        # The lower bound shows the threshold is not so wide that nothing could ever fail.
         rate = self.failure_rate(1000, seed=11)
         self.assertLessEqual(rate, 0.05 + 0.021)
         self.assertGreaterEqual(rate, 0.005)
 
     def test_moved_number_is_detected(self):
-        # A true move of 60 sd of the repeat scatter: with nu = 4 pooled degrees of freedom, 28 numbers and
-        # alpha = 0.05, t_crit = 7.39, so the detection threshold is 7.39 s sqrt(1/2 + 1/2) = 7.39 s; a move of
-        # 60 sd (less the sampling noise of the two means, sd at most a few) is missed only if the estimated s
-        # exceeds about 7 sd, which with 4 dof (s^2 ~ sd^2 chi2_4 / 4) has probability P(chi2_4 > 196) < 1e-40.
-        # So every study must fail. (Measured: a move of 8 sd is caught in 67 % of studies, 15 sd in 99.7 %.)
+        # A true move of 60 sd of the repeat scatter. The variance is pooled over the 4 cases of both runs
+        # (nu = 8) and M = 35 comparisons, so t_crit = 4.76 and the threshold is 4.76 s sqrt(1/2 + 1/2) = 4.76 s.
+        # The move (less the sampling noise of the two means, sd 1) is missed only if the estimated s exceeds
+        # about 12 sd: P(chi2_8 > 8 x 12^2) < 1e-180. So every study must fail. (Measured: a move of 5 sd is
+        # caught in 59 % of studies, 8 sd in 99 %.)
         self.assertEqual(self.failure_rate(200, shift_in_sd=60, seed=12), 1.0)
 
     def test_move_below_threshold_is_accepted(self):
-        # A true move of 1 sd with the same numbers: expected |t| ~ 1 against t_crit 7.39; the number itself
+        # A true move of 1 sd with the same numbers: expected |t| ~ 1 against t_crit 4.76; the number itself
         # is flagged in well under 5 % of studies (the same Bonferroni bound applies to it alone).
         self.assertLessEqual(self.failure_rate(300, shift_in_sd=1, seed=13), 0.05)
+
+    def test_larger_scatter_is_detected(self):
+        # The new run's repeats scatter 30 times more (a broken settling, say): F ~ 900 against the upper limit
+        # F(4, 4) at 1 - 0.05/70 = 63.5, missed only when the F(4, 4) sampling factor falls below 0.07, which
+        # with 7 keys tested at once happens in far under 1 % of studies.
+        self.assertGreaterEqual(self.failure_rate(200, seed=15, new_sd_factor=30), 0.99)
+
+    def test_identical_repeats_are_detected(self):
+        # Repeats that all give the same numbers (seeds not applied): no scatter is no longer the same physics.
+        rng = random.Random(16)
+        means = self.means(rng)
+        record = synthetic_study(rng, self.cases, self.repeats, means, self.sds)
+        new = {c: {k: [v[0]] * len(v) for k, v in keys.items()} for c, keys in record.items()}
+        self.assertTrue(any(r["failed"] and "SCATTER" in r["verdict"] for r in cr.compare(record, new)))
 
 
 class Statuses(unittest.TestCase):
@@ -203,22 +218,23 @@ class CommittedRecord(unittest.TestCase):
         row = next(r for r in cr.compare(self.record, cr.read_results(self.moved)) if (r["case"], r["key"]) == (case, key))
         self.assertEqual(row["verdict"], "within the record's scatter")
 
-    def test_resolved_number_becoming_unresolved_fails(self):
+    def test_changed_status_fails(self):
+        # k_inf: where the record resolves it, the copy loses it (null); where the record says "not
+        # resolved", the copy gets a number. Either way the status changed, and the check must say so.
         key = "k_inf_wall"
         spec = cr.KEY_NUMBERS[key]
-        case = self.resolved_case(key) if any("t" in self.rows[(c, key)] for c in self.record) else None
-        if case is None:
-            self.skipTest("no case of the record resolves k_inf")
+        case = sorted(self.record)[0]
+        resolved = cr.status(self.record[case][key]) == "resolved"
         path = os.path.join(self.moved, "fits", f"{case}.json")
         with open(path) as f:
             doc = json.load(f)
         for repeat in doc["repeats"]:
-            set_path(repeat, spec["path"], None)
+            set_path(repeat, spec["path"], None if resolved else 0.4)
         with open(path, "w") as f:
             json.dump(doc, f)
         result = self.run_check(self.moved)
-        self.assertEqual(result.returncode, 1)
-        self.assertIn("status changed", result.stdout)
+        self.assertEqual(result.returncode, 1, result.stdout)
+        self.assertIn(f"{case} {key}: status changed", result.stdout)
 
     def test_missing_key_is_bad_input(self):
         path = sorted(glob.glob(os.path.join(self.moved, "fits", "*.json")))[0]
