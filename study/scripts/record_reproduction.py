@@ -18,6 +18,7 @@ import argparse
 import csv
 import datetime
 import glob
+import json
 import os
 import platform
 import re
@@ -98,6 +99,67 @@ def compare_claims(ours_tex, theirs_tex, theirs_name):
         there = latex_to_markdown(other[2]) if other else "(not in that record)"
         lines.append(f"| {latex_to_markdown(row[0])} | {latex_to_markdown(row[2])} | {there} | "
                      f"{'yes' if other and other[2] == row[2] else 'no'} |")
+    return lines
+
+
+def summary_text(entry, scale=1.0, digits=3):
+    """A repeat summary S of the fitter (value, std_error, n, status; docs/fit.md) as "v ± se (n)" or its status."""
+    if not isinstance(entry, dict):
+        return "n/a"
+    value, se, n = entry.get("value"), entry.get("std_error"), entry.get("n")
+    if value is None:
+        return entry.get("status", "n/a")
+    text = f"{value * scale:.{digits}g}"
+    if se is not None:
+        text += f" ± {se * scale:.2g}"
+    return text + (f" ({n})" if n else "")
+
+
+def janssen_comparisons(study_json):
+    """The comparisons with Janssen's model the issue asks the record for, from the study's repeat-level
+    summaries (docs/fit.md "Case summary"): sigma_sat against D, lambda/D against 1/(4 mu_w k) with the
+    measured k_wall, the hydrostatic depth, k against depth. Numbers only: verdicts are the claims table's."""
+    with open(study_json) as f:
+        study = json.load(f)
+    cases = [c for c in study.get("cases", []) if "summary" in c]
+    if not cases:
+        return ["(the study JSON has no repeat-level summaries: a fitter older than docs/fit.md's \"Case summary\")"]
+    lines = ["Janssen (1895): σ_sat = ρ_b g λ with λ = D/(4 μ_w k), so at fixed k and μ_w, σ_sat ∝ D and λ/D is "
+             "constant. Per case, mean ± sd/√n over the n repeats (n in brackets); d the particle diameter.", "",
+             "| case | D/d | μ_w | σ_sat bottom (Pa) | σ_sat internal (Pa) | λ/D bottom | 1/(4 μ_w k_wall) measured | "
+             "l/d (hydrostatic depth, bottom) | l/d (internal) | k_wall: k₀ → k∞ over ℓ/d |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for c in sorted(cases, key=lambda c: (c["diameter_m"], c["wall_friction"], c["case"])):
+        s, d, big_d, mu = c["summary"], c["particle_diameter_m"], c["diameter_m"], c["wall_friction"]
+        k_meas = s.get("stress_ratios", {}).get("k_wall_measured", {})
+        predicted = ("n/a" if not k_meas or k_meas.get("value") in (None, 0) else
+                     f"{1 / (4 * mu * k_meas['value']):.3g}")
+        ratio = s.get("stress_ratio", {}).get("k_wall", {})
+        k_text = (f"{summary_text(ratio.get('k_0'))} → {summary_text(ratio.get('k_inf'))} over "
+                  f"{summary_text(ratio.get('decay_length_m'), 1 / d)}" if ratio.get("status") == "resolved"
+                  else f"{ratio.get('status', 'n/a')} (k∞ {summary_text(ratio.get('k_inf'))})")
+        hydro = {src: s.get(src, {}).get("modified_hydrostatic", {}).get("hydrostatic_depth_m") for src in ("bottom", "profile")}
+        lines.append(f"| {c['case']} | {big_d / d:g} | {mu:g} | "
+                     f"{summary_text(s['bottom']['janssen'].get('saturation_stress_Pa'))} | "
+                     f"{summary_text(s['profile']['janssen'].get('saturation_stress_Pa'))} | "
+                     f"{summary_text(s['bottom']['janssen'].get('lambda_m'), 1 / big_d)} | {predicted} | "
+                     f"{summary_text(hydro['bottom'], 1 / d)} | {summary_text(hydro['profile'], 1 / d)} | {k_text} |")
+    trends = [t for t in study.get("trends", []) if t.get("relation") in
+              ("saturation_stress_vs_diameter", "lambda_vs_diameter", "saturation_stress_vs_inverse_wall_friction")]
+    if trends:
+        lines += ["", "Trends (weighted straight lines over cases, janssen-fit study; Janssen: σ_sat = c₁ D with c₁ = "
+                  "ρ_b g/(4 μ_w k) and no intercept):", "",
+                  "| data | relation | group | slope | intercept | χ²/ν | cases |", "|---|---|---|---|---|---|---|"]
+        units = {"saturation_stress_vs_diameter": ("Pa/m", "Pa"), "lambda_vs_diameter": ("1", "m"),
+                 "saturation_stress_vs_inverse_wall_friction": ("Pa", "Pa")}
+        for t in trends:
+            fit = t["fit"]
+            chi = fit.get("reduced_chi2")
+            slope_unit, intercept_unit = units[t["relation"]]
+            lines.append(f"| {t['source']} | {t['relation']} | {t['group']} | {summary_text(fit.get('slope'))} "
+                         f"{slope_unit} | {summary_text(fit.get('intercept'))} {intercept_unit} | "
+                         f"{'n/a' if chi is None else f'{chi:.3g}'} | "
+                         f"{fit.get('n_points', 'n/a')} |")
     return lines
 
 
@@ -190,6 +252,8 @@ def write_readme(args, record_dir, runs, info):
     if args.compare_with:
         lines += ["", f"## Comparison with the record `{args.compare_with}`", ""] + compare_claims(
             claims_tex, os.path.join(args.compare_with, "generated", "claims.tex"), args.compare_with)
+    lines += ["", "## Comparison with Janssen's model", ""] + janssen_comparisons(
+        os.path.join(record_dir, "study", "study.json"))
     lines += ["", "## Key numbers", "",
               "What `make check-reproduction` compares: per case, the mean over repeats of each repeat's own value. "
               "The last column is the smallest move of the mean (both runs with this record's repeats) that the check "
