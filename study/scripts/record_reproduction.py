@@ -150,7 +150,7 @@ def janssen_comparisons(study_json):
         lines += ["", "Trends (weighted straight lines over cases, janssen-fit study; Janssen: σ_sat = c₁ D with c₁ = "
                   "ρ_b g/(4 μ_w k) and no intercept):", "",
                   "| data | relation | group | slope | intercept | χ²/ν | cases |", "|---|---|---|---|---|---|---|"]
-        units = {"saturation_stress_vs_diameter": ("Pa/m", "Pa"), "lambda_vs_diameter": ("1", "m"),
+        units = {"saturation_stress_vs_diameter": ("Pa/m", "Pa"), "lambda_vs_diameter": ("", "m"),
                  "saturation_stress_vs_inverse_wall_friction": ("Pa", "Pa")}
         for t in trends:
             fit = t["fit"]

@@ -34,4 +34,37 @@ if /usr/bin/python3 study/scripts/check_reproduction.py --record reproduction/ci
   echo "the check passed with a number moved beyond the record's scatter"; cat "$tmp/out.txt"; exit 1
 fi
 grep -q "sigma_sat_bottom_Pa: OUTSIDE" "$tmp/out.txt" || { echo "the check failed without naming the moved number"; cat "$tmp/out.txt"; exit 1; }
-echo "check-reproduction: the ci results are within the record; a moved number fails the check"
+# The record writer on the same results: every product present, the CSV holds the run files' numbers
+# exactly (read back as the same doubles), and the new record passes the check against the results.
+/usr/bin/python3 study/scripts/record_reproduction.py --profile ci --results "$results" --record "$tmp/record" > /dev/null
+for f in README.md paper.pdf runs.csv batches.csv study/study.json study/macros.tex generated/claims.tex trade/trade.json; do
+  [ -s "$tmp/record/$f" ] || { echo "record-reproduction: no $f in the record"; exit 1; }
+done
+/usr/bin/python3 - "$results" "$tmp/record" <<'PY'
+import csv, glob, os, sys
+import h5py
+results, record = sys.argv[1:]
+rows = list(csv.DictReader(open(os.path.join(record, "batches.csv"))))
+runs = sorted(glob.glob(f"{results}/runs/*/seed*.h5")) + sorted(glob.glob(f"{results}/trade/runs/*/seed*.h5"))
+expected = 0
+for path in runs:
+    part = "trade" if "/trade/" in path else "study"
+    case = os.path.basename(os.path.dirname(path))
+    with h5py.File(path, "r") as f:
+        seed = str(int(f.attrs["seed"]))
+        mine = [r for r in rows if (r["part"], r["case"], r["seed"]) == (part, case, seed)]
+        b = f["batches"]
+        expected += len(b["index"])
+        assert len(mine) == len(b["index"]), f"{path}: {len(mine)} CSV rows, {len(b['index'])} batches"
+        for name in ("bottom_stress_Pa", "fill_height_m", "mass_kg", "n_particles"):
+            for row, value in zip(mine, b[name][()]):
+                assert float(row[name]) == float(value), f"{path} {name}: CSV {row[name]} != {value}"
+assert len(rows) == expected, f"batches.csv has {len(rows)} rows, the run files {expected} batches"
+readme = open(os.path.join(record, "README.md")).read()
+for needed in ("## Provenance", "## Time taken", "## The seed paper's claims", "## Key numbers", "CPU flags"):
+    assert needed in readme, f"README.md has no '{needed}'"
+print(f"record: {len(runs)} runs, {len(rows)} batches in batches.csv, exactly the run files' numbers")
+PY
+/usr/bin/python3 study/scripts/check_reproduction.py --record "$tmp/record" --results "$results" | grep -Eq " 0 failed; ([0-9]+) of \1 values identical" \
+  || { echo "a record written from the results does not reproduce them exactly"; exit 1; }
+echo "check-reproduction: the ci results are within the record; a moved number fails the check; the record writer works"
