@@ -118,7 +118,7 @@ def read_results(directory):
         repeats = lookup(doc, ["repeats"], path)
         if not isinstance(repeats, list) or not repeats:
             raise BadInput(f"{path}: 'repeats' is {repeats!r}, expected a non-empty list")
-        out[doc["case"]] = {name: [repeat_value(r, name, f"{path}: repeats[{i}]") for i, r in enumerate(repeats)]
+        out[lookup(doc, ["case"], path)] = {name: [repeat_value(r, name, f"{path}: repeats[{i}]") for i, r in enumerate(repeats)]
                             for name in KEY_NUMBERS}
     return out
 

@@ -10,6 +10,14 @@ results="$WORK_DIR/ci-results/ci"
   --report "$WORK_DIR/check-reproduction.txt" || {
   echo "the ci profile's results are not within the record reproduction/ci/: if the change is meant to move"
   echo "the physics or the fit, rewrite the record (make record-reproduction PROFILE=ci) and say so"; exit 1; }
+# The same check as the pipeline's job (study/rules/reproduction.smk) on the same results: its report is
+# written. (--nolock: other pipeline tests may run Snakemake in this directory at the same time; this job
+# writes only its own report.)
+rm -f "$results/reproduction/check.txt"
+"$SNAKEMAKE" check_reproduction --cores 1 --nolock --config profile=ci results_dir="$WORK_DIR/ci-results" \
+  build_dir="$BUILD_DIR" > "$WORK_DIR/check-reproduction-snakemake.log" 2>&1 || {
+  tail -20 "$WORK_DIR/check-reproduction-snakemake.log"; exit 1; }
+grep -q " 0 failed" "$results/reproduction/check.txt" || { echo "no passing report from the Snakemake job"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cp -r "$results/fits" "$tmp/"
 # Move the bottom sigma_sat of the first case by 1.5 times the check's own threshold, in every repeat.
@@ -65,6 +73,7 @@ for needed in ("## Provenance", "## Time taken", "## The seed paper's claims", "
     assert needed in readme, f"README.md has no '{needed}'"
 print(f"record: {len(runs)} runs, {len(rows)} batches in batches.csv, exactly the run files' numbers")
 PY
-/usr/bin/python3 study/scripts/check_reproduction.py --record "$tmp/record" --results "$results" | grep -Eq " 0 failed; ([0-9]+) of \1 values identical" \
-  || { echo "a record written from the results does not reproduce them exactly"; exit 1; }
+/usr/bin/python3 study/scripts/check_reproduction.py --record "$tmp/record" --results "$results" > "$tmp/own.txt" || true
+grep -Eq " 0 failed; ([0-9]+) of \1 values identical" "$tmp/own.txt" || {
+  echo "a record written from the results does not reproduce them exactly"; tail -3 "$tmp/own.txt"; exit 1; }
 echo "check-reproduction: the ci results are within the record; a moved number fails the check; the record writer works"
