@@ -5,6 +5,9 @@
 
 #include <gsl/gsl_statistics_double.h>
 
+#include "analyses.hpp"
+#include "repeats.hpp"
+
 namespace janssen::fit {
 
 using nlohmann::json;
@@ -51,18 +54,39 @@ json stress_fit_json(const StressFit& f) {
            {{"max_depth_m", f.max_depth_m},
             {"depth_over_lambda", f.depth_over_lambda},
             {"lambda_relative_error", f.lambda_relative_error},
-            {"saturated", f.saturated}}}};
+            {"saturated", f.saturated},
+            {"max_measured_stress_Pa", f.max_measured_stress_Pa},
+            {"extrapolated", f.extrapolated}}},
+          {"first_depth_m", f.first_depth_m},
+          {"hydrostatic_depth_resolved", f.hydrostatic_depth_resolved}};
 }
 
+// An unresolved decay is reported as such: its k_0 and ell are null (they would be a number +- a huge
+// error), and k_inf is kept only where the decay sits at the slab-height bound (then k_inf is the plateau
+// below the top slab). The solver's numbers stay under raw_estimates for diagnosis, not for reporting.
 json stress_ratio_fit_json(const StressRatioFit& f) {
+  json estimates = {{"k_inf", estimate_json(f.k_inf)}, {"k_0", estimate_json(f.k_0)},
+                    {"decay_length_m", estimate_json(f.decay_length_m)}};
+  json reported = estimates;
+  if (!f.decay_resolved) {
+    reported["k_0"] = {{"value", nullptr}, {"std_error", nullptr}};
+    reported["decay_length_m"] = {{"value", nullptr}, {"std_error", nullptr}};
+    if (!f.decay_at_lower_bound) reported["k_inf"] = {{"value", nullptr}, {"std_error", nullptr}};
+  }
+  const double aicc_exp = f.statistics.aicc, aicc_line = f.line_statistics.aicc;
   return {{"model", "k_inf + (k_0 - k_inf) exp(-s / decay_length)"},
           {"solver", solver_json(f.solver)},
-          {"estimates",
-           {{"k_inf", estimate_json(f.k_inf)}, {"k_0", estimate_json(f.k_0)},
-            {"decay_length_m", estimate_json(f.decay_length_m)}}},
+          {"status", f.decay_resolved ? "resolved" : "not resolved"},
+          {"estimates", reported},
+          {"raw_estimates", estimates},
           {"decay_length_bound_m", f.decay_length_bound_m},
           {"decay_resolved", f.decay_resolved},
-          {"statistics", statistics_json(f.statistics)}};
+          {"decay_at_lower_bound", f.decay_at_lower_bound},
+          {"k_inf_at_bound", f.k_inf_at_bound},
+          {"max_depth_m", f.max_depth_m},
+          {"statistics", statistics_json(f.statistics)},
+          {"line", {{"slope_per_m", f.line_slope}, {"statistics", statistics_json(f.line_statistics)}}},
+          {"exponential_better_than_line", aicc_exp < aicc_line}};  // false when either is NaN
 }
 
 // Collects the names of fits that did not converge, so the program can say so and exit non-zero.
@@ -121,6 +145,7 @@ struct CaseCurves {
   Curve bottom;
   Curve profile;
   Curve k_mean, k_rr, k_wall;
+  double slab_height_m = 0.0;  // the shortest decay length k(s) can resolve
 };
 
 CaseCurves curves_of(const RunData& run, double min_depth) {
@@ -131,6 +156,7 @@ CaseCurves curves_of(const RunData& run, double min_depth) {
   c.k_mean = deeper_than(p.depth_m, p.k_mean, min_depth);
   c.k_rr = deeper_than(p.depth_m, p.k_rr, min_depth);
   c.k_wall = deeper_than(p.depth_m, p.k_wall, min_depth);
+  c.slab_height_m = p.slab_height_m;
   return c;
 }
 
@@ -150,7 +176,7 @@ json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSetti
   json ratios;
   for (const auto& [key, curve] : {std::pair{"k_mean", &c.k_mean}, {"k_rr", &c.k_rr}, {"k_wall", &c.k_wall}}) {
     require_points(*curve, cs.min_points, log.where, profile_name + "/" + key);
-    const StressRatioFit f = fit_stress_ratio_profile(*curve, cs.max_iterations);
+    const StressRatioFit f = fit_stress_ratio_profile(*curve, c.slab_height_m, cs.max_iterations);
     log.check(f.solver, std::string("stress_ratio/") + key);
     ratios[key] = stress_ratio_fit_json(f);
   }
@@ -187,11 +213,11 @@ void check_same_case(const std::vector<RunData>& runs) {
   }
 }
 
-json mean_sd_json(std::vector<double> values) {
-  std::erase_if(values, [](double v) { return !std::isfinite(v); });
-  json j = {{"n", values.size()}, {"mean", not_available}, {"sd", not_available}};
-  if (!values.empty()) j["mean"] = gsl_stats_mean(values.data(), 1, values.size());
-  if (values.size() >= 2) j["sd"] = gsl_stats_sd(values.data(), 1, values.size());  // n - 1 in the denominator
+// {n, mean, sd} (kept for older readers) and the repeat summary of repeats.hpp (value, std_error, ci95, status).
+json mean_sd_json(const std::vector<double>& values) {
+  const RepeatSummary r = summarise_repeats(values);
+  json j = repeat_summary_json(r);
+  j["mean"] = r.mean;
   return j;
 }
 
@@ -228,10 +254,208 @@ json settings_json(const CaseSettings& cs) {
           {"selection_threshold", cs.selection_threshold},
           {"min_points", cs.min_points},
           {"min_profile_depth_m", cs.min_profile_depth_m},
+          {"min_profile_depth_default", "2 particle diameters"},
           {"max_iterations", cs.max_iterations},
           {"saturation",
            {{"min_depth_over_lambda", cs.saturation.min_depth_over_lambda},
             {"max_lambda_relative_error", cs.saturation.max_lambda_relative_error}}}};
+}
+
+
+// ---- the case summary: repeat-level results, what tables, figures and text report ----
+double number_at(const json& j, const std::string& pointer) {
+  const json::json_pointer p(pointer);
+  return j.contains(p) ? number_or_nan(j.at(p)) : not_available;
+}
+
+bool bool_at(const json& j, const std::string& pointer) {
+  const json::json_pointer p(pointer);
+  return j.contains(p) && j.at(p).is_boolean() && j.at(p).get<bool>();
+}
+
+json summary_of(const json& repeats, const std::string& pointer) {
+  std::vector<double> v;
+  for (const json& r : repeats) v.push_back(number_at(r, pointer));
+  return repeat_summary_json(v);
+}
+
+std::size_t count_true(const json& repeats, const std::string& pointer) {
+  std::size_t n = 0;
+  for (const json& r : repeats) n += bool_at(r, pointer) ? 1 : 0;
+  return n;
+}
+
+bool majority(std::size_t count, std::size_t n) { return 2 * count > n; }
+
+json not_resolved_json(std::size_t n) {
+  return {{"n", n}, {"value", nullptr}, {"std_error", nullptr}, {"sd", nullptr}, {"t_quantile_95", nullptr},
+          {"ci95", nullptr}, {"status", "not resolved"}};
+}
+
+json stress_source_summary(const json& repeats, const std::string& source) {
+  const std::size_t n = repeats.size();
+  json out;
+  for (StressModel m : all_stress_models()) {
+    const std::string base = "/fits/" + source + "/" + model_key(m);
+    json s;
+    for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k", "weight_density_Pa_m"})
+      s[q] = summary_of(repeats, base + "/estimates/" + q + "/value");
+    const std::size_t extrapolated = count_true(repeats, base + "/saturation/extrapolated");
+    s["repeats_extrapolated"] = extrapolated;
+    s["extrapolated"] = majority(extrapolated, n);
+    s["repeats_saturated"] = count_true(repeats, base + "/saturation/saturated");
+    std::vector<double> max_measured;
+    for (const json& r : repeats) max_measured.push_back(number_at(r, base + "/saturation/max_measured_stress_Pa"));
+    s["max_measured_stress_Pa"] = repeat_summary_json(max_measured);
+    if (has_hydrostatic_depth(m)) {
+      const std::size_t resolved = count_true(repeats, base + "/hydrostatic_depth_resolved");
+      const std::size_t justified = count_true(repeats, "/fits/" + source + "/selection/" + model_key(m) + "/justified");
+      s["repeats_resolved"] = resolved;
+      s["repeats_justified"] = justified;
+      s["hydrostatic_depth_m"] = majority(resolved, n) ? summary_of(repeats, base + "/estimates/hydrostatic_depth_m/value")
+                                                        : not_resolved_json(n);
+      s["hydrostatic_depth_status"] = majority(resolved, n) ? "resolved" : "not resolved";
+    }
+    out[model_key(m)] = s;
+  }
+  // Preferred over repeats: a modified model that is justified and has a resolved l in most repeats.
+  std::string preferred = model_key(StressModel::Janssen);
+  std::size_t best = 0;
+  for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
+    const json& s = out[model_key(m)];
+    const std::size_t j = s["repeats_justified"].get<std::size_t>(), r = s["repeats_resolved"].get<std::size_t>();
+    if (majority(j, n) && majority(r, n) && j > best) {
+      best = j;
+      preferred = model_key(m);
+    }
+  }
+  out["preferred"] = preferred;
+  return out;
+}
+
+json stress_ratio_summary(const json& repeats, const std::string& ratio) {
+  const std::size_t n = repeats.size();
+  const std::string base = "/fits/stress_ratio/" + ratio;
+  const std::size_t resolved = count_true(repeats, base + "/decay_resolved");
+  const bool ok = majority(resolved, n);
+  json s = {{"repeats_resolved", resolved},
+            {"repeats_exponential_better_than_line", count_true(repeats, base + "/exponential_better_than_line")},
+            {"repeats_k_inf_at_bound", count_true(repeats, base + "/k_inf_at_bound")},
+            {"status", ok ? "resolved" : "not resolved"},
+            {"max_depth_m", summary_of(repeats, base + "/max_depth_m")}};
+  s["k_inf"] = summary_of(repeats, base + "/estimates/k_inf/value");
+  if (ok) {
+    s["k_0"] = summary_of(repeats, base + "/estimates/k_0/value");
+    s["decay_length_m"] = summary_of(repeats, base + "/estimates/decay_length_m/value");
+    std::vector<double> drop;
+    for (const json& r : repeats)
+      drop.push_back(number_at(r, base + "/estimates/k_0/value") - number_at(r, base + "/estimates/k_inf/value"));
+    s["k_drop"] = repeat_summary_json(drop);  // k_0 - k_inf
+  } else {
+    s["k_0"] = s["decay_length_m"] = s["k_drop"] = not_resolved_json(n);
+  }
+  return s;
+}
+
+// Element-wise repeat summary of equally indexed arrays (batches of one case): {value: [...], std_error: [...],
+// half_width_95: [...], n: [...]}; the shortest array sets the length.
+json per_index_summary(const json& repeats, const std::string& pointer) {
+  std::size_t len = SIZE_MAX;
+  for (const json& r : repeats) len = std::min(len, r.at(json::json_pointer(pointer)).size());
+  json out = {{"value", json::array()}, {"std_error", json::array()}, {"half_width_95", json::array()}, {"n", json::array()}};
+  for (std::size_t k = 0; k < len; ++k) {
+    std::vector<double> v;
+    for (const json& r : repeats) v.push_back(number_or_nan(r.at(json::json_pointer(pointer)).at(k)));
+    const RepeatSummary rs = summarise_repeats(v);
+    out["value"].push_back(rs.mean);
+    out["std_error"].push_back(rs.std_error);
+    out["half_width_95"].push_back(rs.half_width_95);
+    out["n"].push_back(rs.n);
+  }
+  return out;
+}
+
+// Bottom against internal stress at matched depth: per batch, the repeats' mean difference and its 95 %
+// interval; a batch agrees when the interval contains 0 (n >= 2). The relative half-width says how
+// informative the comparison is (an interval of +-100 % agrees with anything).
+json bottom_vs_internal_summary(const json& repeats) {
+  const std::string base = "/analyses/bottom_vs_internal";
+  json diff = per_index_summary(repeats, base + "/difference_Pa");
+  json bottom = per_index_summary(repeats, base + "/bottom_stress_Pa");
+  json fill = per_index_summary(repeats, base + "/fill_height_m");
+  json agree = json::array(), relative_half_width = json::array();
+  std::size_t matched = 0, agreeing = 0;
+  std::vector<double> widths;
+  for (std::size_t k = 0; k < diff["value"].size(); ++k) {
+    const double d = number_or_nan(diff["value"][k]), hw = number_or_nan(diff["half_width_95"][k]);
+    const double b = number_or_nan(bottom["value"][k]);
+    if (!std::isfinite(d) || !std::isfinite(hw) || !(b > 0.0)) {
+      agree.push_back(nullptr);
+      relative_half_width.push_back(nullptr);
+      continue;
+    }
+    ++matched;
+    const bool a = std::fabs(d) <= hw;
+    agreeing += a ? 1 : 0;
+    agree.push_back(a);
+    relative_half_width.push_back(hw / b);
+    widths.push_back(hw / b);
+  }
+  double median_width = not_available;
+  if (!widths.empty()) {
+    std::sort(widths.begin(), widths.end());
+    median_width = widths[widths.size() / 2];
+  }
+  return {{"fill_height_m", fill["value"]},
+          {"bottom_stress_Pa", bottom},
+          {"internal_stress_Pa", per_index_summary(repeats, base + "/internal_stress_Pa")},
+          {"difference_Pa", diff},
+          {"agree", agree},
+          {"relative_half_width_95", relative_half_width},
+          {"n_matched", matched},
+          {"n_agree", agreeing},
+          {"median_relative_half_width_95", median_width}};
+}
+
+json analyses_summary(const json& repeats) {
+  const std::size_t n = repeats.size();
+  const std::string a = "/analyses";
+  json s;
+  s["apparent_mass"] = {
+      {"final_apparent_over_fill_mass", summary_of(repeats, a + "/apparent_mass/final_apparent_over_fill_mass")},
+      {"max_apparent_over_fill_mass", summary_of(repeats, a + "/apparent_mass/max_apparent_over_fill_mass")},
+      {"screening_mass_kg", summary_of(repeats, a + "/apparent_mass/screening_mass_kg/value")},
+      {"screening_mass_over_final_fill_mass", summary_of(repeats, a + "/apparent_mass/screening_mass_over_final_fill_mass")},
+      {"final_fill_mass_kg", summary_of(repeats, a + "/apparent_mass/final_fill_mass_kg")},
+      {"repeats_with_overshoot", count_true(repeats, a + "/apparent_mass/overshoot_detected")},
+      {"overshoot_tolerance", overshoot_tolerance},
+      {"fill_mass_kg", per_index_summary(repeats, a + "/apparent_mass/fill_mass_kg")},
+      {"apparent_over_fill_mass", per_index_summary(repeats, a + "/apparent_mass/apparent_over_fill_mass")}};
+  s["apparent_mass"]["overshoot"] =
+      majority(s["apparent_mass"]["repeats_with_overshoot"].get<std::size_t>(), n) ? "detected" : "not detected";
+  s["saturation_model_free"] = {
+      {"final_apparent_over_fill_mass", summary_of(repeats, a + "/saturation_model_free/final_apparent_over_fill_mass")},
+      {"last_third_gain", summary_of(repeats, a + "/saturation_model_free/last_third_gain")}};
+  s["wall"] = {{"mean_mobilisation", summary_of(repeats, a + "/wall/mean_mobilisation")},
+               {"coulomb_fraction", summary_of(repeats, a + "/wall/coulomb_fraction")}};
+  s["force_balance"] = {{"relative_rms_residual", summary_of(repeats, a + "/force_balance/relative_rms_residual")},
+                        {"rms_residual_Pa_m", summary_of(repeats, a + "/force_balance/rms_residual_Pa_m")}};
+  json k;
+  for (const char* q : {"k_from_bottom_fit", "k_from_profile_fit", "k_wall_measured", "k_from_wall_shear",
+                        "wall_shear_over_vertical_stress"})
+    k[q] = summary_of(repeats, a + "/stress_ratios/" + q);
+  s["stress_ratios"] = k;
+  s["bottom_vs_internal"] = bottom_vs_internal_summary(repeats);
+  return s;
+}
+
+json case_summary(const json& repeats) {
+  json s = {{"n_repeats", repeats.size()},
+            {"interval", "mean over repeats +- t(0.975, n-1) sd/sqrt(n); std_error = sd/sqrt(n)"}};
+  for (const char* source : {"bottom", "profile"}) s[source] = stress_source_summary(repeats, source);
+  for (const char* ratio : {"k_mean", "k_rr", "k_wall"}) s["stress_ratio"][ratio] = stress_ratio_summary(repeats, ratio);
+  s.update(analyses_summary(repeats));
+  return s;
 }
 
 }  // namespace
@@ -239,6 +463,13 @@ json settings_json(const CaseSettings& cs) {
 CaseResult analyse_case(const std::string& name, const std::vector<RunData>& runs, const CaseSettings& cs) {
   if (runs.empty()) throw InputError("case " + name + ": no run files given");
   check_same_case(runs);
+  CaseSettings settings = cs;
+  if (!std::isfinite(settings.min_profile_depth_m))
+    settings.min_profile_depth_m = default_min_profile_depth_d * runs.front().particle_diameter_m;
+  if (settings.min_profile_depth_m < 0.0)
+    throw InputError("--min-profile-depth is " + std::to_string(settings.min_profile_depth_m) +
+                     " m; expected a depth >= 0 m");
+  const double min_depth = settings.min_profile_depth_m;
   CaseResult result;
   json repeats = json::array();
   CaseCurves pooled;
@@ -248,7 +479,7 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
     const double gamma = measured_weight_density(run);
     weight_densities.push_back(gamma);
     packing_fractions.push_back(run.profile.bulk_packing_fraction);
-    const CaseCurves curves = curves_of(run, cs.min_profile_depth_m);
+    const CaseCurves curves = curves_of(run, min_depth);
     const ConvergenceLog log{&result.unconverged, run.file};
     json r = {{"file", run.file},
               {"seed", run.seed},
@@ -259,6 +490,14 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
               {"n_unsettled_batches",
                std::count(run.batches.settled.begin(), run.batches.settled.end(), std::int64_t{0})}};
     r["fits"] = fits_json(curves, stress_settings(run, gamma, cs), cs, log);
+    RepeatAnalysisInput in;
+    in.run = &run;
+    in.weight_density_Pa_m = gamma;
+    in.min_profile_depth_m = min_depth;
+    in.bottom_fit_lambda_m = number_or_nan(r["fits"]["bottom"]["janssen"]["estimates"]["lambda_m"]["value"]);
+    in.profile_fit_lambda_m = number_or_nan(r["fits"]["profile"]["janssen"]["estimates"]["lambda_m"]["value"]);
+    in.max_iterations = cs.max_iterations;
+    r["analyses"] = repeat_analyses_json(in, &result.unconverged);
     repeats.push_back(r);
     append(pooled.bottom, curves.bottom);
     append(pooled.profile, curves.profile);
@@ -275,7 +514,7 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
   j["schema"] = case_schema;
   j["program_version"] = JANSSEN_VERSION_STRING;
   j["case"] = name;
-  j["settings"] = settings_json(cs);
+  j["settings"] = settings_json(settings);
   j["geometry"] = {{"diameter_m", first.diameter_m},
                    {"particle_diameter_m", first.particle_diameter_m},
                    {"diameter_over_particle_diameter", first.diameter_m / first.particle_diameter_m},
@@ -288,6 +527,7 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
   j["pooled"] = {{"measured_weight_density_Pa_m", pooled_gamma},
                  {"fits", fits_json(pooled, stress_settings(first, pooled_gamma, cs), cs, pooled_log)}};
   j["over_repeats"] = over_repeats_json(repeats);
+  j["summary"] = case_summary(repeats);
   j["converged"] = result.unconverged.empty();
   return result;
 }

@@ -14,6 +14,7 @@
 namespace janssen::fit {
 
 inline constexpr const char* case_schema = "janssen-fit/case/1";
+inline constexpr double default_min_profile_depth_d = 2.0;  // particle diameters
 
 struct CaseSettings {
   std::string assignment = "branch";
@@ -22,7 +23,9 @@ struct CaseSettings {
   Criterion criterion = Criterion::AICc;
   double selection_threshold = 2.0;
   std::size_t min_points = 5;        // fewest points of any fitted curve
-  double min_profile_depth_m = 0.0;  // slabs with depth <= this are left out of the profile and k(s) fits
+  // Slabs with depth <= this [m] are left out of the profile, k(s) and slab analyses. NaN (the default)
+  // means two particle diameters: the top slabs, where sigma_zz -> 0 and the ratios are noise over noise.
+  double min_profile_depth_m = not_available;
   int max_iterations = 1000;         // per fit; a fit that needs more is reported as not converged
 };
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include <ceres/ceres.h>
+#include <gsl/gsl_fit.h>
 #include <glog/logging.h>
 
 namespace janssen::fit {
@@ -63,7 +64,9 @@ std::size_t count_free(const std::array<Parameter, max_parameters>& params) {
   return static_cast<std::size_t>(std::count_if(params.begin(), params.end(), [](const Parameter& p) { return !p.fixed; }));
 }
 
-FitStatistics statistics_of(const std::vector<double>& residuals, std::size_t n_free) {
+}  // namespace
+
+FitStatistics statistics_of_residuals(const std::vector<double>& residuals, std::size_t n_free) {
   FitStatistics s;
   s.n_points = residuals.size();
   s.n_free_parameters = n_free;
@@ -83,6 +86,8 @@ FitStatistics statistics_of(const std::vector<double>& residuals, std::size_t n_
   }
   return s;
 }
+
+namespace {
 
 template <class Model>
 Solution solve(const Curve& curve, double x_scale, double y_scale, const std::array<Parameter, max_parameters>& params,
@@ -138,7 +143,7 @@ Solution solve(const Curve& curve, double x_scale, double y_scale, const std::ar
   for (std::size_t k = 0; k < curve.depth_m.size(); ++k)
     residuals.push_back((model(curve.depth_m[k] / x_scale, p_ptr.data()) - curve.value[k] / y_scale) * y_scale);
   const std::size_t n_free = count_free(params);
-  out.statistics = statistics_of(residuals, n_free);
+  out.statistics = statistics_of_residuals(residuals, n_free);
 
   // Covariance of the free parameters: Ceres gives (J^T J)^-1 for unit residual variance; scale by the
   // estimated variance SSR / (n - p) (in scaled units), then convert to physical units.
@@ -197,11 +202,18 @@ std::vector<double> log_spaced(double from, double to, std::size_t count) {
 // ---- stress models: parameters (gamma, l, lambda) ----
 constexpr std::size_t i_gamma = 0, i_depth = 1, i_lambda = 2;
 
+// The hydrostatic variant is monotone in depth only for l <= lambda: its slope below l is
+// gamma (lambda - l)/lambda e^{-(z-l)/lambda}, so for l > lambda it rises above gamma lambda at z = l and falls
+// back (a D = 6 d quick-profile fit rose to 530 Pa and fell again). A silo's vertical stress does not fall
+// with depth, so that variant is solved for the excess e = lambda - l >= 0 (lambda = l + e).
+bool lambda_is_excess(StressModel m) { return m == StressModel::ModifiedHydrostatic; }
+
 struct StressModelFunctor {
   StressModel model;
   template <class T>
   T operator()(double x, const T* const* p) const {
-    return model_stress(model, x, p[i_gamma][0], p[i_depth][0], p[i_lambda][0]);
+    const T lambda = lambda_is_excess(model) ? p[i_depth][0] + p[i_lambda][0] : p[i_lambda][0];
+    return model_stress(model, x, p[i_gamma][0], p[i_depth][0], lambda);
   }
 };
 
@@ -215,10 +227,11 @@ struct Start {
 // linear in gamma): a start in the right basin, so that the local solver does not depend on a hand-made guess.
 Start grid_start(const Curve& c, StressModel model, const StressFitSettings& s, const std::vector<double>& depths,
                  double z_max) {
-  Start best{s.fixed_weight_density_Pa_m, depths.front(), z_max};
+  Start best{s.fixed_weight_density_Pa_m, depths.front(), std::max(z_max, depths.front())};
   double best_ssr = HUGE_VAL;
   for (double l : depths) {
     for (double lambda : log_spaced(0.01 * z_max, 1e3 * z_max, 80)) {
+      if (lambda_is_excess(model) && lambda < l) continue;  // outside the monotone region
       double ff = 0.0, fy = 0.0;
       for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
         const double f = model_stress(model, c.depth_m[k], 1.0, l, lambda);
@@ -262,18 +275,28 @@ bool better(const Solution& a, const Solution& b) {
 }
 
 void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& s) {
-  const double gamma = sol.values[i_gamma], l = sol.values[i_depth], lambda = sol.values[i_lambda];
+  const double gamma = sol.values[i_gamma], l = sol.values[i_depth];
+  const bool excess = lambda_is_excess(fit.model);
+  const double lambda = excess ? l + sol.values[i_lambda] : sol.values[i_lambda];
   fit.weight_density_Pa_m = parameter_estimate(sol, i_gamma);
   if (s.density == DensityMode::Fixed) fit.weight_density_Pa_m.std_error = 0.0;
   fit.bulk_density_kg_m3 = {gamma / s.gravity_m_s2, fit.weight_density_Pa_m.std_error / s.gravity_m_s2};
-  fit.lambda_m = parameter_estimate(sol, i_lambda);
+  // lambda = l + e for the hydrostatic variant: d lambda / d(l, e) = (1, 1).
+  fit.lambda_m = excess ? Estimate{lambda, propagated_error(sol, {0.0, 1.0, 1.0})} : parameter_estimate(sol, i_lambda);
   if (has_hydrostatic_depth(fit.model)) fit.hydrostatic_depth_m = parameter_estimate(sol, i_depth);
 
   // sigma_sat = gamma lambda (physics.md §5.1, §5.2 first form) or gamma (l + lambda) (§5.2 slope form).
   if (fit.model == StressModel::ModifiedSlope) {
     fit.saturation_stress_Pa = {gamma * (l + lambda), propagated_error(sol, {l + lambda, gamma, gamma})};
+  } else if (excess) {  // gamma (l + e)
+    fit.saturation_stress_Pa = {gamma * lambda, propagated_error(sol, {lambda, gamma, gamma})};
   } else {
     fit.saturation_stress_Pa = {gamma * lambda, propagated_error(sol, {lambda, 0.0, gamma})};
+  }
+  fit.extrapolated = fit.saturation_stress_Pa.value > (1.0 + extrapolation_margin) * fit.max_measured_stress_Pa;
+  if (has_hydrostatic_depth(fit.model)) {
+    const Estimate& ld = fit.hydrostatic_depth_m;
+    fit.hydrostatic_depth_resolved = ld.value > fit.first_depth_m && ld.value > 2.0 * ld.std_error;  // false if NaN
   }
   // k = D / (4 mu_w lambda), physics.md §5.1.
   const double k = s.diameter_m / (4.0 * s.wall_friction * lambda);
@@ -312,7 +335,11 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
     std::array<Parameter, max_parameters> params{};
     params[i_gamma] = {start.gamma, 1e-9 * sigma_max / z_max, HUGE_VAL, s.density == DensityMode::Fixed, sigma_max / z_max};
     params[i_depth] = {start.depth, l_low, l_high, !has_hydrostatic_depth(model), z_max};
-    params[i_lambda] = {start.lambda, 1e-4 * z_max, 1e4 * z_max, false, z_max};
+    if (lambda_is_excess(model)) {
+      params[i_lambda] = {std::max(start.lambda - start.depth, 1e-3 * z_max), 1e-4 * z_max, 1e4 * z_max, false, z_max};
+    } else {
+      params[i_lambda] = {start.lambda, 1e-4 * z_max, 1e4 * z_max, false, z_max};
+    }
     return solve(curve, z_max, sigma_max, params, StressModelFunctor{model}, s.max_iterations);
   };
   std::optional<Solution> best;
@@ -331,6 +358,8 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   fit.solver = sol.report;
   fit.statistics = sol.statistics;
   fit.max_depth_m = z_max;
+  fit.max_measured_stress_Pa = *std::max_element(curve.value.begin(), curve.value.end());
+  fit.first_depth_m = *std::min_element(curve.depth_m.begin(), curve.depth_m.end());
   fill_derived(fit, sol, s);
   return fit;
 }
@@ -385,26 +414,22 @@ std::array<double, max_parameters> stress_ratio_start_at(const Curve& c, double 
 }
 }  // namespace
 
-StressRatioFit fit_stress_ratio_profile(const Curve& curve, int max_iterations) {
+StressRatioFit fit_stress_ratio_profile(const Curve& curve, double min_decay_length_m, int max_iterations) {
   check_curve(curve, 4, "stress-ratio profile");
   const double z_max = max_abs(curve.depth_m);
   const double k_scale = max_abs(curve.value);
   if (!(z_max > 0.0) || !(k_scale > 0.0)) throw std::invalid_argument("stress-ratio profile is identically zero");
-  // A decay shorter than the spacing of the depths is not measurable: below it, (k_0, ell) slide along a
-  // valley k_0 exp(-s_1/ell) = const that only the top point pins, and the solver crawls along it to its
-  // iteration limit (seen on a quick-profile silo with a high top slab). So ell >= the closest spacing.
-  std::vector<double> depths = curve.depth_m;
-  std::sort(depths.begin(), depths.end());
-  double spacing = HUGE_VAL;
-  for (std::size_t k = 1; k < depths.size(); ++k)
-    if (depths[k] > depths[k - 1]) spacing = std::min(spacing, depths[k] - depths[k - 1]);
-  const double ell_min = std::max(1e-4 * z_max, std::isfinite(spacing) ? spacing : 0.0);
+  // A decay shorter than a slab is not measurable: below it, (k_0, ell) slide along a valley
+  // k_0 exp(-s_1/ell) = const that only the top point pins, and the solver crawls along it to its iteration
+  // limit (seen on a quick-profile silo with a high top slab). So ell >= the slab height.
+  const double ell_min = std::max(1e-4 * z_max, min_decay_length_m > 0.0 ? min_decay_length_m : 0.0);
   auto start = stress_ratio_start(curve, z_max);
   if (start[i_decay] < ell_min) {  // the grid's best lies below the bound: refit the linear part there
     start = stress_ratio_start_at(curve, ell_min);
   }
+  start[i_k_inf] = std::max(start[i_k_inf], 1e-6 * k_scale);  // inside its bound k_inf >= 0
   std::array<Parameter, max_parameters> params{};
-  params[i_k_inf] = {start[i_k_inf], -HUGE_VAL, HUGE_VAL, false, k_scale};
+  params[i_k_inf] = {start[i_k_inf], 0.0, HUGE_VAL, false, k_scale};
   params[i_k_0] = {start[i_k_0], -HUGE_VAL, HUGE_VAL, false, k_scale};
   params[i_decay] = {start[i_decay], ell_min, 1e2 * z_max, false, z_max};
   const Solution sol = solve(curve, z_max, k_scale, params, StressRatioFunctor{}, max_iterations);
@@ -415,8 +440,22 @@ StressRatioFit fit_stress_ratio_profile(const Curve& curve, int max_iterations) 
   fit.k_0 = parameter_estimate(sol, i_k_0);
   fit.decay_length_m = parameter_estimate(sol, i_decay);
   fit.decay_length_bound_m = ell_min;
-  // At the bound to within the solver's relative tolerance on the parameters.
-  fit.decay_resolved = !(fit.decay_length_m.value <= ell_min * (1 + 1e-6));
+  fit.max_depth_m = z_max;
+  // At a bound to within the solver's relative tolerance on the parameters.
+  const double ell = fit.decay_length_m.value;
+  fit.decay_at_lower_bound = ell <= ell_min * (1 + 1e-6);
+  fit.k_inf_at_bound = fit.k_inf.value <= 1e-6 * k_scale;
+  fit.decay_resolved = sol.report.covariance_ok && !fit.decay_at_lower_bound && ell < z_max &&
+                       ell > 2.0 * fit.decay_length_m.std_error;  // false when NaN
+
+  // The straight line on the same points: its AICc against the exponential's (2 parameters against 3).
+  double c0 = 0, c1 = 0, cov00 = 0, cov01 = 0, cov11 = 0, sumsq = 0;
+  gsl_fit_linear(curve.depth_m.data(), 1, curve.value.data(), 1, curve.depth_m.size(), &c0, &c1, &cov00, &cov01, &cov11,
+                 &sumsq);
+  std::vector<double> line_residuals;
+  for (std::size_t k = 0; k < curve.depth_m.size(); ++k) line_residuals.push_back(c0 + c1 * curve.depth_m[k] - curve.value[k]);
+  fit.line_statistics = statistics_of_residuals(line_residuals, 2);
+  fit.line_slope = c1;
   return fit;
 }
 

@@ -82,7 +82,18 @@ struct StressFit {
   double depth_over_lambda = not_available;
   double lambda_relative_error = not_available;
   bool saturated = false;
+  // The largest measured stress of the curve, and whether sigma_sat lies more than
+  // `extrapolation_margin` (20 %) above it: such a sigma_sat is an extrapolation of the model, not a
+  // measurement, and is marked "extrapolated".
+  double max_measured_stress_Pa = not_available;
+  bool extrapolated = false;
+  // Modified models: l is resolved when it lies deeper than the first data depth (at least one point in the
+  // hydrostatic part) and more than 2 standard errors from 0. Always false for Janssen.
+  double first_depth_m = not_available;
+  bool hydrostatic_depth_resolved = false;
 };
+
+inline constexpr double extrapolation_margin = 0.2;
 
 StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFitSettings& settings);
 
@@ -92,16 +103,31 @@ struct StressRatioFit {
   Estimate k_inf;
   Estimate k_0;
   Estimate decay_length_m;
-  // The smallest decay length the data can resolve (the closest spacing of their depths, m), the fit's lower
-  // bound on it. A fit that ends there has a decay too short to measure: k_0 then only extrapolates the top
-  // point, and only k_inf is meaningful.
+  // The smallest decay length the data can resolve: the slab height (m), the fit's lower bound on ell. The
+  // slab height, not the spacing of the depths, because repeats with offset surface heights interleave their
+  // depths (pooled, the spacing collapses to a fraction of d) while no slab resolves structure finer than
+  // itself.
   double decay_length_bound_m = 0;
-  bool decay_resolved = true;
+  // ell is resolved when it lies strictly inside (bound, z_max), is more than 2 standard errors from 0, and
+  // the covariance exists. A decay at the bound is too short to measure (k_0 only extrapolates the top
+  // point; k_inf is then the plateau); one beyond z_max is a curvature the data do not show.
+  bool decay_resolved = false;
+  bool decay_at_lower_bound = false;
+  // k_inf is bounded below at 0 (a stress ratio is not negative); a fit that ends on the bound is flagged.
+  bool k_inf_at_bound = false;
+  double max_depth_m = not_available;
+  // The straight line k = a + b s on the same points (gsl_fit_linear), for the AICc comparison of the
+  // "k decreases to a constant" claim: an exponential approach must beat a line.
+  FitStatistics line_statistics;
+  double line_slope = not_available;
 };
 
 // k(s) = k_inf + (k_0 - k_inf) exp(-s / ell) fitted to (depth, k); non-finite points must be removed first.
-// ell is bounded below by the data's closest depth spacing (see StressRatioFit::decay_resolved).
-StressRatioFit fit_stress_ratio_profile(const Curve& curve, int max_iterations = 1000);
+// ell is bounded below by min_decay_length_m (the slab height; see StressRatioFit::decay_resolved).
+StressRatioFit fit_stress_ratio_profile(const Curve& curve, double min_decay_length_m, int max_iterations = 1000);
+
+// AIC, AICc and BIC of a least-squares fit with these residuals and free parameters (FitStatistics).
+FitStatistics statistics_of_residuals(const std::vector<double>& residuals, std::size_t n_free);
 
 enum class Criterion { AIC, AICc, BIC };
 inline std::string criterion_key(Criterion c) {

@@ -111,8 +111,10 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
   cmd.add_option("--min-points", s.min_points, "fewest points of any fitted curve")
       ->check(CLI::Range(5, 1000000))
       ->capture_default_str();
-  cmd.add_option("--min-profile-depth", s.min_profile_depth_m, "leave out slabs with depth <= this [m]")
-      ->capture_default_str();
+  cmd.add_option("--min-profile-depth", s.min_profile_depth_m,
+                 "leave out slabs with depth <= this [m] (default: two particle diameters)")
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("2 d");
   cmd.add_option("--max-iterations", s.max_iterations, "solver iterations per fit before it counts as not converged")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -129,6 +129,9 @@ void read_batches(const h5::Group& root, RunData& run, std::size_t min_batches) 
                        " are needed for the fits (too few points)");
   run.batches.fill_height_m = read_doubles(b, "fill_height_m", "m", n, true);
   run.batches.bottom_stress_Pa = read_doubles(b, "bottom_stress_Pa", "Pa", n, true);
+  run.batches.bottom_force_z_N = read_doubles(b, "bottom_force_z_N", "N", n, true);
+  run.batches.mass_kg = read_doubles(b, "mass_kg", "kg", n, true);
+  run.batches.wall_force_z_N = read_doubles(b, "wall_force_z_N", "N", n, true);
   run.batches.n_particles = read_ints(b, "n_particles", n);
   run.batches.settled = read_ints(b, "settled", n);
 }
@@ -150,6 +153,28 @@ void read_profile(const h5::Group& root, RunData& run, const std::string& assign
   out.k_mean = read_doubles(p, "k_mean", "1", n, false);
   out.k_rr = read_doubles(p, "k_rr", "1", n, false);
   out.k_wall = read_doubles(p, "k_wall", "1", n, false);
+  out.z_bottom_m = read_doubles(p, "z_bottom_m", "m", n, true);
+  out.packing_fraction = read_doubles(p, "packing_fraction", "1", n, true);
+  out.wall_pressure_Pa = read_doubles(p, "wall_pressure_Pa", "Pa", n, false);
+  out.wall_shear_Pa = read_doubles(p, "wall_shear_Pa", "Pa", n, false);
+  out.mobilisation = read_doubles(p, "mobilisation", "1", n, false);
+}
+
+// Optional: the Coulomb-limit fraction of the wall contacts is null without /contacts.
+void read_wall_contacts(const h5::Group& root, RunData& run) {
+  if (!root.has("contacts")) return;
+  const h5::Group c = root.open_group("contacts");
+  check_dataset(c, "j", "1", 0);
+  const std::size_t n = c.shape("j")[0];
+  const auto partner = read_ints(c, "j", n);
+  const auto sliding = read_ints(c, "sliding", n);
+  constexpr std::int64_t cylinder_wall = -2;  // docs/run-file.md: j = -2 for the cylinder wall
+  run.wall_contacts.has_contacts = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (partner[k] != cylinder_wall) continue;
+    ++run.wall_contacts.count;
+    run.wall_contacts.sliding += sliding[k] != 0 ? 1 : 0;
+  }
 }
 
 }  // namespace
@@ -169,6 +194,7 @@ RunData read_run_file(const std::string& path, const std::string& assignment, st
     read_material(root, run);
     read_batches(root, run, min_batches);
     read_profile(root, run, assignment);
+    read_wall_contacts(root, run);
     return run;
   } catch (const h5::Error& e) {
     // The wrapper's messages already name the file and the object.

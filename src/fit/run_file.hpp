@@ -21,6 +21,9 @@ inline constexpr std::int64_t supported_schema_version = 1;
 struct BatchTable {
   std::vector<double> fill_height_m;
   std::vector<double> bottom_stress_Pa;
+  std::vector<double> bottom_force_z_N;  // the apparent mass is bottom_force_z_N / g
+  std::vector<double> mass_kg;           // the filling mass
+  std::vector<double> wall_force_z_N;
   std::vector<std::int64_t> n_particles;
   std::vector<std::int64_t> settled;
 };
@@ -36,6 +39,21 @@ struct SlabProfile {
   std::vector<double> k_mean;
   std::vector<double> k_rr;
   std::vector<double> k_wall;
+  // For the wall mobilisation and the per-slab force balance (docs/fit.md "Analyses"); non-finite where the
+  // slab has no wall contact.
+  std::vector<double> z_bottom_m;
+  std::vector<double> packing_fraction;
+  std::vector<double> wall_pressure_Pa;
+  std::vector<double> wall_shear_Pa;
+  std::vector<double> mobilisation;
+};
+
+// Side-wall contacts of the final packing (/contacts with j = -2): how many, and how many at the Coulomb
+// limit. A file without /contacts (it is optional for the fitter) leaves has_contacts false.
+struct WallContacts {
+  bool has_contacts = false;
+  std::int64_t count = 0;
+  std::int64_t sliding = 0;
 };
 
 struct RunData {
@@ -51,6 +69,7 @@ struct RunData {
   double gravity_m_s2 = 0.0;
   BatchTable batches;
   SlabProfile profile;
+  WallContacts wall_contacts;
 };
 
 // assignment: "branch" or "centre". min_batches: fewest rows of /batches accepted.

@@ -7,10 +7,13 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include <gsl/gsl_fit.h>
 
+#include "analyses.hpp"
 #include "case_analysis.hpp"
+#include "repeats.hpp"
 #include "fit.hpp"
 #include "latex.hpp"
 #include "run_file.hpp"
@@ -54,8 +57,10 @@ struct CaseRow {
   std::string name, letters;
   double diameter_m = 0, particle_diameter_m = 0, wall_friction = 0, packing_fraction = 0;
   std::size_t repeats = 0;
-  json fits;          // /pooled/fits
+  json fits;          // /pooled/fits (point estimates only, never reported with their errors)
   json over_repeats;  // /over_repeats
+  json summary;       // /summary: the repeat-level results every table, macro and trend uses
+  json repeat_files;  // /repeats (the scaling collapse reads their profiles)
 };
 
 CaseRow row_of(const CaseFile& c) {
@@ -77,15 +82,25 @@ CaseRow row_of(const CaseFile& c) {
       for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"})
         estimate_at(c, std::string("/pooled/fits/") + s + "/" + model_key(m) + "/estimates/" + q);
   for (const char* k : ratios) estimate_at(c, std::string("/pooled/fits/stress_ratio/") + k + "/estimates/k_inf");
+  for (const char* s : sources)
+    for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) at(c, std::string("/summary/") + s + "/janssen/" + q);
+  for (const char* k : ratios) at(c, std::string("/summary/stress_ratio/") + k + "/k_inf");
+  for (const char* q : {"apparent_mass", "saturation_model_free", "wall", "force_balance", "stress_ratios", "bottom_vs_internal"})
+    at(c, std::string("/summary/") + q);
   r.fits = at(c, "/pooled/fits");
   r.over_repeats = at(c, "/over_repeats");
+  r.summary = at(c, "/summary");
+  r.repeat_files = at(c, "/repeats");
   return r;
 }
 
-Estimate estimate_in(const json& fit_json, const std::string& name) {
-  const json& e = fit_json.at("estimates").value(name, json::object());
-  return {number_or_nan(e.value("value", json())), number_or_nan(e.value("std_error", json()))};
+
+// A repeat summary (repeats.hpp) as an Estimate: mean and sd/sqrt(n); NaN error with one repeat.
+Estimate summary_estimate(const json& s) {
+  return {number_or_nan(s.value("value", json())), number_or_nan(s.value("std_error", json()))};
 }
+
+std::string summary_status(const json& s) { return s.value("status", std::string("no value")); }
 
 // ---- trends ----
 struct TrendPoint {
@@ -94,8 +109,8 @@ struct TrendPoint {
   Estimate y;
 };
 
-// Weighted straight line y = c0 + c1 x with weights 1/se^2 (gsl_fit_wlinear); the covariance is the one
-// implied by the weights, and chi^2/dof says whether the scatter exceeds the stated errors.
+// Weighted straight line y = c0 + c1 x with weights 1/se^2 (gsl_fit_wlinear), se the repeat-level standard
+// error of each case (sd/sqrt(n)); cases without one (a single repeat) are listed and left out.
 json weighted_line_json(const std::vector<TrendPoint>& points) {
   std::vector<double> x, y, w;
   json used = json::array(), skipped = json::array();
@@ -115,12 +130,19 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
   double c0, c1, cov00, cov01, cov11, chisq;
   gsl_fit_wlinear(x.data(), 1, w.data(), 1, y.data(), 1, x.size(), &c0, &c1, &cov00, &cov01, &cov11, &chisq);
   const std::size_t dof = x.size() - 2;
-  out["intercept"] = {{"value", c0}, {"std_error", std::sqrt(cov00)}};
-  out["slope"] = {{"value", c1}, {"std_error", std::sqrt(cov11)}};
-  out["covariance_intercept_slope"] = cov01;
+  // The weights' covariance assumes the errors are right. Where the cases scatter more than their errors
+  // (chi^2/nu > 1) the errors are too small for this relation, and the covariance is scaled up by chi^2/nu
+  // (Birge ratio squared); it is never scaled down, since the errors come from the repeats. With two cases
+  // (nu = 0) nothing tests the errors, and the weights' covariance stands.
+  const double reduced = dof > 0 ? chisq / static_cast<double>(dof) : not_available;
+  const double scale = std::isfinite(reduced) ? std::max(1.0, reduced) : 1.0;
+  out["intercept"] = {{"value", c0}, {"std_error", std::sqrt(cov00 * scale)}};
+  out["slope"] = {{"value", c1}, {"std_error", std::sqrt(cov11 * scale)}};
+  out["covariance_intercept_slope"] = cov01 * scale;
+  out["covariance_scale"] = scale;
   out["chi2"] = chisq;
   out["dof"] = dof;
-  out["reduced_chi2"] = dof > 0 ? chisq / static_cast<double>(dof) : not_available;
+  out["reduced_chi2"] = reduced;
   return out;
 }
 
@@ -129,32 +151,65 @@ struct Trend {
   json result;
 };
 
-// Groups cases by a key (to 6 significant digits) and fits sigma_sat against x(case) per group.
+// Groups cases by a key (to 6 significant digits) and fits a repeat-level quantity against x(case) per group.
 template <class Key, class X>
-std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string& relation, Key key, X x,
-                             const std::string& group_prefix) {
+std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string& relation, const std::string& quantity,
+                             Key key, X x, const std::string& group_prefix) {
   std::vector<Trend> out;
   for (const char* source : sources) {
     std::map<std::string, std::vector<TrendPoint>> groups;
     for (const CaseRow& r : rows)
       groups[latex::compact(key(r))].push_back(
-          {r.name, x(r), estimate_in(r.fits.at(source).at("janssen"), "saturation_stress_Pa")});
+          {r.name, x(r), summary_estimate(r.summary.at(source).at("janssen").at(quantity))});
     for (const auto& [label, points] : groups) {
       json result = weighted_line_json(points);
-      if (!result.contains("slope")) continue;  // fewer than two distinct x in this group
+      if (!result.contains("slope")) continue;  // fewer than two distinct x with errors in this group
       out.push_back({source, relation, label, group_prefix + latex::letters_only(label), result});
     }
   }
   return out;
 }
 
+// The relations: sigma_sat, lambda and k = D/(4 mu_w lambda) against D at fixed mu_w, and against the wall
+// friction at fixed D/d. Janssen (physics.md §5.1): sigma_sat = gamma D/(4 mu_w k) and lambda = D/(4 mu_w k),
+// so both are linear in D and in 1/mu_w at constant k; lambda and k do not contain gamma = rho_p phi g, so a
+// change of phi with D or mu cannot make their trends.
+struct Relation {
+  const char* key;
+  const char* quantity;  // the summary estimate fitted
+  const char* macro;
+  bool against_diameter;  // else against the wall friction (1/mu_w, or mu_w for k)
+  bool inverse_friction;
+};
+const Relation relations[] = {
+    {"saturation_stress_vs_diameter", "saturation_stress_Pa", "SatStressVsDiameter", true, false},
+    {"saturation_stress_vs_inverse_wall_friction", "saturation_stress_Pa", "SatStressVsInverseFriction", false, true},
+    {"lambda_vs_diameter", "lambda_m", "LambdaVsDiameter", true, false},
+    {"lambda_vs_inverse_wall_friction", "lambda_m", "LambdaVsInverseFriction", false, true},
+    {"janssen_k_vs_diameter", "janssen_k", "KVsDiameter", true, false},
+    {"janssen_k_vs_wall_friction", "janssen_k", "KVsFriction", false, false},
+};
+
+const Relation& relation_named(const std::string& key) {
+  for (const Relation& r : relations)
+    if (key == r.key) return r;
+  throw std::logic_error("unknown relation " + key);
+}
+
 std::vector<Trend> all_trends(const std::vector<CaseRow>& rows) {
   auto d_in_particles = [](const CaseRow& r) { return r.diameter_m / r.particle_diameter_m; };
-  auto trends = trends_by(rows, "saturation_stress_vs_diameter", [](const CaseRow& r) { return r.wall_friction; },
-                          [](const CaseRow& r) { return r.diameter_m; }, "Mu");
-  auto by_mu = trends_by(rows, "saturation_stress_vs_inverse_wall_friction", d_in_particles,
-                         [](const CaseRow& r) { return 1.0 / r.wall_friction; }, "D");
-  trends.insert(trends.end(), by_mu.begin(), by_mu.end());
+  auto friction = [](const CaseRow& r) { return r.wall_friction; };
+  std::vector<Trend> trends;
+  for (const Relation& rel : relations) {
+    std::vector<Trend> t;
+    if (rel.against_diameter)
+      t = trends_by(rows, rel.key, rel.quantity, friction, [](const CaseRow& r) { return r.diameter_m; }, "Mu");
+    else if (rel.inverse_friction)
+      t = trends_by(rows, rel.key, rel.quantity, d_in_particles, [](const CaseRow& r) { return 1.0 / r.wall_friction; }, "D");
+    else
+      t = trends_by(rows, rel.key, rel.quantity, d_in_particles, friction, "D");
+    trends.insert(trends.end(), t.begin(), t.end());
+  }
   return trends;
 }
 
@@ -176,58 +231,97 @@ const char* model_text(const std::string& key) {
   return "Janssen";
 }
 
-Estimate in_particle_diameters(Estimate e, double d) { return {e.value / d, e.std_error / d}; }
+
+// A repeat summary as three macros <prefix><suffix>, <prefix>Err<suffix>, <prefix>PM<suffix>, scaled by
+// `scale` (1/d for lengths in particle diameters). Status "ok": value, s.e. (sd/sqrt(n)), v \pm e.
+// "one repeat": the value, and "n/a (one repeat)" for the error. "not resolved" and "no value": words.
+void add_summary_macros(latex::MacroFile& m, const std::string& prefix, const std::string& suffix, const json& s,
+                        double scale = 1.0) {
+  const std::string status = summary_status(s);
+  const Estimate e = summary_estimate(s);
+  if (status == "ok") {
+    m.add_with_error(prefix, suffix, e.value * scale, e.std_error * scale);
+  } else if (status == "one repeat") {
+    const std::string v = latex::significant(e.value * scale, 3);
+    m.add(prefix + suffix, v);
+    m.add(prefix + "Err" + suffix, "n/a (one repeat)");
+    m.add(prefix + "PM" + suffix, "\\ensuremath{" + v + "}~(one repeat)");
+  } else {
+    const std::string word = status == "not resolved" ? "not resolved" : "n/a";
+    m.add(prefix + suffix, word);
+    m.add(prefix + "Err" + suffix, "n/a");
+    m.add(prefix + "PM" + suffix, word);
+  }
+}
+
+std::string count_of(const json& count, std::size_t n) { return std::to_string(count.get<std::size_t>()) + " of " + std::to_string(n); }
 
 void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
   const std::string suffix = "Case" + r.letters;
   const double d = r.particle_diameter_m;
+  const json& sum = r.summary;
   m.add("DiameterOverD" + suffix, latex::significant(r.diameter_m / d, 3));
   m.add("WallFriction" + suffix, latex::significant(r.wall_friction, 3));
   m.add("PackingFraction" + suffix, latex::significant(r.packing_fraction, 3));
   m.add("Repeats" + suffix, std::to_string(r.repeats));
   for (const char* source : sources) {
     const std::string src = capitalised(source);
-    const json& fits = r.fits.at(source);
     for (StressModel model : all_stress_models()) {
-      const json& f = fits.at(model_key(model));
+      const json& f = sum.at(source).at(model_key(model));
       const std::string p = src + model_macro_name(model);
-      const Estimate sat = estimate_in(f, "saturation_stress_Pa");
-      m.add_with_error(p + "SatStress", suffix, sat.value, sat.std_error);
-      const Estimate lambda = in_particle_diameters(estimate_in(f, "lambda_m"), d);
-      m.add_with_error(p + "Lambda", suffix, lambda.value, lambda.std_error);
-      const Estimate k = estimate_in(f, "janssen_k");
-      m.add_with_error(p + "K", suffix, k.value, k.std_error);
+      add_summary_macros(m, p + "SatStress", suffix, f.at("saturation_stress_Pa"));
+      add_summary_macros(m, p + "Lambda", suffix, f.at("lambda_m"), 1.0 / d);
+      add_summary_macros(m, p + "K", suffix, f.at("janssen_k"));
       if (has_hydrostatic_depth(model)) {
-        const Estimate l = in_particle_diameters(estimate_in(f, "hydrostatic_depth_m"), d);
-        m.add_with_error(p + "Depth", suffix, l.value, l.std_error);
-        const Estimate l_over_diameter{l.value * d / r.diameter_m, l.std_error * d / r.diameter_m};
-        m.add_with_error(p + "DepthOverDiameter", suffix, l_over_diameter.value, l_over_diameter.std_error);
+        add_summary_macros(m, p + "Depth", suffix, f.at("hydrostatic_depth_m"), 1.0 / d);
+        add_summary_macros(m, p + "DepthOverDiameter", suffix, f.at("hydrostatic_depth_m"), 1.0 / r.diameter_m);
+        m.add(p + "DepthStatus" + suffix, f.at("hydrostatic_depth_status").get<std::string>());
+        m.add(p + "JustifiedRepeats" + suffix, count_of(f.at("repeats_justified"), r.repeats));
+        m.add(p + "DepthResolvedRepeats" + suffix, count_of(f.at("repeats_resolved"), r.repeats));
+        // Pooled criterion difference (a point estimate of the evidence; the verdicts count repeats).
         m.add(p + "DeltaIC" + suffix,
-              latex::significant(number_or_nan(fits.at("selection").at(model_key(model)).at("delta")), 3));
+              latex::significant(number_or_nan(r.fits.at(source).at("selection").at(model_key(model)).at("delta")), 3));
       }
-      m.add(p + "Saturated" + suffix, f.at("saturation").at("saturated").get<bool>() ? "yes" : "no");
+      m.add(p + "Saturated" + suffix, f.at("repeats_saturated").get<std::size_t>() * 2 > r.repeats ? "yes" : "no");
+      m.add(p + "Extrapolated" + suffix, f.at("extrapolated").get<bool>() ? "yes" : "no");
       const json& rep = r.over_repeats.at(source).at(model_key(model)).at("saturation_stress_Pa");
       const auto [mean, sd] = latex::rounded(number_or_nan(rep.at("mean")), number_or_nan(rep.at("sd")));
       m.add(p + "SatStressRepMean" + suffix, mean);
-      m.add(p + "SatStressRepSd" + suffix, sd);
+      m.add(p + "SatStressRepSd" + suffix, summary_status(rep) == "ok" ? sd : "n/a (one repeat)");
     }
-    m.add(src + "PreferredModel" + suffix, model_text(fits.at("selection").at("preferred").get<std::string>()));
+    m.add(src + "PreferredModel" + suffix, model_text(sum.at(source).at("preferred").get<std::string>()));
   }
   for (const char* ratio : ratios) {
-    const json& f = r.fits.at("stress_ratio").at(ratio);
+    const json& f = sum.at("stress_ratio").at(ratio);
     const std::string p = capitalised(ratio);  // KMean, KRr, KWall
-    const Estimate inf = estimate_in(f, "k_inf"), zero = estimate_in(f, "k_0");
-    const Estimate decay = in_particle_diameters(estimate_in(f, "decay_length_m"), d);
-    m.add_with_error(p + "Inf", suffix, inf.value, inf.std_error);
-    m.add_with_error(p + "Zero", suffix, zero.value, zero.std_error);
-    m.add_with_error(p + "DecayLength", suffix, decay.value, decay.std_error);
+    add_summary_macros(m, p + "Inf", suffix, f.at("k_inf"));
+    add_summary_macros(m, p + "Zero", suffix, f.at("k_0"));
+    add_summary_macros(m, p + "DecayLength", suffix, f.at("decay_length_m"), 1.0 / d);
+    m.add(p + "DecayStatus" + suffix, f.at("status").get<std::string>());
   }
+  const json& am = sum.at("apparent_mass");
+  add_summary_macros(m, "ApparentMassFinalRatio", suffix, am.at("final_apparent_over_fill_mass"));
+  add_summary_macros(m, "ApparentMassMaxRatio", suffix, am.at("max_apparent_over_fill_mass"));
+  add_summary_macros(m, "ScreeningMass", suffix, am.at("screening_mass_kg"));
+  add_summary_macros(m, "ScreeningMassOverFill", suffix, am.at("screening_mass_over_final_fill_mass"));
+  m.add("Overshoot" + suffix, am.at("overshoot").get<std::string>());
+  m.add("OvershootRepeats" + suffix, count_of(am.at("repeats_with_overshoot"), r.repeats));
+  add_summary_macros(m, "LastThirdGain", suffix, sum.at("saturation_model_free").at("last_third_gain"));
+  add_summary_macros(m, "Mobilisation", suffix, sum.at("wall").at("mean_mobilisation"));
+  add_summary_macros(m, "CoulombFraction", suffix, sum.at("wall").at("coulomb_fraction"));
+  add_summary_macros(m, "ForceBalanceResidual", suffix, sum.at("force_balance").at("relative_rms_residual"));
+  const json& k = sum.at("stress_ratios");
+  add_summary_macros(m, "KFromBottomFit", suffix, k.at("k_from_bottom_fit"));
+  add_summary_macros(m, "KFromProfileFit", suffix, k.at("k_from_profile_fit"));
+  add_summary_macros(m, "KWallMeasured", suffix, k.at("k_wall_measured"));
+  add_summary_macros(m, "KFromWallShear", suffix, k.at("k_from_wall_shear"));
+  const json& bi = sum.at("bottom_vs_internal");
+  m.add("BottomInternalAgree" + suffix, std::to_string(bi.at("n_agree").get<std::size_t>()) + " of " +
+                                            std::to_string(bi.at("n_matched").get<std::size_t>()));
 }
 
 void add_trend_macros(latex::MacroFile& m, const Trend& t) {
-  const std::string relation =
-      t.relation == "saturation_stress_vs_diameter" ? "SatStressVsDiameter" : "SatStressVsInverseFriction";
-  const std::string prefix = "Trend" + capitalised(t.source) + relation;
+  const std::string prefix = "Trend" + capitalised(t.source) + relation_named(t.relation).macro;
   const std::string suffix = "Group" + t.group_letters;
   for (const char* coeff : {"slope", "intercept"}) {
     const Estimate e{number_or_nan(t.result.at(coeff).at("value")), number_or_nan(t.result.at(coeff).at("std_error"))};
@@ -243,20 +337,33 @@ std::string pm(const Estimate& e) {
   return "$" + v + " \\pm " + err + "$";
 }
 
+// A table cell of a repeat summary: $v \pm e$, $v$ (1) for one repeat, n.r. for not resolved, -- for none.
+std::string cell(const json& s, double scale = 1.0) {
+  const std::string status = summary_status(s);
+  const Estimate e = summary_estimate(s);
+  if (status == "ok") return pm({e.value * scale, e.std_error * scale});
+  if (status == "one repeat") return "$" + latex::significant(e.value * scale, 3) + "$\\,(1)";
+  if (status == "not resolved") return "n.r.";
+  return "--";
+}
+
+const char* table_note =
+    "% Repeat-level results: mean over the n repeats +- sd/sqrt(n); (1) = one repeat, no error; n.r. = not resolved;\n"
+    "% a dagger marks a sigma_sat more than 20 % above the largest measured stress (an extrapolation).\n";
+
 std::string saturation_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
-  t << "% Pooled Janssen fits (janssen-fit study). sigma_sat in Pa, lambda in particle diameters d.\n"
-    << "\\begin{tabular}{lrrr|rrr|rrr}\n\\hline\n"
-    << "case & $D/d$ & $\\mu_w$ & $\\phi$ & \\multicolumn{3}{c|}{bottom} & \\multicolumn{3}{c}{profile} \\\\\n"
-    << " & & & & $\\sigma_\\mathrm{sat}$ (Pa) & $\\lambda/d$ & $k$ & $\\sigma_\\mathrm{sat}$ (Pa) & $\\lambda/d$ & $k$ \\\\\n\\hline\n";
+  t << "% Janssen fits of each repeat, summarised over repeats (janssen-fit study). sigma_sat in Pa, lambda in d.\n"
+    << table_note << "\\begin{tabular}{lrrrr|rrr|rrr}\n\\hline\n"
+    << "case & $D/d$ & $\\mu_w$ & $\\phi$ & $n$ & \\multicolumn{3}{c|}{bottom} & \\multicolumn{3}{c}{profile} \\\\\n"
+    << " & & & & & $\\sigma_\\mathrm{sat}$ (Pa) & $\\lambda/d$ & $k$ & $\\sigma_\\mathrm{sat}$ (Pa) & $\\lambda/d$ & $k$ \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
     t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
-      << latex::significant(r.wall_friction, 3) << " & " << latex::significant(r.packing_fraction, 3);
+      << latex::significant(r.wall_friction, 3) << " & " << latex::significant(r.packing_fraction, 3) << " & " << r.repeats;
     for (const char* source : sources) {
-      const json& f = r.fits.at(source).at("janssen");
-      t << " & " << pm(estimate_in(f, "saturation_stress_Pa")) << " & "
-        << pm(in_particle_diameters(estimate_in(f, "lambda_m"), r.particle_diameter_m)) << " & "
-        << pm(estimate_in(f, "janssen_k"));
+      const json& f = r.summary.at(source).at("janssen");
+      t << " & " << cell(f.at("saturation_stress_Pa")) << (f.at("extrapolated").get<bool>() ? "$^\\dagger$" : "") << " & "
+        << cell(f.at("lambda_m"), 1.0 / r.particle_diameter_m) << " & " << cell(f.at("janssen_k"));
     }
     t << " \\\\\n";
   }
@@ -266,22 +373,22 @@ std::string saturation_table(const std::vector<CaseRow>& rows) {
 
 std::string modified_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
-  t << "% Pooled modified Janssen fits (janssen-fit study): l and lambda in particle diameters d;\n"
-    << "% Delta = criterion(Janssen) - criterion(modified), positive favours the modified model.\n"
-    << "\\begin{tabular}{ll|rrr|rrr|l}\n\\hline\n"
+  t << "% Modified Janssen fits of each repeat (janssen-fit study): l and lambda in d, over repeats; l is given\n"
+    << "% only where it is resolved (deeper than the first data point and > 2 s.e. from 0) in most repeats;\n"
+    << "% J = repeats in which the model beats Janssen by the criterion margin.\n"
+    << table_note << "\\begin{tabular}{ll|rrr|rrr|l}\n\\hline\n"
     << "case & data & \\multicolumn{3}{c|}{hydrostatic top} & \\multicolumn{3}{c|}{continuous slope} & preferred \\\\\n"
-    << " & & $l/d$ & $\\lambda/d$ & $\\Delta$ & $l/d$ & $\\lambda/d$ & $\\Delta$ & \\\\\n\\hline\n";
+    << " & & $l/d$ & $\\lambda/d$ & J & $l/d$ & $\\lambda/d$ & J & \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
     for (const char* source : sources) {
-      const json& fits = r.fits.at(source);
+      const json& sum = r.summary.at(source);
       t << latex::escape_text(r.name) << " & " << source;
       for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
-        const json& f = fits.at(model_key(m));
-        t << " & " << pm(in_particle_diameters(estimate_in(f, "hydrostatic_depth_m"), r.particle_diameter_m)) << " & "
-          << pm(in_particle_diameters(estimate_in(f, "lambda_m"), r.particle_diameter_m)) << " & "
-          << latex::significant(number_or_nan(fits.at("selection").at(model_key(m)).at("delta")), 3);
+        const json& f = sum.at(model_key(m));
+        t << " & " << cell(f.at("hydrostatic_depth_m"), 1.0 / r.particle_diameter_m) << " & "
+          << cell(f.at("lambda_m"), 1.0 / r.particle_diameter_m) << " & " << count_of(f.at("repeats_justified"), r.repeats);
       }
-      t << " & " << model_text(fits.at("selection").at("preferred").get<std::string>()) << " \\\\\n";
+      t << " & " << model_text(sum.at("preferred").get<std::string>()) << " \\\\\n";
     }
   }
   t << "\\hline\n\\end{tabular}\n";
@@ -290,8 +397,10 @@ std::string modified_table(const std::vector<CaseRow>& rows) {
 
 std::string stress_ratio_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
-  t << "% Pooled fits of k(s) = k_inf + (k_0 - k_inf) exp(-s/ell) (janssen-fit study); ell in particle diameters d.\n"
-    << "\\begin{tabular}{lrr|rrr|rrr|rrr}\n\\hline\n"
+  t << "% Fits of k(s) = k_inf + (k_0 - k_inf) exp(-s/ell) to each repeat (janssen-fit study); ell in d. A decay is\n"
+    << "% resolved when ell lies between the slab height and the deepest slab and is > 2 s.e. from 0 in most repeats;\n"
+    << "% otherwise k_0 and ell are n.r. (and k_inf too unless the decay is shorter than a slab).\n"
+    << table_note << "\\begin{tabular}{lrr|rrr|rrr|rrr}\n\\hline\n"
     << "case & $D/d$ & $\\mu_w$ & \\multicolumn{3}{c|}{$k_\\mathrm{mean}$} & \\multicolumn{3}{c|}{$k_{rr}$} & "
        "\\multicolumn{3}{c}{$k_\\mathrm{wall}$} \\\\\n"
     << " & & & $k_\\infty$ & $k_0$ & $\\ell/d$ & $k_\\infty$ & $k_0$ & $\\ell/d$ & $k_\\infty$ & $k_0$ & $\\ell/d$ \\\\\n\\hline\n";
@@ -299,9 +408,9 @@ std::string stress_ratio_table(const std::vector<CaseRow>& rows) {
     t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
       << latex::significant(r.wall_friction, 3);
     for (const char* ratio : ratios) {
-      const json& f = r.fits.at("stress_ratio").at(ratio);
-      t << " & " << pm(estimate_in(f, "k_inf")) << " & " << pm(estimate_in(f, "k_0")) << " & "
-        << pm(in_particle_diameters(estimate_in(f, "decay_length_m"), r.particle_diameter_m));
+      const json& f = r.summary.at("stress_ratio").at(ratio);
+      t << " & " << cell(f.at("k_inf")) << " & " << cell(f.at("k_0")) << " & "
+        << cell(f.at("decay_length_m"), 1.0 / r.particle_diameter_m);
     }
     t << " \\\\\n";
   }
@@ -311,16 +420,21 @@ std::string stress_ratio_table(const std::vector<CaseRow>& rows) {
 
 std::string trend_table(const std::vector<Trend>& trends) {
   std::ostringstream t;
-  t << "% Weighted linear fits sigma_sat = c0 + c1 x (janssen-fit study, gsl_fit_wlinear, weights 1/se^2).\n"
-    << "% x = D in m (fixed mu_w) or x = 1/mu_w (fixed D/d); c0 in Pa, c1 in Pa/m or Pa.\n"
+  t << "% Weighted linear fits y = c0 + c1 x across cases (janssen-fit study, gsl_fit_wlinear, weights 1/se^2 with\n"
+    << "% se the repeat-level error of each case; covariance scaled by max(1, chi2/nu)). SI units: sigma_sat in Pa,\n"
+    << "% lambda in m, D in m.\n"
     << "\\begin{tabular}{lllrrrr}\n\\hline\n"
     << "data & relation & group & $c_0$ & $c_1$ & $\\chi^2/\\nu$ & points \\\\\n\\hline\n";
   for (const Trend& tr : trends) {
-    const bool by_d = tr.relation == "saturation_stress_vs_diameter";
+    const Relation& rel = relation_named(tr.relation);
+    const std::string y = std::string(rel.quantity) == "saturation_stress_Pa" ? "\\sigma_\\mathrm{sat}"
+                          : std::string(rel.quantity) == "lambda_m"          ? "\\lambda"
+                                                                              : "k";
+    const std::string x = rel.against_diameter ? "D" : rel.inverse_friction ? "1/\\mu_w" : "\\mu_w";
     const Estimate c0{number_or_nan(tr.result["intercept"]["value"]), number_or_nan(tr.result["intercept"]["std_error"])};
     const Estimate c1{number_or_nan(tr.result["slope"]["value"]), number_or_nan(tr.result["slope"]["std_error"])};
-    t << tr.source << " & " << (by_d ? "$\\sigma_\\mathrm{sat}(D)$" : "$\\sigma_\\mathrm{sat}(1/\\mu_w)$") << " & "
-      << (by_d ? "$\\mu_w = " : "$D/d = ") << tr.group_label << "$ & " << pm(c0) << " & " << pm(c1) << " & "
+    t << tr.source << " & $" << y << "(" << x << ")$ & " << (rel.against_diameter ? "$\\mu_w = " : "$D/d = ")
+      << tr.group_label << "$ & " << pm(c0) << " & " << pm(c1) << " & "
       << latex::significant(number_or_nan(tr.result["reduced_chi2"]), 3) << " & " << tr.result["n_points"].get<std::size_t>()
       << " \\\\\n";
   }
@@ -328,21 +442,147 @@ std::string trend_table(const std::vector<Trend>& trends) {
   return t.str();
 }
 
+// The model-free analyses per case (docs/fit.md "Analyses").
+std::string analyses_table(const std::vector<CaseRow>& rows) {
+  std::ostringstream t;
+  t << "% Model-free analyses (janssen-fit study). M_app = bottom force / g, M_fill = mass filled, M_s = screening mass;\n"
+    << "% gain = relative rise of the bottom stress over the last third of the fill; mobilisation = mean over slabs of\n"
+    << "% tau_w/(mu_w p_w); Coulomb = fraction of wall contacts at the Coulomb limit; balance = rms residual of\n"
+    << "% d sigma_zz/ds = rho_p phi g - 4 tau_w/D over rho_b g.\n"
+    << table_note << "\\begin{tabular}{lr|rrrr|rrr}\n\\hline\n"
+    << "case & $n$ & $M_\\mathrm{app}/M_\\mathrm{fill}$ & max & $M_s/M_\\mathrm{fill}$ & gain & mobilisation & Coulomb & "
+       "balance \\\\\n\\hline\n";
+  for (const CaseRow& r : rows) {
+    const json& s = r.summary;
+    t << latex::escape_text(r.name) << " & " << r.repeats << " & "
+      << cell(s.at("apparent_mass").at("final_apparent_over_fill_mass")) << " & "
+      << cell(s.at("apparent_mass").at("max_apparent_over_fill_mass")) << " & "
+      << cell(s.at("apparent_mass").at("screening_mass_over_final_fill_mass")) << " & "
+      << cell(s.at("saturation_model_free").at("last_third_gain")) << " & " << cell(s.at("wall").at("mean_mobilisation"))
+      << " & " << cell(s.at("wall").at("coulomb_fraction")) << " & "
+      << cell(s.at("force_balance").at("relative_rms_residual")) << " \\\\\n";
+  }
+  t << "\\hline\n\\end{tabular}\n";
+  return t.str();
+}
+
+// The seed paper's question: does the bottom fit predict the inside? Three stress ratios side by side.
+std::string three_k_table(const std::vector<CaseRow>& rows) {
+  std::ostringstream t;
+  t << "% Three stress ratios (janssen-fit study): D/(4 mu_w lambda) of the bottom and of the profile Janssen fits;\n"
+    << "% k_wall = p_w/sigma_zz measured; tau_w/(mu_w sigma_zz), which needs no full mobilisation. Slab means below\n"
+    << "% the excluded top, then over repeats.\n"
+    << table_note << "\\begin{tabular}{lrr|rrrr}\n\\hline\n"
+    << "case & $D/d$ & $\\mu_w$ & $k$ (bottom fit) & $k$ (profile fit) & $k_\\mathrm{wall}$ & "
+       "$\\tau_w/(\\mu_w\\sigma_{zz})$ \\\\\n\\hline\n";
+  for (const CaseRow& r : rows) {
+    const json& k = r.summary.at("stress_ratios");
+    t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
+      << latex::significant(r.wall_friction, 3) << " & " << cell(k.at("k_from_bottom_fit")) << " & "
+      << cell(k.at("k_from_profile_fit")) << " & " << cell(k.at("k_wall_measured")) << " & "
+      << cell(k.at("k_from_wall_shear")) << " \\\\\n";
+  }
+  t << "\\hline\n\\end{tabular}\n";
+  return t.str();
+}
+
+// Scaling collapse across diameters at fixed mu_w: sigma_zz / (rho_b g D) against s / D. Janssen's law
+// (physics.md §5.1) in these variables is (lambda/D)(1 - exp(-(s/D)/(lambda/D))) with lambda/D = 1/(4 mu_w k),
+// independent of D: the curves collapse when k does not depend on D. Each case's curve is the mean over its
+// repeats, interpolated on a common grid of s/D; the spread is the sd across cases over their mean.
+json scaling_collapse_json(const std::vector<CaseRow>& rows) {
+  json out = json::array();
+  std::map<std::string, std::vector<const CaseRow*>> groups;
+  for (const CaseRow& r : rows) groups[latex::compact(r.wall_friction)].push_back(&r);
+  for (const auto& [label, members] : groups) {
+    std::set<double> diameters;
+    for (const CaseRow* r : members) diameters.insert(r->diameter_m);
+    if (diameters.size() < 2) continue;
+    double lo = 0.0, hi = HUGE_VAL;
+    for (const CaseRow* r : members)
+      for (const json& rep : r->repeat_files) {
+        const auto x = rep.at("analyses").at("scaling").at("depth_over_diameter").get<std::vector<double>>();
+        if (x.size() < 2) continue;
+        lo = std::max(lo, x.front());
+        hi = std::min(hi, x.back());
+      }
+    if (!(hi > lo)) continue;
+    constexpr int n_grid = 20;
+    std::vector<double> grid;
+    for (int k = 0; k < n_grid; ++k) grid.push_back(lo + (hi - lo) * k / (n_grid - 1));
+    json curves = json::object(), names = json::array();
+    std::vector<std::vector<double>> case_curves;
+    for (const CaseRow* r : members) {
+      std::vector<double> mean(grid.size(), 0.0);
+      std::size_t used = 0;
+      for (const json& rep : r->repeat_files) {
+        const auto x = rep.at("analyses").at("scaling").at("depth_over_diameter").get<std::vector<double>>();
+        const auto y = rep.at("analyses").at("scaling").at("sigma_zz_over_weight_density_diameter").get<std::vector<double>>();
+        if (x.size() < 2) continue;
+        ++used;
+        for (std::size_t k = 0; k < grid.size(); ++k) mean[k] += interpolate(x, y, grid[k], 1e-9);
+      }
+      if (used == 0) continue;
+      for (double& v : mean) v /= static_cast<double>(used);
+      curves[r->name] = mean;
+      names.push_back(r->name);
+      case_curves.push_back(mean);
+    }
+    std::vector<double> spread;
+    double max_spread = 0.0, sum_spread = 0.0;
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+      std::vector<double> v;
+      for (const auto& c : case_curves) v.push_back(c[k]);
+      const RepeatSummary rs = summarise_repeats(v);
+      const double rel = rs.sd / rs.mean;
+      spread.push_back(rel);
+      if (std::isfinite(rel)) {
+        max_spread = std::max(max_spread, rel);
+        sum_spread += rel;
+      }
+    }
+    out.push_back({{"group", label},
+                   {"wall_friction", members.front()->wall_friction},
+                   {"cases", names},
+                   {"depth_over_diameter", grid},
+                   {"sigma_zz_over_weight_density_diameter", curves},
+                   {"relative_spread", spread},
+                   {"max_relative_spread", max_spread},
+                   {"mean_relative_spread", sum_spread / static_cast<double>(grid.size())}});
+  }
+  return out;
+}
+
+// Per case in study.json: the repeat-level results under the keys older readers used (bottom/profile/<model>,
+// stress_ratio/<ratio>), each estimate a repeat summary {value, std_error, n, ci95, status}; the pooled fits as
+// point estimates under "pooled"; the whole case summary under "summary".
 json case_summary_json(const CaseRow& r) {
   json s = {{"case", r.name},           {"macro_letters", r.letters},          {"diameter_m", r.diameter_m},
-            {"wall_friction", r.wall_friction}, {"bulk_packing_fraction", r.packing_fraction}, {"repeats", r.repeats}};
+            {"wall_friction", r.wall_friction}, {"bulk_packing_fraction", r.packing_fraction}, {"repeats", r.repeats},
+            {"particle_diameter_m", r.particle_diameter_m}};
   for (const char* source : sources) {
     for (StressModel m : all_stress_models()) {
-      const json& f = r.fits.at(source).at(model_key(m));
-      s[source][model_key(m)] = {{"saturation_stress_Pa", f.at("estimates").at("saturation_stress_Pa")},
-                                 {"lambda_m", f.at("estimates").at("lambda_m")},
-                                 {"janssen_k", f.at("estimates").at("janssen_k")},
-                                 {"saturated", f.at("saturation").at("saturated")}};
-      if (has_hydrostatic_depth(m)) s[source][model_key(m)]["hydrostatic_depth_m"] = f.at("estimates").at("hydrostatic_depth_m");
+      const json& f = r.summary.at(source).at(model_key(m));
+      json e = {{"saturation_stress_Pa", f.at("saturation_stress_Pa")},
+                {"lambda_m", f.at("lambda_m")},
+                {"janssen_k", f.at("janssen_k")},
+                {"saturated", f.at("repeats_saturated").get<std::size_t>() * 2 > r.repeats},
+                {"extrapolated", f.at("extrapolated")}};
+      if (has_hydrostatic_depth(m)) e["hydrostatic_depth_m"] = f.at("hydrostatic_depth_m");
+      s[source][model_key(m)] = e;
+      const json& p = r.fits.at(source).at(model_key(m)).at("estimates");
+      s["pooled"][source][model_key(m)] = {{"saturation_stress_Pa", p.at("saturation_stress_Pa").at("value")},
+                                           {"lambda_m", p.at("lambda_m").at("value")},
+                                           {"janssen_k", p.at("janssen_k").at("value")}};
     }
-    s[source]["preferred"] = r.fits.at(source).at("selection").at("preferred");
+    s[source]["preferred"] = r.summary.at(source).at("preferred");
   }
-  for (const char* ratio : ratios) s["stress_ratio"][ratio] = r.fits.at("stress_ratio").at(ratio).at("estimates");
+  for (const char* ratio : ratios) {
+    const json& f = r.summary.at("stress_ratio").at(ratio);
+    s["stress_ratio"][ratio] = {{"k_inf", f.at("k_inf")}, {"k_0", f.at("k_0")}, {"decay_length_m", f.at("decay_length_m")},
+                                {"status", f.at("status")}};
+  }
+  s["summary"] = r.summary;
   return s;
 }
 
@@ -388,6 +628,9 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   out.tables["table-modified.tex"] = modified_table(rows);
   out.tables["table-stress-ratio.tex"] = stress_ratio_table(rows);
   out.tables["table-trends.tex"] = trend_table(trends);
+  out.tables["table-analyses.tex"] = analyses_table(rows);
+  out.tables["table-three-k.tex"] = three_k_table(rows);
+  out.json["scaling_collapse"] = scaling_collapse_json(trend_rows);
   return out;
 }
 

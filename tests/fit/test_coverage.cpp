@@ -98,7 +98,7 @@ TEST(Coverage, StressRatioProfile) {
     synthetic::Rng rng(static_cast<unsigned long>(seed));
     const Curve c = synthetic::curve(synthetic::depths(points_per_curve, 0.25),
                                      [&](double s) { return synthetic::stress_ratio(s, k_inf, k_0, ell); }, noise, rng);
-    const StressRatioFit f = fit_stress_ratio_profile(c);
+    const StressRatioFit f = fit_stress_ratio_profile(c, 0.25 / points_per_curve);
     converged += f.solver.converged ? 1 : 0;
     c_inf += covers(f.k_inf, k_inf) ? 1 : 0;
     c_0 += covers(f.k_0, k_0) ? 1 : 0;

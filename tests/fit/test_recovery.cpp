@@ -84,8 +84,9 @@ TEST(NoiseFreeStressRatio, RecoversAsymptoteTopValueAndDecayLength) {
   synthetic::Rng rng(1);
   const Curve c = synthetic::curve(synthetic::depths(40, 0.25), [&](double s) { return synthetic::stress_ratio(s, k_inf, k_0, ell); },
                                    0.0, rng);
-  const StressRatioFit f = fit_stress_ratio_profile(c);
+  const StressRatioFit f = fit_stress_ratio_profile(c, 0.25 / 40);  // slabs as high as the spacing
   ASSERT_TRUE(f.solver.converged) << f.solver.message;
+  EXPECT_TRUE(f.decay_resolved);
   expect_relative(f.k_inf.value, k_inf, "k_inf");
   expect_relative(f.k_0.value, k_0, "k_0");
   expect_relative(f.decay_length_m.value, ell, "ell");
@@ -101,7 +102,7 @@ TEST(CurveChecks, TooFewPointsIsAnError) {
 }  // namespace
 
 // A top slab far above the rest (as near a free surface) with a flat profile below: the decay is shorter
-// than the depth spacing and cannot be measured. Without the lower bound on ell the fit chases the top point
+// than a slab and cannot be measured. Without the lower bound on ell the fit chases the top point
 // with a decay of a quarter spacing (these data) or crawls along the valley k_0 exp(-s_1/ell) = const to its
 // iteration limit (a quick-profile silo's profile did, and stopped the pipeline); with it, the fit converges
 // at the bound, says the decay is unresolved, and still finds the plateau k_inf.
@@ -111,10 +112,11 @@ TEST(StressRatioDecayShorterThanSpacing, ConvergesAtTheBoundAndSaysUnresolved) {
   const std::vector<double> depth = synthetic::depths(15, 0.09);  // spacing 6 mm, as 3 d slabs of 2 mm spheres
   Curve c = synthetic::curve(depth, [&](double) { return k_inf; }, 0.02, rng);
   c.value[0] = 1.6;  // the top slab
-  const StressRatioFit f = fit_stress_ratio_profile(c);
+  const StressRatioFit f = fit_stress_ratio_profile(c, 0.006);
   ASSERT_TRUE(f.solver.converged) << f.solver.message;
   EXPECT_FALSE(f.decay_resolved);
-  EXPECT_NEAR(f.decay_length_bound_m, 0.006, 1e-12);  // the spacing of the depths
+  EXPECT_NEAR(f.decay_length_bound_m, 0.006, 1e-12);  // the slab height
+  EXPECT_TRUE(f.decay_at_lower_bound);
   EXPECT_NEAR(f.decay_length_m.value, f.decay_length_bound_m, 1e-6 * f.decay_length_bound_m);
   // The plateau: 14 points of noise 0.02 give a standard error ~0.006; 0.03 is 5 of them, and the top point
   // alone (0.8 away) would pull an unconstrained constant by 0.05.
@@ -126,7 +128,7 @@ TEST(StressRatioDecayShorterThanSpacing, ResolvedDecayIsNotFlagged) {
   synthetic::Rng rng(1);
   const Curve c = synthetic::curve(synthetic::depths(40, 0.25),
                                    [&](double s) { return synthetic::stress_ratio(s, 0.45, 0.95, 0.03); }, 0.0, rng);
-  const StressRatioFit f = fit_stress_ratio_profile(c);
+  const StressRatioFit f = fit_stress_ratio_profile(c, 0.25 / 40);
   ASSERT_TRUE(f.solver.converged) << f.solver.message;
   EXPECT_TRUE(f.decay_resolved);
   EXPECT_GT(f.decay_length_m.value, 2 * f.decay_length_bound_m);

@@ -1,0 +1,46 @@
+// The model-free analyses a Janssen study shows beside the fits (Vanel & Clement 1999; Landry et al. 2003;
+// Ovarlez et al. 2003), from data every run file holds (docs/run-file.md):
+//  * the apparent mass M_app = bottom force / g against the filling mass M_fill, with the screening-mass fit
+//    M_app = M_s (1 - exp(-M_fill / M_s)) (Janssen's law written in masses: M_s = gamma lambda S / g) and the
+//    overshoot M_app > M_fill at intermediate batches;
+//  * model-free saturation: M_app / M_fill after the last batch, and the relative gain of the bottom stress
+//    over the last third of the fill;
+//  * the wall mobilisation tau_w / (mu_w p_w) against depth, and the fraction of wall contacts at the
+//    Coulomb limit;
+//  * the per-slab vertical force balance d sigma_zz / ds = rho_p phi g - 4 tau_w / D (a slice of the
+//    cylinder: weight, minus the wall's upward shear over the perimeter pi D, per area pi D^2 / 4);
+//  * three stress ratios side by side: D / (4 mu_w lambda) of the bottom fit, the measured k_wall = p_w /
+//    sigma_zz, and tau_w / (mu_w sigma_zz), which assumes no mobilisation;
+//  * the profile scaled for a collapse across diameters: sigma_zz / (rho_b g D) against depth / D;
+//  * the bottom-gauged stress against the internal stress at the same depth below the surface.
+// Each function analyses one repeat; the case summary (case_analysis.cpp) averages them over repeats.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "fit.hpp"
+#include "run_file.hpp"
+
+namespace janssen::fit {
+
+// An apparent mass above the filling mass by more than this fraction counts as an overshoot. 1 %: the
+// periodic box's bottom force matches its weight to better than that (physics.md validation), so a larger
+// excess is the wall pushing down, not measurement noise.
+inline constexpr double overshoot_tolerance = 0.01;
+
+struct RepeatAnalysisInput {
+  const RunData* run = nullptr;
+  double weight_density_Pa_m = 0.0;  // rho_p phi_bulk g of this repeat
+  double min_profile_depth_m = 0.0;  // slabs at or above it are left out (as in the profile fits)
+  double bottom_fit_lambda_m = not_available;   // Janssen lambda of this repeat's bottom curve
+  double profile_fit_lambda_m = not_available;  // and of its internal profile
+  int max_iterations = 1000;
+};
+
+// JSON of one repeat (docs/fit.md "Analyses"); throws nothing for missing wall data (nulls instead).
+nlohmann::json repeat_analyses_json(const RepeatAnalysisInput& in, std::vector<std::string>* unconverged);
+
+// Linear interpolation of y(x) at x0 on points sorted by x; NaN outside [x_front, x_back + extend].
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double x0, double extend = 0.0);
+
+}  // namespace janssen::fit
