@@ -40,8 +40,8 @@ profiles:
     deep_batches: 12
     settle_max_time_s: 1.0
   ci:
-    description: "a few minutes for the test suite: D = 6 and 8 d, fill 20 d, one repeat"
-    repeats: 1
+    description: "a few minutes for the test suite: D = 6 and 8 d, fill 20 d, two repeats (repeat-level errors need two)"
+    repeats: 2
     base_diameter_d: 6
     diameters_d: [6, 8]
     frictions: [0.3, 0.5]

@@ -44,3 +44,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/CMakeLists.txt)
   add_subdirectory(pipeline)
 endif()
+# The verdict rules of study/scripts/claims.py on synthetic data (Debian's Python: the pipeline's interpreter).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME claims_rules COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/claims -v)
+  set_tests_properties(claims_rules PROPERTIES LABELS unit)
+endif()

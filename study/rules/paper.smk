@@ -56,7 +56,8 @@ rule claims:
         periodic=case_info("periodic")["runs"],
         base_profiles=base_case()["profiles"],
     output:
-        f"{GEN}/claims.tex",
+        tex=f"{GEN}/claims.tex",
+        json=f"{GEN}/claims.json",
     params:
         diameter_cases=[c["name"] for c in diameter_series()],
         all_cylinder_cases=[n for n in CASES if CASES[n]["scene"] == "cylinder"],

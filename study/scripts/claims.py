@@ -1,149 +1,387 @@
-"""Compares the reproduction with the seed paper's claims, point by point, with numbers from the pipeline's
-own results. Writes claims.tex: a table (claim, what we measured, verdict) and macros for the text.
-Each verdict is decided here by a stated rule, not by hand."""
+"""Compares the reproduction with the seed paper's claims, with numbers from the pipeline's own results.
+
+Writes claims.tex (a table of findings: claim, what we measured, verdict, rule; a table of validations; macros
+for the text) and claims.json (the same verdicts, machine-readable). Every verdict is one of
+"holds", "does not hold" or "not resolved", and is decided here by a stated rule, not by hand. Each rule is a
+plain function of plain data (the rule_* functions below), so that tests/claims/ can give it synthetic data on
+which it must hold and data on which it must fail. Run by Snakemake (rule claims, study/rules/paper.smk); on
+import without Snakemake only the rules are defined.
+
+Repeat-level numbers come from janssen-fit's case summaries (docs/fit.md): a mean over repeats with its 95 %
+interval mean +- t(0.975, n-1) sd/sqrt(n). "At 2 s.e." in a rule means outside that interval (2 s.e. for many
+repeats, wider for few: 12.7 s.e. with two).
+"""
 import json
 import math
 
-import h5py
-import numpy as np
+HOLDS, FAILS, UNRESOLVED = "holds", "does not hold", "not resolved"
 
-snakemake = globals()["snakemake"]
-study = json.load(open(snakemake.input.study))
-by_case = {c["case"]: c for c in study["cases"]}
-macros = {}
+# Thresholds of the rules, each with its reason.
+# Saturation: the bottom stress gains less than 10 % over the last third of the fill. Janssen's law gains
+# (e^{-2H/3lambda} - e^{-H/lambda}) / (1 - e^{-H/lambda}): 33 % when hydrostatic, 9 % at H = 3 lambda (95 % of
+# sigma_sat reached), so "< 10 %" means the fill is at least about three Janssen lengths deep.
+SATURATION_GAIN = 0.10
+# Agreement of bottom and internal stress: at least 80 % of matched depths agree (with 10 depths and correct
+# 95 % intervals, P(fewer than 8 agree) = 1 %), and the intervals must be informative: a median half-width
+# above 20 % of the stress would let any two curves "agree".
+AGREEMENT_FRACTION = 0.8
+AGREEMENT_MAX_WIDTH = 0.2
+# k(s): the decay must be seen inside the data, ell < z_max / 3 (the profile then spans three decay lengths
+# and k is within e^-3 = 5 % of k_inf at the bottom).
+DECAY_DEPTH_FRACTION = 1.0 / 3.0
+# Trends: the sign of a slope counts at 2 standard errors (covariance scaled by max(1, chi2/nu) in janssen-fit).
+TREND_SIGNIFICANCE = 2.0
+# Contact forces: fractions below the mean force that differ by less than 0.05 across depth bands are the same
+# distribution for the purpose of the claim.
+FORCE_FRACTION_SPREAD = 0.05
 
-
-def val(e):
-    v, s = e.get("value"), e.get("std_error")
-    return (math.nan if v is None else v), (math.nan if s is None else s)
-
-
-def read(path, group):
-    with h5py.File(path, "r") as f:
-        return {k: f[group][k][()] for k in f[group]}, {k: f[group].attrs[k] for k in f[group].attrs}, \
-            {k: f["material"].attrs[k] for k in f["material"].attrs}, {k: f["container"].attrs[k] for k in f["container"].attrs}
-
-
-rows = []
-# 1. Periodic box: hydrostatic. Slope of the internal sigma_zz against depth vs rho_p phi g; bottom vs weight/area.
-slopes, ratios = [], []
-for path in snakemake.input.periodic:
-    prof, attrs, mat, cont = read(path, "profile/branch")
-    batches, _, _, _ = read(path, "batches")
-    d = mat["particle_diameter_m"]
-    keep = (prof["depth_m"] > 3 * d) & (prof["z_bottom_m"] > 0.5 * d)
-    slope = np.polyfit(prof["depth_m"][keep], prof["sigma_zz_Pa"][keep], 1)[0]
-    expected = mat["particle_density_kg_m3"] * attrs["bulk_packing_fraction"] * mat["gravity_m_s2"]
-    slopes.append(slope / expected)
-    ratios.append(batches["bottom_force_z_N"][-1] / (batches["mass_kg"][-1] * mat["gravity_m_s2"]))
-slope_ratio, bottom_ratio = float(np.mean(slopes)), float(np.mean(ratios))
-holds = abs(slope_ratio - 1) < 0.05 and abs(bottom_ratio - 1) < 0.01
-macros["PeriodicSlopeRatio"] = f"{slope_ratio:.3f}"
-macros["PeriodicBottomRatio"] = f"{bottom_ratio:.4f}"
-rows.append(("Periodic box: the stress is hydrostatic (Fig.~1)",
-             f"internal slope / $\\rho_p\\phi g$ = {slope_ratio:.3f}; bottom force / weight = {bottom_ratio:.4f}",
-             "holds" if holds else "does not hold", "slope within 5\\%, bottom within 1\\%"))
-
-# 2. Bottom-gauged and internal profiles agree: pooled Janssen sigma_sat, bottom vs profile, per diameter.
-diffs = []
-for c in snakemake.params.diameter_cases:
-    b, be = val(by_case[c]["bottom"]["janssen"]["saturation_stress_Pa"])
-    p, pe = val(by_case[c]["profile"]["janssen"]["saturation_stress_Pa"])
-    diffs.append((c, (p - b) / b, abs(p - b) <= 2 * math.hypot(be, pe) if np.isfinite(be + pe) else False))
-worst = max(abs(x[1]) for x in diffs)
-agree = sum(1 for x in diffs if x[2] or abs(x[1]) < 0.15)
-macros["AgreementWorst"] = f"{100 * worst:.0f}"
-macros["AgreementCount"] = f"{agree}"
-macros["AgreementTotal"] = f"{len(diffs)}"
-rows.append(("Bottom-gauged and internal vertical stress agree (Fig.~3)",
-             f"$\\sigma_\\mathrm{{sat}}$ from both agree (within 2 s.e. or 15\\%) in {agree} of {len(diffs)} diameters; "
-             f"largest difference {100 * worst:.0f}\\%",
-             "holds" if agree == len(diffs) else ("partly" if agree > 0 else "does not hold"),
-             "every diameter agrees"))
-
-# 3. Hydrostatic region, then exponential saturation: modified model preferred, saturation reached.
-preferred = [by_case[c]["bottom"]["preferred"] for c in snakemake.params.all_cylinder_cases]
-mod = sum(1 for p in preferred if p != "janssen")
-saturated = sum(1 for c in snakemake.params.all_cylinder_cases if by_case[c]["bottom"]["janssen"]["saturated"])
-n_cyl = len(preferred)
-macros["ModifiedPreferredCount"] = f"{mod}"
-macros["SaturatedCount"] = f"{saturated}"
-macros["CylinderCases"] = f"{n_cyl}"
-rows.append(("Beyond a hydrostatic region the bottom stress saturates exponentially (Figs.~2, 4)",
-             f"modified Janssen preferred by AICc in {mod} of {n_cyl} cases; saturated (depth $\\ge 2\\lambda$) in {saturated}",
-             "holds" if mod > n_cyl / 2 and saturated > 0 else "partly" if mod > 0 else "does not hold",
-             "modified model preferred in most cases and saturation reached"))
+RULES = {
+    "agreement": (r"bottom stress $-$ internal $\sigma_{zz}$ at the same depth, per batch over repeats; a depth agrees "
+                  r"when its 95\,\% interval contains 0; holds when $\ge 80\,\%$ agree; not resolved with $<2$ repeats, "
+                  r"$<3$ depths or intervals wider than $\pm20\,\%$"),
+    "saturation": (r"per case, gain of the bottom stress over the last third of the fill below 10\,\% (95\,\% interval); "
+                   r"holds in a majority of cases"),
+    "hydrostatic": (r"per case, internal profile: a modified model beats Janssen (AICc) and its $l$ is resolved "
+                    r"(deeper than the first slab, $>2$ s.e.) in most repeats; holds in a majority of cases"),
+    "k_decrease": (r"per case, $k_\mathrm{wall}(s)$: decay resolved, $\ell < z_\mathrm{max}/3$, $k_0-k_\infty>0$ "
+                   r"at 95\,\%, AICc better than a line in most repeats; holds in a majority of cases"),
+    "trend": r"sign of the slope at 2 s.e. (covariance scaled by $\max(1,\chi^2/\nu)$); below that: not resolved",
+    "forces": (r"fraction below the mean force equal across depth bands: spread $<0.05$ holds; a larger spread that a "
+               r"$\chi^2$ test (95\,\%) rejects does not hold"),
+    "periodic": r"internal slope within 5\,\% of $\rho_p\phi g$ and bottom force within 1\,\% of the weight",
+    "balance": r"rms residual of $d\sigma_{zz}/ds=\rho_p\phi g-4\tau_w/D$ below 10\,\% of $\rho_b g$ in every case",
+}
 
 
-# 4 and 5. Trends of sigma_sat with D and with mu.
-def trend(relation):
-    out = [t for t in study["trends"] if t["relation"] == relation and t["source"] == "bottom"]
-    return max(out, key=lambda t: t["fit"]["n_points"])["fit"] if out else None
+def _number(x):
+    return math.nan if x is None else float(x)
 
 
-for relation, claim, name in (
-        ("saturation_stress_vs_diameter", "The saturation stress grows with the container diameter (Fig.~5)", "Diameter"),
-        ("saturation_stress_vs_inverse_wall_friction", "The saturation stress falls as the friction rises (Fig.~5)",
-         "Friction")):
-    fit = trend(relation)
-    if fit is None:
-        rows.append((claim, "no trend could be fitted", "not tested", "slope $>$ 0 at 2 s.e."))
-        continue
-    slope, se = val(fit["slope"])
-    z = slope / se if se and np.isfinite(se) and se > 0 else math.nan
-    macros[f"Trend{name}Significance"] = f"{z:.1f}"
-    what = "d$\\sigma_\\mathrm{sat}$/d$D$" if name == "Diameter" else "d$\\sigma_\\mathrm{sat}$/d$(1/\\mu)$"
-    rows.append((claim, f"{what} = {slope:.3g} $\\pm$ {se:.2g} (bottom data, {fit['n_points']} cases)",
-                 "holds" if z > 2 else ("weakly" if slope > 0 else "does not hold"), "slope $>$ 0 at 2 s.e."))
+def interval(summary):
+    """(low, high) of a repeat summary's 95 % interval, or None without one (one repeat, no value)."""
+    ci = summary.get("ci95") if summary else None
+    if not ci or ci[0] is None or ci[1] is None:
+        return None
+    return float(ci[0]), float(ci[1])
 
-# 6. k decreases with depth to a constant: k_0 > k_inf in the k_wall fits.
-dec = []
-for c in snakemake.params.all_cylinder_cases:
-    sr = by_case[c]["stress_ratio"]["k_wall"]
-    k0, _ = val(sr["k_0"])
-    kinf, _ = val(sr["k_inf"])
-    dec.append(np.isfinite(k0) and np.isfinite(kinf) and k0 > kinf)
-macros["KDecreasingCount"] = f"{sum(dec)}"
-rows.append(("The Janssen coefficient decreases with depth to a constant (Fig.~6)",
-             f"$k_\\mathrm{{wall}}$: fitted $k_0 > k_\\infty$ in {sum(dec)} of {len(dec)} cases",
-             "holds" if sum(dec) > len(dec) / 2 else "does not hold", "$k_0 > k_\\infty$ in most cases"))
 
-# 7. Contact forces: the force distribution is the same at every depth beyond the top (stabilised).
-fractions = []
-for path in snakemake.input.base_profiles:
-    with h5py.File(path, "r") as f:
-        s = f["statistics"]
-        fractions.append([s[k].attrs["fraction_below_mean"] for k in s if k.startswith("interior_band_") and s[k].attrs["count"] > 0])
-fr = np.array([x for run in fractions for x in run])
-spread = float(fr.max() - fr.min()) if fr.size else math.nan
-macros["ForceFractionBelowMean"] = f"{fr.mean():.2f}" if fr.size else "--"
-macros["ForceFractionSpread"] = f"{spread:.2f}"
-rows.append(("Contact forces are stabilised beyond the hydrostatic region (Fig.~7)",
-             f"fraction of interior contacts below the mean force: {fr.mean():.2f}, spread over depth bands {spread:.2f}",
-             "holds" if spread < 0.05 else "partly", "spread of the fraction below 0.05"))
+def majority(verdicts):
+    """A claim over cases: holds when most cases hold; does not hold when even counting every unresolved case
+    as holding would not give a majority; not resolved otherwise."""
+    n = len(verdicts)
+    if n == 0:
+        return UNRESOLVED
+    holding = sum(v == HOLDS for v in verdicts)
+    unresolved = sum(v == UNRESOLVED for v in verdicts)
+    if 2 * holding > n:
+        return HOLDS
+    if 2 * (holding + unresolved) <= n:
+        return FAILS
+    return UNRESOLVED
 
-# Aliases for the text: the base and deep cases' fitted numbers under profile-independent names.
-aliases = {}
-for role, case in (("Base", snakemake.params.base_case), ("Deep", snakemake.params.deep_case)):
-    letters = by_case[case]["macro_letters"]
-    for src, Src in (("bottom", "Bottom"), ("profile", "Profile")):
-        for quantity in ("SatStressPM", "LambdaPM", "KPM"):
-            aliases[f"{role}{Src}Janssen{quantity}"] = f"\\{Src}Janssen{quantity}Case{letters}"
-        aliases[f"{role}{Src}ModHydroDepthPM"] = f"\\{Src}ModHydroDepthPMCase{letters}"
-        aliases[f"{role}{Src}Preferred"] = f"\\{Src}PreferredModelCase{letters}"
-    for ratio in ("KWall", "KMean", "KRr"):
-        aliases[f"{role}{ratio}InfPM"] = f"\\{ratio}InfPMCase{letters}"
-        aliases[f"{role}{ratio}ZeroPM"] = f"\\{ratio}ZeroPMCase{letters}"
-    aliases[f"{role}CaseName"] = "\\texttt{" + case.replace("_", "\\_") + "}"
 
-with open(snakemake.output[0], "w") as f:
-    f.write("% Generated by study/scripts/claims.py from the study's results.\n")
-    for k, v in aliases.items():
-        f.write(f"\\newcommand{{\\{k}}}{{{v}}}\n")
-    for k, v in macros.items():
-        f.write(f"\\newcommand{{\\Claim{k}}}{{{v}}}\n")
-    f.write("\\newcommand{\\ClaimsTable}{%\n\\begin{tabular}{p{0.28\\textwidth}p{0.36\\textwidth}p{0.09\\textwidth}p{0.17\\textwidth}}\n\\hline\n")
-    f.write("claim of the seed paper & this reproduction & verdict & rule \\\\\n\\hline\n")
-    for claim, measured, verdict, rule in rows:
-        f.write(f"{claim} & {measured} & \\textbf{{{verdict}}} & {rule} \\\\\n")
-    f.write("\\hline\n\\end{tabular}}\n")
+# ---- rules: each returns (verdict, details dict) ----
+
+def rule_agreement(cases):
+    """cases: the summaries' bottom_vs_internal objects (janssen-fit, per diameter case)."""
+    agree = matched = 0
+    widths = []
+    for c in cases:
+        for a, w in zip(c["agree"], c["relative_half_width_95"]):
+            if a is None or w is None:
+                continue
+            matched += 1
+            agree += bool(a)
+            widths.append(float(w))
+    details = {"matched": matched, "agree": agree,
+               "median_relative_half_width": sorted(widths)[len(widths) // 2] if widths else math.nan}
+    if matched < 3:
+        return UNRESOLVED, details
+    if details["median_relative_half_width"] > AGREEMENT_MAX_WIDTH:
+        return UNRESOLVED, details
+    return (HOLDS if agree >= AGREEMENT_FRACTION * matched else FAILS), details
+
+
+def case_saturated(gain_summary):
+    ci = interval(gain_summary)
+    if ci is None:
+        return UNRESOLVED
+    if ci[1] < SATURATION_GAIN:
+        return HOLDS
+    if ci[0] > SATURATION_GAIN:
+        return FAILS
+    return UNRESOLVED
+
+
+def rule_saturation(gains):
+    """gains: per case, the summary of last_third_gain."""
+    per_case = [case_saturated(g) for g in gains]
+    return majority(per_case), {"cases": len(per_case), "saturated": per_case.count(HOLDS),
+                                "not_saturated": per_case.count(FAILS)}
+
+
+def case_hydrostatic(profile_summary, n_repeats):
+    """profile_summary: summary/profile of one case (its modified models' repeat counts)."""
+    if n_repeats < 2:
+        return UNRESOLVED
+    justified_models = [m for m in ("modified_hydrostatic", "modified_slope")
+                        if 2 * profile_summary[m]["repeats_justified"] > n_repeats]
+    if not justified_models:
+        return FAILS
+    if any(2 * profile_summary[m]["repeats_resolved"] > n_repeats for m in justified_models):
+        return HOLDS
+    return UNRESOLVED
+
+
+def rule_hydrostatic(cases):
+    """cases: (summary/profile, n_repeats) per case."""
+    per_case = [case_hydrostatic(p, n) for p, n in cases]
+    return majority(per_case), {"cases": len(per_case), "with_region": per_case.count(HOLDS),
+                                "without": per_case.count(FAILS)}
+
+
+def case_k_decrease(k_summary, n_repeats):
+    """k_summary: summary/stress_ratio/k_wall of one case."""
+    if n_repeats < 2 or k_summary["status"] != "resolved":
+        return UNRESOLVED
+    ell = _number(k_summary["decay_length_m"]["value"])
+    z_max = _number(k_summary["max_depth_m"]["value"])
+    drop = interval(k_summary["k_drop"])
+    better = 2 * k_summary["repeats_exponential_better_than_line"] > n_repeats
+    if drop is None:
+        return UNRESOLVED
+    ok = ell < DECAY_DEPTH_FRACTION * z_max and drop[0] > 0 and better
+    return HOLDS if ok else FAILS
+
+
+def rule_k_decrease(cases):
+    per_case = [case_k_decrease(k, n) for k, n in cases]
+    return majority(per_case), {"cases": len(per_case), "decreasing": per_case.count(HOLDS),
+                                "not_decreasing": per_case.count(FAILS)}
+
+
+def rule_trend(fit, expected_sign):
+    """fit: a janssen-fit trend fit (slope {value, std_error}); expected_sign +1 or -1 for the claim."""
+    if fit is None or "slope" not in fit:
+        return UNRESOLVED, {"z": math.nan}
+    slope, se = _number(fit["slope"]["value"]), _number(fit["slope"]["std_error"])
+    if not (se > 0) or not math.isfinite(slope):
+        return UNRESOLVED, {"z": math.nan}
+    z = expected_sign * slope / se
+    if z > TREND_SIGNIFICANCE:
+        return HOLDS, {"z": z}
+    if z < -TREND_SIGNIFICANCE:
+        return FAILS, {"z": z}
+    return UNRESOLVED, {"z": z}
+
+
+def chi2_quantile_95(dof):
+    """95 % quantile of chi^2 with dof degrees of freedom (Wilson & Hilferty 1931 cube-root approximation;
+    within 1 % of the exact value for dof >= 2)."""
+    z = 1.6448536269514722
+    return dof * (1 - 2 / (9 * dof) + z * math.sqrt(2 / (9 * dof))) ** 3
+
+
+def rule_contact_forces(bands):
+    """bands: (fraction of contacts below the mean force, number of contacts) per interior depth band."""
+    bands = [(f, n) for f, n in bands if n > 0]
+    if len(bands) < 2:
+        return UNRESOLVED, {"spread": math.nan, "chi2": math.nan}
+    fractions = [f for f, _ in bands]
+    spread = max(fractions) - min(fractions)
+    total = sum(n for _, n in bands)
+    pooled = sum(f * n for f, n in bands) / total
+    # Binomial variance of each band's fraction under one common fraction.
+    chi2 = sum((f - pooled) ** 2 / (pooled * (1 - pooled) / n) for f, n in bands) if 0 < pooled < 1 else math.inf
+    details = {"spread": spread, "chi2": chi2, "dof": len(bands) - 1, "mean": pooled}
+    if spread < FORCE_FRACTION_SPREAD:
+        return HOLDS, details
+    if chi2 > chi2_quantile_95(len(bands) - 1):
+        return FAILS, details
+    return UNRESOLVED, details
+
+
+def rule_periodic(slope_ratio, bottom_ratio):
+    if not (math.isfinite(slope_ratio) and math.isfinite(bottom_ratio)):
+        return UNRESOLVED, {}
+    return (HOLDS if abs(slope_ratio - 1) < 0.05 and abs(bottom_ratio - 1) < 0.01 else FAILS), {}
+
+
+def rule_force_balance(residuals):
+    """residuals: per case, the summary of the relative rms residual of the slab force balance."""
+    values = [_number(r["value"]) for r in residuals]
+    values = [v for v in values if math.isfinite(v)]
+    if not values:
+        return UNRESOLVED, {"worst": math.nan}
+    worst = max(values)
+    return (HOLDS if worst < 0.10 else FAILS), {"worst": worst}
+
+
+# ---- the pipeline's part ----
+
+def fmt(summary, digits=3):
+    """A repeat summary as text: 'v +- e' (n), 'v (one repeat)' or 'not resolved'."""
+    if not summary or summary.get("value") is None:
+        return summary.get("status", "n/a") if summary else "n/a"
+    v = summary["value"]
+    if summary.get("status") == "ok":
+        return f"{v:.{digits}g} $\\pm$ {summary['std_error']:.2g}"
+    return f"{v:.{digits}g} (one repeat)"
+
+
+def main(snakemake):
+    import h5py
+    import numpy as np
+
+    study = json.load(open(snakemake.input.study))
+    by_case = {c["case"]: c for c in study["cases"]}
+    summary = {name: c["summary"] for name, c in by_case.items()}
+    cylinders = list(snakemake.params.all_cylinder_cases)
+    diameters = list(snakemake.params.diameter_cases)
+    macros, findings, validations, verdicts = {}, [], [], {}
+
+    def add(group, key, claim, measured, verdict, rule):
+        group.append((claim, measured, verdict, rule))
+        verdicts[key] = {"claim": claim, "verdict": verdict, "rule": rule}
+        name = "".join(w.capitalize() for w in key.split("_"))
+        macros[f"{name}Verdict"] = verdict
+        macros[f"{name}Rule"] = rule
+
+    # Agreement of bottom and internal stress at matched depth (Fig. 3).
+    verdict, d = rule_agreement([summary[c]["bottom_vs_internal"] for c in diameters])
+    macros["AgreementMatched"], macros["AgreementCount"] = str(d["matched"]), str(d["agree"])
+    add(findings, "agreement", "Bottom-gauged and internal vertical stress agree (Fig.~3)",
+        f"{d['agree']} of {d['matched']} matched depths agree (median 95\\,\\% half-width "
+        f"{100 * d['median_relative_half_width']:.0f}\\,\\% of the stress)", verdict, RULES["agreement"])
+
+    # Saturation, model-free.
+    gains = [summary[c]["saturation_model_free"]["last_third_gain"] for c in cylinders]
+    verdict, d = rule_saturation(gains)
+    macros["SaturatedCount"], macros["CylinderCases"] = str(d["saturated"]), str(d["cases"])
+    ratios = [summary[c]["apparent_mass"]["final_apparent_over_fill_mass"]["value"] for c in cylinders]
+    add(findings, "saturation", "The bottom stress saturates as the silo fills (Figs.~2, 4)",
+        f"gain over the last third below 10\\,\\% in {d['saturated']} of {d['cases']} cases, above in "
+        f"{d['not_saturated']}; final $M_\\mathrm{{app}}/M_\\mathrm{{fill}}$ "
+        f"{min(_number(r) for r in ratios):.2f}--{max(_number(r) for r in ratios):.2f}", verdict, RULES["saturation"])
+
+    # Hydrostatic region from the internal profile.
+    verdict, d = rule_hydrostatic([(summary[c]["profile"], summary[c]["n_repeats"]) for c in cylinders])
+    macros["HydrostaticCount"] = str(d["with_region"])
+    add(findings, "hydrostatic", "A hydrostatic region lies above the exponential saturation (Figs.~2, 4)",
+        f"resolved hydrostatic depth in the internal profile of {d['with_region']} of {d['cases']} cases; "
+        f"Janssen preferred in {d['without']}", verdict, RULES["hydrostatic"])
+
+    # k decreasing to a constant.
+    verdict, d = rule_k_decrease([(summary[c]["stress_ratio"]["k_wall"], summary[c]["n_repeats"]) for c in cylinders])
+    macros["KDecreasingCount"] = str(d["decreasing"])
+    add(findings, "k_decrease", "The Janssen coefficient decreases with depth to a constant (Fig.~6)",
+        f"$k_\\mathrm{{wall}}(s)$ decreases to a resolved constant in {d['decreasing']} of {d['cases']} cases, "
+        f"not in {d['not_decreasing']}", verdict, RULES["k_decrease"])
+
+    # Trends with D and mu, of sigma_sat and of lambda (lambda does not contain phi).
+    def trend(relation):
+        out = [t for t in study["trends"] if t["relation"] == relation and t["source"] == "bottom"]
+        return max(out, key=lambda t: t["fit"]["n_points"])["fit"] if out else None
+
+    for key, relation, claim, sign, what in (
+            ("trend_sat_diameter", "saturation_stress_vs_diameter",
+             "The saturation stress grows with the container diameter (Fig.~5)", +1, "d$\\sigma_\\mathrm{sat}$/d$D$"),
+            ("trend_sat_friction", "saturation_stress_vs_inverse_wall_friction",
+             "The saturation stress falls as the friction rises (Fig.~5)", +1, "d$\\sigma_\\mathrm{sat}$/d$(1/\\mu)$"),
+            ("trend_lambda_diameter", "lambda_vs_diameter", "The Janssen length grows with the diameter", +1,
+             "d$\\lambda$/d$D$"),
+            ("trend_lambda_friction", "lambda_vs_inverse_wall_friction", "The Janssen length falls as the friction rises",
+             +1, "d$\\lambda$/d$(1/\\mu)$")):
+        fit = trend(relation)
+        verdict, d = rule_trend(fit, sign)
+        name = "".join(w.capitalize() for w in key.split("_"))
+        macros[f"{name}Significance"] = f"{d['z']:.1f}" if math.isfinite(d["z"]) else "n/a"
+        measured = ("no trend could be fitted (fewer than two cases with repeat errors)" if fit is None else
+                    f"{what} = {_number(fit['slope']['value']):.3g} $\\pm$ {_number(fit['slope']['std_error']):.2g} "
+                    f"(bottom data, {fit['n_points']} cases)")
+        add(findings, key, claim, measured, verdict, RULES["trend"])
+
+    # Contact forces: the distribution is the same at every depth beyond the top.
+    bands = []
+    for path in snakemake.input.base_profiles:
+        with h5py.File(path, "r") as f:
+            s = f["statistics"]
+            bands += [(float(s[k].attrs["fraction_below_mean"]), int(s[k].attrs["count"]))
+                      for k in s if k.startswith("interior_band_")]
+    verdict, d = rule_contact_forces(bands)
+    macros["ForceFractionBelowMean"] = f"{d.get('mean', math.nan):.2f}" if bands else "--"
+    macros["ForceFractionSpread"] = f"{d['spread']:.2f}" if math.isfinite(d["spread"]) else "--"
+    add(findings, "forces", "Contact forces are stabilised beyond the hydrostatic region (Fig.~7)",
+        f"fraction of interior contacts below the mean force {macros['ForceFractionBelowMean']}, spread over "
+        f"depth bands {macros['ForceFractionSpread']}", verdict, RULES["forces"])
+
+    # Validation: the periodic box is hydrostatic (force balance, not a finding).
+    slopes, bottom = [], []
+    for path in snakemake.input.periodic:
+        with h5py.File(path, "r") as f:
+            prof, attrs = f["profile/branch"], f["profile/branch"].attrs
+            mat = f["material"].attrs
+            depth, szz, zb = prof["depth_m"][()], prof["sigma_zz_Pa"][()], prof["z_bottom_m"][()]
+            d_p = mat["particle_diameter_m"]
+            keep = (depth > 3 * d_p) & (zb > 0.5 * d_p)
+            slopes.append(np.polyfit(depth[keep], szz[keep], 1)[0] /
+                          (mat["particle_density_kg_m3"] * attrs["bulk_packing_fraction"] * mat["gravity_m_s2"]))
+            bottom.append(f["batches/bottom_force_z_N"][-1] / (f["batches/mass_kg"][-1] * mat["gravity_m_s2"]))
+    slope_ratio, bottom_ratio = float(np.mean(slopes)), float(np.mean(bottom))
+    macros["PeriodicSlopeRatio"], macros["PeriodicBottomRatio"] = f"{slope_ratio:.3f}", f"{bottom_ratio:.4f}"
+    verdict, _ = rule_periodic(slope_ratio, bottom_ratio)
+    add(validations, "periodic", "Periodic box: the stress is hydrostatic (Fig.~1)",
+        f"internal slope / $\\rho_p\\phi g$ = {slope_ratio:.3f}; bottom force / weight = {bottom_ratio:.4f}",
+        verdict, RULES["periodic"])
+    verdict, d = rule_force_balance([summary[c]["force_balance"]["relative_rms_residual"] for c in cylinders])
+    macros["ForceBalanceWorst"] = f"{d['worst']:.3f}" if math.isfinite(d["worst"]) else "n/a"
+    add(validations, "balance", "The slab profiles close the vertical force balance",
+        f"largest rms residual / $\\rho_b g$: {macros['ForceBalanceWorst']}", verdict, RULES["balance"])
+
+    # Reported, not judged: the apparent-mass overshoot above the filling mass.
+    over = [(c, summary[c]["apparent_mass"]) for c in cylinders]
+    detected = [c for c, a in over if a["overshoot"] == "detected"]
+    worst = max(over, key=lambda ca: _number(ca[1]["max_apparent_over_fill_mass"]["value"]))
+    macros["OvershootCases"] = str(len(detected))
+    macros["OvershootMaxRatio"] = fmt(worst[1]["max_apparent_over_fill_mass"])
+    macros["OvershootMaxCase"] = "\\texttt{" + worst[0].replace("_", "\\_") + "}"
+
+    # Aliases for the text: the base and deep cases' numbers under profile-independent names.
+    aliases = {}
+    for role, case in (("Base", snakemake.params.base_case), ("Deep", snakemake.params.deep_case)):
+        letters = by_case[case]["macro_letters"]
+        for src, Src in (("bottom", "Bottom"), ("profile", "Profile")):
+            for quantity in ("SatStressPM", "LambdaPM", "KPM"):
+                aliases[f"{role}{Src}Janssen{quantity}"] = f"\\{Src}Janssen{quantity}Case{letters}"
+            aliases[f"{role}{Src}ModHydroDepthPM"] = f"\\{Src}ModHydroDepthPMCase{letters}"
+            aliases[f"{role}{Src}Preferred"] = f"\\{Src}PreferredModelCase{letters}"
+        for ratio in ("KWall", "KMean", "KRr"):
+            aliases[f"{role}{ratio}InfPM"] = f"\\{ratio}InfPMCase{letters}"
+            aliases[f"{role}{ratio}ZeroPM"] = f"\\{ratio}ZeroPMCase{letters}"
+        for quantity in ("ApparentMassFinalRatioPM", "ApparentMassMaxRatioPM", "LastThirdGainPM", "MobilisationPM",
+                         "CoulombFractionPM", "KFromBottomFitPM", "KWallMeasuredPM", "KFromWallShearPM"):
+            aliases[f"{role}{quantity}"] = f"\\{quantity[:-2]}PMCase{letters}"
+        aliases[f"{role}Repeats"] = f"\\RepeatsCase{letters}"
+        aliases[f"{role}CaseName"] = "\\texttt{" + case.replace("_", "\\_") + "}"
+
+    def table(rows):
+        out = ("\\begin{tabular}{p{0.26\\textwidth}p{0.32\\textwidth}p{0.1\\textwidth}p{0.24\\textwidth}}\n\\hline\n"
+               "claim & this reproduction & verdict & rule \\\\\n\\hline\n")
+        for claim, measured, verdict, rule in rows:
+            out += f"{claim} & {measured} & \\textbf{{{verdict}}} & {rule} \\\\\n"
+        return out + "\\hline\n\\end{tabular}"
+
+    with open(snakemake.output.tex, "w") as f:
+        f.write("% Generated by study/scripts/claims.py from the study's results; rules: docs/fit.md.\n")
+        for k, v in aliases.items():
+            f.write(f"\\newcommand{{\\{k}}}{{{v}}}\n")
+        for k, v in macros.items():
+            f.write(f"\\newcommand{{\\Claim{k}}}{{{v}}}\n")
+        f.write("\\newcommand{\\ClaimsTable}{%\n" + table(findings) + "}\n")
+        f.write("\\newcommand{\\ValidationTable}{%\n" + table(validations) + "}\n")
+    with open(snakemake.output.json, "w") as f:
+        json.dump({"schema": "claims/1", "verdicts": verdicts}, f, indent=1)
+
+
+if "snakemake" in globals():
+    main(globals()["snakemake"])

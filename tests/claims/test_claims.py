@@ -1,0 +1,202 @@
+"""The rules of study/scripts/claims.py on synthetic data: for each rule, data on which it must hold and data
+on which it must fail (and, where the rule has one, data it must call "not resolved"). The synthetic inputs
+are built here in the shape janssen-fit writes (docs/fit.md), from stated truths, not from program output.
+
+Run: /usr/bin/python3 -m unittest discover -s tests/claims (CTest: claims_rules, label unit).
+"""
+import importlib.util
+import math
+import os
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+spec = importlib.util.spec_from_file_location("claims", os.path.join(HERE, "..", "..", "study", "scripts", "claims.py"))
+claims = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(claims)  # no snakemake global: only the rules are defined
+
+HOLDS, FAILS, UNRESOLVED = claims.HOLDS, claims.FAILS, claims.UNRESOLVED
+T95 = {2: 12.706, 3: 4.303, 4: 3.182}  # t(0.975, n - 1)
+
+
+def summary(values):
+    """A repeat summary as janssen-fit writes it, from the repeats' values."""
+    n = len(values)
+    mean = sum(values) / n
+    if n < 2:
+        return {"n": n, "value": mean, "std_error": None, "ci95": None, "status": "one repeat"}
+    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+    se = sd / math.sqrt(n)
+    hw = T95[n] * se
+    return {"n": n, "value": mean, "std_error": se, "sd": sd, "ci95": [mean - hw, mean + hw], "status": "ok"}
+
+
+def bottom_vs_internal(bottom, internal_by_repeat):
+    """bottom[r][b], internal[r][b] per repeat r and batch b -> the case summary's bottom_vs_internal."""
+    n_batches = len(bottom[0])
+    agree, width = [], []
+    for b in range(n_batches):
+        s = summary([bottom[r][b] - internal_by_repeat[r][b] for r in range(len(bottom))])
+        sb = sum(bottom[r][b] for r in range(len(bottom))) / len(bottom)
+        hw = s["ci95"][1] - s["value"] if s["ci95"] else None
+        agree.append(None if hw is None else abs(s["value"]) <= hw)
+        width.append(None if hw is None else hw / sb)
+    return {"agree": agree, "relative_half_width_95": width}
+
+
+def janssen(z, gamma=15000.0, lam=0.05):
+    return gamma * lam * (1 - math.exp(-z / lam))
+
+
+class Agreement(unittest.TestCase):
+    depths = [0.02 * (b + 1) for b in range(10)]
+    # Repeat scatter of a few per cent, different in each repeat and depth (fixed numbers: reproducible).
+    jitter = [[0.01, -0.02, 0.015, -0.01, 0.02, -0.015, 0.01, -0.005, 0.02, -0.01],
+              [-0.015, 0.01, -0.02, 0.02, -0.01, 0.005, -0.02, 0.015, -0.01, 0.01],
+              [0.005, 0.015, 0.01, -0.015, -0.005, 0.01, 0.015, -0.01, -0.015, 0.005]]
+
+    def curves(self, bias):
+        bottom = [[janssen(z) * (1 + j[b]) for b, z in enumerate(self.depths)] for j in self.jitter]
+        internal = [[janssen(z) * (1 + bias) * (1 - j[(b + 3) % 10]) for b, z in enumerate(self.depths)]
+                    for j in self.jitter]
+        return bottom, internal
+
+    def test_same_curve_within_scatter_holds(self):
+        verdict, d = claims.rule_agreement([bottom_vs_internal(*self.curves(0.0))])
+        self.assertEqual(verdict, HOLDS, d)
+
+    def test_internal_twenty_percent_low_fails(self):
+        verdict, d = claims.rule_agreement([bottom_vs_internal(*self.curves(-0.2))])
+        self.assertEqual(verdict, FAILS, d)
+
+    def test_uninformative_intervals_are_not_resolved(self):
+        # Two repeats scattering by +-30 %: the intervals (t = 12.7) contain any difference.
+        bottom = [[janssen(z) * 1.3 for z in self.depths], [janssen(z) * 0.7 for z in self.depths]]
+        internal = [[janssen(z) * 0.8 for z in self.depths]] * 2
+        verdict, _ = claims.rule_agreement([bottom_vs_internal(bottom, internal)])
+        self.assertEqual(verdict, UNRESOLVED)
+
+
+class Saturation(unittest.TestCase):
+    @staticmethod
+    def gain(h_over_lambda):
+        """Janssen's gain over the last third of a fill of depth H: (e^{-2x/3} - e^{-x}) / (1 - e^{-x})."""
+        x = h_over_lambda
+        return (math.exp(-2 * x / 3) - math.exp(-x)) / (1 - math.exp(-x))
+
+    def cases(self, h_over_lambda):
+        return [summary([self.gain(h_over_lambda) * f for f in (0.95, 1.0, 1.05)]) for _ in range(5)]
+
+    def test_deep_fills_hold(self):  # H = 6 lambda: gain 1.4 %
+        self.assertEqual(claims.rule_saturation(self.cases(6.0))[0], HOLDS)
+
+    def test_shallow_fills_fail(self):  # H = lambda: gain 29 %
+        self.assertEqual(claims.rule_saturation(self.cases(1.0))[0], FAILS)
+
+    def test_one_saturated_case_of_five_is_not_a_majority(self):
+        cases = self.cases(1.0)
+        cases[0] = self.cases(6.0)[0]
+        self.assertEqual(claims.rule_saturation(cases)[0], FAILS)
+
+    def test_one_repeat_is_not_resolved(self):
+        self.assertEqual(claims.rule_saturation([summary([0.01])] * 3)[0], UNRESOLVED)
+
+
+class Hydrostatic(unittest.TestCase):
+    @staticmethod
+    def profile(justified, resolved):
+        return {m: {"repeats_justified": justified, "repeats_resolved": resolved}
+                for m in ("modified_hydrostatic", "modified_slope")}
+
+    def test_justified_and_resolved_in_most_repeats_holds(self):
+        self.assertEqual(claims.rule_hydrostatic([(self.profile(3, 3), 4)] * 3)[0], HOLDS)
+
+    def test_janssen_preferred_fails(self):
+        self.assertEqual(claims.rule_hydrostatic([(self.profile(1, 4), 4)] * 3)[0], FAILS)
+
+    def test_justified_but_l_unresolved_is_not_resolved(self):
+        # The case the issue names: a modified model wins by a misfit while l lies above the first data point.
+        self.assertEqual(claims.rule_hydrostatic([(self.profile(4, 0), 4)] * 3)[0], UNRESOLVED)
+
+
+class KDecrease(unittest.TestCase):
+    @staticmethod
+    def k_wall(ell, k0, kinf, status="resolved", better=4, z_max=0.2):
+        drops = [k0 - kinf + e for e in (-0.01, 0.0, 0.01, 0.005)]
+        return {"status": status, "decay_length_m": summary([ell] * 4), "max_depth_m": summary([z_max] * 4),
+                "k_drop": summary(drops), "repeats_exponential_better_than_line": better}
+
+    def test_short_decay_to_a_plateau_holds(self):
+        self.assertEqual(claims.rule_k_decrease([(self.k_wall(0.02, 0.9, 0.5), 4)] * 3)[0], HOLDS)
+
+    def test_increasing_k_fails(self):
+        self.assertEqual(claims.rule_k_decrease([(self.k_wall(0.02, 0.4, 0.6), 4)] * 3)[0], FAILS)
+
+    def test_decay_as_long_as_the_profile_fails(self):
+        # ell = z_max / 2: a curvature, not an approach to a constant inside the data.
+        self.assertEqual(claims.rule_k_decrease([(self.k_wall(0.1, 0.9, 0.5), 4)] * 3)[0], FAILS)
+
+    def test_a_line_that_fits_better_fails(self):
+        self.assertEqual(claims.rule_k_decrease([(self.k_wall(0.02, 0.9, 0.5, better=1), 4)] * 3)[0], FAILS)
+
+    def test_unresolved_decay_is_not_resolved(self):
+        self.assertEqual(claims.rule_k_decrease([(self.k_wall(0.02, 0.9, 0.5, status="not resolved"), 4)] * 3)[0],
+                         UNRESOLVED)
+
+
+class Trend(unittest.TestCase):
+    @staticmethod
+    def fit(slope, se):
+        return {"slope": {"value": slope, "std_error": se}, "n_points": 4}
+
+    def test_positive_slope_at_three_se_holds(self):
+        self.assertEqual(claims.rule_trend(self.fit(3.0, 1.0), +1)[0], HOLDS)
+
+    def test_negative_slope_at_three_se_fails(self):
+        self.assertEqual(claims.rule_trend(self.fit(-3.0, 1.0), +1)[0], FAILS)
+
+    def test_slope_below_two_se_is_not_resolved_not_weakly(self):
+        self.assertEqual(claims.rule_trend(self.fit(1.5, 1.0), +1)[0], UNRESOLVED)
+        self.assertEqual(claims.rule_trend(None, +1)[0], UNRESOLVED)
+
+
+class ContactForces(unittest.TestCase):
+    def test_equal_fractions_hold(self):
+        self.assertEqual(claims.rule_contact_forces([(0.60, 2000), (0.61, 2000), (0.59, 2000)])[0], HOLDS)
+
+    def test_fractions_that_differ_beyond_sampling_fail(self):
+        # 0.50 against 0.65 with 2000 contacts each: binomial se ~0.011, 10 se apart.
+        self.assertEqual(claims.rule_contact_forces([(0.50, 2000), (0.65, 2000), (0.58, 2000)])[0], FAILS)
+
+    def test_small_bands_are_not_resolved(self):
+        self.assertEqual(claims.rule_contact_forces([(0.50, 20), (0.58, 20)])[0], UNRESOLVED)
+
+    def test_chi2_quantile_matches_tables(self):
+        # chi^2_{0.95}: 5.991 (2 dof), 16.919 (9 dof) (standard tables).
+        self.assertAlmostEqual(claims.chi2_quantile_95(2), 5.991, delta=0.06)
+        self.assertAlmostEqual(claims.chi2_quantile_95(9), 16.919, delta=0.05)
+
+
+class Validations(unittest.TestCase):
+    def test_hydrostatic_box_holds(self):
+        self.assertEqual(claims.rule_periodic(1.01, 1.002)[0], HOLDS)
+
+    def test_screened_box_fails(self):
+        self.assertEqual(claims.rule_periodic(0.8, 0.9)[0], FAILS)
+
+    def test_force_balance_closes(self):
+        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.03]), summary([0.04, 0.05])])[0], HOLDS)
+
+    def test_force_balance_open(self):
+        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.03]), summary([0.3, 0.4])])[0], FAILS)
+
+
+class Majority(unittest.TestCase):
+    def test_counts(self):
+        self.assertEqual(claims.majority([HOLDS, HOLDS, FAILS]), HOLDS)
+        self.assertEqual(claims.majority([HOLDS, FAILS, FAILS]), FAILS)
+        self.assertEqual(claims.majority([HOLDS, UNRESOLVED, FAILS]), UNRESOLVED)
+        self.assertEqual(claims.majority([]), UNRESOLVED)
+
+
+if __name__ == "__main__":
+    unittest.main()
