@@ -54,7 +54,7 @@ int decimal_exponent(double x) { return static_cast<int>(std::floor(std::log10(s
 }  // namespace
 
 std::string significant(double value, int significant_digits) {
-  if (!std::isfinite(value)) return "nan";
+  if (!std::isfinite(value)) return "n/a";  // text for the paper: a missing number, never "nan"
   if (value == 0.0) return "0";
   const int e = decimal_exponent(value);
   if (e < -3 || e >= 6) {
@@ -66,7 +66,8 @@ std::string significant(double value, int significant_digits) {
 }
 
 std::pair<std::string, std::string> rounded(double value, double std_error) {
-  if (!std::isfinite(std_error) || std_error <= 0.0) return {significant(value, 3), std::isfinite(std_error) ? "0" : "nan"};
+  if (!std::isfinite(value)) return {"n/a", "n/a"};
+  if (!std::isfinite(std_error) || std_error <= 0.0) return {significant(value, 3), std::isfinite(std_error) ? "0" : "n/a"};
   // Two significant digits of the uncertainty fix the last decimal of both (Particle Data Group practice
   // simplified: always two digits).
   const int decimals = 1 - decimal_exponent(std_error);

@@ -15,7 +15,8 @@ namespace janssen::fit::latex {
 std::string letters_only(const std::string& label);
 
 // Value and uncertainty rounded to the uncertainty's second significant digit ("981", "12"), or the value
-// alone to 3 significant digits when the uncertainty is not finite (second string "nan").
+// alone to 3 significant digits when the uncertainty is not finite (second string "n/a"; a non-finite value
+// is "n/a" too: the paper never prints nan).
 std::pair<std::string, std::string> rounded(double value, double std_error);
 // A number to `significant` significant digits, fixed notation for 1e-3 <= |x| < 1e6.
 std::string significant(double value, int significant_digits);

@@ -137,5 +137,40 @@ rule fig_trade:
         "../../figures/fig_trade.py"
 
 
+# The analyses of docs/fit.md ("Analyses"): apparent mass with the screening-mass fit, wall mobilisation.
+rule fig_apparent_mass:
+    input:
+        fits=inputs_of(diameter_series() + friction_series(), "fit"),
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig_apparent_mass.pdf",
+        png=f"{FIG}/fig_apparent_mass.png",
+    log:
+        f"{OUT}/logs/figures/fig_apparent_mass.log",
+    params:
+        diameter_series=diameter_series(),
+        friction_series=friction_series(),
+    script:
+        "../../figures/fig_apparent_mass.py"
+
+
+rule fig_mobilisation:
+    input:
+        fits=inputs_of(diameter_series() + friction_series(), "fit"),
+        common=FIG_COMMON,
+    output:
+        pdf=f"{FIG}/fig_mobilisation.pdf",
+        png=f"{FIG}/fig_mobilisation.png",
+    log:
+        f"{OUT}/logs/figures/fig_mobilisation.log",
+    params:
+        diameter_series=diameter_series(),
+        friction_series=friction_series(),
+        particle_diameter_m=D_PARTICLE,
+    script:
+        "../../figures/fig_mobilisation.py"
+
+
 FIGURES = ["fig1_periodic", "fig2_bottom_diameter", "fig3_bottom_vs_internal", "fig4_bottom_friction",
-           "fig5_saturation", "fig6_stress_ratio", "fig7_contacts", "fig8_packing", "fig_trade"]
+           "fig5_saturation", "fig6_stress_ratio", "fig7_contacts", "fig8_packing", "fig_trade",
+           "fig_apparent_mass", "fig_mobilisation"]

@@ -251,8 +251,10 @@ def main(snakemake):
     verdict, d = rule_agreement([summary[c]["bottom_vs_internal"] for c in diameters])
     macros["AgreementMatched"], macros["AgreementCount"] = str(d["matched"]), str(d["agree"])
     add(findings, "agreement", "Bottom-gauged and internal vertical stress agree (Fig.~3)",
-        f"{d['agree']} of {d['matched']} matched depths agree (median 95\\,\\% half-width "
-        f"{100 * d['median_relative_half_width']:.0f}\\,\\% of the stress)", verdict, RULES["agreement"])
+        f"{d['agree']} of {d['matched']} matched depths agree" +
+        (f" (median 95\\,\\% half-width {100 * d['median_relative_half_width']:.0f}\\,\\% of the stress)"
+         if math.isfinite(d["median_relative_half_width"]) else " (no repeat-level interval)"),
+        verdict, RULES["agreement"])
 
     # Saturation, model-free.
     gains = [summary[c]["saturation_model_free"]["last_third_gain"] for c in cylinders]

@@ -26,7 +26,9 @@ TEST(Rounding, TwoSignificantDigitsOfTheUncertainty) {
   EXPECT_EQ(rounded(0.51234, 0.0123), (std::pair<std::string, std::string>{"0.512", "0.012"}));
   EXPECT_EQ(rounded(12345.0, 678.0), (std::pair<std::string, std::string>{"12350", "680"}));
   EXPECT_EQ(rounded(-0.0004, 0.12).first, "0.00");  // no negative zero
-  EXPECT_EQ(rounded(33.333, std::nan("")).first, "33.3");
+  EXPECT_EQ(rounded(33.333, std::nan("")), (std::pair<std::string, std::string>{"33.3", "n/a"}));
+  EXPECT_EQ(rounded(std::nan(""), 1.0).first, "n/a");  // the paper never prints nan
+  EXPECT_EQ(significant(std::nan(""), 3), "n/a");
 }
 
 TEST(MacroFile, RejectsInvalidAndDuplicateNames) {

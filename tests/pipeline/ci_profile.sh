@@ -11,7 +11,7 @@ status=0
 pdf="$out/ci/paper/paper.pdf"
 [ -s "$pdf" ] || { echo "no paper PDF at $pdf"; exit 1; }
 for fig in fig1_periodic fig2_bottom_diameter fig3_bottom_vs_internal fig4_bottom_friction fig5_saturation \
-           fig6_stress_ratio fig7_contacts fig8_packing fig_trade; do
+           fig6_stress_ratio fig7_contacts fig8_packing fig_trade fig_apparent_mass fig_mobilisation; do
   [ -s "$out/ci/figures/$fig.pdf" ] && [ -s "$out/ci/figures/$fig.png" ] || { echo "missing figure $fig"; status=1; }
 done
 # The speed-accuracy trade: its table and settling report are generated and in the paper's build.
@@ -19,6 +19,18 @@ for gen in trade settling; do
   [ -s "$out/ci/paper/build/generated/$gen.tex" ] || { echo "missing generated/$gen.tex"; status=1; }
 done
 grep -q '\\newcommand{\\TradeTable}' "$out/ci/generated/trade.tex" || { echo "trade.tex has no table"; status=1; }
+# Repeat-level results (two repeats in the ci profile): every verdict is one of the three words, and no
+# generated macro or table prints nan.
+/usr/bin/python3 - "$out/ci/generated/claims.json" <<'PY' || status=1
+import json, sys
+verdicts = json.load(open(sys.argv[1]))["verdicts"]
+bad = {k: v["verdict"] for k, v in verdicts.items() if v["verdict"] not in ("holds", "does not hold", "not resolved")}
+sys.exit(f"claims.json: verdicts outside the three words: {bad}" if bad else 0)
+PY
+if grep -qiw "nan" "$out/ci/study/macros.tex" "$out"/ci/study/table-*.tex "$out/ci/generated/claims.tex"; then
+  echo "a generated macro or table prints nan:"
+  grep -iwn "nan" "$out/ci/study/macros.tex" "$out"/ci/study/table-*.tex "$out/ci/generated/claims.tex" | head; status=1
+fi
 # Every number of the text is generated: the LaTeX log has no undefined control sequence or reference.
 log="$out/ci/paper/build/paper.log"
 if grep -q "Undefined control sequence\|There were undefined references" "$log"; then
@@ -29,5 +41,5 @@ pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 # A second run has nothing to do: the pipeline reruns only what is not finished.
 "$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1 | grep -q "Nothing to be done" || {
   echo "a second run would redo work"; status=1; }
-[ $status -eq 0 ] && echo "ci profile: paper with $pages pages and nine figures (the trade's included)"
+[ $status -eq 0 ] && echo "ci profile: paper with $pages pages and eleven figures (the trade's included)"
 exit $status

@@ -1,0 +1,34 @@
+"""Wall mobilisation tau_w / (mu_w p_w) against depth (Landry et al. 2003): per slab of the final packing, for
+each repeat of each case (janssen-fit's case JSON, analyses.wall; slabs below the excluded top and above the
+floor slab). 1 is the Coulomb limit, full mobilisation, which Janssen's k = D/(4 mu_w lambda) assumes. The
+legend gives the fraction of wall contacts at the Coulomb limit (mean over repeats).
+Left: the diameter series; right: the friction series."""
+import sys
+
+import numpy as np
+
+sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
+from common import COLORS, plt, read_json, save
+
+snakemake = globals()["snakemake"]
+d = snakemake.params.particle_diameter_m
+fig, axes = plt.subplots(1, 2, figsize=(6.4, 2.9), sharey=True)
+for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters"),
+                          (axes[1], snakemake.params.friction_series, "frictions")):
+    for k, case in enumerate(series):
+        fit = read_json(case["fit"])
+        color = COLORS[k % len(COLORS)]
+        coulomb = fit["summary"]["wall"]["coulomb_fraction"]["value"]
+        label = case["label"] + ("" if coulomb is None else f"; Coulomb {coulomb:.2f}")
+        for r, rep in enumerate(fit["repeats"]):
+            w = rep["analyses"]["wall"]
+            depth = np.array(w["depth_m"], dtype=float) / d
+            mob = np.array([np.nan if m is None else m for m in w["mobilisation"]], dtype=float)
+            ax.plot(depth, mob, "o-", ms=2.5, lw=0.7, color=color, alpha=0.8, label=label if r == 0 else None)
+    ax.axhline(1.0, color="k", lw=0.8, ls=":")
+    ax.set_xlabel("depth $s/d$")
+    ax.set_title(title, fontsize=8)
+    ax.legend(fontsize=6.5, loc="lower right", framealpha=0.9)
+axes[0].set_ylabel(r"mobilisation $\tau_w/(\mu_w p_w)$")
+fig.tight_layout()
+save(fig, snakemake)
