@@ -504,6 +504,7 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
     append(pooled.k_mean, curves.k_mean);
     append(pooled.k_rr, curves.k_rr);
     append(pooled.k_wall, curves.k_wall);
+    pooled.slab_height_m = std::max(pooled.slab_height_m, curves.slab_height_m);
   }
   const RunData& first = runs.front();
   // Pooled fits with fixed density use the mean measured rho_b g of the repeats.

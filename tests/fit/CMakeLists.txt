@@ -6,7 +6,8 @@ add_executable(fit_tests
   test_coverage.cpp
   test_selection.cpp
   test_latex.cpp
-  test_program.cpp)
+  test_program.cpp
+  test_analyses.cpp)
 target_link_libraries(fit_tests PRIVATE janssen_fit janssen_h5 GSL::gsl GTest::gtest_main)
 target_compile_definitions(fit_tests PRIVATE JANSSEN_FIT_EXE="$<TARGET_FILE:janssen-fit>")
 add_dependencies(fit_tests janssen-fit)

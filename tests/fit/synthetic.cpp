@@ -89,7 +89,8 @@ void write_batches(h5::Group& root, const RunFileSpec& s, Rng& rng) {
   for (std::size_t b = 0; b < s.n_batches; ++b) {
     const double h = s.max_fill_m * static_cast<double>(b + 1) / static_cast<double>(s.n_batches);
     const double m = silo.packing_fraction * silo.particle_density_kg_m3 * area * h;
-    const double sigma = modified_hydrostatic(h, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) + rng.gaussian(s.noise_Pa);
+    double sigma = modified_hydrostatic(h, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) + rng.gaussian(s.noise_Pa);
+    if (static_cast<int>(b) == s.overshoot_batch) sigma = s.overshoot_ratio * m * silo.gravity_m_s2 / area;
     index.push_back(static_cast<std::int64_t>(b));
     n_particles.push_back(static_cast<std::int64_t>(m / particle_mass));
     settled.push_back(1);
@@ -127,15 +128,19 @@ void write_profile(h5::Group& profiles, const std::string& assignment, const Run
   const double slab = s.max_fill_m / static_cast<double>(s.n_slabs);
   h5::Group p = profiles.create_group(assignment);
   p.set_attribute("slab_height_m", slab);
-  p.set_attribute("surface_height_m", s.max_fill_m);
+  const double surface = s.max_fill_m + s.surface_offset_m;
+  p.set_attribute("surface_height_m", surface);
   p.set_attribute("bulk_packing_fraction", silo.packing_fraction);
   std::map<std::string, std::vector<double>> c;
   std::vector<std::int64_t> n_particles;
   for (std::size_t i = 0; i < s.n_slabs; ++i) {
     const double zb = slab * static_cast<double>(i), zt = zb + slab, zc = 0.5 * (zb + zt);
-    const double depth = s.max_fill_m - zc;
-    const double szz = modified_hydrostatic(depth, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) +
+    const double depth = surface - zc;
+    const double szz = s.profile_scale * modified_hydrostatic(depth, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) +
                        offset + rng.gaussian(s.noise_Pa);
+    // d sigma/ds of the law (physics.md §5.2): gamma above l, gamma (lambda - l)/lambda e^{-(s-l)/lambda} below.
+    const double l = s.hydrostatic_depth_m, lambda = silo.lambda();
+    const double gradient = depth <= l ? silo.gamma() : silo.gamma() * (lambda - l) / lambda * std::exp(-(depth - l) / lambda);
     const double kw = stress_ratio(depth, k_wall_inf, k_wall_0, k_wall_decay_m) + rng.gaussian(s.k_noise);
     const double km = kw + 0.05 + rng.gaussian(s.k_noise), krr = kw + 0.02 + rng.gaussian(s.k_noise);
     const double sh = km * szz;
@@ -157,7 +162,8 @@ void write_profile(h5::Group& profiles, const std::string& assignment, const Run
     c["packing_fraction"].push_back(silo.packing_fraction);
     c["coordination"].push_back(5.5);
     c["wall_pressure_Pa"].push_back(kw * szz);
-    c["wall_shear_Pa"].push_back(silo.wall_friction * kw * szz);
+    c["wall_shear_Pa"].push_back(s.balanced_wall_shear ? s.shear_scale * silo.diameter_m / 4.0 * (silo.gamma() - gradient)
+                                                       : silo.wall_friction * kw * szz);
     c["k_mean"].push_back(km);
     c["k_rr"].push_back(krr);
     c["k_wall"].push_back(kw);
@@ -184,6 +190,22 @@ void write_run_file(const std::string& path, const RunFileSpec& s) {
     h5::Group profiles = root.create_group("profile");
     write_profile(profiles, "branch", s, 0.0, rng);
     write_profile(profiles, "centre", s, 1.0, rng);
+  }
+  if (s.with_contacts) {
+    // Only what the fitter reads of /contacts: the partner (-2 = cylinder wall, -1 = floor, else a particle)
+    // and the Coulomb flag. Particle and floor contacts are written too, some sliding, to be left out.
+    std::vector<std::int64_t> j, sliding;
+    for (std::int64_t k = 0; k < s.wall_contacts; ++k) {
+      j.push_back(-2);
+      sliding.push_back(k < s.sliding_contacts ? 1 : 0);
+    }
+    for (std::int64_t k = 0; k < 300; ++k) {
+      j.push_back(k % 3 == 0 ? -1 : k + 1);
+      sliding.push_back(k % 2);
+    }
+    h5::Group c = root.create_group("contacts");
+    dataset(c, "j", j, "1", s.with_units);
+    dataset(c, "sliding", sliding, "1", s.with_units);
   }
 }
 

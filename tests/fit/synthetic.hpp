@@ -78,6 +78,17 @@ struct RunFileSpec {
   bool with_batches = true;
   bool with_profile = true;
   bool with_units = true;
+  // For the analyses' tests (docs/fit.md "Analyses"):
+  double surface_offset_m = 0.0;  // the profile's free surface above max_fill_m (repeats' surfaces differ)
+  double profile_scale = 1.0;     // internal sigma_zz = profile_scale x the law (1: agrees with the bottom)
+  // Wall shear: false = mu_w k_wall sigma_zz (full mobilisation of the synthetic k_wall); true = the shear that
+  // closes the slab force balance of the law exactly, tau_w = (D/4) (gamma - d sigma/ds), times shear_scale.
+  bool balanced_wall_shear = false;
+  double shear_scale = 1.0;
+  int overshoot_batch = -1;       // this batch's bottom stress is set to overshoot_ratio x its weight / area
+  double overshoot_ratio = 1.15;
+  bool with_contacts = false;     // /contacts with wall_contacts side-wall contacts, sliding_contacts of them sliding
+  std::int64_t wall_contacts = 400, sliding_contacts = 100;
 };
 void write_run_file(const std::string& path, const RunFileSpec& spec);
 

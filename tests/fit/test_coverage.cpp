@@ -8,10 +8,12 @@
 // deterministic). Standard errors that were too small by a factor 1.5 (2 sigma -> 1.33 sigma, 82%) or too
 // large by 1.5 (2 sigma -> 3 sigma, 99.7%) would fall outside the band.
 #include <functional>
+#include <iostream>
 
 #include <gtest/gtest.h>
 
 #include "fit.hpp"
+#include "repeats.hpp"
 #include "synthetic.hpp"
 
 namespace {
@@ -108,6 +110,86 @@ TEST(Coverage, StressRatioProfile) {
   expect_in_band(c_inf, "k_inf");
   expect_in_band(c_0, "k_0");
   expect_in_band(c_ell, "decay length");
+}
+
+}  // namespace
+
+// ---- repeat-level intervals on fills with correlated noise ----
+//
+// A real fill is one packing loaded batch after batch: a rearrangement at batch b shifts every later bottom
+// stress, so the deviations from the law accumulate along the fill like a random walk, and they differ from
+// repeat to repeat. 200 synthetic studies, each of 4 repeats (the paper profile's) of 9 batches to H = 3 lambda;
+// each repeat has its own measured packing fraction (sd 0.5 %, so its own fixed gamma) and its own random walk
+// (steps of 1 % of sigma_sat per batch; 3 % after nine batches). Truth: sigma_sat = gamma lambda, lambda.
+//
+// The reported interval (repeats.hpp) is the mean of the four repeats' own fits +- t(0.975, 3) sd/sqrt(4). It
+// covers with probability 0.95 when the repeats' estimates are independent and about normal, so the same
+// binomial band as above applies (180..198 of 200). The old scheme, one fit of the four repeats joined end to
+// end with +- 2 of its own standard errors, treats 36 correlated points as independent: its interval is far too
+// narrow and must cover fewer than 180 (it covers about half, in these data).
+namespace {
+
+constexpr std::size_t repeats_per_study = 4, batches_per_fill = 9;
+
+struct StudyCoverage {
+  int repeat_sat = 0, repeat_lambda = 0, pooled_sat = 0, pooled_lambda = 0, converged = 0;
+};
+
+StudyCoverage repeat_level_coverage() {
+  const Silo silo;
+  const double lambda = silo.lambda(), sat = silo.gamma() * lambda;
+  const double step_sd = 0.01 * sat, gamma_relative_sd = 0.005;
+  const std::vector<double> depth = synthetic::depths(batches_per_fill, 3.0 * lambda);
+  StudyCoverage count;
+  for (int study = 1; study <= trials; ++study) {
+    synthetic::Rng rng(static_cast<unsigned long>(1000 + study));
+    std::vector<double> sat_r, lambda_r, gammas;
+    Curve pooled;
+    for (std::size_t r = 0; r < repeats_per_study; ++r) {
+      const double gamma_r = silo.gamma() * (1.0 + rng.gaussian(gamma_relative_sd));
+      Curve c;
+      double walk = 0.0;
+      for (double z : depth) {
+        walk += rng.gaussian(step_sd);
+        c.depth_m.push_back(z);
+        c.value.push_back(synthetic::janssen(z, gamma_r, lambda) + walk);
+      }
+      StressFitSettings s = settings_for(silo);
+      s.fixed_weight_density_Pa_m = gamma_r;
+      const StressFit f = fit_stress_model(c, StressModel::Janssen, s);
+      count.converged += f.solver.converged ? 1 : 0;
+      sat_r.push_back(f.saturation_stress_Pa.value);
+      lambda_r.push_back(f.lambda_m.value);
+      gammas.push_back(gamma_r);
+      pooled.depth_m.insert(pooled.depth_m.end(), c.depth_m.begin(), c.depth_m.end());
+      pooled.value.insert(pooled.value.end(), c.value.begin(), c.value.end());
+    }
+    const auto in_interval = [](const RepeatSummary& s, double truth) {
+      return std::fabs(s.mean - truth) <= s.half_width_95;
+    };
+    count.repeat_sat += in_interval(summarise_repeats(sat_r), sat) ? 1 : 0;
+    count.repeat_lambda += in_interval(summarise_repeats(lambda_r), lambda) ? 1 : 0;
+    // The old pooled scheme: one fit, mean gamma, its own +- 2 standard errors.
+    StressFitSettings s = settings_for(silo);
+    s.fixed_weight_density_Pa_m = summarise_repeats(gammas).mean;
+    const StressFit p = fit_stress_model(pooled, StressModel::Janssen, s);
+    count.pooled_sat += covers(p.saturation_stress_Pa, sat) ? 1 : 0;
+    count.pooled_lambda += covers(p.lambda_m, lambda) ? 1 : 0;
+  }
+  return count;
+}
+
+TEST(RepeatCoverage, RepeatLevelIntervalsCoverOnCorrelatedFillsAndPooledOnesDoNot) {
+  const StudyCoverage n = repeat_level_coverage();
+  EXPECT_EQ(n.converged, trials * static_cast<int>(repeats_per_study));
+  expect_in_band(n.repeat_sat, "repeat-level sigma_sat");
+  expect_in_band(n.repeat_lambda, "repeat-level lambda");
+  ::testing::Test::RecordProperty("pooled sigma_sat", n.pooled_sat);
+  ::testing::Test::RecordProperty("pooled lambda", n.pooled_lambda);
+  EXPECT_LT(n.pooled_sat, min_covered) << "the pooled scheme covered " << n.pooled_sat << "/" << trials;
+  EXPECT_LT(n.pooled_lambda, min_covered) << "the pooled scheme covered " << n.pooled_lambda << "/" << trials;
+  std::cout << "coverage of 200 studies: repeat-level sigma_sat " << n.repeat_sat << ", lambda " << n.repeat_lambda
+            << "; pooled sigma_sat " << n.pooled_sat << ", lambda " << n.pooled_lambda << '\n';
 }
 
 }  // namespace

@@ -1,0 +1,287 @@
+// The estimators of issue 17 (docs/fit.md "Statistics" and "Analyses"): k(s) with a slab-height bound, k_inf
+// at 0, unresolved decays reported as such; a monotone modified Janssen model whose l is reported only where
+// resolved; the extrapolation mark; and, through the built program on synthetic run files, the apparent mass,
+// the overshoot, the wall analyses, the slab force balance, the bottom-vs-internal comparison, one-repeat
+// cases, the --min-profile-depth default and the trends' chi^2 scaling. Each estimator is tested on data where
+// it must report the thing and on data where it must not.
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "fit.hpp"
+#include "synthetic.hpp"
+
+namespace {
+
+using namespace janssen::fit;
+using nlohmann::json;
+using synthetic::RunFileSpec;
+using synthetic::Silo;
+
+// ---- k(s) ----
+
+// Two repeats whose free surfaces differ by 0.3 slab: pooled, their depths interleave at 0.3 and 0.7 slab.
+// The profile is flat below a high top slab, so the decay is shorter than a slab. The bound must stay the
+// slab height (the old bound, the closest spacing of the pooled depths, fell to 0.3 slab), the fit must end
+// on it and say the decay is not resolved, and k_inf must be the plateau.
+TEST(StressRatioBound, OffsetSurfacesKeepTheSlabHeightAsBound) {
+  const double slab = 0.006, plateau = 0.8;
+  synthetic::Rng rng(5);
+  Curve pooled;
+  for (double offset : {0.0, 0.3 * slab}) {
+    for (int i = 0; i < 15; ++i) {
+      const double depth = 0.5 * slab + offset + slab * i;
+      pooled.depth_m.push_back(depth);
+      pooled.value.push_back(i == 0 ? 1.6 : plateau + rng.gaussian(0.02));
+    }
+  }
+  const StressRatioFit f = fit_stress_ratio_profile(pooled, slab);
+  ASSERT_TRUE(f.solver.converged) << f.solver.message;
+  EXPECT_DOUBLE_EQ(f.decay_length_bound_m, slab);
+  EXPECT_TRUE(f.decay_at_lower_bound);
+  EXPECT_FALSE(f.decay_resolved);
+  // 28 plateau points of noise 0.02: standard error 0.004. At the bound the top excess (0.8) still decays only
+  // by e^-1 per slab, so the slabs below the top ones carry part of it and pull k_inf by ~0.02; 0.04 allows both.
+  EXPECT_NEAR(f.k_inf.value, plateau, 0.04);
+}
+
+// A k that falls linearly over the whole profile has no plateau: the exponential fit runs its decay length
+// beyond the data (the ci paper's "0 +- 13000"), and must say "not resolved"; the straight line fits better.
+TEST(StressRatioBound, LinearProfileIsNotResolvedAndTheLineWins) {
+  synthetic::Rng rng(7);
+  const Curve c = synthetic::curve(synthetic::depths(30, 0.2), [](double s) { return 0.9 - 1.5 * s; }, 0.01, rng);
+  const StressRatioFit f = fit_stress_ratio_profile(c, 0.2 / 30);
+  EXPECT_FALSE(f.decay_resolved) << "ell = " << f.decay_length_m.value << " +- " << f.decay_length_m.std_error;
+  EXPECT_LT(f.line_statistics.aicc, f.statistics.aicc + 2.0);  // no substantial gain over the line
+}
+
+// k falling towards a negative asymptote: k_inf stops at its bound 0 and says so; a decay to 0.5 does not.
+TEST(StressRatioBound, KInfIsBoundedAtZeroAndFlagged) {
+  synthetic::Rng rng(9);
+  const Curve toward_negative = synthetic::curve(synthetic::depths(30, 0.2),
+                                                 [](double s) { return synthetic::stress_ratio(s, -0.4, 0.9, 0.1); }, 0.005, rng);
+  const StressRatioFit f = fit_stress_ratio_profile(toward_negative, 0.2 / 30);
+  EXPECT_GE(f.k_inf.value, 0.0);
+  EXPECT_TRUE(f.k_inf_at_bound);
+  const Curve to_half = synthetic::curve(synthetic::depths(30, 0.2),
+                                         [](double s) { return synthetic::stress_ratio(s, 0.5, 0.9, 0.03); }, 0.005, rng);
+  const StressRatioFit g = fit_stress_ratio_profile(to_half, 0.2 / 30);
+  EXPECT_FALSE(g.k_inf_at_bound);
+  EXPECT_TRUE(g.decay_resolved);
+}
+
+// ---- modified Janssen ----
+
+bool non_decreasing(const StressFit& f, double z_max) {
+  double previous = -HUGE_VAL;
+  for (int i = 0; i <= 400; ++i) {
+    const double z = z_max * i / 400.0;
+    const double s = model_stress(f.model, z, f.weight_density_Pa_m.value, f.hydrostatic_depth_m.value, f.lambda_m.value);
+    if (s < previous - 1e-9 * std::fabs(previous)) return false;
+    previous = s;
+  }
+  return true;
+}
+
+// Data that rise hydrostatically to 2 lambda and then fall back towards gamma lambda (the unphysical shape
+// an unconstrained hydrostatic variant took on a D = 6 d fill): the fitted curve must still be monotone, with
+// l <= lambda.
+TEST(ModifiedJanssen, HydrostaticVariantIsMonotone) {
+  const Silo silo;
+  synthetic::Rng rng(11);
+  const double lambda = silo.lambda(), l = 2.0 * lambda;
+  const Curve c = synthetic::curve(synthetic::depths(20, 5.0 * lambda),
+                                   [&](double z) { return synthetic::modified_hydrostatic(z, silo.gamma(), l, lambda); },
+                                   0.002 * silo.gamma() * lambda, rng);
+  const StressFit f = fit_stress_model(c, StressModel::ModifiedHydrostatic, synthetic::settings_for(silo));
+  ASSERT_TRUE(f.solver.converged) << f.solver.message;
+  EXPECT_LE(f.hydrostatic_depth_m.value, f.lambda_m.value * (1 + 1e-9));
+  EXPECT_TRUE(non_decreasing(f, 5.0 * lambda));
+  EXPECT_LE(f.hydrostatic_depth_m.value, f.max_depth_m);  // l < H
+}
+
+// l is resolved only when it lies below the first data depth and > 2 s.e. from 0: on Janssen data (l = 0) it
+// must not be in most of 20 noisy curves; on modified data with l = 0.75 D and 8 of 40 points above l it must.
+TEST(ModifiedJanssen, HydrostaticDepthIsResolvedOnlyWhereTheDataSeeIt) {
+  const Silo silo;
+  const double lambda = silo.lambda(), l = 0.75 * silo.diameter_m;
+  int resolved_janssen = 0, resolved_modified = 0;
+  for (int seed = 1; seed <= 20; ++seed) {
+    synthetic::Rng rng(static_cast<unsigned long>(seed));
+    const double noise = 0.01 * silo.gamma() * lambda;
+    const auto z = synthetic::depths(40, 4.0 * lambda);
+    const Curve janssen = synthetic::curve(z, [&](double x) { return synthetic::janssen(x, silo.gamma(), lambda); }, noise, rng);
+    const Curve modified = synthetic::curve(
+        z, [&](double x) { return synthetic::modified_hydrostatic(x, silo.gamma(), l, lambda); }, noise, rng);
+    resolved_janssen += fit_stress_model(janssen, StressModel::ModifiedHydrostatic, synthetic::settings_for(silo))
+                            .hydrostatic_depth_resolved;
+    resolved_modified += fit_stress_model(modified, StressModel::ModifiedHydrostatic, synthetic::settings_for(silo))
+                             .hydrostatic_depth_resolved;
+  }
+  EXPECT_LE(resolved_janssen, 6);  // a chance "2 s.e." excursion of l in a few curves, never most
+  EXPECT_GE(resolved_modified, 18);
+}
+
+// sigma_sat more than 20 % above the largest measured stress is an extrapolation: a fill to lambda / 2 must
+// be marked, one to 5 lambda must not.
+TEST(Extrapolation, ShallowFillIsMarked) {
+  const Silo silo;
+  synthetic::Rng rng(13);
+  const double lambda = silo.lambda();
+  for (const auto& [depth, expected] : {std::pair{0.5 * lambda, true}, std::pair{5.0 * lambda, false}}) {
+    const Curve c = synthetic::curve(synthetic::depths(9, depth),
+                                     [&](double z) { return synthetic::janssen(z, silo.gamma(), lambda); }, 1.0, rng);
+    const StressFit f = fit_stress_model(c, StressModel::Janssen, synthetic::settings_for(silo));
+    EXPECT_EQ(f.extrapolated, expected) << "fill " << depth / lambda << " lambda: sigma_sat " << f.saturation_stress_Pa.value
+                                        << ", largest measured " << f.max_measured_stress_Pa;
+  }
+}
+
+// ---- through the program ----
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+json run_case(const std::string& label, std::vector<RunFileSpec> specs, std::vector<std::string> extra = {}) {
+  const std::string dir = synthetic::temporary_directory(label);
+  std::vector<std::string> args{"case", "--name", label, "--out", dir + "/out"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const std::string path = dir + "/repeat" + std::to_string(i) + ".h5";
+    synthetic::write_run_file(path, specs[i]);
+    args.push_back(path);
+  }
+  const auto r = synthetic::run_program(args);
+  EXPECT_EQ(r.exit_code, 0) << r.standard_error;
+  return read_json(dir + "/out/" + label + ".json");
+}
+
+std::vector<RunFileSpec> repeats(RunFileSpec base, int n) {
+  std::vector<RunFileSpec> out;
+  for (int i = 0; i < n; ++i) {
+    base.seed = 100 + static_cast<unsigned long>(i);
+    out.push_back(base);
+  }
+  return out;
+}
+
+double value(const json& summary) { return summary.at("value").get<double>(); }
+
+// Janssen in masses: M_app = M_s (1 - e^{-M_fill/M_s}) with M_s = gamma lambda S / g (S the cross-section).
+TEST(ProgramAnalyses, ScreeningMassIsJanssensAndNoOvershootWithout) {
+  RunFileSpec spec;
+  spec.max_fill_m = 4.0 * spec.silo.lambda();
+  const json j = run_case("screening", repeats(spec, 3));
+  const json& am = j.at("summary").at("apparent_mass");
+  const Silo& s = spec.silo;
+  const double area = M_PI * s.diameter_m * s.diameter_m / 4.0;
+  const double truth = s.gamma() * s.lambda() * area / s.gravity_m_s2;
+  const json& ms = am.at("screening_mass_kg");
+  EXPECT_EQ(ms.at("n"), 3);
+  EXPECT_LE(std::fabs(value(ms) - truth), ms.at("ci95")[1].get<double>() - value(ms)) << value(ms) << " vs " << truth;
+  EXPECT_NEAR(value(ms), truth, 0.01 * truth);  // noise 2 Pa on sigma_sat ~ 980 Pa
+  EXPECT_EQ(am.at("overshoot"), "not detected");
+  EXPECT_EQ(am.at("repeats_with_overshoot"), 0);
+  // Final ratio: lambda (1 - e^{-H/lambda}) / H at H = 4 lambda = 0.245.
+  EXPECT_NEAR(value(am.at("final_apparent_over_fill_mass")), (1 - std::exp(-4.0)) / 4.0, 0.005);
+  // Last-third gain of Janssen at H = 4 lambda: (e^{-8/3} - e^{-4}) / (1 - e^{-4}) = 0.052.
+  const double gain = (std::exp(-8.0 / 3.0) - std::exp(-4.0)) / (1 - std::exp(-4.0));
+  EXPECT_NEAR(value(j.at("summary").at("saturation_model_free").at("last_third_gain")), gain, 0.01);
+}
+
+TEST(ProgramAnalyses, OvershootIsDetectedAndQuantified) {
+  RunFileSpec spec;
+  spec.overshoot_batch = 2;
+  spec.overshoot_ratio = 1.17;
+  const json j = run_case("overshoot", repeats(spec, 2));
+  const json& am = j.at("summary").at("apparent_mass");
+  EXPECT_EQ(am.at("overshoot"), "detected");
+  EXPECT_EQ(am.at("repeats_with_overshoot"), 2);
+  EXPECT_NEAR(value(am.at("max_apparent_over_fill_mass")), 1.17, 1e-9);
+  EXPECT_EQ(j.at("repeats")[0].at("analyses").at("apparent_mass").at("max_batch"), 2);
+}
+
+// The slab force balance closes on a profile whose wall shear is the one the law needs, and opens (by about
+// the wall term, ~half of rho_b g) when that shear is doubled. Noise: 2 Pa per slab over 6.25 mm slabs gives a
+// gradient noise sqrt(2) 2 / 0.00625 = 450 Pa/m, 3 % of rho_b g = 14700 Pa/m; 6 % is twice that.
+TEST(ProgramAnalyses, ForceBalanceClosesOnlyWithTheRightShear) {
+  RunFileSpec spec;
+  spec.balanced_wall_shear = true;
+  const json closed = run_case("balanced", repeats(spec, 2));
+  EXPECT_LT(value(closed.at("summary").at("force_balance").at("relative_rms_residual")), 0.06);
+  spec.shear_scale = 2.0;
+  const json open = run_case("unbalanced", repeats(spec, 2));
+  EXPECT_GT(value(open.at("summary").at("force_balance").at("relative_rms_residual")), 0.2);
+}
+
+// Bottom and internal stress from the same law agree at matched depth; an internal profile 20 % low does not.
+TEST(ProgramAnalyses, BottomAgainstInternalAtMatchedDepth) {
+  RunFileSpec spec;
+  spec.noise_Pa = 5.0;  // so that the repeats scatter: intervals of a few Pa
+  const json same = run_case("same", repeats(spec, 4));
+  const json& a = same.at("summary").at("bottom_vs_internal");
+  EXPECT_GE(a.at("n_matched").get<int>(), 15);
+  EXPECT_GE(a.at("n_agree").get<double>(), 0.8 * a.at("n_matched").get<double>());
+  spec.profile_scale = 0.8;
+  const json low = run_case("low", repeats(spec, 4));
+  const json& b = low.at("summary").at("bottom_vs_internal");
+  EXPECT_LE(b.at("n_agree").get<double>(), 0.2 * b.at("n_matched").get<double>());
+}
+
+// Three k: with full mobilisation (the default synthetic shear mu_w k_wall sigma), tau_w/(mu_w sigma) equals
+// k_wall slab by slab; the Janssen fit of the bottom gives the k of the law, 0.5.
+TEST(ProgramAnalyses, ThreeStressRatiosAndTheWall) {
+  RunFileSpec spec;
+  spec.with_contacts = true;
+  const json j = run_case("threek", repeats(spec, 2));
+  const json& k = j.at("summary").at("stress_ratios");
+  EXPECT_NEAR(value(k.at("k_from_wall_shear")), value(k.at("k_wall_measured")), 1e-9);
+  EXPECT_NEAR(value(k.at("k_from_bottom_fit")), spec.silo.janssen_k, 0.01);
+  EXPECT_NEAR(value(j.at("summary").at("wall").at("mean_mobilisation")), 1.0, 1e-12);
+  EXPECT_NEAR(value(j.at("summary").at("wall").at("coulomb_fraction")), 100.0 / 400.0, 1e-12);
+  // Without /contacts the fraction is null, not 0.
+  const json none = run_case("nocontacts", repeats(RunFileSpec{}, 2));
+  EXPECT_TRUE(none.at("summary").at("wall").at("coulomb_fraction").at("value").is_null());
+}
+
+// One repeat: values, but no errors, and the status says why; the tables and macros say "one repeat".
+TEST(ProgramAnalyses, OneRepeatHasNoErrorsAndSaysSo) {
+  const json j = run_case("single", repeats(RunFileSpec{}, 1));
+  const json& sat = j.at("summary").at("bottom").at("janssen").at("saturation_stress_Pa");
+  EXPECT_EQ(sat.at("status"), "one repeat");
+  EXPECT_TRUE(sat.at("std_error").is_null());
+  EXPECT_TRUE(sat.at("ci95").is_null());
+  EXPECT_TRUE(sat.at("value").is_number());
+}
+
+// --min-profile-depth defaults to 2 d: the top slabs (depth <= 4 mm for d = 2 mm) are left out of the profile
+// fits; an explicit 0 keeps them.
+TEST(ProgramAnalyses, MinProfileDepthDefaultsToTwoDiameters) {
+  RunFileSpec spec;
+  const json j = run_case("mindepth", repeats(spec, 1));
+  EXPECT_DOUBLE_EQ(j.at("settings").at("min_profile_depth_m").get<double>(), 2.0 * spec.silo.particle_diameter_m);
+  // 40 slabs of 6.25 mm, centres at 3.125 mm + k 6.25 mm: only the top one lies within 4 mm of the surface.
+  EXPECT_EQ(j.at("repeats")[0].at("fits").at("profile").at("n_points"), 39);
+  const json all = run_case("mindepthzero", repeats(spec, 1), {"--min-profile-depth", "0"});
+  EXPECT_EQ(all.at("repeats")[0].at("fits").at("profile").at("n_points"), 40);
+}
+
+// Repeats whose profiles' surfaces are offset by 0.3 slab (through the program): the pooled k(s) fits keep the
+// slab height as the decay bound, and the k_wall decay of the synthetic law (20 mm, 3.2 slabs) is resolved.
+TEST(ProgramAnalyses, OffsetSurfaceHeightsKeepTheDecayBound) {
+  std::vector<RunFileSpec> specs = repeats(RunFileSpec{}, 2);
+  specs[1].surface_offset_m = 0.3 * specs[1].max_fill_m / static_cast<double>(specs[1].n_slabs);
+  const json j = run_case("offset", specs);
+  const double slab = specs[0].max_fill_m / static_cast<double>(specs[0].n_slabs);
+  const json& pooled = j.at("pooled").at("fits").at("stress_ratio").at("k_wall");
+  EXPECT_DOUBLE_EQ(pooled.at("decay_length_bound_m").get<double>(), slab);
+  EXPECT_EQ(j.at("summary").at("stress_ratio").at("k_wall").at("status"), "resolved");
+  EXPECT_EQ(j.at("summary").at("stress_ratio").at("k_wall").at("repeats_resolved"), 2);
+}
+
+}  // namespace
