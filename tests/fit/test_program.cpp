@@ -310,3 +310,50 @@ TEST_F(ProgramStudy, MissingOrClashingCaseFilesAreErrors) {
 }
 
 }  // namespace
+
+namespace {
+// The trend fits use each case's repeat-level error (summary, sd/sqrt(n)) as weight and scale the covariance by
+// max(1, chi^2/nu). Checked against the weighted least-squares formulas written out here: with w = 1/se^2,
+// var(slope) = S / (S Sxx - Sx^2) (S = sum w, Sx = sum w x, Sxx = sum w x^2). One case's sigma_sat is moved by
+// 10 of its errors, so that the cases scatter beyond their errors and the scale must exceed 1.
+TEST_F(ProgramStudy, TrendCovarianceIsScaledByReducedChiSquare) {
+  std::vector<std::string> moved_files = case_files;
+  json moved = read_json(case_files[1]);  // D20_mu0.3, the middle of the D series
+  json& sat = moved["summary"]["bottom"]["janssen"]["saturation_stress_Pa"];
+  sat["value"] = sat["value"].get<double>() + 10.0 * sat["std_error"].get<double>();
+  moved_files[1] = dir + "/moved.json";
+  std::ofstream(moved_files[1]) << moved.dump();
+  std::vector<std::string> args{"study", "--out", dir + "/moved-study"};
+  args.insert(args.end(), moved_files.begin(), moved_files.end());
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/moved-study/study.json");
+  double s = 0, sx = 0, sxx = 0;
+  for (int k : {0, 1, 2}) {  // D = 16, 20, 24 d at mu_w = 0.3
+    const json c = k == 1 ? moved : read_json(case_files[k]);
+    const double se = c["summary"]["bottom"]["janssen"]["saturation_stress_Pa"]["std_error"].get<double>();
+    const double x = c["geometry"]["diameter_m"].get<double>(), w = 1.0 / (se * se);
+    s += w;
+    sx += w * x;
+    sxx += w * x * x;
+  }
+  bool seen = false;
+  for (const json& t : j.at("trends")) {
+    if (t.at("source") != "bottom" || t.at("relation") != "saturation_stress_vs_diameter" || t.at("group") != "0.3") continue;
+    seen = true;
+    const json& fit = t.at("fit");
+    const double reduced = fit.at("reduced_chi2").get<double>();
+    EXPECT_GT(reduced, 1.0);
+    EXPECT_DOUBLE_EQ(fit.at("covariance_scale").get<double>(), reduced);
+    const double expected_se = std::sqrt(s / (s * sxx - sx * sx) * reduced);
+    EXPECT_NEAR(fit.at("slope").at("std_error").get<double>(), expected_se, 1e-6 * expected_se);
+  }
+  EXPECT_TRUE(seen);
+  // Lambda and k have their own trends, so that phi cannot make them.
+  std::set<std::string> relations;
+  for (const json& t : j.at("trends")) relations.insert(t.at("relation").get<std::string>());
+  for (const char* rel : {"lambda_vs_diameter", "lambda_vs_inverse_wall_friction", "janssen_k_vs_diameter",
+                          "janssen_k_vs_wall_friction"})
+    EXPECT_TRUE(relations.count(rel)) << rel;
+}
+}  // namespace
