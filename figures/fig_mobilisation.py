@@ -28,7 +28,7 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
     ax.axhline(1.0, color="k", lw=0.8, ls=":")
     ax.set_xlabel("depth $s/d$")
     ax.set_title(title, fontsize=8)
-    ax.legend(fontsize=6.5, loc="lower right", framealpha=0.9)
+    ax.legend(fontsize=6.5, loc="upper left", framealpha=0.9)
 axes[0].set_ylabel(r"mobilisation $\tau_w/(\mu_w p_w)$")
 fig.tight_layout()
 save(fig, snakemake)

@@ -344,6 +344,8 @@ json stress_ratio_summary(const json& repeats, const std::string& ratio) {
             {"status", ok ? "resolved" : "not resolved"},
             {"max_depth_m", summary_of(repeats, base + "/max_depth_m")}};
   s["k_inf"] = summary_of(repeats, base + "/estimates/k_inf/value");
+  // No repeat reports k_inf (each decay ran beyond the data): the asymptote is not resolved, not merely absent.
+  if (s["k_inf"]["status"] == "no value") s["k_inf"] = not_resolved_json(n);
   if (ok) {
     s["k_0"] = summary_of(repeats, base + "/estimates/k_0/value");
     s["decay_length_m"] = summary_of(repeats, base + "/estimates/decay_length_m/value");
