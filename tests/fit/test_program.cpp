@@ -357,3 +357,53 @@ TEST_F(ProgramStudy, TrendCovarianceIsScaledByReducedChiSquare) {
     EXPECT_TRUE(relations.count(rel)) << rel;
 }
 }  // namespace
+
+namespace {
+// Scaling collapse (study.json scaling_collapse): Janssen's law in sigma_zz/(rho_b g D) against s/D is
+// (lambda/D)(1 - exp(-(s/D)/(lambda/D))) with lambda/D = 1/(4 mu_w k), the same for every D at one k. The three
+// mu_w = 0.3 cases (D = 16, 20, 24 d, k = 0.5) must collapse to within noise: 2 Pa on stresses of 50-1000 Pa and
+// linear interpolation between slabs, a few per cent at most (10 % allowed at the shallowest grid point, 3 % on
+// average). A fourth case at D = 28 d with k = 0.25 (lambda/D doubled) must not: its curve lies up to twice
+// as high, a spread of tens of per cent.
+TEST_F(ProgramStudy, ScalingCollapseAcrossDiameters) {
+  std::vector<std::string> args{"study", "--out", dir + "/collapse"};
+  args.insert(args.end(), case_files.begin(), case_files.end());
+  auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  auto group_of = [](const json& study) {
+    for (const json& g : study.at("scaling_collapse"))
+      if (g.at("group") == "0.3") return g;
+    return json();
+  };
+  const json same = group_of(read_json(dir + "/collapse/study.json"));
+  ASSERT_FALSE(same.is_null());
+  EXPECT_EQ(same.at("cases").size(), 3u);
+  EXPECT_LT(same.at("max_relative_spread").get<double>(), 0.10);
+  EXPECT_LT(same.at("mean_relative_spread").get<double>(), 0.03);
+
+  RunFileSpec s;
+  s.silo.diameter_m = 28 * s.silo.particle_diameter_m;
+  s.silo.janssen_k = 0.25;
+  s.max_fill_m = 5.0 * s.silo.lambda();
+  std::vector<std::string> case_args{"case", "--name", "D28_mu0.3", "--out", dir + "/cases"};
+  for (unsigned long seed = 1; seed <= 2; ++seed) {
+    s.seed = 500 + seed;
+    const std::string path = dir + "/D28_" + std::to_string(seed) + ".h5";
+    synthetic::write_run_file(path, s);
+    case_args.push_back(path);
+  }
+  r = synthetic::run_program(case_args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  args.push_back(dir + "/cases/D28_mu0.3.json");
+  args[2] = dir + "/collapse-broken";
+  r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json broken = group_of(read_json(dir + "/collapse-broken/study.json"));
+  EXPECT_EQ(broken.at("cases").size(), 4u);
+  EXPECT_GT(broken.at("max_relative_spread").get<double>(), 0.2);
+  std::ifstream macros_in(dir + "/collapse/macros.tex");
+  std::stringstream macros;
+  macros << macros_in.rdbuf();
+  EXPECT_NE(macros.str().find("\\newcommand{\\CollapseMaxSpreadGroupMuZeroPointThree}{"), std::string::npos);
+}
+}  // namespace
