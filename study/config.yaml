@@ -40,7 +40,7 @@ profiles:
     deep_batches: 12
     settle_max_time_s: 1.0
   ci:
-    description: "a few minutes for the test suite: D = 6 and 8 d, fill 20 d, two repeats"
+    description: "a few minutes for the test suite: D = 6 and 8 d, fill 20 d, two repeats (repeat-level errors need two)"
     repeats: 2
     base_diameter_d: 6
     diameters_d: [6, 8]

@@ -36,9 +36,18 @@ import sys
 from scipy import stats
 
 # The key numbers, and where each lives in a case JSON. `path` is taken in every element of the case file's
-# "repeats" array (one value per repeat); a null value, or a false `resolved` flag at `resolved_path`, makes
-# that repeat "not resolved". `derived` computes the value from two other key numbers of the same repeat.
-# Edit this table (only) when the fitter's JSON changes; docs/fit.md lists the paths.
+# "repeats" array (one value per repeat; a null there makes that repeat "not resolved"), or `compute` makes
+# the value from that element. Edit this table (only) when the fitter's JSON changes; docs/fit.md lists the
+# paths, docs/reproduction.md the reasons for each key.
+def matched_relative_difference(repeat, where):
+    """(bottom - internal) / bottom stress at matched depth, averaged over the batches that have both: the
+    fitter's point-by-point comparison (docs/fit.md, "bottom vs internal": difference_Pa = bottom - internal)."""
+    diff = lookup(repeat, ["analyses", "bottom_vs_internal", "difference_Pa"], where)
+    bottom = lookup(repeat, ["analyses", "bottom_vs_internal", "bottom_stress_Pa"], where)
+    ratios = [d / b for d, b in zip(diff, bottom) if d is not None and b is not None and b > 0]
+    return sum(ratios) / len(ratios) if ratios else None
+
+
 KEY_NUMBERS = {
     "sigma_sat_bottom_Pa": dict(
         what="Janssen saturation stress of the bottom-gauged curve", scale="log",
@@ -53,12 +62,14 @@ KEY_NUMBERS = {
         what="Janssen length of the internal slab profile", scale="log",
         path=["fits", "profile", "janssen", "estimates", "lambda_m", "value"]),
     "k_inf_wall": dict(
-        what="asymptotic stress ratio k_inf of the k_wall(s) fit", scale="linear",
-        path=["fits", "stress_ratio", "k_wall", "estimates", "k_inf", "value"],
-        resolved_path=["fits", "stress_ratio", "k_wall", "decay_resolved"]),
+        what="asymptotic stress ratio k_inf of the k_wall(s) fit (null where the decay is not resolved)",
+        scale="linear", path=["fits", "stress_ratio", "k_wall", "estimates", "k_inf", "value"]),
     "bottom_internal_agreement": dict(
-        what="internal over bottom-gauged saturation stress, minus 1", scale="linear",
-        derived=("sigma_sat_internal_Pa", "sigma_sat_bottom_Pa", lambda internal, bottom: internal / bottom - 1)),
+        what="(bottom - internal) / bottom stress at matched depth, mean over batches", scale="linear",
+        compute=matched_relative_difference),
+    "apparent_mass_ratio": dict(
+        what="apparent over filled mass after the last batch (model-free saturation)", scale="linear",
+        path=["analyses", "apparent_mass", "final_apparent_over_fill_mass"]),
     "phi_bulk": dict(
         what="bulk packing fraction of the final packing", scale="linear",
         path=["bulk_packing_fraction"]),
@@ -85,18 +96,14 @@ def lookup(document, path, where):
 def repeat_value(repeat, name, where):
     """One repeat's value of a key number (a float), or None when that repeat does not resolve it."""
     spec = KEY_NUMBERS[name]
-    if "derived" in spec:
-        a_name, b_name, combine = spec["derived"]
-        a, b = repeat_value(repeat, a_name, where), repeat_value(repeat, b_name, where)
-        return None if a is None or b is None else combine(a, b)
-    if "resolved_path" in spec and lookup(repeat, spec["resolved_path"], where) is False:
-        return None
-    value = lookup(repeat, spec["path"], where)
+    value = spec["compute"](repeat, where) if "compute" in spec else lookup(repeat, spec["path"], where)
     if value is None:
         return None
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-        raise BadInput(f"{where}: '{'.'.join(spec['path'])}' is {value!r}, expected a finite number or null")
+        raise BadInput(f"{where}: {name} ({'.'.join(spec.get('path', ['computed']))}) is {value!r}, "
+                       "expected a finite number or null")
     return float(value)
+
 
 
 def read_results(directory):

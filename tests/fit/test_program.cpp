@@ -310,3 +310,100 @@ TEST_F(ProgramStudy, MissingOrClashingCaseFilesAreErrors) {
 }
 
 }  // namespace
+
+namespace {
+// The trend fits use each case's repeat-level error (summary, sd/sqrt(n)) as weight and scale the covariance by
+// max(1, chi^2/nu). Checked against the weighted least-squares formulas written out here: with w = 1/se^2,
+// var(slope) = S / (S Sxx - Sx^2) (S = sum w, Sx = sum w x, Sxx = sum w x^2). One case's sigma_sat is moved by
+// 10 of its errors, so that the cases scatter beyond their errors and the scale must exceed 1.
+TEST_F(ProgramStudy, TrendCovarianceIsScaledByReducedChiSquare) {
+  std::vector<std::string> moved_files = case_files;
+  json moved = read_json(case_files[1]);  // D20_mu0.3, the middle of the D series
+  json& sat = moved["summary"]["bottom"]["janssen"]["saturation_stress_Pa"];
+  sat["value"] = sat["value"].get<double>() + 10.0 * sat["std_error"].get<double>();
+  moved_files[1] = dir + "/moved.json";
+  std::ofstream(moved_files[1]) << moved.dump();
+  std::vector<std::string> args{"study", "--out", dir + "/moved-study"};
+  args.insert(args.end(), moved_files.begin(), moved_files.end());
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/moved-study/study.json");
+  double s = 0, sx = 0, sxx = 0;
+  for (int k : {0, 1, 2}) {  // D = 16, 20, 24 d at mu_w = 0.3
+    const json c = k == 1 ? moved : read_json(case_files[k]);
+    const double se = c["summary"]["bottom"]["janssen"]["saturation_stress_Pa"]["std_error"].get<double>();
+    const double x = c["geometry"]["diameter_m"].get<double>(), w = 1.0 / (se * se);
+    s += w;
+    sx += w * x;
+    sxx += w * x * x;
+  }
+  bool seen = false;
+  for (const json& t : j.at("trends")) {
+    if (t.at("source") != "bottom" || t.at("relation") != "saturation_stress_vs_diameter" || t.at("group") != "0.3") continue;
+    seen = true;
+    const json& fit = t.at("fit");
+    const double reduced = fit.at("reduced_chi2").get<double>();
+    EXPECT_GT(reduced, 1.0);
+    EXPECT_DOUBLE_EQ(fit.at("covariance_scale").get<double>(), reduced);
+    const double expected_se = std::sqrt(s / (s * sxx - sx * sx) * reduced);
+    EXPECT_NEAR(fit.at("slope").at("std_error").get<double>(), expected_se, 1e-6 * expected_se);
+  }
+  EXPECT_TRUE(seen);
+  // Lambda and k have their own trends, so that phi cannot make them.
+  std::set<std::string> relations;
+  for (const json& t : j.at("trends")) relations.insert(t.at("relation").get<std::string>());
+  for (const char* rel : {"lambda_vs_diameter", "lambda_vs_inverse_wall_friction", "janssen_k_vs_diameter",
+                          "janssen_k_vs_wall_friction"})
+    EXPECT_TRUE(relations.count(rel)) << rel;
+}
+}  // namespace
+
+namespace {
+// Scaling collapse (study.json scaling_collapse): Janssen's law in sigma_zz/(rho_b g D) against s/D is
+// (lambda/D)(1 - exp(-(s/D)/(lambda/D))) with lambda/D = 1/(4 mu_w k), the same for every D at one k. The three
+// mu_w = 0.3 cases (D = 16, 20, 24 d, k = 0.5) must collapse to within noise: 2 Pa on stresses of 50-1000 Pa and
+// linear interpolation between slabs, a few per cent at most (10 % allowed at the shallowest grid point, 3 % on
+// average). A fourth case at D = 28 d with k = 0.25 (lambda/D doubled) must not: its curve lies up to twice
+// as high, a spread of tens of per cent.
+TEST_F(ProgramStudy, ScalingCollapseAcrossDiameters) {
+  std::vector<std::string> args{"study", "--out", dir + "/collapse"};
+  args.insert(args.end(), case_files.begin(), case_files.end());
+  auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  auto group_of = [](const json& study) {
+    for (const json& g : study.at("scaling_collapse"))
+      if (g.at("group") == "0.3") return g;
+    return json();
+  };
+  const json same = group_of(read_json(dir + "/collapse/study.json"));
+  ASSERT_FALSE(same.is_null());
+  EXPECT_EQ(same.at("cases").size(), 3u);
+  EXPECT_LT(same.at("max_relative_spread").get<double>(), 0.10);
+  EXPECT_LT(same.at("mean_relative_spread").get<double>(), 0.03);
+
+  RunFileSpec s;
+  s.silo.diameter_m = 28 * s.silo.particle_diameter_m;
+  s.silo.janssen_k = 0.25;
+  s.max_fill_m = 5.0 * s.silo.lambda();
+  std::vector<std::string> case_args{"case", "--name", "D28_mu0.3", "--out", dir + "/cases"};
+  for (unsigned long seed = 1; seed <= 2; ++seed) {
+    s.seed = 500 + seed;
+    const std::string path = dir + "/D28_" + std::to_string(seed) + ".h5";
+    synthetic::write_run_file(path, s);
+    case_args.push_back(path);
+  }
+  r = synthetic::run_program(case_args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  args.push_back(dir + "/cases/D28_mu0.3.json");
+  args[2] = dir + "/collapse-broken";
+  r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json broken = group_of(read_json(dir + "/collapse-broken/study.json"));
+  EXPECT_EQ(broken.at("cases").size(), 4u);
+  EXPECT_GT(broken.at("max_relative_spread").get<double>(), 0.2);
+  std::ifstream macros_in(dir + "/collapse/macros.tex");
+  std::stringstream macros;
+  macros << macros_in.rdbuf();
+  EXPECT_NE(macros.str().find("\\newcommand{\\CollapseMaxSpreadGroupMuZeroPointThree}{"), std::string::npos);
+}
+}  // namespace

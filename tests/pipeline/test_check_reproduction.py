@@ -71,8 +71,8 @@ class RuleCalibration(unittest.TestCase):
         return failed / studies
 
     def test_same_physics_fails_at_most_alpha(self):
-        # 1000 studies of 28 values and 7 scatters each. Bonferroni bounds the family-wise rate by
-        # alpha = 0.05 (4.8 % measured with this seed); 3 binomial s.e. at p = 0.05 and n = 1000 is 0.021.
+        # 1000 studies of 32 values and 8 scatters each. Bonferroni bounds the family-wise rate by
+        # alpha = 0.05 (4.0 % measured with this seed); 3 binomial s.e. at p = 0.05 and n = 1000 is 0.021.
         # The lower bound shows the threshold is not so wide that nothing could ever fail.
         rate = self.failure_rate(1000, seed=11)
         self.assertLessEqual(rate, 0.05 + 0.021)
@@ -80,21 +80,21 @@ class RuleCalibration(unittest.TestCase):
 
     def test_moved_number_is_detected(self):
         # A true move of 60 sd of the repeat scatter. The variance is pooled over the 4 cases of both runs
-        # (nu = 8) and M = 35 comparisons, so t_crit = 4.76 and the threshold is 4.76 s sqrt(1/2 + 1/2) = 4.76 s.
+        # (nu = 8) and M = 40 comparisons, so t_crit = 4.86 and the threshold is 4.86 s sqrt(1/2 + 1/2) = 4.86 s.
         # The move (less the sampling noise of the two means, sd 1) is missed only if the estimated s exceeds
-        # about 12 sd: P(chi2_8 > 8 x 12^2) < 1e-180. So every study must fail. (Measured: a move of 5 sd is
-        # caught in 59 % of studies, 8 sd in 99 %.)
+        # about 11 sd: P(chi2_8 > 8 x 11^2) < 1e-180. So every study must fail. (Measured: a move of 5 sd is
+        # caught in 62 % of studies, 8 sd in 98 %.)
         self.assertEqual(self.failure_rate(200, shift_in_sd=60, seed=12), 1.0)
 
     def test_move_below_threshold_is_accepted(self):
-        # A true move of 1 sd with the same numbers: expected |t| ~ 1 against t_crit 4.76; the number itself
+        # A true move of 1 sd with the same numbers: expected |t| ~ 1 against t_crit 4.86; the number itself
         # is flagged in well under 5 % of studies (the same Bonferroni bound applies to it alone).
         self.assertLessEqual(self.failure_rate(300, shift_in_sd=1, seed=13), 0.05)
 
     def test_larger_scatter_is_detected(self):
         # The new run's repeats scatter 30 times more (a broken settling, say): F ~ 900 against the upper limit
-        # F(4, 4) at 1 - 0.05/70 = 63.5, missed only when the F(4, 4) sampling factor falls below 0.07, which
-        # with 7 keys tested at once happens in far under 1 % of studies.
+        # F(4, 4) at 1 - 0.05/80 = 68, missed only when the F(4, 4) sampling factor falls below 0.08 for
+        # every one of the 8 keys at once, which happens in far under 1 % of studies (measured: none of 200).
         self.assertGreaterEqual(self.failure_rate(200, seed=15, new_sd_factor=30), 0.99)
 
     def test_identical_repeats_are_detected(self):
