@@ -7,7 +7,8 @@ The record holds only small products, never run files:
   paper.pdf                  the generated paper
   fits/<case>.json           the fitter's case JSON (janssen-fit/case/1): what check_reproduction.py compares
   study/                     study.json and the fitter's generated tables and macros (macros.tex, table-*.tex)
-  generated/                 the pipeline's other generated tables and macros (claims, Table 1, cases, ...)
+  generated/                 the pipeline's other generated tables and macros (claims, Table 1, cases, ...),
+                             and the claims' verdicts as JSON
   trade/trade.json           the speed-accuracy trade's summary
   runs.csv, batches.csv      one row per run, one row per batch of every run (study/scripts/export_runs.py)
   README.md                  commit, machine, date, time taken, the claims with their verdicts, the key numbers
@@ -64,11 +65,13 @@ def machine():
     return info
 
 
-def claims_rows(claims_tex):
-    """The rows (claim, measured, verdict, rule) of the \\ClaimsTable that study/scripts/claims.py writes."""
+def claims_rows(claims_tex, table="ClaimsTable"):
+    """The rows (claim, measured, verdict, rule) of a table study/scripts/claims.py writes (\\ClaimsTable, the
+    seed paper's findings, or \\ValidationTable, the checks of the set-up)."""
     with open(claims_tex) as f:
         text = f.read()
-    body = text[text.index("\\newcommand{\\ClaimsTable}"):] if "\\newcommand{\\ClaimsTable}" in text else ""
+    start = text.find(f"\\newcommand{{\\{table}}}")
+    body = text[start:text.index("\\end{tabular}", start)] if start >= 0 else ""
     rows = []
     for line in body.splitlines():
         line = line.strip()
@@ -249,6 +252,13 @@ def write_readme(args, record_dir, runs, info):
         for cells in claims_rows(claims_tex):
             cells = [latex_to_markdown(c) for c in cells] + [""] * (4 - len(cells))
             lines.append("| " + " | ".join(cells[:4]) + " |")
+        validations = claims_rows(claims_tex, "ValidationTable")
+        if validations:
+            lines += ["", "Validation of the set-up (not findings of the seed paper):", "",
+                      "| check | this reproduction | verdict | rule |", "|---|---|---|---|"]
+            for cells in validations:
+                cells = [latex_to_markdown(c) for c in cells] + [""] * (4 - len(cells))
+                lines.append("| " + " | ".join(cells[:4]) + " |")
     if args.compare_with:
         lines += ["", f"## Comparison with the record `{args.compare_with}`", ""] + compare_claims(
             claims_tex, os.path.join(args.compare_with, "generated", "claims.tex"), args.compare_with)
@@ -295,7 +305,8 @@ def main(argv=None):
     for path in sorted(glob.glob(os.path.join(args.results, "study", "*"))):
         if path.endswith((".json", ".tex")):
             copy(path, os.path.join(staging, "study", os.path.basename(path)))
-    for path in sorted(glob.glob(os.path.join(args.results, "generated", "*.tex"))):
+    for path in sorted(glob.glob(os.path.join(args.results, "generated", "*.tex")) +
+                       glob.glob(os.path.join(args.results, "generated", "*.json"))):
         copy(path, os.path.join(staging, "generated", os.path.basename(path)))
     trade = os.path.join(args.results, "trade", "trade.json")
     if os.path.exists(trade):
