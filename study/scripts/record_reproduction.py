@@ -75,9 +75,11 @@ def claims_rows(claims_tex, table="ClaimsTable"):
     rows = []
     for line in body.splitlines():
         line = line.strip()
-        if not line.endswith("\\\\") or line.startswith("claim of the seed paper"):
+        if not line.endswith("\\\\"):
             continue
         cells = [c.strip() for c in line[:-2].split(" & ")]
+        if cells[0] == "claim" or cells[0].startswith("claim of the seed paper"):
+            continue  # the header
         if len(cells) >= 3:
             rows.append(cells)
     return rows
@@ -86,8 +88,8 @@ def claims_rows(claims_tex, table="ClaimsTable"):
 def latex_to_markdown(text):
     """Enough of LaTeX for the claims' cells to read in Markdown: math stays as $...$, commands are dropped."""
     text = re.sub(r"\\textbf\{([^}]*)\}", r"**\1**", text)
-    text = re.sub(r"\\(?:mathrm|text|texttt|emph)\{([^}]*)\}", r"\1", text)
-    text = text.replace("\\%", "%").replace("~", " ").replace("\\_", "_").replace("$\\ge", "$\\geq")
+    text = re.sub(r"\\(?:texttt|emph)\{([^}]*)\}", r"\1", text)
+    text = text.replace("\\,", " ").replace("\\%", "%").replace("~", " ").replace("\\_", "_").replace("$\\ge", "$\\geq")
     return text.replace("|", "\\|")
 
 
