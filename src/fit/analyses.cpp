@@ -67,15 +67,25 @@ json apparent_mass_json(const RepeatAnalysisInput& in, std::vector<std::string>*
   fs.diameter_m = 1.0;
   fs.wall_friction = 1.0;
   fs.max_iterations = in.max_iterations;
-  json screening = nullptr;
+  // An analysis, not one of the case's fits: a screening fit that does not converge, or whose M_s ends on the
+  // solver's upper bound (1e4 x the largest fill mass: no screening within the data, e.g. an apparent mass at or
+  // above the filling mass throughout), gives a null M_s with its reason, not exit code 3.
+  json screening = {{"value", nullptr}, {"std_error", nullptr}, {"status", "no fit"}};
   double screening_over_fill = not_available;
+  (void)unconverged;
   try {
     const StressFit f = fit_stress_model(Curve{fill_mass, apparent}, StressModel::Janssen, fs);
-    if (!f.solver.converged && unconverged) unconverged->push_back(run.file + ": apparent_mass/screening_mass: " + f.solver.message);
-    screening = {{"value", f.lambda_m.value}, {"std_error", f.lambda_m.std_error}};
-    screening_over_fill = f.lambda_m.value / fill_mass.back();
+    const double largest = *std::max_element(fill_mass.begin(), fill_mass.end());
+    if (!f.solver.converged) {
+      screening["status"] = "not converged: " + f.solver.message;
+    } else if (f.lambda_m.value >= 0.99e4 * largest) {
+      screening["status"] = "not resolved (no screening within the data)";
+    } else {
+      screening = {{"value", f.lambda_m.value}, {"std_error", f.lambda_m.std_error}, {"status", "ok"}};
+      screening_over_fill = f.lambda_m.value / fill_mass.back();
+    }
   } catch (const std::invalid_argument&) {
-    // a degenerate curve (all zero): no screening mass
+    screening["status"] = "no fit (degenerate curve)";
   }
   return {{"fill_mass_kg", fill_mass},
           {"apparent_mass_kg", apparent},
