@@ -62,17 +62,17 @@ def value(estimate):
 
 
 def janssen(z, gamma, lam):
-    """Janssen (1895): sigma = gamma lambda (1 - exp(-z / lambda)); physics.md §5.1."""
+    """Janssen (1895): sigma = gamma lambda (1 - exp(-z / lambda)); docs/physics.md §5.1."""
     return gamma * lam * (1 - np.exp(-z / lam))
 
 
 def modified_hydrostatic(z, gamma, lam, l):
-    """Hydrostatic down to l, then the Janssen asymptote (Vanel et al. 2000); physics.md §5.2."""
+    """Hydrostatic down to l, then the Janssen asymptote (Vanel et al. 2000); docs/physics.md §5.2."""
     return np.where(z <= l, gamma * z, gamma * (lam + (l - lam) * np.exp(-(z - l) / lam)))
 
 
 def modified_slope(z, gamma, lam, l):
-    """Hydrostatic down to l, then an exponential with continuous slope; physics.md §5.2."""
+    """Hydrostatic down to l, then an exponential with continuous slope; docs/physics.md §5.2."""
     return np.where(z <= l, gamma * z, gamma * (l + lam * (1 - np.exp(-(z - l) / lam))))
 
 

@@ -72,7 +72,7 @@ threads_per_run: 1         # runs are independent: Snakemake runs one per core
 #   settle_kinetic_energy  feeding.settle.kinetic_energy (per particle, in m g d)
 #   settle_max_time_s      feeding.settle.max_time
 #   fill_height_d          the column height (N as in the study: 0.9 (D/d)^2 fill_height_d)
-#   rolling_friction_m     mu_r of particles and walls (3 um reference, 6 um reading of physics.md 2.5)
+#   rolling_friction_m     mu_r of particles and walls (3 um reference, 6 um reading of docs/physics.md 2.5)
 #   damping_prefactor      p of the viscoelastic law (1.5 Brilliantov reference, 1 Poeschel-Schwager)
 #   slab_height_d          no new run: dem profile --slab-height on copies of the reference runs
 #   assignment             no new run: janssen-fit --assignment on the reference runs (branch reference)

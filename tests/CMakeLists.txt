@@ -1,6 +1,6 @@
 # Test suite of the engine. One executable per CTest label, so that each test carries the right label:
 #   unit     fast, isolated checks of one piece (contact law, neighbour list, scene reader)
-#   physics  validation against analytic solutions and conservation laws (physics.md §4, V1-V9)
+#   physics  validation against analytic solutions and conservation laws (docs/physics.md §4, V1-V9)
 #   program  runs the built `dem` program on the scene files in tests/scenes and reads its run files
 # Run e.g. `ctest -L physics` from the build directory.
 
@@ -44,3 +44,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/CMakeLists.txt)
   add_subdirectory(pipeline)
 endif()
+
+# The repository stands alone: no tracked file may refer to a file outside it (docs/physics.md is the spec).
+add_test(NAME repo.no_outside_references
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_outside_references.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repo.no_outside_references PROPERTIES LABELS "unit")

@@ -1,4 +1,4 @@
-// Shared helpers of the engine tests: the paper's material (physics.md §1), settings for small systems and
+// Shared helpers of the engine tests: the paper's material (docs/physics.md §1), settings for small systems and
 // the analytic formulas the tests compare against. Formulas are computed here, never copied from tables.
 #pragma once
 
@@ -29,7 +29,7 @@ inline SystemSettings free_space_settings() {
 }
 
 // Mueller & Poeschel 2011 (PRE 84, 021302) Pade approximant of the restitution coefficient of the clamped
-// viscoelastic Hertz law, physics.md §2.3: v* = sqrt(beta) v^{1/10}, beta = p A (k_H/m*)^{2/5} (p = 3/2).
+// viscoelastic Hertz law, docs/physics.md §2.3: v* = sqrt(beta) v^{1/10}, beta = p A (k_H/m*)^{2/5} (p = 3/2).
 inline double mueller_poeschel_restitution(double speed, double dissipation_time_s, double prefactor,
                                            double hertz_constant, double mass_eff) {
   const double beta = prefactor * dissipation_time_s * std::pow(hertz_constant / mass_eff, 0.4);

@@ -1,4 +1,4 @@
-// Physics validation of normal contacts through System (physics.md §4):
+// Physics validation of normal contacts through System (docs/physics.md §4):
 //   V1 elastic head-on collision: contact time and energy
 //   V2 viscoelastic collision: restitution eps(v) against Mueller & Poeschel, contact time
 //   V3 particle-wall impact
@@ -120,7 +120,7 @@ Collision wall_collision(SystemSettings s, double v, double steps_per_contact) {
       sys, [&] { return p.position[0].z() - kRadius; }, [&] { return -p.velocity[0].z(); }, tc);
 }
 
-// V1. physics.md asks t_c +-2% and eps = 1 +- 1e-3. With dt = t_c/200 velocity Verlet's phase error is
+// V1. docs/physics.md asks t_c +-2% and eps = 1 +- 1e-3. With dt = t_c/200 velocity Verlet's phase error is
 // ~(pi/200)^2/24 ~ 1e-5 and the interpolated entry/exit times are exact to O(dt^2) (the force vanishes
 // there), so the contact time is held to 1e-3 of both references. The Beta-function t_c and the ODE must
 // agree to 1e-6 (RK4 error). Verlet is symplectic: the energy error oscillates at O((omega dt)^2) ~ 2e-4
@@ -164,7 +164,7 @@ TEST(V2_ViscoelasticCollision, RestitutionFollowsMuellerPoeschel) {
     EXPECT_NEAR(c.contact_time_s / ode.contact_time_s, 1.0, 5e-3);
     EXPECT_NEAR(c.final_energy_ratio, c.restitution * c.restitution, 1e-9);  // head-on, equal masses
   }
-  // physics.md §3: damping lengthens the 1 m/s contact to 2.18e-4 s (3 digits: tolerance 1%).
+  // docs/physics.md §3: damping lengthens the 1 m/s contact to 2.18e-4 s (3 digits: tolerance 1%).
   EXPECT_NEAR(integrate_contact_ode(m, k, 2e-5, 1.5, 1.0).contact_time_s / 2.18e-4, 1.0, 0.01);
 }
 
@@ -200,7 +200,7 @@ TEST(V3_WallImpact, RestitutionAndContactTime) {
 // V4. A sphere put on the floor (touching, at rest) settles, with damping, at delta = (m g / k_H,wall)^{2/3}
 // and the floor carries m g. Velocity Verlet's fixed point is the exact force balance, and after 0.3 s the
 // initial oscillation (damping time ~4 ms) has decayed by far more than e^-50, so the tolerance is 1e-6
-// relative. The rigid-wall value is checked against physics.md's 3.68e-7 m (3 digits: 1%).
+// relative. The rigid-wall value is checked against docs/physics.md's 3.68e-7 m (3 digits: 1%).
 TEST(V4_StaticOverlap, SphereRestingOnTheFloor) {
   for (bool rigid : {false, true}) {
     SCOPED_TRACE(rigid ? "rigid wall" : "same-material wall");
@@ -218,7 +218,7 @@ TEST(V4_StaticOverlap, SphereRestingOnTheFloor) {
     EXPECT_NEAR(delta / expected, 1.0, 1e-6);
     EXPECT_NEAR(sys.wall_contacts().normal_N[WallContacts::Floor][0] / (m * test::kGravity), 1.0, 1e-6);
     EXPECT_LT(sys.particles().velocity[0].norm(), 1e-9);
-    EXPECT_NEAR(delta / (rigid ? 3.68e-7 : 5.84e-7), 1.0, 0.01);  // physics.md §3/§4 (3 digits)
+    EXPECT_NEAR(delta / (rigid ? 3.68e-7 : 5.84e-7), 1.0, 0.01);  // docs/physics.md §3/§4 (3 digits)
   }
   // The derived scale that `dem check` prints is the same formula.
   const Scene scene = parse_scene(YAML::Load("{}"));

@@ -1,5 +1,5 @@
 // Unit tests of the pure contact law (contact_law.hpp), the mixing rules and the derived scales.
-// V5 (Mindlin initial stiffness) and V6 (the F_t(delta_t) curve) of physics.md §4 are checked here on the
+// V5 (Mindlin initial stiffness) and V6 (the F_t(delta_t) curve) of docs/physics.md §4 are checked here on the
 // law itself; the collision and wall cases run through System in the physics tests.
 // Tolerances without their own comment are round-off (1e-12 relative or tighter): the test evaluates the
 // same closed form as the law, possibly in another order.
@@ -18,7 +18,7 @@ namespace {
 using test::kRadius;
 using test::sphere_mass;
 
-// Material of physics.md §1: E = 1e7 Pa, nu = 0.29, mu_s = 0.3, mu_r = 3 um.
+// Material of docs/physics.md §1: E = 1e7 Pa, nu = 0.29, mu_s = 0.3, mu_r = 3 um.
 const Material kGlassLike{};
 
 PairCoefficients particle_pair() { return mix(kGlassLike, kGlassLike, kGlassLike); }
@@ -38,14 +38,14 @@ ContactInput pair_input(double overlap, const Vec3& slip = Vec3::Zero(), double 
 
 using ElasticMindlin = ContactLaw<HertzViscoelastic, MindlinDeresiewicz, NoRolling>;
 
-// Mixing rule against the closed forms of physics.md §1 (like materials): E* = E/(2(1-nu^2)),
+// Mixing rule against the closed forms of docs/physics.md §1 (like materials): E* = E/(2(1-nu^2)),
 // G* = E/(4(2-nu)(1+nu)); k_H = (4/3) E* sqrt(R*). Round-off tolerance (1e-14 relative): same formulas.
 TEST(MixingRule, LikeMaterialsGiveTheClosedForms) {
   const PairCoefficients c = particle_pair();
   const double E = kGlassLike.youngs_modulus_Pa, nu = kGlassLike.poisson_ratio;
   EXPECT_NEAR(c.effective_modulus_Pa, E / (2 * (1 - nu * nu)), 1e-14 * E);
   EXPECT_NEAR(c.effective_shear_modulus_Pa, E / (4 * (2 - nu) * (1 + nu)), 1e-14 * E);
-  // physics.md §1 quotes k_H = 1.6276e5 N m^-3/2 for a particle pair (4 digits given: tolerance 1e-4).
+  // docs/physics.md §1 quotes k_H = 1.6276e5 N m^-3/2 for a particle pair (4 digits given: tolerance 1e-4).
   EXPECT_NEAR(hertz_constant(c, kRadius / 2) / 1.6276e5, 1.0, 1e-4);
   // Friction of a wall contact comes from the wall material.
   Material wall = kGlassLike;
@@ -107,7 +107,7 @@ TEST(TangentialLaw, MindlinInitialStiffness) {
   EXPECT_FALSE(sliding);
   EXPECT_NEAR(-f.x / delta_t / expected, 1.0, 1e-7);
   EXPECT_EQ(f.y, 0.0);
-  // physics.md §2.4 quotes 2.027e2 N/m at delta_n = 1 um (4 digits: tolerance 1e-3).
+  // docs/physics.md §2.4 quotes 2.027e2 N/m at delta_n = 1 um (4 digits: tolerance 1e-3).
   EXPECT_NEAR(expected / 2.027e2, 1.0, 1e-3);
   // The linear spring (LIGGGHTS) has the same stiffness 8 G* sqrt(R* delta_n) at every displacement.
   PlainVec3 h2{delta_t, 0, 0};
@@ -117,7 +117,7 @@ TEST(TangentialLaw, MindlinInitialStiffness) {
 
 // V6: monotonic loading at fixed delta_n through the composed law, which integrates delta_t = int u_t dt
 // itself: F_t = mu F_n [1 - (1 - delta_t/delta_t,max)^{3/2}] below delta_t,max, then flat at mu F_n.
-// physics.md asks for 0.5%; the history is an exact sum of equal increments, so the curve is matched to
+// docs/physics.md asks for 0.5%; the history is an exact sum of equal increments, so the curve is matched to
 // 1e-9 relative (round-off of 2000 additions), far tighter than needed.
 TEST(TangentialLaw, MindlinDeresiewiczLoadingCurve) {
   const PairCoefficients c = particle_pair();
@@ -222,9 +222,9 @@ TEST(RollingLaw, RelativeOmegaIsEqualAndOppositeAndIgnoresTorsion) {
   EXPECT_NEAR(ti.y, -c.rolling_friction_m * fn.total_N, 1e-15);
 }
 
-// Derived scales: the Beta-function collision time against the closed form of physics.md §3,
+// Derived scales: the Beta-function collision time against the closed form of docs/physics.md §3,
 // t_c = C (m*/k_H)^{2/5} v^{-1/5}. The exact constant is C = 2 (2/5) B(2/5, 1/2) (5/4)^{2/5} = 3.2180
-// (Gamma functions evaluated here with std::tgamma, independently of GSL); physics.md quotes 3.2145, which
+// (Gamma functions evaluated here with std::tgamma, independently of GSL); docs/physics.md quotes 3.2145, which
 // is 0.11% low, so the comparison with the quoted value uses 0.2%. The collision tests check t_c against a
 // direct ODE integration, which is the non-circular check. The maximum overlap is
 // (5 m* v^2 / (4 k_H))^{2/5} = (15 m* v^2 / (16 E* sqrt(R*)))^{2/5} (round-off).

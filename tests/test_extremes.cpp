@@ -83,7 +83,7 @@ void for_each_double_dataset(const h5::Group& g, const std::function<void(const 
   }
 }
 
-// Rayleigh time of the paper's material (physics.md §3) for Young's modulus E.
+// Rayleigh time of the paper's material (docs/physics.md §3) for Young's modulus E.
 double rayleigh_time(double youngs_modulus_Pa) {
   const double nu = dem::Material{}.poisson_ratio;
   const double shear = youngs_modulus_Pa / (2 * (1 + nu));

@@ -208,7 +208,7 @@ TEST(DemRun, V1_ElasticCollision) {
   // Verlet's phase error grows as dt^2, ~4e-5 here).
   EXPECT_NEAR((t_end - t_start) / tc, 1.0, 1e-3);
   const auto v = f.root().open_group("particles").read_doubles("velocity_m_s");
-  EXPECT_NEAR((row(v, 1) - row(v, 0)).x() / 1.0, 1.0, 1e-4);  // eps = 1 (physics.md: 1e-3)
+  EXPECT_NEAR((row(v, 1) - row(v, 0)).x() / 1.0, 1.0, 1e-4);  // eps = 1 (docs/physics.md: 1e-3)
   EXPECT_NEAR(row(v, 0).x() + row(v, 1).x(), 0.0, 1e-15);      // momentum, round-off of 0.5 m/s
   EXPECT_EQ(f.root().attribute_int("steps"), 150);
 }

@@ -1,4 +1,4 @@
-// Physics validation of friction and walls through System (physics.md §4):
+// Physics validation of friction and walls through System (docs/physics.md §4):
 //   V7 slide-to-roll transition on a flat floor
 //   V8 rolling-friction deceleration (Zhou model A, own omega)
 //   V9 sphere on an incline (gravity tilted over the floor): rolling, held, sliding
@@ -63,7 +63,7 @@ double slope(const std::vector<double>& t, const std::vector<double>& y) {
 // v0 t* - mu g t*^2/2 = (12/49) v0^2/(mu g); then it rolls at (5/7) v0. The slip decreases linearly and its
 // zero crossing is interpolated between steps, so t* and the distance are exact up to the one step
 // (1.7e-5 s of 9.7e-3 s) in which the Mindlin spring turns from sliding to sticking: tolerance 0.5%
-// (physics.md: 1%). After t* the undamped tangential spring (gamma_t = 0) rings with an amplitude of
+// (docs/physics.md: 1%). After t* the undamped tangential spring (gamma_t = 0) rings with an amplitude of
 // ~3e-4 m/s about the rolling speed; averaged over 10 ms (~14 periods) the mean is held to 0.2%.
 TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
   const double v0 = 0.1, mu = 0.3;
@@ -97,7 +97,7 @@ TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
   EXPECT_NEAR(x_cross / distance, 1.0, 5e-3);
   EXPECT_NEAR(sum_v / count / (5.0 / 7.0 * v0), 1.0, 2e-3);
   EXPECT_NEAR(sum_rw / count / (5.0 / 7.0 * v0), 1.0, 2e-3);  // rolls without slip
-  // The expected numbers of physics.md §4 (3 digits).
+  // The expected numbers of docs/physics.md §4 (3 digits).
   EXPECT_NEAR(t_star / 9.71e-3, 1.0, 1e-3);
   EXPECT_NEAR(distance / 8.32e-4, 1.0, 1e-3);
 }
@@ -105,7 +105,7 @@ TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
 // V8. Rolling without slip at v0 with model A (mu_r = 3 um on particle and wall): the torque mu_r m g
 // against w decelerates the sphere at (5/7)(mu_r/R) g = 2.10e-2 m/s^2. The slope of v(t) over 0.4 s is
 // fitted; the only error is the ringing of the undamped tangential spring (relative ~1e-3 of a), so the
-// tolerance is 1% (physics.md: 2%).
+// tolerance is 1% (docs/physics.md: 2%).
 TEST(V8_RollingFriction, ConstantDeceleration) {
   const double v0 = 0.1, mu_r = 3e-6;
   System sys = sphere_on_floor(floor_settings(0, RollingModel::OwnOmega, mu_r), Vec3(v0, 0, 0),
@@ -117,7 +117,7 @@ TEST(V8_RollingFriction, ConstantDeceleration) {
     if (s % 50 == 0) t.push_back(sys.time_s()), v.push_back(sys.particles().velocity[0].x());
   }
   EXPECT_NEAR(-slope(t, v) / a, 1.0, 0.01);
-  EXPECT_NEAR(a / 2.10e-2, 1.0, 2e-3);  // physics.md's number (3 digits)
+  EXPECT_NEAR(a / 2.10e-2, 1.0, 2e-3);  // docs/physics.md's number (3 digits)
   EXPECT_NEAR(slip_x(sys), 0.0, 1e-3 * v0);
 }
 
@@ -139,7 +139,7 @@ TEST(V8_RollingFriction, StopsAndStaysStopped) {
 
 // V9. Incline, released at rest.
 //  * theta = 10 deg: tan(theta) = 0.18 < (7/2) mu = 1.05, so it rolls without slip at
-//    a = (5/7) g (sin(theta) - (mu_r/R) cos(theta)); slope of v(t) over 0.1 s, 1% (physics.md) — the
+//    a = (5/7) g (sin(theta) - (mu_r/R) cos(theta)); slope of v(t) over 0.1 s, 1% (docs/physics.md) — the
 //    error is the spring ringing as in V8.
 //  * theta = 0.1 deg < theta_c = atan(mu_r/R) = 0.172 deg: rolling friction holds it; it moves less than
 //    1% of the distance a frictionless roller would cover.

@@ -5,9 +5,9 @@
 //   Tangential : MindlinDeresiewicz (simplified, Yu group)      | MindlinLinearSpring (LIGGGHTS "tangential history")
 //   Rolling    : NoRolling | RollingOwnOmega (Zhou model A)     | RollingRelativeOmega (LIGGGHTS "cdt")
 // Particle-particle and particle-wall contacts use the same code: a wall is the j side with infinite radius,
-// mass and inertia and zero velocity (physics.md §2.6; LAMMPS granular_model.h ContactType PAIR/WALL).
+// mass and inertia and zero velocity (docs/physics.md §2.6; LAMMPS granular_model.h ContactType PAIR/WALL).
 //
-// Conventions (physics.md §2.1, with the tangential sign fixed so that friction opposes slip):
+// Conventions (docs/physics.md §2.1, with the tangential sign fixed so that friction opposes slip):
 //   n               unit normal from i towards j (towards the wall)
 //   overlap         delta_n = R_i + R_j - |r_j - r_i| > 0
 //   slip velocity   u = (v_i + w_i x R_i n) - (v_j - w_j x R_j n): velocity of i's surface relative to j's
@@ -138,7 +138,7 @@ struct ContactOutput {
 };
 
 // ---------------------------------------------------------------- normal models
-// Hertz stiffness k_H = (4/3) E* sqrt(R*), F = k_H delta^{3/2} (physics.md §2.2).
+// Hertz stiffness k_H = (4/3) E* sqrt(R*), F = k_H delta^{3/2} (docs/physics.md §2.2).
 DEM_LAW_INLINE double hertz_constant_from_sqrt(const PairCoefficients& c, double sqrt_radius_eff) {
   return 4.0 / 3.0 * c.effective_modulus_Pa * sqrt_radius_eff;
 }
@@ -146,7 +146,7 @@ inline double hertz_constant(const PairCoefficients& c, double radius_eff_m) {
   return hertz_constant_from_sqrt(c, std::sqrt(radius_eff_m));
 }
 
-// Viscoelastic Hertz (Kuwabara & Kono 1987; Brilliantov et al. 1996, PRE 53, 5382), physics.md §2.3:
+// Viscoelastic Hertz (Kuwabara & Kono 1987; Brilliantov et al. 1996, PRE 53, 5382), docs/physics.md §2.3:
 //   f_n = k_H (delta^{3/2} + p A sqrt(delta) d(delta)/dt),  f_n >= 0,
 // with the dissipative constant A in seconds and p = 3/2 (Brilliantov, MercuryDPM, Yade) or 1 (Poeschel &
 // Schwager's convention). The force is clamped at zero: no attraction on separation (Mueller & Poeschel 2011).
@@ -165,7 +165,7 @@ struct HertzViscoelastic {
 };
 
 // Hertz with a damping that gives a velocity-independent restitution coefficient e (Tsuji et al. 1992 form,
-// as LIGGGHTS-PUBLIC src/normal_model_hertz.h; physics.md §2.8):
+// as LIGGGHTS-PUBLIC src/normal_model_hertz.h; docs/physics.md §2.8):
 //   S_n = 2 E* sqrt(R* delta),  gamma_n = 2 sqrt(5/6) |beta| sqrt(S_n m*),  beta = ln e / sqrt(ln^2 e + pi^2),
 //   f_n = k_H delta^{3/2} + gamma_n d(delta)/dt.  Not clamped, as LIGGGHTS' default (limitForce off).
 struct HertzRestitution {
@@ -192,7 +192,7 @@ struct HertzRestitution {
 // Both receive the history already rotated into the tangent plane and incremented by u_t dt, update it
 // (the cap when sliding) and return the tangential force on i.
 
-// Simplified Mindlin-Deresiewicz (Langston, Tuezuen & Heyes 1994; Yu group), physics.md §2.4:
+// Simplified Mindlin-Deresiewicz (Langston, Tuezuen & Heyes 1994; Yu group), docs/physics.md §2.4:
 //   delta_t,max = mu E*/(4 G*) delta_n   [= mu (2-nu)/(2(1-nu)) delta_n for like materials; this general form
 //                                         keeps the initial slope equal to Mindlin's 8 G* sqrt(R* delta_n)]
 //   |delta_t| < delta_t,max : F = -mu F_cn [1 - (1 - |delta_t|/delta_t,max)^{3/2}] t_hat
@@ -233,7 +233,7 @@ struct MindlinDeresiewicz {
   }
 };
 
-// Linear Mindlin spring with Coulomb cap (LIGGGHTS-PUBLIC src/tangential_model_history.h; physics.md §2.8):
+// Linear Mindlin spring with Coulomb cap (LIGGGHTS-PUBLIC src/tangential_model_history.h; docs/physics.md §2.8):
 //   k_t = 8 G* sqrt(R* delta_n),  F = -k_t delta_t - 2 gamma_t sqrt(k_t m*) u_t,
 //   sliding when k_t |delta_t| > mu |F_n|: history rescaled to mu |F_n| / k_t, F = -mu |F_n| t_hat (no damping).
 // LIGGGHTS' default tangential damping corresponds to gamma_t = sqrt(5/6) |beta| (beta from the restitution).
@@ -255,7 +255,7 @@ struct MindlinLinearSpring {
 };
 
 // ---------------------------------------------------------------- rolling models
-// Constant directional torque M = -mu_r |F_n| w_hat with mu_r a length (physics.md §2.5). The limiter keeps
+// Constant directional torque M = -mu_r |F_n| w_hat with mu_r a length (docs/physics.md §2.5). The limiter keeps
 // |M| dt <= I |w| so that one step never reverses the rotation it resists (Ai et al. 2011 on model-A chatter).
 DEM_LAW_INLINE PlainVec3 limited_rolling_torque(double magnitude_Nm, const PlainVec3& omega, double inertia,
                                                 double dt_s) {

@@ -1,5 +1,5 @@
 // Materials and the mixing rules that turn two materials into the constants of one contact.
-// Sources: physics.md §2.1 (effective modulus), §2.4 (Mindlin shear modulus), §2.8 (LIGGGHTS G*).
+// Sources: docs/physics.md §2.1 (effective modulus), §2.4 (Mindlin shear modulus), §2.8 (LIGGGHTS G*).
 #pragma once
 
 #include <cmath>
@@ -11,7 +11,7 @@ struct Material {
   double youngs_modulus_Pa = 1e7;
   double poisson_ratio = 0.29;
   double sliding_friction = 0.3;    // Coulomb coefficient mu_s (dimensionless)
-  double rolling_friction_m = 3e-6; // rolling-resistance length mu_r (m), physics.md §2.5
+  double rolling_friction_m = 3e-6; // rolling-resistance length mu_r (m), docs/physics.md §2.5
 };
 
 // Constants of one kind of contact (particle-particle or particle-wall), computed once when the scene is read.

@@ -117,8 +117,8 @@ struct SlabAccumulator {
   double wall_count = 0, wall_sliding = 0;
 };
 
-// Adds weight * T, T = f (x) l (force index first, physics.md §6.1), with cylindrical components taken
-// with the radial direction at x (physics.md §6.3).
+// Adds weight * T, T = f (x) l (force index first, docs/physics.md §6.1), with cylindrical components taken
+// with the radial direction at x (docs/physics.md §6.3).
 void add_tensor(SlabAccumulator& acc, const Tensor& t, const Vec3& x, double weight) {
   acc.cartesian += weight * t;
   const double rho = std::hypot(x.x(), x.y());

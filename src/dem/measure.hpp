@@ -1,6 +1,6 @@
 // Observers of a packing: they read the system and never change it (the LAMMPS PR #1631 lesson).
 //   boundary forces (bottom stress), fill height from the packing-fraction profile,
-//   Love-Weber stress tensors in horizontal slabs (physics.md §6), contact-force statistics (§8).
+//   Love-Weber stress tensors in horizontal slabs (docs/physics.md §6), contact-force statistics (§8).
 #pragma once
 
 #include <string>
@@ -35,7 +35,7 @@ struct PackingProfile {
 PackingProfile packing_profile(const Snapshot& snapshot, double bin_m);
 
 // Free-surface height z_s: the highest height where the packing fraction (in bins of d/4) still reaches half
-// the bulk value (the mean over bins from 2 d above the floor to 3 d below the highest top; physics.md §6.1).
+// the bulk value (the mean over bins from 2 d above the floor to 3 d below the highest top; docs/physics.md §6.1).
 struct Surface {
   double height_m = 0;
   double bulk_packing_fraction = 0;
@@ -67,7 +67,7 @@ void write_profile(h5::Group& group, const SlabProfile& profile);
 
 // Per-particle Love-Weber stress (Pa, compression positive, symmetric part), over the particle's own volume:
 // sigma_i = sym( sum_c f_c (x) (r_i - x_c) ) / (4/3 pi R_i^3), wall contacts included. Summed with the
-// volumes as weights it gives the packing's total virial (physics.md §6.1, particle form).
+// volumes as weights it gives the packing's total virial (docs/physics.md §6.1, particle form).
 std::vector<Eigen::Matrix3d> particle_stress(const Snapshot& snapshot);
 
 // Normal-force distributions P(f/<f>) on log-spaced bins for interior depth bands, the floor and the side

@@ -207,7 +207,7 @@ Scene parse_scene(const YAML::Node& root_node) {
   root.finish();
 
   // Explicit particles must lie inside the container and must not overlap a wall or each other by more than
-  // kMaxInitialOverlap of the (smaller) radius: a static contact starts at ~0.03% of d (physics.md §3), so
+  // kMaxInitialOverlap of the (smaller) radius: a static contact starts at ~0.03% of d (docs/physics.md §3), so
   // that allows any resting start, while a larger initial overlap would launch the particles (and
   // System::max_overlap_fraction, 25%, would stop the run). Such scenes are rejected, not resolved.
   constexpr double kMaxInitialOverlap = 0.05;

@@ -20,7 +20,7 @@ struct ExplicitParticle {
   double radius_m = 0;
 };
 
-// Settling criterion of one batch (physics.md §4 "at rest"): mean kinetic energy per particle below a
+// Settling criterion of one batch (docs/physics.md §4 "at rest"): mean kinetic energy per particle below a
 // threshold in units of m g d, and the bottom force steady to a relative tolerance over a window.
 struct SettleSettings {
   double kinetic_energy_per_mgd = 1e-4;

@@ -224,7 +224,7 @@ void System::run_for(double duration_s) {
 }
 
 namespace {
-// Rayleigh time of one particle, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (physics.md §3), and the
+// Rayleigh time of one particle, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (docs/physics.md §3), and the
 // clause every blow-up message ends with.
 std::string likely_cause(const Particles& p, std::size_t i, const Material& m, double dt_s) {
   const double r = p.radius[i];
@@ -332,7 +332,7 @@ void System::check_energy_growth() {
 // without a rebuild; an overlap that passes max_overlap_fraction * R + skin therefore always meets this
 // check, in the step the rebuild happens. A blow-up (energy growing each step) moves particles by more than
 // half a skin within a few steps, so it is caught then; a NaN forces a rebuild at once (see step()).
-// Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s < 6% d (physics.md §3).
+// Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s < 6% d (docs/physics.md §3).
 void System::check_overlaps() const {
   const Particles& p = particles_;
   const Container& c = settings_.container;

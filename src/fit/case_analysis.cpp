@@ -170,7 +170,7 @@ StressFitSettings stress_settings(const RunData& run, double weight_density, con
   return fs;
 }
 
-// gamma = rho_b g = rho_p phi g (physics.md §5.1) with phi the measured bulk packing fraction.
+// gamma = rho_b g = rho_p phi g (docs/physics.md §5.1) with phi the measured bulk packing fraction.
 double measured_weight_density(const RunData& run) {
   return run.particle_density_kg_m3 * run.profile.bulk_packing_fraction * run.gravity_m_s2;
 }

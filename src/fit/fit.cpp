@@ -269,13 +269,13 @@ void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& 
   fit.lambda_m = parameter_estimate(sol, i_lambda);
   if (has_hydrostatic_depth(fit.model)) fit.hydrostatic_depth_m = parameter_estimate(sol, i_depth);
 
-  // sigma_sat = gamma lambda (physics.md §5.1, §5.2 first form) or gamma (l + lambda) (§5.2 slope form).
+  // sigma_sat = gamma lambda (docs/physics.md §5.1, §5.2 first form) or gamma (l + lambda) (§5.2 slope form).
   if (fit.model == StressModel::ModifiedSlope) {
     fit.saturation_stress_Pa = {gamma * (l + lambda), propagated_error(sol, {l + lambda, gamma, gamma})};
   } else {
     fit.saturation_stress_Pa = {gamma * lambda, propagated_error(sol, {lambda, 0.0, gamma})};
   }
-  // k = D / (4 mu_w lambda), physics.md §5.1.
+  // k = D / (4 mu_w lambda), docs/physics.md §5.1.
   const double k = s.diameter_m / (4.0 * s.wall_friction * lambda);
   fit.janssen_k = {k, k * fit.lambda_m.std_error / lambda};
 

@@ -218,7 +218,7 @@ def trade_knob_overrides(knob, v):
         return {"time.step": f"{v * ref['rayleigh_time']:.6g}", "time.allow_unstable": "true"}
     if knob == "youngs_modulus_Pa":
         t_r = rayleigh_time(v, ref["poisson_ratio"], ref["density"], ref["radius"])
-        # beta = p A (k_H / m*)^(2/5) fixes the restitution (physics.md 2.3); k_H ~ E, so A ~ E^(-2/5).
+        # beta = p A (k_H / m*)^(2/5) fixes the restitution (docs/physics.md 2.3); k_H ~ E, so A ~ E^(-2/5).
         a = ref["dissipation_time"] * (v / ref["youngs_modulus"]) ** -0.4
         return {"particles.material.youngs_modulus": f"{v:g}", "walls.material.youngs_modulus": f"{v:g}",
                 "time.step": f"{ref['dt_over_rayleigh'] * t_r:.6g}", "contact.normal.dissipation_time": f"{a:.6g}"}

@@ -11,9 +11,9 @@ particles:
     youngs_modulus: 1.0e7  # Pa
     poisson_ratio: 0.29
     sliding_friction: 0.3
-    rolling_friction: 3.0e-6   # m ("0.003" read as 0.003 mm, physics.md §2.5)
+    rolling_friction: 3.0e-6   # m ("0.003" read as 0.003 mm, docs/physics.md §2.5)
 walls:
-  material:                # same material as the particles (physics.md §2.6)
+  material:                # same material as the particles (docs/physics.md §2.6)
     youngs_modulus: 1.0e7
     poisson_ratio: 0.29
     sliding_friction: 0.3

@@ -1,4 +1,4 @@
-// Synthetic data for the fitter's tests. The model formulas are written out again here from physics.md §5
+// Synthetic data for the fitter's tests. The model formulas are written out again here from docs/physics.md §5
 // (not taken from src/fit/models.hpp), so a wrong formula in the fitter cannot pass by generating its own data.
 #pragma once
 
@@ -12,11 +12,11 @@
 
 namespace synthetic {
 
-// physics.md §5.1: sigma = gamma lambda (1 - e^{-z/lambda}).
+// docs/physics.md §5.1: sigma = gamma lambda (1 - e^{-z/lambda}).
 double janssen(double z, double gamma, double lambda);
-// physics.md §5.2: gamma z above l; gamma [lambda + (l - lambda) e^{-(z-l)/lambda}] below.
+// docs/physics.md §5.2: gamma z above l; gamma [lambda + (l - lambda) e^{-(z-l)/lambda}] below.
 double modified_hydrostatic(double z, double gamma, double l, double lambda);
-// physics.md §5.2 (continuous slope): gamma z above l; gamma [l + lambda (1 - e^{-(z-l)/lambda})] below.
+// docs/physics.md §5.2 (continuous slope): gamma z above l; gamma [l + lambda (1 - e^{-(z-l)/lambda})] below.
 double modified_slope(double z, double gamma, double l, double lambda);
 // k(s) = k_inf + (k_0 - k_inf) e^{-s/ell}.
 double stress_ratio(double s, double k_inf, double k_0, double ell);
@@ -48,7 +48,7 @@ janssen::fit::Curve curve(const std::vector<double>& z, F f, double noise_sd, Rn
   return c;
 }
 
-// Physical set-up of the synthetic silo: physics.md §1 and §5.7 (D = 20 d, mu_w = 0.3, phi = 0.6, k = 0.5).
+// Physical set-up of the synthetic silo: docs/physics.md §1 and §5.7 (D = 20 d, mu_w = 0.3, phi = 0.6, k = 0.5).
 struct Silo {
   double particle_diameter_m = 2e-3;
   double diameter_m = 40e-3;

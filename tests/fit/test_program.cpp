@@ -40,7 +40,7 @@ class ProgramCase : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = synthetic::temporary_directory("case");
-    spec.hydrostatic_depth_m = 0.75 * spec.silo.diameter_m;  // physics.md §5.2: l ~ 0.5-1 D
+    spec.hydrostatic_depth_m = 0.75 * spec.silo.diameter_m;  // docs/physics.md §5.2: l ~ 0.5-1 D
     for (unsigned long seed = 1; seed <= 3; ++seed) {
       spec.seed = seed;
       runs.push_back(write_run(dir, "repeat" + std::to_string(seed), spec));
@@ -224,7 +224,7 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
     if (t.at("source") != "bottom") continue;
     if (t.at("relation") == "saturation_stress_vs_diameter" && t.at("group") == "0.3") {
       saw_d_trend = true;
-      // sigma_sat = gamma D / (4 mu_w k): slope gamma / (4 mu_w k), intercept 0 (physics.md §5.1, §5.7).
+      // sigma_sat = gamma D / (4 mu_w k): slope gamma / (4 mu_w k), intercept 0 (docs/physics.md §5.1, §5.7).
       expect_within_errors(t.at("fit").at("slope"), silo.gamma() / (4.0 * 0.3 * silo.janssen_k), "slope in D");
       expect_within_errors(t.at("fit").at("intercept"), 0.0, "intercept in D");
       EXPECT_EQ(t.at("fit").at("n_points"), 3);

@@ -35,7 +35,7 @@ TEST_P(NoiseFreeJanssen, RecoversLambdaSaturationStressAndK) {
   ASSERT_TRUE(f.solver.converged) << f.solver.message;
   expect_relative(f.lambda_m.value, silo.lambda(), "lambda");
   expect_relative(f.weight_density_Pa_m.value, silo.gamma(), "rho_b g");
-  // sigma_sat = rho_b g D / (4 mu_w k) and k itself (physics.md §5.1), computed here from the inputs.
+  // sigma_sat = rho_b g D / (4 mu_w k) and k itself (docs/physics.md §5.1), computed here from the inputs.
   expect_relative(f.saturation_stress_Pa.value, silo.gamma() * silo.diameter_m / (4.0 * silo.wall_friction * silo.janssen_k),
                   "sigma_sat");
   expect_relative(f.janssen_k.value, silo.janssen_k, "k");
@@ -55,7 +55,7 @@ class NoiseFreeModified : public ::testing::TestWithParam<ModifiedCase> {};
 
 TEST_P(NoiseFreeModified, RecoversDepthAndLambda) {
   const Silo silo;
-  const double l = 0.75 * silo.diameter_m;  // physics.md §5.2: expect l ~ 0.5-1 D
+  const double l = 0.75 * silo.diameter_m;  // docs/physics.md §5.2: expect l ~ 0.5-1 D
   const bool hydrostatic = GetParam().model == StressModel::ModifiedHydrostatic;
   auto truth = [&](double x) {
     return hydrostatic ? synthetic::modified_hydrostatic(x, silo.gamma(), l, silo.lambda())

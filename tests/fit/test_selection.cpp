@@ -37,7 +37,7 @@ int count_justified(StressModel model, F truth) {
 
 class Selection : public ::testing::TestWithParam<StressModel> {};
 
-// Data from the modified model with l = 0.75 D (physics.md §5.2) at 1% noise: the best Janssen curve
+// Data from the modified model with l = 0.75 D (docs/physics.md §5.2) at 1% noise: the best Janssen curve
 // misses it by an RMS of about 3 (hydrostatic variant) and 8 (slope variant) noise widths over 40 points
 // (computed separately), a chi^2 excess of hundreds against a penalty of ~2, so the criterion must pick the
 // modified model every time; 98/100 allows for nothing but pathological seeds.

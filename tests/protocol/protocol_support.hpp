@@ -259,11 +259,11 @@ inline std::vector<std::string> differing_datasets(const std::string& a, const s
 
 namespace protocol_test {
 
-// "At rest" in the sense of physics.md §4: kinetic energy below 1e-6 N m g d (the settle criterion's
+// "At rest" in the sense of docs/physics.md §4: kinetic energy below 1e-6 N m g d (the settle criterion's
 // kinetic_energy is per particle, in m g d) and the bottom force constant to 1e-4 over 1000 steps
 // (window = 1000 dt = 1000 x 1.69e-5 s).
-// "At rest" for the balance tests (physics.md §4: bottom force constant to 1e-4 over 1000 steps), with the
-// kinetic energy taken down to 1e-8 m g d per particle instead of physics.md's 1e-6. Why: the balances
+// "At rest" for the balance tests (docs/physics.md §4: bottom force constant to 1e-4 over 1000 steps), with the
+// kinetic energy taken down to 1e-8 m g d per particle instead of docs/physics.md's 1e-6. Why: the balances
 // (V10, V11) hold up to the packing's net inertia sum(m a), and the floor-force criterion does not see a
 // vibration that the side wall carries. A coherent vertical mode of angular frequency w with momentum
 // |P| <= M sqrt(2 eps g d) (all the kinetic energy in it) gives |sum m a| / (M g) <= w sqrt(2 eps d / g).

@@ -1,4 +1,4 @@
-// Physics validation of the feeding protocol and the stress observers (physics.md §4 V10-V13, §5, §6), on
+// Physics validation of the feeding protocol and the stress observers (docs/physics.md §4 V10-V13, §5, §6), on
 // packings poured through `dem run` (the full protocol: insertion, settling to rest, batch records, final
 // measurements) and read back from the run files:
 //   V10  periodic hydrostatic column: bottom force = N m g; slab sigma_zz = rho_p g (integral of phi)
@@ -48,7 +48,7 @@ std::vector<double> side_wall_fz(const dem::Snapshot& s) {
 }
 
 // ------------------------------------------------------------------------------------------- batches
-// Every batch of both runs must have ended by the settling criterion (the "at rest" of physics.md §4), or
+// Every batch of both runs must have ended by the settling criterion (the "at rest" of docs/physics.md §4), or
 // the balance tests below test a moving packing.
 TEST(FeedingAtRest, EveryBatchMeetsTheSettlingCriterion) {
   for (const std::string& path : {periodic_run(), cylinder_run()}) {
@@ -69,7 +69,7 @@ TEST(FeedingAtRest, EveryBatchMeetsTheSettlingCriterion) {
 }
 
 // ------------------------------------------------------------------------------------------- V10
-// Bottom force of the periodic box equals the weight, batch by batch. Tolerance 1e-3 (physics.md V10):
+// Bottom force of the periodic box equals the weight, batch by batch. Tolerance 1e-3 (docs/physics.md V10):
 // at rest the packing's net force sum(m a) is bounded by the settle criterion (bottom force steady to 1e-4
 // over 1000 steps), so 1e-3 leaves a factor 10; a single floor contact lost or counted twice would already
 // move the sum by about 1/(number of floor contacts) ~ 1%, ten times the tolerance.
@@ -99,7 +99,7 @@ TEST(V10PeriodicColumn, BottomForceEqualsWeight) {
 }
 
 // rho_p g times the integral of the measured packing fraction from the top of the pile (where phi = 0) down
-// to z, averaged over [a, b]: the hydrostatic sigma_zz of a slab (physics.md V10). phi is taken in bins of
+// to z, averaged over [a, b]: the hydrostatic sigma_zz of a slab (docs/physics.md V10). phi is taken in bins of
 // d/40 (exact sphere-bin volumes); the slab average of the cumulative integral uses the trapezoidal rule on
 // the bin edges, whose error (bins 1/40 of the slab) is far below 1e-4 of the value.
 struct Hydrostatic {
@@ -124,11 +124,11 @@ struct Hydrostatic {
   }
 };
 
-// Slab sigma_zz (branch-fraction assignment, the reference of physics.md §6.1c) against rho_p g int phi ds.
+// Slab sigma_zz (branch-fraction assignment, the reference of docs/physics.md §6.1c) against rho_p g int phi ds.
 // Compared slabs: those whose top lies at least 2 d below the free surface z_s. Above that the integral is the
 // weight of one or two loose layers, and the difference between counting a sphere's weight at its centre
 // (what the contact forces carry across a plane) and spreading it over its volume (what int phi does) is a
-// sizeable fraction of it; physics.md §7 also flags the top 1-2 d. Tolerance 2% (physics.md V10): below 2 d
+// sizeable fraction of it; docs/physics.md §7 also flags the top 1-2 d. Tolerance 2% (docs/physics.md V10): below 2 d
 // the weight above a plane is >= 2 layers of ~115 spheres, the centre-versus-volume difference is a fraction
 // of a sphere's weight per crossing sphere, random in sign, i.e. well under 1%; the rest residual is 1e-3.
 // A wrong slab volume, a branch counted twice or a missing floor contact would be off by >> 2%.
@@ -173,7 +173,7 @@ TEST(V10PeriodicColumn, SlabStressFollowsIntegratedPackingFraction) {
 
 // ------------------------------------------------------------------------------------------- V11
 // Bottom plus side-wall vertical force equals the weight in the cylinder, batch by batch (/batches) and in
-// the final packing's stored contacts. Tolerance 1e-3 (physics.md V11), justified as for V10; here most of
+// the final packing's stored contacts. Tolerance 1e-3 (docs/physics.md V11), justified as for V10; here most of
 // the weight hangs on the wall (Janssen), so a sign error or a missing tangential part of the wall force
 // would be off by tens of percent.
 TEST(V11CylinderBalance, BottomPlusWallEqualsWeight) {
@@ -204,7 +204,7 @@ TEST(V11CylinderBalance, BottomPlusWallEqualsWeight) {
 // floor to centre). Newton for the spheres whose centres lie above z gives, exactly,
 //     T(z) = sum_{z_i > z} (m_i g - f_wall,z,i) + R(z),     R(z) = sum_{z_i > z} (F_i - m_i g)_z,
 // with f_wall,z,i the upward side-wall force on sphere i and F_i its net contact force: the weight above minus
-// the wall friction above (physics.md V12 in its exact plane form), plus the rest residual R. So
+// the wall friction above (docs/physics.md V12 in its exact plane form), plus the rest residual R. So
 //     A h sigma_zz(slab) = sum_i (m_i g - f_wall,z,i) clamp(z_i - a, 0, h) + int R.
 TEST(V12SlabBalance, BranchSlabsCarryWeightMinusWallFrictionAbove) {
   const RunData r = read_run(cylinder_run());
@@ -229,7 +229,7 @@ TEST(V12SlabBalance, BranchSlabsCarryWeightMinusWallFrictionAbove) {
     }
     const double measured = area * h * prof.sigma_zz[k];
     // (1) The branch-fraction slab is exactly the plane balance: round-off only (relative to the weight above,
-    // the size of the terms summed). This is the property that makes it the reference (physics.md §6.1c).
+    // the size of the terms summed). This is the property that makes it the reference (docs/physics.md §6.1c).
     const double scale = weight_above * h;
     if (scale > 0) {
       EXPECT_NEAR(measured, load + residual, 1e-9 * scale) << "slab " << k;
@@ -238,7 +238,7 @@ TEST(V12SlabBalance, BranchSlabsCarryWeightMinusWallFrictionAbove) {
     // (2) At rest the residual is small: the slab carries the weight above minus the wall friction above.
     // Compared below the top 2 d (where fewer than two layers lie above) with a tolerance of 1% of the weight
     // above: the settle criterion bounds the net force of the packing to ~1e-4 of its weight, and R(z) is a
-    // partial sum of the same residual forces; 1% is tighter than physics.md's 3% because the exact plane
+    // partial sum of the same residual forces; 1% is tighter than docs/physics.md's 3% because the exact plane
     // form has no slab-averaging error. A wrong sign or a missing part of the wall force would be off by the
     // wall load, ~50% of the weight here.
     if (prof.z_top_m[k] <= surface.height_m - 2 * d) {
@@ -252,12 +252,12 @@ TEST(V12SlabBalance, BranchSlabsCarryWeightMinusWallFrictionAbove) {
   EXPECT_GE(compared, 60);
 }
 
-// The slab-difference form of physics.md V12 with the run's own 3 d slabs (/profile/branch):
+// The slab-difference form of docs/physics.md V12 with the run's own 3 d slabs (/profile/branch):
 //     A [sigma_zz(k) - sigma_zz(k+1)] = (weight - upward wall friction) of the material between the slab centres.
 // With slab averages this is exact when "between the slab centres" means a tent weight: from the plane form
 // above, A [sigma(k) - sigma(k+1)] = (1/h) int_{slab k} [T(z) - T(z + h)] dz = sum_i (m_i g - f_wall,z,i) t_k(z_i),
 // t_k rising linearly from 0 at the centre of slab k to 1 at the face between the slabs and back to 0 at the
-// centre of slab k+1 (plus the rest residual). Tolerance 3% of the tent-weighted weight (physics.md V12);
+// centre of slab k+1 (plus the rest residual). Tolerance 3% of the tent-weighted weight (docs/physics.md V12);
 // relative to the weight, not to the difference, because at depth the weight is almost all carried by the
 // wall and the difference tends to 0. (Taking instead rho_b = rho_p phi from the slabs' volumes and tau_w from
 // the wall contacts whose point lies in each slab, as the paper's reading of V12 does, mixes three different
@@ -296,7 +296,7 @@ TEST(V12SlabBalance, PaperSlabDifferencesMatchWeightMinusWallFrictionBetweenCent
 }
 
 // ------------------------------------------------------------------------------------------- V13
-// Virial identity of the whole packing (physics.md V13), with one slab that holds the whole packing:
+// Virial identity of the whole packing (docs/physics.md V13), with one slab that holds the whole packing:
 //     V sigma_ab = sum_i F_i,a r_i,b - sum_wall f_a x_c,b          (exact, any state; F_i net contact force)
 //               = -sum_i m_i g_a r_i,b - sum_wall f_a x_c,b        (at rest, F_i = -m_i g)
 // Force index first, compression positive; the floor's contact points lie at z = 0 and drop out of the b = z
@@ -333,7 +333,7 @@ TEST(V13Virial, WholePackingSlabEqualsVirialOfExternalForces) {
     // Round-off: sums of ~1e4 products of the same magnitude, relative 1e-10 of the terms leaves a margin of
     // 1e3-1e4 over double round-off while any misassigned contact is ~1e-4 of the sum or more.
     EXPECT_LT((measured - sym(exact)).norm(), 1e-10 * scale) << (a == dem::SlabAssignment::Centre ? "centre" : "branch");
-    // At rest, the zz statement of physics.md V13: V sigma_zz = g sum m z - sum_side f_z z_c. The residual
+    // At rest, the zz statement of docs/physics.md V13: V sigma_zz = g sum m z - sum_side f_z z_c. The residual
     // is sum (F_i + m_i g)_z z_i, bounded by the same rest criterion as V11 (vertical net forces: bottom force
     // steady to 1e-4, global balance to 1e-3), so 1e-3 of g sum m z. The other components are not asserted in
     // the rest form: their residual sum F_x z comes from horizontal sway of the column in the cylinder,
@@ -346,7 +346,7 @@ TEST(V13Virial, WholePackingSlabEqualsVirialOfExternalForces) {
               << (measured - sym(exact)).norm() / scale << ", |rest diff|/scale " << (measured - sym(rest)).norm() / scale
               << ", zz: V sigma " << measured(2, 2) << " vs " << rest(2, 2) << "\n";
   }
-  // The zz statement of physics.md spelled out: V sigma_zz = g sum m z - sum_side f_z z_c.
+  // The zz statement of docs/physics.md spelled out: V sigma_zz = g sum m z - sum_side f_z z_c.
   double zz = 0;
   for (std::size_t i = 0; i < s.position.size(); ++i) zz += r.mass[i] * g * s.position[i].z();
   for (const ContactRecord& c : s.contacts)
@@ -356,7 +356,7 @@ TEST(V13Virial, WholePackingSlabEqualsVirialOfExternalForces) {
 
 // ------------------------------------------------------------------------------------------- Janssen
 // The small silo (D = 8 d, fill 5.6 D) shows the Janssen effect: once the fill height H exceeds a few D the
-// bottom stress falls clearly below the hydrostatic rho_b g H and saturates (physics.md §5.1, §5.7; there
+// bottom stress falls clearly below the hydrostatic rho_b g H and saturates (docs/physics.md §5.1, §5.7; there
 // lambda = D/(4 mu_w k) ~ 13 d for k = 0.5, so the Janssen ratio sigma/(rho_b g H) at H = 45 d is ~0.3).
 // Thresholds: at H > 4 D the ratio must be < 0.75 (hydrostatic is 1; the uncertainties of rho_b (a few %)
 // and of H (half a diameter in 45 d) are far smaller than the gap); and growing the fill by the last batch
@@ -378,7 +378,7 @@ TEST(JanssenSilo, BottomStressFallsBelowHydrostaticAndSaturates) {
     std::cout << "batch " << b << ": H = " << H[b] / D << " D, sigma_bottom = " << sigma[b]
               << " Pa, sigma/(rho_b g H) = " << ratio << "\n";
     // "A few D": 4 D. Batch-wise pouring compacts the top of the pile and can push the bottom stress above
-    // hydrostatic for shallow fills (reverse Janssen, physics.md §5.5), so the shallow batches are not tested.
+    // hydrostatic for shallow fills (reverse Janssen, docs/physics.md §5.5), so the shallow batches are not tested.
     if (H[b] > 4 * D) {
       EXPECT_LT(ratio, 0.75) << "batch " << b;
       ++deep;

@@ -1,5 +1,5 @@
 // Isotropically compressed 3D-periodic packings (no gravity, no walls) give a diagonal Love-Weber stress
-// tensor with equal diagonal entries (physics.md §6.1), measured with take_snapshot + stress_profile.
+// tensor with equal diagonal entries (docs/physics.md §6.1), measured with take_snapshot + stress_profile.
 //
 // stress_profile cuts slabs along z from z = 0, while a z-periodic box holds its particles in [-L/2, L/2):
 // the snapshot's positions are shifted by +L/2 in z, and one slab of height L is used with the Centre
@@ -25,7 +25,7 @@ using Tensor = Eigen::Matrix3d;
 constexpr double kR = 1e-3;  // m, the paper's spheres (d = 2 mm)
 
 dem::SystemSettings periodic_settings(double side_m) {
-  dem::SystemSettings s;  // paper material and contact law (physics.md §1-§2)
+  dem::SystemSettings s;  // paper material and contact law (docs/physics.md §1-§2)
   s.gravity_m_s2 = Vec3::Zero();
   s.container.floor = false;
   s.container.side = dem::SideWall::Periodic;
@@ -101,7 +101,7 @@ TEST(IsotropicStress, CompressedFccCrystalIsIsotropicWithTheCrystalPressure) {
   const double k_h = 4.0 / 3.0 * e_star * std::sqrt(0.5 * kR);
   const double p_fcc = 6.0 * static_cast<double>(n) * k_h * std::pow(delta, 1.5) * (2 * kR - delta) / (3 * L * L * L);
   std::cout << "FCC: p = " << p << " Pa (crystal " << p_fcc << " Pa), tensor/p =\n" << st.profile / p << "\n";
-  // The profile stores the symmetric part (the stress; physics.md §6.1).
+  // The profile stores the symmetric part (the stress; docs/physics.md §6.1).
   EXPECT_LT((st.profile - 0.5 * (st.direct + st.direct.transpose())).norm(), 1e-12 * st.direct.norm());
   EXPECT_NEAR(p, p_fcc, 0.02 * p_fcc);
   for (int r = 0; r < 3; ++r)
@@ -110,7 +110,7 @@ TEST(IsotropicStress, CompressedFccCrystalIsIsotropicWithTheCrystalPressure) {
 
 // A random packing: 300 spheres placed at random without overlaps at phi = 0.35, then compressed
 // isotropically by rescaling the box and positions in 1% steps (relaxing 300 steps after each) to phi = 0.64,
-// above the frictional jamming point (~0.59-0.63, physics.md §7), and relaxed. Its stress is isotropic only
+// above the frictional jamming point (~0.59-0.63, docs/physics.md §7), and relaxed. Its stress is isotropic only
 // statistically: each component's deviation from p 1 must stay within 4 standard errors, the standard error
 // being sd(per-contact contribution) x sqrt(contacts) (independent contacts; force balance correlates them and
 // makes the real fluctuation smaller, so this is conservative). 4 sigma: a false alarm once in ~10^4 runs of
@@ -156,7 +156,7 @@ TEST(IsotropicStress, CompressedRandomPackingIsIsotropicWithinStatistics) {
   const double p = st.profile.trace() / 3;
   const double nc = static_cast<double>(st.per_contact.size());
   std::cout << "random: " << nc << " contacts, p = " << p << " Pa, tensor/p =\n" << st.profile / p << "\n";
-  // The profile stores the symmetric part (the stress; physics.md §6.1).
+  // The profile stores the symmetric part (the stress; docs/physics.md §6.1).
   EXPECT_LT((st.profile - 0.5 * (st.direct + st.direct.transpose())).norm(), 1e-12 * st.direct.norm());
   ASSERT_GT(nc, 2.0 * static_cast<double>(n)) << "not jammed: too few contacts for a load-bearing packing";
   ASSERT_GT(p, 0);

@@ -1,4 +1,4 @@
-# V7 (physics.md §4): a sphere resting on the floor at its static overlap (z = R - 5.840e-7 m) is launched
+# V7 (docs/physics.md §4): a sphere resting on the floor at its static overlap (z = R - 5.840e-7 m) is launched
 # sliding at v0 = 0.1 m/s without spin; mu = 0.3, no rolling friction. Slipping ends at
 # t* = 2 v0/(7 mu g) = 9.71e-3 s; then it rolls at (5/7) v0. Sampled every 1e-4 s.
 time: {duration: 0.03}
