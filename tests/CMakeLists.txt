@@ -19,7 +19,10 @@ gtest_discover_tests(dem_unit_tests PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NU
 add_executable(dem_physics_tests
   test_collisions.cpp
   test_walls_friction.cpp
-  test_conservation.cpp)
+  test_conservation.cpp
+  test_rolling_limiter.cpp
+  test_oblique_impulse.cpp
+  test_measurement_state.cpp)
 target_link_libraries(dem_physics_tests PRIVATE janssen_dem GTest::gtest_main OpenMP::OpenMP_CXX)
 gtest_discover_tests(dem_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
 

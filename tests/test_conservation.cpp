@@ -473,6 +473,7 @@ TEST(Advance, WallSlotsOfOpenContactsAreClearedEvenAfterARestore) {
   sys.add_particle(Vec3(0, 0, 0.99 * kRadius), Vec3(0.1, 0, 0), Vec3::Zero(), kRadius, test::kDensity);  // on the floor
   sys.add_particle(Vec3(0, 0, 0.01), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);               // above it
   sys.prepare();
+  sys.step();  // a step's evaluation loads the sliding contact's history (prepare() only measures)
   const WallContacts& wc = sys.wall_contacts();
   ASSERT_GT(wc.overlap_m[WallContacts::Floor][0], 0);
   ASSERT_GT(wc.history[WallContacts::Floor][0].tangential_displacement_m.norm(), 0);

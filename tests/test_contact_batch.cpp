@@ -135,6 +135,9 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
       }
       EXPECT_SAME_BITS(b.normal_N[l], o.normal.total_N);
       EXPECT_EQ(b.sliding[l] != 0, o.sliding);
+      if constexpr (Law::per_particle_rolling) {
+        EXPECT_SAME_BITS(b.rolling_resistance[l], o.rolling_resistance_Nm);
+      }
       sliding += o.sliding;
     }
   }
@@ -202,6 +205,9 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
       }
       EXPECT_SAME_BITS(b.normal_N[l], o.normal.total_N);
       EXPECT_EQ(b.sliding[l] != 0, o.sliding);
+      if constexpr (Law::per_particle_rolling) {
+        EXPECT_SAME_BITS(b.rolling_resistance[l], o.rolling_resistance_Nm);
+      }
     }
   }
 }

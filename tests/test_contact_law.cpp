@@ -185,41 +185,67 @@ TEST(TangentialLaw, HistoryRotationAndFrictionless) {
   EXPECT_EQ(g.tangential_displacement_m.norm(), 0.0);
 }
 
-// Rolling model A: M = -mu_r F_cn w_hat on each particle, limited so that one step cannot reverse w.
-TEST(RollingLaw, OwnOmegaTorqueAndLimiter) {
+// Rolling model A, docs/physics.md §2.5: each contact gives mu_r F_cn (the elastic normal force) as its
+// share of the particle's bound, and no torque of its own.
+TEST(RollingLaw, OwnOmegaGivesEachContactsResistance) {
   const PairCoefficients c = particle_pair();
   ContactInput in = pair_input(1e-6);
   in.omega_i = Vec3(0, 10, 0);
   in.omega_j = Vec3(0, 0, -5);
-  const NormalForce fn = HertzViscoelastic{0, 1.5}(c, in.plain(), 0);
-  PlainVec3 ti, tj;
-  RollingOwnOmega{}(c, in.plain(), fn, ti, tj);
-  const double m_r = c.rolling_friction_m * fn.elastic_N;
-  EXPECT_NEAR(ti.y, -m_r, 1e-15 * m_r);
-  EXPECT_NEAR(tj.z, m_r, 1e-15 * m_r);
-  // Nearly at rest: the torque is capped at I |w| / dt.
-  in.omega_i = Vec3(0, 1e-9, 0);
-  RollingOwnOmega{}(c, in.plain(), fn, ti, tj);
-  EXPECT_NEAR(ti.y, -in.inertia_i * 1e-9 / in.dt_s, 1e-12 * in.inertia_i * 1e-9 / in.dt_s);
-  // A wall (infinite inertia) gets no torque.
-  in.inertia_j = std::numeric_limits<double>::infinity();
-  RollingOwnOmega{}(c, in.plain(), fn, ti, tj);
-  EXPECT_EQ(norm(tj), 0.0);
-  EXPECT_EQ(norm(limited_rolling_torque(1.0, PlainVec3{}, 1.0, 1.0)), 0.0);
+  ContactHistory h;
+  const ContactOutput out = ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega>{{2e-5, 1.5}, {0}, {}}(c, in, h);
+  const double elastic = hertz_constant(c, in.radius_eff_m) * std::pow(in.overlap_m, 1.5);
+  EXPECT_NEAR(out.rolling_resistance_Nm, c.rolling_friction_m * elastic, 1e-14 * c.rolling_friction_m * elastic);
+  EXPECT_EQ(out.rolling_torque_i.norm(), 0.0);
+  EXPECT_EQ(out.rolling_torque_j.norm(), 0.0);
 }
 
-// Relative model (LIGGGHTS cdt): torques equal and opposite, against the tangential relative rotation only.
+// The per-particle rule (the implicit step of model A) in its three regimes, against the closed forms:
+//   free rotation far above the bound: magnitude C, opposing w + dt T / I (here T = 0: -C w_hat);
+//   slow rotation under the bound: M = -(I w / dt + T), so that w + dt (T + M) / I = 0 exactly;
+//   at rest with a static torque T below the bound: M = -T (held); above it: magnitude C against T.
+TEST(RollingLaw, ParticleRuleStopsHoldsOrSlipsAtTheBound) {
+  const double inertia = 4.1888e-12, dt = 1.69e-5, bound = 3e-10;
+  const PlainVec3 none{};
+  const PlainVec3 fast = rolling_torque_on_particle(bound, PlainVec3(0, 10, 0), none, inertia, dt);
+  EXPECT_NEAR(fast.y, -bound, 1e-15 * bound);
+  EXPECT_EQ(fast.x, 0.0);
+  const PlainVec3 w(3e-4, -2e-4, 1e-4), t(1e-11, 2e-11, -3e-11);
+  ASSERT_LT(norm(inertia / dt * w + t), bound);
+  const PlainVec3 stop = rolling_torque_on_particle(bound, w, t, inertia, dt);
+  const PlainVec3 w_next = w + (dt / inertia) * (t + stop);
+  EXPECT_LT(norm(w_next), 1e-15 * norm(w));
+  const PlainVec3 held = rolling_torque_on_particle(bound, none, t, inertia, dt);
+  EXPECT_EQ(norm(held + t), 0.0);
+  const PlainVec3 big(0, 0, 1e-9);
+  const PlainVec3 slips = rolling_torque_on_particle(bound, none, big, inertia, dt);
+  EXPECT_NEAR(slips.z, -bound, 1e-15 * bound);
+  EXPECT_EQ(norm(rolling_torque_on_particle(0.0, w, t, inertia, dt)), 0.0);
+}
+
+// Relative model (LIGGGHTS cdt, docs/physics.md §2.8): equal and opposite torques, magnitude
+// mu_r F_cn |w_r,t| / |w_r| (normalised by the full relative w, then the torsion part removed), no limiter.
 TEST(RollingLaw, RelativeOmegaIsEqualAndOppositeAndIgnoresTorsion) {
   const PairCoefficients c = particle_pair();
   ContactInput in = pair_input(1e-6);
-  in.omega_i = Vec3(0, 10, 7);  // the z part (about the normal) is torsion
+  in.omega_i = Vec3(0, 10, 15);  // the z part (about the normal) is torsion
   in.omega_j = Vec3(0, -10, 0);
-  const NormalForce fn = HertzViscoelastic{0, 1.5}(c, in.plain(), 0);
+  const NormalForce fn = HertzViscoelastic{2e-5, 1.5}(c, in.plain(), 0.01);
+  ASSERT_NE(fn.elastic_N, fn.total_N);
   PlainVec3 ti, tj;
   RollingRelativeOmega{}(c, in.plain(), fn, ti, tj);
   EXPECT_EQ(norm(ti + tj), 0.0);
   EXPECT_EQ(ti.z, 0.0);
-  EXPECT_NEAR(ti.y, -c.rolling_friction_m * fn.total_N, 1e-15);
+  const double expected = c.rolling_friction_m * fn.elastic_N * 20.0 / std::sqrt(20.0 * 20.0 + 15.0 * 15.0);
+  EXPECT_NEAR(ti.y, -expected, 1e-15 * expected);
+  // Nearly at rest: no cap (LIGGGHTS has none).
+  in.omega_i = Vec3(0, 1e-12, 0);
+  in.omega_j = Vec3::Zero();
+  RollingRelativeOmega{}(c, in.plain(), fn, ti, tj);
+  EXPECT_NEAR(ti.y, -c.rolling_friction_m * fn.elastic_N, 1e-15 * c.rolling_friction_m * fn.elastic_N);
+  in.omega_i = Vec3::Zero();
+  RollingRelativeOmega{}(c, in.plain(), fn, ti, tj);
+  EXPECT_EQ(norm(ti), 0.0);
 }
 
 // Derived scales: the Beta-function collision time against the closed form of docs/physics.md §3,

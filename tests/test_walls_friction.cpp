@@ -121,10 +121,16 @@ TEST(V8_RollingFriction, ConstantDeceleration) {
   EXPECT_NEAR(slip_x(sys), 0.0, 1e-3 * v0);
 }
 
-// V8 continued: a slow roller (v0 = 2 mm/s) stops after v0^2/(2a) and stays stopped: the limiter keeps
-// the constant-direction torque from reversing w (no chatter). Distance to 2% (the deceleration law
-// holds to 1%, the last step of the stop adds little); at rest |v| < 1e-6 m/s (the undamped tangential
-// spring keeps ringing at ~1e-9 m/s).
+// V8 continued: a slow roller (v0 = 2 mm/s) stops after v0^2/(2a) and stays stopped: the rolling
+// resistance holds the rotation (docs/physics.md §2.5), with no chatter and no creep. Distance to 2% (the
+// deceleration law holds to 1%, the last step of the stop adds little). What remains at rest is the ringing
+// of the undamped tangential spring (gamma_t = 0): at the stop it carries the friction force that
+// decelerated the centre, f = m a, and, the rotation being held, it rings with the centre at velocity
+// amplitude f / sqrt(k_t m) (k_t = 8 G* sqrt(R delta), the floor contact's Mindlin stiffness, §2.4) and
+// displacement amplitude f / k_t about a fixed point. Bounds: 1.5 times those amplitudes (the spring cannot
+// hold much more energy than at the stop; nothing feeds it), and the mean position over the last 0.2 s
+// (many periods of 2 pi sqrt(m / k_t) ~ 1.2 ms) moves by less than one displacement amplitude between
+// its two halves: no creep. And the rotation: R |w| below the same velocity bound.
 TEST(V8_RollingFriction, StopsAndStaysStopped) {
   const double v0 = 2e-3, mu_r = 3e-6;
   System sys = sphere_on_floor(floor_settings(0, RollingModel::OwnOmega, mu_r), Vec3(v0, 0, 0),
@@ -133,8 +139,22 @@ TEST(V8_RollingFriction, StopsAndStaysStopped) {
   sys.run_for(1.5 * v0 / a);
   const Particles& p = sys.particles();
   EXPECT_NEAR(p.position[0].x() / (v0 * v0 / (2 * a)), 1.0, 0.02);
-  EXPECT_LT(p.velocity[0].norm(), 1e-6);
-  EXPECT_LT(kRadius * p.angular_velocity[0].norm(), 1e-6);
+  const double m = sphere_mass();
+  const double overlap = sys.wall_contacts().overlap_m[WallContacts::Floor][0];
+  const double k_t = 8 * sys.particle_wall().effective_shear_modulus_Pa * std::sqrt(kRadius * overlap);
+  const double f = m * a;
+  const double v_amplitude = f / std::sqrt(k_t * m), x_amplitude = f / k_t;
+  double largest_v = 0, largest_rw = 0, first_half = 0, second_half = 0;
+  const int steps = static_cast<int>(0.2 / sys.settings().dt_s);
+  for (int s = 0; s < steps; ++s) {
+    sys.step();
+    largest_v = std::max(largest_v, p.velocity[0].norm());
+    largest_rw = std::max(largest_rw, kRadius * p.angular_velocity[0].norm());
+    (s < steps / 2 ? first_half : second_half) += p.position[0].x();
+  }
+  EXPECT_LT(largest_v, 1.5 * v_amplitude);
+  EXPECT_LT(largest_rw, 1.5 * v_amplitude);
+  EXPECT_LT(std::abs(second_half - first_half) / (steps / 2), x_amplitude);
 }
 
 // V9. Incline, released at rest.

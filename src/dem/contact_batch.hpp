@@ -51,6 +51,9 @@ struct ContactBatch {
   alignas(64) double ftx[kCapacity], fty[kCapacity], ftz[kCapacity];
   alignas(64) double normal_N[kCapacity];
   alignas(64) double sliding[kCapacity];  // 1 or 0 (a double: a byte store would halve the SIMD width)
+  // Model A laws only (Law::per_particle_rolling): mu_r F_cn, the contact's share of each particle's rolling
+  // resistance bound (docs/physics.md §2.5); their rolling torque is not in tix/tjx.
+  alignas(64) double rolling_resistance[kCapacity];
   // Wall contacts only (evaluate_batch<Law, true>): the overlap, given by the wall; d above holds the unit
   // normal towards the wall, and the j side is the wall (no radius, spin or finite inertia).
   alignas(64) double overlap[kCapacity];
@@ -125,6 +128,7 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
     b.ftx[l] = o.tangential_force.x, b.fty[l] = o.tangential_force.y, b.ftz[l] = o.tangential_force.z;
     b.normal_N[l] = o.normal.total_N;
     b.sliding[l] = o.sliding ? 1.0 : 0.0;
+    if constexpr (Law::per_particle_rolling) b.rolling_resistance[l] = o.rolling_resistance_Nm;
   }
 }
 

@@ -81,7 +81,7 @@ struct LawInput {
   double mass_eff_kg = 0;     // m* likewise
   double inertia_i = 0;       // kg m^2
   double inertia_j = 0;       // kg m^2, +infinity for a wall
-  double dt_s = 0;            // time step, used by the rolling-torque limiter and the history increment
+  double dt_s = 0;            // the history increment's time step (0: evaluate without advancing it)
 };
 
 struct ContactInput {
@@ -119,6 +119,9 @@ struct LawOutput {
   PlainVec3 tangential_force;  // on i
   PlainVec3 rolling_torque_i;
   PlainVec3 rolling_torque_j;
+  // Model A (per_particle rolling): mu_r F_cn, this contact's share of each of its particles' rolling
+  // resistance bound; the torque itself is set per particle (rolling_torque_on_particle, docs/physics.md §2.5).
+  double rolling_resistance_Nm = 0;
   NormalForce normal;
   bool sliding = false;
 };
@@ -128,12 +131,14 @@ struct ContactOutput {
   Vec3 tangential_force{0, 0, 0};  // on i
   Vec3 rolling_torque_i{0, 0, 0};
   Vec3 rolling_torque_j{0, 0, 0};
+  double rolling_resistance_Nm = 0;  // see LawOutput
   NormalForce normal;
   bool sliding = false;
 
   static ContactOutput from(const LawOutput& o) {
-    return {o.normal_force.eigen(), o.tangential_force.eigen(), o.rolling_torque_i.eigen(),
-            o.rolling_torque_j.eigen(), o.normal, o.sliding};
+    return {o.normal_force.eigen(),     o.tangential_force.eigen(), o.rolling_torque_i.eigen(),
+            o.rolling_torque_j.eigen(), o.rolling_resistance_Nm,    o.normal,
+            o.sliding};
   }
 };
 
@@ -201,6 +206,7 @@ struct HertzRestitution {
 // F_cn is the elastic normal force (Yu's form); gamma_t is a dimensionless damping ratio: the damping
 // prefactor equals 2 gamma_t sqrt(m* k_t,tan) with k_t,tan the tangent stiffness.
 struct MindlinDeresiewicz {
+  static constexpr bool kIncrementThenProject = false;  // rotated keeping |delta_t|, then incremented (§2.4)
   double damping_ratio = 0;  // gamma_t
 
   DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
@@ -237,7 +243,10 @@ struct MindlinDeresiewicz {
 //   k_t = 8 G* sqrt(R* delta_n),  F = -k_t delta_t - 2 gamma_t sqrt(k_t m*) u_t,
 //   sliding when k_t |delta_t| > mu |F_n|: history rescaled to mu |F_n| / k_t, F = -mu |F_n| t_hat (no damping).
 // LIGGGHTS' default tangential damping corresponds to gamma_t = sqrt(5/6) |beta| (beta from the restitution).
+// The history is updated in LIGGGHTS' order: incremented by u_t dt, then projected on the tangent plane
+// without rescaling (kIncrementThenProject; docs/physics.md §2.8, difference 4).
 struct MindlinLinearSpring {
+  static constexpr bool kIncrementThenProject = true;
   double damping_ratio = 0;  // gamma_t
 
   DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
@@ -255,49 +264,55 @@ struct MindlinLinearSpring {
 };
 
 // ---------------------------------------------------------------- rolling models
-// Constant directional torque M = -mu_r |F_n| w_hat with mu_r a length (docs/physics.md §2.5). The limiter keeps
-// |M| dt <= I |w| so that one step never reverses the rotation it resists (Ai et al. 2011 on model-A chatter).
-DEM_LAW_INLINE PlainVec3 limited_rolling_torque(double magnitude_Nm, const PlainVec3& omega, double inertia,
-                                                double dt_s) {
-  const double w = norm(omega);
-  const double cap = select(std::isinf(inertia), magnitude_Nm, inertia * w / dt_s);
-  return select((w == 0) | (magnitude_Nm == 0), PlainVec3{}, -std::min(magnitude_Nm, cap) / w * omega);
+// Model A's rolling resistance for one particle over one step, docs/physics.md §2.5: the implicit
+// (backward-Euler) step of I dw/dt = T + M with M in -C d|w| (the subgradient of |w|), where C is the sum of
+// mu_r F_cn over the particle's contacts and T every other torque on it. The torque that stops the rotation
+// within the step is M_needed = -(I w / dt + T) (an evaluation's torque acts for dt in total: the second half
+// kick and the next step's first); it is taken whole while |M_needed| <= C, so the rotation stops and a
+// static torque up to C is held, and scaled to magnitude C otherwise (opposing w + dt T / I).
+inline PlainVec3 rolling_torque_on_particle(double resistance_Nm, const PlainVec3& omega, const PlainVec3& other_torque,
+                                            double inertia, double dt_s) {
+  const PlainVec3 needed = -((inertia / dt_s) * omega) - other_torque;
+  const double magnitude = norm(needed);
+  if (magnitude <= resistance_Nm) return needed;
+  return (resistance_Nm / magnitude) * needed;
 }
 
 struct NoRolling {
   static constexpr bool active = false;
+  static constexpr bool per_particle = false;
   DEM_LAW_INLINE void operator()(const PairCoefficients&, const LawInput&, const NormalForce&, PlainVec3&,
                                  PlainVec3&) const {}
 };
 
 // Zhou et al. 1999 "model A": each particle feels -mu_r |F_cn| w_hat of its own angular velocity
-// (MFiX calc_force_dem.f). Uses the elastic normal force, as the Yu-group papers write it.
+// (MFiX calc_force_dem.f), with the elastic normal force, as the Yu-group papers write it. The law gives
+// each contact's mu_r F_cn (rolling_resistance_Nm); the force sweep sums them per particle and sets the
+// particle's torque with rolling_torque_on_particle once its other torques are summed (docs/physics.md §2.5:
+// a cap per contact let Z contacts turn w into (1 - Z) w, and could not hold a static torque).
 struct RollingOwnOmega {
   static constexpr bool active = true;
-  DEM_LAW_INLINE void operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
-                                 PlainVec3& torque_i, PlainVec3& torque_j) const {
-    const double magnitude = c.rolling_friction_m * fn.elastic_N;
-    torque_i = limited_rolling_torque(magnitude, in.omega_i, in.inertia_i, in.dt_s);
-    torque_j = select(std::isinf(in.inertia_j), PlainVec3{},
-                      limited_rolling_torque(magnitude, in.omega_j, in.inertia_j, in.dt_s));
+  static constexpr bool per_particle = true;
+  DEM_LAW_INLINE double resistance(const PairCoefficients& c, const NormalForce& fn) const {
+    return c.rolling_friction_m * fn.elastic_N;
   }
 };
 
-// Relative form (LIGGGHTS-PUBLIC src/rolling_model_cdt.h): the torque opposes the relative rolling velocity
-// w_r = w_i - w_j projected on the tangent plane (torsion excluded), equal and opposite on i and j.
-// LIGGGHTS' dimensionless coefficient mu_cdt corresponds to the length mu_r = mu_cdt R*.
-// The limiter uses the reduced inertia I_i I_j/(I_i + I_j) of the relative rotation.
+// Relative form (LIGGGHTS-PUBLIC src/rolling_model_cdt.h), docs/physics.md §2.8: the torque opposes the
+// relative angular velocity w_r = w_i - w_j, equal and opposite on i and j, with LIGGGHTS' magnitude and
+// order: mu_r k_n delta_n (the elastic normal force) times w_r / |w_r|, and then the normal (torsion) part
+// removed, so |M| = mu_r F_cn |w_r,t| / |w_r|. LIGGGHTS' dimensionless coefficient mu_cdt corresponds to the
+// length mu_r = mu_cdt R*. No limiter, as in LIGGGHTS.
 struct RollingRelativeOmega {
   static constexpr bool active = true;
+  static constexpr bool per_particle = false;
   DEM_LAW_INLINE void operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
                                  PlainVec3& torque_i, PlainVec3& torque_j) const {
-    PlainVec3 relative = in.omega_i - in.omega_j;
-    relative = relative - dot(relative, in.normal) * in.normal;
-    const double magnitude = c.rolling_friction_m * std::abs(fn.total_N);
-    // reduced(I_i, I_j) with the division outside the condition (material.hpp; a select for the vectoriser)
-    const double inertia = select(std::isinf(in.inertia_j), in.inertia_i,
-                                  in.inertia_i * in.inertia_j / (in.inertia_i + in.inertia_j));
-    torque_i = limited_rolling_torque(magnitude, relative, inertia, in.dt_s);
+    const PlainVec3 relative = in.omega_i - in.omega_j;
+    const double w = norm(relative);
+    const PlainVec3 scaled = (c.rolling_friction_m * fn.elastic_N / w) * relative;
+    const PlainVec3 rolling = scaled - dot(scaled, in.normal) * in.normal;
+    torque_i = select(w == 0, PlainVec3{}, -rolling);
     torque_j = -torque_i;
   }
 };
@@ -321,6 +336,8 @@ inline void rotate_history_into_plane(ContactHistory& h, const Vec3& n) {
 
 template <class Normal, class Tangential, class Rolling>
 struct ContactLaw {
+  // Model A: the rolling torque is set per particle by the force sweep (see RollingOwnOmega).
+  static constexpr bool per_particle_rolling = Rolling::per_particle;
   Normal normal;
   Tangential tangential;
   Rolling rolling;
@@ -338,14 +355,24 @@ struct ContactLaw {
     // since a branch would stop the vectoriser). Frictionless: no tangential force, nothing to remember.
     const bool friction = c.sliding_friction > 0;
     const PlainVec3 slip_t = in.slip_velocity - overlap_rate * n;
-    PlainVec3 h = history_rotated_into_plane(history, n);
-    h = h + slip_t * in.dt_s;
+    PlainVec3 h;
+    if constexpr (Tangential::kIncrementThenProject) {  // LIGGGHTS' order (§2.8)
+      h = history + slip_t * in.dt_s;
+      h = h - dot(h, n) * n;
+    } else {  // rotated keeping its length, then incremented (§2.4)
+      h = history_rotated_into_plane(history, n);
+      h = h + slip_t * in.dt_s;
+    }
     bool sliding = false;
     const PlainVec3 tangential_force = tangential(c, in, out.normal, slip_t, h, sliding);
     out.tangential_force = select(friction, tangential_force, PlainVec3{});
     out.sliding = friction & sliding;
     history = select(friction, h, PlainVec3{});
-    if constexpr (Rolling::active) rolling(c, in, out.normal, out.rolling_torque_i, out.rolling_torque_j);
+    if constexpr (Rolling::per_particle) {
+      out.rolling_resistance_Nm = rolling.resistance(c, out.normal);
+    } else if constexpr (Rolling::active) {
+      rolling(c, in, out.normal, out.rolling_torque_i, out.rolling_torque_j);
+    }
     return out;
   }
 

@@ -106,6 +106,11 @@ class CompiledForceModel final : public ForceModel {
     const std::size_t threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
     if (batches_.size() < 2 * threads) batches_.resize(2 * threads);
     const Finish finish{half_dt, Kick, Drift, have_reference};
+    advance_history_ = pass.advance_history;
+    if constexpr (Law::per_particle_rolling) {  // per evaluation; written before they are read
+      rolling_resistance_.resize(n);
+      pair_rolling_resistance_.resize(s.neighbors_.pair_count());
+    }
     bool moved = Drift && !have_reference;
 #pragma omp parallel if (n >= min_parallel_particles()) reduction(|| : moved)
     {
@@ -160,6 +165,7 @@ class CompiledForceModel final : public ForceModel {
       p.force[i] = p.mass[i] * g;
       p.torque[i] = Vec3::Zero();
     }
+    if constexpr (Law::per_particle_rolling) std::fill(&rolling_resistance_[begin], &rolling_resistance_[end - 1] + 1, 0.0);
     // The pair loop reads through local pointers and keeps the batch's count in a register: a store to
     // in_contact (bytes, which may alias anything) would otherwise make the compiler reload every vector's
     // data pointer and the count after each pair.
@@ -303,6 +309,9 @@ class CompiledForceModel final : public ForceModel {
     constexpr std::size_t kLineNeighbours = 3;
     finished_from = last_reached == from ? from : std::min(to, last_reached + kLineNeighbours);
     from = finished_from;
+    // These particles' sums are complete (no earlier block reaches them): their rolling torque now.
+    if constexpr (Law::per_particle_rolling)
+      for (std::size_t i = from; i < to; ++i) add_rolling_torque(p, i, s.settings_.dt_s);
     if (!finish.kick) return false;
     const std::vector<Vec3>& reference = nl.reference_positions();
     const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
@@ -342,7 +351,7 @@ class CompiledForceModel final : public ForceModel {
   // of its particle i's force and torque, in the order the contacts were found.
   // Not inlined: one copy serves both sweeps (lanes and scalar), and it keeps its own line in a profile.
   [[gnu::noinline]] void flush(System& s, ContactBatch& batch, std::size_t block_end, bool record_details,
-                               SimdLevel level) const {
+                               SimdLevel level) {
     if (batch.count == 0) return;
     Particles& p = s.particles_;
     PairForces& out = s.pair_forces_;
@@ -379,22 +388,25 @@ class CompiledForceModel final : public ForceModel {
         batch.inertia_j[l] = p.inertia[j];
       }
     }
-    evaluate_batch(law_, s.particle_particle_, s.settings_.dt_s, batch, level);
+    evaluate_batch(law_, s.particle_particle_, history_dt(s), batch, level);
     for (int l = 0; l < batch.count; ++l) {
       const std::uint32_t k = batch.pair[l];
       const std::uint32_t i = batch.particle[l];
       const std::uint32_t j = partner[k];
       const Vec3 force_on_i(batch.fx[l], batch.fy[l], batch.fz[l]);
       const Vec3 torque_on_j(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
-      history[k].tangential_displacement_m = Vec3(batch.hx[l], batch.hy[l], batch.hz[l]);
+      if (advance_history_) history[k].tangential_displacement_m = Vec3(batch.hx[l], batch.hy[l], batch.hz[l]);
       p.force[i] += force_on_i;
       p.torque[i] += Vec3(batch.tix[l], batch.tiy[l], batch.tiz[l]);
+      if constexpr (Law::per_particle_rolling) rolling_resistance_[i] += batch.rolling_resistance[l];
       if (j < block_end) {  // the partner is this block's too: its reaction goes straight into its sum
         p.force[j] -= force_on_i;
         p.torque[j] += torque_on_j;
+        if constexpr (Law::per_particle_rolling) rolling_resistance_[j] += batch.rolling_resistance[l];
       } else {  // a later block's: its second pass will read it
         out.force_on_i[k] = force_on_i;
         out.torque_on_j[k] = torque_on_j;
+        if constexpr (Law::per_particle_rolling) pair_rolling_resistance_[k] = batch.rolling_resistance[l];
       }
       if (record_details) {  // uniform over the sweep: predicted, and one kernel instead of two
         out.force_on_i[k] = force_on_i;
@@ -447,7 +459,7 @@ class CompiledForceModel final : public ForceModel {
   // One wall contact of particle i (overlap > 0), with the wall on the j side (infinite radius, mass and
   // inertia); `normal` is the unit normal towards the wall. Its inputs go to the wall batch.
   void add_wall_contact(System& s, ContactBatch& walls, std::size_t i, int wall, double overlap,
-                        const Vec3& normal, SimdLevel level) const {
+                        const Vec3& normal, SimdLevel level) {
     const Particles& p = s.particles_;
     const int l = walls.count;
     const double ri = p.radius[i];
@@ -472,9 +484,9 @@ class CompiledForceModel final : public ForceModel {
   }
 
   // Evaluates the wall batch; writes the wall slots and adds each contact to its particle, in order.
-  void flush_walls(System& s, ContactBatch& walls, SimdLevel level) const {
+  void flush_walls(System& s, ContactBatch& walls, SimdLevel level) {
     if (walls.count == 0) return;
-    evaluate_batch<Law, true>(law_, s.particle_wall_, s.settings_.dt_s, walls, level);
+    evaluate_batch<Law, true>(law_, s.particle_wall_, history_dt(s), walls, level);
     Particles& p = s.particles_;
     WallContacts& wc = s.wall_contacts_;
     for (int l = 0; l < walls.count; ++l) {
@@ -483,7 +495,8 @@ class CompiledForceModel final : public ForceModel {
       const Vec3 f(walls.fx[l], walls.fy[l], walls.fz[l]);
       p.force[i] += f;
       p.torque[i] += Vec3(walls.tix[l], walls.tiy[l], walls.tiz[l]);
-      wc.history[wall][i].tangential_displacement_m = Vec3(walls.hx[l], walls.hy[l], walls.hz[l]);
+      if (advance_history_) wc.history[wall][i].tangential_displacement_m = Vec3(walls.hx[l], walls.hy[l], walls.hz[l]);
+      if constexpr (Law::per_particle_rolling) rolling_resistance_[i] += walls.rolling_resistance[l];
       wc.force[wall][i] = f;
       wc.tangential[wall][i] = Vec3(walls.ftx[l], walls.fty[l], walls.ftz[l]);
       wc.normal_N[wall][i] = walls.normal_N[l];
@@ -499,7 +512,7 @@ class CompiledForceModel final : public ForceModel {
   // System::step would; with Drift, then the next step's first half kick and drift, exactly as System::drift
   // would, and returns its displacement check.
   template <bool Kick, bool Drift>
-  bool finish_block(System& s, std::size_t begin, std::size_t end, double half_dt, bool have_reference) const {
+  bool finish_block(System& s, std::size_t begin, std::size_t end, double half_dt, bool have_reference) {
     static_assert(Kick || !Drift);
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
@@ -514,6 +527,14 @@ class CompiledForceModel final : public ForceModel {
       for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) add_reverse(pf, nl.reverse_pair[r], force, torque);
       p.force[i] = force;
       p.torque[i] = torque;
+      if constexpr (Law::per_particle_rolling) {  // the reverse pairs' shares, then the particle's torque
+        double& resistance = rolling_resistance_[i];
+        for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) {
+          const std::uint32_t k = nl.reverse_pair[r];
+          if (pf.in_contact[k]) resistance += pair_rolling_resistance_[k];
+        }
+        add_rolling_torque(p, i, dt);
+      }
       if constexpr (Kick) System::half_kick(p, i, half_dt);
       if constexpr (Drift) {  // the same as System::drift, so the same bits
         System::half_kick(p, i, half_dt);
@@ -524,8 +545,26 @@ class CompiledForceModel final : public ForceModel {
     return moved;
   }
 
+  // The time step of the history increment: 0 in an evaluation that must not advance the histories
+  // (System::prepare: a measurement does not change the state, docs/physics.md §12).
+  double history_dt(const System& s) const { return advance_history_ ? s.settings_.dt_s : 0.0; }
+
+  // Model A: particle i's rolling torque from its resistance bound and its other torques, added to them
+  // (docs/physics.md §2.5). Called once per evaluation, when i's sums are complete, before its kick.
+  void add_rolling_torque(Particles& p, std::size_t i, double dt) const {
+    const double resistance = rolling_resistance_[i];
+    if (resistance == 0) return;
+    const PlainVec3 torque(p.torque[i]);
+    p.torque[i] = (torque + rolling_torque_on_particle(resistance, PlainVec3(p.angular_velocity[i]), torque,
+                                                       p.inertia[i], dt))
+                      .eigen();
+  }
+
   Law law_;
   std::string name_;
+  bool advance_history_ = true;                   // this evaluation's ForcePass::advance_history
+  std::vector<double> rolling_resistance_;        // model A, per particle: sum of mu_r F_cn of its contacts
+  std::vector<double> pair_rolling_resistance_;   // model A, per pair reaching a later block: its mu_r F_cn
   std::vector<std::uint32_t> cross_end_;  // per particle: end of its reverse entries from earlier blocks
   std::vector<std::uint8_t> swept_;       // per block: 1 once its sweep is written (atomic_ref, release/acquire)
   std::vector<std::size_t> finished_from_;  // per block: the sweep finished its particles from here on

@@ -66,7 +66,9 @@ void System::refresh_equal_spheres() {
 
 void System::compute_forces() {
   update_neighbors(neighbors_.needs_rebuild(particles_));
-  force_model_->compute(*this, ForcePass{});
+  ForcePass pass;
+  pass.advance_history = false;  // a measurement: the histories stay as they are
+  force_model_->compute(*this, pass);
   contact_details_current_ = true;
   wall_slots_unchecked_ = false;
   pair_histories_unchecked_ = false;

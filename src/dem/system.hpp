@@ -71,6 +71,10 @@ struct ForcePass {
   // x += dt v) and its displacement check; needs half_kick_s != 0. compute() then returns whether some
   // particle moved more than half the skin since the last neighbour build (or a position is not finite).
   bool drift_next_step = false;
+  // Advance the tangential histories (rotation into the tangent plane, increment u_t dt, Coulomb cap), as a
+  // step's force evaluation does. False: evaluate each contact with its stored history and write no
+  // history back, so that a measurement does not change the state (System::prepare; docs/physics.md §12).
+  bool advance_history = true;
 };
 
 // The compiled force computation for one law and one set of boundaries (see forces.cpp).
@@ -100,8 +104,9 @@ class System {
   void add_particle(const Vec3& x, const Vec3& v, const Vec3& w, double radius_m, double density_kg_m3);
 
   // Computes forces for the current state (call once after adding particles, before the first step).
-  // Also used to refresh the observers' per-contact forces; it advances the tangential histories by one
-  // increment, exactly as a step's force evaluation does.
+  // Also used to refresh the observers' per-contact forces. It does not advance the tangential histories
+  // (a measurement must not change the state it measures, docs/physics.md §12): calling it twice leaves the
+  // state as it was; only the forces and torques (and the per-contact results) are those of this state.
   void prepare();
   // Restores a checkpointed state: the neighbour list as saved, no rebuild pending.
   void restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
