@@ -79,6 +79,34 @@ TEST(DemCheck, AcceptsTheTestScenes) {
   EXPECT_GE(count, 4);
 }
 
+// `dem check --json`: the derived scales as one JSON object, which the pipeline reads the Rayleigh time from
+// (docs/physics.md §3). T_R against the closed form pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = E/(2(1+nu)),
+// computed here from the base scene's values (d = 2 mm, rho = 2500 kg/m^3, E = 1e7 Pa, nu = 0.29, no spread):
+// the same formula, so 1e-12 (the printed 17 digits round-trip); and T_R ~ E^(-1/2) under an override.
+double json_number(const std::string& json, const std::string& key) {
+  const std::string quoted = "\"" + key + "\": ";
+  const std::size_t at = json.find(quoted);
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(json.substr(at + quoted.size()));
+}
+
+TEST(DemCheck, JsonGivesTheRayleighTime) {
+  const std::string base = (fs::path(JANSSEN_SOURCE_DIR) / "study/scenes/cylinder.yaml").string();
+  const Result r = dem({"check", "--json", base});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.out.front(), '{');
+  ASSERT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line";
+  const double radius = 1e-3, rho = 2500, E = 1e7, nu = 0.29;
+  const double t_r = M_PI * radius * std::sqrt(rho / (E / (2 * (1 + nu)))) / (0.1631 * nu + 0.8766);
+  EXPECT_NEAR(json_number(r.out, "rayleigh_time_s") / t_r, 1.0, 1e-12);
+  EXPECT_NEAR(json_number(r.out, "dt_over_rayleigh") / (1.69e-5 / t_r), 1.0, 1e-12);
+  EXPECT_NEAR(json_number(r.out, "rayleigh_time_s") / 8.636e-5, 1.0, 1e-4);  // docs/physics.md §3 (4 digits)
+  const Result stiff = dem({"check", "--json", base, "--set", "particles.material.youngs_modulus=1e9",
+                            "--set", "time.allow_unstable=true"});
+  ASSERT_EQ(stiff.code, 0) << stiff.err;
+  EXPECT_NEAR(json_number(stiff.out, "rayleigh_time_s") / (0.1 * t_r), 1.0, 1e-12);
+}
+
 // Every scene shipped elsewhere in the repository (scenes/, study/scenes/) must pass `dem check`.
 TEST(DemCheck, AcceptsTheRepositoryScenes) {
   for (const char* dir : {"scenes", "study/scenes"}) {

@@ -1,5 +1,5 @@
 // dem: the command-line front end of the engine.
-//   dem check SCENE [--set key=value ...]             validate a scene and print its derived scales
+//   dem check SCENE [--set key=value ...] [--json]    validate a scene and print its derived scales
 //   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume]
 //   dem profile RUN.h5 [--slab-height H] [--out PROFILE.h5]  recompute the final packing's slab profile
 //   dem xdmf RUN.h5                                       (re)write RUN.xdmf for ParaView (dem run writes it too)
@@ -25,11 +25,14 @@
 
 namespace {
 
-int check_command(const std::string& scene_path, const std::vector<std::string>& overrides, bool quiet) {
+int check_command(const std::string& scene_path, const std::vector<std::string>& overrides, bool quiet,
+                  bool json) {
   const dem::Scene scene = dem::load_scene(scene_path, overrides);
   const dem::DerivedScales scales = dem::derived_scales(scene);
   const dem::System system = dem::make_system(scene);
-  if (!quiet) {
+  if (json) {  // machine-readable: the derived scales only (the pipeline reads the Rayleigh time from here)
+    std::cout << dem::scales_json(scene, scales) << "\n";
+  } else if (!quiet) {
     std::cout << scene_path << ": valid scene\n"
               << "contact law and boundaries   " << system.force_model_name() << "\n"
               << dem::describe_scales(scene, scales);
@@ -166,12 +169,13 @@ int main(int argc, char** argv) {
   std::string scene_path, out_path;
   std::vector<std::string> overrides;
   int threads = 0;
-  bool quiet = false, resume = false;
+  bool quiet = false, resume = false, json = false;
 
   CLI::App* check = app.add_subcommand("check", "validate a scene and print its derived scales");
   check->add_option("scene", scene_path, "scene file (YAML)")->required();
   check->add_option("--set", overrides, "override a scene key: key.path=value (repeatable)");
   check->add_flag("--quiet,-q", quiet, "print only warnings and errors");
+  check->add_flag("--json", json, "print the derived scales as one JSON object (SI units) on stdout");
 
   CLI::App* run = app.add_subcommand("run", "run a scene and write its HDF5 run file");
   run->add_option("scene", scene_path, "scene file (YAML)")->required();
@@ -207,7 +211,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   try {
-    if (*check) return check_command(scene_path, overrides, quiet);
+    if (*check) return check_command(scene_path, overrides, quiet, json);
     if (*run) return run_command(scene_path, overrides, out_path, threads, quiet, resume);
     if (*profile) return profile_command(run_path, slab_height_m, out_path, quiet);
     if (*xdmf) {

@@ -9,6 +9,11 @@
 
 namespace dem {
 
+double rayleigh_time(double radius_m, double density_kg_m3, const Material& material) {
+  const double shear_modulus = material.youngs_modulus_Pa / (2 * (1 + material.poisson_ratio));
+  return M_PI * radius_m * std::sqrt(density_kg_m3 / shear_modulus) / (0.1631 * material.poisson_ratio + 0.8766);
+}
+
 double hertz_max_overlap(double m, double k, double v) { return std::pow(5.0 * m * v * v / (4.0 * k), 0.4); }
 
 double hertz_collision_time(double m, double k, double v) {
@@ -35,9 +40,7 @@ DerivedScales derived_scales(const Scene& scene) {
   const Material& mat = scene.system.particle_material;
   double radius = 0.5 * scene.particle_diameter_m * (1 - scene.diameter_spread);
   for (const auto& q : scene.particles) radius = std::min(radius, q.radius_m);
-  const double shear_modulus = mat.youngs_modulus_Pa / (2 * (1 + mat.poisson_ratio));
-  d.rayleigh_time_s = M_PI * radius * std::sqrt(scene.particle_density_kg_m3 / shear_modulus) /
-                      (0.1631 * mat.poisson_ratio + 0.8766);
+  d.rayleigh_time_s = rayleigh_time(radius, scene.particle_density_kg_m3, mat);
   d.dt_over_rayleigh = scene.system.dt_s / d.rayleigh_time_s;
   d.impact_speed_m_s = scene.impact_speed_m_s;
   const double mass = scene.particle_density_kg_m3 * 4.0 / 3.0 * M_PI * radius * radius * radius;
@@ -67,6 +70,25 @@ std::string describe_scales(const Scene& scene, const DerivedScales& s) {
   line("particle-particle", s.particle_particle);
   line("particle-wall    ", s.particle_wall);
   o << "static overlap on the floor  " << s.static_floor_overlap_m << " m\n";
+  return o.str();
+}
+
+std::string scales_json(const Scene& scene, const DerivedScales& s) {
+  std::ostringstream o;
+  o.precision(17);  // every double round-trips
+  auto contact = [&](const ContactScales& c) {
+    o << "{\"radius_eff_m\": " << c.radius_eff_m << ", \"mass_eff_kg\": " << c.mass_eff_kg
+      << ", \"hertz_constant\": " << c.hertz_constant << ", \"collision_time_s\": " << c.collision_time_s
+      << ", \"max_overlap_m\": " << c.max_overlap_m << ", \"critical_dt_s\": " << c.critical_dt_s << "}";
+  };
+  o << "{\"dt_s\": " << scene.system.dt_s << ", \"rayleigh_time_s\": " << s.rayleigh_time_s
+    << ", \"dt_over_rayleigh\": " << s.dt_over_rayleigh << ", \"impact_speed_m_s\": " << s.impact_speed_m_s
+    << ", \"critical_dt_s\": " << s.critical_dt_s << ", \"static_floor_overlap_m\": " << s.static_floor_overlap_m
+    << ", \"particle_particle\": ";
+  contact(s.particle_particle);
+  o << ", \"particle_wall\": ";
+  contact(s.particle_wall);
+  o << "}";
   return o.str();
 }
 

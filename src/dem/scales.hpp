@@ -6,6 +6,12 @@
 namespace dem {
 
 struct Scene;
+struct Material;
+
+// Rayleigh time of a sphere, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) with G = E / (2 (1 + nu))
+// (docs/physics.md §3). The one place it is computed: derived_scales, the blow-up messages (system.cpp) and,
+// through `dem check --json`, the pipeline use it.
+double rayleigh_time(double radius_m, double density_kg_m3, const Material& material);
 
 struct ContactScales {
   double radius_eff_m = 0;
@@ -37,5 +43,7 @@ double hertz_max_overlap(double mass_eff_kg, double hertz_constant, double speed
 
 // Human-readable report for `dem check`.
 std::string describe_scales(const Scene& scene, const DerivedScales& s);
+// The same scales as one JSON object (SI units, keys named as the struct fields), for `dem check --json`.
+std::string scales_json(const Scene& scene, const DerivedScales& s);
 
 }  // namespace dem

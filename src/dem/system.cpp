@@ -1,4 +1,5 @@
 #include "parallel.hpp"
+#include "scales.hpp"
 #include "system.hpp"
 
 #include <algorithm>
@@ -226,13 +227,11 @@ void System::run_for(double duration_s) {
 }
 
 namespace {
-// Rayleigh time of one particle, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (docs/physics.md §3), and the
-// clause every blow-up message ends with.
+// The clause every blow-up message ends with, with the Rayleigh time of the particle (scales.hpp).
 std::string likely_cause(const Particles& p, std::size_t i, const Material& m, double dt_s) {
   const double r = p.radius[i];
   const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
-  const double shear = m.youngs_modulus_Pa / (2 * (1 + m.poisson_ratio));
-  const double rayleigh = M_PI * r * std::sqrt(rho / shear) / (0.1631 * m.poisson_ratio + 0.8766);
+  const double rayleigh = rayleigh_time(r, rho, m);
   std::ostringstream s;
   s << "time step too large for the stiffness or impact speed (dt/T_R = " << dt_s / rayleigh << ", dt = " << dt_s
     << " s, T_R = " << rayleigh << " s)";

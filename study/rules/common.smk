@@ -180,12 +180,6 @@ with open(SCENES["cylinder"]) as f:
     TRADE_SCENE = yaml.safe_load(f)
 
 
-def rayleigh_time(youngs_modulus, poisson_ratio, density, radius):
-    """T_R = pi R sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)): src/dem/scales.cpp's formula."""
-    shear = youngs_modulus / (2 * (1 + poisson_ratio))
-    return math.pi * radius * math.sqrt(density / shear) / (0.1631 * poisson_ratio + 0.8766)
-
-
 def trade_reference():
     """The reference's physics, from the base scene (PyYAML reads 1.0e7 as a string: float() throughout)."""
     s = TRADE_SCENE
@@ -197,8 +191,6 @@ def trade_reference():
                damping_prefactor=float(s["contact"]["normal"]["damping_prefactor"]),
                settle_kinetic_energy=float(s["feeding"]["settle"]["kinetic_energy"]),
                rolling_friction=float(mat["rolling_friction"]))
-    ref["rayleigh_time"] = rayleigh_time(ref["youngs_modulus"], ref["poisson_ratio"], ref["density"], radius)
-    ref["dt_over_rayleigh"] = ref["dt"] / ref["rayleigh_time"]
     return ref
 
 
@@ -214,14 +206,16 @@ def trade_geometry(fill_height_d):
 def trade_knob_overrides(knob, v):
     """The scene overrides (beyond the reference's) that set one knob to v; None for the knobs that need no run."""
     ref = TRADE_REF
+    # A time step in Rayleigh times is written "X*rayleigh" ("reference*rayleigh": the base scene's dt/T_R);
+    # study/scripts/trade_run.py resolves it with the engine's own T_R (`dem check --json`, docs/physics.md §3),
+    # so the pipeline never computes the Rayleigh time itself.
     if knob == "dt_over_rayleigh":
-        return {"time.step": f"{v * ref['rayleigh_time']:.6g}", "time.allow_unstable": "true"}
+        return {"time.step": f"{v:g}*rayleigh", "time.allow_unstable": "true"}
     if knob == "youngs_modulus_Pa":
-        t_r = rayleigh_time(v, ref["poisson_ratio"], ref["density"], ref["radius"])
         # beta = p A (k_H / m*)^(2/5) fixes the restitution (docs/physics.md 2.3); k_H ~ E, so A ~ E^(-2/5).
         a = ref["dissipation_time"] * (v / ref["youngs_modulus"]) ** -0.4
         return {"particles.material.youngs_modulus": f"{v:g}", "walls.material.youngs_modulus": f"{v:g}",
-                "time.step": f"{ref['dt_over_rayleigh'] * t_r:.6g}", "contact.normal.dissipation_time": f"{a:.6g}"}
+                "time.step": "reference*rayleigh", "contact.normal.dissipation_time": f"{a:.6g}"}
     if knob == "settle_kinetic_energy":
         return {"feeding.settle.kinetic_energy": f"{v:g}"}
     if knob == "settle_max_time_s":
@@ -242,7 +236,8 @@ TRADE_PREFIX = {"dt_over_rayleigh": "dt", "youngs_modulus_Pa": "E", "settle_kine
 
 def trade_reference_value(knob):
     ref = TRADE_REF
-    return {"dt_over_rayleigh": ref["dt_over_rayleigh"], "youngs_modulus_Pa": ref["youngs_modulus"],
+    # dt/T_R of the reference is the engine's (`dem check --json`): trade_table.py reads it there.
+    return {"dt_over_rayleigh": None, "youngs_modulus_Pa": ref["youngs_modulus"],
             "settle_kinetic_energy": ref["settle_kinetic_energy"], "settle_max_time_s": TP["settle_max_time_s"],
             "fill_height_d": TP["fill_height_d"], "rolling_friction_m": ref["rolling_friction"],
             "damping_prefactor": ref["damping_prefactor"], "slab_height_d": config["slab_heights_d"][0],

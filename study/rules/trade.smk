@@ -64,6 +64,8 @@ rule trade_fit:
 rule trade_table:
     input:
         fits=trade_fits(),
+        dem=DEM,  # the reference's dt/T_R comes from `dem check --json` on the base scene
+        scene=SCENES["cylinder"],
     output:
         tex=f"{OUT}/generated/trade.tex",
         json=f"{TRADE}/trade.json",
@@ -76,7 +78,6 @@ rule trade_table:
         diameter_d=TP["diameter_d"],
         particles=TRADE_CASES["ref"]["overrides"]["feeding.particles"],
         particle_diameter_m=D_PARTICLE,
-        reference_dt_over_rayleigh=TRADE_REF["dt_over_rayleigh"],
     script:
         "../scripts/trade_table.py"
 

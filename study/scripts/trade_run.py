@@ -33,9 +33,33 @@ if os.path.exists(out_run):
         ended = text(f.attrs.get("status", "")) in ("finished", "failed")
     if ended:
         os.remove(out_run)
+def engine_scales(overrides):
+    """`dem check --json` of the scene with these overrides: the engine's derived scales (the Rayleigh time is
+    computed only there, docs/physics.md §3). allow_unstable: the scales are wanted even for a refused step."""
+    check = [snakemake.input.dem, "check", "--json", snakemake.input.scene, "--set", "time.allow_unstable=true"]
+    for kv in overrides:
+        check += ["--set", kv]
+    return json.loads(subprocess.run(check, capture_output=True, text=True, check=True).stdout)
+
+
+def resolved(overrides):
+    """Overrides with a time step in Rayleigh times ("X*rayleigh", or "reference*rayleigh" for the base
+    scene's dt/T_R; study/rules/common.smk) turned into seconds with the engine's T_R for this case."""
+    plain = [kv for kv in overrides if not kv.endswith("*rayleigh")]
+    out = list(plain)
+    for kv in overrides:
+        if kv.endswith("*rayleigh"):
+            key, value = kv.split("=", 1)
+            factor = value[: -len("*rayleigh")]
+            ratio = engine_scales([])["dt_over_rayleigh"] if factor == "reference" else float(factor)
+            out.append(f"{key}={ratio * engine_scales(plain)['rayleigh_time_s']:.6g}")
+    return out
+
+
+overrides = resolved(list(snakemake.params.overrides))
 cmd = [snakemake.input.dem, "run", snakemake.input.scene, "--out", out_run, "--resume",
        "--threads", str(snakemake.threads)]
-for kv in snakemake.params.overrides:
+for kv in overrides:
     cmd += ["--set", kv]
 start = time.monotonic()
 with open(snakemake.log[0], "w") as log:

@@ -22,6 +22,7 @@ Also runs outside Snakemake, for tests: trade_table.py SPEC.json OUT.tex OUT.jso
 "reference_dt_over_rayleigh": x}, as the rule's params."""
 import json
 import math
+import subprocess
 import sys
 
 OUTPUTS = [  # key, table heading, figure label
@@ -288,12 +289,22 @@ def main(fit_paths, cases, params, tex_path, json_path):
     write(result, params, tex_path, json_path)
 
 
+def engine_scales(dem, scene, overrides=()):
+    """The derived scales the engine computes for a scene (`dem check --json`; the Rayleigh time is computed
+    only there, docs/physics.md §3). allow_unstable: the scales of any step are wanted, not its refusal."""
+    cmd = [dem, "check", "--json", scene, "--set", "time.allow_unstable=true"]
+    for kv in overrides:
+        cmd += ["--set", kv]
+    return json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
+
+
 if "snakemake" in globals():
     sm = globals()["snakemake"]
+    reference_dt_over_rayleigh = engine_scales(sm.input.dem, sm.input.scene)["dt_over_rayleigh"]
     main(list(sm.input.fits), dict(sm.params.cases),
          dict(safe_sigma=sm.params.safe_sigma, seeds=list(sm.params.seeds), diameter_d=sm.params.diameter_d,
               particles=sm.params.particles, particle_diameter_m=sm.params.particle_diameter_m,
-              reference_dt_over_rayleigh=sm.params.reference_dt_over_rayleigh),
+              reference_dt_over_rayleigh=reference_dt_over_rayleigh),
          sm.output.tex, sm.output.json)
     with open(sm.log[0], "w") as log:
         log.write("inputs:\n" + "".join(f"  {p}\n" for p in sm.input.fits))
