@@ -4,6 +4,7 @@ add_library(janssen_dem STATIC
   forces.cpp
   measure.cpp
   protocol.cpp
+  reference_step.cpp
   neighbor_list.cpp
   contact_batch.cpp
   kick_lanes.cpp
