@@ -4,8 +4,8 @@
 // batches: the same square roots, divisions and products in the same order, no FMA. The reference below is
 // that scalar form, written with Eigen vectors (not with the kernel's PlainVec3), and every output of every
 // lane is compared bitwise (signed zeros included), at every SIMD level this CPU supports. The random
-// contacts cover sticking and sliding, zero histories (some with negative zeros), spins of zero (the rolling
-// limiter's early exit), unequal spheres and a batch length that leaves a remainder to the vector loop;
+// contacts cover sticking and sliding, zero histories (some with negative zeros), spins of zero (the relative
+// rolling torque's zero-spin select), unequal spheres and a batch length that leaves a remainder to the vector loop;
 // wall contacts likewise.
 #include <gtest/gtest.h>
 

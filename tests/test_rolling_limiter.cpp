@@ -37,8 +37,8 @@ double static_overlap(const PairCoefficients& c, double radius_eff_m, double loa
 // Four equal spheres in a row along x, periodic in x with period 4 (d - delta_pp), so each touches its two
 // neighbours (overlap delta_pp) and the floor: three contacts, no friction, so no torque but the rolling
 // resistance. Each is given w0 = 1e-3 rad/s about y. The pair overlap (2 um) makes every contact's mu_r F_n
-// larger than I w0 / dt, the regime in which a per-contact cap reverses w by (1 - 3) w0 each step (the old
-// limiter kept |w| = 5.9e-4 rad/s for ever, flipping sign every half step).
+// larger than I w0 / dt, the regime in which a per-contact cap reverses w by (1 - 3) w0 each step (the issue
+// measured |w| = 5.9e-4 rad/s for ever with its overlaps, flipping sign every half step).
 //
 // Expected: the resistance bound C = sum mu_r F_cn exceeds I |w| / dt, so the implicit step of §2.5 takes
 // M = -I w / dt and the rotation stops within the step; afterwards nothing spins it up (no friction, normal
