@@ -68,148 +68,139 @@ std::string fmt(double v) {
   return s.str();
 }
 
-}  // namespace
 
-Scene parse_scene(const YAML::Node& root_node) {
-  Scene s;
-  MapReader root(root_node, "");
-  s.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, std::int64_t{1} << 53));
+// parse_scene, one function per section of the scene file (docs/scene.md), in the order they are read, then
+// the checks that need several sections.
 
-  {
-    MapReader t = root.map("time");
-    s.system.dt_s = t.number("step", s.system.dt_s, positive(), "s");
-    s.duration_s = t.number("duration", 0.0, non_negative(), "s");
-    s.allow_unstable_dt = t.boolean("allow_unstable", false);
-    t.finish();
-  }
-  s.system.gravity_m_s2 = root.vec3("gravity", s.system.gravity_m_s2, "m/s^2");
+void read_time(MapReader t, Scene& s) {
+  s.system.dt_s = t.number("step", s.system.dt_s, positive(), "s");
+  s.duration_s = t.number("duration", 0.0, non_negative(), "s");
+  s.allow_unstable_dt = t.boolean("allow_unstable", false);
+  t.finish();
+}
 
-  {
-    MapReader p = root.map("particles");
-    s.particle_density_kg_m3 = p.number("density", s.particle_density_kg_m3, positive(), "kg/m^3");
-    s.particle_diameter_m = p.number("diameter", s.particle_diameter_m, positive(), "m");
-    s.diameter_spread = p.number("diameter_spread", 0.0, in_interval(0, 0.9), "1");
-    s.system.particle_material = read_material(p.map("material"), Material{});
-    p.list_of_maps("list", [&](MapReader& e, std::size_t) {
-      ExplicitParticle q;
-      q.position_m = e.vec3("position", Vec3::Zero(), "m");
-      if (!e.has("position")) e.fail("position", "(nothing)", "a list of 3 numbers (m); the key is required");
-      q.velocity_m_s = e.vec3("velocity", Vec3::Zero(), "m/s");
-      q.angular_velocity_rad_s = e.vec3("angular_velocity", Vec3::Zero(), "rad/s");
-      q.radius_m = e.number("radius", 0.5 * s.particle_diameter_m, positive(), "m");
-      s.particles.push_back(q);
-    });
-    p.finish();
+void read_particles(MapReader p, Scene& s) {
+  s.particle_density_kg_m3 = p.number("density", s.particle_density_kg_m3, positive(), "kg/m^3");
+  s.particle_diameter_m = p.number("diameter", s.particle_diameter_m, positive(), "m");
+  s.diameter_spread = p.number("diameter_spread", 0.0, in_interval(0, 0.9), "1");
+  s.system.particle_material = read_material(p.map("material"), Material{});
+  p.list_of_maps("list", [&](MapReader& e, std::size_t) {
+    ExplicitParticle q;
+    q.position_m = e.vec3("position", Vec3::Zero(), "m");
+    if (!e.has("position")) e.fail("position", "(nothing)", "a list of 3 numbers (m); the key is required");
+    q.velocity_m_s = e.vec3("velocity", Vec3::Zero(), "m/s");
+    q.angular_velocity_rad_s = e.vec3("angular_velocity", Vec3::Zero(), "rad/s");
+    q.radius_m = e.number("radius", 0.5 * s.particle_diameter_m, positive(), "m");
+    s.particles.push_back(q);
+  });
+  p.finish();
+}
+
+void read_walls(MapReader w, Scene& s) {
+  s.system.wall_material = read_material(w.map("material"), s.system.particle_material);
+  w.finish();
+}
+
+void read_neighbor(MapReader n, Scene& s) {
+  s.system.skin_m = n.number("skin", 0.2 * s.particle_diameter_m, positive(), "m");
+  n.finish();
+}
+
+void read_container(MapReader c, Scene& s, double max_radius) {
+  Container& box = s.system.container;
+  box.floor = c.boolean("floor", true);
+  box.floor_height_m = 0;
+  const std::string side = c.choice("side", "none", {"none", "cylinder", "periodic"});
+  if (side == "cylinder") {
+    box.side = SideWall::Cylinder;
+    const double d = c.required_number("diameter", positive(), "m");
+    if (d <= 2 * max_radius)
+      c.fail("diameter", fmt(d), "a diameter larger than the largest particle (" + fmt(2 * max_radius) + " m)");
+    box.cylinder_radius_m = 0.5 * d;
+  } else if (c.has("diameter")) {
+    c.fail("diameter", fmt(c.number("diameter", 0, positive(), "m")), "no diameter unless container.side is cylinder");
   }
-  {
-    MapReader w = root.map("walls");
-    s.system.wall_material = read_material(w.map("material"), s.system.particle_material);
-    w.finish();
+  if (side == "periodic") {
+    box.side = SideWall::Periodic;
+    const std::vector<double> sides = c.numbers("box", positive(), "m");
+    if (sides.size() != 2) c.fail("box", std::to_string(sides.size()) + " values", "two box sides [lx, ly] (m)");
+    const double period_z = c.number("period_z", 0.0, non_negative(), "m");
+    const double need = 2 * (2 * max_radius + s.system.skin_m);
+    // Minimum image is only unambiguous when a box side exceeds twice the interaction reach.
+    for (int a = 0; a < 2; ++a)
+      if (sides[a] <= need)
+        c.fail("box", fmt(sides[a]), "sides larger than 2 (d_max + skin) = " + fmt(need) + " m");
+    if (period_z > 0 && period_z <= need)
+      c.fail("period_z", fmt(period_z), "0 (not periodic) or a length larger than " + fmt(need) + " m");
+    if (period_z > 0 && box.floor)
+      c.fail("period_z", fmt(period_z), "0 when container.floor is true (a floor cannot be periodic in z)");
+    box.set_period(Vec3(sides[0], sides[1], period_z));
+  } else if (c.has("box") || c.has("period_z")) {
+    c.fail(c.has("box") ? "box" : "period_z", "a value", "no box unless container.side is periodic");
   }
-  double max_radius = 0.5 * s.particle_diameter_m * (1 + s.diameter_spread);
-  for (const auto& q : s.particles) max_radius = std::max(max_radius, q.radius_m);
-  {
-    MapReader n = root.map("neighbor");
-    s.system.skin_m = n.number("skin", 0.2 * s.particle_diameter_m, positive(), "m");
-    n.finish();
-  }
-  {
-    MapReader c = root.map("container");
-    Container& box = s.system.container;
-    box.floor = c.boolean("floor", true);
-    box.floor_height_m = 0;
-    const std::string side = c.choice("side", "none", {"none", "cylinder", "periodic"});
-    if (side == "cylinder") {
-      box.side = SideWall::Cylinder;
-      const double d = c.required_number("diameter", positive(), "m");
-      if (d <= 2 * max_radius)
-        c.fail("diameter", fmt(d), "a diameter larger than the largest particle (" + fmt(2 * max_radius) + " m)");
-      box.cylinder_radius_m = 0.5 * d;
-    } else if (c.has("diameter")) {
-      c.fail("diameter", fmt(c.number("diameter", 0, positive(), "m")), "no diameter unless container.side is cylinder");
-    }
-    if (side == "periodic") {
-      box.side = SideWall::Periodic;
-      const std::vector<double> sides = c.numbers("box", positive(), "m");
-      if (sides.size() != 2) c.fail("box", std::to_string(sides.size()) + " values", "two box sides [lx, ly] (m)");
-      const double period_z = c.number("period_z", 0.0, non_negative(), "m");
-      const double need = 2 * (2 * max_radius + s.system.skin_m);
-      // Minimum image is only unambiguous when a box side exceeds twice the interaction reach.
-      for (int a = 0; a < 2; ++a)
-        if (sides[a] <= need)
-          c.fail("box", fmt(sides[a]), "sides larger than 2 (d_max + skin) = " + fmt(need) + " m");
-      if (period_z > 0 && period_z <= need)
-        c.fail("period_z", fmt(period_z), "0 (not periodic) or a length larger than " + fmt(need) + " m");
-      if (period_z > 0 && box.floor)
-        c.fail("period_z", fmt(period_z), "0 when container.floor is true (a floor cannot be periodic in z)");
-      box.set_period(Vec3(sides[0], sides[1], period_z));
-    } else if (c.has("box") || c.has("period_z")) {
-      c.fail(c.has("box") ? "box" : "period_z", "a value", "no box unless container.side is periodic");
-    }
-    c.finish();
-  }
-  read_contact(root.map("contact"), s.system.contact);
-  {
-    MapReader ch = root.map("check");
-    s.impact_speed_m_s = ch.number("impact_speed", s.impact_speed_m_s, positive(), "m/s");
-    ch.finish();
-  }
-  {
-    MapReader f = root.map("feeding");
-    FeedingSettings& fd = s.feeding;
-    fd.enabled = f.has("particles") || f.has("fill_height");
-    if (f.has("particles") && f.has("fill_height"))
-      f.fail("fill_height", "a value", "either feeding.particles or feeding.fill_height, not both");
-    if (f.has("batches") && f.has("batch_size"))
-      f.fail("batch_size", "a value", "either feeding.batches or feeding.batch_size, not both");
-    fd.total_particles = f.integer("particles", 0, 1, 10'000'000);
-    fd.fill_height_m = f.number("fill_height", 0.0, positive(), "m");
-    fd.batch_size = f.integer("batch_size", 0, 1, 10'000'000);
-    if (fd.by_fill_height()) {
-      if (fd.batch_size == 0)
-        f.fail("fill_height", fmt(fd.fill_height_m), "a feeding.batch_size to go with it (batches of that size are fed until the free surface reaches the height)");
-      if (f.has("batches"))
-        f.fail("batches", "a value", "no feeding.batches with feeding.fill_height (batches of feeding.batch_size are fed until the height is reached; bound them with feeding.max_batches)");
-      fd.batches = f.integer("max_batches", 1000, 1, 100'000);
+  c.finish();
+}
+
+void read_check(MapReader ch, Scene& s) {
+  s.impact_speed_m_s = ch.number("impact_speed", s.impact_speed_m_s, positive(), "m/s");
+  ch.finish();
+}
+
+void read_feeding(MapReader f, Scene& s) {
+  FeedingSettings& fd = s.feeding;
+  fd.enabled = f.has("particles") || f.has("fill_height");
+  if (f.has("particles") && f.has("fill_height"))
+    f.fail("fill_height", "a value", "either feeding.particles or feeding.fill_height, not both");
+  if (f.has("batches") && f.has("batch_size"))
+    f.fail("batch_size", "a value", "either feeding.batches or feeding.batch_size, not both");
+  fd.total_particles = f.integer("particles", 0, 1, 10'000'000);
+  fd.fill_height_m = f.number("fill_height", 0.0, positive(), "m");
+  fd.batch_size = f.integer("batch_size", 0, 1, 10'000'000);
+  if (fd.by_fill_height()) {
+    if (fd.batch_size == 0)
+      f.fail("fill_height", fmt(fd.fill_height_m), "a feeding.batch_size to go with it (batches of that size are fed until the free surface reaches the height)");
+    if (f.has("batches"))
+      f.fail("batches", "a value", "no feeding.batches with feeding.fill_height (batches of feeding.batch_size are fed until the height is reached; bound them with feeding.max_batches)");
+    fd.batches = f.integer("max_batches", 1000, 1, 100'000);
+  } else {
+    if (f.has("max_batches")) f.fail("max_batches", "a value", "max_batches only with feeding.fill_height");
+    if (fd.batch_size > 0) {
+      fd.batches = (fd.total_particles + fd.batch_size - 1) / fd.batch_size;
     } else {
-      if (f.has("max_batches")) f.fail("max_batches", "a value", "max_batches only with feeding.fill_height");
-      if (fd.batch_size > 0) {
-        fd.batches = (fd.total_particles + fd.batch_size - 1) / fd.batch_size;
-      } else {
-        fd.batches = f.integer("batches", 1, 1, 100'000);
-        if (fd.enabled && fd.batches > fd.total_particles)
-          f.fail("batches", std::to_string(fd.batches), "at most feeding.particles (" + std::to_string(fd.total_particles) + ")");
-      }
+      fd.batches = f.integer("batches", 1, 1, 100'000);
+      if (fd.enabled && fd.batches > fd.total_particles)
+        f.fail("batches", std::to_string(fd.batches), "at most feeding.particles (" + std::to_string(fd.total_particles) + ")");
     }
-    fd.insertion_gap_m = f.number("insertion_gap", 2 * s.particle_diameter_m, non_negative(), "m");
-    fd.packing_of_insertion = f.number("insertion_packing", fd.packing_of_insertion, in_half_open(0, 0.5), "1");
-    fd.initial_velocity_m_s = f.vec3("initial_velocity", Vec3::Zero(), "m/s");
-    read_settle(f.map("settle"), fd.settle);
-    const std::string what = fd.by_fill_height() ? "fill_height" : "particles";
-    const std::string amount = fd.by_fill_height() ? fmt(fd.fill_height_m) : std::to_string(fd.total_particles);
-    if (fd.enabled && s.system.container.side == SideWall::None)
-      f.fail(what, amount, "a container with a side wall (cylinder or periodic) to feed into");
-    if (fd.enabled && !s.system.container.floor)
-      f.fail(what, amount, "a container with a floor (container.floor: true)");
-    f.finish();
   }
-  {
-    MapReader m = root.map("measure");
-    s.measure.slab_height_m = m.number("slab_height", 3 * s.particle_diameter_m, positive(), "m");
-    m.finish();
-  }
-  {
-    MapReader o = root.map("output");
-    s.output.sample_interval_s = o.number("sample_interval", 0.0, non_negative(), "s");
-    s.output.sample_times_s = o.numbers("sample_times", non_negative(), "s");
-    o.finish();
-  }
-  root.finish();
+  fd.insertion_gap_m = f.number("insertion_gap", 2 * s.particle_diameter_m, non_negative(), "m");
+  fd.packing_of_insertion = f.number("insertion_packing", fd.packing_of_insertion, in_half_open(0, 0.5), "1");
+  fd.initial_velocity_m_s = f.vec3("initial_velocity", Vec3::Zero(), "m/s");
+  read_settle(f.map("settle"), fd.settle);
+  const std::string what = fd.by_fill_height() ? "fill_height" : "particles";
+  const std::string amount = fd.by_fill_height() ? fmt(fd.fill_height_m) : std::to_string(fd.total_particles);
+  if (fd.enabled && s.system.container.side == SideWall::None)
+    f.fail(what, amount, "a container with a side wall (cylinder or periodic) to feed into");
+  if (fd.enabled && !s.system.container.floor)
+    f.fail(what, amount, "a container with a floor (container.floor: true)");
+  f.finish();
+}
 
-  // Explicit particles must lie inside the container and must not overlap a wall or each other by more than
-  // kMaxInitialOverlap of the (smaller) radius: a static contact starts at ~0.03% of d (docs/physics.md §3), so
-  // that allows any resting start, while a larger initial overlap would launch the particles (and
-  // System::max_overlap_fraction, 25%, would stop the run). Such scenes are rejected, not resolved.
+void read_measure(MapReader m, Scene& s) {
+  s.measure.slab_height_m = m.number("slab_height", 3 * s.particle_diameter_m, positive(), "m");
+  m.finish();
+}
+
+void read_output(MapReader o, Scene& s) {
+  s.output.sample_interval_s = o.number("sample_interval", 0.0, non_negative(), "s");
+  s.output.sample_times_s = o.numbers("sample_times", non_negative(), "s");
+  o.finish();
+}
+
+// Explicit particles must lie inside the container and must not overlap a wall or each other by more than
+// kMaxInitialOverlap of the (smaller) radius: a static contact starts at ~0.03% of d (docs/physics.md §3), so
+// that allows any resting start, while a larger initial overlap would launch the particles (and
+// System::max_overlap_fraction, 25%, would stop the run). Such scenes are rejected, not resolved.
+void check_explicit_particles(const Scene& s) {
   constexpr double kMaxInitialOverlap = 0.05;
   const Container& box = s.system.container;
   auto position_text = [](const Vec3& x) {
@@ -245,8 +236,10 @@ Scene parse_scene(const YAML::Node& root_node) {
                          "] by " + fmt(100 * fraction) + "% of the smaller radius; expected at most " +
                          fmt(100 * kMaxInitialOverlap) + "% (overlapping particles are rejected, not resolved)");
     }
+}
 
-  // Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced.
+// Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced.
+void check_time_step(const Scene& s) {
   const DerivedScales sc = derived_scales(s);
   if (s.system.dt_s >= sc.critical_dt_s && !s.allow_unstable_dt) {
     throw SceneError("scene key 'time.step': got " + fmt(s.system.dt_s) + " s, expected a step below the stability limit " +
@@ -254,6 +247,32 @@ Scene parse_scene(const YAML::Node& root_node) {
                      fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " + fmt(sc.rayleigh_time_s) +
                      " s); set time.allow_unstable: true to run anyway");
   }
+}
+}  // namespace
+
+Scene parse_scene(const YAML::Node& root_node) {
+  Scene s;
+  MapReader root(root_node, "");
+  s.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, std::int64_t{1} << 53));
+
+  read_time(root.map("time"), s);
+  s.system.gravity_m_s2 = root.vec3("gravity", s.system.gravity_m_s2, "m/s^2");
+
+  read_particles(root.map("particles"), s);
+  read_walls(root.map("walls"), s);
+  double max_radius = 0.5 * s.particle_diameter_m * (1 + s.diameter_spread);
+  for (const auto& q : s.particles) max_radius = std::max(max_radius, q.radius_m);
+  read_neighbor(root.map("neighbor"), s);
+  read_container(root.map("container"), s, max_radius);
+  read_contact(root.map("contact"), s.system.contact);
+  read_check(root.map("check"), s);
+  read_feeding(root.map("feeding"), s);
+  read_measure(root.map("measure"), s);
+  read_output(root.map("output"), s);
+  root.finish();
+
+  check_explicit_particles(s);
+  check_time_step(s);
   return s;
 }
 
