@@ -140,8 +140,10 @@ TEST(Extremes, UnstableTimeStepFailsLoudlyAndWritesNoNaN) {
 // the overlap check nor the non-finite check at a rebuild sees it. The mechanical energy, which friction and
 // damping can only lower, grows: check_energy_growth must stop the run (exit 2) within the 0.2 s simulated
 // (1160 steps, 23 checks), naming the growth, the most energetic particle and the time step, and leave a
-// failed, finite, temporary run file only. (At dt = 1.6 T_R the same heap runs the 0.2 s without alarm,
-// which EnergyCheckNoFalseAlarmOnAStableRun checks: the check does not fire on a stable run.)
+// failed, finite, temporary run file only. (At dt = 1.4 T_R the same heap runs the 0.2 s without alarm,
+// which EnergyCheckNoFalseAlarmOnAStableRun checks: the check does not fire on a stable run. The heap's
+// stability limit lies between 1.5 and 1.6 T_R with the per-particle rolling limit of docs/physics.md
+// §2.5 and prepare() leaving the histories; between 1.6 and 2 T_R before: both far above the study's 0.196 T_R.)
 std::string spinning_heap(double dt_over_tr) {
   const double tr = rayleigh_time(dem::Material{}.youngs_modulus_Pa);
   std::ostringstream y;
@@ -180,7 +182,7 @@ TEST(Extremes, EnergyGrowthWithNoSourceStopsTheRun) {
 }
 
 TEST(Extremes, EnergyCheckNoFalseAlarmOnAStableRun) {
-  Files f("energy_stable", spinning_heap(1.6));
+  Files f("energy_stable", spinning_heap(1.4));
   const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
   EXPECT_EQ(r.code, 0) << r.err;
   h5::File file(f.run.string(), h5::Mode::Read);
