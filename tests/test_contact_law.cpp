@@ -193,7 +193,8 @@ TEST(RollingLaw, OwnOmegaGivesEachContactsResistance) {
   in.omega_i = Vec3(0, 10, 0);
   in.omega_j = Vec3(0, 0, -5);
   ContactHistory h;
-  const ContactOutput out = ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega>{{2e-5, 1.5}, {0}, {}}(c, in, h);
+  const ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega> law{{2e-5, 1.5}, {0}, {}};
+  const ContactOutput out = law(c, in, h);
   const double elastic = hertz_constant(c, in.radius_eff_m) * std::pow(in.overlap_m, 1.5);
   EXPECT_NEAR(out.rolling_resistance_Nm, c.rolling_friction_m * elastic, 1e-14 * c.rolling_friction_m * elastic);
   EXPECT_EQ(out.rolling_torque_i.norm(), 0.0);

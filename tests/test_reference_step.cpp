@@ -121,7 +121,9 @@ void expect_bitwise_run(Law law, Sides sides) {
 }
 
 TEST(ReferenceStep, Table1LawInACylinderIsBitwiseTheFastPath) { expect_bitwise_run(Law::Table1, Sides::Cylinder); }
-TEST(ReferenceStep, Table1LawWithPeriodicSidesIsBitwiseTheFastPath) { expect_bitwise_run(Law::Table1, Sides::Periodic); }
+TEST(ReferenceStep, Table1LawWithPeriodicSidesIsBitwiseTheFastPath) {
+  expect_bitwise_run(Law::Table1, Sides::Periodic);
+}
 TEST(ReferenceStep, LiggghtsLawInACylinderIsBitwiseTheFastPath) { expect_bitwise_run(Law::Liggghts, Sides::Cylinder); }
 TEST(ReferenceStep, LiggghtsLawWithPeriodicSidesIsBitwiseTheFastPath) {
   expect_bitwise_run(Law::Liggghts, Sides::Periodic);

@@ -165,7 +165,8 @@ class CompiledForceModel final : public ForceModel {
       p.force[i] = p.mass[i] * g;
       p.torque[i] = Vec3::Zero();
     }
-    if constexpr (Law::per_particle_rolling) std::fill(&rolling_resistance_[begin], &rolling_resistance_[end - 1] + 1, 0.0);
+    if constexpr (Law::per_particle_rolling)
+      std::fill(rolling_resistance_.begin() + begin, rolling_resistance_.begin() + end, 0.0);
     // The pair loop reads through local pointers and keeps the batch's count in a register: a store to
     // in_contact (bytes, which may alias anything) would otherwise make the compiler reload every vector's
     // data pointer and the count after each pair.

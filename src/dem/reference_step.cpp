@@ -125,7 +125,8 @@ template <class Normal, class Tangential>
 void with_rolling(const Normal& nm, const Tangential& tm, ReferenceState& state, const SystemSettings& s) {
   switch (s.contact.rolling) {
     case RollingModel::None: return step_with(ContactLaw<Normal, Tangential, NoRolling>{nm, tm, {}}, state, s);
-    case RollingModel::OwnOmega: return step_with(ContactLaw<Normal, Tangential, RollingOwnOmega>{nm, tm, {}}, state, s);
+    case RollingModel::OwnOmega:
+      return step_with(ContactLaw<Normal, Tangential, RollingOwnOmega>{nm, tm, {}}, state, s);
     case RollingModel::RelativeOmega:
       return step_with(ContactLaw<Normal, Tangential, RollingRelativeOmega>{nm, tm, {}}, state, s);
   }
