@@ -1,6 +1,6 @@
 # Test suite of the engine. One executable per CTest label, so that each test carries the right label:
 #   unit     fast, isolated checks of one piece (contact law, neighbour list, scene reader)
-#   physics  validation against analytic solutions and conservation laws (physics.md §4, V1-V9)
+#   physics  validation against analytic solutions and conservation laws (docs/physics.md §4, V1-V9)
 #   program  runs the built `dem` program on the scene files in tests/scenes and reads its run files
 # Run e.g. `ctest -L physics` from the build directory.
 
@@ -19,7 +19,11 @@ gtest_discover_tests(dem_unit_tests PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NU
 add_executable(dem_physics_tests
   test_collisions.cpp
   test_walls_friction.cpp
-  test_conservation.cpp)
+  test_conservation.cpp
+  test_rolling_limiter.cpp
+  test_oblique_impulse.cpp
+  test_measurement_state.cpp
+  test_reference_step.cpp)
 target_link_libraries(dem_physics_tests PRIVATE janssen_dem GTest::gtest_main OpenMP::OpenMP_CXX)
 gtest_discover_tests(dem_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
 
@@ -49,3 +53,8 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME claims_rules COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/claims -v)
   set_tests_properties(claims_rules PROPERTIES LABELS unit)
 endif()
+
+# The repository stands alone: no tracked file may refer to a file outside it (docs/physics.md is the spec).
+add_test(NAME repo.no_outside_references
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_outside_references.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repo.no_outside_references PROPERTIES LABELS "unit")

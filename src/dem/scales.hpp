@@ -1,4 +1,4 @@
-// Derived time and length scales of a scene (physics.md §3), computed, never guessed.
+// Derived time and length scales of a scene (docs/physics.md §3), computed, never guessed.
 #pragma once
 
 #include <string>
@@ -6,6 +6,12 @@
 namespace dem {
 
 struct Scene;
+struct Material;
+
+// Rayleigh time of a sphere, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) with G = E / (2 (1 + nu))
+// (docs/physics.md §3). The one place it is computed: derived_scales, the blow-up messages (system.cpp) and,
+// through `dem check --json`, the pipeline use it.
+double rayleigh_time(double radius_m, double density_kg_m3, const Material& material);
 
 struct ContactScales {
   double radius_eff_m = 0;
@@ -31,11 +37,13 @@ DerivedScales derived_scales(const Scene& scene);
 
 // Hertz (elastic) contact duration t_c = 2 I (delta_max / v), with
 // delta_max = (5 m* v^2 / (4 k_H))^{2/5} and I = int_0^1 (1 - x^{5/2})^{-1/2} dx = (2/5) B(2/5, 1/2)
-// (Johnson, Contact Mechanics §11.4; physics.md §3).
+// (Johnson, Contact Mechanics §11.4; docs/physics.md §3).
 double hertz_collision_time(double mass_eff_kg, double hertz_constant, double speed_m_s);
 double hertz_max_overlap(double mass_eff_kg, double hertz_constant, double speed_m_s);
 
 // Human-readable report for `dem check`.
 std::string describe_scales(const Scene& scene, const DerivedScales& s);
+// The same scales as one JSON object (SI units, keys named as the struct fields), for `dem check --json`.
+std::string scales_json(const Scene& scene, const DerivedScales& s);
 
 }  // namespace dem

@@ -24,7 +24,7 @@
 namespace janssen::fit {
 
 // An apparent mass above the filling mass by more than this fraction counts as an overshoot. 1 %: the
-// periodic box's bottom force matches its weight to better than that (physics.md validation), so a larger
+// periodic box's bottom force matches its weight to better than that (docs/physics.md validation), so a larger
 // excess is the wall pushing down, not measurement noise.
 inline constexpr double overshoot_tolerance = 0.01;
 

@@ -285,7 +285,7 @@ void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& 
   fit.lambda_m = excess ? Estimate{lambda, propagated_error(sol, {0.0, 1.0, 1.0})} : parameter_estimate(sol, i_lambda);
   if (has_hydrostatic_depth(fit.model)) fit.hydrostatic_depth_m = parameter_estimate(sol, i_depth);
 
-  // sigma_sat = gamma lambda (physics.md §5.1, §5.2 first form) or gamma (l + lambda) (§5.2 slope form).
+  // sigma_sat = gamma lambda (docs/physics.md §5.1, §5.2 first form) or gamma (l + lambda) (§5.2 slope form).
   if (fit.model == StressModel::ModifiedSlope) {
     fit.saturation_stress_Pa = {gamma * (l + lambda), propagated_error(sol, {l + lambda, gamma, gamma})};
   } else if (excess) {  // gamma (l + e)
@@ -298,7 +298,7 @@ void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& 
     const Estimate& ld = fit.hydrostatic_depth_m;
     fit.hydrostatic_depth_resolved = ld.value > fit.first_depth_m && ld.value > 2.0 * ld.std_error;  // false if NaN
   }
-  // k = D / (4 mu_w lambda), physics.md §5.1.
+  // k = D / (4 mu_w lambda), docs/physics.md §5.1.
   const double k = s.diameter_m / (4.0 * s.wall_friction * lambda);
   fit.janssen_k = {k, k * fit.lambda_m.std_error / lambda};
 

@@ -171,7 +171,7 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
 }
 
 // The relations: sigma_sat, lambda and k = D/(4 mu_w lambda) against D at fixed mu_w, and against the wall
-// friction at fixed D/d. Janssen (physics.md §5.1): sigma_sat = gamma D/(4 mu_w k) and lambda = D/(4 mu_w k),
+// friction at fixed D/d. Janssen (docs/physics.md §5.1): sigma_sat = gamma D/(4 mu_w k) and lambda = D/(4 mu_w k),
 // so both are linear in D and in 1/mu_w at constant k; lambda and k do not contain gamma = rho_p phi g, so a
 // change of phi with D or mu cannot make their trends.
 struct Relation {
@@ -487,7 +487,7 @@ std::string three_k_table(const std::vector<CaseRow>& rows) {
 }
 
 // Scaling collapse across diameters at fixed mu_w: sigma_zz / (rho_b g D) against s / D. Janssen's law
-// (physics.md §5.1) in these variables is (lambda/D)(1 - exp(-(s/D)/(lambda/D))) with lambda/D = 1/(4 mu_w k),
+// (docs/physics.md §5.1) in these variables is (lambda/D)(1 - exp(-(s/D)/(lambda/D))) with lambda/D = 1/(4 mu_w k),
 // independent of D: the curves collapse when k does not depend on D. Each case's curve is the mean over its
 // repeats, interpolated on a common grid of s/D; the spread is the sd across cases over their mean.
 json scaling_collapse_json(const std::vector<CaseRow>& rows) {

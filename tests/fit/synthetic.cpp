@@ -138,7 +138,7 @@ void write_profile(h5::Group& profiles, const std::string& assignment, const Run
     const double depth = surface - zc;
     const double szz = s.profile_scale * modified_hydrostatic(depth, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) +
                        offset + rng.gaussian(s.noise_Pa);
-    // d sigma/ds of the law (physics.md §5.2): gamma above l, gamma (lambda - l)/lambda e^{-(s-l)/lambda} below.
+    // d sigma/ds of the law (docs/physics.md §5.2): gamma above l, gamma (lambda - l)/lambda e^{-(s-l)/lambda} below.
     const double l = s.hydrostatic_depth_m, lambda = silo.lambda();
     const double gradient = depth <= l ? silo.gamma() : silo.gamma() * (lambda - l) / lambda * std::exp(-(depth - l) / lambda);
     const double kw = stress_ratio(depth, k_wall_inf, k_wall_0, k_wall_decay_m) + rng.gaussian(s.k_noise);
