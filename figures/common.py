@@ -96,6 +96,38 @@ def stress_ratio_curve(fit, s):
     return k_inf + (k_0 - k_inf) * np.exp(-s / ell)
 
 
+def case_label(case):
+    """A case's legend label in mathtext: "$D = 6\\,d$, $\\mu = 0.3$" (", deep fill" for the deep case)."""
+    if case.get("kind") == "periodic":
+        return rf"periodic box, $L = {case['diameter_d']:g}\,d$"
+    text = rf"$D = {case['diameter_d']:g}\,d$, $\mu = {case['friction']:g}$"
+    return text + (", deep fill" if case.get("kind") == "deep" else "")
+
+
+def weight_per_area(run):
+    """The weight of the grains in the container over the floor area after each batch (Pa): the bottom stress
+    if the side wall carried nothing (mass from the run file, area from bottom_stress / bottom_force)."""
+    b = run["batches"]
+    g = run["material"]["gravity_m_s2"]
+    area = b["bottom_force_z_N"] / np.where(b["bottom_stress_Pa"] != 0, b["bottom_stress_Pa"], np.nan)
+    return b["mass_kg"] * g / np.nanmedian(area)
+
+
+def fitted_range(fit):
+    """(first, last) depth in m of the points a fitter model was fitted on, from its JSON (None if absent)."""
+    for key in ("fitted_depth_range_m", "depth_range_m"):
+        r = fit.get(key)
+        if isinstance(r, (list, tuple)) and len(r) == 2 and all(x is not None for x in r):
+            return float(r[0]), float(r[1])
+    return None
+
+
+def has_estimates(fit, *keys):
+    """True when the fitter's model carries a finite value for every key (a failed or unresolved fit does not)."""
+    e = fit.get("estimates", {}) if isinstance(fit, dict) else {}
+    return all(k in e and np.isfinite(value(e[k])[0]) for k in keys)
+
+
 def mean_sd(arrays):
     """Mean and standard deviation over repeats of equally long arrays (shortest length used)."""
     n = min(len(a) for a in arrays)

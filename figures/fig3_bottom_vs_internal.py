@@ -5,7 +5,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import mean_sd, plt, read_run, save
+from common import case_label, mean_sd, plt, read_run, save
 
 snakemake = globals()["snakemake"]
 cases = snakemake.params.cases
@@ -20,9 +20,9 @@ for ax, case in zip(axes[0], cases):
     keep = depth > 0
     ax.errorbar(h / d, s, yerr=s_sd, fmt="o", ms=3.5, label="bottom (filling)")
     ax.errorbar(depth[keep] / d, szz[keep], yerr=szz_sd[keep], fmt="s", ms=3, mfc="none", label="internal (final)")
-    ax.set_title(case["label"], fontsize=8.5)
-    ax.set_xlabel("depth $z/d$")
-axes[0][0].set_ylabel(r"$\sigma_{zz}$ (Pa)")
+    ax.set_title(case_label(case), fontsize=8.5)
+    ax.set_xlabel(r"depth $z/d$ (bottom: fill height)")
+axes[0][0].set_ylabel(r"vertical stress $\sigma_{zz}$ (Pa)")
 axes[0][0].legend()
 fig.tight_layout()
 save(fig, snakemake)

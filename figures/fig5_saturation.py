@@ -1,5 +1,6 @@
-"""Fig. 5: saturation stress (pooled Janssen fits, bottom and internal data) against the container diameter
-and against the friction coefficient, with the weighted linear trends of janssen-fit study."""
+"""Fig. 5: saturation stress (Janssen fits of the bottom and internal data) against the container diameter
+and against the friction coefficient, with the weighted linear trends of janssen-fit study, each drawn over
+the range of the cases it was fitted on. Error bars: the standard errors the fitter reports."""
 import sys
 
 import numpy as np
@@ -10,32 +11,43 @@ from common import plt, read_json, save, value
 snakemake = globals()["snakemake"]
 study = read_json(snakemake.input.study)
 by_case = {c["case"]: c for c in study["cases"]}
-d = snakemake.params.particle_diameter_m
-fig, (ax_d, ax_mu) = plt.subplots(1, 2, figsize=(6.2, 2.7))
-for src, marker in (("bottom", "o"), ("profile", "s")):
+fig, (ax_d, ax_mu) = plt.subplots(1, 2, figsize=(6.4, 2.8))
+styles = {"bottom": dict(fmt="o", label="bottom (filling)"), "profile": dict(fmt="s", mfc="none", label="internal profile")}
+for src, style in styles.items():
     for ax, series, xkey in ((ax_d, snakemake.params.diameter_series, "diameter_d"),
                              (ax_mu, snakemake.params.friction_series, "friction")):
         x, y, e = [], [], []
         for case in series:
-            v, err = value(by_case[case["name"]][src]["janssen"]["saturation_stress_Pa"])
-            x.append(case[xkey]); y.append(v); e.append(err)
-        ax.errorbar(x, y, yerr=e, fmt=marker, ms=4, mfc="none" if src == "profile" else None,
-                    label=f"{src} data" if src == "bottom" else "internal profile")
+            janssen = by_case[case["name"]][src]["janssen"]
+            v, err = value(janssen["saturation_stress_Pa"])
+            x.append(case[xkey]); y.append(v); e.append(err if np.isfinite(err) else 0.0)
+        ax.errorbar(x, y, yerr=e, ms=4, capsize=2, **style)
     for trend in study["trends"]:
-        if trend["source"] != src:
+        if trend["source"] != src or "slope" not in trend["fit"]:
             continue
         fit = trend["fit"]
+        c0, c1 = value(fit["intercept"])[0], value(fit["slope"])[0]
+        if not (np.isfinite(c0) and np.isfinite(c1)):
+            continue
+        used = set(fit.get("cases", []))
+        ls = "--" if src == "bottom" else ":"
         if trend["relation"] == "saturation_stress_vs_diameter":
-            dd = np.linspace(0, max(c["diameter_d"] for c in snakemake.params.diameter_series) * 1.1, 50)
-            ax_d.plot(dd, value(fit["intercept"])[0] + value(fit["slope"])[0] * dd * d, "--", lw=0.9, color="gray")
+            # x = D/d (janssen-fit study fits against D in particle diameters)
+            xs = [c["diameter_d"] for c in snakemake.params.diameter_series if c["name"] in used]
+            if len(xs) >= 2:
+                dd = np.linspace(min(xs), max(xs), 50)
+                ax_d.plot(dd, c0 + c1 * dd, ls, lw=0.9, color="gray")
         elif trend["relation"] == "saturation_stress_vs_inverse_wall_friction":
-            mu = np.linspace(min(c["friction"] for c in snakemake.params.friction_series) * 0.9,
-                             max(c["friction"] for c in snakemake.params.friction_series) * 1.1, 50)
-            ax_mu.plot(mu, value(fit["intercept"])[0] + value(fit["slope"])[0] / mu, "--", lw=0.9, color="gray")
-ax_d.set_xlabel("container diameter $D/d$")
+            xs = [c["friction"] for c in snakemake.params.friction_series if c["name"] in used]
+            if len(xs) >= 2:
+                mu = np.linspace(min(xs), max(xs), 50)
+                ax_mu.plot(mu, c0 + c1 / mu, ls, lw=0.9, color="gray")
+ax_d.plot([], [], "--", color="gray", lw=0.9, label="linear trend (bottom)")
+ax_d.plot([], [], ":", color="gray", lw=0.9, label="linear trend (internal)")
+ax_d.set_xlabel(r"container diameter $D/d$")
 ax_mu.set_xlabel(r"friction coefficient $\mu$ (particles and wall)")
 ax_d.set_ylabel(r"saturation stress $\sigma_\mathrm{sat}$ (Pa)")
-ax_d.legend()
-ax_d.set_xlim(left=0)
+ax_mu.set_ylabel(r"saturation stress $\sigma_\mathrm{sat}$ (Pa)")
+ax_d.legend(fontsize=6.5)
 fig.tight_layout()
 save(fig, snakemake)

@@ -1,39 +1,63 @@
-"""Fig. 6: the Janssen ratios k_mean, k_rr and k_wall against depth (final packings, profiles recomputed by
-`dem profile`, branch-assigned slabs, mean over repeats) with the fitted asymptotic decrease k(s) = k_inf + (k_0 - k_inf) exp(-s/ell);
-top row the diameter series, bottom row the friction series."""
+"""Fig. 6: the Janssen ratios k_mean, k_rr and k_wall against the depth s below the free surface (final
+packings, profiles recomputed by `dem profile`, branch-assigned slabs), mean over the repeats with their
+standard deviation as a band, and the fitted asymptotic decrease k(s) = k_inf + (k_0 - k_inf) exp(-s/ell),
+drawn over the depths it was fitted on and only where the fitter resolved the decay.
+Top row the diameter series, bottom row the friction series."""
 import sys
 
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import COLORS, mean_sd, plt, read_json, read_run, save, stress_ratio_curve
+from common import COLORS, case_label, has_estimates, mean_sd, plt, read_json, read_run, save, stress_ratio_curve
 
 snakemake = globals()["snakemake"]
 ratios = ("k_mean", "k_rr", "k_wall")
 labels = {"k_mean": r"$k_\mathrm{mean} = \sigma_h/\sigma_{zz}$", "k_rr": r"$k_{rr} = \sigma_{rr}/\sigma_{zz}$",
           "k_wall": r"$k_\mathrm{wall} = p_w/\sigma_{zz}$"}
-rows = (snakemake.params.diameter_series, snakemake.params.friction_series)
-fig, axes = plt.subplots(2, 3, figsize=(7.0, 4.6), sharex=True, sharey=True)
-for row, series in zip(axes, rows):
-    for k, case in enumerate(series):
+series = (snakemake.params.diameter_series, snakemake.params.friction_series)
+row_titles = (rf"diameter series, $\mu = {series[0][0]['friction']:g}$" if series[0] else "diameter series",
+              rf"friction series, $D = {series[1][0]['diameter_d']:g}\,d$" if series[1] else "friction series")
+
+
+def resolved(fit):
+    """A decay the fitter could not resolve is not drawn (issue-17 fits say so; older ones carry decay_resolved)."""
+    for key in ("resolved", "decay_resolved"):
+        if key in fit and fit[key] is False:
+            return False
+    return has_estimates(fit, "k_inf", "k_0", "decay_length_m")
+
+
+fig, axes = plt.subplots(2, 3, figsize=(7.0, 4.9), sharex=True, sharey=True)
+for row, cases, title in zip(axes, series, row_titles):
+    for k, case in enumerate(cases):
         runs = [read_run(p, q) for p, q in zip(case["runs"], case["profiles"])]
-        fits = read_json(case["fit"])["pooled"]["fits"]["stress_ratio"]
+        result = read_json(case["fit"])
+        fits = result["pooled"]["fits"]["stress_ratio"]
+        min_depth = result.get("settings", {}).get("min_profile_depth_m", 0.0) or 0.0
         d = runs[0]["material"]["particle_diameter_m"]
         depth, _ = mean_sd([r["profile"]["branch"]["depth_m"] for r in runs])
+        color = COLORS[k % len(COLORS)]
         for ax, ratio in zip(row, ratios):
-            kv, _ = mean_sd([r["profile"]["branch"][ratio] for r in runs])
+            kv, kv_sd = mean_sd([r["profile"]["branch"][ratio] for r in runs])
             keep = (depth > 0) & np.isfinite(kv)
-            color = COLORS[k % len(COLORS)]
-            ax.plot(depth[keep] / d, kv[keep], "o", ms=2.5, color=color, label=case["label"])
-            s = np.linspace(0, depth[keep].max() if keep.any() else 1, 100)
-            ax.plot(s / d, stress_ratio_curve(fits[ratio], s), "-", lw=0.9, color=color)
+            ax.plot(depth[keep] / d, kv[keep], "o", ms=2.5, color=color, label=case_label(case))
+            if len(runs) > 1:
+                ax.fill_between(depth[keep] / d, (kv - kv_sd)[keep], (kv + kv_sd)[keep], color=color, alpha=0.18, lw=0)
+            fitted = keep & (depth > min_depth)
+            if fitted.sum() >= 2 and resolved(fits[ratio]):
+                s = np.linspace(depth[fitted].min(), depth[fitted].max(), 100)
+                ax.plot(s / d, stress_ratio_curve(fits[ratio], s), "-", lw=0.9, color=color)
+    row[0].annotate(title, xy=(0.02, 0.97), xycoords="axes fraction", va="top", fontsize=7.5,
+                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.7", alpha=0.9))
 for ax, ratio in zip(axes[0], ratios):
     ax.set_title(labels[ratio], fontsize=8.5)
 for ax in axes[1]:
-    ax.set_xlabel("depth $s/d$")
+    ax.set_xlabel(r"depth below the surface $s/d$")
 for ax in axes[:, 0]:
-    ax.set_ylabel("stress ratio $k$")
-    ax.legend(fontsize=6.5)
+    ax.set_ylabel(r"stress ratio $k$")
+for ax in axes[:, 2]:
+    ax.legend(fontsize=6.5, loc="upper right")
 axes[0, 0].set_ylim(0, 2.0)
+axes[0, 0].set_xlim(left=0)
 fig.tight_layout()
 save(fig, snakemake)

@@ -1,50 +1,97 @@
-"""Fig. 7: contact forces of the base case's final packings. (a) P(f/<f>) in interior depth bands and at the
-floor and side wall (log-binned, each normalised by its own mean); (b) mean normal force, (c) coordination
-number and packing fraction against depth."""
+"""Fig. 7: contact forces of the base case's final packings. (a) P(f/<f>) of the normal contact forces in the
+bulk (particle pairs more than 2 d below the free surface and above the floor), at the side wall and at the
+floor, each normalised by its own mean, pooled over the repeats, on log-spaced bins merged until each holds
+at least MIN_COUNT contacts; (b) mean normal force and (c) coordination number and packing fraction against
+depth (mean over the repeats, standard deviation as error bars)."""
 import sys
 
+import h5py
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
 from common import COLORS, mean_sd, plt, read_run, save
 
+MIN_COUNT = 10  # a bin's relative counting error is at most 1/sqrt(10) = 32 %
 snakemake = globals()["snakemake"]
 runs = [read_run(p, q) for p, q in zip(snakemake.input.runs, snakemake.input.profiles)]
 d = runs[0]["material"]["particle_diameter_m"]
-fig, (ax_p, ax_f, ax_z) = plt.subplots(1, 3, figsize=(7.2, 2.6))
-edges = runs[0]["statistics"]["bin_edges"]
-centres = np.sqrt(edges[1:] * edges[:-1])
-groups = sorted(k for k in runs[0]["statistics"] if k.startswith("interior_band_")) + ["floor", "side_wall"]
-for k, name in enumerate(groups):
-    pdf, _ = mean_sd([r["statistics"][name]["pdf"] for r in runs])
-    keep = pdf > 0
-    st = runs[0]["statistics"][name]
-    label = name.replace("_", " ")
-    if name.startswith("interior"):
-        label = f"depth {st['depth_top_m'] / d:.0f}-{st['depth_bottom_m'] / d:.0f} d"
-    ax_p.plot(centres[keep], pdf[keep], "o-" if name.startswith("interior") else "s--", ms=2.5, lw=0.8,
-              color=COLORS[k % len(COLORS)], label=label)
-f = np.linspace(0, 5, 100)
-ax_p.plot(f, 3.0 * (1 - 0.75 * np.exp(-f ** 2)) * np.exp(-1.5 * f), "k:", lw=1, label="Mueth et al. 1998")
+
+
+def normalised_forces(path, surface_height_m):
+    """f/<f> of the normal forces of each contact group of one run file (groups as in docs/run-file.md: j = -1
+    floor, -2 side wall, j >= 0 a pair)."""
+    with h5py.File(path, "r") as f:
+        j = f["contacts/j"][()]
+        fn = f["contacts/normal_force_N"][()]
+        z = f["contacts/point_m"][:, 2]
+    groups = {"bulk": (j >= 0) & (z < surface_height_m - 2 * d) & (z > 2 * d), "side wall": j == -2, "floor": j == -1}
+    out = {}
+    for name, mask in groups.items():
+        f_g = fn[mask & (fn > 0)]
+        out[name] = f_g / f_g.mean() if f_g.size else f_g
+    return out
+
+
+def log_histogram(x):
+    """Density on log-spaced bins; adjacent bins are merged until each holds MIN_COUNT values."""
+    if x.size < MIN_COUNT:
+        return np.array([]), np.array([]), np.array([])
+    edges = np.logspace(np.log10(x.min()), np.log10(x.max()) + 1e-9, 31)
+    counts, _ = np.histogram(x, edges)
+    merged_edges, merged_counts, acc = [edges[0]], [], 0
+    for c, right in zip(counts, edges[1:]):
+        acc += c
+        if acc >= MIN_COUNT:
+            merged_edges.append(right)
+            merged_counts.append(acc)
+            acc = 0
+    if acc:  # the remainder joins the last bin
+        merged_edges[-1] = edges[-1]
+        merged_counts[-1] += acc
+    e = np.array(merged_edges)
+    c = np.array(merged_counts, dtype=float)
+    density = c / (x.size * np.diff(e))
+    return np.sqrt(e[1:] * e[:-1]), density, density / np.sqrt(c)
+
+
+fig, (ax_p, ax_f, ax_z) = plt.subplots(1, 3, figsize=(7.4, 2.7))
+pooled = {}
+for run in runs:
+    surface = float(run["profile"]["branch"]["surface_height_m"])
+    for name, x in normalised_forces(run["path"], surface).items():
+        pooled.setdefault(name, []).append(x)
+for k, (name, parts) in enumerate(pooled.items()):
+    x = np.concatenate(parts)
+    centres, density, err = log_histogram(x)
+    if centres.size:
+        ax_p.errorbar(centres, density, yerr=err, fmt="o-" if name == "bulk" else "s--", ms=2.5, lw=0.8,
+                      color=COLORS[k % len(COLORS)], label=f"{name} ({x.size} contacts)")
+f = np.logspace(-2, np.log10(6), 100)
+# Mueth, Jaeger & Nagel (1998), their fit to the floor forces of a 3-D packing: P(f) = a (1 - b e^{-f^2}) e^{-beta f}
+ax_p.plot(f, 3.0 * (1 - 0.75 * np.exp(-f ** 2)) * np.exp(-1.5 * f), "k:", lw=1, label="Mueth et al. (1998)")
+ax_p.set_xscale("log")
 ax_p.set_yscale("log")
-ax_p.set_xlim(0, 5)
-ax_p.set_ylim(1e-3, 3)
 ax_p.set_xlabel(r"$f/\langle f\rangle$")
 ax_p.set_ylabel(r"$P(f/\langle f\rangle)$")
-ax_p.legend(fontsize=6)
+ax_p.legend(fontsize=5.5, loc="lower left")
 depth, _ = mean_sd([r["profile"]["branch"]["depth_m"] for r in runs])
 keep = depth > 0
+sd_or_none = (lambda a: a[keep]) if len(runs) > 1 else (lambda a: None)
 fn, fn_sd = mean_sd([r["profile"]["branch"]["mean_normal_force_N"] for r in runs])
-ax_f.errorbar(depth[keep] / d, 1e3 * fn[keep], yerr=1e3 * fn_sd[keep], fmt="o", ms=3)
-ax_f.set_xlabel("depth $s/d$")
-ax_f.set_ylabel(r"mean normal force (mN)")
+ax_f.errorbar(depth[keep] / d, 1e3 * fn[keep], yerr=sd_or_none(1e3 * fn_sd), fmt="o", ms=3)
+ax_f.set_xlabel(r"depth below the surface $s/d$")
+ax_f.set_ylabel(r"mean normal force $\langle f\rangle$ (mN)")
 z, z_sd = mean_sd([r["profile"]["branch"]["coordination"] for r in runs])
-phi, _ = mean_sd([r["profile"]["branch"]["packing_fraction"] for r in runs])
-ax_z.errorbar(depth[keep] / d, z[keep], yerr=z_sd[keep], fmt="o", ms=3, label="coordination $Z$")
+phi, phi_sd = mean_sd([r["profile"]["branch"]["packing_fraction"] for r in runs])
+h_z = ax_z.errorbar(depth[keep] / d, z[keep], yerr=sd_or_none(z_sd), fmt="o", ms=3, color=COLORS[0],
+                    label="coordination $Z$ (left)")
 ax_phi = ax_z.twinx()
-ax_phi.plot(depth[keep] / d, phi[keep], "s", ms=3, mfc="none", color=COLORS[1], label=r"packing fraction $\phi$")
-ax_phi.set_ylabel(r"$\phi$")
-ax_z.set_xlabel("depth $s/d$")
-ax_z.set_ylabel("$Z$")
+h_phi = ax_phi.errorbar(depth[keep] / d, phi[keep], yerr=sd_or_none(phi_sd), fmt="s", ms=3, mfc="none",
+                        color=COLORS[1], label=r"packing fraction $\phi$ (right)")
+ax_phi.set_ylabel(r"packing fraction $\phi$")
+ax_phi.grid(False)
+ax_z.set_xlabel(r"depth below the surface $s/d$")
+ax_z.set_ylabel("coordination number $Z$")
+ax_z.legend(handles=[h_z, h_phi], fontsize=6, loc="lower right")
 fig.tight_layout()
 save(fig, snakemake)

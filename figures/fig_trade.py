@@ -5,7 +5,7 @@ band below the safe threshold. Reads trade.json (study/scripts/trade_table.py)."
 import math
 import sys
 
-from matplotlib.ticker import FuncFormatter
+from matplotlib.ticker import FuncFormatter, MaxNLocator
 
 sys.path.insert(0, snakemake.scriptdir)  # noqa: F821 (Snakemake defines snakemake)
 from common import COLORS, plt, read_json, save  # noqa: E402
@@ -24,9 +24,9 @@ labels = trade["knob_labels"]
 def label(c):
     v = c["value"]
     if c["knob"] == "rolling_friction_m":
-        v = f"{1e6 * float(v):g} µm"
+        v = rf"{1e6 * float(v):g}\,$\mu$m"
     elif c["knob"] == "youngs_modulus_Pa":
-        v = f"1e{math.log10(float(v)):g}"
+        v = rf"$10^{{{math.log10(float(v)):g}}}$ Pa"
     elif not isinstance(v, str):
         v = f"{float(v):g}"
     return f"{labels[c['knob']]}={v}"
@@ -41,8 +41,8 @@ for ax, out in zip(axes.flat, outputs):
     errors = [c["outputs"][key]["error"] for c in cases.values() if c["knob"] != "reference"]
     finite = [e for e in errors if e is not None]
     top = max(3 * safe, min(max(finite, default=0) * 1.1, 4 * safe)) if finite else 3 * safe
-    ax.axhspan(0, safe, color="tab:green", alpha=0.12, lw=0, label=f"safe: < {safe:g} σ_repeat")
-    ax.axhline(1, color="tab:green", lw=0.8, ls=":", label="1 σ_repeat")
+    ax.axhspan(0, safe, color="tab:green", alpha=0.12, lw=0, label=rf"safe: $< {safe:g}\,\sigma_\mathrm{{repeat}}$")
+    ax.axhline(1, color="tab:green", lw=0.8, ls=":", label=r"$1\,\sigma_\mathrm{repeat}$")
     points = [(trade["reference_cpu_s"], 0.0)]
     ax.plot(trade["reference_cpu_s"], 0, "k*", ms=10, zorder=5, label="reference")
     drawn = []
@@ -69,13 +69,18 @@ for ax, out in zip(axes.flat, outputs):
         same_as_reference = c["kind"] != "run" and c["knob"] != "repeats" and o["error"] < 0.05
         if ((x, o["error"]) in front and not same_as_reference) or o["verdict"] != "safe":
             ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
-    ax.set_xscale("log")
-    ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
-    ax.xaxis.set_minor_formatter(FuncFormatter(lambda x, _: f"{x:g}" if f"{x:.1g}"[0] in "25" else ""))
+    # A log axis only where the costs span a decade; a narrower range on a log axis shows a single tick label.
+    costs = [p[0] for p in points if p[0] and p[0] > 0]
+    if costs and max(costs) / min(costs) >= 10:
+        ax.set_xscale("log")
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
+        ax.xaxis.set_minor_formatter(FuncFormatter(lambda x, _: f"{x:g}" if f"{x:.1g}"[0] in "25" else ""))
+    else:
+        ax.xaxis.set_major_locator(MaxNLocator(5))
     ax.margins(x=0.15)
     ax.set_ylim(-0.05 * top, top * 1.05)
-    ax.set_xlabel("cost: CPU seconds of the case's runs")
-    ax.set_ylabel("error / σ_repeat")
+    ax.set_xlabel("cost: CPU time of the case's runs (s)")
+    ax.set_ylabel(r"error $/\,\sigma_\mathrm{repeat}$")
     ax.set_title(out["label"], fontsize=9)
 # The last panel: the legend of the knobs and of the marks.
 legend_ax = axes.flat[len(outputs)]

@@ -14,11 +14,22 @@ namespace janssen::fit::latex {
 // Example: "D20_mu0.3" -> "DTwoZeroMuZeroPointThree". Throws std::invalid_argument.
 std::string letters_only(const std::string& label);
 
+// The paper's one number formatter (study/scripts/texnumbers.py is its Python twin; both are checked against
+// the shared cases of tests/fit/number_format_cases.tsv). Rules: fixed notation for 1e-3 <= |x| < 1e6 with the
+// integer part grouped in threes by "{,}" from five digits on ("12{,}350"), otherwise
+// "\ensuremath{3.36\times10^{5}}"; a value that is not finite is "n/a", never "nan" or "inf".
+
 // Value and uncertainty rounded to the uncertainty's second significant digit ("981", "12"), or the value
-// alone to 3 significant digits when the uncertainty is not finite (second string "nan").
+// alone to 3 significant digits with "n/a" as the second string when the uncertainty is not finite or not
+// positive.
 std::pair<std::string, std::string> rounded(double value, double std_error);
-// A number to `significant` significant digits, fixed notation for 1e-3 <= |x| < 1e6.
+// A number to `significant` significant digits ("n/a" when it is not finite).
 std::string significant(double value, int significant_digits);
+// "\ensuremath{v \pm e}" from rounded(); "v (s.e.\ n/a)" without a finite uncertainty; "n/a (no finite
+// estimate)" without a finite value.
+std::string plus_minus(double value, double std_error);
+// "n/a (reason)": what the paper prints where a number cannot be given.
+std::string not_available(const std::string& reason);
 
 // Shortest faithful form (printf %.6g): labels such as "0.3" or "20".
 std::string compact(double value);

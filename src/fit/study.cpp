@@ -150,8 +150,9 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
 
 std::vector<Trend> all_trends(const std::vector<CaseRow>& rows) {
   auto d_in_particles = [](const CaseRow& r) { return r.diameter_m / r.particle_diameter_m; };
+  // D in particle diameters, as on the figures' axes: the slope is in Pa per d (one unit system in the paper).
   auto trends = trends_by(rows, "saturation_stress_vs_diameter", [](const CaseRow& r) { return r.wall_friction; },
-                          [](const CaseRow& r) { return r.diameter_m; }, "Mu");
+                          d_in_particles, "Mu");
   auto by_mu = trends_by(rows, "saturation_stress_vs_inverse_wall_friction", d_in_particles,
                          [](const CaseRow& r) { return 1.0 / r.wall_friction; }, "D");
   trends.insert(trends.end(), by_mu.begin(), by_mu.end());
@@ -224,6 +225,13 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
   }
 }
 
+// chi^2/nu of a trend, or why there is none (a line through two points has no degree of freedom left).
+std::string reduced_chi2_text(const json& result) {
+  const double chi2 = number_or_nan(result.value("reduced_chi2", json()));
+  if (std::isfinite(chi2)) return latex::significant(chi2, 3);
+  return latex::not_available(result.value("dof", 0) == 0 ? "no degree of freedom" : "not finite");
+}
+
 void add_trend_macros(latex::MacroFile& m, const Trend& t) {
   const std::string relation =
       t.relation == "saturation_stress_vs_diameter" ? "SatStressVsDiameter" : "SatStressVsInverseFriction";
@@ -233,15 +241,12 @@ void add_trend_macros(latex::MacroFile& m, const Trend& t) {
     const Estimate e{number_or_nan(t.result.at(coeff).at("value")), number_or_nan(t.result.at(coeff).at("std_error"))};
     m.add_with_error(prefix + capitalised(coeff), suffix, e.value, e.std_error);
   }
-  m.add(prefix + "ReducedChiSq" + suffix, latex::significant(number_or_nan(t.result.at("reduced_chi2")), 3));
+  m.add(prefix + "ReducedChiSq" + suffix, reduced_chi2_text(t.result));
   m.add(prefix + "Points" + suffix, std::to_string(t.result.at("n_points").get<std::size_t>()));
 }
 
 // ---- tables ----
-std::string pm(const Estimate& e) {
-  const auto [v, err] = latex::rounded(e.value, e.std_error);
-  return "$" + v + " \\pm " + err + "$";
-}
+std::string pm(const Estimate& e) { return latex::plus_minus(e.value, e.std_error); }
 
 std::string saturation_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
@@ -312,7 +317,7 @@ std::string stress_ratio_table(const std::vector<CaseRow>& rows) {
 std::string trend_table(const std::vector<Trend>& trends) {
   std::ostringstream t;
   t << "% Weighted linear fits sigma_sat = c0 + c1 x (janssen-fit study, gsl_fit_wlinear, weights 1/se^2).\n"
-    << "% x = D in m (fixed mu_w) or x = 1/mu_w (fixed D/d); c0 in Pa, c1 in Pa/m or Pa.\n"
+    << "% x = D/d (fixed mu_w) or x = 1/mu_w (fixed D/d); c0 in Pa, c1 in Pa per d or Pa.\n"
     << "\\begin{tabular}{lllrrrr}\n\\hline\n"
     << "data & relation & group & $c_0$ & $c_1$ & $\\chi^2/\\nu$ & points \\\\\n\\hline\n";
   for (const Trend& tr : trends) {
@@ -321,7 +326,7 @@ std::string trend_table(const std::vector<Trend>& trends) {
     const Estimate c1{number_or_nan(tr.result["slope"]["value"]), number_or_nan(tr.result["slope"]["std_error"])};
     t << tr.source << " & " << (by_d ? "$\\sigma_\\mathrm{sat}(D)$" : "$\\sigma_\\mathrm{sat}(1/\\mu_w)$") << " & "
       << (by_d ? "$\\mu_w = " : "$D/d = ") << tr.group_label << "$ & " << pm(c0) << " & " << pm(c1) << " & "
-      << latex::significant(number_or_nan(tr.result["reduced_chi2"]), 3) << " & " << tr.result["n_points"].get<std::size_t>()
+      << reduced_chi2_text(tr.result) << " & " << tr.result["n_points"].get<std::size_t>()
       << " \\\\\n";
   }
   t << "\\hline\n\\end{tabular}\n";

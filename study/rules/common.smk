@@ -163,6 +163,24 @@ def base_case():
     return case_info(f"D{P['base_diameter_d']:g}")
 
 
+def contrast_case():
+    """The container fig8 sets beside the base case: the smallest diameter, or the largest when the base case
+    is itself the smallest (a figure never shows one case twice); None when the series has no other case."""
+    others = [c for c in diameter_series() if c["name"] != base_case()["name"]]
+    if not others:
+        return None
+    return others[0] if others[0]["diameter_d"] < base_case()["diameter_d"] else others[-1]
+
+
+def contrast_role():
+    c = contrast_case()
+    return None if c is None else ("smallest" if c["diameter_d"] < base_case()["diameter_d"] else "largest")
+
+
+def packing_label(case, role):
+    return rf"$D = {case['diameter_d']:g}\,d$, $\mu = {case['friction']:g}$ ({role})"
+
+
 def inputs_of(infos, *keys):
     return [path for info in infos for key in keys for path in (info[key] if isinstance(info[key], list) else [info[key]])]
 

@@ -110,7 +110,7 @@ rule fig7_contacts:
 
 rule fig8_packing:
     input:
-        runs=[base_case()["runs"][0], smallest_case()["runs"][0]],
+        runs=[base_case()["runs"][0]] + ([contrast_case()["runs"][0]] if contrast_case() else []),
         common=FIG_COMMON,
     output:
         pdf=f"{FIG}/fig8_packing.pdf",
@@ -118,7 +118,8 @@ rule fig8_packing:
     log:
         f"{OUT}/logs/figures/fig8_packing.log",
     params:
-        labels=[base_case()["label"] + " (base case)", smallest_case()["label"] + " (smallest)"],
+        labels=[packing_label(base_case(), "base case")]
+        + ([packing_label(contrast_case(), contrast_role() + " container")] if contrast_case() else []),
     script:
         "../../figures/fig8_packing.py"
 

@@ -66,13 +66,41 @@ rule claims:
         "../scripts/claims.py"
 
 
+rule paper_numbers:
+    log:
+        f"{OUT}/logs/generated/paper_numbers.log",
+    input:
+        study=f"{OUT}/study/study.json",
+        runs=all_runs(),
+    output:
+        tex=f"{GEN}/numbers.tex",
+        epoch=f"{GEN}/source_date_epoch",
+    params:
+        repeats=len(SEEDS),
+        base_case=base_case(),
+        periodic_case=case_info("periodic"),
+        cylinder_cases=[case_info(n) for n in CASES if CASES[n]["scene"] == "cylinder"],
+        diameter_series=diameter_series(),
+        friction_series=friction_series(),
+        contrast_case=contrast_case(),
+        contrast_role=contrast_role(),
+    script:
+        "../scripts/paper_numbers.py"
+
+
+# The PDF depends only on its inputs: SOURCE_DATE_EPOCH is the date of the newest run file (generated/
+# source_date_epoch) and FORCE_SOURCE_DATE makes pdfTeX use it for \today, the creation date and the trailer
+# ID, so a rebuild from the same results gives the same bytes (tests/pipeline/paper_checks.sh checks it).
+# latexmk runs BibTeX on paper/references.bib and reruns LaTeX until the references are settled.
 rule paper:
     input:
         tex="paper/paper.tex",
+        bib="paper/references.bib",
         figures=expand(f"{FIG}/{{fig}}.pdf", fig=FIGURES),
         study=rules.fit_study.output,
+        epoch=f"{GEN}/source_date_epoch",
         generated=[f"{GEN}/table1.tex", f"{GEN}/profile.tex", f"{GEN}/cases.tex", f"{GEN}/info.tex",
-                   f"{GEN}/claims.tex", f"{GEN}/trade.tex", f"{GEN}/settling.tex"],
+                   f"{GEN}/claims.tex", f"{GEN}/trade.tex", f"{GEN}/settling.tex", f"{GEN}/numbers.tex"],
     output:
         f"{OUT}/paper/paper.pdf",
     log:
@@ -81,7 +109,8 @@ rule paper:
         build=f"{OUT}/paper/build",
     shell:
         "rm -rf {params.build} && mkdir -p {params.build}/figures {params.build}/generated && "
-        "cp {input.tex} {params.build}/ && cp {input.figures} {params.build}/figures/ && "
+        "cp {input.tex} {input.bib} {params.build}/ && cp {input.figures} {params.build}/figures/ && "
         "cp {input.generated} {input.study} {params.build}/generated/ && "
-        "(cd {params.build} && latexmk -pdf -interaction=nonstopmode -halt-on-error paper.tex) > {log} 2>&1 && "
+        "epoch=$(cat {input.epoch}) && (cd {params.build} && SOURCE_DATE_EPOCH=$epoch FORCE_SOURCE_DATE=1 "
+        "latexmk -pdf -bibtex -interaction=nonstopmode -halt-on-error paper.tex) > {log} 2>&1 && "
         "cp {params.build}/paper.pdf {output}"

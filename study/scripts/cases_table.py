@@ -1,5 +1,10 @@
 """Writes the table of cases (one row per case of the chosen profile) from the pipeline's case table."""
+import sys
+
 snakemake = globals()["snakemake"]
+sys.path.insert(0, snakemake.scriptdir)  # study/scripts/texnumbers.py
+from texnumbers import integer  # noqa: E402
+
 cases = snakemake.params.cases
 repeats = snakemake.params.repeats
 kind_order = {"periodic": 0, "diameter": 1, "friction": 2, "deep": 3}
@@ -10,5 +15,5 @@ with open(snakemake.output[0], "w") as f:
     for name, c in sorted(cases.items(), key=lambda kv: (kind_order[kv[1]["kind"]], kv[1]["diameter_d"], kv[1]["friction"])):
         size = f"{c['diameter_d']:g}" + (" (box)" if c["kind"] == "periodic" else "")
         f.write(f"\\texttt{{{name.replace('_', chr(92) + '_')}}} & {c['kind']} & {size} & {c['friction']:g} & "
-                f"{c['particles']} & {c['batches']} & {repeats} \\\\\n")
+                f"{integer(c['particles'])} & {c['batches']} & {repeats} \\\\\n")
     f.write("\\hline\n\\end{tabular}\n")

@@ -2,8 +2,12 @@
 the run files' wall_time_s), so that the paper states what made it."""
 import datetime
 import os
+import sys
 
 import h5py
+
+sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
+from texnumbers import integer, significant  # noqa: E402
 
 snakemake = globals()["snakemake"]
 wall = 0.0
@@ -22,6 +26,9 @@ with open(snakemake.output[0], "w") as f:
     f.write(f"\\newcommand{{\\StudyCores}}{{{snakemake.threads}}}\n")
     f.write(f"\\newcommand{{\\MachineCores}}{{{os.cpu_count()}}}\n")
     f.write(f"\\newcommand{{\\StudyRuns}}{{{len(snakemake.input.runs)}}}\n")
-    f.write(f"\\newcommand{{\\StudySimulationMinutes}}{{{wall / 60:.1f}}}\n")
-    f.write(f"\\newcommand{{\\StudySteps}}{{{steps:,}}}\n".replace(",", "{,}"))
-    f.write(f"\\newcommand{{\\StudyDate}}{{{datetime.date.today().isoformat()}}}\n")
+    f.write(f"\\newcommand{{\\StudySimulationMinutes}}{{{significant(wall / 60, 3)}}}\n")
+    f.write(f"\\newcommand{{\\StudySteps}}{{{integer(steps)}}}\n")
+    # The date of the data (the newest run file), not today's: a rebuild from the same results is the same paper.
+    newest = max(os.path.getmtime(p) for p in snakemake.input.runs)
+    date = datetime.datetime.fromtimestamp(newest, tz=datetime.timezone.utc).date().isoformat()
+    f.write(f"\\newcommand{{\\StudyDate}}{{{date}}}\n")

@@ -22,14 +22,20 @@ Also runs outside Snakemake, for tests: trade_table.py SPEC.json OUT.tex OUT.jso
 "reference_dt_over_rayleigh": x}, as the rule's params."""
 import json
 import math
+import os
 import sys
 
+# texnumbers.py (the paper's number formatter) lies beside this script; under Snakemake the script runs from a
+# copy, so its directory is Snakemake's scriptdir.
+sys.path.insert(0, globals()["snakemake"].scriptdir if "snakemake" in globals() else os.path.dirname(os.path.abspath(__file__)))
+from texnumbers import rounded  # noqa: E402
+
 OUTPUTS = [  # key, table heading, figure label
-    ("sigma_sat", r"$\sigma_\mathrm{sat}$", "saturation stress σ_sat (bottom)"),
-    ("lambda", r"$\lambda$", "Janssen length λ (bottom)"),
-    ("k_inf", r"$k_\infty$", "k_wall,∞"),
-    ("phi", r"$\phi$", "bulk packing fraction φ"),
-    ("agreement", r"$\Delta_{b/i}$", "bottom vs internal σ_sat"),
+    ("sigma_sat", r"$\sigma_\mathrm{sat}$", r"saturation stress $\sigma_\mathrm{sat}$ (bottom)"),
+    ("lambda", r"$\lambda$", r"Janssen length $\lambda$ (bottom)"),
+    ("k_inf", r"$k_\infty$", r"deep wall ratio $k_{\mathrm{wall},\infty}$"),
+    ("phi", r"$\phi$", r"bulk packing fraction $\phi$"),
+    ("agreement", r"$\Delta_{b/i}$", r"bottom vs internal $\sigma_\mathrm{sat}$, $\Delta_{b/i}$"),
 ]
 KNOB_LABELS = {
     "reference": "reference", "dt_over_rayleigh": r"$\Delta t/T_R$", "youngs_modulus_Pa": r"$E$ (Pa)",
@@ -39,8 +45,9 @@ KNOB_LABELS = {
     "assignment": "slab assignment", "repeats": "repeats",
 }
 KNOB_SHORT = {
-    "dt_over_rayleigh": "dt/T_R", "youngs_modulus_Pa": "E", "settle_kinetic_energy": "E_k", "settle_max_time_s": "t_max",
-    "fill_height_d": "H/d", "rolling_friction_m": "μ_r", "damping_prefactor": "p", "slab_height_d": "h/d",
+    "dt_over_rayleigh": r"$\Delta t/T_R$", "youngs_modulus_Pa": "$E$", "settle_kinetic_energy": "$E_k$",
+    "settle_max_time_s": r"$t_\mathrm{max}$", "fill_height_d": "$H/d$", "rolling_friction_m": r"$\mu_r$",
+    "damping_prefactor": "$p$", "slab_height_d": "$h/d$",
     "assignment": "assign.", "repeats": "repeats", "reference": "reference",
 }
 
@@ -140,7 +147,7 @@ def fmt_value(knob, v):
 
 def tex_num(x, digits=2):
     if not math.isfinite(x):
-        return "--"
+        return "n/a"
     return f"{x:.{digits}f}"
 
 
@@ -219,10 +226,9 @@ def macros(result, params):
     for key, _, _ in OUTPUTS:
         name = {"sigma_sat": "SatStress", "lambda": "Lambda", "k_inf": "KInf", "phi": "Phi", "agreement": "Agreement"}[key]
         r = result["reference"][key]
-        # The sd keeps two significant digits and the mean the same decimals (as janssen-fit's macros).
-        digits = max(0, 1 - math.floor(math.log10(r["sd"]))) if math.isfinite(r["sd"]) and r["sd"] > 0 else 3
-        m[f"TradeRef{name}"] = tex_num(r["mean"], digits)
-        m[f"TradeRef{name}Sd"] = tex_num(r["sd"], digits)
+        # The sd keeps two significant digits and the mean the same decimals: the paper's formatter
+        # (texnumbers.rounded, the twin of janssen-fit's).
+        m[f"TradeRef{name}"], m[f"TradeRef{name}Sd"] = rounded(r["mean"], r["sd"])
     poor = [head for key, head, _ in OUTPUTS if poorly_determined(key, result["reference"][key])]
     m["TradePoorOutputs"] = ", ".join(poor) if poor else "none"
     m["TradePoorCount"] = f"{len(poor)}"
@@ -236,9 +242,9 @@ def table(result):
              rf"knob & value & CPU s & steps & saved $\times$ & {heads} \\", r"\hline"]
     ref = result["reference"]
     lines.append(r"reference & -- & " + f"{result['reference_cpu_s']:.0f} & {result['reference_steps']:,} & 1 & ".replace(",", "{,}") +
-                 " & ".join(f"${tex_num(ref[k]['mean'], 3)}$" for k, _, _ in OUTPUTS) + r" \\")
+                 " & ".join(rounded(ref[k]['mean'], ref[k]['sd'])[0] for k, _, _ in OUTPUTS) + r" \\")
     lines.append(r"repeat scatter $\sigma$ & & & & & " +
-                 " & ".join(f"${tex_num(ref[k]['sd'], 3)}$" for k, _, _ in OUTPUTS) + r" \\")
+                 " & ".join(rounded(ref[k]['mean'], ref[k]['sd'])[1] for k, _, _ in OUTPUTS) + r" \\")
     lines.append(r"\hline")
     last = None
     for c in result["cases"].values():

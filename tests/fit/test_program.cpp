@@ -224,8 +224,10 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
     if (t.at("source") != "bottom") continue;
     if (t.at("relation") == "saturation_stress_vs_diameter" && t.at("group") == "0.3") {
       saw_d_trend = true;
-      // sigma_sat = gamma D / (4 mu_w k): slope gamma / (4 mu_w k), intercept 0 (physics.md §5.1, §5.7).
-      expect_within_errors(t.at("fit").at("slope"), silo.gamma() / (4.0 * 0.3 * silo.janssen_k), "slope in D");
+      // sigma_sat = gamma D / (4 mu_w k): slope gamma / (4 mu_w k), intercept 0 (physics.md §5.1, §5.7); the
+      // trend is fitted against D/d, so the slope per d is gamma d / (4 mu_w k).
+      expect_within_errors(t.at("fit").at("slope"), silo.gamma() * silo.particle_diameter_m / (4.0 * 0.3 * silo.janssen_k),
+                           "slope in D/d");
       expect_within_errors(t.at("fit").at("intercept"), 0.0, "intercept in D");
       EXPECT_EQ(t.at("fit").at("n_points"), 3);
     }

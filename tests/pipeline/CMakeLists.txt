@@ -31,4 +31,14 @@ if(JANSSEN_SLURM_TEST)
                        TIMEOUT 2400 RUN_SERIAL TRUE)
 endif()
 # The ci profile runs the programs: build them first, and give it the machine (it runs jobs on all cores).
-set_tests_properties(pipeline_ci_profile PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
+set_tests_properties(pipeline_ci_profile PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE FIXTURES_SETUP ci_paper)
+# Checks of the paper the ci profile built (they need its output: fixture ci_paper), and the checks' own
+# tests (each passes on good input and fails on bad), and the number formatter's Python twin.
+add_test(NAME pipeline_paper_checks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_checks.sh)
+set_tests_properties(pipeline_paper_checks PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}"
+                     FIXTURES_REQUIRED ci_paper RUN_SERIAL TRUE TIMEOUT 600)
+add_test(NAME pipeline_paper_checks_selftest COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_checks_selftest.py)
+set_tests_properties(pipeline_paper_checks_selftest PROPERTIES LABELS pipeline)
+add_test(NAME pipeline_number_format COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/study/scripts/texnumbers.py
+         ${CMAKE_SOURCE_DIR}/tests/fit/number_format_cases.tsv)
+set_tests_properties(pipeline_number_format PROPERTIES LABELS pipeline)

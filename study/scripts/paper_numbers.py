@@ -1,0 +1,210 @@
+"""Writes numbers.tex: the numbers the paper's Results section quotes about each figure, measured from the
+run files and the fits the figures are drawn from (so the text says in numbers what the figure shows).
+Every number goes through study/scripts/texnumbers.py, the paper's one formatter; a number that cannot be
+measured is written "n/a (reason)", never nan.
+
+Macros (all lengths in particle diameters d, stresses in Pa):
+  \\RepeatsNote            what the error bars of the figures are (sd over n repeats, or none for one repeat)
+  \\PeriodicPhi            bulk packing fraction of the periodic box
+  \\OvershootMax, \\OvershootCase, \\OvershootFill
+                          largest bottom stress over the weight per floor area at any batch of a cylinder case
+                          (> 1: the floor carries more than the weight, the overshoot) and where it happens
+  \\FinalWeightFractionSmall/Large (+ Case)  final bottom stress / (weight / floor area) of the smallest and
+                          largest container of the diameter series (the fraction of the weight the floor carries)
+  \\FinalWeightFractionLowMu/HighMu (+ Case) the same at the lowest and the highest friction
+  \\BaseFillOverLambda     H/lambda of the base case (bottom Janssen fit): how far its fill reaches saturation
+  \\BottomInternalMedianDiff, \\BottomInternalMaxDiff  median and largest |sigma_int(z) - sigma_bottom(z)| /
+                          sigma_bottom(z) over the batches of the diameter series, at matched depth z = fill height
+  \\TrendDiameterSlopePM, \\TrendFrictionSlopePM, ... (+ Points)  bottom-data trends of sigma_sat
+  \\BaseKWallDeep, \\BaseKWallDeepSd   mean and sd over slabs of k_wall deeper than D (base case)
+  \\KWallDeepMin, \\KWallDeepMax        its range over the cylinder cases
+  \\BulkCoordination, \\BulkPhi        coordination and packing fraction of the base case's bulk slabs
+  \\WallSlidingFraction, \\FloorSlidingFraction  fraction of side-wall and floor contacts at the Coulomb limit
+  \\StrongContactFraction  fraction of particle pairs carrying more than the mean normal force (base case)
+  \\ContrastRole, \\ContrastCaseLabel  the container fig8 sets beside the base case
+  \\StudyDataEpoch         seconds since 1970 of the newest run file: the paper's SOURCE_DATE_EPOCH
+"""
+import json
+import math
+import os
+import re
+import sys
+
+import h5py
+import numpy as np
+
+snakemake = globals()["snakemake"]
+sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
+from texnumbers import integer, not_available, plus_minus, significant  # noqa: E402
+
+P = snakemake.params
+study = json.load(open(snakemake.input.study))
+by_case = {c["case"]: c for c in study["cases"]}
+macros = {}
+
+
+def read(path):
+    with h5py.File(path, "r") as f:
+        out = {"batches": {k: f["batches"][k][()] for k in f["batches"]},
+               "material": dict(f["material"].attrs), "container": dict(f["container"].attrs),
+               "profile": {k: f["profile/branch"][k][()] for k in f["profile/branch"]},
+               "profile_attrs": dict(f["profile/branch"].attrs)}
+        out["contacts"] = {k: f["contacts"][k][()] for k in ("j", "normal_force_N", "sliding")}
+    return out
+
+
+def weight_fraction(run):
+    """Bottom stress over the weight per floor area after each batch (1 = the floor carries all the weight)."""
+    b = run["batches"]
+    g = run["material"]["gravity_m_s2"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return b["bottom_force_z_N"] / (b["mass_kg"] * g)
+
+
+runs = {c["name"]: [read(p) for p in c["runs"]] for c in P.cylinder_cases + [P.periodic_case]}
+d = runs[P.base_case["name"]][0]["material"]["particle_diameter_m"]
+label = {c["name"]: rf"$D = {c['diameter_d']:g}\,d$, $\mu = {c['friction']:g}$" + (" (deep fill)" if c["kind"] == "deep" else "")
+         for c in P.cylinder_cases}
+
+# Error bars.
+n = P.repeats
+macros["RepeatsNote"] = (f"Error bars: standard deviation over the {n} repeats of a case." if n > 1 else
+                         "One repeat per case in this profile: no error bars.")
+
+# Fig. 1: periodic box.
+macros["PeriodicPhi"] = significant(np.mean([r["profile_attrs"]["bulk_packing_fraction"] for r in runs[P.periodic_case["name"]]]), 3)
+
+# Figs. 2 and 4: the fraction of the weight on the floor, and its overshoot above 1.
+best = (-math.inf, None, None)
+for c in P.cylinder_cases:
+    for r in runs[c["name"]]:
+        wf = weight_fraction(r)
+        k = int(np.nanargmax(wf))
+        if wf[k] > best[0]:
+            best = (float(wf[k]), c["name"], float(r["batches"]["fill_height_m"][k] / d))
+macros["OvershootMax"] = significant(best[0], 3)
+# The sentence the abstract and the conclusions use: an overshoot is stated only where the data show one.
+if best[1] is None:
+    macros["OvershootSentence"] = "No cylinder case was run."
+elif best[0] > 1.0:
+    macros["OvershootSentence"] = (f"During filling the floor carried up to {significant(best[0], 3)} times the weight "
+                                   f"({label[best[1]]}), an overshoot above the weight.")
+else:
+    macros["OvershootSentence"] = (f"At no batch did the floor carry more than the weight "
+                                   f"(largest ratio {significant(best[0], 3)}).")
+macros["OvershootCase"] = label.get(best[1], not_available("no cylinder case"))
+macros["OvershootFill"] = significant(best[2], 2) if best[2] is not None else not_available("no cylinder case")
+
+
+def final_fraction(name):
+    return float(np.mean([weight_fraction(r)[-1] for r in runs[name]]))
+
+
+for role, series, key in (("Small", P.diameter_series, 0), ("Large", P.diameter_series, -1),
+                          ("LowMu", P.friction_series, 0), ("HighMu", P.friction_series, -1)):
+    if series:
+        c = series[key]
+        macros[f"FinalWeightFraction{role}"] = significant(final_fraction(c["name"]), 2)
+        macros[f"FinalWeightFraction{role}Case"] = label[c["name"]]
+    else:
+        macros[f"FinalWeightFraction{role}"] = not_available("empty series")
+        macros[f"FinalWeightFraction{role}Case"] = not_available("empty series")
+
+
+def estimate(e):
+    e = e or {}
+    v, s = e.get("value"), e.get("std_error")
+    return (math.nan if v is None else float(v)), (math.nan if s is None else float(s))
+
+
+base = by_case[P.base_case["name"]]
+lam, _ = estimate(base["bottom"]["janssen"].get("lambda_m"))
+h_base = np.mean([r["batches"]["fill_height_m"][-1] for r in runs[P.base_case["name"]]])
+macros["BaseFillOverLambda"] = significant(h_base / lam, 2) if np.isfinite(lam) and lam > 0 else \
+    not_available("no Janssen length")
+
+# Fig. 3: bottom and internal stress at matched depth (the internal profile interpolated at each batch's fill).
+diffs = []
+for c in P.diameter_series:
+    for r in runs[c["name"]]:
+        prof = r["profile"]
+        order = np.argsort(prof["depth_m"])
+        s_prof, sig_prof = prof["depth_m"][order], prof["sigma_zz_Pa"][order]
+        for h, sb in zip(r["batches"]["fill_height_m"], r["batches"]["bottom_stress_Pa"]):
+            if s_prof[0] <= h <= s_prof[-1] and sb > 0:
+                diffs.append(abs(np.interp(h, s_prof, sig_prof) - sb) / sb)
+if diffs:
+    macros["BottomInternalMedianDiff"] = significant(100 * float(np.median(diffs)), 2)
+    macros["BottomInternalMaxDiff"] = significant(100 * float(np.max(diffs)), 2)
+else:
+    macros["BottomInternalMedianDiff"] = macros["BottomInternalMaxDiff"] = not_available("no batch within the profile")
+macros["BottomInternalPoints"] = integer(len(diffs))
+
+# Fig. 5: the trends of the bottom sigma_sat (the group with the most cases).
+for relation, name in (("saturation_stress_vs_diameter", "Diameter"), ("saturation_stress_vs_inverse_wall_friction", "Friction")):
+    trends = [t for t in study.get("trends", []) if t["relation"] == relation and t["source"] == "bottom" and "slope" in t["fit"]]
+    if trends:
+        t = max(trends, key=lambda t: t["fit"]["n_points"])["fit"]
+        macros[f"Trend{name}SlopePM"] = plus_minus(*estimate(t["slope"]))
+        macros[f"Trend{name}InterceptPM"] = plus_minus(*estimate(t["intercept"]))
+        macros[f"Trend{name}Points"] = integer(t["n_points"])
+    else:
+        for q in ("SlopePM", "InterceptPM", "Points"):
+            macros[f"Trend{name}{q}"] = not_available("fewer than two cases")
+
+
+# Fig. 6: k_wall deeper than one diameter (the Janssen picture's constant k), per case.
+def deep_k_wall(name):
+    values = []
+    for r in runs[name]:
+        prof = r["profile"]
+        D = r["container"].get("diameter_m", math.nan)
+        keep = (prof["depth_m"] > D) & (prof["z_bottom_m"] > 2 * d) & np.isfinite(prof["k_wall"])
+        values.extend(prof["k_wall"][keep])
+    return np.array(values)
+
+
+kb = deep_k_wall(P.base_case["name"])
+macros["BaseKWallDeep"] = significant(kb.mean(), 2) if kb.size else not_available("no slab deeper than D")
+macros["BaseKWallDeepSd"] = significant(kb.std(ddof=1), 2) if kb.size > 1 else not_available("fewer than two slabs")
+means = [deep_k_wall(c["name"]) for c in P.cylinder_cases]
+means = [m.mean() for m in means if m.size]
+macros["KWallDeepMin"] = significant(min(means), 2) if means else not_available("no slab deeper than D")
+macros["KWallDeepMax"] = significant(max(means), 2) if means else not_available("no slab deeper than D")
+
+# Fig. 7: bulk structure and the mobilisation of the wall and floor contacts (base case).
+zs, phis, wall_sliding, floor_sliding, strong = [], [], [], [], []
+for r in runs[P.base_case["name"]]:
+    prof = r["profile"]
+    surface = r["profile_attrs"]["surface_height_m"]
+    bulk = (prof["z_top_m"] < surface - 2 * d) & (prof["z_bottom_m"] > 2 * d)
+    zs.extend(prof["coordination"][bulk])
+    phis.extend(prof["packing_fraction"][bulk])
+    c = r["contacts"]
+    wall_sliding.extend(c["sliding"][c["j"] == -2])
+    floor_sliding.extend(c["sliding"][c["j"] == -1])
+    pair_f = c["normal_force_N"][c["j"] >= 0]
+    strong.extend(pair_f > pair_f.mean())
+for key, data, digits in (("BulkCoordination", zs, 3), ("BulkPhi", phis, 3), ("WallSlidingFraction", wall_sliding, 2),
+                          ("FloorSlidingFraction", floor_sliding, 2), ("StrongContactFraction", strong, 2)):
+    macros[key] = significant(float(np.mean(data)), digits) if len(data) else not_available("no such contacts or slabs")
+
+# Fig. 8.
+macros["ContrastRole"] = P.contrast_role or not_available("one diameter only")
+macros["ContrastCaseLabel"] = label[P.contrast_case["name"]] if P.contrast_case else not_available("one diameter only")
+
+# The date of the data: the newest run file. The paper's build takes it as SOURCE_DATE_EPOCH, so that a rebuild
+# from the same results gives the same PDF, whatever day it is.
+epoch = int(max(os.path.getmtime(p) for c in P.cylinder_cases + [P.periodic_case] for p in c["runs"]))
+macros["StudyDataEpoch"] = str(epoch)
+
+NON_FINITE = re.compile(r"(?<![A-Za-z\\])(nan|inf|infinity)(?![A-Za-z])", re.IGNORECASE)
+bad = [k for k, v in macros.items() if NON_FINITE.search(v)]
+if bad:
+    raise SystemExit(f"numbers.tex: {bad} would print nan or inf")
+with open(snakemake.output.tex, "w") as f:
+    f.write("% Generated by study/scripts/paper_numbers.py from the run files and study.json.\n")
+    for k, v in macros.items():
+        f.write(f"\\newcommand{{\\{k}}}{{{v}}}\n")
+with open(snakemake.output.epoch, "w") as f:
+    f.write(f"{epoch}\n")

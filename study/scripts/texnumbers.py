@@ -1,0 +1,150 @@
+"""The paper's one number formatter, the Python twin of src/fit/latex.cpp (significant, rounded, plus_minus,
+not_available). Both are checked against the same cases (tests/fit/number_format_cases.tsv), so a value
+printed by a table script reads exactly as the same value printed by janssen-fit.
+
+Rules: fixed notation for 1e-3 <= |x| < 1e6, the integer part grouped in threes by "{,}" from five digits on
+("12{,}350"); otherwise \\ensuremath{m\\times10^{e}}; a value that is not finite is "n/a", never nan or inf.
+"""
+import math
+
+
+def _round_half_away(x):
+    """std::round: halves away from zero (Python's round() rounds halves to even)."""
+    return math.copysign(math.floor(abs(x) + 0.5), x)
+
+
+def _fixed(value, decimals):
+    decimals = max(decimals, 0)
+    scale = 10.0 ** decimals
+    r = _round_half_away(value * scale) / scale
+    if r == 0.0:
+        r = 0.0  # no "-0.00"
+    return f"{r:.{decimals}f}"
+
+
+def _exponent(x):
+    return math.floor(math.log10(abs(x)))
+
+
+def _grouped(number):
+    sign = "-" if number.startswith("-") else ""
+    body = number[len(sign):]
+    integer, dot, frac = body.partition(".")
+    if len(integer) < 5:
+        return number
+    groups = []
+    while integer:
+        groups.insert(0, integer[-3:])
+        integer = integer[:-3]
+    return sign + "{,}".join(groups) + dot + frac
+
+
+def _scientific(value, digits):
+    e = _exponent(value)
+    mantissa = _fixed(value / 10.0 ** e, digits - 1)
+    if mantissa.lstrip("-").startswith("10"):
+        e += 1  # 9.996e6 rounds to 10.0e6: renormalise to 1.00e7
+        mantissa = _fixed(value / 10.0 ** e, digits - 1)
+    return f"\\ensuremath{{{mantissa}\\times10^{{{e}}}}}"
+
+
+def _needs_scientific(x):
+    a = abs(x)
+    return a != 0.0 and (a < 1e-3 or a >= 1e6)
+
+
+def is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def not_available(reason):
+    """What the paper prints where a number cannot be given."""
+    return f"n/a ({reason})"
+
+
+def significant(value, digits=3):
+    if value is None or not is_number(float(value)):
+        return "n/a"
+    value = float(value)
+    if value == 0.0:
+        return "0"
+    if _needs_scientific(value):
+        return _scientific(value, digits)
+    e = _exponent(value)
+    decimals = digits - 1 - e
+    if decimals >= 0:
+        s = _fixed(value, decimals)
+    else:
+        unit = 10.0 ** -decimals
+        s = _fixed(_round_half_away(value / unit) * unit, 0)
+    if decimals >= 1 and _exponent(float(s)) > e:
+        s = _fixed(value, decimals - 1)  # 99.96 -> "100", not "100.0"
+    return _grouped(s)
+
+
+def rounded(value, std_error):
+    """(value, error) rounded to the error's second significant digit; ("v", "n/a") without a finite error."""
+    if value is None or not math.isfinite(float(value)):
+        return "n/a", "n/a"
+    value = float(value)
+    if std_error is None or not math.isfinite(float(std_error)) or float(std_error) <= 0.0:
+        return significant(value, 3), "n/a"
+    std_error = float(std_error)
+    decimals = 1 - _exponent(std_error)
+    if _needs_scientific(std_error):
+        error_text = _scientific(std_error, 2)
+    elif decimals >= 0:
+        error_text = _fixed(std_error, decimals)
+    else:
+        unit = 10.0 ** -decimals
+        error_text = _grouped(_fixed(_round_half_away(std_error / unit) * unit, 0))
+    if _needs_scientific(value):
+        digits = _exponent(value) + decimals + 1
+        if digits >= 1:  # a value written m x 10^e takes its error in the same form
+            return _scientific(value, digits), _scientific(std_error, 2)
+        return _fixed(value, decimals), error_text  # below the error's last digit: "0.00"
+    if decimals >= 0:
+        return _fixed(value, decimals), error_text
+    unit = 10.0 ** -decimals  # the value rounded to the error's last digit: 2036 +- 1.1e6 -> "0"
+    return _grouped(_fixed(_round_half_away(value / unit) * unit, 0)), error_text
+
+
+def plus_minus(value, std_error):
+    if value is None or not math.isfinite(float(value)):
+        return not_available("no finite estimate")
+    v, e = rounded(value, std_error)
+    if e == "n/a":
+        return f"{v} (s.e.\\ n/a)"
+    return f"\\ensuremath{{{v} \\pm {e}}}"
+
+
+def integer(n):
+    """A count: grouped like the other numbers ("45{,}000", "5000")."""
+    return _grouped(str(int(n)))
+
+
+def check_against(cases_path):
+    """Returns the mismatches of this module against the shared case file (empty when all agree)."""
+    bad = []
+    with open(cases_path) as f:
+        for line in f:
+            if not line.strip() or line.startswith("#"):
+                continue
+            fields = line.rstrip("\n").split("\t")
+            fn, a, b, expected = fields[0], float(fields[1]), fields[2], fields[3:]
+            if fn == "significant":
+                got = [significant(a, int(b))]
+            elif fn == "rounded":
+                got = list(rounded(a, float(b)))
+            else:
+                got = [plus_minus(a, float(b))]
+            if got != expected:
+                bad.append(f"{fn}({fields[1]}, {b}): got {got}, expected {expected}")
+    return bad
+
+
+if __name__ == "__main__":
+    import sys
+    mismatches = check_against(sys.argv[1])
+    print("\n".join(mismatches) or "all cases agree")
+    sys.exit(1 if mismatches else 0)

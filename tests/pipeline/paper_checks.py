@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""Checks of a built paper (the pipeline's paper/build directory), each of which can fail:
+
+  log        the LaTeX log has no undefined reference, citation or control sequence, and BibTeX found every entry
+  nonfinite  no generated .tex file (generated/*.tex, the .bbl) prints nan or inf
+  prose      no number is typed into the prose of paper.tex (prose_numbers.py, with its allow-list)
+  figures    every figure file the pipeline made is included in the paper, inside a figure with a \\label,
+             and that label is \\ref'd from the text outside the figure itself
+
+Usage: paper_checks.py BUILD_DIR FIGURES_DIR [ALLOW_LIST]
+Prints one line per failure and exits 1 if any check failed (0 when all pass).
+"""
+import glob
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from prose_numbers import read_allow_list, typed_numbers  # noqa: E402
+
+# "nan", "inf", "infinity" as words (any case), not inside a macro name such as \infty or a word like "infer".
+NON_FINITE = re.compile(r"(?<![A-Za-z\\])(nan|inf|infinity)(?![A-Za-z])", re.IGNORECASE)
+
+
+def check_log(build):
+    failures = []
+    log_path = os.path.join(build, "paper.log")
+    if not os.path.exists(log_path):
+        return [f"log: no {log_path}"]
+    log = open(log_path, errors="replace").read()
+    for pattern, what in ((r"LaTeX Warning: Reference `[^']*' on page \d+ undefined", "undefined reference"),
+                          (r"LaTeX Warning: Citation `[^']*' on page \d+ undefined", "undefined citation"),
+                          (r"There were undefined references", "undefined references"),
+                          (r"Undefined control sequence", "undefined control sequence"),
+                          (r"Label\(s\) may have changed", "labels not settled")):
+        for m in re.finditer(pattern, log):
+            failures.append(f"log: {what}: {m.group(0)}")
+    blg = os.path.join(build, "paper.blg")
+    if os.path.exists(blg):
+        for line in open(blg, errors="replace"):
+            if "I didn't find a database entry" in line or line.startswith("Warning--"):
+                failures.append(f"bibtex: {line.strip()}")
+    else:
+        failures.append("bibtex: no paper.blg (was BibTeX run?)")
+    return failures
+
+
+def check_nonfinite(build):
+    failures = []
+    files = sorted(glob.glob(os.path.join(build, "generated", "*.tex")) + glob.glob(os.path.join(build, "*.bbl")))
+    if not files:
+        return [f"nonfinite: no generated .tex files under {build}"]
+    for path in files:
+        for number, line in enumerate(open(path, errors="replace"), start=1):
+            if line.lstrip().startswith("%"):
+                continue  # comments are not printed
+            m = NON_FINITE.search(line)
+            if m:
+                failures.append(f"nonfinite: {os.path.relpath(path, build)}:{number}: '{m.group(0)}' in: {line.strip()}")
+    return failures
+
+
+def check_prose(build, allow_path):
+    tex = open(os.path.join(build, "paper.tex")).read()
+    return [f"prose: paper.tex:{n}: typed number: {line}" for n, line in typed_numbers(tex, read_allow_list(allow_path))]
+
+
+def figure_environments(tex):
+    return re.findall(r"\\begin\{figure\*?\}(.*?)\\end\{figure\*?\}", tex, flags=re.S)
+
+
+def check_figures(build, figures_dir):
+    tex = open(os.path.join(build, "paper.tex")).read()
+    tex_no_comments = re.sub(r"(?<!\\)%[^\n]*", "", tex)
+    failures = []
+    made = sorted(os.path.splitext(os.path.basename(p))[0] for p in glob.glob(os.path.join(figures_dir, "*.pdf")))
+    if not made:
+        return [f"figures: no figure files in {figures_dir}"]
+    envs = figure_environments(tex_no_comments)
+    outside = tex_no_comments
+    for env in envs:
+        outside = outside.replace(env, "")
+    for name in made:
+        holders = [env for env in envs if re.search(rf"\\includegraphics(\[[^\]]*\])?\{{figures/{re.escape(name)}(\.pdf)?\}}", env)]
+        if not holders:
+            failures.append(f"figures: {name}.pdf is made by the pipeline but not included in the paper")
+            continue
+        if len(holders) > 1:
+            failures.append(f"figures: {name}.pdf is included {len(holders)} times (a figure is never duplicated)")
+        for env in holders:
+            labels = re.findall(r"\\label\{([^}]*)\}", env)
+            if not labels:
+                failures.append(f"figures: the figure holding {name}.pdf has no \\label")
+            elif not any(re.search(rf"\\(?:ref|autoref|cref)\{{{re.escape(lab)}\}}", outside) for lab in labels):
+                failures.append(f"figures: {name}.pdf (label {labels[0]}) is never \\ref'd from the text")
+    return failures
+
+
+def main(argv):
+    if len(argv) not in (3, 4):
+        print(__doc__, file=sys.stderr)
+        return 2
+    build, figures_dir = argv[1], argv[2]
+    allow = argv[3] if len(argv) == 4 else None
+    failures = check_log(build) + check_nonfinite(build) + check_prose(build, allow) + check_figures(build, figures_dir)
+    print("\n".join(failures) if failures else "paper checks: log, non-finite numbers, typed numbers and figure references pass")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""The paper checks can fail: each check of paper_checks.py passes on a small built paper that satisfies it
+and fails on one that violates it; and pdfTeX with SOURCE_DATE_EPOCH and FORCE_SOURCE_DATE gives the same
+bytes on a rebuild, and other bytes for another epoch (so the byte-identity check of the ci paper can fail)."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_checks as pc  # noqa: E402
+
+GOOD_TEX = r"""\documentclass{article}
+\input{generated/numbers.tex}
+\begin{document}
+We fitted \NumberOfCases{} cases with $N=45$ spheres each \cite{janssen1895} (Fig.~\ref{fig:a}).
+\begin{figure}[tb]\centering
+\includegraphics[width=0.5\textwidth]{figures/fig_a.pdf}
+\caption{A figure.}\label{fig:a}
+\end{figure}
+\end{document}
+"""
+GOOD_LOG = "This is pdfTeX\nOutput written on paper.pdf (1 page).\n"
+GOOD_BLG = "This is BibTeX\nDatabase file #1: references.bib\n"
+
+
+def make(root, tex=GOOD_TEX, log=GOOD_LOG, blg=GOOD_BLG, generated="\\newcommand{\\NumberOfCases}{3}\n",
+         figures=("fig_a",)):
+    build, figs = os.path.join(root, "build"), os.path.join(root, "figures")
+    shutil.rmtree(root, ignore_errors=True)
+    os.makedirs(os.path.join(build, "generated"))
+    os.makedirs(figs)
+    open(os.path.join(build, "paper.tex"), "w").write(tex)
+    open(os.path.join(build, "paper.log"), "w").write(log)
+    open(os.path.join(build, "paper.blg"), "w").write(blg)
+    open(os.path.join(build, "generated", "numbers.tex"), "w").write(generated)
+    for f in figures:
+        open(os.path.join(figs, f + ".pdf"), "w").write("%PDF-1.4\n")
+    return build, figs
+
+
+def main():
+    failures = []
+    root = tempfile.mkdtemp(prefix="paper-checks-")
+
+    def expect(name, check, args, should_pass):
+        got = check(*args)
+        if should_pass and got:
+            failures.append(f"{name}: expected to pass, failed with {got}")
+        if not should_pass and not got:
+            failures.append(f"{name}: expected to fail, passed")
+
+    b, f = make(root)
+    expect("log, clean", pc.check_log, (b,), True)
+    expect("non-finite, clean", pc.check_nonfinite, (b,), True)
+    expect("prose, clean", pc.check_prose, (b, None), True)
+    expect("figures, clean", pc.check_figures, (b, f), True)
+
+    b, f = make(root, log=GOOD_LOG + "LaTeX Warning: Citation `vanel1999' on page 2 undefined on input line 40.\n")
+    expect("log, undefined citation", pc.check_log, (b,), False)
+    b, f = make(root, log=GOOD_LOG + "LaTeX Warning: Reference `fig:b' on page 1 undefined on input line 9.\n")
+    expect("log, undefined reference", pc.check_log, (b,), False)
+    b, f = make(root, blg=GOOD_BLG + "Warning--I didn't find a database entry for \"landry2003\"\n")
+    expect("bibtex, missing entry", pc.check_log, (b,), False)
+    for bad in ("\\newcommand{\\X}{$12 \\pm nan$}\n", "\\newcommand{\\X}{inf}\n", "\\newcommand{\\X}{-Inf}\n",
+                "a & NaN & b \\\\\n"):
+        b, f = make(root, generated=bad)
+        expect(f"non-finite, {bad.strip()}", pc.check_nonfinite, (b,), False)
+    b, f = make(root, generated="\\newcommand{\\X}{$k_\\infty$ inferred, n/a (not resolved)}\n% nan in a comment\n")
+    expect("non-finite, infty and words", pc.check_nonfinite, (b,), True)
+    b, f = make(root, tex=GOOD_TEX.replace("We fitted \\NumberOfCases{} cases", "We fitted 3 cases"))
+    expect("prose, typed number", pc.check_prose, (b, None), False)
+    b, f = make(root, tex=GOOD_TEX.replace(r"(Fig.~\ref{fig:a})", ""))
+    expect("figures, never referenced", pc.check_figures, (b, f), False)
+    b, f = make(root, figures=("fig_a", "fig_b"))
+    expect("figures, made but not included", pc.check_figures, (b, f), False)
+    b, f = make(root, tex=GOOD_TEX.replace(r"\label{fig:a}", ""))
+    expect("figures, no label", pc.check_figures, (b, f), False)
+
+    # SOURCE_DATE_EPOCH: same epoch, same bytes (built a second apart); another epoch, other bytes.
+    if shutil.which("pdflatex"):
+        doc = os.path.join(root, "date")
+        os.makedirs(doc)
+        open(os.path.join(doc, "d.tex"), "w").write("\\documentclass{article}\\begin{document}\\today\\end{document}\n")
+
+        def build(epoch):
+            env = dict(os.environ, SOURCE_DATE_EPOCH=str(epoch), FORCE_SOURCE_DATE="1")
+            subprocess.run(["pdflatex", "-interaction=nonstopmode", "d.tex"], cwd=doc, env=env, check=True,
+                           stdout=subprocess.DEVNULL)
+            return open(os.path.join(doc, "d.pdf"), "rb").read()
+
+        first = build(1700000000)
+        subprocess.run(["sleep", "1.1"], check=True)
+        if build(1700000000) != first:
+            failures.append("pdfTeX: the same SOURCE_DATE_EPOCH gave different bytes")
+        if build(1800000000) == first:
+            failures.append("pdfTeX: another SOURCE_DATE_EPOCH gave the same bytes (the date is not embedded)")
+    else:
+        failures.append("pdflatex not found")
+    shutil.rmtree(root, ignore_errors=True)
+    print("\n".join(failures) if failures else "paper checks: each passes on good input and fails on bad input")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
