@@ -21,6 +21,8 @@ Macros (all lengths in particle diameters d, stresses in Pa):
   \\BulkCoordination, \\BulkPhi        coordination and packing fraction of the base case's bulk slabs
   \\WallSlidingFraction, \\FloorSlidingFraction  fraction of side-wall and floor contacts at the Coulomb limit
   \\StrongContactFraction  fraction of particle pairs carrying more than the mean normal force (base case)
+  \\CylinderCaseCount, \\WeightScreenedCount  cylinder cases, and those whose floor carries less than the
+                          weight after the last batch
   \\ContrastRole, \\ContrastCaseLabel  the container fig8 sets beside the base case
   \\StudyDataEpoch         seconds since 1970 of the newest run file: the paper's SOURCE_DATE_EPOCH
 """
@@ -99,6 +101,9 @@ macros["OvershootFill"] = significant(best[2], 2) if best[2] is not None else no
 def final_fraction(name):
     return float(np.mean([weight_fraction(r)[-1] for r in runs[name]]))
 
+
+macros["CylinderCaseCount"] = integer(len(P.cylinder_cases))
+macros["WeightScreenedCount"] = integer(sum(1 for c in P.cylinder_cases if final_fraction(c["name"]) < 1.0))
 
 for role, series, key in (("Small", P.diameter_series, 0), ("Large", P.diameter_series, -1),
                           ("LowMu", P.friction_series, 0), ("HighMu", P.friction_series, -1)):
