@@ -11,6 +11,7 @@ from common import plt, read_json, save, value
 snakemake = globals()["snakemake"]
 study = read_json(snakemake.input.study)
 by_case = {c["case"]: c for c in study["cases"]}
+d = snakemake.params.particle_diameter_m
 fig, (ax_d, ax_mu) = plt.subplots(1, 2, figsize=(6.4, 2.8))
 styles = {"bottom": dict(fmt="o", label="bottom (filling)"), "profile": dict(fmt="s", mfc="none", label="internal profile")}
 for src, style in styles.items():
@@ -32,11 +33,11 @@ for src, style in styles.items():
         used = set(fit.get("cases", []))
         ls = "--" if src == "bottom" else ":"
         if trend["relation"] == "saturation_stress_vs_diameter":
-            # x = D/d (janssen-fit study fits against D in particle diameters)
+            # study.json's trend is against D in metres: sigma = c0 + c1 D, D = (D/d) d
             xs = [c["diameter_d"] for c in snakemake.params.diameter_series if c["name"] in used]
             if len(xs) >= 2:
                 dd = np.linspace(min(xs), max(xs), 50)
-                ax_d.plot(dd, c0 + c1 * dd, ls, lw=0.9, color="gray")
+                ax_d.plot(dd, c0 + c1 * dd * d, ls, lw=0.9, color="gray")
         elif trend["relation"] == "saturation_stress_vs_inverse_wall_friction":
             xs = [c["friction"] for c in snakemake.params.friction_series if c["name"] in used]
             if len(xs) >= 2:

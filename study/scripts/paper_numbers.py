@@ -85,8 +85,31 @@ for c in P.cylinder_cases:
         if wf[k] > best[0]:
             best = (float(wf[k]), c["name"], float(r["batches"]["fill_height_m"][k] / d))
 macros["OvershootMax"] = significant(best[0], 3)
-# The sentence the abstract and the conclusions use: an overshoot is stated only where the data show one.
-if best[1] is None:
+macros["OvershootCase"] = label.get(best[1], not_available("no cylinder case"))
+macros["OvershootFill"] = significant(best[2], 2) if best[2] is not None else not_available("no cylinder case")
+# The sentence the abstract and the conclusions use: an overshoot is stated only where the data show one. Where
+# janssen-fit's repeat-level apparent-mass analysis is in study.json (summary/apparent_mass: the overshoot
+# detected in a majority of repeats, the per-repeat largest M_app/M_fill averaged), its verdict and numbers
+# decide; otherwise the largest single-batch ratio above.
+detected, repeat_level = [], []
+for c in P.cylinder_cases:
+    am = by_case.get(c["name"], {}).get("summary", {}).get("apparent_mass")
+    if am and isinstance(am.get("max_apparent_over_fill_mass"), dict):
+        repeat_level.append((c["name"], am["max_apparent_over_fill_mass"]))
+        if am.get("overshoot") == "detected":
+            detected.append(c["name"])
+if repeat_level:
+    worst_name, worst = max(repeat_level, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
+    text = plus_minus(worst.get("value"), worst.get("std_error"))
+    if detected:
+        macros["OvershootSentence"] = (
+            f"During filling the floor carried more than the weight (an overshoot) in {integer(len(detected))} of "
+            f"{integer(len(P.cylinder_cases))} cylinder cases, up to {text} times it ({label[worst_name]}, mean over "
+            f"the repeats of each repeat's largest ratio).")
+    else:
+        macros["OvershootSentence"] = (f"No case showed an overshoot of the floor force above the weight in most of "
+                                       f"its repeats (largest ratio {text}, {label[worst_name]}).")
+elif best[1] is None:
     macros["OvershootSentence"] = "No cylinder case was run."
 elif best[0] > 1.0:
     macros["OvershootSentence"] = (f"During filling the floor carried up to {significant(best[0], 3)} times the weight "
@@ -94,8 +117,6 @@ elif best[0] > 1.0:
 else:
     macros["OvershootSentence"] = (f"At no batch did the floor carry more than the weight "
                                    f"(largest ratio {significant(best[0], 3)}).")
-macros["OvershootCase"] = label.get(best[1], not_available("no cylinder case"))
-macros["OvershootFill"] = significant(best[2], 2) if best[2] is not None else not_available("no cylinder case")
 
 
 def final_fraction(name):
@@ -150,7 +171,9 @@ for relation, name in (("saturation_stress_vs_diameter", "Diameter"), ("saturati
     trends = [t for t in study.get("trends", []) if t["relation"] == relation and t["source"] == "bottom" and "slope" in t["fit"]]
     if trends:
         t = max(trends, key=lambda t: t["fit"]["n_points"])["fit"]
-        macros[f"Trend{name}SlopePM"] = plus_minus(*estimate(t["slope"]))
+        # study.json is SI (D in m); the paper's length unit is d, so the slope against D is in Pa per d.
+        per_d = d if name == "Diameter" else 1.0
+        macros[f"Trend{name}SlopePM"] = plus_minus(*(x * per_d for x in estimate(t["slope"])))
         macros[f"Trend{name}InterceptPM"] = plus_minus(*estimate(t["intercept"]))
         macros[f"Trend{name}Points"] = integer(t["n_points"])
     else:

@@ -4,8 +4,9 @@
 What counts as prose: the body after \\begin{document}, without comments, mathematics ($...$, \\[...\\],
 \\(...\\) and the equation-like environments), the arguments of commands that take labels, keys, files or
 lengths (\\cite, \\ref, \\label, \\input, \\includegraphics, \\script, ...), optional arguments [...] and
-float placements. A digit left in what remains is an error, unless the line matches a pattern of the
-allow-list (one Python regular expression per line, # comments; tests/pipeline/prose_numbers_allow.txt).
+float placements. A digit left in what remains is an error, unless a pattern of the allow-list (one Python
+regular expression per line, # comments; tests/pipeline/prose_numbers_allow.txt) covers it: each pattern is
+cut out of the prose before the check, so it excuses only what it matches.
 
 Usage: prose_numbers.py PAPER.tex [ALLOW_LIST]   exit 0 clean, 1 typed numbers found (each listed), 2 usage.
 """
@@ -48,12 +49,14 @@ def prose_of(tex):
 
 
 def typed_numbers(tex, allow):
+    """(line number, line) of each prose line with a digit left once the allow-list's matches are cut out
+    (a pattern excuses only the text it matches, not the rest of its line)."""
     found = []
     for number, line in enumerate(prose_of(tex).split("\n"), start=1):
+        for p in allow:
+            line = p.sub(" ", line)
         if re.search(r"\d", line):
-            original = tex.split("\n")[number - 1]
-            if not any(p.search(original) for p in allow):
-                found.append((number, original.strip()))
+            found.append((number, tex.split("\n")[number - 1].strip()))
     return found
 
 
