@@ -344,6 +344,8 @@ json stress_ratio_summary(const json& repeats, const std::string& ratio) {
             {"status", ok ? "resolved" : "not resolved"},
             {"max_depth_m", summary_of(repeats, base + "/max_depth_m")}};
   s["k_inf"] = summary_of(repeats, base + "/estimates/k_inf/value");
+  // No repeat reports k_inf (each decay ran beyond the data): the asymptote is not resolved, not merely absent.
+  if (s["k_inf"]["status"] == "no value") s["k_inf"] = not_resolved_json(n);
   if (ok) {
     s["k_0"] = summary_of(repeats, base + "/estimates/k_0/value");
     s["decay_length_m"] = summary_of(repeats, base + "/estimates/decay_length_m/value");
@@ -504,6 +506,7 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
     append(pooled.k_mean, curves.k_mean);
     append(pooled.k_rr, curves.k_rr);
     append(pooled.k_wall, curves.k_wall);
+    pooled.slab_height_m = std::max(pooled.slab_height_m, curves.slab_height_m);
   }
   const RunData& first = runs.front();
   // Pooled fits with fixed density use the mean measured rho_b g of the repeats.

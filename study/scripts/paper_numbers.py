@@ -181,6 +181,21 @@ for relation, name in (("saturation_stress_vs_diameter", "Diameter"), ("saturati
             macros[f"Trend{name}{q}"] = not_available("fewer than two cases")
 
 
+# The scaling collapse of janssen-fit study (sigma_zz/(rho_b g D) against s/D across diameters at one mu_w):
+# the group with the most diameters.
+groups = [g for g in study.get("scaling_collapse", []) if isinstance(g, dict) and g.get("cases")]
+if groups:
+    g = max(groups, key=lambda g: len(g["cases"]))
+    macros["CollapseMaxSpread"] = significant(100 * g["max_relative_spread"], 2) if g.get("max_relative_spread") is not None \
+        else not_available("no common depth range")
+    macros["CollapseMeanSpread"] = significant(100 * g["mean_relative_spread"], 2) if g.get("mean_relative_spread") is not None \
+        else not_available("no common depth range")
+    macros["CollapseCases"] = integer(len(g["cases"]))
+    macros["CollapseFriction"] = f"{g.get('wall_friction', math.nan):g}"
+else:
+    for k in ("CollapseMaxSpread", "CollapseMeanSpread", "CollapseCases", "CollapseFriction"):
+        macros[k] = not_available("fewer than two diameters at one friction")
+
 # Fig. 6: k_wall deeper than one diameter (the Janssen picture's constant k), per case.
 def deep_k_wall(name):
     values = []
