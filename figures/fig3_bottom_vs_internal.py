@@ -9,7 +9,7 @@ from common import case_label, mean_sd, plt, read_run, save
 
 snakemake = globals()["snakemake"]
 cases = snakemake.params.cases
-fig, axes = plt.subplots(1, len(cases), figsize=(1.9 * len(cases) + 0.6, 2.6), sharey=False, squeeze=False)
+fig, axes = plt.subplots(1, len(cases), figsize=(2.6 * len(cases) + 0.6, 2.8), sharey=False, squeeze=False)
 for ax, case in zip(axes[0], cases):
     runs = [read_run(p) for p in case["runs"]]
     d = runs[0]["material"]["particle_diameter_m"]
@@ -21,7 +21,7 @@ for ax, case in zip(axes[0], cases):
     ax.errorbar(h / d, s, yerr=s_sd, fmt="o", ms=3.5, label="bottom (filling)")
     ax.errorbar(depth[keep] / d, szz[keep], yerr=szz_sd[keep], fmt="s", ms=3, mfc="none", label="internal (final)")
     ax.set_title(case_label(case), fontsize=8.5)
-    ax.set_xlabel(r"depth $z/d$ (bottom: fill height)")
+    ax.set_xlabel(r"depth or fill height $z/d$")
 axes[0][0].set_ylabel(r"vertical stress $\sigma_{zz}$ (Pa)")
 axes[0][0].legend()
 fig.tight_layout()
