@@ -9,8 +9,13 @@ from common import case_label, mean_sd, plt, read_run, save
 
 snakemake = globals()["snakemake"]
 cases = snakemake.params.cases
-fig, axes = plt.subplots(1, len(cases), figsize=(2.6 * len(cases) + 0.6, 2.8), sharey=False, squeeze=False)
-for ax, case in zip(axes[0], cases):
+# At most two panels a row, so that a long diameter series keeps readable labels.
+ncols = min(len(cases), 2)
+nrows = -(-len(cases) // ncols)
+fig, axes = plt.subplots(nrows, ncols, figsize=(3.1 * ncols + 0.4, 2.6 * nrows), sharey=False, squeeze=False)
+for ax in axes.flat[len(cases):]:
+    ax.axis("off")
+for ax, case in zip(axes.flat, cases):
     runs = [read_run(p) for p in case["runs"]]
     d = runs[0]["material"]["particle_diameter_m"]
     h, _ = mean_sd([r["batches"]["fill_height_m"] for r in runs])
@@ -22,7 +27,8 @@ for ax, case in zip(axes[0], cases):
     ax.errorbar(depth[keep] / d, szz[keep], yerr=szz_sd[keep], fmt="s", ms=3, mfc="none", label="internal (final)")
     ax.set_title(case_label(case), fontsize=8.5)
     ax.set_xlabel(r"depth or fill height $z/d$")
-axes[0][0].set_ylabel(r"vertical stress $\sigma_{zz}$ (Pa)")
+for row in axes:
+    row[0].set_ylabel(r"vertical stress $\sigma_{zz}$ (Pa)")
 axes[0][0].legend()
 fig.tight_layout()
 save(fig, snakemake)

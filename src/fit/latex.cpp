@@ -79,10 +79,10 @@ std::string scientific(double value, int significant_digits) {
   return "\\ensuremath{" + mantissa + "\\times10^{" + std::to_string(e) + "}}";
 }
 
-// Fixed notation for 1e-3 <= |x| < 1e6, otherwise scientific: the same range in every table and macro.
+// Fixed notation for 1e-4 <= |x| < 1e6, otherwise scientific: the same range in every table and macro.
 bool needs_scientific(double x) {
   const double a = std::fabs(x);
-  return a != 0.0 && (a < 1e-3 || a >= 1e6);
+  return a != 0.0 && (a < 1e-4 || a >= 1e6);
 }
 }  // namespace
 

@@ -15,7 +15,7 @@ namespace janssen::fit::latex {
 std::string letters_only(const std::string& label);
 
 // The paper's one number formatter (study/scripts/texnumbers.py is its Python twin; both are checked against
-// the shared cases of tests/fit/number_format_cases.tsv). Rules: fixed notation for 1e-3 <= |x| < 1e6 with the
+// the shared cases of tests/fit/number_format_cases.tsv). Rules: fixed notation for 1e-4 <= |x| < 1e6 with the
 // integer part grouped in threes by "{,}" from five digits on ("12{,}350"), otherwise
 // "\ensuremath{3.36\times10^{5}}"; a value that is not finite is "n/a", never "nan" or "inf".
 

@@ -2,7 +2,7 @@
 not_available). Both are checked against the same cases (tests/fit/number_format_cases.tsv), so a value
 printed by a table script reads exactly as the same value printed by janssen-fit.
 
-Rules: fixed notation for 1e-3 <= |x| < 1e6, the integer part grouped in threes by "{,}" from five digits on
+Rules: fixed notation for 1e-4 <= |x| < 1e6, the integer part grouped in threes by "{,}" from five digits on
 ("12{,}350"); otherwise \\ensuremath{m\\times10^{e}}; a value that is not finite is "n/a", never nan or inf.
 """
 import math
@@ -50,7 +50,7 @@ def _scientific(value, digits):
 
 def _needs_scientific(x):
     a = abs(x)
-    return a != 0.0 and (a < 1e-3 or a >= 1e6)
+    return a != 0.0 and (a < 1e-4 or a >= 1e6)
 
 
 def is_number(x):
