@@ -9,7 +9,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import COLORS, plt, read_json, save
+from common import COLORS, case_label, plt, read_json, save
 
 snakemake = globals()["snakemake"]
 fig, axes = plt.subplots(1, 2, figsize=(6.4, 2.9), sharey=True)
@@ -25,10 +25,10 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
         color = COLORS[k % len(COLORS)]
         n = fit["summary"]["n_repeats"]
         ax.errorbar(fill, ratio * fill, yerr=ratio_se * fill if n > 1 else None, fmt="o", ms=3.2, color=color,
-                    label=f"{case['label']} (n = {n})")
+                    label=f"{case_label(case)} ($n = {n}$)")
         ms = am["screening_mass_kg"]["value"]
         if ms is not None:
-            x = np.linspace(0, fill.max() * 1.05, 100)
+            x = np.linspace(fill.min(), fill.max(), 100)  # the fit covers the batches only
             ax.plot(x, (ms / m_final) * (1 - np.exp(-x / (ms / m_final))), "--", color=color, lw=0.9)
     x = np.linspace(0, 1.05, 10)
     ax.plot(x, x, "k:", lw=1, label=r"$M_\mathrm{app}=M_\mathrm{fill}$")

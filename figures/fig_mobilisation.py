@@ -8,7 +8,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import COLORS, plt, read_json, save
+from common import COLORS, case_label, plt, read_json, save
 
 snakemake = globals()["snakemake"]
 d = snakemake.params.particle_diameter_m
@@ -19,14 +19,14 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
         fit = read_json(case["fit"])
         color = COLORS[k % len(COLORS)]
         coulomb = fit["summary"]["wall"]["coulomb_fraction"]["value"]
-        label = case["label"] + ("" if coulomb is None else f"; Coulomb {coulomb:.2f}")
+        label = case_label(case) + ("" if coulomb is None else f"; at Coulomb limit: {coulomb:.2f}")
         for r, rep in enumerate(fit["repeats"]):
             w = rep["analyses"]["wall"]
             depth = np.array(w["depth_m"], dtype=float) / d
             mob = np.array([np.nan if m is None else m for m in w["mobilisation"]], dtype=float)
             ax.plot(depth, mob, "o-", ms=2.5, lw=0.7, color=color, alpha=0.8, label=label if r == 0 else None)
     ax.axhline(1.0, color="k", lw=0.8, ls=":")
-    ax.set_xlabel("depth $s/d$")
+    ax.set_xlabel(r"depth below the surface $s/d$")
     ax.set_title(title, fontsize=8)
     ax.legend(fontsize=6.5, loc="upper left", framealpha=0.9)
 axes[0].set_ylabel(r"mobilisation $\tau_w/(\mu_w p_w)$")

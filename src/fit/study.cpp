@@ -149,6 +149,7 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
 struct Trend {
   std::string source, relation, group_label, group_letters;
   json result;
+  double particle_diameter_m = 1.0;  // the paper's length unit d: tables and macros give lengths in d
 };
 
 // Groups cases by a key (to 6 significant digits) and fits a repeat-level quantity against x(case) per group.
@@ -164,7 +165,8 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
     for (const auto& [label, points] : groups) {
       json result = weighted_line_json(points);
       if (!result.contains("slope")) continue;  // fewer than two distinct x with errors in this group
-      out.push_back({source, relation, label, group_prefix + latex::letters_only(label), result});
+      out.push_back({source, relation, label, group_prefix + latex::letters_only(label), result,
+                     rows.empty() ? 1.0 : rows.front().particle_diameter_m});
     }
   }
   return out;
@@ -247,9 +249,9 @@ void add_summary_macros(latex::MacroFile& m, const std::string& prefix, const st
     m.add(prefix + "Err" + suffix, "n/a (one repeat)");
     m.add(prefix + "PM" + suffix, "\\ensuremath{" + v + "}~(one repeat)");
   } else {
-    const std::string word = status == "not resolved" ? "not resolved" : "n/a";
+    const std::string word = status == "not resolved" ? "not resolved" : latex::not_available("no estimate");
     m.add(prefix + suffix, word);
-    m.add(prefix + "Err" + suffix, "n/a");
+    m.add(prefix + "Err" + suffix, latex::not_available(status == "not resolved" ? "not resolved" : "no estimate"));
     m.add(prefix + "PM" + suffix, word);
   }
 }
@@ -320,29 +322,48 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
                                             std::to_string(bi.at("n_matched").get<std::size_t>()));
 }
 
+// The paper gives lengths in particle diameters d (the figures' axes are D/d and lambda/d), while study.json
+// keeps SI. A trend's coefficients in those units: x = D/d multiplies the slope by d; y = lambda/d divides
+// both coefficients by d.
+struct DisplayScale {
+  double intercept, slope;
+};
+DisplayScale display_scale(const Trend& t) {
+  const Relation& rel = relation_named(t.relation);
+  const double d = t.particle_diameter_m;
+  const double y = std::string(rel.quantity) == "lambda_m" ? 1.0 / d : 1.0;
+  return {y, y * (rel.against_diameter ? d : 1.0)};
+}
+
+// chi^2/nu of a trend, or why there is none (a line through two points has no degree of freedom left).
+std::string reduced_chi2_text(const json& result) {
+  const double chi2 = number_or_nan(result.value("reduced_chi2", json()));
+  if (std::isfinite(chi2)) return latex::significant(chi2, 3);
+  return latex::not_available(result.value("dof", 0) == 0 ? "no degree of freedom" : "not finite");
+}
+
 void add_trend_macros(latex::MacroFile& m, const Trend& t) {
   const std::string prefix = "Trend" + capitalised(t.source) + relation_named(t.relation).macro;
   const std::string suffix = "Group" + t.group_letters;
+  const DisplayScale scale = display_scale(t);
   for (const char* coeff : {"slope", "intercept"}) {
+    const double f = std::string(coeff) == "slope" ? scale.slope : scale.intercept;
     const Estimate e{number_or_nan(t.result.at(coeff).at("value")), number_or_nan(t.result.at(coeff).at("std_error"))};
-    m.add_with_error(prefix + capitalised(coeff), suffix, e.value, e.std_error);
+    m.add_with_error(prefix + capitalised(coeff), suffix, e.value * f, e.std_error * f);
   }
-  m.add(prefix + "ReducedChiSq" + suffix, latex::significant(number_or_nan(t.result.at("reduced_chi2")), 3));
+  m.add(prefix + "ReducedChiSq" + suffix, reduced_chi2_text(t.result));
   m.add(prefix + "Points" + suffix, std::to_string(t.result.at("n_points").get<std::size_t>()));
 }
 
 // ---- tables ----
-std::string pm(const Estimate& e) {
-  const auto [v, err] = latex::rounded(e.value, e.std_error);
-  return "$" + v + " \\pm " + err + "$";
-}
+std::string pm(const Estimate& e) { return latex::plus_minus(e.value, e.std_error); }
 
 // A table cell of a repeat summary: $v \pm e$, $v$ (1) for one repeat, n.r. for not resolved, -- for none.
 std::string cell(const json& s, double scale = 1.0) {
   const std::string status = summary_status(s);
   const Estimate e = summary_estimate(s);
   if (status == "ok") return pm({e.value * scale, e.std_error * scale});
-  if (status == "one repeat") return "$" + latex::significant(e.value * scale, 3) + "$\\,(1)";
+  if (status == "one repeat") return latex::significant(e.value * scale, 3) + "\\,(1)";
   if (status == "not resolved") return "n.r.";
   return "--";
 }
@@ -422,20 +443,23 @@ std::string trend_table(const std::vector<Trend>& trends) {
   std::ostringstream t;
   t << "% Weighted linear fits y = c0 + c1 x across cases (janssen-fit study, gsl_fit_wlinear, weights 1/se^2 with\n"
     << "% se the repeat-level error of each case; covariance scaled by max(1, chi2/nu)). SI units: sigma_sat in Pa,\n"
-    << "% lambda in m, D in m.\n"
+    << "% lambda in m, D in m in study.json; here in particle diameters: x = D/d, lambda/d.\n"
     << "\\begin{tabular}{lllrrrr}\n\\hline\n"
     << "data & relation & group & $c_0$ & $c_1$ & $\\chi^2/\\nu$ & points \\\\\n\\hline\n";
   for (const Trend& tr : trends) {
     const Relation& rel = relation_named(tr.relation);
     const std::string y = std::string(rel.quantity) == "saturation_stress_Pa" ? "\\sigma_\\mathrm{sat}"
-                          : std::string(rel.quantity) == "lambda_m"          ? "\\lambda"
+                          : std::string(rel.quantity) == "lambda_m"          ? "\\lambda/d"
                                                                               : "k";
-    const std::string x = rel.against_diameter ? "D" : rel.inverse_friction ? "1/\\mu_w" : "\\mu_w";
-    const Estimate c0{number_or_nan(tr.result["intercept"]["value"]), number_or_nan(tr.result["intercept"]["std_error"])};
-    const Estimate c1{number_or_nan(tr.result["slope"]["value"]), number_or_nan(tr.result["slope"]["std_error"])};
+    const std::string x = rel.against_diameter ? "D/d" : rel.inverse_friction ? "1/\\mu_w" : "\\mu_w";
+    const DisplayScale scale = display_scale(tr);
+    const Estimate c0{number_or_nan(tr.result["intercept"]["value"]) * scale.intercept,
+                      number_or_nan(tr.result["intercept"]["std_error"]) * scale.intercept};
+    const Estimate c1{number_or_nan(tr.result["slope"]["value"]) * scale.slope,
+                      number_or_nan(tr.result["slope"]["std_error"]) * scale.slope};
     t << tr.source << " & $" << y << "(" << x << ")$ & " << (rel.against_diameter ? "$\\mu_w = " : "$D/d = ")
       << tr.group_label << "$ & " << pm(c0) << " & " << pm(c1) << " & "
-      << latex::significant(number_or_nan(tr.result["reduced_chi2"]), 3) << " & " << tr.result["n_points"].get<std::size_t>()
+      << reduced_chi2_text(tr.result) << " & " << tr.result["n_points"].get<std::size_t>()
       << " \\\\\n";
   }
   t << "\\hline\n\\end{tabular}\n";

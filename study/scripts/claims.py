@@ -220,18 +220,25 @@ def rule_force_balance(residuals):
 # ---- the pipeline's part ----
 
 def fmt(summary, digits=3):
-    """A repeat summary as text: 'v +- e' (n), 'v (one repeat)' or 'not resolved'."""
+    """A repeat summary as text through the paper's formatter (texnumbers.py): 'v +- e', 'v (one repeat)' or
+    'not resolved'."""
+    from texnumbers import plus_minus, significant
     if not summary or summary.get("value") is None:
         return summary.get("status", "n/a") if summary else "n/a"
     v = summary["value"]
     if summary.get("status") == "ok":
-        return f"{v:.{digits}g} $\\pm$ {summary['std_error']:.2g}"
-    return f"{v:.{digits}g} (one repeat)"
+        return plus_minus(v, summary["std_error"])
+    return f"{significant(v, digits)} (one repeat)"
 
 
 def main(snakemake):
+    import sys
+
     import h5py
     import numpy as np
+
+    sys.path.insert(0, snakemake.scriptdir)  # texnumbers.py, the paper's one number formatter
+    from texnumbers import integer, plus_minus, significant
 
     study = json.load(open(snakemake.input.study))
     by_case = {c["case"]: c for c in study["cases"]}
@@ -250,9 +257,9 @@ def main(snakemake):
     # Agreement of bottom and internal stress at matched depth (Fig. 3).
     verdict, d = rule_agreement([summary[c]["bottom_vs_internal"] for c in diameters])
     macros["AgreementMatched"], macros["AgreementCount"] = str(d["matched"]), str(d["agree"])
-    add(findings, "agreement", "Bottom-gauged and internal vertical stress agree (Fig.~3)",
+    add(findings, "agreement", "Bottom-gauged and internal vertical stress agree (Fig.~\\ref{fig:bottom-internal})",
         f"{d['agree']} of {d['matched']} matched depths agree" +
-        (f" (median 95\\,\\% half-width {100 * d['median_relative_half_width']:.0f}\\,\\% of the stress)"
+        (f" (median 95\\,\\% half-width {significant(100 * d['median_relative_half_width'], 2)}\\,\\% of the stress)"
          if math.isfinite(d["median_relative_half_width"]) else " (no repeat-level interval)"),
         verdict, RULES["agreement"])
 
@@ -261,22 +268,23 @@ def main(snakemake):
     verdict, d = rule_saturation(gains)
     macros["SaturatedCount"], macros["CylinderCases"] = str(d["saturated"]), str(d["cases"])
     ratios = [summary[c]["apparent_mass"]["final_apparent_over_fill_mass"]["value"] for c in cylinders]
-    add(findings, "saturation", "The bottom stress saturates as the silo fills (Figs.~2, 4)",
+    add(findings, "saturation", "The bottom stress saturates as the silo fills (Figs.~\\ref{fig:bottom-diameter}, \\ref{fig:bottom-friction}, \\ref{fig:apparent-mass})",
         f"gain over the last third below 10\\,\\% in {d['saturated']} of {d['cases']} cases, above in "
         f"{d['not_saturated']}; final $M_\\mathrm{{app}}/M_\\mathrm{{fill}}$ "
-        f"{min(_number(r) for r in ratios):.2f}--{max(_number(r) for r in ratios):.2f}", verdict, RULES["saturation"])
+        f"{significant(min(_number(r) for r in ratios), 2)}--{significant(max(_number(r) for r in ratios), 2)}", verdict,
+        RULES["saturation"])
 
     # Hydrostatic region from the internal profile.
     verdict, d = rule_hydrostatic([(summary[c]["profile"], summary[c]["n_repeats"]) for c in cylinders])
     macros["HydrostaticCount"] = str(d["with_region"])
-    add(findings, "hydrostatic", "A hydrostatic region lies above the exponential saturation (Figs.~2, 4)",
+    add(findings, "hydrostatic", "A hydrostatic region lies above the exponential saturation (Figs.~\\ref{fig:bottom-diameter}, \\ref{fig:bottom-friction})",
         f"resolved hydrostatic depth in the internal profile of {d['with_region']} of {d['cases']} cases; "
         f"Janssen preferred in {d['without']}", verdict, RULES["hydrostatic"])
 
     # k decreasing to a constant.
     verdict, d = rule_k_decrease([(summary[c]["stress_ratio"]["k_wall"], summary[c]["n_repeats"]) for c in cylinders])
     macros["KDecreasingCount"] = str(d["decreasing"])
-    add(findings, "k_decrease", "The Janssen coefficient decreases with depth to a constant (Fig.~6)",
+    add(findings, "k_decrease", "The Janssen coefficient decreases with depth to a constant (Fig.~\\ref{fig:ratio})",
         f"$k_\\mathrm{{wall}}(s)$ decreases to a resolved constant in {d['decreasing']} of {d['cases']} cases, "
         f"not in {d['not_decreasing']}", verdict, RULES["k_decrease"])
 
@@ -285,11 +293,23 @@ def main(snakemake):
         out = [t for t in study["trends"] if t["relation"] == relation and t["source"] == "bottom"]
         return max(out, key=lambda t: t["fit"]["n_points"])["fit"] if out else None
 
+    d_particle = float(by_case[snakemake.params.base_case]["particle_diameter_m"])
+
+    def slope_scale(relation):
+        """study.json's slopes are SI (D in m, lambda in m); the paper's unit of length is d (docs/fit.md)."""
+        x = d_particle if relation.endswith("_vs_diameter") else 1.0
+        y = 1.0 / d_particle if relation.startswith("lambda") else 1.0
+        return x * y
+
+    def slope_unit(relation):
+        return {"saturation_stress_vs_diameter": "Pa per $d$", "saturation_stress_vs_inverse_wall_friction": "Pa",
+                "lambda_vs_diameter": "", "lambda_vs_inverse_wall_friction": "$d$"}.get(relation, "")
+
     for key, relation, claim, sign, what in (
             ("trend_sat_diameter", "saturation_stress_vs_diameter",
-             "The saturation stress grows with the container diameter (Fig.~5)", +1, "d$\\sigma_\\mathrm{sat}$/d$D$"),
+             "The saturation stress grows with the container diameter (Fig.~\\ref{fig:saturation})", +1, "d$\\sigma_\\mathrm{sat}$/d$D$"),
             ("trend_sat_friction", "saturation_stress_vs_inverse_wall_friction",
-             "The saturation stress falls as the friction rises (Fig.~5)", +1, "d$\\sigma_\\mathrm{sat}$/d$(1/\\mu)$"),
+             "The saturation stress falls as the friction rises (Fig.~\\ref{fig:saturation})", +1, "d$\\sigma_\\mathrm{sat}$/d$(1/\\mu)$"),
             ("trend_lambda_diameter", "lambda_vs_diameter", "The Janssen length grows with the diameter", +1,
              "d$\\lambda$/d$D$"),
             ("trend_lambda_friction", "lambda_vs_inverse_wall_friction", "The Janssen length falls as the friction rises",
@@ -297,10 +317,10 @@ def main(snakemake):
         fit = trend(relation)
         verdict, d = rule_trend(fit, sign)
         name = "".join(w.capitalize() for w in key.split("_"))
-        macros[f"{name}Significance"] = f"{d['z']:.1f}" if math.isfinite(d["z"]) else "n/a"
+        macros[f"{name}Significance"] = significant(d["z"], 2) if math.isfinite(d["z"]) else "n/a (no slope error)"
         measured = ("no trend could be fitted (fewer than two cases with repeat errors)" if fit is None else
-                    f"{what} = {_number(fit['slope']['value']):.3g} $\\pm$ {_number(fit['slope']['std_error']):.2g} "
-                    f"(bottom data, {fit['n_points']} cases)")
+                    f"{what} = {plus_minus(_number(fit['slope']['value']) * slope_scale(relation), _number(fit['slope']['std_error']) * slope_scale(relation))} "
+                    f"{slope_unit(relation)} (bottom data, {fit['n_points']} cases)")
         add(findings, key, claim, measured, verdict, RULES["trend"])
 
     # Contact forces: the distribution is the same at every depth beyond the top.
@@ -311,9 +331,9 @@ def main(snakemake):
             bands += [(float(s[k].attrs["fraction_below_mean"]), int(s[k].attrs["count"]))
                       for k in s if k.startswith("interior_band_")]
     verdict, d = rule_contact_forces(bands)
-    macros["ForceFractionBelowMean"] = f"{d.get('mean', math.nan):.2f}" if bands else "--"
-    macros["ForceFractionSpread"] = f"{d['spread']:.2f}" if math.isfinite(d["spread"]) else "--"
-    add(findings, "forces", "Contact forces are stabilised beyond the hydrostatic region (Fig.~7)",
+    macros["ForceFractionBelowMean"] = significant(d.get("mean", math.nan), 2) if bands else "n/a (no depth bands)"
+    macros["ForceFractionSpread"] = significant(d["spread"], 2) if math.isfinite(d["spread"]) else "n/a (one band)"
+    add(findings, "forces", "Contact forces are stabilised beyond the hydrostatic region (Fig.~\\ref{fig:contacts})",
         f"fraction of interior contacts below the mean force {macros['ForceFractionBelowMean']}, spread over "
         f"depth bands {macros['ForceFractionSpread']}", verdict, RULES["forces"])
 
@@ -330,13 +350,13 @@ def main(snakemake):
                           (mat["particle_density_kg_m3"] * attrs["bulk_packing_fraction"] * mat["gravity_m_s2"]))
             bottom.append(f["batches/bottom_force_z_N"][-1] / (f["batches/mass_kg"][-1] * mat["gravity_m_s2"]))
     slope_ratio, bottom_ratio = float(np.mean(slopes)), float(np.mean(bottom))
-    macros["PeriodicSlopeRatio"], macros["PeriodicBottomRatio"] = f"{slope_ratio:.3f}", f"{bottom_ratio:.4f}"
+    macros["PeriodicSlopeRatio"], macros["PeriodicBottomRatio"] = significant(slope_ratio, 4), significant(bottom_ratio, 5)
     verdict, _ = rule_periodic(slope_ratio, bottom_ratio)
-    add(validations, "periodic", "Periodic box: the stress is hydrostatic (Fig.~1)",
-        f"internal slope / $\\rho_p\\phi g$ = {slope_ratio:.3f}; bottom force / weight = {bottom_ratio:.4f}",
+    add(validations, "periodic", "Periodic box: the stress is hydrostatic (Fig.~\\ref{fig:periodic})",
+        f"internal slope / $\\rho_p\\phi g$ = {significant(slope_ratio, 4)}; bottom force / weight = {significant(bottom_ratio, 5)}",
         verdict, RULES["periodic"])
     verdict, d = rule_force_balance([summary[c]["force_balance"]["relative_rms_residual"] for c in cylinders])
-    macros["ForceBalanceWorst"] = f"{d['worst']:.3f}" if math.isfinite(d["worst"]) else "n/a"
+    macros["ForceBalanceWorst"] = significant(d["worst"], 3) if math.isfinite(d["worst"]) else "n/a (no slab)"
     add(validations, "balance", "The slab profiles close the vertical force balance",
         f"largest rms residual / $\\rho_b g$: {macros['ForceBalanceWorst']}", verdict, RULES["balance"])
 
@@ -367,7 +387,10 @@ def main(snakemake):
         aliases[f"{role}CaseName"] = "\\texttt{" + case.replace("_", "\\_") + "}"
 
     def table(rows):
-        out = ("\\begin{tabular}{p{0.26\\textwidth}p{0.32\\textwidth}p{0.1\\textwidth}p{0.24\\textwidth}}\n\\hline\n"
+        # Ragged columns: justified text in narrow cells hyphenates badly ("not re-solved"). Figure numbers are
+        # \ref's to the paper's labels (paper/paper.tex), so they follow the paper's numbering.
+        col = "".join(f">{{\\raggedright\\arraybackslash}}p{{{w}\\textwidth}}" for w in (0.25, 0.31, 0.11, 0.25))
+        out = (f"\\begin{{tabular}}{{{col}}}\n\\hline\n"
                "claim & this reproduction & verdict & rule \\\\\n\\hline\n")
         for claim, measured, verdict, rule in rows:
             out += f"{claim} & {measured} & \\textbf{{{verdict}}} & {rule} \\\\\n"
