@@ -39,6 +39,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(hwy 1.0 REQUIRED)  # Google Highway (libhwy-dev): the portable SIMD kernels
 find_package(Ceres REQUIRED)
 
 if(NOT CLI11_FOUND)

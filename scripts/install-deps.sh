@@ -7,7 +7,7 @@
 set -euo pipefail
 what=${1:-build}
 build_pkgs=(g++ cmake make pkg-config libeigen3-dev libgsl-dev libhdf5-dev libceres-dev
-            libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev hdf5-tools nlohmann-json3-dev)
+            libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev hdf5-tools nlohmann-json3-dev libhwy-dev)
 pipeline_pkgs=(snakemake python3-matplotlib python3-h5py python3-numpy python3-yaml python3-jsonschema
                texlive-latex-base texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended
                texlive-science latexmk poppler-utils)

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -517,10 +518,10 @@ TEST(Determinism, EqualSpheresShortcutGivesTheSameBits) {
   EXPECT_EQ(b.force.back(), b.mass.back() * s.gravity_m_s2);  // the odd one touched nothing
 }
 
-// The SIMD level of the contact kernel (contact_batch.hpp) changes the speed, never the bits: the cloud in
-// the cylinder, 300 steps with the baseline kernel and with the best this CPU has, threaded, in blocks of 64.
+// The SIMD level (the contact kernel, contact_batch.hpp, and the lane kernels, simd_kernels.hpp) changes the
+// speed, never the bits: the cloud in the cylinder, 300 steps at the baseline level and at every other level
+// this CPU has, threaded, in blocks of 64. A level the CPU lacks is named in the output.
 TEST(Determinism, SimdLevelGivesTheSameBits) {
-  if (best_simd_level() == SimdLevel::Baseline) GTEST_SKIP() << "this CPU has only the baseline kernel";
   const ThreadedThresholds threaded(64);
   SystemSettings s = cloud_in_cylinder();
   s.particle_material.rolling_friction_m = 1e-5;
@@ -535,14 +536,24 @@ TEST(Determinism, SimdLevelGivesTheSameBits) {
     return sys;
   };
   const auto baseline = run(SimdLevel::Baseline);
-  const auto best = run(best_simd_level());
-  set_simd_level(saved);
   EXPECT_GT(baseline->neighbors().builds(), 2u);
-  expect_same_particle_bits(baseline->particles(), best->particles(), baseline->particles().size());
-  const NeighborList& a = baseline->neighbors();
-  const NeighborList& b = best->neighbors();
-  ASSERT_EQ(a.history.size(), b.history.size());
-  EXPECT_EQ(std::memcmp(a.history.data(), b.history.data(), a.history.size() * sizeof(ContactHistory)), 0);
+  int compared = 0;
+  for (SimdLevel level : {SimdLevel::Avx2, SimdLevel::Avx512}) {
+    if (level > best_simd_level()) {
+      std::printf("[   NOTE   ] SIMD level %s: not on this CPU, not compared here\n", simd_level_name(level));
+      continue;
+    }
+    SCOPED_TRACE(simd_level_name(level));
+    const auto other = run(level);
+    expect_same_particle_bits(baseline->particles(), other->particles(), baseline->particles().size());
+    const NeighborList& a = baseline->neighbors();
+    const NeighborList& b = other->neighbors();
+    ASSERT_EQ(a.history.size(), b.history.size());
+    EXPECT_EQ(std::memcmp(a.history.data(), b.history.data(), a.history.size() * sizeof(ContactHistory)), 0);
+    ++compared;
+  }
+  set_simd_level(saved);
+  if (compared == 0) GTEST_SKIP() << "this CPU has only the baseline level: nothing to compare it with";
 }
 
 // The block rule: n/8 rounded up, between 256 and the largest block (8192 by default).

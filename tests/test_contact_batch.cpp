@@ -11,6 +11,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -20,6 +21,7 @@
 #include "contact_batch.hpp"
 #include "dem_test_support.hpp"
 #include "neighbor_list.hpp"
+#include "simd_kernels.hpp"
 
 namespace dem {
 namespace {
@@ -92,7 +94,10 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
   const std::vector<Contact> contacts = random_contacts(61, 20261215);  // 61 = 7 x 8 + 5: a remainder
   int sliding = 0;
   for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
-    if (level > best_simd_level()) continue;
+    if (level > best_simd_level()) {
+      std::printf("[   NOTE   ] SIMD level %s: not on this CPU, not tested here\n", simd_level_name(level));
+      continue;
+    }
     SCOPED_TRACE(simd_level_name(level));
     ContactBatch b;
     fill(b, contacts);
@@ -148,7 +153,10 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
   const double dt = 2e-6;
   const std::vector<Contact> contacts = random_contacts(37, 7);  // 37 = 4 x 8 + 5
   for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
-    if (level > best_simd_level()) continue;
+    if (level > best_simd_level()) {
+      std::printf("[   NOTE   ] SIMD level %s: not on this CPU, not tested here\n", simd_level_name(level));
+      continue;
+    }
     SCOPED_TRACE(simd_level_name(level));
     ContactBatch b;
     b.count = static_cast<int>(contacts.size());
@@ -264,13 +272,12 @@ TEST(ContactBatch, SimdLevelCanBeLoweredButNotRaisedAboveTheCpus) {
   EXPECT_EQ(simd_level(), saved);
 }
 
-#if defined(DEM_HAVE_X86_SIMD_LEVELS)
-// The AVX-512 pair test (sweep_pairs_avx512) against the force sweep's scalar test, written here with Eigen
+// The pair test in lanes (simd_kernels.hpp sweep_pairs) against the force sweep's scalar test, written here with Eigen
 // and fast_minimum_image: the same flags, the same histories cleared (only where a contact just opened), and
 // the same contacts, bit for bit and in the same order. A random cloud, dense enough that about half of the
 // listed pairs touch, with random old flags; pairs at exactly their reach (not a contact: the test is
 // d^2 < reach^2) and at a hair less; periodic or not, equal or unequal spheres.
-void expect_pair_sweep_gives_the_scalar_results(bool periodic, bool equal) {
+void expect_pair_sweep_gives_the_scalar_results(SimdLevel level, bool periodic, bool equal) {
   std::mt19937_64 rng(periodic * 2 + equal + 7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int n = 300;
@@ -352,8 +359,8 @@ void expect_pair_sweep_gives_the_scalar_results(bool periodic, bool equal) {
   };
   int flushes = 0;
   for (std::uint32_t k = 0; k < pairs;) {
-    k = sweep_pairs_avx512(in, k, static_cast<std::uint32_t>(pairs), b);
-    if (b.count > ContactBatch::kCapacity - 8) collect(), ++flushes;
+    k = sweep_pairs(level, in, k, static_cast<std::uint32_t>(pairs), b);
+    if (b.count > ContactBatch::kCapacity - kMaxLaneWidth) collect(), ++flushes;
   }
   collect();
   EXPECT_GT(flushes, 3);
@@ -389,15 +396,26 @@ void expect_pair_sweep_gives_the_scalar_results(bool periodic, bool equal) {
   EXPECT_EQ(at_reach, 3);
 }
 
-TEST(PairSweep, Avx512LanesGiveTheScalarTestsResults) {
-  if (best_simd_level() < SimdLevel::Avx512) GTEST_SKIP() << "this CPU has no AVX-512";
-  for (bool periodic : {false, true})
-    for (bool equal : {true, false}) {
-      SCOPED_TRACE(std::string(periodic ? "periodic" : "open") + (equal ? ", equal spheres" : ", unequal spheres"));
-      expect_pair_sweep_gives_the_scalar_results(periodic, equal);
+// Every level with lane kernels that this CPU has; the others are named in the output, not passed over.
+TEST(PairSweep, LanesGiveTheScalarTestsResultsAtEverySimdLevel) {
+  int tested = 0;
+  for (SimdLevel level : {SimdLevel::Avx2, SimdLevel::Avx512}) {
+    ASSERT_TRUE(has_lane_kernels(level));
+    if (level > best_simd_level()) {
+      std::printf("[   NOTE   ] SIMD level %s: not on this CPU, its pair test is not tested here\n",
+                  simd_level_name(level));
+      continue;
     }
+    for (bool periodic : {false, true})
+      for (bool equal : {true, false}) {
+        SCOPED_TRACE(std::string(simd_level_name(level)) + (periodic ? ", periodic" : ", open") +
+                     (equal ? ", equal spheres" : ", unequal spheres"));
+        expect_pair_sweep_gives_the_scalar_results(level, periodic, equal);
+      }
+    ++tested;
+  }
+  if (tested == 0) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512: no lane kernels to compare";
 }
-#endif
 
 }  // namespace
 }  // namespace dem

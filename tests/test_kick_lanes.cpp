@@ -1,4 +1,5 @@
-// The kicks and drift in AVX-512 lanes (kick_lanes.hpp) against the scalar velocity-Verlet updates that
+// The kicks and drift in lanes (simd_kernels.hpp kick_drift), at every SIMD level with lane kernels that this
+// CPU has, against the scalar velocity-Verlet updates that
 // System uses (half_kick: v += (dt/2m) F, w += (dt/2I) T; drift: x += dt v; the displacement check
 // !((x - x_ref)^2 <= (skin/2)^2)), written here with Eigen: every value bit for bit, the particles outside
 // the range untouched, and the check's answer. Ranges that start inside a group of eight and leave a
@@ -9,6 +10,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -16,13 +18,12 @@
 #include <vector>
 
 #include "contact_batch.hpp"
-#include "kick_lanes.hpp"
+#include "simd_kernels.hpp"
 #include "particles.hpp"
 
 namespace dem {
 namespace {
 
-#if defined(DEM_HAVE_X86_SIMD_LEVELS)
 struct State {
   std::vector<Vec3> x, v, w, f, t, ref;
   std::vector<double> m, inertia;
@@ -44,6 +45,18 @@ State random_state(std::size_t n, std::uint64_t seed) {
     s.inertia.push_back(4e-12 * positive(rng));
   }
   return s;
+}
+
+// The levels with lane kernels that this CPU has; the others are named in the output.
+std::vector<SimdLevel> lane_levels_here() {
+  std::vector<SimdLevel> here;
+  for (SimdLevel level : {SimdLevel::Avx2, SimdLevel::Avx512}) {
+    if (level <= best_simd_level()) here.push_back(level);
+    else
+      std::printf("[   NOTE   ] SIMD level %s: not on this CPU, its kicks are not tested here\n",
+                  simd_level_name(level));
+  }
+  return here;
 }
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
@@ -71,8 +84,8 @@ bool scalar_kick_drift(State& s, std::size_t begin, std::size_t end, double half
   return moved;
 }
 
-bool lane_kick_drift(State& s, std::size_t begin, std::size_t end, double half_dt, double dt, bool drift,
-                     bool reference, double half_skin_sq) {
+bool lane_kick_drift(SimdLevel level, State& s, std::size_t begin, std::size_t end, double half_dt, double dt,
+                     bool drift, bool reference, double half_skin_sq) {
   KickLanes in;
   in.velocity = s.v.data()->data();
   in.angular_velocity = s.w.data()->data();
@@ -86,34 +99,36 @@ bool lane_kick_drift(State& s, std::size_t begin, std::size_t end, double half_d
   in.dt_s = dt;
   in.drift = drift;
   in.half_skin_sq = half_skin_sq;
-  return kick_drift_avx512(in, begin, end);
+  return kick_drift(level, in, begin, end);
 }
 
-TEST(KickLanes, Avx512LanesGiveTheScalarUpdatesBits) {
-  if (best_simd_level() < SimdLevel::Avx512) GTEST_SKIP() << "this CPU has no AVX-512";
+TEST(KickLanes, LanesGiveTheScalarUpdatesBitsAtEverySimdLevel) {
+  const std::vector<SimdLevel> levels = lane_levels_here();
+  if (levels.empty()) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512: no lane kernels to compare";
   const double dt = 2e-6, half_dt = 0.5 * dt;
   const double half_skin_sq = 1e-10;  // (10 um)^2: the random 1e-5 offsets straddle it
   int moved_cases = 0, still_cases = 0;
-  for (std::size_t n : {std::size_t{8}, std::size_t{37}, std::size_t{64}})
-    for (std::size_t begin : {std::size_t{0}, std::size_t{3}})
-      for (bool drift : {false, true})
-        for (bool reference : {false, true}) {
-          SCOPED_TRACE("n " + std::to_string(n) + ", from " + std::to_string(begin) + (drift ? ", drift" : "") +
-                       (reference ? ", reference" : ""));
-          State scalar = random_state(n, n * 10 + begin);
-          // Only one particle past half the skin in most cases, so that a lane that missed it would show.
-          for (std::size_t i = 0; i < n; ++i) scalar.ref[i] = scalar.x[i];
-          if (n == 37) scalar.ref[begin + 20] = scalar.x[begin + 20] + Vec3(2e-5, 0, 0);
-          State lanes = scalar;
-          const std::size_t end = n - begin / 3;  // 0 or 1 short of the end: the range's own last group
-          const bool expected = scalar_kick_drift(scalar, begin, end, half_dt, dt, drift, reference, half_skin_sq);
-          const bool got = lane_kick_drift(lanes, begin, end, half_dt, dt, drift, reference, half_skin_sq);
-          EXPECT_EQ(got, expected);
-          (expected ? moved_cases : still_cases) += 1;
-          expect_same_bits(lanes.v, scalar.v, "velocity");
-          expect_same_bits(lanes.w, scalar.w, "spin");
-          expect_same_bits(lanes.x, scalar.x, "position");
-        }
+  for (SimdLevel level : levels)
+    for (std::size_t n : {std::size_t{8}, std::size_t{37}, std::size_t{64}})
+      for (std::size_t begin : {std::size_t{0}, std::size_t{3}})
+        for (bool drift : {false, true})
+          for (bool reference : {false, true}) {
+            SCOPED_TRACE(std::string(simd_level_name(level)) + ", n " + std::to_string(n) + ", from " +
+                         std::to_string(begin) + (drift ? ", drift" : "") + (reference ? ", reference" : ""));
+            State scalar = random_state(n, n * 10 + begin);
+            // Only one particle past half the skin in most cases, so that a lane that missed it would show.
+            for (std::size_t i = 0; i < n; ++i) scalar.ref[i] = scalar.x[i];
+            if (n == 37) scalar.ref[begin + 20] = scalar.x[begin + 20] + Vec3(2e-5, 0, 0);
+            State lanes = scalar;
+            const std::size_t end = n - begin / 3;  // 0 or 1 short of the end: the range's own last group
+            const bool expected = scalar_kick_drift(scalar, begin, end, half_dt, dt, drift, reference, half_skin_sq);
+            const bool got = lane_kick_drift(level, lanes, begin, end, half_dt, dt, drift, reference, half_skin_sq);
+            EXPECT_EQ(got, expected);
+            (expected ? moved_cases : still_cases) += 1;
+            expect_same_bits(lanes.v, scalar.v, "velocity");
+            expect_same_bits(lanes.w, scalar.w, "spin");
+            expect_same_bits(lanes.x, scalar.x, "position");
+          }
   EXPECT_GT(moved_cases, 0);
   EXPECT_GT(still_cases, 0);
 }
@@ -121,15 +136,21 @@ TEST(KickLanes, Avx512LanesGiveTheScalarUpdatesBits) {
 // A particle whose position is not finite counts as moved (System's rule: it forces a rebuild and the
 // state check), in any lane.
 TEST(KickLanes, ANonFinitePositionCountsAsMoved) {
-  if (best_simd_level() < SimdLevel::Avx512) GTEST_SKIP() << "this CPU has no AVX-512";
-  for (std::size_t lane = 0; lane < 8; ++lane) {
-    State s = random_state(16, 5);
-    for (std::size_t i = 0; i < 16; ++i) s.ref[i] = s.x[i];
-    s.x[8 + lane].y() = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_TRUE(lane_kick_drift(s, 0, 16, 1e-6, 2e-6, true, true, 1e-10)) << "lane " << lane;
-  }
+  const std::vector<SimdLevel> levels = lane_levels_here();
+  if (levels.empty()) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512: no lane kernels to test";
+  for (SimdLevel level : levels)
+    for (std::size_t lane = 0; lane < 8; ++lane) {
+      State s = random_state(16, 5);
+      for (std::size_t i = 0; i < 16; ++i) s.ref[i] = s.x[i];
+      s.x[8 + lane].y() = std::numeric_limits<double>::quiet_NaN();
+      EXPECT_TRUE(lane_kick_drift(level, s, 0, 16, 1e-6, 2e-6, true, true, 1e-10))
+          << simd_level_name(level) << ", lane " << lane;
+      // A finite state that moved nowhere counts as still, so the answer above is the NaN's.
+      State still = random_state(16, 5);
+      for (std::size_t i = 0; i < 16; ++i) still.ref[i] = still.x[i];
+      EXPECT_FALSE(lane_kick_drift(level, still, 0, 16, 0, 0, true, true, 1e-10)) << simd_level_name(level);
+    }
 }
-#endif
 
 }  // namespace
 }  // namespace dem

@@ -6,7 +6,7 @@ add_library(janssen_dem STATIC
   protocol.cpp
   neighbor_list.cpp
   contact_batch.cpp
-  kick_lanes.cpp
+  simd_kernels.cpp
   parallel.cpp
   run_file.cpp
   scales.cpp
@@ -17,3 +17,5 @@ add_library(janssen_dem STATIC
   xdmf.cpp)
 target_include_directories(janssen_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(janssen_dem PUBLIC Eigen3::Eigen GSL::gsl yaml-cpp janssen_h5 OpenMP::OpenMP_CXX)
+# Google Highway: the lane kernels (simd_kernels.cpp) and the CPU detection of the SIMD levels.
+target_link_libraries(janssen_dem PRIVATE hwy::hwy)

@@ -22,7 +22,9 @@
 namespace dem {
 
 enum class SimdLevel { Baseline = 0, Avx2 = 1, Avx512 = 2 };
-// The best level this CPU supports (AVX-512 needs F, DQ, VL and BW).
+// The best level this CPU supports.
+// The levels are Google Highway's targets AVX2 (AVX2, FMA, BMI2, F16C) and AVX3 (AVX-512 F, VL, DQ, BW), as
+// detected by Highway, since the lane kernels (simd_kernels.hpp) are compiled for those.
 SimdLevel best_simd_level();
 // The level in use: the best, unless lowered by set_simd_level or the environment variable DEM_SIMD
 // (baseline, avx2 or avx512; a level the CPU lacks is refused with an error naming it).
@@ -146,29 +148,6 @@ template <class Law, bool Wall>
     const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b) {
   evaluate_contacts<Law, Wall>(law, c, dt_s, b);
 }
-#endif
-
-// The force sweep's pair test (forces.cpp) over listed pairs k .. k_end of a neighbour list, eight pairs at a
-// time in AVX-512 lanes: the same arithmetic as the scalar test, so the same contacts. For each pair it sets
-// in_contact[k] (0 or 1) and, where a contact has just opened, clears its history; each contact goes to the
-// batch (pair, particle, separation, squared distance and, for unequal spheres, reach), in the order of k.
-struct PairSweep {
-  const double* position = nullptr;         // x, y, z of each particle, consecutive (Vec3's layout), m
-  std::uint32_t particles = 0;              // how many
-  std::uint32_t prefetch_ahead = 0;         // positions are fetched this many particles ahead of a row
-  const double* radius = nullptr;           // per particle; nullptr: equal spheres, every pair of reach `reach`
-  double reach = 0;                         // m
-  const std::uint32_t* partner = nullptr;   // NeighborList::partner
-  const std::uint32_t* pair_row = nullptr;  // NeighborList::pair_row
-  std::uint8_t* in_contact = nullptr;       // PairForces::in_contact
-  ContactHistory* history = nullptr;        // NeighborList::history
-  bool periodic = false;                    // minimum image with period and 1/period, as fast_minimum_image
-  double period[3] = {0, 0, 0}, inverse_period[3] = {0, 0, 0};
-};
-// Tests pairs from k on until k_end, or until the batch has fewer than 8 free lanes, and returns the next k.
-// The caller flushes the batch when it is that full. Needs SimdLevel::Avx512 (and 3 * particles < 2^31).
-#if defined(__x86_64__) && defined(__GNUC__)
-std::uint32_t sweep_pairs_avx512(const PairSweep& in, std::uint32_t k, std::uint32_t k_end, ContactBatch& b);
 #endif
 
 template <class Law, bool Wall = false>

@@ -32,7 +32,7 @@
 #include "parallel.hpp"
 #include "contact_batch.hpp"
 #include "contact_law.hpp"
-#include "kick_lanes.hpp"
+#include "simd_kernels.hpp"
 #include "system.hpp"
 
 namespace dem {
@@ -176,10 +176,10 @@ class CompiledForceModel final : public ForceModel {
     } else {
       batch.equal_filled = false;
     }
-#if defined(DEM_HAVE_X86_SIMD_LEVELS)
-    // AVX-512: the pair test in lanes, over the block's pairs in order (contact_batch.hpp), with the same
-    // results. Not while every open pair's history is to be cleared (the first sweep of a new list).
-    if (level == SimdLevel::Avx512 && !clear_every_open_pair && nl.pair_row.size() == nl.pair_count() &&
+    // The pair test in lanes where the level has lane kernels (simd_kernels.hpp), over the block's pairs in
+    // order, with the same results. Not while every open pair's history is to be cleared (the first sweep
+    // of a new list).
+    if (has_lane_kernels(level) && !clear_every_open_pair && nl.pair_row.size() == nl.pair_count() &&
         3 * n < std::size_t{1} << 31) {
       PairSweep in;
       in.position = position->data();
@@ -195,11 +195,10 @@ class CompiledForceModel final : public ForceModel {
       for (int a = 0; a < 3; ++a) in.period[a] = image.period_m[a], in.inverse_period[a] = image.inverse_period[a];
       const std::uint32_t k_end = row_start[end];
       for (std::uint32_t k = row_start[begin]; k < k_end;) {
-        k = sweep_pairs_avx512(in, k, k_end, batch);
-        if (batch.count > ContactBatch::kCapacity - 8) flush(s, batch, end, record_details, level);
+        k = sweep_pairs(level, in, k, k_end, batch);
+        if (batch.count > ContactBatch::kCapacity - kMaxLaneWidth) flush(s, batch, end, record_details, level);
       }
     } else
-#endif
     {
       int count = 0;
       for (std::size_t i = begin; i < end; ++i) {
@@ -307,8 +306,7 @@ class CompiledForceModel final : public ForceModel {
     const std::vector<Vec3>& reference = nl.reference_positions();
     const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
     const double dt = s.settings_.dt_s;
-#if defined(DEM_HAVE_X86_SIMD_LEVELS)
-    if (level == SimdLevel::Avx512) {  // eight particles at a time, the same bits (kick_lanes.hpp)
+    if (has_lane_kernels(level)) {  // a vector of particles at a time, the same bits (simd_kernels.hpp)
       KickLanes lanes;
       lanes.velocity = p.velocity.data()->data();
       lanes.angular_velocity = p.angular_velocity.data()->data();
@@ -322,9 +320,8 @@ class CompiledForceModel final : public ForceModel {
       lanes.dt_s = dt;
       lanes.drift = finish.drift;
       lanes.half_skin_sq = limit_sq;
-      return kick_drift_avx512(lanes, from, to);
+      return kick_drift(level, lanes, from, to);
     }
-#endif
     bool moved = false;
     for (std::size_t i = from; i < to; ++i) {
       System::half_kick(p, i, finish.half_dt);

@@ -1,0 +1,298 @@
+// The lane kernels of simd_kernels.hpp in Google Highway's portable operations. Highway's foreach_target
+// includes this file once per instruction set it compiles (HWY_TARGET_INCLUDE below), each time inside the
+// namespace dem::N_<TARGET>; the kernels are written for the AVX2 and AVX-512 targets (the others are
+// disabled: the baseline level runs the scalar loops of forces.cpp), and the dispatch at the bottom calls
+// the one of the level in use. Only operations that round like their scalar counterparts are used (Add, Sub,
+// Mul, Div; no MulAdd), so each lane gives the scalar code's bits.
+#include "simd_kernels.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+// SSSE3 and SSE4 are not dispatched to (the baseline level is scalar), so not compiled.
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4)
+#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "simd_kernels.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+
+#include <hwy/cache_control.h>
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace dem {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+#if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3
+using D = hn::ScalableTag<double>;
+using V = hn::Vec<D>;
+constexpr std::size_t kLanes = hn::MaxLanes(D());
+static_assert(kLanes == 4 || kLanes == 8, "the kernels are written for AVX2 and AVX-512 vectors");
+static_assert(kLanes <= static_cast<std::size_t>(kMaxLaneWidth));
+
+// One pair, in scalar arithmetic: the lanes' expressions (and the scalar sweep's: Vec3 subtraction,
+// fast_minimum_image, squaredNorm = (x^2 + y^2) + z^2).
+inline void sweep_one_pair(const PairSweep& in, std::uint32_t k, ContactBatch& b, int& count) {
+  const std::uint32_t i = in.pair_row[k], j = in.partner[k];
+  double d[3];
+  for (int a = 0; a < 3; ++a) {
+    d[a] = in.position[3 * std::size_t{j} + a] - in.position[3 * std::size_t{i} + a];
+    if (in.periodic) {
+      constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52, as fast_minimum_image
+      d[a] -= in.period[a] * ((d[a] * in.inverse_period[a] + kRound) - kRound);
+    }
+  }
+  const double dist_sq = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+  const double reach = in.radius ? in.radius[i] + in.radius[j] : in.reach;
+  const std::uint8_t touching = dist_sq < reach * reach;
+  const std::uint8_t was_touching = in.in_contact[k];
+  in.in_contact[k] = touching;
+  if (was_touching > touching) in.history[k] = ContactHistory{};
+  b.dx[count] = d[0], b.dy[count] = d[1], b.dz[count] = d[2];
+  b.dist_sq[count] = dist_sq;
+  if (in.radius) b.reach[count] = reach;
+  b.pair[count] = k;
+  b.particle[count] = i;
+  count += touching;
+}
+
+// The positions of kLanes particles (index[0..kLanes-1]) as x, y and z vectors: one load of three doubles
+// per particle (the fourth lane masked off, so the last particle's does not read past the array) and a
+// transposition. Faster than three gathers on the development machine's AMD cores, where a gather of eight
+// costs about as much as eight loads and their shuffles together (bench/BENCHMARKS.md, fifth session).
+HWY_INLINE void load_positions(const double* position, const std::uint32_t* index, V& x, V& y, V& z) {
+  const D d;
+  if constexpr (kLanes == 4) {
+    // p_q = x_q y_q z_q 0; InterleaveLower/Upper work within 128-bit blocks.
+    const auto xyz = hn::FirstN(d, 3);
+    V p[4];
+    for (int q = 0; q < 4; ++q) p[q] = hn::MaskedLoad(xyz, d, position + 3 * std::size_t{index[q]});
+    const V x01_z01 = hn::InterleaveLower(d, p[0], p[1]), y01_00 = hn::InterleaveUpper(d, p[0], p[1]);
+    const V x23_z23 = hn::InterleaveLower(d, p[2], p[3]), y23_00 = hn::InterleaveUpper(d, p[2], p[3]);
+    x = hn::ConcatLowerLower(d, x23_z23, x01_z01);
+    y = hn::ConcatLowerLower(d, y23_00, y01_00);
+    z = hn::ConcatUpperUpper(d, x23_z23, x01_z01);
+  } else {
+    // Two particles per vector (x y z 0 x y z 0), then even and odd lanes twice over.
+    const hn::Half<D> dh;
+    const auto xyz = hn::FirstN(dh, 3);
+    V two[4];
+    for (int q = 0; q < 4; ++q)
+      two[q] = hn::Combine(d, hn::MaskedLoad(xyz, dh, position + 3 * std::size_t{index[2 * q + 1]}),
+                           hn::MaskedLoad(xyz, dh, position + 3 * std::size_t{index[2 * q]}));
+    const V xz03 = hn::ConcatEven(d, two[1], two[0]), y03 = hn::ConcatOdd(d, two[1], two[0]);  // y0 0 y1 0 ..
+    const V xz47 = hn::ConcatEven(d, two[3], two[2]), y47 = hn::ConcatOdd(d, two[3], two[2]);
+    x = hn::ConcatEven(d, xz47, xz03);
+    z = hn::ConcatOdd(d, xz47, xz03);
+    y = hn::ConcatEven(d, y47, y03);
+  }
+}
+
+// fast_minimum_image in lanes: d - L ((d / L + 1.5 2^52) - 1.5 2^52).
+HWY_INLINE V minimum_image(V d, double period, double inverse_period, V round) {
+  const D dd;
+  const V wraps = hn::Sub(hn::Add(hn::Mul(d, hn::Set(dd, inverse_period)), round), round);
+  return hn::Sub(d, hn::Mul(hn::Set(dd, period), wraps));
+}
+
+// Each group of kLanes pairs: both particles' positions (load_positions), the test as a mask, the flags as
+// bytes, and the contacts packed to the front of the vectors (Compress, in order) and stored at the batch's
+// end; a group may write kLanes lanes, so it needs that many free. Compress into a register and an ordinary
+// store rather than a compressing store to memory, which is slow on AMD's cores.
+std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_end, ContactBatch& b) {
+  const D d;
+  const hn::Rebind<std::uint32_t, D> du;  // kLanes indices
+  const hn::Rebind<std::int32_t, D> di32;
+  const hn::Rebind<std::int64_t, D> di64;
+  const hn::Rebind<std::uint8_t, D> du8;  // kLanes flags
+  constexpr int kWidth = static_cast<int>(kLanes);
+  int count = b.count;
+  const V reach_equal = hn::Set(d, in.reach);
+  const V round = hn::Set(d, 6755399441055744.0);
+  const auto lanes = hn::Iota(du, 0);
+  const auto one = hn::Set(du8, std::uint8_t{1});
+  for (; k + kLanes <= k_end && count <= ContactBatch::kCapacity - kWidth; k += kWidth) {
+    // The flush reads these pairs' histories soon (those of the contacts, more than half): fetch their
+    // lines now. The hardware did not (they were the flush's costliest loads in perf): every line from the
+    // group's first byte to its last.
+    const char* h = reinterpret_cast<const char*>(in.history + k);
+    constexpr std::size_t kHistoryBytes = kLanes * sizeof(ContactHistory);
+    for (std::size_t offset = 0; offset < kHistoryBytes; offset += 64) hwy::Prefetch(h + offset);
+    hwy::Prefetch(h + kHistoryBytes - 1);
+    // Likewise the positions of the partners to come: a particle's position is first read as the partner
+    // of a row up to prefetch_ahead places before it.
+    const std::uint32_t ahead = std::min(in.pair_row[k] + in.prefetch_ahead, in.particles - 1);
+    hwy::Prefetch(in.position + 3 * std::size_t{ahead});
+    const auto j = hn::LoadU(du, in.partner + k);
+    const auto i = hn::LoadU(du, in.pair_row + k);
+    V xj, yj, zj, xi, yi, zi;
+    load_positions(in.position, in.partner + k, xj, yj, zj);
+    load_positions(in.position, in.pair_row + k, xi, yi, zi);
+    V dx = hn::Sub(xj, xi), dy = hn::Sub(yj, yi), dz = hn::Sub(zj, zi);
+    if (in.periodic) {
+      dx = minimum_image(dx, in.period[0], in.inverse_period[0], round);
+      dy = minimum_image(dy, in.period[1], in.inverse_period[1], round);
+      dz = minimum_image(dz, in.period[2], in.inverse_period[2], round);
+    }
+    const V dist_sq = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+    V reach = reach_equal;
+    if (in.radius) {
+      const V ri = hn::GatherIndex(d, in.radius, hn::PromoteTo(di64, hn::BitCast(di32, i)));
+      const V rj = hn::GatherIndex(d, in.radius, hn::PromoteTo(di64, hn::BitCast(di32, j)));
+      reach = hn::Add(ri, rj);
+    }
+    const auto touching = hn::Lt(dist_sq, hn::Mul(reach, reach));
+    std::uint8_t touching_bits = 0, was_bits = 0;  // bit l: lane l (kLanes <= 8)
+    hn::StoreMaskBits(d, touching, &touching_bits);
+    // The flags: the old ones say which contacts just opened (rare: a scalar loop clears their histories).
+    const auto was = hn::LoadU(du8, in.in_contact + k);
+    hn::StoreMaskBits(du8, hn::Ne(was, hn::Zero(du8)), &was_bits);
+    hn::StoreU(hn::IfThenElseZero(hn::LoadMaskBits(du8, &touching_bits), one), du8, in.in_contact + k);
+    for (unsigned opened = was_bits & ~unsigned{touching_bits} & 0xffu; opened != 0; opened &= opened - 1)
+      in.history[k + static_cast<std::uint32_t>(std::countr_zero(opened))] = ContactHistory{};
+    hn::StoreU(hn::Compress(dx, touching), d, b.dx + count);
+    hn::StoreU(hn::Compress(dy, touching), d, b.dy + count);
+    hn::StoreU(hn::Compress(dz, touching), d, b.dz + count);
+    hn::StoreU(hn::Compress(dist_sq, touching), d, b.dist_sq + count);
+    if (in.radius) hn::StoreU(hn::Compress(reach, touching), d, b.reach + count);
+    const auto touching_u = hn::LoadMaskBits(du, &touching_bits);
+    hn::StoreU(hn::Compress(hn::Add(hn::Set(du, k), lanes), touching_u), du, b.pair + count);
+    hn::StoreU(hn::Compress(i, touching_u), du, b.particle + count);
+    count += std::popcount(unsigned{touching_bits});
+  }
+  // Fewer than kLanes pairs left (and at least kLanes lanes free): one at a time.
+  if (count <= ContactBatch::kCapacity - kWidth)
+    for (; k < k_end; ++k) sweep_one_pair(in, k, b, count);
+  b.count = count;
+  return k;
+}
+
+// Lane l of part q (0, 1, 2) of kLanes particles' Vec3s holds component (kLanes q + l) % 3 of particle
+// (kLanes q + l) / 3: spread_index says which particle, for the table lookups that spread a per-particle
+// value over its three lanes.
+struct SpreadIndex {
+  std::int64_t particle[3][kLanes];
+  constexpr SpreadIndex() : particle{} {
+    for (std::size_t q = 0; q < 3; ++q)
+      for (std::size_t l = 0; l < kLanes; ++l) particle[q][l] = static_cast<std::int64_t>((kLanes * q + l) / 3);
+  }
+};
+alignas(64) constexpr SpreadIndex kSpreadIndex{};
+
+// One group of `count` particles from `first` (count = kLanes except in a range's last group, whose loads
+// and stores are masked so that nothing past `end` is read or written).
+template <bool kFull>
+HWY_INLINE bool kick_drift_group(const KickLanes& in, std::size_t first, std::size_t count) {
+  const D d;
+  const V half_dt = hn::Set(d, in.half_dt_s), dt = hn::Set(d, in.dt_s);
+  const auto particles = hn::FirstN(d, count);
+  auto load_per_particle = [&](const double* p) {  // 1 in the lanes of missing particles: no 0 divisor
+    if constexpr (kFull) return hn::LoadU(d, p);
+    else return hn::IfThenElse(particles, hn::MaskedLoad(particles, d, p), hn::Set(d, 1.0));
+  };
+  // System::half_kick: v += (half_dt / m) F, w += (half_dt / I) T.
+  const V kv = hn::Div(half_dt, load_per_particle(in.mass + first));
+  const V kw = hn::Div(half_dt, load_per_particle(in.inertia + first));
+  alignas(64) double d_sq[3 * kLanes];  // (x - x_ref)^2 per component, interleaved as the Vec3s
+  for (std::size_t part = 0; part < 3; ++part) {
+    const std::size_t at = 3 * first + kLanes * part;
+    const std::size_t valid = 3 * count > kLanes * part ? std::min(kLanes, 3 * count - kLanes * part) : 0;
+    const auto m = hn::FirstN(d, valid);
+    auto load = [&](const double* p) {
+      if constexpr (kFull) return hn::LoadU(d, p + at);
+      else return hn::MaskedLoad(m, d, p + at);
+    };
+    auto store = [&](V v, double* p) {
+      if constexpr (kFull) hn::StoreU(v, d, p + at);
+      else hn::BlendedStore(v, m, d, p + at);
+    };
+    const auto spread = hn::SetTableIndices(d, kSpreadIndex.particle[part]);
+    const V sv = hn::TableLookupLanes(kv, spread), sw = hn::TableLookupLanes(kw, spread);
+    const V f = load(in.force), t = load(in.torque);
+    V v = hn::Add(load(in.velocity), hn::Mul(sv, f));
+    V w = hn::Add(load(in.angular_velocity), hn::Mul(sw, t));
+    if (in.drift) {  // System::drift: the next step's half kick, then x += dt v
+      v = hn::Add(v, hn::Mul(sv, f));
+      w = hn::Add(w, hn::Mul(sw, t));
+      const V x = hn::Add(load(in.position), hn::Mul(dt, v));
+      store(x, in.position);
+      if (in.reference) {
+        const V dxyz = hn::Sub(x, load(in.reference));
+        hn::Store(hn::Mul(dxyz, dxyz), d, d_sq + kLanes * part);
+      }
+    }
+    store(v, in.velocity);
+    store(w, in.angular_velocity);
+  }
+  if (!(in.drift && in.reference)) return false;
+  // System::past_half_skin: !((dx^2 + dy^2) + dz^2 <= (skin/2)^2), so a NaN counts as moved.
+  V x2, y2, z2;
+  hn::LoadInterleaved3(d, d_sq, x2, y2, z2);
+  const V r2 = hn::Add(hn::Add(x2, y2), z2);
+  return !hn::AllFalse(d, hn::AndNot(hn::Le(r2, hn::Set(d, in.half_skin_sq)), particles));
+}
+
+bool KickDrift(const KickLanes& in, std::size_t begin, std::size_t end) {
+  bool moved = false;
+  std::size_t i = begin;
+  for (; i + kLanes <= end; i += kLanes)
+    if (kick_drift_group<true>(in, i, kLanes)) moved = true;
+  if (i < end && kick_drift_group<false>(in, i, end - i)) moved = true;
+  return moved;
+}
+#endif  // HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3
+
+}  // namespace HWY_NAMESPACE
+}  // namespace dem
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace dem {
+// The dispatch: the compilation of the level in use. The levels' CPU requirements are Highway's targets'
+// (contact_batch.cpp best_simd_level), so a level at or below the best runs on this CPU.
+#if !(HWY_TARGETS & HWY_AVX2) || !(HWY_TARGETS & HWY_AVX3)
+#error "simd_kernels.cpp: Highway did not compile its AVX2 and AVX-512 targets"
+#endif
+
+bool has_lane_kernels(SimdLevel level) { return level == SimdLevel::Avx2 || level == SimdLevel::Avx512; }
+
+int lane_width(SimdLevel level) {
+  switch (level) {
+    case SimdLevel::Avx2: return static_cast<int>(N_AVX2::kLanes);
+    case SimdLevel::Avx512: return static_cast<int>(N_AVX3::kLanes);
+    case SimdLevel::Baseline: break;
+  }
+  return 0;
+}
+
+namespace {
+[[noreturn]] void no_lane_kernels(const char* what, SimdLevel level) {
+  throw std::logic_error(std::string(what) + ": no lane kernels at SIMD level '" + simd_level_name(level) + "'");
+}
+}  // namespace
+
+std::uint32_t sweep_pairs(SimdLevel level, const PairSweep& in, std::uint32_t k, std::uint32_t k_end,
+                          ContactBatch& b) {
+  switch (level) {
+    case SimdLevel::Avx2: return N_AVX2::SweepPairs(in, k, k_end, b);
+    case SimdLevel::Avx512: return N_AVX3::SweepPairs(in, k, k_end, b);
+    case SimdLevel::Baseline: break;
+  }
+  no_lane_kernels("sweep_pairs", level);
+}
+
+bool kick_drift(SimdLevel level, const KickLanes& in, std::size_t begin, std::size_t end) {
+  switch (level) {
+    case SimdLevel::Avx2: return N_AVX2::KickDrift(in, begin, end);
+    case SimdLevel::Avx512: return N_AVX3::KickDrift(in, begin, end);
+    case SimdLevel::Baseline: break;
+  }
+  no_lane_kernels("kick_drift", level);
+}
+}  // namespace dem
+#endif  // HWY_ONCE

@@ -1,0 +1,73 @@
+// The force sweep's lane kernels: the pair test and the velocity-Verlet kicks and drift, in SIMD lanes.
+//
+// One source (simd_kernels.cpp), written with Google Highway's portable vector operations and compiled by
+// Highway once per instruction set: AVX2 (four doubles a vector) and AVX-512 (eight). The SIMD level in use
+// (simd_level(), contact_batch.hpp: the best the CPU has, or lowered by DEM_SIMD) picks the compilation at
+// run time; at the baseline level (SSE2) the force sweep runs its scalar loops instead (forces.cpp). Every
+// lane computes the scalar code's operations in its order (no FMA: -ffp-contract=off, and no fused Highway
+// operation is used), so every level gives the same bits; the tests compare each compiled level with the
+// scalar code lane by lane (tests/test_contact_batch.cpp, tests/test_kick_lanes.cpp).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "contact_batch.hpp"
+
+namespace dem {
+
+// Whether `level` has lane kernels (AVX2 and AVX-512 do; the baseline runs the scalar loops).
+bool has_lane_kernels(SimdLevel level);
+// Doubles per vector of the lane kernels at `level` (4 for AVX2, 8 for AVX-512), 0 without lane kernels.
+int lane_width(SimdLevel level);
+// The most pairs one group of the pair test writes into a batch, over every level: the sweep flushes its
+// batch when fewer lanes than this are free.
+inline constexpr int kMaxLaneWidth = 8;
+
+// The force sweep's pair test (forces.cpp) over listed pairs k .. k_end of a neighbour list, a vector of
+// pairs at a time: the same arithmetic as the scalar test, so the same contacts. For each pair it sets
+// in_contact[k] (0 or 1) and, where a contact has just opened, clears its history; each contact goes to the
+// batch (pair, particle, separation, squared distance and, for unequal spheres, reach), in the order of k.
+struct PairSweep {
+  const double* position = nullptr;         // x, y, z of each particle, consecutive (Vec3's layout), m
+  std::uint32_t particles = 0;              // how many
+  std::uint32_t prefetch_ahead = 0;         // positions are fetched this many particles ahead of a row
+  const double* radius = nullptr;           // per particle; nullptr: equal spheres, every pair of reach `reach`
+  double reach = 0;                         // m
+  const std::uint32_t* partner = nullptr;   // NeighborList::partner
+  const std::uint32_t* pair_row = nullptr;  // NeighborList::pair_row
+  std::uint8_t* in_contact = nullptr;       // PairForces::in_contact
+  ContactHistory* history = nullptr;        // NeighborList::history
+  bool periodic = false;                    // minimum image with period and 1/period, as fast_minimum_image
+  double period[3] = {0, 0, 0}, inverse_period[3] = {0, 0, 0};
+};
+// Tests pairs from k on until k_end, or until the batch has fewer than kMaxLaneWidth free lanes, and returns
+// the next k; the caller flushes the batch when it is that full. Needs has_lane_kernels(level) (and
+// 3 * particles < 2^31).
+std::uint32_t sweep_pairs(SimdLevel level, const PairSweep& in, std::uint32_t k, std::uint32_t k_end,
+                          ContactBatch& b);
+
+// The kicks and drift of consecutive particles (the force sweep's finishing pass, forces.cpp
+// complete_particles). The particle arrays are Vec3 arrays (x, y, z consecutive), so a vector of particles
+// is three vectors of their components; each particle's factors (dt/2m, dt/2I) are spread over its three
+// lanes. Every value is computed with the scalar code's operations in its order (System::half_kick,
+// System::drift_particle, System::past_half_skin).
+struct KickLanes {
+  double* velocity = nullptr;          // m/s, 3 per particle
+  double* angular_velocity = nullptr;  // rad/s, 3 per particle
+  double* position = nullptr;          // m, 3 per particle
+  const double* force = nullptr;       // N
+  const double* torque = nullptr;      // N m
+  const double* mass = nullptr;        // kg, 1 per particle
+  const double* inertia = nullptr;     // kg m^2
+  const double* reference = nullptr;   // positions at the last neighbour build (3 per particle), or nullptr
+  double half_dt_s = 0, dt_s = 0;
+  bool drift = false;                  // after the half kick: the next first half kick and the drift
+  double half_skin_sq = 0;             // (skin/2)^2, m^2: the displacement check against `reference`
+};
+// Particles begin..end-1: v += (dt/2m) F and w += (dt/2I) T; with drift, once more, then x += dt v, and the
+// displacement check. Returns whether a finished particle moved past half the skin (or is not finite).
+// Needs has_lane_kernels(level).
+bool kick_drift(SimdLevel level, const KickLanes& in, std::size_t begin, std::size_t end);
+
+}  // namespace dem
