@@ -8,3 +8,15 @@ target_link_libraries(bench_packing PRIVATE janssen_dem)
 # Memory bandwidth, clock and flop rate of the machine, for the floor estimate in BENCHMARKS.md
 add_executable(bench_stream bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE OpenMP::OpenMP_CXX)
+# Every SIMD level this CPU offers gives bench_digest's bits (tests/simd/simd_levels.sh), and the script
+# fails where a level differs (a stand-in digest program that differs at avx2).
+if(JANSSEN_BUILD_TESTS)
+  add_test(NAME simd_levels_give_the_same_digest
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/simd/simd_levels.sh $<TARGET_FILE:bench_digest>)
+  add_test(NAME simd_levels_script_fails_on_a_differing_level
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/simd/simd_levels.sh ${PROJECT_SOURCE_DIR}/tests/simd/fake_digest.sh)
+  set_tests_properties(simd_levels_script_fails_on_a_differing_level PROPERTIES
+                       ENVIRONMENT "FAKE_DIGEST_DIFFERS_AT=avx2" LABELS unit
+                       PASS_REGULAR_EXPRESSION "FAIL: avx2, 1 thread gives 00000000000000bb")
+  set_tests_properties(simd_levels_give_the_same_digest PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
