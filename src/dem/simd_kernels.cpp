@@ -93,6 +93,41 @@ HWY_INLINE void load_positions(const double* position, const std::uint32_t* inde
   }
 }
 
+// The contacts' lanes packed to the front in order, as a lane permutation: kCompress.packed[bits] holds, four
+// bits per output lane, the input lane each output lane takes (the lanes whose bit is set, ascending; the
+// rest of the lanes are left at 0 and never read). Highway 1.0's Compress keeps its table in a local array,
+// which GCC 12 copies onto the stack at every call (512 bytes at AVX2: a quarter of the pair test's time in
+// perf); this static one is read in place.
+struct CompressTable {
+  std::uint32_t packed[1u << kLanes];
+  constexpr CompressTable() : packed{} {
+    for (std::uint32_t bits = 0; bits < (1u << kLanes); ++bits) {
+      std::uint32_t out = 0;
+      for (std::uint32_t l = 0; l < kLanes; ++l)
+        if (bits >> l & 1u) packed[bits] |= l << (4 * out++);
+    }
+  }
+};
+alignas(64) constexpr CompressTable kCompress{};
+
+// The permutation for the lanes whose bit is set, for vectors of kLanes doubles and of kLanes indices.
+using DU32 = hn::Rebind<std::uint32_t, D>;
+struct Packing {
+  decltype(hn::IndicesFromVec(D(), hn::Zero(hn::RebindToUnsigned<D>()))) doubles;
+  decltype(hn::IndicesFromVec(DU32(), hn::Zero(DU32()))) indices;
+};
+HWY_INLINE Packing packing(unsigned bits) {
+  const D d;
+  const hn::RebindToUnsigned<D> du64;
+  const DU32 du32;
+  const std::uint32_t packed = kCompress.packed[bits];
+  const auto shifts64 = hn::ShiftLeft<2>(hn::Iota(du64, 0));  // 4 l in lane l
+  const auto shifts32 = hn::ShiftLeft<2>(hn::Iota(du32, 0));
+  const auto lane64 = hn::And(hn::Set(du64, packed) >> shifts64, hn::Set(du64, 0xf));
+  const auto lane32 = hn::And(hn::Set(du32, packed) >> shifts32, hn::Set(du32, 0xfu));
+  return {hn::IndicesFromVec(d, lane64), hn::IndicesFromVec(du32, lane32)};
+}
+
 // fast_minimum_image in lanes: d - L ((d / L + 1.5 2^52) - 1.5 2^52).
 HWY_INLINE V minimum_image(V d, double period, double inverse_period, V round) {
   const D dd;
@@ -101,9 +136,10 @@ HWY_INLINE V minimum_image(V d, double period, double inverse_period, V round) {
 }
 
 // Each group of kLanes pairs: both particles' positions (load_positions), the test as a mask, the flags as
-// bytes, and the contacts packed to the front of the vectors (Compress, in order) and stored at the batch's
-// end; a group may write kLanes lanes, so it needs that many free. Compress into a register and an ordinary
-// store rather than a compressing store to memory, which is slow on AMD's cores.
+// bytes, and the contacts packed to the front of the vectors (in order: a lane permutation, see
+// CompressTable) and stored at the batch's end; a group may write kLanes lanes, so it needs that many free.
+// A permutation in registers and an ordinary store rather than a compressing store to memory, which is slow
+// on AMD's cores.
 std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_end, ContactBatch& b) {
   const D d;
   const hn::Rebind<std::uint32_t, D> du;  // kLanes indices
@@ -155,14 +191,14 @@ std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_e
     hn::StoreU(hn::IfThenElseZero(hn::LoadMaskBits(du8, &touching_bits), one), du8, in.in_contact + k);
     for (unsigned opened = was_bits & ~unsigned{touching_bits} & 0xffu; opened != 0; opened &= opened - 1)
       in.history[k + static_cast<std::uint32_t>(std::countr_zero(opened))] = ContactHistory{};
-    hn::StoreU(hn::Compress(dx, touching), d, b.dx + count);
-    hn::StoreU(hn::Compress(dy, touching), d, b.dy + count);
-    hn::StoreU(hn::Compress(dz, touching), d, b.dz + count);
-    hn::StoreU(hn::Compress(dist_sq, touching), d, b.dist_sq + count);
-    if (in.radius) hn::StoreU(hn::Compress(reach, touching), d, b.reach + count);
-    const auto touching_u = hn::LoadMaskBits(du, &touching_bits);
-    hn::StoreU(hn::Compress(hn::Add(hn::Set(du, k), lanes), touching_u), du, b.pair + count);
-    hn::StoreU(hn::Compress(i, touching_u), du, b.particle + count);
+    const Packing pack = packing(touching_bits);
+    hn::StoreU(hn::TableLookupLanes(dx, pack.doubles), d, b.dx + count);
+    hn::StoreU(hn::TableLookupLanes(dy, pack.doubles), d, b.dy + count);
+    hn::StoreU(hn::TableLookupLanes(dz, pack.doubles), d, b.dz + count);
+    hn::StoreU(hn::TableLookupLanes(dist_sq, pack.doubles), d, b.dist_sq + count);
+    if (in.radius) hn::StoreU(hn::TableLookupLanes(reach, pack.doubles), d, b.reach + count);
+    hn::StoreU(hn::TableLookupLanes(hn::Add(hn::Set(du, k), lanes), pack.indices), du, b.pair + count);
+    hn::StoreU(hn::TableLookupLanes(i, pack.indices), du, b.particle + count);
     count += std::popcount(unsigned{touching_bits});
   }
   // Fewer than kLanes pairs left (and at least kLanes lanes free): one at a time.
