@@ -32,6 +32,8 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
   if (!quiet) {
     std::cout << scene_path << ": valid scene\n"
               << "contact law and boundaries   " << system.force_model_name() << "\n"
+              << "SIMD level                   " << dem::simd_level_name(dem::simd_level()) << " (this CPU: up to "
+              << dem::simd_level_name(dem::best_simd_level()) << "; DEM_SIMD lowers it)\n"
               << dem::describe_scales(scene, scales);
     if (scene.feeding.enabled)
       std::cout << "feeding                      " << scene.feeding.total_particles << " particles in "

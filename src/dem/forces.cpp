@@ -125,7 +125,7 @@ class CompiledForceModel final : public ForceModel {
             std::this_thread::yield();  // more threads than cores: let the sweeping one run
           }
         }
-        if (finish_block<Kick, Drift>(s, b * block, finished_from_[b], half_dt, have_reference))
+        if (finish_block<Kick, Drift>(s, b * block, finished_from_[b], half_dt, have_reference, level))
           moved = true;
       }
     }
@@ -303,10 +303,20 @@ class CompiledForceModel final : public ForceModel {
     finished_from = last_reached == from ? from : std::min(to, last_reached + kLineNeighbours);
     from = finished_from;
     if (!finish.kick) return false;
-    const std::vector<Vec3>& reference = nl.reference_positions();
-    const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
+    return kick_particles(s, from, to, finish.half_dt, finish.drift, finish.have_reference, level);
+  }
+
+  // Particles from..to-1, whose sums are complete: the second half kick and, with drift, the next step's
+  // first half kick and drift (System::half_kick, System::drift's arithmetic, in the same order), in lanes
+  // where the level has lane kernels (simd_kernels.hpp, the same bits). Returns whether one of them moved
+  // past half the skin.
+  static bool kick_particles(System& s, std::size_t from, std::size_t to, double half_dt, bool drift,
+                             bool have_reference, SimdLevel level) {
+    Particles& p = s.particles_;
+    const std::vector<Vec3>& reference = s.neighbors_.reference_positions();
+    const double limit_sq = 0.25 * s.neighbors_.skin_m() * s.neighbors_.skin_m();
     const double dt = s.settings_.dt_s;
-    if (has_lane_kernels(level)) {  // a vector of particles at a time, the same bits (simd_kernels.hpp)
+    if (has_lane_kernels(level)) {
       KickLanes lanes;
       lanes.velocity = p.velocity.data()->data();
       lanes.angular_velocity = p.angular_velocity.data()->data();
@@ -315,20 +325,20 @@ class CompiledForceModel final : public ForceModel {
       lanes.torque = p.torque.data()->data();
       lanes.mass = p.mass.data();
       lanes.inertia = p.inertia.data();
-      lanes.reference = finish.have_reference ? reference.data()->data() : nullptr;
-      lanes.half_dt_s = finish.half_dt;
+      lanes.reference = have_reference ? reference.data()->data() : nullptr;
+      lanes.half_dt_s = half_dt;
       lanes.dt_s = dt;
-      lanes.drift = finish.drift;
+      lanes.drift = drift;
       lanes.half_skin_sq = limit_sq;
       return kick_drift(level, lanes, from, to);
     }
     bool moved = false;
     for (std::size_t i = from; i < to; ++i) {
-      System::half_kick(p, i, finish.half_dt);
-      if (finish.drift) {
-        System::half_kick(p, i, finish.half_dt);
+      System::half_kick(p, i, half_dt);
+      if (drift) {
+        System::half_kick(p, i, half_dt);
         System::drift_particle(p, i, dt);
-        if (finish.have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
+        if (have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
       }
     }
     return moved;
@@ -496,29 +506,24 @@ class CompiledForceModel final : public ForceModel {
   // System::step would; with Drift, then the next step's first half kick and drift, exactly as System::drift
   // would, and returns its displacement check.
   template <bool Kick, bool Drift>
-  bool finish_block(System& s, std::size_t begin, std::size_t end, double half_dt, bool have_reference) const {
+  bool finish_block(System& s, std::size_t begin, std::size_t end, double half_dt, bool have_reference,
+                    SimdLevel level) const {
     static_assert(Kick || !Drift);
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
     const PairForces& pf = s.pair_forces_;
-    const double dt = s.settings_.dt_s;
-    const std::vector<Vec3>& reference = nl.reference_positions();
-    const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
-    bool moved = false;
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 force = p.force[i];
       Vec3 torque = p.torque[i];
       for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) add_reverse(pf, nl.reverse_pair[r], force, torque);
       p.force[i] = force;
       p.torque[i] = torque;
-      if constexpr (Kick) System::half_kick(p, i, half_dt);
-      if constexpr (Drift) {  // the same as System::drift, so the same bits
-        System::half_kick(p, i, half_dt);
-        System::drift_particle(p, i, dt);
-        if (have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
-      }
     }
-    return moved;
+    // Then the kicks (and drift) of the whole range, in lanes where the level has them: each particle's sum
+    // is complete above, so the order of its operations is the same. (At 5,000 particles most particles are
+    // finished here, not in the sweep: the scalar kicks were a sixth of a fill's samples in perf.)
+    if constexpr (!Kick) return false;
+    return kick_particles(s, begin, end, half_dt, Drift, have_reference, level);
   }
 
   Law law_;
