@@ -7,16 +7,22 @@
 #      agreement checks, the ratio ours/LIGGGHTS last (bench/liggghts/compare.sh)
 #   4. the cost against size, 1 and 2 threads (bench/liggghts/scaling.sh)
 #   5. the kernel micro-benchmarks (bench/run-benchmarks.sh) and the memory/arithmetic rates (bench_stream)
+#   6. the study pipeline's quick profile end to end from nothing (Snakemake, 2 cores, into OUT/pipeline):
+#      its wall time
+#   and last a summary: the CPU's SIMD flags and the level in use, the base case's wall time, the ratio
+#   ours/LIGGGHTS on 1 and 2 cores, the quick profile's wall time.
 # Usage: bench/run-performance.sh [--build DIR] [--out DIR] [--particles N --batches B] [--steps S] [--reps R]
-#   defaults: build, /tmp/janssen-performance, the base case (45,000 in 9 batches), 1000 steps, 3 repetitions.
-#   A smaller --particles (e.g. 5000 --batches 1) checks the whole chain in a few minutes.
+#                                 [--profile NAME]
+#   defaults: build, /tmp/janssen-performance, the base case (45,000 in 9 batches), 1000 steps, 3 repetitions,
+#   the quick profile. A smaller --particles (e.g. 5000 --batches 1) and --profile ci check the whole chain in
+#   a few minutes. DEM_SIMD (baseline, avx2, avx512) lowers the SIMD level of every run, as everywhere.
 # Needs: a Release build with the benchmarks (make build), liggghts and mpirun (apt-get install liggghts
 # openmpi-bin), /usr/bin/python3 with h5py, numpy, yaml. About 35 min on the idle 2-core development machine.
 # Figures go to OUT/*.log; copy them, with the machine and the load printed in them, into bench/BENCHMARKS.md.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/.." && pwd)
-build=build; out=/tmp/janssen-performance; particles=45000; batches=9; steps=1000; reps=3
+build=build; out=/tmp/janssen-performance; particles=45000; batches=9; steps=1000; reps=3; profile=quick
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -25,7 +31,8 @@ while [ $# -gt 0 ]; do
     --batches) batches=$2; shift 2 ;;
     --steps) steps=$2; shift 2 ;;
     --reps) reps=$2; shift 2 ;;
-    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
+    --profile) profile=$2; shift 2 ;;
+    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
     *) echo "run-performance: unknown argument '$1' (see --help)" >&2; exit 1 ;;
   esac
 done
@@ -44,7 +51,14 @@ fill() {  # fill NAME PARTICLES BATCHES THREADS
   grep -E "finished|Elapsed|User time|Maximum resident" "$out/$1.log"
 }
 
+snakemake_program=$(command -v /usr/bin/snakemake || command -v snakemake || true)
+[ -n "$snakemake_program" ] || { echo "run-performance: snakemake not found (scripts/install-deps.sh pipeline)" >&2; exit 1; }
+simd_flags=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512dq|avx512vl|avx512bw)$' | tr '\n' ' ')
+# The level every run below uses: what the program picks (DEM_SIMD if set, else the best the CPU has).
+simd_level=$("$dem" check "$scene" 2>/dev/null | awk '/^SIMD level/ {print $3}' || true)
+[ -n "$simd_level" ] || simd_level="${DEM_SIMD:-best}"
 echo "# machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%d), commit $(git -C "$src" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+echo "# CPU SIMD flags: $simd_flags; DEM_SIMD=${DEM_SIMD:-unset} (level in use: $simd_level); load at start $(cut -d' ' -f1-3 /proc/loadavg)"
 fill base "$particles" "$batches" 2
 small=$(( particles < 5000 ? particles : 5000 ))
 fill fill-small "$small" 1 2
@@ -65,4 +79,23 @@ stamp "kernels"
 "$here/run-benchmarks.sh" "$build" | tee "$out/kernels.log"
 stamp "memory bandwidth and arithmetic rate"
 "$build/bench/bench_stream" 256 | tee "$out/stream.log"
+
+stamp "the study pipeline, profile $profile, from nothing, 2 cores"
+rm -rf "$out/pipeline"
+pipeline_start=$(date +%s.%N)
+( cd "$src" && "$snakemake_program" --cores 2 --config profile="$profile" results_dir="$out/pipeline" \
+    build_dir="$build" ) > "$out/pipeline.log" 2>&1 || { tail -30 "$out/pipeline.log"; exit 1; }
+pipeline_s=$(awk -v a="$pipeline_start" -v b="$(date +%s.%N)" 'BEGIN {printf "%.0f", b - a}')
+ls "$out/pipeline/$profile/paper/paper.pdf" > /dev/null  # the pipeline's last product
+
+minsec() { awk -v s="$1" 'BEGIN {printf "%d min %04.1f s", int(s / 60), s - 60 * int(s / 60)}'; }
+elapsed_s() {  # /usr/bin/time -v's "Elapsed (wall clock) time (h:mm:ss or m:ss): M:SS.ss" in seconds
+  awk -F': ' '/Elapsed/ {n = split($2, p, ":"); s = 0; for (i = 1; i <= n; ++i) s = 60 * s + p[i]; print s}' "$1"
+}
+echo
+echo "# summary ($(date -u '+%Y-%m-%d %H:%M UTC'), load $(cut -d' ' -f1-3 /proc/loadavg); CPU SIMD flags: $simd_flags;"
+echo "#          SIMD level in use: $simd_level)"
+echo "base case end to end ($particles particles in $batches batches, 2 threads): $(minsec "$(elapsed_s "$out/base.log")")"
+grep -E '^ratio ours/LIGGGHTS' "$out/compare.log" || echo "ratio ours/LIGGGHTS: not in $out/compare.log"
+echo "study pipeline, profile $profile, end to end on 2 cores: $(minsec "$pipeline_s")"
 echo "# all figures in $out"
