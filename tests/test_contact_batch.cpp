@@ -4,8 +4,8 @@
 // batches: the same square roots, divisions and products in the same order, no FMA. The reference below is
 // that scalar form, written with Eigen vectors (not with the kernel's PlainVec3), and every output of every
 // lane is compared bitwise (signed zeros included), at every SIMD level this CPU supports. The random
-// contacts cover sticking and sliding, zero histories (some with negative zeros), spins of zero (the rolling
-// limiter's early exit), unequal spheres and a batch length that leaves a remainder to the vector loop;
+// contacts cover sticking and sliding, zero histories (some with negative zeros), spins of zero (the relative
+// rolling torque's zero-spin select), unequal spheres and a batch length that leaves a remainder to the vector loop;
 // wall contacts likewise.
 #include <gtest/gtest.h>
 
@@ -140,6 +140,9 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
       }
       EXPECT_SAME_BITS(b.normal_N[l], o.normal.total_N);
       EXPECT_EQ(b.sliding[l] != 0, o.sliding);
+      if constexpr (Law::per_particle_rolling) {
+        EXPECT_SAME_BITS(b.rolling_resistance[l], o.rolling_resistance_Nm);
+      }
       sliding += o.sliding;
     }
   }
@@ -210,6 +213,9 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
       }
       EXPECT_SAME_BITS(b.normal_N[l], o.normal.total_N);
       EXPECT_EQ(b.sliding[l] != 0, o.sliding);
+      if constexpr (Law::per_particle_rolling) {
+        EXPECT_SAME_BITS(b.rolling_resistance[l], o.rolling_resistance_Nm);
+      }
     }
   }
 }

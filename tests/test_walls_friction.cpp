@@ -1,4 +1,4 @@
-// Physics validation of friction and walls through System (physics.md §4):
+// Physics validation of friction and walls through System (docs/physics.md §4):
 //   V7 slide-to-roll transition on a flat floor
 //   V8 rolling-friction deceleration (Zhou model A, own omega)
 //   V9 sphere on an incline (gravity tilted over the floor): rolling, held, sliding
@@ -63,7 +63,7 @@ double slope(const std::vector<double>& t, const std::vector<double>& y) {
 // v0 t* - mu g t*^2/2 = (12/49) v0^2/(mu g); then it rolls at (5/7) v0. The slip decreases linearly and its
 // zero crossing is interpolated between steps, so t* and the distance are exact up to the one step
 // (1.7e-5 s of 9.7e-3 s) in which the Mindlin spring turns from sliding to sticking: tolerance 0.5%
-// (physics.md: 1%). After t* the undamped tangential spring (gamma_t = 0) rings with an amplitude of
+// (docs/physics.md: 1%). After t* the undamped tangential spring (gamma_t = 0) rings with an amplitude of
 // ~3e-4 m/s about the rolling speed; averaged over 10 ms (~14 periods) the mean is held to 0.2%.
 TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
   const double v0 = 0.1, mu = 0.3;
@@ -97,7 +97,7 @@ TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
   EXPECT_NEAR(x_cross / distance, 1.0, 5e-3);
   EXPECT_NEAR(sum_v / count / (5.0 / 7.0 * v0), 1.0, 2e-3);
   EXPECT_NEAR(sum_rw / count / (5.0 / 7.0 * v0), 1.0, 2e-3);  // rolls without slip
-  // The expected numbers of physics.md §4 (3 digits).
+  // The expected numbers of docs/physics.md §4 (3 digits).
   EXPECT_NEAR(t_star / 9.71e-3, 1.0, 1e-3);
   EXPECT_NEAR(distance / 8.32e-4, 1.0, 1e-3);
 }
@@ -105,7 +105,7 @@ TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
 // V8. Rolling without slip at v0 with model A (mu_r = 3 um on particle and wall): the torque mu_r m g
 // against w decelerates the sphere at (5/7)(mu_r/R) g = 2.10e-2 m/s^2. The slope of v(t) over 0.4 s is
 // fitted; the only error is the ringing of the undamped tangential spring (relative ~1e-3 of a), so the
-// tolerance is 1% (physics.md: 2%).
+// tolerance is 1% (docs/physics.md: 2%).
 TEST(V8_RollingFriction, ConstantDeceleration) {
   const double v0 = 0.1, mu_r = 3e-6;
   System sys = sphere_on_floor(floor_settings(0, RollingModel::OwnOmega, mu_r), Vec3(v0, 0, 0),
@@ -117,14 +117,20 @@ TEST(V8_RollingFriction, ConstantDeceleration) {
     if (s % 50 == 0) t.push_back(sys.time_s()), v.push_back(sys.particles().velocity[0].x());
   }
   EXPECT_NEAR(-slope(t, v) / a, 1.0, 0.01);
-  EXPECT_NEAR(a / 2.10e-2, 1.0, 2e-3);  // physics.md's number (3 digits)
+  EXPECT_NEAR(a / 2.10e-2, 1.0, 2e-3);  // docs/physics.md's number (3 digits)
   EXPECT_NEAR(slip_x(sys), 0.0, 1e-3 * v0);
 }
 
-// V8 continued: a slow roller (v0 = 2 mm/s) stops after v0^2/(2a) and stays stopped: the limiter keeps
-// the constant-direction torque from reversing w (no chatter). Distance to 2% (the deceleration law
-// holds to 1%, the last step of the stop adds little); at rest |v| < 1e-6 m/s (the undamped tangential
-// spring keeps ringing at ~1e-9 m/s).
+// V8 continued: a slow roller (v0 = 2 mm/s) stops after v0^2/(2a) and stays stopped: the rolling
+// resistance holds the rotation (docs/physics.md §2.5), with no chatter and no creep. Distance to 2% (the
+// deceleration law holds to 1%, the last step of the stop adds little). What remains at rest is the ringing
+// of the undamped tangential spring (gamma_t = 0): at the stop it carries the friction force that
+// decelerated the centre, f = m a, and, the rotation being held, it rings with the centre at velocity
+// amplitude f / sqrt(k_t m) (k_t = 8 G* sqrt(R delta), the floor contact's Mindlin stiffness, §2.4) and
+// displacement amplitude f / k_t about a fixed point. Bounds: 1.5 times those amplitudes (the spring cannot
+// hold much more energy than at the stop; nothing feeds it), and the mean position over the last 0.2 s
+// (many periods of 2 pi sqrt(m / k_t) ~ 1.2 ms) moves by less than one displacement amplitude between
+// its two halves: no creep. And the rotation: R |w| below the same velocity bound.
 TEST(V8_RollingFriction, StopsAndStaysStopped) {
   const double v0 = 2e-3, mu_r = 3e-6;
   System sys = sphere_on_floor(floor_settings(0, RollingModel::OwnOmega, mu_r), Vec3(v0, 0, 0),
@@ -133,13 +139,27 @@ TEST(V8_RollingFriction, StopsAndStaysStopped) {
   sys.run_for(1.5 * v0 / a);
   const Particles& p = sys.particles();
   EXPECT_NEAR(p.position[0].x() / (v0 * v0 / (2 * a)), 1.0, 0.02);
-  EXPECT_LT(p.velocity[0].norm(), 1e-6);
-  EXPECT_LT(kRadius * p.angular_velocity[0].norm(), 1e-6);
+  const double m = sphere_mass();
+  const double overlap = sys.wall_contacts().overlap_m[WallContacts::Floor][0];
+  const double k_t = 8 * sys.particle_wall().effective_shear_modulus_Pa * std::sqrt(kRadius * overlap);
+  const double f = m * a;
+  const double v_amplitude = f / std::sqrt(k_t * m), x_amplitude = f / k_t;
+  double largest_v = 0, largest_rw = 0, first_half = 0, second_half = 0;
+  const int steps = static_cast<int>(0.2 / sys.settings().dt_s);
+  for (int s = 0; s < steps; ++s) {
+    sys.step();
+    largest_v = std::max(largest_v, p.velocity[0].norm());
+    largest_rw = std::max(largest_rw, kRadius * p.angular_velocity[0].norm());
+    (s < steps / 2 ? first_half : second_half) += p.position[0].x();
+  }
+  EXPECT_LT(largest_v, 1.5 * v_amplitude);
+  EXPECT_LT(largest_rw, 1.5 * v_amplitude);
+  EXPECT_LT(std::abs(second_half - first_half) / (steps / 2), x_amplitude);
 }
 
 // V9. Incline, released at rest.
 //  * theta = 10 deg: tan(theta) = 0.18 < (7/2) mu = 1.05, so it rolls without slip at
-//    a = (5/7) g (sin(theta) - (mu_r/R) cos(theta)); slope of v(t) over 0.1 s, 1% (physics.md) — the
+//    a = (5/7) g (sin(theta) - (mu_r/R) cos(theta)); slope of v(t) over 0.1 s, 1% (docs/physics.md) — the
 //    error is the spring ringing as in V8.
 //  * theta = 0.1 deg < theta_c = atan(mu_r/R) = 0.172 deg: rolling friction holds it; it moves less than
 //    1% of the distance a frictionless roller would cover.

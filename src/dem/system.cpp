@@ -1,4 +1,5 @@
 #include "parallel.hpp"
+#include "scales.hpp"
 #include "system.hpp"
 
 #include <algorithm>
@@ -66,7 +67,9 @@ void System::refresh_equal_spheres() {
 
 void System::compute_forces() {
   update_neighbors(neighbors_.needs_rebuild(particles_));
-  force_model_->compute(*this, ForcePass{});
+  ForcePass pass;
+  pass.advance_history = false;  // a measurement: the histories stay as they are
+  force_model_->compute(*this, pass);
   contact_details_current_ = true;
   wall_slots_unchecked_ = false;
   pair_histories_unchecked_ = false;
@@ -224,13 +227,11 @@ void System::run_for(double duration_s) {
 }
 
 namespace {
-// Rayleigh time of one particle, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (physics.md §3), and the
-// clause every blow-up message ends with.
+// The clause every blow-up message ends with, with the Rayleigh time of the particle (scales.hpp).
 std::string likely_cause(const Particles& p, std::size_t i, const Material& m, double dt_s) {
   const double r = p.radius[i];
   const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
-  const double shear = m.youngs_modulus_Pa / (2 * (1 + m.poisson_ratio));
-  const double rayleigh = M_PI * r * std::sqrt(rho / shear) / (0.1631 * m.poisson_ratio + 0.8766);
+  const double rayleigh = rayleigh_time(r, rho, m);
   std::ostringstream s;
   s << "time step too large for the stiffness or impact speed (dt/T_R = " << dt_s / rayleigh << ", dt = " << dt_s
     << " s, T_R = " << rayleigh << " s)";
@@ -332,7 +333,7 @@ void System::check_energy_growth() {
 // without a rebuild; an overlap that passes max_overlap_fraction * R + skin therefore always meets this
 // check, in the step the rebuild happens. A blow-up (energy growing each step) moves particles by more than
 // half a skin within a few steps, so it is caught then; a NaN forces a rebuild at once (see step()).
-// Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s < 6% d (physics.md §3).
+// Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s < 6% d (docs/physics.md §3).
 void System::check_overlaps() const {
   const Particles& p = particles_;
   const Container& c = settings_.container;
