@@ -32,7 +32,7 @@
 #include "parallel.hpp"
 #include "contact_batch.hpp"
 #include "contact_law.hpp"
-#include "kick_lanes.hpp"
+#include "simd_kernels.hpp"
 #include "system.hpp"
 
 namespace dem {
@@ -130,7 +130,7 @@ class CompiledForceModel final : public ForceModel {
             std::this_thread::yield();  // more threads than cores: let the sweeping one run
           }
         }
-        if (finish_block<Kick, Drift>(s, b * block, finished_from_[b], half_dt, have_reference))
+        if (finish_block<Kick, Drift>(s, b * block, finished_from_[b], half_dt, have_reference, level))
           moved = true;
       }
     }
@@ -183,10 +183,10 @@ class CompiledForceModel final : public ForceModel {
     } else {
       batch.equal_filled = false;
     }
-#if defined(DEM_HAVE_X86_SIMD_LEVELS)
-    // AVX-512: the pair test in lanes, over the block's pairs in order (contact_batch.hpp), with the same
-    // results. Not while every open pair's history is to be cleared (the first sweep of a new list).
-    if (level == SimdLevel::Avx512 && !clear_every_open_pair && nl.pair_row.size() == nl.pair_count() &&
+    // The pair test in lanes where the level has lane kernels (simd_kernels.hpp), over the block's pairs in
+    // order, with the same results. Not while every open pair's history is to be cleared (the first sweep
+    // of a new list).
+    if (has_lane_kernels(level) && !clear_every_open_pair && nl.pair_row.size() == nl.pair_count() &&
         3 * n < std::size_t{1} << 31) {
       PairSweep in;
       in.position = position->data();
@@ -202,11 +202,10 @@ class CompiledForceModel final : public ForceModel {
       for (int a = 0; a < 3; ++a) in.period[a] = image.period_m[a], in.inverse_period[a] = image.inverse_period[a];
       const std::uint32_t k_end = row_start[end];
       for (std::uint32_t k = row_start[begin]; k < k_end;) {
-        k = sweep_pairs_avx512(in, k, k_end, batch);
-        if (batch.count > ContactBatch::kCapacity - 8) flush(s, batch, end, record_details, level);
+        k = sweep_pairs(level, in, k, k_end, batch);
+        if (batch.count > ContactBatch::kCapacity - kMaxLaneWidth) flush(s, batch, end, record_details, level);
       }
     } else
-#endif
     {
       int count = 0;
       for (std::size_t i = begin; i < end; ++i) {
@@ -314,11 +313,20 @@ class CompiledForceModel final : public ForceModel {
     if constexpr (Law::per_particle_rolling)
       for (std::size_t i = from; i < to; ++i) add_rolling_torque(p, i, s.settings_.dt_s);
     if (!finish.kick) return false;
-    const std::vector<Vec3>& reference = nl.reference_positions();
-    const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
+    return kick_particles(s, from, to, finish.half_dt, finish.drift, finish.have_reference, level);
+  }
+
+  // Particles from..to-1, whose sums are complete: the second half kick and, with drift, the next step's
+  // first half kick and drift (System::half_kick, System::drift's arithmetic, in the same order), in lanes
+  // where the level has lane kernels (simd_kernels.hpp, the same bits). Returns whether one of them moved
+  // past half the skin.
+  static bool kick_particles(System& s, std::size_t from, std::size_t to, double half_dt, bool drift,
+                             bool have_reference, SimdLevel level) {
+    Particles& p = s.particles_;
+    const std::vector<Vec3>& reference = s.neighbors_.reference_positions();
+    const double limit_sq = 0.25 * s.neighbors_.skin_m() * s.neighbors_.skin_m();
     const double dt = s.settings_.dt_s;
-#if defined(DEM_HAVE_X86_SIMD_LEVELS)
-    if (level == SimdLevel::Avx512) {  // eight particles at a time, the same bits (kick_lanes.hpp)
+    if (has_lane_kernels(level)) {
       KickLanes lanes;
       lanes.velocity = p.velocity.data()->data();
       lanes.angular_velocity = p.angular_velocity.data()->data();
@@ -327,21 +335,20 @@ class CompiledForceModel final : public ForceModel {
       lanes.torque = p.torque.data()->data();
       lanes.mass = p.mass.data();
       lanes.inertia = p.inertia.data();
-      lanes.reference = finish.have_reference ? reference.data()->data() : nullptr;
-      lanes.half_dt_s = finish.half_dt;
+      lanes.reference = have_reference ? reference.data()->data() : nullptr;
+      lanes.half_dt_s = half_dt;
       lanes.dt_s = dt;
-      lanes.drift = finish.drift;
+      lanes.drift = drift;
       lanes.half_skin_sq = limit_sq;
-      return kick_drift_avx512(lanes, from, to);
+      return kick_drift(level, lanes, from, to);
     }
-#endif
     bool moved = false;
     for (std::size_t i = from; i < to; ++i) {
-      System::half_kick(p, i, finish.half_dt);
-      if (finish.drift) {
-        System::half_kick(p, i, finish.half_dt);
+      System::half_kick(p, i, half_dt);
+      if (drift) {
+        System::half_kick(p, i, half_dt);
         System::drift_particle(p, i, dt);
-        if (finish.have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
+        if (have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
       }
     }
     return moved;
@@ -513,15 +520,12 @@ class CompiledForceModel final : public ForceModel {
   // System::step would; with Drift, then the next step's first half kick and drift, exactly as System::drift
   // would, and returns its displacement check.
   template <bool Kick, bool Drift>
-  bool finish_block(System& s, std::size_t begin, std::size_t end, double half_dt, bool have_reference) {
+  bool finish_block(System& s, std::size_t begin, std::size_t end, double half_dt, bool have_reference,
+                    SimdLevel level) {
     static_assert(Kick || !Drift);
     Particles& p = s.particles_;
     const NeighborList& nl = s.neighbors_;
     const PairForces& pf = s.pair_forces_;
-    const double dt = s.settings_.dt_s;
-    const std::vector<Vec3>& reference = nl.reference_positions();
-    const double limit_sq = 0.25 * nl.skin_m() * nl.skin_m();
-    bool moved = false;
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 force = p.force[i];
       Vec3 torque = p.torque[i];
@@ -534,16 +538,14 @@ class CompiledForceModel final : public ForceModel {
           const std::uint32_t k = nl.reverse_pair[r];
           if (pf.in_contact[k]) resistance += pair_rolling_resistance_[k];
         }
-        add_rolling_torque(p, i, dt);
-      }
-      if constexpr (Kick) System::half_kick(p, i, half_dt);
-      if constexpr (Drift) {  // the same as System::drift, so the same bits
-        System::half_kick(p, i, half_dt);
-        System::drift_particle(p, i, dt);
-        if (have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
+        add_rolling_torque(p, i, s.settings_.dt_s);
       }
     }
-    return moved;
+    // Then the kicks (and drift) of the whole range, in lanes where the level has them: each particle's sum
+    // is complete above, so the order of its operations is the same. (At 5,000 particles most particles are
+    // finished here, not in the sweep: the scalar kicks were a sixth of a fill's samples in perf.)
+    if constexpr (!Kick) return false;
+    return kick_particles(s, begin, end, half_dt, Drift, have_reference, level);
   }
 
   // The time step of the history increment: 0 in an evaluation that must not advance the histories
