@@ -29,7 +29,7 @@ import sys
 # texnumbers.py (the paper's number formatter) lies beside this script; under Snakemake the script runs from a
 # copy, so its directory is Snakemake's scriptdir.
 sys.path.insert(0, globals()["snakemake"].scriptdir if "snakemake" in globals() else os.path.dirname(os.path.abspath(__file__)))
-from texnumbers import rounded  # noqa: E402
+from texnumbers import integer, rounded, significant  # noqa: E402
 
 OUTPUTS = [  # key, table heading, figure label
     ("sigma_sat", r"$\sigma_\mathrm{sat}$", r"saturation stress $\sigma_\mathrm{sat}$ (bottom)"),
@@ -134,6 +134,19 @@ def analyse(summaries, cases, safe_sigma, particle_diameter):
     return result
 
 
+def parameter(v):
+    """A knob's setting, printed as the configuration gives it (three significant digits at most): an input,
+    not a measurement, so it is not rounded by the paper's formatter."""
+    return f"{float(v):.3g}"
+
+
+# Measured numbers (CPU seconds, savings, errors in units of the repeat scatter) go through the paper's
+# formatter, texnumbers.significant (the twin of janssen-fit's), with these significant digits; counts through
+# texnumbers.integer.
+RATIO_DIGITS = 2
+CPU_DIGITS = 3
+
+
 def fmt_value(knob, v):
     if knob == "reference":
         return "--"
@@ -143,13 +156,7 @@ def fmt_value(knob, v):
         return f"{1e6 * float(v):g}"
     if isinstance(v, str):
         return v
-    return f"{float(v):.3g}"
-
-
-def tex_num(x, digits=2):
-    if not math.isfinite(x):
-        return "n/a"
-    return f"{x:.{digits}f}"
+    return parameter(v)
 
 
 def cell(o):
@@ -157,7 +164,7 @@ def cell(o):
         return "unstable"
     if o["verdict"] == "n/a":
         return "n/a"
-    text = f"{o['error']:.1f}"
+    text = significant(o["error"], RATIO_DIGITS)
     return text + (" safe" if o["verdict"] == "safe" else r" \textbf{not safe}")
 
 
@@ -170,25 +177,25 @@ def poorly_determined(key, ref):
 
 def dt_macros(result, ref_dt):
     dts = sorted((c for c in result["cases"].values() if c["knob"] == "dt_over_rayleigh"), key=lambda c: c["value"])
-    m = {"TradeReferenceDt": f"{ref_dt:.3g}"}
+    m = {"TradeReferenceDt": parameter(ref_dt)}
     if not dts:
-        return {**m, "TradeCheapestSafeDt": f"{ref_dt:.3g}", "TradeCheapestSafeDtSaving": "1", "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
+        return {**m, "TradeCheapestSafeDt": parameter(ref_dt), "TradeCheapestSafeDtSaving": "1", "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
                 "TradeDtValues": "none"}
     points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["safe_for_all"]) for c in dts]
-    m["TradeLargestSafeDt"] = f"{max(v for v, ok, safe in points if ok and safe):.3g}"
-    m["TradeLargestStableDt"] = f"{max(v for v, ok, safe in points if ok):.3g}"
+    m["TradeLargestSafeDt"] = parameter(max(v for v, ok, safe in points if ok and safe))
+    m["TradeLargestStableDt"] = parameter(max(v for v, ok, safe in points if ok))
     unstable = [v for v, ok, _ in points if not ok]
-    m["TradeSmallestUnstableDt"] = f"{min(unstable):.3g}" if unstable else "none of those tested"
+    m["TradeSmallestUnstableDt"] = parameter(min(unstable)) if unstable else "none of those tested"
     m["TradeDtValues"] = ", ".join(f"{float(c['value']):g}" for c in dts)
     # The cheapest safe step (a larger step is not always cheaper: it may stop settling within max_time).
     safe = [c for c in dts if c["status"] == "ok" and c["safe_for_all"]]
     cheapest = min(safe, key=lambda c: c["cpu_s"]) if safe else None
     if cheapest is None or cheapest["saving"] <= 1:
-        m["TradeCheapestSafeDt"] = f"{ref_dt:.3g}"
+        m["TradeCheapestSafeDt"] = parameter(ref_dt)
         m["TradeCheapestSafeDtSaving"] = "1"
     else:
-        m["TradeCheapestSafeDt"] = f"{float(cheapest['value']):.3g}"
-        m["TradeCheapestSafeDtSaving"] = f"{cheapest['saving']:.2g}"
+        m["TradeCheapestSafeDt"] = parameter(cheapest["value"])
+        m["TradeCheapestSafeDtSaving"] = significant(cheapest["saving"], RATIO_DIGITS)
     return m
 
 
@@ -204,12 +211,12 @@ def macros(result, params):
     m = {
         "TradeSafeSigma": f"{result['safe_sigma']:g}",
         "TradeCaseDiameter": f"{params['diameter_d']:g}",
-        "TradeCaseParticles": f"{params['particles']:,}".replace(",", "{,}"),
-        "TradeRepeats": f"{len(params['seeds'])}",
+        "TradeCaseParticles": integer(params["particles"]),
+        "TradeRepeats": integer(len(params["seeds"])),
         "TradeSeeds": ", ".join(str(s) for s in params["seeds"]),
-        "TradeReferenceCpu": f"{result['reference_cpu_s']:.0f}",
-        "TradeShortcuts": f"{len(shortcuts)}",
-        "TradeSafeCount": f"{len(safe)}",
+        "TradeReferenceCpu": significant(result["reference_cpu_s"], CPU_DIGITS),
+        "TradeShortcuts": integer(len(shortcuts)),
+        "TradeSafeCount": integer(len(safe)),
         "TradeSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}" for c in safe.values()) or "none",
         "TradeNotSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
                                       for c in shortcuts.values()
@@ -217,12 +224,12 @@ def macros(result, params):
         "TradeUnsettledList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
                                         f" ({c['unsettled_batches']} batches)"
                                         for c in shortcuts.values() if c["unsettled_batches"]) or "none",
-        "TradeBestSaving": f"{saving[best]['saving']:.1f}" if best else "1",
+        "TradeBestSaving": significant(saving[best]["saving"], RATIO_DIGITS) if best else "1",
         "TradeBestSavingCase": (f"{KNOB_LABELS[saving[best]['knob']]} = {fmt_value(saving[best]['knob'], saving[best]['value'])}"
                                 if best else "none"),
-        "TradeSimulations": f"{sum(c['repeats'] for c in sims)}",
-        "TradeUnstableRuns": f"{sum(c['unstable_runs'] for c in sims)}",
-        "TradeCpuMinutes": f"{sum(c['cpu_s'] for c in sims) / 60:.1f}",
+        "TradeSimulations": integer(sum(c["repeats"] for c in sims)),
+        "TradeUnstableRuns": integer(sum(c["unstable_runs"] for c in sims)),
+        "TradeCpuMinutes": significant(sum(c["cpu_s"] for c in sims) / 60, CPU_DIGITS),
     }
     for key, _, _ in OUTPUTS:
         name = {"sigma_sat": "SatStress", "lambda": "Lambda", "k_inf": "KInf", "phi": "Phi", "agreement": "Agreement"}[key]
@@ -232,7 +239,7 @@ def macros(result, params):
         m[f"TradeRef{name}"], m[f"TradeRef{name}Sd"] = rounded(r["mean"], r["sd"])
     poor = [head for key, head, _ in OUTPUTS if poorly_determined(key, result["reference"][key])]
     m["TradePoorOutputs"] = ", ".join(poor) if poor else "none"
-    m["TradePoorCount"] = f"{len(poor)}"
+    m["TradePoorCount"] = integer(len(poor))
     m.update(dt_macros(result, float(params["reference_dt_over_rayleigh"])))
     return m
 
@@ -242,7 +249,8 @@ def table(result):
     lines = [r"\begin{tabular}{llrrr" + "l" * len(OUTPUTS) + "}", r"\hline",
              rf"knob & value & CPU s & steps & saved $\times$ & {heads} \\", r"\hline"]
     ref = result["reference"]
-    lines.append(r"reference & -- & " + f"{result['reference_cpu_s']:.0f} & {result['reference_steps']:,} & 1 & ".replace(",", "{,}") +
+    lines.append(r"reference & -- & " + f"{significant(result['reference_cpu_s'], CPU_DIGITS)} & "
+                 f"{integer(result['reference_steps'])} & 1 & " +
                  " & ".join(rounded(ref[k]['mean'], ref[k]['sd'])[0] for k, _, _ in OUTPUTS) + r" \\")
     lines.append(r"repeat scatter $\sigma$ & & & & & " +
                  " & ".join(rounded(ref[k]['mean'], ref[k]['sd'])[1] for k, _, _ in OUTPUTS) + r" \\")
@@ -253,11 +261,11 @@ def table(result):
             continue
         knob = KNOB_LABELS[c["knob"]] if c["knob"] != last else ""
         last = c["knob"]
-        saving = f"{c['saving']:.2g}" if math.isfinite(c["saving"]) and c["status"] == "ok" else "--"
+        saving = significant(c["saving"], RATIO_DIGITS) if math.isfinite(c["saving"]) and c["status"] == "ok" else "--"
         mark = "" if c["converged"] in (True, None) else r"$^\dagger$"
         mark += r"$^\ddagger$" if c["unsettled_batches"] else ""
-        steps = f"{c['steps']:,}".replace(",", "{,}")
-        lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {c['cpu_s']:.0f} & {steps} & {saving} & " +
+        steps = integer(c["steps"])
+        lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {significant(c['cpu_s'], CPU_DIGITS)} & {steps} & {saving} & " +
                      " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")
     lines += [r"\hline", r"\end{tabular}"]
     return "\n".join(lines)
