@@ -58,6 +58,27 @@ if(NOT JANSSEN_GIT_VERSION)
 endif()
 set(JANSSEN_VERSION_STRING "${PROJECT_VERSION}+${JANSSEN_GIT_VERSION}")
 
+# The engine's version (what `dem` writes into run files) names the last commit that changed the engine's
+# sources, not the checkout's: a commit that touches only the fitter, the pipeline or the paper then leaves the
+# `dem` binary as it was, so Snakemake does not rerun finished simulations (a paper-profile run spread over
+# several sessions keeps its finished cases). "-dirty" when those sources have uncommitted changes.
+set(JANSSEN_ENGINE_PATHS src/dem src/h5 src/app CMakeLists.txt)
+execute_process(COMMAND git log -1 --format=%H -- ${JANSSEN_ENGINE_PATHS}
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE JANSSEN_ENGINE_COMMIT
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain -- ${JANSSEN_ENGINE_PATHS}
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE JANSSEN_ENGINE_CHANGES
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(JANSSEN_ENGINE_COMMIT)
+  string(SUBSTRING "${JANSSEN_ENGINE_COMMIT}" 0 12 JANSSEN_ENGINE_COMMIT)
+  if(JANSSEN_ENGINE_CHANGES)
+    string(APPEND JANSSEN_ENGINE_COMMIT "-dirty")
+  endif()
+  set(JANSSEN_ENGINE_VERSION_STRING "${PROJECT_VERSION}+${JANSSEN_ENGINE_COMMIT}")
+else()
+  set(JANSSEN_ENGINE_VERSION_STRING "${JANSSEN_VERSION_STRING}")
+endif()
+
 add_subdirectory(src/h5)
 add_subdirectory(src/dem)
 if(JANSSEN_BUILD_FIT AND EXISTS ${CMAKE_SOURCE_DIR}/src/fit/CMakeLists.txt)
