@@ -42,7 +42,7 @@ std::uint64_t digest(const System& sys) {
   const NeighborList& nl = sys.neighbors();
   const PairForces& pf = sys.pair_forces();
   for (std::size_t k = 0; k < nl.pair_count(); ++k) {
-    d.vec(nl.history[k].tangential_displacement_m);
+    d.vec(nl.history.vec(k, 0));
     if (!pf.in_contact[k]) continue;  // only contacts carry meaningful per-pair results
     d.vec(pf.force_on_i[k]);
     d.vec(pf.tangential_on_i[k]);
@@ -54,14 +54,14 @@ std::uint64_t digest(const System& sys) {
   for (int w = 0; w < WallContacts::Count; ++w)
     for (std::size_t i = 0; i < wc.force[w].size(); ++i) {
       d.vec(wc.force[w][i]);
-      d.vec(wc.history[w][i].tangential_displacement_m);
+      d.vec(wc.history[w].vec(i, 0));
       d.num(wc.normal_N[w][i]);
     }
   return d.h;
 }
 
 // A jittered lattice with random velocities and spins, so that contacts open, close, slide and the list rebuilds.
-System make_scene(NormalModel normal, TangentialModel tangential, RollingModel rolling, int walls, int side) {
+System make_scene(const std::string& normal, const std::string& tangential, const std::string& rolling, int walls, int side) {
   SystemSettings s;
   s.dt_s = 1e-6;
   s.skin_m = 1e-4;
@@ -105,9 +105,9 @@ System make_scene(NormalModel normal, TangentialModel tangential, RollingModel r
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::stoi(argv[1]) : 400;
   const int chunk = argc > 2 ? std::stoi(argv[2]) : 0;
-  const NormalModel normals[] = {NormalModel::Viscoelastic, NormalModel::Restitution};
-  const TangentialModel tangentials[] = {TangentialModel::MindlinDeresiewicz, TangentialModel::LinearSpring};
-  const RollingModel rollings[] = {RollingModel::None, RollingModel::OwnOmega, RollingModel::RelativeOmega};
+  const std::string normals[] = {"viscoelastic", "restitution"};
+  const std::string tangentials[] = {"mindlin_deresiewicz", "linear_spring"};
+  const std::string rollings[] = {"none", "own_omega", "relative_omega"};
   std::uint64_t all = 0;
   for (int walls = 0; walls < 3; ++walls)
     for (auto nm : normals)

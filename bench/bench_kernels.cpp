@@ -16,7 +16,7 @@ using namespace dem;
 
 // A dense periodic packing: a simple-cubic lattice of spacing 0.995 d with a small random jitter, so that
 // every particle touches its six neighbours (about 3 contacts per particle), at rest.
-System make_lattice(int side, bool periodic, RollingModel rolling, double skin_m = 4e-4) {
+System make_lattice(int side, bool periodic, const std::string& rolling, double skin_m = 4e-4) {
   SystemSettings s;
   s.dt_s = 1.69e-5;
   s.gravity_m_s2 = Vec3::Zero();
@@ -67,7 +67,7 @@ void BM_ContactLawOneContact(benchmark::State& state) {
   for (auto _ : state) {
     ContactOutput out = law(c, in, h);
     benchmark::DoNotOptimize(out);
-    h.tangential_displacement_m *= 0.5;  // keep it in the elastic branch
+    h.slot[0] *= 0.5;  // keep it in the elastic branch
   }
   state.counters["time_per_contact"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -75,7 +75,7 @@ void BM_ContactLawOneContact(benchmark::State& state) {
 BENCHMARK(BM_ContactLawOneContact);
 
 void BM_ForceEvaluation(benchmark::State& state) {
-  System sys = make_lattice(static_cast<int>(state.range(0)), true, RollingModel::OwnOmega);
+  System sys = make_lattice(static_cast<int>(state.range(0)), true, "own_omega");
   const double n_contacts = static_cast<double>(contacts(sys));
   for (auto _ : state) sys.prepare();
   state.counters["contacts"] = n_contacts;
@@ -85,7 +85,7 @@ void BM_ForceEvaluation(benchmark::State& state) {
 BENCHMARK(BM_ForceEvaluation)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
 
 void BM_NeighborRebuild(benchmark::State& state) {
-  System sys = make_lattice(static_cast<int>(state.range(0)), true, RollingModel::OwnOmega);
+  System sys = make_lattice(static_cast<int>(state.range(0)), true, "own_omega");
   NeighborList list;
   const double n = static_cast<double>(sys.particles().size());
   for (auto _ : state) list.build(sys.particles(), sys.container(), sys.settings().skin_m);
@@ -95,7 +95,7 @@ void BM_NeighborRebuild(benchmark::State& state) {
 BENCHMARK(BM_NeighborRebuild)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
 
 void BM_TimeStep(benchmark::State& state) {
-  System sys = make_lattice(static_cast<int>(state.range(0)), true, RollingModel::OwnOmega);
+  System sys = make_lattice(static_cast<int>(state.range(0)), true, "own_omega");
   const double n = static_cast<double>(sys.particles().size());
   for (auto _ : state) sys.step();
   state.counters["time_per_particle_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
@@ -106,7 +106,7 @@ BENCHMARK(BM_TimeStep)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
 // The same lattice with a skin of 0.45 d: the list also holds the 12 edge neighbours at sqrt(2) spacing,
 // so two thirds of its pairs are open (9 listed pairs, 3 contacts per particle), as in a loose packing.
 void BM_TimeStepOpenPairs(benchmark::State& state) {
-  System sys = make_lattice(static_cast<int>(state.range(0)), true, RollingModel::OwnOmega, 9e-4);
+  System sys = make_lattice(static_cast<int>(state.range(0)), true, "own_omega", 9e-4);
   const double n = static_cast<double>(sys.particles().size());
   for (auto _ : state) sys.step();
   state.counters["pairs"] = static_cast<double>(sys.neighbors().pair_count());
@@ -123,7 +123,7 @@ BENCHMARK(BM_TimeStepOpenPairs)->Arg(20)->Unit(benchmark::kMillisecond);
 // With periodic sides the same lattice sits in a periodic box of side (side + 0.05) d instead of the cylinder
 // (the images of the outermost columns 0.05 d apart, as the cylinder is 0.05 d from the corner columns), so
 // that the kernel has the minimum image on every pair and no cylinder wall.
-System make_column(int side, RollingModel rolling, bool periodic) {
+System make_column(int side, const std::string& rolling, bool periodic) {
   SystemSettings s;
   s.contact.rolling = rolling;
   s.dt_s = 1.69e-5;
@@ -154,7 +154,9 @@ System make_column(int side, RollingModel rolling, bool periodic) {
 }
 
 void BM_TimeStepColumn(benchmark::State& state) {
-  System sys = make_column(static_cast<int>(state.range(0)), static_cast<RollingModel>(state.range(1)), false);
+  // Second argument: the rolling law, in the order none, own_omega, relative_omega (the registry's).
+  const char* const rolling[] = {"none", "own_omega", "relative_omega"};
+  System sys = make_column(static_cast<int>(state.range(0)), rolling[state.range(1)], false);
   const double n = static_cast<double>(sys.particles().size());
   for (auto _ : state) sys.step();
   state.counters["time_per_particle_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
@@ -168,7 +170,7 @@ BENCHMARK(BM_TimeStepColumn)->Args({16, 1})->Args({16, 0})->Args({16, 2})->Unit(
 // two trajectories differ (the periodic box keeps the lattice's sides in place, the cylinder lets them spread
 // into its segments), so the counters give the listed pairs and contacts at the end.
 void BM_TimeStepColumnSides(benchmark::State& state) {
-  System sys = make_column(static_cast<int>(state.range(0)), RollingModel::OwnOmega, state.range(1) == 1);
+  System sys = make_column(static_cast<int>(state.range(0)), "own_omega", state.range(1) == 1);
   const double n = static_cast<double>(sys.particles().size());
   for (auto _ : state) sys.step();
   state.counters["pairs"] = static_cast<double>(sys.neighbors().pair_count());

@@ -21,7 +21,7 @@ inline SystemSettings free_space_settings() {
   s.gravity_m_s2 = Vec3::Zero();
   s.container = Container{};
   s.contact.dissipation_time_s = 0;
-  s.contact.rolling = RollingModel::None;
+  s.contact.rolling = "none";
   s.particle_material.sliding_friction = 0;
   s.particle_material.rolling_friction_m = 0;
   s.wall_material = s.particle_material;

@@ -133,7 +133,7 @@ TEST(PeriodicHistory, StickingContactAcrossTheBoundaryKeepsItsHistory) {
   b.prepare();
   auto history = [](const System& sys) {
     const NeighborList& nl = sys.neighbors();
-    return nl.pair_count() == 1 ? nl.history[0].tangential_displacement_m : Vec3(Vec3::Zero());
+    return nl.pair_count() == 1 ? nl.history.vec(0, 0) : Vec3(Vec3::Zero());
   };
   double max_history = 0;
   int sticking_steps = 0;
@@ -179,7 +179,7 @@ TEST(PairHistory, AContactThatOpensForgetsItsSpringAndAPlantedOneIsCleared) {
   double max_history = 0;
   for (int k = 0; k < 600 && !opened; ++k) {
     sys.step();
-    const Vec3& h = sys.neighbors().history[0].tangential_displacement_m;
+    const Vec3& h = sys.neighbors().history.vec(0, 0);
     if (sys.pair_forces().in_contact[0]) {
       touched = true;
       max_history = std::max(max_history, h.norm());
@@ -191,10 +191,10 @@ TEST(PairHistory, AContactThatOpensForgetsItsSpringAndAPlantedOneIsCleared) {
   ASSERT_TRUE(opened);
   EXPECT_GT(max_history, 1e-7);  // the spring had been loaded
   EXPECT_EQ(sys.neighbors().builds(), builds);  // the same list throughout: no rebuild cleared it
-  sys.mutable_neighbors().history[0].tangential_displacement_m = Vec3(1e-6, -2e-6, 0);
+  sys.mutable_neighbors().history.vec(0, 0) = Vec3(1e-6, -2e-6, 0);
   sys.step();
   EXPECT_EQ(sys.pair_forces().in_contact[0], 0);
-  EXPECT_EQ(sys.neighbors().history[0].tangential_displacement_m, Vec3::Zero());
+  EXPECT_EQ(sys.neighbors().history.vec(0, 0), Vec3::Zero());
 }
 
 // Determinism (DESIGN.md): forces are summed in a fixed order, so 1 and 2 threads must give bitwise
@@ -342,7 +342,8 @@ void expect_same_system_reordered(bool spatial) {
   for (std::size_t q = 0; q < n; ++q) moved += order[q] != q;
   ASSERT_GT(moved, n / 2);
   std::size_t sticking_histories = 0;
-  for (const auto& h : a->neighbors().history) sticking_histories += h.tangential_displacement_m.norm() > 0;
+  for (std::size_t k = 0; k < a->neighbors().history.size(); ++k)
+    sticking_histories += a->neighbors().history.vec(k, 0).norm() > 0;
   ASSERT_GT(sticking_histories, 50u);  // the comparison below does depend on the histories
   EXPECT_EQ(b->neighbors().pair_count(), a->neighbors().pair_count());
   a->prepare();
@@ -422,8 +423,8 @@ TEST(Advance, IsBitwiseTheSameAsOneStepAtATime) {
   std::size_t contacts = 0, sticking = 0;
   for (std::size_t k = 0; k < nl.pair_count(); ++k) {
     ASSERT_EQ(advanced->neighbors().partner[k], nl.partner[k]);
-    EXPECT_EQ(advanced->neighbors().history[k].tangential_displacement_m, nl.history[k].tangential_displacement_m);
-    sticking += nl.history[k].tangential_displacement_m.norm() > 0;
+    EXPECT_EQ(advanced->neighbors().history.vec(k, 0), nl.history.vec(k, 0));
+    sticking += nl.history.vec(k, 0).norm() > 0;
     ASSERT_EQ(pa.in_contact[k], pb.in_contact[k]) << "pair " << k;
     if (!pb.in_contact[k]) continue;
     ++contacts;
@@ -442,7 +443,7 @@ TEST(Advance, IsBitwiseTheSameAsOneStepAtATime) {
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(wa.overlap_m[w][i], wb.overlap_m[w][i]);
       EXPECT_EQ(wa.force[w][i], wb.force[w][i]);
-      EXPECT_EQ(wa.history[w][i].tangential_displacement_m, wb.history[w][i].tangential_displacement_m);
+      EXPECT_EQ(wa.history[w].vec(i, 0), wb.history[w].vec(i, 0));
       wall_contacts += wb.overlap_m[w][i] > 0;
     }
   EXPECT_GT(wall_contacts, 5u);
@@ -477,17 +478,17 @@ TEST(Advance, WallSlotsOfOpenContactsAreClearedEvenAfterARestore) {
   sys.step();  // a step's evaluation loads the sliding contact's history (prepare() only measures)
   const WallContacts& wc = sys.wall_contacts();
   ASSERT_GT(wc.overlap_m[WallContacts::Floor][0], 0);
-  ASSERT_GT(wc.history[WallContacts::Floor][0].tangential_displacement_m.norm(), 0);
-  sys.mutable_wall_contacts().history[WallContacts::Floor][1].tangential_displacement_m = Vec3(1e-6, 0, 0);
+  ASSERT_GT(wc.history[WallContacts::Floor].vec(0, 0).norm(), 0);
+  sys.mutable_wall_contacts().history[WallContacts::Floor].vec(1, 0) = Vec3(1e-6, 0, 0);
   sys.step();
-  EXPECT_EQ(wc.history[WallContacts::Floor][1].tangential_displacement_m, Vec3::Zero());
+  EXPECT_EQ(wc.history[WallContacts::Floor].vec(1, 0), Vec3::Zero());
   // Lift particle 0 off the floor: its slot is cleared at the next evaluation.
   sys.particles().position[0].z() = 0.005;
   sys.particles().velocity[0].setZero();
   sys.step();
   EXPECT_EQ(wc.overlap_m[WallContacts::Floor][0], 0);
   EXPECT_EQ(wc.force[WallContacts::Floor][0], Vec3::Zero());
-  EXPECT_EQ(wc.history[WallContacts::Floor][0].tangential_displacement_m, Vec3::Zero());
+  EXPECT_EQ(wc.history[WallContacts::Floor].vec(0, 0), Vec3::Zero());
 }
 
 // Equal spheres: the pair loop then takes R_i + R_j, R*, sqrt(R*), m* and I once per neighbour build instead
@@ -550,7 +551,8 @@ TEST(Determinism, SimdLevelGivesTheSameBits) {
     const NeighborList& a = baseline->neighbors();
     const NeighborList& b = other->neighbors();
     ASSERT_EQ(a.history.size(), b.history.size());
-    EXPECT_EQ(std::memcmp(a.history.data(), b.history.data(), a.history.size() * sizeof(ContactHistory)), 0);
+    ASSERT_EQ(a.history.values().size(), b.history.values().size());
+    EXPECT_EQ(std::memcmp(a.history.data(), b.history.data(), a.history.values().size() * sizeof(double)), 0);
     ++compared;
   }
   set_simd_level(saved);

@@ -74,7 +74,7 @@ void fill(ContactBatch& b, const std::vector<Contact>& contacts) {
     b.vx[l] = c.v.x(), b.vy[l] = c.v.y(), b.vz[l] = c.v.z();
     b.wix[l] = c.wi.x(), b.wiy[l] = c.wi.y(), b.wiz[l] = c.wi.z();
     b.wjx[l] = c.wj.x(), b.wjy[l] = c.wj.y(), b.wjz[l] = c.wj.z();
-    b.hx[l] = c.h.x(), b.hy[l] = c.h.y(), b.hz[l] = c.h.z();
+    b.history[0][l] = c.h.x(), b.history[1][l] = c.h.y(), b.history[2][l] = c.h.z();
     b.radius_eff[l] = c.ri * c.rj / (c.ri + c.rj);
     b.sqrt_radius_eff[l] = std::sqrt(b.radius_eff[l]);
     b.mass_eff[l] = reduced(c.mi, c.mj);
@@ -120,7 +120,8 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
       in.inertia_i = b.inertia_i[l];
       in.inertia_j = b.inertia_j[l];
       in.dt_s = dt;
-      ContactHistory h{c.h};
+      ContactHistory h;
+      h.slot[0] = c.h;
       const ContactOutput o = law(coeffs, in, h);
       const Vec3 arm = in.normal.cross(o.tangential_force);
       const Vec3 f = o.normal_force + o.tangential_force;
@@ -131,12 +132,12 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
         const double* torque_j[3] = {b.tjx, b.tjy, b.tjz};
         const double* torque_i[3] = {b.tix, b.tiy, b.tiz};
         const double* tangential[3] = {b.ftx, b.fty, b.ftz};
-        const double* history[3] = {b.hx, b.hy, b.hz};
+        const double* history[3] = {b.history[0], b.history[1], b.history[2]};
         EXPECT_SAME_BITS(force[a][l], f[a]);
         EXPECT_SAME_BITS(torque_j[a][l], tj[a]);
         EXPECT_SAME_BITS(torque_i[a][l], ti[a]);
         EXPECT_SAME_BITS(tangential[a][l], o.tangential_force[a]);
-        EXPECT_SAME_BITS(history[a][l], h.tangential_displacement_m[a]);
+        EXPECT_SAME_BITS(history[a][l], h.slot[0][a]);
       }
       EXPECT_SAME_BITS(b.normal_N[l], o.normal.total_N);
       EXPECT_EQ(b.sliding[l] != 0, o.sliding);
@@ -173,7 +174,7 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
       b.radius_i[l] = c.ri, b.radius_j[l] = 0;
       b.vx[l] = c.v.x(), b.vy[l] = c.v.y(), b.vz[l] = c.v.z();
       b.wix[l] = c.wi.x(), b.wiy[l] = c.wi.y(), b.wiz[l] = c.wi.z();
-      b.hx[l] = c.h.x(), b.hy[l] = c.h.y(), b.hz[l] = c.h.z();
+      b.history[0][l] = c.h.x(), b.history[1][l] = c.h.y(), b.history[2][l] = c.h.z();
       b.radius_eff[l] = c.ri;
       b.sqrt_radius_eff[l] = std::sqrt(c.ri);
       b.mass_eff[l] = c.mi;
@@ -197,19 +198,20 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
       in.inertia_i = b.inertia_i[l];
       in.inertia_j = std::numeric_limits<double>::infinity();
       in.dt_s = dt;
-      ContactHistory h{c.h};
+      ContactHistory h;
+      h.slot[0] = c.h;
       const ContactOutput o = law(coeffs, in, h);
       const Vec3 f = o.normal_force + o.tangential_force;
       const Vec3 t = c.ri * n.cross(o.tangential_force) + o.rolling_torque_i;
       const double* force[3] = {b.fx, b.fy, b.fz};
       const double* torque[3] = {b.tix, b.tiy, b.tiz};
       const double* tangential[3] = {b.ftx, b.fty, b.ftz};
-      const double* history[3] = {b.hx, b.hy, b.hz};
+      const double* history[3] = {b.history[0], b.history[1], b.history[2]};
       for (int a = 0; a < 3; ++a) {
         EXPECT_SAME_BITS(force[a][l], f[a]);
         EXPECT_SAME_BITS(torque[a][l], t[a]);
         EXPECT_SAME_BITS(tangential[a][l], o.tangential_force[a]);
-        EXPECT_SAME_BITS(history[a][l], h.tangential_displacement_m[a]);
+        EXPECT_SAME_BITS(history[a][l], h.slot[0][a]);
       }
       EXPECT_SAME_BITS(b.normal_N[l], o.normal.total_N);
       EXPECT_EQ(b.sliding[l] != 0, o.sliding);
@@ -315,10 +317,13 @@ void expect_pair_sweep_gives_the_scalar_results(SimdLevel level, bool periodic, 
     }
   const std::size_t pairs = partner.size();
   std::vector<std::uint8_t> flags(pairs);
-  std::vector<ContactHistory> histories(pairs);
+  // Histories of two slots per pair (a law of two history vectors, as tests/two_spring_law.hpp's): an
+  // opened contact must have all six of its doubles cleared, and no other pair's.
+  constexpr std::uint32_t kHistoryDoubles = 6;
+  std::vector<double> histories(kHistoryDoubles * pairs);
   for (std::size_t k = 0; k < pairs; ++k) {
     flags[k] = unit(rng) < 0.5;
-    histories[k].tangential_displacement_m = Vec3(unit(rng), unit(rng), -unit(rng));
+    for (std::uint32_t d = 0; d < kHistoryDoubles; ++d) histories[kHistoryDoubles * k + d] = unit(rng) - 0.5;
   }
   // The scalar test.
   struct Found {
@@ -326,7 +331,7 @@ void expect_pair_sweep_gives_the_scalar_results(SimdLevel level, bool periodic, 
     double dx, dy, dz, dist_sq, reach;
   };
   std::vector<std::uint8_t> expected_flags = flags;
-  std::vector<ContactHistory> expected_histories = histories;
+  std::vector<double> expected_histories = histories;
   std::vector<Found> expected;
   int opened = 0;
   for (std::size_t k = 0; k < pairs; ++k) {
@@ -335,7 +340,10 @@ void expect_pair_sweep_gives_the_scalar_results(SimdLevel level, bool periodic, 
     if (periodic) d = fast_minimum_image(c, d);
     const double reach = r[i] + r[j];
     const std::uint8_t touching = d.squaredNorm() < reach * reach;
-    if (expected_flags[k] > touching) expected_histories[k] = ContactHistory{}, ++opened;
+    if (expected_flags[k] > touching) {
+      std::fill_n(expected_histories.begin() + kHistoryDoubles * k, kHistoryDoubles, 0.0);
+      ++opened;
+    }
     expected_flags[k] = touching;
     if (touching) expected.push_back({static_cast<std::uint32_t>(k), i, d.x(), d.y(), d.z(), d.squaredNorm(), reach});
   }
@@ -353,6 +361,7 @@ void expect_pair_sweep_gives_the_scalar_results(SimdLevel level, bool periodic, 
   in.pair_row = pair_row.data();
   in.in_contact = flags.data();
   in.history = histories.data();
+  in.history_doubles = kHistoryDoubles;
   in.periodic = periodic;
   for (int a = 0; a < 3; ++a) in.period[a] = c.period_m[a], in.inverse_period[a] = c.inverse_period[a];
   std::vector<Found> found;
@@ -371,7 +380,7 @@ void expect_pair_sweep_gives_the_scalar_results(SimdLevel level, bool periodic, 
   collect();
   EXPECT_GT(flushes, 3);
   EXPECT_EQ(flags, expected_flags);
-  EXPECT_EQ(std::memcmp(histories.data(), expected_histories.data(), pairs * sizeof(ContactHistory)), 0);
+  EXPECT_EQ(std::memcmp(histories.data(), expected_histories.data(), histories.size() * sizeof(double)), 0);
   ASSERT_EQ(found.size(), expected.size());
   for (std::size_t l = 0; l < found.size(); ++l) {
     SCOPED_TRACE("contact " + std::to_string(l));

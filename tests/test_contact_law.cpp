@@ -103,7 +103,7 @@ TEST(TangentialLaw, MindlinInitialStiffness) {
   const NormalForce fn = normal(c, in.plain(), 0);
   PlainVec3 h{delta_t, 0, 0};
   bool sliding = false;
-  const PlainVec3 f = MindlinDeresiewicz{0}(c, in.plain(), fn, PlainVec3{}, h, sliding);
+  const PlainVec3 f = MindlinDeresiewicz{0}(c, in.plain(), fn, PlainVec3{}, &h, sliding);
   EXPECT_FALSE(sliding);
   EXPECT_NEAR(-f.x / delta_t / expected, 1.0, 1e-7);
   EXPECT_EQ(f.y, 0.0);
@@ -111,7 +111,7 @@ TEST(TangentialLaw, MindlinInitialStiffness) {
   EXPECT_NEAR(expected / 2.027e2, 1.0, 1e-3);
   // The linear spring (LIGGGHTS) has the same stiffness 8 G* sqrt(R* delta_n) at every displacement.
   PlainVec3 h2{delta_t, 0, 0};
-  const PlainVec3 f2 = MindlinLinearSpring{0}(c, in.plain(), fn, PlainVec3{}, h2, sliding);
+  const PlainVec3 f2 = MindlinLinearSpring{0}(c, in.plain(), fn, PlainVec3{}, &h2, sliding);
   EXPECT_NEAR(-f2.x / delta_t / expected, 1.0, 1e-12);
 }
 
@@ -143,7 +143,7 @@ TEST(TangentialLaw, MindlinDeresiewiczLoadingCurve) {
     if (displacement > delta_t_max * (1 + 1e-9)) {
       EXPECT_TRUE(out.sliding) << "step " << s;
       // The history is capped at delta_t,max while sliding.
-      EXPECT_NEAR(h.tangential_displacement_m.norm(), delta_t_max, 1e-12 * delta_t_max);
+      EXPECT_NEAR(h.slot[0].norm(), delta_t_max, 1e-12 * delta_t_max);
       ++sliding_steps;
     } else if (displacement < delta_t_max * (1 - 1e-9)) {
       EXPECT_FALSE(out.sliding) << "step " << s;
@@ -155,11 +155,11 @@ TEST(TangentialLaw, MindlinDeresiewiczLoadingCurve) {
 // Friction opposes slip in any direction of the tangent plane (the sign convention of contact_law.hpp).
 TEST(TangentialLaw, FrictionOpposesSlip) {
   const PairCoefficients c = particle_pair();
-  for (const auto& model : {TangentialModel::MindlinDeresiewicz, TangentialModel::LinearSpring}) {
+  for (const std::string model : {"mindlin_deresiewicz", "linear_spring"}) {
     const Vec3 slip(0.3, -0.4, 0);
     ContactHistory h;
     ContactOutput out;
-    if (model == TangentialModel::MindlinDeresiewicz)
+    if (model == "mindlin_deresiewicz")
       out = ElasticMindlin{{0, 1.5}, {0}, {}}(c, pair_input(1e-6, slip), h);
     else
       out = ContactLaw<HertzViscoelastic, MindlinLinearSpring, NoRolling>{{0, 1.5}, {0}, {}}(c, pair_input(1e-6, slip), h);
@@ -170,19 +170,17 @@ TEST(TangentialLaw, FrictionOpposesSlip) {
 
 // The history is rotated into the current tangent plane keeping its length; a frictionless law forgets it.
 TEST(TangentialLaw, HistoryRotationAndFrictionless) {
-  ContactHistory h;
-  h.tangential_displacement_m = Vec3(3e-7, 0, 4e-7);
-  rotate_history_into_plane(h, Vec3(0, 0, 1));
-  EXPECT_NEAR(h.tangential_displacement_m.x(), 5e-7, 1e-22);
-  EXPECT_EQ(h.tangential_displacement_m.z(), 0.0);
+  const PlainVec3 h = history_rotated_into_plane(PlainVec3(3e-7, 0, 4e-7), PlainVec3(0, 0, 1));
+  EXPECT_NEAR(h.x, 5e-7, 1e-22);
+  EXPECT_EQ(h.z, 0.0);
 
   PairCoefficients c = particle_pair();
   c.sliding_friction = 0;
   ContactHistory g;
-  g.tangential_displacement_m = Vec3(1e-7, 0, 0);
+  g.slot[0] = Vec3(1e-7, 0, 0);
   const ContactOutput out = ElasticMindlin{{0, 1.5}, {0}, {}}(c, pair_input(1e-6, Vec3(1, 0, 0)), g);
   EXPECT_EQ(out.tangential_force.norm(), 0.0);
-  EXPECT_EQ(g.tangential_displacement_m.norm(), 0.0);
+  EXPECT_EQ(g.slot[0].norm(), 0.0);
 }
 
 // Rolling model A, docs/physics.md §2.5: each contact gives mu_r F_cn (the elastic normal force) as its

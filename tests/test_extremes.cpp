@@ -268,7 +268,7 @@ InclineResult incline(double mu) {
   dem::SystemSettings s;
   s.gravity_m_s2 = kGravity * dem::Vec3(std::sin(theta), 0, -std::cos(theta));
   s.container.floor = true;
-  s.contact.rolling = dem::RollingModel::None;
+  s.contact.rolling = "none";
   s.particle_material.sliding_friction = mu;
   s.particle_material.rolling_friction_m = 0;
   s.wall_material = s.particle_material;
@@ -427,7 +427,7 @@ EnergyError undamped_container_energy_error(double dt_scale) {
   s.container.side = dem::SideWall::Cylinder;
   s.container.cylinder_radius_m = 8 * kRadius;
   s.contact.dissipation_time_s = 0;
-  s.contact.rolling = dem::RollingModel::None;
+  s.contact.rolling = "none";
   s.particle_material.sliding_friction = 0;
   s.particle_material.rolling_friction_m = 0;
   s.wall_material = s.particle_material;

@@ -41,11 +41,12 @@ State state_of(const System& sys) {
   State st;
   const Particles& p = sys.particles();
   st.x = p.position, st.v = p.velocity, st.w = p.angular_velocity;
-  for (const ContactHistory& h : sys.neighbors().history) st.pair_history.push_back(h.tangential_displacement_m);
-  for (const ContactHistory& h : sys.wall_contacts().history[WallContacts::Floor])
-    st.floor_history.push_back(h.tangential_displacement_m);
-  for (const ContactHistory& h : sys.wall_contacts().history[WallContacts::Cylinder])
-    st.wall_history.push_back(h.tangential_displacement_m);
+  auto vectors = [](const HistoryStore& h, std::vector<Vec3>& out) {
+    for (std::size_t k = 0; k < h.size(); ++k) out.push_back(h.vec(k, 0));
+  };
+  vectors(sys.neighbors().history, st.pair_history);
+  vectors(sys.wall_contacts().history[WallContacts::Floor], st.floor_history);
+  vectors(sys.wall_contacts().history[WallContacts::Cylinder], st.wall_history);
   return st;
 }
 

@@ -136,14 +136,16 @@ TEST(NeighborList, HistoriesSurviveRebuilds) {
   c.set_period(Vec3(0.02, 0.02, 0));
   Particles p = random_particles(rng, 300, Vec3(-0.01, -0.01, 0), Vec3(0.01, 0.01, 0.02), 1e-3, 1e-3);
   NeighborList nl;
+  // Histories of two slots (a law of two history vectors): both must be carried over.
+  nl.set_history_layout(HistoryLayout{{{"first", OnSwap::Negate}, {"second", OnSwap::Keep}}});
   const double skin = 3e-4;
   nl.build(p, c, skin);
   EXPECT_FALSE(nl.needs_rebuild(p));
-  // Tag every pair's history with its particle indices.
-  auto tag = [](std::uint32_t i, std::uint32_t j) { return Vec3(i, j, 1); };
+  // Tag every pair's history with its particle indices (and the slot).
+  auto tag = [](std::uint32_t i, std::uint32_t j, int slot = 0) { return Vec3(i, j, 1 + slot); };
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
-      nl.history[k].tangential_displacement_m = tag(i, nl.partner[k]);
+      for (int slot = 0; slot < 2; ++slot) nl.history.vec(k, slot) = tag(i, nl.partner[k], slot);
   const PairSet before = list_pairs(nl);
   std::normal_distribution<double> jitter(0, 2e-4);
   for (auto& x : p.position) x += Vec3(jitter(rng), jitter(rng), jitter(rng));
@@ -155,10 +157,12 @@ TEST(NeighborList, HistoriesSurviveRebuilds) {
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const std::uint32_t j = nl.partner[k];
       if (before.count({i, j})) {
-        EXPECT_EQ(nl.history[k].tangential_displacement_m, tag(i, j));
+        EXPECT_EQ(nl.history.vec(k, 0), tag(i, j));
+        EXPECT_EQ(nl.history.vec(k, 1), tag(i, j, 1));
         ++survived;
       } else {
-        EXPECT_EQ(nl.history[k].tangential_displacement_m, Vec3::Zero());
+        EXPECT_EQ(nl.history.vec(k, 0), Vec3::Zero());
+        EXPECT_EQ(nl.history.vec(k, 1), Vec3::Zero());
         ++fresh;
       }
     }

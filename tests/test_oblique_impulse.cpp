@@ -28,7 +28,7 @@ struct Impact {
   int contact_steps = 0, sliding_steps = 0;
 };
 
-Impact oblique_impact(TangentialModel tangential) {
+Impact oblique_impact(const std::string& tangential) {
   SystemSettings s = test::free_space_settings();
   s.container.floor = true;
   s.contact.dissipation_time_s = 2e-5;  // Table 1's A, clamped viscoelastic Hertz (docs/physics.md §2.3)
@@ -62,7 +62,7 @@ Impact oblique_impact(TangentialModel tangential) {
 // is three orders above the error and far below any physical difference.
 TEST(ObliqueImpulse, LinearSpringGivesMuOnePlusEVnInGrossSliding) {
   const double mu = 0.3;
-  const Impact r = oblique_impact(TangentialModel::LinearSpring);
+  const Impact r = oblique_impact("linear_spring");
   ASSERT_GT(r.contact_steps, 5);
   ASSERT_EQ(r.sliding_steps, r.contact_steps);
   ASSERT_GT(r.dv_n, 0.1);  // the sphere bounced: dv_n = (1 + e) v_n
@@ -76,7 +76,7 @@ TEST(ObliqueImpulse, LinearSpringGivesMuOnePlusEVnInGrossSliding) {
 // cap to the total force cannot pass unnoticed.
 TEST(ObliqueImpulse, MindlinDeresiewiczFollowsItsElasticImpulse) {
   const double mu = 0.3, m = sphere_mass();
-  const Impact r = oblique_impact(TangentialModel::MindlinDeresiewicz);
+  const Impact r = oblique_impact("mindlin_deresiewicz");
   ASSERT_GT(r.contact_steps, 5);
   ASSERT_EQ(r.sliding_steps, r.contact_steps);
   EXPECT_NEAR(-r.dv_t / (mu * r.elastic_impulse_Ns / m), 1.0, 1e-12);

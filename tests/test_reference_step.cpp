@@ -42,11 +42,11 @@ System random_packing(Law law, Sides sides, int layers, unsigned seed) {
     s.container.set_period(Vec3(columns * a, columns * a, 0));
   }
   if (law == Law::Liggghts) {
-    s.contact.normal = NormalModel::Restitution;
+    s.contact.normal = "restitution";
     s.contact.restitution = 0.6;
-    s.contact.tangential = TangentialModel::LinearSpring;
+    s.contact.tangential = "linear_spring";
     s.contact.tangential_damping_ratio = 0.2;
-    s.contact.rolling = RollingModel::RelativeOmega;
+    s.contact.rolling = "relative_omega";
   }
   s.particle_material.rolling_friction_m = 1e-5;  // larger than Table 1's 3 um: more rolling contacts at the bound
   s.wall_material = s.particle_material;

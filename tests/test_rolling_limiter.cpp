@@ -21,7 +21,7 @@ using test::sphere_mass;
 // Paper material and time step (docs/physics.md §1), model A rolling with mu_r = 3 um.
 SystemSettings rolling_settings(double sliding_friction) {
   SystemSettings s;
-  s.contact.rolling = RollingModel::OwnOmega;
+  s.contact.rolling = "own_omega";
   s.particle_material.sliding_friction = sliding_friction;
   s.particle_material.rolling_friction_m = 3e-6;
   s.wall_material = s.particle_material;

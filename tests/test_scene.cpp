@@ -41,7 +41,7 @@ TEST(Scene, EmptySceneHasThePaperDefaults) {
   EXPECT_EQ(s.system.wall_material.sliding_friction, 0.3);  // walls default to the particle material
   EXPECT_EQ(s.system.contact.dissipation_time_s, 2e-5);
   EXPECT_EQ(s.system.contact.damping_prefactor, 1.5);
-  EXPECT_EQ(s.system.contact.rolling, RollingModel::OwnOmega);
+  EXPECT_EQ(s.system.contact.rolling, "own_omega");
   EXPECT_TRUE(s.system.container.floor);
   EXPECT_EQ(s.system.container.side, SideWall::None);
   EXPECT_DOUBLE_EQ(s.system.skin_m, 0.2 * 2e-3);
@@ -79,9 +79,9 @@ output: {sample_times: [0, 0.005]}
   EXPECT_EQ(s.system.wall_material.youngs_modulus_Pa, 2e7);  // unspecified wall keys come from the particles
   EXPECT_EQ(s.system.container.side, SideWall::Cylinder);
   EXPECT_EQ(s.system.container.cylinder_radius_m, 0.02);
-  EXPECT_EQ(s.system.contact.normal, NormalModel::Restitution);
-  EXPECT_EQ(s.system.contact.tangential, TangentialModel::LinearSpring);
-  EXPECT_EQ(s.system.contact.rolling, RollingModel::RelativeOmega);
+  EXPECT_EQ(s.system.contact.normal, "restitution");
+  EXPECT_EQ(s.system.contact.tangential, "linear_spring");
+  EXPECT_EQ(s.system.contact.rolling, "relative_omega");
   EXPECT_EQ(s.output.sample_times_s.size(), 2u);
   const System sys = make_system(s);
   EXPECT_EQ(sys.particles().size(), 2u);

@@ -20,7 +20,7 @@ using test::kRadius;
 using test::sphere_mass;
 
 // Paper material and time step, floor at z = 0, gravity tilted by theta about y (down-slope = +x).
-SystemSettings floor_settings(double theta_rad, RollingModel rolling, double rolling_friction_m) {
+SystemSettings floor_settings(double theta_rad, const std::string& rolling, double rolling_friction_m) {
   SystemSettings s;
   s.gravity_m_s2 = kGravity * Vec3(std::sin(theta_rad), 0, -std::cos(theta_rad));
   s.container.floor = true;
@@ -67,7 +67,7 @@ double slope(const std::vector<double>& t, const std::vector<double>& y) {
 // ~3e-4 m/s about the rolling speed; averaged over 10 ms (~14 periods) the mean is held to 0.2%.
 TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
   const double v0 = 0.1, mu = 0.3;
-  System sys = sphere_on_floor(floor_settings(0, RollingModel::None, 0), Vec3(v0, 0, 0), Vec3::Zero());
+  System sys = sphere_on_floor(floor_settings(0, "none", 0), Vec3(v0, 0, 0), Vec3::Zero());
   const double t_star = 2 * v0 / (7 * mu * kGravity);
   const double distance = 12.0 / 49.0 * v0 * v0 / (mu * kGravity);
   double t_cross = -1, x_cross = 0;
@@ -108,7 +108,7 @@ TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
 // tolerance is 1% (docs/physics.md: 2%).
 TEST(V8_RollingFriction, ConstantDeceleration) {
   const double v0 = 0.1, mu_r = 3e-6;
-  System sys = sphere_on_floor(floor_settings(0, RollingModel::OwnOmega, mu_r), Vec3(v0, 0, 0),
+  System sys = sphere_on_floor(floor_settings(0, "own_omega", mu_r), Vec3(v0, 0, 0),
                                Vec3(0, v0 / kRadius, 0));
   const double a = 5.0 / 7.0 * mu_r / kRadius * kGravity;
   std::vector<double> t, v;
@@ -133,7 +133,7 @@ TEST(V8_RollingFriction, ConstantDeceleration) {
 // its two halves: no creep. And the rotation: R |w| below the same velocity bound.
 TEST(V8_RollingFriction, StopsAndStaysStopped) {
   const double v0 = 2e-3, mu_r = 3e-6;
-  System sys = sphere_on_floor(floor_settings(0, RollingModel::OwnOmega, mu_r), Vec3(v0, 0, 0),
+  System sys = sphere_on_floor(floor_settings(0, "own_omega", mu_r), Vec3(v0, 0, 0),
                                Vec3(0, v0 / kRadius, 0));
   const double a = 5.0 / 7.0 * mu_r / kRadius * kGravity;
   sys.run_for(1.5 * v0 / a);
@@ -167,7 +167,7 @@ TEST(V8_RollingFriction, StopsAndStaysStopped) {
 //    g (sin(theta) - mu cos(theta)) exactly (Coulomb force mu m g cos(theta)); 1%.
 TEST(V9_Incline, RollsAtTheAnalyticAcceleration) {
   const double theta = 10 * M_PI / 180, mu_r = 3e-6;
-  System sys = sphere_on_floor(floor_settings(theta, RollingModel::OwnOmega, mu_r), Vec3::Zero(), Vec3::Zero());
+  System sys = sphere_on_floor(floor_settings(theta, "own_omega", mu_r), Vec3::Zero(), Vec3::Zero());
   const double a = 5.0 / 7.0 * kGravity * (std::sin(theta) - mu_r / kRadius * std::cos(theta));
   std::vector<double> t, v;
   for (int s = 1; sys.time_s() < 0.1; ++s) {
@@ -185,7 +185,7 @@ TEST(V9_Incline, RollsAtTheAnalyticAcceleration) {
 TEST(V9_Incline, HeldBelowTheRollingFrictionAngle) {
   const double theta = 0.1 * M_PI / 180, mu_r = 3e-6;
   ASSERT_LT(std::tan(theta), mu_r / kRadius);
-  System sys = sphere_on_floor(floor_settings(theta, RollingModel::OwnOmega, mu_r), Vec3::Zero(), Vec3::Zero());
+  System sys = sphere_on_floor(floor_settings(theta, "own_omega", mu_r), Vec3::Zero(), Vec3::Zero());
   const double duration = 0.2;
   sys.run_for(duration);
   const double free_roll = 0.5 * 5.0 / 7.0 * kGravity * std::sin(theta) * duration * duration;
@@ -195,7 +195,7 @@ TEST(V9_Incline, HeldBelowTheRollingFrictionAngle) {
 TEST(V9_Incline, SlidesAboveTheFrictionLimit) {
   const double theta = 50 * M_PI / 180, mu = 0.3, mu_r = 3e-6;
   ASSERT_GT(std::tan(theta), 3.5 * mu);
-  System sys = sphere_on_floor(floor_settings(theta, RollingModel::OwnOmega, mu_r), Vec3::Zero(), Vec3::Zero());
+  System sys = sphere_on_floor(floor_settings(theta, "own_omega", mu_r), Vec3::Zero(), Vec3::Zero());
   const double a = kGravity * (std::sin(theta) - mu * std::cos(theta));
   std::vector<double> t, v;
   for (int s = 1; sys.time_s() < 0.05; ++s) {

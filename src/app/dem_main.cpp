@@ -31,10 +31,16 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
   const dem::DerivedScales scales = dem::derived_scales(scene);
   const dem::System system = dem::make_system(scene);
   if (json) {  // machine-readable: the derived scales only (the pipeline reads the Rayleigh time from here)
-    std::cout << dem::scales_json(scene, scales) << "\n";
+    std::cout << dem::scales_json(scene, scales, system.force_model_name(),
+                                  dem::force_kernel_name(system.force_kernel()))
+              << "\n";
   } else if (!quiet) {
     std::cout << scene_path << ": valid scene\n"
               << "contact law and boundaries   " << system.force_model_name() << "\n"
+              << "force kernel                 " << dem::force_kernel_name(system.force_kernel())
+              << (system.force_kernel() == dem::ForceKernel::Compiled
+                      ? " (this combination of laws is compiled in)\n"
+                      : " (this combination is not on the compiled whitelist: correct, slower)\n")
               << "SIMD level                   " << dem::simd_level_name(dem::simd_level()) << " (this CPU: up to "
               << dem::simd_level_name(dem::best_simd_level()) << "; DEM_SIMD lowers it)\n"
               << dem::describe_scales(scene, scales);

@@ -5,6 +5,7 @@ add_library(janssen_dem STATIC
   measure.cpp
   protocol.cpp
   reference_step.cpp
+  law/registry.cpp
   neighbor_list.cpp
   contact_batch.cpp
   simd_kernels.cpp

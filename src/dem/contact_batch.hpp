@@ -33,7 +33,8 @@ void set_simd_level(SimdLevel level);  // throws std::invalid_argument above bes
 const char* simd_level_name(SimdLevel level);
 
 struct ContactBatch {
-  static constexpr int kCapacity = 64;  // 20 KB: the batch stays in the L1 cache between its three passes
+  // 20 KB for a law of one history slot: the batch stays in the L1 cache between its three passes.
+  static constexpr int kCapacity = 64;
   int count = 0;
   // In: per contact, from the pair loop.
   alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity];  // r_j - r_i (minimum image), m
@@ -43,7 +44,9 @@ struct ContactBatch {
   alignas(64) double vx[kCapacity], vy[kCapacity], vz[kCapacity];  // v_i - v_j
   alignas(64) double wix[kCapacity], wiy[kCapacity], wiz[kCapacity];
   alignas(64) double wjx[kCapacity], wjy[kCapacity], wjz[kCapacity];
-  alignas(64) double hx[kCapacity], hy[kCapacity], hz[kCapacity];  // tangential history, in and out
+  // The history, in and out: the law's slots (law/history.hpp), x, y and z of slot s in history[3 s + 0..2].
+  // Only the law's slots are read and written; the others stay untouched (and out of the cache).
+  alignas(64) double history[3 * kMaxHistoryVectors][kCapacity];
   alignas(64) double radius_eff[kCapacity], sqrt_radius_eff[kCapacity], mass_eff[kCapacity];
   alignas(64) double inertia_i[kCapacity], inertia_j[kCapacity];
   // Out: force on i, torques on j and on i, the tangential force and |F_n| (for observers), sliding.
@@ -93,6 +96,8 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
   const Law law = law_in;  // local copies: provably not aliased by the batch's arrays
   const PairCoefficients c = c_in;
   const int count = b.count;
+  // The law's history slots: a constant for a compiled law, the registered law's for the generic one.
+  const int history_vectors = law.history_vectors();
 #pragma GCC ivdep
   for (int l = 0; l < count; ++l) {
     LawInput in;
@@ -117,13 +122,15 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
     in.inertia_i = b.inertia_i[l];
     in.inertia_j = b.inertia_j[l];
     in.dt_s = dt_s;
-    PlainVec3 h(b.hx[l], b.hy[l], b.hz[l]);
+    PlainVec3 h[Law::kHistoryVectors];
+    for (int s = 0; s < history_vectors; ++s) h[s] = PlainVec3(b.history[3 * s][l], b.history[3 * s + 1][l], b.history[3 * s + 2][l]);
     const LawOutput o = law.evaluate(c, in, h);
     const PlainVec3 arm_cross_ft = cross(in.normal, o.tangential_force);  // n x F_t
     const PlainVec3 force_on_i = o.normal_force + o.tangential_force;
     const PlainVec3 torque_on_j = rj * arm_cross_ft + o.rolling_torque_j;
     const PlainVec3 torque_on_i = ri * arm_cross_ft + o.rolling_torque_i;
-    b.hx[l] = h.x, b.hy[l] = h.y, b.hz[l] = h.z;
+    for (int s = 0; s < history_vectors; ++s)
+      b.history[3 * s][l] = h[s].x, b.history[3 * s + 1][l] = h[s].y, b.history[3 * s + 2][l] = h[s].z;
     b.fx[l] = force_on_i.x, b.fy[l] = force_on_i.y, b.fz[l] = force_on_i.z;
     b.tjx[l] = torque_on_j.x, b.tjy[l] = torque_on_j.y, b.tjz[l] = torque_on_j.z;
     b.tix[l] = torque_on_i.x, b.tiy[l] = torque_on_i.y, b.tiz[l] = torque_on_i.z;

@@ -4,6 +4,11 @@
 //   Normal     : HertzViscoelastic (Kuwabara-Kono/Brilliantov) | HertzRestitution (Tsuji-type, LIGGGHTS "hertz")
 //   Tangential : MindlinDeresiewicz (simplified, Yu group)      | MindlinLinearSpring (LIGGGHTS "tangential history")
 //   Rolling    : NoRolling | RollingOwnOmega (Zhou model A)     | RollingRelativeOmega (LIGGGHTS "cdt")
+// Each piece names itself (kName, the scene's name for it, listed in the registry law/registry.cpp) and
+// reads its parameters from the scene (from_settings); a tangential law declares the history it keeps per
+// contact (kHistorySlots, law/history.hpp) and rotates, increments and caps it itself. The whitelisted
+// combinations are compiled as ContactLaw<N, T, R> (forces.cpp); the others run ContactLaw on the
+// type-erased pieces of the registry (GenericLaw, law/registry.hpp), the same code through virtual calls.
 // Particle-particle and particle-wall contacts use the same code: a wall is the j side with infinite radius,
 // mass and inertia and zero velocity (docs/physics.md §2.6; LAMMPS granular_model.h ContactType PAIR/WALL).
 //
@@ -25,7 +30,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <vector>
 
+#include "contact_models.hpp"
+#include "law/history.hpp"
 #include "material.hpp"
 #include "types.hpp"
 
@@ -104,11 +113,6 @@ struct ContactInput {
   }
 };
 
-// Named history slot of one contact; zeroed when the contact opens (LIGGGHTS tangential_model_history).
-struct ContactHistory {
-  Vec3 tangential_displacement_m{0, 0, 0};  // delta_t = integral of the tangential slip velocity
-};
-
 struct NormalForce {
   double elastic_N = 0;  // Hertz part k_H delta^{3/2}
   double total_N = 0;    // elastic + damping (clamped at 0 where the law says so)
@@ -156,8 +160,12 @@ inline double hertz_constant(const PairCoefficients& c, double radius_eff_m) {
 // with the dissipative constant A in seconds and p = 3/2 (Brilliantov, MercuryDPM, Yade) or 1 (Poeschel &
 // Schwager's convention). The force is clamped at zero: no attraction on separation (Mueller & Poeschel 2011).
 struct HertzViscoelastic {
+  static constexpr const char* kName = "viscoelastic";
   double dissipation_time_s = 2e-5;  // A
   double prefactor = 1.5;            // p
+  static HertzViscoelastic from_settings(const ContactModelSettings& s) {
+    return {s.dissipation_time_s, s.damping_prefactor};
+  }
 
   DEM_LAW_INLINE NormalForce operator()(const PairCoefficients& c, const LawInput& in, double overlap_rate) const {
     const double k = hertz_constant_from_sqrt(c, in.sqrt_radius_eff);
@@ -174,7 +182,11 @@ struct HertzViscoelastic {
 //   S_n = 2 E* sqrt(R* delta),  gamma_n = 2 sqrt(5/6) |beta| sqrt(S_n m*),  beta = ln e / sqrt(ln^2 e + pi^2),
 //   f_n = k_H delta^{3/2} + gamma_n d(delta)/dt.  Not clamped, as LIGGGHTS' default (limitForce off).
 struct HertzRestitution {
+  static constexpr const char* kName = "restitution";
   double damping_beta = 0;  // |beta|, computed from e when the scene is read
+  static HertzRestitution from_settings(const ContactModelSettings& s) {
+    return {beta_from_restitution(s.restitution)};
+  }
 
   static double beta_from_restitution(double e) {
     const double log_e = std::log(e);
@@ -193,9 +205,27 @@ struct HertzRestitution {
   }
 };
 
+// Rotates a tangential history into the current tangent plane keeping its length (LAMMPS pair_granular,
+// after Luding 2008), so that a rigid rotation of the pair does not load the spring.
+// The scale is sqrt(|d|^2 / |d_projected|^2): one square root instead of two in the chain the force waits on.
+// A zero history stays as it is (signed zeros included).
+DEM_LAW_INLINE PlainVec3 history_rotated_into_plane(const PlainVec3& d, const PlainVec3& n) {
+  const double length_sq = squared_norm(d);
+  const PlainVec3 projected = d - dot(d, n) * n;
+  const double projected_sq = squared_norm(projected);
+  const PlainVec3 rotated = select(projected_sq > 0, projected * std::sqrt(length_sq / projected_sq), PlainVec3{});
+  return select(length_sq == 0, d, rotated);
+}
+// Projects a history on the current tangent plane without rescaling (LIGGGHTS' order, docs/physics.md §2.8).
+DEM_LAW_INLINE PlainVec3 history_projected_on_plane(const PlainVec3& d, const PlainVec3& n) {
+  return d - dot(d, n) * n;
+}
+
 // ---------------------------------------------------------------- tangential models
-// Both receive the history already rotated into the tangent plane and incremented by u_t dt, update it
-// (the cap when sliding) and return the tangential force on i.
+// Each law declares its history (kHistorySlots: the slots, law/history.hpp) and receives the slots as they
+// were stored at the last evaluation (history[0 .. kHistorySlots.size()), in the contact's frame of then):
+// it rotates them into the current tangent plane, increments them by u_t dt, applies its cap when sliding,
+// and returns the tangential force on i. A contact that opens has its slots reset to zero.
 
 // Simplified Mindlin-Deresiewicz (Langston, Tuezuen & Heyes 1994; Yu group), docs/physics.md §2.4:
 //   delta_t,max = mu E*/(4 G*) delta_n   [= mu (2-nu)/(2(1-nu)) delta_n for like materials; this general form
@@ -206,15 +236,19 @@ struct HertzRestitution {
 // F_cn is the elastic normal force (Yu's form); gamma_t is a dimensionless damping ratio: the damping
 // prefactor equals 2 gamma_t sqrt(m* k_t,tan) with k_t,tan the tangent stiffness.
 struct MindlinDeresiewicz {
-  static constexpr bool kIncrementThenProject = false;  // rotated keeping |delta_t|, then incremented (§2.4)
+  static constexpr const char* kName = "mindlin_deresiewicz";
+  // delta_t = the integral of the tangential slip velocity (m), i's relative to j's.
+  static constexpr HistorySlot kHistorySlots[] = {{"tangential_displacement", OnSwap::Negate}};
   double damping_ratio = 0;  // gamma_t
+  static MindlinDeresiewicz from_settings(const ContactModelSettings& s) { return {s.tangential_damping_ratio}; }
 
   DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
-                                      const PlainVec3& slip_t, PlainVec3& history, bool& sliding) const {
+                                      const PlainVec3& slip_t, PlainVec3* history, bool& sliding) const {
     const double mu = c.sliding_friction;
     const double limit_N = mu * fn.elastic_N;
     const double max_displacement_m = c.sliding_displacement_per_overlap * in.overlap_m;  // mu E*/(4 G*) delta_n
-    const PlainVec3 d = history;
+    // Rotated keeping |delta_t|, then incremented (§2.4).
+    const PlainVec3 d = history_rotated_into_plane(history[0], in.normal) + slip_t * in.dt_s;
     const double displacement = norm(d);
     // Sliding: the history is capped at delta_t,max and F = -mu F_cn t_hat (nothing to cap at |d| = 0).
     const bool slides = displacement >= max_displacement_m;
@@ -234,7 +268,7 @@ struct MindlinDeresiewicz {
     const bool damped_past_coulomb = (damping_ratio > 0) & (magnitude > limit_N);  // cap it
     force = select(damping_ratio > 0, select(damped_past_coulomb, damped * (limit_N / magnitude), damped), force);
     sliding = slides | damped_past_coulomb;
-    history = select(slides & !empty, capped, d);
+    history[0] = select(slides & !empty, capped, d);
     return select(slides, select(empty, PlainVec3{}, sliding_force), force);
   }
 };
@@ -244,20 +278,24 @@ struct MindlinDeresiewicz {
 //   sliding when k_t |delta_t| > mu |F_n|: history rescaled to mu |F_n| / k_t, F = -mu |F_n| t_hat (no damping).
 // LIGGGHTS' default tangential damping corresponds to gamma_t = sqrt(5/6) |beta| (beta from the restitution).
 // The history is updated in LIGGGHTS' order: incremented by u_t dt, then projected on the tangent plane
-// without rescaling (kIncrementThenProject; docs/physics.md §2.8, difference 4).
+// without rescaling (docs/physics.md §2.8, difference 4).
 struct MindlinLinearSpring {
-  static constexpr bool kIncrementThenProject = true;
+  static constexpr const char* kName = "linear_spring";
+  // delta_t = the integral of the tangential slip velocity (m), i's relative to j's.
+  static constexpr HistorySlot kHistorySlots[] = {{"tangential_displacement", OnSwap::Negate}};
   double damping_ratio = 0;  // gamma_t
+  static MindlinLinearSpring from_settings(const ContactModelSettings& s) { return {s.tangential_damping_ratio}; }
 
   DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
-                                      const PlainVec3& slip_t, PlainVec3& history, bool& sliding) const {
+                                      const PlainVec3& slip_t, PlainVec3* history, bool& sliding) const {
     const double stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(in.radius_eff_m * in.overlap_m);
     const double limit_N = c.sliding_friction * std::abs(fn.total_N);
-    const PlainVec3 d = history;
+    // LIGGGHTS' order: incremented, then projected without rescaling (§2.8, difference 4).
+    const PlainVec3 d = history_projected_on_plane(history[0] + slip_t * in.dt_s, in.normal);
     const double spring_N = stiffness * norm(d);
     sliding = spring_N > limit_N;
     const PlainVec3 capped = d * (limit_N / spring_N);
-    history = select(sliding, capped, d);
+    history[0] = select(sliding, capped, d);
     return select(sliding, -stiffness * capped,
                   -stiffness * d - 2.0 * damping_ratio * std::sqrt(stiffness * in.mass_eff_kg) * slip_t);
   }
@@ -278,8 +316,12 @@ inline PlainVec3 rolling_torque_on_particle(double resistance_Nm, const PlainVec
   return (resistance_Nm / magnitude) * needed;
 }
 
+// Each rolling law says which of the two forms it has: per_particle (a resistance bound per contact, the
+// torque set per particle, model A) and pair_torque (a torque per contact on i and j).
 struct NoRolling {
-  static constexpr bool active = false;
+  static constexpr const char* kName = "none";
+  static NoRolling from_settings(const ContactModelSettings&) { return {}; }
+  static constexpr bool pair_torque = false;
   static constexpr bool per_particle = false;
   DEM_LAW_INLINE void operator()(const PairCoefficients&, const LawInput&, const NormalForce&, PlainVec3&,
                                  PlainVec3&) const {}
@@ -291,7 +333,9 @@ struct NoRolling {
 // particle's torque with rolling_torque_on_particle once its other torques are summed (docs/physics.md §2.5:
 // a cap per contact let Z contacts turn w into (1 - Z) w, and could not hold a static torque).
 struct RollingOwnOmega {
-  static constexpr bool active = true;
+  static constexpr const char* kName = "own_omega";
+  static RollingOwnOmega from_settings(const ContactModelSettings&) { return {}; }
+  static constexpr bool pair_torque = false;
   static constexpr bool per_particle = true;
   DEM_LAW_INLINE double resistance(const PairCoefficients& c, const NormalForce& fn) const {
     return c.rolling_friction_m * fn.elastic_N;
@@ -304,7 +348,9 @@ struct RollingOwnOmega {
 // removed, so |M| = mu_r F_cn |w_r,t| / |w_r|. LIGGGHTS' dimensionless coefficient mu_cdt corresponds to the
 // length mu_r = mu_cdt R*. No limiter, as in LIGGGHTS.
 struct RollingRelativeOmega {
-  static constexpr bool active = true;
+  static constexpr const char* kName = "relative_omega";
+  static RollingRelativeOmega from_settings(const ContactModelSettings&) { return {}; }
+  static constexpr bool pair_torque = true;
   static constexpr bool per_particle = false;
   DEM_LAW_INLINE void operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
                                  PlainVec3& torque_i, PlainVec3& torque_j) const {
@@ -318,33 +364,47 @@ struct RollingRelativeOmega {
 };
 
 // ---------------------------------------------------------------- the composed law
-// Rotates the tangential history into the current tangent plane keeping its length (LAMMPS pair_granular,
-// after Luding 2008), so that a rigid rotation of the pair does not load the spring.
-// The scale is sqrt(|d|^2 / |d_projected|^2): one square root instead of two in the chain the force waits on.
-// A zero history stays as it is (signed zeros included).
-DEM_LAW_INLINE PlainVec3 history_rotated_into_plane(const PlainVec3& d, const PlainVec3& n) {
-  const double length_sq = squared_norm(d);
-  const PlainVec3 projected = d - dot(d, n) * n;
-  const double projected_sq = squared_norm(projected);
-  const PlainVec3 rotated = select(projected_sq > 0, projected * std::sqrt(length_sq / projected_sq), PlainVec3{});
-  return select(length_sq == 0, d, rotated);
+
+// The history slots a tangential law declares (law/history.hpp).
+template <class Tangential>
+inline constexpr int history_vectors_of = static_cast<int>(std::size(Tangential::kHistorySlots));
+template <class Tangential>
+HistoryLayout history_layout_of() {
+  return HistoryLayout{std::vector<HistorySlot>(std::begin(Tangential::kHistorySlots), std::end(Tangential::kHistorySlots))};
 }
-inline void rotate_history_into_plane(ContactHistory& h, const Vec3& n) {
-  h.tangential_displacement_m =
-      history_rotated_into_plane(PlainVec3(h.tangential_displacement_m), PlainVec3(n)).eigen();
+// How many slots the batches must carry for it: its own, or, for the generic kernel's type-erased law
+// (AnyTangential, law/registry.hpp), the most any law may have.
+template <class Tangential>
+constexpr int history_capacity_of() {
+  if constexpr (requires { Tangential::kHistoryCapacity; }) return Tangential::kHistoryCapacity;
+  else return history_vectors_of<Tangential>;
 }
 
 template <class Normal, class Tangential, class Rolling>
 struct ContactLaw {
   // Model A: the rolling torque is set per particle by the force sweep (see RollingOwnOmega).
   static constexpr bool per_particle_rolling = Rolling::per_particle;
+  // The history of one contact: the tangential law's slots (law/history.hpp); the batches hold as many.
+  static constexpr int kHistoryVectors = history_capacity_of<Tangential>();
+  static_assert(kHistoryVectors <= kMaxHistoryVectors, "raise kMaxHistoryVectors (law/history.hpp)");
+  // The slots in use: kHistoryVectors for a compiled law (a constant the compiler sees), the registered
+  // law's for the generic one.
+  int history_vectors() const {
+    if constexpr (requires { tangential.history_vectors(); }) return tangential.history_vectors();
+    else return kHistoryVectors;
+  }
+  HistoryLayout history_layout() const {
+    if constexpr (requires { tangential.history_layout(); }) return tangential.history_layout();
+    else return history_layout_of<Tangential>();
+  }
   Normal normal;
   Tangential tangential;
   Rolling rolling;
 
-  // One evaluation per contact and time step: updates the history (rotation, increment, Coulomb cap) and
-  // returns the force and rolling torques on i. Call only for overlap > 0; reset the history when it opens.
-  DEM_LAW_INLINE LawOutput evaluate(const PairCoefficients& c, const LawInput& in, PlainVec3& history) const {
+  // One evaluation per contact and time step: updates the history (history[0 .. kHistoryVectors): the
+  // tangential law rotates, increments and caps it) and returns the force and rolling torques on i. Call
+  // only for overlap > 0; reset the history when the contact opens.
+  DEM_LAW_INLINE LawOutput evaluate(const PairCoefficients& c, const LawInput& in, PlainVec3* history) const {
     LawOutput out;
     const PlainVec3& n = in.normal;
     const double overlap_rate = dot(in.slip_velocity, n);
@@ -355,32 +415,24 @@ struct ContactLaw {
     // since a branch would stop the vectoriser). Frictionless: no tangential force, nothing to remember.
     const bool friction = c.sliding_friction > 0;
     const PlainVec3 slip_t = in.slip_velocity - overlap_rate * n;
-    PlainVec3 h;
-    if constexpr (Tangential::kIncrementThenProject) {  // LIGGGHTS' order (§2.8)
-      h = history + slip_t * in.dt_s;
-      h = h - dot(h, n) * n;
-    } else {  // rotated keeping its length, then incremented (§2.4)
-      h = history_rotated_into_plane(history, n);
-      h = h + slip_t * in.dt_s;
-    }
+    PlainVec3 h[kHistoryVectors];
+    for (int s = 0; s < kHistoryVectors; ++s) h[s] = history[s];
     bool sliding = false;
     const PlainVec3 tangential_force = tangential(c, in, out.normal, slip_t, h, sliding);
     out.tangential_force = select(friction, tangential_force, PlainVec3{});
     out.sliding = friction & sliding;
-    history = select(friction, h, PlainVec3{});
-    if constexpr (Rolling::per_particle) {
-      out.rolling_resistance_Nm = rolling.resistance(c, out.normal);
-    } else if constexpr (Rolling::active) {
-      rolling(c, in, out.normal, out.rolling_torque_i, out.rolling_torque_j);
-    }
+    for (int s = 0; s < kHistoryVectors; ++s) history[s] = select(friction, h[s], PlainVec3{});
+    if constexpr (Rolling::per_particle) out.rolling_resistance_Nm = rolling.resistance(c, out.normal);
+    if constexpr (Rolling::pair_torque) rolling(c, in, out.normal, out.rolling_torque_i, out.rolling_torque_j);
     return out;
   }
 
   // The same for callers with Eigen vectors (walls, tests).
   ContactOutput operator()(const PairCoefficients& c, const ContactInput& in, ContactHistory& h) const {
-    PlainVec3 history(h.tangential_displacement_m);
+    PlainVec3 history[kHistoryVectors];
+    for (int s = 0; s < kHistoryVectors; ++s) history[s] = PlainVec3(h.slot[s]);
     const ContactOutput out = ContactOutput::from(evaluate(c, in.plain(), history));
-    h.tangential_displacement_m = history.eigen();
+    for (int s = 0; s < kHistoryVectors; ++s) h.slot[s] = history[s].eigen();
     return out;
   }
 };

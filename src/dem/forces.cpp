@@ -2,8 +2,9 @@
 //
 // "Model only what a scene requires": the scene picks the sub-models and boundaries once (make_force_model);
 // the time loop then runs a kernel in which unused laws and walls do not exist (template parameters, not
-// run-time flags). The list of combinations is the registration table at the bottom of this file: to add a
-// sub-model, add its type there.
+// run-time flags). The laws are those of the registry (law/registry.hpp); the combinations that get a
+// compiled kernel are the whitelist at the bottom of this file, every other one runs the same kernel
+// template on the type-erased law (GenericLaw: a virtual call per piece and contact, the same arithmetic).
 //
 // Determinism: every particle's force is summed in a fixed order that does not depend on the thread count:
 // gravity; the contacts within its own block of sweep_block_for(n) particles in the order the sweep finds
@@ -32,6 +33,7 @@
 #include "parallel.hpp"
 #include "contact_batch.hpp"
 #include "contact_law.hpp"
+#include "law/registry.hpp"
 #include "simd_kernels.hpp"
 #include "system.hpp"
 
@@ -41,18 +43,22 @@ namespace {
 // All ones for a contact, zero for an open pair (in_contact is 0 or 1).
 inline std::uint64_t contact_mask(std::uint8_t in_contact) { return std::uint64_t{0} - in_contact; }
 // v where the mask is all ones, +0 where it is zero: a select on the bits, without a branch.
+inline double masked(double v, std::uint64_t mask) {
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
+}
 inline Vec3 masked(const Vec3& v, std::uint64_t mask) {
-  return Vec3(std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.x()) & mask),
-              std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.y()) & mask),
-              std::bit_cast<double>(std::bit_cast<std::uint64_t>(v.z()) & mask));
+  return Vec3(masked(v.x(), mask), masked(v.y(), mask), masked(v.z(), mask));
 }
 }  // namespace
 
 template <class Law, bool Periodic, bool Floor, bool Cylinder>
 class CompiledForceModel final : public ForceModel {
  public:
-  CompiledForceModel(const Law& law, std::string name) : law_(law), name_(std::move(name)) {}
+  CompiledForceModel(const Law& law, std::string name, ForceKernel kernel)
+      : law_(law), name_(std::move(name)), kernel_(kernel) {}
   std::string name() const override { return name_; }
+  ForceKernel kernel() const override { return kernel_; }
+  HistoryLayout history_layout() const override { return law_.history_layout(); }
 
   bool compute(System& s, const ForcePass& pass) override {
     if (pass.half_kick_s == 0) return passes<false, false>(s, pass);
@@ -175,7 +181,8 @@ class CompiledForceModel final : public ForceModel {
     const std::uint32_t* const row_start = nl.row_start.data();
     const std::uint32_t* const partner = nl.partner.data();
     std::uint8_t* const in_contact = out.in_contact.data();
-    ContactHistory* const history = nl.history.data();
+    double* const history = nl.history.data();
+    const int history_doubles = 3 * law_.history_vectors();  // per pair (a constant for a compiled law)
     [[maybe_unused]] const Container image = box;  // a local copy, for the same reason
     if (equal.all_equal) {
       batch.fill_equal_spheres({equal.radius_m, equal.reach_m, equal.radius_eff_m, equal.sqrt_radius_eff,
@@ -198,6 +205,7 @@ class CompiledForceModel final : public ForceModel {
       in.pair_row = nl.pair_row.data();
       in.in_contact = in_contact;
       in.history = history;
+      in.history_doubles = static_cast<std::uint32_t>(history_doubles);
       in.periodic = Periodic;
       for (int a = 0; a < 3; ++a) in.period[a] = image.period_m[a], in.inverse_period[a] = image.inverse_period[a];
       const std::uint32_t k_end = row_start[end];
@@ -227,10 +235,11 @@ class CompiledForceModel final : public ForceModel {
           // pair's history.
           const std::uint8_t was_touching = in_contact[k];
           in_contact[k] = touching;
+          double* const h = history + std::size_t{k} * history_doubles;
           if (clear_every_open_pair) {
-            history[k].tangential_displacement_m = masked(history[k].tangential_displacement_m, contact_mask(touching));
+            for (int m = 0; m < history_doubles; ++m) h[m] = masked(h[m], contact_mask(touching));
           } else if (was_touching > touching) {
-            history[k] = ContactHistory{};
+            std::fill_n(h, history_doubles, 0.0);
           }
           batch.dx[count] = d.x(), batch.dy[count] = d.y(), batch.dz[count] = d.z();
           batch.dist_sq[count] = dist_sq;
@@ -363,7 +372,8 @@ class CompiledForceModel final : public ForceModel {
     if (batch.count == 0) return;
     Particles& p = s.particles_;
     PairForces& out = s.pair_forces_;
-    std::vector<ContactHistory>& history = s.neighbors_.history;
+    HistoryStore& history = s.neighbors_.history;
+    const int history_doubles = 3 * law_.history_vectors();
     const std::vector<std::uint32_t>& partner = s.neighbors_.partner;
     const System::EqualSpheres equal = s.equal_spheres_;
     const std::size_t last = p.size() - 1;
@@ -382,8 +392,8 @@ class CompiledForceModel final : public ForceModel {
       const Vec3& wj = p.angular_velocity[j];
       batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
       batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
-      const Vec3& h = history[k].tangential_displacement_m;
-      batch.hx[l] = h.x(), batch.hy[l] = h.y(), batch.hz[l] = h.z();
+      const double* const h = history.at(k);
+      for (int d = 0; d < history_doubles; ++d) batch.history[d][l] = h[d];
       if (!equal.all_equal) {  // equal spheres: the same values in every lane already (fill_equal_spheres)
         const double ri = p.radius[i], rj = p.radius[j];
         const double reach = batch.reach[l];
@@ -403,7 +413,10 @@ class CompiledForceModel final : public ForceModel {
       const std::uint32_t j = partner[k];
       const Vec3 force_on_i(batch.fx[l], batch.fy[l], batch.fz[l]);
       const Vec3 torque_on_j(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
-      if (advance_history_) history[k].tangential_displacement_m = Vec3(batch.hx[l], batch.hy[l], batch.hz[l]);
+      if (advance_history_) {
+        double* const h = history.at(k);
+        for (int d = 0; d < history_doubles; ++d) h[d] = batch.history[d][l];
+      }
       p.force[i] += force_on_i;
       p.torque[i] += Vec3(batch.tix[l], batch.tiy[l], batch.tiz[l]);
       if constexpr (Law::per_particle_rolling) rolling_resistance_[i] += batch.rolling_resistance[l];
@@ -447,7 +460,7 @@ class CompiledForceModel final : public ForceModel {
     for (int wall = 0; wall < WallContacts::Count; ++wall) {
       if ((wall == WallContacts::Floor && !Floor) || (wall == WallContacts::Cylinder && !Cylinder)) continue;
       const std::size_t slot = wc.overlap_m[wall][ahead] != 0 ? ahead : i;
-      __builtin_prefetch(&wc.history[wall][slot]);
+      __builtin_prefetch(wc.history[wall].at(slot));
       __builtin_prefetch(&wc.force[wall][slot]);
     }
   }
@@ -456,7 +469,7 @@ class CompiledForceModel final : public ForceModel {
   // its overlap (> 0), so a slot with overlap exactly 0 is already clear (slots start zeroed); only after
   // mutable_wall_contacts() may a slot hold a history without a contact, and the next sweep clears them all.
   static void open_wall_slot(WallContacts& wc, int wall, std::size_t i) {
-    wc.history[wall][i] = ContactHistory{};
+    wc.history[wall].reset(i);
     wc.force[wall][i].setZero();
     wc.tangential[wall][i].setZero();
     wc.normal_N[wall][i] = 0;
@@ -479,8 +492,8 @@ class CompiledForceModel final : public ForceModel {
     walls.vx[l] = v.x(), walls.vy[l] = v.y(), walls.vz[l] = v.z();
     const Vec3& w = p.angular_velocity[i];
     walls.wix[l] = w.x(), walls.wiy[l] = w.y(), walls.wiz[l] = w.z();
-    const Vec3& h = s.wall_contacts_.history[wall][i].tangential_displacement_m;
-    walls.hx[l] = h.x(), walls.hy[l] = h.y(), walls.hz[l] = h.z();
+    const double* const h = s.wall_contacts_.history[wall].at(i);
+    for (int d = 0; d < 3 * law_.history_vectors(); ++d) walls.history[d][l] = h[d];
     walls.radius_eff[l] = ri;
     walls.sqrt_radius_eff[l] = std::sqrt(ri);
     walls.mass_eff[l] = p.mass[i];
@@ -503,7 +516,10 @@ class CompiledForceModel final : public ForceModel {
       const Vec3 f(walls.fx[l], walls.fy[l], walls.fz[l]);
       p.force[i] += f;
       p.torque[i] += Vec3(walls.tix[l], walls.tiy[l], walls.tiz[l]);
-      if (advance_history_) wc.history[wall][i].tangential_displacement_m = Vec3(walls.hx[l], walls.hy[l], walls.hz[l]);
+      if (advance_history_) {
+        double* const h = wc.history[wall].at(i);
+        for (int d = 0; d < 3 * law_.history_vectors(); ++d) h[d] = walls.history[d][l];
+      }
       if constexpr (Law::per_particle_rolling) rolling_resistance_[i] += walls.rolling_resistance[l];
       wc.force[wall][i] = f;
       wc.tangential[wall][i] = Vec3(walls.ftx[l], walls.fty[l], walls.ftz[l]);
@@ -565,6 +581,7 @@ class CompiledForceModel final : public ForceModel {
 
   Law law_;
   std::string name_;
+  ForceKernel kernel_;
   bool advance_history_ = true;                   // this evaluation's ForcePass::advance_history
   std::vector<double> rolling_resistance_;        // model A, per particle: sum of mu_r F_cn of its contacts
   std::vector<double> pair_rolling_resistance_;   // model A, per pair reaching a later block: its mu_r F_cn
@@ -574,66 +591,77 @@ class CompiledForceModel final : public ForceModel {
   std::vector<ContactBatch> batches_;     // per thread: its contact batch and its wall batch
 };
 
-// ---------------------------------------------------------------- registration table
+// ---------------------------------------------------------------- the kernels
 namespace {
 
 template <class Law>
-std::unique_ptr<ForceModel> with_boundaries(const Law& law, const Container& c, const std::string& law_name) {
+std::unique_ptr<ForceModel> with_boundaries(const Law& law, const Container& c, const std::string& law_name,
+                                            ForceKernel kernel) {
   std::string walls = c.periodic() ? "periodic" : c.cylinder() ? "cylinder" : "open";
   if (c.floor) walls += "+floor";
   const std::string name = law_name + " | " + walls;
   if (c.periodic()) {
-    if (c.floor) return std::make_unique<CompiledForceModel<Law, true, true, false>>(law, name);
-    return std::make_unique<CompiledForceModel<Law, true, false, false>>(law, name);
+    if (c.floor) return std::make_unique<CompiledForceModel<Law, true, true, false>>(law, name, kernel);
+    return std::make_unique<CompiledForceModel<Law, true, false, false>>(law, name, kernel);
   }
   if (c.cylinder()) {
-    if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, true>>(law, name);
-    return std::make_unique<CompiledForceModel<Law, false, false, true>>(law, name);
+    if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, true>>(law, name, kernel);
+    return std::make_unique<CompiledForceModel<Law, false, false, true>>(law, name, kernel);
   }
-  if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, false>>(law, name);
-  return std::make_unique<CompiledForceModel<Law, false, false, false>>(law, name);
+  if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, false>>(law, name, kernel);
+  return std::make_unique<CompiledForceModel<Law, false, false, false>>(law, name, kernel);
 }
 
-template <class Normal, class Tangential>
-std::unique_ptr<ForceModel> with_rolling(const Normal& nm, const Tangential& tm, const SystemSettings& s,
-                                         const std::string& name) {
-  switch (s.contact.rolling) {
-    case RollingModel::None:
-      return with_boundaries(ContactLaw<Normal, Tangential, NoRolling>{nm, tm, {}}, s.container, name + "+no_rolling");
-    case RollingModel::OwnOmega:
-      return with_boundaries(ContactLaw<Normal, Tangential, RollingOwnOmega>{nm, tm, {}}, s.container,
-                             name + "+rolling_own_omega");
-    case RollingModel::RelativeOmega:
-      return with_boundaries(ContactLaw<Normal, Tangential, RollingRelativeOmega>{nm, tm, {}}, s.container,
-                             name + "+rolling_relative_omega");
-  }
-  throw std::logic_error("unknown rolling model");
+struct CompiledCombination {
+  const char* normal;
+  const char* tangential;
+  const char* rolling;
+  std::unique_ptr<ForceModel> (*make)(const SystemSettings&, const std::string& law_name);
+};
+
+template <class Normal, class Tangential, class Rolling>
+constexpr CompiledCombination compiled() {
+  return {Normal::kName, Tangential::kName, Rolling::kName,
+          [](const SystemSettings& s, const std::string& law_name) {
+            const ContactLaw<Normal, Tangential, Rolling> law{Normal::from_settings(s.contact),
+                                                              Tangential::from_settings(s.contact),
+                                                              Rolling::from_settings(s.contact)};
+            return with_boundaries(law, s.container, law_name, ForceKernel::Compiled);
+          }};
 }
 
-template <class Normal>
-std::unique_ptr<ForceModel> with_tangential(const Normal& nm, const SystemSettings& s, const std::string& name) {
-  const double gamma = s.contact.tangential_damping_ratio;
-  switch (s.contact.tangential) {
-    case TangentialModel::MindlinDeresiewicz:
-      return with_rolling(nm, MindlinDeresiewicz{gamma}, s, name + "+mindlin_deresiewicz");
-    case TangentialModel::LinearSpring:
-      return with_rolling(nm, MindlinLinearSpring{gamma}, s, name + "+linear_spring");
-  }
-  throw std::logic_error("unknown tangential model");
+// The whitelist: the combinations that get a compiled kernel (each compiles 6 kernels, one per boundary
+// set, with the law inlined into the SIMD lanes). Those the study's scenes and the checks use; every other
+// combination of registered laws runs through the generic kernel (the same results, slower).
+const CompiledCombination kCompiledCombinations[] = {
+    // The study (study/scenes/cylinder.yaml, periodic.yaml) and scenes/demo-silo.yaml.
+    compiled<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega>(),
+    // The validation scenes without rolling resistance (tests/scenes/v1, v2, v7; test scenes).
+    compiled<HertzViscoelastic, MindlinDeresiewicz, NoRolling>(),
+    // The LIGGGHTS-compatible law (bench/liggghts/convert.py's matched scene).
+    compiled<HertzRestitution, MindlinLinearSpring, RollingRelativeOmega>(),
+};
+
+const CompiledCombination* compiled_combination(const ContactModelSettings& c) {
+  for (const CompiledCombination& k : kCompiledCombinations)
+    if (c.normal == k.normal && c.tangential == k.tangential && c.rolling == k.rolling) return &k;
+  return nullptr;
 }
 
 }  // namespace
 
+const char* force_kernel_name(ForceKernel kernel) {
+  return kernel == ForceKernel::Compiled ? "compiled" : "generic";
+}
+
 std::unique_ptr<ForceModel> make_force_model(const SystemSettings& s) {
-  switch (s.contact.normal) {
-    case NormalModel::Viscoelastic:
-      return with_tangential(HertzViscoelastic{s.contact.dissipation_time_s, s.contact.damping_prefactor}, s,
-                             "viscoelastic");
-    case NormalModel::Restitution:
-      return with_tangential(HertzRestitution{HertzRestitution::beta_from_restitution(s.contact.restitution)}, s,
-                             "restitution");
-  }
-  throw std::logic_error("unknown normal model");
+  // Every name must be registered (the error names the key and the registered names), also where a
+  // compiled kernel exists.
+  const GenericLaw generic = generic_law(s.contact);
+  const std::string law_name = s.contact.normal + "+" + s.contact.tangential + "+" + rolling_label(s.contact.rolling);
+  if (const CompiledCombination* k = compiled_combination(s.contact); k && !s.contact.generic_kernel)
+    return k->make(s, law_name);
+  return with_boundaries(generic, s.container, law_name, ForceKernel::Generic);
 }
 
 }  // namespace dem

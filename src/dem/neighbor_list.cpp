@@ -182,13 +182,16 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
 }
 
 void NeighborList::restore(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
-                           std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions,
+                           HistoryStore histories, std::vector<Vec3> reference_positions,
                            double skin_m) {
   if (rows.empty() || rows.back() != partners.size() || histories.size() != partners.size() ||
       reference_positions.size() + 1 != rows.size())
     throw std::invalid_argument("NeighborList::restore: inconsistent arrays");
   row_start = std::move(rows);
   partner = std::move(partners);
+  if (!(histories.layout() == history.layout()))
+    throw std::invalid_argument("NeighborList::restore: histories of slots (" + histories.layout().names() +
+                                "), the law's are (" + history.layout().names() + ")");
   history = std::move(histories);
   reference_position_ = std::move(reference_positions);
   skin_m_ = skin_m;
@@ -205,31 +208,30 @@ void NeighborList::renumber(const std::vector<std::uint32_t>& new_index) {
       ++rows[std::min(new_index[i], new_index[partner[k]]) + 1];
   for (std::size_t i = 0; i < n; ++i) rows[i + 1] += rows[i];
   std::vector<std::uint32_t> partners(partner.size());
-  std::vector<ContactHistory> histories(history.size());
+  HistoryStore histories(history.layout());
+  histories.resize(history.size());
   count_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
       std::uint32_t a = new_index[i], b = new_index[partner[k]];
-      ContactHistory h = history[k];
-      if (a > b) {
-        std::swap(a, b);
-        h.tangential_displacement_m = -h.tangential_displacement_m;
-      }
+      const bool swapped = a > b;
+      if (swapped) std::swap(a, b);
       const std::uint32_t slot = rows[a] + count_[a]++;
       partners[slot] = b;
-      histories[slot] = h;
+      histories.copy_from(slot, history, k);
+      if (swapped) histories.swap_sides(slot);
     }
   for (std::size_t a = 0; a < n; ++a) {
     for (std::uint32_t k = rows[a] + 1; k < rows[a + 1]; ++k) {  // insertion sort: rows hold a few pairs
       const std::uint32_t b = partners[k];
-      const ContactHistory h = histories[k];
+      const ContactHistory h = histories.get(k);
       std::uint32_t m = k;
       for (; m > rows[a] && partners[m - 1] > b; --m) {
         partners[m] = partners[m - 1];
-        histories[m] = histories[m - 1];
+        histories.copy_from(m, histories, m - 1);
       }
       partners[m] = b;
-      histories[m] = h;
+      histories.set(m, h);
     }
   }
   row_start = std::move(rows);
@@ -267,14 +269,14 @@ void NeighborList::carry_history_over() {
   // Every row in parallel: zero its histories, then carry over those of the pairs it had before.
 #pragma omp parallel for schedule(dynamic, 256) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) history[k] = ContactHistory{};
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) history.reset(k);
     if (i >= old_n) continue;
     // Both rows are sorted by partner: merge.
     std::uint32_t a = old_row_start_[i];
     const std::uint32_t a_end = old_row_start_[i + 1];
     for (std::uint32_t k = row_start[i]; k < row_start[i + 1] && a < a_end; ++k) {
       while (a < a_end && old_partner_[a] < partner[k]) ++a;
-      if (a < a_end && old_partner_[a] == partner[k]) history[k] = old_history_[a];
+      if (a < a_end && old_partner_[a] == partner[k]) history.copy_from(k, old_history_, a);
     }
   }
 }

@@ -12,8 +12,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "contact_law.hpp"
 #include "container.hpp"
+#include "law/history.hpp"
 #include "particles.hpp"
 
 namespace dem {
@@ -29,10 +29,11 @@ class NeighborList {
   // Restores a list saved by a checkpoint (rows, partners, histories and the positions of the last build),
   // so that a resumed run rebuilds at the same steps as an uninterrupted one.
   void restore(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
-               std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions, double skin_m);
+               HistoryStore histories, std::vector<Vec3> reference_positions, double skin_m);
   // Follows a renumbering of the particles (new_index[old] is the new index of particle old): the same pairs,
   // histories and reference positions, stored for the new indices. A pair whose two particles swap order is
-  // stored from the other side, with its history negated (the history is i's displacement relative to j).
+  // stored from the other side, each history slot as the law declares (HistoryStore::swap_sides: a
+  // displacement of i relative to j is negated).
   void renumber(const std::vector<std::uint32_t>& new_index);
   const std::vector<Vec3>& reference_positions() const { return reference_position_; }
   std::size_t builds() const { return builds_; }
@@ -40,7 +41,12 @@ class NeighborList {
 
   std::vector<std::uint32_t> row_start;      // size n+1
   std::vector<std::uint32_t> partner;        // j of each pair, j > i
-  std::vector<ContactHistory> history;       // one per pair
+  // The law's history slots (law/history.hpp); every history is forgotten. The System sets it from its law.
+  void set_history_layout(const HistoryLayout& layout) {
+    history.set_layout(layout);
+    old_history_.set_layout(layout);
+  }
+  HistoryStore history;                      // one per pair
   std::vector<std::uint32_t> reverse_start;  // size n+1
   std::vector<std::uint32_t> reverse_pair;   // pair indices in which the particle is the partner, ascending
   std::vector<std::uint32_t> pair_row;       // i of each pair (the row it lies in): lets a sweep run over pairs
@@ -67,7 +73,7 @@ class NeighborList {
   // previous list, for carrying histories over
   std::vector<std::uint32_t> old_row_start_;
   std::vector<std::uint32_t> old_partner_;
-  std::vector<ContactHistory> old_history_;
+  HistoryStore old_history_;
   std::vector<std::uint32_t> count_;
 };
 

@@ -187,17 +187,83 @@ std::vector<Vec3> unflatten(const std::vector<double>& flat) {
   return v;
 }
 
-std::vector<Vec3> history_vectors(const std::vector<ContactHistory>& h) {
-  std::vector<Vec3> v(h.size());
-  for (std::size_t k = 0; k < h.size(); ++k) v[k] = h[k].tangential_displacement_m;
-  return v;
+// A history store as a dataset: one row per contact, the law's slots side by side (x, y, z each; the group's
+// attribute NAME_slots names them). A law without history writes nothing.
+void write_histories(h5::Group& g, const std::string& name, const HistoryStore& h) {
+  if (h.doubles_per_contact() == 0) return;
+  g.write(name, h.values(), h.size(), static_cast<std::size_t>(h.doubles_per_contact()));
+  g.set_attribute(name + "_slots", h.layout().names());
 }
-std::vector<ContactHistory> history_from(const std::vector<Vec3>& v) {
-  std::vector<ContactHistory> h(v.size());
-  for (std::size_t k = 0; k < v.size(); ++k) h[k].tangential_displacement_m = v[k];
+HistoryStore read_histories(const h5::Group& g, const std::string& name, const HistoryLayout& layout,
+                            std::size_t contacts) {
+  HistoryStore h(layout);
+  if (layout.doubles() == 0) {
+    h.resize(contacts);
+    return h;
+  }
+  try {
+    h.assign_values(g.read_doubles(name), contacts);
+  } catch (const std::invalid_argument& e) {
+    throw SimulationError("resume: checkpoint dataset '" + name + "' does not fit the scene's contact law: " + e.what());
+  }
   return h;
 }
 
+}  // namespace
+
+// The System's part of a checkpoint: particles, neighbour list with its histories, wall histories. The
+// histories are written as the law declares them (law/history.hpp), one row per contact.
+void write_system_state(h5::Group& root, const System& system) {
+  const Particles& p = system.particles();
+  h5::Group pg = root.create_group("particles");
+  pg.write("position", flatten(p.position), p.size(), 3);
+  pg.write("velocity", flatten(p.velocity), p.size(), 3);
+  pg.write("angular_velocity", flatten(p.angular_velocity), p.size(), 3);
+  pg.write("force", flatten(p.force), p.size(), 3);
+  pg.write("torque", flatten(p.torque), p.size(), 3);
+  pg.write("radius", p.radius);
+  pg.write("mass", p.mass);
+  pg.write("inertia", p.inertia);
+  const NeighborList& nl = system.neighbors();
+  h5::Group ng = root.create_group("neighbors");
+  ng.write("row_start", std::vector<std::int64_t>(nl.row_start.begin(), nl.row_start.end()));
+  ng.write("partner", std::vector<std::int64_t>(nl.partner.begin(), nl.partner.end()));
+  write_histories(ng, "history", nl.history);
+  ng.write("reference_position", flatten(nl.reference_positions()), nl.reference_positions().size(), 3);
+  const WallContacts& wc = system.wall_contacts();
+  h5::Group wg = root.create_group("walls");
+  write_histories(wg, "floor_history", wc.history[WallContacts::Floor]);
+  write_histories(wg, "cylinder_history", wc.history[WallContacts::Cylinder]);
+}
+
+void read_system_state(const h5::Group& root, System& system) {
+  h5::Group pg = root.open_group("particles");
+  const std::vector<double> radius = pg.read_doubles("radius");
+  Particles& p = system.particles();
+  if (p.size() != 0) throw SimulationError("resume: the system must start empty");
+  const std::vector<Vec3> x = unflatten(pg.read_doubles("position"));
+  for (std::size_t i = 0; i < radius.size(); ++i) system.add_particle(x[i], Vec3::Zero(), Vec3::Zero(), radius[i], 1.0);
+  p.velocity = unflatten(pg.read_doubles("velocity"));
+  p.angular_velocity = unflatten(pg.read_doubles("angular_velocity"));
+  p.force = unflatten(pg.read_doubles("force"));
+  p.torque = unflatten(pg.read_doubles("torque"));
+  p.mass = pg.read_doubles("mass");
+  p.inertia = pg.read_doubles("inertia");
+  h5::Group ng = root.open_group("neighbors");
+  const auto rows = ng.read_ints("row_start");
+  const auto partners = ng.read_ints("partner");
+  const HistoryLayout layout = system.history_layout();
+  system.restore_neighbors(std::vector<std::uint32_t>(rows.begin(), rows.end()),
+                           std::vector<std::uint32_t>(partners.begin(), partners.end()),
+                           read_histories(ng, "history", layout, partners.size()),
+                           unflatten(ng.read_doubles("reference_position")));
+  h5::Group wg = root.open_group("walls");
+  WallContacts& wc = system.mutable_wall_contacts();
+  wc.history[WallContacts::Floor] = read_histories(wg, "floor_history", layout, p.size());
+  wc.history[WallContacts::Cylinder] = read_histories(wg, "cylinder_history", layout, p.size());
+}
+
+namespace {
 struct ProtocolState {
   std::int64_t batches_done = 0;
   double wall_time_s = 0;
@@ -216,26 +282,7 @@ void write_checkpoint(const std::string& out, const System& system, const gsl_rn
     root.set_attribute("time_s", system.time_s());
     root.set_attribute("steps", static_cast<std::int64_t>(system.step_count()));
     root.set_attribute("wall_time_s", st.wall_time_s);
-    const Particles& p = system.particles();
-    h5::Group pg = root.create_group("particles");
-    pg.write("position", flatten(p.position), p.size(), 3);
-    pg.write("velocity", flatten(p.velocity), p.size(), 3);
-    pg.write("angular_velocity", flatten(p.angular_velocity), p.size(), 3);
-    pg.write("force", flatten(p.force), p.size(), 3);
-    pg.write("torque", flatten(p.torque), p.size(), 3);
-    pg.write("radius", p.radius);
-    pg.write("mass", p.mass);
-    pg.write("inertia", p.inertia);
-    const NeighborList& nl = system.neighbors();
-    h5::Group ng = root.create_group("neighbors");
-    ng.write("row_start", std::vector<std::int64_t>(nl.row_start.begin(), nl.row_start.end()));
-    ng.write("partner", std::vector<std::int64_t>(nl.partner.begin(), nl.partner.end()));
-    ng.write("history", flatten(history_vectors(nl.history)), nl.history.size(), 3);
-    ng.write("reference_position", flatten(nl.reference_positions()), nl.reference_positions().size(), 3);
-    const WallContacts& wc = system.wall_contacts();
-    h5::Group wg = root.create_group("walls");
-    wg.write("floor_history", flatten(history_vectors(wc.history[WallContacts::Floor])), p.size(), 3);
-    wg.write("cylinder_history", flatten(history_vectors(wc.history[WallContacts::Cylinder])), p.size(), 3);
+    write_system_state(root, system);
     const auto* bytes = static_cast<const unsigned char*>(gsl_rng_state(rng));
     std::vector<std::int64_t> state(bytes, bytes + gsl_rng_size(rng));
     root.write("rng_state", state);
@@ -256,29 +303,7 @@ ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* r
   st.batches_done = root.attribute_int("batches_done");
   st.wall_time_s = root.attribute_double("wall_time_s");
   system.set_clock(root.attribute_double("time_s"), static_cast<std::uint64_t>(root.attribute_int("steps")));
-  h5::Group pg = root.open_group("particles");
-  const std::vector<double> radius = pg.read_doubles("radius");
-  Particles& p = system.particles();
-  if (p.size() != 0) throw SimulationError("resume: the system must start empty");
-  const std::vector<Vec3> x = unflatten(pg.read_doubles("position"));
-  for (std::size_t i = 0; i < radius.size(); ++i) system.add_particle(x[i], Vec3::Zero(), Vec3::Zero(), radius[i], 1.0);
-  p.velocity = unflatten(pg.read_doubles("velocity"));
-  p.angular_velocity = unflatten(pg.read_doubles("angular_velocity"));
-  p.force = unflatten(pg.read_doubles("force"));
-  p.torque = unflatten(pg.read_doubles("torque"));
-  p.mass = pg.read_doubles("mass");
-  p.inertia = pg.read_doubles("inertia");
-  h5::Group ng = root.open_group("neighbors");
-  const auto rows = ng.read_ints("row_start");
-  const auto partners = ng.read_ints("partner");
-  system.restore_neighbors(std::vector<std::uint32_t>(rows.begin(), rows.end()),
-                           std::vector<std::uint32_t>(partners.begin(), partners.end()),
-                           history_from(unflatten(ng.read_doubles("history"))),
-                           unflatten(ng.read_doubles("reference_position")));
-  h5::Group wg = root.open_group("walls");
-  WallContacts& wc = system.mutable_wall_contacts();
-  wc.history[WallContacts::Floor] = history_from(unflatten(wg.read_doubles("floor_history")));
-  wc.history[WallContacts::Cylinder] = history_from(unflatten(wg.read_doubles("cylinder_history")));
+  read_system_state(root, system);
   const auto state = root.read_ints("rng_state");
   if (state.size() != gsl_rng_size(rng)) throw SimulationError("resume: checkpoint random-generator state has the wrong size");
   auto* bytes = static_cast<unsigned char*>(gsl_rng_state(rng));

@@ -8,6 +8,8 @@
 
 #include <gsl/gsl_rng.h>
 
+#include "h5file.hpp"
+
 #include "scene.hpp"
 #include "system.hpp"
 
@@ -21,5 +23,12 @@ void insert_batch(System& system, const Scene& scene, gsl_rng* rng, std::size_t 
 // Runs a feeding scene to the end, writing `out_path`. With `resume`, continues from the last checkpoint
 // in an existing run file. Returns the process exit code (0).
 int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume);
+
+// The System's part of a checkpoint (docs/run-file.md, /checkpoint): particles, the neighbour list and the
+// contact histories, as the law declares them (law/history.hpp). Reading needs an empty System of the same
+// scene; a checkpoint whose histories do not fit the scene's law is refused (SimulationError), and the
+// clock is not part of it.
+void write_system_state(h5::Group& root, const System& system);
+void read_system_state(const h5::Group& root, System& system);
 
 }  // namespace dem

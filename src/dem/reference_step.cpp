@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "contact_law.hpp"
+#include "law/registry.hpp"
 
 namespace dem {
 
@@ -121,28 +122,6 @@ void step_with(const Law& law, ReferenceState& state, const SystemSettings& s) {
   }
 }
 
-template <class Normal, class Tangential>
-void with_rolling(const Normal& nm, const Tangential& tm, ReferenceState& state, const SystemSettings& s) {
-  switch (s.contact.rolling) {
-    case RollingModel::None: return step_with(ContactLaw<Normal, Tangential, NoRolling>{nm, tm, {}}, state, s);
-    case RollingModel::OwnOmega:
-      return step_with(ContactLaw<Normal, Tangential, RollingOwnOmega>{nm, tm, {}}, state, s);
-    case RollingModel::RelativeOmega:
-      return step_with(ContactLaw<Normal, Tangential, RollingRelativeOmega>{nm, tm, {}}, state, s);
-  }
-  throw std::logic_error("reference_step: unknown rolling model");
-}
-
-template <class Normal>
-void with_tangential(const Normal& nm, ReferenceState& state, const SystemSettings& s) {
-  const double gamma = s.contact.tangential_damping_ratio;
-  switch (s.contact.tangential) {
-    case TangentialModel::MindlinDeresiewicz: return with_rolling(nm, MindlinDeresiewicz{gamma}, state, s);
-    case TangentialModel::LinearSpring: return with_rolling(nm, MindlinLinearSpring{gamma}, state, s);
-  }
-  throw std::logic_error("reference_step: unknown tangential model");
-}
-
 }  // namespace
 
 ReferenceState reference_state_of(const System& system) {
@@ -155,10 +134,13 @@ ReferenceState reference_state_of(const System& system) {
       if (k >= pf.in_contact.size() || !pf.in_contact[k]) continue;
       const std::uint32_t j = nl.partner[k];
       if (j < i) throw std::logic_error("reference_state_of: a listed pair (i, j) with j < i");
-      st.pair_history[{static_cast<std::uint32_t>(i), j}] = nl.history[k];
+      st.pair_history[{static_cast<std::uint32_t>(i), j}] = nl.history.get(k);
     }
-  st.floor_history = system.wall_contacts().history[WallContacts::Floor];
-  st.cylinder_history = system.wall_contacts().history[WallContacts::Cylinder];
+  const WallContacts& wc = system.wall_contacts();
+  for (std::size_t i = 0; i < wc.history[WallContacts::Floor].size(); ++i) {
+    st.floor_history.push_back(wc.history[WallContacts::Floor].get(i));
+    st.cylinder_history.push_back(wc.history[WallContacts::Cylinder].get(i));
+  }
   return st;
 }
 
@@ -166,14 +148,9 @@ void reference_step(ReferenceState& state, const SystemSettings& s) {
   const std::size_t n = state.particles.size();
   state.floor_history.resize(n);
   state.cylinder_history.resize(n);
-  const ContactModelSettings& c = s.contact;
-  switch (c.normal) {
-    case NormalModel::Viscoelastic:
-      return with_tangential(HertzViscoelastic{c.dissipation_time_s, c.damping_prefactor}, state, s);
-    case NormalModel::Restitution:
-      return with_tangential(HertzRestitution{HertzRestitution::beta_from_restitution(c.restitution)}, state, s);
-  }
-  throw std::logic_error("reference_step: unknown normal model");
+  // The registered laws of the scene through their type-erased form (law/registry.hpp): any combination, and
+  // the same arithmetic as the compiled laws.
+  step_with(generic_law(s.contact), state, s);
 }
 
 }  // namespace dem

@@ -73,7 +73,8 @@ std::string describe_scales(const Scene& scene, const DerivedScales& s) {
   return o.str();
 }
 
-std::string scales_json(const Scene& scene, const DerivedScales& s) {
+std::string scales_json(const Scene& scene, const DerivedScales& s, const std::string& contact_law,
+                        const std::string& force_kernel) {
   std::ostringstream o;
   o.precision(17);  // every double round-trips
   auto contact = [&](const ContactScales& c) {
@@ -81,7 +82,11 @@ std::string scales_json(const Scene& scene, const DerivedScales& s) {
       << ", \"hertz_constant\": " << c.hertz_constant << ", \"collision_time_s\": " << c.collision_time_s
       << ", \"max_overlap_m\": " << c.max_overlap_m << ", \"critical_dt_s\": " << c.critical_dt_s << "}";
   };
-  o << "{\"dt_s\": " << scene.system.dt_s << ", \"rayleigh_time_s\": " << s.rayleigh_time_s
+  o << "{";
+  // (Law names are registry names: lower case letters, digits and underscores, nothing to escape.)
+  if (!contact_law.empty()) o << "\"contact_law\": \"" << contact_law << "\", ";
+  if (!force_kernel.empty()) o << "\"force_kernel\": \"" << force_kernel << "\", ";
+  o << "\"dt_s\": " << scene.system.dt_s << ", \"rayleigh_time_s\": " << s.rayleigh_time_s
     << ", \"dt_over_rayleigh\": " << s.dt_over_rayleigh << ", \"impact_speed_m_s\": " << s.impact_speed_m_s
     << ", \"critical_dt_s\": " << s.critical_dt_s << ", \"static_floor_overlap_m\": " << s.static_floor_overlap_m
     << ", \"particle_particle\": ";

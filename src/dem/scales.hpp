@@ -44,6 +44,10 @@ double hertz_max_overlap(double mass_eff_kg, double hertz_constant, double speed
 // Human-readable report for `dem check`.
 std::string describe_scales(const Scene& scene, const DerivedScales& s);
 // The same scales as one JSON object (SI units, keys named as the struct fields), for `dem check --json`.
-std::string scales_json(const Scene& scene, const DerivedScales& s);
+// With a force model's name and kernel (dem check --json), those too: "contact_law" (the name dem check
+// prints, e.g. "viscoelastic+mindlin_deresiewicz+rolling_own_omega | cylinder+floor") and "force_kernel"
+// ("compiled" or "generic", forces.cpp).
+std::string scales_json(const Scene& scene, const DerivedScales& s, const std::string& contact_law = "",
+                        const std::string& force_kernel = "");
 
 }  // namespace dem

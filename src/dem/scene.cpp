@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "law/registry.hpp"
 #include "scales.hpp"
 
 namespace dem {
@@ -23,8 +24,7 @@ Material read_material(MapReader m, const Material& fallback) {
 void read_contact(MapReader c, ContactModelSettings& s) {
   {
     MapReader n = c.map("normal");
-    const std::string model = n.choice("model", "viscoelastic", {"viscoelastic", "restitution"});
-    s.normal = model == "viscoelastic" ? NormalModel::Viscoelastic : NormalModel::Restitution;
+    s.normal = n.choice("model", s.normal, normal_law_names());
     s.dissipation_time_s = n.number("dissipation_time", s.dissipation_time_s, non_negative(), "s");
     s.damping_prefactor = n.number("damping_prefactor", s.damping_prefactor, positive(), "1");
     s.restitution = n.number("restitution", s.restitution, in_half_open(0, 1), "1");
@@ -32,18 +32,13 @@ void read_contact(MapReader c, ContactModelSettings& s) {
   }
   {
     MapReader t = c.map("tangential");
-    const std::string model =
-        t.choice("model", "mindlin_deresiewicz", {"mindlin_deresiewicz", "linear_spring"});
-    s.tangential = model == "mindlin_deresiewicz" ? TangentialModel::MindlinDeresiewicz : TangentialModel::LinearSpring;
+    s.tangential = t.choice("model", s.tangential, tangential_law_names());
     s.tangential_damping_ratio = t.number("damping_ratio", s.tangential_damping_ratio, non_negative(), "1");
     t.finish();
   }
   {
     MapReader r = c.map("rolling");
-    const std::string model = r.choice("model", "own_omega", {"none", "own_omega", "relative_omega"});
-    s.rolling = model == "none" ? RollingModel::None
-                : model == "own_omega" ? RollingModel::OwnOmega
-                                       : RollingModel::RelativeOmega;
+    s.rolling = r.choice("model", s.rolling, rolling_law_names());
     r.finish();
   }
   c.finish();
@@ -346,16 +341,14 @@ std::string scene_to_yaml(const Scene& s) {
   root["container"] = c;
   const ContactModelSettings& cm = s.system.contact;
   YAML::Node contact;
-  contact["normal"]["model"] = cm.normal == NormalModel::Viscoelastic ? "viscoelastic" : "restitution";
+  // The names are the registry's (read_contact accepts only those).
+  contact["normal"]["model"] = normal_law(cm.normal).name;
   contact["normal"]["dissipation_time"] = cm.dissipation_time_s;
   contact["normal"]["damping_prefactor"] = cm.damping_prefactor;
   contact["normal"]["restitution"] = cm.restitution;
-  contact["tangential"]["model"] =
-      cm.tangential == TangentialModel::MindlinDeresiewicz ? "mindlin_deresiewicz" : "linear_spring";
+  contact["tangential"]["model"] = tangential_law(cm.tangential).name;
   contact["tangential"]["damping_ratio"] = cm.tangential_damping_ratio;
-  contact["rolling"]["model"] = cm.rolling == RollingModel::None       ? "none"
-                                : cm.rolling == RollingModel::OwnOmega ? "own_omega"
-                                                                       : "relative_omega";
+  contact["rolling"]["model"] = rolling_law(cm.rolling).name;
   root["contact"] = contact;
   root["check"]["impact_speed"] = s.impact_speed_m_s;
   if (s.feeding.enabled) {

@@ -52,7 +52,7 @@ inline void sweep_one_pair(const PairSweep& in, std::uint32_t k, ContactBatch& b
   const std::uint8_t touching = dist_sq < reach * reach;
   const std::uint8_t was_touching = in.in_contact[k];
   in.in_contact[k] = touching;
-  if (was_touching > touching) in.history[k] = ContactHistory{};
+  if (was_touching > touching) std::fill_n(in.history + std::size_t{k} * in.history_doubles, in.history_doubles, 0.0);
   b.dx[count] = d[0], b.dy[count] = d[1], b.dz[count] = d[2];
   b.dist_sq[count] = dist_sq;
   if (in.radius) b.reach[count] = reach;
@@ -156,10 +156,11 @@ std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_e
     // The flush reads these pairs' histories soon (those of the contacts, more than half): fetch their
     // lines now. The hardware did not (they were the flush's costliest loads in perf): every line from the
     // group's first byte to its last.
-    const char* h = reinterpret_cast<const char*>(in.history + k);
-    constexpr std::size_t kHistoryBytes = kLanes * sizeof(ContactHistory);
-    for (std::size_t offset = 0; offset < kHistoryBytes; offset += 64) hwy::Prefetch(h + offset);
-    hwy::Prefetch(h + kHistoryBytes - 1);
+    // (The law's history size: a law without history has nothing to fetch.)
+    const char* h = reinterpret_cast<const char*>(in.history + std::size_t{k} * in.history_doubles);
+    const std::size_t history_bytes = kLanes * sizeof(double) * in.history_doubles;
+    for (std::size_t offset = 0; offset < history_bytes; offset += 64) hwy::Prefetch(h + offset);
+    if (history_bytes > 0) hwy::Prefetch(h + history_bytes - 1);
     // Likewise the positions of the partners to come: a particle's position is first read as the partner
     // of a row up to prefetch_ahead places before it.
     const std::uint32_t ahead = std::min(in.pair_row[k] + in.prefetch_ahead, in.particles - 1);
@@ -190,7 +191,8 @@ std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_e
     hn::StoreMaskBits(du8, hn::Ne(was, hn::Zero(du8)), &was_bits);
     hn::StoreU(hn::IfThenElseZero(hn::LoadMaskBits(du8, &touching_bits), one), du8, in.in_contact + k);
     for (unsigned opened = was_bits & ~unsigned{touching_bits} & 0xffu; opened != 0; opened &= opened - 1)
-      in.history[k + static_cast<std::uint32_t>(std::countr_zero(opened))] = ContactHistory{};
+      std::fill_n(in.history + std::size_t{k + static_cast<std::uint32_t>(std::countr_zero(opened))} * in.history_doubles,
+                  in.history_doubles, 0.0);
     const Packing pack = packing(touching_bits);
     hn::StoreU(hn::TableLookupLanes(dx, pack.doubles), d, b.dx + count);
     hn::StoreU(hn::TableLookupLanes(dy, pack.doubles), d, b.dy + count);

@@ -37,7 +37,8 @@ struct PairSweep {
   const std::uint32_t* partner = nullptr;   // NeighborList::partner
   const std::uint32_t* pair_row = nullptr;  // NeighborList::pair_row
   std::uint8_t* in_contact = nullptr;       // PairForces::in_contact
-  ContactHistory* history = nullptr;        // NeighborList::history
+  double* history = nullptr;                // NeighborList::history.data()
+  std::uint32_t history_doubles = 0;        // per pair: the law's history slots (law/history.hpp) times 3
   bool periodic = false;                    // minimum image with period and 1/period, as fast_minimum_image
   double period[3] = {0, 0, 0}, inverse_period[3] = {0, 0, 0};
 };

@@ -26,7 +26,11 @@ System::System(const SystemSettings& settings)
     : settings_(settings),
       particle_particle_(mix(settings.particle_material, settings.particle_material, settings.particle_material)),
       particle_wall_(mix(settings.particle_material, settings.wall_material, settings.wall_material)),
-      force_model_(make_force_model(settings)) {}
+      force_model_(make_force_model(settings)) {
+  const HistoryLayout layout = force_model_->history_layout();
+  neighbors_.set_history_layout(layout);
+  for (int w = 0; w < WallContacts::Count; ++w) wall_contacts_.history[w].set_layout(layout);
+}
 
 void System::add_particle(const Vec3& x, const Vec3& v, const Vec3& w, double radius_m, double density_kg_m3) {
   particles_.add(x, v, w, radius_m, density_kg_m3);
@@ -78,7 +82,7 @@ void System::compute_forces() {
 void System::prepare() { compute_forces(); }
 
 void System::restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
-                               std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions) {
+                               HistoryStore histories, std::vector<Vec3> reference_positions) {
   neighbors_.restore(std::move(rows), std::move(partners), std::move(histories), std::move(reference_positions),
                      settings_.skin_m);
   resize_pair_buffers();
@@ -109,7 +113,13 @@ void System::reorder(const std::vector<std::uint32_t>& order) {
   for (auto* v : {&p.position, &p.velocity, &p.angular_velocity, &p.force, &p.torque}) permute(*v);
   for (auto* v : {&p.radius, &p.mass, &p.inertia}) permute(*v);
   for (int w = 0; w < WallContacts::Count; ++w) {
-    permute(wall_contacts_.history[w]);
+    HistoryStore& history = wall_contacts_.history[w];
+    if (history.size() == n) {
+      HistoryStore permuted(history.layout());
+      permuted.resize(n);
+      for (std::size_t q = 0; q < n; ++q) permuted.copy_from(q, history, order[q]);
+      history.swap(permuted);
+    }
     permute(wall_contacts_.force[w]);
     permute(wall_contacts_.tangential[w]);
     permute(wall_contacts_.normal_N[w]);

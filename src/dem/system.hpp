@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "contact_law.hpp"
 #include "contact_models.hpp"
 #include "container.hpp"
 #include "material.hpp"
@@ -50,7 +51,7 @@ struct PairForces {
 // Per-particle results and histories of the wall contacts (at most one per wall and particle).
 struct WallContacts {
   enum Wall { Floor = 0, Cylinder = 1, Count = 2 };
-  std::vector<ContactHistory> history[Count];
+  HistoryStore history[Count];  // the law's slots (law/history.hpp), one contact per particle
   std::vector<Vec3> force[Count];       // on the particle (N)
   std::vector<Vec3> tangential[Count];  // tangential part (N)
   std::vector<double> normal_N[Count];
@@ -77,10 +78,19 @@ struct ForcePass {
   bool advance_history = true;
 };
 
+// Which kernel evaluates the contacts (forces.cpp): one compiled for the scene's combination of laws (the
+// whitelist in law/registry.cpp), or the generic one, which calls the registered laws through their
+// type-erased form (the same arithmetic, so the same results, but slower).
+enum class ForceKernel { Compiled, Generic };
+const char* force_kernel_name(ForceKernel kernel);  // "compiled" or "generic"
+
 // The compiled force computation for one law and one set of boundaries (see forces.cpp).
 class ForceModel {
  public:
   virtual ~ForceModel() = default;
+  virtual ForceKernel kernel() const = 0;
+  // The history slots of the law (law/history.hpp): the neighbour list and the wall slots store these.
+  virtual HistoryLayout history_layout() const = 0;
   // Computes the contact forces and torques of every particle, then what `pass` asks for. Returns the
   // displacement check of the drift when pass.drift_next_step is set, false otherwise.
   virtual bool compute(System& system, const ForcePass& pass) = 0;
@@ -110,7 +120,7 @@ class System {
   void prepare();
   // Restores a checkpointed state: the neighbour list as saved, no rebuild pending.
   void restore_neighbors(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
-                         std::vector<ContactHistory> histories, std::vector<Vec3> reference_positions);
+                         HistoryStore histories, std::vector<Vec3> reference_positions);
   // One velocity-Verlet step (translation and rotation; Allen & Tildesley, as LAMMPS fix nve/sphere).
   void step();
   // `steps` steps, bitwise the same state as calling step() that many times, but faster: the drift of each
@@ -144,6 +154,9 @@ class System {
   double time_s() const { return time_s_; }
   std::uint64_t step_count() const { return steps_; }
   std::string force_model_name() const { return force_model_->name(); }
+  ForceKernel force_kernel() const { return force_model_->kernel(); }
+  // The law's history slots (law/history.hpp), as the neighbour list and the wall slots store them.
+  HistoryLayout history_layout() const { return force_model_->history_layout(); }
   // For restarts: restore the clock and step counter.
   void set_clock(double time_s, std::uint64_t steps) { time_s_ = time_s; steps_ = steps; }
   // Histories of the neighbour list and the wall contacts, for checkpoints.

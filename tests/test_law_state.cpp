@@ -1,0 +1,309 @@
+// Laws own their state, and one registry (law/history.hpp, law/registry.hpp), shown with the test-only law of
+// two history vectors (tests/two_spring_law.hpp, registered by its last line): the engine keeps both of its
+// slots across steps, the law rotates each by its own rule, a renumbering that swaps a pair's sides treats
+// each slot as the law declares, and a checkpoint round trip restores them. The registry: an unknown name
+// is refused with the key, the value and the registered names; a combination off the whitelist runs the
+// generic kernel, which agrees bitwise with the compiled one and with the reference stepper.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "dem_test_support.hpp"
+#include "h5file.hpp"
+#include "protocol.hpp"
+#include "reference_step.hpp"
+#include "two_spring_law.hpp"
+
+namespace dem {
+namespace {
+
+using test::kRadius;
+using test::TwoSpringLaw;
+
+// ---------------------------------------------------------------- kept across steps
+// A sphere pressed 10 um into the floor slides along x at a constant u = 1e-4 m/s, without gravity: the
+// floor's normal is fixed, so neither slot is rotated, and the closed forms of two_spring_law.hpp hold.
+// The sphere is made so heavy (density 2.5e15 kg/m^3, m ~ 1e7 kg) that its velocity stays constant: the
+// tangential force (k_t ~ 2e3 N/m times ~1e-7 m) changes u by F N dt / m ~ 1e-14 m/s, 1e-10 of u, and the
+// normal force moves it by less than 1e-15 m; so 1e-9 relative covers that and the round-off of N sums.
+TEST(LawState, BothSlotsOfTheTwoSpringLawAreKeptAcrossSteps) {
+  SystemSettings s = test::free_space_settings();
+  s.container.floor = true;
+  s.dt_s = 1e-5;
+  s.particle_material.sliding_friction = 0.5;
+  s.wall_material = s.particle_material;
+  s.contact.tangential = TwoSpringLaw::kName;
+  System sys(s);
+  EXPECT_EQ(sys.force_kernel(), ForceKernel::Generic);  // not on the whitelist
+  const double u = 1e-4;
+  sys.add_particle(Vec3(0, 0, kRadius - 1e-5), Vec3(u, 0, 0), Vec3::Zero(), kRadius, 2.5e15);
+  sys.prepare();
+  const int steps = 60;
+  for (int k = 0; k < steps; ++k) sys.step();
+  const HistoryStore& h = sys.wall_contacts().history[WallContacts::Floor];
+  ASSERT_EQ(h.layout().vectors(), 2);
+  ASSERT_FALSE(sys.wall_contacts().sliding[WallContacts::Floor][0]);  // the closed forms are for sticking
+  const double dt = s.dt_s, tau = TwoSpringLaw::kRelaxationTime_s;
+  const double spring = steps * u * dt;
+  const double maxwell = u * tau * (1 - std::pow(1 - dt / tau, steps));
+  ASSERT_GT(std::abs(spring - maxwell), 0.1 * spring);  // the two slots are told apart
+  EXPECT_NEAR(h.vec(0, 0).x(), spring, 1e-9 * spring);
+  EXPECT_NEAR(h.vec(0, 1).x(), maxwell, 1e-9 * maxwell);
+  EXPECT_EQ(h.vec(0, 0).z(), 0.0);
+  EXPECT_EQ(h.vec(0, 1).z(), 0.0);
+}
+
+// ---------------------------------------------------------------- rotated, each slot by its rule
+// Both slots hold (3, 0, 4) x 1e-7 m in the old frame; the new normal is e_z and nothing moves (dt = 0).
+// Slot 0 keeps its length, |(3, 0, 4)| = 5, along the projection e_x; slot 1 is projected: (3, 0, 0).
+// Tolerance: a few ulps of 5e-7 m (ulp = 1e-22 m): one square root and one division.
+TEST(LawState, EachSlotIsRotatedByItsOwnRule) {
+  const ContactLaw<HertzViscoelastic, TwoSpringLaw, NoRolling> law{{0, 1.5}, {}, {}};
+  Material m;
+  m.sliding_friction = 0.5;
+  const PairCoefficients c = mix(m, m, m);
+  ContactInput in;
+  in.overlap_m = 1e-6;
+  in.normal = Vec3(0, 0, 1);
+  in.radius_eff_m = 0.5 * kRadius;
+  in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
+  in.mass_eff_kg = 0.5 * test::sphere_mass();
+  in.inertia_i = in.inertia_j = 1e-12;
+  in.dt_s = 0;
+  ContactHistory h;
+  h.slot[0] = h.slot[1] = Vec3(3e-7, 0, 4e-7);
+  law(c, in, h);
+  EXPECT_NEAR(h.slot[0].x(), 5e-7, 4e-22);
+  EXPECT_EQ(h.slot[0].z(), 0.0);
+  EXPECT_NEAR(h.slot[1].x(), 3e-7, 4e-22);
+  EXPECT_EQ(h.slot[1].z(), 0.0);
+}
+
+// ---------------------------------------------------------------- swapped on renumbering
+// The rule of each slot, on a store of a Negate and a Keep slot: swap_sides negates one and keeps the other.
+TEST(LawState, SwapSidesFollowsEachSlotsRule) {
+  HistoryStore store(HistoryLayout{{{"relative", OnSwap::Negate}, {"symmetric", OnSwap::Keep}}});
+  store.resize(2);
+  store.vec(1, 0) = Vec3(1, -2, 3);
+  store.vec(1, 1) = Vec3(4, 5, -6);
+  store.swap_sides(1);
+  EXPECT_EQ(Vec3(store.vec(1, 0)), Vec3(-1, 2, -3));
+  EXPECT_EQ(Vec3(store.vec(1, 1)), Vec3(4, 5, -6));
+  EXPECT_EQ(Vec3(store.vec(0, 0)), Vec3::Zero());  // the other contact untouched
+}
+
+// Four spheres in a row, every pair listed; the renumbering reverses them, so every pair (i, j) becomes
+// (n-1-j, n-1-i) and is stored from the other side: each of the two-spring law's slots (both relative
+// displacements, OnSwap::Negate) must come back negated, on the pair it belongs to.
+TEST(LawState, RenumberingSwapsBothSlotsOfEachPair) {
+  Particles p;
+  for (int i = 0; i < 4; ++i) p.add(Vec3(1.5 * kRadius * i, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, 2500);
+  NeighborList nl;
+  nl.set_history_layout(history_layout_of<TwoSpringLaw>());
+  nl.build(p, Container{}, 10 * kRadius);
+  ASSERT_EQ(nl.pair_count(), 6u);
+  // A tag per pair and slot: (i, j, slot + 1).
+  auto tag = [](std::uint32_t i, std::uint32_t j, int slot) { return Vec3(i, j, slot + 1); };
+  for (std::uint32_t i = 0; i < 4; ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
+      for (int s = 0; s < 2; ++s) nl.history.vec(k, s) = tag(i, nl.partner[k], s);
+  nl.renumber({3, 2, 1, 0});
+  for (std::uint32_t a = 0; a < 4; ++a)
+    for (std::uint32_t k = nl.row_start[a]; k < nl.row_start[a + 1]; ++k) {
+      const std::uint32_t b = nl.partner[k];
+      // New pair (a, b), a < b, was old (3-b, 3-a).
+      for (int s = 0; s < 2; ++s) EXPECT_EQ(Vec3(nl.history.vec(k, s)), -tag(3 - b, 3 - a, s));
+    }
+}
+
+// ---------------------------------------------------------------- a checkpoint round trip
+// A random packing in a cylinder on the floor with the two-spring law; after 80 steps its state is written
+// (write_system_state, the checkpoint's System part) and read into a fresh System of the same settings:
+// every history double comes back, and both systems then step to the same bits.
+System packing(const SystemSettings& s, unsigned seed) {
+  System sys(s);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double a = 2 * kRadius - 2e-6;
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 3; ++x)
+        sys.add_particle(Vec3((x - 1) * a, (y - 1) * a, kRadius - 1e-6 + z * a) + 0.5e-6 * Vec3(unit(rng), unit(rng), unit(rng)),
+                         0.01 * Vec3(unit(rng), unit(rng), unit(rng)), 10.0 * Vec3(unit(rng), unit(rng), unit(rng)),
+                         kRadius, test::kDensity);
+  sys.prepare();
+  return sys;
+}
+
+SystemSettings cylinder_settings(const std::string& tangential) {
+  SystemSettings s;
+  s.container.floor = true;
+  s.container.side = SideWall::Cylinder;
+  s.container.cylinder_radius_m = std::sqrt(2.0) * (2 * kRadius - 2e-6) + kRadius - 1e-6;
+  s.contact.tangential = tangential;
+  s.wall_material = s.particle_material;
+  return s;
+}
+
+bool any_nonzero_slot(const HistoryStore& h, int slot) {
+  for (std::size_t k = 0; k < h.size(); ++k)
+    if (h.vec(k, slot).norm() > 0) return true;
+  return false;
+}
+
+TEST(LawState, BothSlotsSurviveACheckpointRoundTrip) {
+  const SystemSettings s = cylinder_settings(TwoSpringLaw::kName);
+  System a = packing(s, 5);
+  for (int k = 0; k < 80; ++k) a.step();
+  ASSERT_TRUE(any_nonzero_slot(a.neighbors().history, 1));
+  ASSERT_TRUE(any_nonzero_slot(a.wall_contacts().history[WallContacts::Floor], 1));
+  ASSERT_TRUE(any_nonzero_slot(a.wall_contacts().history[WallContacts::Cylinder], 1));
+  const std::string path = (std::filesystem::temp_directory_path() / "test_law_state_checkpoint.h5").string();
+  {
+    h5::File f(path, h5::Mode::Truncate);
+    h5::Group root = f.root();
+    write_system_state(root, a);
+  }
+  System b(s);
+  {
+    h5::File f(path, h5::Mode::Read);
+    read_system_state(f.root(), b);
+  }
+  EXPECT_EQ(b.neighbors().history.values(), a.neighbors().history.values());
+  for (int w = 0; w < WallContacts::Count; ++w)
+    EXPECT_EQ(b.wall_contacts().history[w].values(), a.wall_contacts().history[w].values());
+  for (int k = 0; k < 40; ++k) a.step(), b.step();
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    EXPECT_EQ(a.particles().position[i], b.particles().position[i]);
+    EXPECT_EQ(a.particles().angular_velocity[i], b.particles().angular_velocity[i]);
+  }
+  EXPECT_EQ(b.neighbors().history.values(), a.neighbors().history.values());
+
+  // The same checkpoint read by a scene whose law has one slot: refused, naming the slots.
+  System c(cylinder_settings("mindlin_deresiewicz"));
+  try {
+    h5::File f(path, h5::Mode::Read);
+    read_system_state(f.root(), c);
+    ADD_FAILURE() << "a checkpoint of two history slots was read by a law of one";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("tangential_displacement"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+// ---------------------------------------------------------------- the registry
+TEST(LawRegistry, AMisspeltLawNamesTheKeyTheValueAndTheRegisteredNames) {
+  SystemSettings s;
+  s.contact.tangential = "mindlin_deresiewitz";
+  try {
+    System sys(s);
+    ADD_FAILURE() << "a misspelt law was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("contact.tangential.model"), std::string::npos) << what;
+    EXPECT_NE(what.find("'mindlin_deresiewitz'"), std::string::npos) << what;
+    for (const std::string& name : tangential_law_names()) EXPECT_NE(what.find(name), std::string::npos) << what;
+  }
+  // And a correct name is accepted (the check above is not an error for every name).
+  s.contact.tangential = "linear_spring";
+  EXPECT_NO_THROW(System{s});
+}
+
+TEST(LawRegistry, TheTestLawIsRegisteredBesideTheBuiltInOnes) {
+  const std::vector<std::string> names = tangential_law_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), TwoSpringLaw::kName), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "mindlin_deresiewicz"), names.end());
+  EXPECT_THROW(register_tangential_law<TwoSpringLaw>(), std::logic_error);  // a name is registered once
+}
+
+// The whitelist: the study's combination is compiled, one off the list is generic.
+TEST(LawRegistry, WhitelistedCombinationsAreCompiledOthersGeneric) {
+  SystemSettings s;  // viscoelastic + mindlin_deresiewicz + own_omega: the study's
+  EXPECT_EQ(System(s).force_kernel(), ForceKernel::Compiled);
+  s.contact.normal = "restitution";
+  EXPECT_EQ(System(s).force_kernel(), ForceKernel::Generic);
+  s.contact.generic_kernel = true;
+  s.contact.normal = "viscoelastic";
+  EXPECT_EQ(System(s).force_kernel(), ForceKernel::Generic);
+}
+
+// The generic kernel against the compiled one on a whitelisted combination (forced generic): the same
+// arithmetic in the same order, so the same bits over a run with sliding, rolling and wall contacts, for
+// the study's law and the LIGGGHTS-compatible one.
+void expect_generic_is_compiled(SystemSettings s) {
+  System compiled = packing(s, 9);
+  s.contact.generic_kernel = true;
+  System generic = packing(s, 9);
+  ASSERT_EQ(compiled.force_kernel(), ForceKernel::Compiled);
+  ASSERT_EQ(generic.force_kernel(), ForceKernel::Generic);
+  long sliding = 0;
+  for (int k = 0; k < 200; ++k) {
+    compiled.step(), generic.step();
+    for (std::size_t q = 0; q < compiled.pair_forces().in_contact.size(); ++q)
+      sliding += compiled.pair_forces().in_contact[q] && compiled.pair_forces().sliding[q];
+  }
+  EXPECT_GT(sliding, 0);
+  for (std::size_t i = 0; i < compiled.particles().size(); ++i) {
+    SCOPED_TRACE("particle " + std::to_string(i));
+    EXPECT_EQ(compiled.particles().position[i], generic.particles().position[i]);
+    EXPECT_EQ(compiled.particles().velocity[i], generic.particles().velocity[i]);
+    EXPECT_EQ(compiled.particles().angular_velocity[i], generic.particles().angular_velocity[i]);
+  }
+  EXPECT_EQ(compiled.neighbors().history.values(), generic.neighbors().history.values());
+}
+
+TEST(LawRegistry, GenericKernelIsBitwiseTheCompiledOneForTheStudysLaw) {
+  SystemSettings s = cylinder_settings("mindlin_deresiewicz");
+  s.particle_material.rolling_friction_m = 1e-5;
+  s.wall_material = s.particle_material;
+  expect_generic_is_compiled(s);
+}
+TEST(LawRegistry, GenericKernelIsBitwiseTheCompiledOneForTheLiggghtsLaw) {
+  SystemSettings s = cylinder_settings("linear_spring");
+  s.contact.normal = "restitution";
+  s.contact.restitution = 0.6;
+  s.contact.tangential_damping_ratio = 0.2;
+  s.contact.rolling = "relative_omega";
+  s.particle_material.rolling_friction_m = 1e-5;
+  s.wall_material = s.particle_material;
+  expect_generic_is_compiled(s);
+}
+
+// Combinations off the whitelist (the generic kernel) against the reference stepper: one sweep block (27
+// particles), so the same operations in the same order: bitwise over 200 steps, neighbour rebuilds included.
+void expect_generic_is_reference(const SystemSettings& s) {
+  System fast = packing(s, 3);
+  ASSERT_EQ(fast.force_kernel(), ForceKernel::Generic);
+  ReferenceState reference = reference_state_of(fast);
+  for (int k = 0; k < 200; ++k) {
+    fast.step();
+    reference_step(reference, fast.settings());
+  }
+  for (std::size_t i = 0; i < fast.particles().size(); ++i) {
+    SCOPED_TRACE("particle " + std::to_string(i));
+    EXPECT_EQ(fast.particles().position[i], reference.particles.position[i]);
+    EXPECT_EQ(fast.particles().velocity[i], reference.particles.velocity[i]);
+    EXPECT_EQ(fast.particles().angular_velocity[i], reference.particles.angular_velocity[i]);
+  }
+  // The reference's histories of the floor contacts, slot by slot.
+  const HistoryStore& floor = fast.wall_contacts().history[WallContacts::Floor];
+  for (std::size_t i = 0; i < floor.size(); ++i)
+    for (int slot = 0; slot < floor.layout().vectors(); ++slot)
+      EXPECT_EQ(Vec3(floor.vec(i, slot)), reference.floor_history[i].slot[slot]);
+}
+
+TEST(LawRegistry, AnUnlistedCombinationIsBitwiseTheReferenceStepper) {
+  SystemSettings s = cylinder_settings("linear_spring");  // viscoelastic + linear_spring + own_omega
+  s.particle_material.rolling_friction_m = 1e-5;
+  s.wall_material = s.particle_material;
+  expect_generic_is_reference(s);
+}
+TEST(LawRegistry, TheTwoSpringLawIsBitwiseTheReferenceStepper) {
+  expect_generic_is_reference(cylinder_settings(TwoSpringLaw::kName));
+}
+
+}  // namespace
+}  // namespace dem
