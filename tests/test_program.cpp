@@ -107,6 +107,37 @@ TEST(DemCheck, JsonGivesTheRayleighTime) {
   EXPECT_NEAR(json_number(stiff.out, "rayleigh_time_s") / (0.1 * t_r), 1.0, 1e-12);
 }
 
+// `dem check` says which force kernel a scene gets (human output and --json): the study's combination is on
+// the compiled whitelist, one off it (the restitution normal law with the study's tangential and rolling
+// laws) gets the generic one; a misspelt law is refused naming the key, the value and the registry's names.
+void expect_rejected(const std::vector<std::string>& args, const std::string& key_path, const std::string& also);
+
+std::string json_string(const std::string& json, const std::string& key) {
+  const std::string quoted = "\"" + key + "\": \"";
+  const std::size_t at = json.find(quoted);
+  if (at == std::string::npos) return "";
+  const std::size_t begin = at + quoted.size();
+  return json.substr(begin, json.find('"', begin) - begin);
+}
+
+TEST(DemCheck, SaysWhichForceKernelTheSceneGets) {
+  const std::string base = (fs::path(JANSSEN_SOURCE_DIR) / "study/scenes/cylinder.yaml").string();
+  Result r = dem({"check", "--json", base});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_string(r.out, "force_kernel"), "compiled") << r.out;
+  EXPECT_EQ(json_string(r.out, "contact_law"), "viscoelastic+mindlin_deresiewicz+rolling_own_omega | cylinder+floor");
+  r = dem({"check", "--json", base, "--set", "contact.normal.model=restitution"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_string(r.out, "force_kernel"), "generic") << r.out;
+  r = dem({"check", base, "--set", "contact.normal.model=restitution"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("force kernel                 generic"), std::string::npos) << r.out;
+  r = dem({"check", base});
+  EXPECT_NE(r.out.find("force kernel                 compiled"), std::string::npos) << r.out;
+  expect_rejected({"check", base, "--set", "contact.rolling.model=own_omgea"}, "contact.rolling.model",
+                  "'own_omgea', expected one of: none, own_omega, relative_omega");
+}
+
 // Every scene shipped elsewhere in the repository (scenes/, study/scenes/) must pass `dem check`.
 TEST(DemCheck, AcceptsTheRepositoryScenes) {
   for (const char* dir : {"scenes", "study/scenes"}) {
