@@ -9,7 +9,8 @@ add_executable(dem_unit_tests
   test_contact_law.cpp
   test_kick_lanes.cpp
   test_neighbor_list.cpp
-  test_scene.cpp)
+  test_scene.cpp
+  test_wall_geometry.cpp)
 target_link_libraries(dem_unit_tests PRIVATE janssen_dem GTest::gtest_main)
 target_compile_definitions(dem_unit_tests PRIVATE JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One OpenMP thread unless a test sets its own (the determinism tests do): the systems are tiny, and on

@@ -30,8 +30,9 @@
 
 #include <omp.h>
 
-#include "parallel.hpp"
+#include "boundary/walls.hpp"
 #include "contact_batch.hpp"
+#include "parallel.hpp"
 #include "contact_law.hpp"
 #include "law/registry.hpp"
 #include "simd_kernels.hpp"
@@ -277,6 +278,8 @@ class CompiledForceModel final : public ForceModel {
     const std::size_t n = p.size();
     WallContacts& wc = s.wall_contacts_;
     const bool check_every_wall_slot = s.wall_slots_unchecked_;
+    [[maybe_unused]] const FloorWall floor = FloorWall::of(box);
+    [[maybe_unused]] const CylinderWall cylinder = CylinderWall::of(box);
     std::size_t last_reached = from;  // one past the last particle an earlier block reaches
     for (std::size_t i = from; i < to; ++i) {
       // The reverse pairs from this block's rows are in already (flush); those from earlier blocks, which
@@ -292,20 +295,17 @@ class CompiledForceModel final : public ForceModel {
       const Vec3& x = p.position[i];
       prefetch_wall_slots(wc, i, n);
       if constexpr (Floor) {
-        const double overlap = p.radius[i] - (x.z() - box.floor_height_m);
-        if (overlap > 0) add_wall_contact(s, walls, i, WallContacts::Floor, overlap, Vec3(0, 0, -1), level);
+        const double overlap = floor.overlap(x, p.radius[i]);
+        if (overlap > 0) add_wall_contact(s, walls, i, WallContacts::Floor, overlap, FloorWall::normal(), level);
         else if (check_every_wall_slot || wc.overlap_m[WallContacts::Floor][i] != 0)
           open_wall_slot(wc, WallContacts::Floor, i);
       }
       if constexpr (Cylinder) {
-        // sqrt(x^2 + y^2) rather than std::hypot, whose guards against overflow and underflow are moot for a
-        // container's coordinates (1e-150 < |x| < 1e150 m); hypot was 3-6 % of the step's samples in perf.
-        const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
-        const double overlap = rho + p.radius[i] - box.cylinder_radius_m;
+        const double rho = CylinderWall::axis_distance(x);
+        const double overlap = cylinder.overlap_at(rho, p.radius[i]);
         // The normal (two divisions) only for a particle that touches the wall.
         if (overlap > 0)
-          add_wall_contact(s, walls, i, WallContacts::Cylinder, overlap,
-                           rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0), level);
+          add_wall_contact(s, walls, i, WallContacts::Cylinder, overlap, CylinderWall::normal_at(x, rho), level);
         else if (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0)
           open_wall_slot(wc, WallContacts::Cylinder, i);
       }

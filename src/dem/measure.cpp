@@ -1,5 +1,7 @@
 #include "measure.hpp"
 
+#include "boundary/walls.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -210,7 +212,7 @@ SlabProfile stress_profile(const Snapshot& s, double h, const Surface& surface, 
   }
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double wall_area = box.cylinder() ? 2 * M_PI * box.cylinder_radius_m * h : 0.0;
+  const double wall_area = box.cylinder() ? CylinderWall::of(box).lateral_area(h) : 0.0;
   const double mu_w = s.wall_friction;
   auto ratio = [nan](double a, double b) { return b != 0 ? a / b : nan; };
   for (std::size_t k = 0; k < slabs; ++k) {

@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "boundary/walls.hpp"
 #include "contact_law.hpp"
 #include "law/registry.hpp"
 
@@ -100,13 +101,10 @@ void step_with(const Law& law, ReferenceState& state, const SystemSettings& s) {
   };
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = p.position[i];
-    if (box.floor)  // the plane z = floor_height, normal -e_z towards it
-      wall_contact(i, p.radius[i] - (x.z() - box.floor_height_m), Vec3(0, 0, -1), state.floor_history[i]);
-    if (box.cylinder()) {  // the wall r = R_c about the z axis, normal e_r towards it
-      const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
-      wall_contact(i, rho + p.radius[i] - box.cylinder_radius_m,
-                   rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0), state.cylinder_history[i]);
-    }
+    if (box.floor)  // the plane z = floor_height, normal -e_z towards it (boundary/walls.hpp)
+      wall_contact(i, FloorWall::of(box).overlap(x, p.radius[i]), FloorWall::normal(), state.floor_history[i]);
+    if (box.cylinder())  // the wall r = R_c about the z axis, normal e_r towards it
+      wall_contact(i, CylinderWall::of(box).overlap(x, p.radius[i]), CylinderWall::normal(x), state.cylinder_history[i]);
     if (rolling_resistance[i] != 0) {  // model A only: the law gave each contact's mu_r F_cn
       const PlainVec3 torque(p.torque[i]);
       p.torque[i] = (torque + rolling_torque_on_particle(rolling_resistance[i], PlainVec3(p.angular_velocity[i]),

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "boundary/walls.hpp"
 #include "system.hpp"
 
 namespace dem {
@@ -46,9 +47,9 @@ Snapshot take_snapshot(const System& s) {
       ContactRecord c;
       c.i = static_cast<std::int64_t>(i);
       c.j = w == WallContacts::Floor ? ContactRecord::kFloor : ContactRecord::kSideWall;
-      c.normal = w == WallContacts::Floor ? Vec3(0, 0, -1) : Vec3(x.x(), x.y(), 0).normalized();
+      c.normal = w == WallContacts::Floor ? FloorWall::normal() : CylinderWall::normal(x);
       c.overlap_m = overlap;
-      c.point = x + (p.radius[i] - overlap) * c.normal;  // on the wall's surface
+      c.point = wall_contact_point(x, p.radius[i], overlap, c.normal);  // on the wall's surface
       c.force = wc.force[w][i];
       c.tangential = wc.tangential[w][i];
       c.normal_force_N = wc.normal_N[w][i];

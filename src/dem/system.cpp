@@ -1,3 +1,4 @@
+#include "boundary/walls.hpp"
 #include "parallel.hpp"
 #include "scales.hpp"
 #include "system.hpp"
@@ -262,10 +263,10 @@ void System::check_state() const {
   auto non_finite = [&](std::size_t i) {
     return !p.position[i].allFinite() || !p.velocity[i].allFinite() || !p.angular_velocity[i].allFinite();
   };
-  auto fell_through_floor = [&](std::size_t i) { return c.floor && p.position[i].z() < c.floor_height_m - p.radius[i]; };
-  auto passed_cylinder = [&](std::size_t i) {
-    return c.cylinder() && std::hypot(p.position[i].x(), p.position[i].y()) > c.cylinder_radius_m + p.radius[i];
-  };
+  const FloorWall floor = FloorWall::of(c);
+  const CylinderWall cylinder = CylinderWall::of(c);
+  auto fell_through_floor = [&](std::size_t i) { return c.floor && floor.passed(p.position[i], p.radius[i]); };
+  auto passed_cylinder = [&](std::size_t i) { return c.cylinder() && cylinder.passed(p.position[i], p.radius[i]); };
   std::size_t first = n;
 #pragma omp parallel for reduction(min : first) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i)
@@ -369,14 +370,14 @@ void System::check_overlaps() const {
     }
     const Vec3& x = p.position[i];
     if (c.floor) {
-      const double fraction = (ri - (x.z() - c.floor_height_m)) / ri;
+      const double fraction = FloorWall::of(c).overlap(x, ri) / ri;
       if (fraction > max_overlap_fraction) {
         if (report) fail(i, "the floor", fraction);
         return true;
       }
     }
     if (c.cylinder()) {
-      const double fraction = (std::hypot(x.x(), x.y()) + ri - c.cylinder_radius_m) / ri;
+      const double fraction = CylinderWall::of(c).overlap(x, ri) / ri;
       if (fraction > max_overlap_fraction) {
         if (report) fail(i, "the cylinder wall", fraction);
         return true;

@@ -79,7 +79,8 @@ class HistoryStore {
   // Changes the layout (the law): every history is forgotten.
   void set_layout(HistoryLayout layout) {
     layout_ = std::move(layout);
-    values_.assign(0, 0.0);
+    values_.clear();
+    size_ = 0;
   }
 
   std::size_t size() const { return size_; }
