@@ -61,7 +61,8 @@ std::uint64_t digest(const System& sys) {
 }
 
 // A jittered lattice with random velocities and spins, so that contacts open, close, slide and the list rebuilds.
-System make_scene(const std::string& normal, const std::string& tangential, const std::string& rolling, int walls, int side) {
+System make_scene(const std::string& normal, const std::string& tangential, const std::string& rolling, int walls,
+                  int side) {
   SystemSettings s;
   s.dt_s = 1e-6;
   s.skin_m = 1e-4;

@@ -131,9 +131,13 @@ System packing(const SystemSettings& s, unsigned seed) {
   for (int z = 0; z < 3; ++z)
     for (int y = 0; y < 3; ++y)
       for (int x = 0; x < 3; ++x)
-        sys.add_particle(Vec3((x - 1) * a, (y - 1) * a, kRadius - 1e-6 + z * a) + 0.5e-6 * Vec3(unit(rng), unit(rng), unit(rng)),
-                         0.01 * Vec3(unit(rng), unit(rng), unit(rng)), 10.0 * Vec3(unit(rng), unit(rng), unit(rng)),
+      {
+        const Vec3 jitter(unit(rng), unit(rng), unit(rng));
+        const Vec3 velocity = 0.01 * Vec3(unit(rng), unit(rng), unit(rng));
+        const Vec3 spin = 10.0 * Vec3(unit(rng), unit(rng), unit(rng));
+        sys.add_particle(Vec3((x - 1) * a, (y - 1) * a, kRadius - 1e-6 + z * a) + 0.5e-6 * jitter, velocity, spin,
                          kRadius, test::kDensity);
+      }
   sys.prepare();
   return sys;
 }

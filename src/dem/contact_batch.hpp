@@ -123,7 +123,8 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
     in.inertia_j = b.inertia_j[l];
     in.dt_s = dt_s;
     PlainVec3 h[Law::kHistoryVectors];
-    for (int s = 0; s < history_vectors; ++s) h[s] = PlainVec3(b.history[3 * s][l], b.history[3 * s + 1][l], b.history[3 * s + 2][l]);
+    for (int s = 0; s < history_vectors; ++s)
+      h[s] = PlainVec3(b.history[3 * s][l], b.history[3 * s + 1][l], b.history[3 * s + 2][l]);
     const LawOutput o = law.evaluate(c, in, h);
     const PlainVec3 arm_cross_ft = cross(in.normal, o.tangential_force);  // n x F_t
     const PlainVec3 force_on_i = o.normal_force + o.tangential_force;

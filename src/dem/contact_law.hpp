@@ -370,7 +370,8 @@ template <class Tangential>
 inline constexpr int history_vectors_of = static_cast<int>(std::size(Tangential::kHistorySlots));
 template <class Tangential>
 HistoryLayout history_layout_of() {
-  return HistoryLayout{std::vector<HistorySlot>(std::begin(Tangential::kHistorySlots), std::end(Tangential::kHistorySlots))};
+  return HistoryLayout{
+      std::vector<HistorySlot>(std::begin(Tangential::kHistorySlots), std::end(Tangential::kHistorySlots))};
 }
 // How many slots the batches must carry for it: its own, or, for the generic kernel's type-erased law
 // (AnyTangential, law/registry.hpp), the most any law may have.

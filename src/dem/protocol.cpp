@@ -204,7 +204,8 @@ HistoryStore read_histories(const h5::Group& g, const std::string& name, const H
   try {
     h.assign_values(g.read_doubles(name), contacts);
   } catch (const std::invalid_argument& e) {
-    throw SimulationError("resume: checkpoint dataset '" + name + "' does not fit the scene's contact law: " + e.what());
+    throw SimulationError("resume: checkpoint dataset '" + name + "' does not fit the scene's contact law: " +
+                          e.what());
   }
   return h;
 }

@@ -104,7 +104,8 @@ void step_with(const Law& law, ReferenceState& state, const SystemSettings& s) {
     if (box.floor)  // the plane z = floor_height, normal -e_z towards it (boundary/walls.hpp)
       wall_contact(i, FloorWall::of(box).overlap(x, p.radius[i]), FloorWall::normal(), state.floor_history[i]);
     if (box.cylinder())  // the wall r = R_c about the z axis, normal e_r towards it
-      wall_contact(i, CylinderWall::of(box).overlap(x, p.radius[i]), CylinderWall::normal(x), state.cylinder_history[i]);
+      wall_contact(i, CylinderWall::of(box).overlap(x, p.radius[i]), CylinderWall::normal(x),
+                   state.cylinder_history[i]);
     if (rolling_resistance[i] != 0) {  // model A only: the law gave each contact's mu_r F_cn
       const PlainVec3 torque(p.torque[i]);
       p.torque[i] = (torque + rolling_torque_on_particle(rolling_resistance[i], PlainVec3(p.angular_velocity[i]),

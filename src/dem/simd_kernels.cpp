@@ -191,7 +191,8 @@ std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_e
     hn::StoreMaskBits(du8, hn::Ne(was, hn::Zero(du8)), &was_bits);
     hn::StoreU(hn::IfThenElseZero(hn::LoadMaskBits(du8, &touching_bits), one), du8, in.in_contact + k);
     for (unsigned opened = was_bits & ~unsigned{touching_bits} & 0xffu; opened != 0; opened &= opened - 1)
-      std::fill_n(in.history + std::size_t{k + static_cast<std::uint32_t>(std::countr_zero(opened))} * in.history_doubles,
+      std::fill_n(in.history + std::size_t{k + static_cast<std::uint32_t>(std::countr_zero(opened))} *
+                                   in.history_doubles,
                   in.history_doubles, 0.0);
     const Packing pack = packing(touching_bits);
     hn::StoreU(hn::TableLookupLanes(dx, pack.doubles), d, b.dx + count);

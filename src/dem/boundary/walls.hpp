@@ -41,7 +41,9 @@ struct CylinderWall {
   double overlap(const Vec3& x, double r) const { return overlap_at(axis_distance(x), r); }
   // e_rho = (x, y, 0) / rho; on the axis (rho = 0, only a sphere wider than the cylinder touches it there)
   // any horizontal direction, e_x.
-  static Vec3 normal_at(const Vec3& x, double rho) { return rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0); }
+  static Vec3 normal_at(const Vec3& x, double rho) {
+    return rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3(1, 0, 0);
+  }
   static Vec3 normal(const Vec3& x) { return normal_at(x, axis_distance(x)); }
   // The sphere lies wholly outside the cylinder: it passed through the wall.
   bool passed(const Vec3& x, double r) const { return axis_distance(x) > radius_m + r; }
