@@ -52,6 +52,10 @@ endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME claims_rules COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/claims -v)
   set_tests_properties(claims_rules PROPERTIES LABELS unit)
+  # The Janssen rules of the reproduction record's README (study/scripts/janssen_checks.py).
+  add_test(NAME reproduction_janssen_rules
+           COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/reproduction -v)
+  set_tests_properties(reproduction_janssen_rules PROPERTIES LABELS unit)
 endif()
 
 # The repository stands alone: no tracked file may refer to a file outside it (docs/physics.md is the spec).

@@ -30,6 +30,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import check_reproduction  # noqa: E402  (the key numbers and the check's rule)
 import export_runs  # noqa: E402
+import janssen_checks  # noqa: E402  (Janssen's predictions as rules that can fail)
 
 SIMD_FLAGS = ["sse2", "sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512bw", "avx512vl"]
 
@@ -262,11 +263,27 @@ def write_readme(args, record_dir, runs, info):
             for cells in validations:
                 cells = [latex_to_markdown(c) for c in cells] + [""] * (4 - len(cells))
                 lines.append("| " + " | ".join(cells[:4]) + " |")
+    table1 = os.path.join(record_dir, "generated", "table1.tex")
+    if os.path.exists(table1):
+        with open(table1) as f:
+            lines += ["", "## The set-up against the seed paper's Table 1", "",
+                      "From generated/table1.tex (study/scripts/table1.py reads the scene and the profile):", ""]
+            lines += janssen_checks.tabular_to_markdown(f.read(), header=[
+                "variable", "symbol", "seed paper: basic value", "seed paper: range", "this record: basic value",
+                "this record: range"])
     if args.compare_with:
         lines += ["", f"## Comparison with the record `{args.compare_with}`", ""] + compare_claims(
             claims_tex, os.path.join(args.compare_with, "generated", "claims.tex"), args.compare_with)
-    lines += ["", "## Comparison with Janssen's model", ""] + janssen_comparisons(
-        os.path.join(record_dir, "study", "study.json"))
+    study_json = os.path.join(record_dir, "study", "study.json")
+    lines += ["", "## Comparison with Janssen's model", ""] + janssen_comparisons(study_json)
+    if os.path.exists(study_json):
+        with open(study_json) as f:
+            study = json.load(f)
+        lines += ["", "Janssen's predictions as rules (study/scripts/janssen_checks.py, docs/reproduction.md); the "
+                  "hydrostatic depth and k against depth are judged by the claims above (hydrostatic region; k "
+                  "decreases with depth), with their numbers per case in the table:", "",
+                  "| prediction | this reproduction | verdict | rule |", "|---|---|---|---|"]
+        lines += [f"| {p} | {m} | **{v}** | {r} |" for p, m, v, r in janssen_checks.verdict_rows(study)]
     lines += ["", "## Key numbers", "",
               "What `make check-reproduction` compares: per case, the mean over repeats of each repeat's own value. "
               "The last column is the smallest move of the mean (both runs with this record's repeats) that the check "

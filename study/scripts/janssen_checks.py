@@ -1,0 +1,146 @@
+"""Janssen's model tested on a study's repeat-level fits, for the reproduction record's README
+(record_reproduction.py; the rules are documented in docs/reproduction.md, "Janssen's predictions").
+
+Janssen (1895), docs/physics.md §8: with a constant stress ratio k and a fully mobilised wall friction mu_w,
+    sigma_sat = rho_b g lambda,   lambda = D / (4 mu_w k).
+So at fixed k and mu_w
+  (a) sigma_sat is proportional to D: a straight line through the origin;
+  (b) lambda is proportional to D (lambda/D constant);
+  (c) the k implied by the bottom fit, k_fit = D/(4 mu_w lambda), equals the stress ratio measured at the
+      wall, k_wall = sigma_rr/sigma_zz there (both are per-repeat values; their means and standard errors
+      come from janssen-fit's case summary, docs/fit.md).
+Each rule returns one of the three verdicts of claims.py (holds / does not hold / not resolved) and the
+numbers it decided on; a verdict of "holds" for (a) and (b) needs a resolved positive slope, so a study that
+cannot see the trend cannot confirm the proportionality either.
+"""
+import math
+
+HOLDS, FAILS, UNRESOLVED = "holds", "does not hold", "not resolved"
+
+# Two standard errors: the same significance as the trend claims of claims.py (sign of a slope at 2 s.e.),
+# so the record's Janssen verdicts and the paper's claims read at one level (about 95 % for a normal estimate).
+SIGMAS = 2.0
+
+
+def _value(entry):
+    """(value, std_error) of a {"value", "std_error"} entry, None where absent."""
+    if not isinstance(entry, dict):
+        return None, None
+    return entry.get("value"), entry.get("std_error")
+
+
+def proportional(trend, units=("", "")):
+    """Rule (a)/(b) on one weighted straight-line trend y = intercept + slope * D (janssen-fit study, whose
+    covariance is already scaled by max(1, chi2/nu)): holds when the slope is positive at SIGMAS standard
+    errors and the intercept is within SIGMAS standard errors of 0; does not hold when the slope is resolved
+    and the intercept is not 0 at SIGMAS standard errors, or when the slope is resolved negative; not resolved
+    with fewer than 3 cases (a line through 2 points has no test of its intercept) or an unresolved slope.
+    Returns (verdict, text)."""
+    if not trend:
+        return UNRESOLVED, "no trend fit"
+    fit = trend.get("fit", {})
+    slope, slope_se = _value(fit.get("slope"))
+    intercept, intercept_se = _value(fit.get("intercept"))
+    n = fit.get("n_points") or 0
+    if slope is None or intercept is None or slope_se is None or intercept_se is None:
+        return UNRESOLVED, "the fit has no uncertainties"
+    text = (f"slope {slope:.3g} ± {slope_se:.2g} {units[0]}, intercept {intercept:.3g} ± {intercept_se:.2g} "
+            f"{units[1]} ({n} cases)").replace("  ", " ")
+    if n < 3:
+        return UNRESOLVED, text + "; fewer than 3 cases"
+    if slope < -SIGMAS * slope_se:
+        return FAILS, text + "; slope negative"
+    if slope <= SIGMAS * slope_se:
+        return UNRESOLVED, text + "; slope not resolved"
+    if abs(intercept) > SIGMAS * intercept_se:
+        return FAILS, text + f"; intercept not 0 at {SIGMAS:g} s.e."
+    return HOLDS, text
+
+
+def k_agreement(cases):
+    """Rule (c): per case, k_fit - k_wall within t95 * sqrt(se_fit^2 + se_wall^2) (the two standard errors
+    added in quadrature: the repeats of one case give both, and their positive correlation would only narrow
+    the interval, so this is the lenient side); holds when most cases with both numbers agree, does not hold
+    when most disagree, not resolved when no case has both numbers with errors, or on a tie.
+    cases: [(name, k_fit_summary, k_wall_summary)] with janssen-fit's repeat summaries (value, std_error,
+    t_quantile_95). Returns (verdict, text, per-case rows (name, k_fit, k_wall, agrees))."""
+    rows, agree, disagree = [], 0, 0
+    for name, fit, wall in cases:
+        kf, sf = _value(fit)
+        kw, sw = _value(wall)
+        if None in (kf, sf, kw, sw):
+            rows.append((name, kf, kw, None))
+            continue
+        t95 = max((fit or {}).get("t_quantile_95") or 1.96, (wall or {}).get("t_quantile_95") or 1.96)
+        ok = abs(kf - kw) <= t95 * math.hypot(sf, sw)
+        rows.append((name, kf, kw, ok))
+        agree += ok
+        disagree += not ok
+    text = f"k_fit and k_wall agree in {agree} of {agree + disagree} cases"
+    if agree + disagree == 0:
+        return UNRESOLVED, "no case has both k with errors", rows
+    if agree > disagree:
+        return HOLDS, text, rows
+    if disagree > agree:
+        return FAILS, text, rows
+    return UNRESOLVED, text + " (a tie)", rows
+
+
+def find_trend(study, relation, group, source="bottom"):
+    for t in study.get("trends", []):
+        if t.get("relation") == relation and t.get("source") == source and str(t.get("group")) == str(group):
+            return t
+    return None
+
+
+def diameter_group(study):
+    """The wall friction at which the study varies D: the group of its saturation-vs-diameter trend with the
+    most cases (the base friction in every profile of study/config.yaml)."""
+    trends = [t for t in study.get("trends", []) if t.get("relation") == "saturation_stress_vs_diameter"
+              and t.get("source") == "bottom"]
+    if not trends:
+        return None
+    return max(trends, key=lambda t: t.get("fit", {}).get("n_points") or 0).get("group")
+
+
+def verdict_rows(study):
+    """The README's table: (prediction, this reproduction, verdict, rule) for (a), (b), (c)."""
+    group = diameter_group(study)
+    rows = []
+    for relation, what, units in (("saturation_stress_vs_diameter", "σ_sat ∝ D", ("Pa/m", "Pa")),
+                                  ("lambda_vs_diameter", "λ ∝ D (λ/D constant)", ("", "m"))):
+        verdict, text = proportional(find_trend(study, relation, group), units)
+        rows.append((f"{what} at μ_w = {group} (bottom fits)", text, verdict,
+                     f"slope > 0 at {SIGMAS:g} s.e. and intercept 0 within {SIGMAS:g} s.e.; not resolved with < 3 "
+                     "cases or an unresolved slope"))
+    cases = []
+    for c in study.get("cases", []):
+        ratios = c.get("summary", {}).get("stress_ratios", {})
+        if c.get("case", "").startswith("periodic") or not ratios:
+            continue
+        cases.append((c["case"], ratios.get("k_from_bottom_fit"), ratios.get("k_wall_measured")))
+    verdict, text, _ = k_agreement(cases)
+    rows.append(("λ = D/(4 μ_w k) with the k measured at the wall", text, verdict,
+                 "per case \\|k_fit − k_wall\\| within t₉₅ of the two standard errors in quadrature; holds in most cases"))
+    return rows
+
+
+def tabular_to_markdown(tex, header=None):
+    """A generated LaTeX tabular (Table 1, study/scripts/table1.py) as a Markdown table: one row per line
+    ending in \\\\, cells split on &, the first full row the header (or `header`, which replaces it: a
+    multicolumn header row is dropped); rules dropped."""
+    import re
+    rows = []
+    for line in tex.splitlines():
+        line = line.strip()
+        if not line.endswith("\\\\") or "\\multicolumn" in line:
+            continue
+        cells = [c.strip() for c in line[:-2].split("&")]
+        cells = [re.sub(r"\\ensuremath\{((?:[^{}]|\{[^{}]*\})*)\}", r"$\1$", c).replace("{,}", ",").replace("\\%", "%") for c in cells]
+        rows.append("| " + " | ".join(cells) + " |")
+    if not rows:
+        return []
+    if header:
+        rows[0] = "| " + " | ".join(header) + " |"
+    width = rows[0].count("|") - 1
+    return [rows[0], "|" + "---|" * width] + rows[1:]

@@ -1,0 +1,106 @@
+"""The Janssen rules of study/scripts/janssen_checks.py (the reproduction record's README) on synthetic data:
+each rule must hold on data built to satisfy it, fail on data built to violate it, and say "not resolved"
+where the data cannot decide. Inputs are written here in janssen-fit's JSON shape (docs/fit.md) from stated
+truths, never copied from program output.
+
+Run: /usr/bin/python3 -m unittest discover -s tests/reproduction (CTest: reproduction_janssen_rules).
+"""
+import importlib.util
+import math
+import os
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+spec = importlib.util.spec_from_file_location(
+    "janssen_checks", os.path.join(HERE, "..", "..", "study", "scripts", "janssen_checks.py"))
+jc = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(jc)
+
+
+def line_fit(points, sigma):
+    """Weighted least squares y = a + b x with equal errors sigma (the closed form), in the shape of
+    janssen-fit's trend fit: slope and intercept with standard errors."""
+    n = len(points)
+    xs, ys = [p[0] for p in points], [p[1] for p in points]
+    xm, ym = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - xm) ** 2 for x in xs)
+    b = sum((x - xm) * (y - ym) for x, y in points) / sxx
+    a = ym - b * xm
+    se_b = sigma / math.sqrt(sxx)
+    se_a = sigma * math.sqrt(1 / n + xm ** 2 / sxx)
+    return {"fit": {"slope": {"value": b, "std_error": se_b}, "intercept": {"value": a, "std_error": se_a},
+                    "n_points": n}}
+
+
+DIAMETERS = [0.016, 0.024, 0.032, 0.040, 0.048]  # 8-24 d at d = 2 mm, as in the paper profile
+
+
+class Proportional(unittest.TestCase):
+    def test_holds_for_a_line_through_the_origin(self):
+        # Janssen at rho_b g = 1.5e4 N/m^3, mu_w = 0.3, k = 0.5: sigma_sat = 1.5e4 D / 0.6; 1 % errors.
+        trend = line_fit([(D, 2.5e4 * D) for D in DIAMETERS], sigma=10.0)
+        self.assertEqual(jc.proportional(trend)[0], jc.HOLDS)
+
+    def test_fails_for_an_offset_line(self):
+        # The same slope plus 500 Pa at D = 0: the intercept is 500 Pa against a standard error of ~16 Pa.
+        trend = line_fit([(D, 500 + 2.5e4 * D) for D in DIAMETERS], sigma=10.0)
+        verdict, text = jc.proportional(trend)
+        self.assertEqual(verdict, jc.FAILS, text)
+
+    def test_fails_for_a_falling_line(self):
+        trend = line_fit([(D, 2000 - 2.5e4 * D) for D in DIAMETERS], sigma=10.0)
+        self.assertEqual(jc.proportional(trend)[0], jc.FAILS)
+
+    def test_not_resolved_when_the_slope_is_lost_in_the_errors(self):
+        # A slope of 2.5e4 Pa/m over 0.032 m of D is 800 Pa; errors of 5000 Pa hide it.
+        trend = line_fit([(D, 2.5e4 * D) for D in DIAMETERS], sigma=5000.0)
+        self.assertEqual(jc.proportional(trend)[0], jc.UNRESOLVED)
+
+    def test_not_resolved_with_two_cases(self):
+        # Two points fix a line exactly: its intercept cannot be tested, even with tiny errors.
+        trend = line_fit([(D, 500 + 2.5e4 * D) for D in DIAMETERS[:2]], sigma=1.0)
+        self.assertEqual(jc.proportional(trend)[0], jc.UNRESOLVED)
+
+
+def k_summary(value, se, n=4):
+    t95 = {2: 12.706, 3: 4.303, 4: 3.182}[n]
+    return {"value": value, "std_error": se, "n": n, "t_quantile_95": t95, "status": "ok"}
+
+
+class KAgreement(unittest.TestCase):
+    def test_holds_when_the_two_k_agree_within_errors(self):
+        # Differences of 0.01 against a combined error of hypot(0.02, 0.02) * 3.18 = 0.09.
+        cases = [(f"c{i}", k_summary(0.50 + 0.01, 0.02), k_summary(0.50, 0.02)) for i in range(5)]
+        self.assertEqual(jc.k_agreement(cases)[0], jc.HOLDS)
+
+    def test_fails_when_the_fit_k_is_far_from_the_wall_k(self):
+        # k_fit 0.2 against k_wall 0.5: 0.3 apart, ten times the combined 95 % half-width of 0.03.
+        cases = [(f"c{i}", k_summary(0.2, 0.003), k_summary(0.5, 0.003)) for i in range(5)]
+        verdict, text, rows = jc.k_agreement(cases)
+        self.assertEqual(verdict, jc.FAILS, text)
+        self.assertTrue(all(r[3] is False for r in rows))
+
+    def test_the_majority_decides(self):
+        agree = [(f"a{i}", k_summary(0.5, 0.01), k_summary(0.5, 0.01)) for i in range(2)]
+        disagree = [(f"d{i}", k_summary(0.2, 0.001), k_summary(0.5, 0.001)) for i in range(3)]
+        self.assertEqual(jc.k_agreement(agree + disagree)[0], jc.FAILS)
+        self.assertEqual(jc.k_agreement(disagree[:1] + agree)[0], jc.HOLDS)
+
+    def test_not_resolved_without_errors(self):
+        # One repeat per case: no standard errors, so no test.
+        one = {"value": 0.5, "std_error": None, "n": 1, "status": "one repeat"}
+        self.assertEqual(jc.k_agreement([("c", one, one)])[0], jc.UNRESOLVED)
+
+
+class Table1(unittest.TestCase):
+    def test_rows_and_math_survive(self):
+        tex = ("\\begin{tabular}{ll}\n\\hline\n & \\multicolumn{1}{c}{x} \\\\\nVariable & value \\\\\n\\hline\n"
+               "Number & 45{,}000 \\\\\nModulus & \\ensuremath{1.00\\times10^{7}} Pa \\\\\n\\end{tabular}\n")
+        md = jc.tabular_to_markdown(tex, header=["variable", "value"])
+        self.assertEqual(md[0], "| variable | value |")
+        self.assertEqual(md[2], "| Number | 45,000 |")
+        self.assertEqual(md[3], "| Modulus | $1.00\\times10^{7}$ Pa |")
+
+
+if __name__ == "__main__":
+    unittest.main()
