@@ -1,7 +1,7 @@
 """Janssen's model tested on a study's repeat-level fits, for the reproduction record's README
 (record_reproduction.py; the rules are documented in docs/reproduction.md, "Janssen's predictions").
 
-Janssen (1895), docs/physics.md §8: with a constant stress ratio k and a fully mobilised wall friction mu_w,
+Janssen (1895), docs/physics.md §5: with a constant stress ratio k and a fully mobilised wall friction mu_w,
     sigma_sat = rho_b g lambda,   lambda = D / (4 mu_w k).
 So at fixed k and mu_w
   (a) sigma_sat is proportional to D: a straight line through the origin;
