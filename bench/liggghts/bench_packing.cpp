@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "measure.hpp"
+#include "observe/measure.hpp"
 #include "scene.hpp"
 #include "system.hpp"
 

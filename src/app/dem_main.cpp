@@ -15,13 +15,14 @@
 #include <CLI/CLI.hpp>
 
 #include "contact_batch.hpp"
-#include "measure.hpp"
-#include "protocol.hpp"
-#include "run_file.hpp"
+#include "io/measurements.hpp"
+#include "io/run_file.hpp"
+#include "io/xdmf.hpp"
+#include "observe/measure.hpp"
+#include "protocol/feeding.hpp"
 #include "scales.hpp"
 #include "scene.hpp"
 #include "version.hpp"
-#include "xdmf.hpp"
 
 namespace {
 
@@ -82,7 +83,8 @@ int plain_run(const dem::Scene& scene, dem::RunFile& out, int threads, bool quie
     system.advance(until - s);
     s = until;
   }
-  out.write_final_state(system);
+  const dem::Snapshot snapshot = dem::take_snapshot(system);
+  out.write_final_state(system.particles(), snapshot, dem::particle_stress(snapshot));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.finish(system, wall);
   if (!quiet)
@@ -145,11 +147,13 @@ int profile_command(const std::string& run_path, double slab_height_m, const std
     root.set_attribute("source_run", run_path);
     root.set_attribute("status", "finished");
   }
-  dem::write_packing_measurements(root, snapshot, slab_height_m, scene.particle_diameter_m);
+  const dem::PackingMeasurements measured =
+      dem::packing_measurements(snapshot, slab_height_m, scene.particle_diameter_m);
+  dem::write_packing_measurements(root, measured);
   out.flush();
   if (!quiet) {
-    const dem::Surface surface = dem::free_surface(snapshot, scene.particle_diameter_m);
-    const dem::SlabProfile prof = dem::stress_profile(snapshot, slab_height_m, surface, dem::SlabAssignment::Branch);
+    const dem::Surface& surface = measured.surface;
+    const dem::SlabProfile& prof = measured.branch;
     std::printf("# %s: %zu slabs of %.4g m, free surface at %.4g m, bulk packing fraction %.4f\n", run_path.c_str(),
                 prof.depth_m.size(), slab_height_m, surface.height_m, surface.bulk_packing_fraction);
     std::printf("# %10s %10s %12s %12s %8s %8s %8s\n", "z_centre_m", "depth_m", "sigma_zz_Pa", "sigma_h_Pa", "phi",

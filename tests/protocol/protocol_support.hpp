@@ -31,7 +31,7 @@
 #include <hdf5.h>
 
 #include "h5file.hpp"
-#include "run_file.hpp"
+#include "io/run_file.hpp"
 #include "scene.hpp"
 #include "snapshot.hpp"
 

@@ -14,7 +14,7 @@
 #include <iostream>
 #include <numeric>
 
-#include "measure.hpp"
+#include "observe/measure.hpp"
 #include "protocol_support.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 
 #include <gsl/gsl_rng.h>
 
-#include "protocol.hpp"
+#include "protocol/insertion.hpp"
 #include "protocol_support.hpp"
 
 namespace {

@@ -13,7 +13,7 @@
 #include <iostream>
 #include <random>
 
-#include "measure.hpp"
+#include "observe/measure.hpp"
 #include "snapshot.hpp"
 #include "system.hpp"
 

@@ -1,4 +1,4 @@
-#include "measure.hpp"
+#include "observe/measure.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -271,52 +271,23 @@ std::vector<Eigen::Matrix3d> particle_stress(const Snapshot& s) {
   return stress;
 }
 
-void write_profile(h5::Group& g, const SlabProfile& prof) {
-  g.set_attribute("slab_height_m", prof.slab_height_m);
-  g.set_attribute("surface_height_m", prof.surface_height_m);
-  g.set_attribute("bulk_packing_fraction", prof.bulk_packing_fraction);
-  g.set_attribute("assignment", prof.assignment == SlabAssignment::Centre ? "centre" : "branch");
-  auto put = [&](const char* name, const std::vector<double>& v, const char* unit) {
-    g.write(name, v);
-    g.set_dataset_attribute(name, "unit", unit);
-  };
-  put("z_bottom_m", prof.z_bottom_m, "m");
-  put("z_top_m", prof.z_top_m, "m");
-  put("z_centre_m", prof.z_centre_m, "m");
-  put("depth_m", prof.depth_m, "m");
-  put("sigma_xx_Pa", prof.sigma_xx, "Pa");
-  put("sigma_yy_Pa", prof.sigma_yy, "Pa");
-  put("sigma_zz_Pa", prof.sigma_zz, "Pa");
-  put("sigma_xy_Pa", prof.sigma_xy, "Pa");
-  put("sigma_xz_Pa", prof.sigma_xz, "Pa");
-  put("sigma_yz_Pa", prof.sigma_yz, "Pa");
-  put("sigma_rr_Pa", prof.sigma_rr, "Pa");
-  put("sigma_tt_Pa", prof.sigma_tt, "Pa");
-  put("sigma_rz_Pa", prof.sigma_rz, "Pa");
-  put("sigma_h_Pa", prof.sigma_h, "Pa");
-  put("antisymmetric_norm_Pa", prof.antisymmetric_norm, "Pa");
-  put("packing_fraction", prof.packing_fraction, "1");
-  put("coordination", prof.coordination, "1");
-  put("n_particles", prof.n_particles, "1");
-  put("wall_pressure_Pa", prof.wall_pressure_Pa, "Pa");
-  put("wall_shear_Pa", prof.wall_shear_Pa, "Pa");
-  put("k_mean", prof.k_mean, "1");
-  put("k_rr", prof.k_rr, "1");
-  put("k_wall", prof.k_wall, "1");
-  put("mobilisation", prof.mobilisation, "1");
-  put("mean_normal_force_N", prof.mean_normal_force_N, "N");
-  put("sliding_fraction", prof.sliding_fraction, "1");
-  put("wall_sliding_fraction", prof.wall_sliding_fraction, "1");
+namespace {
+// Log-spaced bins of f/<f> from 1e-3 to 1e1, so that both the weak network (f << 1) and the exponential tail
+// of P(f) (docs/physics.md §8) get bins.
+constexpr std::size_t kForcePdfBins = 32;
+}  // namespace
+
+std::vector<double> force_pdf_bin_edges() {
+  std::vector<double> edges(kForcePdfBins + 1);
+  for (std::size_t b = 0; b <= kForcePdfBins; ++b)
+    edges[b] = std::pow(10.0, -3.0 + 4.0 * static_cast<double>(b) / kForcePdfBins);
+  return edges;
 }
 
-namespace {
-// Log-binned probability density of f/<f> (bins from 1e-3 to 1e1), written with its bin edges.
-void write_force_pdf(h5::Group& g, const std::string& name, const std::vector<double>& forces) {
-  constexpr std::size_t kBins = 32;
-  std::vector<double> edges(kBins + 1);
-  for (std::size_t b = 0; b <= kBins; ++b) edges[b] = std::pow(10.0, -3.0 + 4.0 * static_cast<double>(b) / kBins);
-  gsl_histogram* hist = gsl_histogram_alloc(kBins);
-  gsl_histogram_set_ranges(hist, edges.data(), kBins + 1);
+ForcePdf force_pdf(const std::vector<double>& forces) {
+  const std::vector<double> edges = force_pdf_bin_edges();
+  gsl_histogram* hist = gsl_histogram_alloc(kForcePdfBins);
+  gsl_histogram_set_ranges(hist, edges.data(), kForcePdfBins + 1);
   double mean = 0;
   for (double f : forces) mean += f;
   mean = forces.empty() ? 0 : mean / static_cast<double>(forces.size());
@@ -325,24 +296,22 @@ void write_force_pdf(h5::Group& g, const std::string& name, const std::vector<do
     gsl_histogram_increment(hist, f / mean);
     below += f < mean ? 1 : 0;
   }
-  std::vector<double> pdf(kBins);
-  for (std::size_t b = 0; b < kBins; ++b) {
+  ForcePdf result;
+  result.pdf.resize(kForcePdfBins);
+  for (std::size_t b = 0; b < kForcePdfBins; ++b) {
     const double width = edges[b + 1] - edges[b];
-    pdf[b] = forces.empty() ? 0 : gsl_histogram_get(hist, b) / (static_cast<double>(forces.size()) * width);
+    result.pdf[b] = forces.empty() ? 0 : gsl_histogram_get(hist, b) / (static_cast<double>(forces.size()) * width);
   }
   gsl_histogram_free(hist);
-  h5::Group sub = g.create_group(name);
-  sub.write("pdf", pdf);
-  sub.set_attribute("count", static_cast<std::int64_t>(forces.size()));
-  sub.set_attribute("mean_normal_force_N", mean);
-  sub.set_attribute("fraction_below_mean", forces.empty() ? 0.0 : below / static_cast<double>(forces.size()));
-  if (!g.has("bin_edges")) g.write("bin_edges", edges);
+  result.count = static_cast<std::int64_t>(forces.size());
+  result.mean_normal_force_N = mean;
+  result.fraction_below_mean = forces.empty() ? 0.0 : below / static_cast<double>(forces.size());
+  return result;
 }
-}  // namespace
 
-void write_contact_statistics(h5::Group& g, const Snapshot& s, const Surface& surface, double d) {
-  // Interior bands: four equal depth bands between 2 d above the floor and 2 d below the surface.
-  constexpr int kBands = 4;
+ContactStatistics contact_statistics(const Snapshot& s, const Surface& surface, double d) {
+  // Interior bands: equal depth bands between 2 d above the floor and 2 d below the surface.
+  constexpr int kBands = ContactStatistics::kInteriorBands;
   const double z_lo = 2 * d, z_hi = surface.height_m - 2 * d;
   const double band_h = (z_hi - z_lo) / kBands;
   std::vector<double> band[kBands], floor_forces, wall_forces;
@@ -356,29 +325,27 @@ void write_contact_statistics(h5::Group& g, const Snapshot& s, const Surface& su
       band[std::min(kBands - 1, static_cast<int>((c.point.z() - z_lo) / band_h))].push_back(c.normal_force_N);
     }
   }
+  ContactStatistics stats;
+  stats.bin_edges = force_pdf_bin_edges();
   for (int b = 0; b < kBands; ++b) {
-    const std::string name = "interior_band_" + std::to_string(b);
-    write_force_pdf(g, name, band[b]);
-    h5::Group sub = g.open_group(name);
+    ForceBand& out = stats.interior_bands[static_cast<std::size_t>(b)];
+    out.pdf = force_pdf(band[b]);
     // Depth below the free surface of the band's top and bottom (band 0 is the deepest).
-    sub.set_attribute("depth_top_m", surface.height_m - (z_lo + (b + 1) * band_h));
-    sub.set_attribute("depth_bottom_m", surface.height_m - (z_lo + b * band_h));
+    out.depth_top_m = surface.height_m - (z_lo + (b + 1) * band_h);
+    out.depth_bottom_m = surface.height_m - (z_lo + b * band_h);
   }
-  write_force_pdf(g, "floor", floor_forces);
-  write_force_pdf(g, "side_wall", wall_forces);
+  stats.floor = force_pdf(floor_forces);
+  stats.side_wall = force_pdf(wall_forces);
+  return stats;
 }
 
-void write_packing_measurements(h5::Group& root, const Snapshot& snapshot, double slab_height_m, double d) {
-  const Surface surface = free_surface(snapshot, d);
-  root.remove("profile");
-  root.remove("statistics");
-  h5::Group profile = root.create_group("profile");
-  for (SlabAssignment a : {SlabAssignment::Centre, SlabAssignment::Branch}) {
-    h5::Group g = profile.create_group(a == SlabAssignment::Centre ? "centre" : "branch");
-    write_profile(g, stress_profile(snapshot, slab_height_m, surface, a));
-  }
-  h5::Group stats = root.create_group("statistics");
-  write_contact_statistics(stats, snapshot, surface, d);
+PackingMeasurements packing_measurements(const Snapshot& snapshot, double slab_height_m, double d) {
+  PackingMeasurements m;
+  m.surface = free_surface(snapshot, d);
+  m.centre = stress_profile(snapshot, slab_height_m, m.surface, SlabAssignment::Centre);
+  m.branch = stress_profile(snapshot, slab_height_m, m.surface, SlabAssignment::Branch);
+  m.statistics = contact_statistics(snapshot, m.surface, d);
+  return m;
 }
 
 }  // namespace dem

@@ -1,12 +1,13 @@
-// Observers of a packing: they read the system and never change it (the LAMMPS PR #1631 lesson).
+// Observers of a packing: pure functions that read the system (or a snapshot of it), never change it (the
+// LAMMPS PR #1631 lesson) and return values; io/measurements.hpp writes them to the run file.
 //   boundary forces (bottom stress), fill height from the packing-fraction profile,
 //   Love-Weber stress tensors in horizontal slabs (docs/physics.md §6), contact-force statistics (§8).
 #pragma once
 
-#include <string>
+#include <array>
+#include <cstdint>
 #include <vector>
 
-#include "h5file.hpp"
 #include "snapshot.hpp"
 #include "system.hpp"
 
@@ -58,26 +59,50 @@ struct SlabProfile {
   std::vector<double> mean_normal_force_N, sliding_fraction, wall_sliding_fraction;
 };
 
-// Slabs of height h from the floor (z = 0) up to the highest particle top. `wall_friction` is mu_w (for the
-// mobilisation). `surface` gives the depth reference.
+// Slabs of height h from the floor (z = 0) up to the highest particle top. The mobilisation uses the
+// snapshot's wall_friction as mu_w; `surface` gives the depth reference.
 SlabProfile stress_profile(const Snapshot& snapshot, double slab_height_m, const Surface& surface,
                            SlabAssignment assignment);
-
-void write_profile(h5::Group& group, const SlabProfile& profile);
 
 // Per-particle Love-Weber stress (Pa, compression positive, symmetric part), over the particle's own volume:
 // sigma_i = sym( sum_c f_c (x) (r_i - x_c) ) / (4/3 pi R_i^3), wall contacts included. Summed with the
 // volumes as weights it gives the packing's total virial (docs/physics.md §6.1, particle form).
 std::vector<Eigen::Matrix3d> particle_stress(const Snapshot& snapshot);
 
-// Normal-force distributions P(f/<f>) on log-spaced bins for interior depth bands, the floor and the side
-// wall, each normalised by its own mean; written to /statistics.
-void write_contact_statistics(h5::Group& group, const Snapshot& snapshot, const Surface& surface,
-                              double particle_diameter_m);
+// Normal-force distribution P(f/<f>) of one set of contacts, on the log-spaced bins of force_pdf_bin_edges(),
+// normalised by the set's own mean (an empty set gives count 0 and a zero pdf).
+struct ForcePdf {
+  std::vector<double> pdf;  // probability density per unit f/<f>, one value per bin
+  std::int64_t count = 0;   // contacts in the set
+  double mean_normal_force_N = 0;
+  double fraction_below_mean = 0;
+};
+std::vector<double> force_pdf_bin_edges();  // 33 edges, 1e-3 to 1e1
+ForcePdf force_pdf(const std::vector<double>& normal_forces_N);
 
-// The final-packing measurements of a run: /profile/centre, /profile/branch and /statistics (replaced if
-// present). Used by the run itself and by `dem profile`.
-void write_packing_measurements(h5::Group& root, const Snapshot& snapshot, double slab_height_m,
-                                double particle_diameter_m);
+struct ForceBand {
+  ForcePdf pdf;
+  double depth_top_m = 0, depth_bottom_m = 0;  // below the free surface
+};
+
+// P(f/<f>) for interior depth bands (equal bands between 2 d above the floor and 2 d below the free surface;
+// band 0 is the deepest), for the floor and for the side wall; contacts with zero normal force are left out.
+struct ContactStatistics {
+  static constexpr int kInteriorBands = 4;
+  std::vector<double> bin_edges;
+  std::array<ForceBand, kInteriorBands> interior_bands;
+  ForcePdf floor, side_wall;
+};
+ContactStatistics contact_statistics(const Snapshot& snapshot, const Surface& surface, double particle_diameter_m);
+
+// The final-packing measurements of a run: the free surface, the slab profiles with both assignments and the
+// contact-force statistics. Used by the run itself and by `dem profile`; io/measurements.hpp writes them as
+// /profile/centre, /profile/branch and /statistics.
+struct PackingMeasurements {
+  Surface surface;
+  SlabProfile centre, branch;
+  ContactStatistics statistics;
+};
+PackingMeasurements packing_measurements(const Snapshot& snapshot, double slab_height_m, double particle_diameter_m);
 
 }  // namespace dem

@@ -5,8 +5,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "h5file.hpp"
+#include "observe/batch_record.hpp"
+#include "observe/measure.hpp"
 #include "scene.hpp"
 #include "snapshot.hpp"
 #include "system.hpp"
@@ -20,15 +23,24 @@ class RunFile {
   RunFile(const std::string& path, const Scene& scene, int threads);
 
   void write_sample(const System& system);
-  void write_final_state(const System& system);  // /particles and /contacts
+  // /batches, rewritten whole after each batch (the table is small).
+  void write_batches(const std::vector<BatchRecord>& rows);
+  // /profile and /statistics (io/measurements.hpp).
+  void write_packing_measurements(const PackingMeasurements& measurements);
+  // /particles (with each particle's Love-Weber stress, observe/measure.hpp particle_stress) and /contacts
+  // of the final packing; `snapshot` is the packing's snapshot (snapshot.hpp take_snapshot).
+  void write_final_state(const Particles& particles, const Snapshot& snapshot,
+                         const std::vector<Eigen::Matrix3d>& particle_stress);
   // Marks the file finished, closes it and renames PATH.part to PATH. Nothing may be written after it.
   void finish(const System& system, double wall_time_s);
   void fail(const std::string& message);
+  // Marks the file "interrupted" (stopped by a signal; its checkpoint resumes it) and flushes it.
+  void mark_interrupted();
+  // Whether `path` is a readable run file whose status is "finished" (an unreadable file is not).
+  static bool is_finished(const std::string& path);
   // Where the file is while the run goes on.
   static std::string partial_path(const std::string& path) { return path + ".part"; }
 
-  h5::Group root() { return file_.root(); }
-  h5::File& file() { return file_; }
   void flush() { file_.flush(); }
 
  private:

@@ -1,9 +1,10 @@
-#include "run_file.hpp"
+#include "io/run_file.hpp"
 
 #include <cstdio>
 #include <filesystem>
 
-#include "measure.hpp"
+#include "io/batch_table.hpp"
+#include "io/measurements.hpp"
 #include "version.hpp"
 
 namespace dem {
@@ -150,14 +151,25 @@ void RunFile::write_sample(const System& system) {
   samples.set_attribute("count", static_cast<std::int64_t>(samples_));
 }
 
-void RunFile::write_final_state(const System& system) {
+void RunFile::write_batches(const std::vector<BatchRecord>& rows) {
+  h5::Group root = file_.root();
+  h5::Group g = root.require_group("batches");
+  dem::write_batches(g, rows);
+  file_.flush();
+}
+
+void RunFile::write_packing_measurements(const PackingMeasurements& measurements) {
+  h5::Group root = file_.root();
+  dem::write_packing_measurements(root, measurements);
+}
+
+void RunFile::write_final_state(const Particles& particles, const Snapshot& snapshot,
+                                const std::vector<Eigen::Matrix3d>& stress) {
   h5::Group root = file_.root();
   root.remove("particles");
   root.remove("contacts");
   h5::Group p = root.create_group("particles");
-  write_particle_arrays(p, system.particles());
-  const Snapshot snapshot = take_snapshot(system);
-  const std::vector<Eigen::Matrix3d> stress = particle_stress(snapshot);
+  write_particle_arrays(p, particles);
   std::vector<double> flat;
   flat.reserve(9 * stress.size());
   for (const auto& m : stress)
@@ -176,6 +188,21 @@ void RunFile::finish(const System& system, double wall_time_s) {
   root.set_attribute("status", "finished");
   file_.close();
   std::filesystem::rename(partial_path(path_), path_);
+}
+
+void RunFile::mark_interrupted() {
+  file_.root().set_attribute("status", "interrupted");
+  file_.flush();
+}
+
+bool RunFile::is_finished(const std::string& path) {
+  if (!std::filesystem::exists(path)) return false;
+  try {
+    const h5::File f(path, h5::Mode::Read);
+    return f.root().attribute_string("status") == "finished";
+  } catch (const h5::Error&) {
+    return false;  // unreadable: not a finished run
+  }
 }
 
 void RunFile::fail(const std::string& message) {

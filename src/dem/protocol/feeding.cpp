@@ -1,0 +1,239 @@
+// The feeding run loop: signals, progress printing and the sequence of the protocol's steps. The steps
+// themselves live beside it: insertion.cpp (placing a batch), settling.cpp (the settling criterion),
+// observe/ (what is measured) and io/ (the run file and the checkpoint).
+#include "protocol/feeding.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <csignal>
+
+#include "io/checkpoint.hpp"
+#include "io/run_file.hpp"
+#include "observe/batch_record.hpp"
+#include "observe/measure.hpp"
+#include "protocol/insertion.hpp"
+#include "protocol/settling.hpp"
+#include "snapshot.hpp"
+
+namespace dem {
+
+namespace {
+
+// SIGTERM / SIGINT: the handler only records the signal; the run stops at the next settling check (never in
+// the middle of writing a checkpoint), keeps its last checkpoint and can be resumed.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void request_stop(int signal) { stop_signal = signal; }
+
+struct Interrupted {
+  int signal;
+};
+
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGTERM, &action, &old_term_);
+    sigaction(SIGINT, &action, &old_int_);
+  }
+  ~StopSignals() {
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGINT, &old_int_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_term_ {};
+  struct sigaction old_int_ {};
+};
+
+// Called between settling intervals: the only place a signal stops the run.
+void stop_if_signalled() {
+  if (stop_signal != 0) throw Interrupted{stop_signal};
+}
+
+// ---------------------------------------------------------------- wall-clock time and progress
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The run's wall-clock time over all its processes: what earlier processes spent (from the checkpoint) plus
+// this process's time.
+struct RunClock {
+  Clock::time_point start = Clock::now();
+  double before_s = 0;
+  double total_s() const { return before_s + seconds_since(start); }
+};
+
+std::string format_duration(double seconds) {
+  char buf[32];
+  if (seconds < 120) std::snprintf(buf, sizeof buf, "%.0f s", seconds);
+  else if (seconds < 7200) std::snprintf(buf, sizeof buf, "%.1f min", seconds / 60);
+  else std::snprintf(buf, sizeof buf, "%.1f h", seconds / 3600);
+  return buf;
+}
+
+struct Remaining {
+  double expected_batches = 0;  // in fill-height mode, extrapolated from the fill height per batch so far
+  double time_s = 0;
+};
+
+// A batch costs about as much as the particles it settles, so batch k weighs k: the time left is the elapsed
+// time scaled by the weights of the batches to come over those done in this process.
+Remaining estimate_remaining(const FeedingSettings& feed, const BatchRecord& last, std::int64_t first_batch,
+                             std::int64_t batches_done, double elapsed_s) {
+  const auto batches = static_cast<double>(feed.batches);
+  const auto done = static_cast<double>(batches_done);
+  Remaining r;
+  r.expected_batches = feed.by_fill_height() && last.fill_height_m > 0
+                           ? std::min<double>(batches, std::ceil(feed.fill_height_m / (last.fill_height_m / done)))
+                           : batches;
+  auto weight = [](double from, double to) { return 0.5 * (to * (to + 1) - from * (from + 1)); };  // sum k, from < k <= to
+  const double done_weight = weight(static_cast<double>(first_batch), done);
+  r.time_s = done_weight > 0 ? elapsed_s * weight(done, r.expected_batches) / done_weight : 0;
+  return r;
+}
+
+void print_batch_line(const BatchRecord& r, std::int64_t batch_number, const SettleResult& settled,
+                      const Remaining& remaining, double steps_per_s) {
+  std::fprintf(stderr,
+               "dem: batch %lld/%.0f  N=%lld  t=%.3f s  %s after %.3f s  bottom %.1f Pa  fill %.1f mm  "
+               "%.0f steps/s  left ~%s\n",
+               static_cast<long long>(batch_number), remaining.expected_batches, static_cast<long long>(r.n_particles),
+               r.time_s, settled.settled ? "settled" : "time limit", r.settle_time_s, r.bottom_stress_Pa,
+               1e3 * r.fill_height_m, steps_per_s, format_duration(std::max(0.0, remaining.time_s)).c_str());
+}
+
+// ---------------------------------------------------------------- the steps of run_feeding
+// A file at out_path is always a finished run (RunFile renames it into place only when it is complete).
+// Resuming it does nothing, even if a kill between that rename and the checkpoint's removal left one behind.
+bool already_finished(const std::string& out_path, bool quiet) {
+  if (!RunFile::is_finished(out_path)) return false;  // missing or unreadable: run it (again)
+  std::filesystem::remove(checkpoint_path(out_path));
+  if (!quiet) std::cerr << "dem: " << out_path << " is already finished; nothing to resume\n";
+  return true;
+}
+
+// The state to start from: the checkpoint's when resuming one, else the empty system.
+ProtocolState start_or_resume(System& system, gsl_rng* rng, const Scene& scene, const std::string& out_path,
+                              bool resume, bool quiet) {
+  const bool have_checkpoint = resume && std::filesystem::exists(checkpoint_path(out_path));
+  if (resume && !have_checkpoint && !quiet)
+    std::cerr << "dem: no checkpoint for " << out_path << ": starting from the beginning\n";
+  if (!have_checkpoint) {
+    system.prepare();
+    return {};
+  }
+  ProtocolState st = read_checkpoint(out_path, system, rng);
+  if (!quiet)
+    std::cerr << "dem: resuming " << out_path << " after batch " << st.batches_done << " of " << scene.feeding.batches << "\n";
+  return st;
+}
+
+// Batch b (0-based): insert it, let it settle, record it, renumber the packing.
+SettleResult feed_batch(System& system, const Scene& scene, gsl_rng* rng, std::int64_t b, ProtocolState& st) {
+  insert_batch(system, scene, rng, static_cast<std::size_t>(scene.feeding.batch_particles(b)));
+  const SettleResult settled = settle(system, scene, stop_if_signalled);
+  st.batches.push_back(record_batch(system, scene, settled.settled, settled.time_s));
+  // Renumber the whole packing in spatial order. Each batch goes in spatially ordered (insert_batch), but
+  // the particles move while they fall and settle, and a packing in its own order runs slower than the same
+  // packing sorted (bench/BENCHMARKS.md, "Spatial order"). Before the checkpoint, so that a resumed run
+  // starts from the same arrays as one that was never stopped.
+  system.sort_spatially();
+  st.batches_done = b + 1;
+  return settled;
+}
+
+// The checkpoint first, then the run file's /batches: a kill between the two leaves a checkpoint one batch
+// ahead of the run file, which a resume rewrites from the checkpoint.
+void save_progress(RunFile& out, const std::string& out_path, const System& system, const gsl_rng* rng,
+                   const ProtocolState& st) {
+  write_checkpoint(out_path, system, rng, st);
+  out.write_batches(st.batches);
+}
+
+// The final packing: the slab profiles, the contact statistics and the particles' and contacts' state.
+void write_final_measurements(RunFile& out, System& system, const Scene& scene) {
+  // Refresh the per-contact forces the observers read (same call in a resumed run: results stay identical).
+  system.prepare();
+  const Snapshot snapshot = take_snapshot(system);
+  out.write_packing_measurements(packing_measurements(snapshot, scene.measure.slab_height_m, scene.particle_diameter_m));
+  out.write_final_state(system.particles(), snapshot, particle_stress(snapshot));
+}
+
+int report_interrupted(RunFile& out, const std::string& out_path, const ProtocolState& st, int signal) {
+  out.mark_interrupted();
+  if (st.batches_done > 0)
+    std::cerr << "dem: stopped by signal " << signal << " after batch " << st.batches_done << "; the checkpoint "
+              << checkpoint_path(out_path) << " is kept: continue with dem run --resume\n";
+  else
+    std::cerr << "dem: stopped by signal " << signal << " before the first batch finished; nothing to keep\n";
+  return 128 + signal;
+}
+
+}  // namespace
+
+int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume) {
+  RunClock clock;
+  const StopSignals stop_signals;
+  System system = make_system(scene);
+  Rng rng = make_rng(scene.seed);
+  if (resume && already_finished(out_path, quiet)) return 0;
+  ProtocolState st = start_or_resume(system, rng.get(), scene, out_path, resume, quiet);
+  clock.before_s = st.wall_time_s;
+  // The run file (out_path.part until it is finished) is rewritten from the checkpoint on resume: it can
+  // always be regenerated, whatever state a kill left it in.
+  RunFile out(out_path, scene, threads);
+  out.write_batches(st.batches);
+  const FeedingSettings& feed = scene.feeding;
+  const std::int64_t first_batch = st.batches_done;
+  // Fill-height mode: done once the free surface has reached the target.
+  auto target_reached = [&] {
+    return feed.by_fill_height() && !st.batches.empty() && st.batches.back().fill_height_m >= feed.fill_height_m;
+  };
+  try {
+    for (std::int64_t b = first_batch; b < feed.batches && !target_reached(); ++b) {
+      const auto batch_start = Clock::now();
+      const std::uint64_t steps_before = system.step_count();
+      const SettleResult settled = feed_batch(system, scene, rng.get(), b, st);
+      st.wall_time_s = clock.total_s();
+      save_progress(out, out_path, system, rng.get(), st);
+      if (!settled.settled)
+        std::cerr << "dem: warning: batch " << b + 1 << " did not meet the settling criterion within "
+                  << feed.settle.max_time_s << " s (feeding.settle.max_time); recorded as unsettled\n";
+      if (!quiet) {
+        const double steps_per_s =
+            static_cast<double>(system.step_count() - steps_before) / std::max(seconds_since(batch_start), 1e-9);
+        const Remaining remaining =
+            estimate_remaining(feed, st.batches.back(), first_batch, st.batches_done, seconds_since(clock.start));
+        print_batch_line(st.batches.back(), b + 1, settled, remaining, steps_per_s);
+      }
+    }
+    if (feed.by_fill_height() && !target_reached())
+      std::cerr << "dem: warning: the fill height " << feed.fill_height_m << " m was not reached in feeding.max_batches = "
+                << feed.batches << " batches\n";
+    write_final_measurements(out, system, scene);
+  } catch (const SimulationError& e) {
+    out.fail(e.what());
+    throw;
+  } catch (const Interrupted& stop) {
+    return report_interrupted(out, out_path, st, stop.signal);
+  }
+  st.wall_time_s = clock.total_s();
+  out.finish(system, st.wall_time_s);
+  std::filesystem::remove(checkpoint_path(out_path));
+  if (!quiet)
+    std::cerr << "dem: finished " << out_path << ": " << system.particles().size() << " particles, "
+              << system.step_count() << " steps, " << format_duration(st.wall_time_s) << "\n";
+  return 0;
+}
+
+}  // namespace dem

@@ -1,0 +1,18 @@
+// The feeding protocol (the paper's experiment): insert a batch above the pile without overlaps
+// (insertion.hpp), let it settle by the scene's criterion (settling.hpp), record the batch (bottom stress,
+// fill height, ...; observe/batch_record.hpp), checkpoint (io/checkpoint.hpp), repeat; then measure the final
+// packing (observe/measure.hpp). See docs/scene.md (feeding) and docs/run-file.md (/batches, /checkpoint).
+#pragma once
+
+#include <string>
+
+#include "scene.hpp"
+
+namespace dem {
+
+// Runs a feeding scene to the end, writing `out_path`. With `resume`, continues from the checkpoint
+// out_path.ckpt (the batches after the last finished one). Returns the process exit code: 0, or 128 + the
+// signal when SIGTERM or SIGINT stopped it (the checkpoint is kept).
+int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume);
+
+}  // namespace dem
