@@ -9,6 +9,7 @@ add_executable(dem_unit_tests
   test_contact_law.cpp
   test_kick_lanes.cpp
   test_neighbor_list.cpp
+  test_observers.cpp
   test_scene.cpp)
 target_link_libraries(dem_unit_tests PRIVATE janssen_dem GTest::gtest_main)
 target_compile_definitions(dem_unit_tests PRIVATE JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

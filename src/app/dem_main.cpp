@@ -15,7 +15,6 @@
 #include <CLI/CLI.hpp>
 
 #include "contact_batch.hpp"
-#include "io/measurements.hpp"
 #include "io/run_file.hpp"
 #include "io/xdmf.hpp"
 #include "observe/measure.hpp"
@@ -119,38 +118,11 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
 
 // Recomputes /profile and /statistics of a finished run from its /particles and /contacts.
 int profile_command(const std::string& run_path, double slab_height_m, const std::string& out_path, bool quiet) {
-  dem::Scene scene;
-  dem::Snapshot snapshot;
-  {
-    const h5::File run(run_path, h5::Mode::Read);
-    const h5::Group root = run.root();
-    const std::int64_t version = root.has_attribute("schema_version") ? root.attribute_int("schema_version") : -1;
-    if (version != dem::kRunFileSchemaVersion)
-      throw h5::Error(run_path + ": run-file schema_version " + std::to_string(version) + ", expected " +
-                      std::to_string(dem::kRunFileSchemaVersion) + " (is it a run file written by dem?)");
-    const std::string status = root.attribute_string("status");
-    if (status != "finished")
-      throw h5::Error(run_path + ": the run is not finished (status '" + status + "'); resume it with dem run --resume");
-    scene = dem::parse_scene(YAML::Load(root.attribute_string("scene_yaml")));
-    if (!root.has("contacts") || !root.has("particles"))
-      throw h5::Error(run_path + ": no /particles and /contacts (only feeding runs store the final packing)");
-    snapshot = dem::read_snapshot(run, scene);
-  }
-  if (slab_height_m <= 0) slab_height_m = scene.measure.slab_height_m;
-  const bool in_place = out_path.empty() || out_path == run_path;
-  h5::File out(in_place ? run_path : out_path, in_place ? h5::Mode::ReadWrite : h5::Mode::Truncate);
-  h5::Group root = out.root();
-  if (!in_place) {
-    root.set_attribute("schema_version", static_cast<std::int64_t>(dem::kRunFileSchemaVersion));
-    root.set_attribute("program", "dem profile");
-    root.set_attribute("program_version", dem::kProgramVersion);
-    root.set_attribute("source_run", run_path);
-    root.set_attribute("status", "finished");
-  }
+  const dem::FinishedRun run = dem::read_finished_run(run_path);
+  if (slab_height_m <= 0) slab_height_m = run.scene.measure.slab_height_m;
   const dem::PackingMeasurements measured =
-      dem::packing_measurements(snapshot, slab_height_m, scene.particle_diameter_m);
-  dem::write_packing_measurements(root, measured);
-  out.flush();
+      dem::packing_measurements(run.snapshot, slab_height_m, run.scene.particle_diameter_m);
+  dem::write_profile_file(run_path, out_path, measured);
   if (!quiet) {
     const dem::Surface& surface = measured.surface;
     const dem::SlabProfile& prof = measured.branch;

@@ -103,6 +103,39 @@ Snapshot read_snapshot(const h5::File& file, const Scene& scene) {
   return snap;
 }
 
+FinishedRun read_finished_run(const std::string& path) {
+  FinishedRun run;
+  const h5::File file(path, h5::Mode::Read);
+  const h5::Group root = file.root();
+  const std::int64_t version = root.has_attribute("schema_version") ? root.attribute_int("schema_version") : -1;
+  if (version != kRunFileSchemaVersion)
+    throw h5::Error(path + ": run-file schema_version " + std::to_string(version) + ", expected " +
+                    std::to_string(kRunFileSchemaVersion) + " (is it a run file written by dem?)");
+  const std::string status = root.attribute_string("status");
+  if (status != "finished")
+    throw h5::Error(path + ": the run is not finished (status '" + status + "'); resume it with dem run --resume");
+  run.scene = parse_scene(YAML::Load(root.attribute_string("scene_yaml")));
+  if (!root.has("contacts") || !root.has("particles"))
+    throw h5::Error(path + ": no /particles and /contacts (only feeding runs store the final packing)");
+  run.snapshot = read_snapshot(file, run.scene);
+  return run;
+}
+
+void write_profile_file(const std::string& run_path, const std::string& out_path, const PackingMeasurements& m) {
+  const bool in_place = out_path.empty() || out_path == run_path;
+  h5::File out(in_place ? run_path : out_path, in_place ? h5::Mode::ReadWrite : h5::Mode::Truncate);
+  h5::Group root = out.root();
+  if (!in_place) {
+    root.set_attribute("schema_version", static_cast<std::int64_t>(kRunFileSchemaVersion));
+    root.set_attribute("program", "dem profile");
+    root.set_attribute("program_version", kProgramVersion);
+    root.set_attribute("source_run", run_path);
+    root.set_attribute("status", "finished");
+  }
+  write_packing_measurements(root, m);
+  out.flush();
+}
+
 RunFile::RunFile(const std::string& path, const Scene& scene, int threads)
     : path_(path), file_(partial_path(path), h5::Mode::Truncate) {
   std::filesystem::remove(path_);

@@ -58,6 +58,20 @@ void write_contacts(h5::Group& g, const Snapshot& snapshot);
 // friction come from the run's scene.
 Snapshot read_snapshot(const h5::File& file, const Scene& scene);
 
+// A finished run's scene and final packing: what `dem profile` measures. Throws h5::Error, naming the file,
+// if it is not a run file of this schema version, is not finished, or has no final packing (plain runs).
+struct FinishedRun {
+  Scene scene;
+  Snapshot snapshot;
+};
+FinishedRun read_finished_run(const std::string& path);
+
+// Writes `measurements` (/profile, /statistics) into the run file itself when `out_path` is empty or the run's
+// path, else into a new file `out_path` whose root says where it came from (program "dem profile",
+// source_run).
+void write_profile_file(const std::string& run_path, const std::string& out_path,
+                        const PackingMeasurements& measurements);
+
 // Flattens a vector of Vec3 into n x 3 row-major doubles.
 std::vector<double> flatten(const std::vector<Vec3>& v);
 

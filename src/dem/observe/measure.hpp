@@ -70,7 +70,8 @@ SlabProfile stress_profile(const Snapshot& snapshot, double slab_height_m, const
 std::vector<Eigen::Matrix3d> particle_stress(const Snapshot& snapshot);
 
 // Normal-force distribution P(f/<f>) of one set of contacts, on the log-spaced bins of force_pdf_bin_edges(),
-// normalised by the set's own mean (an empty set gives count 0 and a zero pdf).
+// normalised by the set's own mean. Forces outside the bins' range count in `count` and the mean but add no
+// density, so the pdf integrates to the fraction inside; an empty set gives count 0 and a zero pdf.
 struct ForcePdf {
   std::vector<double> pdf;  // probability density per unit f/<f>, one value per bin
   std::int64_t count = 0;   // contacts in the set

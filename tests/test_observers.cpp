@@ -1,0 +1,169 @@
+// The contact-force statistics (observe/measure.hpp) as pure functions, and their layout in a run file
+// (io/measurements.hpp), on hand-made snapshots whose answers follow from the definitions:
+//   * P(f/<f>) is a probability density over the log-spaced bins: it integrates to the fraction of the forces
+//     inside the bins' range, and its count, mean and fraction below the mean are those of the data;
+//   * each contact goes to the set its partner and height name (floor, side wall, interior depth band), and the
+//     bands' depths follow from the free-surface height;
+//   * what io/ writes is what the observer returned, under the documented names (docs/run-file.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "h5file.hpp"
+#include "io/measurements.hpp"
+#include "observe/measure.hpp"
+
+namespace {
+
+// The integral of a pdf over its bins.
+double integral(const dem::ForcePdf& p, const std::vector<double>& edges) {
+  double sum = 0;
+  for (std::size_t b = 0; b < p.pdf.size(); ++b) sum += p.pdf[b] * (edges[b + 1] - edges[b]);
+  return sum;
+}
+
+// The bin of f/<f> = x among the edges.
+std::size_t bin_of(double x, const std::vector<double>& edges) {
+  std::size_t b = 0;
+  while (b + 1 < edges.size() && edges[b + 1] <= x) ++b;
+  return b;
+}
+
+TEST(ForcePdf, IsANormalisedDensityOfTheNormalisedForces) {
+  const std::vector<double> edges = dem::force_pdf_bin_edges();
+  ASSERT_EQ(edges.size(), 33u);
+  EXPECT_DOUBLE_EQ(edges.front(), 1e-3);
+  EXPECT_DOUBLE_EQ(edges.back(), 10.0);
+  // Four forces of 1 N and four of 2 N: <f> = 1.5 N, f/<f> = 2/3 and 4/3, half of them below the mean.
+  const std::vector<double> forces = {1, 2, 1, 2, 1, 2, 1, 2};
+  const dem::ForcePdf p = dem::force_pdf(forces);
+  EXPECT_EQ(p.count, 8);
+  EXPECT_DOUBLE_EQ(p.mean_normal_force_N, 1.5);
+  EXPECT_DOUBLE_EQ(p.fraction_below_mean, 0.5);
+  ASSERT_EQ(p.pdf.size(), 32u);
+  // All values lie inside the bins, so the density integrates to 1 (to round-off of the 32 products).
+  EXPECT_NEAR(integral(p, edges), 1.0, 1e-12);
+  // Half the probability in each of the two bins that hold 2/3 and 4/3, nothing elsewhere.
+  const std::size_t low = bin_of(2.0 / 3.0, edges), high = bin_of(4.0 / 3.0, edges);
+  ASSERT_NE(low, high);
+  for (std::size_t b = 0; b < p.pdf.size(); ++b) {
+    const double mass = p.pdf[b] * (edges[b + 1] - edges[b]);
+    EXPECT_NEAR(mass, b == low || b == high ? 0.5 : 0.0, 1e-12) << "bin " << b;
+  }
+}
+
+TEST(ForcePdf, ForcesOutsideTheBinsCountButCarryNoDensity) {
+  // Twenty forces of 1 N and one of 1000 N: <f> = 1020/21 N; 1000 N is 20.6 <f>, above the last edge (10).
+  std::vector<double> forces(20, 1.0);
+  forces.push_back(1000.0);
+  const dem::ForcePdf p = dem::force_pdf(forces);
+  EXPECT_EQ(p.count, 21);
+  EXPECT_DOUBLE_EQ(p.mean_normal_force_N, 1020.0 / 21.0);
+  EXPECT_DOUBLE_EQ(p.fraction_below_mean, 20.0 / 21.0);
+  EXPECT_NEAR(integral(p, dem::force_pdf_bin_edges()), 20.0 / 21.0, 1e-12);
+}
+
+TEST(ForcePdf, EmptySetGivesZeroesNotNaN) {
+  const dem::ForcePdf p = dem::force_pdf({});
+  EXPECT_EQ(p.count, 0);
+  EXPECT_EQ(p.mean_normal_force_N, 0.0);
+  EXPECT_EQ(p.fraction_below_mean, 0.0);
+  ASSERT_EQ(p.pdf.size(), 32u);
+  for (double v : p.pdf) EXPECT_EQ(v, 0.0);
+}
+
+// A snapshot of 2 particles whose contacts are placed by hand: d = 1 mm, free surface at 10 d, so the
+// interior bands split [2 d, 8 d] into four bands of 1.5 d.
+struct HandMadePacking {
+  static constexpr double d = 1e-3;
+  dem::Snapshot snapshot;
+  dem::Surface surface;
+  HandMadePacking() {
+    snapshot.container.floor = true;
+    snapshot.container.side = dem::SideWall::Cylinder;
+    snapshot.container.cylinder_radius_m = 5 * d;
+    snapshot.position = {dem::Vec3(0, 0, 0.5 * d), dem::Vec3(0, 0, 1.5 * d)};
+    snapshot.radius = {0.5 * d, 0.5 * d};
+    surface.height_m = 10 * d;
+    auto contact = [&](std::int64_t j, double z, double fn) {
+      dem::ContactRecord c;
+      c.i = 0;
+      c.j = j;
+      c.point = dem::Vec3(0, 0, z);
+      c.normal_force_N = fn;
+      snapshot.contacts.push_back(c);
+    };
+    contact(1, 2.5 * d, 1.0);  // band 0 (2 d to 3.5 d)
+    contact(1, 3.0 * d, 3.0);  // band 0
+    contact(1, 7.9 * d, 2.0);  // band 3 (6.5 d to 8 d)
+    contact(1, 1.0 * d, 5.0);  // below the bands: in none
+    contact(1, 9.0 * d, 5.0);  // above the bands: in none
+    contact(1, 5.0 * d, 0.0);  // zero force (an open contact): left out everywhere
+    contact(dem::ContactRecord::kFloor, 0.0, 4.0);
+    contact(dem::ContactRecord::kFloor, 0.0, 0.0);  // left out
+    contact(dem::ContactRecord::kSideWall, 4.0 * d, 6.0);
+  }
+};
+
+TEST(ContactStatistics, EachContactGoesToTheSetItsPartnerAndHeightName) {
+  const HandMadePacking h;
+  const dem::ContactStatistics s = dem::contact_statistics(h.snapshot, h.surface, h.d);
+  EXPECT_EQ(s.bin_edges, dem::force_pdf_bin_edges());
+  EXPECT_EQ(s.interior_bands[0].pdf.count, 2);
+  EXPECT_DOUBLE_EQ(s.interior_bands[0].pdf.mean_normal_force_N, 2.0);
+  EXPECT_EQ(s.interior_bands[1].pdf.count, 0);
+  EXPECT_EQ(s.interior_bands[2].pdf.count, 0);
+  EXPECT_EQ(s.interior_bands[3].pdf.count, 1);
+  EXPECT_EQ(s.floor.count, 1);
+  EXPECT_DOUBLE_EQ(s.floor.mean_normal_force_N, 4.0);
+  EXPECT_EQ(s.side_wall.count, 1);
+  EXPECT_DOUBLE_EQ(s.side_wall.mean_normal_force_N, 6.0);
+  // Band b spans heights 2 d + 1.5 d [b, b + 1], i.e. depths 10 d - that (band 0 is the deepest).
+  for (int b = 0; b < dem::ContactStatistics::kInteriorBands; ++b) {
+    EXPECT_NEAR(s.interior_bands[b].depth_bottom_m, (8.0 - 1.5 * b) * h.d, 1e-15) << "band " << b;
+    EXPECT_NEAR(s.interior_bands[b].depth_top_m, (8.0 - 1.5 * (b + 1)) * h.d, 1e-15) << "band " << b;
+  }
+}
+
+TEST(MeasurementGroups, WhatIsWrittenIsWhatTheObserverReturned) {
+  const HandMadePacking h;
+  const dem::PackingMeasurements m = dem::packing_measurements(h.snapshot, 2 * h.d, h.d);
+  const std::string path = ::testing::TempDir() + "/measurement_groups_" + std::to_string(::getpid()) + ".h5";
+  {
+    h5::File f(path, h5::Mode::Truncate);
+    h5::Group root = f.root();
+    root.create_group("profile").create_group("stale");  // replaced, as `dem profile` replaces an old profile
+    dem::write_packing_measurements(root, m);
+  }
+  const h5::File f(path, h5::Mode::Read);
+  const h5::Group root = f.root();
+  EXPECT_EQ(root.open_group("profile").children(), (std::vector<std::string>{"branch", "centre"}));
+  for (const char* name : {"centre", "branch"}) {
+    const dem::SlabProfile& prof = std::string(name) == "centre" ? m.centre : m.branch;
+    const h5::Group g = root.open_group("profile").open_group(name);
+    EXPECT_EQ(g.attribute_string("assignment"), name);
+    EXPECT_EQ(g.attribute_double("surface_height_m"), m.surface.height_m);
+    EXPECT_EQ(g.read_doubles("z_centre_m"), prof.z_centre_m);
+    EXPECT_EQ(g.read_doubles("packing_fraction"), prof.packing_fraction);
+    EXPECT_EQ(g.dataset_attribute_string("sigma_zz_Pa", "unit"), "Pa");
+  }
+  const h5::Group stats = root.open_group("statistics");
+  EXPECT_EQ(stats.children(), (std::vector<std::string>{"bin_edges", "floor", "interior_band_0", "interior_band_1",
+                                                        "interior_band_2", "interior_band_3", "side_wall"}));
+  EXPECT_EQ(stats.read_doubles("bin_edges"), m.statistics.bin_edges);
+  const h5::Group band0 = stats.open_group("interior_band_0");
+  EXPECT_EQ(band0.read_doubles("pdf"), m.statistics.interior_bands[0].pdf.pdf);
+  EXPECT_EQ(band0.attribute_int("count"), m.statistics.interior_bands[0].pdf.count);
+  EXPECT_EQ(band0.attribute_double("depth_bottom_m"), m.statistics.interior_bands[0].depth_bottom_m);
+  EXPECT_EQ(band0.attribute_double("depth_top_m"), m.statistics.interior_bands[0].depth_top_m);
+  EXPECT_EQ(stats.open_group("side_wall").attribute_double("mean_normal_force_N"), 6.0);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
