@@ -22,7 +22,7 @@ struct PairCoefficients {
   double rolling_friction_m = 0;          // mu_r (length)
   // Derived by mix(), not a free parameter: mu E* / (4 G*), the Mindlin-Deresiewicz sliding displacement per
   // unit normal overlap (contact_law.hpp). Kept here so that the pair loop does not divide per contact
-  // (perf: that division was 6 % of the loop's samples).
+  // (a division is slow next to the law's multiplications; its measured share: bench/BENCHMARKS.md).
   double sliding_displacement_per_overlap = 0;
 };
 

@@ -96,8 +96,8 @@ HWY_INLINE void load_positions(const double* position, const std::uint32_t* inde
 // The contacts' lanes packed to the front in order, as a lane permutation: kCompress.packed[bits] holds, four
 // bits per output lane, the input lane each output lane takes (the lanes whose bit is set, ascending; the
 // rest of the lanes are left at 0 and never read). Highway 1.0's Compress keeps its table in a local array,
-// which GCC 12 copies onto the stack at every call (512 bytes at AVX2: a quarter of the pair test's time in
-// perf); this static one is read in place.
+// which GCC 12 copies onto the stack at every call (512 bytes at AVX2; its cost: bench/BENCHMARKS.md,
+// issue #19); this static one is read in place.
 struct CompressTable {
   std::uint32_t packed[1u << kLanes];
   constexpr CompressTable() : packed{} {

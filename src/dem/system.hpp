@@ -95,7 +95,7 @@ class System {
   static constexpr double max_overlap_fraction = 0.25;
   // Every this many steps the mechanical energy (kinetic + gravitational + Hertz elastic) is compared with
   // the previous check's (check_energy_growth). Cheap: two passes over the particles and one over the
-  // pairs per 50 steps, about 1 % of the stepping.
+  // pairs per 50 steps (its share of the step: bench/BENCHMARKS.md).
   static constexpr std::uint64_t energy_check_interval = 50;
 
   explicit System(const SystemSettings& settings);

@@ -145,8 +145,8 @@ SettleResult feed_batch(System& system, const Scene& scene, gsl_rng* rng, std::i
   st.batches.push_back(record_batch(system, scene, settled.settled, settled.time_s));
   // Renumber the whole packing in spatial order. Each batch goes in spatially ordered (insert_batch), but
   // the particles move while they fall and settle, and a packing in its own order runs slower than the same
-  // packing sorted (bench/BENCHMARKS.md, "Spatial order"). Before the checkpoint, so that a resumed run
-  // starts from the same arrays as one that was never stopped.
+  // packing sorted (bench/BENCHMARKS.md, "Figures moved from code comments"). Before the checkpoint, so that a
+  // resumed run starts from the same arrays as one that was never stopped.
   system.sort_spatially();
   st.batches_done = b + 1;
   return settled;

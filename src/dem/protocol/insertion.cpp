@@ -96,9 +96,9 @@ void insert_batch(System& system, const Scene& scene, gsl_rng* rng, std::size_t 
   // Add the batch in spatial order (layers of one cell from the bottom, rows in y, then x), not in the order
   // the random draws placed it. A batch keeps its layering while it falls and settles and each batch lands on
   // the previous one, so the particle arrays stay roughly sorted by height: a particle's neighbours are
-  // near it in memory, and the contact loop's reads of their state hit the caches. On the settled 45,000-sphere
-  // base packing the random order cost 1.5-1.7x the time per step of a spatially sorted one
-  // (bench/BENCHMARKS.md). The draws, and so the placed spheres, are the same in either order.
+  // near it in memory, and the contact loop's reads of their state hit the caches (what it buys:
+  // bench/BENCHMARKS.md, "Figures moved from code comments"). The draws, and so the placed spheres, are the
+  // same in either order.
   struct CellOf {
     int iz, iy, ix;
   };
