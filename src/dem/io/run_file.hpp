@@ -22,6 +22,7 @@ class RunFile {
   // older PATH, which this run replaces (it must not stand for this run's result while it goes on).
   RunFile(const std::string& path, const Scene& scene, int threads);
 
+  // /samples/NNNNNN: the particles at the system's current time (plain runs' snapshots).
   void write_sample(const System& system);
   // /batches, rewritten whole after each batch (the table is small).
   void write_batches(const std::vector<BatchRecord>& rows);
@@ -33,6 +34,7 @@ class RunFile {
                          const std::vector<Eigen::Matrix3d>& particle_stress);
   // Marks the file finished, closes it and renames PATH.part to PATH. Nothing may be written after it.
   void finish(const System& system, double wall_time_s);
+  // Marks the file "failed" with the message (a blow-up, a lost particle) and flushes it; it stays PATH.part.
   void fail(const std::string& message);
   // Marks the file "interrupted" (stopped by a signal; its checkpoint resumes it) and flushes it.
   void mark_interrupted();

@@ -82,7 +82,7 @@ std::string format_duration(double seconds) {
 }
 
 struct Remaining {
-  double expected_batches = 0;  // in fill-height mode, extrapolated from the fill height per batch so far
+  double expected_batches = 0;  // fill-height mode: extrapolated from the fill height per batch, at most max_batches
   double time_s = 0;
 };
 
