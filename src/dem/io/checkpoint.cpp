@@ -31,56 +31,30 @@ std::vector<ContactHistory> history_from(const std::vector<Vec3>& v) {
 
 std::string checkpoint_path(const std::string& out) { return out + ".ckpt"; }
 
-void write_checkpoint(const std::string& out, const System& system, const gsl_rng* rng, const ProtocolState& st) {
-  const std::string final_path = checkpoint_path(out);
-  const std::string tmp = final_path + ".tmp";
-  try {
-    h5::File f(tmp, h5::Mode::Truncate);
-    h5::Group root = f.root();
-    root.set_attribute("batches_done", st.batches_done);
-    root.set_attribute("time_s", system.time_s());
-    root.set_attribute("steps", static_cast<std::int64_t>(system.step_count()));
-    root.set_attribute("wall_time_s", st.wall_time_s);
-    const Particles& p = system.particles();
-    h5::Group pg = root.create_group("particles");
-    pg.write("position", flatten(p.position), p.size(), 3);
-    pg.write("velocity", flatten(p.velocity), p.size(), 3);
-    pg.write("angular_velocity", flatten(p.angular_velocity), p.size(), 3);
-    pg.write("force", flatten(p.force), p.size(), 3);
-    pg.write("torque", flatten(p.torque), p.size(), 3);
-    pg.write("radius", p.radius);
-    pg.write("mass", p.mass);
-    pg.write("inertia", p.inertia);
-    const NeighborList& nl = system.neighbors();
-    h5::Group ng = root.create_group("neighbors");
-    ng.write("row_start", std::vector<std::int64_t>(nl.row_start.begin(), nl.row_start.end()));
-    ng.write("partner", std::vector<std::int64_t>(nl.partner.begin(), nl.partner.end()));
-    ng.write("history", flatten(history_vectors(nl.history)), nl.history.size(), 3);
-    ng.write("reference_position", flatten(nl.reference_positions()), nl.reference_positions().size(), 3);
-    const WallContacts& wc = system.wall_contacts();
-    h5::Group wg = root.create_group("walls");
-    wg.write("floor_history", flatten(history_vectors(wc.history[WallContacts::Floor])), p.size(), 3);
-    wg.write("cylinder_history", flatten(history_vectors(wc.history[WallContacts::Cylinder])), p.size(), 3);
-    const auto* bytes = static_cast<const unsigned char*>(gsl_rng_state(rng));
-    std::vector<std::int64_t> state(bytes, bytes + gsl_rng_size(rng));
-    root.write("rng_state", state);
-    h5::Group bg = root.create_group("batches");
-    write_batches(bg, st.batches);
-    f.flush();
-  } catch (const h5::Error&) {
-    std::filesystem::remove(tmp);  // a half-written checkpoint must not be left behind; the previous one stays
-    throw;
-  }
-  std::filesystem::rename(tmp, final_path);
+void write_system_state(h5::Group& root, const System& system) {
+  const Particles& p = system.particles();
+  h5::Group pg = root.create_group("particles");
+  pg.write("position", flatten(p.position), p.size(), 3);
+  pg.write("velocity", flatten(p.velocity), p.size(), 3);
+  pg.write("angular_velocity", flatten(p.angular_velocity), p.size(), 3);
+  pg.write("force", flatten(p.force), p.size(), 3);
+  pg.write("torque", flatten(p.torque), p.size(), 3);
+  pg.write("radius", p.radius);
+  pg.write("mass", p.mass);
+  pg.write("inertia", p.inertia);
+  const NeighborList& nl = system.neighbors();
+  h5::Group ng = root.create_group("neighbors");
+  ng.write("row_start", std::vector<std::int64_t>(nl.row_start.begin(), nl.row_start.end()));
+  ng.write("partner", std::vector<std::int64_t>(nl.partner.begin(), nl.partner.end()));
+  ng.write("history", flatten(history_vectors(nl.history)), nl.history.size(), 3);
+  ng.write("reference_position", flatten(nl.reference_positions()), nl.reference_positions().size(), 3);
+  const WallContacts& wc = system.wall_contacts();
+  h5::Group wg = root.create_group("walls");
+  wg.write("floor_history", flatten(history_vectors(wc.history[WallContacts::Floor])), p.size(), 3);
+  wg.write("cylinder_history", flatten(history_vectors(wc.history[WallContacts::Cylinder])), p.size(), 3);
 }
 
-ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng) {
-  h5::File f(checkpoint_path(out), h5::Mode::Read);
-  h5::Group root = f.root();
-  ProtocolState st;
-  st.batches_done = root.attribute_int("batches_done");
-  st.wall_time_s = root.attribute_double("wall_time_s");
-  system.set_clock(root.attribute_double("time_s"), static_cast<std::uint64_t>(root.attribute_int("steps")));
+void read_system_state(const h5::Group& root, System& system) {
   h5::Group pg = root.open_group("particles");
   const std::vector<double> radius = pg.read_doubles("radius");
   Particles& p = system.particles();
@@ -104,6 +78,40 @@ ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* r
   WallContacts& wc = system.mutable_wall_contacts();
   wc.history[WallContacts::Floor] = history_from(unflatten(wg.read_doubles("floor_history")));
   wc.history[WallContacts::Cylinder] = history_from(unflatten(wg.read_doubles("cylinder_history")));
+}
+
+void write_checkpoint(const std::string& out, const System& system, const gsl_rng* rng, const ProtocolState& st) {
+  const std::string final_path = checkpoint_path(out);
+  const std::string tmp = final_path + ".tmp";
+  try {
+    h5::File f(tmp, h5::Mode::Truncate);
+    h5::Group root = f.root();
+    root.set_attribute("batches_done", st.batches_done);
+    root.set_attribute("time_s", system.time_s());
+    root.set_attribute("steps", static_cast<std::int64_t>(system.step_count()));
+    root.set_attribute("wall_time_s", st.wall_time_s);
+    write_system_state(root, system);
+    const auto* bytes = static_cast<const unsigned char*>(gsl_rng_state(rng));
+    std::vector<std::int64_t> state(bytes, bytes + gsl_rng_size(rng));
+    root.write("rng_state", state);
+    h5::Group bg = root.create_group("batches");
+    write_batches(bg, st.batches);
+    f.flush();
+  } catch (const h5::Error&) {
+    std::filesystem::remove(tmp);  // a half-written checkpoint must not be left behind; the previous one stays
+    throw;
+  }
+  std::filesystem::rename(tmp, final_path);
+}
+
+ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng) {
+  h5::File f(checkpoint_path(out), h5::Mode::Read);
+  h5::Group root = f.root();
+  ProtocolState st;
+  st.batches_done = root.attribute_int("batches_done");
+  st.wall_time_s = root.attribute_double("wall_time_s");
+  system.set_clock(root.attribute_double("time_s"), static_cast<std::uint64_t>(root.attribute_int("steps")));
+  read_system_state(root, system);
   const auto state = root.read_ints("rng_state");
   if (state.size() != gsl_rng_size(rng)) throw SimulationError("resume: checkpoint random-generator state has the wrong size");
   auto* bytes = static_cast<unsigned char*>(gsl_rng_state(rng));

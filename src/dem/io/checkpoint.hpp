@@ -10,6 +10,7 @@
 
 #include <gsl/gsl_rng.h>
 
+#include "h5file.hpp"
 #include "observe/batch_record.hpp"
 #include "system.hpp"
 
@@ -30,5 +31,11 @@ void write_checkpoint(const std::string& out, const System& system, const gsl_rn
 
 // Restores the checkpoint of the run `out` into an empty `system` and into `rng`; returns the progress.
 ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng);
+
+// The System's part of a checkpoint, under `root`: /particles, /neighbors (the list with the pair histories)
+// and /walls (the wall-contact histories). Reading needs an empty System of the same scene; the clock is not
+// part of it (the checkpoint's root attributes hold it).
+void write_system_state(h5::Group& root, const System& system);
+void read_system_state(const h5::Group& root, System& system);
 
 }  // namespace dem
