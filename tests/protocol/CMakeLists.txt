@@ -1,7 +1,8 @@
 # Tests of the feeding protocol and the stress measurements (project issue 3).
 #   protocol_physics_tests  (label physics)  V10-V13 and the Janssen effect on packings poured by `dem run`,
 #                                            isotropic stress of a compressed periodic packing (in process),
-#                                            the insertion of a batch: no overlaps, spatial order (in process)
+#                                            the insertion of a batch: no overlaps, spatial order (in process),
+#                                            the settling criterion met and not met, its stop hook (in process)
 #   protocol_program_tests  (label program)  kill -9 and --resume bitwise, seeds, the base scenes through
 #                                            `dem run` and `dem profile`
 # The poured packings are cached in <build>/tests/protocol/protocol_runs (see protocol_support.hpp), so
@@ -23,7 +24,7 @@ set(_protocol_defs
   DEM_EXE="$<TARGET_FILE:dem>"
   JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(protocol_physics_tests test_feeding_physics.cpp test_isotropic.cpp test_insertion.cpp)
+add_executable(protocol_physics_tests test_feeding_physics.cpp test_isotropic.cpp test_insertion.cpp test_settling.cpp)
 target_link_libraries(protocol_physics_tests PRIVATE janssen_dem janssen_h5 GTest::gtest_main)
 target_compile_definitions(protocol_physics_tests PRIVATE ${_protocol_defs})
 add_dependencies(protocol_physics_tests dem)

@@ -1,0 +1,86 @@
+// Settling of a batch (dem::settle, protocol/settling.hpp), in process, on the base cylinder:
+//   * a sphere dropped onto the floor meets the criterion (feeding.settle) after at least min_time and well
+//     before max_time, and is then at rest on the floor: its floor force is its weight;
+//   * spheres still in free fall cannot meet it: settle stops at max_time and says so;
+//   * the run loop's hook runs after every check interval, and an exception from it (how a SIGTERM stops a
+//     run) stops the settling at once, with no further steps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+#include "observe/measure.hpp"
+#include "protocol/insertion.hpp"
+#include "protocol/settling.hpp"
+#include "protocol_support.hpp"
+
+namespace {
+
+dem::Scene base_cylinder(const std::vector<std::string>& overrides) {
+  return dem::load_scene(protocol_test::kSource + "/study/scenes/cylinder.yaml", overrides);
+}
+
+// Steps per check interval, as settle() takes them.
+std::uint64_t steps_per_check(const dem::Scene& scene) {
+  return static_cast<std::uint64_t>(std::llround(scene.feeding.settle.check_interval_s / scene.system.dt_s));
+}
+
+TEST(Settling, ADroppedSphereSettlesOnTheFloorUnderItsWeight) {
+  const dem::Scene scene = base_cylinder({"feeding.settle.min_time=0.05", "feeding.settle.max_time=2.0"});
+  dem::System system = dem::make_system(scene);
+  system.prepare();
+  const dem::Rng rng = dem::make_rng(3);
+  dem::insert_batch(system, scene, rng.get(), 1);
+  int intervals = 0;
+  const dem::SettleResult r = dem::settle(system, scene, [&] { ++intervals; });
+  ASSERT_TRUE(r.settled) << "not settled after " << r.time_s << " s";
+  EXPECT_GE(r.time_s, scene.feeding.settle.min_time_s);
+  EXPECT_LT(r.time_s, scene.feeding.settle.max_time_s);
+  EXPECT_EQ(system.step_count(), static_cast<std::uint64_t>(intervals) * steps_per_check(scene));
+  // At rest the floor carries the sphere's weight. The criterion lets the floor force vary by at most
+  // force_tolerance (1e-3) of its mean over the window while the kinetic energy is below 1e-4 m g d, so a
+  // settled sphere is within that tolerance of m g (this one is within 1.3e-6); a sphere in flight (force 0)
+  // or still bouncing is not.
+  const double weight = system.particles().mass[0] * scene.system.gravity_m_s2.norm();
+  EXPECT_NEAR(dem::boundary_forces(system).floor_force_z_N, weight, scene.feeding.settle.force_tolerance * weight);
+}
+
+TEST(Settling, FallingSpheresReachTheTimeLimitUnsettled) {
+  // Inserted from rest 20 mm above the floor, the batch needs sqrt(2 h / g) = 0.064 s to land: after 0.02 s
+  // it is still falling.
+  const dem::Scene scene =
+      base_cylinder({"feeding.insertion_gap=0.02", "feeding.settle.min_time=0.0", "feeding.settle.max_time=0.02"});
+  dem::System system = dem::make_system(scene);
+  system.prepare();
+  const dem::Rng rng = dem::make_rng(3);
+  dem::insert_batch(system, scene, rng.get(), 50);
+  int intervals = 0;
+  const dem::SettleResult r = dem::settle(system, scene, [&] { ++intervals; });
+  EXPECT_FALSE(r.settled);
+  // It stops at the first check at or after max_time.
+  const double interval_s = static_cast<double>(steps_per_check(scene)) * scene.system.dt_s;
+  EXPECT_GE(r.time_s, scene.feeding.settle.max_time_s);
+  EXPECT_LT(r.time_s, scene.feeding.settle.max_time_s + interval_s);
+  EXPECT_EQ(system.step_count(), static_cast<std::uint64_t>(intervals) * steps_per_check(scene));
+  EXPECT_EQ(dem::boundary_forces(system).floor_force_z_N, 0.0) << "the batch touched the floor: not a falling batch";
+}
+
+TEST(Settling, AnExceptionFromTheHookStopsItAtOnce) {
+  const dem::Scene scene = base_cylinder({});
+  dem::System system = dem::make_system(scene);
+  system.prepare();
+  const dem::Rng rng = dem::make_rng(3);
+  dem::insert_batch(system, scene, rng.get(), 50);
+  struct Stop {};
+  int intervals = 0;
+  EXPECT_THROW(dem::settle(system, scene,
+                           [&] {
+                             if (++intervals == 3) throw Stop{};
+                           }),
+               Stop);
+  EXPECT_EQ(intervals, 3);
+  EXPECT_EQ(system.step_count(), 3 * steps_per_check(scene));
+}
+
+}  // namespace
