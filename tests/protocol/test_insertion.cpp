@@ -4,9 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <memory>
-
-#include <gsl/gsl_rng.h>
 
 #include "protocol/insertion.hpp"
 #include "protocol_support.hpp"
@@ -14,10 +11,6 @@
 namespace {
 
 using dem::Vec3;
-
-struct RngFree {
-  void operator()(gsl_rng* r) const { gsl_rng_free(r); }
-};
 
 struct InsertedBatch {
   dem::Scene scene;
@@ -29,8 +22,7 @@ struct InsertedBatch {
 InsertedBatch insert_base_case_batch(std::size_t count) {
   InsertedBatch b{dem::load_scene(protocol_test::kSource + "/study/scenes/cylinder.yaml"), {}, {}};
   dem::System system = dem::make_system(b.scene);
-  std::unique_ptr<gsl_rng, RngFree> rng(gsl_rng_alloc(gsl_rng_mt19937));
-  gsl_rng_set(rng.get(), 7);
+  const dem::Rng rng = dem::make_rng(7);  // the protocol's generator, seeded as a scene's seed seeds it
   dem::insert_batch(system, b.scene, rng.get(), count);
   b.x = system.particles().position;
   b.r = system.particles().radius;
