@@ -1,9 +1,10 @@
-#include "run_file.hpp"
+#include "io/run_file.hpp"
 
 #include <cstdio>
 #include <filesystem>
 
-#include "measure.hpp"
+#include "io/batch_table.hpp"
+#include "io/measurements.hpp"
 #include "version.hpp"
 
 namespace dem {
@@ -102,6 +103,39 @@ Snapshot read_snapshot(const h5::File& file, const Scene& scene) {
   return snap;
 }
 
+FinishedRun read_finished_run(const std::string& path) {
+  FinishedRun run;
+  const h5::File file(path, h5::Mode::Read);
+  const h5::Group root = file.root();
+  const std::int64_t version = root.has_attribute("schema_version") ? root.attribute_int("schema_version") : -1;
+  if (version != kRunFileSchemaVersion)
+    throw h5::Error(path + ": run-file schema_version " + std::to_string(version) + ", expected " +
+                    std::to_string(kRunFileSchemaVersion) + " (is it a run file written by dem?)");
+  const std::string status = root.attribute_string("status");
+  if (status != "finished")
+    throw h5::Error(path + ": the run is not finished (status '" + status + "'); resume it with dem run --resume");
+  run.scene = parse_scene(YAML::Load(root.attribute_string("scene_yaml")));
+  if (!root.has("contacts") || !root.has("particles"))
+    throw h5::Error(path + ": no /particles and /contacts (only feeding runs store the final packing)");
+  run.snapshot = read_snapshot(file, run.scene);
+  return run;
+}
+
+void write_profile_file(const std::string& run_path, const std::string& out_path, const PackingMeasurements& m) {
+  const bool in_place = out_path.empty() || out_path == run_path;
+  h5::File out(in_place ? run_path : out_path, in_place ? h5::Mode::ReadWrite : h5::Mode::Truncate);
+  h5::Group root = out.root();
+  if (!in_place) {
+    root.set_attribute("schema_version", static_cast<std::int64_t>(kRunFileSchemaVersion));
+    root.set_attribute("program", "dem profile");
+    root.set_attribute("program_version", kProgramVersion);
+    root.set_attribute("source_run", run_path);
+    root.set_attribute("status", "finished");
+  }
+  write_packing_measurements(root, m);
+  out.flush();
+}
+
 RunFile::RunFile(const std::string& path, const Scene& scene, int threads)
     : path_(path), file_(partial_path(path), h5::Mode::Truncate) {
   std::filesystem::remove(path_);
@@ -150,14 +184,25 @@ void RunFile::write_sample(const System& system) {
   samples.set_attribute("count", static_cast<std::int64_t>(samples_));
 }
 
-void RunFile::write_final_state(const System& system) {
+void RunFile::write_batches(const std::vector<BatchRecord>& rows) {
+  h5::Group root = file_.root();
+  h5::Group g = root.require_group("batches");
+  dem::write_batches(g, rows);
+  file_.flush();
+}
+
+void RunFile::write_packing_measurements(const PackingMeasurements& measurements) {
+  h5::Group root = file_.root();
+  dem::write_packing_measurements(root, measurements);
+}
+
+void RunFile::write_final_state(const Particles& particles, const Snapshot& snapshot,
+                                const std::vector<Eigen::Matrix3d>& stress) {
   h5::Group root = file_.root();
   root.remove("particles");
   root.remove("contacts");
   h5::Group p = root.create_group("particles");
-  write_particle_arrays(p, system.particles());
-  const Snapshot snapshot = take_snapshot(system);
-  const std::vector<Eigen::Matrix3d> stress = particle_stress(snapshot);
+  write_particle_arrays(p, particles);
   std::vector<double> flat;
   flat.reserve(9 * stress.size());
   for (const auto& m : stress)
@@ -176,6 +221,21 @@ void RunFile::finish(const System& system, double wall_time_s) {
   root.set_attribute("status", "finished");
   file_.close();
   std::filesystem::rename(partial_path(path_), path_);
+}
+
+void RunFile::mark_interrupted() {
+  file_.root().set_attribute("status", "interrupted");
+  file_.flush();
+}
+
+bool RunFile::is_finished(const std::string& path) {
+  if (!std::filesystem::exists(path)) return false;
+  try {
+    const h5::File f(path, h5::Mode::Read);
+    return f.root().attribute_string("status") == "finished";
+  } catch (const h5::Error&) {
+    return false;  // unreadable: not a finished run
+  }
 }
 
 void RunFile::fail(const std::string& message) {
