@@ -13,7 +13,7 @@
 
 #include "dem_test_support.hpp"
 #include "h5file.hpp"
-#include "protocol.hpp"
+#include "io/checkpoint.hpp"
 #include "reference_step.hpp"
 #include "two_spring_law.hpp"
 

@@ -5,8 +5,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "h5file.hpp"
+#include "observe/batch_record.hpp"
+#include "observe/measure.hpp"
 #include "scene.hpp"
 #include "snapshot.hpp"
 #include "system.hpp"
@@ -19,16 +22,27 @@ class RunFile {
   // older PATH, which this run replaces (it must not stand for this run's result while it goes on).
   RunFile(const std::string& path, const Scene& scene, int threads);
 
+  // /samples/NNNNNN: the particles at the system's current time (plain runs' snapshots).
   void write_sample(const System& system);
-  void write_final_state(const System& system);  // /particles and /contacts
+  // /batches, rewritten whole after each batch (the table is small).
+  void write_batches(const std::vector<BatchRecord>& rows);
+  // /profile and /statistics (io/measurements.hpp).
+  void write_packing_measurements(const PackingMeasurements& measurements);
+  // /particles (with each particle's Love-Weber stress, observe/measure.hpp particle_stress) and /contacts
+  // of the final packing; `snapshot` is the packing's snapshot (snapshot.hpp take_snapshot).
+  void write_final_state(const Particles& particles, const Snapshot& snapshot,
+                         const std::vector<Eigen::Matrix3d>& particle_stress);
   // Marks the file finished, closes it and renames PATH.part to PATH. Nothing may be written after it.
   void finish(const System& system, double wall_time_s);
+  // Marks the file "failed" with the message (a blow-up, a lost particle) and flushes it; it stays PATH.part.
   void fail(const std::string& message);
+  // Marks the file "interrupted" (stopped by a signal; its checkpoint resumes it) and flushes it.
+  void mark_interrupted();
+  // Whether `path` is a readable run file whose status is "finished" (an unreadable file is not).
+  static bool is_finished(const std::string& path);
   // Where the file is while the run goes on.
   static std::string partial_path(const std::string& path) { return path + ".part"; }
 
-  h5::Group root() { return file_.root(); }
-  h5::File& file() { return file_; }
   void flush() { file_.flush(); }
 
  private:
@@ -45,6 +59,20 @@ void write_contacts(h5::Group& g, const Snapshot& snapshot);
 // Reads the final packing of a run file (/particles and /contacts) as a snapshot; the container and wall
 // friction come from the run's scene.
 Snapshot read_snapshot(const h5::File& file, const Scene& scene);
+
+// A finished run's scene and final packing: what `dem profile` measures. Throws h5::Error, naming the file,
+// if it is not a run file of this schema version, is not finished, or has no final packing (plain runs).
+struct FinishedRun {
+  Scene scene;
+  Snapshot snapshot;
+};
+FinishedRun read_finished_run(const std::string& path);
+
+// Writes `measurements` (/profile, /statistics) into the run file itself when `out_path` is empty or the run's
+// path, else into a new file `out_path` whose root says where it came from (program "dem profile",
+// source_run).
+void write_profile_file(const std::string& run_path, const std::string& out_path,
+                        const PackingMeasurements& measurements);
 
 // Flattens a vector of Vec3 into n x 3 row-major doubles.
 std::vector<double> flatten(const std::vector<Vec3>& v);
