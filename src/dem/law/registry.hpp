@@ -6,7 +6,7 @@
 // inlined into the SIMD lanes; every other combination gets the generic kernel, which calls the laws
 // registered here through their type-erased form (LAMMPS GRANULAR's gran_sub_mod_register table, LIGGGHTS'
 // whitelist of styles with a generic fallback). The generic kernel runs the same arithmetic in the same
-// order, so it gives the same bits, only slower (tests/test_law_registry.cpp).
+// order, so it gives the same bits, only slower (tests/test_law_state.cpp).
 //
 // Adding a law: write its struct (a file under law/, as contact_law.hpp's laws: kName, from_settings, its
 // history slots for a tangential law, the operator()) and add one line to the registry (law/registry.cpp,
