@@ -14,7 +14,15 @@ bin="$build/bench/bench_kernels"
 count() {  # benchmark, function to collect inside, divisor, label
   local out ir
   out=$(OMP_NUM_THREADS=1 valgrind --tool=callgrind --callgrind-out-file=/dev/null --collect-atstart=no \
-        "--toggle-collect=$2" "$bin" --benchmark_filter="^$1\$" --benchmark_min_time=0.01 2>&1)
+        "--toggle-collect=$2" "$bin" --benchmark_filter="^$1\$" --benchmark_min_time=0.01 2>&1) || true
+  if echo "$out" | grep -q "unhandled instruction bytes: 0xF 0x1 0xF9"; then
+    # RDTSCP (0F 01 F9), executed by libhwy.so's start-up (hwy::platform::TimerResolution). Valgrind's VEX
+    # decodes it only where CPUID reports rdtscp; some virtual machines hide the flag though the instruction
+    # works, and there no program linked with Highway runs under valgrind. Say so instead of printing 0.
+    echo "callgrind-counts: valgrind cannot run $bin here: this CPU's CPUID hides rdtscp, which Highway's" \
+         "start-up executes (grep -w rdtscp /proc/cpuinfo finds nothing); count on a machine that reports it" >&2
+    exit 3
+  fi
   ir=$(echo "$out" | grep "Collected" | awk '{print $4}' | tr -d ,)
   echo "$4: $((ir / $3)) instructions"
 }
