@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <csignal>
 
@@ -139,15 +140,26 @@ ProtocolState start_or_resume(System& system, gsl_rng* rng, const Scene& scene, 
 }
 
 // Batch b (0-based): insert it, let it settle, record it, renumber the packing.
-SettleResult feed_batch(System& system, const Scene& scene, gsl_rng* rng, std::int64_t b, ProtocolState& st) {
-  insert_batch(system, scene, rng, static_cast<std::size_t>(scene.feeding.batch_particles(b)));
-  const SettleResult settled = settle(system, scene, stop_if_signalled);
-  st.batches.push_back(record_batch(system, scene, settled.settled, settled.time_s));
+SettleResult feed_batch(System& system, const Scene& scene, gsl_rng* rng, std::int64_t b, ProtocolState& st,
+                        FeedingObserver* observer) {
+  {
+    const ObservedPhase phase(observer, FeedingPhase::Insertion);
+    insert_batch(system, scene, rng, static_cast<std::size_t>(scene.feeding.batch_particles(b)));
+  }
+  if (observer != nullptr) observer->settling_begins(b, system);
+  const SettleResult settled = settle(system, scene, stop_if_signalled, observer);
+  {
+    const ObservedPhase phase(observer, FeedingPhase::BatchRecord);
+    st.batches.push_back(record_batch(system, scene, settled.settled, settled.time_s));
+  }
   // Renumber the whole packing in spatial order. Each batch goes in spatially ordered (insert_batch), but
   // the particles move while they fall and settle, and a packing in its own order runs slower than the same
   // packing sorted (bench/BENCHMARKS.md, "Figures moved from code comments"). Before the checkpoint, so that a
   // resumed run starts from the same arrays as one that was never stopped.
-  system.sort_spatially();
+  {
+    const ObservedPhase phase(observer, FeedingPhase::Renumbering);
+    system.sort_spatially();
+  }
   st.batches_done = b + 1;
   return settled;
 }
@@ -155,8 +167,12 @@ SettleResult feed_batch(System& system, const Scene& scene, gsl_rng* rng, std::i
 // The checkpoint first, then the run file's /batches: a kill between the two leaves a checkpoint one batch
 // ahead of the run file, which a resume rewrites from the checkpoint.
 void save_progress(RunFile& out, const std::string& out_path, const System& system, const gsl_rng* rng,
-                   const ProtocolState& st) {
-  write_checkpoint(out_path, system, rng, st);
+                   const ProtocolState& st, FeedingObserver* observer) {
+  {
+    const ObservedPhase phase(observer, FeedingPhase::Checkpoint);
+    write_checkpoint(out_path, system, rng, st);
+  }
+  const ObservedPhase phase(observer, FeedingPhase::RunFileOutput);
   out.write_batches(st.batches);
 }
 
@@ -181,7 +197,8 @@ int report_interrupted(RunFile& out, const std::string& out_path, const Protocol
 
 }  // namespace
 
-int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume) {
+int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume,
+                FeedingObserver* observer) {
   RunClock clock;
   const StopSignals stop_signals;
   System system = make_system(scene);
@@ -191,8 +208,10 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
   clock.before_s = st.wall_time_s;
   // The run file (out_path.part until it is finished) is rewritten from the checkpoint on resume: it can
   // always be regenerated, whatever state a kill left it in.
+  std::optional<ObservedPhase> opening(std::in_place, observer, FeedingPhase::RunFileOutput);
   RunFile out(out_path, scene, threads);
   out.write_batches(st.batches);
+  opening.reset();
   const FeedingSettings& feed = scene.feeding;
   const std::int64_t first_batch = st.batches_done;
   // Fill-height mode: done once the free surface has reached the target.
@@ -203,9 +222,9 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     for (std::int64_t b = first_batch; b < feed.batches && !target_reached(); ++b) {
       const auto batch_start = Clock::now();
       const std::uint64_t steps_before = system.step_count();
-      const SettleResult settled = feed_batch(system, scene, rng.get(), b, st);
+      const SettleResult settled = feed_batch(system, scene, rng.get(), b, st, observer);
       st.wall_time_s = clock.total_s();
-      save_progress(out, out_path, system, rng.get(), st);
+      save_progress(out, out_path, system, rng.get(), st, observer);
       if (!settled.settled)
         std::cerr << "dem: warning: batch " << b + 1 << " did not meet the settling criterion within "
                   << feed.settle.max_time_s << " s (feeding.settle.max_time); recorded as unsettled\n";
@@ -220,6 +239,7 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     if (feed.by_fill_height() && !target_reached())
       std::cerr << "dem: warning: the fill height " << feed.fill_height_m << " m was not reached in feeding.max_batches = "
                 << feed.batches << " batches\n";
+    const ObservedPhase phase(observer, FeedingPhase::FinalMeasurements);
     write_final_measurements(out, system, scene);
   } catch (const SimulationError& e) {
     out.fail(e.what());
@@ -228,7 +248,10 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     return report_interrupted(out, out_path, st, stop.signal);
   }
   st.wall_time_s = clock.total_s();
-  out.finish(system, st.wall_time_s);
+  {
+    const ObservedPhase phase(observer, FeedingPhase::RunFileOutput);
+    out.finish(system, st.wall_time_s);
+  }
   std::filesystem::remove(checkpoint_path(out_path));
   if (!quiet)
     std::cerr << "dem: finished " << out_path << ": " << system.particles().size() << " particles, "

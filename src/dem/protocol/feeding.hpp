@@ -6,13 +6,16 @@
 
 #include <string>
 
+#include "protocol/feeding_observer.hpp"
 #include "scene.hpp"
 
 namespace dem {
 
 // Runs a feeding scene to the end, writing `out_path`. With `resume`, continues from the checkpoint
 // out_path.ckpt (the batches after the last finished one). Returns the process exit code: 0, or 128 + the
-// signal when SIGTERM or SIGINT stopped it (the checkpoint is kept).
-int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume);
+// signal when SIGTERM or SIGINT stopped it (the checkpoint is kept). `observer` (optional; bench/fill_profile)
+// is told each phase of the run and each settling check; it changes nothing in what is written.
+int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume,
+                FeedingObserver* observer = nullptr);
 
 }  // namespace dem

@@ -3,7 +3,10 @@
 #pragma once
 
 #include <functional>
+#include <utility>
+#include <vector>
 
+#include "protocol/feeding_observer.hpp"
 #include "scene.hpp"
 #include "system.hpp"
 
@@ -14,11 +17,33 @@ struct SettleResult {
   double time_s = 0;     // simulated time the batch took
 };
 
-// Settled once, at least feeding.settle.min_time after the start: the mean kinetic energy per particle is
-// below kinetic_energy_per_mgd (in units of m g d), and the floor force has varied by at most
-// force_tolerance of its mean over the last feeding.settle.window. `after_each_interval` runs after every
-// check interval's steps: the run loop throws from it to stop on a signal at a point where no file is
-// being written.
-SettleResult settle(System& system, const Scene& scene, const std::function<void()>& after_each_interval);
+// The settling criterion of one batch, fed one check after another. Settled once, at least
+// feeding.settle.min_time after the start: the mean kinetic energy per particle is below
+// kinetic_energy_per_mgd (in units of m g d), and the floor force has varied by at most force_tolerance of
+// its mean over the last feeding.settle.window. settle() feeds it the running system's values; a replay of
+// recorded checks with other settings (bench/fill_profile: what a shorter window would cost) gives the check
+// at which the batch would have been accepted, since the trajectory up to that check does not depend on
+// the criterion.
+class SettleCriterion {
+ public:
+  SettleCriterion(const SettleSettings& settings, double dt_s) : settings_(settings), dt_s_(dt_s) {}
+  // One check at absolute simulated time `time_s`, `elapsed_s` after the batch's settling began.
+  bool accepts(double time_s, double elapsed_s, double energy_per_mgd, double floor_force_N);
+
+ private:
+  SettleSettings settings_;
+  double dt_s_;
+  std::vector<std::pair<double, double>> window_;  // (time, floor force)
+};
+
+// The mean kinetic energy per particle in units of m g d (m: a sphere of the nominal diameter), as the
+// criterion reads it.
+double kinetic_energy_per_mgd(const System& system, const Scene& scene);
+
+// Runs the criterion on the system. `after_each_interval` runs after every check interval's steps: the run
+// loop throws from it to stop on a signal at a point where no file is being written. `observer` (optional)
+// is told the phases (Steps, SettleChecks) and every check's values.
+SettleResult settle(System& system, const Scene& scene, const std::function<void()>& after_each_interval,
+                    FeedingObserver* observer = nullptr);
 
 }  // namespace dem
