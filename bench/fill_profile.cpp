@@ -1,0 +1,248 @@
+// One whole feeding fill, profiled by phase (project issue 19): runs the scene through the engine's own run
+// loop (dem::run_feeding, the code behind `dem run`) with a FeedingObserver that reads the process's CPU
+// clock at each phase boundary, and records every settling check. Prints
+//   * per phase: CPU seconds, share of the run's CPU time, calls, and whether it is physics or protocol;
+//   * per batch: the simulated time to the first check "at rest" (fill_analysis.hpp first_rest) and to the
+//     acceptance, the steps and neighbour rebuilds before and after first rest, the checkpoint's CPU time;
+//   * what a shorter settling window or minimum time would have saved (a replay of the recorded checks).
+// The split of the steps themselves (pair loop, rebuilds, integration, energy and overlap checks) is not
+// timed here (they are inside System::advance): bench/fill-profile.sh samples it with perf.
+//
+//   fill_profile SCENE [--set key=value ...] [--threads N] [--out RUN.h5]
+#include <omp.h>
+#include <time.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <optional>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fill_analysis.hpp"
+#include "protocol/feeding.hpp"
+#include "scene_reader.hpp"
+#include "system.hpp"
+
+namespace {
+
+using dem::FeedingPhase;
+constexpr std::size_t kPhases = static_cast<std::size_t>(FeedingPhase::Count);
+
+struct PhaseInfo {
+  const char* name;
+  const char* kind;  // physics: the simulated dynamics; protocol: deciding, placing, measuring, storing
+};
+constexpr std::array<PhaseInfo, kPhases> kPhaseInfo{{
+    {"insertion", "protocol"},
+    {"steps (System::advance)", "physics"},
+    {"settling checks", "protocol"},
+    {"batch record", "protocol"},
+    {"renumbering (sort)", "protocol"},
+    {"checkpoint write", "protocol"},
+    {"run-file output", "protocol"},
+    {"final measurements", "protocol"},
+}};
+
+// The process's CPU time (all threads), in seconds.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+class PhaseProfiler final : public dem::FeedingObserver {
+ public:
+  void phase_begins(FeedingPhase phase) override {
+    // Phases do not nest in run_feeding; if one did, its time would be counted twice.
+    if (open_) throw std::logic_error(std::string("fill_profile: phase '") + info(phase).name + "' begins inside '" +
+                                      info(*open_).name + "'");
+    open_ = phase;
+    began_s_ = cpu_seconds();
+  }
+  void phase_ends(FeedingPhase phase) override {
+    const double spent = cpu_seconds() - began_s_;
+    open_.reset();
+    const auto k = static_cast<std::size_t>(phase);
+    total_s[k] += spent;
+    ++calls[k];
+    // A batch's insertion comes before settling_begins opens its row: keep it for that row.
+    if (phase == FeedingPhase::Insertion) insertion_s_ = spent;
+    else if (!batch_phase_s.empty()) batch_phase_s.back()[k] += spent;
+  }
+  void settling_begins(std::int64_t /*batch*/, const dem::System& system) override {
+    batches.push_back({system.step_count(), system.neighbors().builds(), {}});
+    batch_phase_s.push_back({});
+    batch_phase_s.back()[static_cast<std::size_t>(FeedingPhase::Insertion)] = insertion_s_;
+  }
+  void settle_check(const dem::SettleCheck& check) override { batches.back().checks.push_back(check); }
+
+  static const PhaseInfo& info(FeedingPhase p) { return kPhaseInfo[static_cast<std::size_t>(p)]; }
+
+  std::array<double, kPhases> total_s{};
+  std::array<std::uint64_t, kPhases> calls{};
+  std::vector<fill_profile::BatchChecks> batches;
+  std::vector<std::array<double, kPhases>> batch_phase_s;  // per batch; the final measurements in the last
+
+ private:
+  std::optional<FeedingPhase> open_;
+  double began_s_ = 0;
+  double insertion_s_ = 0;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "fill_profile: " << why << "\nusage: fill_profile SCENE [--set key=value ...] [--threads N] [--out RUN.h5]\n";
+  std::exit(2);
+}
+
+int positive_int(const std::string& key, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const int v = std::stoi(text, &used);
+    if (used == text.size() && v > 0) return v;
+  } catch (const std::exception&) {
+  }
+  usage(key + " = '" + text + "': expected a positive integer");
+}
+
+double per_1000(std::uint64_t count, std::uint64_t steps) {
+  return steps > 0 ? 1000.0 * static_cast<double>(count) / static_cast<double>(steps) : 0.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scene_path, out_path = "fill-profile.h5";
+  std::vector<std::string> overrides;
+  int threads = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + ": expected a value after it");
+      return argv[++i];
+    };
+    if (a == "--set") overrides.push_back(value());
+    else if (a == "--threads") threads = positive_int("--threads", value());
+    else if (a == "--out") out_path = value();
+    else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
+    else if (scene_path.empty()) scene_path = a;
+    else usage("a second scene " + a + " (expected one)");
+  }
+  if (scene_path.empty()) usage("no scene given");
+  try {
+    const dem::Scene scene = dem::load_scene(scene_path, overrides);
+    if (!scene.feeding.enabled) usage(scene_path + ": the scene has no feeding protocol (key feeding); nothing to fill");
+    omp_set_num_threads(threads);
+    std::filesystem::remove(out_path);
+    PhaseProfiler p;
+    const double start_s = cpu_seconds();
+    const int code = dem::run_feeding(scene, out_path, threads, /*quiet=*/true, /*resume=*/false, &p);
+    const double total_s = cpu_seconds() - start_s;
+    if (code != 0) return code;
+    const dem::SettleSettings& settle = scene.feeding.settle;
+    const double dt = scene.system.dt_s;
+
+    std::printf("# fill_profile %s", scene_path.c_str());
+    for (const auto& o : overrides) std::printf(" --set %s", o.c_str());
+    std::printf("\n# %lld particles in %zu batches, %d thread(s), dt %.4g s, neighbor.skin %.4g m (%.3g d), "
+                "check interval %.4g s\n",
+                static_cast<long long>(scene.feeding.total_particles), p.batches.size(), threads, dt, scene.system.skin_m,
+                scene.system.skin_m / scene.particle_diameter_m, settle.check_interval_s);
+    std::printf("# CPU time of the process (all threads), clock_gettime(CLOCK_PROCESS_CPUTIME_ID)\n");
+    std::printf("%-26s %-9s %10s %8s %8s\n", "phase", "kind", "cpu_s", "share", "calls");
+    double timed = 0;
+    for (std::size_t k = 0; k < kPhases; ++k) {
+      timed += p.total_s[k];
+      std::printf("%-26s %-9s %10.3f %7.2f%% %8llu\n", kPhaseInfo[k].name, kPhaseInfo[k].kind, p.total_s[k],
+                  100.0 * p.total_s[k] / total_s, static_cast<unsigned long long>(p.calls[k]));
+    }
+    // Building the system, the signal handlers, the loop's own bookkeeping and the timer calls.
+    std::printf("%-26s %-9s %10.3f %7.2f%% %8s\n", "untimed (setup, loop)", "-", total_s - timed,
+                100.0 * (total_s - timed) / total_s, "-");
+    std::printf("%-26s %-9s %10.3f %7.2f%% %8s\n", "total", "-", total_s, 100.0, "-");
+
+    std::printf("\n# per batch: simulated times from the start of settling; 'rest' = first check at rest by the\n"
+                "# criterion's thresholds (energy < %.3g m g d and floor force changed <= %.3g since the previous\n"
+                "# check); 'accepted' = the criterion held (window %.4g s, min_time %.4g s)\n",
+                settle.kinetic_energy_per_mgd, settle.force_tolerance, settle.window_s, settle.min_time_s);
+    std::printf("%5s %8s %9s %10s %10s %8s %9s %11s %12s %12s %12s\n", "batch", "checks", "rest_s", "accepted_s",
+                "steps", "after_%", "rebuilds", "falling/1k", "settled/1k", "ckpt_cpu_s", "steps_cpu_s");
+    std::uint64_t all_steps = 0, all_after = 0, fall_steps = 0, fall_rebuilds = 0, rest_steps = 0, rest_rebuilds = 0;
+    const auto ckpt = static_cast<std::size_t>(FeedingPhase::Checkpoint);
+    const auto steps_phase = static_cast<std::size_t>(FeedingPhase::Steps);
+    for (std::size_t b = 0; b < p.batches.size(); ++b) {
+      const fill_profile::BatchChecks& bc = p.batches[b];
+      const dem::SettleCheck& last = bc.checks.back();
+      const std::uint64_t steps = last.step - bc.start_step;
+      const std::uint64_t rebuilds = last.rebuilds - bc.start_rebuilds;
+      const auto rest = fill_profile::first_rest(bc, settle);
+      fill_profile::Split s;
+      if (rest) s = fill_profile::split_at(bc, *rest);
+      else s = {steps, 0, rebuilds, 0};  // never at rest: every step counts as falling
+      all_steps += steps;
+      all_after += s.steps_after;
+      fall_steps += s.steps_before;
+      fall_rebuilds += s.rebuilds_before;
+      rest_steps += s.steps_after;
+      rest_rebuilds += s.rebuilds_after;
+      std::printf("%5zu %8zu %9.4f %10.4f %10llu %7.1f%% %9llu %11.2f %12.2f %12.4f %12.3f\n", b + 1, bc.checks.size(),
+                  rest ? bc.checks[*rest].elapsed_s : -1.0, last.accepted ? last.elapsed_s : -1.0,
+                  static_cast<unsigned long long>(steps), 100.0 * static_cast<double>(s.steps_after) / static_cast<double>(steps),
+                  static_cast<unsigned long long>(rebuilds), per_1000(s.rebuilds_before, s.steps_before),
+                  per_1000(s.rebuilds_after, s.steps_after), p.batch_phase_s[b][ckpt], p.batch_phase_s[b][steps_phase]);
+    }
+    std::printf("# the fill: %llu steps, %.1f%% of them after first rest; rebuilds per 1000 steps %.2f falling, "
+                "%.2f settled\n",
+                static_cast<unsigned long long>(all_steps), 100.0 * static_cast<double>(all_after) / static_cast<double>(all_steps),
+                per_1000(fall_rebuilds, fall_steps), per_1000(rest_rebuilds, rest_steps));
+
+    // The replay with the scene's own settings must find the check at which settle() accepted each batch:
+    // otherwise the replay does not follow the criterion and the rows below mean nothing.
+    for (std::size_t b = 0; b < p.batches.size(); ++b) {
+      const auto& bc = p.batches[b];
+      const auto k = fill_profile::replay_acceptance(bc, settle, dt);
+      const bool accepted = bc.checks.back().accepted;
+      if (accepted ? !(k && *k + 1 == bc.checks.size()) : k.has_value()) {
+        std::cerr << "fill_profile: the replay of batch " << b + 1 << " does not reproduce settle()'s verdict\n";
+        return 3;
+      }
+    }
+    struct Variant {
+      const char* what;
+      double window_s, min_time_s;
+    };
+    const Variant variants[] = {{"as run", settle.window_s, settle.min_time_s},
+                                {"window / 2", settle.window_s / 2, settle.min_time_s},
+                                {"window / 4", settle.window_s / 4, settle.min_time_s},
+                                {"min_time / 2", settle.window_s, settle.min_time_s / 2},
+                                {"both / 2", settle.window_s / 2, settle.min_time_s / 2}};
+    std::printf("\n# shorter settling (a physics choice: reported, not changed). Replay of the recorded checks:\n"
+                "# exact for batch 1; later batches would start from another state, so their rows are estimates\n");
+    std::printf("%-14s %10s %10s %14s %14s\n", "variant", "window_s", "min_time_s", "fill_steps", "saved_%");
+    for (const Variant& v : variants) {
+      dem::SettleSettings s = settle;
+      s.window_s = v.window_s;
+      s.min_time_s = v.min_time_s;
+      std::uint64_t steps = 0;
+      bool complete = true;
+      for (const auto& bc : p.batches) {
+        const auto k = fill_profile::replay_acceptance(bc, s, dt);
+        if (!k) complete = false;
+        steps += (k ? bc.checks[*k].step : bc.checks.back().step) - bc.start_step;
+      }
+      std::printf("%-14s %10.4g %10.4g %14llu %13.1f%%%s\n", v.what, v.window_s, v.min_time_s,
+                  static_cast<unsigned long long>(steps),
+                  100.0 * (1.0 - static_cast<double>(steps) / static_cast<double>(all_steps)),
+                  complete ? "" : "  (some batch not accepted within the run's checks)");
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "fill_profile: " << e.what() << "\n";
+    return 1;
+  }
+}
