@@ -74,10 +74,12 @@ class PhaseProfiler final : public dem::FeedingObserver {
     // A batch's insertion comes before settling_begins opens its row: keep it for that row.
     if (phase == FeedingPhase::Insertion) insertion_s_ = spent;
     else if (!batch_phase_s.empty()) batch_phase_s.back()[k] += spent;
+    if (phase == FeedingPhase::Steps) steps_cpu_s.back().push_back(spent);  // the interval before check k
   }
   void settling_begins(std::int64_t /*batch*/, const dem::System& system) override {
     batches.push_back({system.step_count(), system.neighbors().builds(), {}});
     batch_phase_s.push_back({});
+    steps_cpu_s.emplace_back();
     batch_phase_s.back()[static_cast<std::size_t>(FeedingPhase::Insertion)] = insertion_s_;
   }
   void settle_check(const dem::SettleCheck& check) override { batches.back().checks.push_back(check); }
@@ -88,6 +90,7 @@ class PhaseProfiler final : public dem::FeedingObserver {
   std::array<std::uint64_t, kPhases> calls{};
   std::vector<fill_profile::BatchChecks> batches;
   std::vector<std::array<double, kPhases>> batch_phase_s;  // per batch; the final measurements in the last
+  std::vector<std::vector<double>> steps_cpu_s;             // per batch, per check: the steps' CPU time
 
  private:
   std::optional<FeedingPhase> open_;
@@ -170,8 +173,10 @@ int main(int argc, char** argv) {
                 "# criterion's thresholds (energy < %.3g m g d and floor force changed <= %.3g since the previous\n"
                 "# check); 'accepted' = the criterion held (window %.4g s, min_time %.4g s)\n",
                 settle.kinetic_energy_per_mgd, settle.force_tolerance, settle.window_s, settle.min_time_s);
-    std::printf("%5s %8s %9s %10s %10s %8s %9s %11s %12s %12s %12s\n", "batch", "checks", "rest_s", "accepted_s",
-                "steps", "after_%", "rebuilds", "falling/1k", "settled/1k", "ckpt_cpu_s", "steps_cpu_s");
+    std::printf("%5s %7s %8s %10s %8s %8s %8s %9s %10s %10s %10s %11s %9s\n", "batch", "checks", "rest_s", "accepted_s",
+                "steps", "after_%", "rebuilds", "fall/1k", "settled/1k", "ckpt_cpu_s", "steps_cpu", "cpu_after_%",
+                "ckpt/step");
+    double all_cpu = 0, all_cpu_after = 0;
     std::uint64_t all_steps = 0, all_after = 0, fall_steps = 0, fall_rebuilds = 0, rest_steps = 0, rest_rebuilds = 0;
     const auto ckpt = static_cast<std::size_t>(FeedingPhase::Checkpoint);
     const auto steps_phase = static_cast<std::size_t>(FeedingPhase::Steps);
@@ -190,16 +195,27 @@ int main(int argc, char** argv) {
       fall_rebuilds += s.rebuilds_before;
       rest_steps += s.steps_after;
       rest_rebuilds += s.rebuilds_after;
-      std::printf("%5zu %8zu %9.4f %10.4f %10llu %7.1f%% %9llu %11.2f %12.2f %12.4f %12.3f\n", b + 1, bc.checks.size(),
-                  rest ? bc.checks[*rest].elapsed_s : -1.0, last.accepted ? last.elapsed_s : -1.0,
+      // The steps' CPU time after the check of first rest (the intervals of checks rest+1 ... last).
+      const std::vector<double>& cpu = p.steps_cpu_s[b];
+      double cpu_after = 0;
+      if (rest)
+        for (std::size_t k = *rest + 1; k < cpu.size(); ++k) cpu_after += cpu[k];
+      const double batch_cpu = p.batch_phase_s[b][steps_phase];
+      all_cpu += batch_cpu;
+      all_cpu_after += cpu_after;
+      // The checkpoint's CPU time in units of one step of this batch (its mean step time).
+      const double ckpt_in_steps = p.batch_phase_s[b][ckpt] / (batch_cpu / static_cast<double>(steps));
+      std::printf("%5zu %7zu %8.4f %10.4f %8llu %7.1f%% %8llu %9.2f %10.2f %10.4f %10.3f %10.1f%% %9.1f\n", b + 1,
+                  bc.checks.size(), rest ? bc.checks[*rest].elapsed_s : -1.0, last.accepted ? last.elapsed_s : -1.0,
                   static_cast<unsigned long long>(steps), 100.0 * static_cast<double>(s.steps_after) / static_cast<double>(steps),
                   static_cast<unsigned long long>(rebuilds), per_1000(s.rebuilds_before, s.steps_before),
-                  per_1000(s.rebuilds_after, s.steps_after), p.batch_phase_s[b][ckpt], p.batch_phase_s[b][steps_phase]);
+                  per_1000(s.rebuilds_after, s.steps_after), p.batch_phase_s[b][ckpt], batch_cpu,
+                  100.0 * cpu_after / batch_cpu, ckpt_in_steps);
     }
-    std::printf("# the fill: %llu steps, %.1f%% of them after first rest; rebuilds per 1000 steps %.2f falling, "
-                "%.2f settled\n",
+    std::printf("# the fill: %llu steps, %.1f%% of them (%.1f%% of the steps' CPU time) after first rest; rebuilds "
+                "per 1000 steps %.2f falling, %.2f settled\n",
                 static_cast<unsigned long long>(all_steps), 100.0 * static_cast<double>(all_after) / static_cast<double>(all_steps),
-                per_1000(fall_rebuilds, fall_steps), per_1000(rest_rebuilds, rest_steps));
+                100.0 * all_cpu_after / all_cpu, per_1000(fall_rebuilds, fall_steps), per_1000(rest_rebuilds, rest_steps));
 
     // The replay with the scene's own settings must find the check at which settle() accepted each batch:
     // otherwise the replay does not follow the criterion and the rows below mean nothing.
@@ -223,21 +239,26 @@ int main(int argc, char** argv) {
                                 {"both / 2", settle.window_s / 2, settle.min_time_s / 2}};
     std::printf("\n# shorter settling (a physics choice: reported, not changed). Replay of the recorded checks:\n"
                 "# exact for batch 1; later batches would start from another state, so their rows are estimates\n");
-    std::printf("%-14s %10s %10s %14s %14s\n", "variant", "window_s", "min_time_s", "fill_steps", "saved_%");
+    std::printf("%-14s %10s %10s %12s %9s %12s\n", "variant", "window_s", "min_time_s", "fill_steps", "saved_%",
+                "saved_cpu_%");
     for (const Variant& v : variants) {
       dem::SettleSettings s = settle;
       s.window_s = v.window_s;
       s.min_time_s = v.min_time_s;
       std::uint64_t steps = 0;
+      double cpu = 0;  // the steps' CPU time up to the replayed acceptance
       bool complete = true;
-      for (const auto& bc : p.batches) {
+      for (std::size_t b = 0; b < p.batches.size(); ++b) {
+        const auto& bc = p.batches[b];
         const auto k = fill_profile::replay_acceptance(bc, s, dt);
         if (!k) complete = false;
-        steps += (k ? bc.checks[*k].step : bc.checks.back().step) - bc.start_step;
+        const std::size_t last = k ? *k : bc.checks.size() - 1;
+        steps += bc.checks[last].step - bc.start_step;
+        for (std::size_t j = 0; j <= last; ++j) cpu += p.steps_cpu_s[b][j];
       }
-      std::printf("%-14s %10.4g %10.4g %14llu %13.1f%%%s\n", v.what, v.window_s, v.min_time_s,
+      std::printf("%-14s %10.4g %10.4g %12llu %8.1f%% %11.1f%%%s\n", v.what, v.window_s, v.min_time_s,
                   static_cast<unsigned long long>(steps),
-                  100.0 * (1.0 - static_cast<double>(steps) / static_cast<double>(all_steps)),
+                  100.0 * (1.0 - static_cast<double>(steps) / static_cast<double>(all_steps)), 100.0 * (1.0 - cpu / all_cpu),
                   complete ? "" : "  (some batch not accepted within the run's checks)");
     }
     return 0;

@@ -2,7 +2,9 @@
 #   protocol_physics_tests  (label physics)  V10-V13 and the Janssen effect on packings poured by `dem run`,
 #                                            isotropic stress of a compressed periodic packing (in process),
 #                                            the insertion of a batch: no overlaps, spatial order (in process),
-#                                            the settling criterion met and not met, its stop hook (in process)
+#                                            the settling criterion met and not met, its stop hook (in process),
+#                                            the run's observer changes no dataset, and bench/fill_profile's
+#                                            analysis of the settling checks (in process)
 #   protocol_program_tests  (label program)  kill -9 and --resume bitwise, seeds, the base scenes through
 #                                            `dem run` and `dem profile`
 # The poured packings are cached in <build>/tests/protocol/protocol_runs (see protocol_support.hpp), so
@@ -24,7 +26,10 @@ set(_protocol_defs
   DEM_EXE="$<TARGET_FILE:dem>"
   JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(protocol_physics_tests test_feeding_physics.cpp test_isotropic.cpp test_insertion.cpp test_settling.cpp)
+add_executable(protocol_physics_tests test_feeding_physics.cpp test_isotropic.cpp test_insertion.cpp test_settling.cpp
+                                      test_feeding_observer.cpp)
+# test_feeding_observer.cpp tests bench/fill_analysis.hpp, the profiler's analysis of the settling checks.
+target_include_directories(protocol_physics_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(protocol_physics_tests PRIVATE janssen_dem janssen_h5 GTest::gtest_main)
 target_compile_definitions(protocol_physics_tests PRIVATE ${_protocol_defs})
 add_dependencies(protocol_physics_tests dem)

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The whole feeding fill, end to end, by phase (project issue 19; bench/BENCHMARKS.md "The whole fill").
+#   bench/fill-profile.sh [--build DIR] [--threads N] [--no-perf] [--set key=value ...]
+# Runs bench/fill_profile (the engine's own run loop, run_feeding, with CPU timers at each protocol phase)
+# on the study's cylinder scene at a small size: D = 12 d (0.024 m), 7776 spheres in 9 batches, the paper's
+# settling criterion; any --set overrides those. Under `perf record` (sampling, 499 Hz, self time per symbol)
+# it also splits the steps into pair loop, neighbour rebuilds, integration, energy checks and overlap/blow-up
+# checks by grouping the engine's symbols (the table below). Without perf (or with --no-perf) only the
+# timed phases are printed. Writes its run file and perf data in a temporary folder, removed at the end.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$root/build
+threads=1
+use_perf=1
+sets=(--set container.diameter=0.024 --set feeding.particles=7776 --set feeding.batches=9)
+while [ $# -gt 0 ]; do
+  case $1 in
+    --build) build=$2; shift 2 ;;
+    --threads) threads=$2; shift 2 ;;
+    --no-perf) use_perf=0; shift ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    *) echo "fill-profile.sh: unknown argument '$1' (expected --build DIR, --threads N, --no-perf, --set k=v)" >&2; exit 2 ;;
+  esac
+done
+exe=$build/bench/fill_profile
+[ -x "$exe" ] || { echo "fill-profile.sh: $exe not found: cmake --build $build --target fill_profile" >&2; exit 2; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+echo "# CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'); $(nproc) cores; load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "# SIMD flags: $(grep -m1 flags /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512dq|avx512vl)$' | tr '\n' ' ')"
+cmd=("$exe" "$root/study/scenes/cylinder.yaml" "${sets[@]}" --threads "$threads" --out "$work/run.h5")
+if [ "$use_perf" = 1 ] && command -v perf >/dev/null && perf record -q -o "$work/probe.data" -- true 2>/dev/null; then
+  perf record -q -F 499 -o "$work/perf.data" -- "${cmd[@]}" | tee "$work/phases.txt"
+  total=$(awk '$1 == "total" {print $3}' "$work/phases.txt")
+  perf report -i "$work/perf.data" --no-children --sort symbol --stdio -q 2>/dev/null |
+    /usr/bin/python3 "$root/bench/fill_profile_symbols.py" "$total"
+else
+  echo "# (perf not available or not permitted: no split of the steps)"
+  "${cmd[@]}"
+fi

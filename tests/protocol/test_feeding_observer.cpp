@@ -1,0 +1,177 @@
+// The feeding run's observer (protocol/feeding_observer.hpp) and what bench/fill_profile computes from it
+// (bench/fill_analysis.hpp), in process:
+//   * a run with an observer writes the same datasets, bit for bit, as one without; its phases never nest,
+//     and the observed settling checks account for every step of the run;
+//   * a replay of the recorded checks with the run's own settings accepts each batch at the check where
+//     settle() did, a shorter window accepts no later, and settings stricter than the run's do not accept
+//     within the recorded checks;
+//   * first_rest finds the first check below both thresholds, and none where either is never met.
+#include <gtest/gtest.h>
+
+#include <H5Fpublic.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fill_analysis.hpp"
+#include "protocol/feeding.hpp"
+#include "protocol_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Records every phase and check; throws if a phase begins inside another (it would be timed twice).
+class RecordingObserver final : public dem::FeedingObserver {
+ public:
+  void phase_begins(dem::FeedingPhase p) override {
+    if (open_) throw std::logic_error("a phase begins inside another");
+    open_ = p;
+  }
+  void phase_ends(dem::FeedingPhase p) override {
+    if (open_ != p) throw std::logic_error("a phase ends that did not begin");
+    open_.reset();
+    ++calls[p];
+  }
+  void settling_begins(std::int64_t /*batch*/, const dem::System& system) override {
+    batches.push_back({system.step_count(), system.neighbors().builds(), {}});
+  }
+  void settle_check(const dem::SettleCheck& c) override { batches.back().checks.push_back(c); }
+  bool phase_open() const { return open_.has_value(); }
+
+  std::map<dem::FeedingPhase, int> calls;
+  std::vector<fill_profile::BatchChecks> batches;
+
+ private:
+  std::optional<dem::FeedingPhase> open_;
+};
+
+// Every dataset of a run file, by path, as raw bytes (attributes such as wall_time_s are left out).
+std::map<std::string, protocol_test::RawDataset> all_datasets(const std::string& path) {
+  std::map<std::string, protocol_test::RawDataset> out;
+  const h5::File f(path, h5::Mode::Read);
+  protocol_test::collect_datasets(f.root().id(), "", out);
+  return out;
+}
+
+// A small silo (D = 8 d) fed 120 spheres in 2 batches, with the base criterion (they settle within it:
+// max_time 2 s is not reached) and the paper's other settings.
+dem::Scene small_fill() {
+  return dem::load_scene(protocol_test::kCylinderScene,
+                         {"container.diameter=0.016", "feeding.particles=120", "feeding.batches=2"});
+}
+
+struct ObservedRun {
+  RecordingObserver observer;
+  dem::Scene scene;
+};
+
+const ObservedRun& observed_run() {
+  static const ObservedRun* run = [] {
+    auto* r = new ObservedRun{{}, small_fill()};
+    const fs::path dir = fs::current_path() / "observer_runs";
+    fs::create_directories(dir);
+    const std::string plain = (dir / "plain.h5").string(), observed = (dir / "observed.h5").string();
+    fs::remove(plain);
+    fs::remove(observed);
+    if (dem::run_feeding(r->scene, plain, 1, true, false) != 0) throw std::runtime_error("plain run failed");
+    if (dem::run_feeding(r->scene, observed, 1, true, false, &r->observer) != 0)
+      throw std::runtime_error("observed run failed");
+    const auto a = all_datasets(plain), b = all_datasets(observed);
+    if (a.empty()) throw std::runtime_error("no datasets in " + plain);
+    for (const auto& [name, ra] : a) {
+      const auto it = b.find(name);
+      if (it == b.end() || it->second.bytes != ra.bytes || it->second.dims != ra.dims)
+        throw std::runtime_error("the observed run differs in " + name);
+    }
+    if (a.size() != b.size()) throw std::runtime_error("the observed run has other datasets");
+    return r;
+  }();
+  return *run;
+}
+
+TEST(FeedingObserver, ChangesNoDatasetAndSeesEveryPhaseOnceNotNested) {
+  const ObservedRun& r = observed_run();  // throws (fails) if a dataset differs or a phase nests
+  EXPECT_FALSE(r.observer.phase_open());
+  const auto& calls = r.observer.calls;
+  ASSERT_EQ(r.observer.batches.size(), 2u);
+  EXPECT_EQ(calls.at(dem::FeedingPhase::Insertion), 2);
+  EXPECT_EQ(calls.at(dem::FeedingPhase::Checkpoint), 2);
+  EXPECT_EQ(calls.at(dem::FeedingPhase::BatchRecord), 2);
+  EXPECT_EQ(calls.at(dem::FeedingPhase::FinalMeasurements), 1);
+  std::size_t checks = 0;
+  for (const auto& b : r.observer.batches) checks += b.checks.size();
+  EXPECT_EQ(calls.at(dem::FeedingPhase::Steps), static_cast<int>(checks));
+  EXPECT_EQ(calls.at(dem::FeedingPhase::SettleChecks), static_cast<int>(checks));
+}
+
+TEST(FeedingObserver, TheChecksAccountForEveryStep) {
+  const ObservedRun& r = observed_run();
+  const auto per_check = static_cast<std::uint64_t>(
+      std::llround(r.scene.feeding.settle.check_interval_s / r.scene.system.dt_s));
+  std::uint64_t step = 0;
+  for (const auto& b : r.observer.batches) {
+    EXPECT_EQ(b.start_step, step);  // nothing steps between batches
+    for (const auto& c : b.checks) EXPECT_EQ(c.step, (step += per_check));
+    EXPECT_TRUE(b.checks.back().accepted);
+    for (std::size_t k = 0; k + 1 < b.checks.size(); ++k) EXPECT_FALSE(b.checks[k].accepted);
+  }
+}
+
+TEST(FillAnalysis, TheReplayAcceptsWhereSettleDidAndAShorterWindowNoLater) {
+  const ObservedRun& r = observed_run();
+  const dem::SettleSettings& s = r.scene.feeding.settle;
+  const double dt = r.scene.system.dt_s;
+  for (const auto& b : r.observer.batches) {
+    const auto same = fill_profile::replay_acceptance(b, s, dt);
+    ASSERT_TRUE(same.has_value());
+    EXPECT_EQ(*same + 1, b.checks.size());
+    dem::SettleSettings shorter = s;
+    shorter.window_s = s.window_s / 4;
+    const auto earlier = fill_profile::replay_acceptance(b, shorter, dt);
+    ASSERT_TRUE(earlier.has_value());
+    EXPECT_LE(*earlier, *same);
+    // Stricter than the run (a kinetic energy no recorded check is below): no acceptance in the record.
+    dem::SettleSettings stricter = s;
+    stricter.kinetic_energy_per_mgd = 1e-30;
+    EXPECT_FALSE(fill_profile::replay_acceptance(b, stricter, dt).has_value());
+    // First rest comes no later than the acceptance: the acceptance meets both thresholds over a longer span.
+    const auto rest = fill_profile::first_rest(b, s);
+    ASSERT_TRUE(rest.has_value());
+    EXPECT_LE(*rest, *same);
+  }
+}
+
+fill_profile::BatchChecks synthetic(const std::vector<double>& energy, const std::vector<double>& force) {
+  fill_profile::BatchChecks b;
+  for (std::size_t k = 0; k < energy.size(); ++k)
+    b.checks.push_back({0.002 * static_cast<double>(k + 1), 0.002 * static_cast<double>(k + 1), energy[k], force[k],
+                        118 * (k + 1), k, false});
+  return b;
+}
+
+TEST(FillAnalysis, FirstRestNeedsBothThresholdsAtOneCheck) {
+  dem::SettleSettings s;
+  s.kinetic_energy_per_mgd = 1e-4;
+  s.force_tolerance = 1e-3;
+  // Check 2: energy below, force still changing by 5 %; check 3: force steady (1e-4), energy above;
+  // check 4: both.
+  const auto b = synthetic({1.0, 1e-3, 5e-5, 2e-4, 5e-5}, {0.0, 10.0, 10.5, 10.501, 10.5015});
+  const auto rest = fill_profile::first_rest(b, s);
+  ASSERT_TRUE(rest.has_value());
+  EXPECT_EQ(*rest, 4u);
+  const fill_profile::Split split = fill_profile::split_at(b, *rest);
+  EXPECT_EQ(split.steps_before, 5u * 118u);
+  EXPECT_EQ(split.steps_after, 0u);
+  // Never both: the energy stays above, or the force keeps changing by more than the tolerance.
+  EXPECT_FALSE(fill_profile::first_rest(synthetic({1.0, 1e-3, 2e-4, 2e-4}, {0, 10, 10, 10}), s).has_value());
+  EXPECT_FALSE(fill_profile::first_rest(synthetic({1.0, 5e-5, 5e-5, 5e-5}, {0, 10, 10.1, 10.2}), s).has_value());
+}
+
+}  // namespace
