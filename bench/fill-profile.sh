@@ -35,6 +35,6 @@ if [ "$use_perf" = 1 ] && command -v perf >/dev/null && perf record -q -o "$work
   perf report -i "$work/perf.data" --no-children --sort symbol --stdio -q 2>/dev/null |
     /usr/bin/python3 "$root/bench/fill_profile_symbols.py" "$total"
 else
-  echo "# (perf not available or not permitted: no split of the steps)"
+  echo "# (perf not available or not permitted: no split of the steps; apt-get install linux-perf, run as root or with kernel.perf_event_paranoid <= 1)"
   "${cmd[@]}"
 fi
