@@ -23,3 +23,16 @@ endif()
 # One whole feeding fill profiled by phase (bench/fill-profile.sh, BENCHMARKS.md "The whole fill")
 add_executable(fill_profile fill_profile.cpp)
 target_link_libraries(fill_profile PRIVATE janssen_dem)
+if(JANSSEN_BUILD_TESTS)
+  # The program runs a small fill to the end and passes its own check that the replay of the settling checks
+  # reproduces settle()'s verdict on every batch (it exits 3 otherwise); its analysis is tested in
+  # tests/protocol/test_feeding_observer.cpp.
+  add_test(NAME fill_profile_runs_a_small_fill
+           COMMAND fill_profile ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml --set container.diameter=0.016
+                   --set feeding.particles=120 --set feeding.batches=2 --out fill-profile-test.h5)
+  set_tests_properties(fill_profile_runs_a_small_fill PROPERTIES LABELS program ENVIRONMENT "OMP_NUM_THREADS=1")
+  add_test(NAME fill_profile_refuses_a_bad_thread_count
+           COMMAND fill_profile ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml --threads 0)
+  set_tests_properties(fill_profile_refuses_a_bad_thread_count PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "--threads = '0': expected a positive integer")
+endif()
