@@ -13,7 +13,7 @@
 
 #include <gsl/gsl_rng.h>
 
-#include "system.hpp"
+#include "step/system.hpp"
 
 namespace {
 

@@ -7,8 +7,8 @@
 
 #include <gsl/gsl_rng.h>
 
-#include "contact_law.hpp"
-#include "system.hpp"
+#include "law/contact_law.hpp"
+#include "step/system.hpp"
 
 namespace {
 

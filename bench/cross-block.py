@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""How many contacts and listed pairs of a packing cross a sweep block boundary (forces.cpp).
+"""How many contacts and listed pairs of a packing cross a sweep block boundary (step/forces.cpp).
 
 Usage: /usr/bin/python3 bench/cross-block.py RUN.h5 [--skin-diameters 0.2] [--blocks 2048 5625 8192]
 

@@ -1,5 +1,5 @@
 // The measured comparison behind the choice of SIMD library (README, dependencies): the force sweep's pair
-// test at the AVX2 level written with Google Highway (the engine's own kernel, simd_kernels.cpp) against the
+// test at the AVX2 level written with Google Highway (the engine's own kernel, step/simd_kernels.cpp) against the
 // same test written with xsimd 8.1 (libxsimd-dev), on one random cloud of listed pairs, alternated in one
 // invocation; prints the best of each in ns per listed pair and checks that both found the same contacts.
 // xsimd 8.1 has no compress, no masked load and no run-time lane permutation, so its version gathers the
@@ -18,15 +18,15 @@
 #include <random>
 #include <vector>
 
-#include "contact_batch.hpp"
-#include "simd_kernels.hpp"
+#include "step/contact_batch.hpp"
+#include "step/simd_kernels.hpp"
 
 namespace {
 using namespace dem;
 using Batch = xsimd::batch<double>;  // the default architecture: AVX2 with FMA under -mavx2 -mfma
 using Index = xsimd::batch<std::int64_t>;
 
-// The pair test of simd_kernels.cpp (equal spheres, not periodic), four pairs at a time with xsimd.
+// The pair test of step/simd_kernels.cpp (equal spheres, not periodic), four pairs at a time with xsimd.
 std::uint32_t sweep_xsimd(const PairSweep& in, std::uint32_t k, std::uint32_t k_end, ContactBatch& b) {
   int count = b.count;
   const Batch reach(in.reach);

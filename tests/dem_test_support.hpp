@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "material.hpp"
-#include "system.hpp"
+#include "law/material.hpp"
+#include "step/system.hpp"
 
 namespace dem::test {
 

@@ -3,17 +3,17 @@
 //   V2 viscoelastic collision: restitution eps(v) against Mueller & Poeschel, contact time
 //   V3 particle-wall impact
 //   V4 static overlap of a sphere resting on the floor
-// The contact time is checked against hertz_collision_time (Beta function, scales.hpp) AND against a direct
+// The contact time is checked against hertz_collision_time (Beta function, law/scales.hpp) AND against a direct
 // RK4 integration of the two-body ODE done here, so that the test is not circular.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 
-#include "contact_law.hpp"
 #include "dem_test_support.hpp"
-#include "scales.hpp"
-#include "scene.hpp"
+#include "law/contact_law.hpp"
+#include "law/scales.hpp"
+#include "scene/scene.hpp"
 
 namespace dem {
 namespace {

@@ -13,10 +13,10 @@
 #include <memory>
 #include <random>
 
-#include "contact_batch.hpp"
 #include "dem_test_support.hpp"
-#include "parallel.hpp"
-#include "snapshot.hpp"
+#include "observe/snapshot.hpp"
+#include "step/contact_batch.hpp"
+#include "step/parallel.hpp"
 
 namespace dem {
 namespace {
@@ -160,7 +160,7 @@ TEST(PeriodicHistory, StickingContactAcrossTheBoundaryKeepsItsHistory) {
 }
 
 // A contact that opens forgets its tangential spring at once, and an open pair keeps a zero history: the
-// sweep clears a history only where the pair was a contact at the last evaluation (forces.cpp), so a history
+// sweep clears a history only where the pair was a contact at the last evaluation (step/forces.cpp), so a history
 // planted on an open pair through mutable_neighbors() must be cleared by the next evaluation too. The
 // oblique, frictional collision of the test above in open space, with a skin that never rebuilds the list.
 TEST(PairHistory, AContactThatOpensForgetsItsSpringAndAPlantedOneIsCleared) {
@@ -520,7 +520,7 @@ TEST(Determinism, EqualSpheresShortcutGivesTheSameBits) {
   EXPECT_EQ(b.force.back(), b.mass.back() * s.gravity_m_s2);  // the odd one touched nothing
 }
 
-// The SIMD level (the contact kernel, contact_batch.hpp, and the lane kernels, simd_kernels.hpp) changes the
+// The SIMD level (the contact kernel, step/contact_batch.hpp, and the lane kernels, step/simd_kernels.hpp) changes the
 // speed, never the bits: the cloud in the cylinder, 300 steps at the baseline level and at every other level
 // this CPU has, threaded, in blocks of 64. A level the CPU lacks is named in the output.
 TEST(Determinism, SimdLevelGivesTheSameBits) {

@@ -1,4 +1,4 @@
-// The pair loop's SIMD contact kernel (contact_batch.hpp) against the scalar law, bit for bit.
+// The pair loop's SIMD contact kernel (step/contact_batch.hpp) against the scalar law, bit for bit.
 //
 // The kernel must give exactly what the pair loop computed one contact at a time with Eigen before the
 // batches: the same square roots, divisions and products in the same order, no FMA. The reference below is
@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "contact_batch.hpp"
 #include "dem_test_support.hpp"
-#include "neighbor_list.hpp"
-#include "simd_kernels.hpp"
+#include "search/neighbor_list.hpp"
+#include "step/contact_batch.hpp"
+#include "step/simd_kernels.hpp"
 
 namespace dem {
 namespace {
@@ -106,7 +106,7 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
     for (int l = 0; l < b.count; ++l) {
       SCOPED_TRACE("contact " + std::to_string(l));
       const Contact& c = contacts[l];
-      // The pair loop's scalar form (Eigen), as forces.cpp wrote it before the batches.
+      // The pair loop's scalar form (Eigen), as step/forces.cpp wrote it before the batches.
       const double dist = std::sqrt(c.d.squaredNorm());
       ContactInput in;
       in.overlap_m = (c.ri + c.rj) - dist;
@@ -280,11 +280,11 @@ TEST(ContactBatch, SimdLevelCanBeLoweredButNotRaisedAboveTheCpus) {
   EXPECT_EQ(simd_level(), saved);
 }
 
-// The pair test in lanes (simd_kernels.hpp sweep_pairs) against the force sweep's scalar test, written here with Eigen
-// and fast_minimum_image: the same flags, the same histories cleared (only where a contact just opened), and
-// the same contacts, bit for bit and in the same order. A random cloud, dense enough that about half of the
-// listed pairs touch, with random old flags; pairs at exactly their reach (not a contact: the test is
-// d^2 < reach^2) and at a hair less; periodic or not, equal or unequal spheres.
+// The pair test in lanes (step/simd_kernels.hpp sweep_pairs) against the force sweep's scalar test, written here with
+// Eigen and fast_minimum_image: the same flags, the same histories cleared (only where a contact just opened), and the
+// same contacts, bit for bit and in the same order. A random cloud, dense enough that about half of the listed pairs
+// touch, with random old flags; pairs at exactly their reach (not a contact: the test is d^2 < reach^2) and at a hair
+// less; periodic or not, equal or unequal spheres.
 void expect_pair_sweep_gives_the_scalar_results(SimdLevel level, bool periodic, bool equal) {
   std::mt19937_64 rng(periodic * 2 + equal + 7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

@@ -1,4 +1,4 @@
-// Unit tests of the pure contact law (contact_law.hpp), the mixing rules and the derived scales.
+// Unit tests of the pure contact law (law/contact_law.hpp), the mixing rules and the derived scales.
 // V5 (Mindlin initial stiffness) and V6 (the F_t(delta_t) curve) of docs/physics.md §4 are checked here on the
 // law itself; the collision and wall cases run through System in the physics tests.
 // Tolerances without their own comment are round-off (1e-12 relative or tighter): the test evaluates the
@@ -8,9 +8,9 @@
 #include <cmath>
 #include <limits>
 
-#include "contact_law.hpp"
 #include "dem_test_support.hpp"
-#include "scales.hpp"
+#include "law/contact_law.hpp"
+#include "law/scales.hpp"
 
 namespace dem {
 namespace {
@@ -152,7 +152,7 @@ TEST(TangentialLaw, MindlinDeresiewiczLoadingCurve) {
   EXPECT_GT(sliding_steps, 600);
 }
 
-// Friction opposes slip in any direction of the tangent plane (the sign convention of contact_law.hpp).
+// Friction opposes slip in any direction of the tangent plane (the sign convention of law/contact_law.hpp).
 TEST(TangentialLaw, FrictionOpposesSlip) {
   const PairCoefficients c = particle_pair();
   for (const std::string model : {"mindlin_deresiewicz", "linear_spring"}) {

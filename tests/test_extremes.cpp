@@ -25,11 +25,11 @@
 #include <string>
 #include <vector>
 
-#include "contact_law.hpp"
 #include "dem_test_support.hpp"
-#include "program_support.hpp"
 #include "h5file.hpp"
-#include "scales.hpp"
+#include "law/contact_law.hpp"
+#include "law/scales.hpp"
+#include "program_support.hpp"
 
 namespace fs = std::filesystem;
 

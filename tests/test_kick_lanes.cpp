@@ -1,4 +1,4 @@
-// The kicks and drift in lanes (simd_kernels.hpp kick_drift), at every SIMD level with lane kernels that this
+// The kicks and drift in lanes (step/simd_kernels.hpp kick_drift), at every SIMD level with lane kernels that this
 // CPU has, against the scalar velocity-Verlet updates that
 // System uses (half_kick: v += (dt/2m) F, w += (dt/2I) T; drift: x += dt v; the displacement check
 // !((x - x_ref)^2 <= (skin/2)^2)), written here with Eigen: every value bit for bit, the particles outside
@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "contact_batch.hpp"
-#include "simd_kernels.hpp"
 #include "particles.hpp"
+#include "step/contact_batch.hpp"
+#include "step/simd_kernels.hpp"
 
 namespace dem {
 namespace {

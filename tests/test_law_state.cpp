@@ -14,7 +14,7 @@
 #include "dem_test_support.hpp"
 #include "h5file.hpp"
 #include "io/checkpoint.hpp"
-#include "reference_step.hpp"
+#include "step/reference_step.hpp"
 #include "two_spring_law.hpp"
 
 namespace dem {

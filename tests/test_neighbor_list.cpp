@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "neighbor_list.hpp"
+#include "search/neighbor_list.hpp"
 
 namespace dem {
 namespace {

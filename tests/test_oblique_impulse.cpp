@@ -12,8 +12,8 @@
 
 #include <cmath>
 
-#include "contact_law.hpp"
 #include "dem_test_support.hpp"
+#include "law/contact_law.hpp"
 
 namespace dem {
 namespace {

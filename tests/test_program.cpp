@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "contact_law.hpp"
 #include "dem_test_support.hpp"
-#include "program_support.hpp"
 #include "h5file.hpp"
-#include "scales.hpp"
+#include "law/contact_law.hpp"
+#include "law/scales.hpp"
+#include "program_support.hpp"
 
 namespace fs = std::filesystem;
 
@@ -205,7 +205,7 @@ TEST(DemCheck, MissingOrBrokenFilesAndBadOptions) {
   EXPECT_EQ(dem({"run", scene("v4_static_overlap.yaml")}).code, 1);  // --out missing
 }
 
-// DEM_SIMD picks the contact kernel's instruction set (contact_batch.hpp); a value that is not one exits 1
+// DEM_SIMD picks the contact kernel's instruction set (step/contact_batch.hpp); a value that is not one exits 1
 // and names the variable, the value and what was expected.
 TEST(DemCheck, BadSimdLevelIsRefused) {
   setenv("DEM_SIMD", "sse9", 1);

@@ -1,5 +1,5 @@
-// The fast path (forces.cpp: sweep blocks, contact batches in SIMD lanes, fused kicks and drifts) against the
-// plain reference step (src/dem/reference_step.cpp: brute-force pairs, the scalar law, velocity Verlet, the
+// The fast path (step/forces.cpp: sweep blocks, contact batches in SIMD lanes, fused kicks and drifts) against the
+// plain reference step (src/dem/step/reference_step.cpp: brute-force pairs, the scalar law, velocity Verlet, the
 // walls), on random packings with walls and with periodic sides, sliding and rolling, for Table 1's law and
 // for the LIGGGHTS-compatible one (docs/physics.md §12).
 //   One sweep block: the two do the same operations in the same order, so they must agree bitwise over a
@@ -12,8 +12,8 @@
 #include <random>
 
 #include "dem_test_support.hpp"
-#include "parallel.hpp"
-#include "reference_step.hpp"
+#include "step/parallel.hpp"
+#include "step/reference_step.hpp"
 
 namespace dem {
 namespace {

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 namespace dem {
 namespace {

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "contact_law.hpp"
 #include "dem_test_support.hpp"
+#include "law/contact_law.hpp"
 
 namespace dem {
 namespace {

@@ -15,7 +15,7 @@
 // Not a law for the study: it exists to exercise the machinery.
 #pragma once
 
-#include "contact_law.hpp"
+#include "law/contact_law.hpp"
 #include "law/registry.hpp"
 
 namespace dem::test {

@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "observe/measure.hpp"
-#include "scene.hpp"
-#include "system.hpp"
+#include "scene/scene.hpp"
+#include "step/system.hpp"
 
 namespace {
 

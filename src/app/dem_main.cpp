@@ -14,13 +14,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "contact_batch.hpp"
 #include "io/run_file.hpp"
 #include "io/xdmf.hpp"
+#include "law/scales.hpp"
 #include "observe/measure.hpp"
 #include "protocol/feeding.hpp"
-#include "scales.hpp"
-#include "scene.hpp"
+#include "scene/scene.hpp"
+#include "step/contact_batch.hpp"
 #include "version.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 namespace {
 

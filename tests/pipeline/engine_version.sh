@@ -27,7 +27,7 @@ configure
 [ "$(cat "$header")" = "$first" ] || { echo "FAIL: a docs-only commit changed the engine version:"; cat "$header"; exit 1; }
 [ "$(stat -c %Y "$header")" = "$stamp" ] || { echo "FAIL: a docs-only commit rewrote version.hpp"; exit 1; }
 
-echo "// a comment" >> src/dem/scales.cpp
+echo "// a comment" >> src/dem/law/scales.cpp
 configure
 grep -q -- "-dirty\"" "$header" || { echo "FAIL: an uncommitted engine change is not marked dirty:"; cat "$header"; exit 1; }
 git commit -qam "engine change"

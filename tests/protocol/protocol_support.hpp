@@ -32,8 +32,8 @@
 
 #include "h5file.hpp"
 #include "io/run_file.hpp"
-#include "scene.hpp"
-#include "snapshot.hpp"
+#include "observe/snapshot.hpp"
+#include "scene/scene.hpp"
 
 namespace protocol_test {
 

@@ -14,8 +14,8 @@
 #include <random>
 
 #include "observe/measure.hpp"
-#include "snapshot.hpp"
-#include "system.hpp"
+#include "observe/snapshot.hpp"
+#include "step/system.hpp"
 
 namespace {
 

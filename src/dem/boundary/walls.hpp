@@ -1,7 +1,7 @@
 // The container's walls as one piece: a type per boundary (the floor, the cylinder), each giving for a sphere
 // of centre x and radius r its overlap with the wall, the unit normal from the centre towards the wall, the
 // contact point on the wall's surface and whether the sphere has passed through the wall. The force sweep
-// (forces.cpp), the reference stepper, the blow-up checks (system.cpp), the snapshots and the measurements
+// (step/forces.cpp), the reference stepper, the blow-up checks (step/system.cpp), the snapshots and the measurements
 // take the geometry from here and then call the same contact law as a pair (the wall is the j side with
 // infinite radius, mass and inertia, docs/physics.md §2.6; LAMMPS fix_wall_gran: the wall computes its
 // geometry, the model is the pair's).
@@ -11,7 +11,7 @@
 
 #include <cmath>
 
-#include "container.hpp"
+#include "boundary/container.hpp"
 #include "types.hpp"
 
 namespace dem {

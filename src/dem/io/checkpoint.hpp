@@ -12,7 +12,7 @@
 
 #include "h5file.hpp"
 #include "observe/batch_record.hpp"
-#include "system.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 

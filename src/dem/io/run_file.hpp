@@ -10,9 +10,9 @@
 #include "h5file.hpp"
 #include "observe/batch_record.hpp"
 #include "observe/measure.hpp"
-#include "scene.hpp"
-#include "snapshot.hpp"
-#include "system.hpp"
+#include "observe/snapshot.hpp"
+#include "scene/scene.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 
@@ -29,7 +29,7 @@ class RunFile {
   // /profile and /statistics (io/measurements.hpp).
   void write_packing_measurements(const PackingMeasurements& measurements);
   // /particles (with each particle's Love-Weber stress, observe/measure.hpp particle_stress) and /contacts
-  // of the final packing; `snapshot` is the packing's snapshot (snapshot.hpp take_snapshot).
+  // of the final packing; `snapshot` is the packing's snapshot (observe/snapshot.hpp take_snapshot).
   void write_final_state(const Particles& particles, const Snapshot& snapshot,
                          const std::vector<Eigen::Matrix3d>& particle_stress);
   // Marks the file finished, closes it and renames PATH.part to PATH. Nothing may be written after it.

@@ -1,7 +1,7 @@
 // A contact's history as the contact law declares it, and the store that keeps it for every contact.
 //
 // A tangential law declares its history as a list of slots, each a 3-vector (kHistorySlots in the law's
-// struct, contact_law.hpp): the slot's name (the checkpoint names its columns with it) and what happens to it
+// struct, law/contact_law.hpp): the slot's name (the checkpoint names its columns with it) and what happens to it
 // when the pair is stored from the other side (a renumbering that swaps i and j: the history is i's relative
 // to j, so a relative displacement changes sign). The law itself rotates its slots into the new tangent
 // plane when it evaluates the contact (each slot by its own rule), and every slot is reset to zero when the
@@ -20,7 +20,7 @@
 
 namespace dem {
 
-// The most history vectors a law may declare: the batches hold this many (contact_batch.hpp). A law with more
+// The most history vectors a law may declare: the batches hold this many (step/contact_batch.hpp). A law with more
 // fails to compile (static_assert in ContactLaw); raising it costs only the batch's memory, not its speed
 // (arrays a law does not use are never touched).
 inline constexpr int kMaxHistoryVectors = 3;

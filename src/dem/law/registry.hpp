@@ -1,14 +1,14 @@
 // The one table of contact laws: name -> law, for the normal, tangential and rolling sub-models.
 //
 // The scene reader takes the names it accepts from here, the scene writer writes the names it finds here,
-// and make_force_model (forces.cpp) builds the force kernel from here: a combination on its whitelist of
-// compiled combinations (kCompiledCombinations, forces.cpp) gets the templated kernel, in which the laws are
+// and make_force_model (step/forces.cpp) builds the force kernel from here: a combination on its whitelist of
+// compiled combinations (kCompiledCombinations, step/forces.cpp) gets the templated kernel, in which the laws are
 // inlined into the SIMD lanes; every other combination gets the generic kernel, which calls the laws
 // registered here through their type-erased form (LAMMPS GRANULAR's gran_sub_mod_register table, LIGGGHTS'
 // whitelist of styles with a generic fallback). The generic kernel runs the same arithmetic in the same
 // order, so it gives the same bits, only slower (tests/test_law_state.cpp).
 //
-// Adding a law: write its struct (a file under law/, as contact_law.hpp's laws: kName, from_settings, its
+// Adding a law: write its struct (a file under law/, as law/contact_law.hpp's laws: kName, from_settings, its
 // history slots for a tangential law, the operator()) and add one line to the registry (law/registry.cpp,
 // or register_tangential_law<Law>() from the code that needs it, as tests/two_spring_law.hpp does). It then
 // runs through the generic kernel; to give it a compiled kernel, add its combination to the whitelist.
@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "contact_law.hpp"
-#include "contact_models.hpp"
+#include "law/contact_law.hpp"
+#include "law/contact_models.hpp"
 #include "law/history.hpp"
 
 namespace dem {

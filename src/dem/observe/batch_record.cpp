@@ -1,7 +1,7 @@
 #include "observe/batch_record.hpp"
 
 #include "observe/measure.hpp"
-#include "snapshot.hpp"
+#include "observe/snapshot.hpp"
 
 namespace dem {
 

@@ -3,8 +3,8 @@
 
 #include <cstdint>
 
-#include "scene.hpp"
-#include "system.hpp"
+#include "scene/scene.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "snapshot.hpp"
-#include "system.hpp"
+#include "observe/snapshot.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 

@@ -18,7 +18,7 @@
 #include "observe/measure.hpp"
 #include "protocol/insertion.hpp"
 #include "protocol/settling.hpp"
-#include "snapshot.hpp"
+#include "observe/snapshot.hpp"
 
 namespace dem {
 

@@ -8,8 +8,8 @@
 
 #include <gsl/gsl_rng.h>
 
-#include "scene.hpp"
-#include "system.hpp"
+#include "scene/scene.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 

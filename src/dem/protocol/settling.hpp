@@ -4,8 +4,8 @@
 
 #include <functional>
 
-#include "scene.hpp"
-#include "system.hpp"
+#include "scene/scene.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 

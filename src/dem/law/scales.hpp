@@ -9,7 +9,7 @@ struct Scene;
 struct Material;
 
 // Rayleigh time of a sphere, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) with G = E / (2 (1 + nu))
-// (docs/physics.md §3). The one place it is computed: derived_scales, the blow-up messages (system.cpp) and,
+// (docs/physics.md §3). The one place it is computed: derived_scales, the blow-up messages (step/system.cpp) and,
 // through `dem check --json`, the pipeline use it.
 double rayleigh_time(double radius_m, double density_kg_m3, const Material& material);
 
@@ -46,7 +46,7 @@ std::string describe_scales(const Scene& scene, const DerivedScales& s);
 // The same scales as one JSON object (SI units, keys named as the struct fields), for `dem check --json`.
 // With a force model's name and kernel (dem check --json), those too: "contact_law" (the name dem check
 // prints, e.g. "viscoelastic+mindlin_deresiewicz+rolling_own_omega | cylinder+floor") and "force_kernel"
-// ("compiled" or "generic", forces.cpp).
+// ("compiled" or "generic", step/forces.cpp).
 std::string scales_json(const Scene& scene, const DerivedScales& s, const std::string& contact_law = "",
                         const std::string& force_kernel = "");
 

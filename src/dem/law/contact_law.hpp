@@ -7,7 +7,7 @@
 // Each piece names itself (kName, the scene's name for it, listed in the registry law/registry.cpp) and
 // reads its parameters from the scene (from_settings); a tangential law declares the history it keeps per
 // contact (kHistorySlots, law/history.hpp) and rotates, increments and caps it itself. The whitelisted
-// combinations are compiled as ContactLaw<N, T, R> (forces.cpp); the others run ContactLaw on the
+// combinations are compiled as ContactLaw<N, T, R> (step/forces.cpp); the others run ContactLaw on the
 // type-erased pieces of the registry (GenericLaw, law/registry.hpp), the same code through virtual calls.
 // Particle-particle and particle-wall contacts use the same code: a wall is the j side with infinite radius,
 // mass and inertia and zero velocity (docs/physics.md §2.6; LAMMPS granular_model.h ContactType PAIR/WALL).
@@ -20,7 +20,7 @@
 //   all outputs are the force/torques on i from j; j receives the opposite force.
 //
 // Why plain doubles and no branches: the pair loop evaluates the law over a batch of contacts at a time in a
-// loop that the compiler turns into SIMD lanes (contact_batch.hpp). That needs arithmetic it can see through
+// loop that the compiler turns into SIMD lanes (step/contact_batch.hpp). That needs arithmetic it can see through
 // (PlainVec3, not Eigen's expression templates and SSE intrinsics) and selects instead of branches (every
 // lane computes both sides; the unselected one may hold an inf or a NaN, which no one reads). The scalar
 // calls (walls, tests) run the very same code, so both give the same bits. Each select keeps the value the
@@ -33,9 +33,9 @@
 #include <iterator>
 #include <vector>
 
-#include "contact_models.hpp"
+#include "law/contact_models.hpp"
 #include "law/history.hpp"
-#include "material.hpp"
+#include "law/material.hpp"
 #include "types.hpp"
 
 namespace dem {

@@ -1,4 +1,4 @@
-#include "contact_batch.hpp"
+#include "step/contact_batch.hpp"
 
 #include <algorithm>
 #include <bit>

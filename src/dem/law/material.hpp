@@ -21,7 +21,7 @@ struct PairCoefficients {
   double sliding_friction = 0;            // mu
   double rolling_friction_m = 0;          // mu_r (length)
   // Derived by mix(), not a free parameter: mu E* / (4 G*), the Mindlin-Deresiewicz sliding displacement per
-  // unit normal overlap (contact_law.hpp). Kept here so that the pair loop does not divide per contact
+  // unit normal overlap (law/contact_law.hpp). Kept here so that the pair loop does not divide per contact
   // (a division is slow next to the law's multiplications; its measured share: bench/BENCHMARKS.md).
   double sliding_displacement_per_overlap = 0;
 };

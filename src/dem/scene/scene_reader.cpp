@@ -1,4 +1,4 @@
-#include "scene_reader.hpp"
+#include "scene/scene_reader.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -8,8 +8,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "scene_reader.hpp"
-#include "system.hpp"
+#include "scene/scene_reader.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 

@@ -1,9 +1,9 @@
 // The reference time step: one velocity-Verlet step written plainly, to read and to test the fast path
 // against (docs/physics.md §12). Every pair is tested by brute force, each contact goes through the scalar
-// contact law (contact_law.hpp, the very code the SIMD batches compile), the floor and the cylinder are
+// contact law (law/contact_law.hpp, the very code the SIMD batches compile), the floor and the cylinder are
 // written out, and the sums run in the plain order: for each particle, gravity, then its pairs (i, j) in
 // lexicographic order, then the floor, then the cylinder. That is the fast path's order too when the
-// system fits in one sweep block (forces.cpp), so there the two give the same bits; with several blocks
+// system fits in one sweep block (step/forces.cpp), so there the two give the same bits; with several blocks
 // they differ by the order of the sums only (tests/test_reference_step.cpp).
 //
 // Slow on purpose: O(N^2) pairs, no threads, no neighbour list, no batches. Periodic sides use the minimum
@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "system.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "container.hpp"
+#include "boundary/container.hpp"
 #include "law/history.hpp"
 #include "particles.hpp"
 

@@ -1,11 +1,11 @@
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "law/registry.hpp"
-#include "scales.hpp"
+#include "law/scales.hpp"
 
 namespace dem {
 

@@ -1,4 +1,4 @@
-#include "parallel.hpp"
+#include "step/parallel.hpp"
 
 #include <algorithm>
 #include <cstdlib>

@@ -1,9 +1,9 @@
 // The force sweep's lane kernels: the pair test and the velocity-Verlet kicks and drift, in SIMD lanes.
 //
-// One source (simd_kernels.cpp), written with Google Highway's portable vector operations and compiled by
+// One source (step/simd_kernels.cpp), written with Google Highway's portable vector operations and compiled by
 // Highway once per instruction set: AVX2 (four doubles a vector) and AVX-512 (eight). The SIMD level in use
-// (simd_level(), contact_batch.hpp: the best the CPU has, or lowered by DEM_SIMD) picks the compilation at
-// run time; at the baseline level (SSE2) the force sweep runs its scalar loops instead (forces.cpp). Every
+// (simd_level(), step/contact_batch.hpp: the best the CPU has, or lowered by DEM_SIMD) picks the compilation at
+// run time; at the baseline level (SSE2) the force sweep runs its scalar loops instead (step/forces.cpp). Every
 // lane computes the scalar code's operations in its order (no FMA: -ffp-contract=off, and no fused Highway
 // operation is used), so every level gives the same bits; the tests compare each compiled level with the
 // scalar code lane by lane (tests/test_contact_batch.cpp, tests/test_kick_lanes.cpp).
@@ -12,7 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "contact_batch.hpp"
+#include "step/contact_batch.hpp"
 
 namespace dem {
 
@@ -24,7 +24,7 @@ int lane_width(SimdLevel level);
 // batch when fewer lanes than this are free.
 inline constexpr int kMaxLaneWidth = 8;
 
-// The force sweep's pair test (forces.cpp) over listed pairs k .. k_end of a neighbour list, a vector of
+// The force sweep's pair test (step/forces.cpp) over listed pairs k .. k_end of a neighbour list, a vector of
 // pairs at a time: the same arithmetic as the scalar test, so the same contacts. For each pair it sets
 // in_contact[k] (0 or 1) and, where a contact has just opened, clears its history; each contact goes to the
 // batch (pair, particle, separation, squared distance and, for unequal spheres, reach), in the order of k.
@@ -48,7 +48,7 @@ struct PairSweep {
 std::uint32_t sweep_pairs(SimdLevel level, const PairSweep& in, std::uint32_t k, std::uint32_t k_end,
                           ContactBatch& b);
 
-// The kicks and drift of consecutive particles (the force sweep's finishing pass, forces.cpp
+// The kicks and drift of consecutive particles (the force sweep's finishing pass, step/forces.cpp
 // complete_particles). The particle arrays are Vec3 arrays (x, y, z consecutive), so a vector of particles
 // is three vectors of their components; each particle's factors (dt/2m, dt/2I) are spread over its three
 // lanes. Every value is computed with the scalar code's operations in its order (System::half_kick,

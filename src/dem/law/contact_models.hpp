@@ -1,5 +1,5 @@
 // The scene's choice of contact sub-models, as plain data (what the scene file says): the names of the
-// registered laws (law/registry.hpp) and their parameters. make_force_model (forces.cpp) turns it into a
+// registered laws (law/registry.hpp) and their parameters. make_force_model (step/forces.cpp) turns it into a
 // force kernel: a compiled one for a whitelisted combination, the generic one otherwise.
 #pragma once
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "container.hpp"
+#include "boundary/container.hpp"
 #include "types.hpp"
 
 namespace dem {

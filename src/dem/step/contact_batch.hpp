@@ -1,6 +1,6 @@
 // The pair loop's contact kernel: the contact law evaluated over a batch of contacts in SIMD lanes.
 //
-// The force sweep (forces.cpp) walks the neighbour list, tests each listed pair and copies each contact's
+// The force sweep (step/forces.cpp) walks the neighbour list, tests each listed pair and copies each contact's
 // geometry and state into a ContactBatch (structure of arrays); when the batch is full it calls
 // evaluate_batch, whose loop the compiler vectorises (plain doubles, no aliasing: #pragma GCC ivdep; the
 // law's selects as blends), and then adds the results to the particles in the pair loop's own order. The
@@ -17,14 +17,14 @@
 #include <cmath>
 #include <cstdint>
 
-#include "contact_law.hpp"
+#include "law/contact_law.hpp"
 
 namespace dem {
 
 enum class SimdLevel { Baseline = 0, Avx2 = 1, Avx512 = 2 };
 // The best level this CPU supports.
 // The levels are Google Highway's targets AVX2 (AVX2, FMA, BMI2, F16C) and AVX3 (AVX-512 F, VL, DQ, BW), as
-// detected by Highway, since the lane kernels (simd_kernels.hpp) are compiled for those.
+// detected by Highway, since the lane kernels (step/simd_kernels.hpp) are compiled for those.
 SimdLevel best_simd_level();
 // The level in use: the best, unless lowered by set_simd_level or the environment variable DEM_SIMD
 // (baseline, avx2 or avx512; a level the CPU lacks is refused with an error naming it).

@@ -1,11 +1,11 @@
-#include "scales.hpp"
+#include "law/scales.hpp"
 
 #include <cmath>
 #include <sstream>
 
 #include <gsl/gsl_sf_gamma.h>
 
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 namespace dem {
 

@@ -1,9 +1,9 @@
-#include "snapshot.hpp"
+#include "observe/snapshot.hpp"
 
 #include <stdexcept>
 
 #include "boundary/walls.hpp"
-#include "system.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 

@@ -1,11 +1,11 @@
-#include "reference_step.hpp"
+#include "step/reference_step.hpp"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "boundary/walls.hpp"
-#include "contact_law.hpp"
+#include "law/contact_law.hpp"
 #include "law/registry.hpp"
 
 namespace dem {
@@ -13,7 +13,7 @@ namespace dem {
 namespace {
 
 // The contact of particle i with j (or a wall, j_radius = 0 and infinite mass): the law's inputs in the
-// fast path's expressions (contact_batch.hpp: same operations, so the same bits), its output and its
+// fast path's expressions (step/contact_batch.hpp: same operations, so the same bits), its output and its
 // history, updated in place.
 template <class Law>
 ContactOutput evaluate(const Law& law, const PairCoefficients& c, const Particles& p, std::size_t i, const Vec3& normal,

@@ -1,7 +1,7 @@
 #include "boundary/walls.hpp"
-#include "parallel.hpp"
-#include "scales.hpp"
-#include "system.hpp"
+#include "law/scales.hpp"
+#include "step/parallel.hpp"
+#include "step/system.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -61,7 +61,7 @@ void System::refresh_equal_spheres() {
     e.inertia = p.inertia[0];
     for (std::size_t i = 1; i < p.size() && e.all_equal; ++i)
       e.all_equal = p.radius[i] == e.radius_m && p.mass[i] == e.mass_kg && p.inertia[i] == e.inertia;
-    // The pair loop's own expressions (forces.cpp), evaluated once.
+    // The pair loop's own expressions (step/forces.cpp), evaluated once.
     e.reach_m = e.radius_m + e.radius_m;
     e.radius_eff_m = e.radius_m * e.radius_m / e.reach_m;
     e.sqrt_radius_eff = std::sqrt(e.radius_eff_m);
@@ -238,7 +238,7 @@ void System::run_for(double duration_s) {
 }
 
 namespace {
-// The clause every blow-up message ends with, with the Rayleigh time of the particle (scales.hpp).
+// The clause every blow-up message ends with, with the Rayleigh time of the particle (law/scales.hpp).
 std::string likely_cause(const Particles& p, std::size_t i, const Material& m, double dt_s) {
   const double r = p.radius[i];
   const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * r * r * r);

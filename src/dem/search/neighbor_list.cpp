@@ -1,5 +1,5 @@
-#include "parallel.hpp"
-#include "neighbor_list.hpp"
+#include "search/neighbor_list.hpp"
+#include "step/parallel.hpp"
 
 #include <omp.h>
 

@@ -11,7 +11,7 @@ namespace dem {
 std::size_t min_parallel_particles();
 void set_min_parallel_particles(std::size_t n);
 
-// Blocks of the force sweep (forces.cpp: a block's rows and the reverse pairs within it are summed by one
+// Blocks of the force sweep (step/forces.cpp: a block's rows and the reverse pairs within it are summed by one
 // thread). sweep_block_particles() is the largest block, 8192 by default; a system of n particles is swept
 // in blocks of sweep_block_for(n) = n/8 rounded up, at least 256 and at most the largest, so that a small
 // system still has 8 blocks to share between the threads. Part of the summation order: it depends on n,

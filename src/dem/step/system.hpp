@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "contact_law.hpp"
-#include "contact_models.hpp"
-#include "container.hpp"
-#include "material.hpp"
-#include "neighbor_list.hpp"
+#include "boundary/container.hpp"
+#include "law/contact_law.hpp"
+#include "law/contact_models.hpp"
+#include "law/material.hpp"
 #include "particles.hpp"
+#include "search/neighbor_list.hpp"
 
 namespace dem {
 
@@ -38,7 +38,7 @@ struct SystemSettings {
 // The details (force_on_i, tangential_on_i, normal_N, sliding) are for observers only: System::advance
 // leaves them out on all but its last step (System::contact_details_current says whether they belong to the
 // last step). The time loop itself stores force_on_i and torque_on_j only for a pair whose partner lies in a
-// later sweep block (forces.cpp), whose second pass adds them to the partner; torque_on_j is not an output.
+// later sweep block (step/forces.cpp), whose second pass adds them to the partner; torque_on_j is not an output.
 struct PairForces {
   std::vector<Vec3> force_on_i;       // detail: total contact force on i (N); j receives the opposite
   std::vector<Vec3> tangential_on_i;  // detail: tangential part (N)
@@ -78,13 +78,13 @@ struct ForcePass {
   bool advance_history = true;
 };
 
-// Which kernel evaluates the contacts (forces.cpp): one compiled for the scene's combination of laws (the
+// Which kernel evaluates the contacts (step/forces.cpp): one compiled for the scene's combination of laws (the
 // whitelist in law/registry.cpp), or the generic one, which calls the registered laws through their
 // type-erased form (the same arithmetic, so the same results, but slower).
 enum class ForceKernel { Compiled, Generic };
 const char* force_kernel_name(ForceKernel kernel);  // "compiled" or "generic"
 
-// The compiled force computation for one law and one set of boundaries (see forces.cpp).
+// The compiled force computation for one law and one set of boundaries (see step/forces.cpp).
 class ForceModel {
  public:
   virtual ~ForceModel() = default;
@@ -194,7 +194,7 @@ class System {
 
   bool drift();  // first half kick and drift of step(); returns the displacement check
   // One particle's pieces of the velocity-Verlet step, shared by drift() and the force evaluation's second
-  // pass (forces.cpp), which must give the same bits: v += h F/m, w += h T/I; x += dt v; and the displacement
+  // pass (step/forces.cpp), which must give the same bits: v += h F/m, w += h T/I; x += dt v; and the displacement
   // check, written !(d <= limit) so that a non-finite position also counts as moved.
   static void half_kick(Particles& p, std::size_t i, double half_dt) {
     p.velocity[i] += (half_dt / p.mass[i]) * p.force[i];

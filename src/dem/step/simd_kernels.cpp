@@ -1,10 +1,10 @@
-// The lane kernels of simd_kernels.hpp in Google Highway's portable operations. Highway's foreach_target
+// The lane kernels of step/simd_kernels.hpp in Google Highway's portable operations. Highway's foreach_target
 // includes this file once per instruction set it compiles (HWY_TARGET_INCLUDE below), each time inside the
 // namespace dem::N_<TARGET>; the kernels are written for the AVX2 and AVX-512 targets (the others are
-// disabled: the baseline level runs the scalar loops of forces.cpp), and the dispatch at the bottom calls
+// disabled: the baseline level runs the scalar loops of step/forces.cpp), and the dispatch at the bottom calls
 // the one of the level in use. Only operations that round like their scalar counterparts are used (Add, Sub,
 // Mul, Div; no MulAdd), so each lane gives the scalar code's bits.
-#include "simd_kernels.hpp"
+#include "step/simd_kernels.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -17,7 +17,7 @@
 #define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4)
 #endif
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "simd_kernels.cpp"
+#define HWY_TARGET_INCLUDE "step/simd_kernels.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
 
 #include <hwy/cache_control.h>
@@ -293,9 +293,9 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace dem {
 // The dispatch: the compilation of the level in use. The levels' CPU requirements are Highway's targets'
-// (contact_batch.cpp best_simd_level), so a level at or below the best runs on this CPU.
+// (step/contact_batch.cpp best_simd_level), so a level at or below the best runs on this CPU.
 #if !(HWY_TARGETS & HWY_AVX2) || !(HWY_TARGETS & HWY_AVX3)
-#error "simd_kernels.cpp: Highway did not compile its AVX2 and AVX-512 targets"
+#error "step/simd_kernels.cpp: Highway did not compile its AVX2 and AVX-512 targets"
 #endif
 
 bool has_lane_kernels(SimdLevel level) { return level == SimdLevel::Avx2 || level == SimdLevel::Avx512; }

@@ -31,12 +31,12 @@
 #include <omp.h>
 
 #include "boundary/walls.hpp"
-#include "contact_batch.hpp"
-#include "parallel.hpp"
-#include "contact_law.hpp"
+#include "law/contact_law.hpp"
 #include "law/registry.hpp"
-#include "simd_kernels.hpp"
-#include "system.hpp"
+#include "step/contact_batch.hpp"
+#include "step/parallel.hpp"
+#include "step/simd_kernels.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 
@@ -68,7 +68,7 @@ class CompiledForceModel final : public ForceModel {
   }
 
  private:
-  // Particles per sweep block: sweep_block_for(n) (parallel.hpp), n/8 up to 65,536 particles, 8192 above.
+  // Particles per sweep block: sweep_block_for(n) (step/parallel.hpp), n/8 up to 65,536 particles, 8192 above.
   // It is part of the summation order. The contacts of a packing in spatial order join particles at most
   // ~530 places apart (the base case's packing), so few cross a block boundary: 9.1 % with blocks of 2048,
   // 3.0 % with the base case's 5625 (n/8; bench/cross-block.py counts them). On the base packing (45,000)
@@ -150,7 +150,7 @@ class CompiledForceModel final : public ForceModel {
   // whether one moved past half the skin. record_details: also the per-pair results only observers read.
   //
   // The rows are walked in order; each contact goes to a batch, which is evaluated in SIMD lanes when full
-  // (contact_batch.hpp) and then added to its particles in the order the contacts were found, so that a
+  // (step/contact_batch.hpp) and then added to its particles in the order the contacts were found, so that a
   // particle's sum is gravity, then its block's contacts in that order (see the top of the file).
   bool sweep_block(System& s, std::size_t b, std::size_t block, bool record_details, SimdLevel level,
                    ContactBatch& batch, ContactBatch& walls, const Finish& finish, std::size_t& finished_from) {
@@ -191,7 +191,7 @@ class CompiledForceModel final : public ForceModel {
     } else {
       batch.equal_filled = false;
     }
-    // The pair test in lanes where the level has lane kernels (simd_kernels.hpp), over the block's pairs in
+    // The pair test in lanes where the level has lane kernels (step/simd_kernels.hpp), over the block's pairs in
     // order, with the same results. Not while every open pair's history is to be cleared (the first sweep
     // of a new list).
     if (has_lane_kernels(level) && !clear_every_open_pair && nl.pair_row.size() == nl.pair_count() &&
@@ -327,7 +327,7 @@ class CompiledForceModel final : public ForceModel {
 
   // Particles from..to-1, whose sums are complete: the second half kick and, with drift, the next step's
   // first half kick and drift (System::half_kick, System::drift's arithmetic, in the same order), in lanes
-  // where the level has lane kernels (simd_kernels.hpp, the same bits). Returns whether one of them moved
+  // where the level has lane kernels (step/simd_kernels.hpp, the same bits). Returns whether one of them moved
   // past half the skin.
   static bool kick_particles(System& s, std::size_t from, std::size_t to, double half_dt, bool drift,
                              bool have_reference, SimdLevel level) {
