@@ -64,7 +64,7 @@ threads_per_run: 1         # runs are independent: Snakemake runs one per core
 # (seeds[0:repeats] above); its error in an output is |mean - reference mean| / (sd of the reference's
 # repeats), and a shortcut is "safe" for that output when the error is below safe_sigma.
 # Knobs (the values are what the knob is set to; the reference value is the base scene's):
-#   dt_over_rayleigh       time.step = value x T_R (T_R from the material, src/dem/scales.cpp), with
+#   dt_over_rayleigh       time.step = value x T_R (T_R from the material, src/dem/law/scales.cpp), with
 #                          time.allow_unstable: true so that the engine runs any step and its blow-up
 #                          detector decides; a run that blows up is recorded as "unstable"
 #   youngs_modulus_Pa      E of particles and walls; dt stays the reference's fraction of T_R(E), and the
