@@ -65,3 +65,13 @@ endif()
 add_test(NAME repo.no_outside_references
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_outside_references.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(repo.no_outside_references PROPERTIES LABELS "unit")
+# The docs name only source files that exist (a move must carry README.md and docs/ along); and the check
+# fails on a tree whose README names a missing file (the fixture), so it is not vacuous.
+add_test(NAME repo.doc_paths_exist
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/doc_paths_exist.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME repo.doc_paths_exist_fails_on_a_missing_path
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/doc_paths_exist.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/repo/missing_path_fixture)
+set_tests_properties(repo.doc_paths_exist PROPERTIES LABELS "unit")
+set_tests_properties(repo.doc_paths_exist_fails_on_a_missing_path PROPERTIES LABELS "unit"
+                     PASS_REGULAR_EXPRESSION "FAIL: README.md names src/dem/step/no_such_file.cpp, which does not exist")
