@@ -11,7 +11,7 @@
 
 #include "protocol/feeding_observer.hpp"
 #include "protocol/settling.hpp"
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 namespace fill_profile {
 

@@ -26,8 +26,8 @@
 
 #include "fill_analysis.hpp"
 #include "protocol/feeding.hpp"
-#include "scene_reader.hpp"
-#include "system.hpp"
+#include "scene/scene_reader.hpp"
+#include "step/system.hpp"
 
 namespace {
 

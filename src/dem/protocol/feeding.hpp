@@ -7,7 +7,7 @@
 #include <string>
 
 #include "protocol/feeding_observer.hpp"
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 namespace dem {
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "protocol/feeding_observer.hpp"
-#include "scene.hpp"
-#include "system.hpp"
+#include "scene/scene.hpp"
+#include "step/system.hpp"
 
 namespace dem {
 
