@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>  // getpid
+
 #include "fill_analysis.hpp"
 #include "protocol/feeding.hpp"
 #include "protocol_support.hpp"
@@ -75,7 +77,9 @@ struct ObservedRun {
 const ObservedRun& observed_run() {
   static const ObservedRun* run = [] {
     auto* r = new ObservedRun{{}, small_fill()};
-    const fs::path dir = fs::current_path() / "observer_runs";
+    // One folder per test process: CTest runs each test of this file as its own process, in parallel, and
+    // every one of them makes these two runs.
+    const fs::path dir = fs::current_path() / ("observer_runs_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     const std::string plain = (dir / "plain.h5").string(), observed = (dir / "observed.h5").string();
     fs::remove(plain);
@@ -91,6 +95,7 @@ const ObservedRun& observed_run() {
         throw std::runtime_error("the observed run differs in " + name);
     }
     if (a.size() != b.size()) throw std::runtime_error("the observed run has other datasets");
+    fs::remove_all(dir);
     return r;
   }();
   return *run;
