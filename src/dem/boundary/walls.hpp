@@ -34,7 +34,7 @@ struct CylinderWall {
   static CylinderWall of(const Container& c) { return {c.cylinder_radius_m}; }
 
   // rho = sqrt(x^2 + y^2), rather than std::hypot, whose guards against overflow and underflow are moot for
-  // a container's coordinates (1e-150 < |x| < 1e150 m); hypot was 3-6 % of the step's samples in perf.
+  // a container's coordinates (1e-150 < |x| < 1e150 m) and cost a share of the step (bench/BENCHMARKS.md).
   static double axis_distance(const Vec3& x) { return std::sqrt(x.x() * x.x() + x.y() * x.y()); }
   // delta = rho + r - R, from rho (the sweep computes rho once for the overlap and, if any, the normal).
   double overlap_at(double rho, double r) const { return rho + r - radius_m; }

@@ -256,7 +256,7 @@ struct MindlinDeresiewicz {
     const PlainVec3 capped = d * (max_displacement_m / displacement);
     const PlainVec3 sliding_force = -limit_N / max_displacement_m * capped;
     // Sticking. The reciprocals are taken apart from the chain sqrt -> xi -> sqrt(xi) that the force waits
-    // on, so that the divisions overlap with it (perf: this chain was a third of the pair loop's samples).
+    // on, so that the divisions overlap with it (perf found the chain the pair loop's longest; bench/BENCHMARKS.md).
     const double xi = 1.0 - displacement * (1.0 / max_displacement_m);
     PlainVec3 force = select(displacement > 0,
                              (-limit_N * (1.0 - xi * std::sqrt(xi)) * (1.0 / displacement)) * d, PlainVec3{});

@@ -15,10 +15,11 @@
 // of the particle arrays, not the threads' shares.
 //
 // Why blocks: one thread sweeps a block's rows in order, and a contact whose two particles both lie in the
-// block adds its force to both at once (97 % of the contacts of the base case's packing in spatial order,
-// in its blocks of 5625). Only the reverse pairs that reach back into an earlier block (swept by another
-// thread, maybe not yet) are stored per pair and left to the second pass, together with the half kick and
-// drift of the block's particles up to the last one they reach; the block's sweep finishes the rest itself.
+// block adds its force to both at once (nearly all contacts of a packing in spatial order; the share is in
+// bench/BENCHMARKS.md, "Figures moved from code comments"). Only the reverse pairs that reach back into an
+// earlier block (swept by another thread, maybe not yet) are stored per pair and left to the second pass,
+// together with the half kick and drift of the block's particles up to the last one they reach; the block's
+// sweep finishes the rest itself.
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -70,11 +71,10 @@ class CompiledForceModel final : public ForceModel {
  private:
   // Particles per sweep block: sweep_block_for(n) (step/parallel.hpp), n/8 up to 65,536 particles, 8192 above.
   // It is part of the summation order. The contacts of a packing in spatial order join particles at most
-  // ~530 places apart (the base case's packing), so few cross a block boundary: 9.1 % with blocks of 2048,
-  // 3.0 % with the base case's 5625 (n/8; bench/cross-block.py counts them). On the base packing (45,000)
-  // n/8 was 1.05-1.15x faster than blocks of 2048 on 1 and 2 threads, since a contact within a block adds
-  // its reaction at once (sweep_block) and a block's particles stay in the L2 cache. Eight blocks still let
-  // two threads share them evenly.
+  // ~530 places apart (the base case's packing), so few cross a block boundary (bench/cross-block.py counts
+  // them). n/8 is faster than smaller blocks (bench/BENCHMARKS.md has the shares and the speed-up), since a
+  // contact within a block adds its reaction at once (sweep_block) and a block's particles stay in the L2
+  // cache. Eight blocks still let two threads share them evenly.
 
   // How far ahead of a row its partners' state is fetched (flush): a little more than the largest j - i of
   // the base packing in spatial order (~530).
@@ -95,8 +95,8 @@ class CompiledForceModel final : public ForceModel {
   // the state of its own particles and of partners j > i, so never of an earlier block, which is the only
   // kind the second pass (kick, drift) can be writing at the time; and the particles a sweep finishes are
   // read by no other block's rows. Each particle's sums keep their fixed order, so the bits do not depend on
-  // the threads. (Finishing in the sweep: 1.14-1.16x on 2 threads on the base packing; the second pass and
-  // its wait had been a sixth of the step.)
+  // the threads. (Finishing in the sweep took most of the second pass and its wait off the step; the
+  // measured gain is in bench/BENCHMARKS.md.)
   template <bool Kick, bool Drift>
   bool passes(System& s, const ForcePass& pass) {
     const double half_dt = pass.half_kick_s;
@@ -313,8 +313,8 @@ class CompiledForceModel final : public ForceModel {
     flush_walls(s, walls, level);
     // The particles up to the last one an earlier block reaches are the second pass's, and a few more: the
     // other threads read those, and a particle's Vec3s share 64-byte lines with up to three neighbours'
-    // on each side, whose writing would take the lines from the readers' caches (at 5,000 particles that
-    // made 2 threads no faster than 1).
+    // on each side, whose writing would take the lines from the readers' caches (in small systems that made
+    // 2 threads no faster than 1; bench/BENCHMARKS.md).
     constexpr std::size_t kLineNeighbours = 3;
     finished_from = last_reached == from ? from : std::min(to, last_reached + kLineNeighbours);
     from = finished_from;
@@ -448,10 +448,11 @@ class CompiledForceModel final : public ForceModel {
 
   // Particles touch a wall sparsely along the arrays (the cylinder: one in eight of the base packing, spread
   // over the whole block), so a wall contact's history and results lie on cache lines the hardware does not
-  // fetch ahead, and each contact waited for its history (9 % of the step's samples in perf). A slot that
+  // fetch ahead, and each contact waited for its history (a visible share of perf's samples of the step,
+  // bench/BENCHMARKS.md). A slot that
   // was a contact at the last evaluation (overlap != 0) will most likely be one again, so its history and
-  // force are fetched a few particles ahead (the results written only were no slower without; fetching
-  // them too cost 2 %); for the others the particle's own, cached, slot is named instead, so that there is
+  // force are fetched a few particles ahead (not the results, which are only written: fetching them too
+  // was slower); for the others the particle's own, cached, slot is named instead, so that there is
   // no branch. (always_inline: GCC counts prefetches as no side effect, so it took a function of them for
   // pure and dropped the call.)
   [[gnu::always_inline]] static void prefetch_wall_slots(const WallContacts& wc, std::size_t i, std::size_t n) {
