@@ -31,6 +31,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import check_reproduction  # noqa: E402  (the key numbers and the check's rule)
 import export_runs  # noqa: E402
 import janssen_checks  # noqa: E402  (Janssen's predictions as rules that can fail)
+import literature_checks  # noqa: E402  (the basic case against the published literature's ranges)
 
 SIMD_FLAGS = ["sse2", "sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512bw", "avx512vl"]
 
@@ -95,18 +96,40 @@ def latex_to_markdown(text):
     return text.replace("|", "\\|")
 
 
-def compare_claims(ours_tex, theirs_tex, theirs_name):
-    """The claims' verdicts of this record beside another's (e.g. paper against quick): which survive."""
-    if not (os.path.exists(ours_tex) and os.path.exists(theirs_tex)):
-        return [f"(no claims table in {theirs_tex if os.path.exists(ours_tex) else ours_tex})"]
-    theirs = {row[0]: row for row in claims_rows(theirs_tex)}
-    lines = [f"| claim | verdict here | verdict in {theirs_name} | same |", "|---|---|---|---|"]
-    for row in claims_rows(ours_tex):
-        other = theirs.get(row[0])
-        there = latex_to_markdown(other[2]) if other else "(not in that record)"
-        lines.append(f"| {latex_to_markdown(row[0])} | {latex_to_markdown(row[2])} | {there} | "
-                     f"{'yes' if other and other[2] == row[2] else 'no'} |")
-    return lines
+def verdict_pairs(record_dir):
+    """Every verdict of a record, as (group, statement, verdict) in the README's order: the seed paper's claims,
+    the checks of the set-up, Janssen's predictions and the literature's ranges."""
+    pairs = []
+    claims_tex = os.path.join(record_dir, "generated", "claims.tex")
+    if os.path.exists(claims_tex):
+        for table, group in (("ClaimsTable", "seed paper's claim"), ("ValidationTable", "check of the set-up")):
+            pairs += [(group, latex_to_markdown(r[0]), latex_to_markdown(r[2]).strip("*"))
+                      for r in claims_rows(claims_tex, table)]
+    study_json = os.path.join(record_dir, "study", "study.json")
+    if os.path.exists(study_json):
+        with open(study_json) as f:
+            study = json.load(f)
+        pairs += [("Janssen's prediction", p, v) for p, _, v, _ in janssen_checks.verdict_rows(study)]
+        pairs += [("literature range", w, v) for w, _, _, _, v in literature_checks.verdict_rows(study)]
+    return pairs
+
+
+def compare_records(ours_dir, theirs_dir, theirs_name):
+    """This record's verdicts beside another's (e.g. paper against quick): which conclusions survive the
+    change of scale. A statement is matched by its text; the Janssen rows name the friction at which D is
+    varied, which both profiles share."""
+    ours, theirs = verdict_pairs(ours_dir), verdict_pairs(theirs_dir)
+    if not ours or not theirs:
+        return [f"(no verdicts in {theirs_dir if ours else ours_dir})"]
+    there = {(g, s): v for g, s, v in theirs}
+    lines = [f"| kind | statement | verdict here | verdict in {theirs_name} | same |", "|---|---|---|---|---|"]
+    same = 0
+    for group, statement, verdict in ours:
+        other = there.get((group, statement))
+        same += other == verdict
+        lines.append(f"| {group} | {statement} | **{verdict}** | {other or '(not in that record)'} | "
+                     f"{'yes' if other == verdict else 'no'} |")
+    return [f"{same} of {len(ours)} verdicts are the same in both records.", ""] + lines
 
 
 def summary_text(entry, scale=1.0, digits=3):
@@ -272,8 +295,10 @@ def write_readme(args, record_dir, runs, info):
                 "variable", "symbol", "seed paper: basic value", "seed paper: range", "this record: basic value",
                 "this record: range"])
     if args.compare_with:
-        lines += ["", f"## Comparison with the record `{args.compare_with}`", ""] + compare_claims(
-            claims_tex, os.path.join(args.compare_with, "generated", "claims.tex"), args.compare_with)
+        lines += ["", f"## Comparison with the record `{args.compare_with}`", "",
+                  "Which conclusions survive the scaling down: every verdict of this README beside the same "
+                  "statement's verdict in the other record.", ""] + compare_records(
+            record_dir, args.compare_with, args.compare_with)
     study_json = os.path.join(record_dir, "study", "study.json")
     lines += ["", "## Comparison with Janssen's model", ""] + janssen_comparisons(study_json)
     if os.path.exists(study_json):
@@ -284,6 +309,15 @@ def write_readme(args, record_dir, runs, info):
                   "decreases with depth), with their numbers per case in the table:", "",
                   "| prediction | this reproduction | verdict | rule |", "|---|---|---|---|"]
         lines += [f"| {p} | {m} | **{v}** | {r} |" for p, m, v, r in janssen_checks.verdict_rows(study)]
+    if os.path.exists(study_json):
+        lines += ["", "## Comparison with the published literature", "",
+                  "The seed paper's basic case (D = 20 d, μ_w = 0.3) against the ranges docs/physics.md §9 expects, "
+                  "each with its tag: [S] sourced, [L, p%] quoted from memory of the literature with confidence p, "
+                  "[I] derived here (study/scripts/literature_checks.py; docs/reproduction.md gives the rule: "
+                  "inside when the 95 % interval over repeats overlaps the range, outside when it lies wholly "
+                  "beside it, not resolved when it is wider than the range).", "",
+                  "| quantity | expected | source | this reproduction | verdict |", "|---|---|---|---|---|"]
+        lines += [f"| {w} | {e} | {s} | {m} | **{v}** |" for w, e, s, m, v in literature_checks.verdict_rows(study)]
     lines += ["", "## Key numbers", "",
               "What `make check-reproduction` compares: per case, the mean over repeats of each repeat's own value. "
               "The last column is the smallest move of the mean (both runs with this record's repeats) that the check "
