@@ -23,7 +23,8 @@ profiles:
     fill_height_d: 125
     deep_fill_height_d: 222     # about 80,000 spheres at D = 20 d ...
     deep_particles: 80000       # ... exactly Table 1's largest N (overrides the fill-height rule)
-    periodic_box_d: 20
+    periodic_box_d: 10          # the hydrostatic check needs the full height, not the width: 10 d keeps
+                                # 125 d of depth at a quarter of 20 d's spheres (docs/reproduction.md)
     batches: 9
     deep_batches: 16
     settle_max_time_s: 2.0
