@@ -313,9 +313,11 @@ def write_readme(args, record_dir, runs, info):
         lines += ["", "## Comparison with the published literature", "",
                   "The seed paper's basic case (D = 20 d, μ_w = 0.3) against the ranges docs/physics.md §9 expects, "
                   "each with its tag: [S] sourced, [L, p%] quoted from memory of the literature with confidence p, "
-                  "[I] derived here (study/scripts/literature_checks.py; docs/reproduction.md gives the rule: "
-                  "inside when the 95 % interval over repeats overlaps the range, outside when it lies wholly "
-                  "beside it, not resolved when it is wider than the range).", "",
+                  "[I] derived here. σ_sat and λ are compared at D = 20 d only; the numbers without a scale at the "
+                  "μ_w = 0.3 case nearest to it, named in the table (study/scripts/literature_checks.py; "
+                  "docs/reproduction.md gives the rule: inside when the 95 % interval over repeats overlaps the "
+                  "range, outside when it lies wholly beside it, not resolved when it overlaps but is wider than "
+                  "the range).", "",
                   "| quantity | expected | source | this reproduction | verdict |", "|---|---|---|---|---|"]
         lines += [f"| {w} | {e} | {s} | {m} | **{v}** |" for w, e, s, m, v in literature_checks.verdict_rows(study)]
     lines += ["", "## Key numbers", "",
