@@ -11,8 +11,10 @@ The record holds only small products, never run files:
                              and the claims' verdicts as JSON
   trade/trade.json           the speed-accuracy trade's summary
   runs.csv, batches.csv      one row per run, one row per batch of every run (study/scripts/export_runs.py)
-  README.md                  commit, machine, date, time taken, the claims with their verdicts, the key numbers
-                             with the smallest move of each that check_reproduction.py detects
+  README.md                  commit, machine, date, time taken (with results/<profile>/record-notes.md, the
+                             operator's account of how the run was made, where there is one), the claims with
+                             their verdicts, the key numbers with the smallest move of each that
+                             check_reproduction.py detects
 Whatever the record directory held before is replaced.
 """
 import argparse
@@ -266,6 +268,10 @@ def write_readme(args, record_dir, runs, info):
         lines += [f"  - {t[0]} to {t[1]}: {float(t[2]) / 60:.1f} min, {t[3]} cores, exit status {t[4]}" for t in times]
     else:
         lines.append("- the pipeline's wall clock: not recorded (the run was not made with `make paper`)")
+    notes = os.path.join(args.results, "record-notes.md")
+    if os.path.exists(notes):  # what the run's operator wrote about how it ran (parts, stops, reruns)
+        with open(notes) as f:
+            lines += ["", "How the run was made (from `record-notes.md` in the results):", "", f.read().strip()]
     lines += ["", "Per case (minutes of simulation, summed over its repeats):", "", "| case | runs | minutes |", "|---|---|---|"]
     by_case = {}
     for r in cases:
