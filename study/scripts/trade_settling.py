@@ -5,17 +5,15 @@ was not met ended at feeding.settle.max_time; the run file flags it (/batches/se
 This counts such batches over every run of the study and, separately, of the speed-accuracy trade, and
 writes settling.tex: macros for the text and \\SettleUnmetList, the runs that have any, with their batches."""
 import json
+import os
+import sys
 
 import h5py
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from settling_text import describe  # noqa: E402  (batches numbered from 1, as dem's log numbers them)
+
 snakemake = globals()["snakemake"]
-
-
-def describe(items):
-    """items: (case, seed, batch indices, batches) -> 'case seed s: batches 0, 3 of 8; ...'."""
-    parts = [f"\\texttt{{{case.replace('_', chr(92) + '_')}}} seed {seed}: batch{'es' if len(idx) > 1 else ''} "
-             f"{', '.join(str(i) for i in idx)} of {n}" for case, seed, idx, n in items]
-    return "; ".join(parts) if parts else "none"
 
 
 study = []
