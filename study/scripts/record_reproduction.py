@@ -92,6 +92,7 @@ def claims_rows(claims_tex, table="ClaimsTable"):
 def latex_to_markdown(text):
     """Enough of LaTeX for the claims' cells to read in Markdown: math stays as $...$, commands are dropped."""
     text = re.sub(r"\\textbf\{([^}]*)\}", r"**\1**", text)
+    text = re.sub(r"\\ensuremath\{((?:[^{}]|\{[^{}]*\})*)\}", r"$\1$", text)  # the claims' numbers with errors
     text = re.sub(r"\\(?:texttt|emph)\{([^}]*)\}", r"\1", text)
     text = re.sub(r"\\ref\{fig:([^}]*)\}", r"`\1`", text)  # the paper's figure labels, by name
     text = text.replace("\\,", " ").replace("\\%", "%").replace("~", " ").replace("\\_", "_").replace("$\\ge", "$\\geq")
