@@ -1,4 +1,4 @@
-"""The reproduction set beside the published literature, for the reproduction record's README
+"""A reproduction's basic case set beside the published literature, for the reproduction record's README
 (record_reproduction.py; docs/reproduction.md, "The published literature").
 
 The expectations are those of docs/physics.md §9 ("Expected results of the study") and §10.6, each with the
