@@ -88,8 +88,10 @@ std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 #define EXPECT_SAME_BITS(a, b) EXPECT_EQ(bits(a), bits(b)) << #a << " = " << (a) << ", " << #b << " = " << (b)
 
 // Returns how many of the contacts slide, so that the caller can check that both regimes were covered.
-template <class Law>
-int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& coeffs) {
+// `reference` is the scalar law the lanes are compared with: by default the batch's own.
+template <class Law, class Reference = Law>
+int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& coeffs,
+                                       const Reference& reference) {
   const double dt = 2e-6;
   const std::vector<Contact> contacts = random_contacts(61, 20261215);  // 61 = 7 x 8 + 5: a remainder
   int sliding = 0;
@@ -122,7 +124,7 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
       in.dt_s = dt;
       ContactHistory h;
       h.slot[0] = c.h;
-      const ContactOutput o = law(coeffs, in, h);
+      const ContactOutput o = reference(coeffs, in, h);
       const Vec3 arm = in.normal.cross(o.tangential_force);
       const Vec3 f = o.normal_force + o.tangential_force;
       const Vec3 tj = c.rj * arm + o.rolling_torque_j;
@@ -149,11 +151,16 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
   }
   return sliding;
 }
+template <class Law>
+int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& coeffs) {
+  return expect_batch_gives_the_scalar_bits(law, coeffs, law);
+}
 
 // The same for wall contacts (evaluate_batch<Law, true>): the wall is the j side, its normal and overlap
 // given, against the scalar form of the sweep's wall contact before the batches.
-template <class Law>
-void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& coeffs) {
+template <class Law, class Reference = Law>
+void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& coeffs,
+                                             const Reference& reference) {
   const double dt = 2e-6;
   const std::vector<Contact> contacts = random_contacts(37, 7);  // 37 = 4 x 8 + 5
   for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
@@ -200,7 +207,7 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
       in.dt_s = dt;
       ContactHistory h;
       h.slot[0] = c.h;
-      const ContactOutput o = law(coeffs, in, h);
+      const ContactOutput o = reference(coeffs, in, h);
       const Vec3 f = o.normal_force + o.tangential_force;
       const Vec3 t = c.ri * n.cross(o.tangential_force) + o.rolling_torque_i;
       const double* force[3] = {b.fx, b.fy, b.fz};
@@ -220,6 +227,11 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
       }
     }
   }
+}
+
+template <class Law>
+void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& coeffs) {
+  expect_wall_batch_gives_the_scalar_bits(law, coeffs, law);
 }
 
 PairCoefficients glass_pair() {
@@ -245,6 +257,43 @@ TEST(ContactBatch, MindlinDeresiewiczLawGivesTheScalarBitsAtEverySimdLevel) {
     EXPECT_GE(sliding, 3);  // both regimes compared (40 and 57 of the 61 slide with this seed)
     EXPECT_LE(sliding, 58);
   }
+}
+
+// The study's kernel without tangential damping (the undamped compilation, step/forces.cpp's whitelist) gives
+// the bits of the registered law at gamma_t = 0, in pair and wall contacts, at every level. Both regimes are
+// covered: sliding (the capped history) and sticking (the force from xi^{3/2}).
+TEST(ContactBatch, UndampedMindlinDeresiewiczGivesTheGeneralLawsBitsAtZeroDamping) {
+  const ContactLaw<HertzViscoelastic, MindlinDeresiewiczUndamped, RollingOwnOmega> undamped{{2e-5, 1.5}, {}, {}};
+  const ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega> general{{2e-5, 1.5}, {0.0}, {}};
+  const int sliding = expect_batch_gives_the_scalar_bits(undamped, glass_pair(), general);
+  EXPECT_GE(sliding, 3);
+  EXPECT_LE(sliding, 58);
+  const Material m{};
+  expect_wall_batch_gives_the_scalar_bits(undamped, mix(m, m, Material{1e7, 0.29, 0.5, 2e-6}), general);
+}
+
+// And it is a different law where gamma_t > 0: this comparison can fail (the test above is not vacuous).
+TEST(ContactBatch, UndampedMindlinDeresiewiczDiffersFromTheDampedLaw) {
+  const ContactLaw<HertzViscoelastic, MindlinDeresiewiczUndamped, RollingOwnOmega> undamped{{2e-5, 1.5}, {}, {}};
+  const ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega> damped{{2e-5, 1.5}, {0.4}, {}};
+  ContactBatch a, b;
+  const std::vector<Contact> contacts = random_contacts(61, 20261215);
+  fill(a, contacts);
+  fill(b, contacts);
+  evaluate_batch(undamped, glass_pair(), 2e-6, a, SimdLevel::Baseline);
+  evaluate_batch(damped, glass_pair(), 2e-6, b, SimdLevel::Baseline);
+  int differ = 0;
+  for (int l = 0; l < a.count; ++l) differ += bits(a.ftx[l]) != bits(b.ftx[l]);
+  EXPECT_GT(differ, 0);
+}
+
+// The undamped compilation refuses a damped scene's settings (the whitelist must not pick it there).
+TEST(ContactBatch, UndampedMindlinDeresiewiczRefusesDamping) {
+  ContactModelSettings s;
+  s.tangential_damping_ratio = 0.4;
+  EXPECT_THROW(MindlinDeresiewiczUndamped::from_settings(s), std::logic_error);
+  s.tangential_damping_ratio = 0;
+  EXPECT_EQ(MindlinDeresiewiczUndamped::from_settings(s).damping_ratio, 0.0);
 }
 
 TEST(ContactBatch, WallContactsGiveTheScalarBitsAtEverySimdLevel) {

@@ -7,6 +7,7 @@
 // and a NaN.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "law/contact_law.hpp"
 #include "particles.hpp"
 #include "step/contact_batch.hpp"
 #include "step/simd_kernels.hpp"
@@ -150,6 +152,57 @@ TEST(KickLanes, ANonFinitePositionCountsAsMoved) {
       for (std::size_t i = 0; i < 16; ++i) still.ref[i] = still.x[i];
       EXPECT_FALSE(lane_kick_drift(level, still, 0, 16, 0, 0, true, true, 1e-10)) << simd_level_name(level);
     }
+}
+
+// Model A's rolling torque in lanes (rolling_torque) against the scalar function the force sweep used before
+// (rolling_torque_on_particle, added to the torque; nothing where the resistance is zero): every torque
+// bit for bit, particles outside the range untouched. The resistances are drawn so that every group mixes
+// the three cases: no resistance, a bound that holds the particle (|needed| <= bound: the torque that stops
+// its spin) and one that caps it (|needed| > bound), and one group has no resistance at all (skipped).
+TEST(RollingLanes, LanesGiveTheScalarRollingTorqueBitsAtEverySimdLevel) {
+  const std::vector<SimdLevel> levels = lane_levels_here();
+  if (levels.empty()) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512: no lane kernels to compare";
+  const double dt = 2e-6;
+  int held = 0, capped = 0, none = 0;
+  for (SimdLevel level : levels)
+    for (std::size_t n : {std::size_t{8}, std::size_t{37}, std::size_t{64}})
+      for (std::size_t begin : {std::size_t{0}, std::size_t{3}}) {
+        SCOPED_TRACE(std::string(simd_level_name(level)) + ", n " + std::to_string(n) + ", from " +
+                     std::to_string(begin));
+        State s = random_state(n, 7 * n + begin);
+        std::vector<double> resistance(n);
+        std::mt19937_64 rng(n + 100 * begin);
+        for (std::size_t i = 0; i < n; ++i) {
+          // |needed| ~ (I/dt) |w| ~ 4e-12/2e-6 * 30 = 6e-5 N m: bounds around it hold or cap.
+          switch (rng() % 3) {
+            case 0: resistance[i] = 0; break;
+            case 1: resistance[i] = 1.0; break;     // far above |needed|: holds
+            default: resistance[i] = 1e-6; break;   // far below: caps
+          }
+        }
+        if (n == 64) std::fill(resistance.begin() + 16, resistance.begin() + 32, 0.0);  // a group without any
+        const std::size_t end = n - begin / 3;
+        std::vector<Vec3> expected = s.t;
+        for (std::size_t i = begin; i < end; ++i) {
+          if (resistance[i] == 0) { ++none; continue; }
+          const PlainVec3 torque(expected[i]);
+          const PlainVec3 omega(s.w[i]);
+          const PlainVec3 needed = -((s.inertia[i] / dt) * omega) - torque;
+          (norm(needed) <= resistance[i] ? held : capped) += 1;
+          expected[i] = (torque + rolling_torque_on_particle(resistance[i], omega, torque, s.inertia[i], dt)).eigen();
+        }
+        RollingLanes in;
+        in.torque = s.t.data()->data();
+        in.angular_velocity = s.w.data()->data();
+        in.inertia = s.inertia.data();
+        in.resistance = resistance.data();
+        in.dt_s = dt;
+        rolling_torque(level, in, begin, end);
+        expect_same_bits(s.t, expected, "torque");
+      }
+  EXPECT_GT(held, 0);
+  EXPECT_GT(capped, 0);
+  EXPECT_GT(none, 0);
 }
 
 }  // namespace

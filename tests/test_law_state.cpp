@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -14,6 +15,7 @@
 #include "dem_test_support.hpp"
 #include "h5file.hpp"
 #include "io/checkpoint.hpp"
+#include "step/contact_batch.hpp"
 #include "step/reference_step.hpp"
 #include "two_spring_law.hpp"
 
@@ -259,11 +261,28 @@ void expect_generic_is_compiled(SystemSettings s) {
   EXPECT_EQ(compiled.neighbors().history.values(), generic.neighbors().history.values());
 }
 
+// The study's law runs two compilations: without tangential damping (gamma_t = 0, the study's scenes: the
+// undamped kernel, law/contact_law.hpp MindlinDeresiewiczModel<false>) and with it. Both against the generic
+// kernel, which evaluates the registered (damped) law, at every SIMD level this CPU has: the undamped kernel
+// must give the general law's bits at gamma_t = 0 over a whole run, walls and rolling included.
 TEST(LawRegistry, GenericKernelIsBitwiseTheCompiledOneForTheStudysLaw) {
-  SystemSettings s = cylinder_settings("mindlin_deresiewicz");
-  s.particle_material.rolling_friction_m = 1e-5;
-  s.wall_material = s.particle_material;
-  expect_generic_is_compiled(s);
+  const SimdLevel best = best_simd_level();
+  for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
+    if (level > best) {
+      std::printf("[   NOTE   ] SIMD level %s: not on this CPU, not tested here\n", simd_level_name(level));
+      continue;
+    }
+    set_simd_level(level);
+    for (double damping : {0.0, 0.3}) {
+      SCOPED_TRACE(std::string(simd_level_name(level)) + ", damping " + std::to_string(damping));
+      SystemSettings s = cylinder_settings("mindlin_deresiewicz");
+      s.contact.tangential_damping_ratio = damping;
+      s.particle_material.rolling_friction_m = 1e-5;
+      s.wall_material = s.particle_material;
+      expect_generic_is_compiled(s);
+    }
+  }
+  set_simd_level(best);
 }
 TEST(LawRegistry, GenericKernelIsBitwiseTheCompiledOneForTheLiggghtsLaw) {
   SystemSettings s = cylinder_settings("linear_spring");

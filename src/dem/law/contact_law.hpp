@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <stdexcept>
 #include <vector>
 
 #include "law/contact_models.hpp"
@@ -235,12 +236,24 @@ DEM_LAW_INLINE PlainVec3 history_projected_on_plane(const PlainVec3& d, const Pl
 //   otherwise (sliding)     : F = -mu F_cn t_hat, history capped at delta_t,max.
 // F_cn is the elastic normal force (Yu's form); gamma_t is a dimensionless damping ratio: the damping
 // prefactor equals 2 gamma_t sqrt(m* k_t,tan) with k_t,tan the tangent stiffness.
-struct MindlinDeresiewicz {
+//
+// Damped = false is the same law for gamma_t = 0 (the study's scenes), compiled without the damping term: its
+// tangent stiffness, damped force and Coulomb cap (two of the law's seven square roots and two of its ten
+// divisions, on the divider the kernel waits on) are not computed. The results are the same bits: with
+// gamma_t = 0 the damped force is never selected (`damping_ratio > 0` is false), so the selects return the
+// same values (tests/test_contact_laws.cpp checks it contact by contact). The force sweep picks it for a
+// scene without tangential damping (step/forces.cpp, the whitelist); the registry holds the general law.
+template <bool Damped>
+struct MindlinDeresiewiczModel {
   static constexpr const char* kName = "mindlin_deresiewicz";
   // delta_t = the integral of the tangential slip velocity (m), i's relative to j's.
   static constexpr HistorySlot kHistorySlots[] = {{"tangential_displacement", OnSwap::Negate}};
-  double damping_ratio = 0;  // gamma_t
-  static MindlinDeresiewicz from_settings(const ContactModelSettings& s) { return {s.tangential_damping_ratio}; }
+  double damping_ratio = 0;  // gamma_t (0 when !Damped)
+  static MindlinDeresiewiczModel from_settings(const ContactModelSettings& s) {
+    if (!Damped && s.tangential_damping_ratio != 0)  // a programming error: the whitelist checks it first
+      throw std::logic_error("the undamped Mindlin-Deresiewicz kernel needs contact.tangential.damping_ratio = 0");
+    return {Damped ? s.tangential_damping_ratio : 0.0};
+  }
 
   DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
                                       const PlainVec3& slip_t, PlainVec3* history, bool& sliding) const {
@@ -261,17 +274,23 @@ struct MindlinDeresiewicz {
     PlainVec3 force = select(displacement > 0,
                              (-limit_N * (1.0 - xi * std::sqrt(xi)) * (1.0 / displacement)) * d, PlainVec3{});
     // Without damping |F| = mu F_cn (1 - xi^{3/2}) < mu F_cn: only the damping can push it past Coulomb.
-    // (Computed whether or not the law has damping, and selected: a branch would stop the vectoriser.)
-    const double tangent_stiffness = 1.5 * limit_N * std::sqrt(xi) / max_displacement_m;
-    const PlainVec3 damped = force - 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;
-    const double magnitude = norm(damped);
-    const bool damped_past_coulomb = (damping_ratio > 0) & (magnitude > limit_N);  // cap it
-    force = select(damping_ratio > 0, select(damped_past_coulomb, damped * (limit_N / magnitude), damped), force);
+    // (In the damped law computed whether or not gamma_t > 0, and selected: a branch would stop the
+    // vectoriser. The undamped one does without it.)
+    bool damped_past_coulomb = false;
+    if constexpr (Damped) {
+      const double tangent_stiffness = 1.5 * limit_N * std::sqrt(xi) / max_displacement_m;
+      const PlainVec3 damped = force - 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;
+      const double magnitude = norm(damped);
+      damped_past_coulomb = (damping_ratio > 0) & (magnitude > limit_N);  // cap it
+      force = select(damping_ratio > 0, select(damped_past_coulomb, damped * (limit_N / magnitude), damped), force);
+    }
     sliding = slides | damped_past_coulomb;
     history[0] = select(slides & !empty, capped, d);
     return select(slides, select(empty, PlainVec3{}, sliding_force), force);
   }
 };
+using MindlinDeresiewicz = MindlinDeresiewiczModel<true>;           // the registered law
+using MindlinDeresiewiczUndamped = MindlinDeresiewiczModel<false>;  // gamma_t = 0: the compiled kernels
 
 // Linear Mindlin spring with Coulomb cap (LIGGGHTS-PUBLIC src/tangential_model_history.h; docs/physics.md §2.8):
 //   k_t = 8 G* sqrt(R* delta_n),  F = -k_t delta_t - 2 gamma_t sqrt(k_t m*) u_t,

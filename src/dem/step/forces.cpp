@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -301,12 +302,22 @@ class CompiledForceModel final : public ForceModel {
           open_wall_slot(wc, WallContacts::Floor, i);
       }
       if constexpr (Cylinder) {
-        const double rho = CylinderWall::axis_distance(x);
-        const double overlap = cylinder.overlap_at(rho, p.radius[i]);
-        // The normal (two divisions) only for a particle that touches the wall.
-        if (overlap > 0)
-          add_wall_contact(s, walls, i, WallContacts::Cylinder, overlap, CylinderWall::normal_at(x, rho), level);
-        else if (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0)
+        // Most particles are far from the wall: for them the square root of rho is not taken. rho^2 below
+        // (R - r)^2 (1 - 1e-6) puts the sphere at least ~5e-7 (R - r) inside, a million times the rounding of
+        // rho, so the overlap rho + r - R would be negative: the same answer as computing it (the same bits).
+        const double r = p.radius[i];
+        const double inner = cylinder.radius_m - r;
+        const double rho_sq = x.x() * x.x() + x.y() * x.y();  // axis_distance's sum
+        bool touches = false;
+        if (!(inner > 0 && rho_sq < inner * inner * (1 - 1e-6))) {
+          const double rho = std::sqrt(rho_sq);  // = CylinderWall::axis_distance(x)
+          const double overlap = cylinder.overlap_at(rho, r);
+          // The normal (two divisions) only for a particle that touches the wall.
+          touches = overlap > 0;
+          if (touches)
+            add_wall_contact(s, walls, i, WallContacts::Cylinder, overlap, CylinderWall::normal_at(x, rho), level);
+        }
+        if (!touches && (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0))
           open_wall_slot(wc, WallContacts::Cylinder, i);
       }
     }
@@ -319,8 +330,7 @@ class CompiledForceModel final : public ForceModel {
     finished_from = last_reached == from ? from : std::min(to, last_reached + kLineNeighbours);
     from = finished_from;
     // These particles' sums are complete (no earlier block reaches them): their rolling torque now.
-    if constexpr (Law::per_particle_rolling)
-      for (std::size_t i = from; i < to; ++i) add_rolling_torque(p, i, s.settings_.dt_s);
+    if constexpr (Law::per_particle_rolling) add_rolling_torques(p, from, to, s.settings_.dt_s, level);
     if (!finish.kick) return false;
     return kick_particles(s, from, to, finish.half_dt, finish.drift, finish.have_reference, level);
   }
@@ -549,15 +559,16 @@ class CompiledForceModel final : public ForceModel {
       for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) add_reverse(pf, nl.reverse_pair[r], force, torque);
       p.force[i] = force;
       p.torque[i] = torque;
-      if constexpr (Law::per_particle_rolling) {  // the reverse pairs' shares, then the particle's torque
+      if constexpr (Law::per_particle_rolling) {  // the reverse pairs' shares (the torque below)
         double& resistance = rolling_resistance_[i];
         for (std::uint32_t r = nl.reverse_start[i]; r < cross_end_[i]; ++r) {
           const std::uint32_t k = nl.reverse_pair[r];
           if (pf.in_contact[k]) resistance += pair_rolling_resistance_[k];
         }
-        add_rolling_torque(p, i, s.settings_.dt_s);
       }
     }
+    // Each particle's sums are complete: its rolling torque (then nothing else touches its torque).
+    if constexpr (Law::per_particle_rolling) add_rolling_torques(p, begin, end, s.settings_.dt_s, level);
     // Then the kicks (and drift) of the whole range, in lanes where the level has them: each particle's sum
     // is complete above, so the order of its operations is the same. (At 5,000 particles most particles are
     // finished here, not in the sweep: the scalar kicks were a sixth of a fill's samples in perf.)
@@ -568,6 +579,24 @@ class CompiledForceModel final : public ForceModel {
   // The time step of the history increment: 0 in an evaluation that must not advance the histories
   // (System::prepare: a measurement does not change the state, docs/physics.md §12).
   double history_dt(const System& s) const { return advance_history_ ? s.settings_.dt_s : 0.0; }
+
+  // Model A: the rolling torques of particles from..to-1 (add_rolling_torque), in lanes where the level has
+  // them (step/simd_kernels.hpp: the same bits; the scalar loop's branch on |needed| <= bound and its square
+  // root and division per particle were a fifth of the sweep's own samples at AVX2).
+  void add_rolling_torques(Particles& p, std::size_t from, std::size_t to, double dt, SimdLevel level) const {
+    if (from >= to) return;
+    if (has_lane_kernels(level)) {
+      RollingLanes lanes;
+      lanes.torque = p.torque.data()->data();
+      lanes.angular_velocity = p.angular_velocity.data()->data();
+      lanes.inertia = p.inertia.data();
+      lanes.resistance = rolling_resistance_.data();
+      lanes.dt_s = dt;
+      rolling_torque(level, lanes, from, to);
+      return;
+    }
+    for (std::size_t i = from; i < to; ++i) add_rolling_torque(p, i, dt);
+  }
 
   // Model A: particle i's rolling torque from its resistance bound and its other torques, added to them
   // (docs/physics.md §2.5). Called once per evaluation, when i's sums are complete, before its kick.
@@ -621,22 +650,40 @@ struct CompiledCombination {
 };
 
 template <class Normal, class Tangential, class Rolling>
+std::unique_ptr<ForceModel> compiled_law(const SystemSettings& s, const std::string& law_name) {
+  const ContactLaw<Normal, Tangential, Rolling> law{Normal::from_settings(s.contact), Tangential::from_settings(s.contact),
+                                                    Rolling::from_settings(s.contact)};
+  return with_boundaries(law, s.container, law_name, ForceKernel::Compiled);
+}
+
+template <class Normal, class Tangential, class Rolling>
 constexpr CompiledCombination compiled() {
   return {Normal::kName, Tangential::kName, Rolling::kName,
           [](const SystemSettings& s, const std::string& law_name) {
-            const ContactLaw<Normal, Tangential, Rolling> law{Normal::from_settings(s.contact),
-                                                              Tangential::from_settings(s.contact),
-                                                              Rolling::from_settings(s.contact)};
-            return with_boundaries(law, s.container, law_name, ForceKernel::Compiled);
+            return compiled_law<Normal, Tangential, Rolling>(s, law_name);
+          }};
+}
+// The same, with a second compilation for scenes without tangential damping (gamma_t = 0): UndampedTangential
+// is Tangential compiled without its damping term, which gives the same bits (law/contact_law.hpp,
+// MindlinDeresiewiczModel) at less cost (bench/BENCHMARKS.md).
+template <class Normal, class Tangential, class Rolling, class UndampedTangential>
+constexpr CompiledCombination compiled_with_undamped() {
+  static_assert(std::string_view(Tangential::kName) == UndampedTangential::kName);
+  return {Normal::kName, Tangential::kName, Rolling::kName,
+          [](const SystemSettings& s, const std::string& law_name) {
+            if (s.contact.tangential_damping_ratio == 0)
+              return compiled_law<Normal, UndampedTangential, Rolling>(s, law_name);
+            return compiled_law<Normal, Tangential, Rolling>(s, law_name);
           }};
 }
 
 // The whitelist: the combinations that get a compiled kernel (each compiles 6 kernels, one per boundary
-// set, with the law inlined into the SIMD lanes). Those the study's scenes and the checks use; every other
-// combination of registered laws runs through the generic kernel (the same results, slower).
+// set, with the law inlined into the SIMD lanes; the study's twice, with and without tangential damping).
+// Those the study's scenes and the checks use; every other combination of registered laws runs through the
+// generic kernel (the same results, slower).
 const CompiledCombination kCompiledCombinations[] = {
-    // The study (study/scenes/cylinder.yaml, periodic.yaml) and scenes/demo-silo.yaml.
-    compiled<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega>(),
+    // The study (study/scenes/cylinder.yaml, periodic.yaml: gamma_t = 0) and scenes/demo-silo.yaml.
+    compiled_with_undamped<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega, MindlinDeresiewiczUndamped>(),
     // The validation scenes without rolling resistance (tests/scenes/v1, v2, v7; test scenes).
     compiled<HertzViscoelastic, MindlinDeresiewicz, NoRolling>(),
     // The LIGGGHTS-compatible law (bench/liggghts/convert.py's matched scene).

@@ -284,6 +284,43 @@ bool KickDrift(const KickLanes& in, std::size_t begin, std::size_t end) {
   if (i < end && kick_drift_group<false>(in, i, end - i)) moved = true;
   return moved;
 }
+
+// Model A's rolling torque (law/contact_law.hpp rolling_torque_on_particle, added as forces.cpp's
+// add_rolling_torque adds it): kLanes particles at a time, their Vec3s split into x, y and z vectors; the
+// scalar code's branches become selects (its early return for zero resistance keeps the torque as it is,
+// here a select of the unchanged torque). The last particles of the range (fewer than kLanes) go through
+// the scalar function itself.
+void RollingTorque(const RollingLanes& in, std::size_t begin, std::size_t end) {
+  const D d;
+  const V dt = hn::Set(d, in.dt_s), zero = hn::Zero(d);
+  std::size_t i = begin;
+  for (; i + kLanes <= end; i += kLanes) {
+    const V resistance = hn::LoadU(d, in.resistance + i);
+    if (hn::AllTrue(d, hn::Eq(resistance, zero))) continue;  // no contact with rolling resistance
+    V tx, ty, tz, wx, wy, wz;
+    hn::LoadInterleaved3(d, in.torque + 3 * i, tx, ty, tz);
+    hn::LoadInterleaved3(d, in.angular_velocity + 3 * i, wx, wy, wz);
+    // needed = -((I/dt) w) - T; |needed| = sqrt((x^2 + y^2) + z^2)
+    const V s = hn::Div(hn::LoadU(d, in.inertia + i), dt);
+    const V nx = hn::Sub(hn::Neg(hn::Mul(s, wx)), tx);
+    const V ny = hn::Sub(hn::Neg(hn::Mul(s, wy)), ty);
+    const V nz = hn::Sub(hn::Neg(hn::Mul(s, wz)), tz);
+    const V magnitude = hn::Sqrt(hn::Add(hn::Add(hn::Mul(nx, nx), hn::Mul(ny, ny)), hn::Mul(nz, nz)));
+    const auto within = hn::Le(magnitude, resistance);
+    const V scale = hn::Div(resistance, magnitude);
+    const auto keep = hn::Eq(resistance, zero);
+    auto add = [&](V t, V n) { return hn::IfThenElse(keep, t, hn::Add(t, hn::IfThenElse(within, n, hn::Mul(scale, n)))); };
+    hn::StoreInterleaved3(add(tx, nx), add(ty, ny), add(tz, nz), d, in.torque + 3 * i);
+  }
+  for (; i < end; ++i) {
+    const double resistance = in.resistance[i];
+    if (resistance == 0) continue;
+    const PlainVec3 torque(in.torque[3 * i], in.torque[3 * i + 1], in.torque[3 * i + 2]);
+    const PlainVec3 omega(in.angular_velocity[3 * i], in.angular_velocity[3 * i + 1], in.angular_velocity[3 * i + 2]);
+    const PlainVec3 t = torque + rolling_torque_on_particle(resistance, omega, torque, in.inertia[i], in.dt_s);
+    in.torque[3 * i] = t.x, in.torque[3 * i + 1] = t.y, in.torque[3 * i + 2] = t.z;
+  }
+}
 #endif  // HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3
 
 }  // namespace HWY_NAMESPACE
@@ -332,6 +369,15 @@ bool kick_drift(SimdLevel level, const KickLanes& in, std::size_t begin, std::si
     case SimdLevel::Baseline: break;
   }
   no_lane_kernels("kick_drift", level);
+}
+
+void rolling_torque(SimdLevel level, const RollingLanes& in, std::size_t begin, std::size_t end) {
+  switch (level) {
+    case SimdLevel::Avx2: return N_AVX2::RollingTorque(in, begin, end);
+    case SimdLevel::Avx512: return N_AVX3::RollingTorque(in, begin, end);
+    case SimdLevel::Baseline: break;
+  }
+  no_lane_kernels("rolling_torque", level);
 }
 }  // namespace dem
 #endif  // HWY_ONCE

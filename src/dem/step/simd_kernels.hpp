@@ -1,4 +1,5 @@
-// The force sweep's lane kernels: the pair test and the velocity-Verlet kicks and drift, in SIMD lanes.
+// The force sweep's lane kernels: the pair test, the velocity-Verlet kicks and drift and model A's rolling
+// torque, in SIMD lanes.
 //
 // One source (step/simd_kernels.cpp), written with Google Highway's portable vector operations and compiled by
 // Highway once per instruction set: AVX2 (four doubles a vector) and AVX-512 (eight). The SIMD level in use
@@ -70,5 +71,18 @@ struct KickLanes {
 // displacement check. Returns whether a finished particle moved past half the skin (or is not finite).
 // Needs has_lane_kernels(level).
 bool kick_drift(SimdLevel level, const KickLanes& in, std::size_t begin, std::size_t end);
+
+// Model A's rolling torque of consecutive particles whose sums are complete (docs/physics.md §2.5; the force
+// sweep's add_rolling_torque): T += rolling_torque_on_particle(resistance, w, T, I, dt) where the particle's
+// resistance bound is not zero, with the scalar function's operations in its order.
+struct RollingLanes {
+  double* torque = nullptr;                  // N m, 3 per particle: in, and out with the rolling torque
+  const double* angular_velocity = nullptr;  // rad/s, 3 per particle
+  const double* inertia = nullptr;           // kg m^2, 1 per particle
+  const double* resistance = nullptr;        // N m, 1 per particle: the sum of mu_r F_cn of its contacts
+  double dt_s = 0;
+};
+// Particles begin..end-1. Needs has_lane_kernels(level).
+void rolling_torque(SimdLevel level, const RollingLanes& in, std::size_t begin, std::size_t end);
 
 }  // namespace dem
