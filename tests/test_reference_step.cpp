@@ -173,6 +173,42 @@ void expect_round_off_step(Law law) {
   coverage.expect_sliding_and_rolling();
 }
 
+// Where advance() checks the energy (System::EnergyCheckAt): every interval counted from the last check, or
+// on the last step of the advance (the settling protocol's), then within it only after four intervals
+// without one. The step numbers of the checks follow from the rule; a rule that checked on every step, or
+// never, or at multiples of 50 regardless of the last check, fails them.
+TEST(EnergyCheck, FallsEveryIntervalOrOnTheLastStepOfAnAdvance) {
+  constexpr std::uint64_t n = System::energy_check_interval;
+  static_assert(n == 50, "the step numbers below are written for 50");
+  System sys = random_packing(Law::Table1, Sides::Cylinder, 2, 3);
+  EXPECT_EQ(sys.last_energy_check_step(), 0u);
+  sys.advance(118);  // checks at 50 and 100
+  EXPECT_EQ(sys.last_energy_check_step(), 100u);
+  sys.advance(118, System::EnergyCheckAt::LastStep);  // on its last step only: 236
+  EXPECT_EQ(sys.last_energy_check_step(), 236u);
+  sys.advance(30);  // 30 steps since: none
+  EXPECT_EQ(sys.last_energy_check_step(), 236u);
+  sys.advance(30);  // 50 after 236
+  EXPECT_EQ(sys.last_energy_check_step(), 286u);
+  sys.advance(450, System::EnergyCheckAt::LastStep);  // steps 297-746: 200 apart within it (486, 686), then 746
+  EXPECT_EQ(sys.last_energy_check_step(), 746u);
+  EXPECT_EQ(sys.step_count(), 746u);
+}
+
+// Where the check falls changes where the kick and drift are fused, never the state: two runs that check
+// at different steps end bitwise equal.
+TEST(EnergyCheck, ItsPlaceDoesNotChangeTheState) {
+  System interval = random_packing(Law::Table1, Sides::Cylinder, 3, 11);
+  System last_step = random_packing(Law::Table1, Sides::Cylinder, 3, 11);
+  for (int k = 0; k < 3; ++k) {
+    interval.advance(118);
+    last_step.advance(118, System::EnergyCheckAt::LastStep);
+  }
+  ASSERT_NE(interval.last_energy_check_step(), last_step.last_energy_check_step());  // 350 against 354
+  expect_same_bits(interval.particles(), last_step.particles());
+  EXPECT_EQ(interval.neighbors().history.values(), last_step.neighbors().history.values());
+}
+
 TEST(ReferenceStep, Table1LawInSweepBlocksAgreesToRoundOff) { expect_round_off_step(Law::Table1); }
 TEST(ReferenceStep, LiggghtsLawInSweepBlocksAgreesToRoundOff) { expect_round_off_step(Law::Liggghts); }
 

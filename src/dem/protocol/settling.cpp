@@ -45,7 +45,8 @@ SettleResult settle(System& system, const Scene& scene, const std::function<void
   for (;;) {
     {
       const ObservedPhase steps(observer, FeedingPhase::Steps);
-      system.advance(steps_per_check);
+      // The energy check on the interval's last step (System::EnergyCheckAt: no pass of its own).
+      system.advance(steps_per_check, System::EnergyCheckAt::LastStep);
     }
     const ObservedPhase checks(observer, FeedingPhase::SettleChecks);
     after_each_interval();

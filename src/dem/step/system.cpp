@@ -208,7 +208,9 @@ bool System::drift() {
 
 void System::step() { advance(1); }
 
-void System::advance(std::uint64_t steps) {
+void System::advance(std::uint64_t steps, EnergyCheckAt energy_check_at) {
+  const bool at_last_step = energy_check_at == EnergyCheckAt::LastStep;
+  const std::uint64_t check_gap = at_last_step ? 4 * energy_check_interval : energy_check_interval;
   const double half = 0.5 * settings_.dt_s;
   bool drifted = false, moved = false;
   for (std::uint64_t s = 0; s < steps; ++s) {
@@ -218,7 +220,7 @@ void System::advance(std::uint64_t steps) {
     time_s_ = static_cast<double>(steps_) * settings_.dt_s;
     update_neighbors(moved);
     const bool last = s + 1 == steps;
-    const bool energy_check = steps_ % energy_check_interval == 0;
+    const bool energy_check = (at_last_step && last) || steps_ - energy_check_step_ >= check_gap;
     ForcePass pass;
     pass.half_kick_s = half;
     pass.record_details = last;

@@ -107,6 +107,12 @@ class System {
   // the previous check's (check_energy_growth). Cheap: two passes over the particles and one over the
   // pairs per 50 steps (its share of the step: bench/BENCHMARKS.md).
   static constexpr std::uint64_t energy_check_interval = 50;
+  // Where advance() checks the energy: every energy_check_interval steps (counted from the last check), or
+  // on its last step, and within it only if 4 x energy_check_interval steps pass without one. The settling
+  // protocol advances one settle check interval at a time (118 steps in the study) with LastStep: its
+  // energy check then falls on the step that ends the fused kick and drift anyway, so it costs no pass over
+  // the particles of its own, and it runs about half as often.
+  enum class EnergyCheckAt { Interval, LastStep };
 
   explicit System(const SystemSettings& settings);
 
@@ -127,7 +133,7 @@ class System {
   // step is done in the previous step's last pass over the particles (not across an energy check, which
   // needs the full-step velocities), and the observers' per-contact details (PairForces) are written on
   // the last step only. Between the calls the state is complete, as after step().
-  void advance(std::uint64_t steps);
+  void advance(std::uint64_t steps, EnergyCheckAt energy_check_at = EnergyCheckAt::Interval);
   // Steps until `duration_s` of simulated time has passed (rounded to whole steps).
   void run_for(double duration_s);
   // True when the per-contact details (PairForces) belong to the last force evaluation; take_snapshot
@@ -158,7 +164,14 @@ class System {
   // The law's history slots (law/history.hpp), as the neighbour list and the wall slots store them.
   HistoryLayout history_layout() const { return force_model_->history_layout(); }
   // For restarts: restore the clock and step counter.
-  void set_clock(double time_s, std::uint64_t steps) { time_s_ = time_s; steps_ = steps; }
+  // (The energy check's interval then counts from `steps`.)
+  void set_clock(double time_s, std::uint64_t steps) {
+    time_s_ = time_s;
+    steps_ = steps;
+    energy_check_step_ = steps;
+  }
+  // The step of the last energy check (0 before the first).
+  std::uint64_t last_energy_check_step() const { return energy_check_step_; }
   // Histories of the neighbour list and the wall contacts, for checkpoints.
   // (Whoever writes pair histories through it may leave a history on a pair that records no contact: the
   // next force evaluation then clears every open pair's history, not only those of contacts that opened.)
