@@ -305,13 +305,13 @@ class CompiledForceModel final : public ForceModel {
         // Most particles are far from the wall: for them the square root of rho is not taken. rho^2 below
         // (R - r)^2 (1 - 1e-6) puts the sphere at least ~5e-7 (R - r) inside, a million times the rounding of
         // rho, so the overlap rho + r - R would be negative: the same answer as computing it (the same bits).
-        const double r = p.radius[i];
-        const double inner = cylinder.radius_m - r;
+        const double radius_i = p.radius[i];
+        const double inner = cylinder.radius_m - radius_i;
         const double rho_sq = x.x() * x.x() + x.y() * x.y();  // axis_distance's sum
         bool touches = false;
         if (!(inner > 0 && rho_sq < inner * inner * (1 - 1e-6))) {
           const double rho = std::sqrt(rho_sq);  // = CylinderWall::axis_distance(x)
-          const double overlap = cylinder.overlap_at(rho, r);
+          const double overlap = cylinder.overlap_at(rho, radius_i);
           // The normal (two divisions) only for a particle that touches the wall.
           touches = overlap > 0;
           if (touches)
