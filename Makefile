@@ -84,7 +84,7 @@ bench: build
 	bench/run-benchmarks.sh $(BUILD)
 
 # Every benchmark of the performance issue: the base case end to end, ours against LIGGGHTS, cost against size
-# (needs liggghts and openmpi-bin; about 35 min on 2 cores; figures in /tmp/janssen-performance).
+# (needs liggghts and openmpi-bin; about 20 min on 2 idle cores; figures in /tmp/janssen-performance).
 performance: build
 	bench/run-performance.sh --build $(BUILD)
 

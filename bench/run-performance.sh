@@ -17,7 +17,8 @@
 #   the quick profile. A smaller --particles (e.g. 5000 --batches 1) and --profile ci check the whole chain in
 #   a few minutes. DEM_SIMD (baseline, avx2, avx512) lowers the SIMD level of every run, as everywhere.
 # Needs: a Release build with the benchmarks (make build), liggghts and mpirun (apt-get install liggghts
-# openmpi-bin), /usr/bin/python3 with h5py, numpy, yaml. About 35 min on the idle 2-core development machine.
+# openmpi-bin), /usr/bin/python3 with h5py, numpy, yaml. About 20 min on the idle 2-core development machine
+# (16 min on 2026-12-18).
 # Figures go to OUT/*.log; copy them, with the machine and the load printed in them, into bench/BENCHMARKS.md.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
