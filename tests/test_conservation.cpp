@@ -442,7 +442,11 @@ TEST(Advance, IsBitwiseTheSameAsOneStepAtATime) {
   for (int w = 0; w < WallContacts::Count; ++w)
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(wa.overlap_m[w][i], wb.overlap_m[w][i]);
+      // The wall contacts' details, which advance also writes on its last step only (forces.cpp flush_walls).
       EXPECT_EQ(wa.force[w][i], wb.force[w][i]);
+      EXPECT_EQ(wa.tangential[w][i], wb.tangential[w][i]);
+      EXPECT_EQ(wa.normal_N[w][i], wb.normal_N[w][i]);
+      EXPECT_EQ(wa.sliding[w][i], wb.sliding[w][i]);
       EXPECT_EQ(wa.history[w].vec(i, 0), wb.history[w].vec(i, 0));
       wall_contacts += wb.overlap_m[w][i] > 0;
     }

@@ -115,6 +115,7 @@ class CompiledForceModel final : public ForceModel {
     if (batches_.size() < 2 * threads) batches_.resize(2 * threads);
     const Finish finish{half_dt, Kick, Drift, have_reference};
     advance_history_ = pass.advance_history;
+    record_details_ = pass.record_details;
     if constexpr (Law::per_particle_rolling) {  // per evaluation; written before they are read
       rolling_resistance_.resize(n);
       pair_rolling_resistance_.resize(s.neighbors_.pair_count());
@@ -460,10 +461,10 @@ class CompiledForceModel final : public ForceModel {
   // over the whole block), so a wall contact's history and results lie on cache lines the hardware does not
   // fetch ahead, and each contact waited for its history (a visible share of perf's samples of the step,
   // bench/BENCHMARKS.md). A slot that
-  // was a contact at the last evaluation (overlap != 0) will most likely be one again, so its history and
-  // force are fetched a few particles ahead (not the results, which are only written: fetching them too
-  // was slower); for the others the particle's own, cached, slot is named instead, so that there is
-  // no branch. (always_inline: GCC counts prefetches as no side effect, so it took a function of them for
+  // was a contact at the last evaluation (overlap != 0) will most likely be one again, so its history is
+  // fetched a few particles ahead (its overlap's line comes with the test below; the observers' results are
+  // written only on recorded evaluations, flush_walls, so they are not fetched); for the others the
+  // particle's own, cached, slot is named instead, so that there is no branch. (always_inline: GCC counts prefetches as no side effect, so it took a function of them for
   // pure and dropped the call.)
   [[gnu::always_inline]] static void prefetch_wall_slots(const WallContacts& wc, std::size_t i, std::size_t n) {
     constexpr std::size_t kAhead = 16;
@@ -472,7 +473,6 @@ class CompiledForceModel final : public ForceModel {
       if ((wall == WallContacts::Floor && !Floor) || (wall == WallContacts::Cylinder && !Cylinder)) continue;
       const std::size_t slot = wc.overlap_m[wall][ahead] != 0 ? ahead : i;
       __builtin_prefetch(wc.history[wall].at(slot));
-      __builtin_prefetch(&wc.force[wall][slot]);
     }
   }
 
@@ -532,11 +532,18 @@ class CompiledForceModel final : public ForceModel {
         for (int d = 0; d < 3 * law_.history_vectors(); ++d) h[d] = walls.history[d][l];
       }
       if constexpr (Law::per_particle_rolling) rolling_resistance_[i] += walls.rolling_resistance[l];
-      wc.force[wall][i] = f;
-      wc.tangential[wall][i] = Vec3(walls.ftx[l], walls.fty[l], walls.ftz[l]);
-      wc.normal_N[wall][i] = walls.normal_N[l];
-      wc.overlap_m[wall][i] = walls.overlap[l];
-      wc.sliding[wall][i] = walls.sliding[l] != 0 ? 1 : 0;
+      wc.overlap_m[wall][i] = walls.overlap[l];  // the step needs it: it says the slot holds a contact
+      // The results only observers read (floor and wall forces, snapshots), like the pairs': on the
+      // evaluations that record them (the last step of System::advance, System::compute_forces). Written on
+      // every step they were four more scattered lines per wall contact (one particle in eight touches the
+      // cylinder, spread over the arrays). A slot whose contact opens is cleared at once (open_wall_slot),
+      // so a recorded evaluation leaves every slot current.
+      if (record_details_) {
+        wc.force[wall][i] = f;
+        wc.tangential[wall][i] = Vec3(walls.ftx[l], walls.fty[l], walls.ftz[l]);
+        wc.normal_N[wall][i] = walls.normal_N[l];
+        wc.sliding[wall][i] = walls.sliding[l] != 0 ? 1 : 0;
+      }
     }
     walls.count = 0;
   }
@@ -613,6 +620,7 @@ class CompiledForceModel final : public ForceModel {
   std::string name_;
   ForceKernel kernel_;
   bool advance_history_ = true;                   // this evaluation's ForcePass::advance_history
+  bool record_details_ = true;                    // and its ForcePass::record_details
   std::vector<double> rolling_resistance_;        // model A, per particle: sum of mu_r F_cn of its contacts
   std::vector<double> pair_rolling_resistance_;   // model A, per pair reaching a later block: its mu_r F_cn
   std::vector<std::uint32_t> cross_end_;  // per particle: end of its reverse entries from earlier blocks

@@ -48,7 +48,10 @@ struct PairForces {
   std::vector<std::uint8_t> sliding;  // detail
 };
 
-// Per-particle results and histories of the wall contacts (at most one per wall and particle).
+// Per-particle results and histories of the wall contacts (at most one per wall and particle). overlap_m
+// (> 0 for a contact) and history are the time loop's; force, tangential, normal_N and sliding are details
+// for observers, written like PairForces' on the last step of System::advance (and by compute_forces), so
+// they belong to the last recorded evaluation; a slot whose contact opens is cleared at once.
 struct WallContacts {
   enum Wall { Floor = 0, Cylinder = 1, Count = 2 };
   HistoryStore history[Count];  // the law's slots (law/history.hpp), one contact per particle
@@ -66,7 +69,8 @@ class System;
 struct ForcePass {
   // Non-zero: also the second half kick of a velocity-Verlet step, v += half_kick_s F/m, w += half_kick_s T/I.
   double half_kick_s = 0;
-  // Also write the per-pair details the observers read (PairForces: tangential_on_i, normal_N, sliding).
+  // Also write the details the observers read (PairForces: tangential_on_i, normal_N, sliding; WallContacts:
+  // force, tangential, normal_N, sliding).
   bool record_details = true;
   // After the half kick, also the next step's first half kick and drift (v += half_kick_s F/m again,
   // x += dt v) and its displacement check; needs half_kick_s != 0. compute() then returns whether some
