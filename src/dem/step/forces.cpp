@@ -383,11 +383,16 @@ class CompiledForceModel final : public ForceModel {
     if (batch.count == 0) return;
     Particles& p = s.particles_;
     PairForces& out = s.pair_forces_;
-    HistoryStore& history = s.neighbors_.history;
-    const int history_doubles = 3 * law_.history_vectors();
-    const std::vector<std::uint32_t>& partner = s.neighbors_.partner;
+    const int history_doubles = 3 * law_.history_vectors();  // per pair, as the sweep's (a constant here)
     const System::EqualSpheres equal = s.equal_spheres_;
     const std::size_t last = p.size() - 1;
+    // Through local pointers, as the sweep: a store through a vector (a byte above all, which may alias
+    // anything) would otherwise make the compiler reload every vector's data pointer, and the history's
+    // stride from its layout, at each contact.
+    const std::uint32_t* const partner = s.neighbors_.partner.data();
+    double* const history = s.neighbors_.history.data();
+    const Vec3* const velocity = p.velocity.data();
+    const Vec3* const spin = p.angular_velocity.data();
     for (int l = 0; l < batch.count; ++l) {  // d, dist_sq and reach are the sweep's
       const std::uint32_t k = batch.pair[l];
       const std::uint32_t i = batch.particle[l];
@@ -395,15 +400,15 @@ class CompiledForceModel final : public ForceModel {
       // A particle's velocities are first read here as the partner of a row up to ~530 places before it
       // (the base packing in spatial order), long after the last step wrote them: fetch them that far ahead.
       const std::size_t ahead = std::min<std::size_t>(i + kPartnerReach, last);
-      __builtin_prefetch(&p.velocity[ahead]);
-      __builtin_prefetch(&p.angular_velocity[ahead]);
-      const Vec3 v = p.velocity[i] - p.velocity[j];
+      __builtin_prefetch(velocity + ahead);
+      __builtin_prefetch(spin + ahead);
+      const Vec3 v = velocity[i] - velocity[j];
       batch.vx[l] = v.x(), batch.vy[l] = v.y(), batch.vz[l] = v.z();
-      const Vec3& wi = p.angular_velocity[i];
-      const Vec3& wj = p.angular_velocity[j];
+      const Vec3& wi = spin[i];
+      const Vec3& wj = spin[j];
       batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
       batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
-      const double* const h = history.at(k);
+      const double* const h = history + std::size_t{k} * history_doubles;
       for (int d = 0; d < history_doubles; ++d) batch.history[d][l] = h[d];
       if (!equal.all_equal) {  // equal spheres: the same values in every lane already (fill_equal_spheres)
         const double ri = p.radius[i], rj = p.radius[j];
@@ -418,30 +423,37 @@ class CompiledForceModel final : public ForceModel {
       }
     }
     evaluate_batch(law_, s.particle_particle_, history_dt(s), batch, level);
+    Vec3* const force = p.force.data();
+    Vec3* const torque = p.torque.data();
+    Vec3* const force_on_i_out = out.force_on_i.data();
+    Vec3* const torque_on_j_out = out.torque_on_j.data();
+    [[maybe_unused]] double* const resistance = rolling_resistance_.data();
+    [[maybe_unused]] double* const pair_resistance = pair_rolling_resistance_.data();
+    const bool advance_history = advance_history_;
     for (int l = 0; l < batch.count; ++l) {
       const std::uint32_t k = batch.pair[l];
       const std::uint32_t i = batch.particle[l];
       const std::uint32_t j = partner[k];
       const Vec3 force_on_i(batch.fx[l], batch.fy[l], batch.fz[l]);
       const Vec3 torque_on_j(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
-      if (advance_history_) {
-        double* const h = history.at(k);
+      if (advance_history) {
+        double* const h = history + std::size_t{k} * history_doubles;
         for (int d = 0; d < history_doubles; ++d) h[d] = batch.history[d][l];
       }
-      p.force[i] += force_on_i;
-      p.torque[i] += Vec3(batch.tix[l], batch.tiy[l], batch.tiz[l]);
-      if constexpr (Law::per_particle_rolling) rolling_resistance_[i] += batch.rolling_resistance[l];
+      force[i] += force_on_i;
+      torque[i] += Vec3(batch.tix[l], batch.tiy[l], batch.tiz[l]);
+      if constexpr (Law::per_particle_rolling) resistance[i] += batch.rolling_resistance[l];
       if (j < block_end) {  // the partner is this block's too: its reaction goes straight into its sum
-        p.force[j] -= force_on_i;
-        p.torque[j] += torque_on_j;
-        if constexpr (Law::per_particle_rolling) rolling_resistance_[j] += batch.rolling_resistance[l];
+        force[j] -= force_on_i;
+        torque[j] += torque_on_j;
+        if constexpr (Law::per_particle_rolling) resistance[j] += batch.rolling_resistance[l];
       } else {  // a later block's: its second pass will read it
-        out.force_on_i[k] = force_on_i;
-        out.torque_on_j[k] = torque_on_j;
-        if constexpr (Law::per_particle_rolling) pair_rolling_resistance_[k] = batch.rolling_resistance[l];
+        force_on_i_out[k] = force_on_i;
+        torque_on_j_out[k] = torque_on_j;
+        if constexpr (Law::per_particle_rolling) pair_resistance[k] = batch.rolling_resistance[l];
       }
       if (record_details) {  // uniform over the sweep: predicted, and one kernel instead of two
-        out.force_on_i[k] = force_on_i;
+        force_on_i_out[k] = force_on_i;
         out.tangential_on_i[k] = Vec3(batch.ftx[l], batch.fty[l], batch.ftz[l]);
         out.normal_N[k] = batch.normal_N[l];
         out.sliding[k] = batch.sliding[l] != 0 ? 1 : 0;
