@@ -18,7 +18,7 @@ RULES = [
     ("energy checks", "protocol", r"elastic_energy_J|potential_energy_J|check_energy_growth|kinetic_energy_J|"
                                   r"translational_energy_J"),
     ("pair loop (law, sweep, flush)", "physics", r"evaluate_batch|::flush|sweep_block|SweepPairs|::passes<|"
-                                                 r"finish_block|CompiledForceModel|Contact"),
+                                                 r"finish_block|CompiledForceModel|Contact|RollingTorque"),
     ("insertion", "protocol", r"insert_batch|gsl_"),
     ("HDF5 output", "protocol", r"^H5|hdf5|deflate|inflate|adler|crc32"),
     ("measurements", "protocol", r"take_snapshot|boundary_forces|packing_measurements|record_batch|particle_stress"),
