@@ -45,6 +45,9 @@ rule simulate:
     params:
         overrides=case_overrides,
     threads: config["threads_per_run"]
+    # The study's runs (100-650 s a run in the paper profile) start before the trade's (15-230 s): the long
+    # jobs first and the short ones after them, so that no core is left with one long run at the end.
+    priority: 1
     resources:
         runtime=240,
         mem_mb=2000,
