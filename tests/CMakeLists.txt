@@ -55,7 +55,8 @@ endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME claims_rules COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/claims -v)
   set_tests_properties(claims_rules PROPERTIES LABELS unit)
-  # The Janssen rules of the reproduction record's README (study/scripts/janssen_checks.py).
+  # The Janssen rules of the reproduction record's README (study/scripts/janssen_checks.py), and the
+  # per-case time table of a profile run (bench/paper_profile_times.py).
   add_test(NAME reproduction_janssen_rules
            COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/reproduction -v)
   set_tests_properties(reproduction_janssen_rules PROPERTIES LABELS unit)
