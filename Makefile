@@ -35,12 +35,14 @@ programs: deps
 
 # The study pipeline on one profile (quick by default; make paper PROFILE=paper for the real reproduction).
 # Each invocation appends its wall time to results/PROFILE/pipeline-times.tsv (start, end, seconds, cores,
-# exit status), which the reproduction record reports as the time taken.
+# exit status, and DEM_SIMD: the SIMD level it forced, or "best" when unset), which the reproduction record
+# reports as the time taken.
 paper: deps-pipeline programs
 	@mkdir -p $(RESULTS)
 	@start=$$(date -u +%s); snakemake --cores $(JOBS) --config profile=$(PROFILE) build_dir=$(BUILD); rc=$$?; \
-	  end=$$(date -u +%s); printf '%s\t%s\t%s\t%s\t%s\n' "$$(date -u -d @$$start '+%F %T UTC')" \
-	  "$$(date -u -d @$$end '+%F %T UTC')" $$((end - start)) $(JOBS) $$rc >> $(RESULTS)/pipeline-times.tsv; exit $$rc
+	  end=$$(date -u +%s); printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$$(date -u -d @$$start '+%F %T UTC')" \
+	  "$$(date -u -d @$$end '+%F %T UTC')" $$((end - start)) $(JOBS) $$rc "$${DEM_SIMD:-best}" \
+	  >> $(RESULTS)/pipeline-times.tsv; exit $$rc
 	@echo "paper: results/$(PROFILE)/paper/paper.pdf"
 
 # Runs the profile (if not done) and checks its key numbers against the committed record reproduction/PROFILE/

@@ -7,7 +7,7 @@ Reads, from a finished (or partly finished) profile run:
   RESULTS/runs/<case>/seed<s>.h5        the study's run files: wall_time_s, steps, /batches (settled, settle_time_s)
   RESULTS/trade/runs/<case>/seed<s>.json the trade's status files (trade_run.py): wall_s, status; a run that
                                         blew up has no run file but its status file has its time
-  RESULTS/pipeline-times.tsv            one line per `make paper` invocation (start, end, seconds, cores, rc)
+  RESULTS/pipeline-times.tsv            one line per `make paper` invocation (start, end, seconds, cores, rc[, DEM_SIMD])
 
 and prints, per case: runs, spheres, batches, the batches that ran to settle.max_time (the protocol's limit,
 not the settling criterion), minutes of wall time per run (min-max), and the case's CPU minutes and share of
@@ -109,8 +109,9 @@ def main():
         with open(times) as f:
             for line in f:
                 if line.strip() and not line.startswith("#"):
-                    start, end, seconds, cores, rc = line.rstrip("\n").split("\t")
-                    print(f"  {start} .. {end}: {int(seconds) / 60:.1f} min on {cores} cores, exit {rc}")
+                    start, end, seconds, cores, rc, *simd = line.rstrip("\n").split("\t")
+                    simd = f", DEM_SIMD {simd[0]}" if simd else ""  # the sixth column of newer Makefiles
+                    print(f"  {start} .. {end}: {int(seconds) / 60:.1f} min on {cores} cores, exit {rc}{simd}")
 
 
 if __name__ == "__main__":

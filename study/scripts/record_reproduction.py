@@ -237,6 +237,14 @@ def pipeline_times(path):
         return [line.rstrip("\n").split("\t") for line in f if line.strip() and not line.startswith("#")]
 
 
+def simd_level_note(invocation):
+    """The SIMD level of a `make paper` invocation: its sixth column (newer Makefiles) is DEM_SIMD, "best"
+    when it was unset (the engine then runs the best level the CPU offers); older lines have none."""
+    if len(invocation) < 6:
+        return ""
+    return ", SIMD level: the CPU's best" if invocation[5] == "best" else f", SIMD level: DEM_SIMD={invocation[5]}"
+
+
 def write_readme(args, record_dir, runs, info):
     cases = [r for r in runs if r["part"] == "study"]
     trade = [r for r in runs if r["part"] == "trade"]
@@ -266,7 +274,8 @@ def write_readme(args, record_dir, runs, info):
     if times:
         total = sum(float(t[2]) for t in times)
         lines.append(f"- the pipeline (`make paper`), wall clock: {total / 60:.1f} min over {len(times)} invocation(s):")
-        lines += [f"  - {t[0]} to {t[1]}: {float(t[2]) / 60:.1f} min, {t[3]} cores, exit status {t[4]}" for t in times]
+        lines += [f"  - {t[0]} to {t[1]}: {float(t[2]) / 60:.1f} min, {t[3]} cores, exit status {t[4]}"
+                  + simd_level_note(t) for t in times]
     else:
         lines.append("- the pipeline's wall clock: not recorded (the run was not made with `make paper`)")
     notes = os.path.join(args.results, "record-notes.md")

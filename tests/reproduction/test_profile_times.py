@@ -18,7 +18,9 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "bench"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "study", "scripts"))
 import paper_profile_times as ppt  # noqa: E402
+import record_reproduction as rr  # noqa: E402
 
 
 def write_run(results, case, seed, wall_s, settled, spheres, status="finished"):
@@ -77,6 +79,31 @@ class ProfileTimes(unittest.TestCase):
             with self.assertRaises(SystemExit) as e:
                 ppt.summarise(results)
             self.assertIn("no run files or trade status files", str(e.exception))
+
+
+class PipelineTimesSimdColumn(unittest.TestCase):
+    LINES = ("# a comment line\n"
+             "2026-12-17 22:18:59 UTC\t2026-12-17 23:38:02 UTC\t4743\t2\t0\n"          # an older line: 5 columns
+             "2026-12-18 02:53:47 UTC\t2026-12-18 05:00:00 UTC\t7573\t2\t0\tavx2\n"
+             "2026-12-18 06:00:00 UTC\t2026-12-18 07:00:00 UTC\t3600\t2\t1\tbest\n")
+
+    def test_record_and_table_name_the_level_only_where_the_line_has_it(self):
+        with tempfile.TemporaryDirectory() as results:
+            with open(os.path.join(results, "pipeline-times.tsv"), "w") as f:
+                f.write(self.LINES)
+            times = rr.pipeline_times(os.path.join(results, "pipeline-times.tsv"))
+            self.assertEqual([rr.simd_level_note(t) for t in times],
+                             ["", ", SIMD level: DEM_SIMD=avx2", ", SIMD level: the CPU's best"])
+            write_run(results, "D8", 11, 30.0, [1], 7200)
+            out = io.StringIO()
+            sys.argv = ["paper_profile_times.py", results]
+            with contextlib.redirect_stdout(out):
+                ppt.main()
+            lines = [x for x in out.getvalue().splitlines() if " UTC .. " in x]
+            self.assertEqual(len(lines), 3)
+            self.assertTrue(lines[0].endswith("exit 0"))
+            self.assertIn("126.2 min on 2 cores, exit 0, DEM_SIMD avx2", lines[1])  # 7573 s = 126.2 min
+            self.assertTrue(lines[2].endswith("exit 1, DEM_SIMD best"))
 
 
 if __name__ == "__main__":
