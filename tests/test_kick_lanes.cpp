@@ -4,7 +4,7 @@
 // !((x - x_ref)^2 <= (skin/2)^2)), written here with Eigen: every value bit for bit, the particles outside
 // the range untouched, and the check's answer. Ranges that start inside a group of eight and leave a
 // partial last group; random masses (so that each lane's factor is its own), a particle past half the skin
-// and a NaN.
+// and a NaN. Also model A's rolling torque in lanes and the flush's gather (gather_contacts).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +15,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -203,6 +204,76 @@ TEST(RollingLanes, LanesGiveTheScalarRollingTorqueBitsAtEverySimdLevel) {
   EXPECT_GT(held, 0);
   EXPECT_GT(capped, 0);
   EXPECT_GT(none, 0);
+}
+
+// The flush's gather in lanes (gather_contacts) against its definition: for every contact l of the batch,
+// v_i - v_j (the scalar Vec3 subtraction, so bit for bit), w_i, w_j and the pair's history slots copied, for
+// laws of no, one and three history vectors and batch sizes that end inside a vector; the sweep's own
+// lanes (separation, pair, particle) and a history slot beyond the law's untouched. The partners are random
+// (not neighbours) and a contact's particle is sometimes the array's last, whose three doubles end it.
+TEST(GatherLanes, LanesCopyTheContactsStateAtEverySimdLevel) {
+  const std::vector<SimdLevel> levels = lane_levels_here();
+  if (levels.empty()) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512: no lane kernels to compare";
+  const std::size_t n = 50, pairs = 300;
+  int cases = 0;
+  for (SimdLevel level : levels)
+    for (int history_vectors : {0, 1, 3})
+      for (int count : {1, 5, 37, ContactBatch::kCapacity}) {
+        SCOPED_TRACE(std::string(simd_level_name(level)) + ", " + std::to_string(history_vectors) +
+                     " history vectors, " + std::to_string(count) + " contacts");
+        const State s = random_state(n, 31 * count + history_vectors);
+        std::mt19937_64 rng(count + 7 * history_vectors);
+        const std::size_t stride = 3 * static_cast<std::size_t>(history_vectors);
+        std::vector<std::uint32_t> partner(pairs);
+        for (auto& j : partner) j = static_cast<std::uint32_t>(rng() % n);
+        std::vector<double> history(pairs * stride);
+        for (double& h : history) h = std::uniform_real_distribution<double>(-1e-4, 1e-4)(rng);
+        ContactBatch b;
+        b.count = count;
+        const double untouched = -12345.0;
+        for (int l = 0; l < ContactBatch::kCapacity; ++l) {
+          b.pair[l] = static_cast<std::uint32_t>(rng() % pairs);
+          b.particle[l] = l % 9 == 4 ? static_cast<std::uint32_t>(n - 1) : static_cast<std::uint32_t>(rng() % n);
+          b.dx[l] = l + 0.5;
+          for (int d = 0; d < 3 * kMaxHistoryVectors; ++d) b.history[d][l] = untouched;
+        }
+        ContactGather in;
+        in.partner = partner.data();
+        in.velocity = s.v.data()->data();
+        in.angular_velocity = s.w.data()->data();
+        in.history = history.data();
+        in.history_doubles = static_cast<std::uint32_t>(stride);
+        in.prefetch_ahead = 16;
+        in.last = static_cast<std::uint32_t>(n - 1);
+        gather_contacts(level, in, b);
+        for (int l = 0; l < count; ++l) {
+          const std::uint32_t i = b.particle[l], k = b.pair[l], j = partner[k];
+          const Vec3 v = s.v[i] - s.v[j];
+          const double expected[] = {v.x(), v.y(), v.z(), s.w[i].x(), s.w[i].y(), s.w[i].z(),
+                                     s.w[j].x(), s.w[j].y(), s.w[j].z()};
+          const double got[] = {b.vx[l], b.vy[l], b.vz[l], b.wix[l], b.wiy[l], b.wiz[l], b.wjx[l], b.wjy[l], b.wjz[l]};
+          for (int c = 0; c < 9; ++c) EXPECT_EQ(bits(got[c]), bits(expected[c])) << "lane " << l << ", value " << c;
+          for (std::size_t d = 0; d < stride; ++d)
+            EXPECT_EQ(bits(b.history[d][l]), bits(history[k * stride + d])) << "lane " << l << ", history " << d;
+          for (std::size_t d = stride; d < 3 * kMaxHistoryVectors; ++d)
+            EXPECT_EQ(b.history[d][l], untouched) << "lane " << l << ", history slot " << d << " is not the law's";
+          EXPECT_EQ(b.dx[l], l + 0.5) << "lane " << l << ": the sweep's separation was overwritten";
+        }
+        ++cases;
+      }
+  EXPECT_EQ(cases, static_cast<int>(levels.size()) * 12);
+}
+
+// A history that is not whole vectors (a programming error) is refused, not read past.
+TEST(GatherLanes, RefusesAHistoryThatIsNotWholeVectors) {
+  const std::vector<SimdLevel> levels = lane_levels_here();
+  if (levels.empty()) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512: no lane kernels to test";
+  ContactBatch b;
+  ContactGather in;
+  in.history_doubles = 4;
+  EXPECT_THROW(gather_contacts(levels.front(), in, b), std::logic_error);
+  in.history_doubles = 3 * kMaxHistoryVectors + 3;
+  EXPECT_THROW(gather_contacts(levels.front(), in, b), std::logic_error);
 }
 
 }  // namespace

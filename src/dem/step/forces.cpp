@@ -393,33 +393,54 @@ class CompiledForceModel final : public ForceModel {
     double* const history = s.neighbors_.history.data();
     const Vec3* const velocity = p.velocity.data();
     const Vec3* const spin = p.angular_velocity.data();
-    for (int l = 0; l < batch.count; ++l) {  // d, dist_sq and reach are the sweep's
-      const std::uint32_t k = batch.pair[l];
-      const std::uint32_t i = batch.particle[l];
-      const std::uint32_t j = partner[k];
-      // A particle's velocities are first read here as the partner of a row up to ~530 places before it
-      // (the base packing in spatial order), long after the last step wrote them: fetch them that far ahead.
-      const std::size_t ahead = std::min<std::size_t>(i + kPartnerReach, last);
-      __builtin_prefetch(velocity + ahead);
-      __builtin_prefetch(spin + ahead);
-      const Vec3 v = velocity[i] - velocity[j];
-      batch.vx[l] = v.x(), batch.vy[l] = v.y(), batch.vz[l] = v.z();
-      const Vec3& wi = spin[i];
-      const Vec3& wj = spin[j];
-      batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
-      batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
-      const double* const h = history + std::size_t{k} * history_doubles;
-      for (int d = 0; d < history_doubles; ++d) batch.history[d][l] = h[d];
-      if (!equal.all_equal) {  // equal spheres: the same values in every lane already (fill_equal_spheres)
-        const double ri = p.radius[i], rj = p.radius[j];
-        const double reach = batch.reach[l];
-        batch.radius_i[l] = ri;
-        batch.radius_j[l] = rj;
-        batch.radius_eff[l] = ri * rj / reach;
-        batch.sqrt_radius_eff[l] = std::sqrt(batch.radius_eff[l]);
-        batch.mass_eff[l] = reduced(p.mass[i], p.mass[j]);
-        batch.inertia_i[l] = p.inertia[i];
-        batch.inertia_j[l] = p.inertia[j];
+    // d, dist_sq and reach are the sweep's. At the AVX2 level, v_i - v_j, the spins and the histories a
+    // vector of contacts at a time (step/simd_kernels.hpp gather_contacts, the same values: 1.05x over the
+    // step on an AVX2-only AMD EPYC, bench/BENCHMARKS.md); else, and for unequal spheres' radii, masses
+    // and inertias, one contact at a time. AVX-512 keeps the scalar gather its figures were measured with
+    // until the lane gather is measured there (its kernel is compiled and tested at that level too).
+    const bool lanes = level == SimdLevel::Avx2;
+    if (lanes) {
+      ContactGather in;
+      in.partner = partner;
+      in.velocity = velocity->data();
+      in.angular_velocity = spin->data();
+      in.history = history;
+      in.history_doubles = static_cast<std::uint32_t>(history_doubles);
+      in.prefetch_ahead = static_cast<std::uint32_t>(kPartnerReach);
+      in.last = static_cast<std::uint32_t>(last);
+      gather_contacts(level, in, batch);
+    }
+    if (!lanes || !equal.all_equal) {
+      for (int l = 0; l < batch.count; ++l) {
+        const std::uint32_t k = batch.pair[l];
+        const std::uint32_t i = batch.particle[l];
+        const std::uint32_t j = partner[k];
+        if (!lanes) {
+          // A particle's velocities are first read here as the partner of a row up to ~530 places before it
+          // (the base packing in spatial order), long after the last step wrote them: fetch them that far ahead.
+          const std::size_t ahead = std::min<std::size_t>(i + kPartnerReach, last);
+          __builtin_prefetch(velocity + ahead);
+          __builtin_prefetch(spin + ahead);
+          const Vec3 v = velocity[i] - velocity[j];
+          batch.vx[l] = v.x(), batch.vy[l] = v.y(), batch.vz[l] = v.z();
+          const Vec3& wi = spin[i];
+          const Vec3& wj = spin[j];
+          batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
+          batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
+          const double* const h = history + std::size_t{k} * history_doubles;
+          for (int d = 0; d < history_doubles; ++d) batch.history[d][l] = h[d];
+        }
+        if (!equal.all_equal) {  // equal spheres: the same values in every lane already (fill_equal_spheres)
+          const double ri = p.radius[i], rj = p.radius[j];
+          const double reach = batch.reach[l];
+          batch.radius_i[l] = ri;
+          batch.radius_j[l] = rj;
+          batch.radius_eff[l] = ri * rj / reach;
+          batch.sqrt_radius_eff[l] = std::sqrt(batch.radius_eff[l]);
+          batch.mass_eff[l] = reduced(p.mass[i], p.mass[j]);
+          batch.inertia_i[l] = p.inertia[i];
+          batch.inertia_j[l] = p.inertia[j];
+        }
       }
     }
     evaluate_batch(law_, s.particle_particle_, history_dt(s), batch, level);

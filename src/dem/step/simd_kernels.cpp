@@ -61,17 +61,18 @@ inline void sweep_one_pair(const PairSweep& in, std::uint32_t k, ContactBatch& b
   count += touching;
 }
 
-// The positions of kLanes particles (index[0..kLanes-1]) as x, y and z vectors: one load of three doubles
-// per particle (the fourth lane masked off, so the last particle's does not read past the array) and a
-// transposition. Faster than three gathers on the development machine's AMD cores, where a gather of eight
-// costs about as much as eight loads and their shuffles together (bench/BENCHMARKS.md, fifth session).
-HWY_INLINE void load_positions(const double* position, const std::uint32_t* index, V& x, V& y, V& z) {
+// The three consecutive doubles at base + stride index[q] for q = 0 .. kLanes-1 (a particle's Vec3 at stride 3,
+// a pair's history at the law's stride) as x, y and z vectors: one load of three doubles each (the fourth
+// lane masked off, so the last one does not read past the array) and a transposition. Faster than three
+// gathers on the development machine's AMD cores, where a gather of eight costs about as much as eight
+// loads and their shuffles together (bench/BENCHMARKS.md, fifth session).
+HWY_INLINE void load_vec3s(const double* base, const std::uint32_t* index, std::size_t stride, V& x, V& y, V& z) {
   const D d;
   if constexpr (kLanes == 4) {
     // p_q = x_q y_q z_q 0; InterleaveLower/Upper work within 128-bit blocks.
     const auto xyz = hn::FirstN(d, 3);
     V p[4];
-    for (int q = 0; q < 4; ++q) p[q] = hn::MaskedLoad(xyz, d, position + 3 * std::size_t{index[q]});
+    for (int q = 0; q < 4; ++q) p[q] = hn::MaskedLoad(xyz, d, base + stride * index[q]);
     const V x01_z01 = hn::InterleaveLower(d, p[0], p[1]), y01_00 = hn::InterleaveUpper(d, p[0], p[1]);
     const V x23_z23 = hn::InterleaveLower(d, p[2], p[3]), y23_00 = hn::InterleaveUpper(d, p[2], p[3]);
     x = hn::ConcatLowerLower(d, x23_z23, x01_z01);
@@ -83,14 +84,19 @@ HWY_INLINE void load_positions(const double* position, const std::uint32_t* inde
     const auto xyz = hn::FirstN(dh, 3);
     V two[4];
     for (int q = 0; q < 4; ++q)
-      two[q] = hn::Combine(d, hn::MaskedLoad(xyz, dh, position + 3 * std::size_t{index[2 * q + 1]}),
-                           hn::MaskedLoad(xyz, dh, position + 3 * std::size_t{index[2 * q]}));
+      two[q] = hn::Combine(d, hn::MaskedLoad(xyz, dh, base + stride * index[2 * q + 1]),
+                           hn::MaskedLoad(xyz, dh, base + stride * index[2 * q]));
     const V xz03 = hn::ConcatEven(d, two[1], two[0]), y03 = hn::ConcatOdd(d, two[1], two[0]);  // y0 0 y1 0 ..
     const V xz47 = hn::ConcatEven(d, two[3], two[2]), y47 = hn::ConcatOdd(d, two[3], two[2]);
     x = hn::ConcatEven(d, xz47, xz03);
     z = hn::ConcatOdd(d, xz47, xz03);
     y = hn::ConcatEven(d, y47, y03);
   }
+}
+
+// The positions of kLanes particles (index[0..kLanes-1]).
+HWY_INLINE void load_positions(const double* position, const std::uint32_t* index, V& x, V& y, V& z) {
+  load_vec3s(position, index, 3, x, y, z);
 }
 
 // The contacts' lanes packed to the front in order, as a lane permutation: kCompress.packed[bits] holds, four
@@ -209,6 +215,46 @@ std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_e
     for (; k < k_end; ++k) sweep_one_pair(in, k, b, count);
   b.count = count;
   return k;
+}
+
+// The flush's gather: kLanes contacts at a time. Lanes past b.count repeat the last contact (valid indices;
+// the batch's capacity is a multiple of every level's kLanes, so the stores stay inside it).
+void GatherContacts(const ContactGather& in, ContactBatch& b) {
+  static_assert(ContactBatch::kCapacity % kLanes == 0);
+  const D d;
+  const int count = b.count;
+  const int history_vectors = static_cast<int>(in.history_doubles / 3);
+  alignas(64) std::uint32_t i_index[kLanes], j_index[kLanes], k_index[kLanes];
+  for (int l = 0; l < count; l += static_cast<int>(kLanes)) {
+    for (std::size_t q = 0; q < kLanes; ++q) {
+      const int m = std::min(l + static_cast<int>(q), count - 1);
+      const std::uint32_t i = b.particle[m], k = b.pair[m];
+      i_index[q] = i;
+      k_index[q] = k;
+      j_index[q] = in.partner[k];
+      // A particle's velocities are first read as the partner of a row up to prefetch_ahead places before
+      // it, long after the last step wrote them: fetch them that far ahead (as the scalar gather).
+      const std::size_t ahead = std::min(i + in.prefetch_ahead, in.last);
+      hwy::Prefetch(in.velocity + 3 * ahead);
+      hwy::Prefetch(in.angular_velocity + 3 * ahead);
+    }
+    V xi, yi, zi, xj, yj, zj;
+    load_vec3s(in.velocity, i_index, 3, xi, yi, zi);
+    load_vec3s(in.velocity, j_index, 3, xj, yj, zj);
+    hn::Store(hn::Sub(xi, xj), d, b.vx + l);
+    hn::Store(hn::Sub(yi, yj), d, b.vy + l);
+    hn::Store(hn::Sub(zi, zj), d, b.vz + l);
+    load_vec3s(in.angular_velocity, i_index, 3, xi, yi, zi);
+    hn::Store(xi, d, b.wix + l), hn::Store(yi, d, b.wiy + l), hn::Store(zi, d, b.wiz + l);
+    load_vec3s(in.angular_velocity, j_index, 3, xj, yj, zj);
+    hn::Store(xj, d, b.wjx + l), hn::Store(yj, d, b.wjy + l), hn::Store(zj, d, b.wjz + l);
+    for (int s = 0; s < history_vectors; ++s) {
+      load_vec3s(in.history + 3 * s, k_index, in.history_doubles, xi, yi, zi);
+      hn::Store(xi, d, b.history[3 * s] + l);
+      hn::Store(yi, d, b.history[3 * s + 1] + l);
+      hn::Store(zi, d, b.history[3 * s + 2] + l);
+    }
+  }
 }
 
 // Lane l of part q (0, 1, 2) of kLanes particles' Vec3s holds component (kLanes q + l) % 3 of particle
@@ -360,6 +406,19 @@ std::uint32_t sweep_pairs(SimdLevel level, const PairSweep& in, std::uint32_t k,
     case SimdLevel::Baseline: break;
   }
   no_lane_kernels("sweep_pairs", level);
+}
+
+void gather_contacts(SimdLevel level, const ContactGather& in, ContactBatch& b) {
+  if (in.history_doubles > 3 * kMaxHistoryVectors || in.history_doubles % 3 != 0)
+    throw std::logic_error("gather_contacts: " + std::to_string(in.history_doubles) +
+                           " history doubles per pair, expected a multiple of 3 up to " +
+                           std::to_string(3 * kMaxHistoryVectors));
+  switch (level) {
+    case SimdLevel::Avx2: return N_AVX2::GatherContacts(in, b);
+    case SimdLevel::Avx512: return N_AVX3::GatherContacts(in, b);
+    case SimdLevel::Baseline: break;
+  }
+  no_lane_kernels("gather_contacts", level);
 }
 
 bool kick_drift(SimdLevel level, const KickLanes& in, std::size_t begin, std::size_t end) {

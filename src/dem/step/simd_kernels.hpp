@@ -49,6 +49,24 @@ struct PairSweep {
 std::uint32_t sweep_pairs(SimdLevel level, const PairSweep& in, std::uint32_t k, std::uint32_t k_end,
                           ContactBatch& b);
 
+// The flush's gather (step/forces.cpp): for the contacts 0 .. b.count - 1 of a batch, whose pair and particle
+// i the sweep wrote, the rest of the law's per-contact inputs: v_i - v_j, w_i, w_j and the pair's history,
+// a vector of contacts at a time (each contact's three components by one load and a transposition, as the
+// pair test's positions). The one arithmetic operation, v_i - v_j, is the scalar code's, so the same bits.
+// Lanes from b.count to the end of the last vector are written too (with the last contact's values), never
+// read. The particles' state is fetched prefetch_ahead places ahead of each contact's particle i.
+struct ContactGather {
+  const std::uint32_t* partner = nullptr;   // NeighborList::partner
+  const double* velocity = nullptr;         // m/s, 3 per particle
+  const double* angular_velocity = nullptr; // rad/s, 3 per particle
+  const double* history = nullptr;          // NeighborList::history.data()
+  std::uint32_t history_doubles = 0;        // per pair: the law's history slots (law/history.hpp) times 3
+  std::uint32_t prefetch_ahead = 0;         // particles
+  std::uint32_t last = 0;                   // the last particle's index: no fetch beyond it
+};
+// Needs has_lane_kernels(level) and history_doubles <= 3 kMaxHistoryVectors.
+void gather_contacts(SimdLevel level, const ContactGather& in, ContactBatch& b);
+
 // The kicks and drift of consecutive particles (the force sweep's finishing pass, step/forces.cpp
 // complete_particles). The particle arrays are Vec3 arrays (x, y, z consecutive), so a vector of particles
 // is three vectors of their components; each particle's factors (dt/2m, dt/2I) are spread over its three
