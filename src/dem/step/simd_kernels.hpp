@@ -1,5 +1,5 @@
-// The force sweep's lane kernels: the pair test, the velocity-Verlet kicks and drift and model A's rolling
-// torque, in SIMD lanes.
+// The force sweep's lane kernels: the pair test, the flush's gather, the velocity-Verlet kicks and drift and
+// model A's rolling torque, in SIMD lanes.
 //
 // One source (step/simd_kernels.cpp), written with Google Highway's portable vector operations and compiled by
 // Highway once per instruction set: AVX2 (four doubles a vector) and AVX-512 (eight). The SIMD level in use
