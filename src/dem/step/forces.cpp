@@ -394,9 +394,10 @@ class CompiledForceModel final : public ForceModel {
     const Vec3* const velocity = p.velocity.data();
     const Vec3* const spin = p.angular_velocity.data();
     // d, dist_sq and reach are the sweep's. At the AVX2 level, v_i - v_j, the spins and the histories a
-    // vector of contacts at a time (step/simd_kernels.hpp gather_contacts, the same values: 1.05x over the
-    // step on an AVX2-only AMD EPYC, bench/BENCHMARKS.md); else, and for unequal spheres' radii, masses
-    // and inertias, one contact at a time. AVX-512 keeps the scalar gather its figures were measured with
+    // vector of contacts at a time (step/simd_kernels.hpp gather_contacts, the same values: 1.01-1.08x in
+    // paired one-thread A/Bs of the settled base packing on an AVX2-only AMD EPYC, none visible end to
+    // end, bench/BENCHMARKS.md 2026-12-21); else, and for unequal spheres' radii, masses and inertias, one
+    // contact at a time. AVX-512 keeps the scalar gather its figures were measured with
     // until the lane gather is measured there (its kernel is compiled and tested at that level too).
     const bool lanes = level == SimdLevel::Avx2;
     if (lanes) {
