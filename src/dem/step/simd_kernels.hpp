@@ -64,7 +64,8 @@ struct ContactGather {
   std::uint32_t prefetch_ahead = 0;         // particles
   std::uint32_t last = 0;                   // the last particle's index: no fetch beyond it
 };
-// Needs has_lane_kernels(level) and history_doubles <= 3 kMaxHistoryVectors.
+// Needs has_lane_kernels(level); history_doubles must be a multiple of 3 up to 3 kMaxHistoryVectors (else
+// std::logic_error).
 void gather_contacts(SimdLevel level, const ContactGather& in, ContactBatch& b);
 
 // The kicks and drift of consecutive particles (the force sweep's finishing pass, step/forces.cpp
