@@ -29,8 +29,25 @@ if(JANSSEN_BUILD_TESTS)
   # tests/protocol/test_feeding_observer.cpp.
   add_test(NAME fill_profile_runs_a_small_fill
            COMMAND fill_profile ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml --set container.diameter=0.016
-                   --set feeding.particles=120 --set feeding.batches=2 --out fill-profile-test.h5)
-  set_tests_properties(fill_profile_runs_a_small_fill PROPERTIES LABELS program ENVIRONMENT "OMP_NUM_THREADS=1")
+                   --set feeding.particles=120 --set feeding.batches=2 --out fill-profile-test.h5
+                   --checks fill-profile-test-checks.csv)
+  set_tests_properties(fill_profile_runs_a_small_fill PROPERTIES LABELS program ENVIRONMENT "OMP_NUM_THREADS=1"
+                       FIXTURES_SETUP fill_profile_small_fill)
+  if(EXISTS /usr/bin/python3)
+    # Its --checks file carries what the criterion saw: checked against the run file and the criterion's
+    # definition with the cylinder scene's settle settings (kinetic_energy, force_tolerance, window, min_time).
+    add_test(NAME fill_profile_checks_agree_with_the_run_file
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_fill_checks.py fill-profile-test-checks.csv
+                     fill-profile-test.h5 1e-4 1e-3 0.02 0.05)
+    set_tests_properties(fill_profile_checks_agree_with_the_run_file PROPERTIES LABELS program
+                         FIXTURES_REQUIRED fill_profile_small_fill)
+    # The same check on a CSV whose floor forces were scaled by 1.01: it must fail, or it tests nothing.
+    add_test(NAME fill_profile_checks_refuse_a_wrong_force
+             COMMAND sh -c "/usr/bin/python3 -c \"import csv,sys; r=list(csv.reader(open('fill-profile-test-checks.csv'))); w=csv.writer(sys.stdout); w.writerow(r[0]); [w.writerow(x[:3]+[repr(float(x[3])*1.01)]+x[4:]) for x in r[1:]]\" > fill-profile-test-wrong.csv && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_fill_checks.py fill-profile-test-wrong.csv fill-profile-test.h5 1e-4 1e-3 0.02 0.05")
+    set_tests_properties(fill_profile_checks_refuse_a_wrong_force PROPERTIES LABELS program
+                         PASS_REGULAR_EXPRESSION "batch 1: last check.s floor force"
+                         FIXTURES_REQUIRED fill_profile_small_fill)
+  endif()
   add_test(NAME fill_profile_refuses_a_bad_thread_count
            COMMAND fill_profile ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml --threads 0)
   set_tests_properties(fill_profile_refuses_a_bad_thread_count PROPERTIES LABELS unit

@@ -4,11 +4,14 @@
 //   * per phase: CPU seconds, share of the run's CPU time, calls, and whether it is physics or protocol;
 //   * per batch: the simulated time to the first check "at rest" (fill_analysis.hpp first_rest) and to the
 //     acceptance, the steps and neighbour rebuilds before and after first rest, the checkpoint's CPU time;
-//   * what a shorter settling window or minimum time would have saved (a replay of the recorded checks).
+//   * what a shorter settling window or minimum time, or a looser floor-force tolerance, would have saved
+//     (a replay of the recorded checks);
+//   * with --checks FILE.csv, every check (batch, time, energy, floor force, the batch's weight), so that the
+//     floor force's approach to the weight can be read (the periodic box: BENCHMARKS.md, issue 19).
 // The split of the steps themselves (pair loop, rebuilds, integration, energy and overlap checks) is not
 // timed here (they are inside System::advance): bench/fill-profile.sh samples it with perf.
 //
-//   fill_profile SCENE [--set key=value ...] [--threads N] [--out RUN.h5]
+//   fill_profile SCENE [--set key=value ...] [--threads N] [--out RUN.h5] [--checks CHECKS.csv]
 #include <omp.h>
 #include <time.h>
 
@@ -16,6 +19,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <exception>
 #include <optional>
 #include <filesystem>
@@ -78,6 +82,9 @@ class PhaseProfiler final : public dem::FeedingObserver {
   }
   void settling_begins(std::int64_t /*batch*/, const dem::System& system) override {
     batches.push_back({system.step_count(), system.neighbors().builds(), {}});
+    double mass = 0;
+    for (const double m : system.particles().mass) mass += m;
+    weights_N.push_back(mass * system.settings().gravity_m_s2.norm());
     batch_phase_s.push_back({});
     steps_cpu_s.emplace_back();
     batch_phase_s.back()[static_cast<std::size_t>(FeedingPhase::Insertion)] = insertion_s_;
@@ -91,6 +98,7 @@ class PhaseProfiler final : public dem::FeedingObserver {
   std::vector<fill_profile::BatchChecks> batches;
   std::vector<std::array<double, kPhases>> batch_phase_s;  // per batch; the final measurements in the last
   std::vector<std::vector<double>> steps_cpu_s;             // per batch, per check: the steps' CPU time
+  std::vector<double> weights_N;                            // per batch: the weight of all particles then
 
  private:
   std::optional<FeedingPhase> open_;
@@ -99,7 +107,7 @@ class PhaseProfiler final : public dem::FeedingObserver {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "fill_profile: " << why << "\nusage: fill_profile SCENE [--set key=value ...] [--threads N] [--out RUN.h5]\n";
+  std::cerr << "fill_profile: " << why << "\nusage: fill_profile SCENE [--set key=value ...] [--threads N] [--out RUN.h5] [--checks CHECKS.csv]\n";
   std::exit(2);
 }
 
@@ -120,7 +128,7 @@ double per_1000(std::uint64_t count, std::uint64_t steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scene_path, out_path = "fill-profile.h5";
+  std::string scene_path, out_path = "fill-profile.h5", checks_path;
   std::vector<std::string> overrides;
   int threads = 1;
   for (int i = 1; i < argc; ++i) {
@@ -132,6 +140,7 @@ int main(int argc, char** argv) {
     if (a == "--set") overrides.push_back(value());
     else if (a == "--threads") threads = positive_int("--threads", value());
     else if (a == "--out") out_path = value();
+    else if (a == "--checks") checks_path = value();
     else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
     else if (scene_path.empty()) scene_path = a;
     else usage("a second scene " + a + " (expected one)");
@@ -217,6 +226,20 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(all_steps), 100.0 * static_cast<double>(all_after) / static_cast<double>(all_steps),
                 100.0 * all_cpu_after / all_cpu, per_1000(fall_rebuilds, fall_steps), per_1000(rest_rebuilds, rest_steps));
 
+    if (!checks_path.empty()) {
+      std::ofstream csv(checks_path);
+      csv << "batch,elapsed_s,energy_per_mgd,floor_force_N,weight_N,accepted\n";
+      csv.precision(17);
+      for (std::size_t b = 0; b < p.batches.size(); ++b)
+        for (const dem::SettleCheck& c : p.batches[b].checks)
+          csv << b + 1 << ',' << c.elapsed_s << ',' << c.energy_per_mgd << ',' << c.floor_force_N << ','
+              << p.weights_N[b] << ',' << (c.accepted ? 1 : 0) << '\n';
+      if (!csv) {
+        std::cerr << "fill_profile: could not write --checks " << checks_path << "\n";
+        return 1;
+      }
+    }
+
     // The replay with the scene's own settings must find the check at which settle() accepted each batch:
     // otherwise the replay does not follow the criterion and the rows below mean nothing.
     for (std::size_t b = 0; b < p.batches.size(); ++b) {
@@ -230,21 +253,25 @@ int main(int argc, char** argv) {
     }
     struct Variant {
       const char* what;
-      double window_s, min_time_s;
+      double window_s, min_time_s, force_tolerance;
     };
-    const Variant variants[] = {{"as run", settle.window_s, settle.min_time_s},
-                                {"window / 2", settle.window_s / 2, settle.min_time_s},
-                                {"window / 4", settle.window_s / 4, settle.min_time_s},
-                                {"min_time / 2", settle.window_s, settle.min_time_s / 2},
-                                {"both / 2", settle.window_s / 2, settle.min_time_s / 2}};
+    const double tol = settle.force_tolerance;
+    const Variant variants[] = {{"as run", settle.window_s, settle.min_time_s, tol},
+                                {"window / 2", settle.window_s / 2, settle.min_time_s, tol},
+                                {"window / 4", settle.window_s / 4, settle.min_time_s, tol},
+                                {"min_time / 2", settle.window_s, settle.min_time_s / 2, tol},
+                                {"both / 2", settle.window_s / 2, settle.min_time_s / 2, tol},
+                                {"tolerance x 3", settle.window_s, settle.min_time_s, 3 * tol},
+                                {"tolerance x 10", settle.window_s, settle.min_time_s, 10 * tol}};
     std::printf("\n# shorter settling (a physics choice: reported, not changed). Replay of the recorded checks:\n"
                 "# exact for batch 1; later batches would start from another state, so their rows are estimates\n");
-    std::printf("%-14s %10s %10s %12s %9s %12s\n", "variant", "window_s", "min_time_s", "fill_steps", "saved_%",
-                "saved_cpu_%");
+    std::printf("%-14s %10s %10s %10s %12s %9s %12s\n", "variant", "window_s", "min_time_s", "tolerance", "fill_steps",
+                "saved_%", "saved_cpu_%");
     for (const Variant& v : variants) {
       dem::SettleSettings s = settle;
       s.window_s = v.window_s;
       s.min_time_s = v.min_time_s;
+      s.force_tolerance = v.force_tolerance;
       std::uint64_t steps = 0;
       double cpu = 0;  // the steps' CPU time up to the replayed acceptance
       bool complete = true;
@@ -256,7 +283,8 @@ int main(int argc, char** argv) {
         steps += bc.checks[last].step - bc.start_step;
         for (std::size_t j = 0; j <= last; ++j) cpu += p.steps_cpu_s[b][j];
       }
-      std::printf("%-14s %10.4g %10.4g %12llu %8.1f%% %11.1f%%%s\n", v.what, v.window_s, v.min_time_s,
+      std::printf("%-14s %10.4g %10.4g %10.3g %12llu %8.1f%% %11.1f%%%s\n", v.what, v.window_s, v.min_time_s,
+                  v.force_tolerance,
                   static_cast<unsigned long long>(steps),
                   100.0 * (1.0 - static_cast<double>(steps) / static_cast<double>(all_steps)), 100.0 * (1.0 - cpu / all_cpu),
                   complete ? "" : "  (some batch not accepted within the run's checks)");

@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""Checks the settling checks that `fill_profile --checks` wrote against the run file of the same fill.
+
+    check_fill_checks.py CHECKS.csv RUN.h5 KINETIC_ENERGY FORCE_TOLERANCE WINDOW_S MIN_TIME_S
+
+The CSV is what BENCHMARKS.md reads the periodic box's floor force from, so it must carry the values that
+the criterion saw. Asserted, each from something the CSV does not copy:
+  * the last check of every batch has the floor force that the run file records for that batch
+    (/batches/bottom_force_z_N, measured on the same state after settling), to 1e-12 relatively;
+  * the weight column is the run file's /batches/mass_kg times g (9.81 m/s^2 in the study's scenes);
+  * a batch is flagged accepted at its last check only, and exactly when the run file says it settled;
+  * at an accepted check the criterion of docs/scene.md holds on the CSV's own columns: energy below the
+    threshold, at least min_time elapsed, and the floor force's range over the last window (the samples
+    inside it plus the newest one at or before its start) within the tolerance of their mean.
+Exits 1 with the first violation; prints what it checked.
+"""
+import csv
+import sys
+
+import h5py
+
+
+def fail(why):
+    print(f"check_fill_checks: {why}", file=sys.stderr)
+    sys.exit(1)
+
+
+def window_holds(rows, k, window_s, tolerance, dt_slack):
+    """The floor-force steadiness test at row k, re-derived from its definition (docs/scene.md)."""
+    t_now = rows[k]["elapsed_s"]
+    start = t_now - window_s + dt_slack
+    first = None
+    for j in range(k, -1, -1):  # the newest sample at or before the window's start
+        if rows[j]["elapsed_s"] <= start:
+            first = j
+            break
+    if first is None:
+        return False  # the batch has not yet lasted a window
+    forces = [r["floor_force_N"] for r in rows[first:k + 1]]
+    mean = sum(forces) / len(forces)
+    return max(forces) - min(forces) <= tolerance * abs(mean)
+
+
+def main():
+    if len(sys.argv) != 7:
+        fail("usage: check_fill_checks.py CHECKS.csv RUN.h5 KINETIC_ENERGY FORCE_TOLERANCE WINDOW_S MIN_TIME_S")
+    checks_path, run_path = sys.argv[1], sys.argv[2]
+    energy_max, tolerance, window_s, min_time_s = (float(v) for v in sys.argv[3:7])
+    batches = {}
+    with open(checks_path) as f:
+        for r in csv.DictReader(f):
+            row = {k: float(v) for k, v in r.items()}
+            batches.setdefault(int(row["batch"]), []).append(row)
+    with h5py.File(run_path, "r") as h5:
+        bottom = h5["batches/bottom_force_z_N"][:]
+        mass = h5["batches/mass_kg"][:]
+        settled = h5["batches/settled"][:]
+    if sorted(batches) != list(range(1, len(bottom) + 1)):
+        fail(f"the CSV has batches {sorted(batches)}, the run file {len(bottom)}")
+    for b, rows in sorted(batches.items()):
+        i = b - 1
+        last = rows[-1]
+        if abs(last["floor_force_N"] - bottom[i]) > 1e-12 * abs(bottom[i]):
+            fail(f"batch {b}: last check's floor force {last['floor_force_N']!r} N, run file {bottom[i]!r} N")
+        weight = mass[i] * 9.81
+        if abs(last["weight_N"] - weight) > 1e-12 * weight:
+            fail(f"batch {b}: weight {last['weight_N']!r} N, run file's mass x g {weight!r} N")
+        flags = [int(r["accepted"]) for r in rows]
+        if any(flags[:-1]):
+            fail(f"batch {b}: a check before the last is flagged accepted")
+        if flags[-1] != int(settled[i]):
+            fail(f"batch {b}: last check accepted={flags[-1]}, run file settled={int(settled[i])}")
+        if flags[-1]:
+            # slack: the engine opens the window half a step early (settling.cpp) so that a check landing
+            # on its start by rounding counts. Checks lie one check interval apart, so any slack between
+            # the times' rounding and one interval picks the same first sample; a tenth of it is in that range.
+            slack = 0.1 * (rows[1]["elapsed_s"] - rows[0]["elapsed_s"]) if len(rows) > 1 else 0.0
+            if not (last["energy_per_mgd"] < energy_max and last["elapsed_s"] >= min_time_s and
+                    window_holds(rows, len(rows) - 1, window_s, tolerance, slack)):
+                fail(f"batch {b}: accepted at {last['elapsed_s']} s, but the criterion does not hold on the CSV")
+    print(f"check_fill_checks: {len(batches)} batches, {sum(map(len, batches.values()))} checks agree with {run_path}")
+
+
+if __name__ == "__main__":
+    main()
