@@ -9,9 +9,10 @@ the criterion saw. Asserted, each from something the CSV does not copy:
     (/batches/bottom_force_z_N, measured on the same state after settling), to 1e-12 relatively;
   * the weight column is the run file's /batches/mass_kg times g (9.81 m/s^2 in the study's scenes);
   * a batch is flagged accepted at its last check only, and exactly when the run file says it settled;
-  * at an accepted check the criterion of docs/scene.md holds on the CSV's own columns: energy below the
-    threshold, at least min_time elapsed, and the floor force's range over the last window (the samples
-    inside it plus the newest one at or before its start) within the tolerance of their mean.
+  * a batch ends at the first check at which the criterion of docs/scene.md holds on the CSV's own
+    columns, and a batch that did not settle at none: energy below the threshold, at least min_time
+    elapsed, and the floor force's range over the last window (the samples inside it plus the newest one
+    at or before its start) within the tolerance of their mean.
 Exits 1 with the first violation; prints what it checked.
 """
 import csv
@@ -25,15 +26,10 @@ def fail(why):
     sys.exit(1)
 
 
-def window_holds(rows, k, window_s, tolerance, dt_slack):
+def window_holds(rows, k, window_s, tolerance, slack):
     """The floor-force steadiness test at row k, re-derived from its definition (docs/scene.md)."""
-    t_now = rows[k]["elapsed_s"]
-    start = t_now - window_s + dt_slack
-    first = None
-    for j in range(k, -1, -1):  # the newest sample at or before the window's start
-        if rows[j]["elapsed_s"] <= start:
-            first = j
-            break
+    start = rows[k]["elapsed_s"] - window_s + slack
+    first = next((j for j in range(k, -1, -1) if rows[j]["elapsed_s"] <= start), None)
     if first is None:
         return False  # the batch has not yet lasted a window
     forces = [r["floor_force_N"] for r in rows[first:k + 1]]
@@ -70,14 +66,24 @@ def main():
             fail(f"batch {b}: a check before the last is flagged accepted")
         if flags[-1] != int(settled[i]):
             fail(f"batch {b}: last check accepted={flags[-1]}, run file settled={int(settled[i])}")
-        if flags[-1]:
-            # slack: the engine opens the window half a step early (settling.cpp) so that a check landing
-            # on its start by rounding counts. Checks lie one check interval apart, so any slack between
-            # the times' rounding and one interval picks the same first sample; a tenth of it is in that range.
-            slack = 0.1 * (rows[1]["elapsed_s"] - rows[0]["elapsed_s"]) if len(rows) > 1 else 0.0
-            if not (last["energy_per_mgd"] < energy_max and last["elapsed_s"] >= min_time_s and
-                    window_holds(rows, len(rows) - 1, window_s, tolerance, slack)):
-                fail(f"batch {b}: accepted at {last['elapsed_s']} s, but the criterion does not hold on the CSV")
+        # slack: the engine opens the window half a time step early (settling.cpp) so that a check that
+        # lands on its start but for rounding counts. Any slack between the rounding of the times (1e-16 s)
+        # and half a step (8e-6 s in the study's scenes) picks the same first sample unless a check lies
+        # within half a step of the window's start; 1e-9 s is in that range.
+        slack = 1e-9
+
+        def holds(k):
+            r = rows[k]
+            return (r["energy_per_mgd"] < energy_max and r["elapsed_s"] >= min_time_s and
+                    window_holds(rows, k, window_s, tolerance, slack))
+
+        early = next((k for k in range(len(rows) - 1) if holds(k)), None)
+        if early is not None:
+            fail(f"batch {b}: the criterion holds at {rows[early]['elapsed_s']} s, but the batch went on")
+        if flags[-1] and not holds(len(rows) - 1):
+            fail(f"batch {b}: accepted at {last['elapsed_s']} s, but the criterion does not hold on the CSV")
+        if not flags[-1] and holds(len(rows) - 1):
+            fail(f"batch {b}: not accepted, but the criterion holds at its last check")
     print(f"check_fill_checks: {len(batches)} batches, {sum(map(len, batches.values()))} checks agree with {run_path}")
 
 
