@@ -7,7 +7,7 @@ The CSV is what BENCHMARKS.md reads the periodic box's floor force from, so it m
 the criterion saw. Asserted, each from something the CSV does not copy:
   * the last check of every batch has the floor force that the run file records for that batch
     (/batches/bottom_force_z_N, measured on the same state after settling), to 1e-12 relatively;
-  * the weight column is the run file's /batches/mass_kg times g (9.81 m/s^2 in the study's scenes);
+  * the weight column is the run file's /batches/mass_kg times its g (/material gravity_m_s2);
   * a batch is flagged accepted at its last check only, and exactly when the run file says it settled;
   * a batch ends at the first check at which the criterion of docs/scene.md holds on the CSV's own
     columns, and a batch that did not settle at none: energy below the threshold, at least min_time
@@ -51,6 +51,7 @@ def main():
         bottom = h5["batches/bottom_force_z_N"][:]
         mass = h5["batches/mass_kg"][:]
         settled = h5["batches/settled"][:]
+        g = float(h5["material"].attrs["gravity_m_s2"])
     if sorted(batches) != list(range(1, len(bottom) + 1)):
         fail(f"the CSV has batches {sorted(batches)}, the run file {len(bottom)}")
     for b, rows in sorted(batches.items()):
@@ -58,7 +59,7 @@ def main():
         last = rows[-1]
         if abs(last["floor_force_N"] - bottom[i]) > 1e-12 * abs(bottom[i]):
             fail(f"batch {b}: last check's floor force {last['floor_force_N']!r} N, run file {bottom[i]!r} N")
-        weight = mass[i] * 9.81
+        weight = mass[i] * g
         if abs(last["weight_N"] - weight) > 1e-12 * weight:
             fail(f"batch {b}: weight {last['weight_N']!r} N, run file's mass x g {weight!r} N")
         flags = [int(r["accepted"]) for r in rows]
