@@ -26,15 +26,24 @@ def fail(why):
     sys.exit(1)
 
 
-def window_holds(rows, k, window_s, tolerance, slack):
-    """The floor-force steadiness test at row k, re-derived from its definition (docs/scene.md)."""
-    start = rows[k]["elapsed_s"] - window_s + slack
-    first = next((j for j in range(k, -1, -1) if rows[j]["elapsed_s"] <= start), None)
+# slack: the engine opens the window half a time step early (src/dem/protocol/settling.cpp) so that a check
+# that lands on its start but for rounding counts. Any slack between the rounding of the times (1e-16 s) and
+# half a step (8e-6 s in the study's scenes) picks the same first sample unless a check lies within half a
+# step of the window's start; 1e-9 s is in that range.
+WINDOW_SLACK_S = 1e-9
+
+
+def window_holds(times, forces, k, window_s, tolerance):
+    """The floor-force steadiness test at check k of a batch (its checks' times and floor forces), re-derived
+    from its definition (docs/scene.md): the range of the samples inside the window plus the newest one at or
+    before its start, within the tolerance of their mean. Also used by floor_ringing.py."""
+    start = times[k] - window_s + WINDOW_SLACK_S
+    first = next((j for j in range(k, -1, -1) if times[j] <= start), None)
     if first is None:
         return False  # the batch has not yet lasted a window
-    forces = [r["floor_force_N"] for r in rows[first:k + 1]]
-    mean = sum(forces) / len(forces)
-    return max(forces) - min(forces) <= tolerance * abs(mean)
+    window = list(forces[first:k + 1])
+    mean = sum(window) / len(window)
+    return max(window) - min(window) <= tolerance * abs(mean)
 
 
 def main():
@@ -67,16 +76,13 @@ def main():
             fail(f"batch {b}: a check before the last is flagged accepted")
         if flags[-1] != int(settled[i]):
             fail(f"batch {b}: last check accepted={flags[-1]}, run file settled={int(settled[i])}")
-        # slack: the engine opens the window half a time step early (settling.cpp) so that a check that
-        # lands on its start but for rounding counts. Any slack between the rounding of the times (1e-16 s)
-        # and half a step (8e-6 s in the study's scenes) picks the same first sample unless a check lies
-        # within half a step of the window's start; 1e-9 s is in that range.
-        slack = 1e-9
+        times = [r["elapsed_s"] for r in rows]
+        forces = [r["floor_force_N"] for r in rows]
 
         def holds(k):
             r = rows[k]
             return (r["energy_per_mgd"] < energy_max and r["elapsed_s"] >= min_time_s and
-                    window_holds(rows, k, window_s, tolerance, slack))
+                    window_holds(times, forces, k, window_s, tolerance))
 
         early = next((k for k in range(len(rows) - 1) if holds(k)), None)
         if early is not None:

@@ -30,6 +30,8 @@ from collections import defaultdict
 
 import numpy as np
 
+from check_fill_checks import window_holds  # the run's range test (src/dem/protocol/settling.cpp)
+
 
 def load(path):
     batches = defaultdict(list)
@@ -43,17 +45,6 @@ def load(path):
 def first(times, ok):
     idx = np.flatnonzero(ok)
     return int(idx[0]) if len(idx) else None
-
-
-def range_test(t, f, k, window, tolerance):
-    # The run's test (src/dem/protocol/settling.cpp): the samples inside the window plus the newest one at or
-    # before its start (opened 1e-9 s early: between the times' rounding and half a step).
-    start = t[k] - window + 1e-9
-    before = np.flatnonzero(t[:k + 1] <= start)
-    if len(before) == 0:
-        return False
-    w = f[before[-1]:k + 1]
-    return w.max() - w.min() <= tolerance * abs(w.mean())
 
 
 def mean_test(t, f, k, window, tolerance):
@@ -87,8 +78,8 @@ def main():
         print(f"{b:5d} {t[min(k0, len(t) - 1)]:9.3f} {np.abs(after).max() if len(after) else math.nan:8.4f} "
               f"{dev[-1]:+9.5f} {end_range:9.5f} {ring:7.1f} {(f'{t[-1]:.3f}' if acc[-1] else '-'):>10}")
     variants = {
-        "range x3": lambda t, e, f, k: range_test(t, f, k, a.window, 3 * a.tolerance),
-        "range x10": lambda t, e, f, k: range_test(t, f, k, a.window, 10 * a.tolerance),
+        "range x3": lambda t, e, f, k: window_holds(t, f, k, a.window, 3 * a.tolerance),
+        "range x10": lambda t, e, f, k: window_holds(t, f, k, a.window, 10 * a.tolerance),
         "window mean": lambda t, e, f, k: mean_test(t, f, k, a.window, a.tolerance),
         "energy only": lambda t, e, f, k: True,
     }
