@@ -393,13 +393,12 @@ class CompiledForceModel final : public ForceModel {
     double* const history = s.neighbors_.history.data();
     const Vec3* const velocity = p.velocity.data();
     const Vec3* const spin = p.angular_velocity.data();
-    // d, dist_sq and reach are the sweep's. At the AVX2 level, v_i - v_j, the spins and the histories a
-    // vector of contacts at a time (step/simd_kernels.hpp gather_contacts, the same values: 1.01-1.08x in
-    // paired one-thread A/Bs of the settled base packing on an AVX2-only AMD EPYC, none visible end to
-    // end, bench/BENCHMARKS.md 2026-12-21); else, and for unequal spheres' radii, masses and inertias, one
-    // contact at a time. AVX-512 keeps the scalar gather its figures were measured with
-    // until the lane gather is measured there (its kernel is compiled and tested at that level too).
-    const bool lanes = level == SimdLevel::Avx2;
+    // d, dist_sq and reach are the sweep's. At the lane levels, v_i - v_j, the spins and the histories a
+    // vector of contacts at a time (step/simd_kernels.hpp gather_contacts, the same values; paired
+    // one-thread A/Bs of the settled base packing: 1.01-1.08x on an AVX2-only Zen 3 EPYC, 1.026x at
+    // AVX-512 on a Zen 5 EPYC; bench/BENCHMARKS.md 2026-12-21 and 2026-12-22); at the baseline, and for
+    // unequal spheres' radii, masses and inertias, one contact at a time.
+    const bool lanes = has_lane_kernels(level);
     if (lanes) {
       ContactGather in;
       in.partner = partner;
