@@ -129,6 +129,111 @@ TEST(ReferenceStep, LiggghtsLawWithPeriodicSidesIsBitwiseTheFastPath) {
   expect_bitwise_run(Law::Liggghts, Sides::Periodic);
 }
 
+// The wall candidates (step/forces.cpp, refresh_list_cache): the sweep tests against the walls only the
+// particles that were within 0.55 skins of one at the last neighbour build. A loose gas thrown outwards and
+// downwards makes wall contacts begin, over many rebuilds, for particles that started farther than that
+// (1.5 to 5 skins from the cylinder, 2.5 from the floor), so a candidate set that missed a particle that can
+// reach a wall before the next build (a margin below half the skin) would miss its contact and change the bits.
+System wall_gas(Law law, unsigned seed) {
+  SystemSettings s;
+  s.container.floor = true;
+  s.container.side = SideWall::Cylinder;
+  s.container.cylinder_radius_m = 8 * kRadius;
+  if (law == Law::Liggghts) {
+    s.contact.normal = "restitution";
+    s.contact.restitution = 0.6;
+    s.contact.tangential = "linear_spring";
+    s.contact.tangential_damping_ratio = 0.2;
+    s.contact.rolling = "relative_omega";
+  }
+  System sys(s);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double a = 2.5 * kRadius;
+  for (int z = 0; z < 4; ++z)
+    for (int y = -2; y <= 2; ++y)
+      for (int x = -2; x <= 2; ++x) {
+        if (x * x + y * y > 5) continue;  // the corners would start 0.6 skins from the wall
+        const Vec3 position(x * a, y * a, kRadius + 5e-4 + z * a);
+        const Vec3 outwards = Vec3(x, y, 0).normalized() * (x == 0 && y == 0 ? 0.0 : 0.25);
+        const Vec3 velocity = outwards + Vec3(0, 0, -0.1) + 0.1 * Vec3(unit(rng), unit(rng), unit(rng));
+        sys.add_particle(position, velocity, 20.0 * Vec3(unit(rng), unit(rng), unit(rng)), kRadius, test::kDensity);
+      }
+  sys.prepare();
+  return sys;
+}
+
+// The gap of a sphere at x to the nearest wall of the gas's container, m.
+double wall_gap(const System& sys, const Vec3& x) {
+  const double floor_gap = x.z() - kRadius;
+  const double cylinder_gap = sys.settings().container.cylinder_radius_m - kRadius - std::hypot(x.x(), x.y());
+  return std::min(floor_gap, cylinder_gap);
+}
+
+// Wall contacts that begin (overlap from 0 to > 0) for a particle that started more than `skins` skins from
+// every wall, over a run.
+struct WallOnsets {
+  std::vector<double> start_gap;
+  std::vector<std::uint8_t> touching[WallContacts::Count];
+  long far_onsets = 0;
+  explicit WallOnsets(const System& sys) {
+    for (const Vec3& x : sys.particles().position) start_gap.push_back(wall_gap(sys, x));
+    for (auto& t : touching) t.assign(start_gap.size(), 0);
+  }
+  void count(const System& sys, double skins) {
+    const WallContacts& wc = sys.wall_contacts();
+    for (int w = 0; w < WallContacts::Count; ++w)
+      for (std::size_t i = 0; i < start_gap.size(); ++i) {
+        const std::uint8_t now = wc.overlap_m[w][i] > 0;
+        far_onsets += now && !touching[w][i] && start_gap[i] > skins * sys.settings().skin_m;
+        touching[w][i] = now;
+      }
+  }
+};
+
+void expect_wall_gas_bitwise(Law law) {
+  System fast = wall_gas(law, 5);
+  ASSERT_EQ(fast.particles().size(), 84u);
+  ASSERT_EQ(sweep_block_for(fast.particles().size()), sweep_block_for(256));  // one block: the same sums
+  ReferenceState reference = reference_state_of(fast);
+  WallOnsets onsets(fast);
+  const std::size_t builds = fast.neighbors().builds();
+  for (int step = 0; step < 600; ++step) {
+    fast.step();
+    reference_step(reference, fast.settings());
+    onsets.count(fast, 1.5);
+  }
+  expect_same_bits(fast.particles(), reference.particles);
+  // The run is what the comparison is meant to cover: many rebuilds, and walls reached from afar.
+  EXPECT_GE(fast.neighbors().builds() - builds, 10u);
+  EXPECT_GE(onsets.far_onsets, 10);
+}
+
+TEST(WallCandidates, Table1LawGasThrownAtTheWallsIsBitwiseTheReferenceStep) { expect_wall_gas_bitwise(Law::Table1); }
+TEST(WallCandidates, LiggghtsLawGasThrownAtTheWallsIsBitwiseTheReferenceStep) {
+  expect_wall_gas_bitwise(Law::Liggghts);
+}
+
+// In several sweep blocks (of 16 particles) the candidates are kept per block. Forcing the test of every
+// particle at every step (mutable_wall_contacts(): the next sweep checks every wall slot, as after a
+// checkpoint's restore) must give the same bits as testing the candidates only.
+TEST(WallCandidates, TestingEveryParticleGivesTheSameBitsInSweepBlocks) {
+  const std::size_t largest = sweep_block_particles();
+  set_sweep_block_particles(16);
+  System candidates = wall_gas(Law::Table1, 9);
+  System everyone = wall_gas(Law::Table1, 9);
+  WallOnsets onsets(candidates);
+  for (int step = 0; step < 600; ++step) {
+    candidates.step();
+    everyone.mutable_wall_contacts();
+    everyone.step();
+    onsets.count(candidates, 1.5);
+  }
+  set_sweep_block_particles(largest);
+  expect_same_bits(candidates.particles(), everyone.particles());
+  EXPECT_GE(onsets.far_onsets, 10);
+}
+
 // Several sweep blocks (of 16 particles; 4 x 4 x 6 = 96 particles, so some pairs reach an earlier block and
 // go to the second pass): from the same state after 100 steps, one more step by each. The positions after
 // the drift use the same forces, so they are the same bits; forces and torques differ by the order of the

@@ -247,6 +247,7 @@ void NeighborList::renumber(const std::vector<std::uint32_t>& new_index) {
 
 // Reverse index, in ascending pair order (serial, deterministic).
 void NeighborList::build_reverse_index() {
+  ++version_;  // every change of the list (build, restore, renumber) ends here
   const std::size_t n = row_start.size() - 1;
   reverse_start.assign(n + 1, 0);
   for (std::uint32_t j : partner) ++reverse_start[j + 1];

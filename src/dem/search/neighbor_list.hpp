@@ -37,6 +37,9 @@ class NeighborList {
   void renumber(const std::vector<std::uint32_t>& new_index);
   const std::vector<Vec3>& reference_positions() const { return reference_position_; }
   std::size_t builds() const { return builds_; }
+  // Changes whenever the pairs, their order or the reference positions change (build, restore, renumber): what
+  // a user caches from the list (step/forces.cpp: the wall candidates) is current while it is the same.
+  std::uint64_t version() const { return version_; }
   double skin_m() const { return skin_m_; }
 
   std::vector<std::uint32_t> row_start;      // size n+1
@@ -58,6 +61,7 @@ class NeighborList {
 
   double skin_m_ = 0;
   std::size_t builds_ = 0;
+  std::uint64_t version_ = 0;
   std::vector<Vec3> reference_position_;
   // cell grid
   int cells_[3] = {1, 1, 1};

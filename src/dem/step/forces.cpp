@@ -102,13 +102,13 @@ class CompiledForceModel final : public ForceModel {
   bool passes(System& s, const ForcePass& pass) {
     const double half_dt = pass.half_kick_s;
     const std::size_t n = s.particles_.size();
-    cross_end_.resize(n);
     const std::size_t block = sweep_block_for(n);
     const std::size_t blocks = (n + block - 1) / block;
     swept_.assign(blocks, 0);
     finished_from_.assign(blocks, 0);
     std::atomic<std::size_t> next_sweep{0}, next_finish{0};
     const bool have_reference = s.neighbors_.reference_positions().size() == n;
+    refresh_list_cache(s, block, have_reference);
     const SimdLevel level = simd_level();  // here, not in the parallel region: a bad DEM_SIMD throws
     // Two batches per thread (contacts, wall contacts), reused from one evaluation to the next.
     const std::size_t threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
@@ -167,7 +167,6 @@ class CompiledForceModel final : public ForceModel {
     batch.count = 0;
     walls.count = 0;
     const std::size_t begin = b * block, end = std::min(n, begin + block);
-    const std::uint32_t block_first_pair = nl.row_start[begin];
     // Every particle of the block starts from gravity: a contact adds to both its particles as soon as it
     // is evaluated when the partner lies in the block too (flush).
     for (std::size_t i = begin; i < end; ++i) {
@@ -262,64 +261,113 @@ class CompiledForceModel final : public ForceModel {
     flush(s, batch, end, record_details, level);
     // Every row of the block is in: its particles' wall contacts, and the rest of the step for those after
     // the last one an earlier block reaches.
-    return complete_particles(s, begin, end, block_first_pair, walls, level, finish, finished_from);
+    return complete_particles(s, b, begin, end, walls, level, finish, finished_from);
   }
 
-  // Particles from..to-1 of a block whose rows are all evaluated (so their contacts within the block are
-  // in): where their reverse pairs from earlier blocks start (cross_end_), their wall contacts, and then,
+  // What the sweep needs of the neighbour list that stays the same until the list changes (a rebuild, a
+  // restore, a renumbering: NeighborList::version) or the blocks do: per particle, where its reverse pairs from
+  // earlier blocks end (cross_end_), per block one past the last particle an earlier block reaches, and the
+  // wall candidates. Computed once per list instead of at every step: the sweep's walk over every particle of
+  // a block for these was most of its own share of the step (perf, bench/BENCHMARKS.md 2026-12-22 ninth
+  // session).
+  //
+  // Wall candidates: the particles that may touch the floor or the cylinder before the list changes again.
+  // Every force evaluation finds each particle within half the skin of its position at the last build
+  // (NeighborList::reference_positions: a particle that moved farther triggers a rebuild first), so one
+  // whose gap to both walls was more than 0.55 skins there cannot touch either until then: its overlap stays
+  // below -0.05 skins (20 um for the study's 0.4 mm skin), far beyond any rounding, so the sweep's test would
+  // find no contact. Only the candidates are tested (in the order of the particles, as before); the others'
+  // wall slots are cleared here if they still hold a contact, as the test would clear them now (the sweep that
+  // follows is the first at this list: the positions are then within half a skin of the reference too).
+  // Without reference positions, while every wall slot is to be checked (System::wall_slots_unchecked_),
+  // or with a period along z, every particle is tested, as before.
+  void refresh_list_cache(System& s, std::size_t block, bool have_reference) {
+    const Particles& p = s.particles_;
+    const NeighborList& nl = s.neighbors_;
+    const std::size_t n = p.size();
+    const std::size_t blocks = (n + block - 1) / block;
+    const bool lists = (Floor || Cylinder) && have_reference && !s.wall_slots_unchecked_ &&
+                       s.settings_.container.period_m.z() == 0;
+    if (cache_.valid && cache_.version == nl.version() && cache_.particles == n && cache_.block == block) {
+      if (cache_.wall_lists == lists) return;
+      if (!lists) {  // the slots are to be checked (or no reference): every particle is tested this time
+        cache_.wall_lists = false;
+        return;
+      }
+    }
+    cache_.valid = true;
+    cache_.version = nl.version();
+    cache_.particles = n;
+    cache_.block = block;
+    cross_end_.resize(n);
+    last_reached_.assign(blocks, 0);
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t from = b * block, to = std::min(n, from + block);
+      const std::uint32_t block_first_pair = nl.row_start[from];
+      std::size_t last_reached = from;  // one past the last particle an earlier block reaches
+      for (std::size_t i = from; i < to; ++i) {
+        // i's reverse entries from earlier blocks come first (ascending pairs); the second pass adds them.
+        std::uint32_t r = nl.reverse_start[i];
+        const std::uint32_t r_end = nl.reverse_start[i + 1];
+        while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
+        cross_end_[i] = r;
+        if (r != nl.reverse_start[i]) last_reached = i + 1;
+      }
+      last_reached_[b] = last_reached;
+    }
+    cache_.wall_lists = lists;
+    wall_candidates_.clear();
+    candidates_start_.assign(blocks + 1, 0);
+    if (!lists) return;
+    const std::vector<Vec3>& reference = nl.reference_positions();
+    const double reach_m = 0.55 * nl.skin_m();
+    [[maybe_unused]] const FloorWall floor = FloorWall::of(s.settings_.container);
+    [[maybe_unused]] const CylinderWall cylinder = CylinderWall::of(s.settings_.container);
+    WallContacts& wc = s.wall_contacts_;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      candidates_start_[b] = static_cast<std::uint32_t>(wall_candidates_.size());
+      for (std::size_t i = b * block, to = std::min(n, (b + 1) * block); i < to; ++i) {
+        const Vec3& x = reference[i];
+        const double r = p.radius[i];
+        bool candidate = false;
+        if constexpr (Floor) candidate = candidate || !(floor.overlap(x, r) < -reach_m);
+        if constexpr (Cylinder) candidate = candidate || !(cylinder.overlap(x, r) < -reach_m);
+        if (candidate) {
+          wall_candidates_.push_back(static_cast<std::uint32_t>(i));
+        } else {
+          for (int wall = 0; wall < WallContacts::Count; ++wall)
+            if (wc.overlap_m[wall].size() == n && wc.overlap_m[wall][i] != 0) open_wall_slot(wc, wall, i);
+        }
+      }
+    }
+    candidates_start_[blocks] = static_cast<std::uint32_t>(wall_candidates_.size());
+  }
+
+  // Block b's particles from..to-1, whose rows are all evaluated (so their contacts within the block are in):
+  // their wall contacts (the wall candidates of the block, refresh_list_cache, or every particle), and then,
   // for the particles after the last one an earlier block reaches (finished_from on), the second half kick
   // and, with drift, the next step's first half kick and drift (finish_block's arithmetic, in the same
   // order); the others wait for the second pass. Safe with other threads: a particle that no earlier block
   // lists is read only by its own block's rows, all done, since rows after it list only partners j > i.
   // Returns whether one of them moved past half the skin.
-  bool complete_particles(System& s, std::size_t from, std::size_t to, std::uint32_t block_first_pair,
-                          ContactBatch& walls, SimdLevel level, const Finish& finish, std::size_t& finished_from) {
+  bool complete_particles(System& s, std::size_t b, std::size_t from, std::size_t to, ContactBatch& walls,
+                          SimdLevel level, const Finish& finish, std::size_t& finished_from) {
     Particles& p = s.particles_;
-    const NeighborList& nl = s.neighbors_;
-    const Container& box = s.settings_.container;
-    const std::size_t n = p.size();
-    WallContacts& wc = s.wall_contacts_;
-    const bool check_every_wall_slot = s.wall_slots_unchecked_;
-    [[maybe_unused]] const FloorWall floor = FloorWall::of(box);
-    [[maybe_unused]] const CylinderWall cylinder = CylinderWall::of(box);
-    std::size_t last_reached = from;  // one past the last particle an earlier block reaches
-    for (std::size_t i = from; i < to; ++i) {
-      // The reverse pairs from this block's rows are in already (flush); those from earlier blocks, which
-      // come first in i's reverse entries, are left to the second pass.
-      std::uint32_t r = nl.reverse_start[i];
-      const std::uint32_t r_end = nl.reverse_start[i + 1];
-      while (r < r_end && nl.reverse_pair[r] < block_first_pair) ++r;
-      cross_end_[i] = r;
-      if (r != nl.reverse_start[i]) last_reached = i + 1;
-      // Walls: most particles touch none, and their slots were cleared when their contact opened, so the
-      // common case reads one value and writes nothing (see open_wall_slot). A contact goes to a batch of
-      // wall contacts (floor before cylinder: that is the order of the sums).
-      const Vec3& x = p.position[i];
-      prefetch_wall_slots(wc, i, n);
-      if constexpr (Floor) {
-        const double overlap = floor.overlap(x, p.radius[i]);
-        if (overlap > 0) add_wall_contact(s, walls, i, WallContacts::Floor, overlap, FloorWall::normal(), level);
-        else if (check_every_wall_slot || wc.overlap_m[WallContacts::Floor][i] != 0)
-          open_wall_slot(wc, WallContacts::Floor, i);
-      }
-      if constexpr (Cylinder) {
-        // Most particles are far from the wall: for them the square root of rho is not taken. rho^2 below
-        // (R - r)^2 (1 - 1e-6) puts the sphere at least ~5e-7 (R - r) inside, a million times the rounding of
-        // rho, so the overlap rho + r - R would be negative: the same answer as computing it (the same bits).
-        const double radius_i = p.radius[i];
-        const double inner = cylinder.radius_m - radius_i;
-        const double rho_sq = x.x() * x.x() + x.y() * x.y();  // axis_distance's sum
-        bool touches = false;
-        if (!(inner > 0 && rho_sq < inner * inner * (1 - 1e-6))) {
-          const double rho = std::sqrt(rho_sq);  // = CylinderWall::axis_distance(x)
-          const double overlap = cylinder.overlap_at(rho, radius_i);
-          // The normal (two divisions) only for a particle that touches the wall.
-          touches = overlap > 0;
-          if (touches)
-            add_wall_contact(s, walls, i, WallContacts::Cylinder, overlap, CylinderWall::normal_at(x, rho), level);
+    [[maybe_unused]] const std::size_t n = p.size();
+    [[maybe_unused]] WallContacts& wc = s.wall_contacts_;
+    if constexpr (Floor || Cylinder) {
+      if (cache_.wall_lists) {
+        const std::uint32_t* const candidate = wall_candidates_.data();
+        const std::uint32_t q_end = candidates_start_[b + 1];
+        for (std::uint32_t q = candidates_start_[b]; q < q_end; ++q) {
+          prefetch_wall_slots(wc, candidate[std::min<std::size_t>(q + kWallAhead, q_end - 1)], candidate[q]);
+          wall_contacts_of(s, walls, candidate[q], level);
         }
-        if (!touches && (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0))
-          open_wall_slot(wc, WallContacts::Cylinder, i);
+      } else {
+        for (std::size_t i = from; i < to; ++i) {
+          prefetch_wall_slots(wc, std::min(i + kWallAhead, n - 1), i);
+          wall_contacts_of(s, walls, i, level);
+        }
       }
     }
     flush_walls(s, walls, level);
@@ -328,12 +376,50 @@ class CompiledForceModel final : public ForceModel {
     // on each side, whose writing would take the lines from the readers' caches (in small systems that made
     // 2 threads no faster than 1; bench/BENCHMARKS.md).
     constexpr std::size_t kLineNeighbours = 3;
+    const std::size_t last_reached = last_reached_[b];
     finished_from = last_reached == from ? from : std::min(to, last_reached + kLineNeighbours);
     from = finished_from;
     // These particles' sums are complete (no earlier block reaches them): their rolling torque now.
     if constexpr (Law::per_particle_rolling) add_rolling_torques(p, from, to, s.settings_.dt_s, level);
     if (!finish.kick) return false;
     return kick_particles(s, from, to, finish.half_dt, finish.drift, finish.have_reference, level);
+  }
+
+  // Particle i's wall contacts: most particles touch none, and their slots were cleared when their contact
+  // opened, so the common case reads one value and writes nothing (see open_wall_slot). A contact goes to a
+  // batch of wall contacts (floor before cylinder: that is the order of the sums).
+  void wall_contacts_of(System& s, ContactBatch& walls, std::size_t i, SimdLevel level) {
+    const Particles& p = s.particles_;
+    WallContacts& wc = s.wall_contacts_;
+    const bool check_every_wall_slot = s.wall_slots_unchecked_;
+    const Vec3& x = p.position[i];
+    if constexpr (Floor) {
+      const FloorWall floor = FloorWall::of(s.settings_.container);
+      const double overlap = floor.overlap(x, p.radius[i]);
+      if (overlap > 0) add_wall_contact(s, walls, i, WallContacts::Floor, overlap, FloorWall::normal(), level);
+      else if (check_every_wall_slot || wc.overlap_m[WallContacts::Floor][i] != 0)
+        open_wall_slot(wc, WallContacts::Floor, i);
+    }
+    if constexpr (Cylinder) {
+      const CylinderWall cylinder = CylinderWall::of(s.settings_.container);
+      // Most particles are far from the wall: for them the square root of rho is not taken. rho^2 below
+      // (R - r)^2 (1 - 1e-6) puts the sphere at least ~5e-7 (R - r) inside, a million times the rounding of
+      // rho, so the overlap rho + r - R would be negative: the same answer as computing it (the same bits).
+      const double radius_i = p.radius[i];
+      const double inner = cylinder.radius_m - radius_i;
+      const double rho_sq = x.x() * x.x() + x.y() * x.y();  // axis_distance's sum
+      bool touches = false;
+      if (!(inner > 0 && rho_sq < inner * inner * (1 - 1e-6))) {
+        const double rho = std::sqrt(rho_sq);  // = CylinderWall::axis_distance(x)
+        const double overlap = cylinder.overlap_at(rho, radius_i);
+        // The normal (two divisions) only for a particle that touches the wall.
+        touches = overlap > 0;
+        if (touches)
+          add_wall_contact(s, walls, i, WallContacts::Cylinder, overlap, CylinderWall::normal_at(x, rho), level);
+      }
+      if (!touches && (check_every_wall_slot || wc.overlap_m[WallContacts::Cylinder][i] != 0))
+        open_wall_slot(wc, WallContacts::Cylinder, i);
+    }
   }
 
   // Particles from..to-1, whose sums are complete: the second half kick and, with drift, the next step's
@@ -499,9 +585,9 @@ class CompiledForceModel final : public ForceModel {
   // written only on recorded evaluations, flush_walls, so they are not fetched); for the others the
   // particle's own, cached, slot is named instead, so that there is no branch. (always_inline: GCC counts prefetches as no side effect, so it took a function of them for
   // pure and dropped the call.)
-  [[gnu::always_inline]] static void prefetch_wall_slots(const WallContacts& wc, std::size_t i, std::size_t n) {
-    constexpr std::size_t kAhead = 16;
-    const std::size_t ahead = std::min(i + kAhead, n - 1);
+  // `ahead` is the particle kWallAhead places (or candidates) after i.
+  static constexpr std::size_t kWallAhead = 16;
+  [[gnu::always_inline]] static void prefetch_wall_slots(const WallContacts& wc, std::size_t ahead, std::size_t i) {
     for (int wall = 0; wall < WallContacts::Count; ++wall) {
       if ((wall == WallContacts::Floor && !Floor) || (wall == WallContacts::Cylinder && !Cylinder)) continue;
       const std::size_t slot = wc.overlap_m[wall][ahead] != 0 ? ahead : i;
@@ -656,7 +742,18 @@ class CompiledForceModel final : public ForceModel {
   bool record_details_ = true;                    // and its ForcePass::record_details
   std::vector<double> rolling_resistance_;        // model A, per particle: sum of mu_r F_cn of its contacts
   std::vector<double> pair_rolling_resistance_;   // model A, per pair reaching a later block: its mu_r F_cn
-  std::vector<std::uint32_t> cross_end_;  // per particle: end of its reverse entries from earlier blocks
+  // Per list (refresh_list_cache): per particle the end of its reverse entries from earlier blocks, per block
+  // one past the last particle an earlier block reaches, the wall candidates in particle order and where
+  // each block's start.
+  struct ListCache {
+    bool valid = false, wall_lists = false;
+    std::uint64_t version = 0;
+    std::size_t particles = 0, block = 0;
+  } cache_;
+  std::vector<std::uint32_t> cross_end_;
+  std::vector<std::size_t> last_reached_;
+  std::vector<std::uint32_t> wall_candidates_;
+  std::vector<std::uint32_t> candidates_start_;
   std::vector<std::uint8_t> swept_;       // per block: 1 once its sweep is written (atomic_ref, release/acquire)
   std::vector<std::size_t> finished_from_;  // per block: the sweep finished its particles from here on
   std::vector<ContactBatch> batches_;     // per thread: its contact batch and its wall batch
