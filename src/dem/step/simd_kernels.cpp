@@ -232,8 +232,13 @@ void GatherContacts(const ContactGather& in, ContactBatch& b) {
       i_index[q] = i;
       k_index[q] = k;
       j_index[q] = in.partner[k];
-      // A particle's velocities are first read as the partner of a row up to prefetch_ahead places before
-      // it, long after the last step wrote them: fetch them that far ahead (as the scalar gather).
+    }
+    // A particle's velocities are first read as the partner of a row up to prefetch_ahead places before
+    // it, long after the last step wrote them: fetch them that far ahead (as the scalar gather). The
+    // vector's contacts come from two or three consecutive rows (a row has about 2.5 contacts), so the
+    // lines ahead of its first and its last particle cover them: 4 prefetches instead of one pair per lane,
+    // which took load slots from the gather itself.
+    for (const std::uint32_t i : {i_index[0], i_index[kLanes - 1]}) {
       const std::size_t ahead = std::min(i + in.prefetch_ahead, in.last);
       hwy::Prefetch(in.velocity + 3 * ahead);
       hwy::Prefetch(in.angular_velocity + 3 * ahead);
