@@ -249,9 +249,14 @@ void expect_thread_independent(const SystemSettings& s, const Vec3& centre) {
   const int saved = omp_get_max_threads();
   const Particles one = run(1);
   const Particles two = run(2);
+  // Three threads share the 8 blocks unevenly (2, 3, 3) and, on a 2-core machine, take over each other's
+  // blocks while one waits for a core (step/forces.cpp: shares, then the others' unstarted blocks).
+  const Particles three = run(3);
   omp_set_num_threads(saved);
   ASSERT_EQ(one.size(), two.size());
   expect_same_particle_bits(one, two, one.size());
+  ASSERT_EQ(one.size(), three.size());
+  expect_same_particle_bits(one, three, one.size());
 }
 
 // The 8x8x8 cloud of the tests below in a cylinder with a floor (corners at 10.7 mm: the walls get hit),

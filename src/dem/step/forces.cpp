@@ -87,12 +87,20 @@ class CompiledForceModel final : public ForceModel {
     bool kick = false, drift = false, have_reference = false;
   };
 
-  // One parallel region per force evaluation: the threads take the blocks in ascending order and sweep
-  // them, and a block's sweep finishes (kicks and drifts) its particles after the last one an earlier block
-  // reaches (complete_particles); then each thread takes the blocks again, in ascending order, for the
-  // second pass over the first ones, which for block b waits only until blocks 0..b are swept (its reverse
-  // pairs from earlier blocks are written then). A thread that runs out of blocks to sweep so starts on the
-  // second pass at once instead of waiting at a barrier for the last block. Safe to overlap: a block's sweep reads
+  // One parallel region per force evaluation: each thread sweeps its own contiguous share of the blocks in
+  // ascending order (thread t of T: blocks B t/T .. B (t+1)/T - 1), then takes over the blocks of the others
+  // that nobody has started yet (each block is claimed once, by an atomic exchange), from the end of their
+  // shares backwards; a block's sweep finishes (kicks and drifts) its particles after the last one an
+  // earlier block reaches (complete_particles). Then each thread makes the second pass over the first
+  // particles of the blocks of its own share, which for block b waits only until blocks 0..b are swept (its
+  // reverse pairs from earlier blocks are written then). A thread that runs out of blocks to sweep so starts
+  // on the second pass at once instead of waiting at a barrier for the last block.
+  // Why shares and not the next free block: with the same blocks every step, a block's particles and pairs
+  // stay in the caches of the core that swept them last (a block of the base packing is ~5 MB: more than a
+  // core's L2, less than an L3), instead of moving between the cores' caches every step; taking over the
+  // others' unstarted blocks keeps the threads busy where the work is uneven along the particles (a fill:
+  // the bottom dense, the batch falling on top nearly free of contacts). Measured in bench/BENCHMARKS.md
+  // (2026-12-22, ninth session). Safe to overlap, in any assignment: a block's sweep reads
   // the state of its own particles and of partners j > i, so never of an earlier block, which is the only
   // kind the second pass (kick, drift) can be writing at the time; and the particles a sweep finishes are
   // read by no other block's rows. Each particle's sums keep their fixed order, so the bits do not depend on
@@ -105,8 +113,8 @@ class CompiledForceModel final : public ForceModel {
     const std::size_t block = sweep_block_for(n);
     const std::size_t blocks = (n + block - 1) / block;
     swept_.assign(blocks, 0);
+    claimed_.assign(blocks, 0);
     finished_from_.assign(blocks, 0);
-    std::atomic<std::size_t> next_sweep{0}, next_finish{0};
     const bool have_reference = s.neighbors_.reference_positions().size() == n;
     refresh_list_cache(s, block, have_reference);
     const SimdLevel level = simd_level();  // here, not in the parallel region: a bad DEM_SIMD throws
@@ -124,14 +132,22 @@ class CompiledForceModel final : public ForceModel {
 #pragma omp parallel if (n >= min_parallel_particles()) reduction(|| : moved)
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-      for (std::size_t b; (b = next_sweep.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+      const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+      auto share_first = [&](std::size_t u) { return blocks * u / team; };  // thread u's share starts here
+      auto sweep_if_free = [&](std::size_t b) {
+        if (std::atomic_ref<std::uint8_t>(claimed_[b]).exchange(1, std::memory_order_relaxed) != 0) return;
         if (sweep_block(s, b, block, pass.record_details, level, batches_[2 * t], batches_[2 * t + 1], finish,
                         finished_from_[b]))
           moved = true;
         std::atomic_ref<std::uint8_t>(swept_[b]).store(1, std::memory_order_release);
+      };
+      for (std::size_t b = share_first(t); b < share_first(t + 1); ++b) sweep_if_free(b);
+      for (std::size_t u = 1; u < team; ++u) {  // the others' unstarted blocks, each share from its end
+        const std::size_t other = (t + u) % team;
+        for (std::size_t b = share_first(other + 1); b > share_first(other); --b) sweep_if_free(b - 1);
       }
       std::size_t ready = 0;  // blocks 0..ready-1 are known to be swept
-      for (std::size_t b; (b = next_finish.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+      for (std::size_t b = share_first(t); b < share_first(t + 1); ++b) {
         for (unsigned spins = 0; ready <= b;) {
           if (std::atomic_ref<std::uint8_t>(swept_[ready]).load(std::memory_order_acquire)) {
             ++ready;
@@ -755,6 +771,7 @@ class CompiledForceModel final : public ForceModel {
   std::vector<std::uint32_t> wall_candidates_;
   std::vector<std::uint32_t> candidates_start_;
   std::vector<std::uint8_t> swept_;       // per block: 1 once its sweep is written (atomic_ref, release/acquire)
+  std::vector<std::uint8_t> claimed_;     // per block: 1 once a thread has taken its sweep (atomic_ref exchange)
   std::vector<std::size_t> finished_from_;  // per block: the sweep finished its particles from here on
   std::vector<ContactBatch> batches_;     // per thread: its contact batch and its wall batch
 };
