@@ -214,6 +214,53 @@ struct ThreadedThresholds {
   std::size_t parallel, sweep;
 };
 
+// The elastic energy the energy check uses (System::elastic_energy_J, docs/physics.md: (2/5) k_H delta^{5/2}
+// per contact, k_H = (4/3) E* sqrt(R*)), against the formula written out here for contacts of known overlap:
+// equal spheres in a row (its fast path), the same across the side of a periodic box (the minimum image),
+// and spheres of two sizes (R* per pair). Tolerance 1e-12 relative: the same sums in another order.
+TEST(ElasticEnergy, IsTheHertzEnergyOfEveryContact) {
+  auto hertz = [](const System& sys, double r_i, double r_j, double overlap) {
+    const double r_eff = r_i * r_j / (r_i + r_j);
+    const double k = 4.0 / 3.0 * sys.particle_particle().effective_modulus_Pa * std::sqrt(r_eff);
+    return 0.4 * k * std::pow(overlap, 2.5);
+  };
+  const double d1 = 2e-6, d2 = 3e-6;  // overlaps, m
+  {  // equal spheres in a row, and one apart
+    SystemSettings s;
+    System sys(s);
+    sys.add_particle(Vec3(0, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.add_particle(Vec3(2 * kRadius - d1, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.add_particle(Vec3(4 * kRadius - d1 - d2, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.add_particle(Vec3(0, 5 * kRadius, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.prepare();
+    const double expected = hertz(sys, kRadius, kRadius, d1) + hertz(sys, kRadius, kRadius, d2);
+    EXPECT_NEAR(sys.elastic_energy_J(), expected, 1e-12 * expected);
+  }
+  {  // the same two contacts across the side of a periodic box of 10 R
+    SystemSettings s;
+    s.container.side = SideWall::Periodic;
+    s.container.set_period(Vec3(10 * kRadius, 10 * kRadius, 0));
+    System sys(s);
+    const double edge = 5 * kRadius;
+    sys.add_particle(Vec3(edge - 0.5 * kRadius, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.add_particle(Vec3(-edge + 1.5 * kRadius - d1, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.add_particle(Vec3(-edge + 3.5 * kRadius - d1 - d2, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.prepare();
+    const double expected = hertz(sys, kRadius, kRadius, d1) + hertz(sys, kRadius, kRadius, d2);
+    EXPECT_NEAR(sys.elastic_energy_J(), expected, 1e-12 * expected);
+  }
+  {  // spheres of two sizes
+    SystemSettings s;
+    System sys(s);
+    const double small = 0.6 * kRadius;
+    sys.add_particle(Vec3(0, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+    sys.add_particle(Vec3(kRadius + small - d1, 0, 0), Vec3::Zero(), Vec3::Zero(), small, test::kDensity);
+    sys.prepare();
+    const double expected = hertz(sys, kRadius, small, d1);
+    EXPECT_NEAR(sys.elastic_energy_J(), expected, 1e-12 * expected);
+  }
+}
+
 // Listed pairs whose row lies in an earlier sweep block than their partner (summed in the second pass).
 std::size_t cross_block_pairs(const System& sys, std::size_t block) {
   const NeighborList& nl = sys.neighbors();

@@ -429,17 +429,31 @@ double System::elastic_energy_J() const {
   };
   std::vector<double>& share = energy_share_;  // reused: the time loop allocates nothing
   share.assign(n, 0.0);
+  // The same values, cheaper (the check runs every energy_check_interval steps, and cost 3 % of a settled
+  // packing's steps: bench/BENCHMARKS.md, ninth session): the minimum image only with periodic sides (for the
+  // others it subtracts 0 * nearbyint(0), three library calls a pair that leave d as it is), and for equal
+  // spheres (equal_spheres_, current with the list) the pair's R_i + R_j and k_H computed once, by the same
+  // expressions as per pair.
+  const bool periodic = settings_.container.periodic();
+  const EqualSpheres equal = equal_spheres_;
+  const double equal_hertz = equal.all_equal ? hertz_constant(particle_particle_, equal.radius_eff_m) : 0.0;
 #pragma omp parallel for schedule(dynamic, 1024) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     double e = 0;
     if (listed)
       for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
         const std::uint32_t j = nl.partner[k];
-        const Vec3 d = settings_.container.minimum_image(p.position[j] - p.position[i]);
-        const double overlap = p.radius[i] + p.radius[j] - d.norm();
+        const Vec3 separation = p.position[j] - p.position[i];
+        const Vec3 d = periodic ? settings_.container.minimum_image(separation) : separation;
+        const double reach = equal.all_equal ? equal.reach_m : p.radius[i] + p.radius[j];
+        const double overlap = reach - d.norm();
         if (overlap > 0) {
-          const double reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-          e += hertz_energy(hertz_constant(particle_particle_, reff), overlap);
+          if (equal.all_equal) {
+            e += hertz_energy(equal_hertz, overlap);
+          } else {
+            const double reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+            e += hertz_energy(hertz_constant(particle_particle_, reff), overlap);
+          }
         }
       }
     for (int w = 0; w < WallContacts::Count; ++w) {
