@@ -287,6 +287,41 @@ TEST(ContactBatch, UndampedMindlinDeresiewiczDiffersFromTheDampedLaw) {
   EXPECT_GT(differ, 0);
 }
 
+// Without the observers' details (evaluate_batch(..., details = false), the force sweep's steps that record
+// nothing): the same forces, torques, histories and rolling resistances, bit for bit, at every level the CPU
+// has, and the details' arrays untouched (left as the sentinel written before).
+TEST(ContactBatch, WithoutDetailsTheSameForcesAndTheDetailsUntouched) {
+  const ContactLaw<HertzViscoelastic, MindlinDeresiewiczUndamped, RollingOwnOmega> law{{2e-5, 1.5}, {}, {}};
+  const std::vector<Contact> contacts = random_contacts(61, 20261215);
+  constexpr double kSentinel = -12345.0;
+  for (SimdLevel level : {SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512}) {
+    if (level > best_simd_level()) {
+      std::printf("[   NOTE   ] SIMD level %s: not on this CPU, not tested here\n", simd_level_name(level));
+      continue;
+    }
+    SCOPED_TRACE(simd_level_name(level));
+    ContactBatch with, without;
+    fill(with, contacts);
+    fill(without, contacts);
+    for (double* a : {without.ftx, without.fty, without.ftz, without.normal_N, without.sliding})
+      std::fill_n(a, ContactBatch::kCapacity, kSentinel);
+    evaluate_batch(law, glass_pair(), 2e-6, with, level, true);
+    evaluate_batch(law, glass_pair(), 2e-6, without, level, false);
+    for (int l = 0; l < with.count; ++l) {
+      SCOPED_TRACE("contact " + std::to_string(l));
+      for (const auto member : {&ContactBatch::fx, &ContactBatch::fy, &ContactBatch::fz, &ContactBatch::tix,
+                                &ContactBatch::tiy, &ContactBatch::tiz, &ContactBatch::tjx, &ContactBatch::tjy,
+                                &ContactBatch::tjz, &ContactBatch::rolling_resistance})
+        EXPECT_SAME_BITS((with.*member)[l], (without.*member)[l]);
+      for (int d = 0; d < 3; ++d) EXPECT_SAME_BITS(with.history[d][l], without.history[d][l]);
+      EXPECT_EQ(without.ftx[l], kSentinel);
+      EXPECT_EQ(without.normal_N[l], kSentinel);
+      EXPECT_EQ(without.sliding[l], kSentinel);
+      EXPECT_NE(with.normal_N[l], kSentinel);
+    }
+  }
+}
+
 // The undamped compilation refuses a damped scene's settings (the whitelist must not pick it there).
 TEST(ContactBatch, UndampedMindlinDeresiewiczRefusesDamping) {
   ContactModelSettings s;

@@ -91,7 +91,9 @@ struct ContactBatch {
 
 // Lane l of the batch: the geometry (distance, normal, overlap, slip velocity) and the law, exactly as the
 // scalar pair loop and wall contact wrote it before the batches (same expressions, same order).
-template <class Law, bool Wall>
+// Details = false: without the outputs only observers read (ftx/fty/ftz, normal_N, sliding), which the force
+// sweep needs only on the evaluations that record them (ForcePass::record_details); the others are the same.
+template <class Law, bool Wall, bool Details = true>
 DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients& c_in, double dt_s, ContactBatch& b) {
   const Law law = law_in;  // local copies: provably not aliased by the batch's arrays
   const PairCoefficients c = c_in;
@@ -135,41 +137,50 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
     b.fx[l] = force_on_i.x, b.fy[l] = force_on_i.y, b.fz[l] = force_on_i.z;
     b.tjx[l] = torque_on_j.x, b.tjy[l] = torque_on_j.y, b.tjz[l] = torque_on_j.z;
     b.tix[l] = torque_on_i.x, b.tiy[l] = torque_on_i.y, b.tiz[l] = torque_on_i.z;
-    b.ftx[l] = o.tangential_force.x, b.fty[l] = o.tangential_force.y, b.ftz[l] = o.tangential_force.z;
-    b.normal_N[l] = o.normal.total_N;
-    b.sliding[l] = o.sliding ? 1.0 : 0.0;
+    if constexpr (Details) {
+      b.ftx[l] = o.tangential_force.x, b.fty[l] = o.tangential_force.y, b.ftz[l] = o.tangential_force.z;
+      b.normal_N[l] = o.normal.total_N;
+      b.sliding[l] = o.sliding ? 1.0 : 0.0;
+    }
     if constexpr (Law::per_particle_rolling) b.rolling_resistance[l] = o.rolling_resistance_Nm;
   }
 }
 
 // The three compilations of the kernel (the attribute widens the instruction set; the law inlined into it
 // is compiled with it). Wall: the batch holds wall contacts (see ContactBatch::overlap).
-template <class Law, bool Wall>
+template <class Law, bool Wall, bool Details>
 void evaluate_batch_baseline(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b) {
-  evaluate_contacts<Law, Wall>(law, c, dt_s, b);
+  evaluate_contacts<Law, Wall, Details>(law, c, dt_s, b);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 #define DEM_HAVE_X86_SIMD_LEVELS 1
-template <class Law, bool Wall>
+template <class Law, bool Wall, bool Details>
 [[gnu::target("avx2")]] void evaluate_batch_avx2(const Law& law, const PairCoefficients& c, double dt_s,
                                                   ContactBatch& b) {
-  evaluate_contacts<Law, Wall>(law, c, dt_s, b);
+  evaluate_contacts<Law, Wall, Details>(law, c, dt_s, b);
 }
-template <class Law, bool Wall>
+template <class Law, bool Wall, bool Details>
 [[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void evaluate_batch_avx512(
     const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b) {
-  evaluate_contacts<Law, Wall>(law, c, dt_s, b);
+  evaluate_contacts<Law, Wall, Details>(law, c, dt_s, b);
 }
 #endif
 
-template <class Law, bool Wall = false>
-void evaluate_batch(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b, SimdLevel level) {
+template <class Law, bool Wall, bool Details>
+void evaluate_batch_with(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b, SimdLevel level) {
 #if defined(DEM_HAVE_X86_SIMD_LEVELS)
-  if (level == SimdLevel::Avx512) return evaluate_batch_avx512<Law, Wall>(law, c, dt_s, b);
-  if (level == SimdLevel::Avx2) return evaluate_batch_avx2<Law, Wall>(law, c, dt_s, b);
+  if (level == SimdLevel::Avx512) return evaluate_batch_avx512<Law, Wall, Details>(law, c, dt_s, b);
+  if (level == SimdLevel::Avx2) return evaluate_batch_avx2<Law, Wall, Details>(law, c, dt_s, b);
 #endif
   (void)level;
-  evaluate_batch_baseline<Law, Wall>(law, c, dt_s, b);
+  evaluate_batch_baseline<Law, Wall, Details>(law, c, dt_s, b);
+}
+// details = false leaves ftx/fty/ftz, normal_N and sliding unwritten (see evaluate_contacts).
+template <class Law, bool Wall = false>
+void evaluate_batch(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b, SimdLevel level,
+                    bool details = true) {
+  if (details) return evaluate_batch_with<Law, Wall, true>(law, c, dt_s, b, level);
+  evaluate_batch_with<Law, Wall, false>(law, c, dt_s, b, level);
 }
 
 }  // namespace dem

@@ -545,7 +545,7 @@ class CompiledForceModel final : public ForceModel {
         }
       }
     }
-    evaluate_batch(law_, s.particle_particle_, history_dt(s), batch, level);
+    evaluate_batch(law_, s.particle_particle_, history_dt(s), batch, level, record_details);
     Vec3* const force = p.force.data();
     Vec3* const torque = p.torque.data();
     Vec3* const force_on_i_out = out.force_on_i.data();
@@ -653,7 +653,7 @@ class CompiledForceModel final : public ForceModel {
   // Evaluates the wall batch; writes the wall slots and adds each contact to its particle, in order.
   void flush_walls(System& s, ContactBatch& walls, SimdLevel level) {
     if (walls.count == 0) return;
-    evaluate_batch<Law, true>(law_, s.particle_wall_, history_dt(s), walls, level);
+    evaluate_batch<Law, true>(law_, s.particle_wall_, history_dt(s), walls, level, record_details_);
     Particles& p = s.particles_;
     WallContacts& wc = s.wall_contacts_;
     for (int l = 0; l < walls.count; ++l) {
