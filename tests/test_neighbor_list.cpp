@@ -173,3 +173,26 @@ TEST(NeighborList, HistoriesSurviveRebuilds) {
 
 }  // namespace
 }  // namespace dem
+
+namespace dem {
+namespace {
+// make_room (types.hpp), which the per-pair buffers grow through: a buffer that must grow gets an eighth more
+// than asked (so a list a few pairs longer at the next rebuild keeps the buffer in place, no copy), and at
+// least twice its old capacity (geometric growth, as std::vector's own, so a filling silo reallocates
+// O(log N) times); one that has the room is left alone.
+TEST(MakeRoom, GrowsByAnEighthAtLeastAndDoublesAtLeast) {
+  std::vector<double> v;
+  make_room(v, 800);
+  EXPECT_GE(v.capacity(), 900u);
+  v.resize(800);
+  const double* before = v.data();
+  make_room(v, 850);  // a few more pairs at the next rebuild: within the room
+  v.resize(850);
+  EXPECT_EQ(v.data(), before);
+  const std::size_t capacity = v.capacity();
+  make_room(v, capacity + 1);
+  EXPECT_GE(v.capacity(), 2 * capacity);
+  EXPECT_GE(v.capacity(), capacity + 1 + (capacity + 1) / 8);
+}
+}  // namespace
+}  // namespace dem

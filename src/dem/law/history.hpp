@@ -87,6 +87,7 @@ class HistoryStore {
   // New contacts start with a zero history.
   void resize(std::size_t contacts) {
     size_ = contacts;
+    make_room(values_, contacts * static_cast<std::size_t>(layout_.doubles()));
     values_.resize(contacts * static_cast<std::size_t>(layout_.doubles()), 0.0);
   }
   void assign_zero(std::size_t contacts) {

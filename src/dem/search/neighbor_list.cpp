@@ -169,6 +169,7 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
 #pragma omp single
     {
       for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+      make_room(partner, row_start[n]);
       partner.resize(row_start[n]);
     }
     std::copy(rows.begin(), rows.end(), partner.begin() + row_start[begin]);
@@ -252,6 +253,8 @@ void NeighborList::build_reverse_index() {
   reverse_start.assign(n + 1, 0);
   for (std::uint32_t j : partner) ++reverse_start[j + 1];
   for (std::size_t i = 0; i < n; ++i) reverse_start[i + 1] += reverse_start[i];
+  make_room(reverse_pair, partner.size());
+  make_room(pair_row, partner.size());
   reverse_pair.resize(partner.size());
   pair_row.resize(partner.size());
   count_.assign(n, 0);

@@ -174,8 +174,14 @@ void System::sort_spatially() {
 void System::resize_pair_buffers() {
   const std::size_t pairs = neighbors_.pair_count();
   // New slots start at zero: open pairs are not cleared each step, and the force sweep reads (and masks) them.
-  for (auto* v : {&pair_forces_.force_on_i, &pair_forces_.tangential_on_i, &pair_forces_.torque_on_j})
+  // With room to grow (make_room, types.hpp): the six buffers are 16 MB for the base packing.
+  for (auto* v : {&pair_forces_.force_on_i, &pair_forces_.tangential_on_i, &pair_forces_.torque_on_j}) {
+    make_room(*v, pairs);
     v->resize(pairs, Vec3::Zero());
+  }
+  make_room(pair_forces_.normal_N, pairs);
+  make_room(pair_forces_.in_contact, pairs);
+  make_room(pair_forces_.sliding, pairs);
   pair_forces_.normal_N.resize(pairs, 0.0);
   pair_forces_.in_contact.resize(pairs);
   pair_forces_.sliding.resize(pairs);
