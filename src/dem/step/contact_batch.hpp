@@ -154,8 +154,15 @@ void evaluate_batch_baseline(const Law& law, const PairCoefficients& c, double d
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 #define DEM_HAVE_X86_SIMD_LEVELS 1
+// AVX2 with GCC's instruction scheduling before register allocation, pressure-aware (-fschedule-insns
+// -fsched-pressure; off by default on x86-64): with 4 lanes a vector the kernel waits on its chain of square
+// roots and divisions, and with 16 ymm registers it spills, so ordering independent work into the waits pays;
+// scheduling reorders instructions, never the arithmetic (the same bits). Paired one-thread A/B on a Zen 5's
+// AVX2 lanes: 1.028x (matched law), 1.041x (Table 1); at AVX-512 (32 registers, twice the lanes) 1.006x, so
+// not there (bench/BENCHMARKS.md, ninth session). The seventh session's unroll-loops + schedule-insns without
+// the pressure model gave 0.98x on a Zen 3.
 template <class Law, bool Wall, bool Details>
-[[gnu::target("avx2")]] void evaluate_batch_avx2(const Law& law, const PairCoefficients& c, double dt_s,
+[[gnu::target("avx2"), gnu::optimize("schedule-insns", "sched-pressure")]] void evaluate_batch_avx2(const Law& law, const PairCoefficients& c, double dt_s,
                                                   ContactBatch& b) {
   evaluate_contacts<Law, Wall, Details>(law, c, dt_s, b);
 }
