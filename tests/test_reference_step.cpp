@@ -23,6 +23,16 @@ using test::kRadius;
 enum class Law { Table1, Liggghts };
 enum class Sides { Cylinder, Periodic };
 
+// The contact law of the settings: Table 1's (the defaults) or the LIGGGHTS-compatible one.
+void set_law(SystemSettings& s, Law law) {
+  if (law != Law::Liggghts) return;
+  s.contact.normal = "restitution";
+  s.contact.restitution = 0.6;
+  s.contact.tangential = "linear_spring";
+  s.contact.tangential_damping_ratio = 0.2;
+  s.contact.rolling = "relative_omega";
+}
+
 // A random packing: spheres on a cubic lattice of spacing a = d - 2 um (so neighbours overlap by ~2 um and
 // press each other apart, a few mm/s), jittered by up to 0.5 um, the first layer 1 um into the floor, with
 // random velocities up to 1 cm/s and spins up to 10 rad/s (omega R ~ 1 cm/s: sliding and rolling contacts).
@@ -41,13 +51,7 @@ System random_packing(Law law, Sides sides, int layers, unsigned seed) {
     s.container.side = SideWall::Periodic;
     s.container.set_period(Vec3(columns * a, columns * a, 0));
   }
-  if (law == Law::Liggghts) {
-    s.contact.normal = "restitution";
-    s.contact.restitution = 0.6;
-    s.contact.tangential = "linear_spring";
-    s.contact.tangential_damping_ratio = 0.2;
-    s.contact.rolling = "relative_omega";
-  }
+  set_law(s, law);
   s.particle_material.rolling_friction_m = 1e-5;  // larger than Table 1's 3 um: more rolling contacts at the bound
   s.wall_material = s.particle_material;
   System sys(s);
@@ -139,13 +143,7 @@ System wall_gas(Law law, unsigned seed) {
   s.container.floor = true;
   s.container.side = SideWall::Cylinder;
   s.container.cylinder_radius_m = 8 * kRadius;
-  if (law == Law::Liggghts) {
-    s.contact.normal = "restitution";
-    s.contact.restitution = 0.6;
-    s.contact.tangential = "linear_spring";
-    s.contact.tangential_damping_ratio = 0.2;
-    s.contact.rolling = "relative_omega";
-  }
+  set_law(s, law);
   System sys(s);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
