@@ -304,12 +304,12 @@ class CompiledForceModel final : public ForceModel {
     const std::size_t blocks = (n + block - 1) / block;
     const bool lists = (Floor || Cylinder) && have_reference && !s.wall_slots_unchecked_ &&
                        s.settings_.container.period_m.z() == 0;
-    if (cache_.valid && cache_.version == nl.version() && cache_.particles == n && cache_.block == block) {
-      if (cache_.wall_lists == lists) return;
-      if (!lists) {  // the slots are to be checked (or no reference): every particle is tested this time
-        cache_.wall_lists = false;
-        return;
-      }
+    // The same list and blocks: current, unless the candidates are wanted and were not made. (Without them,
+    // while the slots are to be checked or there is no reference, every particle is tested this time.)
+    if (cache_.valid && cache_.version == nl.version() && cache_.particles == n && cache_.block == block &&
+        (cache_.wall_lists || !lists)) {
+      cache_.wall_lists = lists;
+      return;
     }
     cache_.valid = true;
     cache_.version = nl.version();
