@@ -227,6 +227,10 @@ DEM_LAW_INLINE PlainVec3 history_projected_on_plane(const PlainVec3& d, const Pl
 // were stored at the last evaluation (history[0 .. kHistorySlots.size()), in the contact's frame of then):
 // it rotates them into the current tangent plane, increments them by u_t dt, applies its cap when sliding,
 // and returns the tangential force on i. A contact that opens has its slots reset to zero.
+// A law may split off the first two (rotation and increment, which need neither the normal force nor the
+// coefficients) as `advance(in, slip_t, history)`, called before operator() on the same slots: the batch
+// kernel then runs them in a pass of their own (step/contact_batch.hpp). A law without it does all in
+// operator() (tests/two_spring_law.hpp).
 
 // Simplified Mindlin-Deresiewicz (Langston, Tuezuen & Heyes 1994; Yu group), docs/physics.md §2.4:
 //   delta_t,max = mu E*/(4 G*) delta_n   [= mu (2-nu)/(2(1-nu)) delta_n for like materials; this general form
@@ -255,13 +259,17 @@ struct MindlinDeresiewiczModel {
     return {Damped ? s.tangential_damping_ratio : 0.0};
   }
 
+  // The history's advance (see ContactLaw::advance_history): rotated keeping |delta_t|, then incremented (§2.4).
+  DEM_LAW_INLINE void advance(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const {
+    history[0] = history_rotated_into_plane(history[0], in.normal) + slip_t * in.dt_s;
+  }
+  // The force and the cap, from the advanced history.
   DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
                                       const PlainVec3& slip_t, PlainVec3* history, bool& sliding) const {
     const double mu = c.sliding_friction;
     const double limit_N = mu * fn.elastic_N;
     const double max_displacement_m = c.sliding_displacement_per_overlap * in.overlap_m;  // mu E*/(4 G*) delta_n
-    // Rotated keeping |delta_t|, then incremented (§2.4).
-    const PlainVec3 d = history_rotated_into_plane(history[0], in.normal) + slip_t * in.dt_s;
+    const PlainVec3 d = history[0];  // advanced
     const double displacement = norm(d);
     // Sliding: the history is capped at delta_t,max and F = -mu F_cn t_hat (nothing to cap at |d| = 0).
     const bool slides = displacement >= max_displacement_m;
@@ -305,12 +313,17 @@ struct MindlinLinearSpring {
   double damping_ratio = 0;  // gamma_t
   static MindlinLinearSpring from_settings(const ContactModelSettings& s) { return {s.tangential_damping_ratio}; }
 
+  // The history's advance (see ContactLaw::advance_history), in LIGGGHTS' order: incremented, then projected
+  // without rescaling (§2.8, difference 4).
+  DEM_LAW_INLINE void advance(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const {
+    history[0] = history_projected_on_plane(history[0] + slip_t * in.dt_s, in.normal);
+  }
+  // The force and the cap, from the advanced history.
   DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
                                       const PlainVec3& slip_t, PlainVec3* history, bool& sliding) const {
     const double stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(in.radius_eff_m * in.overlap_m);
     const double limit_N = c.sliding_friction * std::abs(fn.total_N);
-    // LIGGGHTS' order: incremented, then projected without rescaling (§2.8, difference 4).
-    const PlainVec3 d = history_projected_on_plane(history[0] + slip_t * in.dt_s, in.normal);
+    const PlainVec3 d = history[0];  // advanced
     const double spring_N = stiffness * norm(d);
     sliding = spring_N > limit_N;
     const PlainVec3 capped = d * (limit_N / spring_N);
@@ -423,18 +436,40 @@ struct ContactLaw {
 
   // One evaluation per contact and time step: updates the history (history[0 .. kHistoryVectors): the
   // tangential law rotates, increments and caps it) and returns the force and rolling torques on i. Call
-  // only for overlap > 0; reset the history when the contact opens.
+  // only for overlap > 0; reset the history when the contact opens. It is three stages in a row, which the
+  // batch kernel runs as passes over its contacts (step/contact_batch.hpp): the normal and tangential parts
+  // of the slip velocity, the history's advance, and the forces.
   DEM_LAW_INLINE LawOutput evaluate(const PairCoefficients& c, const LawInput& in, PlainVec3* history) const {
+    const SlipParts slip = slip_parts(in);
+    advance_history(in, slip.tangential, history);
+    return evaluate_advanced(c, in, slip, history);
+  }
+  // The slip velocity's normal part d(delta_n)/dt = u . n and tangential part u_t = u - (u . n) n.
+  struct SlipParts {
+    double overlap_rate = 0;
+    PlainVec3 tangential;
+  };
+  DEM_LAW_INLINE static SlipParts slip_parts(const LawInput& in) {
+    const double overlap_rate = dot(in.slip_velocity, in.normal);
+    return {overlap_rate, in.slip_velocity - overlap_rate * in.normal};
+  }
+  // The tangential law's advance of the history, where it has one (see the tangential models above).
+  DEM_LAW_INLINE void advance_history(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const {
+    if constexpr (requires { tangential.advance(in, slip_t, history); }) tangential.advance(in, slip_t, history);
+  }
+  // The rest of the evaluation, on the advanced history; in.slip_velocity is not read (slip has its parts).
+  DEM_LAW_INLINE LawOutput evaluate_advanced(const PairCoefficients& c, const LawInput& in, const SlipParts& slip,
+                                             PlainVec3* history) const {
     LawOutput out;
     const PlainVec3& n = in.normal;
-    const double overlap_rate = dot(in.slip_velocity, n);
+    const double overlap_rate = slip.overlap_rate;
     out.normal = normal(c, in, overlap_rate);
     out.normal_force = -out.normal.total_N * n;
 
     // With friction (the same for every contact of a kind, pair or wall; computed either way and selected,
     // since a branch would stop the vectoriser). Frictionless: no tangential force, nothing to remember.
     const bool friction = c.sliding_friction > 0;
-    const PlainVec3 slip_t = in.slip_velocity - overlap_rate * n;
+    const PlainVec3& slip_t = slip.tangential;
     PlainVec3 h[kHistoryVectors];
     for (int s = 0; s < kHistoryVectors; ++s) h[s] = history[s];
     bool sliding = false;

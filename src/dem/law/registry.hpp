@@ -34,6 +34,7 @@ struct TangentialLawBase {
   virtual ~TangentialLawBase() = default;
   virtual PlainVec3 force(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
                           const PlainVec3& slip_t, PlainVec3* history, bool& sliding) const = 0;
+  virtual void advance(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const = 0;
   virtual HistoryLayout history_layout() const = 0;
   virtual int history_vectors() const = 0;
 };
@@ -61,6 +62,9 @@ struct TangentialLawAdapter final : TangentialLawBase {
   PlainVec3 force(const PairCoefficients& c, const LawInput& in, const NormalForce& fn, const PlainVec3& slip_t,
                   PlainVec3* history, bool& sliding) const override {
     return law(c, in, fn, slip_t, history, sliding);
+  }
+  void advance(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const override {
+    if constexpr (requires { law.advance(in, slip_t, history); }) law.advance(in, slip_t, history);
   }
   HistoryLayout history_layout() const override { return history_layout_of<Law>(); }
   int history_vectors() const override { return history_vectors_of<Law>; }
@@ -95,6 +99,9 @@ struct AnyTangential {
   PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn, const PlainVec3& slip_t,
                        PlainVec3* history, bool& sliding) const {
     return law->force(c, in, fn, slip_t, history, sliding);
+  }
+  void advance(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const {
+    law->advance(in, slip_t, history);
   }
   int history_vectors() const { return law->history_vectors(); }
   HistoryLayout history_layout() const { return law->history_layout(); }

@@ -59,9 +59,15 @@ struct ContactBatch {
   // Model A laws only (Law::per_particle_rolling): mu_r F_cn, the contact's share of each particle's rolling
   // resistance bound (docs/physics.md §2.5); their rolling torque is not in tix/tjx.
   alignas(64) double rolling_resistance[kCapacity];
-  // Wall contacts only (evaluate_batch<Law, true>): the overlap, given by the wall; d above holds the unit
-  // normal towards the wall, and the j side is the wall (no radius, spin or finite inertia).
+  // The overlap. In a batch of wall contacts (evaluate_batch<Law, true>) given by the wall, d above holding
+  // the unit normal towards the wall, and the j side is the wall (no radius, spin or finite inertia); in a
+  // batch of pair contacts written by the kernel's first pass (see evaluate_contacts).
   alignas(64) double overlap[kCapacity];
+  // Written by the kernel's first pass for its others (see evaluate_contacts): the unit normal, the overlap
+  // rate u . n and the tangential slip velocity u_t.
+  alignas(64) double nx[kCapacity], ny[kCapacity], nz[kCapacity];
+  alignas(64) double overlap_rate[kCapacity];
+  alignas(64) double slip_tx[kCapacity], slip_ty[kCapacity], slip_tz[kCapacity];
   // Where each contact came from: its pair index (or, for a wall contact, the wall) and particle i.
   std::uint32_t pair[kCapacity], particle[kCapacity];
 
@@ -100,17 +106,37 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
   const int count = b.count;
   // The law's history slots: a constant for a compiled law, the registered law's for the generic one.
   const int history_vectors = law.history_vectors();
+  // Three passes over the contacts, the law's three stages (ContactLaw::evaluate): the geometry and the slip,
+  // the history's advance, the forces. Apart, each loop body is shorter, so that the core overlaps the square
+  // roots and divisions of several contacts (each stage's chain waits on them) and the vectors fit the
+  // registers better (bench/BENCHMARKS.md, tenth session). The same expressions in the same order: the
+  // same bits as one pass.
+  const auto input = [&](int l) {
+    LawInput in;
+    in.overlap_m = b.overlap[l];
+    in.normal = PlainVec3(b.nx[l], b.ny[l], b.nz[l]);
+    in.omega_i = PlainVec3(b.wix[l], b.wiy[l], b.wiz[l]);
+    if constexpr (Wall) in.omega_j = PlainVec3{};
+    else in.omega_j = PlainVec3(b.wjx[l], b.wjy[l], b.wjz[l]);
+    in.radius_eff_m = b.radius_eff[l];
+    in.sqrt_radius_eff = b.sqrt_radius_eff[l];
+    in.mass_eff_kg = b.mass_eff[l];
+    in.inertia_i = b.inertia_i[l];
+    in.inertia_j = b.inertia_j[l];
+    in.dt_s = dt_s;
+    return in;  // without slip_velocity: the later stages read its parts
+  };
 #pragma GCC ivdep
   for (int l = 0; l < count; ++l) {
     LawInput in;
-    const double ri = b.radius_i[l], rj = b.radius_j[l];
+    const double ri = b.radius_i[l];
     in.omega_i = PlainVec3(b.wix[l], b.wiy[l], b.wiz[l]);
     if constexpr (Wall) {
       in.overlap_m = b.overlap[l];
       in.normal = PlainVec3(b.dx[l], b.dy[l], b.dz[l]);
-      in.omega_j = PlainVec3{};
       in.slip_velocity = PlainVec3(b.vx[l], b.vy[l], b.vz[l]) + cross(ri * in.omega_i, in.normal);
     } else {
+      const double rj = b.radius_j[l];
       const double dist = std::sqrt(b.dist_sq[l]);
       in.overlap_m = b.reach[l] - dist;
       in.normal = PlainVec3(b.dx[l] / dist, b.dy[l] / dist, b.dz[l] / dist);
@@ -118,16 +144,32 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
       in.slip_velocity =
           PlainVec3(b.vx[l], b.vy[l], b.vz[l]) + cross(ri * in.omega_i + rj * in.omega_j, in.normal);
     }
-    in.radius_eff_m = b.radius_eff[l];
-    in.sqrt_radius_eff = b.sqrt_radius_eff[l];
-    in.mass_eff_kg = b.mass_eff[l];
-    in.inertia_i = b.inertia_i[l];
-    in.inertia_j = b.inertia_j[l];
-    in.dt_s = dt_s;
+    const typename Law::SlipParts slip = Law::slip_parts(in);
+    b.overlap[l] = in.overlap_m;
+    b.nx[l] = in.normal.x, b.ny[l] = in.normal.y, b.nz[l] = in.normal.z;
+    b.overlap_rate[l] = slip.overlap_rate;
+    b.slip_tx[l] = slip.tangential.x, b.slip_ty[l] = slip.tangential.y, b.slip_tz[l] = slip.tangential.z;
+  }
+#pragma GCC ivdep
+  for (int l = 0; l < count; ++l) {
+    const LawInput in = input(l);
+    const PlainVec3 slip_t(b.slip_tx[l], b.slip_ty[l], b.slip_tz[l]);
     PlainVec3 h[Law::kHistoryVectors];
     for (int s = 0; s < history_vectors; ++s)
       h[s] = PlainVec3(b.history[3 * s][l], b.history[3 * s + 1][l], b.history[3 * s + 2][l]);
-    const LawOutput o = law.evaluate(c, in, h);
+    law.advance_history(in, slip_t, h);
+    for (int s = 0; s < history_vectors; ++s)
+      b.history[3 * s][l] = h[s].x, b.history[3 * s + 1][l] = h[s].y, b.history[3 * s + 2][l] = h[s].z;
+  }
+#pragma GCC ivdep
+  for (int l = 0; l < count; ++l) {
+    const LawInput in = input(l);
+    const double ri = b.radius_i[l], rj = b.radius_j[l];
+    const typename Law::SlipParts slip{b.overlap_rate[l], PlainVec3(b.slip_tx[l], b.slip_ty[l], b.slip_tz[l])};
+    PlainVec3 h[Law::kHistoryVectors];
+    for (int s = 0; s < history_vectors; ++s)
+      h[s] = PlainVec3(b.history[3 * s][l], b.history[3 * s + 1][l], b.history[3 * s + 2][l]);
+    const LawOutput o = law.evaluate_advanced(c, in, slip, h);
     const PlainVec3 arm_cross_ft = cross(in.normal, o.tangential_force);  // n x F_t
     const PlainVec3 force_on_i = o.normal_force + o.tangential_force;
     const PlainVec3 torque_on_j = rj * arm_cross_ft + o.rolling_torque_j;
