@@ -63,6 +63,22 @@ if(EXISTS /usr/bin/python3)
 endif()
 
 # The repository stands alone: no tracked file may refer to a file outside it (docs/physics.md is the spec).
+# A tangential law's advance() with the wrong signature is refused at compile time (law/contact_law.hpp's
+# static_assert), and the same file with it right compiles. The targets are built by the tests only.
+add_executable(compile_bad_advance EXCLUDE_FROM_ALL compile/tangential_advance.cpp)
+add_executable(compile_good_advance EXCLUDE_FROM_ALL compile/tangential_advance.cpp)
+target_compile_definitions(compile_good_advance PRIVATE GOOD_ADVANCE)
+foreach(target compile_bad_advance compile_good_advance)
+  target_link_libraries(${target} PRIVATE janssen_dem)
+endforeach()
+add_test(NAME compile.tangential_advance_with_wrong_signature_is_refused
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_bad_advance)
+set_tests_properties(compile.tangential_advance_with_wrong_signature_is_refused PROPERTIES
+  LABELS unit PASS_REGULAR_EXPRESSION "advance must be callable as advance")
+add_test(NAME compile.tangential_advance_with_right_signature_compiles
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_good_advance)
+set_tests_properties(compile.tangential_advance_with_right_signature_compiles PROPERTIES LABELS unit)
+
 add_test(NAME repo.no_outside_references
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_outside_references.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(repo.no_outside_references PROPERTIES LABELS "unit")

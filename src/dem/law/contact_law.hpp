@@ -454,8 +454,15 @@ struct ContactLaw {
     return {overlap_rate, in.slip_velocity - overlap_rate * in.normal};
   }
   // The tangential law's advance of the history, where it has one (see the tangential models above).
+  static constexpr bool kHasAdvance = requires(const Tangential& t, const LawInput& in, const PlainVec3& u,
+                                               PlainVec3* h) { t.advance(in, u, h); };
+  // A member named advance that this call does not match would be skipped without a word, and its law
+  // would then neither rotate nor increment its history.
+  static_assert(kHasAdvance || !requires { &Tangential::advance; },
+                "a tangential law's advance must be callable as advance(const LawInput&, const PlainVec3& slip_t, "
+                "PlainVec3* history) const");
   DEM_LAW_INLINE void advance_history(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const {
-    if constexpr (requires { tangential.advance(in, slip_t, history); }) tangential.advance(in, slip_t, history);
+    if constexpr (kHasAdvance) tangential.advance(in, slip_t, history);
   }
   // The rest of the evaluation, on the advanced history; in.slip_velocity is not read (slip has its parts).
   DEM_LAW_INLINE LawOutput evaluate_advanced(const PairCoefficients& c, const LawInput& in, const SlipParts& slip,

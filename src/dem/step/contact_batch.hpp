@@ -2,11 +2,11 @@
 //
 // The force sweep (step/forces.cpp) walks the neighbour list, tests each listed pair and copies each contact's
 // geometry and state into a ContactBatch (structure of arrays); when the batch is full it calls
-// evaluate_batch, whose loop the compiler vectorises (plain doubles, no aliasing: #pragma GCC ivdep; the
-// law's selects as blends), and then adds the results to the particles in the pair loop's own order. The
-// wall contacts go through the same kernel in a batch of their own. In a settled packing
-// contacts and open pairs alternate unpredictably along a row, so a loop over the listed pairs could not be
-// vectorised; the batch holds contacts only.
+// evaluate_batch, whose loops (the law's three stages, evaluate_contacts) the compiler vectorises (plain
+// doubles, no aliasing: #pragma GCC ivdep; the law's selects as blends), and then adds the results to the
+// particles in the pair loop's own order. The wall contacts go through the same kernel in a batch of their
+// own. In a settled packing contacts and open pairs alternate unpredictably along a row, so a loop over the
+// listed pairs could not be vectorised; the batch holds contacts only.
 //
 // One source, three compilations: baseline x86-64 (SSE2, two lanes), AVX2 (four) and AVX-512 (eight), picked
 // once at run time by what the CPU supports (simd_level). Square root and division are correctly rounded in
@@ -96,7 +96,8 @@ struct ContactBatch {
 };
 
 // Lane l of the batch: the geometry (distance, normal, overlap, slip velocity) and the law, exactly as the
-// scalar pair loop and wall contact wrote it before the batches (same expressions, same order).
+// scalar pair loop and wall contact wrote it before the batches (same expressions, same order), in three
+// passes over the lanes (below).
 // Details = false: without the outputs only observers read (ftx/fty/ftz, normal_N, sliding), which the force
 // sweep needs only on the evaluations that record them (ForcePass::record_details); the others are the same.
 template <class Law, bool Wall, bool Details = true>
