@@ -78,6 +78,10 @@ set_tests_properties(compile.tangential_advance_with_wrong_signature_is_refused 
 add_test(NAME compile.tangential_advance_with_right_signature_compiles
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_good_advance)
 set_tests_properties(compile.tangential_advance_with_right_signature_compiles PROPERTIES LABELS unit)
+# Both build in this build tree: one at a time, so that `ctest -j` never runs two builds of its shared
+# targets (janssen_dem, when it is out of date) at once.
+set_tests_properties(compile.tangential_advance_with_wrong_signature_is_refused
+                     compile.tangential_advance_with_right_signature_compiles PROPERTIES RESOURCE_LOCK build_tree)
 
 add_test(NAME repo.no_outside_references
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_outside_references.sh ${PROJECT_SOURCE_DIR})
