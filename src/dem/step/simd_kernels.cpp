@@ -135,86 +135,119 @@ HWY_INLINE Packing packing(unsigned bits) {
 }
 
 // fast_minimum_image in lanes: d - L ((d / L + 1.5 2^52) - 1.5 2^52).
-HWY_INLINE V minimum_image(V d, double period, double inverse_period, V round) {
-  const D dd;
-  const V wraps = hn::Sub(hn::Add(hn::Mul(d, hn::Set(dd, inverse_period)), round), round);
-  return hn::Sub(d, hn::Mul(hn::Set(dd, period), wraps));
+HWY_INLINE V minimum_image(V d, V period, V inverse_period, V round) {
+  return hn::Sub(d, hn::Mul(period, hn::Sub(hn::Add(hn::Mul(d, inverse_period), round), round)));
+}
+
+// The flags of kLanes pairs (in_contact, bytes of 0 or 1: PairForces) as lane bits and back, in scalar
+// arithmetic: byte l's bit lands in bit 56 + l of the product (the multiplier's terms never overlap, so
+// nothing carries), and bit l of four lanes in byte l (likewise).
+HWY_INLINE unsigned flag_bits(const std::uint8_t* flags) {
+  std::uint64_t bytes = 0;
+  std::memcpy(&bytes, flags, kLanes);
+  return static_cast<unsigned>((bytes * 0x0102040810204080ull) >> 56);
+}
+HWY_INLINE void store_flags(unsigned bits, std::uint8_t* flags) {
+  auto four = [](std::uint64_t b) { return (b * 0x00204081ull) & 0x01010101ull; };
+  const std::uint64_t bytes = four(bits & 0xfu) | four(bits >> 4 & 0xfu) << 32;
+  std::memcpy(flags, &bytes, kLanes);
 }
 
 // Each group of kLanes pairs: both particles' positions (load_positions), the test as a mask, the flags as
-// bytes, and the contacts packed to the front of the vectors (in order: a lane permutation, see
+// bits, and the contacts packed to the front of the vectors (in order: a lane permutation, see
 // CompressTable) and stored at the batch's end; a group may write kLanes lanes, so it needs that many free.
 // A permutation in registers and an ordinary store rather than a compressing store to memory, which is slow
-// on AMD's cores.
-std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_end, ContactBatch& b) {
+// on AMD's cores. One compilation per kind of scene (periodic or not, equal spheres or not), the sweep's
+// inputs in locals: a store of the flags (bytes, which may alias anything) would otherwise make the compiler
+// reload them from `in` at every group.
+template <bool kPeriodic, bool kEqualSpheres>
+std::uint32_t sweep_pairs_of(const PairSweep& in, std::uint32_t k, std::uint32_t k_end, ContactBatch& b) {
   const D d;
   const hn::Rebind<std::uint32_t, D> du;  // kLanes indices
   const hn::Rebind<std::int32_t, D> di32;
   const hn::Rebind<std::int64_t, D> di64;
-  const hn::Rebind<std::uint8_t, D> du8;  // kLanes flags
   constexpr int kWidth = static_cast<int>(kLanes);
+  const double* const position = in.position;
+  const double* const radius = in.radius;
+  const std::uint32_t* const partner = in.partner;
+  const std::uint32_t* const pair_row = in.pair_row;
+  std::uint8_t* const in_contact = in.in_contact;
+  double* const history = in.history;
+  const std::size_t history_doubles = in.history_doubles;
+  const std::uint32_t prefetch_ahead = in.prefetch_ahead, last = in.particles - 1;
+  double* const out_dx = b.dx;
+  double* const out_dy = b.dy;
+  double* const out_dz = b.dz;
+  double* const out_dist_sq = b.dist_sq;
+  double* const out_reach = b.reach;
+  std::uint32_t* const out_pair = b.pair;
+  std::uint32_t* const out_particle = b.particle;
   int count = b.count;
   const V reach_equal = hn::Set(d, in.reach);
   const V round = hn::Set(d, 6755399441055744.0);
+  V period[3], inverse_period[3];
+  for (int a = 0; a < 3; ++a) period[a] = hn::Set(d, in.period[a]), inverse_period[a] = hn::Set(d, in.inverse_period[a]);
   const auto lanes = hn::Iota(du, 0);
-  const auto one = hn::Set(du8, std::uint8_t{1});
+  // The flush reads these pairs' histories soon (those of the contacts, more than half): their lines are
+  // fetched now. The hardware did not (they were the flush's costliest loads in perf): every line from the
+  // group's first byte to its last. (A law without history has nothing to fetch.)
+  const std::size_t history_bytes = kLanes * sizeof(double) * history_doubles;
   for (; k + kLanes <= k_end && count <= ContactBatch::kCapacity - kWidth; k += kWidth) {
-    // The flush reads these pairs' histories soon (those of the contacts, more than half): fetch their
-    // lines now. The hardware did not (they were the flush's costliest loads in perf): every line from the
-    // group's first byte to its last.
-    // (The law's history size: a law without history has nothing to fetch.)
-    const char* h = reinterpret_cast<const char*>(in.history + std::size_t{k} * in.history_doubles);
-    const std::size_t history_bytes = kLanes * sizeof(double) * in.history_doubles;
+    const char* h = reinterpret_cast<const char*>(history + std::size_t{k} * history_doubles);
     for (std::size_t offset = 0; offset < history_bytes; offset += 64) hwy::Prefetch(h + offset);
     if (history_bytes > 0) hwy::Prefetch(h + history_bytes - 1);
     // Likewise the positions of the partners to come: a particle's position is first read as the partner
     // of a row up to prefetch_ahead places before it.
-    const std::uint32_t ahead = std::min(in.pair_row[k] + in.prefetch_ahead, in.particles - 1);
-    hwy::Prefetch(in.position + 3 * std::size_t{ahead});
-    const auto j = hn::LoadU(du, in.partner + k);
-    const auto i = hn::LoadU(du, in.pair_row + k);
+    const std::uint32_t ahead = std::min(pair_row[k] + prefetch_ahead, last);
+    hwy::Prefetch(position + 3 * std::size_t{ahead});
+    const auto j = hn::LoadU(du, partner + k);
+    const auto i = hn::LoadU(du, pair_row + k);
     V xj, yj, zj, xi, yi, zi;
-    load_positions(in.position, in.partner + k, xj, yj, zj);
-    load_positions(in.position, in.pair_row + k, xi, yi, zi);
+    load_positions(position, partner + k, xj, yj, zj);
+    load_positions(position, pair_row + k, xi, yi, zi);
     V dx = hn::Sub(xj, xi), dy = hn::Sub(yj, yi), dz = hn::Sub(zj, zi);
-    if (in.periodic) {
-      dx = minimum_image(dx, in.period[0], in.inverse_period[0], round);
-      dy = minimum_image(dy, in.period[1], in.inverse_period[1], round);
-      dz = minimum_image(dz, in.period[2], in.inverse_period[2], round);
+    if constexpr (kPeriodic) {
+      dx = minimum_image(dx, period[0], inverse_period[0], round);
+      dy = minimum_image(dy, period[1], inverse_period[1], round);
+      dz = minimum_image(dz, period[2], inverse_period[2], round);
     }
     const V dist_sq = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
     V reach = reach_equal;
-    if (in.radius) {
-      const V ri = hn::GatherIndex(d, in.radius, hn::PromoteTo(di64, hn::BitCast(di32, i)));
-      const V rj = hn::GatherIndex(d, in.radius, hn::PromoteTo(di64, hn::BitCast(di32, j)));
+    if constexpr (!kEqualSpheres) {
+      const V ri = hn::GatherIndex(d, radius, hn::PromoteTo(di64, hn::BitCast(di32, i)));
+      const V rj = hn::GatherIndex(d, radius, hn::PromoteTo(di64, hn::BitCast(di32, j)));
       reach = hn::Add(ri, rj);
     }
-    const auto touching = hn::Lt(dist_sq, hn::Mul(reach, reach));
-    std::uint8_t touching_bits = 0, was_bits = 0;  // bit l: lane l (kLanes <= 8)
-    hn::StoreMaskBits(d, touching, &touching_bits);
-    // The flags: the old ones say which contacts just opened (rare: a scalar loop clears their histories).
-    const auto was = hn::LoadU(du8, in.in_contact + k);
-    hn::StoreMaskBits(du8, hn::Ne(was, hn::Zero(du8)), &was_bits);
-    hn::StoreU(hn::IfThenElseZero(hn::LoadMaskBits(du8, &touching_bits), one), du8, in.in_contact + k);
-    for (unsigned opened = was_bits & ~unsigned{touching_bits} & 0xffu; opened != 0; opened &= opened - 1)
-      std::fill_n(in.history + std::size_t{k + static_cast<std::uint32_t>(std::countr_zero(opened))} *
-                                   in.history_doubles,
-                  in.history_doubles, 0.0);
-    const Packing pack = packing(touching_bits);
-    hn::StoreU(hn::TableLookupLanes(dx, pack.doubles), d, b.dx + count);
-    hn::StoreU(hn::TableLookupLanes(dy, pack.doubles), d, b.dy + count);
-    hn::StoreU(hn::TableLookupLanes(dz, pack.doubles), d, b.dz + count);
-    hn::StoreU(hn::TableLookupLanes(dist_sq, pack.doubles), d, b.dist_sq + count);
-    if (in.radius) hn::StoreU(hn::TableLookupLanes(reach, pack.doubles), d, b.reach + count);
-    hn::StoreU(hn::TableLookupLanes(hn::Add(hn::Set(du, k), lanes), pack.indices), du, b.pair + count);
-    hn::StoreU(hn::TableLookupLanes(i, pack.indices), du, b.particle + count);
-    count += std::popcount(unsigned{touching_bits});
+    std::uint8_t touching_lanes = 0;  // bit l: lane l (kLanes <= 8)
+    hn::StoreMaskBits(d, hn::Lt(dist_sq, hn::Mul(reach, reach)), &touching_lanes);
+    const unsigned touching = touching_lanes;
+    // The old flags say which contacts just opened (rare: a scalar loop clears their histories).
+    const unsigned was = flag_bits(in_contact + k);
+    store_flags(touching, in_contact + k);
+    for (unsigned opened = was & ~touching & 0xffu; opened != 0; opened &= opened - 1)
+      std::fill_n(history + std::size_t{k + static_cast<std::uint32_t>(std::countr_zero(opened))} * history_doubles,
+                  history_doubles, 0.0);
+    const Packing pack = packing(touching);
+    hn::StoreU(hn::TableLookupLanes(dx, pack.doubles), d, out_dx + count);
+    hn::StoreU(hn::TableLookupLanes(dy, pack.doubles), d, out_dy + count);
+    hn::StoreU(hn::TableLookupLanes(dz, pack.doubles), d, out_dz + count);
+    hn::StoreU(hn::TableLookupLanes(dist_sq, pack.doubles), d, out_dist_sq + count);
+    if constexpr (!kEqualSpheres) hn::StoreU(hn::TableLookupLanes(reach, pack.doubles), d, out_reach + count);
+    hn::StoreU(hn::TableLookupLanes(hn::Add(hn::Set(du, k), lanes), pack.indices), du, out_pair + count);
+    hn::StoreU(hn::TableLookupLanes(i, pack.indices), du, out_particle + count);
+    count += std::popcount(touching);
   }
   // Fewer than kLanes pairs left (and at least kLanes lanes free): one at a time.
   if (count <= ContactBatch::kCapacity - kWidth)
     for (; k < k_end; ++k) sweep_one_pair(in, k, b, count);
   b.count = count;
   return k;
+}
+
+std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_end, ContactBatch& b) {
+  const bool equal = in.radius == nullptr;
+  if (in.periodic) return equal ? sweep_pairs_of<true, true>(in, k, k_end, b) : sweep_pairs_of<true, false>(in, k, k_end, b);
+  return equal ? sweep_pairs_of<false, true>(in, k, k_end, b) : sweep_pairs_of<false, false>(in, k, k_end, b);
 }
 
 // The flush's gather: kLanes contacts at a time. Lanes past b.count repeat the last contact (valid indices;
