@@ -53,3 +53,6 @@ if(JANSSEN_BUILD_TESTS)
   set_tests_properties(fill_profile_refuses_a_bad_thread_count PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "--threads = '0': expected a positive integer")
 endif()
+# The contact kernel alone per contact and SIMD level, beside the divider's floor (BENCHMARKS.md)
+add_executable(bench_contact_kernel bench_contact_kernel.cpp)
+target_link_libraries(bench_contact_kernel PRIVATE janssen_dem benchmark::benchmark)
