@@ -251,12 +251,20 @@ std::uint32_t SweepPairs(const PairSweep& in, std::uint32_t k, std::uint32_t k_e
 }
 
 // The flush's gather: kLanes contacts at a time. Lanes past b.count repeat the last contact (valid indices;
-// the batch's capacity is a multiple of every level's kLanes, so the stores stay inside it).
+// the batch's capacity is a multiple of every level's kLanes, so the stores stay inside it). The inputs in
+// locals, as the sweep's: a vector store (may alias anything) would otherwise make the compiler reload them
+// from `in` (paired A/B at avx2: 1.05x Table 1's law, 1.02x LIGGGHTS'; at AVX-512 1.00x).
 void GatherContacts(const ContactGather& in, ContactBatch& b) {
   static_assert(ContactBatch::kCapacity % kLanes == 0);
   const D d;
   const int count = b.count;
   const int history_vectors = static_cast<int>(in.history_doubles / 3);
+  const std::uint32_t* const partner = in.partner;
+  const double* const velocity = in.velocity;
+  const double* const angular_velocity = in.angular_velocity;
+  const double* const history = in.history;
+  const std::size_t history_doubles = in.history_doubles;
+  const std::uint32_t prefetch_ahead = in.prefetch_ahead, last = in.last;
   alignas(64) std::uint32_t i_index[kLanes], j_index[kLanes], k_index[kLanes];
   for (int l = 0; l < count; l += static_cast<int>(kLanes)) {
     for (std::size_t q = 0; q < kLanes; ++q) {
@@ -264,7 +272,7 @@ void GatherContacts(const ContactGather& in, ContactBatch& b) {
       const std::uint32_t i = b.particle[m], k = b.pair[m];
       i_index[q] = i;
       k_index[q] = k;
-      j_index[q] = in.partner[k];
+      j_index[q] = partner[k];
     }
     // A particle's velocities are first read as the partner of a row up to prefetch_ahead places before
     // it, long after the last step wrote them: fetch them that far ahead (as the scalar gather). The
@@ -272,22 +280,22 @@ void GatherContacts(const ContactGather& in, ContactBatch& b) {
     // lines ahead of its first and its last particle cover them: 4 prefetches instead of one pair per lane,
     // which took load slots from the gather itself.
     for (const std::uint32_t i : {i_index[0], i_index[kLanes - 1]}) {
-      const std::size_t ahead = std::min(i + in.prefetch_ahead, in.last);
-      hwy::Prefetch(in.velocity + 3 * ahead);
-      hwy::Prefetch(in.angular_velocity + 3 * ahead);
+      const std::size_t ahead = std::min(i + prefetch_ahead, last);
+      hwy::Prefetch(velocity + 3 * ahead);
+      hwy::Prefetch(angular_velocity + 3 * ahead);
     }
     V xi, yi, zi, xj, yj, zj;
-    load_vec3s(in.velocity, i_index, 3, xi, yi, zi);
-    load_vec3s(in.velocity, j_index, 3, xj, yj, zj);
+    load_vec3s(velocity, i_index, 3, xi, yi, zi);
+    load_vec3s(velocity, j_index, 3, xj, yj, zj);
     hn::Store(hn::Sub(xi, xj), d, b.vx + l);
     hn::Store(hn::Sub(yi, yj), d, b.vy + l);
     hn::Store(hn::Sub(zi, zj), d, b.vz + l);
-    load_vec3s(in.angular_velocity, i_index, 3, xi, yi, zi);
+    load_vec3s(angular_velocity, i_index, 3, xi, yi, zi);
     hn::Store(xi, d, b.wix + l), hn::Store(yi, d, b.wiy + l), hn::Store(zi, d, b.wiz + l);
-    load_vec3s(in.angular_velocity, j_index, 3, xj, yj, zj);
+    load_vec3s(angular_velocity, j_index, 3, xj, yj, zj);
     hn::Store(xj, d, b.wjx + l), hn::Store(yj, d, b.wjy + l), hn::Store(zj, d, b.wjz + l);
     for (int s = 0; s < history_vectors; ++s) {
-      load_vec3s(in.history + 3 * s, k_index, in.history_doubles, xi, yi, zi);
+      load_vec3s(history + 3 * s, k_index, history_doubles, xi, yi, zi);
       hn::Store(xi, d, b.history[3 * s] + l);
       hn::Store(yi, d, b.history[3 * s + 1] + l);
       hn::Store(zi, d, b.history[3 * s + 2] + l);
