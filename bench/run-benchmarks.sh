@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs the engine's micro-benchmarks with 1 and 2 threads and prints their figures, with the load average
-# before each (the development machine is shared: figures taken under load are not comparable).
+# Runs the engine's micro-benchmarks with 1 and 2 threads (and the contact kernel's on one core) and prints
+# their figures, with the load average before each (the development machine is shared: figures taken under
+# load are not comparable).
 # Usage: bench/run-benchmarks.sh [BUILD_DIR] [RUN.h5]   (default build). With RUN.h5 (a finished run of a
 # packing in a cylinder, e.g. the base case), also the side-by-side timing against LIGGGHTS on its final
 # packing (bench/liggghts/compare.sh; needs liggghts and mpirun). Copy the figures into bench/BENCHMARKS.md.
@@ -13,6 +14,12 @@ for threads in 1 2; do
   echo "# OMP_NUM_THREADS=$threads, $(date -u +%H:%M:%S) load average $(cut -d' ' -f1-3 /proc/loadavg)"
   OMP_NUM_THREADS=$threads "$bin" --benchmark_min_time=0.5 --benchmark_counters_tabular=true
 done
+# The contact kernel alone per contact and SIMD level, beside the divider's floor (one thread, one core)
+kernel="$build/bench/bench_contact_kernel"
+if [ -x "$kernel" ]; then
+  echo "# bench_contact_kernel (taskset -c 0), $(date -u +%H:%M:%S) load average $(cut -d' ' -f1-3 /proc/loadavg)"
+  taskset -c 0 "$kernel" --benchmark_min_time=0.5 --benchmark_counters_tabular=true
+fi
 if [ $# -ge 2 ]; then
   "$(dirname "$0")/liggghts/compare.sh" "$2" --build "$build"
 fi
