@@ -10,7 +10,8 @@
 #   6. the study pipeline's quick profile end to end from nothing (Snakemake, 2 cores, into OUT/pipeline):
 #      its wall time
 #   and last a summary: the CPU's SIMD flags and the level in use, the base case's wall time, the ratio
-#   ours/LIGGGHTS on 1 and 2 cores, the quick profile's wall time.
+#   ours/LIGGGHTS on 1 and 2 cores, the contact kernel against its divider floor, the quick profile's wall
+#   time.
 # Usage: bench/run-performance.sh [--build DIR] [--out DIR] [--particles N --batches B] [--steps S] [--reps R]
 #                                 [--profile NAME]
 #   defaults: build, /tmp/janssen-performance, the base case (45,000 in 9 batches), 1000 steps, 3 repetitions,
@@ -33,13 +34,14 @@ while [ $# -gt 0 ]; do
     --steps) steps=$2; shift 2 ;;
     --reps) reps=$2; shift 2 ;;
     --profile) profile=$2; shift 2 ;;
-    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,23p "$0"; exit 0 ;;
     *) echo "run-performance: unknown argument '$1' (see --help)" >&2; exit 1 ;;
   esac
 done
 build=$(cd "$build" && pwd)
 dem="$build/src/app/dem"
-for exe in "$dem" "$build/bench/bench_packing" "$build/bench/bench_stream" "$build/bench/bench_kernels"; do
+for exe in "$dem" "$build/bench/bench_packing" "$build/bench/bench_stream" "$build/bench/bench_kernels" \
+           "$build/bench/bench_contact_kernel"; do
   [ -x "$exe" ] || { echo "run-performance: $exe not built (make build)" >&2; exit 1; }
 done
 mkdir -p "$out"
@@ -78,6 +80,19 @@ OUT="$out/scaling" "$here/liggghts/scaling.sh" --build "$build" --steps "$(( ste
   "$out/fill-small.h5" "$out/fill-medium.h5" "$out/base.h5" "$out/stacked.h5" | tee "$out/scaling.log"
 stamp "kernels"
 "$here/run-benchmarks.sh" "$build" | tee "$out/kernels.log"
+# The contact kernel at the level in use against the floor its square roots and divisions set on the divider
+# (bench/bench_contact_kernel.cpp), for the summary.
+kernel_line="contact kernel: no lane level in use ($simd_level), no divider floor measured"
+case "$simd_level" in avx2) level_arg=1 ;; avx512) level_arg=2 ;; *) level_arg= ;; esac
+if [ -n "$level_arg" ]; then
+  taskset -c 0 "$build/bench/bench_contact_kernel" --benchmark_filter="BM_LiggghtsLaw/$level_arg\$" \
+    --benchmark_format=csv > "$out/kernel-floor.csv" 2>/dev/null
+  kernel_line=$(awk -F, -v level="$simd_level" '
+    NR == 1 { for (i = 1; i <= NF; ++i) { gsub(/"/, "", $i); col[$i] = i } }
+    NR == 2 { t = $col["ns_per_contact"] * 1e9; f = $col["divider_floor_ns_per_contact"]
+              printf "contact kernel at %s, LIGGGHTS'"'"' law, one core: %.2f ns per contact; its square roots and divisions alone (the divider floor) %.2f ns, %.0f %% of it\n", level, t, f, 100 * f / t }' \
+    "$out/kernel-floor.csv")
+fi
 stamp "memory bandwidth and arithmetic rate"
 "$build/bench/bench_stream" 256 | tee "$out/stream.log"
 
@@ -98,5 +113,6 @@ echo "# summary ($(date -u '+%Y-%m-%d %H:%M UTC'), load $(cut -d' ' -f1-3 /proc/
 echo "#          SIMD level in use: $simd_level)"
 echo "base case end to end ($particles particles in $batches batches, 2 threads): $(minsec "$(elapsed_s "$out/base.log")")"
 grep -E '^ratio ours/LIGGGHTS' "$out/compare.log" || echo "ratio ours/LIGGGHTS: not in $out/compare.log"
+echo "$kernel_line"
 echo "study pipeline, profile $profile, end to end on 2 cores: $(minsec "$pipeline_s")"
 echo "# all figures in $out"
