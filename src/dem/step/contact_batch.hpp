@@ -100,7 +100,11 @@ struct ContactBatch {
 // passes over the lanes (below).
 // Details = false: without the outputs only observers read (ftx/fty/ftz, normal_N, sliding), which the force
 // sweep needs only on the evaluations that record them (ForcePass::record_details); the others are the same.
-template <class Law, bool Wall, bool Details = true>
+// TorquePass: the force pass stores the normal and tangential forces and the rolling torques as the law
+// gives them, and a fourth pass adds them up into the force on i and the torques (the same expressions, so
+// the same bits): the force pass then ends at its last division instead of waiting on it with the cross
+// products and sums still to do (see evaluate_batch_avx2).
+template <class Law, bool Wall, bool Details = true, bool TorquePass = false>
 DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients& c_in, double dt_s, ContactBatch& b) {
   const Law law = law_in;  // local copies: provably not aliased by the batch's arrays
   const PairCoefficients c = c_in;
@@ -171,6 +175,20 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
     for (int s = 0; s < history_vectors; ++s)
       h[s] = PlainVec3(b.history[3 * s][l], b.history[3 * s + 1][l], b.history[3 * s + 2][l]);
     const LawOutput o = law.evaluate_advanced(c, in, slip, h);
+    if constexpr (TorquePass) {  // the parts, in the outputs' slots; summed below
+      for (int s = 0; s < history_vectors; ++s)
+        b.history[3 * s][l] = h[s].x, b.history[3 * s + 1][l] = h[s].y, b.history[3 * s + 2][l] = h[s].z;
+      b.ftx[l] = o.tangential_force.x, b.fty[l] = o.tangential_force.y, b.ftz[l] = o.tangential_force.z;
+      b.fx[l] = o.normal_force.x, b.fy[l] = o.normal_force.y, b.fz[l] = o.normal_force.z;
+      b.tjx[l] = o.rolling_torque_j.x, b.tjy[l] = o.rolling_torque_j.y, b.tjz[l] = o.rolling_torque_j.z;
+      b.tix[l] = o.rolling_torque_i.x, b.tiy[l] = o.rolling_torque_i.y, b.tiz[l] = o.rolling_torque_i.z;
+      if constexpr (Details) {
+        b.normal_N[l] = o.normal.total_N;
+        b.sliding[l] = o.sliding ? 1.0 : 0.0;
+      }
+      if constexpr (Law::per_particle_rolling) b.rolling_resistance[l] = o.rolling_resistance_Nm;
+      continue;
+    }
     const PlainVec3 arm_cross_ft = cross(in.normal, o.tangential_force);  // n x F_t
     const PlainVec3 force_on_i = o.normal_force + o.tangential_force;
     const PlainVec3 torque_on_j = rj * arm_cross_ft + o.rolling_torque_j;
@@ -186,6 +204,21 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
       b.sliding[l] = o.sliding ? 1.0 : 0.0;
     }
     if constexpr (Law::per_particle_rolling) b.rolling_resistance[l] = o.rolling_resistance_Nm;
+  }
+  if constexpr (TorquePass) {
+#pragma GCC ivdep
+    for (int l = 0; l < count; ++l) {
+      const double ri = b.radius_i[l], rj = b.radius_j[l];
+      const PlainVec3 normal(b.nx[l], b.ny[l], b.nz[l]);
+      const PlainVec3 tangential_force(b.ftx[l], b.fty[l], b.ftz[l]);
+      const PlainVec3 arm_cross_ft = cross(normal, tangential_force);  // n x F_t
+      const PlainVec3 force_on_i = PlainVec3(b.fx[l], b.fy[l], b.fz[l]) + tangential_force;
+      const PlainVec3 torque_on_j = rj * arm_cross_ft + PlainVec3(b.tjx[l], b.tjy[l], b.tjz[l]);
+      const PlainVec3 torque_on_i = ri * arm_cross_ft + PlainVec3(b.tix[l], b.tiy[l], b.tiz[l]);
+      b.fx[l] = force_on_i.x, b.fy[l] = force_on_i.y, b.fz[l] = force_on_i.z;
+      b.tjx[l] = torque_on_j.x, b.tjy[l] = torque_on_j.y, b.tjz[l] = torque_on_j.z;
+      b.tix[l] = torque_on_i.x, b.tiy[l] = torque_on_i.y, b.tiz[l] = torque_on_i.z;
+    }
   }
 }
 
@@ -204,10 +237,15 @@ void evaluate_batch_baseline(const Law& law, const PairCoefficients& c, double d
 // AVX2 lanes: 1.028x (matched law), 1.041x (Table 1); at AVX-512 (32 registers, twice the lanes) 1.006x, so
 // not there (bench/BENCHMARKS.md, ninth session). The seventh session's unroll-loops + schedule-insns without
 // the pressure model gave 0.98x on a Zen 3.
+// With a torque per pair (LIGGGHTS' relative rolling) the sums in a pass of their own (TorquePass): the
+// contact kernel alone 1.07x faster, the step 1.018x (paired one-thread A/B of the settled base packing on a
+// Zen 5's AVX2 lanes); without (Table 1's law, model A) 0.95x and 0.97x, and at AVX-512 0.97x, so not there
+// (bench/BENCHMARKS.md, eleventh session).
 template <class Law, bool Wall, bool Details>
 [[gnu::target("avx2"), gnu::optimize("schedule-insns", "sched-pressure")]] void evaluate_batch_avx2(const Law& law, const PairCoefficients& c, double dt_s,
                                                   ContactBatch& b) {
-  evaluate_contacts<Law, Wall, Details>(law, c, dt_s, b);
+  constexpr bool kTorquePass = decltype(Law::rolling)::pair_torque && !decltype(Law::rolling)::per_particle;
+  evaluate_contacts<Law, Wall, Details, kTorquePass>(law, c, dt_s, b);
 }
 template <class Law, bool Wall, bool Details>
 [[gnu::target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")]] void evaluate_batch_avx512(
