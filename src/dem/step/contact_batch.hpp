@@ -238,9 +238,9 @@ void evaluate_batch_baseline(const Law& law, const PairCoefficients& c, double d
 // not there (bench/BENCHMARKS.md, ninth session). The seventh session's unroll-loops + schedule-insns without
 // the pressure model gave 0.98x on a Zen 3.
 // With a torque per pair (LIGGGHTS' relative rolling) the sums in a pass of their own (TorquePass): the
-// contact kernel alone 1.07x faster, the step 1.018x (paired one-thread A/B of the settled base packing on a
-// Zen 5's AVX2 lanes); without (Table 1's law, model A) 0.95x and 0.97x, and at AVX-512 0.97x, so not there
-// (bench/BENCHMARKS.md, eleventh session).
+// contact kernel alone 1.07x faster (bench_contact_kernel), the step 1.00-1.03x (paired one-thread A/Bs of
+// the settled base packing on a Zen 5's AVX2 lanes, noisy); without (Table 1's law, model A) 0.95x and
+// 0.97x, and at AVX-512 0.97x, so not there (bench/BENCHMARKS.md, eleventh session).
 template <class Law, bool Wall, bool Details>
 [[gnu::target("avx2"), gnu::optimize("schedule-insns", "sched-pressure")]] void evaluate_batch_avx2(const Law& law, const PairCoefficients& c, double dt_s,
                                                   ContactBatch& b) {
@@ -263,7 +263,8 @@ void evaluate_batch_with(const Law& law, const PairCoefficients& c, double dt_s,
   (void)level;
   evaluate_batch_baseline<Law, Wall, Details>(law, c, dt_s, b);
 }
-// details = false leaves ftx/fty/ftz, normal_N and sliding unwritten (see evaluate_contacts).
+// details = false leaves normal_N and sliding unwritten, and ftx/fty/ftz unwritten or holding the tangential
+// force as the kernel's scratch (TorquePass); observers read them only after an evaluation with details.
 template <class Law, bool Wall = false>
 void evaluate_batch(const Law& law, const PairCoefficients& c, double dt_s, ContactBatch& b, SimdLevel level,
                     bool details = true) {
