@@ -9,6 +9,7 @@
 // d / |d|), as the compiled kernels hold them (objdump of evaluate_batch_avx2):
 //   Table 1:   5 square roots, 7 divisions;  LIGGGHTS': 7 square roots, 5 divisions.
 // Contacts as in the settled base packing: equal 2 mm spheres, overlaps 0.1-10 um, slow motion.
+// BM_DividerAloneAvx2: the same roots and divisions with nothing else, and their latencies.
 //
 // Usage: bench_contact_kernel [--benchmark_filter=...]   (pin it: taskset -c 0)
 #include <benchmark/benchmark.h>
@@ -107,6 +108,49 @@ double divider_ns(SimdLevel level, DividerOp op) {
   }
   return 0;
 }
+
+// LIGGGHTS' law's 7 square roots and 5 divisions per vector of four contacts alone (loads, the operations,
+// stores; no other arithmetic, no dependence between them): what its kernel would take at the divider floor.
+// And the latency of one vector root and one division (a dependent chain of each).
+alignas(64) double alone_in[12][ContactBatch::kCapacity], alone_out[12][ContactBatch::kCapacity];
+[[gnu::target("avx2")]] void divider_alone_avx2() {
+  for (int l = 0; l < ContactBatch::kCapacity; l += 4) {
+    for (int q = 0; q < 7; ++q) _mm256_store_pd(&alone_out[q][l], _mm256_sqrt_pd(_mm256_load_pd(&alone_in[q][l])));
+    for (int q = 7; q < 12; ++q)
+      _mm256_store_pd(&alone_out[q][l],
+                      _mm256_div_pd(_mm256_load_pd(&alone_in[q][l]), _mm256_load_pd(&alone_in[q - 7][l])));
+  }
+}
+template <DividerOp Op>
+[[gnu::target("avx2")]] double divider_latency_avx2_ns(long n) {
+  __m256d a = _mm256_set1_pd(1.7);
+  const __m256d s = _mm256_set1_pd(1.0000001);
+  const auto start = std::chrono::steady_clock::now();
+  for (long k = 0; k < n; ++k) a = Op == DividerOp::Sqrt ? _mm256_sqrt_pd(a) : _mm256_div_pd(a, s);
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
+  benchmark::DoNotOptimize(a);
+  return ns / static_cast<double>(n);
+}
+void BM_DividerAloneAvx2(benchmark::State& state) {
+  if (best_simd_level() < SimdLevel::Avx2) {
+    state.SkipWithError("this CPU lacks AVX2");
+    return;
+  }
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> value(1e-7, 1e-3);
+  for (auto& row : alone_in)
+    for (double& x : row) x = value(rng);
+  for (auto _ : state) {
+    divider_alone_avx2();
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_contact"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * ContactBatch::kCapacity,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["sqrt_latency_ns"] = divider_latency_avx2_ns<DividerOp::Sqrt>(20'000'000);
+  state.counters["div_latency_ns"] = divider_latency_avx2_ns<DividerOp::Div>(20'000'000);
+}
+BENCHMARK(BM_DividerAloneAvx2);
 
 template <class Law>
 void kernel(benchmark::State& state, const Law& law, SimdLevel level, int square_roots, int divisions) {
