@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "search/neighbor_list.hpp"
+#include "step/contact_batch.hpp"
+#include "step/simd_kernels.hpp"
 
 namespace dem {
 namespace {
@@ -125,6 +127,64 @@ TEST(NeighborList, PeriodicRandomConfigurationsEqualBruteForce) {
   const Particles p = random_particles(rng, 250, Vec3(-0.0075, -0.01, -0.00625), Vec3(0.0075, 0.01, 0.00625),
                                        1e-3, 1e-3);
   expect_matches_brute_force(p, c, 2e-4);
+}
+
+// The candidate test in lanes (collect_candidates, at AVX2 and AVX-512) gives the scalar test's list: the same
+// rows and partners, element by element, at every SIMD level this CPU has (and brute force's pairs). The
+// configurations give runs of every length (one to several cells), runs that end at the last cell (the
+// arrays' padding), cells of 2 and 3 along a periodic side (x-neighbours that wrap round: one run per cell),
+// and spheres of several sizes (the reach per candidate).
+TEST(NeighborList, LaneCandidateTestGivesTheScalarListAtEverySimdLevel) {
+  struct Case {
+    const char* name;
+    Container container;
+    Vec3 lo, hi;
+    std::size_t n;
+    double r_min, r_max;
+    std::size_t min_pairs;  // so that the comparison is not of near-empty lists
+  };
+  std::vector<Case> cases;
+  cases.push_back({"open, dense", Container{}, Vec3(-0.008, -0.008, 0), Vec3(0.008, 0.008, 0.016), 600, 0.8e-3, 1.2e-3,
+                   1200});
+  cases.push_back({"open, sparse", Container{}, Vec3(-0.02, -0.02, 0), Vec3(0.02, 0.02, 0.02), 300, 1e-3, 1e-3, 30});
+  for (double side : {0.006, 0.008, 0.02}) {
+    Container c;
+    c.side = SideWall::Periodic;
+    c.floor = true;
+    c.set_period(Vec3(side, side, 0));
+    cases.push_back({"periodic x, y", c, Vec3(-0.75 * side, -0.75 * side, 0), Vec3(0.75 * side, 0.75 * side, 0.02), 400,
+                     0.9e-3, 1.1e-3, 400});
+  }
+  Container all_periodic;
+  all_periodic.side = SideWall::Periodic;
+  all_periodic.set_period(Vec3(0.015, 0.02, 0.0125));
+  cases.push_back({"periodic x, y, z", all_periodic, Vec3(-0.0075, -0.01, -0.00625), Vec3(0.0075, 0.01, 0.00625), 250,
+                   1e-3, 1e-3, 250});
+  const SimdLevel saved = simd_level();
+  std::mt19937_64 rng(20261223);
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.name);
+    const Particles p = random_particles(rng, k.n, k.lo, k.hi, k.r_min, k.r_max);
+    set_simd_level(SimdLevel::Baseline);
+    NeighborList scalar;
+    scalar.build(p, k.container, 2e-4);
+    ASSERT_GE(scalar.pair_count(), k.min_pairs);
+    for (SimdLevel level : {SimdLevel::Avx2, SimdLevel::Avx512}) {
+      if (level > best_simd_level()) {
+        std::printf("[   NOTE   ] SIMD level %s: not on this CPU, not tested here\n", simd_level_name(level));
+        continue;
+      }
+      SCOPED_TRACE(simd_level_name(level));
+      ASSERT_TRUE(has_lane_kernels(level));
+      set_simd_level(level);
+      NeighborList lanes;
+      lanes.build(p, k.container, 2e-4);
+      EXPECT_EQ(lanes.row_start, scalar.row_start);
+      EXPECT_EQ(lanes.partner, scalar.partner);
+      expect_matches_brute_force(p, k.container, 2e-4);  // built again at this level
+    }
+  }
+  set_simd_level(saved);
 }
 
 // Rebuild after every particle moved: surviving pairs keep their history, new pairs start at zero,

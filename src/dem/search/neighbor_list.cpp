@@ -1,5 +1,6 @@
 #include "search/neighbor_list.hpp"
 #include "step/parallel.hpp"
+#include "step/simd_kernels.hpp"
 
 #include <omp.h>
 
@@ -65,10 +66,14 @@ void NeighborList::bin_particles(const Particles& p, const Container& c, double 
   }
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t k = 0; k < total; ++k) cell_start_[k + 1] += cell_start_[k];
-  cell_particles_.resize(n);
+  // kMaxLaneWidth entries more: the lane test (collect_candidates) reads up to that far past a run's end.
+  cell_particles_.resize(n + kMaxLaneWidth);
   count_.assign(total, 0);
-  cell_position_.resize(n);
-  cell_radius_.resize(n);
+  cell_position_.resize(n + kMaxLaneWidth);
+  cell_radius_.resize(n + kMaxLaneWidth);
+  std::fill(cell_particles_.begin() + static_cast<std::ptrdiff_t>(n), cell_particles_.end(), 0u);
+  std::fill(cell_position_.begin() + static_cast<std::ptrdiff_t>(n), cell_position_.end(), Vec3::Zero());
+  std::fill(cell_radius_.begin() + static_cast<std::ptrdiff_t>(n), cell_radius_.end(), 0.0);
   for (std::size_t i = 0; i < n; ++i) {  // serial: keeps particles in index order within a cell
     const std::uint32_t cc = cell_of_[i];
     const std::uint32_t slot = cell_start_[cc] + count_[cc]++;
@@ -108,46 +113,75 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
     return m;
   };
   const bool periodic = c.period_m.x() > 0 || c.period_m.y() > 0 || c.period_m.z() > 0;
-  // Appends the partners j > i of particle i to `row`, sorted (one pass: count and fill at once).
-  auto collect_row = [&](std::size_t i, std::vector<std::uint32_t>& row) {
-    const std::size_t first = row.size();
+  // The candidate test in lanes where the level has them (step/simd_kernels.hpp collect_candidates: the same
+  // arithmetic, so the same pairs).
+  const SimdLevel level = simd_level();
+  const bool lanes = has_lane_kernels(level);
+  CandidateTest lane_test;
+  lane_test.position = cell_position_.data()->data();
+  lane_test.radius = cell_radius_.data();
+  lane_test.particle = cell_particles_.data();
+  lane_test.skin = skin_m;
+  lane_test.periodic = periodic;
+  for (int a = 0; a < 3; ++a) lane_test.period[a] = c.period_m[a], lane_test.inverse_period[a] = c.inverse_period[a];
+  // Appends the partners j > i of particle i to `row` from `used` on, sorted (one pass: count and fill at
+  // once), and returns how many. `row` only grows (its elements past `used` are scratch): resizing it per
+  // row zero-filled every candidate's slot.
+  auto collect_row = [&](std::size_t i, std::vector<std::uint32_t>& row, std::size_t used) {
     const std::uint32_t cell = cell_of_[i];
     const int cx = static_cast<int>(cell % cells_[0]);
     const int cy = static_cast<int>((cell / cells_[0]) % cells_[1]);
     const int cz = static_cast<int>(cell / (cells_[0] * cells_[1]));
     int qx[3], qy[3], qz[3];
     const int nx = axis_cells(0, cx, qx), ny = axis_cells(1, cy, qy), nz = axis_cells(2, cz, qz);
+    // The candidates as runs of consecutive slots of the cell-ordered arrays: a cell's x-neighbours are
+    // consecutive cells, so one run each (y, z) unless x wraps round; in the order of the cells.
+    bool x_consecutive = true;
+    for (int e = 1; e < nx; ++e) x_consecutive = x_consecutive && qx[e] == qx[e - 1] + 1;
+    std::uint32_t runs[2 * 27];
+    int run_count = 0;
+    std::size_t candidates = 0;
+    for (int a = 0; a < nz; ++a)
+      for (int b = 0; b < ny; ++b) {
+        const std::uint32_t row_of_cells = static_cast<std::uint32_t>((qz[a] * cells_[1] + qy[b]) * cells_[0]);
+        for (int e = 0; e < nx; ++e) {
+          const int last = x_consecutive ? nx - 1 : e;
+          const std::uint32_t begin = cell_start_[row_of_cells + static_cast<std::uint32_t>(qx[e])];
+          const std::uint32_t end = cell_start_[row_of_cells + static_cast<std::uint32_t>(qx[last]) + 1];
+          runs[2 * run_count] = begin;
+          runs[2 * run_count + 1] = end;
+          run_count += end > begin;
+          candidates += end - begin;
+          e = last;
+        }
+      }
+    if (row.size() < used + candidates + kMaxLaneWidth)
+      row.resize(std::max(2 * row.size(), used + candidates + kMaxLaneWidth));
+    std::uint32_t* out = row.data() + used;
     const Vec3 xi = p.position[i];
     const double ri = p.radius[i];
-    std::uint32_t cell_ids[27];
-    std::size_t candidates = 0;
-    int cells = 0;
-    for (int a = 0; a < nz; ++a)
-      for (int b = 0; b < ny; ++b)
-        for (int e = 0; e < nx; ++e) {
-          const std::uint32_t q = static_cast<std::uint32_t>((qz[a] * cells_[1] + qy[b]) * cells_[0] + qx[e]);
-          cell_ids[cells++] = q;
-          candidates += cell_start_[q + 1] - cell_start_[q];
-        }
-    // Every candidate is written and kept only if j > i and within reach: no branch on the two tests, which
-    // are true about half and a quarter of the time in no predictable order (their mispredictions were most
-    // of a rebuild's time).
-    row.resize(first + candidates);
-    std::uint32_t* out = row.data() + first;
     std::size_t kept = 0;
-    for (int m = 0; m < cells; ++m) {
-      const std::uint32_t q = cell_ids[m];
-      for (std::uint32_t k = cell_start_[q]; k < cell_start_[q + 1]; ++k) {
-        const std::uint32_t j = cell_particles_[k];
-        Vec3 d = cell_position_[k] - xi;
-        if (periodic) d = fast_minimum_image(c, d);
-        const double reach = ri + cell_radius_[k] + skin_m;  // same order as brute_force_pairs
-        out[kept] = j;
-        kept += static_cast<std::size_t>(j > i) & static_cast<std::size_t>(d.squaredNorm() < reach * reach);
-      }
+    if (lanes) {
+      CandidateTest test = lane_test;
+      for (int a = 0; a < 3; ++a) test.position_i[a] = xi[a];
+      test.radius_i = ri;
+      test.i = static_cast<std::uint32_t>(i);
+      kept = collect_candidates(level, test, runs, run_count, out);
+    } else {
+      // Every candidate is written and kept only if j > i and within reach: no branch on the two tests,
+      // which are true about half and a quarter of the time in no predictable order (their mispredictions
+      // were most of a rebuild's time).
+      for (int r = 0; r < run_count; ++r)
+        for (std::uint32_t k = runs[2 * r]; k < runs[2 * r + 1]; ++k) {
+          const std::uint32_t j = cell_particles_[k];
+          Vec3 d = cell_position_[k] - xi;
+          if (periodic) d = fast_minimum_image(c, d);
+          const double reach = ri + cell_radius_[k] + skin_m;  // same order as brute_force_pairs
+          out[kept] = j;
+          kept += static_cast<std::size_t>(j > i) & static_cast<std::size_t>(d.squaredNorm() < reach * reach);
+        }
     }
-    row.resize(first + kept);
-    std::sort(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
+    std::sort(out, out + kept);
     return static_cast<std::uint32_t>(kept);
   };
 
@@ -163,8 +197,8 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t begin = n * t / threads, end = n * (t + 1) / threads;
     std::vector<std::uint32_t>& rows = thread_partners_[t];
-    rows.clear();
-    for (std::size_t i = begin; i < end; ++i) row_start[i + 1] = collect_row(i, rows);
+    std::size_t used = 0;
+    for (std::size_t i = begin; i < end; ++i) used += row_start[i + 1] = collect_row(i, rows, used);
 #pragma omp barrier
 #pragma omp single
     {
@@ -172,7 +206,7 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
       make_room(partner, row_start[n]);
       partner.resize(row_start[n]);
     }
-    std::copy(rows.begin(), rows.end(), partner.begin() + row_start[begin]);
+    std::copy(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(used), partner.begin() + row_start[begin]);
   }
   carry_history_over();
   build_reverse_index();

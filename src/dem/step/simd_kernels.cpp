@@ -303,6 +303,52 @@ void GatherContacts(const ContactGather& in, ContactBatch& b) {
   }
 }
 
+// The rebuild's candidate test: kLanes consecutive candidates a vector (their Vec3s by LoadInterleaved3),
+// the last vector of a run masked to the run; the survivors packed to the front as the pair test's contacts.
+// Runs are a few cells long (the x-neighbours of a cell are consecutive), so every run is one or two vectors.
+std::uint32_t CollectCandidates(const CandidateTest& in, const std::uint32_t* runs, int run_count,
+                                std::uint32_t* out) {
+  const D d;
+  const DU32 du;
+  const hn::Rebind<std::int32_t, D> di32;
+  const double* const position = in.position;
+  const double* const radius = in.radius;
+  const std::uint32_t* const particle = in.particle;
+  const V xi = hn::Set(d, in.position_i[0]), yi = hn::Set(d, in.position_i[1]), zi = hn::Set(d, in.position_i[2]);
+  const V ri = hn::Set(d, in.radius_i), skin = hn::Set(d, in.skin);
+  const V round = hn::Set(d, 6755399441055744.0);
+  V period[3], inverse_period[3];
+  for (int a = 0; a < 3; ++a) period[a] = hn::Set(d, in.period[a]), inverse_period[a] = hn::Set(d, in.inverse_period[a]);
+  // j > i as signed 32-bit lanes: indices are below 2^31 (3 n < 2^31, as the pair test).
+  const auto i_lanes = hn::Set(di32, static_cast<std::int32_t>(in.i));
+  const bool periodic = in.periodic;
+  std::uint32_t kept = 0;
+  for (int r = 0; r < run_count; ++r) {
+    const std::uint32_t end = runs[2 * r + 1];
+    for (std::uint32_t k = runs[2 * r]; k < end; k += static_cast<std::uint32_t>(kLanes)) {
+      V x, y, z;
+      hn::LoadInterleaved3(d, position + 3 * std::size_t{k}, x, y, z);
+      V dx = hn::Sub(x, xi), dy = hn::Sub(y, yi), dz = hn::Sub(z, zi);
+      if (periodic) {
+        dx = minimum_image(dx, period[0], inverse_period[0], round);
+        dy = minimum_image(dy, period[1], inverse_period[1], round);
+        dz = minimum_image(dz, period[2], inverse_period[2], round);
+      }
+      const V dist_sq = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+      const V reach = hn::Add(hn::Add(ri, hn::LoadU(d, radius + k)), skin);
+      const auto j = hn::LoadU(du, particle + k);
+      std::uint8_t near_lanes = 0, later_lanes = 0;
+      hn::StoreMaskBits(d, hn::Lt(dist_sq, hn::Mul(reach, reach)), &near_lanes);
+      hn::StoreMaskBits(di32, hn::Gt(hn::BitCast(di32, j), i_lanes), &later_lanes);
+      const std::uint32_t valid = end - k >= kLanes ? (1u << kLanes) - 1 : (1u << (end - k)) - 1;
+      const unsigned keep = near_lanes & later_lanes & valid;
+      hn::StoreU(hn::TableLookupLanes(j, packing(keep).indices), du, out + kept);
+      kept += static_cast<std::uint32_t>(std::popcount(keep));
+    }
+  }
+  return kept;
+}
+
 // Lane l of part q (0, 1, 2) of kLanes particles' Vec3s holds component (kLanes q + l) % 3 of particle
 // (kLanes q + l) / 3: spread_index says which particle, for the table lookups that spread a per-particle
 // value over its three lanes.
@@ -465,6 +511,16 @@ void gather_contacts(SimdLevel level, const ContactGather& in, ContactBatch& b) 
     case SimdLevel::Baseline: break;
   }
   no_lane_kernels("gather_contacts", level);
+}
+
+std::uint32_t collect_candidates(SimdLevel level, const CandidateTest& in, const std::uint32_t* runs, int run_count,
+                                 std::uint32_t* out) {
+  switch (level) {
+    case SimdLevel::Avx2: return N_AVX2::CollectCandidates(in, runs, run_count, out);
+    case SimdLevel::Avx512: return N_AVX3::CollectCandidates(in, runs, run_count, out);
+    case SimdLevel::Baseline: break;
+  }
+  no_lane_kernels("collect_candidates", level);
 }
 
 bool kick_drift(SimdLevel level, const KickLanes& in, std::size_t begin, std::size_t end) {

@@ -68,6 +68,28 @@ struct ContactGather {
 // std::logic_error).
 void gather_contacts(SimdLevel level, const ContactGather& in, ContactBatch& b);
 
+// The neighbour rebuild's candidate test (search/neighbor_list.cpp NeighborList::build): particle i against
+// runs of consecutive candidates of the cell-ordered arrays, a vector of candidates at a time, with the
+// scalar test's arithmetic (d = x_k - x_i, minimum image with every axis's period as fast_minimum_image,
+// |d|^2 = (x^2 + y^2) + z^2 < ((r_i + r_k) + skin)^2, and j > i), so the same pairs in the same order.
+struct CandidateTest {
+  const double* position = nullptr;         // cell-ordered positions, x, y, z consecutive, m
+  const double* radius = nullptr;           // cell-ordered radii, m
+  const std::uint32_t* particle = nullptr;  // cell-ordered particle indices
+  // The three arrays are read up to kMaxLaneWidth entries past a run's end (never used): they must hold
+  // that many more (padding) after the last candidate.
+  double position_i[3] = {0, 0, 0};
+  double radius_i = 0, skin = 0;  // m
+  std::uint32_t i = 0;
+  bool periodic = false;  // the minimum image with period and 1/period (0 for an axis without)
+  double period[3] = {0, 0, 0}, inverse_period[3] = {0, 0, 0};
+};
+// Tests the candidates of the runs [runs[2 r], runs[2 r + 1]) for r < run_count, in order, and writes the
+// particles that pass to out (in order); returns how many. out must have room for every candidate plus
+// kMaxLaneWidth. Needs has_lane_kernels(level).
+std::uint32_t collect_candidates(SimdLevel level, const CandidateTest& in, const std::uint32_t* runs, int run_count,
+                                 std::uint32_t* out);
+
 // The kicks and drift of consecutive particles (the force sweep's finishing pass, step/forces.cpp
 // complete_particles). The particle arrays are Vec3 arrays (x, y, z consecutive), so a vector of particles
 // is three vectors of their components; each particle's factors (dt/2m, dt/2I) are spread over its three
