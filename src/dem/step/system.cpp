@@ -364,12 +364,17 @@ void System::check_overlaps() const {
         << "%): " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
     throw SimulationError(msg.str());
   };
+  // The minimum image only with periodic sides: for the others it subtracts 0 * nearbyint(0) (three library
+  // calls a pair, at every rebuild: 1.2 % of the base case's fill at avx2 in perf) and leaves the distance as
+  // it is.
+  const bool periodic = c.periodic();
   // Particle i's first excess (its pairs in order, then the floor, then the cylinder); with report, it throws.
   auto check = [&](std::size_t i, bool report) {
     const double ri = p.radius[i];
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const std::uint32_t j = nl.partner[k];
-      const double overlap = ri + p.radius[j] - c.minimum_image(p.position[j] - p.position[i]).norm();
+      const Vec3 separation = p.position[j] - p.position[i];
+      const double overlap = ri + p.radius[j] - (periodic ? c.minimum_image(separation) : separation).norm();
       const double fraction = overlap / std::min(ri, p.radius[j]);
       if (fraction > max_overlap_fraction) {
         if (report) fail(i, "particle " + std::to_string(j), fraction);
