@@ -115,8 +115,9 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
   const bool periodic = c.period_m.x() > 0 || c.period_m.y() > 0 || c.period_m.z() > 0;
   // The candidate test in lanes where the level has them (step/simd_kernels.hpp collect_candidates: the same
   // arithmetic, so the same pairs).
+  // (Its j > i compares 32-bit lanes as signed: particle indices below 2^31.)
   const SimdLevel level = simd_level();
-  const bool lanes = has_lane_kernels(level);
+  const bool lanes = has_lane_kernels(level) && n <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
   CandidateTest lane_test;
   lane_test.position = cell_position_.data()->data();
   lane_test.radius = cell_radius_.data();

@@ -1,5 +1,5 @@
 // The force sweep's lane kernels: the pair test, the flush's gather, the velocity-Verlet kicks and drift and
-// model A's rolling torque, in SIMD lanes.
+// model A's rolling torque, in SIMD lanes; and the neighbour rebuild's candidate test.
 //
 // One source (step/simd_kernels.cpp), written with Google Highway's portable vector operations and compiled by
 // Highway once per instruction set: AVX2 (four doubles a vector) and AVX-512 (eight). The SIMD level in use
@@ -86,7 +86,7 @@ struct CandidateTest {
 };
 // Tests the candidates of the runs [runs[2 r], runs[2 r + 1]) for r < run_count, in order, and writes the
 // particles that pass to out (in order); returns how many. out must have room for every candidate plus
-// kMaxLaneWidth. Needs has_lane_kernels(level).
+// kMaxLaneWidth. Needs has_lane_kernels(level) and particle indices below 2^31.
 std::uint32_t collect_candidates(SimdLevel level, const CandidateTest& in, const std::uint32_t* runs, int run_count,
                                  std::uint32_t* out);
 
