@@ -319,7 +319,7 @@ std::uint32_t CollectCandidates(const CandidateTest& in, const std::uint32_t* ru
   const V round = hn::Set(d, 6755399441055744.0);
   V period[3], inverse_period[3];
   for (int a = 0; a < 3; ++a) period[a] = hn::Set(d, in.period[a]), inverse_period[a] = hn::Set(d, in.inverse_period[a]);
-  // j > i as signed 32-bit lanes: indices are below 2^31 (3 n < 2^31, as the pair test).
+  // j > i as signed 32-bit lanes: the caller (NeighborList::build) uses the lanes only below 2^31 particles.
   const auto i_lanes = hn::Set(di32, static_cast<std::int32_t>(in.i));
   const bool periodic = in.periodic;
   std::uint32_t kept = 0;
