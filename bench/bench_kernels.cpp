@@ -84,26 +84,19 @@ void BM_ForceEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_ForceEvaluation)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
 
-void BM_NeighborRebuild(benchmark::State& state) {
-  System sys = make_lattice(static_cast<int>(state.range(0)), true, "own_omega");
+// A rebuild of the lattice's list, periodic or not (without periodic sides as the cylinder's packings: no
+// minimum image, and a cell's x-neighbours are consecutive cells).
+void rebuild_lattice(benchmark::State& state, bool periodic) {
+  System sys = make_lattice(static_cast<int>(state.range(0)), periodic, "own_omega");
   NeighborList list;
   const double n = static_cast<double>(sys.particles().size());
   for (auto _ : state) list.build(sys.particles(), sys.container(), sys.settings().skin_m);
   state.counters["time_per_particle"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
+void BM_NeighborRebuild(benchmark::State& state) { rebuild_lattice(state, true); }
 BENCHMARK(BM_NeighborRebuild)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
-
-// The same lattice without periodic sides (as the cylinder's packings: no minimum image, and a cell's
-// x-neighbours are consecutive cells).
-void BM_NeighborRebuildBounded(benchmark::State& state) {
-  System sys = make_lattice(static_cast<int>(state.range(0)), false, "own_omega");
-  NeighborList list;
-  const double n = static_cast<double>(sys.particles().size());
-  for (auto _ : state) list.build(sys.particles(), sys.container(), sys.settings().skin_m);
-  state.counters["time_per_particle"] = benchmark::Counter(static_cast<double>(state.iterations()) * n,
-                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
+void BM_NeighborRebuildBounded(benchmark::State& state) { rebuild_lattice(state, false); }
 BENCHMARK(BM_NeighborRebuildBounded)->Arg(20)->Arg(36)->Unit(benchmark::kMillisecond);
 
 void BM_TimeStep(benchmark::State& state) {
