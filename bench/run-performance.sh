@@ -81,7 +81,9 @@ OUT="$out/scaling" "$here/liggghts/scaling.sh" --build "$build" --steps "$(( ste
 stamp "kernels"
 "$here/run-benchmarks.sh" "$build" | tee "$out/kernels.log"
 # The contact kernel at the level in use against the floor its square roots and divisions set on the divider
-# (bench/bench_contact_kernel.cpp), for the summary.
+# (bench/bench_contact_kernel.cpp), for the summary. A lower bound, not what sets the time: on a Zen 5's AVX2
+# lanes a third fewer roots and divisions saved a tenth of the kernel's time (bench/BENCHMARKS.md, thirteenth
+# session).
 kernel_line="contact kernel: no lane level in use ($simd_level), no divider floor measured"
 case "$simd_level" in avx2) level_arg=1 ;; avx512) level_arg=2 ;; *) level_arg= ;; esac
 if [ -n "$level_arg" ]; then
