@@ -6,7 +6,7 @@
 //   floor per contact = (square roots x t_sqrt + divisions x t_div) / lanes
 // is what the divider alone needs; the counters print it beside the measured time (bench/BENCHMARKS.md,
 // eleventh session). It bounds the kernel's time from below but does not set it: on a Zen 5's AVX2 lanes a
-// variant with a third fewer roots and divisions ran a tenth faster, held by its instruction count
+// variant with a third fewer roots and divisions ran only a tenth faster
 // (BENCHMARKS.md, thirteenth session). The counts are the laws' (law/contact_law.hpp, and the kernel's first pass: |d| and
 // d / |d|), as the compiled kernels hold them (objdump of evaluate_batch_avx2):
 //   Table 1:   5 square roots, 7 divisions;  LIGGGHTS': 7 square roots, 5 divisions.
