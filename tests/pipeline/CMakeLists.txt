@@ -20,6 +20,8 @@ foreach(name full_disk corrupt_run_files kill_loop)
   add_test(NAME program_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh)
   set_tests_properties(program_${name} PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}")
 endforeach()
+add_test(NAME program_ab_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ab_runs.sh)
+set_tests_properties(program_ab_runs PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}" SKIP_RETURN_CODE 77)
 add_test(NAME program_sigterm_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_resume.sh)
 set_tests_properties(program_sigterm_resume PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}")
 # The SLURM profile on a one-node SLURM cluster of this machine (root, Debian's slurm-wlm; about 10 minutes):
