@@ -36,8 +36,24 @@ outputs = trade["outputs"]
 ncols = 3
 nrows = math.ceil((len(outputs) + 1) / ncols)
 fig, axes = plt.subplots(nrows, ncols, figsize=(10, 3.1 * nrows), squeeze=False)
+judged = trade.get("judged_outputs", [o["key"] for o in outputs])
+first_judged = None  # whose marks (band, reference, front) the legend shows
 for ax, out in zip(axes.flat, outputs):
     key = out["key"]
+    if key not in judged:
+        # The reference does not resolve this output (trade_table.py, judged): no error can be measured in its
+        # scatter, so the panel says so instead of showing an empty axis with a reference at zero.
+        values = trade["reference"][key]["values"]
+        missing = sum(1 for v in values if v is None)
+        why = (f"no value in {missing} of its {len(values)} repeats" if missing
+               else "its repeats do not scatter")
+        ax.text(0.5, 0.5, f"not resolved by the reference\n({why}):\nno shortcut is judged on it",
+                ha="center", va="center", fontsize=8, transform=ax.transAxes)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_title(out["label"], fontsize=9)
+        continue
+    first_judged = first_judged or ax
     errors = [c["outputs"][key]["error"] for c in cases.values() if c["knob"] != "reference"]
     finite = [e for e in errors if e is not None]
     top = max(3 * safe, min(max(finite, default=0) * 1.1, 4 * safe)) if finite else 3 * safe
@@ -86,7 +102,8 @@ for ax, out in zip(axes.flat, outputs):
 legend_ax = axes.flat[len(outputs)]
 legend_ax.axis("off")
 handles = [plt.Line2D([], [], color=color[k], marker=marker[k], ls="", label=labels[k]) for k in knobs]
-handles += axes.flat[0].get_legend_handles_labels()[0]
+if first_judged is not None:
+    handles += first_judged.get_legend_handles_labels()[0]
 handles += [plt.Line2D([], [], color="0.4", marker="o", mfc="none", ls="", label="open: not safe"),
             plt.Line2D([], [], color="0.4", marker="^", ls="", label="above the axis")]
 unstable = [label(c) for c in cases.values() if c["status"] != "ok"]

@@ -8,10 +8,14 @@ it saves. Reads the trade cases' summaries (study/scripts/trade_fit.py) and writ
 The rule, stated once: an output of a trade case is the mean over its repeats; its error is
 |mean - reference mean| / sd, with sd the standard deviation (n - 1) of the reference's repeats; the
 shortcut is *safe* for that output when the error is below safe_sigma (study/config.yaml, trade.safe_sigma),
-*not safe* otherwise, *unstable* when a run of the case blew up, and n/a when the fitter gave no value. A
-case is *safe for every output* only if every output is safe and every batch of its runs met the settling
-criterion: a batch that ran to the maximum settling time was measured before it came to rest, whatever the
-numbers say (such cases are marked with a double dagger in the table).
+*not safe* otherwise, *unstable* when a run of the case blew up, and n/a when the fitter gave no value. An
+output is *judged* only where the reference resolves it: a finite mean and a positive, finite repeat scatter
+(an output the reference's fits leave unresolved in some repeat, or whose repeats do not scatter at all, has no
+scale to measure errors in, so no shortcut is judged on it, and the text names it as not resolved). A case is
+*safe for every judged output* only if it is safe for each of them (n/a there, a value the shortcut lost,
+counts against it) and every batch of its runs met the settling criterion: a batch that ran to the maximum
+settling time was measured before it came to rest, whatever the numbers say (such cases are marked with a
+double dagger in the table). *safe_for_all* (in trade.json) is the stricter test over all five outputs.
 Cost is the CPU time (user + system) of the case's simulations, summed over its repeats; the saving is the
 reference's cost over the case's. Cases that reuse the reference runs (slab height, assignment) cost what the
 reference costs; the repeats knob costs the first r of them.
@@ -98,6 +102,12 @@ def verdict(error, safe_sigma):
     return "safe" if error < safe_sigma else "not safe"
 
 
+def judged(ref_output):
+    """Whether the reference resolves an output well enough to judge shortcuts on it: a finite mean and a
+    positive, finite repeat scatter, the unit of every error."""
+    return math.isfinite(ref_output["mean"]) and math.isfinite(ref_output["sd"]) and ref_output["sd"] > 0
+
+
 def analyse(summaries, cases, safe_sigma, particle_diameter):
     """summaries: case name -> trade_fit.py summary; cases: case name -> {knob, value, kind, repeats, reference}.
     Returns the reference's statistics and, per case, cost, saving, and per output mean, error and verdict."""
@@ -108,8 +118,9 @@ def analyse(summaries, cases, safe_sigma, particle_diameter):
     ref_values = repeat_values(ref["fit"], particle_diameter)
     reference = {k: dict(mean=mean(v), sd=sd(v), values=v) for k, v in ref_values.items()}
     ref_cost = sum(r["cpu_s"] for r in ref["runs"])
+    judged_keys = [k for k, _, _ in OUTPUTS if judged(reference[k])]
     result = dict(safe_sigma=safe_sigma, reference=reference, reference_cpu_s=ref_cost,
-                  reference_steps=sum(r["steps"] or 0 for r in ref["runs"]), cases={})
+                  reference_steps=sum(r["steps"] or 0 for r in ref["runs"]), judged_outputs=judged_keys, cases={})
     for name, info in cases.items():
         s = summaries[name]
         cost = sum(r["cpu_s"] for r in s["runs"])
@@ -130,6 +141,8 @@ def analyse(summaries, cases, safe_sigma, particle_diameter):
             c["outputs"][key] = dict(mean=m, error=err, verdict=verdict(err, safe_sigma))
         verdicts = [o["verdict"] for o in c["outputs"].values()]
         c["safe_for_all"] = all(v == "safe" for v in verdicts) and c["unsettled_batches"] == 0
+        c["safe_for_judged"] = (bool(judged_keys) and c["unsettled_batches"] == 0 and
+                                all(c["outputs"][k]["verdict"] == "safe" for k in judged_keys))
         result["cases"][name] = c
     return result
 
@@ -180,29 +193,45 @@ def dt_macros(result, ref_dt):
     m = {"TradeReferenceDt": parameter(ref_dt)}
     if not dts:
         return {**m, "TradeCheapestSafeDt": parameter(ref_dt), "TradeCheapestSafeDtSaving": "1", "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
-                "TradeDtValues": "none"}
-    points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["safe_for_all"]) for c in dts]
+                "TradeDtValues": "none", "TradeCheapestSafeDtSentence": "no other step was tested"}
+    points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["safe_for_judged"]) for c in dts]
     m["TradeLargestSafeDt"] = parameter(max(v for v, ok, safe in points if ok and safe))
     m["TradeLargestStableDt"] = parameter(max(v for v, ok, safe in points if ok))
     unstable = [v for v, ok, _ in points if not ok]
     m["TradeSmallestUnstableDt"] = parameter(min(unstable)) if unstable else "none of those tested"
     m["TradeDtValues"] = ", ".join(f"{float(c['value']):g}" for c in dts)
     # The cheapest safe step (a larger step is not always cheaper: it may stop settling within max_time).
-    safe = [c for c in dts if c["status"] == "ok" and c["safe_for_all"]]
+    safe = [c for c in dts if c["status"] == "ok" and c["safe_for_judged"]]
     cheapest = min(safe, key=lambda c: c["cpu_s"]) if safe else None
     if cheapest is None or cheapest["saving"] <= 1:
         m["TradeCheapestSafeDt"] = parameter(ref_dt)
         m["TradeCheapestSafeDtSaving"] = "1"
+        m["TradeCheapestSafeDtSentence"] = "no step tested is both safe and cheaper than the reference's"
     else:
         m["TradeCheapestSafeDt"] = parameter(cheapest["value"])
         m["TradeCheapestSafeDtSaving"] = significant(cheapest["saving"], RATIO_DIGITS)
+        m["TradeCheapestSafeDtSentence"] = (rf"the cheapest safe step is $\Delta t/T_R={m['TradeCheapestSafeDt']}$, "
+                                            rf"which saves ${m['TradeCheapestSafeDtSaving']}\times$")
     return m
 
 
 def macros(result, params):
     cases = result["cases"]
     shortcuts = {n: c for n, c in cases.items() if c["knob"] != "reference"}
-    safe = {n: c for n, c in shortcuts.items() if c["safe_for_all"]}
+    safe = {n: c for n, c in shortcuts.items() if c["safe_for_judged"]}
+    heading = {key: head for key, head, _ in OUTPUTS}
+    judged_keys = result["judged_outputs"]
+    unresolved = [heading[k] for k, _, _ in OUTPUTS if k not in judged_keys]
+
+    def why(key):  # why the reference does not resolve an output, from its repeats
+        values = result["reference"][key]["values"]
+        missing = sum(1 for v in values if not math.isfinite(v))
+        if missing:
+            return f"{heading[key]} (no value in {missing} of its {len(values)} repeats)"
+        if len(values) < 2:
+            return f"{heading[key]} (one repeat: no scatter)"
+        return f"{heading[key]} (the same value in every repeat: no scatter to measure errors in)"
+    unresolved_why = [why(k) for k, _, _ in OUTPUTS if k not in judged_keys]
     # The repeats knob is left out: its repeats are a subset of the reference's, so it is near by construction.
     saving = {n: c for n, c in safe.items()
               if c["knob"] != "repeats" and math.isfinite(c["saving"]) and c["saving"] > 1.05}
@@ -220,10 +249,25 @@ def macros(result, params):
         "TradeSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}" for c in safe.values()) or "none",
         "TradeNotSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
                                       for c in shortcuts.values()
-                                      if any(o["verdict"] != "safe" for o in c["outputs"].values())) or "none",
+                                      if any(c["outputs"][k]["verdict"] != "safe" for k in judged_keys)) or "none",
+        "TradeJudgedOutputs": ", ".join(heading[k] for k in judged_keys) or "none",
+        "TradeUnresolvedOutputs": ", ".join(unresolved) or "none",
+        "TradeUnresolvedCount": integer(len(unresolved)),
+        # Said where it applies, and only there: an output nobody can be judged on is named, not counted as a failure.
+        "TradeUnresolvedSentence": (
+            f"The reference does not resolve {'; '.join(unresolved_why)} on this case (n/a in the table), so no "
+            f"shortcut is judged on {'it' if len(unresolved) == 1 else 'them'}: safe below means safe for every "
+            f"other output ({', '.join(heading[k] for k in judged_keys) or 'none'})." if unresolved else ""),
+        "TradeUnresolvedAbstract": (f" ({', '.join(unresolved)}, which the reference does not resolve, not judged)"
+                                    if unresolved else ""),
         "TradeUnsettledList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
                                         f" ({c['unsettled_batches']} batches)"
                                         for c in shortcuts.values() if c["unsettled_batches"]) or "none",
+        "TradeBestSavingSentence": (
+            rf"the largest saving among those that run their own simulations is "
+            rf"${significant(saving[best]['saving'], RATIO_DIGITS)}\times$ "
+            f"({KNOB_LABELS[saving[best]['knob']]} = {fmt_value(saving[best]['knob'], saving[best]['value'])})"
+            if best else "none of those that run their own simulations saves more than 5 \\%"),
         "TradeBestSaving": significant(saving[best]["saving"], RATIO_DIGITS) if best else "1",
         "TradeBestSavingCase": (f"{KNOB_LABELS[saving[best]['knob']]} = {fmt_value(saving[best]['knob'], saving[best]['value'])}"
                                 if best else "none"),
@@ -237,9 +281,14 @@ def macros(result, params):
         # The sd keeps two significant digits and the mean the same decimals: the paper's formatter
         # (texnumbers.rounded, the twin of janssen-fit's).
         m[f"TradeRef{name}"], m[f"TradeRef{name}Sd"] = rounded(r["mean"], r["sd"])
-    poor = [head for key, head, _ in OUTPUTS if poorly_determined(key, result["reference"][key])]
+    # Among the judged outputs only: an unresolved one is said to be unresolved (above), not weak.
+    poor = [head for key, head, _ in OUTPUTS
+            if key in judged_keys and poorly_determined(key, result["reference"][key])]
     m["TradePoorOutputs"] = ", ".join(poor) if poor else "none"
     m["TradePoorCount"] = integer(len(poor))
+    m["TradePoorSentence"] = (
+        f"On this small case the reference's own scatter exceeds half the output's size for {', '.join(poor)}, "
+        r"whose verdicts are therefore weak: a large $\sigma$ makes every shortcut look safe." if poor else "")
     m.update(dt_macros(result, float(params["reference_dt_over_rayleigh"])))
     return m
 

@@ -3,8 +3,10 @@
 # answers are known: a reference of three repeats with sigma_sat = 100, 102, 104 Pa (mean 102, sd 2), a
 # time step whose mean is 105 Pa (1.5 sd: safe at 2 sd), one whose mean is 110 Pa (4 sd: not safe), one that
 # blew up (unstable), the repeats knob at r = 1 (cost a third: saved 3x), and a time step within the scatter
-# whose batches did not all settle (marked, never counted safe). Checks the errors, the verdicts, the savings,
-# the dt macros and that a NaN never reaches the JSON.
+# whose batches did not all settle (marked, never counted safe), and a fill height one of whose repeats lost
+# sigma_sat (n/a on a judged output: not safe). The other outputs do not scatter in the reference, so they are
+# not judged and are named as such. Checks the errors, the verdicts, the savings, the dt macros and sentences,
+# and that a NaN never reaches the JSON.
 set -euo pipefail
 cd "$SOURCE_DIR"
 work="$WORK_DIR/trade-table"
@@ -38,12 +40,13 @@ fits = [summary("ref", [100, 102, 104], 10.0, profile=None),
         summary("dt0.6", [110, 109, 111], 2.5),
         summary("dt1.5", [0, 0, 0], 1.0, status="unstable"),
         summary("rep1", [100], 10.0),
-        summary("dt0.4", [103, 104, 102], 4.0, unsettled=(2, 3))]
+        summary("dt0.4", [103, 104, 102], 4.0, unsettled=(2, 3)),
+        summary("fill30", [None, 103, 104], 5.0)]
 info = lambda knob, value, repeats=3: {"knob": knob, "value": value, "kind": "run", "repeats": repeats, "reference": 0.2}
 cases = {"ref": {"knob": "reference", "value": "", "kind": "run", "repeats": 3, "reference": ""},
          "dt0.3": info("dt_over_rayleigh", 0.3), "dt0.6": info("dt_over_rayleigh", 0.6),
          "dt1.5": info("dt_over_rayleigh", 1.5), "rep1": info("repeats", 1, 1),
-         "dt0.4": info("dt_over_rayleigh", 0.4)}
+         "dt0.4": info("dt_over_rayleigh", 0.4), "fill30": info("fill_height_d", 30)}
 spec = {"fits": fits, "cases": cases, "safe_sigma": 2.0, "seeds": [11, 12, 13], "diameter_d": 6, "particles": 650,
         "particle_diameter_m": d, "reference_dt_over_rayleigh": 0.196}
 json.dump(spec, open(os.path.join(work, "spec.json"), "w"))
@@ -78,7 +81,27 @@ tex = open(f"{work}/trade.tex").read()
 macros = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", tex))
 check("largest stable dt", macros.get("TradeLargestStableDt"), "0.6")
 check("smallest unstable dt", macros.get("TradeSmallestUnstableDt"), "1.5")
-check("largest safe dt", macros.get("TradeLargestSafeDt"), "0.196")  # dt0.3's phi is n/a, so not safe for all
+# Only sigma_sat scatters in the reference: lambda, k_inf, phi and the agreement are the same in every repeat
+# (sd 0), so they are not judged, and named as not resolved; dt0.3 is safe on the one judged output.
+check("judged outputs", t["judged_outputs"], ["sigma_sat"])
+check("unresolved outputs", macros.get("TradeUnresolvedOutputs"), r"$\lambda$, $k_\infty$, $\phi$, $\Delta_{b/i}$")
+check("dt0.3 safe for judged", c["dt0.3"]["safe_for_judged"], True)
+check("dt0.3 safe for all (strict)", c["dt0.3"]["safe_for_all"], False)
+check("largest safe dt", macros.get("TradeLargestSafeDt"), "0.3")
+check("cheapest safe dt sentence", macros.get("TradeCheapestSafeDtSentence"),
+      r"the cheapest safe step is $\Delta t/T_R=0.3$, which saves $2.0\times$")
+# A shortcut that loses a judged output (a repeat of fill30 without a sigma_sat) is not safe: n/a counts against it.
+check("fill30 verdict", c["fill30"]["outputs"]["sigma_sat"]["verdict"], "n/a")
+check("fill30 safe for judged", c["fill30"]["safe_for_judged"], False)
+check("safe count", macros.get("TradeSafeCount"), "2")
+check("safe list", macros.get("TradeSafeList"), r"$\Delta t/T_R$ = 0.3, repeats = 1")
+check("not safe list", macros.get("TradeNotSafeList"),
+      r"$\Delta t/T_R$ = 0.6, $\Delta t/T_R$ = 1.5, fill height $H/d$ = 30")
+check("best saving sentence", macros.get("TradeBestSavingSentence"),
+      r"the largest saving among those that run their own simulations is $2.0\times$ ($\Delta t/T_R$ = 0.3)")
+check("poor sentence (sigma_sat's sd is 2 % of its mean)", macros.get("TradePoorSentence"), "")
+if "so no shortcut is judged on them" not in macros.get("TradeUnresolvedSentence", ""):
+    fail.append("TradeUnresolvedSentence does not say that the unresolved outputs are not judged")
 check("unstable runs", macros.get("TradeUnstableRuns"), "3")
 # dt0.4 is within the scatter (error 0.5) but two batches of one run did not settle: counted, marked, listed.
 check("dt0.4 error", c["dt0.4"]["outputs"]["sigma_sat"]["error"], 0.5)
