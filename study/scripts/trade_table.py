@@ -256,7 +256,7 @@ def macros(result, params):
         # Said where it applies, and only there: an output nobody can be judged on is named, not counted as a failure.
         "TradeUnresolvedSentence": (
             f"The reference does not resolve {'; '.join(unresolved_why)} on this case (n/a in the table), so no "
-            f"shortcut is judged on {'it' if len(unresolved) == 1 else 'them'}: safe below means safe for every "
+            f"shortcut is judged on {'it' if len(unresolved) == 1 else 'them'}: safe here means safe for every "
             f"other output ({', '.join(heading[k] for k in judged_keys) or 'none'})." if unresolved else ""),
         "TradeUnresolvedAbstract": (f" ({', '.join(unresolved)}, which the reference does not resolve, not judged)"
                                     if unresolved else ""),
