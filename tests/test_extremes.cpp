@@ -83,6 +83,32 @@ void for_each_double_dataset(const h5::Group& g, const std::function<void(const 
   }
 }
 
+// A failed run leaves its file under the temporary name only (RUN.h5.part), never at RUN.h5, with status
+// "failed", a failure naming `failure_contains`, and only finite values in every dataset it holds (with
+// `has_samples`, at least one: a scene with an output section has written samples before it failed).
+void expect_failed_finite_part_file(const fs::path& run, const std::string& failure_contains, bool has_samples) {
+  EXPECT_FALSE(fs::exists(run));
+  ASSERT_TRUE(fs::exists(run.string() + ".part"));
+  h5::File file(run.string() + ".part", h5::Mode::Read);
+  EXPECT_EQ(file.root().attribute_string("status"), "failed");
+  EXPECT_NE(file.root().attribute_string("failure").find(failure_contains), std::string::npos)
+      << file.root().attribute_string("failure");
+  int datasets = 0, values = 0;
+  for_each_double_dataset(
+      file.root(),
+      [&](const std::string& path, const std::vector<double>& d) {
+        for (double v : d) {
+          ++values;
+          ASSERT_TRUE(std::isfinite(v)) << path;
+        }
+      },
+      datasets);
+  if (has_samples) {
+    EXPECT_GT(datasets, 0);
+    EXPECT_GT(values, 0);
+  }
+}
+
 // Rayleigh time of the paper's material (docs/physics.md §3) for Young's modulus E.
 double rayleigh_time(double youngs_modulus_Pa) {
   const double nu = dem::Material{}.poisson_ratio;
@@ -114,24 +140,7 @@ TEST(Extremes, UnstableTimeStepFailsLoudlyAndWritesNoNaN) {
     EXPECT_NE(r.err.find("time step too large"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("dt/T_R = "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("particle "), std::string::npos) << r.err;
-    // A failed run leaves its file under the temporary name only (RUN.h5.part), never at RUN.h5.
-    EXPECT_FALSE(fs::exists(f.run));
-    ASSERT_TRUE(fs::exists(f.run.string() + ".part"));
-    h5::File file(f.run.string() + ".part", h5::Mode::Read);
-    EXPECT_EQ(file.root().attribute_string("status"), "failed");
-    EXPECT_NE(file.root().attribute_string("failure").find("time step too large"), std::string::npos);
-    int datasets = 0, values = 0;
-    for_each_double_dataset(
-        file.root(),
-        [&](const std::string& path, const std::vector<double>& d) {
-          for (double v : d) {
-            ++values;
-            ASSERT_TRUE(std::isfinite(v)) << path;
-          }
-        },
-        datasets);
-    EXPECT_GT(datasets, 0);
-    EXPECT_GT(values, 0);
+    expect_failed_finite_part_file(f.run, "time step too large", /*has_samples=*/true);
   }
 }
 
@@ -165,20 +174,7 @@ TEST(Extremes, EnergyGrowthWithNoSourceStopsTheRun) {
   EXPECT_NE(r.err.find("with no source"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("most energetic"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("time step too large"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(f.run));
-  ASSERT_TRUE(fs::exists(f.run.string() + ".part"));
-  h5::File file(f.run.string() + ".part", h5::Mode::Read);
-  EXPECT_EQ(file.root().attribute_string("status"), "failed");
-  int datasets = 0, values = 0;
-  for_each_double_dataset(
-      file.root(),
-      [&](const std::string& path, const std::vector<double>& d) {
-        for (double v : d) {
-          ++values;
-          ASSERT_TRUE(std::isfinite(v)) << path;
-        }
-      },
-      datasets);
+  expect_failed_finite_part_file(f.run, "mechanical energy grew", /*has_samples=*/false);
 }
 
 TEST(Extremes, EnergyCheckNoFalseAlarmOnAStableRun) {
