@@ -19,7 +19,7 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
         fit = read_json(case["fit"])
         color = COLORS[k % len(COLORS)]
         coulomb = fit["summary"]["wall"]["coulomb_fraction"]["value"]
-        label = case_label(case) + ("" if coulomb is None else f"; at Coulomb limit: {coulomb:.2f}")
+        label = case_label(case) + ("" if coulomb is None else f"; at Coulomb limit: {coulomb:.2g}")  # 2 significant digits: 0.0045, not 0.00
         for r, rep in enumerate(fit["repeats"]):
             w = rep["analyses"]["wall"]
             depth = np.array(w["depth_m"], dtype=float) / d
