@@ -43,10 +43,7 @@ for ax, out in zip(axes.flat, outputs):
     if key not in judged:
         # The reference does not resolve this output (trade_table.py, judged): no error can be measured in its
         # scatter, so the panel says so instead of showing an empty axis with a reference at zero.
-        values = trade["reference"][key]["values"]
-        missing = sum(1 for v in values if v is None)
-        why = (f"no value in {missing} of its {len(values)} repeats" if missing
-               else "its repeats do not scatter")
+        why = trade.get("unresolved", {}).get(key, "")
         ax.text(0.5, 0.5, f"not resolved by the reference\n({why}):\nno shortcut is judged on it",
                 ha="center", va="center", fontsize=8, transform=ax.transAxes)
         ax.set_xticks([])

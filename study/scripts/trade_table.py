@@ -108,6 +108,16 @@ def judged(ref_output):
     return math.isfinite(ref_output["mean"]) and math.isfinite(ref_output["sd"]) and ref_output["sd"] > 0
 
 
+def unresolved_reason(values):
+    """Why the reference's repeats do not resolve an output (judged() is false), for the text and the figure."""
+    missing = sum(1 for v in values if not math.isfinite(v))
+    if missing:
+        return f"no value in {missing} of its {len(values)} repeats"
+    if len(values) < 2:
+        return "one repeat: no scatter"
+    return "the same value in every repeat: no scatter to measure errors in"
+
+
 def analyse(summaries, cases, safe_sigma, particle_diameter):
     """summaries: case name -> trade_fit.py summary; cases: case name -> {knob, value, kind, repeats, reference}.
     Returns the reference's statistics and, per case, cost, saving, and per output mean, error and verdict."""
@@ -120,7 +130,10 @@ def analyse(summaries, cases, safe_sigma, particle_diameter):
     ref_cost = sum(r["cpu_s"] for r in ref["runs"])
     judged_keys = [k for k, _, _ in OUTPUTS if judged(reference[k])]
     result = dict(safe_sigma=safe_sigma, reference=reference, reference_cpu_s=ref_cost,
-                  reference_steps=sum(r["steps"] or 0 for r in ref["runs"]), judged_outputs=judged_keys, cases={})
+                  reference_steps=sum(r["steps"] or 0 for r in ref["runs"]), judged_outputs=judged_keys,
+                  unresolved={k: unresolved_reason(reference[k]["values"]) for k, _, _ in OUTPUTS
+                              if k not in judged_keys},
+                  cases={})
     for name, info in cases.items():
         s = summaries[name]
         cost = sum(r["cpu_s"] for r in s["runs"])
@@ -192,7 +205,7 @@ def dt_macros(result, ref_dt):
     dts = sorted((c for c in result["cases"].values() if c["knob"] == "dt_over_rayleigh"), key=lambda c: c["value"])
     m = {"TradeReferenceDt": parameter(ref_dt)}
     if not dts:
-        return {**m, "TradeCheapestSafeDt": parameter(ref_dt), "TradeCheapestSafeDtSaving": "1", "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
+        return {**m, "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
                 "TradeDtValues": "none", "TradeCheapestSafeDtSentence": "no other step was tested"}
     points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["safe_for_judged"]) for c in dts]
     m["TradeLargestSafeDt"] = parameter(max(v for v, ok, safe in points if ok and safe))
@@ -204,14 +217,10 @@ def dt_macros(result, ref_dt):
     safe = [c for c in dts if c["status"] == "ok" and c["safe_for_judged"]]
     cheapest = min(safe, key=lambda c: c["cpu_s"]) if safe else None
     if cheapest is None or cheapest["saving"] <= 1:
-        m["TradeCheapestSafeDt"] = parameter(ref_dt)
-        m["TradeCheapestSafeDtSaving"] = "1"
         m["TradeCheapestSafeDtSentence"] = "no step tested is both safe and cheaper than the reference's"
     else:
-        m["TradeCheapestSafeDt"] = parameter(cheapest["value"])
-        m["TradeCheapestSafeDtSaving"] = significant(cheapest["saving"], RATIO_DIGITS)
-        m["TradeCheapestSafeDtSentence"] = (rf"the cheapest safe step is $\Delta t/T_R={m['TradeCheapestSafeDt']}$, "
-                                            rf"which saves ${m['TradeCheapestSafeDtSaving']}\times$")
+        m["TradeCheapestSafeDtSentence"] = (rf"the cheapest safe step is $\Delta t/T_R={parameter(cheapest['value'])}$, "
+                                            rf"which saves ${significant(cheapest['saving'], RATIO_DIGITS)}\times$")
     return m
 
 
@@ -221,17 +230,8 @@ def macros(result, params):
     safe = {n: c for n, c in shortcuts.items() if c["safe_for_judged"]}
     heading = {key: head for key, head, _ in OUTPUTS}
     judged_keys = result["judged_outputs"]
-    unresolved = [heading[k] for k, _, _ in OUTPUTS if k not in judged_keys]
-
-    def why(key):  # why the reference does not resolve an output, from its repeats
-        values = result["reference"][key]["values"]
-        missing = sum(1 for v in values if not math.isfinite(v))
-        if missing:
-            return f"{heading[key]} (no value in {missing} of its {len(values)} repeats)"
-        if len(values) < 2:
-            return f"{heading[key]} (one repeat: no scatter)"
-        return f"{heading[key]} (the same value in every repeat: no scatter to measure errors in)"
-    unresolved_why = [why(k) for k, _, _ in OUTPUTS if k not in judged_keys]
+    unresolved = [heading[k] for k in result["unresolved"]]
+    unresolved_why = [f"{heading[k]} ({why})" for k, why in result["unresolved"].items()]
     # The repeats knob is left out: its repeats are a subset of the reference's, so it is near by construction.
     saving = {n: c for n, c in safe.items()
               if c["knob"] != "repeats" and math.isfinite(c["saving"]) and c["saving"] > 1.05}
@@ -250,9 +250,7 @@ def macros(result, params):
         "TradeNotSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
                                       for c in shortcuts.values()
                                       if any(c["outputs"][k]["verdict"] != "safe" for k in judged_keys)) or "none",
-        "TradeJudgedOutputs": ", ".join(heading[k] for k in judged_keys) or "none",
         "TradeUnresolvedOutputs": ", ".join(unresolved) or "none",
-        "TradeUnresolvedCount": integer(len(unresolved)),
         # Said where it applies, and only there: an output nobody can be judged on is named, not counted as a failure.
         "TradeUnresolvedSentence": (
             f"The reference does not resolve {'; '.join(unresolved_why)} on this case (n/a in the table), so no "
@@ -268,9 +266,6 @@ def macros(result, params):
             rf"${significant(saving[best]['saving'], RATIO_DIGITS)}\times$ "
             f"({KNOB_LABELS[saving[best]['knob']]} = {fmt_value(saving[best]['knob'], saving[best]['value'])})"
             if best else "none of those that run their own simulations saves more than 5 \\%"),
-        "TradeBestSaving": significant(saving[best]["saving"], RATIO_DIGITS) if best else "1",
-        "TradeBestSavingCase": (f"{KNOB_LABELS[saving[best]['knob']]} = {fmt_value(saving[best]['knob'], saving[best]['value'])}"
-                                if best else "none"),
         "TradeSimulations": integer(sum(c["repeats"] for c in sims)),
         "TradeUnstableRuns": integer(sum(c["unstable_runs"] for c in sims)),
         "TradeCpuMinutes": significant(sum(c["cpu_s"] for c in sims) / 60, CPU_DIGITS),
@@ -284,8 +279,6 @@ def macros(result, params):
     # Among the judged outputs only: an unresolved one is said to be unresolved (above), not weak.
     poor = [head for key, head, _ in OUTPUTS
             if key in judged_keys and poorly_determined(key, result["reference"][key])]
-    m["TradePoorOutputs"] = ", ".join(poor) if poor else "none"
-    m["TradePoorCount"] = integer(len(poor))
     m["TradePoorSentence"] = (
         f"On this small case the reference's own scatter exceeds half the output's size for {', '.join(poor)}, "
         r"whose verdicts are therefore weak: a large $\sigma$ makes every shortcut look safe." if poor else "")

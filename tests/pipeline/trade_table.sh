@@ -84,6 +84,8 @@ check("smallest unstable dt", macros.get("TradeSmallestUnstableDt"), "1.5")
 # Only sigma_sat scatters in the reference: lambda, k_inf, phi and the agreement are the same in every repeat
 # (sd 0), so they are not judged, and named as not resolved; dt0.3 is safe on the one judged output.
 check("judged outputs", t["judged_outputs"], ["sigma_sat"])
+check("why lambda is not judged", t["unresolved"].get("lambda"),
+      "the same value in every repeat: no scatter to measure errors in")
 check("unresolved outputs", macros.get("TradeUnresolvedOutputs"), r"$\lambda$, $k_\infty$, $\phi$, $\Delta_{b/i}$")
 check("dt0.3 safe for judged", c["dt0.3"]["safe_for_judged"], True)
 check("dt0.3 safe for all (strict)", c["dt0.3"]["safe_for_all"], False)
