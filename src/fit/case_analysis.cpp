@@ -273,11 +273,6 @@ bool bool_at(const json& j, const std::string& pointer) {
   return j.contains(p) && j.at(p).is_boolean() && j.at(p).get<bool>();
 }
 
-json summary_of(const json& repeats, const std::string& pointer) {
-  std::vector<double> v;
-  for (const json& r : repeats) v.push_back(number_at(r, pointer));
-  return repeat_summary_json(v);
-}
 
 std::size_t count_true(const json& repeats, const std::string& pointer) {
   std::size_t n = 0;
@@ -292,6 +287,29 @@ json not_resolved_json(std::size_t n) {
           {"ci95", nullptr}, {"status", "not resolved"}};
 }
 
+}  // namespace
+
+// A case reports a repeat-level quantity only where most of its repeats give one: the mean of a minority
+// would be the value of the repeats that happened to resolve it (a selection), not the case's. Then the value
+// is null and the status "not resolved", with `repeats_with_value` saying how many did. None at all stays
+// "no value" (nothing to resolve, e.g. no contact data).
+json summary_over_repeats(const json& repeats, const std::string& pointer) {
+  std::vector<double> v;
+  std::size_t with_value = 0;
+  for (const json& r : repeats) {
+    v.push_back(number_at(r, pointer));
+    with_value += std::isfinite(v.back()) ? 1 : 0;
+  }
+  if (with_value > 0 && !majority(with_value, repeats.size())) {
+    json s = not_resolved_json(repeats.size());
+    s["repeats_with_value"] = with_value;
+    return s;
+  }
+  return repeat_summary_json(v);
+}
+
+namespace {
+
 json stress_source_summary(const json& repeats, const std::string& source) {
   const std::size_t n = repeats.size();
   json out;
@@ -299,7 +317,7 @@ json stress_source_summary(const json& repeats, const std::string& source) {
     const std::string base = "/fits/" + source + "/" + model_key(m);
     json s;
     for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k", "weight_density_Pa_m"})
-      s[q] = summary_of(repeats, base + "/estimates/" + q + "/value");
+      s[q] = summary_over_repeats(repeats, base + "/estimates/" + q + "/value");
     const std::size_t extrapolated = count_true(repeats, base + "/saturation/extrapolated");
     s["repeats_extrapolated"] = extrapolated;
     s["extrapolated"] = majority(extrapolated, n);
@@ -312,7 +330,7 @@ json stress_source_summary(const json& repeats, const std::string& source) {
       const std::size_t justified = count_true(repeats, "/fits/" + source + "/selection/" + model_key(m) + "/justified");
       s["repeats_resolved"] = resolved;
       s["repeats_justified"] = justified;
-      s["hydrostatic_depth_m"] = majority(resolved, n) ? summary_of(repeats, base + "/estimates/hydrostatic_depth_m/value")
+      s["hydrostatic_depth_m"] = majority(resolved, n) ? summary_over_repeats(repeats, base + "/estimates/hydrostatic_depth_m/value")
                                                         : not_resolved_json(n);
       s["hydrostatic_depth_status"] = majority(resolved, n) ? "resolved" : "not resolved";
     }
@@ -333,6 +351,8 @@ json stress_source_summary(const json& repeats, const std::string& source) {
   return out;
 }
 
+}  // namespace
+
 json stress_ratio_summary(const json& repeats, const std::string& ratio) {
   const std::size_t n = repeats.size();
   const std::string base = "/fits/stress_ratio/" + ratio;
@@ -342,13 +362,13 @@ json stress_ratio_summary(const json& repeats, const std::string& ratio) {
             {"repeats_exponential_better_than_line", count_true(repeats, base + "/exponential_better_than_line")},
             {"repeats_k_inf_at_bound", count_true(repeats, base + "/k_inf_at_bound")},
             {"status", ok ? "resolved" : "not resolved"},
-            {"max_depth_m", summary_of(repeats, base + "/max_depth_m")}};
-  s["k_inf"] = summary_of(repeats, base + "/estimates/k_inf/value");
+            {"max_depth_m", summary_over_repeats(repeats, base + "/max_depth_m")}};
+  s["k_inf"] = summary_over_repeats(repeats, base + "/estimates/k_inf/value");
   // No repeat reports k_inf (each decay ran beyond the data): the asymptote is not resolved, not merely absent.
   if (s["k_inf"]["status"] == "no value") s["k_inf"] = not_resolved_json(n);
   if (ok) {
-    s["k_0"] = summary_of(repeats, base + "/estimates/k_0/value");
-    s["decay_length_m"] = summary_of(repeats, base + "/estimates/decay_length_m/value");
+    s["k_0"] = summary_over_repeats(repeats, base + "/estimates/k_0/value");
+    s["decay_length_m"] = summary_over_repeats(repeats, base + "/estimates/decay_length_m/value");
     std::vector<double> drop;
     for (const json& r : repeats)
       drop.push_back(number_at(r, base + "/estimates/k_0/value") - number_at(r, base + "/estimates/k_inf/value"));
@@ -358,6 +378,8 @@ json stress_ratio_summary(const json& repeats, const std::string& ratio) {
   }
   return s;
 }
+
+namespace {
 
 // Element-wise repeat summary of equally indexed arrays (batches of one case): {value: [...], std_error: [...],
 // half_width_95: [...], n: [...]}; the shortest array sets the length.
@@ -424,11 +446,11 @@ json analyses_summary(const json& repeats) {
   const std::string a = "/analyses";
   json s;
   s["apparent_mass"] = {
-      {"final_apparent_over_fill_mass", summary_of(repeats, a + "/apparent_mass/final_apparent_over_fill_mass")},
-      {"max_apparent_over_fill_mass", summary_of(repeats, a + "/apparent_mass/max_apparent_over_fill_mass")},
-      {"screening_mass_kg", summary_of(repeats, a + "/apparent_mass/screening_mass_kg/value")},
-      {"screening_mass_over_final_fill_mass", summary_of(repeats, a + "/apparent_mass/screening_mass_over_final_fill_mass")},
-      {"final_fill_mass_kg", summary_of(repeats, a + "/apparent_mass/final_fill_mass_kg")},
+      {"final_apparent_over_fill_mass", summary_over_repeats(repeats, a + "/apparent_mass/final_apparent_over_fill_mass")},
+      {"max_apparent_over_fill_mass", summary_over_repeats(repeats, a + "/apparent_mass/max_apparent_over_fill_mass")},
+      {"screening_mass_kg", summary_over_repeats(repeats, a + "/apparent_mass/screening_mass_kg/value")},
+      {"screening_mass_over_final_fill_mass", summary_over_repeats(repeats, a + "/apparent_mass/screening_mass_over_final_fill_mass")},
+      {"final_fill_mass_kg", summary_over_repeats(repeats, a + "/apparent_mass/final_fill_mass_kg")},
       {"repeats_with_overshoot", count_true(repeats, a + "/apparent_mass/overshoot_detected")},
       {"overshoot_tolerance", overshoot_tolerance},
       {"fill_mass_kg", per_index_summary(repeats, a + "/apparent_mass/fill_mass_kg")},
@@ -436,16 +458,16 @@ json analyses_summary(const json& repeats) {
   s["apparent_mass"]["overshoot"] =
       majority(s["apparent_mass"]["repeats_with_overshoot"].get<std::size_t>(), n) ? "detected" : "not detected";
   s["saturation_model_free"] = {
-      {"final_apparent_over_fill_mass", summary_of(repeats, a + "/saturation_model_free/final_apparent_over_fill_mass")},
-      {"last_third_gain", summary_of(repeats, a + "/saturation_model_free/last_third_gain")}};
-  s["wall"] = {{"mean_mobilisation", summary_of(repeats, a + "/wall/mean_mobilisation")},
-               {"coulomb_fraction", summary_of(repeats, a + "/wall/coulomb_fraction")}};
-  s["force_balance"] = {{"relative_rms_residual", summary_of(repeats, a + "/force_balance/relative_rms_residual")},
-                        {"rms_residual_Pa_m", summary_of(repeats, a + "/force_balance/rms_residual_Pa_m")}};
+      {"final_apparent_over_fill_mass", summary_over_repeats(repeats, a + "/saturation_model_free/final_apparent_over_fill_mass")},
+      {"last_third_gain", summary_over_repeats(repeats, a + "/saturation_model_free/last_third_gain")}};
+  s["wall"] = {{"mean_mobilisation", summary_over_repeats(repeats, a + "/wall/mean_mobilisation")},
+               {"coulomb_fraction", summary_over_repeats(repeats, a + "/wall/coulomb_fraction")}};
+  s["force_balance"] = {{"relative_rms_residual", summary_over_repeats(repeats, a + "/force_balance/relative_rms_residual")},
+                        {"rms_residual_Pa_m", summary_over_repeats(repeats, a + "/force_balance/rms_residual_Pa_m")}};
   json k;
   for (const char* q : {"k_from_bottom_fit", "k_from_profile_fit", "k_wall_measured", "k_from_wall_shear",
                         "wall_shear_over_vertical_stress"})
-    k[q] = summary_of(repeats, a + "/stress_ratios/" + q);
+    k[q] = summary_over_repeats(repeats, a + "/stress_ratios/" + q);
   s["stress_ratios"] = k;
   s["bottom_vs_internal"] = bottom_vs_internal_summary(repeats);
   return s;

@@ -37,6 +37,14 @@ struct CaseResult {
 // Throws InputError when the repeats disagree on geometry or friction, or a curve has too few points.
 CaseResult analyse_case(const std::string& name, const std::vector<RunData>& runs, const CaseSettings& settings);
 
+// The case summary S (docs/fit.md "Case summary") of the quantity at JSON pointer `pointer` of each repeat:
+// mean over the repeats that give a finite value; "not resolved" (value null) when only a minority give one.
+nlohmann::json summary_over_repeats(const nlohmann::json& repeats, const std::string& pointer);
+
+// The case summary of one stress ratio's k(s) fits, `ratio` in k_mean, k_rr, k_wall: k_0 and ell where the
+// decay is resolved in most repeats, k_inf where most repeats give one (a resolved decay or its plateau).
+nlohmann::json stress_ratio_summary(const nlohmann::json& repeats, const std::string& ratio);
+
 // JSON number, or NaN for null (nlohmann writes NaN as null).
 double number_or_nan(const nlohmann::json& j);
 

@@ -420,7 +420,8 @@ std::string stress_ratio_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
   t << "% Fits of k(s) = k_inf + (k_0 - k_inf) exp(-s/ell) to each repeat (janssen-fit study); ell in d. A decay is\n"
     << "% resolved when ell lies between the slab height and the deepest slab and is > 2 s.e. from 0 in most repeats;\n"
-    << "% otherwise k_0 and ell are n.r. (and k_inf too unless the decay is shorter than a slab).\n"
+    << "% otherwise k_0 and ell are n.r.; k_inf is n.r. unless most repeats give one (a resolved decay, or a decay\n"
+    << "% shorter than a slab, whose plateau it is).\n"
     << table_note << "\\begin{tabular}{lrr|rrr|rrr|rrr}\n\\hline\n"
     << "case & $D/d$ & $\\mu_w$ & \\multicolumn{3}{c|}{$k_\\mathrm{mean}$} & \\multicolumn{3}{c|}{$k_{rr}$} & "
        "\\multicolumn{3}{c}{$k_\\mathrm{wall}$} \\\\\n"

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "case_analysis.hpp"
 #include "fit.hpp"
 #include "synthetic.hpp"
 
@@ -71,6 +72,65 @@ TEST(StressRatioBound, KInfIsBoundedAtZeroAndFlagged) {
   const StressRatioFit g = fit_stress_ratio_profile(to_half, 0.2 / 30);
   EXPECT_FALSE(g.k_inf_at_bound);
   EXPECT_TRUE(g.decay_resolved);
+}
+
+// ---- the case summary over repeats ----
+
+// One repeat's k(s) fit as the case file holds it: a resolved decay reports k_inf, k_0 and ell; an
+// unresolved one reports nulls (stress_ratio_fit_json).
+json ratio_repeat(bool resolved, double k_inf) {
+  const json e = resolved ? json{{"value", k_inf}, {"std_error", 0.01}} : json{{"value", nullptr}, {"std_error", nullptr}};
+  const json k0 = resolved ? json{{"value", 1.0}, {"std_error", 0.05}} : json{{"value", nullptr}, {"std_error", nullptr}};
+  const json ell = resolved ? json{{"value", 0.04}, {"std_error", 0.005}} : json{{"value", nullptr}, {"std_error", nullptr}};
+  json r;
+  r["fits"]["stress_ratio"]["k_wall"] = {{"decay_resolved", resolved}, {"exponential_better_than_line", true},
+                                         {"k_inf_at_bound", false}, {"max_depth_m", 0.25},
+                                         {"estimates", {{"k_inf", e}, {"k_0", k0}, {"decay_length_m", ell}}}};
+  return r;
+}
+
+// A decay resolved in one repeat of four: that repeat's k_inf is the value of the fill whose decay happened to
+// be resolved, not the case's, so the case reports k_inf as not resolved (it was "0.753 (1)" in the paper
+// profile's D8 row of Table 9 while k_0 and ell said n.r.). Three of four: the mean of those three.
+TEST(CaseSummary, KInfOfAMinorityOfRepeatsIsNotResolved) {
+  const json one_of_four = json::array({ratio_repeat(false, 0), ratio_repeat(false, 0), ratio_repeat(false, 0),
+                                        ratio_repeat(true, 0.75)});
+  const json s = stress_ratio_summary(one_of_four, "k_wall");
+  EXPECT_EQ(s.at("status"), "not resolved");
+  EXPECT_EQ(s.at("k_inf").at("status"), "not resolved");
+  EXPECT_TRUE(s.at("k_inf").at("value").is_null());
+  EXPECT_EQ(s.at("k_inf").at("repeats_with_value"), 1);
+  EXPECT_TRUE(s.at("k_0").at("value").is_null());
+
+  // Two of four is not most of them either.
+  const json two_of_four = json::array({ratio_repeat(false, 0), ratio_repeat(true, 0.6), ratio_repeat(false, 0),
+                                        ratio_repeat(true, 0.7)});
+  EXPECT_TRUE(stress_ratio_summary(two_of_four, "k_wall").at("k_inf").at("value").is_null());
+
+  const json three_of_four = json::array({ratio_repeat(true, 0.6), ratio_repeat(true, 0.7), ratio_repeat(false, 0),
+                                          ratio_repeat(true, 0.8)});
+  const json t = stress_ratio_summary(three_of_four, "k_wall");
+  EXPECT_EQ(t.at("status"), "resolved");
+  EXPECT_EQ(t.at("k_inf").at("status"), "ok");
+  EXPECT_EQ(t.at("k_inf").at("n"), 3);
+  EXPECT_NEAR(t.at("k_inf").at("value").get<double>(), 0.7, 1e-12);  // (0.6 + 0.7 + 0.8) / 3
+  EXPECT_NEAR(t.at("k_0").at("value").get<double>(), 1.0, 1e-12);
+}
+
+// The same rule for any repeat-level quantity; none at all stays "no value" (nothing to resolve), and one
+// repeat of one is that repeat's value.
+TEST(CaseSummary, AQuantityReportedByFewerThanHalfTheRepeatsIsNotResolved) {
+  auto repeat = [](json v) { return json{{"q", v}}; };
+  const json minority = json::array({repeat(nullptr), repeat(2.0), repeat(nullptr)});
+  EXPECT_EQ(summary_over_repeats(minority, "/q").at("status"), "not resolved");
+  EXPECT_TRUE(summary_over_repeats(minority, "/q").at("value").is_null());
+  const json none = json::array({repeat(nullptr), repeat(nullptr)});
+  EXPECT_EQ(summary_over_repeats(none, "/q").at("status"), "no value");
+  const json single = json::array({repeat(2.0)});
+  EXPECT_EQ(summary_over_repeats(single, "/q").at("status"), "one repeat");
+  const json most = json::array({repeat(1.0), repeat(nullptr), repeat(3.0)});
+  EXPECT_EQ(summary_over_repeats(most, "/q").at("status"), "ok");
+  EXPECT_NEAR(summary_over_repeats(most, "/q").at("value").get<double>(), 2.0, 1e-12);
 }
 
 // ---- modified Janssen ----
