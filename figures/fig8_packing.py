@@ -42,6 +42,12 @@ for ax, path, label in zip(axes[0], runs, labels):
     if np.isfinite(diameter):
         for side in (-0.5, 0.5):
             ax.axvline(side * diameter / d, color="k", lw=1)
+        # Ticks at the axis and the walls only: matplotlib's default put five labels under the 8 d cylinder,
+        # where they ran into each other.
+        wall = diameter / (2 * d)
+        ax.set_xticks([-wall, 0, wall], [f"\N{MINUS SIGN}{wall:g}", "0", f"{wall:g}"])
+    else:
+        ax.xaxis.set_major_locator(plt.MaxNLocator(3))
     ax.axhline(0, color="k", lw=1)
     ax.set_aspect("equal")
     ax.set_xlim(x[:, 0].min() / d - 1, x[:, 0].max() / d + 1)
