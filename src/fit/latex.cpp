@@ -125,11 +125,28 @@ std::pair<std::string, std::string> rounded(double value, double std_error) {
   return {grouped(fixed(std::round(value / unit) * unit, 0)), error_text};
 }
 
+// Value and error in one form, fixed or scientific, set by the larger of the two: written apart they mixed
+// forms ("0.000262 \pm 8.5\times10^{-5}", "3\times10^{-5} \pm 2.0\times10^{-4}" in the model-free table).
+// Both fixed: "0.000262 \pm 0.000085"; both scientific with one exponent: "(3.36 \pm 0.12)\times10^{6}".
 std::string plus_minus(double value, double std_error) {
   if (!std::isfinite(value)) return not_available("no finite estimate");
   const auto [v, e] = rounded(value, std_error);
   if (e == "n/a") return v + " (s.e.\\ n/a)";
-  return "\\ensuremath{" + v + " \\pm " + e + "}";
+  const double larger = std::max(std::fabs(value), std_error);
+  if (!needs_scientific(larger)) {
+    if (!needs_scientific(std_error) && !needs_scientific(value)) return "\\ensuremath{" + v + " \\pm " + e + "}";
+    const int decimals = 1 - decimal_exponent(std_error);  // the error's second significant digit
+    return "\\ensuremath{" + fixed(value, decimals) + " \\pm " + fixed(std_error, decimals) + "}";
+  }
+  int exponent = decimal_exponent(larger);
+  int decimals = 1 - (decimal_exponent(std_error) - exponent);
+  if (std::fabs(std::stod(fixed(larger / std::pow(10.0, exponent), decimals))) >= 10.0) {
+    ++exponent;  // 9.996e6 rounds to 10.00e6: one exponent up
+    decimals = 1 - (decimal_exponent(std_error) - exponent);
+  }
+  const double unit = std::pow(10.0, exponent);
+  return "\\ensuremath{(" + fixed(value / unit, decimals) + " \\pm " + fixed(std_error / unit, decimals) +
+         ")\\times10^{" + std::to_string(exponent) + "}}";
 }
 
 std::string compact(double value) {

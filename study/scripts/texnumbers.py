@@ -110,12 +110,28 @@ def rounded(value, std_error):
 
 
 def plus_minus(value, std_error):
+    """Value and error in one form, set by the larger of the two: both fixed ("0.000262 \\pm 0.000085") or
+    both scientific with one exponent ("(3.36 \\pm 0.12)\\times10^{6}")."""
     if value is None or not math.isfinite(float(value)):
         return not_available("no finite estimate")
     v, e = rounded(value, std_error)
     if e == "n/a":
         return f"{v} (s.e.\\ n/a)"
-    return f"\\ensuremath{{{v} \\pm {e}}}"
+    value, std_error = float(value), float(std_error)
+    larger = max(abs(value), std_error)
+    if not _needs_scientific(larger):
+        if not _needs_scientific(std_error) and not _needs_scientific(value):
+            return f"\\ensuremath{{{v} \\pm {e}}}"
+        decimals = 1 - _exponent(std_error)  # the error's second significant digit
+        return f"\\ensuremath{{{_fixed(value, decimals)} \\pm {_fixed(std_error, decimals)}}}"
+    exponent = _exponent(larger)
+    decimals = 1 - (_exponent(std_error) - exponent)
+    if abs(float(_fixed(larger / 10.0 ** exponent, decimals))) >= 10.0:
+        exponent += 1  # 9.996e6 rounds to 10.00e6: one exponent up
+        decimals = 1 - (_exponent(std_error) - exponent)
+    unit = 10.0 ** exponent
+    return (f"\\ensuremath{{({_fixed(value / unit, decimals)} \\pm {_fixed(std_error / unit, decimals)})"
+            f"\\times10^{{{exponent}}}}}")
 
 
 def integer(n):
