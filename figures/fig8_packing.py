@@ -8,6 +8,7 @@ import h5py
 import numpy as np
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.patches import Circle
+from mpl_toolkits.axes_grid1 import make_axes_locatable
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
 from common import plt, save  # noqa: E402
@@ -55,7 +56,10 @@ for ax, path, label in zip(axes[0], runs, labels):
     ax.set_xlabel("$x/d$")
     ax.set_title(label, fontsize=8.5)
     ax.grid(False)
-    fig.colorbar(coll, ax=ax, shrink=0.6, label=r"particle $\sigma_{zz}$ (Pa)")
+    # The colour bar beside its own panel: fig.colorbar(ax=...) placed it half a panel away from the narrow,
+    # equal-aspect cut.
+    cax = make_axes_locatable(ax).append_axes("right", size=0.12, pad=0.08)
+    fig.colorbar(coll, cax=cax, label=r"particle $\sigma_{zz}$ (Pa)")
 axes[0][0].set_ylabel("$z/d$")
 fig.tight_layout()
 save(fig, snakemake)
