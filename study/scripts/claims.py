@@ -217,6 +217,17 @@ def rule_force_balance(residuals):
     return (HOLDS if worst < 0.10 else FAILS), {"worst": worst}
 
 
+def decay_sentence(ratio, repeats, where):
+    """The text's sentence on one case's fitted k(s) decrease (`ratio`: the case summary's stress_ratio entry):
+    its k_0 and k_inf where the decay is resolved in most repeats, otherwise that it is not resolved and in how
+    many repeats it was ("runs from k_0 = not resolved to k_inf = not resolved" read as if there were numbers)."""
+    if ratio.get("status") == "resolved":
+        return (f"The fitted decrease of $k_\\mathrm{{wall}}$ {where} runs from $k_0={{}}${fmt(ratio.get('k_0'))} "
+                f"to $k_\\infty={{}}${fmt(ratio.get('k_inf'))}.")
+    return (f"A decrease of $k_\\mathrm{{wall}}$ with depth to a constant is not resolved {where}: the fitted decay "
+            f"is resolved in {ratio.get('repeats_resolved', 0)} of its {repeats} repeats.")
+
+
 # ---- the pipeline's part ----
 
 def fmt(summary, digits=3):
@@ -377,14 +388,14 @@ def main(snakemake):
                 aliases[f"{role}{Src}Janssen{quantity}"] = f"\\{Src}Janssen{quantity}Case{letters}"
             aliases[f"{role}{Src}ModHydroDepthPM"] = f"\\{Src}ModHydroDepthPMCase{letters}"
             aliases[f"{role}{Src}Preferred"] = f"\\{Src}PreferredModelCase{letters}"
-        for ratio in ("KWall", "KMean", "KRr"):
-            aliases[f"{role}{ratio}InfPM"] = f"\\{ratio}InfPMCase{letters}"
-            aliases[f"{role}{ratio}ZeroPM"] = f"\\{ratio}ZeroPMCase{letters}"
         for quantity in ("ApparentMassFinalRatioPM", "ApparentMassMaxRatioPM", "LastThirdGainPM", "MobilisationPM",
                          "CoulombFractionPM", "KFromBottomFitPM", "KWallMeasuredPM", "KFromWallShearPM"):
             aliases[f"{role}{quantity}"] = f"\\{quantity[:-2]}PMCase{letters}"
         aliases[f"{role}Repeats"] = f"\\RepeatsCase{letters}"
         aliases[f"{role}CaseName"] = "\\texttt{" + case.replace("_", "\\_") + "}"
+
+    base = summary[snakemake.params.base_case]
+    aliases["BaseKWallDecaySentence"] = decay_sentence(base["stress_ratio"]["k_wall"], base["n_repeats"], "in the base case")
 
     def table(rows):
         # Ragged columns: justified text in narrow cells hyphenates badly ("not re-solved"). Figure numbers are

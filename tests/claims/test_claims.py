@@ -7,9 +7,11 @@ Run: /usr/bin/python3 -m unittest discover -s tests/claims (CTest: claims_rules,
 import importlib.util
 import math
 import os
+import sys
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "study", "scripts"))  # texnumbers.py, the paper's formatter
 spec = importlib.util.spec_from_file_location("claims", os.path.join(HERE, "..", "..", "study", "scripts", "claims.py"))
 claims = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(claims)  # no snakemake global: only the rules are defined
@@ -188,6 +190,28 @@ class Validations(unittest.TestCase):
 
     def test_force_balance_open(self):
         self.assertEqual(claims.rule_force_balance([summary([0.02, 0.03]), summary([0.3, 0.4])])[0], FAILS)
+
+
+class DecaySentence(unittest.TestCase):
+    """The text's sentence on the base case's k_wall(s): numbers only where the decay is resolved."""
+
+    def test_resolved_gives_both_ends(self):
+        ratio = {"status": "resolved", "repeats_resolved": 4, "k_0": summary([0.98, 1.0, 1.0, 1.02]),
+                 "k_inf": summary([0.62, 0.63, 0.64, 0.63])}
+        text = claims.decay_sentence(ratio, 4, "in the base case")
+        self.assertIn("runs from", text)
+        self.assertIn("1.000", text)  # k_0's mean 1.0 to its error's second digit
+        self.assertIn("0.6300", text)
+
+    def test_unresolved_says_so_without_numbers(self):
+        # One repeat of four resolved the decay: the case's k_0 and k_inf are not resolved (janssen-fit's rule).
+        unresolved = {"status": "not resolved", "n": 4, "value": None, "std_error": None, "ci95": None}
+        ratio = {"status": "not resolved", "repeats_resolved": 1, "k_0": unresolved, "k_inf": unresolved}
+        text = claims.decay_sentence(ratio, 4, "in the base case")
+        self.assertIn("not resolved in the base case", text)
+        self.assertIn("1 of its 4 repeats", text)
+        self.assertNotIn("runs from", text)
+        self.assertNotIn("k_0=", text)
 
 
 class Majority(unittest.TestCase):
