@@ -24,7 +24,7 @@ labels = trade["knob_labels"]
 def label(c):
     v = c["value"]
     if c["knob"] == "rolling_friction_m":
-        v = rf"{1e6 * float(v):g}\,$\mu$m"
+        v = rf"{1e6 * float(v):g}$\,\mu$m"  # the thin space inside math: outside it printed as "\,"
     elif c["knob"] == "youngs_modulus_Pa":
         v = rf"$10^{{{math.log10(float(v)):g}}}$ Pa"
     elif not isinstance(v, str):
@@ -38,6 +38,7 @@ nrows = math.ceil((len(outputs) + 1) / ncols)
 fig, axes = plt.subplots(nrows, ncols, figsize=(10, 3.1 * nrows), squeeze=False)
 judged = trade.get("judged_outputs", [o["key"] for o in outputs])
 first_judged = None  # whose marks (band, reference, front) the legend shows
+annotations_to_separate = []  # per panel, moved apart once the axes are final (below)
 for ax, out in zip(axes.flat, outputs):
     key = out["key"]
     if key not in judged:
@@ -78,10 +79,12 @@ for ax, out in zip(axes.flat, outputs):
     fy = [min(p[1], top) for p in front]
     ax.step(fx, fy, where="post", color="0.3", lw=1, ls="--", label="Pareto front")
     # Labels only where they say something: the points on the front and those that are not safe.
+    annotations = []
     for c, x, y, o in drawn:
         same_as_reference = c["kind"] != "run" and c["knob"] != "repeats" and o["error"] < 0.05
         if ((x, o["error"]) in front and not same_as_reference) or o["verdict"] != "safe":
-            ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
+            annotations.append(ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points"))
+    annotations_to_separate.append(annotations)
     # A log axis only where the costs span a decade; a narrower range on a log axis shows a single tick label.
     costs = [p[0] for p in points if p[0] and p[0] > 0]
     if costs and max(costs) / min(costs) >= 10:
@@ -111,4 +114,16 @@ legend_ax.legend(handles=handles, loc="center", fontsize=7.5, frameon=False)
 for ax in list(axes.flat)[len(outputs) + 1:]:
     ax.axis("off")
 fig.tight_layout()
+# Point labels near the reference ran into each other ("repeats=3" over "E_k=0.001"): with the layout final,
+# each label that overlaps one already placed in its panel moves down a line, up to three times.
+renderer = fig.canvas.get_renderer()
+for annotations in annotations_to_separate:
+    placed = []
+    for ann in annotations:
+        for shift in range(1, 4):
+            box = ann.get_window_extent(renderer)
+            if not any(box.overlaps(p) for p in placed):
+                break
+            ann.xyann = (3, 2 - 7 * shift)
+        placed.append(ann.get_window_extent(renderer))
 save(fig, snakemake)
