@@ -12,7 +12,7 @@ from common import COLORS, case_label, plt, read_json, save
 
 snakemake = globals()["snakemake"]
 d = snakemake.params.particle_diameter_m
-fig, axes = plt.subplots(1, 2, figsize=(6.4, 2.9), sharey=True)
+fig, axes = plt.subplots(1, 2, figsize=(6.4, 3.6), sharey=True)
 for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters"),
                           (axes[1], snakemake.params.friction_series, "frictions")):
     for k, case in enumerate(series):
@@ -28,7 +28,8 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
     ax.axhline(1.0, color="k", lw=0.8, ls=":")
     ax.set_xlabel(r"depth below the surface $s/d$")
     ax.set_title(title, fontsize=8)
-    ax.legend(fontsize=6.5, loc="upper left", framealpha=0.9)
+    # Below the panel: inside, it covered the plateau at 0.6-0.8 and the Coulomb line.
+    ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
 axes[0].set_ylabel(r"mobilisation $\tau_w/(\mu_w p_w)$")
 fig.tight_layout()
 save(fig, snakemake)
