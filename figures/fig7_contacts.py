@@ -1,7 +1,7 @@
 """Fig. 7: contact forces of the base case's final packings. (a) P(f/<f>) of the normal contact forces in the
 bulk (particle pairs more than 2 d below the free surface and above the floor), at the side wall and at the
-floor, each normalised by its own mean, pooled over the repeats, on log-spaced bins merged until each holds
-at least MIN_COUNT contacts; (b) mean normal force and (c) coordination number and packing fraction against
+floor, each normalised by its own mean, pooled over the repeats, on bins of 0.1 <f> merged until each holds
+at least MIN_COUNT contacts (a linear force axis, a log density axis); (b) mean normal force and (c) coordination number and packing fraction against
 depth (mean over the repeats, standard deviation as error bars)."""
 import sys
 
@@ -32,11 +32,16 @@ def normalised_forces(path, surface_height_m):
     return out
 
 
-def log_histogram(x):
-    """Density on log-spaced bins; adjacent bins are merged until each holds MIN_COUNT values."""
+BIN_WIDTH = 0.1  # in units of <f>: 10 bins below the mean, where most contacts are
+
+
+def histogram(x):
+    """Density on bins of BIN_WIDTH from 0; adjacent bins are merged until each holds MIN_COUNT values (the
+    sparse tail). Linear bins for a linear force axis: the exponential tail is then a straight line on the log
+    density axis, as Mueth et al. (1998) plot it."""
     if x.size < MIN_COUNT:
         return np.array([]), np.array([]), np.array([])
-    edges = np.logspace(np.log10(x.min()), np.log10(x.max()) + 1e-9, 31)
+    edges = np.arange(0.0, x.max() + BIN_WIDTH, BIN_WIDTH)
     counts, _ = np.histogram(x, edges)
     merged_edges, merged_counts, acc = [edges[0]], [], 0
     for c, right in zip(counts, edges[1:]):
@@ -51,7 +56,7 @@ def log_histogram(x):
     e = np.array(merged_edges)
     c = np.array(merged_counts, dtype=float)
     density = c / (x.size * np.diff(e))
-    return np.sqrt(e[1:] * e[:-1]), density, density / np.sqrt(c)
+    return 0.5 * (e[1:] + e[:-1]), density, density / np.sqrt(c)
 
 
 fig, (ax_p, ax_f, ax_z) = plt.subplots(1, 3, figsize=(7.4, 2.7))
@@ -62,18 +67,19 @@ for run in runs:
         pooled.setdefault(name, []).append(x)
 for k, (name, parts) in enumerate(pooled.items()):
     x = np.concatenate(parts)
-    centres, density, err = log_histogram(x)
+    centres, density, err = histogram(x)
     if centres.size:
         ax_p.errorbar(centres, density, yerr=err, fmt="o-" if name == "bulk" else "s--", ms=2.5, lw=0.8,
                       color=COLORS[k % len(COLORS)], label=f"{name} ({x.size} contacts)")
-f = np.logspace(-2, np.log10(6), 100)
+f = np.linspace(0, 6, 200)
 # Mueth, Jaeger & Nagel (1998), their fit to the floor forces of a 3-D packing: P(f) = a (1 - b e^{-f^2}) e^{-beta f}
 ax_p.plot(f, 3.0 * (1 - 0.75 * np.exp(-f ** 2)) * np.exp(-1.5 * f), "k:", lw=1, label="Mueth et al. (1998)")
-ax_p.set_xscale("log")
 ax_p.set_yscale("log")
+ax_p.set_xlim(0, None)
+ax_p.set_ylim(None, 30)  # a decade and more above the densest bin for the legend
 ax_p.set_xlabel(r"$f/\langle f\rangle$")
 ax_p.set_ylabel(r"$P(f/\langle f\rangle)$")
-ax_p.legend(fontsize=5.5, loc="lower left")
+ax_p.legend(fontsize=5.5, loc="upper right")
 depth, _ = mean_sd([r["profile"]["branch"]["depth_m"] for r in runs])
 keep = depth > 0
 sd_or_none = (lambda a: a[keep]) if len(runs) > 1 else (lambda a: None)
