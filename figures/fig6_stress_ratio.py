@@ -1,8 +1,10 @@
 """Fig. 6: the Janssen ratios k_mean, k_rr and k_wall against the depth s below the free surface (final
 packings, profiles recomputed by `dem profile`, branch-assigned slabs), mean over the repeats with their
 standard deviation as a band, and the fitted asymptotic decrease k(s) = k_inf + (k_0 - k_inf) exp(-s/ell),
-drawn over the depths it was fitted on and only where the fitter resolved the decay.
-Top row the diameter series, bottom row the friction series."""
+drawn over the depths it was fitted on and only where the decay is resolved in most repeats (the case summary
+of janssen-fit, the rule of Table 9 and of the claim), with the repeats' mean k_inf, k_0 and ell. (It drew the
+fit to the pooled repeats, whose points are correlated within a fill: D8's decay, resolved in 1 of 4 repeats,
+was drawn as resolved.) Top row the diameter series, bottom row the friction series."""
 import sys
 
 import numpy as np
@@ -19,12 +21,13 @@ row_titles = (rf"diameter series, $\mu = {series[0][0]['friction']:g}$" if serie
               rf"friction series, $D = {series[1][0]['diameter_d']:g}\,d$" if series[1] else "friction series")
 
 
-def resolved(fit):
-    """A decay the fitter could not resolve is not drawn (issue-17 fits say so; older ones carry decay_resolved)."""
-    for key in ("resolved", "decay_resolved"):
-        if key in fit and fit[key] is False:
-            return False
-    return has_estimates(fit, "k_inf", "k_0", "decay_length_m")
+def case_curve(summary):
+    """The case's k(s) from its summary (docs/fit.md "Case summary"), or None where the decay is not resolved in
+    most repeats."""
+    if summary.get("status") != "resolved":
+        return None
+    fit = {"estimates": {k: summary[k] for k in ("k_inf", "k_0", "decay_length_m")}}
+    return fit if has_estimates(fit, "k_inf", "k_0", "decay_length_m") else None
 
 
 fig, axes = plt.subplots(2, 3, figsize=(7.0, 4.9), sharex=True, sharey=True)
@@ -32,7 +35,7 @@ for row, cases, title in zip(axes, series, row_titles):
     for k, case in enumerate(cases):
         runs = [read_run(p, q) for p, q in zip(case["runs"], case["profiles"])]
         result = read_json(case["fit"])
-        fits = result["pooled"]["fits"]["stress_ratio"]
+        summaries = result["summary"]["stress_ratio"]
         min_depth = result.get("settings", {}).get("min_profile_depth_m", 0.0) or 0.0
         d = runs[0]["material"]["particle_diameter_m"]
         depth, _ = mean_sd([r["profile"]["branch"]["depth_m"] for r in runs])
@@ -44,9 +47,10 @@ for row, cases, title in zip(axes, series, row_titles):
             if len(runs) > 1:
                 ax.fill_between(depth[keep] / d, (kv - kv_sd)[keep], (kv + kv_sd)[keep], color=color, alpha=0.18, lw=0)
             fitted = keep & (depth > min_depth)
-            if fitted.sum() >= 2 and resolved(fits[ratio]):
+            curve = case_curve(summaries[ratio])
+            if fitted.sum() >= 2 and curve is not None:
                 s = np.linspace(depth[fitted].min(), depth[fitted].max(), 100)
-                ax.plot(s / d, stress_ratio_curve(fits[ratio], s), "-", lw=0.9, color=color)
+                ax.plot(s / d, stress_ratio_curve(curve, s), "-", lw=0.9, color=color)
     row[0].annotate(title, xy=(0.02, 0.97), xycoords="axes fraction", va="top", fontsize=7.5,
                     bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.7", alpha=0.9))
 for ax, ratio in zip(axes[0], ratios):
