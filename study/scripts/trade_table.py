@@ -17,7 +17,9 @@ counts against it) and every batch of its runs met the settling criterion: a bat
 settling time was measured before it came to rest, whatever the numbers say (such cases are marked with a
 double dagger in the table). *safe_for_all* (in trade.json) is the stricter test over all five outputs.
 Cost is the CPU time (user + system) of the case's simulations, summed over its repeats; the saving is the
-reference's cost over the case's. Cases that reuse the reference runs (slab height, assignment) cost what the
+reference's cost over the case's. Where most of the reference's repeats put sigma_sat more than 20 % above the
+largest measured floor stress (janssen-fit's extrapolation mark), the text says how far its fill reaches
+(H/lambda) and that sigma_sat and lambda are extrapolations there. Cases that reuse the reference runs (slab height, assignment) cost what the
 reference costs; the repeats knob costs the first r of them.
 
 Also runs outside Snakemake, for tests: trade_table.py SPEC.json OUT.tex OUT.json, where SPEC holds
@@ -85,6 +87,20 @@ def repeat_values(fit, particle_diameter):
     return out
 
 
+def reference_extrapolation(fit):
+    """How far the reference's bottom Janssen fits reach beyond the data: whether most repeats' sigma_sat is
+    marked extrapolated by janssen-fit (more than 20 % above the largest measured stress), the fill height over
+    lambda and sigma_sat over the largest measured stress, both as means over the repeats (NaN where absent)."""
+    fits = [((rep["fits"].get("bottom") or {}).get("janssen") or {}) for rep in fit["repeats"]]
+    sat = [f.get("saturation") or {} for f in fits]
+    flags = [bool(x.get("extrapolated")) for x in sat]
+    ratio = [number(((f.get("estimates") or {}).get("saturation_stress_Pa") or {}).get("value")) /
+             number(x.get("max_measured_stress_Pa")) if x.get("max_measured_stress_Pa") else math.nan
+             for f, x in zip(fits, sat)]
+    return dict(extrapolated=2 * sum(flags) > len(flags), depth_over_lambda=mean([number(x.get("depth_over_lambda")) for x in sat]),
+                sat_over_measured=mean(ratio))
+
+
 def mean(xs):
     return sum(xs) / len(xs) if xs and all(math.isfinite(x) for x in xs) else math.nan
 
@@ -131,6 +147,7 @@ def analyse(summaries, cases, safe_sigma, particle_diameter):
     judged_keys = [k for k, _, _ in OUTPUTS if judged(reference[k])]
     result = dict(safe_sigma=safe_sigma, reference=reference, reference_cpu_s=ref_cost,
                   reference_steps=sum(r["steps"] or 0 for r in ref["runs"]), judged_outputs=judged_keys,
+                  reference_extrapolation=reference_extrapolation(ref["fit"]),
                   unresolved={k: unresolved_reason(reference[k]["values"]) for k, _, _ in OUTPUTS
                               if k not in judged_keys},
                   cases={})
@@ -276,6 +293,15 @@ def macros(result, params):
         # The sd keeps two significant digits and the mean the same decimals: the paper's formatter
         # (texnumbers.rounded, the twin of janssen-fit's).
         m[f"TradeRef{name}"], m[f"TradeRef{name}Sd"] = rounded(r["mean"], r["sd"])
+    # A small case's fill may not reach the saturation: then its sigma_sat is the fit's extrapolation, and the
+    # text says so (the main cases reach about 3 lambda; Table 7 marks theirs the same way).
+    x = result["reference_extrapolation"]
+    m["TradeRefExtrapolationSentence"] = (
+        f"Its fill reaches only $H={significant(x['depth_over_lambda'], 2)}\\,\\lambda$, so its $\\sigma_\\mathrm{{sat}}$ "
+        f"lies {significant(100 * (x['sat_over_measured'] - 1), 2)}\\,\\% above the largest stress measured on "
+        r"the floor: on this case $\sigma_\mathrm{sat}$ and $\lambda$ are extrapolations of the Janssen fit, and the "
+        r"shortcuts' extrapolations are compared with the reference's."
+        if x["extrapolated"] and math.isfinite(x["depth_over_lambda"]) and math.isfinite(x["sat_over_measured"]) else "")
     # Among the judged outputs only: an unresolved one is said to be unresolved (above), not weak.
     poor = [head for key, head, _ in OUTPUTS
             if key in judged_keys and poorly_determined(key, result["reference"][key])]

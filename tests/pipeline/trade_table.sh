@@ -5,7 +5,8 @@
 # blew up (unstable), the repeats knob at r = 1 (cost a third: saved 3x), and a time step within the scatter
 # whose batches did not all settle (marked, never counted safe), and a fill height one of whose repeats lost
 # sigma_sat (n/a on a judged output: not safe). The other outputs do not scatter in the reference, so they are
-# not judged and are named as such. Checks the errors, the verdicts, the savings, the dt macros and sentences,
+# not judged and are named as such; the reference's sigma_sat is an extrapolation (then the text says so, and
+# with a reference that reaches its saturation it does not). Checks the errors, the verdicts, the savings, the dt macros and sentences,
 # and that a NaN never reaches the JSON.
 set -euo pipefail
 cd "$SOURCE_DIR"
@@ -17,25 +18,30 @@ work = sys.argv[1]
 d = 2e-3
 
 
-def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, profile=None):
+def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, profile=None, reach=None):
     est = lambda v: {"value": v, "std_error": 0.1}
-    fits = {"bottom": {"janssen": {"estimates": {"saturation_stress_Pa": est(sigma), "lambda_m": est(lam)}}},
+    # reach: (depth over lambda, sigma_sat over the largest measured stress) of an extrapolated fit.
+    saturation = ({"extrapolated": reach[1] > 1.2, "depth_over_lambda": reach[0],
+                   "max_measured_stress_Pa": sigma / reach[1]} if reach else {})
+    fits = {"bottom": {"janssen": {"estimates": {"saturation_stress_Pa": est(sigma), "lambda_m": est(lam)},
+                                   "saturation": saturation}},
             "profile": {"janssen": {"estimates": {"saturation_stress_Pa": est(profile or sigma)}}},
             "stress_ratio": {"k_wall": {"estimates": {"k_inf": est(k_inf)}}}}
     return {"bulk_packing_fraction": phi, "fits": fits}
 
 
-def summary(name, sigmas, cpu, status="ok", unsettled=(), **kw):
+def summary(name, sigmas, cpu, status="ok", unsettled=(), folder="", **kw):
     runs = [{"seed": 11 + i, "status": "finished" if status == "ok" else "unstable", "cpu_s": cpu, "steps": 1000,
              "failure": None if status == "ok" else "time step too large",
              "unsettled_batches": list(unsettled) if i == 0 else []} for i in range(len(sigmas))]
     fit = {"converged": True, "repeats": [repeat(s, **kw) for s in sigmas]} if status == "ok" else None
-    path = os.path.join(work, name + ".json")
+    os.makedirs(os.path.join(work, folder), exist_ok=True)
+    path = os.path.join(work, folder, name + ".json")
     json.dump({"case": name, "status": status, "runs": runs, "fit": fit}, open(path, "w"))
     return path
 
 
-fits = [summary("ref", [100, 102, 104], 10.0, profile=None),
+fits = [summary("ref", [100, 102, 104], 10.0, profile=None, reach=(1.9, 1.3)),
         summary("dt0.3", [105, 104, 106], 5.0),
         summary("dt0.6", [110, 109, 111], 2.5),
         summary("dt1.5", [0, 0, 0], 1.0, status="unstable"),
@@ -50,8 +56,12 @@ cases = {"ref": {"knob": "reference", "value": "", "kind": "run", "repeats": 3, 
 spec = {"fits": fits, "cases": cases, "safe_sigma": 2.0, "seeds": [11, 12, 13], "diameter_d": 6, "particles": 650,
         "particle_diameter_m": d, "reference_dt_over_rayleigh": 0.196}
 json.dump(spec, open(os.path.join(work, "spec.json"), "w"))
+# The same trade with a reference whose fill reaches its saturation (sigma_sat 5 % above the floor's largest).
+spec["fits"][0] = summary("ref", [100, 102, 104], 10.0, folder="saturated", reach=(3.0, 1.05))
+json.dump(spec, open(os.path.join(work, "spec-saturated.json"), "w"))
 PY
 /usr/bin/python3 study/scripts/trade_table.py "$work/spec.json" "$work/trade.tex" "$work/trade.json"
+/usr/bin/python3 study/scripts/trade_table.py "$work/spec-saturated.json" "$work/trade-saturated.tex" "$work/trade-saturated.json"
 /usr/bin/python3 - "$work" <<'PY'
 import json, math, re, sys
 work = sys.argv[1]
@@ -111,6 +121,14 @@ check("dt0.4 unsettled batches", c["dt0.4"]["unsettled_batches"], 2)
 check("unsettled list", macros.get("TradeUnsettledList"), r"$\Delta t/T_R$ = 0.4 (2 batches)")
 if not re.search(r"& 0\.4\$\^\\ddagger\$ &", tex):
     fail.append("trade.tex: the dt 0.4 row lacks its double dagger")
+# The reference's sigma_sat is an extrapolation (its fill reaches 1.9 lambda, sigma_sat 30 % above the floor's
+# largest stress): the text says so; with a reference that reaches 3 lambda it says nothing.
+check("reference extrapolation sentence", macros.get("TradeRefExtrapolationSentence"),
+      r"Its fill reaches only $H=1.9\,\lambda$, so its $\sigma_\mathrm{sat}$ lies 30\,\% above the largest stress "
+      r"measured on the floor: on this case $\sigma_\mathrm{sat}$ and $\lambda$ are extrapolations of the Janssen "
+      r"fit, and the shortcuts' extrapolations are compared with the reference's.")
+saturated = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", open(f"{work}/trade-saturated.tex").read()))
+check("no extrapolation sentence for a saturated reference", saturated.get("TradeRefExtrapolationSentence"), "")
 for needed in ("\\TradeTable", "not safe", "unstable"):
     if needed not in tex:
         fail.append(f"trade.tex lacks {needed}")
