@@ -56,6 +56,7 @@ Estimate estimate_at(const CaseFile& c, const std::string& pointer) {
 struct CaseRow {
   std::string name, letters;
   double diameter_m = 0, particle_diameter_m = 0, wall_friction = 0, packing_fraction = 0;
+  json packing_fraction_summary;  // /geometry/bulk_packing_fraction: S over the repeats
   std::size_t repeats = 0;
   json fits;          // /pooled/fits (point estimates only, never reported with their errors)
   json over_repeats;  // /over_repeats
@@ -75,6 +76,7 @@ CaseRow row_of(const CaseFile& c) {
   r.particle_diameter_m = number_or_nan(at(c, "/geometry/particle_diameter_m"));
   r.wall_friction = number_or_nan(at(c, "/geometry/wall_friction"));
   r.packing_fraction = number_or_nan(at(c, "/geometry/bulk_packing_fraction/mean"));
+  r.packing_fraction_summary = at(c, "/geometry/bulk_packing_fraction");
   r.repeats = at(c, "/over_repeats/n_repeats").get<std::size_t>();
   // Touch every field the study reads so a truncated file fails here, naming the field.
   for (const char* s : sources)
@@ -584,7 +586,8 @@ json scaling_collapse_json(const std::vector<CaseRow>& rows) {
 json case_summary_json(const CaseRow& r) {
   json s = {{"case", r.name},           {"macro_letters", r.letters},          {"diameter_m", r.diameter_m},
             {"wall_friction", r.wall_friction}, {"bulk_packing_fraction", r.packing_fraction}, {"repeats", r.repeats},
-            {"particle_diameter_m", r.particle_diameter_m}};
+            {"particle_diameter_m", r.particle_diameter_m},
+            {"bulk_packing_fraction_over_repeats", r.packing_fraction_summary}};
   for (const char* source : sources) {
     for (StressModel m : all_stress_models()) {
       const json& f = r.summary.at(source).at(model_key(m));

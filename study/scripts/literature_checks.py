@@ -84,7 +84,8 @@ def expectations():
          lambda c: _get(c, "summary", "wall", "mean_mobilisation"), one, False),
         ("bulk packing fraction φ", "0.60–0.64", 0.60, 0.64,
          "[L, 50 %] Landry et al. 2003, poured and sedimented packings at μ = 0.5 (docs/physics.md §10.6)",
-         lambda c: c.get("bulk_packing_fraction"), one, False),
+         # the repeats' summary (mean and 95 % interval) where study.json has it, else the bare mean
+         lambda c: c.get("bulk_packing_fraction_over_repeats") or c.get("bulk_packing_fraction"), one, False),
     ]
 
 

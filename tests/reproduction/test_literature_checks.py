@@ -99,6 +99,19 @@ class Rows(unittest.TestCase):
         self.assertIn("no case at D = 20 d", rows[0][3])
         self.assertTrue(rows[2][3].startswith("D8 (D = 8 d):"))
 
+    def test_the_packing_fraction_is_judged_on_its_repeat_interval(self):
+        # study.json gives phi's repeat summary beside the bare mean: 0.595 +- 0.008 reaches 0.60 (inside), and
+        # the text names the interval and the repeats instead of "pooled, no repeat interval".
+        study = self.study()
+        base = next(c for c in study["cases"] if c["case"] == "D20")
+        base["bulk_packing_fraction"] = 0.595
+        self.assertEqual(lc.verdict_rows(study)[5][4], lc.OUTSIDE)  # the bare mean alone lies below 0.60
+        base["bulk_packing_fraction_over_repeats"] = summary(0.595, 0.008)
+        row = lc.verdict_rows(study)[5]
+        self.assertEqual(row[4], lc.INSIDE)
+        self.assertIn("95 % interval", row[3])
+        self.assertIn("(4 repeats)", row[3])
+
     def test_the_case_closest_to_the_basic_diameter_stands_in(self):
         study = self.study()
         far = case("D12", 12, 0.3, 125, None, None, summary(0.012, 0.001), None, None, 0.6)
