@@ -15,8 +15,11 @@ Each comparison gives one of three verdicts:
   outside       the interval lies wholly on one side of it;
   not resolved  the number is not resolved (no value, fewer than 2 repeats), or its interval overlaps the
                 range but is wider than the range itself (so wide an interval says little about where it lies).
-A number without a repeat interval (the pooled bulk packing fraction) is judged on its value alone.
+A number without a repeat interval (the bulk packing fraction of a study.json written before it carried its
+summary over repeats) is judged on its value alone.
 """
+import math
+
 INSIDE, OUTSIDE, UNRESOLVED = "inside", "outside", "not resolved"
 
 BASE_DIAMETER_D = 20.0  # the seed paper's basic container (Table 1), in particle diameters
@@ -46,7 +49,11 @@ def judge(entry, low, high, scale=1.0):
     if not ci or None in ci:
         return UNRESOLVED, f"{value:.3g}, no 95 % interval ({entry.get('status', 'fewer than 2 repeats')})"
     lo, hi = sorted((ci[0] * scale, ci[1] * scale))
-    text = f"{value:.3g}, 95 % interval {lo:.3g} to {hi:.3g} ({entry.get('n', '?')} repeats)"
+    # Decimals to the half-width's second significant digit ("0.589, 95 % interval 0.589 to 0.589" hid it).
+    half = 0.5 * (hi - lo)
+    decimals = max(0, 1 - math.floor(math.log10(half))) if half > 0 else 3
+    text = (f"{value:.{decimals}f}, 95 % interval {lo:.{decimals}f} to {hi:.{decimals}f} "
+            f"({entry.get('n', '?')} repeats)")
     if hi < low or lo > high:
         return OUTSIDE, text
     if hi - lo > high - low:  # it overlaps, but so wide an interval would overlap the range almost anywhere
