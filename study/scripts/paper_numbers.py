@@ -65,7 +65,7 @@ def weight_fraction(run):
 
 runs = {c["name"]: [read(p) for p in c["runs"]] for c in P.cylinder_cases + [P.periodic_case]}
 d = runs[P.base_case["name"]][0]["material"]["particle_diameter_m"]
-label = {c["name"]: rf"$D = {c['diameter_d']:g}\,d$, $\mu = {c['friction']:g}$" + (" (deep fill)" if c["kind"] == "deep" else "")
+label = {c["name"]: rf"$D = {c['diameter_d']:g}\,d$, $\mu = {c['friction']:g}$" + (", deep fill" if c["kind"] == "deep" else "")
          for c in P.cylinder_cases}
 
 # Error bars.
