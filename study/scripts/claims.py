@@ -228,6 +228,15 @@ def decay_sentence(ratio, repeats, where):
             f"is resolved in {ratio.get('repeats_resolved', 0)} of its {repeats} repeats.")
 
 
+def extrapolation_note(janssen):
+    """After the base case's sigma_sat in the abstract: where most repeats' bottom Janssen fits put sigma_sat
+    more than 20 % above the largest measured stress (janssen-fit's `extrapolated`), the number is an
+    extrapolation of the fit, and the reader is told so there, not only in Table 7's mark."""
+    if not janssen.get("extrapolated"):
+        return ""
+    return r" (an extrapolation of the fit: the fill reaches only \BaseFillOverLambda{} Janssen lengths)"
+
+
 # ---- the pipeline's part ----
 
 def fmt(summary, digits=3):
@@ -395,6 +404,7 @@ def main(snakemake):
         aliases[f"{role}CaseName"] = "\\texttt{" + case.replace("_", "\\_") + "}"
 
     base = summary[snakemake.params.base_case]
+    aliases["BaseSatExtrapolationNote"] = extrapolation_note(base["bottom"]["janssen"])
     aliases["BaseKWallDecaySentence"] = decay_sentence(base["stress_ratio"]["k_wall"], base["n_repeats"], "in the base case")
 
     def table(rows):

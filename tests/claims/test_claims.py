@@ -214,6 +214,18 @@ class DecaySentence(unittest.TestCase):
         self.assertNotIn("k_0=", text)
 
 
+class ExtrapolationNote(unittest.TestCase):
+    """The abstract's note after the base case's sigma_sat: only where the fit extrapolates in most repeats."""
+
+    def test_an_extrapolated_saturation_is_said_to_be_one(self):
+        note = claims.extrapolation_note({"extrapolated": True, "repeats_extrapolated": 2})
+        self.assertIn("an extrapolation of the fit", note)
+        self.assertIn("\\BaseFillOverLambda", note)
+
+    def test_a_measured_saturation_gets_no_note(self):
+        self.assertEqual(claims.extrapolation_note({"extrapolated": False, "repeats_extrapolated": 1}), "")
+
+
 class Majority(unittest.TestCase):
     def test_counts(self):
         self.assertEqual(claims.majority([HOLDS, HOLDS, FAILS]), HOLDS)
