@@ -273,7 +273,6 @@ bool bool_at(const json& j, const std::string& pointer) {
   return j.contains(p) && j.at(p).is_boolean() && j.at(p).get<bool>();
 }
 
-
 std::size_t count_true(const json& repeats, const std::string& pointer) {
   std::size_t n = 0;
   for (const json& r : repeats) n += bool_at(r, pointer) ? 1 : 0;
