@@ -36,10 +36,13 @@ properties:
           uniqueItems: true
           items: {type: number, exclusiveMinimum: 1}
         frictions:
+          # Particle and wall friction of the friction series. Above 0: the fitter's Janssen k = D/(4 mu_w lambda)
+          # and the trends against 1/mu_w need a wall friction (janssen-fit refuses a run with mu_w = 0), so a
+          # frictionless case is refused here, before any simulation, not after the runs.
           type: array
           minItems: 2
           uniqueItems: true
-          items: {type: number, minimum: 0}
+          items: {type: number, exclusiveMinimum: 0}
         fill_height_d: {type: number, exclusiveMinimum: 0}
         deep_fill_height_d: {type: number, exclusiveMinimum: 0}
         deep_particles: {type: integer, minimum: 1}

@@ -14,5 +14,8 @@ check() {  # $1: description, $2: expected text in the output, rest: snakemake -
 check "unknown profile" "profile 'nonsense' is not one of" profile=nonsense
 check "negative threads" "threads_per_run" threads_per_run=0
 check "unknown key" "Additional properties are not allowed" colour=blue
+# A frictionless case: the fitter cannot fit Janssen's k with mu_w = 0, so the schema refuses it up front.
+printf 'profiles:\n  ci:\n    frictions: [0, 0.5]\n' > "$WORK_DIR/frictionless.yaml"
+check "zero friction" "exclusiveMinimum" profile=ci --configfile "$WORK_DIR/frictionless.yaml"
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail
