@@ -29,7 +29,7 @@ profiles:
     deep_batches: 16
     settle_max_time_s: 2.0
   quick:
-    description: "the same cases scaled down: D = 6-12 d, fill 40 d (deep 80 d), two repeats; about 15 minutes on 2 cores"
+    description: "the same cases scaled down: D = 6-12 d, fill 40 d (deep 80 d), two repeats; about 3 minutes on 2 cores with AVX-512 (2026-12-23), longer on older machines"
     repeats: 2
     base_diameter_d: 8
     diameters_d: [6, 8, 10, 12]
