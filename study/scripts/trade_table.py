@@ -88,17 +88,17 @@ def repeat_values(fit, particle_diameter):
 
 
 def reference_extrapolation(fit):
-    """How far the reference's bottom Janssen fits reach beyond the data: whether most repeats' sigma_sat is
-    marked extrapolated by janssen-fit (more than 20 % above the largest measured stress), the fill height over
-    lambda and sigma_sat over the largest measured stress, both as means over the repeats (NaN where absent)."""
-    fits = [((rep["fits"].get("bottom") or {}).get("janssen") or {}) for rep in fit["repeats"]]
-    sat = [f.get("saturation") or {} for f in fits]
-    flags = [bool(x.get("extrapolated")) for x in sat]
-    ratio = [number(((f.get("estimates") or {}).get("saturation_stress_Pa") or {}).get("value")) /
-             number(x.get("max_measured_stress_Pa")) if x.get("max_measured_stress_Pa") else math.nan
-             for f, x in zip(fits, sat)]
-    return dict(extrapolated=2 * sum(flags) > len(flags), depth_over_lambda=mean([number(x.get("depth_over_lambda")) for x in sat]),
-                sat_over_measured=mean(ratio))
+    """How far the reference's bottom Janssen fit reaches beyond its data, from janssen-fit's case summary (the
+    fitter's rule, not a second one here): its extrapolation mark (sigma_sat more than 20 % above the largest
+    measured stress in most repeats), sigma_sat over that stress, and the fill height over lambda (mean over the
+    repeats, which the summary does not carry). NaN where absent."""
+    janssen = ((fit.get("summary") or {}).get("bottom") or {}).get("janssen") or {}
+    sat = number((janssen.get("saturation_stress_Pa") or {}).get("value"))
+    measured = number((janssen.get("max_measured_stress_Pa") or {}).get("value"))
+    reach = [number((((rep["fits"].get("bottom") or {}).get("janssen") or {}).get("saturation") or {})
+                    .get("depth_over_lambda")) for rep in fit["repeats"]]
+    return dict(extrapolated=bool(janssen.get("extrapolated")), depth_over_lambda=mean(reach),
+                sat_over_measured=sat / measured if measured > 0 else math.nan)
 
 
 def mean(xs):

@@ -35,6 +35,12 @@ def summary(name, sigmas, cpu, status="ok", unsettled=(), folder="", **kw):
              "failure": None if status == "ok" else "time step too large",
              "unsettled_batches": list(unsettled) if i == 0 else []} for i in range(len(sigmas))]
     fit = {"converged": True, "repeats": [repeat(s, **kw) for s in sigmas]} if status == "ok" else None
+    reach = kw.get("reach")
+    if fit and reach and None not in sigmas:  # janssen-fit's case summary of the bottom Janssen fit
+        mean_sigma = sum(sigmas) / len(sigmas)
+        fit["summary"] = {"bottom": {"janssen": {"extrapolated": reach[1] > 1.2,
+                                                 "saturation_stress_Pa": {"value": mean_sigma},
+                                                 "max_measured_stress_Pa": {"value": mean_sigma / reach[1]}}}}
     os.makedirs(os.path.join(work, folder), exist_ok=True)
     path = os.path.join(work, folder, name + ".json")
     json.dump({"case": name, "status": status, "runs": runs, "fit": fit}, open(path, "w"))
