@@ -58,7 +58,8 @@ json stress_fit_json(const StressFit& f) {
             {"max_measured_stress_Pa", f.max_measured_stress_Pa},
             {"extrapolated", f.extrapolated}}},
           {"first_depth_m", f.first_depth_m},
-          {"hydrostatic_depth_resolved", f.hydrostatic_depth_resolved}};
+          {"hydrostatic_depth_resolved", f.hydrostatic_depth_resolved},
+          {"lambda_usable", f.lambda_usable}};
 }
 
 // An unresolved decay is reported as such: its k_0 and ell are null (they would be a number +- a huge
@@ -288,10 +289,12 @@ json not_resolved_json(std::size_t n) {
 
 }  // namespace
 
-// A case reports a repeat-level quantity only where most of its repeats give one: the mean of a minority
-// would be the value of the repeats that happened to resolve it (a selection), not the case's. Then the value
-// is null and the status "not resolved", with `repeats_with_value` saying how many did. None at all stays
-// "no value" (nothing to resolve, e.g. no contact data).
+// A case reports a repeat-level quantity only where every repeat gives one: the mean of the repeats that
+// happened to give a value is a selection, biased towards the fills in which it was easy to measure (with the
+// majority rule of before, the paper profile's D12 reported the decay length of k_wall as 13.8 +- 0.4 d from
+// the three repeats whose own fits resolved it, where the four repeats' estimates give 16 +- 3 d). Otherwise
+// the value is null and the status "not resolved", with `repeats_with_value` saying how many gave one. None at
+// all stays "no value" (nothing to resolve, e.g. no contact data).
 json summary_over_repeats(const json& repeats, const std::string& pointer) {
   std::vector<double> v;
   std::size_t with_value = 0;
@@ -299,15 +302,13 @@ json summary_over_repeats(const json& repeats, const std::string& pointer) {
     v.push_back(number_at(r, pointer));
     with_value += std::isfinite(v.back()) ? 1 : 0;
   }
-  if (with_value > 0 && !majority(with_value, repeats.size())) {
+  if (with_value > 0 && with_value < repeats.size()) {
     json s = not_resolved_json(repeats.size());
     s["repeats_with_value"] = with_value;
     return s;
   }
   return repeat_summary_json(v);
 }
-
-namespace {
 
 json stress_source_summary(const json& repeats, const std::string& source) {
   const std::size_t n = repeats.size();
@@ -317,6 +318,27 @@ json stress_source_summary(const json& repeats, const std::string& source) {
     json s;
     for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k", "weight_density_Pa_m"})
       s[q] = summary_over_repeats(repeats, base + "/estimates/" + q + "/value");
+    // lambda, sigma_sat and k are resolved when every repeat's fit gives lambda as an estimate
+    // (StressFit::lambda_usable: not a hydrostatic curve, whose lambda is the solver's bound; the mean of such
+    // lambdas read "970,000 +- 300,000 d") and the repeats' 95 % interval of lambda excludes 0; with one
+    // repeat, when its fit puts lambda more than 2 standard errors from 0.
+    const std::size_t usable = count_true(repeats, base + "/lambda_usable");
+    s["repeats_lambda_usable"] = usable;
+    bool lambda_resolved = usable == n;
+    if (lambda_resolved && n == 1) {
+      lambda_resolved = number_at(repeats[0], base + "/estimates/lambda_m/value") >
+                        2.0 * number_at(repeats[0], base + "/estimates/lambda_m/std_error");
+    } else if (lambda_resolved) {
+      std::vector<double> lambdas;
+      for (const json& r : repeats) lambdas.push_back(number_at(r, base + "/estimates/lambda_m/value"));
+      lambda_resolved = significantly_above(summarise_repeats(lambdas), 0.0);
+    }
+    s["lambda_resolved"] = lambda_resolved;
+    if (!lambda_resolved)
+      for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
+        s[q] = not_resolved_json(n);
+        s[q]["repeats_lambda_usable"] = usable;
+      }
     const std::size_t extrapolated = count_true(repeats, base + "/saturation/extrapolated");
     s["repeats_extrapolated"] = extrapolated;
     s["extrapolated"] = majority(extrapolated, n);
@@ -350,30 +372,80 @@ json stress_source_summary(const json& repeats, const std::string& source) {
   return out;
 }
 
+namespace {
+
+// Whether one repeat's k(s) fit gives usable estimates: its solver converged with a covariance and the decay
+// length lies off its slab-height bound and inside the profile (a longer one is the fit's extrapolation).
+// Usable is weaker than the repeat's own `decay_resolved` (which also asks ell > 2 of the fit's standard
+// errors): whether the case resolves the decay is judged on the scatter of the repeats' estimates instead.
+bool decay_usable(const json& r, const std::string& base) {
+  const double ell = number_at(r, base + "/raw_estimates/decay_length_m/value");
+  return bool_at(r, base + "/solver/converged") && bool_at(r, base + "/solver/covariance_ok") &&
+         !bool_at(r, base + "/decay_at_lower_bound") && ell > 0.0 && ell < number_at(r, base + "/max_depth_m");
+}
+
+std::vector<double> raw_values(const json& repeats, const std::string& base, const std::string& q) {
+  std::vector<double> v;
+  for (const json& r : repeats) v.push_back(number_at(r, base + "/raw_estimates/" + q + "/value"));
+  return v;
+}
+
 }  // namespace
 
+// The case's k(s) over its repeats (docs/fit.md "The case summary"). With one repeat, that repeat's fit as
+// reported. With more: the decay is resolved when every repeat's fit is usable (decay_usable) and the 95 %
+// interval of the repeats' decay lengths (mean +- t sd/sqrt(n)) excludes 0 and lies inside the profile; then
+// k_inf, k_0, ell and k_drop = k_0 - k_inf are the means of all the repeats' estimates, their errors the
+// repeats' scatter. The mean of only the repeats whose own fits resolved the decay would be a selection (the
+// longer, less certain decays drop out). A decay not resolved leaves k_inf only where every repeat's decay sat
+// at the slab-height bound (k_inf is then the plateau below the top slab), and never at its bound 0.
 json stress_ratio_summary(const json& repeats, const std::string& ratio) {
   const std::size_t n = repeats.size();
   const std::string base = "/fits/stress_ratio/" + ratio;
-  const std::size_t resolved = count_true(repeats, base + "/decay_resolved");
-  const bool ok = majority(resolved, n);
-  json s = {{"repeats_resolved", resolved},
+  std::size_t usable = 0, at_slab_bound = 0;
+  for (const json& r : repeats) {
+    usable += decay_usable(r, base) ? 1 : 0;
+    at_slab_bound += bool_at(r, base + "/decay_at_lower_bound") ? 1 : 0;
+  }
+  const std::size_t k_inf_at_bound = count_true(repeats, base + "/k_inf_at_bound");
+  json s = {{"repeats_resolved", count_true(repeats, base + "/decay_resolved")},
+            {"repeats_usable", usable},
             {"repeats_exponential_better_than_line", count_true(repeats, base + "/exponential_better_than_line")},
-            {"repeats_k_inf_at_bound", count_true(repeats, base + "/k_inf_at_bound")},
-            {"status", ok ? "resolved" : "not resolved"},
+            {"repeats_k_inf_at_bound", k_inf_at_bound},
             {"max_depth_m", summary_over_repeats(repeats, base + "/max_depth_m")}};
-  s["k_inf"] = summary_over_repeats(repeats, base + "/estimates/k_inf/value");
-  // No repeat reports k_inf (each decay ran beyond the data): the asymptote is not resolved, not merely absent.
-  if (s["k_inf"]["status"] == "no value") s["k_inf"] = not_resolved_json(n);
-  if (ok) {
-    s["k_0"] = summary_over_repeats(repeats, base + "/estimates/k_0/value");
-    s["decay_length_m"] = summary_over_repeats(repeats, base + "/estimates/decay_length_m/value");
+  bool resolved = false;
+  if (n == 1) {
+    resolved = bool_at(repeats[0], base + "/decay_resolved");
+    for (const char* q : {"k_inf", "k_0", "decay_length_m"})
+      s[q] = summary_over_repeats(repeats, base + "/estimates/" + q + "/value");
+  } else if (usable == n) {
+    const RepeatSummary ell = summarise_repeats(raw_values(repeats, base, "decay_length_m"));
+    const double depth = number_or_nan(s["max_depth_m"]["value"]);
+    resolved = ell.n == n && significantly_above(ell, 0.0) && ell.mean + ell.half_width_95 < depth;
+    if (resolved) {
+      for (const char* q : {"k_inf", "k_0", "decay_length_m"}) s[q] = repeat_summary_json(raw_values(repeats, base, q));
+      if (k_inf_at_bound > 0) s["k_inf"] = not_resolved_json(n);
+    }
+  }
+  if (!resolved) {
+    s["k_0"] = s["decay_length_m"] = not_resolved_json(n);
+    if (n > 1) {
+      s["k_inf"] = not_resolved_json(n);
+      if (at_slab_bound == n && k_inf_at_bound == 0) s["k_inf"] = repeat_summary_json(raw_values(repeats, base, "k_inf"));
+    }
+  }
+  if (s["k_inf"]["status"] == "no value") s["k_inf"] = not_resolved_json(n);  // each decay ran beyond the data
+  s["status"] = resolved ? "resolved" : "not resolved";
+  const std::string k_inf_status = s["k_inf"]["status"];
+  if (resolved && (k_inf_status == "ok" || k_inf_status == "one repeat")) {
     std::vector<double> drop;
-    for (const json& r : repeats)
-      drop.push_back(number_at(r, base + "/estimates/k_0/value") - number_at(r, base + "/estimates/k_inf/value"));
+    for (const json& r : repeats) {
+      const std::string from = n == 1 ? "/estimates/" : "/raw_estimates/";
+      drop.push_back(number_at(r, base + from + "k_0/value") - number_at(r, base + from + "k_inf/value"));
+    }
     s["k_drop"] = repeat_summary_json(drop);  // k_0 - k_inf
   } else {
-    s["k_0"] = s["decay_length_m"] = s["k_drop"] = not_resolved_json(n);
+    s["k_drop"] = not_resolved_json(n);
   }
   return s;
 }

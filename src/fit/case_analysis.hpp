@@ -37,12 +37,18 @@ struct CaseResult {
 // Throws InputError when the repeats disagree on geometry or friction, or a curve has too few points.
 CaseResult analyse_case(const std::string& name, const std::vector<RunData>& runs, const CaseSettings& settings);
 
-// The case summary S (docs/fit.md "Case summary") of the quantity at JSON pointer `pointer` of each repeat:
-// mean over the repeats that give a finite value; "not resolved" (value null) when only a minority give one.
+// The case summary S (docs/fit.md "The case summary") of the quantity at JSON pointer `pointer` of each
+// repeat: mean +- sd/sqrt(n) over the repeats; "not resolved" (value null) unless every repeat gives a value.
 nlohmann::json summary_over_repeats(const nlohmann::json& repeats, const std::string& pointer);
 
-// The case summary of one stress ratio's k(s) fits, `ratio` in k_mean, k_rr, k_wall: k_0 and ell where the
-// decay is resolved in most repeats, k_inf where most repeats give one (a resolved decay or its plateau).
+// The case summary of one stress-curve source ("bottom" or "profile"): per model, sigma_sat, lambda, k and the
+// weight density over the repeats; lambda, sigma_sat and k not resolved unless every repeat's fit gives lambda
+// (StressFit::lambda_usable) and the repeats' interval of lambda excludes 0.
+nlohmann::json stress_source_summary(const nlohmann::json& repeats, const std::string& source);
+
+// The case summary of one stress ratio's k(s) fits, `ratio` in k_mean, k_rr, k_wall: k_inf, k_0, ell and
+// k_drop as the means of every repeat's estimates where the repeats resolve the decay (all usable, their
+// interval of ell excludes 0 and lies in the profile); k_inf alone where every decay is at the slab bound.
 nlohmann::json stress_ratio_summary(const nlohmann::json& repeats, const std::string& ratio);
 
 // JSON number, or NaN for null (nlohmann writes NaN as null).

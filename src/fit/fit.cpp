@@ -330,15 +330,16 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   const double z_max = max_abs(curve.depth_m);
   const double sigma_max = max_abs(curve.value);
   if (!(z_max > 0.0) || !(sigma_max > 0.0)) throw std::invalid_argument("stress curve is identically zero");
+  const double lambda_low = 1e-4 * z_max, lambda_high = 1e4 * z_max;  // lambda's (or e's) solver bounds
   auto solve_with_depth_bounds = [&](double l_low, double l_high) {
     const Start start = grid_start(curve, model, s, {0.5 * (l_low + l_high)}, z_max);
     std::array<Parameter, max_parameters> params{};
     params[i_gamma] = {start.gamma, 1e-9 * sigma_max / z_max, HUGE_VAL, s.density == DensityMode::Fixed, sigma_max / z_max};
     params[i_depth] = {start.depth, l_low, l_high, !has_hydrostatic_depth(model), z_max};
     if (lambda_is_excess(model)) {
-      params[i_lambda] = {std::max(start.lambda - start.depth, 1e-3 * z_max), 1e-4 * z_max, 1e4 * z_max, false, z_max};
+      params[i_lambda] = {std::max(start.lambda - start.depth, 1e-3 * z_max), lambda_low, lambda_high, false, z_max};
     } else {
-      params[i_lambda] = {start.lambda, 1e-4 * z_max, 1e4 * z_max, false, z_max};
+      params[i_lambda] = {start.lambda, lambda_low, lambda_high, false, z_max};
     }
     return solve(curve, z_max, sigma_max, params, StressModelFunctor{model}, s.max_iterations);
   };
@@ -361,6 +362,11 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   fit.max_measured_stress_Pa = *std::max_element(curve.value.begin(), curve.value.end());
   fit.first_depth_m = *std::min_element(curve.depth_m.begin(), curve.depth_m.end());
   fill_derived(fit, sol, s);
+  // The excess e = lambda - l of the hydrostatic variant may sit on its lower bound: the curve then turns from
+  // the hydrostatic line to its plateau within a slab, and lambda = l is still measured.
+  const bool on_lower_bound = !lambda_is_excess(model) && sol.values[i_lambda] <= lambda_low * (1 + 1e-6);
+  fit.lambda_usable = sol.report.converged && sol.report.covariance_ok && !on_lower_bound &&
+                      fit.lambda_m.value < 1e3 * z_max;  // false when NaN
   return fit;
 }
 

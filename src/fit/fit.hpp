@@ -91,6 +91,14 @@ struct StressFit {
   // hydrostatic part) and more than 2 standard errors from 0. Always false for Janssen.
   double first_depth_m = not_available;
   bool hydrostatic_depth_resolved = false;
+  // lambda is usable when the fit gives it as an estimate: the solver converged with a covariance, and lambda
+  // lies above its lower bound 1e-4 z_max (for the hydrostatic variant, whose excess e = lambda - l may sit on
+  // its bound, lambda = l) and below 1e3 z_max, with
+  // z_max the deepest depth. Beyond that the curve differs from the hydrostatic line rho_b g z by less than
+  // z_max / (2 lambda) = 0.05 % at its deepest point, far below any measured scatter: the solver stops wherever
+  // the flat valley ends (at or near lambda's upper bound 1e4 z_max), and lambda, sigma_sat and k are the
+  // bound's values, not estimates. Whether lambda is resolved is judged over the repeats (docs/fit.md).
+  bool lambda_usable = false;
 };
 
 inline constexpr double extrapolation_margin = 0.2;

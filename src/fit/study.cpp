@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_fit.h>
 
 #include "analyses.hpp"
@@ -139,7 +140,11 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
   const double reduced = dof > 0 ? chisq / static_cast<double>(dof) : not_available;
   const double scale = std::isfinite(reduced) ? std::max(1.0, reduced) : 1.0;
   out["intercept"] = {{"value", c0}, {"std_error", std::sqrt(cov00 * scale)}};
-  out["slope"] = {{"value", c1}, {"std_error", std::sqrt(cov11 * scale)}};
+  // The slope's 95 % two-sided quantile: where the covariance was scaled by chi^2/nu its error is estimated
+  // from nu points, and slope / error follows Student's t with nu degrees of freedom; where the weights'
+  // covariance stands (errors from the repeats), the normal one.
+  const double slope_quantile = scale > 1.0 ? gsl_cdf_tdist_Pinv(0.975, static_cast<double>(dof)) : gsl_cdf_ugaussian_Pinv(0.975);
+  out["slope"] = {{"value", c1}, {"std_error", std::sqrt(cov11 * scale)}, {"quantile_95", slope_quantile}};
   out["covariance_intercept_slope"] = cov01 * scale;
   out["covariance_scale"] = scale;
   out["chi2"] = chisq;

@@ -21,15 +21,20 @@ HOLDS, FAILS, UNRESOLVED = "holds", "does not hold", "not resolved"
 # (e^{-2H/3lambda} - e^{-H/lambda}) / (1 - e^{-H/lambda}): 33 % when hydrostatic, 9 % at H = 3 lambda (95 % of
 # sigma_sat reached), so "< 10 %" means the fill is at least about three Janssen lengths deep.
 SATURATION_GAIN = 0.10
-# Agreement of bottom and internal stress: at least 80 % of matched depths agree (with 10 depths and correct
-# 95 % intervals, P(fewer than 8 agree) = 1 %), and the intervals must be informative: a median half-width
-# above 20 % of the stress would let any two curves "agree".
+# Agreement of bottom and internal stress: at least 80 % of matched depths agree, and the intervals must be
+# informative: a median half-width above 20 % of the stress would let any two curves "agree". The 80 % is a
+# plain threshold, not a test level: the matched depths are successive batches of the same fills, whose
+# differences are correlated (docs/fit.md), so no binomial probability attaches to the count of agreeing
+# depths (for independent depths with correct 95 % intervals, fewer than 8 of 10 would agree 1 % of the time).
 AGREEMENT_FRACTION = 0.8
 AGREEMENT_MAX_WIDTH = 0.2
 # k(s): the decay must be seen inside the data, ell < z_max / 3 (the profile then spans three decay lengths
 # and k is within e^-3 = 5 % of k_inf at the bottom).
 DECAY_DEPTH_FRACTION = 1.0 / 3.0
-# Trends: the sign of a slope counts at 2 standard errors (covariance scaled by max(1, chi2/nu) in janssen-fit).
+# Trends: the sign of a slope counts outside its 95 % interval, slope +- q se, and at least 2 se: q is janssen-fit's
+# `quantile_95` of the slope (Student's t with nu = points - 2 where the covariance was scaled by chi2/nu, i.e.
+# the error was estimated from the scatter of the nu points: 4.30 with four cases; the normal 1.96 where the
+# repeats' errors stand).
 TREND_SIGNIFICANCE = 2.0
 # Contact forces: fractions below the mean force that differ by less than 0.05 across depth bands are the same
 # distribution for the purpose of the claim.
@@ -45,7 +50,8 @@ RULES = {
                     r"(deeper than the first slab, $>2$ s.e.) in most repeats; holds in a majority of cases"),
     "k_decrease": (r"per case, $k_\mathrm{wall}(s)$: decay resolved, $\ell < z_\mathrm{max}/3$, $k_0-k_\infty>0$ "
                    r"at 95\,\%, AICc better than a line in most repeats; holds in a majority of cases"),
-    "trend": r"sign of the slope at 2 s.e. (covariance scaled by $\max(1,\chi^2/\nu)$); below that: not resolved",
+    "trend": (r"sign of the slope outside its 95\,\% interval and at $\ge 2$ s.e. (covariance scaled by "
+              r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$); inside: not resolved"),
     "forces": (r"fraction below the mean force equal across depth bands: spread $<0.05$ holds; a larger spread that a "
                r"$\chi^2$ test (95\,\%) rejects does not hold"),
     "periodic": r"internal slope within 5\,\% of $\rho_p\phi g$ and bottom force within 1\,\% of the weight",
@@ -168,11 +174,13 @@ def rule_trend(fit, expected_sign):
     if not (se > 0) or not math.isfinite(slope):
         return UNRESOLVED, {"z": math.nan}
     z = expected_sign * slope / se
-    if z > TREND_SIGNIFICANCE:
-        return HOLDS, {"z": z}
-    if z < -TREND_SIGNIFICANCE:
-        return FAILS, {"z": z}
-    return UNRESOLVED, {"z": z}
+    quantile = _number(fit["slope"].get("quantile_95"))
+    threshold = max(TREND_SIGNIFICANCE, quantile) if math.isfinite(quantile) else TREND_SIGNIFICANCE
+    if z > threshold:
+        return HOLDS, {"z": z, "threshold": threshold}
+    if z < -threshold:
+        return FAILS, {"z": z, "threshold": threshold}
+    return UNRESOLVED, {"z": z, "threshold": threshold}
 
 
 def chi2_quantile_95(dof):

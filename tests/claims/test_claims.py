@@ -160,6 +160,21 @@ class Trend(unittest.TestCase):
         self.assertEqual(claims.rule_trend(self.fit(1.5, 1.0), +1)[0], UNRESOLVED)
         self.assertEqual(claims.rule_trend(None, +1)[0], UNRESOLVED)
 
+    def test_an_error_estimated_from_few_points_needs_its_t_quantile(self):
+        # Four cases whose scatter set the error (nu = 2): 3 se is inside t(0.975, 2) = 4.30 se, so neither the
+        # sign nor its opposite is shown; 5 se is.
+        few = self.fit(3.0, 1.0)
+        few["slope"]["quantile_95"] = 4.302652729749462
+        self.assertEqual(claims.rule_trend(few, +1)[0], UNRESOLVED)
+        self.assertEqual(claims.rule_trend(few, -1)[0], UNRESOLVED)
+        few["slope"]["value"] = 5.0
+        self.assertEqual(claims.rule_trend(few, +1)[0], HOLDS)
+        self.assertEqual(claims.rule_trend(few, -1)[0], FAILS)
+        # The normal quantile (1.96) never lowers the rule's floor of 2 se.
+        normal = self.fit(1.98, 1.0)
+        normal["slope"]["quantile_95"] = 1.959963984540054
+        self.assertEqual(claims.rule_trend(normal, +1)[0], UNRESOLVED)
+
 
 class ContactForces(unittest.TestCase):
     def test_equal_fractions_hold(self):

@@ -76,61 +76,184 @@ TEST(StressRatioBound, KInfIsBoundedAtZeroAndFlagged) {
 
 // ---- the case summary over repeats ----
 
-// One repeat's k(s) fit as the case file holds it: a resolved decay reports k_inf, k_0 and ell; an
-// unresolved one reports nulls (stress_ratio_fit_json).
-json ratio_repeat(bool resolved, double k_inf) {
-  const json e = resolved ? json{{"value", k_inf}, {"std_error", 0.01}} : json{{"value", nullptr}, {"std_error", nullptr}};
-  const json k0 = resolved ? json{{"value", 1.0}, {"std_error", 0.05}} : json{{"value", nullptr}, {"std_error", nullptr}};
-  const json ell = resolved ? json{{"value", 0.04}, {"std_error", 0.005}} : json{{"value", nullptr}, {"std_error", nullptr}};
+// One repeat's k(s) fit as the case file holds it (stress_ratio_fit_json): the solver's numbers under
+// raw_estimates, the reported ones under estimates (null where the repeat's own fit does not resolve the
+// decay). `resolved` is the repeat's own verdict (ell > 2 of its fit's standard errors, among others).
+json ratio_repeat(bool resolved, double k_inf, double ell, double k_0 = 1.0, bool at_slab_bound = false,
+                  bool k_inf_at_bound = false) {
+  const json raw = {{"k_inf", {{"value", k_inf}, {"std_error", 0.01}}},
+                    {"k_0", {{"value", k_0}, {"std_error", 0.05}}},
+                    {"decay_length_m", {{"value", ell}, {"std_error", resolved ? 0.005 : 0.03}}}};
+  json reported = raw;
+  if (!resolved) {
+    reported["k_0"] = reported["decay_length_m"] = {{"value", nullptr}, {"std_error", nullptr}};
+    if (!at_slab_bound) reported["k_inf"] = {{"value", nullptr}, {"std_error", nullptr}};
+  }
   json r;
-  r["fits"]["stress_ratio"]["k_wall"] = {{"decay_resolved", resolved}, {"exponential_better_than_line", true},
-                                         {"k_inf_at_bound", false}, {"max_depth_m", 0.25},
-                                         {"estimates", {{"k_inf", e}, {"k_0", k0}, {"decay_length_m", ell}}}};
+  r["fits"]["stress_ratio"]["k_wall"] = {
+      {"decay_resolved", resolved}, {"decay_at_lower_bound", at_slab_bound}, {"exponential_better_than_line", true},
+      {"k_inf_at_bound", k_inf_at_bound}, {"max_depth_m", 0.25},
+      {"solver", {{"converged", true}, {"covariance_ok", true}}}, {"estimates", reported}, {"raw_estimates", raw}};
   return r;
 }
 
-// A decay resolved in one repeat of four: that repeat's k_inf is the value of the fill whose decay happened to
-// be resolved, not the case's, so the case reports k_inf as not resolved (it was "0.753 (1)" in the paper
-// profile's D8 row of Table 9 while k_0 and ell said n.r.). Three of four: the mean of those three.
-TEST(CaseSummary, KInfOfAMinorityOfRepeatsIsNotResolved) {
-  const json one_of_four = json::array({ratio_repeat(false, 0), ratio_repeat(false, 0), ratio_repeat(false, 0),
-                                        ratio_repeat(true, 0.75)});
-  const json s = stress_ratio_summary(one_of_four, "k_wall");
-  EXPECT_EQ(s.at("status"), "not resolved");
-  EXPECT_EQ(s.at("k_inf").at("status"), "not resolved");
-  EXPECT_TRUE(s.at("k_inf").at("value").is_null());
-  EXPECT_EQ(s.at("k_inf").at("repeats_with_value"), 1);
-  EXPECT_TRUE(s.at("k_0").at("value").is_null());
-
-  // Two of four is not most of them either.
-  const json two_of_four = json::array({ratio_repeat(false, 0), ratio_repeat(true, 0.6), ratio_repeat(false, 0),
-                                        ratio_repeat(true, 0.7)});
-  EXPECT_TRUE(stress_ratio_summary(two_of_four, "k_wall").at("k_inf").at("value").is_null());
-
-  const json three_of_four = json::array({ratio_repeat(true, 0.6), ratio_repeat(true, 0.7), ratio_repeat(false, 0),
-                                          ratio_repeat(true, 0.8)});
-  const json t = stress_ratio_summary(three_of_four, "k_wall");
-  EXPECT_EQ(t.at("status"), "resolved");
-  EXPECT_EQ(t.at("k_inf").at("status"), "ok");
-  EXPECT_EQ(t.at("k_inf").at("n"), 3);
-  EXPECT_NEAR(t.at("k_inf").at("value").get<double>(), 0.7, 1e-12);  // (0.6 + 0.7 + 0.8) / 3
-  EXPECT_NEAR(t.at("k_0").at("value").get<double>(), 1.0, 1e-12);
+double mean_of(std::initializer_list<double> v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
 }
 
-// The same rule for any repeat-level quantity; none at all stays "no value" (nothing to resolve), and one
-// repeat of one is that repeat's value.
-TEST(CaseSummary, AQuantityReportedByFewerThanHalfTheRepeatsIsNotResolved) {
+// Three repeats whose own fits resolve the decay and a fourth whose longer decay its fit does not (the paper
+// profile's D12 k_wall: 14.3, 14.0, 13.0 and 24.3 d). The case's decay is the mean of all four estimates, with
+// the four's scatter as its error; the mean of the three alone (the majority rule of before) dropped the
+// longest decay, a selection: 13.8 +- 0.4 d instead of 16 +- 3 d.
+TEST(CaseSummary, TheDecayIsTheMeanOfEveryRepeatsEstimate) {
+  const json repeats = json::array({ratio_repeat(true, 0.70, 0.0286, 0.98), ratio_repeat(true, 0.69, 0.0280, 1.08),
+                                    ratio_repeat(true, 0.71, 0.0260, 1.10), ratio_repeat(false, 0.70, 0.0486, 0.95)});
+  const json s = stress_ratio_summary(repeats, "k_wall");
+  EXPECT_EQ(s.at("status"), "resolved");
+  EXPECT_EQ(s.at("repeats_resolved"), 3);
+  EXPECT_EQ(s.at("repeats_usable"), 4);
+  EXPECT_EQ(s.at("decay_length_m").at("n"), 4);
+  EXPECT_NEAR(s.at("decay_length_m").at("value").get<double>(), mean_of({0.0286, 0.0280, 0.0260, 0.0486}), 1e-15);
+  EXPECT_NEAR(s.at("k_0").at("value").get<double>(), mean_of({0.98, 1.08, 1.10, 0.95}), 1e-15);
+  EXPECT_NEAR(s.at("k_inf").at("value").get<double>(), mean_of({0.70, 0.69, 0.71, 0.70}), 1e-15);
+  EXPECT_NEAR(s.at("k_drop").at("value").get<double>(), mean_of({0.98, 1.08, 1.10, 0.95}) - 0.70, 1e-12);
+  // Its error is the four estimates' scatter (sd/sqrt(4)), not any one fit's.
+  EXPECT_NEAR(s.at("decay_length_m").at("std_error").get<double>(), 0.00527, 5e-5);
+}
+
+// Four repeats none of whose own fits resolves the decay, but whose estimates agree (the paper profile's D8):
+// the repeats resolve it together; their scatter, not the single fits' errors, is what varies.
+TEST(CaseSummary, RepeatsThatAgreeResolveADecayNoSingleFitResolves) {
+  const json repeats = json::array({ratio_repeat(false, 0.78, 0.021), ratio_repeat(false, 0.76, 0.039),
+                                    ratio_repeat(false, 0.75, 0.024), ratio_repeat(false, 0.76, 0.039)});
+  const json s = stress_ratio_summary(repeats, "k_wall");
+  EXPECT_EQ(s.at("repeats_resolved"), 0);
+  EXPECT_EQ(s.at("status"), "resolved");
+  EXPECT_NEAR(s.at("decay_length_m").at("value").get<double>(), 0.03075, 1e-12);
+}
+
+// Estimates that scatter over zero (95 % interval of the four: 0.038 +- 0.075 m) are not a resolved decay,
+// whatever each fit said; nor is a case in which one repeat's decay runs beyond the profile (its ell is the
+// fit's extrapolation, not an estimate), nor one whose repeat fit ended on the slab-height bound.
+TEST(CaseSummary, ADecayIsNotResolvedWhenTheRepeatsDoNotDetermineIt) {
+  const json scattered = json::array({ratio_repeat(true, 0.7, 0.001), ratio_repeat(true, 0.7, 0.05),
+                                      ratio_repeat(true, 0.7, 0.002), ratio_repeat(true, 0.7, 0.1)});
+  const json s = stress_ratio_summary(scattered, "k_wall");
+  EXPECT_EQ(s.at("status"), "not resolved");
+  for (const char* q : {"k_inf", "k_0", "decay_length_m", "k_drop"}) {
+    EXPECT_EQ(s.at(q).at("status"), "not resolved") << q;
+    EXPECT_TRUE(s.at(q).at("value").is_null()) << q;
+  }
+  const json beyond = json::array({ratio_repeat(true, 0.7, 0.03), ratio_repeat(true, 0.7, 0.03),
+                                   ratio_repeat(false, 0.7, 0.40), ratio_repeat(true, 0.7, 0.03)});  // 0.40 > 0.25 m
+  const json b = stress_ratio_summary(beyond, "k_wall");
+  EXPECT_EQ(b.at("repeats_usable"), 3);
+  EXPECT_EQ(b.at("status"), "not resolved");
+  EXPECT_TRUE(b.at("k_inf").at("value").is_null());
+  const json one_at_bound = json::array({ratio_repeat(true, 0.7, 0.03), ratio_repeat(false, 0.8, 0.006, 1.5, true),
+                                         ratio_repeat(true, 0.7, 0.03), ratio_repeat(true, 0.7, 0.03)});
+  EXPECT_EQ(stress_ratio_summary(one_at_bound, "k_wall").at("status"), "not resolved");
+  EXPECT_TRUE(stress_ratio_summary(one_at_bound, "k_wall").at("k_inf").at("value").is_null());
+}
+
+// Every repeat's decay at the slab-height bound: no decay, but k_inf is the plateau below the top slab. A
+// k_inf on its bound 0 is not an estimate: not resolved, and k_drop with it.
+TEST(CaseSummary, APlateauKeepsKInfAndABoundKInfDoesNot) {
+  const json plateau = json::array({ratio_repeat(false, 0.80, 0.006, 1.5, true), ratio_repeat(false, 0.82, 0.006, 1.5, true)});
+  const json p = stress_ratio_summary(plateau, "k_wall");
+  EXPECT_EQ(p.at("status"), "not resolved");
+  EXPECT_TRUE(p.at("decay_length_m").at("value").is_null());
+  EXPECT_NEAR(p.at("k_inf").at("value").get<double>(), 0.81, 1e-12);
+  const json zero = json::array({ratio_repeat(true, 0.0, 0.03, 1.0, false, true), ratio_repeat(true, 0.1, 0.03),
+                                 ratio_repeat(true, 0.1, 0.031)});
+  const json z = stress_ratio_summary(zero, "k_wall");
+  EXPECT_EQ(z.at("status"), "resolved");
+  EXPECT_TRUE(z.at("k_inf").at("value").is_null());
+  EXPECT_EQ(z.at("k_drop").at("status"), "not resolved");
+  EXPECT_NEAR(z.at("decay_length_m").at("value").get<double>(), mean_of({0.03, 0.03, 0.031}), 1e-15);
+}
+
+// One repeat of one: that repeat's fit as reported (no repeat interval to judge on).
+TEST(CaseSummary, OneRepeatIsItsOwnFit) {
+  const json s = stress_ratio_summary(json::array({ratio_repeat(true, 0.7, 0.03)}), "k_wall");
+  EXPECT_EQ(s.at("status"), "resolved");
+  EXPECT_EQ(s.at("decay_length_m").at("status"), "one repeat");
+  const json u = stress_ratio_summary(json::array({ratio_repeat(false, 0.7, 0.03)}), "k_wall");
+  EXPECT_EQ(u.at("status"), "not resolved");
+  EXPECT_TRUE(u.at("k_inf").at("value").is_null());
+}
+
+// Any other repeat-level quantity: a value only where every repeat gives one (two of three is a selection);
+// none at all stays "no value" (nothing to resolve), and one repeat of one is that repeat's value.
+TEST(CaseSummary, AQuantityMissingInAnyRepeatIsNotResolved) {
   auto repeat = [](json v) { return json{{"q", v}}; };
-  const json minority = json::array({repeat(nullptr), repeat(2.0), repeat(nullptr)});
-  EXPECT_EQ(summary_over_repeats(minority, "/q").at("status"), "not resolved");
-  EXPECT_TRUE(summary_over_repeats(minority, "/q").at("value").is_null());
+  const json most = json::array({repeat(1.0), repeat(nullptr), repeat(3.0)});
+  EXPECT_EQ(summary_over_repeats(most, "/q").at("status"), "not resolved");
+  EXPECT_TRUE(summary_over_repeats(most, "/q").at("value").is_null());
+  EXPECT_EQ(summary_over_repeats(most, "/q").at("repeats_with_value"), 2);
   const json none = json::array({repeat(nullptr), repeat(nullptr)});
   EXPECT_EQ(summary_over_repeats(none, "/q").at("status"), "no value");
   const json single = json::array({repeat(2.0)});
   EXPECT_EQ(summary_over_repeats(single, "/q").at("status"), "one repeat");
-  const json most = json::array({repeat(1.0), repeat(nullptr), repeat(3.0)});
-  EXPECT_EQ(summary_over_repeats(most, "/q").at("status"), "ok");
-  EXPECT_NEAR(summary_over_repeats(most, "/q").at("value").get<double>(), 2.0, 1e-12);
+  const json all = json::array({repeat(1.0), repeat(2.0), repeat(3.0)});
+  EXPECT_EQ(summary_over_repeats(all, "/q").at("status"), "ok");
+  EXPECT_NEAR(summary_over_repeats(all, "/q").at("value").get<double>(), 2.0, 1e-12);
+}
+
+// ---- lambda not resolved ----
+
+// A hydrostatic bottom curve (sigma = rho g z: no saturation within the data) leaves lambda undetermined: noise
+// free, the solver stops near its upper bound 1e4 z_max; with noise of 1 Pa, at ~2700 z_max: neither is an
+// estimate. A Janssen curve saturating within the data (z_max = 5 lambda) gives one. A case reports lambda,
+// sigma_sat and k only where every repeat gives lambda and the repeats' interval excludes 0 (a paper-style
+// table printed "lambda/d = 970,000 +- 300,000" and k = (8 +- 7)e-5 for repeats of hydrostatic curves).
+TEST(LambdaResolved, AHydrostaticCurveGivesNoLambdaAndTheCaseSaysNotResolved) {
+  synthetic::Rng rng(3);
+  const double gamma = 0.6 * 2500 * 9.81, lambda = 0.05;
+  StressFitSettings settings;
+  settings.fixed_weight_density_Pa_m = gamma;
+  settings.diameter_m = 0.04;
+  settings.wall_friction = 0.3;
+  for (double noise : {0.0, 1.0}) {
+    const Curve hydrostatic = synthetic::curve(synthetic::depths(9, 0.25), [&](double z) { return gamma * z; }, noise, rng);
+    const StressFit h = fit_stress_model(hydrostatic, StressModel::Janssen, settings);
+    EXPECT_FALSE(h.lambda_usable) << "noise " << noise << " Pa: lambda = " << h.lambda_m.value << " +- " << h.lambda_m.std_error;
+  }
+  const Curve saturating = synthetic::curve(synthetic::depths(9, 0.25),
+                                            [&](double z) { return synthetic::janssen(z, gamma, lambda); }, 1.0, rng);
+  const StressFit j = fit_stress_model(saturating, StressModel::Janssen, settings);
+  EXPECT_TRUE(j.lambda_usable);
+  EXPECT_NEAR(j.lambda_m.value, lambda, 0.002);  // noise 1 Pa against sigma_sat = 736 Pa
+
+  auto repeat = [](bool usable, double value, double error) {
+    json r;
+    json& f = r["fits"]["bottom"]["janssen"];
+    for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k", "weight_density_Pa_m"})
+      f["estimates"][q] = {{"value", value}, {"std_error", error}};
+    f["lambda_usable"] = usable;
+    return r;
+  };
+  auto summary = [](const json& repeats) { return stress_source_summary(repeats, "bottom").at("janssen"); };
+  const json mixed = json::array({repeat(false, 2500.0, 900.0), repeat(true, 0.05, 0.001), repeat(false, 2500.0, 900.0)});
+  const json s = summary(mixed);
+  EXPECT_EQ(s.at("repeats_lambda_usable"), 1);
+  EXPECT_FALSE(s.at("lambda_resolved"));
+  for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
+    EXPECT_EQ(s.at(q).at("status"), "not resolved") << q;
+    EXPECT_TRUE(s.at(q).at("value").is_null()) << q;
+  }
+  EXPECT_EQ(s.at("weight_density_Pa_m").at("status"), "ok");  // gamma does not depend on lambda
+  // Usable in every repeat but scattered over 0 (mean 0.4, 95 % interval +- 1.3 m): not resolved either.
+  const json scattered = json::array({repeat(true, 0.01, 0.001), repeat(true, 1.0, 0.5), repeat(true, 0.02, 0.001)});
+  EXPECT_FALSE(summary(scattered).at("lambda_resolved"));
+  const json fine = json::array({repeat(true, 0.05, 0.002), repeat(true, 0.052, 0.002)});  // t(1) = 12.7: 0.051 +- 0.013
+  EXPECT_TRUE(summary(fine).at("lambda_resolved"));
+  EXPECT_NEAR(summary(fine).at("lambda_m").at("value").get<double>(), 0.051, 1e-12);
+  // One repeat: its own fit decides (lambda more than 2 of its standard errors from 0).
+  EXPECT_TRUE(summary(json::array({repeat(true, 0.05, 0.002)})).at("lambda_resolved"));
+  EXPECT_FALSE(summary(json::array({repeat(true, 0.05, 0.03)})).at("lambda_resolved"));
 }
 
 // ---- modified Janssen ----
