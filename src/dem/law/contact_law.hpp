@@ -12,7 +12,7 @@
 // Particle-particle and particle-wall contacts use the same code: a wall is the j side with infinite radius,
 // mass and inertia and zero velocity (docs/physics.md §2.6; LAMMPS granular_model.h ContactType PAIR/WALL).
 //
-// Conventions (docs/physics.md §2.1, with the tangential sign fixed so that friction opposes slip):
+// Conventions (docs/physics.md §2.1; friction opposes u, i's slip relative to j):
 //   n               unit normal from i towards j (towards the wall)
 //   overlap         delta_n = R_i + R_j - |r_j - r_i| > 0
 //   slip velocity   u = (v_i + w_i x R_i n) - (v_j - w_j x R_j n): velocity of i's surface relative to j's
