@@ -248,10 +248,13 @@ TEST(RollingLaw, RelativeOmegaIsEqualAndOppositeAndIgnoresTorsion) {
 }
 
 // Derived scales: the Beta-function collision time against the closed form of docs/physics.md §3,
-// t_c = C (m*/k_H)^{2/5} v^{-1/5}. The exact constant is C = 2 (2/5) B(2/5, 1/2) (5/4)^{2/5} = 3.2180
-// (Gamma functions evaluated here with std::tgamma, independently of GSL); docs/physics.md quotes 3.2145, which
-// is 0.11% low, so the comparison with the quoted value uses 0.2%. The collision tests check t_c against a
-// direct ODE integration, which is the non-circular check. The maximum overlap is
+// t_c = C (m*/k_H)^{2/5} v^{-1/5}. The exact constant is C = 2 (2/5) B(2/5, 1/2) (5/4)^{2/5} = 3.218065
+// (Gamma functions evaluated here with std::tgamma, independently of GSL's Beta): round-off, 1e-12.
+// docs/physics.md quotes C to 5 digits, 3.2181, and the second form 2.868 (m*^2/(R* E*^2 v))^{1/5} to 4: each is
+// held to half a unit of its last digit, 0.5e-4/3.218 = 1.6e-5 (2e-5) and 0.5e-3/2.868 = 1.7e-4 (2e-4).
+// The old quoted 3.2145 was 1.1e-3 low and fails the first by a factor 55. (hertz_collision_time is GSL's
+// closed form, not an integration: these tolerances are the quoted digits'. The collision tests check t_c
+// against a direct ODE integration, which is the non-circular check.) The maximum overlap is
 // (5 m* v^2 / (4 k_H))^{2/5} = (15 m* v^2 / (16 E* sqrt(R*)))^{2/5} (round-off).
 TEST(Scales, HertzCollisionTimeClosedForm) {
   const PairCoefficients c = particle_pair();
@@ -259,7 +262,10 @@ TEST(Scales, HertzCollisionTimeClosedForm) {
   for (double v : {0.05, 0.1, 1.0, 3.0}) {
     const double exact = 2 * 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9) * std::pow(1.25, 0.4);
     EXPECT_NEAR(hertz_collision_time(m, k, v) / (exact * std::pow(m / k, 0.4) * std::pow(v, -0.2)), 1.0, 1e-12);
-    EXPECT_NEAR(hertz_collision_time(m, k, v) / (3.2145 * std::pow(m / k, 0.4) * std::pow(v, -0.2)), 1.0, 2e-3);
+    EXPECT_NEAR(hertz_collision_time(m, k, v) / (3.2181 * std::pow(m / k, 0.4) * std::pow(v, -0.2)), 1.0, 2e-5);
+    const double e_star = c.effective_modulus_Pa, r_star = kRadius / 2;
+    EXPECT_NEAR(hertz_collision_time(m, k, v) / (2.868 * std::pow(m * m / (r_star * e_star * e_star * v), 0.2)), 1.0,
+                2e-4);
     EXPECT_NEAR(hertz_max_overlap(m, k, v) /
                     std::pow(15 * m * v * v / (16 * c.effective_modulus_Pa * std::sqrt(kRadius / 2)), 0.4),
                 1.0, 1e-12);
