@@ -245,8 +245,10 @@ DEM_LAW_INLINE PlainVec3 history_projected_on_plane(const PlainVec3& d, const Pl
 // tangent stiffness, damped force and Coulomb cap (two of the law's seven square roots and two of its ten
 // divisions, on the divider the kernel waits on) are not computed. The results are the same bits: with
 // gamma_t = 0 the damped force is never selected (`damping_ratio > 0` is false), so the selects return the
-// same values (tests/test_contact_laws.cpp checks it contact by contact). The force sweep picks it for a
-// scene without tangential damping (step/forces.cpp, the whitelist); the registry holds the general law.
+// same values (tests/test_contact_batch.cpp, ContactBatch.UndampedMindlinDeresiewiczGivesTheGeneralLawsBits-
+// AtZeroDamping, checks it contact by contact; tests/test_law_state.cpp over a whole run). The force sweep
+// picks it for a scene without tangential damping (step/forces.cpp, the whitelist); the registry holds the
+// general law.
 template <bool Damped>
 struct MindlinDeresiewiczModel {
   static constexpr const char* kName = "mindlin_deresiewicz";
