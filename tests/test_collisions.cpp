@@ -21,20 +21,19 @@ namespace {
 using test::kRadius;
 using test::sphere_mass;
 
-// Direct integration of m* d2(delta)/dt2 = -f_n, f_n = k (delta^{3/2} + p A sqrt(delta) d(delta)/dt), f_n >= 0,
-// from delta = 0 with d(delta)/dt = v, by RK4 with 2e5 steps per contact (step error ~ (h/t_c)^4, far below
-// every tolerance used here). Returns the contact duration (delta back to 0, interpolated) and the
+// Direct integration of m* d2(delta)/dt2 = -f_n(delta, d(delta)/dt) from delta = 0 with d(delta)/dt = v, by
+// RK4 with 2e5 steps per (elastic, Hertz constant k) contact time (step error ~ (h/t_c)^4 for a smooth force,
+// far below every tolerance used here). Returns the contact duration (delta back to 0, interpolated) and the
 // restitution -d(delta)/dt / v at that moment.
 struct OdeResult {
   double contact_time_s;
   double restitution;
 };
-OdeResult integrate_contact_ode(double mass_eff, double k, double A, double p, double v) {
+OdeResult integrate_contact_ode(double mass_eff, double k, double v, const std::function<double(double, double)>& f_n) {
   const double h = hertz_collision_time(mass_eff, k, v) / 2e5;
   auto accel = [&](double d, double rate) {
     if (d <= 0) return 0.0;
-    const double f = std::max(0.0, k * (d * std::sqrt(d) + p * A * std::sqrt(d) * rate));
-    return -f / mass_eff;
+    return -f_n(d, rate) / mass_eff;
   };
   double t = 0, d = 0, r = v;
   for (;;) {
@@ -52,6 +51,12 @@ OdeResult integrate_contact_ode(double mass_eff, double k, double A, double p, d
     d = d_new;
     r = r_new;
   }
+}
+// The viscoelastic law, f_n = k (delta^{3/2} + p A sqrt(delta) d(delta)/dt), f_n >= 0 (docs/physics.md §2.3).
+OdeResult integrate_contact_ode(double mass_eff, double k, double A, double p, double v) {
+  return integrate_contact_ode(mass_eff, k, v, [&](double d, double rate) {
+    return std::max(0.0, k * (d * std::sqrt(d) + p * A * std::sqrt(d) * rate));
+  });
 }
 
 struct Collision {
@@ -176,6 +181,57 @@ TEST(V2_ViscoelasticCollision, PrefactorOneVariant) {
   const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
   const double expected = test::mueller_poeschel_restitution(0.5, 2e-5, 1.0, k, sphere_mass() / 2);
   EXPECT_NEAR(pair_collision(s, 0.5, 100).restitution / expected, 1.0, 0.01);
+}
+
+// The Tsuji-type normal law (`normal: restitution`, LIGGGHTS hertz, docs/physics.md §2.8), written here from
+// the spec: f_n = k_H delta^{3/2} + gamma_n d(delta)/dt, not clamped, gamma_n = 2 sqrt(5/6) beta sqrt(S_n m*),
+// S_n = 2 E* sqrt(R* delta), beta = |ln e| / sqrt(ln^2 e + pi^2), with E* = E/(2(1-nu^2)) (like materials).
+double tsuji_damping(double e, double e_star, double radius_eff, double mass_eff, double delta) {
+  const double beta = -std::log(e) / std::sqrt(std::log(e) * std::log(e) + M_PI * M_PI);
+  return 2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2 * e_star * std::sqrt(radius_eff * delta) * mass_eff);
+}
+
+// Head-on pair collision and floor impact with the Tsuji-type law: its restitution is the scene's e at every
+// speed (docs/physics.md §2.8, "coefficientRestitution e"; velocity-independent since gamma_n ~ delta^{1/4}
+// makes the law scale-free). The analytic answer is checked two ways:
+//   * RK4 integration of the spec's law (above, 2e5 steps per contact) gives e to 1e-6 (its error with the
+//     delta^{1/4} onset was measured at 1e-7 or less, shrinking with h; nothing else is approximated);
+//   * the engine's collision at dt = t_c/200 (elastic t_c) at 0.1 and 1 m/s, pair (R* = R/2, m* = m/2) and
+//     floor (R* = R, m* = m), for e = 0.3, 0.6, 0.9.
+// Tolerance of the engine's value: velocity Verlet is second order only for a smooth force; this damping
+// switches on and off with a non-smooth delta^{1/4} and is not clamped (it pulls at the exit), and the step
+// in which the contact starts or ends is resolved only to within dt. The error is therefore first order: at
+// most about the impulse of one step of the damping force at entry (delta <= v dt, speed v) and at exit
+// (delta <= e v dt, speed e v), relative to the speeds, i.e. [gamma_n(v dt) + gamma_n(e v dt)] dt / m*
+// relative on e, computed below (8.0e-3 at e = 0.3, 3.9e-3 at 0.6, 8.5e-4 at 0.9; the same for pair and
+// floor and at any speed, the law being scale-free). Scans of 90 to 440 steps per contact stayed at least 3
+// times below it, with its first-order trend (e = 0.3: up to 4e-3, 1.7e-3, 1.0e-3 at about 100, 200, 400
+// steps). A damping without the sqrt(5/6) gives e 13%, 4.9% and 1.0% low (RK4), more than 10 times the bound.
+TEST(RestitutionLaw, HeadOnRestitutionIsTheScenesAtAnySpeed) {
+  const double steps_per_contact = 200;
+  for (double e : {0.3, 0.6, 0.9}) {
+    SystemSettings s = test::free_space_settings();
+    s.contact.normal = "restitution";
+    s.contact.restitution = e;
+    const double E = s.particle_material.youngs_modulus_Pa, nu = s.particle_material.poisson_ratio;
+    const double e_star = E / (2 * (1 - nu * nu));
+    for (bool wall : {false, true}) {
+      const double radius_eff = wall ? kRadius : kRadius / 2, mass_eff = wall ? sphere_mass() : sphere_mass() / 2;
+      const double k = 4.0 / 3.0 * e_star * std::sqrt(radius_eff);
+      for (double v : {0.1, 1.0}) {
+        SCOPED_TRACE("e = " + std::to_string(e) + (wall ? ", floor" : ", pair") + ", v = " + std::to_string(v));
+        const OdeResult ode = integrate_contact_ode(mass_eff, k, v, [&](double d, double rate) {
+          return k * d * std::sqrt(d) + tsuji_damping(e, e_star, radius_eff, mass_eff, d) * rate;
+        });
+        EXPECT_NEAR(ode.restitution / e, 1.0, 1e-6);
+        const double dt = hertz_collision_time(mass_eff, k, v) / steps_per_contact;
+        const double bound = (tsuji_damping(e, e_star, radius_eff, mass_eff, v * dt) +
+                              tsuji_damping(e, e_star, radius_eff, mass_eff, e * v * dt)) * dt / mass_eff;
+        const Collision c = wall ? wall_collision(s, v, steps_per_contact) : pair_collision(s, v, steps_per_contact);
+        EXPECT_NEAR(c.restitution / e, 1.0, bound);
+      }
+    }
+  }
 }
 
 // V3. Particle-wall impact (wall of the same material: R* = R, m* = m), eps against Mueller-Poeschel with
