@@ -152,6 +152,79 @@ TEST(TangentialLaw, MindlinDeresiewiczLoadingCurve) {
   EXPECT_GT(sliding_steps, 600);
 }
 
+// The tangential damping of both laws, one contact, against docs/physics.md's formulas computed here from E, nu
+// and mu (not from the law's coefficients). Sticking contact, delta_n = 1 um, history |delta_t| = 0.4 delta_t,max
+// along x, slip u_t in the tangent plane with a component across the history (so direction is tested too):
+//   Mindlin-Deresiewicz (§2.4): delta_t,max = mu (2-nu)/(2(1-nu)) delta_n, F_cn = k_H delta^{3/2} (elastic),
+//     F_t = -mu F_cn [1 - (1 - |d|/d_max)^{3/2}] d_hat - gamma_t [6 mu m* F_cn sqrt(1 - |d|/d_max)/d_max]^{1/2} u_t,
+//     capped at mu F_cn along F_ct + F_dt when the damping pushes it past (flagged sliding, history kept);
+//   linear spring (§2.8): k_t = 8 G* sqrt(R* delta_n), G* = E/(4(2-nu)(1+nu)), F_t = -k_t d - 2 gamma_t
+//     sqrt(k_t m*) u_t, the Coulomb cap k_t |d| <= mu |F_n| on the spring with the total normal force.
+// The normal force passed in has total = 1.3 x elastic, so that each law's choice of normal force shows.
+// Tolerance 1e-12 relative (same closed forms in another order; the code's mu E*/(4 G*) equals the
+// like-material delta_t,max to round-off). The damping term is over 30% of the force (asserted), so a wrong
+// prefactor (4 for 6 under the root, or 1 for 2 in the spring's) fails by orders of magnitude more.
+TEST(TangentialLaw, DampingForceFollowsTheSpec) {
+  const PairCoefficients c = particle_pair();
+  const double E = kGlassLike.youngs_modulus_Pa, nu = kGlassLike.poisson_ratio, mu = kGlassLike.sliding_friction;
+  const double delta_n = 1e-6, r_eff = kRadius / 2, m_eff = sphere_mass() / 2, gamma_t = 0.3;
+  const double e_star = E / (2 * (1 - nu * nu)), g_star = E / (4 * (2 - nu) * (1 + nu));
+  const double f_cn = 4.0 / 3.0 * e_star * std::sqrt(r_eff) * std::pow(delta_n, 1.5);
+  const NormalForce fn{f_cn, 1.3 * f_cn};
+  const ContactInput in = pair_input(delta_n);
+  const HertzViscoelastic hertz{0, 1.5};
+  ASSERT_NEAR(fn.elastic_N, hertz(c, in.plain(), 0).elastic_N, 1e-12 * f_cn);
+  const Vec3 d(0.4 * mu * (2 - nu) / (2 * (1 - nu)) * delta_n, 0, 0);
+  auto expect_vec = [](const PlainVec3& got, const Vec3& want) {
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(got.eigen()[a], want[a], 1e-12 * want.norm()) << "component " << a;
+  };
+
+  {  // Mindlin-Deresiewicz, damped, below the cap
+    const double d_max = mu * (2 - nu) / (2 * (1 - nu)) * delta_n, xi = 1 - d.norm() / d_max;
+    const Vec3 u(-4e-4, -6e-4, 0);
+    const Vec3 f_ct = -mu * f_cn * (1 - std::pow(xi, 1.5)) * d.normalized();
+    const Vec3 f_dt = -gamma_t * std::sqrt(6 * mu * m_eff * f_cn * std::sqrt(xi) / d_max) * u;
+    ASSERT_LT((f_ct + f_dt).norm(), mu * f_cn);
+    ASSERT_GT(f_dt.norm(), 0.3 * (f_ct + f_dt).norm());
+    PlainVec3 h(d);
+    bool sliding = true;
+    expect_vec(MindlinDeresiewicz{gamma_t}(c, in.plain(), fn, PlainVec3(u), &h, sliding), f_ct + f_dt);
+    EXPECT_FALSE(sliding);
+    // gamma_t = 0: no damping term, the elastic curve alone.
+    h = PlainVec3(d);
+    expect_vec(MindlinDeresiewicz{0}(c, in.plain(), fn, PlainVec3(u), &h, sliding), f_ct);
+    // Ten times the slip: F_ct + F_dt exceeds mu F_cn and is scaled back to it along its own direction.
+    const Vec3 fast = 10 * u;
+    const Vec3 past = f_ct - gamma_t * std::sqrt(6 * mu * m_eff * f_cn * std::sqrt(xi) / d_max) * fast;
+    ASSERT_GT(past.norm(), 1.5 * mu * f_cn);
+    h = PlainVec3(d);
+    sliding = false;
+    expect_vec(MindlinDeresiewicz{gamma_t}(c, in.plain(), fn, PlainVec3(fast), &h, sliding),
+               mu * f_cn * past.normalized());
+    EXPECT_TRUE(sliding);
+    EXPECT_EQ(h.eigen(), d);  // the history is not capped by the damping's cap
+  }
+  {  // linear spring, damped, spring below its cap
+    const double k_t = 8 * g_star * std::sqrt(r_eff * delta_n);
+    ASSERT_LT(k_t * d.norm(), mu * fn.total_N);
+    const Vec3 u(4e-3, -3e-3, 0);
+    const Vec3 expected = -k_t * d - 2 * gamma_t * std::sqrt(k_t * m_eff) * u;
+    ASSERT_GT((expected + k_t * d).norm(), 0.3 * expected.norm());
+    PlainVec3 h(d);
+    bool sliding = true;
+    expect_vec(MindlinLinearSpring{gamma_t}(c, in.plain(), fn, PlainVec3(u), &h, sliding), expected);
+    EXPECT_FALSE(sliding);
+    // Past the cap (here k_t |d| = 1.2 mu |F_n|, with the total normal force): the history is rescaled to
+    // mu |F_n| / k_t and the force is -mu |F_n| d_hat, without damping.
+    const Vec3 far = 1.2 * mu * fn.total_N / k_t * d.normalized();
+    h = PlainVec3(far);
+    expect_vec(MindlinLinearSpring{gamma_t}(c, in.plain(), fn, PlainVec3(u), &h, sliding),
+               -mu * fn.total_N * d.normalized());
+    EXPECT_TRUE(sliding);
+    EXPECT_NEAR(h.eigen().norm(), mu * fn.total_N / k_t, 1e-12 * far.norm());
+  }
+}
+
 // Friction opposes slip in any direction of the tangent plane (the sign convention of law/contact_law.hpp).
 TEST(TangentialLaw, FrictionOpposesSlip) {
   const PairCoefficients c = particle_pair();
