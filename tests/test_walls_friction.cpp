@@ -161,8 +161,7 @@ TEST(V8_RollingFriction, StopsAndStaysStopped) {
 //  * theta = 10 deg: tan(theta) = 0.18 < (7/2) mu = 1.05, so it rolls without slip at
 //    a = (5/7) g (sin(theta) - (mu_r/R) cos(theta)); slope of v(t) over 0.1 s, 1% (docs/physics.md) — the
 //    error is the spring ringing as in V8.
-//  * theta = 0.1 deg < theta_c = atan(mu_r/R) = 0.172 deg: rolling friction holds it; it moves less than
-//    1% of the distance a frictionless roller would cover.
+//  * theta = 0.1 deg < theta_c = atan(mu_r/R) = 0.172 deg: rolling friction holds it (see that test).
 //  * theta = 50 deg: tan(theta) = 1.19 > 1.05, so it slides: the centre accelerates at
 //    g (sin(theta) - mu cos(theta)) exactly (Coulomb force mu m g cos(theta)); 1%.
 TEST(V9_Incline, RollsAtTheAnalyticAcceleration) {
@@ -182,14 +181,51 @@ TEST(V9_Incline, RollsAtTheAnalyticAcceleration) {
   EXPECT_EQ(sys.wall_contacts().sliding[WallContacts::Floor][0], 0);
 }
 
+// V9 held: below theta_c the rolling resistance must hold the sphere still (w = 0), not let it creep.
+// Released at rest, the undamped tangential spring (gamma_t = 0) takes up the down-slope load
+// F = m g sin(theta) by ringing about its equilibrium; while the ringing's peak torque R F_t exceeds the
+// bound C = mu_r m g cos(theta) the sphere turns and the resistance dissipates, until the peak is below C
+// (measured: within 0.1 s). So it settles for 0.3 s first. Then, with the rotation held, the centre rings on
+// the floor contact's Mindlin spring k_t = 8 G* sqrt(R delta) (§2.4) at amplitude at most
+// x_a = (C/R - F)/k_t (5.9e-10 m; a larger one would exceed C and be dissipated) about a fixed point.
+// Criteria over the next 0.2 s (~145 periods 2 pi sqrt(m/k_t) = 1.4 ms):
+//   * mean |w| below 1e-9 rad/s (measured: round-off, ~1e-20);
+//   * the range of x below 3 x_a (the ringing spans 2 x_a), and the mean of x moves by less than x_a
+//     between the window's halves (the ringing averages out; measured ~1e-11 m).
+// A limiter that is viscous below its cap (M = -I w / dt, docs/physics.md §2.5) balances the spring's torque
+// R F only with w = R F dt / I, i.e. it creeps at R w = (5/2) g sin(theta) dt = 7.2e-7 m/s: mean |w| = 7e-4
+// rad/s, the halves' means 7e-8 m apart and a range of 1.4e-7 m, each over 80 times its bound (measured so
+// with the limiter made viscous on purpose, not committed). The 1% of a free roll, 2.4e-6 m, that this test
+// used to allow would have passed it.
 TEST(V9_Incline, HeldBelowTheRollingFrictionAngle) {
   const double theta = 0.1 * M_PI / 180, mu_r = 3e-6;
   ASSERT_LT(std::tan(theta), mu_r / kRadius);
   System sys = sphere_on_floor(floor_settings(theta, "own_omega", mu_r), Vec3::Zero(), Vec3::Zero());
-  const double duration = 0.2;
-  sys.run_for(duration);
-  const double free_roll = 0.5 * 5.0 / 7.0 * kGravity * std::sin(theta) * duration * duration;
-  EXPECT_LT(std::abs(sys.particles().position[0].x()), 0.01 * free_roll);
+  sys.run_for(0.3);
+  const double m = sphere_mass(), dt = sys.settings().dt_s;
+  const double load = m * kGravity * std::sin(theta), bound = mu_r * m * kGravity * std::cos(theta);
+  const double overlap = sys.wall_contacts().overlap_m[WallContacts::Floor][0];
+  ASSERT_GT(overlap, 0);
+  const double k_t = 8 * sys.particle_wall().effective_shear_modulus_Pa * std::sqrt(kRadius * overlap);
+  const double x_amplitude = (bound / kRadius - load) / k_t;
+  const double creep_speed = kRadius * (kRadius * load * dt / sys.particles().inertia[0]);
+  const Particles& p = sys.particles();
+  const int steps = static_cast<int>(0.2 / dt);
+  double sum_w = 0, first_half = 0, second_half = 0;
+  double x_min = p.position[0].x(), x_max = x_min;
+  for (int s = 0; s < steps; ++s) {
+    sys.step();
+    sum_w += p.angular_velocity[0].norm();
+    (s < steps / 2 ? first_half : second_half) += p.position[0].x();
+    x_min = std::min(x_min, p.position[0].x());
+    x_max = std::max(x_max, p.position[0].x());
+  }
+  EXPECT_LT(sum_w / steps, 1e-9) << "the sphere turns below the rolling friction angle";
+  EXPECT_LT(x_max - x_min, 3 * x_amplitude);
+  EXPECT_LT(std::abs(second_half - first_half) / (steps / 2), x_amplitude) << "the sphere creeps";
+  // The bounds separate held from creeping by a wide margin: the creep's shift of the halves' means is
+  // over 100 times x_a.
+  EXPECT_GT(creep_speed * 0.1, 100 * x_amplitude);
 }
 
 TEST(V9_Incline, SlidesAboveTheFrictionLimit) {
