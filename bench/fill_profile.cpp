@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
     std::filesystem::remove(out_path);
     PhaseProfiler p;
     const double start_s = cpu_seconds();
-    const int code = dem::run_feeding(scene, out_path, threads, /*quiet=*/true, /*resume=*/false, &p);
+    const int code = dem::run_feeding(scene, out_path, threads, /*quiet=*/true, dem::ResumeMode::Start, &p);
     const double total_s = cpu_seconds() - start_s;
     if (code != 0) return code;
     const dem::SettleSettings& settle = scene.feeding.settle;

@@ -166,6 +166,42 @@ output: {sample_interval: 0.001}
   EXPECT_EQ(b.feeding.settle.max_time_s, 0.1);
 }
 
+// What a resume compares (protocol/feeding.cpp): the changed keys of two resolved scenes, in the scene's order,
+// each with both values in their shortest form; a key only one has is "(absent)" in the other.
+TEST(Scene, ChangesNameEachDifferingKeyWithBothValues) {
+  const std::string a = scene_to_yaml(parse(R"(
+container: {side: cylinder, diameter: 0.04}
+particles: {list: [{position: [0, 0, 0.01]}, {position: [0, 0, 0.02]}]}
+feeding: {particles: 10, batches: 2}
+)"));
+  EXPECT_TRUE(scene_changes(a, a).empty());
+  const std::string b = scene_to_yaml(parse(R"(
+seed: 3
+container: {side: cylinder, diameter: 0.04}
+particles: {material: {sliding_friction: 0.6}, list: [{position: [0, 0, 0.01]}, {position: [0, 0.001, 0.02]}]}
+feeding: {particles: 10, batch_size: 5}
+)"));
+  const std::vector<SceneChange> c = scene_changes(a, b);
+  ASSERT_EQ(c.size(), 6u);
+  auto expect = [&](std::size_t k, const std::string& key, const std::string& old_value, const std::string& new_value) {
+    EXPECT_EQ(c[k].key, key);
+    EXPECT_EQ(c[k].old_value, old_value) << key;
+    EXPECT_EQ(c[k].new_value, new_value) << key;
+  };
+  expect(0, "seed", "1", "3");
+  expect(1, "particles.material.sliding_friction", "0.3", "0.6");
+  expect(2, "particles.list[1].position", "[0, 0, 0.02]", "[0, 0.001, 0.02]");
+  expect(3, "walls.material.sliding_friction", "0.3", "0.6");  // the wall material defaults to the particles'
+  expect(4, "feeding.batches", "2", "(absent)");
+  expect(5, "feeding.batch_size", "(absent)", "5");
+  // Only these keys may differ between a checkpoint's scene and its resume (docs/run-file.md, "The checkpoint").
+  for (const std::string key : {"output.sample_interval", "output.sample_times", "time.duration",
+                                "time.allow_unstable", "check.impact_speed", "measure.slab_height"})
+    EXPECT_FALSE(affects_feeding_state(key)) << key;
+  for (const std::string key : {"seed", "time.step", "neighbor.skin", "feeding.settle.max_time", "particles.list[0].radius"})
+    EXPECT_TRUE(affects_feeding_state(key)) << key;
+}
+
 // docs/scene.md documents every key: every key of a resolved scene (scene_to_yaml writes them all, feeding
 // included) appears in the page, either as its full dotted path or as its own name in the table of its
 // parent (materials, list elements).

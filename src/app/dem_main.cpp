@@ -1,6 +1,6 @@
 // dem: the command-line front end of the engine.
 //   dem check SCENE [--set key=value ...] [--json]    validate a scene and print its derived scales
-//   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume]
+//   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume [--restart-if-changed]]
 //   dem profile RUN.h5 [--slab-height H] [--out PROFILE.h5]  recompute the final packing's slab profile
 //   dem xdmf RUN.h5                                       (re)write RUN.xdmf for ParaView (dem run writes it too)
 // Exit codes: 0 success, 1 bad input (scene, options, files), 2 the simulation failed (blow-up, particle lost).
@@ -98,7 +98,7 @@ int plain_run(const dem::Scene& scene, dem::RunFile& out, int threads, bool quie
 }
 
 int run_command(const std::string& scene_path, const std::vector<std::string>& overrides, const std::string& out_path,
-                int threads, bool quiet, bool resume) {
+                int threads, bool quiet, dem::ResumeMode resume) {
   const dem::Scene scene = dem::load_scene(scene_path, overrides);
   if (threads > 0) omp_set_num_threads(threads);
   const int used_threads = omp_get_max_threads();
@@ -106,7 +106,8 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
   if (scene.feeding.enabled) {
     code = dem::run_feeding(scene, out_path, used_threads, quiet, resume);
   } else {
-    if (resume) std::cerr << "dem: --resume ignored: the scene has no feeding protocol (nothing to resume)\n";
+    if (resume != dem::ResumeMode::Start)
+      std::cerr << "dem: --resume ignored: the scene has no feeding protocol (nothing to resume)\n";
     dem::RunFile out(out_path, scene, used_threads);
     try {
       code = plain_run(scene, out, used_threads, quiet);
@@ -153,7 +154,7 @@ int main(int argc, char** argv) {
   std::string scene_path, out_path;
   std::vector<std::string> overrides;
   int threads = 0;
-  bool quiet = false, resume = false, json = false;
+  bool quiet = false, resume = false, restart_if_changed = false, json = false;
 
   CLI::App* check = app.add_subcommand("check", "validate a scene and print its derived scales");
   check->add_option("scene", scene_path, "scene file (YAML)")->required();
@@ -168,7 +169,12 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-t", threads, "OpenMP threads (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
-  run->add_flag("--resume", resume, "continue a killed feeding run from its last finished batch");
+  CLI::Option* resume_flag =
+      run->add_flag("--resume", resume, "continue a killed feeding run from its last finished batch");
+  run->add_flag("--restart-if-changed", restart_if_changed,
+                "with --resume: a checkpoint or finished run made with another scene is removed and the run starts "
+                "from the beginning (without it, such a resume is refused)")
+      ->needs(resume_flag);
 
   std::string run_path;
   double slab_height_m = 0;
@@ -196,7 +202,12 @@ int main(int argc, char** argv) {
   }
   try {
     if (*check) return check_command(scene_path, overrides, quiet, json);
-    if (*run) return run_command(scene_path, overrides, out_path, threads, quiet, resume);
+    if (*run) {
+      const dem::ResumeMode mode = !resume ? dem::ResumeMode::Start
+                                   : restart_if_changed ? dem::ResumeMode::ResumeOrRestart
+                                                        : dem::ResumeMode::Resume;
+      return run_command(scene_path, overrides, out_path, threads, quiet, mode);
+    }
     if (*profile) return profile_command(run_path, slab_height_m, out_path, quiet);
     if (*xdmf) {
       std::cout << dem::write_xdmf(run_path) << "\n";

@@ -84,8 +84,8 @@ const ObservedRun& observed_run() {
     const std::string plain = (dir / "plain.h5").string(), observed = (dir / "observed.h5").string();
     fs::remove(plain);
     fs::remove(observed);
-    if (dem::run_feeding(r->scene, plain, 1, true, false) != 0) throw std::runtime_error("plain run failed");
-    if (dem::run_feeding(r->scene, observed, 1, true, false, &r->observer) != 0)
+    if (dem::run_feeding(r->scene, plain, 1, true, dem::ResumeMode::Start) != 0) throw std::runtime_error("plain run failed");
+    if (dem::run_feeding(r->scene, observed, 1, true, dem::ResumeMode::Start, &r->observer) != 0)
       throw std::runtime_error("observed run failed");
     const auto a = all_datasets(plain), b = all_datasets(observed);
     if (a.empty()) throw std::runtime_error("no datasets in " + plain);

@@ -1,6 +1,9 @@
 // Program tests of the feeding protocol (label program), on the built `dem`:
 //   * a feeding run killed with SIGKILL after its first checkpoint and resumed with --resume writes the same
 //     run file, bit for bit, as an uninterrupted run (/batches, /profile, /particles, /contacts)
+//   * --resume refuses a checkpoint made with another scene (or one without the record of its scene), naming the
+//     first changed key with its old and new values, and leaves the checkpoint as it was; a change only in
+//     keys no batch depends on resumes bitwise; --restart-if-changed starts such a run afresh
 //   * the same seed gives the same numbers, another seed another packing
 //   * the two base scenes of the study (scaled down) run through `dem run` and `dem profile`; the profile file
 //     has the documented datasets; `dem profile` on an unfinished or a missing file exits 1 with a message
@@ -102,6 +105,90 @@ TEST(KillAndResume, ResumedRunIsBitwiseTheUninterruptedRun) {
   fs::remove(killed);
   fs::remove(out);
   fs::remove(err);
+}
+
+// Starts `dem ARGS` and kills it with SIGKILL as soon as its first checkpoint is in place (mid-run).
+void kill_after_first_checkpoint(const std::vector<std::string>& args, const std::string& run) {
+  const fs::path out = run + ".stdout", err = run + ".stderr";
+  const pid_t pid = spawn_dem(args, out, err);
+  const auto start = std::chrono::steady_clock::now();
+  while (!fs::exists(run + ".ckpt")) {
+    int status = 0;
+    ASSERT_NE(::waitpid(pid, &status, WNOHANG), pid) << "dem exited before its first checkpoint: " << read_text(err);
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(120)) << "no checkpoint appeared";
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(wait_code(pid), -SIGKILL);
+  fs::remove(out);
+  fs::remove(err);
+}
+
+// A checkpoint as a dem before this check wrote it: without the root attribute scene_yaml.
+void drop_scene_record(const std::string& checkpoint) {
+  const hid_t f = H5Fopen(checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0) << checkpoint;
+  EXPECT_GE(H5Adelete(f, "scene_yaml"), 0);
+  H5Fclose(f);
+}
+
+TEST(KillAndResume, ResumeWithAnotherSceneIsRefusedAndNamesTheKey) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string run = temp_path("changed");
+  const std::string checkpoint = run + ".ckpt", saved = run + ".ckpt.saved";
+  std::vector<std::string> args = {"run", kCylinderScene, "--out", run, "--threads", "1"};
+  const auto overrides = small_feeding();
+  args.insert(args.end(), overrides.begin(), overrides.end());
+  kill_after_first_checkpoint(concat(args, {"--quiet"}), run);
+  ASSERT_TRUE(fs::exists(checkpoint));
+  fs::copy_file(checkpoint, saved, fs::copy_options::overwrite_existing);
+  const std::vector<std::string> resume = concat(args, {"--resume"});
+
+  // The reviewer's case: batch 1 ran with mu = 0.3; resuming with mu = 0.6 would mix the two.
+  const Result changed = run_dem(concat(resume, sets({"particles.material.sliding_friction=0.6"})));
+  EXPECT_EQ(changed.code, 1) << changed.err;
+  EXPECT_NE(changed.err.find("cannot resume " + run + " from its checkpoint " + checkpoint), std::string::npos)
+      << changed.err;
+  EXPECT_NE(changed.err.find("scene key 'particles.material.sliding_friction' was 0.3, now 0.6"), std::string::npos)
+      << changed.err;
+  EXPECT_EQ(read_text(checkpoint), read_text(saved)) << "a refused resume must leave the checkpoint as it was";
+  EXPECT_FALSE(fs::exists(run));
+  EXPECT_EQ(status_of(run + ".part"), "running") << "a refused resume must not rewrite the unfinished run file";
+  // Another seed is another scene too.
+  const Result seed = run_dem(concat(resume, sets({"seed=8"})));
+  EXPECT_EQ(seed.code, 1);
+  EXPECT_NE(seed.err.find("scene key 'seed' was 1, now 8"), std::string::npos) << seed.err;
+
+  // Keys no batch depends on (plain-run output, the stability check's speed) may change: bitwise the same run.
+  const std::vector<std::string> harmless_keys = sets({"output.sample_interval=0.01", "check.impact_speed=1.5"});
+  const Result harmless = run_dem(concat(resume, harmless_keys));
+  ASSERT_EQ(harmless.code, 0) << harmless.err;
+  EXPECT_NE(harmless.err.find("only in keys no batch depends on"), std::string::npos) << harmless.err;
+  EXPECT_NE(harmless.err.find("resuming"), std::string::npos) << harmless.err;
+  expect_identical(reference, run);
+  // A finished run of another scene is not taken for this one's result either.
+  const Result finished = run_dem(concat(concat(resume, harmless_keys), sets({"feeding.settle.max_time=0.1"})));
+  EXPECT_EQ(finished.code, 1) << finished.err;
+  EXPECT_NE(finished.err.find(run + " is a finished run of another scene: scene key 'feeding.settle.max_time' was 0.12, now 0.1"),
+            std::string::npos) << finished.err;
+
+  // A checkpoint without the record (an older dem's) cannot be checked: refused, and kept.
+  fs::remove(run);
+  fs::copy_file(saved, checkpoint, fs::copy_options::overwrite_existing);
+  drop_scene_record(checkpoint);
+  const Result old = run_dem(resume);
+  EXPECT_EQ(old.code, 1) << old.err;
+  EXPECT_NE(old.err.find("no record of the scene it was made with"), std::string::npos) << old.err;
+  EXPECT_TRUE(fs::exists(checkpoint));
+  // --restart-if-changed (the pipeline's): the unverifiable checkpoint is removed and the run starts afresh.
+  const Result restarted = run_dem(concat(resume, {"--restart-if-changed"}));
+  ASSERT_EQ(restarted.code, 0) << restarted.err;
+  EXPECT_NE(restarted.err.find("removed the checkpoint " + checkpoint), std::string::npos) << restarted.err;
+  EXPECT_EQ(restarted.err.find("resuming"), std::string::npos) << restarted.err;
+  expect_identical(reference, run);
+  EXPECT_FALSE(fs::exists(checkpoint));
+  fs::remove(run);
+  fs::remove(saved);
 }
 
 TEST(Seeds, SameSeedSameNumbersOtherSeedOtherPacking) {

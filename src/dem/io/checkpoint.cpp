@@ -94,7 +94,8 @@ void read_system_state(const h5::Group& root, System& system) {
   wc.history[WallContacts::Cylinder] = read_histories(wg, "cylinder_history", layout, p.size());
 }
 
-void write_checkpoint(const std::string& out, const System& system, const gsl_rng* rng, const ProtocolState& st) {
+void write_checkpoint(const std::string& out, const std::string& scene_yaml, const System& system, const gsl_rng* rng,
+                      const ProtocolState& st) {
   const std::string final_path = checkpoint_path(out);
   const std::string tmp = final_path + ".tmp";
   try {
@@ -104,6 +105,7 @@ void write_checkpoint(const std::string& out, const System& system, const gsl_rn
     root.set_attribute("time_s", system.time_s());
     root.set_attribute("steps", static_cast<std::int64_t>(system.step_count()));
     root.set_attribute("wall_time_s", st.wall_time_s);
+    root.set_attribute("scene_yaml", scene_yaml);
     write_system_state(root, system);
     const auto* bytes = static_cast<const unsigned char*>(gsl_rng_state(rng));
     std::vector<std::int64_t> state(bytes, bytes + gsl_rng_size(rng));
@@ -116,6 +118,13 @@ void write_checkpoint(const std::string& out, const System& system, const gsl_rn
     throw;
   }
   std::filesystem::rename(tmp, final_path);
+}
+
+std::optional<std::string> checkpoint_scene_yaml(const std::string& out) {
+  const h5::File f(checkpoint_path(out), h5::Mode::Read);
+  const h5::Group root = f.root();
+  if (!root.has_attribute("scene_yaml")) return std::nullopt;
+  return root.attribute_string("scene_yaml");
 }
 
 ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng) {

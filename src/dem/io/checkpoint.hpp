@@ -1,10 +1,11 @@
 // The feeding protocol's checkpoint (docs/run-file.md, "Checkpoint"): a separate HDF5 file, OUT.ckpt, with
 // the whole state after the last finished batch, so that a resumed run is bitwise the uninterrupted one:
 // particles, neighbour list with its contact histories, wall-contact histories, the random generator's
-// state and the batch table.
+// state and the batch table, and the resolved scene it was made with (a resume checks it against its own).
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,14 @@ struct ProtocolState {
 std::string checkpoint_path(const std::string& out);
 
 // Written under a temporary name and renamed into place, so a kill at any moment leaves either the previous
-// or the new checkpoint, never a half-written one.
-void write_checkpoint(const std::string& out, const System& system, const gsl_rng* rng, const ProtocolState& st);
+// or the new checkpoint, never a half-written one. `scene_yaml` is the run's resolved scene (scene_to_yaml),
+// stored as the root attribute scene_yaml.
+void write_checkpoint(const std::string& out, const std::string& scene_yaml, const System& system, const gsl_rng* rng,
+                      const ProtocolState& st);
+
+// The resolved scene the checkpoint of the run `out` was made with; empty for a checkpoint written before
+// checkpoints recorded it. Throws h5::Error if the checkpoint cannot be read.
+std::optional<std::string> checkpoint_scene_yaml(const std::string& out);
 
 // Restores the checkpoint of the run `out` into an empty `system` and into `rng`; returns the progress.
 ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng);

@@ -238,6 +238,11 @@ bool RunFile::is_finished(const std::string& path) {
   }
 }
 
+std::string RunFile::stored_scene_yaml(const std::string& path) {
+  const h5::File f(path, h5::Mode::Read);
+  return f.root().attribute_string("scene_yaml");
+}
+
 void RunFile::fail(const std::string& message) {
   h5::Group root = file_.root();
   root.set_attribute("status", "failed");

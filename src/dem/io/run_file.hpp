@@ -40,6 +40,8 @@ class RunFile {
   void mark_interrupted();
   // Whether `path` is a readable run file whose status is "finished" (an unreadable file is not).
   static bool is_finished(const std::string& path);
+  // The resolved scene a run file was written with (its scene_yaml attribute). Throws h5::Error.
+  static std::string stored_scene_yaml(const std::string& path);
   // Where the file is while the run goes on.
   static std::string partial_path(const std::string& path) { return path + ".part"; }
 

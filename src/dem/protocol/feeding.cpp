@@ -114,21 +114,81 @@ void print_batch_line(const BatchRecord& r, std::int64_t batch_number, const Set
 }
 
 // ---------------------------------------------------------------- the steps of run_feeding
+// "scene key 'K' was OLD, now NEW (and 2 more: K2, K3)": the first of `changes` (not empty) and the others' keys.
+std::string describe_changes(const std::vector<SceneChange>& changes) {
+  const SceneChange& first = changes.front();
+  std::string text = "scene key '" + first.key + "' was " + first.old_value + ", now " + first.new_value;
+  if (changes.size() == 1) return text;
+  text += " (and " + std::to_string(changes.size() - 1) + " more: ";
+  constexpr std::size_t kNamed = 5;
+  for (std::size_t k = 1; k < changes.size() && k <= kNamed; ++k) text += (k > 1 ? ", " : "") + changes[k].key;
+  return text + (changes.size() > kNamed + 1 ? ", ...)" : ")");
+}
+
 // A file at out_path is always a finished run (RunFile renames it into place only when it is complete).
-// Resuming it does nothing, even if a kill between that rename and the checkpoint's removal left one behind.
-bool already_finished(const std::string& out_path, bool quiet) {
+// Resuming it does nothing, even if a kill between that rename and the checkpoint's removal left one behind,
+// provided it is a run of this very scene (every key: the file is the result of the scene it stores). One of
+// another scene is refused, or with ResumeOrRestart run afresh (RunFile replaces it).
+bool already_finished(const std::string& out_path, const std::string& scene_yaml, ResumeMode mode, bool quiet) {
   if (!RunFile::is_finished(out_path)) return false;  // missing or unreadable: run it (again)
+  const std::vector<SceneChange> changes = scene_changes(RunFile::stored_scene_yaml(out_path), scene_yaml);
+  if (!changes.empty()) {
+    const std::string why = out_path + " is a finished run of another scene: " + describe_changes(changes);
+    if (mode == ResumeMode::Resume)
+      throw SceneError("cannot resume: " + why +
+                       "; run without --resume to replace it, or with --resume --restart-if-changed");
+    std::cerr << "dem: " << why << "; running it afresh\n";
+    return false;
+  }
   std::filesystem::remove(checkpoint_path(out_path));
   if (!quiet) std::cerr << "dem: " << out_path << " is already finished; nothing to resume\n";
   return true;
 }
 
+// Why the checkpoint of out_path cannot continue a run of the scene `scene_yaml`; empty when it can. It can when
+// the scene it was made with differs at most in keys no batch depends on (affects_feeding_state): the resumed
+// run is then bitwise the uninterrupted run of this scene. A checkpoint without the record (written by a dem
+// before checkpoints stored their scene) cannot be checked, and is treated as made with another scene.
+std::string checkpoint_mismatch(const std::string& out_path, const std::string& scene_yaml, bool quiet) {
+  const std::optional<std::string> stored = checkpoint_scene_yaml(out_path);
+  if (!stored)
+    return "it holds no record of the scene it was made with (written by an older dem), so it cannot be checked "
+           "against this scene";
+  std::vector<SceneChange> changes = scene_changes(*stored, scene_yaml);
+  std::vector<SceneChange> harmless;
+  for (auto it = changes.begin(); it != changes.end();)
+    if (affects_feeding_state(it->key)) ++it;
+    else {
+      harmless.push_back(*it);
+      it = changes.erase(it);
+    }
+  if (!changes.empty()) return "it was made with another scene: " + describe_changes(changes);
+  if (!harmless.empty() && !quiet)
+    std::cerr << "dem: the scene differs from the checkpoint's only in keys no batch depends on: "
+              << describe_changes(harmless) << "\n";
+  return "";
+}
+
 // The state to start from: the checkpoint's when resuming one, else the empty system.
-ProtocolState start_or_resume(System& system, gsl_rng* rng, const Scene& scene, const std::string& out_path,
-                              bool resume, bool quiet) {
-  const bool have_checkpoint = resume && std::filesystem::exists(checkpoint_path(out_path));
-  if (resume && !have_checkpoint && !quiet)
+ProtocolState start_or_resume(System& system, gsl_rng* rng, const Scene& scene, const std::string& scene_yaml,
+                              const std::string& out_path, ResumeMode mode, bool quiet) {
+  const std::string checkpoint = checkpoint_path(out_path);
+  bool have_checkpoint = mode != ResumeMode::Start && std::filesystem::exists(checkpoint);
+  if (mode != ResumeMode::Start && !have_checkpoint && !quiet)
     std::cerr << "dem: no checkpoint for " << out_path << ": starting from the beginning\n";
+  if (have_checkpoint) {
+    const std::string mismatch = checkpoint_mismatch(out_path, scene_yaml, quiet);
+    if (!mismatch.empty()) {
+      if (mode == ResumeMode::Resume)
+        throw SceneError("cannot resume " + out_path + " from its checkpoint " + checkpoint + ": " + mismatch +
+                         "; resume with the scene it was made with, or start afresh (dem run without --resume, "
+                         "or with --resume --restart-if-changed)");
+      std::filesystem::remove(checkpoint);
+      std::cerr << "dem: removed the checkpoint " << checkpoint << ": " << mismatch << "; starting " << out_path
+                << " from the beginning\n";
+      have_checkpoint = false;
+    }
+  }
   if (!have_checkpoint) {
     system.prepare();
     return {};
@@ -166,11 +226,11 @@ SettleResult feed_batch(System& system, const Scene& scene, gsl_rng* rng, std::i
 
 // The checkpoint first, then the run file's /batches: a kill between the two leaves a checkpoint one batch
 // ahead of the run file, which a resume rewrites from the checkpoint.
-void save_progress(RunFile& out, const std::string& out_path, const System& system, const gsl_rng* rng,
-                   const ProtocolState& st, FeedingObserver* observer) {
+void save_progress(RunFile& out, const std::string& out_path, const std::string& scene_yaml, const System& system,
+                   const gsl_rng* rng, const ProtocolState& st, FeedingObserver* observer) {
   {
     const ObservedPhase phase(observer, FeedingPhase::Checkpoint);
-    write_checkpoint(out_path, system, rng, st);
+    write_checkpoint(out_path, scene_yaml, system, rng, st);
   }
   const ObservedPhase phase(observer, FeedingPhase::RunFileOutput);
   out.write_batches(st.batches);
@@ -197,14 +257,16 @@ int report_interrupted(RunFile& out, const std::string& out_path, const Protocol
 
 }  // namespace
 
-int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume,
+int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, ResumeMode resume,
                 FeedingObserver* observer) {
   RunClock clock;
   const StopSignals stop_signals;
   System system = make_system(scene);
   Rng rng = make_rng(scene.seed);
-  if (resume && already_finished(out_path, quiet)) return 0;
-  ProtocolState st = start_or_resume(system, rng.get(), scene, out_path, resume, quiet);
+  // What the checkpoints record, and a resume checks: the resolved scene (seed included), as the run file stores it.
+  const std::string scene_yaml = scene_to_yaml(scene);
+  if (resume != ResumeMode::Start && already_finished(out_path, scene_yaml, resume, quiet)) return 0;
+  ProtocolState st = start_or_resume(system, rng.get(), scene, scene_yaml, out_path, resume, quiet);
   clock.before_s = st.wall_time_s;
   // The run file (out_path.part until it is finished) is rewritten from the checkpoint on resume: it can
   // always be regenerated, whatever state a kill left it in.
@@ -224,7 +286,7 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
       const std::uint64_t steps_before = system.step_count();
       const SettleResult settled = feed_batch(system, scene, rng.get(), b, st, observer);
       st.wall_time_s = clock.total_s();
-      save_progress(out, out_path, system, rng.get(), st, observer);
+      save_progress(out, out_path, scene_yaml, system, rng.get(), st, observer);
       if (!settled.settled)
         std::cerr << "dem: warning: batch " << b + 1 << " did not meet the settling criterion within "
                   << feed.settle.max_time_s << " s (feeding.settle.max_time); recorded as unsettled\n";

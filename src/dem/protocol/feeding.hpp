@@ -11,11 +11,20 @@
 
 namespace dem {
 
-// Runs a feeding scene to the end, writing `out_path`. With `resume`, continues from the checkpoint
-// out_path.ckpt (the batches after the last finished one). Returns the process exit code: 0, or 128 + the
+// What run_feeding does with an earlier attempt at out_path (docs/run-file.md, "The checkpoint").
+enum class ResumeMode {
+  Start,            // from the beginning (an older file at out_path is replaced)
+  Resume,           // from the checkpoint out_path.ckpt (the batches after the last finished one); a checkpoint
+                    // or a finished run made with another scene is refused (SceneError, naming the first key)
+  ResumeOrRestart,  // as Resume, but such a checkpoint or finished run is removed, with a line on stderr, and the
+                    // run starts from the beginning
+};
+
+// Runs a feeding scene to the end, writing `out_path`, from the beginning or (`resume`) from the checkpoint
+// out_path.ckpt. Returns the process exit code: 0, or 128 + the
 // signal when SIGTERM or SIGINT stopped it (the checkpoint is kept). `observer` (optional; bench/fill_profile)
 // is told each phase of the run and each settling check; it changes nothing in what is written.
-int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, bool resume,
+int run_feeding(const Scene& scene, const std::string& out_path, int threads, bool quiet, ResumeMode resume,
                 FeedingObserver* observer = nullptr);
 
 }  // namespace dem

@@ -1,7 +1,9 @@
 #include "scene/scene.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "law/registry.hpp"
@@ -383,6 +385,69 @@ std::string scene_to_yaml(const Scene& s) {
   e.SetDoublePrecision(17);
   e << root;
   return std::string(e.c_str()) + "\n";
+}
+
+namespace {
+// A scalar as a message shows it: a number with a fraction or an exponent in its shortest form that reads back
+// as the same double (scene_to_yaml writes 17 digits: 0.29999999999999999 is 0.3), anything else as written.
+// Distinct doubles stay distinct, so comparing these texts compares the values exactly.
+std::string scalar_text(const std::string& v) {
+  if (v.find_first_of(".eE") == std::string::npos) return v;
+  double x = 0;
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (ec != std::errc() || end != v.data() + v.size()) return v;
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+// The leaves of a scene tree as (dotted key, value text), in the tree's order. A list of scalars (a vector,
+// output.sample_times) is one value, "[a, b, c]"; a list of maps is indexed, key[i].
+void flatten_scene(const YAML::Node& n, const std::string& key, std::vector<std::pair<std::string, std::string>>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.Scalar();
+      flatten_scene(kv.second, key.empty() ? k : key + "." + k, out);
+    }
+  } else if (n.IsSequence() && std::all_of(n.begin(), n.end(), [](const YAML::Node& e) { return e.IsScalar(); })) {
+    std::string v = "[";
+    for (std::size_t i = 0; i < n.size(); ++i) v += (i > 0 ? ", " : "") + scalar_text(n[i].Scalar());
+    out.emplace_back(key, v + "]");
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) flatten_scene(n[i], key + "[" + std::to_string(i) + "]", out);
+  } else {
+    out.emplace_back(key, n.IsScalar() ? scalar_text(n.Scalar()) : "(null)");
+  }
+}
+std::vector<std::pair<std::string, std::string>> scene_leaves(const std::string& yaml) {
+  std::vector<std::pair<std::string, std::string>> out;
+  flatten_scene(YAML::Load(yaml), "", out);
+  return out;
+}
+}  // namespace
+
+std::vector<SceneChange> scene_changes(const std::string& old_yaml, const std::string& new_yaml) {
+  std::vector<SceneChange> changes;
+  if (old_yaml == new_yaml) return changes;
+  const auto old_leaves = scene_leaves(old_yaml), new_leaves = scene_leaves(new_yaml);
+  const std::map<std::string, std::string> old_map(old_leaves.begin(), old_leaves.end());
+  const std::map<std::string, std::string> new_map(new_leaves.begin(), new_leaves.end());
+  const std::string absent = "(absent)";
+  for (const auto& [key, value] : old_leaves) {
+    const auto it = new_map.find(key);
+    if (it == new_map.end()) changes.push_back({key, value, absent});
+    else if (it->second != value) changes.push_back({key, value, it->second});
+  }
+  for (const auto& [key, value] : new_leaves)
+    if (!old_map.contains(key)) changes.push_back({key, absent, value});
+  return changes;
+}
+
+bool affects_feeding_state(const std::string& key) {
+  static const std::vector<std::string> kNot = {"time.duration", "time.allow_unstable", "check.impact_speed",
+                                                "measure.slab_height"};
+  if (key.rfind("output.", 0) == 0) return false;
+  return std::find(kNot.begin(), kNot.end(), key) == kNot.end();
 }
 
 System make_system(const Scene& scene) {

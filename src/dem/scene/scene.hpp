@@ -85,6 +85,19 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 // The resolved scene as YAML (every key, defaults filled in): parse_scene(scene_to_yaml(s)) reproduces s.
 std::string scene_to_yaml(const Scene& scene);
 
+// One key in which two resolved scenes (scene_to_yaml texts) differ: its dotted path (list elements by index,
+// "particles.list[3].position") and its value in each, as written there ("(absent)" where one lacks the key).
+struct SceneChange {
+  std::string key, old_value, new_value;
+};
+// The keys in which `new_yaml` differs from `old_yaml`, in the order of old_yaml, then those only new_yaml has.
+std::vector<SceneChange> scene_changes(const std::string& old_yaml, const std::string& new_yaml);
+// Whether a feeding run's state after a batch (what its checkpoint holds) and everything it computes from
+// there depend on the scene key: false only for output.*, time.duration (plain runs only), time.allow_unstable
+// and check.impact_speed (they only accept or refuse the scene) and measure.slab_height (read only by the final
+// measurements, after the last batch). docs/run-file.md, "The checkpoint".
+bool affects_feeding_state(const std::string& key);
+
 // Builds the system with the scene's explicit particles added.
 System make_system(const Scene& scene);
 
