@@ -52,9 +52,12 @@ rule simulate:
         runtime=240,
         mem_mb=2000,
     # The case's overrides are params: changing a case in study/config.yaml reruns that case only.
-    # --resume continues from the last checkpointed batch if an earlier attempt was killed.
+    # --resume continues from the last checkpointed batch if an earlier attempt was killed; --restart-if-changed
+    # starts afresh (removing the checkpoint, with a line in the log) when that attempt ran another scene, as
+    # after an edit of the case: resuming it would mix the two scenes (docs/run-file.md, "The checkpoint").
     shell:
-        "{input.dem} run {input.scene} --out {output} --resume --threads {threads} {params.overrides} > {log} 2>&1"
+        "{input.dem} run {input.scene} --out {output} --resume --restart-if-changed --threads {threads} "
+        "{params.overrides} > {log} 2>&1"
 
 
 rule profile:

@@ -27,7 +27,8 @@ def text(x):
 
 
 # The job runs because its status is missing or out of date: a run file that ended (finished or failed)
-# belongs to an earlier version of the case and is not resumed; one that was interrupted is (--resume).
+# belongs to an earlier version of the case and is not resumed; one that was interrupted is (--resume), unless
+# its checkpoint was made with another scene (an edited case): --restart-if-changed then starts it afresh.
 if os.path.exists(out_run):
     with h5py.File(out_run, "r") as f:
         ended = text(f.attrs.get("status", "")) in ("finished", "failed")
@@ -58,7 +59,7 @@ def resolved(overrides):
 
 overrides = resolved(list(snakemake.params.overrides))
 cmd = [snakemake.input.dem, "run", snakemake.input.scene, "--out", out_run, "--resume",
-       "--threads", str(snakemake.threads)]
+       "--restart-if-changed", "--threads", str(snakemake.threads)]
 for kv in overrides:
     cmd += ["--set", kv]
 start = time.monotonic()
