@@ -205,6 +205,20 @@ TEST(DemCheck, MissingOrBrokenFilesAndBadOptions) {
   EXPECT_EQ(dem({"run", scene("v4_static_overlap.yaml")}).code, 1);  // --out missing
 }
 
+// A numeric option out of its range is refused with exit 1 and a message saying what is expected (CLI11's own
+// range checks wrote DBL_MAX out in full: "Value -1 not in range 0.000000 to 179769313486231570...").
+TEST(DemCheck, BadNumericOptionsSayWhatIsExpected) {
+  const std::string any_file = scene("v4_static_overlap.yaml");  // the option is refused before the file is read
+  Result r = dem({"profile", any_file, "--slab-height", "-1"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--slab-height: got -1, expected a number > 0 (m)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("1797693"), std::string::npos) << r.err;
+  r = dem({"run", any_file, "--out", "unused.h5", "--threads", "-2"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--threads: got -2, expected a whole number >= 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists("unused.h5"));
+}
+
 // DEM_SIMD picks the contact kernel's instruction set (step/contact_batch.hpp); a value that is not one exits 1
 // and names the variable, the value and what was expected.
 TEST(DemCheck, BadSimdLevelIsRefused) {

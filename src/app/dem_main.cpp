@@ -6,8 +6,11 @@
 // Exit codes: 0 success, 1 bad input (scene, options, files), 2 the simulation failed (blow-up, particle lost).
 #include <omp.h>
 
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <set>
 #include <stdexcept>
@@ -24,6 +27,33 @@
 #include "version.hpp"
 
 namespace {
+
+// Checks of numeric options whose messages say what is expected ("--slab-height: got -1, expected a number > 0
+// (m)"); CLI11's PositiveNumber and NonNegativeNumber print their range with DBL_MAX written out in full.
+CLI::Validator positive_number(const std::string& unit) {
+  const std::string expected = "a number > 0 (" + unit + ")";
+  return CLI::Validator(
+      [expected](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0))
+          return "got " + text + ", expected " + expected;
+        return "";
+      },
+      "> 0 " + unit);
+}
+CLI::Validator whole_number_from(long long min, const std::string& meaning) {
+  const std::string expected = "a whole number >= " + std::to_string(min) + " (" + meaning + ")";
+  return CLI::Validator(
+      [min, expected](std::string& text) -> std::string {
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < min)
+          return "got " + text + ", expected " + expected;
+        return "";
+      },
+      ">= " + std::to_string(min));
+}
 
 int check_command(const std::string& scene_path, const std::vector<std::string>& overrides, bool quiet,
                   bool json) {
@@ -167,7 +197,7 @@ int main(int argc, char** argv) {
   run->add_option("--out,-o", out_path, "run file to write (HDF5)")->required();
   run->add_option("--set", overrides, "override a scene key: key.path=value (repeatable)");
   run->add_option("--threads,-t", threads, "OpenMP threads (default: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_from(0, "OpenMP threads; 0: all cores"));
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
   CLI::Option* resume_flag =
       run->add_flag("--resume", resume, "continue a killed feeding run from its last finished batch");
@@ -181,7 +211,7 @@ int main(int argc, char** argv) {
   CLI::App* profile = app.add_subcommand("profile", "recompute the slab profile of a finished run");
   profile->add_option("run", run_path, "run file (HDF5) written by dem run")->required()->check(CLI::ExistingFile);
   profile->add_option("--slab-height", slab_height_m, "slab height in m (default: the scene's measure.slab_height)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number("m"));
   profile->add_option("--out,-o", out_path, "write the profile to this file instead of updating the run file");
   profile->add_flag("--quiet,-q", quiet, "do not print the profile table");
 
