@@ -1,13 +1,16 @@
 // dem: the command-line front end of the engine.
 //   dem check SCENE [--set key=value ...] [--json]    validate a scene and print its derived scales
-//   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume]
+//   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume [--restart-if-changed]]
 //   dem profile RUN.h5 [--slab-height H] [--out PROFILE.h5]  recompute the final packing's slab profile
 //   dem xdmf RUN.h5                                       (re)write RUN.xdmf for ParaView (dem run writes it too)
 // Exit codes: 0 success, 1 bad input (scene, options, files), 2 the simulation failed (blow-up, particle lost).
 #include <omp.h>
 
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <set>
 #include <stdexcept>
@@ -24,6 +27,33 @@
 #include "version.hpp"
 
 namespace {
+
+// Checks of numeric options whose messages say what is expected ("--slab-height: got -1, expected a number > 0
+// (m)"); CLI11's PositiveNumber and NonNegativeNumber print their range with DBL_MAX written out in full.
+CLI::Validator positive_number(const std::string& unit) {
+  const std::string expected = "a number > 0 (" + unit + ")";
+  return CLI::Validator(
+      [expected](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0))
+          return "got " + text + ", expected " + expected;
+        return "";
+      },
+      "> 0 " + unit);
+}
+CLI::Validator whole_number_from(long long min, const std::string& meaning) {
+  const std::string expected = "a whole number >= " + std::to_string(min) + " (" + meaning + ")";
+  return CLI::Validator(
+      [min, expected](std::string& text) -> std::string {
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < min)
+          return "got " + text + ", expected " + expected;
+        return "";
+      },
+      ">= " + std::to_string(min));
+}
 
 int check_command(const std::string& scene_path, const std::vector<std::string>& overrides, bool quiet,
                   bool json) {
@@ -98,7 +128,7 @@ int plain_run(const dem::Scene& scene, dem::RunFile& out, int threads, bool quie
 }
 
 int run_command(const std::string& scene_path, const std::vector<std::string>& overrides, const std::string& out_path,
-                int threads, bool quiet, bool resume) {
+                int threads, bool quiet, dem::ResumeMode resume) {
   const dem::Scene scene = dem::load_scene(scene_path, overrides);
   if (threads > 0) omp_set_num_threads(threads);
   const int used_threads = omp_get_max_threads();
@@ -106,7 +136,8 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
   if (scene.feeding.enabled) {
     code = dem::run_feeding(scene, out_path, used_threads, quiet, resume);
   } else {
-    if (resume) std::cerr << "dem: --resume ignored: the scene has no feeding protocol (nothing to resume)\n";
+    if (resume != dem::ResumeMode::Start)
+      std::cerr << "dem: --resume ignored: the scene has no feeding protocol (nothing to resume)\n";
     dem::RunFile out(out_path, scene, used_threads);
     try {
       code = plain_run(scene, out, used_threads, quiet);
@@ -153,7 +184,7 @@ int main(int argc, char** argv) {
   std::string scene_path, out_path;
   std::vector<std::string> overrides;
   int threads = 0;
-  bool quiet = false, resume = false, json = false;
+  bool quiet = false, resume = false, restart_if_changed = false, json = false;
 
   CLI::App* check = app.add_subcommand("check", "validate a scene and print its derived scales");
   check->add_option("scene", scene_path, "scene file (YAML)")->required();
@@ -166,16 +197,21 @@ int main(int argc, char** argv) {
   run->add_option("--out,-o", out_path, "run file to write (HDF5)")->required();
   run->add_option("--set", overrides, "override a scene key: key.path=value (repeatable)");
   run->add_option("--threads,-t", threads, "OpenMP threads (default: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_from(0, "OpenMP threads; 0: all cores"));
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
-  run->add_flag("--resume", resume, "continue a killed feeding run from its last finished batch");
+  CLI::Option* resume_flag =
+      run->add_flag("--resume", resume, "continue a killed feeding run from its last finished batch");
+  run->add_flag("--restart-if-changed", restart_if_changed,
+                "with --resume: a checkpoint or finished run made with another scene is removed and the run starts "
+                "from the beginning (without it, such a resume is refused)")
+      ->needs(resume_flag);
 
   std::string run_path;
   double slab_height_m = 0;
   CLI::App* profile = app.add_subcommand("profile", "recompute the slab profile of a finished run");
   profile->add_option("run", run_path, "run file (HDF5) written by dem run")->required()->check(CLI::ExistingFile);
   profile->add_option("--slab-height", slab_height_m, "slab height in m (default: the scene's measure.slab_height)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number("m"));
   profile->add_option("--out,-o", out_path, "write the profile to this file instead of updating the run file");
   profile->add_flag("--quiet,-q", quiet, "do not print the profile table");
 
@@ -196,7 +232,12 @@ int main(int argc, char** argv) {
   }
   try {
     if (*check) return check_command(scene_path, overrides, quiet, json);
-    if (*run) return run_command(scene_path, overrides, out_path, threads, quiet, resume);
+    if (*run) {
+      const dem::ResumeMode mode = !resume ? dem::ResumeMode::Start
+                                   : restart_if_changed ? dem::ResumeMode::ResumeOrRestart
+                                                        : dem::ResumeMode::Resume;
+      return run_command(scene_path, overrides, out_path, threads, quiet, mode);
+    }
     if (*profile) return profile_command(run_path, slab_height_m, out_path, quiet);
     if (*xdmf) {
       std::cout << dem::write_xdmf(run_path) << "\n";
