@@ -1,7 +1,9 @@
 #include "case_analysis.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 #include <gsl/gsl_statistics_double.h>
 
@@ -201,7 +203,23 @@ double measured_weight_density(const RunData& run) {
   return run.particle_density_kg_m3 * run.profile.bulk_packing_fraction * run.gravity_m_s2;
 }
 
+// Each repeat is a different run: a file given twice, or two files of one seed, would count one run as two
+// repeats (sd = 0, a zero-width interval).
+void check_distinct_runs(const std::vector<RunData>& runs) {
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (runs[i].file == runs[j].file || std::filesystem::equivalent(runs[i].file, runs[j].file, ec))
+        throw InputError(runs[i].file + ": given twice (run files " + std::to_string(j + 1) + " and " +
+                         std::to_string(i + 1) + " are " + runs[j].file + "); each repeat must be a different run");
+      if (runs[i].seed == runs[j].seed)
+        throw InputError(runs[i].file + ": seed " + std::to_string(runs[i].seed) + " is also the seed of " + runs[j].file +
+                         "; the repeats of one case must have distinct seeds (one run counted twice gives sd = 0)");
+    }
+}
+
 void check_same_case(const std::vector<RunData>& runs) {
+  check_distinct_runs(runs);
   const RunData& first = runs.front();
   auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::max(std::fabs(a), std::fabs(b)); };
   for (const RunData& r : runs) {

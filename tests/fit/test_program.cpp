@@ -106,6 +106,20 @@ TEST_F(ProgramCase, NonConvergenceIsReportedWithExitCode3) {
   EXPECT_FALSE(read_json(dir + "/out/capped.json").at("converged").get<bool>());
 }
 
+// One run counted as two repeats would give sd = 0 and a zero-width interval: the same file given twice, or a
+// copy of it (the same seed under another name), is refused, naming the files (and the seed).
+TEST_F(ProgramCase, RepeatedRunIsRefused) {
+  auto r = synthetic::run_program({"case", "--name", "dup", "--out", dir + "/out", runs[0], runs[1], runs[0]});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(runs[0] + ": given twice (run files 1 and 3"), std::string::npos) << r.standard_error;
+  const std::string copy = dir + "/copy-of-repeat1.h5";
+  std::filesystem::copy_file(runs[0], copy);
+  r = synthetic::run_program({"case", "--name", "dup", "--out", dir + "/out", runs[0], copy});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(copy + ": seed 1 is also the seed of " + runs[0]), std::string::npos) << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/dup.json"));
+}
+
 // ---- bad input: exit code 1, stderr names the file and what is wrong ----
 struct BadInput {
   const char* label;
