@@ -218,17 +218,27 @@ void check_distinct_runs(const std::vector<RunData>& runs) {
     }
 }
 
+// The repeats share the parameters of the case; the first that differs is named, with both values and files.
 void check_same_case(const std::vector<RunData>& runs) {
   check_distinct_runs(runs);
+  struct Shared {
+    const char* group;
+    const char* attribute;
+    double RunData::*value;
+  };
+  static const Shared shared[] = {{"/container", "diameter_m", &RunData::diameter_m},
+                                  {"/material", "wall_sliding_friction", &RunData::wall_friction},
+                                  {"/material", "particle_sliding_friction", &RunData::particle_friction},
+                                  {"/material", "gravity_m_s2", &RunData::gravity_m_s2},
+                                  {"/material", "particle_density_kg_m3", &RunData::particle_density_kg_m3}};
   const RunData& first = runs.front();
   auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::max(std::fabs(a), std::fabs(b)); };
-  for (const RunData& r : runs) {
-    if (differs(r.diameter_m, first.diameter_m) || differs(r.wall_friction, first.wall_friction) ||
-        differs(r.particle_friction, first.particle_friction) || differs(r.gravity_m_s2, first.gravity_m_s2) ||
-        differs(r.particle_density_kg_m3, first.particle_density_kg_m3))
-      throw InputError(r.file + ": diameter, friction, gravity or particle density differ from " + first.file +
-                       "; the repeats of one case must share them");
-  }
+  for (const RunData& r : runs)
+    for (const Shared& s : shared)
+      if (differs(r.*s.value, first.*s.value))
+        throw InputError(r.file + ": attribute '" + s.attribute + "' on '" + s.group + "' is " + number_text(r.*s.value) +
+                         ", but " + number_text(first.*s.value) + " in " + first.file +
+                         "; the repeats of one case must share it");
 }
 
 // {n, mean, sd} (kept for older readers) and the repeat summary of repeats.hpp (value, std_error, ci95, status).

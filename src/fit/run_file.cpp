@@ -1,10 +1,19 @@
 #include "run_file.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <system_error>
 
 #include "h5file.hpp"
 
 namespace janssen::fit {
+
+std::string number_text(double v) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
+}
+
 namespace {
 
 // Names the object the way docs/run-file.md does: "/batches/fill_height_m".

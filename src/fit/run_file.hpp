@@ -18,6 +18,9 @@ class InputError : public std::runtime_error {
 
 inline constexpr std::int64_t supported_schema_version = 1;
 
+// A number for an error message: the shortest text that reads back as the same double ("0.3", "-424.09955").
+std::string number_text(double v);
+
 struct BatchTable {
   std::vector<double> fill_height_m;
   std::vector<double> bottom_stress_Pa;

@@ -120,6 +120,19 @@ TEST_F(ProgramCase, RepeatedRunIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/dup.json"));
 }
 
+// Repeats that disagree: the message names the attribute that differs, both values and both files.
+TEST_F(ProgramCase, DisagreeingRepeatsNameTheAttributeAndBothValues) {
+  RunFileSpec other = spec;
+  other.seed = 4;
+  other.silo.gravity_m_s2 = 9.5;
+  const std::string path = write_run(dir, "other_gravity", other);
+  const auto r = synthetic::run_program({"case", "--name", "mixed", "--out", dir + "/out", runs[0], path});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": attribute 'gravity_m_s2' on '/material' is 9.5, but 9.81 in " + runs[0]),
+            std::string::npos)
+      << r.standard_error;
+}
+
 // ---- bad input: exit code 1, stderr names the file and what is wrong ----
 struct BadInput {
   const char* label;
