@@ -138,6 +138,14 @@ void read_batches(const h5::Group& root, RunData& run, std::size_t min_batches) 
                        " are needed for the fits (too few points)");
   run.batches.fill_height_m = read_doubles(b, "fill_height_m", "m", n, true);
   run.batches.bottom_stress_Pa = read_doubles(b, "bottom_stress_Pa", "Pa", n, true);
+  // The floor carries the weight it is pressed with: a negative bottom stress is a broken file, and the fits
+  // would run to the bounds on it (sigma_sat ~ 0) without a word.
+  const auto index = b.read_ints("index");
+  for (std::size_t k = 0; k < n; ++k)
+    if (run.batches.bottom_stress_Pa[k] < 0.0)
+      fail(run.file, "dataset '/batches/bottom_stress_Pa' is " + number_text(run.batches.bottom_stress_Pa[k]) +
+                         " Pa at row " + std::to_string(k) + " (batch index " + std::to_string(index[k]) +
+                         "), expected >= 0 Pa");
   run.batches.bottom_force_z_N = read_doubles(b, "bottom_force_z_N", "N", n, true);
   run.batches.mass_kg = read_doubles(b, "mass_kg", "kg", n, true);
   run.batches.wall_force_z_N = read_doubles(b, "wall_force_z_N", "N", n, true);

@@ -192,6 +192,21 @@ TEST(ProgramBadInputFiles, MissingRootAttributeIsNamed) {
   EXPECT_NE(r.standard_error.find("missing attribute 'scene_yaml'"), std::string::npos) << r.standard_error;
 }
 
+// A negative bottom stress (a broken file: the fits ran to their bounds on it, sigma_sat ~ 0, with exit 0) is
+// refused, naming the dataset, the row and batch index, the value and what was expected.
+TEST(ProgramBadInputFiles, NegativeBottomStressIsNamed) {
+  const std::string dir = synthetic::temporary_directory("negative");
+  RunFileSpec spec;
+  spec.negative_stress_batch = 7;
+  const std::string path = write_run(dir, "run", spec);
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path + ": dataset '/batches/bottom_stress_Pa' is -"), std::string::npos) << r.standard_error;
+  EXPECT_TRUE(std::regex_search(r.standard_error,
+                                std::regex(R"(is -[0-9.]+ Pa at row 7 \(batch index 7\), expected >= 0 Pa)")))
+      << r.standard_error;
+}
+
 TEST(ProgramBadInputFiles, NotAnHdf5FileIsNamed) {
   const std::string dir = synthetic::temporary_directory("text");
   const std::string path = dir + "/notes.h5";
