@@ -1,5 +1,6 @@
 #include "case_analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -168,16 +169,42 @@ void require_points(const Curve& c, std::size_t min_points, const std::string& w
                      std::to_string(min_points) + " needed (too few points)");
 }
 
+// A curve needs at least as many distinct depths as its largest model has free parameters: with every batch
+// at one fill height the fits still "converged" and gave a sigma_sat from one point's value (exit 0). Depths
+// closer than 1e-9 of the deepest count as one.
+void require_distinct_depths(const Curve& c, std::size_t n_free, const std::string& where, const std::string& dataset,
+                             const std::string& what) {
+  std::vector<double> z = c.depth_m;
+  std::sort(z.begin(), z.end());
+  const double tolerance = z.empty() ? 0.0 : 1e-9 * std::max(std::fabs(z.front()), std::fabs(z.back()));
+  std::vector<double> distinct;
+  for (double v : z)
+    if (distinct.empty() || v - distinct.back() > tolerance) distinct.push_back(v);
+  if (distinct.size() >= n_free) return;
+  std::string values;
+  for (double v : distinct) values += (values.empty() ? "" : ", ") + number_text(v) + " m";
+  throw InputError(where + ": " + dataset + " has " + std::to_string(distinct.size()) + " distinct value" +
+                   (distinct.size() == 1 ? "" : "s") + " (" + values + ") in " + std::to_string(z.size()) +
+                   " points; expected at least " + std::to_string(n_free) + " distinct " + what +
+                   ", one per free parameter of the largest model");
+}
+
 json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSettings& cs, const ConvergenceLog& log) {
   const std::string profile_name = "/profile/" + cs.assignment;
   require_points(c.bottom, cs.min_points, log.where, "/batches (bottom stress against fill height)");
   require_points(c.profile, cs.min_points, log.where, profile_name + "/sigma_zz_Pa");
+  // The modified models: l and lambda, and gamma with --density free.
+  const std::size_t stress_free = 2 + (cs.density == DensityMode::Free ? 1 : 0);
+  require_distinct_depths(c.bottom, stress_free, log.where, "/batches/fill_height_m", "fill heights");
+  require_distinct_depths(c.profile, stress_free, log.where, profile_name + "/depth_m", "slab depths");
   json out;
   out["bottom"] = stress_curve_json(c.bottom, fs, cs, log, "bottom");
   out["profile"] = stress_curve_json(c.profile, fs, cs, log, "profile");
   json ratios;
   for (const auto& [key, curve] : {std::pair{"k_mean", &c.k_mean}, {"k_rr", &c.k_rr}, {"k_wall", &c.k_wall}}) {
     require_points(*curve, cs.min_points, log.where, profile_name + "/" + key);
+    require_distinct_depths(*curve, 3, log.where, profile_name + "/depth_m (where " + key + " is finite)",
+                            "slab depths");  // k_inf, k_0, ell
     const StressRatioFit f = fit_stress_ratio_profile(*curve, c.slab_height_m, cs.max_iterations);
     log.check(f.solver, std::string("stress_ratio/") + key);
     ratios[key] = stress_ratio_fit_json(f);

@@ -87,7 +87,8 @@ void write_batches(h5::Group& root, const RunFileSpec& s, Rng& rng) {
   std::vector<std::int64_t> index, n_particles, settled;
   std::vector<double> time, mass, fill, top, force, stress, wall_z, wall_n, energy, settle_time;
   for (std::size_t b = 0; b < s.n_batches; ++b) {
-    const double h = s.max_fill_m * static_cast<double>(b + 1) / static_cast<double>(s.n_batches);
+    const double h =
+        s.max_fill_m * (s.one_fill_height ? 1.0 : static_cast<double>(b + 1) / static_cast<double>(s.n_batches));
     const double m = silo.packing_fraction * silo.particle_density_kg_m3 * area * h;
     double sigma = modified_hydrostatic(h, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) + rng.gaussian(s.noise_Pa);
     if (static_cast<int>(b) == s.overshoot_batch) sigma = s.overshoot_ratio * m * silo.gravity_m_s2 / area;

@@ -207,6 +207,25 @@ TEST(ProgramBadInputFiles, NegativeBottomStressIsNamed) {
       << r.standard_error;
 }
 
+// Every batch at one fill height: the fits cannot tell l from lambda (they reported a sigma_sat with exit 0).
+// Fixed density: the modified models have 2 free parameters, so 2 distinct fill heights are needed; free: 3.
+TEST(ProgramBadInputFiles, OneFillHeightIsRefused) {
+  const std::string dir = synthetic::temporary_directory("onefill");
+  RunFileSpec spec;
+  spec.one_fill_height = true;
+  const std::string path = write_run(dir, "run", spec);
+  auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path + ": /batches/fill_height_m has 1 distinct value (0.25 m) in 20 points; expected "
+                                         "at least 2 distinct fill heights"),
+            std::string::npos)
+      << r.standard_error;
+  r = synthetic::run_program({"case", "--name", "bad", "--out", dir, "--density", "free", path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find("expected at least 3 distinct fill heights"), std::string::npos) << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.json"));
+}
+
 TEST(ProgramBadInputFiles, NotAnHdf5FileIsNamed) {
   const std::string dir = synthetic::temporary_directory("text");
   const std::string path = dir + "/notes.h5";
