@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <system_error>
 
 #include "h5file.hpp"
@@ -194,13 +196,27 @@ void read_wall_contacts(const h5::Group& root, RunData& run) {
   }
 }
 
+h5::File open_run_file(const std::string& path) {
+  try {
+    return h5::File(path, h5::Mode::Read);
+  } catch (const h5::Error&) {
+    throw InputError(path + ": not an HDF5 file, or a corrupt or truncated one (expected a run file, docs/run-file.md)");
+  }
+}
+
 }  // namespace
 
 RunData read_run_file(const std::string& path, const std::string& assignment, std::size_t min_batches) {
   if (assignment != "branch" && assignment != "centre")
     throw InputError("profile assignment must be 'branch' or 'centre', not '" + assignment + "'");
+  // HDF5 says only "missing, unreadable or not an HDF5 file": which of them is told here.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw InputError(path + ": no such file (expected a run file, docs/run-file.md)");
+  if (std::filesystem::is_directory(status)) throw InputError(path + ": is a directory, not a run file");
+  if (!std::ifstream(path, std::ios::binary)) throw InputError(path + ": exists but cannot be read (permissions?)");
   try {
-    const h5::File file(path, h5::Mode::Read);
+    const h5::File file = open_run_file(path);
     const h5::Group root = file.root();
     RunData run;
     run.file = path;

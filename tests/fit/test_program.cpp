@@ -177,7 +177,11 @@ TEST(ProgramBadInputFiles, MissingFileIsNamed) {
   const std::string path = dir + "/does-not-exist.h5";
   const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.standard_error.find(path), std::string::npos) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": no such file"), std::string::npos) << r.standard_error;
+  EXPECT_EQ(r.standard_error.find("HDF5"), std::string::npos) << r.standard_error;  // not "or not an HDF5 file"
+  const auto d = synthetic::run_program({"case", "--name", "bad", "--out", dir, dir});
+  EXPECT_EQ(d.exit_code, 1);
+  EXPECT_NE(d.standard_error.find(dir + ": is a directory, not a run file"), std::string::npos) << d.standard_error;
 }
 
 TEST(ProgramBadInputFiles, MissingRootAttributeIsNamed) {
@@ -232,7 +236,8 @@ TEST(ProgramBadInputFiles, NotAnHdf5FileIsNamed) {
   std::ofstream(path) << "not hdf5\n";
   const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.standard_error.find(path), std::string::npos) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": not an HDF5 file"), std::string::npos) << r.standard_error;
+  EXPECT_EQ(r.standard_error.find("missing"), std::string::npos) << r.standard_error;  // it exists
 }
 
 // ---- the study across cases ----
