@@ -3,9 +3,11 @@
 //   janssen-fit study --out DIR CASE.json...           trends across cases, LaTeX tables and macros
 // Exit codes: 0 success, 1 bad input (file, schema, too few points), 2 usage error,
 // 3 a fit did not converge (the JSON is still written), 4 output could not be written.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -86,6 +88,27 @@ int run_study(const std::string& out_dir, const std::vector<std::string>& case_f
   return 0;
 }
 
+// A finite number above `low` (or at it, `inclusive`), `what` naming it in the message ("a depth", "an integer").
+// CLI11's NonNegativeNumber and PositiveNumber print their upper end, DBL_MAX, in full ("not in range 0.000000 to
+// 1797693...") and let "nan" through (which --min-profile-depth then took for its default, 2 d).
+CLI::Validator at_least(double low, bool inclusive, const std::string& what, const std::string& unit = "",
+                        bool integer = false) {
+  const std::string expected =
+      "expected " + what + (inclusive ? " >= " : " > ") + number_text(low) + (unit.empty() ? "" : " " + unit);
+  auto check = [=](std::string& text) -> std::string {
+    double v = 0.0;
+    long long n = 0;
+    const bool parsed = integer ? CLI::detail::lexical_cast(text, n) && n <= std::numeric_limits<int>::max()
+                                : CLI::detail::lexical_cast(text, v);
+    if (integer) v = static_cast<double>(n);
+    if (!parsed || !std::isfinite(v) || (inclusive ? v < low : v <= low))
+      return expected + (integer ? " (at most " + std::to_string(std::numeric_limits<int>::max()) + ")" : "") +
+             ", got '" + text + "'";
+    return {};
+  };
+  return CLI::Validator(check, inclusive && low == 0.0 ? "NONNEGATIVE" : "POSITIVE");
+}
+
 void add_case_options(CLI::App& cmd, CaseOptions& o) {
   static const std::map<std::string, DensityMode> densities{{"fixed", DensityMode::Fixed}, {"free", DensityMode::Free}};
   static const std::map<std::string, Criterion> criteria{
@@ -106,25 +129,25 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
       ->default_str("aicc");
   cmd.add_option("--selection-threshold", s.selection_threshold,
                  "criterion margin by which a modified model must beat Janssen")
-      ->check(CLI::NonNegativeNumber)
+      ->check(at_least(0.0, true, "a number"))
       ->capture_default_str();
   cmd.add_option("--min-points", s.min_points, "fewest points of any fitted curve")
       ->check(CLI::Range(5, 1000000))
       ->capture_default_str();
   cmd.add_option("--min-profile-depth", s.min_profile_depth_m,
                  "leave out slabs with depth <= this [m] (default: two particle diameters)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(at_least(0.0, true, "a depth", "m"))
       ->default_str("2 d");
   cmd.add_option("--max-iterations", s.max_iterations, "solver iterations per fit before it counts as not converged")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least(1.0, true, "an integer", "", true))
       ->capture_default_str();
   cmd.add_option("--saturation-depth-ratio", s.saturation.min_depth_over_lambda,
                  "saturated needs max depth / lambda >= this")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least(0.0, false, "a ratio"))
       ->capture_default_str();
   cmd.add_option("--saturation-max-rel-error", s.saturation.max_lambda_relative_error,
                  "saturated needs se(lambda)/lambda <= this")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least(0.0, false, "a relative error"))
       ->capture_default_str();
 }
 

@@ -133,6 +133,25 @@ TEST_F(ProgramCase, DisagreeingRepeatsNameTheAttributeAndBothValues) {
       << r.standard_error;
 }
 
+// A bad number for an option is a usage error (exit 2) saying what was expected, with its unit; not CLI11's
+// "not in range 0.000000 to 1797693..." (DBL_MAX in full), and "nan" is not taken for the default.
+TEST_F(ProgramCase, BadNumericOptionsSayWhatIsExpected) {
+  const std::pair<std::vector<std::string>, std::string> cases[] = {
+      {{"--min-profile-depth", "-1"}, "--min-profile-depth: expected a depth >= 0 m, got '-1'"},
+      {{"--min-profile-depth", "nan"}, "--min-profile-depth: expected a depth >= 0 m, got 'nan'"},
+      {{"--selection-threshold", "-0.5"}, "--selection-threshold: expected a number >= 0, got '-0.5'"},
+      {{"--max-iterations", "0"}, "--max-iterations: expected an integer >= 1 (at most 2147483647), got '0'"},
+      {{"--saturation-depth-ratio", "0"}, "--saturation-depth-ratio: expected a ratio > 0, got '0'"},
+      {{"--saturation-max-rel-error", "-1"}, "--saturation-max-rel-error: expected a relative error > 0, got '-1'"}};
+  for (const auto& [option, message] : cases) {
+    const auto r = synthetic::run_program(case_args("opt", option));
+    EXPECT_EQ(r.exit_code, 2) << option[0] << ": " << r.standard_error;
+    EXPECT_NE(r.standard_error.find(message), std::string::npos) << r.standard_error;
+    EXPECT_EQ(r.standard_error.find("179769"), std::string::npos) << r.standard_error;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/opt.json"));
+}
+
 // ---- bad input: exit code 1, stderr names the file and what is wrong ----
 struct BadInput {
   const char* label;
