@@ -114,7 +114,8 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
   static const std::map<std::string, Criterion> criteria{
       {"aic", Criterion::AIC}, {"aicc", Criterion::AICc}, {"bic", Criterion::BIC}};
   CaseSettings& s = o.settings;
-  cmd.add_option("--name", o.name, "case name (letters, digits, '.', '+', '-', '_'); output DIR/NAME.json")->required();
+  cmd.add_option("--name", o.name, "case name: letters, digits, '.', '+' and the separators '-', '_', ',', '=' and space (docs/fit.md); "
+                 "output DIR/NAME.json")->required();
   cmd.add_option("--out", o.out_dir, "output directory")->required();
   cmd.add_option("runs", o.run_files, "run files (HDF5, docs/run-file.md), one per repeat")
       ->required();  // missing files are reported by the reader (exit 1), not as a usage error

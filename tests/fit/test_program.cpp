@@ -152,6 +152,20 @@ TEST_F(ProgramCase, BadNumericOptionsSayWhatIsExpected) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/opt.json"));
 }
 
+// The --name help lists every character a name may have (latex::letters_only spells them; docs/fit.md), and a
+// name with them all is accepted.
+TEST_F(ProgramCase, NameHelpListsTheAcceptedCharacters) {
+  const auto help = synthetic::run_program({"case", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  const auto line = help.standard_output.find("--name");
+  ASSERT_NE(line, std::string::npos) << help.standard_output;
+  const std::string text = help.standard_output.substr(line, help.standard_output.find("--out", line) - line);
+  for (const char* accepted : {"letters", "digits", "'.'", "'+'", "'-'", "'_'", "','", "'='", "space"})
+    EXPECT_NE(text.find(accepted), std::string::npos) << accepted << " in " << text;
+  const auto r = synthetic::run_program(case_args("D20 mu=0.3,k+1_a-b"));
+  EXPECT_EQ(r.exit_code, 0) << r.standard_error;
+}
+
 // ---- bad input: exit code 1, stderr names the file and what is wrong ----
 struct BadInput {
   const char* label;
