@@ -31,7 +31,7 @@ CaseFile read_case_file(const std::string& path) {
   } catch (const json::parse_error& e) {
     throw InputError(path + ": not valid JSON (" + e.what() + ")");
   }
-  if (!c.json.is_object() || c.json.value("schema", "") != case_schema)
+  if (!c.json.is_object() || !c.json.contains("schema") || c.json.at("schema") != case_schema)
     throw InputError(path + ": not a janssen-fit case file (schema must be '" + std::string(case_schema) + "')");
   return c;
 }
@@ -41,68 +41,150 @@ namespace {
 const char* const sources[] = {"bottom", "profile"};
 const char* const ratios[] = {"k_mean", "k_rr", "k_wall"};
 
-const json& at(const CaseFile& c, const std::string& pointer) {
-  const json::json_pointer p(pointer);
-  if (!c.json.contains(p)) throw InputError(c.path + ": missing '" + pointer + "' in case file");
-  return c.json.at(p);
-}
+// A value in a case file that knows where it is: every read of a case file goes through one, so that a missing
+// key or a value of the wrong type is bad input naming the file and the JSON pointer (nlohmann's own exception,
+// "key 'modified_slope' not found", aborted the study with neither). The file outlives it (analyse_study's cases).
+class Field {
+ public:
+  Field() = default;
+  explicit Field(const CaseFile& c) : json_(&c.json), file_(&c.path) {}
 
-Estimate estimate_at(const CaseFile& c, const std::string& pointer) {
-  const json& e = at(c, pointer);
-  return {number_or_nan(e.value("value", json())), number_or_nan(e.value("std_error", json()))};
+  // The member `key`; missing (or this not an object): bad input.
+  Field at(const std::string& key) const {
+    const std::string p = pointer_ + "/" + key;
+    if (!json_->is_object() || !json_->contains(key)) throw InputError(*file_ + ": missing '" + p + "' in case file");
+    return Field(json_->at(key), file_, p);
+  }
+  // The member at a JSON pointer below this one, e.g. "/geometry/diameter_m".
+  Field at_pointer(const std::string& pointer) const {
+    Field f = *this;
+    for (std::size_t begin = 1; begin <= pointer.size();) {
+      const std::size_t end = std::min(pointer.find('/', begin), pointer.size());
+      f = f.at(pointer.substr(begin, end - begin));
+      begin = end + 1;
+    }
+    return f;
+  }
+  // The member `key` of an object, or null where the object has none.
+  Field member_or_null(const std::string& key) const {
+    require(json_->is_object(), "an object");
+    return json_->contains(key) ? at(key) : Field(null_json(), file_, pointer_ + "/" + key);
+  }
+
+  const json& raw() const { return *json_; }
+  double number() const { return number_or_nan(*json_); }  // NaN for null (JSON has no NaN)
+  double finite_number() const {
+    require(json_->is_number() && std::isfinite(json_->get<double>()), "a finite number");
+    return json_->get<double>();
+  }
+  std::size_t count() const {
+    require(json_->is_number_integer() && json_->get<std::int64_t>() >= 0, "an integer >= 0");
+    return json_->get<std::size_t>();
+  }
+  bool flag() const {
+    require(json_->is_boolean(), "true or false");
+    return json_->get<bool>();
+  }
+  std::string text() const {
+    require(json_->is_string(), "a string");
+    return json_->get<std::string>();
+  }
+  std::vector<double> numbers() const {
+    std::vector<double> v;
+    for (const Field& e : elements()) {
+      e.require(e.json_->is_number(), "a number");
+      v.push_back(e.json_->get<double>());
+    }
+    return v;
+  }
+  std::vector<Field> elements() const {
+    require(json_->is_array(), "an array");
+    std::vector<Field> out;
+    for (std::size_t k = 0; k < json_->size(); ++k)
+      out.push_back(Field((*json_)[k], file_, pointer_ + "/" + std::to_string(k)));
+    return out;
+  }
+  // Throws InputError naming this value and what was expected when `ok` is false.
+  void require(bool ok, const std::string& expected) const {
+    if (!ok)
+      throw InputError(*file_ + ": '" + pointer_ + "' in case file is " + json_->dump().substr(0, 80) + ", expected " +
+                       expected);
+  }
+
+ private:
+  Field(const json& j, const std::string* file, std::string pointer)
+      : json_(&j), file_(file), pointer_(std::move(pointer)) {}
+  static const json& null_json() {
+    static const json null;
+    return null;
+  }
+  static const std::string& no_file() {
+    static const std::string none = "(no case file)";
+    return none;
+  }
+  const json* json_ = &null_json();
+  const std::string* file_ = &no_file();
+  std::string pointer_;
+};
+
+Estimate estimate_of(const Field& e) {
+  return {e.member_or_null("value").number(), e.member_or_null("std_error").number()};
 }
 
 // What the study uses of one case: pooled fits, repeat summaries and the geometry.
 struct CaseRow {
   std::string name, letters;
   double diameter_m = 0, particle_diameter_m = 0, wall_friction = 0, packing_fraction = 0;
-  json packing_fraction_summary;  // /geometry/bulk_packing_fraction: S over the repeats
+  Field packing_fraction_summary;  // /geometry/bulk_packing_fraction: S over the repeats
   std::size_t repeats = 0;
-  json fits;          // /pooled/fits (point estimates only, never reported with their errors)
-  json over_repeats;  // /over_repeats
-  json summary;       // /summary: the repeat-level results every table, macro and trend uses
-  json repeat_files;  // /repeats (the scaling collapse reads their profiles)
+  Field fits;          // /pooled/fits (point estimates only, never reported with their errors)
+  Field over_repeats;  // /over_repeats
+  Field summary;       // /summary: the repeat-level results every table, macro and trend uses
+  Field repeat_files;  // /repeats (the scaling collapse reads their profiles)
 };
 
 CaseRow row_of(const CaseFile& c) {
   CaseRow r;
-  r.name = at(c, "/case").get<std::string>();
+  const Field root(c);
+  auto at = [&](const std::string& pointer) { return root.at_pointer(pointer); };
+  r.name = at("/case").text();
   try {
     r.letters = latex::letters_only(r.name);
   } catch (const std::invalid_argument& e) {
     throw InputError(c.path + ": " + e.what());
   }
-  r.diameter_m = number_or_nan(at(c, "/geometry/diameter_m"));
-  r.particle_diameter_m = number_or_nan(at(c, "/geometry/particle_diameter_m"));
-  r.wall_friction = number_or_nan(at(c, "/geometry/wall_friction"));
-  r.packing_fraction = number_or_nan(at(c, "/geometry/bulk_packing_fraction/mean"));
-  r.packing_fraction_summary = at(c, "/geometry/bulk_packing_fraction");
-  r.repeats = at(c, "/over_repeats/n_repeats").get<std::size_t>();
-  // Touch every field the study reads so a truncated file fails here, naming the field.
+  r.diameter_m = at("/geometry/diameter_m").finite_number();
+  r.particle_diameter_m = at("/geometry/particle_diameter_m").finite_number();
+  r.wall_friction = at("/geometry/wall_friction").finite_number();
+  r.packing_fraction = at("/geometry/bulk_packing_fraction/mean").number();
+  r.packing_fraction_summary = at("/geometry/bulk_packing_fraction");
+  r.repeats = at("/over_repeats/n_repeats").count();
+  // Touch the main fields so a truncated file fails here; every later read goes through Field as well.
   for (const char* s : sources)
     for (StressModel m : all_stress_models())
       for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"})
-        estimate_at(c, std::string("/pooled/fits/") + s + "/" + model_key(m) + "/estimates/" + q);
-  for (const char* k : ratios) estimate_at(c, std::string("/pooled/fits/stress_ratio/") + k + "/estimates/k_inf");
+        estimate_of(at(std::string("/pooled/fits/") + s + "/" + model_key(m) + "/estimates/" + q));
+  for (const char* k : ratios) estimate_of(at(std::string("/pooled/fits/stress_ratio/") + k + "/estimates/k_inf"));
   for (const char* s : sources)
-    for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) at(c, std::string("/summary/") + s + "/janssen/" + q);
-  for (const char* k : ratios) at(c, std::string("/summary/stress_ratio/") + k + "/k_inf");
+    for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) at(std::string("/summary/") + s + "/janssen/" + q);
+  for (const char* k : ratios) at(std::string("/summary/stress_ratio/") + k + "/k_inf");
   for (const char* q : {"apparent_mass", "saturation_model_free", "wall", "force_balance", "stress_ratios", "bottom_vs_internal"})
-    at(c, std::string("/summary/") + q);
-  r.fits = at(c, "/pooled/fits");
-  r.over_repeats = at(c, "/over_repeats");
-  r.summary = at(c, "/summary");
-  r.repeat_files = at(c, "/repeats");
+    at(std::string("/summary/") + q);
+  r.fits = at("/pooled/fits");
+  r.over_repeats = at("/over_repeats");
+  r.summary = at("/summary");
+  r.repeat_files = at("/repeats");
   return r;
 }
 
 
 // A repeat summary (repeats.hpp) as an Estimate: mean and sd/sqrt(n); NaN error with one repeat.
-Estimate summary_estimate(const json& s) {
-  return {number_or_nan(s.value("value", json())), number_or_nan(s.value("std_error", json()))};
-}
+Estimate summary_estimate(const Field& s) { return estimate_of(s); }
 
-std::string summary_status(const json& s) { return s.value("status", std::string("no value")); }
+std::string summary_status(const Field& s) {
+  const Field status = s.member_or_null("status");
+  return status.raw().is_null() ? "no value" : status.text();
+}
 
 // ---- trends ----
 struct TrendPoint {
@@ -239,7 +321,7 @@ const char* model_text(const std::string& key) {
 // A repeat summary as three macros <prefix><suffix>, <prefix>Err<suffix>, <prefix>PM<suffix>, scaled by
 // `scale` (1/d for lengths in particle diameters). Status "ok": value, s.e. (sd/sqrt(n)), v \pm e.
 // "one repeat": the value, and "n/a (one repeat)" for the error. "not resolved" and "no value": words.
-void add_summary_macros(latex::MacroFile& m, const std::string& prefix, const std::string& suffix, const json& s,
+void add_summary_macros(latex::MacroFile& m, const std::string& prefix, const std::string& suffix, const Field& s,
                         double scale = 1.0) {
   const std::string status = summary_status(s);
   const Estimate e = summary_estimate(s);
@@ -258,12 +340,12 @@ void add_summary_macros(latex::MacroFile& m, const std::string& prefix, const st
   }
 }
 
-std::string count_of(const json& count, std::size_t n) { return std::to_string(count.get<std::size_t>()) + " of " + std::to_string(n); }
+std::string count_of(const Field& count, std::size_t n) { return std::to_string(count.count()) + " of " + std::to_string(n); }
 
 void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
   const std::string suffix = "Case" + r.letters;
   const double d = r.particle_diameter_m;
-  const json& sum = r.summary;
+  const Field& sum = r.summary;
   m.add("DiameterOverD" + suffix, latex::significant(r.diameter_m / d, 3));
   m.add("WallFriction" + suffix, latex::significant(r.wall_friction, 3));
   m.add("PackingFraction" + suffix, latex::significant(r.packing_fraction, 3));
@@ -271,7 +353,7 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
   for (const char* source : sources) {
     const std::string src = capitalised(source);
     for (StressModel model : all_stress_models()) {
-      const json& f = sum.at(source).at(model_key(model));
+      const Field f = sum.at(source).at(model_key(model));
       const std::string p = src + model_macro_name(model);
       add_summary_macros(m, p + "SatStress", suffix, f.at("saturation_stress_Pa"));
       add_summary_macros(m, p + "Lambda", suffix, f.at("lambda_m"), 1.0 / d);
@@ -279,49 +361,48 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
       if (has_hydrostatic_depth(model)) {
         add_summary_macros(m, p + "Depth", suffix, f.at("hydrostatic_depth_m"), 1.0 / d);
         add_summary_macros(m, p + "DepthOverDiameter", suffix, f.at("hydrostatic_depth_m"), 1.0 / r.diameter_m);
-        m.add(p + "DepthStatus" + suffix, f.at("hydrostatic_depth_status").get<std::string>());
+        m.add(p + "DepthStatus" + suffix, f.at("hydrostatic_depth_status").text());
         m.add(p + "JustifiedRepeats" + suffix, count_of(f.at("repeats_justified"), r.repeats));
         m.add(p + "DepthResolvedRepeats" + suffix, count_of(f.at("repeats_resolved"), r.repeats));
         // Pooled criterion difference (a point estimate of the evidence; the verdicts count repeats).
         m.add(p + "DeltaIC" + suffix,
-              latex::significant(number_or_nan(r.fits.at(source).at("selection").at(model_key(model)).at("delta")), 3));
+              latex::significant(r.fits.at(source).at("selection").at(model_key(model)).at("delta").number(), 3));
       }
-      m.add(p + "Saturated" + suffix, f.at("repeats_saturated").get<std::size_t>() * 2 > r.repeats ? "yes" : "no");
-      m.add(p + "Extrapolated" + suffix, f.at("extrapolated").get<bool>() ? "yes" : "no");
-      const json& rep = r.over_repeats.at(source).at(model_key(model)).at("saturation_stress_Pa");
-      const auto [mean, sd] = latex::rounded(number_or_nan(rep.at("mean")), number_or_nan(rep.at("sd")));
+      m.add(p + "Saturated" + suffix, f.at("repeats_saturated").count() * 2 > r.repeats ? "yes" : "no");
+      m.add(p + "Extrapolated" + suffix, f.at("extrapolated").flag() ? "yes" : "no");
+      const Field rep = r.over_repeats.at(source).at(model_key(model)).at("saturation_stress_Pa");
+      const auto [mean, sd] = latex::rounded(rep.at("mean").number(), rep.at("sd").number());
       m.add(p + "SatStressRepMean" + suffix, mean);
       m.add(p + "SatStressRepSd" + suffix, summary_status(rep) == "ok" ? sd : "n/a (one repeat)");
     }
-    m.add(src + "PreferredModel" + suffix, model_text(sum.at(source).at("preferred").get<std::string>()));
+    m.add(src + "PreferredModel" + suffix, model_text(sum.at(source).at("preferred").text()));
   }
   for (const char* ratio : ratios) {
-    const json& f = sum.at("stress_ratio").at(ratio);
+    const Field f = sum.at("stress_ratio").at(ratio);
     const std::string p = capitalised(ratio);  // KMean, KRr, KWall
     add_summary_macros(m, p + "Inf", suffix, f.at("k_inf"));
     add_summary_macros(m, p + "Zero", suffix, f.at("k_0"));
     add_summary_macros(m, p + "DecayLength", suffix, f.at("decay_length_m"), 1.0 / d);
-    m.add(p + "DecayStatus" + suffix, f.at("status").get<std::string>());
+    m.add(p + "DecayStatus" + suffix, f.at("status").text());
   }
-  const json& am = sum.at("apparent_mass");
+  const Field am = sum.at("apparent_mass");
   add_summary_macros(m, "ApparentMassFinalRatio", suffix, am.at("final_apparent_over_fill_mass"));
   add_summary_macros(m, "ApparentMassMaxRatio", suffix, am.at("max_apparent_over_fill_mass"));
   add_summary_macros(m, "ScreeningMass", suffix, am.at("screening_mass_kg"));
   add_summary_macros(m, "ScreeningMassOverFill", suffix, am.at("screening_mass_over_final_fill_mass"));
-  m.add("Overshoot" + suffix, am.at("overshoot").get<std::string>());
+  m.add("Overshoot" + suffix, am.at("overshoot").text());
   m.add("OvershootRepeats" + suffix, count_of(am.at("repeats_with_overshoot"), r.repeats));
   add_summary_macros(m, "LastThirdGain", suffix, sum.at("saturation_model_free").at("last_third_gain"));
   add_summary_macros(m, "Mobilisation", suffix, sum.at("wall").at("mean_mobilisation"));
   add_summary_macros(m, "CoulombFraction", suffix, sum.at("wall").at("coulomb_fraction"));
   add_summary_macros(m, "ForceBalanceResidual", suffix, sum.at("force_balance").at("relative_rms_residual"));
-  const json& k = sum.at("stress_ratios");
+  const Field k = sum.at("stress_ratios");
   add_summary_macros(m, "KFromBottomFit", suffix, k.at("k_from_bottom_fit"));
   add_summary_macros(m, "KFromProfileFit", suffix, k.at("k_from_profile_fit"));
   add_summary_macros(m, "KWallMeasured", suffix, k.at("k_wall_measured"));
   add_summary_macros(m, "KFromWallShear", suffix, k.at("k_from_wall_shear"));
-  const json& bi = sum.at("bottom_vs_internal");
-  m.add("BottomInternalAgree" + suffix, std::to_string(bi.at("n_agree").get<std::size_t>()) + " of " +
-                                            std::to_string(bi.at("n_matched").get<std::size_t>()));
+  const Field bi = sum.at("bottom_vs_internal");
+  m.add("BottomInternalAgree" + suffix, count_of(bi.at("n_agree"), bi.at("n_matched").count()));
 }
 
 // The paper gives lengths in particle diameters d (the figures' axes are D/d and lambda/d), while study.json
@@ -361,7 +442,7 @@ void add_trend_macros(latex::MacroFile& m, const Trend& t) {
 std::string pm(const Estimate& e) { return latex::plus_minus(e.value, e.std_error); }
 
 // A table cell of a repeat summary: $v \pm e$, $v$ (1) for one repeat, n.r. for not resolved, -- for none.
-std::string cell(const json& s, double scale = 1.0) {
+std::string cell(const Field& s, double scale = 1.0) {
   const std::string status = summary_status(s);
   const Estimate e = summary_estimate(s);
   if (status == "ok") return pm({e.value * scale, e.std_error * scale});
@@ -384,8 +465,8 @@ std::string saturation_table(const std::vector<CaseRow>& rows) {
     t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
       << latex::significant(r.wall_friction, 3) << " & " << latex::significant(r.packing_fraction, 3) << " & " << r.repeats;
     for (const char* source : sources) {
-      const json& f = r.summary.at(source).at("janssen");
-      t << " & " << cell(f.at("saturation_stress_Pa")) << (f.at("extrapolated").get<bool>() ? "$^\\dagger$" : "") << " & "
+      const Field f = r.summary.at(source).at("janssen");
+      t << " & " << cell(f.at("saturation_stress_Pa")) << (f.at("extrapolated").flag() ? "$^\\dagger$" : "") << " & "
         << cell(f.at("lambda_m"), 1.0 / r.particle_diameter_m) << " & " << cell(f.at("janssen_k"));
     }
     t << " \\\\\n";
@@ -404,14 +485,14 @@ std::string modified_table(const std::vector<CaseRow>& rows) {
     << " & & $l/d$ & $\\lambda/d$ & J & $l/d$ & $\\lambda/d$ & J & \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
     for (const char* source : sources) {
-      const json& sum = r.summary.at(source);
+      const Field sum = r.summary.at(source);
       t << latex::escape_text(r.name) << " & " << source;
       for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
-        const json& f = sum.at(model_key(m));
+        const Field f = sum.at(model_key(m));
         t << " & " << cell(f.at("hydrostatic_depth_m"), 1.0 / r.particle_diameter_m) << " & "
           << cell(f.at("lambda_m"), 1.0 / r.particle_diameter_m) << " & " << count_of(f.at("repeats_justified"), r.repeats);
       }
-      t << " & " << model_text(sum.at("preferred").get<std::string>()) << " \\\\\n";
+      t << " & " << model_text(sum.at("preferred").text()) << " \\\\\n";
     }
   }
   t << "\\hline\n\\end{tabular}\n";
@@ -432,7 +513,7 @@ std::string stress_ratio_table(const std::vector<CaseRow>& rows) {
     t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
       << latex::significant(r.wall_friction, 3);
     for (const char* ratio : ratios) {
-      const json& f = r.summary.at("stress_ratio").at(ratio);
+      const Field f = r.summary.at("stress_ratio").at(ratio);
       t << " & " << cell(f.at("k_inf")) << " & " << cell(f.at("k_0")) << " & "
         << cell(f.at("decay_length_m"), 1.0 / r.particle_diameter_m);
     }
@@ -480,7 +561,7 @@ std::string analyses_table(const std::vector<CaseRow>& rows) {
     << "case & $n$ & $M_\\mathrm{app}/M_\\mathrm{fill}$ & max & $M_s/M_\\mathrm{fill}$ & gain & mobilisation & Coulomb & "
        "balance \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
-    const json& s = r.summary;
+    const Field& s = r.summary;
     t << latex::escape_text(r.name) << " & " << r.repeats << " & "
       << cell(s.at("apparent_mass").at("final_apparent_over_fill_mass")) << " & "
       << cell(s.at("apparent_mass").at("max_apparent_over_fill_mass")) << " & "
@@ -503,7 +584,7 @@ std::string three_k_table(const std::vector<CaseRow>& rows) {
     << "case & $D/d$ & $\\mu_w$ & $k$ (bottom fit) & $k$ (profile fit) & $k_\\mathrm{wall}$ & "
        "$\\tau_w/(\\mu_w\\sigma_{zz})$ \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
-    const json& k = r.summary.at("stress_ratios");
+    const Field k = r.summary.at("stress_ratios");
     t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
       << latex::significant(r.wall_friction, 3) << " & " << cell(k.at("k_from_bottom_fit")) << " & "
       << cell(k.at("k_from_profile_fit")) << " & " << cell(k.at("k_wall_measured")) << " & "
@@ -527,8 +608,8 @@ json scaling_collapse_json(const std::vector<CaseRow>& rows) {
     if (diameters.size() < 2) continue;
     double lo = 0.0, hi = HUGE_VAL;
     for (const CaseRow* r : members)
-      for (const json& rep : r->repeat_files) {
-        const auto x = rep.at("analyses").at("scaling").at("depth_over_diameter").get<std::vector<double>>();
+      for (const Field& rep : r->repeat_files.elements()) {
+        const auto x = rep.at("analyses").at("scaling").at("depth_over_diameter").numbers();
         if (x.size() < 2) continue;
         lo = std::max(lo, x.front());
         hi = std::min(hi, x.back());
@@ -542,9 +623,12 @@ json scaling_collapse_json(const std::vector<CaseRow>& rows) {
     for (const CaseRow* r : members) {
       std::vector<double> mean(grid.size(), 0.0);
       std::size_t used = 0;
-      for (const json& rep : r->repeat_files) {
-        const auto x = rep.at("analyses").at("scaling").at("depth_over_diameter").get<std::vector<double>>();
-        const auto y = rep.at("analyses").at("scaling").at("sigma_zz_over_weight_density_diameter").get<std::vector<double>>();
+      for (const Field& rep : r->repeat_files.elements()) {
+        const Field scaling = rep.at("analyses").at("scaling");
+        const auto x = scaling.at("depth_over_diameter").numbers();
+        const Field y_field = scaling.at("sigma_zz_over_weight_density_diameter");
+        const auto y = y_field.numbers();
+        y_field.require(y.size() == x.size(), std::to_string(x.size()) + " numbers, as many as depth_over_diameter");
         if (x.size() < 2) continue;
         ++used;
         for (std::size_t k = 0; k < grid.size(); ++k) mean[k] += interpolate(x, y, grid[k], 1e-9);
@@ -587,30 +671,32 @@ json case_summary_json(const CaseRow& r) {
   json s = {{"case", r.name},           {"macro_letters", r.letters},          {"diameter_m", r.diameter_m},
             {"wall_friction", r.wall_friction}, {"bulk_packing_fraction", r.packing_fraction}, {"repeats", r.repeats},
             {"particle_diameter_m", r.particle_diameter_m},
-            {"bulk_packing_fraction_over_repeats", r.packing_fraction_summary}};
+            {"bulk_packing_fraction_over_repeats", r.packing_fraction_summary.raw()}};
   for (const char* source : sources) {
     for (StressModel m : all_stress_models()) {
-      const json& f = r.summary.at(source).at(model_key(m));
-      json e = {{"saturation_stress_Pa", f.at("saturation_stress_Pa")},
-                {"lambda_m", f.at("lambda_m")},
-                {"janssen_k", f.at("janssen_k")},
-                {"saturated", f.at("repeats_saturated").get<std::size_t>() * 2 > r.repeats},
-                {"extrapolated", f.at("extrapolated")}};
-      if (has_hydrostatic_depth(m)) e["hydrostatic_depth_m"] = f.at("hydrostatic_depth_m");
+      const Field f = r.summary.at(source).at(model_key(m));
+      json e = {{"saturation_stress_Pa", f.at("saturation_stress_Pa").raw()},
+                {"lambda_m", f.at("lambda_m").raw()},
+                {"janssen_k", f.at("janssen_k").raw()},
+                {"saturated", f.at("repeats_saturated").count() * 2 > r.repeats},
+                {"extrapolated", f.at("extrapolated").raw()}};
+      if (has_hydrostatic_depth(m)) e["hydrostatic_depth_m"] = f.at("hydrostatic_depth_m").raw();
       s[source][model_key(m)] = e;
-      const json& p = r.fits.at(source).at(model_key(m)).at("estimates");
-      s["pooled"][source][model_key(m)] = {{"saturation_stress_Pa", p.at("saturation_stress_Pa").at("value")},
-                                           {"lambda_m", p.at("lambda_m").at("value")},
-                                           {"janssen_k", p.at("janssen_k").at("value")}};
+      const Field p = r.fits.at(source).at(model_key(m)).at("estimates");
+      s["pooled"][source][model_key(m)] = {{"saturation_stress_Pa", p.at("saturation_stress_Pa").at("value").raw()},
+                                           {"lambda_m", p.at("lambda_m").at("value").raw()},
+                                           {"janssen_k", p.at("janssen_k").at("value").raw()}};
     }
-    s[source]["preferred"] = r.summary.at(source).at("preferred");
+    s[source]["preferred"] = r.summary.at(source).at("preferred").raw();
   }
   for (const char* ratio : ratios) {
-    const json& f = r.summary.at("stress_ratio").at(ratio);
-    s["stress_ratio"][ratio] = {{"k_inf", f.at("k_inf")}, {"k_0", f.at("k_0")}, {"decay_length_m", f.at("decay_length_m")},
-                                {"status", f.at("status")}};
+    const Field f = r.summary.at("stress_ratio").at(ratio);
+    s["stress_ratio"][ratio] = {{"k_inf", f.at("k_inf").raw()},
+                                {"k_0", f.at("k_0").raw()},
+                                {"decay_length_m", f.at("decay_length_m").raw()},
+                                {"status", f.at("status").raw()}};
   }
-  s["summary"] = r.summary;
+  s["summary"] = r.summary.raw();
   return s;
 }
 

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "h5file.hpp"
+#include "run_file.hpp"
+#include "study.hpp"
 #include "synthetic.hpp"
 
 namespace {
@@ -406,6 +408,70 @@ TEST_F(ProgramStudy, MissingOrClashingCaseFilesAreErrors) {
   r = synthetic::run_program({"study", "--out", dir + "/s3", dir + "/t.json"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.standard_error.find("/pooled/fits/profile"), std::string::npos) << r.standard_error;
+}
+
+// Every read of a case file fails cleanly: with any one key of a case file removed, or its value replaced by a
+// string, the study either runs or throws InputError naming the file and that key's JSON pointer; never an
+// nlohmann exception (a case without /summary/bottom/modified_slope aborted the study, rc 134, naming no file).
+// In-process (analyse_study) for speed: every key of the case except the repeats' own fits, which the study does
+// not read, on a case of the mu_w = 0.3 diameter series so that the scaling collapse reads its repeats too.
+TEST_F(ProgramStudy, EveryMissingOrMistypedFieldIsNamed) {
+  using janssen::fit::CaseFile;
+  using janssen::fit::InputError;
+  const CaseFile good{case_files[0], read_json(case_files[0])}, other{case_files[1], read_json(case_files[1])};
+  ASSERT_NO_THROW(janssen::fit::analyse_study({good, other}));
+  std::vector<std::string> pointers;
+  auto collect = [&](auto&& self, const json& j, const std::string& at) -> void {
+    if (j.is_object()) {
+      for (const auto& [key, value] : j.items()) {
+        const std::string p = at + "/" + key;
+        if (p.starts_with("/repeats/0/") && !p.starts_with("/repeats/0/analyses/scaling")) continue;
+        pointers.push_back(p);
+        self(self, value, p);
+      }
+    } else if (j.is_array() && !j.empty()) {
+      if (at == "/repeats") pointers.push_back(at + "/0");
+      self(self, j.front(), at + "/0");
+    }
+  };
+  collect(collect, good.json, "");
+  EXPECT_GT(pointers.size(), 1000u);
+  std::size_t refused = 0;
+  for (const std::string& p : pointers) {
+    const json::json_pointer ptr(p);
+    for (const bool erase : {true, false}) {
+      CaseFile bad = good;
+      if (erase && ptr.back() != "0")
+        bad.json.at(ptr.parent_pointer()).erase(ptr.back());
+      else if (erase)
+        bad.json.at(ptr.parent_pointer()).clear();  // the repeats array emptied
+      else
+        bad.json.at(ptr) = "not a number";
+      try {
+        // The second case (another D at the same mu_w) only where the scaling collapse needs it: half the time.
+        if (p.starts_with("/repeats") || p.starts_with("/geometry"))
+          janssen::fit::analyse_study({bad, other});
+        else
+          janssen::fit::analyse_study({bad});
+      } catch (const InputError& e) {
+        ++refused;
+        const std::string message = e.what();
+        EXPECT_EQ(message.rfind(good.path + ": ", 0), 0u) << p << ": " << message;
+        EXPECT_NE(message.find("'" + p), std::string::npos) << (erase ? "erased " : "string at ") << p << ": " << message;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << (erase ? "erased " : "string at ") << p << ": not an InputError: " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(refused, 300u);  // 361 when written: most of /pooled and /over_repeats is not read
+  // Through the program: exit 1, naming the file and the pointer.
+  json truncated = good.json;
+  truncated["summary"]["bottom"].erase("modified_slope");
+  std::ofstream(dir + "/no-slope.json") << truncated.dump();
+  const auto r = synthetic::run_program({"study", "--out", dir + "/s4", dir + "/no-slope.json"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(dir + "/no-slope.json: missing '/summary/bottom/modified_slope"), std::string::npos)
+      << r.standard_error;
 }
 
 }  // namespace
