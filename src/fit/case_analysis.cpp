@@ -197,15 +197,26 @@ json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSetti
   const std::size_t stress_free = 2 + (cs.density == DensityMode::Free ? 1 : 0);
   require_distinct_depths(c.bottom, stress_free, log.where, "/batches/fill_height_m", "fill heights");
   require_distinct_depths(c.profile, stress_free, log.where, profile_name + "/depth_m", "slab depths");
+  // fit.cpp refuses a curve it cannot fit with std::invalid_argument (one that is identically zero, e.g.): bad
+  // input, named here with the dataset it came from (uncaught, it aborted the program).
+  auto fitted = [&](const std::string& dataset, auto fit) {
+    try {
+      return fit();
+    } catch (const std::invalid_argument& e) {
+      throw InputError(log.where + ": " + dataset + ": " + e.what());
+    }
+  };
   json out;
-  out["bottom"] = stress_curve_json(c.bottom, fs, cs, log, "bottom");
-  out["profile"] = stress_curve_json(c.profile, fs, cs, log, "profile");
+  out["bottom"] = fitted("/batches/bottom_stress_Pa", [&] { return stress_curve_json(c.bottom, fs, cs, log, "bottom"); });
+  out["profile"] =
+      fitted(profile_name + "/sigma_zz_Pa", [&] { return stress_curve_json(c.profile, fs, cs, log, "profile"); });
   json ratios;
   for (const auto& [key, curve] : {std::pair{"k_mean", &c.k_mean}, {"k_rr", &c.k_rr}, {"k_wall", &c.k_wall}}) {
     require_points(*curve, cs.min_points, log.where, profile_name + "/" + key);
     require_distinct_depths(*curve, 3, log.where, profile_name + "/depth_m (where " + key + " is finite)",
                             "slab depths");  // k_inf, k_0, ell
-    const StressRatioFit f = fit_stress_ratio_profile(*curve, c.slab_height_m, cs.max_iterations);
+    const StressRatioFit f = fitted(profile_name + "/" + key,
+                                    [&] { return fit_stress_ratio_profile(*curve, c.slab_height_m, cs.max_iterations); });
     log.check(f.solver, std::string("stress_ratio/") + key);
     ratios[key] = stress_ratio_fit_json(f);
   }

@@ -93,6 +93,7 @@ void write_batches(h5::Group& root, const RunFileSpec& s, Rng& rng) {
     double sigma = modified_hydrostatic(h, silo.gamma(), s.hydrostatic_depth_m, silo.lambda()) + rng.gaussian(s.noise_Pa);
     if (static_cast<int>(b) == s.overshoot_batch) sigma = s.overshoot_ratio * m * silo.gravity_m_s2 / area;
     if (static_cast<int>(b) == s.negative_stress_batch) sigma = -sigma;
+    if (s.zero_bottom_stress) sigma = 0.0;
     index.push_back(static_cast<std::int64_t>(b));
     n_particles.push_back(static_cast<std::int64_t>(m / particle_mass));
     settled.push_back(1);

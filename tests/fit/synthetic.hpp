@@ -89,6 +89,7 @@ struct RunFileSpec {
   double overshoot_ratio = 1.15;
   int negative_stress_batch = -1;  // this batch's bottom stress is written with its sign flipped (bad input)
   bool one_fill_height = false;    // every batch at max_fill_m, with its stress there (bad input)
+  bool zero_bottom_stress = false; // a floor that carries nothing (bad input)
   bool with_contacts = false;     // /contacts with wall_contacts side-wall contacts, sliding_contacts of them sliding
   std::int64_t wall_contacts = 400, sliding_contacts = 100;
 };

@@ -265,6 +265,20 @@ TEST(ProgramBadInputFiles, OneFillHeightIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad.json"));
 }
 
+// A curve the fits refuse (here a bottom stress of 0 at every batch: "identically zero") is bad input naming the
+// file and the dataset; it was an uncaught std::invalid_argument (abort, rc 134).
+TEST(ProgramBadInputFiles, ZeroBottomStressIsNamed) {
+  const std::string dir = synthetic::temporary_directory("zero");
+  RunFileSpec spec;
+  spec.zero_bottom_stress = true;
+  const std::string path = write_run(dir, "run", spec);
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path + ": /batches/bottom_stress_Pa: stress curve is identically zero"),
+            std::string::npos)
+      << r.standard_error;
+}
+
 TEST(ProgramBadInputFiles, NotAnHdf5FileIsNamed) {
   const std::string dir = synthetic::temporary_directory("text");
   const std::string path = dir + "/notes.h5";
