@@ -1,7 +1,10 @@
 #include "case_analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 #include <gsl/gsl_statistics_double.h>
 
@@ -167,17 +170,54 @@ void require_points(const Curve& c, std::size_t min_points, const std::string& w
                      std::to_string(min_points) + " needed (too few points)");
 }
 
+// A curve needs at least as many distinct depths as its largest model has free parameters: with every batch
+// at one fill height the fits still "converged" and gave a sigma_sat from one point's value (exit 0). Depths
+// closer than 1e-9 of the deepest count as one.
+void require_distinct_depths(const Curve& c, std::size_t n_free, const std::string& where, const std::string& dataset,
+                             const std::string& what) {
+  std::vector<double> z = c.depth_m;
+  std::sort(z.begin(), z.end());
+  const double tolerance = z.empty() ? 0.0 : 1e-9 * std::max(std::fabs(z.front()), std::fabs(z.back()));
+  std::vector<double> distinct;
+  for (double v : z)
+    if (distinct.empty() || v - distinct.back() > tolerance) distinct.push_back(v);
+  if (distinct.size() >= n_free) return;
+  std::string values;
+  for (double v : distinct) values += (values.empty() ? "" : ", ") + number_text(v) + " m";
+  throw InputError(where + ": " + dataset + " has " + std::to_string(distinct.size()) + " distinct value" +
+                   (distinct.size() == 1 ? "" : "s") + " (" + values + ") in " + std::to_string(z.size()) +
+                   " points; expected at least " + std::to_string(n_free) + " distinct " + what +
+                   ", one per free parameter of the largest model");
+}
+
 json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSettings& cs, const ConvergenceLog& log) {
   const std::string profile_name = "/profile/" + cs.assignment;
   require_points(c.bottom, cs.min_points, log.where, "/batches (bottom stress against fill height)");
   require_points(c.profile, cs.min_points, log.where, profile_name + "/sigma_zz_Pa");
+  // The modified models: l and lambda, and gamma with --density free.
+  const std::size_t stress_free = 2 + (cs.density == DensityMode::Free ? 1 : 0);
+  require_distinct_depths(c.bottom, stress_free, log.where, "/batches/fill_height_m", "fill heights");
+  require_distinct_depths(c.profile, stress_free, log.where, profile_name + "/depth_m", "slab depths");
+  // fit.cpp refuses a curve it cannot fit with std::invalid_argument (one that is identically zero, e.g.): bad
+  // input, named here with the dataset it came from (uncaught, it aborted the program).
+  auto fitted = [&](const std::string& dataset, auto fit) {
+    try {
+      return fit();
+    } catch (const std::invalid_argument& e) {
+      throw InputError(log.where + ": " + dataset + ": " + e.what());
+    }
+  };
   json out;
-  out["bottom"] = stress_curve_json(c.bottom, fs, cs, log, "bottom");
-  out["profile"] = stress_curve_json(c.profile, fs, cs, log, "profile");
+  out["bottom"] = fitted("/batches/bottom_stress_Pa", [&] { return stress_curve_json(c.bottom, fs, cs, log, "bottom"); });
+  out["profile"] =
+      fitted(profile_name + "/sigma_zz_Pa", [&] { return stress_curve_json(c.profile, fs, cs, log, "profile"); });
   json ratios;
   for (const auto& [key, curve] : {std::pair{"k_mean", &c.k_mean}, {"k_rr", &c.k_rr}, {"k_wall", &c.k_wall}}) {
     require_points(*curve, cs.min_points, log.where, profile_name + "/" + key);
-    const StressRatioFit f = fit_stress_ratio_profile(*curve, c.slab_height_m, cs.max_iterations);
+    require_distinct_depths(*curve, 3, log.where, profile_name + "/depth_m (where " + key + " is finite)",
+                            "slab depths");  // k_inf, k_0, ell
+    const StressRatioFit f = fitted(profile_name + "/" + key,
+                                    [&] { return fit_stress_ratio_profile(*curve, c.slab_height_m, cs.max_iterations); });
     log.check(f.solver, std::string("stress_ratio/") + key);
     ratios[key] = stress_ratio_fit_json(f);
   }
@@ -202,16 +242,42 @@ double measured_weight_density(const RunData& run) {
   return run.particle_density_kg_m3 * run.profile.bulk_packing_fraction * run.gravity_m_s2;
 }
 
+// Each repeat is a different run: a file given twice, or two files of one seed, would count one run as two
+// repeats (sd = 0, a zero-width interval).
+void check_distinct_runs(const std::vector<RunData>& runs) {
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (runs[i].file == runs[j].file || std::filesystem::equivalent(runs[i].file, runs[j].file, ec))
+        throw InputError(runs[i].file + ": given twice (run files " + std::to_string(j + 1) + " and " +
+                         std::to_string(i + 1) + " are " + runs[j].file + "); each repeat must be a different run");
+      if (runs[i].seed == runs[j].seed)
+        throw InputError(runs[i].file + ": seed " + std::to_string(runs[i].seed) + " is also the seed of " + runs[j].file +
+                         "; the repeats of one case must have distinct seeds (one run counted twice gives sd = 0)");
+    }
+}
+
+// The repeats share the parameters of the case; the first that differs is named, with both values and files.
 void check_same_case(const std::vector<RunData>& runs) {
+  check_distinct_runs(runs);
+  struct Shared {
+    const char* group;
+    const char* attribute;
+    double RunData::*value;
+  };
+  static const Shared shared[] = {{"/container", "diameter_m", &RunData::diameter_m},
+                                  {"/material", "wall_sliding_friction", &RunData::wall_friction},
+                                  {"/material", "particle_sliding_friction", &RunData::particle_friction},
+                                  {"/material", "gravity_m_s2", &RunData::gravity_m_s2},
+                                  {"/material", "particle_density_kg_m3", &RunData::particle_density_kg_m3}};
   const RunData& first = runs.front();
   auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::max(std::fabs(a), std::fabs(b)); };
-  for (const RunData& r : runs) {
-    if (differs(r.diameter_m, first.diameter_m) || differs(r.wall_friction, first.wall_friction) ||
-        differs(r.particle_friction, first.particle_friction) || differs(r.gravity_m_s2, first.gravity_m_s2) ||
-        differs(r.particle_density_kg_m3, first.particle_density_kg_m3))
-      throw InputError(r.file + ": diameter, friction, gravity or particle density differ from " + first.file +
-                       "; the repeats of one case must share them");
-  }
+  for (const RunData& r : runs)
+    for (const Shared& s : shared)
+      if (differs(r.*s.value, first.*s.value))
+        throw InputError(r.file + ": attribute '" + s.attribute + "' on '" + s.group + "' is " + number_text(r.*s.value) +
+                         ", but " + number_text(first.*s.value) + " in " + first.file +
+                         "; the repeats of one case must share it");
 }
 
 // {n, mean, sd} (kept for older readers) and the repeat summary of repeats.hpp (value, std_error, ci95, status).

@@ -1,10 +1,21 @@
 #include "run_file.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
 
 #include "h5file.hpp"
 
 namespace janssen::fit {
+
+std::string number_text(double v) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
+}
+
 namespace {
 
 // Names the object the way docs/run-file.md does: "/batches/fill_height_m".
@@ -129,6 +140,14 @@ void read_batches(const h5::Group& root, RunData& run, std::size_t min_batches) 
                        " are needed for the fits (too few points)");
   run.batches.fill_height_m = read_doubles(b, "fill_height_m", "m", n, true);
   run.batches.bottom_stress_Pa = read_doubles(b, "bottom_stress_Pa", "Pa", n, true);
+  // The floor carries the weight it is pressed with: a negative bottom stress is a broken file, and the fits
+  // would run to the bounds on it (sigma_sat ~ 0) without a word.
+  const auto index = b.read_ints("index");
+  for (std::size_t k = 0; k < n; ++k)
+    if (run.batches.bottom_stress_Pa[k] < 0.0)
+      fail(run.file, "dataset '/batches/bottom_stress_Pa' is " + number_text(run.batches.bottom_stress_Pa[k]) +
+                         " Pa at row " + std::to_string(k) + " (batch index " + std::to_string(index[k]) +
+                         "), expected >= 0 Pa");
   run.batches.bottom_force_z_N = read_doubles(b, "bottom_force_z_N", "N", n, true);
   run.batches.mass_kg = read_doubles(b, "mass_kg", "kg", n, true);
   run.batches.wall_force_z_N = read_doubles(b, "wall_force_z_N", "N", n, true);
@@ -177,13 +196,27 @@ void read_wall_contacts(const h5::Group& root, RunData& run) {
   }
 }
 
+h5::File open_run_file(const std::string& path) {
+  try {
+    return h5::File(path, h5::Mode::Read);
+  } catch (const h5::Error&) {
+    throw InputError(path + ": not an HDF5 file, or a corrupt or truncated one (expected a run file, docs/run-file.md)");
+  }
+}
+
 }  // namespace
 
 RunData read_run_file(const std::string& path, const std::string& assignment, std::size_t min_batches) {
   if (assignment != "branch" && assignment != "centre")
     throw InputError("profile assignment must be 'branch' or 'centre', not '" + assignment + "'");
+  // HDF5 says only "missing, unreadable or not an HDF5 file": which of them is told here.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw InputError(path + ": no such file (expected a run file, docs/run-file.md)");
+  if (std::filesystem::is_directory(status)) throw InputError(path + ": is a directory, not a run file");
+  if (!std::ifstream(path, std::ios::binary)) throw InputError(path + ": exists but cannot be read (permissions?)");
   try {
-    const h5::File file(path, h5::Mode::Read);
+    const h5::File file = open_run_file(path);
     const h5::Group root = file.root();
     RunData run;
     run.file = path;

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "h5file.hpp"
+#include "run_file.hpp"
+#include "study.hpp"
 #include "synthetic.hpp"
 
 namespace {
@@ -106,6 +108,66 @@ TEST_F(ProgramCase, NonConvergenceIsReportedWithExitCode3) {
   EXPECT_FALSE(read_json(dir + "/out/capped.json").at("converged").get<bool>());
 }
 
+// One run counted as two repeats would give sd = 0 and a zero-width interval: the same file given twice, or a
+// copy of it (the same seed under another name), is refused, naming the files (and the seed).
+TEST_F(ProgramCase, RepeatedRunIsRefused) {
+  auto r = synthetic::run_program({"case", "--name", "dup", "--out", dir + "/out", runs[0], runs[1], runs[0]});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(runs[0] + ": given twice (run files 1 and 3"), std::string::npos) << r.standard_error;
+  const std::string copy = dir + "/copy-of-repeat1.h5";
+  std::filesystem::copy_file(runs[0], copy);
+  r = synthetic::run_program({"case", "--name", "dup", "--out", dir + "/out", runs[0], copy});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(copy + ": seed 1 is also the seed of " + runs[0]), std::string::npos) << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/dup.json"));
+}
+
+// Repeats that disagree: the message names the attribute that differs, both values and both files.
+TEST_F(ProgramCase, DisagreeingRepeatsNameTheAttributeAndBothValues) {
+  RunFileSpec other = spec;
+  other.seed = 4;
+  other.silo.gravity_m_s2 = 9.5;
+  const std::string path = write_run(dir, "other_gravity", other);
+  const auto r = synthetic::run_program({"case", "--name", "mixed", "--out", dir + "/out", runs[0], path});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": attribute 'gravity_m_s2' on '/material' is 9.5, but 9.81 in " + runs[0]),
+            std::string::npos)
+      << r.standard_error;
+}
+
+// A bad number for an option is a usage error (exit 2) saying what was expected, with its unit; not CLI11's
+// "not in range 0.000000 to 1797693..." (DBL_MAX in full), and "nan" is not taken for the default.
+TEST_F(ProgramCase, BadNumericOptionsSayWhatIsExpected) {
+  const std::pair<std::vector<std::string>, std::string> cases[] = {
+      {{"--min-profile-depth", "-1"}, "--min-profile-depth: expected a depth >= 0 m, got '-1'"},
+      {{"--min-profile-depth", "nan"}, "--min-profile-depth: expected a depth >= 0 m, got 'nan'"},
+      {{"--selection-threshold", "-0.5"}, "--selection-threshold: expected a number >= 0, got '-0.5'"},
+      {{"--max-iterations", "0"}, "--max-iterations: expected an integer >= 1 (at most 2147483647), got '0'"},
+      {{"--saturation-depth-ratio", "0"}, "--saturation-depth-ratio: expected a ratio > 0, got '0'"},
+      {{"--saturation-max-rel-error", "-1"}, "--saturation-max-rel-error: expected a relative error > 0, got '-1'"}};
+  for (const auto& [option, message] : cases) {
+    const auto r = synthetic::run_program(case_args("opt", option));
+    EXPECT_EQ(r.exit_code, 2) << option[0] << ": " << r.standard_error;
+    EXPECT_NE(r.standard_error.find(message), std::string::npos) << r.standard_error;
+    EXPECT_EQ(r.standard_error.find("179769"), std::string::npos) << r.standard_error;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/opt.json"));
+}
+
+// The --name help lists every character a name may have (latex::letters_only spells them; docs/fit.md), and a
+// name with them all is accepted.
+TEST_F(ProgramCase, NameHelpListsTheAcceptedCharacters) {
+  const auto help = synthetic::run_program({"case", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  const auto line = help.standard_output.find("--name");
+  ASSERT_NE(line, std::string::npos) << help.standard_output;
+  const std::string text = help.standard_output.substr(line, help.standard_output.find("--out", line) - line);
+  for (const char* accepted : {"letters", "digits", "'.'", "'+'", "'-'", "'_'", "','", "'='", "space"})
+    EXPECT_NE(text.find(accepted), std::string::npos) << accepted << " in " << text;
+  const auto r = synthetic::run_program(case_args("D20 mu=0.3,k+1_a-b"));
+  EXPECT_EQ(r.exit_code, 0) << r.standard_error;
+}
+
 // ---- bad input: exit code 1, stderr names the file and what is wrong ----
 struct BadInput {
   const char* label;
@@ -150,7 +212,11 @@ TEST(ProgramBadInputFiles, MissingFileIsNamed) {
   const std::string path = dir + "/does-not-exist.h5";
   const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.standard_error.find(path), std::string::npos) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": no such file"), std::string::npos) << r.standard_error;
+  EXPECT_EQ(r.standard_error.find("HDF5"), std::string::npos) << r.standard_error;  // not "or not an HDF5 file"
+  const auto d = synthetic::run_program({"case", "--name", "bad", "--out", dir, dir});
+  EXPECT_EQ(d.exit_code, 1);
+  EXPECT_NE(d.standard_error.find(dir + ": is a directory, not a run file"), std::string::npos) << d.standard_error;
 }
 
 TEST(ProgramBadInputFiles, MissingRootAttributeIsNamed) {
@@ -165,13 +231,62 @@ TEST(ProgramBadInputFiles, MissingRootAttributeIsNamed) {
   EXPECT_NE(r.standard_error.find("missing attribute 'scene_yaml'"), std::string::npos) << r.standard_error;
 }
 
+// A negative bottom stress (a broken file: the fits ran to their bounds on it, sigma_sat ~ 0, with exit 0) is
+// refused, naming the dataset, the row and batch index, the value and what was expected.
+TEST(ProgramBadInputFiles, NegativeBottomStressIsNamed) {
+  const std::string dir = synthetic::temporary_directory("negative");
+  RunFileSpec spec;
+  spec.negative_stress_batch = 7;
+  const std::string path = write_run(dir, "run", spec);
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path + ": dataset '/batches/bottom_stress_Pa' is -"), std::string::npos) << r.standard_error;
+  EXPECT_TRUE(std::regex_search(r.standard_error,
+                                std::regex(R"(is -[0-9.]+ Pa at row 7 \(batch index 7\), expected >= 0 Pa)")))
+      << r.standard_error;
+}
+
+// Every batch at one fill height: the fits cannot tell l from lambda (they reported a sigma_sat with exit 0).
+// Fixed density: the modified models have 2 free parameters, so 2 distinct fill heights are needed; free: 3.
+TEST(ProgramBadInputFiles, OneFillHeightIsRefused) {
+  const std::string dir = synthetic::temporary_directory("onefill");
+  RunFileSpec spec;
+  spec.one_fill_height = true;
+  const std::string path = write_run(dir, "run", spec);
+  auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path + ": /batches/fill_height_m has 1 distinct value (0.25 m) in 20 points; expected "
+                                         "at least 2 distinct fill heights"),
+            std::string::npos)
+      << r.standard_error;
+  r = synthetic::run_program({"case", "--name", "bad", "--out", dir, "--density", "free", path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find("expected at least 3 distinct fill heights"), std::string::npos) << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.json"));
+}
+
+// A curve the fits refuse (here a bottom stress of 0 at every batch: "identically zero") is bad input naming the
+// file and the dataset; it was an uncaught std::invalid_argument (abort, rc 134).
+TEST(ProgramBadInputFiles, ZeroBottomStressIsNamed) {
+  const std::string dir = synthetic::temporary_directory("zero");
+  RunFileSpec spec;
+  spec.zero_bottom_stress = true;
+  const std::string path = write_run(dir, "run", spec);
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path + ": /batches/bottom_stress_Pa: stress curve is identically zero"),
+            std::string::npos)
+      << r.standard_error;
+}
+
 TEST(ProgramBadInputFiles, NotAnHdf5FileIsNamed) {
   const std::string dir = synthetic::temporary_directory("text");
   const std::string path = dir + "/notes.h5";
   std::ofstream(path) << "not hdf5\n";
   const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.standard_error.find(path), std::string::npos) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": not an HDF5 file"), std::string::npos) << r.standard_error;
+  EXPECT_EQ(r.standard_error.find("missing"), std::string::npos) << r.standard_error;  // it exists
 }
 
 // ---- the study across cases ----
@@ -307,6 +422,70 @@ TEST_F(ProgramStudy, MissingOrClashingCaseFilesAreErrors) {
   r = synthetic::run_program({"study", "--out", dir + "/s3", dir + "/t.json"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.standard_error.find("/pooled/fits/profile"), std::string::npos) << r.standard_error;
+}
+
+// Every read of a case file fails cleanly: with any one key of a case file removed, or its value replaced by a
+// string, the study either runs or throws InputError naming the file and that key's JSON pointer; never an
+// nlohmann exception (a case without /summary/bottom/modified_slope aborted the study, rc 134, naming no file).
+// In-process (analyse_study) for speed: every key of the case except the repeats' own fits, which the study does
+// not read, on a case of the mu_w = 0.3 diameter series so that the scaling collapse reads its repeats too.
+TEST_F(ProgramStudy, EveryMissingOrMistypedFieldIsNamed) {
+  using janssen::fit::CaseFile;
+  using janssen::fit::InputError;
+  const CaseFile good{case_files[0], read_json(case_files[0])}, other{case_files[1], read_json(case_files[1])};
+  ASSERT_NO_THROW(janssen::fit::analyse_study({good, other}));
+  std::vector<std::string> pointers;
+  auto collect = [&](auto&& self, const json& j, const std::string& at) -> void {
+    if (j.is_object()) {
+      for (const auto& [key, value] : j.items()) {
+        const std::string p = at + "/" + key;
+        if (p.starts_with("/repeats/0/") && !p.starts_with("/repeats/0/analyses/scaling")) continue;
+        pointers.push_back(p);
+        self(self, value, p);
+      }
+    } else if (j.is_array() && !j.empty()) {
+      if (at == "/repeats") pointers.push_back(at + "/0");
+      self(self, j.front(), at + "/0");
+    }
+  };
+  collect(collect, good.json, "");
+  EXPECT_GT(pointers.size(), 1000u);
+  std::size_t refused = 0;
+  for (const std::string& p : pointers) {
+    const json::json_pointer ptr(p);
+    for (const bool erase : {true, false}) {
+      CaseFile bad = good;
+      if (erase && ptr.back() != "0")
+        bad.json.at(ptr.parent_pointer()).erase(ptr.back());
+      else if (erase)
+        bad.json.at(ptr.parent_pointer()).clear();  // the repeats array emptied
+      else
+        bad.json.at(ptr) = "not a number";
+      try {
+        // The second case (another D at the same mu_w) only where the scaling collapse needs it: half the time.
+        if (p.starts_with("/repeats") || p.starts_with("/geometry"))
+          janssen::fit::analyse_study({bad, other});
+        else
+          janssen::fit::analyse_study({bad});
+      } catch (const InputError& e) {
+        ++refused;
+        const std::string message = e.what();
+        EXPECT_EQ(message.rfind(good.path + ": ", 0), 0u) << p << ": " << message;
+        EXPECT_NE(message.find("'" + p), std::string::npos) << (erase ? "erased " : "string at ") << p << ": " << message;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << (erase ? "erased " : "string at ") << p << ": not an InputError: " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(refused, 300u);  // 361 when written: most of /pooled and /over_repeats is not read
+  // Through the program: exit 1, naming the file and the pointer.
+  json truncated = good.json;
+  truncated["summary"]["bottom"].erase("modified_slope");
+  std::ofstream(dir + "/no-slope.json") << truncated.dump();
+  const auto r = synthetic::run_program({"study", "--out", dir + "/s4", dir + "/no-slope.json"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(dir + "/no-slope.json: missing '/summary/bottom/modified_slope"), std::string::npos)
+      << r.standard_error;
 }
 
 }  // namespace
