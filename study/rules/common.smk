@@ -9,7 +9,39 @@ import subprocess
 import yaml
 from snakemake.utils import validate
 
-validate(config, schema="../config.schema.yaml")
+
+def number_like_strings(node, path=""):
+    """Values that YAML read as text though they look like numbers (PyYAML reads YAML 1.1: 1e0 or 1.0e7, without
+    a dot or without an exponent sign, are strings), as (key path, text, the number in the form YAML 1.1 reads)."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from number_like_strings(value, f"{path}.{key}" if path else str(key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            yield from number_like_strings(value, f"{path}[{i}]")
+    elif isinstance(node, str):
+        try:
+            if not math.isfinite(float(node)):
+                return
+        except ValueError:
+            return
+        mantissa, _, exponent = node.lower().partition("e")
+        if "." not in mantissa:
+            mantissa += ".0"
+        if exponent and exponent[0] not in "+-":
+            exponent = "+" + exponent
+        yield path, node, mantissa + (f"e{exponent}" if exponent else "")
+
+
+try:
+    validate(config, schema="../config.schema.yaml")
+except Exception as error:
+    hints = [f"study/config.yaml: {path}: YAML reads {text} as a string, not a number"
+             + (" (with an exponent, YAML 1.1 needs a dot and a signed exponent)" if "e" in text.lower() else "")
+             + f": write {fixed}" for path, text, fixed in number_like_strings(config)]
+    if not hints:
+        raise
+    raise ValueError(f"{error}\n" + "\n".join(hints)) from error
 
 PROFILE = config["profile"]
 if PROFILE not in config["profiles"]:
