@@ -11,7 +11,7 @@
 
 profile: quick            # which profile runs; override with: snakemake --config profile=paper
 
-particle_diameter_m: 2.0e-3
+particle_diameter_m: 2.0e-3   # d, the unit of the _d keys: must be the scenes' particles.diameter (checked)
 
 profiles:
   paper:

@@ -60,6 +60,19 @@ FIT = f"{BUILD}/src/fit/janssen-fit"
 OUT = f"{config.get('results_dir', 'results')}/{PROFILE}"
 SCENES = {"cylinder": "study/scenes/cylinder.yaml", "periodic": "study/scenes/periodic.yaml"}
 
+# d is the pipeline's unit of length (D, the box, the fill and slab heights are given in d) but the spheres are
+# the scenes': the two must be one d, or "D = 8 d" is another ratio. Refused rather than passed to the runs as
+# particles.diameter: the scenes give their insertion gap, slab height and time step in metres and seconds
+# for their own spheres, so a d that is not theirs makes no consistent scene either way.
+for scene_name, scene_path in SCENES.items():
+    with open(scene_path) as f:
+        scene_d = float(yaml.safe_load(f)["particles"]["diameter"])
+    if not math.isclose(D_PARTICLE, scene_d, rel_tol=1e-12):
+        raise ValueError(
+            f"study/config.yaml: particle_diameter_m is {D_PARTICLE:g} m, but {scene_path} has particles.diameter: "
+            f"{scene_d:g} m; expected the same d (the cases' sizes are multiples of particle_diameter_m, the spheres "
+            "are the scene's): change both, and the scenes' lengths given in metres with them")
+
 with open(SCENES["cylinder"]) as f:
     BASE_FRICTION = yaml.safe_load(f)["particles"]["material"]["sliding_friction"]
 

@@ -17,6 +17,9 @@ check "unknown key" "Additional properties are not allowed" colour=blue
 # A frictionless case: the fitter cannot fit Janssen's k with mu_w = 0, so the schema refuses it up front.
 printf 'profiles:\n  ci:\n    frictions: [0, 0.5]\n' > "$WORK_DIR/frictionless.yaml"
 check "zero friction" "exclusiveMinimum" profile=ci --configfile "$WORK_DIR/frictionless.yaml"
+# d must be the scenes' sphere diameter, or the cases' D/d are not what they are called.
+check "d not the scenes'" "particle_diameter_m is 0.003 m, but study/scenes/cylinder.yaml has particles.diameter: 0.002 m" \
+  profile=ci particle_diameter_m=3.0e-3
 # A float without a dot (1e0) is a string to YAML 1.1: the schema's "not of type 'number'" gets the spelling it reads.
 printf 'profiles:\n  ci:\n    settle_max_time_s: 1e0\n' > "$WORK_DIR/no-dot.yaml"
 check "float without a dot" "profiles.ci.settle_max_time_s: YAML reads 1e0 as a string.*write 1.0e+0" profile=ci \
