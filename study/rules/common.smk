@@ -72,6 +72,11 @@ for scene_name, scene_path in SCENES.items():
             f"study/config.yaml: particle_diameter_m is {D_PARTICLE:g} m, but {scene_path} has particles.diameter: "
             f"{scene_d:g} m; expected the same d (the cases' sizes are multiples of particle_diameter_m, the spheres "
             "are the scene's): change both, and the scenes' lengths given in metres with them")
+if P["base_diameter_d"] not in P["diameters_d"]:
+    raise ValueError(
+        f"study/config.yaml: profiles.{PROFILE}.base_diameter_d is {P['base_diameter_d']:g}, which is not one of "
+        f"profiles.{PROFILE}.diameters_d {P['diameters_d']}; expected one of them (the base case is the diameter "
+        "series' case at base_diameter_d: the friction series and the deep fill are set beside it)")
 
 with open(SCENES["cylinder"]) as f:
     BASE_FRICTION = yaml.safe_load(f)["particles"]["material"]["sliding_friction"]
@@ -119,7 +124,7 @@ def make_cases():
     for dd in P["diameters_d"]:
         cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter")
     for mu in P["frictions"]:
-        if math.isclose(mu, BASE_FRICTION) and base_d in P["diameters_d"]:
+        if math.isclose(mu, BASE_FRICTION):
             continue  # the base case is already in the diameter series
         cylinder(f"D{base_d:g}_mu{fmt_mu(mu)}", base_d, mu, particles_in_cylinder(base_d, P["fill_height_d"]),
                  P["batches"], "friction")

@@ -20,6 +20,9 @@ check "zero friction" "exclusiveMinimum" profile=ci --configfile "$WORK_DIR/fric
 # d must be the scenes' sphere diameter, or the cases' D/d are not what they are called.
 check "d not the scenes'" "particle_diameter_m is 0.003 m, but study/scenes/cylinder.yaml has particles.diameter: 0.002 m" \
   profile=ci particle_diameter_m=3.0e-3
+printf 'profiles:\n  ci:\n    base_diameter_d: 9\n' > "$WORK_DIR/base-not-listed.yaml"
+check "base diameter not in the series" "profiles.ci.base_diameter_d is 9, which is not one of profiles.ci.diameters_d" \
+  profile=ci --configfile "$WORK_DIR/base-not-listed.yaml"
 # A float without a dot (1e0) is a string to YAML 1.1: the schema's "not of type 'number'" gets the spelling it reads.
 printf 'profiles:\n  ci:\n    settle_max_time_s: 1e0\n' > "$WORK_DIR/no-dot.yaml"
 check "float without a dot" "profiles.ci.settle_max_time_s: YAML reads 1e0 as a string.*write 1.0e+0" profile=ci \
