@@ -1,7 +1,7 @@
 $schema: "http://json-schema.org/draft-07/schema#"
 description: study/config.yaml of the Janssen silo study
 type: object
-required: [profile, particle_diameter_m, profiles, seeds, slab_heights_d, threads_per_run, trade]
+required: [profile, particle_diameter_m, profiles, seeds, slab_height_d, threads_per_run, trade]
 additionalProperties: false
 properties:
   profile: {type: string}
@@ -11,10 +11,7 @@ properties:
     minItems: 1
     uniqueItems: true
     items: {type: integer, minimum: 0}
-  slab_heights_d:
-    type: array
-    minItems: 1
-    items: {type: number, exclusiveMinimum: 0}
+  slab_height_d: {type: number, exclusiveMinimum: 0, description: "slab height of the profiles, in d"}
   threads_per_run: {type: integer, minimum: 1}
   results_dir: {type: string, description: "where results/<profile>/ goes (default results)"}
   build_dir: {type: string, description: "CMake build directory of the programs (default build)"}

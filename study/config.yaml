@@ -55,8 +55,11 @@ profiles:
 
 seeds: [11, 12, 13, 14]    # repeat r of every case uses seeds[r]; the paper uses four
 
-# Slab heights (in d) for which dem profile recomputes the final packings' profiles (3 d is the paper's).
-slab_heights_d: [3]
+# Slab height of the stress profiles, in d (3 d is the paper's). Every run measures its final profile at this
+# height (measure.slab_height, set on the runs where it differs from the scenes'), so the fits, the figures and
+# Table 1 use it; changing it reruns the simulations. The trade's slab_height_d knob below compares other
+# heights without new runs (dem profile on copies of the reference runs).
+slab_height_d: 3
 
 threads_per_run: 1         # runs are independent: Snakemake runs one per core
 

@@ -33,6 +33,11 @@ def number_like_strings(node, path=""):
         yield path, node, mantissa + (f"e{exponent}" if exponent else "")
 
 
+if "slab_heights_d" in config:
+    raise ValueError(
+        f"study/config.yaml: slab_heights_d ({config['slab_heights_d']}) is no longer read; expected slab_height_d, "
+        "one number in d (the runs measure their profiles at it, and the fits read those; "
+        "the trade's slab_height_d knob compares other heights without new runs)")
 try:
     validate(config, schema="../config.schema.yaml")
 except Exception as error:
@@ -62,8 +67,8 @@ SCENES = {"cylinder": "study/scenes/cylinder.yaml", "periodic": "study/scenes/pe
 
 # d is the pipeline's unit of length (D, the box, the fill and slab heights are given in d) but the spheres are
 # the scenes': the two must be one d, or "D = 8 d" is another ratio. Refused rather than passed to the runs as
-# particles.diameter: the scenes give their insertion gap, slab height and time step in metres and seconds
-# for their own spheres, so a d that is not theirs makes no consistent scene either way.
+# particles.diameter: the scenes give their insertion gap and time step in metres and seconds for their own
+# spheres, so a d that is not theirs makes no consistent scene either way.
 for scene_name, scene_path in SCENES.items():
     with open(scene_path) as f:
         scene_d = float(yaml.safe_load(f)["particles"]["diameter"])
@@ -80,6 +85,21 @@ if P["base_diameter_d"] not in P["diameters_d"]:
 
 with open(SCENES["cylinder"]) as f:
     BASE_FRICTION = yaml.safe_load(f)["particles"]["material"]["sliding_friction"]
+
+# The slab height reaches the runs (dem run measures the final profile, which the fits read) as an override,
+# given only where it differs from the scene's own, so that the runs of the paper's 3 d keep their command lines.
+SLAB_HEIGHT_D = config["slab_height_d"]
+
+
+def slab_override(scene):
+    with open(SCENES[scene]) as f:
+        s = yaml.safe_load(f)
+    own = float(s.get("measure", {}).get("slab_height", 3 * float(s["particles"]["diameter"])))  # docs/scene.md
+    wanted = SLAB_HEIGHT_D * D_PARTICLE
+    return {} if math.isclose(own, wanted, rel_tol=1e-12) else {"measure.slab_height": f"{wanted:.12g}"}
+
+
+SLAB_OVERRIDES = {scene: slab_override(scene) for scene in SCENES}
 
 
 def particles_in_cylinder(diameter_d, fill_height_d):
@@ -109,6 +129,7 @@ def make_cases():
                 "feeding.particles": n,
                 "feeding.batches": batches,
                 "feeding.settle.max_time": P["settle_max_time_s"],
+                **SLAB_OVERRIDES["cylinder"],
             })
     side = P["periodic_box_d"]
     n_box = particles_in_box(side, P["fill_height_d"])
@@ -120,6 +141,7 @@ def make_cases():
             "feeding.particles": n_box,
             "feeding.batches": P["batches"],
             "feeding.settle.max_time": P["settle_max_time_s"],
+            **SLAB_OVERRIDES["periodic"],
         })
     for dd in P["diameters_d"]:
         cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter")
@@ -185,7 +207,7 @@ def case_info(name):
     return dict(name=name, label=label, kind=c["kind"], diameter_d=c["diameter_d"], friction=c["friction"],
                 particles=c["particles"],
                 runs=[f"{OUT}/runs/{name}/seed{s}.h5" for s in SEEDS],
-                profiles=[f"{OUT}/profiles/{name}/seed{s}-h{config['slab_heights_d'][0]:g}d.h5" for s in SEEDS],
+                profiles=[f"{OUT}/profiles/{name}/seed{s}-h{SLAB_HEIGHT_D:g}d.h5" for s in SEEDS],
                 fit=f"{OUT}/fits/{name}.json")
 
 
@@ -268,7 +290,8 @@ TRADE_REF = trade_reference()
 def trade_geometry(fill_height_d):
     n = particles_in_cylinder(TP["diameter_d"], fill_height_d)
     return {"container.diameter": TP["diameter_d"] * D_PARTICLE, "feeding.particles": n,
-            "feeding.batches": TP["batches"], "feeding.settle.max_time": TP["settle_max_time_s"]}
+            "feeding.batches": TP["batches"], "feeding.settle.max_time": TP["settle_max_time_s"],
+            **SLAB_OVERRIDES["cylinder"]}
 
 
 def trade_knob_overrides(knob, v):
@@ -308,7 +331,7 @@ def trade_reference_value(knob):
     return {"dt_over_rayleigh": None, "youngs_modulus_Pa": ref["youngs_modulus"],
             "settle_kinetic_energy": ref["settle_kinetic_energy"], "settle_max_time_s": TP["settle_max_time_s"],
             "fill_height_d": TP["fill_height_d"], "rolling_friction_m": ref["rolling_friction"],
-            "damping_prefactor": ref["damping_prefactor"], "slab_height_d": config["slab_heights_d"][0],
+            "damping_prefactor": ref["damping_prefactor"], "slab_height_d": SLAB_HEIGHT_D,
             "assignment": "branch", "repeats": TP["repeats"]}[knob]
 
 

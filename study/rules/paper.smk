@@ -14,6 +14,7 @@ rule table1:
     params:
         profile=PROFILE,
         cases=CASES,
+        slab_height_d=SLAB_HEIGHT_D,
     script:
         "../scripts/table1.py"
 

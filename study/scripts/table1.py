@@ -99,7 +99,7 @@ with open(snakemake.output.profile, "w") as f:
     # How the cases realise the seed paper's N = 5,000-80,000: N = 0.9 (D/d)^2 H/d at one fill height
     # (study/rules/common.smk, particles_in_cylinder), the deep fill at the base diameter.
     f.write("\\newcommand{\\SeedParticlesRange}{5{,}000--80{,}000}\n")  # the seed paper's Table 1
-    f.write(f"\\newcommand{{\\SlabHeightD}}{{{plain(study['slab_heights_d'][0])}}}\n")
+    f.write(f"\\newcommand{{\\SlabHeightD}}{{{plain(snakemake.params.slab_height_d)}}}\n")
     f.write(f"\\newcommand{{\\ProfileFillHeight}}{{{plain(prof['fill_height_d'])}}}\n")
     f.write(f"\\newcommand{{\\ProfileDeepFillHeight}}{{{plain(prof['deep_fill_height_d'])}}}\n")
     f.write(f"\\newcommand{{\\ProfileParticlesMin}}{{{integer(n_min)}}}\n")
