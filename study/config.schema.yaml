@@ -43,7 +43,11 @@ properties:
         fill_height_d: {type: number, exclusiveMinimum: 0}
         deep_fill_height_d: {type: number, exclusiveMinimum: 0}
         deep_particles: {type: integer, minimum: 1}
-        periodic_box_d: {type: number, exclusiveMinimum: 2}
+        periodic_box_d:
+          # The engine's minimum image needs sides above 2 (d_max + skin) = 2.4 d for the scenes' equal spheres and
+          # default skin (0.2 d; docs/scene.md container.box); dem check, run on every case's scene before any
+          # job, is the authority where the scenes differ.
+          {type: number, exclusiveMinimum: 2.4}
         batches: {type: integer, minimum: 5}
         deep_batches: {type: integer, minimum: 5}
         settle_max_time_s: {type: number, exclusiveMinimum: 0}

@@ -417,3 +417,83 @@ def trade_cases_info():
     return {n: dict(knob=c["knob"], value=c["value"], kind=c["kind"], repeats=len(c["seeds"]),
                     reference=(trade_reference_value(c["knob"]) if c["knob"] != "reference" else ""))
             for n, c in TRADE_CASES.items()}
+
+
+# --- Every scene a run of this profile gets, checked before any job starts. ---
+def key_text(path, value, entry=False):
+    return f"{path} entry {value:g}" if entry else f"{path}: {value:g}"
+
+
+def study_case_keys(name):
+    """Where each override of a study case comes from in the configuration: scene key -> config keys."""
+    c, pre = CASES[name], f"profiles.{PROFILE}."
+    own = lambda key: key_text(f"{pre}{key}", P[key])
+    size = (key_text(f"{pre}periodic_box_d", P["periodic_box_d"]) if c["kind"] == "periodic"
+            else key_text(f"{pre}diameters_d", c["diameter_d"], entry=True) if c["kind"] == "diameter"
+            else key_text(f"{pre}base_diameter_d", c["diameter_d"]))
+    fill = (own("deep_particles") if c["kind"] == "deep" and "deep_particles" in P
+            else own("deep_fill_height_d") if c["kind"] == "deep" else own("fill_height_d"))
+    friction = [key_text(f"{pre}frictions", c["friction"], entry=True)] if c["kind"] == "friction" else []
+    return {"container.diameter": [size], "container.box": [size], "feeding.particles": [fill, size],
+            "feeding.batches": [own("deep_batches" if c["kind"] == "deep" else "batches")],
+            "feeding.settle.max_time": [own("settle_max_time_s")],
+            "particles.material.sliding_friction": friction, "walls.material.sliding_friction": friction,
+            "measure.slab_height": [key_text("slab_height_d", SLAB_HEIGHT_D)]}
+
+
+def trade_case_keys(name):
+    c, pre = TRADE_CASES[name], f"trade.profiles.{PROFILE}."
+    own = lambda key: key_text(f"{pre}{key}", TP[key])
+    keys = {"container.diameter": [own("diameter_d")], "feeding.particles": [own("fill_height_d"), own("diameter_d")],
+            "feeding.batches": [own("batches")], "feeding.settle.max_time": [own("settle_max_time_s")],
+            "measure.slab_height": [key_text("slab_height_d", SLAB_HEIGHT_D)]}
+    for key in trade_knob_overrides(c["knob"], c["value"]) or {}:
+        keys[key] = [key_text(f"{pre}knobs.{c['knob']}", c["value"], entry=True)]
+    return keys
+
+
+def dem_is_current():
+    """dem is built and no newer than its sources (else build_dem runs first, and an older dem may not know a
+    scene key the new one reads)."""
+    if not os.access(DEM, os.X_OK):
+        return False
+    return os.path.getmtime(DEM) >= max(os.path.getmtime(f) for f in sources("src/dem", "src/h5", "src/app"))
+
+
+def check_case_scenes():
+    """Each case's scene (study and trade), so that a value the engine refuses is named by the key of this file
+    that made it, before any simulation starts, not by the run that fails mid-pipeline. First the one rule the
+    pipeline itself makes (a sphere a batch at least), then `dem check` on each resolved scene (about 20 ms a
+    scene: 0.5 s for the quick profile's 21) where dem is built and current; until then (a fresh clone run
+    straight through Snakemake; make builds the programs first) dem run checks each scene when it starts."""
+    scenes = [(f"case {n}", SCENES[c["scene"]], c["overrides"], study_case_keys(n)) for n, c in CASES.items()]
+    scenes += [(f"trade case {n}", SCENES["cylinder"], TRADE_CASES[n]["overrides"], trade_case_keys(n))
+               for n in TRADE_RUN_CASES]
+
+    def named(keys, scene_keys):
+        return ", ".join(dict.fromkeys(k for s in scene_keys for k in keys.get(s, [])))
+
+    for what, scene, overrides, keys in scenes:
+        n, batches = int(overrides["feeding.particles"]), int(overrides["feeding.batches"])
+        if n < batches:
+            raise ValueError(
+                f"study/config.yaml: {named(keys, ['feeding.particles', 'feeding.batches'])} (the settings of "
+                f"{what}) make {n} spheres in {batches} batches; expected at least one sphere a batch (N = 0.9 (D/d)^2 x fill height "
+                "for a cylinder: raise the fill height or lower the batches)")
+    if not dem_is_current():
+        return
+    for what, scene, overrides, keys in scenes:
+        # A time step in Rayleigh times is resolved by trade_run.py with the engine's own T_R and checked there.
+        sets = [f"{k}={v}" for k, v in overrides.items() if not str(v).endswith("*rayleigh")]
+        if len(sets) < len(overrides):
+            sets.append("time.allow_unstable=true")
+        check = subprocess.run([DEM, "check", scene, "--quiet"] + [a for kv in sets for a in ("--set", kv)],
+                               capture_output=True, text=True)
+        if check.returncode != 0:
+            message = check.stderr.strip().removeprefix("dem: error: ")
+            mentioned = [s for s in overrides if s in message] or list(overrides)
+            raise ValueError(f"study/config.yaml: {named(keys, mentioned)} (the settings of {what}) make a scene "
+                             f"that `dem check` refuses: {message}")
+
+
+check_case_scenes()

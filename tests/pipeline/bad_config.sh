@@ -23,6 +23,24 @@ check "d not the scenes'" "particle_diameter_m is 0.003 m, but study/scenes/cyli
 printf 'profiles:\n  ci:\n    base_diameter_d: 9\n' > "$WORK_DIR/base-not-listed.yaml"
 check "base diameter not in the series" "profiles.ci.base_diameter_d is 9, which is not one of profiles.ci.diameters_d" \
   profile=ci --configfile "$WORK_DIR/base-not-listed.yaml"
+# Values the engine would refuse mid-pipeline are refused before any job, naming the key of the config: a
+# periodic box too narrow for the minimum image (schema), a fill too shallow for one sphere a batch, and,
+# through `dem check` on every case's scene (this build's dem), a settling time below the scene's minimum.
+printf 'profiles:\n  ci:\n    periodic_box_d: 2.2\n' > "$WORK_DIR/narrow-box.yaml"
+check "box too narrow" "Failed validating 'exclusiveMinimum' in schema.*\['periodic_box_d'\]" profile=ci \
+  --configfile "$WORK_DIR/narrow-box.yaml"
+printf 'profiles:\n  ci:\n    fill_height_d: 0.1\n' > "$WORK_DIR/shallow.yaml"
+check "fill too shallow" "profiles.ci.fill_height_d: 0.1, .*profiles.ci.batches: 5 (the settings of case .*) make [0-4] spheres in 5 batches" \
+  profile=ci --configfile "$WORK_DIR/shallow.yaml"
+[ -x "$BUILD_DIR/src/app/dem" ] || { echo "bad config: $BUILD_DIR/src/app/dem is not built (the dem check needs it)"; fail=1; }
+printf 'profiles:\n  ci:\n    settle_max_time_s: 0.01\n' > "$WORK_DIR/short-settle.yaml"
+check "settling time below the minimum" \
+  "profiles.ci.settle_max_time_s: 0.01 (the settings of case .*) make a scene that \`dem check\` refuses: .*'feeding.settle.max_time'" \
+  profile=ci build_dir="$BUILD_DIR" --configfile "$WORK_DIR/short-settle.yaml"
+printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        settle_max_time_s: [0.01]\n' > "$WORK_DIR/short-settle-trade.yaml"
+check "trade knob below the minimum" \
+  "trade.profiles.ci.knobs.settle_max_time_s entry 0.01 (the settings of trade case maxt0.01) make a scene that \`dem check\` refuses" \
+  profile=ci build_dir="$BUILD_DIR" --configfile "$WORK_DIR/short-settle-trade.yaml"
 # A float without a dot (1e0) is a string to YAML 1.1: the schema's "not of type 'number'" gets the spelling it reads.
 printf 'profiles:\n  ci:\n    settle_max_time_s: 1e0\n' > "$WORK_DIR/no-dot.yaml"
 check "float without a dot" "profiles.ci.settle_max_time_s: YAML reads 1e0 as a string.*write 1.0e+0" profile=ci \
