@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs, only those that are missing.
 # Usage: scripts/install-deps.sh [build|pipeline|all|slurm]   (default: build)
-#   build    : compiler, CMake and the C++ libraries (what `make test` needs)
-#   pipeline : adds Snakemake, Python figure libraries and LaTeX (what `make all` needs)
+#   build    : compiler, CMake and the C++ libraries (what `make build`, `make programs` and `make sanitize` need)
+#   pipeline : adds Snakemake, Python figure libraries and LaTeX (what `make all` and `make test` need: they ask
+#              for it as `all`, the same set; the test suite runs the pipeline)
 #   slurm    : adds a one-node SLURM cluster with accounting (what `make slurm-test` needs; not part of all)
 set -euo pipefail
 what=${1:-build}
