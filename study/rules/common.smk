@@ -9,7 +9,44 @@ import subprocess
 import yaml
 from snakemake.utils import validate
 
-validate(config, schema="../config.schema.yaml")
+
+def number_like_strings(node, path=""):
+    """Values that YAML read as text though they look like numbers (PyYAML reads YAML 1.1: 1e0 or 1.0e7, without
+    a dot or without an exponent sign, are strings), as (key path, text, the number in the form YAML 1.1 reads)."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from number_like_strings(value, f"{path}.{key}" if path else str(key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            yield from number_like_strings(value, f"{path}[{i}]")
+    elif isinstance(node, str):
+        try:
+            if not math.isfinite(float(node)):
+                return
+        except ValueError:
+            return
+        mantissa, _, exponent = node.lower().partition("e")
+        if "." not in mantissa:
+            mantissa += ".0"
+        if exponent and exponent[0] not in "+-":
+            exponent = "+" + exponent
+        yield path, node, mantissa + (f"e{exponent}" if exponent else "")
+
+
+if "slab_heights_d" in config:
+    raise ValueError(
+        f"study/config.yaml: slab_heights_d ({config['slab_heights_d']}) is no longer read; expected slab_height_d, "
+        "one number in d (the runs measure their profiles at it, and the fits read those; "
+        "the trade's slab_height_d knob compares other heights without new runs)")
+try:
+    validate(config, schema="../config.schema.yaml")
+except Exception as error:
+    hints = [f"study/config.yaml: {path}: YAML reads {text} as a string, not a number"
+             + (" (with an exponent, YAML 1.1 needs a dot and a signed exponent)" if "e" in text.lower() else "")
+             + f": write {fixed}" for path, text, fixed in number_like_strings(config)]
+    if not hints:
+        raise
+    raise ValueError(f"{error}\n" + "\n".join(hints)) from error
 
 PROFILE = config["profile"]
 if PROFILE not in config["profiles"]:
@@ -28,8 +65,41 @@ FIT = f"{BUILD}/src/fit/janssen-fit"
 OUT = f"{config.get('results_dir', 'results')}/{PROFILE}"
 SCENES = {"cylinder": "study/scenes/cylinder.yaml", "periodic": "study/scenes/periodic.yaml"}
 
+# d is the pipeline's unit of length (D, the box, the fill and slab heights are given in d) but the spheres are
+# the scenes': the two must be one d, or "D = 8 d" is another ratio. Refused rather than passed to the runs as
+# particles.diameter: the scenes give their insertion gap and time step in metres and seconds for their own
+# spheres, so a d that is not theirs makes no consistent scene either way.
+for scene_name, scene_path in SCENES.items():
+    with open(scene_path) as f:
+        scene_d = float(yaml.safe_load(f)["particles"]["diameter"])
+    if not math.isclose(D_PARTICLE, scene_d, rel_tol=1e-12):
+        raise ValueError(
+            f"study/config.yaml: particle_diameter_m is {D_PARTICLE:g} m, but {scene_path} has particles.diameter: "
+            f"{scene_d:g} m; expected the same d (the cases' sizes are multiples of particle_diameter_m, the spheres "
+            "are the scene's): change both, and the scenes' lengths given in metres with them")
+if P["base_diameter_d"] not in P["diameters_d"]:
+    raise ValueError(
+        f"study/config.yaml: profiles.{PROFILE}.base_diameter_d is {P['base_diameter_d']:g}, which is not one of "
+        f"profiles.{PROFILE}.diameters_d {P['diameters_d']}; expected one of them (the base case is the diameter "
+        "series' case at base_diameter_d: the friction series and the deep fill are set beside it)")
+
 with open(SCENES["cylinder"]) as f:
     BASE_FRICTION = yaml.safe_load(f)["particles"]["material"]["sliding_friction"]
+
+# The slab height reaches the runs (dem run measures the final profile, which the fits read) as an override,
+# given only where it differs from the scene's own, so that the runs of the paper's 3 d keep their command lines.
+SLAB_HEIGHT_D = config["slab_height_d"]
+
+
+def slab_override(scene):
+    with open(SCENES[scene]) as f:
+        s = yaml.safe_load(f)
+    own = float(s.get("measure", {}).get("slab_height", 3 * float(s["particles"]["diameter"])))  # docs/scene.md
+    wanted = SLAB_HEIGHT_D * D_PARTICLE
+    return {} if math.isclose(own, wanted, rel_tol=1e-12) else {"measure.slab_height": f"{wanted:.12g}"}
+
+
+SLAB_OVERRIDES = {scene: slab_override(scene) for scene in SCENES}
 
 
 def particles_in_cylinder(diameter_d, fill_height_d):
@@ -59,6 +129,7 @@ def make_cases():
                 "feeding.particles": n,
                 "feeding.batches": batches,
                 "feeding.settle.max_time": P["settle_max_time_s"],
+                **SLAB_OVERRIDES["cylinder"],
             })
     side = P["periodic_box_d"]
     n_box = particles_in_box(side, P["fill_height_d"])
@@ -70,11 +141,12 @@ def make_cases():
             "feeding.particles": n_box,
             "feeding.batches": P["batches"],
             "feeding.settle.max_time": P["settle_max_time_s"],
+            **SLAB_OVERRIDES["periodic"],
         })
     for dd in P["diameters_d"]:
         cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter")
     for mu in P["frictions"]:
-        if math.isclose(mu, BASE_FRICTION) and base_d in P["diameters_d"]:
+        if math.isclose(mu, BASE_FRICTION):
             continue  # the base case is already in the diameter series
         cylinder(f"D{base_d:g}_mu{fmt_mu(mu)}", base_d, mu, particles_in_cylinder(base_d, P["fill_height_d"]),
                  P["batches"], "friction")
@@ -135,7 +207,7 @@ def case_info(name):
     return dict(name=name, label=label, kind=c["kind"], diameter_d=c["diameter_d"], friction=c["friction"],
                 particles=c["particles"],
                 runs=[f"{OUT}/runs/{name}/seed{s}.h5" for s in SEEDS],
-                profiles=[f"{OUT}/profiles/{name}/seed{s}-h{config['slab_heights_d'][0]:g}d.h5" for s in SEEDS],
+                profiles=[f"{OUT}/profiles/{name}/seed{s}-h{SLAB_HEIGHT_D:g}d.h5" for s in SEEDS],
                 fit=f"{OUT}/fits/{name}.json")
 
 
@@ -218,7 +290,8 @@ TRADE_REF = trade_reference()
 def trade_geometry(fill_height_d):
     n = particles_in_cylinder(TP["diameter_d"], fill_height_d)
     return {"container.diameter": TP["diameter_d"] * D_PARTICLE, "feeding.particles": n,
-            "feeding.batches": TP["batches"], "feeding.settle.max_time": TP["settle_max_time_s"]}
+            "feeding.batches": TP["batches"], "feeding.settle.max_time": TP["settle_max_time_s"],
+            **SLAB_OVERRIDES["cylinder"]}
 
 
 def trade_knob_overrides(knob, v):
@@ -258,7 +331,7 @@ def trade_reference_value(knob):
     return {"dt_over_rayleigh": None, "youngs_modulus_Pa": ref["youngs_modulus"],
             "settle_kinetic_energy": ref["settle_kinetic_energy"], "settle_max_time_s": TP["settle_max_time_s"],
             "fill_height_d": TP["fill_height_d"], "rolling_friction_m": ref["rolling_friction"],
-            "damping_prefactor": ref["damping_prefactor"], "slab_height_d": config["slab_heights_d"][0],
+            "damping_prefactor": ref["damping_prefactor"], "slab_height_d": SLAB_HEIGHT_D,
             "assignment": "branch", "repeats": TP["repeats"]}[knob]
 
 
@@ -344,3 +417,83 @@ def trade_cases_info():
     return {n: dict(knob=c["knob"], value=c["value"], kind=c["kind"], repeats=len(c["seeds"]),
                     reference=(trade_reference_value(c["knob"]) if c["knob"] != "reference" else ""))
             for n, c in TRADE_CASES.items()}
+
+
+# --- Every scene a run of this profile gets, checked before any job starts. ---
+def key_text(path, value, entry=False):
+    return f"{path} entry {value:g}" if entry else f"{path}: {value:g}"
+
+
+def study_case_keys(name):
+    """Where each override of a study case comes from in the configuration: scene key -> config keys."""
+    c, pre = CASES[name], f"profiles.{PROFILE}."
+    own = lambda key: key_text(f"{pre}{key}", P[key])
+    size = (key_text(f"{pre}periodic_box_d", P["periodic_box_d"]) if c["kind"] == "periodic"
+            else key_text(f"{pre}diameters_d", c["diameter_d"], entry=True) if c["kind"] == "diameter"
+            else key_text(f"{pre}base_diameter_d", c["diameter_d"]))
+    fill = (own("deep_particles") if c["kind"] == "deep" and "deep_particles" in P
+            else own("deep_fill_height_d") if c["kind"] == "deep" else own("fill_height_d"))
+    friction = [key_text(f"{pre}frictions", c["friction"], entry=True)] if c["kind"] == "friction" else []
+    return {"container.diameter": [size], "container.box": [size], "feeding.particles": [fill, size],
+            "feeding.batches": [own("deep_batches" if c["kind"] == "deep" else "batches")],
+            "feeding.settle.max_time": [own("settle_max_time_s")],
+            "particles.material.sliding_friction": friction, "walls.material.sliding_friction": friction,
+            "measure.slab_height": [key_text("slab_height_d", SLAB_HEIGHT_D)]}
+
+
+def trade_case_keys(name):
+    c, pre = TRADE_CASES[name], f"trade.profiles.{PROFILE}."
+    own = lambda key: key_text(f"{pre}{key}", TP[key])
+    keys = {"container.diameter": [own("diameter_d")], "feeding.particles": [own("fill_height_d"), own("diameter_d")],
+            "feeding.batches": [own("batches")], "feeding.settle.max_time": [own("settle_max_time_s")],
+            "measure.slab_height": [key_text("slab_height_d", SLAB_HEIGHT_D)]}
+    for key in trade_knob_overrides(c["knob"], c["value"]) or {}:
+        keys[key] = [key_text(f"{pre}knobs.{c['knob']}", c["value"], entry=True)]
+    return keys
+
+
+def dem_is_current():
+    """dem is built and no newer than its sources (else build_dem runs first, and an older dem may not know a
+    scene key the new one reads)."""
+    if not os.access(DEM, os.X_OK):
+        return False
+    return os.path.getmtime(DEM) >= max(os.path.getmtime(f) for f in sources("src/dem", "src/h5", "src/app"))
+
+
+def check_case_scenes():
+    """Each case's scene (study and trade), so that a value the engine refuses is named by the key of this file
+    that made it, before any simulation starts, not by the run that fails mid-pipeline. First the one rule the
+    pipeline itself makes (a sphere a batch at least), then `dem check` on each resolved scene (about 20 ms a
+    scene: 0.5 s for the quick profile's 21) where dem is built and current; until then (a fresh clone run
+    straight through Snakemake; make builds the programs first) dem run checks each scene when it starts."""
+    scenes = [(f"case {n}", SCENES[c["scene"]], c["overrides"], study_case_keys(n)) for n, c in CASES.items()]
+    scenes += [(f"trade case {n}", SCENES["cylinder"], TRADE_CASES[n]["overrides"], trade_case_keys(n))
+               for n in TRADE_RUN_CASES]
+
+    def named(keys, scene_keys):
+        return ", ".join(dict.fromkeys(k for s in scene_keys for k in keys.get(s, [])))
+
+    for what, scene, overrides, keys in scenes:
+        n, batches = int(overrides["feeding.particles"]), int(overrides["feeding.batches"])
+        if n < batches:
+            raise ValueError(
+                f"study/config.yaml: {named(keys, ['feeding.particles', 'feeding.batches'])} (the settings of "
+                f"{what}) make {n} spheres in {batches} batches; expected at least one sphere a batch (N = 0.9 (D/d)^2 x fill height "
+                "for a cylinder: raise the fill height or lower the batches)")
+    if not dem_is_current():
+        return
+    for what, scene, overrides, keys in scenes:
+        # A time step in Rayleigh times is resolved by trade_run.py with the engine's own T_R and checked there.
+        sets = [f"{k}={v}" for k, v in overrides.items() if not str(v).endswith("*rayleigh")]
+        if len(sets) < len(overrides):
+            sets.append("time.allow_unstable=true")
+        check = subprocess.run([DEM, "check", scene, "--quiet"] + [a for kv in sets for a in ("--set", kv)],
+                               capture_output=True, text=True)
+        if check.returncode != 0:
+            message = check.stderr.strip().removeprefix("dem: error: ")
+            mentioned = [s for s in overrides if s in message] or list(overrides)
+            raise ValueError(f"study/config.yaml: {named(keys, mentioned)} (the settings of {what}) make a scene "
+                             f"that `dem check` refuses: {message}")
+
+
+check_case_scenes()
