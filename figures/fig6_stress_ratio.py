@@ -1,10 +1,10 @@
 """Fig. 6: the Janssen ratios k_mean, k_rr and k_wall against the depth s below the free surface (final
 packings, profiles recomputed by `dem profile`, branch-assigned slabs), mean over the repeats with their
 standard deviation as a band, and the fitted asymptotic decrease k(s) = k_inf + (k_0 - k_inf) exp(-s/ell),
-drawn over the depths it was fitted on and only where the decay is resolved in most repeats (the case summary
-of janssen-fit, the rule of Table 9 and of the claim), with the repeats' mean k_inf, k_0 and ell. (It drew the
-fit to the pooled repeats, whose points are correlated within a fill: D8's decay, resolved in 1 of 4 repeats,
-was drawn as resolved.) Top row the diameter series, bottom row the friction series."""
+drawn over the depths it was fitted on and only where the repeats resolve the decay (the case summary of
+janssen-fit, the rule of Table 9 and of the claim), with the repeats' mean k_inf, k_0 and ell. (It once drew the
+fit to the pooled repeats, whose points are correlated within a fill.) Top row the diameter series, bottom row
+the friction series."""
 import sys
 
 import numpy as np
@@ -22,8 +22,8 @@ row_titles = (rf"diameter series, $\mu = {series[0][0]['friction']:g}$" if serie
 
 
 def case_curve(summary):
-    """The case's k(s) from its summary (docs/fit.md "Case summary"), or None where the decay is not resolved in
-    most repeats."""
+    """The case's k(s) from its summary (docs/fit.md "Case summary"), or None where its repeats do not resolve
+    the decay."""
     if summary.get("status") != "resolved":
         return None
     fit = {"estimates": {k: summary[k] for k in ("k_inf", "k_0", "decay_length_m")}}

@@ -227,13 +227,18 @@ def rule_force_balance(residuals):
 
 def decay_sentence(ratio, repeats, where):
     """The text's sentence on one case's fitted k(s) decrease (`ratio`: the case summary's stress_ratio entry):
-    its k_0 and k_inf where the decay is resolved in most repeats, otherwise that it is not resolved and in how
-    many repeats it was ("runs from k_0 = not resolved to k_inf = not resolved" read as if there were numbers)."""
+    its k_0 and k_inf where the repeats resolve the decay (janssen-fit's case summary), otherwise that it is not
+    resolved and how many repeats gave a usable fit ("runs from k_0 = not resolved to k_inf = not resolved" read
+    as if there were numbers)."""
     if ratio.get("status") == "resolved":
         return (f"The fitted decrease of $k_\\mathrm{{wall}}$ {where} runs from $k_0={{}}${fmt(ratio.get('k_0'))} "
                 f"to $k_\\infty={{}}${fmt(ratio.get('k_inf'))}.")
-    return (f"A decrease of $k_\\mathrm{{wall}}$ with depth to a constant is not resolved {where}: the fitted decay "
-            f"is resolved in {ratio.get('repeats_resolved', 0)} of its {repeats} repeats.")
+    usable = ratio.get("repeats_usable", ratio.get("repeats_resolved", 0))
+    return (f"A decrease of $k_\\mathrm{{wall}}$ with depth to a constant is not resolved {where}: "
+            f"{usable} of its {repeats} repeats give a usable fit of the decay, and the decay lengths they give "
+            f"do not exclude 0 at 95\\,\\%." if usable == repeats else
+            f"A decrease of $k_\\mathrm{{wall}}$ with depth to a constant is not resolved {where}: only {usable} "
+            f"of its {repeats} repeats give a usable fit of the decay.")
 
 
 def extrapolation_note(janssen):

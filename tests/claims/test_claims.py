@@ -219,14 +219,23 @@ class DecaySentence(unittest.TestCase):
         self.assertIn("0.6300", text)
 
     def test_unresolved_says_so_without_numbers(self):
-        # One repeat of four resolved the decay: the case's k_0 and k_inf are not resolved (janssen-fit's rule).
+        # One repeat of four gave a usable fit: the case's k_0 and k_inf are not resolved (janssen-fit's rule).
         unresolved = {"status": "not resolved", "n": 4, "value": None, "std_error": None, "ci95": None}
-        ratio = {"status": "not resolved", "repeats_resolved": 1, "k_0": unresolved, "k_inf": unresolved}
+        ratio = {"status": "not resolved", "repeats_resolved": 1, "repeats_usable": 1, "k_0": unresolved,
+                 "k_inf": unresolved}
         text = claims.decay_sentence(ratio, 4, "in the base case")
         self.assertIn("not resolved in the base case", text)
-        self.assertIn("1 of its 4 repeats", text)
+        self.assertIn("only 1 of its 4 repeats", text)
         self.assertNotIn("runs from", text)
         self.assertNotIn("k_0=", text)
+
+    def test_usable_repeats_that_do_not_determine_the_decay_say_why(self):
+        unresolved = {"status": "not resolved", "n": 3, "value": None, "std_error": None, "ci95": None}
+        ratio = {"status": "not resolved", "repeats_resolved": 0, "repeats_usable": 3, "k_0": unresolved,
+                 "k_inf": unresolved}
+        text = claims.decay_sentence(ratio, 3, "in the base case")
+        self.assertIn("3 of its 3 repeats give a usable fit", text)
+        self.assertIn("do not exclude 0", text)
 
 
 class ExtrapolationNote(unittest.TestCase):
