@@ -384,10 +384,12 @@ json stress_source_summary(const json& repeats, const std::string& source) {
     json s;
     for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k", "weight_density_Pa_m"})
       s[q] = summary_over_repeats(repeats, base + "/estimates/" + q + "/value");
-    // lambda, sigma_sat and k are resolved when every repeat's fit gives lambda as an estimate
-    // (StressFit::lambda_usable: not a hydrostatic curve, whose lambda is the solver's bound; the mean of such
-    // lambdas read "970,000 +- 300,000 d") and the repeats' 95 % interval of lambda excludes 0; with one
-    // repeat, when its fit puts lambda more than 2 standard errors from 0.
+    // sigma_sat, lambda and k need every repeat's fit to give lambda as an estimate (StressFit::lambda_usable:
+    // not a hydrostatic curve, whose lambda is the solver's bound; the mean of such lambdas read "970,000 +-
+    // 300,000 d"). lambda and k are resolved when, besides, the repeats' 95 % interval of lambda excludes 0
+    // (one repeat: its fit puts lambda more than 2 standard errors from 0); k = D / (4 mu_w lambda) is unbounded
+    // otherwise. sigma_sat is kept then: in the slope variant it is gamma (l + lambda), which the data fix even
+    // where they do not fix lambda alone.
     const std::size_t usable = count_true(repeats, base + "/lambda_usable");
     s["repeats_lambda_usable"] = usable;
     bool lambda_resolved = usable == n;
@@ -400,11 +402,13 @@ json stress_source_summary(const json& repeats, const std::string& source) {
       lambda_resolved = significantly_above(summarise_repeats(lambdas), 0.0);
     }
     s["lambda_resolved"] = lambda_resolved;
-    if (!lambda_resolved)
-      for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
-        s[q] = not_resolved_json(n);
-        s[q]["repeats_lambda_usable"] = usable;
-      }
+    std::vector<const char*> unresolved;
+    if (usable < n) unresolved.push_back("saturation_stress_Pa");
+    if (!lambda_resolved) unresolved.insert(unresolved.end(), {"lambda_m", "janssen_k"});
+    for (const char* q : unresolved) {
+      s[q] = not_resolved_json(n);
+      s[q]["repeats_lambda_usable"] = usable;
+    }
     const std::size_t extrapolated = count_true(repeats, base + "/saturation/extrapolated");
     s["repeats_extrapolated"] = extrapolated;
     s["extrapolated"] = majority(extrapolated, n);

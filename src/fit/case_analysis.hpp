@@ -42,8 +42,8 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
 nlohmann::json summary_over_repeats(const nlohmann::json& repeats, const std::string& pointer);
 
 // The case summary of one stress-curve source ("bottom" or "profile"): per model, sigma_sat, lambda, k and the
-// weight density over the repeats; lambda, sigma_sat and k not resolved unless every repeat's fit gives lambda
-// (StressFit::lambda_usable) and the repeats' interval of lambda excludes 0.
+// weight density over the repeats; sigma_sat, lambda and k not resolved unless every repeat's fit gives lambda
+// (StressFit::lambda_usable), and lambda and k not unless the repeats' interval of lambda excludes 0 besides.
 nlohmann::json stress_source_summary(const nlohmann::json& repeats, const std::string& source);
 
 // The case summary of one stress ratio's k(s) fits, `ratio` in k_mean, k_rr, k_wall: k_inf, k_0, ell and

@@ -238,7 +238,7 @@ def decay_sentence(ratio, repeats, where):
             f"{usable} of its {repeats} repeats give a usable fit of the decay, and the decay lengths they give "
             f"do not exclude 0 at 95\\,\\%." if usable == repeats else
             f"A decrease of $k_\\mathrm{{wall}}$ with depth to a constant is not resolved {where}: only {usable} "
-            f"of its {repeats} repeats give a usable fit of the decay.")
+            f"of its {repeats} repeats {'gives' if usable == 1 else 'give'} a usable fit of the decay.")
 
 
 def extrapolation_note(janssen):

@@ -225,7 +225,7 @@ class DecaySentence(unittest.TestCase):
                  "k_inf": unresolved}
         text = claims.decay_sentence(ratio, 4, "in the base case")
         self.assertIn("not resolved in the base case", text)
-        self.assertIn("only 1 of its 4 repeats", text)
+        self.assertIn("only 1 of its 4 repeats gives", text)
         self.assertNotIn("runs from", text)
         self.assertNotIn("k_0=", text)
 

@@ -245,9 +245,14 @@ TEST(LambdaResolved, AHydrostaticCurveGivesNoLambdaAndTheCaseSaysNotResolved) {
     EXPECT_TRUE(s.at(q).at("value").is_null()) << q;
   }
   EXPECT_EQ(s.at("weight_density_Pa_m").at("status"), "ok");  // gamma does not depend on lambda
-  // Usable in every repeat but scattered over 0 (mean 0.4, 95 % interval +- 1.3 m): not resolved either.
+  // Usable in every repeat but scattered over 0 (mean 0.34, 95 % interval +- 1.4 m): lambda and k are not
+  // resolved; sigma_sat (gamma (l + lambda) in the slope variant, fixed where lambda alone is not) is kept.
   const json scattered = json::array({repeat(true, 0.01, 0.001), repeat(true, 1.0, 0.5), repeat(true, 0.02, 0.001)});
-  EXPECT_FALSE(summary(scattered).at("lambda_resolved"));
+  const json sc = summary(scattered);
+  EXPECT_FALSE(sc.at("lambda_resolved"));
+  EXPECT_TRUE(sc.at("lambda_m").at("value").is_null());
+  EXPECT_TRUE(sc.at("janssen_k").at("value").is_null());
+  EXPECT_EQ(sc.at("saturation_stress_Pa").at("status"), "ok");
   const json fine = json::array({repeat(true, 0.05, 0.002), repeat(true, 0.052, 0.002)});  // t(1) = 12.7: 0.051 +- 0.013
   EXPECT_TRUE(summary(fine).at("lambda_resolved"));
   EXPECT_NEAR(summary(fine).at("lambda_m").at("value").get<double>(), 0.051, 1e-12);
