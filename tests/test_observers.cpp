@@ -1,7 +1,8 @@
 // The contact-force statistics (observe/measure.hpp) as pure functions, and their layout in a run file
 // (io/measurements.hpp), on hand-made snapshots whose answers follow from the definitions:
 //   * P(f/<f>) is a probability density over the log-spaced bins: it integrates to the fraction of the forces
-//     inside the bins' range, and its count, mean and fraction below the mean are those of the data;
+//     inside the bins' range, and its count, mean and fraction below the mean are those of the data; the
+//     forces outside the range are counted below and above it;
 //   * each contact goes to the set its partner and height name (floor, side wall, interior depth band), and the
 //     bands' depths follow from the free-surface height;
 //   * what io/ writes is what the observer returned, under the documented names (docs/run-file.md).
@@ -67,6 +68,33 @@ TEST(ForcePdf, ForcesOutsideTheBinsCountButCarryNoDensity) {
   EXPECT_DOUBLE_EQ(p.mean_normal_force_N, 1020.0 / 21.0);
   EXPECT_DOUBLE_EQ(p.fraction_below_mean, 20.0 / 21.0);
   EXPECT_NEAR(integral(p, dem::force_pdf_bin_edges()), 20.0 / 21.0, 1e-12);
+  // The one outside is counted as what it is: above the last edge.
+  EXPECT_EQ(p.overflow, 1);
+  EXPECT_EQ(p.underflow, 0);
+}
+
+// The forces outside the bins are counted on each side (docs/run-file.md, /statistics): below the first edge
+// (f/<f> < 1e-3) and at or above the last (f/<f> >= 10), so that the pdf integrates to
+// (count - underflow - overflow) / count.
+TEST(ForcePdf, UnderflowAndOverflowCountTheForcesOutsideTheBins) {
+  // 100 forces: 97 of 1 N, 2 of 1e-6 N and 1 of 1000 N: <f> = 10.97 N, so f/<f> = 0.091 (inside), 9.1e-8 (below
+  // the first edge) and 91 (above the last).
+  std::vector<double> forces(97, 1.0);
+  forces.push_back(1e-6);
+  forces.push_back(1e-6);
+  forces.push_back(1000.0);
+  const dem::ForcePdf p = dem::force_pdf(forces);
+  EXPECT_EQ(p.count, 100);
+  EXPECT_EQ(p.underflow, 2);
+  EXPECT_EQ(p.overflow, 1);
+  EXPECT_NEAR(integral(p, dem::force_pdf_bin_edges()) * static_cast<double>(p.count),
+              static_cast<double>(p.count - p.underflow - p.overflow), 1e-9);
+  // Inside the bins: neither.
+  const dem::ForcePdf inside = dem::force_pdf({1, 2, 1, 2});
+  EXPECT_EQ(inside.underflow, 0);
+  EXPECT_EQ(inside.overflow, 0);
+  const dem::ForcePdf empty = dem::force_pdf({});
+  EXPECT_EQ(empty.underflow + empty.overflow, 0);
 }
 
 TEST(ForcePdf, EmptySetGivesZeroesNotNaN) {
@@ -157,9 +185,20 @@ TEST(MeasurementGroups, WhatIsWrittenIsWhatTheObserverReturned) {
   EXPECT_EQ(stats.children(), (std::vector<std::string>{"bin_edges", "floor", "interior_band_0", "interior_band_1",
                                                         "interior_band_2", "interior_band_3", "side_wall"}));
   EXPECT_EQ(stats.read_doubles("bin_edges"), m.statistics.bin_edges);
+  EXPECT_EQ(stats.dataset_attribute_string("bin_edges", "unit"), "1");
   const h5::Group band0 = stats.open_group("interior_band_0");
   EXPECT_EQ(band0.read_doubles("pdf"), m.statistics.interior_bands[0].pdf.pdf);
+  EXPECT_EQ(band0.dataset_attribute_string("pdf", "unit"), "1");
   EXPECT_EQ(band0.attribute_int("count"), m.statistics.interior_bands[0].pdf.count);
+  for (const char* name : {"interior_band_0", "interior_band_1", "interior_band_2", "interior_band_3", "floor",
+                           "side_wall"}) {
+    const h5::Group g = stats.open_group(name);
+    EXPECT_EQ(g.dataset_attribute_string("pdf", "unit"), "1") << name;
+    EXPECT_TRUE(g.has_attribute("underflow") && g.has_attribute("overflow")) << name;
+  }
+  const dem::ForcePdf& floor = m.statistics.floor;
+  EXPECT_EQ(stats.open_group("floor").attribute_int("underflow"), floor.underflow);
+  EXPECT_EQ(stats.open_group("floor").attribute_int("overflow"), floor.overflow);
   EXPECT_EQ(band0.attribute_double("depth_bottom_m"), m.statistics.interior_bands[0].depth_bottom_m);
   EXPECT_EQ(band0.attribute_double("depth_top_m"), m.statistics.interior_bands[0].depth_top_m);
   EXPECT_EQ(stats.open_group("side_wall").attribute_double("mean_normal_force_N"), 6.0);

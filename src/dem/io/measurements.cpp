@@ -47,7 +47,10 @@ namespace {
 void write_force_pdf(h5::Group& g, const std::string& name, const ForcePdf& pdf) {
   h5::Group sub = g.create_group(name);
   sub.write("pdf", pdf.pdf);
+  sub.set_dataset_attribute("pdf", "unit", "1");
   sub.set_attribute("count", pdf.count);
+  sub.set_attribute("underflow", pdf.underflow);
+  sub.set_attribute("overflow", pdf.overflow);
   sub.set_attribute("mean_normal_force_N", pdf.mean_normal_force_N);
   sub.set_attribute("fraction_below_mean", pdf.fraction_below_mean);
 }
@@ -58,7 +61,10 @@ void write_contact_statistics(h5::Group& g, const ContactStatistics& stats) {
     const ForceBand& band = stats.interior_bands[static_cast<std::size_t>(b)];
     const std::string name = "interior_band_" + std::to_string(b);
     write_force_pdf(g, name, band.pdf);
-    if (b == 0) g.write("bin_edges", stats.bin_edges);  // where the layout has always written it
+    if (b == 0) {  // where the layout has always written it
+      g.write("bin_edges", stats.bin_edges);
+      g.set_dataset_attribute("bin_edges", "unit", "1");
+    }
     h5::Group sub = g.open_group(name);
     sub.set_attribute("depth_top_m", band.depth_top_m);
     sub.set_attribute("depth_bottom_m", band.depth_bottom_m);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_histogram.h>
 
 namespace dem {
@@ -294,11 +295,13 @@ ForcePdf force_pdf(const std::vector<double>& forces) {
   for (double f : forces) mean += f;
   mean = forces.empty() ? 0 : mean / static_cast<double>(forces.size());
   double below = 0;
+  ForcePdf result;
   for (double f : forces) {
-    gsl_histogram_increment(hist, f / mean);
+    // Outside [edges[0], edges[n]) GSL adds to no bin and says so (GSL_EDOM): count which side.
+    const double x = f / mean;
+    if (gsl_histogram_increment(hist, x) != GSL_SUCCESS) ++(x < edges.front() ? result.underflow : result.overflow);
     below += f < mean ? 1 : 0;
   }
-  ForcePdf result;
   result.pdf.resize(kForcePdfBins);
   for (std::size_t b = 0; b < kForcePdfBins; ++b) {
     const double width = edges[b + 1] - edges[b];

@@ -71,10 +71,13 @@ std::vector<Eigen::Matrix3d> particle_stress(const Snapshot& snapshot);
 
 // Normal-force distribution P(f/<f>) of one set of contacts, on the log-spaced bins of force_pdf_bin_edges(),
 // normalised by the set's own mean. Forces outside the bins' range count in `count` and the mean but add no
-// density, so the pdf integrates to the fraction inside; an empty set gives count 0 and a zero pdf.
+// density, so the pdf integrates to the fraction inside, (count - underflow - overflow) / count; an empty set
+// gives count 0 and a zero pdf.
 struct ForcePdf {
   std::vector<double> pdf;  // probability density per unit f/<f>, one value per bin
   std::int64_t count = 0;   // contacts in the set
+  std::int64_t underflow = 0;  // of them below the first edge (f/<f> < 1e-3), in no bin
+  std::int64_t overflow = 0;   // of them at or above the last edge (f/<f> >= 10), in no bin
   double mean_normal_force_N = 0;
   double fraction_below_mean = 0;
 };
