@@ -3,11 +3,16 @@
 //     error on stderr that names the key path; --set overrides are applied and validated
 //   * `dem run` reproduces V1, V2, V4 and V7 (read back from the run file through src/h5)
 //   * `dem run --threads 1` and `--threads 2` write bitwise identical datasets
+//   * `dem profile` refuses an --out that names the run itself (by any spelling) or another run, writes its
+//     file (kind "profile") under OUT.part and renames it when complete, updates a run in place so that a
+//     failed write leaves the run as it was, and refuses a profile file given as a run
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -432,6 +437,119 @@ TEST(DemRun, OneAndTwoThreadsWriteIdenticalFiles) {
     }
   }
   fs::remove(scene_path);
+}
+
+// ------------------------------------------------------------------ dem profile
+
+// A plain run with a final packing and a cross-section: the V4 sphere resting on the floor of a cylinder.
+void run_plain_cylinder(const RunPath& out) {
+  run_scene(out, scene("v4_static_overlap.yaml"),
+            {"--set", "container.side=cylinder", "--set", "container.diameter=0.01", "--set", "time.duration=0.01"});
+}
+
+std::string root_string(const std::string& path, const std::string& name) {
+  const h5::File f(path, h5::Mode::Read);
+  return f.root().attribute_string(name);
+}
+
+// Runs `dem ARGS` with writes past `limit_bytes` failing (EFBIG, as on a full disk; SIGXFSZ ignored).
+Result dem_with_file_size_limit(const std::vector<std::string>& args, rlim_t limit_bytes) {
+  rlimit saved{};
+  getrlimit(RLIMIT_FSIZE, &saved);
+  rlimit limited = saved;
+  limited.rlim_cur = limit_bytes;
+  auto* const previous = std::signal(SIGXFSZ, SIG_IGN);
+  setrlimit(RLIMIT_FSIZE, &limited);
+  const Result r = dem(args);
+  setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, previous);
+  return r;
+}
+
+// `--out` naming the run itself replaced the run with its profile (exit 0, /particles, /contacts and the scene
+// gone) unless the path strings were equal. Every spelling is refused now, and the run is left as it was.
+TEST(DemProfile, OutNamingTheRunItselfIsRefused) {
+  RunPath run("profile_self");
+  run_plain_cylinder(run);
+  const std::string before = read_text(run.path);
+  const fs::path link = fs::current_path() / "profile_self_link.h5";
+  fs::remove(link);
+  fs::create_symlink(run.path, link);
+  const std::string name = fs::path(run.path).filename().string();
+  for (const std::string& spelling : {run.path, "./" + name, (fs::current_path() / "." / name).string(), link.string()}) {
+    SCOPED_TRACE(spelling);
+    const Result r = dem({"profile", run.path, "--out", spelling, "--quiet"});
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("is the run file " + run.path + " itself"), std::string::npos) << r.err;
+    EXPECT_EQ(read_text(run.path), before) << "the run file was changed";
+  }
+  fs::remove(link);
+  // Another finished run is not replaced by a profile either.
+  RunPath other("profile_other_run");
+  run_plain_cylinder(other);
+  const std::string other_before = read_text(other.path);
+  const Result r = dem({"profile", run.path, "--out", other.path, "--quiet"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("is a run file (kind 'run')"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(other.path), other_before);
+}
+
+// The profile file says what it is (kind "profile"; the run file kind "run"), is complete when it appears under
+// its name (written as OUT.part, renamed), and a failed write leaves nothing at OUT (it was written in place,
+// status "finished" first). dem profile refuses it as a run, naming the run it came from.
+TEST(DemProfile, ProfileFileIsMarkedAndAppearsOnlyWhenComplete) {
+  RunPath run("profile_source"), prof("profile_out");
+  run_plain_cylinder(run);
+  EXPECT_EQ(root_string(run.path, "kind"), "run");
+  Result r = dem({"profile", run.path, "--out", prof.path});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(prof.path + ".part"));
+  EXPECT_EQ(root_string(prof.path, "kind"), "profile");
+  EXPECT_EQ(root_string(prof.path, "status"), "finished");
+  EXPECT_EQ(root_string(prof.path, "source_run"), run.path);
+  {
+    const h5::File f(prof.path, h5::Mode::Read);
+    const h5::Group stats = f.root().open_group("statistics");
+    EXPECT_EQ(stats.dataset_attribute_string("bin_edges", "unit"), "1");
+    const h5::Group floor = stats.open_group("floor");
+    EXPECT_EQ(floor.dataset_attribute_string("pdf", "unit"), "1");
+    EXPECT_EQ(floor.attribute_int("count"), 1);
+    EXPECT_EQ(floor.attribute_int("underflow") + floor.attribute_int("overflow"), 0);  // f = <f>: inside
+  }
+  r = dem({"profile", prof.path, "--quiet"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(prof.path + ": is a profile file written by dem profile --out, not a run file"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(source_run: " + run.path + ")"), std::string::npos) << r.err;
+  // A write that fails (a full disk) after the file is created: exit 1, nothing at OUT, no OUT.part.
+  RunPath failed("profile_failed");
+  r = dem_with_file_size_limit({"profile", run.path, "--out", failed.path, "--quiet"}, 4096);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(failed.path)) << "a failed profile left a file at its final path";
+  EXPECT_FALSE(fs::exists(failed.path + ".part"));
+}
+
+// `dem profile RUN` (no --out) updates the run's /profile and /statistics. It wrote into the run itself, so a
+// failed write left a run that says "finished" with half its profile; now it works on a copy renamed over the
+// run when complete: a failure leaves the run byte for byte as it was.
+TEST(DemProfile, FailedInPlaceUpdateLeavesTheRunAsItWas) {
+  RunPath run("profile_in_place");
+  run_plain_cylinder(run);
+  const std::string before = read_text(run.path);
+  const auto size = static_cast<rlim_t>(fs::file_size(run.path));
+  Result r = dem_with_file_size_limit({"profile", run.path, "--quiet"}, size + 2048);  // the copy fits, the profile not
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(read_text(run.path), before) << "a failed in-place update changed the run";
+  EXPECT_FALSE(fs::exists(run.path + ".profile.part"));
+  r = dem({"profile", run.path, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(run.path + ".profile.part"));
+  const h5::File f(run.path, h5::Mode::Read);
+  EXPECT_EQ(f.root().attribute_string("status"), "finished");
+  EXPECT_EQ(f.root().attribute_string("kind"), "run");
+  EXPECT_TRUE(f.root().has("profile/branch"));
+  EXPECT_TRUE(f.root().has("particles") && f.root().has("contacts") && f.root().has_attribute("scene_yaml"));
 }
 
 }  // namespace

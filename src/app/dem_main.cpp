@@ -155,6 +155,7 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
 
 // Recomputes /profile and /statistics of a finished run from its /particles and /contacts.
 int profile_command(const std::string& run_path, double slab_height_m, const std::string& out_path, bool quiet) {
+  dem::check_profile_destination(run_path, out_path);  // before any work: --out must not name the run itself
   const dem::FinishedRun run = dem::read_finished_run(run_path);
   if (slab_height_m <= 0) slab_height_m = run.scene.measure.slab_height_m;
   const dem::PackingMeasurements measured =
@@ -212,7 +213,9 @@ int main(int argc, char** argv) {
   profile->add_option("run", run_path, "run file (HDF5) written by dem run")->required()->check(CLI::ExistingFile);
   profile->add_option("--slab-height", slab_height_m, "slab height in m (default: the scene's measure.slab_height)")
       ->check(positive_number("m"));
-  profile->add_option("--out,-o", out_path, "write the profile to this file instead of updating the run file");
+  profile->add_option("--out,-o", out_path,
+                      "write the profile to this new file (kind \"profile\") instead of updating the run file; it "
+                      "may not name the run file itself");
   profile->add_flag("--quiet,-q", quiet, "do not print the profile table");
 
   CLI::App* xdmf = app.add_subcommand("xdmf", "write RUN.xdmf beside a run file, for ParaView");

@@ -100,6 +100,18 @@ void check_root(const h5::Group& root) {
   if (version != supported_schema_version)
     fail(file, "schema_version is " + std::to_string(version) + ", this janssen-fit reads only version " +
                    std::to_string(supported_schema_version));
+  // What the file is (root attribute kind): "run"; files written before the attribute existed have none, and
+  // are runs unless `program` says "dem profile" (a `dem profile --out` file: the profile without the batches).
+  const std::string program = root.has_attribute("program") ? root.attribute_string("program") : "";
+  const std::string kind = root.has_attribute("kind")   ? root.attribute_string("kind")
+                           : program == "dem profile" ? "profile"
+                                                      : "run";
+  if (kind == "profile") {
+    const std::string source = root.has_attribute("source_run") ? root.attribute_string("source_run") : "";
+    fail(file, "is a profile file written by dem profile --out, not a run file: janssen-fit reads "
+               "the run file itself" + (source.empty() ? std::string() : " (source_run: " + source + ")"));
+  }
+  if (kind != "run") fail(file, "root attribute kind is " + quoted(kind) + ", expected 'run' (a run file written by dem run)");
   require_attribute(root, "status");
   const std::string status = root.attribute_string("status");
   if (status != "finished") {

@@ -1,7 +1,7 @@
 // Reader for the run files the engine writes (docs/run-file.md, schema version 1). It reads only what the
-// fitter needs and checks it strictly: schema version, status, the attributes and datasets used, their
-// "unit" attributes, equal lengths and finite values. Every problem throws InputError naming the file and
-// the missing or wrong item.
+// fitter needs and checks it strictly: schema version, kind (a run, not a profile file), status, the
+// attributes and datasets used, their "unit" attributes, equal lengths and finite values. Every problem
+// throws InputError naming the file and the missing or wrong item.
 #pragma once
 
 #include <cstdint>

@@ -53,7 +53,9 @@ void dataset(h5::Group& g, const std::string& name, const std::vector<std::int64
 
 void write_root(h5::Group& root, const RunFileSpec& s) {
   root.set_attribute("schema_version", s.schema_version);
-  root.set_attribute("program", "dem");
+  if (!s.kind.empty()) root.set_attribute("kind", s.kind);
+  root.set_attribute("program", s.program);
+  if (s.program == "dem profile") root.set_attribute("source_run", "runs/seed1.h5");
   root.set_attribute("program_version", "0.1.0+synthetic");
   root.set_attribute("status", s.status);
   if (s.status == "failed") root.set_attribute("failure", "synthetic failure");

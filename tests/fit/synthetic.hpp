@@ -75,6 +75,9 @@ struct RunFileSpec {
   unsigned long seed = 1;
   std::int64_t schema_version = 1;
   std::string status = "finished";
+  // Root attributes kind (empty: none, as in run files written before it existed) and program.
+  std::string kind;
+  std::string program = "dem";
   bool with_batches = true;
   bool with_profile = true;
   bool with_units = true;

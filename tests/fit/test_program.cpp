@@ -204,8 +204,28 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"schema2", with([](RunFileSpec& s) { s.schema_version = 2; }), "schema_version is 2"},
                       BadInput{"three_batches", with([](RunFileSpec& s) { s.n_batches = 3; }), "too few points"},
                       BadInput{"three_slabs", with([](RunFileSpec& s) { s.n_slabs = 3; }), "too few points"},
-                      BadInput{"no_units", with([](RunFileSpec& s) { s.with_units = false; }), "no 'unit' attribute"}),
+                      BadInput{"no_units", with([](RunFileSpec& s) { s.with_units = false; }), "no 'unit' attribute"},
+                      // A `dem profile --out` file given as a run: said so, naming the run it came from (it
+                      // has no scene_yaml, which was all the message said).
+                      BadInput{"profile_file", with([](RunFileSpec& s) { s.kind = "profile"; s.program = "dem profile"; }),
+                               "is a profile file written by dem profile --out, not a run file: janssen-fit reads the "
+                               "run file itself (source_run: runs/seed1.h5)"},
+                      // One written before the kind attribute existed: known by its program.
+                      BadInput{"old_profile_file", with([](RunFileSpec& s) { s.program = "dem profile"; }),
+                               "is a profile file written by dem profile --out, not a run file"},
+                      BadInput{"other_kind", with([](RunFileSpec& s) { s.kind = "checkpoint"; }),
+                               "root attribute kind is 'checkpoint', expected 'run'"}),
     [](const ::testing::TestParamInfo<BadInput>& param_info) { return std::string(param_info.param.label); });
+
+// Run files with the root attribute kind = "run" (dem writes it) and without it (older run files) are both read.
+TEST_F(ProgramCase, RunFilesWithAndWithoutTheKindAttributeAreRead) {
+  RunFileSpec marked = spec;
+  marked.kind = "run";
+  const std::string with_kind = write_run(dir, "with-kind", marked);
+  const auto r = synthetic::run_program({"case", "--name", "kinds", "--out", dir + "/out", with_kind, runs.at(0)});
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  EXPECT_EQ(read_json(dir + "/out/kinds.json").at("repeats").size(), 2u);
+}
 
 TEST(ProgramBadInputFiles, MissingFileIsNamed) {
   const std::string dir = synthetic::temporary_directory("missing");

@@ -6,7 +6,8 @@
 //     keys no batch depends on resumes bitwise; --restart-if-changed starts such a run afresh
 //   * the same seed gives the same numbers, another seed another packing
 //   * the two base scenes of the study (scaled down) run through `dem run` and `dem profile`; the profile file
-//     has the documented datasets; `dem profile` on an unfinished or a missing file exits 1 with a message
+//     has the documented datasets and kind "profile" (the run kind "run"); `dem profile` on an unfinished or a
+//     missing file exits 1 with a message
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -229,7 +230,7 @@ const std::vector<std::string> kProfileDatasets = {
     "z_bottom_m", "z_top_m", "z_centre_m", "depth_m", "sigma_zz_Pa", "sigma_rr_Pa", "sigma_tt_Pa", "sigma_rz_Pa",
     "sigma_xx_Pa", "sigma_yy_Pa", "sigma_xy_Pa", "sigma_xz_Pa", "sigma_yz_Pa", "sigma_h_Pa", "antisymmetric_norm_Pa",
     "packing_fraction", "coordination", "n_particles", "wall_pressure_Pa", "wall_shear_Pa", "k_mean", "k_rr",
-    "k_wall", "mobilisation"};
+    "k_wall", "mobilisation", "mean_normal_force_N", "sliding_fraction", "wall_sliding_fraction"};
 const std::vector<std::string> kBatchDatasets = {
     "index", "time_s", "n_particles", "mass_kg", "fill_height_m", "max_top_m", "bottom_force_z_N",
     "bottom_stress_Pa", "wall_force_z_N", "wall_force_normal_N", "kinetic_energy_J", "settled", "settle_time_s"};
@@ -255,11 +256,14 @@ void check_base_scene(const std::string& run, const std::string& side) {
   const h5::File pf(prof, h5::Mode::Read);
   const h5::Group proot = pf.root();
   EXPECT_EQ(proot.attribute_string("status"), "finished");
+  EXPECT_EQ(proot.attribute_string("kind"), "profile");
+  EXPECT_EQ(root.attribute_string("kind"), "run");
   for (const std::string assignment : {"centre", "branch"}) {
     ASSERT_TRUE(proot.has("profile/" + assignment)) << assignment;
     const h5::Group g = proot.open_group("profile").open_group(assignment);
-    for (const std::string attr : {"slab_height_m", "surface_height_m", "bulk_packing_fraction"})
+    for (const std::string attr : {"slab_height_m", "surface_height_m", "bulk_packing_fraction", "assignment"})
       EXPECT_TRUE(g.has_attribute(attr)) << assignment << " @" << attr;
+    EXPECT_EQ(g.attribute_string("assignment"), assignment);
     const std::size_t slabs = g.read_doubles("z_bottom_m").size();
     EXPECT_GE(slabs, 3u);
     for (const auto& name : kProfileDatasets) {

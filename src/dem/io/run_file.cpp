@@ -103,6 +103,65 @@ Snapshot read_snapshot(const h5::File& file, const Scene& scene) {
   return snap;
 }
 
+namespace {
+namespace fs = std::filesystem;
+
+// Whether two paths name the same file: the same inode when both exist, else the same normalised path.
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) {
+    const bool same = fs::equivalent(a, b, ec);
+    if (!ec) return same;
+  }
+  const fs::path ca = fs::weakly_canonical(a, ec);
+  if (ec) return false;
+  const fs::path cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
+}
+
+// Removes a temporary file unless released: a failed write leaves no half-written file behind.
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(std::string path) : path_(std::move(path)) {}
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  ~TemporaryFile() {
+    if (path_.empty()) return;
+    std::error_code ignored;
+    fs::remove(path_, ignored);
+  }
+  void release() { path_.clear(); }
+
+ private:
+  std::string path_;
+};
+
+// Moves `from` to `to` (one directory: an atomic rename), as an h5::Error naming both if it fails.
+void rename_into_place(const std::string& from, const std::string& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (ec) throw h5::Error("cannot rename " + from + " to " + to + ": " + ec.message());
+}
+}  // namespace
+
+std::string file_kind(const h5::Group& root) {
+  if (root.has_attribute("kind")) return root.attribute_string("kind");
+  // Written before the attribute existed: `dem profile --out` files said so in `program`.
+  if (root.has_attribute("program") && root.attribute_string("program") == "dem profile") return kProfileFileKind;
+  return kRunFileKind;
+}
+
+void require_run_file(const h5::Group& root, const std::string& path) {
+  const std::string kind = file_kind(root);
+  if (kind == kRunFileKind) return;
+  if (kind == kProfileFileKind) {
+    const std::string source = root.has_attribute("source_run") ? root.attribute_string("source_run") : "";
+    throw h5::Error(path + ": is a profile file written by dem profile --out, not a run file: give " +
+                    "the run file it was computed from" + (source.empty() ? std::string() : " (source_run: " + source + ")"));
+  }
+  throw h5::Error(path + ": root attribute kind is '" + kind + "', expected 'run' (a run file written by dem run)");
+}
+
 FinishedRun read_finished_run(const std::string& path) {
   FinishedRun run;
   const h5::File file(path, h5::Mode::Read);
@@ -111,6 +170,7 @@ FinishedRun read_finished_run(const std::string& path) {
   if (version != kRunFileSchemaVersion)
     throw h5::Error(path + ": run-file schema_version " + std::to_string(version) + ", expected " +
                     std::to_string(kRunFileSchemaVersion) + " (is it a run file written by dem?)");
+  require_run_file(root, path);
   const std::string status = root.attribute_string("status");
   if (status != "finished")
     throw h5::Error(path + ": the run is not finished (status '" + status + "'); resume it with dem run --resume");
@@ -121,19 +181,71 @@ FinishedRun read_finished_run(const std::string& path) {
   return run;
 }
 
+void check_profile_destination(const std::string& run_path, const std::string& out_path) {
+  if (out_path.empty()) return;
+  if (same_file(run_path, out_path))
+    throw h5::Error("--out " + out_path + " is the run file " + run_path +
+                    " itself: writing the profile there would replace the run; leave --out out to update the run's " +
+                    "/profile and /statistics in place, or name another file");
+  // Another run's file is not overwritten with a profile either (it is finished work).
+  std::error_code ec;
+  if (!fs::is_regular_file(out_path, ec)) return;
+  std::string kind;
+  try {
+    const h5::File existing(out_path, h5::Mode::Read);
+    kind = file_kind(existing.root());
+  } catch (const h5::Error&) {
+    return;  // not a readable HDF5 file: nothing of value to keep
+  }
+  if (kind != kProfileFileKind)
+    throw h5::Error("--out " + out_path + " is a run file (kind '" + kind +
+                    "'), which the profile would replace; name another file");
+}
+
 void write_profile_file(const std::string& run_path, const std::string& out_path, const PackingMeasurements& m) {
-  const bool in_place = out_path.empty() || out_path == run_path;
-  h5::File out(in_place ? run_path : out_path, in_place ? h5::Mode::ReadWrite : h5::Mode::Truncate);
-  h5::Group root = out.root();
-  if (!in_place) {
+  check_profile_destination(run_path, out_path);
+  if (out_path.empty()) {
+    // In place: on a copy of the run, renamed over it when complete, so that a failure or a kill leaves the
+    // run as it was (never one with half its /profile and status "finished").
+    const std::string copy = run_path + ".profile.part";
+    TemporaryFile guard(copy);
+    std::error_code ec;
+    fs::copy_file(run_path, copy, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw h5::Error("cannot copy " + run_path + " to " + copy + ": " + ec.message());
+    {
+      h5::File out(copy, h5::Mode::ReadWrite);
+      h5::Group root = out.root();
+      const std::string status = root.attribute_string("status");
+      root.set_attribute("status", "running");  // the copy is no result until renamed
+      write_packing_measurements(root, m);
+      root.set_attribute("status", status);
+      out.close();
+    }
+    rename_into_place(copy, run_path);
+    guard.release();
+    return;
+  }
+  // A new file: written as OUT.part and renamed to OUT only when complete, like the run file. An older OUT
+  // (a profile: check_profile_destination keeps runs) is removed first: it must not stand for this result.
+  std::error_code ec;
+  fs::remove(out_path, ec);
+  const std::string part = RunFile::partial_path(out_path);
+  TemporaryFile guard(part);
+  {
+    h5::File out(part, h5::Mode::Truncate);
+    h5::Group root = out.root();
     root.set_attribute("schema_version", static_cast<std::int64_t>(kRunFileSchemaVersion));
+    root.set_attribute("kind", kProfileFileKind);
     root.set_attribute("program", "dem profile");
     root.set_attribute("program_version", kProgramVersion);
     root.set_attribute("source_run", run_path);
+    root.set_attribute("status", "running");
+    write_packing_measurements(root, m);
     root.set_attribute("status", "finished");
+    out.close();
   }
-  write_packing_measurements(root, m);
-  out.flush();
+  rename_into_place(part, out_path);
+  guard.release();
 }
 
 RunFile::RunFile(const std::string& path, const Scene& scene, int threads)
@@ -145,6 +257,7 @@ RunFile::RunFile(const std::string& path, const Scene& scene, int threads)
 void RunFile::write_header(const Scene& scene, int threads) {
   h5::Group root = file_.root();
   root.set_attribute("schema_version", static_cast<std::int64_t>(kRunFileSchemaVersion));
+  root.set_attribute("kind", kRunFileKind);
   root.set_attribute("program", "dem");
   root.set_attribute("program_version", kProgramVersion);
   root.set_attribute("status", "running");

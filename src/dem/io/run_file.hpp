@@ -1,5 +1,6 @@
-// Writes the run file (docs/run-file.md, schema version 1). While the run goes on, the file is PATH.part with
-// status = "running"; finish() marks it "finished", closes it and renames it to PATH. So a file at PATH is
+// Writes the run file (docs/run-file.md, schema version 1, root attribute kind "run"). While the run goes
+// on, the file is PATH.part with status = "running"; finish() marks it "finished", closes it and renames it
+// to PATH. So a file at PATH is
 // always a complete, finished run: a kill, a full disk or a blow-up leaves only PATH.part (status "running",
 // "interrupted" or "failed"), never a file that looks complete.
 #pragma once
@@ -62,17 +63,33 @@ void write_contacts(h5::Group& g, const Snapshot& snapshot);
 // friction come from the run's scene.
 Snapshot read_snapshot(const h5::File& file, const Scene& scene);
 
+// The root attribute `kind` says what a file of this schema is: "run" (dem run) or "profile" (dem profile
+// --out). Files written before the attribute existed have none: those whose `program` is "dem profile" are
+// profiles, all others runs.
+inline constexpr const char* kRunFileKind = "run";
+inline constexpr const char* kProfileFileKind = "profile";
+std::string file_kind(const h5::Group& root);
+// Throws h5::Error, naming `path`, if the file is not a run file (a profile file, or another kind).
+void require_run_file(const h5::Group& root, const std::string& path);
+
 // A finished run's scene and final packing: what `dem profile` measures. Throws h5::Error, naming the file,
-// if it is not a run file of this schema version, is not finished, or has no final packing (plain runs).
+// if it is not a run file of this schema version (or a profile file), is not finished, or has no final
+// packing.
 struct FinishedRun {
   Scene scene;
   Snapshot snapshot;
 };
 FinishedRun read_finished_run(const std::string& path);
 
-// Writes `measurements` (/profile, /statistics) into the run file itself when `out_path` is empty or the run's
-// path, else into a new file `out_path` whose root says where it came from (program "dem profile",
-// source_run).
+// Throws h5::Error if `out_path` (not empty) names the run file itself, by any spelling (a link, "./", an
+// absolute path), or an existing file of another kind than "profile" (another run): the profile would
+// replace it.
+void check_profile_destination(const std::string& run_path, const std::string& out_path);
+
+// Writes `measurements` (/profile, /statistics). With `out_path` empty, into the run file itself: on a copy
+// (RUN.profile.part) renamed over the run when complete, so a failure or a kill leaves the run as it was.
+// Else into a new profile file `out_path` (kind "profile", program "dem profile", source_run), written as
+// OUT.part and renamed to OUT when complete, like the run file. Checks check_profile_destination first.
 void write_profile_file(const std::string& run_path, const std::string& out_path,
                         const PackingMeasurements& measurements);
 
