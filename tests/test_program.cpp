@@ -5,7 +5,8 @@
 //   * `dem run --threads 1` and `--threads 2` write bitwise identical datasets
 //   * `dem profile` refuses an --out that names the run itself (by any spelling) or another run, writes its
 //     file (kind "profile") under OUT.part and renames it when complete, updates a run in place so that a
-//     failed write leaves the run as it was, and refuses a profile file given as a run
+//     failed write leaves the run as it was, refuses a profile file given as a run, a container without
+//     cross-section and a failed run (advising a smaller time step, not --resume)
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -503,6 +504,7 @@ TEST(DemProfile, ProfileFileIsMarkedAndAppearsOnlyWhenComplete) {
   EXPECT_EQ(root_string(run.path, "kind"), "run");
   Result r = dem({"profile", run.path, "--out", prof.path});
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("branch assignment (/profile/branch"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(prof.path + ".part"));
   EXPECT_EQ(root_string(prof.path, "kind"), "profile");
   EXPECT_EQ(root_string(prof.path, "status"), "finished");
@@ -550,6 +552,46 @@ TEST(DemProfile, FailedInPlaceUpdateLeavesTheRunAsItWas) {
   EXPECT_EQ(f.root().attribute_string("kind"), "run");
   EXPECT_TRUE(f.root().has("profile/branch"));
   EXPECT_TRUE(f.root().has("particles") && f.root().has("contacts") && f.root().has_attribute("scene_yaml"));
+}
+
+// Without a side wall the cross-section is 0: the profile was inf and NaN, with exit 0.
+TEST(DemProfile, ContainerWithoutCrossSectionIsRefused) {
+  RunPath run("profile_no_side"), prof("profile_no_side_out");
+  run_scene(run, scene("v4_static_overlap.yaml"), {"--set", "time.duration=0.01"});
+  const Result r = dem({"profile", run.path, "--out", prof.path});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("no side wall (container.side: none), so its cross-section is 0 m^2"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(prof.path));
+}
+
+// A blown-up run: resuming repeats the same steps (bitwise) and fails again, so the advice is a smaller step.
+TEST(DemProfile, FailedRunAdvisesASmallerTimeStepNotResume) {
+  const fs::path scene_path = fs::current_path() / "profile_blow_up.yaml";
+  {
+    std::ofstream s(scene_path);
+    s << "time: {step: 8.6e-4, duration: 0.2, allow_unstable: true}\n"  // 10 Rayleigh times
+         "container: {floor: true, side: cylinder, diameter: 0.02}\n"
+         "particles:\n  list:\n"
+         "    - {position: [-0.0015, 0, 0.00101], velocity: [1.0, 0, 0]}\n"
+         "    - {position: [0.0015, 0, 0.00101], velocity: [-1.0, 0, 0]}\n";
+  }
+  RunPath run("profile_blow_up");
+  const Result blown = dem({"run", scene_path.string(), "--out", run.path, "--quiet"});
+  ASSERT_EQ(blown.code, 2) << blown.err;
+  const std::string part = run.path + ".part";
+  const Result r = dem({"profile", part, "--quiet"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("it failed (particle "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dem run --resume cannot help"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("from the start with a smaller time step (time.step, below the stability limit of dt that "
+                       "dem check SCENE prints)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("resume it with"), std::string::npos) << r.err;
+  fs::remove(part);
+  fs::remove(scene_path);
 }
 
 }  // namespace

@@ -157,6 +157,13 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
 int profile_command(const std::string& run_path, double slab_height_m, const std::string& out_path, bool quiet) {
   dem::check_profile_destination(run_path, out_path);  // before any work: --out must not name the run itself
   const dem::FinishedRun run = dem::read_finished_run(run_path);
+  const dem::Container& box = run.scene.system.container;
+  if (!(box.cross_section_m2() > 0)) {
+    std::cerr << "dem: error: " << run_path << ": the container has no side wall (container.side: none), so its "
+              << "cross-section is " << box.cross_section_m2() << " m^2: slab stresses and packing fractions are "
+              << "per unit cross-section and cannot be computed; dem profile needs a cylinder or a periodic box\n";
+    return 1;
+  }
   if (slab_height_m <= 0) slab_height_m = run.scene.measure.slab_height_m;
   const dem::PackingMeasurements measured =
       dem::packing_measurements(run.snapshot, slab_height_m, run.scene.particle_diameter_m);
@@ -166,6 +173,7 @@ int profile_command(const std::string& run_path, double slab_height_m, const std
     const dem::SlabProfile& prof = measured.branch;
     std::printf("# %s: %zu slabs of %.4g m, free surface at %.4g m, bulk packing fraction %.4f\n", run_path.c_str(),
                 prof.depth_m.size(), slab_height_m, surface.height_m, surface.bulk_packing_fraction);
+    std::printf("# branch assignment (/profile/branch; /profile/centre is in the file too)\n");
     std::printf("# %10s %10s %12s %12s %8s %8s %8s\n", "z_centre_m", "depth_m", "sigma_zz_Pa", "sigma_h_Pa", "phi",
                 "k_mean", "k_wall");
     for (std::size_t k = 0; k < prof.depth_m.size(); ++k)

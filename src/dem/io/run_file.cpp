@@ -172,11 +172,19 @@ FinishedRun read_finished_run(const std::string& path) {
                     std::to_string(kRunFileSchemaVersion) + " (is it a run file written by dem?)");
   require_run_file(root, path);
   const std::string status = root.attribute_string("status");
+  if (status == "failed") {
+    // A resume replays the same steps from the last checkpoint, bitwise, and fails the same way.
+    const std::string failure = root.has_attribute("failure") ? root.attribute_string("failure") : "no message";
+    throw h5::Error(path + ": the run is not finished: it failed (" + failure + "); dem run --resume cannot " +
+                    "help (it repeats the same steps): run the scene again from the start with a smaller time step " +
+                    "(time.step, below the stability limit of dt that dem check SCENE prints)");
+  }
   if (status != "finished")
-    throw h5::Error(path + ": the run is not finished (status '" + status + "'); resume it with dem run --resume");
+    throw h5::Error(path + ": the run is not finished (status '" + status +
+                    "'); a feeding run continues from its checkpoint with dem run SCENE --out RUN.h5 --resume");
   run.scene = parse_scene(YAML::Load(root.attribute_string("scene_yaml")));
   if (!root.has("contacts") || !root.has("particles"))
-    throw h5::Error(path + ": no /particles and /contacts (only feeding runs store the final packing)");
+    throw h5::Error(path + ": no /particles and /contacts (the final packing)");
   run.snapshot = read_snapshot(file, run.scene);
   return run;
 }

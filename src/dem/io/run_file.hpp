@@ -73,8 +73,8 @@ std::string file_kind(const h5::Group& root);
 void require_run_file(const h5::Group& root, const std::string& path);
 
 // A finished run's scene and final packing: what `dem profile` measures. Throws h5::Error, naming the file,
-// if it is not a run file of this schema version (or a profile file), is not finished, or has no final
-// packing.
+// if it is not a run file of this schema version, is not finished (a failed run's message says what can
+// help), or has no final packing.
 struct FinishedRun {
   Scene scene;
   Snapshot snapshot;
