@@ -552,6 +552,19 @@ TEST(DemProfile, FailedInPlaceUpdateLeavesTheRunAsItWas) {
   EXPECT_EQ(f.root().attribute_string("kind"), "run");
   EXPECT_TRUE(f.root().has("profile/branch"));
   EXPECT_TRUE(f.root().has("particles") && f.root().has("contacts") && f.root().has_attribute("scene_yaml"));
+  // Through a link: the run it names is updated, and the link stays a link.
+  const fs::path link = fs::current_path() / "profile_in_place_link.h5";
+  fs::remove(link);
+  fs::create_symlink(run.path, link);
+  r = dem({"profile", link.string(), "--slab-height", "0.002", "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(read_text(link), read_text(run.path));
+  {
+    const h5::File g(run.path, h5::Mode::Read);
+    EXPECT_EQ(g.root().open_group("profile").open_group("branch").attribute_double("slab_height_m"), 0.002);
+  }
+  fs::remove(link);
 }
 
 // Without a side wall the cross-section is 0: the profile was inf and NaN, with exit 0.

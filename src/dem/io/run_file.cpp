@@ -214,12 +214,15 @@ void write_profile_file(const std::string& run_path, const std::string& out_path
   check_profile_destination(run_path, out_path);
   if (out_path.empty()) {
     // In place: on a copy of the run, renamed over it when complete, so that a failure or a kill leaves the
-    // run as it was (never one with half its /profile and status "finished").
-    const std::string copy = run_path + ".profile.part";
-    TemporaryFile guard(copy);
+    // run as it was (never one with half its /profile and status "finished"). Through a link, the file it
+    // names is updated and the link stays a link.
     std::error_code ec;
-    fs::copy_file(run_path, copy, fs::copy_options::overwrite_existing, ec);
-    if (ec) throw h5::Error("cannot copy " + run_path + " to " + copy + ": " + ec.message());
+    const std::string target = fs::canonical(run_path, ec).string();
+    if (ec) throw h5::Error("cannot resolve " + run_path + ": " + ec.message());
+    const std::string copy = target + ".profile.part";
+    TemporaryFile guard(copy);
+    fs::copy_file(target, copy, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw h5::Error("cannot copy " + target + " to " + copy + ": " + ec.message());
     {
       h5::File out(copy, h5::Mode::ReadWrite);
       h5::Group root = out.root();
@@ -229,7 +232,7 @@ void write_profile_file(const std::string& run_path, const std::string& out_path
       root.set_attribute("status", status);
       out.close();
     }
-    rename_into_place(copy, run_path);
+    rename_into_place(copy, target);
     guard.release();
     return;
   }
