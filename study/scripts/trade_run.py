@@ -8,7 +8,17 @@ output; the run file, which exists only for a finished run, is named in it (`run
 
 Status file (JSON): case, seed, exit_code, status (finished | unstable), failure (dem's message), cpu_s
 (user + system of the child, from getrusage), wall_s, steps, dt_s, batches, unsettled_batches (indices of
-the batches whose settling criterion was not met: they ended at feeding.settle.max_time), run."""
+the batches whose settling criterion was not met: they ended at feeding.settle.max_time), run,
+run_wall_time_s (the run file's wall_time_s), resumed.
+
+cpu_s and wall_s time this job's `dem run` only. A job that resumes an interrupted run (--resume, from the
+checkpoint an earlier job left) measures only the last segment, while the run file's wall_time_s counts every
+segment (docs/run-file.md): such a run is flagged `resumed` (a checkpoint was there when the job started, and
+the engine's wall time exceeds the job's, or the run blew up), and study/scripts/trade_table.py gives its case
+no CPU saving. The getrusage counters of earlier jobs are gone with them, so the CPU time cannot be summed.
+
+Outside Snakemake (tests/pipeline/trade_scripts.sh) the script runs under runpy with a stand-in `snakemake`
+object carrying the same input, output, params, log, threads and wildcards."""
 import json
 import os
 import resource
@@ -34,6 +44,9 @@ if os.path.exists(out_run):
         ended = text(f.attrs.get("status", "")) in ("finished", "failed")
     if ended:
         os.remove(out_run)
+checkpoint_at_start = os.path.exists(out_run + ".ckpt")  # the run file's checkpoint (docs/run-file.md)
+
+
 def engine_scales(overrides):
     """`dem check --json` of the scene with these overrides: the engine's derived scales (the Rayleigh time is
     computed only there, docs/physics.md §3). allow_unstable: the scales are wanted even for a refused step."""
@@ -74,7 +87,7 @@ if rc not in (0, 2):
 record = dict(case=snakemake.wildcards.tcase, seed=int(snakemake.wildcards.seed), exit_code=rc,
               status="finished" if rc == 0 else "unstable", failure=None,
               cpu_s=usage.ru_utime + usage.ru_stime, wall_s=wall, steps=None, dt_s=None, batches=0,
-              unsettled_batches=[], run=out_run)
+              unsettled_batches=[], run=out_run, resumed=checkpoint_at_start)
 if rc == 0:
     with h5py.File(out_run, "r") as f:
         if text(f.attrs["status"]) != "finished":
@@ -83,6 +96,8 @@ if rc == 0:
         record.update(steps=int(f.attrs["steps"]), run_wall_time_s=float(f.attrs["wall_time_s"]),
                       dt_s=float(yaml.safe_load(text(f.attrs["scene_yaml"]))["time"]["step"]),
                       batches=len(settled), unsettled_batches=[i for i, s in enumerate(settled) if not s])
+        # --restart-if-changed may have discarded the checkpoint and run afresh: then the job timed it all.
+        record["resumed"] = checkpoint_at_start and record["run_wall_time_s"] > 1.02 * wall + 0.5
 else:
     with open(snakemake.log[0]) as log:
         messages = [line.strip() for line in log if line.startswith("dem: simulation failed")]
