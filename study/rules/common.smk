@@ -413,8 +413,12 @@ def trade_fits():
 
 
 def trade_cases_info():
-    """What the table and figure need of each trade case (plain values, so that a change reruns them)."""
+    """What the table and figure need of each trade case (plain values, so that a change reruns them); particles:
+    the spheres of the runs whose cost the case carries (its own, or the reference's), the factor that turns
+    their steps into particle-steps, the trade's deterministic cost."""
+    source = lambda c: c if c["kind"] == "run" else TRADE_CASES["ref"]
     return {n: dict(knob=c["knob"], value=c["value"], kind=c["kind"], repeats=len(c["seeds"]),
+                    particles=int(source(c)["overrides"]["feeding.particles"]),
                     reference=(trade_reference_value(c["knob"]) if c["knob"] != "reference" else ""))
             for n, c in TRADE_CASES.items()}
 

@@ -1,36 +1,62 @@
-"""The speed-accuracy trade's verdicts (rule trade_table): which shortcut is safe for which result, and what
+"""The speed-accuracy trade's verdicts (rule trade_table): which setting is safe for which result, and what
 it saves. Reads the trade cases' summaries (study/scripts/trade_fit.py) and writes
 
-* trade.tex: macros for the text and the table \\TradeTable (knob, value, CPU seconds, cost saved, and per
-  output the error in units of the reference's repeat scatter with its verdict);
+* trade.tex: macros for the text and the table \\TradeTable (knob, value, cost in particle-steps and its
+  saving, CPU seconds and their saving, and per output the error in units of the reference's repeat scatter
+  with its 95 % interval and its verdict);
 * trade.json: the same numbers for figures/fig_trade.py.
 
-The rule, stated once: an output of a trade case is the mean over its repeats; its error is
-|mean - reference mean| / sd, with sd the standard deviation (n - 1) of the reference's repeats; the
-shortcut is *safe* for that output when the error is below safe_sigma (study/config.yaml, trade.safe_sigma),
-*not safe* otherwise, *unstable* when a run of the case blew up, and n/a when the fitter gave no value. An
-output is *judged* only where the reference resolves it: a finite mean and a positive, finite repeat scatter
-(an output the reference's fits leave unresolved in some repeat, or whose repeats do not scatter at all, has no
-scale to measure errors in, so no shortcut is judged on it, and the text names it as not resolved). A case is
-*safe for every judged output* only if it is safe for each of them (n/a there, a value the shortcut lost,
-counts against it) and every batch of its runs met the settling criterion: a batch that ran to the maximum
-settling time was measured before it came to rest, whatever the numbers say (such cases are marked with a
-double dagger in the table). *safe_for_all* (in trade.json) is the stricter test over all five outputs.
-Cost is the CPU time (user + system) of the case's simulations, summed over its repeats; the saving is the
-reference's cost over the case's. Where most of the reference's repeats put sigma_sat more than 20 % above the
-largest measured floor stress (janssen-fit's extrapolation mark), the text says how far its fill reaches
-(H/lambda) and that sigma_sat and lambda are extrapolations there. Cases that reuse the reference runs (slab height, assignment) cost what the
-reference costs; the repeats knob costs the first r of them.
+The rule, stated once (docs/trade.md has its derivation and its error rates). An output of a case is the mean
+over its repeats; its *error* is e = |mean - reference mean| / s_r, with s_r the standard deviation (n - 1) of
+the reference's repeats. The error is itself measured from a few repeats, so it comes with a 95 % interval:
+the difference of the means is Welch's (both cases' repeats: standard error sqrt(s_c^2/n_c + s_r^2/n_r),
+Welch-Satterthwaite degrees of freedom nu), and the interval on the true shift in units of the reference's
+true scatter inverts the noncentral t distribution of Welch's statistic e/g (g = that standard error over
+s_r; noncentrality delta/g), so that the scatter of s_r itself is counted too. A setting is *safe* for an
+output when the interval's upper end lies below safe_sigma (study/config.yaml, trade.safe_sigma), *not safe*
+when its lower end lies above it, and *not resolved* otherwise (an error equal to safe_sigma is never
+resolved); *unstable* when a run of the case blew up, and n/a when the fitter gave no value or the case has
+fewer than two repeats. With four repeats each and no effect, the rule says "not safe" in 0.05 % of trials
+(the former point rule, not safe when e >= safe_sigma, in 6.6 %) and "safe" in 48 %; a true shift of exactly
+safe_sigma is called safe in 4.0 % and not safe in 3.0 % (Monte Carlo, normal repeats of equal scatter, 4 x 10^5
+trials; the macros TradeFalseAlarm, TradeNoEffectSafe and TradeBoundarySafe recompute them for the profile's
+repeats, and tests/pipeline/trade_table.sh checks them).
+
+An output is *judged* only where the reference resolves it: a finite mean and a positive, finite repeat
+scatter (an output the reference's fits leave unresolved in some repeat, or whose repeats do not scatter at
+all, has no scale to measure errors in, so no case is judged on it, and the text names it as not resolved).
+A case's verdict: *unstable* (a run blew up: no outputs), *not judged* (the repeats knob: the first r of the
+reference's own repeats, whose mean lies within sqrt((n-1)(n-r)/(nr)) s_r of the full mean by construction,
+so no verdict on it could fail; the text gives instead the precision it loses, sqrt(n/r)), *not safe* (not
+safe for a judged output), *unsettled* (batches of its runs ran to the maximum settling time: measured before
+they came to rest, never counted safe, whatever the numbers say; marked with a double dagger), *safe* (safe
+for every judged output), or *not resolved* (any other: an interval that straddles safe_sigma, or a judged
+output the case lost). *safe_for_all* (in trade.json) is the stricter test over all five outputs.
+
+Cost is deterministic: particle-steps, the steps of the case's runs (status files) times its particle count,
+summed over its repeats; the saving is the reference's over the case's (null for a case that blew up). CPU time
+(user + system, summed over the repeats) is the measured second column: identical work scatters by the
+repeats' pooled CPU-per-step scatter (TradeCpuNoise), so a CPU saving counts as a measured gain only where its
+95 % interval from that scatter lies above 1. A run resumed from a checkpoint (status file's `resumed`, or an
+engine wall time that exceeds the job's) measured only its last segment's CPU: it is marked, its case has no
+CPU saving, and it is left out of the scatter. Where most of the reference's repeats put sigma_sat more than
+20 % above the largest measured floor stress (janssen-fit's extrapolation mark), the text says how far its fill
+reaches (H/lambda) and that sigma_sat and lambda are extrapolations there; a deeper fill then measures the
+reference's bias, not a setting's error. Cases that reuse the reference runs (slab height, assignment) cost
+what the reference costs; the repeats knob costs the first r of them.
 
 Also runs outside Snakemake, for tests: trade_table.py SPEC.json OUT.tex OUT.json, where SPEC holds
 {"fits": [summary paths], "cases": {...}, "safe_sigma": x, "seeds": [...], "diameter_d": D,
 "particles": N, "particle_diameter_m": d,
-"reference_dt_over_rayleigh": x}, as the rule's params."""
+"reference_dt_over_rayleigh": x}, as the rule's params (a case's "particles" defaults to N)."""
 import json
 import math
 import os
 import subprocess
 import sys
+
+import numpy as np
+from scipy import optimize, stats
 
 # texnumbers.py (the paper's number formatter) lies beside this script; under Snakemake the script runs from a
 # copy, so its directory is Snakemake's scriptdir.
@@ -112,14 +138,98 @@ def sd(xs):
     return math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1))
 
 
-def verdict(error, safe_sigma):
-    if not math.isfinite(error):
-        return "n/a"
-    return "safe" if error < safe_sigma else "not safe"
+# --- The verdict on one output (the rule above; docs/trade.md "The verdict"). ---
+# Why this form: the error divides by s_r, itself estimated from n_r repeats (3 degrees of freedom at four), so
+# an interval of the difference alone in units of s_r (error +- t * its standard error) treats a random unit as
+# fixed: at a true shift of exactly safe_sigma it says "not safe" in 12 % of trials, not 2.5 %. Welch's
+# statistic e/g is, for normal repeats, noncentral t with noncentrality (true shift)/g, which counts both the
+# means' and s_r's scatter (exact when the case scatters as the reference does and g is known; the plug-in of
+# s_c/s_r in g is Welch's approximation). Each end of the 95 % interval is a one-sided 97.5 % bound: at a true
+# shift of exactly safe_sigma, four repeats each, "safe" comes out in 4.0 % of trials and "not safe" in 3.0 %.
+# Cases that reuse the reference's runs (slab height, assignment) or repeat them bitwise (a settling limit
+# that no batch reaches) are not independent of it: Welch's interval is then wider than it needs to be, which
+# can only turn a verdict into "not resolved", never into a wrong one.
+CONFIDENCE = 0.95
+TAIL = (1 - CONFIDENCE) / 2
+
+
+def welch_scale(n_c, s_c, n_r, s_r):
+    """g, the standard error of the difference of the means in units of s_r, sqrt(s_c^2/(n_c s_r^2) + 1/n_r),
+    and its Welch-Satterthwaite degrees of freedom. Works on numpy arrays too (the Monte Carlo below)."""
+    a = np.asarray(s_c, float) ** 2 / (n_c * np.asarray(s_r, float) ** 2)
+    b = 1.0 / n_r
+    return np.sqrt(a + b), (a + b) ** 2 / (a ** 2 / (n_c - 1) + b ** 2 / (n_r - 1))
+
+
+def cdf(delta, t, nu, g):
+    """P(T <= t) for Welch's statistic T = (difference of the means)/(its standard error) when the true shift is
+    delta reference sd: T is noncentral t, nu degrees of freedom, noncentrality delta/g. Falls as delta grows.
+    (Boost's noncentral t flags "invalid" at some integer nu, e.g. 2, while its values are right: they match
+    nu = 2 + 1e-7; the flag is silenced, and a value that is really not finite makes the verdict not resolved.)"""
+    with np.errstate(invalid="ignore"):
+        return stats.nct.cdf(t, nu, np.asarray(delta, float) / g)
+
+
+def rule(error, g, nu, safe_sigma):
+    """The three-way verdict from the error and its Welch scale: the same test as the interval's ends (below)
+    against safe_sigma, without solving for them (T's sign is the difference's: with t = e/g >= 0 the interval
+    on the shift's size is [max(0, lower), upper]). Works on numpy arrays (the Monte Carlo)."""
+    p = cdf(safe_sigma, np.asarray(error, float) / g, nu, g)
+    return np.where(p < TAIL, "safe", np.where(p > 1 - TAIL, "not safe", "not resolved"))
+
+
+def interval(error, g, nu):
+    """The 95 % interval of the size of the true shift in reference sd, from the interval of the signed shift
+    (the difference taken with the sign that makes it positive): the shifts at which t = e/g is the 97.5 % and
+    the 2.5 % point of T, its lower end clipped at 0. It is never empty, and an error of 0 (identical runs)
+    gets [0, upper], upper the shift that 4 repeats cannot tell from none."""
+    t = error / g  # >= 0, so P(T <= t) >= 1/2 at no shift: the upper end is positive, the lower one clipped
+    hi = max(4.0 * error, 4.0)
+    while cdf(hi, t, nu, g) > TAIL:
+        hi *= 2
+    upper = optimize.brentq(lambda d: cdf(d, t, nu, g) - TAIL, 0.0, hi, xtol=1e-10)
+    if cdf(0.0, t, nu, g) <= 1 - TAIL:
+        return 0.0, upper
+    return optimize.brentq(lambda d: cdf(d, t, nu, g) - (1 - TAIL), 0.0, upper, xtol=1e-10), upper
+
+
+def compare(case_values, ref, safe_sigma):
+    """One output of one case against the reference (ref: mean, sd, values): error, interval, verdict."""
+    n_c, n_r = len(case_values), len(ref["values"])
+    m = mean(case_values)
+    if not math.isfinite(m) or n_c < 2:
+        return dict(mean=m, error=math.nan, lower=math.nan, upper=math.nan, verdict="n/a")
+    e = abs(m - ref["mean"]) / ref["sd"]
+    g, nu = welch_scale(n_c, sd(case_values), n_r, ref["sd"])
+    g, nu = float(g), float(nu)
+    lower, upper = interval(e, g, nu)
+    return dict(mean=m, error=e, lower=lower, upper=upper, standard_error=g, dof=nu,
+                verdict=str(rule(e, g, nu, safe_sigma)))
+
+
+def error_rates(repeats, safe_sigma, trials=100000, seed=20261224):
+    """The rule's rates for this many repeats in the case and the reference, by Monte Carlo with normal repeats
+    of equal scatter (a fixed seed: the same numbers on every run): no effect -> P(not safe), the false alarm,
+    and P(safe); a true shift of exactly safe_sigma -> P(safe). The former point rule (error >= safe_sigma is
+    not safe) is given beside it. None where the repeats are too few for a scatter."""
+    if repeats < 2:
+        return None
+    rng = np.random.default_rng(seed)
+    out = {}
+    for name, shift in (("no_effect", 0.0), ("at_threshold", safe_sigma)):
+        r = rng.standard_normal((trials, repeats))
+        c = shift + rng.standard_normal((trials, repeats))
+        s_r = r.std(axis=1, ddof=1)
+        e = np.abs(c.mean(axis=1) - r.mean(axis=1)) / s_r
+        g, nu = welch_scale(repeats, c.std(axis=1, ddof=1), repeats, s_r)
+        v = rule(e, g, nu, safe_sigma)
+        out[name] = {k: float(np.mean(v == k)) for k in ("safe", "not safe", "not resolved")}
+        out[name]["point_rule_not_safe"] = float(np.mean(e >= safe_sigma))
+    return dict(repeats=repeats, trials=trials, **out)
 
 
 def judged(ref_output):
-    """Whether the reference resolves an output well enough to judge shortcuts on it: a finite mean and a
+    """Whether the reference resolves an output well enough to judge settings on it: a finite mean and a
     positive, finite repeat scatter, the unit of every error."""
     return math.isfinite(ref_output["mean"]) and math.isfinite(ref_output["sd"]) and ref_output["sd"] > 0
 
@@ -134,45 +244,136 @@ def unresolved_reason(values):
     return "the same value in every repeat: no scatter to measure errors in"
 
 
-def analyse(summaries, cases, safe_sigma, particle_diameter):
-    """summaries: case name -> trade_fit.py summary; cases: case name -> {knob, value, kind, repeats, reference}.
-    Returns the reference's statistics and, per case, cost, saving, and per output mean, error and verdict."""
+# --- Cost: particle-steps (deterministic) first, CPU time (measured) second. ---
+def resumed(run):
+    """A run resumed from a checkpoint: trade_run.py says so, or (status files written before it did) the
+    engine's wall time, which counts every segment of the run (docs/run-file.md, wall_time_s), exceeds the
+    job's own, which timed only the last: then cpu_s, from that job's getrusage, misses the earlier segments."""
+    if "resumed" in run:
+        return bool(run["resumed"])
+    engine, job = run.get("run_wall_time_s"), run.get("wall_s")
+    return engine is not None and job is not None and engine > 1.02 * job + 0.5
+
+
+def cpu_noise(summaries, cases):
+    """The relative scatter of CPU seconds per step between the repeats of a case that runs its own
+    simulations (same settings, so the same work per step): pooled over those cases, resumed runs left out.
+    (scatter, degrees of freedom); NaN where no case has two such runs."""
+    squares, dof = 0.0, 0
+    for name, info in cases.items():
+        if info["kind"] != "run" or summaries[name]["status"] != "ok":
+            continue
+        rates = [r["cpu_s"] / r["steps"] for r in summaries[name]["runs"] if r["steps"] and not resumed(r)]
+        if len(rates) < 2:
+            continue
+        m = sum(rates) / len(rates)
+        squares += sum((x / m - 1) ** 2 for x in rates)
+        dof += len(rates) - 1
+    return (math.sqrt(squares / dof), dof) if dof else (math.nan, 0)
+
+
+def cpu_relative_error(runs, noise):
+    """Relative standard error of a case's CPU total from the per-run scatter: noise * sqrt(sum c^2) / sum c."""
+    total = sum(r["cpu_s"] for r in runs)
+    return noise * math.sqrt(sum(r["cpu_s"] ** 2 for r in runs)) / total if total > 0 else math.nan
+
+
+def cost(summary, particles):
+    """Particle-steps, CPU seconds and resumed runs of a case's simulations; particle-steps None unless the
+    case ran to the end (a run that blew up has no step count, and its cost is no saving)."""
+    runs = summary["runs"]
+    ok = summary["status"] == "ok" and all(r["steps"] is not None for r in runs)
+    steps = sum(r["steps"] for r in runs) if ok else None
+    return dict(steps=steps, particle_steps=steps * particles if ok else None,
+                cpu_s=sum(r["cpu_s"] for r in runs), resumed_runs=sum(1 for r in runs if resumed(r)))
+
+
+PHYSICAL_KNOBS = ("rolling_friction_m", "damping_prefactor")  # parameters of the contact model, not numerics
+ANALYSIS_KNOBS = ("slab_height_d", "assignment", "repeats")  # no new simulation
+
+
+def case_verdict(c, judged_keys):
+    """The case's verdict from its outputs' (the order of the rule in the module's docstring)."""
+    if c["status"] != "ok":
+        return "unstable"
+    if c["knob"] == "repeats":
+        return "not judged"
+    verdicts = [c["outputs"][k]["verdict"] for k in judged_keys]
+    if "not safe" in verdicts:
+        return "not safe"
+    if c["unsettled_batches"]:
+        return "unsettled"
+    if judged_keys and all(v == "safe" for v in verdicts):
+        return "safe"
+    return "not resolved"
+
+
+def analyse(summaries, cases, safe_sigma, particle_diameter, particles):
+    """summaries: case name -> trade_fit.py summary; cases: case name -> {knob, value, kind, repeats, reference,
+    particles}. Returns the reference's statistics and, per case, cost, saving, and per output mean, error,
+    interval and verdict, and the case's verdict."""
     ref = summaries["ref"]
     if ref["status"] != "ok":
         raise SystemExit("trade: the reference case did not run to the end: " +
                          "; ".join(str(r.get("failure")) for r in ref["runs"]))
     ref_values = repeat_values(ref["fit"], particle_diameter)
     reference = {k: dict(mean=mean(v), sd=sd(v), values=v) for k, v in ref_values.items()}
-    ref_cost = sum(r["cpu_s"] for r in ref["runs"])
+    ref_cost = cost(ref, cases["ref"].get("particles", particles))
+    noise, noise_dof = cpu_noise(summaries, cases)
+    quantile = float(stats.t.ppf(1 - TAIL, noise_dof)) if noise_dof else math.nan
+    ref_cpu_error = cpu_relative_error(ref["runs"], noise)
     judged_keys = [k for k, _, _ in OUTPUTS if judged(reference[k])]
-    result = dict(safe_sigma=safe_sigma, reference=reference, reference_cpu_s=ref_cost,
-                  reference_steps=sum(r["steps"] or 0 for r in ref["runs"]), judged_outputs=judged_keys,
+    result = dict(safe_sigma=safe_sigma, confidence=CONFIDENCE, reference=reference,
+                  reference_cpu_s=ref_cost["cpu_s"], reference_steps=ref_cost["steps"],
+                  reference_particle_steps=ref_cost["particle_steps"],
+                  cpu_noise=noise, cpu_noise_dof=noise_dof, judged_outputs=judged_keys,
+                  error_rates=error_rates(len(ref["runs"]), safe_sigma),
                   reference_extrapolation=reference_extrapolation(ref["fit"]),
                   unresolved={k: unresolved_reason(reference[k]["values"]) for k, _, _ in OUTPUTS
                               if k not in judged_keys},
                   cases={})
     for name, info in cases.items():
         s = summaries[name]
-        cost = sum(r["cpu_s"] for r in s["runs"])
-        c = dict(info, status=s["status"], cpu_s=cost, steps=sum(r["steps"] or 0 for r in s["runs"]),
-                 saving=ref_cost / cost if cost > 0 else math.nan,
+        k = cost(s, info.get("particles", particles))
+        ok = s["status"] == "ok"
+        c = dict(info, status=s["status"], **k,
+                 saving=ref_cost["particle_steps"] / k["particle_steps"] if ok and k["particle_steps"] else math.nan,
                  unstable_runs=sum(1 for r in s["runs"] if r["status"] != "finished"),
                  unsettled_batches=sum(len(r.get("unsettled_batches") or []) for r in s["runs"]),
                  failure=next((r["failure"] for r in s["runs"] if r["status"] != "finished"), None),
                  converged=bool(s["fit"]["converged"]) if s["fit"] else None, outputs={})
-        values = repeat_values(s["fit"], particle_diameter) if s["status"] == "ok" else None
+        # The measured CPU saving and its 95 % interval; none where a run (the case's or the reference's) was
+        # resumed (its CPU misses segments) or the case blew up.
+        c["cpu_saving"] = c["cpu_saving_lower"] = c["cpu_saving_upper"] = math.nan
+        if ok and k["cpu_s"] > 0 and not k["resumed_runs"] and not ref_cost["resumed_runs"]:
+            c["cpu_saving"] = ref_cost["cpu_s"] / k["cpu_s"]
+            if info["kind"] == "run" and name != "ref":
+                half = quantile * math.hypot(ref_cpu_error, cpu_relative_error(s["runs"], noise))
+                c["cpu_saving_lower"], c["cpu_saving_upper"] = c["cpu_saving"] * math.exp(-half), c["cpu_saving"] * math.exp(half)
+        c["cpu_gain"] = (None if not math.isfinite(c["cpu_saving_lower"]) else
+                         "gain" if c["cpu_saving_lower"] > 1 else "loss" if c["cpu_saving_upper"] < 1 else "within noise")
+        values = repeat_values(s["fit"], particle_diameter) if ok else None
         for key, _, _ in OUTPUTS:
             if values is None:
-                c["outputs"][key] = dict(mean=math.nan, error=math.nan, verdict="unstable")
-                continue
-            m = mean(values[key])
-            r = reference[key]
-            err = abs(m - r["mean"]) / r["sd"] if r["sd"] > 0 else math.nan
-            c["outputs"][key] = dict(mean=m, error=err, verdict=verdict(err, safe_sigma))
-        verdicts = [o["verdict"] for o in c["outputs"].values()]
-        c["safe_for_all"] = all(v == "safe" for v in verdicts) and c["unsettled_batches"] == 0
-        c["safe_for_judged"] = (bool(judged_keys) and c["unsettled_batches"] == 0 and
-                                all(c["outputs"][k]["verdict"] == "safe" for k in judged_keys))
+                c["outputs"][key] = dict(mean=math.nan, error=math.nan, lower=math.nan, upper=math.nan,
+                                         verdict="unstable")
+            elif not judged(reference[key]):
+                c["outputs"][key] = dict(mean=mean(values[key]), error=math.nan, lower=math.nan, upper=math.nan,
+                                         verdict="n/a")
+            elif info["knob"] == "repeats":
+                # A subset of the reference's repeats: its distance from the full mean, but no interval (the two
+                # are not independent samples) and no verdict (it is bounded by construction).
+                m = mean(values[key])
+                e = abs(m - reference[key]["mean"]) / reference[key]["sd"]
+                c["outputs"][key] = dict(mean=m, error=e, lower=math.nan, upper=math.nan,
+                                         verdict="not judged" if math.isfinite(e) else "n/a")
+            else:
+                c["outputs"][key] = compare(values[key], reference[key], safe_sigma)
+        c["verdict"] = case_verdict(c, judged_keys)
+        c["safe_for_judged"] = c["verdict"] == "safe"
+        c["safe_for_all"] = c["safe_for_judged"] and all(o["verdict"] == "safe" for o in c["outputs"].values())
+        if info["knob"] == "repeats":  # the precision it gives up: sd/sqrt(r) against sd/sqrt(n)
+            c["precision_loss"] = math.sqrt(len(ref["runs"]) / info["repeats"])
         result["cases"][name] = c
     return result
 
@@ -202,20 +403,48 @@ def fmt_value(knob, v):
     return parameter(v)
 
 
+def interval_text(o):
+    return f"{significant(o['error'], RATIO_DIGITS)}\\,[{significant(o['lower'], RATIO_DIGITS)}, {significant(o['upper'], RATIO_DIGITS)}]"
+
+
+CELL_WORDS = {"safe": " safe", "not safe": r" \textbf{not safe}", "not resolved": " n.r.", "not judged": " n.j."}
+
+
 def cell(o):
-    if o["verdict"] == "unstable":
-        return "unstable"
-    if o["verdict"] == "n/a":
-        return "n/a"
-    text = significant(o["error"], RATIO_DIGITS)
-    return text + (" safe" if o["verdict"] == "safe" else r" \textbf{not safe}")
+    if o["verdict"] in ("unstable", "n/a"):
+        return o["verdict"]
+    if o["verdict"] == "not judged":
+        return significant(o["error"], RATIO_DIGITS) + CELL_WORDS["not judged"]
+    return interval_text(o) + CELL_WORDS[o["verdict"]]
 
 
 def poorly_determined(key, ref):
     """The reference's repeats scatter by more than half the output's scale (|mean|; 1 for the agreement,
-    itself a fraction): there the verdicts are weak, since a large sd makes every shortcut look safe."""
+    itself a fraction): there the verdicts are weak, since a large sd makes every setting look safe."""
     scale = 1.0 if key == "agreement" else abs(ref["mean"])
     return not math.isfinite(ref["sd"]) or ref["sd"] > 0.5 * scale
+
+
+def name_of(c):
+    return f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
+
+
+def names(cs):
+    return ", ".join(name_of(c) for c in cs) or "none"
+
+
+def saving_text(c):
+    """'saves 2.6x (CPU 2.2x)': the deterministic saving, then the measured one where there is one."""
+    text = rf"saves ${significant(c['saving'], RATIO_DIGITS)}\times$ in particle-steps"
+    if math.isfinite(c["cpu_saving"]):
+        text += rf" (CPU time ${significant(c['cpu_saving'], RATIO_DIGITS)}\times$)"
+    return text
+
+
+def gains(c):
+    """A case that saves: fewer particle-steps than the reference, and a CPU saving whose interval lies above 1
+    (a saving the machine's scatter could make up is not read as a gain)."""
+    return c["status"] == "ok" and math.isfinite(c["saving"]) and c["saving"] > 1 and c["cpu_gain"] == "gain"
 
 
 def dt_macros(result, ref_dt):
@@ -224,68 +453,131 @@ def dt_macros(result, ref_dt):
     if not dts:
         return {**m, "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
                 "TradeDtValues": "none", "TradeCheapestSafeDtSentence": "no other step was tested"}
-    points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["safe_for_judged"]) for c in dts]
+    points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["verdict"] == "safe") for c in dts]
     m["TradeLargestSafeDt"] = parameter(max(v for v, ok, safe in points if ok and safe))
     m["TradeLargestStableDt"] = parameter(max(v for v, ok, safe in points if ok))
     unstable = [v for v, ok, _ in points if not ok]
     m["TradeSmallestUnstableDt"] = parameter(min(unstable)) if unstable else "none of those tested"
     m["TradeDtValues"] = ", ".join(f"{float(c['value']):g}" for c in dts)
-    # The cheapest safe step (a larger step is not always cheaper: it may stop settling within max_time).
-    safe = [c for c in dts if c["status"] == "ok" and c["safe_for_judged"]]
-    cheapest = min(safe, key=lambda c: c["cpu_s"]) if safe else None
-    if cheapest is None or cheapest["saving"] <= 1:
-        m["TradeCheapestSafeDtSentence"] = "no step tested is both safe and cheaper than the reference's"
+    # The cheapest safe step that gains (a larger step is not always cheaper: it may stop settling within max_time).
+    safe = [c for c in dts if c["verdict"] == "safe" and gains(c)]
+    cheapest = max(safe, key=lambda c: c["saving"]) if safe else None
+    if cheapest is None:
+        m["TradeCheapestSafeDtSentence"] = "no step tested is both safe and measurably cheaper than the reference's"
     else:
         m["TradeCheapestSafeDtSentence"] = (rf"the cheapest safe step is $\Delta t/T_R={parameter(cheapest['value'])}$, "
-                                            rf"which saves ${significant(cheapest['saving'], RATIO_DIGITS)}\times$")
+                                            f"which {saving_text(cheapest)}")
     return m
+
+
+def subset_bound(n, r):
+    """The largest distance, in sample sd of all n, of the mean of r of n values from the mean of all n."""
+    return math.sqrt((n - 1) * (n - r) / (n * r))
+
+
+def percent(p):
+    return significant(100 * p, 2) + r"\,\%"
 
 
 def macros(result, params):
     cases = result["cases"]
-    shortcuts = {n: c for n, c in cases.items() if c["knob"] != "reference"}
-    safe = {n: c for n, c in shortcuts.items() if c["safe_for_judged"]}
+    variations = {n: c for n, c in cases.items() if c["knob"] != "reference"}
+    by = lambda verdict: [c for c in variations.values() if c["verdict"] == verdict]
     heading = {key: head for key, head, _ in OUTPUTS}
     judged_keys = result["judged_outputs"]
     unresolved = [heading[k] for k in result["unresolved"]]
     unresolved_why = [f"{heading[k]} ({why})" for k, why in result["unresolved"].items()]
-    # The repeats knob is left out: its repeats are a subset of the reference's, so it is near by construction.
-    saving = {n: c for n, c in safe.items()
-              if c["knob"] != "repeats" and math.isfinite(c["saving"]) and c["saving"] > 1.05}
-    best = max(saving, key=lambda n: saving[n]["saving"]) if saving else None
+    # Savings are read only where they are measured gains (gains()); the repeats knob has no verdict.
+    saving = [c for c in by("safe") if c["kind"] == "run" and gains(c)]
+    best = max(saving, key=lambda c: c["saving"]) if saving else None
     sims = [c for c in cases.values() if c["kind"] == "run"]
+    repeats = sorted((c for c in variations.values() if c["knob"] == "repeats"), key=lambda c: c["repeats"])
+    # More particle-steps than the reference: refinements, not shortcuts (the physical parameters are named apart).
+    costlier = [c for c in variations.values() if math.isfinite(c["saving"]) and c["saving"] < 1
+                and c["knob"] not in PHYSICAL_KNOBS]
+    physical = [c for c in variations.values() if c["knob"] in PHYSICAL_KNOBS]
+    resumed_cases = [c for c in variations.values() if c["kind"] == "run" and c["resumed_runs"]]
+    deeper = [c for c in variations.values() if c["knob"] == "fill_height_d" and c["status"] == "ok"
+              and float(c["value"]) > float(c["reference"])]
+    x = result["reference_extrapolation"]
+    rates = result["error_rates"]
     m = {
         "TradeSafeSigma": f"{result['safe_sigma']:g}",
+        "TradeConfidence": f"{100 * result['confidence']:g}",
         "TradeCaseDiameter": f"{params['diameter_d']:g}",
         "TradeCaseParticles": integer(params["particles"]),
         "TradeRepeats": integer(len(params["seeds"])),
         "TradeSeeds": ", ".join(str(s) for s in params["seeds"]),
         "TradeReferenceCpu": significant(result["reference_cpu_s"], CPU_DIGITS),
-        "TradeShortcuts": integer(len(shortcuts)),
-        "TradeSafeCount": integer(len(safe)),
-        "TradeSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}" for c in safe.values()) or "none",
-        "TradeNotSafeList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
-                                      for c in shortcuts.values()
-                                      if any(c["outputs"][k]["verdict"] != "safe" for k in judged_keys)) or "none",
+        "TradeReferenceParticleSteps": significant(result["reference_particle_steps"] / 1e9, CPU_DIGITS),
+        "TradeCpuNoise": percent(result["cpu_noise"]) if math.isfinite(result["cpu_noise"]) else "n/a",
+        "TradeVariations": integer(len(variations)),
+        "TradeJudgedCount": integer(len(variations) - len(by("unstable")) - len(by("not judged"))),
+        "TradeSafeCount": integer(len(by("safe"))),
+        "TradeSafeList": names(by("safe")),
+        "TradeNotSafeCount": integer(len(by("not safe"))),
+        "TradeNotSafeList": names(by("not safe")),
+        "TradeNotResolvedCount": integer(len(by("not resolved"))),
+        "TradeNotResolvedList": names(by("not resolved")),
+        "TradeUnstableCount": integer(len(by("unstable"))),
+        "TradeUnstableList": names(by("unstable")),
+        "TradeCostlierCount": integer(len(costlier)),
+        "TradeCostlierList": names(costlier),
+        "TradePhysicalList": names(physical),
+        "TradeRepeatsSentence": (
+            "The repeats knob is not judged: the mean of the first $r$ of the reference's $n$ repeats lies within "
+            r"$\sqrt{(n-1)(n-r)/(nr)}\,\sigma$ of the mean of all $n$ by construction, "
+            + (f"below {result['safe_sigma']:g}$\\,\\sigma$ for every $r$ tried, so no verdict on it could fail"
+               if all(subset_bound(len(params["seeds"]), c["repeats"]) < result["safe_sigma"] for c in repeats) else
+               "and its repeats are the reference's own, not an independent sample")
+            + r"; what it gives up is precision, the standard error $\sigma/\sqrt{r}$ of its means against $\sigma/\sqrt{n}$ ("
+            + ", ".join(rf"$r={c['repeats']}$: ${significant(c['precision_loss'], RATIO_DIGITS)}\times$ wider" for c in repeats)
+            + ")." if repeats else ""),
+        "TradeFalseAlarm": percent(rates["no_effect"]["not safe"]) if rates else "n/a",
+        "TradeNoEffectSafe": percent(rates["no_effect"]["safe"]) if rates else "n/a",
+        "TradeBoundarySafe": percent(rates["at_threshold"]["safe"]) if rates else "n/a",
+        "TradePointRuleFalseAlarm": percent(rates["no_effect"]["point_rule_not_safe"]) if rates else "n/a",
         "TradeUnresolvedOutputs": ", ".join(unresolved) or "none",
         # Said where it applies, and only there: an output nobody can be judged on is named, not counted as a failure.
         "TradeUnresolvedSentence": (
             f"The reference does not resolve {'; '.join(unresolved_why)} on this case (n/a in the table), so no "
-            f"shortcut is judged on {'it' if len(unresolved) == 1 else 'them'}: safe here means safe for every "
+            f"setting is judged on {'it' if len(unresolved) == 1 else 'them'}: safe here means safe for every "
             f"other output ({', '.join(heading[k] for k in judged_keys) or 'none'})." if unresolved else ""),
         "TradeUnresolvedAbstract": (f" ({', '.join(unresolved)}, which the reference does not resolve, not judged)"
                                     if unresolved else ""),
-        "TradeUnsettledList": ", ".join(f"{KNOB_LABELS[c['knob']]} = {fmt_value(c['knob'], c['value'])}"
-                                        f" ({c['unsettled_batches']} batches)"
-                                        for c in shortcuts.values() if c["unsettled_batches"]) or "none",
+        "TradeUnsettledList": ", ".join(f"{name_of(c)} ({c['unsettled_batches']} batches)"
+                                        for c in variations.values() if c["unsettled_batches"]) or "none",
+        "TradeCostlierSentence": (
+            f"Not every setting is a shortcut: {names(costlier)} "
+            f"{'costs' if len(costlier) == 1 else 'cost'} more particle-steps than the reference; "
+            f"{'it is a refinement, and its verdict tests' if len(costlier) == 1 else 'they are refinements, and their verdicts test'} "
+            "whether the reference's own setting is converged, not what a shortcut loses." if costlier else ""),
+        "TradePhysicalSentence": (
+            f"The setting{'' if len(physical) == 1 else 's'} {names(physical)} "
+            f"{'changes a physical parameter' if len(physical) == 1 else 'change physical parameters'} "
+            f"of the contact model, not a numerical setting: {'its error measures' if len(physical) == 1 else 'their errors measure'} "
+            "how sensitive the outputs are to the model, not the price of a saving." if physical else ""),
+        "TradeResumedSentence": (
+            f"Runs of {names(resumed_cases)} were resumed from a checkpoint: their CPU time counts only the last "
+            r"segment, so those cases have no CPU saving ($^\S$ in the table)." if resumed_cases else ""),
+        "TradeResumedList": ", ".join(f"{name_of(c)} ({c['resumed_runs']} runs)"
+                                      for c in variations.values() if c["kind"] == "run" and c["resumed_runs"]) or "none",
         "TradeBestSavingSentence": (
-            rf"the largest saving among those that run their own simulations is "
-            rf"${significant(saving[best]['saving'], RATIO_DIGITS)}\times$ "
-            f"({KNOB_LABELS[saving[best]['knob']]} = {fmt_value(saving[best]['knob'], saving[best]['value'])})"
-            if best else "none of those that run their own simulations saves more than 5 \\%"),
+            f"the largest measured saving among the safe settings that run their own simulations is that of "
+            f"{name_of(best)}, which {saving_text(best)}" if best else
+            "no safe setting that runs its own simulations saves measurably: none has a CPU saving whose interval "
+            "lies above 1"),
         "TradeSimulations": integer(sum(c["repeats"] for c in sims)),
         "TradeUnstableRuns": integer(sum(c["unstable_runs"] for c in sims)),
         "TradeCpuMinutes": significant(sum(c["cpu_s"] for c in sims) / 60, CPU_DIGITS),
+        # A deeper fill than the reference's, where the reference's sigma_sat is an extrapolation, tests the
+        # reference (its fill height is not converged), not a setting: said so beside its verdict.
+        "TradeDeeperFillSentence": (
+            f"The deeper fill ({names(deeper)}: {'; '.join(deeper_verdicts(c, heading, judged_keys) for c in deeper)}) "
+            r"is no shortcut: where it differs from the reference, it measures the reference's own bias (the "
+            r"reference's fill is not deep enough for its $\sigma_\mathrm{sat}$ and $\lambda$ to have converged), "
+            r"not an error of a cheaper setting."
+            if deeper and x["extrapolated"] else ""),
     }
     for key, _, _ in OUTPUTS:
         name = {"sigma_sat": "SatStress", "lambda": "Lambda", "k_inf": "KInf", "phi": "Phi", "agreement": "Agreement"}[key]
@@ -295,32 +587,37 @@ def macros(result, params):
         m[f"TradeRef{name}"], m[f"TradeRef{name}Sd"] = rounded(r["mean"], r["sd"])
     # A small case's fill may not reach the saturation: then its sigma_sat is the fit's extrapolation, and the
     # text says so (the main cases reach about 3 lambda; Table 7 marks theirs the same way).
-    x = result["reference_extrapolation"]
     m["TradeRefExtrapolationSentence"] = (
         f"Its fill reaches only $H={significant(x['depth_over_lambda'], 2)}\\,\\lambda$, so its $\\sigma_\\mathrm{{sat}}$ "
         f"lies {significant(100 * (x['sat_over_measured'] - 1), 2)}\\,\\% above the largest stress measured on "
         r"the floor: on this case $\sigma_\mathrm{sat}$ and $\lambda$ are extrapolations of the Janssen fit, and the "
-        r"shortcuts' extrapolations are compared with the reference's."
+        r"settings' extrapolations are compared with the reference's."
         if x["extrapolated"] and math.isfinite(x["depth_over_lambda"]) and math.isfinite(x["sat_over_measured"]) else "")
     # Among the judged outputs only: an unresolved one is said to be unresolved (above), not weak.
     poor = [head for key, head, _ in OUTPUTS
             if key in judged_keys and poorly_determined(key, result["reference"][key])]
     m["TradePoorSentence"] = (
         f"On this small case the reference's own scatter exceeds half the output's size for {', '.join(poor)}, "
-        r"whose verdicts are therefore weak: a large $\sigma$ makes every shortcut look safe." if poor else "")
+        r"whose verdicts are therefore weak: a large $\sigma$ makes every setting look safe." if poor else "")
     m.update(dt_macros(result, float(params["reference_dt_over_rayleigh"])))
     return m
 
 
+def deeper_verdicts(c, heading, judged_keys):
+    return ", ".join(f"{heading[k]} {significant(c['outputs'][k]['error'], RATIO_DIGITS)}$\\,\\sigma$ "
+                     f"({c['outputs'][k]['verdict']})" for k in judged_keys
+                     if c["outputs"][k]["verdict"] in ("not safe", "not resolved"))
+
+
 def table(result):
     heads = " & ".join(h for _, h, _ in OUTPUTS)
-    lines = [r"\begin{tabular}{llrrr" + "l" * len(OUTPUTS) + "}", r"\hline",
-             rf"knob & value & CPU s & steps & saved $\times$ & {heads} \\", r"\hline"]
+    lines = [r"\begin{tabular}{llrrrr" + "l" * len(OUTPUTS) + "}", r"\hline",
+             rf"knob & value & $10^9$ particle-steps & saved $\times$ & CPU s & CPU saved $\times$ & {heads} \\", r"\hline"]
     ref = result["reference"]
-    lines.append(r"reference & -- & " + f"{significant(result['reference_cpu_s'], CPU_DIGITS)} & "
-                 f"{integer(result['reference_steps'])} & 1 & " +
+    lines.append(r"reference & -- & " + f"{significant(result['reference_particle_steps'] / 1e9, CPU_DIGITS)} & 1 & "
+                 f"{significant(result['reference_cpu_s'], CPU_DIGITS)} & 1 & " +
                  " & ".join(rounded(ref[k]['mean'], ref[k]['sd'])[0] for k, _, _ in OUTPUTS) + r" \\")
-    lines.append(r"repeat scatter $\sigma$ & & & & & " +
+    lines.append(r"repeat scatter $\sigma$ & & & & & & " +
                  " & ".join(rounded(ref[k]['mean'], ref[k]['sd'])[1] for k, _, _ in OUTPUTS) + r" \\")
     lines.append(r"\hline")
     last = None
@@ -329,12 +626,15 @@ def table(result):
             continue
         knob = KNOB_LABELS[c["knob"]] if c["knob"] != last else ""
         last = c["knob"]
-        saving = significant(c["saving"], RATIO_DIGITS) if math.isfinite(c["saving"]) and c["status"] == "ok" else "--"
+        ok = c["status"] == "ok"
+        saving = significant(c["saving"], RATIO_DIGITS) if ok and math.isfinite(c["saving"]) else "--"
+        cpu_saving = significant(c["cpu_saving"], RATIO_DIGITS) if ok and math.isfinite(c["cpu_saving"]) else "--"
         mark = "" if c["converged"] in (True, None) else r"$^\dagger$"
         mark += r"$^\ddagger$" if c["unsettled_batches"] else ""
-        steps = integer(c["steps"])
-        lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {significant(c['cpu_s'], CPU_DIGITS)} & {steps} & {saving} & " +
-                     " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")
+        particle_steps = significant(c["particle_steps"] / 1e9, CPU_DIGITS) if c["particle_steps"] else "--"
+        cpu = significant(c["cpu_s"], CPU_DIGITS) + (r"$^\S$" if c["resumed_runs"] else "")
+        lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {particle_steps} & {saving} & {cpu} & "
+                     f"{cpu_saving} & " + " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")
     lines += [r"\hline", r"\end{tabular}"]
     return "\n".join(lines)
 
@@ -367,7 +667,8 @@ def main(fit_paths, cases, params, tex_path, json_path):
         with open(p) as f:
             s = json.load(f)
         summaries[s["case"]] = s
-    result = analyse(summaries, cases, float(params["safe_sigma"]), float(params["particle_diameter_m"]))
+    result = analyse(summaries, cases, float(params["safe_sigma"]), float(params["particle_diameter_m"]),
+                     int(params["particles"]))
     write(result, params, tex_path, json_path)
 
 

@@ -1,13 +1,24 @@
 #!/usr/bin/env bash
-# The speed-accuracy trade's verdicts (study/scripts/trade_table.py) on synthetic case summaries whose
-# answers are known: a reference of three repeats with sigma_sat = 100, 102, 104 Pa (mean 102, sd 2), a
-# time step whose mean is 105 Pa (1.5 sd: safe at 2 sd), one whose mean is 110 Pa (4 sd: not safe), one that
-# blew up (unstable), the repeats knob at r = 1 (cost a third: saved 3x), and a time step within the scatter
-# whose batches did not all settle (marked, never counted safe), and a fill height one of whose repeats lost
-# sigma_sat (n/a on a judged output: not safe). The other outputs do not scatter in the reference, so they are
-# not judged and are named as such; the reference's sigma_sat is an extrapolation (then the text says so, and
-# with a reference that reaches its saturation it does not). Checks the errors, the verdicts, the savings, the dt macros and sentences,
-# and that a NaN never reaches the JSON.
+# The speed-accuracy trade's verdicts (study/scripts/trade_table.py) on synthetic case summaries whose answers
+# are known. The reference has three repeats with sigma_sat = 100, 102, 104 Pa (mean 102, sd 2); the error of a
+# case is |mean - 102| / 2 with a 95 % interval (Welch's statistic, noncentral t), and the verdict is three-way:
+# * dt0.3: mean 102 with a small scatter: error 0, interval [0, 1.1]: safe (and half the particle-steps);
+# * dt0.6: mean 120: error 9, interval [2.2, 16]: not safe;
+# * dt0.5: mean 105: error 1.5, which the former point rule (error < 2) called safe, interval [0, 3.2]: not
+#   resolved; dt0.2: mean 106, an error of exactly 2 (the threshold): not resolved, neither safe nor not safe;
+# * dt1.5 blew up: unstable, listed apart (not "not safe"), no steps, no saving;
+# * rep1, rep2 (the first repeats of the reference): not judged (bounded by construction), their precision loss;
+# * dt0.4: within the scatter but two batches did not settle: "unsettled", marked, never safe;
+# * fill30: one repeat lost sigma_sat (n/a on a judged output): not resolved;
+# * fill90 (deeper than the reference, more particles: costlier) and mur6e-6 (a physical parameter);
+# * ke0.01: safe and one percent fewer particle-steps, but a CPU saving within the CPU scatter: no gain;
+# * maxt0.5: a run resumed from a checkpoint (its status says so) and maxt1 one whose engine wall time
+#   exceeds the job's (an older status file): both flagged, no CPU saving.
+# The reference's lambda does not scatter ("the same value in every repeat") and its k_inf is missing in one
+# repeat ("no value in 1 of its 3 repeats"): neither is judged. The reference's sigma_sat is an extrapolation
+# (then the text says so and calls the deeper fill a test of the reference's bias; with a reference that
+# reaches its saturation it says neither). Also the rule's error rates by Monte Carlo, and that a NaN never
+# reaches the JSON.
 set -euo pipefail
 cd "$SOURCE_DIR"
 work="$WORK_DIR/trade-table"
@@ -18,23 +29,32 @@ work = sys.argv[1]
 d = 2e-3
 
 
-def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, profile=None, reach=None):
+def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, reach=None):
     est = lambda v: {"value": v, "std_error": 0.1}
     # reach: (depth over lambda, sigma_sat over the largest measured stress) of an extrapolated fit.
     saturation = ({"extrapolated": reach[1] > 1.2, "depth_over_lambda": reach[0],
                    "max_measured_stress_Pa": sigma / reach[1]} if reach else {})
     fits = {"bottom": {"janssen": {"estimates": {"saturation_stress_Pa": est(sigma), "lambda_m": est(lam)},
                                    "saturation": saturation}},
-            "profile": {"janssen": {"estimates": {"saturation_stress_Pa": est(profile or sigma)}}},
-            "stress_ratio": {"k_wall": {"estimates": {"k_inf": est(k_inf)}}}}
+            "profile": {"janssen": {"estimates": {"saturation_stress_Pa": est(sigma)}}},
+            "stress_ratio": {"k_wall": {"estimates": {"k_inf": est(k_inf) if k_inf is not None else None}}}}
     return {"bulk_packing_fraction": phi, "fits": fits}
 
 
-def summary(name, sigmas, cpu, status="ok", unsettled=(), folder="", **kw):
-    runs = [{"seed": 11 + i, "status": "finished" if status == "ok" else "unstable", "cpu_s": cpu, "steps": 1000,
+def summary(name, sigmas, cpu=(9.0, 10.0, 11.0), steps=1000, status="ok", unsettled=(), folder="", k_infs=None,
+            extra=None, **kw):
+    n = len(sigmas)
+    runs = [{"seed": 11 + i, "status": "finished" if status == "ok" else "unstable", "cpu_s": cpu[i % len(cpu)],
+             "wall_s": cpu[i % len(cpu)], "run_wall_time_s": cpu[i % len(cpu)],
+             "steps": steps if status == "ok" else None, "resumed": False,
              "failure": None if status == "ok" else "time step too large",
-             "unsettled_batches": list(unsettled) if i == 0 else []} for i in range(len(sigmas))]
-    fit = {"converged": True, "repeats": [repeat(s, **kw) for s in sigmas]} if status == "ok" else None
+             "unsettled_batches": list(unsettled) if i == 0 else []} for i in range(n)]
+    for i, e in (extra or {}).items():
+        runs[i].update(e)
+        runs[i] = {k: v for k, v in runs[i].items() if v != "drop"}
+    k_infs = k_infs or [0.5] * n
+    fit = ({"converged": True, "repeats": [repeat(s, k_inf=k, **kw) for s, k in zip(sigmas, k_infs)]}
+           if status == "ok" else None)
     reach = kw.get("reach")
     if fit and reach and None not in sigmas:  # janssen-fit's case summary of the bottom Janssen fit
         mean_sigma = sum(sigmas) / len(sigmas)
@@ -47,97 +67,183 @@ def summary(name, sigmas, cpu, status="ok", unsettled=(), folder="", **kw):
     return path
 
 
-fits = [summary("ref", [100, 102, 104], 10.0, profile=None, reach=(1.9, 1.3)),
-        summary("dt0.3", [105, 104, 106], 5.0),
-        summary("dt0.6", [110, 109, 111], 2.5),
-        summary("dt1.5", [0, 0, 0], 1.0, status="unstable"),
-        summary("rep1", [100], 10.0),
-        summary("dt0.4", [103, 104, 102], 4.0, unsettled=(2, 3)),
-        summary("fill30", [None, 103, 104], 5.0)]
-info = lambda knob, value, repeats=3: {"knob": knob, "value": value, "kind": "run", "repeats": repeats, "reference": 0.2}
-cases = {"ref": {"knob": "reference", "value": "", "kind": "run", "repeats": 3, "reference": ""},
+ref_k = [None, 0.5, 0.52]  # k_inf missing in one repeat: not resolved by the reference
+fits = [summary("ref", [100, 102, 104], reach=(1.9, 1.3), k_infs=ref_k),
+        summary("dt0.3", [101.8, 102, 102.2], cpu=(4.5, 5.0, 5.5), steps=500),
+        summary("dt0.6", [119, 120, 121], cpu=(2.25, 2.5, 2.75), steps=250),
+        summary("dt0.5", [104, 105, 106], cpu=(3.6, 4.0, 4.4), steps=400),
+        summary("dt0.2", [104, 106, 108], cpu=(18, 20, 22), steps=2000),
+        summary("dt1.5", [0, 0, 0], cpu=(1.0,), status="unstable"),
+        summary("rep1", [100], cpu=(9.0,)),
+        summary("rep2", [100, 102], cpu=(9.0, 10.0)),
+        summary("dt0.4", [101.9, 102, 102.1], cpu=(3.6, 4.0, 4.4), steps=400, unsettled=(2, 3)),
+        summary("fill30", [None, 102, 102.1], cpu=(4.5, 5.0, 5.5), steps=1000),
+        summary("fill90", [110, 111, 112], cpu=(13.5, 15, 16.5), steps=1000),
+        summary("mur6e-6", [101.9, 102, 102.1], steps=1100, cpu=(9.9, 11, 12.1)),
+        summary("ke0.01", [101.9, 102, 102.1], steps=990, cpu=(8.91, 9.9, 10.89)),
+        summary("maxt0.5", [101.9, 102, 102.1], steps=800, cpu=(7.2, 8.0, 8.8), extra={0: {"resumed": True}}),
+        summary("maxt1", [101.9, 102, 102.1], steps=800, cpu=(7.2, 8.0, 8.8),
+                extra={1: {"resumed": "drop", "wall_s": 8.0, "run_wall_time_s": 30.0}})]
+info = lambda knob, value, repeats=3, kind="run", particles=650, ref=0.2: {
+    "knob": knob, "value": value, "kind": kind, "repeats": repeats, "reference": ref, "particles": particles}
+cases = {"ref": {"knob": "reference", "value": "", "kind": "run", "repeats": 3, "reference": "", "particles": 650},
          "dt0.3": info("dt_over_rayleigh", 0.3), "dt0.6": info("dt_over_rayleigh", 0.6),
-         "dt1.5": info("dt_over_rayleigh", 1.5), "rep1": info("repeats", 1, 1),
-         "dt0.4": info("dt_over_rayleigh", 0.4), "fill30": info("fill_height_d", 30)}
+         "dt0.5": info("dt_over_rayleigh", 0.5), "dt0.2": info("dt_over_rayleigh", 0.2),
+         "dt1.5": info("dt_over_rayleigh", 1.5),
+         "rep1": info("repeats", 1, 1, kind="refit", ref=3), "rep2": info("repeats", 2, 2, kind="refit", ref=3),
+         "dt0.4": info("dt_over_rayleigh", 0.4), "fill30": info("fill_height_d", 30, particles=325, ref=60),
+         "fill90": info("fill_height_d", 90, particles=975, ref=60),
+         "mur6e-6": info("rolling_friction_m", 6e-6, ref=0), "ke0.01": info("settle_kinetic_energy", 0.01, ref=0.001),
+         "maxt0.5": info("settle_max_time_s", 0.5, ref=2), "maxt1": info("settle_max_time_s", 1, ref=2)}
 spec = {"fits": fits, "cases": cases, "safe_sigma": 2.0, "seeds": [11, 12, 13], "diameter_d": 6, "particles": 650,
         "particle_diameter_m": d, "reference_dt_over_rayleigh": 0.196}
 json.dump(spec, open(os.path.join(work, "spec.json"), "w"))
 # The same trade with a reference whose fill reaches its saturation (sigma_sat 5 % above the floor's largest).
-spec["fits"][0] = summary("ref", [100, 102, 104], 10.0, folder="saturated", reach=(3.0, 1.05))
+spec["fits"][0] = summary("ref", [100, 102, 104], folder="saturated", reach=(3.0, 1.05), k_infs=ref_k)
 json.dump(spec, open(os.path.join(work, "spec-saturated.json"), "w"))
 PY
 /usr/bin/python3 study/scripts/trade_table.py "$work/spec.json" "$work/trade.tex" "$work/trade.json"
 /usr/bin/python3 study/scripts/trade_table.py "$work/spec-saturated.json" "$work/trade-saturated.tex" "$work/trade-saturated.json"
 /usr/bin/python3 - "$work" <<'PY'
 import json, math, re, sys
+sys.path.insert(0, "study/scripts")
+import numpy as np
+import trade_table
 work = sys.argv[1]
 text = open(f"{work}/trade.json").read()
 assert "NaN" not in text, "NaN in trade.json"
 t = json.loads(text)
 fail = []
-def check(what, got, want):
-    ok = (abs(got - want) < 1e-9) if isinstance(want, float) else got == want
+
+
+def check(what, got, want, tol=1e-9):
+    ok = (got is not None and abs(got - want) < tol) if isinstance(want, float) else got == want
     if not ok:
         fail.append(f"{what}: got {got!r}, expected {want!r}")
+
+
 c = t["cases"]
+out = lambda name, key="sigma_sat": c[name]["outputs"][key]
 check("reference sd", t["reference"]["sigma_sat"]["sd"], 2.0)
-check("dt0.3 error", c["dt0.3"]["outputs"]["sigma_sat"]["error"], 1.5)
-check("dt0.3 verdict", c["dt0.3"]["outputs"]["sigma_sat"]["verdict"], "safe")
-check("dt0.6 error", c["dt0.6"]["outputs"]["sigma_sat"]["error"], 4.0)
-check("dt0.6 verdict", c["dt0.6"]["outputs"]["sigma_sat"]["verdict"], "not safe")
-check("dt0.6 safe for all", c["dt0.6"]["safe_for_all"], False)
-check("dt1.5 verdict", c["dt1.5"]["outputs"]["sigma_sat"]["verdict"], "unstable")
-check("dt0.3 saving", c["dt0.3"]["saving"], 2.0)
+check("dt0.3 error", out("dt0.3")["error"], 0.0)
+check("dt0.3 interval's upper end", out("dt0.3")["upper"], 1.137, tol=5e-3)
+check("dt0.3 verdict", out("dt0.3")["verdict"], "safe")
+check("dt0.6 error", out("dt0.6")["error"], 9.0)
+check("dt0.6 interval's lower end", out("dt0.6")["lower"], 2.211, tol=5e-3)
+check("dt0.6 verdict", out("dt0.6")["verdict"], "not safe")
+check("dt0.6 case", c["dt0.6"]["verdict"], "not safe")
+# The former point rule's safe (1.5 < 2) is not resolved: its interval reaches 3.2.
+check("dt0.5 error", out("dt0.5")["error"], 1.5)
+check("dt0.5 verdict", out("dt0.5")["verdict"], "not resolved")
+check("dt0.5 case", c["dt0.5"]["verdict"], "not resolved")
+# The equality case: an error of exactly safe_sigma is neither safe nor not safe.
+check("dt0.2 error (the threshold)", out("dt0.2")["error"], 2.0)
+check("dt0.2 verdict", out("dt0.2")["verdict"], "not resolved")
+check("dt1.5 verdict", out("dt1.5")["verdict"], "unstable")
+check("dt1.5 case", c["dt1.5"]["verdict"], "unstable")
+check("dt1.5 saving (none: it blew up)", c["dt1.5"]["saving"], None)
+check("dt1.5 particle-steps", c["dt1.5"]["particle_steps"], None)
+check("dt0.3 saving (particle-steps)", c["dt0.3"]["saving"], 2.0)
+check("dt0.3 CPU saving", c["dt0.3"]["cpu_saving"], 2.0)
+check("dt0.3 CPU gain", c["dt0.3"]["cpu_gain"], "gain")
+# Every case scatters by 10 % per run but the two with a resumed run, whose other runs scatter by 5 %.
+check("CPU scatter per step (pooled over the repeats)", t["cpu_noise"], 0.1, tol=0.01)
 check("rep1 saving", c["rep1"]["saving"], 3.0)
-check("rep1 error", c["rep1"]["outputs"]["sigma_sat"]["error"], 1.0)
-# phi and k_inf are identical in every repeat: sd 0, so their error is undetermined, never "safe".
-check("phi verdict", c["dt0.3"]["outputs"]["phi"]["verdict"], "n/a")
-check("phi error is null", c["dt0.3"]["outputs"]["phi"]["error"], None)
+check("rep1 error", out("rep1")["error"], 1.0)
+check("rep1 verdict", out("rep1")["verdict"], "not judged")
+check("rep1 case", c["rep1"]["verdict"], "not judged")
+check("rep1 precision loss", c["rep1"]["precision_loss"], math.sqrt(3.0))
+check("fill90 saving (more particles)", c["fill90"]["saving"], 2 / 3)
+# lambda is the same in every repeat, k_inf is missing in one: neither is judged, each with its reason.
+check("why lambda is not judged", t["unresolved"].get("lambda"),
+      "the same value in every repeat: no scatter to measure errors in")
+check("why k_inf is not judged", t["unresolved"].get("k_inf"), "no value in 1 of its 3 repeats")
+check("phi verdict (no scatter in the reference)", out("dt0.3", "phi")["verdict"], "n/a")
+check("phi error is null", out("dt0.3", "phi")["error"], None)
+check("dt0.3 safe for judged", c["dt0.3"]["safe_for_judged"], True)
+check("dt0.3 safe for all (strict)", c["dt0.3"]["safe_for_all"], False)
+check("fill30 verdict (a repeat lost sigma_sat)", out("fill30")["verdict"], "n/a")
+check("fill30 case", c["fill30"]["verdict"], "not resolved")
+check("dt0.4 case", c["dt0.4"]["verdict"], "unsettled")
+check("dt0.4 unsettled batches", c["dt0.4"]["unsettled_batches"], 2)
+check("ke0.01 safe", c["ke0.01"]["verdict"], "safe")
+check("ke0.01 CPU saving within the scatter", c["ke0.01"]["cpu_gain"], "within noise")
+check("maxt0.5 resumed runs", c["maxt0.5"]["resumed_runs"], 1)
+check("maxt1 resumed (engine wall time above the job's)", c["maxt1"]["resumed_runs"], 1)
+check("maxt0.5 no CPU saving", c["maxt0.5"]["cpu_saving"], None)
 tex = open(f"{work}/trade.tex").read()
 macros = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", tex))
 check("largest stable dt", macros.get("TradeLargestStableDt"), "0.6")
 check("smallest unstable dt", macros.get("TradeSmallestUnstableDt"), "1.5")
-# Only sigma_sat scatters in the reference: lambda, k_inf, phi and the agreement are the same in every repeat
-# (sd 0), so they are not judged, and named as not resolved; dt0.3 is safe on the one judged output.
-check("judged outputs", t["judged_outputs"], ["sigma_sat"])
-check("why lambda is not judged", t["unresolved"].get("lambda"),
-      "the same value in every repeat: no scatter to measure errors in")
-check("unresolved outputs", macros.get("TradeUnresolvedOutputs"), r"$\lambda$, $k_\infty$, $\phi$, $\Delta_{b/i}$")
-check("dt0.3 safe for judged", c["dt0.3"]["safe_for_judged"], True)
-check("dt0.3 safe for all (strict)", c["dt0.3"]["safe_for_all"], False)
 check("largest safe dt", macros.get("TradeLargestSafeDt"), "0.3")
 check("cheapest safe dt sentence", macros.get("TradeCheapestSafeDtSentence"),
-      r"the cheapest safe step is $\Delta t/T_R=0.3$, which saves $2.0\times$")
-# A shortcut that loses a judged output (a repeat of fill30 without a sigma_sat) is not safe: n/a counts against it.
-check("fill30 verdict", c["fill30"]["outputs"]["sigma_sat"]["verdict"], "n/a")
-check("fill30 safe for judged", c["fill30"]["safe_for_judged"], False)
-check("safe count", macros.get("TradeSafeCount"), "2")
-check("safe list", macros.get("TradeSafeList"), r"$\Delta t/T_R$ = 0.3, repeats = 1")
-check("not safe list", macros.get("TradeNotSafeList"),
-      r"$\Delta t/T_R$ = 0.6, $\Delta t/T_R$ = 1.5, fill height $H/d$ = 30")
+      r"the cheapest safe step is $\Delta t/T_R=0.3$, which saves $2.0\times$ in particle-steps (CPU time $2.0\times$)")
+check("variations", macros.get("TradeVariations"), "14")
+check("safe count", macros.get("TradeSafeCount"), "5")
+check("safe list", macros.get("TradeSafeList"),
+      r"$\Delta t/T_R$ = 0.3, $\mu_r$ ($\mu$m) = 6, settling $E_k/(mgd)$ = 0.01, settling $t_\mathrm{max}$ (s) = 0.5, "
+      r"settling $t_\mathrm{max}$ (s) = 1")
+check("not safe count", macros.get("TradeNotSafeCount"), "1")
+check("not resolved count", macros.get("TradeNotResolvedCount"), "4")
+check("not safe list (no unstable case in it)", macros.get("TradeNotSafeList"), r"$\Delta t/T_R$ = 0.6")
+check("unstable list", macros.get("TradeUnstableList"), r"$\Delta t/T_R$ = 1.5")
+check("not resolved list", macros.get("TradeNotResolvedList"),
+      r"$\Delta t/T_R$ = 0.5, $\Delta t/T_R$ = 0.2, fill height $H/d$ = 30, fill height $H/d$ = 90")
+check("costlier list", macros.get("TradeCostlierList"), r"$\Delta t/T_R$ = 0.2, fill height $H/d$ = 90")
+check("physical list", macros.get("TradePhysicalList"), r"$\mu_r$ ($\mu$m) = 6")
+check("resumed list", macros.get("TradeResumedList"),
+      r"settling $t_\mathrm{max}$ (s) = 0.5 (1 runs), settling $t_\mathrm{max}$ (s) = 1 (1 runs)")
+# ke0.01 is safe and saves particle-steps, but its CPU saving is within the scatter: not the best saving.
 check("best saving sentence", macros.get("TradeBestSavingSentence"),
-      r"the largest saving among those that run their own simulations is $2.0\times$ ($\Delta t/T_R$ = 0.3)")
-check("poor sentence (sigma_sat's sd is 2 % of its mean)", macros.get("TradePoorSentence"), "")
-if "so no shortcut is judged on them" not in macros.get("TradeUnresolvedSentence", ""):
+      r"the largest measured saving among the safe settings that run their own simulations is that of "
+      r"$\Delta t/T_R$ = 0.3, which saves $2.0\times$ in particle-steps (CPU time $2.0\times$)")
+if "so no setting is judged on them" not in macros.get("TradeUnresolvedSentence", ""):
     fail.append("TradeUnresolvedSentence does not say that the unresolved outputs are not judged")
+if r"$r=1$: $1.7\times$ wider, $r=2$: $1.2\times$ wider" not in macros.get("TradeRepeatsSentence", ""):
+    fail.append(f"TradeRepeatsSentence lacks the precision loss: {macros.get('TradeRepeatsSentence')!r}")
 check("unstable runs", macros.get("TradeUnstableRuns"), "3")
-# dt0.4 is within the scatter (error 0.5) but two batches of one run did not settle: counted, marked, listed.
-check("dt0.4 error", c["dt0.4"]["outputs"]["sigma_sat"]["error"], 0.5)
-check("dt0.4 unsettled batches", c["dt0.4"]["unsettled_batches"], 2)
 check("unsettled list", macros.get("TradeUnsettledList"), r"$\Delta t/T_R$ = 0.4 (2 batches)")
 if not re.search(r"& 0\.4\$\^\\ddagger\$ &", tex):
     fail.append("trade.tex: the dt 0.4 row lacks its double dagger")
-# The reference's sigma_sat is an extrapolation (its fill reaches 1.9 lambda, sigma_sat 30 % above the floor's
-# largest stress): the text says so; with a reference that reaches 3 lambda it says nothing.
+# The unstable row: no particle-steps, no saving (--), its CPU time as measured.
+if not re.search(r"\n & 1\.5 & -- & -- & 3\.00 & -- & unstable", tex):
+    fail.append("trade.tex: the dt 1.5 row does not read '-- & -- & 3.00 & --'")
+if not re.search(r"& 0\.5 & [^&]+& [^&]+& 24\.0\$\^\\S\$ & -- &", tex):
+    fail.append("trade.tex: the resumed maxt0.5 row lacks its section mark or shows a CPU saving")
 check("reference extrapolation sentence", macros.get("TradeRefExtrapolationSentence"),
       r"Its fill reaches only $H=1.9\,\lambda$, so its $\sigma_\mathrm{sat}$ lies 30\,\% above the largest stress "
       r"measured on the floor: on this case $\sigma_\mathrm{sat}$ and $\lambda$ are extrapolations of the Janssen "
-      r"fit, and the shortcuts' extrapolations are compared with the reference's.")
+      r"fit, and the settings' extrapolations are compared with the reference's.")
+if "measures the reference's own bias" not in macros.get("TradeDeeperFillSentence", ""):
+    fail.append(f"TradeDeeperFillSentence: {macros.get('TradeDeeperFillSentence')!r}")
 saturated = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", open(f"{work}/trade-saturated.tex").read()))
 check("no extrapolation sentence for a saturated reference", saturated.get("TradeRefExtrapolationSentence"), "")
-for needed in ("\\TradeTable", "not safe", "unstable"):
+check("no bias sentence for a saturated reference", saturated.get("TradeDeeperFillSentence"), "")
+for needed in ("\\TradeTable", "not safe", "unstable", "n.r.", "n.j."):
     if needed not in tex:
         fail.append(f"trade.tex lacks {needed}")
-print("\n".join(fail) if fail else "trade table: errors, verdicts, savings and dt macros as expected")
+# The rule's error rates (Monte Carlo, 2 x 10^4 trials of normal repeats): with four repeats each and no
+# effect, "not safe" (the false alarm) well below 1 % where the former point rule gave 6.6 %; a true shift of
+# exactly 2 sd is rarely called safe; and the rule does fail on data that violate it (a shift of 6 sd with
+# twenty repeats each is called not safe nearly always).
+rates = trade_table.error_rates(4, 2.0, trials=20000, seed=7)
+if not rates["no_effect"]["not safe"] < 0.003:
+    fail.append(f"false alarm at n = 4: {rates['no_effect']['not safe']}")
+if not 0.055 < rates["no_effect"]["point_rule_not_safe"] < 0.078:
+    fail.append(f"point rule's false alarm at n = 4: {rates['no_effect']['point_rule_not_safe']}")
+if not 0.40 < rates["no_effect"]["safe"] < 0.55:
+    fail.append(f"safe under no effect at n = 4: {rates['no_effect']['safe']}")
+if not rates["at_threshold"]["safe"] < 0.055:
+    fail.append(f"safe at a shift of exactly 2 sd: {rates['at_threshold']['safe']}")
+rng = np.random.default_rng(3)
+r, x = rng.standard_normal((2000, 20)), 6 + rng.standard_normal((2000, 20))
+s_r = r.std(axis=1, ddof=1)
+g, nu = trade_table.welch_scale(20, x.std(axis=1, ddof=1), 20, s_r)
+far = trade_table.rule(np.abs(x.mean(axis=1) - r.mean(axis=1)) / s_r, g, nu, 2.0)
+if not np.mean(far == "not safe") > 0.99:
+    fail.append(f"a 6 sd shift at 20 repeats: not safe in only {np.mean(far == 'not safe')}")
+check("TradeFalseAlarm at this trade's three repeats", macros.get("TradeFalseAlarm"),
+      trade_table.percent(trade_table.error_rates(3, 2.0)["no_effect"]["not safe"]))
+print("\n".join(fail) if fail else "trade table: errors, intervals, verdicts, costs and macros as expected")
 sys.exit(1 if fail else 0)
 PY
