@@ -1,7 +1,9 @@
-"""The speed-accuracy trade: for each output, the cost of a case (CPU seconds of its simulations) against its
-error (|mean - reference mean| in units of the reference's repeat-to-repeat scatter), one point per knob
-value, the reference at zero error, the Pareto front (the cheapest case for each level of error) and the
-band below the safe threshold. Reads trade.json (study/scripts/trade_table.py)."""
+"""The speed-accuracy trade: for each output, the cost of a case (particle-steps of its simulations, the
+deterministic cost; CPU time is in the table) against its error (|mean - reference mean| in units of the
+reference's repeat-to-repeat scatter) with the error's 95 % interval, one point per knob value (filled: safe,
+the interval below the threshold; open: not safe, above it; pale: not resolved, or not judged), the reference
+at zero error, the Pareto front (the cheapest case for each level of error) and the band below the safe
+threshold. Reads trade.json (study/scripts/trade_table.py)."""
 import math
 import sys
 
@@ -45,7 +47,7 @@ for ax, out in zip(axes.flat, outputs):
         # The reference does not resolve this output (trade_table.py, judged): no error can be measured in its
         # scatter, so the panel says so instead of showing an empty axis with a reference at zero.
         why = trade.get("unresolved", {}).get(key, "")
-        ax.text(0.5, 0.5, f"not resolved by the reference\n({why}):\nno shortcut is judged on it",
+        ax.text(0.5, 0.5, f"not resolved by the reference\n({why}):\nno setting is judged on it",
                 ha="center", va="center", fontsize=8, transform=ax.transAxes)
         ax.set_xticks([])
         ax.set_yticks([])
@@ -55,20 +57,25 @@ for ax, out in zip(axes.flat, outputs):
     errors = [c["outputs"][key]["error"] for c in cases.values() if c["knob"] != "reference"]
     finite = [e for e in errors if e is not None]
     top = max(3 * safe, min(max(finite, default=0) * 1.1, 4 * safe)) if finite else 3 * safe
-    ax.axhspan(0, safe, color="tab:green", alpha=0.12, lw=0, label=rf"safe: $< {safe:g}\,\sigma_\mathrm{{repeat}}$")
+    ax.axhspan(0, safe, color="tab:green", alpha=0.12, lw=0,
+               label=rf"safe: 95 % interval $< {safe:g}\,\sigma_\mathrm{{repeat}}$")
     ax.axhline(1, color="tab:green", lw=0.8, ls=":", label=r"$1\,\sigma_\mathrm{repeat}$")
-    points = [(trade["reference_cpu_s"], 0.0)]
-    ax.plot(trade["reference_cpu_s"], 0, "k*", ms=10, zorder=5, label="reference")
+    points = [(trade["reference_particle_steps"] / 1e9, 0.0)]
+    ax.plot(points[0][0], 0, "k*", ms=10, zorder=5, label="reference")
     drawn = []
     for c in cases.values():
         o = c["outputs"][key]
         if c["knob"] == "reference" or o["verdict"] == "unstable" or o["error"] is None:
             continue  # unstable cases have no outputs: they are listed in the legend panel
-        x, y = c["cpu_s"], min(o["error"], top)
+        x, y = c["particle_steps"] / 1e9, min(o["error"], top)
         points.append((x, o["error"]))
         drawn.append((c, x, y, o))
+        if o.get("upper") is not None and o["error"] <= top:  # the error's 95 % interval (none: not judged)
+            ax.plot([x, x], [min(o["lower"], top), min(o["upper"], top)], color=color[c["knob"]], lw=0.7,
+                    alpha=0.6, zorder=3)
         ax.plot(x, y, marker[c["knob"]] if o["error"] <= top else "^", color=color[c["knob"]], ms=5, zorder=4,
-                mfc=color[c["knob"]] if o["verdict"] == "safe" else "none")
+                mfc=color[c["knob"]] if o["verdict"] == "safe" else "none" if o["verdict"] == "not safe" else "white",
+                alpha=1.0 if o["verdict"] in ("safe", "not safe") else 0.55)
     # Pareto front: going up in cost, the points that lower the error below every cheaper point's.
     front, best = [], math.inf
     for x, e in sorted(points):
@@ -95,7 +102,7 @@ for ax, out in zip(axes.flat, outputs):
         ax.xaxis.set_major_locator(MaxNLocator(5))
     ax.margins(x=0.15)
     ax.set_ylim(-0.05 * top, top * 1.05)
-    ax.set_xlabel("cost: CPU time of the case's runs (s)")
+    ax.set_xlabel(r"cost: particle-steps of the case's runs ($10^9$)")
     ax.set_ylabel(r"error $/\,\sigma_\mathrm{repeat}$")
     ax.set_title(out["label"], fontsize=9)
 # The last panel: the legend of the knobs and of the marks.
@@ -105,6 +112,9 @@ handles = [plt.Line2D([], [], color=color[k], marker=marker[k], ls="", label=lab
 if first_judged is not None:
     handles += first_judged.get_legend_handles_labels()[0]
 handles += [plt.Line2D([], [], color="0.4", marker="o", mfc="none", ls="", label="open: not safe"),
+            plt.Line2D([], [], color="0.4", marker="o", mfc="white", alpha=0.55, ls="",
+                       label="pale: not resolved (interval reaches the threshold)\nor not judged (repeats)"),
+            plt.Line2D([], [], color="0.4", lw=0.7, label="bar: the error's 95 % interval"),
             plt.Line2D([], [], color="0.4", marker="^", ls="", label="above the axis")]
 unstable = [label(c) for c in cases.values() if c["status"] != "ok"]
 if unstable:
