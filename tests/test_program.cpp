@@ -176,6 +176,10 @@ TEST(DemCheck, BadScenesGetExitCodeOneAndNameTheKey) {
       {"particle_outside.yaml", "particles.list[1].position", "cylinder"},
       {"unstable_dt.yaml", "time.step", "stability limit"},
       {"duplicate_key.yaml", "time", "twice"},
+      // A non-scalar key aborted the program (YAML::TypedBadConversion, exit 134); a typo with an empty
+      // value passed.
+      {"non_scalar_key.yaml", "[a]", "unknown key"},
+      {"typo_empty_value.yaml", "time.duraton", "unknown key"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.file);
@@ -188,6 +192,8 @@ TEST(DemCheck, BadScenesGetExitCodeOneAndNameTheKey) {
   RunPath out("bad_run");
   expect_rejected({"run", scene("bad/youngs_modulus_zero.yaml"), "--out", out.path}, "particles.material.youngs_modulus",
                   "> 0");
+  EXPECT_FALSE(fs::exists(out.path));
+  expect_rejected({"run", scene("bad/non_scalar_key.yaml"), "--out", out.path}, "[a]", "unknown key");
   EXPECT_FALSE(fs::exists(out.path));
 }
 

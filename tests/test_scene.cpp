@@ -130,6 +130,22 @@ TEST(Scene, UnstableStepIsRefusedUnlessAllowed) {
   expect_error("time: {step: 1.0e-4}\ncheck: {impact_speed: 10}", "time.step");
 }
 
+// A key the reader knows may be null (absent) even where it does not read it; an unknown one may not.
+TEST(Scene, NullCountsAsAbsentOnlyForKnownKeys) {
+  EXPECT_NO_THROW(parse("container: {side: none, diameter: null, box: null, period_z: null}"));
+  EXPECT_NO_THROW(parse("time: {step: null}\nparticles: {material: null}"));
+  YAML::Node root = YAML::LoadFile(std::string(JANSSEN_SOURCE_DIR) + "/study/scenes/cylinder.yaml");
+  // docs/scene.md's example: a count-mode feeding scene turned into a fill-height one.
+  for (const char* o : {"feeding.particles=null", "feeding.batches=null", "feeding.fill_height=0.05",
+                        "feeding.batch_size=500"})
+    apply_override(root, o);
+  const Scene s = parse_scene(root);
+  EXPECT_TRUE(s.feeding.by_fill_height());
+  EXPECT_EQ(s.feeding.batch_size, 500);
+  expect_error("time: {duraton: null}", "time.duraton", "unknown key");
+  expect_error("particles: {materail: }", "particles.materail", "unknown key");
+}
+
 TEST(Scene, OverridesEditTheTree) {
   YAML::Node root = YAML::Load("time: {step: 1.0e-5}\nparticles: {list: [{position: [0, 0, 0.01]}]}");
   apply_override(root, "time.duration=0.5");

@@ -252,6 +252,12 @@ int main(int argc, char** argv) {
   } catch (const dem::SimulationError& e) {
     std::cerr << "dem: simulation failed: " << e.what() << "\n";
     return 2;
+  } catch (const YAML::Exception& e) {
+    // The scene reader turns what it meets into SceneErrors; a YAML error escaping it is still bad input
+    // (a scene the reader does not expect), not a crash.
+    std::cerr << "dem: error: " << (scene_path.empty() ? run_path : scene_path)
+              << ": the scene could not be read as YAML (" << e.what() << ")\n";
+    return 1;
   }
   return 1;
 }

@@ -78,6 +78,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"unknown_model", "contact: {normal: {model: hooke}}\n",
                  {"contact.normal.model", "viscoelastic", "restitution"}},
         BadScene{"duplicate_key", "seed: 1\nseed: 2\n", {"'seed'", "twice"}},
+        // A key that is not a scalar is named by its text (it aborted the program: YAML::TypedBadConversion).
+        BadScene{"non_scalar_key", "? [a]\n: 2\n", {"'[a]'", "unknown key"}},
+        BadScene{"non_scalar_nested_key", "time:\n  ? {x: 1}\n  : 2\n", {"'time.{x: 1}'", "unknown key"}},
+        // Typos with an empty (null) value are unknown keys too (they passed).
+        BadScene{"typo_with_empty_value", "time:\n  step: 1.0e-5\n  duraton:\n", {"'time.duraton'", "unknown key"}},
+        BadScene{"typo_map_with_empty_value", "particles:\n  materail:\n", {"'particles.materail'", "unknown key"}},
+        BadScene{"typo_set_to_null", "walls: {material: {frcition: null}}\n", {"'walls.material.frcition'", "unknown key"}},
         BadScene{"empty_file", "", {"empty"}},
         BadScene{"only_a_comment", "# nothing here\n", {"empty"}},
         BadScene{"a_list_not_a_map", "- seed\n- 1\n", {"a map of keys"}},

@@ -36,6 +36,8 @@ std::string yaml_value_text(const YAML::Node& node) {
   return e.c_str();
 }
 
+std::string yaml_key_text(const YAML::Node& key) { return key.IsScalar() ? key.Scalar() : yaml_value_text(key); }
+
 MapReader::MapReader(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
     throw SceneError("scene key '" + (path_.empty() ? std::string("(root)") : path_) + "': got " +
@@ -47,6 +49,7 @@ void MapReader::fail(const std::string& key, const std::string& value, const std
 }
 
 bool MapReader::has(const std::string& key) const {
+  asked_.insert(key);
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
 }
 
@@ -174,9 +177,13 @@ void MapReader::list_of_maps(const std::string& key, const std::function<void(Ma
 void MapReader::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
-    if (kv.second.IsNull()) continue;  // "key: null" (or --set key=null) means the key is absent
-    if (!read_.count(key)) throw SceneError("scene key '" + key_path(key) + "': unknown key (see docs/scene.md)");
+    // A key that is not a scalar (`? [a]`) is named by its text, as reject_duplicates names it.
+    const std::string key = yaml_key_text(kv.first);
+    if (read_.count(key)) continue;
+    // "key: null" (or --set key=null) means the key is absent, for a key this map knows: a typo is unknown
+    // whatever its value, "duraton:" included.
+    if (kv.second.IsNull() && asked_.count(key)) continue;
+    throw SceneError("scene key '" + key_path(key) + "': unknown key (see docs/scene.md)");
   }
 }
 
@@ -236,7 +243,7 @@ void reject_duplicates(const YAML::Node& n, const std::string& path, const std::
   if (n.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : n) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : yaml_value_text(kv.first);
+      const std::string key = yaml_key_text(kv.first);
       const std::string key_path = path.empty() ? key : path + "." + key;
       if (!seen.insert(key).second) throw SceneError(file + ": scene key '" + key_path + "' appears twice");
       reject_duplicates(kv.second, key_path, file);

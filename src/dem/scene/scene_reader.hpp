@@ -37,6 +37,8 @@ class MapReader {
   // `node` must be a map or absent (null/undefined: an empty map). `path` is its dotted key path ("" = root).
   MapReader(const YAML::Node& node, std::string path);
 
+  // Whether the key is present with a value (not null). Asking makes the key known to finish(): a known key
+  // may be null (absent) even where this reader did not read it (container.diameter without a cylinder).
   bool has(const std::string& key) const;
   MapReader map(const std::string& key);  // a sub-map (absent = empty)
   double number(const std::string& key, double fallback, const NumberRule& rule, const std::string& unit);
@@ -48,7 +50,8 @@ class MapReader {
   std::vector<double> numbers(const std::string& key, const NumberRule& rule, const std::string& unit);
   // A list of maps; each element is read by `read(element_reader, index)`.
   void list_of_maps(const std::string& key, const std::function<void(MapReader&, std::size_t)>& read);
-  // Throws for any key of this map that was not read.
+  // Throws for any key of this map that was not read, whatever its value (null too), unless it is null and
+  // was asked about (has()): a typo with an empty value is an unknown key.
   void finish() const;
 
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -58,9 +61,12 @@ class MapReader {
   YAML::Node node_;
   std::string path_;
   std::set<std::string> read_;
+  mutable std::set<std::string> asked_;  // keys has() was asked about
 };
 
 std::string yaml_value_text(const YAML::Node& node);  // how a value is quoted in error messages
+// A map key as messages name it: its text if it is a scalar, else its value text on one line ("[a]").
+std::string yaml_key_text(const YAML::Node& key);
 
 // Applies "a.b.c=value" to a YAML tree (value parsed as YAML; numeric components index lists).
 void apply_override(YAML::Node& root, const std::string& assignment);
