@@ -180,6 +180,8 @@ TEST(DemCheck, BadScenesGetExitCodeOneAndNameTheKey) {
       // value passed.
       {"non_scalar_key.yaml", "[a]", "unknown key"},
       {"typo_empty_value.yaml", "time.duraton", "unknown key"},
+      // A quoted number passed, although docs/scene.md refuses a string where a number is expected.
+      {"quoted_number.yaml", "time.step", "quoted"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.file);

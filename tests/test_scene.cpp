@@ -146,6 +146,21 @@ TEST(Scene, NullCountsAsAbsentOnlyForKnownKeys) {
   expect_error("particles: {materail: }", "particles.materail", "unknown key");
 }
 
+// Quoted scalars are strings: refused where a number or a boolean is expected, taken as they are where a
+// string is (a model name, a side).
+TEST(Scene, QuotedScalarsAreStrings) {
+  expect_error("time: {step: \"1e-5\"}", "time.step", "quoted");
+  expect_error("seed: '7'", "seed", "quoted");
+  expect_error("time: {allow_unstable: 'false'}", "time.allow_unstable", "quoted");
+  const Scene s = parse("container: {side: \"cylinder\", diameter: 0.02}\ncontact: {normal: {model: 'restitution'}}");
+  EXPECT_TRUE(s.system.container.cylinder());
+  EXPECT_EQ(s.system.contact.normal, "restitution");
+  // Nodes built in code carry no tag, and their numbers are read as before.
+  YAML::Node root;
+  root["time"]["step"] = 1.0e-5;
+  EXPECT_EQ(parse_scene(root).system.dt_s, 1.0e-5);
+}
+
 TEST(Scene, OverridesEditTheTree) {
   YAML::Node root = YAML::Load("time: {step: 1.0e-5}\nparticles: {list: [{position: [0, 0, 0.01]}]}");
   apply_override(root, "time.duration=0.5");

@@ -28,6 +28,19 @@ NumberRule in_half_open(double lo, double hi) {
   return {[=](double v) { return v > lo && v <= hi; }, "a number in (" + fmt(lo) + ", " + fmt(hi) + "]"};
 }
 
+namespace {
+// A quoted scalar ("1e-5", '3') or one tagged !!str is a string, whatever it spells: yaml-cpp gives a quoted
+// scalar the non-specific tag "!" and a plain one "?" (nodes built in code have no tag).
+bool is_string_scalar(const YAML::Node& n) {
+  return n.IsScalar() && (n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str");
+}
+
+// The value as a message about a number or a boolean quotes it: a quoted string says so.
+std::string typed_value_text(const YAML::Node& n) {
+  return yaml_value_text(n) + (is_string_scalar(n) ? " (quoted: a string)" : "");
+}
+}  // namespace
+
 std::string yaml_value_text(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "(nothing)";
   if (node.IsScalar()) return "'" + node.Scalar() + "'";
@@ -60,7 +73,7 @@ MapReader MapReader::map(const std::string& key) {
 
 namespace {
 bool parse_double(const YAML::Node& n, double& out) {
-  if (!n.IsScalar()) return false;
+  if (!n.IsScalar() || is_string_scalar(n)) return false;  // "1e-5" is a string (docs/scene.md)
   const std::string& s = n.Scalar();
   // yaml-cpp accepts YAML's .inf/.nan spellings; we reject non-finite values below anyway.
   try {
@@ -84,7 +97,7 @@ double MapReader::required_number(const std::string& key, const NumberRule& rule
   if (!has(key)) fail(key, "(nothing)", rule.expected + units + "; the key is required");
   double v = 0;
   const YAML::Node n = node_[key];
-  if (!parse_double(n, v)) fail(key, yaml_value_text(n), rule.expected + units);
+  if (!parse_double(n, v)) fail(key, typed_value_text(n), rule.expected + units);
   if (!std::isfinite(v)) fail(key, yaml_value_text(n), "a finite number" + units);
   if (!rule.ok(v)) fail(key, yaml_value_text(n), rule.expected + units);
   return v;
@@ -97,10 +110,10 @@ std::int64_t MapReader::integer(const std::string& key, std::int64_t fallback, s
   const std::string expected = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   std::int64_t v = 0;
   try {
-    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "not scalar");
+    if (!n.IsScalar() || is_string_scalar(n)) throw YAML::Exception(YAML::Mark(), "not a plain scalar");
     v = n.as<std::int64_t>();
   } catch (const YAML::Exception&) {
-    fail(key, yaml_value_text(n), expected);
+    fail(key, typed_value_text(n), expected);
   }
   if (v < min || v > max) fail(key, yaml_value_text(n), expected);
   return v;
@@ -110,12 +123,12 @@ bool MapReader::boolean(const std::string& key, bool fallback) {
   read_.insert(key);
   if (!has(key)) return fallback;
   const YAML::Node n = node_[key];
-  if (n.IsScalar()) {
+  if (n.IsScalar() && !is_string_scalar(n)) {
     const std::string& s = n.Scalar();
     if (s == "true") return true;
     if (s == "false") return false;
   }
-  fail(key, yaml_value_text(n), "true or false");
+  fail(key, typed_value_text(n), "true or false");
 }
 
 std::string MapReader::choice(const std::string& key, const std::string& fallback,
@@ -140,7 +153,9 @@ Vec3 MapReader::vec3(const std::string& key, const Vec3& fallback, const std::st
   Vec3 v;
   for (std::size_t a = 0; a < 3; ++a) {
     double x = 0;
-    if (!parse_double(n[a], x) || !std::isfinite(x)) fail(key, yaml_value_text(n), expected);
+    if (!parse_double(n[a], x) || !std::isfinite(x))
+      fail(key, yaml_value_text(n) + (is_string_scalar(n[a]) ? " (element " + std::to_string(a) + " quoted: a string)" : ""),
+           expected);
     v[static_cast<int>(a)] = x;
   }
   return v;
@@ -156,7 +171,7 @@ std::vector<double> MapReader::numbers(const std::string& key, const NumberRule&
   for (std::size_t k = 0; k < n.size(); ++k) {
     double x = 0;
     if (!parse_double(n[k], x) || !std::isfinite(x) || !rule.ok(x))
-      fail(key + "[" + std::to_string(k) + "]", yaml_value_text(n[k]), rule.expected + " (" + unit + ")");
+      fail(key + "[" + std::to_string(k) + "]", typed_value_text(n[k]), rule.expected + " (" + unit + ")");
     out.push_back(x);
   }
   return out;
