@@ -182,6 +182,8 @@ TEST(DemCheck, BadScenesGetExitCodeOneAndNameTheKey) {
       {"typo_empty_value.yaml", "time.duraton", "unknown key"},
       // A quoted number passed, although docs/scene.md refuses a string where a number is expected.
       {"quoted_number.yaml", "time.step", "quoted"},
+      // A listed position outside the periodic box passed and was wrapped into it.
+      {"periodic_outside.yaml", "particles.list[0].position", "periodic box"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.file);

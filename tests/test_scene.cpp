@@ -161,6 +161,14 @@ TEST(Scene, QuotedScalarsAreStrings) {
   EXPECT_EQ(parse_scene(root).system.dt_s, 1.0e-5);
 }
 
+// A periodic box spans [-L/2, L/2): listed positions on the lower edge are inside, on the upper one outside.
+TEST(Scene, ListedPositionsMustLieInsideThePeriodicBox) {
+  const std::string box = "container: {side: periodic, box: [0.01, 0.02]}\n";
+  EXPECT_NO_THROW(parse(box + "particles: {list: [{position: [-0.005, -0.01, 0.001]}, {position: [0.0049, 0, 0.001]}]}"));
+  expect_error(box + "particles: {list: [{position: [0.005, 0, 0.001]}]}", "particles.list[0].position", "x = 0.005 m");
+  expect_error(box + "particles: {list: [{position: [0, -0.0101, 0.001]}]}", "particles.list[0].position", "y = -0.0101 m");
+}
+
 TEST(Scene, OverridesEditTheTree) {
   YAML::Node root = YAML::Load("time: {step: 1.0e-5}\nparticles: {list: [{position: [0, 0, 0.01]}]}");
   apply_override(root, "time.duration=0.5");

@@ -93,6 +93,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"quoted_vector_element", "gravity: [0, 0, \"-9.81\"]\n", {"'gravity'", "quoted", "3 finite numbers"}},
         BadScene{"quoted_list_element", "output: {sample_times: [0.1, \"0.2\"]}\n", {"'output.sample_times[1]'", "quoted"}},
         BadScene{"str_tagged_number", "time: {step: !!str 1e-5}\n", {"'time.step'", "a string"}},
+        // A listed particle outside the periodic box [-L/2, L/2) is refused (it was wrapped silently), naming
+        // the particle and the coordinate; the upper edge L/2 is outside, the lower edge -L/2 inside.
+        BadScene{"outside_the_periodic_box",
+                 "container: {side: periodic, box: [0.01, 0.01]}\nparticles:\n  list:\n    - {position: [0.5, 0, 0.001]}\n",
+                 {"'particles.list[0].position'", "x = 0.5 m", "[-0.005, 0.005)", "container.box"}},
+        BadScene{"on_the_upper_edge_of_the_periodic_box",
+                 "container: {side: periodic, box: [0.01, 0.01]}\nparticles:\n  list:\n"
+                 "    - {position: [-0.005, 0, 0.001]}\n    - {position: [0, 0.005, 0.001]}\n",
+                 {"'particles.list[1].position'", "y = 0.005 m", "container.box"}},
+        BadScene{"outside_the_periodic_z_period",
+                 "container: {floor: false, side: periodic, box: [0.01, 0.01], period_z: 0.01}\ngravity: [0, 0, 0]\n"
+                 "particles:\n  list:\n    - {position: [0, 0, 0.006]}\n",
+                 {"'particles.list[0].position'", "z = 0.006 m", "container.period_z"}},
         BadScene{"empty_file", "", {"empty"}},
         BadScene{"only_a_comment", "# nothing here\n", {"empty"}},
         BadScene{"a_list_not_a_map", "- seed\n- 1\n", {"a map of keys"}},

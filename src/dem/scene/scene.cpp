@@ -218,6 +218,20 @@ void check_explicit_particles(const Scene& s) {
       throw SceneError("scene key '" + key + "': got " + pos + ", expected a centre inside the cylinder (radius " +
                        fmt(box.cylinder_radius_m) + " m) by at least " + fmt(1 - kMaxInitialOverlap) +
                        " radius (an initial wall overlap of at most " + fmt(100 * kMaxInitialOverlap) + "% of the radius)");
+    // A periodic box spans [-L/2, L/2) in each periodic direction; a listed position outside it is an error,
+    // not wrapped into the box silently.
+    for (int a = 0; a < 3; ++a) {
+      const double length = box.period_m[a];
+      if (!(length > 0)) continue;
+      const double x = q.position_m[a];
+      if (!(x >= -0.5 * length && x < 0.5 * length)) {
+        static const char* const kAxis[] = {"x", "y", "z"};
+        throw SceneError("scene key '" + key + "': got " + pos + ", expected " + kAxis[a] + " = " + fmt(x) +
+                         " m inside the periodic box, [" + fmt(-0.5 * length) + ", " + fmt(0.5 * length) +
+                         ") m (" + (a < 2 ? "container.box" : "container.period_z") +
+                         "); listed particles must lie inside the container");
+      }
+    }
   }
   // Pairs: O(n^2) over the explicit list (a few hundred particles at most; a scene's list is stored whole
   // in the run file).
