@@ -106,6 +106,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "container: {floor: false, side: periodic, box: [0.01, 0.01], period_z: 0.01}\ngravity: [0, 0, 0]\n"
                  "particles:\n  list:\n    - {position: [0, 0, 0.006]}\n",
                  {"'particles.list[0].position'", "z = 0.006 m", "container.period_z"}},
+        // Inputs each in range whose derived scales are not finite: the mass underflows to 0 and the
+        // stability limit was nan, which `dt >= limit` let pass.
+        BadScene{"derived_scales_not_finite", "particles: {diameter: 1.0e-200}\n",
+                 {"'particles.diameter' = 1e-200 m", "stability limit of time.step (s) = ", "nan", "not finite"}},
+        BadScene{"derived_scales_not_finite_even_if_unstable_allowed",
+                 "time: {allow_unstable: true}\nparticles: {diameter: 1.0e-200}\n", {"'particles.diameter'", "not finite"}},
         BadScene{"empty_file", "", {"empty"}},
         BadScene{"only_a_comment", "# nothing here\n", {"empty"}},
         BadScene{"a_list_not_a_map", "- seed\n- 1\n", {"a map of keys"}},

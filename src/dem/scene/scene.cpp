@@ -249,10 +249,48 @@ void check_explicit_particles(const Scene& s) {
     }
 }
 
-// Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced.
+// The derived scales must be finite numbers > 0: inputs that are each in range can still overflow or
+// underflow in them (particles.diameter = 1e-200 m gives a sphere mass of 0 kg and a stability limit of nan,
+// which no time step is below). Refused even with time.allow_unstable: such a scene has no scales to run at.
+void check_derived_scales(const Scene& s, const DerivedScales& sc) {
+  const std::pair<const char*, double> scales[] = {
+      {"stability limit of time.step (s)", sc.critical_dt_s},
+      {"Rayleigh time (s)", sc.rayleigh_time_s},
+      {"particle-particle effective mass (kg)", sc.particle_particle.mass_eff_kg},
+      {"particle-particle Hertz constant (N/m^1.5)", sc.particle_particle.hertz_constant},
+      {"particle-particle collision time (s)", sc.particle_particle.collision_time_s},
+      {"particle-particle maximum overlap (m)", sc.particle_particle.max_overlap_m},
+      {"particle-wall effective mass (kg)", sc.particle_wall.mass_eff_kg},
+      {"particle-wall Hertz constant (N/m^1.5)", sc.particle_wall.hertz_constant},
+      {"particle-wall collision time (s)", sc.particle_wall.collision_time_s},
+      {"particle-wall maximum overlap (m)", sc.particle_wall.max_overlap_m},
+  };
+  std::string bad;
+  for (const auto& [name, value] : scales)
+    if (!(std::isfinite(value) && value > 0)) bad += (bad.empty() ? "" : ", ") + std::string(name) + " = " + fmt(value);
+  if (!std::isfinite(sc.static_floor_overlap_m))
+    bad += (bad.empty() ? "" : ", ") + std::string("static floor overlap (m) = ") + fmt(sc.static_floor_overlap_m);
+  if (bad.empty()) return;
+  const Material& p = s.system.particle_material;
+  const Material& w = s.system.wall_material;
+  throw SceneError(
+      "scene keys 'particles.diameter' = " + fmt(s.particle_diameter_m) + " m (smallest radius " +
+      fmt(2 * sc.particle_particle.radius_eff_m) + " m, with particles.diameter_spread = " + fmt(s.diameter_spread) +
+      " and the particles.list radii), 'particles.density' = " + fmt(s.particle_density_kg_m3) +
+      " kg/m^3, 'particles.material.youngs_modulus' = " + fmt(p.youngs_modulus_Pa) +
+      " Pa, 'particles.material.poisson_ratio' = " + fmt(p.poisson_ratio) + ", 'walls.material.youngs_modulus' = " +
+      fmt(w.youngs_modulus_Pa) + " Pa, 'walls.material.poisson_ratio' = " + fmt(w.poisson_ratio) +
+      ", 'check.impact_speed' = " + fmt(s.impact_speed_m_s) + " m/s and 'gravity' give derived scales that are not " +
+      "finite numbers > 0: " + bad + "; expected inputs whose derived scales (docs/physics.md §3) are finite");
+}
+
+// Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced. Written as
+// !(dt < limit) so that a limit that is not a number refuses every step (derived scales that are not finite
+// are refused before).
 void check_time_step(const Scene& s) {
   const DerivedScales sc = derived_scales(s);
-  if (s.system.dt_s >= sc.critical_dt_s && !s.allow_unstable_dt) {
+  check_derived_scales(s, sc);
+  if (!(s.system.dt_s < sc.critical_dt_s) && !s.allow_unstable_dt) {
     throw SceneError("scene key 'time.step': got " + fmt(s.system.dt_s) + " s, expected a step below the stability limit " +
                      fmt(sc.critical_dt_s) + " s (2/omega of the stiffest contact at check.impact_speed = " +
                      fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " + fmt(sc.rayleigh_time_s) +
