@@ -4,6 +4,8 @@
 //   * a time step of 2 Rayleigh times on a small resting heap with one spinning sphere: the rotational mode of
 //     the tangential spring grows without moving the particles far (no rebuild, no large overlap); the
 //     energy-growth check stops it
+//   * at nu = -0.9 the tangential spring sets the stability limit: 0.9 of it is stable, the normal mode's
+//     limit (refused now) blows up
 //   * a particle launched through the floor or the cylinder wall: exit code 2, the message names it
 //   * explicit particles that overlap each other or a wall by more than 5% of the radius: rejected by the
 //     scene validation, naming both list entries
@@ -30,6 +32,7 @@
 #include "law/contact_law.hpp"
 #include "law/scales.hpp"
 #include "program_support.hpp"
+#include "scene/scene.hpp"
 
 namespace fs = std::filesystem;
 
@@ -183,6 +186,57 @@ TEST(Extremes, EnergyCheckNoFalseAlarmOnAStableRun) {
   EXPECT_EQ(r.code, 0) << r.err;
   h5::File file(f.run.string(), h5::Mode::Read);
   EXPECT_EQ(file.root().attribute_string("status"), "finished");
+}
+
+// ------------------------------------------------------------------ the tangential spring's limit (nu < 0)
+
+// At nu = -0.9 Mindlin's tangential spring is stiffer than the normal one (k_t/k_n = 2(1 - nu)/(2 - nu) =
+// 1.31), and the stability limit counts it (docs/physics.md §3): sqrt(2.9/3.8) = 0.874 of the normal mode's
+// limit. 200 spheres poured into the D = 8 d cylinder (seed 1, one batch; ~1000 steps, impacts at up to
+// 0.4 m/s) blow up at 0.95 of the normal mode's limit (a pair overlap of 56% R at t = 0.045 s; the onset lies
+// between 0.85 and 0.87 of it, i.e. at 0.97-1.0 of the new limit) and settle at 0.9 of the new one. The old
+// limit, which passed dem check, is refused now.
+TEST(Extremes, AuxeticSpheresRunStablyBelowTheTangentialLimit) {
+  const std::string cylinder = std::string(JANSSEN_SOURCE_DIR) + "/study/scenes/cylinder.yaml";
+  const std::vector<std::string> auxetic = {"particles.material.poisson_ratio=-0.9", "walls.material.poisson_ratio=-0.9",
+                                            "container.diameter=0.016", "feeding.particles=200", "feeding.batches=1"};
+  std::vector<std::string> probe = auxetic;
+  probe.push_back("time.step=1e-6");
+  const dem::DerivedScales sc = dem::derived_scales(dem::load_scene(cylinder, probe));
+  ASSERT_TRUE(sc.particle_particle.tangential_mode_limits);
+  const dem::ContactScales& pp = sc.particle_particle;  // the smaller of the two limits
+  ASSERT_EQ(sc.critical_dt_s, pp.critical_dt_s);
+  const double normal_limit = 2.0 / std::sqrt(1.5 * pp.hertz_constant * std::sqrt(pp.max_overlap_m) / pp.mass_eff_kg);
+  auto args = [&](const std::string& command, double dt, const std::vector<std::string>& more) {
+    std::vector<std::string> a = {command, cylinder};
+    std::ostringstream step;
+    step.precision(17);
+    step << "time.step=" << dt;
+    for (const std::string& o : auxetic) a.insert(a.end(), {"--set", o});
+    a.insert(a.end(), {"--set", step.str()});
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  // The old limit's step is refused ...
+  Result r = dem_exe(args("check", 0.95 * normal_limit, {}));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("stability limit"), std::string::npos) << r.err;
+  // ... and rightly: forced, it blows up.
+  {
+    Files f("auxetic_old_limit", "");
+    r = dem_exe(args("run", 0.95 * normal_limit, {"--set", "time.allow_unstable=true", "--out", f.run.string(), "--quiet"}));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("time step too large"), std::string::npos) << r.err;
+  }
+  // 0.9 of the new limit: the batch settles, and the run finishes.
+  Files f("auxetic_new_limit", "");
+  r = dem_exe(args("run", 0.9 * sc.critical_dt_s, {"--out", f.run.string(), "--quiet"}));
+  ASSERT_EQ(r.code, 0) << r.err;
+  h5::File file(f.run.string(), h5::Mode::Read);
+  EXPECT_EQ(file.root().attribute_string("status"), "finished");
+  const auto settled = file.root().open_group("batches").read_ints("settled");
+  ASSERT_EQ(settled.size(), 1u);
+  EXPECT_EQ(settled[0], 1);
 }
 
 // ------------------------------------------------------------------ a particle leaving the container

@@ -2,11 +2,13 @@
 // and the resolved-scene round trip (the program tests check the same errors through `dem`).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
 
+#include "law/scales.hpp"
 #include "scene/scene.hpp"
 
 namespace dem {
@@ -128,6 +130,45 @@ TEST(Scene, UnstableStepIsRefusedUnlessAllowed) {
   // A higher impact speed lowers the limit: 1.0e-4 s passes at 1 m/s but not at 10 m/s.
   EXPECT_NO_THROW(parse("time: {step: 1.0e-4}"));
   expect_error("time: {step: 1.0e-4}\ncheck: {impact_speed: 10}", "time.step");
+}
+
+// The limit is 2/omega of the stiffer of the normal and the tangential spring (docs/physics.md §3). For
+// nu >= 0 Mindlin's k_t = 8 G* sqrt(R* delta) is at most the normal 2 E* sqrt(R* delta), so the paper's
+// nu = 0.29 limit is the normal mode's, bit for bit the value dem check printed before the tangential mode
+// was counted (0.0001014552534469444 s, `dem check --json` of study/scenes/cylinder.yaml). At nu = -0.9,
+// k_t/k_n = 2(1 - nu)/(2 - nu) = 3.8/2.9: the limit is sqrt(2.9/3.8) = 0.874 of the normal mode's, and
+// 0.95 of the normal mode's limit (which passed, and blew up a fill: tests/test_extremes.cpp) is refused.
+TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialSprings) {
+  const DerivedScales paper = derived_scales(parse("time: {step: 1.0e-5}"));
+  EXPECT_EQ(paper.critical_dt_s, 0.0001014552534469444);
+  EXPECT_FALSE(paper.particle_particle.tangential_mode_limits);
+  EXPECT_FALSE(paper.particle_wall.tangential_mode_limits);
+
+  const std::string auxetic = "particles: {material: {poisson_ratio: -0.9}}\n";
+  const DerivedScales sc = derived_scales(parse("time: {step: 1.0e-6}\n" + auxetic));
+  const double nu = -0.9;
+  for (const ContactScales* c : {&sc.particle_particle, &sc.particle_wall}) {
+    EXPECT_TRUE(c->tangential_mode_limits);
+    const double normal_limit = 2.0 / std::sqrt(1.5 * c->hertz_constant * std::sqrt(c->max_overlap_m) / c->mass_eff_kg);
+    // Only rounding separates the two sides (a few ulp of each square root).
+    EXPECT_NEAR(c->critical_dt_s / normal_limit, std::sqrt((2 - nu) / (2 * (1 - nu))), 1e-13);
+  }
+  const double normal_limit = 2.0 / std::sqrt(1.5 * sc.particle_particle.hertz_constant *
+                                              std::sqrt(sc.particle_particle.max_overlap_m) /
+                                              sc.particle_particle.mass_eff_kg);
+  auto step = [](double dt) {
+    std::ostringstream y;
+    y.precision(17);
+    y << "time: {step: " << dt << "}\n";
+    return y.str();
+  };
+  expect_error(step(0.95 * normal_limit) + auxetic, "time.step", "tangential");
+  EXPECT_NO_THROW(parse(step(0.9 * sc.critical_dt_s) + auxetic));
+  // Without friction there is no tangential spring: the normal mode's limit again.
+  const DerivedScales frictionless =
+      derived_scales(parse("time: {step: 1.0e-6}\nparticles: {material: {poisson_ratio: -0.9, sliding_friction: 0}}"));
+  EXPECT_FALSE(frictionless.particle_particle.tangential_mode_limits);
+  EXPECT_FALSE(frictionless.particle_wall.tangential_mode_limits);
 }
 
 // A key the reader knows may be null (absent) even where it does not read it; an unknown one may not.

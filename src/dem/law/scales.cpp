@@ -29,7 +29,16 @@ ContactScales contact_scales(const PairCoefficients& c, double reff, double meff
   s.hertz_constant = hertz_constant(c, reff);
   s.collision_time_s = hertz_collision_time(meff, s.hertz_constant, v);
   s.max_overlap_m = hertz_max_overlap(meff, s.hertz_constant, v);
-  const double stiffness = 1.5 * s.hertz_constant * std::sqrt(s.max_overlap_m);
+  // The stiffer of the contact's two spring modes at the maximum overlap (docs/physics.md §3): the normal
+  // one, dF_n/d delta = (3/2) k_H sqrt(delta) = 2 E* sqrt(R* delta), and, where there is friction, the
+  // tangential one, Mindlin's k_t = 8 G* sqrt(R* delta) (the initial slope of both tangential laws). Their
+  // ratio is 4 G*/E* = 2(1 - nu)/(2 - nu) for like materials: at most 1 for nu >= 0, where the normal
+  // mode gives the limit as before (bit for bit: the max picks the same number), and up to 4/3 for nu -> -1.
+  const double normal_stiffness = 1.5 * s.hertz_constant * std::sqrt(s.max_overlap_m);
+  const double tangential_stiffness =
+      c.sliding_friction > 0 ? 8.0 * c.effective_shear_modulus_Pa * std::sqrt(reff * s.max_overlap_m) : 0.0;
+  s.tangential_mode_limits = tangential_stiffness > normal_stiffness;
+  const double stiffness = s.tangential_mode_limits ? tangential_stiffness : normal_stiffness;
   s.critical_dt_s = 2.0 / std::sqrt(stiffness / meff);
   return s;
 }
@@ -59,7 +68,11 @@ std::string describe_scales(const Scene& scene, const DerivedScales& s) {
   o.precision(4);
   o << "time step dt                 " << scene.system.dt_s << " s\n"
     << "Rayleigh time T_R            " << s.rayleigh_time_s << " s   (dt/T_R = " << s.dt_over_rayleigh << ")\n"
-    << "stability limit of dt        " << s.critical_dt_s << " s   (at impact speed " << s.impact_speed_m_s << " m/s)\n";
+    << "stability limit of dt        " << s.critical_dt_s << " s   (at impact speed " << s.impact_speed_m_s << " m/s"
+    << (s.particle_particle.tangential_mode_limits || s.particle_wall.tangential_mode_limits
+            ? "; the tangential spring is the stiffer mode"
+            : "")
+    << ")\n";
   auto line = [&](const char* name, const ContactScales& c) {
     o << name << ": R* = " << c.radius_eff_m << " m, m* = " << c.mass_eff_kg << " kg, k_H = " << c.hertz_constant
       << " N/m^1.5\n"

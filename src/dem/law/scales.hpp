@@ -19,7 +19,11 @@ struct ContactScales {
   double hertz_constant = 0;       // k_H = (4/3) E* sqrt(R*)  (N m^-3/2)
   double collision_time_s = 0;     // elastic Hertz contact duration at the impact speed
   double max_overlap_m = 0;        // elastic maximum overlap at the impact speed
-  double critical_dt_s = 0;        // 2/omega with omega^2 = (3/2) k_H sqrt(delta_max) / m*
+  // 2/omega with omega^2 = max(k_n, k_t) / m* at delta_max: k_n = (3/2) k_H sqrt(delta_max) the normal
+  // stiffness, k_t = 8 G* sqrt(R* delta_max) Mindlin's tangential one (0 without friction). k_t > k_n only
+  // for nu < 0 (docs/physics.md §3).
+  double critical_dt_s = 0;
+  bool tangential_mode_limits = false;  // k_t > k_n: the tangential mode sets critical_dt_s
 };
 
 struct DerivedScales {
