@@ -22,16 +22,18 @@ struct BatchChecks {
 };
 
 // "At rest" at check k (k >= 1) by the criterion's thresholds without its window and minimum time: the mean
-// kinetic energy per particle below kinetic_energy_per_mgd, and the floor force changed by at most
+// kinetic energy per particle below kinetic_energy_per_mgd, the floor force changed by at most
 // force_tolerance of the mean of the two checks since the previous check (the force balance seen over one
-// check interval, the shortest window the criterion can have). Returns the index of the first such check.
+// check interval, the shortest window the criterion can have), and floor and wall carrying at least half the
+// weight (SettleCriterion::kSupportedWeightFraction). Returns the index of the first such check.
 inline std::optional<std::size_t> first_rest(const BatchChecks& b, const dem::SettleSettings& s) {
   for (std::size_t k = 1; k < b.checks.size(); ++k) {
     const dem::SettleCheck& now = b.checks[k];
     const double before = b.checks[k - 1].floor_force_N;
     const double mean = 0.5 * (now.floor_force_N + before);
     if (now.energy_per_mgd < s.kinetic_energy_per_mgd &&
-        std::abs(now.floor_force_N - before) <= s.force_tolerance * std::abs(mean))
+        std::abs(now.floor_force_N - before) <= s.force_tolerance * std::abs(mean) &&
+        now.supported_force_N >= dem::SettleCriterion::kSupportedWeightFraction * now.weight_N)
       return k;
   }
   return std::nullopt;
@@ -45,7 +47,8 @@ inline std::optional<std::size_t> replay_acceptance(const BatchChecks& b, const 
   dem::SettleCriterion criterion(settings, dt_s);
   for (std::size_t k = 0; k < b.checks.size(); ++k) {
     const dem::SettleCheck& c = b.checks[k];
-    if (criterion.accepts(c.time_s, c.elapsed_s, c.energy_per_mgd, c.floor_force_N)) return k;
+    if (criterion.accepts(c.time_s, c.elapsed_s, c.energy_per_mgd, c.floor_force_N, c.supported_force_N, c.weight_N))
+      return k;
   }
   return std::nullopt;
 }

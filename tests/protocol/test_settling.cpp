@@ -2,6 +2,8 @@
 //   * a sphere dropped onto the floor meets the criterion (feeding.settle) after at least min_time and well
 //     before max_time, and is then at rest on the floor: its floor force is its weight;
 //   * spheres still in free fall cannot meet it: settle stops at max_time and says so;
+//   * nor can a sphere at the top of a bounce (floor force steadily 0): floor and wall must carry half the
+//     weight;
 //   * the run loop's hook runs after every check interval, and an exception from it (how a SIGTERM stops a
 //     run) stops the settling at once, with no further steps.
 #include <gtest/gtest.h>
@@ -44,6 +46,47 @@ TEST(Settling, ADroppedSphereSettlesOnTheFloorUnderItsWeight) {
   // or still bouncing is not.
   const double weight = system.particles().mass[0] * scene.system.gravity_m_s2.norm();
   EXPECT_NEAR(dem::boundary_forces(system).floor_force_z_N, weight, scene.feeding.settle.force_tolerance * weight);
+}
+
+// One sphere fed into the D = 0.016 cylinder (dem run's first batch: seed 1, one particle) bounces on the
+// floor. At the top of a bounce it has almost no kinetic energy and its floor force has been 0, which the
+// steadiness test took as steady (0 <= tol * 0): it was recorded as settled at t = 0.052 s in the air. The
+// floor must carry at least half its weight (SettleCriterion::kSupportedWeightFraction): settled, it is on
+// the floor under its weight, to the criterion's force tolerance, at every seed.
+TEST(Settling, ASphereAtTheTopOfABounceIsNotSettled) {
+  const dem::Scene scene = base_cylinder({"container.diameter=0.016"});
+  for (std::uint64_t seed : {1, 2, 3, 4}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    dem::System system = dem::make_system(scene);
+    system.prepare();
+    const dem::Rng rng = dem::make_rng(seed);
+    dem::insert_batch(system, scene, rng.get(), 1);
+    const dem::SettleResult r = dem::settle(system, scene, [] {});
+    ASSERT_TRUE(r.settled) << "not settled after " << r.time_s << " s";
+    const double weight = system.particles().mass[0] * scene.system.gravity_m_s2.norm();
+    EXPECT_NEAR(dem::boundary_forces(system).floor_force_z_N, weight, scene.feeding.settle.force_tolerance * weight);
+  }
+}
+
+// The criterion itself: a steady floor force of 0 with no kinetic energy is not rest while the particles
+// weigh something; floor and wall together carrying the weight is, and half of it is the bound.
+TEST(Settling, TheCriterionNeedsFloorAndWallToCarryHalfTheWeight) {
+  dem::SettleSettings s;
+  s.min_time_s = 0;
+  s.window_s = 0.01;
+  const double dt = 1e-5, weight = 2.0;
+  auto after_window = [&](double floor_N, double supported_N) {
+    dem::SettleCriterion criterion(s, dt);
+    bool accepted = false;
+    for (int k = 0; k <= 10; ++k)
+      accepted = criterion.accepts(0.002 * k, 0.002 * k, 0.0, floor_N, supported_N, weight);
+    return accepted;
+  };
+  EXPECT_FALSE(after_window(0.0, 0.0));                 // in the air
+  EXPECT_TRUE(after_window(2.0, 2.0));                  // on the floor
+  EXPECT_TRUE(after_window(0.5, 2.0));                  // mostly on the wall (Janssen)
+  EXPECT_TRUE(after_window(1.0, 1.0));                  // half: the bound itself
+  EXPECT_FALSE(after_window(0.999, 0.999));
 }
 
 TEST(Settling, FallingSpheresReachTheTimeLimitUnsettled) {

@@ -33,6 +33,8 @@ struct SettleCheck {
   std::uint64_t step = 0;       // System::step_count() after the interval
   std::uint64_t rebuilds = 0;   // NeighborList::builds() after the interval
   bool accepted = false;        // the criterion held at this check (settle() returns settled)
+  double supported_force_N = 0; // floor plus side-wall force on the packing, z components
+  double weight_N = 0;          // the packing's weight, total mass times -g_z
 };
 
 class FeedingObserver {

@@ -8,7 +8,8 @@
 
 namespace dem {
 
-bool SettleCriterion::accepts(double time_s, double elapsed_s, double energy_per_mgd, double floor_force_N) {
+bool SettleCriterion::accepts(double time_s, double elapsed_s, double energy_per_mgd, double floor_force_N,
+                              double supported_force_N, double weight_N) {
   const SettleSettings& c = settings_;
   window_.emplace_back(time_s, floor_force_N);
   // Keep the samples of the last `window` seconds plus the newest one at or before its start.
@@ -25,7 +26,10 @@ bool SettleCriterion::accepts(double time_s, double elapsed_s, double energy_per
     const double mean = sum / static_cast<double>(window_.size());
     steady = hi - lo <= c.force_tolerance * std::abs(mean);
   }
-  return elapsed_s >= c.min_time_s && energy_per_mgd < c.kinetic_energy_per_mgd && steady;
+  // The floor force's steadiness alone holds for a floor force that stays 0 (hi - lo <= tol |mean| is
+  // 0 <= 0): a particle in the air is not at rest.
+  const bool supported = supported_force_N >= kSupportedWeightFraction * weight_N;
+  return elapsed_s >= c.min_time_s && energy_per_mgd < c.kinetic_energy_per_mgd && steady && supported;
 }
 
 double kinetic_energy_per_mgd(const System& system, const Scene& scene) {
@@ -42,6 +46,11 @@ SettleResult settle(System& system, const Scene& scene, const std::function<void
   const auto steps_per_check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.check_interval_s / dt)));
   const double t0 = system.time_s();
   SettleCriterion criterion(c, dt);
+  // The particles' weight (their masses do not change while they settle); -g_z, as the floor and wall
+  // forces are z components.
+  double mass = 0;
+  for (std::size_t i = 0; i < system.particles().size(); ++i) mass += system.particles().mass[i];
+  const double weight = -mass * scene.system.gravity_m_s2.z();
   for (;;) {
     {
       const ObservedPhase steps(observer, FeedingPhase::Steps);
@@ -51,12 +60,14 @@ SettleResult settle(System& system, const Scene& scene, const std::function<void
     const ObservedPhase checks(observer, FeedingPhase::SettleChecks);
     after_each_interval();
     const double elapsed = system.time_s() - t0;
-    const double force = boundary_forces(system).floor_force_z_N;
+    const BoundaryForces boundary = boundary_forces(system);
+    const double force = boundary.floor_force_z_N;
+    const double supported = boundary.floor_force_z_N + boundary.wall_force_z_N;
     const double energy = kinetic_energy_per_mgd(system, scene);
-    const bool accepted = criterion.accepts(system.time_s(), elapsed, energy, force);
+    const bool accepted = criterion.accepts(system.time_s(), elapsed, energy, force, supported, weight);
     if (observer != nullptr)
-      observer->settle_check(
-          {system.time_s(), elapsed, energy, force, system.step_count(), system.neighbors().builds(), accepted});
+      observer->settle_check({system.time_s(), elapsed, energy, force, system.step_count(),
+                              system.neighbors().builds(), accepted, supported, weight});
     if (accepted) return {true, elapsed};
     if (elapsed >= c.max_time_s) return {false, elapsed};
   }

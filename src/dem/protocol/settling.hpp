@@ -19,16 +19,26 @@ struct SettleResult {
 
 // The settling criterion of one batch, fed one check after another. Settled once, at least
 // feeding.settle.min_time after the start: the mean kinetic energy per particle is below
-// kinetic_energy_per_mgd (in units of m g d), and the floor force has varied by at most force_tolerance of
-// its mean over the last feeding.settle.window. settle() feeds it the running system's values; a replay of
+// kinetic_energy_per_mgd (in units of m g d), the floor force has varied by at most force_tolerance of
+// its mean over the last feeding.settle.window, and the floor and side wall together carry at least half
+// the packing's weight (kSupportedWeightFraction; a packing at rest carries all of it, while a sphere at
+// the top of a bounce has a floor force steadily 0 and no kinetic energy). settle() feeds it the running
+// system's values; a replay of
 // recorded checks with other settings (bench/fill_profile: what a shorter window would cost) gives the check
 // at which the batch would have been accepted, since the trajectory up to that check does not depend on
 // the criterion.
 class SettleCriterion {
  public:
+  // The share of the weight that floor and wall must carry: at rest they carry all of it (docs/physics.md
+  // §4, V11, to 0.1%), so half separates a resting packing from one whose particles are in the air.
+  static constexpr double kSupportedWeightFraction = 0.5;
+
   SettleCriterion(const SettleSettings& settings, double dt_s) : settings_(settings), dt_s_(dt_s) {}
-  // One check at absolute simulated time `time_s`, `elapsed_s` after the batch's settling began.
-  bool accepts(double time_s, double elapsed_s, double energy_per_mgd, double floor_force_N);
+  // One check at absolute simulated time `time_s`, `elapsed_s` after the batch's settling began;
+  // `supported_force_N` is the floor's plus the side wall's force on the particles (z), `weight_N` their
+  // weight.
+  bool accepts(double time_s, double elapsed_s, double energy_per_mgd, double floor_force_N,
+               double supported_force_N, double weight_N);
 
  private:
   SettleSettings settings_;

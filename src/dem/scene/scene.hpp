@@ -20,8 +20,9 @@ struct ExplicitParticle {
   double radius_m = 0;
 };
 
-// Settling criterion of one batch (docs/physics.md §4 "at rest"): mean kinetic energy per particle below a
-// threshold in units of m g d, and the bottom force steady to a relative tolerance over a window.
+// Settling criterion of one batch (docs/scene.md, feeding.settle): mean kinetic energy per particle below a
+// threshold in units of m g d, the bottom force steady to a relative tolerance over a window, and floor and
+// wall carrying at least half the weight (protocol/settling.hpp).
 struct SettleSettings {
   double kinetic_energy_per_mgd = 1e-4;
   double force_tolerance = 1e-3;  // relative change of the floor force over the window
