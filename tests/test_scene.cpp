@@ -210,6 +210,16 @@ TEST(Scene, ListedPositionsMustLieInsideThePeriodicBox) {
   expect_error(box + "particles: {list: [{position: [0, -0.0101, 0.001]}]}", "particles.list[0].position", "y = -0.0101 m");
 }
 
+// A sample interval below the step writes a snapshot every step: dem check and dem run warn.
+TEST(Scene, SampleIntervalBelowTheStepIsWarned) {
+  const auto warnings = scene_warnings(parse("time: {step: 1.0e-5}\noutput: {sample_interval: 1.0e-6}"));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("output.sample_interval"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("every step"), std::string::npos) << warnings[0];
+  EXPECT_TRUE(scene_warnings(parse("time: {step: 1.0e-5}\noutput: {sample_interval: 1.0e-5}")).empty());
+  EXPECT_TRUE(scene_warnings(parse("time: {step: 1.0e-5}")).empty());
+}
+
 TEST(Scene, OverridesEditTheTree) {
   YAML::Node root = YAML::Load("time: {step: 1.0e-5}\nparticles: {list: [{position: [0, 0, 0.01]}]}");
   apply_override(root, "time.duration=0.5");

@@ -81,6 +81,7 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
   if (scales.dt_over_rayleigh > 0.3)
     std::cerr << "warning: time.step is " << scales.dt_over_rayleigh
               << " Rayleigh times; above 0.3 T_R contacts are poorly resolved\n";
+  for (const std::string& w : dem::scene_warnings(scene)) std::cerr << "warning: " << w << "\n";
   return 0;
 }
 
@@ -130,6 +131,7 @@ int plain_run(const dem::Scene& scene, dem::RunFile& out, int threads, bool quie
 int run_command(const std::string& scene_path, const std::vector<std::string>& overrides, const std::string& out_path,
                 int threads, bool quiet, dem::ResumeMode resume) {
   const dem::Scene scene = dem::load_scene(scene_path, overrides);
+  for (const std::string& w : dem::scene_warnings(scene)) std::cerr << "dem: warning: " << w << "\n";
   if (threads > 0) omp_set_num_threads(threads);
   const int used_threads = omp_get_max_threads();
   int code = 0;

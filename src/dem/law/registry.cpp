@@ -7,7 +7,9 @@ namespace dem {
 namespace {
 
 // ---------------------------------------------------------------- the registry: one line per law
-// (The first of each kind is the scene's default: docs/scene.md.)
+// (The order is that of the names in error messages, not the defaults: the scene's defaults are
+// ContactModelSettings' in law/contact_models.hpp, viscoelastic, mindlin_deresiewicz and own_omega, and
+// the first rolling law, none, is not the default.)
 std::vector<NormalLawEntry>& normal_registry() {
   static std::vector<NormalLawEntry> laws = {
       normal_law_entry<HertzViscoelastic>(),

@@ -46,6 +46,13 @@ void read_contact(MapReader c, ContactModelSettings& s) {
   c.finish();
 }
 
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
 void read_settle(MapReader m, SettleSettings& s) {
   s.kinetic_energy_per_mgd = m.number("kinetic_energy", s.kinetic_energy_per_mgd, positive(), "m g d per particle");
   s.force_tolerance = m.number("force_tolerance", s.force_tolerance, positive(), "1");
@@ -53,16 +60,12 @@ void read_settle(MapReader m, SettleSettings& s) {
   s.min_time_s = m.number("min_time", s.min_time_s, non_negative(), "s");
   s.max_time_s = m.number("max_time", s.max_time_s, positive(), "s");
   s.check_interval_s = m.number("check_interval", s.check_interval_s, positive(), "s");
+  // The two keys conflict: either may be the one to change (a --set of one meets the other's default).
   if (s.max_time_s < s.min_time_s)
-    m.fail("max_time", std::to_string(s.max_time_s), "a time >= settle.min_time (" + std::to_string(s.min_time_s) + " s)");
+    m.fail("max_time", fmt(s.max_time_s) + " s", "a time >= " + m.key_path("min_time") + " = " + fmt(s.min_time_s) +
+                           " s (" + m.key_path("min_time") + " and " + m.key_path("max_time") +
+                           " conflict: raise max_time or lower min_time)");
   m.finish();
-}
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
 }
 
 
@@ -133,7 +136,8 @@ void read_container(MapReader c, Scene& s, double max_radius) {
       c.fail("period_z", fmt(period_z), "0 when container.floor is true (a floor cannot be periodic in z)");
     box.set_period(Vec3(sides[0], sides[1], period_z));
   } else if (c.has("box") || c.has("period_z")) {
-    c.fail(c.has("box") ? "box" : "period_z", "a value", "no box unless container.side is periodic");
+    const std::string key = c.has("box") ? "box" : "period_z";
+    c.fail(key, c.value_text(key), "no " + key + " unless container.side is periodic (it is " + side + ")");
   }
   c.finish();
 }
@@ -147,9 +151,11 @@ void read_feeding(MapReader f, Scene& s) {
   FeedingSettings& fd = s.feeding;
   fd.enabled = f.has("particles") || f.has("fill_height");
   if (f.has("particles") && f.has("fill_height"))
-    f.fail("fill_height", "a value", "either feeding.particles or feeding.fill_height, not both");
+    f.fail("fill_height", f.value_text("fill_height"),
+           "either feeding.particles or feeding.fill_height, not both (feeding.particles is " + f.value_text("particles") + ")");
   if (f.has("batches") && f.has("batch_size"))
-    f.fail("batch_size", "a value", "either feeding.batches or feeding.batch_size, not both");
+    f.fail("batch_size", f.value_text("batch_size"),
+           "either feeding.batches or feeding.batch_size, not both (feeding.batches is " + f.value_text("batches") + ")");
   fd.total_particles = f.integer("particles", 0, 1, 10'000'000);
   fd.fill_height_m = f.number("fill_height", 0.0, positive(), "m");
   fd.batch_size = f.integer("batch_size", 0, 1, 10'000'000);
@@ -157,10 +163,11 @@ void read_feeding(MapReader f, Scene& s) {
     if (fd.batch_size == 0)
       f.fail("fill_height", fmt(fd.fill_height_m), "a feeding.batch_size to go with it (batches of that size are fed until the free surface reaches the height)");
     if (f.has("batches"))
-      f.fail("batches", "a value", "no feeding.batches with feeding.fill_height (batches of feeding.batch_size are fed until the height is reached; bound them with feeding.max_batches)");
+      f.fail("batches", f.value_text("batches"), "no feeding.batches with feeding.fill_height (batches of feeding.batch_size are fed until the height is reached; bound them with feeding.max_batches)");
     fd.batches = f.integer("max_batches", 1000, 1, 100'000);
   } else {
-    if (f.has("max_batches")) f.fail("max_batches", "a value", "max_batches only with feeding.fill_height");
+    if (f.has("max_batches"))
+      f.fail("max_batches", f.value_text("max_batches"), "feeding.max_batches only with feeding.fill_height");
     if (fd.batch_size > 0) {
       fd.batches = (fd.total_particles + fd.batch_size - 1) / fd.batch_size;
     } else {
@@ -333,6 +340,15 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   } catch (const SceneError& e) {
     throw SceneError(path + ": " + e.what());
   }
+}
+
+std::vector<std::string> scene_warnings(const Scene& s) {
+  std::vector<std::string> warnings;
+  // Snapshots are taken at whole steps, at least one step apart (docs/scene.md, output.sample_interval).
+  if (!s.feeding.enabled && s.output.sample_interval_s > 0 && s.output.sample_interval_s < s.system.dt_s)
+    warnings.push_back("output.sample_interval is " + fmt(s.output.sample_interval_s) + " s, below time.step = " +
+                       fmt(s.system.dt_s) + " s: a snapshot is written every step");
+  return warnings;
 }
 
 namespace {

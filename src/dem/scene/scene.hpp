@@ -83,6 +83,9 @@ struct Scene {
 Scene parse_scene(const YAML::Node& root);
 // Reads a scene file, applies "key.path=value" overrides, parses and validates it.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// What a valid scene does that it probably does not mean, one line each (dem check and dem run print them
+// as warnings): an output.sample_interval below time.step (a snapshot every step).
+std::vector<std::string> scene_warnings(const Scene& scene);
 // The resolved scene as YAML (every key, defaults filled in): parse_scene(scene_to_yaml(s)) reproduces s.
 std::string scene_to_yaml(const Scene& scene);
 

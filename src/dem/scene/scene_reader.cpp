@@ -29,6 +29,21 @@ NumberRule in_half_open(double lo, double hi) {
 }
 
 namespace {
+// A parsed node keeps the style it was written in, and the emitter follows it over YAML::Flow: a list written
+// one element per line would be quoted over several lines.
+void set_flow_style(YAML::Node node) {
+  if (node.IsSequence()) {
+    node.SetStyle(YAML::EmitterStyle::Flow);
+    for (YAML::Node element : node) set_flow_style(element);
+  } else if (node.IsMap()) {
+    node.SetStyle(YAML::EmitterStyle::Flow);
+    for (auto kv : node) {
+      set_flow_style(kv.first);
+      set_flow_style(kv.second);
+    }
+  }
+}
+
 // A quoted scalar ("1e-5", '3') or one tagged !!str is a string, whatever it spells: yaml-cpp gives a quoted
 // scalar the non-specific tag "!" and a plain one "?" (nodes built in code have no tag).
 bool is_string_scalar(const YAML::Node& n) {
@@ -44,8 +59,12 @@ std::string typed_value_text(const YAML::Node& n) {
 std::string yaml_value_text(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "(nothing)";
   if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  YAML::Node copy = YAML::Clone(node);
+  set_flow_style(copy);
   YAML::Emitter e;
-  e << YAML::Flow << node;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << copy;
   return e.c_str();
 }
 
@@ -64,6 +83,10 @@ void MapReader::fail(const std::string& key, const std::string& value, const std
 bool MapReader::has(const std::string& key) const {
   asked_.insert(key);
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+std::string MapReader::value_text(const std::string& key) const {
+  return yaml_value_text(node_.IsMap() ? node_[key] : YAML::Node());
 }
 
 MapReader MapReader::map(const std::string& key) {

@@ -50,6 +50,8 @@ class MapReader {
   std::vector<double> numbers(const std::string& key, const NumberRule& rule, const std::string& unit);
   // A list of maps; each element is read by `read(element_reader, index)`.
   void list_of_maps(const std::string& key, const std::function<void(MapReader&, std::size_t)>& read);
+  // The value of a key as messages quote it (yaml_value_text), for errors about keys that conflict.
+  std::string value_text(const std::string& key) const;
   // Throws for any key of this map that was not read, whatever its value (null too), unless it is null and
   // was asked about (has()): a typo with an empty value is an unknown key.
   void finish() const;
@@ -64,7 +66,7 @@ class MapReader {
   mutable std::set<std::string> asked_;  // keys has() was asked about
 };
 
-std::string yaml_value_text(const YAML::Node& node);  // how a value is quoted in error messages
+std::string yaml_value_text(const YAML::Node& node);  // how a value is quoted in error messages, on one line
 // A map key as messages name it: its text if it is a scalar, else its value text on one line ("[a]").
 std::string yaml_key_text(const YAML::Node& key);
 
