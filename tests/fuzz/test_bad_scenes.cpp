@@ -78,6 +78,53 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"unknown_model", "contact: {normal: {model: hooke}}\n",
                  {"contact.normal.model", "viscoelastic", "restitution"}},
         BadScene{"duplicate_key", "seed: 1\nseed: 2\n", {"'seed'", "twice"}},
+        // A key that is not a scalar is named by its text (it aborted the program: YAML::TypedBadConversion).
+        BadScene{"non_scalar_key", "? [a]\n: 2\n", {"'[a]'", "unknown key"}},
+        BadScene{"non_scalar_nested_key", "time:\n  ? {x: 1}\n  : 2\n", {"'time.{x: 1}'", "unknown key"}},
+        // Typos with an empty (null) value are unknown keys too (they passed).
+        BadScene{"typo_with_empty_value", "time:\n  step: 1.0e-5\n  duraton:\n", {"'time.duraton'", "unknown key"}},
+        BadScene{"typo_map_with_empty_value", "particles:\n  materail:\n", {"'particles.materail'", "unknown key"}},
+        BadScene{"typo_set_to_null", "walls: {material: {frcition: null}}\n", {"'walls.material.frcition'", "unknown key"}},
+        // A quoted number is a string (docs/scene.md: a string where a number is expected is refused).
+        BadScene{"quoted_number", "time: {step: \"1e-5\"}\n", {"'time.step'", "'1e-5'", "quoted", "a number > 0"}},
+        BadScene{"single_quoted_number", "particles: {density: '2500'}\n", {"'particles.density'", "quoted"}},
+        BadScene{"quoted_integer", "seed: \"3\"\n", {"'seed'", "quoted", "an integer"}},
+        BadScene{"quoted_boolean", "time: {allow_unstable: \"true\"}\n", {"'time.allow_unstable'", "quoted", "true or false"}},
+        BadScene{"quoted_vector_element", "gravity: [0, 0, \"-9.81\"]\n", {"'gravity'", "quoted", "3 finite numbers"}},
+        BadScene{"quoted_list_element", "output: {sample_times: [0.1, \"0.2\"]}\n", {"'output.sample_times[1]'", "quoted"}},
+        BadScene{"str_tagged_number", "time: {step: !!str 1e-5}\n", {"'time.step'", "a string"}},
+        // A listed particle outside the periodic box [-L/2, L/2) is refused (it was wrapped silently), naming
+        // the particle and the coordinate; the upper edge L/2 is outside, the lower edge -L/2 inside.
+        BadScene{"outside_the_periodic_box",
+                 "container: {side: periodic, box: [0.01, 0.01]}\nparticles:\n  list:\n    - {position: [0.5, 0, 0.001]}\n",
+                 {"'particles.list[0].position'", "x = 0.5 m", "[-0.005, 0.005)", "container.box"}},
+        BadScene{"on_the_upper_edge_of_the_periodic_box",
+                 "container: {side: periodic, box: [0.01, 0.01]}\nparticles:\n  list:\n"
+                 "    - {position: [-0.005, 0, 0.001]}\n    - {position: [0, 0.005, 0.001]}\n",
+                 {"'particles.list[1].position'", "y = 0.005 m", "container.box"}},
+        BadScene{"outside_the_periodic_z_period",
+                 "container: {floor: false, side: periodic, box: [0.01, 0.01], period_z: 0.01}\ngravity: [0, 0, 0]\n"
+                 "particles:\n  list:\n    - {position: [0, 0, 0.006]}\n",
+                 {"'particles.list[0].position'", "z = 0.006 m", "container.period_z"}},
+        // Inputs each in range whose derived scales are not finite: the mass underflows to 0 and the
+        // stability limit was nan, which `dt >= limit` let pass.
+        BadScene{"derived_scales_not_finite", "particles: {diameter: 1.0e-200}\n",
+                 {"'particles.diameter' = 1e-200 m", "stability limit of time.step (s) = ", "nan", "not finite"}},
+        BadScene{"derived_scales_not_finite_even_if_unstable_allowed",
+                 "time: {allow_unstable: true}\nparticles: {diameter: 1.0e-200}\n", {"'particles.diameter'", "not finite"}},
+        // Conflicting keys name both, with their values and units.
+        BadScene{"settle_times_conflict", "feeding: {settle: {min_time: 3}}\n",
+                 {"'feeding.settle.max_time'", "got 2 s", "feeding.settle.min_time = 3 s", "conflict"}},
+        BadScene{"particles_and_fill_height",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 100, fill_height: 0.05, batch_size: 10}\n",
+                 {"'feeding.fill_height'", "got '0.05'", "feeding.particles is '100'"}},
+        BadScene{"batches_and_batch_size",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 100, batches: 4, batch_size: 10}\n",
+                 {"'feeding.batch_size'", "got '10'", "feeding.batches is '4'"}},
+        BadScene{"box_without_periodic", "container: {side: cylinder, diameter: 0.02, box: [0.01, 0.01]}\n",
+                 {"'container.box'", "got [0.01, 0.01]", "it is cylinder"}},
+        // A value written over several lines is quoted on one line.
+        BadScene{"block_list_quoted_inline", "time:\n  step:\n    - 1\n    - 2\n", {"'time.step'", "got [1, 2], expected"}},
         BadScene{"empty_file", "", {"empty"}},
         BadScene{"only_a_comment", "# nothing here\n", {"empty"}},
         BadScene{"a_list_not_a_map", "- seed\n- 1\n", {"a map of keys"}},

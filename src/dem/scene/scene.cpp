@@ -46,6 +46,13 @@ void read_contact(MapReader c, ContactModelSettings& s) {
   c.finish();
 }
 
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
 void read_settle(MapReader m, SettleSettings& s) {
   s.kinetic_energy_per_mgd = m.number("kinetic_energy", s.kinetic_energy_per_mgd, positive(), "m g d per particle");
   s.force_tolerance = m.number("force_tolerance", s.force_tolerance, positive(), "1");
@@ -53,16 +60,12 @@ void read_settle(MapReader m, SettleSettings& s) {
   s.min_time_s = m.number("min_time", s.min_time_s, non_negative(), "s");
   s.max_time_s = m.number("max_time", s.max_time_s, positive(), "s");
   s.check_interval_s = m.number("check_interval", s.check_interval_s, positive(), "s");
+  // The two keys conflict: either may be the one to change (a --set of one meets the other's default).
   if (s.max_time_s < s.min_time_s)
-    m.fail("max_time", std::to_string(s.max_time_s), "a time >= settle.min_time (" + std::to_string(s.min_time_s) + " s)");
+    m.fail("max_time", fmt(s.max_time_s) + " s", "a time >= " + m.key_path("min_time") + " = " + fmt(s.min_time_s) +
+                           " s (" + m.key_path("min_time") + " and " + m.key_path("max_time") +
+                           " conflict: raise max_time or lower min_time)");
   m.finish();
-}
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
 }
 
 
@@ -133,7 +136,8 @@ void read_container(MapReader c, Scene& s, double max_radius) {
       c.fail("period_z", fmt(period_z), "0 when container.floor is true (a floor cannot be periodic in z)");
     box.set_period(Vec3(sides[0], sides[1], period_z));
   } else if (c.has("box") || c.has("period_z")) {
-    c.fail(c.has("box") ? "box" : "period_z", "a value", "no box unless container.side is periodic");
+    const std::string key = c.has("box") ? "box" : "period_z";
+    c.fail(key, c.value_text(key), "no " + key + " unless container.side is periodic (it is " + side + ")");
   }
   c.finish();
 }
@@ -147,9 +151,11 @@ void read_feeding(MapReader f, Scene& s) {
   FeedingSettings& fd = s.feeding;
   fd.enabled = f.has("particles") || f.has("fill_height");
   if (f.has("particles") && f.has("fill_height"))
-    f.fail("fill_height", "a value", "either feeding.particles or feeding.fill_height, not both");
+    f.fail("fill_height", f.value_text("fill_height"),
+           "either feeding.particles or feeding.fill_height, not both (feeding.particles is " + f.value_text("particles") + ")");
   if (f.has("batches") && f.has("batch_size"))
-    f.fail("batch_size", "a value", "either feeding.batches or feeding.batch_size, not both");
+    f.fail("batch_size", f.value_text("batch_size"),
+           "either feeding.batches or feeding.batch_size, not both (feeding.batches is " + f.value_text("batches") + ")");
   fd.total_particles = f.integer("particles", 0, 1, 10'000'000);
   fd.fill_height_m = f.number("fill_height", 0.0, positive(), "m");
   fd.batch_size = f.integer("batch_size", 0, 1, 10'000'000);
@@ -157,10 +163,11 @@ void read_feeding(MapReader f, Scene& s) {
     if (fd.batch_size == 0)
       f.fail("fill_height", fmt(fd.fill_height_m), "a feeding.batch_size to go with it (batches of that size are fed until the free surface reaches the height)");
     if (f.has("batches"))
-      f.fail("batches", "a value", "no feeding.batches with feeding.fill_height (batches of feeding.batch_size are fed until the height is reached; bound them with feeding.max_batches)");
+      f.fail("batches", f.value_text("batches"), "no feeding.batches with feeding.fill_height (batches of feeding.batch_size are fed until the height is reached; bound them with feeding.max_batches)");
     fd.batches = f.integer("max_batches", 1000, 1, 100'000);
   } else {
-    if (f.has("max_batches")) f.fail("max_batches", "a value", "max_batches only with feeding.fill_height");
+    if (f.has("max_batches"))
+      f.fail("max_batches", f.value_text("max_batches"), "feeding.max_batches only with feeding.fill_height");
     if (fd.batch_size > 0) {
       fd.batches = (fd.total_particles + fd.batch_size - 1) / fd.batch_size;
     } else {
@@ -218,6 +225,20 @@ void check_explicit_particles(const Scene& s) {
       throw SceneError("scene key '" + key + "': got " + pos + ", expected a centre inside the cylinder (radius " +
                        fmt(box.cylinder_radius_m) + " m) by at least " + fmt(1 - kMaxInitialOverlap) +
                        " radius (an initial wall overlap of at most " + fmt(100 * kMaxInitialOverlap) + "% of the radius)");
+    // A periodic box spans [-L/2, L/2) in each periodic direction; a listed position outside it is an error,
+    // not wrapped into the box silently.
+    for (int a = 0; a < 3; ++a) {
+      const double length = box.period_m[a];
+      if (!(length > 0)) continue;
+      const double x = q.position_m[a];
+      if (!(x >= -0.5 * length && x < 0.5 * length)) {
+        static const char* const kAxis[] = {"x", "y", "z"};
+        throw SceneError("scene key '" + key + "': got " + pos + ", expected " + kAxis[a] + " = " + fmt(x) +
+                         " m inside the periodic box, [" + fmt(-0.5 * length) + ", " + fmt(0.5 * length) +
+                         ") m (" + (a < 2 ? "container.box" : "container.period_z") +
+                         "); listed particles must lie inside the container");
+      }
+    }
   }
   // Pairs: O(n^2) over the explicit list (a few hundred particles at most; a scene's list is stored whole
   // in the run file).
@@ -235,14 +256,52 @@ void check_explicit_particles(const Scene& s) {
     }
 }
 
-// Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced.
+// The derived scales must be finite numbers > 0: inputs that are each in range can still overflow or
+// underflow in them (particles.diameter = 1e-200 m gives a sphere mass of 0 kg and a stability limit of nan,
+// which no time step is below). Refused even with time.allow_unstable: such a scene has no scales to run at.
+void check_derived_scales(const Scene& s, const DerivedScales& sc) {
+  const std::pair<const char*, double> scales[] = {
+      {"stability limit of time.step (s)", sc.critical_dt_s},
+      {"Rayleigh time (s)", sc.rayleigh_time_s},
+      {"particle-particle effective mass (kg)", sc.particle_particle.mass_eff_kg},
+      {"particle-particle Hertz constant (N/m^1.5)", sc.particle_particle.hertz_constant},
+      {"particle-particle collision time (s)", sc.particle_particle.collision_time_s},
+      {"particle-particle maximum overlap (m)", sc.particle_particle.max_overlap_m},
+      {"particle-wall effective mass (kg)", sc.particle_wall.mass_eff_kg},
+      {"particle-wall Hertz constant (N/m^1.5)", sc.particle_wall.hertz_constant},
+      {"particle-wall collision time (s)", sc.particle_wall.collision_time_s},
+      {"particle-wall maximum overlap (m)", sc.particle_wall.max_overlap_m},
+  };
+  std::string bad;
+  for (const auto& [name, value] : scales)
+    if (!(std::isfinite(value) && value > 0)) bad += (bad.empty() ? "" : ", ") + std::string(name) + " = " + fmt(value);
+  if (!std::isfinite(sc.static_floor_overlap_m))
+    bad += (bad.empty() ? "" : ", ") + std::string("static floor overlap (m) = ") + fmt(sc.static_floor_overlap_m);
+  if (bad.empty()) return;
+  const Material& p = s.system.particle_material;
+  const Material& w = s.system.wall_material;
+  throw SceneError(
+      "scene keys 'particles.diameter' = " + fmt(s.particle_diameter_m) + " m (smallest radius " +
+      fmt(2 * sc.particle_particle.radius_eff_m) + " m, with particles.diameter_spread = " + fmt(s.diameter_spread) +
+      " and the particles.list radii), 'particles.density' = " + fmt(s.particle_density_kg_m3) +
+      " kg/m^3, 'particles.material.youngs_modulus' = " + fmt(p.youngs_modulus_Pa) +
+      " Pa, 'particles.material.poisson_ratio' = " + fmt(p.poisson_ratio) + ", 'walls.material.youngs_modulus' = " +
+      fmt(w.youngs_modulus_Pa) + " Pa, 'walls.material.poisson_ratio' = " + fmt(w.poisson_ratio) +
+      ", 'check.impact_speed' = " + fmt(s.impact_speed_m_s) + " m/s and 'gravity' give derived scales that are not " +
+      "finite numbers > 0: " + bad + "; expected inputs whose derived scales (docs/physics.md §3) are finite");
+}
+
+// Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced. Written as
+// !(dt < limit) so that a limit that is not a number refuses every step (derived scales that are not finite
+// are refused before).
 void check_time_step(const Scene& s) {
   const DerivedScales sc = derived_scales(s);
-  if (s.system.dt_s >= sc.critical_dt_s && !s.allow_unstable_dt) {
+  check_derived_scales(s, sc);
+  if (!(s.system.dt_s < sc.critical_dt_s) && !s.allow_unstable_dt) {
     throw SceneError("scene key 'time.step': got " + fmt(s.system.dt_s) + " s, expected a step below the stability limit " +
-                     fmt(sc.critical_dt_s) + " s (2/omega of the stiffest contact at check.impact_speed = " +
-                     fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " + fmt(sc.rayleigh_time_s) +
-                     " s); set time.allow_unstable: true to run anyway");
+                     fmt(sc.critical_dt_s) + " s (2/omega of the stiffest contact mode, normal or tangential, at " +
+                     "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " +
+                     fmt(sc.rayleigh_time_s) + " s); set time.allow_unstable: true to run anyway");
   }
 }
 }  // namespace
@@ -281,6 +340,15 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   } catch (const SceneError& e) {
     throw SceneError(path + ": " + e.what());
   }
+}
+
+std::vector<std::string> scene_warnings(const Scene& s) {
+  std::vector<std::string> warnings;
+  // Snapshots are taken at whole steps, at least one step apart (docs/scene.md, output.sample_interval).
+  if (!s.feeding.enabled && s.output.sample_interval_s > 0 && s.output.sample_interval_s < s.system.dt_s)
+    warnings.push_back("output.sample_interval is " + fmt(s.output.sample_interval_s) + " s, below time.step = " +
+                       fmt(s.system.dt_s) + " s: a snapshot is written every step");
+  return warnings;
 }
 
 namespace {

@@ -20,8 +20,9 @@ struct ExplicitParticle {
   double radius_m = 0;
 };
 
-// Settling criterion of one batch (docs/physics.md §4 "at rest"): mean kinetic energy per particle below a
-// threshold in units of m g d, and the bottom force steady to a relative tolerance over a window.
+// Settling criterion of one batch (docs/scene.md, feeding.settle): mean kinetic energy per particle below a
+// threshold in units of m g d, the bottom force steady to a relative tolerance over a window, and floor and
+// wall carrying at least half the weight (protocol/settling.hpp).
 struct SettleSettings {
   double kinetic_energy_per_mgd = 1e-4;
   double force_tolerance = 1e-3;  // relative change of the floor force over the window
@@ -82,6 +83,9 @@ struct Scene {
 Scene parse_scene(const YAML::Node& root);
 // Reads a scene file, applies "key.path=value" overrides, parses and validates it.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// What a valid scene does that it probably does not mean, one line each (dem check and dem run print them
+// as warnings): an output.sample_interval below time.step (a snapshot every step).
+std::vector<std::string> scene_warnings(const Scene& scene);
 // The resolved scene as YAML (every key, defaults filled in): parse_scene(scene_to_yaml(s)) reproduces s.
 std::string scene_to_yaml(const Scene& scene);
 

@@ -28,13 +28,47 @@ NumberRule in_half_open(double lo, double hi) {
   return {[=](double v) { return v > lo && v <= hi; }, "a number in (" + fmt(lo) + ", " + fmt(hi) + "]"};
 }
 
+namespace {
+// A parsed node keeps the style it was written in, and the emitter follows it over YAML::Flow: a list written
+// one element per line would be quoted over several lines.
+void set_flow_style(YAML::Node node) {
+  if (node.IsSequence()) {
+    node.SetStyle(YAML::EmitterStyle::Flow);
+    for (YAML::Node element : node) set_flow_style(element);
+  } else if (node.IsMap()) {
+    node.SetStyle(YAML::EmitterStyle::Flow);
+    for (auto kv : node) {
+      set_flow_style(kv.first);
+      set_flow_style(kv.second);
+    }
+  }
+}
+
+// A quoted scalar ("1e-5", '3') or one tagged !!str is a string, whatever it spells: yaml-cpp gives a quoted
+// scalar the non-specific tag "!" and a plain one "?" (nodes built in code have no tag).
+bool is_string_scalar(const YAML::Node& n) {
+  return n.IsScalar() && (n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str");
+}
+
+// The value as a message about a number or a boolean quotes it: a quoted string says so.
+std::string typed_value_text(const YAML::Node& n) {
+  return yaml_value_text(n) + (is_string_scalar(n) ? " (quoted: a string)" : "");
+}
+}  // namespace
+
 std::string yaml_value_text(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "(nothing)";
   if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  YAML::Node copy = YAML::Clone(node);
+  set_flow_style(copy);
   YAML::Emitter e;
-  e << YAML::Flow << node;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << copy;
   return e.c_str();
 }
+
+std::string yaml_key_text(const YAML::Node& key) { return key.IsScalar() ? key.Scalar() : yaml_value_text(key); }
 
 MapReader::MapReader(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
@@ -47,7 +81,12 @@ void MapReader::fail(const std::string& key, const std::string& value, const std
 }
 
 bool MapReader::has(const std::string& key) const {
+  asked_.insert(key);
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+std::string MapReader::value_text(const std::string& key) const {
+  return yaml_value_text(node_.IsMap() ? node_[key] : YAML::Node());
 }
 
 MapReader MapReader::map(const std::string& key) {
@@ -57,7 +96,7 @@ MapReader MapReader::map(const std::string& key) {
 
 namespace {
 bool parse_double(const YAML::Node& n, double& out) {
-  if (!n.IsScalar()) return false;
+  if (!n.IsScalar() || is_string_scalar(n)) return false;  // "1e-5" is a string (docs/scene.md)
   const std::string& s = n.Scalar();
   // yaml-cpp accepts YAML's .inf/.nan spellings; we reject non-finite values below anyway.
   try {
@@ -81,7 +120,7 @@ double MapReader::required_number(const std::string& key, const NumberRule& rule
   if (!has(key)) fail(key, "(nothing)", rule.expected + units + "; the key is required");
   double v = 0;
   const YAML::Node n = node_[key];
-  if (!parse_double(n, v)) fail(key, yaml_value_text(n), rule.expected + units);
+  if (!parse_double(n, v)) fail(key, typed_value_text(n), rule.expected + units);
   if (!std::isfinite(v)) fail(key, yaml_value_text(n), "a finite number" + units);
   if (!rule.ok(v)) fail(key, yaml_value_text(n), rule.expected + units);
   return v;
@@ -94,10 +133,10 @@ std::int64_t MapReader::integer(const std::string& key, std::int64_t fallback, s
   const std::string expected = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   std::int64_t v = 0;
   try {
-    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "not scalar");
+    if (!n.IsScalar() || is_string_scalar(n)) throw YAML::Exception(YAML::Mark(), "not a plain scalar");
     v = n.as<std::int64_t>();
   } catch (const YAML::Exception&) {
-    fail(key, yaml_value_text(n), expected);
+    fail(key, typed_value_text(n), expected);
   }
   if (v < min || v > max) fail(key, yaml_value_text(n), expected);
   return v;
@@ -107,12 +146,12 @@ bool MapReader::boolean(const std::string& key, bool fallback) {
   read_.insert(key);
   if (!has(key)) return fallback;
   const YAML::Node n = node_[key];
-  if (n.IsScalar()) {
+  if (n.IsScalar() && !is_string_scalar(n)) {
     const std::string& s = n.Scalar();
     if (s == "true") return true;
     if (s == "false") return false;
   }
-  fail(key, yaml_value_text(n), "true or false");
+  fail(key, typed_value_text(n), "true or false");
 }
 
 std::string MapReader::choice(const std::string& key, const std::string& fallback,
@@ -137,7 +176,9 @@ Vec3 MapReader::vec3(const std::string& key, const Vec3& fallback, const std::st
   Vec3 v;
   for (std::size_t a = 0; a < 3; ++a) {
     double x = 0;
-    if (!parse_double(n[a], x) || !std::isfinite(x)) fail(key, yaml_value_text(n), expected);
+    if (!parse_double(n[a], x) || !std::isfinite(x))
+      fail(key, yaml_value_text(n) + (is_string_scalar(n[a]) ? " (element " + std::to_string(a) + " quoted: a string)" : ""),
+           expected);
     v[static_cast<int>(a)] = x;
   }
   return v;
@@ -153,7 +194,7 @@ std::vector<double> MapReader::numbers(const std::string& key, const NumberRule&
   for (std::size_t k = 0; k < n.size(); ++k) {
     double x = 0;
     if (!parse_double(n[k], x) || !std::isfinite(x) || !rule.ok(x))
-      fail(key + "[" + std::to_string(k) + "]", yaml_value_text(n[k]), rule.expected + " (" + unit + ")");
+      fail(key + "[" + std::to_string(k) + "]", typed_value_text(n[k]), rule.expected + " (" + unit + ")");
     out.push_back(x);
   }
   return out;
@@ -174,9 +215,13 @@ void MapReader::list_of_maps(const std::string& key, const std::function<void(Ma
 void MapReader::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
-    if (kv.second.IsNull()) continue;  // "key: null" (or --set key=null) means the key is absent
-    if (!read_.count(key)) throw SceneError("scene key '" + key_path(key) + "': unknown key (see docs/scene.md)");
+    // A key that is not a scalar (`? [a]`) is named by its text, as reject_duplicates names it.
+    const std::string key = yaml_key_text(kv.first);
+    if (read_.count(key)) continue;
+    // "key: null" (or --set key=null) means the key is absent, for a key this map knows: a typo is unknown
+    // whatever its value, "duraton:" included.
+    if (kv.second.IsNull() && asked_.count(key)) continue;
+    throw SceneError("scene key '" + key_path(key) + "': unknown key (see docs/scene.md)");
   }
 }
 
@@ -236,7 +281,7 @@ void reject_duplicates(const YAML::Node& n, const std::string& path, const std::
   if (n.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : n) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : yaml_value_text(kv.first);
+      const std::string key = yaml_key_text(kv.first);
       const std::string key_path = path.empty() ? key : path + "." + key;
       if (!seen.insert(key).second) throw SceneError(file + ": scene key '" + key_path + "' appears twice");
       reject_duplicates(kv.second, key_path, file);
