@@ -85,11 +85,16 @@ for ax, out in zip(axes.flat, outputs):
     fx = [p[0] for p in front]
     fy = [min(p[1], top) for p in front]
     ax.step(fx, fy, where="post", color="0.3", lw=1, ls="--", label="Pareto front")
-    # Labels only where they say something: the points on the front and those that are not safe.
+    # Labels only where they say something: the points on the front, those that are not safe, and those not
+    # resolved that stand off the reference (error above 1 sigma). The not-resolved points at the reference's
+    # cost and error (the repeats knob, settings that reuse its runs) are told apart by their marks: labelled,
+    # they ran into one another there.
     annotations = []
     for c, x, y, o in drawn:
         same_as_reference = c["kind"] != "run" and c["knob"] != "repeats" and o["error"] < 0.05
-        if ((x, o["error"]) in front and not same_as_reference) or o["verdict"] != "safe":
+        on_front = (x, o["error"]) in front and not same_as_reference and c["knob"] != "repeats"
+        off_reference = o["verdict"] == "not resolved" and o["error"] >= 1.0
+        if on_front or o["verdict"] == "not safe" or off_reference:
             annotations.append(ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points"))
     annotations_to_separate.append(annotations)
     # A log axis only where the costs span a decade; a narrower range on a log axis shows a single tick label.
