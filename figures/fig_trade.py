@@ -130,15 +130,16 @@ for ax in list(axes.flat)[len(outputs) + 1:]:
     ax.axis("off")
 fig.tight_layout()
 # Point labels near the reference ran into each other ("repeats=3" over "E_k=0.001"): with the layout final,
-# each label that overlaps one already placed in its panel moves down a line, up to three times.
+# each label that overlaps one already placed in its panel moves a line up (first: most of them sit at error
+# ~0, where a line down runs into the tick labels), then further up, then down.
 renderer = fig.canvas.get_renderer()
 for annotations in annotations_to_separate:
     placed = []
     for ann in annotations:
-        for shift in range(1, 4):
+        for offset in [(3, 9), (3, 16), (3, 23), (3, -5)]:
             box = ann.get_window_extent(renderer)
             if not any(box.overlaps(p) for p in placed):
                 break
-            ann.xyann = (3, 2 - 7 * shift)
+            ann.xyann = offset
         placed.append(ann.get_window_extent(renderer))
 save(fig, snakemake)
