@@ -545,6 +545,13 @@ def macros(result, params):
             f"other output ({', '.join(heading[k] for k in judged_keys) or 'none'})." if unresolved else ""),
         "TradeUnresolvedAbstract": (f" ({', '.join(unresolved)}, which the reference does not resolve, not judged)"
                                     if unresolved else ""),
+        # The rest of the settings, so that the abstract's counts add up to TradeVariations.
+        "TradeOtherAbstract": "".join(
+            f"; {n} {what}" for n, what in [
+                (len(by("unstable")), "blew up"),
+                (len(by("unsettled")), "did not settle"),
+                (len(by("not judged")), "(the repeats knob) " + ("is" if len(by("not judged")) == 1 else "are")
+                 + " not judged")] if n),
         "TradeUnsettledList": ", ".join(f"{name_of(c)} ({c['unsettled_batches']} batches)"
                                         for c in variations.values() if c["unsettled_batches"]) or "none",
         "TradeCostlierSentence": (
@@ -560,7 +567,7 @@ def macros(result, params):
         "TradeResumedSentence": (
             f"Runs of {names(resumed_cases)} were resumed from a checkpoint: their CPU time counts only the last "
             r"segment, so those cases have no CPU saving ($^\S$ in the table)." if resumed_cases else ""),
-        "TradeResumedList": ", ".join(f"{name_of(c)} ({c['resumed_runs']} runs)"
+        "TradeResumedList": ", ".join(f"{name_of(c)} ({c['resumed_runs']} run{'' if c['resumed_runs'] == 1 else 's'})"
                                       for c in variations.values() if c["kind"] == "run" and c["resumed_runs"]) or "none",
         "TradeBestSavingSentence": (
             f"the largest measured saving among the safe settings that run their own simulations is that of "

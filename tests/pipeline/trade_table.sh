@@ -185,6 +185,10 @@ check("safe list", macros.get("TradeSafeList"),
       r"settling $t_\mathrm{max}$ (s) = 1")
 check("not safe count", macros.get("TradeNotSafeCount"), "1")
 check("not resolved count", macros.get("TradeNotResolvedCount"), "4")
+# The abstract's counts add up to every setting: safe, not safe, not resolved and the rest (TradeOtherAbstract).
+others = sum(int(n) for n in re.findall(r"; (\d+) ", macros.get("TradeOtherAbstract", "")))
+check("abstract counts add up", str(int(macros["TradeSafeCount"]) + int(macros["TradeNotSafeCount"])
+                                    + int(macros["TradeNotResolvedCount"]) + others), macros.get("TradeVariations"))
 check("not safe list (no unstable case in it)", macros.get("TradeNotSafeList"), r"$\Delta t/T_R$ = 0.6")
 check("unstable list", macros.get("TradeUnstableList"), r"$\Delta t/T_R$ = 1.5")
 check("not resolved list", macros.get("TradeNotResolvedList"),
@@ -192,7 +196,7 @@ check("not resolved list", macros.get("TradeNotResolvedList"),
 check("costlier list", macros.get("TradeCostlierList"), r"$\Delta t/T_R$ = 0.2, fill height $H/d$ = 90")
 check("physical list", macros.get("TradePhysicalList"), r"$\mu_r$ ($\mu$m) = 6")
 check("resumed list", macros.get("TradeResumedList"),
-      r"settling $t_\mathrm{max}$ (s) = 0.5 (1 runs), settling $t_\mathrm{max}$ (s) = 1 (1 runs)")
+      r"settling $t_\mathrm{max}$ (s) = 0.5 (1 run), settling $t_\mathrm{max}$ (s) = 1 (1 run)")
 # ke0.01 is safe and saves particle-steps, but its CPU saving is within the scatter: not the best saving.
 check("best saving sentence", macros.get("TradeBestSavingSentence"),
       r"the largest measured saving among the safe settings that run their own simulations is that of "
