@@ -518,3 +518,19 @@ TEST(PairSweep, LanesGiveTheScalarTestsResultsAtEverySimdLevel) {
 
 }  // namespace
 }  // namespace dem
+
+// The lane tests above skip the levels this CPU lacks, by best_simd_level(): if detection broke and reported
+// a lower level, they would skip instead of fail. So the detected level is checked against the CPU's own flags
+// (GCC's __builtin_cpu_supports, independent of Highway): AVX3 needs AVX-512 F, VL, DQ and BW, AVX2 needs AVX2
+// and FMA (Highway's targets, step/contact_batch.hpp). On a machine with none of them the baseline is right.
+#if defined(DEM_HAVE_X86_SIMD_LEVELS)
+TEST(SimdDetection, TheBestLevelIsWhatTheCpuFlagsSay) {
+  __builtin_cpu_init();
+  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  using dem::SimdLevel;
+  const SimdLevel expected = avx512 && avx2 ? SimdLevel::Avx512 : avx2 ? SimdLevel::Avx2 : SimdLevel::Baseline;
+  EXPECT_EQ(dem::simd_level_name(dem::best_simd_level()), std::string(dem::simd_level_name(expected)));
+}
+#endif

@@ -341,7 +341,10 @@ InclineResult incline(double mu) {
 
 TEST(Extremes, FrictionlessSphereSlidesWithGSinTheta) {
   const InclineResult r = incline(0.0);
-  EXPECT_NEAR(r.accel / (kGravity * 0.5), 1.0, 5e-3);
+  // The floor pushes along z only and nothing acts along x but gravity's g sin(theta): the velocity gains
+  // exactly g sin(theta) dt a step, up to the rounding of ~1200 additions (and of the clock): 1e-9 is far
+  // above that and far below any force the step could add by mistake.
+  EXPECT_NEAR(r.accel / (kGravity * 0.5), 1.0, 1e-9);
   EXPECT_EQ(r.spin, 0.0);  // no tangential force, no torque: exactly no spin
 }
 
@@ -428,6 +431,10 @@ TEST(Extremes, SmallestContainerBalancesTheWeight) {
   for (std::size_t k = 0; k < mass.size(); ++k) {
     SCOPED_TRACE(k);
     EXPECT_EQ(settled[k], 1);
+    // At rest the supports carry the weight, F_floor + F_wall = m (g - a_cm): the criterion accepted the batch
+    // with the floor force steady to 1e-3 of its mean over its window and the kinetic energy below 1e-4 m g d a
+    // sphere, so what is left is the ringing of the column, below 1e-3 of the weight; 5e-3 allows five times it
+    // and fails for a batch accepted in flight (the floor then carries nothing).
     EXPECT_NEAR((bottom[k] + wall[k]) / (mass[k] * kGravity), 1.0, 5e-3);
   }
 }

@@ -140,7 +140,13 @@ TEST(Scene, UnstableStepIsRefusedUnlessAllowed) {
 // 0.95 of the normal mode's limit (which passed, and blew up a fill: tests/test_extremes.cpp) is refused.
 TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialSprings) {
   const DerivedScales paper = derived_scales(parse("time: {step: 1.0e-5}"));
-  EXPECT_EQ(paper.critical_dt_s, 0.0001014552534469444);
+  for (const ContactScales* c : {&paper.particle_particle, &paper.particle_wall}) {
+    // The normal mode's 2/omega, omega^2 = (3/2) k_H sqrt(delta_max) / m* (docs/physics.md §3); only rounding
+    // separates the two sides (a few ulp of each square root).
+    const double normal_limit = 2.0 / std::sqrt(1.5 * c->hertz_constant * std::sqrt(c->max_overlap_m) / c->mass_eff_kg);
+    EXPECT_NEAR(c->critical_dt_s / normal_limit, 1.0, 1e-13);
+  }
+  EXPECT_EQ(paper.critical_dt_s, std::min(paper.particle_particle.critical_dt_s, paper.particle_wall.critical_dt_s));
   EXPECT_FALSE(paper.particle_particle.tangential_mode_limits);
   EXPECT_FALSE(paper.particle_wall.tangential_mode_limits);
 

@@ -103,6 +103,15 @@ double mean_of(std::initializer_list<double> v) {
   return sum / static_cast<double>(v.size());
 }
 
+// sd / sqrt(n), the sd with n - 1 in the denominator: the repeat summary's standard error.
+double standard_error_of(std::initializer_list<double> v) {
+  const double m = mean_of(v);
+  double ss = 0;
+  for (double x : v) ss += (x - m) * (x - m);
+  const double n = static_cast<double>(v.size());
+  return std::sqrt(ss / (n - 1)) / std::sqrt(n);
+}
+
 // Three repeats whose own fits resolve the decay and a fourth whose longer decay its fit does not (the paper
 // profile's D12 k_wall: 14.3, 14.0, 13.0 and 24.3 d). The case's decay is the mean of all four estimates, with
 // the four's scatter as its error; the mean of the three alone (the majority rule of before) dropped the
@@ -120,7 +129,8 @@ TEST(CaseSummary, TheDecayIsTheMeanOfEveryRepeatsEstimate) {
   EXPECT_NEAR(s.at("k_inf").at("value").get<double>(), mean_of({0.70, 0.69, 0.71, 0.70}), 1e-15);
   EXPECT_NEAR(s.at("k_drop").at("value").get<double>(), mean_of({0.98, 1.08, 1.10, 0.95}) - 0.70, 1e-12);
   // Its error is the four estimates' scatter (sd/sqrt(4)), not any one fit's.
-  EXPECT_NEAR(s.at("decay_length_m").at("std_error").get<double>(), 0.00527, 5e-5);
+  EXPECT_NEAR(s.at("decay_length_m").at("std_error").get<double>(), standard_error_of({0.0286, 0.0280, 0.0260, 0.0486}),
+              1e-15);
 }
 
 // Four repeats none of whose own fits resolves the decay, but whose estimates agree (the paper profile's D8):
@@ -131,7 +141,7 @@ TEST(CaseSummary, RepeatsThatAgreeResolveADecayNoSingleFitResolves) {
   const json s = stress_ratio_summary(repeats, "k_wall");
   EXPECT_EQ(s.at("repeats_resolved"), 0);
   EXPECT_EQ(s.at("status"), "resolved");
-  EXPECT_NEAR(s.at("decay_length_m").at("value").get<double>(), 0.03075, 1e-12);
+  EXPECT_NEAR(s.at("decay_length_m").at("value").get<double>(), mean_of({0.021, 0.039, 0.024, 0.039}), 1e-15);
 }
 
 // Estimates that scatter over zero (95 % interval of the four: 0.038 +- 0.075 m) are not a resolved decay,
