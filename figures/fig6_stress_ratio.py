@@ -61,7 +61,7 @@ for ax in axes[:, 0]:
     ax.set_ylabel(r"stress ratio $k$")
 for ax in axes[:, 2]:
     ax.legend(fontsize=6.5, loc="upper right")
-axes[0, 0].set_ylim(0, 2.0)
+axes[0, 0].set_ylim(0.4, 1.8)  # the data's range (0 to 2 squashed the four friction cases into one band)
 axes[0, 0].set_xlim(left=0)
 fig.tight_layout()
 save(fig, snakemake)

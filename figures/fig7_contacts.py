@@ -98,6 +98,7 @@ ax_phi.set_ylabel(r"packing fraction $\phi$")
 ax_phi.grid(False)
 ax_z.set_xlabel(r"depth below the surface $s/d$")
 ax_z.set_ylabel("coordination number $Z$")
-ax_z.legend(handles=[h_z, h_phi], fontsize=6, loc="lower right")
+# Above the axes: inside, the box covered the deepest packing-fraction points.
+ax_z.legend(handles=[h_z, h_phi], fontsize=6, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False)
 fig.tight_layout()
 save(fig, snakemake)

@@ -17,6 +17,18 @@ snakemake = globals()["snakemake"]
 runs = snakemake.input.runs
 labels = snakemake.params.labels
 fig, axes = plt.subplots(1, len(runs), figsize=(3.2 * len(runs), 6.4), squeeze=False)
+
+
+def cut_stress(path):
+    """sigma_zz of the particles in the vertical cut |y| < d/2 of one run."""
+    with h5py.File(path, "r") as f:
+        d = f["material"].attrs["particle_diameter_m"]
+        return f["particles/stress_Pa"][:, 8][np.abs(f["particles/position_m"][:, 1]) < 0.5 * d]
+
+
+# One colour scale for every panel (each panel's own 98th percentile made one colour two stresses, 4500 and
+# 3600 Pa at the top of the two bars): the largest of the panels' 98th percentiles.
+stress_top = max(np.percentile(cut_stress(path), 98) for path in runs)
 for ax, path, label in zip(axes[0], runs, labels):
     with h5py.File(path, "r") as f:
         x = f["particles/position_m"][()]
@@ -32,7 +44,7 @@ for ax, path, label in zip(axes[0], runs, labels):
     patches = [Circle((px / d, pz / d), s / d) for px, pz, s in zip(x[cut, 0], x[cut, 2], section)]
     coll = PatchCollection(patches, cmap="viridis", linewidths=0.2, edgecolors="k")
     coll.set_array(szz[cut])
-    coll.set_clim(0, np.percentile(szz[cut], 98))
+    coll.set_clim(0, stress_top)
     ax.add_collection(coll)
     pair = cj >= 0
     in_cut = pair & cut[ci] & cut[np.where(pair, cj, 0)]

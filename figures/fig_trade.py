@@ -94,7 +94,8 @@ for ax, out in zip(axes.flat, outputs):
         same_as_reference = c["kind"] != "run" and c["knob"] != "repeats" and o["error"] < 0.05
         on_front = (x, o["error"]) in front and not same_as_reference and c["knob"] != "repeats"
         off_reference = o["verdict"] == "not resolved" and o["error"] >= 1.0
-        if on_front or o["verdict"] == "not safe" or off_reference:
+        on_the_star = abs(x / points[0][0] - 1) < 0.15 and o["error"] < 0.3  # printed over the reference's star
+        if (on_front and not on_the_star) or o["verdict"] == "not safe" or off_reference:
             annotations.append(ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points"))
     annotations_to_separate.append(annotations)
     # A log axis only where the costs span a decade; a narrower range on a log axis shows a single tick label.
@@ -106,10 +107,10 @@ for ax, out in zip(axes.flat, outputs):
     else:
         ax.xaxis.set_major_locator(MaxNLocator(5))
     ax.margins(x=0.15)
-    ax.set_ylim(-0.05 * top, top * 1.05)
+    ax.set_ylim(-0.05 * top, top * 1.15)  # room above the marks drawn at the top edge, for their labels
     ax.set_xlabel(r"cost: particle-steps of the case's runs ($10^9$)")
     ax.set_ylabel(r"error $/\,\sigma_\mathrm{repeat}$")
-    ax.set_title(out["label"], fontsize=9)
+    ax.set_title(out["label"], fontsize=9, pad=8)
 # The last panel: the legend of the knobs and of the marks.
 legend_ax = axes.flat[len(outputs)]
 legend_ax.axis("off")
