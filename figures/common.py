@@ -20,6 +20,14 @@ plt.rcParams.update({
     "figure.dpi": 150, "savefig.dpi": 200, "axes.grid": True, "grid.alpha": 0.3, "lines.linewidth": 1.2,
 })
 COLORS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+BASE_CASE_COLOR = "black"
+
+
+def case_color(case, k):
+    """The colour of the k-th case of a series: black for the base case, which both the diameter and the
+    friction series hold (by its position it was red in one panel and orange in the other), else the k-th
+    colour of the cycle."""
+    return BASE_CASE_COLOR if case.get("base") else COLORS[k % len(COLORS)]
 
 
 def read_run(path, profile_path=None):

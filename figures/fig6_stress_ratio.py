@@ -10,7 +10,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import COLORS, case_label, has_estimates, mean_sd, plt, read_json, read_run, save, stress_ratio_curve
+from common import case_color, case_label, has_estimates, mean_sd, plt, read_json, read_run, save, stress_ratio_curve
 
 snakemake = globals()["snakemake"]
 ratios = ("k_mean", "k_rr", "k_wall")
@@ -39,7 +39,7 @@ for row, cases, title in zip(axes, series, row_titles):
         min_depth = result.get("settings", {}).get("min_profile_depth_m", 0.0) or 0.0
         d = runs[0]["material"]["particle_diameter_m"]
         depth, _ = mean_sd([r["profile"]["branch"]["depth_m"] for r in runs])
-        color = COLORS[k % len(COLORS)]
+        color = case_color(case, k)
         for ax, ratio in zip(row, ratios):
             kv, kv_sd = mean_sd([r["profile"]["branch"][ratio] for r in runs])
             keep = (depth > 0) & np.isfinite(kv)

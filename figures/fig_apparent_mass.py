@@ -9,7 +9,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import COLORS, case_label, plt, read_json, save
+from common import case_color, case_label, plt, read_json, save
 
 snakemake = globals()["snakemake"]
 fig, axes = plt.subplots(1, 2, figsize=(6.4, 2.9), sharey=True)
@@ -22,7 +22,7 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
         fill = np.array(am["fill_mass_kg"]["value"], dtype=float) / m_final
         ratio = np.array(am["apparent_over_fill_mass"]["value"], dtype=float)
         ratio_se = np.array([np.nan if e is None else e for e in am["apparent_over_fill_mass"]["std_error"]], dtype=float)
-        color = COLORS[k % len(COLORS)]
+        color = case_color(case, k)
         n = fit["summary"]["n_repeats"]
         ax.errorbar(fill, ratio * fill, yerr=ratio_se * fill if n > 1 else None, fmt="o", ms=3.2, color=color,
                     label=f"{case_label(case)} ($n = {n}$)")

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import COLORS, case_label, has_estimates, mean_sd, model_curve, plt, read_json, read_run, save, \
+from common import case_color, case_label, has_estimates, mean_sd, model_curve, plt, read_json, read_run, save, \
     weight_per_area
 
 snakemake = globals()["snakemake"]
@@ -19,7 +19,7 @@ for k, case in enumerate(snakemake.params.cases):
     h, _ = mean_sd([r["batches"]["fill_height_m"] for r in runs])
     s, s_sd = mean_sd([r["batches"]["bottom_stress_Pa"] for r in runs])
     w, _ = mean_sd([weight_per_area(r) for r in runs])
-    color = COLORS[k % len(COLORS)]
+    color = case_color(case, k)
     ax.errorbar(h / d, s, yerr=s_sd if len(runs) > 1 else None, fmt="o", ms=3.5, color=color, label=case_label(case),
                 zorder=3)
     ax.plot(h / d, w, "-", color=color, lw=0.7, alpha=0.6)

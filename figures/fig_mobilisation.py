@@ -8,7 +8,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import COLORS, case_label, plt, read_json, save
+from common import case_color, case_label, plt, read_json, save
 
 snakemake = globals()["snakemake"]
 d = snakemake.params.particle_diameter_m
@@ -17,7 +17,7 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
                           (axes[1], snakemake.params.friction_series, "frictions")):
     for k, case in enumerate(series):
         fit = read_json(case["fit"])
-        color = COLORS[k % len(COLORS)]
+        color = case_color(case, k)
         coulomb = fit["summary"]["wall"]["coulomb_fraction"]["value"]
         label = case_label(case) + ("" if coulomb is None else f"; at Coulomb limit: {coulomb:.2g}")  # 2 significant digits: 0.0045, not 0.00
         for r, rep in enumerate(fit["repeats"]):

@@ -205,7 +205,7 @@ def case_info(name):
     label = (f"periodic {c['diameter_d']:g} d" if c["kind"] == "periodic"
              else f"D = {c['diameter_d']:g} d, μ = {c['friction']:g}" + (", deep" if c["kind"] == "deep" else ""))
     return dict(name=name, label=label, kind=c["kind"], diameter_d=c["diameter_d"], friction=c["friction"],
-                particles=c["particles"],
+                particles=c["particles"], base=(name == f"D{P['base_diameter_d']:g}"),
                 runs=[f"{OUT}/runs/{name}/seed{s}.h5" for s in SEEDS],
                 profiles=[f"{OUT}/profiles/{name}/seed{s}-h{SLAB_HEIGHT_D:g}d.h5" for s in SEEDS],
                 fit=f"{OUT}/fits/{name}.json")
