@@ -1,18 +1,42 @@
 """Figs. 2 and 4: bottom stress against fill height for a series of cases (diameters or frictions), mean over
 the repeats with their standard deviation as error bars, the weight of the grains over the floor area
 (the bottom stress if the wall carried nothing: what the bottom stress would be without the Janssen effect),
-and the pooled Janssen and modified Janssen fits, drawn only over the fill heights they were fitted on."""
+and the pooled Janssen and modified Janssen fits, drawn only over the fill heights they were fitted on.
+
+The stress axis ends a little above the measured points and the fits: the weight lines leave the figure at its
+top once the wall carries a part of the weight (they rise to 5-6 times the saturated stress in the paper
+profile, which squeezed the measured curves, the figure's subject, into the bottom fifth). The cases' legend lies
+above the axes, where it hides no point, and names only the parameter that varies within the series."""
 import sys
 
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import case_color, case_label, has_estimates, mean_sd, model_curve, plt, read_json, read_run, save, \
+from common import case_color, has_estimates, mean_sd, model_curve, plt, read_json, read_run, save, \
     weight_per_area
 
 snakemake = globals()["snakemake"]
-fig, ax = plt.subplots(figsize=(4.4, 3.5))
-for k, case in enumerate(snakemake.params.cases):
+cases = snakemake.params.cases
+
+
+def series_labels(cases):
+    """Legend labels naming what varies within the series, and the legend's title naming what is fixed."""
+    diameters = {c["diameter_d"] for c in cases}
+    frictions = {c["friction"] for c in cases}
+    deep = lambda c: ", deep fill" if c.get("kind") == "deep" else ""  # noqa: E731
+    if len(frictions) == 1:
+        labels = [rf"$D = {c['diameter_d']:g}\,d${deep(c)}" for c in cases]
+        return labels, rf"$\mu = {next(iter(frictions)):g}$"
+    if len(diameters) == 1:
+        labels = [rf"$\mu = {c['friction']:g}${deep(c)}" for c in cases]
+        return labels, rf"$D = {next(iter(diameters)):g}\,d$"
+    return [rf"$D = {c['diameter_d']:g}\,d$, $\mu = {c['friction']:g}${deep(c)}" for c in cases], None
+
+
+labels, title = series_labels(cases)
+fig, ax = plt.subplots(figsize=(4.4, 3.6))
+top = 0.0  # the largest measured point (mean + sd) or fitted value drawn
+for k, case in enumerate(cases):
     runs = [read_run(p) for p in case["runs"]]
     fit = read_json(case["fit"])["pooled"]["fits"]["bottom"]
     d = runs[0]["material"]["particle_diameter_m"]
@@ -20,23 +44,37 @@ for k, case in enumerate(snakemake.params.cases):
     s, s_sd = mean_sd([r["batches"]["bottom_stress_Pa"] for r in runs])
     w, _ = mean_sd([weight_per_area(r) for r in runs])
     color = case_color(case, k)
-    ax.errorbar(h / d, s, yerr=s_sd if len(runs) > 1 else None, fmt="o", ms=3.5, color=color, label=case_label(case),
+    ax.errorbar(h / d, s, yerr=s_sd if len(runs) > 1 else None, fmt="o", ms=3.5, color=color, label=labels[k],
                 zorder=3)
+    top = max(top, np.nanmax(s + s_sd))
     ax.plot(h / d, w, "-", color=color, lw=0.7, alpha=0.6)
     # The fits cover the measured fill heights only: no curve below the first batch or beyond the last.
     z = np.linspace(h.min(), h.max(), 120)
     if has_estimates(fit.get("janssen", {}), "lambda_m", "weight_density_Pa_m"):
-        ax.plot(z / d, model_curve(fit["janssen"], z), "--", color=color, lw=1)
+        curve = model_curve(fit["janssen"], z)
+        ax.plot(z / d, curve, "--", color=color, lw=1)
+        top = max(top, np.nanmax(curve))
     preferred = fit.get("selection", {}).get("preferred", "janssen")
     modified = preferred if preferred != "janssen" else "modified_hydrostatic"
     if has_estimates(fit.get(modified, {}), "lambda_m", "weight_density_Pa_m", "hydrostatic_depth_m"):
-        ax.plot(z / d, model_curve(fit[modified], z), ":", color=color, lw=1.2)
-ax.plot([], [], "-", color="0.4", lw=0.7, label="weight / floor area")
-ax.plot([], [], "k--", lw=1, label="Janssen fit")
-ax.plot([], [], "k:", lw=1.2, label="modified Janssen fit")
+        curve = model_curve(fit[modified], z)
+        ax.plot(z / d, curve, ":", color=color, lw=1.2)
+        top = max(top, np.nanmax(curve))
 ax.set_xlabel(r"fill height $H/d$")
 ax.set_ylabel(r"bottom stress $\sigma_z$ (Pa)")
 ax.set_xlim(left=0)
-ax.set_ylim(bottom=0)
-ax.legend(ncol=1, loc="upper left", framealpha=0.9, fontsize=6.5)
+ax.set_ylim(0, 1.3 * top)
+ax.annotate(r"weight / floor area $\uparrow$", xy=(0.03, 0.96), xycoords="axes fraction", ha="left", va="top",
+            fontsize=6.5, color="0.35")
+# Two legends: the cases above the axes (titled with what the series keeps fixed), the line styles inside at
+# the lower right, below the saturated stresses, where no point or fit lies.
+styles = [ax.plot([], [], "-", color="0.4", lw=0.7)[0], ax.plot([], [], "k--", lw=1)[0],
+          ax.plot([], [], "k:", lw=1.2)[0]]
+# (the styles' legend is the extra artist: the figure's tight bounding box counts the axes' own legend, the
+# cases' one outside the axes, but not an added one)
+ax.add_artist(ax.legend(styles, ["weight / floor area", "Janssen fit", "modified Janssen fit"], loc="lower right",
+                        fontsize=6.5, framealpha=0.9))
+handles, _ = ax.get_legend_handles_labels()
+ax.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 1.01), ncol=3, fontsize=6.5, title=title,
+          title_fontsize=7, framealpha=0.9, columnspacing=1.0, handletextpad=0.4)
 save(fig, snakemake)
