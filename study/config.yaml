@@ -29,8 +29,9 @@ profiles:
     deep_batches: 16
     settle_max_time_s: 2.0
   quick:
-    description: "the same cases scaled down: D = 6-12 d, fill 40 d (deep 80 d), two repeats; about 3 minutes on 2 cores with AVX-512 (2026-12-23), longer on older machines"
-    repeats: 2
+    description: "the same cases scaled down: D = 6-12 d, fill 40 d (deep 80 d), three repeats; about 4 minutes on 2 cores with AVX-512 (2026-12-24), longer on older machines"
+    repeats: 3                  # three, not two: with two the repeats' 95 % intervals take t = 12.7 and a
+                                # quarter of the case summaries' quantities were not resolved (t = 4.3 with three)
     base_diameter_d: 8
     diameters_d: [6, 8, 10, 12]
     frictions: [0.25, 0.3, 0.4, 0.5]
