@@ -36,6 +36,7 @@ def series_labels(cases):
 labels, title = series_labels(cases)
 fig, ax = plt.subplots(figsize=(4.4, 3.6))
 top = 0.0  # the largest measured point (mean + sd) or fitted value drawn
+weight_lines = []  # (H/d, weight per area, colour), drawn once the axis' top is known
 for k, case in enumerate(cases):
     runs = [read_run(p) for p in case["runs"]]
     fit = read_json(case["fit"])["pooled"]["fits"]["bottom"]
@@ -47,7 +48,7 @@ for k, case in enumerate(cases):
     ax.errorbar(h / d, s, yerr=s_sd if len(runs) > 1 else None, fmt="o", ms=3.5, color=color, label=labels[k],
                 zorder=3)
     top = max(top, np.nanmax(s + s_sd))
-    ax.plot(h / d, w, "-", color=color, lw=0.7, alpha=0.6)
+    weight_lines.append((h / d, w, color))
     # The fits cover the measured fill heights only: no curve below the first batch or beyond the last.
     z = np.linspace(h.min(), h.max(), 120)
     if has_estimates(fit.get("janssen", {}), "lambda_m", "weight_density_Pa_m"):
@@ -60,12 +61,28 @@ for k, case in enumerate(cases):
         curve = model_curve(fit[modified], z)
         ax.plot(z / d, curve, ":", color=color, lw=1.2)
         top = max(top, np.nanmax(curve))
+y_top = 1.3 * top
+exits = []  # H/d where each weight line meets the axis' top
+for x, w, color in weight_lines:
+    # Each weight line ends where it meets the axis' top (interpolated), instead of being left to the clip
+    # path: a PDF viewer at low resolution drew the clipped rest above the axes.
+    inside = np.flatnonzero(w <= y_top)
+    if not inside.size:
+        continue
+    last = inside[-1]
+    xs, ws = list(x[:last + 1]), list(w[:last + 1])
+    if last + 1 < len(w):
+        xs.append(x[last] + (y_top - w[last]) * (x[last + 1] - x[last]) / (w[last + 1] - w[last]))
+        ws.append(y_top)
+        exits.append(xs[-1])
+    ax.plot(xs, ws, "-", color=color, lw=0.7, alpha=0.6)
 ax.set_xlabel(r"fill height $H/d$")
 ax.set_ylabel(r"bottom stress $\sigma_z$ (Pa)")
 ax.set_xlim(left=0)
-ax.set_ylim(0, 1.3 * top)
-ax.annotate(r"weight / floor area $\uparrow$", xy=(0.03, 0.96), xycoords="axes fraction", ha="left", va="top",
-            fontsize=6.5, color="0.35")
+ax.set_ylim(0, y_top)
+if exits:  # the label beside the lines where they leave, right of the last one
+    ax.annotate(r"$\uparrow$ weight / floor area", xy=(max(exits), 0.97 * y_top), xytext=(4, 0),
+                textcoords="offset points", ha="left", va="top", fontsize=6.5, color="0.35")
 # Two legends: the cases above the axes (titled with what the series keeps fixed), the line styles inside at
 # the lower right, below the saturated stresses, where no point or fit lies.
 styles = [ax.plot([], [], "-", color="0.4", lw=0.7)[0], ax.plot([], [], "k--", lw=1)[0],
