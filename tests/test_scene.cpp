@@ -2,11 +2,16 @@
 // and the resolved-scene round trip (the program tests check the same errors through `dem`).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <optional>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "law/scales.hpp"
 #include "scene/scene.hpp"
@@ -329,6 +334,240 @@ feeding: {particles: 10}
   };
   walk(YAML::Load(scene_to_yaml(full)), "");
   EXPECT_GT(keys, 50);
+}
+
+// ---------------------------------------------------------------- docs/scene.md's tables against the reader
+
+std::string scene_doc() {
+  std::ifstream in(std::string(JANSSEN_SOURCE_DIR) + "/docs/scene.md");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(' ');
+  const auto b = s.find_last_not_of(' ');
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+// One row of a key table of docs/scene.md: the key's paths as --set writes them (a material key under both
+// materials, a list element's key under particles.list.0) and its default and allowed cells as written.
+struct DocRow {
+  std::vector<std::string> paths;
+  std::string default_cell, allowed_cell;
+};
+
+std::vector<DocRow> scene_doc_rows() {
+  std::vector<DocRow> rows;
+  enum class Section { Plain, Materials, ListElement } section = Section::Plain;
+  std::stringstream lines(scene_doc());
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("## ", 0) == 0) section = line == "## Materials" ? Section::Materials : Section::Plain;
+    if (line.rfind("Keys of each element of `particles.list`", 0) == 0) section = Section::ListElement;
+    if (line.rfind("| `", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream cs(line.substr(1));
+    for (std::string c; std::getline(cs, c, '|');) cells.push_back(trim(c));
+    if (cells.size() < 6) continue;  // not a key table (key, type, unit, default, allowed, meaning)
+    const std::string key = cells[0].substr(1, cells[0].size() - 2);
+    DocRow row{{}, cells[3], cells[4]};
+    if (section == Section::Materials) row.paths = {"particles.material." + key, "walls.material." + key};
+    else if (section == Section::ListElement) row.paths = {"particles.list.0." + key};
+    else row.paths = {key};
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The key path as the reader's messages write it: particles.list[0].radius for particles.list.0.radius.
+std::string message_path(const std::string& path) { return std::regex_replace(path, std::regex(R"(\.(\d+)\.)"), "[$1]."); }
+
+// The node at a dotted path of a resolved scene (a numeric component indexes a list); undefined if absent.
+YAML::Node node_at(const YAML::Node& root, const std::string& path) {
+  YAML::Node cur = YAML::Clone(root);
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (cur.IsSequence()) cur = cur[std::stoul(part)];
+    else if (cur.IsMap() && cur[part]) cur = cur[part];
+    else return YAML::Node(YAML::NodeType::Undefined);
+  }
+  return cur;
+}
+
+// Scenes the documented defaults and ranges are tried on, one per way of feeding (and the periodic box, for
+// container.period_z): a key is tried on the first whose resolved scene has it.
+const std::vector<std::string> kDocBases = {
+    "container: {side: cylinder, diameter: 0.04}\nparticles: {list: [{position: [0, 0, 0.01]}]}\n"
+    "feeding: {particles: 10000000}\n",
+    "container: {side: cylinder, diameter: 0.04}\nfeeding: {particles: 100, batch_size: 10}\n",
+    "container: {side: cylinder, diameter: 0.04}\nfeeding: {fill_height: 0.05, batch_size: 10}\n",
+    "container: {side: periodic, box: [0.02, 0.02]}\nfeeding: {particles: 100}\n",
+};
+
+std::optional<std::string> base_with(const std::string& path) {
+  for (const std::string& base : kDocBases)
+    if (node_at(YAML::Load(scene_to_yaml(parse(base))), path).IsDefined()) return base;
+  return std::nullopt;
+}
+
+// For a default: the first of the empty scene and the bases that leaves the key out but resolves it.
+std::optional<std::string> base_without(const std::string& path) {
+  std::vector<std::string> bases = {"{}"};
+  bases.insert(bases.end(), kDocBases.begin(), kDocBases.end());
+  for (const std::string& base : bases)
+    if (!node_at(YAML::Load(base), path).IsDefined() && node_at(YAML::Load(scene_to_yaml(parse(base))), path).IsDefined())
+      return base;
+  return std::nullopt;
+}
+
+// The reader's verdict on a base scene with overrides: empty if accepted, else its message.
+std::optional<std::string> refusal(const std::string& base, const std::vector<std::string>& overrides) {
+  YAML::Node root = YAML::Load(base);
+  try {
+    for (const std::string& o : overrides) apply_override(root, o);
+    parse_scene(root);
+    return std::nullopt;
+  } catch (const SceneError& e) {
+    return std::string(e.what());
+  }
+}
+
+std::string doc_number_text(std::string text) {
+  text = std::regex_replace(text, std::regex("\u2212"), "-");  // the page's minus sign
+  text.erase(std::remove(text.begin(), text.end(), ' '), text.end());  // 10 000 000
+  return text == "2^53" ? "9007199254740992" : text;
+}
+double doc_number(const std::string& text) { return std::stod(doc_number_text(text)); }
+long long doc_integer(const std::string& text) { return std::stoll(doc_number_text(text)); }
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+// Every default that docs/scene.md writes as a value (a number, vector, name or boolean, or a multiple of
+// particles.diameter) is the value the reader fills in: the resolved scene of a scene without the key.
+TEST(Scene, DocumentedDefaultsAreTheReadersDefaults) {
+  const double d = parse("{}").particle_diameter_m;
+  const std::regex literal("^`([^`]+)`$");
+  const std::regex of_diameter(R"(^`(\d+(?:\.\d+)?) × particles\.diameter`$)");
+  int checked = 0;
+  for (const DocRow& row : scene_doc_rows()) {
+    std::smatch m;
+    for (const std::string& path : row.paths) {
+      const std::optional<std::string> base = base_without(path);
+      if (!std::regex_match(row.default_cell, m, literal)) continue;  // *required*, absent, the particle material
+      ASSERT_TRUE(base) << path << " has a documented default but is in no resolved scene";
+      const YAML::Node got = node_at(YAML::Load(scene_to_yaml(parse(*base))), path);
+      ++checked;
+      std::smatch k;
+      if (std::regex_match(row.default_cell, k, of_diameter)) {
+        EXPECT_DOUBLE_EQ(got.as<double>(), std::stod(k[1]) * d) << path << ": docs/scene.md says " << row.default_cell;
+        continue;
+      }
+      if (row.default_cell == "`particles.diameter / 2`") {
+        EXPECT_DOUBLE_EQ(got.as<double>(), d / 2) << path;
+        continue;
+      }
+      const YAML::Node want = YAML::Load(m[1].str());
+      if (want.IsSequence()) {
+        ASSERT_TRUE(got.IsSequence()) << path;
+        ASSERT_EQ(got.size(), want.size()) << path;
+        for (std::size_t i = 0; i < want.size(); ++i)
+          EXPECT_EQ(got[i].as<double>(), want[i].as<double>()) << path << ": docs/scene.md says " << row.default_cell;
+        continue;
+      }
+      double want_number = 0;
+      if (YAML::convert<double>::decode(want, want_number) && want.as<std::string>() != "true" &&
+          want.as<std::string>() != "false")
+        EXPECT_EQ(got.as<double>(), want_number) << path << ": docs/scene.md says " << row.default_cell;
+      else
+        EXPECT_EQ(got.as<std::string>(), want.as<std::string>()) << path << ": docs/scene.md says " << row.default_cell;
+    }
+  }
+  EXPECT_GE(checked, 45);  // the tables hold about 50 such defaults: the pattern still finds them
+}
+
+// Every allowed range that docs/scene.md writes as a bound (> 0, ≥ 0, an interval, a range of integers, a list of
+// names) is the reader's: a value just outside is refused with the key named, and a closed bound is accepted
+// (time.allow_unstable set, so that a bound that moves the stability limit is judged on its own key).
+TEST(Scene, DocumentedRangesAreTheReadersRanges) {
+  const std::regex above(R"(^(each )?(>|≥) (0)(?:$|[,;].*))");
+  const std::regex interval(R"(^([\[(])([−\d.]+), ([−\d.]+)([\])])(?:$|[,;].*))");
+  const std::regex integers(R"(^(\d[\d ]*|2\^53) … (\d[\d ]*\d|2\^53)(?:$|[,;].*))");
+  const std::regex names(R"(^`[a-z_]+`(?:, `[a-z_]+`)*$)");
+  int checked = 0;
+  for (const DocRow& row : scene_doc_rows()) {
+    for (const std::string& path : row.paths) {
+      const std::optional<std::string> base = base_with(path);
+      if (!base) continue;
+      const std::string cell = row.allowed_cell;
+      auto with = [&](const std::string& value) {
+        return refusal(*base, {"time.allow_unstable=true", path + "=" + value});
+      };
+      auto expect_refused = [&](const std::string& value) {
+        const std::optional<std::string> r = with(value);
+        ASSERT_TRUE(r) << path << " = " << value << " accepted; docs/scene.md allows " << cell;
+        EXPECT_TRUE(r->find("'" + message_path(path) + "'") != std::string::npos ||
+                    r->find("'" + message_path(path) + "[") != std::string::npos)
+            << path << " = " << value << ": " << *r;
+      };
+      auto expect_accepted = [&](const std::string& value) {
+        const std::optional<std::string> r = with(value);
+        EXPECT_FALSE(r) << path << " = " << value << " refused; docs/scene.md allows " << cell << ": " << r.value_or("");
+      };
+      std::smatch m;
+      if (std::regex_match(cell, m, above)) {
+        const bool list = m[1].matched;
+        auto v = [&](const std::string& x) { return list ? "[" + x + "]" : x; };
+        expect_refused(v(m[2] == ">" ? "0" : "-1e-9"));
+        if (m[2] == "≥") expect_accepted(v("0"));
+      } else if (std::regex_match(cell, m, interval)) {
+        const double lo = doc_number(m[2]), hi = doc_number(m[3]), eps = 1e-6 * (hi - lo);
+        if (m[1] == "(") expect_refused(number_text(lo));
+        else { expect_accepted(number_text(lo)); expect_refused(number_text(lo - eps)); }
+        if (m[4] == ")") expect_refused(number_text(hi));
+        else { expect_accepted(number_text(hi)); expect_refused(number_text(hi + eps)); }
+      } else if (std::regex_match(cell, m, integers)) {
+        const long long lo = doc_integer(m[1]), hi = doc_integer(m[2]);
+        expect_accepted(std::to_string(lo));
+        expect_accepted(std::to_string(hi));
+        expect_refused(std::to_string(lo - 1));
+        expect_refused(std::to_string(hi + 1));
+      } else if (std::regex_match(cell, names)) {
+        // The names the reader lists when it refuses another are the documented ones, in any order.
+        std::set<std::string> documented;
+        const std::regex name("`([a-z_]+)`");
+        for (std::sregex_iterator it(cell.begin(), cell.end(), name), end; it != end; ++it)
+          documented.insert((*it)[1]);
+        const std::optional<std::string> r = with("no_such_name");
+        ASSERT_TRUE(r) << path;
+        const auto at = r->find("expected one of: ");
+        ASSERT_NE(at, std::string::npos) << *r;
+        std::set<std::string> listed;
+        std::stringstream ls(r->substr(at + 17));
+        for (std::string n; std::getline(ls, n, ',');) listed.insert(trim(n));
+        EXPECT_EQ(listed, documented) << path << ": the reader says " << *r;
+      } else {
+        continue;  // a bound in words (inside the container, finite, > 2 (d_max + skin)): tested on its own
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 35);  // the tables hold about 40 such ranges: the patterns still find them
+}
+
+// The example scenes of docs/scene.md are accepted as written.
+TEST(Scene, DocumentedExamplesAreValid) {
+  const std::string doc = scene_doc();
+  const std::regex block("```yaml\n([^`]*)```");
+  int examples = 0;
+  for (std::sregex_iterator it(doc.begin(), doc.end(), block), end; it != end; ++it, ++examples)
+    EXPECT_NO_THROW(parse((*it)[1])) << (*it)[1];
+  EXPECT_GE(examples, 2);
 }
 
 }  // namespace
