@@ -1,6 +1,7 @@
 // Program tests (label program): the built `dem` on the scene files of tests/scenes.
 //   * `dem check` accepts the good scenes and the repository's scenes; bad scenes get exit code 1 and an
-//     error on stderr that names the key path; --set overrides are applied and validated
+//     error on stderr that names the key path; --set overrides are applied and validated; it says how much a
+//     feeding scene feeds (a count in batches, batches of a size, or up to a fill height)
 //   * `dem run` reproduces V1, V2, V4 and V7 (read back from the run file through src/h5)
 //   * `dem run --threads 1` and `--threads 2` write bitwise identical datasets
 //   * `dem profile` refuses an --out that names the run itself (by any spelling) or another run, writes its
@@ -155,6 +156,27 @@ TEST(DemCheck, AcceptsTheRepositoryScenes) {
       EXPECT_EQ(r.code, 0) << e.path() << "\n" << r.err;
     }
   }
+}
+
+// `dem check` says how much a feeding scene feeds, in each way docs/scene.md gives (feeding): a count in a
+// number of batches, a count in batches of a size, or batches of a size up to a fill height. A fill-height
+// scene was reported as "0 particles in 1000 batches" (its count is 0 and its batches the upper bound).
+TEST(DemCheck, SaysHowMuchAFeedingSceneFeeds) {
+  const std::string silo = std::string(JANSSEN_SOURCE_DIR) + "/scenes/demo-silo.yaml";  // 3000 in 6 batches
+  Result r = dem({"check", silo});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("feeding                      3000 particles in 6 batches\n"), std::string::npos) << r.out;
+  r = dem({"check", silo, "--set", "feeding.batches=null", "--set", "feeding.batch_size=700"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // 3000 = 4 x 700 + 200: five batches, the last one the remainder.
+  EXPECT_NE(r.out.find("3000 particles in 5 batches of 700 (the last 200)\n"), std::string::npos) << r.out;
+  r = dem({"check", silo, "--set", "feeding.particles=null", "--set", "feeding.batches=null", "--set",
+           "feeding.fill_height=0.05", "--set", "feeding.batch_size=500", "--set", "feeding.max_batches=40"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("batches of 500 particles until the free surface reaches 0.05 m (at most 40 batches)\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("feeding                      0 particles"), std::string::npos) << r.out;
 }
 
 // A bad scene: exit code 1, nothing on stdout, and stderr names the key path and the problem.

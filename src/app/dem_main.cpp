@@ -74,9 +74,18 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
               << "SIMD level                   " << dem::simd_level_name(dem::simd_level()) << " (this CPU: up to "
               << dem::simd_level_name(dem::best_simd_level()) << "; DEM_SIMD lowers it)\n"
               << dem::describe_scales(scene, scales);
-    if (scene.feeding.enabled)
-      std::cout << "feeding                      " << scene.feeding.total_particles << " particles in "
-                << scene.feeding.batches << " batches\n";
+    // How much is fed (docs/scene.md, feeding): a count in batches, or batches of a size up to a height.
+    const dem::FeedingSettings& f = scene.feeding;
+    if (f.enabled && f.by_fill_height())
+      std::cout << "feeding                      batches of " << f.batch_size
+                << " particles until the free surface reaches " << f.fill_height_m << " m (at most " << f.batches
+                << " batches)\n";
+    else if (f.enabled)
+      std::cout << "feeding                      " << f.total_particles << " particles in " << f.batches << " batches"
+                << (f.batch_size > 0 ? " of " + std::to_string(f.batch_size) + " (the last " +
+                                           std::to_string(f.batch_particles(f.batches - 1)) + ")"
+                                     : std::string())
+                << "\n";
   }
   if (scales.dt_over_rayleigh > 0.3)
     std::cerr << "warning: time.step is " << scales.dt_over_rayleigh
