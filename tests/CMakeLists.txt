@@ -96,3 +96,12 @@ add_test(NAME repo.doc_paths_exist_fails_on_a_missing_path
 set_tests_properties(repo.doc_paths_exist PROPERTIES LABELS "unit")
 set_tests_properties(repo.doc_paths_exist_fails_on_a_missing_path PROPERTIES LABELS "unit"
                      PASS_REGULAR_EXPRESSION "FAIL: README.md names src/dem/step/no_such_file.cpp, which does not exist")
+
+# docs/run-file.md names every dataset and attribute that `dem run` and `dem profile` write, with its unit and
+# shape, and nothing they do not write (small runs: a cylinder, a periodic box, a plain run, a profile file).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME repo.run_file_doc_matches_dem
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/run_file_doc.py $<TARGET_FILE:dem>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_file_doc)
+  set_tests_properties(repo.run_file_doc_matches_dem PROPERTIES LABELS "program" ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
