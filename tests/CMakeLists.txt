@@ -104,4 +104,12 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/run_file_doc.py $<TARGET_FILE:dem>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_file_doc)
   set_tests_properties(repo.run_file_doc_matches_dem PROPERTIES LABELS "program" ENVIRONMENT "OMP_NUM_THREADS=1")
+  # The options README.md, docs/scene.md and docs/fit.md show are those of dem's and janssen-fit's --help
+  # (README's table and fit.md's option table complete, fit.md's defaults those of --help).
+  if(TARGET janssen-fit)
+    add_test(NAME repo.cli_doc_matches_help
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/cli_doc.py $<TARGET_FILE:dem>
+                     $<TARGET_FILE:janssen-fit> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(repo.cli_doc_matches_help PROPERTIES LABELS "program")
+  endif()
 endif()
