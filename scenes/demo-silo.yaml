@@ -1,6 +1,7 @@
 # A small demonstration silo: 3,000 spheres of d = 2 mm poured in 6 batches into a cylinder of D = 8 d.
-# It shows the Janssen effect (the bottom stress falls below the hydrostatic value rho_b g H) in about a
-# minute on two cores. Keys: docs/scene.md.
+# It shows the Janssen effect (the bottom stress falls below the hydrostatic value rho_b g H) in about ten
+# seconds on two cores with AVX-512 (make demo: 8 s of simulation, 2026-12-24), longer on older machines.
+# Keys: docs/scene.md.
 seed: 7
 time: {step: 1.69e-5}
 particles:
