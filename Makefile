@@ -76,7 +76,7 @@ sanitize: deps
 	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) --timeout 3600 -L "unit|physics|program"
 
 # The SLURM profile on a real one-node SLURM cluster started on this machine (as root; installs slurm-wlm,
-# slurmdbd, munge, mariadb-server): the ci profile through sbatch, compared with a local run (about 10 min).
+# slurmdbd, munge, mariadb-server): the ci profile through sbatch, compared with a local run (about 7 min on 2 cores).
 slurm-test: programs
 	scripts/install-deps.sh slurm
 	SNAKEMAKE=/usr/bin/snakemake SOURCE_DIR=$(CURDIR) BUILD_DIR=$(abspath $(BUILD)) \
@@ -86,7 +86,7 @@ bench: build
 	bench/run-benchmarks.sh $(BUILD)
 
 # Every benchmark of the performance issue: the base case end to end, ours against LIGGGHTS, cost against size
-# (needs liggghts and openmpi-bin; about 20 min on 2 idle cores; figures in /tmp/janssen-performance).
+# (needs liggghts and openmpi-bin; about 10 min on 2 idle cores with a warm compiler cache; figures in /tmp/janssen-performance).
 performance: build
 	bench/run-performance.sh --build $(BUILD)
 

@@ -216,7 +216,7 @@ int main(int argc, char** argv) {
   run->add_option("scene", scene_path, "scene file (YAML)")->required();
   run->add_option("--out,-o", out_path, "run file to write (HDF5)")->required();
   run->add_option("--set", overrides, "override a scene key: key.path=value (repeatable)");
-  run->add_option("--threads,-t", threads, "OpenMP threads (default: all cores); results do not depend on it")
+  run->add_option("--threads,-t", threads, "OpenMP threads; 0, the default: OMP_NUM_THREADS if set, else all cores; results do not depend on it")
       ->check(whole_number_from(0, "OpenMP threads; 0: all cores"));
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
   CLI::Option* resume_flag =
