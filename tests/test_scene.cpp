@@ -114,6 +114,24 @@ TEST(Scene, ErrorsNameTheKeyPath) {
   expect_error("feeding: {settle: {min_time: 1, max_time: 0.5}}", "feeding.settle.max_time");
 }
 
+// Feeding lets batches fall onto the floor and settle there: with gravity 0, upward or horizontal (g_z >= 0)
+// no batch could settle (the criterion's kinetic energy is in units of m |g| d, 0/0 at g = 0, and the floor
+// and wall must carry the weight -m g_z), and each batch ran to feeding.settle.max_time, up to
+// feeding.max_batches of them, in a run that still reported "finished". Refused, naming gravity; a tilted
+// gravity with a downward component (an incline) and a plain run without gravity are still accepted.
+TEST(Scene, FeedingNeedsADownwardGravity) {
+  const std::string feed = "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 100}\n";
+  for (const char* g : {"[0, 0, 0]", "[0, 0, 9.81]", "[9.81, 0, 0]"}) {
+    SCOPED_TRACE(g);
+    expect_error(feed + "gravity: " + g + "\n", "gravity", "downward");
+    expect_error("container: {side: cylinder, diameter: 0.02}\nfeeding: {fill_height: 0.01, batch_size: 10}\ngravity: " +
+                     std::string(g) + "\n",
+                 "gravity", "feeding.fill_height");
+  }
+  EXPECT_NO_THROW(parse(feed + "gravity: [4.9, 0, -8.5]\n"));
+  EXPECT_NO_THROW(parse("gravity: [0, 0, 0]\nparticles: {list: [{position: [0, 0, 0.01]}]}\n"));
+}
+
 TEST(Scene, ParticleOutsideTheContainerIsRefused) {
   expect_error("particles: {list: [{position: [0, 0, -0.01]}]}", "particles.list[0].position", "floor");
   expect_error("container: {side: cylinder, diameter: 0.02}\nparticles: {list: [{position: [0.0099, 0, 0.01]}]}",

@@ -186,6 +186,16 @@ void read_feeding(MapReader f, Scene& s) {
     f.fail(what, amount, "a container with a side wall (cylinder or periodic) to feed into");
   if (fd.enabled && !s.system.container.floor)
     f.fail(what, amount, "a container with a floor (container.floor: true)");
+  // The batches fall onto the floor and are settled when the floor and wall carry their weight, -m g_z, with
+  // a kinetic energy in units of m |g| d: without a downward gravity no batch could ever settle (each would
+  // run to feeding.settle.max_time, up to feeding.max_batches of them), and with g = 0 the criterion divides
+  // by 0.
+  if (fd.enabled && !(s.system.gravity_m_s2.z() < 0)) {
+    const Vec3& g = s.system.gravity_m_s2;
+    throw SceneError("scene key 'gravity': got [" + fmt(g.x()) + ", " + fmt(g.y()) + ", " + fmt(g.z()) +
+                     "], expected a downward z component (< 0 m/s^2) when feeding (feeding." + what + " is " + amount +
+                     "): the batches settle onto the floor under gravity");
+  }
   f.finish();
 }
 
