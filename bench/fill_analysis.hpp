@@ -25,7 +25,8 @@ struct BatchChecks {
 // kinetic energy per particle below kinetic_energy_per_mgd, the floor force changed by at most
 // force_tolerance of the mean of the two checks since the previous check (the force balance seen over one
 // check interval, the shortest window the criterion can have), and floor and wall carrying at least half the
-// weight (SettleCriterion::kSupportedWeightFraction). Returns the index of the first such check.
+// weight, and the contacts at least half the batch's (SettleCriterion::kSupportedWeightFraction). Returns the index of
+// the first such check.
 inline std::optional<std::size_t> first_rest(const BatchChecks& b, const dem::SettleSettings& s) {
   for (std::size_t k = 1; k < b.checks.size(); ++k) {
     const dem::SettleCheck& now = b.checks[k];
@@ -33,7 +34,8 @@ inline std::optional<std::size_t> first_rest(const BatchChecks& b, const dem::Se
     const double mean = 0.5 * (now.floor_force_N + before);
     if (now.energy_per_mgd < s.kinetic_energy_per_mgd &&
         std::abs(now.floor_force_N - before) <= s.force_tolerance * std::abs(mean) &&
-        now.supported_force_N >= dem::SettleCriterion::kSupportedWeightFraction * now.weight_N)
+        now.supported_force_N >= dem::SettleCriterion::kSupportedWeightFraction * now.weight_N &&
+        now.batch_supported_N >= dem::SettleCriterion::kSupportedWeightFraction * now.batch_weight_N)
       return k;
   }
   return std::nullopt;
@@ -47,7 +49,8 @@ inline std::optional<std::size_t> replay_acceptance(const BatchChecks& b, const 
   dem::SettleCriterion criterion(settings, dt_s);
   for (std::size_t k = 0; k < b.checks.size(); ++k) {
     const dem::SettleCheck& c = b.checks[k];
-    if (criterion.accepts(c.time_s, c.elapsed_s, c.energy_per_mgd, c.floor_force_N, c.supported_force_N, c.weight_N))
+    if (criterion.accepts(c.time_s, c.elapsed_s, c.energy_per_mgd, c.floor_force_N, c.supported_force_N, c.weight_N,
+                          c.batch_supported_N, c.batch_weight_N))
       return k;
   }
   return std::nullopt;

@@ -12,6 +12,7 @@
 //   * mu = 0 and mu = 1 on a 30 degree incline: a = g sin(theta) without spin, a = (5/7) g sin(theta) rolling
 //   * E = 1e9 with dt = 0.2 T_R: contact time and restitution as for the paper's material
 //   * D = 8 d: a short feeding run balances the weight by floor and wall forces
+//   * batches of one sphere: none is recorded as settled in the air above the packing
 //   * settling that cannot meet its criterion: /batches/settled = 0 and a warning per batch
 //   * no damping, mu = 0, in a D = 8 d cylinder under gravity: energy conserved to the integrator error (dt^2)
 #include <gtest/gtest.h>
@@ -436,6 +437,40 @@ TEST(Extremes, SmallestContainerBalancesTheWeight) {
     // sphere, so what is left is the ringing of the column, below 1e-3 of the weight; 5e-3 allows five times it
     // and fails for a batch accepted in flight (the floor then carries nothing).
     EXPECT_NEAR((bottom[k] + wall[k]) / (mass[k] * kGravity), 1.0, 5e-3);
+  }
+}
+
+// ------------------------------------------------------------------ batches of one sphere
+
+// Ten spheres fed one per batch into the D = 8 d cylinder (seeds 1 and 2). Each sphere falls 2 d onto the
+// ones before and bounces; at the top of a bounce it has almost no kinetic energy, and the floor force of the
+// packing below is steady. The packing's condition (floor and wall carry half the weight) let it through from
+// the second batch on, since the resting spheres alone carry (k - 1)/k of it: batches were recorded as settled
+// with (floor + wall)/weight = 1/2, 3/4, ..., 9/10 (seed 1: seven of the nine). The batch's own contacts must
+// carry half of its weight now. At rest floor and wall carry the whole weight; the criterion accepted the
+// batch with the floor force steady to 1e-3 and the kinetic energy below 1e-4 m g d a sphere, so 5e-3 allows
+// five times the ringing left and fails for a sphere in the air (1/k of the weight missing, >= 1/10).
+TEST(Extremes, BatchesOfOneSphereSettleOnThePacking) {
+  for (const char* seed : {"1", "2"}) {
+    SCOPED_TRACE(std::string("seed ") + seed);
+    Files f(std::string("batches_of_one_") + seed,
+            std::string("seed: ") + seed + "\n" +
+                "container: {floor: true, side: cylinder, diameter: 0.016}\n"
+                "feeding: {particles: 10, batch_size: 1}\n");
+    const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    h5::File file(f.run.string(), h5::Mode::Read);
+    const h5::Group b = file.root().open_group("batches");
+    const auto mass = b.read_doubles("mass_kg");
+    const auto bottom = b.read_doubles("bottom_force_z_N");
+    const auto wall = b.read_doubles("wall_force_z_N");
+    const auto settled = b.read_ints("settled");
+    ASSERT_EQ(mass.size(), 10u);
+    for (std::size_t k = 0; k < mass.size(); ++k) {
+      SCOPED_TRACE(k);
+      EXPECT_EQ(settled[k], 1);
+      EXPECT_NEAR((bottom[k] + wall[k]) / (mass[k] * kGravity), 1.0, 5e-3);
+    }
   }
 }
 

@@ -79,7 +79,7 @@ TEST(Settling, TheCriterionNeedsFloorAndWallToCarryHalfTheWeight) {
     dem::SettleCriterion criterion(s, dt);
     bool accepted = false;
     for (int k = 0; k <= 10; ++k)
-      accepted = criterion.accepts(0.002 * k, 0.002 * k, 0.0, floor_N, supported_N, weight);
+      accepted = criterion.accepts(0.002 * k, 0.002 * k, 0.0, floor_N, supported_N, weight, supported_N, weight);
     return accepted;
   };
   EXPECT_FALSE(after_window(0.0, 0.0));                 // in the air
@@ -87,6 +87,19 @@ TEST(Settling, TheCriterionNeedsFloorAndWallToCarryHalfTheWeight) {
   EXPECT_TRUE(after_window(0.5, 2.0));                  // mostly on the wall (Janssen)
   EXPECT_TRUE(after_window(1.0, 1.0));                  // half: the bound itself
   EXPECT_FALSE(after_window(0.999, 0.999));
+  // The batch's own contacts must carry half of its weight too: a batch of one sphere (weight 0.2) in the
+  // air above a resting packing of nine, whose floor carries 1.8 of 2.0 (more than half), is not at rest.
+  auto batch_after_window = [&](double batch_supported_N) {
+    dem::SettleCriterion criterion(s, dt);
+    bool accepted = false;
+    for (int k = 0; k <= 10; ++k)
+      accepted = criterion.accepts(0.002 * k, 0.002 * k, 0.0, 1.8, 1.8, weight, batch_supported_N, 0.2);
+    return accepted;
+  };
+  EXPECT_FALSE(batch_after_window(0.0));   // in the air
+  EXPECT_TRUE(batch_after_window(0.2));    // resting on the packing
+  EXPECT_TRUE(batch_after_window(0.1));    // half: the bound
+  EXPECT_FALSE(batch_after_window(0.0999));
 }
 
 TEST(Settling, FallingSpheresReachTheTimeLimitUnsettled) {

@@ -202,12 +202,13 @@ ProtocolState start_or_resume(System& system, gsl_rng* rng, const Scene& scene, 
 // Batch b (0-based): insert it, let it settle, record it, renumber the packing.
 SettleResult feed_batch(System& system, const Scene& scene, gsl_rng* rng, std::int64_t b, ProtocolState& st,
                         FeedingObserver* observer) {
+  const std::size_t batch_begin = system.particles().size();  // insert_batch appends the batch
   {
     const ObservedPhase phase(observer, FeedingPhase::Insertion);
     insert_batch(system, scene, rng, static_cast<std::size_t>(scene.feeding.batch_particles(b)));
   }
   if (observer != nullptr) observer->settling_begins(b, system);
-  const SettleResult settled = settle(system, scene, stop_if_signalled, observer);
+  const SettleResult settled = settle(system, scene, stop_if_signalled, observer, batch_begin);
   {
     const ObservedPhase phase(observer, FeedingPhase::BatchRecord);
     st.batches.push_back(record_batch(system, scene, settled.settled, settled.time_s));

@@ -35,6 +35,8 @@ struct SettleCheck {
   bool accepted = false;        // the criterion held at this check (settle() returns settled)
   double supported_force_N = 0; // floor plus side-wall force on the packing, z components
   double weight_N = 0;          // the packing's weight, total mass times -g_z
+  double batch_supported_N = 0; // the contact forces on the batch's particles, z components
+  double batch_weight_N = 0;    // the batch's weight, its mass times -g_z
 };
 
 class FeedingObserver {

@@ -9,7 +9,8 @@
 namespace dem {
 
 bool SettleCriterion::accepts(double time_s, double elapsed_s, double energy_per_mgd, double floor_force_N,
-                              double supported_force_N, double weight_N) {
+                              double supported_force_N, double weight_N, double batch_supported_N,
+                              double batch_weight_N) {
   const SettleSettings& c = settings_;
   window_.emplace_back(time_s, floor_force_N);
   // Keep the samples of the last `window` seconds plus the newest one at or before its start.
@@ -28,7 +29,10 @@ bool SettleCriterion::accepts(double time_s, double elapsed_s, double energy_per
   }
   // The floor force's steadiness alone holds for a floor force that stays 0 (hi - lo <= tol |mean| is
   // 0 <= 0): a particle in the air is not at rest.
-  const bool supported = supported_force_N >= kSupportedWeightFraction * weight_N;
+  // Nor is a small batch in the air above a resting packing, which carries the packing's weight (a sphere
+  // fed onto nine at rest: 9/10 of the weight carried): the batch's own contacts must carry half of its.
+  const bool supported = supported_force_N >= kSupportedWeightFraction * weight_N &&
+                         batch_supported_N >= kSupportedWeightFraction * batch_weight_N;
   return elapsed_s >= c.min_time_s && energy_per_mgd < c.kinetic_energy_per_mgd && steady && supported;
 }
 
@@ -40,7 +44,7 @@ double kinetic_energy_per_mgd(const System& system, const Scene& scene) {
 }
 
 SettleResult settle(System& system, const Scene& scene, const std::function<void()>& after_each_interval,
-                    FeedingObserver* observer) {
+                    FeedingObserver* observer, std::size_t batch_begin) {
   const SettleSettings& c = scene.feeding.settle;
   const double dt = scene.system.dt_s;
   const auto steps_per_check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.check_interval_s / dt)));
@@ -48,9 +52,20 @@ SettleResult settle(System& system, const Scene& scene, const std::function<void
   SettleCriterion criterion(c, dt);
   // The particles' weight (their masses do not change while they settle); -g_z, as the floor and wall
   // forces are z components.
-  double mass = 0;
-  for (std::size_t i = 0; i < system.particles().size(); ++i) mass += system.particles().mass[i];
-  const double weight = -mass * scene.system.gravity_m_s2.z();
+  const Particles& p = system.particles();
+  const double g_z = scene.system.gravity_m_s2.z();
+  double mass = 0, batch_mass = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    mass += p.mass[i];
+    if (i >= batch_begin) batch_mass += p.mass[i];
+  }
+  const double weight = -mass * g_z, batch_weight = -batch_mass * g_z;
+  // The contact forces on the batch (z): each particle's force of the last step less its weight.
+  auto batch_support = [&] {
+    double f = 0;
+    for (std::size_t i = batch_begin; i < p.size(); ++i) f += p.force[i].z() - p.mass[i] * g_z;
+    return f;
+  };
   for (;;) {
     {
       const ObservedPhase steps(observer, FeedingPhase::Steps);
@@ -64,10 +79,13 @@ SettleResult settle(System& system, const Scene& scene, const std::function<void
     const double force = boundary.floor_force_z_N;
     const double supported = boundary.floor_force_z_N + boundary.wall_force_z_N;
     const double energy = kinetic_energy_per_mgd(system, scene);
-    const bool accepted = criterion.accepts(system.time_s(), elapsed, energy, force, supported, weight);
+    const double batch_supported = batch_support();
+    const bool accepted =
+        criterion.accepts(system.time_s(), elapsed, energy, force, supported, weight, batch_supported, batch_weight);
     if (observer != nullptr)
       observer->settle_check({system.time_s(), elapsed, energy, force, system.step_count(),
-                              system.neighbors().builds(), accepted, supported, weight});
+                              system.neighbors().builds(), accepted, supported, weight, batch_supported,
+                              batch_weight});
     if (accepted) return {true, elapsed};
     if (elapsed >= c.max_time_s) return {false, elapsed};
   }

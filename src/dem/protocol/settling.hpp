@@ -20,9 +20,12 @@ struct SettleResult {
 // The settling criterion of one batch, fed one check after another. Settled once, at least
 // feeding.settle.min_time after the start: the mean kinetic energy per particle is below
 // kinetic_energy_per_mgd (in units of m g d), the floor force has varied by at most force_tolerance of
-// its mean over the last feeding.settle.window, and the floor and side wall together carry at least half
+// its mean over the last feeding.settle.window, the floor and side wall together carry at least half
 // the packing's weight (kSupportedWeightFraction; a packing at rest carries all of it, while a sphere at
-// the top of a bounce has a floor force steadily 0 and no kinetic energy). settle() feeds it the running
+// the top of a bounce has a floor force steadily 0 and no kinetic energy), and the contacts carry at least
+// half the weight of the batch being settled (the same fraction: at rest the contact forces on the batch
+// balance its weight exactly, whatever the packing below; a batch of one sphere at the top of a bounce on a
+// packing of nine passed the packing's condition, which it carried to 9/10). settle() feeds it the running
 // system's values; a replay of
 // recorded checks with other settings (bench/fill_profile: what a shorter window would cost) gives the check
 // at which the batch would have been accepted, since the trajectory up to that check does not depend on
@@ -36,9 +39,10 @@ class SettleCriterion {
   SettleCriterion(const SettleSettings& settings, double dt_s) : settings_(settings), dt_s_(dt_s) {}
   // One check at absolute simulated time `time_s`, `elapsed_s` after the batch's settling began;
   // `supported_force_N` is the floor's plus the side wall's force on the particles (z), `weight_N` their
-  // weight.
+  // weight; `batch_supported_N` the contact forces' sum on the batch's particles (z: pairs and walls),
+  // `batch_weight_N` the batch's weight.
   bool accepts(double time_s, double elapsed_s, double energy_per_mgd, double floor_force_N,
-               double supported_force_N, double weight_N);
+               double supported_force_N, double weight_N, double batch_supported_N, double batch_weight_N);
 
  private:
   SettleSettings settings_;
@@ -52,8 +56,9 @@ double kinetic_energy_per_mgd(const System& system, const Scene& scene);
 
 // Runs the criterion on the system. `after_each_interval` runs after every check interval's steps: the run
 // loop throws from it to stop on a signal at a point where no file is being written. `observer` (optional)
-// is told the phases (Steps, SettleChecks) and every check's values.
+// is told the phases (Steps, SettleChecks) and every check's values. The batch being settled is the
+// particles from index `batch_begin` on (insert_batch appends them; 0: the whole packing).
 SettleResult settle(System& system, const Scene& scene, const std::function<void()>& after_each_interval,
-                    FeedingObserver* observer = nullptr);
+                    FeedingObserver* observer = nullptr, std::size_t batch_begin = 0);
 
 }  // namespace dem
