@@ -6,6 +6,8 @@
 //     energy-growth check stops it
 //   * at nu = -0.9 the tangential spring sets the stability limit: 0.9 of it is stable, the normal mode's
 //     limit (refused now) blows up
+//   * the paper's damping lowers the stability limit to 0.82 of 2/omega: 0.95 of 2/omega blows up a pour,
+//     0.95 of the damped limit settles; A = 1e-2 s needs a step 33 times below the paper's, as a resting sphere shows
 //   * a particle launched through the floor or the cylinder wall: exit code 2, the message names it
 //   * explicit particles that overlap each other or a wall by more than 5% of the radius: rejected by the
 //     scene validation, naming both list entries
@@ -195,8 +197,9 @@ TEST(Extremes, EnergyCheckNoFalseAlarmOnAStableRun) {
 // 1.31), and the stability limit counts it (docs/physics.md §3): sqrt(2.9/3.8) = 0.874 of the normal mode's
 // limit. 200 spheres poured into the D = 8 d cylinder (seed 1, one batch; ~1000 steps, impacts at up to
 // 0.4 m/s) blow up at 0.95 of the normal mode's limit (a pair overlap of 56% R at t = 0.045 s; the onset lies
-// between 0.85 and 0.87 of it, i.e. at 0.97-1.0 of the new limit) and settle at 0.9 of the new one. The old
-// limit, which passed dem check, is refused now.
+// between 0.85 and 0.87 of it, i.e. at 0.97-1.0 of the tangential mode's limit) and settle at 0.9 of that.
+// The normal mode's undamped limit, which passed dem check, is refused now. (With the paper's damping the damped
+// normal mode, 0.70 of the undamped one at nu = -0.9, is the lower bound and sets the limit; 0.9 of it runs.)
 TEST(Extremes, AuxeticSpheresRunStablyBelowTheTangentialLimit) {
   const std::string cylinder = std::string(JANSSEN_SOURCE_DIR) + "/study/scenes/cylinder.yaml";
   const std::vector<std::string> auxetic = {"particles.material.poisson_ratio=-0.9", "walls.material.poisson_ratio=-0.9",
@@ -204,10 +207,11 @@ TEST(Extremes, AuxeticSpheresRunStablyBelowTheTangentialLimit) {
   std::vector<std::string> probe = auxetic;
   probe.push_back("time.step=1e-6");
   const dem::DerivedScales sc = dem::derived_scales(dem::load_scene(cylinder, probe));
-  ASSERT_TRUE(sc.particle_particle.tangential_mode_limits);
   const dem::ContactScales& pp = sc.particle_particle;  // the smaller of the two limits
   ASSERT_EQ(sc.critical_dt_s, pp.critical_dt_s);
   const double normal_limit = 2.0 / std::sqrt(1.5 * pp.hertz_constant * std::sqrt(pp.max_overlap_m) / pp.mass_eff_kg);
+  // At most the tangential mode's undamped limit, sqrt(2.9/3.8) of the normal one (rounding: 1e-12).
+  ASSERT_LE(sc.critical_dt_s, normal_limit * std::sqrt(2.9 / 3.8) * (1 + 1e-12));
   auto args = [&](const std::string& command, double dt, const std::vector<std::string>& more) {
     std::vector<std::string> a = {command, cylinder};
     std::ostringstream step;
@@ -229,7 +233,7 @@ TEST(Extremes, AuxeticSpheresRunStablyBelowTheTangentialLimit) {
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("time step too large"), std::string::npos) << r.err;
   }
-  // 0.9 of the new limit: the batch settles, and the run finishes.
+  // 0.9 of the limit: the batch settles, and the run finishes.
   Files f("auxetic_new_limit", "");
   r = dem_exe(args("run", 0.9 * sc.critical_dt_s, {"--out", f.run.string(), "--quiet"}));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -238,6 +242,95 @@ TEST(Extremes, AuxeticSpheresRunStablyBelowTheTangentialLimit) {
   const auto settled = file.root().open_group("batches").read_ints("settled");
   ASSERT_EQ(settled.size(), 1u);
   EXPECT_EQ(settled[0], 1);
+}
+
+// ------------------------------------------------------------------ the damped limit
+
+// The limit counts the damping of each mode (docs/physics.md §3): with the paper's A = 2e-5 s the normal
+// mode's damping ratio is 0.197 at 1 m/s, and the limit 0.82 of the undamped 2/omega, which dem check gave
+// before. 300 spheres poured into the D = 8 d cylinder (two batches) at 0.95 of 2/omega blew up at seeds 1-3
+// (a pair overlap > 25% R, or the energy check; the paper profile of the trade study found 1.0 T_R = 0.85 of
+// it unstable too), and now that step is refused; at 0.95 of the damped limit both batches settle.
+TEST(Extremes, DampedStepLimitIsStableAndTheUndampedOneIsNot) {
+  const std::string cylinder = std::string(JANSSEN_SOURCE_DIR) + "/study/scenes/cylinder.yaml";
+  const std::vector<std::string> pour = {"container.diameter=0.016", "feeding.particles=300", "feeding.batches=2"};
+  std::vector<std::string> probe = pour;
+  probe.push_back("time.step=1e-6");
+  const dem::DerivedScales sc = dem::derived_scales(dem::load_scene(cylinder, probe));
+  const dem::ContactScales& pp = sc.particle_particle;
+  const double undamped = 2.0 / std::sqrt(1.5 * pp.hertz_constant * std::sqrt(pp.max_overlap_m) / pp.mass_eff_kg);
+  ASSERT_LT(sc.critical_dt_s, 0.85 * undamped);
+  auto args = [&](const std::string& command, double dt, const std::vector<std::string>& more) {
+    std::vector<std::string> a = {command, cylinder};
+    std::ostringstream step;
+    step.precision(17);
+    step << "time.step=" << dt;
+    for (const std::string& o : pour) a.insert(a.end(), {"--set", o});
+    a.insert(a.end(), {"--set", step.str()});
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  Result r = dem_exe(args("check", 0.95 * undamped, {}));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("stability limit"), std::string::npos) << r.err;
+  {
+    Files f("undamped_limit", "");
+    r = dem_exe(args("run", 0.95 * undamped, {"--set", "time.allow_unstable=true", "--out", f.run.string(), "--quiet"}));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("time step too large"), std::string::npos) << r.err;
+  }
+  Files f("damped_limit", "");
+  r = dem_exe(args("run", 0.95 * sc.critical_dt_s, {"--out", f.run.string(), "--quiet"}));
+  ASSERT_EQ(r.code, 0) << r.err;
+  h5::File file(f.run.string(), h5::Mode::Read);
+  const auto settled = file.root().open_group("batches").read_ints("settled");
+  ASSERT_EQ(settled.size(), 2u);
+  EXPECT_EQ(settled[0], 1);
+  EXPECT_EQ(settled[1], 1);
+}
+
+// A = 1e-2 s, 500 times the paper's (a restitution near 0): the dashpot of a sphere resting on the floor,
+// c = p A k_H sqrt(delta_static) = 2.6 N s/m, gives c dt / m = 4.3 at the paper's step, above the bound 2 of
+// an explicit dashpot. The step passed dem check; the sphere, started at its static overlap, chatters on the
+// floor (|v| up to 3e-4 m/s) with the clamp f >= 0 rectifying the dashpot, and sinks to 0.53 of the static
+// overlap, silently: nothing blows up. The step is refused now (the limit is 5.1e-7 s, from the damping at
+// the 1 m/s overlap). Forced, the overlap is off by more than 20%; at 0.9 of the limit the sphere stays at
+// its static overlap (Hertz, V4), to 1e-4 (measured 1e-7), at rest (|v| ~ 1e-11 m/s; bound 1e-6).
+TEST(Extremes, HeavyDampingNeedsItsOwnStepLimit) {
+  const std::string sphere = "container: {floor: true}\ncontact: {normal: {dissipation_time: 1.0e-2}}\n"
+                             "particles:\n  list:\n    - {position: [0, 0, 0.000999415984]}\n";
+  {
+    Files f("heavy_damping_check", sphere + "time: {step: 1.69e-5, duration: 0.01}\n");
+    const Result r = dem_exe({"check", f.scene.string()});
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("'time.step'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("damping ratio"), std::string::npos) << r.err;
+  }
+  const dem::Scene scene = dem::parse_scene(YAML::Load(sphere + "time: {step: 1.0e-8}\n"));
+  const dem::DerivedScales sc = dem::derived_scales(scene);
+  EXPECT_NEAR(sc.critical_dt_s, 5.1e-7, 0.1e-7);
+  // The overlap and speed of the sphere after `duration` at step dt.
+  auto rest = [&](double dt, double duration, bool forced, double& overlap, double& speed) {
+    std::ostringstream y;
+    y.precision(17);
+    y << sphere << "time: {step: " << dt << ", duration: " << duration << ", allow_unstable: " << (forced ? "true" : "false")
+      << "}\n";
+    Files f(forced ? "heavy_damping_forced" : "heavy_damping_stable", y.str());
+    const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    h5::File file(f.run.string(), h5::Mode::Read);
+    const auto x = file.root().open_group("particles").read_doubles("position_m");
+    const auto v = file.root().open_group("particles").read_doubles("velocity_m_s");
+    ASSERT_EQ(x.size(), 3u);
+    overlap = kRadius - x[2];
+    speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  };
+  double overlap = 0, speed = 0;
+  rest(1.69e-5, 0.05, true, overlap, speed);
+  EXPECT_GT(std::abs(overlap / sc.static_floor_overlap_m - 1), 0.2);
+  rest(0.9 * sc.critical_dt_s, 0.005, false, overlap, speed);
+  EXPECT_NEAR(overlap / sc.static_floor_overlap_m, 1.0, 1e-4);
+  EXPECT_LT(speed, 1e-6);
 }
 
 // ------------------------------------------------------------------ a particle leaving the container

@@ -140,35 +140,37 @@ TEST(Scene, ParticleOutsideTheContainerIsRefused) {
   EXPECT_NO_THROW(parse("container: {side: cylinder, diameter: 0.02}\nparticles: {list: [{position: [0.008, 0, 0.01]}]}"));
 }
 
-// The stability limit 2/omega of the stiffest contact (particle-wall at check.impact_speed) is ~1.2e-4 s
-// for the paper's material at 1 m/s; 2e-4 s is above it.
+// The stability limit of the paper's material at 1 m/s is 8.3e-5 s (the damped particle-particle normal
+// mode at check.impact_speed); 2e-4 s is above it.
 TEST(Scene, UnstableStepIsRefusedUnlessAllowed) {
   expect_error("time: {step: 2.0e-4}", "time.step", "stability limit");
   EXPECT_NO_THROW(parse("time: {step: 2.0e-4, allow_unstable: true}"));
-  // A higher impact speed lowers the limit: 1.0e-4 s passes at 1 m/s but not at 10 m/s.
-  EXPECT_NO_THROW(parse("time: {step: 1.0e-4}"));
-  expect_error("time: {step: 1.0e-4}\ncheck: {impact_speed: 10}", "time.step");
+  // A higher impact speed lowers the limit: 8.0e-5 s passes at 1 m/s but not at 10 m/s (4.7e-5 s).
+  EXPECT_NO_THROW(parse("time: {step: 8.0e-5}"));
+  expect_error("time: {step: 8.0e-5}\ncheck: {impact_speed: 10}", "time.step");
 }
 
-// The limit is 2/omega of the stiffer of the normal and the tangential spring (docs/physics.md §3). For
-// nu >= 0 Mindlin's k_t = 8 G* sqrt(R* delta) is at most the normal 2 E* sqrt(R* delta), so the paper's
-// nu = 0.29 limit is the normal mode's, bit for bit the value dem check printed before the tangential mode
-// was counted (0.0001014552534469444 s, `dem check --json` of study/scenes/cylinder.yaml). At nu = -0.9,
-// k_t/k_n = 2(1 - nu)/(2 - nu) = 3.8/2.9: the limit is sqrt(2.9/3.8) = 0.874 of the normal mode's, and
-// 0.95 of the normal mode's limit (which passed, and blew up a fill: tests/test_extremes.cpp) is refused.
+// The limit is the smaller of the normal and the tangential spring's bounds (docs/physics.md §3). Undamped
+// it is 2/omega; for nu >= 0 Mindlin's k_t = 8 G* sqrt(R* delta) is at most the normal 2 E* sqrt(R* delta),
+// so the undamped paper limit (A = 0) is the normal mode's, bit for bit the value dem check printed before
+// damping and the tangential mode were counted (0.0001014552534469444 s, `dem check --json` of
+// study/scenes/cylinder.yaml). At nu = -0.9, k_t/k_n = 2(1 - nu)/(2 - nu) = 3.8/2.9: the undamped limit is
+// sqrt(2.9/3.8) = 0.874 of the normal mode's, and 0.95 of the normal mode's limit (which passed, and blew
+// up a fill: tests/test_extremes.cpp) is refused.
 TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialSprings) {
-  const DerivedScales paper = derived_scales(parse("time: {step: 1.0e-5}"));
-  for (const ContactScales* c : {&paper.particle_particle, &paper.particle_wall}) {
+  const DerivedScales undamped = derived_scales(parse("time: {step: 1.0e-5}\ncontact: {normal: {dissipation_time: 0}}"));
+  EXPECT_EQ(undamped.critical_dt_s, 0.0001014552534469444);
+  for (const ContactScales* c : {&undamped.particle_particle, &undamped.particle_wall}) {
     // The normal mode's 2/omega, omega^2 = (3/2) k_H sqrt(delta_max) / m* (docs/physics.md §3); only rounding
     // separates the two sides (a few ulp of each square root).
     const double normal_limit = 2.0 / std::sqrt(1.5 * c->hertz_constant * std::sqrt(c->max_overlap_m) / c->mass_eff_kg);
     EXPECT_NEAR(c->critical_dt_s / normal_limit, 1.0, 1e-13);
   }
-  EXPECT_EQ(paper.critical_dt_s, std::min(paper.particle_particle.critical_dt_s, paper.particle_wall.critical_dt_s));
-  EXPECT_FALSE(paper.particle_particle.tangential_mode_limits);
-  EXPECT_FALSE(paper.particle_wall.tangential_mode_limits);
+  EXPECT_EQ(undamped.critical_dt_s, std::min(undamped.particle_particle.critical_dt_s, undamped.particle_wall.critical_dt_s));
+  EXPECT_FALSE(undamped.particle_particle.tangential_mode_limits);
+  EXPECT_FALSE(undamped.particle_wall.tangential_mode_limits);
 
-  const std::string auxetic = "particles: {material: {poisson_ratio: -0.9}}\n";
+  const std::string auxetic = "particles: {material: {poisson_ratio: -0.9}}\ncontact: {normal: {dissipation_time: 0}}\n";
   const DerivedScales sc = derived_scales(parse("time: {step: 1.0e-6}\n" + auxetic));
   const double nu = -0.9;
   for (const ContactScales* c : {&sc.particle_particle, &sc.particle_wall}) {
@@ -193,6 +195,57 @@ TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialSprings) {
       derived_scales(parse("time: {step: 1.0e-6}\nparticles: {material: {poisson_ratio: -0.9, sliding_friction: 0}}"));
   EXPECT_FALSE(frictionless.particle_particle.tangential_mode_limits);
   EXPECT_FALSE(frictionless.particle_wall.tangential_mode_limits);
+}
+
+// Each mode's bound counts its damping: velocity Verlet with the dashpot on the half-step velocity is stable
+// for omega dt < 2 (sqrt(1 + zeta^2) - zeta) (docs/physics.md §3), the expected values below are that formula
+// written out from the scales' stiffness and the law's parameters. Without it the paper's limit was 2/omega =
+// 1.01e-4 s, and 300 spheres poured at 0.95 of it blew up at every seed (tests/test_extremes.cpp).
+TEST(Scene, StabilityLimitCountsTheDamping) {
+  auto omega = [](const ContactScales& c) {
+    return std::sqrt(1.5 * c.hertz_constant * std::sqrt(c.max_overlap_m) / c.mass_eff_kg);
+  };
+  auto bound = [](double w, double zeta) { return 2.0 * (std::sqrt(1 + zeta * zeta) - zeta) / w; };
+  // Viscoelastic: the dashpot k_H p A sqrt(delta) = (2/3) p A k_n, zeta_n = p A omega_n / 3.
+  for (const double a : {2e-5, 1e-3}) {
+    std::ostringstream y;
+    y << "time: {step: 1.0e-8}\ncontact: {normal: {dissipation_time: " << a << ", damping_prefactor: 1.5}}";
+    const DerivedScales sc = derived_scales(parse(y.str()));
+    for (const ContactScales* c : {&sc.particle_particle, &sc.particle_wall}) {
+      const double zeta = 1.5 * a * omega(*c) / 3;
+      EXPECT_NEAR(c->normal_damping_ratio / zeta, 1.0, 1e-13);
+      // 1e-9: the two forms of the bound (with and without the cancellation) differ by rounding only.
+      EXPECT_NEAR(c->critical_dt_s / bound(omega(*c), zeta), 1.0, 1e-9);
+    }
+  }
+  // The paper's: zeta_n = 0.197 for the particle pair at 1 m/s, a limit of 0.822 of 2/omega.
+  const DerivedScales paper = derived_scales(parse("time: {step: 1.0e-5}"));
+  EXPECT_NEAR(paper.particle_particle.normal_damping_ratio, 0.197, 0.001);
+  EXPECT_NEAR(paper.critical_dt_s * omega(paper.particle_particle) / 2, 0.822, 0.001);
+  EXPECT_EQ(paper.critical_dt_s, paper.particle_particle.critical_dt_s);
+  expect_error("time: {step: 9.0e-5}", "time.step", "stability limit");  // below 2/omega, above the bound
+  // 500 times the paper's A (1e-2 s: a restitution near 0) limits the step to 5.1e-7 s: the paper's step is
+  // refused (forced, a resting sphere blows up: tests/test_extremes.cpp).
+  expect_error("contact: {normal: {dissipation_time: 1.0e-2}}", "time.step", "stability limit");
+  // Restitution law: gamma_n = 2 sqrt(5/6) |beta| sqrt(k_n m*), zeta_n = sqrt(5/6) |beta|, at any overlap.
+  for (const double e : {0.7, 1e-6}) {
+    std::ostringstream y;
+    y << "time: {step: 1.0e-8}\ncontact: {normal: {model: restitution, restitution: " << e << "}}";
+    const DerivedScales sc = derived_scales(parse(y.str()));
+    const double beta = -std::log(e) / std::sqrt(std::log(e) * std::log(e) + M_PI * M_PI);
+    const ContactScales& c = sc.particle_particle;
+    EXPECT_NEAR(c.normal_damping_ratio / (std::sqrt(5.0 / 6.0) * beta), 1.0, 1e-13);
+    EXPECT_NEAR(c.critical_dt_s / bound(omega(c), std::sqrt(5.0 / 6.0) * beta), 1.0, 1e-9);
+  }
+  // Tangential damping (gamma_t = zeta_t) lowers the tangential bound, which then sets the limit at nu = 0.29
+  // (undamped normal mode: k_t/k_n = 0.83, so 2/omega_t = 1.10 of 2/omega_n; gamma_t = 1: 0.41 of 2/omega_t).
+  const DerivedScales t = derived_scales(
+      parse("time: {step: 1.0e-8}\ncontact: {normal: {dissipation_time: 0}, tangential: {damping_ratio: 1}}"));
+  EXPECT_TRUE(t.particle_particle.tangential_mode_limits);
+  EXPECT_EQ(t.particle_particle.tangential_damping_ratio, 1.0);
+  const double nu = 0.29;
+  const double omega_t = omega(t.particle_particle) * std::sqrt(2 * (1 - nu) / (2 - nu));
+  EXPECT_NEAR(t.particle_particle.critical_dt_s / bound(omega_t, 1.0), 1.0, 1e-9);
 }
 
 // A key the reader knows may be null (absent) even where it does not read it; an unknown one may not.

@@ -5,6 +5,7 @@
 
 #include <gsl/gsl_sf_gamma.h>
 
+#include "law/contact_law.hpp"
 #include "scene/scene.hpp"
 
 namespace dem {
@@ -22,7 +23,15 @@ double hertz_collision_time(double m, double k, double v) {
 }
 
 namespace {
-ContactScales contact_scales(const PairCoefficients& c, double reff, double meff, double v) {
+// Velocity Verlet on a spring k, mass m and dashpot c, the force taking the half-step velocity (as every law
+// here does): x_{n+1} = x_n + dt v_{n+1/2}, v_{n+3/2} = v_{n+1/2} - dt (omega^2 x_{n+1} + 2 zeta omega
+// v_{n+1/2}). Its amplification matrix has trace 2 - w^2 - 2 zeta w and determinant 1 - 2 zeta w (w = omega dt),
+// both roots inside the unit circle for w^2 + 4 zeta w < 4: dt < 2 (sqrt(1 + zeta^2) - zeta) / omega, written
+// without the cancellation. zeta = 0 gives 2/omega exactly.
+double damped_limit(double omega, double zeta) { return 2.0 / (omega * (std::sqrt(1.0 + zeta * zeta) + zeta)); }
+
+ContactScales contact_scales(const PairCoefficients& c, double reff, double meff, double v,
+                             const ContactModelSettings& law) {
   ContactScales s;
   s.radius_eff_m = reff;
   s.mass_eff_kg = meff;
@@ -34,12 +43,24 @@ ContactScales contact_scales(const PairCoefficients& c, double reff, double meff
   // tangential one, Mindlin's k_t = 8 G* sqrt(R* delta) (the initial slope of both tangential laws). Their
   // ratio is 4 G*/E* = 2(1 - nu)/(2 - nu) for like materials: at most 1 for nu >= 0, where the normal
   // mode gives the limit as before (bit for bit: the max picks the same number), and up to 4/3 for nu -> -1.
+  // Each mode's bound counts its damping (damped_limit): the viscoelastic law's dashpot k_H p A sqrt(delta) is
+  // (2/3) p A k_n, so zeta_n = p A omega_n / 3 (0.197 for the paper's material at 1 m/s: 0.82 of 2/omega); the
+  // restitution law's gamma_n = 2 sqrt(5/6) |beta| sqrt(k_n m*) gives zeta_n = sqrt(5/6) |beta|; both
+  // tangential laws damp with 2 gamma_t sqrt(k_t m*), zeta_t = gamma_t.
   const double normal_stiffness = 1.5 * s.hertz_constant * std::sqrt(s.max_overlap_m);
-  const double tangential_stiffness =
-      c.sliding_friction > 0 ? 8.0 * c.effective_shear_modulus_Pa * std::sqrt(reff * s.max_overlap_m) : 0.0;
-  s.tangential_mode_limits = tangential_stiffness > normal_stiffness;
-  const double stiffness = s.tangential_mode_limits ? tangential_stiffness : normal_stiffness;
-  s.critical_dt_s = 2.0 / std::sqrt(stiffness / meff);
+  const double normal_omega = std::sqrt(normal_stiffness / meff);
+  if (law.normal == HertzRestitution::kName)
+    s.normal_damping_ratio = std::sqrt(5.0 / 6.0) * HertzRestitution::beta_from_restitution(law.restitution);
+  else
+    s.normal_damping_ratio = law.damping_prefactor * law.dissipation_time_s * normal_omega / 3.0;
+  s.critical_dt_s = damped_limit(normal_omega, s.normal_damping_ratio);
+  if (c.sliding_friction > 0) {
+    const double tangential_stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(reff * s.max_overlap_m);
+    s.tangential_damping_ratio = law.tangential_damping_ratio;
+    const double tangential_dt = damped_limit(std::sqrt(tangential_stiffness / meff), s.tangential_damping_ratio);
+    s.tangential_mode_limits = tangential_dt < s.critical_dt_s;
+    if (s.tangential_mode_limits) s.critical_dt_s = tangential_dt;
+  }
   return s;
 }
 }  // namespace
@@ -55,8 +76,8 @@ DerivedScales derived_scales(const Scene& scene) {
   const double mass = scene.particle_density_kg_m3 * 4.0 / 3.0 * M_PI * radius * radius * radius;
   const PairCoefficients pp = mix(mat, mat, mat);
   const PairCoefficients pw = mix(mat, scene.system.wall_material, scene.system.wall_material);
-  d.particle_particle = contact_scales(pp, radius / 2, mass / 2, scene.impact_speed_m_s);
-  d.particle_wall = contact_scales(pw, radius, mass, scene.impact_speed_m_s);
+  d.particle_particle = contact_scales(pp, radius / 2, mass / 2, scene.impact_speed_m_s, scene.system.contact);
+  d.particle_wall = contact_scales(pw, radius, mass, scene.impact_speed_m_s, scene.system.contact);
   d.critical_dt_s = std::min(d.particle_particle.critical_dt_s, d.particle_wall.critical_dt_s);
   d.static_floor_overlap_m =
       std::pow(mass * scene.system.gravity_m_s2.norm() / d.particle_wall.hertz_constant, 2.0 / 3.0);
@@ -69,6 +90,7 @@ std::string describe_scales(const Scene& scene, const DerivedScales& s) {
   o << "time step dt                 " << scene.system.dt_s << " s\n"
     << "Rayleigh time T_R            " << s.rayleigh_time_s << " s   (dt/T_R = " << s.dt_over_rayleigh << ")\n"
     << "stability limit of dt        " << s.critical_dt_s << " s   (at impact speed " << s.impact_speed_m_s << " m/s"
+    << "; damping ratio of the normal mode " << s.particle_particle.normal_damping_ratio
     << (s.particle_particle.tangential_mode_limits || s.particle_wall.tangential_mode_limits
             ? "; the tangential spring is the stiffer mode"
             : "")

@@ -19,11 +19,17 @@ struct ContactScales {
   double hertz_constant = 0;       // k_H = (4/3) E* sqrt(R*)  (N m^-3/2)
   double collision_time_s = 0;     // elastic Hertz contact duration at the impact speed
   double max_overlap_m = 0;        // elastic maximum overlap at the impact speed
-  // 2/omega with omega^2 = max(k_n, k_t) / m* at delta_max: k_n = (3/2) k_H sqrt(delta_max) the normal
-  // stiffness, k_t = 8 G* sqrt(R* delta_max) Mindlin's tangential one (0 without friction). k_t > k_n only
-  // for nu < 0 (docs/physics.md §3).
+  // The smaller of the two spring modes' bounds at delta_max, 2 / (omega (sqrt(1 + zeta^2) + zeta)), the
+  // stability bound of velocity Verlet with the damping on the half-step velocity (docs/physics.md §3;
+  // 2/omega undamped): omega^2 = k / m* with k_n = (3/2) k_H sqrt(delta_max) the normal stiffness and
+  // k_t = 8 G* sqrt(R* delta_max) Mindlin's tangential one (no mode without friction); zeta the mode's
+  // damping ratio (below).
   double critical_dt_s = 0;
-  bool tangential_mode_limits = false;  // k_t > k_n: the tangential mode sets critical_dt_s
+  bool tangential_mode_limits = false;  // the tangential mode sets critical_dt_s (only for nu < 0 undamped)
+  // Damping ratios c / (2 sqrt(k m*)) of the modes at delta_max: viscoelastic p A omega_n / 3, restitution
+  // sqrt(5/6) |beta(e)| (at any overlap); tangential contact.tangential.damping_ratio.
+  double normal_damping_ratio = 0;
+  double tangential_damping_ratio = 0;
 };
 
 struct DerivedScales {

@@ -309,7 +309,8 @@ void check_time_step(const Scene& s) {
   check_derived_scales(s, sc);
   if (!(s.system.dt_s < sc.critical_dt_s) && !s.allow_unstable_dt) {
     throw SceneError("scene key 'time.step': got " + fmt(s.system.dt_s) + " s, expected a step below the stability limit " +
-                     fmt(sc.critical_dt_s) + " s (2/omega of the stiffest contact mode, normal or tangential, at " +
+                     fmt(sc.critical_dt_s) + " s (2/(omega (sqrt(1 + zeta^2) + zeta)) of the contact modes, normal and " +
+                     "tangential, with their stiffness and damping ratio zeta at " +
                      "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " +
                      fmt(sc.rayleigh_time_s) + " s); set time.allow_unstable: true to run anyway");
   }
