@@ -8,6 +8,7 @@
 //     limit (refused now) blows up
 //   * the paper's damping lowers the stability limit to 0.82 of 2/omega: 0.95 of 2/omega blows up a pour,
 //     0.95 of the damped limit settles; A = 1e-2 s needs a step 33 times below the paper's, as a resting sphere shows
+//   * particles too soft for their impact: the overlap stop names the softness, not the time step
 //   * a particle launched through the floor or the cylinder wall: exit code 2, the message names it
 //   * explicit particles that overlap each other or a wall by more than 5% of the radius: rejected by the
 //     scene validation, naming both list entries
@@ -331,6 +332,35 @@ TEST(Extremes, HeavyDampingNeedsItsOwnStepLimit) {
   rest(0.9 * sc.critical_dt_s, 0.005, false, overlap, speed);
   EXPECT_NEAR(overlap / sc.static_floor_overlap_m, 1.0, 1e-4);
   EXPECT_LT(speed, 1e-6);
+}
+
+// ------------------------------------------------------------------ particles too soft for their impacts
+
+// E = 1e4 Pa (1000 times softer than the paper's), no damping: a sphere hitting the floor at 1 m/s would
+// overlap it by 1.26 R (Hertz, docs/physics.md §3), far past the 25% at which a run stops. The step is
+// 0.2 T_R (T_R = 2.7e-3 s at this E) or ten times smaller: the contact is resolved, and the message blamed the
+// time step ("time step too large ... dt/T_R = 0.196") whatever the step. It names the softness now, at
+// both steps, and dem check warns of the overlap beforehand. (A blow-up from a large step keeps its message:
+// UnstableTimeStepFailsLoudlyAndWritesNoNaN.)
+TEST(Extremes, SoftParticlesAreToldApartFromATooLargeStep) {
+  for (const char* step : {"5.3e-4", "5.3e-5"}) {
+    SCOPED_TRACE(step);
+    Files f(std::string("soft_") + (step[4] == '4' ? "a" : "b"),
+            std::string("time: {step: ") + step + ", duration: 0.05}\n"
+                "container: {floor: true}\ncontact: {normal: {dissipation_time: 0}}\n"
+                "particles:\n  material: {youngs_modulus: 1.0e4}\n  list:\n"
+                "    - {position: [0, 0, 0.0011], velocity: [0, 0, -1.0]}\n");
+    const Result check = dem_exe({"check", f.scene.string()});
+    EXPECT_EQ(check.code, 0) << check.err;
+    EXPECT_NE(check.err.find("warning: the Hertz maximum overlap at check.impact_speed = 1 m/s is 126.5%"),
+              std::string::npos) << check.err;
+    const Result r = dem_exe({"run", f.scene.string(), "--out", f.run.string(), "--quiet"});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("particle 0 overlaps the floor"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("too soft"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("particles.material.youngs_modulus = 10000 Pa"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("time step too large"), std::string::npos) << r.err;
+  }
 }
 
 // ------------------------------------------------------------------ a particle leaving the container

@@ -29,7 +29,39 @@ namespace {
 // both roots inside the unit circle for w^2 + 4 zeta w < 4: dt < 2 (sqrt(1 + zeta^2) - zeta) / omega, written
 // without the cancellation. zeta = 0 gives 2/omega exactly.
 double damped_limit(double omega, double zeta) { return 2.0 / (omega * (std::sqrt(1.0 + zeta * zeta) + zeta)); }
+}  // namespace
 
+ContactModeBound contact_mode_bound(const PairCoefficients& c, double reff, double meff, double overlap_m,
+                                    const ContactModelSettings& law) {
+  ContactModeBound s;
+  // The contact's two spring modes at the overlap delta (docs/physics.md §3): the normal one,
+  // dF_n/d delta = (3/2) k_H sqrt(delta) = 2 E* sqrt(R* delta), and, where there is friction, the tangential
+  // one, Mindlin's k_t = 8 G* sqrt(R* delta) (the initial slope of both tangential laws). Their ratio is
+  // 4 G*/E* = 2(1 - nu)/(2 - nu) for like materials: at most 1 for nu >= 0, where undamped the normal mode
+  // gives the limit (2/omega_n, bit for bit as before the modes were compared), and up to 4/3 for nu -> -1.
+  // Each mode's bound counts its damping (damped_limit): the viscoelastic law's dashpot k_H p A sqrt(delta) is
+  // (2/3) p A k_n, so zeta_n = p A omega_n / 3 (0.197 for the paper's material at 1 m/s: 0.82 of 2/omega); the
+  // restitution law's gamma_n = 2 sqrt(5/6) |beta| sqrt(k_n m*) gives zeta_n = sqrt(5/6) |beta|; both
+  // tangential laws damp with 2 gamma_t sqrt(k_t m*), zeta_t = gamma_t.
+  const double normal_stiffness = 1.5 * hertz_constant(c, reff) * std::sqrt(overlap_m);
+  const double normal_omega = std::sqrt(normal_stiffness / meff);
+  s.normal_omega_rad_s = normal_omega;
+  if (law.normal == HertzRestitution::kName)
+    s.normal_damping_ratio = std::sqrt(5.0 / 6.0) * HertzRestitution::beta_from_restitution(law.restitution);
+  else
+    s.normal_damping_ratio = law.damping_prefactor * law.dissipation_time_s * normal_omega / 3.0;
+  s.critical_dt_s = damped_limit(normal_omega, s.normal_damping_ratio);
+  if (c.sliding_friction > 0) {
+    const double tangential_stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(reff * overlap_m);
+    s.tangential_damping_ratio = law.tangential_damping_ratio;
+    const double tangential_dt = damped_limit(std::sqrt(tangential_stiffness / meff), s.tangential_damping_ratio);
+    s.tangential_mode_limits = tangential_dt < s.critical_dt_s;
+    if (s.tangential_mode_limits) s.critical_dt_s = tangential_dt;
+  }
+  return s;
+}
+
+namespace {
 ContactScales contact_scales(const PairCoefficients& c, double reff, double meff, double v,
                              const ContactModelSettings& law) {
   ContactScales s;
@@ -38,29 +70,11 @@ ContactScales contact_scales(const PairCoefficients& c, double reff, double meff
   s.hertz_constant = hertz_constant(c, reff);
   s.collision_time_s = hertz_collision_time(meff, s.hertz_constant, v);
   s.max_overlap_m = hertz_max_overlap(meff, s.hertz_constant, v);
-  // The stiffer of the contact's two spring modes at the maximum overlap (docs/physics.md §3): the normal
-  // one, dF_n/d delta = (3/2) k_H sqrt(delta) = 2 E* sqrt(R* delta), and, where there is friction, the
-  // tangential one, Mindlin's k_t = 8 G* sqrt(R* delta) (the initial slope of both tangential laws). Their
-  // ratio is 4 G*/E* = 2(1 - nu)/(2 - nu) for like materials: at most 1 for nu >= 0, where the normal
-  // mode gives the limit as before (bit for bit: the max picks the same number), and up to 4/3 for nu -> -1.
-  // Each mode's bound counts its damping (damped_limit): the viscoelastic law's dashpot k_H p A sqrt(delta) is
-  // (2/3) p A k_n, so zeta_n = p A omega_n / 3 (0.197 for the paper's material at 1 m/s: 0.82 of 2/omega); the
-  // restitution law's gamma_n = 2 sqrt(5/6) |beta| sqrt(k_n m*) gives zeta_n = sqrt(5/6) |beta|; both
-  // tangential laws damp with 2 gamma_t sqrt(k_t m*), zeta_t = gamma_t.
-  const double normal_stiffness = 1.5 * s.hertz_constant * std::sqrt(s.max_overlap_m);
-  const double normal_omega = std::sqrt(normal_stiffness / meff);
-  if (law.normal == HertzRestitution::kName)
-    s.normal_damping_ratio = std::sqrt(5.0 / 6.0) * HertzRestitution::beta_from_restitution(law.restitution);
-  else
-    s.normal_damping_ratio = law.damping_prefactor * law.dissipation_time_s * normal_omega / 3.0;
-  s.critical_dt_s = damped_limit(normal_omega, s.normal_damping_ratio);
-  if (c.sliding_friction > 0) {
-    const double tangential_stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(reff * s.max_overlap_m);
-    s.tangential_damping_ratio = law.tangential_damping_ratio;
-    const double tangential_dt = damped_limit(std::sqrt(tangential_stiffness / meff), s.tangential_damping_ratio);
-    s.tangential_mode_limits = tangential_dt < s.critical_dt_s;
-    if (s.tangential_mode_limits) s.critical_dt_s = tangential_dt;
-  }
+  const ContactModeBound b = contact_mode_bound(c, reff, meff, s.max_overlap_m, law);
+  s.critical_dt_s = b.critical_dt_s;
+  s.tangential_mode_limits = b.tangential_mode_limits;
+  s.normal_damping_ratio = b.normal_damping_ratio;
+  s.tangential_damping_ratio = b.tangential_damping_ratio;
   return s;
 }
 }  // namespace

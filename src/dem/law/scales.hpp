@@ -7,6 +7,8 @@ namespace dem {
 
 struct Scene;
 struct Material;
+struct PairCoefficients;
+struct ContactModelSettings;
 
 // Rayleigh time of a sphere, T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) with G = E / (2 (1 + nu))
 // (docs/physics.md §3). The one place it is computed: derived_scales, the blow-up messages (step/system.cpp) and,
@@ -31,6 +33,19 @@ struct ContactScales {
   double normal_damping_ratio = 0;
   double tangential_damping_ratio = 0;
 };
+
+// The same bound for one contact at any overlap (contact_scales takes it at delta_max): the step limit of
+// its normal and tangential modes with their damping, and the normal mode's omega. The blow-up messages
+// (step/system.cpp) use it to tell an unresolved contact from a resolved one with a large overlap.
+struct ContactModeBound {
+  double critical_dt_s = 0;
+  bool tangential_mode_limits = false;
+  double normal_damping_ratio = 0;
+  double tangential_damping_ratio = 0;
+  double normal_omega_rad_s = 0;
+};
+ContactModeBound contact_mode_bound(const PairCoefficients& c, double radius_eff_m, double mass_eff_kg,
+                                    double overlap_m, const ContactModelSettings& law);
 
 struct DerivedScales {
   double rayleigh_time_s = 0;  // T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766)

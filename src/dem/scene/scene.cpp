@@ -359,6 +359,18 @@ std::vector<std::string> scene_warnings(const Scene& s) {
   if (!s.feeding.enabled && s.output.sample_interval_s > 0 && s.output.sample_interval_s < s.system.dt_s)
     warnings.push_back("output.sample_interval is " + fmt(s.output.sample_interval_s) + " s, below time.step = " +
                        fmt(s.system.dt_s) + " s: a snapshot is written every step");
+  // Hertz overlaps beyond System::max_overlap_fraction of the radius stop a run as a blow-up whatever the step:
+  // particles this soft for check.impact_speed (a low Young's modulus, a large diameter at the same modulus)
+  // cannot be run at that speed. A warning, not an error: the impacts may be slower than check.impact_speed.
+  const DerivedScales sc = derived_scales(s);
+  const double radius = 2 * sc.particle_particle.radius_eff_m;  // the smallest
+  const double overlap = std::max(sc.particle_particle.max_overlap_m, sc.particle_wall.max_overlap_m) / radius;
+  if (overlap > System::max_overlap_fraction)
+    warnings.push_back("the Hertz maximum overlap at check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s is " +
+                       fmt(std::round(1000 * overlap) / 10) + "% of the smallest radius, above the " +
+                       fmt(100 * System::max_overlap_fraction) + "% at which a run stops (a blow-up): impacts that fast " +
+                       "need stiffer particles (particles.material.youngs_modulus = " +
+                       fmt(s.system.particle_material.youngs_modulus_Pa) + " Pa)");
   return warnings;
 }
 

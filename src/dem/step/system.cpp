@@ -357,17 +357,39 @@ void System::check_overlaps() const {
   const Particles& p = particles_;
   const Container& c = settings_.container;
   const NeighborList& nl = neighbors_;
-  auto fail = [&](std::size_t i, const std::string& with, double fraction) {
+  // The message tells the two causes apart by the contact's own step bound at the overlap found
+  // (contact_mode_bound, with its damping): a step of more than half of it does not resolve the contact, and
+  // the overlap is the integration's (dt too large). Below half, the contact is integrated well and the overlap
+  // is the Hertz contact's own: the particles are too soft for their impact speed or load (a low Young's
+  // modulus, a large diameter or a large gravity with the same modulus), which no smaller step mends.
+  auto fail = [&](std::size_t i, const std::string& with, double fraction, double overlap_m, double reff,
+                  double meff, const PairCoefficients& pair) {
     std::ostringstream msg;
     msg << "particle " << i << " overlaps " << with << " by " << 100 * fraction
-        << "% of the smaller radius at t = " << time_s_ << " s (limit " << 100 * max_overlap_fraction
-        << "%): " << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
+        << "% of the smaller radius at t = " << time_s_ << " s (limit " << 100 * max_overlap_fraction << "%): ";
+    const ContactModeBound bound = contact_mode_bound(pair, reff, meff, overlap_m, settings_.contact);
+    if (settings_.dt_s < 0.5 * bound.critical_dt_s) {
+      // The impact speed whose elastic Hertz overlap is this one: delta_max = (5 m* v^2 / (4 k_H))^{2/5}.
+      const double k = hertz_constant(pair, reff);
+      const double speed = std::sqrt(4.0 * k * std::pow(overlap_m, 2.5) / (5.0 * meff));
+      msg << "the contact is resolved (dt = " << settings_.dt_s << " s is " << settings_.dt_s / bound.critical_dt_s
+          << " of its stability bound at this overlap), so the overlap is the Hertz contact's own: the particles are "
+             "too soft for their impact speed or load (an elastic impact at "
+          << speed << " m/s overlaps this much; particles.material.youngs_modulus = "
+          << settings_.particle_material.youngs_modulus_Pa
+          << " Pa); a smaller time step does not help: stiffer particles, slower impacts (feeding.insertion_gap, "
+             "feeding.initial_velocity) or a lower gravity do";
+    } else {
+      msg << likely_cause(p, i, settings_.particle_material, settings_.dt_s);
+    }
     throw SimulationError(msg.str());
   };
   // The minimum image only with periodic sides: for the others it subtracts 0 * nearbyint(0) (three library
   // calls a pair, at every rebuild: 1.2 % of the base case's fill at avx2 in perf) and leaves the distance as
   // it is.
   const bool periodic = c.periodic();
+  // For the message only. Walls are flat for the contact law (infinite radius and mass, docs/physics.md §2.6).
+  const PairCoefficients wall = mix(settings_.particle_material, settings_.wall_material, settings_.wall_material);
   // Particle i's first excess (its pairs in order, then the floor, then the cylinder); with report, it throws.
   auto check = [&](std::size_t i, bool report) {
     const double ri = p.radius[i];
@@ -377,22 +399,25 @@ void System::check_overlaps() const {
       const double overlap = ri + p.radius[j] - (periodic ? c.minimum_image(separation) : separation).norm();
       const double fraction = overlap / std::min(ri, p.radius[j]);
       if (fraction > max_overlap_fraction) {
-        if (report) fail(i, "particle " + std::to_string(j), fraction);
+        if (report)
+          fail(i, "particle " + std::to_string(j), fraction, overlap, ri * p.radius[j] / (ri + p.radius[j]),
+               p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
+               mix(settings_.particle_material, settings_.particle_material, settings_.particle_material));
         return true;
       }
     }
     const Vec3& x = p.position[i];
     if (c.floor) {
-      const double fraction = FloorWall::of(c).overlap(x, ri) / ri;
-      if (fraction > max_overlap_fraction) {
-        if (report) fail(i, "the floor", fraction);
+      const double overlap = FloorWall::of(c).overlap(x, ri);
+      if (overlap / ri > max_overlap_fraction) {
+        if (report) fail(i, "the floor", overlap / ri, overlap, ri, p.mass[i], wall);
         return true;
       }
     }
     if (c.cylinder()) {
-      const double fraction = CylinderWall::of(c).overlap(x, ri) / ri;
-      if (fraction > max_overlap_fraction) {
-        if (report) fail(i, "the cylinder wall", fraction);
+      const double overlap = CylinderWall::of(c).overlap(x, ri);
+      if (overlap / ri > max_overlap_fraction) {
+        if (report) fail(i, "the cylinder wall", overlap / ri, overlap, ri, p.mass[i], wall);
         return true;
       }
     }
