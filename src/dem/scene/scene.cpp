@@ -186,6 +186,16 @@ void read_feeding(MapReader f, Scene& s) {
     f.fail(what, amount, "a container with a side wall (cylinder or periodic) to feed into");
   if (fd.enabled && !s.system.container.floor)
     f.fail(what, amount, "a container with a floor (container.floor: true)");
+  // The batches fall onto the floor and are settled when the floor and wall carry their weight, -m g_z, with
+  // a kinetic energy in units of m |g| d: without a downward gravity no batch could ever settle (each would
+  // run to feeding.settle.max_time, up to feeding.max_batches of them), and with g = 0 the criterion divides
+  // by 0.
+  if (fd.enabled && !(s.system.gravity_m_s2.z() < 0)) {
+    const Vec3& g = s.system.gravity_m_s2;
+    throw SceneError("scene key 'gravity': got [" + fmt(g.x()) + ", " + fmt(g.y()) + ", " + fmt(g.z()) +
+                     "], expected a downward z component (< 0 m/s^2) when feeding (feeding." + what + " is " + amount +
+                     "): the batches settle onto the floor under gravity");
+  }
   f.finish();
 }
 
@@ -299,7 +309,8 @@ void check_time_step(const Scene& s) {
   check_derived_scales(s, sc);
   if (!(s.system.dt_s < sc.critical_dt_s) && !s.allow_unstable_dt) {
     throw SceneError("scene key 'time.step': got " + fmt(s.system.dt_s) + " s, expected a step below the stability limit " +
-                     fmt(sc.critical_dt_s) + " s (2/omega of the stiffest contact mode, normal or tangential, at " +
+                     fmt(sc.critical_dt_s) + " s (2/(omega (sqrt(1 + zeta^2) + zeta)) of the contact modes, normal and " +
+                     "tangential, with their stiffness and damping ratio zeta at " +
                      "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " +
                      fmt(sc.rayleigh_time_s) + " s); set time.allow_unstable: true to run anyway");
   }
@@ -348,6 +359,18 @@ std::vector<std::string> scene_warnings(const Scene& s) {
   if (!s.feeding.enabled && s.output.sample_interval_s > 0 && s.output.sample_interval_s < s.system.dt_s)
     warnings.push_back("output.sample_interval is " + fmt(s.output.sample_interval_s) + " s, below time.step = " +
                        fmt(s.system.dt_s) + " s: a snapshot is written every step");
+  // Hertz overlaps beyond System::max_overlap_fraction of the radius stop a run as a blow-up whatever the step:
+  // particles this soft for check.impact_speed (a low Young's modulus, a large diameter at the same modulus)
+  // cannot be run at that speed. A warning, not an error: the impacts may be slower than check.impact_speed.
+  const DerivedScales sc = derived_scales(s);
+  const double radius = 2 * sc.particle_particle.radius_eff_m;  // the smallest
+  const double overlap = std::max(sc.particle_particle.max_overlap_m, sc.particle_wall.max_overlap_m) / radius;
+  if (overlap > System::max_overlap_fraction)
+    warnings.push_back("the Hertz maximum overlap at check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s is " +
+                       fmt(std::round(1000 * overlap) / 10) + "% of the smallest radius, above the " +
+                       fmt(100 * System::max_overlap_fraction) + "% at which a run stops (a blow-up): impacts that fast " +
+                       "need stiffer particles (particles.material.youngs_modulus = " +
+                       fmt(s.system.particle_material.youngs_modulus_Pa) + " Pa)");
   return warnings;
 }
 
