@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <set>
 #include <stdexcept>
@@ -149,8 +150,16 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
     }
   }
   if (code == 0) {
-    const std::string xdmf = dem::write_xdmf(out_path);
-    if (!quiet) std::cerr << "dem: ParaView description " << xdmf << "\n";
+    // The run is finished and in place (its checkpoint removed): a failure to write the ParaView description
+    // beside it must not fail the run, or Make and Snakemake would delete the finished RUN.h5 as the output of
+    // a failed job and the run would start again from the beginning. `dem xdmf RUN.h5` writes it later.
+    try {
+      const std::string xdmf = dem::write_xdmf(out_path);
+      if (!quiet) std::cerr << "dem: ParaView description " << xdmf << "\n";
+    } catch (const h5::Error& e) {
+      std::cerr << "dem: warning: the run " << out_path << " is finished, but its ParaView description was not "
+                << "written: " << e.what() << "; write it with dem xdmf " << out_path << "\n";
+    }
   }
   return code;
 }
@@ -265,6 +274,11 @@ int main(int argc, char** argv) {
   } catch (const dem::SimulationError& e) {
     std::cerr << "dem: simulation failed: " << e.what() << "\n";
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A file operation beside the HDF5 writes (removing an older run, renaming a finished file into place)
+    // failed: bad input or a full or unwritable directory, reported like an HDF5 write error, not a crash.
+    std::cerr << "dem: error: " << e.what() << "\n";
+    return 1;
   } catch (const YAML::Exception& e) {
     // The scene reader turns what it meets into SceneErrors; a YAML error escaping it is still bad input
     // (a scene the reader does not expect), not a crash.

@@ -31,11 +31,25 @@ struct OutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Written as PATH.part and renamed to PATH when complete (one directory: an atomic rename), so that a full disk,
+// an unwritable file or a kill leaves the older PATH or none, never a truncated file under the final name that
+// Make or a later study would read as a result; a failed write removes its PATH.part.
 void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path);
+  const std::filesystem::path part = path.string() + ".part";
+  std::error_code ec;
+  std::ofstream out(part);
   out << text;
   out.close();
-  if (!out) throw OutputError("cannot write " + path.string());
+  if (!out) {
+    std::filesystem::remove(part, ec);
+    throw OutputError("cannot write " + part.string() + " (disk full, quota exceeded, or not writable?)");
+  }
+  std::filesystem::rename(part, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(part, ignored);
+    throw OutputError("cannot rename " + part.string() + " to " + path.string() + ": " + ec.message());
+  }
 }
 
 std::filesystem::path output_directory(const std::string& dir) {

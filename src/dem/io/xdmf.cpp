@@ -69,13 +69,26 @@ std::string write_xdmf(const std::string& run_path) {
   o << "  </Domain>\n</Xdmf>\n";
   std::filesystem::path out = path;
   out.replace_extension(".xdmf");
+  // Written as RUN.xdmf.tmp and renamed into place: a full disk or a kill leaves the older RUN.xdmf or
+  // none, never a truncated one, and no .tmp. The stream is closed before it is checked: a short file sits in
+  // the stream's buffer until then, and a failure to write it shows only at the close.
   const std::string tmp = out.string() + ".tmp";
+  std::error_code ec;
   {
     std::ofstream f(tmp);
     f << o.str();
-    if (!f) throw h5::Error("cannot write " + tmp);
+    f.close();
+    if (!f) {
+      std::filesystem::remove(tmp, ec);
+      throw h5::Error("cannot write " + tmp + " (disk full, quota exceeded, or the directory not writable?)");
+    }
   }
-  std::filesystem::rename(tmp, out);
+  std::filesystem::rename(tmp, out, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw h5::Error("cannot rename " + tmp + " to " + out.string() + ": " + ec.message());
+  }
   return out.string();
 }
 

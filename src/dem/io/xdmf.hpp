@@ -7,7 +7,8 @@
 namespace dem {
 
 // Writes RUN.xdmf beside RUN.h5 (same stem) describing /samples/* as a time series and /particles (the
-// final state) as its own grid; returns the path written. Throws h5::Error if the run file cannot be read.
+// final state) as its own grid; returns the path written (as RUN.xdmf.tmp, renamed into place). Throws
+// h5::Error if the run file cannot be read or the description cannot be written (leaving no RUN.xdmf.tmp).
 std::string write_xdmf(const std::string& run_path);
 
 }  // namespace dem
