@@ -5,12 +5,15 @@
 //   * a replay of the recorded checks with the run's own settings accepts each batch at the check where
 //     settle() did, a shorter window accepts no later, and settings stricter than the run's do not accept
 //     within the recorded checks;
-//   * first_rest finds the first check below both thresholds, and none where either is never met.
+//   * first_rest finds the first check below both thresholds, and none where either is never met;
+//   * a SIGTERM or SIGINT at several moments of the run (during a batch's checkpoint, after the last settling
+//     check, during the final measurements) stops it before it is finished, and the resume is bitwise.
 #include <gtest/gtest.h>
 
 #include <H5Fpublic.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -114,6 +117,68 @@ TEST(FeedingObserver, ChangesNoDatasetAndSeesEveryPhaseOnceNotNested) {
   for (const auto& b : r.observer.batches) checks += b.checks.size();
   EXPECT_EQ(calls.at(dem::FeedingPhase::Steps), static_cast<int>(checks));
   EXPECT_EQ(calls.at(dem::FeedingPhase::SettleChecks), static_cast<int>(checks));
+}
+
+// Raises `signal` in this process when `phase` begins for the `nth` time (from 1): a SIGTERM or SIGINT that
+// arrives at that moment of the run. run_feeding's handler only records it; the run decides where it stops.
+class SignalAtPhase final : public dem::FeedingObserver {
+ public:
+  SignalAtPhase(dem::FeedingPhase phase, int nth, int signal) : phase_(phase), nth_(nth), signal_(signal) {}
+  void phase_begins(dem::FeedingPhase p) override {
+    if (p == phase_ && ++seen_ == nth_) std::raise(signal_);
+  }
+
+ private:
+  dem::FeedingPhase phase_;
+  int nth_, signal_, seen_ = 0;
+};
+
+// A signal stops a feeding run with 128 + signal, nothing at the run's own path, the unfinished file marked
+// "interrupted" and the last checkpoint kept; --resume then gives the uninterrupted run's datasets, bit for
+// bit. Also for a signal after the last settling check (while the last batch is checkpointed, or during the
+// final measurements): the run used to finish then and exit 0, so that its sender (Snakemake on Ctrl-C, SLURM
+// cancelling a job) counted the output incomplete and deleted it, its checkpoint already gone.
+TEST(StopSignals, ASignalStopsTheRunBeforeItIsFinishedAndTheResumeIsBitwise) {
+  const dem::Scene scene = small_fill();  // 2 batches
+  const fs::path dir = fs::current_path() / ("signal_runs_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string plain = (dir / "plain.h5").string(), run = (dir / "stopped.h5").string();
+  ASSERT_EQ(dem::run_feeding(scene, plain, 1, true, dem::ResumeMode::Start), 0);
+  const auto reference = all_datasets(plain);
+  ASSERT_FALSE(reference.empty());
+  struct Case {
+    const char* when;
+    dem::FeedingPhase phase;
+    int nth, signal;
+    std::int64_t batches_kept;  // in the checkpoint the resume continues from
+  };
+  for (const Case& c : {Case{"the first batch's checkpoint", dem::FeedingPhase::Checkpoint, 1, SIGTERM, 1},
+                        Case{"the last batch's checkpoint", dem::FeedingPhase::Checkpoint, 2, SIGTERM, 2},
+                        Case{"the final measurements", dem::FeedingPhase::FinalMeasurements, 1, SIGINT, 2}}) {
+    SCOPED_TRACE(std::string("signal during ") + c.when);
+    for (const std::string& f : {run, run + ".part", run + ".ckpt"}) fs::remove(f);
+    SignalAtPhase signal(c.phase, c.nth, c.signal);
+    EXPECT_EQ(dem::run_feeding(scene, run, 1, true, dem::ResumeMode::Start, &signal), 128 + c.signal);
+    EXPECT_FALSE(fs::exists(run)) << "an interrupted run left a file at its final path";
+    EXPECT_EQ(protocol_test::status_of(run + ".part"), "interrupted");
+    ASSERT_TRUE(fs::exists(run + ".ckpt")) << "the checkpoint was not kept";
+    {
+      const h5::File ck(run + ".ckpt", h5::Mode::Read);
+      EXPECT_EQ(ck.root().attribute_int("batches_done"), c.batches_kept);
+    }
+    ASSERT_EQ(dem::run_feeding(scene, run, 1, true, dem::ResumeMode::Resume), 0);
+    EXPECT_EQ(protocol_test::status_of(run), "finished");
+    EXPECT_FALSE(fs::exists(run + ".ckpt"));
+    const auto resumed = all_datasets(run);
+    EXPECT_EQ(resumed.size(), reference.size());
+    for (const auto& [name, ra] : reference) {
+      const auto it = resumed.find(name);
+      EXPECT_TRUE(it != resumed.end() && it->second.bytes == ra.bytes && it->second.dims == ra.dims)
+          << name << " differs from the uninterrupted run";
+    }
+  }
+  fs::remove_all(dir);
 }
 
 TEST(FeedingObserver, TheChecksAccountForEveryStep) {

@@ -25,8 +25,9 @@ namespace dem {
 
 namespace {
 
-// SIGTERM / SIGINT: the handler only records the signal; the run stops at the next settling check (never in
-// the middle of writing a checkpoint), keeps its last checkpoint and can be resumed.
+// SIGTERM / SIGINT: the handler only records the signal; the run stops at the next settling check, or before
+// its run file is finished if no check follows (never in the middle of writing a checkpoint), keeps its last
+// checkpoint and can be resumed.
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void request_stop(int signal) { stop_signal = signal; }
 
@@ -56,7 +57,8 @@ class StopSignals {
   struct sigaction old_int_ {};
 };
 
-// Called between settling intervals: the only place a signal stops the run.
+// Called between settling intervals, and before and after the final measurements: the only places a signal
+// stops the run.
 void stop_if_signalled() {
   if (stop_signal != 0) throw Interrupted{stop_signal};
 }
@@ -301,8 +303,17 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     if (feed.by_fill_height() && !target_reached())
       std::cerr << "dem: warning: the fill height " << feed.fill_height_m << " m was not reached in feeding.max_batches = "
                 << feed.batches << " batches\n";
-    const ObservedPhase phase(observer, FeedingPhase::FinalMeasurements);
-    write_final_measurements(out, system, scene);
+    // A signal that came after the last settling check (while the last batch was recorded and checkpointed, or
+    // during the final measurements) stops the run here too, before the run file is renamed into place: it
+    // ends "interrupted" with its last checkpoint, as the signal's sender expects, instead of a finished run
+    // that the sender (Snakemake, SLURM) counts as incomplete and deletes, its checkpoint gone. The resume
+    // redoes only the final measurements, bitwise the same.
+    stop_if_signalled();
+    {
+      const ObservedPhase phase(observer, FeedingPhase::FinalMeasurements);
+      write_final_measurements(out, system, scene);
+    }
+    stop_if_signalled();
   } catch (const SimulationError& e) {
     out.fail(e.what());
     throw;
