@@ -1,6 +1,7 @@
 // Program tests of the feeding protocol (label program), on the built `dem`:
 //   * a feeding run killed with SIGKILL after its first checkpoint and resumed with --resume writes the same
 //     run file, bit for bit, as an uninterrupted run (/batches, /profile, /particles, /contacts)
+//   * --resume refuses a checkpoint written by another version of dem (or one without the record), naming both
 //   * --resume refuses a checkpoint made with another scene (or one without the record of its scene), naming the
 //     first changed key with its old and new values, and leaves the checkpoint as it was; a change only in
 //     keys no batch depends on resumes bitwise; --restart-if-changed starts such a run afresh
@@ -182,6 +183,65 @@ TEST(KillAndResume, ResumeWithAnotherSceneIsRefusedAndNamesTheKey) {
   EXPECT_NE(old.err.find("no record of the scene it was made with"), std::string::npos) << old.err;
   EXPECT_TRUE(fs::exists(checkpoint));
   // --restart-if-changed (the pipeline's): the unverifiable checkpoint is removed and the run starts afresh.
+  const Result restarted = run_dem(concat(resume, {"--restart-if-changed"}));
+  ASSERT_EQ(restarted.code, 0) << restarted.err;
+  EXPECT_NE(restarted.err.find("removed the checkpoint " + checkpoint), std::string::npos) << restarted.err;
+  EXPECT_EQ(restarted.err.find("resuming"), std::string::npos) << restarted.err;
+  expect_identical(reference, run);
+  EXPECT_FALSE(fs::exists(checkpoint));
+  fs::remove(run);
+  fs::remove(saved);
+}
+
+// A checkpoint as another dem wrote it: its program_version replaced by `version`, or removed (empty: a dem
+// before checkpoints recorded it).
+void set_checkpoint_version(const std::string& checkpoint, const std::string& version) {
+  const hid_t f = H5Fopen(checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0) << checkpoint;
+  ASSERT_GE(H5Adelete(f, "program_version"), 0) << "the checkpoint has no program_version";
+  H5Fclose(f);
+  if (!version.empty()) {
+    h5::File ck(checkpoint, h5::Mode::ReadWrite);
+    ck.root().set_attribute("program_version", version);
+    ck.close();
+  }
+}
+
+// A run killed under one engine and resumed under another would be neither engine's run (the batches before the
+// checkpoint from one, those after from the other) and its file would name only the second: --resume refuses a
+// checkpoint of another dem version, or of an unknown one, naming both versions and keeping the checkpoint;
+// --restart-if-changed (the pipeline's, after a commit that changed the engine) starts afresh.
+TEST(KillAndResume, ResumeOfAnotherEnginesCheckpointIsRefused) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string run = temp_path("other-engine");
+  const std::string checkpoint = run + ".ckpt", saved = run + ".ckpt.saved";
+  std::vector<std::string> args = {"run", kCylinderScene, "--out", run, "--threads", "1"};
+  const auto overrides = small_feeding();
+  args.insert(args.end(), overrides.begin(), overrides.end());
+  kill_after_first_checkpoint(concat(args, {"--quiet"}), run);
+  ASSERT_TRUE(fs::exists(checkpoint));
+  const std::vector<std::string> resume = concat(args, {"--resume"});
+  const Result version = run_dem({"--version"});
+  ASSERT_EQ(version.code, 0);
+  const std::string ours = version.out.substr(0, version.out.find_last_not_of("\n") + 1);
+  {
+    const h5::File ck(checkpoint, h5::Mode::Read);
+    EXPECT_EQ(ck.root().attribute_string("program_version"), ours);
+  }
+  set_checkpoint_version(checkpoint, "0.0.1+000000000000");
+  fs::copy_file(checkpoint, saved, fs::copy_options::overwrite_existing);
+  const Result other = run_dem(resume);
+  EXPECT_EQ(other.code, 1) << other.err;
+  EXPECT_NE(other.err.find("cannot resume " + run + " from its checkpoint " + checkpoint +
+                           ": it was made by another version of dem: 0.0.1+000000000000, this is " + ours),
+            std::string::npos) << other.err;
+  EXPECT_EQ(read_text(checkpoint), read_text(saved)) << "a refused resume must leave the checkpoint as it was";
+  EXPECT_FALSE(fs::exists(run));
+  set_checkpoint_version(checkpoint, "");
+  const Result unknown = run_dem(resume);
+  EXPECT_EQ(unknown.code, 1) << unknown.err;
+  EXPECT_NE(unknown.err.find("no record of the dem that wrote it"), std::string::npos) << unknown.err;
+  fs::copy_file(saved, checkpoint, fs::copy_options::overwrite_existing);
   const Result restarted = run_dem(concat(resume, {"--restart-if-changed"}));
   ASSERT_EQ(restarted.code, 0) << restarted.err;
   EXPECT_NE(restarted.err.find("removed the checkpoint " + checkpoint), std::string::npos) << restarted.err;

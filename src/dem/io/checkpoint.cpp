@@ -6,6 +6,7 @@
 #include "h5file.hpp"
 #include "io/batch_table.hpp"
 #include "io/run_file.hpp"
+#include "version.hpp"
 
 namespace dem {
 
@@ -106,6 +107,7 @@ void write_checkpoint(const std::string& out, const std::string& scene_yaml, con
     root.set_attribute("steps", static_cast<std::int64_t>(system.step_count()));
     root.set_attribute("wall_time_s", st.wall_time_s);
     root.set_attribute("scene_yaml", scene_yaml);
+    root.set_attribute("program_version", kProgramVersion);
     write_system_state(root, system);
     const auto* bytes = static_cast<const unsigned char*>(gsl_rng_state(rng));
     std::vector<std::int64_t> state(bytes, bytes + gsl_rng_size(rng));
@@ -125,6 +127,13 @@ std::optional<std::string> checkpoint_scene_yaml(const std::string& out) {
   const h5::Group root = f.root();
   if (!root.has_attribute("scene_yaml")) return std::nullopt;
   return root.attribute_string("scene_yaml");
+}
+
+std::optional<std::string> checkpoint_program_version(const std::string& out) {
+  const h5::File f(checkpoint_path(out), h5::Mode::Read);
+  const h5::Group root = f.root();
+  if (!root.has_attribute("program_version")) return std::nullopt;
+  return root.attribute_string("program_version");
 }
 
 ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng) {

@@ -28,13 +28,16 @@ std::string checkpoint_path(const std::string& out);
 
 // Written under a temporary name and renamed into place, so a kill at any moment leaves either the previous
 // or the new checkpoint, never a half-written one. `scene_yaml` is the run's resolved scene (scene_to_yaml),
-// stored as the root attribute scene_yaml.
+// stored as the root attribute scene_yaml; the root attribute program_version is this dem's (kProgramVersion).
 void write_checkpoint(const std::string& out, const std::string& scene_yaml, const System& system, const gsl_rng* rng,
                       const ProtocolState& st);
 
 // The resolved scene the checkpoint of the run `out` was made with; empty for a checkpoint written before
 // checkpoints recorded it. Throws h5::Error if the checkpoint cannot be read.
 std::optional<std::string> checkpoint_scene_yaml(const std::string& out);
+// The program_version of the dem that wrote the checkpoint of the run `out`; empty for a checkpoint written
+// before checkpoints recorded it. Throws h5::Error if the checkpoint cannot be read.
+std::optional<std::string> checkpoint_program_version(const std::string& out);
 
 // Restores the checkpoint of the run `out` into an empty `system` and into `rng`; returns the progress.
 ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng);

@@ -20,6 +20,7 @@
 #include "protocol/insertion.hpp"
 #include "protocol/settling.hpp"
 #include "observe/snapshot.hpp"
+#include "version.hpp"
 
 namespace dem {
 
@@ -148,14 +149,23 @@ bool already_finished(const std::string& out_path, const std::string& scene_yaml
 }
 
 // Why the checkpoint of out_path cannot continue a run of the scene `scene_yaml`; empty when it can. It can when
-// the scene it was made with differs at most in keys no batch depends on (affects_feeding_state): the resumed
-// run is then bitwise the uninterrupted run of this scene. A checkpoint without the record (written by a dem
+// this very dem (program_version) wrote it and the scene it was made with differs at most in keys no batch
+// depends on (affects_feeding_state): the resumed run is then bitwise the uninterrupted run of this scene. A checkpoint without the record (written by a dem
 // before checkpoints stored their scene) cannot be checked, and is treated as made with another scene.
 std::string checkpoint_mismatch(const std::string& out_path, const std::string& scene_yaml, bool quiet) {
   const std::optional<std::string> stored = checkpoint_scene_yaml(out_path);
   if (!stored)
     return "it holds no record of the scene it was made with (written by an older dem), so it cannot be checked "
            "against this scene";
+  // Another engine would make the batches after the checkpoint: the result would be neither engine's run of
+  // the scene, and the run file would name only the second (the runs of one record come from one engine).
+  const std::optional<std::string> version = checkpoint_program_version(out_path);
+  if (!version)
+    return "it holds no record of the dem that wrote it (written by an older dem), so it cannot be checked "
+           "against this dem (" + std::string(kProgramVersion) + ")";
+  if (*version != kProgramVersion)
+    return "it was made by another version of dem: " + *version + ", this is " + kProgramVersion +
+           " (the batches after it would come from another engine)";
   std::vector<SceneChange> changes = scene_changes(*stored, scene_yaml);
   std::vector<SceneChange> harmless;
   for (auto it = changes.begin(); it != changes.end();)
