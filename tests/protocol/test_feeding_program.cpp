@@ -252,6 +252,36 @@ TEST(KillAndResume, ResumeOfAnotherEnginesCheckpointIsRefused) {
   fs::remove(saved);
 }
 
+// A checkpoint that cannot be read (a kill never leaves one, it is renamed into place whole; a machine that
+// crashed before the data reached the disk can): --resume refuses it, saying so, and keeps it;
+// --restart-if-changed (the pipeline's) removes it and starts afresh, instead of failing on it at every attempt.
+TEST(KillAndResume, AnUnreadableCheckpointIsRefusedOrWithRestartRemoved) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string run = temp_path("unreadable");
+  const std::string checkpoint = run + ".ckpt";
+  std::vector<std::string> args = {"run", kCylinderScene, "--out", run, "--threads", "1", "--resume"};
+  const auto overrides = small_feeding();
+  args.insert(args.end(), overrides.begin(), overrides.end());
+  for (const std::string& content : {std::string(), std::string("\x89HDF\r\n\x1a\ngarbage")}) {
+    SCOPED_TRACE(content.empty() ? "an empty checkpoint" : "a checkpoint that is not HDF5");
+    {
+      std::ofstream(checkpoint, std::ios::binary) << content;
+    }
+    const Result refused = run_dem(args);
+    EXPECT_EQ(refused.code, 1) << refused.err;
+    EXPECT_NE(refused.err.find("cannot resume " + run + " from its checkpoint " + checkpoint + ": it cannot be read"),
+              std::string::npos) << refused.err;
+    EXPECT_EQ(read_text(checkpoint), content) << "a refused resume must leave the checkpoint as it was";
+    EXPECT_FALSE(fs::exists(run));
+    const Result restarted = run_dem(concat(args, {"--restart-if-changed"}));
+    ASSERT_EQ(restarted.code, 0) << restarted.err;
+    EXPECT_NE(restarted.err.find("removed the checkpoint " + checkpoint), std::string::npos) << restarted.err;
+    expect_identical(reference, run);
+    EXPECT_FALSE(fs::exists(checkpoint));
+    fs::remove(run);
+  }
+}
+
 TEST(Seeds, SameSeedSameNumbersOtherSeedOtherPacking) {
   const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
   const std::string same = temp_path("same-seed");

@@ -189,7 +189,16 @@ ProtocolState start_or_resume(System& system, gsl_rng* rng, const Scene& scene, 
   if (mode != ResumeMode::Start && !have_checkpoint && !quiet)
     std::cerr << "dem: no checkpoint for " << out_path << ": starting from the beginning\n";
   if (have_checkpoint) {
-    const std::string mismatch = checkpoint_mismatch(out_path, scene_yaml, quiet);
+    // A checkpoint that cannot be read (not HDF5, truncated: written atomically, so a kill never leaves one,
+    // but a crash of the machine before the data reached the disk, or a damaged disk, can) cannot be checked
+    // either: refused like one of another scene, or removed with --restart-if-changed, so that the pipeline
+    // does not fail on it at every attempt.
+    std::string mismatch;
+    try {
+      mismatch = checkpoint_mismatch(out_path, scene_yaml, quiet);
+    } catch (const h5::Error& e) {
+      mismatch = std::string("it cannot be read (") + e.what() + ")";
+    }
     if (!mismatch.empty()) {
       if (mode == ResumeMode::Resume)
         throw SceneError("cannot resume " + out_path + " from its checkpoint " + checkpoint + ": " + mismatch +
