@@ -20,13 +20,15 @@
 #include "protocol/insertion.hpp"
 #include "protocol/settling.hpp"
 #include "observe/snapshot.hpp"
+#include "version.hpp"
 
 namespace dem {
 
 namespace {
 
-// SIGTERM / SIGINT: the handler only records the signal; the run stops at the next settling check (never in
-// the middle of writing a checkpoint), keeps its last checkpoint and can be resumed.
+// SIGTERM / SIGINT: the handler only records the signal; the run stops at the next settling check, or before
+// its run file is finished if no check follows (never in the middle of writing a checkpoint), keeps its last
+// checkpoint and can be resumed.
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void request_stop(int signal) { stop_signal = signal; }
 
@@ -56,7 +58,8 @@ class StopSignals {
   struct sigaction old_int_ {};
 };
 
-// Called between settling intervals: the only place a signal stops the run.
+// Called between settling intervals, and before and after the final measurements: the only places a signal
+// stops the run.
 void stop_if_signalled() {
   if (stop_signal != 0) throw Interrupted{stop_signal};
 }
@@ -146,14 +149,23 @@ bool already_finished(const std::string& out_path, const std::string& scene_yaml
 }
 
 // Why the checkpoint of out_path cannot continue a run of the scene `scene_yaml`; empty when it can. It can when
-// the scene it was made with differs at most in keys no batch depends on (affects_feeding_state): the resumed
-// run is then bitwise the uninterrupted run of this scene. A checkpoint without the record (written by a dem
+// this very dem (program_version) wrote it and the scene it was made with differs at most in keys no batch
+// depends on (affects_feeding_state): the resumed run is then bitwise the uninterrupted run of this scene. A checkpoint without the record (written by a dem
 // before checkpoints stored their scene) cannot be checked, and is treated as made with another scene.
 std::string checkpoint_mismatch(const std::string& out_path, const std::string& scene_yaml, bool quiet) {
   const std::optional<std::string> stored = checkpoint_scene_yaml(out_path);
   if (!stored)
     return "it holds no record of the scene it was made with (written by an older dem), so it cannot be checked "
            "against this scene";
+  // Another engine would make the batches after the checkpoint: the result would be neither engine's run of
+  // the scene, and the run file would name only the second (the runs of one record come from one engine).
+  const std::optional<std::string> version = checkpoint_program_version(out_path);
+  if (!version)
+    return "it holds no record of the dem that wrote it (written by an older dem), so it cannot be checked "
+           "against this dem (" + std::string(kProgramVersion) + ")";
+  if (*version != kProgramVersion)
+    return "it was made by another version of dem: " + *version + ", this is " + kProgramVersion +
+           " (the batches after it would come from another engine)";
   std::vector<SceneChange> changes = scene_changes(*stored, scene_yaml);
   std::vector<SceneChange> harmless;
   for (auto it = changes.begin(); it != changes.end();)
@@ -177,7 +189,16 @@ ProtocolState start_or_resume(System& system, gsl_rng* rng, const Scene& scene, 
   if (mode != ResumeMode::Start && !have_checkpoint && !quiet)
     std::cerr << "dem: no checkpoint for " << out_path << ": starting from the beginning\n";
   if (have_checkpoint) {
-    const std::string mismatch = checkpoint_mismatch(out_path, scene_yaml, quiet);
+    // A checkpoint that cannot be read (not HDF5, truncated: written atomically, so a kill never leaves one,
+    // but a crash of the machine before the data reached the disk, or a damaged disk, can) cannot be checked
+    // either: refused like one of another scene, or removed with --restart-if-changed, so that the pipeline
+    // does not fail on it at every attempt.
+    std::string mismatch;
+    try {
+      mismatch = checkpoint_mismatch(out_path, scene_yaml, quiet);
+    } catch (const h5::Error& e) {
+      mismatch = std::string("it cannot be read (") + e.what() + ")";
+    }
     if (!mismatch.empty()) {
       if (mode == ResumeMode::Resume)
         throw SceneError("cannot resume " + out_path + " from its checkpoint " + checkpoint + ": " + mismatch +
@@ -302,8 +323,17 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     if (feed.by_fill_height() && !target_reached())
       std::cerr << "dem: warning: the fill height " << feed.fill_height_m << " m was not reached in feeding.max_batches = "
                 << feed.batches << " batches\n";
-    const ObservedPhase phase(observer, FeedingPhase::FinalMeasurements);
-    write_final_measurements(out, system, scene);
+    // A signal that came after the last settling check (while the last batch was recorded and checkpointed, or
+    // during the final measurements) stops the run here too, before the run file is renamed into place: it
+    // ends "interrupted" with its last checkpoint, as the signal's sender expects, instead of a finished run
+    // that the sender (Snakemake, SLURM) counts as incomplete and deletes, its checkpoint gone. The resume
+    // redoes only the final measurements, bitwise the same.
+    stop_if_signalled();
+    {
+      const ObservedPhase phase(observer, FeedingPhase::FinalMeasurements);
+      write_final_measurements(out, system, scene);
+    }
+    stop_if_signalled();
   } catch (const SimulationError& e) {
     out.fail(e.what());
     throw;
