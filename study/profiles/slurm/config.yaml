@@ -11,7 +11,9 @@ cores: 8
 jobs: 100
 latency-wait: 60
 retries: 1
-rerun-incomplete: true
+# No rerun-incomplete: when Snakemake itself dies (a dropped login session) while its SLURM jobs go on and
+# finish, it marks their run files incomplete, and rerun-incomplete would delete those finished runs and
+# start them from zero. Snakemake then stops and names the files instead; README, "On a SLURM cluster".
 default-resources:
   - slurm_account=YOUR_ACCOUNT
   - slurm_partition=YOUR_PARTITION
