@@ -30,8 +30,11 @@ profiles:
     settle_max_time_s: 2.0
   quick:
     description: "the same cases scaled down: D = 6-12 d, fill 40 d (deep 80 d), three repeats; about 4 minutes on 2 cores with AVX-512 (2026-12-24), longer on older machines"
-    repeats: 3                  # three, not two: with two the repeats' 95 % intervals take t = 12.7 and a
-                                # quarter of the case summaries' quantities were not resolved (t = 4.3 with three)
+    repeats: 3                  # three, not two: with two the repeats' 95 % intervals take t = 12.7 (4.3 with
+                                # three), and a third repeat gives the scatter a second degree of freedom. Not
+                                # resolved in the records: 136 of 544 case-summary values with two, 112 with
+                                # three (most of the rest: k(s) decays the 40 d fills do not resolve). The
+                                # pipeline took 2 min 44 s with two, 3 min 32 s with three (AVX-512, 2026-12-24)
     base_diameter_d: 8
     diameters_d: [6, 8, 10, 12]
     frictions: [0.25, 0.3, 0.4, 0.5]

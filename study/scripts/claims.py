@@ -55,7 +55,8 @@ RULES = {
     "forces": (r"fraction below the mean force equal across depth bands: spread $<0.05$ holds; a larger spread that a "
                r"$\chi^2$ test (95\,\%) rejects does not hold"),
     "periodic": r"internal slope within 5\,\% of $\rho_p\phi g$ and bottom force within 1\,\% of the weight",
-    "balance": r"rms residual of $d\sigma_{zz}/ds=\rho_p\phi g-4\tau_w/D$ below 10\,\% of $\rho_b g$ in every case",
+    "balance": (r"rms residual of $d\sigma_{zz}/ds=\rho_p\phi g-4\tau_w/D$ over repeats: its 95\,\% interval below "
+                r"10\,\% of $\rho_b g$ in every case; above in one: does not hold; else not resolved"),
 }
 
 
@@ -216,13 +217,31 @@ def rule_periodic(slope_ratio, bottom_ratio):
 
 
 def rule_force_balance(residuals):
-    """residuals: per case, the summary of the relative rms residual of the slab force balance."""
-    values = [_number(r["value"]) for r in residuals]
-    values = [v for v in values if math.isfinite(v)]
-    if not values:
-        return UNRESOLVED, {"worst": math.nan}
-    worst = max(values)
-    return (HOLDS if worst < 0.10 else FAILS), {"worst": worst}
+    """residuals: per case, the summary of the relative rms residual of the slab force balance over the repeats.
+
+    A case closes the balance when the 95 % interval of its mean residual lies below 10 % of rho_b g, and does not
+    when the interval lies above; an interval across 10 %, or one repeat (no interval), does not resolve it. The
+    check holds when every case closes, fails when one does not, else is not resolved. (It compared the mean alone
+    with 10 %: the quick profile's D6, 0.1000 with an interval of 0.04 to 0.16, turned the verdict with a third
+    repeat.)"""
+    worst, worst_upper, verdicts = math.nan, math.nan, []
+    for r in residuals:
+        value = _number(r["value"])
+        if not math.isfinite(value):
+            verdicts.append(UNRESOLVED)
+            continue
+        ci = r.get("ci95")
+        lo, hi = (_number(ci[0]), _number(ci[1])) if ci else (math.nan, math.nan)
+        if not math.isfinite(worst) or value > worst:
+            worst, worst_upper = value, hi
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            verdicts.append(UNRESOLVED)
+        else:
+            verdicts.append(HOLDS if hi < 0.10 else FAILS if lo >= 0.10 else UNRESOLVED)
+    if not verdicts:
+        return UNRESOLVED, {"worst": math.nan, "worst_upper": math.nan}
+    verdict = FAILS if FAILS in verdicts else HOLDS if all(v == HOLDS for v in verdicts) else UNRESOLVED
+    return verdict, {"worst": worst, "worst_upper": worst_upper}
 
 
 def decay_sentence(ratio, repeats, where):
@@ -390,8 +409,10 @@ def main(snakemake):
         verdict, RULES["periodic"])
     verdict, d = rule_force_balance([summary[c]["force_balance"]["relative_rms_residual"] for c in cylinders])
     macros["ForceBalanceWorst"] = significant(d["worst"], 3) if math.isfinite(d["worst"]) else "n/a (no slab)"
+    upper = (f" (95\\,\\% interval up to {significant(d['worst_upper'], 3)})"
+             if math.isfinite(d["worst_upper"]) else "")
     add(validations, "balance", "The slab profiles close the vertical force balance",
-        f"largest rms residual / $\\rho_b g$: {macros['ForceBalanceWorst']}", verdict, RULES["balance"])
+        f"largest rms residual / $\\rho_b g$: {macros['ForceBalanceWorst']}{upper}", verdict, RULES["balance"])
 
     # Reported, not judged: the apparent-mass overshoot above the filling mass.
     over = [(c, summary[c]["apparent_mass"]) for c in cylinders]

@@ -201,10 +201,30 @@ class Validations(unittest.TestCase):
         self.assertEqual(claims.rule_periodic(0.8, 0.9)[0], FAILS)
 
     def test_force_balance_closes(self):
-        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.03]), summary([0.04, 0.05])])[0], HOLDS)
+        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.025, 0.03]), summary([0.04, 0.045, 0.05])])[0],
+                         HOLDS)
 
     def test_force_balance_open(self):
-        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.03]), summary([0.3, 0.4])])[0], FAILS)
+        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.025, 0.03]), summary([0.3, 0.32, 0.34])])[0],
+                         FAILS)
+
+    def test_force_balance_across_the_tolerance_is_not_resolved(self):
+        # The quick record's D6 with three repeats: mean 0.1000, 95 % interval about 0.04 to 0.16. Neither side of
+        # 10 % is shown; the mean-only rule called it "does not hold" (and 0.0999 would have held).
+        across = summary([0.075, 0.10, 0.125])
+        self.assertLess(across["ci95"][0], 0.10)
+        self.assertGreater(across["ci95"][1], 0.10)
+        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.025, 0.03]), across])[0], UNRESOLVED)
+        below = summary([0.0999, 0.0999 + 1e-6, 0.0999 - 1e-6])  # the same mean-only verdict, resolved below
+        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.025, 0.03]), below])[0], HOLDS)
+
+    def test_force_balance_one_failing_case_outweighs_unresolved_ones(self):
+        self.assertEqual(claims.rule_force_balance([summary([0.075, 0.10, 0.125]), summary([0.3, 0.31, 0.32])])[0],
+                         FAILS)
+
+    def test_force_balance_of_one_repeat_is_not_resolved(self):
+        # One repeat has no interval: a residual of 0.05 may hide a scatter that reaches 10 %.
+        self.assertEqual(claims.rule_force_balance([summary([0.05])])[0], UNRESOLVED)
 
 
 class DecaySentence(unittest.TestCase):
