@@ -11,7 +11,7 @@ build_pkgs=(g++ cmake make pkg-config libeigen3-dev libgsl-dev libhdf5-dev libce
             libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev hdf5-tools nlohmann-json3-dev libhwy-dev)
 pipeline_pkgs=(snakemake python3-matplotlib python3-h5py python3-numpy python3-scipy python3-yaml python3-jsonschema
                texlive-latex-base texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended
-               texlive-science latexmk poppler-utils)
+               texlive-science latexmk poppler-utils strace)
 slurm_pkgs=(slurm-wlm slurmdbd munge mariadb-server)
 pkgs=("${build_pkgs[@]}")
 if [ "$what" = pipeline ] || [ "$what" = all ] || [ "$what" = slurm ]; then pkgs+=("${pipeline_pkgs[@]}"); fi

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "case_analysis.hpp"
+#include "durable_rename.hpp"
 #include "latex.hpp"
 #include "run_file.hpp"
 #include "study.hpp"
@@ -44,7 +45,7 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
     std::filesystem::remove(part, ec);
     throw OutputError("cannot write " + part.string() + " (disk full, quota exceeded, or not writable?)");
   }
-  std::filesystem::rename(part, path, ec);
+  durable::sync_and_rename(part, path, ec);
   if (ec) {
     std::error_code ignored;
     std::filesystem::remove(part, ignored);

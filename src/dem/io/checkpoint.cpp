@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "durable_rename.hpp"
 #include "h5file.hpp"
 #include "io/batch_table.hpp"
 #include "io/run_file.hpp"
@@ -119,7 +120,15 @@ void write_checkpoint(const std::string& out, const std::string& scene_yaml, con
     std::filesystem::remove(tmp);  // a half-written checkpoint must not be left behind; the previous one stays
     throw;
   }
-  std::filesystem::rename(tmp, final_path);
+  // Flushed before and after the rename (durable::sync_and_rename): after a machine crash the checkpoint under
+  // its name is the whole of the last one written, never an empty file that would block the resume.
+  std::error_code ec;
+  durable::sync_and_rename(tmp, final_path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw h5::Error("cannot rename " + tmp + " to " + final_path + ": " + ec.message());
+  }
 }
 
 std::optional<std::string> checkpoint_scene_yaml(const std::string& out) {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "durable_rename.hpp"
 #include "io/batch_table.hpp"
 #include "io/measurements.hpp"
 #include "version.hpp"
@@ -136,10 +137,11 @@ class TemporaryFile {
   std::string path_;
 };
 
-// Moves `from` to `to` (one directory: an atomic rename), as an h5::Error naming both if it fails.
+// Moves `from` to `to` (one directory: an atomic rename, with the file and the new name flushed to the disk
+// first and after: durable::sync_and_rename), as an h5::Error naming both if it fails.
 void rename_into_place(const std::string& from, const std::string& to) {
   std::error_code ec;
-  fs::rename(from, to, ec);
+  durable::sync_and_rename(from, to, ec);
   if (ec) throw h5::Error("cannot rename " + from + " to " + to + ": " + ec.message());
 }
 }  // namespace
@@ -344,7 +346,7 @@ void RunFile::finish(const System& system, double wall_time_s) {
   root.set_attribute("wall_time_s", wall_time_s);
   root.set_attribute("status", "finished");
   file_.close();
-  std::filesystem::rename(partial_path(path_), path_);
+  rename_into_place(partial_path(path_), path_);
 }
 
 void RunFile::mark_interrupted() {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "durable_rename.hpp"
 #include "h5file.hpp"
 
 namespace dem {
@@ -83,7 +84,7 @@ std::string write_xdmf(const std::string& run_path) {
       throw h5::Error("cannot write " + tmp + " (disk full, quota exceeded, or the directory not writable?)");
     }
   }
-  std::filesystem::rename(tmp, out, ec);
+  durable::sync_and_rename(tmp, out, ec);
   if (ec) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
