@@ -260,6 +260,56 @@ def decay_sentence(ratio, repeats, where):
             f"of its {repeats} repeats {'gives' if usable == 1 else 'give'} a usable fit of the decay.")
 
 
+def periodic_sentences(verdict):
+    """The text's statements on the periodic box, by the verdict of its validation (rule_periodic): the
+    abstract's, the Results' and the Conclusions'. The text said "the stress is hydrostatic", "the box
+    validates the stress measurement" and "the periodic box is hydrostatic, as it must be" whatever the rule
+    found; a box that fails its rule must say so, since the cylinders' stresses come from the same
+    measurement."""
+    slope = r"internal slope over $\rho_p\phi g$: \ClaimPeriodicSlopeRatio"
+    floor = r"floor force over the weight: \ClaimPeriodicBottomRatio"
+    if verdict == HOLDS:
+        return {"abstract": rf"In a laterally periodic box the stress is hydrostatic ({slope}).",
+                "results": (r"By the rule of Table~\ref{tab:validation} the box is hydrostatic, which validates the "
+                            r"stress measurement; it tests nothing of the Janssen effect."),
+                "conclusion": r"The periodic box is hydrostatic, as it must be."}
+    if verdict == FAILS:
+        return {"abstract": (rf"In a laterally periodic box, where the stress must be hydrostatic, it is not by the "
+                             rf"rule of the validation ({slope}; {floor}), so the stresses below are not validated."),
+                "results": (r"By the rule of Table~\ref{tab:validation} the box is not hydrostatic: the stress "
+                            r"measurement fails its validation, and the stresses of the cylinders, measured the same "
+                            r"way, are not validated by it."),
+                "conclusion": (r"The periodic box, which must be hydrostatic, is not by the rule of its validation, "
+                               r"so the stresses of the cylinders are not validated by it.")}
+    return {"abstract": (rf"In a laterally periodic box, where the stress must be hydrostatic, the validation does "
+                         rf"not resolve whether it is ({slope}; {floor})."),
+            "results": (r"By the rule of Table~\ref{tab:validation} whether the box is hydrostatic is not resolved, "
+                        r"so it does not validate the stress measurement."),
+            "conclusion": (r"Whether the periodic box is hydrostatic, as it must be, is not resolved, so the stresses "
+                           r"of the cylinders are not validated by it.")}
+
+
+def agreement_conclusion(verdict, overshoot_cases):
+    """The Conclusions' sentence on whether the bottom stress predicts the inside, by the agreement verdict
+    (rule_agreement) and the number of cylinder cases whose apparent mass overshoots the filling mass (the
+    sentence before it, \OvershootSentence, gives that count). It said, whatever the verdict, that the
+    overshoot "limits how well a bottom measurement predicts the inside": an agreement that holds contradicts
+    that, and without an overshoot it has no cause to name."""
+    diff = r"(median difference at matched depth \BottomInternalMedianDiff\,\%)"
+    rule = r"by the rule of Table~\ref{tab:claims}"
+    if verdict == HOLDS:
+        return (f"Bottom and internal stress agree at matched depth {rule} {diff}: a bottom measurement predicts the "
+                f"inside within the repeats' scatter" +
+                (", even where the floor force overshoots the weight during filling." if overshoot_cases else "."))
+    if verdict == FAILS:
+        return (f"Bottom and internal stress do not agree at matched depth {rule} {diff}: a bottom measurement does "
+                f"not predict the inside within the repeats' scatter" +
+                ("; where the floor force overshoots the weight, the bottom stress of a column depends on how it was "
+                 r"built, as \citet{vanel1999} and \citet{ovarlez2003} found in experiments." if overshoot_cases
+                 else "."))
+    return f"Whether bottom and internal stress agree at matched depth is not resolved {rule} {diff}."
+
+
 def extrapolation_note(janssen):
     """After the base case's sigma_sat in the abstract: where most repeats' bottom Janssen fits put sigma_sat
     more than 20 % above the largest measured stress (janssen-fit's `extrapolated`), the number is an
@@ -440,6 +490,9 @@ def main(snakemake):
     base = summary[snakemake.params.base_case]
     aliases["BaseSatExtrapolationNote"] = extrapolation_note(base["bottom"]["janssen"])
     aliases["BaseKWallDecaySentence"] = decay_sentence(base["stress_ratio"]["k_wall"], base["n_repeats"], "in the base case")
+    for where, sentence in periodic_sentences(verdicts["periodic"]["verdict"]).items():
+        aliases[f"Periodic{where.capitalize()}Sentence"] = sentence
+    aliases["AgreementConclusionSentence"] = agreement_conclusion(verdicts["agreement"]["verdict"], len(detected))
 
     def table(rows):
         # Ragged columns: justified text in narrow cells hyphenates badly ("not re-solved"). Figure numbers are

@@ -270,6 +270,114 @@ class ExtrapolationNote(unittest.TestCase):
         self.assertEqual(claims.extrapolation_note({"extrapolated": False, "repeats_extrapolated": 1}), "")
 
 
+class PeriodicSentences(unittest.TestCase):
+    """The abstract's, Results' and Conclusions' statements on the periodic box follow its validation verdict.
+    The text said "the stress is hydrostatic", "the box validates the stress measurement" and "the periodic box is
+    hydrostatic, as it must be" whatever rule_periodic found."""
+
+    def sentences(self, slope_ratio, bottom_ratio):
+        verdict, _ = claims.rule_periodic(slope_ratio, bottom_ratio)
+        return verdict, claims.periodic_sentences(verdict)
+
+    def test_the_paper_profile_box_is_said_to_be_hydrostatic(self):
+        # reproduction/paper: slope 1.005, floor force 1.0041 of the weight (within 5 % and 1 %).
+        verdict, text = self.sentences(1.005, 1.0041)
+        self.assertEqual(verdict, HOLDS)
+        self.assertIn("the stress is hydrostatic", text["abstract"])
+        self.assertIn("validates the stress measurement", text["results"])
+        self.assertIn("is hydrostatic, as it must be", text["conclusion"])
+
+    def test_a_screened_box_is_not_said_to_be_hydrostatic(self):
+        # A box whose internal slope is 8 % below rho_p phi g (a wall-like screening) fails the 5 % rule.
+        verdict, text = self.sentences(0.92, 1.0)
+        self.assertEqual(verdict, FAILS)
+        self.assertNotIn("the stress is hydrostatic", text["abstract"])
+        self.assertIn("it is not", text["abstract"])
+        self.assertIn("\\ClaimPeriodicBottomRatio", text["abstract"])  # both numbers the rule judged
+        self.assertIn("not hydrostatic", text["results"])
+        self.assertNotIn("which validates", text["results"])
+        self.assertNotIn("is hydrostatic, as it must be", text["conclusion"])
+        self.assertIn("not validated", text["conclusion"])
+
+    def test_a_box_without_numbers_is_not_resolved(self):
+        verdict, text = self.sentences(math.nan, 1.0)
+        self.assertEqual(verdict, UNRESOLVED)
+        for where in ("abstract", "results", "conclusion"):
+            self.assertIn("not resolve", text[where])
+        self.assertNotIn("which validates", text["results"])
+
+
+class AgreementConclusion(unittest.TestCase):
+    """The Conclusions' sentence on whether the bottom stress predicts the inside follows the agreement verdict
+    and the overshoot count. The text said that the overshoot "limits how well a bottom measurement predicts the
+    inside" whatever either was."""
+
+    def test_both_profiles_records_do_not_agree(self):
+        # reproduction/paper: 14 of 45 depths agree (does not hold), overshoot in 1 of 9 cases;
+        # reproduction/quick: 24 of 32 (does not hold), overshoot in 8 of 8.
+        for over in (1, 8):
+            text = claims.agreement_conclusion(FAILS, over)
+            self.assertIn("do not agree", text)
+            self.assertIn("does not predict the inside", text)
+            self.assertIn("\\citet{vanel1999}", text)
+
+    def test_an_agreement_that_holds_is_not_called_limited(self):
+        text = claims.agreement_conclusion(HOLDS, 1)
+        self.assertIn("agree at matched depth", text)
+        self.assertNotIn("do not agree", text)
+        self.assertNotIn("limits how well", text)
+        self.assertIn("predicts the inside", text)
+        self.assertNotIn("does not predict", text)
+        self.assertIn("even where the floor force overshoots", text)
+
+    def test_no_overshoot_names_no_overshoot(self):
+        for verdict in (HOLDS, FAILS):
+            text = claims.agreement_conclusion(verdict, 0)
+            self.assertNotIn("overshoot", text)
+            self.assertNotIn("vanel1999", text)
+
+    def test_unresolved_agreement_claims_neither(self):
+        text = claims.agreement_conclusion(UNRESOLVED, 8)
+        self.assertIn("not resolved", text)
+        self.assertNotIn("predicts", text)
+        self.assertNotIn("predict the inside", text)
+
+
+class PaperProse(unittest.TestCase):
+    """paper/paper.tex states an outcome only through the macro that depends on it: none of the fixed wordings
+    that assumed one (each contradicted a generated verdict or number of the paper or the quick record) is left."""
+
+    @classmethod
+    def setUpClass(cls):
+        import re
+        tex = open(os.path.join(HERE, "..", "..", "paper", "paper.tex")).read()
+        body = tex[tex.index("\\begin{document}"):]
+        body = re.sub(r"(?<!\\)%[^\n]*", "", body)
+        cls.prose = re.sub(r"\s+", " ", body)
+
+    def test_no_fixed_outcome_wording(self):
+        for old in ("In a laterally periodic box the stress is hydrostatic",
+                    "The box validates the stress measurement",
+                    "The hydrostatic periodic box is reproduced",
+                    "periodic box is hydrostatic, as it must be",
+                    "which limits how well a bottom measurement predicts the inside",
+                    "is fitted by Janssen's law",
+                    "The cheapest settings that leave the results unchanged",
+                    "$k_\\mathrm{wall}$ settles",
+                    "the floor can carry more than the weight:",
+                    "leaves the weight line as the column grows",
+                    "still rose by a fraction",
+                    "the mobilisation scatters about zero"):
+            with self.subTest(old=old):
+                self.assertNotIn(old, self.prose)
+
+    def test_outcome_sentences_are_the_generated_ones(self):
+        for macro in ("\\PeriodicAbstractSentence", "\\PeriodicResultsSentence", "\\PeriodicConclusionSentence",
+                      "\\AgreementConclusionSentence", "\\ClaimPeriodicVerdict", "\\ClaimBalanceVerdict"):
+            with self.subTest(macro=macro):
+                self.assertIn(macro, self.prose)
+
+
 class Majority(unittest.TestCase):
     def test_counts(self):
         self.assertEqual(claims.majority([HOLDS, HOLDS, FAILS]), HOLDS)
