@@ -367,7 +367,9 @@ class PaperProse(unittest.TestCase):
                     "the floor can carry more than the weight:",
                     "leaves the weight line as the column grows",
                     "still rose by a fraction",
-                    "the mobilisation scatters about zero"):
+                    "the mobilisation scatters about zero",
+                    # counts with a verb of fixed number ("1 do", "1 are safe": the quick record has 1 not safe)
+                    "\\TradeNotSafeCount{} do", "\\TradeSafeCount{} are safe", "\\TradeSafeCount{} change"):
             with self.subTest(old=old):
                 self.assertNotIn(old, self.prose)
 
