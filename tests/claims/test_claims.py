@@ -368,6 +368,8 @@ class PaperProse(unittest.TestCase):
                     "leaves the weight line as the column grows",
                     "still rose by a fraction",
                     "the mobilisation scatters about zero",
+                    # beside a force-balance validation that is "not resolved" in both records
+                    "the force balance of a slab exact;",
                     # counts with a verb of fixed number ("1 do", "1 are safe": the quick record has 1 not safe)
                     "\\TradeNotSafeCount{} do", "\\TradeSafeCount{} are safe", "\\TradeSafeCount{} change"):
             with self.subTest(old=old):
