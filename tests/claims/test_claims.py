@@ -370,6 +370,8 @@ class PaperProse(unittest.TestCase):
                     "the mobilisation scatters about zero",
                     # beside a force-balance validation that is "not resolved" in both records
                     "the force balance of a slab exact;",
+                    # the quick record's largest safe step is the reference's own (no tried step is safe)
+                    "and the largest safe is $\\Delta t/T_R=\\TradeLargestSafeDt$",
                     # counts with a verb of fixed number ("1 do", "1 are safe": the quick record has 1 not safe)
                     "\\TradeNotSafeCount{} do", "\\TradeSafeCount{} are safe", "\\TradeSafeCount{} change"):
             with self.subTest(old=old):
