@@ -543,7 +543,8 @@ def macros(result, params):
             f"The reference does not resolve {'; '.join(unresolved_why)} on this case (n/a in the table), so no "
             f"setting is judged on {'it' if len(unresolved) == 1 else 'them'}: safe here means safe for every "
             f"other output ({', '.join(heading[k] for k in judged_keys) or 'none'})." if unresolved else ""),
-        "TradeUnresolvedAbstract": (f" ({', '.join(unresolved)}, which the reference does not resolve, not judged)"
+        # Inside the abstract's definition of safe (it qualifies every count, not the one it stood beside).
+        "TradeUnresolvedAbstract": (f"; {', '.join(unresolved)}, which the reference does not resolve, not judged"
                                     if unresolved else ""),
         # The rest of the settings, so that the abstract's counts add up to TradeVariations.
         "TradeOtherAbstract": "".join(
