@@ -127,6 +127,26 @@ void kill_after_first_checkpoint(const std::vector<std::string>& args, const std
 }
 
 // A checkpoint as a dem before this check wrote it: without the root attribute scene_yaml.
+// --restart-if-changed (the pipeline's) after a refused resume: the checkpoint is removed and the run starts
+// afresh, ending as the uninterrupted run `reference`.
+void expect_restarted_afresh(const std::vector<std::string>& resume, const std::string& checkpoint,
+                             const std::string& reference, const std::string& run) {
+  const Result restarted = run_dem(concat(resume, {"--restart-if-changed"}));
+  ASSERT_EQ(restarted.code, 0) << restarted.err;
+  EXPECT_NE(restarted.err.find("removed the checkpoint " + checkpoint), std::string::npos) << restarted.err;
+  EXPECT_EQ(restarted.err.find("resuming"), std::string::npos) << restarted.err;
+  expect_identical(reference, run);
+  EXPECT_FALSE(fs::exists(checkpoint));
+}
+
+// `dem run` of the small feeding scene into `run`, on one thread.
+std::vector<std::string> small_feeding_args(const std::string& run) {
+  std::vector<std::string> args = {"run", kCylinderScene, "--out", run, "--threads", "1"};
+  const auto overrides = small_feeding();
+  args.insert(args.end(), overrides.begin(), overrides.end());
+  return args;
+}
+
 void drop_scene_record(const std::string& checkpoint) {
   const hid_t f = H5Fopen(checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(f, 0) << checkpoint;
@@ -138,9 +158,7 @@ TEST(KillAndResume, ResumeWithAnotherSceneIsRefusedAndNamesTheKey) {
   const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
   const std::string run = temp_path("changed");
   const std::string checkpoint = run + ".ckpt", saved = run + ".ckpt.saved";
-  std::vector<std::string> args = {"run", kCylinderScene, "--out", run, "--threads", "1"};
-  const auto overrides = small_feeding();
-  args.insert(args.end(), overrides.begin(), overrides.end());
+  const std::vector<std::string> args = small_feeding_args(run);
   kill_after_first_checkpoint(concat(args, {"--quiet"}), run);
   ASSERT_TRUE(fs::exists(checkpoint));
   fs::copy_file(checkpoint, saved, fs::copy_options::overwrite_existing);
@@ -183,12 +201,7 @@ TEST(KillAndResume, ResumeWithAnotherSceneIsRefusedAndNamesTheKey) {
   EXPECT_NE(old.err.find("no record of the scene it was made with"), std::string::npos) << old.err;
   EXPECT_TRUE(fs::exists(checkpoint));
   // --restart-if-changed (the pipeline's): the unverifiable checkpoint is removed and the run starts afresh.
-  const Result restarted = run_dem(concat(resume, {"--restart-if-changed"}));
-  ASSERT_EQ(restarted.code, 0) << restarted.err;
-  EXPECT_NE(restarted.err.find("removed the checkpoint " + checkpoint), std::string::npos) << restarted.err;
-  EXPECT_EQ(restarted.err.find("resuming"), std::string::npos) << restarted.err;
-  expect_identical(reference, run);
-  EXPECT_FALSE(fs::exists(checkpoint));
+  expect_restarted_afresh(resume, checkpoint, reference, run);
   fs::remove(run);
   fs::remove(saved);
 }
@@ -215,9 +228,7 @@ TEST(KillAndResume, ResumeOfAnotherEnginesCheckpointIsRefused) {
   const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
   const std::string run = temp_path("other-engine");
   const std::string checkpoint = run + ".ckpt", saved = run + ".ckpt.saved";
-  std::vector<std::string> args = {"run", kCylinderScene, "--out", run, "--threads", "1"};
-  const auto overrides = small_feeding();
-  args.insert(args.end(), overrides.begin(), overrides.end());
+  const std::vector<std::string> args = small_feeding_args(run);
   kill_after_first_checkpoint(concat(args, {"--quiet"}), run);
   ASSERT_TRUE(fs::exists(checkpoint));
   const std::vector<std::string> resume = concat(args, {"--resume"});
@@ -242,12 +253,7 @@ TEST(KillAndResume, ResumeOfAnotherEnginesCheckpointIsRefused) {
   EXPECT_EQ(unknown.code, 1) << unknown.err;
   EXPECT_NE(unknown.err.find("no record of the dem that wrote it"), std::string::npos) << unknown.err;
   fs::copy_file(saved, checkpoint, fs::copy_options::overwrite_existing);
-  const Result restarted = run_dem(concat(resume, {"--restart-if-changed"}));
-  ASSERT_EQ(restarted.code, 0) << restarted.err;
-  EXPECT_NE(restarted.err.find("removed the checkpoint " + checkpoint), std::string::npos) << restarted.err;
-  EXPECT_EQ(restarted.err.find("resuming"), std::string::npos) << restarted.err;
-  expect_identical(reference, run);
-  EXPECT_FALSE(fs::exists(checkpoint));
+  expect_restarted_afresh(resume, checkpoint, reference, run);
   fs::remove(run);
   fs::remove(saved);
 }
@@ -259,9 +265,7 @@ TEST(KillAndResume, AnUnreadableCheckpointIsRefusedOrWithRestartRemoved) {
   const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
   const std::string run = temp_path("unreadable");
   const std::string checkpoint = run + ".ckpt";
-  std::vector<std::string> args = {"run", kCylinderScene, "--out", run, "--threads", "1", "--resume"};
-  const auto overrides = small_feeding();
-  args.insert(args.end(), overrides.begin(), overrides.end());
+  const std::vector<std::string> args = concat(small_feeding_args(run), {"--resume"});
   for (const std::string& content : {std::string(), std::string("\x89HDF\r\n\x1a\ngarbage")}) {
     SCOPED_TRACE(content.empty() ? "an empty checkpoint" : "a checkpoint that is not HDF5");
     {
