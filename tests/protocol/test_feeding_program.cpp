@@ -127,6 +127,12 @@ void kill_after_first_checkpoint(const std::vector<std::string>& args, const std
 }
 
 // A checkpoint as a dem before this check wrote it: without the root attribute scene_yaml.
+// Runs `args` (quiet) and kills it once its first checkpoint is in place, which must then exist.
+void kill_after_first_checkpoint_of(const std::vector<std::string>& args, const std::string& run) {
+  kill_after_first_checkpoint(concat(args, {"--quiet"}), run);
+  ASSERT_TRUE(fs::exists(run + ".ckpt"));
+}
+
 // --restart-if-changed (the pipeline's) after a refused resume: the checkpoint is removed and the run starts
 // afresh, ending as the uninterrupted run `reference`.
 void expect_restarted_afresh(const std::vector<std::string>& resume, const std::string& checkpoint,
@@ -159,8 +165,7 @@ TEST(KillAndResume, ResumeWithAnotherSceneIsRefusedAndNamesTheKey) {
   const std::string run = temp_path("changed");
   const std::string checkpoint = run + ".ckpt", saved = run + ".ckpt.saved";
   const std::vector<std::string> args = small_feeding_args(run);
-  kill_after_first_checkpoint(concat(args, {"--quiet"}), run);
-  ASSERT_TRUE(fs::exists(checkpoint));
+  ASSERT_NO_FATAL_FAILURE(kill_after_first_checkpoint_of(args, run));
   fs::copy_file(checkpoint, saved, fs::copy_options::overwrite_existing);
   const std::vector<std::string> resume = concat(args, {"--resume"});
 
@@ -229,8 +234,7 @@ TEST(KillAndResume, ResumeOfAnotherEnginesCheckpointIsRefused) {
   const std::string run = temp_path("other-engine");
   const std::string checkpoint = run + ".ckpt", saved = run + ".ckpt.saved";
   const std::vector<std::string> args = small_feeding_args(run);
-  kill_after_first_checkpoint(concat(args, {"--quiet"}), run);
-  ASSERT_TRUE(fs::exists(checkpoint));
+  ASSERT_NO_FATAL_FAILURE(kill_after_first_checkpoint_of(args, run));
   const std::vector<std::string> resume = concat(args, {"--resume"});
   const Result version = run_dem({"--version"});
   ASSERT_EQ(version.code, 0);

@@ -150,8 +150,9 @@ bool already_finished(const std::string& out_path, const std::string& scene_yaml
 
 // Why the checkpoint of out_path cannot continue a run of the scene `scene_yaml`; empty when it can. It can when
 // this very dem (program_version) wrote it and the scene it was made with differs at most in keys no batch
-// depends on (affects_feeding_state): the resumed run is then bitwise the uninterrupted run of this scene. A checkpoint without the record (written by a dem
-// before checkpoints stored their scene) cannot be checked, and is treated as made with another scene.
+// depends on (affects_feeding_state): the resumed run is then bitwise the uninterrupted run of this scene. A
+// checkpoint without the record (written by a dem before checkpoints stored their scene) cannot be checked, and
+// is treated as made with another scene.
 std::string checkpoint_mismatch(const std::string& out_path, const std::string& scene_yaml, bool quiet) {
   const std::optional<std::string> stored = checkpoint_scene_yaml(out_path);
   if (!stored)
