@@ -33,7 +33,8 @@ profiles:
     repeats: 3                  # three, not two: with two the repeats' 95 % intervals take t = 12.7 (4.3 with
                                 # three), and a third repeat gives the scatter a second degree of freedom. Not
                                 # resolved in the records: 136 of 544 case-summary values with two, 112 with
-                                # three (most of the rest: k(s) decays the 40 d fills do not resolve). The
+                                # three (most of the rest: k(s) decays the 40 d fills do not resolve;
+                                # study/scripts/resolved_counts.py reproduction/quick --by-path). The
                                 # pipeline took 2 min 44 s with two, 3 min 32 s with three (AVX-512, 2026-12-24)
     base_diameter_d: 8
     diameters_d: [6, 8, 10, 12]
