@@ -20,6 +20,32 @@ if(JANSSEN_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "FAIL: avx2, 1 thread gives 00000000000000bb")
   set_tests_properties(simd_levels_give_the_same_digest PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
+# The side wall's force through each batch of a fill (docs/physics.md §5.8, study/wall-rebound/)
+add_executable(wall_trace wall_trace.cpp)
+target_link_libraries(wall_trace PRIVATE janssen_dem)
+if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
+  # A physical law (study/wall-rebound/check_frictionless.py): with a frictionless side wall the cylinder
+  # exerts no vertical force on the grains at any check, and the floor carries the weight at acceptance.
+  foreach(mu 0 0.3)
+    add_test(NAME wall_trace_fill_mu_w_${mu}
+             COMMAND wall_trace ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml --set container.diameter=0.006
+                     --set feeding.particles=150 --set feeding.batches=3 --set walls.material.sliding_friction=${mu}
+                     --out wall-trace-mu${mu}.h5 --csv wall-trace-mu${mu}.csv)
+    set_tests_properties(wall_trace_fill_mu_w_${mu} PROPERTIES LABELS physics ENVIRONMENT "OMP_NUM_THREADS=1"
+                         FIXTURES_SETUP wall_trace_mu${mu})
+  endforeach()
+  add_test(NAME frictionless_wall_carries_no_weight
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/study/wall-rebound/check_frictionless.py wall-trace-mu0.h5
+                   wall-trace-mu0.csv)
+  set_tests_properties(frictionless_wall_carries_no_weight PROPERTIES LABELS physics FIXTURES_REQUIRED wall_trace_mu0)
+  # The same check on the fill with mu_w = 0.3 must fail on the law itself (the wall's vertical force is not 0
+  # there), or it tests nothing.
+  add_test(NAME frictionless_wall_check_refuses_a_frictional_wall
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/study/wall-rebound/check_frictionless.py wall-trace-mu0.3.h5
+                   wall-trace-mu0.3.csv)
+  set_tests_properties(frictionless_wall_check_refuses_a_frictional_wall PROPERTIES LABELS physics
+                       PASS_REGULAR_EXPRESSION "FAIL: batch 0: wall_force_z_N" FIXTURES_REQUIRED wall_trace_mu0.3)
+endif()
 # One whole feeding fill profiled by phase (bench/fill-profile.sh, BENCHMARKS.md "The whole fill")
 add_executable(fill_profile fill_profile.cpp)
 target_link_libraries(fill_profile PRIVATE janssen_dem)
