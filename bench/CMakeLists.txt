@@ -56,3 +56,11 @@ endif()
 # The contact kernel alone per contact and SIMD level, beside the divider's floor (BENCHMARKS.md)
 add_executable(bench_contact_kernel bench_contact_kernel.cpp)
 target_link_libraries(bench_contact_kernel PRIVATE janssen_dem benchmark::benchmark)
+if(JANSSEN_BUILD_TESTS)
+  # bench/ab-paired.sh on stand-in binaries whose times depend only on the core: the ratio it prints against the
+  # one worked out by hand, and a crashed or mute binary, an odd --reps, a missing packing refused.
+  add_test(NAME bench_ab_paired_on_stand_ins
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/ab_paired.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/ab-paired-test)
+  set_tests_properties(bench_ab_paired_on_stand_ins PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()

@@ -21,6 +21,7 @@
 
 #include "observe/measure.hpp"
 #include "scene/scene.hpp"
+#include "step/contact_batch.hpp"
 #include "step/system.hpp"
 
 namespace {
@@ -138,6 +139,8 @@ int main(int argc, char** argv) {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     std::printf("law = %s\n", sys.force_model_name().c_str());
+    // The lane kernels' level in use (DEM_SIMD lowers it): the A/B scripts print it beside their figures.
+    std::printf("simd_level = %s\n", dem::simd_level_name(dem::simd_level()));
     std::printf("threads = %d\nparticles = %.0f\nsteps = %ld\n", omp_get_max_threads(), n, steps);
     std::printf("wall_s = %.4f\ncpu_s = %.4f\n", wall, cpu);
     std::printf("ns_per_particle_step = %.2f\n", 1e9 * wall / (n * static_cast<double>(steps)));
