@@ -8,7 +8,9 @@
 #     /usr/bin/python3 bench/liggghts/convert.py RUN.h5 /tmp/pk --steps 300
 #   Build OLD_BENCH from the previous commit in a worktree (cmake --build DIR --target bench_packing).
 set -euo pipefail
-[ $# -ge 3 ] || { sed -n 2,9p "$0"; exit 1; }
+usage() { sed -n 2,9p "$0" | sed 's/^# \{0,1\}//'; }
+case "${1:-}" in -h|--help) usage; exit 0 ;; esac
+[ $# -ge 3 ] || { usage >&2; exit 1; }
 old=$1; new=$2; dir=$3; shift 3
 reps=6; steps=300; threads="1"; scene=table1.yaml
 while [ $# -gt 0 ]; do
@@ -17,17 +19,33 @@ while [ $# -gt 0 ]; do
     --steps) steps=$2; shift 2 ;;
     --threads) threads=$2; shift 2 ;;
     --scene) scene=$2; shift 2 ;;
-    *) echo "ab-packing: unknown option $1" >&2; exit 1 ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "ab-packing: unknown option '$1' (expected --reps R, --steps S, --threads \"T ...\" or --scene FILE)" >&2; exit 1 ;;
   esac
 done
+case "$reps" in ''|*[!0-9]*|0) echo "ab-packing: --reps '$reps': expected a positive integer" >&2; exit 1 ;; esac
+case "$steps" in ''|*[!0-9]*|0) echo "ab-packing: --steps '$steps': expected a positive integer" >&2; exit 1 ;; esac
+for bin in "$old" "$new"; do
+  [ -x "$bin" ] && [ -f "$bin" ] ||
+    { echo "ab-packing: '$bin' is not an executable bench_packing (cmake --build BUILD --target bench_packing)" >&2; exit 1; }
+done
+for file in "$scene" packing.data; do
+  [ -f "$dir/$file" ] || { echo "ab-packing: $dir/$file not found (write PACKING_DIR with bench/liggghts/convert.py)" >&2; exit 1; }
+done
 old=$(realpath "$old"); new=$(realpath "$new")
+source "$(dirname "$0")/machine.sh"
+machine_line
 cd "$dir"
 declare -A all best
 for r in $(seq "$reps"); do
   for t in $threads; do
     for label in old new; do
       bin=$old; [ "$label" = new ] && bin=$new
-      ns=$("$bin" "$scene" packing.data --steps "$steps" --threads "$t" | awk '/^ns_per_particle_step/ {print $3}')
+      log=$("$bin" "$scene" packing.data --steps "$steps" --threads "$t") ||
+        { echo "ab-packing: the $label binary failed ($t thread(s), repetition $r)" >&2; exit 1; }
+      ns=$(awk '/^ns_per_particle_step = / {print $3}' <<<"$log")
+      [ -n "$ns" ] || { echo "ab-packing: the $label binary printed no ns_per_particle_step" >&2; exit 1; }
+      [ "$r" = 1 ] && echo "# $label, $t thread(s): SIMD level in use $(awk '/^simd_level = / {print $3}' <<<"$log")"
       key="$label t=$t"
       all[$key]="${all[$key]:-} $ns"
       if [ -z "${best[$key]:-}" ] || awk -v a="$ns" -v b="${best[$key]}" 'BEGIN {exit !(a < b)}'; then best[$key]=$ns; fi
