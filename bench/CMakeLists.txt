@@ -64,3 +64,11 @@ if(JANSSEN_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/ab-paired-test)
   set_tests_properties(bench_ab_paired_on_stand_ins PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()
+if(JANSSEN_BUILD_TESTS)
+  # bench/callgrind-counts.sh with a stand-in valgrind: every benchmark it names exists and each count is
+  # divided by its own divisor (its column filter once matched nothing and printed 0 instructions).
+  add_test(NAME bench_callgrind_counts_name_real_benchmarks
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/callgrind_counts.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/callgrind-counts-test)
+  set_tests_properties(bench_callgrind_counts_name_real_benchmarks PROPERTIES LABELS unit)
+endif()
