@@ -72,3 +72,10 @@ if(JANSSEN_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/callgrind-counts-test)
   set_tests_properties(bench_callgrind_counts_name_real_benchmarks PROPERTIES LABELS unit)
 endif()
+if(JANSSEN_BUILD_TESTS)
+  # bench/common.sh (run-performance.sh's summary arithmetic, the machine line) on inputs worked out by hand.
+  add_test(NAME bench_common_helpers
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/common_sh.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/common-test)
+  set_tests_properties(bench_common_helpers PROPERTIES LABELS unit)
+endif()

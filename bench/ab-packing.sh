@@ -33,7 +33,7 @@ for file in "$scene" packing.data; do
   [ -f "$dir/$file" ] || { echo "ab-packing: $dir/$file not found (write PACKING_DIR with bench/liggghts/convert.py)" >&2; exit 1; }
 done
 old=$(realpath "$old"); new=$(realpath "$new")
-source "$(dirname "$0")/machine.sh"
+source "$(dirname "$0")/common.sh"
 machine_line
 cd "$dir"
 declare -A all best

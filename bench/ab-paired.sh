@@ -36,7 +36,7 @@ done
 [ "$(nproc)" -ge 2 ] || { echo "ab-paired: needs two cores, this machine has $(nproc)" >&2; exit 1; }
 command -v taskset > /dev/null || { echo "ab-paired: taskset not found (apt-get install util-linux)" >&2; exit 1; }
 old=$(realpath "$old"); new=$(realpath "$new")
-source "$(dirname "$0")/machine.sh"
+source "$(dirname "$0")/common.sh"
 machine_line
 cd "$dir"
 out=$(mktemp -d)

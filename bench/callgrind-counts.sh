@@ -16,7 +16,7 @@ build=${1:-build}
 bin="$build/bench/bench_kernels"
 [ -x "$bin" ] || { echo "callgrind-counts: $bin not built (cmake --build $build --target bench_kernels)" >&2; exit 1; }
 command -v valgrind > /dev/null || { echo "callgrind-counts: valgrind not found (apt-get install valgrind)" >&2; exit 1; }
-source "$(dirname "$0")/machine.sh"
+source "$(dirname "$0")/common.sh"
 machine_line "$build/src/app/dem"
 echo "# $(valgrind --version)"
 count() {  # benchmark, function to collect inside, divisor, label

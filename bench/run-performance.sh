@@ -18,8 +18,8 @@
 #   the quick profile. A smaller --particles (e.g. 5000 --batches 1) and --profile ci check the whole chain in
 #   a few minutes. DEM_SIMD (baseline, avx2, avx512) lowers the SIMD level of every run, as everywhere.
 # Needs: a Release build with the benchmarks (make build), liggghts and mpirun (apt-get install liggghts
-# openmpi-bin), /usr/bin/python3 with h5py, numpy, yaml. About 20 min on the idle 2-core development machine
-# (16 min on 2026-12-18).
+# openmpi-bin), /usr/bin/python3 with h5py, numpy, yaml (all checked before the first run). 9-10 min on the
+# 2-core Zen 5 VM of bench/BENCHMARKS.md (2026-12-24), 16-20 min on the Zen 3 VM before it.
 # Figures go to OUT/*.log; copy them, with the machine and the load printed in them, into bench/BENCHMARKS.md.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -44,6 +44,23 @@ for exe in "$dem" "$build/bench/bench_packing" "$build/bench/bench_stream" "$bui
            "$build/bench/bench_contact_kernel"; do
   [ -x "$exe" ] || { echo "run-performance: $exe not built (make build)" >&2; exit 1; }
 done
+# Everything checked before the first run: the LIGGGHTS comparison and the pipeline come minutes after the
+# base case, and a missing program or a mistyped option found there costs the whole wait.
+positive() { case "$2" in ''|*[!0-9]*|0) echo "run-performance: $1 '$2': expected a positive integer" >&2; exit 1 ;; esac; }
+positive --particles "$particles"; positive --batches "$batches"; positive --reps "$reps"; positive --steps "$steps"
+[ "$steps" -ge 2 ] || { echo "run-performance: --steps $steps: expected at least 2 (the cost against size runs half of them)" >&2; exit 1; }
+[ "$batches" -le "$particles" ] || { echo "run-performance: --batches $batches: expected at most --particles ($particles)" >&2; exit 1; }
+for program in liggghts mpirun taskset /usr/bin/time; do
+  command -v "$program" > /dev/null ||
+    { echo "run-performance: $program not found (apt-get install liggghts openmpi-bin util-linux time)" >&2; exit 1; }
+done
+/usr/bin/python3 -c "import h5py, numpy, yaml" 2> /dev/null ||
+  { echo "run-performance: /usr/bin/python3 lacks h5py, numpy or yaml (apt-get install python3-h5py python3-numpy python3-yaml)" >&2; exit 1; }
+/usr/bin/python3 -c "import sys, yaml; sys.exit(sys.argv[1] not in yaml.safe_load(open(sys.argv[2]))['profiles'])" \
+  "$profile" "$src/study/config.yaml" ||
+  { echo "run-performance: --profile '$profile': expected one of study/config.yaml's profiles ($(/usr/bin/python3 -c \
+    "import sys, yaml; print(', '.join(yaml.safe_load(open(sys.argv[1]))['profiles']))" "$src/study/config.yaml"))" >&2; exit 1; }
+source "$here/common.sh"
 mkdir -p "$out"
 scene="$src/study/scenes/cylinder.yaml"
 stamp() { echo "# $(date -u +%H:%M:%S) load $(cut -d' ' -f1-3 /proc/loadavg): $*"; }
@@ -56,7 +73,7 @@ fill() {  # fill NAME PARTICLES BATCHES THREADS
 
 snakemake_program=$(command -v /usr/bin/snakemake || command -v snakemake || true)
 [ -n "$snakemake_program" ] || { echo "run-performance: snakemake not found (scripts/install-deps.sh pipeline)" >&2; exit 1; }
-simd_flags=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512dq|avx512vl|avx512bw)$' | tr '\n' ' ')
+simd_flags=$(machine_simd_flags)
 # The level every run below uses: what the program picks (DEM_SIMD if set, else the best the CPU has).
 simd_level=$("$dem" check "$scene" 2>/dev/null | awk '/^SIMD level/ {print $3}' || true)
 [ -n "$simd_level" ] || simd_level="${DEM_SIMD:-best}"
@@ -106,10 +123,6 @@ pipeline_start=$(date +%s.%N)
 pipeline_s=$(awk -v a="$pipeline_start" -v b="$(date +%s.%N)" 'BEGIN {printf "%.0f", b - a}')
 ls "$out/pipeline/$profile/paper/paper.pdf" > /dev/null  # the pipeline's last product
 
-minsec() { awk -v s="$1" 'BEGIN {printf "%d min %04.1f s", int(s / 60), s - 60 * int(s / 60)}'; }
-elapsed_s() {  # /usr/bin/time -v's "Elapsed (wall clock) time (h:mm:ss or m:ss): M:SS.ss" in seconds
-  awk -F': ' '/Elapsed/ {n = split($2, p, ":"); s = 0; for (i = 1; i <= n; ++i) s = 60 * s + p[i]; print s}' "$1"
-}
 echo
 echo "# summary ($(date -u '+%Y-%m-%d %H:%M UTC'), load $(cut -d' ' -f1-3 /proc/loadavg); CPU SIMD flags: $simd_flags;"
 echo "#          SIMD level in use: $simd_level)"

@@ -1,5 +1,8 @@
-# Sourced by bench/'s scripts (not run): the line that goes beside every figure they print, so that a figure
-# copied into bench/BENCHMARKS.md carries the machine it was taken on.
+# Sourced by bench/'s scripts (not run).
+#   machine_line [DEM_EXE]: the line that goes beside every figure they print, so that a figure copied into
+#     bench/BENCHMARKS.md carries the machine it was taken on;
+#   elapsed_s LOG: the wall time of a `/usr/bin/time -v` log in seconds; minsec SECONDS: "M min SS.s s".
+#
 #   machine_line [DEM_EXE]
 # prints "# machine: N cores, CPU model, date UTC, load; CPU SIMD flags: ...; SIMD level in use: L; DEM_SIMD=..".
 # The level in use is what DEM_EXE (a `dem` binary) reports for the cylinder scene (`dem check`: DEM_SIMD if
@@ -18,4 +21,13 @@ machine_line() {
   echo "# machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')," \
        "$(date -u '+%Y-%m-%d %H:%M UTC'), load $(cut -d' ' -f1-3 /proc/loadavg); CPU SIMD flags:" \
        "$(machine_simd_flags);${level:+ SIMD level in use: $level;} DEM_SIMD=${DEM_SIMD:-unset}"
+}
+# /usr/bin/time -v's "Elapsed (wall clock) time (h:mm:ss or m:ss): [H:]M:SS.ss" in seconds.
+elapsed_s() {
+  awk -F': ' '/Elapsed \(wall clock\)/ {n = split($2, p, ":"); s = 0; for (i = 1; i <= n; ++i) s = 60 * s + p[i]; print s}' "$1"
+}
+# Seconds as minutes and seconds to a tenth, rounded once (in tenths), so that 119.97 s is 2 min 00.0 s and
+# not 1 min 60.0 s.
+minsec() {
+  awk -v s="$1" 'BEGIN {d = int(s * 10 + 0.5); printf "%d min %02d.%d s", int(d / 600), int((d % 600) / 10), d % 10}'
 }
