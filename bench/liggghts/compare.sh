@@ -29,10 +29,16 @@ while [ $# -gt 0 ]; do
     --no-table1) table1=0; shift ;;
     --sort) sort=--sort; shift ;;
     -h|--help) sed -n 2,18p "$0"; exit 0 ;;
-    *) run=$1; shift ;;
+    -*) echo "compare: unknown option '$1' (see --help)" >&2; exit 1 ;;
+    *) [ -z "$run" ] || { echo "compare: one run file only, got '$run' and '$1' (see --help)" >&2; exit 1; }
+       run=$1; shift ;;
   esac
 done
 [ -n "$run" ] || { echo "compare: give the run file of a packing (see --help)" >&2; exit 1; }
+[ -f "$run" ] || { echo "compare: run file '$run' not found" >&2; exit 1; }
+for n in "$steps" "$reps"; do
+  case "$n" in ''|*[!0-9]*|0) echo "compare: --steps '$steps', --reps '$reps': expected positive integers" >&2; exit 1 ;; esac
+done
 bench="$(cd "$build" && pwd)/bench/bench_packing"
 [ -x "$bench" ] || { echo "compare: $bench not built (cmake --build $build --target bench_packing)" >&2; exit 1; }
 if [ "$liggghts" = 1 ]; then
@@ -45,7 +51,8 @@ mkdir -p "$out"
 cd "$out"
 results=results.txt
 : > "$results"
-echo "# machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u '+%Y-%m-%d %H:%M UTC')"
+source "$here/../common.sh"
+machine_line "$(dirname "$bench")/../src/app/dem"
 ours() {  # label scene threads
   local log="ours-$1-$3.rep$rep.log"
   echo "# $(date -u +%H:%M:%S) load $(cut -d' ' -f1-3 /proc/loadavg): ours $1, $3 thread(s)"

@@ -17,6 +17,7 @@ def ours(log):
         "floor": int(v["floor_contacts"]), "cyl": int(v["cylinder_contacts"]), "rss_kb": int(v["time_maxrss_kb"]),
         "listed": float(v["listed_pairs_per_particle"]), "rebuilds": int(v["rebuilds"]),
         "cpp": float(v["contacts_per_particle"]), "law": v["law"], "steps": int(v["steps"]),
+        "simd": v.get("simd_level", "not printed"),
         "start": (float(v["start_floor_force_N"]), int(v["start_pair_contacts"]), int(v["start_floor_contacts"]),
                   int(v["start_cylinder_contacts"])),
     }
@@ -50,6 +51,11 @@ def liggghts(log):
     }
 
 
+if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+    print(__doc__.strip() + "\n\nUsage: report.py RESULTS.txt   (compare.sh runs it in its output folder)")
+    sys.exit(0)
+if len(sys.argv) != 2 or sys.argv[1].startswith("-"):
+    sys.exit("usage: report.py RESULTS.txt (see --help)")
 cases = {}
 loads = {}
 for line in open(sys.argv[1]):
@@ -72,7 +78,7 @@ print("(ns: wall time of the timed steps; cpu ns: CPU time of all threads/ranks 
 ok = True
 ref = cases.get(("ours-matched", 1), [None])[0]
 if ref:
-    print(f"\nparticles {ref['n']}, law {ref['law']}, listed pairs per particle {ref['listed']:.2f}, "
+    print(f"\nparticles {ref['n']}, law {ref['law']}, SIMD level {ref['simd']}, listed pairs per particle {ref['listed']:.2f}, "
           f"rebuilds in the timed steps {ref['rebuilds']}, contacts per particle {ref['cpp']:.3f}")
     if ("ours-table1", 1) in cases:
         t1 = cases[("ours-table1", 1)][0]

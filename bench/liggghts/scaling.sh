@@ -14,11 +14,22 @@ while [ $# -gt 0 ]; do
     --build) build=$2; shift 2 ;;
     --reps) reps=$2; shift 2 ;;
     --sort) sort=--sort; shift ;;
+    -h|--help) sed -n 2,7p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "scaling: unknown option '$1' (expected --steps N, --build DIR, --reps R, --sort; see --help)" >&2; exit 1 ;;
     *) runs+=("$1"); shift ;;
   esac
 done
+[ ${#runs[@]} -gt 0 ] || { echo "scaling: give one run file or more (see --help)" >&2; exit 1; }
+for run in "${runs[@]}"; do [ -f "$run" ] || { echo "scaling: run file '$run' not found" >&2; exit 1; }; done
+for n in "$steps" "$reps"; do
+  case "$n" in ''|*[!0-9]*|0) echo "scaling: --steps '$steps', --reps '$reps': expected positive integers" >&2; exit 1 ;; esac
+done
+[ -d "$build" ] || { echo "scaling: build folder '$build' not found (--build DIR)" >&2; exit 1; }
 bench="$(cd "$build" && pwd)/bench/bench_packing"
+[ -x "$bench" ] || { echo "scaling: $bench not built (cmake --build $build --target bench_packing)" >&2; exit 1; }
 out=${OUT:-$(mktemp -d /tmp/dem-scaling.XXXXXX)}
+source "$here/../common.sh"
+machine_line "$(dirname "$bench")/../src/app/dem"
 printf "%-28s %8s %7s %9s %9s %8s %8s %8s\n" packing N threads wall_ns cpu_ns contacts pairs rebuilds
 for run in "${runs[@]}"; do
   dir="$out/$(basename "$run" .h5)"
