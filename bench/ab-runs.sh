@@ -10,13 +10,16 @@
 #   RUN.h5: a finished run file; its resolved scene (attribute scene_yaml, seed included) is run again,
 #   e.g. a paper case: results/paper/runs/periodic/seed11.h5. DEM_SIMD and the like pass through.
 set -euo pipefail
-[ $# -ge 3 ] || { sed -n 2,11p "$0"; exit 1; }
+usage() { sed -n 2,11p "$0" | sed 's/^# \{0,1\}//'; }
+case "${1:-}" in -h|--help) usage; exit 0 ;; esac
+[ $# -ge 3 ] || { usage >&2; exit 1; }
 old=$(realpath -m "$1"); new=$(realpath -m "$2"); scene=$3; shift 3
 rounds=2; out=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --rounds) rounds=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
     *) echo "ab-runs: unknown option '$1' (expected --rounds R or --out DIR)" >&2; exit 1 ;;
   esac
 done
@@ -43,6 +46,8 @@ open(sys.argv[2], "w").write(text if isinstance(text, str) else text.decode())
 EOF
   scene=$out/scene.yaml
 fi
+source "$(dirname "$0")/common.sh"
+echo "$(machine_line "$old") (old binary's level; new: $("$new" check "$(dirname "$0")/../study/scenes/cylinder.yaml" 2>/dev/null | awk '/^SIMD level/ {print $3}'))"
 seconds() { /usr/bin/python3 -c "import h5py, sys; print(repr(float(h5py.File(sys.argv[1], 'r').attrs['wall_time_s'])))" "$1"; }
 ratios=""
 for r in $(seq "$rounds"); do

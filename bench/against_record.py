@@ -19,9 +19,15 @@ import h5py
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: against_record.py RESULTS/PROFILE RUNS.csv")
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        return 0
+    if len(sys.argv) != 3 or sys.argv[1].startswith("-"):
+        sys.exit("usage: against_record.py RESULTS/PROFILE RUNS.csv (see --help)")
     results, runs_csv = sys.argv[1:]
+    for path, what in ((results, "a profile's results folder"), (runs_csv, "a record's runs.csv")):
+        if not os.path.exists(path):
+            sys.exit(f"against_record: {path} not found (expected {what})")
     record = {(r["part"], r["case"], r["seed"]): r for r in csv.DictReader(open(runs_csv))}
     sums = {"study": [0.0, 0.0, 0, 0], "trade": [0.0, 0.0, 0, 0]}  # here s, record s, runs, matching
     for path in sorted(glob.glob(os.path.join(results, "runs", "*", "seed*.h5"))):

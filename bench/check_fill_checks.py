@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Checks the settling checks that `fill_profile --checks` wrote against the run file of the same fill.
 
     check_fill_checks.py CHECKS.csv RUN.h5 KINETIC_ENERGY FORCE_TOLERANCE WINDOW_S MIN_TIME_S
@@ -47,6 +47,9 @@ def window_holds(times, forces, k, window_s, tolerance):
 
 
 def main():
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        return
     if len(sys.argv) != 7:
         fail("usage: check_fill_checks.py CHECKS.csv RUN.h5 KINETIC_ENERGY FORCE_TOLERANCE WINDOW_S MIN_TIME_S")
     checks_path, run_path = sys.argv[1], sys.argv[2]

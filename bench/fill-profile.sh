@@ -22,6 +22,7 @@ while [ $# -gt 0 ]; do
     --no-perf) use_perf=0; shift ;;
     --checks) checks=(--checks "$(realpath -m "$2")"); shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
+    -h|--help) sed -n 2,10p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "fill-profile.sh: unknown argument '$1' (expected --build DIR, --threads N, --no-perf, --checks CSV, --set k=v)" >&2; exit 2 ;;
   esac
 done
@@ -29,8 +30,8 @@ exe=$build/bench/fill_profile
 [ -x "$exe" ] || { echo "fill-profile.sh: $exe not found: cmake --build $build --target fill_profile" >&2; exit 2; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-echo "# CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'); $(nproc) cores; load average $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "# SIMD flags: $(grep -m1 flags /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512dq|avx512vl)$' | tr '\n' ' ')"
+source "$root/bench/common.sh"
+machine_line "$build/src/app/dem"
 cmd=("$exe" "$root/study/scenes/cylinder.yaml" "${sets[@]}" --threads "$threads" --out "$work/run.h5" "${checks[@]}")
 if [ "$use_perf" = 1 ] && command -v perf >/dev/null && perf record -q -o "$work/probe.data" -- true 2>/dev/null; then
   perf record -q -F 499 -o "$work/perf.data" -- "${cmd[@]}" | tee "$work/phases.txt"

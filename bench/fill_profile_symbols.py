@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Groups a `perf report --no-children --sort symbol --stdio -q` listing (stdin) into the phases of a step.
 
 Usage: perf report ... | python3 fill_profile_symbols.py TOTAL_CPU_S
@@ -26,7 +27,15 @@ RULES = [
 
 
 def main():
-    total = float(sys.argv[1])
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        return
+    try:
+        total = float(sys.argv[1]) if len(sys.argv) == 2 else None
+    except ValueError:
+        total = None
+    if total is None:
+        sys.exit("usage: perf report ... | fill_profile_symbols.py TOTAL_CPU_S (see --help)")
     groups = {name: 0.0 for name, _, _ in RULES}
     kinds = {name: kind for name, kind, _ in RULES}
     kernel = other = 0.0

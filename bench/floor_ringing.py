@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """How the floor force of a fill approaches the weight, batch by batch, from `fill_profile --checks`
 (bench/BENCHMARKS.md, "The periodic box's floor force"; issue 19).
 
