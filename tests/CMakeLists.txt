@@ -97,6 +97,25 @@ set_tests_properties(repo.doc_paths_exist PROPERTIES LABELS "unit")
 set_tests_properties(repo.doc_paths_exist_fails_on_a_missing_path PROPERTIES LABELS "unit"
                      PASS_REGULAR_EXPRESSION "FAIL: README.md names src/dem/step/no_such_file.cpp, which does not exist")
 
+# The benchmark commands README.md, docs/, bench/BENCHMARKS.md and the Makefile quote name scripts that exist and
+# options their --help names; every bench/ script answers --help and refuses an unknown option. The same check
+# fails on a fixture whose README quotes a dropped option and a renamed script, so it is not vacuous.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME repo.bench_commands_match_scripts
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/bench_commands_doc.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME repo.bench_commands_check_fails_on_a_dropped_option
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/bench_commands_doc.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/repo/bench_doc_fixture 3)
+  add_test(NAME repo.bench_commands_check_fails_on_a_renamed_script
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/bench_commands_doc.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/repo/bench_doc_fixture 3)
+  set_tests_properties(repo.bench_commands_match_scripts PROPERTIES LABELS "unit")
+  set_tests_properties(repo.bench_commands_check_fails_on_a_dropped_option PROPERTIES LABELS "unit"
+    PASS_REGULAR_EXPRESSION "FAIL: README.md quotes `bench/tool.sh --kept 1 --gone 2`: bench/tool.sh --help names no option --gone")
+  set_tests_properties(repo.bench_commands_check_fails_on_a_renamed_script PROPERTIES LABELS "unit"
+    PASS_REGULAR_EXPRESSION "FAIL: README.md quotes `bench/renamed.sh RUN.h5`, but bench/renamed.sh does not exist")
+endif()
+
 # docs/run-file.md names every dataset and attribute that `dem run` and `dem profile` write, with its unit and
 # shape, and nothing they do not write (small runs: a cylinder, a periodic box, a plain run, a profile file).
 if(EXISTS /usr/bin/python3)

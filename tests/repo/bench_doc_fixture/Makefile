@@ -1,0 +1,2 @@
+bench:
+	bench/tool.sh --kept 4
