@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fails if README.md or docs/*.md name a path of the repository that does not exist, so that a move of
+# Fails if README.md, docs/*.md or bench/BENCHMARKS.md name a path of the repository that does not exist, so that a move of
 # files (src/dem's sub-folders: scene/, law/, boundary/, protocol/, search/, step/, observe/, io/) cannot leave
 # the documentation pointing at files that are gone. Checked: paths under src/dem, src/h5, src/fit, src/app,
 # tests/, bench/, scripts/, study/, figures/, scenes/, paper/, reproduction/, docs/ and .ci/ (the project's own
@@ -11,6 +11,7 @@ set -euo pipefail
 root=${1:?usage: doc_paths_exist.sh SOURCE_DIR}
 cd "$root"
 docs=(README.md docs/*.md)
+[ ! -f bench/BENCHMARKS.md ] || docs+=(bench/BENCHMARKS.md)  # its commands and prose name files too
 # A path starts at a word boundary (not inside build/tests/..., $WORK_DIR/..., a URL) and ends before
 # punctuation that closes a sentence.
 paths=$(grep -ohP '(?<![\w/.$-])(?:src/(?:dem|h5|fit|app)|tests|bench|scripts|study|figures|scenes|paper|reproduction|docs|\.ci)/[\w./*-]*' "${docs[@]}" | sed 's/[.,]*$//' | sort -u)
