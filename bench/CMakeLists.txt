@@ -79,3 +79,10 @@ if(JANSSEN_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/common-test)
   set_tests_properties(bench_common_helpers PROPERTIES LABELS unit)
 endif()
+if(JANSSEN_BUILD_TESTS)
+  # bench_packing refuses a count that is not one (std::atol read --steps abc as 0 and printed inf ns).
+  add_test(NAME bench_packing_refuses_a_bad_step_count
+           COMMAND bench_packing ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml no-such.data --steps abc)
+  set_tests_properties(bench_packing_refuses_a_bad_step_count PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "bench_packing: --steps 'abc': expected an integer >= 1")
+endif()

@@ -110,9 +110,20 @@ int main(int argc, char** argv) {
       std::cerr << "bench_packing: " << arg << " needs a value\n";
       return 1;
     }
-    if (arg == "--steps") steps = std::atol(argv[++a]);
-    else if (arg == "--threads") threads = std::atoi(argv[++a]);
-    else if (arg == "--split") split = std::atol(argv[++a]);
+    // A count that is not a number (std::atol gave 0) made every figure 1e9 wall / (n x 0 steps) = inf.
+    const auto count = [&](long min) {
+      const char* text = argv[++a];
+      char* end = nullptr;
+      const long v = std::strtol(text, &end, 10);
+      if (end == text || *end != '\0' || v < min) {
+        std::cerr << "bench_packing: " << arg << " '" << text << "': expected an integer >= " << min << "\n";
+        std::exit(1);
+      }
+      return v;
+    };
+    if (arg == "--steps") steps = count(1);
+    else if (arg == "--threads") threads = static_cast<int>(count(1));
+    else if (arg == "--split") split = count(0);
     else if (arg == "--set") overrides.emplace_back(argv[++a]);
     else {
       std::cerr << "bench_packing: unknown option " << arg << "\n";
