@@ -87,7 +87,8 @@ if(JANSSEN_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "bench_packing: --steps 'abc': expected an integer >= 1")
 endif()
 if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
-  # bench/liggghts/report.py's ratios, lowest repetitions and agreement check on logs with hand-worked figures.
+  # bench/liggghts/report.py's ratios, lowest repetitions and agreement check, and floor_ringing.py's
+  # end_range, on inputs with hand-worked figures (tests/bench/test_*.py).
   add_test(NAME bench_liggghts_report_arithmetic
            COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/bench -p "test_*.py" -v)
   set_tests_properties(bench_liggghts_report_arithmetic PROPERTIES LABELS unit)

@@ -30,7 +30,7 @@ from collections import defaultdict
 
 import numpy as np
 
-from check_fill_checks import window_holds  # the run's range test (src/dem/protocol/settling.cpp)
+from check_fill_checks import WINDOW_SLACK_S, window_holds  # the run's range test (src/dem/protocol/settling.cpp)
 
 
 def load(path):
@@ -71,8 +71,14 @@ def main():
         k0 = int(moving[-1]) + 1 if len(moving) else 0
         dev = f / w - 1
         after = dev[k0:]
-        win = t >= t[-1] - a.window
-        end_range = (f[win].max() - f[win].min()) / f[win].mean()
+        # The criterion's window (check_fill_checks.window_holds): the samples inside it plus the newest one at
+        # or before its start. `t >= t[-1] - window` lost that one whenever the subtraction rounded above the
+        # check that lies on the start (checks 2 ms apart, 0.058 - 0.02 > 0.038), so the range was not the one
+        # the criterion compared.
+        start = t[-1] - a.window + WINDOW_SLACK_S
+        begin = max((j for j in range(len(t)) if t[j] <= start), default=0)
+        win = f[begin:]
+        end_range = (win.max() - win.min()) / win.mean()
         span = t[-1] - t[k0] if k0 < len(t) else 0
         ring = np.sum(np.diff(np.sign(after)) != 0) / span / 2 if span > 0 and len(after) > 2 else math.nan
         print(f"{b:5d} {t[min(k0, len(t) - 1)]:9.3f} {np.abs(after).max() if len(after) else math.nan:8.4f} "
