@@ -89,7 +89,7 @@ endif()
 if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
   # bench/liggghts/report.py's ratios, lowest repetitions and agreement check, and floor_ringing.py's
   # end_range, on inputs with hand-worked figures (tests/bench/test_*.py).
-  add_test(NAME bench_liggghts_report_arithmetic
+  add_test(NAME bench_python_tools_on_hand_worked_inputs
            COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/bench -p "test_*.py" -v)
-  set_tests_properties(bench_liggghts_report_arithmetic PROPERTIES LABELS unit)
+  set_tests_properties(bench_python_tools_on_hand_worked_inputs PROPERTIES LABELS unit)
 endif()
