@@ -5,7 +5,7 @@
 # at times; running both at once, then swapped, cancels the core and the moment alike. The pipeline runs its
 # simulations the same way (one thread each, two at once), so this is the time a case takes there.
 # Checks that both binaries wrote the same final packing (h5diff of /particles; a run that changes results
-# is not an A/B of speed) and prints each round and old/new = sqrt(product of the two rounds' ratios).
+# is not an A/B of speed) and prints each round and old/new = the geometric mean of the rounds' ratios.
 # Usage: bench/ab-runs.sh OLD_DEM NEW_DEM SCENE.yaml|RUN.h5 [--rounds R (even, default 2)] [--out DIR]
 #   RUN.h5: a finished run file; its resolved scene (attribute scene_yaml, seed included) is run again,
 #   e.g. a paper case: results/paper/runs/periodic/seed11.h5. DEM_SIMD and the like pass through.
