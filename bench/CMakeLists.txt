@@ -82,3 +82,40 @@ endif()
 # The contact kernel alone per contact and SIMD level, beside the divider's floor (BENCHMARKS.md)
 add_executable(bench_contact_kernel bench_contact_kernel.cpp)
 target_link_libraries(bench_contact_kernel PRIVATE janssen_dem benchmark::benchmark)
+if(JANSSEN_BUILD_TESTS)
+  # bench/ab-paired.sh on stand-in binaries whose times depend only on the core: the ratio it prints against the
+  # one worked out by hand, and a crashed or mute binary, an odd --reps, a missing packing refused.
+  add_test(NAME bench_ab_paired_on_stand_ins
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/ab_paired.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/ab-paired-test)
+  set_tests_properties(bench_ab_paired_on_stand_ins PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
+if(JANSSEN_BUILD_TESTS)
+  # bench/callgrind-counts.sh with a stand-in valgrind: every benchmark it names exists and each count is
+  # divided by its own divisor (its column filter once matched nothing and printed 0 instructions).
+  add_test(NAME bench_callgrind_counts_name_real_benchmarks
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/callgrind_counts.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/callgrind-counts-test)
+  set_tests_properties(bench_callgrind_counts_name_real_benchmarks PROPERTIES LABELS unit)
+endif()
+if(JANSSEN_BUILD_TESTS)
+  # bench/common.sh (run-performance.sh's summary arithmetic, the machine line) on inputs worked out by hand.
+  add_test(NAME bench_common_helpers
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/common_sh.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/common-test)
+  set_tests_properties(bench_common_helpers PROPERTIES LABELS unit)
+endif()
+if(JANSSEN_BUILD_TESTS)
+  # bench_packing refuses a count that is not one (std::atol read --steps abc as 0 and printed inf ns).
+  add_test(NAME bench_packing_refuses_a_bad_step_count
+           COMMAND bench_packing ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml no-such.data --steps abc)
+  set_tests_properties(bench_packing_refuses_a_bad_step_count PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "bench_packing: --steps 'abc': expected an integer >= 1")
+endif()
+if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
+  # bench/liggghts/report.py's ratios, lowest repetitions and agreement check, and floor_ringing.py's
+  # end_range, on inputs with hand-worked figures (tests/bench/test_*.py).
+  add_test(NAME bench_python_tools_on_hand_worked_inputs
+           COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/bench -p "test_*.py" -v)
+  set_tests_properties(bench_python_tools_on_hand_worked_inputs PROPERTIES LABELS unit)
+endif()

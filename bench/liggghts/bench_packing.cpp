@@ -21,6 +21,7 @@
 
 #include "observe/measure.hpp"
 #include "scene/scene.hpp"
+#include "step/contact_batch.hpp"
 #include "step/system.hpp"
 
 namespace {
@@ -109,9 +110,20 @@ int main(int argc, char** argv) {
       std::cerr << "bench_packing: " << arg << " needs a value\n";
       return 1;
     }
-    if (arg == "--steps") steps = std::atol(argv[++a]);
-    else if (arg == "--threads") threads = std::atoi(argv[++a]);
-    else if (arg == "--split") split = std::atol(argv[++a]);
+    // A count that is not a number (std::atol gave 0) made every figure 1e9 wall / (n x 0 steps) = inf.
+    const auto count = [&](long min) {
+      const char* text = argv[++a];
+      char* end = nullptr;
+      const long v = std::strtol(text, &end, 10);
+      if (end == text || *end != '\0' || v < min) {
+        std::cerr << "bench_packing: " << arg << " '" << text << "': expected an integer >= " << min << "\n";
+        std::exit(1);
+      }
+      return v;
+    };
+    if (arg == "--steps") steps = count(1);
+    else if (arg == "--threads") threads = static_cast<int>(count(1));
+    else if (arg == "--split") split = count(0);
     else if (arg == "--set") overrides.emplace_back(argv[++a]);
     else {
       std::cerr << "bench_packing: unknown option " << arg << "\n";
@@ -138,6 +150,8 @@ int main(int argc, char** argv) {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     std::printf("law = %s\n", sys.force_model_name().c_str());
+    // The lane kernels' level in use (DEM_SIMD lowers it): the A/B scripts print it beside their figures.
+    std::printf("simd_level = %s\n", dem::simd_level_name(dem::simd_level()));
     std::printf("threads = %d\nparticles = %.0f\nsteps = %ld\n", omp_get_max_threads(), n, steps);
     std::printf("wall_s = %.4f\ncpu_s = %.4f\n", wall, cpu);
     std::printf("ns_per_particle_step = %.2f\n", 1e9 * wall / (n * static_cast<double>(steps)));
