@@ -64,6 +64,11 @@ DEM = f"{BUILD}/src/app/dem"
 FIT = f"{BUILD}/src/fit/janssen-fit"
 OUT = f"{config.get('results_dir', 'results')}/{PROFILE}"
 SCENES = {"cylinder": "study/scenes/cylinder.yaml", "periodic": "study/scenes/periodic.yaml"}
+# The modules the scripts import (sys.path.insert(0, scriptdir)): inputs of every rule whose script imports
+# them, so that an edit of the number formatter or of the settling text reruns what they wrote. Snakemake
+# tracks a rule's own script (the code trigger) but not what that script imports.
+TEXNUMBERS = "study/scripts/texnumbers.py"
+SETTLING_TEXT = "study/scripts/settling_text.py"
 
 # d is the pipeline's unit of length (D, the box, the fill and slab heights are given in d) but the spheres are
 # the scenes': the two must be one d, or "D = 8 d" is another ratio. Refused rather than passed to the runs as

@@ -8,6 +8,7 @@ rule table1:
     input:
         scene=SCENES["cylinder"],
         config="study/config.yaml",
+        texnumbers=TEXNUMBERS,
     output:
         table=f"{GEN}/table1.tex",
         profile=f"{GEN}/profile.tex",
@@ -24,6 +25,7 @@ rule cases_table:
         f"{OUT}/logs/generated/cases_table.log",
     input:
         config="study/config.yaml",
+        texnumbers=TEXNUMBERS,
     output:
         f"{GEN}/cases.tex",
     params:
@@ -38,6 +40,7 @@ rule study_info:
         f"{OUT}/logs/generated/study_info.log",
     input:
         runs=all_runs(),
+        texnumbers=TEXNUMBERS,
     output:
         f"{GEN}/info.tex",
     params:
@@ -56,6 +59,7 @@ rule claims:
         study=f"{OUT}/study/study.json",
         periodic=case_info("periodic")["runs"],
         base_profiles=base_case()["profiles"],
+        texnumbers=TEXNUMBERS,
     output:
         tex=f"{GEN}/claims.tex",
         json=f"{GEN}/claims.json",
@@ -74,6 +78,7 @@ rule paper_numbers:
     input:
         study=f"{OUT}/study/study.json",
         runs=all_runs(),
+        texnumbers=TEXNUMBERS,
     output:
         tex=f"{GEN}/numbers.tex",
         epoch=f"{GEN}/source_date_epoch",

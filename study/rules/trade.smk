@@ -66,6 +66,7 @@ rule trade_table:
         fits=trade_fits(),
         dem=DEM,  # the reference's dt/T_R comes from `dem check --json` on the base scene
         scene=SCENES["cylinder"],
+        texnumbers=TEXNUMBERS,
     output:
         tex=f"{OUT}/generated/trade.tex",
         json=f"{TRADE}/trade.json",
@@ -87,6 +88,7 @@ rule settling_report:
     input:
         runs=all_runs(),
         statuses=trade_all_statuses(),
+        settling_text=SETTLING_TEXT,
     output:
         f"{OUT}/generated/settling.tex",
     log:
