@@ -2,18 +2,23 @@
 GEN = f"{OUT}/generated"
 
 
+# The profile's settings and the paper profile's are params, taken from the configuration Snakemake runs with
+# (study/config.yaml with any --configfile or --config on top), not read from study/config.yaml: the table
+# then states what the cases were made from, and an edit of a comment or of another key of the file does not
+# rerun it.
 rule table1:
     log:
         f"{OUT}/logs/generated/table1.log",
     input:
         scene=SCENES["cylinder"],
-        config="study/config.yaml",
         texnumbers=TEXNUMBERS,
     output:
         table=f"{GEN}/table1.tex",
         profile=f"{GEN}/profile.tex",
     params:
         profile=PROFILE,
+        settings=P,
+        paper_settings=config["profiles"]["paper"],
         cases=CASES,
         slab_height_d=SLAB_HEIGHT_D,
     script:
@@ -24,7 +29,6 @@ rule cases_table:
     log:
         f"{OUT}/logs/generated/cases_table.log",
     input:
-        config="study/config.yaml",
         texnumbers=TEXNUMBERS,
     output:
         f"{GEN}/cases.tex",

@@ -7,11 +7,9 @@ import yaml
 snakemake = globals()["snakemake"]
 with open(snakemake.input.scene) as f:
     scene = yaml.safe_load(f)
-with open(snakemake.input.config) as f:
-    study = yaml.safe_load(f)
 name = snakemake.params.profile
-prof = study["profiles"][name]
-paper = study["profiles"]["paper"]
+prof = snakemake.params.settings  # the configuration Snakemake runs with (study/rules/paper.smk, rule table1)
+paper = snakemake.params.paper_settings
 cases = snakemake.params.cases
 d = float(scene["particles"]["diameter"])
 mat = scene["particles"]["material"]

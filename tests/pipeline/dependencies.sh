@@ -33,14 +33,22 @@ would_run() {
 
 expect() {  # expect FILE RULE... : dating FILE after the outputs reruns exactly RULE... (and all)
   local file=$1; shift
-  local want got
+  local want got was
   want=$(printf '%s\n' all "$@" | sort -u | tr '\n' ' ' | sed 's/ $//')
+  was=$(stat -c %Y "$file")
   touch -d "$edited" "$file"
   got=$(would_run)
-  touch -d "$old" "$file"
+  touch -d "@$was" "$file"
   if [ "$got" != "$want" ]; then
     echo "an edit of $file:"; echo "  reruns   $got"; echo "  expected $want"; fail=1
   fi
+}
+unread() {  # unread FILE : dating FILE after the outputs reruns nothing
+  local got was; was=$(stat -c %Y "$1")
+  touch -d "$edited" "$1"
+  got=$(would_run)
+  touch -d "@$was" "$1"
+  [ "$got" = nothing ] || { echo "an edit of $1 reruns $got; expected nothing"; fail=1; }
 }
 figures=(fig1_periodic fig2_bottom_diameter fig3_bottom_vs_internal fig4_bottom_friction fig5_saturation
          fig6_stress_ratio fig7_contacts fig8_packing fig_trade fig_apparent_mass fig_mobilisation)
@@ -55,5 +63,8 @@ expect study/scenes/periodic.yaml simulate fig1_periodic claims paper_numbers st
 # The fitter: every fit, and what reads a fit (the trade's table and figure included); not the runs.
 expect build/src/fit/janssen-fit fit_case fit_study trade_fit trade_table claims paper_numbers fig2_bottom_diameter \
   fig4_bottom_friction fig5_saturation fig6_stress_ratio fig_apparent_mass fig_mobilisation fig_trade paper
+# The study's configuration reaches the rules as params (changed values rerun what they feed, by the params
+# trigger), so the file itself is no rule's input: a comment or another profile's key reruns nothing.
+unread study/config.yaml
 [ $fail -eq 0 ] && echo "dependencies: each probed source reruns exactly the jobs that read it, and those after them"
 exit $fail
