@@ -12,7 +12,7 @@ rule fit_case:
     params:
         outdir=lambda wildcards, output: os.path.dirname(output[0]),
     shell:
-        "{input.fit} case --name {wildcards.case} --out {params.outdir} {input.runs} > {log} 2>&1"
+        "{input.fit:q} case --name {wildcards.case:q} --out {params.outdir:q} {input.runs:q} > {log:q} 2>&1"
 
 
 rule fit_study:
@@ -30,4 +30,4 @@ rule fit_study:
         # The deep fill repeats the base case's D and mu at another height: tabulated, not a trend point.
         exclude=f"--trend-exclude {deep_case()['name']}",
     shell:
-        "{input.fit} study --out {params.outdir} {params.exclude} {input.cases} > {log} 2>&1"
+        "{input.fit:q} study --out {params.outdir:q} {params.exclude} {input.cases:q} > {log:q} 2>&1"

@@ -119,9 +119,9 @@ rule paper:
     params:
         build=f"{OUT}/paper/build",
     shell:
-        "rm -rf {params.build} && mkdir -p {params.build}/figures {params.build}/generated && "
-        "cp {input.tex} {input.bib} {params.build}/ && cp {input.figures} {params.build}/figures/ && "
-        "cp {input.generated} {input.study} {params.build}/generated/ && "
-        "epoch=$(cat {input.epoch}) && (cd {params.build} && SOURCE_DATE_EPOCH=$epoch FORCE_SOURCE_DATE=1 "
-        "latexmk -pdf -bibtex -interaction=nonstopmode -halt-on-error paper.tex) > {log} 2>&1 && "
-        "cp {params.build}/paper.pdf {output}"
+        "rm -rf {params.build:q} && mkdir -p {params.build:q}/figures {params.build:q}/generated && "
+        "cp {input.tex:q} {input.bib:q} {params.build:q}/ && cp {input.figures:q} {params.build:q}/figures/ && "
+        "cp {input.generated:q} {input.study:q} {params.build:q}/generated/ && "
+        "epoch=$(cat {input.epoch:q}) && (cd {params.build:q} && SOURCE_DATE_EPOCH=$epoch FORCE_SOURCE_DATE=1 "
+        "latexmk -pdf -bibtex -interaction=nonstopmode -halt-on-error paper.tex) > {log:q} 2>&1 && "
+        "cp {params.build:q}/paper.pdf {output:q}"

@@ -12,8 +12,8 @@ rule build_dem:
         build=lambda wildcards, output: os.path.dirname(os.path.dirname(os.path.dirname(output[0]))),
     threads: workflow.cores
     shell:
-        "(cmake -S . -B {params.build} -DCMAKE_BUILD_TYPE=Release && "
-        "cmake --build {params.build} -j{threads} --target dem) > {log} 2>&1"
+        "(cmake -S . -B {params.build:q} -DCMAKE_BUILD_TYPE=Release && "
+        "cmake --build {params.build:q} -j{threads} --target dem) > {log:q} 2>&1"
 
 
 # Separate from build_dem so that a change to the fitter alone does not rerun the simulations; it waits for
@@ -30,8 +30,8 @@ rule build_fit:
         build=lambda wildcards, output: os.path.dirname(os.path.dirname(os.path.dirname(output[0]))),
     threads: workflow.cores
     shell:
-        "(cmake -S . -B {params.build} -DCMAKE_BUILD_TYPE=Release && "
-        "cmake --build {params.build} -j{threads} --target janssen-fit) > {log} 2>&1"
+        "(cmake -S . -B {params.build:q} -DCMAKE_BUILD_TYPE=Release && "
+        "cmake --build {params.build:q} -j{threads} --target janssen-fit) > {log:q} 2>&1"
 
 
 rule simulate:
@@ -56,8 +56,8 @@ rule simulate:
     # starts afresh (removing the checkpoint, with a line in the log) when that attempt ran another scene, as
     # after an edit of the case: resuming it would mix the two scenes (docs/run-file.md, "The checkpoint").
     shell:
-        "{input.dem} run {input.scene} --out {output} --resume --restart-if-changed --threads {threads} "
-        "{params.overrides} > {log} 2>&1"
+        "{input.dem:q} run {input.scene:q} --out {output:q} --resume --restart-if-changed --threads {threads} "
+        "{params.overrides} > {log:q} 2>&1"
 
 
 rule profile:
@@ -71,4 +71,4 @@ rule profile:
     params:
         slab_height=lambda w: float(w.slab) * D_PARTICLE,
     shell:
-        "{input.dem} profile {input.run} --slab-height {params.slab_height} --out {output} > {log} 2>&1"
+        "{input.dem:q} profile {input.run:q} --slab-height {params.slab_height} --out {output:q} > {log:q} 2>&1"

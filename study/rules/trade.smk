@@ -42,7 +42,7 @@ rule trade_reslab:
         run=lambda w: f"{TRADE}/runs/ref/seed{w.seed}.h5",
         slab_height=lambda w: float(TRADE_CASES[w.tcase]["value"]) * D_PARTICLE,
     shell:
-        "cp {params.run} {output} && {input.dem} profile {output} --slab-height {params.slab_height} > {log} 2>&1"
+        "cp {params.run:q} {output:q} && {input.dem:q} profile {output:q} --slab-height {params.slab_height} > {log:q} 2>&1"
 
 
 rule trade_fit:
