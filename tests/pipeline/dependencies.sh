@@ -61,8 +61,14 @@ expect paper/references.bib paper
 # of runs and of unsettled batches); no profile of it is drawn.
 expect study/scenes/periodic.yaml simulate fig1_periodic claims paper_numbers study_info settling_report paper
 # The fitter: every fit, and what reads a fit (the trade's table and figure included); not the runs.
-expect build/src/fit/janssen-fit fit_case fit_study trade_fit trade_table claims paper_numbers fig2_bottom_diameter \
-  fig4_bottom_friction fig5_saturation fig6_stress_ratio fig_apparent_mass fig_mobilisation fig_trade paper
+fits=(fit_case fit_study trade_fit trade_table claims paper_numbers fig2_bottom_diameter fig4_bottom_friction
+      fig5_saturation fig6_stress_ratio fig_apparent_mass fig_mobilisation fig_trade paper)
+expect build/src/fit/janssen-fit "${fits[@]}"
+# A source of the fitter: its build, then the same jobs. A source of the HDF5 layer both programs link: both
+# builds, then every job but the two tables made from the configuration and the scene alone.
+expect src/fit/fit.cpp build_fit "${fits[@]}"
+expect src/h5/h5file.cpp build_dem build_fit simulate profile trade_simulate trade_reslab settling_report study_info \
+  fig1_periodic fig3_bottom_vs_internal fig7_contacts fig8_packing "${fits[@]}"
 # The study's configuration reaches the rules as params (changed values rerun what they feed, by the params
 # trigger), so the file itself is no rule's input: a comment or another profile's key reruns nothing.
 unread study/config.yaml
