@@ -2,17 +2,23 @@
 GEN = f"{OUT}/generated"
 
 
+# The profile's settings and the paper profile's are params, taken from the configuration Snakemake runs with
+# (study/config.yaml with any --configfile or --config on top), not read from study/config.yaml: the table
+# then states what the cases were made from, and an edit of a comment or of another key of the file does not
+# rerun it.
 rule table1:
     log:
         f"{OUT}/logs/generated/table1.log",
     input:
         scene=SCENES["cylinder"],
-        config="study/config.yaml",
+        texnumbers=TEXNUMBERS,
     output:
         table=f"{GEN}/table1.tex",
         profile=f"{GEN}/profile.tex",
     params:
         profile=PROFILE,
+        settings=P,
+        paper_settings=config["profiles"]["paper"],
         cases=CASES,
         slab_height_d=SLAB_HEIGHT_D,
     script:
@@ -23,7 +29,7 @@ rule cases_table:
     log:
         f"{OUT}/logs/generated/cases_table.log",
     input:
-        config="study/config.yaml",
+        texnumbers=TEXNUMBERS,
     output:
         f"{GEN}/cases.tex",
     params:
@@ -38,6 +44,7 @@ rule study_info:
         f"{OUT}/logs/generated/study_info.log",
     input:
         runs=all_runs(),
+        texnumbers=TEXNUMBERS,
     output:
         f"{GEN}/info.tex",
     params:
@@ -56,6 +63,7 @@ rule claims:
         study=f"{OUT}/study/study.json",
         periodic=case_info("periodic")["runs"],
         base_profiles=base_case()["profiles"],
+        texnumbers=TEXNUMBERS,
     output:
         tex=f"{GEN}/claims.tex",
         json=f"{GEN}/claims.json",
@@ -74,6 +82,7 @@ rule paper_numbers:
     input:
         study=f"{OUT}/study/study.json",
         runs=all_runs(),
+        texnumbers=TEXNUMBERS,
     output:
         tex=f"{GEN}/numbers.tex",
         epoch=f"{GEN}/source_date_epoch",
@@ -110,9 +119,9 @@ rule paper:
     params:
         build=f"{OUT}/paper/build",
     shell:
-        "rm -rf {params.build} && mkdir -p {params.build}/figures {params.build}/generated && "
-        "cp {input.tex} {input.bib} {params.build}/ && cp {input.figures} {params.build}/figures/ && "
-        "cp {input.generated} {input.study} {params.build}/generated/ && "
-        "epoch=$(cat {input.epoch}) && (cd {params.build} && SOURCE_DATE_EPOCH=$epoch FORCE_SOURCE_DATE=1 "
-        "latexmk -pdf -bibtex -interaction=nonstopmode -halt-on-error paper.tex) > {log} 2>&1 && "
-        "cp {params.build}/paper.pdf {output}"
+        "rm -rf {params.build:q} && mkdir -p {params.build:q}/figures {params.build:q}/generated && "
+        "cp {input.tex:q} {input.bib:q} {params.build:q}/ && cp {input.figures:q} {params.build:q}/figures/ && "
+        "cp {input.generated:q} {input.study:q} {params.build:q}/generated/ && "
+        "epoch=$(cat {input.epoch:q}) && (cd {params.build:q} && SOURCE_DATE_EPOCH=$epoch FORCE_SOURCE_DATE=1 "
+        "latexmk -pdf -bibtex -interaction=nonstopmode -halt-on-error paper.tex) > {log:q} 2>&1 && "
+        "cp {params.build:q}/paper.pdf {output:q}"

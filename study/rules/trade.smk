@@ -42,7 +42,7 @@ rule trade_reslab:
         run=lambda w: f"{TRADE}/runs/ref/seed{w.seed}.h5",
         slab_height=lambda w: float(TRADE_CASES[w.tcase]["value"]) * D_PARTICLE,
     shell:
-        "cp {params.run} {output} && {input.dem} profile {output} --slab-height {params.slab_height} > {log} 2>&1"
+        "cp {params.run:q} {output:q} && {input.dem:q} profile {output:q} --slab-height {params.slab_height} > {log:q} 2>&1"
 
 
 rule trade_fit:
@@ -66,6 +66,7 @@ rule trade_table:
         fits=trade_fits(),
         dem=DEM,  # the reference's dt/T_R comes from `dem check --json` on the base scene
         scene=SCENES["cylinder"],
+        texnumbers=TEXNUMBERS,
     output:
         tex=f"{OUT}/generated/trade.tex",
         json=f"{TRADE}/trade.json",
@@ -87,6 +88,7 @@ rule settling_report:
     input:
         runs=all_runs(),
         statuses=trade_all_statuses(),
+        settling_text=SETTLING_TEXT,
     output:
         f"{OUT}/generated/settling.tex",
     log:
