@@ -21,3 +21,4 @@ include: "study/rules/reproduction.smk"
 rule all:
     input:
         f"{OUT}/paper/paper.pdf",
+        f"{OUT}/manifest.json",

@@ -22,3 +22,21 @@ rule check_reproduction:
         results=lambda wildcards: OUT,
     script:
         "../scripts/check_reproduction.py"
+
+
+# What this configuration made, as paths under the results directory: the records and the check read only
+# these (docs/reproduction.md), so that a case, a repeat or a trade run left from an earlier configuration in
+# the same results directory is not recorded or compared as if it were this one's.
+rule manifest:
+    input:
+        fits=case_fits(),
+        runs=all_runs(),
+        trade=trade_all_statuses(),
+    output:
+        f"{OUT}/manifest.json",
+    log:
+        f"{OUT}/logs/reproduction/manifest.log",
+    params:
+        out=OUT,
+    script:
+        "../scripts/write_manifest.py"

@@ -106,11 +106,41 @@ def repeat_value(repeat, name, where):
 
 
 
+def read_manifest(directory):
+    """DIRECTORY/manifest.json (rule manifest, study/scripts/write_manifest.py) if the pipeline wrote one, else None
+    (a record, or results of a pipeline older than the manifest)."""
+    path = os.path.join(directory, "manifest.json")
+    if not os.path.exists(path):
+        return None
+    try:
+        with open(path) as f:
+            doc = json.load(f)
+    except (OSError, ValueError) as e:
+        raise BadInput(f"{path}: not readable as JSON ({e})")
+    if doc.get("schema") != "janssen-study/manifest/1":
+        raise BadInput(f"{path}: schema is {doc.get('schema')!r}, expected 'janssen-study/manifest/1'")
+    return doc
+
+
+def case_fit_files(directory):
+    """The case fits of DIRECTORY: those its manifest lists (a fit left from an earlier configuration in the same
+    results directory is not this run's), or every fits/*.json where there is no manifest."""
+    manifest = read_manifest(directory)
+    if manifest is None:
+        return sorted(glob.glob(os.path.join(directory, "fits", "*.json")))
+    files = [os.path.join(directory, p) for p in manifest["fits"]]
+    missing = [p for p in files if not os.path.exists(p)]
+    if missing:
+        raise BadInput(f"{directory}/manifest.json lists {', '.join(missing)}, which does not exist "
+                       "(an unfinished pipeline run?)")
+    return sorted(files)
+
+
 def read_results(directory):
-    """{case: {key: [value or None per repeat]}} from DIRECTORY/fits/*.json."""
+    """{case: {key: [value or None per repeat]}} from DIRECTORY's case fits (case_fit_files)."""
     if not os.path.isdir(directory):
         raise BadInput(f"{directory}: no such directory")
-    files = sorted(glob.glob(os.path.join(directory, "fits", "*.json")))
+    files = case_fit_files(directory)
     if not files:
         raise BadInput(f"{directory}: no case fits in {directory}/fits/*.json (expected janssen-fit case output)")
     out = {}

@@ -11,10 +11,12 @@
 Runs are RESULTS_DIR/runs/<case>/seed<s>.h5 (the study's) and RESULTS_DIR/trade/runs/<case>/seed<s>.h5 (the
 speed-accuracy trade's; a trade run that blew up has no run file and no row). Only finished run files exist
 under these names (a run in progress is RUN.h5.part), and a file whose status is not `finished` is refused.
+Where the pipeline wrote RESULTS_DIR/manifest.json (rule manifest), only the runs it lists are exported.
 Numbers are written with repr(), which gives back the same double when read.
 """
 import csv
 import glob
+import json
 import os
 import sys
 
@@ -38,6 +40,20 @@ def number(value):
 
 
 def run_files(results):
+    """(part, case, path) of every run file: those RESULTS/manifest.json lists where the pipeline wrote one (a run
+    left from an earlier configuration in the same directory is not this one's), else every file by pattern."""
+    manifest_path = os.path.join(results, "manifest.json")
+    if os.path.exists(manifest_path):
+        with open(manifest_path) as f:
+            manifest = json.load(f)
+        study = [os.path.join(results, p) for p in manifest["runs"]]
+        missing = [p for p in study if not os.path.exists(p)]
+        if missing:
+            raise SystemExit(f"export_runs: {manifest_path} lists {', '.join(missing)}, which does not exist")
+        # A trade run that blew up has a status and no run file: listed without extension, exported if present.
+        trade = [p for p in (os.path.join(results, stem + ".h5") for stem in manifest["trade_runs"]) if os.path.exists(p)]
+        listed = [("study", p) for p in sorted(study)] + [("trade", p) for p in sorted(trade)]
+        return [(part, os.path.basename(os.path.dirname(p)), p) for part, p in listed]
     found = []
     for part, pattern in (("study", "runs/*/seed*.h5"), ("trade", "trade/runs/*/seed*.h5")):
         for path in sorted(glob.glob(os.path.join(results, pattern))):

@@ -364,7 +364,11 @@ def main(argv=None):
     args = parser.parse_args(argv)
     needed = [os.path.join(args.results, p) for p in ("paper/paper.pdf", "study/study.json", "study/macros.tex")]
     missing = [p for p in needed if not os.path.exists(p)]
-    fits = sorted(glob.glob(os.path.join(args.results, "fits", "*.json")))
+    try:
+        fits = check_reproduction.case_fit_files(args.results)
+    except check_reproduction.BadInput as e:
+        print(f"record-reproduction: {e}", file=sys.stderr)
+        return 2
     if missing or not fits:
         print(f"record-reproduction: {args.results} is not a finished profile run: missing "
               f"{', '.join(missing) or 'fits/*.json'} (run make paper PROFILE={args.profile} first)", file=sys.stderr)

@@ -53,3 +53,6 @@ set_tests_properties(pipeline_paper_checks_selftest PROPERTIES LABELS pipeline)
 add_test(NAME pipeline_number_format COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/study/scripts/texnumbers.py
          ${CMAKE_SOURCE_DIR}/tests/fit/number_format_cases.tsv)
 set_tests_properties(pipeline_number_format PROPERTIES LABELS pipeline)
+# The records' run tables: only the runs the configuration made (manifest.json), unfinished runs refused.
+add_test(NAME pipeline_export_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_export_runs.py -v)
+set_tests_properties(pipeline_export_runs PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}")

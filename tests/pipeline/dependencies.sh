@@ -59,10 +59,12 @@ expect paper/paper.tex paper
 expect paper/references.bib paper
 # The periodic box: its runs, and what reads them (fig1, the hydrostatic claim, the text's numbers, the counts
 # of runs and of unsettled batches); no profile of it is drawn.
-expect study/scenes/periodic.yaml simulate fig1_periodic claims paper_numbers study_info settling_report paper
+expect study/scenes/periodic.yaml simulate fig1_periodic claims paper_numbers study_info settling_report paper manifest
+# The manifest lists the fits, runs and trade runs (rule manifest): it follows any of them.
+expect study/scripts/write_manifest.py manifest
 # The fitter: every fit, and what reads a fit (the trade's table and figure included); not the runs.
 fits=(fit_case fit_study trade_fit trade_table claims paper_numbers fig2_bottom_diameter fig4_bottom_friction
-      fig5_saturation fig6_stress_ratio fig_apparent_mass fig_mobilisation fig_trade paper)
+      fig5_saturation fig6_stress_ratio fig_apparent_mass fig_mobilisation fig_trade paper manifest)
 expect build/src/fit/janssen-fit "${fits[@]}"
 # A source of the fitter: its build, then the same jobs. A source of the HDF5 layer both programs link: both
 # builds, then every job but the two tables made from the configuration and the scene alone.

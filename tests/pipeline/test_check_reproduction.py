@@ -255,5 +255,58 @@ class CommittedRecord(unittest.TestCase):
         self.assertIn("no such directory", result.stderr)
 
 
+class Manifest(unittest.TestCase):
+    """A results directory holds what its configuration made (manifest.json, rule manifest) and may hold more: a
+    case or a repeat left from an earlier configuration. The check and the record read only the listed ones."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="check-reproduction-manifest-")
+        self.results = os.path.join(self.tmp, "results")
+        shutil.copytree(os.path.join(RECORD, "fits"), os.path.join(self.results, "fits"))
+        self.listed = sorted(os.path.relpath(p, self.results)
+                             for p in glob.glob(os.path.join(self.results, "fits", "*.json")))
+        # A fit of a case the configuration no longer has, its numbers far off the record's.
+        stale = json.load(open(os.path.join(self.results, self.listed[0])))
+        stale["case"] = "D99_old"
+        for repeat in stale["repeats"]:
+            repeat["bulk_packing_fraction"] = 0.1
+        json.dump(stale, open(os.path.join(self.results, "fits", "D99_old.json"), "w"))
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def write_manifest(self, fits):
+        with open(os.path.join(self.results, "manifest.json"), "w") as f:
+            json.dump({"schema": "janssen-study/manifest/1", "fits": fits, "runs": [], "trade_runs": []}, f)
+
+    def run_check(self):
+        return subprocess.run([sys.executable, SCRIPT, "--record", RECORD, "--results", self.results],
+                              capture_output=True, text=True)
+
+    def test_without_a_manifest_every_fit_counts(self):
+        # The old behaviour, kept for results without a manifest: the stale case is compared and fails the check.
+        self.assertIn("D99_old", cr.read_results(self.results))
+        self.assertNotEqual(self.run_check().returncode, 0)
+
+    def test_a_fit_the_manifest_does_not_list_is_ignored(self):
+        self.write_manifest(self.listed)
+        self.assertNotIn("D99_old", cr.read_results(self.results))
+        result = self.run_check()
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+
+    def test_a_listed_fit_that_is_missing_is_bad_input(self):
+        self.write_manifest(self.listed + ["fits/D77.json"])
+        result = self.run_check()
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("fits/D77.json", result.stderr)
+
+    def test_a_manifest_of_another_schema_is_bad_input(self):
+        with open(os.path.join(self.results, "manifest.json"), "w") as f:
+            json.dump({"schema": "other/1", "fits": self.listed}, f)
+        result = self.run_check()
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("janssen-study/manifest/1", result.stderr)
+
+
 if __name__ == "__main__":
     unittest.main()
