@@ -11,6 +11,7 @@ RECORD = f"reproduction/{PROFILE}"
 rule check_reproduction:
     input:
         fits=case_fits(),
+        manifest=f"{OUT}/manifest.json",
         record=sorted(glob.glob(f"{RECORD}/fits/*.json")),
     output:
         f"{OUT}/reproduction/check.txt",
