@@ -90,10 +90,6 @@ class HistoryStore {
     make_room(values_, contacts * static_cast<std::size_t>(layout_.doubles()));
     values_.resize(contacts * static_cast<std::size_t>(layout_.doubles()), 0.0);
   }
-  void assign_zero(std::size_t contacts) {
-    size_ = contacts;
-    values_.assign(contacts * static_cast<std::size_t>(layout_.doubles()), 0.0);
-  }
   void swap(HistoryStore& other) {
     std::swap(layout_, other.layout_);
     values_.swap(other.values_);

@@ -15,7 +15,6 @@ std::string fmt(double v) {
 }
 }  // namespace
 
-NumberRule any_finite() { return {[](double) { return true; }, "a finite number"}; }
 NumberRule positive() { return {[](double v) { return v > 0; }, "a number > 0"}; }
 NumberRule non_negative() { return {[](double v) { return v >= 0; }, "a number >= 0"}; }
 NumberRule in_open_interval(double lo, double hi) {

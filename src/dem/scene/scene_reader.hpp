@@ -25,7 +25,6 @@ struct NumberRule {
   std::function<bool(double)> ok;
   std::string expected;
 };
-NumberRule any_finite();
 NumberRule positive();
 NumberRule non_negative();
 NumberRule in_open_interval(double lo, double hi);

@@ -33,7 +33,8 @@ void set_simd_level(SimdLevel level);  // throws std::invalid_argument above bes
 const char* simd_level_name(SimdLevel level);
 
 struct ContactBatch {
-  // 20 KB for a law of one history slot: the batch stays in the L1 cache between its three passes.
+  // 27 KB in all (53 arrays of 64 doubles and the indices), 24 KB of it used by a law of one history slot:
+  // the batch stays in a core's L1 data cache (32 KB or more) between its passes (static_assert below).
   static constexpr int kCapacity = 64;
   int count = 0;
   // In: per contact, from the pair loop.
@@ -94,6 +95,7 @@ struct ContactBatch {
     equal_filled = true;
   }
 };
+static_assert(sizeof(ContactBatch) <= 32 * 1024, "the batch no longer fits a 32 KB L1 data cache (see kCapacity)");
 
 // Lane l of the batch: the geometry (distance, normal, overlap, slip velocity) and the law, exactly as the
 // scalar pair loop and wall contact wrote it before the batches (same expressions, same order), in three

@@ -475,15 +475,6 @@ namespace dem {
 
 bool has_lane_kernels(SimdLevel level) { return level == SimdLevel::Avx2 || level == SimdLevel::Avx512; }
 
-int lane_width(SimdLevel level) {
-  switch (level) {
-    case SimdLevel::Avx2: return static_cast<int>(N_AVX2::kLanes);
-    case SimdLevel::Avx512: return static_cast<int>(N_AVX3::kLanes);
-    case SimdLevel::Baseline: break;
-  }
-  return 0;
-}
-
 namespace {
 [[noreturn]] void no_lane_kernels(const char* what, SimdLevel level) {
   throw std::logic_error(std::string(what) + ": no lane kernels at SIMD level '" + simd_level_name(level) + "'");

@@ -19,8 +19,6 @@ namespace dem {
 
 // Whether `level` has lane kernels (AVX2 and AVX-512 do; the baseline runs the scalar loops).
 bool has_lane_kernels(SimdLevel level);
-// Doubles per vector of the lane kernels at `level` (4 for AVX2, 8 for AVX-512), 0 without lane kernels.
-int lane_width(SimdLevel level);
 // The most pairs one group of the pair test writes into a batch, over every level: the sweep flushes its
 // batch when fewer lanes than this are free.
 inline constexpr int kMaxLaneWidth = 8;

@@ -351,7 +351,7 @@ void System::check_energy_growth() {
 // skin, so no pair overlap can grow by more than the skin (and no wall overlap by more than half of it)
 // without a rebuild; an overlap that passes max_overlap_fraction * R + skin therefore always meets this
 // check, in the step the rebuild happens. A blow-up (energy growing each step) moves particles by more than
-// half a skin within a few steps, so it is caught then; a NaN forces a rebuild at once (see step()).
+// half a skin within a few steps, so it is caught then; a NaN forces a rebuild at once (see drift()).
 // Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s < 6% d (docs/physics.md §3).
 void System::check_overlaps() const {
   const Particles& p = particles_;

@@ -83,7 +83,7 @@ struct ForcePass {
 };
 
 // Which kernel evaluates the contacts (step/forces.cpp): one compiled for the scene's combination of laws (the
-// whitelist in law/registry.cpp), or the generic one, which calls the registered laws through their
+// whitelist kCompiledCombinations in step/forces.cpp), or the generic one, which calls the registered laws through their
 // type-erased form (the same arithmetic, so the same results, but slower).
 enum class ForceKernel { Compiled, Generic };
 const char* force_kernel_name(ForceKernel kernel);  // "compiled" or "generic"
@@ -205,7 +205,6 @@ class System {
   void sort_spatially();
 
  private:
-  friend class ForceModelAccess;
   template <class Law, bool Periodic, bool Floor, bool Cylinder>
   friend class CompiledForceModel;
 
