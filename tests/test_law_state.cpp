@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -201,6 +202,68 @@ TEST(LawState, BothSlotsSurviveACheckpointRoundTrip) {
 }
 
 // ---------------------------------------------------------------- the registry
+// A checkpoint whose datasets do not fit its own particles (one edited, or not written by this program) is
+// refused with the dataset, its length and the length expected, not read past the ends of its arrays: the
+// System state of the round trip above, with one dataset at a time overwritten by a wrong one.
+TEST(Checkpoint, ADatasetThatDoesNotFitTheParticlesIsRefusedNamingIt) {
+  const SystemSettings s = cylinder_settings("mindlin_deresiewicz");
+  System a = packing(s, 5);
+  for (int k = 0; k < 20; ++k) a.step();
+  const std::size_t n = a.particles().size();
+  ASSERT_GT(a.neighbors().pair_count(), 0u);
+  const std::string path = (std::filesystem::temp_directory_path() / "test_checkpoint_sizes.h5").string();
+  // Writes a's state, lets `spoil` overwrite datasets, reads it into a fresh System: the error, or "".
+  auto read_spoilt = [&](const std::function<void(h5::Group& root)>& spoil) {
+    {
+      h5::File f(path, h5::Mode::Truncate);
+      h5::Group root = f.root();
+      write_system_state(root, a);
+      spoil(root);
+    }
+    System b(s);
+    try {
+      h5::File f(path, h5::Mode::Read);
+      read_system_state(f.root(), b);
+    } catch (const SimulationError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto contains = [](const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+  };
+  EXPECT_EQ(read_spoilt([](h5::Group&) {}), "");  // unspoilt: read as written
+  // One particle's velocity short.
+  std::string e = read_spoilt([&](h5::Group& root) {
+    root.open_group("particles").write("velocity", std::vector<double>(3 * (n - 1), 0.0), n - 1, 3);
+  });
+  EXPECT_TRUE(contains(e, "'/particles/velocity' has " + std::to_string(3 * (n - 1)) + " values, expected " +
+                              std::to_string(3 * n)))
+      << e;
+  // The masses of one particle more.
+  e = read_spoilt([&](h5::Group& root) { root.open_group("particles").write("mass", std::vector<double>(n + 1, 1.0)); });
+  EXPECT_TRUE(contains(e, "'/particles/mass' has " + std::to_string(n + 1) + " values, expected " + std::to_string(n)))
+      << e;
+  // A partner that is no particle.
+  e = read_spoilt([&](h5::Group& root) {
+    std::vector<std::int64_t> partners(a.neighbors().partner.begin(), a.neighbors().partner.end());
+    partners.back() = static_cast<std::int64_t>(n) + 5;
+    root.open_group("neighbors").write("partner", partners);
+  });
+  EXPECT_TRUE(contains(e, "/neighbors/partner[" + std::to_string(a.neighbors().pair_count() - 1) + "] = " +
+                              std::to_string(n + 5)))
+      << e;
+  // Rows for one particle fewer.
+  e = read_spoilt([&](h5::Group& root) {
+    std::vector<std::int64_t> rows(a.neighbors().row_start.begin(), a.neighbors().row_start.end() - 1);
+    root.open_group("neighbors").write("row_start", rows);
+  });
+  EXPECT_TRUE(contains(e, "/neighbors/row_start has " + std::to_string(n) + " entries, expected " +
+                              std::to_string(n + 1)))
+      << e;
+  std::filesystem::remove(path);
+}
+
 TEST(LawRegistry, AMisspeltLawNamesTheKeyTheValueAndTheRegisteredNames) {
   SystemSettings s;
   s.contact.tangential = "mindlin_deresiewitz";

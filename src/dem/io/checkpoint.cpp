@@ -42,6 +42,47 @@ HistoryStore read_histories(const h5::Group& g, const std::string& name, const H
   return h;
 }
 
+// A dataset of the checkpoint's particles must hold `per_particle` values for each of the n particles (n is the
+// length of /particles/radius): a checkpoint of other particles (edited, or not this program's) would
+// otherwise be read past its arrays' ends.
+std::vector<double> read_per_particle(const h5::Group& g, const std::string& name, std::size_t per_particle,
+                                      std::size_t n) {
+  std::vector<double> v = g.read_doubles(name);
+  if (v.size() != per_particle * n)
+    throw SimulationError("resume: checkpoint dataset '" + g.path() + "/" + name + "' has " +
+                          std::to_string(v.size()) + " values, expected " + std::to_string(per_particle * n) + " (" +
+                          std::to_string(per_particle) + " per particle for the " + std::to_string(n) +
+                          " particles of /particles/radius)");
+  return v;
+}
+
+// The neighbour list's rows must be n + 1 ascending offsets into the partners, and every partner a particle.
+void check_neighbor_rows(const std::vector<std::int64_t>& rows, const std::vector<std::int64_t>& partners,
+                         std::size_t n) {
+  auto refuse = [](const std::string& what) {
+    throw SimulationError("resume: checkpoint neighbour list: " + what);
+  };
+  if (rows.size() != n + 1)
+    refuse("/neighbors/row_start has " + std::to_string(rows.size()) + " entries, expected " + std::to_string(n + 1) +
+           " (one more than the particles)");
+  if (rows[0] != 0) refuse("/neighbors/row_start[0] = " + std::to_string(rows[0]) + ", expected 0");
+  for (std::size_t i = 0; i < n; ++i)
+    if (rows[i + 1] < rows[i])
+      refuse("/neighbors/row_start[" + std::to_string(i + 1) + "] = " + std::to_string(rows[i + 1]) +
+             ", expected at least the entry before it, " + std::to_string(rows[i]));
+  if (rows[n] != static_cast<std::int64_t>(partners.size()))
+    refuse("/neighbors/row_start ends at " + std::to_string(rows[n]) + ", expected " +
+           std::to_string(partners.size()) + " (the length of /neighbors/partner)");
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = rows[i]; k < rows[i + 1]; ++k) {
+      const std::int64_t j = partners[static_cast<std::size_t>(k)];
+      if (j <= static_cast<std::int64_t>(i) || j >= static_cast<std::int64_t>(n))
+        refuse("/neighbors/partner[" + std::to_string(k) + "] = " + std::to_string(j) + " in the row of particle " +
+               std::to_string(i) + ", expected a particle index in (" + std::to_string(i) + ", " +
+               std::to_string(n) + ")");
+    }
+}
+
 }  // namespace
 
 std::string checkpoint_path(const std::string& out) { return out + ".ckpt"; }
@@ -74,22 +115,24 @@ void read_system_state(const h5::Group& root, System& system) {
   const std::vector<double> radius = pg.read_doubles("radius");
   Particles& p = system.particles();
   if (p.size() != 0) throw SimulationError("resume: the system must start empty");
-  const std::vector<Vec3> x = unflatten(pg.read_doubles("position"));
-  for (std::size_t i = 0; i < radius.size(); ++i) system.add_particle(x[i], Vec3::Zero(), Vec3::Zero(), radius[i], 1.0);
-  p.velocity = unflatten(pg.read_doubles("velocity"));
-  p.angular_velocity = unflatten(pg.read_doubles("angular_velocity"));
-  p.force = unflatten(pg.read_doubles("force"));
-  p.torque = unflatten(pg.read_doubles("torque"));
-  p.mass = pg.read_doubles("mass");
-  p.inertia = pg.read_doubles("inertia");
+  const std::size_t n = radius.size();
+  const std::vector<Vec3> x = unflatten(read_per_particle(pg, "position", 3, n));
+  for (std::size_t i = 0; i < n; ++i) system.add_particle(x[i], Vec3::Zero(), Vec3::Zero(), radius[i], 1.0);
+  p.velocity = unflatten(read_per_particle(pg, "velocity", 3, n));
+  p.angular_velocity = unflatten(read_per_particle(pg, "angular_velocity", 3, n));
+  p.force = unflatten(read_per_particle(pg, "force", 3, n));
+  p.torque = unflatten(read_per_particle(pg, "torque", 3, n));
+  p.mass = read_per_particle(pg, "mass", 1, n);
+  p.inertia = read_per_particle(pg, "inertia", 1, n);
   h5::Group ng = root.open_group("neighbors");
   const auto rows = ng.read_ints("row_start");
   const auto partners = ng.read_ints("partner");
+  check_neighbor_rows(rows, partners, n);
   const HistoryLayout layout = system.history_layout();
   system.restore_neighbors(std::vector<std::uint32_t>(rows.begin(), rows.end()),
                            std::vector<std::uint32_t>(partners.begin(), partners.end()),
                            read_histories(ng, "history", layout, partners.size()),
-                           unflatten(ng.read_doubles("reference_position")));
+                           unflatten(read_per_particle(ng, "reference_position", 3, n)));
   h5::Group wg = root.open_group("walls");
   WallContacts& wc = system.mutable_wall_contacts();
   wc.history[WallContacts::Floor] = read_histories(wg, "floor_history", layout, p.size());
