@@ -16,6 +16,7 @@
 #include "dem_test_support.hpp"
 #include "h5file.hpp"
 #include "io/checkpoint.hpp"
+#include "law/scales.hpp"
 #include "step/contact_batch.hpp"
 #include "step/reference_step.hpp"
 #include "two_spring_law.hpp"
@@ -262,6 +263,62 @@ TEST(Checkpoint, ADatasetThatDoesNotFitTheParticlesIsRefusedNamingIt) {
                               std::to_string(n + 1)))
       << e;
   std::filesystem::remove(path);
+}
+
+// A normal law registered from outside the engine: Hertz with a dashpot of a fixed damping ratio,
+// F = k_H delta^{3/2} + 2 zeta sqrt(k_n m*) d(delta)/dt with k_n = (3/2) k_H sqrt(delta). The time-step bound
+// must take its damping from it, as from the built-in laws.
+struct FixedRatioHertz {
+  static constexpr const char* kName = "test_fixed_ratio_hertz";
+  static constexpr double kRatio = 0.5;
+  static FixedRatioHertz from_settings(const ContactModelSettings&) { return {}; }
+  double damping_ratio(double /*normal_omega_rad_s*/) const { return kRatio; }
+  NormalForce operator()(const PairCoefficients& c, const LawInput& in, double overlap_rate) const {
+    const double k = hertz_constant_from_sqrt(c, in.sqrt_radius_eff);
+    const double stiffness = 1.5 * k * std::sqrt(in.overlap_m);
+    NormalForce f;
+    f.elastic_N = k * in.overlap_m * std::sqrt(in.overlap_m);
+    f.total_N = f.elastic_N + 2 * kRatio * std::sqrt(stiffness * in.mass_eff_kg) * overlap_rate;
+    return f;
+  }
+};
+const bool kFixedRatioHertzRegistered = register_normal_law<FixedRatioHertz>();
+
+// The damping ratio the time-step bound uses (contact_mode_bound, law/scales.hpp) is each normal law's own,
+// c / (2 sqrt(k_n m*)), with k_n = dF/d(delta) and c = dF/d(rate) taken from the law's force by finite
+// differences: for every registered law, the test's included (which the bound once replaced by the
+// viscoelastic law's p A omega_n / 3, as it did for any law but the restitution one).
+TEST(LawRegistry, TheStepBoundTakesEachNormalLawsOwnDampingRatio) {
+  ASSERT_TRUE(kFixedRatioHertzRegistered);
+  const PairCoefficients c = mix(Material{}, Material{}, Material{});
+  const double reff = 0.5 * kRadius, meff = 0.5 * test::sphere_mass();
+  const double overlap = 1e-6;  // m, a resting contact's order (docs/physics.md §3)
+  bool saw_test_law = false;
+  for (const NormalLawEntry& entry : normal_laws()) {
+    ContactModelSettings s;  // the defaults: A = 2e-5 s, p = 3/2, e = 0.7
+    s.normal = entry.name;
+    const auto law = entry.make(s);
+    auto force = [&](double delta, double rate) {
+      LawInput in;
+      in.overlap_m = delta;
+      in.radius_eff_m = reff;
+      in.sqrt_radius_eff = std::sqrt(reff);
+      in.mass_eff_kg = meff;
+      return law->force(c, in, rate).total_N;
+    };
+    // Central differences; h = 1e-4 delta: the relative error of the stiffness is ~h^2/delta^2 = 1e-8 for
+    // delta^{3/2} and delta^{1/2} terms, and the force is linear in the rate (a rate of 1 mm/s keeps every
+    // law's force positive, so none is clamped).
+    const double h = 1e-4 * overlap, rate = 1e-3;
+    const double stiffness = (force(overlap + h, 0) - force(overlap - h, 0)) / (2 * h);
+    const double dashpot = (force(overlap, rate) - force(overlap, -rate)) / (2 * rate);
+    const double expected = dashpot / (2 * std::sqrt(stiffness * meff));
+    const ContactModeBound bound = contact_mode_bound(c, reff, meff, overlap, s);
+    // 1e-6: the finite differences' error (above) with room for round-off in differences of ~1e-4 N forces.
+    EXPECT_NEAR(bound.normal_damping_ratio / expected, 1.0, 1e-6) << entry.name;
+    saw_test_law = saw_test_law || entry.name == FixedRatioHertz::kName;
+  }
+  EXPECT_TRUE(saw_test_law);
 }
 
 TEST(LawRegistry, AMisspeltLawNamesTheKeyTheValueAndTheRegisteredNames) {

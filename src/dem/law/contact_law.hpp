@@ -167,6 +167,13 @@ struct HertzViscoelastic {
   static HertzViscoelastic from_settings(const ContactModelSettings& s) {
     return {s.dissipation_time_s, s.damping_prefactor};
   }
+  // The damping ratio c / (2 sqrt(k_n m*)) of the contact's normal mode, whose stiffness is
+  // k_n = dF/d(delta) = (3/2) k_H sqrt(delta) and angular frequency omega_n = sqrt(k_n / m*) (the time-step
+  // bound, law/scales.hpp; docs/physics.md §3): the dashpot k_H p A sqrt(delta) is (2/3) p A k_n, so
+  // zeta_n = p A omega_n / 3.
+  double damping_ratio(double normal_omega_rad_s) const {
+    return prefactor * dissipation_time_s * normal_omega_rad_s / 3.0;
+  }
 
   DEM_LAW_INLINE NormalForce operator()(const PairCoefficients& c, const LawInput& in, double overlap_rate) const {
     const double k = hertz_constant_from_sqrt(c, in.sqrt_radius_eff);
@@ -188,6 +195,9 @@ struct HertzRestitution {
   static HertzRestitution from_settings(const ContactModelSettings& s) {
     return {beta_from_restitution(s.restitution)};
   }
+  // The damping ratio of the normal mode (see HertzViscoelastic::damping_ratio): S_n = dF/d(delta) = k_n,
+  // so gamma_n = 2 sqrt(5/6) |beta| sqrt(k_n m*) is zeta_n = sqrt(5/6) |beta| at any overlap (§2.8, §3).
+  double damping_ratio(double /*normal_omega_rad_s*/) const { return std::sqrt(5.0 / 6.0) * damping_beta; }
 
   static double beta_from_restitution(double e) {
     const double log_e = std::log(e);

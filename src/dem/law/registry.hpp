@@ -9,7 +9,8 @@
 // order, so it gives the same bits, only slower (tests/test_law_state.cpp).
 //
 // Adding a law: write its struct (a file under law/, as law/contact_law.hpp's laws: kName, from_settings, its
-// history slots for a tangential law, the operator()) and add one line to the registry (law/registry.cpp,
+// history slots for a tangential law, the damping ratio of its normal mode for a normal law (the time-step
+// bound, law/scales.hpp), the operator()) and add one line to the registry (law/registry.cpp,
 // or register_tangential_law<Law>() from the code that needs it, as tests/two_spring_law.hpp does). It then
 // runs through the generic kernel; to give it a compiled kernel, add its combination to the whitelist.
 #pragma once
@@ -29,6 +30,8 @@ namespace dem {
 struct NormalLawBase {
   virtual ~NormalLawBase() = default;
   virtual NormalForce force(const PairCoefficients& c, const LawInput& in, double overlap_rate) const = 0;
+  // The damping ratio of the contact's normal mode at angular frequency omega_n (the law's damping_ratio).
+  virtual double damping_ratio(double normal_omega_rad_s) const = 0;
 };
 struct TangentialLawBase {
   virtual ~TangentialLawBase() = default;
@@ -54,6 +57,7 @@ struct NormalLawAdapter final : NormalLawBase {
   NormalForce force(const PairCoefficients& c, const LawInput& in, double overlap_rate) const override {
     return law(c, in, overlap_rate);
   }
+  double damping_ratio(double normal_omega_rad_s) const override { return law.damping_ratio(normal_omega_rad_s); }
 };
 template <class Law>
 struct TangentialLawAdapter final : TangentialLawBase {

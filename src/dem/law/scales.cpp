@@ -6,6 +6,7 @@
 #include <gsl/gsl_sf_gamma.h>
 
 #include "law/contact_law.hpp"
+#include "law/registry.hpp"
 #include "scene/scene.hpp"
 
 namespace dem {
@@ -39,17 +40,14 @@ ContactModeBound contact_mode_bound(const PairCoefficients& c, double reff, doub
   // one, Mindlin's k_t = 8 G* sqrt(R* delta) (the initial slope of both tangential laws). Their ratio is
   // 4 G*/E* = 2(1 - nu)/(2 - nu) for like materials: at most 1 for nu >= 0, where undamped the normal mode
   // gives the limit (2/omega_n, bit for bit as before the modes were compared), and up to 4/3 for nu -> -1.
-  // Each mode's bound counts its damping (damped_limit): the viscoelastic law's dashpot k_H p A sqrt(delta) is
-  // (2/3) p A k_n, so zeta_n = p A omega_n / 3 (0.197 for the paper's material at 1 m/s: 0.82 of 2/omega); the
-  // restitution law's gamma_n = 2 sqrt(5/6) |beta| sqrt(k_n m*) gives zeta_n = sqrt(5/6) |beta|; both
-  // tangential laws damp with 2 gamma_t sqrt(k_t m*), zeta_t = gamma_t.
+  // Each mode's bound counts its damping (damped_limit). The normal mode's damping ratio is the scene's normal
+  // law's (its damping_ratio, law/contact_law.hpp): the viscoelastic law's p A omega_n / 3 (0.197 for the
+  // paper's material at 1 m/s: 0.82 of 2/omega), the restitution law's sqrt(5/6) |beta|. Both tangential laws
+  // damp with 2 gamma_t sqrt(k_t m*), zeta_t = gamma_t.
   const double normal_stiffness = 1.5 * hertz_constant(c, reff) * std::sqrt(overlap_m);
   const double normal_omega = std::sqrt(normal_stiffness / meff);
   s.normal_omega_rad_s = normal_omega;
-  if (law.normal == HertzRestitution::kName)
-    s.normal_damping_ratio = std::sqrt(5.0 / 6.0) * HertzRestitution::beta_from_restitution(law.restitution);
-  else
-    s.normal_damping_ratio = law.damping_prefactor * law.dissipation_time_s * normal_omega / 3.0;
+  s.normal_damping_ratio = normal_law(law.normal).make(law)->damping_ratio(normal_omega);
   s.critical_dt_s = damped_limit(normal_omega, s.normal_damping_ratio);
   if (c.sliding_friction > 0) {
     const double tangential_stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(reff * overlap_m);
