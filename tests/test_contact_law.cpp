@@ -345,5 +345,46 @@ TEST(Scales, HertzCollisionTimeClosedForm) {
   }
 }
 
+// The energy check's bound (System::check_energy_growth, step/system.cpp): the energy a tangential spring
+// holds when loaded to its Coulomb limit at a fixed overlap, against the normal spring's (2/5) k_H delta^{5/2}.
+// A slip u along x loads it from zero; the work done on it, the integral of -F_t . u dt (trapezoids), is
+// summed up to the last step before it slides. Closed forms: Mindlin-Deresiewicz (3/8) mu^2 E*/G*, the linear
+// spring (5/24) mu^2 E*/G*. Tolerance 1e-3: the last (left-out) step holds at most mu F_n u dt, 1e-4 of the
+// total at ~2.4e4-3.6e4 steps to the limit; the trapezoids' own error is smaller.
+template <class Tangential>
+double stored_energy_at_the_limit(const PairCoefficients& c, double overlap) {
+  const ContactLaw<HertzViscoelastic, Tangential, NoRolling> law{HertzViscoelastic{0, 1.5}, Tangential{0},
+                                                                 NoRolling{}};
+  const double u = 1e-3, dt = 1e-8;  // m/s, s: 1e-11 m a step
+  ContactHistory h;
+  double work = 0, previous_force = 0;
+  for (int step = 0; step < 1000000; ++step) {
+    const ContactOutput out = law(c, pair_input(overlap, Vec3(u, 0, 0), dt), h);
+    if (out.sliding) return work;
+    const double force = -out.tangential_force.x();
+    work += 0.5 * (previous_force + force) * u * dt;
+    previous_force = force;
+  }
+  return std::numeric_limits<double>::quiet_NaN();  // never slid
+}
+
+TEST(EnergyCheck, StoredTangentialEnergyAtTheCoulombLimitIsTheBoundTheCheckUses) {
+  const PairCoefficients c = particle_pair();
+  const double overlap = 1e-6;  // m
+  const double normal_energy = 0.4 * hertz_constant(c, kRadius / 2) * std::pow(overlap, 2.5);
+  const double mu = c.sliding_friction, moduli = c.effective_modulus_Pa / c.effective_shear_modulus_Pa;
+  EXPECT_NEAR(stored_energy_at_the_limit<MindlinDeresiewicz>(c, overlap) / normal_energy / (0.375 * mu * mu * moduli),
+              1.0, 1e-3);
+  EXPECT_NEAR(stored_energy_at_the_limit<MindlinLinearSpring>(c, overlap) / normal_energy /
+                  (5.0 / 24.0 * mu * mu * moduli),
+              1.0, 1e-3);
+  // The numbers the check's comment gives: E*/G* = 2 (2 - nu)/(1 - nu) = 4.82 at nu = 0.29, so at most
+  // 1.81 mu^2 of the elastic energy, below it for the study's largest friction, 0.5 (study/config.yaml).
+  const double nu = kGlassLike.poisson_ratio;
+  EXPECT_NEAR(moduli, 2 * (2 - nu) / (1 - nu), 1e-12 * moduli);
+  EXPECT_NEAR(0.375 * moduli, 1.81, 0.005);
+  EXPECT_LT(0.375 * 0.5 * 0.5 * moduli, 1.0);
+}
+
 }  // namespace
 }  // namespace dem

@@ -296,16 +296,22 @@ void System::check_state() const {
 // Kinetic energy growth with no source. The walls are fixed and every contact force is conservative (Hertz
 // spring, the tangential spring below its Coulomb limit) or dissipative (damping, sliding, rolling
 // friction), so the mechanical energy E = kinetic + gravitational + Hertz elastic can only fall, except for
-// the tangential springs' stored energy, which E leaves out. That energy is at most 0.5 mu^2 of the normal
-// elastic energy of the same contacts (a spring loaded to its Coulomb limit mu F_n with stiffness
-// k_t = 8 G* a holds (mu F_n)^2 / 2 k_t against (2/5) F_n delta in the normal spring, Mindlin 1949; with
-// G* ~ E*/2.5 their ratio is about mu^2 / 2), so at most the elastic energy for mu <= 1. Hence: between two
-// checks (energy_check_interval steps apart) E cannot rise by more than the free energy (kinetic + elastic)
-// of the earlier check. A rise beyond it, plus a floor of 0.1 % of m g d per particle for round-off, is an
-// instability of the integration (dt too large for a contact's stiffness, as in the rotational mode of
-// the tangential spring, which spins a particle up without moving it and so never triggers the rebuild
-// checks). Growth is exponential in a blow-up, so it is caught within a few intervals. Adding particles is
-// a source: the check then starts again from the new state.
+// the tangential springs' stored energy, which E leaves out. Against the normal spring's (2/5) F_n delta_n
+// (F_n = k_H delta_n^{3/2}), a tangential spring loaded to its Coulomb limit holds, for the
+// Mindlin-Deresiewicz law (law/contact_law.hpp), the integral of mu F_n [1 - (1 - s/s_max)^{3/2}] ds up to
+// s_max = mu E*/(4 G*) delta_n, 0.6 mu F_n s_max: a ratio of (3/8) mu^2 E*/G*; for the linear spring,
+// (mu F_n)^2 / (2 k_t) with k_t = 8 G* sqrt(R* delta_n): (5/24) mu^2 E*/G* (both integrated by the test
+// EnergyCheck.StoredTangentialEnergyAtTheCoulombLimitIsTheBoundTheCheckUses). For like materials
+// E*/G* = 2 (2 - nu)/(1 - nu), 4.82 at the paper's nu = 0.29: the stored tangential energy is at most
+// 1.81 mu^2 of the normal elastic energy, so at most the elastic energy for mu <= 0.74 (the study's
+// mu <= 0.5: 0.45 of it). Hence: between two checks (energy_check_interval steps apart) E cannot rise by
+// more than the free energy (kinetic + elastic) of the earlier check, for such mu (with a larger mu a
+// release of stored tangential energy could exceed it in principle). A rise beyond it, plus a floor of
+// 0.1 % of m g d per particle for round-off, is an instability of the integration (dt too large for a
+// contact's stiffness, as in the rotational mode of the tangential spring, which spins a particle up
+// without moving it and so never triggers the rebuild checks). Growth is exponential in a blow-up, so it
+// is caught within a few intervals. Adding particles is a source: the check then starts again from the
+// new state.
 void System::check_energy_growth() {
   const Particles& p = particles_;
   const std::size_t n = p.size();
