@@ -271,6 +271,30 @@ TEST(DemCheck, BadSimdLevelIsRefused) {
   unsetenv("DEM_SIMD");
 }
 
+// The threading policy's sizes (step/parallel.hpp) likewise: a value that is not a whole number in range exits 1
+// naming the variable, the value and what was expected (it aborted on 'abc' and took '-5' as 2^64 - 5).
+TEST(DemCheck, BadThreadingSizesAreRefused) {
+  const struct {
+    const char* name;
+    const char* value;
+    const char* expected;
+  } cases[] = {{"DEM_MIN_PARALLEL_PARTICLES", "abc", "expected a whole number >= 0"},
+               {"DEM_MIN_PARALLEL_PARTICLES", "12abc", "expected a whole number >= 0"},
+               {"DEM_SWEEP_BLOCK_PARTICLES", "-5", "expected a whole number >= 1"},
+               {"DEM_SWEEP_BLOCK_PARTICLES", "0", "expected a whole number >= 1"}};
+  for (const auto& c : cases) {
+    setenv(c.name, c.value, 1);
+    const Result r = dem({"check", scene("v4_static_overlap.yaml")});
+    unsetenv(c.name);
+    EXPECT_EQ(r.code, 1) << c.name << "=" << c.value;
+    EXPECT_NE(r.err.find(std::string(c.name) + " = '" + c.value + "'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+  }
+  setenv("DEM_SWEEP_BLOCK_PARTICLES", "64", 1);
+  EXPECT_EQ(dem({"check", scene("v4_static_overlap.yaml")}).code, 0);
+  unsetenv("DEM_SWEEP_BLOCK_PARTICLES");
+}
+
 TEST(DemCheck, OverridesAreAppliedAndValidated) {
   // --set can rescue a scene ...
   Result r = dem({"check", scene("bad/unstable_dt.yaml"), "--set", "time.allow_unstable=true"});

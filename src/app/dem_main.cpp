@@ -25,6 +25,7 @@
 #include "protocol/feeding.hpp"
 #include "scene/scene.hpp"
 #include "step/contact_batch.hpp"
+#include "step/parallel.hpp"
 #include "version.hpp"
 
 namespace {
@@ -255,8 +256,12 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 1;
   }
   try {
-    // The contact kernel's instruction set (DEM_SIMD may lower it): a bad value stops here, before any work.
+    // The contact kernel's instruction set (DEM_SIMD may lower it) and the threading policy's sizes
+    // (DEM_MIN_PARALLEL_PARTICLES, DEM_SWEEP_BLOCK_PARTICLES, step/parallel.hpp): a bad value stops here,
+    // before any work.
     (void)dem::simd_level();
+    (void)dem::min_parallel_particles();
+    (void)dem::sweep_block_particles();
   } catch (const std::invalid_argument& e) {
     std::cerr << "dem: error: " << e.what() << "\n";
     return 1;

@@ -2,7 +2,8 @@
 // threshold the fork/join cost (and, on a loaded machine, waiting for a descheduled thread at every
 // barrier) outweighs the gain. Results never depend on it: each iteration writes only its own slots.
 // Tests that check thread-independence lower it (set_min_parallel_particles or the environment variable
-// DEM_MIN_PARALLEL_PARTICLES) so that small systems really run threaded.
+// DEM_MIN_PARALLEL_PARTICLES) so that small systems really run threaded. The environment variables here are
+// read on first use; a value that is not a whole number in range throws std::invalid_argument naming it.
 #pragma once
 
 #include <cstddef>
