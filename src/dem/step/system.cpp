@@ -394,8 +394,6 @@ void System::check_overlaps() const {
   // calls a pair, at every rebuild: 1.2 % of the base case's fill at avx2 in perf) and leaves the distance as
   // it is.
   const bool periodic = c.periodic();
-  // For the message only. Walls are flat for the contact law (infinite radius and mass, docs/physics.md §2.6).
-  const PairCoefficients wall = mix(settings_.particle_material, settings_.wall_material, settings_.wall_material);
   // Particle i's first excess (its pairs in order, then the floor, then the cylinder); with report, it throws.
   auto check = [&](std::size_t i, bool report) {
     const double ri = p.radius[i];
@@ -407,8 +405,7 @@ void System::check_overlaps() const {
       if (fraction > max_overlap_fraction) {
         if (report)
           fail(i, "particle " + std::to_string(j), fraction, overlap, ri * p.radius[j] / (ri + p.radius[j]),
-               p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
-               mix(settings_.particle_material, settings_.particle_material, settings_.particle_material));
+               p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), particle_particle_);
         return true;
       }
     }
@@ -416,14 +413,14 @@ void System::check_overlaps() const {
     if (c.floor) {
       const double overlap = FloorWall::of(c).overlap(x, ri);
       if (overlap / ri > max_overlap_fraction) {
-        if (report) fail(i, "the floor", overlap / ri, overlap, ri, p.mass[i], wall);
+        if (report) fail(i, "the floor", overlap / ri, overlap, ri, p.mass[i], particle_wall_);
         return true;
       }
     }
     if (c.cylinder()) {
       const double overlap = CylinderWall::of(c).overlap(x, ri);
       if (overlap / ri > max_overlap_fraction) {
-        if (report) fail(i, "the cylinder wall", overlap / ri, overlap, ri, p.mass[i], wall);
+        if (report) fail(i, "the cylinder wall", overlap / ri, overlap, ri, p.mass[i], particle_wall_);
         return true;
       }
     }
