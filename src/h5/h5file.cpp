@@ -66,7 +66,6 @@ std::string Group::where(const std::string& name) const {
 
 bool Group::has(const std::string& name) const {
   // Check each component so that a missing intermediate group is not an error.
-  std::string prefix;
   std::size_t start = 0;
   while (start <= name.size()) {
     std::size_t slash = name.find('/', start);
