@@ -68,8 +68,9 @@ json apparent_mass_json(const RepeatAnalysisInput& in, std::vector<std::string>*
   fs.wall_friction = 1.0;
   fs.max_iterations = in.max_iterations;
   // An analysis, not one of the case's fits: a screening fit that does not converge, or whose M_s ends on the
-  // solver's upper bound (1e4 x the largest fill mass: no screening within the data, e.g. an apparent mass at or
-  // above the filling mass throughout), gives a null M_s with its reason, not exit code 3.
+  // solver's upper bound (lambda_upper_bound_over_depth x the largest fill mass, within 1 %: no screening within
+  // the data, e.g. an apparent mass at or above the filling mass throughout), gives a null M_s with its reason,
+  // not exit code 3.
   json screening = {{"value", nullptr}, {"std_error", nullptr}, {"status", "no fit"}};
   double screening_over_fill = not_available;
   (void)unconverged;
@@ -78,7 +79,7 @@ json apparent_mass_json(const RepeatAnalysisInput& in, std::vector<std::string>*
     const double largest = *std::max_element(fill_mass.begin(), fill_mass.end());
     if (!f.solver.converged) {
       screening["status"] = "not converged: " + f.solver.message;
-    } else if (f.lambda_m.value >= 0.99e4 * largest) {
+    } else if (f.lambda_m.value >= 0.99 * lambda_upper_bound_over_depth * largest) {
       screening["status"] = "not resolved (no screening within the data)";
     } else {
       screening = {{"value", f.lambda_m.value}, {"std_error", f.lambda_m.std_error}, {"status", "ok"}};
@@ -147,7 +148,8 @@ json wall_json(const RepeatAnalysisInput& in) {
 }
 
 // Between neighbouring slabs a (shallower) and b: (sigma_b - sigma_a) / (s_b - s_a) against the mean of
-// rho_p phi g - 4 tau_w / D over the two.
+// rho_p phi g - 4 tau_w / D over the two: the horizontal slice balance of docs/physics.md §5.1 before Janssen's
+// tau_w = mu_w k sigma_z is put in.
 json force_balance_json(const RepeatAnalysisInput& in) {
   const RunData& run = *in.run;
   const SlabProfile& p = run.profile;

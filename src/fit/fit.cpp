@@ -330,7 +330,8 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   const double z_max = max_abs(curve.depth_m);
   const double sigma_max = max_abs(curve.value);
   if (!(z_max > 0.0) || !(sigma_max > 0.0)) throw std::invalid_argument("stress curve is identically zero");
-  const double lambda_low = 1e-4 * z_max, lambda_high = 1e4 * z_max;  // lambda's (or e's) solver bounds
+  const double lambda_low = lambda_lower_bound_over_depth * z_max;  // lambda's (or e's) solver bounds
+  const double lambda_high = lambda_upper_bound_over_depth * z_max;
   auto solve_with_depth_bounds = [&](double l_low, double l_high) {
     const Start start = grid_start(curve, model, s, {0.5 * (l_low + l_high)}, z_max);
     std::array<Parameter, max_parameters> params{};

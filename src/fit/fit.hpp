@@ -103,6 +103,12 @@ struct StressFit {
 
 inline constexpr double extrapolation_margin = 0.2;
 
+// The solver's bounds on lambda (on the excess e = lambda - l for the hydrostatic variant), in units of the
+// curve's deepest depth z_max (fit_stress_model). A fit that ends at the upper one found no curvature in the
+// data (see StressFit::lambda_usable; analyses.cpp's screening mass tests for it).
+inline constexpr double lambda_lower_bound_over_depth = 1e-4;
+inline constexpr double lambda_upper_bound_over_depth = 1e4;
+
 StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFitSettings& settings);
 
 struct StressRatioFit {
