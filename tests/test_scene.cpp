@@ -143,6 +143,13 @@ TEST(Scene, ParticleOutsideTheContainerIsRefused) {
                "particles.list[0].position", "cylinder");
   // Inside by a little: accepted.
   EXPECT_NO_THROW(parse("container: {side: cylinder, diameter: 0.02}\nparticles: {list: [{position: [0.008, 0, 0.01]}]}"));
+  // The limit is an initial wall overlap of 5 % of the radius (1 mm, the default diameter's): 6 % is refused,
+  // 4 % accepted, on the floor (centre 0.94 and 0.96 mm up) and at the cylinder wall (R = 10 mm).
+  expect_error("particles: {list: [{position: [0, 0, 0.00094]}]}", "particles.list[0].position", "floor");
+  EXPECT_NO_THROW(parse("particles: {list: [{position: [0, 0, 0.00096]}]}"));
+  expect_error("container: {side: cylinder, diameter: 0.02}\nparticles: {list: [{position: [0.00906, 0, 0.01]}]}",
+               "particles.list[0].position", "cylinder");
+  EXPECT_NO_THROW(parse("container: {side: cylinder, diameter: 0.02}\nparticles: {list: [{position: [0.00904, 0, 0.01]}]}"));
 }
 
 // The stability limit of the paper's material at 1 m/s is 8.3e-5 s (the damped particle-particle normal

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "boundary/walls.hpp"
 #include "law/registry.hpp"
 #include "law/scales.hpp"
 
@@ -226,12 +227,12 @@ void check_explicit_particles(const Scene& s) {
     const auto& q = s.particles[k];
     const std::string key = "particles.list[" + std::to_string(k) + "].position";
     const std::string pos = position_text(q.position_m);
-    if (box.floor && q.position_m.z() - box.floor_height_m < (1 - kMaxInitialOverlap) * q.radius_m)
+    // The walls' geometry as the engine takes it (boundary/walls.hpp).
+    if (box.floor && FloorWall::of(box).overlap(q.position_m, q.radius_m) > kMaxInitialOverlap * q.radius_m)
       throw SceneError("scene key '" + key + "': got " + pos + ", expected a centre at least " +
                        fmt(1 - kMaxInitialOverlap) + " radius above the floor at z = 0 (an initial overlap of at most " +
                        fmt(100 * kMaxInitialOverlap) + "% of the radius)");
-    if (box.cylinder() &&
-        std::hypot(q.position_m.x(), q.position_m.y()) + (1 - kMaxInitialOverlap) * q.radius_m > box.cylinder_radius_m)
+    if (box.cylinder() && CylinderWall::of(box).overlap(q.position_m, q.radius_m) > kMaxInitialOverlap * q.radius_m)
       throw SceneError("scene key '" + key + "': got " + pos + ", expected a centre inside the cylinder (radius " +
                        fmt(box.cylinder_radius_m) + " m) by at least " + fmt(1 - kMaxInitialOverlap) +
                        " radius (an initial wall overlap of at most " + fmt(100 * kMaxInitialOverlap) + "% of the radius)");
