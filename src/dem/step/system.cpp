@@ -296,16 +296,22 @@ void System::check_state() const {
 // Kinetic energy growth with no source. The walls are fixed and every contact force is conservative (Hertz
 // spring, the tangential spring below its Coulomb limit) or dissipative (damping, sliding, rolling
 // friction), so the mechanical energy E = kinetic + gravitational + Hertz elastic can only fall, except for
-// the tangential springs' stored energy, which E leaves out. That energy is at most 0.5 mu^2 of the normal
-// elastic energy of the same contacts (a spring loaded to its Coulomb limit mu F_n with stiffness
-// k_t = 8 G* a holds (mu F_n)^2 / 2 k_t against (2/5) F_n delta in the normal spring, Mindlin 1949; with
-// G* ~ E*/2.5 their ratio is about mu^2 / 2), so at most the elastic energy for mu <= 1. Hence: between two
-// checks (energy_check_interval steps apart) E cannot rise by more than the free energy (kinetic + elastic)
-// of the earlier check. A rise beyond it, plus a floor of 0.1 % of m g d per particle for round-off, is an
-// instability of the integration (dt too large for a contact's stiffness, as in the rotational mode of
-// the tangential spring, which spins a particle up without moving it and so never triggers the rebuild
-// checks). Growth is exponential in a blow-up, so it is caught within a few intervals. Adding particles is
-// a source: the check then starts again from the new state.
+// the tangential springs' stored energy, which E leaves out. Against the normal spring's (2/5) F_n delta_n
+// (F_n = k_H delta_n^{3/2}), a tangential spring loaded to its Coulomb limit holds, for the
+// Mindlin-Deresiewicz law (law/contact_law.hpp), the integral of mu F_n [1 - (1 - s/s_max)^{3/2}] ds up to
+// s_max = mu E*/(4 G*) delta_n, 0.6 mu F_n s_max: a ratio of (3/8) mu^2 E*/G*; for the linear spring,
+// (mu F_n)^2 / (2 k_t) with k_t = 8 G* sqrt(R* delta_n): (5/24) mu^2 E*/G* (both integrated by the test
+// EnergyCheck.StoredTangentialEnergyAtTheCoulombLimitIsTheBoundTheCheckUses). For like materials
+// E*/G* = 2 (2 - nu)/(1 - nu), 4.82 at the paper's nu = 0.29: the stored tangential energy is at most
+// 1.81 mu^2 of the normal elastic energy, so at most the elastic energy for mu <= 0.74 (the study's
+// mu <= 0.5: 0.45 of it). Hence: between two checks (energy_check_interval steps apart) E cannot rise by
+// more than the free energy (kinetic + elastic) of the earlier check, for such mu (with a larger mu a
+// release of stored tangential energy could exceed it in principle). A rise beyond it, plus a floor of
+// 0.1 % of m g d per particle for round-off, is an instability of the integration (dt too large for a
+// contact's stiffness, as in the rotational mode of the tangential spring, which spins a particle up
+// without moving it and so never triggers the rebuild checks). Growth is exponential in a blow-up, so it
+// is caught within a few intervals. Adding particles is a source: the check then starts again from the
+// new state.
 void System::check_energy_growth() {
   const Particles& p = particles_;
   const std::size_t n = p.size();
@@ -351,7 +357,7 @@ void System::check_energy_growth() {
 // skin, so no pair overlap can grow by more than the skin (and no wall overlap by more than half of it)
 // without a rebuild; an overlap that passes max_overlap_fraction * R + skin therefore always meets this
 // check, in the step the rebuild happens. A blow-up (energy growing each step) moves particles by more than
-// half a skin within a few steps, so it is caught then; a NaN forces a rebuild at once (see step()).
+// half a skin within a few steps, so it is caught then; a NaN forces a rebuild at once (see drift()).
 // Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s < 6% d (docs/physics.md §3).
 void System::check_overlaps() const {
   const Particles& p = particles_;
@@ -388,8 +394,6 @@ void System::check_overlaps() const {
   // calls a pair, at every rebuild: 1.2 % of the base case's fill at avx2 in perf) and leaves the distance as
   // it is.
   const bool periodic = c.periodic();
-  // For the message only. Walls are flat for the contact law (infinite radius and mass, docs/physics.md §2.6).
-  const PairCoefficients wall = mix(settings_.particle_material, settings_.wall_material, settings_.wall_material);
   // Particle i's first excess (its pairs in order, then the floor, then the cylinder); with report, it throws.
   auto check = [&](std::size_t i, bool report) {
     const double ri = p.radius[i];
@@ -401,8 +405,7 @@ void System::check_overlaps() const {
       if (fraction > max_overlap_fraction) {
         if (report)
           fail(i, "particle " + std::to_string(j), fraction, overlap, ri * p.radius[j] / (ri + p.radius[j]),
-               p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
-               mix(settings_.particle_material, settings_.particle_material, settings_.particle_material));
+               p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), particle_particle_);
         return true;
       }
     }
@@ -410,14 +413,14 @@ void System::check_overlaps() const {
     if (c.floor) {
       const double overlap = FloorWall::of(c).overlap(x, ri);
       if (overlap / ri > max_overlap_fraction) {
-        if (report) fail(i, "the floor", overlap / ri, overlap, ri, p.mass[i], wall);
+        if (report) fail(i, "the floor", overlap / ri, overlap, ri, p.mass[i], particle_wall_);
         return true;
       }
     }
     if (c.cylinder()) {
       const double overlap = CylinderWall::of(c).overlap(x, ri);
       if (overlap / ri > max_overlap_fraction) {
-        if (report) fail(i, "the cylinder wall", overlap / ri, overlap, ri, p.mass[i], wall);
+        if (report) fail(i, "the cylinder wall", overlap / ri, overlap, ri, p.mass[i], particle_wall_);
         return true;
       }
     }
