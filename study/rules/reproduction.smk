@@ -37,7 +37,8 @@ rule manifest:
         f"{OUT}/manifest.json",
     log:
         f"{OUT}/logs/reproduction/manifest.log",
+    # (a lambda: the directory, not a file of it, is what the script takes)
     params:
-        out=OUT,
+        out=lambda wildcards: OUT,
     script:
         "../scripts/write_manifest.py"
