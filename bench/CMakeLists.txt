@@ -4,7 +4,7 @@ add_executable(bench_digest bench_digest.cpp)
 target_link_libraries(bench_digest PRIVATE janssen_dem GSL::gsl)
 # Side-by-side timing against LIGGGHTS on a settled packing (bench/liggghts/compare.sh)
 add_executable(bench_packing liggghts/bench_packing.cpp)
-target_link_libraries(bench_packing PRIVATE janssen_dem)
+target_link_libraries(bench_packing PRIVATE janssen_dem CLI11::CLI11)
 # Memory bandwidth, clock and flop rate of the machine, for the floor estimate in BENCHMARKS.md
 add_executable(bench_stream bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE OpenMP::OpenMP_CXX)
@@ -22,7 +22,7 @@ if(JANSSEN_BUILD_TESTS)
 endif()
 # The side wall's force through each batch of a fill (docs/physics.md §5.8, study/wall-rebound/)
 add_executable(wall_trace wall_trace.cpp)
-target_link_libraries(wall_trace PRIVATE janssen_dem)
+target_link_libraries(wall_trace PRIVATE janssen_dem CLI11::CLI11)
 if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
   # A physical law (study/wall-rebound/check_frictionless.py): with a frictionless side wall the cylinder
   # exerts no vertical force on the grains at any check, and the floor carries the weight at acceptance.
@@ -48,7 +48,7 @@ if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
 endif()
 # One whole feeding fill profiled by phase (bench/fill-profile.sh, BENCHMARKS.md "The whole fill")
 add_executable(fill_profile fill_profile.cpp)
-target_link_libraries(fill_profile PRIVATE janssen_dem)
+target_link_libraries(fill_profile PRIVATE janssen_dem CLI11::CLI11)
 if(JANSSEN_BUILD_TESTS)
   # The program runs a small fill to the end and passes its own check that the replay of the settling checks
   # reproduces settle()'s verdict on every batch (it exits 3 otherwise); its analysis is tested in
@@ -77,7 +77,7 @@ if(JANSSEN_BUILD_TESTS)
   add_test(NAME fill_profile_refuses_a_bad_thread_count
            COMMAND fill_profile ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml --threads 0)
   set_tests_properties(fill_profile_refuses_a_bad_thread_count PROPERTIES LABELS unit
-                       PASS_REGULAR_EXPRESSION "--threads = '0': expected a positive integer")
+                       PASS_REGULAR_EXPRESSION "--threads: Value 0 not in range 1 to")
 endif()
 # The contact kernel alone per contact and SIMD level, beside the divider's floor (BENCHMARKS.md)
 add_executable(bench_contact_kernel bench_contact_kernel.cpp)
@@ -106,11 +106,11 @@ if(JANSSEN_BUILD_TESTS)
   set_tests_properties(bench_common_helpers PROPERTIES LABELS unit)
 endif()
 if(JANSSEN_BUILD_TESTS)
-  # bench_packing refuses a count that is not one (std::atol read --steps abc as 0 and printed inf ns).
+  # bench_packing refuses a count that is not one (std::atol read --steps abc as 0 and printed inf ns; CLI11 now).
   add_test(NAME bench_packing_refuses_a_bad_step_count
            COMMAND bench_packing ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml no-such.data --steps abc)
   set_tests_properties(bench_packing_refuses_a_bad_step_count PROPERTIES LABELS unit
-                       PASS_REGULAR_EXPRESSION "bench_packing: --steps 'abc': expected an integer >= 1")
+                       PASS_REGULAR_EXPRESSION "--steps: Value abc not in range 1 to")
 endif()
 if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
   # bench/liggghts/report.py's ratios, lowest repetitions and agreement check, and floor_ringing.py's

@@ -25,15 +25,9 @@ while [ $# -gt 0 ]; do
 done
 case "$reps" in ''|*[!0-9]*|0) echo "ab-packing: --reps '$reps': expected a positive integer" >&2; exit 1 ;; esac
 case "$steps" in ''|*[!0-9]*|0) echo "ab-packing: --steps '$steps': expected a positive integer" >&2; exit 1 ;; esac
-for bin in "$old" "$new"; do
-  [ -x "$bin" ] && [ -f "$bin" ] ||
-    { echo "ab-packing: '$bin' is not an executable bench_packing (cmake --build BUILD --target bench_packing)" >&2; exit 1; }
-done
-for file in "$scene" packing.data; do
-  [ -f "$dir/$file" ] || { echo "ab-packing: $dir/$file not found (write PACKING_DIR with bench/liggghts/convert.py)" >&2; exit 1; }
-done
-old=$(realpath "$old"); new=$(realpath "$new")
 source "$(dirname "$0")/common.sh"
+check_packing_inputs ab-packing "$old" "$new" "$dir" "$scene"
+old=$(realpath "$old"); new=$(realpath "$new")
 machine_line
 cd "$dir"
 declare -A all best

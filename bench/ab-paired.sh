@@ -26,17 +26,11 @@ done
 case "$reps" in ''|*[!0-9]*) reps_ok=0 ;; *) reps_ok=$(( reps >= 2 && reps % 2 == 0 )) ;; esac
 [ "$reps_ok" = 1 ] || { echo "ab-paired: --reps '$reps': expected a positive even number" >&2; exit 1; }
 case "$steps" in ''|*[!0-9]*|0) echo "ab-paired: --steps '$steps': expected a positive integer" >&2; exit 1 ;; esac
-for bin in "$old" "$new"; do
-  [ -x "$bin" ] && [ -f "$bin" ] ||
-    { echo "ab-paired: '$bin' is not an executable bench_packing (cmake --build BUILD --target bench_packing)" >&2; exit 1; }
-done
-for file in "$scene" packing.data; do
-  [ -f "$dir/$file" ] || { echo "ab-paired: $dir/$file not found (write PACKING_DIR with bench/liggghts/convert.py)" >&2; exit 1; }
-done
+source "$(dirname "$0")/common.sh"
+check_packing_inputs ab-paired "$old" "$new" "$dir" "$scene"
 [ "$(nproc)" -ge 2 ] || { echo "ab-paired: needs two cores, this machine has $(nproc)" >&2; exit 1; }
 command -v taskset > /dev/null || { echo "ab-paired: taskset not found (apt-get install util-linux)" >&2; exit 1; }
 old=$(realpath "$old"); new=$(realpath "$new")
-source "$(dirname "$0")/common.sh"
 machine_line
 cd "$dir"
 out=$(mktemp -d)

@@ -1,7 +1,8 @@
 # Sourced by bench/'s scripts (not run).
 #   machine_line [DEM_EXE]: the line that goes beside every figure they print, so that a figure copied into
 #     bench/BENCHMARKS.md carries the machine it was taken on;
-#   elapsed_s LOG: the wall time of a `/usr/bin/time -v` log in seconds; minsec SECONDS: "M min SS.s s".
+#   elapsed_s LOG: the wall time of a `/usr/bin/time -v` log in seconds; minsec SECONDS: "M min SS.s s";
+#   check_packing_inputs NAME OLD NEW DIR SCENE: the A/B scripts' two bench_packing binaries and packing, or exit 1.
 #
 #   machine_line [DEM_EXE]
 # prints "# machine: N cores, CPU model, date UTC, load; CPU SIMD flags: ...; SIMD level in use: L; DEM_SIMD=..".
@@ -30,4 +31,16 @@ elapsed_s() {
 # not 1 min 60.0 s.
 minsec() {
   awk -v s="$1" 'BEGIN {d = int(s * 10 + 0.5); printf "%d min %02d.%d s", int(d / 600), int((d % 600) / 10), d % 10}'
+}
+# The A/B scripts' inputs (bench/ab-packing.sh, bench/ab-paired.sh): two executable bench_packing binaries and a
+# packing directory with the scene and packing.data; NAME starts each message.
+check_packing_inputs() {
+  local name=$1 old=$2 new=$3 dir=$4 scene=$5 bin file
+  for bin in "$old" "$new"; do
+    [ -x "$bin" ] && [ -f "$bin" ] ||
+      { echo "$name: '$bin' is not an executable bench_packing (cmake --build BUILD --target bench_packing)" >&2; exit 1; }
+  done
+  for file in "$scene" packing.data; do
+    [ -f "$dir/$file" ] || { echo "$name: $dir/$file not found (write PACKING_DIR with bench/liggghts/convert.py)" >&2; exit 1; }
+  done
 }

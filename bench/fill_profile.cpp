@@ -12,6 +12,7 @@
 // timed here (they are inside System::advance): bench/fill-profile.sh samples it with perf.
 //
 //   fill_profile SCENE [--set key=value ...] [--threads N] [--out RUN.h5] [--checks CHECKS.csv]
+#include <CLI/CLI.hpp>
 #include <omp.h>
 #include <time.h>
 
@@ -106,19 +107,9 @@ class PhaseProfiler final : public dem::FeedingObserver {
   double insertion_s_ = 0;
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::cerr << "fill_profile: " << why << "\nusage: fill_profile SCENE [--set key=value ...] [--threads N] [--out RUN.h5] [--checks CHECKS.csv]\n";
+[[noreturn]] void refuse(const std::string& why) {
+  std::cerr << "fill_profile: " << why << "\n";
   std::exit(2);
-}
-
-int positive_int(const std::string& key, const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const int v = std::stoi(text, &used);
-    if (used == text.size() && v > 0) return v;
-  } catch (const std::exception&) {
-  }
-  usage(key + " = '" + text + "': expected a positive integer");
 }
 
 double per_1000(std::uint64_t count, std::uint64_t steps) {
@@ -131,24 +122,24 @@ int main(int argc, char** argv) {
   std::string scene_path, out_path = "fill-profile.h5", checks_path;
   std::vector<std::string> overrides;
   int threads = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + ": expected a value after it");
-      return argv[++i];
-    };
-    if (a == "--set") overrides.push_back(value());
-    else if (a == "--threads") threads = positive_int("--threads", value());
-    else if (a == "--out") out_path = value();
-    else if (a == "--checks") checks_path = value();
-    else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
-    else if (scene_path.empty()) scene_path = a;
-    else usage("a second scene " + a + " (expected one)");
+  CLI::App app{"fill_profile: one fill of a scene with its CPU time per phase and the settling criterion's cost "
+               "per batch (bench/BENCHMARKS.md, 'The whole fill, end to end')"};
+  app.add_option("scene", scene_path, "the scene (YAML, docs/scene.md); it must have a feeding protocol")
+      ->required()->check(CLI::ExistingFile);
+  app.add_option("--set", overrides, "key=value override of the scene (repeatable)")->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--out", out_path, "the run file to write")->capture_default_str();
+  app.add_option("--checks", checks_path, "also write every settling check of every batch to this CSV");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   }
-  if (scene_path.empty()) usage("no scene given");
   try {
     const dem::Scene scene = dem::load_scene(scene_path, overrides);
-    if (!scene.feeding.enabled) usage(scene_path + ": the scene has no feeding protocol (key feeding); nothing to fill");
+    if (!scene.feeding.enabled) refuse(scene_path + ": the scene has no feeding protocol (key feeding); nothing to fill");
     omp_set_num_threads(threads);
     std::filesystem::remove(out_path);
     PhaseProfiler p;

@@ -23,6 +23,7 @@
 // displacements are per particle.
 //
 //   wall_trace SCENE [--set key=value ...] [--out RUN.h5] --csv TRACE.csv
+#include <CLI/CLI.hpp>
 #include <omp.h>
 
 #include <cmath>
@@ -124,8 +125,8 @@ class WallTracer final : public dem::FeedingObserver {
   std::vector<dem::Vec3> z0_;
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::cerr << "wall_trace: " << why << "\nusage: wall_trace SCENE [--set key=value ...] [--out RUN.h5] --csv TRACE.csv\n";
+[[noreturn]] void refuse(const std::string& why) {
+  std::cerr << "wall_trace: " << why << "\n";
   std::exit(1);
 }
 
@@ -134,25 +135,24 @@ class WallTracer final : public dem::FeedingObserver {
 int main(int argc, char** argv) {
   std::string scene_path, out_path = "wall-trace.h5", csv_path;
   std::vector<std::string> overrides;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + ": expected a value after it");
-      return argv[++i];
-    };
-    if (a == "--set") overrides.push_back(value());
-    else if (a == "--out") out_path = value();
-    else if (a == "--csv") csv_path = value();
-    else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
-    else if (scene_path.empty()) scene_path = a;
-    else usage("a second scene " + a + " (expected one)");
+  CLI::App app{"wall_trace: one fill of a cylinder scene, the side wall's force on the packing in place and on "
+               "each new batch at every settling check (docs/physics.md, section 5.8)"};
+  app.add_option("scene", scene_path, "the scene (YAML, docs/scene.md): a cylinder with a feeding protocol")
+      ->required()->check(CLI::ExistingFile);
+  app.add_option("--set", overrides, "key=value override of the scene (repeatable)")->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--out", out_path, "the run file to write")->capture_default_str();
+  app.add_option("--csv", csv_path, "the trace to write, one row per settling check")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
   }
-  if (scene_path.empty()) usage("no scene given");
-  if (csv_path.empty()) usage("--csv: missing (expected the path of the trace to write)");
   try {
     const dem::Scene scene = dem::load_scene(scene_path, overrides);
-    if (!scene.feeding.enabled) usage(scene_path + ": the scene has no feeding protocol (key feeding); nothing to trace");
-    if (!scene.system.container.cylinder()) usage(scene_path + ": container.side is not cylinder; no side wall to trace");
+    if (!scene.feeding.enabled) refuse(scene_path + ": the scene has no feeding protocol (key feeding); nothing to trace");
+    if (!scene.system.container.cylinder()) refuse(scene_path + ": container.side is not cylinder; no side wall to trace");
     omp_set_num_threads(1);
     std::filesystem::remove(out_path);
     WallTracer tracer(scene);

@@ -6,6 +6,7 @@
 // Usage: bench_packing SCENE.yaml PACKING.data [--steps N] [--threads T] [--split R] [--set key=value ...]
 //   --split R : after the timed run, also time R neighbour rebuilds and R force evaluations alone (the
 //               per-kernel figures; the rest of a step is the integration and the displacement check).
+#include <CLI/CLI.hpp>
 #include <omp.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -96,39 +97,28 @@ Checks checks(const dem::System& sys) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::cerr << "usage: bench_packing SCENE.yaml PACKING.data [--steps N] [--threads T] [--split R] [--set k=v ...]\n";
-    return 1;
-  }
-  const std::string scene_path = argv[1], data_path = argv[2];
+  std::string scene_path, data_path;
   long steps = 2000, split = 0;
   int threads = 0;
   std::vector<std::string> overrides;
-  for (int a = 3; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (a + 1 >= argc) {
-      std::cerr << "bench_packing: " << arg << " needs a value\n";
-      return 1;
-    }
-    // A count that is not a number (std::atol gave 0) made every figure 1e9 wall / (n x 0 steps) = inf.
-    const auto count = [&](long min) {
-      const char* text = argv[++a];
-      char* end = nullptr;
-      const long v = std::strtol(text, &end, 10);
-      if (end == text || *end != '\0' || v < min) {
-        std::cerr << "bench_packing: " << arg << " '" << text << "': expected an integer >= " << min << "\n";
-        std::exit(1);
-      }
-      return v;
-    };
-    if (arg == "--steps") steps = count(1);
-    else if (arg == "--threads") threads = static_cast<int>(count(1));
-    else if (arg == "--split") split = count(0);
-    else if (arg == "--set") overrides.emplace_back(argv[++a]);
-    else {
-      std::cerr << "bench_packing: unknown option " << arg << "\n";
-      return 1;
-    }
+  CLI::App app{"bench_packing: time steps of a settled packing (a LIGGGHTS data file) under a scene's laws, in ns "
+               "per particle-step (bench/liggghts/compare.sh, bench/BENCHMARKS.md)"};
+  app.add_option("scene", scene_path, "the scene (YAML, docs/scene.md) whose laws and step run")
+      ->required()->check(CLI::ExistingFile);
+  app.add_option("packing", data_path, "the packing, a LIGGGHTS data file (bench/liggghts/convert.py)")->required();
+  // A count that is not a number (std::atol gave 0) made every figure 1e9 wall / (n x 0 steps) = inf.
+  app.add_option("--steps", steps, "steps to time")->check(CLI::Range(1L, 1L << 40))->capture_default_str();
+  app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or every core)")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--split", split, "after the timed run, also time R neighbour rebuilds, R force evaluations and R steps alone (0: none)")
+      ->check(CLI::Range(0L, 1L << 40))->capture_default_str();
+  app.add_option("--set", overrides, "key=value override of the scene (repeatable)")->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
   }
   if (threads > 0) omp_set_num_threads(threads);
   try {

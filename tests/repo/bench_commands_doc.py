@@ -10,6 +10,8 @@ And for every script under bench/ (bench/*.sh, bench/*.py, bench/liggghts/*.sh a
 * `--help` prints a usage message on stdout and exits 0, before it checks any prerequisite (no build needed);
 * an unknown option (`--no-such-option`) exits non-zero and names that option or prints the usage on stderr.
 Python scripts run under /usr/bin/python3 (Debian's, with h5py and numpy), as the docs show them.
+With BUILD_DIR set, the bench programs bench_packing, fill_profile and wall_trace (BUILD_DIR/bench/) are held to
+the same two answers.
 Fails, naming each mismatch.
 
 Usage: bench_commands_doc.py SOURCE_DIR [MIN_COMMANDS]   (fewer quoted commands found fails: default 50)
@@ -118,9 +120,31 @@ for script in scripts:
         errors.append(f"{script} --no-such-option: exit {out.returncode}, stderr {out.stderr.strip()[:200]!r} "
                       "(expected a non-zero exit and an error naming the option or the usage)")
 
+# The bench programs the docs quote as build/bench/NAME (with BUILD_DIR, the build to run them from): the same
+# two answers, from their CLI11 command lines.
+build = os.environ.get("BUILD_DIR")
+# Each with its required arguments (CLI11 names a missing one before an unexpected one); nothing runs.
+scene = os.path.join(source, "study", "scenes", "cylinder.yaml")
+required = {"bench_packing": [scene, "no-such.data"], "fill_profile": [scene], "wall_trace": [scene, "--csv", "x.csv"]}
+programs = sorted(required) if build else []
+for program in programs:
+    path = os.path.join(build, "bench", program)
+    if not os.path.isfile(path):
+        errors.append(f"{path}: not built (BUILD_DIR={build})")
+        continue
+    out = subprocess.run([path, "--help"], capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+    if out.returncode != 0 or "Usage:" not in out.stdout:
+        errors.append(f"build/bench/{program} --help: exit {out.returncode}, stdout {out.stdout.strip()[:120]!r} "
+                      "(expected a usage message and exit 0)")
+    out = subprocess.run([path] + required[program] + ["--no-such-option"], capture_output=True, text=True, timeout=60,
+                         stdin=subprocess.DEVNULL)
+    if out.returncode == 0 or "--no-such-option" not in out.stderr:
+        errors.append(f"build/bench/{program} --no-such-option: exit {out.returncode}, stderr "
+                      f"{out.stderr.strip()[:200]!r} (expected a non-zero exit and an error naming the option)")
+
 for e in errors:
     print("FAIL:", e)
 if errors:
     sys.exit(1)
-print(f"{checked} quoted commands of {len(helps)} scripts match their --help; {len(scripts)} scripts give "
-      "--help and refuse an unknown option")
+print(f"{checked} quoted commands of {len(helps)} scripts match their --help; {len(scripts)} scripts and "
+      f"{len(programs)} programs give --help and refuse an unknown option")
