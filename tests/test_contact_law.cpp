@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "dem_test_support.hpp"
 #include "law/contact_law.hpp"
@@ -17,6 +20,7 @@ namespace {
 
 using test::kRadius;
 using test::sphere_mass;
+using test::free_space_settings;
 
 // Material of docs/physics.md §1: E = 1e7 Pa, nu = 0.29, mu_s = 0.3, mu_r = 3 um.
 const Material kGlassLike{};
@@ -384,6 +388,34 @@ TEST(EnergyCheck, StoredTangentialEnergyAtTheCoulombLimitIsTheBoundTheCheckUses)
   EXPECT_NEAR(moduli, 2 * (2 - nu) / (1 - nu), 1e-12 * moduli);
   EXPECT_NEAR(0.375 * moduli, 1.81, 0.005);
   EXPECT_LT(0.375 * 0.5 * 0.5 * moduli, 1.0);
+  // The ratio the check scales its allowance by (law/material.hpp) is the Mindlin-Deresiewicz one integrated
+  // here, the larger of the two laws', at every friction (it scales as mu^2: checked at 0.5, 1 and 3).
+  for (const double friction : {0.5, 1.0, 3.0}) {
+    Material m = kGlassLike;
+    m.sliding_friction = friction;
+    const PairCoefficients cm = mix(m, m, m);
+    const double integrated = stored_energy_at_the_limit<MindlinDeresiewicz>(cm, overlap) / normal_energy;
+    EXPECT_NEAR(stored_tangential_energy_ratio(cm) / integrated, 1.0, 1e-3) << "mu = " << friction;
+    EXPECT_GT(stored_tangential_energy_ratio(cm),
+              stored_energy_at_the_limit<MindlinLinearSpring>(cm, overlap) / normal_energy) << "mu = " << friction;
+  }
+}
+
+// The check's allowance: the elastic energy counts once up to mu = 0.74 (the study's frictions, where the
+// stored tangential energy is below it) and (3/8) mu^2 E*/G* times beyond, taken from the larger of the
+// particle-particle and particle-wall contacts. Without the factor, a mu = 3 packing whose tangential springs
+// release their energy could be stopped as an instability (the check allowed only the elastic energy once).
+TEST(EnergyCheck, TheAllowanceForStoredTangentialEnergyGrowsWithTheFriction) {
+  const double nu = kGlassLike.poisson_ratio, moduli = 2 * (2 - nu) / (1 - nu);  // E*/G* of like materials
+  for (const auto& [particle_mu, wall_mu] : std::vector<std::pair<double, double>>{{0.5, 0.3}, {3.0, 0.3}, {0.5, 2.0}}) {
+    SystemSettings s = free_space_settings();
+    s.particle_material.sliding_friction = particle_mu;
+    s.wall_material.sliding_friction = wall_mu;
+    const System sys(s);
+    const double mu = std::max(particle_mu, wall_mu);
+    EXPECT_NEAR(sys.energy_check_elastic_factor(), std::max(1.0, 0.375 * mu * mu * moduli), 1e-9 * mu * mu)
+        << "particle mu " << particle_mu << ", wall mu " << wall_mu;
+  }
 }
 
 }  // namespace

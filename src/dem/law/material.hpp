@@ -42,6 +42,14 @@ inline PairCoefficients mix(const Material& a, const Material& b, const Material
   return c;
 }
 
+// The most energy a tangential spring of this kind of contact holds at its Coulomb limit, in units of the normal
+// spring's elastic energy (2/5) F_n delta_n at the same overlap: (3/8) mu^2 E*/G* for Mindlin-Deresiewicz, the
+// larger of the two tangential laws (the linear spring's is (5/24) mu^2 E*/G*; derivation at
+// System::check_energy_growth, step/system.cpp). (3/8) mu^2 E*/G* = (3/2) mu (mu E*/(4 G*)).
+inline double stored_tangential_energy_ratio(const PairCoefficients& c) {
+  return 1.5 * c.sliding_friction * c.sliding_displacement_per_overlap;
+}
+
 // Reduced value a*b/(a+b) with b = infinity meaning "the wall side": returns a.
 inline double reduced(double a, double b) { return std::isinf(b) ? a : a * b / (a + b); }
 

@@ -305,13 +305,19 @@ void System::check_state() const {
 // E*/G* = 2 (2 - nu)/(1 - nu), 4.82 at the paper's nu = 0.29: the stored tangential energy is at most
 // 1.81 mu^2 of the normal elastic energy, so at most the elastic energy for mu <= 0.74 (the study's
 // mu <= 0.5: 0.45 of it). Hence: between two checks (energy_check_interval steps apart) E cannot rise by
-// more than the free energy (kinetic + elastic) of the earlier check, for such mu (with a larger mu a
-// release of stored tangential energy could exceed it in principle). A rise beyond it, plus a floor of
+// more than the free energy of the earlier check, kinetic + elastic x max(1, stored_tangential_energy_ratio)
+// of the particle-particle and particle-wall contacts (law/material.hpp; the factor is 1 up to mu = 0.74 and
+// grows as mu^2 beyond, where a release of stored tangential energy could exceed the elastic energy and raise
+// a false alarm; energy_check_elastic_factor()). A rise beyond it, plus a floor of
 // 0.1 % of m g d per particle for round-off, is an instability of the integration (dt too large for a
 // contact's stiffness, as in the rotational mode of the tangential spring, which spins a particle up
 // without moving it and so never triggers the rebuild checks). Growth is exponential in a blow-up, so it
 // is caught within a few intervals. Adding particles is a source: the check then starts again from the
 // new state.
+double System::energy_check_elastic_factor() const {
+  return std::max({1.0, stored_tangential_energy_ratio(particle_particle_), stored_tangential_energy_ratio(particle_wall_)});
+}
+
 void System::check_energy_growth() {
   const Particles& p = particles_;
   const std::size_t n = p.size();
@@ -348,7 +354,7 @@ void System::check_energy_growth() {
   }
   energy_check_particles_ = n;
   energy_check_mechanical_J_ = mechanical;
-  energy_check_free_J_ = kinetic + elastic;
+  energy_check_free_J_ = kinetic + elastic * energy_check_elastic_factor();
   energy_check_step_ = steps_;
 }
 

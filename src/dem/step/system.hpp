@@ -161,6 +161,9 @@ class System {
   const Container& container() const { return settings_.container; }
   const PairCoefficients& particle_particle() const { return particle_particle_; }
   const PairCoefficients& particle_wall() const { return particle_wall_; }
+  // The energy check's allowance for stored tangential energy: the free energy it lets E rise by is kinetic +
+  // elastic x this, max(1, (3/8) mu^2 E*/G*) over both kinds of contact (check_energy_growth, system.cpp).
+  double energy_check_elastic_factor() const;
   double time_s() const { return time_s_; }
   std::uint64_t step_count() const { return steps_; }
   std::string force_model_name() const { return force_model_->name(); }
