@@ -110,15 +110,19 @@ def read_manifest(directory):
     """DIRECTORY/manifest.json (rule manifest, study/scripts/write_manifest.py) if the pipeline wrote one, else None
     (a record, or results of a pipeline older than the manifest)."""
     path = os.path.join(directory, "manifest.json")
-    if not os.path.exists(path):
-        return None
+    return read_json(path, "janssen-study/manifest/1") if os.path.exists(path) else None
+
+
+def read_json(path, schema):
+    """The JSON document at PATH, whose "schema" must be SCHEMA; BadInput naming the file otherwise."""
     try:
         with open(path) as f:
             doc = json.load(f)
     except (OSError, ValueError) as e:
         raise BadInput(f"{path}: not readable as JSON ({e})")
-    if doc.get("schema") != "janssen-study/manifest/1":
-        raise BadInput(f"{path}: schema is {doc.get('schema')!r}, expected 'janssen-study/manifest/1'")
+    if not isinstance(doc, dict) or doc.get("schema") != schema:
+        found = doc.get("schema") if isinstance(doc, dict) else None
+        raise BadInput(f"{path}: schema is {found!r}, expected '{schema}'")
     return doc
 
 
@@ -145,13 +149,7 @@ def read_results(directory):
         raise BadInput(f"{directory}: no case fits in {directory}/fits/*.json (expected janssen-fit case output)")
     out = {}
     for path in files:
-        try:
-            with open(path) as f:
-                doc = json.load(f)
-        except (OSError, ValueError) as e:
-            raise BadInput(f"{path}: not readable as JSON ({e})")
-        if doc.get("schema") != "janssen-fit/case/1":
-            raise BadInput(f"{path}: schema is {doc.get('schema')!r}, expected 'janssen-fit/case/1'")
+        doc = read_json(path, "janssen-fit/case/1")
         repeats = lookup(doc, ["repeats"], path)
         if not isinstance(repeats, list) or not repeats:
             raise BadInput(f"{path}: 'repeats' is {repeats!r}, expected a non-empty list")

@@ -16,11 +16,13 @@ Numbers are written with repr(), which gives back the same double when read.
 """
 import csv
 import glob
-import json
 import os
 import sys
 
 import h5py
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_reproduction  # noqa: E402  (the manifest's reader)
 
 # The /batches datasets in the order of docs/run-file.md; any other dataset a newer file holds follows them.
 BATCH_COLUMNS = ["index", "time_s", "n_particles", "mass_kg", "fill_height_m", "max_top_m", "bottom_force_z_N",
@@ -43,9 +45,11 @@ def run_files(results):
     """(part, case, path) of every run file: those RESULTS/manifest.json lists where the pipeline wrote one (a run
     left from an earlier configuration in the same directory is not this one's), else every file by pattern."""
     manifest_path = os.path.join(results, "manifest.json")
-    if os.path.exists(manifest_path):
-        with open(manifest_path) as f:
-            manifest = json.load(f)
+    try:
+        manifest = check_reproduction.read_manifest(results)
+    except check_reproduction.BadInput as e:
+        raise SystemExit(f"export_runs: {e}")
+    if manifest is not None:
         study = [os.path.join(results, p) for p in manifest["runs"]]
         missing = [p for p in study if not os.path.exists(p)]
         if missing:
