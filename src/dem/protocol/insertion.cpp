@@ -24,7 +24,12 @@ void insert_batch(System& system, const Scene& scene, gsl_rng* rng, std::size_t 
   const double d = scene.particle_diameter_m;
   const double r_max = 0.5 * d * (1 + scene.diameter_spread);
   const double base = max_particle_top(system) + scene.feeding.insertion_gap_m;
-  const double mean_volume = M_PI / 6.0 * d * d * d;
+  // The mean sphere volume of the batch's diameter distribution, uniform in d(1 +- spread): the mean of
+  // (1 + s u)^3 over u uniform in [-1, 1] is 1 + s^2 (the odd moments vanish, <u^2> = 1/3). With d^3 alone a
+  // spread of 0.5 packed the cloud at 1.25 times feeding.insertion_packing, 0.9 at 1.81 (above 0.5, where
+  // the region had to grow by trial and error). Exactly d^3 for equal spheres.
+  const double spread = scene.diameter_spread;
+  const double mean_volume = M_PI / 6.0 * d * d * d * (1 + spread * spread);
   double height = std::max(2.5 * r_max, static_cast<double>(count) * mean_volume /
                                              (box.cross_section_m2() * scene.feeding.packing_of_insertion));
   const double cell = 2 * r_max;
@@ -49,7 +54,6 @@ void insert_batch(System& system, const Scene& scene, gsl_rng* rng, std::size_t 
   std::vector<Vec3> placed;
   std::vector<double> radii;
   placed.reserve(count);
-  const double spread = scene.diameter_spread;
   for (std::size_t q = 0; q < count; ++q) {
     const double r = 0.5 * d * (1 + spread * (2 * gsl_rng_uniform(rng) - 1));
     for (int attempt = 0;; ++attempt) {
