@@ -209,6 +209,47 @@ TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialSprings) {
   EXPECT_FALSE(frictionless.particle_wall.tangential_mode_limits);
 }
 
+// Polydisperse scenes: the stability limit is that of the smallest spheres (docs/scene.md, "Stability limit").
+// Undamped (A = 0, no tangential damping), every Hertz scale of a contact at a fixed impact speed, density and
+// material is proportional to the radius: delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) ~ R, k_n = (3/2)
+// k_H sqrt(delta_max) ~ R, m* ~ R^3, so 2/omega ~ R. The pair of two smallest spheres is the stiffest pair:
+// for radii R and lambda R, (m*^2/R*) / m_R^2 R^-1 = lambda^5 (1 + lambda) / (1 + lambda^3)^2, 1/2 at
+// lambda = 1 and larger above. So a spread s sets the limit at (1 - s) of the equal spheres' (only rounding
+// separates the two), a listed particle smaller still sets it by its own radius, and a step between the
+// smallest and the nominal sphere's limit is refused.
+TEST(Scene, StabilityLimitIsTheSmallestSpheres) {
+  const std::string undamped = "time: {step: 1.0e-6}\ncontact: {normal: {dissipation_time: 0}}\n";
+  const DerivedScales equal = derived_scales(parse(undamped));
+  const DerivedScales spread = derived_scales(parse(undamped + "particles: {diameter_spread: 0.5}"));
+  EXPECT_NEAR(spread.critical_dt_s / equal.critical_dt_s, 0.5, 1e-12);
+  EXPECT_NEAR(spread.rayleigh_time_s / equal.rayleigh_time_s, 0.5, 1e-12);
+  EXPECT_NEAR(spread.particle_particle.radius_eff_m, 0.5 * 0.5e-3, 1e-18);  // R* = R_min / 2, R_min = 0.5 mm
+  const DerivedScales listed = derived_scales(
+      parse(undamped + "particles: {diameter_spread: 0.5, list: [{position: [0, 0, 0.01], radius: 2.5e-4}]}"));
+  EXPECT_NEAR(listed.critical_dt_s / equal.critical_dt_s, 0.25, 1e-12);
+  std::ostringstream between;
+  between.precision(17);
+  between << "time: {step: " << 0.75 * equal.critical_dt_s << "}\ncontact: {normal: {dissipation_time: 0}}\n";
+  EXPECT_NO_THROW(parse(between.str()));
+  expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", "stability limit");
+}
+
+// Bad size distributions: a spread outside [0, 0.9] (negative, or a smallest diameter near 0), and sizes that
+// do not fit the container (largest diameter d (1 + s) at least the cylinder's, a periodic box under
+// 2 (d_max + skin)) are refused naming the key, the value and the range.
+TEST(Scene, BadDiameterSpreadIsRefused) {
+  expect_error("particles: {diameter_spread: -0.1}", "particles.diameter_spread", "[0, 0.9]");
+  expect_error("particles: {diameter_spread: 0.95}", "particles.diameter_spread", "[0, 0.9]");
+  expect_error("particles: {diameter_spread: '0.3'}", "particles.diameter_spread");
+  EXPECT_NO_THROW(parse("container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.2}"));
+  expect_error("container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.3}", "container.diameter",
+               "largest particle (0.0026 m)");
+  // d_max = 2.6 mm, skin 0.4 mm: a box needs sides above 6 mm; 5.6 mm is enough for equal spheres.
+  EXPECT_NO_THROW(parse("container: {side: periodic, box: [0.0056, 0.0056]}"));
+  expect_error("container: {side: periodic, box: [0.0056, 0.0056]}\nparticles: {diameter_spread: 0.3}",
+               "container.box");
+}
+
 // Each mode's bound counts its damping: velocity Verlet with the dashpot on the half-step velocity is stable
 // for omega dt < 2 (sqrt(1 + zeta^2) - zeta) (docs/physics.md §3), the expected values below are that formula
 // written out from the scales' stiffness and the law's parameters. Without it the paper's limit was 2/omega =
