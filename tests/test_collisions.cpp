@@ -253,6 +253,50 @@ TEST(V3_WallImpact, RestitutionAndContactTime) {
   EXPECT_NEAR(c.restitution, 1.0, 1e-4);
 }
 
+// Unequal spheres (radii R and 2 R, one density): a head-on collision takes the pair's own R* = R_1 R_2 /
+// (R_1 + R_2) = 2R/3 and m* = m_1 m_2 / (m_1 + m_2) = 8m/9 (m = m_1, m_2 = 8 m), here written out, in the
+// Hertz constant, the contact time and the damping. Elastic: the contact time is the two-body ODE's with
+// those (tolerance 1e-3 as V1: dt = t_c/200), and the velocities after are the elastic collision's,
+// u_1 = ((m_1 - m_2) v_1 + 2 m_2 v_2)/(m_1 + m_2) and likewise u_2 (1e-4 of the relative speed: V1's
+// restitution bound); momentum is conserved to round-off (Newton's third law in the pair force). With the
+// paper's damping (A = 2e-5 s, prefactor 3/2) the restitution is Mueller-Poeschel's for that m* and k_H
+// (1%, V2's tolerance). Equal spheres of radius R (R/2, m/2) have a t_c 16% shorter: 1/((16/9)^0.4 (4/3)^-0.2).
+TEST(V1_ElasticCollision, UnequalSpheresUseThePairsReducedRadiusAndMass) {
+  const double r1 = kRadius, r2 = 2 * kRadius;
+  const double m1 = sphere_mass(r1), m2 = sphere_mass(r2);
+  const double radius_eff = 2.0 * kRadius / 3.0, mass_eff = 8.0 / 9.0 * m1;
+  for (const double damping : {0.0, 2e-5}) {
+    SystemSettings s = test::free_space_settings();
+    s.contact.dissipation_time_s = damping;
+    const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), radius_eff);
+    const double v = 1.0;  // relative approach speed
+    const OdeResult ode = integrate_contact_ode(mass_eff, k, damping, 1.5, v);
+    s.dt_s = ode.contact_time_s / 200;
+    System sys(s);
+    const double gap0 = 5 * v * s.dt_s;
+    // Centre-of-mass frame: v_1 m_1 + v_2 m_2 = 0, v_1 - v_2 = v.
+    const double v1 = v * m2 / (m1 + m2), v2 = -v * m1 / (m1 + m2);
+    sys.add_particle(Vec3(-r1 - gap0 / 2, 0, 0), Vec3(v1, 0, 0), Vec3::Zero(), r1, test::kDensity);
+    sys.add_particle(Vec3(r2 + gap0 / 2, 0, 0), Vec3(v2, 0, 0), Vec3::Zero(), r2, test::kDensity);
+    const Particles& p = sys.particles();
+    ASSERT_NEAR(p.mass[1] / p.mass[0], 8.0, 1e-12);
+    const Collision c = run_collision(
+        sys, [&] { return (p.position[1] - p.position[0]).norm() - r1 - r2; },
+        [&] { return p.velocity[0].x() - p.velocity[1].x(); }, ode.contact_time_s);
+    SCOPED_TRACE("dissipation_time = " + std::to_string(damping));
+    const double momentum = m1 * p.velocity[0].x() + m2 * p.velocity[1].x();
+    EXPECT_NEAR(momentum / (m1 * v1), 0.0, 1e-12);
+    EXPECT_NEAR(c.contact_time_s / ode.contact_time_s, 1.0, damping > 0 ? 5e-3 : 1e-3);
+    if (damping == 0) {
+      EXPECT_NEAR(c.contact_time_s / hertz_collision_time(mass_eff, k, v), 1.0, 1e-3);
+      EXPECT_NEAR((p.velocity[0].x() - ((m1 - m2) * v1 + 2 * m2 * v2) / (m1 + m2)) / v, 0.0, 1e-4);
+      EXPECT_NEAR((p.velocity[1].x() - ((m2 - m1) * v2 + 2 * m1 * v1) / (m1 + m2)) / v, 0.0, 1e-4);
+    } else {
+      EXPECT_NEAR(c.restitution / test::mueller_poeschel_restitution(v, damping, 1.5, k, mass_eff), 1.0, 0.01);
+    }
+  }
+}
+
 // V4. A sphere put on the floor (touching, at rest) settles, with damping, at delta = (m g / k_H,wall)^{2/3}
 // and the floor carries m g. Velocity Verlet's fixed point is the exact force balance, and after 0.3 s the
 // initial oscillation (damping time ~4 ms) has decayed by far more than e^-50, so the tolerance is 1e-6

@@ -295,5 +295,10 @@ inline std::vector<std::string> cylinder_overrides() {
   return sets(concat({"container.diameter=0.016", "feeding.particles=2400", "feeding.batches=5"}, at_rest_settle()));
 }
 inline std::string cylinder_run() { return cached_run("cylinder-small", kCylinderScene, cylinder_overrides()); }
+// The same small silo with polydisperse spheres: diameters uniform in d (1 +- 0.3) (particles.diameter_spread).
+inline std::string polydisperse_cylinder_run() {
+  return cached_run("cylinder-small-poly", kCylinderScene,
+                    concat(cylinder_overrides(), sets({"particles.diameter_spread=0.3"})));
+}
 
 }  // namespace protocol_test

@@ -206,8 +206,8 @@ TEST(V11CylinderBalance, BottomPlusWallEqualsWeight) {
 // with f_wall,z,i the upward side-wall force on sphere i and F_i its net contact force: the weight above minus
 // the wall friction above (docs/physics.md V12 in its exact plane form), plus the rest residual R. So
 //     A h sigma_zz(slab) = sum_i (m_i g - f_wall,z,i) clamp(z_i - a, 0, h) + int R.
-TEST(V12SlabBalance, BranchSlabsCarryWeightMinusWallFrictionAbove) {
-  const RunData r = read_run(cylinder_run());
+void expect_branch_slabs_carry_weight_minus_wall_friction_above(const std::string& path) {
+  const RunData r = read_run(path);
   const dem::Snapshot& s = r.snapshot;
   const double d = r.scene.particle_diameter_m, g = gravity(r);
   const double h = 0.5 * d;  // thin slabs: many planes tested
@@ -250,6 +250,38 @@ TEST(V12SlabBalance, BranchSlabsCarryWeightMinusWallFrictionAbove) {
   std::cout << "V12: " << compared << " slabs; worst exact-identity error " << worst_exact
             << " of the weight above, worst rest residual " << worst_rest << "\n";
   EXPECT_GE(compared, 60);
+}
+
+TEST(V12SlabBalance, BranchSlabsCarryWeightMinusWallFrictionAbove) {
+  expect_branch_slabs_carry_weight_minus_wall_friction_above(cylinder_run());
+}
+
+// The same balance for a polydisperse packing (diameters d (1 +- 0.3)): each sphere's own mass in the weight,
+// its own radius in the branch vectors (x_j = x_i + (R_i + R_j - delta) n) and the volume it puts in each slab.
+// The same tolerances: the identity is exact whatever the sizes, and the rest residual is bounded by the same
+// settle criterion. The sizes really differ in the run (checked), so this is not the monodisperse test again.
+TEST(V12SlabBalance, PolydisperseBranchSlabsCarryWeightMinusWallFrictionAbove) {
+  const std::string path = polydisperse_cylinder_run();
+  const RunData r = read_run(path);
+  const auto [lo, hi] = std::minmax_element(r.snapshot.radius.begin(), r.snapshot.radius.end());
+  const double d = r.scene.particle_diameter_m;
+  EXPECT_LT(2 * *lo, 0.75 * d);
+  EXPECT_GT(2 * *hi, 1.25 * d);
+  expect_branch_slabs_carry_weight_minus_wall_friction_above(path);
+  // V11 for it: floor and wall carry the weight of every batch (1e-3, V11's tolerance).
+  const auto bottom = read_doubles(path, "batches", "bottom_force_z_N");
+  const auto wall = read_doubles(path, "batches", "wall_force_z_N");
+  const auto mass = read_doubles(path, "batches", "mass_kg");
+  for (std::size_t b = 0; b < bottom.size(); ++b)
+    EXPECT_NEAR(bottom[b] + wall[b], mass[b] * gravity(r), 1e-3 * mass[b] * gravity(r)) << "batch " << b;
+  // The slabs' packing fraction integrates to the spheres' volume above the floor (exact partial-sphere
+  // volumes; only the static floor overlaps, ~1e-4 R deep, lie below z = 0: 1e-5 of the volume).
+  const dem::SlabProfile prof =
+      dem::stress_profile(r.snapshot, 3 * d, dem::free_surface(r.snapshot, d), dem::SlabAssignment::Branch);
+  double phi_volume = 0, volume = 0;
+  for (double phi : prof.packing_fraction) phi_volume += phi * 3 * d * r.snapshot.container.cross_section_m2();
+  for (double rad : r.snapshot.radius) volume += 4.0 / 3.0 * M_PI * rad * rad * rad;
+  EXPECT_NEAR(phi_volume / volume, 1.0, 1e-5);
 }
 
 // The slab-difference form of docs/physics.md V12 with the run's own 3 d slabs (/profile/branch):
