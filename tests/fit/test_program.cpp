@@ -135,6 +135,22 @@ TEST_F(ProgramCase, DisagreeingRepeatsNameTheAttributeAndBothValues) {
       << r.standard_error;
 }
 
+// The case's lengths are in units of the particle diameter d (lambda/d, D/d): repeats of another d are
+// refused like any other parameter, naming it (they were pooled and reported in the first run's d).
+TEST_F(ProgramCase, RepeatsOfAnotherParticleDiameterAreRefused) {
+  RunFileSpec other = spec;
+  other.seed = 5;
+  other.silo.particle_diameter_m = 1e-3;
+  const std::string path = write_run(dir, "other_diameter", other);
+  const auto r = synthetic::run_program({"case", "--name", "mixed_d", "--out", dir + "/out", runs[0], path});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": attribute 'particle_diameter_m' on '/material' is 0.001, but 0.002 in " +
+                                  runs[0]),
+            std::string::npos)
+      << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/mixed_d.json"));
+}
+
 // A bad number for an option is a usage error (exit 2) saying what was expected, with its unit; not CLI11's
 // "not in range 0.000000 to 1797693..." (DBL_MAX in full), and "nan" is not taken for the default.
 TEST_F(ProgramCase, BadNumericOptionsSayWhatIsExpected) {
