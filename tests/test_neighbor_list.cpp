@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 #include <utility>
@@ -229,6 +230,45 @@ TEST(NeighborList, HistoriesSurviveRebuilds) {
   EXPECT_GT(survived, 100u);
   EXPECT_GT(fresh, 0u);
   EXPECT_LT(survived, before.size());  // some pairs left the list, so the merge had gaps to skip
+}
+
+// Container::wrap maps into the half-open box [-L/2, L/2) (System wraps at each rebuild; docs/scene.md), also
+// within an ulp of an edge, where the rounding of x/L + 1/2 missed by one period: at the study's L = 0.04 m,
+// x = 0.02 m - 1 ulp (inside) went to -0.02 m - 1 ulp (outside), and a position just below -L/2 was left
+// there. Exact checks: a position inside the box comes back bit for bit; one outside comes back inside, moved
+// by a whole number of periods (to 1e-15 L: the shift by k L rounds, |x| <= 3 L here).
+TEST(Container, WrapMapsIntoTheHalfOpenBoxAtItsEdges) {
+  for (const double L : {0.04, 0.006, 0.0172, 0.01, 0.025, 0.015}) {
+    Container c;
+    c.side = SideWall::Periodic;
+    c.set_period(Vec3(L, L, 0));
+    std::vector<double> xs;
+    for (const double edge : {0.5 * L, -0.5 * L, 1.5 * L, -1.5 * L, 2.5 * L, -2.5 * L})
+      for (const double toward : {-1.0, 1.0}) {
+        double x = edge;
+        for (int k = 0; k < 64; ++k, x = std::nextafter(x, toward * 1.0)) xs.push_back(x);
+      }
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-3 * L, 3 * L);
+    for (int k = 0; k < 1000; ++k) xs.push_back(u(rng));
+    for (const double x : xs) {
+      const Vec3 w = c.wrap(Vec3(x, -x, 0.25));
+      for (int a = 0; a < 2; ++a) {
+        const double in = a == 0 ? x : -x;
+        ASSERT_GE(w[a], -0.5 * L) << "L = " << L << ", x = " << in;
+        ASSERT_LT(w[a], 0.5 * L) << "L = " << L << ", x = " << in;
+        if (in >= -0.5 * L && in < 0.5 * L) {
+          EXPECT_EQ(w[a], in) << "L = " << L << ": a position inside the box was moved";
+        } else {
+          const double periods = (in - w[a]) / L;
+          EXPECT_NEAR(periods, std::round(periods), 1e-15 * 4) << "L = " << L << ", x = " << in;
+          EXPECT_NE(std::round(periods), 0.0);
+        }
+      }
+      EXPECT_EQ(w.z(), 0.25);  // not periodic in z
+      EXPECT_EQ(c.wrap(w), w);
+    }
+  }
 }
 
 }  // namespace

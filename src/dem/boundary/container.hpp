@@ -41,10 +41,19 @@ struct Container {
     return d;
   }
 
-  // Maps a position into the primary periodic box [-L/2, L/2) along the periodic directions.
+  // Maps a position into the primary periodic box [-L/2, L/2) along the periodic directions. The rounding of
+  // x/L + 1/2 can miss by one period within an ulp of an edge (L = 0.04 m: x = 0.02 - 3.5e-18 m went to
+  // -0.02 - 3.5e-18 m, outside; x just below -L/2 stayed there), so the result is corrected by one period
+  // where it fell outside: that shift is exact there (Sterbenz: |x| lies between L/2 and 2 L) and lands
+  // inside, and it leaves every position the formula already placed inside as it was.
   Vec3 wrap(Vec3 x) const {
     for (int a = 0; a < 3; ++a)
-      if (period_m[a] > 0) x[a] -= period_m[a] * std::floor(x[a] * inverse_period[a] + 0.5);
+      if (period_m[a] > 0) {
+        const double half = 0.5 * period_m[a];
+        x[a] -= period_m[a] * std::floor(x[a] * inverse_period[a] + 0.5);
+        if (x[a] >= half) x[a] -= period_m[a];
+        else if (x[a] < -half) x[a] += period_m[a];
+      }
     return x;
   }
 };
