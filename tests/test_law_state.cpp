@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <random>
+#include <unistd.h>
 #include <string>
 
 #include "dem_test_support.hpp"
@@ -200,6 +201,89 @@ TEST(LawState, BothSlotsSurviveACheckpointRoundTrip) {
     EXPECT_NE(std::string(e.what()).find("tangential_displacement"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
+}
+
+// The same round trip in a periodic box, taken while the state straddles a wrap: System wraps the positions
+// only at a rebuild, so the checkpoint is written between two rebuilds at a step where a particle has drifted
+// past x = L/2 (its stored position lies outside the box) and contacts act through the boundary (their
+// minimum image is not the raw difference). The resumed System must rebuild at the same steps, wrap the same
+// positions and so step to the same bits as the uninterrupted one (what `dem run --resume` relies on, tested
+// end to end only for the cylinder). The paper's law (Mindlin friction, rolling friction) with histories.
+TEST(Checkpoint, APeriodicRoundTripAcrossAWrapStepsToTheSameBits) {
+  SystemSettings s;
+  s.gravity_m_s2 = Vec3::Zero();
+  s.container.floor = false;
+  s.container.side = SideWall::Periodic;
+  const double a = 2 * kRadius - 2e-6;  // lattice spacing: every neighbour pressed 2 um
+  const int per_side = 4;
+  s.container.set_period(Vec3(per_side * a, per_side * a, 0));
+  const double L = per_side * a;
+  System sys(s);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < per_side; ++y)
+      for (int x = 0; x < per_side; ++x) {
+        const Vec3 velocity = Vec3(0.05, 0.02, 0) + 0.01 * Vec3(unit(rng), unit(rng), unit(rng));
+        sys.add_particle(Vec3((x + 0.5) * a - 0.5 * L, (y + 0.5) * a - 0.5 * L, z * a) +
+                             0.5e-6 * Vec3(unit(rng), unit(rng), unit(rng)),
+                         velocity, 10.0 * Vec3(unit(rng), unit(rng), unit(rng)), kRadius, test::kDensity);
+      }
+  sys.prepare();
+  // The first particle outside the box in x or y, or -1.
+  auto outside = [&](const System& q) {
+    for (std::size_t i = 0; i < q.particles().size(); ++i) {
+      const Vec3& x = q.particles().position[i];
+      if (x.x() >= 0.5 * L || x.y() >= 0.5 * L) return static_cast<long>(i);
+    }
+    return -1L;
+  };
+  auto contacts_through_the_boundary = [&](const System& q) {
+    const NeighborList& nl = q.neighbors();
+    std::size_t n = 0;
+    for (std::uint32_t i = 0; i + 1 < nl.row_start.size(); ++i)
+      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+        const Vec3 raw = q.particles().position[nl.partner[k]] - q.particles().position[i];
+        n += q.pair_forces().in_contact[k] && (raw - q.container().minimum_image(raw)).norm() > 0.5 * L;
+      }
+    return n;
+  };
+  // Step until a particle has left the box since the last rebuild.
+  int steps = 0;
+  while (outside(sys) < 0 && steps < 4000) sys.step(), ++steps;
+  const long crossed = outside(sys);
+  ASSERT_GE(crossed, 0) << "no particle drifted past the edge";
+  const double crossed_at = sys.particles().position[static_cast<std::size_t>(crossed)].x();
+  ASSERT_GT(contacts_through_the_boundary(sys), 10u);
+  ASSERT_TRUE(any_nonzero_slot(sys.neighbors().history, 0));
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("test_periodic_checkpoint-" + std::to_string(::getpid()) + ".h5")).string();
+  {
+    h5::File f(path, h5::Mode::Truncate);
+    h5::Group root = f.root();
+    write_system_state(root, sys);
+  }
+  System resumed(s);
+  {
+    h5::File f(path, h5::Mode::Read);
+    read_system_state(f.root(), resumed);
+  }
+  std::filesystem::remove(path);
+  resumed.set_clock(sys.time_s(), sys.step_count());
+  const std::size_t builds = sys.neighbors().builds(), resumed_builds = resumed.neighbors().builds();
+  for (int k = 0; k < 400; ++k) sys.step(), resumed.step();
+  EXPECT_GT(sys.neighbors().builds(), builds + 1);  // rebuilt after the checkpoint, more than once
+  // and wrapped there: the particle that had crossed x = L/2 or y = L/2 lies inside again
+  const Vec3& now = sys.particles().position[static_cast<std::size_t>(crossed)];
+  EXPECT_TRUE(now.x() < 0.5 * L && now.y() < 0.5 * L) << now.transpose() << " (was at x = " << crossed_at << ")";
+  EXPECT_EQ(resumed.neighbors().builds() - resumed_builds, sys.neighbors().builds() - builds);
+  for (std::size_t i = 0; i < sys.particles().size(); ++i) {
+    EXPECT_EQ(sys.particles().position[i], resumed.particles().position[i]) << "particle " << i;
+    EXPECT_EQ(sys.particles().velocity[i], resumed.particles().velocity[i]) << "particle " << i;
+    EXPECT_EQ(sys.particles().angular_velocity[i], resumed.particles().angular_velocity[i]) << "particle " << i;
+  }
+  EXPECT_EQ(sys.neighbors().partner, resumed.neighbors().partner);
+  EXPECT_EQ(sys.neighbors().history.values(), resumed.neighbors().history.values());
 }
 
 // ---------------------------------------------------------------- the registry
