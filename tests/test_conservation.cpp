@@ -75,6 +75,45 @@ TEST(Conservation, MomentumOfACollidingCloud) {
   EXPECT_LT((sys.total_momentum() - p0).norm(), 1e-12 * scale);
 }
 
+// The same in a box periodic in x, y and z (no wall: nothing outside the particles exerts a force, so the
+// total momentum is a constant of the exact dynamics). The cloud is centred on a corner of the box, so that
+// it is cut by all three pairs of sides: the contacts through a boundary take their force from the minimum
+// image, which must enter i and j with opposite signs as in open space, and the positions are wrapped at
+// the rebuilds (a shift by a period changes no velocity). Tolerance as above.
+TEST(Conservation, MomentumOfACollidingCloudInAPeriodicBox) {
+  SystemSettings s;  // paper law: viscoelastic damping, Mindlin friction, rolling friction
+  s.gravity_m_s2 = Vec3::Zero();
+  s.container = Container{};
+  s.container.side = SideWall::Periodic;
+  const double L = 6 * 2.15 * kRadius;  // the lattice's own period: no gap at the sides
+  s.container.set_period(Vec3(L, L, L));
+  s.dt_s = 2e-6;
+  System sys(s);
+  add_cloud(sys, 6, Vec3::Constant(0.5 * L), 0.5, 200.0, 4);
+  sys.prepare();
+  double scale = 0;
+  for (std::size_t i = 0; i < sys.particles().size(); ++i)
+    scale += sys.particles().mass[i] * sys.particles().velocity[i].norm();
+  const Vec3 p0 = sys.total_momentum();
+  const std::size_t builds = sys.neighbors().builds();
+  std::size_t max_through = 0;
+  for (int k = 0; k < 2000; ++k) {
+    sys.step();
+    if (k % 100 != 0) continue;
+    const NeighborList& nl = sys.neighbors();
+    std::size_t through = 0;
+    for (std::uint32_t i = 0; i + 1 < nl.row_start.size(); ++i)
+      for (std::uint32_t q = nl.row_start[i]; q < nl.row_start[i + 1]; ++q) {
+        const Vec3 raw = sys.particles().position[nl.partner[q]] - sys.particles().position[i];
+        through += sys.pair_forces().in_contact[q] && (raw - s.container.minimum_image(raw)).norm() > 0.5 * L;
+      }
+    max_through = std::max(max_through, through);
+  }
+  EXPECT_GT(max_through, 20u) << "no contacts through the periodic sides";
+  EXPECT_GT(sys.neighbors().builds(), builds + 1);
+  EXPECT_LT((sys.total_momentum() - p0).norm(), 1e-12 * scale);
+}
+
 // Energy with damping, friction and rolling friction off: E_kin + E_Hertz is conserved by the exact
 // dynamics. Velocity Verlet does not conserve it exactly while contacts are closed: its error oscillates
 // with amplitude ~ (omega dt)^2/8 per contact, with omega ~ pi/t_c. At dt = 2e-6 s and t_c >= 2e-4 s
