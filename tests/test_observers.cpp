@@ -19,6 +19,8 @@
 #include "h5file.hpp"
 #include "io/measurements.hpp"
 #include "observe/measure.hpp"
+#include "observe/snapshot.hpp"
+#include "step/system.hpp"
 
 namespace {
 
@@ -203,6 +205,89 @@ TEST(MeasurementGroups, WhatIsWrittenIsWhatTheObserverReturned) {
   EXPECT_EQ(band0.attribute_double("depth_top_m"), m.statistics.interior_bands[0].depth_top_m);
   EXPECT_EQ(stats.open_group("side_wall").attribute_double("mean_normal_force_N"), 6.0);
   std::filesystem::remove(path);
+}
+
+// The Love-Weber stress of one pressed pair whose branch crosses the periodic sides x = L/2 and y = L/2 (the
+// pair straddles a corner of the box, with its branch tilted out of the plane): the tensor is
+// f (2R - delta) n n^T / V, with the branch of the minimum image, |l| = 2R - delta, not the raw difference of
+// the stored (wrapped) centres, which is about L long. f = (4/3) E* sqrt(R/2) delta^{3/2} (Hertz; the pair is
+// at rest and frictionless, so no damping or tangential force). The same pair in the middle of the box must
+// give the same tensor. Both slab assignments and each particle's own stress, f (R - delta/2) n n^T / V_p.
+// Tolerance 1e-9 relative: the wrap shifts the centres by a period, rounding delta (4 um) by ~1e-18 m.
+// (The per-particle stress also failed in the middle of the box: particle_stress symmetrised in place, and
+// Eigen's element-wise evaluation of m = m + m^T read the upper triangle's partners already overwritten.)
+TEST(LoveWeberStress, ABranchThroughThePeriodicSidesIsTheMinimumImage) {
+  const double R = 1e-3, delta = 4e-6, L = 0.01;
+  const dem::Vec3 n(0.8, 0.36, 0.48);  // unit: 0.64 + 0.1296 + 0.2304
+  auto measure = [&](const dem::Vec3& midpoint) {
+    dem::SystemSettings s;
+    s.gravity_m_s2 = dem::Vec3::Zero();
+    s.container = dem::Container{};
+    s.container.side = dem::SideWall::Periodic;
+    s.container.set_period(dem::Vec3(L, L, 0));
+    s.contact.dissipation_time_s = 0;
+    s.contact.rolling = "none";
+    s.particle_material.sliding_friction = 0;
+    s.particle_material.rolling_friction_m = 0;
+    s.wall_material = s.particle_material;
+    dem::System sys(s);
+    sys.add_particle(midpoint - (R - 0.5 * delta) * n, dem::Vec3::Zero(), dem::Vec3::Zero(), R, 2500);
+    sys.add_particle(midpoint + (R - 0.5 * delta) * n, dem::Vec3::Zero(), dem::Vec3::Zero(), R, 2500);
+    sys.prepare();
+    const dem::Snapshot snap = dem::take_snapshot(sys);
+    EXPECT_EQ(snap.contacts.size(), 1u);
+    const double f = 4.0 / 3.0 * sys.particle_particle().effective_modulus_Pa * std::sqrt(0.5 * R) * std::pow(delta, 1.5);
+    const double h = 1.01 * dem::max_particle_top(snap);
+    const Eigen::Matrix3d expected = f * (2 * R - delta) * n * n.transpose() / (L * L * h);
+    const double scale = expected.norm();
+    for (dem::SlabAssignment a : {dem::SlabAssignment::Centre, dem::SlabAssignment::Branch}) {
+      const dem::SlabProfile p = dem::stress_profile(snap, h, dem::Surface{}, a);
+      EXPECT_EQ(p.sigma_zz.size(), 1u);
+      Eigen::Matrix3d got;
+      got << p.sigma_xx[0], p.sigma_xy[0], p.sigma_xz[0], p.sigma_xy[0], p.sigma_yy[0], p.sigma_yz[0], p.sigma_xz[0],
+          p.sigma_yz[0], p.sigma_zz[0];
+      EXPECT_LT((got - expected).norm(), 1e-9 * scale)
+          << (a == dem::SlabAssignment::Centre ? "centre" : "branch") << " at " << midpoint.transpose() << "\n" << got;
+    }
+    const Eigen::Matrix3d own = f * (R - 0.5 * delta) * n * n.transpose() / (4.0 / 3.0 * M_PI * R * R * R);
+    const std::vector<Eigen::Matrix3d> per_particle = dem::particle_stress(snap);
+    for (const Eigen::Matrix3d& m : per_particle) EXPECT_LT((m - own).norm(), 1e-9 * own.norm()) << m;
+    return snap;
+  };
+  const dem::Snapshot corner = measure(dem::Vec3(0.5 * L, 0.5 * L, 3 * R));
+  // The pair really lies across the corner: its stored centres are about a box side apart in x and y.
+  EXPECT_GT(std::abs(corner.position[1].x() - corner.position[0].x()), 0.5 * L);
+  EXPECT_GT(std::abs(corner.position[1].y() - corner.position[0].y()), 0.5 * L);
+  measure(dem::Vec3(0, 0, 3 * R));
+}
+
+// The particle stress is the symmetric part of sum_c f_c (x) (r_i - x_c) over the particle's volume
+// (docs/run-file.md, /particles/stress_Pa), for a contact force with a tangential part (so the sum itself is
+// not symmetric): one sphere on the floor pushed by f = (1, -2, 3) N at the point below it, branch
+// l = r_i - x_c = (0, 0, R). Expected sym(f l^T)/V written out: the xz and yz entries are f_x R/2 and f_y R/2,
+// the zz entry f_z R, the rest zero. Exact up to the rounding of a few products: 1e-12 relative.
+TEST(ParticleStress, IsTheSymmetricPartOverTheParticlesVolume) {
+  const double R = 0.5e-3;
+  dem::Snapshot s;
+  s.container.floor = true;
+  s.position = {dem::Vec3(1e-3, 2e-3, R)};
+  s.radius = {R};
+  dem::ContactRecord c;
+  c.i = 0;
+  c.j = dem::ContactRecord::kFloor;
+  c.point = dem::Vec3(1e-3, 2e-3, 0);
+  c.force = dem::Vec3(1, -2, 3);
+  c.normal = dem::Vec3(0, 0, -1);
+  c.normal_force_N = 3;
+  s.contacts.push_back(c);
+  const double volume = 4.0 / 3.0 * M_PI * R * R * R;
+  Eigen::Matrix3d expected = Eigen::Matrix3d::Zero();
+  expected(0, 2) = expected(2, 0) = 0.5 * 1 * R / volume;
+  expected(1, 2) = expected(2, 1) = 0.5 * -2 * R / volume;
+  expected(2, 2) = 3 * R / volume;
+  const std::vector<Eigen::Matrix3d> got = dem::particle_stress(s);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_LT((got[0] - expected).norm(), 1e-12 * expected.norm()) << got[0];
 }
 
 }  // namespace

@@ -269,7 +269,10 @@ std::vector<Eigen::Matrix3d> particle_stress(const Snapshot& s) {
   }
   for (std::size_t i = 0; i < stress.size(); ++i) {
     const double volume = 4.0 / 3.0 * M_PI * s.radius[i] * s.radius[i] * s.radius[i];
-    stress[i] = 0.5 * (stress[i] + stress[i].transpose()) / volume;
+    // From a copy: Eigen evaluates "m = m + m.transpose()" in place, element by element, so the upper
+    // triangle was summed with the lower one already overwritten (sigma_xy came out ~1e10 Pa).
+    const Eigen::Matrix3d sum = stress[i];
+    stress[i] = 0.5 * (sum + sum.transpose()) / volume;
   }
   return stress;
 }
