@@ -130,6 +130,32 @@ TEST(NeighborList, PeriodicRandomConfigurationsEqualBruteForce) {
   expect_matches_brute_force(p, c, 2e-4);
 }
 
+// Boxes below what a scene accepts (container.box > 2 (d_max + skin), docs/scene.md): sides under twice the
+// reach, under one cell (d_max + skin: the grid has a single cell along that side, so every particle is a
+// candidate of every other), and under one diameter. The list still holds each pair once, exactly the pairs
+// within reach by the minimum image (brute force), and never a particle paired with itself: the search is
+// not what the scene's bound protects (that is the physics: below 2 d a pair can touch through two images).
+TEST(NeighborList, BoxesSmallerThanTheSceneAllowsStillGiveTheMinimumImagePairs) {
+  std::mt19937_64 rng(91);
+  const double r_min = 0.8e-3, r_max = 1.2e-3, skin = 2e-4;
+  const double reach = 2 * r_max + skin;  // the cell size
+  for (const double f : {1.9, 1.01, 0.99, 0.7, 0.4}) {
+    for (const bool periodic_z : {false, true}) {
+      const double L = f * reach;
+      Container c;
+      c.side = SideWall::Periodic;
+      c.set_period(Vec3(L, 1.3 * L, periodic_z ? 0.8 * L : 0.0));
+      for (const std::size_t n : {2u, 7u, 40u}) {
+        const Particles p =
+            random_particles(rng, n, Vec3(-L, -L, 0), Vec3(L, L, periodic_z ? L : 0.01), r_min, r_max);
+        SCOPED_TRACE("side " + std::to_string(f) + " x reach, " + std::to_string(n) + " particles" +
+                     (periodic_z ? ", periodic z" : ""));
+        expect_matches_brute_force(p, c, skin);
+      }
+    }
+  }
+}
+
 // The candidate test in lanes (collect_candidates, at AVX2 and AVX-512) gives the scalar test's list: the same
 // rows and partners, element by element, at every SIMD level this CPU has (and brute force's pairs). The
 // configurations give runs of every length (one to several cells), runs that end at the last cell (the
