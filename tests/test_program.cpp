@@ -7,7 +7,8 @@
 //   * `dem profile` refuses an --out that names the run itself (by any spelling) or another run, writes its
 //     file (kind "profile") under OUT.part and renames it when complete, updates a run in place so that a
 //     failed write leaves the run as it was, refuses a profile file given as a run, a container without
-//     cross-section and a failed run (advising a smaller time step, not --resume)
+//     cross-section, particles below the floor plane z = 0 (a box periodic in z, a floor-less run) and a
+//     failed run (advising a smaller time step, not --resume)
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -633,6 +634,43 @@ TEST(DemProfile, ContainerWithoutCrossSectionIsRefused) {
       << r.err;
   EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(prof.path));
+}
+
+// The slabs are cut upward from z = 0: a box periodic in z (particles in [-Lz/2, Lz/2)) and a floor-less run
+// with particles below z = 0 had those particles left out of every slab, and the profile printed with exit 0
+// (three spheres at rest, two below z = 0: phi counted only the third). Both are refused now, naming why.
+TEST(DemProfile, ParticlesBelowTheFloorPlaneAreRefusedNotLeftOut) {
+  const fs::path scene_path = fs::current_path() / "profile_below_floor.yaml";
+  {
+    std::ofstream s(scene_path);
+    s << "gravity: [0, 0, 0]\n"
+         "time: {duration: 1.0e-4}\n"
+         "container: {floor: false, side: periodic, box: [0.01, 0.01], period_z: 0.01}\n"
+         "particles:\n  list:\n"
+         "    - {position: [0, 0, -0.003]}\n"
+         "    - {position: [0, 0, 0.003]}\n"
+         "    - {position: [0.003, 0, -0.004]}\n";
+  }
+  {
+    RunPath run("profile_periodic_z"), prof("profile_periodic_z_out");
+    run_scene(run, scene_path.string());
+    const Result r = dem({"profile", run.path, "--out", prof.path});
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("periodic in z (container.period_z = 0.01 m)"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(fs::exists(prof.path));
+  }
+  {
+    RunPath run("profile_no_floor"), prof("profile_no_floor_out");
+    run_scene(run, scene_path.string(), {"--set", "container.period_z=0"});
+    const Result r = dem({"profile", run.path, "--out", prof.path});
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("2 of the 3 particles lie below z = 0 (the lowest, particle "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("container.floor is false"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(fs::exists(prof.path));
+  }
+  fs::remove(scene_path);
 }
 
 // A blown-up run: resuming repeats the same steps (bitwise) and fails again, so the advice is a smaller step.

@@ -185,6 +185,34 @@ int profile_command(const std::string& run_path, double slab_height_m, const std
               << "per unit cross-section and cannot be computed; dem profile needs a cylinder or a periodic box\n";
     return 1;
   }
+  // The slabs are cut upward from the floor plane z = 0 (docs/physics.md §6): a sphere whose centre lies below
+  // it is in no slab. A box periodic in z holds its particles in [-Lz/2, Lz/2), so half of them were left out
+  // of every slab and its branches through z = +-Lz/2 cut, and the profile was printed with exit 0; so was one
+  // of a floor-less run whose particles fell below z = 0.
+  if (box.period_m.z() > 0) {
+    std::cerr << "dem: error: " << run_path << ": the container is periodic in z (container.period_z = "
+              << box.period_m.z() << " m), so it has no floor and its particles lie in [" << -0.5 * box.period_m.z()
+              << ", " << 0.5 * box.period_m.z() << ") m: the slabs are cut upward from the floor plane z = 0, and "
+              << "dem profile needs a packing on a floor (container.period_z: 0)\n";
+    return 1;
+  }
+  {
+    std::size_t below = 0, lowest = 0;
+    const std::vector<dem::Vec3>& x = run.snapshot.position;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i].z() < 0) {
+        if (below == 0 || x[i].z() < x[lowest].z()) lowest = i;
+        ++below;
+      }
+    if (below > 0) {
+      std::cerr << "dem: error: " << run_path << ": " << below << " of the " << x.size()
+                << " particles lie below z = 0 (the lowest, particle " << lowest << ", at z = " << x[lowest].z()
+                << " m; container.floor is " << (box.floor ? "true" : "false")
+                << "): the slabs are cut upward from the floor plane z = 0, so they would be in no slab; dem "
+                << "profile needs a packing above z = 0\n";
+      return 1;
+    }
+  }
   if (slab_height_m <= 0) slab_height_m = run.scene.measure.slab_height_m;
   const dem::PackingMeasurements measured =
       dem::packing_measurements(run.snapshot, slab_height_m, run.scene.particle_diameter_m);
