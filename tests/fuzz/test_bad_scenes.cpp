@@ -63,6 +63,28 @@ INSTANTIATE_TEST_SUITE_P(
                  {"container.diameter", "larger than the largest particle"}},
         BadScene{"periodic_box_too_small", "container: {side: periodic, box: [0.003, 0.04]}\n",
                  {"container.box", "larger than"}},
+        // A user changing the periodic box (docs/scene.md: container.box, two numbers > 2 (d_max + skin)).
+        BadScene{"periodic_box_side_zero", "container: {side: periodic, box: [0, 0.04]}\n",
+                 {"'container.box[0]'", "got '0'", "> 0"}},
+        BadScene{"periodic_box_side_negative", "container: {side: periodic, box: [0.04, -0.04]}\n",
+                 {"'container.box[1]'", "-0.04", "> 0"}},
+        BadScene{"periodic_box_side_not_a_number", "container: {side: periodic, box: [wide, 0.04]}\n",
+                 {"'container.box[0]'", "wide", "> 0"}},
+        // .inf is > 0: the message said "expected a number > 0"; it must say finite.
+        BadScene{"periodic_box_side_inf", "container: {side: periodic, box: [0.04, .inf]}\n",
+                 {"'container.box[1]'", ".inf", "finite"}},
+        BadScene{"periodic_box_one_number", "container: {side: periodic, box: 0.04}\n",
+                 {"'container.box'", "0.04", "a list of numbers"}},
+        BadScene{"periodic_box_three_sides", "container: {side: periodic, box: [0.04, 0.04, 0.04]}\n",
+                 {"'container.box'", "3 values", "two box sides"}},
+        BadScene{"periodic_box_missing", "container: {side: periodic}\n", {"'container.box'", "two box sides"}},
+        // A cylinder's key in a periodic scene is refused as such, whatever its value (a non-number was told to
+        // be a number > 0).
+        BadScene{"periodic_with_a_cylinder_diameter", "container: {side: periodic, box: [0.04, 0.04], diameter: 0.02}\n",
+                 {"'container.diameter'", "no diameter unless container.side is cylinder", "periodic"}},
+        BadScene{"periodic_with_a_bad_cylinder_diameter",
+                 "container: {side: periodic, box: [0.04, 0.04], diameter: wide}\n",
+                 {"'container.diameter'", "wide", "no diameter unless container.side is cylinder"}},
         BadScene{"more_batches_than_particles",
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 3, batches: 5}\n",
                  {"feeding.batches", "at most feeding.particles"}},

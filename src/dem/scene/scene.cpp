@@ -119,7 +119,8 @@ void read_container(MapReader c, Scene& s, double max_radius) {
       c.fail("diameter", fmt(d), "a diameter larger than the largest particle (" + fmt(2 * max_radius) + " m)");
     box.cylinder_radius_m = 0.5 * d;
   } else if (c.has("diameter")) {
-    c.fail("diameter", fmt(c.number("diameter", 0, positive(), "m")), "no diameter unless container.side is cylinder");
+    // Refused for what it is, whatever its value ("diameter: abc" with a periodic side was told to be a number).
+    c.fail("diameter", c.value_text("diameter"), "no diameter unless container.side is cylinder (it is " + side + ")");
   }
   if (side == "periodic") {
     box.side = SideWall::Periodic;

@@ -192,8 +192,12 @@ std::vector<double> MapReader::numbers(const std::string& key, const NumberRule&
   if (!n.IsSequence()) fail(key, yaml_value_text(n), expected);
   for (std::size_t k = 0; k < n.size(); ++k) {
     double x = 0;
-    if (!parse_double(n[k], x) || !std::isfinite(x) || !rule.ok(x))
-      fail(key + "[" + std::to_string(k) + "]", typed_value_text(n[k]), rule.expected + " (" + unit + ")");
+    // As required_number: an infinite or NaN element is told it must be finite ("expected a number > 0" for
+    // .inf, which is > 0, said nothing).
+    const std::string element = key + "[" + std::to_string(k) + "]";
+    if (!parse_double(n[k], x)) fail(element, typed_value_text(n[k]), rule.expected + " (" + unit + ")");
+    if (!std::isfinite(x)) fail(element, yaml_value_text(n[k]), "a finite number (" + unit + ")");
+    if (!rule.ok(x)) fail(element, typed_value_text(n[k]), rule.expected + " (" + unit + ")");
     out.push_back(x);
   }
   return out;
