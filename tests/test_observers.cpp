@@ -248,6 +248,8 @@ TEST(LoveWeberStress, ABranchThroughThePeriodicSidesIsTheMinimumImage) {
           p.sigma_yz[0], p.sigma_zz[0];
       EXPECT_LT((got - expected).norm(), 1e-9 * scale)
           << (a == dem::SlabAssignment::Centre ? "centre" : "branch") << " at " << midpoint.transpose() << "\n" << got;
+      // Both spheres lie wholly inside the slab, each cut by the periodic sides: counted whole, over L^2 h.
+      EXPECT_NEAR(p.packing_fraction[0], 2 * (4.0 / 3.0 * M_PI * R * R * R) / (L * L * h), 1e-12);
     }
     const Eigen::Matrix3d own = f * (R - 0.5 * delta) * n * n.transpose() / (4.0 / 3.0 * M_PI * R * R * R);
     const std::vector<Eigen::Matrix3d> per_particle = dem::particle_stress(snap);
