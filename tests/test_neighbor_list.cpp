@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 #include <utility>
@@ -129,6 +130,32 @@ TEST(NeighborList, PeriodicRandomConfigurationsEqualBruteForce) {
   expect_matches_brute_force(p, c, 2e-4);
 }
 
+// Boxes below what a scene accepts (container.box > 2 (d_max + skin), docs/scene.md): sides under twice the
+// reach, under one cell (d_max + skin: the grid has a single cell along that side, so every particle is a
+// candidate of every other), and under one diameter. The list still holds each pair once, exactly the pairs
+// within reach by the minimum image (brute force), and never a particle paired with itself: the search is
+// not what the scene's bound protects (that is the physics: below 2 d a pair can touch through two images).
+TEST(NeighborList, BoxesSmallerThanTheSceneAllowsStillGiveTheMinimumImagePairs) {
+  std::mt19937_64 rng(91);
+  const double r_min = 0.8e-3, r_max = 1.2e-3, skin = 2e-4;
+  const double reach = 2 * r_max + skin;  // the cell size
+  for (const double f : {1.9, 1.01, 0.99, 0.7, 0.4}) {
+    for (const bool periodic_z : {false, true}) {
+      const double L = f * reach;
+      Container c;
+      c.side = SideWall::Periodic;
+      c.set_period(Vec3(L, 1.3 * L, periodic_z ? 0.8 * L : 0.0));
+      for (const std::size_t n : {2u, 7u, 40u}) {
+        const Particles p =
+            random_particles(rng, n, Vec3(-L, -L, 0), Vec3(L, L, periodic_z ? L : 0.01), r_min, r_max);
+        SCOPED_TRACE("side " + std::to_string(f) + " x reach, " + std::to_string(n) + " particles" +
+                     (periodic_z ? ", periodic z" : ""));
+        expect_matches_brute_force(p, c, skin);
+      }
+    }
+  }
+}
+
 // The candidate test in lanes (collect_candidates, at AVX2 and AVX-512) gives the scalar test's list: the same
 // rows and partners, element by element, at every SIMD level this CPU has (and brute force's pairs). The
 // configurations give runs of every length (one to several cells), runs that end at the last cell (the
@@ -229,6 +256,45 @@ TEST(NeighborList, HistoriesSurviveRebuilds) {
   EXPECT_GT(survived, 100u);
   EXPECT_GT(fresh, 0u);
   EXPECT_LT(survived, before.size());  // some pairs left the list, so the merge had gaps to skip
+}
+
+// Container::wrap maps into the half-open box [-L/2, L/2) (System wraps at each rebuild; docs/scene.md), also
+// within an ulp of an edge, where the rounding of x/L + 1/2 missed by one period: at the study's L = 0.04 m,
+// x = 0.02 m - 1 ulp (inside) went to -0.02 m - 1 ulp (outside), and a position just below -L/2 was left
+// there. Exact checks: a position inside the box comes back bit for bit; one outside comes back inside, moved
+// by a whole number of periods (to 1e-15 L: the shift by k L rounds, |x| <= 3 L here).
+TEST(Container, WrapMapsIntoTheHalfOpenBoxAtItsEdges) {
+  for (const double L : {0.04, 0.006, 0.0172, 0.01, 0.025, 0.015}) {
+    Container c;
+    c.side = SideWall::Periodic;
+    c.set_period(Vec3(L, L, 0));
+    std::vector<double> xs;
+    for (const double edge : {0.5 * L, -0.5 * L, 1.5 * L, -1.5 * L, 2.5 * L, -2.5 * L})
+      for (const double toward : {-1.0, 1.0}) {
+        double x = edge;
+        for (int k = 0; k < 64; ++k, x = std::nextafter(x, toward * 1.0)) xs.push_back(x);
+      }
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-3 * L, 3 * L);
+    for (int k = 0; k < 1000; ++k) xs.push_back(u(rng));
+    for (const double x : xs) {
+      const Vec3 w = c.wrap(Vec3(x, -x, 0.25));
+      for (int a = 0; a < 2; ++a) {
+        const double in = a == 0 ? x : -x;
+        ASSERT_GE(w[a], -0.5 * L) << "L = " << L << ", x = " << in;
+        ASSERT_LT(w[a], 0.5 * L) << "L = " << L << ", x = " << in;
+        if (in >= -0.5 * L && in < 0.5 * L) {
+          EXPECT_EQ(w[a], in) << "L = " << L << ": a position inside the box was moved";
+        } else {
+          const double periods = (in - w[a]) / L;
+          EXPECT_NEAR(periods, std::round(periods), 1e-15 * 4) << "L = " << L << ", x = " << in;
+          EXPECT_NE(std::round(periods), 0.0);
+        }
+      }
+      EXPECT_EQ(w.z(), 0.25);  // not periodic in z
+      EXPECT_EQ(c.wrap(w), w);
+    }
+  }
 }
 
 }  // namespace
