@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """A physical law on a fill with a frictionless side wall (walls.material.sliding_friction = 0):
 
   1. the cylinder's contact normal is horizontal (radial), so without friction the side wall exerts no

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Tables of the wall-rebound experiments (docs/physics.md §5.8) from the runs of run.sh.
 
     /usr/bin/python3 study/wall-rebound/summarise.py OUT_DIR
