@@ -16,6 +16,7 @@
 
 #include <unistd.h>
 
+#include "dem_test_support.hpp"
 #include "h5file.hpp"
 #include "io/measurements.hpp"
 #include "observe/measure.hpp"
@@ -220,16 +221,9 @@ TEST(LoveWeberStress, ABranchThroughThePeriodicSidesIsTheMinimumImage) {
   const double R = 1e-3, delta = 4e-6, L = 0.01;
   const dem::Vec3 n(0.8, 0.36, 0.48);  // unit: 0.64 + 0.1296 + 0.2304
   auto measure = [&](const dem::Vec3& midpoint) {
-    dem::SystemSettings s;
-    s.gravity_m_s2 = dem::Vec3::Zero();
-    s.container = dem::Container{};
+    dem::SystemSettings s = dem::test::free_space_settings();
     s.container.side = dem::SideWall::Periodic;
     s.container.set_period(dem::Vec3(L, L, 0));
-    s.contact.dissipation_time_s = 0;
-    s.contact.rolling = "none";
-    s.particle_material.sliding_friction = 0;
-    s.particle_material.rolling_friction_m = 0;
-    s.wall_material = s.particle_material;
     dem::System sys(s);
     sys.add_particle(midpoint - (R - 0.5 * delta) * n, dem::Vec3::Zero(), dem::Vec3::Zero(), R, 2500);
     sys.add_particle(midpoint + (R - 0.5 * delta) * n, dem::Vec3::Zero(), dem::Vec3::Zero(), R, 2500);

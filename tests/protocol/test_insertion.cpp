@@ -33,9 +33,8 @@ InsertedBatch insert_base_case_batch(std::size_t count, const std::vector<std::s
   return b;
 }
 
-TEST(Insertion, BatchDoesNotOverlapAndLiesInsideTheCylinder) {
-  const InsertedBatch b = insert_base_case_batch(3000);
-  ASSERT_EQ(b.x.size(), 3000u);
+// No two spheres overlap, and every one lies inside the cylinder and above the floor.
+void expect_no_overlap_inside_the_cylinder(const InsertedBatch& b) {
   const double R = b.scene.system.container.cylinder_radius_m;
   std::size_t overlaps = 0, outside = 0;
   for (std::size_t i = 0; i < b.x.size(); ++i) {
@@ -46,6 +45,12 @@ TEST(Insertion, BatchDoesNotOverlapAndLiesInsideTheCylinder) {
   }
   EXPECT_EQ(overlaps, 0u);
   EXPECT_EQ(outside, 0u);
+}
+
+TEST(Insertion, BatchDoesNotOverlapAndLiesInsideTheCylinder) {
+  const InsertedBatch b = insert_base_case_batch(3000);
+  ASSERT_EQ(b.x.size(), 3000u);
+  expect_no_overlap_inside_the_cylinder(b);
 }
 
 TEST(Insertion, BatchIsAddedInLayersFromTheBottom) {
@@ -85,9 +90,9 @@ TEST(Insertion, PolydisperseDiametersAreUniformInTheRangeAndDoNotOverlap) {
   const double s = 0.5;
   const InsertedBatch b = insert_base_case_batch(3000, {"particles.diameter_spread=0.5"});
   ASSERT_EQ(b.x.size(), 3000u);
-  const double d = b.scene.particle_diameter_m, R = b.scene.system.container.cylinder_radius_m;
+  const double d = b.scene.particle_diameter_m;
   double sum = 0, sum2 = 0;
-  std::size_t out_of_range = 0, overlaps = 0, outside = 0;
+  std::size_t out_of_range = 0;
   for (double r : b.r) {
     if (2 * r < d * (1 - s) || 2 * r > d * (1 + s)) ++out_of_range;
     sum += 2 * r;
@@ -97,13 +102,7 @@ TEST(Insertion, PolydisperseDiametersAreUniformInTheRangeAndDoNotOverlap) {
   EXPECT_EQ(out_of_range, 0u);
   EXPECT_NEAR(mean / d, 1.0, 0.015);
   EXPECT_NEAR(sum2 / (n - 1) / (s * s * d * d / 3), 1.0, 0.06);
-  for (std::size_t i = 0; i < b.x.size(); ++i) {
-    if (std::hypot(b.x[i].x(), b.x[i].y()) + b.r[i] > R + 1e-12 || b.x[i].z() - b.r[i] < 0) ++outside;
-    for (std::size_t j = i + 1; j < b.x.size(); ++j)
-      if ((b.x[i] - b.x[j]).norm() < b.r[i] + b.r[j]) ++overlaps;
-  }
-  EXPECT_EQ(overlaps, 0u);
-  EXPECT_EQ(outside, 0u);
+  expect_no_overlap_inside_the_cylinder(b);
 }
 
 // The inserted cloud's packing fraction is feeding.insertion_packing for a polydisperse batch as for equal
