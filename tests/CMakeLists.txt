@@ -21,6 +21,7 @@ gtest_discover_tests(dem_unit_tests PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NU
 add_executable(dem_physics_tests
   test_collisions.cpp
   test_walls_friction.cpp
+  test_cylinder_wall.cpp
   test_conservation.cpp
   test_rolling_limiter.cpp
   test_oblique_impulse.cpp
