@@ -228,15 +228,15 @@ INSTANTIATE_TEST_SUITE_P(RollingModels, FloorRolling, ::testing::Values("own_ome
 // mu g_x >= g_z, and then the wall carries its weight (the study's wall force, the sum of the wall contacts'
 // F_z on the particles, = +m g_z, upward positive; their normal force m g_x); otherwise it slides down at
 // g_z - mu g_x.
-// Held (mu g_x = 1.2 g_z): released with an empty tangential spring, the sphere first overshoots into
+// Held (mu g_x = 1.2 and 1.05 g_z): released with an empty tangential spring, the sphere first overshoots into
 // sliding (the undamped Mindlin spring holds at most 0.6 mu N delta_t,max of energy, less than the load's
 // work m g delta_t,max), then sticks and rings about a fixed point for ever (gamma_t = 0, nothing damps it).
 // After 0.05 s: no sliding at any step, and over the next 0.05 s (~45 periods 2 pi sqrt(m/k_t) ~ 1.1 ms)
 // the mean height of the second half differs from the first's by less than delta_t,max (the spring's whole
-// span; a sphere sliding at 0.2 g would move 1e3 times that). The mean wall forces equal the weight and the
-// load to 3e-3: the spring's force swings by at most mu N - m g = 0.2 m g about the weight, and a mean over
+// span; a sphere sliding at 0.05 g would shift it 600 times that). The mean wall forces equal the weight and the
+// load to 3e-3: the spring's force swings by at most mu N - m g (<= 0.2 m g) about the weight, and a mean over
 // ~45 periods, not a whole number of them, is off by at most that amplitude / (pi 45) = 1.4e-3 m g.
-// Sliding (mu g_x = 0.8 g_z): the slope of v_z over 0.05 s, 1 % (Coulomb force mu N exactly while sliding).
+// Sliding (mu g_x = 0.95 and 0.8 g_z): the slope of v_z over 0.05 s, 1 % (Coulomb force mu N exactly while sliding).
 SystemSettings pressed_settings(double gx, double mu, double mu_r, const std::string& rolling = "own_omega") {
   return cylinder_settings(Vec3(gx, 0, -kGravity), rolling, mu, mu_r);
 }
@@ -250,8 +250,9 @@ System pressed_sphere(const SystemSettings& s) {
 
 TEST(CylinderWallMechanics, StaticFrictionHoldsTheWeightIffMuNExceedsIt) {
   const double mu = 0.3, m = sphere_mass();
-  {  // held: mu g_x = 1.2 g_z
-    const double gx = 1.2 * kGravity / mu;
+  for (const double margin : {1.2, 1.05}) {  // held: mu g_x = margin g_z
+    SCOPED_TRACE(margin);
+    const double gx = margin * kGravity / mu;
     System sys = pressed_sphere(pressed_settings(gx, mu, 2 * kRadius));
     sys.run_for(0.05);
     const int steps = static_cast<int>(0.05 / sys.settings().dt_s);
@@ -272,8 +273,9 @@ TEST(CylinderWallMechanics, StaticFrictionHoldsTheWeightIffMuNExceedsIt) {
     EXPECT_NEAR(wall_n / steps / (m * gx), 1.0, 3e-3);
     EXPECT_EQ(boundary_forces(sys).floor_force_z_N, 0);
   }
-  {  // sliding: mu g_x = 0.8 g_z
-    const double gx = 0.8 * kGravity / mu;
+  for (const double margin : {0.95, 0.8}) {  // sliding: mu g_x = margin g_z
+    SCOPED_TRACE(margin);
+    const double gx = margin * kGravity / mu;
     System sys = pressed_sphere(pressed_settings(gx, mu, 2 * kRadius));
     std::vector<double> t, v;
     for (int k = 1; sys.time_s() < 0.05; ++k) {
