@@ -5,6 +5,9 @@
 //   * --resume refuses a checkpoint made with another scene (or one without the record of its scene), naming the
 //     first changed key with its old and new values, and leaves the checkpoint as it was; a change only in
 //     keys no batch depends on resumes bitwise; --restart-if-changed starts such a run afresh
+//   * --resume refuses a checkpoint whose body cannot be read (a dataset gone or of the wrong length), naming
+//     it; --restart-if-changed removes it and starts afresh, bitwise the uninterrupted run
+//   * on a periodic scene: SIGINT, then SIGKILL of the resume, and a second resume is bitwise the uninterrupted run
 //   * the same seed gives the same numbers, another seed another packing
 //   * the two base scenes of the study (scaled down) run through `dem run` and `dem profile`; the profile file
 //     has the documented datasets and kind "profile" (the run kind "run"); `dem profile` on an unfinished or a
@@ -288,6 +291,142 @@ TEST(KillAndResume, AnUnreadableCheckpointIsRefusedOrWithRestartRemoved) {
     EXPECT_FALSE(fs::exists(checkpoint));
     fs::remove(run);
   }
+}
+
+// A checkpoint whose root attributes (scene, version) can be read but whose body cannot: a dataset gone (a
+// damaged block of the file) or of another length than the particles'. --resume refuses it naming the
+// dataset, and keeps it; --restart-if-changed removes it and starts afresh, from the state a run from the
+// beginning starts from. The damage is to /batches (read last, after the particles and the random
+// generator's state have been restored) or to /particles/velocity (read after the positions): a restart that
+// kept what the failed read had filled in would not be the uninterrupted run. (Before: only the root
+// attributes were read inside the check; these errors came from the read after it, exit 1 with
+// --restart-if-changed too, the checkpoint kept: the pipeline failed on it at every attempt.)
+void delete_dataset(const std::string& file, const std::string& path) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0) << file;
+  EXPECT_GE(H5Ldelete(f, path.c_str(), H5P_DEFAULT), 0) << path;
+  H5Fclose(f);
+}
+
+TEST(KillAndResume, ACheckpointWithADamagedDatasetIsRefusedOrWithRestartRemoved) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string run = temp_path("damaged");
+  const std::string checkpoint = run + ".ckpt", saved = run + ".ckpt.saved";
+  const std::vector<std::string> args = small_feeding_args(run);
+  ASSERT_NO_FATAL_FAILURE(kill_after_first_checkpoint_of(args, run));
+  fs::copy_file(checkpoint, saved, fs::copy_options::overwrite_existing);
+  const std::vector<std::string> resume = concat(args, {"--resume"});
+  struct Damage {
+    std::string what, named;
+    std::function<void()> apply;
+  };
+  const std::vector<Damage> damages = {
+      {"/batches/time_s removed", "time_s", [&] { delete_dataset(checkpoint, "/batches/time_s"); }},
+      {"/particles/velocity of one particle", "/particles/velocity", [&] {
+         delete_dataset(checkpoint, "/particles/velocity");
+         h5::File ck(checkpoint, h5::Mode::ReadWrite);
+         h5::Group pg = ck.root().open_group("particles");
+         pg.write("velocity", std::vector<double>{0, 0, 0}, 1, 3);
+         ck.close();
+       }}};
+  for (const Damage& damage : damages) {
+    SCOPED_TRACE(damage.what);
+    fs::remove(run);
+    fs::copy_file(saved, checkpoint, fs::copy_options::overwrite_existing);
+    damage.apply();
+    const std::string damaged = read_text(checkpoint);
+    const Result refused = run_dem(resume);
+    EXPECT_EQ(refused.code, 1) << refused.err;
+    EXPECT_NE(refused.err.find("cannot resume " + run + " from its checkpoint " + checkpoint + ": it cannot be read ("),
+              std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find(damage.named), std::string::npos) << refused.err;
+    EXPECT_EQ(read_text(checkpoint), damaged) << "a refused resume must leave the checkpoint as it was";
+    EXPECT_FALSE(fs::exists(run));
+    expect_restarted_afresh(resume, checkpoint, reference, run);
+  }
+  fs::remove(run);
+  fs::remove(saved);
+}
+
+// The end-to-end resume on a periodic scene (the other test resumes the cylinder): the paper's periodic box
+// at 8 d x 8 d, 600 spheres in 4 batches. SIGINT after the first checkpoint stops the run at its next
+// settling check (exit 130, the unfinished file marked "interrupted", the checkpoint kept); the resume is
+// killed with SIGKILL after its own first checkpoint (the next batch's); the second resume ends bitwise as
+// the uninterrupted run, with the same step count.
+std::vector<std::string> periodic_feeding() {
+  return sets({"container.box=[0.016,0.016]", "feeding.particles=600", "feeding.batches=4",
+               "feeding.settle.min_time=0.02", "feeding.settle.max_time=0.12"});
+}
+
+// Starts `args` and sends `signal` once a checkpoint of `run` other than the one in place at the start (its
+// inode: each is a new file renamed into place) is there; returns the exit code (-signal when killed).
+int signal_after_next_checkpoint(const std::vector<std::string>& args, const std::string& run, int signal) {
+  auto inode = [&]() -> ino_t {
+    struct stat st {};
+    return ::stat((run + ".ckpt").c_str(), &st) == 0 ? st.st_ino : 0;
+  };
+  const ino_t before = inode();
+  const fs::path out = run + ".stdout", err = run + ".stderr";
+  const pid_t pid = spawn_dem(args, out, err);
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    const ino_t now = inode();
+    if (now != 0 && now != before) break;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      ADD_FAILURE() << "dem exited before a new checkpoint appeared: " << read_text(err);
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    }
+    if (std::chrono::steady_clock::now() - start > std::chrono::seconds(120)) {
+      ::kill(pid, SIGKILL);
+      wait_code(pid);
+      ADD_FAILURE() << "no new checkpoint appeared";
+      return -1000;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, signal);
+  const int code = wait_code(pid);
+  fs::remove(out);
+  fs::remove(err);
+  return code;
+}
+
+TEST(KillAndResume, PeriodicSceneInterruptedAndKilledResumesBitwise) {
+  const std::string reference = cached_run("periodic-feeding", kPeriodicScene, periodic_feeding());
+  const std::string run = temp_path("periodic");
+  const std::vector<std::string> args = concat({"run", kPeriodicScene, "--out", run, "--threads", "1", "--quiet"},
+                                               periodic_feeding());
+  const std::vector<std::string> resume = concat(args, {"--resume"});
+  EXPECT_EQ(signal_after_next_checkpoint(args, run, SIGINT), 128 + SIGINT);
+  EXPECT_FALSE(fs::exists(run)) << "an interrupted run left a file at its final path";
+  EXPECT_EQ(status_of(run + ".part"), "interrupted");
+  ASSERT_TRUE(fs::exists(run + ".ckpt"));
+  std::int64_t interrupted_after = 0;
+  {
+    const h5::File ck(run + ".ckpt", h5::Mode::Read);
+    interrupted_after = ck.root().attribute_int("batches_done");
+  }
+  EXPECT_GE(interrupted_after, 1);
+  ASSERT_LT(interrupted_after, 3) << "the run must be stopped early enough for its resume to be killed mid-run";
+  EXPECT_EQ(signal_after_next_checkpoint(resume, run, SIGKILL), -SIGKILL);
+  EXPECT_FALSE(fs::exists(run)) << "a killed resume left a file at its final path";
+  {
+    const h5::File ck(run + ".ckpt", h5::Mode::Read);
+    EXPECT_GT(ck.root().attribute_int("batches_done"), interrupted_after) << "the resume made no progress";
+  }
+  const Result r = run_dem(resume);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(status_of(run), "finished");
+  EXPECT_FALSE(fs::exists(run + ".ckpt"));
+  EXPECT_FALSE(fs::exists(run + ".part"));
+  expect_identical(reference, run);
+  {
+    const h5::File a(reference, h5::Mode::Read), b(run, h5::Mode::Read);
+    EXPECT_EQ(a.root().attribute_int("steps"), b.root().attribute_int("steps"));
+    EXPECT_EQ(a.root().open_group("container").attribute_string("side"), "periodic");
+  }
+  fs::remove(run);
 }
 
 TEST(Seeds, SameSeedSameNumbersOtherSeedOtherPacking) {

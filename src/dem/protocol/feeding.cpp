@@ -186,39 +186,45 @@ std::string checkpoint_mismatch(const std::string& out_path, const std::string& 
 ProtocolState start_or_resume(System& system, gsl_rng* rng, const Scene& scene, const std::string& scene_yaml,
                               const std::string& out_path, ResumeMode mode, bool quiet) {
   const std::string checkpoint = checkpoint_path(out_path);
-  bool have_checkpoint = mode != ResumeMode::Start && std::filesystem::exists(checkpoint);
+  const bool have_checkpoint = mode != ResumeMode::Start && std::filesystem::exists(checkpoint);
   if (mode != ResumeMode::Start && !have_checkpoint && !quiet)
     std::cerr << "dem: no checkpoint for " << out_path << ": starting from the beginning\n";
   if (have_checkpoint) {
     // A checkpoint that cannot be read (not HDF5, truncated: written atomically, so a kill never leaves one,
     // but a crash of the machine before the data reached the disk, or a damaged disk, can) cannot be checked
     // either: refused like one of another scene, or removed with --restart-if-changed, so that the pipeline
-    // does not fail on it at every attempt.
+    // does not fail on it at every attempt. Read whole, not only its root attributes: one whose scene and
+    // version can be read but a dataset cannot (a damaged block, a dataset of the wrong length) was refused
+    // with --restart-if-changed too, and kept, and failed the pipeline at every attempt.
     std::string mismatch;
     try {
       mismatch = checkpoint_mismatch(out_path, scene_yaml, quiet);
+      if (mismatch.empty()) {
+        ProtocolState st = read_checkpoint(out_path, system, rng);
+        if (!quiet)
+          std::cerr << "dem: resuming " << out_path << " after batch " << st.batches_done << " of "
+                    << scene.feeding.batches << "\n";
+        return st;
+      }
     } catch (const h5::Error& e) {
       mismatch = std::string("it cannot be read (") + e.what() + ")";
+    } catch (const SimulationError& e) {  // read_checkpoint's checks of the datasets' lengths and rows
+      mismatch = std::string("it cannot be read (") + e.what() + ")";
     }
-    if (!mismatch.empty()) {
-      if (mode == ResumeMode::Resume)
-        throw SceneError("cannot resume " + out_path + " from its checkpoint " + checkpoint + ": " + mismatch +
-                         "; resume with the scene it was made with, or start afresh (dem run without --resume, "
-                         "or with --resume --restart-if-changed)");
-      std::filesystem::remove(checkpoint);
-      std::cerr << "dem: removed the checkpoint " << checkpoint << ": " << mismatch << "; starting " << out_path
-                << " from the beginning\n";
-      have_checkpoint = false;
-    }
+    if (mode == ResumeMode::Resume)
+      throw SceneError("cannot resume " + out_path + " from its checkpoint " + checkpoint + ": " + mismatch +
+                       "; resume with the scene it was made with, or start afresh (dem run without --resume, "
+                       "or with --resume --restart-if-changed)");
+    std::filesystem::remove(checkpoint);
+    std::cerr << "dem: removed the checkpoint " << checkpoint << ": " << mismatch << "; starting " << out_path
+              << " from the beginning\n";
+    // A read that failed part way has filled some of the system (and perhaps the generator): start from the
+    // state a run from the beginning starts from.
+    system = make_system(scene);
+    seed_rng(rng, scene.seed);
   }
-  if (!have_checkpoint) {
-    system.prepare();
-    return {};
-  }
-  ProtocolState st = read_checkpoint(out_path, system, rng);
-  if (!quiet)
-    std::cerr << "dem: resuming " << out_path << " after batch " << st.batches_done << " of " << scene.feeding.batches << "\n";
-  return st;
+  system.prepare();
+  return {};
 }
 
 // Batch b (0-based): insert it, let it settle, record it, renumber the packing.

@@ -11,9 +11,11 @@ namespace dem {
 
 Rng make_rng(std::uint64_t seed) {
   Rng r(gsl_rng_alloc(gsl_rng_mt19937));
-  gsl_rng_set(r.get(), static_cast<unsigned long>(seed));
+  seed_rng(r.get(), seed);
   return r;
 }
+
+void seed_rng(gsl_rng* rng, std::uint64_t seed) { gsl_rng_set(rng, static_cast<unsigned long>(seed)); }
 
 // Places `count` spheres at random, without overlaps, in a region of the container's cross-section whose
 // bottom lies `insertion_gap` above the highest particle top, so nothing overlaps the pile either. The region

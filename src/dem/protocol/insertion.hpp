@@ -19,6 +19,8 @@ struct RngDeleter {
 using Rng = std::unique_ptr<gsl_rng, RngDeleter>;
 
 Rng make_rng(std::uint64_t seed);
+// Puts `rng` in the state make_rng(seed) starts in.
+void seed_rng(gsl_rng* rng, std::uint64_t seed);
 
 // Inserts one batch of `count` spheres (diameters and positions drawn from `rng`) without overlaps in a
 // region above the pile (see insertion.cpp) and adds them to `system` in spatial order: layers of one
