@@ -10,7 +10,7 @@ properties:
     type: array
     minItems: 1
     uniqueItems: true
-    items: {type: integer, minimum: 0}
+    items: {type: integer, minimum: 1, maximum: 4294967295}   # the seeds dem accepts (docs/scene.md, seed)
   slab_height_d: {type: number, exclusiveMinimum: 0, description: "slab height of the profiles, in d"}
   threads_per_run: {type: integer, minimum: 1}
   results_dir: {type: string, description: "where results/<profile>/ goes (default results)"}

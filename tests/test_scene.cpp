@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "law/scales.hpp"
+#include "protocol/insertion.hpp"
 #include "scene/scene.hpp"
 
 namespace dem {
@@ -315,6 +316,27 @@ TEST(Scene, NullCountsAsAbsentOnlyForKnownKeys) {
   EXPECT_EQ(s.feeding.batch_size, 500);
   expect_error("time: {duraton: null}", "time.duraton", "unknown key");
   expect_error("particles: {materail: }", "particles.materail", "unknown key");
+}
+
+// Distinct seeds are distinct runs. The feeding's generator (protocol/insertion.hpp, GSL's MT19937) takes 0 for
+// 4357 and only the low 32 bits of a seed (checked first here, on the generator itself: if that changes, the
+// range can grow), so the reader refuses 0 and seeds from 2^32 on, saying why, and accepts 1 and 2^32 - 1.
+// (Before: 0 ... 2^53 accepted; seed 0 was the run of seed 4357, and 2^32 + 1 that of seed 1, bitwise.)
+TEST(Scene, EverySeedIsAStreamOfItsOwn) {
+  auto first_draws = [](std::uint64_t seed) {
+    const dem::Rng r = dem::make_rng(seed);
+    std::vector<unsigned long> v;
+    for (int k = 0; k < 4; ++k) v.push_back(gsl_rng_get(r.get()));
+    return v;
+  };
+  EXPECT_EQ(first_draws(0), first_draws(4357));
+  EXPECT_EQ(first_draws(1), first_draws((std::uint64_t{1} << 32) + 1));
+  EXPECT_NE(first_draws(1), first_draws(4'294'967'295));
+  for (const std::string seed : {"0", "4294967296", "4294967297", "9007199254740992"})
+    expect_error("seed: " + seed, "seed", "expected an integer in [1, 4294967295] (the random generator, GSL's MT19937");
+  EXPECT_EQ(parse("seed: 1").seed, 1u);
+  EXPECT_EQ(parse("seed: 4294967295").seed, 4'294'967'295u);
+  EXPECT_EQ(parse("{}").seed, 1u);
 }
 
 // Quoted scalars are strings: refused where a number or a boolean is expected, taken as they are where a

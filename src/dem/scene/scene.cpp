@@ -322,7 +322,17 @@ void check_time_step(const Scene& s) {
 Scene parse_scene(const YAML::Node& root_node) {
   Scene s;
   MapReader root(root_node, "");
-  s.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, std::int64_t{1} << 53));
+  // The feeding's generator (GSL's MT19937, protocol/insertion.cpp) uses only the low 32 bits of its seed and
+  // takes 0 for its default 4357: seed 0 drew the numbers of 4357, and 2^32 + 1 those of 1, so repeats
+  // listed with distinct seeds could be the same run. Each seed of 1 ... 2^32 - 1 is a stream of its own.
+  constexpr std::int64_t kMaxSeed = 4'294'967'295;
+  try {
+    s.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 1, kMaxSeed));
+  } catch (const SceneError& e) {
+    throw SceneError(std::string(e.what()) +
+                     " (the random generator, GSL's MT19937, uses only a seed's low 32 bits and takes 0 for 4357: "
+                     "0 and larger seeds would repeat the numbers of a seed in that range)");
+  }
 
   read_time(root.map("time"), s);
   s.system.gravity_m_s2 = root.vec3("gravity", s.system.gravity_m_s2, "m/s^2");
