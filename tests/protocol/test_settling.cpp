@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 
 #include "observe/measure.hpp"
@@ -140,3 +141,60 @@ TEST(Settling, AnExceptionFromTheHookStopsItAtOnce) {
 }
 
 }  // namespace
+
+// A window that the checks cannot span before max_time: the criterion can never hold, and dem check and dem run
+// warn (scene_warnings) that every batch will run to max_time. The warning against the criterion itself: a
+// replay of ideal checks (no kinetic energy, a constant floor force carrying the whole weight) with settle()'s
+// stopping rule (the first check at or after max_time is the last) accepts at none of them exactly when the
+// scene is warned about, and otherwise first at earliest_acceptance_s. Settings around the bounds (the
+// default check interval is 118 steps = 1.99e-3 s, so a window of 0.02 s is spanned at the 12th check,
+// 0.0239 s) and a window shorter than one interval; t0 = 1.234 s as after earlier batches.
+TEST(Settling, AWindowLongerThanMaxTimeIsWarnedAndNeverAccepted) {
+  struct Case {
+    std::vector<std::string> settle;
+    bool warned;
+  };
+  const std::vector<Case> cases = {
+      {{}, false},
+      {{"max_time=0.02", "min_time=0"}, true},
+      {{"max_time=0.0219", "min_time=0"}, true},   // its last check is the 11th, 0.0219 s
+      {{"max_time=0.022", "min_time=0"}, false},   // its last check is the 12th
+      {{"max_time=0.5", "window=0.6"}, true},
+      {{"max_time=0.002", "min_time=0", "check_interval=0.001", "window=0.001"}, false},  // tests/test_extremes.cpp
+      // check_interval 0.001 s is 59 steps, 9.97e-4 s: the last check is the 3rd (2.99e-3 s), which spans 2 intervals
+      {{"max_time=0.002", "min_time=0", "check_interval=0.001", "window=0.0015"}, false},
+      {{"max_time=0.002", "min_time=0", "check_interval=0.001", "window=0.0025"}, true},
+      {{"max_time=0.01", "min_time=0", "window=1e-4"}, false},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> overrides;
+    std::string label;
+    for (const std::string& s : c.settle) {
+      overrides.push_back("feeding.settle." + s);
+      label += s + " ";
+    }
+    SCOPED_TRACE(label);
+    const dem::Scene scene = base_cylinder(overrides);
+    bool warned = false;
+    for (const std::string& w : dem::scene_warnings(scene)) warned = warned || w.find("no batch can meet") != std::string::npos;
+    EXPECT_EQ(warned, c.warned);
+    const dem::SettleSettings& st = scene.feeding.settle;
+    const double dt = scene.system.dt_s;
+    const double interval = static_cast<double>(st.steps_per_check(dt)) * dt;
+    dem::SettleCriterion criterion(st, dt);
+    const double t0 = 1.234, weight = 1.0;
+    std::optional<double> accepted;
+    for (int k = 1;; ++k) {
+      const double t = t0 + k * interval, elapsed = t - t0;
+      if (criterion.accepts(t, elapsed, 0.0, weight, weight, weight, weight, weight)) {
+        accepted = elapsed;
+        break;
+      }
+      if (elapsed >= st.max_time_s) break;
+    }
+    EXPECT_EQ(accepted.has_value(), !c.warned);
+    if (accepted) {
+      EXPECT_NEAR(*accepted, st.earliest_acceptance_s(dt), 0.5 * dt);
+    }
+  }
+}

@@ -47,7 +47,7 @@ SettleResult settle(System& system, const Scene& scene, const std::function<void
                     FeedingObserver* observer, std::size_t batch_begin) {
   const SettleSettings& c = scene.feeding.settle;
   const double dt = scene.system.dt_s;
-  const auto steps_per_check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.check_interval_s / dt)));
+  const std::uint64_t steps_per_check = c.steps_per_check(dt);
   const double t0 = system.time_s();
   SettleCriterion criterion(c, dt);
   // The particles' weight (their masses do not change while they settle); -g_z, as the floor and wall

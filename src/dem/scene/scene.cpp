@@ -371,6 +371,22 @@ std::vector<std::string> scene_warnings(const Scene& s) {
   if (!s.feeding.enabled && s.output.sample_interval_s > 0 && s.output.sample_interval_s < s.system.dt_s)
     warnings.push_back("output.sample_interval is " + fmt(s.output.sample_interval_s) + " s, below time.step = " +
                        fmt(s.system.dt_s) + " s: a snapshot is written every step");
+  // A window (plus the check that starts it) longer than max_time: the criterion can never hold, and every batch
+  // runs to max_time and is recorded unsettled. A warning, not an error: a fixed settling time per batch may
+  // be meant.
+  if (s.feeding.enabled) {
+    const SettleSettings& c = s.feeding.settle;
+    const double earliest = c.earliest_acceptance_s(s.system.dt_s), last = c.last_check_s(s.system.dt_s);
+    if (earliest > last + 0.5 * s.system.dt_s)
+      warnings.push_back("no batch can meet the settling criterion: its floor-force window, feeding.settle.window = " +
+                         fmt(c.window_s) + " s with checks every " +
+                         fmt(static_cast<double>(c.steps_per_check(s.system.dt_s)) * s.system.dt_s) +
+                         " s (feeding.settle.check_interval), is first spanned at the check " + fmt(earliest) +
+                         " s after a batch's insertion, and the last check is at " + fmt(last) +
+                         " s (the first at or after feeding.settle.max_time = " + fmt(c.max_time_s) +
+                         " s): every batch will run to max_time and be recorded unsettled (raise max_time or " +
+                         "shorten window)");
+  }
   // Hertz overlaps beyond System::max_overlap_fraction of the radius stop a run as a blow-up whatever the step:
   // particles this soft for check.impact_speed (a low Young's modulus, a large diameter at the same modulus)
   // cannot be run at that speed. A warning, not an error: the impacts may be slower than check.impact_speed.

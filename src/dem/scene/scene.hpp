@@ -2,6 +2,8 @@
 // The keys are documented in docs/scene.md; scene_to_yaml writes the resolved scene back (stored in runs).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,6 +32,23 @@ struct SettleSettings {
   double min_time_s = 0.05;
   double max_time_s = 2.0;
   double check_interval_s = 0.002;  // how often the criterion is evaluated
+  // The steps between two checks: check_interval rounded to whole steps of `dt_s`, at least one (settle()).
+  std::uint64_t steps_per_check(double dt_s) const {
+    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(check_interval_s / dt_s)));
+  }
+  // The earliest time after a batch's insertion at which the criterion can hold (SettleCriterion::accepts): the
+  // checks come every steps_per_check steps from the insertion on, and the floor force is compared over the
+  // checks of a whole window, which the first check spans at the check window - dt/2 after it (and min_time).
+  double earliest_acceptance_s(double dt_s) const {
+    const double interval = static_cast<double>(steps_per_check(dt_s)) * dt_s;
+    const double spanned = (1 + std::ceil((window_s - 0.5 * dt_s) / interval - 1e-9)) * interval;
+    return std::max(spanned, std::ceil(min_time_s / interval - 1e-9) * interval);
+  }
+  // The check at which settle() stops at the latest: the first at or after max_time.
+  double last_check_s(double dt_s) const {
+    const double interval = static_cast<double>(steps_per_check(dt_s)) * dt_s;
+    return std::max(1.0, std::ceil(max_time_s / interval - 1e-9)) * interval;
+  }
 };
 
 // How much is fed: a number of particles (`particles`) or a target fill height (`fill_height`), in a
@@ -84,7 +103,8 @@ Scene parse_scene(const YAML::Node& root);
 // Reads a scene file, applies "key.path=value" overrides, parses and validates it.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 // What a valid scene does that it probably does not mean, one line each (dem check and dem run print them
-// as warnings): an output.sample_interval below time.step (a snapshot every step).
+// as warnings): an output.sample_interval below time.step (a snapshot every step), a soft material for
+// check.impact_speed, a settling window that no batch can span before feeding.settle.max_time.
 std::vector<std::string> scene_warnings(const Scene& scene);
 // The resolved scene as YAML (every key, defaults filled in): parse_scene(scene_to_yaml(s)) reproduces s.
 std::string scene_to_yaml(const Scene& scene);
