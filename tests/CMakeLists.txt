@@ -7,6 +7,7 @@
 add_executable(dem_unit_tests
   test_contact_batch.cpp
   test_contact_law.cpp
+  test_h5_checksum.cpp
   test_kick_lanes.cpp
   test_neighbor_list.cpp
   test_observers.cpp

@@ -166,11 +166,17 @@ void write_dataset(Group& g, hid_t gid, const std::string& name, const T* data, 
   hsize_t dims[2] = {rows, cols};
   Handle space = check(H5Screate_simple(rank, dims, nullptr), H5Sclose, "HDF5: dataspace for " + where);
   Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "HDF5: property list");
-  if (rows * (rank == 2 ? cols : 1) >= 4096) {
-    // Large arrays are chunked and compressed: particle snapshots dominate file size.
+  const hsize_t values = rows * (rank == 2 ? cols : 1);
+  if (values > 0) {
+    // Every non-empty dataset is chunked so that it can carry HDF5's Fletcher-32 checksum (a filter needs a
+    // chunked layout): a checkpoint or run file whose stored data was damaged on disk is then refused when it
+    // is read ("cannot read ..."), instead of being resumed or fitted with wrong numbers. HDF5 checks the sum
+    // on every read by default (H5Pset_edc_check). Large arrays are also compressed: particle snapshots
+    // dominate the file size. The checksum is taken last, over the stored (compressed) bytes.
     hsize_t chunk[2] = {std::min<hsize_t>(rows, 65536), rank == 2 ? cols : 1};
-    H5Pset_chunk(dcpl.id(), rank, chunk);
-    H5Pset_deflate(dcpl.id(), 1);
+    check_status(H5Pset_chunk(dcpl.id(), rank, chunk), "HDF5: chunk layout for " + where);
+    if (values >= 4096) check_status(H5Pset_deflate(dcpl.id(), 1), "HDF5: compression for " + where);
+    check_status(H5Pset_fletcher32(dcpl.id()), "HDF5: checksum for " + where);
   }
   Handle d = check(H5Dcreate2(gid, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
                    H5Dclose, "HDF5: cannot create dataset " + where);
@@ -185,7 +191,8 @@ std::vector<T> read_dataset(hid_t gid, const std::string& name, const std::strin
   hssize_t n = H5Sget_simple_extent_npoints(space.id());
   if (n < 0) throw Error("HDF5: bad extent of " + where);
   std::vector<T> out(static_cast<std::size_t>(n));
-  if (n > 0) check_status(H5Dread(d.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "HDF5: cannot read " + where);
+  if (n > 0) check_status(H5Dread(d.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "HDF5: cannot read " + where +
+                                " (damaged on disk? a checksum or the decompression failed)");
   return out;
 }
 }  // namespace
