@@ -466,9 +466,9 @@ std::vector<double> raw_values(const json& repeats, const std::string& base, con
 
 }  // namespace
 
-// The case's k(s) over its repeats (docs/fit.md "The case summary"). With one repeat, that repeat's fit as
-// reported. With more: the decay is resolved when every repeat's fit is usable (decay_usable) and the 95 %
-// interval of the repeats' decay lengths (mean +- t sd/sqrt(n)) excludes 0 and lies inside the profile; then
+// The case's k(s) over its repeats (docs/fit.md "Resolved over repeats", its k(s) item). With one repeat,
+// that repeat's fit as reported. With more: the decay is resolved when every repeat's fit is usable
+// (decay_usable) and the 95 % interval of the repeats' decay lengths (mean +- t sd/sqrt(n)) excludes 0 and lies inside the profile; then
 // k_inf, k_0, ell and k_drop = k_0 - k_inf are the means of all the repeats' estimates, their errors the
 // repeats' scatter. The mean of only the repeats whose own fits resolved the decay would be a selection (the
 // longer, less certain decays drop out). A decay not resolved leaves k_inf only where every repeat's decay sat

@@ -37,7 +37,7 @@ struct CaseResult {
 // Throws InputError when the repeats disagree on geometry or friction, or a curve has too few points.
 CaseResult analyse_case(const std::string& name, const std::vector<RunData>& runs, const CaseSettings& settings);
 
-// The case summary S (docs/fit.md "The case summary") of the quantity at JSON pointer `pointer` of each
+// The case summary S (docs/fit.md "Case summary") of the quantity at JSON pointer `pointer` of each
 // repeat: mean +- sd/sqrt(n) over the repeats; "not resolved" (value null) unless every repeat gives a value.
 nlohmann::json summary_over_repeats(const nlohmann::json& repeats, const std::string& pointer);
 

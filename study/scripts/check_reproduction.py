@@ -41,7 +41,8 @@ from scipy import stats
 # paths, docs/reproduction.md the reasons for each key.
 def matched_relative_difference(repeat, where):
     """(bottom - internal) / bottom stress at matched depth, averaged over the batches that have both: the
-    fitter's point-by-point comparison (docs/fit.md, "bottom vs internal": difference_Pa = bottom - internal)."""
+    fitter's point-by-point comparison (docs/fit.md, "Analyses", its row bottom vs internal: difference_Pa =
+    bottom - internal)."""
     diff = lookup(repeat, ["analyses", "bottom_vs_internal", "difference_Pa"], where)
     bottom = lookup(repeat, ["analyses", "bottom_vs_internal", "bottom_stress_Pa"], where)
     ratios = [d / b for d, b in zip(diff, bottom) if d is not None and b is not None and b > 0]

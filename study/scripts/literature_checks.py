@@ -1,7 +1,7 @@
 """A reproduction's basic case set beside the published literature, for the reproduction record's README
 (record_reproduction.py; docs/reproduction.md, "The published literature").
 
-The expectations are those of docs/physics.md §9 ("Expected results of the study") and §10.6, each with the
+The expectations are those of docs/physics.md §9 ("Expected results of the study") and §10 (item 6), each with the
 tag that section gives it: [S] sourced (the paper's abstract read), [L, p%] a literature result quoted from
 memory with the confidence p that the number is right, [I] derived here (Janssen's formula with the
 literature's k). They hold at the seed paper's basic case, D = 20 d and mu = 0.3, so the record compares the
@@ -90,7 +90,7 @@ def expectations():
          "[S] Landry, Grest & Plimpton 2004, abstract; 0.9 is this project's reading of 'close to' (docs/physics.md §5.1)",
          lambda c: _get(c, "summary", "wall", "mean_mobilisation"), one, False),
         ("bulk packing fraction φ", "0.60–0.64", 0.60, 0.64,
-         "[L, 50 %] Landry et al. 2003, poured and sedimented packings at μ = 0.5 (docs/physics.md §10.6)",
+         "[L, 50 %] Landry et al. 2003, poured and sedimented packings at μ = 0.5 (docs/physics.md §10, item 6)",
          # the repeats' summary (mean and 95 % interval) where study.json has it, else the bare mean
          lambda c: c.get("bulk_packing_fraction_over_repeats") or c.get("bulk_packing_fraction"), one, False),
     ]

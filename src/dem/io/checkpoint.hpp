@@ -1,4 +1,4 @@
-// The feeding protocol's checkpoint (docs/run-file.md, "Checkpoint"): a separate HDF5 file, OUT.ckpt, with
+// The feeding protocol's checkpoint (docs/run-file.md, "The checkpoint"): a separate HDF5 file, OUT.ckpt, with
 // the whole state after the last finished batch, so that a resumed run is bitwise the uninterrupted one:
 // particles, neighbour list with its contact histories, wall-contact histories, the random generator's
 // state and the batch table, and the resolved scene it was made with (a resume checks it against its own).

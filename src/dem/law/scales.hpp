@@ -62,7 +62,7 @@ DerivedScales derived_scales(const Scene& scene);
 
 // Hertz (elastic) contact duration t_c = 2 I (delta_max / v), with
 // delta_max = (5 m* v^2 / (4 k_H))^{2/5} and I = int_0^1 (1 - x^{5/2})^{-1/2} dx = (2/5) B(2/5, 1/2)
-// (Johnson, Contact Mechanics §11.4; docs/physics.md §3).
+// (Johnson 1985, Contact Mechanics §11.4; docs/physics.md §3).
 double hertz_collision_time(double mass_eff_kg, double hertz_constant, double speed_m_s);
 double hertz_max_overlap(double mass_eff_kg, double hertz_constant, double speed_m_s);
 

@@ -1,7 +1,8 @@
 // The feeding protocol (the paper's experiment): insert a batch above the pile without overlaps
 // (insertion.hpp), let it settle by the scene's criterion (settling.hpp), record the batch (bottom stress,
 // fill height, ...; observe/batch_record.hpp), checkpoint (io/checkpoint.hpp), repeat; then measure the final
-// packing (observe/measure.hpp). See docs/scene.md (feeding) and docs/run-file.md (/batches, /checkpoint).
+// packing (observe/measure.hpp). See docs/scene.md (feeding), docs/run-file.md (/batches) and
+// docs/run-file.md, "The checkpoint".
 #pragma once
 
 #include <string>
