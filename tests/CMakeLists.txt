@@ -97,6 +97,21 @@ set_tests_properties(repo.doc_paths_exist PROPERTIES LABELS "unit")
 set_tests_properties(repo.doc_paths_exist_fails_on_a_missing_path PROPERTIES LABELS "unit"
                      PASS_REGULAR_EXPRESSION "FAIL: README.md names src/dem/step/no_such_file.cpp, which does not exist")
 
+# Every section citation ("docs/physics.md §2.5", a bare "§5.8", 'docs/run-file.md, "The checkpoint"') in src/,
+# tests/, bench/, study/, figures/, paper/, docs/ and README.md lands on a heading of the doc it names (the rules
+# are in the script). The fixture holds one dangling citation of each kind, and resolving ones beside them: the
+# check must report exactly its expected_failures.txt, so it can fail and does not cry wolf.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME repo.section_citations_resolve
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/section_citations.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME repo.section_citations_check_fails_on_dangling_citations
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/section_citations.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/repo/section_citation_fixture
+                   --expect ${CMAKE_CURRENT_SOURCE_DIR}/repo/section_citation_fixture/expected_failures.txt)
+  set_tests_properties(repo.section_citations_resolve repo.section_citations_check_fails_on_dangling_citations
+                       PROPERTIES LABELS "unit")
+endif()
+
 # The benchmark commands README.md, docs/, bench/BENCHMARKS.md and the Makefile quote name scripts that exist and
 # options their --help names; every bench/ script answers --help and refuses an unknown option. The same check
 # fails on a fixture whose README quotes a dropped option and a renamed script, so it is not vacuous.
