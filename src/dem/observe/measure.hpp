@@ -36,7 +36,8 @@ struct PackingProfile {
 PackingProfile packing_profile(const Snapshot& snapshot, double bin_m);
 
 // Free-surface height z_s: the highest height where the packing fraction (in bins of d/4) still reaches half
-// the bulk value (the mean over bins from 2 d above the floor to 3 d below the highest top; docs/physics.md §6.1).
+// the bulk value (docs/physics.md §6.1), the bulk value being the mean over the bins from 2 d above the floor
+// to 3 d below the highest top (docs/run-file.md, "`/profile/<assignment>`", bulk_packing_fraction).
 struct Surface {
   double height_m = 0;
   double bulk_packing_fraction = 0;
