@@ -11,7 +11,7 @@ add_library(janssen_fit STATIC
   repeats.cpp
   analyses.cpp)
 target_include_directories(janssen_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(janssen_fit PUBLIC Ceres::ceres GSL::gsl janssen_h5 nlohmann_json::nlohmann_json)
+target_link_libraries(janssen_fit PUBLIC Ceres::ceres GSL::gsl janssen_h5 nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(janssen_fit PRIVATE JANSSEN_VERSION_STRING="${JANSSEN_VERSION_STRING}")
 
 add_executable(janssen-fit main.cpp)

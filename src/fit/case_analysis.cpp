@@ -260,7 +260,9 @@ void check_distinct_runs(const std::vector<RunData>& runs) {
 // The repeats share the parameters of the case; the first that differs is named, with both values and files.
 // The particle diameter among them: the case's lengths are given in units of the first run's d (the fitted
 // lambda and depths over d, D/d in the tables), so a repeat of another d was pooled and reported in the
-// wrong unit without a word.
+// wrong unit without a word. And the size spread: repeats of a monodisperse and a polydisperse packing are
+// different cases (another packing fraction, another lambda), pooled without a word before the run file
+// recorded the spread (the value of a file written before that is its scene_yaml's, RunData).
 void check_same_case(const std::vector<RunData>& runs) {
   check_distinct_runs(runs);
   struct Shared {
@@ -273,7 +275,8 @@ void check_same_case(const std::vector<RunData>& runs) {
                                   {"/material", "particle_sliding_friction", &RunData::particle_friction},
                                   {"/material", "gravity_m_s2", &RunData::gravity_m_s2},
                                   {"/material", "particle_density_kg_m3", &RunData::particle_density_kg_m3},
-                                  {"/material", "particle_diameter_m", &RunData::particle_diameter_m}};
+                                  {"/material", "particle_diameter_m", &RunData::particle_diameter_m},
+                                  {"/material", "particle_diameter_spread", &RunData::particle_diameter_spread}};
   const RunData& first = runs.front();
   auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::max(std::fabs(a), std::fabs(b)); };
   for (const RunData& r : runs)

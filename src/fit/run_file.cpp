@@ -6,6 +6,8 @@
 #include <fstream>
 #include <system_error>
 
+#include <yaml-cpp/yaml.h>
+
 #include "h5file.hpp"
 
 namespace janssen::fit {
@@ -134,6 +136,37 @@ void read_container(const h5::Group& root, RunData& run) {
   run.cross_section_m2 = positive_attribute(c, "cross_section_m2");
 }
 
+// The size spread, d(1 +- spread) (docs/scene.md particles.diameter_spread): /material's
+// particle_diameter_spread. A file written before that attribute existed has the spread only in its resolved
+// scene (root attribute scene_yaml, where dem has written particles.diameter_spread, default filled in, since
+// its first version): it is read from there, so that an older polydisperse run is not taken for a
+// monodisperse one. The study's runs were all monodisperse (study/config.yaml sets no spread).
+double diameter_spread(const h5::Group& root, const h5::Group& m) {
+  const char* name = "particle_diameter_spread";
+  double v = 0.0;
+  std::string where = "attribute '" + std::string(name) + "' on '" + m.path() + "'";
+  if (m.has_attribute(name)) {
+    v = m.attribute_double(name);
+  } else {
+    where = "particles.diameter_spread in the root attribute scene_yaml (the file has no " + where + ")";
+    YAML::Node spread;
+    try {
+      const YAML::Node scene = YAML::Load(root.attribute_string("scene_yaml"));
+      // yaml-cpp gives a missing key an invalid node, which throws when asked its type: IsDefined first.
+      const YAML::Node particles = scene.IsMap() ? scene["particles"] : YAML::Node();
+      if (particles.IsDefined() && particles.IsMap()) spread = particles["diameter_spread"];
+      if (!spread.IsDefined() || !spread.IsScalar())
+        fail(m.file(), "has no attribute '" + std::string(name) + "' on '" + m.path() +
+                           "' and no particles.diameter_spread in its scene_yaml: the size spread of the run is unknown");
+      v = spread.as<double>();
+    } catch (const YAML::Exception& e) {
+      fail(m.file(), where + " cannot be read as a number: " + e.what());
+    }
+  }
+  if (!(std::isfinite(v) && v >= 0.0 && v < 1.0)) fail(m.file(), where + " is " + number_text(v) + ", expected a number in [0, 1)");
+  return v;
+}
+
 void read_material(const h5::Group& root, RunData& run) {
   const h5::Group m = open_group(root, "material", "material parameters");
   run.particle_density_kg_m3 = positive_attribute(m, "particle_density_kg_m3");
@@ -141,6 +174,7 @@ void read_material(const h5::Group& root, RunData& run) {
   run.particle_friction = non_negative_attribute(m, "particle_sliding_friction");
   run.wall_friction = positive_attribute(m, "wall_sliding_friction");  // lambda = D/(4 mu_w k) needs mu_w > 0
   run.gravity_m_s2 = positive_attribute(m, "gravity_m_s2");
+  run.particle_diameter_spread = diameter_spread(root, m);
 }
 
 void read_batches(const h5::Group& root, RunData& run, std::size_t min_batches) {

@@ -67,6 +67,9 @@ struct RunData {
   double cross_section_m2 = 0.0;
   double particle_density_kg_m3 = 0.0;
   double particle_diameter_m = 0.0;
+  // The relative half-width of the diameters, d(1 +- spread): /material's particle_diameter_spread, or, in a
+  // file written before that attribute, the scene's particles.diameter_spread (its scene_yaml).
+  double particle_diameter_spread = 0.0;
   double particle_friction = 0.0;
   double wall_friction = 0.0;
   double gravity_m_s2 = 0.0;

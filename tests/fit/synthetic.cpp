@@ -59,14 +59,19 @@ void write_root(h5::Group& root, const RunFileSpec& s) {
   root.set_attribute("program_version", "0.1.0+synthetic");
   root.set_attribute("status", s.status);
   if (s.status == "failed") root.set_attribute("failure", "synthetic failure");
-  root.set_attribute("scene_yaml", "# synthetic run written by tests/fit\nseed: " + std::to_string(s.seed) + "\n");
+  std::ostringstream spread;
+  spread.precision(17);
+  spread << s.silo.diameter_spread;
+  root.set_attribute("scene_yaml", "# synthetic run written by tests/fit\nseed: " + std::to_string(s.seed) + "\n" +
+                                       (s.scene_yaml_spread ? "particles:\n  diameter_spread: " + spread.str() + "\n" : ""));
   root.set_attribute("seed", static_cast<std::int64_t>(s.seed));
   root.set_attribute("threads", std::int64_t{1});
   root.set_attribute("wall_time_s", 1.0);
   root.set_attribute("steps", std::int64_t{1000});
 }
 
-void write_container_and_material(h5::Group& root, const Silo& silo) {
+void write_container_and_material(h5::Group& root, const RunFileSpec& s) {
+  const Silo& silo = s.silo;
   h5::Group c = root.create_group("container");
   c.set_attribute("side", "cylinder");
   c.set_attribute("floor", std::int64_t{1});
@@ -75,6 +80,7 @@ void write_container_and_material(h5::Group& root, const Silo& silo) {
   h5::Group m = root.create_group("material");
   m.set_attribute("particle_density_kg_m3", silo.particle_density_kg_m3);
   m.set_attribute("particle_diameter_m", silo.particle_diameter_m);
+  if (s.spread_attribute) m.set_attribute("particle_diameter_spread", silo.diameter_spread);
   m.set_attribute("particle_sliding_friction", silo.wall_friction);
   m.set_attribute("wall_sliding_friction", silo.wall_friction);
   m.set_attribute("particle_rolling_friction_m", 3e-6);
@@ -189,7 +195,7 @@ void write_run_file(const std::string& path, const RunFileSpec& s) {
   h5::File file(path, h5::Mode::Truncate);
   h5::Group root = file.root();
   write_root(root, s);
-  write_container_and_material(root, s.silo);
+  write_container_and_material(root, s);
   if (s.with_batches) write_batches(root, s, rng);
   if (s.with_profile) {
     h5::Group profiles = root.create_group("profile");

@@ -57,6 +57,7 @@ struct Silo {
   double wall_friction = 0.3;
   double gravity_m_s2 = 9.81;
   double janssen_k = 0.5;
+  double diameter_spread = 0.0;  // particles.diameter_spread: d(1 +- spread)
   double gamma() const { return particle_density_kg_m3 * packing_fraction * gravity_m_s2; }
   double lambda() const { return diameter_m / (4.0 * wall_friction * janssen_k); }
 };
@@ -78,6 +79,11 @@ struct RunFileSpec {
   // Root attributes kind (empty: none, as in run files written before it existed) and program.
   std::string kind;
   std::string program = "dem";
+  // /material's particle_diameter_spread written (false: a file of before the attribute, with the spread only
+  // in its scene_yaml, as dem writes it: particles: {diameter_spread: ...}; scene_yaml_spread false: not there
+  // either).
+  bool spread_attribute = true;
+  bool scene_yaml_spread = true;
   bool with_batches = true;
   bool with_profile = true;
   bool with_units = true;

@@ -151,6 +151,55 @@ TEST_F(ProgramCase, RepeatsOfAnotherParticleDiameterAreRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/mixed_d.json"));
 }
 
+// A polydisperse packing, d(1 +- spread), is another case than a monodisperse one of the same nominal d
+// (another packing, another lambda): repeats of another spread are refused, naming it (the spread was not in
+// the run file's attributes, and such repeats were pooled).
+TEST_F(ProgramCase, RepeatsOfAnotherDiameterSpreadAreRefused) {
+  RunFileSpec other = spec;
+  other.seed = 6;
+  other.silo.diameter_spread = 0.2;
+  const std::string path = write_run(dir, "other_spread", other);
+  const auto r = synthetic::run_program({"case", "--name", "mixed_spread", "--out", dir + "/out", runs[0], path});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": attribute 'particle_diameter_spread' on '/material' is 0.2, but 0 in " +
+                                  runs[0]),
+            std::string::npos)
+      << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/mixed_spread.json"));
+}
+
+// A run file written before /material had particle_diameter_spread has the spread in its scene_yaml
+// (particles.diameter_spread, which dem has always written): it is read from there. A monodisperse one pools
+// with the newer files; a polydisperse one is not taken for monodisperse. One with neither is refused.
+TEST_F(ProgramCase, AnOlderRunFileGivesItsSpreadFromItsScene) {
+  RunFileSpec older = spec;
+  older.seed = 7;
+  older.spread_attribute = false;
+  const std::string mono = write_run(dir, "older_mono", older);
+  auto r = synthetic::run_program({"case", "--name", "older_mono", "--out", dir + "/out", runs[0], runs[1], mono});
+  EXPECT_EQ(r.exit_code, 0) << r.standard_error;
+
+  older.seed = 8;
+  older.silo.diameter_spread = 0.3;
+  const std::string poly = write_run(dir, "older_poly", older);
+  r = synthetic::run_program({"case", "--name", "older_poly", "--out", dir + "/out", runs[0], poly});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(poly + ": attribute 'particle_diameter_spread' on '/material' is 0.3, but 0 in " +
+                                  runs[0]),
+            std::string::npos)
+      << r.standard_error;
+
+  older.seed = 9;
+  older.scene_yaml_spread = false;
+  const std::string unknown = write_run(dir, "older_unknown", older);
+  r = synthetic::run_program({"case", "--name", "older_unknown", "--out", dir + "/out", runs[0], unknown});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(unknown + ": has no attribute 'particle_diameter_spread' on '/material' and no "
+                                            "particles.diameter_spread in its scene_yaml"),
+            std::string::npos)
+      << r.standard_error;
+}
+
 // A bad number for an option is a usage error (exit 2) saying what was expected, with its unit; not CLI11's
 // "not in range 0.000000 to 1797693..." (DBL_MAX in full), and "nan" is not taken for the default.
 TEST_F(ProgramCase, BadNumericOptionsSayWhatIsExpected) {

@@ -290,6 +290,7 @@ void RunFile::write_header(const Scene& scene, int threads) {
   h5::Group m = root.create_group("material");
   m.set_attribute("particle_density_kg_m3", scene.particle_density_kg_m3);
   m.set_attribute("particle_diameter_m", scene.particle_diameter_m);
+  m.set_attribute("particle_diameter_spread", scene.diameter_spread);
   m.set_attribute("particle_sliding_friction", scene.system.particle_material.sliding_friction);
   m.set_attribute("wall_sliding_friction", scene.system.wall_material.sliding_friction);
   m.set_attribute("particle_rolling_friction_m", scene.system.particle_material.rolling_friction_m);
