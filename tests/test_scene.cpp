@@ -111,7 +111,7 @@ TEST(Scene, ErrorsNameTheKeyPath) {
   expect_error("contact: {normal: {model: hooke}}", "contact.normal.model", "viscoelastic");
   expect_error("contact: {normal: {restitution: 1.5}}", "contact.normal.restitution");
   expect_error("container: {side: cylinder}", "container.diameter", "required");
-  expect_error("container: {side: periodic, box: [0.001, 0.02]}", "container.box");
+  expect_error("container: {side: periodic, box: [0.001, 0.02]}", "container.box[0]");  // the first side is the short one
   expect_error("container: {diameter: 0.02}", "container.diameter");
   expect_error("particles: {list: [{velocity: [0, 0, 0]}]}", "particles.list[0].position", "required");
   expect_error("particles: {list: [{position: [0, 0, 0.01], mass: 1}]}", "particles.list[0].mass", "unknown key");
@@ -247,7 +247,7 @@ TEST(Scene, BadDiameterSpreadIsRefused) {
   // d_max = 2.6 mm, skin 0.4 mm: a box needs sides above 6 mm; 5.6 mm is enough for equal spheres.
   EXPECT_NO_THROW(parse("container: {side: periodic, box: [0.0056, 0.0056]}"));
   expect_error("container: {side: periodic, box: [0.0056, 0.0056]}\nparticles: {diameter_spread: 0.3}",
-               "container.box");
+               "container.box[0]");
 }
 
 // Each mode's bound counts its damping: velocity Verlet with the dashpot on the half-step velocity is stable

@@ -60,9 +60,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"negative_friction", "walls: {material: {sliding_friction: -0.1}}\n",
                  {"walls.material.sliding_friction", ">= 0"}},
         BadScene{"container_smaller_than_a_particle", "container: {side: cylinder, diameter: 0.0015}\n",
-                 {"container.diameter", "larger than the largest particle"}},
+                 {"container.diameter", "got 0.0015 m", "larger than the largest particle"}},
         BadScene{"periodic_box_too_small", "container: {side: periodic, box: [0.003, 0.04]}\n",
-                 {"container.box", "larger than"}},
+                 {"'container.box[0]'", "got 0.003 m", "larger than"}},
         // A user changing the periodic box (docs/scene.md: container.box, two numbers > 2 (d_max + skin)).
         BadScene{"periodic_box_side_zero", "container: {side: periodic, box: [0, 0.04]}\n",
                  {"'container.box[0]'", "got '0'", "> 0"}},
@@ -81,10 +81,10 @@ INSTANTIATE_TEST_SUITE_P(
         // A cylinder's key in a periodic scene is refused as such, whatever its value (a non-number was told to
         // be a number > 0).
         BadScene{"periodic_with_a_cylinder_diameter", "container: {side: periodic, box: [0.04, 0.04], diameter: 0.02}\n",
-                 {"'container.diameter'", "no diameter unless container.side is cylinder", "periodic"}},
+                 {"'container.diameter'", "got '0.02' m", "no diameter unless container.side is cylinder", "periodic"}},
         BadScene{"periodic_with_a_bad_cylinder_diameter",
                  "container: {side: periodic, box: [0.04, 0.04], diameter: wide}\n",
-                 {"'container.diameter'", "wide", "no diameter unless container.side is cylinder"}},
+                 {"'container.diameter'", "got 'wide', expected", "no diameter unless container.side is cylinder"}},
         BadScene{"more_batches_than_particles",
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 3, batches: 5}\n",
                  {"feeding.batches", "at most feeding.particles"}},
@@ -93,7 +93,7 @@ INSTANTIATE_TEST_SUITE_P(
                  {"particles.list[1]", "particles.list[0]"}},
         BadScene{"particle_outside_the_cylinder",
                  "container: {side: cylinder, diameter: 0.02}\nparticles:\n  list:\n    - {position: [0.05, 0, 0.01]}\n",
-                 {"particles.list[0].position"}},
+                 {"particles.list[0].position", "got [0.05, 0, 0.01] m", "inside the cylinder"}},
         BadScene{"unknown_key", "colour: blue\n", {"'colour'", "unknown key"}},
         BadScene{"unknown_nested_key", "contact: {normal: {modle: viscoelastic}}\n",
                  {"contact.normal.modle", "unknown key"}},
@@ -131,7 +131,8 @@ INSTANTIATE_TEST_SUITE_P(
         // Inputs each in range whose derived scales are not finite: the mass underflows to 0 and the
         // stability limit was nan, which `dt >= limit` let pass.
         BadScene{"derived_scales_not_finite", "particles: {diameter: 1.0e-200}\n",
-                 {"'particles.diameter' = 1e-200 m", "stability limit of time.step (s) = ", "nan", "not finite"}},
+                 {"'particles.diameter' = 1e-200 m", "'gravity' = [0, 0, -9.81] m/s^2", "stability limit of time.step (s) = ",
+                  "nan", "not finite"}},
         BadScene{"derived_scales_not_finite_even_if_unstable_allowed",
                  "time: {allow_unstable: true}\nparticles: {diameter: 1.0e-200}\n", {"'particles.diameter'", "not finite"}},
         // Conflicting keys name both, with their values and units.
@@ -139,12 +140,27 @@ INSTANTIATE_TEST_SUITE_P(
                  {"'feeding.settle.max_time'", "got 2 s", "feeding.settle.min_time = 3 s", "conflict"}},
         BadScene{"particles_and_fill_height",
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 100, fill_height: 0.05, batch_size: 10}\n",
-                 {"'feeding.fill_height'", "got '0.05'", "feeding.particles is '100'"}},
+                 {"'feeding.fill_height'", "got '0.05' m", "feeding.particles is '100'"}},
         BadScene{"batches_and_batch_size",
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 100, batches: 4, batch_size: 10}\n",
                  {"'feeding.batch_size'", "got '10'", "feeding.batches is '4'"}},
         BadScene{"box_without_periodic", "container: {side: cylinder, diameter: 0.02, box: [0.01, 0.01]}\n",
-                 {"'container.box'", "got [0.01, 0.01]", "it is cylinder"}},
+                 {"'container.box'", "got [0.01, 0.01] m", "it is cylinder"}},
+        // Every value of a dimensional key is quoted with its unit (some were bare numbers).
+        BadScene{"period_z_too_short",
+                 "container: {floor: false, side: periodic, box: [0.04, 0.04], period_z: 0.001}\ngravity: [0, 0, 0]\n",
+                 {"'container.period_z'", "got 0.001 m", "0 (not periodic) or a length larger than"}},
+        BadScene{"period_z_with_a_floor", "container: {side: periodic, box: [0.04, 0.04], period_z: 0.04}\n",
+                 {"'container.period_z'", "got 0.04 m", "container.floor is true"}},
+        BadScene{"fill_height_without_batch_size",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {fill_height: 0.05}\n",
+                 {"'feeding.fill_height'", "got 0.05 m", "a feeding.batch_size"}},
+        BadScene{"fill_height_without_a_side_wall", "feeding: {fill_height: 0.05, batch_size: 10}\n",
+                 {"'feeding.fill_height'", "got 0.05 m", "a side wall"}},
+        BadScene{"feeding_under_upward_gravity",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {fill_height: 0.05, batch_size: 10}\n"
+                 "gravity: [0, 0, 9.81]\n",
+                 {"'gravity'", "got [0, 0, 9.81] m/s^2", "(< 0 m/s^2)", "feeding.fill_height is 0.05 m"}},
         // A value written over several lines is quoted on one line.
         BadScene{"block_list_quoted_inline", "time:\n  step:\n    - 1\n    - 2\n", {"'time.step'", "got [1, 2], expected"}},
         BadScene{"empty_file", "", {"empty"}},

@@ -116,11 +116,11 @@ void read_container(MapReader c, Scene& s, double max_radius) {
     box.side = SideWall::Cylinder;
     const double d = c.required_number("diameter", positive(), "m");
     if (d <= 2 * max_radius)
-      c.fail("diameter", fmt(d), "a diameter larger than the largest particle (" + fmt(2 * max_radius) + " m)");
+      c.fail("diameter", fmt(d) + " m", "a diameter larger than the largest particle (" + fmt(2 * max_radius) + " m)");
     box.cylinder_radius_m = 0.5 * d;
   } else if (c.has("diameter")) {
     // Refused for what it is, whatever its value ("diameter: abc" with a periodic side was told to be a number).
-    c.fail("diameter", c.value_text("diameter"), "no diameter unless container.side is cylinder (it is " + side + ")");
+    c.fail("diameter", c.value_text("diameter", "m"), "no diameter unless container.side is cylinder (it is " + side + ")");
   }
   if (side == "periodic") {
     box.side = SideWall::Periodic;
@@ -131,15 +131,16 @@ void read_container(MapReader c, Scene& s, double max_radius) {
     // Minimum image is only unambiguous when a box side exceeds twice the interaction reach.
     for (int a = 0; a < 2; ++a)
       if (sides[a] <= need)
-        c.fail("box", fmt(sides[a]), "sides larger than 2 (d_max + skin) = " + fmt(need) + " m");
+        c.fail("box[" + std::to_string(a) + "]", fmt(sides[a]) + " m",
+               "a side larger than 2 (d_max + skin) = " + fmt(need) + " m");
     if (period_z > 0 && period_z <= need)
-      c.fail("period_z", fmt(period_z), "0 (not periodic) or a length larger than " + fmt(need) + " m");
+      c.fail("period_z", fmt(period_z) + " m", "0 (not periodic) or a length larger than " + fmt(need) + " m");
     if (period_z > 0 && box.floor)
-      c.fail("period_z", fmt(period_z), "0 when container.floor is true (a floor cannot be periodic in z)");
+      c.fail("period_z", fmt(period_z) + " m", "0 when container.floor is true (a floor cannot be periodic in z)");
     box.set_period(Vec3(sides[0], sides[1], period_z));
   } else if (c.has("box") || c.has("period_z")) {
     const std::string key = c.has("box") ? "box" : "period_z";
-    c.fail(key, c.value_text(key), "no " + key + " unless container.side is periodic (it is " + side + ")");
+    c.fail(key, c.value_text(key, "m"), "no " + key + " unless container.side is periodic (it is " + side + ")");
   }
   c.finish();
 }
@@ -153,7 +154,7 @@ void read_feeding(MapReader f, Scene& s) {
   FeedingSettings& fd = s.feeding;
   fd.enabled = f.has("particles") || f.has("fill_height");
   if (f.has("particles") && f.has("fill_height"))
-    f.fail("fill_height", f.value_text("fill_height"),
+    f.fail("fill_height", f.value_text("fill_height", "m"),
            "either feeding.particles or feeding.fill_height, not both (feeding.particles is " + f.value_text("particles") + ")");
   if (f.has("batches") && f.has("batch_size"))
     f.fail("batch_size", f.value_text("batch_size"),
@@ -163,7 +164,7 @@ void read_feeding(MapReader f, Scene& s) {
   fd.batch_size = f.integer("batch_size", 0, 1, 10'000'000);
   if (fd.by_fill_height()) {
     if (fd.batch_size == 0)
-      f.fail("fill_height", fmt(fd.fill_height_m), "a feeding.batch_size to go with it (batches of that size are fed until the free surface reaches the height)");
+      f.fail("fill_height", fmt(fd.fill_height_m) + " m", "a feeding.batch_size to go with it (batches of that size are fed until the free surface reaches the height)");
     if (f.has("batches"))
       f.fail("batches", f.value_text("batches"), "no feeding.batches with feeding.fill_height (batches of feeding.batch_size are fed until the height is reached; bound them with feeding.max_batches)");
     fd.batches = f.integer("max_batches", 1000, 1, 100'000);
@@ -183,7 +184,7 @@ void read_feeding(MapReader f, Scene& s) {
   fd.initial_velocity_m_s = f.vec3("initial_velocity", Vec3::Zero(), "m/s");
   read_settle(f.map("settle"), fd.settle);
   const std::string what = fd.by_fill_height() ? "fill_height" : "particles";
-  const std::string amount = fd.by_fill_height() ? fmt(fd.fill_height_m) : std::to_string(fd.total_particles);
+  const std::string amount = fd.by_fill_height() ? fmt(fd.fill_height_m) + " m" : std::to_string(fd.total_particles);
   if (fd.enabled && s.system.container.side == SideWall::None)
     f.fail(what, amount, "a container with a side wall (cylinder or periodic) to feed into");
   if (fd.enabled && !s.system.container.floor)
@@ -195,7 +196,7 @@ void read_feeding(MapReader f, Scene& s) {
   if (fd.enabled && !(s.system.gravity_m_s2.z() < 0)) {
     const Vec3& g = s.system.gravity_m_s2;
     throw SceneError("scene key 'gravity': got [" + fmt(g.x()) + ", " + fmt(g.y()) + ", " + fmt(g.z()) +
-                     "], expected a downward z component (< 0 m/s^2) when feeding (feeding." + what + " is " + amount +
+                     "] m/s^2, expected a downward z component (< 0 m/s^2) when feeding (feeding." + what + " is " + amount +
                      "): the batches settle onto the floor under gravity");
   }
   f.finish();
@@ -221,7 +222,7 @@ void check_explicit_particles(const Scene& s) {
   const Container& box = s.system.container;
   auto position_text = [](const Vec3& x) {
     std::ostringstream pos;
-    pos << "[" << x.x() << ", " << x.y() << ", " << x.z() << "]";
+    pos << "[" << x.x() << ", " << x.y() << ", " << x.z() << "] m";
     return pos.str();
   };
   for (std::size_t k = 0; k < s.particles.size(); ++k) {
@@ -299,7 +300,9 @@ void check_derived_scales(const Scene& s, const DerivedScales& sc) {
       " kg/m^3, 'particles.material.youngs_modulus' = " + fmt(p.youngs_modulus_Pa) +
       " Pa, 'particles.material.poisson_ratio' = " + fmt(p.poisson_ratio) + ", 'walls.material.youngs_modulus' = " +
       fmt(w.youngs_modulus_Pa) + " Pa, 'walls.material.poisson_ratio' = " + fmt(w.poisson_ratio) +
-      ", 'check.impact_speed' = " + fmt(s.impact_speed_m_s) + " m/s and 'gravity' give derived scales that are not " +
+      ", 'check.impact_speed' = " + fmt(s.impact_speed_m_s) + " m/s and 'gravity' = [" +
+      fmt(s.system.gravity_m_s2.x()) + ", " + fmt(s.system.gravity_m_s2.y()) + ", " + fmt(s.system.gravity_m_s2.z()) +
+      "] m/s^2 give derived scales that are not " +
       "finite numbers > 0: " + bad + "; expected inputs whose derived scales (docs/physics.md §3) are finite");
 }
 

@@ -88,6 +88,24 @@ std::string MapReader::value_text(const std::string& key) const {
   return yaml_value_text(node_.IsMap() ? node_[key] : YAML::Node());
 }
 
+namespace {
+bool parse_double(const YAML::Node& n, double& out);
+}  // namespace
+
+std::string MapReader::value_text(const std::string& key, const std::string& unit) const {
+  const YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
+  auto is_number = [](const YAML::Node& x) {
+    double v = 0;
+    return parse_double(x, v);
+  };
+  bool numeric = n.IsScalar() && is_number(n);
+  if (n.IsSequence() && n.size() > 0) {
+    numeric = true;
+    for (const YAML::Node& x : n) numeric = numeric && is_number(x);
+  }
+  return yaml_value_text(n) + (numeric && !unit.empty() ? " " + unit : "");
+}
+
 MapReader MapReader::map(const std::string& key) {
   read_.insert(key);
   return MapReader(node_.IsMap() ? node_[key] : YAML::Node(), key_path(key));

@@ -51,6 +51,9 @@ class MapReader {
   void list_of_maps(const std::string& key, const std::function<void(MapReader&, std::size_t)>& read);
   // The value of a key as messages quote it (yaml_value_text), for errors about keys that conflict.
   std::string value_text(const std::string& key) const;
+  // The same with the key's unit after it when the value is a number or a list of numbers ("'0.05' m",
+  // "[0.01, 0.01] m"); a value of another type is quoted alone (a unit after 'abc' would be no unit of it).
+  std::string value_text(const std::string& key, const std::string& unit) const;
   // Throws for any key of this map that was not read, whatever its value (null too), unless it is null and
   // was asked about (has()): a typo with an empty value is an unknown key.
   void finish() const;
