@@ -1,6 +1,6 @@
 // dem: the command-line front end of the engine.
 //   dem check SCENE [--set key=value ...] [--json]    validate a scene and print its derived scales
-//   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume [--restart-if-changed]]
+//   dem run SCENE --out RUN.h5 [--set ...] [--threads N] [--quiet] [--resume [--restart-if-changed]] [--no-xdmf]
 //   dem profile RUN.h5 [--slab-height H] [--out PROFILE.h5]  recompute the final packing's slab profile
 //   dem xdmf RUN.h5                                       (re)write RUN.xdmf for ParaView (dem run writes it too)
 // Exit codes: 0 success, 1 bad input (scene, options, files), 2 the simulation failed (blow-up, particle lost).
@@ -140,7 +140,7 @@ int plain_run(const dem::Scene& scene, dem::RunFile& out, int threads, bool quie
 }
 
 int run_command(const std::string& scene_path, const std::vector<std::string>& overrides, const std::string& out_path,
-                int threads, bool quiet, dem::ResumeMode resume) {
+                int threads, bool quiet, dem::ResumeMode resume, bool write_xdmf) {
   const dem::Scene scene = dem::load_scene(scene_path, overrides);
   for (const std::string& w : dem::scene_warnings(scene)) std::cerr << "dem: warning: " << w << "\n";
   if (threads > 0) omp_set_num_threads(threads);
@@ -159,7 +159,7 @@ int run_command(const std::string& scene_path, const std::vector<std::string>& o
       throw;
     }
   }
-  if (code == 0) {
+  if (code == 0 && write_xdmf) {
     // The run is finished and in place (its checkpoint removed): a failure to write the ParaView description
     // beside it must not fail the run, or Make and Snakemake would delete the finished RUN.h5 as the output of
     // a failed job and the run would start again from the beginning. `dem xdmf RUN.h5` writes it later.
@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
   std::string scene_path, out_path;
   std::vector<std::string> overrides;
   int threads = 0;
-  bool quiet = false, resume = false, restart_if_changed = false, json = false;
+  bool quiet = false, resume = false, restart_if_changed = false, json = false, no_xdmf = false;
 
   CLI::App* check = app.add_subcommand("check", "validate a scene and print its derived scales");
   check->add_option("scene", scene_path, "scene file (YAML)")->required();
@@ -257,6 +257,9 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-t", threads, "OpenMP threads; 0, the default: OMP_NUM_THREADS if set, else all cores; results do not depend on it")
       ->check(whole_number_from(0, "OpenMP threads; 0: all cores"));
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
+  run->add_flag("--no-xdmf", no_xdmf,
+                "do not write RUN.xdmf, the ParaView description, beside the finished run (dem xdmf RUN.h5 "
+                "writes it later); a run that replaces RUN.h5 removes the older RUN.xdmf either way");
   CLI::Option* resume_flag =
       run->add_flag("--resume", resume, "continue a killed feeding run from its last finished batch");
   run->add_flag("--restart-if-changed", restart_if_changed,
@@ -300,7 +303,7 @@ int main(int argc, char** argv) {
       const dem::ResumeMode mode = !resume ? dem::ResumeMode::Start
                                    : restart_if_changed ? dem::ResumeMode::ResumeOrRestart
                                                         : dem::ResumeMode::Resume;
-      return run_command(scene_path, overrides, out_path, threads, quiet, mode);
+      return run_command(scene_path, overrides, out_path, threads, quiet, mode, !no_xdmf);
     }
     if (*profile) return profile_command(run_path, slab_height_m, out_path, quiet);
     if (*xdmf) {

@@ -55,9 +55,26 @@ rule simulate:
     # --resume continues from the last checkpointed batch if an earlier attempt was killed; --restart-if-changed
     # starts afresh (removing the checkpoint, with a line in the log) when that attempt ran another scene, as
     # after an edit of the case: resuming it would mix the two scenes (docs/run-file.md, "The checkpoint").
+    # --no-xdmf: the ParaView description is rule xdmf's output, made on request (no figure reads it); written
+    # here it would be a file Snakemake does not know (left by --delete-all-output, stale after a rerun).
     shell:
-        "{input.dem:q} run {input.scene:q} --out {output:q} --resume --restart-if-changed --threads {threads} "
-        "{params.overrides} > {log:q} 2>&1"
+        "{input.dem:q} run {input.scene:q} --out {output:q} --resume --restart-if-changed --no-xdmf "
+        "--threads {threads} {params.overrides} > {log:q} 2>&1"
+
+
+# The ParaView description of one run (docs/run-file.md, "RUN.xdmf"), on request only:
+# snakemake --cores 1 results/P/runs/CASE/seedN.xdmf --config profile=P (the target before --config, which takes
+# every word after it)
+rule xdmf:
+    input:
+        dem=DEM,
+        run=f"{OUT}/runs/{{case}}/seed{{seed}}.h5",
+    output:
+        f"{OUT}/runs/{{case}}/seed{{seed}}.xdmf",
+    log:
+        f"{OUT}/logs/xdmf/{{case}}/seed{{seed}}.log",
+    shell:
+        "{input.dem:q} xdmf {input.run:q} > {log:q} 2>&1"
 
 
 rule profile:

@@ -71,8 +71,9 @@ def resolved(overrides):
 
 
 overrides = resolved(list(snakemake.params.overrides))
+# --no-xdmf as rule simulate: no ParaView description beside the run, a file no rule would know.
 cmd = [snakemake.input.dem, "run", snakemake.input.scene, "--out", out_run, "--resume",
-       "--restart-if-changed", "--threads", str(snakemake.threads)]
+       "--restart-if-changed", "--no-xdmf", "--threads", str(snakemake.threads)]
 for kv in overrides:
     cmd += ["--set", kv]
 start = time.monotonic()

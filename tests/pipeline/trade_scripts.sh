@@ -113,6 +113,8 @@ if s:
     check("finished: unsettled batches", s["unsettled_batches"], [1])
     check("finished: resumed", s["resumed"], False)
 check("finished: dt/T_R 0.4 resolved with the engine's T_R", "time.step=4e-05" in (args or []), True)
+# As rule simulate's: no ParaView description beside the run, a file that no rule declares.
+check("finished: dem run --no-xdmf", "--no-xdmf" in (args or []), True)
 p, s, _ = trade_run("resumed", "resumed", checkpoint=True)
 check("resumed: exit", p.returncode, 0)
 check("resumed: flagged", s and s["resumed"], True)

@@ -41,3 +41,13 @@ with h5py.File(f"{d}/rest.h5") as f:
 print("\n".join(errors) or "xdmf: every DataItem resolves; particle stress matches m g (R - delta) / V")
 sys.exit(1 if errors else 0)
 PY
+# A run that replaces RUN.h5 removes the older RUN.xdmf when it starts (it described the file removed; an
+# interrupted run left it beside nothing, or beside a new run it does not describe), and --no-xdmf (the
+# pipeline's runs, where Snakemake must know every file) writes none.
+echo stale > "$dir/rest.xdmf"
+"$dem" run tests/scenes/v4_static_overlap.yaml --out "$dir/rest.h5" --threads 1 --quiet --no-xdmf
+[ -f "$dir/rest.h5" ] || { echo "dem run --no-xdmf: no rest.h5"; exit 1; }
+[ ! -e "$dir/rest.xdmf" ] || { echo "dem run --no-xdmf left rest.xdmf: $(head -c 200 "$dir/rest.xdmf")"; exit 1; }
+"$dem" xdmf "$dir/rest.h5" > /dev/null
+[ -f "$dir/rest.xdmf" ] || { echo "dem xdmf wrote no rest.xdmf"; exit 1; }
+echo "xdmf: dem run --no-xdmf removed the stale description and wrote none; dem xdmf writes it"

@@ -6,6 +6,7 @@
 #include "durable_rename.hpp"
 #include "io/batch_table.hpp"
 #include "io/measurements.hpp"
+#include "io/xdmf.hpp"
 #include "version.hpp"
 
 namespace dem {
@@ -264,6 +265,12 @@ void write_profile_file(const std::string& run_path, const std::string& out_path
 RunFile::RunFile(const std::string& path, const Scene& scene, int threads)
     : path_(path), file_(partial_path(path), h5::Mode::Truncate) {
   std::filesystem::remove(path_);
+  // The ParaView description of the older run points into the file just removed: left, it would describe
+  // the new run with the old one's datasets (or none), and an interrupted run would leave it stale. A removal
+  // that fails (a directory of that name) is no reason to refuse the run: the description written after it
+  // then fails too, with the warning that says so (dem_main.cpp, run_command).
+  std::error_code ignored;
+  std::filesystem::remove(xdmf_path(path_), ignored);
   write_header(scene, threads);
 }
 

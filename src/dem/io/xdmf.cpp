@@ -47,6 +47,10 @@ void write_grid(std::ostream& o, const h5::Group& g, const std::string& file, co
 
 }  // namespace
 
+std::string xdmf_path(const std::string& run_path) {
+  return std::filesystem::path(run_path).replace_extension(".xdmf").string();
+}
+
 std::string write_xdmf(const std::string& run_path) {
   const h5::File run(run_path, h5::Mode::Read);
   const h5::Group root = run.root();
@@ -68,8 +72,7 @@ std::string write_xdmf(const std::string& run_path) {
   }
   if (root.has("particles")) write_grid(o, root.open_group("particles"), file, "final packing", 0, false);
   o << "  </Domain>\n</Xdmf>\n";
-  std::filesystem::path out = path;
-  out.replace_extension(".xdmf");
+  const std::filesystem::path out = xdmf_path(run_path);
   // Written as RUN.xdmf.tmp and renamed into place: a full disk or a kill leaves the older RUN.xdmf or
   // none, never a truncated one, and no .tmp. The stream is closed before it is checked: a short file sits in
   // the stream's buffer until then, and a failure to write it shows only at the close.

@@ -10,5 +10,7 @@ namespace dem {
 // final state) as its own grid; returns the path written (as RUN.xdmf.tmp, renamed into place). Throws
 // h5::Error if the run file cannot be read or the description cannot be written (leaving no RUN.xdmf.tmp).
 std::string write_xdmf(const std::string& run_path);
+// The description's path beside a run file: RUN.xdmf for RUN.h5.
+std::string xdmf_path(const std::string& run_path);
 
 }  // namespace dem
