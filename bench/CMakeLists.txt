@@ -106,6 +106,13 @@ if(JANSSEN_BUILD_TESTS)
   set_tests_properties(bench_common_helpers PROPERTIES LABELS unit)
 endif()
 if(JANSSEN_BUILD_TESTS)
+  # bench/liggghts/compare.sh with paths that contain spaces, beside stand-ins: each reaches convert.py whole.
+  add_test(NAME bench_compare_paths_with_spaces
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/compare_paths.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/compare-paths-test)
+  set_tests_properties(bench_compare_paths_with_spaces PROPERTIES LABELS unit)
+endif()
+if(JANSSEN_BUILD_TESTS)
   # bench_packing refuses a count that is not one (std::atol read --steps abc as 0 and printed inf ns; CLI11 now).
   add_test(NAME bench_packing_refuses_a_bad_step_count
            COMMAND bench_packing ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml no-such.data --steps abc)

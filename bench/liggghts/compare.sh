@@ -17,17 +17,18 @@
 # The machine may be shared: `uptime` is printed before every timed run; compare figures of one invocation only.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-run=""; steps=2000; reps=1; build=build; out=""; scene_from=""; liggghts=1; table1=1; sort=""
+# Options passed on to convert.py are arrays, so that a path with spaces stays one argument.
+run=""; steps=2000; reps=1; build=build; out=""; scene_from=(); liggghts=1; table1=1; sort=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
     --reps) reps=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    --scene-from) scene_from="--scene-from $2"; shift 2 ;;
+    --scene-from) scene_from=(--scene-from "$2"); shift 2 ;;
     --no-liggghts) liggghts=0; shift ;;
     --no-table1) table1=0; shift ;;
-    --sort) sort=--sort; shift ;;
+    --sort) sort=(--sort); shift ;;
     -h|--help) sed -n 2,18p "$0"; exit 0 ;;
     -*) echo "compare: unknown option '$1' (see --help)" >&2; exit 1 ;;
     *) [ -z "$run" ] || { echo "compare: one run file only, got '$run' and '$1' (see --help)" >&2; exit 1; }
@@ -47,7 +48,7 @@ if [ "$liggghts" = 1 ]; then
 fi
 out=${out:-$(mktemp -d /tmp/dem-vs-liggghts.XXXXXX)}
 mkdir -p "$out"
-/usr/bin/python3 "$here/convert.py" "$run" "$out" --steps "$steps" $scene_from $sort
+/usr/bin/python3 "$here/convert.py" "$run" "$out" --steps "$steps" "${scene_from[@]}" "${sort[@]}"
 cd "$out"
 results=results.txt
 : > "$results"
