@@ -405,6 +405,63 @@ TEST(LawRegistry, TheStepBoundTakesEachNormalLawsOwnDampingRatio) {
   EXPECT_TRUE(saw_test_law);
 }
 
+// The tangential mode the step bound uses (contact_mode_bound) is each tangential law's own, k_t = dF_t/d(delta_t)
+// and zeta_t = c / (2 sqrt(k_t m*)), taken from the law's force for a slip u from an empty history: one
+// evaluation moves the history by u dt, so F_t = -(k_t u dt + c u), and two steps dt tell k_t from c. For
+// every registered law, the test's two-spring law included (two springs in parallel, 2 k_t, undamped: the
+// bound once took 8 G* sqrt(R* delta) and the scene's gamma_t for any law).
+TEST(LawRegistry, TheStepBoundTakesEachTangentialLawsOwnStiffnessAndDamping) {
+  ASSERT_TRUE(test::kTwoSpringLawRegistered);
+  Material m;
+  m.sliding_friction = 0.5;
+  const PairCoefficients c = mix(m, m, m);
+  const double reff = 0.5 * kRadius, meff = 0.5 * test::sphere_mass();
+  const double overlap = 1e-6;  // m, a resting contact's order (docs/physics.md §3)
+  const double k_hertz = hertz_constant(c, reff);
+  NormalForce fn;
+  fn.elastic_N = fn.total_N = k_hertz * overlap * std::sqrt(overlap);
+  bool saw_test_law = false;
+  for (const TangentialLawEntry& entry : tangential_laws()) {
+    for (const double gamma_t : {0.0, 0.3}) {
+      ContactModelSettings s;
+      s.tangential = entry.name;
+      s.tangential_damping_ratio = gamma_t;
+      const auto law = entry.make(s);
+      const double u = 1e-8;  // m/s along x, in the tangent plane of the normal z
+      auto force = [&](double dt) {
+        LawInput in;
+        in.overlap_m = overlap;
+        in.radius_eff_m = reff;
+        in.sqrt_radius_eff = std::sqrt(reff);
+        in.mass_eff_kg = meff;
+        in.dt_s = dt;
+        const PlainVec3 slip(u, 0, 0);
+        PlainVec3 history[kMaxHistoryVectors]{};
+        bool sliding = false;
+        law->advance(in, slip, history);
+        const PlainVec3 f = law->force(c, in, fn, slip, history, sliding);
+        EXPECT_FALSE(sliding) << entry.name;  // the difference is of the sticking force
+        return f.x;
+      };
+      // u dt = 1e-13 and 2e-13 m, ~1e-6 of the Mindlin-Deresiewicz law's delta_t,max (~1e-7 m here): its
+      // force 1 - (1 - x)^{3/2} departs from the initial slope by ~x/4 ~ 3e-7 relative, and its dashpot,
+      // which goes with the tangent stiffness as x^{1/4}, by c u x/4 between the two steps, c u/(4 k_t
+      // delta_t,max) ~ 1e-6 of the spring's difference at this small u; the linear laws are exact. 1e-5 covers
+      // both with the round-off of the differences.
+      const double dt = 1e-5;
+      const double f1 = force(dt), f2 = force(2 * dt);
+      const double stiffness = -(f2 - f1) / (u * dt);
+      const double dashpot = -f1 / u - stiffness * dt;
+      const double zeta = dashpot / (2 * std::sqrt(stiffness * meff));
+      const ContactModeBound bound = contact_mode_bound(c, reff, meff, overlap, s);
+      EXPECT_NEAR(bound.tangential_stiffness_N_m / stiffness, 1.0, 1e-5) << entry.name << ", gamma_t " << gamma_t;
+      EXPECT_NEAR(bound.tangential_damping_ratio, zeta, 1e-5) << entry.name << ", gamma_t " << gamma_t;
+    }
+    saw_test_law = saw_test_law || entry.name == TwoSpringLaw::kName;
+  }
+  EXPECT_TRUE(saw_test_law);
+}
+
 TEST(LawRegistry, AMisspeltLawNamesTheKeyTheValueAndTheRegisteredNames) {
   SystemSettings s;
   s.contact.tangential = "mindlin_deresiewitz";

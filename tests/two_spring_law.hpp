@@ -26,6 +26,11 @@ struct TwoSpringLaw {
                                                   {"maxwell_displacement", OnSwap::Negate}};
   static constexpr double kRelaxationTime_s = 2e-4;  // tau: a few steps of 1e-5 s, so that (1 - dt/tau)^N shows
   static TwoSpringLaw from_settings(const ContactModelSettings&) { return {}; }
+  // The tangential mode: a slip loads both springs, 2 k_t in all; no damping.
+  static double mode_stiffness(const PairCoefficients& c, double radius_eff_m, double overlap_m) {
+    return 2.0 * 8.0 * c.effective_shear_modulus_Pa * std::sqrt(radius_eff_m * overlap_m);
+  }
+  double mode_damping_ratio() const { return 0.0; }
 
   DEM_LAW_INLINE PlainVec3 operator()(const PairCoefficients& c, const LawInput& in, const NormalForce& fn,
                                       const PlainVec3& slip_t, PlainVec3* history, bool& sliding) const {

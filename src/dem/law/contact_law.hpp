@@ -271,6 +271,15 @@ struct MindlinDeresiewiczModel {
     return {Damped ? s.tangential_damping_ratio : 0.0};
   }
 
+  // The tangential mode of the contact (the time-step bound, law/scales.hpp; docs/physics.md §3): its stiffness
+  // dF_t/d(delta_t) at delta_t = 0, the initial slope 1.5 mu F_cn / delta_t,max = (3/2) k_H sqrt(delta_n)
+  // 4 G*/E* = 8 G* sqrt(R* delta_n) (Mindlin's, whatever mu), and its damping ratio: the damping
+  // 2 gamma_t sqrt(m* k_t,tan) is zeta_t = gamma_t.
+  static double mode_stiffness(const PairCoefficients& c, double radius_eff_m, double overlap_m) {
+    return 8.0 * c.effective_shear_modulus_Pa * std::sqrt(radius_eff_m * overlap_m);
+  }
+  double mode_damping_ratio() const { return damping_ratio; }
+
   // The history's advance (see ContactLaw::advance_history): rotated keeping |delta_t|, then incremented (§2.4).
   DEM_LAW_INLINE void advance(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const {
     history[0] = history_rotated_into_plane(history[0], in.normal) + slip_t * in.dt_s;
@@ -324,6 +333,12 @@ struct MindlinLinearSpring {
   static constexpr HistorySlot kHistorySlots[] = {{"tangential_displacement", OnSwap::Negate}};
   double damping_ratio = 0;  // gamma_t
   static MindlinLinearSpring from_settings(const ContactModelSettings& s) { return {s.tangential_damping_ratio}; }
+  // The tangential mode (see MindlinDeresiewiczModel::mode_stiffness): the spring k_t, damped by
+  // 2 gamma_t sqrt(k_t m*), zeta_t = gamma_t.
+  static double mode_stiffness(const PairCoefficients& c, double radius_eff_m, double overlap_m) {
+    return 8.0 * c.effective_shear_modulus_Pa * std::sqrt(radius_eff_m * overlap_m);
+  }
+  double mode_damping_ratio() const { return damping_ratio; }
 
   // The history's advance (see ContactLaw::advance_history), in LIGGGHTS' order: incremented, then projected
   // without rescaling (§2.8, difference 4).

@@ -9,8 +9,8 @@
 // order, so it gives the same bits, only slower (tests/test_law_state.cpp).
 //
 // Adding a law: write its struct (a file under law/, as law/contact_law.hpp's laws: kName, from_settings, its
-// history slots for a tangential law, the damping ratio of its normal mode for a normal law (the time-step
-// bound, law/scales.hpp), the operator()) and add one line to the registry (law/registry.cpp,
+// history slots, mode_stiffness and mode_damping_ratio for a tangential law, the damping ratio of its normal
+// mode for a normal law (these for the time-step bound, law/scales.hpp), the operator()) and add one line to the registry (law/registry.cpp,
 // or register_tangential_law<Law>() from the code that needs it, as tests/two_spring_law.hpp does). It then
 // runs through the generic kernel; to give it a compiled kernel, add its combination to the whitelist.
 #pragma once
@@ -40,6 +40,10 @@ struct TangentialLawBase {
   virtual void advance(const LawInput& in, const PlainVec3& slip_t, PlainVec3* history) const = 0;
   virtual HistoryLayout history_layout() const = 0;
   virtual int history_vectors() const = 0;
+  // The contact's tangential mode (the time-step bound, law/scales.hpp): its stiffness dF_t/d(delta_t) for a
+  // small slip from an empty history at normal overlap delta_n (N/m), and its damping ratio c / (2 sqrt(k m*)).
+  virtual double mode_stiffness(const PairCoefficients& c, double radius_eff_m, double overlap_m) const = 0;
+  virtual double mode_damping_ratio() const = 0;
 };
 struct RollingLawBase {
   virtual ~RollingLawBase() = default;
@@ -72,6 +76,10 @@ struct TangentialLawAdapter final : TangentialLawBase {
   }
   HistoryLayout history_layout() const override { return history_layout_of<Law>(); }
   int history_vectors() const override { return history_vectors_of<Law>; }
+  double mode_stiffness(const PairCoefficients& c, double radius_eff_m, double overlap_m) const override {
+    return law.mode_stiffness(c, radius_eff_m, overlap_m);
+  }
+  double mode_damping_ratio() const override { return law.mode_damping_ratio(); }
 };
 template <class Law>
 struct RollingLawAdapter final : RollingLawBase {

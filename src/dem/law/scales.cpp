@@ -37,21 +37,25 @@ ContactModeBound contact_mode_bound(const PairCoefficients& c, double reff, doub
   ContactModeBound s;
   // The contact's two spring modes at the overlap delta (docs/physics.md §3): the normal one,
   // dF_n/d delta = (3/2) k_H sqrt(delta) = 2 E* sqrt(R* delta), and, where there is friction, the tangential
-  // one, Mindlin's k_t = 8 G* sqrt(R* delta) (the initial slope of both tangential laws). Their ratio is
+  // one, of the stiffness and damping ratio the scene's tangential law states (its mode_stiffness and
+  // mode_damping_ratio, law/contact_law.hpp): for both built-in laws Mindlin's k_t = 8 G* sqrt(R* delta) (their
+  // initial slope) and zeta_t = gamma_t; a law of another stiffness (tests/two_spring_law.hpp: two springs
+  // in parallel, 2 k_t) gets its own bound. For the built-in laws the ratio of the modes' stiffnesses is
   // 4 G*/E* = 2(1 - nu)/(2 - nu) for like materials: at most 1 for nu >= 0, where undamped the normal mode
   // gives the limit (2/omega_n, bit for bit as before the modes were compared), and up to 4/3 for nu -> -1.
   // Each mode's bound counts its damping (damped_limit). The normal mode's damping ratio is the scene's normal
   // law's (its damping_ratio, law/contact_law.hpp): the viscoelastic law's p A omega_n / 3 (0.197 for the
-  // paper's material at 1 m/s: 0.82 of 2/omega), the restitution law's sqrt(5/6) |beta|. Both tangential laws
-  // damp with 2 gamma_t sqrt(k_t m*), zeta_t = gamma_t.
+  // paper's material at 1 m/s: 0.82 of 2/omega), the restitution law's sqrt(5/6) |beta|.
   const double normal_stiffness = 1.5 * hertz_constant(c, reff) * std::sqrt(overlap_m);
   const double normal_omega = std::sqrt(normal_stiffness / meff);
   s.normal_omega_rad_s = normal_omega;
   s.normal_damping_ratio = normal_law(law.normal).make(law)->damping_ratio(normal_omega);
   s.critical_dt_s = damped_limit(normal_omega, s.normal_damping_ratio);
   if (c.sliding_friction > 0) {
-    const double tangential_stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(reff * overlap_m);
-    s.tangential_damping_ratio = law.tangential_damping_ratio;
+    const auto tangential = tangential_law(law.tangential).make(law);
+    const double tangential_stiffness = tangential->mode_stiffness(c, reff, overlap_m);
+    s.tangential_stiffness_N_m = tangential_stiffness;
+    s.tangential_damping_ratio = tangential->mode_damping_ratio();
     const double tangential_dt = damped_limit(std::sqrt(tangential_stiffness / meff), s.tangential_damping_ratio);
     s.tangential_mode_limits = tangential_dt < s.critical_dt_s;
     if (s.tangential_mode_limits) s.critical_dt_s = tangential_dt;

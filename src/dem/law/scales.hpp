@@ -43,6 +43,7 @@ struct ContactModeBound {
   double normal_damping_ratio = 0;
   double tangential_damping_ratio = 0;
   double normal_omega_rad_s = 0;
+  double tangential_stiffness_N_m = 0;  // the tangential law's mode_stiffness (0 without friction: no mode)
 };
 ContactModeBound contact_mode_bound(const PairCoefficients& c, double radius_eff_m, double mass_eff_kg,
                                     double overlap_m, const ContactModelSettings& law);
