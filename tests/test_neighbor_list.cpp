@@ -90,6 +90,57 @@ TEST(NeighborList, PairRowsFollowARestoreAndARenumbering) {
   EXPECT_NE(restored.pair_row, built.pair_row);  // the renumbering moved the pairs to other rows
 }
 
+// A restore that is refused leaves the list as it was: the checks come before anything is taken (the rows and
+// partners were moved in before the histories' slots were checked, so a refused checkpoint left the list
+// with another list's rows and its own histories), and arrays that would index past the particles (a
+// partner out of range, rows that go down) are refused, not taken.
+TEST(NeighborList, ARefusedRestoreLeavesTheListAsItWas) {
+  std::mt19937_64 rng(7);
+  const Particles p = random_particles(rng, 300, Vec3(-0.006, -0.006, 0), Vec3(0.006, 0.006, 0.012), 0.8e-3, 1.2e-3);
+  NeighborList nl;
+  nl.set_history_layout(HistoryLayout{{{"only", OnSwap::Negate}}});
+  nl.build(p, Container{}, 2e-4);
+  ASSERT_GT(nl.pair_count(), 100u);
+  const NeighborList before = nl;
+  auto expect_unchanged = [&](const char* what) {
+    EXPECT_EQ(nl.row_start, before.row_start) << what;
+    EXPECT_EQ(nl.partner, before.partner) << what;
+    EXPECT_EQ(nl.pair_row, before.pair_row) << what;
+    EXPECT_EQ(nl.reverse_start, before.reverse_start) << what;
+    EXPECT_EQ(nl.reverse_pair, before.reverse_pair) << what;
+    EXPECT_EQ(nl.history.size(), before.history.size()) << what;
+    EXPECT_TRUE(nl.history.layout() == before.history.layout()) << what;
+    EXPECT_EQ(nl.reference_positions(), before.reference_positions()) << what;
+    EXPECT_EQ(nl.skin_m(), before.skin_m()) << what;
+    EXPECT_EQ(nl.version(), before.version()) << what;
+  };
+  // Another list's arrays, of another law's slots.
+  const Particles q = random_particles(rng, 200, Vec3(-0.005, -0.005, 0), Vec3(0.005, 0.005, 0.01), 0.8e-3, 1.2e-3);
+  NeighborList other;
+  other.set_history_layout(HistoryLayout{{{"first", OnSwap::Negate}, {"second", OnSwap::Keep}}});
+  other.build(q, Container{}, 3e-4);
+  ASSERT_NE(other.row_start, nl.row_start);
+  EXPECT_THROW(nl.restore(other.row_start, other.partner, other.history, other.reference_positions(), 3e-4),
+               std::invalid_argument);
+  expect_unchanged("histories of other slots");
+  // A partner past the last particle, and one below its row.
+  for (const std::uint32_t bad : {static_cast<std::uint32_t>(p.size()), 0u}) {
+    std::vector<std::uint32_t> partners = nl.partner;
+    partners.back() = bad;
+    EXPECT_THROW(nl.restore(nl.row_start, partners, nl.history, nl.reference_positions(), 2e-4), std::invalid_argument)
+        << "partner " << bad;
+    expect_unchanged("a partner out of range");
+  }
+  // Rows that go down (their sizes still add up).
+  std::vector<std::uint32_t> rows = nl.row_start;
+  rows[1] = rows[2] + 1;  // row 1 starts past where row 2 starts
+  EXPECT_THROW(nl.restore(rows, nl.partner, nl.history, nl.reference_positions(), 2e-4), std::invalid_argument);
+  expect_unchanged("rows that go down");
+  // And the same arrays are taken (the checks refuse only what is wrong).
+  nl.restore(before.row_start, before.partner, before.history, before.reference_positions(), 2e-4);
+  EXPECT_EQ(nl.pair_row, before.pair_row);
+}
+
 TEST(NeighborList, OpenRandomConfigurationsEqualBruteForce) {
   std::mt19937_64 rng(12345);
   for (int trial = 0; trial < 5; ++trial) {

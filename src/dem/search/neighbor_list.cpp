@@ -220,14 +220,29 @@ void NeighborList::build(const Particles& p, const Container& c, double skin_m) 
 void NeighborList::restore(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
                            HistoryStore histories, std::vector<Vec3> reference_positions,
                            double skin_m) {
-  if (rows.empty() || rows.back() != partners.size() || histories.size() != partners.size() ||
+  // Everything is checked before anything is taken: a restore that throws leaves the list as it was (it
+  // moved the rows and partners in before it checked the histories' slots). The rows are checked as
+  // build_reverse_index needs them: from 0, non-decreasing, each partner j of row i in (i, n).
+  if (rows.empty() || rows.front() != 0 || rows.back() != partners.size() || histories.size() != partners.size() ||
       reference_positions.size() + 1 != rows.size())
     throw std::invalid_argument("NeighborList::restore: inconsistent arrays");
-  row_start = std::move(rows);
-  partner = std::move(partners);
+  const std::size_t n = reference_positions.size();
+  for (std::size_t i = 0; i < n; ++i)  // first: then every row lies within the partners
+    if (rows[i + 1] < rows[i])
+      throw std::invalid_argument("NeighborList::restore: row_start[" + std::to_string(i + 1) + "] = " +
+                                  std::to_string(rows[i + 1]) + " is below row_start[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = rows[i]; k < rows[i + 1]; ++k)
+      if (partners[k] <= i || partners[k] >= n)
+        throw std::invalid_argument("NeighborList::restore: partner[" + std::to_string(k) + "] = " +
+                                    std::to_string(partners[k]) + " in the row of particle " + std::to_string(i) +
+                                    ", expected a particle index in (" + std::to_string(i) + ", " +
+                                    std::to_string(n) + ")");
   if (!(histories.layout() == history.layout()))
     throw std::invalid_argument("NeighborList::restore: histories of slots (" + histories.layout().names() +
                                 "), the law's are (" + history.layout().names() + ")");
+  row_start = std::move(rows);
+  partner = std::move(partners);
   history = std::move(histories);
   reference_position_ = std::move(reference_positions);
   skin_m_ = skin_m;

@@ -27,7 +27,9 @@ class NeighborList {
 
   std::size_t pair_count() const { return partner.size(); }
   // Restores a list saved by a checkpoint (rows, partners, histories and the positions of the last build),
-  // so that a resumed run rebuilds at the same steps as an uninterrupted one.
+  // so that a resumed run rebuilds at the same steps as an uninterrupted one. Throws std::invalid_argument,
+  // leaving the list as it was, for arrays that do not make a list (sizes, rows, partners) or histories of
+  // other slots than the list's.
   void restore(std::vector<std::uint32_t> rows, std::vector<std::uint32_t> partners,
                HistoryStore histories, std::vector<Vec3> reference_positions, double skin_m);
   // Follows a renumbering of the particles (new_index[old] is the new index of particle old): the same pairs,
