@@ -24,12 +24,13 @@ struct ContactScales {
   // The smaller of the two spring modes' bounds at delta_max, 2 / (omega (sqrt(1 + zeta^2) + zeta)), the
   // stability bound of velocity Verlet with the damping on the half-step velocity (docs/physics.md §3;
   // 2/omega undamped): omega^2 = k / m* with k_n = (3/2) k_H sqrt(delta_max) the normal stiffness and
-  // k_t = 8 G* sqrt(R* delta_max) Mindlin's tangential one (no mode without friction); zeta the mode's
-  // damping ratio (below).
+  // k_t the tangential one, the tangential law's mode_stiffness (Mindlin's 8 G* sqrt(R* delta_max) for both
+  // built-in laws; no mode without friction); zeta the mode's damping ratio (below).
   double critical_dt_s = 0;
   bool tangential_mode_limits = false;  // the tangential mode sets critical_dt_s (only for nu < 0 undamped)
   // Damping ratios c / (2 sqrt(k m*)) of the modes at delta_max: viscoelastic p A omega_n / 3, restitution
-  // sqrt(5/6) |beta(e)| (at any overlap); tangential contact.tangential.damping_ratio.
+  // sqrt(5/6) |beta(e)| (at any overlap); tangential the law's mode_damping_ratio (contact.tangential.
+  // damping_ratio for both built-in laws).
   double normal_damping_ratio = 0;
   double tangential_damping_ratio = 0;
 };
