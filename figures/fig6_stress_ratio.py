@@ -1,10 +1,10 @@
 """Fig. 6: the Janssen ratios k_mean, k_rr and k_wall against the depth s below the free surface (final
 packings, profiles recomputed by `dem profile`, branch-assigned slabs), mean over the repeats with their
 standard deviation as a band, and the fitted asymptotic decrease k(s) = k_inf + (k_0 - k_inf) exp(-s/ell),
-drawn over the depths it was fitted on and only where the repeats resolve the decay (the case summary of
-janssen-fit, the rule of Table 9 and of the claim), with the repeats' mean k_inf, k_0 and ell. (It once drew the
-fit to the pooled repeats, whose points are correlated within a fill.) Top row the diameter series, bottom row
-the friction series."""
+drawn over the depths it was fitted on (not the floor layer, drawn open: docs/fit.md) and only where the repeats
+resolve the decay (the case summary of janssen-fit, the rule of Table 9 and of the claim), with the repeats' mean
+k_inf, k_0 and ell. (It once drew the fit to the pooled repeats, whose points are correlated within a fill.) Top
+row the diameter series, bottom row the friction series."""
 import sys
 
 import numpy as np
@@ -39,14 +39,20 @@ for row, cases, title in zip(axes, series, row_titles):
         min_depth = result.get("settings", {}).get("min_profile_depth_m", 0.0) or 0.0
         d = runs[0]["material"]["particle_diameter_m"]
         depth, _ = mean_sd([r["profile"]["branch"]["depth_m"] for r in runs])
+        # The floor layer (slab bottom < d above the floor), which janssen-fit leaves out of k(s): its ratios are
+        # diluted by the slab height (docs/fit.md), so it is drawn open and not under the fitted curve.
+        z_bottom, _ = mean_sd([r["profile"]["branch"]["z_bottom_m"] for r in runs])
+        floor_layer = z_bottom < d
         color = case_color(case, k)
         for ax, ratio in zip(row, ratios):
             kv, kv_sd = mean_sd([r["profile"]["branch"][ratio] for r in runs])
             keep = (depth > 0) & np.isfinite(kv)
-            ax.plot(depth[keep] / d, kv[keep], "o", ms=2.5, color=color, label=case_label(case))
+            ax.plot(depth[keep & ~floor_layer] / d, kv[keep & ~floor_layer], "o", ms=2.5, color=color,
+                    label=case_label(case))
+            ax.plot(depth[keep & floor_layer] / d, kv[keep & floor_layer], "o", ms=2.5, mfc="none", color=color)
             if len(runs) > 1:
                 ax.fill_between(depth[keep] / d, (kv - kv_sd)[keep], (kv + kv_sd)[keep], color=color, alpha=0.18, lw=0)
-            fitted = keep & (depth > min_depth)
+            fitted = keep & (depth > min_depth) & ~floor_layer
             curve = case_curve(summaries[ratio])
             if fitted.sum() >= 2 and curve is not None:
                 s = np.linspace(depth[fitted].min(), depth[fitted].max(), 100)

@@ -31,13 +31,15 @@ double mean_of_finite(const std::vector<double>& v) {
   return n > 0 ? sum / static_cast<double>(n) : not_available;
 }
 
-// The slabs of the profile fits, sorted by depth: depth > min_depth; the slab on the floor (z_bottom = 0) is
-// left out of the wall and balance analyses, since the floor's contacts load it.
-std::vector<std::size_t> analysed_slabs(const SlabProfile& p, double min_depth, bool drop_floor_slab) {
+// The slabs of the profile fits, sorted by depth: depth > min_depth; the slabs of the floor layer (for h >= d
+// the slab on the floor; in_floor_layer, run_file.hpp) are left out of the wall, balance and three-k analyses,
+// since the floor's contacts load them and dilute their horizontal and wall stresses, as in the k(s) fits.
+std::vector<std::size_t> analysed_slabs(const RunData& run, double min_depth, bool drop_floor_slab) {
+  const SlabProfile& p = run.profile;
   std::vector<std::size_t> idx;
   for (std::size_t i = 0; i < p.depth_m.size(); ++i) {
     if (!(p.depth_m[i] > min_depth)) continue;
-    if (drop_floor_slab && !(p.z_bottom_m[i] > 0.0)) continue;
+    if (drop_floor_slab && in_floor_layer(p, i, run.particle_diameter_m)) continue;
     idx.push_back(i);
   }
   std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p.depth_m[a] < p.depth_m[b]; });
@@ -130,7 +132,7 @@ json wall_json(const RepeatAnalysisInput& in) {
   const RunData& run = *in.run;
   const SlabProfile& p = run.profile;
   std::vector<double> depth, mobilisation;
-  for (std::size_t i : analysed_slabs(p, in.min_profile_depth_m, true)) {
+  for (std::size_t i : analysed_slabs(run, in.min_profile_depth_m, true)) {
     depth.push_back(p.depth_m[i]);
     mobilisation.push_back(p.mobilisation[i]);
   }
@@ -153,7 +155,7 @@ json wall_json(const RepeatAnalysisInput& in) {
 json force_balance_json(const RepeatAnalysisInput& in) {
   const RunData& run = *in.run;
   const SlabProfile& p = run.profile;
-  const auto idx = analysed_slabs(p, in.min_profile_depth_m, true);
+  const auto idx = analysed_slabs(run, in.min_profile_depth_m, true);
   std::vector<double> depth, gradient, expected, residual;
   double ssq = 0.0;
   for (std::size_t k = 0; k + 1 < idx.size(); ++k) {
@@ -183,7 +185,7 @@ json stress_ratios_json(const RepeatAnalysisInput& in) {
   const RunData& run = *in.run;
   const SlabProfile& p = run.profile;
   std::vector<double> k_wall, k_shear, shear_ratio;
-  for (std::size_t i : analysed_slabs(p, in.min_profile_depth_m, true)) {
+  for (std::size_t i : analysed_slabs(run, in.min_profile_depth_m, true)) {
     if (!(p.sigma_zz_Pa[i] > 0.0)) continue;
     k_wall.push_back(p.k_wall[i]);
     shear_ratio.push_back(p.wall_shear_Pa[i] / p.sigma_zz_Pa[i]);
@@ -202,7 +204,7 @@ json scaling_json(const RepeatAnalysisInput& in) {
   const RunData& run = *in.run;
   const SlabProfile& p = run.profile;
   std::vector<double> x, y;
-  for (std::size_t i : analysed_slabs(p, 0.0, false)) {
+  for (std::size_t i : analysed_slabs(run, 0.0, false)) {
     x.push_back(p.depth_m[i] / run.diameter_m);
     y.push_back(p.sigma_zz_Pa[i] / (in.weight_density_Pa_m * run.diameter_m));
   }
@@ -214,7 +216,7 @@ json scaling_json(const RepeatAnalysisInput& in) {
 // a slab below its deepest slab centre, where the last batch's fill height lies).
 json bottom_vs_internal_json(const RunData& run) {
   const SlabProfile& p = run.profile;
-  const auto idx = analysed_slabs(p, 0.0, false);
+  const auto idx = analysed_slabs(run, 0.0, false);
   std::vector<double> depth, sigma;
   for (std::size_t i : idx) {
     depth.push_back(p.depth_m[i]);

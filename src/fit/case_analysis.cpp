@@ -129,10 +129,15 @@ json stress_curve_json(const Curve& curve, const StressFitSettings& fs, const Ca
   return out;
 }
 
-Curve deeper_than(const std::vector<double>& depth, const std::vector<double>& value, double min_depth) {
+// The points (depth, value) of the slabs deeper than min_depth with a finite value; with `skip_floor_layer`,
+// not those of the slabs in the floor layer (in_floor_layer, run_file.hpp).
+Curve deeper_than(const SlabProfile& p, const std::vector<double>& value, double min_depth, bool skip_floor_layer,
+                  double particle_diameter_m) {
+  const std::vector<double>& depth = p.depth_m;
   Curve c;
   for (std::size_t k = 0; k < depth.size(); ++k) {
     if (depth[k] <= min_depth || !std::isfinite(value[k])) continue;
+    if (skip_floor_layer && in_floor_layer(p, k, particle_diameter_m)) continue;
     c.depth_m.push_back(depth[k]);
     c.value.push_back(value[k]);
   }
@@ -156,10 +161,15 @@ CaseCurves curves_of(const RunData& run, double min_depth) {
   CaseCurves c;
   c.bottom = Curve{run.batches.fill_height_m, run.batches.bottom_stress_Pa};
   const SlabProfile& p = run.profile;
-  c.profile = deeper_than(p.depth_m, p.sigma_zz_Pa, min_depth);
-  c.k_mean = deeper_than(p.depth_m, p.k_mean, min_depth);
-  c.k_rr = deeper_than(p.depth_m, p.k_rr, min_depth);
-  c.k_wall = deeper_than(p.depth_m, p.k_wall, min_depth);
+  const double d = run.particle_diameter_m;
+  // sigma_zz down to the floor; the stress ratios without the floor layer, where they are diluted by an amount
+  // set by the slab height (run_file.hpp): as the deepest points of k(s) the floor slab's ratios (0.41 to 0.56
+  // against 0.79 above, at h = 1 to 3 d) pulled k_inf of the small silo down by 0.08 to 0.17, by an amount
+  // that changed with h (k_wall: 0.57, 0.47, 0.55 at h = 3, 2, 1 d; 0.64 at each h without the floor slab).
+  c.profile = deeper_than(p, p.sigma_zz_Pa, min_depth, false, d);
+  c.k_mean = deeper_than(p, p.k_mean, min_depth, true, d);
+  c.k_rr = deeper_than(p, p.k_rr, min_depth, true, d);
+  c.k_wall = deeper_than(p, p.k_wall, min_depth, true, d);
   c.slab_height_m = p.slab_height_m;
   return c;
 }

@@ -218,6 +218,10 @@ h5::File open_run_file(const std::string& path) {
 
 }  // namespace
 
+bool in_floor_layer(const SlabProfile& p, std::size_t i, double particle_diameter_m) {
+  return !(p.z_bottom_m[i] >= particle_diameter_m);
+}
+
 RunData read_run_file(const std::string& path, const std::string& assignment, std::size_t min_batches) {
   if (assignment != "branch" && assignment != "centre")
     throw InputError("profile assignment must be 'branch' or 'centre', not '" + assignment + "'");

@@ -42,14 +42,23 @@ struct SlabProfile {
   std::vector<double> k_mean;
   std::vector<double> k_rr;
   std::vector<double> k_wall;
-  // For the wall mobilisation and the per-slab force balance (docs/fit.md "Analyses"); non-finite where the
-  // slab has no wall contact.
+  // For the wall mobilisation and the per-slab force balance (docs/fit.md "Analyses"). A slab without wall
+  // contacts has p_w = tau_w = 0 and a non-finite mobilisation (0/0); without a cylinder all three are NaN.
   std::vector<double> z_bottom_m;
   std::vector<double> packing_fraction;
   std::vector<double> wall_pressure_Pa;
   std::vector<double> wall_shear_Pa;
   std::vector<double> mobilisation;
 };
+
+// Whether slab i of the profile reaches into the floor layer: its bottom lies less than one particle diameter
+// d above the floor (for slabs of h >= d, the slab on the floor alone). Below the centres of the first layer
+// (z < ~d/2) a horizontal plane is crossed only by the floor contacts' branches, which are vertical, so there
+// sigma_xx, sigma_rr and the wall pressure are 0 while sigma_zz is not: such a slab's stress ratios are those
+// of the grains diluted by about 1 - (d/2)/h, a property of the slab height, not of the packing (the small
+// silo of tests/protocol: k_mean of the floor slab 0.41, 0.50, 0.56 at h = 1, 2, 3 d, 0.79 above it at every
+// h). Its sigma_zz is not diluted (the vertical load crosses every plane down to the floor).
+bool in_floor_layer(const SlabProfile& profile, std::size_t i, double particle_diameter_m);
 
 // Side-wall contacts of the final packing (/contacts with j = -2): how many, and how many at the Coulomb
 // limit. A file without /contacts (it is optional for the fitter) leaves has_contacts false.

@@ -146,8 +146,10 @@ void write_profile(h5::Group& profiles, const std::string& assignment, const Run
     // d sigma/ds of the law (docs/physics.md §5.2): gamma above l, gamma (lambda - l)/lambda e^{-(s-l)/lambda} below.
     const double l = s.hydrostatic_depth_m, lambda = silo.lambda();
     const double gradient = depth <= l ? silo.gamma() : silo.gamma() * (lambda - l) / lambda * std::exp(-(depth - l) / lambda);
-    const double kw = stress_ratio(depth, k_wall_inf, k_wall_0, k_wall_decay_m) + rng.gaussian(s.k_noise);
-    const double km = kw + 0.05 + rng.gaussian(s.k_noise), krr = kw + 0.02 + rng.gaussian(s.k_noise);
+    const double floor = i == 0 ? s.floor_slab_ratio_scale : 1.0;
+    const double kw_law = stress_ratio(depth, k_wall_inf, k_wall_0, k_wall_decay_m) + rng.gaussian(s.k_noise);
+    const double km = floor * (kw_law + 0.05 + rng.gaussian(s.k_noise)), krr = floor * (kw_law + 0.02 + rng.gaussian(s.k_noise));
+    const double kw = floor * kw_law;
     const double sh = km * szz;
     c["z_bottom_m"].push_back(zb);
     c["z_top_m"].push_back(zt);

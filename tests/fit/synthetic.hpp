@@ -84,6 +84,9 @@ struct RunFileSpec {
   // For the analyses' tests (docs/fit.md "Analyses"):
   double surface_offset_m = 0.0;  // the profile's free surface above max_fill_m (repeats' surfaces differ)
   double profile_scale = 1.0;     // internal sigma_zz = profile_scale x the law (1: agrees with the bottom)
+  // The floor slab's k_mean, k_rr and k_wall (and so its horizontal stresses and wall stresses) times this: the
+  // engine's floor layer, where only the floor's vertical branches cross a plane, dilutes them by ~1 - (d/2)/h.
+  double floor_slab_ratio_scale = 1.0;
   // Wall shear: false = mu_w k_wall sigma_zz (full mobilisation of the synthetic k_wall); true = the shear that
   // closes the slab force balance of the law exactly, tau_w = (D/4) (gamma - d sigma/ds), times shear_scale.
   bool balanced_wall_shear = false;

@@ -469,6 +469,36 @@ TEST(ProgramAnalyses, MinProfileDepthDefaultsToTwoDiameters) {
   EXPECT_EQ(all.at("repeats")[0].at("fits").at("profile").at("n_points"), 40);
 }
 
+// The floor slab's stress ratios do not enter the k(s) fits. In the engine's profiles the floor slab's k_mean,
+// k_rr and k_wall are diluted by about 1 - (d/2)/h (below the first layer's centres only the floor's vertical
+// branches cross a plane; run_file.hpp, in_floor_layer), an artefact of the slab height, and as the deepest
+// points they pulled k_inf of the small silo down by up to 0.17. Two fills identical but for a floor slab at
+// half the law's ratios must give the same k(s) fits, bit for bit (the same points), one point fewer than the
+// sigma_zz profile, which keeps the floor slab (its sigma_zz is not diluted); the wall and three-k analyses,
+// which already left the floor slab out, agree as well.
+TEST(ProgramAnalyses, TheFloorSlabsRatiosDoNotEnterTheKFits) {
+  RunFileSpec spec;
+  spec.with_contacts = true;
+  const json law = run_case("floorlaw", repeats(spec, 1));
+  spec.floor_slab_ratio_scale = 0.5;
+  const json diluted = run_case("floordiluted", repeats(spec, 1));
+  const json& a = law.at("repeats")[0].at("fits");
+  const json& b = diluted.at("repeats")[0].at("fits");
+  // 40 slabs, the top one above 2 d depth: 39 sigma_zz points, 38 ratio points.
+  EXPECT_EQ(b.at("profile").at("n_points"), 39);
+  for (const char* ratio : {"k_mean", "k_rr", "k_wall"}) {
+    EXPECT_EQ(b.at("stress_ratio").at(ratio).at("statistics").at("n_points"), 38) << ratio;
+    for (const char* q : {"k_inf", "k_0", "decay_length_m"})
+      EXPECT_EQ(a.at("stress_ratio").at(ratio).at("raw_estimates").at(q).at("value").get<double>(),
+                b.at("stress_ratio").at(ratio).at("raw_estimates").at(q).at("value").get<double>())
+          << ratio << " " << q;
+  }
+  for (const char* q : {"k_wall_measured", "k_from_wall_shear"})
+    EXPECT_EQ(value(law.at("summary").at("stress_ratios").at(q)), value(diluted.at("summary").at("stress_ratios").at(q))) << q;
+  EXPECT_EQ(value(law.at("summary").at("wall").at("mean_mobilisation")),
+            value(diluted.at("summary").at("wall").at("mean_mobilisation")));
+}
+
 // Repeats whose profiles' surfaces are offset by 0.3 slab (through the program): the pooled k(s) fits keep the
 // slab height as the decay bound, and the k_wall decay of the synthetic law (20 mm, 3.2 slabs) is resolved.
 TEST(ProgramAnalyses, OffsetSurfaceHeightsKeepTheDecayBound) {
