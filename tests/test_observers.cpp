@@ -257,6 +257,84 @@ TEST(LoveWeberStress, ABranchThroughThePeriodicSidesIsTheMinimumImage) {
   measure(dem::Vec3(0, 0, 3 * R));
 }
 
+// Branch slabs share each branch among the slabs it crosses and so sum, over all slabs, to the whole packing's
+// virial sum_c f (x) l (docs/physics.md V13). Hand-made contacts in a cylinder (R_c = 5 mm, slabs of 6 mm):
+// a pair side by side (a horizontal branch) and its right sphere on the side wall (a wall branch, horizontal
+// as every side-wall branch is), all at z0 = 0.102 m, where z0 / h rounds to 17 while the computed face
+// 17 h = 0.10200000000000001 m lies above z0 (the doubles nearest 0.102 and 17 x 0.006 differ by an ulp); and a tilted pair across the faces at 12 and 18 mm. Expected: the sum of
+// V sigma over the slabs is the virial of the four contacts, exactly up to rounding (1e-12 relative: a few
+// products per entry); the horizontal branches lie whole in one slab, the one that holds the wall contact's
+// pressure, where sigma_rr of the wall branch gives k_wall = p_w / sigma_zz consistently. (The horizontal
+// branches were lost from every slab: their end's slab 17 tested z0 against its computed bottom 17 h.)
+TEST(LoveWeberStress, BranchSlabsSumToTheVirialWithAHorizontalBranchAtAFace) {
+  const double h = 0.006, r = 1e-3, Rc = 5e-3;
+  const double z0 = 0.102;
+  ASSERT_EQ(static_cast<long>(std::floor(z0 / h)), 17);  // the rounding this test is about
+  ASSERT_LT(z0, 17 * h);
+  dem::Snapshot s;
+  s.container.floor = true;
+  s.container.side = dem::SideWall::Cylinder;
+  s.container.cylinder_radius_m = Rc;
+  s.wall_friction = 0.3;
+  const dem::Vec3 a(Rc - 3 * r, 0, z0), b(Rc - r, 0, z0);  // a touches b, b touches the wall at (Rc, 0, z0)
+  const dem::Vec3 c(0, 1e-3, 0.011), e(0, 1e-3 + 1.2e-3, 0.011 + 1.6e-3);  // |c - e| = 2 mm, across 12 mm
+  s.position = {a, b, c, e};
+  s.radius = {r, r, r, r};
+  Eigen::Matrix3d virial = Eigen::Matrix3d::Zero();
+  auto pair = [&](std::int64_t i, std::int64_t j, const dem::Vec3& force) {
+    dem::ContactRecord k;
+    k.i = i;
+    k.j = j;
+    k.normal = (s.position[j] - s.position[i]).normalized();
+    k.overlap_m = 0;
+    k.point = s.position[i] + r * k.normal;
+    k.force = force;
+    k.normal_force_N = std::abs(force.dot(k.normal));
+    s.contacts.push_back(k);
+    virial += force * (s.position[i] - s.position[j]).transpose();
+  };
+  pair(0, 1, dem::Vec3(-2.0, 0.0, 0.3));  // on a: pushed away from b, with friction
+  pair(2, 3, dem::Vec3(0.0, -0.6, -0.8));
+  dem::ContactRecord w;
+  w.i = 1;
+  w.j = dem::ContactRecord::kSideWall;
+  w.normal = dem::Vec3(1, 0, 0);
+  w.point = dem::Vec3(Rc, 0, z0);
+  w.force = dem::Vec3(-1.5, 0.0, 0.4);  // inward normal force, upward friction
+  w.normal_force_N = 1.5;
+  s.contacts.push_back(w);
+  virial += w.force * (b - w.point).transpose();
+  dem::ContactRecord fl;  // sphere c on the floor, so that every slab from the floor up is loaded
+  fl.i = 2;
+  fl.j = dem::ContactRecord::kFloor;
+  fl.normal = dem::Vec3(0, 0, -1);
+  fl.point = dem::Vec3(c.x(), c.y(), 0);
+  fl.force = dem::Vec3(0, 0, 0.8);
+  fl.normal_force_N = 0.8;
+  s.contacts.push_back(fl);
+  virial += fl.force * (c - fl.point).transpose();
+
+  const dem::SlabProfile p = dem::stress_profile(s, h, dem::Surface{}, dem::SlabAssignment::Branch);
+  const double area = M_PI * Rc * Rc;
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < p.sigma_zz.size(); ++k) {
+    Eigen::Matrix3d m;
+    m << p.sigma_xx[k], p.sigma_xy[k], p.sigma_xz[k], p.sigma_xy[k], p.sigma_yy[k], p.sigma_yz[k], p.sigma_xz[k],
+        p.sigma_yz[k], p.sigma_zz[k];
+    sum += m * area * h;
+  }
+  const Eigen::Matrix3d sym = 0.5 * (virial + virial.transpose());
+  EXPECT_LT((sum - sym).norm(), 1e-12 * sym.norm()) << "sum over slabs\n" << sum << "\nvirial\n" << sym;
+  // The horizontal branches: sigma_xx = (2 N x 2 mm + 1.5 N x 1 mm) / V, all in the slab of the wall pressure.
+  const std::size_t k17 = 17;
+  ASSERT_EQ(p.sigma_xx.size(), 18u);
+  const double pw = 1.5 / (2 * M_PI * Rc * h), sxx = (2.0 * 2 * r + 1.5 * r) / (area * h);
+  EXPECT_NEAR(p.wall_pressure_Pa[k17], pw, 1e-12 * pw);
+  EXPECT_NEAR(p.sigma_xx[k17], sxx, 1e-12 * sxx);
+  EXPECT_NEAR(p.sigma_rr[k17], sxx, 1e-12 * sxx);  // on the x axis, e_r = e_x
+  EXPECT_EQ(p.sigma_xx[16], 0.0);
+}
+
 // The particle stress is the symmetric part of sum_c f_c (x) (r_i - x_c) over the particle's volume
 // (docs/run-file.md, /particles/stress_Pa), for a contact force with a tangential part (so the sum itself is
 // not symmetric): one sphere on the floor pushed by f = (1, -2, 3) N at the point below it, branch

@@ -102,14 +102,6 @@ namespace {
 
 using Tensor = Eigen::Matrix3d;
 
-// Fraction of the segment between heights z1 and z2 that lies in [a, b).
-double segment_fraction(double z1, double z2, double a, double b) {
-  const double lo = std::min(z1, z2), hi = std::max(z1, z2);
-  if (hi - lo < 1e-15) return (lo >= a && lo < b) ? 1.0 : 0.0;
-  const double inside = std::min(hi, b) - std::max(lo, a);
-  return inside > 0 ? inside / (hi - lo) : 0.0;
-}
-
 struct SlabAccumulator {
   Tensor cartesian = Tensor::Zero();
   double rr = 0, tt = 0, rz = 0;
@@ -151,12 +143,23 @@ SlabProfile stress_profile(const Snapshot& s, double h, const Surface& surface, 
     return (k >= 0 && k < static_cast<long>(slabs)) ? k : -1;
   };
   auto slab = [&](long k) -> SlabAccumulator& { return acc[static_cast<std::size_t>(k)]; };
-  // Branch assignment: the contribution is shared among the slabs its branch crosses, by length.
+  // Branch assignment: the contribution is shared among the slabs its branch crosses, by length. The slabs of
+  // the ends are those of slab_of (floor(z/h)), and the pieces between them end at the faces k h, so that the
+  // fractions sum to 1: a horizontal branch (every side-wall branch, and pairs side by side) lies in its end's
+  // slab whole. (Testing the segment against the computed faces [k h, (k+1) h) instead lost such a branch
+  // whole wherever z/h rounded across a face: z = 0.102 m, h = 6 mm gave floor(z/h) = 17 but z < 17 h =
+  // 0.10200000000000001 m, so slab 17 refused it and slab 16 was never asked.)
   auto add_spread = [&](const Tensor& t, const Vec3& from, const Vec3& to, const Vec3& where) {
-    const long lo = std::max(0L, static_cast<long>(std::floor(std::min(from.z(), to.z()) / h)));
-    const long hi = std::min(static_cast<long>(slabs) - 1, static_cast<long>(std::floor(std::max(from.z(), to.z()) / h)));
-    for (long k = lo; k <= hi; ++k) {
-      const double f = segment_fraction(from.z(), to.z(), static_cast<double>(k) * h, static_cast<double>(k + 1) * h);
+    const double z1 = std::min(from.z(), to.z()), z2 = std::max(from.z(), to.z());
+    const long first = static_cast<long>(std::floor(z1 / h)), last = static_cast<long>(std::floor(z2 / h));
+    if (first == last || z2 - z1 < 1e-15) {
+      if (first >= 0 && first < static_cast<long>(slabs)) add_tensor(slab(first), t, where, 1.0);
+      return;
+    }
+    for (long k = std::max(0L, first); k <= std::min(static_cast<long>(slabs) - 1, last); ++k) {
+      const double lower = k == first ? z1 : static_cast<double>(k) * h;
+      const double upper = k == last ? z2 : static_cast<double>(k + 1) * h;
+      const double f = (upper - lower) / (z2 - z1);
       if (f > 0) add_tensor(slab(k), t, where, f);
     }
   };
