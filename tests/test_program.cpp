@@ -624,6 +624,24 @@ TEST(DemProfile, FailedInPlaceUpdateLeavesTheRunAsItWas) {
   fs::remove(link);
 }
 
+// A slab height below d/100 (here 1e-9 m, a unit slip for 1 mm) is refused with exit 1 naming the option, the
+// value and the bound: it was accepted, and its ~1e6 slabs per mm of packing would have taken tens of GB for a
+// study fill. The bound itself (d/100 = 20 um for the run's d = 2 mm) is accepted. The run is left as it was.
+TEST(DemProfile, SlabHeightBelowAHundredthOfTheDiameterIsRefused) {
+  RunPath run("profile_thin_slabs"), prof("profile_thin_slabs_out");
+  run_plain_cylinder(run);
+  const std::string before = read_text(run.path);
+  Result r = dem({"profile", run.path, "--slab-height", "1e-9", "--out", prof.path});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--slab-height: got 1e-09 m, expected a height >= the particle diameter / 100 = 2e-05 m"),
+            std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(prof.path));
+  EXPECT_EQ(read_text(run.path), before);
+  r = dem({"profile", run.path, "--slab-height", "2e-05", "--out", prof.path, "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 // Without a side wall the cross-section is 0: the profile was inf and NaN, with exit 0.
 TEST(DemProfile, ContainerWithoutCrossSectionIsRefused) {
   RunPath run("profile_no_side"), prof("profile_no_side_out");

@@ -250,6 +250,15 @@ TEST(Scene, BadDiameterSpreadIsRefused) {
                "container.box");
 }
 
+// measure.slab_height below d/100 is refused naming the key, the value and the bound (a slab height in the wrong
+// unit, 2e-9 for 2 mm, was accepted and would have made ~5e7 slabs at the end of the run); the bound is accepted.
+TEST(Scene, SlabHeightBelowAHundredthOfTheDiameterIsRefused) {
+  expect_error("measure: {slab_height: 2.0e-9}", "measure.slab_height", "got 2e-09 m, expected a height >= "
+               "particles.diameter / 100 = 2e-05 m");
+  expect_error("particles: {diameter: 0.004}\nmeasure: {slab_height: 3.0e-5}", "measure.slab_height", "4e-05 m");
+  EXPECT_DOUBLE_EQ(parse("measure: {slab_height: 2.0e-5}").measure.slab_height_m, 2e-5);
+}
+
 // Each mode's bound counts its damping: velocity Verlet with the dashpot on the half-step velocity is stable
 // for omega dt < 2 (sqrt(1 + zeta^2) - zeta) (docs/physics.md §3), the expected values below are that formula
 // written out from the scales' stiffness and the law's parameters. Without it the paper's limit was 2/omega =

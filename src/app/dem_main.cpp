@@ -214,6 +214,13 @@ int profile_command(const std::string& run_path, double slab_height_m, const std
     }
   }
   if (slab_height_m <= 0) slab_height_m = run.scene.measure.slab_height_m;
+  const double thinnest = dem::kMinSlabHeightOverDiameter * run.scene.particle_diameter_m;
+  if (slab_height_m < thinnest) {
+    std::cerr << "dem: error: --slab-height: got " << slab_height_m << " m, expected a height >= the particle "
+              << "diameter / 100 = " << thinnest << " m (the run's particles.diameter is "
+              << run.scene.particle_diameter_m << " m; the paper's slabs are 3 d)\n";
+    return 1;
+  }
   const dem::PackingMeasurements measured =
       dem::packing_measurements(run.snapshot, slab_height_m, run.scene.particle_diameter_m);
   dem::write_profile_file(run_path, out_path, measured);

@@ -203,6 +203,11 @@ void read_feeding(MapReader f, Scene& s) {
 
 void read_measure(MapReader m, Scene& s) {
   s.measure.slab_height_m = m.number("slab_height", 3 * s.particle_diameter_m, positive(), "m");
+  const double thinnest = kMinSlabHeightOverDiameter * s.particle_diameter_m;
+  if (s.measure.slab_height_m < thinnest)
+    m.fail("slab_height", fmt(s.measure.slab_height_m) + " m",
+           "a height >= particles.diameter / 100 = " + fmt(thinnest) + " m (the paper's slabs are 3 d = " +
+               fmt(3 * s.particle_diameter_m) + " m)");
   m.finish();
 }
 

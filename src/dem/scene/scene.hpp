@@ -59,6 +59,13 @@ struct MeasureSettings {
   double slab_height_m = 6e-3;  // paper: 3 d
 };
 
+// The thinnest slab accepted, in particle diameters (scene key measure.slab_height, `dem profile --slab-height`):
+// d/100 resolves the layering near a wall (~d/10) ten times over. Thinner slabs resolve nothing more, and their
+// number grows as 1/h: a slab height given in the wrong unit (2e-9 for 2 mm) was accepted, and at the run's
+// final measurement, after the whole simulation, its 4.5e7 slabs of a 9 cm fill would need ~19 GB (about 50
+// doubles a slab: the accumulators and the datasets).
+inline constexpr double kMinSlabHeightOverDiameter = 0.01;
+
 struct OutputSettings {
   double sample_interval_s = 0;         // 0: no periodic snapshots
   std::vector<double> sample_times_s;   // explicit snapshot times
