@@ -335,6 +335,75 @@ TEST(LoveWeberStress, BranchSlabsSumToTheVirialWithAHorizontalBranchAtAFace) {
   EXPECT_EQ(p.sigma_xx[16], 0.0);
 }
 
+// The cylindrical components and the wall row of a slab, written out for hand-made contacts in one slab of a
+// cylinder (R_c = 5 mm, h = 6 mm; both assignments). Sphere a, at azimuth 30 deg, touches the wall: force
+// f_w = -F_n e_r + F_t e_t + F_z e_z on a, branch l = r_a - x_c = -r e_r. Sphere b above a presses on it
+// (f = -F e_z on a, branch -2 r e_z); sphere c beside a along a's e_t presses on it (f = -G e_t, branch
+// -2 r e_t). Compression positive, per docs/physics.md §6.3 and docs/run-file.md: sigma_zz = 2 r F / V,
+// sigma_rz = -r F_z / (2 V) (the symmetric part of f_z l_r), sigma_rr = r F_n / V + the pair a-c's share
+// (e_r . T e_r, with e_r at the contact point in the branch form, at each sphere's centre in the centre form:
+// the pair's branch is azimuthal only at a), p_w = F_n / (2 pi R_c h), tau_w = F_z / (2 pi R_c h),
+// k_wall = p_w / sigma_zz, mobilisation = F_z / (mu_w F_n). Tolerance 1e-12 relative (a few products).
+TEST(LoveWeberStress, CylindricalComponentsAndTheWallRowOfASlab) {
+  const double Rc = 5e-3, h = 6e-3, r = 1e-3, mu_w = 0.3;
+  const double Fn = 1.5, Ft = 0.2, Fz = 0.4, F = 2.0, G = 0.7;
+  const double phi = M_PI / 6;
+  const dem::Vec3 er(std::cos(phi), std::sin(phi), 0), et(-std::sin(phi), std::cos(phi), 0), ez(0, 0, 1);
+  const double z = 2e-3;
+  const dem::Vec3 a = (Rc - r) * er + z * ez, c = a + 2 * r * et, q = a + r * et;  // q: the a-c contact point
+  dem::Snapshot s;
+  s.container.floor = true;
+  s.container.side = dem::SideWall::Cylinder;
+  s.container.cylinder_radius_m = Rc;
+  s.wall_friction = mu_w;
+  s.position = {a, a + 2 * r * ez, c};
+  s.radius = {r, r, r};
+  auto contact = [&](std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal, const dem::Vec3& force, double fn) {
+    dem::ContactRecord k;
+    k.i = 0;
+    k.j = j;
+    k.point = point;
+    k.normal = normal;
+    k.force = force;
+    k.normal_force_N = fn;
+    s.contacts.push_back(k);
+  };
+  contact(dem::ContactRecord::kSideWall, Rc * er + z * ez, er, -Fn * er + Ft * et + Fz * ez, Fn);
+  contact(1, a + r * ez, ez, -F * ez, F);
+  contact(2, q, et, -G * et, G);
+  // (e_t . e_r(x))^2 and (e_t . e_t(x))^2: the share of G's azimuthal branch seen as rr and tt at x.
+  auto cos2 = [&](const dem::Vec3& x) {
+    const dem::Vec3 e(x.x(), x.y(), 0);
+    return std::pow(et.dot(e.normalized()), 2);
+  };
+  const double V = M_PI * Rc * Rc * h, wall = 2 * M_PI * Rc * h;
+  for (dem::SlabAssignment assign : {dem::SlabAssignment::Centre, dem::SlabAssignment::Branch}) {
+    const bool branch = assign == dem::SlabAssignment::Branch;
+    const std::string what = branch ? "branch" : "centre";
+    const dem::SlabProfile p = dem::stress_profile(s, h, dem::Surface{}, assign);
+    ASSERT_EQ(p.sigma_zz.size(), 1u) << what;
+    auto near = [&](double got, double want, const char* name) {
+      EXPECT_NEAR(got, want, 1e-12 * std::abs(want)) << what << " " << name;
+    };
+    // The pair a-c: 2 r G e_t e_t^T, whole at q (branch), or r G at a (where e_r = er) and r G at c (centre).
+    const double ac_rr = branch ? 2 * r * G * cos2(q) : r * G * cos2(c);
+    const double ac_tt = branch ? 2 * r * G * (1 - cos2(q)) : r * G + r * G * (1 - cos2(c));
+    near(p.sigma_zz[0], 2 * r * F / V, "sigma_zz");
+    near(p.sigma_rr[0], (r * Fn + ac_rr) / V, "sigma_rr");
+    near(p.sigma_tt[0], ac_tt / V, "sigma_tt");
+    near(p.sigma_rz[0], -0.5 * r * Fz / V, "sigma_rz");
+    near(p.sigma_h[0], 0.5 * (r * Fn + 2 * r * G) / V, "sigma_h");  // rr + tt = xx + yy, whatever the frames
+    near(p.sigma_rr[0] + p.sigma_tt[0], 2 * p.sigma_h[0], "rr + tt");
+    near(p.wall_pressure_Pa[0], Fn / wall, "p_w");
+    near(p.wall_shear_Pa[0], Fz / wall, "tau_w");
+    near(p.k_wall[0], (Fn / wall) / (2 * r * F / V), "k_wall");
+    near(p.mobilisation[0], Fz / (mu_w * Fn), "mobilisation");
+    near(p.n_particles[0], 3, "n_particles");
+    near(p.coordination[0], 5.0 / 3.0, "coordination");  // a: 3 contacts, b and c: 1 each
+    near(p.mean_normal_force_N[0], 0.5 * (F + G), "mean pair normal force");
+  }
+}
+
 // The particle stress is the symmetric part of sum_c f_c (x) (r_i - x_c) over the particle's volume
 // (docs/run-file.md, /particles/stress_Pa), for a contact force with a tangential part (so the sum itself is
 // not symmetric): one sphere on the floor pushed by f = (1, -2, 3) N at the point below it, branch
