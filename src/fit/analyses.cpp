@@ -31,14 +31,15 @@ double mean_of_finite(const std::vector<double>& v) {
   return n > 0 ? sum / static_cast<double>(n) : not_available;
 }
 
-// The slabs of the profile fits, sorted by depth: depth > min_depth; the slabs of the floor layer (for h >= d
-// the slab on the floor; in_floor_layer, run_file.hpp) are left out of the wall, balance and three-k analyses,
-// since the floor's contacts load them and dilute their horizontal and wall stresses, as in the k(s) fits.
+// The slabs of the profile fits, sorted by depth: depth > min_depth, with a stress of their own
+// (slab_has_estimate); the slabs of the floor layer (for h >= d the slab on the floor; in_floor_layer,
+// run_file.hpp) are left out of the wall, balance and three-k analyses, since the floor's contacts load them and
+// dilute their horizontal and wall stresses.
 std::vector<std::size_t> analysed_slabs(const RunData& run, double min_depth, bool drop_floor_slab) {
   const SlabProfile& p = run.profile;
   std::vector<std::size_t> idx;
   for (std::size_t i = 0; i < p.depth_m.size(); ++i) {
-    if (!(p.depth_m[i] > min_depth)) continue;
+    if (!(p.depth_m[i] > min_depth) || !slab_has_estimate(p, i)) continue;
     if (drop_floor_slab && in_floor_layer(p, i, run.particle_diameter_m)) continue;
     idx.push_back(i);
   }

@@ -129,14 +129,15 @@ json stress_curve_json(const Curve& curve, const StressFitSettings& fs, const Ca
   return out;
 }
 
-// The points (depth, value) of the slabs deeper than min_depth with a finite value; with `skip_floor_layer`,
-// not those of the slabs in the floor layer (in_floor_layer, run_file.hpp).
+// The points (depth, value) of the slabs deeper than min_depth with a finite value and a stress of their own
+// (slab_has_estimate: a centre slab without centres says sigma = 0); with `skip_floor_layer`, not those of the
+// slabs in the floor layer (in_floor_layer, run_file.hpp).
 Curve deeper_than(const SlabProfile& p, const std::vector<double>& value, double min_depth, bool skip_floor_layer,
                   double particle_diameter_m) {
   const std::vector<double>& depth = p.depth_m;
   Curve c;
   for (std::size_t k = 0; k < depth.size(); ++k) {
-    if (depth[k] <= min_depth || !std::isfinite(value[k])) continue;
+    if (depth[k] <= min_depth || !std::isfinite(value[k]) || !slab_has_estimate(p, k)) continue;
     if (skip_floor_layer && in_floor_layer(p, k, particle_diameter_m)) continue;
     c.depth_m.push_back(depth[k]);
     c.value.push_back(value[k]);

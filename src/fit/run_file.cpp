@@ -189,6 +189,7 @@ void read_profile(const h5::Group& root, RunData& run, const std::string& assign
   out.wall_pressure_Pa = read_doubles(p, "wall_pressure_Pa", "Pa", n, false);
   out.wall_shear_Pa = read_doubles(p, "wall_shear_Pa", "Pa", n, false);
   out.mobilisation = read_doubles(p, "mobilisation", "1", n, false);
+  out.n_particles = read_doubles(p, "n_particles", "1", n, true);
 }
 
 // Optional: the Coulomb-limit fraction of the wall contacts is null without /contacts.
@@ -217,6 +218,10 @@ h5::File open_run_file(const std::string& path) {
 }
 
 }  // namespace
+
+bool slab_has_estimate(const SlabProfile& p, std::size_t i) {
+  return p.assignment != "centre" || p.n_particles[i] > 0;
+}
 
 bool in_floor_layer(const SlabProfile& p, std::size_t i, double particle_diameter_m) {
   return !(p.z_bottom_m[i] >= particle_diameter_m);

@@ -49,7 +49,14 @@ struct SlabProfile {
   std::vector<double> wall_pressure_Pa;
   std::vector<double> wall_shear_Pa;
   std::vector<double> mobilisation;
+  // Particles with their centre in the slab. A centre-assigned slab without any has no stress of its own: the
+  // engine writes sigma = 0 there (nothing to sum), a value, not a measurement (slab_has_estimate).
+  std::vector<double> n_particles;
 };
+
+// Whether slab i measures a stress: every branch slab does; a centre slab only where a centre lies in it
+// (thin slabs, h < d/2, hold none below the first layer's centres at d/2, or between layers).
+bool slab_has_estimate(const SlabProfile& profile, std::size_t i);
 
 // Whether slab i of the profile reaches into the floor layer: its bottom lies less than one particle diameter
 // d above the floor (for slabs of h >= d, the slab on the floor alone). Below the centres of the first layer

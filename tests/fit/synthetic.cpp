@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -176,6 +177,13 @@ void write_profile(h5::Group& profiles, const std::string& assignment, const Run
     c["k_wall"].push_back(kw);
     c["mobilisation"].push_back(1.0);
     n_particles.push_back(1000);
+    if (assignment == "centre" && static_cast<int>(i) == s.empty_centre_slab) {
+      for (const char* name : {"sigma_zz_Pa", "sigma_rr_Pa", "sigma_tt_Pa", "sigma_rz_Pa", "sigma_xx_Pa", "sigma_yy_Pa",
+                               "sigma_xy_Pa", "sigma_xz_Pa", "sigma_yz_Pa", "sigma_h_Pa", "antisymmetric_norm_Pa"})
+        c[name].back() = 0.0;
+      for (const char* name : {"k_mean", "k_rr", "k_wall"}) c[name].back() = std::numeric_limits<double>::quiet_NaN();
+      n_particles.back() = 0;
+    }
   }
   for (const auto& [name, values] : c) {
     const bool pascal = name.find("_Pa") != std::string::npos, metre = name.size() > 2 && name.ends_with("_m");

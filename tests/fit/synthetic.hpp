@@ -87,6 +87,9 @@ struct RunFileSpec {
   // The floor slab's k_mean, k_rr and k_wall (and so its horizontal stresses and wall stresses) times this: the
   // engine's floor layer, where only the floor's vertical branches cross a plane, dilutes them by ~1 - (d/2)/h.
   double floor_slab_ratio_scale = 1.0;
+  // This slab of the centre profile holds no centre: the engine writes sigma = 0, n_particles = 0, and NaN
+  // ratios (0/0) there. -1: none.
+  int empty_centre_slab = -1;
   // Wall shear: false = mu_w k_wall sigma_zz (full mobilisation of the synthetic k_wall); true = the shear that
   // closes the slab force balance of the law exactly, tau_w = (D/4) (gamma - d sigma/ds), times shear_scale.
   bool balanced_wall_shear = false;

@@ -499,6 +499,24 @@ TEST(ProgramAnalyses, TheFloorSlabsRatiosDoNotEnterTheKFits) {
             value(diluted.at("summary").at("wall").at("mean_mobilisation")));
 }
 
+// A centre-assigned slab that holds no particle centre (thin slabs: below the first layer's centres, or between
+// layers) has no stress of its own; the engine writes sigma = 0 there. janssen-fit --assignment centre took it
+// as a measured sigma_zz = 0 at its depth. Now it is left out: one point fewer than the branch profile, and the
+// fit's rms residual is the synthetic noise (2 Pa), where the zero among stresses of ~800 Pa put it near 130 Pa.
+// Bound 3 x the noise: the rms of 38 Gaussian residuals of sd 2 Pa lies within 2 +- 0.5 Pa.
+TEST(ProgramAnalyses, ACentreSlabWithoutCentresIsNotAMeasuredZero) {
+  RunFileSpec spec;
+  spec.empty_centre_slab = 20;  // depth 0.12 m = 1.8 lambda: sigma_zz of the law 820 Pa there
+  const json j = run_case("emptycentre", repeats(spec, 1), {"--assignment", "centre"});
+  const json& profile = j.at("repeats")[0].at("fits").at("profile");
+  EXPECT_EQ(profile.at("n_points"), 38);
+  EXPECT_LT(profile.at("janssen").at("statistics").at("rms_residual").get<double>(), 3 * spec.noise_Pa);
+  EXPECT_EQ(j.at("repeats")[0].at("fits").at("stress_ratio").at("k_wall").at("statistics").at("n_points"), 37);
+  // The branch profile of the same file has every slab.
+  const json b = run_case("emptycentrebranch", repeats(spec, 1));
+  EXPECT_EQ(b.at("repeats")[0].at("fits").at("profile").at("n_points"), 39);
+}
+
 // Repeats whose profiles' surfaces are offset by 0.3 slab (through the program): the pooled k(s) fits keep the
 // slab height as the decay bound, and the k_wall decay of the synthetic law (20 mm, 3.2 slabs) is resolved.
 TEST(ProgramAnalyses, OffsetSurfaceHeightsKeepTheDecayBound) {
