@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -152,8 +153,10 @@ void write_profile(h5::Group& profiles, const std::string& assignment, const Run
     // d sigma/ds of the law (docs/physics.md §5.2): gamma above l, gamma (lambda - l)/lambda e^{-(s-l)/lambda} below.
     const double l = s.hydrostatic_depth_m, lambda = silo.lambda();
     const double gradient = depth <= l ? silo.gamma() : silo.gamma() * (lambda - l) / lambda * std::exp(-(depth - l) / lambda);
-    const double kw = stress_ratio(depth, k_wall_inf, k_wall_0, k_wall_decay_m) + rng.gaussian(s.k_noise);
-    const double km = kw + 0.05 + rng.gaussian(s.k_noise), krr = kw + 0.02 + rng.gaussian(s.k_noise);
+    const double floor = i == 0 ? s.floor_slab_ratio_scale : 1.0;
+    const double kw_law = stress_ratio(depth, k_wall_inf, k_wall_0, k_wall_decay_m) + rng.gaussian(s.k_noise);
+    const double km = floor * (kw_law + 0.05 + rng.gaussian(s.k_noise)), krr = floor * (kw_law + 0.02 + rng.gaussian(s.k_noise));
+    const double kw = floor * kw_law;
     const double sh = km * szz;
     c["z_bottom_m"].push_back(zb);
     c["z_top_m"].push_back(zt);
@@ -180,6 +183,13 @@ void write_profile(h5::Group& profiles, const std::string& assignment, const Run
     c["k_wall"].push_back(kw);
     c["mobilisation"].push_back(1.0);
     n_particles.push_back(1000);
+    if (assignment == "centre" && static_cast<int>(i) == s.empty_centre_slab) {
+      for (const char* name : {"sigma_zz_Pa", "sigma_rr_Pa", "sigma_tt_Pa", "sigma_rz_Pa", "sigma_xx_Pa", "sigma_yy_Pa",
+                               "sigma_xy_Pa", "sigma_xz_Pa", "sigma_yz_Pa", "sigma_h_Pa", "antisymmetric_norm_Pa"})
+        c[name].back() = 0.0;
+      for (const char* name : {"k_mean", "k_rr", "k_wall"}) c[name].back() = std::numeric_limits<double>::quiet_NaN();
+      n_particles.back() = 0;
+    }
   }
   for (const auto& [name, values] : c) {
     const bool pascal = name.find("_Pa") != std::string::npos, metre = name.size() > 2 && name.ends_with("_m");

@@ -469,6 +469,54 @@ TEST(ProgramAnalyses, MinProfileDepthDefaultsToTwoDiameters) {
   EXPECT_EQ(all.at("repeats")[0].at("fits").at("profile").at("n_points"), 40);
 }
 
+// The floor slab's stress ratios do not enter the k(s) fits. In the engine's profiles the floor slab's k_mean,
+// k_rr and k_wall are diluted by about 1 - (d/2)/h (below the first layer's centres only the floor's vertical
+// branches cross a plane; run_file.hpp, in_floor_layer), an artefact of the slab height, and as the deepest
+// points they pulled k_inf of the small silo down by up to 0.17. Two fills identical but for a floor slab at
+// half the law's ratios must give the same k(s) fits, bit for bit (the same points), one point fewer than the
+// sigma_zz profile, which keeps the floor slab (its sigma_zz is not diluted); the wall and three-k analyses,
+// which already left the floor slab out, agree as well.
+TEST(ProgramAnalyses, TheFloorSlabsRatiosDoNotEnterTheKFits) {
+  RunFileSpec spec;
+  spec.with_contacts = true;
+  const json law = run_case("floorlaw", repeats(spec, 1));
+  spec.floor_slab_ratio_scale = 0.5;
+  const json diluted = run_case("floordiluted", repeats(spec, 1));
+  const json& a = law.at("repeats")[0].at("fits");
+  const json& b = diluted.at("repeats")[0].at("fits");
+  // 40 slabs, the top one above 2 d depth: 39 sigma_zz points, 38 ratio points.
+  EXPECT_EQ(b.at("profile").at("n_points"), 39);
+  for (const char* ratio : {"k_mean", "k_rr", "k_wall"}) {
+    EXPECT_EQ(b.at("stress_ratio").at(ratio).at("statistics").at("n_points"), 38) << ratio;
+    for (const char* q : {"k_inf", "k_0", "decay_length_m"})
+      EXPECT_EQ(a.at("stress_ratio").at(ratio).at("raw_estimates").at(q).at("value").get<double>(),
+                b.at("stress_ratio").at(ratio).at("raw_estimates").at(q).at("value").get<double>())
+          << ratio << " " << q;
+  }
+  for (const char* q : {"k_wall_measured", "k_from_wall_shear"})
+    EXPECT_EQ(value(law.at("summary").at("stress_ratios").at(q)), value(diluted.at("summary").at("stress_ratios").at(q))) << q;
+  EXPECT_EQ(value(law.at("summary").at("wall").at("mean_mobilisation")),
+            value(diluted.at("summary").at("wall").at("mean_mobilisation")));
+}
+
+// A centre-assigned slab that holds no particle centre (thin slabs: below the first layer's centres, or between
+// layers) has no stress of its own; the engine writes sigma = 0 there. janssen-fit --assignment centre took it
+// as a measured sigma_zz = 0 at its depth. Now it is left out: one point fewer than the branch profile, and the
+// fit's rms residual is the synthetic noise (2 Pa), where the zero among stresses of ~800 Pa put it near 130 Pa.
+// Bound 3 x the noise: the rms of 38 Gaussian residuals of sd 2 Pa lies within 2 +- 0.5 Pa.
+TEST(ProgramAnalyses, ACentreSlabWithoutCentresIsNotAMeasuredZero) {
+  RunFileSpec spec;
+  spec.empty_centre_slab = 20;  // depth 0.12 m = 1.8 lambda: sigma_zz of the law 820 Pa there
+  const json j = run_case("emptycentre", repeats(spec, 1), {"--assignment", "centre"});
+  const json& profile = j.at("repeats")[0].at("fits").at("profile");
+  EXPECT_EQ(profile.at("n_points"), 38);
+  EXPECT_LT(profile.at("janssen").at("statistics").at("rms_residual").get<double>(), 3 * spec.noise_Pa);
+  EXPECT_EQ(j.at("repeats")[0].at("fits").at("stress_ratio").at("k_wall").at("statistics").at("n_points"), 37);
+  // The branch profile of the same file has every slab.
+  const json b = run_case("emptycentrebranch", repeats(spec, 1));
+  EXPECT_EQ(b.at("repeats")[0].at("fits").at("profile").at("n_points"), 39);
+}
+
 // Repeats whose profiles' surfaces are offset by 0.3 slab (through the program): the pooled k(s) fits keep the
 // slab height as the decay bound, and the k_wall decay of the synthetic law (20 mm, 3.2 slabs) is resolved.
 TEST(ProgramAnalyses, OffsetSurfaceHeightsKeepTheDecayBound) {
