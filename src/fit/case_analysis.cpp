@@ -93,6 +93,21 @@ json stress_ratio_fit_json(const StressRatioFit& f) {
           {"exponential_better_than_line", aicc_exp < aicc_line}};  // false when either is NaN
 }
 
+// A stress-ratio curve too short to fit (fits_json): the shape of a fit's JSON, every estimate null, decay_resolved
+// false, so that the case summary counts the repeat as not usable; `reason` says why in "reason" and in the
+// solver's message (converged false: there was no fit).
+json unfitted_stress_ratio_json(const Curve& curve, double slab_height_m, const std::string& reason) {
+  StressRatioFit f;
+  f.solver.message = "not fitted: " + reason;
+  f.decay_length_bound_m = slab_height_m;
+  f.statistics.n_points = curve.depth_m.size();
+  f.line_statistics.n_points = curve.depth_m.size();
+  if (!curve.depth_m.empty()) f.max_depth_m = *std::max_element(curve.depth_m.begin(), curve.depth_m.end());
+  json out = stress_ratio_fit_json(f);
+  out["reason"] = reason;
+  return out;
+}
+
 // Collects the names of fits that did not converge, so the program can say so and exit non-zero.
 struct ConvergenceLog {
   std::vector<std::string>* lines;
@@ -181,17 +196,23 @@ void require_points(const Curve& c, std::size_t min_points, const std::string& w
                      std::to_string(min_points) + " needed (too few points)");
 }
 
-// A curve needs at least as many distinct depths as its largest model has free parameters: with every batch
-// at one fill height the fits still "converged" and gave a sigma_sat from one point's value (exit 0). Depths
-// closer than 1e-9 of the deepest count as one.
-void require_distinct_depths(const Curve& c, std::size_t n_free, const std::string& where, const std::string& dataset,
-                             const std::string& what) {
+// The distinct depths of a curve, ascending; depths closer than 1e-9 of the deepest count as one.
+std::vector<double> distinct_depths(const Curve& c) {
   std::vector<double> z = c.depth_m;
   std::sort(z.begin(), z.end());
   const double tolerance = z.empty() ? 0.0 : 1e-9 * std::max(std::fabs(z.front()), std::fabs(z.back()));
   std::vector<double> distinct;
   for (double v : z)
     if (distinct.empty() || v - distinct.back() > tolerance) distinct.push_back(v);
+  return distinct;
+}
+
+// A curve needs at least as many distinct depths as its largest model has free parameters: with every batch
+// at one fill height the fits still "converged" and gave a sigma_sat from one point's value (exit 0).
+void require_distinct_depths(const Curve& c, std::size_t n_free, const std::string& where, const std::string& dataset,
+                             const std::string& what) {
+  const std::vector<double> distinct = distinct_depths(c);
+  const std::vector<double>& z = c.depth_m;
   if (distinct.size() >= n_free) return;
   std::string values;
   for (double v : distinct) values += (values.empty() ? "" : ", ") + number_text(v) + " m";
@@ -224,9 +245,20 @@ json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSetti
       fitted(profile_name + "/sigma_zz_Pa", [&] { return stress_curve_json(c.profile, fs, cs, log, "profile"); });
   json ratios;
   for (const auto& [key, curve] : {std::pair{"k_mean", &c.k_mean}, {"k_rr", &c.k_rr}, {"k_wall", &c.k_wall}}) {
-    require_points(*curve, cs.min_points, log.where, profile_name + "/" + key);
-    require_distinct_depths(*curve, 3, log.where, profile_name + "/depth_m (where " + key + " is finite)",
-                            "slab depths");  // k_inf, k_0, ell
+    // A k(s) curve with fewer points than --min-points, or fewer distinct depths than its three parameters
+    // (k_inf, k_0, ell), is not fitted: that ratio is reported not resolved, with the reason, and the case's
+    // stress fits are kept. A shallow fill in slabs of 3 d has this: sigma_zz keeps the floor slab and has
+    // min_points, the ratios leave it out (in_floor_layer) and have one point fewer. (Refusing the whole case
+    // here made the quick profile's 15 d trade fill fail once the floor slab left the ratio fits.)
+    const std::size_t n_distinct = distinct_depths(*curve).size();
+    if (curve->depth_m.size() < cs.min_points || n_distinct < 3) {
+      ratios[key] = unfitted_stress_ratio_json(*curve, c.slab_height_m,
+                                               profile_name + "/" + key + " has " +
+                                                   std::to_string(curve->depth_m.size()) + " usable points at " +
+                                                   std::to_string(n_distinct) + " distinct depths; at least " +
+                                                   std::to_string(cs.min_points) + " points at 3 depths needed");
+      continue;
+    }
     const StressRatioFit f = fitted(profile_name + "/" + key,
                                     [&] { return fit_stress_ratio_profile(*curve, c.slab_height_m, cs.max_iterations); });
     log.check(f.solver, std::string("stress_ratio/") + key);

@@ -517,6 +517,34 @@ TEST(ProgramAnalyses, ACentreSlabWithoutCentresIsNotAMeasuredZero) {
   EXPECT_EQ(b.at("repeats")[0].at("fits").at("profile").at("n_points"), 39);
 }
 
+// A shallow fill: 5 thick slabs (each deeper than the minimum depth), so sigma_zz has 5 points (the --min-points
+// default) and the ratios, without the floor slab, 4. The case is fitted (it was refused, exit 1, "4 usable
+// points, at least 5 needed", which stopped the quick profile's 15 d trade fill): the stress fits are kept and
+// each k(s) is reported not resolved with the reason, in every repeat, the pooled fit and the summary.
+TEST(ProgramAnalyses, AStressRatioCurveTooShortToFitIsNotResolvedAndTheCaseIsKept) {
+  RunFileSpec spec;
+  spec.n_slabs = 5;
+  const json j = run_case("shallowratios", repeats(spec, 2));
+  ASSERT_TRUE(j.contains("repeats")) << j.dump();
+  for (const json& r : j.at("repeats")) {
+    EXPECT_EQ(r.at("fits").at("profile").at("n_points"), 5);
+    EXPECT_TRUE(r.at("fits").at("profile").at("janssen").at("solver").at("converged").get<bool>());
+    for (const char* ratio : {"k_mean", "k_rr", "k_wall"}) {
+      const json& f = r.at("fits").at("stress_ratio").at(ratio);
+      EXPECT_EQ(f.at("status"), "not resolved") << ratio;
+      EXPECT_NE(f.at("reason").get<std::string>().find("4 usable points"), std::string::npos) << f.dump();
+      EXPECT_TRUE(f.at("estimates").at("k_inf").at("value").is_null()) << ratio;
+      EXPECT_EQ(f.at("statistics").at("n_points"), 4) << ratio;
+    }
+  }
+  for (const char* ratio : {"k_mean", "k_rr", "k_wall"}) {
+    const json& s = j.at("summary").at("stress_ratio").at(ratio);
+    EXPECT_EQ(s.at("status"), "not resolved") << ratio;
+    EXPECT_EQ(s.at("repeats_usable"), 0) << ratio;
+    EXPECT_NE(s.at("k_inf").at("status"), "ok") << s.dump();
+  }
+}
+
 // Repeats whose profiles' surfaces are offset by 0.3 slab (through the program): the pooled k(s) fits keep the
 // slab height as the decay bound, and the k_wall decay of the synthetic law (20 mm, 3.2 slabs) is resolved.
 TEST(ProgramAnalyses, OffsetSurfaceHeightsKeepTheDecayBound) {
