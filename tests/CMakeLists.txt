@@ -134,6 +134,26 @@ if(EXISTS /usr/bin/python3)
     PASS_REGULAR_EXPRESSION "FAIL: README.md quotes `bench/renamed.sh RUN.h5`, but bench/renamed.sh does not exist")
 endif()
 
+# The numbers docs/physics.md (§5.7's record table, §9) and docs/fit.md quote from the paper record are the
+# record's (reproduction/paper/fits): a refit or a new record must carry them along. The fixture holds two
+# quotations of an older state (D8's resolving repeats, D20's k_wall before the nineteenth session's refit),
+# and the check must name them, so it is not vacuous.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME repo.doc_record_numbers_match_the_record
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/doc_record_numbers.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME repo.doc_record_numbers_check_fails_on_a_stale_count
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/doc_record_numbers.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/repo/record_numbers_fixture ${PROJECT_SOURCE_DIR}/reproduction/paper)
+  add_test(NAME repo.doc_record_numbers_check_fails_on_a_stale_table_cell
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/doc_record_numbers.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/repo/record_numbers_fixture ${PROJECT_SOURCE_DIR}/reproduction/paper)
+  set_tests_properties(repo.doc_record_numbers_match_the_record PROPERTIES LABELS "unit")
+  set_tests_properties(repo.doc_record_numbers_check_fails_on_a_stale_count PROPERTIES LABELS "unit"
+    PASS_REGULAR_EXPRESSION "FAIL: docs/fit.md: D8's repeats resolving k_wall's decay: the doc says 'none', the record [^\n]* gives 'one'")
+  set_tests_properties(repo.doc_record_numbers_check_fails_on_a_stale_table_cell PROPERTIES LABELS "unit"
+    PASS_REGULAR_EXPRESSION "FAIL: docs/physics.md: §5.7 record table, D20, k_wall_inf: the doc says '0.633 ± 0.001', the record [^\n]* gives '0.639 ± 0.002'")
+endif()
+
 # docs/run-file.md names every dataset and attribute that `dem run` and `dem profile` write, with its unit and
 # shape, and nothing they do not write (small runs: a cylinder, a periodic box, a plain run, a profile file).
 if(EXISTS /usr/bin/python3)

@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""The numbers the docs quote from the paper record against the record itself.
+
+docs/physics.md §5.7 (its table "What the paper record gives" and the ranges of §9) and docs/fit.md (the case
+summary's examples) quote results of reproduction/paper/fits/*.json. A record rewritten (a refit, a new run)
+changes them; the docs must follow, or a physicist acts on numbers no run gives. Checked:
+* every row of the §5.7 record table: φ_bulk, σ_sat, λ/d, k of the bottom Janssen fit, the mean wall
+  mobilisation and k_wall,∞ (mean ± s.e. at the table's decimals), and the estimate column (ρ_p 0.6 g D/(4 μ_w 0.5));
+  every case of the record has a row;
+* §9's ranges of the mobilisation and of the sliding wall contacts over the record's cases;
+* docs/fit.md: how many of D8's repeats resolve k_wall's decay and its ℓ; D12's repeats that resolve it, their
+  mean ℓ and that of all four (the value to one significant digit of its standard error).
+A statement that is no longer found fails too (name it here anew), so the check cannot pass by missing its text.
+
+Usage: doc_record_numbers.py SOURCE_DIR [RECORD_DIR]   (RECORD_DIR: default SOURCE_DIR/reproduction/paper)
+Exit 0 when every statement matches, 1 naming each one that does not.
+"""
+import glob
+import json
+import math
+import os
+import re
+import statistics
+import sys
+
+source = sys.argv[1]
+record = sys.argv[2] if len(sys.argv) > 2 else os.path.join(source, "reproduction", "paper")
+errors = []
+WORDS = ["none", "one", "two", "three", "four", "five", "six"]
+
+
+def read(name):
+    return open(os.path.join(source, name), encoding="utf-8").read()
+
+
+cases = {}
+for path in sorted(glob.glob(os.path.join(record, "fits", "*.json"))):
+    cases[os.path.basename(path)[:-5]] = json.load(open(path, encoding="utf-8"))
+if not cases:
+    sys.exit(f"FAIL: no case files under {record}/fits")
+
+
+def pm(v, e, decimals):
+    return f"{v:.{decimals}f} ± {e:.{decimals}f}"
+
+
+def pm_one_digit(values):
+    """mean ± s.e. of the values, the s.e. to one significant digit and the mean to the same decimal."""
+    mean = statistics.fmean(values)
+    se = statistics.stdev(values) / math.sqrt(len(values))
+    decimals = max(0, -int(math.floor(math.log10(se))))
+    return pm(mean, round(se, decimals), decimals)
+
+
+def expect(doc, what, found, wanted):
+    if found != wanted:
+        errors.append(f"{doc}: {what}: the doc says '{found}', the record ({record}) gives '{wanted}'")
+
+
+# --- docs/physics.md §5.7: the record table.
+physics = read("docs/physics.md")
+table = re.search(r"\*\*What the paper record gives\*\*.*?\n(\| case \|[^\n]*\n\|[-|]+\|\n((?:\|[^\n]*\n)+))", physics, re.S)
+if not table:
+    errors.append("docs/physics.md: §5.7's table 'What the paper record gives' not found")
+else:
+    rows = {}
+    for line in table.group(2).splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        rows[cells[0]] = cells
+    for name, case in cases.items():
+        if name not in rows:
+            errors.append(f"docs/physics.md: §5.7's record table has no row for the record's case {name}")
+            continue
+        g, s = case["geometry"], case["summary"]
+        d = g["particle_diameter_m"]
+        b = s["bottom"]["janssen"]
+        wanted = [name, f"{g['diameter_over_particle_diameter']:g}", f"{g['wall_friction']:g}",
+                  f"{g['bulk_packing_fraction']['value']:.3f}",
+                  pm(b["saturation_stress_Pa"]["value"], b["saturation_stress_Pa"]["std_error"], 0),
+                  f"{g['particle_density_kg_m3'] * 0.6 * g['gravity_m_s2'] * g['diameter_m'] / (4 * g['wall_friction'] * 0.5):.0f}",
+                  pm(b["lambda_m"]["value"] / d, b["lambda_m"]["std_error"] / d, 1),
+                  pm(b["janssen_k"]["value"], b["janssen_k"]["std_error"], 3),
+                  pm(s["wall"]["mean_mobilisation"]["value"], s["wall"]["mean_mobilisation"]["std_error"], 3),
+                  pm(s["stress_ratio"]["k_wall"]["k_inf"]["value"], s["stress_ratio"]["k_wall"]["k_inf"]["std_error"], 3)]
+        header = ["case", "D/d", "mu_w", "phi_bulk", "sigma_sat", "estimate", "lambda/d", "k", "mobilisation", "k_wall_inf"]
+        for column, found, want in zip(header, rows[name], wanted):
+            expect("docs/physics.md", f"§5.7 record table, {name}, {column}", found, want)
+        if len(rows[name]) != len(wanted):
+            errors.append(f"docs/physics.md: §5.7 record table, {name}: {len(rows[name])} cells, expected {len(wanted)}")
+    for name in rows:
+        if name not in cases:
+            errors.append(f"docs/physics.md: §5.7's record table has a row {name}, which the record has no case of")
+
+# --- docs/physics.md §9: the ranges over the cases.
+mobilisation = [c["summary"]["wall"]["mean_mobilisation"]["value"] for c in cases.values()]
+sliding = [100 * c["summary"]["wall"]["coulomb_fraction"]["value"] for c in cases.values()]
+m = re.search(r"\*\*Not so in the paper record\*\*: the slab mean of τ_w/\(μ_w p_w\) is (\S+) and (\S+) % of the wall "
+              r"contacts slide", physics)
+if not m:
+    errors.append("docs/physics.md: §9's statement of the record's wall mobilisation not found")
+else:
+    expect("docs/physics.md", "§9 mobilisation range", m.group(1), f"{min(mobilisation):.2f}–{max(mobilisation):.2f}")
+    expect("docs/physics.md", "§9 sliding wall contacts (%)", m.group(2), f"{min(sliding):.2f}–{max(sliding):.2f}")
+
+# --- docs/fit.md: the case summary's examples.
+fit = " ".join(read("docs/fit.md").split())  # one line: the statements wrap
+d8, d12 = cases.get("D8"), cases.get("D12")
+
+
+def repeat_lengths(case, only_resolved):
+    d = case["geometry"]["particle_diameter_m"]
+    return [r["fits"]["stress_ratio"]["k_wall"]["raw_estimates"]["decay_length_m"]["value"] / d for r in case["repeats"]
+            if r["fits"]["stress_ratio"]["k_wall"]["decay_resolved"] or not only_resolved]
+
+
+m = re.search(r"the paper record's D8 has (\w+) of four, but the four ℓ agree, (\S+ ± \S+) d for k_wall", fit)
+if not m or d8 is None:
+    errors.append("docs/fit.md: the D8 example of 'Resolved over repeats' (or the record's D8) not found")
+else:
+    resolved = sum(r["fits"]["stress_ratio"]["k_wall"]["decay_resolved"] for r in d8["repeats"])
+    expect("docs/fit.md", "D8's repeats resolving k_wall's decay", m.group(1), WORDS[resolved])
+    expect("docs/fit.md", "D8's l of k_wall over the repeats", m.group(2), pm_one_digit(repeat_lengths(d8, False)))
+m = re.search(r"the (\w+) of D12's four repeats whose own fits resolve ℓ of k_wall give (\S+ ± \S+) d, what the earlier "
+              r"majority rule reported, where all four repeats' estimates give (\S+ ± \S+) d", fit)
+if not m or d12 is None:
+    errors.append("docs/fit.md: the D12 example of the case summary (or the record's D12) not found")
+else:
+    expect("docs/fit.md", "D12's repeats resolving k_wall's decay", m.group(1), WORDS[len(repeat_lengths(d12, True))])
+    expect("docs/fit.md", "D12's l of k_wall over the resolving repeats", m.group(2), pm_one_digit(repeat_lengths(d12, True)))
+    expect("docs/fit.md", "D12's l of k_wall over all repeats", m.group(3), pm_one_digit(repeat_lengths(d12, False)))
+
+for e in errors:
+    print("FAIL:", e)
+if errors:
+    sys.exit(1)
+print(f"the numbers docs/physics.md and docs/fit.md quote from the record agree with its {len(cases)} cases")
