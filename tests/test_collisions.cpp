@@ -169,8 +169,14 @@ TEST(V2_ViscoelasticCollision, RestitutionFollowsMuellerPoeschel) {
     EXPECT_NEAR(c.contact_time_s / ode.contact_time_s, 1.0, 5e-3);
     EXPECT_NEAR(c.final_energy_ratio, c.restitution * c.restitution, 1e-9);  // head-on, equal masses
   }
-  // docs/physics.md §3: damping lengthens the 1 m/s contact to 2.18e-4 s (3 digits: tolerance 1%).
+  // docs/physics.md §3: damping lengthens the 1 m/s contact to 2.18e-4 s, and (§4, V2) the 0.1 m/s one to
+  // 3.37e-4 s (3 digits: tolerance 1%).
   EXPECT_NEAR(integrate_contact_ode(m, k, 2e-5, 1.5, 1.0).contact_time_s / 2.18e-4, 1.0, 0.01);
+  EXPECT_NEAR(integrate_contact_ode(m, k, 2e-5, 1.5, 0.1).contact_time_s / 3.37e-4, 1.0, 0.01);
+  // §3: over the elastic Hertz time the lengthening grows with the speed, from 3.4 % at 0.05 m/s to 8.7 % at
+  // 3 m/s, the ends of §2.3's table (the doc quotes "3-9 %": tolerance 0.5 % on each end; it said 7-10 % once).
+  EXPECT_NEAR(integrate_contact_ode(m, k, 2e-5, 1.5, 0.05).contact_time_s / hertz_collision_time(m, k, 0.05), 1.034, 0.005);
+  EXPECT_NEAR(integrate_contact_ode(m, k, 2e-5, 1.5, 3.0).contact_time_s / hertz_collision_time(m, k, 3.0), 1.087, 0.005);
 }
 
 // The Poeschel-Schwager convention (prefactor 1) dissipates less: eps from the same formula with p = 1.
