@@ -134,6 +134,20 @@ if(EXISTS /usr/bin/python3)
     PASS_REGULAR_EXPRESSION "FAIL: README.md quotes `bench/renamed.sh RUN.h5`, but bench/renamed.sh does not exist")
 endif()
 
+# The tests README.md, docs/ and bench/BENCHMARKS.md name as evidence (`Suite.Name`, `Suite.*`, a name after its
+# test file, CTest `name`) exist. The fixture names one missing test of each kind beside existing ones, and the
+# check must report exactly its expected_failures.txt.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME repo.doc_test_names_exist
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/doc_test_names.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME repo.doc_test_names_check_fails_on_missing_tests
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/doc_test_names.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/repo/test_names_fixture 5
+                   --expect ${CMAKE_CURRENT_SOURCE_DIR}/repo/test_names_fixture/expected_failures.txt)
+  set_tests_properties(repo.doc_test_names_exist repo.doc_test_names_check_fails_on_missing_tests
+                       PROPERTIES LABELS "unit")
+endif()
+
 # The numbers docs/physics.md (§5.7's record table, §9) and docs/fit.md quote from the paper record are the
 # record's (reproduction/paper/fits): a refit or a new record must carry them along. The fixture holds two
 # quotations of an older state (D8's resolving repeats, D20's k_wall before the nineteenth session's refit),
