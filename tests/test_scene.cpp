@@ -163,6 +163,16 @@ TEST(Scene, UnstableStepIsRefusedUnlessAllowed) {
   expect_error("time: {step: 8.0e-5}\ncheck: {impact_speed: 10}", "time.step");
 }
 
+// docs/scene.md, "Blow-up detection": at 2 m/s the Hertz maximum overlap (15 m* v^2/(16 E* sqrt(R*)))^(2/5) of the
+// paper's material is 6.05 % of d between two spheres and 6.95 % against a wall of the same material (m* = m,
+// R* = R), 12 % and 14 % of R: about half the 25 % of R at which a run is stopped. (The page said "< 6 % of d",
+// which both exceed.) Tolerance 0.05 % of d: the doc quotes two digits.
+TEST(Scene, ImpactOverlapsAtTwoMetresPerSecondAreHalfTheBlowUpThreshold) {
+  const DerivedScales sc = derived_scales(parse("check: {impact_speed: 2}"));
+  EXPECT_NEAR(sc.particle_particle.max_overlap_m / 2e-3, 0.0605, 0.0005);
+  EXPECT_NEAR(sc.particle_wall.max_overlap_m / 2e-3, 0.0695, 0.0005);
+}
+
 // The limit is the smaller of the normal and the tangential spring's bounds (docs/physics.md §3). Undamped
 // it is 2/omega; for nu >= 0 Mindlin's k_t = 8 G* sqrt(R* delta) is at most the normal 2 E* sqrt(R* delta),
 // so the undamped paper limit (A = 0) is the normal mode's, bit for bit the value dem check printed before

@@ -364,7 +364,7 @@ void System::check_energy_growth() {
 // without a rebuild; an overlap that passes max_overlap_fraction * R + skin therefore always meets this
 // check, in the step the rebuild happens. A blow-up (energy growing each step) moves particles by more than
 // half a skin within a few steps, so it is caught then; a NaN forces a rebuild at once (see drift()).
-// Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s < 6% d (docs/physics.md §3).
+// Physical overlaps are far below the threshold: static ~0.4% d, impacts at 2 m/s 6-7% d (docs/physics.md §3).
 void System::check_overlaps() const {
   const Particles& p = particles_;
   const Container& c = settings_.container;
