@@ -8,6 +8,9 @@ changes them; the docs must follow, or a physicist acts on numbers no run gives.
   mobilisation and k_wall,∞ (mean ± s.e. at the table's decimals), and the estimate column (ρ_p 0.6 g D/(4 μ_w 0.5));
   every case of the record has a row;
 * §9's ranges of the mobilisation and of the sliding wall contacts over the record's cases;
+* §3's trade-study numbers: σ_sat, λ/d and φ at E/10, E×10 and the reference, the shifts in reference standard
+  deviations (their integer parts) and the verdict "not safe" (reproduction/paper/trade/trade.json); §10's
+  errors and verdicts of the trade's damping prefactor 1 and rolling friction 6 µm;
 * docs/fit.md: how many of D8's repeats resolve k_wall's decay and its ℓ; D12's repeats that resolve it, their
   mean ℓ and that of all four (the value to one significant digit of its standard error).
 A statement that is no longer found fails too (name it here anew), so the check cannot pass by missing its text.
@@ -101,6 +104,55 @@ if not m:
 else:
     expect("docs/physics.md", "§9 mobilisation range", m.group(1), f"{min(mobilisation):.2f}–{max(mobilisation):.2f}")
     expect("docs/physics.md", "§9 sliding wall contacts (%)", m.group(2), f"{min(sliding):.2f}–{max(sliding):.2f}")
+
+# --- docs/physics.md §3: the trade study's tenfold changes of E (reproduction/paper/trade/trade.json).
+trade_path = os.path.join(record, "trade", "trade.json")
+m = re.search(r"E/10 and E×10 give σ_sat (\S+) and (\S+) Pa against (\S+) Pa, λ (\S+) and (\S+) d against (\S+) d, "
+              r"and φ (\S+) and (\S+) against (\S+): a softer packing is denser[^.]*\. Each shift is (\S+) of the",
+              " ".join(physics.split()))
+if not os.path.isfile(trade_path):
+    errors.append(f"{trade_path} not found (the trade record §3 quotes)")
+elif not m:
+    errors.append("docs/physics.md: §3's statement of the trade study's tenfold changes of E not found")
+else:
+    trade = json.load(open(trade_path, encoding="utf-8"))["cases"]
+    soft, ref, stiff = trade["E1e6"], trade["ref"], trade["E1e8"]
+    wanted = []
+    for key, fmt in (("sigma_sat", "{:.0f}"), ("lambda", "{:.1f}"), ("phi", "{:.3f}")):
+        wanted += [fmt.format(c["outputs"][key]["mean"]) for c in (soft, stiff, ref)]
+    shifts = [c["outputs"][k]["error"] for c in (soft, stiff) for k in ("sigma_sat", "lambda", "phi")]
+    wanted.append(f"{math.floor(min(shifts)):.0f}–{math.floor(max(shifts)):.0f}")
+    names = ["sigma_sat E/10", "sigma_sat E*10", "sigma_sat reference", "lambda/d E/10", "lambda/d E*10",
+             "lambda/d reference", "phi E/10", "phi E*10", "phi reference", "shifts in reference sd"]
+    for name, found, want in zip(names, m.groups(), wanted):
+        expect("docs/physics.md", f"§3 trade study, {name}", found, want)
+    if not (soft["verdict"] == stiff["verdict"] == "not safe"):
+        errors.append(f"docs/physics.md: §3 calls the tenfold changes of E 'not safe'; the trade record's verdicts are "
+                      f"{soft['verdict']!r} and {stiff['verdict']!r}")
+
+# --- docs/physics.md §10: the trade study's damping prefactor and rolling friction.
+flat = " ".join(physics.split())
+m1 = re.search(r"the prefactor 1 instead of 3/2 leaves σ_sat and λ (\w+) \((\S+) and (\S+)\) and moves φ by (\S+) "
+               r"\((not resolved|safe|not safe)\)", flat)
+m2 = re.search(r"6 µm was run in the trade study: σ_sat and λ move by (\S+) and (\S+) reference standard deviations, "
+               r"φ by (\S+), none resolved", flat)
+if os.path.isfile(trade_path) and not (m1 and m2):
+    errors.append("docs/physics.md: §10's statements of the trade study's prefactor and rolling-friction cases not found")
+elif os.path.isfile(trade_path):
+    trade = json.load(open(trade_path, encoding="utf-8"))["cases"]
+    out = trade["damp1"]["outputs"]
+    expect("docs/physics.md", "§10 prefactor 1: verdict of sigma_sat and lambda", m1.group(1),
+           out["sigma_sat"]["verdict"] if out["sigma_sat"]["verdict"] == out["lambda"]["verdict"] else "(they differ)")
+    expect("docs/physics.md", "§10 prefactor 1: sigma_sat's error", m1.group(2), f"{out['sigma_sat']['error']:.1f}")
+    expect("docs/physics.md", "§10 prefactor 1: lambda's error", m1.group(3), f"{out['lambda']['error']:.1f}")
+    expect("docs/physics.md", "§10 prefactor 1: phi's error", m1.group(4).rstrip(","), f"{out['phi']['error']:.1f}")
+    expect("docs/physics.md", "§10 prefactor 1: phi's verdict", m1.group(5), out["phi"]["verdict"])
+    out = trade["mur6e-6"]["outputs"]
+    for k, (key, found) in enumerate((("sigma_sat", m2.group(1)), ("lambda", m2.group(2)), ("phi", m2.group(3).rstrip(",")))):
+        expect("docs/physics.md", f"§10 rolling friction 6 µm: {key}'s error", found, f"{out[key]['error']:.1f}")
+    if any(out[key]["verdict"] != "not resolved" for key in ("sigma_sat", "lambda", "phi")):
+        errors.append("docs/physics.md: §10 calls the 6 µm case's sigma_sat, lambda and phi not resolved; the record "
+                      f"says {[out[key]['verdict'] for key in ('sigma_sat', 'lambda', 'phi')]}")
 
 # --- docs/fit.md: the case summary's examples.
 fit = " ".join(read("docs/fit.md").split())  # one line: the statements wrap
