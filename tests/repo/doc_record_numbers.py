@@ -6,7 +6,8 @@ summary's examples) quote results of reproduction/paper/fits/*.json. A record re
 changes them; the docs must follow, or a physicist acts on numbers no run gives. Checked:
 * every row of the §5.7 record table: φ_bulk, σ_sat, λ/d, k of the bottom Janssen fit, the mean wall
   mobilisation and k_wall,∞ (mean ± s.e. at the table's decimals), and the estimate column (ρ_p 0.6 g D/(4 μ_w 0.5));
-  every case of the record has a row;
+  every case of the record has a row; the ranges the comments below it quote (fitted k, k_wall,∞, mobilisation,
+  the fitted k over the mobilisation times k_wall, σ_sat over the estimate);
 * §9's ranges of the mobilisation and of the sliding wall contacts over the record's cases;
 * §3's trade-study numbers: σ_sat, λ/d and φ at E/10, E×10 and the reference, the shifts in reference standard
   deviations (their integer parts) and the verdict "not safe" (reproduction/paper/trade/trade.json); §10's
@@ -93,6 +94,31 @@ else:
     for name in rows:
         if name not in cases:
             errors.append(f"docs/physics.md: §5.7's record table has a row {name}, which the record has no case of")
+
+# --- docs/physics.md §5.7: the ranges its comments on the table quote.
+section = physics[physics.find("Where the record departs from the estimate:"):physics.find("### 5.8")]
+flat57 = " ".join(section.split())
+geo = {n: c["geometry"] for n, c in cases.items()}
+k_fit = [c["summary"]["bottom"]["janssen"]["janssen_k"]["value"] for c in cases.values()]
+k_wall = [c["summary"]["stress_ratio"]["k_wall"]["k_inf"]["value"] for c in cases.values()]
+mob = [c["summary"]["wall"]["mean_mobilisation"]["value"] for c in cases.values()]
+excess = [100 * (k / (m * w) - 1) for k, m, w in zip(k_fit, mob, k_wall)]
+above = [100 * (c["summary"]["bottom"]["janssen"]["saturation_stress_Pa"]["value"] /
+                (g["particle_density_kg_m3"] * 0.6 * g["gravity_m_s2"] * g["diameter_m"] / (4 * g["wall_friction"] * 0.5)) - 1)
+         for c, g in zip(cases.values(), geo.values())]
+for what, pattern, wanted in (
+        ("the fitted k's range", r"The fitted k \((\S+)\) is below", f"{min(k_fit):.2f}–{max(k_fit):.2f}"),
+        ("k_wall,inf's range", r"stress ratio at the wall\*\* \(k_wall,∞ (\S+)\)", f"{min(k_wall):.2f}–{max(k_wall):.2f}"),
+        ("the mobilisation's range", r"mobilised only to (\S+) on average", f"{min(mob):.2f}–{max(mob):.2f}"),
+        ("the fitted k over mobilisation x k_wall", r"The fitted k is (\S+) % above the mobilisation times k_wall",
+         f"{min(excess):.0f}–{max(excess):.0f}"),
+        ("sigma_sat over the estimate", r"So σ_sat is (\S+) % above the estimate",
+         f"{min(above):.0f}–{max(above):.0f}")):
+    m = re.search(pattern, flat57)
+    if not m:
+        errors.append(f"docs/physics.md: §5.7's statement of {what} not found")
+    else:
+        expect("docs/physics.md", f"§5.7 {what}", m.group(1), wanted)
 
 # --- docs/physics.md §9: the ranges over the cases.
 mobilisation = [c["summary"]["wall"]["mean_mobilisation"]["value"] for c in cases.values()]
