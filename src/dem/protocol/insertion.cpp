@@ -21,6 +21,17 @@ void seed_rng(gsl_rng* rng, std::uint64_t seed) { gsl_rng_set(rng, static_cast<u
 // bottom lies `insertion_gap` above the highest particle top, so nothing overlaps the pile either. The region
 // is as tall as the batch needs at the scene's insertion packing; when a sphere cannot be placed after many
 // tries the region grows upward (more layers).
+//
+// The constants below (the least height 2.5 r_max, 500 tries, growth by 1.25) have no recorded reason: they
+// came with the first version of the protocol (commit 23e59b8). What they do: the least height must exceed
+// 2 r_max (a centre's range of heights is the region's height less 2r) and 2.5 r_max makes it one layer with
+// room to spare; a batch smaller than that layer holds at insertion_packing gets it whatever the key. A sphere
+// whose tries each succeed with probability p fails 500 in a row with probability (1 - p)^500: 0.7% at p = 1%,
+// 8% at 0.5%, so the region grows once the free room for a centre is down to about 1% of the region, as random
+// sequential addition crowds (well before it jams at a packing of 0.38). Growing by a factor keeps the number
+// of growths logarithmic; a batch that grew k times packs at insertion_packing / 1.25^k, which caps what the
+// key can reach near 0.25 (docs/scene.md, feeding.insertion_packing). They fix the draws, and so every
+// recorded run: changing them changes every packing.
 void insert_batch(System& system, const Scene& scene, gsl_rng* rng, std::size_t count) {
   const Container& box = system.container();
   const double d = scene.particle_diameter_m;
