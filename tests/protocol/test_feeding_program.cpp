@@ -9,6 +9,7 @@
 //     it; --restart-if-changed removes it and starts afresh, bitwise the uninterrupted run
 //   * on a periodic scene: SIGINT, then SIGKILL of the resume, and a second resume is bitwise the uninterrupted run
 //   * the same seed gives the same numbers, another seed another packing
+//   * fill-height mode feeds whole batches until the free surface reaches the height, at most max_batches
 //   * the two base scenes of the study (scaled down) run through `dem run` and `dem profile`; the profile file
 //     has the documented datasets and kind "profile" (the run kind "run"); `dem profile` on an unfinished or a
 //     missing file exits 1 with a message
@@ -460,6 +461,37 @@ TEST(Seeds, SameSeedSameNumbersOtherSeedOtherPacking) {
   EXPECT_FALSE(differing_datasets(reference, other, "/contacts").empty());
   fs::remove(same);
   fs::remove(other);
+}
+
+// Fill-height mode (docs/scene.md, feeding): whole batches of feeding.batch_size until the free surface
+// (/batches/fill_height_m) reaches feeding.fill_height. In the D = 8 d silo a batch of 100 spheres adds about
+// 1.9 d = 3.7 mm (100 v / (A phi) at phi ~ 0.6), so a target of 10 mm is crossed in the middle of the third
+// batch: that batch is fed whole, the run stops after it, and the free surface ends above the target. With
+// feeding.max_batches = 2 the target is not reached: the run finishes after two batches with a warning
+// naming the height.
+TEST(FillHeight, TheBatchThatReachesTheHeightIsFedWholeAndTheRunStops) {
+  const std::vector<std::string> mode = sets({"container.diameter=0.016", "feeding.particles=null",
+                                              "feeding.batches=null", "feeding.batch_size=100",
+                                              "feeding.fill_height=0.01"});
+  const std::string path = temp_path("fill-height");
+  std::vector<std::string> args = concat({"run", kCylinderScene, "--out", path, "--threads", "1", "--quiet"}, mode);
+  Result r = run_dem(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto fill = read_doubles(path, "batches", "fill_height_m");
+  const auto n = read_ints(path, "batches", "n_particles");
+  ASSERT_GE(fill.size(), 2u);
+  for (std::size_t b = 0; b < n.size(); ++b) EXPECT_EQ(n[b], 100 * static_cast<std::int64_t>(b + 1)) << "batch " << b;
+  for (std::size_t b = 0; b + 1 < fill.size(); ++b) EXPECT_LT(fill[b], 0.01) << "batch " << b;
+  EXPECT_GT(fill.back(), 0.01);  // crossed inside the last batch, which was still fed whole
+  EXPECT_EQ(r.err.find("was not reached"), std::string::npos) << r.err;
+  fs::remove(path);
+
+  r = run_dem(concat(args, sets({"feeding.max_batches=2"})));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_ints(path, "batches", "n_particles"), (std::vector<std::int64_t>{100, 200}));
+  EXPECT_NE(r.err.find("the fill height 0.01 m was not reached in feeding.max_batches = 2"), std::string::npos) << r.err;
+  fs::remove(path);
+  fs::remove(fs::path(path).replace_extension(".xdmf"));  // dem run's ParaView description beside the run file
 }
 
 // The documented datasets of a slab profile (docs/run-file.md, /profile/<assignment>).
