@@ -161,6 +161,20 @@ INSTANTIATE_TEST_SUITE_P(
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {fill_height: 0.05, batch_size: 10}\n"
                  "gravity: [0, 0, 9.81]\n",
                  {"'gravity'", "got [0, 0, 9.81] m/s^2", "(< 0 m/s^2)", "feeding.fill_height is 0.05 m"}},
+        // The insertion keys at and past their bounds (docs/scene.md, feeding: insertion_packing in (0, 0.5],
+        // insertion_gap >= 0, initial_velocity three finite numbers).
+        BadScene{"insertion_packing_zero",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10, insertion_packing: 0}\n",
+                 {"'feeding.insertion_packing'", "got '0'", "(0, 0.5]"}},
+        BadScene{"insertion_packing_above_one_half",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10, insertion_packing: 0.51}\n",
+                 {"'feeding.insertion_packing'", "got '0.51'", "(0, 0.5]"}},
+        BadScene{"insertion_gap_negative",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10, insertion_gap: -1e-3}\n",
+                 {"'feeding.insertion_gap'", "got '-1e-3'", ">= 0"}},
+        BadScene{"initial_velocity_not_finite",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10, initial_velocity: [0, 0, .nan]}\n",
+                 {"'feeding.initial_velocity'", "[0, 0, .nan]", "finite"}},
         // A value written over several lines is quoted on one line.
         BadScene{"block_list_quoted_inline", "time:\n  step:\n    - 1\n    - 2\n", {"'time.step'", "got [1, 2], expected"}},
         BadScene{"empty_file", "", {"empty"}},
