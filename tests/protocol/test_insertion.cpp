@@ -363,7 +363,8 @@ TEST(InsertionEdges, ACylinderBarelyWiderThanASphereGetsAColumn) {
 // the region's top: 3000 here) packs at phi / 1.25^k for a whole number k of growths, k = 0 where it never
 // grew. Random sequential addition of equal spheres jams at 0.3828 (Torquato, Uche & Stillinger, PRE 74,
 // 061308, 2006), so at the key's upper bound, 0.5, the region must grow (k >= 1) and the cloud packs below
-// the jamming limit; the walls only lower what can be reached. 1% on phi / 1.25^k: three times the 1/3000.
+// the jamming limit; the walls only lower what can be reached. 1% on phi / 1.25^k: thirty times the 1/3000
+// from the highest top, and a twenty-fifth of the 25% between successive powers.
 // Reported with the test: the reached packing for each phi (docs/scene.md quotes them).
 TEST(InsertionEdges, TheCloudPacksAtTheKeysValueOverAWholePowerOfTheGrowth) {
   for (const char* key : {"0.2", "0.25", "0.3", "0.35", "0.4", "0.45", "0.5"}) {
@@ -402,8 +403,8 @@ TEST(InsertionEdges, ABatchBelowOneLayerIgnoresInsertionPacking) {
   EXPECT_EQ(small_03.first, small_05.first);
   EXPECT_LT(small_03.second, 0.3);
   EXPECT_NE(batch("0.3", 400).first, batch("0.5", 400).first);
-  // docs/physics.md's "gentle fill" (study/wall-rebound): 5 spheres a batch in D = 3 d, under the 5.1 that a
-  // region 1.25 d tall holds at 0.3 (8.4 at 0.5): its insertion_packing=0.5 places the same spheres as 0.3.
+  // The gentle fill of docs/physics.md §5.8 (study/wall-rebound): 5 spheres a batch in D = 3 d, under the 5.1
+  // that a region 1.25 d tall holds at 0.3 (8.4 at 0.5): its insertion_packing=0.5 places the spheres of 0.3.
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     std::vector<Vec3> x[2];
     for (int k = 0; k < 2; ++k) {
