@@ -28,7 +28,8 @@ add_executable(dem_physics_tests
   test_oblique_impulse.cpp
   test_measurement_state.cpp
   test_reference_step.cpp
-  test_law_state.cpp)
+  test_law_state.cpp
+  test_integration_order.cpp)
 target_link_libraries(dem_physics_tests PRIVATE janssen_dem GTest::gtest_main OpenMP::OpenMP_CXX)
 gtest_discover_tests(dem_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
 

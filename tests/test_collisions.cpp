@@ -21,43 +21,8 @@ namespace {
 using test::kRadius;
 using test::sphere_mass;
 
-// Direct integration of m* d2(delta)/dt2 = -f_n(delta, d(delta)/dt) from delta = 0 with d(delta)/dt = v, by
-// RK4 with 2e5 steps per (elastic, Hertz constant k) contact time (step error ~ (h/t_c)^4 for a smooth force,
-// far below every tolerance used here). Returns the contact duration (delta back to 0, interpolated) and the
-// restitution -d(delta)/dt / v at that moment.
-struct OdeResult {
-  double contact_time_s;
-  double restitution;
-};
-OdeResult integrate_contact_ode(double mass_eff, double k, double v, const std::function<double(double, double)>& f_n) {
-  const double h = hertz_collision_time(mass_eff, k, v) / 2e5;
-  auto accel = [&](double d, double rate) {
-    if (d <= 0) return 0.0;
-    return -f_n(d, rate) / mass_eff;
-  };
-  double t = 0, d = 0, r = v;
-  for (;;) {
-    const double k1d = r, k1r = accel(d, r);
-    const double k2d = r + 0.5 * h * k1r, k2r = accel(d + 0.5 * h * k1d, r + 0.5 * h * k1r);
-    const double k3d = r + 0.5 * h * k2r, k3r = accel(d + 0.5 * h * k2d, r + 0.5 * h * k2r);
-    const double k4d = r + h * k3r, k4r = accel(d + h * k3d, r + h * k3r);
-    const double d_new = d + h / 6 * (k1d + 2 * k2d + 2 * k3d + k4d);
-    const double r_new = r + h / 6 * (k1r + 2 * k2r + 2 * k3r + k4r);
-    if (t > 0 && d_new <= 0) {
-      const double frac = d / (d - d_new);
-      return {t + frac * h, -(r + frac * (r_new - r)) / v};
-    }
-    t += h;
-    d = d_new;
-    r = r_new;
-  }
-}
-// The viscoelastic law, f_n = k (delta^{3/2} + p A sqrt(delta) d(delta)/dt), f_n >= 0 (docs/physics.md §2.3).
-OdeResult integrate_contact_ode(double mass_eff, double k, double A, double p, double v) {
-  return integrate_contact_ode(mass_eff, k, v, [&](double d, double rate) {
-    return std::max(0.0, k * (d * std::sqrt(d) + p * A * std::sqrt(d) * rate));
-  });
-}
+using test::integrate_contact_ode;
+using test::OdeResult;
 
 struct Collision {
   double contact_time_s = 0;
@@ -150,9 +115,11 @@ TEST(V1_ElasticCollision, ContactTimeAndEnergy) {
 
 // V2. eps(v) of the viscoelastic law (A = 2e-5 s, prefactor 3/2) against the Mueller-Poeschel Pade formula
 // computed from beta = (3/2) A (k_H/m*)^{2/5}: the tolerance 1%, which also covers the quoted
-// accuracy of the Pade fit (4 decimals). dt = t_c/100: Verlet with the damping evaluated at the half-step
-// velocity has a second-order error ~ 1e-4 in the dissipated energy. The contact time is compared with the
-// ODE (same law, RK4) at 0.5%, and the ODE's eps with the Pade formula at 1e-3.
+// accuracy of the Pade fit (4 decimals). dt = t_c/100: with the damping evaluated at the half-step velocity
+// the scheme is first order, not second (IntegrationOrder.DampedHertzContactIsFirstOrder measures it); at
+// t_c/100 eps is off by 2e-5 (0.1 m/s) to 2.6e-4 (1 m/s), where the first-order term and a positive
+// higher-order one nearly cancel, and the contact time by -1.8e-3 to -2.7e-3. The contact time is compared
+// with the ODE (same law, RK4) at 0.5%, and the ODE's eps with the Pade formula at 1e-3.
 TEST(V2_ViscoelasticCollision, RestitutionFollowsMuellerPoeschel) {
   SystemSettings s = test::free_space_settings();
   s.contact.dissipation_time_s = 2e-5;
