@@ -7,6 +7,7 @@
 //   damped Hertz pair     first order (the dashpot reads v(n+1/2), lagging by dt/2): contact time and
 //                         restitution against the RK4 integration of the same law
 //   spin on the floor     model A's constant rolling torque: the angular velocity exact to rounding
+//   tangential spring     a sphere rocking on its sticking Mindlin spring: second order (history by the midpoint rule)
 //   many elastic bounces  the energy after each bounce stays bounded, no secular drift (symplectic)
 #include <gtest/gtest.h>
 
@@ -201,6 +202,53 @@ TEST(IntegrationOrder, ConstantRollingTorqueSpinIsExact) {
     for (int i = 0; i < 100; ++i) sys.step();
     EXPECT_LT(w.norm(), 1e-9) << "the spin did not stop at t* = " << t_stop << " s";
   }
+}
+
+// The tangential spring's history, advanced by u_t(n+1/2) dt (the midpoint rule, as x; docs/physics.md §12):
+// a sphere resting on the floor at its static overlap, pushed sideways at 0.5 mm/s, sticks and rocks on its
+// Mindlin-Deresiewicz spring (translation and rotation coupled through the contact point, effective mass m/3.5;
+// k_t = 8 G* sqrt(R delta_n) = 219 N/m, period ~0.7 ms; amplitude u/omega ~ 6e-8 m, 0.3 of delta_t,max, so it
+// never slides: checked at every step). No damping, no rolling resistance: the forces depend on the positions
+// and the history only, a smooth law while the contact sticks, so the scheme should be second order. No
+// closed form for the nonlinear spring's motion is used: the order is measured from three differences, at
+// T = 2 ms with dt = T/120 (~ the paper's 1.69e-5 s), T/240, ..., T/960, as log2((q1 - q2)/(q2 - q3)) of
+// v_x(T) and omega_y(T). Measured 2.03, 2.01, 2.00 for both; asserted in [1.8, 2.2]. A history advanced with
+// the slip of the wrong half step (u_t(n) or u_t(n+1)) would lag or lead by dt/2: first order, 1.
+TEST(IntegrationOrder, TangentialSpringIsSecondOrder) {
+  SystemSettings s;  // the paper's law, with the dashpot and the rolling resistance off
+  s.container.floor = true;
+  s.contact.dissipation_time_s = 0;
+  s.contact.rolling = "none";
+  s.particle_material.rolling_friction_m = 0;
+  s.wall_material.rolling_friction_m = 0;
+  ASSERT_GT(s.wall_material.sliding_friction, 0);
+  const double m = sphere_mass();
+  const double k = hertz_constant(mix(s.particle_material, s.wall_material, s.wall_material), kRadius);
+  const double delta = std::pow(m * test::kGravity / k, 2.0 / 3.0);
+  const double T = 2e-3;
+  std::vector<double> v, w;
+  for (const int n : {120, 240, 480, 960}) {
+    SCOPED_TRACE("dt = T/" + std::to_string(n));
+    s.dt_s = T / n;
+    System sys(s);
+    sys.add_particle(Vec3(0, 0, kRadius - delta), Vec3(5e-4, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
+    sys.prepare();
+    int sliding = 0;
+    for (int i = 0; i < n; ++i) {
+      sys.step();
+      sliding += sys.wall_contacts().sliding[WallContacts::Floor][0];
+    }
+    EXPECT_EQ(sliding, 0);
+    EXPECT_GT(sys.wall_contacts().normal_N[WallContacts::Floor][0], 0);
+    v.push_back(sys.particles().velocity[0].x());
+    w.push_back(sys.particles().angular_velocity[0].y());
+  }
+  for (const std::vector<double>* q : {&v, &w})
+    for (std::size_t i = 0; i + 2 < q->size(); ++i) {
+      const double order = std::log2(((*q)[i] - (*q)[i + 1]) / ((*q)[i + 1] - (*q)[i + 2]));
+      EXPECT_GT(order, 1.8);
+      EXPECT_LT(order, 2.2);
+    }
 }
 
 // Energy over many undamped collisions: a sphere bouncing along a diameter of a frictionless cylinder
