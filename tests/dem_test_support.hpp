@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <vector>
+
+#include <gsl/gsl_fit.h>
 
 #include "law/material.hpp"
 #include "law/scales.hpp"
@@ -15,6 +18,13 @@ namespace dem::test {
 constexpr double kRadius = 1e-3;      // m (d = 2 mm)
 constexpr double kDensity = 2500;     // kg/m^3
 constexpr double kGravity = 9.81;     // m/s^2
+
+// Least-squares slope of y(t) (GSL's gsl_fit_linear; the wall and floor deceleration tests read rates from it).
+inline double slope(const std::vector<double>& t, const std::vector<double>& y) {
+  double c0 = 0, c1 = 0, cov00 = 0, cov01 = 0, cov11 = 0, sumsq = 0;
+  gsl_fit_linear(t.data(), 1, y.data(), 1, t.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
+  return c1;
+}
 
 inline double sphere_mass(double r = kRadius) { return kDensity * 4.0 / 3.0 * M_PI * r * r * r; }
 

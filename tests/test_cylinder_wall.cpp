@@ -25,6 +25,7 @@ namespace {
 
 using test::kGravity;
 using test::kRadius;
+using test::slope;
 using test::sphere_mass;
 
 constexpr double kCylinderRadius = 0.01;  // m: D = 10 d, between the study's 8 d and 20 d
@@ -68,17 +69,6 @@ System orbiting_sphere(const SystemSettings& s, double v0, double w_z, double in
                    test::kDensity);
   sys.prepare();
   return sys;
-}
-
-// Least-squares slope of y(t).
-double slope(const std::vector<double>& t, const std::vector<double>& y) {
-  double mt = 0, my = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) mt += t[k], my += y[k];
-  mt /= static_cast<double>(t.size());
-  my /= static_cast<double>(y.size());
-  double num = 0, den = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) num += (t[k] - mt) * (y[k] - my), den += (t[k] - mt) * (t[k] - mt);
-  return num / den;
 }
 
 // Sliding around the wall, gravity off, launched at v0 without spin. With N = m v^2/rho the equations

@@ -17,6 +17,7 @@ namespace {
 
 using test::kGravity;
 using test::kRadius;
+using test::slope;
 using test::sphere_mass;
 
 // Paper material and time step, floor at z = 0, gravity tilted by theta about y (down-slope = +x).
@@ -45,17 +46,6 @@ System sphere_on_floor(const SystemSettings& s, const Vec3& v, const Vec3& w) {
 double slip_x(const System& sys) {
   const Particles& p = sys.particles();
   return p.velocity[0].x() - kRadius * p.angular_velocity[0].y();
-}
-
-// Least-squares slope of y(t).
-double slope(const std::vector<double>& t, const std::vector<double>& y) {
-  double mt = 0, my = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) mt += t[k], my += y[k];
-  mt /= static_cast<double>(t.size());
-  my /= static_cast<double>(y.size());
-  double num = 0, den = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) num += (t[k] - mt) * (y[k] - my), den += (t[k] - mt) * (t[k] - mt);
-  return num / den;
 }
 
 // V7. Launched sliding (v0 = 0.1 m/s, w0 = 0, mu = 0.3, mu_r = 0): Coulomb friction mu m g decelerates the
