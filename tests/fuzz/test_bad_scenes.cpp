@@ -169,6 +169,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"insertion_packing_above_one_half",
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10, insertion_packing: 0.51}\n",
                  {"'feeding.insertion_packing'", "got '0.51'", "(0, 0.5]"}},
+        // So small that a batch's region would be 2^30 diameters tall (10 spheres in D = 10 d: 1.3e8 m at 1e-12;
+        // insertion.cpp's int cell index would overflow).
+        BadScene{"insertion_packing_absurdly_small",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10, insertion_packing: 1e-12}\n",
+                 {"'feeding.insertion_packing'", "got '1e-12'", "below 2^30 particle diameters", "a batch of 10 needs"}},
         BadScene{"insertion_gap_negative",
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10, insertion_gap: -1e-3}\n",
                  {"'feeding.insertion_gap'", "got '-1e-3'", ">= 0"}},

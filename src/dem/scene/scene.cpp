@@ -181,6 +181,21 @@ void read_feeding(MapReader f, Scene& s) {
   }
   fd.insertion_gap_m = f.number("insertion_gap", 2 * s.particle_diameter_m, non_negative(), "m");
   fd.packing_of_insertion = f.number("insertion_packing", fd.packing_of_insertion, in_half_open(0, 0.5), "1");
+  // The largest batch's insertion region, in cells of one largest diameter (insertion.cpp: its grid indexes
+  // cells with int): a packing so small that the region is 2^30 cells tall (2e6 km for 2 mm spheres) is a slip,
+  // and the cell index would overflow (undefined behaviour) as the region grows. Refused before any simulation.
+  const double cross_section = s.system.container.cross_section_m2();
+  if (fd.enabled && cross_section > 0 && fd.batches > 0) {
+    const std::size_t largest = fd.batch_size > 0 ? fd.batch_size : (fd.total_particles + fd.batches - 1) / fd.batches;
+    const double d = s.particle_diameter_m, spread = s.diameter_spread;
+    const double region_m = static_cast<double>(largest) * M_PI / 6.0 * d * d * d * (1 + spread * spread) /
+                            (cross_section * fd.packing_of_insertion);
+    const double cells = region_m / (d * (1 + spread));
+    if (cells >= 0x1p30)
+      f.fail("insertion_packing", f.value_text("insertion_packing"),
+             "a packing that keeps a batch's insertion region below 2^30 particle diameters tall (at this value a batch of " +
+                 std::to_string(largest) + " needs " + fmt(region_m) + " m)");
+  }
   fd.initial_velocity_m_s = f.vec3("initial_velocity", Vec3::Zero(), "m/s");
   read_settle(f.map("settle"), fd.settle);
   const std::string what = fd.by_fill_height() ? "fill_height" : "particles";
