@@ -262,7 +262,8 @@ File::File(const std::string& path, Mode mode) : path_(path) {
     // and cannot be opened again without `h5clear -s`, and an unfinished RUN.h5.part must stay readable for
     // diagnosis (tests/protocol: KillAndResume). The price: 1.10's single-chunk index would store the small
     // chunked datasets (chunked for their checksum, write_dataset) at no cost, where 1.8's B-tree index takes
-    // about 2 kB each (a quick-profile run file of 89 datasets: 1.19 MB against 1.00 MB).
+    // about 2 kB each (a quick-profile run file of 89 datasets: 1.19 MB against 1.00 MB in 1.10 and 1.03 MB
+    // without the small datasets' checksums; bench/h5_checksum_cost.py, bench/BENCHMARKS.md).
     H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
     id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
     if (id < 0) throw Error("HDF5: cannot create file " + path + " (is the directory writable?)");
