@@ -126,3 +126,12 @@ if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/bench -p "test_*.py" -v)
   set_tests_properties(bench_python_tools_on_hand_worked_inputs PROPERTIES LABELS unit)
 endif()
+if(JANSSEN_BUILD_TESTS AND TARGET janssen-fit AND EXISTS /usr/bin/python3)
+  # The floor slab's dilution that docs/run-file.md, docs/fit.md and src/fit/case_analysis.cpp quote: the small
+  # silo of tests/protocol run afresh and re-slabbed at h = 1, 2, 3 d; its floor slab's ratios must lie below every
+  # slab above it, and counting it in k(s) must lower k_inf (bench/floor_slab_dilution.py --check). About 50 s.
+  add_test(NAME floor_slab_dilution
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/floor_slab_dilution.py --build ${PROJECT_BINARY_DIR}
+                   --check)
+  set_tests_properties(floor_slab_dilution PROPERTIES LABELS physics ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
+endif()

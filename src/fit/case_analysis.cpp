@@ -179,9 +179,10 @@ CaseCurves curves_of(const RunData& run, double min_depth) {
   const SlabProfile& p = run.profile;
   const double d = run.particle_diameter_m;
   // sigma_zz down to the floor; the stress ratios without the floor layer, where they are diluted by an amount
-  // set by the slab height (run_file.hpp): as the deepest points of k(s) the floor slab's ratios (0.41 to 0.56
-  // against 0.79 above, at h = 1 to 3 d) pulled k_inf of the small silo down by 0.08 to 0.17, by an amount
+  // set by the slab height (run_file.hpp): as the deepest points of k(s) the floor slab's ratios (k_mean 0.41 to
+  // 0.56 against 0.79 above, at h = 1 to 3 d) pulled k_inf of the small silo down by 0.07 to 0.17, by an amount
   // that changed with h (k_wall: 0.57, 0.47, 0.55 at h = 3, 2, 1 d; 0.64 at each h without the floor slab).
+  // Measured by `/usr/bin/python3 bench/floor_slab_dilution.py` (ctest floor_slab_dilution checks the statement).
   c.profile = deeper_than(p, p.sigma_zz_Pa, min_depth, false, d);
   c.k_mean = deeper_than(p, p.k_mean, min_depth, true, d);
   c.k_rr = deeper_than(p, p.k_rr, min_depth, true, d);
