@@ -69,6 +69,7 @@ SCENES = {"cylinder": "study/scenes/cylinder.yaml", "periodic": "study/scenes/pe
 # tracks a rule's own script (the code trigger) but not what that script imports.
 TEXNUMBERS = "study/scripts/texnumbers.py"
 SETTLING_TEXT = "study/scripts/settling_text.py"
+SLAB_RULES = "study/scripts/slab_rules.py"
 
 # d is the pipeline's unit of length (D, the box, the fill and slab heights are given in d) but the spheres are
 # the scenes': the two must be one d, or "D = 8 d" is another ratio. Refused rather than passed to the runs as

@@ -83,6 +83,7 @@ rule paper_numbers:
         study=f"{OUT}/study/study.json",
         runs=all_runs(),
         texnumbers=TEXNUMBERS,
+        slab_rules=SLAB_RULES,
     output:
         tex=f"{GEN}/numbers.tex",
         epoch=f"{GEN}/source_date_epoch",

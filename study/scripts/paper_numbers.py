@@ -16,7 +16,8 @@ Macros (all lengths in particle diameters d, stresses in Pa):
   \\BottomInternalMedianDiff, \\BottomInternalMaxDiff  median and largest |sigma_int(z) - sigma_bottom(z)| /
                           sigma_bottom(z) over the batches of the diameter series, at matched depth z = fill height
   \\TrendDiameterSlopePM, \\TrendFrictionSlopePM, ... (+ Points)  bottom-data trends of sigma_sat
-  \\BaseKWallDeep, \\BaseKWallDeepSd   mean and sd over slabs of k_wall deeper than D (base case)
+  \\BaseKWallDeep, \\BaseKWallDeepSd   mean and sd over slabs of k_wall deeper than D (base case), the floor
+                          layer left out as janssen-fit leaves it out of k(s) (slab_rules.py)
   \\KWallDeepMin, \\KWallDeepMax        its range over the cylinder cases
   \\BulkCoordination, \\BulkPhi        coordination and packing fraction of the base case's bulk slabs
   \\WallSlidingFraction, \\FloorSlidingFraction  fraction of side-wall and floor contacts at the Coulomb limit
@@ -38,6 +39,7 @@ import numpy as np
 snakemake = globals()["snakemake"]
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
 from texnumbers import integer, not_available, plus_minus, significant  # noqa: E402
+from slab_rules import bulk_slabs, deep_k_wall_slabs  # noqa: E402
 
 P = snakemake.params
 study = json.load(open(snakemake.input.study))
@@ -196,14 +198,14 @@ else:
     for k in ("CollapseMaxSpread", "CollapseMeanSpread", "CollapseCases", "CollapseFriction"):
         macros[k] = not_available("fewer than two diameters at one friction")
 
-# Fig. 6: k_wall deeper than one diameter (the Janssen picture's constant k), per case.
+# Fig. 6: k_wall deeper than one diameter (the Janssen picture's constant k), per case, on the slabs the fitter
+# fits: the floor layer left out as janssen-fit does (slab_rules.py).
 def deep_k_wall(name):
     values = []
     for r in runs[name]:
         prof = r["profile"]
         D = r["container"].get("diameter_m", math.nan)
-        keep = (prof["depth_m"] > D) & (prof["z_bottom_m"] > 2 * d) & np.isfinite(prof["k_wall"])
-        values.extend(prof["k_wall"][keep])
+        values.extend(prof["k_wall"][deep_k_wall_slabs(prof, D, d)])
     return np.array(values)
 
 
@@ -220,7 +222,7 @@ zs, phis, wall_sliding, floor_sliding, strong = [], [], [], [], []
 for r in runs[P.base_case["name"]]:
     prof = r["profile"]
     surface = r["profile_attrs"]["surface_height_m"]
-    bulk = (prof["z_top_m"] < surface - 2 * d) & (prof["z_bottom_m"] > 2 * d)
+    bulk = bulk_slabs(prof, surface, d)  # 2 d clear of floor and surface: the layering, not the dilution
     zs.extend(prof["coordination"][bulk])
     phis.extend(prof["packing_fraction"][bulk])
     c = r["contacts"]
