@@ -40,6 +40,29 @@ void check_status(herr_t status, const std::string& what) {
   if (status < 0) throw Error(what);
 }
 
+// What HDF5's error stack says went wrong, innermost first: e.g. "incorrect metadata checksum after all read
+// attempts" for damaged metadata. Every file dem writes is in the 1.8 format (File), whose object headers, B-trees
+// and fractal heaps carry checksums, so the attributes (the scene text, the material's numbers) and the file's
+// structure are checked by HDF5 itself on every read (the datasets' values are not: write_dataset).
+std::string library_reason() {
+  std::vector<std::string> messages;  // each error's description, then its minor message, innermost first
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+    auto& m = *static_cast<std::vector<std::string>*>(out);
+    if (e->desc) m.emplace_back(e->desc);
+    char minor[256] = "";
+    if (H5Eget_msg(e->min_num, nullptr, minor, sizeof minor) > 0) m.emplace_back(minor);
+    return 0;
+  }, &messages);
+  for (const std::string& m : messages)
+    if (m.find("checksum") != std::string::npos) return m;
+  return messages.empty() ? std::string("unknown HDF5 error") : messages.front();
+}
+
+// An error for an object whose metadata HDF5 cannot read: with the library's reason, and the likely cause.
+Error damaged(const std::string& what) {
+  return Error("HDF5: cannot read " + what + ": " + library_reason() + " (damaged on disk?)");
+}
+
 Handle scalar_space() { return check(H5Screate(H5S_SCALAR), H5Sclose, "HDF5: cannot create dataspace"); }
 
 Handle string_type(std::size_t size) {
@@ -70,14 +93,29 @@ bool Group::has(const std::string& name) const {
   while (start <= name.size()) {
     std::size_t slash = name.find('/', start);
     std::string part = name.substr(0, slash == std::string::npos ? name.size() : slash);
-    if (H5Lexists(h_.id(), part.c_str(), H5P_DEFAULT) <= 0) return false;
+    // Negative is an error, not "absent": a damaged file must not read as one that lacks the object.
+    const htri_t exists = H5Lexists(h_.id(), part.c_str(), H5P_DEFAULT);
+    if (exists < 0) throw damaged("link " + where(part));
+    if (exists == 0) return false;
     if (slash == std::string::npos) break;
     start = slash + 1;
   }
   return true;
 }
 
-bool Group::has_attribute(const std::string& name) const { return H5Aexists(h_.id(), name.c_str()) > 0; }
+namespace {
+// Whether `obj` has attribute `name`. An error (HDF5's metadata checksum failed) throws: read as "absent" it sent
+// a damaged scene attribute down the path of files written before the attribute existed ("older dem").
+bool attribute_exists(hid_t obj, const std::string& name, const std::string& where) {
+  const htri_t exists = H5Aexists(obj, name.c_str());
+  if (exists < 0) throw damaged("attribute '" + name + "' on " + where);
+  return exists > 0;
+}
+}  // namespace
+
+bool Group::has_attribute(const std::string& name) const {
+  return attribute_exists(h_.id(), name, "'" + path_ + "' in " + file_);
+}
 
 Group Group::create_group(const std::string& name) {
   Handle g = check(H5Gcreate2(h_.id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
@@ -87,7 +125,9 @@ Group Group::create_group(const std::string& name) {
 
 Group Group::open_group(const std::string& name) const {
   if (!has(name)) throw Error("HDF5: missing group " + where(name));
-  Handle g = check(H5Gopen2(h_.id(), name.c_str(), H5P_DEFAULT), H5Gclose, "HDF5: cannot open group " + where(name));
+  const hid_t id = H5Gopen2(h_.id(), name.c_str(), H5P_DEFAULT);
+  if (id < 0) throw damaged("group " + where(name));
+  Handle g(id, H5Gclose);
   return Group(std::move(g), file_, path_ == "/" ? "/" + name : path_ + "/" + name);
 }
 
@@ -99,7 +139,7 @@ void Group::remove(const std::string& name) {
 
 namespace {
 void write_attribute_raw(hid_t obj, const std::string& name, hid_t type, const void* data, const std::string& where) {
-  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+  if (attribute_exists(obj, name, where)) H5Adelete(obj, name.c_str());
   Handle space = scalar_space();
   Handle a = check(H5Acreate2(obj, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
                    "HDF5: cannot create attribute '" + name + "' on " + where);
@@ -107,8 +147,10 @@ void write_attribute_raw(hid_t obj, const std::string& name, hid_t type, const v
 }
 
 std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& where) {
-  if (H5Aexists(obj, name.c_str()) <= 0) throw Error("HDF5: missing attribute '" + name + "' on " + where);
-  Handle a = check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "HDF5: cannot open attribute '" + name + "'");
+  if (!attribute_exists(obj, name, where)) throw Error("HDF5: missing attribute '" + name + "' on " + where);
+  const hid_t id = H5Aopen(obj, name.c_str(), H5P_DEFAULT);
+  if (id < 0) throw damaged("attribute '" + name + "' on " + where);
+  Handle a(id, H5Aclose);
   Handle t = check(H5Aget_type(a.id()), H5Tclose, "HDF5: attribute type");
   if (H5Tget_class(t.id()) != H5T_STRING) throw Error("HDF5: attribute '" + name + "' on " + where + " is not a string");
   if (H5Tis_variable_str(t.id()) > 0) {
@@ -142,14 +184,18 @@ void Group::set_attribute(const std::string& name, const std::string& value) {
 
 double Group::attribute_double(const std::string& name) const {
   if (!has_attribute(name)) throw Error("HDF5: missing attribute '" + name + "' on '" + path_ + "' in " + file_);
-  Handle a = check(H5Aopen(h_.id(), name.c_str(), H5P_DEFAULT), H5Aclose, "HDF5: cannot open attribute " + name);
+  const hid_t id = H5Aopen(h_.id(), name.c_str(), H5P_DEFAULT);
+  if (id < 0) throw damaged("attribute '" + name + "' on '" + path_ + "' in " + file_);
+  Handle a(id, H5Aclose);
   double v = 0;
   check_status(H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v), "HDF5: attribute '" + name + "' on '" + path_ + "' is not a number");
   return v;
 }
 std::int64_t Group::attribute_int(const std::string& name) const {
   if (!has_attribute(name)) throw Error("HDF5: missing attribute '" + name + "' on '" + path_ + "' in " + file_);
-  Handle a = check(H5Aopen(h_.id(), name.c_str(), H5P_DEFAULT), H5Aclose, "HDF5: cannot open attribute " + name);
+  const hid_t id = H5Aopen(h_.id(), name.c_str(), H5P_DEFAULT);
+  if (id < 0) throw damaged("attribute '" + name + "' on '" + path_ + "' in " + file_);
+  Handle a(id, H5Aclose);
   std::int64_t v = 0;
   check_status(H5Aread(a.id(), H5T_NATIVE_INT64, &v), "HDF5: attribute '" + name + "' on '" + path_ + "' is not an integer");
   return v;
@@ -185,8 +231,12 @@ void write_dataset(Group& g, hid_t gid, const std::string& name, const T* data, 
 
 template <class T>
 std::vector<T> read_dataset(hid_t gid, const std::string& name, const std::string& where) {
-  if (H5Lexists(gid, name.c_str(), H5P_DEFAULT) <= 0) throw Error("HDF5: missing dataset " + where);
-  Handle d = check(H5Dopen2(gid, name.c_str(), H5P_DEFAULT), H5Dclose, "HDF5: cannot open dataset " + where);
+  const htri_t exists = H5Lexists(gid, name.c_str(), H5P_DEFAULT);
+  if (exists < 0) throw damaged("dataset " + where);
+  if (exists == 0) throw Error("HDF5: missing dataset " + where);
+  const hid_t id = H5Dopen2(gid, name.c_str(), H5P_DEFAULT);
+  if (id < 0) throw damaged("dataset " + where);
+  Handle d(id, H5Dclose);
   Handle space = check(H5Dget_space(d.id()), H5Sclose, "HDF5: dataspace of " + where);
   hssize_t n = H5Sget_simple_extent_npoints(space.id());
   if (n < 0) throw Error("HDF5: bad extent of " + where);
@@ -217,8 +267,10 @@ std::vector<std::int64_t> Group::read_ints(const std::string& name) const {
 }
 
 std::vector<std::size_t> Group::shape(const std::string& name) const {
-  if (H5Lexists(h_.id(), name.c_str(), H5P_DEFAULT) <= 0) throw Error("HDF5: missing dataset " + where(name));
-  Handle d = check(H5Dopen2(h_.id(), name.c_str(), H5P_DEFAULT), H5Dclose, "HDF5: cannot open dataset " + where(name));
+  if (!has(name)) throw Error("HDF5: missing dataset " + where(name));
+  const hid_t id = H5Dopen2(h_.id(), name.c_str(), H5P_DEFAULT);
+  if (id < 0) throw damaged("dataset " + where(name));
+  Handle d(id, H5Dclose);
   Handle space = check(H5Dget_space(d.id()), H5Sclose, "HDF5: dataspace");
   int rank = H5Sget_simple_extent_ndims(space.id());
   if (rank < 0) throw Error("HDF5: bad rank of " + where(name));
@@ -244,7 +296,8 @@ std::vector<std::string> Group::children() const {
     static_cast<std::vector<std::string>*>(op)->emplace_back(name);
     return 0;
   };
-  H5Literate(h_.id(), H5_INDEX_NAME, H5_ITER_INC, nullptr, cb, &names);
+  if (H5Literate(h_.id(), H5_INDEX_NAME, H5_ITER_INC, nullptr, cb, &names) < 0)
+    throw damaged("the members of '" + path_ + "' in " + file_);
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -271,18 +324,16 @@ File::File(const std::string& path, Mode mode) : path_(path) {
     if (H5Fis_hdf5(path.c_str()) <= 0)
       throw Error("HDF5: cannot open " + path + ": missing, unreadable or not an HDF5 file");
     id = H5Fopen(path.c_str(), mode == Mode::Read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
-    if (id < 0) throw Error("HDF5: cannot open " + path + " (corrupt or truncated?)");
+    if (id < 0) throw Error("HDF5: cannot open " + path + ": " + library_reason() + " (corrupt or truncated?)");
   }
   h_ = Handle(id, H5Fclose);
 }
 
-Group File::root() {
-  Handle g = check(H5Gopen2(h_.id(), "/", H5P_DEFAULT), H5Gclose, "HDF5: cannot open root of " + path_);
-  return Group(std::move(g), path_, "/");
-}
+Group File::root() { return static_cast<const File&>(*this).root(); }
 Group File::root() const {
-  Handle g = check(H5Gopen2(h_.id(), "/", H5P_DEFAULT), H5Gclose, "HDF5: cannot open root of " + path_);
-  return Group(std::move(g), path_, "/");
+  const hid_t id = H5Gopen2(h_.id(), "/", H5P_DEFAULT);
+  if (id < 0) throw damaged("the root group of " + path_);
+  return Group(Handle(id, H5Gclose), path_, "/");
 }
 
 void File::flush() {

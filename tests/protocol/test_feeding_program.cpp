@@ -215,6 +215,47 @@ TEST(KillAndResume, ResumeWithAnotherSceneIsRefusedAndNamesTheKey) {
   fs::remove(saved);
 }
 
+// Flips one byte in every stored copy of `piece` (a piece of the checkpoint's scene text; HDF5 may keep a stale
+// copy of an overwritten attribute) and returns how many it found.
+int damage_every_copy(const std::string& path, const std::string& piece) {
+  std::string bytes = read_text(path);
+  int found = 0;
+  for (std::size_t at = bytes.find(piece); at != std::string::npos; at = bytes.find(piece, at + 1), ++found)
+    bytes[at + 1] = static_cast<char>(bytes[at + 1] ^ 0x01);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  return found;
+}
+
+// A flipped byte in the checkpoint's scene attribute: HDF5's metadata checksum (the 1.8 format's) catches it, and
+// the resume must say the checkpoint is damaged. The HDF5 layer took the failed lookup for an absent attribute,
+// and the refusal said "no record of the scene it was made with (written by an older dem)".
+TEST(KillAndResume, DamagedCheckpointSceneIsRefusedAsDamagedNotAsOlder) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string run = temp_path("damaged-scene");
+  const std::string checkpoint = run + ".ckpt";
+  const std::vector<std::string> args = small_feeding_args(run);
+  ASSERT_NO_FATAL_FAILURE(kill_after_first_checkpoint_of(args, run));
+  std::string scene;
+  {
+    const h5::File ck(checkpoint, h5::Mode::Read);
+    scene = ck.root().attribute_string("scene_yaml");
+  }
+  const std::size_t key = scene.find("sliding_friction: ");
+  ASSERT_NE(key, std::string::npos) << scene;
+  ASSERT_GE(damage_every_copy(checkpoint, scene.substr(key, 24)), 1);
+  const std::vector<std::string> resume = concat(args, {"--resume"});
+  const Result damaged = run_dem(resume);
+  EXPECT_EQ(damaged.code, 1) << damaged.err;
+  EXPECT_NE(damaged.err.find("cannot resume " + run + " from its checkpoint " + checkpoint + ": it cannot be read"),
+            std::string::npos) << damaged.err;
+  EXPECT_NE(damaged.err.find("damaged on disk?"), std::string::npos) << damaged.err;
+  EXPECT_NE(damaged.err.find("checksum"), std::string::npos) << damaged.err;
+  EXPECT_EQ(damaged.err.find("older dem"), std::string::npos) << damaged.err;
+  EXPECT_TRUE(fs::exists(checkpoint));
+  expect_restarted_afresh(resume, checkpoint, reference, run);
+  fs::remove(run);
+}
+
 // A checkpoint as another dem wrote it: its program_version replaced by `version`, or removed (empty: a dem
 // before checkpoints recorded it).
 void set_checkpoint_version(const std::string& checkpoint, const std::string& version) {
