@@ -8,6 +8,7 @@
 //   * what io/ writes is what the observer returned, under the documented names (docs/run-file.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
@@ -431,6 +432,107 @@ TEST(ParticleStress, IsTheSymmetricPartOverTheParticlesVolume) {
   const std::vector<Eigen::Matrix3d> got = dem::particle_stress(s);
   ASSERT_EQ(got.size(), 1u);
   EXPECT_LT((got[0] - expected).norm(), 1e-12 * expected.norm()) << got[0];
+}
+
+
+// Crystal packings in a laterally periodic box (docs/physics.md §7 on what phi and Z measure), whose answers are
+// textbook numbers: simple cubic, phi = pi/6 = 0.5236 and Z = 6; face-centred cubic, phi = pi/(3 sqrt 2) =
+// 0.7405 and Z = 12. The spheres are built with radius R = R0 (1 + eps), R0 half the nearest-neighbour distance,
+// so that each neighbour pair overlaps by 2 R0 eps and the engine's own force evaluation (System::prepare) finds
+// the contacts; phi is then the textbook value times (1 + eps)^3. The box holds whole cells across (n x n) and
+// the layers sit off the slab faces, so that every slab of height a (one cell) between the lattice's first and
+// last layers cuts spheres by caps whose volumes add up to exactly the cell's content (the density of a lattice
+// is periodic in z with period a): phi there is exact up to round-off (1e-12 relative: a few hundred cap
+// volumes summed), and each particle with its centre in such a slab has its full shell of neighbours, so Z is
+// the integer exactly; the slabs with the first or the last layer have fewer (counted in each test).
+struct Lattice {
+  std::vector<dem::Vec3> basis;  // in units of the cell edge a
+  double nearest;                // nearest-neighbour distance in units of a
+};
+
+dem::Snapshot lattice_snapshot(const Lattice& lattice, double a, int n, int layers_of_cells, double z0, double eps) {
+  dem::SystemSettings s = dem::test::free_space_settings();
+  s.container.side = dem::SideWall::Periodic;
+  s.container.set_period(dem::Vec3(n * a, n * a, 0));
+  dem::System sys(s);
+  const double R = 0.5 * lattice.nearest * a * (1 + eps);
+  for (int k = 0; k < layers_of_cells; ++k)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (const dem::Vec3& b : lattice.basis)
+          sys.add_particle(dem::Vec3((i + b.x() + 0.25) * a - 0.5 * n * a, (j + b.y() + 0.25) * a - 0.5 * n * a,
+                                     z0 + (k + b.z()) * a),
+                           dem::Vec3::Zero(), dem::Vec3::Zero(), R, 2500);
+  sys.prepare();
+  return dem::take_snapshot(sys);
+}
+
+TEST(PackingStructure, SimpleCubicLatticeGivesPhiPiOverSixAndSixContacts) {
+  const double a = 2e-3, eps = 1e-6;
+  const Lattice sc{{dem::Vec3(0, 0, 0)}, 1.0};
+  // Eight layers at z = (k + 0.625) a, k = 0 ... 7: slabs of height a from the floor hold one layer's centres
+  // each, and caps of two neighbouring layers' spheres.
+  const dem::Snapshot snap = lattice_snapshot(sc, a, 5, 8, 0.625 * a, eps);
+  ASSERT_EQ(snap.position.size(), 200u);
+  ASSERT_EQ(snap.contacts.size(), 25u * (2 * 8 + 7));  // per column of 8: 8 x 2 in the plane, 7 between layers
+  const double phi = M_PI / 6 * std::pow(1 + eps, 3);
+  for (dem::SlabAssignment as : {dem::SlabAssignment::Centre, dem::SlabAssignment::Branch}) {
+    const dem::SlabProfile p = dem::stress_profile(snap, a, dem::Surface{}, as);
+    ASSERT_EQ(p.packing_fraction.size(), 9u);  // the top at 7.625 a + R, just above 8 a
+    for (std::size_t k = 1; k <= 6; ++k) {
+      EXPECT_NEAR(p.packing_fraction[k], phi, 1e-12 * phi) << "slab " << k;
+      EXPECT_EQ(p.coordination[k], 6.0) << "slab " << k;
+      EXPECT_EQ(p.n_particles[k], 25.0) << "slab " << k;
+    }
+    // The end layers have a neighbour fewer: 5 contacts each.
+    EXPECT_EQ(p.coordination[0], 5.0);
+    EXPECT_EQ(p.coordination[7], 5.0);
+  }
+  // Thin bins of a/8 over whole cells average to phi; each bin alone lies between 0.18 (the bin at the contact
+  // plane) and 0.77 (the bins beside the layer of centres).
+  const dem::PackingProfile thin = dem::packing_profile(snap, a / 8);
+  double sum = 0;
+  for (std::size_t k = 8; k < 56; ++k) sum += thin.packing_fraction[k];
+  EXPECT_NEAR(sum / 48, phi, 1e-12 * phi);
+  // Counted by volume, not by centre: no bin exceeds the area fraction of the disc through the centres,
+  // pi R^2 / a^2 = pi/4 (centres alone would put 8 phi = 4.2 in one bin of each cell and 0 in the rest), and
+  // the bins by the contact planes hold caps of two layers, not nothing.
+  for (std::size_t k = 8; k < 56; ++k) {
+    EXPECT_LT(thin.packing_fraction[k], M_PI / 4 * std::pow(1 + eps, 2)) << "bin " << k;
+    EXPECT_GT(thin.packing_fraction[k], 0.17) << "bin " << k;
+  }
+  EXPECT_GT(*std::max_element(thin.packing_fraction.begin() + 8, thin.packing_fraction.begin() + 56), 1.4 * phi);
+  // The bulk value of the free-surface scan: bins of d/4 (d = 2 R ~ a) from 2 d up to 3 d below the top
+  // (7.625 a + R = 8.125 a, so up to 5.125 a: the bins [2 a, 5 a), three whole cells).
+  const dem::Surface surface = dem::free_surface(snap, a);
+  EXPECT_NEAR(surface.bulk_packing_fraction, phi, 1e-12 * phi);
+}
+
+TEST(PackingStructure, FaceCentredCubicLatticeGivesPhi07405AndTwelveContacts) {
+  const double a = 2 * std::sqrt(2.0) * 1e-3, eps = 1e-6;  // nearest neighbours at a / sqrt 2 = 2 mm
+  const Lattice fcc{{dem::Vec3(0, 0, 0), dem::Vec3(0.5, 0.5, 0), dem::Vec3(0.5, 0, 0.5), dem::Vec3(0, 0.5, 0.5)},
+                    1 / std::sqrt(2.0)};
+  // Four cells high, eight layers at z = (1.125 + k/2) a, k = 0 ... 7.
+  const dem::Snapshot snap = lattice_snapshot(fcc, a, 4, 4, 1.125 * a, eps);
+  ASSERT_EQ(snap.position.size(), 4u * 16 * 4);
+  // Per particle 12 neighbours, 4 of them in each of the layers above and below: each of the 8 layers of 32
+  // has 4 x 32 / 2 bonds in its plane, and each of the 7 pairs of adjacent layers 4 x 32 between them.
+  ASSERT_EQ(snap.contacts.size(), 8u * 64 + 7u * 128);
+  const double phi = M_PI / (3 * std::sqrt(2.0)) * std::pow(1 + eps, 3);
+  for (dem::SlabAssignment as : {dem::SlabAssignment::Centre, dem::SlabAssignment::Branch}) {
+    const dem::SlabProfile p = dem::stress_profile(snap, a, dem::Surface{}, as);
+    ASSERT_EQ(p.packing_fraction.size(), 5u);  // top 4.625 a + R = 4.98 a
+    // Slabs [a, 2 a) ... [3 a, 4 a): the missing layer below the first (at 0.625 a) would reach only 0.98 a,
+    // and the last layer lies at 4.625 a, so all three hold whole cells.
+    for (std::size_t k = 1; k <= 3; ++k) EXPECT_NEAR(p.packing_fraction[k], phi, 1e-12 * phi) << "slab " << k;
+    // Slabs 2 and 3 hold no end layer: 12 contacts each; slab 1 holds the first layer (8 contacts) and a full
+    // one (12): 10 on average.
+    for (std::size_t k = 2; k <= 3; ++k) {
+      EXPECT_EQ(p.coordination[k], 12.0) << "slab " << k;
+      EXPECT_EQ(p.n_particles[k], 64.0) << "slab " << k;
+    }
+    EXPECT_EQ(p.coordination[1], 10.0);
+  }
 }
 
 }  // namespace
