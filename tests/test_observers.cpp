@@ -401,6 +401,7 @@ TEST(LoveWeberStress, CylindricalComponentsAndTheWallRowOfASlab) {
     near(p.mobilisation[0], Fz / (mu_w * Fn), "mobilisation");
     near(p.n_particles[0], 3, "n_particles");
     near(p.coordination[0], 5.0 / 3.0, "coordination");  // a: 3 contacts, b and c: 1 each
+    near(p.pair_coordination[0], 4.0 / 3.0, "pair coordination");  // a: 2 with particles (b, c), b and c: 1
     near(p.mean_normal_force_N[0], 0.5 * (F + G), "mean pair normal force");
   }
 }
@@ -450,8 +451,10 @@ struct Lattice {
   double nearest;                // nearest-neighbour distance in units of a
 };
 
-dem::Snapshot lattice_snapshot(const Lattice& lattice, double a, int n, int layers_of_cells, double z0, double eps) {
+dem::Snapshot lattice_snapshot(const Lattice& lattice, double a, int n, int layers_of_cells, double z0, double eps,
+                               bool floor = false) {
   dem::SystemSettings s = dem::test::free_space_settings();
+  s.container.floor = floor;
   s.container.side = dem::SideWall::Periodic;
   s.container.set_period(dem::Vec3(n * a, n * a, 0));
   dem::System sys(s);
@@ -482,6 +485,7 @@ TEST(PackingStructure, SimpleCubicLatticeGivesPhiPiOverSixAndSixContacts) {
     for (std::size_t k = 1; k <= 6; ++k) {
       EXPECT_NEAR(p.packing_fraction[k], phi, 1e-12 * phi) << "slab " << k;
       EXPECT_EQ(p.coordination[k], 6.0) << "slab " << k;
+      EXPECT_EQ(p.pair_coordination[k], 6.0) << "slab " << k;
       EXPECT_EQ(p.n_particles[k], 25.0) << "slab " << k;
     }
     // The end layers have a neighbour fewer: 5 contacts each.
@@ -529,9 +533,33 @@ TEST(PackingStructure, FaceCentredCubicLatticeGivesPhi07405AndTwelveContacts) {
     // one (12): 10 on average.
     for (std::size_t k = 2; k <= 3; ++k) {
       EXPECT_EQ(p.coordination[k], 12.0) << "slab " << k;
+      EXPECT_EQ(p.pair_coordination[k], 12.0) << "slab " << k;
       EXPECT_EQ(p.n_particles[k], 64.0) << "slab " << k;
     }
     EXPECT_EQ(p.coordination[1], 10.0);
+  }
+}
+
+// Which contacts the coordination numbers count (docs/run-file.md, /profile): the simple-cubic lattice of
+// PackingStructure above, its first layer resting on the floor (centres at R0 = a/2, overlap R0 eps) in a
+// cylinder-free periodic box. The floor layer's particles have 4 neighbours in their plane, 1 above and the
+// floor: `coordination` counts 6, `pair_coordination` 5; the layers above have 6 of both.
+TEST(PackingStructure, PairCoordinationLeavesTheFloorContactsOut) {
+  const double a = 2e-3, eps = 1e-6;
+  const Lattice sc{{dem::Vec3(0, 0, 0)}, 1.0};
+  const dem::Snapshot snap = lattice_snapshot(sc, a, 5, 6, 0.5 * a, eps, true);
+  std::size_t floor_contacts = 0;
+  for (const dem::ContactRecord& c : snap.contacts) floor_contacts += c.j == dem::ContactRecord::kFloor ? 1 : 0;
+  ASSERT_EQ(floor_contacts, 25u);
+  for (dem::SlabAssignment as : {dem::SlabAssignment::Centre, dem::SlabAssignment::Branch}) {
+    const dem::SlabProfile p = dem::stress_profile(snap, a, dem::Surface{}, as);
+    EXPECT_EQ(p.coordination[0], 6.0);
+    EXPECT_EQ(p.pair_coordination[0], 5.0);
+    for (std::size_t k = 1; k <= 4; ++k) {
+      EXPECT_EQ(p.coordination[k], 6.0) << "slab " << k;
+      EXPECT_EQ(p.pair_coordination[k], 6.0) << "slab " << k;
+    }
+    EXPECT_EQ(p.pair_coordination[5], 5.0);  // the top layer
   }
 }
 

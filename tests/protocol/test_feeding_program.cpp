@@ -498,7 +498,7 @@ TEST(FillHeight, TheBatchThatReachesTheHeightIsFedWholeAndTheRunStops) {
 const std::vector<std::string> kProfileDatasets = {
     "z_bottom_m", "z_top_m", "z_centre_m", "depth_m", "sigma_zz_Pa", "sigma_rr_Pa", "sigma_tt_Pa", "sigma_rz_Pa",
     "sigma_xx_Pa", "sigma_yy_Pa", "sigma_xy_Pa", "sigma_xz_Pa", "sigma_yz_Pa", "sigma_h_Pa", "antisymmetric_norm_Pa",
-    "packing_fraction", "coordination", "n_particles", "wall_pressure_Pa", "wall_shear_Pa", "k_mean", "k_rr",
+    "packing_fraction", "coordination", "pair_coordination", "n_particles", "wall_pressure_Pa", "wall_shear_Pa", "k_mean", "k_rr",
     "k_wall", "mobilisation", "mean_normal_force_N", "sliding_fraction", "wall_sliding_fraction"};
 const std::vector<std::string> kBatchDatasets = {
     "index", "time_s", "n_particles", "mass_kg", "fill_height_m", "max_top_m", "bottom_force_z_N",

@@ -30,6 +30,7 @@ void write_profile(h5::Group& g, const SlabProfile& prof) {
   put("antisymmetric_norm_Pa", prof.antisymmetric_norm, "Pa");
   put("packing_fraction", prof.packing_fraction, "1");
   put("coordination", prof.coordination, "1");
+  put("pair_coordination", prof.pair_coordination, "1");
   put("n_particles", prof.n_particles, "1");
   put("wall_pressure_Pa", prof.wall_pressure_Pa, "Pa");
   put("wall_shear_Pa", prof.wall_shear_Pa, "Pa");

@@ -106,7 +106,7 @@ struct SlabAccumulator {
   Tensor cartesian = Tensor::Zero();
   double rr = 0, tt = 0, rz = 0;
   double volume_m3 = 0;
-  double particles = 0, contacts = 0;
+  double particles = 0, contacts = 0, pair_contacts = 0;
   double wall_normal = 0, wall_z = 0;
   double pair_normal_sum = 0, pair_count = 0, pair_sliding = 0;
   double wall_count = 0, wall_sliding = 0;
@@ -164,7 +164,7 @@ SlabProfile stress_profile(const Snapshot& s, double h, const Surface& surface, 
     }
   };
 
-  std::vector<int> contacts_of(s.position.size(), 0);
+  std::vector<int> contacts_of(s.position.size(), 0), pair_contacts_of(s.position.size(), 0);
   for (const ContactRecord& c : s.contacts) {
     const Vec3& xi = s.position[static_cast<std::size_t>(c.i)];
     const long ki = slab_of(xi.z());
@@ -172,6 +172,8 @@ SlabProfile stress_profile(const Snapshot& s, double h, const Surface& surface, 
     ++contacts_of[static_cast<std::size_t>(c.i)];
     if (!c.is_wall()) {
       ++contacts_of[static_cast<std::size_t>(c.j)];
+      ++pair_contacts_of[static_cast<std::size_t>(c.i)];
+      ++pair_contacts_of[static_cast<std::size_t>(c.j)];
       const double ri = s.radius[static_cast<std::size_t>(c.i)], rj = s.radius[static_cast<std::size_t>(c.j)];
       const Vec3 xj = xi + (ri + rj - c.overlap_m) * c.normal;  // image of j next to i
       if (kc >= 0) {
@@ -208,6 +210,7 @@ SlabProfile stress_profile(const Snapshot& s, double h, const Surface& surface, 
     if (ki >= 0) {
       slab(ki).particles += 1;
       slab(ki).contacts += contacts_of[i];
+      slab(ki).pair_contacts += pair_contacts_of[i];
     }
     // Exact volume of the sphere in each slab it crosses.
     for (long k = std::max(0L, static_cast<long>(std::floor((z - r) / h)));
@@ -243,6 +246,7 @@ SlabProfile stress_profile(const Snapshot& s, double h, const Surface& surface, 
     prof.packing_fraction.push_back(a.volume_m3 / v);
     prof.n_particles.push_back(a.particles);
     prof.coordination.push_back(ratio(a.contacts, a.particles));
+    prof.pair_coordination.push_back(ratio(a.pair_contacts, a.particles));
     const double pw = wall_area > 0 ? a.wall_normal / wall_area : nan;
     const double tw = wall_area > 0 ? a.wall_z / wall_area : nan;
     prof.wall_pressure_Pa.push_back(pw);

@@ -54,7 +54,10 @@ struct SlabProfile {
   std::vector<double> z_bottom_m, z_top_m, z_centre_m, depth_m;
   std::vector<double> sigma_xx, sigma_yy, sigma_zz, sigma_xy, sigma_xz, sigma_yz;  // Pa, compression positive
   std::vector<double> sigma_rr, sigma_tt, sigma_rz, sigma_h, antisymmetric_norm;
-  std::vector<double> packing_fraction, coordination, n_particles;
+  // coordination: contacts per particle, the floor's and the side wall's included; pair_coordination: contacts
+  // with other particles only (the coordination number Z of the granular literature, rattlers included). Both
+  // per particle with its centre in the slab.
+  std::vector<double> packing_fraction, coordination, pair_coordination, n_particles;
   std::vector<double> wall_pressure_Pa, wall_shear_Pa;
   std::vector<double> k_mean, k_rr, k_wall, mobilisation;
   std::vector<double> mean_normal_force_N, sliding_fraction, wall_sliding_fraction;
