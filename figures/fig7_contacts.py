@@ -1,8 +1,10 @@
 """Fig. 7: contact forces of the base case's final packings. (a) P(f/<f>) of the normal contact forces in the
 bulk (particle pairs more than 2 d below the free surface and above the floor), at the side wall and at the
 floor, each normalised by its own mean, pooled over the repeats, on bins of 0.1 <f> merged until each holds
-at least MIN_COUNT contacts (a linear force axis, a log density axis); (b) mean normal force and (c) coordination number and packing fraction against
-depth (mean over the repeats, standard deviation as error bars)."""
+at least MIN_COUNT contacts (a linear force axis, a log density axis); (b) mean normal force and (c) coordination
+number (contacts with other particles per particle, /profile's pair_coordination: the side wall's and the floor's
+contacts left out) and packing fraction (over the full cross-section) against depth (mean over the repeats,
+standard deviation as error bars)."""
 import sys
 
 import h5py
@@ -87,7 +89,7 @@ fn, fn_sd = mean_sd([r["profile"]["branch"]["mean_normal_force_N"] for r in runs
 ax_f.errorbar(depth[keep] / d, 1e3 * fn[keep], yerr=sd_or_none(1e3 * fn_sd), fmt="o", ms=3)
 ax_f.set_xlabel(r"depth below the surface $s/d$")
 ax_f.set_ylabel(r"mean normal force $\langle f\rangle$ (mN)")
-z, z_sd = mean_sd([r["profile"]["branch"]["coordination"] for r in runs])
+z, z_sd = mean_sd([r["profile"]["branch"]["pair_coordination"] for r in runs])
 phi, phi_sd = mean_sd([r["profile"]["branch"]["packing_fraction"] for r in runs])
 h_z = ax_z.errorbar(depth[keep] / d, z[keep], yerr=sd_or_none(z_sd), fmt="o", ms=3, color=COLORS[0],
                     label="coordination $Z$ (left)")

@@ -83,6 +83,7 @@ rule paper_numbers:
         study=f"{OUT}/study/study.json",
         runs=all_runs(),
         texnumbers=TEXNUMBERS,
+        bulk_structure="study/scripts/bulk_structure.py",
     output:
         tex=f"{GEN}/numbers.tex",
         epoch=f"{GEN}/source_date_epoch",

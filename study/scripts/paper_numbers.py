@@ -18,7 +18,8 @@ Macros (all lengths in particle diameters d, stresses in Pa):
   \\TrendDiameterSlopePM, \\TrendFrictionSlopePM, ... (+ Points)  bottom-data trends of sigma_sat
   \\BaseKWallDeep, \\BaseKWallDeepSd   mean and sd over slabs of k_wall deeper than D (base case)
   \\KWallDeepMin, \\KWallDeepMax        its range over the cylinder cases
-  \\BulkCoordination, \\BulkPhi        coordination and packing fraction of the base case's bulk slabs
+  \\BulkCoordination, \\BulkPhi        coordination number (contacts with other particles per particle, the side
+                          wall's left out) and packing fraction of the base case's bulk slabs (bulk_structure.py)
   \\WallSlidingFraction, \\FloorSlidingFraction  fraction of side-wall and floor contacts at the Coulomb limit
   \\StrongContactFraction  fraction of particle pairs carrying more than the mean normal force (base case)
   \\CylinderCaseCount, \\WeightScreenedCount  cylinder cases, and those whose floor carries less than the
@@ -38,6 +39,7 @@ import numpy as np
 snakemake = globals()["snakemake"]
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
 from texnumbers import integer, not_available, plus_minus, significant  # noqa: E402
+from bulk_structure import bulk_coordination_and_phi  # noqa: E402
 
 P = snakemake.params
 study = json.load(open(snakemake.input.study))
@@ -47,7 +49,7 @@ macros = {}
 
 def read(path):
     with h5py.File(path, "r") as f:
-        out = {"batches": {k: f["batches"][k][()] for k in f["batches"]},
+        out = {"path": path, "batches": {k: f["batches"][k][()] for k in f["batches"]},
                "material": dict(f["material"].attrs), "container": dict(f["container"].attrs),
                "profile": {k: f["profile/branch"][k][()] for k in f["profile/branch"]},
                "profile_attrs": dict(f["profile/branch"].attrs)}
@@ -220,9 +222,9 @@ zs, phis, wall_sliding, floor_sliding, strong = [], [], [], [], []
 for r in runs[P.base_case["name"]]:
     prof = r["profile"]
     surface = r["profile_attrs"]["surface_height_m"]
-    bulk = (prof["z_top_m"] < surface - 2 * d) & (prof["z_bottom_m"] > 2 * d)
-    zs.extend(prof["coordination"][bulk])
-    phis.extend(prof["packing_fraction"][bulk])
+    z_bulk, phi_bulk = bulk_coordination_and_phi(prof, surface, d, r["path"])
+    zs.extend(z_bulk)
+    phis.extend(phi_bulk)
     c = r["contacts"]
     wall_sliding.extend(c["sliding"][c["j"] == -2])
     floor_sliding.extend(c["sliding"][c["j"] == -1])

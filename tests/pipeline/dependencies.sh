@@ -54,6 +54,7 @@ figures=(fig1_periodic fig2_bottom_diameter fig3_bottom_vs_internal fig4_bottom_
          fig6_stress_ratio fig7_contacts fig8_packing fig_trade fig_apparent_mass fig_mobilisation)
 expect study/scripts/texnumbers.py table1 cases_table study_info claims paper_numbers trade_table fig_trade paper
 expect study/scripts/settling_text.py settling_report paper
+expect study/scripts/bulk_structure.py paper_numbers paper
 expect figures/common.py "${figures[@]}" paper
 expect paper/paper.tex paper
 expect paper/references.bib paper
