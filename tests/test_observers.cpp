@@ -63,6 +63,34 @@ TEST(ForcePdf, IsANormalisedDensityOfTheNormalisedForces) {
   }
 }
 
+// An exponential distribution of forces, P(f) = e^{-f} (the tail of docs/physics.md §8 with beta = 1 and no
+// weak-network plateau), drawn as its N = 100000 quantiles F_k = -ln(1 - (k + 1/2)/N) so that the sample is
+// deterministic: each bin's probability n_k/N must be e^{-a} - e^{-b} of its edges [a, b) (a density per unit
+// f, not per unit ln f), the fraction below the mean 1 - 1/e = 0.632, the mean 1, and the first moment of the
+// pdf over the bins 1. Tolerances: a quantile sample's bin counts are exact to one value in N (1e-5), and its
+// mean differs from 1 by ~ln(N)/N ~ 1e-4 (the truncated tail), which moves a bin's mass by at most
+// P(f) f 1e-4 < 1e-4; the first moment with each bin's mass at its geometric centre is off by the bins'
+// curvature, (ln 10^(1/8))^2/24 ~ 0.3 %, and misses the mass beyond 10 <f> (11 e^{-10} = 5e-4): 1 %.
+TEST(ForcePdf, AnExponentialSampleGivesTheExponentialDensity) {
+  const int N = 100000;
+  std::vector<double> forces(N);
+  for (int k = 0; k < N; ++k) forces[static_cast<std::size_t>(k)] = -std::log(1 - (k + 0.5) / N);
+  const dem::ForcePdf p = dem::force_pdf(forces);
+  const std::vector<double> e = dem::force_pdf_bin_edges();
+  const double mean = p.mean_normal_force_N;
+  EXPECT_NEAR(mean, 1.0, 2e-4);
+  EXPECT_NEAR(p.fraction_below_mean, 1 - std::exp(-mean), 2e-5);
+  double moment = 0;
+  for (std::size_t b = 0; b < p.pdf.size(); ++b) {
+    const double mass = p.pdf[b] * (e[b + 1] - e[b]);
+    // The sample's values are F = f <F>: bin [a, b) of f/<F> holds e^{-a <F>} - e^{-b <F>}.
+    EXPECT_NEAR(mass, std::exp(-e[b] * mean) - std::exp(-e[b + 1] * mean), 2e-5) << "bin " << b;
+    moment += mass * std::sqrt(e[b] * e[b + 1]);
+  }
+  EXPECT_NEAR(moment, 1.0, 0.01);
+  EXPECT_NEAR(integral(p, e), 1 - static_cast<double>(p.underflow + p.overflow) / N, 1e-12);
+}
+
 TEST(ForcePdf, ForcesOutsideTheBinsCountButCarryNoDensity) {
   // Twenty forces of 1 N and one of 1000 N: <f> = 1020/21 N; 1000 N is 20.6 <f>, above the last edge (10).
   std::vector<double> forces(20, 1.0);
