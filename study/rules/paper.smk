@@ -84,6 +84,7 @@ rule paper_numbers:
         runs=all_runs(),
         texnumbers=TEXNUMBERS,
         slab_rules=SLAB_RULES,
+        bulk_structure="study/scripts/bulk_structure.py",
     output:
         tex=f"{GEN}/numbers.tex",
         epoch=f"{GEN}/source_date_epoch",
