@@ -25,9 +25,10 @@ def in_floor_layer(z_bottom_m, d):
 
 def deep_k_wall_slabs(profile, D, d):
     """The slabs of the paper's deep k_wall: deeper than D, not in the floor layer, k_wall finite."""
-    return (profile["depth_m"] > D) & ~in_floor_layer(profile["z_bottom_m"], d) & np.isfinite(profile["k_wall"])
+    return ((np.asarray(profile["depth_m"]) > D) & ~in_floor_layer(profile["z_bottom_m"], d)
+            & np.isfinite(np.asarray(profile["k_wall"], dtype=float)))
 
 
 def bulk_slabs(profile, surface_height_m, d):
     """The slabs of the bulk structure: 2 d clear of the floor and of the free surface."""
-    return (profile["z_top_m"] < surface_height_m - 2 * d) & (profile["z_bottom_m"] > 2 * d)
+    return (np.asarray(profile["z_top_m"]) < surface_height_m - 2 * d) & (np.asarray(profile["z_bottom_m"]) > 2 * d)
