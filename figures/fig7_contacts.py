@@ -43,8 +43,11 @@ def histogram(x):
     density axis, as Mueth et al. (1998) plot it."""
     if x.size < MIN_COUNT:
         return np.array([]), np.array([]), np.array([])
-    edges = np.arange(0.0, x.max() + BIN_WIDTH, BIN_WIDTH)
+    # Integer multiples of BIN_WIDTH, one bin past the largest value: np.arange(0, max + w, w) could end a
+    # rounding step below max (when max is a multiple of w) and np.histogram would drop that contact.
+    edges = BIN_WIDTH * np.arange(int(np.ceil(x.max() / BIN_WIDTH)) + 2)
     counts, _ = np.histogram(x, edges)
+    assert counts.sum() == x.size, f"histogram lost {x.size - counts.sum()} of {x.size} forces"
     merged_edges, merged_counts, acc = [edges[0]], [], 0
     for c, right in zip(counts, edges[1:]):
         acc += c
