@@ -29,7 +29,8 @@ add_executable(dem_physics_tests
   test_measurement_state.cpp
   test_reference_step.cpp
   test_law_state.cpp
-  test_integration_order.cpp)
+  test_integration_order.cpp
+  test_contact_history.cpp)
 target_link_libraries(dem_physics_tests PRIVATE janssen_dem GTest::gtest_main OpenMP::OpenMP_CXX)
 gtest_discover_tests(dem_physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
 
