@@ -8,7 +8,8 @@
 //    slip of a rigidly rotating pair: the lever arms R_i (not the contact radius R_i - delta/2) leave a
 //    slip delta_n Omega x n, which loads the spring by delta_n per radian of rotation (§2.4).
 //  * A packing stepped with a list rebuilt every step (a skin of 1 nm) and with the default skin: the same
-//    trajectory bit for bit, with 4 sweep blocks on 2 threads, histories carried over thousands of rebuilds.
+//    trajectory bit for bit, in 4 sweep blocks (the last 100 steps on 2 threads), histories carried over
+//    1500 rebuilds.
 //  * A pair that separates beyond the skin and touches again, and a sphere that bounces off the floor and
 //    lands again, start with fresh springs: the same bits as a System that never saw the first contact.
 //  * A sphere sliding along the floor-wall corner on two contacts at once: each spring capped at mu F_cn,
@@ -19,7 +20,6 @@
 #include <omp.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <string>
@@ -120,13 +120,14 @@ TEST(HistoryObjectivity, TheLinearSpringShrinksByTheCosineOfEachStepsTurn) {
 // z at Omega = 1000 rad/s (positions, velocities Omega x r and spins Omega of a rigid rotation, set before
 // each step so that the drift lands on the rotated positions), dt = 1 us, 200 steps: theta = 0.2 rad. The
 // spheres are made so heavy (density 2.5e15 kg/m^3) that their contact forces (< 1e-3 N) change no
-// velocity by more than 1e-16 m/s. The spring starts along the axis (h0 = 0.1 um e_z), which a rigid
-// rotation leaves where it is, and a rotation about z turns the normal on a great circle. What the engine's
-// slip adds: its lever arms are the radii, not the contact radius R - delta_n/2 (docs/physics.md §2.4; §2.8,
-// difference 3), so the two surface points it compares are delta_n apart along n, and a rigid rotation
-// slides them past each other at u = delta_n Omega x n. The spring then gains delta_n theta = 0.2 um along
-// e_phi, the rotating tangent: h = h0 + delta_n theta e_phi(theta) (|h| 0.22 um, below the cap of 0.36 um;
-// past delta_n theta = 0.36 um, theta = 0.36 rad here, the pair would slide). Tolerance: the rule's rescale
+// velocity by more than 1e-16 m/s within a step (the test sets them again before each). The spring starts
+// along the axis (h0 = 0.1 um e_z), which a rigid rotation leaves where it is, and a rotation about z turns
+// the normal on a great circle. What the engine's slip adds: its lever arms are the radii, not the contact
+// radius R - delta_n/2 (docs/physics.md §2.4; §2.8, difference 3), so the two surface points it compares
+// are delta_n apart along n, and a rigid rotation slides them past each other at u = delta_n Omega x n. The
+// spring then gains delta_n theta = 0.2 um along e_phi, the rotating tangent: h = h0 + delta_n theta
+// e_phi(theta) (|h| 0.22 um, below the cap of 0.36 um; past delta_n theta = 0.36 um, theta = 0.36 rad here,
+// the pair would slide). Tolerance: the rule's rescale
 // keeps |h| but not the ratio of h's components along the axis and along e_phi (second order in the step's
 // turn alpha = Omega dt: at most alpha^2/2 |h| per step, so theta alpha/2 |h| = 2.2e-11 m over the run);
 // the round-off of the slip (a difference of two ~2 m/s terms that cancel to 1e-3 m/s: ~2e-13 relative per
@@ -236,7 +237,8 @@ void expect_same_bits(const Particles& a, const Particles& b, const std::string&
 // 1500 steps (25 ms): many contacts last throughout, many slide for a while. In 4 sweep blocks of 64, so that
 // contacts move between the blocks' rows and the second pass's reverse pairs; the last 100 steps on 2 threads
 // (only those: on a shared 2-core machine OpenMP's spinning threads make every step 40 times slower, and
-// the thread count never changes a bit, Determinism.OneAndTwoThreads*).
+// the thread count never changes a bit, Determinism.OneAndTwoThreads*). (A build that leaves a new pair's
+// slot unzeroed, tried: the bits differ by step 100.)
 TEST(PackingHistory, AListRebuiltEveryStepGivesTheSameBitsAsTheDefaultSkin) {
   const Threaded threaded;
   SystemSettings coarse = lattice_settings(), fine = coarse;
@@ -281,13 +283,14 @@ TEST(PackingHistory, AListRebuiltEveryStepGivesTheSameBitsAsTheDefaultSkin) {
 
 // ---------------------------------------------------------------- separated beyond the skin, and back
 // Sphere A rests on the floor; B falls 1 mm onto it with a spin (20 rad/s about x: a slip of 2 cm/s at the
-// contact, so friction loads the spring), bounces off, rises beyond the skin (the rebuild drops the pair) and
-// falls back onto A; C, 10 mm away, falls 1 mm onto the floor with the same spin and bounces likewise. Once the
-// pair has left the list (and C is in the air), the state is copied into a fresh System with no pair at
-// all and C's floor slot empty (A's floor slot, the one wall contact that may be on, keeps its history;
-// the forces are copied as a checkpoint restores them): the second impacts must then be the same bits as in the original, whose
-// springs from the first impacts must have been forgotten. A spring kept or half-cleared would differ by a
-// whole tangential force of the second impact.
+// contact, so friction loads the spring), bounces off, rises beyond the skin (the rebuild drops the pair)
+// and falls back onto A; C, 10 mm away, falls 1 mm onto the floor with the same spin and bounces likewise.
+// Once the pair has left the list (and C is in the air), the state is copied into a fresh System with no
+// pair at all and C's floor slot empty (A's floor slot, the one wall contact that may be on, keeps its
+// history; the forces are copied as a checkpoint restores them): the second impacts must then be the same
+// bits as in the original, whose springs from the first impacts must have been forgotten. A spring kept or
+// half-cleared would differ by a whole tangential force of the second impact (an open wall slot that keeps
+// its history, tried: the bits differ from the second bounce on).
 TEST(PackingHistory, APairSeparatedBeyondTheSkinAndASphereOffTheFloorStartFreshSprings) {
   SystemSettings s;
   s.container.floor = true;
@@ -315,7 +318,8 @@ TEST(PackingHistory, APairSeparatedBeyondTheSkinAndASphereOffTheFloorStartFreshS
       break;
   }
   ASSERT_LT(k, 20000) << "B did not leave the skin after its first bounce";
-  EXPECT_GT(first_pair, 1e-7);   // both first impacts loaded their springs (delta_t,max ~ 2 um)
+  // Both first impacts loaded their springs (delta_t,max reaches ~5 um: 0.36 of a ~14 um peak overlap).
+  EXPECT_GT(first_pair, 1e-7);
   EXPECT_GT(first_floor, 1e-7);
   System b(s);
   const Particles& p = a.particles();
@@ -323,7 +327,8 @@ TEST(PackingHistory, APairSeparatedBeyondTheSkinAndASphereOffTheFloorStartFreshS
     b.add_particle(p.position[i], p.velocity[i], p.angular_velocity[i], p.radius[i], test::kDensity);
   b.particles().force = p.force;
   b.particles().torque = p.torque;
-  b.mutable_wall_contacts().history[WallContacts::Floor].vec(0, 0) = a.wall_contacts().history[WallContacts::Floor].vec(0, 0);
+  const HistoryStore& floor_history = a.wall_contacts().history[WallContacts::Floor];
+  b.mutable_wall_contacts().history[WallContacts::Floor].vec(0, 0) = floor_history.vec(0, 0);
   bool again = false, c_again = false;
   double second_pair = 0, second_floor = 0;
   for (int m = 0; m < 20000 && !(again && c_again && b.neighbors().pair_count() == 0); ++m) {
@@ -385,7 +390,8 @@ CornerRun slide_along_the_corner(double dt) {
   const double slide_per_overlap = mu * (2 - nu) / (2 * (1 - nu));
   const double m = test::sphere_mass(), inertia = 0.4 * m * kRadius * kRadius;
   const Vec3 g = s.gravity_m_s2;
-  const double floor_overlap = std::pow(-m * g.z() / k_h, 2.0 / 3.0), wall_overlap = std::pow(m * g.x() / k_h, 2.0 / 3.0);
+  const double floor_overlap = std::pow(-m * g.z() / k_h, 2.0 / 3.0);
+  const double wall_overlap = std::pow(m * g.x() / k_h, 2.0 / 3.0);
   System sys(s);
   const double rc = s.container.cylinder_radius_m;
   sys.add_particle(Vec3(rc - kRadius + wall_overlap, 0, kRadius - floor_overlap), Vec3(0, 0.05, 0), Vec3::Zero(),
