@@ -253,6 +253,10 @@ def decay_sentence(ratio, repeats, where):
         return (f"The fitted decrease of $k_\\mathrm{{wall}}$ {where} runs from $k_0={{}}${fmt(ratio.get('k_0'))} "
                 f"to $k_\\infty={{}}${fmt(ratio.get('k_inf'))}.")
     usable = ratio.get("repeats_usable", ratio.get("repeats_resolved", 0))
+    if repeats < 2:
+        # One repeat has no interval: "the decay lengths they give do not exclude 0 at 95 %" said it had one.
+        return (f"A decrease of $k_\\mathrm{{wall}}$ with depth to a constant is not resolved {where}: one repeat "
+                f"gives no interval of its decay length, and the decay is judged on the repeats' scatter.")
     return (f"A decrease of $k_\\mathrm{{wall}}$ with depth to a constant is not resolved {where}: "
             f"{usable} of its {repeats} repeats give a usable fit of the decay, and the decay lengths they give "
             f"do not exclude 0 at 95\\,\\%." if usable == repeats else

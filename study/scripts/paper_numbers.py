@@ -16,6 +16,7 @@ Macros (all lengths in particle diameters d, stresses in Pa):
   \\BottomInternalMedianDiff, \\BottomInternalMaxDiff  median and largest |sigma_int(z) - sigma_bottom(z)| /
                           sigma_bottom(z) over the batches of the diameter series, at matched depth z = fill height
   \\TrendDiameterSlopePM, \\TrendFrictionSlopePM, ... (+ Points)  bottom-data trends of sigma_sat
+  \\TrendSentence          the text's sentence on both trends (a slope, or why none was fitted)
   \\BaseKWallDeep, \\BaseKWallDeepSd   mean and sd over slabs of k_wall deeper than D (base case)
   \\KWallDeepMin, \\KWallDeepMax        its range over the cylinder cases
   \\BulkCoordination, \\BulkPhi        coordination and packing fraction of the base case's bulk slabs
@@ -35,14 +36,9 @@ import sys
 import h5py
 import numpy as np
 
-snakemake = globals()["snakemake"]
-sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
+if "snakemake" in globals():
+    sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
 from texnumbers import integer, not_available, plus_minus, significant  # noqa: E402
-
-P = snakemake.params
-study = json.load(open(snakemake.input.study))
-by_case = {c["case"]: c for c in study["cases"]}
-macros = {}
 
 
 def read(path):
@@ -63,191 +59,249 @@ def weight_fraction(run):
         return b["bottom_force_z_N"] / (b["mass_kg"] * g)
 
 
-runs = {c["name"]: [read(p) for p in c["runs"]] for c in P.cylinder_cases + [P.periodic_case]}
-d = runs[P.base_case["name"]][0]["material"]["particle_diameter_m"]
-label = {c["name"]: rf"$D = {c['diameter_d']:g}\,d$, $\mu = {c['friction']:g}$" + (", deep fill" if c["kind"] == "deep" else "")
-         for c in P.cylinder_cases}
+def repeat_text(summary, digits=3):
+    """A janssen-fit repeat summary (docs/fit.md) in words: "v \pm e" over several repeats, "v (one repeat)" for
+    one (plus_minus alone printed "v (s.e. n/a)" there, as if an error had been lost), "n/a (...)" without a value."""
+    value = (summary or {}).get("value")
+    if value is None:
+        return not_available("no value")
+    if (summary.get("n") or 0) < 2:
+        return f"{significant(value, digits)} (one repeat)"
+    return plus_minus(value, summary.get("std_error"))
 
-# Error bars.
-n = P.repeats
-macros["RepeatsNote"] = (f"Error bars: standard deviation over the {n} repeats of a case." if n > 1 else
-                         "One repeat per case in this profile: no error bars.")
 
-# Fig. 1: periodic box.
-macros["PeriodicPhi"] = significant(np.mean([r["profile_attrs"]["bulk_packing_fraction"] for r in runs[P.periodic_case["name"]]]), 3)
-
-# Figs. 2 and 4: the fraction of the weight on the floor, and its overshoot above 1.
-best = (-math.inf, None, None)
-for c in P.cylinder_cases:
-    for r in runs[c["name"]]:
-        wf = weight_fraction(r)
-        k = int(np.nanargmax(wf))
-        if wf[k] > best[0]:
-            best = (float(wf[k]), c["name"], float(r["batches"]["fill_height_m"][k] / d))
-macros["OvershootMax"] = significant(best[0], 3)
-macros["OvershootCase"] = label.get(best[1], not_available("no cylinder case"))
-macros["OvershootFill"] = significant(best[2], 2) if best[2] is not None else not_available("no cylinder case")
-# The sentence the abstract and the conclusions use: an overshoot is stated only where the data show one. Where
-# janssen-fit's repeat-level apparent-mass analysis is in study.json (summary/apparent_mass: the overshoot
-# detected in a majority of repeats, the per-repeat largest M_app/M_fill averaged), its verdict and numbers
-# decide; otherwise the largest single-batch ratio above.
-detected, repeat_level = [], []
-for c in P.cylinder_cases:
-    am = by_case.get(c["name"], {}).get("summary", {}).get("apparent_mass")
-    if am and isinstance(am.get("max_apparent_over_fill_mass"), dict):
-        repeat_level.append((c["name"], am["max_apparent_over_fill_mass"]))
-        if am.get("overshoot") == "detected":
-            detected.append(c["name"])
-if repeat_level:
-    worst_name, worst = max(repeat_level, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
-    text = plus_minus(worst.get("value"), worst.get("std_error"))
+def overshoot_sentence(detected, cases, worst_label, worst):
+    """The abstract's and conclusions' sentence on the overshoot, from janssen-fit's repeat-level apparent-mass
+    analysis: `detected` the cases where most repeats overshoot, `cases` all cylinder cases, `worst` the largest
+    M_app/M_fill summary (mean over the repeats of each repeat's largest ratio) and `worst_label` its case."""
+    text = repeat_text(worst)
+    one = (worst.get("n") or 0) < 2
     if detected:
-        macros["OvershootSentence"] = (
-            f"During filling the floor carried more than the weight (an overshoot) in {integer(len(detected))} of "
-            f"{integer(len(P.cylinder_cases))} cylinder cases, up to {text} times it ({label[worst_name]}, mean over "
-            f"the repeats of each repeat's largest ratio).")
+        how = "its one repeat's largest ratio" if one else "mean over the repeats of each repeat's largest ratio"
+        return (f"During filling the floor carried more than the weight (an overshoot) in {integer(len(detected))} of "
+                f"{integer(len(cases))} cylinder cases, up to {text} times it ({worst_label}, {how}).")
+    return (f"No case showed an overshoot of the floor force above the weight in "
+            f"{'its one repeat' if one else 'most of its repeats'} (largest ratio {text}, {worst_label}).")
+
+
+TREND_CLAUSES = {  # relation -> (what the slope is against, its unit in the paper)
+    "saturation_stress_vs_diameter": ("against the diameter", "Pa per $d$"),
+    "saturation_stress_vs_inverse_wall_friction": ("against the inverse friction", "Pa"),
+}
+
+
+def trend_clause(relation, fit, particle_diameter_m, repeats):
+    """One clause of the text on the bottom data's sigma_sat trend (Fig. 5): its slope where janssen-fit fitted
+    one (`fit`: the study.json trend's fit, SI: the slope against D is per metre), else why there is none. The
+    trends are weighted by the repeats' standard errors, so one repeat per case gives none: the text said
+    "a slope of n/a (fewer than two cases) Pa per d (n/a (fewer than two cases) cases)" with two cases there."""
+    against, unit = TREND_CLAUSES[relation]
+    if fit is None:
+        why = ("one repeat per case gives no standard errors to weight it" if repeats < 2 else
+               "fewer than two cases with repeat-level standard errors")
+        return f"{against} no trend is fitted ({why})"
+    per = particle_diameter_m if relation.endswith("_vs_diameter") else 1.0
+    slope = fit["slope"]
+    value = math.nan if slope.get("value") is None else float(slope["value"]) * per
+    error = None if slope.get("std_error") is None else float(slope["std_error"]) * per
+    return (f"{against} the bottom data give a slope of {plus_minus(value, error)}~{unit} "
+            f"({integer(fit['n_points'])} cases)")
+
+
+def trend_sentence(diameter_clause, friction_clause):
+    text = f"{diameter_clause}; {friction_clause}."
+    return text[0].upper() + text[1:]
+
+def main(snakemake):
+    P = snakemake.params
+    study = json.load(open(snakemake.input.study))
+    by_case = {c["case"]: c for c in study["cases"]}
+    macros = {}
+
+    runs = {c["name"]: [read(p) for p in c["runs"]] for c in P.cylinder_cases + [P.periodic_case]}
+    d = runs[P.base_case["name"]][0]["material"]["particle_diameter_m"]
+    label = {c["name"]: rf"$D = {c['diameter_d']:g}\,d$, $\mu = {c['friction']:g}$" + (", deep fill" if c["kind"] == "deep" else "")
+             for c in P.cylinder_cases}
+
+    # Error bars.
+    n = P.repeats
+    macros["RepeatsNote"] = (f"Error bars: standard deviation over the {n} repeats of a case." if n > 1 else
+                             "One repeat per case in this profile: no error bars.")
+
+    # Fig. 1: periodic box.
+    macros["PeriodicPhi"] = significant(np.mean([r["profile_attrs"]["bulk_packing_fraction"] for r in runs[P.periodic_case["name"]]]), 3)
+
+    # Figs. 2 and 4: the fraction of the weight on the floor, and its overshoot above 1.
+    best = (-math.inf, None, None)
+    for c in P.cylinder_cases:
+        for r in runs[c["name"]]:
+            wf = weight_fraction(r)
+            k = int(np.nanargmax(wf))
+            if wf[k] > best[0]:
+                best = (float(wf[k]), c["name"], float(r["batches"]["fill_height_m"][k] / d))
+    macros["OvershootMax"] = significant(best[0], 3)
+    macros["OvershootCase"] = label.get(best[1], not_available("no cylinder case"))
+    macros["OvershootFill"] = significant(best[2], 2) if best[2] is not None else not_available("no cylinder case")
+    # The sentence the abstract and the conclusions use: an overshoot is stated only where the data show one. Where
+    # janssen-fit's repeat-level apparent-mass analysis is in study.json (summary/apparent_mass: the overshoot
+    # detected in a majority of repeats, the per-repeat largest M_app/M_fill averaged), its verdict and numbers
+    # decide; otherwise the largest single-batch ratio above.
+    detected, repeat_level = [], []
+    for c in P.cylinder_cases:
+        am = by_case.get(c["name"], {}).get("summary", {}).get("apparent_mass")
+        if am and isinstance(am.get("max_apparent_over_fill_mass"), dict):
+            repeat_level.append((c["name"], am["max_apparent_over_fill_mass"]))
+            if am.get("overshoot") == "detected":
+                detected.append(c["name"])
+    if repeat_level:
+        worst_name, worst = max(repeat_level, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
+        macros["OvershootSentence"] = overshoot_sentence(detected, P.cylinder_cases, label[worst_name], worst)
+    elif best[1] is None:
+        macros["OvershootSentence"] = "No cylinder case was run."
+    elif best[0] > 1.0:
+        macros["OvershootSentence"] = (f"During filling the floor carried up to {significant(best[0], 3)} times the weight "
+                                       f"({label[best[1]]}), an overshoot above the weight.")
     else:
-        macros["OvershootSentence"] = (f"No case showed an overshoot of the floor force above the weight in most of "
-                                       f"its repeats (largest ratio {text}, {label[worst_name]}).")
-elif best[1] is None:
-    macros["OvershootSentence"] = "No cylinder case was run."
-elif best[0] > 1.0:
-    macros["OvershootSentence"] = (f"During filling the floor carried up to {significant(best[0], 3)} times the weight "
-                                   f"({label[best[1]]}), an overshoot above the weight.")
-else:
-    macros["OvershootSentence"] = (f"At no batch did the floor carry more than the weight "
-                                   f"(largest ratio {significant(best[0], 3)}).")
+        macros["OvershootSentence"] = (f"At no batch did the floor carry more than the weight "
+                                       f"(largest ratio {significant(best[0], 3)}).")
 
 
-def final_fraction(name):
-    return float(np.mean([weight_fraction(r)[-1] for r in runs[name]]))
+    def final_fraction(name):
+        return float(np.mean([weight_fraction(r)[-1] for r in runs[name]]))
 
 
-macros["CylinderCaseCount"] = integer(len(P.cylinder_cases))
-macros["WeightScreenedCount"] = integer(sum(1 for c in P.cylinder_cases if final_fraction(c["name"]) < 1.0))
+    macros["CylinderCaseCount"] = integer(len(P.cylinder_cases))
+    macros["WeightScreenedCount"] = integer(sum(1 for c in P.cylinder_cases if final_fraction(c["name"]) < 1.0))
 
-for role, series, key in (("Small", P.diameter_series, 0), ("Large", P.diameter_series, -1),
-                          ("LowMu", P.friction_series, 0), ("HighMu", P.friction_series, -1)):
-    if series:
-        c = series[key]
-        macros[f"FinalWeightFraction{role}"] = significant(final_fraction(c["name"]), 2)
-        macros[f"FinalWeightFraction{role}Case"] = label[c["name"]]
+    for role, series, key in (("Small", P.diameter_series, 0), ("Large", P.diameter_series, -1),
+                              ("LowMu", P.friction_series, 0), ("HighMu", P.friction_series, -1)):
+        if series:
+            c = series[key]
+            macros[f"FinalWeightFraction{role}"] = significant(final_fraction(c["name"]), 2)
+            macros[f"FinalWeightFraction{role}Case"] = label[c["name"]]
+        else:
+            macros[f"FinalWeightFraction{role}"] = not_available("empty series")
+            macros[f"FinalWeightFraction{role}Case"] = not_available("empty series")
+
+
+    def estimate(e):
+        e = e or {}
+        v, s = e.get("value"), e.get("std_error")
+        return (math.nan if v is None else float(v)), (math.nan if s is None else float(s))
+
+
+    base = by_case[P.base_case["name"]]
+    lam, _ = estimate(base["bottom"]["janssen"].get("lambda_m"))
+    h_base = np.mean([r["batches"]["fill_height_m"][-1] for r in runs[P.base_case["name"]]])
+    macros["BaseFillOverLambda"] = significant(h_base / lam, 2) if np.isfinite(lam) and lam > 0 else \
+        not_available("no Janssen length")
+
+    # Fig. 3: bottom and internal stress at matched depth (the internal profile interpolated at each batch's fill).
+    diffs = []
+    for c in P.diameter_series:
+        for r in runs[c["name"]]:
+            prof = r["profile"]
+            order = np.argsort(prof["depth_m"])
+            s_prof, sig_prof = prof["depth_m"][order], prof["sigma_zz_Pa"][order]
+            for h, sb in zip(r["batches"]["fill_height_m"], r["batches"]["bottom_stress_Pa"]):
+                if s_prof[0] <= h <= s_prof[-1] and sb > 0:
+                    diffs.append(abs(np.interp(h, s_prof, sig_prof) - sb) / sb)
+    if diffs:
+        macros["BottomInternalMedianDiff"] = significant(100 * float(np.median(diffs)), 2)
+        macros["BottomInternalMaxDiff"] = significant(100 * float(np.max(diffs)), 2)
     else:
-        macros[f"FinalWeightFraction{role}"] = not_available("empty series")
-        macros[f"FinalWeightFraction{role}Case"] = not_available("empty series")
+        macros["BottomInternalMedianDiff"] = macros["BottomInternalMaxDiff"] = not_available("no batch within the profile")
+    macros["BottomInternalPoints"] = integer(len(diffs))
+
+    # Fig. 5: the trends of the bottom sigma_sat (the group with the most cases).
+    clauses = {}
+    for relation, name in (("saturation_stress_vs_diameter", "Diameter"), ("saturation_stress_vs_inverse_wall_friction", "Friction")):
+        trends = [t for t in study.get("trends", []) if t["relation"] == relation and t["source"] == "bottom" and "slope" in t["fit"]]
+        t = max(trends, key=lambda t: t["fit"]["n_points"])["fit"] if trends else None
+        clauses[name] = trend_clause(relation, t, d, P.repeats)
+        if t is not None:
+            # study.json is SI (D in m); the paper's length unit is d, so the slope against D is in Pa per d.
+            per_d = d if name == "Diameter" else 1.0
+            macros[f"Trend{name}SlopePM"] = plus_minus(*(x * per_d for x in estimate(t["slope"])))
+            macros[f"Trend{name}InterceptPM"] = plus_minus(*estimate(t["intercept"]))
+            macros[f"Trend{name}Points"] = integer(t["n_points"])
+        else:
+            for q in ("SlopePM", "InterceptPM", "Points"):
+                macros[f"Trend{name}{q}"] = not_available("no trend fitted")
+    macros["TrendSentence"] = trend_sentence(clauses["Diameter"], clauses["Friction"])
 
 
-def estimate(e):
-    e = e or {}
-    v, s = e.get("value"), e.get("std_error")
-    return (math.nan if v is None else float(v)), (math.nan if s is None else float(s))
+    # The scaling collapse of janssen-fit study (sigma_zz/(rho_b g D) against s/D across diameters at one mu_w):
+    # the group with the most diameters.
+    groups = [g for g in study.get("scaling_collapse", []) if isinstance(g, dict) and g.get("cases")]
+    if groups:
+        g = max(groups, key=lambda g: len(g["cases"]))
+        macros["CollapseMaxSpread"] = significant(100 * g["max_relative_spread"], 2) if g.get("max_relative_spread") is not None \
+            else not_available("no common depth range")
+        macros["CollapseMeanSpread"] = significant(100 * g["mean_relative_spread"], 2) if g.get("mean_relative_spread") is not None \
+            else not_available("no common depth range")
+        macros["CollapseCases"] = integer(len(g["cases"]))
+        macros["CollapseFriction"] = f"{g.get('wall_friction', math.nan):g}"
+    else:
+        for k in ("CollapseMaxSpread", "CollapseMeanSpread", "CollapseCases", "CollapseFriction"):
+            macros[k] = not_available("fewer than two diameters at one friction")
+
+    # Fig. 6: k_wall deeper than one diameter (the Janssen picture's constant k), per case.
+    def deep_k_wall(name):
+        values = []
+        for r in runs[name]:
+            prof = r["profile"]
+            D = r["container"].get("diameter_m", math.nan)
+            keep = (prof["depth_m"] > D) & (prof["z_bottom_m"] > 2 * d) & np.isfinite(prof["k_wall"])
+            values.extend(prof["k_wall"][keep])
+        return np.array(values)
 
 
-base = by_case[P.base_case["name"]]
-lam, _ = estimate(base["bottom"]["janssen"].get("lambda_m"))
-h_base = np.mean([r["batches"]["fill_height_m"][-1] for r in runs[P.base_case["name"]]])
-macros["BaseFillOverLambda"] = significant(h_base / lam, 2) if np.isfinite(lam) and lam > 0 else \
-    not_available("no Janssen length")
+    kb = deep_k_wall(P.base_case["name"])
+    macros["BaseKWallDeep"] = significant(kb.mean(), 2) if kb.size else not_available("no slab deeper than D")
+    macros["BaseKWallDeepSd"] = significant(kb.std(ddof=1), 2) if kb.size > 1 else not_available("fewer than two slabs")
+    means = [deep_k_wall(c["name"]) for c in P.cylinder_cases]
+    means = [m.mean() for m in means if m.size]
+    macros["KWallDeepMin"] = significant(min(means), 2) if means else not_available("no slab deeper than D")
+    macros["KWallDeepMax"] = significant(max(means), 2) if means else not_available("no slab deeper than D")
 
-# Fig. 3: bottom and internal stress at matched depth (the internal profile interpolated at each batch's fill).
-diffs = []
-for c in P.diameter_series:
-    for r in runs[c["name"]]:
+    # Fig. 7: bulk structure and the mobilisation of the wall and floor contacts (base case).
+    zs, phis, wall_sliding, floor_sliding, strong = [], [], [], [], []
+    for r in runs[P.base_case["name"]]:
         prof = r["profile"]
-        order = np.argsort(prof["depth_m"])
-        s_prof, sig_prof = prof["depth_m"][order], prof["sigma_zz_Pa"][order]
-        for h, sb in zip(r["batches"]["fill_height_m"], r["batches"]["bottom_stress_Pa"]):
-            if s_prof[0] <= h <= s_prof[-1] and sb > 0:
-                diffs.append(abs(np.interp(h, s_prof, sig_prof) - sb) / sb)
-if diffs:
-    macros["BottomInternalMedianDiff"] = significant(100 * float(np.median(diffs)), 2)
-    macros["BottomInternalMaxDiff"] = significant(100 * float(np.max(diffs)), 2)
-else:
-    macros["BottomInternalMedianDiff"] = macros["BottomInternalMaxDiff"] = not_available("no batch within the profile")
-macros["BottomInternalPoints"] = integer(len(diffs))
+        surface = r["profile_attrs"]["surface_height_m"]
+        bulk = (prof["z_top_m"] < surface - 2 * d) & (prof["z_bottom_m"] > 2 * d)
+        zs.extend(prof["coordination"][bulk])
+        phis.extend(prof["packing_fraction"][bulk])
+        c = r["contacts"]
+        wall_sliding.extend(c["sliding"][c["j"] == -2])
+        floor_sliding.extend(c["sliding"][c["j"] == -1])
+        pair_f = c["normal_force_N"][c["j"] >= 0]
+        strong.extend(pair_f > pair_f.mean())
+    for key, data, digits in (("BulkCoordination", zs, 3), ("BulkPhi", phis, 3), ("WallSlidingFraction", wall_sliding, 2),
+                              ("FloorSlidingFraction", floor_sliding, 2), ("StrongContactFraction", strong, 2)):
+        macros[key] = significant(float(np.mean(data)), digits) if len(data) else not_available("no such contacts or slabs")
 
-# Fig. 5: the trends of the bottom sigma_sat (the group with the most cases).
-for relation, name in (("saturation_stress_vs_diameter", "Diameter"), ("saturation_stress_vs_inverse_wall_friction", "Friction")):
-    trends = [t for t in study.get("trends", []) if t["relation"] == relation and t["source"] == "bottom" and "slope" in t["fit"]]
-    if trends:
-        t = max(trends, key=lambda t: t["fit"]["n_points"])["fit"]
-        # study.json is SI (D in m); the paper's length unit is d, so the slope against D is in Pa per d.
-        per_d = d if name == "Diameter" else 1.0
-        macros[f"Trend{name}SlopePM"] = plus_minus(*(x * per_d for x in estimate(t["slope"])))
-        macros[f"Trend{name}InterceptPM"] = plus_minus(*estimate(t["intercept"]))
-        macros[f"Trend{name}Points"] = integer(t["n_points"])
-    else:
-        for q in ("SlopePM", "InterceptPM", "Points"):
-            macros[f"Trend{name}{q}"] = not_available("fewer than two cases")
+    # Fig. 8.
+    macros["ContrastRole"] = P.contrast_role or not_available("one diameter only")
+    macros["ContrastCaseLabel"] = label[P.contrast_case["name"]] if P.contrast_case else not_available("one diameter only")
 
+    # The date of the data: the newest run file. The paper's build takes it as SOURCE_DATE_EPOCH, so that a rebuild
+    # from the same results gives the same PDF, whatever day it is.
+    epoch = int(max(os.path.getmtime(p) for c in P.cylinder_cases + [P.periodic_case] for p in c["runs"]))
+    macros["StudyDataEpoch"] = str(epoch)
 
-# The scaling collapse of janssen-fit study (sigma_zz/(rho_b g D) against s/D across diameters at one mu_w):
-# the group with the most diameters.
-groups = [g for g in study.get("scaling_collapse", []) if isinstance(g, dict) and g.get("cases")]
-if groups:
-    g = max(groups, key=lambda g: len(g["cases"]))
-    macros["CollapseMaxSpread"] = significant(100 * g["max_relative_spread"], 2) if g.get("max_relative_spread") is not None \
-        else not_available("no common depth range")
-    macros["CollapseMeanSpread"] = significant(100 * g["mean_relative_spread"], 2) if g.get("mean_relative_spread") is not None \
-        else not_available("no common depth range")
-    macros["CollapseCases"] = integer(len(g["cases"]))
-    macros["CollapseFriction"] = f"{g.get('wall_friction', math.nan):g}"
-else:
-    for k in ("CollapseMaxSpread", "CollapseMeanSpread", "CollapseCases", "CollapseFriction"):
-        macros[k] = not_available("fewer than two diameters at one friction")
-
-# Fig. 6: k_wall deeper than one diameter (the Janssen picture's constant k), per case.
-def deep_k_wall(name):
-    values = []
-    for r in runs[name]:
-        prof = r["profile"]
-        D = r["container"].get("diameter_m", math.nan)
-        keep = (prof["depth_m"] > D) & (prof["z_bottom_m"] > 2 * d) & np.isfinite(prof["k_wall"])
-        values.extend(prof["k_wall"][keep])
-    return np.array(values)
+    NON_FINITE = re.compile(r"(?<![A-Za-z\\])(nan|inf|infinity)(?![A-Za-z])", re.IGNORECASE)
+    bad = [k for k, v in macros.items() if NON_FINITE.search(v)]
+    if bad:
+        raise SystemExit(f"numbers.tex: {bad} would print nan or inf")
+    with open(snakemake.output.tex, "w") as f:
+        f.write("% Generated by study/scripts/paper_numbers.py from the run files and study.json.\n")
+        for k, v in macros.items():
+            f.write(f"\\newcommand{{\\{k}}}{{{v}}}\n")
+    with open(snakemake.output.epoch, "w") as f:
+        f.write(f"{epoch}\n")
 
 
-kb = deep_k_wall(P.base_case["name"])
-macros["BaseKWallDeep"] = significant(kb.mean(), 2) if kb.size else not_available("no slab deeper than D")
-macros["BaseKWallDeepSd"] = significant(kb.std(ddof=1), 2) if kb.size > 1 else not_available("fewer than two slabs")
-means = [deep_k_wall(c["name"]) for c in P.cylinder_cases]
-means = [m.mean() for m in means if m.size]
-macros["KWallDeepMin"] = significant(min(means), 2) if means else not_available("no slab deeper than D")
-macros["KWallDeepMax"] = significant(max(means), 2) if means else not_available("no slab deeper than D")
-
-# Fig. 7: bulk structure and the mobilisation of the wall and floor contacts (base case).
-zs, phis, wall_sliding, floor_sliding, strong = [], [], [], [], []
-for r in runs[P.base_case["name"]]:
-    prof = r["profile"]
-    surface = r["profile_attrs"]["surface_height_m"]
-    bulk = (prof["z_top_m"] < surface - 2 * d) & (prof["z_bottom_m"] > 2 * d)
-    zs.extend(prof["coordination"][bulk])
-    phis.extend(prof["packing_fraction"][bulk])
-    c = r["contacts"]
-    wall_sliding.extend(c["sliding"][c["j"] == -2])
-    floor_sliding.extend(c["sliding"][c["j"] == -1])
-    pair_f = c["normal_force_N"][c["j"] >= 0]
-    strong.extend(pair_f > pair_f.mean())
-for key, data, digits in (("BulkCoordination", zs, 3), ("BulkPhi", phis, 3), ("WallSlidingFraction", wall_sliding, 2),
-                          ("FloorSlidingFraction", floor_sliding, 2), ("StrongContactFraction", strong, 2)):
-    macros[key] = significant(float(np.mean(data)), digits) if len(data) else not_available("no such contacts or slabs")
-
-# Fig. 8.
-macros["ContrastRole"] = P.contrast_role or not_available("one diameter only")
-macros["ContrastCaseLabel"] = label[P.contrast_case["name"]] if P.contrast_case else not_available("one diameter only")
-
-# The date of the data: the newest run file. The paper's build takes it as SOURCE_DATE_EPOCH, so that a rebuild
-# from the same results gives the same PDF, whatever day it is.
-epoch = int(max(os.path.getmtime(p) for c in P.cylinder_cases + [P.periodic_case] for p in c["runs"]))
-macros["StudyDataEpoch"] = str(epoch)
-
-NON_FINITE = re.compile(r"(?<![A-Za-z\\])(nan|inf|infinity)(?![A-Za-z])", re.IGNORECASE)
-bad = [k for k, v in macros.items() if NON_FINITE.search(v)]
-if bad:
-    raise SystemExit(f"numbers.tex: {bad} would print nan or inf")
-with open(snakemake.output.tex, "w") as f:
-    f.write("% Generated by study/scripts/paper_numbers.py from the run files and study.json.\n")
-    for k, v in macros.items():
-        f.write(f"\\newcommand{{\\{k}}}{{{v}}}\n")
-with open(snakemake.output.epoch, "w") as f:
-    f.write(f"{epoch}\n")
+if "snakemake" in globals():
+    main(globals()["snakemake"])

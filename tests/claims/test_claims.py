@@ -258,6 +258,18 @@ class DecaySentence(unittest.TestCase):
         self.assertIn("do not exclude 0", text)
 
 
+    def test_one_repeat_gives_no_interval_and_says_so(self):
+        # A one-repeat profile (repeats: 1): janssen-fit calls the decay not resolved because there is no scatter
+        # to judge it on; the sentence must not speak of an interval that excludes or includes 0.
+        unresolved = {"status": "not resolved", "n": 1, "value": None, "std_error": None, "ci95": None}
+        ratio = {"status": "not resolved", "repeats_resolved": 0, "repeats_usable": 1, "k_0": unresolved,
+                 "k_inf": unresolved}
+        text = claims.decay_sentence(ratio, 1, "in the base case")
+        self.assertIn("not resolved in the base case", text)
+        self.assertIn("one repeat gives no interval", text)
+        self.assertNotIn("95", text)
+        self.assertNotIn("1 of its 1 repeats", text)
+
 class ExtrapolationNote(unittest.TestCase):
     """The abstract's note after the base case's sigma_sat: only where the fit extrapolates in most repeats."""
 
