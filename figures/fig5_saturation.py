@@ -14,6 +14,7 @@ by_case = {c["case"]: c for c in study["cases"]}
 d = snakemake.params.particle_diameter_m
 fig, (ax_d, ax_mu) = plt.subplots(1, 2, figsize=(6.4, 2.8))
 styles = {"bottom": dict(fmt="o", label="bottom (filling)"), "profile": dict(fmt="s", mfc="none", label="internal profile")}
+drawn = set()  # the sources whose trend is drawn: only those get a legend entry (one repeat per case fits none)
 for src, style in styles.items():
     for ax, series, xkey in ((ax_d, snakemake.params.diameter_series, "diameter_d"),
                              (ax_mu, snakemake.params.friction_series, "friction")):
@@ -38,13 +39,16 @@ for src, style in styles.items():
             if len(xs) >= 2:
                 dd = np.linspace(min(xs), max(xs), 50)
                 ax_d.plot(dd, c0 + c1 * dd * d, ls, lw=0.9, color="gray")
+                drawn.add(src)
         elif trend["relation"] == "saturation_stress_vs_inverse_wall_friction":
             xs = [c["friction"] for c in snakemake.params.friction_series if c["name"] in used]
             if len(xs) >= 2:
                 mu = np.linspace(min(xs), max(xs), 50)
                 ax_mu.plot(mu, c0 + c1 / mu, ls, lw=0.9, color="gray")
-ax_d.plot([], [], "--", color="gray", lw=0.9, label="linear trend (bottom)")
-ax_d.plot([], [], ":", color="gray", lw=0.9, label="linear trend (internal)")
+                drawn.add(src)
+for src, ls, name in (("bottom", "--", "bottom"), ("profile", ":", "internal")):
+    if src in drawn:
+        ax_d.plot([], [], ls, color="gray", lw=0.9, label=f"linear trend ({name})")
 ax_d.set_xlabel(r"container diameter $D/d$")
 ax_mu.set_xlabel(r"friction coefficient $\mu$ (particles and wall)")
 ax_d.set_ylabel(r"saturation stress $\sigma_\mathrm{sat}$ (Pa)")

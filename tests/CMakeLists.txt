@@ -58,6 +58,9 @@ endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME claims_rules COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/claims -v)
   set_tests_properties(claims_rules PROPERTIES LABELS unit)
+  # The figure scripts on synthetic inputs of configurations other than the profiles' (one repeat per case).
+  add_test(NAME figure_scripts COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/figures -v)
+  set_tests_properties(figure_scripts PROPERTIES LABELS unit)
   # The Janssen rules of the reproduction record's README (study/scripts/janssen_checks.py), and the
   # per-case time table of a profile run (bench/paper_profile_times.py).
   add_test(NAME reproduction_janssen_rules
