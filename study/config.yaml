@@ -72,7 +72,8 @@ threads_per_run: 1         # runs are independent: Snakemake runs one per core
 # base scene, and one knob at a time moved away from them. Every trade case runs the reference's repeats
 # (seeds[0:repeats] above); its error in an output is |mean - reference mean| / (sd of the reference's
 # repeats), and a shortcut is "safe" for that output when the error is below safe_sigma.
-# Knobs (the values are what the knob is set to; the reference value is the base scene's):
+# Knobs (the values are what the knob is set to, each other than the reference's, which is refused: a knob at
+# the reference is the reference again; the reference value is the base scene's, slab_height_d's the study's):
 #   dt_over_rayleigh       time.step = value x T_R (T_R from the material, src/dem/law/scales.cpp), with
 #                          time.allow_unstable: true so that the engine runs any step and its blow-up
 #                          detector decides; a run that blows up is recorded as "unstable"

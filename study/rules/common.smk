@@ -358,6 +358,20 @@ def make_trade_cases():
     cases = {"ref": dict(knob="reference", value="", kind="run", overrides=base, seeds=TRADE_SEEDS)}
     for knob, values in TP["knobs"].items():
         for v in values:
+            # A knob set to the reference's own value is the reference again (the same runs, or copies of them):
+            # it was judged "safe" with no saving, a setting counted that moves nothing. slab_height_d changed to
+            # a value that the trade's slab_height_d knob lists made one (the ci profile's knobs list 2 d).
+            ref_v = trade_reference_value(knob)
+            if ref_v is not None and knob != "repeats" and (
+                    v == ref_v if isinstance(v, str) or isinstance(ref_v, str) else math.isclose(v, ref_v, rel_tol=1e-9)):
+                source = {"slab_height_d": "slab_height_d", "settle_max_time_s": f"trade.profiles.{PROFILE}.settle_max_time_s",
+                          "fill_height_d": f"trade.profiles.{PROFILE}.fill_height_d",
+                          "assignment": "the fitter's default"}.get(knob, SCENES["cylinder"])
+                show = lambda x: x if isinstance(x, str) else f"{x:g}"  # noqa: E731
+                raise ValueError(
+                    f"study/config.yaml: trade.profiles.{PROFILE}.knobs.{knob} entry {show(v)} is the reference's own "
+                    f"value ({source}: {show(ref_v)}); expected values other than the reference's (a knob moves one setting away "
+                    "from the reference: remove the entry, or the knob)")
             name = f"{TRADE_PREFIX[knob]}{trade_value_name(knob, v)}"
             case = dict(knob=knob, value=v, kind="run", seeds=TRADE_SEEDS, overrides=None)
             extra = trade_knob_overrides(knob, v)

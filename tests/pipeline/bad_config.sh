@@ -41,6 +41,15 @@ printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        settle_max_time_s: [
 check "trade knob below the minimum" \
   "trade.profiles.ci.knobs.settle_max_time_s entry 0.01 (the settings of trade case maxt0.01) make a scene that \`dem check\` refuses" \
   profile=ci build_dir="$BUILD_DIR" --configfile "$WORK_DIR/short-settle-trade.yaml"
+# A trade knob at the reference's own value is the reference again (it was judged "safe", saving nothing): the ci
+# trade's slab-height knob lists 2 d, so slab_height_d: 2 for the study makes one; and a fill equal to the trade's.
+check "trade knob at the reference's slab height" \
+  "trade.profiles.ci.knobs.slab_height_d entry 2 is the reference's own value (slab_height_d: 2); expected values other than the reference's" \
+  profile=ci slab_height_d=2
+printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        fill_height_d: [20]\n' > "$WORK_DIR/trade-knob-at-reference.yaml"
+check "trade knob at the reference's fill" \
+  "trade.profiles.ci.knobs.fill_height_d entry 20 is the reference's own value (trade.profiles.ci.fill_height_d: 20)" \
+  profile=ci --configfile "$WORK_DIR/trade-knob-at-reference.yaml"
 # A float without a dot (1e0) is a string to YAML 1.1: the schema's "not of type 'number'" gets the spelling it reads.
 printf 'profiles:\n  ci:\n    settle_max_time_s: 1e0\n' > "$WORK_DIR/no-dot.yaml"
 check "float without a dot" "profiles.ci.settle_max_time_s: YAML reads 1e0 as a string.*write 1.0e+0" profile=ci \

@@ -12,10 +12,12 @@ fail=0
 no() { echo "slab height: $*"; fail=1; }
 
 dry() { "$SNAKEMAKE" -n -p --config profile=ci results_dir="$work/results" "$@" 2>&1; }
+# 2 d for the study; the ci trade's slab-height knob (2 d, the reference's own value now) set to the scenes' 3 d.
+printf 'slab_height_d: 2\ntrade:\n  profiles:\n    ci:\n      knobs:\n        slab_height_d: [3]\n' > "$work/two.yaml"
 default=$(dry)
 grep -q "dem run .*--set container.diameter=" <<<"$default" || no "the default dry run lists no dem run: $(tail -3 <<<"$default")"
 grep -q "measure.slab_height" <<<"$default" && no "the default (3 d, the scenes' own) adds a measure.slab_height override"
-two=$(dry slab_height_d=2)
+two=$(dry --configfile "$work/two.yaml")
 runs=$(grep -c "dem run " <<<"$two"); set2=$(grep -c "dem run .*--set measure.slab_height=0.004 " <<<"$two")
 [ "$runs" -gt 0 ] && [ "$runs" -eq "$set2" ] || no "slab_height_d=2: $set2 of $runs dem run commands set measure.slab_height=0.004"
 grep -q "dem profile .*--slab-height 0.004 --out $work/results/ci/profiles/D6/seed11-h2d.h5" <<<"$two" || no "slab_height_d=2: no 2 d profile of D6"
@@ -28,7 +30,7 @@ import json as _json
 with open("$work/trade.json", "w") as _f:
     _json.dump({n: c["overrides"] for n, c in TRADE_CASES.items() if c["kind"] == "run"}, _f)
 EOF
-"$SNAKEMAKE" -s "$work/dump.smk" -d "$SOURCE_DIR" -n --config profile=ci results_dir="$work/results" slab_height_d=2 \
+"$SNAKEMAKE" -s "$work/dump.smk" -d "$SOURCE_DIR" -n --config profile=ci results_dir="$work/results" --configfile "$work/two.yaml" \
   > "$work/dump.log" 2>&1 || no "the trade's cases could not be read: $(tail -3 "$work/dump.log")"
 /usr/bin/python3 - "$work/trade.json" <<'PY' || fail=1
 import json, sys
@@ -38,7 +40,7 @@ sys.exit(f"slab height: trade runs without measure.slab_height=0.004: {bad}" if 
 PY
 
 # Table 1 says the height the runs measure at.
-"$SNAKEMAKE" --cores 1 --config profile=ci results_dir="$work/results" slab_height_d=2 -- \
+"$SNAKEMAKE" --cores 1 --config profile=ci results_dir="$work/results" --configfile "$work/two.yaml" -- \
   "$work/results/ci/generated/profile.tex" > "$work/table1.log" 2>&1 || no "table1 failed: $(tail -3 "$work/table1.log")"
 grep -qF '\newcommand{\SlabHeightD}{2}' "$work/results/ci/generated/profile.tex" 2>/dev/null || no "Table 1 does not say 2 d"
 
