@@ -43,6 +43,11 @@ PY
 "$SNAKEMAKE" --cores 1 --config profile=ci results_dir="$work/results" --configfile "$work/two.yaml" -- \
   "$work/results/ci/generated/profile.tex" > "$work/table1.log" 2>&1 || no "table1 failed: $(tail -3 "$work/table1.log")"
 grep -qF '\newcommand{\SlabHeightD}{2}' "$work/results/ci/generated/profile.tex" 2>/dev/null || no "Table 1 does not say 2 d"
+grep -qF 'Slab height of the stress profiles & $h$ & 3 $d$ & -- & 2 $d$ & --' "$work/results/ci/generated/table1.tex" 2>/dev/null ||
+  no "Table 1 has no slab-height row with 2 d beside the seed paper's 3 d"
+# The text said "2 d high, as in the seed paper", whose slabs are 3 d.
+grep -qF "\newcommand{\SlabHeightSeedNote}{ (the seed paper's are 3~\$d\$ high)}" "$work/results/ci/generated/profile.tex" 2>/dev/null ||
+  no "the text does not say that the seed paper's slabs are 3 d: $(grep SlabHeightSeedNote "$work/results/ci/generated/profile.tex")"
 
 # A list (the old slab_heights_d, whose entries after the first did nothing) is refused, naming the keys.
 printf 'slab_heights_d: [3, 2]\n' > "$work/old-key.yaml"
