@@ -90,6 +90,14 @@ if P["base_diameter_d"] not in P["diameters_d"]:
 
 with open(SCENES["cylinder"]) as f:
     BASE_FRICTION = yaml.safe_load(f)["particles"]["material"]["sliding_friction"]
+# The friction series is the base case (the scene's friction, at base_diameter_d) and the other frictions listed:
+# a list without the scene's friction still ran the base case in the series, while the profile statement gave the
+# list ("friction coefficients: 0.4, 0.5") and Table 1 the range the cases had (0.3-0.5).
+if not any(math.isclose(mu, BASE_FRICTION) for mu in P["frictions"]):
+    raise ValueError(
+        f"study/config.yaml: profiles.{PROFILE}.frictions is {P['frictions']}, which does not list the base friction "
+        f"{BASE_FRICTION:g} ({SCENES['cylinder']}: particles.material.sliding_friction); expected it among them (the "
+        "friction series holds the base case, which has the scene's friction: list it, or change the scene's)")
 
 # The slab height reaches the runs (dem run measures the final profile, which the fits read) as an override,
 # given only where it differs from the scene's own, so that the runs of the paper's 3 d keep their command lines.

@@ -23,6 +23,11 @@ check "d not the scenes'" "particle_diameter_m is 0.003 m, but study/scenes/cyli
 printf 'profiles:\n  ci:\n    base_diameter_d: 9\n' > "$WORK_DIR/base-not-listed.yaml"
 check "base diameter not in the series" "profiles.ci.base_diameter_d is 9, which is not one of profiles.ci.diameters_d" \
   profile=ci --configfile "$WORK_DIR/base-not-listed.yaml"
+# The friction series holds the base case (the scene's 0.3): a list without it ran it anyway, unlisted.
+printf 'profiles:\n  ci:\n    frictions: [0.4, 0.5]\n' > "$WORK_DIR/no-base-friction.yaml"
+check "base friction not in the series" \
+  "profiles.ci.frictions is \[0.4, 0.5\], which does not list the base friction 0.3 (study/scenes/cylinder.yaml: particles.material.sliding_friction)" \
+  profile=ci --configfile "$WORK_DIR/no-base-friction.yaml"
 # Values the engine would refuse mid-pipeline are refused before any job, naming the key of the config: a
 # periodic box too narrow for the minimum image (schema), a fill too shallow for one sphere a batch, and,
 # through `dem check` on every case's scene (this build's dem), a settling time below the scene's minimum.
