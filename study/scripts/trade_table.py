@@ -451,8 +451,12 @@ def dt_macros(result, ref_dt):
     dts = sorted((c for c in result["cases"].values() if c["knob"] == "dt_over_rayleigh"), key=lambda c: c["value"])
     m = {"TradeReferenceDt": parameter(ref_dt)}
     if not dts:
+        # A trade without the time-step knob: the text read "tried at dt/T_R = none (...): the largest step that
+        # ran is dt/T_R = --".
         return {**m, "TradeLargestSafeDt": "--", "TradeLargestStableDt": "--", "TradeSmallestUnstableDt": "none",
-                "TradeDtValues": "none", "TradeCheapestSafeDtSentence": "no other step was tested"}
+                "TradeDtValues": "none", "TradeCheapestSafeDtSentence": "no other step was tested",
+                "TradeDtSentence": (r"The time step is not among this trade's knobs: every case runs the reference's "
+                                    rf"$\Delta t/T_R={m['TradeReferenceDt']}$.")}
     points = [(float(ref_dt), True, True)] + [(float(c["value"]), c["status"] == "ok", c["verdict"] == "safe") for c in dts]
     m["TradeLargestSafeDt"] = parameter(max(v for v, ok, safe in points if ok and safe))
     m["TradeLargestStableDt"] = parameter(max(v for v, ok, safe in points if ok))
@@ -467,7 +471,38 @@ def dt_macros(result, ref_dt):
     else:
         m["TradeCheapestSafeDtSentence"] = (rf"the cheapest safe step is $\Delta t/T_R={parameter(cheapest['value'])}$, "
                                             f"which {saving_text(cheapest)}")
+    m["TradeDtSentence"] = (
+        rf"The time step was tried at $\Delta t/T_R=$ {m['TradeDtValues']} (reference {m['TradeReferenceDt']}): the "
+        rf"largest step that ran is $\Delta t/T_R={m['TradeLargestStableDt']}$ (smallest step that blew up: "
+        rf"{m['TradeSmallestUnstableDt']}), and the largest safe, the reference's own step included, is "
+        rf"$\Delta t/T_R={m['TradeLargestSafeDt']}$. A larger step is not always cheaper: near the stability limit "
+        f"the batches may stop meeting the settling criterion and run to the maximum settling time; "
+        f"{m['TradeCheapestSafeDtSentence']}.")
     return m
+
+
+KNOB_WORDS = {  # the knobs in the text's words, in the order the text names them
+    "dt_over_rayleigh": "the time step", "youngs_modulus_Pa": "Young's modulus",
+    "settle_kinetic_energy": "the settling energy threshold", "settle_max_time_s": "the maximum settling time",
+    "fill_height_d": "the fill height", "rolling_friction_m": r"$\mu_r$", "damping_prefactor": "the damping prefactor",
+    "slab_height_d": "the slab height", "assignment": "the slab assignment", "repeats": "fewer repeats",
+}
+
+
+def knobs_text(knobs):
+    """What the trade moves, from the knobs its cases have (the configuration's trade knobs), grouped as numerical
+    settings, physical parameters of the contact model and choices of the analysis. The text named all ten
+    whatever the profile's trade moved (the ci profile's moves two)."""
+    def words(group):
+        w = [KNOB_WORDS[k] for k in KNOB_WORDS if k in knobs and k in group]
+        return w[0] if len(w) == 1 else ", ".join(w[:-1]) + " and " + w[-1] if w else ""
+    numerical = [k for k in KNOB_WORDS if k not in PHYSICAL_KNOBS and k not in ANALYSIS_KNOBS]
+    parts = [(f"numerical {'setting' if sum(k in knobs for k in numerical) == 1 else 'settings'}", words(numerical)),
+             (f"{'a physical parameter' if sum(k in knobs for k in PHYSICAL_KNOBS) == 1 else 'physical parameters'} "
+              "of the contact model", words(PHYSICAL_KNOBS)),
+             (f"{'a choice' if sum(k in knobs for k in ANALYSIS_KNOBS) == 1 else 'choices'} of the analysis",
+              words(ANALYSIS_KNOBS))]
+    return "; ".join(f"{head}: {w}" for head, w in parts if w)
 
 
 def subset_bound(n, r):
@@ -512,6 +547,7 @@ def macros(result, params):
         "TradeReferenceParticleSteps": significant(result["reference_particle_steps"] / 1e9, CPU_DIGITS),
         "TradeCpuNoise": percent(result["cpu_noise"]) if math.isfinite(result["cpu_noise"]) else "n/a",
         "TradeVariations": integer(len(variations)),
+        "TradeKnobsText": knobs_text({c["knob"] for c in variations.values()}),
         "TradeJudgedCount": integer(len(variations) - len(by("unstable")) - len(by("not judged"))),
         "TradeSafeCount": integer(len(by("safe"))),
         "TradeSafeList": names(by("safe")),

@@ -101,9 +101,14 @@ json.dump(spec, open(os.path.join(work, "spec.json"), "w"))
 # The same trade with a reference whose fill reaches its saturation (sigma_sat 5 % above the floor's largest).
 spec["fits"][0] = summary("ref", [100, 102, 104], folder="saturated", reach=(3.0, 1.05), k_infs=ref_k)
 json.dump(spec, open(os.path.join(work, "spec-saturated.json"), "w"))
+# A trade whose configuration has no time-step knob: the reference and one slab height only.
+spec_slab = dict(spec, fits=[spec["fits"][0], summary("slab2d", [101, 102, 103], folder="slab")],
+                 cases={"ref": cases["ref"], "slab2d": info("slab_height_d", 2, kind="reslab", ref=3)})
+json.dump(spec_slab, open(os.path.join(work, "spec-slab.json"), "w"))
 PY
 /usr/bin/python3 study/scripts/trade_table.py "$work/spec.json" "$work/trade.tex" "$work/trade.json"
 /usr/bin/python3 study/scripts/trade_table.py "$work/spec-saturated.json" "$work/trade-saturated.tex" "$work/trade-saturated.json"
+/usr/bin/python3 study/scripts/trade_table.py "$work/spec-slab.json" "$work/trade-slab.tex" "$work/trade-slab.json"
 /usr/bin/python3 - "$work" <<'PY'
 import json, math, re, sys
 sys.path.insert(0, "study/scripts")
@@ -223,6 +228,17 @@ if "measures the reference's own bias" not in macros.get("TradeDeeperFillSentenc
 saturated = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", open(f"{work}/trade-saturated.tex").read()))
 check("no extrapolation sentence for a saturated reference", saturated.get("TradeRefExtrapolationSentence"), "")
 check("no bias sentence for a saturated reference", saturated.get("TradeDeeperFillSentence"), "")
+# The text names the knobs this trade moved (it listed all ten, whatever the configuration), and without a
+# time-step knob it says so (it read "tried at dt/T_R = none ...: the largest step that ran is dt/T_R = --").
+check("knobs text", macros.get("TradeKnobsText"),
+      "numerical settings: the time step, the settling energy threshold, the maximum settling time and the fill "
+      "height; a physical parameter of the contact model: $\\mu_r$; a choice of the analysis: fewer repeats")
+if not macros.get("TradeDtSentence", "").startswith(r"The time step was tried at $\Delta t/T_R=$ 0.2, 0.3, 0.4, 0.5, 0.6, 1.5"):
+    fail.append(f"TradeDtSentence: {macros.get('TradeDtSentence')!r}")
+slab = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", open(f"{work}/trade-slab.tex").read()))
+check("knobs text of a slab-only trade", slab.get("TradeKnobsText"), "a choice of the analysis: the slab height")
+check("dt sentence of a trade without the time-step knob", slab.get("TradeDtSentence"),
+      r"The time step is not among this trade's knobs: every case runs the reference's $\Delta t/T_R=0.196$.")
 for needed in ("\\TradeTable", "not safe", "unstable", "n.r.", "n.j."):
     if needed not in tex:
         fail.append(f"trade.tex lacks {needed}")
