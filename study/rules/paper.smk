@@ -18,7 +18,9 @@ rule table1:
     params:
         profile=PROFILE,
         settings=P,
-        paper_settings=config["profiles"]["paper"],
+        # None where the configuration has no paper profile (a user's file may keep only its own): the profile
+        # statement then compares with nothing (a KeyError stopped the whole pipeline at parse time).
+        paper_settings=config["profiles"].get("paper"),
         cases=CASES,
         slab_height_d=SLAB_HEIGHT_D,
     script:

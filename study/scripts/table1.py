@@ -71,7 +71,7 @@ with open(snakemake.output.table, "w") as f:
 
 # What this profile scales relative to the paper's (sizes and counts only; the physics keys are the scene's).
 changed = [k for k in ("repeats", "base_diameter_d", "diameters_d", "frictions", "fill_height_d", "deep_fill_height_d",
-                       "periodic_box_d", "batches", "deep_batches", "settle_max_time_s") if prof[k] != paper[k]]
+                       "periodic_box_d", "batches", "deep_batches", "settle_max_time_s") if paper and prof[k] != paper[k]]
 labels = {"repeats": "repeats per case", "base_diameter_d": "base diameter ($d$)", "diameters_d": "diameters ($d$)",
           "frictions": "friction coefficients", "fill_height_d": "fill height ($d$)",
           "deep_fill_height_d": "deep fill height ($d$)", "periodic_box_d": "periodic box side ($d$)",
@@ -109,10 +109,16 @@ with open(snakemake.output.profile, "w") as f:
     f.write(f"\\newcommand{{\\ProfileParticlesMin}}{{{integer(n_min)}}}\n")
     f.write(f"\\newcommand{{\\ProfileParticlesMax}}{{{integer(n_max)}}}\n")
     f.write(f"\\newcommand{{\\ProfileParticlesBase}}{{{integer(base_n)}}}\n")
-    if changed:
+    if paper is None:
+        f.write(f"\\newcommand{{\\ProfileScaling}}{{This report was made with the \\emph{{{name}}} profile; the "
+                "configuration has no paper profile to compare its sizes and counts with.}\n")
+    elif changed:
         items = "; ".join(f"{labels[k]}: {show(prof[k])} instead of {show(paper[k])}" for k in changed)
         f.write(f"\\newcommand{{\\ProfileScaling}}{{This report was made with the \\emph{{{name}}} profile, which "
                 f"scales sizes and counts, never the physics, relative to the paper profile: {items}.}}\n")
-    else:
+    elif name == "paper":
         f.write("\\newcommand{\\ProfileScaling}{This report was made with the \\emph{paper} profile: "
                 "the sizes and counts of the paper's Table 1.}\n")
+    else:  # another name with the paper profile's sizes: the text named it "the paper profile"
+        f.write(f"\\newcommand{{\\ProfileScaling}}{{This report was made with the \\emph{{{name}}} profile, which has "
+                "the sizes and counts of the paper profile (the paper's Table 1).}\n")
