@@ -88,6 +88,16 @@ with open(snakemake.output.profile, "w") as f:
     f.write(f"\\newcommand{{\\ProfileName}}{{{name}}}\n")
     f.write(f"\\newcommand{{\\ProfileDescription}}{{{prof['description'].replace('%', ' percent')}}}\n")
     f.write(f"\\newcommand{{\\ProfileRepeats}}{{{prof['repeats']}}}\n")
+    # The text's phrases on the repeats: "each run 1 times with different seeds" and "error bars over the 1 repeats
+    # of a case" read wrong for a profile with one repeat (repeats: 1), which has no error bars at all.
+    n = prof["repeats"]
+    f.write(f"\\newcommand{{\\ProfileRepeatsTimes}}{{{f'{n} times with different seeds' if n > 1 else 'once'}}}\n")
+    f.write("\\newcommand{\\ProfileStandardErrorBars}{"
+            + (f"Error bars: standard error over the {n} repeats of a case, $\\mathrm{{sd}}/\\sqrt n$." if n > 1 else
+               "One repeat per case in this profile: no error bars.") + "}\n")
+    f.write("\\newcommand{\\ProfileDeviationBands}{"
+            + (f"Bands: the standard deviation over the {n} repeats of a case." if n > 1 else
+               "One repeat per case in this profile: no bands.") + "}\n")
     f.write(f"\\newcommand{{\\ProfileCases}}{{{len(cases)}}}\n")
     f.write(f"\\newcommand{{\\ProfileRuns}}{{{len(cases) * prof['repeats']}}}\n")
     settle = scene["feeding"]["settle"]

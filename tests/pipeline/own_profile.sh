@@ -2,7 +2,7 @@
 # A user's own configuration: a copy of study/config.yaml that keeps only the profile it runs (no paper or quick
 # profile) still makes Table 1 and the profile statement, which compare with the paper profile only where there is
 # one (a KeyError on profiles.paper stopped the pipeline at parse time). A profile of another name with the paper
-# profile's sizes is named by its own name. Table jobs on a copy of the pipeline's files (about 15 s).
+# profile's sizes is named by its own name; one repeat per case is said in words. Table jobs on a copy of the pipeline's files (about 15 s).
 set -uo pipefail
 work="$WORK_DIR/own-profile"
 rm -rf "$work" && mkdir -p "$work/copy"
@@ -34,5 +34,17 @@ printf 'profiles:\n  mine:\n    description: "the paper sizes"\n    repeats: 4\n
   "$work/results/mine/generated/profile.tex" > "$work/mine.log" 2>&1 || no "table1 of profile mine failed: $(grep -m1 -i "error" "$work/mine.log")"
 grep -qF 'made with the \emph{mine} profile, which has the sizes and counts of the paper profile' \
   "$work/results/mine/generated/profile.tex" 2>/dev/null || no "profile.tex of mine: $(grep ProfileScaling "$work/results/mine/generated/profile.tex" 2>&1)"
-[ $fail -eq 0 ] && echo "own profile: Table 1 and the profile statement without a paper profile, and under another name"
+# One repeat per case: the text's phrases on the repeats ("each run 1 times with different seeds", "error bars over
+# the 1 repeats of a case") say instead that there is one run per case and no error bars or bands.
+printf 'profiles:\n  ci:\n    repeats: 1\n' > "$work/one-repeat.yaml"
+"$SNAKEMAKE" --cores 1 --config profile=ci results_dir="$work/results-one" --configfile "$work/one-repeat.yaml" -- \
+  "$work/results-one/ci/generated/profile.tex" > "$work/one.log" 2>&1 || no "table1 with one repeat failed: $(grep -m1 -i "error" "$work/one.log")"
+for macro in '\newcommand{\ProfileRepeatsTimes}{once}' \
+             '\newcommand{\ProfileStandardErrorBars}{One repeat per case in this profile: no error bars.}' \
+             '\newcommand{\ProfileDeviationBands}{One repeat per case in this profile: no bands.}'; do
+  grep -qF "$macro" "$work/results-one/ci/generated/profile.tex" 2>/dev/null || no "one repeat: no $macro"
+done
+grep -qF '\newcommand{\ProfileRepeatsTimes}{2 times with different seeds}' "$work/results/ci/generated/profile.tex" ||
+  no "two repeats: $(grep ProfileRepeatsTimes "$work/results/ci/generated/profile.tex")"
+[ $fail -eq 0 ] && echo "own profile: Table 1 and the profile statement without a paper profile, under another name, with one repeat"
 exit $fail
