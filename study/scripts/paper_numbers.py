@@ -60,7 +60,7 @@ def weight_fraction(run):
 
 
 def repeat_text(summary, digits=3):
-    """A janssen-fit repeat summary (docs/fit.md) in words: "v \pm e" over several repeats, "v (one repeat)" for
+    """A janssen-fit repeat summary (docs/fit.md) in words: "v +- e" over several repeats, "v (one repeat)" for
     one (plus_minus alone printed "v (s.e. n/a)" there, as if an error had been lost), "n/a (...)" without a value."""
     value = (summary or {}).get("value")
     if value is None:
