@@ -294,7 +294,7 @@ def periodic_sentences(verdict):
 
 
 def agreement_conclusion(verdict, overshoot_cases):
-    """The Conclusions' sentence on whether the bottom stress predicts the inside, by the agreement verdict
+    r"""The Conclusions' sentence on whether the bottom stress predicts the inside, by the agreement verdict
     (rule_agreement) and the number of cylinder cases whose apparent mass overshoots the filling mass (the
     sentence before it, \OvershootSentence, gives that count). It said, whatever the verdict, that the
     overshoot "limits how well a bottom measurement predicts the inside": an agreement that holds contradicts
