@@ -187,29 +187,59 @@ std::string summary_status(const Field& s) {
   return status.raw().is_null() ? "no value" : status.text();
 }
 
+// A case's point of a trend: its repeat summary, with the repeats it came from (the error's degrees of freedom).
+TrendPoint trend_point(const std::string& name, double x, const Field& s) {
+  const Field n = s.member_or_null("n");
+  return {name, x, summary_estimate(s), n.raw().is_null() ? 0 : n.count(), summary_status(s)};
+}
+
+}  // namespace
+
 // ---- trends ----
-struct TrendPoint {
-  std::string case_name;
-  double x;
-  Estimate y;
-};
+namespace {
+// The 95 % two-sided quantile of a coefficient sum_i a_i y_i of the weighted line, where each y_i is a mean over
+// n_i repeats with the standard error se_i estimated from those repeats (n_i - 1 degrees of freedom): Student's
+// t with the Welch-Satterthwaite degrees of freedom nu = (sum v_i)^2 / sum v_i^2 / (n_i - 1), v_i = a_i^2 se_i^2
+// (as docs/trade.md's shifts). The normal 1.96 used before treated the repeats' errors as known: with two
+// cases of two repeats each the slope's "95 %" interval covered the truth 82 % of the time, 92 % with four
+// cases of three (tests/fit/test_trends.cpp).
+double welch_quantile(const std::vector<double>& a, const std::vector<double>& se, const std::vector<std::size_t>& n) {
+  double sum = 0.0, sum_sq = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double v = a[i] * a[i] * se[i] * se[i];
+    sum += v;
+    sum_sq += v * v / static_cast<double>(n[i] - 1);
+  }
+  if (!(sum_sq > 0.0)) return gsl_cdf_ugaussian_Pinv(0.975);
+  return gsl_cdf_tdist_Pinv(0.975, sum * sum / sum_sq);
+}
+}  // namespace
 
 // Weighted straight line y = c0 + c1 x with weights 1/se^2 (gsl_fit_wlinear), se the repeat-level standard
-// error of each case (sd/sqrt(n)); cases without one (a single repeat) are listed and left out.
+// error of each case (sd/sqrt(n)). A case without one is left out and named with the reason in
+// `cases_left_out` (and in `cases_without_uncertainty`): its value is null, never a 0 in the fit.
 json weighted_line_json(const std::vector<TrendPoint>& points) {
-  std::vector<double> x, y, w;
-  json used = json::array(), skipped = json::array();
+  std::vector<double> x, y, w, se;
+  std::vector<std::size_t> n;
+  json used = json::array(), skipped = json::array(), left_out = json::array();
   for (const TrendPoint& p : points) {
-    if (std::isfinite(p.y.value) && std::isfinite(p.y.std_error) && p.y.std_error > 0.0) {
+    if (std::isfinite(p.y.value) && std::isfinite(p.y.std_error) && p.y.std_error > 0.0 && p.repeats >= 2) {
       x.push_back(p.x);
       y.push_back(p.y.value);
+      se.push_back(p.y.std_error);
       w.push_back(1.0 / (p.y.std_error * p.y.std_error));
+      n.push_back(p.repeats);
       used.push_back(p.case_name);
     } else {
       skipped.push_back(p.case_name);
+      const std::string reason = p.status == "not resolved" ? "not resolved"
+                                 : p.status == "one repeat" ? "one repeat (no error)"
+                                 : p.status == "ok"         ? "no scatter over the repeats (error 0)"
+                                                            : "no value";
+      left_out.push_back({{"case", p.case_name}, {"reason", reason}});
     }
   }
-  json out = {{"cases", used}, {"cases_without_uncertainty", skipped}, {"n_points", x.size()}};
+  json out = {{"cases", used}, {"cases_without_uncertainty", skipped}, {"cases_left_out", left_out}, {"n_points", x.size()}};
   const std::set<double> distinct(x.begin(), x.end());
   if (distinct.size() < 2) return out;
   double c0, c1, cov00, cov01, cov11, chisq;
@@ -221,11 +251,28 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
   // (nu = 0) nothing tests the errors, and the weights' covariance stands.
   const double reduced = dof > 0 ? chisq / static_cast<double>(dof) : not_available;
   const double scale = std::isfinite(reduced) ? std::max(1.0, reduced) : 1.0;
-  out["intercept"] = {{"value", c0}, {"std_error", std::sqrt(cov00 * scale)}};
-  // The slope's 95 % two-sided quantile: where the covariance was scaled by chi^2/nu its error is estimated
-  // from nu points, and slope / error follows Student's t with nu degrees of freedom; where the weights'
-  // covariance stands (errors from the repeats), the normal one.
-  const double slope_quantile = scale > 1.0 ? gsl_cdf_tdist_Pinv(0.975, static_cast<double>(dof)) : gsl_cdf_ugaussian_Pinv(0.975);
+  // The coefficients' 95 % two-sided quantiles. Where the covariance was scaled by chi^2/nu the error is
+  // estimated from the scatter of the points: Student's t with nu = points - 2. Where the weights' covariance
+  // stands, the error is the repeats' and has their degrees of freedom (welch_quantile): slope =
+  // sum_i a_i y_i with a_i = w_i (x_i - xbar)/Sxx, intercept = sum_i (w_i/S - xbar a_i) y_i (xbar, S, Sxx
+  // weighted).
+  double s = 0.0, sx = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    s += w[i];
+    sx += w[i] * x[i];
+  }
+  const double xbar = sx / s;
+  double sxx = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) sxx += w[i] * (x[i] - xbar) * (x[i] - xbar);
+  std::vector<double> a_slope, a_intercept;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    a_slope.push_back(w[i] * (x[i] - xbar) / sxx);
+    a_intercept.push_back(w[i] / s - xbar * a_slope.back());
+  }
+  const double points_quantile = dof > 0 ? gsl_cdf_tdist_Pinv(0.975, static_cast<double>(dof)) : not_available;
+  const double slope_quantile = scale > 1.0 ? points_quantile : welch_quantile(a_slope, se, n);
+  const double intercept_quantile = scale > 1.0 ? points_quantile : welch_quantile(a_intercept, se, n);
+  out["intercept"] = {{"value", c0}, {"std_error", std::sqrt(cov00 * scale)}, {"quantile_95", intercept_quantile}};
   out["slope"] = {{"value", c1}, {"std_error", std::sqrt(cov11 * scale)}, {"quantile_95", slope_quantile}};
   out["covariance_intercept_slope"] = cov01 * scale;
   out["covariance_scale"] = scale;
@@ -234,6 +281,8 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
   out["reduced_chi2"] = reduced;
   return out;
 }
+
+namespace {
 
 struct Trend {
   std::string source, relation, group_label, group_letters;
@@ -250,7 +299,7 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
     std::map<std::string, std::vector<TrendPoint>> groups;
     for (const CaseRow& r : rows)
       groups[latex::compact(key(r))].push_back(
-          {r.name, x(r), summary_estimate(r.summary.at(source).at("janssen").at(quantity))});
+          trend_point(r.name, x(r), r.summary.at(source).at("janssen").at(quantity)));
     for (const auto& [label, points] : groups) {
       json result = weighted_line_json(points);
       if (!result.contains("slope")) continue;  // fewer than two distinct x with errors in this group

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fit.hpp"
+
 namespace janssen::fit {
 
 inline constexpr const char* study_schema = "janssen-fit/study/1";
@@ -22,6 +24,21 @@ struct CaseFile {
 
 // Reads and checks a case JSON; throws InputError naming the file and the problem.
 CaseFile read_case_file(const std::string& path);
+
+// One case's point of a trend (study.json `trends`): x, the case's repeat summary y (mean, sd/sqrt(n)), the
+// number of repeats n behind it and the summary's status ("ok", "one repeat", "not resolved", "no value").
+struct TrendPoint {
+  std::string case_name;
+  double x = 0.0;
+  Estimate y;
+  std::size_t repeats = 0;
+  std::string status;
+};
+
+// The weighted straight line through the points with an error (weights 1/se^2), in the form of study.json's
+// trend `fit` (docs/fit.md "Trends"): a point without an error is left out and named in `cases_left_out`
+// with its reason; with fewer than two distinct x there is no slope.
+nlohmann::json weighted_line_json(const std::vector<TrendPoint>& points);
 
 struct StudyOutput {
   nlohmann::json json;

@@ -33,8 +33,8 @@ AGREEMENT_MAX_WIDTH = 0.2
 DECAY_DEPTH_FRACTION = 1.0 / 3.0
 # Trends: the sign of a slope counts outside its 95 % interval, slope +- q se, and at least 2 se: q is janssen-fit's
 # `quantile_95` of the slope (Student's t with nu = points - 2 where the covariance was scaled by chi2/nu, i.e.
-# the error was estimated from the scatter of the nu points: 4.30 with four cases; the normal 1.96 where the
-# repeats' errors stand).
+# the error was estimated from the scatter of the nu points: 4.30 with four cases; where the repeats' errors
+# stand, Student's t with their Welch-Satterthwaite degrees of freedom: 4.30 for two cases of two repeats).
 TREND_SIGNIFICANCE = 2.0
 # Contact forces: fractions below the mean force that differ by less than 0.05 across depth bands are the same
 # distribution for the purpose of the claim.
@@ -51,7 +51,8 @@ RULES = {
     "k_decrease": (r"per case, $k_\mathrm{wall}(s)$: decay resolved, $\ell < z_\mathrm{max}/3$, $k_0-k_\infty>0$ "
                    r"at 95\,\%, AICc better than a line in most repeats; holds in a majority of cases"),
     "trend": (r"sign of the slope outside its 95\,\% interval and at $\ge 2$ s.e. (covariance scaled by "
-              r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$); inside: not resolved"),
+              r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$; unscaled, $t$ with the repeats' degrees of freedom); "
+              r"inside: not resolved"),
     "forces": (r"fraction below the mean force equal across depth bands: spread $<0.05$ holds; a larger spread that a "
                r"$\chi^2$ test (95\,\%) rejects does not hold"),
     "periodic": r"internal slope within 5\,\% of $\rho_p\phi g$ and bottom force within 1\,\% of the weight",

@@ -17,9 +17,18 @@ import math
 
 HOLDS, FAILS, UNRESOLVED = "holds", "does not hold", "not resolved"
 
-# Two standard errors: the same significance as the trend claims of claims.py (sign of a slope at 2 s.e.),
-# so the record's Janssen verdicts and the paper's claims read at one level (about 95 % for a normal estimate).
+# At least two standard errors, and at least the coefficient's `quantile_95` where janssen-fit gives one (Student's
+# t: with nu = points - 2 where the scatter of the cases set the error, with the repeats' Welch-Satterthwaite
+# degrees of freedom where their errors stand; docs/fit.md "Trends"): the level of the trend claims of claims.py,
+# so the record's Janssen verdicts and the paper's claims read at one level, 95 %. (A fixed 2 s.e. called a
+# slope resolved at 2.1 s.e. where four cases' scatter gave t(0.975, 2) = 4.30.)
 SIGMAS = 2.0
+
+
+def _quantile(entry):
+    """max(SIGMAS, the entry's quantile_95) where it has a finite one, else SIGMAS."""
+    q = entry.get("quantile_95") if isinstance(entry, dict) else None
+    return max(SIGMAS, q) if isinstance(q, (int, float)) and math.isfinite(q) else SIGMAS
 
 
 def _value(entry):
@@ -31,9 +40,10 @@ def _value(entry):
 
 def proportional(trend, units=("", "")):
     """Rule (a)/(b) on one weighted straight-line trend y = intercept + slope * D (janssen-fit study, whose
-    covariance is already scaled by max(1, chi2/nu)): holds when the slope is positive at SIGMAS standard
-    errors and the intercept is within SIGMAS standard errors of 0; does not hold when the slope is resolved
-    and the intercept is not 0 at SIGMAS standard errors, or when the slope is resolved negative; not resolved
+    covariance is already scaled by max(1, chi2/nu)): holds when the slope is positive at q standard
+    errors and the intercept is within q standard errors of 0; does not hold when the slope is resolved
+    and the intercept is not 0 at q standard errors, or when the slope is resolved negative (q: _quantile, per
+    coefficient); not resolved
     with fewer than 3 cases (a line through 2 points has no test of its intercept) or an unresolved slope.
     Returns (verdict, text)."""
     if not trend:
@@ -44,16 +54,17 @@ def proportional(trend, units=("", "")):
     n = fit.get("n_points") or 0
     if slope is None or intercept is None or slope_se is None or intercept_se is None:
         return UNRESOLVED, "the fit has no uncertainties"
+    q_slope, q_intercept = _quantile(fit.get("slope")), _quantile(fit.get("intercept"))
     text = (f"slope {slope:.3g} ± {slope_se:.2g} {units[0]}, intercept {intercept:.3g} ± {intercept_se:.2g} "
             f"{units[1]} ({n} cases)").replace("  ", " ")
     if n < 3:
         return UNRESOLVED, text + "; fewer than 3 cases"
-    if slope < -SIGMAS * slope_se:
+    if slope < -q_slope * slope_se:
         return FAILS, text + "; slope negative"
-    if slope <= SIGMAS * slope_se:
-        return UNRESOLVED, text + "; slope not resolved"
-    if abs(intercept) > SIGMAS * intercept_se:
-        return FAILS, text + f"; intercept not 0 at {SIGMAS:g} s.e."
+    if slope <= q_slope * slope_se:
+        return UNRESOLVED, text + f"; slope not resolved (within {q_slope:.3g} s.e. of 0)"
+    if abs(intercept) > q_intercept * intercept_se:
+        return FAILS, text + f"; intercept not 0 at {q_intercept:.3g} s.e."
     return HOLDS, text
 
 
@@ -111,8 +122,8 @@ def verdict_rows(study):
                                   ("lambda_vs_diameter", "λ ∝ D (λ/D constant)", ("", "m"))):
         verdict, text = proportional(find_trend(study, relation, group), units)
         rows.append((f"{what} at μ_w = {group} (bottom fits)", text, verdict,
-                     f"slope > 0 at {SIGMAS:g} s.e. and intercept 0 within {SIGMAS:g} s.e.; not resolved with < 3 "
-                     "cases or an unresolved slope"))
+                     f"slope > 0 and intercept 0 at q s.e., q = max({SIGMAS:g}, the fit's 95 % quantile); not "
+                     "resolved with < 3 cases or an unresolved slope"))
     cases = []
     for c in study.get("cases", []):
         ratios = c.get("summary", {}).get("stress_ratios", {})

@@ -61,6 +61,23 @@ class Proportional(unittest.TestCase):
         trend = line_fit([(D, 500 + 2.5e4 * D) for D in DIAMETERS[:2]], sigma=1.0)
         self.assertEqual(jc.proportional(trend)[0], jc.UNRESOLVED)
 
+    def test_the_fits_quantile_sets_the_level(self):
+        # Four cases whose scatter set the errors (nu = 2, t(0.975, 2) = 4.30): a slope 3 s.e. above 0 does not
+        # show its sign at 95 %, and an intercept 3 s.e. from 0 is not shown to be off 0. Read at a fixed 2 s.e.,
+        # the first was "holds" territory and the second "does not hold".
+        t2 = 4.302652729749462
+        slope = line_fit([(D, 2.5e4 * D) for D in DIAMETERS[:4]], sigma=10.0)
+        slope["fit"]["slope"]["value"] = 3.0 * slope["fit"]["slope"]["std_error"]
+        slope["fit"]["slope"]["quantile_95"] = slope["fit"]["intercept"]["quantile_95"] = t2
+        self.assertEqual(jc.proportional(slope)[0], jc.UNRESOLVED)
+        offset = line_fit([(D, 2.5e4 * D) for D in DIAMETERS[:4]], sigma=10.0)
+        offset["fit"]["intercept"]["value"] = 3.0 * offset["fit"]["intercept"]["std_error"]
+        offset["fit"]["slope"]["quantile_95"] = offset["fit"]["intercept"]["quantile_95"] = t2
+        self.assertEqual(jc.proportional(offset)[0], jc.HOLDS)
+        # Without quantiles (an older study.json), 2 s.e.: the same offset does not hold.
+        del offset["fit"]["slope"]["quantile_95"], offset["fit"]["intercept"]["quantile_95"]
+        self.assertEqual(jc.proportional(offset)[0], jc.FAILS)
+
 
 def k_summary(value, se, n=4):
     t95 = {2: 12.706, 3: 4.303, 4: 3.182}[n]
