@@ -2,6 +2,9 @@
 // cases: the coverage of the 95 % intervals the claims read (coefficient +- quantile_95 x std_error), and that a
 // case without an error (not resolved, one repeat) is left out and named, never fitted as a 0.
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -105,6 +108,72 @@ TEST(TrendLeftOut, NotResolvedAndOneRepeatCasesAreNamedAndNotFitted) {
   const json none = weighted_line_json({all[0], all[1], all[3]});
   EXPECT_FALSE(none.contains("slope"));
   EXPECT_EQ(none.at("cases_left_out").size(), 2u);
+}
+
+}  // namespace
+
+namespace {
+
+// From run files to the paper's verdict: synthetic cases at D = 16, 20, 24 d (mu_w = 0.3, three repeats each)
+// through `janssen-fit case` and `study`, then the trend rule of study/scripts/claims.py (rule_trend, the
+// claims "sigma_sat and lambda grow with D") on the study's bottom trends. Janssen's law at one k must make
+// both claims hold; data that violate it, a lambda that falls with D (40, 32, 24 d: k = D/(4 mu_w lambda) =
+// 0.33, 0.52, 0.83), and so a sigma_sat = gamma lambda that falls too, must make both fail. The verdicts come
+// from the rule, not from the program: the test feeds the fit janssen-fit wrote to the rule as the pipeline does.
+std::string verdict_of(const std::string& study_json, const std::string& relation, const std::string& dir) {
+  const std::string script = dir + "/verdict.py", out = dir + "/verdict.txt";
+  std::ofstream(script) << "import importlib.util, json, sys\n"
+                           "spec = importlib.util.spec_from_file_location('claims', sys.argv[1])\n"
+                           "claims = importlib.util.module_from_spec(spec)\n"
+                           "spec.loader.exec_module(claims)\n"
+                           "study = json.load(open(sys.argv[2]))\n"
+                           "fits = [t for t in study['trends'] if t['relation'] == sys.argv[3] and t['source'] == 'bottom']\n"
+                           "fit = max(fits, key=lambda t: t['fit']['n_points'])['fit'] if fits else None\n"
+                           "open(sys.argv[4], 'w').write(claims.rule_trend(fit, +1)[0])\n";
+  const std::string command = "/usr/bin/python3 '" + script + "' '" + JANSSEN_CLAIMS_PY + "' '" + study_json + "' '" +
+                              relation + "' '" + out + "'";
+  if (std::system(command.c_str()) != 0) return "python failed: " + command;
+  std::ifstream in(out);
+  std::string verdict;
+  std::getline(in, verdict);
+  return verdict;
+}
+
+std::string study_of(const std::string& dir, const std::string& label, const std::vector<double>& lambda_over_d) {
+  std::vector<std::string> study{"study", "--out", dir + "/" + label};
+  const int diameters[] = {16, 20, 24};
+  for (std::size_t c = 0; c < 3; ++c) {
+    synthetic::RunFileSpec s;
+    s.silo.diameter_m = diameters[c] * s.silo.particle_diameter_m;
+    s.silo.janssen_k = s.silo.diameter_m / (4.0 * s.silo.wall_friction * lambda_over_d[c] * s.silo.particle_diameter_m);
+    s.max_fill_m = 5.0 * s.silo.lambda();
+    const std::string name = label + "_D" + std::to_string(diameters[c]);
+    std::vector<std::string> args{"case", "--name", name, "--out", dir + "/cases"};
+    for (unsigned long r = 1; r <= 3; ++r) {
+      s.seed = 100 * (c + 1) + r + (label == "janssen" ? 0 : 50);
+      const std::string path = dir + "/" + name + "_" + std::to_string(r) + ".h5";
+      synthetic::write_run_file(path, s);
+      args.push_back(path);
+    }
+    const auto r = synthetic::run_program(args);
+    EXPECT_EQ(r.exit_code, 0) << r.standard_error;
+    study.push_back(dir + "/cases/" + name + ".json");
+  }
+  const auto r = synthetic::run_program(study);
+  EXPECT_EQ(r.exit_code, 0) << r.standard_error;
+  return dir + "/" + label + "/study.json";
+}
+
+TEST(TrendVerdict, JanssenDataHoldAndDataThatViolateItFail) {
+  if (!std::filesystem::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 (the pipeline's interpreter)";
+  const std::string dir = synthetic::temporary_directory("trend-verdict");
+  // Janssen at k = 0.5: lambda = D / (4 mu_w k) = D/0.6, 26.7, 33.3, 40 d.
+  const std::string obeys = study_of(dir, "janssen", {16 / 0.6, 20 / 0.6, 24 / 0.6});
+  EXPECT_EQ(verdict_of(obeys, "saturation_stress_vs_diameter", dir), "holds");
+  EXPECT_EQ(verdict_of(obeys, "lambda_vs_diameter", dir), "holds");
+  const std::string violates = study_of(dir, "falling", {40.0, 32.0, 24.0});
+  EXPECT_EQ(verdict_of(violates, "saturation_stress_vs_diameter", dir), "does not hold");
+  EXPECT_EQ(verdict_of(violates, "lambda_vs_diameter", dir), "does not hold");
 }
 
 }  // namespace
