@@ -424,10 +424,17 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
       }
       m.add(p + "Saturated" + suffix, f.at("repeats_saturated").count() * 2 > r.repeats ? "yes" : "no");
       m.add(p + "Extrapolated" + suffix, f.at("extrapolated").flag() ? "yes" : "no");
+      // Mean and sd of the repeats' sigma_sat, where the summary resolves it: over_repeats averages every
+      // repeat's solver value, the bound's gamma lambda too (3.5e6 Pa for a hydrostatic fill).
       const Field rep = r.over_repeats.at(source).at(model_key(model)).at("saturation_stress_Pa");
-      const auto [mean, sd] = latex::rounded(rep.at("mean").number(), rep.at("sd").number());
-      m.add(p + "SatStressRepMean" + suffix, mean);
-      m.add(p + "SatStressRepSd" + suffix, summary_status(rep) == "ok" ? sd : "n/a (one repeat)");
+      if (summary_status(f.at("saturation_stress_Pa")) == "not resolved") {
+        m.add(p + "SatStressRepMean" + suffix, "not resolved");
+        m.add(p + "SatStressRepSd" + suffix, "not resolved");
+      } else {
+        const auto [mean, sd] = latex::rounded(rep.at("mean").number(), rep.at("sd").number());
+        m.add(p + "SatStressRepMean" + suffix, mean);
+        m.add(p + "SatStressRepSd" + suffix, summary_status(rep) == "ok" ? sd : "n/a (one repeat)");
+      }
     }
     m.add(src + "PreferredModel" + suffix, model_text(sum.at(source).at("preferred").text()));
   }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -174,6 +175,45 @@ TEST(TrendVerdict, JanssenDataHoldAndDataThatViolateItFail) {
   const std::string violates = study_of(dir, "falling", {40.0, 32.0, 24.0});
   EXPECT_EQ(verdict_of(violates, "saturation_stress_vs_diameter", dir), "does not hold");
   EXPECT_EQ(verdict_of(violates, "lambda_vs_diameter", dir), "does not hold");
+}
+
+}  // namespace
+
+namespace {
+
+// A case whose sigma_sat is not resolved (a fill that stays hydrostatic: k = 1e-4 puts lambda = D/(4 mu_w k) at
+// 1300 fill heights, beyond the 1e3 z_max where a fitted lambda is usable, docs/fit.md) has words, not numbers,
+// in every macro of that quantity: \BottomJanssenSatStressRepMeanCase... printed the mean of the repeats'
+// solver-bound sigma_sat (gamma lambda at lambda ~ 1e4 z_max) where the summary says "not resolved".
+TEST(TrendLeftOut, AnUnresolvedSaturationStressIsWordsInItsMacros) {
+  const std::string dir = synthetic::temporary_directory("unresolved-macros");
+  synthetic::RunFileSpec s;
+  s.silo.janssen_k = 1e-4;
+  std::vector<std::string> args{"case", "--name", "Hydro", "--out", dir + "/cases"};
+  for (unsigned long r = 1; r <= 2; ++r) {
+    s.seed = r;
+    args.push_back(dir + "/hydro" + std::to_string(r) + ".h5");
+    synthetic::write_run_file(args.back(), s);
+  }
+  auto r = synthetic::run_program(args);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.standard_error;  // 3: a bound-hugging fit may not converge
+  std::ifstream case_in(dir + "/cases/Hydro.json");
+  const json c = json::parse(case_in);
+  ASSERT_EQ(c.at("summary").at("bottom").at("janssen").at("saturation_stress_Pa").at("status"), "not resolved");
+  r = synthetic::run_program({"study", "--out", dir + "/study", dir + "/cases/Hydro.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  std::ifstream macros_in(dir + "/study/macros.tex");
+  std::stringstream macros;
+  macros << macros_in.rdbuf();
+  const std::string text = macros.str();
+  for (const char* name : {"BottomJanssenSatStressCaseHydro", "BottomJanssenSatStressPMCaseHydro",
+                           "BottomJanssenSatStressRepMeanCaseHydro", "BottomJanssenSatStressRepSdCaseHydro"}) {
+    const std::string key = std::string("\\newcommand{\\") + name + "}{";
+    const std::size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << name;
+    const std::string value = text.substr(at + key.size(), text.find('}', at + key.size()) - at - key.size());
+    EXPECT_EQ(value.find_first_of("0123456789"), std::string::npos) << name << " = " << value;
+  }
 }
 
 }  // namespace
