@@ -774,6 +774,16 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
       throw InputError(c.path + ": case '" + rows.back().name + "' gives the macro letters '" + rows.back().letters +
                        "' already used by " + it->second);
   }
+  // One particle diameter d for the study: it is the unit of the tables', macros' and trends' lengths (D/d,
+  // lambda/d), and the trends took the first case's d for every group, so a case of another d was grouped by its
+  // own D/d but reported in the first case's unit without a word.
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double d0 = rows.front().particle_diameter_m, d = rows[i].particle_diameter_m;
+    if (std::fabs(d - d0) > 1e-9 * std::max(std::fabs(d), std::fabs(d0)))
+      throw InputError(cases[i].path + ": '/geometry/particle_diameter_m' is " + number_text(d) + " m, but " +
+                       number_text(d0) + " m in " + cases.front().path +
+                       "; the cases of one study must share the particle diameter d, the unit of its lengths");
+  }
   for (const std::string& name : trend_exclude)
     if (std::none_of(rows.begin(), rows.end(), [&](const CaseRow& r) { return r.name == name; }))
       throw InputError("study: --trend-exclude names '" + name + "', which is not one of the cases given");

@@ -217,3 +217,34 @@ TEST(TrendLeftOut, AnUnresolvedSaturationStressIsWordsInItsMacros) {
 }
 
 }  // namespace
+
+namespace {
+
+// The cases of a study share the particle diameter d, the unit of its lengths: a case of another d is refused,
+// naming both files and both values (the trends reported every group in the first case's d).
+TEST(TrendLeftOut, CasesOfAnotherParticleDiameterAreRefused) {
+  const std::string dir = synthetic::temporary_directory("mixed-d");
+  std::vector<std::string> files;
+  for (const double d : {2e-3, 3e-3}) {
+    synthetic::RunFileSpec s;
+    s.silo.particle_diameter_m = d;
+    const std::string name = d < 2.5e-3 ? "Dtwo" : "Dthree";
+    std::vector<std::string> args{"case", "--name", name, "--out", dir + "/cases"};
+    for (unsigned long r = 1; r <= 2; ++r) {
+      s.seed = r;
+      args.push_back(dir + "/" + name + std::to_string(r) + ".h5");
+      synthetic::write_run_file(args.back(), s);
+    }
+    const auto r = synthetic::run_program(args);
+    ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+    files.push_back(dir + "/cases/" + name + ".json");
+  }
+  const auto r = synthetic::run_program({"study", "--out", dir + "/study", files[0], files[1]});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(files[1] + ": '/geometry/particle_diameter_m' is 0.003 m, but 0.002 m in " + files[0]),
+            std::string::npos)
+      << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/study/study.json"));
+}
+
+}  // namespace
