@@ -4,7 +4,8 @@
 //     feeding scene feeds (a count in batches, batches of a size, or up to a fill height)
 //   * `dem run` reproduces V1, V2, V4 and V7 (read back from the run file through src/h5)
 //   * `dem run --threads 1` and `--threads 2` write bitwise identical datasets
-//   * `dem profile` refuses an --out that names the run itself (by any spelling) or another run, writes its
+//   * `dem run --out` naming the scene file itself or a directory is refused, and leaves it as it was
+//   * `dem profile` refuses an --out that names the run itself (by any spelling), another run or a directory, writes its
 //     file (kind "profile") under OUT.part and renames it when complete, updates a run in place so that a
 //     failed write leaves the run as it was, refuses a profile file given as a run, a container without
 //     cross-section, particles below the floor plane z = 0 (a box periodic in z, a floor-less run) and a
@@ -497,6 +498,38 @@ TEST(DemRun, OneAndTwoThreadsWriteIdenticalFiles) {
   fs::remove(scene_path);
 }
 
+// `dem run --out` naming the scene file itself (any spelling, a link) replaced the scene with the run (exit 0),
+// and naming an empty directory removed the directory and wrote the run in its place (exit 0; a full one gave
+// "filesystem error: cannot remove: Directory not empty"). Both are refused before any work, naming --out, its
+// value and what was expected, and leave what was there as it was.
+TEST(DemRun, OutNamingTheSceneOrADirectoryIsRefused) {
+  const fs::path scene_copy = fs::current_path() / "run_out_scene.yaml";
+  fs::copy_file(scene("v1_elastic_collision.yaml"), scene_copy, fs::copy_options::overwrite_existing);
+  const std::string before = read_text(scene_copy.string());
+  const fs::path link = fs::current_path() / "run_out_scene_link.yaml";
+  fs::remove(link);
+  fs::create_symlink(scene_copy, link);
+  for (const std::string& spelling : {scene_copy.string(), "./" + scene_copy.filename().string(), link.string()}) {
+    SCOPED_TRACE(spelling);
+    const Result r = dem({"run", scene_copy.string(), "--out", spelling, "--quiet"});
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("--out " + spelling + " is the scene file " + scene_copy.string() + " itself"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(read_text(scene_copy.string()), before) << "the scene was changed";
+  }
+  const fs::path dir = fs::current_path() / "run_out_directory";
+  fs::remove_all(dir);
+  fs::create_directory(dir);
+  const Result r = dem({"run", scene_copy.string(), "--out", dir.string(), "--quiet"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--out " + dir.string() + " is a directory; expected the path of the run file"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::is_directory(dir));
+  fs::remove_all(dir);
+  fs::remove(link);
+  fs::remove(scene_copy);
+}
+
 // ------------------------------------------------------------------ dem profile
 
 // A plain run with a final packing and a cross-section: the V4 sphere resting on the floor of a cylinder.
@@ -550,6 +583,22 @@ TEST(DemProfile, OutNamingTheRunItselfIsRefused) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("is a run file (kind 'run')"), std::string::npos) << r.err;
   EXPECT_EQ(read_text(other.path), other_before);
+}
+
+// `dem profile --out` naming an empty directory removed it and wrote the profile in its place (exit 0).
+TEST(DemProfile, OutNamingADirectoryIsRefused) {
+  RunPath run("profile_dir_source");
+  run_plain_cylinder(run);
+  const fs::path dir = fs::current_path() / "profile_out_directory";
+  fs::remove_all(dir);
+  fs::create_directory(dir);
+  const Result r = dem({"profile", run.path, "--out", dir.string(), "--quiet"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--out " + dir.string() + " is a directory; expected the path of the profile file"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::is_directory(dir));
+  fs::remove_all(dir);
 }
 
 // The profile file says what it is (kind "profile"; the run file kind "run"), is complete when it appears under

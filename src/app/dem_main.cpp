@@ -141,6 +141,7 @@ int plain_run(const dem::Scene& scene, dem::RunFile& out, int threads, bool quie
 
 int run_command(const std::string& scene_path, const std::vector<std::string>& overrides, const std::string& out_path,
                 int threads, bool quiet, dem::ResumeMode resume, bool write_xdmf) {
+  dem::check_run_destination(scene_path, out_path);  // before any work: --out must not be a directory or the scene
   const dem::Scene scene = dem::load_scene(scene_path, overrides);
   for (const std::string& w : dem::scene_warnings(scene)) std::cerr << "dem: warning: " << w << "\n";
   if (threads > 0) omp_set_num_threads(threads);

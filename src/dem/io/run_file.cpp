@@ -192,8 +192,30 @@ FinishedRun read_finished_run(const std::string& path) {
   return run;
 }
 
+namespace {
+// --out naming a directory: the older run's removal (RunFile, write_profile_file) took an empty directory away
+// and wrote the file in its place with exit 0, and a full one gave "filesystem error: cannot remove: Directory
+// not empty" after the scene had been read.
+void refuse_directory(const std::string& out_path, const char* what) {
+  std::error_code ec;
+  if (fs::is_directory(out_path, ec))
+    throw h5::Error("--out " + out_path + " is a directory; expected the path of the " + what +
+                    " to write, e.g. " + (fs::path(out_path) / "run.h5").string());
+}
+}  // namespace
+
+void check_run_destination(const std::string& scene_path, const std::string& out_path) {
+  refuse_directory(out_path, "run file");
+  // The run file replaces what is at --out when it starts (RunFile): the scene itself, under any spelling,
+  // was replaced by the run it described, with exit 0.
+  if (same_file(scene_path, out_path))
+    throw h5::Error("--out " + out_path + " is the scene file " + scene_path +
+                    " itself: the run file would replace the scene; name another file");
+}
+
 void check_profile_destination(const std::string& run_path, const std::string& out_path) {
   if (out_path.empty()) return;
+  refuse_directory(out_path, "profile file");
   if (same_file(run_path, out_path))
     throw h5::Error("--out " + out_path + " is the run file " + run_path +
                     " itself: writing the profile there would replace the run; leave --out out to update the run's " +

@@ -86,6 +86,10 @@ FinishedRun read_finished_run(const std::string& path);
 // replace it.
 void check_profile_destination(const std::string& run_path, const std::string& out_path);
 
+// Throws h5::Error when `dem run --out` names a directory or the scene file itself (any spelling, a link),
+// which the run file would replace; called before the scene is read.
+void check_run_destination(const std::string& scene_path, const std::string& out_path);
+
 // Writes `measurements` (/profile, /statistics). With `out_path` empty, into the run file itself: on a copy
 // (RUN.profile.part) renamed over the run when complete, so a failure or a kill leaves the run as it was.
 // Else into a new profile file `out_path` (kind "profile", program "dem profile", source_run), written as
