@@ -255,8 +255,20 @@ TEST(DemCheck, BadNumericOptionsSayWhatIsExpected) {
   EXPECT_EQ(r.err.find("1797693"), std::string::npos) << r.err;
   r = dem({"run", any_file, "--out", "unused.h5", "--threads", "-2"});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("--threads: got -2, expected a whole number >= 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--threads: got -2, expected a whole number from 0 to "), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists("unused.h5"));
+  // Far more threads than cores only queue on them: --threads 10000 ran a two-sphere collision for minutes (and
+  // libgomp stopped it under a memory limit) where one thread takes a second. The ceiling, max(64, 16 x the
+  // processors), is named.
+  for (const char* many : {"10000", "100000000000"}) {
+    r = dem({"run", any_file, "--out", "unused.h5", "--threads", many});
+    EXPECT_EQ(r.code, 1) << many;
+    EXPECT_NE(r.err.find(std::string("--threads: got ") + many + ", expected a whole number from 0 to "), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("processors here"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists("unused.h5"));
+    EXPECT_FALSE(fs::exists("unused.h5.part"));
+  }
 }
 
 // DEM_SIMD picks the contact kernel's instruction set (step/contact_batch.hpp); a value that is not one exits 1

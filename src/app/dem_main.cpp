@@ -6,6 +6,7 @@
 // Exit codes: 0 success, 1 bad input (scene, options, files), 2 the simulation failed (blow-up, particle lost).
 #include <omp.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -44,17 +45,23 @@ CLI::Validator positive_number(const std::string& unit) {
       },
       "> 0 " + unit);
 }
-CLI::Validator whole_number_from(long long min, const std::string& meaning) {
-  const std::string expected = "a whole number >= " + std::to_string(min) + " (" + meaning + ")";
+// --threads: 0 (all cores) up to max(64, 16 x the processors OpenMP sees). More only queues threads on the cores:
+// --threads 10000 ran a two-sphere collision for minutes instead of a second on two cores, and under a memory
+// limit libgomp stopped it with "Thread creation failed" after the run file was begun.
+int max_threads() { return std::max(64, 16 * omp_get_num_procs()); }
+CLI::Validator thread_count() {
+  const std::string expected = "a whole number from 0 to " + std::to_string(max_threads()) +
+                               " (OpenMP threads; 0: all cores; at most max(64, 16 x the " +
+                               std::to_string(omp_get_num_procs()) + " processors here))";
   return CLI::Validator(
-      [min, expected](std::string& text) -> std::string {
+      [expected](std::string& text) -> std::string {
         long long v = 0;
         const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-        if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < min)
+        if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < 0 || v > max_threads())
           return "got " + text + ", expected " + expected;
         return "";
       },
-      ">= " + std::to_string(min));
+      "0-" + std::to_string(max_threads()));
 }
 
 int check_command(const std::string& scene_path, const std::vector<std::string>& overrides, bool quiet,
@@ -263,7 +270,7 @@ int main(int argc, char** argv) {
   run->add_option("--out,-o", out_path, "run file to write (HDF5)")->required();
   run->add_option("--set", overrides, "override a scene key: key.path=value (repeatable)");
   run->add_option("--threads,-t", threads, "OpenMP threads; 0, the default: OMP_NUM_THREADS if set, else all cores; results do not depend on it")
-      ->check(whole_number_from(0, "OpenMP threads; 0: all cores"));
+      ->check(thread_count());
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
   run->add_flag("--no-xdmf", no_xdmf,
                 "do not write RUN.xdmf, the ParaView description, beside the finished run (dem xdmf RUN.h5 "
