@@ -4,6 +4,7 @@
 #include <iterator>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -767,6 +768,14 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   if (cases.empty()) throw InputError("study: no case files given");
   std::vector<CaseRow> rows;
   std::map<std::string, std::string> letters_to_file;
+  // One case file given twice (under any spelling) was refused for a clash of its macro letters with itself.
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (cases[i].path == cases[j].path || std::filesystem::equivalent(cases[i].path, cases[j].path, ec))
+        throw InputError(cases[i].path + ": given twice (case files " + std::to_string(j + 1) + " and " +
+                         std::to_string(i + 1) + " are " + cases[j].path + "); each case is given once");
+    }
   for (const CaseFile& c : cases) {
     rows.push_back(row_of(c));
     const auto [it, fresh] = letters_to_file.emplace(rows.back().letters, c.path);

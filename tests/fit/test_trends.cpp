@@ -248,3 +248,29 @@ TEST(TrendLeftOut, CasesOfAnotherParticleDiameterAreRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// A case file given twice, under any spelling, is refused as such (it was refused for a clash of its macro
+// letters with itself, a message that sent one looking for two cases of one name).
+TEST(TrendLeftOut, ACaseFileGivenTwiceIsNamedAsSuch) {
+  const std::string dir = synthetic::temporary_directory("case-twice");
+  synthetic::RunFileSpec s;
+  std::vector<std::string> args{"case", "--name", "Once", "--out", dir};
+  for (unsigned long r = 1; r <= 2; ++r) {
+    s.seed = r;
+    args.push_back(dir + "/once" + std::to_string(r) + ".h5");
+    synthetic::write_run_file(args.back(), s);
+  }
+  ASSERT_EQ(synthetic::run_program(args).exit_code, 0);
+  const std::string file = dir + "/Once.json";
+  for (const std::string& again : {file, dir + "/./Once.json"}) {
+    const auto r = synthetic::run_program({"study", "--out", dir + "/study", file, again});
+    EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+    EXPECT_NE(r.standard_error.find(again + ": given twice (case files 1 and 2 are " + file + ")"), std::string::npos)
+        << r.standard_error;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/study/study.json"));
+  }
+}
+
+}  // namespace
