@@ -302,9 +302,13 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
       groups[latex::compact(key(r))].push_back(
           trend_point(r.name, x(r), r.summary.at(source).at("janssen").at(quantity)));
     for (const auto& [label, points] : groups) {
-      json result = weighted_line_json(points);
-      if (!result.contains("slope")) continue;  // fewer than two distinct x with errors in this group
-      out.push_back({source, relation, label, group_prefix + latex::letters_only(label), result,
+      // A group of cases at one x is no series (a friction case alone in its D/d group); a series whose cases
+      // with errors span fewer than two x has no line, and is kept (without a slope) to say which cases were
+      // left out and why (study.json trends_not_fitted).
+      std::set<double> xs;
+      for (const TrendPoint& p : points) xs.insert(p.x);
+      if (xs.size() < 2) continue;
+      out.push_back({source, relation, label, group_prefix + latex::letters_only(label), weighted_line_json(points),
                      rows.empty() ? 1.0 : rows.front().particle_diameter_m});
     }
   }
@@ -799,7 +803,8 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   std::vector<CaseRow> trend_rows;
   std::copy_if(rows.begin(), rows.end(), std::back_inserter(trend_rows),
                [&](const CaseRow& r) { return trend_exclude.count(r.name) == 0; });
-  const std::vector<Trend> trends = all_trends(trend_rows);
+  std::vector<Trend> trends, not_fitted;
+  for (Trend& t : all_trends(trend_rows)) (t.result.contains("slope") ? trends : not_fitted).push_back(std::move(t));
 
   StudyOutput out;
   out.json["schema"] = study_schema;
@@ -810,6 +815,10 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   for (const Trend& t : trends)
     out.json["trends"].push_back({{"source", t.source}, {"relation", t.relation}, {"group", t.group_label},
                                   {"macro_group", t.group_letters}, {"fit", t.result}});
+  out.json["trends_not_fitted"] = json::array();
+  for (const Trend& t : not_fitted)
+    out.json["trends_not_fitted"].push_back({{"source", t.source}, {"relation", t.relation}, {"group", t.group_label},
+                                             {"fit", t.result}});
 
   latex::MacroFile macros;
   macros.add("StudyCases", std::to_string(rows.size()));

@@ -185,6 +185,18 @@ def rule_trend(fit, expected_sign):
     return UNRESOLVED, {"z": z, "threshold": threshold}
 
 
+def not_fitted_text(study, relation):
+    """Why a bottom-data trend has no line: the cases its largest series left out, each with janssen-fit's reason
+    (study.json trends_not_fitted, docs/fit.md "Trends"), e.g. "no trend could be fitted: D6 not resolved"."""
+    series = [t for t in study.get("trends_not_fitted", []) if t["relation"] == relation and t["source"] == "bottom"]
+    if not series:
+        return "no trend could be fitted (fewer than two cases with repeat errors)"
+    fit = max(series, key=lambda t: len(t["fit"].get("cases", [])) + len(t["fit"].get("cases_left_out", [])))["fit"]
+    left = ", ".join(f"{c['case']} {c['reason']}".replace("_", r"\_") for c in fit.get("cases_left_out", []))
+    return (f"no trend could be fitted: {fit.get('n_points', 0)} case(s) with repeat errors"
+            + (f"; left out: {left}" if left else ""))
+
+
 def chi2_quantile_95(dof):
     """95 % quantile of chi^2 with dof degrees of freedom (Wilson & Hilferty 1931 cube-root approximation;
     within 1 % of the exact value for dof >= 2)."""
@@ -421,7 +433,7 @@ def main(snakemake):
         verdict, d = rule_trend(fit, sign)
         name = "".join(w.capitalize() for w in key.split("_"))
         macros[f"{name}Significance"] = significant(d["z"], 2) if math.isfinite(d["z"]) else "n/a (no slope error)"
-        measured = ("no trend could be fitted (fewer than two cases with repeat errors)" if fit is None else
+        measured = (not_fitted_text(study, relation) if fit is None else
                     f"{what} = {plus_minus(_number(fit['slope']['value']) * slope_scale(relation), _number(fit['slope']['std_error']) * slope_scale(relation))} "
                     f"{slope_unit(relation)} (bottom data, {fit['n_points']} cases)")
         add(findings, key, claim, measured, verdict, RULES["trend"])

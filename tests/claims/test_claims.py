@@ -176,6 +176,20 @@ class Trend(unittest.TestCase):
         self.assertEqual(claims.rule_trend(normal, +1)[0], UNRESOLVED)
 
 
+class TrendNotFitted(unittest.TestCase):
+    def test_the_cases_left_out_are_named_with_their_reason(self):
+        # A diameter series of two cases, one of whose lambda is not resolved: janssen-fit fits no line and lists
+        # the series under trends_not_fitted (docs/fit.md "Trends"); the claim's text names the case and why.
+        study = {"trends": [], "trends_not_fitted": [
+            {"source": "bottom", "relation": "lambda_vs_diameter", "group": "0.3",
+             "fit": {"cases": ["D8"], "n_points": 1,
+                     "cases_left_out": [{"case": "D6_mu0.3", "reason": "not resolved"}]}}]}
+        text = claims.not_fitted_text(study, "lambda_vs_diameter")
+        self.assertIn("D6\\_mu0.3 not resolved", text)
+        self.assertIn("1 case(s) with repeat errors", text)
+        self.assertIn("fewer than two cases", claims.not_fitted_text({"trends": []}, "lambda_vs_diameter"))
+
+
 class ContactForces(unittest.TestCase):
     def test_equal_fractions_hold(self):
         self.assertEqual(claims.rule_contact_forces([(0.60, 2000), (0.61, 2000), (0.59, 2000)])[0], HOLDS)

@@ -200,8 +200,32 @@ TEST(TrendLeftOut, AnUnresolvedSaturationStressIsWordsInItsMacros) {
   std::ifstream case_in(dir + "/cases/Hydro.json");
   const json c = json::parse(case_in);
   ASSERT_EQ(c.at("summary").at("bottom").at("janssen").at("saturation_stress_Pa").at("status"), "not resolved");
-  r = synthetic::run_program({"study", "--out", dir + "/study", dir + "/cases/Hydro.json"});
+  // A Janssen case at D = 16 d beside it (k = 0.5): the mu_w = 0.3 diameter series has one case with an error
+  // in sigma_sat, no line, and says why in trends_not_fitted.
+  synthetic::RunFileSpec j;
+  j.silo.diameter_m = 16 * j.silo.particle_diameter_m;
+  std::vector<std::string> janssen_args{"case", "--name", "Janssen", "--out", dir + "/cases"};
+  for (unsigned long k = 1; k <= 2; ++k) {
+    j.seed = 10 + k;
+    janssen_args.push_back(dir + "/janssen" + std::to_string(k) + ".h5");
+    synthetic::write_run_file(janssen_args.back(), j);
+  }
+  ASSERT_EQ(synthetic::run_program(janssen_args).exit_code, 0);
+  r = synthetic::run_program({"study", "--out", dir + "/study", dir + "/cases/Hydro.json", dir + "/cases/Janssen.json"});
   ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  std::ifstream study_in(dir + "/study/study.json");
+  const json study = json::parse(study_in);
+  for (const json& t : study.at("trends"))
+    EXPECT_FALSE(t.at("source") == "bottom" && t.at("relation") == "saturation_stress_vs_diameter") << t.dump();
+  bool named = false;
+  for (const json& t : study.at("trends_not_fitted"))
+    if (t.at("source") == "bottom" && t.at("relation") == "saturation_stress_vs_diameter" && t.at("group") == "0.3") {
+      named = true;
+      EXPECT_EQ(t.at("fit").at("cases"), json::array({"Janssen"}));
+      EXPECT_EQ(t.at("fit").at("cases_left_out"), json::array({{{"case", "Hydro"}, {"reason", "not resolved"}}}));
+      EXPECT_FALSE(t.at("fit").contains("slope"));
+    }
+  EXPECT_TRUE(named) << study.at("trends_not_fitted").dump();
   std::ifstream macros_in(dir + "/study/macros.tex");
   std::stringstream macros;
   macros << macros_in.rdbuf();
