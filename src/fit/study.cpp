@@ -233,10 +233,11 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
       used.push_back(p.case_name);
     } else {
       skipped.push_back(p.case_name);
-      const std::string reason = p.status == "not resolved" ? "not resolved"
-                                 : p.status == "one repeat" ? "one repeat (no error)"
-                                 : p.status == "ok"         ? "no scatter over the repeats (error 0)"
-                                                            : "no value";
+      const std::string reason = p.status == "not resolved"          ? "not resolved"
+                                 : p.status == "one repeat"          ? "one repeat (no error)"
+                                 : p.status == "ok" && p.repeats < 2 ? "fewer than two repeats"
+                                 : p.status == "ok"                  ? "no scatter over the repeats (error 0)"
+                                                                     : "no value";
       left_out.push_back({{"case", p.case_name}, {"reason", reason}});
     }
   }

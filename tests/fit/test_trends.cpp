@@ -105,6 +105,10 @@ TEST(TrendLeftOut, NotResolvedAndOneRepeatCasesAreNamedAndNotFitted) {
   // y = 2 x - 2 through the three resolved cases exactly: a 0 at D8 would pull the slope away.
   EXPECT_NEAR(fit.at("slope").at("value").get<double>(), 2.0, 1e-12);
   EXPECT_NEAR(fit.at("intercept").at("value").get<double>(), -2.0, 1e-12);
+  // An error of 0 (repeats that agree exactly) or a summary without its repeat count is no weight either.
+  const json odd = weighted_line_json({all[0], {"D8", 8.0, {14.0, 0.0}, 3, "ok"}, {"D9", 9.0, {16.0, 0.5}, 0, "ok"}});
+  EXPECT_EQ(odd.at("cases_left_out").at(0).at("reason"), "no scatter over the repeats (error 0)");
+  EXPECT_EQ(odd.at("cases_left_out").at(1).at("reason"), "fewer than two repeats");
   // One resolved case: no line, and every other case is named.
   const json none = weighted_line_json({all[0], all[1], all[3]});
   EXPECT_FALSE(none.contains("slope"));
