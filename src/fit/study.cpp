@@ -4,6 +4,7 @@
 #include <iterator>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -187,29 +188,60 @@ std::string summary_status(const Field& s) {
   return status.raw().is_null() ? "no value" : status.text();
 }
 
+// A case's point of a trend: its repeat summary, with the repeats it came from (the error's degrees of freedom).
+TrendPoint trend_point(const std::string& name, double x, const Field& s) {
+  const Field n = s.member_or_null("n");
+  return {name, x, summary_estimate(s), n.raw().is_null() ? 0 : n.count(), summary_status(s)};
+}
+
+}  // namespace
+
 // ---- trends ----
-struct TrendPoint {
-  std::string case_name;
-  double x;
-  Estimate y;
-};
+namespace {
+// The 95 % two-sided quantile of a coefficient sum_i a_i y_i of the weighted line, where each y_i is a mean over
+// n_i repeats with the standard error se_i estimated from those repeats (n_i - 1 degrees of freedom): Student's
+// t with the Welch-Satterthwaite degrees of freedom nu = (sum v_i)^2 / sum v_i^2 / (n_i - 1), v_i = a_i^2 se_i^2
+// (as docs/trade.md's shifts). The normal 1.96 used before treated the repeats' errors as known: with two
+// cases of two repeats each the slope's "95 %" interval covered the truth 82 % of the time, 92 % with four
+// cases of three (tests/fit/test_trends.cpp).
+double welch_quantile(const std::vector<double>& a, const std::vector<double>& se, const std::vector<std::size_t>& n) {
+  double sum = 0.0, sum_sq = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double v = a[i] * a[i] * se[i] * se[i];
+    sum += v;
+    sum_sq += v * v / static_cast<double>(n[i] - 1);
+  }
+  if (!(sum_sq > 0.0)) return gsl_cdf_ugaussian_Pinv(0.975);
+  return gsl_cdf_tdist_Pinv(0.975, sum * sum / sum_sq);
+}
+}  // namespace
 
 // Weighted straight line y = c0 + c1 x with weights 1/se^2 (gsl_fit_wlinear), se the repeat-level standard
-// error of each case (sd/sqrt(n)); cases without one (a single repeat) are listed and left out.
+// error of each case (sd/sqrt(n)). A case without one is left out and named with the reason in
+// `cases_left_out` (and in `cases_without_uncertainty`): its value is null, never a 0 in the fit.
 json weighted_line_json(const std::vector<TrendPoint>& points) {
-  std::vector<double> x, y, w;
-  json used = json::array(), skipped = json::array();
+  std::vector<double> x, y, w, se;
+  std::vector<std::size_t> n;
+  json used = json::array(), skipped = json::array(), left_out = json::array();
   for (const TrendPoint& p : points) {
-    if (std::isfinite(p.y.value) && std::isfinite(p.y.std_error) && p.y.std_error > 0.0) {
+    if (std::isfinite(p.y.value) && std::isfinite(p.y.std_error) && p.y.std_error > 0.0 && p.repeats >= 2) {
       x.push_back(p.x);
       y.push_back(p.y.value);
+      se.push_back(p.y.std_error);
       w.push_back(1.0 / (p.y.std_error * p.y.std_error));
+      n.push_back(p.repeats);
       used.push_back(p.case_name);
     } else {
       skipped.push_back(p.case_name);
+      const std::string reason = p.status == "not resolved"          ? "not resolved"
+                                 : p.status == "one repeat"          ? "one repeat (no error)"
+                                 : p.status == "ok" && p.repeats < 2 ? "fewer than two repeats"
+                                 : p.status == "ok"                  ? "no scatter over the repeats (error 0)"
+                                                                     : "no value";
+      left_out.push_back({{"case", p.case_name}, {"reason", reason}});
     }
   }
-  json out = {{"cases", used}, {"cases_without_uncertainty", skipped}, {"n_points", x.size()}};
+  json out = {{"cases", used}, {"cases_without_uncertainty", skipped}, {"cases_left_out", left_out}, {"n_points", x.size()}};
   const std::set<double> distinct(x.begin(), x.end());
   if (distinct.size() < 2) return out;
   double c0, c1, cov00, cov01, cov11, chisq;
@@ -221,11 +253,28 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
   // (nu = 0) nothing tests the errors, and the weights' covariance stands.
   const double reduced = dof > 0 ? chisq / static_cast<double>(dof) : not_available;
   const double scale = std::isfinite(reduced) ? std::max(1.0, reduced) : 1.0;
-  out["intercept"] = {{"value", c0}, {"std_error", std::sqrt(cov00 * scale)}};
-  // The slope's 95 % two-sided quantile: where the covariance was scaled by chi^2/nu its error is estimated
-  // from nu points, and slope / error follows Student's t with nu degrees of freedom; where the weights'
-  // covariance stands (errors from the repeats), the normal one.
-  const double slope_quantile = scale > 1.0 ? gsl_cdf_tdist_Pinv(0.975, static_cast<double>(dof)) : gsl_cdf_ugaussian_Pinv(0.975);
+  // The coefficients' 95 % two-sided quantiles. Where the covariance was scaled by chi^2/nu the error is
+  // estimated from the scatter of the points: Student's t with nu = points - 2. Where the weights' covariance
+  // stands, the error is the repeats' and has their degrees of freedom (welch_quantile): slope =
+  // sum_i a_i y_i with a_i = w_i (x_i - xbar)/Sxx, intercept = sum_i (w_i/S - xbar a_i) y_i (xbar, S, Sxx
+  // weighted).
+  double s = 0.0, sx = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    s += w[i];
+    sx += w[i] * x[i];
+  }
+  const double xbar = sx / s;
+  double sxx = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) sxx += w[i] * (x[i] - xbar) * (x[i] - xbar);
+  std::vector<double> a_slope, a_intercept;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    a_slope.push_back(w[i] * (x[i] - xbar) / sxx);
+    a_intercept.push_back(w[i] / s - xbar * a_slope.back());
+  }
+  const double points_quantile = dof > 0 ? gsl_cdf_tdist_Pinv(0.975, static_cast<double>(dof)) : not_available;
+  const double slope_quantile = scale > 1.0 ? points_quantile : welch_quantile(a_slope, se, n);
+  const double intercept_quantile = scale > 1.0 ? points_quantile : welch_quantile(a_intercept, se, n);
+  out["intercept"] = {{"value", c0}, {"std_error", std::sqrt(cov00 * scale)}, {"quantile_95", intercept_quantile}};
   out["slope"] = {{"value", c1}, {"std_error", std::sqrt(cov11 * scale)}, {"quantile_95", slope_quantile}};
   out["covariance_intercept_slope"] = cov01 * scale;
   out["covariance_scale"] = scale;
@@ -234,6 +283,8 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
   out["reduced_chi2"] = reduced;
   return out;
 }
+
+namespace {
 
 struct Trend {
   std::string source, relation, group_label, group_letters;
@@ -250,11 +301,15 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
     std::map<std::string, std::vector<TrendPoint>> groups;
     for (const CaseRow& r : rows)
       groups[latex::compact(key(r))].push_back(
-          {r.name, x(r), summary_estimate(r.summary.at(source).at("janssen").at(quantity))});
+          trend_point(r.name, x(r), r.summary.at(source).at("janssen").at(quantity)));
     for (const auto& [label, points] : groups) {
-      json result = weighted_line_json(points);
-      if (!result.contains("slope")) continue;  // fewer than two distinct x with errors in this group
-      out.push_back({source, relation, label, group_prefix + latex::letters_only(label), result,
+      // A group of cases at one x is no series (a friction case alone in its D/d group); a series whose cases
+      // with errors span fewer than two x has no line, and is kept (without a slope) to say which cases were
+      // left out and why (study.json trends_not_fitted).
+      std::set<double> xs;
+      for (const TrendPoint& p : points) xs.insert(p.x);
+      if (xs.size() < 2) continue;
+      out.push_back({source, relation, label, group_prefix + latex::letters_only(label), weighted_line_json(points),
                      rows.empty() ? 1.0 : rows.front().particle_diameter_m});
     }
   }
@@ -375,10 +430,17 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
       }
       m.add(p + "Saturated" + suffix, f.at("repeats_saturated").count() * 2 > r.repeats ? "yes" : "no");
       m.add(p + "Extrapolated" + suffix, f.at("extrapolated").flag() ? "yes" : "no");
+      // Mean and sd of the repeats' sigma_sat, where the summary resolves it: over_repeats averages every
+      // repeat's solver value, the bound's gamma lambda too (3.5e6 Pa for a hydrostatic fill).
       const Field rep = r.over_repeats.at(source).at(model_key(model)).at("saturation_stress_Pa");
-      const auto [mean, sd] = latex::rounded(rep.at("mean").number(), rep.at("sd").number());
-      m.add(p + "SatStressRepMean" + suffix, mean);
-      m.add(p + "SatStressRepSd" + suffix, summary_status(rep) == "ok" ? sd : "n/a (one repeat)");
+      if (summary_status(f.at("saturation_stress_Pa")) == "not resolved") {
+        m.add(p + "SatStressRepMean" + suffix, "not resolved");
+        m.add(p + "SatStressRepSd" + suffix, "not resolved");
+      } else {
+        const auto [mean, sd] = latex::rounded(rep.at("mean").number(), rep.at("sd").number());
+        m.add(p + "SatStressRepMean" + suffix, mean);
+        m.add(p + "SatStressRepSd" + suffix, summary_status(rep) == "ok" ? sd : "n/a (one repeat)");
+      }
     }
     m.add(src + "PreferredModel" + suffix, model_text(sum.at(source).at("preferred").text()));
   }
@@ -711,6 +773,14 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   if (cases.empty()) throw InputError("study: no case files given");
   std::vector<CaseRow> rows;
   std::map<std::string, std::string> letters_to_file;
+  // One case file given twice (under any spelling) was refused for a clash of its macro letters with itself.
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (cases[i].path == cases[j].path || std::filesystem::equivalent(cases[i].path, cases[j].path, ec))
+        throw InputError(cases[i].path + ": given twice (case files " + std::to_string(j + 1) + " and " +
+                         std::to_string(i + 1) + " are " + cases[j].path + "); each case is given once");
+    }
   for (const CaseFile& c : cases) {
     rows.push_back(row_of(c));
     const auto [it, fresh] = letters_to_file.emplace(rows.back().letters, c.path);
@@ -718,13 +788,24 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
       throw InputError(c.path + ": case '" + rows.back().name + "' gives the macro letters '" + rows.back().letters +
                        "' already used by " + it->second);
   }
+  // One particle diameter d for the study: it is the unit of the tables', macros' and trends' lengths (D/d,
+  // lambda/d), and the trends took the first case's d for every group, so a case of another d was grouped by its
+  // own D/d but reported in the first case's unit without a word.
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double d0 = rows.front().particle_diameter_m, d = rows[i].particle_diameter_m;
+    if (std::fabs(d - d0) > 1e-9 * std::max(std::fabs(d), std::fabs(d0)))
+      throw InputError(cases[i].path + ": '/geometry/particle_diameter_m' is " + number_text(d) + " m, but " +
+                       number_text(d0) + " m in " + cases.front().path +
+                       "; the cases of one study must share the particle diameter d, the unit of its lengths");
+  }
   for (const std::string& name : trend_exclude)
     if (std::none_of(rows.begin(), rows.end(), [&](const CaseRow& r) { return r.name == name; }))
       throw InputError("study: --trend-exclude names '" + name + "', which is not one of the cases given");
   std::vector<CaseRow> trend_rows;
   std::copy_if(rows.begin(), rows.end(), std::back_inserter(trend_rows),
                [&](const CaseRow& r) { return trend_exclude.count(r.name) == 0; });
-  const std::vector<Trend> trends = all_trends(trend_rows);
+  std::vector<Trend> trends, not_fitted;
+  for (Trend& t : all_trends(trend_rows)) (t.result.contains("slope") ? trends : not_fitted).push_back(std::move(t));
 
   StudyOutput out;
   out.json["schema"] = study_schema;
@@ -735,6 +816,10 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   for (const Trend& t : trends)
     out.json["trends"].push_back({{"source", t.source}, {"relation", t.relation}, {"group", t.group_label},
                                   {"macro_group", t.group_letters}, {"fit", t.result}});
+  out.json["trends_not_fitted"] = json::array();
+  for (const Trend& t : not_fitted)
+    out.json["trends_not_fitted"].push_back({{"source", t.source}, {"relation", t.relation}, {"group", t.group_label},
+                                             {"fit", t.result}});
 
   latex::MacroFile macros;
   macros.add("StudyCases", std::to_string(rows.size()));

@@ -33,8 +33,8 @@ AGREEMENT_MAX_WIDTH = 0.2
 DECAY_DEPTH_FRACTION = 1.0 / 3.0
 # Trends: the sign of a slope counts outside its 95 % interval, slope +- q se, and at least 2 se: q is janssen-fit's
 # `quantile_95` of the slope (Student's t with nu = points - 2 where the covariance was scaled by chi2/nu, i.e.
-# the error was estimated from the scatter of the nu points: 4.30 with four cases; the normal 1.96 where the
-# repeats' errors stand).
+# the error was estimated from the scatter of the nu points: 4.30 with four cases; where the repeats' errors
+# stand, Student's t with their Welch-Satterthwaite degrees of freedom: 4.30 for two cases of two repeats).
 TREND_SIGNIFICANCE = 2.0
 # Contact forces: fractions below the mean force that differ by less than 0.05 across depth bands are the same
 # distribution for the purpose of the claim.
@@ -51,7 +51,8 @@ RULES = {
     "k_decrease": (r"per case, $k_\mathrm{wall}(s)$: decay resolved, $\ell < z_\mathrm{max}/3$, $k_0-k_\infty>0$ "
                    r"at 95\,\%, AICc better than a line in most repeats; holds in a majority of cases"),
     "trend": (r"sign of the slope outside its 95\,\% interval and at $\ge 2$ s.e. (covariance scaled by "
-              r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$); inside: not resolved"),
+              r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$; unscaled, $t$ with the repeats' degrees of freedom); "
+              r"inside: not resolved"),
     "forces": (r"fraction below the mean force equal across depth bands: spread $<0.05$ holds; a larger spread that a "
                r"$\chi^2$ test (95\,\%) rejects does not hold"),
     "periodic": r"internal slope within 5\,\% of $\rho_p\phi g$ and bottom force within 1\,\% of the weight",
@@ -182,6 +183,18 @@ def rule_trend(fit, expected_sign):
     if z < -threshold:
         return FAILS, {"z": z, "threshold": threshold}
     return UNRESOLVED, {"z": z, "threshold": threshold}
+
+
+def not_fitted_text(study, relation):
+    """Why a bottom-data trend has no line: the cases its largest series left out, each with janssen-fit's reason
+    (study.json trends_not_fitted, docs/fit.md "Trends"), e.g. "no trend could be fitted: D6 not resolved"."""
+    series = [t for t in study.get("trends_not_fitted", []) if t["relation"] == relation and t["source"] == "bottom"]
+    if not series:
+        return "no trend could be fitted (fewer than two cases with repeat errors)"
+    fit = max(series, key=lambda t: len(t["fit"].get("cases", [])) + len(t["fit"].get("cases_left_out", [])))["fit"]
+    left = ", ".join(f"{c['case']} {c['reason']}".replace("_", r"\_") for c in fit.get("cases_left_out", []))
+    return (f"no trend could be fitted: {fit.get('n_points', 0)} case(s) with repeat errors"
+            + (f"; left out: {left}" if left else ""))
 
 
 def chi2_quantile_95(dof):
@@ -424,7 +437,7 @@ def main(snakemake):
         verdict, d = rule_trend(fit, sign)
         name = "".join(w.capitalize() for w in key.split("_"))
         macros[f"{name}Significance"] = significant(d["z"], 2) if math.isfinite(d["z"]) else "n/a (no slope error)"
-        measured = ("no trend could be fitted (fewer than two cases with repeat errors)" if fit is None else
+        measured = (not_fitted_text(study, relation) if fit is None else
                     f"{what} = {plus_minus(_number(fit['slope']['value']) * slope_scale(relation), _number(fit['slope']['std_error']) * slope_scale(relation))} "
                     f"{slope_unit(relation)} (bottom data, {fit['n_points']} cases)")
         add(findings, key, claim, measured, verdict, RULES["trend"])
