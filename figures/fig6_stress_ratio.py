@@ -31,7 +31,9 @@ def case_curve(summary):
 
 
 fig, axes = plt.subplots(2, 3, figsize=(7.0, 4.9), sharex=True, sharey=True)
+drawn_k = []  # every ratio drawn (points, band edges, curves): the shared k axis covers them all
 for row, cases, title in zip(axes, series, row_titles):
+    unresolved = {ratio: [] for ratio in ratios}  # the cases drawn without k(s), named in their panel
     for k, case in enumerate(cases):
         runs = [read_run(p, q) for p, q in zip(case["runs"], case["profiles"])]
         result = read_json(case["fit"])
@@ -50,13 +52,23 @@ for row, cases, title in zip(axes, series, row_titles):
             ax.plot(depth[keep & ~floor_layer] / d, kv[keep & ~floor_layer], "o", ms=2.5, color=color,
                     label=case_label(case))
             ax.plot(depth[keep & floor_layer] / d, kv[keep & floor_layer], "o", ms=2.5, mfc="none", color=color)
+            drawn_k.append(kv[keep])
             if len(runs) > 1:
                 ax.fill_between(depth[keep] / d, (kv - kv_sd)[keep], (kv + kv_sd)[keep], color=color, alpha=0.18, lw=0)
+                drawn_k += [(kv - kv_sd)[keep], (kv + kv_sd)[keep]]
             fitted = keep & (depth > min_depth) & ~floor_layer
             curve = case_curve(summaries[ratio])
             if fitted.sum() >= 2 and curve is not None:
                 s = np.linspace(depth[fitted].min(), depth[fitted].max(), 100)
                 ax.plot(s / d, stress_ratio_curve(curve, s), "-", lw=0.9, color=color)
+                drawn_k.append(stress_ratio_curve(curve, s))
+            else:
+                unresolved[ratio].append(case)
+    for ax, ratio in zip(row, ratios):
+        if unresolved[ratio]:  # a missing curve is said, not left to be taken for an oversight
+            ax.annotate("no $k(s)$ (decay not resolved):\n" + "\n".join(case_label(c) for c in unresolved[ratio]),
+                        xy=(0.98, 0.03), xycoords="axes fraction", ha="right", va="bottom", fontsize=5.5,
+                        color="0.3")
     row[0].annotate(title, xy=(0.02, 0.97), xycoords="axes fraction", va="top", fontsize=7.5,
                     bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.7", alpha=0.9))
 for ax, ratio in zip(axes[0], ratios):
@@ -67,7 +79,13 @@ for ax in axes[:, 0]:
     ax.set_ylabel(r"stress ratio $k$")
 for ax in axes[:, 2]:
     ax.legend(fontsize=6.5, loc="upper right")
-axes[0, 0].set_ylim(0.4, 1.8)  # the data's range (0 to 2 squashed the four friction cases into one band)
+# At least 0.4-1.8, the range of the paper's cases (0 to 2 squashed the four friction cases into one band), and
+# wider where a ratio drawn lies outside it: a fixed 0.4-1.8 clipped such points without a sign.
+k_drawn = np.concatenate([np.ravel(a) for a in drawn_k] or [np.array([])])
+k_drawn = k_drawn[np.isfinite(k_drawn)]
+k_low, k_high = (min(0.4, k_drawn.min()), max(1.8, k_drawn.max())) if k_drawn.size else (0.4, 1.8)
+margin = 0.03 * (k_high - k_low) if (k_low < 0.4 or k_high > 1.8) else 0.0
+axes[0, 0].set_ylim(k_low - (margin if k_low < 0.4 else 0), k_high + (margin if k_high > 1.8 else 0))
 axes[0, 0].set_xlim(left=0)
 fig.tight_layout()
 save(fig, snakemake)

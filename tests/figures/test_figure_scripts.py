@@ -12,6 +12,9 @@ import tempfile
 import types
 import unittest
 
+import h5py
+import numpy as np
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIGURES = os.path.join(HERE, "..", "..", "figures")
 sys.path.insert(0, FIGURES)
@@ -54,6 +57,72 @@ def study_case(name, sat_bottom, sat_profile, se):
 
 def series_case(name, diameter_d, friction):
     return {"name": name, "diameter_d": diameter_d, "friction": friction}
+
+
+def write_run(path, profile, contacts=None):
+    """A finished run file with what figures/common.py's read_run reads (docs/run-file.md): one batch, the
+    material, /profile/branch with the given arrays and, optionally, /contacts (j, normal_force_N, point_m)."""
+    with h5py.File(path, "w") as f:
+        f.attrs["status"] = "finished"
+        b = f.create_group("batches")
+        for k, v in {"fill_height_m": [20 * D], "bottom_stress_Pa": [300.0], "bottom_force_z_N": [1e-3],
+                     "mass_kg": [1e-4]}.items():
+            b[k] = np.array(v)
+        f.create_group("container").attrs["diameter_m"] = 6 * D
+        m = f.create_group("material")
+        m.attrs["particle_diameter_m"] = D
+        m.attrs["gravity_m_s2"] = 9.81
+        g = f.create_group("profile").create_group("branch")
+        for k, v in profile.items():
+            if np.ndim(v):
+                g[k] = np.asarray(v, dtype=float)
+            else:
+                g.attrs[k] = v
+        if contacts is not None:
+            c = f.create_group("contacts")
+            for k, v in contacts.items():
+                c[k] = v
+    return path
+
+
+def figure_case(name, diameter_d, friction, runs, fit, base=False):
+    return {"name": name, "diameter_d": diameter_d, "friction": friction, "runs": runs, "profiles": runs, "fit": fit,
+            "base": base, "kind": "cylinder"}
+
+
+class StressRatio(unittest.TestCase):
+    """Fig. 6: the shared k axis covers every ratio drawn; a case drawn without k(s) is named in its panel."""
+
+    def draw(self, k_wall, status):
+        depth = D * np.array([1.5, 4.5, 7.5, 10.5, 13.5, 16.5])
+        profile = {"depth_m": depth, "z_bottom_m": 18 * D - depth - 1.5 * D, "k_mean": np.full(6, 0.8),
+                   "k_rr": np.full(6, 0.9), "k_wall": np.asarray(k_wall, dtype=float)}
+        resolved = {"status": status, "k_inf": estimate(0.7, 0.01), "k_0": estimate(1.0, 0.02),
+                    "decay_length_m": estimate(5 * D, 0.1 * D)}
+        with tempfile.TemporaryDirectory() as tmp:
+            fit = os.path.join(tmp, "fit.json")
+            with open(fit, "w") as f:
+                json.dump({"summary": {"stress_ratio": {k: resolved for k in ("k_mean", "k_rr", "k_wall")}},
+                           "settings": {"min_profile_depth_m": 0.0}}, f)
+            cases = [figure_case("D6", 6, 0.3, [write_run(os.path.join(tmp, f"r{i}.h5"), profile) for i in (1, 2)],
+                                 fit, base=True)]
+            return run_figure("fig6_stress_ratio.py", {}, {"diameter_series": cases, "friction_series": cases}, tmp)
+
+    def test_ratios_outside_the_usual_range_are_on_the_axis(self):
+        # k_wall of 2.6 and 0.15 (a wall ratio in a loose top layer, one the old fixed 0.4-1.8 cut off): the axis
+        # must reach both, and still show at least 0.4-1.8.
+        fig = self.draw([2.6, 1.2, 1.0, 0.9, 0.8, 0.15], "resolved")
+        low, high = fig.axes[0].get_ylim()
+        self.assertLessEqual(low, 0.15)
+        self.assertGreaterEqual(high, 2.6)
+        fig = self.draw([1.2, 1.1, 1.0, 0.9, 0.8, 0.8], "resolved")
+        self.assertEqual(fig.axes[0].get_ylim(), (0.4, 1.8))
+
+    def test_unresolved_case_is_named(self):
+        fig = self.draw([1.2, 1.1, 1.0, 0.9, 0.8, 0.8], "not resolved")
+        notes = [t.get_text() for ax in fig.axes for t in ax.texts if "not resolved" in t.get_text()]
+        self.assertEqual(len(notes), 6, notes)  # each of the six panels draws the case without its curve
+        self.assertIn(r"$D = 6\,d$", notes[0])
 
 
 class Saturation(unittest.TestCase):
