@@ -76,12 +76,16 @@ for k, (name, parts) in enumerate(pooled.items()):
     if centres.size:
         ax_p.errorbar(centres, density, yerr=err, fmt="o-" if name == "bulk" else "s--", ms=2.5, lw=0.8,
                       color=COLORS[k % len(COLORS)], label=f"{name} ({x.size} contacts)")
+    else:  # too few for one bin: said in the legend, where the group was missing without a word
+        ax_p.plot([], [], " ", label=f"{name}: {x.size} contacts, too few for P(f) (< {MIN_COUNT})")
 f = np.linspace(0, 6, 200)
 # Mueth, Jaeger & Nagel (1998), their fit to the floor forces of a 3-D packing: P(f) = a (1 - b e^{-f^2}) e^{-beta f}
 ax_p.plot(f, 3.0 * (1 - 0.75 * np.exp(-f ** 2)) * np.exp(-1.5 * f), "k:", lw=1, label="Mueth et al. (1998)")
 ax_p.set_yscale("log")
 ax_p.set_xlim(0, None)
-ax_p.set_ylim(None, 30)  # a decade and more above the densest bin for the legend
+# A decade and more above the densest bin for the legend; no bin reaches it (a bin is at least BIN_WIDTH wide and
+# holds at most all the values: its density is at most 1 / BIN_WIDTH = 10).
+ax_p.set_ylim(None, 30)
 ax_p.set_xlabel(r"$f/\langle f\rangle$")
 ax_p.set_ylabel(r"$P(f/\langle f\rangle)$")
 ax_p.legend(fontsize=5.5, loc="upper right")

@@ -125,6 +125,27 @@ class StressRatio(unittest.TestCase):
         self.assertIn(r"$D = 6\,d$", notes[0])
 
 
+class Contacts(unittest.TestCase):
+    """Fig. 7: a contact group too small for a histogram is named in the legend, not left out unsaid."""
+
+    def test_small_group_is_named(self):
+        rng = np.random.default_rng(7)
+        n_bulk, n_wall, n_floor = 300, 60, 4  # 4 floor contacts: fewer than MIN_COUNT (10), no histogram
+        j = np.concatenate([np.arange(n_bulk), np.full(n_wall, -2), np.full(n_floor, -1)])
+        z = np.concatenate([rng.uniform(5 * D, 15 * D, n_bulk), rng.uniform(0, 20 * D, n_wall), np.zeros(n_floor)])
+        contacts = {"i": np.arange(j.size), "j": j, "normal_force_N": rng.exponential(1e-3, j.size),
+                    "point_m": np.column_stack([np.zeros(j.size), np.zeros(j.size), z])}
+        depth = D * np.array([1.5, 4.5, 7.5])
+        profile = {"surface_height_m": 20 * D, "depth_m": depth, "mean_normal_force_N": np.full(3, 1e-3),
+                   "pair_coordination": np.full(3, 5.5), "packing_fraction": np.full(3, 0.6)}
+        with tempfile.TemporaryDirectory() as tmp:
+            runs = [write_run(os.path.join(tmp, "r1.h5"), profile, contacts)]
+            fig = run_figure("fig7_contacts.py", {"runs": runs, "profiles": runs}, {}, tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertIn("floor: 4 contacts, too few for P(f) (< 10)", labels)
+        self.assertIn("bulk (300 contacts)", labels)
+
+
 class Saturation(unittest.TestCase):
     """Fig. 5: the legend names the trend lines only where they are drawn."""
 
