@@ -13,8 +13,10 @@ study = read_json(snakemake.input.study)
 by_case = {c["case"]: c for c in study["cases"]}
 d = snakemake.params.particle_diameter_m
 fig, (ax_d, ax_mu) = plt.subplots(1, 2, figsize=(6.4, 2.8))
+xkey_label = {"diameter_d": lambda v: rf"$D = {v:g}\,d$", "friction": lambda v: rf"$\mu = {v:g}$"}
 styles = {"bottom": dict(fmt="o", label="bottom (filling)"), "profile": dict(fmt="s", mfc="none", label="internal profile")}
 drawn = set()  # the sources whose trend is drawn: only those get a legend entry (one repeat per case fits none)
+no_value = {ax_d: [], ax_mu: []}  # (case, source) without a saturation stress (fit null): named in the panel
 for src, style in styles.items():
     for ax, series, xkey in ((ax_d, snakemake.params.diameter_series, "diameter_d"),
                              (ax_mu, snakemake.params.friction_series, "friction")):
@@ -22,6 +24,8 @@ for src, style in styles.items():
         for case in series:
             janssen = by_case[case["name"]][src]["janssen"]
             v, err = value(janssen["saturation_stress_Pa"])
+            if not np.isfinite(v):
+                no_value[ax].append(f"{xkey_label[xkey](case[xkey])} ({style['label']})")
             x.append(case[xkey]); y.append(v); e.append(err if np.isfinite(err) else 0.0)
         ax.errorbar(x, y, yerr=e, ms=4, capsize=2, **style)
     for trend in study["trends"]:
@@ -49,6 +53,10 @@ for src, style in styles.items():
 for src, ls, name in (("bottom", "--", "bottom"), ("profile", ":", "internal")):
     if src in drawn:
         ax_d.plot([], [], ls, color="gray", lw=0.9, label=f"linear trend ({name})")
+for ax, missing in no_value.items():  # a case whose fit gave no value was a gap in the series without a word
+    if missing:
+        ax.annotate("no saturation stress (fit without a value):\n" + "\n".join(missing), xy=(0.98, 0.03),
+                    xycoords="axes fraction", ha="right", va="bottom", fontsize=5.5, color="0.3")
 ax_d.set_xlabel(r"container diameter $D/d$")
 ax_mu.set_xlabel(r"friction coefficient $\mu$ (particles and wall)")
 ax_d.set_ylabel(r"saturation stress $\sigma_\mathrm{sat}$ (Pa)")

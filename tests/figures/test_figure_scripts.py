@@ -171,6 +171,25 @@ class Saturation(unittest.TestCase):
         self.assertFalse([l for l in labels if "trend" in l], labels)
         self.assertIn("bottom (filling)", labels)
 
+    def test_case_without_a_value_is_named(self):
+        # janssen-fit study writes a null saturation stress where no repeat gave one ("no value", docs/fit.md):
+        # the point cannot be drawn, so the panel must say which case it is.
+        cases = [study_case("D6", 1800, 2700, 50.0), study_case("D8", None, 4300, 50.0),
+                 study_case("D6_mu0.5", 700, 680, 50.0)]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "study.json")
+            with open(path, "w") as f:
+                json.dump({"cases": cases, "trends": []}, f)
+            fig = run_figure("fig5_saturation.py", {"study": path},
+                             {"diameter_series": [series_case("D6", 6, 0.3), series_case("D8", 8, 0.3)],
+                              "friction_series": [series_case("D6", 6, 0.3), series_case("D6_mu0.5", 6, 0.5)],
+                              "particle_diameter_m": D}, tmp)
+        notes = [t.get_text() for t in fig.axes[0].texts]
+        self.assertEqual(len(notes), 1, notes)
+        self.assertIn(r"$D = 8\,d$ (bottom (filling))", notes[0])
+        self.assertNotIn("internal", notes[0])
+        self.assertEqual(len(fig.axes[1].texts), 0)
+
     def test_drawn_trend_is_in_the_legend(self):
         # sigma = c0 + c1 D with D in metres (study.json is SI), over the two diameters it was fitted on.
         trend = {"relation": "saturation_stress_vs_diameter", "source": "bottom",
