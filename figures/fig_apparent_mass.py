@@ -24,9 +24,12 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
         ratio_se = np.array([np.nan if e is None else e for e in am["apparent_over_fill_mass"]["std_error"]], dtype=float)
         color = case_color(case, k)
         n = fit["summary"]["n_repeats"]
-        ax.errorbar(fill, ratio * fill, yerr=ratio_se * fill if n > 1 else None, fmt="o", ms=3.2, color=color,
-                    label=f"{case_label(case)} ($n = {n}$)")
         ms = am["screening_mass_kg"]["value"]
+        # Without M_s (the repeats do not all give one: "not resolved", or none does: "no value") the case has no
+        # curve; its label says so, where the curve was missing without a word.
+        why = "" if ms is not None else f", no $M_s$ ({am['screening_mass_kg'].get('status', 'null')})"
+        ax.errorbar(fill, ratio * fill, yerr=ratio_se * fill if n > 1 else None, fmt="o", ms=3.2, color=color,
+                    label=f"{case_label(case)} ($n = {n}${why})")
         if ms is not None:
             x = np.linspace(fill.min(), fill.max(), 100)  # the fit covers the batches only
             ax.plot(x, (ms / m_final) * (1 - np.exp(-x / (ms / m_final))), "--", color=color, lw=0.9)

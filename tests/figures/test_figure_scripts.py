@@ -43,6 +43,7 @@ def run_figure(script, inputs, params, workdir):
         runpy.run_path(os.path.join(FIGURES, script), init_globals={"snakemake": sm}, run_name="__snakemake__")
     finally:
         common.save = real_save
+    saved[0].canvas.draw()  # as savefig would: a label that is not valid mathtext fails here
     return saved[0]
 
 
@@ -144,6 +145,33 @@ class Contacts(unittest.TestCase):
         labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
         self.assertIn("floor: 4 contacts, too few for P(f) (< 10)", labels)
         self.assertIn("bulk (300 contacts)", labels)
+
+
+class ApparentMass(unittest.TestCase):
+    """The apparent-mass figure: a case without a screening mass (null in the case summary) says so."""
+
+    def test_case_without_screening_mass_is_labelled(self):
+        fill = [1e-4, 2e-4, 3e-4, 4e-4]
+        def fit(ms):
+            screening = {"value": ms, "std_error": None} if ms is not None else {"value": None, "status": "not resolved"}
+            return {"summary": {"n_repeats": 2, "apparent_mass": {
+                "final_fill_mass_kg": {"value": 4e-4}, "fill_mass_kg": {"value": fill},
+                "apparent_over_fill_mass": {"value": [1.0, 0.9, 0.8, 0.7], "std_error": [0.01] * 4},
+                "screening_mass_kg": screening}}}
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for name, ms in (("a", 3e-4), ("b", None)):
+                paths.append(os.path.join(tmp, name + ".json"))
+                with open(paths[-1], "w") as f:
+                    json.dump(fit(ms), f)
+            series = [figure_case("D6", 6, 0.3, [], paths[0], base=True), figure_case("D8", 8, 0.3, [], paths[1])]
+            fig = run_figure("fig_apparent_mass.py", {}, {"diameter_series": series, "friction_series": series[:1]},
+                             tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertIn(r"$D = 8\,d$, $\mu = 0.3$ ($n = 2$, no $M_s$ (not resolved))", labels)
+        self.assertIn(r"$D = 6\,d$, $\mu = 0.3$ ($n = 2$)", labels)
+        dashed = [l for l in fig.axes[0].get_lines() if l.get_linestyle() == "--"]
+        self.assertEqual(len(dashed), 1)  # the M_s curve of D6 only
 
 
 class Saturation(unittest.TestCase):
