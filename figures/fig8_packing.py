@@ -29,6 +29,11 @@ def cut_stress(path):
 # One colour scale for every panel (each panel's own 98th percentile made one colour two stresses, 4500 and
 # 3600 Pa at the top of the two bars): the largest of the panels' 98th percentiles.
 stress_top = max(np.percentile(cut_stress(path), 98) for path in runs)
+# The stresses the scale leaves out (above its top: the 2 % of the largest panel, more of the others; below 0: a
+# particle in tension) get the end colour; the colour bars' arrows say that there are such particles.
+above = any((cut_stress(path) > stress_top).any() for path in runs)
+below = any((cut_stress(path) < 0).any() for path in runs)
+extend = {(True, True): "both", (True, False): "max", (False, True): "min", (False, False): "neither"}[above, below]
 for ax, path, label in zip(axes[0], runs, labels):
     with h5py.File(path, "r") as f:
         x = f["particles/position_m"][()]
@@ -71,7 +76,7 @@ for ax, path, label in zip(axes[0], runs, labels):
     # The colour bar beside its own panel: fig.colorbar(ax=...) placed it half a panel away from the narrow,
     # equal-aspect cut.
     cax = make_axes_locatable(ax).append_axes("right", size=0.12, pad=0.08)
-    fig.colorbar(coll, cax=cax, label=r"particle $\sigma_{zz}$ (Pa)")
+    fig.colorbar(coll, cax=cax, label=r"particle $\sigma_{zz}$ (Pa)", extend=extend)
 axes[0][0].set_ylabel("$z/d$")
 fig.tight_layout()
 save(fig, snakemake)

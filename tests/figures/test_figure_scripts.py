@@ -174,6 +174,34 @@ class ApparentMass(unittest.TestCase):
         self.assertEqual(len(dashed), 1)  # the M_s curve of D6 only
 
 
+class PackingCut(unittest.TestCase):
+    """Fig. 8: the colour scale ends at the panels' largest 98th percentile and at 0; the colour bar's arrows say
+    that stresses lie beyond those ends (above: always some, by the percentile; below 0: a particle in tension)."""
+
+    def draw(self, tension):
+        rng = np.random.default_rng(3)
+        n = 200
+        position = np.column_stack([rng.uniform(-2 * D, 2 * D, n), rng.uniform(-0.4 * D, 0.4 * D, n),
+                                    rng.uniform(0, 20 * D, n)])
+        stress = np.zeros((n, 9))
+        stress[:, 8] = rng.uniform(10.0, 3000.0, n)
+        if tension:
+            stress[0, 8] = -50.0
+        with tempfile.TemporaryDirectory() as tmp:
+            path = write_run(os.path.join(tmp, "r.h5"), {"depth_m": [D]},
+                             {"i": np.arange(n - 1), "j": np.arange(1, n), "normal_force_N": rng.uniform(0, 1e-3, n - 1)})
+            with h5py.File(path, "a") as f:
+                f["particles/position_m"] = position
+                f["particles/radius_m"] = np.full(n, 0.5 * D)
+                f["particles/stress_Pa"] = stress
+            fig = run_figure("fig8_packing.py", {"runs": [path]}, {"labels": ["D6"]}, tmp)
+        return fig.axes[0].collections[0].colorbar.extend
+
+    def test_arrows_for_what_the_scale_leaves_out(self):
+        self.assertEqual(self.draw(tension=False), "max")
+        self.assertEqual(self.draw(tension=True), "both")
+
+
 class Saturation(unittest.TestCase):
     """Fig. 5: the legend names the trend lines only where they are drawn."""
 
