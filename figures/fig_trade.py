@@ -63,10 +63,14 @@ for ax, out in zip(axes.flat, outputs):
     points = [(trade["reference_particle_steps"] / 1e9, 0.0)]
     ax.plot(points[0][0], 0, "k*", ms=10, zorder=5, label="reference")
     drawn = []
+    no_error = []  # cases that ran but have no error on this output (verdict n/a): named in the panel
     for c in cases.values():
         o = c["outputs"][key]
-        if c["knob"] == "reference" or o["verdict"] == "unstable" or o["error"] is None:
+        if c["knob"] == "reference" or o["verdict"] == "unstable":
             continue  # unstable cases have no outputs: they are listed in the legend panel
+        if o["error"] is None:
+            no_error.append(label(c))
+            continue
         x, y = c["particle_steps"] / 1e9, min(o["error"], top)
         points.append((x, o["error"]))
         drawn.append((c, x, y, o))
@@ -98,6 +102,9 @@ for ax, out in zip(axes.flat, outputs):
         if (on_front and not on_the_star) or o["verdict"] == "not safe" or off_reference:
             annotations.append(ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points"))
     annotations_to_separate.append(annotations)
+    if no_error:  # a case without a mean or a scatter on this output was missing from the panel without a word
+        ax.text(0.98, 0.97, "no error (no finite mean, or one value):\n" + "\n".join(no_error), transform=ax.transAxes,
+                ha="right", va="top", fontsize=5.5, color="0.3")
     # A log axis only where the costs span a decade; a narrower range on a log axis shows a single tick label.
     costs = [p[0] for p in points if p[0] and p[0] > 0]
     if costs and max(costs) / min(costs) >= 10:

@@ -202,6 +202,28 @@ class PackingCut(unittest.TestCase):
         self.assertEqual(self.draw(tension=True), "both")
 
 
+class Trade(unittest.TestCase):
+    """The trade figure: a case that ran but has no error on an output (trade_table.py's verdict n/a: a mean that
+    is not finite, or fewer than two values) is named in that output's panel."""
+
+    def test_case_without_error_is_named(self):
+        def case(knob, v, error, verdict):
+            return {"knob": knob, "value": v, "kind": "run", "particle_steps": 2e9, "status": "ok",
+                    "outputs": {"sat": {"error": error, "lower": None, "upper": None, "verdict": verdict}}}
+        trade = {"safe_sigma": 1.5, "reference_particle_steps": 4e9, "judged_outputs": ["sat"], "unresolved": {},
+                 "outputs": [{"key": "sat", "label": "saturation stress"}],
+                 "knob_labels": {"reference": "ref", "fill_height_d": "H", "batches": "batches"},
+                 "cases": {"ref": case("reference", 0, 0.0, "safe"), "h10": case("fill_height_d", 10, None, "n/a"),
+                           "b5": case("batches", 5, 0.4, "not resolved")}}
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "trade.json")
+            with open(path, "w") as f:
+                json.dump(trade, f)
+            fig = run_figure("fig_trade.py", {"trade": path}, {}, tmp)
+        notes = [t.get_text() for t in fig.axes[0].texts if "no error" in t.get_text()]
+        self.assertEqual(notes, ["no error (no finite mean, or one value):\nH=10"])
+
+
 class Saturation(unittest.TestCase):
     """Fig. 5: the legend names the trend lines only where they are drawn."""
 
