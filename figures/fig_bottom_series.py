@@ -51,16 +51,23 @@ for k, case in enumerate(cases):
     weight_lines.append((h / d, w, color))
     # The fits cover the measured fill heights only: no curve below the first batch or beyond the last.
     z = np.linspace(h.min(), h.max(), 120)
+    missing = []
     if has_estimates(fit.get("janssen", {}), "lambda_m", "weight_density_Pa_m"):
         curve = model_curve(fit["janssen"], z)
         ax.plot(z / d, curve, "--", color=color, lw=1)
         top = max(top, np.nanmax(curve))
+    else:
+        missing.append("Janssen")
     preferred = fit.get("selection", {}).get("preferred", "janssen")
     modified = preferred if preferred != "janssen" else "modified_hydrostatic"
     if has_estimates(fit.get(modified, {}), "lambda_m", "weight_density_Pa_m", "hydrostatic_depth_m"):
         curve = model_curve(fit[modified], z)
         ax.plot(z / d, curve, ":", color=color, lw=1.2)
         top = max(top, np.nanmax(curve))
+    else:
+        missing.append("modified")
+    if missing:  # a fit without values (failed, unresolved) has no curve: the case's label says which
+        labels[k] += f" (no {' or '.join(missing)} fit)"
 y_top = 1.3 * top
 exits = []  # H/d where each weight line meets the axis' top
 for x, w, color in weight_lines:

@@ -224,6 +224,25 @@ class Trade(unittest.TestCase):
         self.assertEqual(notes, ["no error (no finite mean, or one value):\nH=10"])
 
 
+class BottomSeries(unittest.TestCase):
+    """Figs. 2 and 4: a case whose pooled fit has no values (a failed fit: null estimates) says so in its label."""
+
+    def test_case_without_fit_is_labelled(self):
+        janssen = {"model": "janssen", "estimates": {"weight_density_Pa_m": estimate(9000.0, 10.0),
+                                                     "lambda_m": estimate(6 * D, 0.1 * D)}}
+        failed = {"model": "modified_hydrostatic", "estimates": {"weight_density_Pa_m": estimate(None, None),
+                  "lambda_m": estimate(None, None), "hydrostatic_depth_m": estimate(None, None)}}
+        with tempfile.TemporaryDirectory() as tmp:
+            fit = os.path.join(tmp, "fit.json")
+            with open(fit, "w") as f:
+                json.dump({"pooled": {"fits": {"bottom": {"janssen": janssen, "modified_hydrostatic": failed}}}}, f)
+            runs = [write_run(os.path.join(tmp, f"r{i}.h5"), {"depth_m": [D]}) for i in (1, 2)]
+            cases = [figure_case("D6", 6, 0.3, runs, fit, base=True), figure_case("D8", 8, 0.3, runs, fit)]
+            fig = run_figure("fig_bottom_series.py", {}, {"cases": cases}, tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertEqual(labels, [r"$D = 6\,d$ (no modified fit)", r"$D = 8\,d$ (no modified fit)"])
+
+
 class Saturation(unittest.TestCase):
     """Fig. 5: the legend names the trend lines only where they are drawn."""
 
