@@ -12,11 +12,35 @@ check() {  # $1: description, $2: expected text in the output, rest: snakemake -
   fi
 }
 check "unknown profile" "profile 'nonsense' is not one of" profile=nonsense
-check "negative threads" "threads_per_run" threads_per_run=0
-check "unknown key" "Additional properties are not allowed" colour=blue
+# The schema's refusals name the key path, the value and what the schema expects, one line each (jsonschema's
+# own words were "[6] is too short ... Failed validating 'minItems' in schema[...]['diameters_d']").
+check "negative threads" "study/config.yaml: threads_per_run is 0; expected a value at least 1$" threads_per_run=0
+check "threads not a number" "study/config.yaml: threads_per_run is 'two'; expected an integer$" threads_per_run=two
+check "unknown key" "study/config.yaml: colour is not a key of the configuration; expected one of build_dir, .*trade$" \
+  colour=blue
+printf 'profiles:\n  ci:\n    diameters_d: [6]\n' > "$WORK_DIR/one-diameter.yaml"
+check "a single diameter" "study/config.yaml: profiles.ci.diameters_d is \[6\], 1 entry; expected at least 2$" \
+  profile=ci --configfile "$WORK_DIR/one-diameter.yaml"
+printf 'profiles:\n  ci:\n    diameters_d: [6, 8, 6]\n' > "$WORK_DIR/repeated-diameter.yaml"
+check "a diameter twice" \
+  "study/config.yaml: profiles.ci.diameters_d is \[6, 8, 6\], which lists 6 more than once; expected each once$" \
+  profile=ci --configfile "$WORK_DIR/repeated-diameter.yaml"
+printf 'trade:\n  profiles:\n    ci:\n      repeats: 1\n      knobs:\n        assignment: [branch, corner]\n' \
+  > "$WORK_DIR/trade-bad.yaml"
+check "trade: not an assignment" \
+  "study/config.yaml: trade.profiles.ci.knobs.assignment\[1\] is 'corner'; expected one of 'centre', 'branch'$" \
+  profile=ci --configfile "$WORK_DIR/trade-bad.yaml"
+# the schema's description of the rule follows it
+check "trade: one repeat" \
+  "study/config.yaml: trade.profiles.ci.repeats is 1; expected a value at least 2 (at least two: the error is in units of their scatter)$" \
+  profile=ci --configfile "$WORK_DIR/trade-bad.yaml"
+# every problem, not only the first, one line each
+problems=$("$SNAKEMAKE" -n --config results_dir="$WORK_DIR/bad" profile=ci threads_per_run=0 \
+  --configfile "$WORK_DIR/trade-bad.yaml" 2>&1 | grep -c "^study/config.yaml: ")
+[ "$problems" -eq 3 ] || { echo "bad config (three problems): $problems lines of 'study/config.yaml: ', expected 3"; fail=1; }
 # A frictionless case: the fitter cannot fit Janssen's k with mu_w = 0, so the schema refuses it up front.
 printf 'profiles:\n  ci:\n    frictions: [0, 0.5]\n' > "$WORK_DIR/frictionless.yaml"
-check "zero friction" "exclusiveMinimum" profile=ci --configfile "$WORK_DIR/frictionless.yaml"
+check "zero friction" "study/config.yaml: profiles.ci.frictions\[0\] is 0; expected a value above 0$" profile=ci --configfile "$WORK_DIR/frictionless.yaml"
 # d must be the scenes' sphere diameter, or the cases' D/d are not what they are called.
 check "d not the scenes'" "particle_diameter_m is 0.003 m, but study/scenes/cylinder.yaml has particles.diameter: 0.002 m" \
   profile=ci particle_diameter_m=3.0e-3
@@ -32,7 +56,7 @@ check "base friction not in the series" \
 # periodic box too narrow for the minimum image (schema), a fill too shallow for one sphere a batch, and,
 # through `dem check` on every case's scene (this build's dem), a settling time below the scene's minimum.
 printf 'profiles:\n  ci:\n    periodic_box_d: 2.2\n' > "$WORK_DIR/narrow-box.yaml"
-check "box too narrow" "Failed validating 'exclusiveMinimum' in schema.*\['periodic_box_d'\]" profile=ci \
+check "box too narrow" "study/config.yaml: profiles.ci.periodic_box_d is 2.2; expected a value above 2.4$" profile=ci \
   --configfile "$WORK_DIR/narrow-box.yaml"
 printf 'profiles:\n  ci:\n    fill_height_d: 0.1\n' > "$WORK_DIR/shallow.yaml"
 check "fill too shallow" "profiles.ci.fill_height_d: 0.1, .*profiles.ci.batches: 5 (the settings of case .*) make [0-4] spheres in 5 batches" \
