@@ -119,7 +119,9 @@ def schema_problems(config, schema_path):
     return [schema_problem(e) for e in sorted(errors, key=lambda e: (key_path(e.absolute_path), e.validator))]
 
 
-problems = schema_problems(config, os.path.join(workflow.basedir, "study", "config.schema.yaml"))
+# Beside this file, as validate() finds it (workflow.basedir is the main Snakefile's folder, which a workflow that
+# includes the Snakefile from elsewhere moves).
+problems = schema_problems(config, workflow.current_basedir.join("../config.schema.yaml").get_path_or_uri())
 if problems:
     raise ValueError("\n".join(problems))
 validate(config, schema="../config.schema.yaml")  # what it adds is the schema's defaults
