@@ -18,8 +18,12 @@ for ax, series, title in ((axes[0], snakemake.params.diameter_series, "diameters
     for k, case in enumerate(series):
         fit = read_json(case["fit"])
         color = case_color(case, k)
-        coulomb = fit["summary"]["wall"]["coulomb_fraction"]["value"]
-        label = case_label(case) + ("" if coulomb is None else f"; at Coulomb limit: {coulomb:.2g}")  # 2 significant digits: 0.0045, not 0.00
+        summary = fit["summary"]["wall"]["coulomb_fraction"]
+        coulomb = summary["value"]
+        # 2 significant digits: 0.0045, not 0.00. Null (no /contacts, or not every repeat gave one) is said, where
+        # the label of a case without it was silent about the fraction the caption promises.
+        label = case_label(case) + (f"; at Coulomb limit: {coulomb:.2g}" if coulomb is not None else
+                                    f"; Coulomb fraction: none ({summary.get('status', 'null')})")
         for r, rep in enumerate(fit["repeats"]):
             w = rep["analyses"]["wall"]
             depth = np.array(w["depth_m"], dtype=float) / d

@@ -243,6 +243,28 @@ class BottomSeries(unittest.TestCase):
         self.assertEqual(labels, [r"$D = 6\,d$ (no modified fit)", r"$D = 8\,d$ (no modified fit)"])
 
 
+class Mobilisation(unittest.TestCase):
+    """The mobilisation figure: a case without a Coulomb fraction (null: no /contacts) says so in its label."""
+
+    def test_case_without_coulomb_fraction_is_labelled(self):
+        def fit(fraction):
+            c = {"value": fraction, "std_error": None} if fraction is not None else {"value": None, "status": "no value"}
+            wall = {"depth_m": [3 * D, 6 * D], "mobilisation": [0.7, None]}
+            return {"summary": {"wall": {"coulomb_fraction": c}}, "repeats": [{"analyses": {"wall": wall}}]}
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for name, fraction in (("a", 0.0045), ("b", None)):
+                paths.append(os.path.join(tmp, name + ".json"))
+                with open(paths[-1], "w") as f:
+                    json.dump(fit(fraction), f)
+            series = [figure_case("D6", 6, 0.3, [], paths[0], base=True), figure_case("D8", 8, 0.3, [], paths[1])]
+            fig = run_figure("fig_mobilisation.py", {}, {"diameter_series": series, "friction_series": series[:1],
+                                                         "particle_diameter_m": D}, tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertEqual(labels, [r"$D = 6\,d$, $\mu = 0.3$; at Coulomb limit: 0.0045",
+                                  r"$D = 8\,d$, $\mu = 0.3$; Coulomb fraction: none (no value)"])
+
+
 class Saturation(unittest.TestCase):
     """Fig. 5: the legend names the trend lines only where they are drawn."""
 
