@@ -67,8 +67,8 @@ for row, cases, title in zip(axes, series, row_titles):
     for ax, ratio in zip(row, ratios):
         if unresolved[ratio]:  # a missing curve is said, not left to be taken for an oversight
             ax.annotate("no $k(s)$ (decay not resolved):\n" + "\n".join(case_label(c) for c in unresolved[ratio]),
-                        xy=(0.98, 0.03), xycoords="axes fraction", ha="right", va="bottom", fontsize=5.5,
-                        color="0.3")
+                        xy=(0.02, 0.03), xycoords="axes fraction", ha="left", va="bottom", fontsize=5.5,
+                        color="0.3")  # lower left: the ratios fall with depth, the small ones lie at the right
     row[0].annotate(title, xy=(0.02, 0.97), xycoords="axes fraction", va="top", fontsize=7.5,
                     bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.7", alpha=0.9))
 for ax, ratio in zip(axes[0], ratios):
