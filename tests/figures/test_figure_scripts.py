@@ -12,6 +12,9 @@ import tempfile
 import types
 import unittest
 
+import h5py
+import numpy as np
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIGURES = os.path.join(HERE, "..", "..", "figures")
 sys.path.insert(0, FIGURES)
@@ -40,6 +43,7 @@ def run_figure(script, inputs, params, workdir):
         runpy.run_path(os.path.join(FIGURES, script), init_globals={"snakemake": sm}, run_name="__snakemake__")
     finally:
         common.save = real_save
+    saved[0].canvas.draw()  # as savefig would: a label that is not valid mathtext fails here
     return saved[0]
 
 
@@ -54,6 +58,211 @@ def study_case(name, sat_bottom, sat_profile, se):
 
 def series_case(name, diameter_d, friction):
     return {"name": name, "diameter_d": diameter_d, "friction": friction}
+
+
+def write_run(path, profile, contacts=None):
+    """A finished run file with what figures/common.py's read_run reads (docs/run-file.md): one batch, the
+    material, /profile/branch with the given arrays and, optionally, /contacts (j, normal_force_N, point_m)."""
+    with h5py.File(path, "w") as f:
+        f.attrs["status"] = "finished"
+        b = f.create_group("batches")
+        for k, v in {"fill_height_m": [20 * D], "bottom_stress_Pa": [300.0], "bottom_force_z_N": [1e-3],
+                     "mass_kg": [1e-4]}.items():
+            b[k] = np.array(v)
+        f.create_group("container").attrs["diameter_m"] = 6 * D
+        m = f.create_group("material")
+        m.attrs["particle_diameter_m"] = D
+        m.attrs["gravity_m_s2"] = 9.81
+        g = f.create_group("profile").create_group("branch")
+        for k, v in profile.items():
+            if np.ndim(v):
+                g[k] = np.asarray(v, dtype=float)
+            else:
+                g.attrs[k] = v
+        if contacts is not None:
+            c = f.create_group("contacts")
+            for k, v in contacts.items():
+                c[k] = v
+    return path
+
+
+def figure_case(name, diameter_d, friction, runs, fit, base=False):
+    return {"name": name, "diameter_d": diameter_d, "friction": friction, "runs": runs, "profiles": runs, "fit": fit,
+            "base": base, "kind": "cylinder"}
+
+
+class StressRatio(unittest.TestCase):
+    """Fig. 6: the shared k axis covers every ratio drawn; a case drawn without k(s) is named in its panel."""
+
+    def draw(self, k_wall, status):
+        depth = D * np.array([1.5, 4.5, 7.5, 10.5, 13.5, 16.5])
+        profile = {"depth_m": depth, "z_bottom_m": 18 * D - depth - 1.5 * D, "k_mean": np.full(6, 0.8),
+                   "k_rr": np.full(6, 0.9), "k_wall": np.asarray(k_wall, dtype=float)}
+        resolved = {"status": status, "k_inf": estimate(0.7, 0.01), "k_0": estimate(1.0, 0.02),
+                    "decay_length_m": estimate(5 * D, 0.1 * D)}
+        with tempfile.TemporaryDirectory() as tmp:
+            fit = os.path.join(tmp, "fit.json")
+            with open(fit, "w") as f:
+                json.dump({"summary": {"stress_ratio": {k: resolved for k in ("k_mean", "k_rr", "k_wall")}},
+                           "settings": {"min_profile_depth_m": 0.0}}, f)
+            cases = [figure_case("D6", 6, 0.3, [write_run(os.path.join(tmp, f"r{i}.h5"), profile) for i in (1, 2)],
+                                 fit, base=True)]
+            return run_figure("fig6_stress_ratio.py", {}, {"diameter_series": cases, "friction_series": cases}, tmp)
+
+    def test_ratios_outside_the_usual_range_are_on_the_axis(self):
+        # k_wall of 2.6 and 0.15 (a wall ratio in a loose top layer, one the old fixed 0.4-1.8 cut off): the axis
+        # must reach both, and still show at least 0.4-1.8.
+        fig = self.draw([2.6, 1.2, 1.0, 0.9, 0.8, 0.15], "resolved")
+        low, high = fig.axes[0].get_ylim()
+        self.assertLessEqual(low, 0.15)
+        self.assertGreaterEqual(high, 2.6)
+        fig = self.draw([1.2, 1.1, 1.0, 0.9, 0.8, 0.8], "resolved")
+        self.assertEqual(fig.axes[0].get_ylim(), (0.4, 1.8))
+
+    def test_unresolved_case_is_named(self):
+        fig = self.draw([1.2, 1.1, 1.0, 0.9, 0.8, 0.8], "not resolved")
+        notes = [t.get_text() for ax in fig.axes for t in ax.texts if "not resolved" in t.get_text()]
+        self.assertEqual(len(notes), 6, notes)  # each of the six panels draws the case without its curve
+        self.assertIn(r"$D = 6\,d$", notes[0])
+
+
+class Contacts(unittest.TestCase):
+    """Fig. 7: a contact group too small for a histogram is named in the legend, not left out unsaid."""
+
+    def test_small_group_is_named(self):
+        rng = np.random.default_rng(7)
+        n_bulk, n_wall, n_floor = 300, 60, 4  # 4 floor contacts: fewer than MIN_COUNT (10), no histogram
+        j = np.concatenate([np.arange(n_bulk), np.full(n_wall, -2), np.full(n_floor, -1)])
+        z = np.concatenate([rng.uniform(5 * D, 15 * D, n_bulk), rng.uniform(0, 20 * D, n_wall), np.zeros(n_floor)])
+        contacts = {"i": np.arange(j.size), "j": j, "normal_force_N": rng.exponential(1e-3, j.size),
+                    "point_m": np.column_stack([np.zeros(j.size), np.zeros(j.size), z])}
+        depth = D * np.array([1.5, 4.5, 7.5])
+        profile = {"surface_height_m": 20 * D, "depth_m": depth, "mean_normal_force_N": np.full(3, 1e-3),
+                   "pair_coordination": np.full(3, 5.5), "packing_fraction": np.full(3, 0.6)}
+        with tempfile.TemporaryDirectory() as tmp:
+            runs = [write_run(os.path.join(tmp, "r1.h5"), profile, contacts)]
+            fig = run_figure("fig7_contacts.py", {"runs": runs, "profiles": runs}, {}, tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertIn("floor: 4 contacts, too few for P(f) (< 10)", labels)
+        self.assertIn("bulk (300 contacts)", labels)
+
+
+class ApparentMass(unittest.TestCase):
+    """The apparent-mass figure: a case without a screening mass (null in the case summary) says so."""
+
+    def test_case_without_screening_mass_is_labelled(self):
+        fill = [1e-4, 2e-4, 3e-4, 4e-4]
+        def fit(ms):
+            screening = {"value": ms, "std_error": None} if ms is not None else {"value": None, "status": "not resolved"}
+            return {"summary": {"n_repeats": 2, "apparent_mass": {
+                "final_fill_mass_kg": {"value": 4e-4}, "fill_mass_kg": {"value": fill},
+                "apparent_over_fill_mass": {"value": [1.0, 0.9, 0.8, 0.7], "std_error": [0.01] * 4},
+                "screening_mass_kg": screening}}}
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for name, ms in (("a", 3e-4), ("b", None)):
+                paths.append(os.path.join(tmp, name + ".json"))
+                with open(paths[-1], "w") as f:
+                    json.dump(fit(ms), f)
+            series = [figure_case("D6", 6, 0.3, [], paths[0], base=True), figure_case("D8", 8, 0.3, [], paths[1])]
+            fig = run_figure("fig_apparent_mass.py", {}, {"diameter_series": series, "friction_series": series[:1]},
+                             tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertIn(r"$D = 8\,d$, $\mu = 0.3$ ($n = 2$, no $M_s$ (not resolved))", labels)
+        self.assertIn(r"$D = 6\,d$, $\mu = 0.3$ ($n = 2$)", labels)
+        dashed = [l for l in fig.axes[0].get_lines() if l.get_linestyle() == "--"]
+        self.assertEqual(len(dashed), 1)  # the M_s curve of D6 only
+
+
+class PackingCut(unittest.TestCase):
+    """Fig. 8: the colour scale ends at the panels' largest 98th percentile and at 0; the colour bar's arrows say
+    that stresses lie beyond those ends (above: always some, by the percentile; below 0: a particle in tension)."""
+
+    def draw(self, tension):
+        rng = np.random.default_rng(3)
+        n = 200
+        position = np.column_stack([rng.uniform(-2 * D, 2 * D, n), rng.uniform(-0.4 * D, 0.4 * D, n),
+                                    rng.uniform(0, 20 * D, n)])
+        stress = np.zeros((n, 9))
+        stress[:, 8] = rng.uniform(10.0, 3000.0, n)
+        if tension:
+            stress[0, 8] = -50.0
+        with tempfile.TemporaryDirectory() as tmp:
+            path = write_run(os.path.join(tmp, "r.h5"), {"depth_m": [D]},
+                             {"i": np.arange(n - 1), "j": np.arange(1, n), "normal_force_N": rng.uniform(0, 1e-3, n - 1)})
+            with h5py.File(path, "a") as f:
+                f["particles/position_m"] = position
+                f["particles/radius_m"] = np.full(n, 0.5 * D)
+                f["particles/stress_Pa"] = stress
+            fig = run_figure("fig8_packing.py", {"runs": [path]}, {"labels": ["D6"]}, tmp)
+        return fig.axes[0].collections[0].colorbar.extend
+
+    def test_arrows_for_what_the_scale_leaves_out(self):
+        self.assertEqual(self.draw(tension=False), "max")
+        self.assertEqual(self.draw(tension=True), "both")
+
+
+class Trade(unittest.TestCase):
+    """The trade figure: a case that ran but has no error on an output (trade_table.py's verdict n/a: a mean that
+    is not finite, or fewer than two values) is named in that output's panel."""
+
+    def test_case_without_error_is_named(self):
+        def case(knob, v, error, verdict):
+            return {"knob": knob, "value": v, "kind": "run", "particle_steps": 2e9, "status": "ok",
+                    "outputs": {"sat": {"error": error, "lower": None, "upper": None, "verdict": verdict}}}
+        trade = {"safe_sigma": 1.5, "reference_particle_steps": 4e9, "judged_outputs": ["sat"], "unresolved": {},
+                 "outputs": [{"key": "sat", "label": "saturation stress"}],
+                 "knob_labels": {"reference": "ref", "fill_height_d": "H", "batches": "batches"},
+                 "cases": {"ref": case("reference", 0, 0.0, "safe"), "h10": case("fill_height_d", 10, None, "n/a"),
+                           "b5": case("batches", 5, 0.4, "not resolved")}}
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "trade.json")
+            with open(path, "w") as f:
+                json.dump(trade, f)
+            fig = run_figure("fig_trade.py", {"trade": path}, {}, tmp)
+        notes = [t.get_text() for t in fig.axes[0].texts if "no error" in t.get_text()]
+        self.assertEqual(notes, ["no error (no finite mean, or one value):\nH=10"])
+
+
+class BottomSeries(unittest.TestCase):
+    """Figs. 2 and 4: a case whose pooled fit has no values (a failed fit: null estimates) says so in its label."""
+
+    def test_case_without_fit_is_labelled(self):
+        janssen = {"model": "janssen", "estimates": {"weight_density_Pa_m": estimate(9000.0, 10.0),
+                                                     "lambda_m": estimate(6 * D, 0.1 * D)}}
+        failed = {"model": "modified_hydrostatic", "estimates": {"weight_density_Pa_m": estimate(None, None),
+                  "lambda_m": estimate(None, None), "hydrostatic_depth_m": estimate(None, None)}}
+        with tempfile.TemporaryDirectory() as tmp:
+            fit = os.path.join(tmp, "fit.json")
+            with open(fit, "w") as f:
+                json.dump({"pooled": {"fits": {"bottom": {"janssen": janssen, "modified_hydrostatic": failed}}}}, f)
+            runs = [write_run(os.path.join(tmp, f"r{i}.h5"), {"depth_m": [D]}) for i in (1, 2)]
+            cases = [figure_case("D6", 6, 0.3, runs, fit, base=True), figure_case("D8", 8, 0.3, runs, fit)]
+            fig = run_figure("fig_bottom_series.py", {}, {"cases": cases}, tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertEqual(labels, [r"$D = 6\,d$ (no modified fit)", r"$D = 8\,d$ (no modified fit)"])
+
+
+class Mobilisation(unittest.TestCase):
+    """The mobilisation figure: a case without a Coulomb fraction (null: no /contacts) says so in its label."""
+
+    def test_case_without_coulomb_fraction_is_labelled(self):
+        def fit(fraction):
+            c = {"value": fraction, "std_error": None} if fraction is not None else {"value": None, "status": "no value"}
+            wall = {"depth_m": [3 * D, 6 * D], "mobilisation": [0.7, None]}
+            return {"summary": {"wall": {"coulomb_fraction": c}}, "repeats": [{"analyses": {"wall": wall}}]}
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for name, fraction in (("a", 0.0045), ("b", None)):
+                paths.append(os.path.join(tmp, name + ".json"))
+                with open(paths[-1], "w") as f:
+                    json.dump(fit(fraction), f)
+            series = [figure_case("D6", 6, 0.3, [], paths[0], base=True), figure_case("D8", 8, 0.3, [], paths[1])]
+            fig = run_figure("fig_mobilisation.py", {}, {"diameter_series": series, "friction_series": series[:1],
+                                                         "particle_diameter_m": D}, tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertEqual(labels, [r"$D = 6\,d$, $\mu = 0.3$; at Coulomb limit: 0.0045",
+                                  r"$D = 8\,d$, $\mu = 0.3$; Coulomb fraction: none (no value)"])
 
 
 class Saturation(unittest.TestCase):
@@ -80,6 +289,25 @@ class Saturation(unittest.TestCase):
         self.assertEqual(lines, [])
         self.assertFalse([l for l in labels if "trend" in l], labels)
         self.assertIn("bottom (filling)", labels)
+
+    def test_case_without_a_value_is_named(self):
+        # janssen-fit study writes a null saturation stress where no repeat gave one ("no value", docs/fit.md):
+        # the point cannot be drawn, so the panel must say which case it is.
+        cases = [study_case("D6", 1800, 2700, 50.0), study_case("D8", None, 4300, 50.0),
+                 study_case("D6_mu0.5", 700, 680, 50.0)]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "study.json")
+            with open(path, "w") as f:
+                json.dump({"cases": cases, "trends": []}, f)
+            fig = run_figure("fig5_saturation.py", {"study": path},
+                             {"diameter_series": [series_case("D6", 6, 0.3), series_case("D8", 8, 0.3)],
+                              "friction_series": [series_case("D6", 6, 0.3), series_case("D6_mu0.5", 6, 0.5)],
+                              "particle_diameter_m": D}, tmp)
+        notes = [t.get_text() for t in fig.axes[0].texts]
+        self.assertEqual(len(notes), 1, notes)
+        self.assertIn(r"$D = 8\,d$ (bottom (filling))", notes[0])
+        self.assertNotIn("internal", notes[0])
+        self.assertEqual(len(fig.axes[1].texts), 0)
 
     def test_drawn_trend_is_in_the_legend(self):
         # sigma = c0 + c1 D with D in metres (study.json is SI), over the two diameters it was fitted on.
