@@ -168,6 +168,60 @@ TEST(HistoryObjectivity, ARigidlyRotatingPairSlipsByTheOverlapTimesItsSpin) {
   EXPECT_GT(sys.neighbors().builds(), 1u);  // the list was rebuilt on the way (1 um per step, skin 0.2 mm)
 }
 
+// The same rotation with contact.tangential.lever_arm = radius_minus_half_overlap (R - delta_n/2, the middle
+// of the overlap, as LIGGGHTS): the surfaces' velocities at the contact point are Omega x (+-(R - delta_n/2) n)
+// on both sides, equal to v_i - v_j's Omega x (x_i - x_j), so u = 0 and the spring keeps h0 (along the axis,
+// which the rotation rule leaves unchanged) instead of gaining delta_n theta = 2e-7 m (the test above).
+// Tolerance: the rule's second-order term as above (1e-11 m, 5e-5 of delta_n theta); the slip's round-off
+// (~2e-13 relative of 2 m/s over 200 steps of 1 us) is ~1e-16 m.
+TEST(HistoryObjectivity, WithTheHalfOverlapLeverArmARigidlyRotatingPairKeepsItsSpring) {
+  SystemSettings s = test::free_space_settings();
+  s.particle_material.sliding_friction = 0.3;
+  s.dt_s = 1e-6;
+  s.contact.lever_arm = kLeverArmHalfOverlap;
+  System sys(s);
+  const double density = 2.5e15, overlap = 1e-6, half = kRadius - overlap / 2;
+  const Vec3 axis(0, 0, 1);
+  const double spin = 1000.0, dt = s.dt_s;
+  const Vec3 x0[2] = {Vec3(-half, 0, 0), Vec3(half, 0, 0)};
+  for (const Vec3& x : x0) sys.add_particle(x, Vec3::Zero(), Vec3::Zero(), kRadius, density);
+  sys.prepare();
+  ASSERT_EQ(sys.neighbors().pair_count(), 1u);
+  const Vec3 h0(0, 0, 1e-7);
+  sys.mutable_neighbors().history.vec(0, 0) = h0;
+  const int steps = 200;
+  for (int k = 1; k <= steps; ++k) {
+    const Eigen::AngleAxisd turn(spin * dt * k, axis);
+    for (int i = 0; i < 2; ++i) {
+      const Vec3 x = turn * x0[i];
+      const Vec3 v = spin * axis.cross(x);
+      sys.particles().velocity[i] = v;
+      sys.particles().position[i] = x - dt * v;
+      sys.particles().angular_velocity[i] = spin * axis;
+    }
+    sys.step();
+    ASSERT_EQ(sys.pair_forces().in_contact[0], 1) << "step " << k;
+  }
+  const double theta = spin * dt * steps, alpha = spin * dt;
+  EXPECT_NEAR((sys.neighbors().history.vec(0, 0) - h0).norm(), 0.0, 0.5 * theta * alpha * h0.norm());
+  EXPECT_GT(overlap * theta, 1e3 * 0.5 * theta * alpha * h0.norm());  // the default's slip is far outside
+}
+
+// A bad value is refused, naming the key, the value and the allowed ones.
+TEST(HistoryObjectivity, AnUnknownLeverArmIsRefused) {
+  SystemSettings s = test::free_space_settings();
+  s.contact.lever_arm = "contact_point";
+  try {
+    System sys(s);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("contact.tangential.lever_arm"), std::string::npos) << what;
+    EXPECT_NE(what.find("contact_point"), std::string::npos) << what;
+    EXPECT_NE(what.find("radius_minus_half_overlap"), std::string::npos) << what;
+  }
+}
+
 // ---------------------------------------------------------------- a packing's contacts and the list
 // A 6 x 6 x 6 lattice of spheres pressed 2 um into each other, on the floor, in a cylinder that its corner
 // columns touch, with random velocities (1 cm/s) and spins (10 rad/s): a packing whose contacts last while

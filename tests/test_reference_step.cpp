@@ -20,11 +20,13 @@ namespace {
 
 using test::kRadius;
 
-enum class Law { Table1, Liggghts };
+// Table1HalfOverlapArm: Table 1's law with contact.tangential.lever_arm = radius_minus_half_overlap.
+enum class Law { Table1, Liggghts, Table1HalfOverlapArm };
 enum class Sides { Cylinder, Periodic };
 
 // The contact law of the settings: Table 1's (the defaults) or the LIGGGHTS-compatible one.
 void set_law(SystemSettings& s, Law law) {
+  if (law == Law::Table1HalfOverlapArm) s.contact.lever_arm = kLeverArmHalfOverlap;
   if (law != Law::Liggghts) return;
   s.contact.normal = "restitution";
   s.contact.restitution = 0.6;
@@ -127,6 +129,21 @@ void expect_bitwise_run(Law law, Sides sides) {
 TEST(ReferenceStep, Table1LawInACylinderIsBitwiseTheFastPath) { expect_bitwise_run(Law::Table1, Sides::Cylinder); }
 TEST(ReferenceStep, Table1LawWithPeriodicSidesIsBitwiseTheFastPath) {
   expect_bitwise_run(Law::Table1, Sides::Periodic);
+}
+// The lever arm R - delta/2 (docs/physics.md §2.4): set by the fast path in the batch's lanes after the
+// equal spheres' fill (step/forces.cpp, set_half_overlap_arms), by the reference in its scalar expressions.
+// The two agree bitwise, and the arm changes the run (the spins first: the difference is delta/(2R) ~ 1e-3
+// of the rotational slip, far above round-off), so neither side ignores it.
+TEST(ReferenceStep, HalfOverlapLeverArmInACylinderIsBitwiseTheFastPath) {
+  expect_bitwise_run(Law::Table1HalfOverlapArm, Sides::Cylinder);
+  System with_radius = random_packing(Law::Table1, Sides::Cylinder, 3, 7);
+  System with_half = random_packing(Law::Table1HalfOverlapArm, Sides::Cylinder, 3, 7);
+  for (int step = 0; step < 300; ++step) with_radius.step(), with_half.step();
+  double spin_change = 0;
+  for (std::size_t i = 0; i < with_half.particles().size(); ++i)
+    spin_change = std::max(spin_change, (with_half.particles().angular_velocity[i] -
+                                         with_radius.particles().angular_velocity[i]).norm());
+  EXPECT_GT(spin_change, 1e-9);  // rad/s; round-off of spins of ~10 rad/s is ~1e-14
 }
 TEST(ReferenceStep, LiggghtsLawInACylinderIsBitwiseTheFastPath) { expect_bitwise_run(Law::Liggghts, Sides::Cylinder); }
 TEST(ReferenceStep, LiggghtsLawWithPeriodicSidesIsBitwiseTheFastPath) {

@@ -98,3 +98,14 @@ std::string rolling_label(const std::string& rolling_name) {
 }
 
 }  // namespace dem
+
+namespace dem {
+
+bool half_overlap_lever_arm(const ContactModelSettings& s) {
+  if (s.lever_arm == kLeverArmRadius) return false;
+  if (s.lever_arm == kLeverArmHalfOverlap) return true;
+  throw std::invalid_argument("contact.tangential.lever_arm = '" + s.lever_arm + "': expected one of: " +
+                              kLeverArmRadius + ", " + kLeverArmHalfOverlap);
+}
+
+}  // namespace dem

@@ -37,6 +37,7 @@ void read_contact(MapReader c, ContactModelSettings& s) {
     MapReader t = c.map("tangential");
     s.tangential = t.choice("model", s.tangential, tangential_law_names());
     s.tangential_damping_ratio = t.number("damping_ratio", s.tangential_damping_ratio, non_negative(), "1");
+    s.lever_arm = t.choice("lever_arm", s.lever_arm, {kLeverArmRadius, kLeverArmHalfOverlap});
     t.finish();
   }
   {
@@ -492,6 +493,7 @@ std::string scene_to_yaml(const Scene& s) {
   contact["normal"]["restitution"] = cm.restitution;
   contact["tangential"]["model"] = tangential_law(cm.tangential).name;
   contact["tangential"]["damping_ratio"] = cm.tangential_damping_ratio;
+  contact["tangential"]["lever_arm"] = cm.lever_arm;
   contact["rolling"]["model"] = rolling_law(cm.rolling).name;
   root["contact"] = contact;
   root["check"]["impact_speed"] = s.impact_speed_m_s;

@@ -57,8 +57,8 @@ inline Vec3 masked(const Vec3& v, std::uint64_t mask) {
 template <class Law, bool Periodic, bool Floor, bool Cylinder>
 class CompiledForceModel final : public ForceModel {
  public:
-  CompiledForceModel(const Law& law, std::string name, ForceKernel kernel)
-      : law_(law), name_(std::move(name)), kernel_(kernel) {}
+  CompiledForceModel(const Law& law, std::string name, ForceKernel kernel, bool half_overlap_arm)
+      : law_(law), name_(std::move(name)), kernel_(kernel), half_overlap_arm_(half_overlap_arm) {}
   std::string name() const override { return name_; }
   ForceKernel kernel() const override { return kernel_; }
   HistoryLayout history_layout() const override { return law_.history_layout(); }
@@ -545,6 +545,7 @@ class CompiledForceModel final : public ForceModel {
         }
       }
     }
+    if (half_overlap_arm_) set_half_overlap_arms(p, partner, batch);
     evaluate_batch(law_, s.particle_particle_, history_dt(s), batch, level, record_details);
     Vec3* const force = p.force.data();
     Vec3* const torque = p.torque.data();
@@ -583,6 +584,22 @@ class CompiledForceModel final : public ForceModel {
       }
     }
     batch.count = 0;
+  }
+
+  // contact.tangential.lever_arm = radius_minus_half_overlap: the kernel takes the batch's radius_i and
+  // radius_j as the lever arms (the slip velocity's rotational part and the tangential torques), so they are
+  // written here as R - delta_n/2, with delta_n computed as the kernel's first pass computes it (reach - the
+  // square root of dist_sq: the same bits). In every lane, since equal spheres' lanes hold the radii from
+  // fill_equal_spheres, which must refill them for the next batch of R's (equal_filled = false). Off by
+  // default (R, as LAMMPS): the default path never comes here, so its bits are those before the option.
+  static void set_half_overlap_arms(const Particles& p, const std::uint32_t* partner, ContactBatch& batch) {
+    for (int l = 0; l < batch.count; ++l) {
+      const std::uint32_t i = batch.particle[l], j = partner[batch.pair[l]];
+      const double half_overlap = 0.5 * (batch.reach[l] - std::sqrt(batch.dist_sq[l]));
+      batch.radius_i[l] = p.radius[i] - half_overlap;
+      batch.radius_j[l] = p.radius[j] - half_overlap;
+    }
+    batch.equal_filled = false;
   }
 
   // Pair k's reaction on its partner j, masked to +0 for an open pair.
@@ -632,7 +649,7 @@ class CompiledForceModel final : public ForceModel {
     const double ri = p.radius[i];
     walls.overlap[l] = overlap;
     walls.dx[l] = normal.x(), walls.dy[l] = normal.y(), walls.dz[l] = normal.z();
-    walls.radius_i[l] = ri;
+    walls.radius_i[l] = half_overlap_arm_ ? ri - 0.5 * overlap : ri;  // the lever arm (set_half_overlap_arms)
     walls.radius_j[l] = 0;
     const Vec3& v = p.velocity[i];
     walls.vx[l] = v.x(), walls.vy[l] = v.y(), walls.vz[l] = v.z();
@@ -754,6 +771,7 @@ class CompiledForceModel final : public ForceModel {
   Law law_;
   std::string name_;
   ForceKernel kernel_;
+  bool half_overlap_arm_ = false;                 // contact.tangential.lever_arm (set_half_overlap_arms)
   bool advance_history_ = true;                   // this evaluation's ForcePass::advance_history
   bool record_details_ = true;                    // and its ForcePass::record_details
   std::vector<double> rolling_resistance_;        // model A, per particle: sum of mu_r F_cn of its contacts
@@ -780,21 +798,22 @@ class CompiledForceModel final : public ForceModel {
 namespace {
 
 template <class Law>
-std::unique_ptr<ForceModel> with_boundaries(const Law& law, const Container& c, const std::string& law_name,
-                                            ForceKernel kernel) {
+std::unique_ptr<ForceModel> with_boundaries(const Law& law, const ContactModelSettings& contact, const Container& c,
+                                            const std::string& law_name, ForceKernel kernel) {
+  const bool arm = half_overlap_lever_arm(contact);
   std::string walls = c.periodic() ? "periodic" : c.cylinder() ? "cylinder" : "open";
   if (c.floor) walls += "+floor";
   const std::string name = law_name + " | " + walls;
   if (c.periodic()) {
-    if (c.floor) return std::make_unique<CompiledForceModel<Law, true, true, false>>(law, name, kernel);
-    return std::make_unique<CompiledForceModel<Law, true, false, false>>(law, name, kernel);
+    if (c.floor) return std::make_unique<CompiledForceModel<Law, true, true, false>>(law, name, kernel, arm);
+    return std::make_unique<CompiledForceModel<Law, true, false, false>>(law, name, kernel, arm);
   }
   if (c.cylinder()) {
-    if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, true>>(law, name, kernel);
-    return std::make_unique<CompiledForceModel<Law, false, false, true>>(law, name, kernel);
+    if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, true>>(law, name, kernel, arm);
+    return std::make_unique<CompiledForceModel<Law, false, false, true>>(law, name, kernel, arm);
   }
-  if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, false>>(law, name, kernel);
-  return std::make_unique<CompiledForceModel<Law, false, false, false>>(law, name, kernel);
+  if (c.floor) return std::make_unique<CompiledForceModel<Law, false, true, false>>(law, name, kernel, arm);
+  return std::make_unique<CompiledForceModel<Law, false, false, false>>(law, name, kernel, arm);
 }
 
 struct CompiledCombination {
@@ -808,7 +827,7 @@ template <class Normal, class Tangential, class Rolling>
 std::unique_ptr<ForceModel> compiled_law(const SystemSettings& s, const std::string& law_name) {
   const ContactLaw<Normal, Tangential, Rolling> law{Normal::from_settings(s.contact), Tangential::from_settings(s.contact),
                                                     Rolling::from_settings(s.contact)};
-  return with_boundaries(law, s.container, law_name, ForceKernel::Compiled);
+  return with_boundaries(law, s.contact, s.container, law_name, ForceKernel::Compiled);
 }
 
 template <class Normal, class Tangential, class Rolling>
@@ -864,7 +883,7 @@ std::unique_ptr<ForceModel> make_force_model(const SystemSettings& s) {
   const std::string law_name = s.contact.normal + "+" + s.contact.tangential + "+" + rolling_label(s.contact.rolling);
   if (const CompiledCombination* k = compiled_combination(s.contact); k && !s.contact.generic_kernel)
     return k->make(s, law_name);
-  return with_boundaries(generic, s.container, law_name, ForceKernel::Generic);
+  return with_boundaries(generic, s.contact, s.container, law_name, ForceKernel::Generic);
 }
 
 }  // namespace dem

@@ -14,11 +14,11 @@ namespace {
 
 // The contact of particle i with j (or a wall, j_radius = 0 and infinite mass): the law's inputs in the
 // fast path's expressions (step/contact_batch.hpp: same operations, so the same bits), its output and its
-// history, updated in place.
+// history, updated in place. arm_i and arm_j are the lever arms (contact.tangential.lever_arm: R or R - delta/2).
 template <class Law>
 ContactOutput evaluate(const Law& law, const PairCoefficients& c, const Particles& p, std::size_t i, const Vec3& normal,
                        double overlap, const Vec3* j_velocity, const Vec3* j_omega, double rj, double mj, double ij,
-                       double dt, ContactHistory& history) {
+                       double dt, ContactHistory& history, double arm_i, double arm_j) {
   const double ri = p.radius[i];
   ContactInput in;
   in.overlap_m = overlap;
@@ -26,10 +26,10 @@ ContactOutput evaluate(const Law& law, const PairCoefficients& c, const Particle
   in.omega_i = p.angular_velocity[i];
   if (j_velocity) {  // a pair: relative velocity of i's surface with respect to j's (docs/physics.md §2.1)
     in.omega_j = *j_omega;
-    in.slip_velocity = (p.velocity[i] - *j_velocity) + (ri * in.omega_i + rj * in.omega_j).cross(normal);
+    in.slip_velocity = (p.velocity[i] - *j_velocity) + (arm_i * in.omega_i + arm_j * in.omega_j).cross(normal);
     in.radius_eff_m = ri * rj / (ri + rj);
   } else {  // a wall: the j side at rest with infinite radius, mass and inertia (§2.6)
-    in.slip_velocity = p.velocity[i] + (ri * in.omega_i).cross(normal);
+    in.slip_velocity = p.velocity[i] + (arm_i * in.omega_i).cross(normal);
     in.radius_eff_m = ri;
   }
   in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
@@ -49,6 +49,9 @@ void step_with(const Law& law, ReferenceState& state, const SystemSettings& s) {
   const PairCoefficients pair = mix(s.particle_material, s.particle_material, s.particle_material);
   const PairCoefficients wall = mix(s.particle_material, s.wall_material, s.wall_material);
   const double infinite = std::numeric_limits<double>::infinity();
+  const bool half_arm = half_overlap_lever_arm(s.contact);
+  // The lever arm of a contact of sphere i (docs/physics.md §2.4), as the fast path's (step/forces.cpp).
+  const auto arm = [&](std::size_t i, double overlap) { return half_arm ? p.radius[i] - 0.5 * overlap : p.radius[i]; };
 
   // 1. First half kick with the last forces, then the drift (§12).
   for (std::size_t i = 0; i < n; ++i) {
@@ -74,15 +77,17 @@ void step_with(const Law& law, ReferenceState& state, const SystemSettings& s) {
       const auto key = std::make_pair(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
       const auto old = state.pair_history.find(key);
       ContactHistory h = old == state.pair_history.end() ? ContactHistory{} : old->second;
-      const ContactOutput o = evaluate(law, pair, p, i, d / dist, reach - dist, &p.velocity[j],
-                                       &p.angular_velocity[j], p.radius[j], p.mass[j], p.inertia[j], dt, h);
+      const double overlap = reach - dist;
+      const double arm_i = arm(i, overlap), arm_j = arm(j, overlap);
+      const ContactOutput o = evaluate(law, pair, p, i, d / dist, overlap, &p.velocity[j], &p.angular_velocity[j],
+                                       p.radius[j], p.mass[j], p.inertia[j], dt, h, arm_i, arm_j);
       history[key] = h;
       const Vec3 force_on_i = o.normal_force + o.tangential_force;
-      const Vec3 arm = (d / dist).cross(o.tangential_force);  // n x F_t, lever arms R_i n and R_j n
+      const Vec3 n_cross_ft = (d / dist).cross(o.tangential_force);  // n x F_t, lever arms arm_i n and arm_j n
       p.force[i] += force_on_i;
-      p.torque[i] += p.radius[i] * arm + o.rolling_torque_i;
+      p.torque[i] += arm_i * n_cross_ft + o.rolling_torque_i;
       p.force[j] -= force_on_i;
-      p.torque[j] += p.radius[j] * arm + o.rolling_torque_j;
+      p.torque[j] += arm_j * n_cross_ft + o.rolling_torque_j;
       rolling_resistance[i] += o.rolling_resistance_Nm;
       rolling_resistance[j] += o.rolling_resistance_Nm;
     }
@@ -94,9 +99,11 @@ void step_with(const Law& law, ReferenceState& state, const SystemSettings& s) {
       h = ContactHistory{};
       return;
     }
-    const ContactOutput o = evaluate(law, wall, p, i, normal, overlap, nullptr, nullptr, 0, infinite, infinite, dt, h);
+    const double arm_i = arm(i, overlap);
+    const ContactOutput o =
+        evaluate(law, wall, p, i, normal, overlap, nullptr, nullptr, 0, infinite, infinite, dt, h, arm_i, 0);
     p.force[i] += o.normal_force + o.tangential_force;
-    p.torque[i] += p.radius[i] * normal.cross(o.tangential_force) + o.rolling_torque_i;
+    p.torque[i] += arm_i * normal.cross(o.tangential_force) + o.rolling_torque_i;
     rolling_resistance[i] += o.rolling_resistance_Nm;
   };
   for (std::size_t i = 0; i < n; ++i) {
