@@ -6,7 +6,8 @@
 //    LIGGGHTS-style linear spring projects without rescale and shrinks by the known cos^n (§2.8, difference
 //    4); a twist about the normal is not followed by either (stated in §2.4). And at the system level, the
 //    slip of a rigidly rotating pair: the lever arms R_i (not the contact radius R_i - delta/2) leave a
-//    slip delta_n Omega x n, which loads the spring by delta_n per radian of rotation (§2.4).
+//    slip delta_n Omega x n, which loads the spring by delta_n per radian of rotation (§2.4); with
+//    contact.tangential.lever_arm = radius_minus_half_overlap the slip is 0 and the spring is kept.
 //  * A packing stepped with a list rebuilt every step (a skin of 1 nm) and with the default skin: the same
 //    trajectory bit for bit, in 4 sweep blocks (the last 100 steps on 2 threads), histories carried over
 //    1500 rebuilds.

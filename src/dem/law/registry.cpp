@@ -97,10 +97,6 @@ std::string rolling_label(const std::string& rolling_name) {
   return rolling_name == NoRolling::kName ? "no_rolling" : "rolling_" + rolling_name;
 }
 
-}  // namespace dem
-
-namespace dem {
-
 bool half_overlap_lever_arm(const ContactModelSettings& s) {
   if (s.lever_arm == kLeverArmRadius) return false;
   if (s.lever_arm == kLeverArmHalfOverlap) return true;
