@@ -97,4 +97,11 @@ std::string rolling_label(const std::string& rolling_name) {
   return rolling_name == NoRolling::kName ? "no_rolling" : "rolling_" + rolling_name;
 }
 
+bool half_overlap_lever_arm(const ContactModelSettings& s) {
+  if (s.lever_arm == kLeverArmRadius) return false;
+  if (s.lever_arm == kLeverArmHalfOverlap) return true;
+  throw std::invalid_argument("contact.tangential.lever_arm = '" + s.lever_arm + "': expected one of: " +
+                              kLeverArmRadius + ", " + kLeverArmHalfOverlap);
+}
+
 }  // namespace dem
