@@ -427,6 +427,26 @@ output: {sample_interval: 0.001}
   EXPECT_EQ(b.feeding.settle.max_time_s, 0.1);
 }
 
+// contact.tangential.lever_arm came after runs had been stored: a default scene's resolved YAML leaves it out, so
+// that resuming a run (or its checkpoint) written before the key is not refused as a changed scene ("(absent) ->
+// radius") and the pipeline's --restart-if-changed does not rerun it; the other value is written and read back.
+TEST(Scene, DefaultLeverArmIsLeftOutOfTheResolvedSceneAndTheOtherRoundTrips) {
+  const std::string base = R"(
+container: {side: cylinder, diameter: 0.04}
+particles: {list: [{position: [0, 0, 0.01]}]}
+feeding: {particles: 10, batches: 2}
+)";
+  const std::string plain = scene_to_yaml(parse(base));
+  EXPECT_EQ(plain.find("lever_arm"), std::string::npos) << plain;
+  EXPECT_TRUE(scene_changes(plain, scene_to_yaml(parse(base + "contact: {tangential: {lever_arm: radius}}\n"))).empty());
+  const std::string half = scene_to_yaml(parse(base + "contact: {tangential: {lever_arm: radius_minus_half_overlap}}\n"));
+  EXPECT_NE(half.find("lever_arm: radius_minus_half_overlap"), std::string::npos) << half;
+  EXPECT_EQ(parse_scene(YAML::Load(half)).system.contact.lever_arm, kLeverArmHalfOverlap);
+  const std::vector<SceneChange> c = scene_changes(plain, half);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].key, "contact.tangential.lever_arm");
+}
+
 // What a resume compares (protocol/feeding.cpp): the changed keys of two resolved scenes, in the scene's order,
 // each with both values in their shortest form; a key only one has is "(absent)" in the other.
 TEST(Scene, ChangesNameEachDifferingKeyWithBothValues) {
@@ -618,6 +638,12 @@ TEST(Scene, DocumentedDefaultsAreTheReadersDefaults) {
   for (const DocRow& row : scene_doc_rows()) {
     std::smatch m;
     for (const std::string& path : row.paths) {
+      if (path == "contact.tangential.lever_arm") {  // the one key a default scene does not write (see above)
+        ASSERT_TRUE(std::regex_match(row.default_cell, m, literal)) << path;
+        EXPECT_EQ(parse("{}").system.contact.lever_arm, m[1].str()) << path << ": docs/scene.md says " << row.default_cell;
+        ++checked;
+        continue;
+      }
       const std::optional<std::string> base = base_without(path);
       if (!std::regex_match(row.default_cell, m, literal)) continue;  // *required*, absent, the particle material
       ASSERT_TRUE(base) << path << " has a documented default but is in no resolved scene";

@@ -493,7 +493,11 @@ std::string scene_to_yaml(const Scene& s) {
   contact["normal"]["restitution"] = cm.restitution;
   contact["tangential"]["model"] = tangential_law(cm.tangential).name;
   contact["tangential"]["damping_ratio"] = cm.tangential_damping_ratio;
-  contact["tangential"]["lever_arm"] = cm.lever_arm;
+  // Written only when it is not the default: every run before the key existed used the radius, so an absent key
+  // reads as "radius" exactly, and a default run's resolved scene stays what an older dem wrote (a resume of a
+  // finished or checkpointed run of the older dem is not refused as a changed scene, and the pipeline's
+  // --restart-if-changed does not rerun it).
+  if (cm.lever_arm != kLeverArmRadius) contact["tangential"]["lever_arm"] = cm.lever_arm;
   contact["rolling"]["model"] = rolling_law(cm.rolling).name;
   root["contact"] = contact;
   root["check"]["impact_speed"] = s.impact_speed_m_s;

@@ -113,7 +113,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 // as warnings): an output.sample_interval below time.step (a snapshot every step), a soft material for
 // check.impact_speed, a settling window that no batch can span before feeding.settle.max_time.
 std::vector<std::string> scene_warnings(const Scene& scene);
-// The resolved scene as YAML (every key, defaults filled in): parse_scene(scene_to_yaml(s)) reproduces s.
+// The resolved scene as YAML (every key, defaults filled in; contact.tangential.lever_arm only where it is not
+// the default "radius", which is what every older dem's runs used): parse_scene(scene_to_yaml(s)) reproduces s.
 std::string scene_to_yaml(const Scene& scene);
 
 // One key in which two resolved scenes (scene_to_yaml texts) differ: its dotted path (list elements by index,
