@@ -19,6 +19,7 @@ cases = trade["cases"]
 knobs = [k for k in dict.fromkeys(c["knob"] for c in cases.values()) if k != "reference"]
 color = {k: COLORS[i % len(COLORS)] for i, k in enumerate(knobs)}
 markers = "osD^v<>pPX*h"
+CUT_BAR = r"$\uparrow$"  # the end of an error bar cut at the axis' top (not the triangle of a point above it)
 marker = {k: markers[i % len(markers)] for i, k in enumerate(knobs)}
 labels = trade["knob_labels"]
 
@@ -41,6 +42,7 @@ fig, axes = plt.subplots(nrows, ncols, figsize=(10, 3.1 * nrows), squeeze=False)
 judged = trade.get("judged_outputs", [o["key"] for o in outputs])
 first_judged = None  # whose marks (band, reference, front) the legend shows
 annotations_to_separate = []  # per panel, moved apart once the axes are final (below)
+clipped_bars = False  # an interval that runs past the top of its panel's axis (the legend then says so)
 for ax, out in zip(axes.flat, outputs):
     key = out["key"]
     if key not in judged:
@@ -77,6 +79,9 @@ for ax, out in zip(axes.flat, outputs):
         if o.get("upper") is not None and o["error"] <= top:  # the error's 95 % interval (none: not judged)
             ax.plot([x, x], [min(o["lower"], top), min(o["upper"], top)], color=color[c["knob"]], lw=0.7,
                     alpha=0.6, zorder=3)
+            if o["upper"] > top:  # cut at the axis' top: an arrow there says that the interval goes on above
+                ax.plot(x, top, marker=CUT_BAR, ls="", color=color[c["knob"]], ms=7, zorder=3, gid="cut bar")
+                clipped_bars = True
         ax.plot(x, y, marker[c["knob"]] if o["error"] <= top else "^", color=color[c["knob"]], ms=5, zorder=4,
                 mfc=color[c["knob"]] if o["verdict"] == "safe" else "none" if o["verdict"] == "not safe" else "white",
                 alpha=1.0 if o["verdict"] in ("safe", "not safe") else 0.55)
@@ -129,6 +134,9 @@ handles += [plt.Line2D([], [], color="0.4", marker="o", mfc="none", ls="", label
                        label="pale: not resolved (interval reaches the threshold)\nor not judged (repeats)"),
             plt.Line2D([], [], color="0.4", lw=0.7, label="bar: the error's 95 % interval"),
             plt.Line2D([], [], color="0.4", marker="^", ls="", label="above the axis")]
+if clipped_bars:  # a bar cut at the axis' top read as an interval that ends there
+    handles.append(plt.Line2D([], [], color="0.4", marker=CUT_BAR, ms=7, ls="",
+                              label="bar's end: the interval goes on above the axis"))
 unstable = [label(c) for c in cases.values() if c["status"] != "ok"]
 if unstable:
     handles.append(plt.Line2D([], [], color="tab:red", marker="x", ls="", mew=2,

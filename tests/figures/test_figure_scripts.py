@@ -204,24 +204,52 @@ class PackingCut(unittest.TestCase):
 
 class Trade(unittest.TestCase):
     """The trade figure: a case that ran but has no error on an output (trade_table.py's verdict n/a: a mean that
-    is not finite, or fewer than two values) is named in that output's panel."""
+    is not finite, or fewer than two values) is named in that output's panel; an error bar that runs past the top
+    of the axis ends in a mark, which the legend explains."""
 
-    def test_case_without_error_is_named(self):
-        def case(knob, v, error, verdict):
-            return {"knob": knob, "value": v, "kind": "run", "particle_steps": 2e9, "status": "ok",
-                    "outputs": {"sat": {"error": error, "lower": None, "upper": None, "verdict": verdict}}}
+    @staticmethod
+    def case(knob, v, error, verdict, lower=None, upper=None):
+        return {"knob": knob, "value": v, "kind": "run", "particle_steps": 2e9, "status": "ok",
+                "outputs": {"sat": {"error": error, "lower": lower, "upper": upper, "verdict": verdict}}}
+
+    def draw(self, cases):
         trade = {"safe_sigma": 1.5, "reference_particle_steps": 4e9, "judged_outputs": ["sat"], "unresolved": {},
                  "outputs": [{"key": "sat", "label": "saturation stress"}],
                  "knob_labels": {"reference": "ref", "fill_height_d": "H", "batches": "batches"},
-                 "cases": {"ref": case("reference", 0, 0.0, "safe"), "h10": case("fill_height_d", 10, None, "n/a"),
-                           "b5": case("batches", 5, 0.4, "not resolved")}}
+                 "cases": {"ref": self.case("reference", 0, 0.0, "safe"), **cases}}
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "trade.json")
             with open(path, "w") as f:
                 json.dump(trade, f)
-            fig = run_figure("fig_trade.py", {"trade": path}, {}, tmp)
+            return run_figure("fig_trade.py", {"trade": path}, {}, tmp)
+
+    def test_case_without_error_is_named(self):
+        fig = self.draw({"h10": self.case("fill_height_d", 10, None, "n/a"),
+                         "b5": self.case("batches", 5, 0.4, "not resolved")})
         notes = [t.get_text() for t in fig.axes[0].texts if "no error" in t.get_text()]
         self.assertEqual(notes, ["no error (no finite mean, or one value):\nH=10"])
+
+    def test_bar_past_the_axis_is_marked(self):
+        # H=10: error 2 inside the axis, its interval up to 40 (a case of few repeats), far above any axis that
+        # shows the threshold 1.5; b5's interval (0.1-0.9) ends inside the axis and gets no mark.
+        fig = self.draw({"h10": self.case("fill_height_d", 10, 2.0, "not resolved", lower=0.5, upper=40.0),
+                         "b5": self.case("batches", 5, 0.4, "safe", lower=0.1, upper=0.9)})
+        ax = fig.axes[0]
+        self.assertLess(ax.get_ylim()[1], 40.0)  # the bar is cut: the test is about its mark
+        bars = [l for l in ax.get_lines() if len(l.get_xdata()) == 2 and l.get_xdata()[0] == l.get_xdata()[1]]
+        self.assertEqual(len(bars), 2)
+        cut = max(bars, key=lambda l: max(l.get_ydata()))
+        arrows = [l for l in ax.get_lines() if l.get_gid() == "cut bar"]
+        self.assertEqual(len(arrows), 1, "one mark, on the one bar cut at the top")
+        self.assertEqual(arrows[0].get_xdata()[0], cut.get_xdata()[0])
+        self.assertEqual(arrows[0].get_ydata()[0], max(cut.get_ydata()))  # at the bar's cut end
+        self.assertEqual(arrows[0].get_marker(), fig.axes[1].get_legend().legendHandles[-1].get_marker())
+        self.assertLessEqual(max(cut.get_ydata()), ax.get_ylim()[1])
+        labels = [t.get_text() for t in fig.axes[1].get_legend().get_texts()]
+        self.assertEqual(labels[-1], "bar's end: the interval goes on above the axis")
+        # without a cut bar, no legend entry for one
+        fig = self.draw({"b5": self.case("batches", 5, 0.4, "safe", lower=0.1, upper=0.9)})
+        self.assertFalse([t.get_text() for t in fig.axes[1].get_legend().get_texts() if "bar's end" in t.get_text()])
 
 
 class BottomSeries(unittest.TestCase):
