@@ -34,6 +34,11 @@ fig, axes = plt.subplots(2, 3, figsize=(7.0, 4.9), sharex=True, sharey=True)
 drawn_k = []  # every ratio drawn (points, band edges, curves): the shared k axis covers them all
 for row, cases, title in zip(axes, series, row_titles):
     unresolved = {ratio: [] for ratio in ratios}  # the cases drawn without k(s), named in their panel
+    # Slabs without a ratio (an empty slab: no stress to divide by, NaN in the run file) are counted per case and
+    # panel: one left out of the curve was otherwise a gap nobody was told about. "empty" has no ratio in any
+    # repeat (no point); "partial" has one in some repeats only (a point of fewer repeats, no band there).
+    empty = {ratio: [] for ratio in ratios}
+    partial = {ratio: [] for ratio in ratios}
     for k, case in enumerate(cases):
         runs = [read_run(p, q) for p, q in zip(case["runs"], case["profiles"])]
         result = read_json(case["fit"])
@@ -49,6 +54,10 @@ for row, cases, title in zip(axes, series, row_titles):
         for ax, ratio in zip(row, ratios):
             kv, kv_sd = mean_sd([r["profile"]["branch"][ratio] for r in runs])
             keep = (depth > 0) & np.isfinite(kv)
+            if ((depth > 0) & ~keep).any():
+                empty[ratio].append((case, int(((depth > 0) & ~keep).sum())))
+            if len(runs) > 1 and (keep & ~np.isfinite(kv_sd)).any():
+                partial[ratio].append((case, int((keep & ~np.isfinite(kv_sd)).sum())))
             ax.plot(depth[keep & ~floor_layer] / d, kv[keep & ~floor_layer], "o", ms=2.5, color=color,
                     label=case_label(case))
             ax.plot(depth[keep & floor_layer] / d, kv[keep & floor_layer], "o", ms=2.5, mfc="none", color=color)
@@ -65,10 +74,15 @@ for row, cases, title in zip(axes, series, row_titles):
             else:
                 unresolved[ratio].append(case)
     for ax, ratio in zip(row, ratios):
+        notes = []
         if unresolved[ratio]:  # a missing curve is said, not left to be taken for an oversight
-            ax.annotate("no $k(s)$ (decay not resolved):\n" + "\n".join(case_label(c) for c in unresolved[ratio]),
-                        xy=(0.02, 0.03), xycoords="axes fraction", ha="left", va="bottom", fontsize=5.5,
-                        color="0.3")  # lower left: the ratios fall with depth, the small ones lie at the right
+            notes.append("no $k(s)$ (decay not resolved):\n" + "\n".join(case_label(c) for c in unresolved[ratio]))
+        for counted, what in ((empty, "no $k$ (empty)"), (partial, "$k$ of fewer repeats, no band")):
+            if counted[ratio]:
+                notes.append(f"slabs with {what}:\n" + "\n".join(f"{case_label(c)}: {n}" for c, n in counted[ratio]))
+        if notes:  # lower left: the ratios fall with depth, the small ones lie at the right
+            ax.annotate("\n".join(notes), xy=(0.02, 0.03), xycoords="axes fraction", ha="left", va="bottom",
+                        fontsize=5.5, color="0.3")
     row[0].annotate(title, xy=(0.02, 0.97), xycoords="axes fraction", va="top", fontsize=7.5,
                     bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.7", alpha=0.9))
 for ax, ratio in zip(axes[0], ratios):

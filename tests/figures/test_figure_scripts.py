@@ -94,10 +94,12 @@ def figure_case(name, diameter_d, friction, runs, fit, base=False):
 class StressRatio(unittest.TestCase):
     """Fig. 6: the shared k axis covers every ratio drawn; a case drawn without k(s) is named in its panel."""
 
-    def draw(self, k_wall, status):
+    def draw(self, k_wall, status, k_wall_second=None):
+        """Two repeats, k_wall of the second repeat k_wall_second (default: the first's)."""
         depth = D * np.array([1.5, 4.5, 7.5, 10.5, 13.5, 16.5])
-        profile = {"depth_m": depth, "z_bottom_m": 18 * D - depth - 1.5 * D, "k_mean": np.full(6, 0.8),
-                   "k_rr": np.full(6, 0.9), "k_wall": np.asarray(k_wall, dtype=float)}
+        profiles = [{"depth_m": depth, "z_bottom_m": 18 * D - depth - 1.5 * D, "k_mean": np.full(6, 0.8),
+                     "k_rr": np.full(6, 0.9), "k_wall": np.asarray(k, dtype=float)}
+                    for k in (k_wall, k_wall if k_wall_second is None else k_wall_second)]
         resolved = {"status": status, "k_inf": estimate(0.7, 0.01), "k_0": estimate(1.0, 0.02),
                     "decay_length_m": estimate(5 * D, 0.1 * D)}
         with tempfile.TemporaryDirectory() as tmp:
@@ -105,8 +107,8 @@ class StressRatio(unittest.TestCase):
             with open(fit, "w") as f:
                 json.dump({"summary": {"stress_ratio": {k: resolved for k in ("k_mean", "k_rr", "k_wall")}},
                            "settings": {"min_profile_depth_m": 0.0}}, f)
-            cases = [figure_case("D6", 6, 0.3, [write_run(os.path.join(tmp, f"r{i}.h5"), profile) for i in (1, 2)],
-                                 fit, base=True)]
+            cases = [figure_case("D6", 6, 0.3, [write_run(os.path.join(tmp, f"r{i}.h5"), p)
+                                                for i, p in enumerate(profiles)], fit, base=True)]
             return run_figure("fig6_stress_ratio.py", {}, {"diameter_series": cases, "friction_series": cases}, tmp)
 
     def test_ratios_outside_the_usual_range_are_on_the_axis(self):
@@ -124,6 +126,20 @@ class StressRatio(unittest.TestCase):
         notes = [t.get_text() for ax in fig.axes for t in ax.texts if "not resolved" in t.get_text()]
         self.assertEqual(len(notes), 6, notes)  # each of the six panels draws the case without its curve
         self.assertIn(r"$D = 6\,d$", notes[0])
+
+    def test_slabs_without_a_ratio_are_counted(self):
+        # k_wall of slabs 2 and 5 is NaN (an empty slab) in both repeats, that of slab 4 in the second only: the
+        # two k_wall panels count two slabs without a point and one of fewer repeats; k_mean and k_rr, finite
+        # everywhere, say nothing.
+        nan = float("nan")
+        fig = self.draw([1.2, nan, 1.0, 0.9, nan, 0.8], "resolved", [1.2, nan, 1.0, nan, nan, 0.8])
+        notes = [[t.get_text() for t in ax.texts if "slabs" in t.get_text()] for ax in fig.axes]
+        for row in (0, 1):
+            self.assertEqual(notes[3 * row], [])
+            self.assertEqual(notes[3 * row + 1], [])
+            self.assertEqual(len(notes[3 * row + 2]), 1, notes)
+            self.assertRegex(notes[3 * row + 2][0], r"^slabs with no \$k\$ \(empty\):\n\$D = 6\\,d\$[^\n]*: 2\n"
+                                                    r"slabs with \$k\$ of fewer repeats, no band:\n\$D = 6\\,d\$[^\n]*: 1$")
 
 
 class Contacts(unittest.TestCase):
