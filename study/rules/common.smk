@@ -1,5 +1,6 @@
 # Configuration, its validation, and the table of cases of the chosen profile. No physics here: a case is
 # a base scene plus overrides; the numbers come from study/config.yaml.
+import importlib.util
 import json
 import math
 import os
@@ -9,28 +10,15 @@ import subprocess
 import yaml
 from snakemake.utils import validate
 
-
-def number_like_strings(node, path=""):
-    """Values that YAML read as text though they look like numbers (PyYAML reads YAML 1.1: 1e0 or 1.0e7, without
-    a dot or without an exponent sign, are strings), as (key path, text, the number in the form YAML 1.1 reads)."""
-    if isinstance(node, dict):
-        for key, value in node.items():
-            yield from number_like_strings(value, f"{path}.{key}" if path else str(key))
-    elif isinstance(node, list):
-        for i, value in enumerate(node):
-            yield from number_like_strings(value, f"{path}[{i}]")
-    elif isinstance(node, str):
-        try:
-            if not math.isfinite(float(node)):
-                return
-        except ValueError:
-            return
-        mantissa, _, exponent = node.lower().partition("e")
-        if "." not in mantissa:
-            mantissa += ".0"
-        if exponent and exponent[0] not in "+-":
-            exponent = "+" + exponent
-        yield path, node, mantissa + (f"e{exponent}" if exponent else "")
+# The modules the scripts import (sys.path.insert(0, scriptdir)): inputs of every rule whose script imports
+# them, so that an edit of the number formatter or of the settling text reruns what they wrote. Snakemake
+# tracks a rule's own script (the code trigger) but not what that script imports.
+TEXNUMBERS = "study/scripts/texnumbers.py"
+SETTLING_TEXT = "study/scripts/settling_text.py"
+SLAB_RULES = "study/scripts/slab_rules.py"
+# The words of the configuration check (below), read here while the workflow is parsed and by no rule: the input
+# of none, so that an edit of a message reruns nothing (tests/pipeline/dependencies.sh, unread).
+CONFIG_PROBLEMS = "study/scripts/config_problems.py"
 
 
 if "slab_heights_d" in config:
@@ -38,90 +26,17 @@ if "slab_heights_d" in config:
         f"study/config.yaml: slab_heights_d ({config['slab_heights_d']}) is no longer read; expected slab_height_d, "
         "one number in d (the runs measure their profiles at it, and the fits read those; "
         "the trade's slab_height_d knob compares other heights without new runs)")
-def shown(value):
-    """A configuration value as the YAML file spells it: 6, 0.3, [6, 8], 'text'."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return f"{value:g}"
-    if isinstance(value, list):
-        return "[" + ", ".join(shown(v) for v in value) + "]"
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{k}: {shown(v)}" for k, v in value.items()) + "}"
-    return repr(value) if isinstance(value, str) else str(value)
 
-
-def key_path(parts):
-    """profiles.ci.diameters_d[0] from jsonschema's path ('profiles', 'ci', 'diameters_d', 0)."""
-    text = ""
-    for part in parts:
-        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
-    return text
-
-
-SCHEMA_TYPES = {"number": "a number", "integer": "an integer", "string": "a string", "array": "a list",
-                "object": "a mapping", "boolean": "true or false"}
-
-
-def schema_problem(error):
-    """One line for one way the configuration breaks study/config.schema.yaml (a jsonschema ValidationError): the
-    key path, the value and what the schema expects, in the schema's own numbers, then the rule's description
-    where the schema gives one. jsonschema's own message ("[6] is too short", "Failed validating 'minItems' in
-    schema[...]") named neither the key in the file's terms nor what was expected."""
-    path, rule, value = list(error.absolute_path), error.validator_value, error.instance
-    where = key_path(path) or "the configuration"
-    kind = error.validator
-    if kind == "type":
-        expected = " or ".join(SCHEMA_TYPES.get(t, t) for t in ([rule] if isinstance(rule, str) else rule))
-        text = f"{where} is {shown(value)}; expected {expected}"
-        for _, number_text, fixed in number_like_strings(value):
-            text = (f"{where}: YAML reads {number_text} as a string, not a number"
-                    + (" (with an exponent, YAML 1.1 needs a dot and a signed exponent)" if "e" in number_text.lower() else "")
-                    + f": write {fixed}")
-    elif kind == "required":
-        missing = [k for k in rule if k not in value]
-        text = "; ".join(f"{key_path(path + [k])} is missing; expected it (a required key)" for k in missing)
-    elif kind == "additionalProperties":
-        known = sorted(error.schema.get("properties", {}))
-        extra = [k for k in value if k not in known]
-        text = "; ".join(f"{key_path(path + [k])} is not a key of the configuration; expected one of "
-                         f"{', '.join(known)}" for k in extra)
-    elif kind in ("minItems", "maxItems"):
-        text = (f"{where} is {shown(value)}, {len(value)} entr{'y' if len(value) == 1 else 'ies'}; expected at "
-                f"{'least' if kind == 'minItems' else 'most'} {rule}")
-    elif kind in ("minProperties", "maxProperties"):
-        text = (f"{where} has {len(value)} entr{'y' if len(value) == 1 else 'ies'}; expected at "
-                f"{'least' if kind == 'minProperties' else 'most'} {rule}")
-    elif kind == "uniqueItems":
-        repeated = sorted({shown(v) for i, v in enumerate(value) if v in value[:i]})
-        text = f"{where} is {shown(value)}, which lists {', '.join(repeated)} more than once; expected each once"
-    elif kind in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
-        bound = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "above",
-                 "exclusiveMaximum": "below"}[kind]
-        text = f"{where} is {shown(value)}; expected a value {bound} {shown(rule)}"
-    elif kind == "enum":
-        text = f"{where} is {shown(value)}; expected one of {', '.join(shown(v) for v in rule)}"
-    else:  # a keyword the schema does not use today: jsonschema's own words, with the key path
-        text = f"{where}: {error.message}"
-    description = error.schema.get("description") if isinstance(error.schema, dict) else None
-    if description and kind not in ("required", "additionalProperties"):
-        text += f" ({description})"
-    return f"study/config.yaml: {text}"
-
-
-def schema_problems(config, schema_path):
-    """Every problem of the configuration against the schema (the source of its rules), one line each, in the
-    order of their key paths."""
-    import jsonschema
-    with open(schema_path) as f:
-        schema = yaml.safe_load(f)
-    errors = jsonschema.validators.validator_for(schema)(schema).iter_errors(config)
-    return [schema_problem(e) for e in sorted(errors, key=lambda e: (key_path(e.absolute_path), e.validator))]
-
-
-# Beside this file, as validate() finds it (workflow.basedir is the main Snakefile's folder, which a workflow that
-# includes the Snakefile from elsewhere moves).
-problems = schema_problems(config, workflow.current_basedir.join("../config.schema.yaml").get_path_or_uri())
+# The schema and CONFIG_PROBLEMS are found beside this file, as validate() finds the schema (workflow.basedir is the
+# main Snakefile's folder, which a workflow that includes the Snakefile from elsewhere moves). The module is loaded
+# by its path, not by putting study/scripts on Snakemake's sys.path (where its other scripts' names would be).
+_spec = importlib.util.spec_from_file_location(
+    "config_problems",
+    workflow.current_basedir.join(f"../scripts/{os.path.basename(CONFIG_PROBLEMS)}").get_path_or_uri())
+config_problems = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(config_problems)
+problems = config_problems.schema_problems(
+    config, workflow.current_basedir.join("../config.schema.yaml").get_path_or_uri())
 if problems:
     raise ValueError("\n".join(problems))
 validate(config, schema="../config.schema.yaml")  # what it adds is the schema's defaults
@@ -142,12 +57,6 @@ DEM = f"{BUILD}/src/app/dem"
 FIT = f"{BUILD}/src/fit/janssen-fit"
 OUT = f"{config.get('results_dir', 'results')}/{PROFILE}"
 SCENES = {"cylinder": "study/scenes/cylinder.yaml", "periodic": "study/scenes/periodic.yaml"}
-# The modules the scripts import (sys.path.insert(0, scriptdir)): inputs of every rule whose script imports
-# them, so that an edit of the number formatter or of the settling text reruns what they wrote. Snakemake
-# tracks a rule's own script (the code trigger) but not what that script imports.
-TEXNUMBERS = "study/scripts/texnumbers.py"
-SETTLING_TEXT = "study/scripts/settling_text.py"
-SLAB_RULES = "study/scripts/slab_rules.py"
 
 # d is the pipeline's unit of length (D, the box, the fill and slab heights are given in d) but the spheres are
 # the scenes': the two must be one d, or "D = 8 d" is another ratio. Refused rather than passed to the runs as

@@ -56,6 +56,10 @@ set_tests_properties(pipeline_number_format PROPERTIES LABELS pipeline)
 # The records' run tables: only the runs the configuration made (manifest.json), unfinished runs refused.
 add_test(NAME pipeline_export_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_export_runs.py -v)
 set_tests_properties(pipeline_export_runs PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}")
+# The configuration check's messages (study/scripts/config_problems.py), a missing required key among them (which
+# bad_config.sh cannot make: a --config merge adds or changes keys, never removes one).
+add_test(NAME pipeline_config_problems COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_config_problems.py -v)
+set_tests_properties(pipeline_config_problems PROPERTIES LABELS pipeline)
 # The paper's slab rules (study/scripts/slab_rules.py): deep k_wall leaves out the floor layer as janssen-fit does.
 add_test(NAME pipeline_slab_rules COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_slab_rules.py -v)
 set_tests_properties(pipeline_slab_rules PROPERTIES LABELS pipeline)

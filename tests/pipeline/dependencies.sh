@@ -76,5 +76,7 @@ expect src/h5/h5file.cpp build_dem build_fit simulate profile trade_simulate tra
 # The study's configuration reaches the rules as params (changed values rerun what they feed, by the params
 # trigger), so the file itself is no rule's input: a comment or another profile's key reruns nothing.
 unread study/config.yaml
+# The configuration check's messages are read when the workflow is parsed, by no rule.
+unread study/scripts/config_problems.py
 [ $fail -eq 0 ] && echo "dependencies: each probed source reruns exactly the jobs that read it, and those after them"
 exit $fail

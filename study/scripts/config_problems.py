@@ -1,0 +1,111 @@
+"""The messages of the study's configuration check: every way study/config.yaml breaks study/config.schema.yaml
+(the source of the rules: this module only words them), one line each, naming the key path, the value and what
+the schema expects. Read by study/rules/common.smk when the workflow is parsed (not by a rule: an edit of it
+reruns nothing); importable without Snakemake (tests/pipeline/test_config_problems.py)."""
+import math
+
+import yaml
+
+
+def number_like_strings(node, path=""):
+    """Values that YAML read as text though they look like numbers (PyYAML reads YAML 1.1: 1e0 or 1.0e7, without
+    a dot or without an exponent sign, are strings), as (key path, text, the number in the form YAML 1.1 reads)."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from number_like_strings(value, f"{path}.{key}" if path else str(key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            yield from number_like_strings(value, f"{path}[{i}]")
+    elif isinstance(node, str):
+        try:
+            if not math.isfinite(float(node)):
+                return
+        except ValueError:
+            return
+        mantissa, _, exponent = node.lower().partition("e")
+        if "." not in mantissa:
+            mantissa += ".0"
+        if exponent and exponent[0] not in "+-":
+            exponent = "+" + exponent
+        yield path, node, mantissa + (f"e{exponent}" if exponent else "")
+
+
+def shown(value):
+    """A configuration value as the YAML file spells it: 6, 0.3, [6, 8], 'text'."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, list):
+        return "[" + ", ".join(shown(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {shown(v)}" for k, v in value.items()) + "}"
+    return repr(value) if isinstance(value, str) else str(value)
+
+
+def key_path(parts):
+    """profiles.ci.diameters_d[0] from jsonschema's path ('profiles', 'ci', 'diameters_d', 0)."""
+    text = ""
+    for part in parts:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text
+
+
+SCHEMA_TYPES = {"number": "a number", "integer": "an integer", "string": "a string", "array": "a list",
+                "object": "a mapping", "boolean": "true or false"}
+
+
+def schema_problem(error):
+    """One line for one way the configuration breaks study/config.schema.yaml (a jsonschema ValidationError): the
+    key path, the value and what the schema expects, in the schema's own numbers, then the rule's description
+    where the schema gives one. jsonschema's own message ("[6] is too short", "Failed validating 'minItems' in
+    schema[...]") named neither the key in the file's terms nor what was expected."""
+    path, rule, value = list(error.absolute_path), error.validator_value, error.instance
+    where = key_path(path) or "the configuration"
+    kind = error.validator
+    if kind == "type":
+        expected = " or ".join(SCHEMA_TYPES.get(t, t) for t in ([rule] if isinstance(rule, str) else rule))
+        text = f"{where} is {shown(value)}; expected {expected}"
+        for _, number_text, fixed in number_like_strings(value):
+            text = (f"{where}: YAML reads {number_text} as a string, not a number"
+                    + (" (with an exponent, YAML 1.1 needs a dot and a signed exponent)" if "e" in number_text.lower() else "")
+                    + f": write {fixed}")
+    elif kind == "required":
+        missing = [k for k in rule if k not in value]
+        text = "; ".join(f"{key_path(path + [k])} is missing; expected it (a required key)" for k in missing)
+    elif kind == "additionalProperties":
+        known = sorted(error.schema.get("properties", {}))
+        extra = [k for k in value if k not in known]
+        text = "; ".join(f"{key_path(path + [k])} is not a key of the configuration; expected one of "
+                         f"{', '.join(known)}" for k in extra)
+    elif kind in ("minItems", "maxItems"):
+        text = (f"{where} is {shown(value)}, {len(value)} entr{'y' if len(value) == 1 else 'ies'}; expected at "
+                f"{'least' if kind == 'minItems' else 'most'} {rule}")
+    elif kind in ("minProperties", "maxProperties"):
+        text = (f"{where} has {len(value)} entr{'y' if len(value) == 1 else 'ies'}; expected at "
+                f"{'least' if kind == 'minProperties' else 'most'} {rule}")
+    elif kind == "uniqueItems":
+        repeated = sorted({shown(v) for i, v in enumerate(value) if v in value[:i]})
+        text = f"{where} is {shown(value)}, which lists {', '.join(repeated)} more than once; expected each once"
+    elif kind in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
+        bound = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "above",
+                 "exclusiveMaximum": "below"}[kind]
+        text = f"{where} is {shown(value)}; expected a value {bound} {shown(rule)}"
+    elif kind == "enum":
+        text = f"{where} is {shown(value)}; expected one of {', '.join(shown(v) for v in rule)}"
+    else:  # a keyword the schema does not use today: jsonschema's own words, with the key path
+        text = f"{where}: {error.message}"
+    description = error.schema.get("description") if isinstance(error.schema, dict) else None
+    if description and kind not in ("required", "additionalProperties"):
+        text += f" ({description})"
+    return f"study/config.yaml: {text}"
+
+
+def schema_problems(config, schema_path):
+    """Every problem of the configuration against the schema (the source of its rules), one line each, in the
+    order of their key paths."""
+    import jsonschema
+    with open(schema_path) as f:
+        schema = yaml.safe_load(f)
+    errors = jsonschema.validators.validator_for(schema)(schema).iter_errors(config)
+    return [schema_problem(e) for e in sorted(errors, key=lambda e: (key_path(e.absolute_path), e.validator))]

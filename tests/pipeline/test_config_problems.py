@@ -1,0 +1,70 @@
+#!/usr/bin/python3
+"""The messages of the configuration check (study/scripts/config_problems.py) against the real schema
+(study/config.schema.yaml, the source of the rules) on edited copies of the real study/config.yaml.
+
+tests/pipeline/bad_config.sh checks the messages through Snakemake, but only for what a --config or --configfile
+merge can do to the file: add or change a key. A missing required key (a key deleted from study/config.yaml, or a
+profile of one's own that leaves one out) cannot be made that way, so its message is checked here.
+"""
+import copy
+import os
+import sys
+import unittest
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+STUDY = os.path.join(HERE, "..", "..", "study")
+sys.path.insert(0, os.path.join(STUDY, "scripts"))
+from config_problems import schema_problems  # noqa: E402
+
+SCHEMA = os.path.join(STUDY, "config.schema.yaml")
+with open(os.path.join(STUDY, "config.yaml")) as f:
+    CONFIG = yaml.safe_load(f)
+
+
+def problems(edit):
+    config = copy.deepcopy(CONFIG)
+    edit(config)
+    return schema_problems(config, SCHEMA)
+
+
+class ConfigProblems(unittest.TestCase):
+    def test_the_study_configuration_has_none(self):
+        self.assertEqual(schema_problems(CONFIG, SCHEMA), [])
+
+    def test_missing_top_level_key(self):
+        # seeds is in the schema's top-level required list
+        self.assertEqual(problems(lambda c: c.pop("seeds")),
+                         ["study/config.yaml: seeds is missing; expected it (a required key)"])
+
+    def test_missing_key_of_a_profile(self):
+        # a profile of one's own without repeats (required of every profile), named by its key path
+        def edit(c):
+            c["profiles"]["mine"] = copy.deepcopy(c["profiles"]["ci"])
+            del c["profiles"]["mine"]["repeats"]
+        self.assertEqual(problems(edit),
+                         ["study/config.yaml: profiles.mine.repeats is missing; expected it (a required key)"])
+
+    def test_missing_key_of_a_trade_profile(self):
+        self.assertEqual(problems(lambda c: c["trade"]["profiles"]["ci"].pop("knobs")),
+                         ["study/config.yaml: trade.profiles.ci.knobs is missing; expected it (a required key)"])
+
+    def test_missing_and_wrong_together(self):
+        # a missing key does not hide another problem, and each names its own key
+        def edit(c):
+            del c["profiles"]["ci"]["batches"]
+            c["threads_per_run"] = 0
+        self.assertEqual(sorted(problems(edit)),
+                         ["study/config.yaml: profiles.ci.batches is missing; expected it (a required key)",
+                          "study/config.yaml: threads_per_run is 0; expected a value at least 1"])
+
+    def test_number_read_as_text(self):
+        # PyYAML (YAML 1.1) reads 1e0 as a string: the message says how to write the number
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(settle_max_time_s="1e0")),
+                         ["study/config.yaml: profiles.ci.settle_max_time_s: YAML reads 1e0 as a string, not a number "
+                          "(with an exponent, YAML 1.1 needs a dot and a signed exponent): write 1.0e+0"])
+
+
+if __name__ == "__main__":
+    unittest.main()
