@@ -56,9 +56,10 @@ SCHEMA_TYPES = {"number": "a number", "integer": "an integer", "string": "a stri
 
 
 def schema_problem(error):
-    """One line for one way the configuration breaks study/config.schema.yaml (a jsonschema ValidationError): the
+    """The lines for one way the configuration breaks study/config.schema.yaml (a jsonschema ValidationError): the
     key path, the value and what the schema expects, in the schema's own numbers, then the rule's description
-    where the schema gives one. jsonschema's own message ("[6] is too short", "Failed validating 'minItems' in
+    where the schema gives one; one line per key where the error is about several (keys missing from a mapping,
+    or not of it: they were once one line, joined by "; ", of which only the first said study/config.yaml). jsonschema's own message ("[6] is too short", "Failed validating 'minItems' in
     schema[...]") named neither the key in the file's terms nor what was expected."""
     path, rule, value = list(error.absolute_path), error.validator_value, error.instance
     where = key_path(path) or "the configuration"
@@ -72,12 +73,12 @@ def schema_problem(error):
                     + f": write {fixed}")
     elif kind == "required":
         missing = [k for k in rule if k not in value]
-        text = "; ".join(f"{key_path(path + [k])} is missing; expected it (a required key)" for k in missing)
+        return [f"study/config.yaml: {key_path(path + [k])} is missing; expected it (a required key)" for k in missing]
     elif kind == "additionalProperties":
         known = sorted(error.schema.get("properties", {}))
         extra = [k for k in value if k not in known]
-        text = "; ".join(f"{key_path(path + [k])} is not a key of the configuration; expected one of "
-                         f"{', '.join(known)}" for k in extra)
+        return [f"study/config.yaml: {key_path(path + [k])} is not a key of the configuration; expected one of "
+                f"{', '.join(known)}" for k in extra]
     elif kind in ("minItems", "maxItems"):
         text = (f"{where} is {shown(value)}, {len(value)} entr{'y' if len(value) == 1 else 'ies'}; expected at "
                 f"{'least' if kind == 'minItems' else 'most'} {rule}")
@@ -96,9 +97,9 @@ def schema_problem(error):
     else:  # a keyword the schema does not use today: jsonschema's own words, with the key path
         text = f"{where}: {error.message}"
     description = error.schema.get("description") if isinstance(error.schema, dict) else None
-    if description and kind not in ("required", "additionalProperties"):
+    if description:
         text += f" ({description})"
-    return f"study/config.yaml: {text}"
+    return [f"study/config.yaml: {text}"]
 
 
 def schema_problems(config, schema_path):
@@ -108,4 +109,8 @@ def schema_problems(config, schema_path):
     with open(schema_path) as f:
         schema = yaml.safe_load(f)
     errors = jsonschema.validators.validator_for(schema)(schema).iter_errors(config)
-    return [schema_problem(e) for e in sorted(errors, key=lambda e: (key_path(e.absolute_path), e.validator))]
+    # jsonschema gives one "required" error per missing key, each with the whole list of the mapping's required
+    # keys: each error names every missing key of its mapping (there is no other way to tell which key it is
+    # about), and the repeats are dropped here (two keys missing were once two lines, each naming both).
+    return list(dict.fromkeys(line for e in sorted(errors, key=lambda e: (key_path(e.absolute_path), e.validator))
+                              for line in schema_problem(e)))

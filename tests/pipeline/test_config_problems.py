@@ -50,6 +50,31 @@ class ConfigProblems(unittest.TestCase):
         self.assertEqual(problems(lambda c: c["trade"]["profiles"]["ci"].pop("knobs")),
                          ["study/config.yaml: trade.profiles.ci.knobs is missing; expected it (a required key)"])
 
+    def test_every_missing_key_on_its_own_line(self):
+        # two keys left out of one mapping: one line each, as every other problem is, and each once (jsonschema
+        # reports each missing key as an error of its own)
+        def edit(c):
+            del c["threads_per_run"]
+            del c["seeds"]
+        self.assertEqual(problems(edit),
+                         ["study/config.yaml: seeds is missing; expected it (a required key)",
+                          "study/config.yaml: threads_per_run is missing; expected it (a required key)"])
+
+    def test_every_unknown_key_on_its_own_line(self):
+        # two keys the schema does not know in one mapping (one jsonschema error for both): a line each, each with
+        # the file's name, and one in another mapping
+        def edit(c):
+            c["colour"] = "blue"
+            c["flavour"] = 2
+            c["profiles"]["ci"]["flavour"] = 1
+        lines = problems(edit)
+        self.assertEqual(len(lines), 3, lines)
+        for line, key in zip(lines[:2], ("colour", "flavour")):
+            self.assertRegex(line, rf"^study/config.yaml: {key} is not a key of the configuration; expected one of "
+                                   r"build_dir, [a-z_, ]*, trade$")
+        self.assertRegex(lines[2], r"^study/config.yaml: profiles.ci.flavour is not a key of the configuration; "
+                                   r"expected one of base_diameter_d, [a-z_, ]*$")
+
     def test_missing_and_wrong_together(self):
         # a missing key does not hide another problem, and each names its own key
         def edit(c):
