@@ -256,6 +256,53 @@ TEST(KillAndResume, DamagedCheckpointSceneIsRefusedAsDamagedNotAsOlder) {
   fs::remove(run);
 }
 
+// A finished run file damaged on disk (a flipped byte in its scene attribute, caught by HDF5's metadata
+// checksum) or one that is not HDF5: --resume took it for unfinished and reran it from scratch with no word, so
+// the user never learnt that the result was damaged. Now --resume refuses it naming the file and HDF5's reason,
+// and leaves it as it was (like a checkpoint that cannot be read); --restart-if-changed (the pipeline's) says
+// why and runs it afresh, bitwise the uninterrupted run.
+TEST(KillAndResume, ADamagedFinishedRunIsRefusedOrWithRestartRerunSaying) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string run = temp_path("damaged-finished");
+  const std::vector<std::string> resume = concat(small_feeding_args(run), {"--resume"});
+  std::string scene;
+  {
+    const h5::File f(reference, h5::Mode::Read);
+    scene = f.root().attribute_string("scene_yaml");
+  }
+  const std::size_t key = scene.find("sliding_friction: ");
+  ASSERT_NE(key, std::string::npos) << scene;
+  struct Damage {
+    std::string what, named;
+    std::function<void()> apply;
+  };
+  const std::vector<Damage> damages = {
+      {"a flipped byte in the scene attribute", "checksum",
+       [&] {
+         fs::copy_file(reference, run, fs::copy_options::overwrite_existing);
+         ASSERT_GE(damage_every_copy(run, scene.substr(key, 24)), 1);
+       }},
+      {"a file that is not HDF5", "cannot be read (", [&] { std::ofstream(run, std::ios::binary) << "notes\n"; }},
+  };
+  for (const Damage& damage : damages) {
+    SCOPED_TRACE(damage.what);
+    damage.apply();
+    const std::string damaged = read_text(run);
+    const Result refused = run_dem(resume);
+    EXPECT_EQ(refused.code, 1) << refused.err;
+    EXPECT_NE(refused.err.find("cannot resume " + run + ": the file there is not this run's result: it cannot be read ("),
+              std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find(damage.named), std::string::npos) << refused.err;
+    EXPECT_EQ(read_text(run), damaged) << "a refused resume must leave the file as it was";
+    const Result restarted = run_dem(concat(resume, {"--restart-if-changed"}));
+    ASSERT_EQ(restarted.code, 0) << restarted.err;
+    EXPECT_NE(restarted.err.find(run + " cannot be read ("), std::string::npos) << restarted.err;
+    EXPECT_NE(restarted.err.find("running it afresh"), std::string::npos) << restarted.err;
+    expect_identical(reference, run);
+  }
+  fs::remove(run);
+}
+
 // A checkpoint as another dem wrote it: its program_version replaced by `version`, or removed (empty: a dem
 // before checkpoints recorded it).
 void set_checkpoint_version(const std::string& checkpoint, const std::string& version) {

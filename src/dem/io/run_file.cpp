@@ -386,12 +386,8 @@ void RunFile::mark_interrupted() {
 
 bool RunFile::is_finished(const std::string& path) {
   if (!std::filesystem::exists(path)) return false;
-  try {
-    const h5::File f(path, h5::Mode::Read);
-    return f.root().attribute_string("status") == "finished";
-  } catch (const h5::Error&) {
-    return false;  // unreadable: not a finished run
-  }
+  const h5::File f(path, h5::Mode::Read);  // h5::Error when it cannot be read: the caller says why
+  return f.root().attribute_string("status") == "finished";
 }
 
 std::string RunFile::stored_scene_yaml(const std::string& path) {

@@ -39,7 +39,8 @@ class RunFile {
   void fail(const std::string& message);
   // Marks the file "interrupted" (stopped by a signal; its checkpoint resumes it) and flushes it.
   void mark_interrupted();
-  // Whether `path` is a readable run file whose status is "finished" (an unreadable file is not).
+  // Whether `path` is a run file whose status is "finished" (false when there is no file). Throws h5::Error when
+  // it cannot be read (a damaged file), so that the caller can say so instead of taking it for unfinished.
   static bool is_finished(const std::string& path);
   // The resolved scene a run file was written with (its scene_yaml attribute). Throws h5::Error.
   static std::string stored_scene_yaml(const std::string& path);

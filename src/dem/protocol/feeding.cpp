@@ -132,9 +132,27 @@ std::string describe_changes(const std::vector<SceneChange>& changes) {
 // Resuming it does nothing, even if a kill between that rename and the checkpoint's removal left one behind,
 // provided it is a run of this very scene (every key: the file is the result of the scene it stores). One of
 // another scene is refused, or with ResumeOrRestart run afresh (RunFile replaces it).
+// A file at out_path that cannot be read (a damaged disk: HDF5 refuses it, e.g. a checksum error) or is not a
+// finished run cannot be checked either: refused like a checkpoint that cannot be read, naming the file and
+// HDF5's reason, or with ResumeOrRestart replaced by a run afresh with a line saying why. It was taken for
+// "not finished" and rerun with no word, so a damaged result vanished without the user being told.
 bool already_finished(const std::string& out_path, const std::string& scene_yaml, ResumeMode mode, bool quiet) {
-  if (!RunFile::is_finished(out_path)) return false;  // missing or unreadable: run it (again)
-  const std::vector<SceneChange> changes = scene_changes(RunFile::stored_scene_yaml(out_path), scene_yaml);
+  if (!std::filesystem::exists(out_path)) return false;
+  std::string unreadable, stored_scene;
+  try {
+    if (!RunFile::is_finished(out_path)) unreadable = "it is not a finished run (its status is not 'finished')";
+    else stored_scene = RunFile::stored_scene_yaml(out_path);
+  } catch (const h5::Error& e) {
+    unreadable = std::string("it cannot be read (") + e.what() + ")";
+  }
+  if (!unreadable.empty()) {
+    if (mode == ResumeMode::Resume)
+      throw SceneError("cannot resume " + out_path + ": the file there is not this run's result: " + unreadable +
+                       "; run without --resume to replace it, or with --resume --restart-if-changed");
+    std::cerr << "dem: " << out_path << " " << unreadable.substr(3) << "; running it afresh\n";
+    return false;
+  }
+  const std::vector<SceneChange> changes = scene_changes(stored_scene, scene_yaml);
   if (!changes.empty()) {
     const std::string why = out_path + " is a finished run of another scene: " + describe_changes(changes);
     if (mode == ResumeMode::Resume)
