@@ -5,7 +5,8 @@
 //   * `dem run` reproduces V1, V2, V4 and V7 (read back from the run file through src/h5)
 //   * `dem run --threads 1` and `--threads 2` write bitwise identical datasets
 //   * `dem run --out` naming the scene file itself or a directory is refused, and leaves it as it was
-//   * `dem profile` refuses an --out that names the run itself (by any spelling), another run or a directory, writes its
+//   * `dem profile` refuses an --out that names the run itself (by any spelling), another run, a directory or a file
+//     dem did not write (not HDF5, or HDF5 without kind), writes its
 //     file (kind "profile") under OUT.part and renames it when complete, updates a run in place so that a
 //     failed write leaves the run as it was, refuses a profile file given as a run, a container without
 //     cross-section, particles below the floor plane z = 0 (a box periodic in z, a floor-less run) and a
@@ -611,6 +612,49 @@ TEST(DemProfile, OutNamingADirectoryIsRefused) {
       << r.err;
   EXPECT_TRUE(fs::is_directory(dir));
   fs::remove_all(dir);
+}
+
+// `dem profile --out` naming an existing file that is not HDF5 (notes.txt) overwrote it with exit 0 (taken for
+// "nothing of value"); so did one naming an HDF5 file dem did not write (refused, but as "a run file"). Both are
+// refused now, naming --out, its value and what was expected, and left as they were; an earlier profile file of
+// dem's is replaced (docs/run-file.md, "The profile file").
+TEST(DemProfile, OutNamingAFileDemDidNotWriteIsRefused) {
+  RunPath run("profile_foreign_source"), prof("profile_foreign_out");
+  run_plain_cylinder(run);
+  const std::string notes = (fs::current_path() / "profile_notes.txt").string();
+  std::ofstream(notes, std::ios::binary | std::ios::trunc) << "my notes\n";
+  Result r = dem({"profile", run.path, "--out", notes, "--quiet"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--out " + notes + " is an existing file that cannot be read as HDF5 ("), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("expected a new path or a profile file written by dem profile --out"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(read_text(notes), "my notes\n") << "the file at --out was changed";
+  EXPECT_FALSE(fs::exists(notes + ".part"));
+  fs::remove(notes);
+
+  const std::string foreign = (fs::current_path() / "profile_foreign.h5").string();
+  {
+    h5::File f(foreign, h5::Mode::Truncate);
+    f.root().set_attribute("owner", "someone else");
+    f.close();
+  }
+  const std::string foreign_before = read_text(foreign);
+  r = dem({"profile", run.path, "--out", foreign, "--quiet"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--out " + foreign + " is an existing HDF5 file that dem did not write"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(read_text(foreign), foreign_before);
+  fs::remove(foreign);
+
+  // An earlier profile file is replaced, as documented.
+  r = dem({"profile", run.path, "--out", prof.path, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string first = read_text(prof.path);
+  r = dem({"profile", run.path, "--slab-height", "2e-05", "--out", prof.path, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(read_text(prof.path), first) << "the earlier profile file was not replaced";
+  EXPECT_EQ(root_string(prof.path, "kind"), "profile");
 }
 
 // The profile file says what it is (kind "profile"; the run file kind "run"), is complete when it appears under

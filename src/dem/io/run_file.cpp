@@ -220,19 +220,29 @@ void check_profile_destination(const std::string& run_path, const std::string& o
     throw h5::Error("--out " + out_path + " is the run file " + run_path +
                     " itself: writing the profile there would replace the run; leave --out out to update the run's " +
                     "/profile and /statistics in place, or name another file");
-  // Another run's file is not overwritten with a profile either (it is finished work).
+  // An existing file is replaced only if it is an earlier profile file of dem's: another run's file is finished
+  // work, and a file that is not HDF5 (notes.txt, a damaged file) is nothing dem wrote. The latter was taken for
+  // "nothing of value to keep" and overwritten with exit 0.
   std::error_code ec;
   if (!fs::is_regular_file(out_path, ec)) return;
+  const std::string expected = "; expected a new path or a profile file written by dem profile --out "
+                               "(kind 'profile'), which is replaced; name another file";
   std::string kind;
+  bool has_kind = false;
   try {
     const h5::File existing(out_path, h5::Mode::Read);
+    has_kind = existing.root().has_attribute("kind") || existing.root().has_attribute("program");
     kind = file_kind(existing.root());
-  } catch (const h5::Error&) {
-    return;  // not a readable HDF5 file: nothing of value to keep
+  } catch (const h5::Error& e) {
+    throw h5::Error("--out " + out_path + " is an existing file that cannot be read as HDF5 (" + e.what() +
+                    "), which the profile would replace" + expected);
   }
-  if (kind != kProfileFileKind)
-    throw h5::Error("--out " + out_path + " is a run file (kind '" + kind +
-                    "'), which the profile would replace; name another file");
+  if (kind == kProfileFileKind) return;
+  if (!has_kind)
+    throw h5::Error("--out " + out_path + " is an existing HDF5 file that dem did not write (no root attribute "
+                    "kind), which the profile would replace" + expected);
+  throw h5::Error("--out " + out_path + " is a run file (kind '" + kind + "'), which the profile would replace" +
+                  expected);
 }
 
 void write_profile_file(const std::string& run_path, const std::string& out_path, const PackingMeasurements& m) {

@@ -83,8 +83,9 @@ struct FinishedRun {
 FinishedRun read_finished_run(const std::string& path);
 
 // Throws h5::Error if `out_path` (not empty) names the run file itself, by any spelling (a link, "./", an
-// absolute path), or an existing file of another kind than "profile" (another run): the profile would
-// replace it.
+// absolute path), or an existing file that is not a profile file of dem's (another run, a file that is not HDF5
+// or cannot be read, an HDF5 file dem did not write): the profile would replace it. An existing profile file
+// is replaced.
 void check_profile_destination(const std::string& run_path, const std::string& out_path);
 
 // Throws h5::Error when `dem run --out` names a directory or the scene file itself (any spelling, a link),
