@@ -32,26 +32,54 @@ struct OutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Written as PATH.part and renamed to PATH when complete (one directory: an atomic rename), so that a full disk,
-// an unwritable file or a kill leaves the older PATH or none, never a truncated file under the final name that
-// Make or a later study would read as a result; a failed write removes its PATH.part.
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path part = path.string() + ".part";
-  std::error_code ec;
-  std::ofstream out(part);
-  out << text;
-  out.close();
-  if (!out) {
-    std::filesystem::remove(part, ec);
-    throw OutputError("cannot write " + part.string() + " (disk full, quota exceeded, or not writable?)");
+// Each written as PATH.part, then all renamed to their PATHs once every one is written (one directory: each
+// rename atomic), so that a full disk, an unwritable file or a kill leaves no truncated file under a final name
+// that Make or a later study would read as a result, and a set of outputs (the study's study.json, macros.tex
+// and tables) is not left half new, half older: a failed write removes every PATH.part and leaves the older
+// PATHs as they were. The study wrote and renamed its files one by one, so one that failed (a directory in its
+// place) left the new study.json and macros.tex beside the older tables.
+void write_all(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
+  std::error_code ignored;
+  const auto part_of = [](const std::filesystem::path& p) { return std::filesystem::path(p.string() + ".part"); };
+  const auto remove_parts = [&](std::size_t from) {
+    for (std::size_t k = from; k < files.size(); ++k)  // not a directory in a .part's place: not ours
+      if (!std::filesystem::is_directory(part_of(files[k].first), ignored))
+        std::filesystem::remove(part_of(files[k].first), ignored);
+  };
+  // A directory in an output's place would fail its rename only after the others were renamed: refused first.
+  for (const auto& [path, text] : files)
+    if (std::filesystem::is_directory(path, ignored))
+      throw OutputError("cannot write " + path.string() + ": a directory is in its place; remove it (no output "
+                        "was written, the older ones are as they were)");
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const std::filesystem::path part = part_of(files[k].first);
+    std::ofstream out(part);
+    out << files[k].second;
+    out.close();
+    if (!out) {
+      remove_parts(0);
+      throw OutputError("cannot write " + part.string() +
+                        " (disk full, quota exceeded, or not writable?); no output was renamed into place, the "
+                        "older ones are as they were");
+    }
   }
-  durable::sync_and_rename(part, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(part, ignored);
-    throw OutputError("cannot rename " + part.string() + " to " + path.string() + ": " + ec.message());
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    std::error_code ec;
+    durable::sync_and_rename(part_of(files[k].first), files[k].first, ec);
+    if (ec) {
+      remove_parts(k);
+      std::string left = "; no output was renamed into place, the older ones are as they were";
+      if (k > 0) {  // some are new already: remove the whole set rather than leave new and older side by side
+        for (const auto& [path, text] : files) std::filesystem::remove(path, ignored);
+        left = "; removed every output of this set so that no mix of new and older ones is left";
+      }
+      throw OutputError("cannot rename " + part_of(files[k].first).string() + " to " + files[k].first.string() +
+                        ": " + ec.message() + left);
+    }
   }
 }
+
+void write_text(const std::filesystem::path& path, const std::string& text) { write_all({{path, text}}); }
 
 std::filesystem::path output_directory(const std::string& dir) {
   std::error_code ec;
@@ -95,9 +123,10 @@ int run_study(const std::string& out_dir, const std::vector<std::string>& case_f
   for (const std::string& f : case_files) cases.push_back(read_case_file(f));
   const StudyOutput study = analyse_study(cases, std::set<std::string>(trend_exclude.begin(), trend_exclude.end()));
   const auto dir = output_directory(out_dir);
-  write_text(dir / "study.json", study.json.dump(2) + "\n");
-  write_text(dir / "macros.tex", study.macros);
-  for (const auto& [name, text] : study.tables) write_text(dir / name, text);
+  std::vector<std::pair<std::filesystem::path, std::string>> files = {{dir / "study.json", study.json.dump(2) + "\n"},
+                                                                       {dir / "macros.tex", study.macros}};
+  for (const auto& [name, text] : study.tables) files.emplace_back(dir / name, text);
+  write_all(files);  // all or none: never this study's study.json beside an older study's tables
   std::cout << "janssen-fit: wrote study.json, macros.tex and " << study.tables.size() << " tables in " << dir.string()
             << '\n';
   return 0;

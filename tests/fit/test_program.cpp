@@ -485,6 +485,48 @@ TEST_F(ProgramStudy, TrendExcludeDropsACaseFromTheTrendsOnly) {
   EXPECT_NE(rb.standard_error.find("nonexistent"), std::string::npos) << rb.standard_error;
 }
 
+// The study's outputs are one set: study.json, macros.tex and the tables must come from one study. They were
+// written and renamed one by one, so an output that failed after the first (a directory in its place, or in
+// the place of its .part) left this study's study.json and macros.tex beside an older study's tables, exit 4.
+// Now a failure leaves the older set as it was and no .part behind (the sandbox runs as root, so a directory
+// stands in for an unwritable file: permission bits would not stop root).
+TEST_F(ProgramStudy, AFailedOutputLeavesTheOlderSetWhole) {
+  namespace fs = std::filesystem;
+  const std::string out = dir + "/consistent";
+  std::vector<std::string> args{"study", "--out", out};
+  args.insert(args.end(), case_files.begin(), case_files.end());
+  const std::vector<std::string> names = {"study.json", "macros.tex", "table-analyses.tex", "table-modified.tex",
+                                          "table-saturation.tex", "table-stress-ratio.tex", "table-three-k.tex"};
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  // table-trends.tex sorts last among the tables, so it is written after every other output.
+  for (const std::string& blocked : {out + "/table-trends.tex", out + "/table-trends.tex.part"}) {
+    SCOPED_TRACE(blocked);
+    fs::remove_all(out);
+    fs::create_directories(out);
+    for (const std::string& name : names) std::ofstream(out + "/" + name) << "older " << name << "\n";
+    fs::create_directory(blocked);
+    const auto r = synthetic::run_program(args);
+    EXPECT_EQ(r.exit_code, 4) << r.standard_error;
+    EXPECT_NE(r.standard_error.find("cannot write " + blocked), std::string::npos) << r.standard_error;
+    for (const std::string& name : names) {
+      EXPECT_EQ(read(out + "/" + name), "older " + name + "\n") << name << " was replaced by a failed study";
+      EXPECT_FALSE(fs::exists(out + "/" + name + ".part")) << name;
+    }
+    EXPECT_TRUE(fs::is_directory(blocked));
+  }
+  // Unblocked, the whole set is replaced.
+  fs::remove_all(out + "/table-trends.tex.part");
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  for (const std::string& name : names) EXPECT_EQ(read(out + "/" + name).rfind("older ", 0), std::string::npos) << name;
+  EXPECT_TRUE(fs::is_regular_file(out + "/table-trends.tex"));
+}
+
 TEST_F(ProgramStudy, MissingOrClashingCaseFilesAreErrors) {
   const std::string missing = dir + "/cases/none.json";
   auto r = synthetic::run_program({"study", "--out", dir + "/s1", case_files[0], missing});
