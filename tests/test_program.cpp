@@ -3,7 +3,8 @@
 //     error on stderr that names the key path; --set overrides are applied and validated; it says how much a
 //     feeding scene feeds (a count in batches, batches of a size, or up to a fill height)
 //   * `dem run` reproduces V1, V2, V4 and V7 (read back from the run file through src/h5)
-//   * `dem run --threads 1` and `--threads 2` write bitwise identical datasets
+//   * `dem run --threads 1` and `--threads 2` write bitwise identical datasets; a thread count above the bound,
+//     by --threads or by OMP_NUM_THREADS under --threads 0, is refused
 //   * `dem run --out` naming the scene file itself or a directory is refused, and leaves it as it was
 //   * `dem profile` refuses an --out that names the run itself (by any spelling), another run, a directory or a file
 //     dem did not write (not HDF5, or HDF5 without kind), writes its
@@ -270,6 +271,31 @@ TEST(DemCheck, BadNumericOptionsSayWhatIsExpected) {
     EXPECT_FALSE(fs::exists("unused.h5"));
     EXPECT_FALSE(fs::exists("unused.h5.part"));
   }
+}
+
+// --threads 0 (the default) takes OMP_NUM_THREADS when it is set; that count was not bounded like an explicit
+// --threads, so OMP_NUM_THREADS=10000 queued ten thousand threads on the cores. It is refused now with the same
+// bound, naming the variable and its value, before any file is written; an explicit --threads still wins.
+TEST(DemCheck, HugeOmpNumThreadsIsRefusedLikeHugeThreads) {
+  const std::string any_file = scene("v4_static_overlap.yaml");
+  const char* before = std::getenv("OMP_NUM_THREADS");
+  const std::string saved = before != nullptr ? before : "";
+  const std::string out = (fs::current_path() / "omp_threads_unused.h5").string();
+  fs::remove(out);
+  setenv("OMP_NUM_THREADS", "10000", 1);
+  const Result r = dem({"run", any_file, "--out", out, "--quiet"});
+  const Result explicit_threads = dem({"run", any_file, "--out", out, "--threads", "1", "--quiet"});
+  if (before != nullptr) setenv("OMP_NUM_THREADS", saved.c_str(), 1);
+  else unsetenv("OMP_NUM_THREADS");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--threads 0 takes its count from OMP_NUM_THREADS = '10000': got 10000 threads, expected a "
+                       "whole number from 0 to "),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("processors here"), std::string::npos) << r.err;
+  EXPECT_EQ(explicit_threads.code, 0) << explicit_threads.err;
+  EXPECT_TRUE(fs::exists(out));
+  fs::remove(out);
+  fs::remove(fs::path(out).replace_extension(".xdmf"));
 }
 
 // DEM_SIMD picks the contact kernel's instruction set (step/contact_batch.hpp); a value that is not one exits 1

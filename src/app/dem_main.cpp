@@ -49,10 +49,12 @@ CLI::Validator positive_number(const std::string& unit) {
 // --threads 10000 ran a two-sphere collision for minutes instead of a second on two cores, and under a memory
 // limit libgomp stopped it with "Thread creation failed" after the run file was begun.
 int max_threads() { return std::max(64, 16 * omp_get_num_procs()); }
+std::string thread_count_expected() {
+  return "a whole number from 0 to " + std::to_string(max_threads()) + " (OpenMP threads; 0: all cores; at most " +
+         "max(64, 16 x the " + std::to_string(omp_get_num_procs()) + " processors here))";
+}
 CLI::Validator thread_count() {
-  const std::string expected = "a whole number from 0 to " + std::to_string(max_threads()) +
-                               " (OpenMP threads; 0: all cores; at most max(64, 16 x the " +
-                               std::to_string(omp_get_num_procs()) + " processors here))";
+  const std::string expected = thread_count_expected();
   return CLI::Validator(
       [expected](std::string& text) -> std::string {
         long long v = 0;
@@ -308,6 +310,15 @@ int main(int argc, char** argv) {
     (void)dem::simd_level();
     (void)dem::min_parallel_particles();
     (void)dem::sweep_block_particles();
+    // --threads 0 takes OMP_NUM_THREADS when it is set: the same bound as an explicit --threads applies (it was
+    // not checked, so OMP_NUM_THREADS=10000 queued ten thousand threads on the cores, as --threads 10000 did).
+    if (*run && threads == 0 && omp_get_max_threads() > max_threads()) {
+      const char* env = std::getenv("OMP_NUM_THREADS");
+      throw std::invalid_argument("--threads 0 takes its count from OMP_NUM_THREADS = '" +
+                                  std::string(env != nullptr ? env : "") + "': got " +
+                                  std::to_string(omp_get_max_threads()) + " threads, expected " +
+                                  thread_count_expected() + "; set OMP_NUM_THREADS lower or give --threads");
+    }
   } catch (const std::invalid_argument& e) {
     std::cerr << "dem: error: " << e.what() << "\n";
     return 1;
