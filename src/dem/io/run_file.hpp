@@ -39,7 +39,8 @@ class RunFile {
   void fail(const std::string& message);
   // Marks the file "interrupted" (stopped by a signal; its checkpoint resumes it) and flushes it.
   void mark_interrupted();
-  // Whether `path` is a readable run file whose status is "finished" (an unreadable file is not).
+  // Whether `path` is a run file whose status is "finished" (false when there is no file). Throws h5::Error when
+  // it cannot be read (a damaged file), so that the caller can say so instead of taking it for unfinished.
   static bool is_finished(const std::string& path);
   // The resolved scene a run file was written with (its scene_yaml attribute). Throws h5::Error.
   static std::string stored_scene_yaml(const std::string& path);
@@ -82,8 +83,9 @@ struct FinishedRun {
 FinishedRun read_finished_run(const std::string& path);
 
 // Throws h5::Error if `out_path` (not empty) names the run file itself, by any spelling (a link, "./", an
-// absolute path), or an existing file of another kind than "profile" (another run): the profile would
-// replace it.
+// absolute path), or an existing file that is not a profile file of dem's (another run, a file that is not HDF5
+// or cannot be read, an HDF5 file dem did not write): the profile would replace it. An existing profile file
+// is replaced.
 void check_profile_destination(const std::string& run_path, const std::string& out_path);
 
 // Throws h5::Error when `dem run --out` names a directory or the scene file itself (any spelling, a link),
