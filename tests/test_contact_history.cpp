@@ -24,6 +24,7 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <utility>
 #include <random>
 #include <vector>
 
@@ -117,6 +118,43 @@ TEST(HistoryObjectivity, TheLinearSpringShrinksByTheCosineOfEachStepsTurn) {
 }
 
 
+// The rotating pair of the two tests below: two spheres of radius kRadius overlapping by kRotOverlap, their
+// spring set to kRotSpring, turned rigidly about z at kRotSpin for kRotSteps steps of 1 us with the given lever
+// arm. Returns the spring at the end and the list's rebuild count; the contact stays closed and (asserted)
+// never slides.
+constexpr double kRotOverlap = 1e-6, kRotSpin = 1000.0;
+constexpr int kRotSteps = 200;
+const Vec3 kRotSpring(0, 0, 1e-7);
+
+std::pair<Vec3, std::size_t> spring_after_rigid_rotation(const std::string& lever_arm) {
+  SystemSettings s = test::free_space_settings();
+  s.particle_material.sliding_friction = 0.3;
+  s.dt_s = 1e-6;
+  s.contact.lever_arm = lever_arm;
+  System sys(s);
+  const double density = 2.5e15, half = kRadius - kRotOverlap / 2, dt = s.dt_s;
+  const Vec3 axis(0, 0, 1);
+  const Vec3 x0[2] = {Vec3(-half, 0, 0), Vec3(half, 0, 0)};
+  for (const Vec3& x : x0) sys.add_particle(x, Vec3::Zero(), Vec3::Zero(), kRadius, density);
+  sys.prepare();
+  EXPECT_EQ(sys.neighbors().pair_count(), 1u);
+  sys.mutable_neighbors().history.vec(0, 0) = kRotSpring;
+  for (int k = 1; k <= kRotSteps; ++k) {
+    const Eigen::AngleAxisd turn(kRotSpin * dt * k, axis);
+    for (int i = 0; i < 2; ++i) {
+      const Vec3 x = turn * x0[i];
+      const Vec3 v = kRotSpin * axis.cross(x);
+      sys.particles().velocity[i] = v;
+      sys.particles().position[i] = x - dt * v;
+      sys.particles().angular_velocity[i] = kRotSpin * axis;
+    }
+    sys.step();
+    EXPECT_EQ(sys.pair_forces().in_contact[0], 1) << "step " << k;
+    EXPECT_EQ(sys.pair_forces().sliding[0], 0) << "step " << k;
+  }
+  return {sys.neighbors().history.vec(0, 0), sys.neighbors().builds()};
+}
+
 // The same rigid rotation at the system level: two touching spheres (delta_n = 1 um) turned as a whole about
 // z at Omega = 1000 rad/s (positions, velocities Omega x r and spins Omega of a rigid rotation, set before
 // each step so that the drift lands on the rotated positions), dt = 1 us, 200 steps: theta = 0.2 rad. The
@@ -134,39 +172,12 @@ TEST(HistoryObjectivity, TheLinearSpringShrinksByTheCosineOfEachStepsTurn) {
 // the round-off of the slip (a difference of two ~2 m/s terms that cancel to 1e-3 m/s: ~2e-13 relative per
 // step) is far below it. The bound is 1e-4 of the spurious delta_n theta.
 TEST(HistoryObjectivity, ARigidlyRotatingPairSlipsByTheOverlapTimesItsSpin) {
-  SystemSettings s = test::free_space_settings();
-  s.particle_material.sliding_friction = 0.3;
-  s.dt_s = 1e-6;
-  System sys(s);
-  const double density = 2.5e15, overlap = 1e-6, half = kRadius - overlap / 2;
-  const Vec3 axis(0, 0, 1);
-  const double spin = 1000.0, dt = s.dt_s;
-  const Vec3 x0[2] = {Vec3(-half, 0, 0), Vec3(half, 0, 0)};
-  for (const Vec3& x : x0) sys.add_particle(x, Vec3::Zero(), Vec3::Zero(), kRadius, density);
-  sys.prepare();
-  ASSERT_EQ(sys.neighbors().pair_count(), 1u);
-  const Vec3 h0(0, 0, 1e-7);
-  sys.mutable_neighbors().history.vec(0, 0) = h0;
-  const int steps = 200;
-  for (int k = 1; k <= steps; ++k) {
-    const Eigen::AngleAxisd turn(spin * dt * k, axis);
-    for (int i = 0; i < 2; ++i) {
-      const Vec3 x = turn * x0[i];
-      const Vec3 v = spin * axis.cross(x);
-      sys.particles().velocity[i] = v;
-      sys.particles().position[i] = x - dt * v;
-      sys.particles().angular_velocity[i] = spin * axis;
-    }
-    sys.step();
-    ASSERT_EQ(sys.pair_forces().in_contact[0], 1) << "step " << k;
-    ASSERT_EQ(sys.pair_forces().sliding[0], 0) << "step " << k;
-  }
-  const double theta = spin * dt * steps;
-  const Vec3 e_phi = Eigen::AngleAxisd(theta, axis) * Vec3(0, 1, 0);  // axis x n at theta
-  const Vec3 expected = h0 + overlap * theta * e_phi;
-  const double alpha = spin * dt;
-  EXPECT_NEAR((sys.neighbors().history.vec(0, 0) - expected).norm(), 0.0, 0.5 * theta * alpha * expected.norm());
-  EXPECT_GT(sys.neighbors().builds(), 1u);  // the list was rebuilt on the way (1 um per step, skin 0.2 mm)
+  const auto [spring, builds] = spring_after_rigid_rotation(kLeverArmRadius);
+  const double theta = kRotSpin * 1e-6 * kRotSteps, alpha = kRotSpin * 1e-6;
+  const Vec3 e_phi = Eigen::AngleAxisd(theta, Vec3(0, 0, 1)) * Vec3(0, 1, 0);  // axis x n at theta
+  const Vec3 expected = kRotSpring + kRotOverlap * theta * e_phi;
+  EXPECT_NEAR((spring - expected).norm(), 0.0, 0.5 * theta * alpha * expected.norm());
+  EXPECT_GT(builds, 1u);  // the list was rebuilt on the way (1 um per step, skin 0.2 mm)
 }
 
 // The same rotation with contact.tangential.lever_arm = radius_minus_half_overlap (R - delta_n/2, the middle
@@ -176,36 +187,10 @@ TEST(HistoryObjectivity, ARigidlyRotatingPairSlipsByTheOverlapTimesItsSpin) {
 // Tolerance: the rule's second-order term as above (1e-11 m, 5e-5 of delta_n theta); the slip's round-off
 // (~2e-13 relative of 2 m/s over 200 steps of 1 us) is ~1e-16 m.
 TEST(HistoryObjectivity, WithTheHalfOverlapLeverArmARigidlyRotatingPairKeepsItsSpring) {
-  SystemSettings s = test::free_space_settings();
-  s.particle_material.sliding_friction = 0.3;
-  s.dt_s = 1e-6;
-  s.contact.lever_arm = kLeverArmHalfOverlap;
-  System sys(s);
-  const double density = 2.5e15, overlap = 1e-6, half = kRadius - overlap / 2;
-  const Vec3 axis(0, 0, 1);
-  const double spin = 1000.0, dt = s.dt_s;
-  const Vec3 x0[2] = {Vec3(-half, 0, 0), Vec3(half, 0, 0)};
-  for (const Vec3& x : x0) sys.add_particle(x, Vec3::Zero(), Vec3::Zero(), kRadius, density);
-  sys.prepare();
-  ASSERT_EQ(sys.neighbors().pair_count(), 1u);
-  const Vec3 h0(0, 0, 1e-7);
-  sys.mutable_neighbors().history.vec(0, 0) = h0;
-  const int steps = 200;
-  for (int k = 1; k <= steps; ++k) {
-    const Eigen::AngleAxisd turn(spin * dt * k, axis);
-    for (int i = 0; i < 2; ++i) {
-      const Vec3 x = turn * x0[i];
-      const Vec3 v = spin * axis.cross(x);
-      sys.particles().velocity[i] = v;
-      sys.particles().position[i] = x - dt * v;
-      sys.particles().angular_velocity[i] = spin * axis;
-    }
-    sys.step();
-    ASSERT_EQ(sys.pair_forces().in_contact[0], 1) << "step " << k;
-  }
-  const double theta = spin * dt * steps, alpha = spin * dt;
-  EXPECT_NEAR((sys.neighbors().history.vec(0, 0) - h0).norm(), 0.0, 0.5 * theta * alpha * h0.norm());
-  EXPECT_GT(overlap * theta, 1e3 * 0.5 * theta * alpha * h0.norm());  // the default's slip is far outside
+  const Vec3 spring = spring_after_rigid_rotation(kLeverArmHalfOverlap).first;
+  const double theta = kRotSpin * 1e-6 * kRotSteps, alpha = kRotSpin * 1e-6;
+  EXPECT_NEAR((spring - kRotSpring).norm(), 0.0, 0.5 * theta * alpha * kRotSpring.norm());
+  EXPECT_GT(kRotOverlap * theta, 1e3 * 0.5 * theta * alpha * kRotSpring.norm());  // the default's slip is far outside
 }
 
 // A bad value is refused, naming the key, the value and the allowed ones.
