@@ -291,8 +291,7 @@ double measured_weight_density(const RunData& run) {
 void check_distinct_runs(const std::vector<RunData>& runs) {
   for (std::size_t i = 0; i < runs.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) {
-      std::error_code ec;
-      if (runs[i].file == runs[j].file || std::filesystem::equivalent(runs[i].file, runs[j].file, ec))
+      if (same_file(runs[i].file, runs[j].file))
         throw InputError(runs[i].file + ": given twice (run files " + std::to_string(j + 1) + " and " +
                          std::to_string(i + 1) + " are " + runs[j].file + "); each repeat must be a different run");
       if (runs[i].seed == runs[j].seed)

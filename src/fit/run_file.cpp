@@ -18,6 +18,11 @@ std::string number_text(double v) {
   return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
 }
 
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;  // a path that does not exist is not equivalent to another: the reader names it later
+  return a == b || std::filesystem::equivalent(a, b, ec);
+}
+
 namespace {
 
 // Names the object the way docs/run-file.md does: "/batches/fill_height_m".

@@ -21,6 +21,10 @@ inline constexpr std::int64_t supported_schema_version = 1;
 // A number for an error message: the shortest text that reads back as the same double ("0.3", "-424.09955").
 std::string number_text(double v);
 
+// Whether two input paths name one file: the same text, or std::filesystem::equivalent (a link, "./x", "a/../x"),
+// so that a file given twice under two spellings is caught (janssen-fit case and study refuse it).
+bool same_file(const std::string& a, const std::string& b);
+
 struct BatchTable {
   std::vector<double> fill_height_m;
   std::vector<double> bottom_stress_Pa;

@@ -776,8 +776,7 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   // One case file given twice (under any spelling) was refused for a clash of its macro letters with itself.
   for (std::size_t i = 0; i < cases.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) {
-      std::error_code ec;
-      if (cases[i].path == cases[j].path || std::filesystem::equivalent(cases[i].path, cases[j].path, ec))
+      if (same_file(cases[i].path, cases[j].path))
         throw InputError(cases[i].path + ": given twice (case files " + std::to_string(j + 1) + " and " +
                          std::to_string(i + 1) + " are " + cases[j].path + "); each case is given once");
     }
