@@ -37,7 +37,7 @@ DECAY_DEPTH_FRACTION = 1.0 / 3.0
 # stand, Student's t with their Welch-Satterthwaite degrees of freedom: 4.30 for two cases of two repeats).
 TREND_SIGNIFICANCE = 2.0
 # Contact forces: fractions below the mean force that differ by less than 0.05 across depth bands are the same
-# distribution for the purpose of the claim.
+# distribution for the purpose of the claim (the difference judged on its interval over repeats).
 FORCE_FRACTION_SPREAD = 0.05
 
 RULES = {
@@ -53,8 +53,9 @@ RULES = {
     "trend": (r"sign of the slope outside its 95\,\% interval and at $\ge 2$ s.e. (covariance scaled by "
               r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$; unscaled, $t$ with the repeats' degrees of freedom); "
               r"inside: not resolved"),
-    "forces": (r"fraction below the mean force equal across depth bands: spread $<0.05$ holds; a larger spread that a "
-               r"$\chi^2$ test (95\,\%) rejects does not hold"),
+    "forces": (r"base case, depth bands wholly below its hydrostatic depth (upper 95\,\% bound): the largest "
+               r"minus the smallest band's fraction of contacts below the mean force, paired by repeat; its 95\,\% "
+               r"interval below 0.05 holds, above does not hold; else, or $<2$ bands or repeats, not resolved"),
     "periodic": r"internal slope within 5\,\% of $\rho_p\phi g$ and bottom force within 1\,\% of the weight",
     "balance": (r"rms residual of $d\sigma_{zz}/ds=\rho_p\phi g-4\tau_w/D$ over repeats: its 95\,\% interval below "
                 r"10\,\% of $\rho_b g$ in every case; above in one: does not hold; else not resolved"),
@@ -197,30 +198,74 @@ def not_fitted_text(study, relation):
             + (f"; left out: {left}" if left else ""))
 
 
-def chi2_quantile_95(dof):
-    """95 % quantile of chi^2 with dof degrees of freedom (Wilson & Hilferty 1931 cube-root approximation;
-    within 1 % of the exact value for dof >= 2)."""
-    z = 1.6448536269514722
-    return dof * (1 - 2 / (9 * dof) + z * math.sqrt(2 / (9 * dof))) ** 3
+def student_t_95(dof):
+    """Two-sided 95 % quantile of Student's t with dof degrees of freedom (scipy)."""
+    from scipy import stats
+    return float(stats.t.ppf(0.975, dof))
 
 
-def rule_contact_forces(bands):
-    """bands: (fraction of contacts below the mean force, number of contacts) per interior depth band."""
-    bands = [(f, n) for f, n in bands if n > 0]
-    if len(bands) < 2:
-        return UNRESOLVED, {"spread": math.nan, "chi2": math.nan}
-    fractions = [f for f, _ in bands]
-    spread = max(fractions) - min(fractions)
-    total = sum(n for _, n in bands)
-    pooled = sum(f * n for f, n in bands) / total
-    # Binomial variance of each band's fraction under one common fraction.
-    chi2 = sum((f - pooled) ** 2 / (pooled * (1 - pooled) / n) for f, n in bands) if 0 < pooled < 1 else math.inf
-    details = {"spread": spread, "chi2": chi2, "dof": len(bands) - 1, "mean": pooled}
-    if spread < FORCE_FRACTION_SPREAD:
+def rule_contact_forces(repeats, hydrostatic_depth_m):
+    """Are the contact forces the same distribution at every depth beyond the hydrostatic region?
+
+    repeats: per repeat of the base case, its interior depth bands in index order (run file
+    /statistics/interior_band_*, deepest first), each a dict with "fraction" (of its contacts below the band's
+    mean normal force), "count" and "depth_top_m" (the band's shallowest depth below the surface).
+    hydrostatic_depth_m: the upper end of the 95 % interval of the base case's hydrostatic depth (its preferred
+    internal-profile model; 0 when Janssen's model, without a hydrostatic region, is preferred; NaN when it is
+    not resolved).
+
+    The bands considered lie wholly below that depth in every repeat. The statistic is the difference between
+    the fractions of the two of them whose repeat means are largest and smallest, paired by repeat (the bands
+    of one fill share its history); its 95 % interval is Student's t over the repeats, because the contacts of
+    one fill are not independent draws (force chains), so a binomial error per band would be too small. Holds
+    when the interval lies below FORCE_FRACTION_SPREAD, does not hold when it lies above, otherwise not
+    resolved; so are fewer than two bands beyond the depth or fewer than two repeats. Choosing the two extreme
+    bands by their means biases the difference up, which makes "holds" harder, not easier."""
+    all_bands = [b for bands in repeats for b in bands if b["count"] > 0]
+    total = sum(b["count"] for b in all_bands)
+    details = {"mean": (sum(b["fraction"] * b["count"] for b in all_bands) / total) if total else math.nan,
+               "spread": math.nan, "ci95": (math.nan, math.nan), "n_repeats": len(repeats), "bands_beyond": 0,
+               "hydrostatic_depth_m": hydrostatic_depth_m, "above": math.nan}
+    if not repeats or not math.isfinite(hydrostatic_depth_m):
+        return UNRESOLVED, details
+    n_bands = min(len(bands) for bands in repeats)
+    beyond = [k for k in range(n_bands)
+              if all(bands[k]["count"] > 0 and bands[k]["depth_top_m"] >= hydrostatic_depth_m for bands in repeats)]
+    above = [bands[k] for bands in repeats for k in range(n_bands) if k not in beyond and bands[k]["count"] > 0]
+    if above:
+        details["above"] = sum(b["fraction"] * b["count"] for b in above) / sum(b["count"] for b in above)
+    details["bands_beyond"] = len(beyond)
+    if len(beyond) < 2:
+        return UNRESOLVED, details
+    means = {k: sum(bands[k]["fraction"] for bands in repeats) / len(repeats) for k in beyond}
+    high, low = max(beyond, key=means.get), min(beyond, key=means.get)
+    details["spread"] = means[high] - means[low]
+    n = len(repeats)
+    if n < 2:
+        return UNRESOLVED, details
+    diffs = [bands[high]["fraction"] - bands[low]["fraction"] for bands in repeats]
+    sd = math.sqrt(sum((x - details["spread"]) ** 2 for x in diffs) / (n - 1))
+    half = student_t_95(n - 1) * sd / math.sqrt(n)
+    details["ci95"] = (details["spread"] - half, details["spread"] + half)
+    if details["ci95"][1] < FORCE_FRACTION_SPREAD:
         return HOLDS, details
-    if chi2 > chi2_quantile_95(len(bands) - 1):
+    if details["ci95"][0] > FORCE_FRACTION_SPREAD:
         return FAILS, details
     return UNRESOLVED, details
+
+
+def hydrostatic_depth_bound(profile_summary):
+    """Upper end of the 95 % interval of the hydrostatic depth of a case's preferred internal-profile model
+    (janssen-fit summary/profile): 0 when Janssen's model (no hydrostatic region) is preferred, NaN when the
+    depth is not resolved or has no interval (one repeat)."""
+    preferred = profile_summary.get("preferred")
+    if preferred == "janssen":
+        return 0.0
+    model = profile_summary.get(preferred) or {}
+    if model.get("hydrostatic_depth_status") != "resolved":
+        return math.nan
+    ci = interval(model.get("hydrostatic_depth_m"))
+    return ci[1] if ci else math.nan
 
 
 def rule_periodic(slope_ratio, bottom_ratio):
@@ -442,19 +487,38 @@ def main(snakemake):
                     f"{slope_unit(relation)} (bottom data, {fit['n_points']} cases)")
         add(findings, key, claim, measured, verdict, RULES["trend"])
 
-    # Contact forces: the distribution is the same at every depth beyond the top.
-    bands = []
+    # Contact forces: the distribution is the same at every depth beyond the hydrostatic region.
+    repeats = []
     for path in snakemake.input.base_profiles:
         with h5py.File(path, "r") as f:
             s = f["statistics"]
-            bands += [(float(s[k].attrs["fraction_below_mean"]), int(s[k].attrs["count"]))
-                      for k in s if k.startswith("interior_band_")]
-    verdict, d = rule_contact_forces(bands)
-    macros["ForceFractionBelowMean"] = significant(d.get("mean", math.nan), 2) if bands else "n/a (no depth bands)"
-    macros["ForceFractionSpread"] = significant(d["spread"], 2) if math.isfinite(d["spread"]) else "n/a (one band)"
+            names = sorted((k for k in s if k.startswith("interior_band_")), key=lambda k: int(k.rsplit("_", 1)[1]))
+            repeats.append([{"fraction": float(s[k].attrs["fraction_below_mean"]), "count": int(s[k].attrs["count"]),
+                             "depth_top_m": float(s[k].attrs["depth_top_m"])} for k in names])
+    depth = hydrostatic_depth_bound(summary[snakemake.params.base_case]["profile"])
+    verdict, d = rule_contact_forces(repeats, depth)
+    macros["ForceFractionBelowMean"] = significant(d["mean"], 2) if math.isfinite(d["mean"]) else "n/a (no depth bands)"
+    macros["ForceFractionSpread"] = significant(d["spread"], 2) if math.isfinite(d["spread"]) else "not resolved"
+    macros["ForceFractionAboveSentence"] = (
+        f"In the depth band that reaches into the hydrostatic region a fraction {significant(d['above'], 2)} of "
+        f"the contacts carries less than the band's mean force; in the bands below it the fractions differ by "
+        f"{macros['ForceFractionSpread']} at most (Table~\\ref{{tab:claims}})."
+        if math.isfinite(d["above"]) and math.isfinite(d["spread"]) else "")
+    if not math.isfinite(depth):
+        measured = "the base case's hydrostatic depth is not resolved"
+    elif d["bands_beyond"] < 2:
+        measured = (f"{integer(d['bands_beyond'])} depth band(s) below the hydrostatic depth "
+                    f"({significant(depth / d_particle, 2)}\,$d$); fewer than two to compare")
+    else:
+        upper = d["ci95"][1]
+        measured = (f"{integer(d['bands_beyond'])} depth bands below the hydrostatic depth "
+                    f"({significant(depth / d_particle, 2)}\,$d$): fractions below the mean force differ by "
+                    f"{macros['ForceFractionSpread']}"
+                    + (f" (95\,\% interval up to {significant(upper, 2)}; {integer(d['n_repeats'])} repeats)"
+                       if math.isfinite(upper) else " (one repeat: no interval)")
+                    + (f"; above it {significant(d['above'], 2)}" if math.isfinite(d["above"]) else ""))
     add(findings, "forces", "Contact forces are stabilised beyond the hydrostatic region (Fig.~\\ref{fig:contacts})",
-        f"fraction of interior contacts below the mean force {macros['ForceFractionBelowMean']}, spread over "
-        f"depth bands {macros['ForceFractionSpread']}", verdict, RULES["forces"])
+        measured, verdict, RULES["forces"])
 
     # Validation: the periodic box is hydrostatic (force balance, not a finding).
     slopes, bottom = [], []

@@ -190,21 +190,86 @@ class TrendNotFitted(unittest.TestCase):
         self.assertIn("fewer than two cases", claims.not_fitted_text({"trends": []}, "lambda_vs_diameter"))
 
 
+def force_bands(per_repeat, depth_tops, count=28000):
+    """Interior depth bands of the base case's repeats: per_repeat[r][k] the fraction below the mean force of
+    band k (deepest first) in repeat r; depth_tops[k] its shallowest depth below the surface (m)."""
+    return [[{"fraction": f, "count": count, "depth_top_m": z} for f, z in zip(fractions, depth_tops)]
+            for fractions in per_repeat]
+
+
+# Four bands as the paper profile's base case has them: 2 d below the surface down to 2 d above the floor.
+DEPTH_TOPS = (0.19, 0.127, 0.066, 0.004)
+HYDROSTATIC_UPPER = 0.063  # the top band (from 0.004 m) reaches into the hydrostatic region, the others do not
+
+
 class ContactForces(unittest.TestCase):
-    def test_equal_fractions_hold(self):
-        self.assertEqual(claims.rule_contact_forces([(0.60, 2000), (0.61, 2000), (0.59, 2000)])[0], HOLDS)
+    def test_bands_beyond_the_hydrostatic_depth_alone_decide(self):
+        # The three deep bands agree to 0.005 in every repeat; the top band, which reaches into the hydrostatic
+        # region, differs by 0.08. Beyond the hydrostatic depth the distribution is the same: holds.
+        data = force_bands([(0.580, 0.582, 0.577, 0.66), (0.581, 0.581, 0.578, 0.66),
+                            (0.580, 0.582, 0.578, 0.66), (0.579, 0.577, 0.580, 0.66)], DEPTH_TOPS)
+        verdict, d = claims.rule_contact_forces(data, HYDROSTATIC_UPPER)
+        self.assertEqual(verdict, HOLDS)
+        self.assertEqual(d["bands_beyond"], 3)
+        self.assertAlmostEqual(d["above"], 0.66)
+        # With no hydrostatic region (Janssen preferred) every band counts, and the top one breaks the claim.
+        self.assertEqual(claims.rule_contact_forces(data, 0.0)[0], FAILS)
 
-    def test_fractions_that_differ_beyond_sampling_fail(self):
-        # 0.50 against 0.65 with 2000 contacts each: binomial se ~0.011, 10 se apart.
-        self.assertEqual(claims.rule_contact_forces([(0.50, 2000), (0.65, 2000), (0.58, 2000)])[0], FAILS)
+    def test_bands_that_differ_in_every_repeat_fail(self):
+        # 0.50 against 0.60 in each of three repeats, scatter 0.005: the interval of the difference is far above 0.05.
+        data = force_bands([(0.50, 0.60, 0.55), (0.505, 0.595, 0.55), (0.495, 0.60, 0.55)], DEPTH_TOPS[:3])
+        verdict, d = claims.rule_contact_forces(data, 0.0)
+        self.assertEqual(verdict, FAILS)
+        self.assertGreater(d["ci95"][0], claims.FORCE_FRACTION_SPREAD)
 
-    def test_small_bands_are_not_resolved(self):
-        self.assertEqual(claims.rule_contact_forces([(0.50, 20), (0.58, 20)])[0], UNRESOLVED)
+    def test_a_difference_within_the_repeats_scatter_is_not_resolved(self):
+        # The band means differ by 0.04 < 0.05, but from repeat to repeat the difference runs from 0.00 to 0.08:
+        # the interval reaches above 0.05, so "holds" cannot be told from "does not hold".
+        data = force_bands([(0.56, 0.56), (0.56, 0.64), (0.60, 0.60), (0.56, 0.64)], DEPTH_TOPS[:2])
+        verdict, d = claims.rule_contact_forces(data, 0.0)
+        self.assertEqual(verdict, UNRESOLVED)
+        self.assertAlmostEqual(d["spread"], 0.04)
+        self.assertGreater(d["ci95"][1], claims.FORCE_FRACTION_SPREAD)
 
-    def test_chi2_quantile_matches_tables(self):
-        # chi^2_{0.95}: 5.991 (2 dof), 16.919 (9 dof) (standard tables).
-        self.assertAlmostEqual(claims.chi2_quantile_95(2), 5.991, delta=0.06)
-        self.assertAlmostEqual(claims.chi2_quantile_95(9), 16.919, delta=0.05)
+    def test_the_interval_is_students_t_over_the_repeats(self):
+        # Differences 0.02, 0.03, 0.04 between the two bands: mean 0.03, sd 0.01, t_{0.975, 2} = 4.303 (tables):
+        # half-width 4.303 * 0.01 / sqrt(3) = 0.02484.
+        data = force_bands([(0.50, 0.52), (0.50, 0.53), (0.50, 0.54)], DEPTH_TOPS[:2])
+        verdict, d = claims.rule_contact_forces(data, 0.0)
+        self.assertAlmostEqual(d["spread"], 0.03)
+        self.assertAlmostEqual(d["ci95"][1], 0.03 + 0.02484, delta=2e-5)
+        self.assertEqual(verdict, UNRESOLVED)  # 0.0548 > 0.05
+
+    def test_too_little_to_judge_is_not_resolved(self):
+        two_bands = force_bands([(0.58, 0.58)], DEPTH_TOPS[:2])
+        self.assertEqual(claims.rule_contact_forces(two_bands, 0.0)[0], UNRESOLVED)  # one repeat: no scatter
+        four = force_bands([(0.58, 0.58, 0.58, 0.6)] * 3, DEPTH_TOPS)
+        self.assertEqual(claims.rule_contact_forces(four, 0.15)[0], UNRESOLVED)  # one band below 0.15 m
+        self.assertEqual(claims.rule_contact_forces(four, math.nan)[0], UNRESOLVED)  # depth not resolved
+        self.assertEqual(claims.rule_contact_forces([], 0.0)[0], UNRESOLVED)
+        # An empty band in one repeat is left out of the comparison.
+        empty = force_bands([(0.58, 0.58, 0.58)] * 3, DEPTH_TOPS[:3])
+        for r in empty:
+            r[1]["count"] = 0
+        self.assertEqual(claims.rule_contact_forces(empty, 0.0)[1]["bands_beyond"], 2)
+
+    def test_student_t_matches_tables(self):
+        # t_{0.975}: 12.706 (1 dof), 3.182 (3 dof) (standard tables).
+        self.assertAlmostEqual(claims.student_t_95(1), 12.706, delta=1e-3)
+        self.assertAlmostEqual(claims.student_t_95(3), 3.182, delta=1e-3)
+
+    def test_hydrostatic_depth_bound_of_the_preferred_model(self):
+        resolved = {"preferred": "modified_hydrostatic",
+                    "modified_hydrostatic": {"hydrostatic_depth_status": "resolved",
+                                             "hydrostatic_depth_m": {"value": 0.061, "ci95": [0.059, 0.063]}}}
+        self.assertEqual(claims.hydrostatic_depth_bound(resolved), 0.063)
+        self.assertEqual(claims.hydrostatic_depth_bound({"preferred": "janssen"}), 0.0)
+        resolved["modified_hydrostatic"]["hydrostatic_depth_status"] = "not resolved"
+        self.assertTrue(math.isnan(claims.hydrostatic_depth_bound(resolved)))
+        one_repeat = {"preferred": "modified_slope",
+                      "modified_slope": {"hydrostatic_depth_status": "resolved",
+                                         "hydrostatic_depth_m": {"value": 0.05, "ci95": None}}}
+        self.assertTrue(math.isnan(claims.hydrostatic_depth_bound(one_repeat)))
 
 
 class Validations(unittest.TestCase):
