@@ -1,7 +1,8 @@
 """Fig. 7: contact forces of the base case's final packings. (a) P(f/<f>) of the normal contact forces in the
 bulk (particle pairs more than 2 d below the free surface and above the floor), at the side wall and at the
 floor, each normalised by its own mean, pooled over the repeats, on bins of 0.1 <f> merged until each holds
-at least MIN_COUNT contacts (a linear force axis, a log density axis); (b) mean normal force and (c) coordination
+at least MIN_COUNT contacts (a linear force axis, a log density axis; error bars: the standard deviation over
+the repeats of each repeat's density, none with one repeat); (b) mean normal force and (c) coordination
 number (contacts with other particles per particle, /profile's pair_coordination: the side wall's and the floor's
 contacts left out) and packing fraction (over the full cross-section) against depth (mean over the repeats,
 standard deviation as error bars)."""
@@ -42,7 +43,7 @@ def histogram(x):
     sparse tail). Linear bins for a linear force axis: the exponential tail is then a straight line on the log
     density axis, as Mueth et al. (1998) plot it."""
     if x.size < MIN_COUNT:
-        return np.array([]), np.array([]), np.array([])
+        return np.array([0.0]), np.array([])
     # Integer multiples of BIN_WIDTH, one bin past the largest value: np.arange(0, max + w, w) could end a
     # rounding step below max (when max is a multiple of w) and np.histogram would drop that contact.
     edges = BIN_WIDTH * np.arange(int(np.ceil(x.max() / BIN_WIDTH)) + 2)
@@ -61,7 +62,18 @@ def histogram(x):
     e = np.array(merged_edges)
     c = np.array(merged_counts, dtype=float)
     density = c / (x.size * np.diff(e))
-    return 0.5 * (e[1:] + e[:-1]), density, density / np.sqrt(c)
+    return e, density
+
+
+def repeat_sd(parts, edges):
+    """Standard deviation over the repeats of each repeat's own density on the pooled bins: the error bar of
+    P(f) where there are repeats. The counting error density/sqrt(count) treats the contacts of one fill as
+    independent draws, which force chains make them not."""
+    densities = []
+    for x in parts:
+        counts, _ = np.histogram(x, edges)
+        densities.append(counts / (max(x.size, 1) * np.diff(edges)))
+    return np.std(np.array(densities), axis=0, ddof=1)
 
 
 fig, (ax_p, ax_f, ax_z) = plt.subplots(1, 3, figsize=(7.4, 2.7))
@@ -72,7 +84,10 @@ for run in runs:
         pooled.setdefault(name, []).append(x)
 for k, (name, parts) in enumerate(pooled.items()):
     x = np.concatenate(parts)
-    centres, density, err = histogram(x)
+    edges, density = histogram(x)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    if centres.size:  # no error bars with one repeat, as the other panels and the caption's RepeatsNote say
+        err = repeat_sd(parts, edges) if len(parts) > 1 else None
     if centres.size:
         ax_p.errorbar(centres, density, yerr=err, fmt="o-" if name == "bulk" else "s--", ms=2.5, lw=0.8,
                       color=COLORS[k % len(COLORS)], label=f"{name} ({x.size} contacts)")

@@ -163,6 +163,60 @@ class Contacts(unittest.TestCase):
         self.assertIn("bulk (300 contacts)", labels)
 
 
+class ContactErrorBars(unittest.TestCase):
+    """Fig. 7's P(f) error bars come from the repeats, not from counting the contacts of one fill as independent
+    draws (force chains correlate them): the standard deviation over the repeats of each repeat's density."""
+
+    @staticmethod
+    def contacts(forces):
+        n = forces.size
+        return {"i": np.arange(n), "j": np.arange(n), "normal_force_N": forces,
+                "point_m": np.column_stack([np.zeros(n), np.zeros(n), np.full(n, 10 * D)])}
+
+    def bulk_error_bars(self, force_lists):
+        depth = D * np.array([1.5, 4.5, 7.5])
+        profile = {"surface_height_m": 20 * D, "depth_m": depth, "mean_normal_force_N": np.full(3, 1e-3),
+                   "pair_coordination": np.full(3, 5.5), "packing_fraction": np.full(3, 0.6)}
+        with tempfile.TemporaryDirectory() as tmp:
+            runs = [write_run(os.path.join(tmp, f"r{k}.h5"), profile, self.contacts(f))
+                    for k, f in enumerate(force_lists)]
+            fig = run_figure("fig7_contacts.py", {"runs": runs, "profiles": runs}, {}, tmp)
+        bulk = fig.axes[0].containers[0]  # the first errorbar drawn is the bulk's
+        x, y = bulk.lines[0].get_data()
+        bars = bulk.lines[2]
+        half = (np.array([seg[1, 1] - seg[0, 1] for seg in bars[0].get_segments()]) / 2 if bars else None)
+        return np.asarray(x), np.asarray(y), half
+
+    def test_identical_repeats_have_no_scatter(self):
+        # Two repeats with the same forces: their densities agree bin by bin, so the bars are zero, where the
+        # counting error would give density / sqrt(count) > 0 (about 14 % at 50 contacts a bin).
+        forces = np.random.default_rng(3).exponential(1e-3, 2000)
+        _, y, half = self.bulk_error_bars([forces, forces])
+        self.assertTrue(np.all(y > 0))
+        np.testing.assert_array_equal(half, 0.0)
+
+    def test_bars_are_the_sd_of_the_repeats_densities(self):
+        # Repeat A: half its forces at 0.95 <f>, half at 1.05 <f>; repeat B uniform on (0.5, 1.5) <f>. In the bin
+        # [1.0, 1.1) A has density 0.5/0.1 = 5, B about 1 (a tenth of its values over a width 0.1): the bar's
+        # half-length is their sd, |5 - 1|/sqrt(2), not a counting error.
+        a = np.tile([0.95e-3, 1.05e-3], 500)
+        b = np.linspace(0.5e-3, 1.5e-3, 1000, endpoint=False) + 0.5e-6
+        x, y, half = self.bulk_error_bars([a, b])
+        k = int(np.argmin(np.abs(x - 1.05)))
+
+        def density(f):
+            g = f / f.mean()
+            return np.count_nonzero((g >= 1.0) & (g < 1.1)) / (f.size * 0.1)
+
+        self.assertAlmostEqual(density(a), 5.0)
+        self.assertAlmostEqual(half[k], abs(density(a) - density(b)) / np.sqrt(2), places=9)
+
+    def test_one_repeat_has_no_error_bars(self):
+        # As the caption's note says for one repeat: no error bars (no scatter to show).
+        _, _, half = self.bulk_error_bars([np.random.default_rng(4).exponential(1e-3, 500)])
+        self.assertIsNone(half)
+
+
 class ApparentMass(unittest.TestCase):
     """The apparent-mass figure: a case without a screening mass (null in the case summary) says so."""
 
