@@ -119,6 +119,20 @@ if(EXISTS /usr/bin/python3)
                        PROPERTIES LABELS "unit")
 endif()
 
+# Every Python source compiles with warnings as errors: an invalid escape in a LaTeX-building string passes
+# silently on Debian 12's Python 3.11 and warns or fails on a newer one. The fixture holds one such string, which
+# the check must name.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME repo.python_sources_compile_without_warnings
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/python_compiles.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME repo.python_compile_check_fails_on_an_invalid_escape
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/python_compiles.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/repo/python_escape_fixture)
+  set_tests_properties(repo.python_sources_compile_without_warnings PROPERTIES LABELS "unit")
+  set_tests_properties(repo.python_compile_check_fails_on_an_invalid_escape PROPERTIES LABELS "unit"
+    PASS_REGULAR_EXPRESSION "FAIL: latex_text.py:3: invalid escape sequence")
+endif()
+
 # The benchmark commands README.md, docs/, bench/BENCHMARKS.md and the Makefile quote name scripts that exist and
 # options their --help names; every bench/ script answers --help and refuses an unknown option. The same check
 # fails on a fixture whose README quotes a dropped option and a renamed script, so it is not vacuous.

@@ -508,13 +508,14 @@ def main(snakemake):
         measured = "the base case's hydrostatic depth is not resolved"
     elif d["bands_beyond"] < 2:
         measured = (f"{integer(d['bands_beyond'])} depth band(s) below the hydrostatic depth "
-                    f"({significant(depth / d_particle, 2)}\,$d$); fewer than two to compare")
+                    f"({significant(depth / d_particle, 2)}\\,$d$); fewer than two to compare")
     else:
         upper = d["ci95"][1]
-        measured = (f"{integer(d['bands_beyond'])} depth bands below the hydrostatic depth "
-                    f"({significant(depth / d_particle, 2)}\,$d$): fractions below the mean force differ by "
+        where = (f"below the hydrostatic depth ({significant(depth / d_particle, 2)}\\,$d$)" if depth > 0 else
+                 "(Janssen's model preferred: no hydrostatic region)")
+        measured = (f"{integer(d['bands_beyond'])} depth bands {where}: fractions below the mean force differ by "
                     f"{macros['ForceFractionSpread']}"
-                    + (f" (95\,\% interval up to {significant(upper, 2)}; {integer(d['n_repeats'])} repeats)"
+                    + (f" (95\\,\\% interval up to {significant(upper, 2)}; {integer(d['n_repeats'])} repeats)"
                        if math.isfinite(upper) else " (one repeat: no interval)")
                     + (f"; above it {significant(d['above'], 2)}" if math.isfinite(d["above"]) else ""))
     add(findings, "forces", "Contact forces are stabilised beyond the hydrostatic region (Fig.~\\ref{fig:contacts})",
