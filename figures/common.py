@@ -137,11 +137,21 @@ def has_estimates(fit, *keys):
 
 
 def mean_sd(arrays):
-    """Mean and standard deviation over repeats of equally long arrays (shortest length used)."""
+    """Mean and standard deviation over repeats of equally long arrays (shortest length used).
+
+    The mean of an entry is over the repeats where it is not NaN (an empty slab has no ratio), and NaN where it is
+    NaN in every repeat: the figures count those entries as missing. The standard deviation is NaN where any repeat
+    is NaN (fewer repeats: no band). np.nanmean gave the same numbers but printed numpy's "Mean of empty slice"
+    RuntimeWarning for each all-NaN entry, a warning in the pipeline's log about nothing wrong."""
     n = min(len(a) for a in arrays)
     stack = np.array([np.asarray(a[:n], dtype=float) for a in arrays])
     sd = stack.std(axis=0, ddof=1) if len(arrays) > 1 else np.zeros(n)
-    return np.nanmean(stack, axis=0), sd
+    present = ~np.isnan(stack)
+    count = present.sum(axis=0)
+    total = np.where(present, stack, 0.0).sum(axis=0)
+    mean = np.full(n, np.nan)
+    np.divide(total, count, out=mean, where=count > 0)
+    return mean, sd
 
 
 def save(fig, snakemake):

@@ -11,6 +11,7 @@ import sys
 import tempfile
 import types
 import unittest
+import warnings
 
 import h5py
 import numpy as np
@@ -91,6 +92,29 @@ def figure_case(name, diameter_d, friction, runs, fit, base=False):
             "base": base, "kind": "cylinder"}
 
 
+class MeanSd(unittest.TestCase):
+    """common.mean_sd: the mean over the repeats where an entry is not NaN, NaN (no warning) where none has it."""
+
+    def test_entries_missing_in_every_repeat_are_nan_without_a_warning(self):
+        nan = float("nan")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # numpy's "Mean of empty slice" failed here before
+            mean, sd = common.mean_sd([[1.0, nan, 3.0, 5.0, 9.0], [3.0, nan, nan, 7.0]])  # the shorter: 4 entries
+        self.assertEqual(len(mean), 4)
+        # (1 + 3) / 2; missing in both; 3 alone (the second repeat lacks it); (5 + 7) / 2.
+        np.testing.assert_array_equal(mean, [2.0, nan, 3.0, 6.0])
+        # sample standard deviation of {1, 3} and of {5, 7}: sqrt(2); NaN where a repeat lacks the entry.
+        np.testing.assert_allclose(sd, [np.sqrt(2.0), nan, nan, np.sqrt(2.0)], rtol=1e-15)
+
+    def test_one_repeat_has_no_spread(self):
+        nan = float("nan")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            mean, sd = common.mean_sd([[nan, 4.0]])
+        np.testing.assert_array_equal(mean, [nan, 4.0])
+        np.testing.assert_array_equal(sd, [0.0, 0.0])
+
+
 class StressRatio(unittest.TestCase):
     """Fig. 6: the shared k axis covers every ratio drawn; a case drawn without k(s) is named in its panel."""
 
@@ -130,9 +154,12 @@ class StressRatio(unittest.TestCase):
     def test_slabs_without_a_ratio_are_counted(self):
         # k_wall of slabs 2 and 5 is NaN (an empty slab) in both repeats, that of slab 4 in the second only: the
         # two k_wall panels count two slabs without a point and one of fewer repeats; k_mean and k_rr, finite
-        # everywhere, say nothing.
+        # everywhere, say nothing. Drawn with warnings as errors: the slabs NaN in every repeat printed numpy's
+        # "Mean of empty slice" (common.mean_sd), a warning in the pipeline's log about nothing wrong.
         nan = float("nan")
-        fig = self.draw([1.2, nan, 1.0, 0.9, nan, 0.8], "resolved", [1.2, nan, 1.0, nan, nan, 0.8])
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            fig = self.draw([1.2, nan, 1.0, 0.9, nan, 0.8], "resolved", [1.2, nan, 1.0, nan, nan, 0.8])
         notes = [[t.get_text() for t in ax.texts if "slabs" in t.get_text()] for ax in fig.axes]
         for row in (0, 1):
             self.assertEqual(notes[3 * row], [])
