@@ -88,6 +88,45 @@ TEST_P(DamagedDataset, IsRefusedNamingItInsteadOfReadWrong) {
 // 8 values: a small dataset (stored uncompressed); 5000: above the compression threshold of 4096 values.
 INSTANTIATE_TEST_SUITE_P(SmallAndCompressed, DamagedDataset, ::testing::Values(std::size_t{8}, std::size_t{5000}));
 
+// ------------------------------------------------------------------------------------------ every dataset
+// File::verify_datasets reads every dataset, in every group, through its checksum: what `dem run --resume` does
+// to a finished run before taking it as done (reading its status and scene checked only the metadata, so a
+// flipped byte in /profile or /particles data went unseen).
+TEST(VerifyDatasets, ADamagedDatasetInASubgroupIsNamedAndAnIntactFilePasses) {
+  const std::string path = (std::filesystem::temp_directory_path() / "h5_verify_datasets.h5").string();
+  std::vector<double> small(8), large(5000);  // uncompressed and compressed, as in DamagedDataset
+  for (std::size_t i = 0; i < large.size(); ++i) large[i] = 0.25 * static_cast<double>(i);
+  for (std::size_t i = 0; i < small.size(); ++i) small[i] = 1.5 + static_cast<double>(i);
+  {
+    h5::File f(path, h5::Mode::Truncate);
+    h5::Group root = f.root();
+    root.write("top", small);
+    h5::Group g = root.create_group("profile");
+    g.create_group("branch").write("sigma_zz_Pa", large);
+    g.write("empty", std::vector<double>{});  // no stored bytes: nothing to check, no error
+    f.close();
+  }
+  EXPECT_EQ(h5::File(path, h5::Mode::Read).verify_datasets(), 3u);  // top, empty and sigma_zz_Pa
+  for (const char* name : {"/profile/branch/sigma_zz_Pa", "/top"}) {
+    SCOPED_TRACE(name);
+    const haddr_t at = first_data_byte(path, name);
+    ASSERT_NE(at, HADDR_UNDEF);
+    flip_byte(path, at);
+    try {
+      const std::size_t n = h5::File(path, h5::Mode::Read).verify_datasets();
+      ADD_FAILURE() << "a damaged " << name << " passed the check of " << n << " datasets";
+    } catch (const h5::Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(std::string("dataset '") + name + "' in " + path), std::string::npos) << what;
+      EXPECT_NE(what.find("checksum"), std::string::npos) << what;  // HDF5's reason: the Fletcher-32 sum
+      EXPECT_NE(what.find("damaged"), std::string::npos) << what;
+    }
+    flip_byte(path, at);  // undone (x ^ m ^ m = x): the file passes again
+    EXPECT_EQ(h5::File(path, h5::Mode::Read).verify_datasets(), 3u);
+  }
+  std::remove(path.c_str());
+}
+
 // ------------------------------------------------------------------------------------------ attributes
 // Attributes live in the file's metadata, which the 1.8 format dem writes checksums (object headers, the root's
 // dense attribute storage in a fractal heap): HDF5 refuses a damaged one itself. The HDF5 layer took that

@@ -329,6 +329,35 @@ File::File(const std::string& path, Mode mode) : path_(path) {
   h_ = Handle(id, H5Fclose);
 }
 
+std::size_t File::verify_datasets() const {
+  std::vector<std::string> names;  // every dataset, by its path from the root
+  auto collect = [](hid_t, const char* name, const H5O_info_t* info, void* out) -> herr_t {
+    if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  };
+  if (H5Ovisit2(h_.id(), H5_INDEX_NAME, H5_ITER_INC, collect, &names, H5O_INFO_BASIC) < 0)
+    throw damaged("the objects of " + path_);
+  std::vector<unsigned char> buffer;
+  for (const std::string& name : names) {
+    const std::string what = "dataset '/" + name + "' in " + path_;
+    const hid_t id = H5Dopen2(h_.id(), name.c_str(), H5P_DEFAULT);
+    if (id < 0) throw damaged(what);
+    Handle d(id, H5Dclose);
+    Handle file_type = check(H5Dget_type(d.id()), H5Tclose, "HDF5: the type of " + what);
+    Handle type = check(H5Tget_native_type(file_type.id(), H5T_DIR_DEFAULT), H5Tclose, "HDF5: the type of " + what);
+    Handle space = check(H5Dget_space(d.id()), H5Sclose, "HDF5: the dataspace of " + what);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    if (n < 0) throw damaged(what);
+    if (n == 0) continue;  // stored without chunks or checksum: nothing on disk to check (write_dataset)
+    buffer.resize(static_cast<std::size_t>(n) * H5Tget_size(type.id()));
+    if (H5Dread(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0) throw damaged(what);
+    // Variable-length values (dem writes none as datasets) were allocated by the read.
+    if (H5Tdetect_class(type.id(), H5T_VLEN) > 0 || H5Tis_variable_str(type.id()) > 0)
+      H5Dvlen_reclaim(type.id(), space.id(), H5P_DEFAULT, buffer.data());
+  }
+  return names.size();
+}
+
 Group File::root() { return static_cast<const File&>(*this).root(); }
 Group File::root() const {
   const hid_t id = H5Gopen2(h_.id(), "/", H5P_DEFAULT);

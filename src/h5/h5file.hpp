@@ -102,6 +102,11 @@ class File {
   Group root() const;
   const std::string& path() const { return path_; }
   void flush();
+  // Reads every dataset of the file in full through HDF5's filters, so that the Fletcher-32 checksum of each
+  // stored chunk (write_dataset) and the decompression are checked: reading only the attributes (the status, the
+  // scene) checks the file's metadata, never the datasets' values. Throws Error naming the first dataset that
+  // fails, the file and HDF5's reason; returns how many datasets were read. Costs about a full read of the file.
+  std::size_t verify_datasets() const;
   // Flushes and closes the file now (instead of at destruction), throwing Error if that fails: a file is
   // renamed into place only once it is completely on disk. Any later use of this File is an error.
   void close();

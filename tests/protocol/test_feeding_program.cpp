@@ -256,11 +256,39 @@ TEST(KillAndResume, DamagedCheckpointSceneIsRefusedAsDamagedNotAsOlder) {
   fs::remove(run);
 }
 
+// Flips one byte of the stored data of dataset `name` (its first chunk's first byte), not of the file's metadata.
+void flip_first_data_byte(const std::string& path, const std::string& name) {
+  haddr_t at = HADDR_UNDEF;
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file, 0) << path;
+    const hid_t dset = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+    ASSERT_GE(dset, 0) << name;
+    const hid_t space = H5Dget_space(dset);
+    hsize_t offset[2] = {0, 0}, size = 0;
+    unsigned filter_mask = 0;
+    EXPECT_GE(H5Dget_chunk_info(dset, space, 0, offset, &filter_mask, &at, &size), 0) << name << " is not chunked";
+    H5Sclose(space);
+    H5Dclose(dset);
+    H5Fclose(file);
+  }
+  ASSERT_NE(at, HADDR_UNDEF) << name;
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(at));
+  char c = 0;
+  f.read(&c, 1);
+  c = static_cast<char>(c ^ 0x5a);
+  f.seekp(static_cast<std::streamoff>(at));
+  f.write(&c, 1);
+}
+
 // A finished run file damaged on disk (a flipped byte in its scene attribute, caught by HDF5's metadata
 // checksum) or one that is not HDF5: --resume took it for unfinished and reran it from scratch with no word, so
 // the user never learnt that the result was damaged. Now --resume refuses it naming the file and HDF5's reason,
 // and leaves it as it was (like a checkpoint that cannot be read); --restart-if-changed (the pipeline's) says
-// why and runs it afresh, bitwise the uninterrupted run.
+// why and runs it afresh, bitwise the uninterrupted run. The same for damage in a dataset's values (a small
+// uncompressed one of /profile, a compressed one of /particles): reading the status and the scene checks only
+// the metadata, so such a run was taken as finished ("nothing to resume") and its wrong numbers fitted.
 TEST(KillAndResume, ADamagedFinishedRunIsRefusedOrWithRestartRerunSaying) {
   const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
   const std::string run = temp_path("damaged-finished");
@@ -283,6 +311,16 @@ TEST(KillAndResume, ADamagedFinishedRunIsRefusedOrWithRestartRerunSaying) {
          ASSERT_GE(damage_every_copy(run, scene.substr(key, 24)), 1);
        }},
       {"a file that is not HDF5", "cannot be read (", [&] { std::ofstream(run, std::ios::binary) << "notes\n"; }},
+      {"a flipped byte in /profile data", "dataset '/profile/branch/sigma_zz_Pa' in " + run + ": ",
+       [&] {
+         fs::copy_file(reference, run, fs::copy_options::overwrite_existing);
+         flip_first_data_byte(run, "/profile/branch/sigma_zz_Pa");
+       }},
+      {"a flipped byte in /particles data", "dataset '/particles/position_m' in " + run + ": ",
+       [&] {
+         fs::copy_file(reference, run, fs::copy_options::overwrite_existing);
+         flip_first_data_byte(run, "/particles/position_m");
+       }},
   };
   for (const Damage& damage : damages) {
     SCOPED_TRACE(damage.what);

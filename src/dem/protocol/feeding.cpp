@@ -13,6 +13,7 @@
 
 #include <csignal>
 
+#include "h5file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_file.hpp"
 #include "observe/batch_record.hpp"
@@ -136,21 +137,28 @@ std::string describe_changes(const std::vector<SceneChange>& changes) {
 // finished run cannot be checked either: refused like a checkpoint that cannot be read, naming the file and
 // HDF5's reason, or with ResumeOrRestart replaced by a run afresh with a line saying why. It was taken for
 // "not finished" and rerun with no word, so a damaged result vanished without the user being told.
+// Reading the status and the scene checks only the file's metadata (HDF5's own checksums): damage in a dataset's
+// values (a flipped byte in /profile or /particles) was not seen, and the damaged run was taken as done. So every
+// dataset is read through its Fletcher-32 checksum (h5::File::verify_datasets) before the run counts as finished:
+// a full read and decompression of the file, about 0.2 s of CPU for a base-case run file (19 MB, 89 datasets;
+// 0.02 s without it), paid only when a resume finds the run finished.
 bool already_finished(const std::string& out_path, const std::string& scene_yaml, ResumeMode mode, bool quiet) {
   if (!std::filesystem::exists(out_path)) return false;
-  std::string unreadable, stored_scene;
-  try {
-    if (!RunFile::is_finished(out_path)) unreadable = "it is not a finished run (its status is not 'finished')";
-    else stored_scene = RunFile::stored_scene_yaml(out_path);
-  } catch (const h5::Error& e) {
-    unreadable = std::string("it cannot be read (") + e.what() + ")";
-  }
-  if (!unreadable.empty()) {
+  // A file that is not this run's intact result: refused, or with ResumeOrRestart rerun with a line saying why.
+  auto not_this_result = [&](const std::string& why) {
     if (mode == ResumeMode::Resume)
-      throw SceneError("cannot resume " + out_path + ": the file there is not this run's result: " + unreadable +
+      throw SceneError("cannot resume " + out_path + ": the file there is not this run's result: " + why +
                        "; run without --resume to replace it, or with --resume --restart-if-changed");
-    std::cerr << "dem: " << out_path << " " << unreadable.substr(3) << "; running it afresh\n";
+    std::cerr << "dem: " << out_path << " " << why.substr(3) << "; running it afresh\n";
     return false;
+  };
+  std::string stored_scene;
+  try {
+    if (!RunFile::is_finished(out_path))
+      return not_this_result("it is not a finished run (its status is not 'finished')");
+    stored_scene = RunFile::stored_scene_yaml(out_path);
+  } catch (const h5::Error& e) {
+    return not_this_result(std::string("it cannot be read (") + e.what() + ")");
   }
   const std::vector<SceneChange> changes = scene_changes(stored_scene, scene_yaml);
   if (!changes.empty()) {
@@ -160,6 +168,11 @@ bool already_finished(const std::string& out_path, const std::string& scene_yaml
                        "; run without --resume to replace it, or with --resume --restart-if-changed");
     std::cerr << "dem: " << why << "; running it afresh\n";
     return false;
+  }
+  try {
+    (void)h5::File(out_path, h5::Mode::Read).verify_datasets();
+  } catch (const h5::Error& e) {
+    return not_this_result(std::string("it cannot be read (") + e.what() + ")");
   }
   std::filesystem::remove(checkpoint_path(out_path));
   if (!quiet) std::cerr << "dem: " << out_path << " is already finished; nothing to resume\n";
