@@ -3,7 +3,12 @@
 # record reproduction/ci/ (docs/reproduction.md): every key number must be within the record's repeat scatter.
 # Then the check must fail on a copy of the same results with one number moved beyond that scatter.
 set -euo pipefail
-cd "$SOURCE_DIR"
+# Snakemake runs on the snapshot of the tree that made these results, with its version (ci_profile.sh): in the tree
+# itself, an edit or a commit since then would rerun jobs (study_info's version, dates) and change the results.
+[ -d "$WORK_DIR/ci-source" ] || { echo "no snapshot at $WORK_DIR/ci-source: run the ci profile first (ctest -R pipeline_ci_profile)"; exit 1; }
+JANSSEN_SOURCE_VERSION=$(cat "$WORK_DIR/ci-source.version")
+export JANSSEN_SOURCE_VERSION
+cd "$WORK_DIR/ci-source"
 results="$WORK_DIR/ci-results/ci"
 [ -d "$results/fits" ] || { echo "no ci results at $results (pipeline_ci_profile writes them)"; exit 1; }
 /usr/bin/python3 study/scripts/check_reproduction.py --record reproduction/ci --results "$results" \

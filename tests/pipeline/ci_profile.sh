@@ -1,8 +1,32 @@
 #!/usr/bin/env bash
 # The ci profile end to end: simulate every case and the trade study's, fit, draw the nine figures, write
 # the tables and build the paper's PDF, with the programs of this build (no rebuild). Then check what it made.
+# The pipeline runs on a snapshot of the source tree taken when the test starts, not on the tree itself: the last
+# check (a second run has nothing to do) failed whenever the tree changed during the run's minutes, through no
+# fault of the pipeline. A commit, or an edit of any tracked file (even README.md, which no rule reads), changes
+# `git describe --dirty` and so rule study_info's param `version` ("Params have changed since last execution":
+# study_info, paper); an edit or a mere touch of a rule's input or script dates it after the outputs (a figure
+# script: that figure and the paper; a file of src/dem: build_dem and every simulation). The snapshot keeps the
+# files' dates, and the version the tree had at the start is given to both runs (JANSSEN_SOURCE_VERSION,
+# study/rules/common.smk), so they see the same workflow that the tree held when the test began.
 set -euo pipefail
-cd "$SOURCE_DIR"
+snapshot="$WORK_DIR/ci-source"
+rm -rf "$snapshot" && mkdir -p "$snapshot"
+# The version as study/rules/common.smk's git_version() gives it in the tree; kept beside the snapshot for the
+# tests that run Snakemake on these results after this one (check_reproduction.sh, paper_checks.sh).
+JANSSEN_SOURCE_VERSION=$(git -C "$SOURCE_DIR" describe --always --dirty --abbrev=12 2> /dev/null || echo unknown)
+export JANSSEN_SOURCE_VERSION
+echo "$JANSSEN_SOURCE_VERSION" > "$snapshot.version"
+if git -C "$SOURCE_DIR" rev-parse --is-inside-work-tree > /dev/null 2>&1; then
+  # Tracked and untracked files, not the ignored ones (build trees, results, .snakemake); a tracked file deleted
+  # in the tree is left out (--ignore-failed-read). tar keeps the dates.
+  git -C "$SOURCE_DIR" ls-files -z --cached --others --exclude-standard |
+    tar -C "$SOURCE_DIR" --null --ignore-failed-read -T - -cf - 2> /dev/null | tar -C "$snapshot" -xf -
+else  # not a git checkout (an unpacked archive): everything but the build tree and earlier results
+  tar -C "$SOURCE_DIR" --exclude=./.snakemake --exclude=./results --exclude=./build\* \
+    --exclude="./$(realpath --relative-to="$SOURCE_DIR" "$BUILD_DIR")" -cf - . | tar -C "$snapshot" -xf -
+fi
+cd "$snapshot"
 out="$WORK_DIR/ci-results"
 rm -rf "$out"
 "$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" > "$WORK_DIR/ci-profile.log" 2>&1 || {
@@ -38,8 +62,10 @@ if grep -q "Undefined control sequence\|There were undefined references" "$log";
 fi
 pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 [ "$pages" -ge 4 ] || { echo "paper has only $pages pages"; status=1; }
-# A second run has nothing to do: the pipeline reruns only what is not finished.
-"$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1 | grep -q "Nothing to be done" || {
-  echo "a second run would redo work"; status=1; }
+# A second run has nothing to do: the pipeline reruns only what is not finished (on the snapshot, whatever was
+# edited or committed in the tree meanwhile).
+second=$("$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1) || true
+grep -q "Nothing to be done" <<< "$second" || {
+  echo "a second run would redo work:"; grep -E "^(local)?rule |reason:" <<< "$second" | head -20; status=1; }
 [ $status -eq 0 ] && echo "ci profile: paper with $pages pages and eleven figures (the trade's included)"
 exit $status

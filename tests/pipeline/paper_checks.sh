@@ -4,7 +4,12 @@
 # from the text (paper_checks.py), and a byte-identical PDF when the paper is rebuilt from the same results
 # (the build takes SOURCE_DATE_EPOCH from the data, study/rules/paper.smk).
 set -euo pipefail
-cd "$SOURCE_DIR"
+# Snakemake runs on the snapshot of the tree that made these results, with its version (ci_profile.sh): in the tree
+# itself, an edit or a commit since then would rerun jobs (study_info's version, dates) and change the results.
+[ -d "$WORK_DIR/ci-source" ] || { echo "no snapshot at $WORK_DIR/ci-source: run the ci profile first (ctest -R pipeline_ci_profile)"; exit 1; }
+JANSSEN_SOURCE_VERSION=$(cat "$WORK_DIR/ci-source.version")
+export JANSSEN_SOURCE_VERSION
+cd "$WORK_DIR/ci-source"
 out="$WORK_DIR/ci-results"
 pdf="$out/ci/paper/paper.pdf"
 [ -s "$pdf" ] || { echo "no paper at $pdf: run the ci profile first (ctest -R pipeline_ci_profile)"; exit 1; }
