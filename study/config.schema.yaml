@@ -15,6 +15,7 @@ properties:
   threads_per_run: {type: integer, minimum: 1}
   results_dir: {type: string, description: "where results/<profile>/ goes (default results)"}
   build_dir: {type: string, description: "CMake build directory of the programs (default build)"}
+  source_version: {type: string, description: "the version the paper prints, instead of git describe's (tests/pipeline/ci_profile.sh gives its snapshot the tree's version when it took it)"}
   profiles:
     type: object
     minProperties: 1

@@ -193,11 +193,11 @@ def sources(*directories):
 
 
 def git_version():
-    """The source tree's version (git describe), printed in the paper (rule study_info's param). JANSSEN_SOURCE_VERSION,
-    when set, is taken instead: tests/pipeline/ci_profile.sh runs the pipeline on a snapshot of the tree and gives it
-    the version the tree had when the snapshot was taken (git describe there would see the live tree's commits)."""
-    if os.environ.get("JANSSEN_SOURCE_VERSION"):
-        return os.environ["JANSSEN_SOURCE_VERSION"]
+    """The source tree's version (git describe), printed in the paper (rule study_info's param). --config
+    source_version=V is taken instead: tests/pipeline/ci_profile.sh runs the pipeline on a snapshot of the tree and
+    gives it the version the tree had when the snapshot was taken (git describe there sees the live tree)."""
+    if config.get("source_version"):
+        return config["source_version"]
     try:
         return subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"], capture_output=True,
                               text=True, check=True).stdout.strip()

@@ -7,16 +7,15 @@
 # `git describe --dirty` and so rule study_info's param `version` ("Params have changed since last execution":
 # study_info, paper); an edit or a mere touch of a rule's input or script dates it after the outputs (a figure
 # script: that figure and the paper; a file of src/dem: build_dem and every simulation). The snapshot keeps the
-# files' dates, and the version the tree had at the start is given to both runs (JANSSEN_SOURCE_VERSION,
+# files' dates, and the version the tree had at the start is given to both runs (--config source_version,
 # study/rules/common.smk), so they see the same workflow that the tree held when the test began.
 set -euo pipefail
 snapshot="$WORK_DIR/ci-source"
 rm -rf "$snapshot" && mkdir -p "$snapshot"
 # The version as study/rules/common.smk's git_version() gives it in the tree; kept beside the snapshot for the
 # tests that run Snakemake on these results after this one (check_reproduction.sh, paper_checks.sh).
-JANSSEN_SOURCE_VERSION=$(git -C "$SOURCE_DIR" describe --always --dirty --abbrev=12 2> /dev/null || echo unknown)
-export JANSSEN_SOURCE_VERSION
-echo "$JANSSEN_SOURCE_VERSION" > "$snapshot.version"
+version=$(git -C "$SOURCE_DIR" describe --always --dirty --abbrev=12 2> /dev/null || echo unknown)
+echo "$version" > "$snapshot.version"
 if git -C "$SOURCE_DIR" rev-parse --is-inside-work-tree > /dev/null 2>&1; then
   # Tracked and untracked files, not the ignored ones (build trees, results, .snakemake); a tracked file deleted
   # in the tree is left out (--ignore-failed-read). tar keeps the dates.
@@ -26,10 +25,17 @@ else  # not a git checkout (an unpacked archive): everything but the build tree 
   tar -C "$SOURCE_DIR" --exclude=./.snakemake --exclude=./results --exclude=./build\* \
     --exclude="./$(realpath --relative-to="$SOURCE_DIR" "$BUILD_DIR")" -cf - . | tar -C "$snapshot" -xf -
 fi
-cd "$snapshot"
 out="$WORK_DIR/ci-results"
 rm -rf "$out"
-"$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" > "$WORK_DIR/ci-profile.log" 2>&1 || {
+# The programs are built (or relinked: rule build_fit follows dem) in the tree, by the workflow's own rules, before
+# the run: their build tree was configured from the tree, and cmake refuses to configure it from the snapshot. Built
+# after the snapshot was taken, they are newer than its sources, so the run on the snapshot does not rebuild them.
+(cd "$SOURCE_DIR" && "$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" \
+  -- "$BUILD_DIR/src/app/dem" "$BUILD_DIR/src/fit/janssen-fit") > "$WORK_DIR/ci-programs.log" 2>&1 || {
+  tail -40 "$WORK_DIR/ci-programs.log"; exit 1; }
+cd "$snapshot"
+"$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="$version" \
+  > "$WORK_DIR/ci-profile.log" 2>&1 || {
   tail -40 "$WORK_DIR/ci-profile.log"; exit 1; }
 status=0
 pdf="$out/ci/paper/paper.pdf"
@@ -64,7 +70,8 @@ pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 [ "$pages" -ge 4 ] || { echo "paper has only $pages pages"; status=1; }
 # A second run has nothing to do: the pipeline reruns only what is not finished (on the snapshot, whatever was
 # edited or committed in the tree meanwhile).
-second=$("$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" 2>&1) || true
+second=$("$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="$version" \
+  2>&1) || true
 grep -q "Nothing to be done" <<< "$second" || {
   echo "a second run would redo work:"; grep -E "^(local)?rule |reason:" <<< "$second" | head -20; status=1; }
 [ $status -eq 0 ] && echo "ci profile: paper with $pages pages and eleven figures (the trade's included)"
