@@ -19,6 +19,7 @@
 
 #include "dem_test_support.hpp"
 #include "h5file.hpp"
+#include "io/batch_table.hpp"
 #include "io/measurements.hpp"
 #include "observe/measure.hpp"
 #include "observe/snapshot.hpp"
@@ -589,6 +590,194 @@ TEST(PackingStructure, PairCoordinationLeavesTheFloorContactsOut) {
     }
     EXPECT_EQ(p.pair_coordination[5], 5.0);  // the top layer
   }
+}
+
+// The ratios, the depth and the sliding fractions of a slab (docs/run-file.md, /profile/<assignment>), on the
+// hand-made contacts of CylindricalComponentsAndTheWallRowOfASlab with sliding flags, and a light contact b-c:
+// the wall contact and the pairs a-b and a-c slide, b-c does not. By the documented definitions: k_mean =
+// sigma_h / sigma_zz, k_rr = sigma_rr / sigma_zz, depth_m = z_s - z_centre, sliding_fraction = 2/3 (three pair
+// contacts, two sliding), wall_sliding_fraction = 1 (one wall contact, sliding); slab 1, between those and a
+// lone sphere in slab 2, holds no particle and no contact: NaN for every ratio. Tolerance 1e-12 relative (a
+// quotient of sums of a few products); the fractions are ratios of small integers (2/3 to the last bit).
+TEST(LoveWeberStress, RatiosDepthAndSlidingFractionsOfASlab) {
+  const double Rc = 5e-3, h = 6e-3, r = 1e-3, z = 2e-3, zs = 9.5e-3;
+  const double phi = M_PI / 6;
+  const dem::Vec3 er(std::cos(phi), std::sin(phi), 0), et(-std::sin(phi), std::cos(phi), 0), ez(0, 0, 1);
+  const dem::Vec3 a = (Rc - r) * er + z * ez, c = a + 2 * r * et;
+  dem::Snapshot s;
+  s.container.floor = true;
+  s.container.side = dem::SideWall::Cylinder;
+  s.container.cylinder_radius_m = Rc;
+  s.wall_friction = 0.3;
+  s.position = {a, a + 2 * r * ez, c, dem::Vec3(0, 0, 2.5 * h)};  // the 4th alone in slab 2
+  s.radius = {r, r, r, r};
+  auto contact = [&](std::int64_t i, std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal,
+                     const dem::Vec3& force, double fn, bool sliding) {
+    dem::ContactRecord k;
+    k.i = i;
+    k.j = j;
+    k.point = point;
+    k.normal = normal;
+    k.force = force;
+    k.normal_force_N = fn;
+    k.sliding = sliding;
+    s.contacts.push_back(k);
+  };
+  contact(0, dem::ContactRecord::kSideWall, Rc * er + z * ez, er, -1.5 * er + 0.2 * et + 0.4 * ez, 1.5, true);
+  contact(0, 1, a + r * ez, ez, -2.0 * ez, 2.0, true);
+  contact(0, 2, a + r * et, et, -0.7 * et, 0.7, true);
+  const dem::Vec3 n_bc = (et - ez).normalized();  // b to c, a light contact added for the sliding count
+  contact(1, 2, a + r * ez + r * et, n_bc, -0.1 * n_bc, 0.1, false);
+  dem::Surface surface;
+  surface.height_m = zs;
+  for (dem::SlabAssignment assign : {dem::SlabAssignment::Centre, dem::SlabAssignment::Branch}) {
+    const std::string what = assign == dem::SlabAssignment::Branch ? "branch" : "centre";
+    const dem::SlabProfile p = dem::stress_profile(s, h, surface, assign);
+    ASSERT_EQ(p.sigma_zz.size(), 3u) << what;
+    ASSERT_GT(p.sigma_zz[0], 0) << what;
+    auto near = [&](double got, double want, const char* name) {
+      EXPECT_NEAR(got, want, 1e-12 * std::abs(want)) << what << " " << name;
+    };
+    near(p.k_mean[0], p.sigma_h[0] / p.sigma_zz[0], "k_mean");
+    near(p.k_rr[0], p.sigma_rr[0] / p.sigma_zz[0], "k_rr");
+    EXPECT_NE(p.sigma_rr[0], p.sigma_tt[0]) << what;  // so that k_rr tells sigma_rr from sigma_tt
+    EXPECT_NE(p.sigma_rr[0], p.sigma_h[0]) << what;
+    for (std::size_t k = 0; k < 3; ++k) near(p.depth_m[k], zs - (static_cast<double>(k) + 0.5) * h, "depth");
+    EXPECT_DOUBLE_EQ(p.sliding_fraction[0], 2.0 / 3.0) << what;
+    EXPECT_EQ(p.wall_sliding_fraction[0], 1.0) << what;
+    // Slab 1 holds no particle and no contact: every ratio NaN; slab 2 only the lone sphere: no contact.
+    for (const auto* v : {&p.k_mean, &p.k_rr, &p.k_wall, &p.mobilisation, &p.coordination, &p.mean_normal_force_N,
+                          &p.sliding_fraction, &p.wall_sliding_fraction})
+      EXPECT_TRUE(std::isnan((*v)[1])) << what << " slab 1";
+    EXPECT_EQ(p.coordination[2], 0.0) << what;
+    EXPECT_TRUE(std::isnan(p.sliding_fraction[2])) << what;
+  }
+}
+
+// Every dataset of /profile/<assignment> holds the SlabProfile field of its name, with the unit of the table in
+// docs/run-file.md (transcribed here, not taken from the writer): each field is filled with its own values
+// (field number q: q + 0.25 and q + 0.5 for two slabs), so a dataset written from another field, or a unit
+// written wrong, shows. (MeasurementGroups.WhatIsWrittenIsWhatTheObserverReturned reads back only a few.)
+TEST(MeasurementGroups, EveryProfileDatasetIsItsFieldWithTheDocumentedUnit) {
+  dem::SlabProfile prof;
+  struct Column {
+    const char* name;
+    std::vector<double> dem::SlabProfile::*field;
+    const char* unit;
+  };
+  using P = dem::SlabProfile;
+  const std::vector<Column> table = {
+      {"z_bottom_m", &P::z_bottom_m, "m"}, {"z_top_m", &P::z_top_m, "m"}, {"z_centre_m", &P::z_centre_m, "m"},
+      {"depth_m", &P::depth_m, "m"}, {"sigma_zz_Pa", &P::sigma_zz, "Pa"}, {"sigma_rr_Pa", &P::sigma_rr, "Pa"},
+      {"sigma_tt_Pa", &P::sigma_tt, "Pa"}, {"sigma_rz_Pa", &P::sigma_rz, "Pa"}, {"sigma_xx_Pa", &P::sigma_xx, "Pa"},
+      {"sigma_yy_Pa", &P::sigma_yy, "Pa"}, {"sigma_xy_Pa", &P::sigma_xy, "Pa"}, {"sigma_xz_Pa", &P::sigma_xz, "Pa"},
+      {"sigma_yz_Pa", &P::sigma_yz, "Pa"}, {"sigma_h_Pa", &P::sigma_h, "Pa"},
+      {"antisymmetric_norm_Pa", &P::antisymmetric_norm, "Pa"}, {"packing_fraction", &P::packing_fraction, "1"},
+      {"coordination", &P::coordination, "1"}, {"pair_coordination", &P::pair_coordination, "1"},
+      {"n_particles", &P::n_particles, "1"}, {"wall_pressure_Pa", &P::wall_pressure_Pa, "Pa"},
+      {"wall_shear_Pa", &P::wall_shear_Pa, "Pa"}, {"k_mean", &P::k_mean, "1"}, {"k_rr", &P::k_rr, "1"},
+      {"k_wall", &P::k_wall, "1"}, {"mobilisation", &P::mobilisation, "1"},
+      {"mean_normal_force_N", &P::mean_normal_force_N, "N"}, {"sliding_fraction", &P::sliding_fraction, "1"},
+      {"wall_sliding_fraction", &P::wall_sliding_fraction, "1"}};
+  auto values = [](std::size_t q) {
+    return std::vector<double>{static_cast<double>(q) + 0.25, static_cast<double>(q) + 0.5};
+  };
+  for (std::size_t q = 0; q < table.size(); ++q) prof.*(table[q].field) = values(q);
+  const std::string path = ::testing::TempDir() + "/profile_columns_" + std::to_string(::getpid()) + ".h5";
+  {
+    h5::File f(path, h5::Mode::Truncate);
+    h5::Group g = f.root().create_group("branch");
+    dem::write_profile(g, prof);
+  }
+  const h5::File f(path, h5::Mode::Read);
+  const h5::Group g = f.root().open_group("branch");
+  for (std::size_t q = 0; q < table.size(); ++q) {
+    EXPECT_EQ(g.read_doubles(table[q].name), values(q)) << table[q].name;
+    EXPECT_EQ(g.dataset_attribute_string(table[q].name, "unit"), table[q].unit) << table[q].name;
+  }
+  EXPECT_EQ(g.children().size(), table.size());  // no dataset the table does not name
+  std::filesystem::remove(path);
+}
+
+// The batch table (/batches, docs/run-file.md): every column holds the BatchRecord field of its name, with the
+// documented unit, and read_batches (which a resumed run's checkpoint goes through) gives the rows back. Each
+// field of row k holds its own value (field number q: 10 k + q), so two columns swapped on writing or on
+// reading, or a unit written wrong, show.
+TEST(BatchTable, EveryColumnIsItsFieldWithTheDocumentedUnitAndReadsBack) {
+  std::vector<dem::BatchRecord> rows(2);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double b = 10.0 * static_cast<double>(k);
+    rows[k] = {b + 1, static_cast<std::int64_t>(b + 2), b + 3, b + 4, b + 5, b + 6, b + 7, b + 8, b + 9, b + 10,
+               b + 11, static_cast<std::int64_t>(k)};
+  }
+  struct Column {
+    const char* name;
+    double (*get)(const dem::BatchRecord&);
+    const char* unit;
+  };
+  const std::vector<Column> table = {
+      {"time_s", [](const dem::BatchRecord& r) { return r.time_s; }, "s"},
+      {"mass_kg", [](const dem::BatchRecord& r) { return r.mass_kg; }, "kg"},
+      {"fill_height_m", [](const dem::BatchRecord& r) { return r.fill_height_m; }, "m"},
+      {"max_top_m", [](const dem::BatchRecord& r) { return r.max_top_m; }, "m"},
+      {"bottom_force_z_N", [](const dem::BatchRecord& r) { return r.bottom_force_z_N; }, "N"},
+      {"bottom_stress_Pa", [](const dem::BatchRecord& r) { return r.bottom_stress_Pa; }, "Pa"},
+      {"wall_force_z_N", [](const dem::BatchRecord& r) { return r.wall_force_z_N; }, "N"},
+      {"wall_force_normal_N", [](const dem::BatchRecord& r) { return r.wall_force_normal_N; }, "N"},
+      {"kinetic_energy_J", [](const dem::BatchRecord& r) { return r.kinetic_energy_J; }, "J"},
+      {"settle_time_s", [](const dem::BatchRecord& r) { return r.settle_time_s; }, "s"}};
+  const std::string path = ::testing::TempDir() + "/batch_columns_" + std::to_string(::getpid()) + ".h5";
+  {
+    h5::File f(path, h5::Mode::Truncate);
+    h5::Group g = f.root().create_group("batches");
+    dem::write_batches(g, rows);
+  }
+  const h5::File f(path, h5::Mode::Read);
+  const h5::Group g = f.root().open_group("batches");
+  for (const Column& c : table) {
+    EXPECT_EQ(g.read_doubles(c.name), (std::vector<double>{c.get(rows[0]), c.get(rows[1])})) << c.name;
+    EXPECT_EQ(g.dataset_attribute_string(c.name, "unit"), c.unit) << c.name;
+  }
+  EXPECT_EQ(g.read_ints("index"), (std::vector<std::int64_t>{0, 1}));
+  EXPECT_EQ(g.read_ints("n_particles"), (std::vector<std::int64_t>{2, 12}));
+  EXPECT_EQ(g.read_ints("settled"), (std::vector<std::int64_t>{0, 1}));
+  for (const char* name : {"index", "n_particles", "settled"}) EXPECT_EQ(g.dataset_attribute_string(name, "unit"), "1");
+  const std::vector<dem::BatchRecord> back = dem::read_batches(g);
+  ASSERT_EQ(back.size(), rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    for (const Column& c : table) EXPECT_EQ(c.get(back[k]), c.get(rows[k])) << "row " << k << " " << c.name;
+    EXPECT_EQ(back[k].n_particles, rows[k].n_particles) << "row " << k;
+    EXPECT_EQ(back[k].settled, rows[k].settled) << "row " << k;
+  }
+  std::filesystem::remove(path);
+}
+
+// The free-surface height (docs/run-file.md, surface_height_m) of the simple-cubic lattice of
+// SimpleCubicLatticeGivesPhiPiOverSixAndSixContacts, whose top layer's bins of d/4 (d = a) have packing
+// fractions that follow from the cap volumes: with the layer's centre c = 7.625 a in the middle of the bin
+// [7.5 a, 7.75 a), the two bins above hold the slices u = z - c in [a/8, 3a/8] and [3a/8, a/2] of its spheres,
+//     phi = pi/(a^2 a/4) int (R^2 - u^2) du = 35 pi/192 (0.573) and 11 pi/384 (0.090)   (R = a/2),
+// and the bulk value is pi/6 (checked there). Scanning down, the first bin reaching half of it (pi/12, 0.262) is
+// [7.75 a, 8 a), and the interpolation between its centre and the bin above gives
+//     z_s = 7.875 a + (a/4) (35/192 - 1/12) / (35/192 - 11/384) = 7.875 a + (a/4) 38/59 = 8.0360 a.
+// (Half the bulk value is the definition: at 0.3 of it the same bins give 8.09 a.) Tolerance 1e-5 a: the
+// spheres' radius is R (1 + 1e-6) so that the engine finds the contacts, which moves each phi, and so the
+// interpolated height, by a few 1e-6 relative.
+TEST(PackingStructure, FreeSurfaceOfTheSimpleCubicLatticeIsWherePhiFallsToHalfItsBulkValue) {
+  const double a = 2e-3, eps = 1e-6;
+  const Lattice sc{{dem::Vec3(0, 0, 0)}, 1.0};
+  const dem::Snapshot snap = lattice_snapshot(sc, a, 5, 8, 0.625 * a, eps);
+  const dem::Surface surface = dem::free_surface(snap, a);
+  EXPECT_NEAR(surface.bulk_packing_fraction, M_PI / 6, 1e-5);
+  EXPECT_NEAR(surface.height_m, (7.875 + 0.25 * 38.0 / 59.0) * a, 1e-5 * a);
+}
+
+// fraction_below_mean counts the contacts with F_n < <F_n> (docs/run-file.md, /statistics), strictly: a set of
+// equal forces (a crystal's, loaded evenly) has none below its mean. The mean of four 2 N is 2 N exactly.
+TEST(ForcePdf, EqualForcesHaveNoneBelowTheirMean) {
+  const dem::ForcePdf p = dem::force_pdf({2.0, 2.0, 2.0, 2.0});
+  EXPECT_EQ(p.mean_normal_force_N, 2.0);
+  EXPECT_EQ(p.fraction_below_mean, 0.0);
 }
 
 }  // namespace
