@@ -103,6 +103,27 @@ TEST(Settling, TheCriterionNeedsFloorAndWallToCarryHalfTheWeight) {
   EXPECT_FALSE(batch_after_window(0.0999));
 }
 
+// "At least feeding.settle.min_time after the start" (protocol/settling.hpp, docs/scene.md): a check that lands
+// exactly on min_time may accept, as earliest_acceptance_s (the bound dem check reports) assumes. Binary
+// fractions make the times exact: dt = 2^-10 s, checks every 32 steps (1/32 s), window 1/16 s, min_time 1/4 s,
+// so the 8th check is at elapsed = min_time to the last bit; ideal checks (no kinetic energy, a constant floor
+// force carrying the weight) must be refused at the 7th and accepted at the 8th.
+TEST(Settling, ACheckExactlyAtMinTimeMayAccept) {
+  dem::SettleSettings s;
+  s.min_time_s = 0.25;
+  s.window_s = 0.0625;
+  s.check_interval_s = 0.03125;
+  const double dt = 1.0 / 1024, t0 = 2.0, weight = 1.0;
+  ASSERT_EQ(s.steps_per_check(dt), 32u);
+  EXPECT_EQ(s.earliest_acceptance_s(dt), s.min_time_s);
+  dem::SettleCriterion criterion(s, dt);
+  for (int k = 1; k <= 8; ++k) {
+    const double elapsed = k * s.check_interval_s;
+    EXPECT_EQ(criterion.accepts(t0 + elapsed, elapsed, 0.0, weight, weight, weight, weight, weight), k == 8)
+        << "check " << k << " at " << elapsed << " s";
+  }
+}
+
 TEST(Settling, FallingSpheresReachTheTimeLimitUnsettled) {
   // Inserted from rest 20 mm above the floor, the batch needs sqrt(2 h / g) = 0.064 s to land: after 0.02 s
   // it is still falling.
