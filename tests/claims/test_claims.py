@@ -77,6 +77,20 @@ class Agreement(unittest.TestCase):
         verdict, _ = claims.rule_agreement([bottom_vs_internal(bottom, internal)])
         self.assertEqual(verdict, UNRESOLVED)
 
+    @staticmethod
+    def matched(agree):
+        """A bottom_vs_internal object with informative intervals (5 % of the stress) at every depth."""
+        return {"agree": agree, "relative_half_width_95": [0.05] * len(agree)}
+
+    def test_eighty_percent_agreeing_holds_and_fewer_fail(self):
+        # The rule's ">= 80 %": 8 of 10 matched depths agree holds; 7 of 10 does not.
+        self.assertEqual(claims.rule_agreement([self.matched([True] * 8 + [False] * 2)])[0], HOLDS)
+        self.assertEqual(claims.rule_agreement([self.matched([True] * 7 + [False] * 3)])[0], FAILS)
+
+    def test_fewer_than_three_matched_depths_are_not_resolved(self):
+        self.assertEqual(claims.rule_agreement([self.matched([True, True])])[0], UNRESOLVED)
+        self.assertEqual(claims.rule_agreement([self.matched([True, True, True])])[0], HOLDS)
+
 
 class Saturation(unittest.TestCase):
     @staticmethod
@@ -102,6 +116,17 @@ class Saturation(unittest.TestCase):
     def test_one_repeat_is_not_resolved(self):
         self.assertEqual(claims.rule_saturation([summary([0.01])] * 3)[0], UNRESOLVED)
 
+    def test_an_interval_across_ten_percent_is_not_resolved(self):
+        # H = 2.4 lambda: Janssen's gain 12 %, repeats 8 % to 17 %: the interval (t = 4.30) spans 10 % on both
+        # sides, so neither "saturated" nor "not saturated" is shown; nor when the mean lies below 10 %.
+        across = summary([self.gain(2.4) * f for f in (0.65, 1.0, 1.35)])
+        self.assertLess(across["ci95"][0], claims.SATURATION_GAIN)
+        self.assertGreater(across["ci95"][1], claims.SATURATION_GAIN)
+        self.assertEqual(claims.case_saturated(across), UNRESOLVED)
+        below = summary([0.095 * f for f in (0.65, 1.0, 1.35)])
+        self.assertLess(below["value"], claims.SATURATION_GAIN)
+        self.assertEqual(claims.case_saturated(below), UNRESOLVED)
+
 
 class Hydrostatic(unittest.TestCase):
     @staticmethod
@@ -118,6 +143,11 @@ class Hydrostatic(unittest.TestCase):
     def test_justified_but_l_unresolved_is_not_resolved(self):
         # The case the issue names: a modified model wins by a misfit while l lies above the first data point.
         self.assertEqual(claims.rule_hydrostatic([(self.profile(4, 0), 4)] * 3)[0], UNRESOLVED)
+
+    def test_one_repeat_is_not_resolved(self):
+        # One repeat justified and resolved is no majority of repeats to speak of: the rule asks for 2 or more.
+        self.assertEqual(claims.case_hydrostatic(self.profile(1, 1), 1), UNRESOLVED)
+        self.assertEqual(claims.rule_hydrostatic([(self.profile(1, 1), 1)] * 3)[0], UNRESOLVED)
 
 
 class KDecrease(unittest.TestCase):
@@ -139,6 +169,22 @@ class KDecrease(unittest.TestCase):
 
     def test_a_line_that_fits_better_fails(self):
         self.assertEqual(claims.rule_k_decrease([(self.k_wall(0.02, 0.9, 0.5, better=1), 4)] * 3)[0], FAILS)
+
+    def test_a_drop_whose_interval_reaches_below_zero_does_not_hold(self):
+        # k_0 - k_inf = 0.01 with repeats 0.00 to 0.02 (t = 3.18): the interval includes 0, no decrease shown.
+        k = self.k_wall(0.02, 0.51, 0.5)
+        self.assertLess(k["k_drop"]["ci95"][0], 0)
+        self.assertGreater(k["k_drop"]["ci95"][1], 0)
+        self.assertEqual(claims.case_k_decrease(k, 4), FAILS)
+
+    def test_a_decay_longer_than_a_third_of_the_profile_fails(self):
+        # ell = 0.4 z_max: the profile spans 2.5 decay lengths, k is still 8 % of its drop above k_inf at the bottom.
+        self.assertEqual(claims.case_k_decrease(self.k_wall(0.08, 0.9, 0.5), 4), FAILS)
+        self.assertEqual(claims.case_k_decrease(self.k_wall(0.06, 0.9, 0.5), 4), HOLDS)
+
+    def test_half_the_repeats_better_than_a_line_is_not_most(self):
+        self.assertEqual(claims.case_k_decrease(self.k_wall(0.02, 0.9, 0.5, better=2), 4), FAILS)
+        self.assertEqual(claims.case_k_decrease(self.k_wall(0.02, 0.9, 0.5, better=3), 4), HOLDS)
 
     def test_unresolved_decay_is_not_resolved(self):
         self.assertEqual(claims.rule_k_decrease([(self.k_wall(0.02, 0.9, 0.5, status="not resolved"), 4)] * 3)[0],
@@ -231,6 +277,9 @@ class Validations(unittest.TestCase):
         self.assertEqual(claims.rule_force_balance([summary([0.02, 0.025, 0.03]), across])[0], UNRESOLVED)
         below = summary([0.0999, 0.0999 + 1e-6, 0.0999 - 1e-6])  # the same mean-only verdict, resolved below
         self.assertEqual(claims.rule_force_balance([summary([0.02, 0.025, 0.03]), below])[0], HOLDS)
+        above = summary([0.08, 0.11, 0.14])  # mean above 10 %, interval about 0.04 to 0.18: still not resolved
+        self.assertLess(above["ci95"][0], 0.10)
+        self.assertEqual(claims.rule_force_balance([summary([0.02, 0.025, 0.03]), above])[0], UNRESOLVED)
 
     def test_force_balance_one_failing_case_outweighs_unresolved_ones(self):
         self.assertEqual(claims.rule_force_balance([summary([0.075, 0.10, 0.125]), summary([0.3, 0.31, 0.32])])[0],
@@ -416,6 +465,13 @@ class Majority(unittest.TestCase):
         self.assertEqual(claims.majority([HOLDS, FAILS, FAILS]), FAILS)
         self.assertEqual(claims.majority([HOLDS, UNRESOLVED, FAILS]), UNRESOLVED)
         self.assertEqual(claims.majority([]), UNRESOLVED)
+
+    def test_half_is_not_a_majority(self):
+        # Even numbers of cases (the paper's diameter and friction series): 2 of 4 is no majority either way.
+        self.assertEqual(claims.majority([HOLDS, HOLDS, FAILS, FAILS]), FAILS)
+        self.assertEqual(claims.majority([HOLDS, HOLDS, UNRESOLVED, FAILS]), UNRESOLVED)
+        self.assertEqual(claims.majority([HOLDS, UNRESOLVED, FAILS, FAILS]), FAILS)
+        self.assertEqual(claims.majority([HOLDS, HOLDS, HOLDS, FAILS]), HOLDS)
 
 
 if __name__ == "__main__":
