@@ -112,6 +112,15 @@ def trend_clause(relation, fit, particle_diameter_m, repeats):
             f"({integer(fit['n_points'])} cases)")
 
 
+def slab_mean_and_sd(values):
+    """The text of the mean and of the sample standard deviation (n - 1 in the denominator: the slabs are a
+    sample of the column's k_wall) of a quantity over slabs, two significant digits each (Fig. 6's deep k_wall)."""
+    values = np.asarray(values, dtype=float)
+    mean = significant(values.mean(), 2) if values.size else not_available("no slab deeper than D")
+    sd = significant(values.std(ddof=1), 2) if values.size > 1 else not_available("fewer than two slabs")
+    return mean, sd
+
+
 def trend_sentence(diameter_clause, friction_clause):
     text = f"{diameter_clause}; {friction_clause}."
     return text[0].upper() + text[1:]
@@ -261,9 +270,7 @@ def main(snakemake):
         return np.array(values)
 
 
-    kb = deep_k_wall(P.base_case["name"])
-    macros["BaseKWallDeep"] = significant(kb.mean(), 2) if kb.size else not_available("no slab deeper than D")
-    macros["BaseKWallDeepSd"] = significant(kb.std(ddof=1), 2) if kb.size > 1 else not_available("fewer than two slabs")
+    macros["BaseKWallDeep"], macros["BaseKWallDeepSd"] = slab_mean_and_sd(deep_k_wall(P.base_case["name"]))
     means = [deep_k_wall(c["name"]) for c in P.cylinder_cases]
     means = [m.mean() for m in means if m.size]
     macros["KWallDeepMin"] = significant(min(means), 2) if means else not_available("no slab deeper than D")

@@ -9,6 +9,8 @@ import os
 import sys
 import unittest
 
+import numpy as np
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "study", "scripts"))  # texnumbers.py, the paper's formatter
 spec = importlib.util.spec_from_file_location("paper_numbers",
@@ -66,6 +68,28 @@ class OvershootSentence(unittest.TestCase):
         text = paper_numbers.overshoot_sentence([], ["D6", "D8"], "$D = 6\\,d$", dict(ONE, value=0.9))
         self.assertIn("in its one repeat", text)
         self.assertIn("0.900 (one repeat)", text)
+
+
+class WeightFraction(unittest.TestCase):
+    def test_a_floor_carrying_the_whole_weight_gives_one(self):
+        # Bottom force = m g (g = 9.81 m/s^2): the floor carries all the weight, fraction 1, not g or 1/g.
+        g = 9.81
+        mass = np.array([0.5, 1.0, 2.0])
+        run = {"batches": {"bottom_force_z_N": mass * g * np.array([1.0, 0.8, 0.5]), "mass_kg": mass},
+               "material": {"gravity_m_s2": g}}
+        np.testing.assert_allclose(paper_numbers.weight_fraction(run), [1.0, 0.8, 0.5], rtol=1e-12)
+
+
+class SlabMeanAndSd(unittest.TestCase):
+    def test_the_sd_is_the_sample_standard_deviation(self):
+        # k_wall 0.5 and 0.7 in two slabs: mean 0.6, sample sd 0.1 sqrt(2) = 0.14 (the n-denominator sd is 0.1).
+        self.assertEqual(paper_numbers.slab_mean_and_sd([0.5, 0.7]), ("0.60", "0.14"))
+
+    def test_too_few_slabs_say_so(self):
+        mean, sd = paper_numbers.slab_mean_and_sd([0.5])
+        self.assertEqual(mean, "0.50")
+        self.assertIn("fewer than two slabs", sd)
+        self.assertIn("no slab deeper than D", paper_numbers.slab_mean_and_sd([])[0])
 
 
 if __name__ == "__main__":
