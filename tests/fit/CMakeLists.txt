@@ -8,7 +8,8 @@ add_executable(fit_tests
   test_latex.cpp
   test_program.cpp
   test_analyses.cpp
-  test_trends.cpp)
+  test_trends.cpp
+  test_known_answers.cpp)
 target_link_libraries(fit_tests PRIVATE janssen_fit janssen_h5 GSL::gsl GTest::gtest_main)
 target_compile_definitions(fit_tests PRIVATE JANSSEN_FIT_EXE="$<TARGET_FILE:janssen-fit>"
                            JANSSEN_NUMBER_FORMAT_CASES="${CMAKE_CURRENT_SOURCE_DIR}/number_format_cases.tsv"
