@@ -67,11 +67,11 @@ import json, os, sys
 args = sys.argv[1:]
 open(os.environ["STUB_FIT_CALLED"], "w").write(" ".join(args))
 mode = os.environ["STUB_FIT"]
-if mode == "broken":
-    sys.exit(1)
 name, out = args[args.index("--name") + 1], args[args.index("--out") + 1]
+# "broken" writes a case file too before its exit 1: the job must fail on the exit code, not only for want of
+# the file (trade_fit.py accepting exit 1 passed while the stub wrote nothing).
 json.dump({"case": name, "converged": mode == "ok", "repeats": []}, open(os.path.join(out, name + ".json"), "w"))
-sys.exit(0 if mode == "ok" else 3)
+sys.exit({"ok": 0, "broken": 1}.get(mode, 3))
 PY
 chmod +x "$work/janssen-fit"
 
