@@ -168,6 +168,46 @@ TEST(CaseSummary, ADecayIsNotResolvedWhenTheRepeatsDoNotDetermineIt) {
   EXPECT_TRUE(stress_ratio_summary(one_at_bound, "k_wall").at("k_inf").at("value").is_null());
 }
 
+// Four usable repeats (each decay inside the 0.25 m profile) whose 95 % interval of the decay length,
+// 0.17 +- t(0.975, 3) 0.035 = 0.06..0.28 m, reaches beyond the profile: the decay is not shown to end inside
+// the data, so it is not resolved (the mean alone, 0.17 m, lies inside).
+TEST(CaseSummary, ADecayWhoseIntervalReachesBeyondTheProfileIsNotResolved) {
+  const json repeats = json::array({ratio_repeat(true, 0.7, 0.10), ratio_repeat(true, 0.7, 0.24),
+                                    ratio_repeat(true, 0.7, 0.12), ratio_repeat(true, 0.7, 0.22)});
+  const json s = stress_ratio_summary(repeats, "k_wall");
+  EXPECT_EQ(s.at("repeats_usable"), 4);
+  const double hw = 3.182446 * standard_error_of({0.10, 0.24, 0.12, 0.22});
+  ASSERT_GT(0.17 + hw, 0.25);
+  ASSERT_GT(0.17 - hw, 0.0);
+  EXPECT_EQ(s.at("status"), "not resolved");
+  EXPECT_TRUE(s.at("decay_length_m").at("value").is_null());
+}
+
+// One of two repeats is no majority (docs/fit.md "Resolved over repeats": most repeats): a hydrostatic depth
+// resolved and justified in one repeat of two, or a sigma_sat extrapolated in one of two, is not the case's.
+TEST(CaseSummary, OneRepeatOfTwoIsNotAMajority) {
+  json repeats = json::array();
+  for (bool first : {true, false}) {
+    json r;
+    for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+      r["fits"]["profile"][m]["saturation"]["extrapolated"] = first;
+      r["fits"]["profile"][m]["hydrostatic_depth_resolved"] = first;
+      r["fits"]["profile"][m]["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
+    }
+    for (const char* m : {"modified_hydrostatic", "modified_slope"})
+      r["fits"]["profile"]["selection"][m]["justified"] = first;
+    repeats.push_back(r);
+  }
+  const json s = stress_source_summary(repeats, "profile");
+  EXPECT_EQ(s.at("janssen").at("repeats_extrapolated"), 1);
+  EXPECT_FALSE(s.at("janssen").at("extrapolated").get<bool>());
+  for (const char* m : {"modified_hydrostatic", "modified_slope"}) {
+    EXPECT_EQ(s.at(m).at("repeats_resolved"), 1) << m;
+    EXPECT_EQ(s.at(m).at("hydrostatic_depth_status"), "not resolved") << m;
+  }
+  EXPECT_EQ(s.at("preferred"), "janssen");
+}
+
 // Every repeat's decay at the slab-height bound: no decay, but k_inf is the plateau below the top slab. A
 // k_inf on its bound 0 is not an estimate: not resolved, and k_drop with it.
 TEST(CaseSummary, APlateauKeepsKInfAndABoundKInfDoesNot) {

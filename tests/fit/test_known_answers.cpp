@@ -151,4 +151,49 @@ TEST(DerivedCoverage, ModifiedSlope) {
   expect_covers(n.k, "k");
 }
 
+// l is resolved only when it lies deeper than the first data point and more than 2 standard errors from 0
+// (docs/fit.md; the rule of the paper's hydrostatic claim). Noisy, sparse curves with l between the first two
+// depths (12 points to 4 lambda, l = 0.75 D, noise 10 % of sigma_sat) give fitted depths below the first point,
+// depths measured at > 2 s.e., and depths deeper than the first point but within 2 s.e. of 0: none of the last
+// may be called resolved, and the test needs some of them (else it checks nothing).
+TEST(HydrostaticDepth, ADepthWithinTwoStandardErrorsOfZeroIsNotResolved) {
+  const Silo silo;
+  const double lambda = silo.lambda(), l = 0.75 * silo.diameter_m;
+  int deep_but_uncertain = 0;
+  for (int seed = 1; seed <= 60; ++seed) {
+    synthetic::Rng rng(static_cast<unsigned long>(500 + seed));
+    const Curve c = synthetic::curve(synthetic::depths(12, 4.0 * lambda),
+                                     [&](double x) { return synthetic::modified_hydrostatic(x, silo.gamma(), l, lambda); },
+                                     0.10 * silo.gamma() * lambda, rng);
+    for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
+      const StressFit f = fit_stress_model(c, m, settings_for(silo));
+      const Estimate& ld = f.hydrostatic_depth_m;
+      const bool within_two_se = !(ld.value > 2.0 * ld.std_error);
+      if (ld.value > f.first_depth_m && within_two_se) {
+        ++deep_but_uncertain;
+        EXPECT_FALSE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed << ": l = " << ld.value
+                                                   << " +- " << ld.std_error;
+      }
+      if (ld.value <= f.first_depth_m) EXPECT_FALSE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed;
+    }
+  }
+  EXPECT_GT(deep_but_uncertain, 0);
+}
+
+// A lambda on its solver bound is the bound, not an estimate, so it is not usable (and the case reports lambda
+// and k not resolved): a curve flat from its first point at half of gamma x the smallest lambda the solver allows
+// (lambda_lower_bound_over_depth x the deepest point) puts the fixed-density Janssen fit's lambda on that bound,
+// where its solver converges and its covariance is computed as anywhere else.
+TEST(LambdaUsable, ALambdaOnItsLowerBoundIsNotUsable) {
+  const Silo silo;
+  synthetic::Rng rng(3);
+  const double z_max = 4.0 * silo.lambda();
+  const double plateau = 0.5 * silo.gamma() * lambda_lower_bound_over_depth * z_max;
+  const Curve c = synthetic::curve(synthetic::depths(20, z_max), [&](double) { return plateau; }, 0.001 * plateau, rng);
+  const StressFit f = fit_stress_model(c, StressModel::Janssen, settings_for(silo));
+  ASSERT_TRUE(f.solver.converged && f.solver.covariance_ok) << f.solver.message;
+  EXPECT_LE(f.lambda_m.value, (1 + 1e-6) * lambda_lower_bound_over_depth * z_max);
+  EXPECT_FALSE(f.lambda_usable);
+}
+
 }  // namespace
