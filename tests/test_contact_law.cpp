@@ -261,15 +261,18 @@ TEST(TangentialLaw, HistoryRotationAndFrictionless) {
 }
 
 // Rolling model A, docs/physics.md §2.5: each contact gives mu_r F_cn (the elastic normal force) as its
-// share of the particle's bound, and no torque of its own.
+// share of the particle's bound, and no torque of its own. The contact is closing at 1 cm/s, so that the
+// dashpot makes the total normal force differ from the elastic one (asserted): a bound taken from the total
+// force is then 30% off (p A (d delta/dt) / delta = 1.5 * 2e-5 s * 0.01 m/s / 1e-6 m = 0.3).
 TEST(RollingLaw, OwnOmegaGivesEachContactsResistance) {
   const PairCoefficients c = particle_pair();
-  ContactInput in = pair_input(1e-6);
+  ContactInput in = pair_input(1e-6, Vec3(0, 0, 0.01));
   in.omega_i = Vec3(0, 10, 0);
   in.omega_j = Vec3(0, 0, -5);
   ContactHistory h;
   const ContactLaw<HertzViscoelastic, MindlinDeresiewicz, RollingOwnOmega> law{{2e-5, 1.5}, {0}, {}};
   const ContactOutput out = law(c, in, h);
+  ASSERT_GT(out.normal.total_N, 1.2 * out.normal.elastic_N);
   const double elastic = hertz_constant(c, in.radius_eff_m) * std::pow(in.overlap_m, 1.5);
   EXPECT_NEAR(out.rolling_resistance_Nm, c.rolling_friction_m * elastic, 1e-14 * c.rolling_friction_m * elastic);
   EXPECT_EQ(out.rolling_torque_i.norm(), 0.0);
