@@ -1,5 +1,6 @@
 // Conservation and determinism through System:
 //   total momentum of a colliding cloud (all dissipative laws on) conserved to round-off
+//   its angular momentum, with the lever arm R - delta_n/2 and a pair rolling law, conserved to round-off
 //   energy of a colliding cloud with damping and friction off conserved to the integrator's accuracy
 //   a sticking contact carried across a periodic boundary through many list rebuilds keeps its history
 //   1-thread and 2-thread runs bitwise identical
@@ -135,6 +136,76 @@ TEST(Conservation, EnergyWithoutDissipation) {
   }
   EXPECT_GT(max_contacts, 30u) << "the cloud did not collide";
   EXPECT_LT(worst, 1e-4);
+}
+
+// Angular momentum L = sum_i (m_i x_i x v_i + I_i w_i) about the origin, in open space (no wall, no gravity).
+// A pair contact puts F on i and -F on j and the torques arm_i n x F_t on i and arm_j n x F_t on j (-F_t on j
+// at -arm_j n), plus the rolling torques: the change of L is (x_i - x_j) x F + (arm_i + arm_j) n x F_t
+// + (T_roll,i + T_roll,j) = (arm_i + arm_j - |x_j - x_i|) n x F_t + (T_roll,i + T_roll,j). With the lever arm
+// R - delta_n/2 (contact.tangential.lever_arm = radius_minus_half_overlap) the arms sum to the distance, and
+// the relative rolling law's torques are equal and opposite, so L is a constant of the exact dynamics, whatever
+// the tangential force. Velocity Verlet keeps it too: the drift x_{n+1} - x_n = dt v_{n+1/2} is parallel to
+// v_{n+1/2}, and each kick adds dt/2 (x x F + T) summed over the contacts, zero at the positions where the
+// forces were taken. (The default lever arm R leaves delta_n n x F_t per contact, docs/physics.md §2.8
+// difference 3: 8e-6 of the scale below in these runs; and model A's per-particle rolling torque, §2.5, has no
+// partner: neither conserves L.) What is left is rounding: ~1e-16 of each m |x||v| and I |w| per particle and
+// step, ~1e-13 after 2000 steps of random-walk rounding. Tolerance 1e-11 of L's scale sum (m |x||v| + I |w|)
+// (measured: 6e-16 and 2e-15); a tangential torque put on j with the wrong sign changed L by 1e-3 of it, and
+// rolling torques on i and j that are not equal and opposite fail too (the mutation check, docs/physics.md §13).
+Vec3 total_angular_momentum(const System& sys) {
+  const Particles& p = sys.particles();
+  Vec3 l = Vec3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    l += p.mass[i] * p.position[i].cross(p.velocity[i]) + p.inertia[i] * p.angular_velocity[i];
+  return l;
+}
+double angular_momentum_scale(const System& sys) {
+  const Particles& p = sys.particles();
+  double scale = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    scale += p.mass[i] * p.position[i].norm() * p.velocity[i].norm() + p.inertia[i] * p.angular_velocity[i].norm();
+  return scale;
+}
+void expect_angular_momentum_conserved(SystemSettings s, std::uint64_t seed) {
+  s.gravity_m_s2 = Vec3::Zero();
+  s.container = Container{};
+  s.contact.lever_arm = kLeverArmHalfOverlap;
+  s.dt_s = 2e-6;
+  System sys(s);
+  // Off the origin, so that the forces' moments x x F are large next to the contact torques.
+  add_cloud(sys, 6, Vec3(0.01, -0.02, 0.015), 0.5, 200.0, seed);
+  sys.prepare();
+  const double scale = angular_momentum_scale(sys);
+  const Vec3 l0 = total_angular_momentum(sys);
+  std::size_t max_contacts = 0, max_sliding = 0;
+  for (int k = 0; k < 2000; ++k) {
+    sys.step();
+    max_contacts = std::max(max_contacts, contacts_now(sys));
+    std::size_t sliding = 0;
+    for (std::size_t q = 0; q < sys.pair_forces().in_contact.size(); ++q)
+      sliding += sys.pair_forces().in_contact[q] && sys.pair_forces().sliding[q];
+    max_sliding = std::max(max_sliding, sliding);
+  }
+  EXPECT_GT(max_contacts, 50u) << "the cloud did not collide";
+  EXPECT_GT(max_sliding, 5u) << "no sliding contacts: the friction was not tested at its cap";
+  EXPECT_LT((total_angular_momentum(sys) - l0).norm(), 1e-11 * scale)
+      << "L changed by " << (total_angular_momentum(sys) - l0).transpose() << " of scale " << scale;
+}
+TEST(Conservation, AngularMomentumOfACollidingCloudWithMindlinDeresiewicz) {
+  SystemSettings s;  // viscoelastic damping, Mindlin-Deresiewicz friction; the relative rolling law
+  s.contact.rolling = "relative_omega";
+  s.particle_material.rolling_friction_m = 1e-5;
+  expect_angular_momentum_conserved(s, 5);
+}
+TEST(Conservation, AngularMomentumOfACollidingCloudWithTheLiggghtsLaw) {
+  SystemSettings s;  // restitution damping, the linear spring with its damping, the relative rolling law
+  s.contact.normal = "restitution";
+  s.contact.restitution = 0.6;
+  s.contact.tangential = "linear_spring";
+  s.contact.tangential_damping_ratio = 0.2;
+  s.contact.rolling = "relative_omega";
+  s.particle_material.rolling_friction_m = 1e-5;
+  expect_angular_momentum_conserved(s, 6);
 }
 
 // A sticking frictional collision whose contact point sits on the periodic boundary x = L/2: both spheres
