@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "step/highway_targets.hpp"  // before any Highway header
+
 #include <hwy/targets.h>
 
 namespace dem {

@@ -12,10 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-// SSSE3 and SSE4 are not dispatched to (the baseline level is scalar), so not compiled.
-#ifndef HWY_DISABLED_TARGETS
-#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4)
-#endif
+#include "step/highway_targets.hpp"  // before any Highway header
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "step/simd_kernels.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
