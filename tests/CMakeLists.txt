@@ -90,6 +90,48 @@ set_tests_properties(compile.tangential_advance_with_right_signature_compiles PR
 set_tests_properties(compile.tangential_advance_with_wrong_signature_is_refused
                      compile.tangential_advance_with_right_signature_compiles PROPERTIES RESOURCE_LOCK build_tree)
 
+# A build with flags that change the engine's floating-point results is refused by the compiler, naming the
+# flag (src/dem/float_semantics.hpp); the same file with the project's flags compiles (the control). And the
+# two files that include Highway compile when the compiler's baseline is AVX-512 (-march=native on an AVX-512
+# machine, JANSSEN_NATIVE; src/dem/step/highway_targets.hpp): icelake-server is AVX-512 F/VL/DQ/BW with AES
+# (Highway's AVX3 baseline), sapphirerapids adds AVX-VNNI to the VBMI2 family (Highway's AVX3_DL), as
+# -march=native on Zen 4/5 does. Compile-only, so they test those builds on any x86-64 machine.
+add_executable(compile_float_semantics EXCLUDE_FROM_ALL compile/float_semantics.cpp)
+target_link_libraries(compile_float_semantics PRIVATE janssen_dem)
+add_test(NAME compile.float_semantics_project_flags_compile
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_float_semantics)
+set(compile_tests compile.float_semantics_project_flags_compile)
+# name | the flags added | what the refusal must say
+foreach(case "fast_math|-ffast-math|built with -ffast-math"
+             "ofast|-Ofast|built with -ffast-math"
+             "reassociation|-fassociative-math -fno-signed-zeros|built with -fassociative-math"
+             "reciprocal|-freciprocal-math|built with -freciprocal-math"
+             "finite_math|-ffinite-math-only|built with -ffinite-math-only"
+             "x87|-mfpmath=387|evaluated in extended precision")
+  string(REPLACE "|" ";" fields "${case}")
+  list(GET fields 0 name)
+  list(GET fields 1 flags)
+  list(GET fields 2 message)
+  separate_arguments(flags UNIX_COMMAND "${flags}")
+  add_executable(compile_float_${name} EXCLUDE_FROM_ALL compile/float_semantics.cpp)
+  target_link_libraries(compile_float_${name} PRIVATE janssen_dem)
+  target_compile_options(compile_float_${name} PRIVATE ${flags})
+  add_test(NAME compile.float_semantics_${name}_is_refused
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_float_${name})
+  set_tests_properties(compile.float_semantics_${name}_is_refused PROPERTIES PASS_REGULAR_EXPRESSION "${message}")
+  list(APPEND compile_tests compile.float_semantics_${name}_is_refused)
+endforeach()
+foreach(arch icelake-server sapphirerapids)
+  add_library(compile_simd_kernels_${arch} OBJECT EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/src/dem/step/simd_kernels.cpp
+              ${PROJECT_SOURCE_DIR}/src/dem/step/contact_batch.cpp)
+  target_link_libraries(compile_simd_kernels_${arch} PRIVATE janssen_dem hwy::hwy)
+  target_compile_options(compile_simd_kernels_${arch} PRIVATE -march=${arch})
+  add_test(NAME compile.simd_kernels_compile_with_march_${arch}
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_simd_kernels_${arch})
+  list(APPEND compile_tests compile.simd_kernels_compile_with_march_${arch})
+endforeach()
+set_tests_properties(${compile_tests} PROPERTIES LABELS unit RESOURCE_LOCK build_tree)
+
 add_test(NAME repo.no_outside_references
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_outside_references.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(repo.no_outside_references PROPERTIES LABELS "unit")

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "float_semantics.hpp"  // the build refuses -ffast-math and the like
+
 namespace dem {
 
 using Vec3 = Eigen::Vector3d;
