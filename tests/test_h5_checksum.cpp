@@ -14,42 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "h5_damage.hpp"
 #include "h5file.hpp"
 
 namespace {
 
-// The file offset of the first stored byte of dataset `name`, whatever its layout (chunked or contiguous), so
-// that the damage test below damages the data itself and not the file's metadata.
-haddr_t first_data_byte(const std::string& path, const std::string& name) {
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t dset = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
-  const hid_t dcpl = H5Dget_create_plist(dset);
-  haddr_t addr = HADDR_UNDEF;
-  if (H5Pget_layout(dcpl) == H5D_CHUNKED) {
-    const hid_t space = H5Dget_space(dset);
-    hsize_t offset[2] = {0, 0};
-    unsigned filter_mask = 0;
-    hsize_t size = 0;
-    H5Dget_chunk_info(dset, space, 0, offset, &filter_mask, &addr, &size);
-    H5Sclose(space);
-  } else {
-    addr = H5Dget_offset(dset);
-  }
-  H5Pclose(dcpl);
-  H5Dclose(dset);
-  H5Fclose(file);
-  return addr;
-}
-
-void flip_byte(const std::string& path, haddr_t at) {
-  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
-  f.seekg(static_cast<std::streamoff>(at));
-  char c = 0;
-  f.read(&c, 1);
-  c = static_cast<char>(c ^ 0x5a);
-  f.seekp(static_cast<std::streamoff>(at));
-  f.write(&c, 1);
-}
+using test_damage::first_data_byte;
+using test_damage::flip_byte;
 
 class DamagedDataset : public ::testing::TestWithParam<std::size_t> {};
 

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <set>
 
+#include "../h5_damage.hpp"
 #include "protocol_support.hpp"
 
 namespace {
@@ -258,28 +259,9 @@ TEST(KillAndResume, DamagedCheckpointSceneIsRefusedAsDamagedNotAsOlder) {
 
 // Flips one byte of the stored data of dataset `name` (its first chunk's first byte), not of the file's metadata.
 void flip_first_data_byte(const std::string& path, const std::string& name) {
-  haddr_t at = HADDR_UNDEF;
-  {
-    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    ASSERT_GE(file, 0) << path;
-    const hid_t dset = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
-    ASSERT_GE(dset, 0) << name;
-    const hid_t space = H5Dget_space(dset);
-    hsize_t offset[2] = {0, 0}, size = 0;
-    unsigned filter_mask = 0;
-    EXPECT_GE(H5Dget_chunk_info(dset, space, 0, offset, &filter_mask, &at, &size), 0) << name << " is not chunked";
-    H5Sclose(space);
-    H5Dclose(dset);
-    H5Fclose(file);
-  }
-  ASSERT_NE(at, HADDR_UNDEF) << name;
-  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
-  f.seekg(static_cast<std::streamoff>(at));
-  char c = 0;
-  f.read(&c, 1);
-  c = static_cast<char>(c ^ 0x5a);
-  f.seekp(static_cast<std::streamoff>(at));
-  f.write(&c, 1);
+  const haddr_t at = test_damage::first_data_byte(path, name);
+  ASSERT_NE(at, HADDR_UNDEF) << name << " in " << path;
+  test_damage::flip_byte(path, at);
 }
 
 // A finished run file damaged on disk (a flipped byte in its scene attribute, caught by HDF5's metadata
