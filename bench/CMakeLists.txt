@@ -135,3 +135,24 @@ if(JANSSEN_BUILD_TESTS AND TARGET janssen-fit AND EXISTS /usr/bin/python3)
                    --check)
   set_tests_properties(floor_slab_dilution PROPERTIES LABELS physics ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
 endif()
+if(JANSSEN_BUILD_TESTS)
+  # Every program that reads DEM_SIMD refuses a value that is no level as dem does (exit 1, a message naming
+  # DEM_SIMD, the value and the levels): bench_digest and bench_kernels terminated on the uncaught exception.
+  set(bad_level_scene ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml --set container.diameter=0.006
+      --set feeding.particles=150 --set feeding.batches=3)
+  set(bad_level_script ${PROJECT_SOURCE_DIR}/tests/simd/refuses_unknown_level.sh)
+  add_test(NAME bench_digest_refuses_an_unknown_simd_level COMMAND bash ${bad_level_script} $<TARGET_FILE:bench_digest> 1)
+  add_test(NAME bench_kernels_refuses_an_unknown_simd_level
+           COMMAND bash ${bad_level_script} $<TARGET_FILE:bench_kernels> --benchmark_filter=BM_TimeStepColumn/16/1)
+  add_test(NAME bench_packing_refuses_an_unknown_simd_level
+           COMMAND bash ${bad_level_script} $<TARGET_FILE:bench_packing> ${PROJECT_SOURCE_DIR}/study/scenes/cylinder.yaml
+                   ${PROJECT_SOURCE_DIR}/tests/simd/two-grains.data --steps 2)
+  add_test(NAME wall_trace_refuses_an_unknown_simd_level
+           COMMAND bash ${bad_level_script} $<TARGET_FILE:wall_trace> ${bad_level_scene} --out bad-level-trace.h5
+                   --csv bad-level-trace.csv)
+  add_test(NAME fill_profile_refuses_an_unknown_simd_level
+           COMMAND bash ${bad_level_script} $<TARGET_FILE:fill_profile> ${bad_level_scene} --out bad-level-fill.h5)
+  set_tests_properties(bench_digest_refuses_an_unknown_simd_level bench_kernels_refuses_an_unknown_simd_level
+                       bench_packing_refuses_an_unknown_simd_level wall_trace_refuses_an_unknown_simd_level
+                       fill_profile_refuses_an_unknown_simd_level PROPERTIES LABELS unit TIMEOUT 60)
+endif()

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <stdexcept>
 #include <string>
 
 #include <gsl/gsl_rng.h>
@@ -101,11 +103,24 @@ System make_scene(const std::string& normal, const std::string& tangential, cons
   return sys;
 }
 
-}  // namespace
+// A count argument: a whole number from 0 on, or an error naming it (std::stoi threw "stoi" and terminated).
+int count_argument(const char* name, const char* text) {
+  const std::string s = text;
+  std::size_t used = 0;
+  int value = -1;
+  try {
+    value = std::stoi(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || value < 0)
+    throw std::invalid_argument(std::string(name) + " = '" + s + "': expected a whole number from 0 on");
+  return value;
+}
 
-int main(int argc, char** argv) {
-  const int steps = argc > 1 ? std::stoi(argv[1]) : 400;
-  const int chunk = argc > 2 ? std::stoi(argv[2]) : 0;
+int run(int argc, char** argv) {
+  const int steps = argc > 1 ? count_argument("steps", argv[1]) : 400;
+  const int chunk = argc > 2 ? count_argument("chunk", argv[2]) : 0;
   const std::string normals[] = {"viscoelastic", "restitution"};
   const std::string tangentials[] = {"mindlin_deresiewicz", "linear_spring"};
   const std::string rollings[] = {"none", "own_omega", "relative_omega"};
@@ -126,4 +141,17 @@ int main(int argc, char** argv) {
         }
   std::printf("all %016llx\n", static_cast<unsigned long long>(all));
   return 0;
+}
+
+}  // namespace
+
+// A bad DEM_SIMD (read at the first force evaluation) or argument is an exception: reported, exit 1, as dem
+// does (it terminated the program with a core dump).
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_digest: %s\n", e.what());
+    return 1;
+  }
 }

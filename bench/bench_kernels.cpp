@@ -2,12 +2,15 @@
 // per contact, one neighbour-list rebuild per particle, and one time step per particle.
 // Run: bench/run-benchmarks.sh (figures go to bench/BENCHMARKS.md by hand, with the machine they came from).
 #include <cmath>
+#include <cstdio>
+#include <exception>
 
 #include <benchmark/benchmark.h>
 
 #include <gsl/gsl_rng.h>
 
 #include "law/contact_law.hpp"
+#include "step/contact_batch.hpp"
 #include "step/system.hpp"
 
 namespace {
@@ -187,4 +190,18 @@ BENCHMARK(BM_TimeStepColumnSides)->Args({16, 0})->Args({16, 1})->Iterations(300)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// DEM_SIMD is read at the first force evaluation, inside a benchmark, where its exception terminated the
+// program (a core dump): read here first, so that a bad value is reported with exit 1, as dem does.
+int main(int argc, char** argv) {
+  try {
+    (void)dem::simd_level();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_kernels: %s\n", e.what());
+    return 1;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
