@@ -1,4 +1,48 @@
 cmake_minimum_required(VERSION 3.25)
+
+# Flags that change the engine's floating-point results are refused at configure time, naming the flag, where
+# it was given and why (README.md, "Building"): every SIMD level gives the scalar code's bits, and `dem` the
+# recorded runs' numbers, only with IEEE arithmetic rounded once per operation in the source's order.
+# src/dem/float_semantics.hpp refuses the same flags when compiling, but only at the first engine file, minutes
+# into a build. Called before project() on what the command line and CXXFLAGS give (so that -m32 is named
+# here, not as a failed compiler test), and after the options on what the build uses.
+function(janssen_refuse_value_changing_flags where flags)
+  separate_arguments(tokens UNIX_COMMAND "${flags}")
+  foreach(flag IN LISTS tokens)
+    set(why "")
+    if(flag STREQUAL "-ffast-math" OR flag STREQUAL "-Ofast")
+      set(why "it lets the compiler reorder sums, drop NaN, infinity and signed-zero handling and replace divisions, and its start-up code flushes subnormals to zero")
+    elseif(flag STREQUAL "-funsafe-math-optimizations")
+      set(why "it lets the compiler reorder sums, drop signed zeros and replace divisions by reciprocal multiplications")
+    elseif(flag STREQUAL "-fassociative-math")
+      set(why "it lets the compiler reorder sums, differently at each SIMD level")
+    elseif(flag STREQUAL "-freciprocal-math")
+      set(why "divisions become reciprocal multiplications, which do not round as IEEE 754 says")
+    elseif(flag STREQUAL "-ffinite-math-only")
+      set(why "the compiler may assume no NaN or infinity, and the engine tests for them (a blown-up run)")
+    elseif(flag STREQUAL "-fno-signed-zeros")
+      set(why "the engine's bits need IEEE signed zeros")
+    elseif(flag MATCHES "^-mfpmath=.*(387|both)" OR flag STREQUAL "-m32")
+      set(why "doubles would be computed in x87's 80-bit registers (extended precision); build for x86-64 with SSE2 arithmetic")
+    endif()
+    if(why)
+      message(FATAL_ERROR "${where} has ${flag}: it changes the engine's floating-point results (${why}), so the "
+              "SIMD levels would disagree and `dem` would not reproduce the recorded runs (README.md, \"Building\"): "
+              "remove it")
+    endif()
+  endforeach()
+endfunction()
+if(DEFINED CMAKE_CXX_FLAGS)
+  janssen_refuse_value_changing_flags(CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS}")
+elseif(DEFINED ENV{CXXFLAGS})
+  janssen_refuse_value_changing_flags("CXXFLAGS (the environment)" "$ENV{CXXFLAGS}")
+endif()
+foreach(type DEBUG RELEASE RELWITHDEBINFO MINSIZEREL)
+  if(DEFINED CMAKE_CXX_FLAGS_${type})
+    janssen_refuse_value_changing_flags(CMAKE_CXX_FLAGS_${type} "${CMAKE_CXX_FLAGS_${type}}")
+  endif()
+endforeach()
+
 project(janssen_silo VERSION 0.1.0 LANGUAGES C CXX)
 
 # Release by default: the engine is only useful optimised. Debug/RelWithDebInfo stay available.
@@ -32,6 +76,23 @@ if(JANSSEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The flags the build uses (janssen_refuse_value_changing_flags above): CMAKE_CXX_FLAGS with CXXFLAGS, the build
+# type's own (each configuration's in a multi-configuration generator), and what add_compile_options and the
+# JANSSEN_* options add.
+janssen_refuse_value_changing_flags(CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS}")
+if(CMAKE_CONFIGURATION_TYPES)
+  set(janssen_build_types ${CMAKE_CONFIGURATION_TYPES})
+else()
+  set(janssen_build_types ${CMAKE_BUILD_TYPE})
+endif()
+foreach(type IN LISTS janssen_build_types)
+  string(TOUPPER "${type}" type)
+  janssen_refuse_value_changing_flags(CMAKE_CXX_FLAGS_${type} "${CMAKE_CXX_FLAGS_${type}}")
+endforeach()
+get_directory_property(janssen_compile_options COMPILE_OPTIONS)
+list(JOIN janssen_compile_options " " janssen_compile_options)
+janssen_refuse_value_changing_flags("the compile options (add_compile_options, JANSSEN_* options)"
+                                    "${janssen_compile_options}")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)

@@ -131,6 +131,28 @@ foreach(arch icelake-server sapphirerapids)
   list(APPEND compile_tests compile.simd_kernels_compile_with_march_${arch})
 endforeach()
 set_tests_properties(${compile_tests} PROPERTIES LABELS unit RESOURCE_LOCK build_tree)
+# The same flags are refused at configure time (CMakeLists.txt, janssen_refuse_value_changing_flags), naming the
+# flag and where it was given: a throwaway configure each (seconds, no build). The control: flags that only look
+# alike (-fno-fast-math) or keep the bits (README.md, "Building": -ffp-contract=fast is overridden, -march=native).
+# name | the -D option | what the refusal must say (none: the configure must succeed)
+foreach(case "fast_math|-DCMAKE_CXX_FLAGS=-O2 -ffast-math|CMAKE_CXX_FLAGS has -ffast-math: it changes the engine's floating-point results"
+             "ofast_in_build_type|-DCMAKE_CXX_FLAGS_RELEASE=-Ofast|CMAKE_CXX_FLAGS_RELEASE has -Ofast: it changes"
+             "x87|-DCMAKE_CXX_FLAGS=-m32|CMAKE_CXX_FLAGS has -m32: .*x87"
+             "look_alikes_pass|-DCMAKE_CXX_FLAGS=-fno-fast-math -ffp-contract=fast -march=native|")
+  string(REPLACE "|" ";" fields "${case}")
+  list(GET fields 0 name)
+  list(GET fields 1 option)
+  list(GET fields 2 message)
+  set(expect "")
+  if(message)
+    set(expect "-DEXPECT=${message}")
+  endif()
+  add_test(NAME configure.${name}
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/configure-${name}
+                   -DGENERATOR=${CMAKE_GENERATOR} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DOPTION=${option}" ${expect}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/configure_with.cmake)
+  set_tests_properties(configure.${name} PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()
 
 add_test(NAME repo.no_outside_references
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_outside_references.sh ${PROJECT_SOURCE_DIR})
