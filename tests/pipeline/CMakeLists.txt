@@ -25,6 +25,16 @@ add_test(NAME program_ab_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ab_runs.s
 set_tests_properties(program_ab_runs PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}" SKIP_RETURN_CODE 77)
 add_test(NAME program_sigterm_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_resume.sh)
 set_tests_properties(program_sigterm_resume PROPERTIES LABELS program ENVIRONMENT "${PIPELINE_ENV}")
+# The tests that run Snakemake jobs with build_dir=${CMAKE_BINARY_DIR} beside other tests need dem and janssen-fit
+# current there first (programs.sh: else rule build_fit reran and Snakemake deleted janssen-fit while the fitter's
+# tests ran); shared_tree_builds.py checks that each such test runs alone or requires this fixture.
+add_test(NAME pipeline_programs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/programs.sh)
+set_tests_properties(pipeline_programs PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}" RUN_SERIAL TRUE
+                     TIMEOUT 900 FIXTURES_SETUP pipeline_programs)
+set_tests_properties(pipeline_paths_with_spaces PROPERTIES FIXTURES_REQUIRED pipeline_programs)
+add_test(NAME pipeline_shared_tree_builds
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/shared_tree_builds.py ${CMAKE_BINARY_DIR})
+set_tests_properties(pipeline_shared_tree_builds PROPERTIES LABELS pipeline)
 # The SLURM profile on a one-node SLURM cluster of this machine (root, Debian's slurm-wlm; about 10 minutes):
 # only in builds configured with -DJANSSEN_SLURM_TEST=ON (then ctest -L slurm), not in the default make test.
 option(JANSSEN_SLURM_TEST "register the one-node SLURM cluster test (label slurm)" OFF)
@@ -38,7 +48,7 @@ endif()
 set_tests_properties(pipeline_ci_profile PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE FIXTURES_SETUP "ci_results;ci_paper")
 add_test(NAME pipeline_check_reproduction COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.sh)
 set_tests_properties(pipeline_check_reproduction PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}"
-                     FIXTURES_REQUIRED ci_results)
+                     FIXTURES_REQUIRED "ci_results;pipeline_programs")
 # The check's rule (synthetic studies) and its verdicts on the committed record, numbers moved and not.
 add_test(NAME pipeline_check_reproduction_rule
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_check_reproduction.py -v)
