@@ -7,6 +7,7 @@
 // correct implementation fails with probability < 1% (and the seeds are fixed, so the test is
 // deterministic). Standard errors that were too small by a factor 1.5 (2 sigma -> 1.33 sigma, 82%) or too
 // large by 1.5 (2 sigma -> 3 sigma, 99.7%) would fall outside the band.
+#include <cmath>
 #include <functional>
 #include <iostream>
 
@@ -30,22 +31,42 @@ constexpr std::size_t points_per_curve = 40;
 bool covers(const Estimate& e, double truth) { return std::fabs(e.value - truth) <= 2.0 * e.std_error; }
 
 struct CoverageCount {
-  int lambda = 0, depth = 0, gamma = 0, converged = 0;
+  int lambda = 0, depth = 0, gamma = 0, sat = 0, k = 0, converged = 0;
+  // Fits whose l lies in the same interval between data depths as the true l (no point on the other branch),
+  // and how many of those cover lambda and rho_b g.
+  int l_in_true_interval = 0, lambda_in_true_interval = 0, gamma_in_true_interval = 0;
 };
 
+// noise_fraction: the noise sd as a fraction of sigma_sat = gamma lambda (1 %, like a settled DEM curve, unless
+// said otherwise); true_sat: the model's sigma_sat (gamma lambda, or gamma (l + lambda) for the slope variant).
 CoverageCount count_coverage(StressModel model, DensityMode density, double l,
-                             const std::function<double(double)>& truth) {
+                             const std::function<double(double)>& truth, double noise_fraction = 0.01,
+                             double true_sat = HUGE_VAL) {
   const Silo silo;
-  const double noise_Pa = 0.01 * silo.gamma() * silo.lambda();  // 1% of sigma_sat, like a settled DEM curve
+  const double noise_Pa = noise_fraction * silo.gamma() * silo.lambda();
+  const double max_depth = 4.0 * silo.lambda();
+  const double spacing = max_depth / static_cast<double>(points_per_curve);  // synthetic::depths: i * spacing
+  const double true_interval = std::floor(l / spacing);
   CoverageCount count;
   for (int seed = 1; seed <= trials; ++seed) {
     synthetic::Rng rng(static_cast<unsigned long>(seed));
-    const Curve c = synthetic::curve(synthetic::depths(points_per_curve, 4.0 * silo.lambda()), truth, noise_Pa, rng);
+    const Curve c = synthetic::curve(synthetic::depths(points_per_curve, max_depth), truth, noise_Pa, rng);
     const StressFit f = fit_stress_model(c, model, settings_for(silo, density));
     count.converged += f.solver.converged ? 1 : 0;
-    count.lambda += covers(f.lambda_m, silo.lambda()) ? 1 : 0;
-    if (has_hydrostatic_depth(model)) count.depth += covers(f.hydrostatic_depth_m, l) ? 1 : 0;
-    if (density == DensityMode::Free) count.gamma += covers(f.weight_density_Pa_m, silo.gamma()) ? 1 : 0;
+    const bool lambda_covered = covers(f.lambda_m, silo.lambda());
+    const bool gamma_covered = covers(f.weight_density_Pa_m, silo.gamma());
+    count.lambda += lambda_covered ? 1 : 0;
+    count.k += covers(f.janssen_k, silo.janssen_k) ? 1 : 0;
+    if (std::isfinite(true_sat)) count.sat += covers(f.saturation_stress_Pa, true_sat) ? 1 : 0;
+    if (has_hydrostatic_depth(model)) {
+      count.depth += covers(f.hydrostatic_depth_m, l) ? 1 : 0;
+      if (std::floor(f.hydrostatic_depth_m.value / spacing) == true_interval) {
+        ++count.l_in_true_interval;
+        count.lambda_in_true_interval += lambda_covered ? 1 : 0;
+        count.gamma_in_true_interval += gamma_covered ? 1 : 0;
+      }
+    }
+    if (density == DensityMode::Free) count.gamma += gamma_covered ? 1 : 0;
   }
   return count;
 }
@@ -81,6 +102,55 @@ TEST(Coverage, ModifiedHydrostatic) {
   EXPECT_EQ(n.converged, trials);
   expect_in_band(n.lambda, "lambda");
   expect_in_band(n.depth, "l");
+}
+
+// With --density free the hydrostatic variant's first-order errors hold only while the fitted l stays between the
+// same two data depths as the true l. The model's slope in z jumps at z = l (from gamma to gamma (1 - l/lambda)),
+// so when l crosses a data depth that point changes branch and gamma, l, lambda move together by a discrete step
+// that the linearised covariance (the Jacobian within one interval) does not see. With fixed density se(l) is a
+// tenth of the point spacing and l seldom crosses; with gamma free se(l) is a quarter of it (l = 0.75 D sits
+// midway between two depths, 2 s.e. from each), and at 1 % noise 26 of 200 fits cross. docs/fit.md (--density free).
+//
+// Where the linearisation holds (noise 0.1 % of sigma_sat: se(l) is a fortieth of the spacing) every reported error
+// covers in the band: the covariance, its scaling and the propagation to lambda = l + e, sigma_sat = gamma lambda
+// and k are right to first order (a dropped term or a wrong gradient moves a count out of the band).
+TEST(Coverage, ModifiedHydrostaticFreeDensityWhereTheLinearisationHolds) {
+  const Silo silo;
+  const double l = 0.75 * silo.diameter_m;
+  const auto n = count_coverage(StressModel::ModifiedHydrostatic, DensityMode::Free, l,
+                                [&](double z) { return synthetic::modified_hydrostatic(z, silo.gamma(), l, silo.lambda()); },
+                                0.001, silo.gamma() * silo.lambda());
+  EXPECT_EQ(n.converged, trials);
+  EXPECT_EQ(n.l_in_true_interval, trials);
+  expect_in_band(n.lambda, "lambda");
+  expect_in_band(n.depth, "l");
+  expect_in_band(n.gamma, "rho_b g");
+  expect_in_band(n.sat, "sigma_sat");
+  expect_in_band(n.k, "k");
+}
+
+// At 1 % noise the limit shows: lambda and rho_b g cover fewer than the band's 180 of 200 (docs/fit.md gives the
+// measured counts). What holds: the fits whose l stays in the true interval cover at the nominal rate. Of
+// m ~ 175 such fits a correct interval covers Binomial(m, 0.95): sd 2.9, and 0.89 m lies 3.5 sd below the mean.
+// Counting the crossings: a fit in another interval has |l - l_true| >= half the spacing = 2.06 se(l) (Fisher
+// se at the truth, 1.62e-3 m, from the Jacobian), which a normal estimate of that se reaches in 4 % of fits
+// (8 of 200, binomial sd 2.7); more than 20 crossings (4.4 sd above 8) is the branch switching the covariance
+// misses.
+TEST(Coverage, ModifiedHydrostaticFreeDensityMissesOnlyWhereLCrossesADataDepth) {
+  const Silo silo;
+  const double l = 0.75 * silo.diameter_m;
+  const auto n = count_coverage(StressModel::ModifiedHydrostatic, DensityMode::Free, l,
+                                [&](double z) { return synthetic::modified_hydrostatic(z, silo.gamma(), l, silo.lambda()); });
+  EXPECT_EQ(n.converged, trials);
+  ::testing::Test::RecordProperty("lambda", n.lambda);
+  ::testing::Test::RecordProperty("rho_b g", n.gamma);
+  ::testing::Test::RecordProperty("l in the true interval", n.l_in_true_interval);
+  EXPECT_LT(n.lambda, min_covered) << "lambda covers in the band now: update docs/fit.md (--density free) and this test";
+  EXPECT_LT(n.gamma, min_covered) << "rho_b g covers in the band now: update docs/fit.md (--density free) and this test";
+  EXPECT_GT(trials - n.l_in_true_interval, 20);
+  const double in = n.l_in_true_interval;
+  EXPECT_GE(n.lambda_in_true_interval, 0.89 * in) << n.lambda_in_true_interval << " of " << in;
+  EXPECT_GE(n.gamma_in_true_interval, 0.89 * in) << n.gamma_in_true_interval << " of " << in;
 }
 
 TEST(Coverage, ModifiedSlope) {

@@ -131,7 +131,9 @@ TEST(DerivedCoverage, JanssenFreeDensity) {
 
 // sigma_sat = gamma lambda (docs/physics.md §5.2 first form), lambda = l + e in the solver; with the measured
 // (fixed) rho_b g, as the case fits use it. With --density free this variant's lambda and k cover only about
-// 173/200 here (sigma_sat 185): their first-order errors are too small there (not fixed yet).
+// 173/200 here (sigma_sat 185): the linearised covariance misses the step of the estimates when l crosses a data
+// depth, a limit of first-order errors and not a defect (docs/fit.md, Standard errors; test_coverage.cpp,
+// Coverage.ModifiedHydrostaticFreeDensity*).
 TEST(DerivedCoverage, ModifiedHydrostatic) {
   const Silo silo;
   const double l = 0.75 * silo.diameter_m;
