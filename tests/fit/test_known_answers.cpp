@@ -176,7 +176,9 @@ TEST(HydrostaticDepth, ADepthWithinTwoStandardErrorsOfZeroIsNotResolved) {
         EXPECT_FALSE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed << ": l = " << ld.value
                                                    << " +- " << ld.std_error;
       }
-      if (ld.value <= f.first_depth_m) EXPECT_FALSE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed;
+      if (ld.value <= f.first_depth_m) {
+        EXPECT_FALSE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed;
+      }
     }
   }
   EXPECT_GT(deep_but_uncertain, 0);
