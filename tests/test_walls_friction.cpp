@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "dem_test_support.hpp"
@@ -48,23 +49,26 @@ double slip_x(const System& sys) {
   return p.velocity[0].x() - kRadius * p.angular_velocity[0].y();
 }
 
-// V7. Launched sliding (v0 = 0.1 m/s, w0 = 0, mu = 0.3, mu_r = 0): Coulomb friction mu m g decelerates the
-// centre and spins the sphere up until the slip vanishes at t* = 2 v0/(7 mu g), after
-// v0 t* - mu g t*^2/2 = (12/49) v0^2/(mu g); then it rolls at (5/7) v0. The slip decreases linearly and its
+// V7. Launched sliding (v0 = 0.1 m/s, w0 = 0, mu_w the wall's friction, mu_r = 0): Coulomb friction mu_w m g
+// decelerates the centre and spins the sphere up until the slip vanishes at t* = 2 v0/(7 mu_w g), after
+// v0 t* - mu_w g t*^2/2 = (12/49) v0^2/(mu_w g); then it rolls at (5/7) v0. The slip decreases linearly and its
 // zero crossing is interpolated between steps, so t* and the distance are exact up to the one step
-// (1.7e-5 s of 9.7e-3 s) in which the Mindlin spring turns from sliding to sticking: tolerance 0.5%
-// (docs/physics.md: 1%). After t* the undamped tangential spring (gamma_t = 0) rings with an amplitude of
+// (1.7e-5 s of 9.7e-3 s at mu_w = 0.3) in which the Mindlin spring turns from sliding to sticking: tolerance
+// 0.5% (docs/physics.md: 1%). After t* the undamped tangential spring (gamma_t = 0) rings with an amplitude of
 // ~3e-4 m/s about the rolling speed; averaged over 10 ms (~14 periods) the mean is held to 0.2%.
-TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
-  const double v0 = 0.1, mu = 0.3;
-  System sys = sphere_on_floor(floor_settings(0, "none", 0), Vec3(v0, 0, 0), Vec3::Zero());
+// Returns t* (s) and the distance slid (m) as measured.
+std::pair<double, double> check_slide_to_roll(const SystemSettings& s, double v0) {
+  const double mu = s.wall_material.sliding_friction;  // a particle-wall contact: the wall's friction (§2.6)
+  System sys = sphere_on_floor(s, Vec3(v0, 0, 0), Vec3::Zero());
   const double t_star = 2 * v0 / (7 * mu * kGravity);
   const double distance = 12.0 / 49.0 * v0 * v0 / (mu * kGravity);
   double t_cross = -1, x_cross = 0;
   double u_prev = slip_x(sys), x_prev = sys.particles().position[0].x(), t_prev = 0;
   double sum_v = 0, sum_rw = 0;
   int count = 0;
-  while (sys.time_s() < 3 * t_star) {
+  // The rolling speed is averaged from 1.9 t* over at least 10 ms (as at mu_w = 0.3: 1.9 t* to 3 t*).
+  const double averaged_from = 1.9 * t_star, end = averaged_from + std::max(1.1 * t_star, 10e-3);
+  while (sys.time_s() < end) {
     sys.step();
     const double u = slip_x(sys), x = sys.particles().position[0].x(), t = sys.time_s();
     if (t_cross < 0) {
@@ -75,21 +79,42 @@ TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
         x_cross = x_prev + f * (x - x_prev);
       }
     }
-    if (t > 1.9 * t_star) {
+    if (t > averaged_from) {
       sum_v += sys.particles().velocity[0].x();
       sum_rw += kRadius * sys.particles().angular_velocity[0].y();
       ++count;
     }
     u_prev = u, x_prev = x, t_prev = t;
   }
-  ASSERT_GT(t_cross, 0);
+  EXPECT_GT(t_cross, 0);
   EXPECT_NEAR(t_cross / t_star, 1.0, 5e-3);
   EXPECT_NEAR(x_cross / distance, 1.0, 5e-3);
   EXPECT_NEAR(sum_v / count / (5.0 / 7.0 * v0), 1.0, 2e-3);
   EXPECT_NEAR(sum_rw / count / (5.0 / 7.0 * v0), 1.0, 2e-3);  // rolls without slip
+  return {t_star, distance};
+}
+
+TEST(V7_SlideToRoll, TransitionTimeAndRollingSpeed) {
+  const auto [t_star, distance] = check_slide_to_roll(floor_settings(0, "none", 0), 0.1);
   // The expected numbers of docs/physics.md §4 (3 digits).
   EXPECT_NEAR(t_star / 9.71e-3, 1.0, 1e-3);
   EXPECT_NEAR(distance / 8.32e-4, 1.0, 1e-3);
+}
+
+// The same slide on a floor whose friction differs from the particles' (mu_w = 0.5, mu_p = 0.1): a sphere
+// touches only the floor, so it must decelerate at mu_w g and stop slipping at t* = 2 v0/(7 mu_w g); taking the
+// particle friction for the wall's would give a five times smaller deceleration and a five times later t*
+// (far outside the 0.1% of v0 and 0.5% tolerances of check_slide_to_roll, which hold at either mu: the sliding
+// step is 1.7e-5 s of t* = 5.8e-3 s here). The other way round (mu_w = 0.1, mu_p = 0.5) as well, with its longer
+// slide (29 ms).
+TEST(V7_SlideToRoll, TheFloorsFrictionNotTheParticlesDecidesTheSlide) {
+  for (const auto& [mu_p, mu_w] : {std::pair{0.1, 0.5}, std::pair{0.5, 0.1}}) {
+    SCOPED_TRACE("mu_p = " + std::to_string(mu_p) + ", mu_w = " + std::to_string(mu_w));
+    SystemSettings s = floor_settings(0, "none", 0);
+    s.particle_material.sliding_friction = mu_p;
+    s.wall_material.sliding_friction = mu_w;
+    check_slide_to_roll(s, 0.1);
+  }
 }
 
 // V8. Rolling without slip at v0 with model A (mu_r = 3 um on particle and wall): the torque mu_r m g
@@ -109,6 +134,28 @@ TEST(V8_RollingFriction, ConstantDeceleration) {
   EXPECT_NEAR(-slope(t, v) / a, 1.0, 0.01);
   EXPECT_NEAR(a / 2.10e-2, 1.0, 2e-3);  // docs/physics.md's number (3 digits)
   EXPECT_NEAR(slip_x(sys), 0.0, 1e-3 * v0);
+}
+
+// V8 with a floor whose rolling friction is not the particles' (mu_r,w = 3 um, mu_r,p = 0 and the other way
+// round, 6 um): a sphere rolling on the floor touches only the floor, so it decelerates at (5/7)(mu_r,w/R) g,
+// 2.10e-2 m/s^2 and 0 (tolerance as V8: 1% of the first; the second must stay below 1% of it, the ringing of
+// the undamped tangential spring averaging out of the fitted slope). The particles' mu_r taken for the
+// wall's would give 0 and 4.2e-2 m/s^2.
+TEST(V8_RollingFriction, TheFloorsRollingFrictionNotTheParticlesDecelerates) {
+  const double v0 = 0.1;
+  for (const auto& [mu_r_p, mu_r_w] : {std::pair{0.0, 3e-6}, std::pair{6e-6, 0.0}}) {
+    SCOPED_TRACE("mu_r,p = " + std::to_string(mu_r_p) + ", mu_r,w = " + std::to_string(mu_r_w));
+    SystemSettings settings = floor_settings(0, "own_omega", mu_r_p);
+    settings.wall_material.rolling_friction_m = mu_r_w;
+    System sys = sphere_on_floor(settings, Vec3(v0, 0, 0), Vec3(0, v0 / kRadius, 0));
+    const double a = 5.0 / 7.0 * mu_r_w / kRadius * kGravity, a_ref = 5.0 / 7.0 * 3e-6 / kRadius * kGravity;
+    std::vector<double> t, v;
+    for (int s = 1; sys.time_s() < 0.4; ++s) {
+      sys.step();
+      if (s % 50 == 0) t.push_back(sys.time_s()), v.push_back(sys.particles().velocity[0].x());
+    }
+    EXPECT_NEAR(-slope(t, v), a, 0.01 * a_ref);
+  }
 }
 
 // V8 continued: a slow roller (v0 = 2 mm/s) stops after v0^2/(2a) and stays stopped: the rolling
