@@ -514,5 +514,90 @@ TEST(SlidingContacts, ASphereSlidingInTheCornerLosesTheWorkOfBothFrictionForces)
   }
 }
 
+
+// Loaded tangential springs follow their contacts through a rebuild of the neighbour list and through two
+// renumberings of the particles (System::reorder, as between the feeding's batches). Three spheres on the floor,
+// gravity off, at rest: 0 touches 1 (+x) and 2 (-x), so both pairs lie in particle 0's row, and every sphere
+// touches the floor. Each contact is given its own spring displacement d below the Coulomb limit, in its tangent
+// plane (pairs: y or z; floor: x or y), as the history of i relative to j (the wall is the j side). At rest the
+// slip is zero, so the Mindlin-Deresiewicz force on i is the law's static one, written out here (§2.4):
+// F = -mu F_cn [1 - (1 - |d|/d_max)^{3/2}] d/|d| with F_cn = k_H delta^{3/2} and d_max = mu E*/(4 G*) delta,
+// and -F on j. Tolerance 1e-9 of |F|: only round-off separates the two. A history given to the pair next to its
+// own, negated when the pair's order is kept, or a wall history left at its old particle index would turn or
+// move a force by all of its size (no two contacts' displacements agree in both size and direction).
+TEST(HistoryCarryOver, LoadedSpringsFollowTheirContactsThroughARebuildAndRenumberings) {
+  SystemSettings s = test::free_space_settings();
+  s.particle_material.sliding_friction = 0.3;
+  s.wall_material.sliding_friction = 0.5;
+  s.container.floor = true;
+  System sys(s);
+  const double r = kRadius, pair_overlap = 2e-6, floor_overlap = 1e-6;
+  const double z = r - floor_overlap, x = 2 * r - pair_overlap;
+  sys.add_particle(Vec3(0, 0, z), Vec3::Zero(), Vec3::Zero(), r, test::kDensity);
+  sys.add_particle(Vec3(x, 0, z), Vec3::Zero(), Vec3::Zero(), r, test::kDensity);
+  sys.add_particle(Vec3(-x, 0, z), Vec3::Zero(), Vec3::Zero(), r, test::kDensity);
+  sys.prepare();
+  const PairCoefficients& pp = sys.particle_particle();
+  const PairCoefficients& pw = sys.particle_wall();
+  const double pair_max = pp.sliding_displacement_per_overlap * pair_overlap;
+  const double floor_max = pw.sliding_displacement_per_overlap * floor_overlap;
+  // Particle 0's displacement relative to 1 and to 2; each particle's relative to the floor (original indices).
+  const Vec3 d01 = 0.3 * pair_max * Vec3::UnitY(), d02 = 0.6 * pair_max * Vec3::UnitZ();
+  const Vec3 floor_d[3] = {0.2 * floor_max * Vec3::UnitX(), 0.5 * floor_max * Vec3::UnitY(),
+                           -0.8 * floor_max * Vec3::UnitX()};
+  auto static_force = [](const PairCoefficients& c, double radius_eff, double overlap, const Vec3& d) -> Vec3 {
+    const double f_cn = hertz_constant(c, radius_eff) * overlap * std::sqrt(overlap);
+    const double d_max = c.sliding_displacement_per_overlap * overlap;
+    return -c.sliding_friction * f_cn * (1 - std::pow(1 - d.norm() / d_max, 1.5)) * d.normalized();
+  };
+  auto pair_slot = [&](std::uint32_t a, std::uint32_t b) {
+    const NeighborList& nl = sys.neighbors();
+    for (std::uint32_t k = nl.row_start[a]; k < nl.row_start[a + 1]; ++k)
+      if (nl.partner[k] == b) return k;
+    ADD_FAILURE() << "pair (" << a << ", " << b << ") not in the list";
+    return std::uint32_t{0};
+  };
+  // index[q]: the current index of original particle q.
+  std::vector<std::uint32_t> index = {0, 1, 2};
+  {
+    NeighborList& nl = sys.mutable_neighbors();
+    nl.history.vec(pair_slot(0, 1), 0) = d01;
+    nl.history.vec(pair_slot(0, 2), 0) = d02;
+    for (int q = 0; q < 3; ++q) sys.mutable_wall_contacts().history[WallContacts::Floor].vec(q, 0) = floor_d[q];
+  }
+  auto expect_forces = [&](const std::string& when) {
+    SCOPED_TRACE(when);
+    sys.prepare();
+    for (const auto& [q, d] : {std::pair{1, d01}, std::pair{2, d02}}) {
+      const std::uint32_t a = index[0], b = index[q];  // d is a's displacement relative to b
+      const Vec3 on_a = static_force(pp, r / 2, pair_overlap, d);
+      const Vec3 measured_on_a = a < b ? sys.pair_forces().tangential_on_i[pair_slot(a, b)]
+                                       : Vec3(-sys.pair_forces().tangential_on_i[pair_slot(b, a)]);
+      EXPECT_LT((measured_on_a - on_a).norm(), 1e-9 * on_a.norm()) << "pair of spheres 0 and " << q << ": "
+                                                                    << measured_on_a.transpose() << " N, expected "
+                                                                    << on_a.transpose();
+    }
+    for (int q = 0; q < 3; ++q) {
+      const Vec3 expected = static_force(pw, r, floor_overlap, floor_d[q]);
+      const Vec3 measured = sys.wall_contacts().tangential[WallContacts::Floor][index[q]];
+      EXPECT_LT((measured - expected).norm(), 1e-9 * expected.norm())
+          << "floor contact of sphere " << q << ": " << measured.transpose() << " N, expected " << expected.transpose();
+    }
+  };
+  expect_forces("as set");
+  const std::size_t builds = sys.neighbors().builds();
+  sys.invalidate_neighbors();
+  expect_forces("after a rebuild");
+  EXPECT_EQ(sys.neighbors().builds(), builds + 1);
+  // Spheres 1 and 2 trade indices; every pair keeps its order (0 is still the smaller index).
+  sys.reorder({0, 2, 1});
+  index = {0, 2, 1};
+  expect_forces("after renumbering 1 <-> 2");
+  // Sphere 0 becomes the largest index: both pairs are now stored from the other side.
+  sys.reorder({2, 1, 0});  // new 0 = current 2 (sphere 1), new 1 = sphere 2, new 2 = sphere 0
+  index = {2, 0, 1};
+  expect_forces("after renumbering 0 to the end");
+}
+
 }  // namespace
 }  // namespace dem
