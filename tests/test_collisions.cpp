@@ -207,6 +207,39 @@ TEST(RestitutionLaw, HeadOnRestitutionIsTheScenesAtAnySpeed) {
   }
 }
 
+// The restitution law (the one normal law whose force uses m*: gamma_n ~ sqrt(S_n m*)) between unequal spheres
+// (radii R and 2 R, one density): the pair's R* = 2R/3 and m* = 8m/9 must enter it, so that the restitution is
+// still the scene's e. Same bound as HeadOnRestitutionIsTheScenesAtAnySpeed (the damping impulse of one step at
+// entry and exit, 3.9e-3 at e = 0.6), with R* and m* written out. A damping built with the smaller sphere's
+// half mass m/2 instead (exact for equal spheres) is sqrt(9/16) of the needed one: e = 0.68, 14% high
+// (measured with that edit, not committed).
+TEST(RestitutionLaw, UnequalSpheresUseThePairsReducedMass) {
+  const double e = 0.6, v = 1.0, steps_per_contact = 200;
+  const double r1 = kRadius, r2 = 2 * kRadius;
+  const double m1 = sphere_mass(r1), m2 = sphere_mass(r2);
+  const double radius_eff = 2.0 * kRadius / 3.0, mass_eff = 8.0 / 9.0 * m1;
+  SystemSettings s = test::free_space_settings();
+  s.contact.normal = "restitution";
+  s.contact.restitution = e;
+  const double E = s.particle_material.youngs_modulus_Pa, nu = s.particle_material.poisson_ratio;
+  const double e_star = E / (2 * (1 - nu * nu));
+  const double k = 4.0 / 3.0 * e_star * std::sqrt(radius_eff);
+  s.dt_s = hertz_collision_time(mass_eff, k, v) / steps_per_contact;
+  const double bound = (tsuji_damping(e, e_star, radius_eff, mass_eff, v * s.dt_s) +
+                        tsuji_damping(e, e_star, radius_eff, mass_eff, e * v * s.dt_s)) * s.dt_s / mass_eff;
+  System sys(s);
+  const double gap0 = 5 * v * s.dt_s;
+  const double v1 = v * m2 / (m1 + m2), v2 = -v * m1 / (m1 + m2);  // centre-of-mass frame
+  sys.add_particle(Vec3(-r1 - gap0 / 2, 0, 0), Vec3(v1, 0, 0), Vec3::Zero(), r1, test::kDensity);
+  sys.add_particle(Vec3(r2 + gap0 / 2, 0, 0), Vec3(v2, 0, 0), Vec3::Zero(), r2, test::kDensity);
+  const Particles& p = sys.particles();
+  const Collision c = run_collision(
+      sys, [&] { return (p.position[1] - p.position[0]).norm() - r1 - r2; },
+      [&] { return p.velocity[0].x() - p.velocity[1].x(); }, hertz_collision_time(mass_eff, k, v));
+  EXPECT_NEAR(c.restitution / e, 1.0, bound);
+  EXPECT_LT(bound, 0.01);
+}
+
 // V3. Particle-wall impact (wall of the same material: R* = R, m* = m), eps against Mueller-Poeschel with
 // the wall's k_H; same tolerances and reasons as V2. Plus the elastic wall contact time (as V1).
 TEST(V3_WallImpact, RestitutionAndContactTime) {
@@ -299,6 +332,48 @@ TEST(V4_StaticOverlap, SphereRestingOnTheFloor) {
                                       scene.system.wall_material), kRadius);
   EXPECT_NEAR(derived_scales(scene).static_floor_overlap_m / std::pow(sphere_mass() * 9.81 / k, 2.0 / 3.0), 1.0,
               1e-12);
+}
+
+
+// The neighbour list's skin (search/neighbor_list.hpp): a pair farther apart than R_i + R_j + skin at a build is not in
+// the list, so the list must be rebuilt before the two can close that gap. Each sphere moving at most skin/2
+// between builds guarantees it (two approach by at most the skin). Here two spheres start 1.5 skins apart and
+// close at 0.1 m/s, each moving 0.75 skin before they touch: the list must have been rebuilt in between, and
+// from the first step with an overlap the pair force must be the Hertz force k_H delta^{3/2} of that overlap
+// (frictionless, undamped: nothing else; relative 1e-9, as only the round-off of delta^{3/2} and of the
+// distance separates the two). A rebuild only after a sphere moved a whole skin would first see the pair at
+// an overlap of 0.5 skin (1e-4 m, a force never built up): the force would be zero while the spheres overlap.
+TEST(V1_ElasticCollision, AContactIsSeenFromItsFirstOverlapAcrossTheSkin) {
+  SystemSettings s = test::free_space_settings();
+  const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
+  const double v = 0.1, gap0 = 1.5 * s.skin_m;
+  s.dt_s = 1e-3 * s.skin_m / v;  // a thousandth of the skin per step: the first overlap is at most 2e-7 m
+  System sys(s);
+  sys.add_particle(Vec3(-kRadius - gap0 / 2, 0, 0), Vec3(v / 2, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
+  sys.add_particle(Vec3(kRadius + gap0 / 2, 0, 0), Vec3(-v / 2, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
+  sys.prepare();
+  ASSERT_EQ(sys.neighbors().pair_count(), 0u) << "the pair must start outside the list";
+  const Particles& p = sys.particles();
+  int overlapping_steps = 0;
+  double first_overlap = -1;
+  for (int step = 0; step < 100000; ++step) {
+    sys.step();
+    const double overlap = 2 * kRadius - (p.position[1] - p.position[0]).norm();
+    if (overlap <= 0) {
+      EXPECT_EQ(p.force[0], Vec3::Zero()) << "step " << step;
+      if (overlapping_steps > 0) break;  // the contact has ended
+      continue;
+    }
+    if (first_overlap < 0) first_overlap = overlap;
+    ++overlapping_steps;
+    const double expected = k * overlap * std::sqrt(overlap);
+    EXPECT_NEAR(-p.force[0].x() / expected, 1.0, 1e-9) << "step " << step << ", overlap " << overlap << " m";
+    EXPECT_NEAR(p.force[1].x() / expected, 1.0, 1e-9) << "step " << step;
+  }
+  EXPECT_GT(overlapping_steps, 10);
+  EXPECT_GT(first_overlap, 0);
+  EXPECT_LE(first_overlap, 1.01 * v * s.dt_s);  // the overlap of one step
+  EXPECT_GE(sys.neighbors().builds(), 2u);
 }
 
 }  // namespace
