@@ -10,6 +10,7 @@
 
 #include "dem_test_support.hpp"
 #include "law/contact_law.hpp"
+#include "step/reference_step.hpp"
 
 namespace dem {
 namespace {
@@ -113,6 +114,76 @@ TEST(RollingLimiter, SphereInTheFloorWallCornerDoesNotCreep) {
   }
   EXPECT_LT(sum_w / count, 1e-9) << "the sphere creeps in the corner";
   EXPECT_LT((sys.particles().position[0] - start).norm(), 1e-9);
+}
+
+// Unequal spheres: each particle's rolling stop uses its own moment of inertia (docs/physics.md §2.5,
+// M_needed = -(I_i w_i / dt + T_i)). A sphere A of radius 2R rests on the floor and a sphere B of radius R
+// rests on top of it, centres on the z axis, at their static Hertz overlaps; A spins at w_A0 = -1 rad/s and
+// B at w_B0 = +2 rad/s about z (opposite senses), frictionless. Both spins are along both contact normals,
+// so no contact slips (w x n = 0) and there is no torque but the rolling resistance. The elastic loads are
+// m_B g on the pair and (m_A + m_B) g on the floor, so C_B = mu_r m_B g, C_A = mu_r (m_A + 2 m_B) g, and with
+// I = (2/5) m R^2 (m_A = 8 m_B, I_A = 32 I_B) each decelerates at the constant rate C/I while capped:
+// C_B/I_B = 2.5 mu_r g/R^2 = 73.6 rad/s^2 and C_A/I_A = 0.78125 mu_r g/R^2 = 23.0 rad/s^2, stopping after
+// N = I |w0| / (C dt) steps, N_B = 1608.7 and N_A = 2571.6. Expected, on the System and the reference step:
+//  - the spin after k steps is w0 -+ k dt C/I. Each evaluation's torque acts for dt in total (two half kicks);
+//    the only offset is the half step of the first kick (prepare's torques), so |dw - k dt C/I| <= dt C/I;
+//    the loads hold to ~1e-10 relative (the start is the static balance; rounding excites the springs).
+//  - each stops at step ceil(N) or one later (the half-step offset), within +-2 steps, and stays at rest:
+//    |w| < 1e-9 |w0| (what remains is round-off of I w / dt, ~1e-16 |w0|).
+// Using the other sphere's inertia in the stop (I_A for B: the stopping torque C_B is taken whole past
+// w = 0, so B chatters at ~C_B dt / I_B = 1.2e-3 rad/s; I_B for A: only 1/32 of A's spin goes per step,
+// A stops ~hundreds of steps late) fails both checks. The pair is the only contact that loads B.
+TEST(RollingLimiter, UnequalSpheresStopEachWithItsOwnInertia) {
+  SystemSettings s = rolling_settings(0.0);
+  const double ra = 2 * kRadius, rb = kRadius;
+  const double ma = sphere_mass(ra), mb = sphere_mass(rb);
+  const double g = kGravity;
+  System sys(s);
+  const PairCoefficients pw = mix(s.particle_material, s.wall_material, s.wall_material);
+  const PairCoefficients pp = mix(s.particle_material, s.particle_material, s.particle_material);
+  const double floor_overlap = static_overlap(pw, ra, (ma + mb) * g);
+  const double pair_overlap = static_overlap(pp, ra * rb / (ra + rb), mb * g);
+  const double za = ra - floor_overlap, zb = za + ra + rb - pair_overlap;
+  const double wa0 = -1.0, wb0 = 2.0;
+  sys.add_particle(Vec3(0, 0, za), Vec3::Zero(), Vec3(0, 0, wa0), ra, test::kDensity);
+  sys.add_particle(Vec3(0, 0, zb), Vec3::Zero(), Vec3(0, 0, wb0), rb, test::kDensity);
+  sys.prepare();
+  const double mu_r = s.particle_material.rolling_friction_m, dt = s.dt_s;
+  const double ia = 0.4 * ma * ra * ra, ib = 0.4 * mb * rb * rb;
+  const double rate_a = mu_r * (ma + 2 * mb) * g / ia, rate_b = mu_r * mb * g / ib;
+  ASSERT_NEAR(ia / ib, 32.0, 1e-12);
+  const double stop_a = std::abs(wa0) / (rate_a * dt), stop_b = std::abs(wb0) / (rate_b * dt);
+  const int steps = static_cast<int>(stop_a) + 400;
+
+  // The spins of A and B (found by radius: the System may reorder particles) after each step.
+  auto spins = [&](const Particles& p) {
+    const int a = p.radius[0] > p.radius[1] ? 0 : 1;
+    return std::make_pair(p.angular_velocity[a].z(), p.angular_velocity[1 - a].z());
+  };
+  auto check = [&](auto&& step, auto&& particles, const char* path) {
+    int stopped_a = -1, stopped_b = -1;
+    double rest_a = 0, rest_b = 0;
+    for (int k = 1; k <= steps; ++k) {
+      step();
+      const auto [wa, wb] = spins(particles());
+      if (k == 1000) {  // both still capped: the constant decelerations C/I
+        EXPECT_NEAR(wa - wa0, k * dt * rate_a, dt * rate_a) << path;
+        EXPECT_NEAR(wb0 - wb, k * dt * rate_b, dt * rate_b) << path;
+      }
+      if (stopped_a < 0 && std::abs(wa) < 1e-9 * std::abs(wa0)) stopped_a = k;
+      if (stopped_b < 0 && std::abs(wb) < 1e-9 * std::abs(wb0)) stopped_b = k;
+      if (stopped_a > 0) rest_a = std::max(rest_a, std::abs(wa));
+      if (stopped_b > 0) rest_b = std::max(rest_b, std::abs(wb));
+    }
+    EXPECT_NEAR(stopped_b, std::ceil(stop_b), 2) << path << ": B (radius R) stops late or never";
+    EXPECT_NEAR(stopped_a, std::ceil(stop_a), 2) << path << ": A (radius 2R) stops late or never";
+    EXPECT_LT(rest_a, 1e-9 * std::abs(wa0)) << path;
+    EXPECT_LT(rest_b, 1e-9 * std::abs(wb0)) << path;
+  };
+  ReferenceState reference = reference_state_of(sys);
+  check([&] { sys.step(); }, [&]() -> const Particles& { return sys.particles(); }, "System");
+  check([&] { reference_step(reference, s); }, [&]() -> const Particles& { return reference.particles; },
+        "reference step");
 }
 
 }  // namespace
