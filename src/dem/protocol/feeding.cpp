@@ -140,8 +140,8 @@ std::string describe_changes(const std::vector<SceneChange>& changes) {
 // Reading the status and the scene checks only the file's metadata (HDF5's own checksums): damage in a dataset's
 // values (a flipped byte in /profile or /particles) was not seen, and the damaged run was taken as done. So every
 // dataset is read through its Fletcher-32 checksum (h5::File::verify_datasets) before the run counts as finished:
-// a full read and decompression of the file, about 0.2 s of CPU for a base-case run file (19 MB, 89 datasets;
-// 0.02 s without it), paid only when a resume finds the run finished.
+// a full read and decompression of the file, paid only when a resume finds the run finished (its cost and the
+// command that measures it: docs/run-file.md, "The checkpoint").
 bool already_finished(const std::string& out_path, const std::string& scene_yaml, ResumeMode mode, bool quiet) {
   if (!std::filesystem::exists(out_path)) return false;
   // A file that is not this run's intact result: refused, or with ResumeOrRestart rerun with a line saying why.
