@@ -19,7 +19,7 @@ results="$WORK_DIR/ci-results/ci"
 # writes only its own report.)
 rm -f "$results/reproduction/check.txt"
 "$SNAKEMAKE" check_reproduction --cores 1 --nolock --config profile=ci results_dir="$WORK_DIR/ci-results" \
-  build_dir="$BUILD_DIR" source_version="$version" > "$WORK_DIR/check-reproduction-snakemake.log" 2>&1 || {
+  build_dir="$BUILD_DIR" source_version="'$version'" > "$WORK_DIR/check-reproduction-snakemake.log" 2>&1 || {
   tail -20 "$WORK_DIR/check-reproduction-snakemake.log"; exit 1; }
 grep -q " 0 failed" "$results/reproduction/check.txt" || { echo "no passing report from the Snakemake job"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

@@ -34,7 +34,7 @@ rm -rf "$out"
   -- "$BUILD_DIR/src/app/dem" "$BUILD_DIR/src/fit/janssen-fit") > "$WORK_DIR/ci-programs.log" 2>&1 || {
   tail -40 "$WORK_DIR/ci-programs.log"; exit 1; }
 cd "$snapshot"
-"$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="$version" \
+"$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="'$version'" \
   > "$WORK_DIR/ci-profile.log" 2>&1 || {
   tail -40 "$WORK_DIR/ci-profile.log"; exit 1; }
 status=0
@@ -70,7 +70,7 @@ pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 [ "$pages" -ge 4 ] || { echo "paper has only $pages pages"; status=1; }
 # A second run has nothing to do: the pipeline reruns only what is not finished (on the snapshot, whatever was
 # edited or committed in the tree meanwhile).
-second=$("$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="$version" \
+second=$("$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="'$version'" \
   2>&1) || true
 grep -q "Nothing to be done" <<< "$second" || {
   echo "a second run would redo work:"; grep -E "^(local)?rule |reason:" <<< "$second" | head -20; status=1; }

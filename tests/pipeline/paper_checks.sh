@@ -17,7 +17,7 @@ status=0
   tests/pipeline/prose_numbers_allow.txt || status=1
 before=$(sha256sum "$pdf" | cut -d' ' -f1)
 sleep 1  # a rebuild in another second: a PDF that embedded the time of the build would differ
-"$SNAKEMAKE" --cores 1 --forcerun paper --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="$version" \
+"$SNAKEMAKE" --cores 1 --forcerun paper --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="'$version'" \
   > "$WORK_DIR/paper-rebuild.log" 2>&1 || { tail -20 "$WORK_DIR/paper-rebuild.log"; exit 1; }
 after=$(sha256sum "$pdf" | cut -d' ' -f1)
 if [ "$before" != "$after" ]; then
