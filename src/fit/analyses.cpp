@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <gsl/gsl_sf_lambert.h>
+
 namespace janssen::fit {
 
 using nlohmann::json;
@@ -16,6 +18,28 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   const std::size_t lo = hi - 1;
   if (!(x[hi] > x[lo])) return y[lo];
   return y[lo] + (y[hi] - y[lo]) * (x0 - x[lo]) / (x[hi] - x[lo]);
+}
+
+HydrostaticExtent hydrostatic_extent(const std::vector<double>& depth_m, const std::vector<double>& sigma_Pa,
+                                     double weight_density_Pa_m, double band) {
+  HydrostaticExtent e;
+  for (std::size_t i = 0; i < depth_m.size(); ++i) {
+    if (sigma_Pa[i] >= (1.0 - band) * weight_density_Pa_m * depth_m[i]) continue;
+    if (i == 0) {
+      e.status = "below the first slab";
+    } else {
+      e.depth_m = depth_m[i - 1];
+      e.status = "resolved";
+    }
+    return e;
+  }
+  e.status = depth_m.empty() ? "below the first slab" : "hydrostatic throughout";
+  return e;
+}
+
+double janssen_hydrostatic_extent_over_lambda(double band) {
+  const double c = 1.0 - band;
+  return (1.0 + c * gsl_sf_lambert_W0(-std::exp(-1.0 / c) / c)) / c;
 }
 
 namespace {
@@ -235,6 +259,28 @@ json bottom_vs_internal_json(const RunData& run) {
           {"difference_Pa", difference}};
 }
 
+// How deep the internal profile stays on the hydrostatic line (hydrostatic_extent above), on the slabs of the
+// profile fits, and that depth over the Janssen length of the same profile's fit, to set beside Janssen's own
+// value janssen_hydrostatic_extent_over_lambda(): a modified-model fit with l close to lambda is a profile
+// hydrostatic down to about lambda, where Janssen's law has left the line at a tenth of it.
+json hydrostatic_extent_json(const RepeatAnalysisInput& in) {
+  const RunData& run = *in.run;
+  const SlabProfile& p = run.profile;
+  std::vector<double> depth, sigma;
+  for (std::size_t i : analysed_slabs(run, in.min_profile_depth_m, false)) {
+    depth.push_back(p.depth_m[i]);
+    sigma.push_back(p.sigma_zz_Pa[i]);
+  }
+  const HydrostaticExtent e = hydrostatic_extent(depth, sigma, in.weight_density_Pa_m);
+  const double lambda = in.profile_fit_lambda_m;
+  return {{"band", hydrostatic_band},
+          {"status", e.status},
+          {"extent_m", e.depth_m},
+          {"slab_height_m", p.slab_height_m},
+          {"extent_over_janssen_lambda", std::isfinite(lambda) && lambda > 0.0 ? e.depth_m / lambda : not_available},
+          {"janssen_extent_over_lambda", janssen_hydrostatic_extent_over_lambda()}};
+}
+
 }  // namespace
 
 json repeat_analyses_json(const RepeatAnalysisInput& in, std::vector<std::string>* unconverged) {
@@ -247,6 +293,7 @@ json repeat_analyses_json(const RepeatAnalysisInput& in, std::vector<std::string
   j["stress_ratios"] = stress_ratios_json(in);
   j["scaling"] = scaling_json(in);
   j["bottom_vs_internal"] = bottom_vs_internal_json(*in.run);
+  j["hydrostatic_extent"] = hydrostatic_extent_json(in);
   return j;
 }
 

@@ -12,9 +12,14 @@
 //  * three stress ratios side by side: D / (4 mu_w lambda) of the bottom fit, the measured k_wall = p_w /
 //    sigma_zz, and tau_w / (mu_w sigma_zz), which assumes no mobilisation;
 //  * the profile scaled for a collapse across diameters: sigma_zz / (rho_b g D) against depth / D;
-//  * the bottom-gauged stress against the internal stress at the same depth below the surface.
+//  * the bottom-gauged stress against the internal stress at the same depth below the surface;
+//  * the hydrostatic extent: how deep the internal sigma_zz stays on the hydrostatic line rho_b g s, against
+//    the depth where Janssen's law, fitted to the same profile, leaves it.
 // Each function analyses one repeat; the case summary (case_analysis.cpp) averages them over repeats.
 #pragma once
+
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -36,6 +41,27 @@ struct RepeatAnalysisInput {
   double profile_fit_lambda_m = not_available;  // and of its internal profile
   int max_iterations = 1000;
 };
+
+// The hydrostatic extent uses a one-sided band: a slab counts as hydrostatic while sigma_zz >= (1 - band) rho_b g s.
+// 5 %: the slab stresses of the engine's profiles scatter by a few per cent about their trend near the surface
+// (docs/fit.md "Analyses"); a stress above the line (an overshoot) does not end the region.
+inline constexpr double hydrostatic_band = 0.05;
+
+struct HydrostaticExtent {
+  double depth_m = not_available;  // the deepest slab of the region; NaN unless status is "resolved"
+  std::string status;              // "resolved", "hydrostatic throughout" or "below the first slab"
+};
+
+// Walking down slabs sorted by depth: the depth of the last slab before the first one whose stress lies more
+// than `band` below weight_density * depth. "hydrostatic throughout" when none does (the extent is then only a
+// lower bound, so no number), "below the first slab" when the first one already does.
+HydrostaticExtent hydrostatic_extent(const std::vector<double>& depth_m, const std::vector<double>& sigma_Pa,
+                                     double weight_density_Pa_m, double band = hydrostatic_band);
+
+// Janssen's law sigma = gamma lambda (1 - e^{-s/lambda}) stays within the band down to s = x lambda, x the root
+// x > 0 of (1 - e^{-x}) / x = 1 - band: x = (1 + c W0(-e^{-1/c} / c)) / c with c = 1 - band (W0 the principal
+// branch of Lambert's W; the other branch gives the trivial root x = 0). 0.1035 for 5 %.
+double janssen_hydrostatic_extent_over_lambda(double band = hydrostatic_band);
 
 // JSON of one repeat (docs/fit.md "Analyses"); throws nothing for missing wall data (nulls instead).
 nlohmann::json repeat_analyses_json(const RepeatAnalysisInput& in, std::vector<std::string>* unconverged);

@@ -661,6 +661,11 @@ json analyses_summary(const json& repeats) {
     k[q] = summary_over_repeats(repeats, a + "/stress_ratios/" + q);
   s["stress_ratios"] = k;
   s["bottom_vs_internal"] = bottom_vs_internal_summary(repeats);
+  s["hydrostatic_extent"] = {
+      {"band", hydrostatic_band},
+      {"extent_m", summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_m")},
+      {"extent_over_janssen_lambda", summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_over_janssen_lambda")},
+      {"janssen_extent_over_lambda", janssen_hydrostatic_extent_over_lambda()}};
   return s;
 }
 

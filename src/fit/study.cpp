@@ -170,7 +170,8 @@ CaseRow row_of(const CaseFile& c) {
   for (const char* s : sources)
     for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) at(std::string("/summary/") + s + "/janssen/" + q);
   for (const char* k : ratios) at(std::string("/summary/stress_ratio/") + k + "/k_inf");
-  for (const char* q : {"apparent_mass", "saturation_model_free", "wall", "force_balance", "stress_ratios", "bottom_vs_internal"})
+  for (const char* q : {"apparent_mass", "saturation_model_free", "wall", "force_balance", "stress_ratios", "bottom_vs_internal",
+                        "hydrostatic_extent"})
     at(std::string("/summary/") + q);
   r.fits = at("/pooled/fits");
   r.over_repeats = at("/over_repeats");
@@ -470,6 +471,9 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
   add_summary_macros(m, "KFromWallShear", suffix, k.at("k_from_wall_shear"));
   const Field bi = sum.at("bottom_vs_internal");
   m.add("BottomInternalAgree" + suffix, count_of(bi.at("n_agree"), bi.at("n_matched").count()));
+  const Field he = sum.at("hydrostatic_extent");
+  add_summary_macros(m, "HydrostaticExtent", suffix, he.at("extent_m"), 1.0 / d);  // in d
+  add_summary_macros(m, "HydrostaticExtentOverLambda", suffix, he.at("extent_over_janssen_lambda"));
 }
 
 // The paper gives lengths in particle diameters d (the figures' axes are D/d and lambda/d), while study.json
@@ -623,10 +627,11 @@ std::string analyses_table(const std::vector<CaseRow>& rows) {
   t << "% Model-free analyses (janssen-fit study). M_app = bottom force / g, M_fill = mass filled, M_s = screening mass;\n"
     << "% gain = relative rise of the bottom stress over the last third of the fill; mobilisation = mean over slabs of\n"
     << "% tau_w/(mu_w p_w); Coulomb = fraction of wall contacts at the Coulomb limit; balance = rms residual of\n"
-    << "% d sigma_zz/ds = rho_p phi g - 4 tau_w/D over rho_b g.\n"
-    << table_note << "\\begin{tabular}{lr|rrrr|rrr}\n\\hline\n"
+    << "% d sigma_zz/ds = rho_p phi g - 4 tau_w/D over rho_b g; s_h = hydrostatic extent (sigma_zz within the band\n"
+    << "% below rho_b g s), in d and over the profile's Janssen lambda.\n"
+    << table_note << "\\begin{tabular}{lr|rrrr|rrr|rr}\n\\hline\n"
     << "case & $n$ & $M_\\mathrm{app}/M_\\mathrm{fill}$ & max & $M_s/M_\\mathrm{fill}$ & gain & mobilisation & Coulomb & "
-       "balance \\\\\n\\hline\n";
+       "balance & $s_h/d$ & $s_h/\\lambda$ \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
     const Field& s = r.summary;
     t << latex::escape_text(r.name) << " & " << r.repeats << " & "
@@ -635,7 +640,9 @@ std::string analyses_table(const std::vector<CaseRow>& rows) {
       << cell(s.at("apparent_mass").at("screening_mass_over_final_fill_mass")) << " & "
       << cell(s.at("saturation_model_free").at("last_third_gain")) << " & " << cell(s.at("wall").at("mean_mobilisation"))
       << " & " << cell(s.at("wall").at("coulomb_fraction")) << " & "
-      << cell(s.at("force_balance").at("relative_rms_residual")) << " \\\\\n";
+      << cell(s.at("force_balance").at("relative_rms_residual")) << " & "
+      << cell(s.at("hydrostatic_extent").at("extent_m"), 1.0 / r.particle_diameter_m) << " & "
+      << cell(s.at("hydrostatic_extent").at("extent_over_janssen_lambda")) << " \\\\\n";
   }
   t << "\\hline\n\\end{tabular}\n";
   return t.str();
@@ -822,6 +829,9 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
 
   latex::MacroFile macros;
   macros.add("StudyCases", std::to_string(rows.size()));
+  // The hydrostatic extent's band in per cent and Janssen's own extent in lambda (analyses.hpp).
+  macros.add("HydrostaticBandPercent", latex::significant(100.0 * hydrostatic_band, 2));
+  macros.add("JanssenHydrostaticExtentOverLambda", latex::significant(janssen_hydrostatic_extent_over_lambda(), 2));
   for (const CaseRow& r : rows) add_case_macros(macros, r);
   for (const Trend& t : trends) add_trend_macros(macros, t);
   out.tables["table-saturation.tex"] = saturation_table(rows);

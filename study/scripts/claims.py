@@ -554,6 +554,23 @@ def main(snakemake):
     macros["OvershootMaxRatio"] = fmt(worst[1]["max_apparent_over_fill_mass"])
     macros["OvershootMaxCase"] = "\\texttt{" + worst[0].replace("_", "\\_") + "}"
 
+    # The hydrostatic extent over the Janssen length of the same profile (janssen-fit's analyses, docs/fit.md):
+    # its smallest and largest case value over the cylinder cases whose every repeat resolves it, set in the text
+    # beside Janssen's own value; "not resolved" where no case resolves it.
+    extents = [(c, summary[c]["hydrostatic_extent"]["extent_over_janssen_lambda"]) for c in cylinders
+               if (summary[c].get("hydrostatic_extent", {}).get("extent_over_janssen_lambda") or {}).get("value") is not None]
+    macros["HydrostaticExtentCases"] = integer(len(extents))
+    if extents:
+        low = min(extents, key=lambda ce: ce[1]["value"])
+        high = max(extents, key=lambda ce: ce[1]["value"])
+        for name, (case, e) in (("Min", low), ("Max", high)):
+            macros[f"HydrostaticExtentOverLambda{name}"] = fmt(e, 2)
+            macros[f"HydrostaticExtentOverLambda{name}Case"] = "\\texttt{" + case.replace("_", "\\_") + "}"
+    else:
+        for name in ("Min", "Max"):
+            macros[f"HydrostaticExtentOverLambda{name}"] = "not resolved"
+            macros[f"HydrostaticExtentOverLambda{name}Case"] = "none"
+
     # Aliases for the text: the base and deep cases' numbers under profile-independent names.
     aliases = {}
     for role, case in (("Base", snakemake.params.base_case), ("Deep", snakemake.params.deep_case)):
@@ -564,7 +581,8 @@ def main(snakemake):
             aliases[f"{role}{Src}ModHydroDepthPM"] = f"\\{Src}ModHydroDepthPMCase{letters}"
             aliases[f"{role}{Src}Preferred"] = f"\\{Src}PreferredModelCase{letters}"
         for quantity in ("ApparentMassFinalRatioPM", "ApparentMassMaxRatioPM", "LastThirdGainPM", "MobilisationPM",
-                         "CoulombFractionPM", "KFromBottomFitPM", "KWallMeasuredPM", "KFromWallShearPM"):
+                         "CoulombFractionPM", "KFromBottomFitPM", "KWallMeasuredPM", "KFromWallShearPM",
+                         "HydrostaticExtentPM", "HydrostaticExtentOverLambdaPM"):
             aliases[f"{role}{quantity}"] = f"\\{quantity[:-2]}PMCase{letters}"
         aliases[f"{role}Repeats"] = f"\\RepeatsCase{letters}"
         aliases[f"{role}CaseName"] = "\\texttt{" + case.replace("_", "\\_") + "}"

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "analyses.hpp"
 #include "case_analysis.hpp"
 #include "fit.hpp"
 #include "synthetic.hpp"
@@ -599,3 +600,74 @@ TEST(ProgramAnalyses, OffsetSurfaceHeightsKeepTheDecayBound) {
 }
 
 }  // namespace
+
+// ---- the hydrostatic extent (docs/fit.md "Analyses") ----
+
+// Janssen's own extent: the root of (1 - e^{-x})/x = 1 - band, checked by putting it back into the equation
+// (round-off of the Lambert-W form near its branch point: 1e-12), and against the series
+// (1 - e^{-x})/x = 1 - x/2 + x^2/6 - ..., whose first term gives x = 2 band for a small band.
+TEST(HydrostaticExtent, JanssensOwnExtentSolvesItsEquation) {
+  for (double band : {0.01, 0.05, 0.2}) {
+    const double x = janssen_hydrostatic_extent_over_lambda(band);
+    EXPECT_GT(x, 0.0);
+    EXPECT_NEAR((1.0 - std::exp(-x)) / x, 1.0 - band, 1e-12) << band;
+  }
+  EXPECT_NEAR(janssen_hydrostatic_extent_over_lambda(0.001), 0.002, 2e-6);  // next term: x^2/6 / (1/2) ~ 1e-6
+}
+
+// On finely sampled curves: Janssen's law ends its region at x lambda (within one sample), a hydrostatic line
+// that turns flat at sigma = gamma L ends it at the last sample <= L / (1 - band) (where gamma L / (gamma s)
+// falls below 1 - band), a stress above the line (an overshoot) does not end it, and the two edge cases say so.
+TEST(HydrostaticExtent, EndsWhereTheStressLeavesTheBandBelowTheLine) {
+  const double gamma = 2.0, lambda = 1.0, step = 1e-3, flat = 0.5;
+  std::vector<double> s, janssen, turning, line, low;
+  for (int i = 1; i <= 3000; ++i) {
+    s.push_back(step * i);
+    janssen.push_back(gamma * lambda * (1.0 - std::exp(-s.back() / lambda)));
+    turning.push_back(gamma * std::min(s.back(), flat) * (i == 100 ? 1.3 : 1.0));  // an overshoot at s = 0.1
+    line.push_back(gamma * s.back());
+    low.push_back(0.9 * gamma * s.back());
+  }
+  // The last sample at or above the root: the region's deepest slab, not the first one out of it.
+  const auto last_sample_below = [&](double x) { return step * std::floor(x / step); };
+  const HydrostaticExtent j = hydrostatic_extent(s, janssen, gamma);
+  EXPECT_EQ(j.status, "resolved");
+  EXPECT_NEAR(j.depth_m, last_sample_below(janssen_hydrostatic_extent_over_lambda() * lambda), 1e-12);
+  const HydrostaticExtent t = hydrostatic_extent(s, turning, gamma);
+  EXPECT_EQ(t.status, "resolved");
+  EXPECT_NEAR(t.depth_m, last_sample_below(flat / (1.0 - hydrostatic_band)), 1e-12);
+  const HydrostaticExtent all = hydrostatic_extent(s, line, gamma);
+  EXPECT_EQ(all.status, "hydrostatic throughout");
+  EXPECT_TRUE(std::isnan(all.depth_m));  // a lower bound only: no number
+  const HydrostaticExtent none = hydrostatic_extent(s, low, gamma);
+  EXPECT_EQ(none.status, "below the first slab");
+  EXPECT_TRUE(std::isnan(none.depth_m));
+}
+
+// Through the program, on run files of the synthetic law: the case's extent is the law's, to one slab
+// (6.25 mm; the noise, 2 Pa on ~700 Pa, moves the crossing by less than a slab), for Janssen's law (x lambda)
+// and for a hydrostatic top of depth l (the root of sigma(z) = (1 - band) gamma z beyond l, by bisection);
+// the first lies a tenth of lambda deep, the second beyond l, as the modified fits with l close to lambda of
+// the paper's cases need.
+TEST(ProgramAnalyses, TheHydrostaticExtentIsTheLawsToOneSlab) {
+  RunFileSpec spec;
+  spec.silo.wall_friction = 0.1;
+  spec.silo.janssen_k = 0.2;  // lambda = 0.5 m, so that x lambda = 52 mm spans eight slabs
+  const double lambda = spec.silo.lambda(), gamma = spec.silo.gamma(), slab = spec.max_fill_m / spec.n_slabs;
+  const json janssen = run_case("extentjanssen", repeats(spec, 3));
+  const json& hj = janssen.at("summary").at("hydrostatic_extent");
+  EXPECT_NEAR(value(hj.at("extent_m")), janssen_hydrostatic_extent_over_lambda() * lambda, slab);
+  EXPECT_NEAR(hj.at("janssen_extent_over_lambda").get<double>(), janssen_hydrostatic_extent_over_lambda(), 1e-15);
+  spec.hydrostatic_depth_m = 0.15;
+  double lo = spec.hydrostatic_depth_m, hi = spec.max_fill_m;  // sigma - 0.95 gamma z: >= 0 at l, < 0 at H
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (synthetic::modified_hydrostatic(mid, gamma, spec.hydrostatic_depth_m, lambda) >= (1.0 - hydrostatic_band) * gamma * mid
+         ? lo : hi) = mid;
+  }
+  const json top = run_case("extenttop", repeats(spec, 3));
+  const json& ht = top.at("summary").at("hydrostatic_extent");
+  EXPECT_NEAR(value(ht.at("extent_m")), lo, slab);
+  EXPECT_GT(value(ht.at("extent_m")), spec.hydrostatic_depth_m - slab);
+  EXPECT_EQ(top.at("repeats")[0].at("analyses").at("hydrostatic_extent").at("status"), "resolved");
+}
