@@ -830,7 +830,7 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   latex::MacroFile macros;
   macros.add("StudyCases", std::to_string(rows.size()));
   // The hydrostatic extent's band in per cent and Janssen's own extent in lambda (analyses.hpp).
-  macros.add("HydrostaticBandPercent", latex::significant(100.0 * hydrostatic_band, 2));
+  macros.add("HydrostaticBandPercent", latex::significant(100.0 * hydrostatic_band, 1));
   macros.add("JanssenHydrostaticExtentOverLambda", latex::significant(janssen_hydrostatic_extent_over_lambda(), 2));
   for (const CaseRow& r : rows) add_case_macros(macros, r);
   for (const Trend& t : trends) add_trend_macros(macros, t);
