@@ -1,5 +1,5 @@
 """Fig. 1: the periodic box. Bottom stress after each batch (against fill height) and the internal slab
-stress of the final packing (against depth), with the hydrostatic line rho_p phi g z; error bars are the
+stress of the final packing (against depth), with the hydrostatic line rho_p phi g s; error bars are the
 standard deviation over the repeats (the paper's Fig. 1); right, the distance from that line in layers."""
 import sys
 
@@ -33,11 +33,13 @@ for assignment, marker in (("branch", "s"), ("centre", "^")):
     ax_r.errorbar(depth[keep] / d, (szz[keep] - rho_p * phi * g * depth[keep]) / layer, yerr=szz_sd[keep] / layer,
                   fmt=marker, ms=3, mfc="none")
 z = np.linspace(0, max(h.max(), 1e-9), 50)
-ax.plot(z / d, rho_p * phi * g * z, "k--", label=rf"$\rho_p \phi g z$, $\phi$ = {phi:.3f}")
+ax.plot(z / d, rho_p * phi * g * z, "k--", label=rf"$\rho_p \phi g s$, $\phi$ = {phi:.3f}")
 ax_r.axhline(0, color="k", ls="--", lw=1)
 for a in (ax, ax_r):
-    a.set_xlabel("depth below the free surface, $z/d$")
+    # the paper's symbols: s the depth below the free surface, H the fill height (z is the height above the
+    # floor, as in Fig. 10's z/d and in sigma_zz)
+    a.set_xlabel("depth $s/d$ or fill height $H/d$")
 ax.set_ylabel(r"vertical stress $\sigma_{zz}$ (Pa)")
-ax_r.set_ylabel(r"$(\sigma_{zz} - \rho_p \phi g z)\,/\,\rho_p \phi g d$")
+ax_r.set_ylabel(r"$(\sigma_{zz} - \rho_p \phi g s)\,/\,\rho_p \phi g d$")
 ax.legend(fontsize=7)
 save(fig, snakemake)

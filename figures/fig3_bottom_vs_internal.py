@@ -26,7 +26,7 @@ for ax, case in zip(axes.flat, cases):
     ax.errorbar(h / d, s, yerr=s_sd, fmt="o", ms=3.5, label="bottom (filling)")
     ax.errorbar(depth[keep] / d, szz[keep], yerr=szz_sd[keep], fmt="s", ms=3, mfc="none", label="internal (final)")
     ax.set_title(case_label(case), fontsize=8.5)
-    ax.set_xlabel(r"depth or fill height $z/d$")
+    ax.set_xlabel(r"depth $s/d$ or fill height $H/d$")  # z is the height above the floor
 for row in axes:
     row[0].set_ylabel(r"vertical stress $\sigma_{zz}$ (Pa)")
 axes[0][0].legend()
