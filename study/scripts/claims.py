@@ -372,6 +372,51 @@ def agreement_conclusion(verdict, overshoot_cases):
     return f"Whether bottom and internal stress agree at matched depth is not resolved {rule} {diff}."
 
 
+def _disjoint(a, b):
+    return a[1] < b[0] or b[1] < a[0]
+
+
+def three_k_sentence(bottom, wall, shear):
+    r"""The Conclusions' sentence on the base case's three measures of k (janssen-fit's stress_ratios summaries:
+    `bottom` D/(4 mu_w lambda) of the bottom fit, `wall` the measured k_wall, `shear` tau_w/(mu_w sigma_zz)).
+    The text said "unless the three agree, the fitted k of the bottom curve is an effective value", a hedge beside
+    numbers that settle it both ways (0.40, 0.69 and 0.37 in the paper record; 0.23, 0.79 and 0.19 in the quick
+    one). Two measures are called different where their 95 % intervals do not overlap (intervals of one mean
+    each: disjoint intervals exclude a zero difference, overlapping ones do not show agreement, so they are
+    "not told apart")."""
+    ib, iw, is_ = interval(bottom), interval(wall), interval(shear)
+    kw = r"the measured $k_\mathrm{wall}$"
+    if ib is None or iw is None:
+        return f"Whether the bottom fit's $k$ differs from {kw} is not resolved: one repeat gives no interval."
+    if not _disjoint(ib, iw):
+        return (f"The bottom fit's $k$ and {kw} are not told apart by their 95\\,\\% intervals: the data do not "
+                f"show the fitted $k$ to be other than the wall's stress ratio.")
+    text = (f"The bottom fit's $k$ lies outside the 95\\,\\% interval of {kw}: it is an effective value, "
+            f"not the wall's stress ratio")
+    b, w = _number(bottom.get("value")), _number(wall.get("value"))
+    if is_ is not None and abs(b - _number(shear.get("value"))) < abs(b - w):
+        text += (r". It lies nearer $\tau_w/(\mu_w\sigma_{zz})$, $k_\mathrm{wall}$ times the wall's mobilisation" +
+                 (" (though outside that interval too)" if _disjoint(ib, is_) else "") +
+                 r": the wall friction, which Janssen assumes fully mobilised and which is not, accounts for most of "
+                 r"the gap")
+    return text + "."
+
+
+def landry_wall_clause(mobilisation):
+    """The Discussion's comparison of the base case's wall with Landry et al.'s walls close to incipient failure
+    (mobilisation one), from the mean mobilisation's repeat summary: the text put the two side by side ("to be
+    compared with") without saying whether they differ."""
+    ci = interval(mobilisation)
+    if ci is None:
+        return ("whether the wall here is as close to incipient failure as theirs is not resolved: one repeat gives "
+                "no interval")
+    if ci[1] < 1.0:
+        return ("unlike their walls, the wall here is on average over the depth further from incipient failure "
+                "(the 95\\,\\% interval of its mean mobilisation lies below one)")
+    return ("like their walls, the wall here is not told apart from incipient failure (the 95\\,\\% interval of "
+            "its mean mobilisation reaches one)")
+
+
 def extrapolation_note(janssen):
     """After the base case's sigma_sat in the abstract: where most repeats' bottom Janssen fits put sigma_sat
     more than 20 % above the largest measured stress (janssen-fit's `extrapolated`), the number is an
@@ -575,6 +620,10 @@ def main(snakemake):
     for where, sentence in periodic_sentences(verdicts["periodic"]["verdict"]).items():
         aliases[f"Periodic{where.capitalize()}Sentence"] = sentence
     aliases["AgreementConclusionSentence"] = agreement_conclusion(verdicts["agreement"]["verdict"], len(detected))
+    k3 = base["stress_ratios"]
+    aliases["ThreeKConclusionSentence"] = three_k_sentence(k3["k_from_bottom_fit"], k3["k_wall_measured"],
+                                                           k3["k_from_wall_shear"])
+    aliases["LandryWallClause"] = landry_wall_clause(base["wall"]["mean_mobilisation"])
 
     def table(rows):
         # Ragged columns: justified text in narrow cells hyphenates badly ("not re-solved"). Figure numbers are

@@ -483,6 +483,58 @@ class AgreementConclusion(unittest.TestCase):
         self.assertNotIn("predict the inside", text)
 
 
+class ThreeKSentence(unittest.TestCase):
+    """The Conclusions' sentence on the three k: it says whether the bottom fit's k differs from k_wall, by their
+    95 % intervals, instead of "unless the three agree"."""
+
+    # Stated truths, four repeats each: a fitted k near 0.40, k_wall near 0.70 and the wall-shear k near 0.37,
+    # each with a repeat scatter of 0.005 (intervals about +- 0.008, far apart); and a k_wall equal to the fit.
+    FIT = summary([0.395, 0.400, 0.405, 0.398])
+    WALL = summary([0.690, 0.695, 0.700, 0.693])
+    SHEAR = summary([0.365, 0.370, 0.375, 0.368])
+
+    def test_separated_measures_are_called_different(self):
+        text = claims.three_k_sentence(self.FIT, self.WALL, self.SHEAR)
+        self.assertIn("lies outside the 95", text)
+        self.assertIn("effective value", text)
+        self.assertNotIn("unless", text)
+        # 0.40 is nearer 0.37 than 0.70: the gap to k_wall is the wall's mobilisation; and 0.37's interval,
+        # about +- 0.008, excludes 0.40 too.
+        self.assertIn("lies nearer", text)
+        self.assertIn("outside that interval too", text)
+
+    def test_shear_measure_between_is_not_named_when_farther(self):
+        far_shear = summary([0.100, 0.105, 0.110, 0.103])  # farther from 0.40 than 0.70 is
+        text = claims.three_k_sentence(self.FIT, self.WALL, far_shear)
+        self.assertIn("lies outside the 95", text)
+        self.assertNotIn("lies nearer", text)
+
+    def test_overlapping_measures_are_not_called_different(self):
+        text = claims.three_k_sentence(self.FIT, summary([0.396, 0.401, 0.404, 0.399]), self.SHEAR)
+        self.assertIn("not told apart", text)
+        self.assertNotIn("effective value", text)
+
+    def test_one_repeat_is_not_resolved(self):
+        text = claims.three_k_sentence(summary([0.40]), summary([0.70]), summary([0.37]))
+        self.assertIn("not resolved", text)
+        self.assertNotIn("effective value", text)
+
+
+class LandryWallClause(unittest.TestCase):
+    def test_wall_far_below_failure_is_said_to_differ(self):
+        # the paper record's base case: mean mobilisation 0.56 +- 0.004 (s.e.), far below one
+        text = claims.landry_wall_clause(summary([0.555, 0.560, 0.565, 0.572]))
+        self.assertIn("unlike their walls", text)
+
+    def test_wall_at_failure_is_not_said_to_differ(self):
+        text = claims.landry_wall_clause(summary([0.97, 1.00, 1.02, 0.99]))
+        self.assertIn("like their walls", text)
+        self.assertNotIn("unlike", text)
+
+    def test_one_repeat_is_not_resolved(self):
+        self.assertIn("not resolved", claims.landry_wall_clause(summary([0.56])))
+
+
 class PaperProse(unittest.TestCase):
     """paper/paper.tex states an outcome only through the macro that depends on it: none of the fixed wordings
     that assumed one (each contradicted a generated verdict or number of the paper or the quick record) is left."""
@@ -513,13 +565,26 @@ class PaperProse(unittest.TestCase):
                     # the quick record's largest safe step is the reference's own (no tried step is safe)
                     "and the largest safe is $\\Delta t/T_R=\\TradeLargestSafeDt$",
                     # counts with a verb of fixed number ("1 do", "1 are safe": the quick record has 1 not safe)
-                    "\\TradeNotSafeCount{} do", "\\TradeSafeCount{} are safe", "\\TradeSafeCount{} change"):
+                    "\\TradeNotSafeCount{} do", "\\TradeSafeCount{} are safe", "\\TradeSafeCount{} change",
+                    # a hedge beside three measures of k that settle it (0.40, 0.69, 0.37 in the paper record)
+                    "unless the three agree",
+                    # Landry et al.'s walls set beside ours without saying whether they differ
+                    "to be compared with their walls close to incipient failure",
+                    # one fill's largest ratio beside the repeats' mean of the largest ratios, both "largest ratio"
+                    "The largest ratio of floor force to weight in our fills is",
+                    "The largest ratio of floor force to weight at any batch is",
+                    # "one diameter" in a paper whose lengths are in particle diameters: the slabs are deeper
+                    # than one container diameter D
+                    "below one diameter of depth", "Deeper than one diameter",
+                    # read as "assumes the wall is not fully mobilised"
+                    "which assumes no full mobilisation"):
             with self.subTest(old=old):
                 self.assertNotIn(old, self.prose)
 
     def test_outcome_sentences_are_the_generated_ones(self):
         for macro in ("\\PeriodicAbstractSentence", "\\PeriodicResultsSentence", "\\PeriodicConclusionSentence",
-                      "\\AgreementConclusionSentence", "\\ClaimPeriodicVerdict", "\\ClaimBalanceVerdict"):
+                      "\\AgreementConclusionSentence", "\\ClaimPeriodicVerdict", "\\ClaimBalanceVerdict",
+                      "\\ThreeKConclusionSentence", "\\LandryWallClause"):
             with self.subTest(macro=macro):
                 self.assertIn(macro, self.prose)
 
