@@ -627,8 +627,10 @@ def main(snakemake):
 
     def table(rows):
         # Ragged columns: justified text in narrow cells hyphenates badly ("not re-solved"). Figure numbers are
-        # \ref's to the paper's labels (paper/paper.tex), so they follow the paper's numbering.
-        col = "".join(f">{{\\raggedright\\arraybackslash}}p{{{w}\\textwidth}}" for w in (0.25, 0.31, 0.11, 0.25))
+        # \ref's to the paper's labels (paper/paper.tex), so they follow the paper's numbering. The widths sum to
+        # 0.89 of the text width, leaving the 8 column separations (6 pt each, 48 pt of the 472 pt line): at
+        # 0.92 both tables stood 10 pt into the margin (an overfull box, tests/pipeline/paper_checks.py).
+        col = "".join(f">{{\\raggedright\\arraybackslash}}p{{{w}\\textwidth}}" for w in (0.24, 0.30, 0.10, 0.25))
         out = (f"\\begin{{tabular}}{{{col}}}\n\\hline\n"
                "claim & this reproduction & verdict & rule \\\\\n\\hline\n")
         for claim, measured, verdict, rule in rows:

@@ -19,6 +19,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from prose_numbers import read_allow_list, typed_numbers  # noqa: E402
 
 # "nan", "inf", "infinity" as words (any case), not inside a macro name such as \infty or a word like "infer".
+# The widest overfull box the log check lets pass, in points (about the width of one digit in 10 pt type).
+OVERFULL_LIMIT_PT = 5.0
 NON_FINITE = re.compile(r"(?<![A-Za-z\\])(nan|inf|infinity)(?![A-Za-z])", re.IGNORECASE)
 
 
@@ -32,9 +34,17 @@ def check_log(build):
                           (r"LaTeX Warning: Citation `[^']*' on page \d+ undefined", "undefined citation"),
                           (r"There were undefined references", "undefined references"),
                           (r"Undefined control sequence", "undefined control sequence"),
-                          (r"Label\(s\) may have changed", "labels not settled")):
+                          (r"Label\(s\) may have changed", "labels not settled"),
+                          # a float taller than the page runs into the footer (the claims table over the page number)
+                          (r"LaTeX Warning: Float too large for page by [0-9.]+pt on input line \d+", "float too large")):
         for m in re.finditer(pattern, log):
             failures.append(f"log: {what}: {m.group(0)}")
+    # A box wider than the line by more than a few points is visible: a table standing into the margin (the
+    # claims and validation tables stood 10 pt out). A point or two is a word that TeX could not break, not
+    # visible at reading size, and left to the author.
+    for m in re.finditer(r"Overfull \\hbox \(([0-9.]+)pt too wide\)[^\n]*", log):
+        if float(m.group(1)) > OVERFULL_LIMIT_PT:
+            failures.append(f"log: overfull box: {m.group(0)}")
     blg = os.path.join(build, "paper.blg")
     if os.path.exists(blg):
         for line in open(blg, errors="replace"):

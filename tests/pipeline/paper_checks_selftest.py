@@ -61,6 +61,12 @@ def main():
     expect("log, undefined citation", pc.check_log, (b,), False)
     b, f = make(root, log=GOOD_LOG + "LaTeX Warning: Reference `fig:b' on page 1 undefined on input line 9.\n")
     expect("log, undefined reference", pc.check_log, (b,), False)
+    b, f = make(root, log=GOOD_LOG + "LaTeX Warning: Float too large for page by 38.23395pt on input line 392.\n")
+    expect("log, float too large", pc.check_log, (b,), False)
+    b, f = make(root, log=GOOD_LOG + "Overfull \\hbox (10.21382pt too wide) in paragraph at lines 224--225\n")
+    expect("log, table into the margin", pc.check_log, (b,), False)
+    b, f = make(root, log=GOOD_LOG + "Overfull \\hbox (1.2pt too wide) in paragraph at lines 24--25\n")
+    expect("log, overfull by a point", pc.check_log, (b,), True)
     b, f = make(root, blg=GOOD_BLG + "Warning--I didn't find a database entry for \"landry2003\"\n")
     expect("bibtex, missing entry", pc.check_log, (b,), False)
     for bad in ("\\newcommand{\\X}{$12 \\pm nan$}\n", "\\newcommand{\\X}{inf}\n", "\\newcommand{\\X}{-Inf}\n",
