@@ -13,10 +13,13 @@ Macros (all lengths in particle diameters d, stresses in Pa):
                           largest container of the diameter series (the fraction of the weight the floor carries)
   \\FinalWeightFractionLowMu/HighMu (+ Case) the same at the lowest and the highest friction
   \\BaseFillOverLambda     H/lambda of the base case (bottom Janssen fit): how far its fill reaches saturation
+  \\BaseSatAgainstMeasured how far the base case's bottom Janssen sigma_sat lies above (or below) the largest bottom
+                          stress measured ("15\\,\\% above"): the fit's saturation against the data's
   \\BottomInternalMedianDiff, \\BottomInternalMaxDiff  median and largest |sigma_int(z) - sigma_bottom(z)| /
                           sigma_bottom(z) over the batches of the diameter series, at matched depth z = fill height
   \\TrendDiameterSlopePM, \\TrendFrictionSlopePM, ... (+ Points)  bottom-data trends of sigma_sat
   \\TrendSentence          the text's sentence on both trends (a slope, or why none was fitted)
+  \\TrendKSentence         whether the bottom fit's k changes with D and with mu (Eq. (4) takes it constant)
   \\BaseKWallDeep, \\BaseKWallDeepSd   mean and sd over slabs of k_wall deeper than D (base case), the floor
                           layer left out as janssen-fit leaves it out of k(s) (slab_rules.py)
   \\KWallDeepMin, \\KWallDeepMax        its range over the cylinder cases
@@ -110,6 +113,54 @@ def trend_clause(relation, fit, particle_diameter_m, repeats):
     error = None if slope.get("std_error") is None else float(slope["std_error"]) * per
     return (f"{against} the bottom data give a slope of {plus_minus(value, error)}~{unit} "
             f"({integer(fit['n_points'])} cases)")
+
+
+def k_trend_sentence(diameter_fit, friction_fit, particle_diameter_m):
+    """The text's sentence on whether the bottom fit's k = D/(4 mu_w lambda), which Eq. (4) takes as a constant,
+    changes across the cases (study.json trends janssen_k_vs_diameter, against D in m, and
+    janssen_k_vs_wall_friction, against mu_w; docs/fit.md: Janssen's slope 0). The text read the sigma_sat
+    slopes against D and 1/mu "as Eq. (4) predicts for a constant k" and never said that its own Table 10 gives k
+    slopes far from zero (the paper record: 0.0059 +- 0.0012 per d, -0.621 +- 0.037). A slope "changes" k where
+    its 95 % interval (the fit's quantile_95 times its standard error) excludes zero."""
+    clauses, changes = [], []
+    for against, fit, unit, per in (("the diameter", diameter_fit, "per $d$", particle_diameter_m),
+                                    ("the friction", friction_fit, "per unit of $\\mu$", 1.0)):
+        slope = (fit or {}).get("slope") or {}
+        value, error, q = slope.get("value"), slope.get("std_error"), slope.get("quantile_95")
+        if value is None or error is None or q is None:
+            clauses.append(f"against {against} no trend of it is fitted")
+            continue
+        value, error = float(value) * per, float(error) * per
+        if abs(value) > float(q) * error:
+            changes.append(against)
+            clauses.append(f"changes with {against} (slope {plus_minus(value, error)}~{unit}, its 95\\,\\% "
+                           f"interval clear of zero)")
+        else:
+            clauses.append(f"does not change with {against} within its 95\\,\\% interval (slope "
+                           f"{plus_minus(value, error)}~{unit})")
+    text = "The bottom fit's $k$, a constant in Eq.~\\eqref{eq:janssen}, " + " and ".join(clauses)
+    if changes:
+        # Only the sign of a sigma_sat slope is judged (Table 5); its size, D/(4 mu_w k) or gamma/(4 mu_w k), assumes
+        # the constant k that these slopes deny.
+        text += (f": the trend of $\\sigma_\\mathrm{{sat}}$ against {' and against '.join(changes)} is not that of a "
+                 f"constant $k$, and the claims judge only its sign (Table~\\ref{{tab:trends}})")
+    return text + "."
+
+
+def sat_against_measured(janssen):
+    """How far the Janssen fit's sigma_sat lies from the largest bottom stress measured, both means over the
+    repeats (janssen-fit's bottom/janssen summary: saturation_stress_Pa, max_measured_stress_Pa), as "15\\,\\%
+    above" or "3\\,\\% below". The text gave the base case's sigma_sat (1210 Pa) and "its fill reaches 3.0 Janssen
+    lengths", where Janssen's law puts the floor within 5 % of sigma_sat, without saying that the floor never
+    carried more than 1050 Pa: the fit's sigma_sat is 15 % above what the data saturate at."""
+    def value(key):
+        v = ((janssen or {}).get(key) or {}).get("value")
+        return math.nan if v is None else float(v)
+    sat, top = value("saturation_stress_Pa"), value("max_measured_stress_Pa")
+    if not (np.isfinite(sat) and np.isfinite(top) and top > 0):
+        return not_available("no Janssen fit or no measured stress")
+    gap = 100.0 * (sat / top - 1.0)
+    return f"{significant(abs(gap), 2)}\\,\\% {'above' if gap >= 0 else 'below'}"
 
 
 def slab_mean_and_sd(values):
@@ -208,6 +259,8 @@ def main(snakemake):
     h_base = np.mean([r["batches"]["fill_height_m"][-1] for r in runs[P.base_case["name"]]])
     macros["BaseFillOverLambda"] = significant(h_base / lam, 2) if np.isfinite(lam) and lam > 0 else \
         not_available("no Janssen length")
+    # the repeat summary: the top-level bottom/janssen entry has no max_measured_stress_Pa (it printed n/a)
+    macros["BaseSatAgainstMeasured"] = sat_against_measured(base["summary"]["bottom"]["janssen"])
 
     # Fig. 3: bottom and internal stress at matched depth (the internal profile interpolated at each batch's fill).
     diffs = []
@@ -242,6 +295,13 @@ def main(snakemake):
             for q in ("SlopePM", "InterceptPM", "Points"):
                 macros[f"Trend{name}{q}"] = not_available("no trend fitted")
     macros["TrendSentence"] = trend_sentence(clauses["Diameter"], clauses["Friction"])
+
+    def bottom_trend(relation):
+        trends = [t for t in study.get("trends", []) if t["relation"] == relation and t["source"] == "bottom"]
+        return max(trends, key=lambda t: t["fit"].get("n_points", 0))["fit"] if trends else None
+
+    macros["TrendKSentence"] = k_trend_sentence(bottom_trend("janssen_k_vs_diameter"),
+                                                bottom_trend("janssen_k_vs_wall_friction"), d)
 
 
     # The scaling collapse of janssen-fit study (sigma_zz/(rho_b g D) against s/D across diameters at one mu_w):

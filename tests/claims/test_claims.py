@@ -584,7 +584,7 @@ class PaperProse(unittest.TestCase):
     def test_outcome_sentences_are_the_generated_ones(self):
         for macro in ("\\PeriodicAbstractSentence", "\\PeriodicResultsSentence", "\\PeriodicConclusionSentence",
                       "\\AgreementConclusionSentence", "\\ClaimPeriodicVerdict", "\\ClaimBalanceVerdict",
-                      "\\ThreeKConclusionSentence", "\\LandryWallClause"):
+                      "\\ThreeKConclusionSentence", "\\LandryWallClause", "\\TrendKSentence"):
             with self.subTest(macro=macro):
                 self.assertIn(macro, self.prose)
 

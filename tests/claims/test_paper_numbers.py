@@ -51,6 +51,60 @@ class TrendSentence(unittest.TestCase):
         self.assertIn("~Pa (3 cases)", text)  # against 1/mu: no length in the slope, no conversion
 
 
+def k_fit(slope, std_error, quantile=3.182):
+    """A study.json trend fit (docs/fit.md) with the given slope, its standard error and its 95 % quantile."""
+    return {"slope": {"value": slope, "std_error": std_error, "quantile_95": quantile}, "n_points": 5}
+
+
+class KTrendSentence(unittest.TestCase):
+    """Whether the bottom fit's k changes across the cases, from the k trends janssen-fit fits (Eq. (4) takes k
+    constant): a slope whose 95 % interval excludes zero changes k, one whose interval contains zero does not."""
+
+    def test_slopes_clear_of_zero_change_k(self):
+        # k = 0.27 + 3 D (D in m): 0.006 per d of 2 mm; s.e. 0.6 per m, interval +- 1.9 per m, clear of zero.
+        text = paper_numbers.k_trend_sentence(k_fit(3.0, 0.6), k_fit(-0.62, 0.04), D)
+        self.assertIn("changes with the diameter (slope \\ensuremath{0.0060 \\pm 0.0012}~per $d$", text)
+        self.assertIn("changes with the friction", text)
+        self.assertIn("against the diameter and against the friction is not that of a constant $k$", text)
+
+    def test_a_slope_within_its_interval_does_not_change_k(self):
+        # 0.006 per d with s.e. 0.0033 per d (the quick record's): 3.18 s.e. = 0.0105 reaches past zero.
+        text = paper_numbers.k_trend_sentence(k_fit(3.0, 1.65), k_fit(-0.23, 0.048), D)
+        self.assertIn("does not change with the diameter within its 95", text)
+        self.assertIn("against the friction is not that of a constant", text)
+        self.assertNotIn("against the diameter and", text)
+
+    def test_no_change_names_no_consequence(self):
+        text = paper_numbers.k_trend_sentence(k_fit(0.5, 1.0), k_fit(0.01, 0.05), D)
+        self.assertNotIn("not that of a constant", text)
+        self.assertNotIn("changes with", text)
+
+    def test_no_trend_says_so(self):
+        text = paper_numbers.k_trend_sentence(None, None, D)
+        self.assertEqual(text.count("no trend of it is fitted"), 2, text)
+        self.assertNotIn("n/a", text)
+
+
+class SatAgainstMeasured(unittest.TestCase):
+    """The Janssen sigma_sat against the largest bottom stress measured, in per cent of the latter."""
+
+    def test_a_fit_above_the_data(self):
+        # 1210 Pa against 1050 Pa (the paper record's base case): 15.2 % above.
+        janssen = {"saturation_stress_Pa": {"value": 1210.0}, "max_measured_stress_Pa": {"value": 1050.0}}
+        self.assertEqual(paper_numbers.sat_against_measured(janssen), "15\\,\\% above")
+
+    def test_a_fit_below_the_data(self):
+        # an overshooting floor: the largest stress, 1100 Pa, above the saturation 1067 Pa: 3.0 % below.
+        janssen = {"saturation_stress_Pa": {"value": 1067.0}, "max_measured_stress_Pa": {"value": 1100.0}}
+        self.assertEqual(paper_numbers.sat_against_measured(janssen), "3.0\\,\\% below")
+
+    def test_no_fit_says_so(self):
+        text = paper_numbers.sat_against_measured({"saturation_stress_Pa": {"value": None},
+                                                   "max_measured_stress_Pa": {"value": 1050.0}})
+        self.assertIn("n/a", text)
+        self.assertNotIn("nan", text)
+
+
 class OvershootSentence(unittest.TestCase):
     def test_one_repeat_is_named_not_an_error_lost(self):
         text = paper_numbers.overshoot_sentence(["D6"], ["D6", "D8"], "$D = 6\\,d$", ONE)
