@@ -358,6 +358,36 @@ TEST(Scene, EverySeedIsAStreamOfItsOwn) {
   EXPECT_EQ(parse("{}").seed, 1u);
 }
 
+// The split of feeding.particles into feeding.batches (FeedingSettings::batch_particles, docs/scene.md): the
+// batches hold every particle, none more (a count off by one would feed another number than the scene says and
+// change every batch after it), and differ by at most one, the larger first. With feeding.batch_size the last
+// batch takes the remainder. Integer arithmetic, so the counts are exact.
+TEST(Scene, BatchesHoldEveryParticleOnceAndDifferByAtMostOne) {
+  for (const std::int64_t total : {1, 7, 10, 12, 100, 5001})
+    for (const std::int64_t batches : {1, 2, 3, 4, 7, 10}) {
+      if (batches > total) continue;
+      FeedingSettings f;
+      f.total_particles = total;
+      f.batches = batches;
+      std::int64_t sum = 0, least = total, most = 0;
+      for (std::int64_t b = 0; b < batches; ++b) {
+        const std::int64_t n = f.batch_particles(b);
+        if (b > 0) EXPECT_LE(n, f.batch_particles(b - 1)) << total << " in " << batches << ", batch " << b;
+        sum += n;
+        least = std::min(least, n);
+        most = std::max(most, n);
+      }
+      EXPECT_EQ(sum, total) << total << " in " << batches << " batches";
+      EXPECT_LE(most - least, 1) << total << " in " << batches << " batches";
+    }
+  FeedingSettings sized;
+  sized.total_particles = 10;
+  sized.batch_size = 4;
+  EXPECT_EQ(sized.batch_particles(0), 4);
+  EXPECT_EQ(sized.batch_particles(1), 4);
+  EXPECT_EQ(sized.batch_particles(2), 2);  // the remainder
+}
+
 // Quoted scalars are strings: refused where a number or a boolean is expected, taken as they are where a
 // string is (a model name, a side).
 TEST(Scene, QuotedScalarsAreStrings) {
