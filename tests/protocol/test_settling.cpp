@@ -10,9 +10,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 
+#include "observe/batch_record.hpp"
 #include "observe/measure.hpp"
 #include "protocol/insertion.hpp"
 #include "protocol/settling.hpp"
@@ -47,6 +49,29 @@ TEST(Settling, ADroppedSphereSettlesOnTheFloorUnderItsWeight) {
   // or still bouncing is not.
   const double weight = system.particles().mass[0] * scene.system.gravity_m_s2.norm();
   EXPECT_NEAR(dem::boundary_forces(system).floor_force_z_N, weight, scene.feeding.settle.force_tolerance * weight);
+}
+
+// The batch record's bottom stress (record_batch, docs/run-file.md /batches): the floor's force over the
+// container's cross-section, pi D^2 / 4 for the cylinder (not the square D^2 around it, 4/pi larger, which would
+// read 0.785 of the stress and still pass the Janssen tests' bounds). A sphere at rest on the floor, away from
+// the wall, puts its weight on the floor: force m g and stress m g / (pi D^2 / 4), each to the criterion's force
+// tolerance (as above); the wall carries nothing.
+TEST(Settling, TheRecordedBottomStressIsTheFloorForceOverTheCylindersCrossSection) {
+  const dem::Scene scene = base_cylinder({"feeding.settle.min_time=0.05", "feeding.settle.max_time=2.0"});
+  ASSERT_TRUE(scene.system.container.cylinder());
+  dem::System system = dem::make_system(scene);
+  system.prepare();
+  const dem::Rng rng = dem::make_rng(3);
+  dem::insert_batch(system, scene, rng.get(), 1);
+  ASSERT_TRUE(dem::settle(system, scene, [] {}).settled);
+  const dem::BatchRecord r = dem::record_batch(system, scene, true, 0.0);
+  const double weight = system.particles().mass[0] * scene.system.gravity_m_s2.norm();
+  const double diameter = 2 * scene.system.container.cylinder_radius_m;
+  const double area = M_PI * diameter * diameter / 4;
+  const double tol = scene.feeding.settle.force_tolerance;
+  EXPECT_NEAR(r.bottom_force_z_N, weight, tol * weight);
+  EXPECT_NEAR(r.bottom_stress_Pa, weight / area, tol * weight / area);
+  EXPECT_EQ(r.wall_force_z_N, 0.0);
 }
 
 // One sphere fed into the D = 0.016 cylinder (dem run's first batch: seed 1, one particle) bounces on the
@@ -101,6 +126,54 @@ TEST(Settling, TheCriterionNeedsFloorAndWallToCarryHalfTheWeight) {
   EXPECT_TRUE(batch_after_window(0.2));    // resting on the packing
   EXPECT_TRUE(batch_after_window(0.1));    // half: the bound
   EXPECT_FALSE(batch_after_window(0.0999));
+}
+
+// The criterion's two other conditions, each alone (the tests above feed no kinetic energy and a constant floor
+// force, so dropping either condition went unseen): a packing whose floor force is steady and carries the weight
+// but which still moves (a mean kinetic energy above kinetic_energy_per_mgd, e.g. spheres rolling or spinning on
+// the floor) is not at rest; nor is one at rest by the energy whose floor force swings by more than
+// force_tolerance of its mean over the window. The bounds are the scene's defaults (1e-4 m g d, 1e-3).
+TEST(Settling, TheCriterionNeedsLittleKineticEnergyAndASteadyFloorForce) {
+  dem::SettleSettings s;
+  s.min_time_s = 0;
+  s.window_s = 0.01;
+  const double dt = 1e-5, weight = 2.0;
+  ASSERT_GT(s.kinetic_energy_per_mgd, 0.0);
+  ASSERT_GT(s.force_tolerance, 0.0);
+  // Checks every 2 ms over 20 ms (twice the window); the floor force at check k is floor(k).
+  auto accepted_after = [&](double energy, const std::function<double(int)>& floor) {
+    dem::SettleCriterion criterion(s, dt);
+    bool accepted = false;
+    for (int k = 0; k <= 10; ++k)
+      accepted = criterion.accepts(0.002 * k, 0.002 * k, energy, floor(k), weight, weight, weight, weight);
+    return accepted;
+  };
+  const auto constant = [&](int) { return weight; };
+  EXPECT_TRUE(accepted_after(0.5 * s.kinetic_energy_per_mgd, constant));
+  EXPECT_FALSE(accepted_after(2.0 * s.kinetic_energy_per_mgd, constant));  // still moving
+  EXPECT_FALSE(accepted_after(s.kinetic_energy_per_mgd, constant));        // the bound is strict (below)
+  // Floor forces alternating weight (1 +- a): the range 2a against tolerance x mean (the mean is the weight to
+  // 1e-4 here, as the window holds 6 samples of alternating sign).
+  auto swinging = [&](double a) { return [=](int k) { return weight * (1 + (k % 2 == 0 ? a : -a)); }; };
+  EXPECT_TRUE(accepted_after(0.0, swinging(0.25 * s.force_tolerance)));
+  EXPECT_FALSE(accepted_after(0.0, swinging(s.force_tolerance)));  // range 2 x tolerance: not steady
+}
+
+// The kinetic energy the criterion reads (kinetic_energy_per_mgd): the mean over the particles of
+// (1/2) m v^2 + (1/2) I w^2 in units of m g d, m the mass of a sphere of the nominal diameter d. A sphere
+// spinning in place (on a floor: torsion, or rolling against a wall) is not at rest: with I = m d^2 / 10 its
+// share is (1/2)(d^2/10) w^2 / (g d) = d w^2 / (20 g). Two spheres of diameter d, one spinning at w with no
+// translation and one moving at v with no spin: (d w^2 / (20 g) + v^2 / (2 g d)) / 2. Exact arithmetic up to
+// round-off: 1e-12.
+TEST(Settling, TheKineticEnergyPerMgdCountsTheSpin) {
+  const dem::Scene scene = base_cylinder({});
+  const double d = scene.particle_diameter_m, g = scene.system.gravity_m_s2.norm();
+  dem::System system = dem::make_system(scene);
+  const double w = 30.0, v = 0.05;
+  system.add_particle(dem::Vec3(0, 0, 0.01), dem::Vec3::Zero(), dem::Vec3(0, 0, w), 0.5 * d, scene.particle_density_kg_m3);
+  system.add_particle(dem::Vec3(0, 0, 0.02), dem::Vec3(v, 0, 0), dem::Vec3::Zero(), 0.5 * d, scene.particle_density_kg_m3);
+  const double expected = 0.5 * (d * w * w / (20 * g) + v * v / (2 * g * d));
+  EXPECT_NEAR(dem::kinetic_energy_per_mgd(system, scene) / expected, 1.0, 1e-12);
 }
 
 // "At least feeding.settle.min_time after the start" (protocol/settling.hpp, docs/scene.md): a check that lands
