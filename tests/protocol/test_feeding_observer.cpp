@@ -12,6 +12,7 @@
 
 #include <H5Fpublic.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -20,6 +21,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>  // getpid
@@ -46,15 +48,23 @@ class RecordingObserver final : public dem::FeedingObserver {
   }
   void settling_begins(std::int64_t /*batch*/, const dem::System& system) override {
     batches.push_back({system.step_count(), system.neighbors().builds(), {}});
+    // The batch just inserted (insert_batch appends it): its spheres' horizontal positions as drawn.
+    const dem::Particles& p = system.particles();
+    std::vector<std::pair<double, double>> xy;
+    for (std::size_t i = particles_before_; i < p.size(); ++i) xy.emplace_back(p.position[i].x(), p.position[i].y());
+    inserted_xy.push_back(std::move(xy));
+    particles_before_ = p.size();
   }
   void settle_check(const dem::SettleCheck& c) override { batches.back().checks.push_back(c); }
   bool phase_open() const { return open_.has_value(); }
 
   std::map<dem::FeedingPhase, int> calls;
   std::vector<fill_profile::BatchChecks> batches;
+  std::vector<std::vector<std::pair<double, double>>> inserted_xy;  // per batch, at its insertion
 
  private:
   std::optional<dem::FeedingPhase> open_;
+  std::size_t particles_before_ = 0;
 };
 
 // Every dataset of a run file, by path, as raw bytes (attributes such as wall_time_s are left out).
@@ -102,6 +112,24 @@ const ObservedRun& observed_run() {
     return r;
   }();
   return *run;
+}
+
+// One generator for the whole run, seeded once with the scene's seed (run_feeding, protocol/feeding.cpp): each
+// batch draws the numbers after the previous batch's, so batches are independent draws. A generator seeded
+// again at every batch would give every batch of the same size the same horizontal positions (the draws of
+// rho, theta and the radius repeat; only the heights move with the pile), a column of copies. Independent
+// continuous draws coincide with probability 0: no sphere of the second batch has the (x, y) of one of the
+// first, to the last bit.
+TEST(FeedingObserver, EachBatchDrawsNewPositionsFromTheOneGenerator) {
+  const ObservedRun& r = observed_run();
+  ASSERT_EQ(r.observer.inserted_xy.size(), 2u);
+  const auto& first = r.observer.inserted_xy[0];
+  const auto& second = r.observer.inserted_xy[1];
+  ASSERT_EQ(first.size(), 60u);
+  ASSERT_EQ(second.size(), 60u);
+  for (const auto& q : second)
+    EXPECT_EQ(std::count(first.begin(), first.end(), q), 0) << "batch 2 repeats batch 1's draw at (" << q.first
+                                                            << ", " << q.second << ")";
 }
 
 TEST(FeedingObserver, ChangesNoDatasetAndSeesEveryPhaseOnceNotNested) {
