@@ -71,6 +71,31 @@ System orbiting_sphere(const SystemSettings& s, double v0, double w_z, double in
   return sys;
 }
 
+// Polydisperse spheres meet the wall at their own radius (§2.6): the gap is rho + r_i - R_c and the Hertz
+// constant that of R* = r_i. Two spheres at rest on opposite sides, r and 2r (so that the pair's radii differ
+// and neither sphere is particle 0's size but its own), each centred at rho_i = R_c - r_i + delta: each reads
+// the overlap delta and the elastic force k_H(r_i) delta^{3/2} (no velocity, so no damping; no gravity, no
+// friction). A wall gap taken with another sphere's radius would read delta -+ r for the second, no contact
+// or ten times the force. Same arithmetic as the law's: 1e-9 relative (the overlap is a difference of
+// numbers ~1e-2 m, about 1e-16 / 1e-6 = 1e-10 of delta).
+TEST(CylinderWallMechanics, EachSphereMeetsTheWallAtItsOwnRadius) {
+  System sys(cylinder_settings(Vec3::Zero(), "own_omega", 0.0, 0.0));
+  const double delta = 1e-6;
+  const double radii[2] = {kRadius, 2 * kRadius};
+  sys.add_particle(Vec3(kCylinderRadius - radii[0] + delta, 0, 0), Vec3::Zero(), Vec3::Zero(), radii[0], test::kDensity);
+  sys.add_particle(Vec3(-(kCylinderRadius - radii[1] + delta), 0, 0), Vec3::Zero(), Vec3::Zero(), radii[1], test::kDensity);
+  sys.prepare();
+  const WallContacts& wc = sys.wall_contacts();
+  for (int i = 0; i < 2; ++i) {
+    SCOPED_TRACE("sphere " + std::to_string(i) + " of radius " + std::to_string(radii[i]));
+    const double force = hertz_constant(sys.particle_wall(), radii[i]) * std::pow(delta, 1.5);
+    EXPECT_NEAR(wc.overlap_m[WallContacts::Cylinder][i] / delta, 1.0, 1e-9);
+    EXPECT_NEAR(wc.normal_N[WallContacts::Cylinder][i] / force, 1.0, 1e-9);
+    // Inward: towards the axis, -x for the first, +x for the second.
+    EXPECT_NEAR(sys.particles().force[i].x() / (i == 0 ? -force : force), 1.0, 1e-9);
+  }
+}
+
 // Sliding around the wall, gravity off, launched at v0 without spin. With N = m v^2/rho the equations
 //   m dv/dt = -mu N,  I dw_z/dt = -r mu N  (I = (2/5) m r^2)
 // give v(t) = v0/(1 + mu v0 t/rho) and a slip v + r w_z = (7/2) v - (5/2) v0, which vanishes at v = (5/7) v0,
