@@ -287,6 +287,41 @@ TEST(LoveWeberStress, ABranchThroughThePeriodicSidesIsTheMinimumImage) {
   measure(dem::Vec3(0, 0, 3 * R));
 }
 
+// The centre rule (docs/physics.md §6.3): each sphere's half of a pair contact, f (x) (x_i - x_c), goes to the
+// slab of that sphere's centre, not to the slab of the contact point. A vertical pair (r = 1 mm, slabs of
+// h = 6 mm in a cylinder of R_c = 5 mm) with the lower centre at 5.5 mm (slab 0), the upper at 7.5 mm (slab 1)
+// and the contact point at 6.5 mm (slab 1), pressed by F = 2 N: each half is F r in zz, so sigma_zz = F r / V in
+// both slabs (V = pi R_c^2 h). Filed by the contact point, slab 0 would read 0 and slab 1 twice as much. The
+// branch rule splits the branch at the face 6 mm by length (1/4 below, 3/4 above) of F 2r: F r/2 and 3 F r/2.
+// Tolerance 1e-12 relative (a few products).
+TEST(LoveWeberStress, TheCentreRuleFilesEachHalfInItsOwnCentresSlab) {
+  const double h = 0.006, r = 1e-3, Rc = 5e-3, F = 2.0;
+  dem::Snapshot s;
+  s.container.floor = true;
+  s.container.side = dem::SideWall::Cylinder;
+  s.container.cylinder_radius_m = Rc;
+  s.position = {dem::Vec3(0, 0, 0.0055), dem::Vec3(0, 0, 0.0075)};
+  s.radius = {r, r};
+  dem::ContactRecord k;
+  k.i = 0;
+  k.j = 1;
+  k.normal = dem::Vec3(0, 0, 1);
+  k.overlap_m = 0;
+  k.point = s.position[0] + r * k.normal;
+  k.force = dem::Vec3(0, 0, -F);  // on the lower sphere: pushed down
+  k.normal_force_N = F;
+  s.contacts.push_back(k);
+  const double v = M_PI * Rc * Rc * h;
+  const dem::SlabProfile centre = dem::stress_profile(s, h, dem::Surface{}, dem::SlabAssignment::Centre);
+  ASSERT_EQ(centre.sigma_zz.size(), 2u);
+  EXPECT_NEAR(centre.sigma_zz[0], F * r / v, 1e-12 * F * r / v);
+  EXPECT_NEAR(centre.sigma_zz[1], F * r / v, 1e-12 * F * r / v);
+  const dem::SlabProfile branch = dem::stress_profile(s, h, dem::Surface{}, dem::SlabAssignment::Branch);
+  ASSERT_EQ(branch.sigma_zz.size(), 2u);
+  EXPECT_NEAR(branch.sigma_zz[0], 0.5 * F * r / v, 1e-12 * F * r / v);
+  EXPECT_NEAR(branch.sigma_zz[1], 1.5 * F * r / v, 1e-12 * F * r / v);
+}
+
 // Branch slabs share each branch among the slabs it crosses and so sum, over all slabs, to the whole packing's
 // virial sum_c f (x) l (docs/physics.md V13). Hand-made contacts in a cylinder (R_c = 5 mm, slabs of 6 mm):
 // a pair side by side (a horizontal branch) and its right sphere on the side wall (a wall branch, horizontal
