@@ -372,7 +372,9 @@ TEST(Scene, BatchesHoldEveryParticleOnceAndDifferByAtMostOne) {
       std::int64_t sum = 0, least = total, most = 0;
       for (std::int64_t b = 0; b < batches; ++b) {
         const std::int64_t n = f.batch_particles(b);
-        if (b > 0) EXPECT_LE(n, f.batch_particles(b - 1)) << total << " in " << batches << ", batch " << b;
+        if (b > 0) {
+          EXPECT_LE(n, f.batch_particles(b - 1)) << total << " in " << batches << ", batch " << b;
+        }
         sum += n;
         least = std::min(least, n);
         most = std::max(most, n);
