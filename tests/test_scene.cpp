@@ -409,6 +409,63 @@ TEST(Scene, OverridesEditTheTree) {
   EXPECT_THROW(parse_scene(bad), SceneError);
 }
 
+// A feeding map without feeding.particles or feeding.fill_height (deleted, or misspelt and nulled) made a plain
+// run: `dem run` wrote 0 particles after 0 steps with exit 0, every feeding key unused. Refused, naming the first
+// such key, its value and the two keys that were expected; an empty or null feeding map is still no feeding.
+TEST(Scene, FeedingKeysWithoutAnAmountAreRefused) {
+  const std::string silo = "container: {side: cylinder, diameter: 0.02}\n";
+  expect_error(silo + "feeding: {batches: 10}", "feeding.batches", "feeding.particles or feeding.fill_height");
+  expect_error(silo + "feeding: {batch_size: 100}", "feeding.batch_size", "got '100'");
+  expect_error(silo + "feeding: {settle: {max_time: 0.5}}", "feeding.settle", "feeding.particles or feeding.fill_height");
+  expect_error(silo + "feeding: {particles: null, insertion_gap: 0.004}", "feeding.insertion_gap", "plain run");
+  EXPECT_FALSE(parse(silo + "feeding: {}").feeding.enabled);
+  EXPECT_FALSE(parse(silo + "feeding:").feeding.enabled);
+  EXPECT_FALSE(parse(silo + "feeding: {particles: null, batches: null}").feeding.enabled);
+  EXPECT_TRUE(parse(silo + "feeding: {particles: 100, batches: 10}").feeding.enabled);
+}
+
+// contact.normal.restitution is the restitution law's e, dissipation_time and damping_prefactor the viscoelastic
+// law's A and p. Set on the other law they were read and ignored: `restitution: 0.1` on the study's (viscoelastic)
+// scene ran exactly the scene without it. Refused, naming the key, its value, the law in use and the law it
+// belongs to. The default itself is accepted, since every resolved scene lists all three keys.
+TEST(Scene, NormalLawKeysOfTheOtherLawAreRefused) {
+  expect_error("contact: {normal: {restitution: 0.1}}", "contact.normal.restitution", "got '0.1'");
+  expect_error("contact: {normal: {model: viscoelastic, restitution: 0.99}}", "contact.normal.restitution",
+               "contact.normal.model: restitution");
+  expect_error("contact: {normal: {model: restitution, dissipation_time: 0}}", "contact.normal.dissipation_time",
+               "viscoelastic law only");
+  expect_error("contact: {normal: {model: restitution, damping_prefactor: 1}}", "contact.normal.damping_prefactor",
+               "with contact.normal.model restitution");
+  // Each key with its own law, and the other law's keys at their defaults, are accepted.
+  EXPECT_EQ(parse("contact: {normal: {model: restitution, restitution: 0.1}}").system.contact.restitution, 0.1);
+  EXPECT_EQ(parse("contact: {normal: {dissipation_time: 0, damping_prefactor: 1, restitution: 0.7}}")
+                .system.contact.dissipation_time_s, 0.0);
+  // The resolved scene of either law reads back (it writes every key, the other law's at its default).
+  for (const char* normal : {"{model: restitution, restitution: 0.2}", "{model: viscoelastic, dissipation_time: 1.0e-5}"}) {
+    const std::string yaml = scene_to_yaml(parse(std::string("contact: {normal: ") + normal + "}"));
+    EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(yaml))), yaml) << normal;
+  }
+}
+
+// An unknown key said only "unknown key (see docs/scene.md)". The message now gives the value, the keys that map
+// takes, and the nearest of them for a misspelling (not for a key unlike any of them).
+TEST(Scene, UnknownKeyListsTheKeysOfItsMap) {
+  expect_error("feeding: {particles: 10, settle: {kinetc_energy: 1.0e-3}}", "feeding.settle.kinetc_energy",
+               "got '1.0e-3', unknown key; expected one of: check_interval, force_tolerance, kinetic_energy, max_time, "
+               "min_time, window (did you mean 'kinetic_energy'?)");
+  expect_error("measure: {slab_heigth: 0.006}", "measure.slab_heigth", "expected one of: slab_height (did you mean 'slab_height'?)");
+  try {
+    parse("colour: blue");
+    ADD_FAILURE() << "colour accepted";
+  } catch (const SceneError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("expected one of: check, contact, container, feeding, gravity, measure, neighbor, output, "
+                       "particles, seed, time, walls"),
+              std::string::npos) << msg;
+    EXPECT_EQ(msg.find("did you mean"), std::string::npos) << msg;  // no key is near "colour"
+  }
+}
+
 // The resolved scene written to run files reads back to the same scene.
 TEST(Scene, ResolvedYamlRoundTrips) {
   const Scene a = parse(R"(
@@ -691,8 +748,12 @@ TEST(Scene, DocumentedRangesAreTheReadersRanges) {
       const std::optional<std::string> base = base_with(path);
       if (!base) continue;
       const std::string cell = row.allowed_cell;
+      // contact.normal.restitution is the restitution law's parameter, refused at another value than its default
+      // under the default viscoelastic law (NormalLawKeysOfTheOtherLawAreRefused): its range is tried with its law.
+      const std::string law = path == "contact.normal.restitution" ? "contact.normal.model=restitution"
+                                                                   : "contact.normal.model=viscoelastic";
       auto with = [&](const std::string& value) {
-        return refusal(*base, {"time.allow_unstable=true", path + "=" + value});
+        return refusal(*base, {"time.allow_unstable=true", law, path + "=" + value});
       };
       auto expect_refused = [&](const std::string& value) {
         const std::optional<std::string> r = with(value);

@@ -14,6 +14,8 @@ namespace dem {
 
 namespace {
 
+std::string fmt(double v);
+
 Material read_material(MapReader m, const Material& fallback) {
   Material mat;
   mat.youngs_modulus_Pa = m.number("youngs_modulus", fallback.youngs_modulus_Pa, positive(), "Pa");
@@ -31,6 +33,26 @@ void read_contact(MapReader c, ContactModelSettings& s) {
     s.dissipation_time_s = n.number("dissipation_time", s.dissipation_time_s, non_negative(), "s");
     s.damping_prefactor = n.number("damping_prefactor", s.damping_prefactor, positive(), "1");
     s.restitution = n.number("restitution", s.restitution, in_half_open(0, 1), "1");
+    // Each of these keys sets one normal law's parameter (docs/scene.md). Given another value than its default
+    // with the other law, it was read and ignored: `restitution: 0.1` on the study's viscoelastic scene ran the
+    // viscoelastic law unchanged. Refused instead. The default itself is accepted: the resolved scene
+    // (scene_yaml) lists every key, the other law's at its default, and must read back.
+    const ContactModelSettings defaults;
+    const struct {
+      const char* key;
+      const char* law;
+      double value, fallback;
+    } own[] = {{"dissipation_time", "viscoelastic", s.dissipation_time_s, defaults.dissipation_time_s},
+               {"damping_prefactor", "viscoelastic", s.damping_prefactor, defaults.damping_prefactor},
+               {"restitution", "restitution", s.restitution, defaults.restitution}};
+    const bool known_law = s.normal == "viscoelastic" || s.normal == "restitution";
+    for (const auto& k : own) {
+      if (known_law && s.normal != k.law && k.value != k.fallback)
+        n.fail(k.key, k.key == std::string("dissipation_time") ? n.value_text(k.key, "s") : n.value_text(k.key),
+               std::string("no ") + k.key + " other than its default " + fmt(k.fallback) + " with contact.normal.model " +
+                   s.normal + ": it is a parameter of the " + k.law + " law only, and " + s.normal +
+                   " would ignore it (set contact.normal.model: " + k.law + " to use it)");
+    }
     n.finish();
   }
   {
@@ -199,6 +221,19 @@ void read_feeding(MapReader f, Scene& s) {
   }
   fd.initial_velocity_m_s = f.vec3("initial_velocity", Vec3::Zero(), "m/s");
   read_settle(f.map("settle"), fd.settle);
+  // A feeding map without its amount (feeding.particles or feeding.fill_height, say deleted or misspelt and
+  // set to null) made the scene a plain run: `dem run` finished with 0 particles in 0 steps and exit 0, every
+  // other feeding key unused. Refused, naming the first key that was given for nothing. An empty or null map
+  // is still no feeding (docs/scene.md: an absent map is an empty one).
+  if (!fd.enabled) {
+    for (const char* key : {"batches", "batch_size", "max_batches", "insertion_gap", "insertion_packing",
+                            "initial_velocity", "settle"}) {
+      if (f.has(key))
+        f.fail(key, f.value_text(key),
+               "feeding.particles or feeding.fill_height beside it: a scene feeds only with one of them, and "
+               "without either it is a plain run of time.duration in which every feeding key is unused");
+    }
+  }
   const std::string what = fd.by_fill_height() ? "fill_height" : "particles";
   const std::string amount = fd.by_fill_height() ? fmt(fd.fill_height_m) + " m" : std::to_string(fd.total_particles);
   if (fd.enabled && s.system.container.side == SideWall::None)

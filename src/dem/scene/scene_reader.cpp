@@ -1,5 +1,6 @@
 #include "scene/scene_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,24 @@ std::string fmt(double v) {
   s.precision(12);
   s << v;
   return s.str();
+}
+}  // namespace
+
+namespace {
+// Levenshtein distance (insertions, deletions, substitutions), for the nearest known key of an unknown one.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
 }
 }  // namespace
 
@@ -242,7 +261,24 @@ void MapReader::finish() const {
     // "key: null" (or --set key=null) means the key is absent, for a key this map knows: a typo is unknown
     // whatever its value, "duraton:" included.
     if (kv.second.IsNull() && asked_.count(key)) continue;
-    throw SceneError("scene key '" + key_path(key) + "': unknown key (see docs/scene.md)");
+    // The message said only "unknown key": a user who misspelt a key had to find the map's keys in
+    // docs/scene.md. It now gives the value and the keys this map takes (those it read or asked about), and
+    // the nearest of them when the key is a likely misspelling of it.
+    std::set<std::string> known = read_;
+    known.insert(asked_.begin(), asked_.end());
+    std::string list, nearest;
+    std::size_t best = std::string::npos;
+    for (const std::string& k : known) {
+      list += (list.empty() ? "" : ", ") + k;
+      const std::size_t dist = edit_distance(key, k);
+      if (dist < best) best = dist, nearest = k;
+    }
+    std::string msg = "scene key '" + key_path(key) + "': got " + yaml_value_text(kv.second) + ", unknown key";
+    if (!known.empty()) {
+      msg += "; expected one of: " + list;
+      if (best <= std::max<std::size_t>(2, key.size() / 3)) msg += " (did you mean '" + nearest + "'?)";
+    }
+    throw SceneError(msg + " (see docs/scene.md)");
   }
 }
 
