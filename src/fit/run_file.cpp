@@ -177,7 +177,15 @@ void read_material(const h5::Group& root, RunData& run) {
   run.particle_density_kg_m3 = positive_attribute(m, "particle_density_kg_m3");
   run.particle_diameter_m = positive_attribute(m, "particle_diameter_m");
   run.particle_friction = non_negative_attribute(m, "particle_sliding_friction");
-  run.wall_friction = positive_attribute(m, "wall_sliding_friction");  // lambda = D/(4 mu_w k) needs mu_w > 0
+  // lambda = D/(4 mu_w k) needs mu_w > 0. A frictionless wall (walls.material.sliding_friction: 0, a control a
+  // user may well run) was refused as "must be positive, is 0.000000", which did not say why: said here.
+  require_attribute(m, "wall_sliding_friction");
+  run.wall_friction = m.attribute_double("wall_sliding_friction");
+  if (!(std::isfinite(run.wall_friction) && run.wall_friction > 0.0))
+    fail(m.file(), "attribute 'wall_sliding_friction' on '" + m.path() + "' is " + number_text(run.wall_friction) +
+                       ", expected a wall friction mu_w > 0: a frictionless wall carries none of the weight, the column "
+                       "is hydrostatic and has no Janssen saturation to fit (lambda = D/(4 mu_w k) and k = D/(4 mu_w "
+                       "lambda) need mu_w > 0); its bottom stress is rho_b g H (compare it with that instead)");
   run.gravity_m_s2 = positive_attribute(m, "gravity_m_s2");
   run.particle_diameter_spread = diameter_spread(root, m);
 }

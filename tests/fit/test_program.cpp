@@ -364,6 +364,28 @@ TEST(ProgramBadInputFiles, ZeroBottomStressIsNamed) {
       << r.standard_error;
 }
 
+// A run with frictionless walls (walls.material.sliding_friction: 0, a control a user runs) has no Janssen fit
+// (k = D/(4 mu_w lambda)); it was refused as "must be positive, is 0.000000", which did not say why. The message
+// names the attribute, its value, what was expected and the reason.
+TEST(ProgramBadInputFiles, FrictionlessWallSaysWhyItCannotBeFitted) {
+  const std::string dir = synthetic::temporary_directory("frictionless");
+  const std::string path = write_run(dir, "run", RunFileSpec{});
+  {
+    h5::File f(path, h5::Mode::ReadWrite);
+    h5::Group m = f.root().open_group("material");
+    H5Adelete(m.id(), "wall_sliding_friction");
+    m.set_attribute("wall_sliding_friction", 0.0);
+  }
+  const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.standard_error.find(path + ": attribute 'wall_sliding_friction' on '/material' is 0, expected a wall "
+                                         "friction mu_w > 0: a frictionless wall carries none of the weight"),
+            std::string::npos)
+      << r.standard_error;
+  EXPECT_NE(r.standard_error.find("no Janssen saturation to fit"), std::string::npos) << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.json"));
+}
+
 TEST(ProgramBadInputFiles, NotAnHdf5FileIsNamed) {
   const std::string dir = synthetic::temporary_directory("text");
   const std::string path = dir + "/notes.h5";
