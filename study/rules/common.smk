@@ -77,7 +77,19 @@ if P["base_diameter_d"] not in P["diameters_d"]:
         "series' case at base_diameter_d: the friction series and the deep fill are set beside it)")
 
 with open(SCENES["cylinder"]) as f:
-    BASE_FRICTION = yaml.safe_load(f)["particles"]["material"]["sliding_friction"]
+    _cylinder_scene = yaml.safe_load(f)
+BASE_FRICTION = _cylinder_scene["particles"]["material"]["sliding_friction"]
+# Every cylinder case sets the particles' and the wall's friction to its friction (make_cases): a wall friction of
+# the scene's own, apart from the particles', was overridden by the particles' in every case without a word (a user
+# who set walls.material.sliding_friction: 0.5 in the scene ran 0.3 everywhere). Refused instead. The scene's wall
+# material takes the particles' value when the key is absent (docs/scene.md, walls.material).
+_scene_wall_friction = float(((_cylinder_scene.get("walls") or {}).get("material") or {}).get("sliding_friction", BASE_FRICTION))
+if not math.isclose(_scene_wall_friction, float(BASE_FRICTION)):
+    raise ValueError(
+        f"{SCENES['cylinder']}: walls.material.sliding_friction is {_scene_wall_friction:g}, but "
+        f"particles.material.sliding_friction is {float(BASE_FRICTION):g}; expected the same: every cylinder case of the "
+        "study sets both to its friction (study/config.yaml, profiles.<profile>.frictions, and the particles' for the "
+        "diameter series), so the wall's own value would be overridden in every run")
 # The friction series is the base case (the scene's friction, at base_diameter_d) and the other frictions listed:
 # a list without the scene's friction still ran the base case in the series, while the profile statement gave the
 # list ("friction coefficients: 0.4, 0.5") and Table 1 the range the cases had (0.3-0.5).
@@ -268,7 +280,10 @@ def inputs_of(infos, *keys):
 # --- The speed-accuracy trade (study/rules/trade.smk): one reference case and one knob at a time. ---
 TRADE = f"{OUT}/trade"
 if PROFILE not in config["trade"]["profiles"]:
-    raise ValueError(f"study/config.yaml: trade has no entry for profile '{PROFILE}'")
+    raise ValueError(
+        f"study/config.yaml: trade.profiles has no entry for profile '{PROFILE}'; expected one (keys diameter_d, "
+        "fill_height_d, batches, settle_max_time_s, repeats and knobs, as trade.profiles.ci's, the smallest): every "
+        "profile's paper has its speed-accuracy trade")
 TP = config["trade"]["profiles"][PROFILE]
 if TP["repeats"] > len(config["seeds"]):
     raise ValueError(f"study/config.yaml: trade profile '{PROFILE}' asks for {TP['repeats']} repeats "

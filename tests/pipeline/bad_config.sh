@@ -83,5 +83,12 @@ check "trade knob at the reference's fill" \
 printf 'profiles:\n  ci:\n    settle_max_time_s: 1e0\n' > "$WORK_DIR/no-dot.yaml"
 check "float without a dot" "profiles.ci.settle_max_time_s: YAML reads 1e0 as a string.*write 1.0e+0" profile=ci \
   --configfile "$WORK_DIR/no-dot.yaml"
+# A user's new profile without its trade entry: the message said only "trade has no entry for profile 'mine'",
+# not what was expected there.
+printf 'profiles:\n  mine:\n    description: "a new profile"\n    repeats: 2\n    base_diameter_d: 5\n    diameters_d: [5, 7]\n    frictions: [0.3, 0.6]\n    fill_height_d: 15\n    deep_fill_height_d: 25\n    periodic_box_d: 5\n    batches: 5\n    deep_batches: 5\n    settle_max_time_s: 0.3\n' \
+  > "$WORK_DIR/no-trade-entry.yaml"
+check "a new profile without its trade entry" \
+  "study/config.yaml: trade.profiles has no entry for profile 'mine'; expected one (keys diameter_d, fill_height_d, batches, settle_max_time_s, repeats and knobs" \
+  profile=mine --configfile "$WORK_DIR/no-trade-entry.yaml"
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail
