@@ -243,6 +243,14 @@ TEST(Scene, StabilityLimitIsTheSmallestSpheres) {
   between << "time: {step: " << 0.75 * equal.critical_dt_s << "}\ncontact: {normal: {dissipation_time: 0}}\n";
   EXPECT_NO_THROW(parse(between.str()));
   expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", "stability limit");
+  // The refusal names the spheres that set the limit and a step that passes: a user who widened the spread (or
+  // changed E or the density) saw the Rayleigh time fall without a word on why, nor a step to give instead.
+  // 0.196 T_R is the study's fraction (study/scenes/cylinder.yaml: 1.69e-5 s for T_R = 8.636e-5 s).
+  std::ostringstream tr;
+  tr.precision(10);
+  tr << "Rayleigh time " << spread.rayleigh_time_s << " s of the smallest spheres, diameter 0.001 m; the study's "
+     << "scenes step 0.196 Rayleigh times, " << 0.196 * spread.rayleigh_time_s << " s here";
+  expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", tr.str());
 }
 
 // Bad size distributions: a spread outside [0, 0.9] (negative, or a smallest diameter near 0), and sizes that

@@ -373,7 +373,9 @@ void check_time_step(const Scene& s) {
                      fmt(sc.critical_dt_s) + " s (2/(omega (sqrt(1 + zeta^2) + zeta)) of the contact modes, normal and " +
                      "tangential, with their stiffness and damping ratio zeta at " +
                      "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " +
-                     fmt(sc.rayleigh_time_s) + " s); set time.allow_unstable: true to run anyway");
+                     fmt(sc.rayleigh_time_s) + " s of the smallest spheres, diameter " +
+                     fmt(4 * sc.particle_particle.radius_eff_m) + " m; the study's scenes step 0.196 Rayleigh times, " +
+                     fmt(0.196 * sc.rayleigh_time_s) + " s here); set time.allow_unstable: true to run anyway");
   }
 }
 }  // namespace
