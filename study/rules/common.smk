@@ -196,8 +196,8 @@ def git_version():
     """The source tree's version (git describe), printed in the paper (rule study_info's param). --config
     source_version=V is taken instead: tests/pipeline/ci_profile.sh runs the pipeline on a snapshot of the tree and
     gives it the version the tree had when the snapshot was taken (git describe there sees the live tree). Pass it
-    quoted, source_version="'V'": Snakemake reads a --config value as an int or a float first, and a commit hash
-    such as 9702963e0848 is a float (inf)."""
+    quoted, source_version="'V'" (tests/pipeline/snakemake_config.sh, tested by source_version.sh): Snakemake reads
+    a --config value as an int or a float first, and a commit hash such as 9702963e0848 is a float (inf)."""
     if config.get("source_version"):
         return config["source_version"]
     try:

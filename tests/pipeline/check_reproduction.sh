@@ -3,6 +3,7 @@
 # record reproduction/ci/ (docs/reproduction.md): every key number must be within the record's repeat scatter.
 # Then the check must fail on a copy of the same results with one number moved beyond that scatter.
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/snakemake_config.sh"  # source_version_config
 # Snakemake runs on the snapshot of the tree that made these results, with its version (ci_profile.sh): in the tree
 # itself, an edit or a commit since then would rerun jobs (study_info's version, dates) and change the results.
 [ -d "$WORK_DIR/ci-source" ] || { echo "no snapshot at $WORK_DIR/ci-source: run the ci profile first (ctest -R pipeline_ci_profile)"; exit 1; }
@@ -19,7 +20,7 @@ results="$WORK_DIR/ci-results/ci"
 # writes only its own report.)
 rm -f "$results/reproduction/check.txt"
 "$SNAKEMAKE" check_reproduction --cores 1 --nolock --config profile=ci results_dir="$WORK_DIR/ci-results" \
-  build_dir="$BUILD_DIR" source_version="'$version'" > "$WORK_DIR/check-reproduction-snakemake.log" 2>&1 || {
+  build_dir="$BUILD_DIR" "$(source_version_config "$version")" > "$WORK_DIR/check-reproduction-snakemake.log" 2>&1 || {
   tail -20 "$WORK_DIR/check-reproduction-snakemake.log"; exit 1; }
 grep -q " 0 failed" "$results/reproduction/check.txt" || { echo "no passing report from the Snakemake job"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

@@ -10,6 +10,7 @@
 # files' dates, and the version the tree had at the start is given to both runs (--config source_version,
 # study/rules/common.smk), so they see the same workflow that the tree held when the test began.
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/snakemake_config.sh"  # source_version_config
 snapshot="$WORK_DIR/ci-source"
 rm -rf "$snapshot" && mkdir -p "$snapshot"
 # The version as study/rules/common.smk's git_version() gives it in the tree; kept beside the snapshot for the
@@ -34,7 +35,7 @@ rm -rf "$out"
   -- "$BUILD_DIR/src/app/dem" "$BUILD_DIR/src/fit/janssen-fit") > "$WORK_DIR/ci-programs.log" 2>&1 || {
   tail -40 "$WORK_DIR/ci-programs.log"; exit 1; }
 cd "$snapshot"
-"$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="'$version'" \
+"$SNAKEMAKE" --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" "$(source_version_config "$version")" \
   > "$WORK_DIR/ci-profile.log" 2>&1 || {
   tail -40 "$WORK_DIR/ci-profile.log"; exit 1; }
 status=0
@@ -70,7 +71,7 @@ pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 [ "$pages" -ge 4 ] || { echo "paper has only $pages pages"; status=1; }
 # A second run has nothing to do: the pipeline reruns only what is not finished (on the snapshot, whatever was
 # edited or committed in the tree meanwhile).
-second=$("$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" source_version="'$version'" \
+second=$("$SNAKEMAKE" -n --cores 2 --config profile=ci results_dir="$out" build_dir="$BUILD_DIR" "$(source_version_config "$version")" \
   2>&1) || true
 grep -q "Nothing to be done" <<< "$second" || {
   echo "a second run would redo work:"; grep -E "^(local)?rule |reason:" <<< "$second" | head -20; status=1; }
