@@ -52,7 +52,6 @@ ContactBatch settled_contacts() {
     b.history[2][l] = 1e-2 * overlap * unit(rng);
     b.radius_eff[l] = kRadius / 2, b.sqrt_radius_eff[l] = std::sqrt(kRadius / 2);
     b.mass_eff[l] = mass / 2;
-    b.inertia_i[l] = b.inertia_j[l] = 0.4 * mass * kRadius * kRadius;
   }
   return b;
 }

@@ -64,7 +64,6 @@ void BM_ContactLawOneContact(benchmark::State& state) {
   in.radius_eff_m = 5e-4;
   in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
   in.mass_eff_kg = 5.2e-6;
-  in.inertia_i = in.inertia_j = 4.2e-12;
   in.dt_s = 1.69e-5;
   ContactHistory h;
   for (auto _ : state) {

@@ -13,7 +13,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -78,8 +77,6 @@ void fill(ContactBatch& b, const std::vector<Contact>& contacts) {
     b.radius_eff[l] = c.ri * c.rj / (c.ri + c.rj);
     b.sqrt_radius_eff[l] = std::sqrt(b.radius_eff[l]);
     b.mass_eff[l] = reduced(c.mi, c.mj);
-    b.inertia_i[l] = 0.4 * c.mi * c.ri * c.ri;
-    b.inertia_j[l] = 0.4 * c.mj * c.rj * c.rj;
   }
 }
 
@@ -119,8 +116,6 @@ int expect_batch_gives_the_scalar_bits(const Law& law, const PairCoefficients& c
       in.radius_eff_m = b.radius_eff[l];
       in.sqrt_radius_eff = b.sqrt_radius_eff[l];
       in.mass_eff_kg = b.mass_eff[l];
-      in.inertia_i = b.inertia_i[l];
-      in.inertia_j = b.inertia_j[l];
       in.dt_s = dt;
       ContactHistory h;
       h.slot[0] = c.h;
@@ -185,8 +180,6 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
       b.radius_eff[l] = c.ri;
       b.sqrt_radius_eff[l] = std::sqrt(c.ri);
       b.mass_eff[l] = c.mi;
-      b.inertia_i[l] = 0.4 * c.mi * c.ri * c.ri;
-      b.inertia_j[l] = std::numeric_limits<double>::infinity();
     }
     evaluate_batch<Law, true>(law, coeffs, dt, b, level);
     for (int l = 0; l < b.count; ++l) {
@@ -202,8 +195,6 @@ void expect_wall_batch_gives_the_scalar_bits(const Law& law, const PairCoefficie
       in.radius_eff_m = c.ri;
       in.sqrt_radius_eff = std::sqrt(c.ri);
       in.mass_eff_kg = c.mi;
-      in.inertia_i = b.inertia_i[l];
-      in.inertia_j = std::numeric_limits<double>::infinity();
       in.dt_s = dt;
       ContactHistory h;
       h.slot[0] = c.h;

@@ -61,7 +61,6 @@ Rotated rotate_contact(const Vec3& axis, int steps, double theta = 1.0) {
     in.radius_eff_m = kRadius / 2;
     in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
     in.mass_eff_kg = test::sphere_mass() / 2;
-    in.inertia_i = in.inertia_j = 0.4 * test::sphere_mass() * kRadius * kRadius;
     in.dt_s = 1e-6;
     const ContactOutput out = law(c, in, h);
     EXPECT_FALSE(out.sliding);

@@ -35,7 +35,6 @@ ContactInput pair_input(double overlap, const Vec3& slip = Vec3::Zero(), double 
   in.radius_eff_m = kRadius / 2;
   in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
   in.mass_eff_kg = sphere_mass() / 2;
-  in.inertia_i = in.inertia_j = 0.4 * sphere_mass() * kRadius * kRadius;
   in.dt_s = dt;
   return in;
 }

@@ -76,7 +76,6 @@ TEST(LawState, EachSlotIsRotatedByItsOwnRule) {
   in.radius_eff_m = 0.5 * kRadius;
   in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
   in.mass_eff_kg = 0.5 * test::sphere_mass();
-  in.inertia_i = in.inertia_j = 1e-12;
   in.dt_s = 0;
   ContactHistory h;
   h.slot[0] = h.slot[1] = Vec3(3e-7, 0, 4e-7);

@@ -79,7 +79,8 @@ DEM_LAW_INLINE PlainVec3 select(bool cond, const PlainVec3& a, const PlainVec3& 
 
 // ---------------------------------------------------------------- inputs and outputs
 // What the law sees of one contact, in plain doubles (LawInput) or, for callers that work with Eigen
-// vectors, as ContactInput (converted on entry; the same values).
+// vectors, as ContactInput (converted on entry; the same values). No inertia: no law reads one (model A's
+// rolling stop takes each particle's own, rolling_torque_on_particle, once its torques are summed).
 struct LawInput {
   double overlap_m = 0;       // delta_n > 0
   PlainVec3 normal{0, 0, 1};  // unit, from i towards j
@@ -89,8 +90,6 @@ struct LawInput {
   double radius_eff_m = 0;    // R* = R_i R_j/(R_i+R_j), R_i for a wall
   double sqrt_radius_eff = 0; // sqrt(R*) (m^1/2), given with R*: the pair loop takes it once for equal spheres
   double mass_eff_kg = 0;     // m* likewise
-  double inertia_i = 0;       // kg m^2
-  double inertia_j = 0;       // kg m^2, +infinity for a wall
   double dt_s = 0;            // the history increment's time step (0: evaluate without advancing it)
 };
 
@@ -103,14 +102,11 @@ struct ContactInput {
   double radius_eff_m = 0;   // R* = R_i R_j/(R_i+R_j), R_i for a wall
   double sqrt_radius_eff = 0;  // sqrt(R*) (m^1/2)
   double mass_eff_kg = 0;    // m*
-  double inertia_i = 0;      // kg m^2
-  double inertia_j = 0;      // kg m^2, +infinity for a wall
   double dt_s = 0;           // time step
 
   LawInput plain() const {
     return {overlap_m,    PlainVec3(normal), PlainVec3(slip_velocity), PlainVec3(omega_i), PlainVec3(omega_j),
-            radius_eff_m, sqrt_radius_eff,   mass_eff_kg,              inertia_i,          inertia_j,
-            dt_s};
+            radius_eff_m, sqrt_radius_eff,   mass_eff_kg,              dt_s};
   }
 };
 

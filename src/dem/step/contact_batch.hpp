@@ -33,7 +33,7 @@ void set_simd_level(SimdLevel level);  // throws std::invalid_argument above bes
 const char* simd_level_name(SimdLevel level);
 
 struct ContactBatch {
-  // 27 KB in all (53 arrays of 64 doubles and the indices), 24 KB of it used by a law of one history slot:
+  // 26 KB in all (51 arrays of 64 doubles and the indices), 23 KB of it used by a law of one history slot:
   // the batch stays in a core's L1 data cache (32 KB or more) between its passes (static_assert below).
   static constexpr int kCapacity = 64;
   int count = 0;
@@ -49,7 +49,6 @@ struct ContactBatch {
   // Only the law's slots are read and written; the others stay untouched (and out of the cache).
   alignas(64) double history[3 * kMaxHistoryVectors][kCapacity];
   alignas(64) double radius_eff[kCapacity], sqrt_radius_eff[kCapacity], mass_eff[kCapacity];
-  alignas(64) double inertia_i[kCapacity], inertia_j[kCapacity];
   // Out: force on i, torques on j and on i, the tangential force and |F_n| (for observers), sliding.
   alignas(64) double fx[kCapacity], fy[kCapacity], fz[kCapacity];
   alignas(64) double tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
@@ -72,11 +71,11 @@ struct ContactBatch {
   // Where each contact came from: its pair index (or, for a wall contact, the wall) and particle i.
   std::uint32_t pair[kCapacity], particle[kCapacity];
 
-  // Equal spheres: every contact has the same reach, radii, effective radius, mass and inertias, so they are
+  // Equal spheres: every contact has the same reach, radii, effective radius and mass, so they are
   // written into all lanes once (fill_equal_spheres) instead of per contact; `equal_filled` says whether the
   // lanes hold them (a batch filled per contact no longer does).
   struct EqualSpheres {
-    double radius = 0, reach = 0, radius_eff = 0, sqrt_radius_eff = 0, mass_eff = 0, inertia = 0;
+    double radius = 0, reach = 0, radius_eff = 0, sqrt_radius_eff = 0, mass_eff = 0;
     bool operator==(const EqualSpheres&) const = default;
   };
   bool equal_filled = false;
@@ -89,7 +88,6 @@ struct ContactBatch {
       radius_eff[l] = e.radius_eff;
       sqrt_radius_eff[l] = e.sqrt_radius_eff;
       mass_eff[l] = e.mass_eff;
-      inertia_i[l] = inertia_j[l] = e.inertia;
     }
     equal = e;
     equal_filled = true;
@@ -128,8 +126,6 @@ DEM_LAW_INLINE void evaluate_contacts(const Law& law_in, const PairCoefficients&
     in.radius_eff_m = b.radius_eff[l];
     in.sqrt_radius_eff = b.sqrt_radius_eff[l];
     in.mass_eff_kg = b.mass_eff[l];
-    in.inertia_i = b.inertia_i[l];
-    in.inertia_j = b.inertia_j[l];
     in.dt_s = dt_s;
     return in;  // without slip_velocity: the later stages read its parts
   };

@@ -24,7 +24,6 @@
 #include <atomic>
 #include <bit>
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -204,7 +203,7 @@ class CompiledForceModel final : public ForceModel {
     [[maybe_unused]] const Container image = box;  // a local copy, for the same reason
     if (equal.all_equal) {
       batch.fill_equal_spheres({equal.radius_m, equal.reach_m, equal.radius_eff_m, equal.sqrt_radius_eff,
-                                equal.mass_eff_kg, equal.inertia});
+                                equal.mass_eff_kg});
     } else {
       batch.equal_filled = false;
     }
@@ -499,7 +498,7 @@ class CompiledForceModel final : public ForceModel {
     // vector of contacts at a time (step/simd_kernels.hpp gather_contacts, the same values; paired
     // one-thread A/Bs of the settled base packing: 1.01-1.08x on an AVX2-only Zen 3 EPYC, 1.026x at
     // AVX-512 on a Zen 5 EPYC; bench/BENCHMARKS.md 2026-12-21 and 2026-12-22); at the baseline, and for
-    // unequal spheres' radii, masses and inertias, one contact at a time.
+    // unequal spheres' radii and masses, one contact at a time.
     const bool lanes = has_lane_kernels(level);
     if (lanes) {
       ContactGather in;
@@ -540,8 +539,6 @@ class CompiledForceModel final : public ForceModel {
           batch.radius_eff[l] = ri * rj / reach;
           batch.sqrt_radius_eff[l] = std::sqrt(batch.radius_eff[l]);
           batch.mass_eff[l] = reduced(p.mass[i], p.mass[j]);
-          batch.inertia_i[l] = p.inertia[i];
-          batch.inertia_j[l] = p.inertia[j];
         }
       }
     }
@@ -660,8 +657,6 @@ class CompiledForceModel final : public ForceModel {
     walls.radius_eff[l] = ri;
     walls.sqrt_radius_eff[l] = std::sqrt(ri);
     walls.mass_eff[l] = p.mass[i];
-    walls.inertia_i[l] = p.inertia[i];
-    walls.inertia_j[l] = std::numeric_limits<double>::infinity();
     walls.pair[l] = static_cast<std::uint32_t>(wall);
     walls.particle[l] = static_cast<std::uint32_t>(i);
     if (++walls.count == ContactBatch::kCapacity) flush_walls(s, walls, level);

@@ -17,7 +17,7 @@ namespace {
 // history, updated in place. arm_i and arm_j are the lever arms (contact.tangential.lever_arm: R or R - delta/2).
 template <class Law>
 ContactOutput evaluate(const Law& law, const PairCoefficients& c, const Particles& p, std::size_t i, const Vec3& normal,
-                       double overlap, const Vec3* j_velocity, const Vec3* j_omega, double rj, double mj, double ij,
+                       double overlap, const Vec3* j_velocity, const Vec3* j_omega, double rj, double mj,
                        double dt, ContactHistory& history, double arm_i, double arm_j) {
   const double ri = p.radius[i];
   ContactInput in;
@@ -34,8 +34,6 @@ ContactOutput evaluate(const Law& law, const PairCoefficients& c, const Particle
   }
   in.sqrt_radius_eff = std::sqrt(in.radius_eff_m);
   in.mass_eff_kg = reduced(p.mass[i], mj);
-  in.inertia_i = p.inertia[i];
-  in.inertia_j = ij;
   in.dt_s = dt;
   return law(c, in, history);
 }
@@ -80,7 +78,7 @@ void step_with(const Law& law, ReferenceState& state, const SystemSettings& s) {
       const double overlap = reach - dist;
       const double arm_i = arm(i, overlap), arm_j = arm(j, overlap);
       const ContactOutput o = evaluate(law, pair, p, i, d / dist, overlap, &p.velocity[j], &p.angular_velocity[j],
-                                       p.radius[j], p.mass[j], p.inertia[j], dt, h, arm_i, arm_j);
+                                       p.radius[j], p.mass[j], dt, h, arm_i, arm_j);
       history[key] = h;
       const Vec3 force_on_i = o.normal_force + o.tangential_force;
       const Vec3 n_cross_ft = (d / dist).cross(o.tangential_force);  // n x F_t, lever arms arm_i n and arm_j n
@@ -101,7 +99,7 @@ void step_with(const Law& law, ReferenceState& state, const SystemSettings& s) {
     }
     const double arm_i = arm(i, overlap);
     const ContactOutput o =
-        evaluate(law, wall, p, i, normal, overlap, nullptr, nullptr, 0, infinite, infinite, dt, h, arm_i, 0);
+        evaluate(law, wall, p, i, normal, overlap, nullptr, nullptr, 0, infinite, dt, h, arm_i, 0);
     p.force[i] += o.normal_force + o.tangential_force;
     p.torque[i] += arm_i * normal.cross(o.tangential_force) + o.rolling_torque_i;
     rolling_resistance[i] += o.rolling_resistance_Nm;

@@ -58,9 +58,8 @@ void System::refresh_equal_spheres() {
   if (e.all_equal) {
     e.radius_m = p.radius[0];
     e.mass_kg = p.mass[0];
-    e.inertia = p.inertia[0];
     for (std::size_t i = 1; i < p.size() && e.all_equal; ++i)
-      e.all_equal = p.radius[i] == e.radius_m && p.mass[i] == e.mass_kg && p.inertia[i] == e.inertia;
+      e.all_equal = p.radius[i] == e.radius_m && p.mass[i] == e.mass_kg;
     // The pair loop's own expressions (step/forces.cpp), evaluated once.
     e.reach_m = e.radius_m + e.radius_m;
     e.radius_eff_m = e.radius_m * e.radius_m / e.reach_m;

@@ -244,12 +244,12 @@ class System {
   std::uint64_t steps_ = 0;
   bool rebuild_pending_ = true;
   bool contact_details_current_ = false;
-  // Set at each neighbour build (radii, masses and inertias change only by adding particles, which forces
-  // one): when every sphere is the same, the pair loop takes R_i + R_j, R*, sqrt(R*), m* and I from here
+  // Set at each neighbour build (radii and masses change only by adding particles, which forces
+  // one): when every sphere is the same, the pair loop takes R_i + R_j, R*, sqrt(R*) and m* from here
   // instead of computing them per contact (the same operations on the same values, so the same bits).
   struct EqualSpheres {
     bool all_equal = false;
-    double radius_m = 0, mass_kg = 0, inertia = 0;
+    double radius_m = 0, mass_kg = 0;
     double reach_m = 0, radius_eff_m = 0, sqrt_radius_eff = 0, mass_eff_kg = 0;
   } equal_spheres_;
   // A wall slot holds a history only if it recorded a contact (overlap_m > 0) at the last evaluation, so a
