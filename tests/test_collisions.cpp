@@ -3,17 +3,22 @@
 //   V2 viscoelastic collision: restitution eps(v) against Mueller & Poeschel, contact time
 //   V3 particle-wall impact
 //   V4 static overlap of a sphere resting on the floor
+//   the neighbour list's rebuild rule: a contact seen from its first overlap, a NaN position stopped by prepare()
 // The contact time is checked against hertz_collision_time (Beta function, law/scales.hpp) AND against a direct
 // RK4 integration of the two-body ODE done here, so that the test is not circular.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "dem_test_support.hpp"
 #include "law/contact_law.hpp"
 #include "law/scales.hpp"
 #include "scene/scene.hpp"
+#include "step/contact_batch.hpp"
 
 namespace dem {
 namespace {
@@ -343,37 +348,71 @@ TEST(V4_StaticOverlap, SphereRestingOnTheFloor) {
 // (frictionless, undamped: nothing else; relative 1e-9, as only the round-off of delta^{3/2} and of the
 // distance separates the two). A rebuild only after a sphere moved a whole skin would first see the pair at
 // an overlap of 0.5 skin (1e-4 m, a force never built up): the force would be zero while the spheres overlap.
+// The rule (NeighborList::moved_past_half_skin) is applied in three places, each run here: System::drift
+// (step(), one step a call), the force evaluation's second pass in advance() (seven steps a call, the state
+// seen after each call), there in scalar code at the baseline level and in lanes (KickDrift) at the best one.
 TEST(V1_ElasticCollision, AContactIsSeenFromItsFirstOverlapAcrossTheSkin) {
-  SystemSettings s = test::free_space_settings();
-  const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
-  const double v = 0.1, gap0 = 1.5 * s.skin_m;
-  s.dt_s = 1e-3 * s.skin_m / v;  // a thousandth of the skin per step: the first overlap is at most 2e-7 m
-  System sys(s);
-  sys.add_particle(Vec3(-kRadius - gap0 / 2, 0, 0), Vec3(v / 2, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
-  sys.add_particle(Vec3(kRadius + gap0 / 2, 0, 0), Vec3(-v / 2, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
-  sys.prepare();
-  ASSERT_EQ(sys.neighbors().pair_count(), 0u) << "the pair must start outside the list";
-  const Particles& p = sys.particles();
-  int overlapping_steps = 0;
-  double first_overlap = -1;
-  for (int step = 0; step < 100000; ++step) {
-    sys.step();
-    const double overlap = 2 * kRadius - (p.position[1] - p.position[0]).norm();
-    if (overlap <= 0) {
-      EXPECT_EQ(p.force[0], Vec3::Zero()) << "step " << step;
-      if (overlapping_steps > 0) break;  // the contact has ended
-      continue;
+  const SimdLevel saved = simd_level();
+  std::vector<SimdLevel> levels{SimdLevel::Baseline};
+  if (best_simd_level() != SimdLevel::Baseline) levels.push_back(best_simd_level());
+  for (SimdLevel level : levels)
+    for (int steps_per_call : {1, 7}) {
+      SCOPED_TRACE(std::string(simd_level_name(level)) + ", " + std::to_string(steps_per_call) + " steps a call");
+      set_simd_level(level);
+      SystemSettings s = test::free_space_settings();
+      const double k = hertz_constant(mix(s.particle_material, s.particle_material, s.particle_material), kRadius / 2);
+      const double v = 0.1, gap0 = 1.5 * s.skin_m;
+      s.dt_s = 1e-3 * s.skin_m / v;  // a thousandth of the skin per step: the first overlap is at most 2e-7 m
+      System sys(s);
+      sys.add_particle(Vec3(-kRadius - gap0 / 2, 0, 0), Vec3(v / 2, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
+      sys.add_particle(Vec3(kRadius + gap0 / 2, 0, 0), Vec3(-v / 2, 0, 0), Vec3::Zero(), kRadius, test::kDensity);
+      sys.prepare();
+      ASSERT_EQ(sys.neighbors().pair_count(), 0u) << "the pair must start outside the list";
+      const Particles& p = sys.particles();
+      int overlapping_calls = 0;
+      double first_overlap = -1;
+      for (int call = 0; call < 100000; ++call) {
+        if (steps_per_call == 1) sys.step();
+        else sys.advance(steps_per_call);
+        const double overlap = 2 * kRadius - (p.position[1] - p.position[0]).norm();
+        if (overlap <= 0) {
+          EXPECT_EQ(p.force[0], Vec3::Zero()) << "call " << call;
+          if (overlapping_calls > 0) break;  // the contact has ended
+          continue;
+        }
+        if (first_overlap < 0) first_overlap = overlap;
+        ++overlapping_calls;
+        const double expected = k * overlap * std::sqrt(overlap);
+        EXPECT_NEAR(-p.force[0].x() / expected, 1.0, 1e-9) << "call " << call << ", overlap " << overlap << " m";
+        EXPECT_NEAR(p.force[1].x() / expected, 1.0, 1e-9) << "call " << call;
+      }
+      EXPECT_GT(overlapping_calls, 10);
+      EXPECT_GT(first_overlap, 0);
+      EXPECT_LE(first_overlap, 1.01 * steps_per_call * v * s.dt_s);  // the overlap of one call's steps
+      EXPECT_GE(sys.neighbors().builds(), 2u);
     }
-    if (first_overlap < 0) first_overlap = overlap;
-    ++overlapping_steps;
-    const double expected = k * overlap * std::sqrt(overlap);
-    EXPECT_NEAR(-p.force[0].x() / expected, 1.0, 1e-9) << "step " << step << ", overlap " << overlap << " m";
-    EXPECT_NEAR(p.force[1].x() / expected, 1.0, 1e-9) << "step " << step;
+  set_simd_level(saved);
+}
+
+// The rebuild rule also stops a state that is no longer finite: a NaN position counts as moved past half the
+// skin, so the list is rebuilt, and the check at a rebuild (System::check_state) names the particle. prepare()
+// (System::compute_forces, through NeighborList::needs_rebuild) once compared d^2 > (skin/2)^2, false for a NaN,
+// and went on with the NaN into the forces without a rebuild, while the drift's check counted it as moved.
+TEST(RebuildRule, PrepareStopsAtANonFinitePosition) {
+  System sys(test::free_space_settings());
+  sys.add_particle(Vec3(0, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+  sys.add_particle(Vec3(3 * kRadius, 0, 0), Vec3::Zero(), Vec3::Zero(), kRadius, test::kDensity);
+  sys.prepare();
+  const std::size_t builds = sys.neighbors().builds();
+  sys.prepare();
+  EXPECT_EQ(sys.neighbors().builds(), builds) << "a state that did not move must not rebuild the list";
+  sys.particles().position[1].y() = std::numeric_limits<double>::quiet_NaN();
+  try {
+    sys.prepare();
+    ADD_FAILURE() << "prepare() went on with a NaN position";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 1 has a non-finite position"), std::string::npos) << e.what();
   }
-  EXPECT_GT(overlapping_steps, 10);
-  EXPECT_GT(first_overlap, 0);
-  EXPECT_LE(first_overlap, 1.01 * v * s.dt_s);  // the overlap of one step
-  EXPECT_GE(sys.neighbors().builds(), 2u);
 }
 
 }  // namespace

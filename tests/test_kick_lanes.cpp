@@ -1,7 +1,7 @@
 // The kicks and drift in lanes (step/simd_kernels.hpp kick_drift), at every SIMD level with lane kernels that this
 // CPU has, against the scalar velocity-Verlet updates that
-// System uses (half_kick: v += (dt/2m) F, w += (dt/2I) T; drift: x += dt v; the displacement check
-// !((x - x_ref)^2 <= (skin/2)^2)), written here with Eigen: every value bit for bit, the particles outside
+// System uses (half_kick: v += (dt/2m) F, w += (dt/2I) T; drift: x += dt v; the displacement check, the rebuild
+// rule's NeighborList::moved_past_half_skin), written here with Eigen: every value bit for bit, the particles outside
 // the range untouched, and the check's answer. Ranges that start inside a group of eight and leave a
 // partial last group; random masses (so that each lane's factor is its own), a particle past half the skin
 // and a NaN. Also model A's rolling torque in lanes and the flush's gather (gather_contacts).
@@ -21,6 +21,7 @@
 
 #include "law/contact_law.hpp"
 #include "particles.hpp"
+#include "search/neighbor_list.hpp"
 #include "step/contact_batch.hpp"
 #include "step/simd_kernels.hpp"
 
@@ -82,7 +83,7 @@ bool scalar_kick_drift(State& s, std::size_t begin, std::size_t end, double half
     s.v[i] += (half_dt / s.m[i]) * s.f[i];
     s.w[i] += (half_dt / s.inertia[i]) * s.t[i];
     s.x[i] += dt * s.v[i];
-    if (reference && !((s.x[i] - s.ref[i]).squaredNorm() <= half_skin_sq)) moved = true;
+    if (reference && NeighborList::moved_past_half_skin(s.x[i], s.ref[i], half_skin_sq)) moved = true;
   }
   return moved;
 }

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -370,6 +372,52 @@ TEST(MakeRoom, GrowsByAnEighthAtLeastAndDoublesAtLeast) {
   make_room(v, capacity + 1);
   EXPECT_GE(v.capacity(), 2 * capacity);
   EXPECT_GE(v.capacity(), capacity + 1 + (capacity + 1) / 8);
+}
+
+// The rebuild rule, the one function that needs_rebuild, System's drift and the force evaluation's second pass
+// share (NeighborList::moved_past_half_skin with half_skin_sq): a particle that has moved exactly half the skin
+// keeps the list, one that has moved the next double farther does not, along each axis and a diagonal, and a
+// non-finite position counts as moved. The skin is 2^-11 m (0.49 mm) and the reference position's components
+// multiples of it, so that every displacement and (skin/2)^2 = 2^-24 m^2 are exact: the boundary tested is the
+// rule's, not a rounding's. needs_rebuild gives the same answers for a list built at the reference.
+TEST(NeighborList, RebuildsPastHalfTheSkinAndAtANonFinitePosition) {
+  const double skin = std::ldexp(1.0, -11), half = skin / 2;
+  EXPECT_EQ(NeighborList::half_skin_sq(skin), std::ldexp(1.0, -24));
+  const Vec3 reference(0.5, -0.25, 1.0);
+  Particles p;
+  p.add(reference, Vec3::Zero(), Vec3::Zero(), 1e-3, 2500);
+  NeighborList nl;
+  nl.build(p, Container{}, skin);
+  EXPECT_EQ(nl.half_skin_sq(), NeighborList::half_skin_sq(skin));
+  auto moved = [&](const Vec3& x) {
+    const bool by_rule = NeighborList::moved_past_half_skin(x, reference, nl.half_skin_sq());
+    p.position[0] = x;
+    EXPECT_EQ(nl.needs_rebuild(p), by_rule) << "at " << x.transpose();
+    return by_rule;
+  };
+  EXPECT_FALSE(moved(reference));
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {1.0, -1.0}) {
+      SCOPED_TRACE("axis " + std::to_string(axis) + (sign > 0 ? ", +" : ", -"));
+      Vec3 at_half = reference;
+      at_half[axis] += sign * half;
+      EXPECT_FALSE(moved(at_half));
+      Vec3 past = at_half;
+      past[axis] = std::nextafter(past[axis], sign * std::numeric_limits<double>::infinity());
+      EXPECT_TRUE(moved(past));
+    }
+  // (3, 4, 0)/5 of half the skin: 0.6 and 0.8 of 2^-12 are not exact, so a displacement just inside and one a
+  // hundredth outside (far beyond their rounding, 1e-16 relative).
+  EXPECT_FALSE(moved(reference + 0.999 * half * Vec3(0.6, 0.8, 0)));
+  EXPECT_TRUE(moved(reference + 1.01 * half * Vec3(0.6, 0.8, 0)));
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 nan = reference;
+    nan[axis] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(moved(nan)) << "NaN in axis " << axis;
+    Vec3 inf = reference;
+    inf[axis] = std::numeric_limits<double>::infinity();
+    EXPECT_TRUE(moved(inf)) << "infinity in axis " << axis;
+  }
 }
 }  // namespace
 }  // namespace dem

@@ -337,12 +337,12 @@ void NeighborList::carry_history_over() {
 
 bool NeighborList::needs_rebuild(const Particles& p) const {
   if (reference_position_.size() != p.size()) return true;
-  const double limit_sq = 0.25 * skin_m_ * skin_m_;
+  const double limit_sq = half_skin_sq();
   const std::size_t n = p.size();
   bool rebuild = false;
 #pragma omp parallel for reduction(|| : rebuild) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i)
-    if ((p.position[i] - reference_position_[i]).squaredNorm() > limit_sq) rebuild = true;
+    if (moved_past_half_skin(p.position[i], reference_position_[i], limit_sq)) rebuild = true;
   return rebuild;
 }
 

@@ -22,8 +22,20 @@ class NeighborList {
  public:
   // Builds the list for the current positions; histories of pairs present before are kept.
   void build(const Particles& particles, const Container& container, double skin_m);
-  // True when some particle has moved more than skin/2 since the last build (or none was made).
+  // True when some particle has moved past half the skin since the last build (moved_past_half_skin), or
+  // none was made.
   bool needs_rebuild(const Particles& particles) const;
+  // The rebuild rule, the one copy of it: particle position x has moved past half the skin since the build
+  // put it at `reference`, with half_skin_sq = (skin/2)^2 from half_skin_sq(). Written !(d^2 <= (skin/2)^2),
+  // so that a non-finite position also counts as moved (the rebuild then runs System::check_state, which
+  // stops the run). needs_rebuild, System::drift and the force evaluation's second pass (step/forces.cpp
+  // kick_particles) call it; the lane kernel (step/simd_kernels.cpp KickDrift) is its comparison in lanes,
+  // checked against it (tests/test_kick_lanes.cpp).
+  static bool moved_past_half_skin(const Vec3& x, const Vec3& reference, double half_skin_sq) {
+    return !((x - reference).squaredNorm() <= half_skin_sq);
+  }
+  static double half_skin_sq(double skin_m) { return 0.25 * skin_m * skin_m; }
+  double half_skin_sq() const { return half_skin_sq(skin_m_); }
 
   std::size_t pair_count() const { return partner.size(); }
   // Restores a list saved by a checkpoint (rows, partners, histories and the positions of the last build),

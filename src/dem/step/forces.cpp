@@ -445,7 +445,7 @@ class CompiledForceModel final : public ForceModel {
                              bool have_reference, SimdLevel level) {
     Particles& p = s.particles_;
     const std::vector<Vec3>& reference = s.neighbors_.reference_positions();
-    const double limit_sq = 0.25 * s.neighbors_.skin_m() * s.neighbors_.skin_m();
+    const double limit_sq = s.neighbors_.half_skin_sq();
     const double dt = s.settings_.dt_s;
     if (has_lane_kernels(level)) {
       KickLanes lanes;
@@ -469,7 +469,7 @@ class CompiledForceModel final : public ForceModel {
       if (drift) {
         System::half_kick(p, i, half_dt);
         System::drift_particle(p, i, dt);
-        if (have_reference && System::past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
+        if (have_reference && NeighborList::moved_past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
       }
     }
     return moved;

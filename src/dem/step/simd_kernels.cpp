@@ -404,7 +404,7 @@ HWY_INLINE bool kick_drift_group(const KickLanes& in, std::size_t first, std::si
     store(w, in.angular_velocity);
   }
   if (!(in.drift && in.reference)) return false;
-  // System::past_half_skin: !((dx^2 + dy^2) + dz^2 <= (skin/2)^2), so a NaN counts as moved.
+  // NeighborList::moved_past_half_skin: !((dx^2 + dy^2) + dz^2 <= (skin/2)^2), so a NaN counts as moved.
   V x2, y2, z2;
   hn::LoadInterleaved3(d, d_sq, x2, y2, z2);
   const V r2 = hn::Add(hn::Add(x2, y2), z2);

@@ -92,7 +92,7 @@ std::uint32_t collect_candidates(SimdLevel level, const CandidateTest& in, const
 // complete_particles). The particle arrays are Vec3 arrays (x, y, z consecutive), so a vector of particles
 // is three vectors of their components; each particle's factors (dt/2m, dt/2I) are spread over its three
 // lanes. Every value is computed with the scalar code's operations in its order (System::half_kick,
-// System::drift_particle, System::past_half_skin).
+// System::drift_particle, NeighborList::moved_past_half_skin).
 struct KickLanes {
   double* velocity = nullptr;          // m/s, 3 per particle
   double* angular_velocity = nullptr;  // rad/s, 3 per particle

@@ -199,14 +199,14 @@ bool System::drift() {
   const std::size_t n = p.size();
   const std::vector<Vec3>& reference = neighbors_.reference_positions();
   const bool have_reference = reference.size() == n;
-  const double limit_sq = 0.25 * neighbors_.skin_m() * neighbors_.skin_m();
+  const double limit_sq = neighbors_.half_skin_sq();
   bool moved = !have_reference;
 #pragma omp parallel for schedule(static) reduction(|| : moved) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     half_kick(p, i, half);
     drift_particle(p, i, dt);
     // A non-finite position also forces a rebuild, and with it check_state.
-    if (have_reference && past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
+    if (have_reference && NeighborList::moved_past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
   }
   return moved;
 }

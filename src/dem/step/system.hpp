@@ -213,16 +213,13 @@ class System {
 
   bool drift();  // first half kick and drift of step(); returns the displacement check
   // One particle's pieces of the velocity-Verlet step, shared by drift() and the force evaluation's second
-  // pass (step/forces.cpp), which must give the same bits: v += h F/m, w += h T/I; x += dt v; and the displacement
-  // check, written !(d <= limit) so that a non-finite position also counts as moved.
+  // pass (step/forces.cpp), which must give the same bits: v += h F/m, w += h T/I; x += dt v. (The displacement
+  // check after the drift is NeighborList::moved_past_half_skin.)
   static void half_kick(Particles& p, std::size_t i, double half_dt) {
     p.velocity[i] += (half_dt / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (half_dt / p.inertia[i]) * p.torque[i];
   }
   static void drift_particle(Particles& p, std::size_t i, double dt) { p.position[i] += dt * p.velocity[i]; }
-  static bool past_half_skin(const Vec3& x, const Vec3& reference, double half_skin_sq) {
-    return !((x - reference).squaredNorm() <= half_skin_sq);
-  }
   void refresh_equal_spheres();
   void update_neighbors(bool moved_past_half_skin);
   void resize_pair_buffers();
