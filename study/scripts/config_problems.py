@@ -67,6 +67,11 @@ def schema_problem(error):
     if kind == "type":
         expected = " or ".join(SCHEMA_TYPES.get(t, t) for t in ([rule] if isinstance(rule, str) else rule))
         text = f"{where} is {shown(value)}; expected {expected}"
+        if "string" in ([rule] if isinstance(rule, str) else rule) and type(value) in (int, float):
+            # Snakemake tries a --config value as an int, then a float, before YAML: a commit hash of digits and
+            # one e (9702963e0848) arrives as inf. Quoted, it stays the string.
+            text += (f" (on the command line, --config {where}=V is read as a number where V looks like one: "
+                     f"quote it, {where}=\"'V'\")")
         for _, number_text, fixed in number_like_strings(value):
             text = (f"{where}: YAML reads {number_text} as a string, not a number"
                     + (" (with an exponent, YAML 1.1 needs a dot and a signed exponent)" if "e" in number_text.lower() else "")

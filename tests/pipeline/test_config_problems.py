@@ -90,6 +90,14 @@ class ConfigProblems(unittest.TestCase):
                          ["study/config.yaml: profiles.ci.settle_max_time_s: YAML reads 1e0 as a string, not a number "
                           "(with an exponent, YAML 1.1 needs a dot and a signed exponent): write 1.0e+0"])
 
+    def test_a_number_where_a_string_is_expected(self):
+        # what Snakemake's --config source_version=9702963e0848 gives (a float, inf): the message says to quote it
+        [message] = problems(lambda c: c.update(source_version=float("inf")))
+        self.assertTrue(message.startswith(
+            "study/config.yaml: source_version is inf; expected a string (on the command line, --config "
+            "source_version=V is read as a number where V looks like one: quote it, source_version=\"'V'\")"),
+            message)
+
 
 if __name__ == "__main__":
     unittest.main()
