@@ -58,9 +58,8 @@ void System::refresh_equal_spheres() {
   if (e.all_equal) {
     e.radius_m = p.radius[0];
     e.mass_kg = p.mass[0];
-    e.inertia = p.inertia[0];
     for (std::size_t i = 1; i < p.size() && e.all_equal; ++i)
-      e.all_equal = p.radius[i] == e.radius_m && p.mass[i] == e.mass_kg && p.inertia[i] == e.inertia;
+      e.all_equal = p.radius[i] == e.radius_m && p.mass[i] == e.mass_kg;
     // The pair loop's own expressions (step/forces.cpp), evaluated once.
     e.reach_m = e.radius_m + e.radius_m;
     e.radius_eff_m = e.radius_m * e.radius_m / e.reach_m;
@@ -200,14 +199,14 @@ bool System::drift() {
   const std::size_t n = p.size();
   const std::vector<Vec3>& reference = neighbors_.reference_positions();
   const bool have_reference = reference.size() == n;
-  const double limit_sq = 0.25 * neighbors_.skin_m() * neighbors_.skin_m();
+  const double limit_sq = neighbors_.half_skin_sq();
   bool moved = !have_reference;
 #pragma omp parallel for schedule(static) reduction(|| : moved) if (n >= min_parallel_particles())
   for (std::size_t i = 0; i < n; ++i) {
     half_kick(p, i, half);
     drift_particle(p, i, dt);
     // A non-finite position also forces a rebuild, and with it check_state.
-    if (have_reference && past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
+    if (have_reference && NeighborList::moved_past_half_skin(p.position[i], reference[i], limit_sq)) moved = true;
   }
   return moved;
 }

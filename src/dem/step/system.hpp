@@ -213,16 +213,13 @@ class System {
 
   bool drift();  // first half kick and drift of step(); returns the displacement check
   // One particle's pieces of the velocity-Verlet step, shared by drift() and the force evaluation's second
-  // pass (step/forces.cpp), which must give the same bits: v += h F/m, w += h T/I; x += dt v; and the displacement
-  // check, written !(d <= limit) so that a non-finite position also counts as moved.
+  // pass (step/forces.cpp), which must give the same bits: v += h F/m, w += h T/I; x += dt v. (The displacement
+  // check after the drift is NeighborList::moved_past_half_skin.)
   static void half_kick(Particles& p, std::size_t i, double half_dt) {
     p.velocity[i] += (half_dt / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (half_dt / p.inertia[i]) * p.torque[i];
   }
   static void drift_particle(Particles& p, std::size_t i, double dt) { p.position[i] += dt * p.velocity[i]; }
-  static bool past_half_skin(const Vec3& x, const Vec3& reference, double half_skin_sq) {
-    return !((x - reference).squaredNorm() <= half_skin_sq);
-  }
   void refresh_equal_spheres();
   void update_neighbors(bool moved_past_half_skin);
   void resize_pair_buffers();
@@ -244,12 +241,12 @@ class System {
   std::uint64_t steps_ = 0;
   bool rebuild_pending_ = true;
   bool contact_details_current_ = false;
-  // Set at each neighbour build (radii, masses and inertias change only by adding particles, which forces
-  // one): when every sphere is the same, the pair loop takes R_i + R_j, R*, sqrt(R*), m* and I from here
+  // Set at each neighbour build (radii and masses change only by adding particles, which forces
+  // one): when every sphere is the same, the pair loop takes R_i + R_j, R*, sqrt(R*) and m* from here
   // instead of computing them per contact (the same operations on the same values, so the same bits).
   struct EqualSpheres {
     bool all_equal = false;
-    double radius_m = 0, mass_kg = 0, inertia = 0;
+    double radius_m = 0, mass_kg = 0;
     double reach_m = 0, radius_eff_m = 0, sqrt_radius_eff = 0, mass_eff_kg = 0;
   } equal_spheres_;
   // A wall slot holds a history only if it recorded a contact (overlap_m > 0) at the last evaluation, so a
