@@ -402,6 +402,30 @@ def three_k_sentence(bottom, wall, shear):
     return text + "."
 
 
+def hydrostatic_extent_sentence(extents, janssen_x):
+    r"""What the hydrostatic extent s_h/lambda of the cylinder cases says against Janssen's own value x (docs/fit.md
+    "Analyses"), from each case's repeat summary of `extent_over_janssen_lambda` (`extents`: the cases that
+    resolve it). A case stays hydrostatic deeper than Janssen's law allows where the lower end of its 95 %
+    interval lies above x; a case with one repeat (no interval) or an interval that reaches x is not told apart.
+    The paper record's cases lie at 0.58-0.91 against 0.10, the ci profile's at 0.13-0.48 over two repeats, which
+    the fixed prose "far deeper than the exponential allows" would have misstated."""
+    deeper = sum(1 for e in extents if (interval(e) or (-math.inf, None))[0] > janssen_x)
+    n = len(extents)
+    if n == 0:
+        return "No cylinder case resolves its hydrostatic extent in every repeat."
+    shape = (r"before it turns towards its plateau (Fig.~\ref{fig:bottom-internal}): the shape the modified fits "
+             r"describe with a hydrostatic depth $l$ (Table~\ref{tab:modified})")
+    if deeper == n:
+        return (f"In {'each' if n > 1 else 'that'} case the stress thus stays hydrostatic deeper than the exponential "
+                f"allows (the 95\\,\\% interval of $s_h/\\lambda$ above Janssen's value) " + shape + ".")
+    if deeper == 0:
+        return ("By its hydrostatic extent no case is told apart from Janssen's law: every 95\\,\\% interval of "
+                "$s_h/\\lambda$ reaches Janssen's value, or a single repeat gives none.")
+    return (f"In {deeper} of these {n} cases the stress stays hydrostatic deeper than the exponential allows (the "
+            f"95\\,\\% interval of $s_h/\\lambda$ above Janssen's value) " + shape + "; in the others the extent is "
+            "not told apart from Janssen's.")
+
+
 def landry_wall_clause(mobilisation):
     """The Discussion's comparison of the base case's wall with Landry et al.'s walls close to incipient failure
     (mobilisation one), from the mean mobilisation's repeat summary: the text put the two side by side ("to be
@@ -605,6 +629,9 @@ def main(snakemake):
     extents = [(c, summary[c]["hydrostatic_extent"]["extent_over_janssen_lambda"]) for c in cylinders
                if (summary[c].get("hydrostatic_extent", {}).get("extent_over_janssen_lambda") or {}).get("value") is not None]
     macros["HydrostaticExtentCases"] = integer(len(extents))
+    janssen_x = next((summary[c]["hydrostatic_extent"]["janssen_extent_over_lambda"] for c in cylinders
+                      if "hydrostatic_extent" in summary[c]), math.nan)
+    macros["HydrostaticExtentSentence"] = hydrostatic_extent_sentence([e for _, e in extents], janssen_x)
     if extents:
         low = min(extents, key=lambda ce: ce[1]["value"])
         high = max(extents, key=lambda ce: ce[1]["value"])

@@ -520,6 +520,34 @@ class ThreeKSentence(unittest.TestCase):
         self.assertNotIn("effective value", text)
 
 
+class HydrostaticExtentSentence(unittest.TestCase):
+    """The sentence on the hydrostatic extent s_h/lambda against Janssen's own x = 0.1035: "deeper than the
+    exponential allows" only for cases whose 95 % interval lies above x (the ci profile's base case, 0.13 +- 0.02
+    over two repeats, has an interval reaching x: the old fixed prose said "far deeper" there)."""
+    X = 0.1035
+    DEEP = summary([0.64, 0.66, 0.67, 0.65])  # the paper record's base case: far above x
+    NEAR = summary([0.11, 0.14])  # two repeats: t = 12.7, the interval reaches down below x
+
+    def test_every_case_above_is_said_deeper(self):
+        text = claims.hydrostatic_extent_sentence([self.DEEP, summary([0.90, 0.91, 0.92, 0.89])], self.X)
+        self.assertIn("In each case the stress thus stays hydrostatic deeper", text)
+
+    def test_a_case_whose_interval_reaches_janssens_value_is_not_said_deeper(self):
+        text = claims.hydrostatic_extent_sentence([self.NEAR], self.X)
+        self.assertIn("no case is told apart", text)
+        self.assertNotIn("stays hydrostatic deeper", text)
+        # an interval wholly above 0 but reaching x: the comparison is with Janssen's value, not with zero
+        text = claims.hydrostatic_extent_sentence([summary([0.09, 0.10, 0.11, 0.10])], self.X)
+        self.assertIn("no case is told apart", text)
+
+    def test_a_mixed_study_counts_the_cases(self):
+        text = claims.hydrostatic_extent_sentence([self.DEEP, self.NEAR, summary([0.5])], self.X)
+        self.assertIn("In 1 of these 3 cases", text)  # one repeat gives no interval: not counted as deeper
+
+    def test_no_case_resolved(self):
+        self.assertIn("No cylinder case", claims.hydrostatic_extent_sentence([], self.X))
+
+
 class LandryWallClause(unittest.TestCase):
     def test_wall_far_below_failure_is_said_to_differ(self):
         # the paper record's base case: mean mobilisation 0.56 +- 0.004 (s.e.), far below one
