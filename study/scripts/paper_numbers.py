@@ -27,6 +27,8 @@ Macros (all lengths in particle diameters d, stresses in Pa):
                           wall's left out) and packing fraction of the base case's bulk slabs (bulk_structure.py)
   \\WallSlidingFraction, \\FloorSlidingFraction  fraction of side-wall and floor contacts at the Coulomb limit
   \\StrongContactFraction  fraction of particle pairs carrying more than the mean normal force (base case)
+  \\DeepSharedBatchesSentence  whether the deep fill's first batches are the base case's, bit for bit (the same
+                          seeds and batch size): then the two cases are not independent samples
   \\CylinderCaseCount, \\WeightScreenedCount  cylinder cases, and those whose floor carries less than the
                           weight after the last batch
   \\ContrastRole, \\ContrastCaseLabel  the container fig8 sets beside the base case
@@ -176,6 +178,34 @@ def trend_sentence(diameter_clause, friction_clause):
     text = f"{diameter_clause}; {friction_clause}."
     return text[0].upper() + text[1:]
 
+def shared_leading_batches(base_stresses, deep_stresses):
+    """How many leading batches the deep fill shares, bit for bit, with the base case in every repeat: the lists
+    hold each repeat's bottom stresses after each batch, repeat by repeat in the same seed order. The deep fill
+    uses the base case's seeds, so where its batches are as large its first fills are the base case's own (the
+    paper record: nine of sixteen batches; the quick profile's batches differ in size and share none)."""
+    if not base_stresses or len(base_stresses) != len(deep_stresses):
+        return 0
+    shared = min(min(len(a), len(b)) for a, b in zip(base_stresses, deep_stresses))
+    for a, b in zip(base_stresses, deep_stresses):
+        k = 0
+        while k < min(len(a), len(b)) and a[k] == b[k]:
+            k += 1
+        shared = min(shared, k)
+    return shared
+
+
+def deep_shared_sentence(shared, base_batches):
+    """The methods' sentence on whether the deep fill is a sample of its own."""
+    if shared == 0:
+        return "The deep fill's batches are not the base case's, so the two cases are separate fills."
+    if shared >= base_batches:
+        return ("The deep fill uses the base case's seeds and batches: its first batches are, bit for bit, the base "
+                "case's whole fill continued, so the two cases are not independent samples.")
+    first = "first batch is" if shared == 1 else f"first {shared} batches are"
+    return (f"The deep fill uses the base case's seeds: its {first}, bit for bit, the base case's, "
+            "so the two cases are not independent samples.")
+
+
 def main(snakemake):
     P = snakemake.params
     study = json.load(open(snakemake.input.study))
@@ -234,6 +264,15 @@ def main(snakemake):
         return float(np.mean([weight_fraction(r)[-1] for r in runs[name]]))
 
 
+    deep = next((c for c in P.cylinder_cases if c["kind"] == "deep"), None)
+    if deep is not None:
+        base_runs = runs[P.base_case["name"]]
+        shared = shared_leading_batches([list(r["batches"]["bottom_stress_Pa"]) for r in base_runs],
+                                        [list(r["batches"]["bottom_stress_Pa"]) for r in runs[deep["name"]]])
+        macros["DeepSharedBatchesSentence"] = deep_shared_sentence(
+            shared, min(len(r["batches"]["bottom_stress_Pa"]) for r in base_runs))
+    else:
+        macros["DeepSharedBatchesSentence"] = ""
     macros["CylinderCaseCount"] = integer(len(P.cylinder_cases))
     macros["WeightScreenedCount"] = integer(sum(1 for c in P.cylinder_cases if final_fraction(c["name"]) < 1.0))
 

@@ -146,5 +146,27 @@ class SlabMeanAndSd(unittest.TestCase):
         self.assertIn("no slab deeper than D", paper_numbers.slab_mean_and_sd([])[0])
 
 
+class DeepSharedBatches(unittest.TestCase):
+    """Whether the deep fill is a sample of its own: in the paper record its first nine batches are bitwise the
+    base case's (same seeds, same batch size), in the quick record none are (other batch sizes)."""
+    BASE = [[400.7, 789.7, 996.7], [400.4, 770.0, 982.5]]
+
+    def test_batches_equal_in_every_repeat_are_counted(self):
+        deep = [r + [1100.0, 1150.0] for r in self.BASE]
+        self.assertEqual(paper_numbers.shared_leading_batches(self.BASE, deep), 3)
+        self.assertIn("not independent", paper_numbers.deep_shared_sentence(3, 3))
+
+    def test_the_repeat_that_departs_first_decides(self):
+        deep = [self.BASE[0] + [1100.0], [400.4, 771.0, 982.5, 1090.0]]  # second repeat departs at batch 2
+        self.assertEqual(paper_numbers.shared_leading_batches(self.BASE, deep), 1)
+        self.assertIn("its first batch is", paper_numbers.deep_shared_sentence(1, 3))
+        self.assertIn("its first 2 batches are", paper_numbers.deep_shared_sentence(2, 3))
+
+    def test_other_batches_share_none(self):
+        deep = [[300.0, 600.0, 800.0, 900.0], [301.0, 602.0, 790.0, 905.0]]
+        self.assertEqual(paper_numbers.shared_leading_batches(self.BASE, deep), 0)
+        self.assertIn("separate fills", paper_numbers.deep_shared_sentence(0, 3))
+
+
 if __name__ == "__main__":
     unittest.main()
