@@ -200,7 +200,7 @@ def deep_shared_sentence(shared, base_batches):
         return "The deep fill's batches are not the base case's, so the two cases are separate fills."
     if shared >= base_batches:
         return ("The deep fill uses the base case's seeds and batches: its first batches are, bit for bit, the base "
-                "case's whole fill continued, so the two cases are not independent samples.")
+                "case's whole fill, which it continues, so the two cases are not independent samples.")
     first = "first batch is" if shared == 1 else f"first {shared} batches are"
     return (f"The deep fill uses the base case's seeds: its {first}, bit for bit, the base case's, "
             "so the two cases are not independent samples.")
