@@ -570,6 +570,22 @@ json stress_ratio_summary(const json& repeats, const std::string& ratio) {
   return s;
 }
 
+// The case's overshoot verdict (docs/fit.md "Case summary"), judged like every other claim on the repeats' 95 %
+// interval, here of the largest M_app/M_fill of each fill (`max_ratio`, its repeat summary S): "detected" when the
+// interval lies above 1 + overshoot_tolerance, "not detected" when it lies below, "not resolved" when it reaches
+// that line or there is no interval (one repeat, no value). A majority of repeats above the line counted as
+// detected before: the paper record's D8, 1.067 +- 0.038 over four repeats (interval 0.95 to 1.19), was detected.
+std::string overshoot_verdict(const json& max_ratio) {
+  const double line = 1.0 + overshoot_tolerance;
+  const json ci = max_ratio.value("ci95", json());
+  if (max_ratio.value("status", "") != "ok" || !ci.is_array() || ci.size() != 2 || !ci[0].is_number() ||
+      !ci[1].is_number())
+    return "not resolved";
+  if (ci[0].get<double>() > line) return "detected";
+  if (ci[1].get<double>() < line) return "not detected";
+  return "not resolved";
+}
+
 namespace {
 
 // Element-wise repeat summary of equally indexed arrays (batches of one case): {value: [...], std_error: [...],
@@ -633,7 +649,6 @@ json bottom_vs_internal_summary(const json& repeats) {
 }
 
 json analyses_summary(const json& repeats) {
-  const std::size_t n = repeats.size();
   const std::string a = "/analyses";
   json s;
   s["apparent_mass"] = {
@@ -646,8 +661,7 @@ json analyses_summary(const json& repeats) {
       {"overshoot_tolerance", overshoot_tolerance},
       {"fill_mass_kg", per_index_summary(repeats, a + "/apparent_mass/fill_mass_kg")},
       {"apparent_over_fill_mass", per_index_summary(repeats, a + "/apparent_mass/apparent_over_fill_mass")}};
-  s["apparent_mass"]["overshoot"] =
-      majority(s["apparent_mass"]["repeats_with_overshoot"].get<std::size_t>(), n) ? "detected" : "not detected";
+  s["apparent_mass"]["overshoot"] = overshoot_verdict(s["apparent_mass"]["max_apparent_over_fill_mass"]);
   s["saturation_model_free"] = {
       {"final_apparent_over_fill_mass", summary_over_repeats(repeats, a + "/saturation_model_free/final_apparent_over_fill_mass")},
       {"last_third_gain", summary_over_repeats(repeats, a + "/saturation_model_free/last_third_gain")}};

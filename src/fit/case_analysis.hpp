@@ -51,6 +51,10 @@ nlohmann::json stress_source_summary(const nlohmann::json& repeats, const std::s
 // interval of ell excludes 0 and lies in the profile); k_inf alone where every decay is at the slab bound.
 nlohmann::json stress_ratio_summary(const nlohmann::json& repeats, const std::string& ratio);
 
+// The overshoot verdict of a case from the repeat summary S of its largest M_app/M_fill: "detected" when the
+// 95 % interval lies above 1 + overshoot_tolerance, "not detected" when below, else (or one repeat) "not resolved".
+std::string overshoot_verdict(const nlohmann::json& max_apparent_over_fill_mass);
+
 // JSON number, or NaN for null (nlohmann writes NaN as null).
 double number_or_nan(const nlohmann::json& j);
 

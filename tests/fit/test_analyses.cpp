@@ -4,6 +4,7 @@
 // the overshoot, the wall analyses, the slab force balance, the bottom-vs-internal comparison, one-repeat
 // cases, the --min-profile-depth default and the trends' chi^2 scaling. Each estimator is tested on data where
 // it must report the thing and on data where it must not.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "analyses.hpp"
 #include "case_analysis.hpp"
 #include "fit.hpp"
+#include "repeats.hpp"
 #include "synthetic.hpp"
 
 namespace {
@@ -443,6 +445,39 @@ TEST(ProgramAnalyses, OvershootIsDetectedAndQuantified) {
   EXPECT_EQ(am.at("repeats_with_overshoot"), 2);
   EXPECT_NEAR(value(am.at("max_apparent_over_fill_mass")), 1.17, 1e-9);
   EXPECT_EQ(j.at("repeats")[0].at("analyses").at("apparent_mass").at("max_batch"), 2);
+}
+
+// The overshoot verdict is judged on the repeats' 95 % interval of the largest M_app/M_fill, as every other claim:
+// D8-like data of the paper record (mean 1.067 over four repeats, three of them above 1 + tolerance, the interval
+// reaching below 1) is not resolved, where the majority rule of before said detected; an interval wholly above
+// the line is detected, one wholly below is not, one repeat (no interval) is not resolved.
+TEST(OvershootVerdict, IsJudgedOnTheRepeatsInterval) {
+  const std::vector<double> d8_like{0.985, 1.02, 1.105, 1.158};
+  const json d8 = repeat_summary_json(d8_like);
+  ASSERT_GT(d8.at("value").get<double>(), 1.0 + overshoot_tolerance);
+  ASSERT_LT(d8.at("ci95")[0].get<double>(), 1.0);
+  EXPECT_EQ(std::count_if(d8_like.begin(), d8_like.end(), [](double x) { return x > 1.0 + overshoot_tolerance; }), 3);
+  EXPECT_EQ(overshoot_verdict(d8), "not resolved");
+  EXPECT_EQ(overshoot_verdict(repeat_summary_json(std::vector<double>{1.15, 1.17, 1.16, 1.18})), "detected");
+  EXPECT_EQ(overshoot_verdict(repeat_summary_json(std::vector<double>{0.95, 0.96, 0.97})), "not detected");
+  // Above 1 but within the tolerance: not an overshoot.
+  EXPECT_EQ(overshoot_verdict(repeat_summary_json(std::vector<double>{1.001, 1.002, 1.003})), "not detected");
+  EXPECT_EQ(overshoot_verdict(repeat_summary_json(std::vector<double>{1.3})), "not resolved");
+  EXPECT_EQ(overshoot_verdict(json{{"value", nullptr}, {"status", "not resolved"}, {"ci95", nullptr}}), "not resolved");
+}
+
+// Through the program: two repeats that overshoot by 17 % and 3 %, whose interval (t = 12.7) reaches below the
+// line, are not resolved, though both repeats overshoot; the per-repeat count says 2.
+TEST(ProgramAnalyses, OvershootOfScatteredRepeatsIsNotResolved) {
+  RunFileSpec spec;
+  spec.overshoot_batch = 2;
+  std::vector<RunFileSpec> specs = repeats(spec, 2);
+  specs[0].overshoot_ratio = 1.17;
+  specs[1].overshoot_ratio = 1.03;
+  const json j = run_case("overshoot_scattered", specs);
+  const json& am = j.at("summary").at("apparent_mass");
+  EXPECT_EQ(am.at("repeats_with_overshoot"), 2);
+  EXPECT_EQ(am.at("overshoot"), "not resolved");
 }
 
 // The slab force balance closes on a profile whose wall shear is the one the law needs, and opens (by about
