@@ -37,6 +37,13 @@ json solver_json(const SolverReport& r) {
           {"message", r.message}};
 }
 
+// One fit's word on its lambda, and with it on sigma_sat and k (docs/fit.md "Models": usable and determined lambda):
+// "not resolved" where the fit does not give lambda as an estimate; the solver's numbers stay under `estimates`
+// for diagnosis, and the case summary reports them only where every repeat's lambda is usable.
+std::string lambda_status(const StressFit& f) { return f.lambda_usable ? "usable" : "not resolved"; }
+// The deficit that determines lambda is twice the hydrostatic extent's band (fit.hpp min_hydrostatic_deficit).
+static_assert(min_hydrostatic_deficit == 2.0 * hydrostatic_band);
+
 json stress_fit_json(const StressFit& f) {
   json free = json::array({"lambda_m"});
   if (has_hydrostatic_depth(f.model)) free.push_back("hydrostatic_depth_m");
@@ -62,7 +69,10 @@ json stress_fit_json(const StressFit& f) {
             {"extrapolated", f.extrapolated}}},
           {"first_depth_m", f.first_depth_m},
           {"hydrostatic_depth_resolved", f.hydrostatic_depth_resolved},
-          {"lambda_usable", f.lambda_usable}};
+          {"lambda_usable", f.lambda_usable},
+          {"hydrostatic_deficit", f.hydrostatic_deficit},
+          {"lambda_determined", f.lambda_determined},
+          {"lambda_status", lambda_status(f)}};
 }
 
 // An unresolved decay is reported as such: its k_0 and ell are null (they would be a number +- a huge
@@ -728,8 +738,14 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
     in.run = &run;
     in.weight_density_Pa_m = gamma;
     in.min_profile_depth_m = min_depth;
-    in.bottom_fit_lambda_m = number_or_nan(r["fits"]["bottom"]["janssen"]["estimates"]["lambda_m"]["value"]);
-    in.profile_fit_lambda_m = number_or_nan(r["fits"]["profile"]["janssen"]["estimates"]["lambda_m"]["value"]);
+    // The k = D/(4 mu_w lambda) and s_h/lambda of the analyses only from a lambda the fit gives as an estimate
+    // (lambda_usable: determined by the data, off the solver's bounds); otherwise they are null, not a number.
+    auto usable_lambda = [&](const char* source) {
+      const json& f = r["fits"][source]["janssen"];
+      return f.value("lambda_usable", false) ? number_or_nan(f["estimates"]["lambda_m"]["value"]) : not_available;
+    };
+    in.bottom_fit_lambda_m = usable_lambda("bottom");
+    in.profile_fit_lambda_m = usable_lambda("profile");
     in.max_iterations = cs.max_iterations;
     r["analyses"] = repeat_analyses_json(in, &result.unconverged);
     repeats.push_back(r);

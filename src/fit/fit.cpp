@@ -274,6 +274,12 @@ bool better(const Solution& a, const Solution& b) {
   return a.statistics.sum_squared_residuals < b.statistics.sum_squared_residuals;
 }
 
+// 1 - sigma(z)/(gamma z) of the model at depth z (StressFit::hydrostatic_deficit): gamma cancels.
+double hydrostatic_deficit(StressModel model, double z, double l, double lambda) {
+  if (!(z > 0.0)) return not_available;
+  return 1.0 - model_stress(model, z, 1.0, l, lambda) / z;
+}
+
 void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& s) {
   const double gamma = sol.values[i_gamma], l = sol.values[i_depth];
   const bool excess = lambda_is_excess(fit.model);
@@ -303,6 +309,8 @@ void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& 
   fit.janssen_k = {k, k * fit.lambda_m.std_error / lambda};
 
   fit.depth_over_lambda = fit.max_depth_m / lambda;
+  fit.hydrostatic_deficit = hydrostatic_deficit(fit.model, fit.max_depth_m, l, lambda);
+  fit.lambda_determined = fit.hydrostatic_deficit >= min_hydrostatic_deficit;  // false when NaN
   fit.lambda_relative_error = fit.lambda_m.std_error / lambda;
   fit.saturated = fit.depth_over_lambda >= s.saturation.min_depth_over_lambda &&
                   fit.lambda_relative_error <= s.saturation.max_lambda_relative_error;  // false when NaN
@@ -367,7 +375,7 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   // the hydrostatic line to its plateau within a slab, and lambda = l is still measured.
   const bool on_lower_bound = !lambda_is_excess(model) && sol.values[i_lambda] <= lambda_low * (1 + 1e-6);
   fit.lambda_usable = sol.report.converged && sol.report.covariance_ok && !on_lower_bound &&
-                      fit.lambda_m.value < 1e3 * z_max;  // false when NaN
+                      fit.lambda_m.value < 1e3 * z_max && fit.lambda_determined;  // false when NaN
   return fit;
 }
 

@@ -99,7 +99,23 @@ struct StressFit {
   // the flat valley ends (at or near lambda's upper bound 1e4 z_max), and lambda, sigma_sat and k are the
   // bound's values, not estimates. Whether lambda is resolved is judged over the repeats (docs/fit.md).
   bool lambda_usable = false;
+  // How far the fitted curve falls below the hydrostatic line gamma z within the data: 1 - sigma(z_max) /
+  // (gamma z_max) at the deepest depth z_max (every model is concave through 0, so this is the largest deficit
+  // over the data). lambda is determined by the data only where it is at least min_hydrostatic_deficit
+  // (lambda_determined; lambda_usable requires it): the data fix gamma (the initial slope), and lambda only
+  // through this deficit (docs/fit.md "Models", determined lambda).
+  double hydrostatic_deficit = not_available;
+  bool lambda_determined = false;
 };
+
+// The least deficit below the hydrostatic line at which a fit's lambda counts as determined (StressFit).
+// lambda is read from the deficit delta: for Janssen delta = 1 - (1 - e^{-x})/x ~ x/2 with x = z_max/lambda, so
+// lambda ~ z_max/(2 delta), and an error b in the stresses relative to gamma z moves lambda by the fraction
+// ~ b/delta. b = 5 %, the band of the hydrostatic extent (analyses.hpp hydrostatic_band: the top slabs' stresses
+// scatter by a few per cent, and gamma = rho_p phi g comes from a measured phi). 2 b: an error b then moves
+// lambda by at most half. For Janssen's law: z_max/lambda >= 0.215. A frictionless packing's bottom fit
+// (lambda 1.25 m, sigma_sat ten times the deepest stress: z_max/lambda ~ 0.1, delta ~ 5 %) reported "ok".
+inline constexpr double min_hydrostatic_deficit = 0.10;
 
 inline constexpr double extrapolation_margin = 0.2;
 

@@ -447,6 +447,70 @@ TEST(ProgramAnalyses, OvershootIsDetectedAndQuantified) {
   EXPECT_EQ(j.at("repeats")[0].at("analyses").at("apparent_mass").at("max_batch"), 2);
 }
 
+// A Janssen length far beyond the data is not determined by them (docs/fit.md "Models", determined lambda): the data fix
+// gamma (the initial slope) and lambda only through the deficit below gamma z. A curve with z_max = lambda/8 lies
+// within 6 % of the hydrostatic line (delta = 1 - (1 - e^{-x})/x at x = 1/8), below the 10 % bound: with 2 Pa
+// of noise on 3700 Pa its own fit gives lambda to a per cent, and the rule of before (lambda < 1e3 z_max) called it
+// usable, as a frictionless packing's lambda of 1.25 m with sigma_sat ten times the data. A curve to x = 0.3
+// (delta = 14 %) and a saturating one (x = 3) are determined.
+TEST(LambdaDetermined, ANearlyHydrostaticCurveIsNotResolvedASaturatingOneIs) {
+  synthetic::Rng rng(5);
+  const double gamma = 0.6 * 2500 * 9.81, z_max = 0.25;
+  StressFitSettings settings;
+  settings.fixed_weight_density_Pa_m = gamma;
+  settings.diameter_m = 0.04;
+  settings.wall_friction = 0.3;
+  auto fit_at = [&](double x) {
+    const double lambda = z_max / x;
+    const Curve c = synthetic::curve(synthetic::depths(20, z_max),
+                                     [&](double z) { return synthetic::janssen(z, gamma, lambda); }, 2.0, rng);
+    return fit_stress_model(c, StressModel::Janssen, settings);
+  };
+  auto janssen_deficit = [](double x) { return 1.0 - (1.0 - std::exp(-x)) / x; };
+  const StressFit flat = fit_at(0.125);
+  EXPECT_NEAR(flat.hydrostatic_deficit, janssen_deficit(0.125), 0.005);
+  EXPECT_LT(flat.lambda_m.value, 1e3 * z_max);                    // inside the old bound: "usable" before
+  EXPECT_LT(flat.lambda_m.std_error, 0.1 * flat.lambda_m.value);  // and its own error small
+  EXPECT_FALSE(flat.lambda_determined);
+  EXPECT_FALSE(flat.lambda_usable);
+  for (double x : {0.3, 3.0}) {
+    const StressFit f = fit_at(x);
+    EXPECT_NEAR(f.hydrostatic_deficit, janssen_deficit(x), 0.01) << x;
+    EXPECT_TRUE(f.lambda_determined) << x;
+    EXPECT_TRUE(f.lambda_usable) << x;
+  }
+  // The bound in z_max/lambda for Janssen's law: delta(0.2146) = 10 %.
+  EXPECT_NEAR(janssen_deficit(0.2146), min_hydrostatic_deficit, 1e-4);
+}
+
+// Through the program: repeats of a silo with lambda = 8 z_max (wall friction 0.01) report sigma_sat, lambda and k
+// as not resolved, each repeat's fit says so (lambda_status), and the analyses' k from the bottom fit is no number;
+// the default silo, filled to 3.75 lambda, reports them.
+TEST(ProgramAnalyses, ALambdaFarBeyondTheDataIsNotResolved) {
+  RunFileSpec spec;
+  spec.silo.wall_friction = 0.01;
+  spec.silo.janssen_k = 0.5;  // lambda = 2 m
+  spec.max_fill_m = spec.silo.lambda() / 8.0;
+  const json j = run_case("nearlyhydrostatic", repeats(spec, 3));
+  const json& bottom = j.at("summary").at("bottom").at("janssen");
+  for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
+    EXPECT_EQ(bottom.at(q).at("status"), "not resolved") << q;
+    EXPECT_TRUE(bottom.at(q).at("value").is_null()) << q;
+  }
+  EXPECT_EQ(bottom.at("repeats_lambda_usable"), 0);
+  const json& fit = j.at("repeats")[0].at("fits").at("bottom").at("janssen");
+  EXPECT_EQ(fit.at("lambda_status"), "not resolved");
+  EXPECT_FALSE(fit.at("lambda_determined").get<bool>());
+  EXPECT_LT(fit.at("hydrostatic_deficit").get<double>(), min_hydrostatic_deficit);
+  EXPECT_TRUE(j.at("summary").at("stress_ratios").at("k_from_bottom_fit").at("value").is_null());
+
+  const json deep = run_case("saturating", repeats(RunFileSpec{}, 3));
+  const json& b = deep.at("summary").at("bottom").at("janssen");
+  EXPECT_EQ(b.at("saturation_stress_Pa").at("status"), "ok");
+  EXPECT_EQ(b.at("lambda_m").at("status"), "ok");
+  EXPECT_EQ(deep.at("repeats")[0].at("fits").at("bottom").at("janssen").at("lambda_status"), "usable");
+}
+
 // The overshoot verdict is judged on the repeats' 95 % interval of the largest M_app/M_fill, as every other claim:
 // D8-like data of the paper record (mean 1.067 over four repeats, three of them above 1 + tolerance, the interval
 // reaching below 1) is not resolved, where the majority rule of before said detected; an interval wholly above
