@@ -537,7 +537,10 @@ std::string saturation_table(const std::vector<CaseRow>& rows) {
       << latex::significant(r.wall_friction, 3) << " & " << latex::significant(r.packing_fraction, 3) << " & " << r.repeats;
     for (const char* source : sources) {
       const Field f = r.summary.at(source).at("janssen");
-      t << " & " << cell(f.at("saturation_stress_Pa")) << (f.at("extrapolated").flag() ? "$^\\dagger$" : "") << " & "
+      // The dagger marks a value: a sigma_sat not resolved (n.r.) is no extrapolation of anything.
+      const bool has_value = !f.at("saturation_stress_Pa").member_or_null("value").raw().is_null();
+      t << " & " << cell(f.at("saturation_stress_Pa")) << (has_value && f.at("extrapolated").flag() ? "$^\\dagger$" : "")
+        << " & "
         << cell(f.at("lambda_m"), 1.0 / r.particle_diameter_m) << " & " << cell(f.at("janssen_k"));
     }
     t << " \\\\\n";
@@ -594,13 +597,28 @@ std::string stress_ratio_table(const std::vector<CaseRow>& rows) {
   return t.str();
 }
 
+// The 95 % interval of a trend's intercept in the table's units, c0 +- quantile_95 se ("$[230, 290]$"), for the
+// relations Janssen's law with a constant k makes proportional (sigma_sat and lambda: through the origin); "--"
+// for k (its Janssen line is flat, not through the origin) and where the intercept has no error.
+std::string intercept_interval_cell(const Trend& tr) {
+  if (std::string(relation_named(tr.relation).quantity) == "janssen_k") return "--";
+  const json& c = tr.result.at("intercept");
+  const double f = display_scale(tr).intercept;
+  const double v = number_or_nan(c.at("value")) * f, e = number_or_nan(c.at("std_error")) * f,
+               q = number_or_nan(c.value("quantile_95", json()));
+  if (!std::isfinite(v) || !std::isfinite(e) || !std::isfinite(q)) return "--";
+  return "$[" + latex::significant(v - q * e, 3) + ", " + latex::significant(v + q * e, 3) + "]$";
+}
+
 std::string trend_table(const std::vector<Trend>& trends) {
   std::ostringstream t;
   t << "% Weighted linear fits y = c0 + c1 x across cases (janssen-fit study, gsl_fit_wlinear, weights 1/se^2 with\n"
     << "% se the repeat-level error of each case; covariance scaled by max(1, chi2/nu)). SI units: sigma_sat in Pa,\n"
     << "% lambda in m, D in m in study.json; here in particle diameters: x = D/d, lambda/d.\n"
-    << "\\begin{tabular}{lllrrrr}\n\\hline\n"
-    << "data & relation & group & $c_0$ & $c_1$ & $\\chi^2/\\nu$ & points \\\\\n\\hline\n";
+    << "% c0 (95 %): the intercept's 95 % interval, c0 +- quantile_95 se, for sigma_sat and lambda, which Janssen's law\n"
+    << "% with a constant k puts through the origin (claims.py rule_proportional); -- for k, whose Janssen slope is 0.\n"
+    << "\\begin{tabular}{lllrrrrr}\n\\hline\n"
+    << "data & relation & group & $c_0$ & $c_0$ (95\\,\\%) & $c_1$ & $\\chi^2/\\nu$ & points \\\\\n\\hline\n";
   for (const Trend& tr : trends) {
     const Relation& rel = relation_named(tr.relation);
     const std::string y = std::string(rel.quantity) == "saturation_stress_Pa" ? "\\sigma_\\mathrm{sat}"
@@ -613,7 +631,7 @@ std::string trend_table(const std::vector<Trend>& trends) {
     const Estimate c1{number_or_nan(tr.result["slope"]["value"]) * scale.slope,
                       number_or_nan(tr.result["slope"]["std_error"]) * scale.slope};
     t << tr.source << " & $" << y << "(" << x << ")$ & " << (rel.against_diameter ? "$\\mu_w = " : "$D/d = ")
-      << tr.group_label << "$ & " << pm(c0) << " & " << pm(c1) << " & "
+      << tr.group_label << "$ & " << pm(c0) << " & " << intercept_interval_cell(tr) << " & " << pm(c1) << " & "
       << reduced_chi2_text(tr.result) << " & " << tr.result["n_points"].get<std::size_t>()
       << " \\\\\n";
   }

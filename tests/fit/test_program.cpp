@@ -478,6 +478,25 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
   EXPECT_GT(names.size(), 100u);
   for (const char* table : {"table-saturation.tex", "table-modified.tex", "table-stress-ratio.tex", "table-trends.tex"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/study/" + table)) << table;
+  // The trends table gives the intercept's 95 % interval (c0 +- quantile_95 se) for sigma_sat and lambda, which a
+  // constant k puts through the origin (claims.py rule_proportional), and none for k.
+  std::ifstream trends_in(dir + "/study/table-trends.tex");
+  std::stringstream trends;
+  trends << trends_in.rdbuf();
+  const std::string table = trends.str();
+  EXPECT_NE(table.find("$c_0$ (95\\,\\%)"), std::string::npos) << table;
+  std::size_t intervals = 0, dashes = 0;
+  std::istringstream lines(table);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("bottom &", 0) != 0 && line.rfind("profile &", 0) != 0) continue;
+    const bool k_row = line.find("$k(") != std::string::npos;
+    const bool has_interval = std::regex_search(line, std::regex(R"(\$\[[^\]]+, [^\]]+\]\$)"));
+    EXPECT_EQ(has_interval, !k_row) << line;
+    intervals += has_interval ? 1 : 0;
+    dashes += k_row ? 1 : 0;
+  }
+  EXPECT_GT(intervals, 0u);
+  EXPECT_GT(dashes, 0u);
 }
 
 // --trend-exclude leaves a case out of the trends but keeps it in the tables and macros; an unknown name is
