@@ -53,6 +53,9 @@ RULES = {
     "trend": (r"sign of the slope outside its 95\,\% interval and at $\ge 2$ s.e. (covariance scaled by "
               r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$; unscaled, $t$ with the repeats' degrees of freedom); "
               r"inside: not resolved"),
+    "proportional": (r"intercept $c_0$ of the same line (Table~\ref{tab:trends}): its 95\,\% interval (as the "
+                     r"slope's) contains 0: holds; excludes 0: does not hold; no line or error, or an interval as wide "
+                     r"as the smallest case's value: not resolved"),
     "forces": (r"base case, depth bands wholly below its hydrostatic depth (upper 95\,\% bound): the largest "
                r"minus the smallest band's fraction of contacts below the mean force, paired by repeat; its 95\,\% "
                r"interval below 0.05 holds, above does not hold; else, or $<2$ bands or repeats, not resolved"),
@@ -184,6 +187,77 @@ def rule_trend(fit, expected_sign):
     if z < -threshold:
         return FAILS, {"z": z, "threshold": threshold}
     return UNRESOLVED, {"z": z, "threshold": threshold}
+
+
+def rule_proportional(fit, smallest=math.nan):
+    """Is the trend's quantity proportional to its x, a line through the origin? Janssen's law with a constant k
+    (docs/physics.md §5.1) gives sigma_sat = gamma D/(4 mu_w k) and lambda = D/(4 mu_w k): no intercept, against D
+    and against 1/mu_w. fit: a janssen-fit trend fit (intercept {value, std_error, quantile_95}). The intercept's
+    95 % interval is c0 +- q se with q = max(TREND_SIGNIFICANCE, quantile_95), as the slope's in rule_trend. Holds
+    when it contains 0, does not hold when it excludes 0; not resolved without a line (one case) or without an
+    error of the intercept, and not resolved when an interval containing 0 is as wide as `smallest`, the smallest
+    of the line's case values (same units): it then admits a line whose intercept is the whole of that case's
+    value as well as one through the origin (the ci profile's two cases: c0 = 0 +- 5840 Pa beside stresses of
+    about a thousand). (Only the slope's sign was judged: the paper record's sigma_sat(D) and lambda(D) lines
+    have intercepts of 260 +- 20 Pa and 10.4 +- 0.8 d, and their claims held.)"""
+    details = {"value": math.nan, "std_error": math.nan, "low": math.nan, "high": math.nan}
+    if fit is None or "intercept" not in fit:
+        return UNRESOLVED, details
+    c0, se = _number(fit["intercept"].get("value")), _number(fit["intercept"].get("std_error"))
+    details.update(value=c0, std_error=se)
+    if not (se > 0) or not math.isfinite(c0) or not math.isfinite(se):
+        return UNRESOLVED, details
+    quantile = _number(fit["intercept"].get("quantile_95"))
+    q = max(TREND_SIGNIFICANCE, quantile) if math.isfinite(quantile) else TREND_SIGNIFICANCE
+    details.update(low=c0 - q * se, high=c0 + q * se, quantile=q)
+    if not details["low"] <= 0.0 <= details["high"]:
+        return FAILS, details
+    if math.isfinite(smallest) and q * se >= abs(smallest):
+        return UNRESOLVED, details
+    return HOLDS, details
+
+
+def _listed(items):
+    """'a', 'a and of b', 'a, of b and of c': the lines a sentence names after "the line(s) of"."""
+    items = list(items)
+    return items[0] if len(items) == 1 else ", of ".join(items[:-1]) + " and of " + items[-1]
+
+
+def proportional_sentence(results):
+    r"""The text's sentence on whether the bottom data's trend lines pass through the origin, as Eq. (4) with a
+    constant k has them (rule_proportional). `results`: (what, verdict, intercept text) per relation, in the
+    order sigma_sat(D), sigma_sat(1/mu), lambda(D), lambda(1/mu); `what` names the line ("$\sigma_\mathrm{sat}$
+    against $D$"), the intercept text is "c0 = ... (95 % interval ...)" in the table's units. A line y = c0 + c1 x
+    gives k_eff = D/(4 mu_w lambda) (or gamma D/(4 mu_w sigma_sat)) proportional to x/(c0 + c1 x), which grows with
+    x where c0 > 0 and falls where c0 < 0 (c1 > 0): a nonzero intercept is a k that changes along the line."""
+    text = (r"Equation~\eqref{eq:janssen} with a constant $k$ also puts these lines through the origin: "
+            r"$\sigma_\mathrm{sat}$ and $\lambda$ proportional to $D$ and to $1/\mu_w$.")
+    failed = [(w, c, sign) for w, v, c, sign in results if v == FAILS]
+    held = [(w, c) for w, v, c, _ in results if v == HOLDS]
+    unresolved = [w for w, v, _, _ in results if v == UNRESOLVED]
+    if failed:
+        text += ((" The bottom data's line of " if len(failed) == 1 else " The bottom data's lines of ") +
+                 _listed([f"{w} ({c})" for w, c, _ in failed]) +
+                 (" does" if len(failed) == 1 else " do") + r" not pass through it (Table~\ref{tab:claims}): ")
+        signs = {sign for _, _, sign in failed}
+        if signs == {+1}:
+            text += (r"a positive intercept makes the effective $k=D/(4\mu_w\lambda)$ grow along the line, with $D$ "
+                     r"or with $1/\mu_w$, so these cases do not share one $k$, whatever the sign of the slope.")
+        elif signs == {-1}:
+            text += (r"a negative intercept makes the effective $k=D/(4\mu_w\lambda)$ fall along the line, with $D$ "
+                     r"or with $1/\mu_w$, so these cases do not share one $k$, whatever the sign of the slope.")
+        else:
+            text += (r"a nonzero intercept makes the effective $k=D/(4\mu_w\lambda)$ change along the line (grow "
+                     r"where it is positive, fall where negative), so these cases do not share one $k$.")
+    if held:
+        text += ((" The line of " if len(held) == 1 else " The lines of ") + _listed([f"{w} ({c})" for w, c in held])
+                 + (" passes through the origin within its" if len(held) == 1 else
+                    " pass through the origin within their") + r" 95\,\% interval" + ("." if len(held) == 1 else "s."))
+    if unresolved:
+        text += (" Whether " + ("the line of " if len(unresolved) == 1 else "the lines of ") + _listed(unresolved)
+                 + (" passes" if len(unresolved) == 1 else " pass") + " through the origin is not resolved (no line, "
+                 "no error of the intercept, or an interval as wide as the data).")
+    return text
 
 
 def not_fitted_text(study, relation):
@@ -351,12 +425,15 @@ def periodic_sentences(verdict):
                            r"of the cylinders are not validated by it.")}
 
 
-def agreement_conclusion(verdict, overshoot_cases):
+def agreement_conclusion(verdict, overshoot_cases, unresolved_overshoot_cases=0):
     r"""The Conclusions' sentence on whether the bottom stress predicts the inside, by the agreement verdict
     (rule_agreement) and the number of cylinder cases whose apparent mass overshoots the filling mass (the
     sentence before it, \OvershootSentence, gives that count). It said, whatever the verdict, that the
     overshoot "limits how well a bottom measurement predicts the inside": an agreement that holds contradicts
-    that, and without an overshoot it has no cause to name."""
+    that, and without an overshoot it has no cause to name. `overshoot_cases` counts the cases whose overshoot
+    is detected (janssen-fit: the 95 % interval of the largest M_app/M_fill above 1 + tolerance),
+    `unresolved_overshoot_cases` those whose interval reaches that line: an overshoot not resolved is named as
+    not resolved, never as a cause."""
     diff = r"(median difference at matched depth \BottomInternalMedianDiff\,\%)"
     rule = r"by the rule of Table~\ref{tab:claims}"
     if verdict == HOLDS:
@@ -368,8 +445,18 @@ def agreement_conclusion(verdict, overshoot_cases):
                 f"not predict the inside within the repeats' scatter" +
                 ("; where the floor force overshoots the weight, the bottom stress of a column depends on how it was "
                  r"built, as \citet{vanel1999} and \citet{ovarlez2003} found in experiments." if overshoot_cases
-                 else "."))
+                 else "; an overshoot of the floor force above the weight during filling, which would make the "
+                      "bottom stress depend on how the column was built, is detected in no case and not resolved in "
+                      "some." if unresolved_overshoot_cases else "."))
     return f"Whether bottom and internal stress agree at matched depth is not resolved {rule} {diff}."
+
+
+def overshoot_cases(over):
+    """The cases whose overshoot janssen-fit's case summary calls "detected" (the 95 % interval of the largest
+    M_app/M_fill above 1 + tolerance) and those it calls "not resolved" (the interval reaches the line, or one
+    repeat): over is (case, summary/apparent_mass) per cylinder case."""
+    return ([c for c, a in over if a.get("overshoot") == "detected"],
+            [c for c, a in over if a.get("overshoot") == "not resolved"])
 
 
 def _disjoint(a, b):
@@ -556,6 +643,41 @@ def main(snakemake):
                     f"{slope_unit(relation)} (bottom data, {fit['n_points']} cases)")
         add(findings, key, claim, measured, verdict, RULES["trend"])
 
+    # Proportionality: Janssen's law with a constant k puts sigma_sat and lambda through the origin.
+    proportional = []
+    for key, relation, claim, what in (
+            ("proportional_sat_diameter", "saturation_stress_vs_diameter",
+             "The saturation stress is proportional to the diameter (through the origin, Eq.~\\eqref{eq:janssen})",
+             "$\\sigma_\\mathrm{sat}$ against $D$"),
+            ("proportional_sat_friction", "saturation_stress_vs_inverse_wall_friction",
+             "The saturation stress is proportional to $1/\\mu$ (through the origin)", "$\\sigma_\\mathrm{sat}$ against $1/\\mu$"),
+            ("proportional_lambda_diameter", "lambda_vs_diameter",
+             "The Janssen length is proportional to the diameter (through the origin)", "$\\lambda$ against $D$"),
+            ("proportional_lambda_friction", "lambda_vs_inverse_wall_friction",
+             "The Janssen length is proportional to $1/\\mu$ (through the origin)", "$\\lambda$ against $1/\\mu$")):
+        fit = trend(relation)
+        quantity = "lambda_m" if relation.startswith("lambda") else "saturation_stress_Pa"
+        values = [abs(_number(summary[c]["bottom"]["janssen"][quantity].get("value")))
+                  for c in (fit or {}).get("cases", []) if c in summary]
+        verdict, d = rule_proportional(fit, min(values) if values else math.nan)
+        name = "".join(w.capitalize() for w in key.split("_"))
+        scale = 1.0 / d_particle if relation.startswith("lambda") else 1.0
+        unit = "$d$" if relation.startswith("lambda") else "Pa"
+        if math.isfinite(d["low"]):
+            c0 = f"$c_0={{}}${plus_minus(d['value'] * scale, d['std_error'] * scale)}~{unit}"
+            band = (f"95\\,\\% interval $[{significant(d['low'] * scale, 3)}, "
+                    f"{significant(d['high'] * scale, 3)}]$~{unit}")
+            macros[f"{name}Intercept"] = f"{c0}, {band}"
+            measured = f"{c0}, {band} (bottom data, {fit['n_points']} cases)"
+        else:
+            macros[f"{name}Intercept"] = "not resolved"
+            measured = (not_fitted_text(study, relation) if fit is None else
+                        "intercept without an error: not resolved")
+        add(findings, key, claim, measured, verdict, RULES["proportional"])
+        proportional.append((what, verdict, macros[f"{name}Intercept"],
+                             1 if _number(d["value"]) > 0 else -1))
+    macros["ProportionalSentence"] = proportional_sentence(proportional)
+
     # Contact forces: the distribution is the same at every depth beyond the hydrostatic region.
     repeats = []
     for path in snakemake.input.base_profiles:
@@ -617,9 +739,11 @@ def main(snakemake):
 
     # Reported, not judged: the apparent-mass overshoot above the filling mass.
     over = [(c, summary[c]["apparent_mass"]) for c in cylinders]
-    detected = [c for c, a in over if a["overshoot"] == "detected"]
+    detected, unresolved_overshoot = overshoot_cases(over)
     worst = max(over, key=lambda ca: _number(ca[1]["max_apparent_over_fill_mass"]["value"]))
     macros["OvershootCases"] = str(len(detected))
+    macros["OvershootUnresolvedCases"] = str(len(unresolved_overshoot))
+    macros["OvershootLine"] = significant(1.0 + float(over[0][1].get("overshoot_tolerance", 0.01)), 3) if over else "n/a"
     macros["OvershootMaxRatio"] = fmt(worst[1]["max_apparent_over_fill_mass"])
     macros["OvershootMaxCase"] = "\\texttt{" + worst[0].replace("_", "\\_") + "}"
 
@@ -664,7 +788,8 @@ def main(snakemake):
     aliases["BaseKWallDecaySentence"] = decay_sentence(base["stress_ratio"]["k_wall"], base["n_repeats"], "in the base case")
     for where, sentence in periodic_sentences(verdicts["periodic"]["verdict"]).items():
         aliases[f"Periodic{where.capitalize()}Sentence"] = sentence
-    aliases["AgreementConclusionSentence"] = agreement_conclusion(verdicts["agreement"]["verdict"], len(detected))
+    aliases["AgreementConclusionSentence"] = agreement_conclusion(verdicts["agreement"]["verdict"], len(detected),
+                                                                  len(unresolved_overshoot))
     k3 = base["stress_ratios"]
     aliases["ThreeKConclusionSentence"] = three_k_sentence(k3["k_from_bottom_fit"], k3["k_wall_measured"],
                                                            k3["k_from_wall_shear"])
@@ -678,8 +803,12 @@ def main(snakemake):
         col = "".join(f">{{\\raggedright\\arraybackslash}}p{{{w}\\textwidth}}" for w in (0.24, 0.30, 0.10, 0.25))
         out = (f"\\begin{{tabular}}{{{col}}}\n\\hline\n"
                "claim & this reproduction & verdict & rule \\\\\n\\hline\n")
+        previous = None
         for claim, measured, verdict, rule in rows:
-            out += f"{claim} & {measured} & \\textbf{{{verdict}}} & {rule} \\\\\n"
+            # A rule already printed in the row above is not printed again: with the four proportionality rows
+            # the findings ran past the foot of the page.
+            out += f"{claim} & {measured} & \\textbf{{{verdict}}} & {'as above' if rule == previous else rule} \\\\\n"
+            previous = rule
         return out + "\\hline\n\\end{tabular}"
 
     with open(snakemake.output.tex, "w") as f:

@@ -79,18 +79,29 @@ def repeat_text(summary, digits=3):
     return plus_minus(value, summary.get("std_error"))
 
 
-def overshoot_sentence(detected, cases, worst_label, worst):
+def overshoot_sentence(detected, cases, worst_label, worst, unresolved=()):
     """The abstract's and conclusions' sentence on the overshoot, from janssen-fit's repeat-level apparent-mass
-    analysis: `detected` the cases where most repeats overshoot, `cases` all cylinder cases, `worst` the largest
-    M_app/M_fill summary (mean over the repeats of each repeat's largest ratio) and `worst_label` its case."""
+    analysis: `detected` the cases whose overshoot is detected (the 95 % interval of the largest M_app/M_fill above
+    1 + tolerance), `unresolved` those where it is not resolved (the interval reaches the line, or one repeat),
+    `cases` all cylinder cases, `worst` the largest M_app/M_fill summary (mean over the repeats of each repeat's
+    largest ratio) and `worst_label` its case. A majority of repeats above the line was called detected before:
+    the paper record's D8 (1.067 +- 0.038, interval reaching below 1) made "an overshoot in 1 of 9 cases"."""
     text = repeat_text(worst)
     one = (worst.get("n") or 0) < 2
+    how = "its one repeat's largest ratio" if one else "mean over the repeats of each repeat's largest ratio"
+    open_ = (f"; in {integer(len(unresolved))} more the repeats do not resolve whether it did (the 95\\,\\% "
+             f"interval of the largest ratio reaches the weight's line)" if unresolved else "")
     if detected:
-        how = "its one repeat's largest ratio" if one else "mean over the repeats of each repeat's largest ratio"
         return (f"During filling the floor carried more than the weight (an overshoot) in {integer(len(detected))} of "
-                f"{integer(len(cases))} cylinder cases, up to {text} times it ({worst_label}, {how}).")
-    return (f"No case showed an overshoot of the floor force above the weight in "
-            f"{'its one repeat' if one else 'most of its repeats'} (largest ratio {text}, {worst_label}).")
+                f"{integer(len(cases))} cylinder cases{open_} (largest ratio {text}, {worst_label}, {how}).")
+    if unresolved:
+        return (f"No case's overshoot of the floor force above the weight is detected: in {integer(len(unresolved))} "
+                f"of {integer(len(cases))} cylinder cases the repeats do not resolve whether the floor carried more "
+                f"than the weight (the 95\\,\\% interval of the largest ratio reaches the line; largest ratio "
+                f"{text}, {worst_label}, {how}), in the others it did not.")
+    below = "in its one repeat" if one else "the 95\\,\\% interval of each case lies below the line"
+    return (f"No case showed an overshoot of the floor force above the weight ({below}; largest ratio {text}, "
+            f"{worst_label}).")
 
 
 TREND_CLAUSES = {  # relation -> (what the slope is against, its unit in the paper)
@@ -142,10 +153,11 @@ def k_trend_sentence(diameter_fit, friction_fit, particle_diameter_m):
                            f"{plus_minus(value, error)}~{unit})")
     text = "The bottom fit's $k$, a constant in Eq.~\\eqref{eq:janssen}, " + " and ".join(clauses)
     if changes:
-        # Only the sign of a sigma_sat slope is judged (Table 5); its size, D/(4 mu_w k) or gamma/(4 mu_w k), assumes
-        # the constant k that these slopes deny.
+        # The sign of a sigma_sat slope is judged (Table 5), and apart from it its intercept (rule_proportional,
+        # claims.py); the slope's size, D/(4 mu_w k) or gamma/(4 mu_w k), assumes the constant k these slopes deny.
         text += (f": the trend of $\\sigma_\\mathrm{{sat}}$ against {' and against '.join(changes)} is not that of a "
-                 f"constant $k$, and the claims judge only its sign (Table~\\ref{{tab:trends}})")
+                 f"constant $k$: the claims judge its sign, and apart from it whether the line passes through the origin "
+                 f"(Tables~\\ref{{tab:trends}} and~\\ref{{tab:claims}})")
     return text + "."
 
 
@@ -240,16 +252,19 @@ def main(snakemake):
     # janssen-fit's repeat-level apparent-mass analysis is in study.json (summary/apparent_mass: the overshoot
     # detected in a majority of repeats, the per-repeat largest M_app/M_fill averaged), its verdict and numbers
     # decide; otherwise the largest single-batch ratio above.
-    detected, repeat_level = [], []
+    detected, unresolved, repeat_level = [], [], []
     for c in P.cylinder_cases:
         am = by_case.get(c["name"], {}).get("summary", {}).get("apparent_mass")
         if am and isinstance(am.get("max_apparent_over_fill_mass"), dict):
             repeat_level.append((c["name"], am["max_apparent_over_fill_mass"]))
             if am.get("overshoot") == "detected":
                 detected.append(c["name"])
+            elif am.get("overshoot") == "not resolved":
+                unresolved.append(c["name"])
     if repeat_level:
         worst_name, worst = max(repeat_level, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
-        macros["OvershootSentence"] = overshoot_sentence(detected, P.cylinder_cases, label[worst_name], worst)
+        macros["OvershootSentence"] = overshoot_sentence(detected, P.cylinder_cases, label[worst_name], worst,
+                                                         unresolved)
     elif best[1] is None:
         macros["OvershootSentence"] = "No cylinder case was run."
     elif best[0] > 1.0:

@@ -222,6 +222,103 @@ class Trend(unittest.TestCase):
         self.assertEqual(claims.rule_trend(normal, +1)[0], UNRESOLVED)
 
 
+def weighted_line(x, y, se, repeats=4):
+    """A trend fit as janssen-fit writes it (docs/fit.md "Trends"): the weighted straight line y = c0 + c1 x with
+    weights 1/se^2 and the weights' covariance (the errors are right here, so it is not scaled), and quantile_95
+    Student's t with the Welch-Satterthwaite degrees of freedom of each coefficient (equal repeats per case)."""
+    from scipy import stats
+    w = [1 / e ** 2 for e in se]
+    s, sx = sum(w), sum(wi * xi for wi, xi in zip(w, x))
+    xbar = sx / s
+    sxx = sum(wi * (xi - xbar) ** 2 for wi, xi in zip(w, x))
+    a_slope = [wi * (xi - xbar) / sxx for wi, xi in zip(w, x)]
+    a_int = [wi / s - xbar * a for wi, a in zip(w, a_slope)]
+
+    def coefficient(a):
+        value = sum(ai * yi for ai, yi in zip(a, y))
+        v = [ai ** 2 * e ** 2 for ai, e in zip(a, se)]
+        nu = sum(v) ** 2 / sum(vi ** 2 / (repeats - 1) for vi in v)
+        return {"value": value, "std_error": math.sqrt(sum(v)), "quantile_95": float(stats.t.ppf(0.975, nu))}
+
+    return {"intercept": coefficient(a_int), "slope": coefficient(a_slope), "n_points": len(x)}
+
+
+class Proportional(unittest.TestCase):
+    """Janssen's law with a constant k: sigma_sat and lambda proportional to D and to 1/mu_w, lines through the
+    origin. The rule tests the intercept's 95 % interval."""
+    X = [0.016, 0.024, 0.032, 0.040, 0.048]  # D (m), the paper's diameter series at d = 2 mm
+    SE = [15.0, 18.0, 20.0, 25.0, 30.0]      # repeat-level standard errors (Pa)
+
+    def test_proportional_data_holds(self):
+        # sigma_sat = 30000 D exactly (Pa, D in m), and scattered by +-1 s.e. around it: the line passes through 0.
+        for wiggle in ((0, 0, 0, 0, 0), (1, -1, 1, -1, 1), (-1, 1, -1, 1, -1)):
+            y = [3.0e4 * x + w * e for x, e, w in zip(self.X, self.SE, wiggle)]
+            verdict, d = claims.rule_proportional(weighted_line(self.X, y, self.SE), min(y))
+            self.assertEqual(verdict, HOLDS, d)
+            self.assertLess(d["low"], 0.0)
+            self.assertGreater(d["high"], 0.0)
+
+    def test_offset_data_fails(self):
+        # The paper record's kind: an intercept of 260 Pa, with errors of 15-30 Pa; the slope is positive, so the
+        # trend's sign rule holds, and proportionality does not.
+        y = [260.0 + 2.0e4 * x for x in self.X]
+        fit = weighted_line(self.X, y, self.SE)
+        self.assertEqual(claims.rule_trend(fit, +1)[0], HOLDS)
+        verdict, d = claims.rule_proportional(fit)
+        self.assertEqual(verdict, FAILS)
+        self.assertAlmostEqual(d["value"], 260.0, places=6)
+        self.assertGreater(d["low"], 0.0)
+        # a negative offset fails as well
+        self.assertEqual(claims.rule_proportional(weighted_line(self.X, [-260.0 + 4.0e4 * x for x in self.X],
+                                                                self.SE))[0], FAILS)
+
+    def test_one_point_or_no_error_is_not_resolved(self):
+        self.assertEqual(claims.rule_proportional(None)[0], UNRESOLVED)  # one case: no line (trends_not_fitted)
+        self.assertEqual(claims.rule_proportional({"n_points": 1})[0], UNRESOLVED)
+        no_error = {"intercept": {"value": 260.0, "std_error": None, "quantile_95": None}, "n_points": 2}
+        self.assertEqual(claims.rule_proportional(no_error)[0], UNRESOLVED)
+        zero_error = {"intercept": {"value": 260.0, "std_error": 0.0, "quantile_95": 4.3}, "n_points": 2}
+        self.assertEqual(claims.rule_proportional(zero_error)[0], UNRESOLVED)
+
+    def test_the_interval_uses_the_quantile(self):
+        # 260 +- 40 Pa is 6.5 s.e. from 0: excluded at t = 4.3 (two cases of two repeats), not at t = 12.7.
+        fit = {"intercept": {"value": 260.0, "std_error": 40.0, "quantile_95": 4.3}, "n_points": 2}
+        self.assertEqual(claims.rule_proportional(fit)[0], FAILS)
+        fit["intercept"]["quantile_95"] = 12.7
+        self.assertEqual(claims.rule_proportional(fit)[0], HOLDS)
+
+    def test_an_interval_as_wide_as_the_data_is_not_resolved(self):
+        # The ci profile's kind: two cases, c0 = 0 +- 1400 Pa at t = 4.3 beside stresses of 600-1200 Pa: the
+        # interval holds 0 and lines whose intercept is the whole of the smallest case's stress.
+        fit = {"intercept": {"value": 0.0, "std_error": 1400.0, "quantile_95": 4.3}, "n_points": 2}
+        self.assertEqual(claims.rule_proportional(fit, 600.0)[0], UNRESOLVED)
+        self.assertEqual(claims.rule_proportional(fit)[0], HOLDS)  # without the data's scale, the interval alone
+        tight = {"intercept": {"value": 5.0, "std_error": 10.0, "quantile_95": 4.3}, "n_points": 5}
+        self.assertEqual(claims.rule_proportional(tight, 600.0)[0], HOLDS)
+        offset = {"intercept": {"value": 5000.0, "std_error": 1000.0, "quantile_95": 4.3}, "n_points": 5}
+        self.assertEqual(claims.rule_proportional(offset, 600.0)[0], FAILS)  # excluding 0 fails, however wide
+
+    def test_sentence_names_what_a_nonzero_intercept_means(self):
+        c = "$c_0={}$260 \\pm 20~Pa"
+        text = claims.proportional_sentence([("$\\sigma_\\mathrm{sat}$ against $D$", FAILS, c, +1),
+                                             ("$\\sigma_\\mathrm{sat}$ against $1/\\mu$", HOLDS, "$c_0={}$5 \\pm 9~Pa", +1),
+                                             ("$\\lambda$ against $D$", FAILS, "$c_0={}$10.4 \\pm 0.8~$d$", +1),
+                                             ("$\\lambda$ against $1/\\mu$", UNRESOLVED, "not resolved", -1)])
+        self.assertIn("lines of", text)
+        self.assertIn("do not pass through it", text)
+        self.assertNotIn("\r", text)  # a "\ref" in a plain string was a carriage return
+        self.assertIn("260", text)
+        self.assertIn("grow along the line", text)
+        self.assertIn("do not share one $k$", text)
+        self.assertIn("passes through the origin within its 95", text)
+        self.assertIn("is not resolved", text)
+        held = claims.proportional_sentence([("x", HOLDS, "c", +1)] * 4)
+        self.assertNotIn("do not share", held)
+        self.assertNotIn("not pass", held)
+        negative = claims.proportional_sentence([("x", FAILS, "c", -1)])
+        self.assertIn("fall along the line", negative)
+
+
 class TrendNotFitted(unittest.TestCase):
     def test_the_cases_left_out_are_named_with_their_reason(self):
         # A diameter series of two cases, one of whose lambda is not resolved: janssen-fit fits no line and lists
@@ -476,11 +573,26 @@ class AgreementConclusion(unittest.TestCase):
             self.assertNotIn("overshoot", text)
             self.assertNotIn("vanel1999", text)
 
+    def test_an_overshoot_not_resolved_is_named_as_such_never_as_a_cause(self):
+        # The paper record under the interval rule: no case detected, three not resolved (D8, D12, D20_mu0.4).
+        text = claims.agreement_conclusion(FAILS, 0, 3)
+        self.assertIn("detected in no case and not resolved in some", text)
+        self.assertNotIn("vanel1999", text)
+        self.assertNotIn("where the floor force overshoots", text)
+        self.assertNotIn("even where", claims.agreement_conclusion(HOLDS, 0, 3))
+
     def test_unresolved_agreement_claims_neither(self):
         text = claims.agreement_conclusion(UNRESOLVED, 8)
         self.assertIn("not resolved", text)
         self.assertNotIn("predicts", text)
         self.assertNotIn("predict the inside", text)
+
+
+class OvershootCases(unittest.TestCase):
+    def test_three_states_are_counted_apart(self):
+        over = [("D8", {"overshoot": "not resolved"}), ("D12", {"overshoot": "detected"}),
+                ("D16", {"overshoot": "not detected"}), ("D20", {"overshoot": "not resolved"})]
+        self.assertEqual(claims.overshoot_cases(over), (["D12"], ["D8", "D20"]))
 
 
 class ThreeKSentence(unittest.TestCase):

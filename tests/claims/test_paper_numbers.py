@@ -124,6 +124,30 @@ class OvershootSentence(unittest.TestCase):
         self.assertIn("0.900 (one repeat)", text)
 
 
+class OvershootSentenceThirdState(unittest.TestCase):
+    """The overshoot verdict has three states (janssen-fit: the 95 % interval of the largest M_app/M_fill above
+    1 + tolerance, below it, or reaching it): a case not resolved is not counted as an overshoot."""
+    D8 = {"n": 4, "value": 1.067, "std_error": 0.038, "ci95": [0.946, 1.188], "status": "ok"}
+
+    def test_only_unresolved_cases_claim_no_overshoot_and_no_absence(self):
+        text = paper_numbers.overshoot_sentence([], ["D8", "D12", "D16"], "$D = 8\\,d$", self.D8, ["D8", "D12"])
+        self.assertIn("No case's overshoot", text)
+        self.assertIn("in 2 of 3 cylinder cases the repeats do not resolve", text)
+        self.assertNotIn("No case showed", text)
+        self.assertNotIn("carried more than the weight (an overshoot) in", text)
+
+    def test_detected_and_unresolved_are_both_counted(self):
+        text = paper_numbers.overshoot_sentence(["D12"], ["D8", "D12", "D16"], "$D = 8\\,d$", self.D8, ["D8"])
+        self.assertIn("in 1 of 3 cylinder cases", text)
+        self.assertIn("in 1 more the repeats do not resolve", text)
+
+    def test_none_detected_none_unresolved(self):
+        below = dict(self.D8, value=0.97, ci95=[0.95, 0.99])
+        text = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", below, [])
+        self.assertIn("No case showed an overshoot", text)
+        self.assertIn("lies below the line", text)
+
+
 class WeightFraction(unittest.TestCase):
     def test_a_floor_carrying_the_whole_weight_gives_one(self):
         # Bottom force = m g (g = 9.81 m/s^2): the floor carries all the weight, fraction 1, not g or 1/g.
