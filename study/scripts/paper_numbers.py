@@ -250,8 +250,8 @@ def main(snakemake):
     macros["OvershootFill"] = significant(best[2], 2) if best[2] is not None else not_available("no cylinder case")
     # The sentence the abstract and the conclusions use: an overshoot is stated only where the data show one. Where
     # janssen-fit's repeat-level apparent-mass analysis is in study.json (summary/apparent_mass: the overshoot
-    # detected in a majority of repeats, the per-repeat largest M_app/M_fill averaged), its verdict and numbers
-    # decide; otherwise the largest single-batch ratio above.
+    # detected, not detected or not resolved by the 95 % interval of the per-repeat largest M_app/M_fill), its
+    # verdict and numbers decide; otherwise the largest single-batch ratio above.
     detected, unresolved, repeat_level = [], [], []
     for c in P.cylinder_cases:
         am = by_case.get(c["name"], {}).get("summary", {}).get("apparent_mass")
