@@ -752,7 +752,7 @@ TEST(ProgramAnalyses, TheHydrostaticExtentIsTheLawsToOneSlab) {
   RunFileSpec spec;
   spec.silo.wall_friction = 0.1;
   spec.silo.janssen_k = 0.2;  // lambda = 0.5 m, so that x lambda = 52 mm spans eight slabs
-  const double lambda = spec.silo.lambda(), gamma = spec.silo.gamma(), slab = spec.max_fill_m / spec.n_slabs;
+  const double lambda = spec.silo.lambda(), gamma = spec.silo.gamma(), slab = spec.max_fill_m / static_cast<double>(spec.n_slabs);
   const json janssen = run_case("extentjanssen", repeats(spec, 3));
   const json& hj = janssen.at("summary").at("hydrostatic_extent");
   EXPECT_NEAR(value(hj.at("extent_m")), janssen_hydrostatic_extent_over_lambda() * lambda, slab);
