@@ -146,11 +146,24 @@ json saturation_json(const RunData& run, const json& apparent) {
   const double h_final = run.batches.fill_height_m.back(), s_final = run.batches.bottom_stress_Pa.back();
   const double h_two_thirds = 2.0 * h_final / 3.0;
   const double s_two_thirds = interpolate(hs, ss, h_two_thirds);
+  // The measured plateau: the mean bottom stress of the batches in the last third of the fill (fill height >=
+  // 2H/3, the last batch always among them). Whether it is the plateau the curve saturates at is the case's
+  // verdict on the last-third gain (case_analysis.cpp, plateau_gain_threshold), not this repeat's.
+  double plateau_sum = 0.0;
+  std::size_t plateau_batches = 0;
+  const double from = h_two_thirds * (1.0 - 1e-12);
+  for (std::size_t b = 0; b < run.batches.fill_height_m.size(); ++b)
+    if (run.batches.fill_height_m[b] >= from) {
+      plateau_sum += run.batches.bottom_stress_Pa[b];
+      ++plateau_batches;
+    }
   return {{"final_apparent_over_fill_mass", apparent.at("final_apparent_over_fill_mass")},
           {"fill_height_m", h_final},
           {"bottom_stress_Pa", s_final},
           {"bottom_stress_at_two_thirds_Pa", s_two_thirds},
-          {"last_third_gain", s_final > 0.0 ? (s_final - s_two_thirds) / s_final : not_available}};
+          {"last_third_gain", s_final > 0.0 ? (s_final - s_two_thirds) / s_final : not_available},
+          {"plateau_stress_Pa", plateau_batches > 0 ? plateau_sum / static_cast<double>(plateau_batches) : not_available},
+          {"plateau_batches", plateau_batches}};
 }
 
 json wall_json(const RepeatAnalysisInput& in) {

@@ -33,6 +33,14 @@ namespace janssen::fit {
 // excess is the wall pushing down, not measurement noise.
 inline constexpr double overshoot_tolerance = 0.01;
 
+// The measured plateau (docs/fit.md "Analyses"): the mean bottom stress over the batches of the last third of the
+// fill, which a case reports only where its last-third gain shows the curve to have stopped rising: the upper end of
+// the gain's 95 % interval over the repeats (one repeat: its gain) below this. 2 %: on a rising concave curve the
+// mean over the last third lies within half the gain of the final stress, and on Janssen's law a gain of 2 %
+// (H = 5.6 lambda) puts that mean 1.1 % below gamma lambda, against 8.6 % at the saturation claim's 10 %
+// (H = 3 lambda).
+inline constexpr double plateau_gain_threshold = 0.02;
+
 struct RepeatAnalysisInput {
   const RunData* run = nullptr;
   double weight_density_Pa_m = 0.0;  // rho_p phi_bulk g of this repeat

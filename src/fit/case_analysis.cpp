@@ -489,6 +489,10 @@ json stress_source_summary(const json& repeats, const std::string& source) {
     }
   }
   out["preferred"] = preferred;
+  // The preferred model's sigma_sat, the case's S of that model (the same object, with the model named): what the
+  // criterion says the curve is, beside Janssen's.
+  out["preferred_saturation_stress_Pa"] = out[preferred]["saturation_stress_Pa"];
+  out["preferred_saturation_stress_Pa"]["model"] = preferred;
   return out;
 }
 
@@ -669,12 +673,66 @@ json analyses_summary(const json& repeats) {
   return s;
 }
 
+// The measured plateau of the case (docs/fit.md "Analyses"): the repeats' mean of their last-third mean bottom
+// stress, reported where the case's last-third gain shows the curve to have stopped rising (the upper end of the
+// gain's 95 % interval, one repeat: its gain, below plateau_gain_threshold), else "not resolved" with the reason.
+json plateau_summary(const json& repeats, const json& gain) {
+  const std::size_t n = repeats.size();
+  json s = summary_over_repeats(repeats, "/analyses/saturation_model_free/plateau_stress_Pa");
+  double upper = not_available;
+  const std::string status = gain.value("status", "");
+  if (status == "ok") upper = number_or_nan(gain.at("ci95").at(1));
+  if (status == "one repeat") upper = number_or_nan(gain.at("value"));
+  const bool resolved = std::isfinite(upper) && upper < plateau_gain_threshold &&
+                        (s.value("status", "") == "ok" || s.value("status", "") == "one repeat");
+  if (!resolved) {
+    s = not_resolved_json(n);
+    s["reason"] = std::isfinite(upper)
+                      ? "the last-third gain (" + std::string(status == "ok" ? "upper end of its 95 % interval " : "") +
+                            number_text(upper) + ") is not below " + number_text(plateau_gain_threshold) +
+                            ": the curve still rises"
+                      : "no last-third gain";
+  }
+  s["resolved"] = resolved;
+  s["gain_threshold"] = plateau_gain_threshold;
+  s["gain_upper"] = upper;
+  return s;
+}
+
+// Janssen's and the preferred model's sigma_sat against the measured plateau, each as the repeats' S of
+// sigma_sat / plateau - 1 (paired by repeat: one fill gives both); not resolved where the plateau or that
+// sigma_sat is.
+json saturation_estimates_json(const json& repeats, const json& bottom, const json& plateau) {
+  const std::size_t n = repeats.size();
+  const std::string preferred = bottom.at("preferred");
+  json out = {{"preferred_model", preferred},
+              {"janssen_saturation_stress_Pa", bottom.at("janssen").at("saturation_stress_Pa")},
+              {"preferred_saturation_stress_Pa", bottom.at("preferred_saturation_stress_Pa")},
+              {"plateau_stress_Pa", plateau}};
+  auto over_plateau = [&](const std::string& model) {
+    const json& sat = bottom.at(model).at("saturation_stress_Pa");
+    const std::string st = sat.value("status", "");
+    if (!plateau.at("resolved").get<bool>() || (st != "ok" && st != "one repeat")) return not_resolved_json(n);
+    std::vector<double> v;
+    for (const json& r : repeats)
+      v.push_back(number_at(r, "/fits/bottom/" + model + "/estimates/saturation_stress_Pa/value") /
+                      number_at(r, "/analyses/saturation_model_free/plateau_stress_Pa") - 1.0);
+    return repeat_summary_json(v);
+  };
+  out["janssen_over_plateau"] = over_plateau("janssen");
+  out["preferred_over_plateau"] = over_plateau(preferred);
+  return out;
+}
+
 json case_summary(const json& repeats) {
   json s = {{"n_repeats", repeats.size()},
             {"interval", "mean over repeats +- t(0.975, n-1) sd/sqrt(n); std_error = sd/sqrt(n)"}};
   for (const char* source : {"bottom", "profile"}) s[source] = stress_source_summary(repeats, source);
   for (const char* ratio : {"k_mean", "k_rr", "k_wall"}) s["stress_ratio"][ratio] = stress_ratio_summary(repeats, ratio);
   s.update(analyses_summary(repeats));
+  json& model_free = s["saturation_model_free"];
+  model_free["plateau_stress_Pa"] = plateau_summary(repeats, model_free.at("last_third_gain"));
+  s["saturation_estimates"] = saturation_estimates_json(repeats, s.at("bottom"), model_free.at("plateau_stress_Pa"));
   return s;
 }
 

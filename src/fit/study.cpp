@@ -294,15 +294,22 @@ struct Trend {
 };
 
 // Groups cases by a key (to 6 significant digits) and fits a repeat-level quantity against x(case) per group.
+// The summary S a relation fits (Relation::estimate): under summary/<source>/ for a relative path, or the path itself
+// under summary/ where it starts with '/' (a quantity of the case, not of one source's fits).
+Field relation_estimate(const CaseRow& r, const std::string& source, const std::string& estimate) {
+  if (!estimate.empty() && estimate.front() == '/') return r.summary.at_pointer(estimate);
+  return r.summary.at(source).at_pointer("/" + estimate);
+}
+
 template <class Key, class X>
-std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string& relation, const std::string& quantity,
-                             Key key, X x, const std::string& group_prefix) {
+std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string& relation, const std::string& estimate,
+                             bool bottom_only, Key key, X x, const std::string& group_prefix) {
   std::vector<Trend> out;
   for (const char* source : sources) {
+    if (bottom_only && std::string(source) != "bottom") continue;
     std::map<std::string, std::vector<TrendPoint>> groups;
     for (const CaseRow& r : rows)
-      groups[latex::compact(key(r))].push_back(
-          trend_point(r.name, x(r), r.summary.at(source).at("janssen").at(quantity)));
+      groups[latex::compact(key(r))].push_back(trend_point(r.name, x(r), relation_estimate(r, source, estimate)));
     for (const auto& [label, points] : groups) {
       // A group of cases at one x is no series (a friction case alone in its D/d group); a series whose cases
       // with errors span fewer than two x has no line, and is kept (without a slope) to say which cases were
@@ -321,20 +328,38 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
 // friction at fixed D/d. Janssen (docs/physics.md §5.1): sigma_sat = gamma D/(4 mu_w k) and lambda = D/(4 mu_w k),
 // so both are linear in D and in 1/mu_w at constant k; lambda and k do not contain gamma = rho_p phi g, so a
 // change of phi with D or mu cannot make their trends.
+// The saturation stress has three estimates (docs/fit.md "Trends"): Janssen's gamma lambda, the case's preferred
+// model's (summary/<source>/preferred_saturation_stress_Pa) and the measured plateau of the bottom curve
+// (summary/saturation_model_free/plateau_stress_Pa); the claims (study/scripts/claims.py) ask whether a trend's
+// verdict is the same for all three.
 struct Relation {
   const char* key;
-  const char* quantity;  // the summary estimate fitted
+  const char* quantity;  // what is fitted: saturation_stress_Pa, lambda_m or janssen_k (its unit)
+  const char* estimate;  // the summary S fitted: under summary/<source>/, or under summary/ when it starts with '/'
   const char* macro;
+  const char* y_tex;      // the table's y
   bool against_diameter;  // else against the wall friction (1/mu_w, or mu_w for k)
   bool inverse_friction;
+  bool bottom_only;       // the plateau is the bottom curve's; the preferred model's trend only the claims use
 };
 const Relation relations[] = {
-    {"saturation_stress_vs_diameter", "saturation_stress_Pa", "SatStressVsDiameter", true, false},
-    {"saturation_stress_vs_inverse_wall_friction", "saturation_stress_Pa", "SatStressVsInverseFriction", false, true},
-    {"lambda_vs_diameter", "lambda_m", "LambdaVsDiameter", true, false},
-    {"lambda_vs_inverse_wall_friction", "lambda_m", "LambdaVsInverseFriction", false, true},
-    {"janssen_k_vs_diameter", "janssen_k", "KVsDiameter", true, false},
-    {"janssen_k_vs_wall_friction", "janssen_k", "KVsFriction", false, false},
+    {"saturation_stress_vs_diameter", "saturation_stress_Pa", "janssen/saturation_stress_Pa", "SatStressVsDiameter",
+     "\\sigma_\\mathrm{sat}", true, false, false},
+    {"saturation_stress_vs_inverse_wall_friction", "saturation_stress_Pa", "janssen/saturation_stress_Pa",
+     "SatStressVsInverseFriction", "\\sigma_\\mathrm{sat}", false, true, false},
+    {"lambda_vs_diameter", "lambda_m", "janssen/lambda_m", "LambdaVsDiameter", "\\lambda/d", true, false, false},
+    {"lambda_vs_inverse_wall_friction", "lambda_m", "janssen/lambda_m", "LambdaVsInverseFriction", "\\lambda/d", false,
+     true, false},
+    {"janssen_k_vs_diameter", "janssen_k", "janssen/janssen_k", "KVsDiameter", "k", true, false, false},
+    {"janssen_k_vs_wall_friction", "janssen_k", "janssen/janssen_k", "KVsFriction", "k", false, false, false},
+    {"preferred_saturation_stress_vs_diameter", "saturation_stress_Pa", "preferred_saturation_stress_Pa",
+     "PreferredSatStressVsDiameter", "\\sigma_\\mathrm{sat}^\\mathrm{pref}", true, false, true},
+    {"preferred_saturation_stress_vs_inverse_wall_friction", "saturation_stress_Pa", "preferred_saturation_stress_Pa",
+     "PreferredSatStressVsInverseFriction", "\\sigma_\\mathrm{sat}^\\mathrm{pref}", false, true, true},
+    {"plateau_stress_vs_diameter", "saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa",
+     "PlateauStressVsDiameter", "\\sigma_\\mathrm{plateau}", true, false, true},
+    {"plateau_stress_vs_inverse_wall_friction", "saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa",
+     "PlateauStressVsInverseFriction", "\\sigma_\\mathrm{plateau}", false, true, true},
 };
 
 const Relation& relation_named(const std::string& key) {
@@ -350,11 +375,13 @@ std::vector<Trend> all_trends(const std::vector<CaseRow>& rows) {
   for (const Relation& rel : relations) {
     std::vector<Trend> t;
     if (rel.against_diameter)
-      t = trends_by(rows, rel.key, rel.quantity, friction, [](const CaseRow& r) { return r.diameter_m; }, "Mu");
+      t = trends_by(rows, rel.key, rel.estimate, rel.bottom_only, friction, [](const CaseRow& r) { return r.diameter_m; },
+                    "Mu");
     else if (rel.inverse_friction)
-      t = trends_by(rows, rel.key, rel.quantity, d_in_particles, [](const CaseRow& r) { return 1.0 / r.wall_friction; }, "D");
+      t = trends_by(rows, rel.key, rel.estimate, rel.bottom_only, d_in_particles,
+                    [](const CaseRow& r) { return 1.0 / r.wall_friction; }, "D");
     else
-      t = trends_by(rows, rel.key, rel.quantity, d_in_particles, friction, "D");
+      t = trends_by(rows, rel.key, rel.estimate, rel.bottom_only, d_in_particles, friction, "D");
     trends.insert(trends.end(), t.begin(), t.end());
   }
   return trends;
@@ -444,6 +471,7 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
       }
     }
     m.add(src + "PreferredModel" + suffix, model_text(sum.at(source).at("preferred").text()));
+    add_summary_macros(m, src + "PreferredSatStress", suffix, sum.at(source).at("preferred_saturation_stress_Pa"));
   }
   for (const char* ratio : ratios) {
     const Field f = sum.at("stress_ratio").at(ratio);
@@ -461,6 +489,11 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
   m.add("Overshoot" + suffix, am.at("overshoot").text());
   m.add("OvershootRepeats" + suffix, count_of(am.at("repeats_with_overshoot"), r.repeats));
   add_summary_macros(m, "LastThirdGain", suffix, sum.at("saturation_model_free").at("last_third_gain"));
+  // The measured plateau and the two fits' sigma_sat against it, in per cent (docs/fit.md "Analyses").
+  add_summary_macros(m, "PlateauStress", suffix, sum.at("saturation_model_free").at("plateau_stress_Pa"));
+  const Field est = sum.at("saturation_estimates");
+  add_summary_macros(m, "JanssenOverPlateauPercent", suffix, est.at("janssen_over_plateau"), 100.0);
+  add_summary_macros(m, "PreferredOverPlateauPercent", suffix, est.at("preferred_over_plateau"), 100.0);
   add_summary_macros(m, "Mobilisation", suffix, sum.at("wall").at("mean_mobilisation"));
   add_summary_macros(m, "CoulombFraction", suffix, sum.at("wall").at("coulomb_fraction"));
   add_summary_macros(m, "ForceBalanceResidual", suffix, sum.at("force_balance").at("relative_rms_residual"));
@@ -603,9 +636,7 @@ std::string trend_table(const std::vector<Trend>& trends) {
     << "data & relation & group & $c_0$ & $c_1$ & $\\chi^2/\\nu$ & points \\\\\n\\hline\n";
   for (const Trend& tr : trends) {
     const Relation& rel = relation_named(tr.relation);
-    const std::string y = std::string(rel.quantity) == "saturation_stress_Pa" ? "\\sigma_\\mathrm{sat}"
-                          : std::string(rel.quantity) == "lambda_m"          ? "\\lambda/d"
-                                                                              : "k";
+    const std::string y = rel.y_tex;
     const std::string x = rel.against_diameter ? "D/d" : rel.inverse_friction ? "1/\\mu_w" : "\\mu_w";
     const DisplayScale scale = display_scale(tr);
     const Estimate c0{number_or_nan(tr.result["intercept"]["value"]) * scale.intercept,

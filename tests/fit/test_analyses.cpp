@@ -433,6 +433,93 @@ TEST(ProgramAnalyses, ScreeningMassIsJanssensAndNoOvershootWithout) {
   EXPECT_NEAR(value(j.at("summary").at("saturation_model_free").at("last_third_gain")), gain, 0.01);
 }
 
+// The measured plateau (docs/fit.md "Analyses"): the mean bottom stress over the batches of the last third of the
+// fill, reported where the case's last-third gain lies below plateau_gain_threshold (2 %) at 95 %.
+// The law sampled at the batches' fill heights H (b + 1) / n, b = 0 .. n - 1: its mean over those at or above 2H/3.
+double sampled_plateau(const RunFileSpec& spec) {
+  const Silo& s = spec.silo;
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t b = 0; b < spec.n_batches; ++b) {
+    const double h = spec.max_fill_m * static_cast<double>(b + 1) / static_cast<double>(spec.n_batches);
+    if (h < 2.0 * spec.max_fill_m / 3.0) continue;
+    sum += synthetic::modified_hydrostatic(h, s.gamma(), spec.hydrostatic_depth_m, s.lambda());
+    ++count;
+  }
+  return sum / count;
+}
+
+// Janssen's law sampled to H = 7 lambda (gain 0.85 %): the plateau is the sampled law's mean over the last third
+// (batches 14 to 20 of 20), 0.33 % below gamma lambda (the mean of e^{-h/lambda} over h = 4.9 .. 7 lambda); the noise
+// (2 Pa per batch, 7 batches x 3 repeats: 0.44 Pa on the mean of 981 Pa) is well inside 1.5 Pa.
+TEST(ProgramAnalyses, TheMeasuredPlateauOfASaturatedFillIsTheLawsLastThird) {
+  RunFileSpec spec;
+  spec.max_fill_m = 7.0 * spec.silo.lambda();
+  const json j = run_case("plateau_saturated", repeats(spec, 3));
+  const double gamma_lambda = spec.silo.gamma() * spec.silo.lambda();
+  const double truth = sampled_plateau(spec);
+  ASSERT_NEAR(truth / gamma_lambda, 1.0, 0.005);  // the sampled law itself: within e^-5 of its plateau
+  const json& p = j.at("summary").at("saturation_model_free").at("plateau_stress_Pa");
+  ASSERT_EQ(p.at("status"), "ok") << p.dump();
+  EXPECT_TRUE(p.at("resolved").get<bool>());
+  EXPECT_NEAR(value(p), truth, 1.5);
+  EXPECT_NEAR(value(p) / gamma_lambda, 1.0, 0.005);
+  EXPECT_EQ(j.at("repeats")[0].at("analyses").at("saturation_model_free").at("plateau_batches"), 7);
+  // Janssen's sigma_sat against it: gamma lambda / plateau - 1 = +0.33 %, paired by repeat.
+  const json& est = j.at("summary").at("saturation_estimates");
+  EXPECT_NEAR(value(est.at("janssen_over_plateau")), gamma_lambda / truth - 1.0, 0.002);
+  EXPECT_EQ(est.at("janssen_over_plateau").at("n"), 3);
+  // The preferred model's sigma_sat is that model's summary, named.
+  const json& bottom = j.at("summary").at("bottom");
+  const std::string preferred = bottom.at("preferred");
+  EXPECT_EQ(bottom.at("preferred_saturation_stress_Pa").at("model"), preferred);
+  EXPECT_EQ(value(bottom.at("preferred_saturation_stress_Pa")), value(bottom.at(preferred).at("saturation_stress_Pa")));
+  EXPECT_EQ(est.at("preferred_model"), preferred);
+}
+
+// A curve that has not saturated has no measured plateau: to 2 lambda it gains 15 % over its last third, to
+// 5 lambda still 2.9 % (> 2 %: the mean of its last third lies 1.7 % below gamma lambda); both "not resolved",
+// and so are the fits' sigma_sat against it.
+TEST(ProgramAnalyses, AFillStillRisingHasNoMeasuredPlateau) {
+  for (double fill : {2.0, 5.0}) {
+    RunFileSpec spec;
+    spec.max_fill_m = fill * spec.silo.lambda();
+    const json j = run_case("plateau_rising" + std::to_string(static_cast<int>(fill)), repeats(spec, 3));
+    const json& gain = j.at("summary").at("saturation_model_free").at("last_third_gain");
+    const double law = (std::exp(-2.0 * fill / 3.0) - std::exp(-fill)) / (1.0 - std::exp(-fill));
+    EXPECT_NEAR(value(gain), law, 0.005) << fill;
+    const json& p = j.at("summary").at("saturation_model_free").at("plateau_stress_Pa");
+    EXPECT_EQ(p.at("status"), "not resolved") << fill;
+    EXPECT_FALSE(p.at("resolved").get<bool>());
+    EXPECT_TRUE(p.at("value").is_null());
+    EXPECT_NE(p.at("reason").get<std::string>().find("still rises"), std::string::npos) << p.dump();
+    // The repeats' own last-third means are kept (the case does not report them).
+    EXPECT_TRUE(j.at("repeats")[0].at("analyses").at("saturation_model_free").at("plateau_stress_Pa").is_number());
+    const json& est = j.at("summary").at("saturation_estimates");
+    EXPECT_EQ(est.at("janssen_over_plateau").at("status"), "not resolved");
+    EXPECT_EQ(est.at("preferred_over_plateau").at("status"), "not resolved");
+  }
+}
+
+// On modified (hydrostatic-top) data the AICc prefers the modified model; its sigma_sat = gamma lambda is then the
+// preferred one, and it lies on the measured plateau (fill to 7 lambda below l = D: the plateau is the sampled law's).
+TEST(ProgramAnalyses, ThePreferredModelsSaturationStressOnModifiedData) {
+  RunFileSpec spec;
+  spec.hydrostatic_depth_m = spec.silo.diameter_m;
+  spec.max_fill_m = spec.hydrostatic_depth_m + 7.0 * spec.silo.lambda();
+  const json j = run_case("plateau_modified", repeats(spec, 3));
+  const json& bottom = j.at("summary").at("bottom");
+  ASSERT_EQ(bottom.at("preferred"), "modified_hydrostatic");
+  const json& pref = bottom.at("preferred_saturation_stress_Pa");
+  EXPECT_EQ(pref.at("model"), "modified_hydrostatic");
+  const double gamma_lambda = spec.silo.gamma() * spec.silo.lambda();
+  EXPECT_NEAR(value(pref), gamma_lambda, 0.005 * gamma_lambda);
+  const double truth = sampled_plateau(spec);
+  const json& est = j.at("summary").at("saturation_estimates");
+  EXPECT_NEAR(value(est.at("preferred_over_plateau")), gamma_lambda / truth - 1.0, 0.003);
+  EXPECT_EQ(value(est.at("preferred_saturation_stress_Pa")), value(pref));
+}
+
 TEST(ProgramAnalyses, OvershootIsDetectedAndQuantified) {
   RunFileSpec spec;
   spec.overshoot_batch = 2;

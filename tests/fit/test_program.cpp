@@ -409,14 +409,14 @@ class ProgramStudy : public ::testing::Test {
     add_case(20, 0.4);
     add_case(20, 0.5);
   }
-  void add_case(int diameter_in_d, double mu) {
+  void add_case(int diameter_in_d, double mu, double fill_over_lambda = 5.0, unsigned long n_repeats = 2) {
     RunFileSpec s;
     s.silo.diameter_m = diameter_in_d * s.silo.particle_diameter_m;
     s.silo.wall_friction = mu;
-    s.max_fill_m = 5.0 * s.silo.lambda();
+    s.max_fill_m = fill_over_lambda * s.silo.lambda();
     std::vector<std::string> args{"case", "--name", "D" + std::to_string(diameter_in_d) + "_mu" + synthetic_label(mu), "--out",
                                   dir + "/cases"};
-    for (unsigned long seed = 1; seed <= 2; ++seed) {
+    for (unsigned long seed = 1; seed <= n_repeats; ++seed) {
       s.seed = seed + 10 * case_files.size();  // independent noise in every case
       args.push_back(write_run(dir, args[2] + "_" + std::to_string(seed), s));
     }
@@ -459,6 +459,19 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
   }
   EXPECT_TRUE(saw_d_trend);
   EXPECT_TRUE(saw_mu_trend);
+  // Filled to 5 lambda, the curves still gain 2.9 % over their last third (> 2 %): no case has a measured plateau,
+  // so its trends are not fitted, each case left out as not resolved (never entered as 0).
+  std::set<std::string> not_fitted;
+  for (const json& t : j.at("trends_not_fitted")) {
+    const std::string rel = t.at("relation");
+    if (rel.rfind("plateau_stress_vs_", 0) != 0) continue;
+    not_fitted.insert(rel);
+    EXPECT_EQ(t.at("source"), "bottom");
+    EXPECT_FALSE(t.at("fit").at("cases_left_out").empty());
+    for (const json& c : t.at("fit").at("cases_left_out")) EXPECT_EQ(c.at("reason"), "not resolved") << c.dump();
+  }
+  EXPECT_TRUE(not_fitted.count("plateau_stress_vs_diameter"));
+  EXPECT_TRUE(not_fitted.count("plateau_stress_vs_inverse_wall_friction"));
 
   std::ifstream macros_in(dir + "/study/macros.tex");
   std::stringstream macros;
@@ -478,6 +491,71 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
   EXPECT_GT(names.size(), 100u);
   for (const char* table : {"table-saturation.tex", "table-modified.tex", "table-stress-ratio.tex", "table-trends.tex"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/study/" + table)) << table;
+}
+
+// The same cases filled to 8 lambda (last-third gain 0.45 %) with three repeats: every case has a measured plateau
+// (the upper end of the gain's 95 % interval, t = 4.30, about 1.2 %; with two repeats, t = 12.7, the 2 Pa noise
+// alone puts it near 3 %), c gamma lambda with c = 0.9986 the sampled law's mean over the last third (the batches at
+// 14/20 .. 20/20 of H, the same in units of lambda for every case), so its trends are Janssen's slopes times c. The
+// preferred model's sigma_sat (Janssen data: gamma lambda whichever model the criterion picks) gives Janssen's.
+class ProgramStudySaturated : public ProgramStudy {
+ protected:
+  void SetUp() override {
+    dir = synthetic::temporary_directory("study_saturated");
+    add_case(16, 0.3, 8.0, 3);
+    add_case(20, 0.3, 8.0, 3);
+    add_case(24, 0.3, 8.0, 3);
+    add_case(20, 0.25, 8.0, 3);
+    add_case(20, 0.4, 8.0, 3);
+    add_case(20, 0.5, 8.0, 3);
+  }
+};
+
+TEST_F(ProgramStudySaturated, ThePlateauAndThePreferredModelHaveTheirOwnTrends) {
+  std::vector<std::string> args{"study", "--out", dir + "/study"};
+  args.insert(args.end(), case_files.begin(), case_files.end());
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/study/study.json");
+  const synthetic::Silo silo;
+  double c = 0.0;
+  for (int b = 14; b <= 20; ++b) c += (1.0 - std::exp(-8.0 * b / 20.0)) / 7.0;
+  const double d_slope = silo.gamma() / (4.0 * 0.3 * silo.janssen_k);
+  const double mu_slope = silo.gamma() * silo.diameter_m / (4.0 * silo.janssen_k);
+  std::set<std::string> seen;
+  for (const json& t : j.at("trends")) {
+    const std::string rel = t.at("relation"), group = t.at("group");
+    const json& fit = t.at("fit");
+    if (rel.rfind("plateau_", 0) == 0 || rel.rfind("preferred_", 0) == 0) EXPECT_EQ(t.at("source"), "bottom") << rel;
+    const double factor = rel.rfind("plateau_", 0) == 0 ? c : 1.0;
+    if ((rel == "plateau_stress_vs_diameter" || rel == "preferred_saturation_stress_vs_diameter") && group == "0.3") {
+      seen.insert(rel);
+      expect_within_errors(fit.at("slope"), factor * d_slope, rel);
+      EXPECT_EQ(fit.at("n_points"), 3);
+    }
+    if ((rel == "plateau_stress_vs_inverse_wall_friction" || rel == "preferred_saturation_stress_vs_inverse_wall_friction") &&
+        group == "20") {
+      seen.insert(rel);
+      expect_within_errors(fit.at("slope"), factor * mu_slope, rel);
+      EXPECT_EQ(fit.at("n_points"), 4);
+    }
+  }
+  EXPECT_EQ(seen.size(), 4u);
+  // One case's plateau: the noise (2 Pa per batch, 7 batches x 3 repeats: 0.44 Pa on the mean) well inside 1.5 Pa.
+  const json& row = j.at("cases")[1];  // D20_mu0.3
+  const json& p = row.at("summary").at("saturation_model_free").at("plateau_stress_Pa");
+  EXPECT_NEAR(p.at("value").get<double>(), c * silo.gamma() * silo.lambda(), 1.5);
+  std::ifstream macros_in(dir + "/study/macros.tex");
+  std::stringstream macros;
+  macros << macros_in.rdbuf();
+  const std::string text = macros.str();
+  for (const char* name : {"TrendBottomPlateauStressVsDiameterSlopeGroupMuZeroPointThree",
+                           "TrendBottomPreferredSatStressVsInverseFrictionSlopeGroupDTwoZero",
+                           "PlateauStressPMCaseDTwoZeroMuZeroPointThree", "BottomPreferredSatStressPMCaseDTwoZeroMuZeroPointThree",
+                           "JanssenOverPlateauPercentPMCaseDTwoZeroMuZeroPointThree",
+                           "PreferredOverPlateauPercentPMCaseDTwoZeroMuZeroPointThree"})
+    EXPECT_NE(text.find(std::string("\\newcommand{\\") + name + "}{"), std::string::npos) << name;
+  EXPECT_EQ(text.find("TrendProfilePlateau"), std::string::npos);  // the plateau is the bottom curve's
 }
 
 // --trend-exclude leaves a case out of the trends but keeps it in the tables and macros; an unknown name is
