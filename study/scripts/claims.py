@@ -53,6 +53,9 @@ RULES = {
     "trend": (r"sign of the slope outside its 95\,\% interval and at $\ge 2$ s.e. (covariance scaled by "
               r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$; unscaled, $t$ with the repeats' degrees of freedom); "
               r"inside: not resolved"),
+    "trend_sat": (r"the trend rule for each of three estimates of $\sigma_\mathrm{sat}$: Janssen's, the AICc-preferred "
+                  r"model's and the measured plateau; holds only where it holds for every estimate with a fitted "
+                  r"trend, does not hold where one does not, else not resolved"),
     "forces": (r"base case, depth bands wholly below its hydrostatic depth (upper 95\,\% bound): the largest "
                r"minus the smallest band's fraction of contacts below the mean force, paired by repeat; its 95\,\% "
                r"interval below 0.05 holds, above does not hold; else, or $<2$ bands or repeats, not resolved"),
@@ -184,6 +187,114 @@ def rule_trend(fit, expected_sign):
     if z < -threshold:
         return FAILS, {"z": z, "threshold": threshold}
     return UNRESOLVED, {"z": z, "threshold": threshold}
+
+
+SAT_ESTIMATES = (("janssen", "Janssen"), ("preferred", "preferred model"), ("plateau", "measured plateau"))
+
+
+def rule_trend_estimates(fits, expected_sign):
+    """A trend of the saturation stress judged on its three estimates (docs/fit.md "Claims"): `fits` maps
+    "janssen", "preferred" and "plateau" to janssen-fit's trend fit of Janssen's sigma_sat, the case's preferred
+    model's and the measured plateau (None where no line could be fitted: the estimate is not resolved in enough
+    cases, study.json trends_not_fitted). Each fitted estimate is judged by rule_trend. The claim holds only where
+    it holds for every estimate with a fitted trend (at least one), does not hold where one of them does not (a
+    slope of the wrong sign beyond its interval: then the verdict depends on the estimate, and the claim is not
+    shown), and is not resolved otherwise (a fitted slope inside its interval, or no estimate fitted). `same` says
+    whether all three were fitted and reached one verdict."""
+    per = {}
+    for name, _ in SAT_ESTIMATES:
+        fit = fits.get(name)
+        verdict, d = rule_trend(fit, expected_sign)
+        per[name] = {"verdict": verdict, "z": d["z"], "fitted": fit is not None and "slope" in fit}
+    fitted = [p["verdict"] for p in per.values() if p["fitted"]]
+    if not fitted:
+        verdict = UNRESOLVED
+    elif FAILS in fitted:
+        verdict = FAILS
+    elif all(v == HOLDS for v in fitted):
+        verdict = HOLDS
+    else:
+        verdict = UNRESOLVED
+    same = len(fitted) == len(SAT_ESTIMATES) and len(set(fitted)) == 1
+    return verdict, {"per_estimate": per, "same": same,
+                     "left_out": [name for name, _ in SAT_ESTIMATES if not per[name]["fitted"]]}
+
+
+def trend_estimates_text(details):
+    """The claims table's line on whether a saturation-stress trend's verdict depends on the estimate."""
+    if details["same"]:
+        return "the verdict is the same for all three estimates"
+    parts = []
+    for name, label in SAT_ESTIMATES:
+        p = details["per_estimate"][name]
+        parts.append(f"{label}: {p['verdict'] if p['fitted'] else 'no trend fitted'}")
+    return "the verdict depends on the estimate (" + "; ".join(parts) + ")"
+
+
+def _percent(summary):
+    """|sigma_sat / plateau - 1| of a repeat summary in per cent, and what follows the sentence's "it": 'v \\pm e'
+    and '' , or 'v' and ' (one repeat)'."""
+    from texnumbers import plus_minus, significant
+    v = 100.0 * _number(summary.get("value"))
+    if summary.get("status") == "ok":
+        return plus_minus(abs(v), 100.0 * _number(summary.get("std_error"))), ""
+    return significant(abs(v), 2), " (one repeat)"
+
+
+def _against_plateau(summary):
+    """'lies X % above it' / 'below it', or 'is not told apart from it' where the 95 % interval reaches 0."""
+    ci = interval(summary)
+    v = _number(summary.get("value"))
+    number, note = _percent(summary)
+    if ci is not None and ci[0] <= 0.0 <= ci[1]:
+        return f"is not told apart from it ({number}\\,\\%, the 95\\,\\% interval reaching 0)"
+    return f"lies {number}\\,\\% {'above' if v > 0 else 'below'} it{note}"
+
+
+def saturation_estimates_sentence(estimates, across, preferred_macro=r"\BaseBottomPreferred{}",
+                                  preferred_sat_macro=r"\BaseBottomPreferredSatStressPM{}",
+                                  plateau_macro=r"\BasePlateauStressPM{}"):
+    r"""The abstract's and the Results' sentence on the base case's three estimates of the saturation stress
+    (janssen-fit's summary/saturation_estimates, docs/fit.md "The measured plateau"): the preferred model's
+    sigma_sat and the measured plateau (as macros), how far Janssen's and the preferred model's sigma_sat lie from
+    the plateau (sigma_sat / plateau - 1 over the repeats: above or below where its 95 % interval excludes 0, else
+    not told apart), and, across the cylinder cases (`across`: (case name, saturation_estimates) of each), the
+    largest relative difference of Janssen's sigma_sat from the plateau among the cases that resolve it. The text
+    gave Janssen's sigma_sat alone, 15 % above anything the floor carried in the base case (19 % in D24), while the
+    AICc prefers a modified model in every fit of the paper record."""
+    preferred = estimates.get("preferred_model")
+    plateau = estimates.get("plateau_stress_Pa") or {}
+    if preferred == "janssen":
+        text = "The AICc prefers Janssen's model itself for the base case"
+    else:
+        formula = r"\rho_b g\lambda" if preferred == "modified_hydrostatic" else r"\rho_b g(l+\lambda)"
+        text = (f"The model the AICc prefers for the base case, {preferred_macro}, gives "
+                f"$\\sigma_\\mathrm{{sat}}={formula}={{}}${preferred_sat_macro}~Pa")
+    where = "the floor's measured plateau (its mean stress over the last third of the fill)"
+    if not plateau.get("resolved"):
+        threshold = f"{100 * _number(plateau.get('gain_threshold', 0.02)):.0f}\\,\\%"
+        text += (f"; {where} is not resolved, since the bottom stress may still gain {threshold} or more over that "
+                 f"third (95\\,\\% interval of the gain)")
+    else:
+        j = estimates.get("janssen_over_plateau") or {}
+        p = estimates.get("preferred_over_plateau") or {}
+        text += (f", and {where} is {plateau_macro}~Pa: Janssen's $\\sigma_\\mathrm{{sat}}$ " +
+                 (_against_plateau(j) if j.get("value") is not None else "is not resolved"))
+        if preferred != "janssen":
+            text += ", the preferred model's " + (_against_plateau(p) if p.get("value") is not None else "is not resolved")
+    resolved = [(c, e["janssen_over_plateau"]) for c, e in across
+                if (e.get("janssen_over_plateau") or {}).get("value") is not None]
+    if resolved:
+        case, worst = max(resolved, key=lambda ce: abs(_number(ce[1]["value"])))
+        v = _number(worst["value"])
+        name = case.replace("_", "\\_")
+        number, note = _percent(worst)
+        text += (f"; of the {len(resolved)} of {len(across)} cases that resolve their plateau, Janssen's "
+                 f"$\\sigma_\\mathrm{{sat}}$ lies furthest from it in \\texttt{{{name}}}, {number}\\,\\% "
+                 f"{'above' if v > 0 else 'below'}{note}")
+    else:
+        text += f"; none of the {len(across)} cases resolves its plateau"
+    return text + "."
 
 
 def not_fitted_text(study, relation):
@@ -536,7 +647,8 @@ def main(snakemake):
 
     def slope_unit(relation):
         return {"saturation_stress_vs_diameter": "Pa per $d$", "saturation_stress_vs_inverse_wall_friction": "Pa",
-                "lambda_vs_diameter": "", "lambda_vs_inverse_wall_friction": "$d$"}.get(relation, "")
+                "lambda_vs_diameter": "", "lambda_vs_inverse_wall_friction": "$d$"}.get(
+            relation.replace("preferred_", "").replace("plateau_stress", "saturation_stress"), "")
 
     for key, relation, claim, sign, what in (
             ("trend_sat_diameter", "saturation_stress_vs_diameter",
@@ -551,10 +663,35 @@ def main(snakemake):
         verdict, d = rule_trend(fit, sign)
         name = "".join(w.capitalize() for w in key.split("_"))
         macros[f"{name}Significance"] = significant(d["z"], 2) if math.isfinite(d["z"]) else "n/a (no slope error)"
+
+        def slope_text(f, rel):
+            return (f"{plus_minus(_number(f['slope']['value']) * slope_scale(rel), _number(f['slope']['std_error']) * slope_scale(rel))} "
+                    f"{slope_unit(rel)}")
+
         measured = (not_fitted_text(study, relation) if fit is None else
-                    f"{what} = {plus_minus(_number(fit['slope']['value']) * slope_scale(relation), _number(fit['slope']['std_error']) * slope_scale(relation))} "
-                    f"{slope_unit(relation)} (bottom data, {fit['n_points']} cases)")
-        add(findings, key, claim, measured, verdict, RULES["trend"])
+                    f"{what} = {slope_text(fit, relation)} (bottom data, {fit['n_points']} cases)")
+        rule = RULES["trend"]
+        if relation.startswith("saturation_stress"):
+            # The same trend of the preferred model's sigma_sat and of the measured plateau (docs/fit.md "Claims"):
+            # the verdict is the claim's only where it does not depend on the estimate.
+            others = {"janssen": fit}
+            for est, label in (("preferred", "preferred model"), ("plateau", "measured plateau")):
+                rel = ("preferred_" + relation if est == "preferred"
+                       else relation.replace("saturation_stress", "plateau_stress"))
+                others[est] = trend(rel)
+                v, de = rule_trend(others[est], sign)
+                tag = "Preferred" if est == "preferred" else "Plateau"
+                macros[f"{name}{tag}Significance"] = (significant(de["z"], 2) if math.isfinite(de["z"])
+                                                      else "n/a (no slope error)")
+                measured += (f"; {label}: " + (slope_text(others[est], rel) + f" ({others[est]['n_points']} cases)"
+                                               if others[est] is not None else not_fitted_text(study, rel)))
+            verdict, de = rule_trend_estimates(others, sign)
+            for est, tag in (("janssen", "Janssen"), ("preferred", "Preferred"), ("plateau", "Plateau")):
+                macros[f"{name}{tag}Verdict"] = de["per_estimate"][est]["verdict"]
+            macros[f"{name}EstimatesText"] = trend_estimates_text(de)
+            measured += "; " + trend_estimates_text(de)
+            rule = RULES["trend_sat"]
+        add(findings, key, claim, measured, verdict, rule)
 
     # Contact forces: the distribution is the same at every depth beyond the hydrostatic region.
     repeats = []
@@ -652,6 +789,9 @@ def main(snakemake):
                 aliases[f"{role}{Src}Janssen{quantity}"] = f"\\{Src}Janssen{quantity}Case{letters}"
             aliases[f"{role}{Src}ModHydroDepthPM"] = f"\\{Src}ModHydroDepthPMCase{letters}"
             aliases[f"{role}{Src}Preferred"] = f"\\{Src}PreferredModelCase{letters}"
+            aliases[f"{role}{Src}PreferredSatStressPM"] = f"\\{Src}PreferredSatStressPMCase{letters}"
+        for quantity in ("PlateauStressPM", "JanssenOverPlateauPercentPM", "PreferredOverPlateauPercentPM"):
+            aliases[f"{role}{quantity}"] = f"\\{quantity}Case{letters}"
         for quantity in ("ApparentMassFinalRatioPM", "ApparentMassMaxRatioPM", "LastThirdGainPM", "MobilisationPM",
                          "CoulombFractionPM", "KFromBottomFitPM", "KWallMeasuredPM", "KFromWallShearPM",
                          "HydrostaticExtentPM", "HydrostaticExtentOverLambdaPM"):
@@ -661,6 +801,8 @@ def main(snakemake):
 
     base = summary[snakemake.params.base_case]
     aliases["BaseSatExtrapolationNote"] = extrapolation_note(base["bottom"]["janssen"])
+    aliases["BaseSatEstimatesSentence"] = saturation_estimates_sentence(
+        base["saturation_estimates"], [(c, summary[c]["saturation_estimates"]) for c in cylinders])
     aliases["BaseKWallDecaySentence"] = decay_sentence(base["stress_ratio"]["k_wall"], base["n_repeats"], "in the base case")
     for where, sentence in periodic_sentences(verdicts["periodic"]["verdict"]).items():
         aliases[f"Periodic{where.capitalize()}Sentence"] = sentence

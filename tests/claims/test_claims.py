@@ -222,6 +222,117 @@ class Trend(unittest.TestCase):
         self.assertEqual(claims.rule_trend(normal, +1)[0], UNRESOLVED)
 
 
+class TrendEstimates(unittest.TestCase):
+    """A saturation-stress trend judged on Janssen's sigma_sat, the preferred model's and the measured plateau."""
+
+    @staticmethod
+    def fit(slope, se=1.0):
+        return {"slope": {"value": slope, "std_error": se}, "n_points": 4}
+
+    def test_three_estimates_that_agree_hold_and_say_so(self):
+        verdict, d = claims.rule_trend_estimates(
+            {"janssen": self.fit(6.0), "preferred": self.fit(4.0), "plateau": self.fit(3.5)}, +1)
+        self.assertEqual(verdict, HOLDS)
+        self.assertTrue(d["same"])
+        self.assertEqual(claims.trend_estimates_text(d), "the verdict is the same for all three estimates")
+
+    def test_one_estimate_of_the_wrong_sign_fails_the_claim(self):
+        # Janssen's and the preferred model's slopes hold at 6 and 4 s.e.; the plateau's is -5 s.e.
+        verdict, d = claims.rule_trend_estimates(
+            {"janssen": self.fit(6.0), "preferred": self.fit(4.0), "plateau": self.fit(-5.0)}, +1)
+        self.assertEqual(verdict, FAILS)
+        self.assertFalse(d["same"])
+        self.assertEqual(d["per_estimate"]["plateau"]["verdict"], FAILS)
+        text = claims.trend_estimates_text(d)
+        self.assertIn("depends on the estimate", text)
+        self.assertIn("measured plateau: does not hold", text)
+        self.assertIn("Janssen: holds", text)
+
+    def test_an_estimate_without_a_trend_is_left_out(self):
+        # The plateau resolved in too few cases for a line (study.json trends_not_fitted): the other two decide.
+        verdict, d = claims.rule_trend_estimates({"janssen": self.fit(6.0), "preferred": self.fit(4.0), "plateau": None}, +1)
+        self.assertEqual(verdict, HOLDS)
+        self.assertFalse(d["same"])
+        self.assertEqual(d["left_out"], ["plateau"])
+        self.assertIn("measured plateau: no trend fitted", claims.trend_estimates_text(d))
+
+    def test_a_fitted_slope_inside_its_interval_leaves_the_claim_not_resolved(self):
+        verdict, d = claims.rule_trend_estimates(
+            {"janssen": self.fit(6.0), "preferred": self.fit(1.5), "plateau": self.fit(4.0)}, +1)
+        self.assertEqual(verdict, UNRESOLVED)
+        self.assertFalse(d["same"])
+
+    def test_no_estimate_fitted_is_not_resolved(self):
+        self.assertEqual(claims.rule_trend_estimates({"janssen": None, "preferred": None, "plateau": None}, +1)[0],
+                         UNRESOLVED)
+
+    def test_three_slopes_of_the_wrong_sign_fail_alike(self):
+        verdict, d = claims.rule_trend_estimates(
+            {"janssen": self.fit(-6.0), "preferred": self.fit(-4.0), "plateau": self.fit(-3.0)}, +1)
+        self.assertEqual(verdict, FAILS)
+        self.assertTrue(d["same"])
+
+
+def estimates(preferred="modified_hydrostatic", janssen=None, pref=None, resolved=True, gain_upper=0.005):
+    """A case summary's saturation_estimates (docs/fit.md "The measured plateau") from the repeats' values of
+    sigma_sat / plateau - 1."""
+    plateau = {"value": 1050.0 if resolved else None, "status": "ok" if resolved else "not resolved",
+               "resolved": resolved, "gain_threshold": 0.02, "gain_upper": gain_upper}
+    unresolved = {"value": None, "status": "not resolved"}
+    return {"preferred_model": preferred, "plateau_stress_Pa": plateau,
+            "janssen_over_plateau": summary(janssen) if resolved and janssen else unresolved,
+            "preferred_over_plateau": summary(pref) if resolved and pref else unresolved}
+
+
+class SaturationEstimatesSentence(unittest.TestCase):
+    # The paper record's shape: Janssen 15 % above the plateau in the base case, 19 % in D24; the preferred
+    # (hydrostatic-top) model's within about 1 %.
+    base = estimates(janssen=[0.14, 0.15, 0.16, 0.15], pref=[0.010, 0.012, 0.014, 0.012])
+    d24 = estimates(janssen=[0.18, 0.19, 0.20, 0.19], pref=[0.03, 0.03, 0.032, 0.028])
+
+    def test_the_base_case_gives_all_three_and_how_far_apart(self):
+        text = claims.saturation_estimates_sentence(self.base, [("D20", self.base), ("D24", self.d24)])
+        self.assertIn(r"\BaseBottomPreferred{}", text)
+        self.assertIn(r"\BaseBottomPreferredSatStressPM{}~Pa", text)
+        self.assertIn(r"\BasePlateauStressPM{}~Pa", text)
+        self.assertIn(r"Janssen's $\sigma_\mathrm{sat}$ lies \ensuremath{15.00 \pm 0.41}\,\% above it", text)
+        self.assertIn(r"the preferred model's lies \ensuremath{1.200 \pm 0.082}\,\% above it", text)
+        self.assertIn(r"of the 2 of 2 cases that resolve their plateau", text)
+        self.assertIn(r"furthest from it in \texttt{D24}, \ensuremath{19.00 \pm 0.41}\,\% above", text)
+        self.assertNotIn("nan", text)
+
+    def test_a_difference_whose_interval_reaches_zero_is_not_told_apart(self):
+        base = estimates(janssen=[0.14, 0.15, 0.16, 0.15], pref=[0.02, -0.01, 0.015, -0.02])
+        text = claims.saturation_estimates_sentence(base, [("D20", base)])
+        self.assertIn("the preferred model's is not told apart from it", text)
+        self.assertIn("lies furthest from it in \\texttt{D20}", text)
+
+    def test_a_plateau_not_resolved_is_said_to_be_and_not_compared(self):
+        base = estimates(resolved=False, gain_upper=0.031)
+        text = claims.saturation_estimates_sentence(base, [("D20", base), ("D24", self.d24)])
+        self.assertIn("measured plateau (its mean stress over the last third of the fill) is not resolved", text)
+        self.assertIn("2\\,\\% or more", text)
+        self.assertNotIn(r"\BasePlateauStressPM", text)
+        self.assertNotIn("above it", text.split(";")[1])  # the base case's own clause compares nothing
+        self.assertIn("of the 1 of 2 cases that resolve their plateau", text)
+
+    def test_janssen_preferred_names_no_second_model(self):
+        base = estimates(preferred="janssen", janssen=[0.01, 0.02, 0.0, 0.01], pref=[0.01, 0.02, 0.0, 0.01])
+        text = claims.saturation_estimates_sentence(base, [("D20", base)])
+        self.assertIn("prefers Janssen's model itself", text)
+        self.assertNotIn("preferred model's", text)
+
+    def test_no_case_resolving_its_plateau_says_so(self):
+        base = estimates(resolved=False)
+        text = claims.saturation_estimates_sentence(base, [("D6", base), ("D8", base)])
+        self.assertIn("none of the 2 cases resolves its plateau", text)
+
+    def test_one_repeat_is_said_to_be_one(self):
+        base = estimates(janssen=[0.15], pref=[0.01])
+        text = claims.saturation_estimates_sentence(base, [("D20", base)])
+        self.assertIn("lies 15\\,\\% above it (one repeat)", text)
+
+
 class TrendNotFitted(unittest.TestCase):
     def test_the_cases_left_out_are_named_with_their_reason(self):
         # A diameter series of two cases, one of whose lambda is not resolved: janssen-fit fits no line and lists
