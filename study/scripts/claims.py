@@ -224,10 +224,15 @@ def trend_estimates_text(details):
     """The claims table's line on whether a saturation-stress trend's verdict depends on the estimate."""
     if details["same"]:
         return "the verdict is the same for all three estimates"
-    parts = []
-    for name, label in SAT_ESTIMATES:
-        p = details["per_estimate"][name]
-        parts.append(f"{label}: {p['verdict'] if p['fitted'] else 'no trend fitted'}")
+    per = details["per_estimate"]
+    fitted = [(label, per[name]["verdict"]) for name, label in SAT_ESTIMATES if per[name]["fitted"]]
+    left = [label for name, label in SAT_ESTIMATES if not per[name]["fitted"]]
+    if not fitted:
+        return "no estimate has a fitted trend"
+    if len({v for _, v in fitted}) == 1:
+        return (f"the verdict is the same for the estimates with a fitted trend ({', '.join(l for l, _ in fitted)}); "
+                f"no trend fitted: {', '.join(left)}")
+    parts = [f"{label}: {v}" for label, v in fitted] + [f"{label}: no trend fitted" for label in left]
     return "the verdict depends on the estimate (" + "; ".join(parts) + ")"
 
 
@@ -289,9 +294,11 @@ def saturation_estimates_sentence(estimates, across, preferred_macro=r"\BaseBott
         v = _number(worst["value"])
         name = case.replace("_", "\\_")
         number, note = _percent(worst)
-        text += (f"; of the {len(resolved)} of {len(across)} cases that resolve their plateau, Janssen's "
-                 f"$\\sigma_\\mathrm{{sat}}$ lies furthest from it in \\texttt{{{name}}}, {number}\\,\\% "
-                 f"{'above' if v > 0 else 'below'}{note}")
+        which = ("the only case" if len(across) == 1 else
+                 f"the only one of the {len(across)} cases that resolves its plateau" if len(resolved) == 1 else
+                 f"of the {len(resolved)} of {len(across)} cases that resolve their plateau")
+        text += (f"; across the cases Janssen's $\\sigma_\\mathrm{{sat}}$ lies furthest from the measured plateau "
+                 f"in \\texttt{{{name}}}, {number}\\,\\% {'above' if v > 0 else 'below'} it{note} ({which})")
     else:
         text += f"; none of the {len(across)} cases resolves its plateau"
     return text + "."
@@ -681,8 +688,9 @@ def main(snakemake):
                 others[est] = trend(rel)
                 v, de = rule_trend(others[est], sign)
                 tag = "Preferred" if est == "preferred" else "Plateau"
-                macros[f"{name}{tag}Significance"] = (significant(de["z"], 2) if math.isfinite(de["z"])
-                                                      else "n/a (no slope error)")
+                macros[f"{name}{tag}Significance"] = (significant(de["z"], 2) if math.isfinite(de["z"]) else
+                                                      "n/a (no trend fitted)" if others[est] is None else
+                                                      "n/a (no slope error)")
                 measured += (f"; {label}: " + (slope_text(others[est], rel) + f" ({others[est]['n_points']} cases)"
                                                if others[est] is not None else not_fitted_text(study, rel)))
             verdict, de = rule_trend_estimates(others, sign)

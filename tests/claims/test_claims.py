@@ -254,7 +254,10 @@ class TrendEstimates(unittest.TestCase):
         self.assertEqual(verdict, HOLDS)
         self.assertFalse(d["same"])
         self.assertEqual(d["left_out"], ["plateau"])
-        self.assertIn("measured plateau: no trend fitted", claims.trend_estimates_text(d))
+        text = claims.trend_estimates_text(d)
+        self.assertIn("the same for the estimates with a fitted trend (Janssen, preferred model)", text)
+        self.assertIn("no trend fitted: measured plateau", text)
+        self.assertNotIn("depends", text)
 
     def test_a_fitted_slope_inside_its_interval_leaves_the_claim_not_resolved(self):
         verdict, d = claims.rule_trend_estimates(
@@ -297,15 +300,16 @@ class SaturationEstimatesSentence(unittest.TestCase):
         self.assertIn(r"\BasePlateauStressPM{}~Pa", text)
         self.assertIn(r"Janssen's $\sigma_\mathrm{sat}$ lies \ensuremath{15.00 \pm 0.41}\,\% above it", text)
         self.assertIn(r"the preferred model's lies \ensuremath{1.200 \pm 0.082}\,\% above it", text)
-        self.assertIn(r"of the 2 of 2 cases that resolve their plateau", text)
-        self.assertIn(r"furthest from it in \texttt{D24}, \ensuremath{19.00 \pm 0.41}\,\% above", text)
+        self.assertIn(r"(of the 2 of 2 cases that resolve their plateau)", text)
+        self.assertIn(r"furthest from the measured plateau in \texttt{D24}, \ensuremath{19.00 \pm 0.41}\,\% above it", text)
         self.assertNotIn("nan", text)
 
     def test_a_difference_whose_interval_reaches_zero_is_not_told_apart(self):
         base = estimates(janssen=[0.14, 0.15, 0.16, 0.15], pref=[0.02, -0.01, 0.015, -0.02])
         text = claims.saturation_estimates_sentence(base, [("D20", base)])
         self.assertIn("the preferred model's is not told apart from it", text)
-        self.assertIn("lies furthest from it in \\texttt{D20}", text)
+        self.assertIn("measured plateau in \\texttt{D20}", text)
+        self.assertIn("(the only case)", text)
 
     def test_a_plateau_not_resolved_is_said_to_be_and_not_compared(self):
         base = estimates(resolved=False, gain_upper=0.031)
@@ -314,7 +318,7 @@ class SaturationEstimatesSentence(unittest.TestCase):
         self.assertIn("2\\,\\% or more", text)
         self.assertNotIn(r"\BasePlateauStressPM", text)
         self.assertNotIn("above it", text.split(";")[1])  # the base case's own clause compares nothing
-        self.assertIn("of the 1 of 2 cases that resolve their plateau", text)
+        self.assertIn("(the only one of the 2 cases that resolves its plateau)", text)
 
     def test_janssen_preferred_names_no_second_model(self):
         base = estimates(preferred="janssen", janssen=[0.01, 0.02, 0.0, 0.01], pref=[0.01, 0.02, 0.0, 0.01])
