@@ -579,6 +579,34 @@ std::string saturation_table(const std::vector<CaseRow>& rows) {
   return t.str();
 }
 
+// The three estimates of the bottom saturation stress per case (docs/fit.md "The measured plateau"): Janssen's,
+// the preferred model's (J, MH, MS) and the measured plateau with the upper end of the last-third gain's 95 %
+// interval that decides whether it is resolved; the fits' sigma_sat over the plateau, minus one, in per cent.
+std::string saturation_estimates_table(const std::vector<CaseRow>& rows) {
+  std::ostringstream t;
+  t << "% Three estimates of the bottom saturation stress (janssen-fit study), Pa; the gain's upper 95 % bound and the\n"
+    << "% fits' sigma_sat / plateau - 1 in per cent (repeat-level, paired by repeat).\n"
+    << table_note << "\\begin{tabular}{lr|r|rrr|rr}\n\\hline\n"
+    << "case & $n$ & gain (\\%) & $\\sigma_\\mathrm{sat}^\\mathrm{J}$ & preferred & $\\sigma_\\mathrm{sat}^\\mathrm{pref}$ & "
+    << "$\\sigma_\\mathrm{plateau}$ & J (\\%) & pref (\\%) \\\\\n\\hline\n";
+  for (const CaseRow& r : rows) {
+    const Field b = r.summary.at("bottom");
+    const Field p = r.summary.at("saturation_model_free").at("plateau_stress_Pa");
+    const Field est = r.summary.at("saturation_estimates");
+    const std::string preferred = b.at("preferred").text();
+    const char* short_name = preferred == "modified_hydrostatic" ? "MH" : preferred == "modified_slope" ? "MS" : "J";
+    const double gain_upper = p.at("gain_upper").number();
+    t << latex::escape_text(r.name) << " & " << r.repeats << " & "
+      << (std::isfinite(gain_upper) ? latex::significant(100.0 * gain_upper, 2) : std::string("--")) << " & "
+      << cell(b.at("janssen").at("saturation_stress_Pa")) << " & " << short_name << " & "
+      << cell(b.at("preferred_saturation_stress_Pa")) << " & " << cell(p) << " & "
+      << cell(est.at("janssen_over_plateau"), 100.0) << " & " << cell(est.at("preferred_over_plateau"), 100.0)
+      << " \\\\\n";
+  }
+  t << "\\hline\n\\end{tabular}\n";
+  return t.str();
+}
+
 std::string modified_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
   t << "% Modified Janssen fits of each repeat (janssen-fit study): l and lambda in d, over repeats; l is given\n"
@@ -862,11 +890,14 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   macros.add("StudyCases", std::to_string(rows.size()));
   // The hydrostatic extent's band in per cent and Janssen's own extent in lambda (analyses.hpp).
   macros.add("HydrostaticBandPercent", latex::significant(100.0 * hydrostatic_band, 1));
+  // The last-third gain below which a case's measured plateau is reported (analyses.hpp), in per cent.
+  macros.add("PlateauGainThresholdPercent", latex::significant(100.0 * plateau_gain_threshold, 1));
   macros.add("JanssenHydrostaticExtentOverLambda", latex::significant(janssen_hydrostatic_extent_over_lambda(), 2));
   for (const CaseRow& r : rows) add_case_macros(macros, r);
   for (const Trend& t : trends) add_trend_macros(macros, t);
   out.tables["table-saturation.tex"] = saturation_table(rows);
   out.tables["table-modified.tex"] = modified_table(rows);
+  out.tables["table-saturation-estimates.tex"] = saturation_estimates_table(rows);
   out.tables["table-stress-ratio.tex"] = stress_ratio_table(rows);
   out.tables["table-trends.tex"] = trend_table(trends);
   out.tables["table-analyses.tex"] = analyses_table(rows);

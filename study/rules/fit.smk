@@ -22,7 +22,8 @@ rule fit_study:
     output:
         json=f"{OUT}/study/study.json",
         macros=f"{OUT}/study/macros.tex",
-        tables=expand(f"{OUT}/study/table-{{t}}.tex", t=["saturation", "modified", "stress-ratio", "trends", "analyses", "three-k"]),
+        tables=expand(f"{OUT}/study/table-{{t}}.tex", t=["saturation", "saturation-estimates", "modified", "stress-ratio", "trends",
+                                                                  "analyses", "three-k"]),
     log:
         f"{OUT}/logs/fits/study.log",
     params:

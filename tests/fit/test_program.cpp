@@ -472,6 +472,10 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
   }
   EXPECT_TRUE(not_fitted.count("plateau_stress_vs_diameter"));
   EXPECT_TRUE(not_fitted.count("plateau_stress_vs_inverse_wall_friction"));
+  std::ifstream table_in(dir + "/study/table-saturation-estimates.tex");
+  std::stringstream table;
+  table << table_in.rdbuf();
+  EXPECT_NE(table.str().find("n.r.", table.str().find("\\begin{tabular}")), std::string::npos);  // plateau: not resolved
 
   std::ifstream macros_in(dir + "/study/macros.tex");
   std::stringstream macros;
@@ -489,7 +493,8 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
     EXPECT_TRUE(names.insert(name).second) << name;
   }
   EXPECT_GT(names.size(), 100u);
-  for (const char* table : {"table-saturation.tex", "table-modified.tex", "table-stress-ratio.tex", "table-trends.tex"})
+  for (const char* table : {"table-saturation.tex", "table-saturation-estimates.tex", "table-modified.tex",
+                            "table-stress-ratio.tex", "table-trends.tex"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/study/" + table)) << table;
 }
 
@@ -556,6 +561,13 @@ TEST_F(ProgramStudySaturated, ThePlateauAndThePreferredModelHaveTheirOwnTrends) 
                            "PreferredOverPlateauPercentPMCaseDTwoZeroMuZeroPointThree"})
     EXPECT_NE(text.find(std::string("\\newcommand{\\") + name + "}{"), std::string::npos) << name;
   EXPECT_EQ(text.find("TrendProfilePlateau"), std::string::npos);  // the plateau is the bottom curve's
+  // The table of the three estimates: every case's plateau and both ratios given (no n.r.), and 5 lambda's would not be.
+  std::ifstream table_in(dir + "/study/table-saturation-estimates.tex");
+  std::stringstream table;
+  table << table_in.rdbuf();
+  const std::string rows = table.str();
+  EXPECT_NE(rows.find("D20\\_mu0.3 & 3 & "), std::string::npos) << rows;
+  EXPECT_EQ(rows.find("n.r.", rows.find("\\begin{tabular}")), std::string::npos) << rows;  // past the comment's key
 }
 
 // --trend-exclude leaves a case out of the trends but keeps it in the tables and macros; an unknown name is
@@ -596,7 +608,8 @@ TEST_F(ProgramStudy, AFailedOutputLeavesTheOlderSetWhole) {
   std::vector<std::string> args{"study", "--out", out};
   args.insert(args.end(), case_files.begin(), case_files.end());
   const std::vector<std::string> names = {"study.json", "macros.tex", "table-analyses.tex", "table-modified.tex",
-                                          "table-saturation.tex", "table-stress-ratio.tex", "table-three-k.tex"};
+                                          "table-saturation.tex", "table-saturation-estimates.tex",
+                                          "table-stress-ratio.tex", "table-three-k.tex"};
   const auto read = [](const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::stringstream text;
