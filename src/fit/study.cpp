@@ -586,7 +586,7 @@ std::string saturation_estimates_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
   t << "% Three estimates of the bottom saturation stress (janssen-fit study), Pa; the gain's upper 95 % bound and the\n"
     << "% fits' sigma_sat / plateau - 1 in per cent (repeat-level, paired by repeat).\n"
-    << table_note << "\\begin{tabular}{lr|r|rrr|rr}\n\\hline\n"
+    << table_note << "\\begin{tabular}{lr|r|rrrr|rr}\n\\hline\n"
     << "case & $n$ & gain (\\%) & $\\sigma_\\mathrm{sat}^\\mathrm{J}$ & preferred & $\\sigma_\\mathrm{sat}^\\mathrm{pref}$ & "
     << "$\\sigma_\\mathrm{plateau}$ & J (\\%) & pref (\\%) \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {

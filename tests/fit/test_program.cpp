@@ -494,8 +494,24 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
   }
   EXPECT_GT(names.size(), 100u);
   for (const char* table : {"table-saturation.tex", "table-saturation-estimates.tex", "table-modified.tex",
-                            "table-stress-ratio.tex", "table-trends.tex"})
-    EXPECT_TRUE(std::filesystem::exists(dir + "/study/" + table)) << table;
+                            "table-stress-ratio.tex", "table-trends.tex", "table-analyses.tex", "table-three-k.tex"}) {
+    ASSERT_TRUE(std::filesystem::exists(dir + "/study/" + table)) << table;
+    // Every row has as many cells as the tabular's column spec (one more made LaTeX stop: "Extra alignment tab").
+    std::ifstream in(dir + "/study/" + table);
+    std::string line;
+    std::size_t columns = 0;
+    while (std::getline(in, line)) {
+      const std::size_t spec = line.find("\\begin{tabular}{");
+      if (spec != std::string::npos) {
+        for (char ch : line.substr(spec + 16)) columns += (ch == 'l' || ch == 'r' || ch == 'c') ? 1 : 0;
+        continue;
+      }
+      if (line.find("\\multicolumn") != std::string::npos || line.size() < 2 || line.substr(line.size() - 2) != "\\\\")
+        continue;
+      EXPECT_EQ(static_cast<std::size_t>(std::count(line.begin(), line.end(), '&')) + 1, columns) << table << ": " << line;
+    }
+    EXPECT_GT(columns, 0u) << table;
+  }
 }
 
 // The same cases filled to 8 lambda (last-third gain 0.45 %) with three repeats: every case has a measured plateau
