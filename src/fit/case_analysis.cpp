@@ -673,7 +673,7 @@ json analyses_summary(const json& repeats) {
   return s;
 }
 
-// The measured plateau of the case (docs/fit.md "Analyses"): the repeats' mean of their last-third mean bottom
+// The measured plateau of the case (docs/fit.md "The measured plateau"): the repeats' mean of their last-third mean bottom
 // stress, reported where the case's last-third gain shows the curve to have stopped rising (the upper end of the
 // gain's 95 % interval, one repeat: its gain, below plateau_gain_threshold), else "not resolved" with the reason.
 json plateau_summary(const json& repeats, const json& gain) {
