@@ -1,6 +1,7 @@
 """Fig. 5: saturation stress (Janssen fits of the bottom and internal data) against the container diameter
 and against the friction coefficient, with the weighted linear trends of janssen-fit study, each drawn over
-the range of the cases it was fitted on. Error bars: the standard errors the fitter reports."""
+the range of the cases it was fitted on, and the measured plateau of the bottom stress where a case resolves it.
+Error bars: the standard errors the fitter reports."""
 import sys
 
 import numpy as np
@@ -50,6 +51,23 @@ for src, style in styles.items():
                 mu = np.linspace(min(xs), max(xs), 50)
                 ax_mu.plot(mu, c0 + c1 / mu, ls, lw=0.9, color="gray")
                 drawn.add(src)
+# The measured plateau of the bottom stress (janssen-fit's summary/saturation_model_free/plateau_stress_Pa, docs/fit.md
+# "The measured plateau"), where the case resolves it: the model-free estimate beside Janssen's sigma_sat.
+plateau_label = "measured plateau (bottom)"
+for ax, series, xkey in ((ax_d, snakemake.params.diameter_series, "diameter_d"),
+                         (ax_mu, snakemake.params.friction_series, "friction")):
+    x, y, e = [], [], []
+    for case in series:
+        p = by_case[case["name"]]["summary"]["saturation_model_free"]["plateau_stress_Pa"]
+        v, err = value(p)
+        if p.get("resolved") and np.isfinite(v):
+            x.append(case[xkey]); y.append(v); e.append(err if np.isfinite(err) else 0.0)
+    if x:
+        ax.errorbar(x, y, yerr=e, fmt="^", ms=4, capsize=2, color="0.35", label=plateau_label if ax is ax_d else None)
+        if ax is ax_d:
+            plateau_label = None
+        elif plateau_label:  # points in the friction panel only: the legend (in the diameter panel) still names them
+            ax_d.plot([], [], "^", ms=4, color="0.35", label=plateau_label)
 for src, ls, name in (("bottom", "--", "bottom"), ("profile", ":", "internal")):
     if src in drawn:
         ax_d.plot([], [], ls, color="gray", lw=0.9, label=f"linear trend ({name})")
