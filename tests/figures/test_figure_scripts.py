@@ -52,9 +52,13 @@ def estimate(value, se):
     return {"value": value, "std_error": se}
 
 
-def study_case(name, sat_bottom, sat_profile, se):
+def study_case(name, sat_bottom, sat_profile, se, plateau=None):
+    """A case of study.json as fig5 reads it; `plateau` the measured plateau (None: not resolved)."""
+    plateau_summary = ({**estimate(plateau, se), "status": "ok", "resolved": True} if plateau is not None else
+                       {"value": None, "std_error": None, "status": "not resolved", "resolved": False})
     return {"case": name, **{src: {"janssen": {"saturation_stress_Pa": estimate(v, se)}}
-                             for src, v in (("bottom", sat_bottom), ("profile", sat_profile))}}
+                             for src, v in (("bottom", sat_bottom), ("profile", sat_profile))},
+            "summary": {"saturation_model_free": {"plateau_stress_Pa": plateau_summary}}}
 
 
 def series_case(name, diameter_d, friction):
@@ -433,6 +437,26 @@ class Saturation(unittest.TestCase):
         self.assertIn(r"$D = 8\,d$ (bottom (filling))", notes[0])
         self.assertNotIn("internal", notes[0])
         self.assertEqual(len(fig.axes[1].texts), 0)
+
+    def test_the_measured_plateau_is_drawn_only_where_resolved(self):
+        # D6's plateau resolved (1500 Pa), D8's and D6_mu0.5's not: one triangle in each panel where D6 is (both
+        # series hold D6), none for the others, and the legend names it once.
+        cases = [study_case("D6", 1800, 2700, 50.0, plateau=1500.0), study_case("D8", 2000, 4300, 50.0),
+                 study_case("D6_mu0.5", 700, 680, 50.0)]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "study.json")
+            with open(path, "w") as f:
+                json.dump({"cases": cases, "trends": []}, f)
+            fig = run_figure("fig5_saturation.py", {"study": path},
+                             {"diameter_series": [series_case("D6", 6, 0.3), series_case("D8", 8, 0.3)],
+                              "friction_series": [series_case("D6", 6, 0.3), series_case("D6_mu0.5", 6, 0.5)],
+                              "particle_diameter_m": D}, tmp)
+        for ax in fig.axes:
+            triangles = [l for l in ax.get_lines() if l.get_marker() == "^" and len(l.get_xdata()) > 0]
+            self.assertEqual(len(triangles), 1)
+            self.assertEqual(list(triangles[0].get_ydata()), [1500.0])
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertEqual(labels.count("measured plateau (bottom)"), 1)
 
     def test_drawn_trend_is_in_the_legend(self):
         # sigma = c0 + c1 D with D in metres (study.json is SI), over the two diameters it was fitted on.
