@@ -241,7 +241,7 @@ def proportional_sentence(results):
     if failed:
         text += ((" The bottom data's line of " if len(failed) == 1 else " The bottom data's lines of ") +
                  _listed([f"{w} ({c})" for w, c, _ in failed]) +
-                 (" does" if len(failed) == 1 else " do") + r" not pass through it (Table~\ref{tab:claims}): ")
+                 (" does" if len(failed) == 1 else " do") + r" not pass through it (Table~\ref{tab:scalings}): ")
         signs = {sign for _, _, sign in failed}
         if signs == {+1}:
             text += (r"a positive intercept makes the effective $k=D/(4\mu_w\lambda)$ grow along the line, with $D$ "
@@ -681,7 +681,7 @@ def main(snakemake):
     summary = {name: c["summary"] for name, c in by_case.items()}
     cylinders = list(snakemake.params.all_cylinder_cases)
     diameters = list(snakemake.params.diameter_cases)
-    macros, findings, validations, verdicts = {}, [], [], {}
+    macros, findings, scalings, validations, verdicts = {}, [], [], [], {}
 
     def add(group, key, claim, measured, verdict, rule):
         group.append((claim, measured, verdict, rule))
@@ -816,7 +816,7 @@ def main(snakemake):
             macros[f"{name}Intercept"] = "not resolved"
             measured = (not_fitted_text(study, relation) if fit is None else
                         "intercept without an error: not resolved")
-        add(findings, key, claim, measured, verdict, RULES["proportional"])
+        add(scalings, key, claim, measured, verdict, RULES["proportional"])
         proportional.append((what, verdict, macros[f"{name}Intercept"],
                              1 if _number(d["value"]) > 0 else -1))
     macros["ProportionalSentence"] = proportional_sentence(proportional)
@@ -966,6 +966,9 @@ def main(snakemake):
         for k, v in macros.items():
             f.write(f"\\newcommand{{\\Claim{k}}}{{{v}}}\n")
         f.write("\\newcommand{\\ClaimsTable}{%\n" + table(findings) + "}\n")
+        # Janssen's scalings (the proportionality rows) stand in a table of their own: with them the seed
+        # paper's claims ran past the foot of the page even in footnotesize (tests/pipeline/paper_checks.py).
+        f.write("\\newcommand{\\ScalingTable}{%\n" + table(scalings) + "}\n")
         f.write("\\newcommand{\\ValidationTable}{%\n" + table(validations) + "}\n")
     with open(snakemake.output.json, "w") as f:
         json.dump({"schema": "claims/1", "verdicts": verdicts}, f, indent=1)

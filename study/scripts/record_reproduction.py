@@ -105,7 +105,8 @@ def verdict_pairs(record_dir):
     pairs = []
     claims_tex = os.path.join(record_dir, "generated", "claims.tex")
     if os.path.exists(claims_tex):
-        for table, group in (("ClaimsTable", "seed paper's claim"), ("ValidationTable", "check of the set-up")):
+        for table, group in (("ClaimsTable", "seed paper's claim"), ("ScalingTable", "Janssen's scaling"),
+                             ("ValidationTable", "check of the set-up")):
             pairs += [(group, latex_to_markdown(r[0]), latex_to_markdown(r[2]).strip("*"))
                       for r in claims_rows(claims_tex, table)]
     study_json = os.path.join(record_dir, "study", "study.json")
@@ -295,6 +296,13 @@ def write_readme(args, record_dir, runs, info):
         for cells in claims_rows(claims_tex):
             cells = [latex_to_markdown(c) for c in cells] + [""] * (4 - len(cells))
             lines.append("| " + " | ".join(cells[:4]) + " |")
+        scalings = claims_rows(claims_tex, "ScalingTable")
+        if scalings:
+            lines += ["", "Janssen's scalings with a constant k (lines through the origin; not claims of the seed paper):",
+                      "", "| prediction | this reproduction | verdict | rule |", "|---|---|---|---|"]
+            for cells in scalings:
+                cells = [latex_to_markdown(c) for c in cells] + [""] * (4 - len(cells))
+                lines.append("| " + " | ".join(cells[:4]) + " |")
         validations = claims_rows(claims_tex, "ValidationTable")
         if validations:
             lines += ["", "Validation of the set-up (not findings of the seed paper):", "",

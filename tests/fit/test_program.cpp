@@ -493,11 +493,11 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
     EXPECT_TRUE(names.insert(name).second) << name;
   }
   EXPECT_GT(names.size(), 100u);
-  for (const char* table : {"table-saturation.tex", "table-saturation-estimates.tex", "table-modified.tex",
+  for (const char* name : {"table-saturation.tex", "table-saturation-estimates.tex", "table-modified.tex",
                             "table-stress-ratio.tex", "table-trends.tex", "table-analyses.tex", "table-three-k.tex"}) {
-    ASSERT_TRUE(std::filesystem::exists(dir + "/study/" + table)) << table;
+    ASSERT_TRUE(std::filesystem::exists(dir + "/study/" + name)) << name;
     // Every row has as many cells as the tabular's column spec (one more made LaTeX stop: "Extra alignment tab").
-    std::ifstream in(dir + "/study/" + table);
+    std::ifstream in(dir + "/study/" + name);
     std::string line;
     std::size_t columns = 0;
     while (std::getline(in, line)) {
@@ -508,19 +508,19 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
       }
       if (line.find("\\multicolumn") != std::string::npos || line.size() < 2 || line.substr(line.size() - 2) != "\\\\")
         continue;
-      EXPECT_EQ(static_cast<std::size_t>(std::count(line.begin(), line.end(), '&')) + 1, columns) << table << ": " << line;
+      EXPECT_EQ(static_cast<std::size_t>(std::count(line.begin(), line.end(), '&')) + 1, columns) << name << ": " << line;
     }
-    EXPECT_GT(columns, 0u) << table;
+    EXPECT_GT(columns, 0u) << name;
   }
   // The trends table gives the intercept's 95 % interval (c0 +- quantile_95 se) for sigma_sat and lambda, which a
   // constant k puts through the origin (claims.py rule_proportional), and none for k.
   std::ifstream trends_in(dir + "/study/table-trends.tex");
   std::stringstream trends;
   trends << trends_in.rdbuf();
-  const std::string table = trends.str();
-  EXPECT_NE(table.find("$c_0$ (95\\,\\%)"), std::string::npos) << table;
+  const std::string trends_table = trends.str();
+  EXPECT_NE(trends_table.find("$c_0$ (95\\,\\%)"), std::string::npos) << trends_table;
   std::size_t intervals = 0, dashes = 0;
-  std::istringstream lines(table);
+  std::istringstream lines(trends_table);
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind("bottom &", 0) != 0 && line.rfind("profile &", 0) != 0) continue;
     const bool k_row = line.find("$k(") != std::string::npos;
@@ -566,7 +566,9 @@ TEST_F(ProgramStudySaturated, ThePlateauAndThePreferredModelHaveTheirOwnTrends) 
   for (const json& t : j.at("trends")) {
     const std::string rel = t.at("relation"), group = t.at("group");
     const json& fit = t.at("fit");
-    if (rel.rfind("plateau_", 0) == 0 || rel.rfind("preferred_", 0) == 0) EXPECT_EQ(t.at("source"), "bottom") << rel;
+    if (rel.rfind("plateau_", 0) == 0 || rel.rfind("preferred_", 0) == 0) {
+      EXPECT_EQ(t.at("source"), "bottom") << rel;
+    }
     const double factor = rel.rfind("plateau_", 0) == 0 ? c : 1.0;
     if ((rel == "plateau_stress_vs_diameter" || rel == "preferred_saturation_stress_vs_diameter") && group == "0.3") {
       seen.insert(rel);
