@@ -216,6 +216,8 @@ TEST(DemCheck, BadScenesGetExitCodeOneAndNameTheKey) {
       {"quoted_number.yaml", "time.step", "quoted"},
       // A listed position outside the periodic box passed and was wrapped into it.
       {"periodic_outside.yaml", "particles.list[0].position", "periodic box"},
+      // A rolling friction under rolling model none was read and ignored.
+      {"rolling_friction_without_rolling.yaml", "particles.material.rolling_friction", "contact.rolling.model none"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.file);

@@ -478,12 +478,73 @@ TEST(Scene, NormalLawKeysOfTheOtherLawAreRefused) {
                "with contact.normal.model restitution");
   // Each key with its own law, and the other law's keys at their defaults, are accepted.
   EXPECT_EQ(parse("contact: {normal: {model: restitution, restitution: 0.1}}").system.contact.restitution, 0.1);
-  EXPECT_EQ(parse("contact: {normal: {dissipation_time: 0, damping_prefactor: 1, restitution: 0.7}}")
+  EXPECT_EQ(parse("contact: {normal: {dissipation_time: 0, damping_prefactor: 1.5, restitution: 0.7}}")
                 .system.contact.dissipation_time_s, 0.0);
   // The resolved scene of either law reads back (it writes every key, the other law's at its default).
   for (const char* normal : {"{model: restitution, restitution: 0.2}", "{model: viscoelastic, dissipation_time: 1.0e-5}"}) {
     const std::string yaml = scene_to_yaml(parse(std::string("contact: {normal: ") + normal + "}"));
     EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(yaml))), yaml) << normal;
+  }
+}
+
+// Keys that only matter under a model the scene switches off were read and ignored: rolling_friction with
+// contact.rolling.model none (a sweep of mu_r under none ran one scene several times, and the run file recorded
+// the default 3e-6 m for a run with no rolling resistance), damping_prefactor with dissipation_time 0 (p
+// multiplies A), the tangential damping ratio and lever arm with no sliding friction anywhere (no tangential
+// force). Each is refused naming the key, its value and the setting that switches it off (docs/scene.md).
+TEST(Scene, KeysOfAModelThatIsOffAreRefused) {
+  expect_error("particles: {material: {rolling_friction: 6.0e-6}}\ncontact: {rolling: {model: none}}",
+               "particles.material.rolling_friction", "got '6.0e-6' m, expected 0 with contact.rolling.model none");
+  // The default length too: under none the key's default is 0, and 3e-6 given explicitly is ignored like any other.
+  expect_error("particles: {material: {rolling_friction: 3.0e-6}}\ncontact: {rolling: {model: none}}",
+               "particles.material.rolling_friction", "own_omega or relative_omega");
+  expect_error("particles: {material: {rolling_friction: 0}}\nwalls: {material: {rolling_friction: 1.0e-5}}\n"
+               "contact: {rolling: {model: none}}",
+               "walls.material.rolling_friction", "got '1.0e-5' m");
+  // An override that switches the model off meets the file's length (the study's scenes give 3e-6 m).
+  {
+    YAML::Node root = YAML::Load("particles: {material: {rolling_friction: 3.0e-6}}\ncontact: {rolling: {model: own_omega}}");
+    apply_override(root, "contact.rolling.model=none");
+    try {
+      (void)parse_scene(root);
+      ADD_FAILURE() << "rolling_friction under an overridden model none accepted";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find("'particles.material.rolling_friction'"), std::string::npos) << e.what();
+    }
+  }
+  expect_error("contact: {normal: {dissipation_time: 0, damping_prefactor: 1}}", "contact.normal.damping_prefactor",
+               "with contact.normal.dissipation_time 0");
+  const std::string frictionless =
+      "particles: {material: {sliding_friction: 0}}\nwalls: {material: {sliding_friction: 0}}\n";
+  expect_error(frictionless + "contact: {tangential: {damping_ratio: 0.2}}", "contact.tangential.damping_ratio",
+               "got '0.2', expected a damping_ratio of 0 with particles.material.sliding_friction and "
+               "walls.material.sliding_friction both 0");
+  expect_error(frictionless + "contact: {tangential: {lever_arm: radius_minus_half_overlap}}",
+               "contact.tangential.lever_arm", "got 'radius_minus_half_overlap', expected lever_arm radius");
+  // The walls default to the particle material: frictionless particles alone switch the tangential force off.
+  expect_error("particles: {material: {sliding_friction: 0}}\ncontact: {tangential: {damping_ratio: 0.2}}",
+               "contact.tangential.damping_ratio", "both 0");
+
+  // Accepted: the value the switched-off model has, and each key where its model is on.
+  const Scene none = parse("contact: {rolling: {model: none}}");
+  EXPECT_EQ(none.system.particle_material.rolling_friction_m, 0.0);  // not the 3e-6 m of the other models
+  EXPECT_EQ(none.system.wall_material.rolling_friction_m, 0.0);
+  EXPECT_EQ(parse("particles: {material: {rolling_friction: 0}}\nwalls: {material: {rolling_friction: 0}}\n"
+                  "contact: {rolling: {model: none}}").system.wall_material.rolling_friction_m, 0.0);
+  EXPECT_EQ(parse("particles: {material: {rolling_friction: 6.0e-6}}\ncontact: {rolling: {model: relative_omega}}")
+                .system.particle_material.rolling_friction_m, 6e-6);
+  EXPECT_EQ(parse("contact: {normal: {dissipation_time: 1.0e-5, damping_prefactor: 1}}").system.contact.damping_prefactor, 1.0);
+  // Friction on the walls alone gives wall contacts a tangential force: the keys matter there.
+  EXPECT_EQ(parse("particles: {material: {sliding_friction: 0}}\nwalls: {material: {sliding_friction: 0.3}}\n"
+                  "contact: {tangential: {damping_ratio: 0.2}}").system.contact.tangential_damping_ratio, 0.2);
+  EXPECT_EQ(parse(frictionless + "contact: {tangential: {damping_ratio: 0, lever_arm: radius}}").system.contact.lever_arm,
+            "radius");
+  // The resolved scene of each reads back to itself (it writes every key: rolling_friction 0 under none).
+  for (const std::string& yaml :
+       {std::string("contact: {rolling: {model: none}}"), std::string("contact: {normal: {dissipation_time: 0}}"),
+        frictionless}) {
+    const std::string resolved = scene_to_yaml(parse(yaml));
+    EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(resolved))), resolved) << yaml;
   }
 }
 

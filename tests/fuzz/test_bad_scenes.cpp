@@ -180,6 +180,26 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"initial_velocity_not_finite",
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10, initial_velocity: [0, 0, .nan]}\n",
                  {"'feeding.initial_velocity'", "[0, 0, .nan]", "finite"}},
+        // A key whose model is switched off (docs/scene.md): read and ignored before, refused now.
+        BadScene{"rolling_friction_without_a_rolling_model",
+                 "particles: {material: {rolling_friction: 6.0e-6}}\ncontact: {rolling: {model: none}}\n",
+                 {"'particles.material.rolling_friction'", "got '6.0e-6' m", "contact.rolling.model none",
+                  "own_omega or relative_omega", "rolling_friction: 0"}},
+        BadScene{"wall_rolling_friction_without_a_rolling_model",
+                 "particles: {material: {rolling_friction: 0}}\nwalls: {material: {rolling_friction: 3.0e-6}}\n"
+                 "contact: {rolling: {model: none}}\n",
+                 {"'walls.material.rolling_friction'", "got '3.0e-6' m", "contact.rolling.model none"}},
+        BadScene{"damping_prefactor_of_an_elastic_contact",
+                 "contact: {normal: {dissipation_time: 0, damping_prefactor: 1.0}}\n",
+                 {"'contact.normal.damping_prefactor'", "got '1.0'", "its default 1.5", "dissipation_time 0"}},
+        BadScene{"tangential_damping_without_friction",
+                 "particles: {material: {sliding_friction: 0}}\nwalls: {material: {sliding_friction: 0}}\n"
+                 "contact: {tangential: {damping_ratio: 0.5}}\n",
+                 {"'contact.tangential.damping_ratio'", "got '0.5'", "a damping_ratio of 0", "sliding_friction > 0"}},
+        BadScene{"lever_arm_without_friction",
+                 "particles: {material: {sliding_friction: 0}}\n"
+                 "contact: {tangential: {lever_arm: radius_minus_half_overlap}}\n",
+                 {"'contact.tangential.lever_arm'", "got 'radius_minus_half_overlap'", "lever_arm radius"}},
         // A value written over several lines is quoted on one line.
         BadScene{"block_list_quoted_inline", "time:\n  step:\n    - 1\n    - 2\n", {"'time.step'", "got [1, 2], expected"}},
         BadScene{"empty_file", "", {"empty"}},

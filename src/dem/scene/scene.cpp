@@ -16,17 +16,35 @@ namespace {
 
 std::string fmt(double v);
 
-Material read_material(MapReader m, const Material& fallback) {
+// `rolling` is contact.rolling.model. With `none` the rolling-resistance length is no parameter of the law: a
+// rolling_friction given with it was read and ignored (a sweep of mu_r under model none ran one scene several
+// times), and the run file recorded the default 3e-6 m for runs that had no rolling resistance. Under `none` the
+// key defaults to 0, the value the run has, and any other value is refused.
+Material read_material(MapReader m, const Material& fallback, const std::string& rolling) {
   Material mat;
   mat.youngs_modulus_Pa = m.number("youngs_modulus", fallback.youngs_modulus_Pa, positive(), "Pa");
   mat.poisson_ratio = m.number("poisson_ratio", fallback.poisson_ratio, in_open_interval(-1, 0.5), "1");
   mat.sliding_friction = m.number("sliding_friction", fallback.sliding_friction, non_negative(), "1");
-  mat.rolling_friction_m = m.number("rolling_friction", fallback.rolling_friction_m, non_negative(), "m");
+  const bool rolling_off = rolling == "none";
+  mat.rolling_friction_m =
+      m.number("rolling_friction", rolling_off ? 0.0 : fallback.rolling_friction_m, non_negative(), "m");
+  if (rolling_off && mat.rolling_friction_m != 0)
+    m.fail("rolling_friction", m.value_text("rolling_friction", "m"),
+           "0 with contact.rolling.model none, which has no rolling resistance and would ignore it (set "
+           "contact.rolling.model: own_omega or relative_omega to use it, or rolling_friction: 0)");
   m.finish();
   return mat;
 }
 
-void read_contact(MapReader c, ContactModelSettings& s) {
+// contact.rolling.model, read ahead of the materials (whose rolling_friction depends on it) by a reader of its
+// own; read_contact reads and checks the contact map in full.
+std::string rolling_model(MapReader root) {
+  MapReader rolling = root.map("contact").map("rolling");
+  return rolling.choice("model", ContactModelSettings{}.rolling, rolling_law_names());
+}
+
+// The materials are read first: the tangential keys only matter where a contact has sliding friction.
+void read_contact(MapReader c, ContactModelSettings& s, const Material& particles, const Material& walls) {
   {
     MapReader n = c.map("normal");
     s.normal = n.choice("model", s.normal, normal_law_names());
@@ -53,6 +71,13 @@ void read_contact(MapReader c, ContactModelSettings& s) {
                    s.normal + ": it is a parameter of the " + k.law + " law only, and " + s.normal +
                    " would ignore it (set contact.normal.model: " + k.law + " to use it)");
     }
+    // p multiplies A (f = k_H(delta^{3/2} + p A sqrt(delta) delta_dot)): with A = 0 the law is elastic and any p
+    // gives the same run. The default is accepted, as above.
+    if (s.normal == "viscoelastic" && s.dissipation_time_s == 0 && s.damping_prefactor != defaults.damping_prefactor)
+      n.fail("damping_prefactor", n.value_text("damping_prefactor"),
+             "no damping_prefactor other than its default " + fmt(defaults.damping_prefactor) +
+                 " with contact.normal.dissipation_time 0: the prefactor p multiplies the dissipation time A, so an "
+                 "elastic contact (A = 0) would ignore it (set a dissipation_time > 0 to use it)");
     n.finish();
   }
   {
@@ -60,6 +85,19 @@ void read_contact(MapReader c, ContactModelSettings& s) {
     s.tangential = t.choice("model", s.tangential, tangential_law_names());
     s.tangential_damping_ratio = t.number("damping_ratio", s.tangential_damping_ratio, non_negative(), "1");
     s.lever_arm = t.choice("lever_arm", s.lever_arm, {kLeverArmRadius, kLeverArmHalfOverlap});
+    // sliding_friction 0 switches the tangential force off (law/contact_law.hpp selects 0 for a frictionless
+    // kind of contact, and the stability limit has no tangential mode then). With both materials frictionless
+    // no contact has one, and the damping ratio and the lever arm (which enters only the tangential slip and
+    // the torque of the tangential force) would be ignored.
+    if (particles.sliding_friction == 0 && walls.sliding_friction == 0) {
+      const std::string frictionless =
+          " with particles.material.sliding_friction and walls.material.sliding_friction both 0: no contact has a "
+          "tangential force, and the tangential law would ignore it (give a material a sliding_friction > 0 to use it)";
+      if (s.tangential_damping_ratio != 0)
+        t.fail("damping_ratio", t.value_text("damping_ratio"), "a damping_ratio of 0" + frictionless);
+      if (s.lever_arm != kLeverArmRadius)
+        t.fail("lever_arm", t.value_text("lever_arm"), std::string("lever_arm ") + kLeverArmRadius + " (its default)" + frictionless);
+    }
     t.finish();
   }
   {
@@ -103,11 +141,11 @@ void read_time(MapReader t, Scene& s) {
   t.finish();
 }
 
-void read_particles(MapReader p, Scene& s) {
+void read_particles(MapReader p, Scene& s, const std::string& rolling) {
   s.particle_density_kg_m3 = p.number("density", s.particle_density_kg_m3, positive(), "kg/m^3");
   s.particle_diameter_m = p.number("diameter", s.particle_diameter_m, positive(), "m");
   s.diameter_spread = p.number("diameter_spread", 0.0, in_interval(0, 0.9), "1");
-  s.system.particle_material = read_material(p.map("material"), Material{});
+  s.system.particle_material = read_material(p.map("material"), Material{}, rolling);
   p.list_of_maps("list", [&](MapReader& e, std::size_t) {
     ExplicitParticle q;
     q.position_m = e.vec3("position", Vec3::Zero(), "m");
@@ -120,8 +158,8 @@ void read_particles(MapReader p, Scene& s) {
   p.finish();
 }
 
-void read_walls(MapReader w, Scene& s) {
-  s.system.wall_material = read_material(w.map("material"), s.system.particle_material);
+void read_walls(MapReader w, Scene& s, const std::string& rolling) {
+  s.system.wall_material = read_material(w.map("material"), s.system.particle_material, rolling);
   w.finish();
 }
 
@@ -398,13 +436,14 @@ Scene parse_scene(const YAML::Node& root_node) {
   read_time(root.map("time"), s);
   s.system.gravity_m_s2 = root.vec3("gravity", s.system.gravity_m_s2, "m/s^2");
 
-  read_particles(root.map("particles"), s);
-  read_walls(root.map("walls"), s);
+  const std::string rolling = rolling_model(root);
+  read_particles(root.map("particles"), s, rolling);
+  read_walls(root.map("walls"), s, rolling);
   double max_radius = 0.5 * s.particle_diameter_m * (1 + s.diameter_spread);
   for (const auto& q : s.particles) max_radius = std::max(max_radius, q.radius_m);
   read_neighbor(root.map("neighbor"), s);
   read_container(root.map("container"), s, max_radius);
-  read_contact(root.map("contact"), s.system.contact);
+  read_contact(root.map("contact"), s.system.contact, s.system.particle_material, s.system.wall_material);
   read_check(root.map("check"), s);
   read_feeding(root.map("feeding"), s);
   read_measure(root.map("measure"), s);
