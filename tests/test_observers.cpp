@@ -470,6 +470,56 @@ TEST(LoveWeberStress, CylindricalComponentsAndTheWallRowOfASlab) {
   }
 }
 
+// k_wall is the wall's pressure over the slab's vertical stress, p_w / sigma_zz, whatever the horizontal stress
+// inside (docs/run-file.md; a mutant taking it over sigma_rr was killed only by the test above). One slab of a
+// cylinder (R_c = 5 mm, h = 6 mm): sphere a on the x axis touches the wall (normal force F_n = 1.5 N, p_w =
+// F_n / (2 pi R_c h)) and carries sphere b above it (F = 2 N, sigma_zz = 2 r F / V). A sphere c beside a, pressing
+// on it along e_r with G, adds 2 r G / V to sigma_rr (branch form: the pair's branch lies along e_x = e_r)
+// and nothing to sigma_zz or p_w: k_rr = sigma_rr / sigma_zz, F_n / (2 F) = 0.375 without c, grows by
+// 2 r G / (2 r F) = G / F = 0.35, and k_wall stays F_n R_c / (4 r F) = 0.9375 (V / (2 pi R_c h) = R_c / 2).
+// Doubling F halves them. Tolerance 1e-12 relative (a few products).
+TEST(LoveWeberStress, KWallIsTheWallPressureOverTheVerticalStressNotTheRadial) {
+  const double Rc = 5e-3, h = 6e-3, r = 1e-3, Fn = 1.5, G = 0.7, z = 2e-3;
+  const double V = M_PI * Rc * Rc * h;
+  const dem::Vec3 ex(1, 0, 0), ez(0, 0, 1), a = (Rc - r) * ex + z * ez;
+  auto slab = [&](double F, bool with_c) {
+    dem::Snapshot s;
+    s.container.floor = true;
+    s.container.side = dem::SideWall::Cylinder;
+    s.container.cylinder_radius_m = Rc;
+    s.wall_friction = 0.3;
+    s.position = {a, a + 2 * r * ez, a - 2 * r * ex};
+    s.radius = {r, r, r};
+    auto contact = [&](std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal, const dem::Vec3& force, double fn) {
+      dem::ContactRecord k;
+      k.i = 0;
+      k.j = j;
+      k.point = point;
+      k.normal = normal;
+      k.force = force;
+      k.normal_force_N = fn;
+      s.contacts.push_back(k);
+    };
+    contact(dem::ContactRecord::kSideWall, Rc * ex + z * ez, ex, -Fn * ex, Fn);
+    contact(1, a + r * ez, ez, -F * ez, F);
+    if (with_c) contact(2, a - r * ex, -ex, G * ex, G);
+    const dem::SlabProfile p = dem::stress_profile(s, h, dem::Surface{}, dem::SlabAssignment::Branch);
+    EXPECT_EQ(p.sigma_zz.size(), 1u);
+    return p;
+  };
+  for (double F : {2.0, 4.0}) {
+    SCOPED_TRACE("F = " + std::to_string(F) + " N");
+    const double k_wall = 0.9375 * 2.0 / F, k_rr = 0.375 * 2.0 / F;  // the values at F = 2 N, halved at 4 N
+    for (bool with_c : {false, true}) {
+      const dem::SlabProfile p = slab(F, with_c);
+      const double rr = (r * Fn + (with_c ? 2 * r * G : 0.0)) / V;
+      EXPECT_NEAR(p.sigma_rr[0], rr, 1e-12 * rr) << with_c;
+      EXPECT_NEAR(p.k_wall[0], k_wall, 1e-12 * k_wall) << with_c;
+      EXPECT_NEAR(p.k_rr[0], k_rr + (with_c ? 0.35 * 2.0 / F : 0.0), 1e-12 * k_rr) << with_c;
+    }
+  }
+}
+
 // The particle stress is the symmetric part of sum_c f_c (x) (r_i - x_c) over the particle's volume
 // (docs/run-file.md, /particles/stress_Pa), for a contact force with a tangential part (so the sum itself is
 // not symmetric): one sphere on the floor pushed by f = (1, -2, 3) N at the point below it, branch

@@ -209,6 +209,38 @@ TEST(CaseSummary, OneRepeatOfTwoIsNotAMajority) {
   EXPECT_EQ(s.at("preferred"), "janssen");
 }
 
+// A tie is no majority (docs/fit.md: "most repeats"; case_analysis.cpp's majority, 2 count > n): with four
+// repeats, two extrapolating sigma_sat, or with l resolved and the model justified, leave the case not
+// extrapolated, l "not resolved" and Janssen preferred; three of four make it the case's. A mutant counting
+// half as most (2 count >= n) was seen only by the two-repeat test above.
+TEST(CaseSummary, TwoRepeatsOfFourAreNoMajorityAndThreeAre) {
+  for (std::size_t holding : {2u, 3u}) {
+    SCOPED_TRACE(std::to_string(holding) + " of 4");
+    json repeats = json::array();
+    for (std::size_t i = 0; i < 4; ++i) {
+      const bool yes = i < holding;
+      json r;
+      for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+        r["fits"]["profile"][m]["saturation"]["extrapolated"] = yes;
+        r["fits"]["profile"][m]["hydrostatic_depth_resolved"] = yes;
+        r["fits"]["profile"][m]["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
+      }
+      for (const char* m : {"modified_hydrostatic", "modified_slope"})
+        r["fits"]["profile"]["selection"][m]["justified"] = yes;
+      repeats.push_back(r);
+    }
+    const json s = stress_source_summary(repeats, "profile");
+    const bool most = holding == 3;
+    EXPECT_EQ(s.at("janssen").at("repeats_extrapolated"), holding);
+    EXPECT_EQ(s.at("janssen").at("extrapolated").get<bool>(), most);
+    for (const char* m : {"modified_hydrostatic", "modified_slope"}) {
+      EXPECT_EQ(s.at(m).at("repeats_resolved"), holding) << m;
+      EXPECT_EQ(s.at(m).at("hydrostatic_depth_status"), most ? "resolved" : "not resolved") << m;
+    }
+    EXPECT_EQ(s.at("preferred"), most ? "modified_hydrostatic" : "janssen");
+  }
+}
+
 // Every repeat's decay at the slab-height bound: no decay, but k_inf is the plateau below the top slab. A
 // k_inf on its bound 0 is not an estimate: not resolved, and k_drop with it.
 TEST(CaseSummary, APlateauKeepsKInfAndABoundKInfDoesNot) {

@@ -3,6 +3,7 @@
 // a repeat interval with t(0.95) or with n degrees of freedom, errors of sigma_sat and k that no test checked).
 #include <cmath>
 #include <functional>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -32,6 +33,26 @@ TEST(FitStatistics, KnownResidualsGiveTheTextbookCriteria) {
   EXPECT_NEAR(s.aic, aic, 1e-12);
   EXPECT_NEAR(s.aicc, aic + 2.0 * k * (k + 1.0) / (n - k - 1.0), 1e-12);
   EXPECT_NEAR(s.bic, n * std::log(ssr / n) + k * std::log(n), 1e-12);
+}
+
+// AICc's small-sample term on its own, worked out by hand (no formula shared with the code): with K = p + 1,
+// 2K(K+1)/(n-K-1) is 2*2*3/3 = 4 for n = 6, p = 1; 2*3*4/1 = 24 for n = 5, p = 2; 2*4*5/4 = 10 for n = 9, p = 3.
+// At n = K + 1 it divides by 0: AICc is not available (NaN), though AIC is. The correction taken over n - K (3,
+// 12 and 8 here) survived every test but the one above.
+TEST(FitStatistics, AICcAddsTheSmallSampleTermWorkedOutByHand) {
+  struct Case {
+    std::size_t n, p;
+    double term;
+  };
+  for (const Case c : {Case{6, 1, 4.0}, Case{5, 2, 24.0}, Case{9, 3, 10.0}}) {
+    std::vector<double> residuals(c.n, 0.5);
+    residuals[0] = -1.5;  // SSR > 0, else no criterion at all
+    const FitStatistics s = statistics_of_residuals(residuals, c.p);
+    EXPECT_NEAR(s.aicc - s.aic, c.term, 1e-12) << "n = " << c.n << ", p = " << c.p;
+  }
+  const FitStatistics at_the_edge = statistics_of_residuals({1.0, -1.0, 0.5, 2.0}, 2);  // n = 4 = K + 1
+  EXPECT_TRUE(std::isfinite(at_the_edge.aic));
+  EXPECT_TRUE(std::isnan(at_the_edge.aicc));
 }
 
 // The fitted residual variance is unbiased: over many noisy Janssen curves of 4 points with noise sd sigma, the

@@ -13,9 +13,11 @@
 #include <functional>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "observe/batch_record.hpp"
 #include "observe/measure.hpp"
+#include "protocol/feeding_observer.hpp"
 #include "protocol/insertion.hpp"
 #include "protocol/settling.hpp"
 #include "protocol_support.hpp"
@@ -72,6 +74,68 @@ TEST(Settling, TheRecordedBottomStressIsTheFloorForceOverTheCylindersCrossSectio
   EXPECT_NEAR(r.bottom_force_z_N, weight, tol * weight);
   EXPECT_NEAR(r.bottom_stress_Pa, weight / area, tol * weight / area);
   EXPECT_EQ(r.wall_force_z_N, 0.0);
+}
+
+// The bottom stress is the floor's force alone: the wall's vertical force is not the floor's (a mutant that
+// recorded (floor + wall) / area was seen only by the Janssen tests' poured silo). A sphere rolls down the
+// cylinder wall, pressed against it by a tilted gravity (50 m/s^2 towards the wall, 9.81 down), far above the
+// floor: rolling without slip on a wall (rolling model none, mu_w = 0.5: mu_w N = 25 m > (2/7) m g) it is held by
+// the friction f = (2/7) m g (a = g - f/m and f R = (2/5) m R^2 a/R give a = (5/7) g), which the record's wall
+// force is, while the floor carries nothing: bottom force and stress exactly 0. The 2 % tolerance covers the
+// tangential spring's start-up oscillation, damped by gamma_t = 0.5 over the 0.03 s.
+TEST(Settling, TheRecordedBottomStressLeavesOutTheWallsForce) {
+  const dem::Scene scene =
+      base_cylinder({"gravity=[50, 0, -9.81]", "walls.material.sliding_friction=0.5", "contact.rolling.model=none",
+                     "particles.material.rolling_friction=0", "walls.material.rolling_friction=0",
+                     "contact.tangential.damping_ratio=0.5"});
+  dem::System system = dem::make_system(scene);
+  const double radius = 0.5 * scene.particle_diameter_m;
+  const double touching = scene.system.container.cylinder_radius_m - radius;
+  system.add_particle(dem::Vec3(touching, 0, 0.05), dem::Vec3::Zero(), dem::Vec3::Zero(), radius,
+                      scene.particle_density_kg_m3);
+  system.prepare();
+  system.advance(static_cast<std::uint64_t>(std::llround(0.03 / scene.system.dt_s)));
+  ASSERT_GT(system.particles().position[0].z(), 0.04);  // still far above the floor
+  const dem::BatchRecord r = dem::record_batch(system, scene, false, 0.0);
+  const double weight = system.particles().mass[0] * 9.81;
+  EXPECT_NEAR(r.wall_force_z_N, 2.0 / 7.0 * weight, 0.02 * 2.0 / 7.0 * weight);
+  EXPECT_EQ(r.bottom_force_z_N, 0.0);
+  EXPECT_EQ(r.bottom_stress_Pa, 0.0);
+}
+
+// The batch's support counts the contact forces on the batch's own particles only (settle's batch_begin), not
+// the packing's (a mutant summing over every particle was killed only by
+// Extremes.BatchesOfOneSphereSettleOnThePacking). A sphere resting on the floor at its static Hertz overlap
+// (delta = (m g / k_H)^(2/3), k_H = (4/3) E* sqrt(R), 1/E* = 2 (1 - nu^2)/E for like materials) and a batch of one
+// sphere 5 cm above it, in free fall for the 0.01 s of settling (0.5 mm): at every check the batch's support is
+// 0 (its force is its weight alone), its weight m g, and the packing's support the resting sphere's weight (to
+// the criterion's force tolerance, the sphere starting at rest at its overlap). Never settled: the batch is
+// not carried.
+TEST(Settling, TheBatchsSupportIsTheForceOnItsOwnParticles) {
+  const dem::Scene scene = base_cylinder({"feeding.settle.min_time=0", "feeding.settle.max_time=0.01"});
+  dem::System system = dem::make_system(scene);
+  const double radius = 0.5 * scene.particle_diameter_m, rho = scene.particle_density_kg_m3;
+  const dem::Material& mat = scene.system.particle_material;
+  const double e_star = mat.youngs_modulus_Pa / (2 * (1 - mat.poisson_ratio * mat.poisson_ratio));
+  const double mass = rho * 4.0 / 3.0 * M_PI * radius * radius * radius, weight = mass * 9.81;
+  const double overlap = std::pow(weight / (4.0 / 3.0 * e_star * std::sqrt(radius)), 2.0 / 3.0);
+  system.add_particle(dem::Vec3(0, 0, radius - overlap), dem::Vec3::Zero(), dem::Vec3::Zero(), radius, rho);
+  system.add_particle(dem::Vec3(0.01, 0, 0.05), dem::Vec3::Zero(), dem::Vec3::Zero(), radius, rho);
+  system.prepare();
+  struct Checks : dem::FeedingObserver {
+    std::vector<dem::SettleCheck> seen;
+    void settle_check(const dem::SettleCheck& c) override { seen.push_back(c); }
+  } observer;
+  EXPECT_FALSE(dem::settle(system, scene, [] {}, &observer, 1).settled);
+  ASSERT_GE(observer.seen.size(), 4u);
+  for (const dem::SettleCheck& c : observer.seen) {
+    SCOPED_TRACE("check at " + std::to_string(c.elapsed_s) + " s");
+    EXPECT_NEAR(c.batch_supported_N, 0.0, 1e-12 * weight);
+    EXPECT_NEAR(c.batch_weight_N, weight, 1e-12 * weight);
+    EXPECT_NEAR(c.weight_N, 2 * weight, 1e-12 * weight);
+    EXPECT_NEAR(c.supported_force_N, weight, scene.feeding.settle.force_tolerance * weight);
+    EXPECT_FALSE(c.accepted);
+  }
 }
 
 // One sphere fed into the D = 0.016 cylinder (dem run's first batch: seed 1, one particle) bounces on the
