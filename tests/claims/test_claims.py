@@ -113,6 +113,19 @@ class Saturation(unittest.TestCase):
         cases[0] = self.cases(6.0)[0]
         self.assertEqual(claims.rule_saturation(cases)[0], FAILS)
 
+    def test_two_saturated_cases_of_four_are_not_a_majority(self):
+        # A tie over an even number of cases (the paper's series have four) through a rule: two of four
+        # saturated is no majority. With the other two not saturated the claim does not hold (counting no
+        # unresolved case as holding, 2 of 4 is still no majority: docs/fit.md, Claims); with them unresolved it
+        # might, so it is not resolved; three of four hold. (A mutant counting half as most, 2 holding >= n, was
+        # seen only by Majority.test_half_is_not_a_majority.)
+        deep, shallow = self.cases(6.0)[0], self.cases(1.0)[0]
+        across = summary([self.gain(2.4) * f for f in (0.65, 1.0, 1.35)])
+        self.assertEqual(claims.rule_saturation([deep, deep, shallow, shallow])[0], FAILS)
+        self.assertEqual(claims.rule_saturation([deep, shallow, deep, across])[0], UNRESOLVED)
+        self.assertEqual(claims.rule_saturation([deep, deep, across, across])[0], UNRESOLVED)
+        self.assertEqual(claims.rule_saturation([deep, deep, deep, shallow])[0], HOLDS)
+
     def test_one_repeat_is_not_resolved(self):
         self.assertEqual(claims.rule_saturation([summary([0.01])] * 3)[0], UNRESOLVED)
 
