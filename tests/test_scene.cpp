@@ -525,6 +525,15 @@ TEST(Scene, KeysOfAModelThatIsOffAreRefused) {
   expect_error("particles: {material: {sliding_friction: 0}}\ncontact: {tangential: {damping_ratio: 0.2}}",
                "contact.tangential.damping_ratio", "both 0");
 
+  // The plain run's keys in a feeding scene: a feeding run lasts until its last batch and writes no snapshots.
+  const std::string feeding = "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10}\n";
+  expect_error(feeding + "time: {duration: 1.0}", "time.duration", "got 1 s, expected 0 in a feeding scene");
+  expect_error(feeding + "output: {sample_interval: 0.01}", "output.sample_interval", "got 0.01 s, expected 0");
+  expect_error(feeding + "output: {sample_times: [0, 0.5]}", "output.sample_times",
+               "got [0, 0.5] s, expected [] (no times) in a feeding scene");
+  EXPECT_EQ(parse(feeding + "time: {duration: 0}\noutput: {sample_interval: 0, sample_times: []}").duration_s, 0.0);
+  EXPECT_EQ(parse("time: {duration: 1.0}\noutput: {sample_times: [0, 0.5]}").output.sample_times_s.size(), 2u);
+
   // Accepted: the value the switched-off model has, and each key where its model is on.
   const Scene none = parse("contact: {rolling: {model: none}}");
   EXPECT_EQ(none.system.particle_material.rolling_friction_m, 0.0);  // not the 3e-6 m of the other models
@@ -542,7 +551,7 @@ TEST(Scene, KeysOfAModelThatIsOffAreRefused) {
   // The resolved scene of each reads back to itself (it writes every key: rolling_friction 0 under none).
   for (const std::string& yaml :
        {std::string("contact: {rolling: {model: none}}"), std::string("contact: {normal: {dissipation_time: 0}}"),
-        frictionless}) {
+        frictionless, feeding}) {
     const std::string resolved = scene_to_yaml(parse(yaml));
     EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(resolved))), resolved) << yaml;
   }
@@ -570,11 +579,10 @@ TEST(Scene, UnknownKeyListsTheKeysOfItsMap) {
 // The resolved scene written to run files reads back to the same scene.
 TEST(Scene, ResolvedYamlRoundTrips) {
   const Scene a = parse(R"(
-time: {step: 1.0e-6, duration: 0.002}
+time: {step: 1.0e-6}
 container: {side: periodic, box: [0.02, 0.03]}
 particles: {list: [{position: [0, 0, 0.01], angular_velocity: [1, 2, 3]}]}
 feeding: {particles: 10, batches: 2, settle: {max_time: 0.1}}
-output: {sample_interval: 0.001}
 )");
   const std::string yaml = scene_to_yaml(a);
   const Scene b = parse_scene(YAML::Load(yaml));
@@ -583,6 +591,16 @@ output: {sample_interval: 0.001}
   EXPECT_EQ(b.particles[0].angular_velocity_rad_s, Vec3(1, 2, 3));
   EXPECT_EQ(b.feeding.total_particles, 10);
   EXPECT_EQ(b.feeding.settle.max_time_s, 0.1);
+  // The plain run's keys (a feeding scene refuses them at other values than their defaults).
+  const std::string plain = scene_to_yaml(parse(R"(
+time: {step: 1.0e-6, duration: 0.002}
+particles: {list: [{position: [0, 0, 0.01]}]}
+output: {sample_interval: 0.001, sample_times: [0.0005]}
+)"));
+  const Scene c = parse_scene(YAML::Load(plain));
+  EXPECT_EQ(scene_to_yaml(c), plain);
+  EXPECT_EQ(c.duration_s, 0.002);
+  EXPECT_EQ(c.output.sample_interval_s, 0.001);
 }
 
 // contact.tangential.lever_arm came after runs had been stored: a default scene's resolved YAML leaves it out, so
@@ -846,7 +864,10 @@ TEST(Scene, DocumentedRangesAreTheReadersRanges) {
   int checked = 0;
   for (const DocRow& row : scene_doc_rows()) {
     for (const std::string& path : row.paths) {
-      const std::optional<std::string> base = base_with(path);
+      // The plain run's keys (time.duration, output.*) are refused in a feeding scene at any value but their
+      // defaults (KeysOfAModelThatIsOffAreRefused): their ranges are tried on a plain run.
+      const bool plain = path == "time.duration" || path.rfind("output.", 0) == 0;
+      const std::optional<std::string> base = plain ? std::optional<std::string>("{}") : base_with(path);
       if (!base) continue;
       const std::string cell = row.allowed_cell;
       // contact.normal.restitution is the restitution law's parameter, refused at another value than its default

@@ -200,6 +200,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "particles: {material: {sliding_friction: 0}}\n"
                  "contact: {tangential: {lever_arm: radius_minus_half_overlap}}\n",
                  {"'contact.tangential.lever_arm'", "got 'radius_minus_half_overlap'", "lever_arm radius"}},
+        BadScene{"duration_of_a_feeding_run",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {particles: 10}\ntime: {duration: 0.5}\n",
+                 {"'time.duration'", "got 0.5 s", "expected 0 in a feeding scene", "for plain runs"}},
+        BadScene{"snapshots_of_a_feeding_run",
+                 "container: {side: cylinder, diameter: 0.02}\nfeeding: {fill_height: 0.01, batch_size: 10}\n"
+                 "output: {sample_interval: 1.0e-3}\n",
+                 {"'output.sample_interval'", "got 0.001 s", "feeding.fill_height is given", "writes no snapshots"}},
         // A value written over several lines is quoted on one line.
         BadScene{"block_list_quoted_inline", "time:\n  step:\n    - 1\n    - 2\n", {"'time.step'", "got [1, 2], expected"}},
         BadScene{"empty_file", "", {"empty"}},

@@ -307,6 +307,27 @@ void read_output(MapReader o, Scene& s) {
   o.finish();
 }
 
+// A feeding run lasts until its last batch is recorded and writes no snapshots: time.duration and the output
+// keys are the plain run's (docs/scene.md) and were read and ignored in a feeding scene. Refused at any value
+// but their defaults (0 and [], which the resolved scene lists).
+void check_plain_run_keys(const Scene& s) {
+  if (!s.feeding.enabled) return;
+  const std::string why = " in a feeding scene (feeding." + std::string(s.feeding.by_fill_height() ? "fill_height" : "particles") +
+                          " is given): a feeding run lasts until its last batch is recorded and writes no snapshots, so it "
+                          "would ignore it (the key is for plain runs)";
+  auto fail = [&](const std::string& key, const std::string& value, const std::string& expected) {
+    throw SceneError("scene key '" + key + "': got " + value + ", expected " + expected + why);
+  };
+  if (s.duration_s != 0) fail("time.duration", fmt(s.duration_s) + " s", "0");
+  if (s.output.sample_interval_s != 0) fail("output.sample_interval", fmt(s.output.sample_interval_s) + " s", "0");
+  if (!s.output.sample_times_s.empty()) {
+    std::string times = "[";
+    for (std::size_t i = 0; i < s.output.sample_times_s.size(); ++i)
+      times += (i > 0 ? ", " : "") + fmt(s.output.sample_times_s[i]);
+    fail("output.sample_times", times + "] s", "[] (no times)");
+  }
+}
+
 // Explicit particles must lie inside the container and must not overlap a wall or each other by more than
 // kMaxInitialOverlap of the (smaller) radius: a static contact starts at ~0.03% of d (docs/physics.md §3), so
 // that allows any resting start, while a larger initial overlap would launch the particles (and
@@ -448,6 +469,7 @@ Scene parse_scene(const YAML::Node& root_node) {
   read_feeding(root.map("feeding"), s);
   read_measure(root.map("measure"), s);
   read_output(root.map("output"), s);
+  check_plain_run_keys(s);
   root.finish();
 
   check_explicit_particles(s);
