@@ -189,8 +189,9 @@ TEST(KillAndResume, ResumeWithAnotherSceneIsRefusedAndNamesTheKey) {
   EXPECT_EQ(seed.code, 1);
   EXPECT_NE(seed.err.find("scene key 'seed' was 1, now 8"), std::string::npos) << seed.err;
 
-  // Keys no batch depends on (plain-run output, the stability check's speed) may change: bitwise the same run.
-  const std::vector<std::string> harmless_keys = sets({"output.sample_interval=0.01", "check.impact_speed=1.5"});
+  // Keys no batch depends on (the stability check's switch and speed) may change: bitwise the same run. (The
+  // plain run's output keys, once among them, are refused in a feeding scene at other values than their defaults.)
+  const std::vector<std::string> harmless_keys = sets({"time.allow_unstable=true", "check.impact_speed=1.5"});
   const Result harmless = run_dem(concat(resume, harmless_keys));
   ASSERT_EQ(harmless.code, 0) << harmless.err;
   EXPECT_NE(harmless.err.find("only in keys no batch depends on"), std::string::npos) << harmless.err;
