@@ -807,7 +807,7 @@ def main(snakemake):
         scale = 1.0 / d_particle if relation.startswith("lambda") else 1.0
         unit = "$d$" if relation.startswith("lambda") else "Pa"
         if math.isfinite(d["low"]):
-            c0 = f"$c_0={{}}${plus_minus(d['value'] * scale, d['std_error'] * scale)}~{unit}"
+            c0 = f"$c_0$\\,=\\,{plus_minus(d['value'] * scale, d['std_error'] * scale)}~{unit}"
             band = (f"95\\,\\% interval $[{significant(d['low'] * scale, 3)}, "
                     f"{significant(d['high'] * scale, 3)}]$~{unit}")
             macros[f"{name}Intercept"] = f"{c0}, {band}"

@@ -95,6 +95,7 @@ def latex_to_markdown(text):
     text = re.sub(r"\\ensuremath\{((?:[^{}]|\{[^{}]*\})*)\}", r"$\1$", text)  # the claims' numbers with errors
     text = re.sub(r"\\(?:texttt|emph)\{([^}]*)\}", r"\1", text)
     text = re.sub(r"\\ref\{fig:([^}]*)\}", r"`\1`", text)  # the paper's figure labels, by name
+    text = re.sub(r"\\(?:eq)?ref\{(?:eq|tab):([^}]*)\}", r"`\1`", text)  # equations and tables, by label
     text = text.replace("\\,", " ").replace("\\%", "%").replace("~", " ").replace("\\_", "_").replace("$\\ge", "$\\geq")
     return text.replace("|", "\\|")
 

@@ -47,5 +47,24 @@ class CompareRecords(unittest.TestCase):
             self.assertEqual(rr.compare_records(paper, empty, "empty"), [f"(no verdicts in {empty})"])
 
 
+class LatexToMarkdown(unittest.TestCase):
+    """A record's README copies the claims' cells into Markdown: no TeX reference may survive, and a number
+    beside a symbol must not become "$$", which Markdown reads as display math."""
+
+    def test_references_become_labels(self):
+        text = rr.latex_to_markdown(r"through the origin, Eq.~\eqref{eq:janssen}; Table~\ref{tab:trends}, "
+                                    r"Fig.~\ref{fig:saturation}")
+        self.assertNotIn("\\", text)
+        self.assertIn("Eq. `janssen`", text)
+        self.assertIn("Table `trends`", text)
+        self.assertIn("Fig. `saturation`", text)
+
+    def test_an_intercept_cell_keeps_its_maths_apart(self):
+        # claims.py writes the intercept as $c_0$\,=\,\ensuremath{...}
+        text = rr.latex_to_markdown(r"$c_0$\,=\,\ensuremath{150 \pm 110}~Pa, 95\,\% interval")
+        self.assertEqual(text, r"$c_0$ = $150 \pm 110$ Pa, 95 % interval")
+        self.assertNotIn("$$", text)
+
+
 if __name__ == "__main__":
     unittest.main()
