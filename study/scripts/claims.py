@@ -54,8 +54,9 @@ RULES = {
               r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$; unscaled, $t$ with the repeats' degrees of freedom); "
               r"inside: not resolved"),
     "proportional": (r"intercept $c_0$ of the same line (Table~\ref{tab:trends}): its 95\,\% interval (as the "
-                     r"slope's) contains 0: holds; excludes 0: does not hold; no line or error, or an interval as wide "
-                     r"as the smallest case's value: not resolved"),
+                     r"slope's) contains 0: holds; excludes 0: does not hold; no line or error, or a half-width as "
+                     r"large as the smallest case's value: not resolved; $\sigma_\mathrm{sat}$: judged on each of its "
+                     r"three estimates, combined as its trend's (Table~\ref{tab:claims})"),
     "trend_sat": (r"the trend rule for each of three estimates of $\sigma_\mathrm{sat}$: Janssen's, the AICc-preferred "
                   r"model's and the measured plateau; holds only where it holds for every estimate with a fitted "
                   r"trend, does not hold where one does not, else not resolved"),
@@ -259,7 +260,7 @@ def proportional_sentence(results):
     if unresolved:
         text += (" Whether " + ("the line of " if len(unresolved) == 1 else "the lines of ") + _listed(unresolved)
                  + (" passes" if len(unresolved) == 1 else " pass") + " through the origin is not resolved (no line, "
-                 "no error of the intercept, or an interval as wide as the data).")
+                 "no error of the intercept, or a half-width as large as the smallest case's value).")
     return text
 SAT_ESTIMATES = (("janssen", "Janssen"), ("preferred", "preferred model"), ("plateau", "measured plateau"))
 
@@ -278,6 +279,12 @@ def rule_trend_estimates(fits, expected_sign):
         fit = fits.get(name)
         verdict, d = rule_trend(fit, expected_sign)
         per[name] = {"verdict": verdict, "z": d["z"], "fitted": fit is not None and "slope" in fit}
+    return _combined(per)
+
+
+def _combined(per):
+    """One verdict from the estimates' (rule_trend_estimates): holds only where every fitted estimate holds, does
+    not hold where one does not, else (or with none fitted) not resolved."""
     fitted = [p["verdict"] for p in per.values() if p["fitted"]]
     if not fitted:
         verdict = UNRESOLVED
@@ -290,6 +297,22 @@ def rule_trend_estimates(fits, expected_sign):
     same = len(fitted) == len(SAT_ESTIMATES) and len(set(fitted)) == 1
     return verdict, {"per_estimate": per, "same": same,
                      "left_out": [name for name, _ in SAT_ESTIMATES if not per[name]["fitted"]]}
+
+
+def rule_proportional_estimates(fits, smallest):
+    """Janssen's scaling of the saturation stress (a line through the origin, rule_proportional) judged on the
+    same three estimates as its trend (rule_trend_estimates): `fits` maps "janssen", "preferred" and "plateau" to
+    their trend fit (None where none was fitted), `smallest` each to the smallest of its line's case values. A
+    constant k puts every estimate of sigma_sat = rho_b g lambda through the origin (the preferred model's lambda
+    is its exponential's, below the hydrostatic top; the plateau is sigma_sat where the fill saturates), so the
+    scaling holds only where it holds for each fitted estimate: Janssen's extrapolated sigma_sat alone, with its
+    wide intercept, cannot carry it against a preferred model or a plateau whose line misses the origin."""
+    per = {}
+    for name, _ in SAT_ESTIMATES:
+        fit = fits.get(name)
+        verdict, d = rule_proportional(fit, smallest.get(name, math.nan))
+        per[name] = {"verdict": verdict, "details": d, "fitted": fit is not None and "intercept" in fit}
+    return _combined(per)
 
 
 def trend_estimates_text(details):
@@ -799,26 +822,61 @@ def main(snakemake):
             ("proportional_lambda_friction", "lambda_vs_inverse_wall_friction",
              "The Janssen length is proportional to $1/\\mu$ (through the origin)", "$\\lambda$ against $1/\\mu$")):
         fit = trend(relation)
-        quantity = "lambda_m" if relation.startswith("lambda") else "saturation_stress_Pa"
-        values = [abs(_number(summary[c]["bottom"]["janssen"][quantity].get("value")))
-                  for c in (fit or {}).get("cases", []) if c in summary]
-        verdict, d = rule_proportional(fit, min(values) if values else math.nan)
         name = "".join(w.capitalize() for w in key.split("_"))
         scale = 1.0 / d_particle if relation.startswith("lambda") else 1.0
         unit = "$d$" if relation.startswith("lambda") else "Pa"
-        if math.isfinite(d["low"]):
+
+        def intercept_text(d):
             c0 = f"$c_0$\\,=\\,{plus_minus(d['value'] * scale, d['std_error'] * scale)}~{unit}"
-            band = (f"95\\,\\% interval $[{significant(d['low'] * scale, 3)}, "
+            return (f"{c0}, 95\\,\\% interval $[{significant(d['low'] * scale, 3)}, "
                     f"{significant(d['high'] * scale, 3)}]$~{unit}")
-            macros[f"{name}Intercept"] = f"{c0}, {band}"
-            measured = f"{c0}, {band} (bottom data, {fit['n_points']} cases)"
+
+        def smallest(f, value):
+            values = [abs(_number(value(summary[c]))) for c in (f or {}).get("cases", []) if c in summary]
+            values = [v for v in values if math.isfinite(v)]
+            return min(values) if values else math.nan
+
+        if relation.startswith("lambda"):
+            verdict, d = rule_proportional(fit, smallest(fit, lambda s: s["bottom"]["janssen"]["lambda_m"].get("value")))
+            if math.isfinite(d["low"]):
+                macros[f"{name}Intercept"] = intercept_text(d)
+                measured = f"{intercept_text(d)} (bottom data, {fit['n_points']} cases)"
+            else:
+                macros[f"{name}Intercept"] = "not resolved"
+                measured = (not_fitted_text(study, relation) if fit is None else
+                            "intercept without an error: not resolved")
+            sentence = [(what, verdict, macros[f"{name}Intercept"], 1 if _number(d["value"]) > 0 else -1)]
         else:
-            macros[f"{name}Intercept"] = "not resolved"
-            measured = (not_fitted_text(study, relation) if fit is None else
-                        "intercept without an error: not resolved")
+            # sigma_sat on its three estimates (rule_proportional_estimates), as its trend is judged.
+            relations = {"janssen": relation, "preferred": "preferred_" + relation,
+                         "plateau": relation.replace("saturation_stress", "plateau_stress")}
+            values = {"janssen": lambda s: s["bottom"]["janssen"]["saturation_stress_Pa"].get("value"),
+                      "preferred": lambda s: (s.get("saturation_estimates") or {}).get(
+                          "preferred_saturation_stress_Pa", {}).get("value"),
+                      "plateau": lambda s: (s.get("saturation_estimates") or {}).get(
+                          "plateau_stress_Pa", {}).get("value")}
+            fits = {est: trend(rel) for est, rel in relations.items()}
+            verdict, de = rule_proportional_estimates(fits, {est: smallest(fits[est], values[est]) for est in fits})
+            parts, sentence = [], []
+            for est, label in SAT_ESTIMATES:
+                f, pe = fits[est], de["per_estimate"][est]
+                d = pe["details"]
+                if math.isfinite(d["low"]):
+                    text = intercept_text(d)
+                    parts.append(f"{label}: {text} ({f['n_points']} cases)")
+                else:
+                    text = "not resolved"
+                    parts.append(f"{label}: " + (not_fitted_text(study, relations[est]) if f is None else
+                                                 "intercept without an error: not resolved"))
+                if est == "janssen":
+                    macros[f"{name}Intercept"] = text
+                if pe["fitted"]:
+                    line = {"janssen": f"Janssen's {what}", "preferred": f"the preferred model's {what}",
+                            "plateau": what.replace("$\\sigma_\\mathrm{sat}$", "the measured plateau")}[est]
+                    sentence.append((line, pe["verdict"], text, 1 if _number(d["value"]) > 0 else -1))
+            measured = "; ".join(parts) + " (bottom data); " + trend_estimates_text(de)
         add(scalings, key, claim, measured, verdict, RULES["proportional"])
-        proportional.append((what, verdict, macros[f"{name}Intercept"],
-                             1 if _number(d["value"]) > 0 else -1))
+        proportional.extend(sentence)
     macros["ProportionalSentence"] = proportional_sentence(proportional)
 
     # Contact forces: the distribution is the same at every depth beyond the hydrostatic region.

@@ -79,29 +79,42 @@ def repeat_text(summary, digits=3):
     return plus_minus(value, summary.get("std_error"))
 
 
-def overshoot_sentence(detected, cases, worst_label, worst, unresolved=()):
+def overshoot_sentence(detected, cases, worst_label, worst, unresolved=(), line=None):
     """The abstract's and conclusions' sentence on the overshoot, from janssen-fit's repeat-level apparent-mass
     analysis: `detected` the cases whose overshoot is detected (the 95 % interval of the largest M_app/M_fill above
     1 + tolerance), `unresolved` those where it is not resolved (the interval reaches the line, or one repeat),
     `cases` all cylinder cases, `worst` the largest M_app/M_fill summary (mean over the repeats of each repeat's
-    largest ratio) and `worst_label` its case. A majority of repeats above the line was called detected before:
-    the paper record's D8 (1.067 +- 0.038, interval reaching below 1) made "an overshoot in 1 of 9 cases"."""
+    largest ratio) and `worst_label` its case: the largest of the detected cases where there are any (the
+    caller's choice), so that the ratio quoted beside "an overshoot in n cases" is one of them; `line` the
+    printed 1 + tolerance. A majority of repeats above the line was called detected before: the paper record's D8
+    (1.067 +- 0.038, interval reaching below 1) made "an overshoot in 1 of 9 cases". The quick record's sentence
+    then read "in 4 of 8 cases; in 4 more ... not resolved (...) (largest ratio 1.161 +- 0.055, D6 ...)": two
+    brackets in a row, and the ratio quoted was that of D6, one of the cases not resolved."""
     text = repeat_text(worst)
     one = (worst.get("n") or 0) < 2
     how = "its one repeat's largest ratio" if one else "mean over the repeats of each repeat's largest ratio"
+    reach = (f"{line}, the weight plus the periodic box's tolerance on its balance" if line else "the weight's line")
     open_ = (f"; in {integer(len(unresolved))} more the repeats do not resolve whether it did (the 95\\,\\% "
-             f"interval of the largest ratio reaches the weight's line)" if unresolved else "")
+             f"interval of the largest ratio reaches {reach})" if unresolved else "")
     if detected:
         return (f"During filling the floor carried more than the weight (an overshoot) in {integer(len(detected))} of "
-                f"{integer(len(cases))} cylinder cases{open_} (largest ratio {text}, {worst_label}, {how}).")
+                f"{integer(len(cases))} cylinder cases (largest ratio {text}, {worst_label}, {how}){open_}.")
     if unresolved:
         return (f"No case's overshoot of the floor force above the weight is detected: in {integer(len(unresolved))} "
                 f"of {integer(len(cases))} cylinder cases the repeats do not resolve whether the floor carried more "
-                f"than the weight (the 95\\,\\% interval of the largest ratio reaches the line; largest ratio "
+                f"than the weight (the 95\\,\\% interval of the largest ratio reaches {reach}; largest ratio "
                 f"{text}, {worst_label}, {how}), in the others it did not.")
     below = "in its one repeat" if one else "the 95\\,\\% interval of each case lies below the line"
     return (f"No case showed an overshoot of the floor force above the weight ({below}; largest ratio {text}, "
             f"{worst_label}).")
+
+
+def overshoot_worst(repeat_level, detected):
+    """(case, summary) of the largest mean M_app/M_fill that the overshoot sentence quotes: among the `detected`
+    cases where there are any (the ratio stands beside their count), else among all (`repeat_level`: (case,
+    max_apparent_over_fill_mass summary) per cylinder case)."""
+    among = [x for x in repeat_level if x[0] in detected] or list(repeat_level)
+    return max(among, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
 
 
 TREND_CLAUSES = {  # relation -> (what the slope is against, its unit in the paper)
@@ -262,9 +275,11 @@ def main(snakemake):
             elif am.get("overshoot") == "not resolved":
                 unresolved.append(c["name"])
     if repeat_level:
-        worst_name, worst = max(repeat_level, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
-        macros["OvershootSentence"] = overshoot_sentence(detected, P.cylinder_cases, label[worst_name], worst,
-                                                         unresolved)
+        worst_name, worst = overshoot_worst(repeat_level, detected)
+        tolerance = by_case[worst_name]["summary"]["apparent_mass"].get("overshoot_tolerance")
+        macros["OvershootSentence"] = overshoot_sentence(
+            detected, P.cylinder_cases, label[worst_name], worst, unresolved,
+            significant(1.0 + float(tolerance), 3) if tolerance is not None else None)
     elif best[1] is None:
         macros["OvershootSentence"] = "No cylinder case was run."
     elif best[0] > 1.0:

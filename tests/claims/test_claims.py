@@ -330,6 +330,45 @@ class Proportional(unittest.TestCase):
         self.assertNotIn("not pass", held)
         negative = claims.proportional_sentence([("x", FAILS, "c", -1)])
         self.assertIn("fall along the line", negative)
+class ProportionalEstimates(unittest.TestCase):
+    """Janssen's scaling of sigma_sat judged on its three estimates, as its trend is (rule_proportional_estimates).
+    The quick record's kind: Janssen's extrapolated sigma_sat(D) has c0 = 150 +- 108 Pa (t = 4.30: its interval
+    holds 0), the preferred model's c0 = 299 +- 36 Pa and the plateau's 405 +- 62 Pa exclude 0."""
+
+    @staticmethod
+    def fit(c0, se, q=4.30):
+        return {"intercept": {"value": c0, "std_error": se, "quantile_95": q}, "n_points": 4}
+
+    def test_one_estimate_off_the_origin_makes_the_scaling_fail(self):
+        fits = {"janssen": self.fit(150.0, 108.0), "preferred": self.fit(299.0, 36.0), "plateau": self.fit(405.0, 62.0)}
+        smallest = {"janssen": 716.0, "preferred": 503.0, "plateau": 502.0}
+        verdict, d = claims.rule_proportional_estimates(fits, smallest)
+        self.assertEqual(verdict, FAILS)
+        self.assertEqual(d["per_estimate"]["janssen"]["verdict"], HOLDS)  # Janssen's alone would have held
+        self.assertEqual(d["per_estimate"]["preferred"]["verdict"], FAILS)
+        self.assertFalse(d["same"])
+        self.assertIn("depends on the estimate", claims.trend_estimates_text(d))
+
+    def test_all_through_the_origin_hold_and_a_missing_line_is_left_out(self):
+        fits = {"janssen": self.fit(5.0, 10.0), "preferred": self.fit(-3.0, 8.0), "plateau": None}
+        verdict, d = claims.rule_proportional_estimates(fits, {"janssen": 700.0, "preferred": 500.0})
+        self.assertEqual(verdict, HOLDS)
+        self.assertEqual(d["left_out"], ["plateau"])
+        # an estimate whose interval is as wide as its data is not resolved, and so is the scaling
+        fits["preferred"] = self.fit(0.0, 200.0)
+        self.assertEqual(claims.rule_proportional_estimates(fits, {"janssen": 700.0, "preferred": 500.0})[0],
+                         UNRESOLVED)
+        self.assertEqual(claims.rule_proportional_estimates({"janssen": None}, {})[0], UNRESOLVED)
+
+    def test_the_rule_text_says_what_the_code_compares(self):
+        # rule_proportional compares the half-width q*se with the smallest case's value, not the full interval.
+        self.assertIn("half-width", claims.RULES["proportional"])
+        self.assertIn("three estimates", claims.RULES["proportional"])
+        fit = {"intercept": {"value": 0.0, "std_error": 100.0, "quantile_95": 4.0}, "n_points": 4}
+        self.assertEqual(claims.rule_proportional(fit, 500.0)[0], HOLDS)   # full width 800 > 500, half 400 < 500
+        self.assertEqual(claims.rule_proportional(fit, 400.0)[0], UNRESOLVED)
+
+
 class TrendEstimates(unittest.TestCase):
     """A saturation-stress trend judged on Janssen's sigma_sat, the preferred model's and the measured plateau."""
 

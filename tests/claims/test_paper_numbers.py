@@ -141,6 +141,26 @@ class OvershootSentenceThirdState(unittest.TestCase):
         self.assertIn("in 1 of 3 cylinder cases", text)
         self.assertIn("in 1 more the repeats do not resolve", text)
 
+    def test_the_quoted_ratio_follows_its_count_in_one_bracket(self):
+        # The quick record's sentence put two brackets in a row, the unresolved clause between the count and the
+        # ratio; the line it names is 1 + tolerance, printed, not "the weight's line" beside a rule against 1.01.
+        text = paper_numbers.overshoot_sentence(["D12"], ["D8", "D12", "D16"], "$D = 12\\,d$", self.D8, ["D8"],
+                                                "1.01")
+        self.assertNotIn(") (", text)
+        self.assertLess(text.index("largest ratio"), text.index("more the repeats do not resolve"))
+        self.assertIn("reaches 1.01, the weight plus", text)
+        self.assertNotIn("weight's line", text)
+        unresolved = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", self.D8, ["D8"], "1.01")
+        self.assertIn("reaches 1.01", unresolved)
+
+    def test_the_quoted_ratio_is_a_detected_case(self):
+        # The quick record: D6's 1.161 +- 0.055 (not resolved) is the largest mean, D8_mu0.25's 1.135 the largest
+        # detected one.
+        level = [("D6", {"value": 1.161}), ("D8", {"value": 1.106}), ("D8_mu0.25", {"value": 1.135}),
+                 ("D8_deep", {"value": None})]
+        self.assertEqual(paper_numbers.overshoot_worst(level, ["D8", "D8_mu0.25"])[0], "D8_mu0.25")
+        self.assertEqual(paper_numbers.overshoot_worst(level, [])[0], "D6")
+
     def test_none_detected_none_unresolved(self):
         below = dict(self.D8, value=0.97, ci95=[0.95, 0.99])
         text = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", below, [])
