@@ -678,6 +678,27 @@ def extrapolation_note(janssen):
 
 # ---- the pipeline's part ----
 
+def overshoot_counts_text(over, total):
+    r"""The Results' clause on the overshoot's counts, each with its own largest ratio (mean over the repeats of
+    each repeat's largest M_app/M_fill): "detected in 4 of 8 cylinder cases (largest ratio 1.135 \pm 0.026, in
+    D8_mu0.25) and not resolved in 4 (largest 1.161 \pm 0.055, in D6)". One largest ratio after both counts read
+    as if it were an overshoot's where it was D6's, not resolved (the quick record). `over`: (case,
+    summary/apparent_mass) per cylinder case; `total` the number of cylinder cases."""
+    detected, unresolved = overshoot_cases(over)
+
+    def largest(cases, word):
+        rows = [(c, a.get("max_apparent_over_fill_mass") or {}) for c, a in over if c in cases]
+        rows = [(c, m) for c, m in rows if math.isfinite(_number(m.get("value")))]
+        if not rows:
+            return ""
+        c, m = max(rows, key=lambda cm: _number(cm[1]["value"]))
+        name = c.replace("_", "\\_")
+        return f" ({word} {fmt(m)}, in \\texttt{{{name}}})"
+
+    return (f"detected in {len(detected)} of {total} cylinder cases{largest(detected, 'largest ratio')} and not "
+            f"resolved in {len(unresolved)}{largest(unresolved, 'largest')}")
+
+
 def fmt(summary, digits=3):
     """A repeat summary as text through the paper's formatter (texnumbers.py): 'v +- e', 'v (one repeat)' or
     'not resolved'."""
@@ -947,6 +968,7 @@ def main(snakemake):
     macros["OvershootLine"] = significant(1.0 + float(over[0][1].get("overshoot_tolerance", 0.01)), 3) if over else "n/a"
     macros["OvershootMaxRatio"] = fmt(worst[1]["max_apparent_over_fill_mass"])
     macros["OvershootMaxCase"] = "\\texttt{" + worst[0].replace("_", "\\_") + "}"
+    macros["OvershootCountsText"] = overshoot_counts_text(over, len(cylinders))
 
     # The hydrostatic extent over the Janssen length of the same profile (janssen-fit's analyses, docs/fit.md):
     # its smallest and largest case value over the cylinder cases whose every repeat resolves it, set in the text

@@ -330,6 +330,32 @@ class Proportional(unittest.TestCase):
         self.assertNotIn("not pass", held)
         negative = claims.proportional_sentence([("x", FAILS, "c", -1)])
         self.assertIn("fall along the line", negative)
+class OvershootCounts(unittest.TestCase):
+    """The Results' overshoot clause: each count with the largest ratio of its own cases (the quick record quoted
+    D6's 1.161 +- 0.055, not resolved, beside "detected in 4")."""
+
+    @staticmethod
+    def am(state, value, se=0.03):
+        return {"overshoot": state, "max_apparent_over_fill_mass": {"value": value, "std_error": se, "n": 3,
+                                                                    "status": "ok"}}
+
+    def test_each_count_has_its_own_largest(self):
+        over = [("D6", self.am("not resolved", 1.161, 0.055)), ("D8", self.am("detected", 1.106)),
+                ("D8_mu0.25", self.am("detected", 1.135)), ("D8_mu0.4", self.am("not resolved", 1.052))]
+        text = claims.overshoot_counts_text(over, 4)
+        detected, unresolved = text.split(" and not resolved in ")
+        self.assertIn("detected in 2 of 4 cylinder cases", detected)
+        self.assertIn("D8\\_mu0.25", detected)
+        self.assertNotIn("D6", detected)
+        self.assertTrue(unresolved.startswith("2 (largest "), unresolved)
+        self.assertIn("1.161", unresolved)
+        self.assertIn("D6", unresolved)
+
+    def test_an_empty_group_quotes_nothing(self):
+        text = claims.overshoot_counts_text([("D8", self.am("not detected", 0.98))], 1)
+        self.assertEqual(text, "detected in 0 of 1 cylinder cases and not resolved in 0")
+
+
 class ProportionalEstimates(unittest.TestCase):
     """Janssen's scaling of sigma_sat judged on its three estimates, as its trend is (rule_proportional_estimates).
     The quick record's kind: Janssen's extrapolated sigma_sat(D) has c0 = 150 +- 108 Pa (t = 4.30: its interval
