@@ -315,6 +315,41 @@ def rule_proportional_estimates(fits, smallest):
     return _combined(per)
 
 
+def slope_sizes_text(fits):
+    """Whether the three estimates' slopes of a saturation-stress trend differ in size beyond their errors (the
+    trend rule judges the sign only: the quick record's dsigma_sat/dD "held" on Janssen's 88 +- 12 Pa per d beside
+    the preferred model's 34 +- 4 and the plateau's 16 +- 9). `fits` maps the SAT_ESTIMATES names to trend fits
+    (or None). Of the fitted pairs, the one whose difference is largest in units of its error, taken as
+    independent, sqrt(se_a^2 + se_b^2) (the estimates come from the same runs and correlate positively, so the
+    true error of the difference is smaller and the test conservative), is named where that difference exceeds
+    max(TREND_SIGNIFICANCE, either slope's quantile_95): 'Janssen's slope is 2.6 times the preferred model's
+    (their difference 4.4 s.e.): the verdict is on the sign, not the size'. Empty where no pair differs."""
+    from texnumbers import significant
+    rows = []
+    for name, label in SAT_ESTIMATES:
+        f = fits.get(name)
+        if not f or "slope" not in f:
+            continue
+        v, se = _number(f["slope"].get("value")), _number(f["slope"].get("std_error"))
+        q = _number(f["slope"].get("quantile_95"))
+        if math.isfinite(v) and se > 0:
+            rows.append((label, v, se, q if math.isfinite(q) else TREND_SIGNIFICANCE))
+    best = None
+    for i, a in enumerate(rows):
+        for b in rows[i + 1:]:
+            z = abs(a[1] - b[1]) / math.hypot(a[2], b[2])
+            if z > max(TREND_SIGNIFICANCE, a[3], b[3]) and (best is None or z > best[0]):
+                best = (z, a, b) if abs(a[1]) >= abs(b[1]) else (z, b, a)
+    if best is None:
+        return ""
+    z, big, small = best
+    own = {"Janssen": "Janssen's", "preferred model": "the preferred model's", "measured plateau": "the measured plateau's"}
+    ratio = (f"{significant(big[1] / small[1], 2)} times {own[small[0]]}" if small[1] * big[1] > 0
+             else f"of the other sign from {own[small[0]]}")
+    return (f"{own[big[0]][0].upper() + own[big[0]][1:]} slope is {ratio} (their difference "
+            f"{significant(z, 2)} s.e.): the verdict is on the sign, not the size")
+
+
 def trend_estimates_text(details):
     """The claims table's line on whether a saturation-stress trend's verdict depends on the estimate."""
     if details["same"]:
@@ -827,6 +862,9 @@ def main(snakemake):
                 macros[f"{name}{tag}Verdict"] = de["per_estimate"][est]["verdict"]
             macros[f"{name}EstimatesText"] = trend_estimates_text(de)
             measured += "; " + trend_estimates_text(de)
+            sizes = slope_sizes_text(others)
+            macros[f"{name}SlopeSizesText"] = sizes
+            measured += ("; " + sizes) if sizes else ""
             rule = RULES["trend_sat"]
         add(findings, key, claim, measured, verdict, rule)
 

@@ -330,6 +330,30 @@ class Proportional(unittest.TestCase):
         self.assertNotIn("not pass", held)
         negative = claims.proportional_sentence([("x", FAILS, "c", -1)])
         self.assertIn("fall along the line", negative)
+class SlopeSizes(unittest.TestCase):
+    """A sigma_sat trend whose estimates agree in sign but not in size says so (slope_sizes_text)."""
+
+    @staticmethod
+    def fit(v, se, q=4.30):
+        return {"slope": {"value": v, "std_error": se, "quantile_95": q}, "n_points": 4}
+
+    def test_the_quick_records_slopes_differ(self):
+        # Janssen 88 +- 12, preferred 33.6 +- 3.5, plateau 16.3 +- 8.8 Pa per d: Janssen against the plateau is
+        # the pair furthest apart (71.7 / 14.9 = 4.8 s.e. > 4.30).
+        text = claims.slope_sizes_text({"janssen": self.fit(88.0, 12.0), "preferred": self.fit(33.6, 3.5),
+                                        "plateau": self.fit(16.3, 8.8)})
+        self.assertTrue(text.startswith("Janssen's slope is 5.4 times the measured plateau's"), text)
+        self.assertIn("not the size", text)
+
+    def test_slopes_within_their_errors_say_nothing(self):
+        self.assertEqual(claims.slope_sizes_text({"janssen": self.fit(88.0, 12.0), "preferred": self.fit(60.0, 10.0),
+                                                  "plateau": None}), "")
+        self.assertEqual(claims.slope_sizes_text({"janssen": self.fit(88.0, 12.0)}), "")
+        # the threshold is the larger quantile: 4.8 s.e. apart is not enough at t = 12.7
+        self.assertEqual(claims.slope_sizes_text({"janssen": self.fit(88.0, 12.0), "plateau": self.fit(16.3, 8.8, 12.7)}),
+                         "")
+
+
 class OvershootCounts(unittest.TestCase):
     """The Results' overshoot clause: each count with the largest ratio of its own cases (the quick record quoted
     D6's 1.161 +- 0.055, not resolved, beside "detected in 4")."""
