@@ -708,6 +708,8 @@ def extrapolation_note(janssen):
     extrapolation of the fit, and the reader is told so there, not only in Table 7's mark."""
     if not janssen.get("extrapolated"):
         return ""
+    if (janssen.get("lambda_m") or {}).get("value") is None:  # no Janssen length to count the fill in
+        return r" (an extrapolation of the fit)"
     return r" (an extrapolation of the fit: the fill reaches only \BaseFillOverLambda{} Janssen lengths)"
 
 

@@ -13,6 +13,8 @@ Macros (all lengths in particle diameters d, stresses in Pa):
                           largest container of the diameter series (the fraction of the weight the floor carries)
   \\FinalWeightFractionLowMu/HighMu (+ Case) the same at the lowest and the highest friction
   \\BaseFillOverLambda     H/lambda of the base case (bottom Janssen fit): how far its fill reaches saturation
+  \\BaseLambdaOf, \\BaseLambdaReach, \\BaseLambdaConclusion  the abstract's, the Results' and the conclusions'
+                          clause on the base case's Janssen length (lambda_clauses): its value, or not resolved
   \\BaseSatAgainstMeasured how far the base case's bottom Janssen sigma_sat lies above (or below) the largest bottom
                           stress measured ("15\\,\\% above"): the fit's saturation against the data's
   \\BottomInternalMedianDiff, \\BottomInternalMaxDiff  median and largest |sigma_int(z) - sigma_bottom(z)| /
@@ -115,6 +117,22 @@ def overshoot_worst(repeat_level, detected):
     max_apparent_over_fill_mass summary) per cylinder case)."""
     among = [x for x in repeat_level if x[0] in detected] or list(repeat_level)
     return max(among, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
+
+
+def lambda_clauses(resolved):
+    r"""The text's clauses on the base case's bottom Janssen length: with a resolved lambda its value and how many
+    Janssen lengths the fill reaches, without one (its repeats' interval reaches zero, docs/fit.md) a Janssen
+    length that the data do not resolve. The ci record's abstract read "the fill reaches only n/a (no Janssen
+    length) Janssen lengths) and a Janssen length of not resolved d"."""
+    if resolved:
+        return {"BaseLambdaOf": r"a Janssen length of \BaseBottomJanssenLambdaPM~$d$",
+                "BaseLambdaReach": (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$, so that its fill reaches "
+                                    r"\BaseFillOverLambda{} Janssen lengths, and that"),
+                "BaseLambdaConclusion": (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$ in the base case, whose fill "
+                                         r"reaches \BaseFillOverLambda{} Janssen lengths")}
+    return {"BaseLambdaOf": "a Janssen length that the data do not resolve",
+            "BaseLambdaReach": "a Janssen length that the data do not resolve; its",
+            "BaseLambdaConclusion": "in the base case a Janssen length that the data do not resolve"}
 
 
 TREND_CLAUSES = {  # relation -> (what the slope is against, its unit in the paper)
@@ -328,6 +346,7 @@ def main(snakemake):
     h_base = np.mean([r["batches"]["fill_height_m"][-1] for r in runs[P.base_case["name"]]])
     macros["BaseFillOverLambda"] = significant(h_base / lam, 2) if np.isfinite(lam) and lam > 0 else \
         not_available("no Janssen length")
+    macros.update(lambda_clauses(bool(np.isfinite(lam) and lam > 0)))
     # the repeat summary: the top-level bottom/janssen entry has no max_measured_stress_Pa (it printed n/a)
     macros["BaseSatAgainstMeasured"] = sat_against_measured(base["summary"]["bottom"]["janssen"])
 

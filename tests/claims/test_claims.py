@@ -714,9 +714,17 @@ class ExtrapolationNote(unittest.TestCase):
     """The abstract's note after the base case's sigma_sat: only where the fit extrapolates in most repeats."""
 
     def test_an_extrapolated_saturation_is_said_to_be_one(self):
-        note = claims.extrapolation_note({"extrapolated": True, "repeats_extrapolated": 2})
+        note = claims.extrapolation_note({"extrapolated": True, "repeats_extrapolated": 2,
+                                          "lambda_m": {"value": 0.058, "status": "ok"}})
         self.assertIn("an extrapolation of the fit", note)
         self.assertIn("\\BaseFillOverLambda", note)
+
+    def test_no_janssen_length_counts_no_lengths(self):
+        # The ci record's base case: lambda not resolved; the note read "the fill reaches only n/a (no Janssen
+        # length) Janssen lengths".
+        note = claims.extrapolation_note({"extrapolated": True, "lambda_m": {"value": None, "status": "not resolved"}})
+        self.assertIn("an extrapolation of the fit", note)
+        self.assertNotIn("BaseFillOverLambda", note)
 
     def test_a_measured_saturation_gets_no_note(self):
         self.assertEqual(claims.extrapolation_note({"extrapolated": False, "repeats_extrapolated": 1}), "")

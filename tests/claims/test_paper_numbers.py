@@ -105,6 +105,22 @@ class SatAgainstMeasured(unittest.TestCase):
         self.assertNotIn("nan", text)
 
 
+class LambdaClauses(unittest.TestCase):
+    """The base case's Janssen length in the abstract, the Results and the conclusions: its value where resolved,
+    never "n/a (no Janssen length) Janssen lengths" or "a Janssen length of not resolved d" (the ci record)."""
+
+    def test_resolved_gives_the_value_and_the_reach(self):
+        c = paper_numbers.lambda_clauses(True)
+        self.assertIn("\\BaseBottomJanssenLambdaPM", c["BaseLambdaOf"])
+        self.assertIn("\\BaseFillOverLambda", c["BaseLambdaReach"])
+        self.assertIn("\\BaseFillOverLambda", c["BaseLambdaConclusion"])
+
+    def test_not_resolved_says_so_without_a_number(self):
+        for key, text in paper_numbers.lambda_clauses(False).items():
+            self.assertIn("do not resolve", text, key)
+            self.assertNotIn("\\Base", text, key)
+
+
 class OvershootSentence(unittest.TestCase):
     def test_one_repeat_is_named_not_an_error_lost(self):
         text = paper_numbers.overshoot_sentence(["D6"], ["D6", "D8"], "$D = 6\\,d$", ONE)
