@@ -935,7 +935,7 @@ def main(snakemake):
                     line = {"janssen": f"Janssen's {what}", "preferred": f"the preferred model's {what}",
                             "plateau": what.replace("$\\sigma_\\mathrm{sat}$", "the measured plateau")}[est]
                     sentence.append((line, pe["verdict"], text, 1 if _number(d["value"]) > 0 else -1))
-            measured = "; ".join(parts) + " (bottom data); " + trend_estimates_text(de)
+            measured = "; ".join(parts) + "; all from the bottom data; " + trend_estimates_text(de)
         add(scalings, key, claim, measured, verdict, RULES["proportional"])
         proportional.extend(sentence)
     macros["ProportionalSentence"] = proportional_sentence(proportional)
