@@ -187,8 +187,8 @@ def k_trend_sentence(diameter_fit, friction_fit, particle_diameter_m):
         # The sign of a sigma_sat slope is judged (Table 5), and apart from it its intercept (rule_proportional,
         # claims.py); the slope's size, D/(4 mu_w k) or gamma/(4 mu_w k), assumes the constant k these slopes deny.
         text += (f": the trend of $\\sigma_\\mathrm{{sat}}$ against {' and against '.join(changes)} is not that of a "
-                 f"constant $k$: the claims judge its sign, and apart from it whether the line passes through the origin "
-                 f"(Tables~\\ref{{tab:trends}} and~\\ref{{tab:claims}})")
+                 f"constant $k$: the claims judge its sign (Table~\\ref{{tab:claims}}), and apart from it whether the "
+                 f"line passes through the origin (Table~\\ref{{tab:scalings}}; the lines in Table~\\ref{{tab:trends}})")
     return text + "."
 
 

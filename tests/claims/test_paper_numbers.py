@@ -73,6 +73,8 @@ class KTrendSentence(unittest.TestCase):
         self.assertIn("does not change with the diameter within its 95", text)
         self.assertIn("against the friction is not that of a constant", text)
         self.assertNotIn("against the diameter and", text)
+        # the origin is judged in the scalings' table, not in the claims table (where it stood until they parted)
+        self.assertIn("passes through the origin (Table~\\ref{tab:scalings}", text)
 
     def test_no_change_names_no_consequence(self):
         text = paper_numbers.k_trend_sentence(k_fit(0.5, 1.0), k_fit(0.01, 0.05), D)
