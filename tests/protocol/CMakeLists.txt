@@ -14,9 +14,11 @@ if(NOT TARGET dem)
   return()
 endif()
 
-# The poured packings take about a minute each in a Release build and about ten times longer under the
-# sanitizers (make sanitize), where ctest's --timeout cannot lift a per-test TIMEOUT.
-if(JANSSEN_SANITIZE)
+# The poured packings take about a minute each in a Release build, about ten times longer under the
+# sanitizers (make sanitize) and some thirty times longer in a Debug build (-O0; measured 2026-12-24: the
+# first tests of a Debug build ran past 300 s while they poured their packing), where ctest's --timeout
+# cannot lift a per-test TIMEOUT.
+if(JANSSEN_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
   set(_protocol_timeout 3600)
 else()
   set(_protocol_timeout 300)
