@@ -209,8 +209,12 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME repo.bench_commands_check_fails_on_a_renamed_script
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/bench_commands_doc.py
                    ${CMAKE_CURRENT_SOURCE_DIR}/repo/bench_doc_fixture 3)
-  set_tests_properties(repo.bench_commands_match_scripts PROPERTIES LABELS "unit"
-                       ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR}")
+  set_tests_properties(repo.bench_commands_match_scripts PROPERTIES LABELS "unit")
+  # The bench programs are held to their --help only where they are built: with JANSSEN_BUILD_BENCHMARKS=OFF
+  # (e.g. a Debug build for the tests alone) the check failed on "not built" for all three.
+  if(JANSSEN_BUILD_BENCHMARKS)
+    set_tests_properties(repo.bench_commands_match_scripts PROPERTIES ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR}")
+  endif()
   set_tests_properties(repo.bench_commands_check_fails_on_a_dropped_option PROPERTIES LABELS "unit"
     PASS_REGULAR_EXPRESSION "FAIL: README.md quotes `bench/tool.sh --kept 1 --gone 2`: bench/tool.sh --help names no option --gone")
   set_tests_properties(repo.bench_commands_check_fails_on_a_renamed_script PROPERTIES LABELS "unit"
