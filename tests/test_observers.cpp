@@ -402,6 +402,20 @@ TEST(LoveWeberStress, BranchSlabsSumToTheVirialWithAHorizontalBranchAtAFace) {
 
 // The cylindrical components and the wall row of a slab, written out for hand-made contacts in one slab of a
 // cylinder (R_c = 5 mm, h = 6 mm; both assignments). Sphere a, at azimuth 30 deg, touches the wall: force
+// A contact of sphere 0 with j (a sphere or a wall) at `point`, its force on sphere 0 and normal force: the two
+// Love-Weber slab tests below build their snapshots from these.
+void add_contact_on_first(dem::Snapshot& s, std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal,
+                          const dem::Vec3& force, double fn) {
+  dem::ContactRecord k;
+  k.i = 0;
+  k.j = j;
+  k.point = point;
+  k.normal = normal;
+  k.force = force;
+  k.normal_force_N = fn;
+  s.contacts.push_back(k);
+}
+
 // f_w = -F_n e_r + F_t e_t + F_z e_z on a, branch l = r_a - x_c = -r e_r. Sphere b above a presses on it
 // (f = -F e_z on a, branch -2 r e_z); sphere c beside a along a's e_t presses on it (f = -G e_t, branch
 // -2 r e_t). Compression positive, per docs/physics.md §6.3 and docs/run-file.md: sigma_zz = 2 r F / V,
@@ -424,14 +438,7 @@ TEST(LoveWeberStress, CylindricalComponentsAndTheWallRowOfASlab) {
   s.position = {a, a + 2 * r * ez, c};
   s.radius = {r, r, r};
   auto contact = [&](std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal, const dem::Vec3& force, double fn) {
-    dem::ContactRecord k;
-    k.i = 0;
-    k.j = j;
-    k.point = point;
-    k.normal = normal;
-    k.force = force;
-    k.normal_force_N = fn;
-    s.contacts.push_back(k);
+    add_contact_on_first(s, j, point, normal, force, fn);
   };
   contact(dem::ContactRecord::kSideWall, Rc * er + z * ez, er, -Fn * er + Ft * et + Fz * ez, Fn);
   contact(1, a + r * ez, ez, -F * ez, F);
@@ -491,14 +498,7 @@ TEST(LoveWeberStress, KWallIsTheWallPressureOverTheVerticalStressNotTheRadial) {
     s.position = {a, a + 2 * r * ez, a - 2 * r * ex};
     s.radius = {r, r, r};
     auto contact = [&](std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal, const dem::Vec3& force, double fn) {
-      dem::ContactRecord k;
-      k.i = 0;
-      k.j = j;
-      k.point = point;
-      k.normal = normal;
-      k.force = force;
-      k.normal_force_N = fn;
-      s.contacts.push_back(k);
+      add_contact_on_first(s, j, point, normal, force, fn);
     };
     contact(dem::ContactRecord::kSideWall, Rc * ex + z * ez, ex, -Fn * ex, Fn);
     contact(1, a + r * ez, ez, -F * ez, F);
