@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <optional>
@@ -245,12 +246,58 @@ TEST(Scene, StabilityLimitIsTheSmallestSpheres) {
   expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", "stability limit");
   // The refusal names the spheres that set the limit and a step that passes: a user who widened the spread (or
   // changed E or the density) saw the Rayleigh time fall without a word on why, nor a step to give instead.
-  // 0.196 T_R is the study's fraction (study/scenes/cylinder.yaml: 1.69e-5 s for T_R = 8.636e-5 s).
+  // 0.196 T_R is the study's fraction (study/scenes/cylinder.yaml: 1.69e-5 s for T_R = 8.636e-5 s), the
+  // constant StudyScenesStepTheQuotedFraction checks against the study's scenes.
   std::ostringstream tr;
   tr.precision(10);
   tr << "Rayleigh time " << spread.rayleigh_time_s << " s of the smallest spheres, diameter 0.001 m; the study's "
-     << "scenes step 0.196 Rayleigh times, " << 0.196 * spread.rayleigh_time_s << " s here";
+     << "scenes step " << kStudyStepOverRayleighTime << " Rayleigh times, "
+     << kStudyStepOverRayleighTime * spread.rayleigh_time_s << " s here";
   expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", tr.str());
+}
+
+// The refused step's message quotes the study's fraction, kStudyStepOverRayleighTime, and the step it gives for the
+// refused scene: the constant must be what every study scene steps, read as the engine reads it (load_scene, then
+// the Rayleigh time of derived_scales), or the message lies. Tolerance: half a unit of the constant's last figure,
+// 5e-4, the precision the message quotes it to and the one the scenes state it to (their comment on time.step,
+// "(= 0.196 Rayleigh times)"; checked to read the constant too). The scenes give their step to three figures as
+// well (1.69e-5 s): one unit of its last figure is 1.16e-3 T_R, wider than the window of 1e-3, so a step changed
+// at its stated precision leaves it whichever way (1.70e-5 s: 0.1969; 1.68e-5 s: 0.1945), as does a material
+// or a diameter changed by a few percent (shown below on the cylinder scene). A study scene whose fraction is
+// not the constant's fails here, naming the scene and its fraction.
+TEST(Scene, StudyScenesStepTheQuotedFraction) {
+  const double tolerance = 0.5e-3;
+  auto fraction = [](const Scene& s) { return s.system.dt_s / derived_scales(s).rayleigh_time_s; };
+  const std::filesystem::path dir = std::filesystem::path(JANSSEN_SOURCE_DIR) / "study" / "scenes";
+  const std::regex stated(R"(step:[^#\n]*#[^\n]*\(= ([0-9.]+) Rayleigh times\))");
+  std::ostringstream constant_text;
+  constant_text << kStudyStepOverRayleighTime;
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++scenes;
+    const std::string path = entry.path().string();
+    const double f = fraction(load_scene(path));
+    EXPECT_LE(std::abs(f - kStudyStepOverRayleighTime), tolerance)
+        << path << " steps " << f << " Rayleigh times, not the " << kStudyStepOverRayleighTime
+        << " that a refused step's message quotes (kStudyStepOverRayleighTime, src/dem/scene/scene.hpp)";
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::smatch m;
+    const std::string t = text.str();
+    if (std::regex_search(t, m, stated)) {
+      EXPECT_EQ(m[1].str(), constant_text.str()) << path << ": its time.step comment";
+    }
+  }
+  EXPECT_GE(scenes, 2);  // cylinder.yaml and periodic.yaml at least: the loop found the scenes
+  // The rule fails on scenes that step another fraction.
+  const std::string cylinder = (dir / "cylinder.yaml").string();
+  for (const std::vector<std::string>& changed :
+       {std::vector<std::string>{"time.step=1.70e-5"}, std::vector<std::string>{"time.step=1.68e-5"},
+        std::vector<std::string>{"particles.material.youngs_modulus=1.1e7", "walls.material.youngs_modulus=1.1e7"},
+        std::vector<std::string>{"particles.diameter=2.1e-3"}})
+    EXPECT_GT(std::abs(fraction(load_scene(cylinder, changed)) - kStudyStepOverRayleighTime), tolerance) << changed[0];
 }
 
 // Bad size distributions: a spread outside [0, 0.9] (negative, or a smallest diameter near 0), and sizes that

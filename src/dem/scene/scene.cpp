@@ -433,8 +433,10 @@ void check_time_step(const Scene& s) {
                      "tangential, with their stiffness and damping ratio zeta at " +
                      "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " +
                      fmt(sc.rayleigh_time_s) + " s of the smallest spheres, diameter " +
-                     fmt(4 * sc.particle_particle.radius_eff_m) + " m; the study's scenes step 0.196 Rayleigh times, " +
-                     fmt(0.196 * sc.rayleigh_time_s) + " s here); set time.allow_unstable: true to run anyway");
+                     fmt(4 * sc.particle_particle.radius_eff_m) + " m; the study's scenes step " +
+                     fmt(kStudyStepOverRayleighTime) + " Rayleigh times, " +
+                     fmt(kStudyStepOverRayleighTime * sc.rayleigh_time_s) +
+                     " s here); set time.allow_unstable: true to run anyway");
   }
 }
 }  // namespace

@@ -85,6 +85,13 @@ struct MeasureSettings {
 // doubles a slab: the accumulators and the datasets).
 inline constexpr double kMinSlabHeightOverDiameter = 0.01;
 
+// The study's time step in Rayleigh times of its spheres, dt/T_R: study/scenes/*.yaml step 1.69e-5 s, and the
+// paper's material and spheres (d = 2 mm) have T_R = 8.636e-5 s (docs/physics.md §3), 0.1957, written to the
+// three figures the scenes give their step in. A refused time step's message quotes it, with the step it gives
+// for the refused scene's own spheres (check_time_step); the test Scene.StudyScenesStepTheQuotedFraction reads
+// every study scene and fails when one steps another fraction (a step or a material changed without this).
+inline constexpr double kStudyStepOverRayleighTime = 0.196;
+
 struct OutputSettings {
   double sample_interval_s = 0;         // 0: no periodic snapshots
   std::vector<double> sample_times_s;   // explicit snapshot times
