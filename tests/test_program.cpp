@@ -218,6 +218,8 @@ TEST(DemCheck, BadScenesGetExitCodeOneAndNameTheKey) {
       {"periodic_outside.yaml", "particles.list[0].position", "periodic box"},
       // A rolling friction under rolling model none was read and ignored.
       {"rolling_friction_without_rolling.yaml", "particles.material.rolling_friction", "contact.rolling.model none"},
+      // A wall material in a scene without walls (no floor, no cylinder) was read and ignored.
+      {"wall_material_without_walls.yaml", "walls.material.sliding_friction", "a scene without walls"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.file);

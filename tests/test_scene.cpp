@@ -604,6 +604,40 @@ TEST(Scene, KeysOfAModelThatIsOffAreRefused) {
   }
 }
 
+// The walls are the floor and the cylinder (boundary/walls.hpp); periodic sides are none. Without either no particle
+// touches a wall, and walls.material was read and ignored by the run (it entered only the stability limit's
+// particle-wall mode and the run file). Each of its keys is refused there at another value than its default, the
+// particle material's, naming the key, its value, that default and the container; with a floor or a cylinder, or
+// at the particle material's value (as the resolved scene writes it), it is accepted.
+TEST(Scene, WallMaterialWithoutWallsIsRefused) {
+  const std::string open = "container: {floor: false}\ngravity: [0, 0, 0]\n";
+  const std::string box = "container: {floor: false, side: periodic, box: [0.01, 0.01]}\ngravity: [0, 0, 0]\n";
+  expect_error(open + "walls: {material: {sliding_friction: 0.5}}", "walls.material.sliding_friction",
+               "got '0.5', expected the particle material's 0.3 (its default) in a scene without walls "
+               "(container.floor is false and container.side is none)");
+  expect_error(box + "walls: {material: {youngs_modulus: 1.0e9}}", "walls.material.youngs_modulus",
+               "got '1.0e9' Pa, expected the particle material's 10000000 Pa (its default)");
+  expect_error(box + "walls: {material: {poisson_ratio: 0.2}}", "walls.material.poisson_ratio",
+               "container.side is periodic (periodic sides are no walls)");
+  expect_error(open + "walls: {material: {rolling_friction: 1.0e-5}}", "walls.material.rolling_friction",
+               "got '1.0e-5' m, expected the particle material's 3e-06 m");
+  // The default is the particle material's, whatever that is: a wall key following a changed particle key is not.
+  expect_error(open + "particles: {material: {sliding_friction: 0.5}}\nwalls: {material: {sliding_friction: 0.3}}",
+               "walls.material.sliding_friction", "got '0.3', expected the particle material's 0.5");
+  // Accepted: the particle material's values given again, and any wall material where a wall is.
+  EXPECT_EQ(parse(open + "particles: {material: {sliding_friction: 0.5}}\nwalls: {material: {sliding_friction: 0.5, "
+                         "youngs_modulus: 1.0e7}}").system.wall_material.sliding_friction, 0.5);
+  EXPECT_EQ(parse(box + "walls: {material: {}}").system.wall_material.youngs_modulus_Pa, 1e7);
+  for (const std::string& walled : {std::string("container: {floor: true, side: periodic, box: [0.01, 0.01]}\n"),
+                                    std::string("container: {floor: false, side: cylinder, diameter: 0.02}\ngravity: [0, 0, 0]\n"),
+                                    std::string("container: {floor: true}\n")})
+    EXPECT_EQ(parse(walled + "walls: {material: {sliding_friction: 0.5, youngs_modulus: 1.0e9}}")
+                  .system.wall_material.youngs_modulus_Pa, 1e9) << walled;
+  // A scene without walls reads back from its resolved scene, which lists walls.material (the particles').
+  const std::string resolved = scene_to_yaml(parse(open + "particles: {material: {sliding_friction: 0.5}}"));
+  EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(resolved))), resolved);
+}
+
 // An unknown key said only "unknown key (see docs/scene.md)". The message now gives the value, the keys that map
 // takes, and the nearest of them for a misspelling (not for a key unlike any of them).
 TEST(Scene, UnknownKeyListsTheKeysOfItsMap) {

@@ -207,6 +207,17 @@ INSTANTIATE_TEST_SUITE_P(
                  "container: {side: cylinder, diameter: 0.02}\nfeeding: {fill_height: 0.01, batch_size: 10}\n"
                  "output: {sample_interval: 1.0e-3}\n",
                  {"'output.sample_interval'", "got 0.001 s", "feeding.fill_height is given", "writes no snapshots"}},
+        // Without a floor or a cylinder no particle touches a wall (periodic sides are none): the wall material
+        // was read and ignored. Refused at another value than the particle material's, its default.
+        BadScene{"wall_material_without_walls",
+                 "container: {floor: false}\ngravity: [0, 0, 0]\nwalls: {material: {sliding_friction: 0.5}}\n",
+                 {"'walls.material.sliding_friction'", "got '0.5'", "the particle material's 0.3 (its default)",
+                  "a scene without walls", "container.floor is false", "container.side is none"}},
+        BadScene{"wall_material_in_a_periodic_box_without_a_floor",
+                 "container: {floor: false, side: periodic, box: [0.01, 0.01]}\ngravity: [0, 0, 0]\n"
+                 "walls: {material: {youngs_modulus: 1.0e9}}\n",
+                 {"'walls.material.youngs_modulus'", "got '1.0e9' Pa", "the particle material's 10000000 Pa",
+                  "periodic sides are no walls"}},
         // A value written over several lines is quoted on one line.
         BadScene{"block_list_quoted_inline", "time:\n  step:\n    - 1\n    - 2\n", {"'time.step'", "got [1, 2], expected"}},
         BadScene{"empty_file", "", {"empty"}},

@@ -158,8 +158,35 @@ void read_particles(MapReader p, Scene& s, const std::string& rolling) {
   p.finish();
 }
 
+// Read after the container: the walls are the floor and the cylinder (boundary/walls.hpp; periodic sides are
+// no walls). Without either no particle ever touches a wall, and walls.material was read and ignored by the run:
+// it entered only what is computed for a wall that is not there (the particle-wall mode of the stability limit, a
+// stiffer wall refusing a step, the energy check's bound, the run file's wall attributes). Each of its keys is
+// refused there at another value than its default, the particle material's (the resolved scene lists it).
 void read_walls(MapReader w, Scene& s, const std::string& rolling) {
-  s.system.wall_material = read_material(w.map("material"), s.system.particle_material, rolling);
+  MapReader m = w.map("material");
+  s.system.wall_material = read_material(m, s.system.particle_material, rolling);
+  const Container& box = s.system.container;
+  if (!box.floor && !box.cylinder()) {
+    const Material& wall = s.system.wall_material;
+    const Material& particle = s.system.particle_material;
+    const struct {
+      const char* key;
+      double value, fallback;
+      const char* unit;
+    } keys[] = {{"youngs_modulus", wall.youngs_modulus_Pa, particle.youngs_modulus_Pa, "Pa"},
+                {"poisson_ratio", wall.poisson_ratio, particle.poisson_ratio, ""},
+                {"sliding_friction", wall.sliding_friction, particle.sliding_friction, ""},
+                {"rolling_friction", wall.rolling_friction_m, particle.rolling_friction_m, "m"}};
+    const std::string side = box.periodic() ? "periodic (periodic sides are no walls)" : "none";
+    for (const auto& k : keys)
+      if (k.value != k.fallback)
+        m.fail(k.key, m.value_text(k.key, k.unit),
+               "the particle material's " + fmt(k.fallback) + (*k.unit ? std::string(" ") + k.unit : "") +
+                   " (its default) in a scene without walls (container.floor is false and container.side is " + side +
+                   "): no particle touches a wall, so the run would ignore the wall material (give the container a "
+                   "floor or a cylinder to use it, or leave walls.material out)");
+  }
   w.finish();
 }
 
@@ -461,11 +488,11 @@ Scene parse_scene(const YAML::Node& root_node) {
 
   const std::string rolling = rolling_model(root);
   read_particles(root.map("particles"), s, rolling);
-  read_walls(root.map("walls"), s, rolling);
   double max_radius = 0.5 * s.particle_diameter_m * (1 + s.diameter_spread);
   for (const auto& q : s.particles) max_radius = std::max(max_radius, q.radius_m);
   read_neighbor(root.map("neighbor"), s);
   read_container(root.map("container"), s, max_radius);
+  read_walls(root.map("walls"), s, rolling);
   read_contact(root.map("contact"), s.system.contact, s.system.particle_material, s.system.wall_material);
   read_check(root.map("check"), s);
   read_feeding(root.map("feeding"), s);
