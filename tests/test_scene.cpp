@@ -60,7 +60,6 @@ TEST(Scene, EmptySceneHasThePaperDefaults) {
 
 TEST(Scene, ReadsAFullScene) {
   const Scene s = parse(R"(
-seed: 7
 time: {step: 1.0e-6, duration: 0.01}
 gravity: [0, 0, 0]
 particles:
@@ -78,7 +77,6 @@ contact:
   rolling: {model: relative_omega}
 output: {sample_times: [0, 0.005]}
 )");
-  EXPECT_EQ(s.seed, 7u);
   EXPECT_EQ(s.duration_s, 0.01);
   ASSERT_EQ(s.particles.size(), 2u);
   EXPECT_EQ(s.particles[0].radius_m, 0.5e-3);
@@ -231,19 +229,21 @@ TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialSprings) {
 // smallest and the nominal sphere's limit is refused.
 TEST(Scene, StabilityLimitIsTheSmallestSpheres) {
   const std::string undamped = "time: {step: 1.0e-6}\ncontact: {normal: {dissipation_time: 0}}\n";
+  // A spread is the fed particles' (a plain run refuses it, KeysOnlyTheFeedingReads).
+  const std::string fed = "container: {side: cylinder, diameter: 0.04}\nfeeding: {particles: 10}\n";
   const DerivedScales equal = derived_scales(parse(undamped));
-  const DerivedScales spread = derived_scales(parse(undamped + "particles: {diameter_spread: 0.5}"));
+  const DerivedScales spread = derived_scales(parse(undamped + fed + "particles: {diameter_spread: 0.5}"));
   EXPECT_NEAR(spread.critical_dt_s / equal.critical_dt_s, 0.5, 1e-12);
   EXPECT_NEAR(spread.rayleigh_time_s / equal.rayleigh_time_s, 0.5, 1e-12);
   EXPECT_NEAR(spread.particle_particle.radius_eff_m, 0.5 * 0.5e-3, 1e-18);  // R* = R_min / 2, R_min = 0.5 mm
   const DerivedScales listed = derived_scales(
-      parse(undamped + "particles: {diameter_spread: 0.5, list: [{position: [0, 0, 0.01], radius: 2.5e-4}]}"));
+      parse(undamped + fed + "particles: {diameter_spread: 0.5, list: [{position: [0, 0, 0.01], radius: 2.5e-4}]}"));
   EXPECT_NEAR(listed.critical_dt_s / equal.critical_dt_s, 0.25, 1e-12);
   std::ostringstream between;
   between.precision(17);
   between << "time: {step: " << 0.75 * equal.critical_dt_s << "}\ncontact: {normal: {dissipation_time: 0}}\n";
   EXPECT_NO_THROW(parse(between.str()));
-  expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", "stability limit");
+  expect_error(between.str() + fed + "particles: {diameter_spread: 0.5}", "time.step", "stability limit");
   // The refusal names the spheres that set the limit and a step that passes: a user who widened the spread (or
   // changed E or the density) saw the Rayleigh time fall without a word on why, nor a step to give instead.
   // 0.196 T_R is the study's fraction (study/scenes/cylinder.yaml: 1.69e-5 s for T_R = 8.636e-5 s), the
@@ -253,7 +253,7 @@ TEST(Scene, StabilityLimitIsTheSmallestSpheres) {
   tr << "Rayleigh time " << spread.rayleigh_time_s << " s of the smallest spheres, diameter 0.001 m; the study's "
      << "scenes step " << kStudyStepOverRayleighTime << " Rayleigh times, "
      << kStudyStepOverRayleighTime * spread.rayleigh_time_s << " s here";
-  expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", tr.str());
+  expect_error(between.str() + fed + "particles: {diameter_spread: 0.5}", "time.step", tr.str());
 }
 
 // The refused step's message quotes the study's fraction, kStudyStepOverRayleighTime, and the step it gives for the
@@ -307,12 +307,14 @@ TEST(Scene, BadDiameterSpreadIsRefused) {
   expect_error("particles: {diameter_spread: -0.1}", "particles.diameter_spread", "[0, 0.9]");
   expect_error("particles: {diameter_spread: 0.95}", "particles.diameter_spread", "[0, 0.9]");
   expect_error("particles: {diameter_spread: '0.3'}", "particles.diameter_spread");
-  EXPECT_NO_THROW(parse("container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.2}"));
-  expect_error("container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.3}", "container.diameter",
-               "largest particle (0.0026 m)");
+  // A spread is the fed particles' (a plain run refuses it, KeysOnlyTheFeedingReads): fed ones here.
+  const std::string fed = "feeding: {particles: 10}\n";
+  EXPECT_NO_THROW(parse(fed + "container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.2}"));
+  expect_error(fed + "container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.3}",
+               "container.diameter", "largest particle (0.0026 m)");
   // d_max = 2.6 mm, skin 0.4 mm: a box needs sides above 6 mm; 5.6 mm is enough for equal spheres.
-  EXPECT_NO_THROW(parse("container: {side: periodic, box: [0.0056, 0.0056]}"));
-  expect_error("container: {side: periodic, box: [0.0056, 0.0056]}\nparticles: {diameter_spread: 0.3}",
+  EXPECT_NO_THROW(parse(fed + "container: {side: periodic, box: [0.0056, 0.0056]}"));
+  expect_error(fed + "container: {side: periodic, box: [0.0056, 0.0056]}\nparticles: {diameter_spread: 0.3}",
                "container.box[0]");
 }
 
@@ -409,7 +411,10 @@ TEST(Scene, EverySeedIsAStreamOfItsOwn) {
   for (const std::string seed : {"0", "4294967296", "4294967297", "9007199254740992"})
     expect_error("seed: " + seed, "seed", "expected an integer in [1, 4294967295] (the random generator, GSL's MT19937");
   EXPECT_EQ(parse("seed: 1").seed, 1u);
-  EXPECT_EQ(parse("seed: 4294967295").seed, 4'294'967'295u);
+  // Another seed than 1 only in a feeding scene: only the feeding draws (KeysOnlyTheFeedingReads).
+  const std::string feeding = "container: {side: cylinder, diameter: 0.04}\nfeeding: {particles: 10}\n";
+  EXPECT_EQ(parse(feeding + "seed: 7").seed, 7u);
+  EXPECT_EQ(parse(feeding + "seed: 4294967295").seed, 4'294'967'295u);
   EXPECT_EQ(parse("{}").seed, 1u);
 }
 
@@ -635,6 +640,33 @@ TEST(Scene, WallMaterialWithoutWallsIsRefused) {
                   .system.wall_material.youngs_modulus_Pa, 1e9) << walled;
   // A scene without walls reads back from its resolved scene, which lists walls.material (the particles').
   const std::string resolved = scene_to_yaml(parse(open + "particles: {material: {sliding_friction: 0.5}}"));
+  EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(resolved))), resolved);
+}
+
+// The converse of the plain run's keys in a feeding scene: the seed draws only the fed particles, and
+// particles.diameter_spread is the spread of their diameters. A plain run (no feeding.particles, no
+// feeding.fill_height) read both and ignored them: runs under distinct seeds were one run; a spread only lowered
+// the stability limit and widened the container's checks for spheres it never has. Refused at any value but their
+// defaults (1 and 0), naming the key, the value and why; accepted where a scene feeds; a misspelt feeding map is
+// an unknown key, not a plain run's seed.
+TEST(Scene, KeysOnlyTheFeedingReads) {
+  expect_error("seed: 7", "seed", "got 7, expected 1 (its default) in a plain run (no feeding.particles or "
+               "feeding.fill_height");
+  expect_error("seed: 2\ntime: {duration: 0.01}\nparticles: {list: [{position: [0, 0, 0.01]}]}", "seed",
+               "runs under distinct seeds would be the same run");
+  expect_error("particles: {diameter_spread: 0.3}", "particles.diameter_spread",
+               "got 0.3, expected 0 (its default) in a plain run");
+  expect_error("seed: 7\nfeedng: {particles: 10}", "feedng", "unknown key");
+  EXPECT_EQ(parse("seed: 1\nparticles: {diameter_spread: 0}").seed, 1u);
+  const std::string feeding = "container: {side: cylinder, diameter: 0.04}\nfeeding: {particles: 10}\n";
+  const Scene fed = parse(feeding + "seed: 7\nparticles: {diameter_spread: 0.3}");
+  EXPECT_EQ(fed.seed, 7u);
+  EXPECT_EQ(fed.diameter_spread, 0.3);
+  const Scene by_height = parse("container: {side: cylinder, diameter: 0.04}\nfeeding: {fill_height: 0.01, "
+                                "batch_size: 10}\nseed: 9\nparticles: {diameter_spread: 0.2}");
+  EXPECT_EQ(by_height.seed, 9u);
+  // The resolved scene of a plain run writes seed 1 and spread 0: it reads back.
+  const std::string resolved = scene_to_yaml(parse("time: {duration: 0.01}"));
   EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(resolved))), resolved);
 }
 

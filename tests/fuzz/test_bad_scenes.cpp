@@ -218,6 +218,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "walls: {material: {youngs_modulus: 1.0e9}}\n",
                  {"'walls.material.youngs_modulus'", "got '1.0e9' Pa", "the particle material's 10000000 Pa",
                   "periodic sides are no walls"}},
+        // The seed and the diameter spread are the fed particles': a plain run read them and ignored them.
+        BadScene{"seed_of_a_plain_run", "seed: 5\ntime: {duration: 0.01}\n",
+                 {"'seed'", "got 5", "expected 1 (its default) in a plain run", "same run"}},
+        BadScene{"diameter_spread_of_a_plain_run", "particles: {diameter_spread: 0.2}\n",
+                 {"'particles.diameter_spread'", "got 0.2", "expected 0 (its default) in a plain run",
+                  "fed particles' diameters"}},
         // A value written over several lines is quoted on one line.
         BadScene{"block_list_quoted_inline", "time:\n  step:\n    - 1\n    - 2\n", {"'time.step'", "got [1, 2], expected"}},
         BadScene{"empty_file", "", {"empty"}},

@@ -355,6 +355,27 @@ void check_plain_run_keys(const Scene& s) {
   }
 }
 
+// The converse: two keys only the feeding reads. The seed draws the fed particles (their diameters and positions,
+// protocol/feeding.cpp; nothing else reads it), and particles.diameter_spread is the spread of their diameters
+// (listed particles take their own radius). A plain run feeds none, and read both and ignored them: repeats of a
+// plain run under distinct seeds were one run several times, and a spread only lowered the stability limit and
+// widened the container's checks for spheres the run never has. Refused at any value but their defaults (1 and 0,
+// which the resolved scene lists).
+void check_feeding_keys_of_a_plain_run(const Scene& s) {
+  if (s.feeding.enabled) return;
+  const std::string plain = " in a plain run (no feeding.particles or feeding.fill_height: its particles are "
+                            "particles.list, and no particle is fed)";
+  if (s.seed != 1)
+    throw SceneError("scene key 'seed': got " + std::to_string(s.seed) + ", expected 1 (its default)" + plain +
+                     ": the seed draws only the fed particles' diameters and positions, so the run would ignore it "
+                     "(runs under distinct seeds would be the same run)");
+  if (s.diameter_spread != 0)
+    throw SceneError("scene key 'particles.diameter_spread': got " + fmt(s.diameter_spread) + ", expected 0 (its default)" +
+                     plain + ": the spread is that of the fed particles' diameters, so the run would ignore it (it "
+                     "would only lower the stability limit and widen the container's checks for spheres the run "
+                     "never has; listed particles take their own radius)");
+}
+
 // Explicit particles must lie inside the container and must not overlap a wall or each other by more than
 // kMaxInitialOverlap of the (smaller) radius: a static contact starts at ~0.03% of d (docs/physics.md §3), so
 // that allows any resting start, while a larger initial overlap would launch the particles (and
@@ -500,6 +521,8 @@ Scene parse_scene(const YAML::Node& root_node) {
   read_output(root.map("output"), s);
   check_plain_run_keys(s);
   root.finish();
+  // After the unknown keys: a misspelt `feeding` map would otherwise be told to be a plain run.
+  check_feeding_keys_of_a_plain_run(s);
 
   check_explicit_particles(s);
   check_time_step(s);
