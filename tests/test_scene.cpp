@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <optional>
@@ -59,7 +60,6 @@ TEST(Scene, EmptySceneHasThePaperDefaults) {
 
 TEST(Scene, ReadsAFullScene) {
   const Scene s = parse(R"(
-seed: 7
 time: {step: 1.0e-6, duration: 0.01}
 gravity: [0, 0, 0]
 particles:
@@ -77,7 +77,6 @@ contact:
   rolling: {model: relative_omega}
 output: {sample_times: [0, 0.005]}
 )");
-  EXPECT_EQ(s.seed, 7u);
   EXPECT_EQ(s.duration_s, 0.01);
   ASSERT_EQ(s.particles.size(), 2u);
   EXPECT_EQ(s.particles[0].radius_m, 0.5e-3);
@@ -230,27 +229,75 @@ TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialSprings) {
 // smallest and the nominal sphere's limit is refused.
 TEST(Scene, StabilityLimitIsTheSmallestSpheres) {
   const std::string undamped = "time: {step: 1.0e-6}\ncontact: {normal: {dissipation_time: 0}}\n";
+  // A spread is the fed particles' (a plain run refuses it, KeysOnlyTheFeedingReads).
+  const std::string fed = "container: {side: cylinder, diameter: 0.04}\nfeeding: {particles: 10}\n";
   const DerivedScales equal = derived_scales(parse(undamped));
-  const DerivedScales spread = derived_scales(parse(undamped + "particles: {diameter_spread: 0.5}"));
+  const DerivedScales spread = derived_scales(parse(undamped + fed + "particles: {diameter_spread: 0.5}"));
   EXPECT_NEAR(spread.critical_dt_s / equal.critical_dt_s, 0.5, 1e-12);
   EXPECT_NEAR(spread.rayleigh_time_s / equal.rayleigh_time_s, 0.5, 1e-12);
   EXPECT_NEAR(spread.particle_particle.radius_eff_m, 0.5 * 0.5e-3, 1e-18);  // R* = R_min / 2, R_min = 0.5 mm
   const DerivedScales listed = derived_scales(
-      parse(undamped + "particles: {diameter_spread: 0.5, list: [{position: [0, 0, 0.01], radius: 2.5e-4}]}"));
+      parse(undamped + fed + "particles: {diameter_spread: 0.5, list: [{position: [0, 0, 0.01], radius: 2.5e-4}]}"));
   EXPECT_NEAR(listed.critical_dt_s / equal.critical_dt_s, 0.25, 1e-12);
   std::ostringstream between;
   between.precision(17);
   between << "time: {step: " << 0.75 * equal.critical_dt_s << "}\ncontact: {normal: {dissipation_time: 0}}\n";
   EXPECT_NO_THROW(parse(between.str()));
-  expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", "stability limit");
+  expect_error(between.str() + fed + "particles: {diameter_spread: 0.5}", "time.step", "stability limit");
   // The refusal names the spheres that set the limit and a step that passes: a user who widened the spread (or
   // changed E or the density) saw the Rayleigh time fall without a word on why, nor a step to give instead.
-  // 0.196 T_R is the study's fraction (study/scenes/cylinder.yaml: 1.69e-5 s for T_R = 8.636e-5 s).
+  // 0.196 T_R is the study's fraction (study/scenes/cylinder.yaml: 1.69e-5 s for T_R = 8.636e-5 s), the
+  // constant StudyScenesStepTheQuotedFraction checks against the study's scenes.
   std::ostringstream tr;
   tr.precision(10);
   tr << "Rayleigh time " << spread.rayleigh_time_s << " s of the smallest spheres, diameter 0.001 m; the study's "
-     << "scenes step 0.196 Rayleigh times, " << 0.196 * spread.rayleigh_time_s << " s here";
-  expect_error(between.str() + "particles: {diameter_spread: 0.5}", "time.step", tr.str());
+     << "scenes step " << kStudyStepOverRayleighTime << " Rayleigh times, "
+     << kStudyStepOverRayleighTime * spread.rayleigh_time_s << " s here";
+  expect_error(between.str() + fed + "particles: {diameter_spread: 0.5}", "time.step", tr.str());
+}
+
+// The refused step's message quotes the study's fraction, kStudyStepOverRayleighTime, and the step it gives for the
+// refused scene: the constant must be what every study scene steps, read as the engine reads it (load_scene, then
+// the Rayleigh time of derived_scales), or the message lies. Tolerance: half a unit of the constant's last figure,
+// 5e-4, the precision the message quotes it to and the one the scenes state it to (their comment on time.step,
+// "(= 0.196 Rayleigh times)"; checked to read the constant too). The scenes give their step to three figures as
+// well (1.69e-5 s): one unit of its last figure is 1.16e-3 T_R, wider than the window of 1e-3, so a step changed
+// at its stated precision leaves it whichever way (1.70e-5 s: 0.1969; 1.68e-5 s: 0.1945), as does a material
+// or a diameter changed by a few percent (shown below on the cylinder scene). A study scene whose fraction is
+// not the constant's fails here, naming the scene and its fraction.
+TEST(Scene, StudyScenesStepTheQuotedFraction) {
+  const double tolerance = 0.5e-3;
+  auto fraction = [](const Scene& s) { return s.system.dt_s / derived_scales(s).rayleigh_time_s; };
+  const std::filesystem::path dir = std::filesystem::path(JANSSEN_SOURCE_DIR) / "study" / "scenes";
+  const std::regex stated(R"(step:[^#\n]*#[^\n]*\(= ([0-9.]+) Rayleigh times\))");
+  std::ostringstream constant_text;
+  constant_text << kStudyStepOverRayleighTime;
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++scenes;
+    const std::string path = entry.path().string();
+    const double f = fraction(load_scene(path));
+    EXPECT_LE(std::abs(f - kStudyStepOverRayleighTime), tolerance)
+        << path << " steps " << f << " Rayleigh times, not the " << kStudyStepOverRayleighTime
+        << " that a refused step's message quotes (kStudyStepOverRayleighTime, src/dem/scene/scene.hpp)";
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::smatch m;
+    const std::string t = text.str();
+    if (std::regex_search(t, m, stated)) {
+      EXPECT_EQ(m[1].str(), constant_text.str()) << path << ": its time.step comment";
+    }
+  }
+  EXPECT_GE(scenes, 2);  // cylinder.yaml and periodic.yaml at least: the loop found the scenes
+  // The rule fails on scenes that step another fraction.
+  const std::string cylinder = (dir / "cylinder.yaml").string();
+  for (const std::vector<std::string>& changed :
+       {std::vector<std::string>{"time.step=1.70e-5"}, std::vector<std::string>{"time.step=1.68e-5"},
+        std::vector<std::string>{"particles.material.youngs_modulus=1.1e7", "walls.material.youngs_modulus=1.1e7"},
+        std::vector<std::string>{"particles.diameter=2.1e-3"}})
+    EXPECT_GT(std::abs(fraction(load_scene(cylinder, changed)) - kStudyStepOverRayleighTime), tolerance) << changed[0];
 }
 
 // Bad size distributions: a spread outside [0, 0.9] (negative, or a smallest diameter near 0), and sizes that
@@ -260,12 +307,14 @@ TEST(Scene, BadDiameterSpreadIsRefused) {
   expect_error("particles: {diameter_spread: -0.1}", "particles.diameter_spread", "[0, 0.9]");
   expect_error("particles: {diameter_spread: 0.95}", "particles.diameter_spread", "[0, 0.9]");
   expect_error("particles: {diameter_spread: '0.3'}", "particles.diameter_spread");
-  EXPECT_NO_THROW(parse("container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.2}"));
-  expect_error("container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.3}", "container.diameter",
-               "largest particle (0.0026 m)");
+  // A spread is the fed particles' (a plain run refuses it, KeysOnlyTheFeedingReads): fed ones here.
+  const std::string fed = "feeding: {particles: 10}\n";
+  EXPECT_NO_THROW(parse(fed + "container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.2}"));
+  expect_error(fed + "container: {side: cylinder, diameter: 0.0025}\nparticles: {diameter_spread: 0.3}",
+               "container.diameter", "largest particle (0.0026 m)");
   // d_max = 2.6 mm, skin 0.4 mm: a box needs sides above 6 mm; 5.6 mm is enough for equal spheres.
-  EXPECT_NO_THROW(parse("container: {side: periodic, box: [0.0056, 0.0056]}"));
-  expect_error("container: {side: periodic, box: [0.0056, 0.0056]}\nparticles: {diameter_spread: 0.3}",
+  EXPECT_NO_THROW(parse(fed + "container: {side: periodic, box: [0.0056, 0.0056]}"));
+  expect_error(fed + "container: {side: periodic, box: [0.0056, 0.0056]}\nparticles: {diameter_spread: 0.3}",
                "container.box[0]");
 }
 
@@ -362,7 +411,10 @@ TEST(Scene, EverySeedIsAStreamOfItsOwn) {
   for (const std::string seed : {"0", "4294967296", "4294967297", "9007199254740992"})
     expect_error("seed: " + seed, "seed", "expected an integer in [1, 4294967295] (the random generator, GSL's MT19937");
   EXPECT_EQ(parse("seed: 1").seed, 1u);
-  EXPECT_EQ(parse("seed: 4294967295").seed, 4'294'967'295u);
+  // Another seed than 1 only in a feeding scene: only the feeding draws (KeysOnlyTheFeedingReads).
+  const std::string feeding = "container: {side: cylinder, diameter: 0.04}\nfeeding: {particles: 10}\n";
+  EXPECT_EQ(parse(feeding + "seed: 7").seed, 7u);
+  EXPECT_EQ(parse(feeding + "seed: 4294967295").seed, 4'294'967'295u);
   EXPECT_EQ(parse("{}").seed, 1u);
 }
 
@@ -555,6 +607,67 @@ TEST(Scene, KeysOfAModelThatIsOffAreRefused) {
     const std::string resolved = scene_to_yaml(parse(yaml));
     EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(resolved))), resolved) << yaml;
   }
+}
+
+// The walls are the floor and the cylinder (boundary/walls.hpp); periodic sides are none. Without either no particle
+// touches a wall, and walls.material was read and ignored by the run (it entered only the stability limit's
+// particle-wall mode and the run file). Each of its keys is refused there at another value than its default, the
+// particle material's, naming the key, its value, that default and the container; with a floor or a cylinder, or
+// at the particle material's value (as the resolved scene writes it), it is accepted.
+TEST(Scene, WallMaterialWithoutWallsIsRefused) {
+  const std::string open = "container: {floor: false}\ngravity: [0, 0, 0]\n";
+  const std::string box = "container: {floor: false, side: periodic, box: [0.01, 0.01]}\ngravity: [0, 0, 0]\n";
+  expect_error(open + "walls: {material: {sliding_friction: 0.5}}", "walls.material.sliding_friction",
+               "got '0.5', expected the particle material's 0.3 (its default) in a scene without walls "
+               "(container.floor is false and container.side is none)");
+  expect_error(box + "walls: {material: {youngs_modulus: 1.0e9}}", "walls.material.youngs_modulus",
+               "got '1.0e9' Pa, expected the particle material's 10000000 Pa (its default)");
+  expect_error(box + "walls: {material: {poisson_ratio: 0.2}}", "walls.material.poisson_ratio",
+               "container.side is periodic (periodic sides are no walls)");
+  expect_error(open + "walls: {material: {rolling_friction: 1.0e-5}}", "walls.material.rolling_friction",
+               "got '1.0e-5' m, expected the particle material's 3e-06 m");
+  // The default is the particle material's, whatever that is: a wall key following a changed particle key is not.
+  expect_error(open + "particles: {material: {sliding_friction: 0.5}}\nwalls: {material: {sliding_friction: 0.3}}",
+               "walls.material.sliding_friction", "got '0.3', expected the particle material's 0.5");
+  // Accepted: the particle material's values given again, and any wall material where a wall is.
+  EXPECT_EQ(parse(open + "particles: {material: {sliding_friction: 0.5}}\nwalls: {material: {sliding_friction: 0.5, "
+                         "youngs_modulus: 1.0e7}}").system.wall_material.sliding_friction, 0.5);
+  EXPECT_EQ(parse(box + "walls: {material: {}}").system.wall_material.youngs_modulus_Pa, 1e7);
+  for (const std::string& walled : {std::string("container: {floor: true, side: periodic, box: [0.01, 0.01]}\n"),
+                                    std::string("container: {floor: false, side: cylinder, diameter: 0.02}\ngravity: [0, 0, 0]\n"),
+                                    std::string("container: {floor: true}\n")})
+    EXPECT_EQ(parse(walled + "walls: {material: {sliding_friction: 0.5, youngs_modulus: 1.0e9}}")
+                  .system.wall_material.youngs_modulus_Pa, 1e9) << walled;
+  // A scene without walls reads back from its resolved scene, which lists walls.material (the particles').
+  const std::string resolved = scene_to_yaml(parse(open + "particles: {material: {sliding_friction: 0.5}}"));
+  EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(resolved))), resolved);
+}
+
+// The converse of the plain run's keys in a feeding scene: the seed draws only the fed particles, and
+// particles.diameter_spread is the spread of their diameters. A plain run (no feeding.particles, no
+// feeding.fill_height) read both and ignored them: runs under distinct seeds were one run; a spread only lowered
+// the stability limit and widened the container's checks for spheres it never has. Refused at any value but their
+// defaults (1 and 0), naming the key, the value and why; accepted where a scene feeds; a misspelt feeding map is
+// an unknown key, not a plain run's seed.
+TEST(Scene, KeysOnlyTheFeedingReads) {
+  expect_error("seed: 7", "seed", "got 7, expected 1 (its default) in a plain run (no feeding.particles or "
+               "feeding.fill_height");
+  expect_error("seed: 2\ntime: {duration: 0.01}\nparticles: {list: [{position: [0, 0, 0.01]}]}", "seed",
+               "runs under distinct seeds would be the same run");
+  expect_error("particles: {diameter_spread: 0.3}", "particles.diameter_spread",
+               "got 0.3, expected 0 (its default) in a plain run");
+  expect_error("seed: 7\nfeedng: {particles: 10}", "feedng", "unknown key");
+  EXPECT_EQ(parse("seed: 1\nparticles: {diameter_spread: 0}").seed, 1u);
+  const std::string feeding = "container: {side: cylinder, diameter: 0.04}\nfeeding: {particles: 10}\n";
+  const Scene fed = parse(feeding + "seed: 7\nparticles: {diameter_spread: 0.3}");
+  EXPECT_EQ(fed.seed, 7u);
+  EXPECT_EQ(fed.diameter_spread, 0.3);
+  const Scene by_height = parse("container: {side: cylinder, diameter: 0.04}\nfeeding: {fill_height: 0.01, "
+                                "batch_size: 10}\nseed: 9\nparticles: {diameter_spread: 0.2}");
+  EXPECT_EQ(by_height.seed, 9u);
+  // The resolved scene of a plain run writes seed 1 and spread 0: it reads back.
+  const std::string resolved = scene_to_yaml(parse("time: {duration: 0.01}"));
+  EXPECT_EQ(scene_to_yaml(parse_scene(YAML::Load(resolved))), resolved);
 }
 
 // An unknown key said only "unknown key (see docs/scene.md)". The message now gives the value, the keys that map

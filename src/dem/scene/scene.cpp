@@ -158,8 +158,35 @@ void read_particles(MapReader p, Scene& s, const std::string& rolling) {
   p.finish();
 }
 
+// Read after the container: the walls are the floor and the cylinder (boundary/walls.hpp; periodic sides are
+// no walls). Without either no particle ever touches a wall, and walls.material was read and ignored by the run:
+// it entered only what is computed for a wall that is not there (the particle-wall mode of the stability limit, a
+// stiffer wall refusing a step, the energy check's bound, the run file's wall attributes). Each of its keys is
+// refused there at another value than its default, the particle material's (the resolved scene lists it).
 void read_walls(MapReader w, Scene& s, const std::string& rolling) {
-  s.system.wall_material = read_material(w.map("material"), s.system.particle_material, rolling);
+  MapReader m = w.map("material");
+  s.system.wall_material = read_material(m, s.system.particle_material, rolling);
+  const Container& box = s.system.container;
+  if (!box.floor && !box.cylinder()) {
+    const Material& wall = s.system.wall_material;
+    const Material& particle = s.system.particle_material;
+    const struct {
+      const char* key;
+      double value, fallback;
+      const char* unit;
+    } keys[] = {{"youngs_modulus", wall.youngs_modulus_Pa, particle.youngs_modulus_Pa, "Pa"},
+                {"poisson_ratio", wall.poisson_ratio, particle.poisson_ratio, ""},
+                {"sliding_friction", wall.sliding_friction, particle.sliding_friction, ""},
+                {"rolling_friction", wall.rolling_friction_m, particle.rolling_friction_m, "m"}};
+    const std::string side = box.periodic() ? "periodic (periodic sides are no walls)" : "none";
+    for (const auto& k : keys)
+      if (k.value != k.fallback)
+        m.fail(k.key, m.value_text(k.key, k.unit),
+               "the particle material's " + fmt(k.fallback) + (*k.unit ? std::string(" ") + k.unit : "") +
+                   " (its default) in a scene without walls (container.floor is false and container.side is " + side +
+                   "): no particle touches a wall, so the run would ignore the wall material (give the container a "
+                   "floor or a cylinder to use it, or leave walls.material out)");
+  }
   w.finish();
 }
 
@@ -328,6 +355,27 @@ void check_plain_run_keys(const Scene& s) {
   }
 }
 
+// The converse: two keys only the feeding reads. The seed draws the fed particles (their diameters and positions,
+// protocol/feeding.cpp; nothing else reads it), and particles.diameter_spread is the spread of their diameters
+// (listed particles take their own radius). A plain run feeds none, and read both and ignored them: repeats of a
+// plain run under distinct seeds were one run several times, and a spread only lowered the stability limit and
+// widened the container's checks for spheres the run never has. Refused at any value but their defaults (1 and 0,
+// which the resolved scene lists).
+void check_feeding_keys_of_a_plain_run(const Scene& s) {
+  if (s.feeding.enabled) return;
+  const std::string plain = " in a plain run (no feeding.particles or feeding.fill_height: its particles are "
+                            "particles.list, and no particle is fed)";
+  if (s.seed != 1)
+    throw SceneError("scene key 'seed': got " + std::to_string(s.seed) + ", expected 1 (its default)" + plain +
+                     ": the seed draws only the fed particles' diameters and positions, so the run would ignore it "
+                     "(runs under distinct seeds would be the same run)");
+  if (s.diameter_spread != 0)
+    throw SceneError("scene key 'particles.diameter_spread': got " + fmt(s.diameter_spread) + ", expected 0 (its default)" +
+                     plain + ": the spread is that of the fed particles' diameters, so the run would ignore it (it "
+                     "would only lower the stability limit and widen the container's checks for spheres the run "
+                     "never has; listed particles take their own radius)");
+}
+
 // Explicit particles must lie inside the container and must not overlap a wall or each other by more than
 // kMaxInitialOverlap of the (smaller) radius: a static contact starts at ~0.03% of d (docs/physics.md §3), so
 // that allows any resting start, while a larger initial overlap would launch the particles (and
@@ -433,8 +481,10 @@ void check_time_step(const Scene& s) {
                      "tangential, with their stiffness and damping ratio zeta at " +
                      "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " +
                      fmt(sc.rayleigh_time_s) + " s of the smallest spheres, diameter " +
-                     fmt(4 * sc.particle_particle.radius_eff_m) + " m; the study's scenes step 0.196 Rayleigh times, " +
-                     fmt(0.196 * sc.rayleigh_time_s) + " s here); set time.allow_unstable: true to run anyway");
+                     fmt(4 * sc.particle_particle.radius_eff_m) + " m; the study's scenes step " +
+                     fmt(kStudyStepOverRayleighTime) + " Rayleigh times, " +
+                     fmt(kStudyStepOverRayleighTime * sc.rayleigh_time_s) +
+                     " s here); set time.allow_unstable: true to run anyway");
   }
 }
 }  // namespace
@@ -459,11 +509,11 @@ Scene parse_scene(const YAML::Node& root_node) {
 
   const std::string rolling = rolling_model(root);
   read_particles(root.map("particles"), s, rolling);
-  read_walls(root.map("walls"), s, rolling);
   double max_radius = 0.5 * s.particle_diameter_m * (1 + s.diameter_spread);
   for (const auto& q : s.particles) max_radius = std::max(max_radius, q.radius_m);
   read_neighbor(root.map("neighbor"), s);
   read_container(root.map("container"), s, max_radius);
+  read_walls(root.map("walls"), s, rolling);
   read_contact(root.map("contact"), s.system.contact, s.system.particle_material, s.system.wall_material);
   read_check(root.map("check"), s);
   read_feeding(root.map("feeding"), s);
@@ -471,6 +521,8 @@ Scene parse_scene(const YAML::Node& root_node) {
   read_output(root.map("output"), s);
   check_plain_run_keys(s);
   root.finish();
+  // After the unknown keys: a misspelt `feeding` map would otherwise be told to be a plain run.
+  check_feeding_keys_of_a_plain_run(s);
 
   check_explicit_particles(s);
   check_time_step(s);
