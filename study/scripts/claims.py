@@ -55,11 +55,12 @@ RULES = {
               r"inside: not resolved"),
     "proportional": (r"intercept $c_0$ of the same line (Table~\ref{tab:trends}): its 95\,\% interval (as the "
                      r"slope's) contains 0: holds; excludes 0: does not hold; no line or error, or a half-width as "
-                     r"large as the smallest case's value: not resolved; $\sigma_\mathrm{sat}$: judged on each of its "
-                     r"three estimates, combined as its trend's (Table~\ref{tab:claims})"),
-    "trend_sat": (r"the trend rule for each of three estimates of $\sigma_\mathrm{sat}$: Janssen's, the AICc-preferred "
-                  r"model's and the measured plateau; holds only where it holds for every estimate with a fitted "
-                  r"trend, does not hold where one does not, else not resolved"),
+                     r"large as the smallest case's value: not resolved; judged on each estimate, $\sigma_\mathrm{sat}$ "
+                     r"on its three, $\lambda$ on its two, combined as their trends' (Table~\ref{tab:claims})"),
+    "trend_estimates": (r"applied to each estimate, of $\sigma_\mathrm{sat}$ three: Janssen's, the "
+                        r"AICc-preferred model's and the measured plateau; of $\lambda$ two: Janssen's and the "
+                        r"preferred model's (its exponential's decay length); holds only where it holds for every "
+                        r"estimate with a fitted trend, does not hold where one does not, else not resolved"),
     "forces": (r"base case, depth bands wholly below its hydrostatic depth (upper 95\,\% bound): the largest "
                r"minus the smallest band's fraction of contacts below the mean force, paired by repeat; its 95\,\% "
                r"interval below 0.05 holds, above does not hold; else, or $<2$ bands or repeats, not resolved"),
@@ -262,30 +263,37 @@ def proportional_sentence(results):
                  + (" passes" if len(unresolved) == 1 else " pass") + " through the origin is not resolved (no line, "
                  "no error of the intercept, or a half-width as large as the smallest case's value).")
     return text
+# The estimates a trend or a scaling is judged on (docs/fit.md "Claims"), as (name, label). The saturation stress
+# has three: Janssen's sigma_sat, the AICc-preferred model's and the measured plateau. The Janssen length has two:
+# Janssen's and the preferred model's, its exponential's decay length below the hydrostatic top (docs/physics.md
+# §5.2), which a constant k puts at D/(4 mu_w k) as Janssen's; the AICc prefers that model in every fit of the
+# quick and paper records, so Janssen's lambda alone judged a curve the criterion says it is not.
 SAT_ESTIMATES = (("janssen", "Janssen"), ("preferred", "preferred model"), ("plateau", "measured plateau"))
+LAMBDA_ESTIMATES = (("janssen", "Janssen"), ("preferred", "preferred model"))
 
 
-def rule_trend_estimates(fits, expected_sign):
-    """A trend of the saturation stress judged on its three estimates (docs/fit.md "Claims"): `fits` maps
-    "janssen", "preferred" and "plateau" to janssen-fit's trend fit of Janssen's sigma_sat, the case's preferred
-    model's and the measured plateau (None where no line could be fitted: the estimate is not resolved in enough
-    cases, study.json trends_not_fitted). Each fitted estimate is judged by rule_trend. The claim holds only where
-    it holds for every estimate with a fitted trend (at least one), does not hold where one of them does not (a
-    slope of the wrong sign beyond its interval: then the verdict depends on the estimate, and the claim is not
-    shown), and is not resolved otherwise (a fitted slope inside its interval, or no estimate fitted). `same` says
-    whether all three were fitted and reached one verdict."""
+def rule_trend_estimates(fits, expected_sign, estimates=SAT_ESTIMATES):
+    """A trend judged on each of its quantity's estimates (docs/fit.md "Claims"): `estimates` is SAT_ESTIMATES
+    or LAMBDA_ESTIMATES, `fits` maps their names ("janssen", "preferred", "plateau") to janssen-fit's trend fit of
+    that estimate (None where no line could be fitted: the estimate is not resolved in enough cases, study.json
+    trends_not_fitted). Each fitted estimate is judged by rule_trend. The claim holds only where it holds for
+    every estimate with a fitted trend (at least one), does not hold where one of them does not (a slope of the
+    wrong sign beyond its interval: then the verdict depends on the estimate, and the claim is not shown), and is
+    not resolved otherwise (a fitted slope inside its interval, or no estimate fitted). `same` says whether every
+    estimate was fitted and all reached one verdict."""
     per = {}
-    for name, _ in SAT_ESTIMATES:
+    for name, _ in estimates:
         fit = fits.get(name)
         verdict, d = rule_trend(fit, expected_sign)
         per[name] = {"verdict": verdict, "z": d["z"], "fitted": fit is not None and "slope" in fit}
-    return _combined(per)
+    return _combined(per, estimates)
 
 
-def _combined(per):
-    """One verdict from the estimates' (rule_trend_estimates): holds only where every fitted estimate holds, does
-    not hold where one does not, else (or with none fitted) not resolved."""
-    fitted = [p["verdict"] for p in per.values() if p["fitted"]]
+def _combined(per, estimates):
+    """One verdict from the estimates' (rule_trend_estimates, rule_proportional_estimates): `per` maps each name
+    of `estimates` to {verdict, fitted}; holds only where every fitted estimate holds, does not hold where one does
+    not, else (or with none fitted) not resolved."""
+    fitted = [per[name]["verdict"] for name, _ in estimates if per[name]["fitted"]]
     if not fitted:
         verdict = UNRESOLVED
     elif FAILS in fitted:
@@ -294,39 +302,39 @@ def _combined(per):
         verdict = HOLDS
     else:
         verdict = UNRESOLVED
-    same = len(fitted) == len(SAT_ESTIMATES) and len(set(fitted)) == 1
-    return verdict, {"per_estimate": per, "same": same,
-                     "left_out": [name for name, _ in SAT_ESTIMATES if not per[name]["fitted"]]}
+    same = len(fitted) == len(estimates) and len(set(fitted)) == 1
+    return verdict, {"per_estimate": per, "same": same, "estimates": tuple(estimates),
+                     "left_out": [name for name, _ in estimates if not per[name]["fitted"]]}
 
 
-def rule_proportional_estimates(fits, smallest):
-    """Janssen's scaling of the saturation stress (a line through the origin, rule_proportional) judged on the
-    same three estimates as its trend (rule_trend_estimates): `fits` maps "janssen", "preferred" and "plateau" to
-    their trend fit (None where none was fitted), `smallest` each to the smallest of its line's case values. A
-    constant k puts every estimate of sigma_sat = rho_b g lambda through the origin (the preferred model's lambda
-    is its exponential's, below the hydrostatic top; the plateau is sigma_sat where the fill saturates), so the
-    scaling holds only where it holds for each fitted estimate: Janssen's extrapolated sigma_sat alone, with its
-    wide intercept, cannot carry it against a preferred model or a plateau whose line misses the origin."""
+def rule_proportional_estimates(fits, smallest, estimates=SAT_ESTIMATES):
+    """Janssen's scaling (a line through the origin, rule_proportional) judged on the same estimates as the
+    quantity's trend (rule_trend_estimates): `fits` maps each name of `estimates` to its trend fit (None where none
+    was fitted), `smallest` each to the smallest of its line's case values. A constant k puts every estimate of
+    sigma_sat = rho_b g lambda and of lambda = D/(4 mu_w k) through the origin (the preferred model's lambda is its
+    exponential's, below the hydrostatic top; the plateau is sigma_sat where the fill saturates), so the scaling
+    holds only where it holds for each fitted estimate: Janssen's extrapolated sigma_sat alone, with its wide
+    intercept, cannot carry it against a preferred model or a plateau whose line misses the origin."""
     per = {}
-    for name, _ in SAT_ESTIMATES:
+    for name, _ in estimates:
         fit = fits.get(name)
         verdict, d = rule_proportional(fit, smallest.get(name, math.nan))
         per[name] = {"verdict": verdict, "details": d, "fitted": fit is not None and "intercept" in fit}
-    return _combined(per)
+    return _combined(per, estimates)
 
 
-def slope_sizes_text(fits):
-    """Whether the three estimates' slopes of a saturation-stress trend differ in size beyond their errors (the
-    trend rule judges the sign only: the quick record's dsigma_sat/dD "held" on Janssen's 88 +- 12 Pa per d beside
-    the preferred model's 34 +- 4 and the plateau's 16 +- 9). `fits` maps the SAT_ESTIMATES names to trend fits
-    (or None). Of the fitted pairs, the one whose difference is largest in units of its error, taken as
+def slope_sizes_text(fits, estimates=SAT_ESTIMATES):
+    """Whether the estimates' slopes of a trend differ in size beyond their errors (the trend rule judges the sign
+    only: the quick record's dsigma_sat/dD "held" on Janssen's 88 +- 12 Pa per d beside the preferred model's
+    34 +- 4 and the plateau's 16 +- 9). `fits` maps the names of `estimates` (SAT_ESTIMATES, LAMBDA_ESTIMATES) to
+    trend fits (or None). Of the fitted pairs, the one whose difference is largest in units of its error, taken as
     independent, sqrt(se_a^2 + se_b^2) (the estimates come from the same runs and correlate positively, so the
     true error of the difference is smaller and the test conservative), is named where that difference exceeds
     max(TREND_SIGNIFICANCE, either slope's quantile_95): 'Janssen's slope is 2.6 times the preferred model's
     (their difference 4.4 s.e.): the verdict is on the sign, not the size'. Empty where no pair differs."""
     from texnumbers import significant
     rows = []
-    for name, label in SAT_ESTIMATES:
+    for name, label in estimates:
         f = fits.get(name)
         if not f or "slope" not in f:
             continue
@@ -350,13 +358,19 @@ def slope_sizes_text(fits):
             f"{significant(z, 2)} s.e.): the verdict is on the sign, not the size")
 
 
+def _every_estimate(n):
+    return "both estimates" if n == 2 else "all three estimates" if n == 3 else f"all {n} estimates"
+
+
 def trend_estimates_text(details):
-    """The claims table's line on whether a saturation-stress trend's verdict depends on the estimate."""
+    """The claims table's line on whether a trend's (or a scaling's) verdict depends on the estimate; `details`
+    as rule_trend_estimates returns them (their `estimates` name the set, SAT_ESTIMATES where absent)."""
+    estimates = details.get("estimates", SAT_ESTIMATES)
     if details["same"]:
-        return "the verdict is the same for all three estimates"
+        return "the verdict is the same for " + _every_estimate(len(estimates))
     per = details["per_estimate"]
-    fitted = [(label, per[name]["verdict"]) for name, label in SAT_ESTIMATES if per[name]["fitted"]]
-    left = [label for name, label in SAT_ESTIMATES if not per[name]["fitted"]]
+    fitted = [(label, per[name]["verdict"]) for name, label in estimates if per[name]["fitted"]]
+    left = [label for name, label in estimates if not per[name]["fitted"]]
     if not fitted:
         return "no estimate has a fitted trend"
     if len({v for _, v in fitted}) == 1:
@@ -812,10 +826,21 @@ def main(snakemake):
 
     d_particle = float(by_case[snakemake.params.base_case]["particle_diameter_m"])
 
+    def is_lambda(relation):
+        """lambda_vs_* and preferred_lambda_vs_*: a length, in d in the paper."""
+        return relation.replace("preferred_", "", 1).startswith("lambda")
+
+    def estimate_relations(relation):
+        """The relation of each estimate of the quantity of `relation` (Janssen's): (estimates, {name: relation})."""
+        if is_lambda(relation):
+            return LAMBDA_ESTIMATES, {"janssen": relation, "preferred": "preferred_" + relation}
+        return SAT_ESTIMATES, {"janssen": relation, "preferred": "preferred_" + relation,
+                               "plateau": relation.replace("saturation_stress", "plateau_stress")}
+
     def slope_scale(relation):
         """study.json's slopes are SI (D in m, lambda in m); the paper's unit of length is d (docs/fit.md)."""
         x = d_particle if relation.endswith("_vs_diameter") else 1.0
-        y = 1.0 / d_particle if relation.startswith("lambda") else 1.0
+        y = 1.0 / d_particle if is_lambda(relation) else 1.0
         return x * y
 
     def slope_unit(relation):
@@ -843,32 +868,30 @@ def main(snakemake):
 
         measured = (not_fitted_text(study, relation) if fit is None else
                     f"{what} = {slope_text(fit, relation)} (bottom data, {fit['n_points']} cases)")
-        rule = RULES["trend"]
-        if relation.startswith("saturation_stress"):
-            # The same trend of the preferred model's sigma_sat and of the measured plateau (docs/fit.md "Claims"):
-            # the verdict is the claim's only where it does not depend on the estimate.
-            others = {"janssen": fit}
-            for est, label in (("preferred", "preferred model"), ("plateau", "measured plateau")):
-                rel = ("preferred_" + relation if est == "preferred"
-                       else relation.replace("saturation_stress", "plateau_stress"))
-                others[est] = trend(rel)
-                v, de = rule_trend(others[est], sign)
-                tag = "Preferred" if est == "preferred" else "Plateau"
-                macros[f"{name}{tag}Significance"] = (significant(de["z"], 2) if math.isfinite(de["z"]) else
-                                                      "n/a (no trend fitted)" if others[est] is None else
-                                                      "n/a (no slope error)")
-                measured += (f"; {label}: " + (slope_text(others[est], rel) + f" ({others[est]['n_points']} cases)"
-                                               if others[est] is not None else not_fitted_text(study, rel)))
-            verdict, de = rule_trend_estimates(others, sign)
-            for est, tag in (("janssen", "Janssen"), ("preferred", "Preferred"), ("plateau", "Plateau")):
-                macros[f"{name}{tag}Verdict"] = de["per_estimate"][est]["verdict"]
-            macros[f"{name}EstimatesText"] = trend_estimates_text(de)
-            measured += "; " + trend_estimates_text(de)
-            sizes = slope_sizes_text(others)
-            macros[f"{name}SlopeSizesText"] = sizes
-            measured += ("; " + sizes) if sizes else ""
-            rule = RULES["trend_sat"]
-        add(findings, key, claim, measured, verdict, rule)
+        # The same trend of the quantity's other estimates (docs/fit.md "Claims"): sigma_sat's preferred model and
+        # measured plateau, lambda's preferred model. The verdict is the claim's only where it does not depend on
+        # the estimate.
+        estimates, relations = estimate_relations(relation)
+        others = {"janssen": fit}
+        for est, label in estimates[1:]:
+            rel = relations[est]
+            others[est] = trend(rel)
+            v, de = rule_trend(others[est], sign)
+            tag = est.capitalize()  # Preferred, Plateau
+            macros[f"{name}{tag}Significance"] = (significant(de["z"], 2) if math.isfinite(de["z"]) else
+                                                  "n/a (no trend fitted)" if others[est] is None else
+                                                  "n/a (no slope error)")
+            measured += (f"; {label}: " + (slope_text(others[est], rel) + f" ({others[est]['n_points']} cases)"
+                                           if others[est] is not None else not_fitted_text(study, rel)))
+        verdict, de = rule_trend_estimates(others, sign, estimates)
+        for est, _ in estimates:
+            macros[f"{name}{est.capitalize()}Verdict"] = de["per_estimate"][est]["verdict"]
+        macros[f"{name}EstimatesText"] = trend_estimates_text(de)
+        measured += "; " + trend_estimates_text(de)
+        sizes = slope_sizes_text(others, estimates)
+        macros[f"{name}SlopeSizesText"] = sizes
+        measured += ("; " + sizes) if sizes else ""
+        add(findings, key, claim, measured, verdict, RULES["trend"] + "; " + RULES["trend_estimates"])
 
     # Proportionality: Janssen's law with a constant k puts sigma_sat and lambda through the origin.
     proportional = []
@@ -882,10 +905,9 @@ def main(snakemake):
              "The Janssen length is proportional to the diameter (through the origin)", "$\\lambda$ against $D$"),
             ("proportional_lambda_friction", "lambda_vs_inverse_wall_friction",
              "The Janssen length is proportional to $1/\\mu$ (through the origin)", "$\\lambda$ against $1/\\mu$")):
-        fit = trend(relation)
         name = "".join(w.capitalize() for w in key.split("_"))
-        scale = 1.0 / d_particle if relation.startswith("lambda") else 1.0
-        unit = "$d$" if relation.startswith("lambda") else "Pa"
+        scale = 1.0 / d_particle if is_lambda(relation) else 1.0
+        unit = "$d$" if is_lambda(relation) else "Pa"
 
         def intercept_text(d):
             c0 = f"$c_0$\\,=\\,{plus_minus(d['value'] * scale, d['std_error'] * scale)}~{unit}"
@@ -897,45 +919,43 @@ def main(snakemake):
             values = [v for v in values if math.isfinite(v)]
             return min(values) if values else math.nan
 
-        if relation.startswith("lambda"):
-            verdict, d = rule_proportional(fit, smallest(fit, lambda s: s["bottom"]["janssen"]["lambda_m"].get("value")))
-            if math.isfinite(d["low"]):
-                macros[f"{name}Intercept"] = intercept_text(d)
-                measured = f"{intercept_text(d)} (bottom data, {fit['n_points']} cases)"
-            else:
-                macros[f"{name}Intercept"] = "not resolved"
-                measured = (not_fitted_text(study, relation) if fit is None else
-                            "intercept without an error: not resolved")
-            sentence = [(what, verdict, macros[f"{name}Intercept"], 1 if _number(d["value"]) > 0 else -1)]
+        # Each estimate of the quantity (rule_proportional_estimates), as its trend is judged: sigma_sat's three,
+        # lambda's two (Janssen's and the preferred model's, the case summary's preferred_lambda_m).
+        estimates, relations = estimate_relations(relation)
+        if is_lambda(relation):
+            values = {"janssen": lambda s: s["bottom"]["janssen"]["lambda_m"].get("value"),
+                      "preferred": lambda s: (s["bottom"].get("preferred_lambda_m") or {}).get("value")}
         else:
-            # sigma_sat on its three estimates (rule_proportional_estimates), as its trend is judged.
-            relations = {"janssen": relation, "preferred": "preferred_" + relation,
-                         "plateau": relation.replace("saturation_stress", "plateau_stress")}
             values = {"janssen": lambda s: s["bottom"]["janssen"]["saturation_stress_Pa"].get("value"),
                       "preferred": lambda s: (s.get("saturation_estimates") or {}).get(
                           "preferred_saturation_stress_Pa", {}).get("value"),
                       "plateau": lambda s: (s.get("saturation_estimates") or {}).get(
                           "plateau_stress_Pa", {}).get("value")}
-            fits = {est: trend(rel) for est, rel in relations.items()}
-            verdict, de = rule_proportional_estimates(fits, {est: smallest(fits[est], values[est]) for est in fits})
-            parts, sentence = [], []
-            for est, label in SAT_ESTIMATES:
-                f, pe = fits[est], de["per_estimate"][est]
-                d = pe["details"]
-                if math.isfinite(d["low"]):
-                    text = intercept_text(d)
-                    parts.append(f"{label}: {text} ({f['n_points']} cases)")
-                else:
-                    text = "not resolved"
-                    parts.append(f"{label}: " + (not_fitted_text(study, relations[est]) if f is None else
-                                                 "intercept without an error: not resolved"))
-                if est == "janssen":
-                    macros[f"{name}Intercept"] = text
-                if pe["fitted"]:
-                    line = {"janssen": f"Janssen's {what}", "preferred": f"the preferred model's {what}",
-                            "plateau": what.replace("$\\sigma_\\mathrm{sat}$", "the measured plateau")}[est]
-                    sentence.append((line, pe["verdict"], text, 1 if _number(d["value"]) > 0 else -1))
-            measured = "; ".join(parts) + "; all from the bottom data; " + trend_estimates_text(de)
+        fits = {est: trend(relations[est]) for est, _ in estimates}
+        verdict, de = rule_proportional_estimates(fits, {est: smallest(fits[est], values[est]) for est in fits},
+                                                  estimates)
+        parts, sentence = [], []
+        for est, label in estimates:
+            f, pe = fits[est], de["per_estimate"][est]
+            d = pe["details"]
+            if math.isfinite(d["low"]):
+                text = intercept_text(d)
+                parts.append(f"{label}: {text} ({f['n_points']} cases)")
+            else:
+                text = "not resolved"
+                parts.append(f"{label}: " + (not_fitted_text(study, relations[est]) if f is None else
+                                             "intercept without an error: not resolved"))
+            tag = "" if est == "janssen" else est.capitalize()
+            macros[f"{name}{tag}Intercept"] = text
+            macros[f"{name}{est.capitalize()}Verdict"] = pe["verdict"]
+            if pe["fitted"]:
+                line = {"janssen": f"Janssen's {what}", "preferred": f"the preferred model's {what}",
+                        "plateau": what.replace("$\\sigma_\\mathrm{sat}$", "the measured plateau")}[est]
+                sentence.append((line, pe["verdict"], text, 1 if _number(d["value"]) > 0 else -1))
+        if not sentence:  # no estimate has a line: the sentence says the scaling is not resolved
+            sentence.append((what, UNRESOLVED, "not resolved", +1))
+        macros[f"{name}EstimatesText"] = trend_estimates_text(de)
+        measured = "; ".join(parts) + "; all from the bottom data; " + trend_estimates_text(de)
         add(scalings, key, claim, measured, verdict, RULES["proportional"])
         proportional.extend(sentence)
     macros["ProportionalSentence"] = proportional_sentence(proportional)

@@ -413,7 +413,8 @@ class ProportionalEstimates(unittest.TestCase):
     def test_the_rule_text_says_what_the_code_compares(self):
         # rule_proportional compares the half-width q*se with the smallest case's value, not the full interval.
         self.assertIn("half-width", claims.RULES["proportional"])
-        self.assertIn("three estimates", claims.RULES["proportional"])
+        self.assertIn("$\\sigma_\\mathrm{sat}$ on its three", claims.RULES["proportional"])
+        self.assertIn("$\\lambda$ on its two", claims.RULES["proportional"])
         fit = {"intercept": {"value": 0.0, "std_error": 100.0, "quantile_95": 4.0}, "n_points": 4}
         self.assertEqual(claims.rule_proportional(fit, 500.0)[0], HOLDS)   # full width 800 > 500, half 400 < 500
         self.assertEqual(claims.rule_proportional(fit, 400.0)[0], UNRESOLVED)
@@ -471,6 +472,85 @@ class TrendEstimates(unittest.TestCase):
             {"janssen": self.fit(-6.0), "preferred": self.fit(-4.0), "plateau": self.fit(-3.0)}, +1)
         self.assertEqual(verdict, FAILS)
         self.assertTrue(d["same"])
+
+
+class LambdaEstimates(unittest.TestCase):
+    """The Janssen length's trends and scalings judged on its two estimates, Janssen's lambda and the AICc-preferred
+    model's (its exponential's decay length, summary/bottom/preferred_lambda_m), combined as sigma_sat's three are
+    (rule_trend_estimates, rule_proportional_estimates with LAMBDA_ESTIMATES)."""
+
+    @staticmethod
+    def fit(slope, se=1.0, q=4.30, c0=0.0, c0_se=1.0):
+        return {"slope": {"value": slope, "std_error": se, "quantile_95": q},
+                "intercept": {"value": c0, "std_error": c0_se, "quantile_95": q}, "n_points": 4}
+
+    def test_both_estimates_holding_hold_and_say_so(self):
+        verdict, d = claims.rule_trend_estimates({"janssen": self.fit(6.0), "preferred": self.fit(5.0)}, +1,
+                                                 claims.LAMBDA_ESTIMATES)
+        self.assertEqual(verdict, HOLDS)
+        self.assertTrue(d["same"])  # two of two: with the three of sigma_sat it would read "plateau left out"
+        self.assertEqual(d["left_out"], [])
+        self.assertEqual(claims.trend_estimates_text(d), "the verdict is the same for both estimates")
+        # a plateau handed in is no estimate of lambda: it neither votes nor counts as left out
+        verdict, d = claims.rule_trend_estimates({"janssen": self.fit(6.0), "preferred": self.fit(5.0),
+                                                  "plateau": self.fit(-9.0)}, +1, claims.LAMBDA_ESTIMATES)
+        self.assertEqual(verdict, HOLDS)
+        self.assertNotIn("plateau", d["per_estimate"])
+
+    def test_a_preferred_slope_of_the_wrong_sign_fails_though_janssens_holds(self):
+        # Janssen's lambda grows with D at 6 s.e. (> 4.30), the preferred model's falls at 5 s.e.
+        fits = {"janssen": self.fit(6.0), "preferred": self.fit(-5.0)}
+        self.assertEqual(claims.rule_trend(fits["janssen"], +1)[0], HOLDS)  # Janssen's alone held
+        verdict, d = claims.rule_trend_estimates(fits, +1, claims.LAMBDA_ESTIMATES)
+        self.assertEqual(verdict, FAILS)
+        self.assertEqual(d["per_estimate"]["preferred"]["verdict"], FAILS)
+        text = claims.trend_estimates_text(d)
+        self.assertIn("depends on the estimate", text)
+        self.assertIn("Janssen: holds", text)
+        self.assertIn("preferred model: does not hold", text)
+        self.assertNotIn("plateau", text)
+        # inside its interval (-3 s.e. against 4.30) it does not fail the claim, it leaves it not resolved
+        self.assertEqual(claims.rule_trend_estimates({"janssen": self.fit(6.0), "preferred": self.fit(-3.0)}, +1,
+                                                     claims.LAMBDA_ESTIMATES)[0], UNRESOLVED)
+
+    def test_one_fitted_estimate_inside_its_interval_is_not_resolved(self):
+        # The preferred model's lambda not resolved in enough cases for a line (trends_not_fitted); Janssen's slope
+        # at 3 s.e. is inside its 95 % interval (t = 4.30).
+        verdict, d = claims.rule_trend_estimates({"janssen": self.fit(3.0), "preferred": None}, +1,
+                                                 claims.LAMBDA_ESTIMATES)
+        self.assertEqual(verdict, UNRESOLVED)
+        self.assertEqual(d["left_out"], ["preferred"])
+        self.assertFalse(d["same"])
+        self.assertIn("no trend fitted: preferred model", claims.trend_estimates_text(d))
+        # the one fitted estimate beyond its interval decides alone (as a missing plateau leaves sigma_sat's)
+        self.assertEqual(claims.rule_trend_estimates({"janssen": self.fit(6.0), "preferred": None}, +1,
+                                                     claims.LAMBDA_ESTIMATES)[0], HOLDS)
+        self.assertEqual(claims.rule_trend_estimates({"janssen": None, "preferred": None}, +1,
+                                                     claims.LAMBDA_ESTIMATES)[0], UNRESOLVED)
+
+    def test_the_scaling_fails_where_the_preferred_line_misses_the_origin(self):
+        # Janssen's lambda(D): c0 = 3 +- 2 d (interval holds 0 at t = 4.30); the preferred model's: 8 +- 1 d.
+        fits = {"janssen": self.fit(2.9, 0.2, c0=3.0, c0_se=2.0), "preferred": self.fit(2.1, 0.2, c0=8.0, c0_se=1.0)}
+        smallest = {"janssen": 40.0, "preferred": 30.0}
+        self.assertEqual(claims.rule_proportional(fits["janssen"], smallest["janssen"])[0], HOLDS)
+        verdict, d = claims.rule_proportional_estimates(fits, smallest, claims.LAMBDA_ESTIMATES)
+        self.assertEqual(verdict, FAILS)
+        self.assertEqual(d["per_estimate"]["janssen"]["verdict"], HOLDS)
+        self.assertEqual(d["per_estimate"]["preferred"]["verdict"], FAILS)
+        # both through the origin: holds
+        fits["preferred"] = self.fit(2.1, 0.2, c0=1.0, c0_se=1.0)
+        verdict, d = claims.rule_proportional_estimates(fits, smallest, claims.LAMBDA_ESTIMATES)
+        self.assertEqual(verdict, HOLDS)
+        self.assertEqual(claims.trend_estimates_text(d), "the verdict is the same for both estimates")
+
+    def test_the_slope_sizes_note_compares_lambdas_estimates(self):
+        # Janssen's 2.9 +- 0.1 against the preferred model's 2.0 +- 0.1 per d: 6.4 s.e. apart (> 4.30)
+        text = claims.slope_sizes_text({"janssen": self.fit(2.9, 0.1), "preferred": self.fit(2.0, 0.1)},
+                                       claims.LAMBDA_ESTIMATES)
+        self.assertTrue(text.startswith("Janssen's slope is 1.5 times the preferred model's"), text)  # 1.45
+        # a plateau's slope is no estimate of lambda's and is not compared
+        self.assertEqual(claims.slope_sizes_text({"janssen": self.fit(2.9, 0.1), "preferred": self.fit(2.85, 0.1),
+                                                  "plateau": self.fit(0.5, 0.1)}, claims.LAMBDA_ESTIMATES), "")
 
 
 def estimates(preferred="modified_hydrostatic", janssen=None, pref=None, resolved=True, gain_upper=0.005):
