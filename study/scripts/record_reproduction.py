@@ -179,14 +179,17 @@ def janssen_comparisons(study_json):
                      f"{summary_text(s['profile']['janssen'].get('saturation_stress_Pa'))} | "
                      f"{summary_text(s['bottom']['janssen'].get('lambda_m'), 1 / big_d)} | {predicted} | "
                      f"{summary_text(hydro['bottom'], 1 / d)} | {summary_text(hydro['profile'], 1 / d)} | {k_text} |")
-    trends = [t for t in study.get("trends", []) if t.get("relation") in
-              ("saturation_stress_vs_diameter", "lambda_vs_diameter", "saturation_stress_vs_inverse_wall_friction")]
+    # Janssen's lines and the preferred model's of sigma_sat(D) and lambda(D) (bottom data: the claims judge the
+    # sigma_sat and lambda trends on both, docs/fit.md "Claims").
+    units = {"saturation_stress_vs_diameter": ("Pa/m", "Pa"), "lambda_vs_diameter": ("", "m"),
+             "saturation_stress_vs_inverse_wall_friction": ("Pa", "Pa"),
+             "preferred_saturation_stress_vs_diameter": ("Pa/m", "Pa"), "preferred_lambda_vs_diameter": ("", "m")}
+    trends = [t for t in study.get("trends", []) if t.get("relation") in units]
     if trends:
         lines += ["", "Trends (weighted straight lines over cases, janssen-fit study; Janssen: σ_sat = c₁ D with c₁ = "
-                  "ρ_b g/(4 μ_w k) and no intercept):", "",
+                  "ρ_b g/(4 μ_w k) and no intercept; preferred_…: the AICc-preferred model's σ_sat and λ, bottom "
+                  "data):", "",
                   "| data | relation | group | slope | intercept | χ²/ν | cases |", "|---|---|---|---|---|---|---|"]
-        units = {"saturation_stress_vs_diameter": ("Pa/m", "Pa"), "lambda_vs_diameter": ("", "m"),
-                 "saturation_stress_vs_inverse_wall_friction": ("Pa", "Pa")}
         for t in trends:
             fit = t["fit"]
             chi = fit.get("reduced_chi2")

@@ -68,3 +68,28 @@ class LatexToMarkdown(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class JanssenComparisons(unittest.TestCase):
+    """The record's trend lines beside its Janssen table: Janssen's sigma_sat(D) and lambda(D) and the preferred
+    model's, on which the claims judge the same trends (study.json trends)."""
+
+    def test_the_preferred_models_lines_are_listed_beside_janssens(self):
+        import json
+        line = {"slope": {"value": 2.0, "std_error": 0.1}, "intercept": {"value": 0.01, "std_error": 0.002},
+                "reduced_chi2": 1.2, "n_points": 4}
+        study = {"cases": [{"case": "D8", "diameter_m": 0.016, "wall_friction": 0.3, "particle_diameter_m": 0.002,
+                            "summary": {"bottom": {"janssen": {}}, "profile": {"janssen": {}}}}],
+                 "trends": [{"source": "bottom", "relation": r, "group": "0.3", "fit": line}
+                            for r in ("lambda_vs_diameter", "preferred_lambda_vs_diameter",
+                                      "preferred_saturation_stress_vs_diameter", "janssen_k_vs_diameter")]}
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "study.json")
+            with open(path, "w") as f:
+                json.dump(study, f)
+            lines = rr.janssen_comparisons(path)
+        rows = [l for l in lines if l.startswith("| bottom |")]
+        relations = [r.split(" | ")[1] for r in rows]
+        self.assertEqual(relations, ["lambda_vs_diameter", "preferred_lambda_vs_diameter",
+                                     "preferred_saturation_stress_vs_diameter"])  # k is not a Janssen line here
+        self.assertIn(" m |", rows[1])  # lambda's intercept in m
