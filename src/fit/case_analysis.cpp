@@ -503,6 +503,14 @@ json stress_source_summary(const json& repeats, const std::string& source) {
   // criterion says the curve is, beside Janssen's.
   out["preferred_saturation_stress_Pa"] = out[preferred]["saturation_stress_Pa"];
   out["preferred_saturation_stress_Pa"]["model"] = preferred;
+  // Its Janssen length lambda, likewise the same S with the model named: the exponential's decay length below the
+  // hydrostatic top (docs/physics.md §5.2), which a constant k puts at D/(4 mu_w k) as Janssen's. It keeps every
+  // rule that S has: not resolved unless every repeat's lambda is usable (converged, off its bounds, and the curve
+  // at least min_hydrostatic_deficit below the hydrostatic line: lambda_determined) and the repeats' interval
+  // excludes 0. A modified model whose l is not resolved in most repeats is never the preferred one (above), so
+  // such a case gives Janssen's lambda here, not the modified model's.
+  out["preferred_lambda_m"] = out[preferred]["lambda_m"];
+  out["preferred_lambda_m"]["model"] = preferred;
   return out;
 }
 

@@ -331,7 +331,8 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
 // The saturation stress has three estimates (docs/fit.md "Trends"): Janssen's gamma lambda, the case's preferred
 // model's (summary/<source>/preferred_saturation_stress_Pa) and the measured plateau of the bottom curve
 // (summary/saturation_model_free/plateau_stress_Pa); the claims (study/scripts/claims.py) ask whether a trend's
-// verdict is the same for all three.
+// verdict is the same for all three. The Janssen length has two: Janssen's and the preferred model's
+// (summary/<source>/preferred_lambda_m, its exponential's decay length), whose trends the claims judge alike.
 struct Relation {
   const char* key;
   const char* quantity;  // what is fitted: saturation_stress_Pa, lambda_m or janssen_k (its unit)
@@ -340,7 +341,7 @@ struct Relation {
   const char* y_tex;      // the table's y
   bool against_diameter;  // else against the wall friction (1/mu_w, or mu_w for k)
   bool inverse_friction;
-  bool bottom_only;       // the plateau is the bottom curve's; the preferred model's trend only the claims use
+  bool bottom_only;       // the plateau is the bottom curve's; the preferred model's trends only the claims use
 };
 const Relation relations[] = {
     {"saturation_stress_vs_diameter", "saturation_stress_Pa", "janssen/saturation_stress_Pa", "SatStressVsDiameter",
@@ -356,6 +357,10 @@ const Relation relations[] = {
      "PreferredSatStressVsDiameter", "\\sigma_\\mathrm{sat}^\\mathrm{pref}", true, false, true},
     {"preferred_saturation_stress_vs_inverse_wall_friction", "saturation_stress_Pa", "preferred_saturation_stress_Pa",
      "PreferredSatStressVsInverseFriction", "\\sigma_\\mathrm{sat}^\\mathrm{pref}", false, true, true},
+    {"preferred_lambda_vs_diameter", "lambda_m", "preferred_lambda_m", "PreferredLambdaVsDiameter",
+     "\\lambda^\\mathrm{pref}/d", true, false, true},
+    {"preferred_lambda_vs_inverse_wall_friction", "lambda_m", "preferred_lambda_m", "PreferredLambdaVsInverseFriction",
+     "\\lambda^\\mathrm{pref}/d", false, true, true},
     {"plateau_stress_vs_diameter", "saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa",
      "PlateauStressVsDiameter", "\\sigma_\\mathrm{plateau}", true, false, true},
     {"plateau_stress_vs_inverse_wall_friction", "saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa",
@@ -472,6 +477,7 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
     }
     m.add(src + "PreferredModel" + suffix, model_text(sum.at(source).at("preferred").text()));
     add_summary_macros(m, src + "PreferredSatStress", suffix, sum.at(source).at("preferred_saturation_stress_Pa"));
+    add_summary_macros(m, src + "PreferredLambda", suffix, sum.at(source).at("preferred_lambda_m"), 1.0 / d);
   }
   for (const char* ratio : ratios) {
     const Field f = sum.at("stress_ratio").at(ratio);

@@ -243,6 +243,67 @@ TEST(CaseSummary, TwoRepeatsOfFourAreNoMajorityAndThreeAre) {
   }
 }
 
+// The preferred model's Janssen length (summary/<source>/preferred_lambda_m): the preferred model's lambda_m S with
+// the model named, so that it keeps that S's not-resolved rules. Three repeats of bottom fits: Janssen's lambda
+// 0.060-0.064 m, the hydrostatic-top model's 0.050-0.054 m (its l resolved and the model justified in every
+// repeat, so it is preferred). One repeat whose modified fit falls less than 10 % below the hydrostatic line
+// (lambda_determined false, so lambda_usable false) leaves the preferred lambda not resolved, not the mean of the
+// other two, while Janssen's stays resolved. A modified model whose l is resolved in only one repeat of three is
+// not preferred: the preferred lambda is then Janssen's, the same number.
+json lambda_repeat(double janssen_lambda, double modified_lambda, bool modified_usable, bool l_resolved) {
+  json r;
+  for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+    const bool modified = std::string(m) != "janssen";
+    const double lambda = modified ? modified_lambda : janssen_lambda;
+    json& f = r["fits"]["bottom"][m];
+    f["estimates"]["lambda_m"] = {{"value", lambda}, {"std_error", 0.001}};
+    f["estimates"]["saturation_stress_Pa"] = {{"value", 8829.0 * lambda}, {"std_error", 10.0}};
+    f["estimates"]["janssen_k"] = {{"value", 0.04 / (4.0 * 0.3 * lambda)}, {"std_error", 0.01}};
+    f["estimates"]["weight_density_Pa_m"] = {{"value", 8829.0}, {"std_error", 0.0}};
+    f["lambda_usable"] = modified ? modified_usable : true;
+    f["saturation"] = {{"extrapolated", false}, {"saturated", true}, {"max_measured_stress_Pa", 8829.0 * lambda}};
+    if (modified) {
+      f["hydrostatic_depth_resolved"] = l_resolved;
+      f["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
+      r["fits"]["bottom"]["selection"][m]["justified"] = std::string(m) == "modified_hydrostatic";
+    }
+  }
+  return r;
+}
+
+TEST(CaseSummary, ThePreferredLambdaIsThePreferredModelsWithItsNotResolvedRules) {
+  const json resolved = json::array({lambda_repeat(0.060, 0.050, true, true), lambda_repeat(0.062, 0.052, true, true),
+                                     lambda_repeat(0.064, 0.054, true, true)});
+  const json s = stress_source_summary(resolved, "bottom");
+  ASSERT_EQ(s.at("preferred"), "modified_hydrostatic");
+  const json& pref = s.at("preferred_lambda_m");
+  EXPECT_EQ(pref.at("model"), "modified_hydrostatic");
+  EXPECT_EQ(pref.at("status"), "ok");
+  EXPECT_NEAR(pref.at("value").get<double>(), 0.052, 1e-12);
+  EXPECT_NEAR(pref.at("std_error").get<double>(), standard_error_of({0.050, 0.052, 0.054}), 1e-12);
+  EXPECT_NEAR(s.at("janssen").at("lambda_m").at("value").get<double>(), 0.062, 1e-12);  // not Janssen's
+
+  // The 10 % rule in one repeat: not resolved, with the repeats that gave a usable lambda counted.
+  const json shallow = json::array({lambda_repeat(0.060, 0.050, true, true), lambda_repeat(0.062, 0.052, false, true),
+                                    lambda_repeat(0.064, 0.054, true, true)});
+  const json u = stress_source_summary(shallow, "bottom");
+  ASSERT_EQ(u.at("preferred"), "modified_hydrostatic");
+  EXPECT_EQ(u.at("preferred_lambda_m").at("status"), "not resolved");
+  EXPECT_TRUE(u.at("preferred_lambda_m").at("value").is_null());
+  EXPECT_EQ(u.at("preferred_lambda_m").at("repeats_lambda_usable"), 2);
+  EXPECT_EQ(u.at("preferred_lambda_m").at("model"), "modified_hydrostatic");
+  EXPECT_EQ(u.at("janssen").at("lambda_m").at("status"), "ok");
+
+  // l resolved in one repeat of three: Janssen preferred, and its lambda is the preferred one.
+  const json no_l = json::array({lambda_repeat(0.060, 0.050, true, true), lambda_repeat(0.062, 0.052, true, false),
+                                 lambda_repeat(0.064, 0.054, true, false)});
+  const json j = stress_source_summary(no_l, "bottom");
+  ASSERT_EQ(j.at("preferred"), "janssen");
+  EXPECT_EQ(j.at("preferred_lambda_m").at("model"), "janssen");
+  EXPECT_EQ(j.at("preferred_lambda_m").at("value"), j.at("janssen").at("lambda_m").at("value"));
+  EXPECT_EQ(j.at("preferred_lambda_m").at("std_error"), j.at("janssen").at("lambda_m").at("std_error"));
+}
+
 // Every repeat's decay at the slab-height bound: no decay, but k_inf is the plateau below the top slab. A
 // k_inf on its bound 0 is not an estimate: not resolved, and k_drop with it.
 TEST(CaseSummary, APlateauKeepsKInfAndABoundKInfDoesNot) {

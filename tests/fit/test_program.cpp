@@ -607,6 +607,69 @@ TEST_F(ProgramStudySaturated, ThePlateauAndThePreferredModelHaveTheirOwnTrends) 
   EXPECT_EQ(rows.find("n.r.", rows.find("\\begin{tabular}")), std::string::npos) << rows;  // past the comment's key
 }
 
+// The preferred model's lambda (summary/bottom/preferred_lambda_m) has its trends, bottom data only, fitted as
+// every trend is: a case whose preferred model is Janssen enters Janssen's lambda, so with every case's preferred
+// lambda Janssen's the line is Janssen's to the last digit; a case whose preferred lambda is not resolved is left
+// out of the line (named, with the reason), never entered as 0; and with fewer than two cases left the relation
+// has no line and is in trends_not_fitted. The case files are edited here (the fixture's fits may prefer either
+// model in a case of two repeats) and given to the study in-process.
+TEST_F(ProgramStudy, ThePreferredLambdasTrendsLeaveOutWhatIsNotResolved) {
+  using janssen::fit::CaseFile;
+  std::vector<CaseFile> cases;
+  for (const std::string& path : case_files) {
+    cases.push_back({path, read_json(path)});
+    json& bottom = cases.back().json["summary"]["bottom"];
+    bottom["preferred"] = "janssen";
+    bottom["preferred_lambda_m"] = bottom["janssen"]["lambda_m"];
+    bottom["preferred_lambda_m"]["model"] = "janssen";
+    ASSERT_EQ(bottom["preferred_lambda_m"].value("status", ""), "ok") << path;
+  }
+  auto series = [](const json& study, const char* list, const std::string& relation, const std::string& group) {
+    for (const json& t : study.at(list))
+      if (t.at("relation") == relation && t.at("group") == group && t.at("source") == "bottom") return t;
+    return json();
+  };
+  const json all = janssen::fit::analyse_study(cases).json;
+  for (const auto& [relation, group] : {std::pair<std::string, std::string>{"lambda_vs_diameter", "0.3"},
+                                        {"lambda_vs_inverse_wall_friction", "20"}}) {
+    const json janssen = series(all, "trends", relation, group), preferred = series(all, "trends", "preferred_" + relation, group);
+    ASSERT_TRUE(preferred.is_object()) << relation;
+    EXPECT_EQ(preferred.at("fit").at("slope"), janssen.at("fit").at("slope")) << relation;
+    EXPECT_EQ(preferred.at("fit").at("intercept"), janssen.at("fit").at("intercept")) << relation;
+  }
+  for (const json& t : all.at("trends")) {  // the claims' trends, of the bottom data only
+    if (t.at("relation").get<std::string>().rfind("preferred_lambda", 0) == 0) {
+      EXPECT_EQ(t.at("source"), "bottom");
+    }
+  }
+
+  // D16's preferred lambda not resolved (as the 10 % rule leaves it): the D line has D20 and D24 alone.
+  const json not_resolved = {{"n", 2}, {"value", nullptr}, {"std_error", nullptr}, {"sd", nullptr},
+                             {"t_quantile_95", nullptr}, {"ci95", nullptr}, {"status", "not resolved"},
+                             {"repeats_lambda_usable", 1}, {"model", "modified_hydrostatic"}};
+  cases[0].json["summary"]["bottom"]["preferred_lambda_m"] = not_resolved;
+  const json one_out = janssen::fit::analyse_study(cases).json;
+  const json line = series(one_out, "trends", "preferred_lambda_vs_diameter", "0.3");
+  ASSERT_TRUE(line.is_object());
+  EXPECT_EQ(line.at("fit").at("n_points"), 2);
+  EXPECT_EQ(line.at("fit").at("cases"), json({"D20_mu0.3", "D24_mu0.3"}));
+  EXPECT_EQ(line.at("fit").at("cases_left_out"), json::array({{{"case", "D16_mu0.3"}, {"reason", "not resolved"}}}));
+  // Janssen's own line keeps its three cases.
+  EXPECT_EQ(series(one_out, "trends", "lambda_vs_diameter", "0.3").at("fit").at("n_points"), 3);
+
+  // D20's too: one case left, no line; the relation is named in trends_not_fitted with both cases left out.
+  cases[1].json["summary"]["bottom"]["preferred_lambda_m"] = not_resolved;
+  const json two_out = janssen::fit::analyse_study(cases).json;
+  EXPECT_TRUE(series(two_out, "trends", "preferred_lambda_vs_diameter", "0.3").is_null());
+  const json missing = series(two_out, "trends_not_fitted", "preferred_lambda_vs_diameter", "0.3");
+  ASSERT_TRUE(missing.is_object()) << two_out.at("trends_not_fitted").dump();
+  EXPECT_EQ(missing.at("fit").at("n_points"), 1);
+  EXPECT_EQ(missing.at("fit").at("cases_left_out").size(), 2u);
+  EXPECT_FALSE(missing.at("fit").contains("slope"));
+  // The friction series (D/d = 20) loses D20_mu0.3 and keeps its three other cases.
+  EXPECT_EQ(series(two_out, "trends", "preferred_lambda_vs_inverse_wall_friction", "20").at("fit").at("n_points"), 3);
+}
+
 // --trend-exclude leaves a case out of the trends but keeps it in the tables and macros; an unknown name is
 // bad input.
 TEST_F(ProgramStudy, TrendExcludeDropsACaseFromTheTrendsOnly) {

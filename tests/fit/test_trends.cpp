@@ -1,6 +1,7 @@
 // The trend fits of `janssen-fit study` (src/fit/study.cpp weighted_line_json, docs/fit.md "Trends") on synthetic
 // cases: the coverage of the 95 % intervals the claims read (coefficient +- quantile_95 x std_error), and that a
 // case without an error (not resolved, one repeat) is left out and named, never fitted as a 0.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -125,18 +126,26 @@ namespace {
 // both claims hold; data that violate it, a lambda that falls with D (40, 32, 24 d: k = D/(4 mu_w lambda) =
 // 0.33, 0.52, 0.83), and so a sigma_sat = gamma lambda that falls too, must make both fail. The verdicts come
 // from the rule, not from the program: the test feeds the fit janssen-fit wrote to the rule as the pipeline does.
-std::string verdict_of(const std::string& study_json, const std::string& relation, const std::string& dir) {
+// With `estimates`, the verdict of the claim on lambda's two estimates (rule_trend_estimates with LAMBDA_ESTIMATES:
+// the relation's trend and the preferred model's, preferred_<relation>), as claims.py judges lambda's trends.
+std::string verdict_of(const std::string& study_json, const std::string& relation, const std::string& dir,
+                       bool estimates = false) {
   const std::string script = dir + "/verdict.py", out = dir + "/verdict.txt";
   std::ofstream(script) << "import importlib.util, json, sys\n"
                            "spec = importlib.util.spec_from_file_location('claims', sys.argv[1])\n"
                            "claims = importlib.util.module_from_spec(spec)\n"
                            "spec.loader.exec_module(claims)\n"
                            "study = json.load(open(sys.argv[2]))\n"
-                           "fits = [t for t in study['trends'] if t['relation'] == sys.argv[3] and t['source'] == 'bottom']\n"
-                           "fit = max(fits, key=lambda t: t['fit']['n_points'])['fit'] if fits else None\n"
-                           "open(sys.argv[4], 'w').write(claims.rule_trend(fit, +1)[0])\n";
+                           "def trend(relation):\n"
+                           "    fits = [t for t in study['trends'] if t['relation'] == relation and t['source'] == 'bottom']\n"
+                           "    return max(fits, key=lambda t: t['fit']['n_points'])['fit'] if fits else None\n"
+                           "fit = trend(sys.argv[3])\n"
+                           "verdict = (claims.rule_trend_estimates({'janssen': fit, 'preferred': trend('preferred_' + sys.argv[3])},\n"
+                           "                                       +1, claims.LAMBDA_ESTIMATES)[0] if sys.argv[5] == '1'\n"
+                           "           else claims.rule_trend(fit, +1)[0])\n"
+                           "open(sys.argv[4], 'w').write(verdict)\n";
   const std::string command = "/usr/bin/python3 '" + script + "' '" + JANSSEN_CLAIMS_PY + "' '" + study_json + "' '" +
-                              relation + "' '" + out + "'";
+                              relation + "' '" + out + "' " + (estimates ? "1" : "0");
   if (std::system(command.c_str()) != 0) return "python failed: " + command;
   std::ifstream in(out);
   std::string verdict;
@@ -144,18 +153,22 @@ std::string verdict_of(const std::string& study_json, const std::string& relatio
   return verdict;
 }
 
-std::string study_of(const std::string& dir, const std::string& label, const std::vector<double>& lambda_over_d) {
+// l_over_d > 0: the modified (hydrostatic-top) law with l = that many d in every case, filled to l + 7 lambda (the
+// AICc then prefers the modified model in most repeats, tests/fit/test_analyses.cpp), its lambda the given one.
+std::string study_of(const std::string& dir, const std::string& label, const std::vector<double>& lambda_over_d,
+                     double l_over_d = 0.0) {
   std::vector<std::string> study{"study", "--out", dir + "/" + label};
   const int diameters[] = {16, 20, 24};
   for (std::size_t c = 0; c < 3; ++c) {
     synthetic::RunFileSpec s;
     s.silo.diameter_m = diameters[c] * s.silo.particle_diameter_m;
     s.silo.janssen_k = s.silo.diameter_m / (4.0 * s.silo.wall_friction * lambda_over_d[c] * s.silo.particle_diameter_m);
-    s.max_fill_m = 5.0 * s.silo.lambda();
+    s.hydrostatic_depth_m = l_over_d * s.silo.particle_diameter_m;
+    s.max_fill_m = l_over_d > 0.0 ? s.hydrostatic_depth_m + 7.0 * s.silo.lambda() : 5.0 * s.silo.lambda();
     const std::string name = label + "_D" + std::to_string(diameters[c]);
     std::vector<std::string> args{"case", "--name", name, "--out", dir + "/cases"};
     for (unsigned long r = 1; r <= 3; ++r) {
-      s.seed = 100 * (c + 1) + r + (label == "janssen" ? 0 : 50);
+      s.seed = 100 * (c + 1) + r + (label == "janssen" ? 0 : 50) + (l_over_d > 0.0 ? 20 : 0);
       const std::string path = dir + "/" + name + "_" + std::to_string(r) + ".h5";
       synthetic::write_run_file(path, s);
       args.push_back(path);
@@ -179,6 +192,47 @@ TEST(TrendVerdict, JanssenDataHoldAndDataThatViolateItFail) {
   const std::string violates = study_of(dir, "falling", {40.0, 32.0, 24.0});
   EXPECT_EQ(verdict_of(violates, "saturation_stress_vs_diameter", dir), "does not hold");
   EXPECT_EQ(verdict_of(violates, "lambda_vs_diameter", dir), "does not hold");
+}
+
+// The preferred model's lambda judged like Janssen's: cases of the hydrostatic-top law (l = 20 d in each) at D = 16,
+// 20, 24 d, whose exponential's decay length lambda = D/(4 mu_w k) grows with D at k = 0.5 (26.7, 33.3, 40 d), and
+// cases whose lambda falls with D (40, 32, 24 d). The AICc prefers the modified model in every case; the preferred
+// lambda's line (preferred_lambda_vs_diameter, bottom data) is the law's, slope 1/(4 mu_w k) = 1/0.6 and intercept
+// 0 within its errors, and its cases' values are the modified model's lambda; its verdict, and the claim's on both
+// estimates, hold on the first and do not hold on the second.
+TEST(TrendVerdict, ThePreferredModelsLambdaHasItsOwnTrend) {
+  if (!std::filesystem::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3 (the pipeline's interpreter)";
+  const std::string dir = synthetic::temporary_directory("trend-preferred-lambda");
+  const std::string grows = study_of(dir, "janssen", {16 / 0.6, 20 / 0.6, 24 / 0.6}, 20.0);
+  std::ifstream in(grows);
+  const json study = json::parse(in);
+  for (const json& c : study.at("cases")) {
+    const json& bottom = c.at("summary").at("bottom");
+    ASSERT_EQ(bottom.at("preferred"), "modified_hydrostatic") << c.at("case");
+    EXPECT_EQ(bottom.at("preferred_lambda_m").at("model"), "modified_hydrostatic");
+    EXPECT_EQ(bottom.at("preferred_lambda_m").at("value"), bottom.at("modified_hydrostatic").at("lambda_m").at("value"));
+    EXPECT_EQ(bottom.at("preferred_lambda_m").at("status"), "ok") << c.at("case");
+  }
+  bool seen = false;
+  for (const json& t : study.at("trends")) {
+    if (t.at("relation") != "preferred_lambda_vs_diameter") continue;
+    EXPECT_EQ(t.at("source"), "bottom");  // the preferred model's trends are the claims', of the bottom data
+    seen = true;
+    const json& slope = t.at("fit").at("slope");
+    const double q = slope.at("quantile_95").get<double>(), se = slope.at("std_error").get<double>();
+    EXPECT_NEAR(slope.at("value").get<double>(), 1.0 / 0.6, std::max(q, 2.0) * se) << t.dump();
+    EXPECT_LT(se, 0.1 / 0.6);  // a line that resolves the slope, not one wide enough to hold anything
+    const json& c0 = t.at("fit").at("intercept");
+    EXPECT_NEAR(c0.at("value").get<double>(), 0.0,
+                std::max(c0.at("quantile_95").get<double>(), 2.0) * c0.at("std_error").get<double>()) << t.dump();
+    EXPECT_EQ(t.at("fit").at("n_points"), 3);
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_EQ(verdict_of(grows, "preferred_lambda_vs_diameter", dir), "holds");
+  EXPECT_EQ(verdict_of(grows, "lambda_vs_diameter", dir, true), "holds");
+  const std::string falls = study_of(dir, "falling", {40.0, 32.0, 24.0}, 20.0);
+  EXPECT_EQ(verdict_of(falls, "preferred_lambda_vs_diameter", dir), "does not hold");
+  EXPECT_EQ(verdict_of(falls, "lambda_vs_diameter", dir, true), "does not hold");
 }
 
 }  // namespace
