@@ -57,10 +57,10 @@ RULES = {
                      r"slope's) contains 0: holds; excludes 0: does not hold; no line or error, or a half-width as "
                      r"large as the smallest case's value: not resolved; judged on each estimate, $\sigma_\mathrm{sat}$ "
                      r"on its three, $\lambda$ on its two, combined as their trends' (Table~\ref{tab:claims})"),
-    "trend_estimates": (r"applied to each estimate, of $\sigma_\mathrm{sat}$ three: Janssen's, the "
-                        r"AICc-preferred model's and the measured plateau; of $\lambda$ two: Janssen's and the "
-                        r"preferred model's (its exponential's decay length); holds only where it holds for every "
-                        r"estimate with a fitted trend, does not hold where one does not, else not resolved"),
+    # Printed once for the four trend rows, after "trend" (the table ran past the page foot with both in full).
+    "trend_estimates": (r"for each estimate ($\sigma_\mathrm{sat}$: Janssen's, the AICc-preferred model's, the "
+                        r"measured plateau; $\lambda$: Janssen's, the preferred model's): holds where every fitted "
+                        r"one holds, does not hold where one does not, else not resolved"),
     "forces": (r"base case, depth bands wholly below its hydrostatic depth (upper 95\,\% bound): the largest "
                r"minus the smallest band's fraction of contacts below the mean force, paired by repeat; its 95\,\% "
                r"interval below 0.05 holds, above does not hold; else, or $<2$ bands or repeats, not resolved"),
@@ -881,8 +881,12 @@ def main(snakemake):
             macros[f"{name}{tag}Significance"] = (significant(de["z"], 2) if math.isfinite(de["z"]) else
                                                   "n/a (no trend fitted)" if others[est] is None else
                                                   "n/a (no slope error)")
-            measured += (f"; {label}: " + (slope_text(others[est], rel) + f" ({others[est]['n_points']} cases)"
-                                           if others[est] is not None else not_fitted_text(study, rel)))
+            if others[est] is not None:
+                measured += f"; {label}: " + slope_text(others[est], rel) + f" ({others[est]['n_points']} cases)"
+            elif fit is None and not_fitted_text(study, rel) == not_fitted_text(study, relation):
+                measured += f"; {label}: none either, the same cases left out"  # the ci profile's lambda rows
+            else:
+                measured += f"; {label}: " + not_fitted_text(study, rel)
         verdict, de = rule_trend_estimates(others, sign, estimates)
         for est, _ in estimates:
             macros[f"{name}{est.capitalize()}Verdict"] = de["per_estimate"][est]["verdict"]
@@ -941,6 +945,10 @@ def main(snakemake):
             if math.isfinite(d["low"]):
                 text = intercept_text(d)
                 parts.append(f"{label}: {text} ({f['n_points']} cases)")
+            elif (f is None and est != "janssen" and fits["janssen"] is None and
+                  not_fitted_text(study, relations[est]) == not_fitted_text(study, relation)):
+                text = "not resolved"
+                parts.append(f"{label}: none either, the same cases left out")
             else:
                 text = "not resolved"
                 parts.append(f"{label}: " + (not_fitted_text(study, relations[est]) if f is None else
