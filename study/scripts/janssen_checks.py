@@ -11,7 +11,11 @@ So at fixed k and mu_w
       come from janssen-fit's case summary, docs/fit.md).
 Each rule returns one of the three verdicts of claims.py (holds / does not hold / not resolved) and the
 numbers it decided on; a verdict of "holds" for (a) and (b) needs a resolved positive slope, so a study that
-cannot see the trend cannot confirm the proportionality either.
+cannot see the trend cannot confirm the proportionality either. (a) and (b) are judged on every estimate the
+study fits a line to, as the paper's scalings table judges them (claims.py rule_proportional_estimates): sigma_sat
+of Janssen's fit, of the AICc-preferred model and the measured plateau; lambda of Janssen's fit and of the
+preferred model. A constant k puts each of them through the origin, so the prediction holds only where it holds
+for every estimate with a line, does not hold where one does not, and is not resolved otherwise.
 """
 import math
 
@@ -114,16 +118,50 @@ def diameter_group(study):
     return max(trends, key=lambda t: t.get("fit", {}).get("n_points") or 0).get("group")
 
 
+# The estimates of (a) and (b): (label, janssen-fit's relation), Janssen's first (docs/fit.md "Trends").
+ESTIMATES = {
+    "saturation_stress_vs_diameter": (("Janssen", "saturation_stress_vs_diameter"),
+                                      ("preferred model", "preferred_saturation_stress_vs_diameter"),
+                                      ("measured plateau", "plateau_stress_vs_diameter")),
+    "lambda_vs_diameter": (("Janssen", "lambda_vs_diameter"), ("preferred model", "preferred_lambda_vs_diameter")),
+}
+
+
+def proportional_estimates(study, relation, group, units=("", "")):
+    """Rule (a) or (b) on each estimate's trend (ESTIMATES[relation]) at the friction `group`: Janssen's is always
+    judged (no line: not resolved), the others where the study fitted one (an older study.json, or an estimate not
+    resolved in enough cases, has none: left out and named). Holds only where every judged estimate holds, does not
+    hold where one does not, else not resolved. Returns (verdict, text)."""
+    judged, left_out = [], []
+    for i, (label, rel) in enumerate(ESTIMATES[relation]):
+        trend = find_trend(study, rel, group)
+        if trend is None and i > 0:
+            left_out.append(label)
+            continue
+        judged.append((label,) + proportional(trend, units))
+    verdicts = [v for _, v, _ in judged]
+    verdict = FAILS if FAILS in verdicts else HOLDS if all(v == HOLDS for v in verdicts) else UNRESOLVED
+    if len(judged) == 1:
+        text = judged[0][2]
+    else:
+        text = "; ".join(f"{label}: {t}, {v}" for label, v, t in judged)
+    if left_out:
+        text += "; no line of the " + " or the ".join(left_out)
+    return verdict, text
+
+
 def verdict_rows(study):
     """The README's table: (prediction, this reproduction, verdict, rule) for (a), (b), (c)."""
     group = diameter_group(study)
     rows = []
     for relation, what, units in (("saturation_stress_vs_diameter", "σ_sat ∝ D", ("Pa/m", "Pa")),
                                   ("lambda_vs_diameter", "λ ∝ D (λ/D constant)", ("", "m"))):
-        verdict, text = proportional(find_trend(study, relation, group), units)
+        verdict, text = proportional_estimates(study, relation, group, units)
+        estimates = ", ".join(label for label, _ in ESTIMATES[relation])
         rows.append((f"{what} at μ_w = {group} (bottom fits)", text, verdict,
-                     f"slope > 0 and intercept 0 at q s.e., q = max({SIGMAS:g}, the fit's 95 % quantile); not "
-                     "resolved with < 3 cases or an unresolved slope"))
+                     f"slope > 0 and intercept 0 at q s.e., q = max({SIGMAS:g}, the fit's 95 % quantile), for each "
+                     f"estimate with a line ({estimates}): holds where all hold, does not hold where one does "
+                     "not; not resolved with < 3 cases or an unresolved slope"))
     cases = []
     for c in study.get("cases", []):
         ratios = c.get("summary", {}).get("stress_ratios", {})

@@ -84,6 +84,59 @@ def k_summary(value, se, n=4):
     return {"value": value, "std_error": se, "n": n, "t_quantile_95": t95, "status": "ok"}
 
 
+class ProportionalOnEveryEstimate(unittest.TestCase):
+    """(a) and (b) judged on each estimate with a line, as the paper's scalings table judges them: a constant k puts
+    Janssen's sigma_sat, the preferred model's and the measured plateau (lambda: Janssen's and the preferred
+    model's) through the origin, so one estimate's line off the origin breaks the prediction."""
+
+    def study(self, lines):
+        """A study.json with bottom trends at mu_w = 0.3: `lines` maps a relation to its trend fit."""
+        return {"trends": [dict(fit, relation=rel, source="bottom", group="0.3") for rel, fit in lines.items()]}
+
+    def through_origin(self):
+        return line_fit([(D, 2.5e4 * D) for D in DIAMETERS], sigma=10.0)
+
+    def offset(self):
+        # 500 Pa at D = 0 against a standard error of ~16 Pa: off the origin at ~30 s.e.
+        return line_fit([(D, 500 + 2.5e4 * D) for D in DIAMETERS], sigma=10.0)
+
+    def test_holds_when_every_estimate_passes_through_the_origin(self):
+        study = self.study({"saturation_stress_vs_diameter": self.through_origin(),
+                            "preferred_saturation_stress_vs_diameter": self.through_origin(),
+                            "plateau_stress_vs_diameter": self.through_origin()})
+        verdict, text = jc.proportional_estimates(study, "saturation_stress_vs_diameter", "0.3")
+        self.assertEqual(verdict, jc.HOLDS, text)
+        self.assertIn("measured plateau:", text)
+
+    def test_fails_when_one_estimate_misses_the_origin(self):
+        # Janssen's line alone would hold; the preferred model's, 500 Pa off, breaks the constant k.
+        study = self.study({"saturation_stress_vs_diameter": self.through_origin(),
+                            "preferred_saturation_stress_vs_diameter": self.offset()})
+        verdict, text = jc.proportional_estimates(study, "saturation_stress_vs_diameter", "0.3")
+        self.assertEqual(verdict, jc.FAILS, text)
+        self.assertIn("no line of the measured plateau", text)
+        lam = self.study({"lambda_vs_diameter": self.through_origin(), "preferred_lambda_vs_diameter": self.offset()})
+        self.assertEqual(jc.proportional_estimates(lam, "lambda_vs_diameter", "0.3")[0], jc.FAILS)
+        rows = jc.verdict_rows(self.study({"saturation_stress_vs_diameter": self.through_origin(),
+                                           "preferred_saturation_stress_vs_diameter": self.offset(),
+                                           "lambda_vs_diameter": self.through_origin()}))
+        self.assertEqual([r[2] for r in rows[:2]], [jc.FAILS, jc.HOLDS])
+
+    def test_not_resolved_when_an_estimate_cannot_decide(self):
+        # Janssen's holds, the preferred model's slope is lost in its errors: neither holds nor fails as a whole.
+        lost = line_fit([(D, 2.5e4 * D) for D in DIAMETERS], sigma=5000.0)
+        study = self.study({"lambda_vs_diameter": self.through_origin(), "preferred_lambda_vs_diameter": lost})
+        self.assertEqual(jc.proportional_estimates(study, "lambda_vs_diameter", "0.3")[0], jc.UNRESOLVED)
+
+    def test_janssen_alone_where_the_study_has_no_other_line(self):
+        # An older study.json: only Janssen's trend; its verdict is the prediction's, its text unlabelled.
+        study = self.study({"saturation_stress_vs_diameter": self.offset()})
+        verdict, text = jc.proportional_estimates(study, "saturation_stress_vs_diameter", "0.3")
+        self.assertEqual(verdict, jc.FAILS)
+        self.assertTrue(text.startswith("slope"), text)
+        self.assertEqual(jc.proportional_estimates({"trends": []}, "lambda_vs_diameter", "0.3")[0], jc.UNRESOLVED)
+
+
 class KAgreement(unittest.TestCase):
     def test_holds_when_the_two_k_agree_within_errors(self):
         # Differences of 0.01 against a combined error of hypot(0.02, 0.02) * 3.18 = 0.09.
