@@ -402,17 +402,18 @@ TEST(LoveWeberStress, BranchSlabsSumToTheVirialWithAHorizontalBranchAtAFace) {
 
 // The cylindrical components and the wall row of a slab, written out for hand-made contacts in one slab of a
 // cylinder (R_c = 5 mm, h = 6 mm; both assignments). Sphere a, at azimuth 30 deg, touches the wall: force
-// A contact of sphere 0 with j (a sphere or a wall) at `point`, its force on sphere 0 and normal force: the two
-// Love-Weber slab tests below build their snapshots from these.
-void add_contact_on_first(dem::Snapshot& s, std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal,
-                          const dem::Vec3& force, double fn) {
+// A contact of sphere i with j (a sphere or a wall) at `point`, its force on sphere i, normal force and sliding
+// flag: the Love-Weber slab tests and the wall-mobilisation test below build their snapshots from these.
+void add_contact(dem::Snapshot& s, std::int64_t i, std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal,
+                 const dem::Vec3& force, double fn, bool sliding = false) {
   dem::ContactRecord k;
-  k.i = 0;
+  k.i = i;
   k.j = j;
   k.point = point;
   k.normal = normal;
   k.force = force;
   k.normal_force_N = fn;
+  k.sliding = sliding;
   s.contacts.push_back(k);
 }
 
@@ -438,7 +439,7 @@ TEST(LoveWeberStress, CylindricalComponentsAndTheWallRowOfASlab) {
   s.position = {a, a + 2 * r * ez, c};
   s.radius = {r, r, r};
   auto contact = [&](std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal, const dem::Vec3& force, double fn) {
-    add_contact_on_first(s, j, point, normal, force, fn);
+    add_contact(s, 0, j, point, normal, force, fn);
   };
   contact(dem::ContactRecord::kSideWall, Rc * er + z * ez, er, -Fn * er + Ft * et + Fz * ez, Fn);
   contact(1, a + r * ez, ez, -F * ez, F);
@@ -498,7 +499,7 @@ TEST(LoveWeberStress, KWallIsTheWallPressureOverTheVerticalStressNotTheRadial) {
     s.position = {a, a + 2 * r * ez, a - 2 * r * ex};
     s.radius = {r, r, r};
     auto contact = [&](std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal, const dem::Vec3& force, double fn) {
-      add_contact_on_first(s, j, point, normal, force, fn);
+      add_contact(s, 0, j, point, normal, force, fn);
     };
     contact(dem::ContactRecord::kSideWall, Rc * ex + z * ez, ex, -Fn * ex, Fn);
     contact(1, a + r * ez, ez, -F * ez, F);
@@ -698,15 +699,7 @@ TEST(LoveWeberStress, RatiosDepthAndSlidingFractionsOfASlab) {
   s.radius = {r, r, r, r};
   auto contact = [&](std::int64_t i, std::int64_t j, const dem::Vec3& point, const dem::Vec3& normal,
                      const dem::Vec3& force, double fn, bool sliding) {
-    dem::ContactRecord k;
-    k.i = i;
-    k.j = j;
-    k.point = point;
-    k.normal = normal;
-    k.force = force;
-    k.normal_force_N = fn;
-    k.sliding = sliding;
-    s.contacts.push_back(k);
+    add_contact(s, i, j, point, normal, force, fn, sliding);
   };
   contact(0, dem::ContactRecord::kSideWall, Rc * er + z * ez, er, -1.5 * er + 0.2 * et + 0.4 * ez, 1.5, true);
   contact(0, 1, a + r * ez, ez, -2.0 * ez, 2.0, true);

@@ -397,16 +397,20 @@ class Mobilisation(unittest.TestCase):
 class Saturation(unittest.TestCase):
     """Fig. 5: the legend names the trend lines only where they are drawn."""
 
-    def draw(self, trends, se):
-        cases = [study_case("D6", 1800, 2700, se), study_case("D8", 2000, 4300, se), study_case("D6_mu0.5", 700, 680, se)]
+    def figure(self, cases, trends=()):
+        """Fig. 5 drawn from a study.json of `cases` and `trends`, with D6 in both series, D8 and D6_mu0.5."""
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "study.json")
             with open(path, "w") as f:
-                json.dump({"cases": cases, "trends": trends}, f)
-            fig = run_figure("fig5_saturation.py", {"study": path},
-                             {"diameter_series": [series_case("D6", 6, 0.3), series_case("D8", 8, 0.3)],
-                              "friction_series": [series_case("D6", 6, 0.3), series_case("D6_mu0.5", 6, 0.5)],
-                              "particle_diameter_m": D}, tmp)
+                json.dump({"cases": cases, "trends": list(trends)}, f)
+            return run_figure("fig5_saturation.py", {"study": path},
+                              {"diameter_series": [series_case("D6", 6, 0.3), series_case("D8", 8, 0.3)],
+                               "friction_series": [series_case("D6", 6, 0.3), series_case("D6_mu0.5", 6, 0.5)],
+                               "particle_diameter_m": D}, tmp)
+
+    def draw(self, trends, se):
+        cases = [study_case("D6", 1800, 2700, se), study_case("D8", 2000, 4300, se), study_case("D6_mu0.5", 700, 680, se)]
+        fig = self.figure(cases, trends)
         ax_d = fig.axes[0]
         labels = [t.get_text() for t in ax_d.get_legend().get_texts()]
         trend_lines = [l for ax in fig.axes for l in ax.get_lines() if len(l.get_xdata()) > 0 and l.get_color() == "gray"]
@@ -424,14 +428,7 @@ class Saturation(unittest.TestCase):
         # the point cannot be drawn, so the panel must say which case it is.
         cases = [study_case("D6", 1800, 2700, 50.0), study_case("D8", None, 4300, 50.0),
                  study_case("D6_mu0.5", 700, 680, 50.0)]
-        with tempfile.TemporaryDirectory() as tmp:
-            path = os.path.join(tmp, "study.json")
-            with open(path, "w") as f:
-                json.dump({"cases": cases, "trends": []}, f)
-            fig = run_figure("fig5_saturation.py", {"study": path},
-                             {"diameter_series": [series_case("D6", 6, 0.3), series_case("D8", 8, 0.3)],
-                              "friction_series": [series_case("D6", 6, 0.3), series_case("D6_mu0.5", 6, 0.5)],
-                              "particle_diameter_m": D}, tmp)
+        fig = self.figure(cases)
         notes = [t.get_text() for t in fig.axes[0].texts]
         self.assertEqual(len(notes), 1, notes)
         self.assertIn(r"$D = 8\,d$ (bottom (filling))", notes[0])
@@ -443,14 +440,7 @@ class Saturation(unittest.TestCase):
         # series hold D6), none for the others, and the legend names it once.
         cases = [study_case("D6", 1800, 2700, 50.0, plateau=1500.0), study_case("D8", 2000, 4300, 50.0),
                  study_case("D6_mu0.5", 700, 680, 50.0)]
-        with tempfile.TemporaryDirectory() as tmp:
-            path = os.path.join(tmp, "study.json")
-            with open(path, "w") as f:
-                json.dump({"cases": cases, "trends": []}, f)
-            fig = run_figure("fig5_saturation.py", {"study": path},
-                             {"diameter_series": [series_case("D6", 6, 0.3), series_case("D8", 8, 0.3)],
-                              "friction_series": [series_case("D6", 6, 0.3), series_case("D6_mu0.5", 6, 0.5)],
-                              "particle_diameter_m": D}, tmp)
+        fig = self.figure(cases)
         for ax in fig.axes:
             triangles = [l for l in ax.get_lines() if l.get_marker() == "^" and len(l.get_xdata()) > 0]
             self.assertEqual(len(triangles), 1)

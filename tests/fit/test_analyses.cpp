@@ -188,20 +188,27 @@ TEST(CaseSummary, ADecayWhoseIntervalReachesBeyondTheProfileIsNotResolved) {
 
 // One of two repeats is no majority (docs/fit.md "Resolved over repeats": most repeats): a hydrostatic depth
 // resolved and justified in one repeat of two, or a sigma_sat extrapolated in one of two, is not the case's.
-TEST(CaseSummary, OneRepeatOfTwoIsNotAMajority) {
+// `n` profile repeats of which the first `holding` extrapolate sigma_sat, resolve the hydrostatic depth (0.03 m) and
+// justify both modified models; the others do none of it (the two majority tests below).
+json repeats_holding(std::size_t holding, std::size_t n) {
   json repeats = json::array();
-  for (bool first : {true, false}) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool yes = i < holding;
     json r;
     for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
-      r["fits"]["profile"][m]["saturation"]["extrapolated"] = first;
-      r["fits"]["profile"][m]["hydrostatic_depth_resolved"] = first;
+      r["fits"]["profile"][m]["saturation"]["extrapolated"] = yes;
+      r["fits"]["profile"][m]["hydrostatic_depth_resolved"] = yes;
       r["fits"]["profile"][m]["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
     }
     for (const char* m : {"modified_hydrostatic", "modified_slope"})
-      r["fits"]["profile"]["selection"][m]["justified"] = first;
+      r["fits"]["profile"]["selection"][m]["justified"] = yes;
     repeats.push_back(r);
   }
-  const json s = stress_source_summary(repeats, "profile");
+  return repeats;
+}
+
+TEST(CaseSummary, OneRepeatOfTwoIsNotAMajority) {
+  const json s = stress_source_summary(repeats_holding(1, 2), "profile");
   EXPECT_EQ(s.at("janssen").at("repeats_extrapolated"), 1);
   EXPECT_FALSE(s.at("janssen").at("extrapolated").get<bool>());
   for (const char* m : {"modified_hydrostatic", "modified_slope"}) {
@@ -218,20 +225,7 @@ TEST(CaseSummary, OneRepeatOfTwoIsNotAMajority) {
 TEST(CaseSummary, TwoRepeatsOfFourAreNoMajorityAndThreeAre) {
   for (std::size_t holding : {2u, 3u}) {
     SCOPED_TRACE(std::to_string(holding) + " of 4");
-    json repeats = json::array();
-    for (std::size_t i = 0; i < 4; ++i) {
-      const bool yes = i < holding;
-      json r;
-      for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
-        r["fits"]["profile"][m]["saturation"]["extrapolated"] = yes;
-        r["fits"]["profile"][m]["hydrostatic_depth_resolved"] = yes;
-        r["fits"]["profile"][m]["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
-      }
-      for (const char* m : {"modified_hydrostatic", "modified_slope"})
-        r["fits"]["profile"]["selection"][m]["justified"] = yes;
-      repeats.push_back(r);
-    }
-    const json s = stress_source_summary(repeats, "profile");
+    const json s = stress_source_summary(repeats_holding(holding, 4), "profile");
     const bool most = holding == 3;
     EXPECT_EQ(s.at("janssen").at("repeats_extrapolated"), holding);
     EXPECT_EQ(s.at("janssen").at("extrapolated").get<bool>(), most);
