@@ -514,6 +514,78 @@ json stress_source_summary(const json& repeats, const std::string& source) {
   return out;
 }
 
+// The paired difference of two estimates (case_analysis.hpp; docs/fit.md "Paired differences"). Both estimates of a
+// case come from the same fills: a fill that packed looser than its siblings raises Janssen's sigma_sat, the
+// preferred model's and its plateau together, so their case values correlate positively over the repeats and the
+// error of their difference is below sqrt(se_a^2 + se_b^2). The per-repeat difference carries exactly that: its sd
+// over the repeats is sqrt(sd_a^2 + sd_b^2 - 2 cov_ab).
+json paired_difference_summary(const json& repeats, const json& a, const std::string& a_pointer, const std::string& a_name,
+                               const json& b, const std::string& b_pointer, const std::string& b_name) {
+  const std::size_t n = repeats.size();
+  auto resolved = [](const json& s) {
+    const std::string st = s.value("status", "");
+    return st == "ok" || st == "one repeat";
+  };
+  json out;
+  if (!resolved(a) || !resolved(b)) {
+    auto why = [](const std::string& name, const json& s) {
+      const std::string st = s.value("status", "");
+      return name + (st == "no value" ? " has no value" : st.empty() ? " has no status" : " is " + st);
+    };
+    out = not_resolved_json(n);
+    out["reason"] = !resolved(a) && !resolved(b) ? why(a_name, a) + " and " + why(b_name, b)
+                    : !resolved(a)               ? why(a_name, a)
+                                                 : why(b_name, b);
+  } else {
+    std::vector<double> diff, va, vb;
+    for (const json& r : repeats) {
+      va.push_back(number_at(r, a_pointer));
+      vb.push_back(number_at(r, b_pointer));
+      diff.push_back(va.back() - vb.back());
+    }
+    // A resolved S is the mean of every repeat's value at its pointer (summary_over_repeats): anything else is a
+    // pointer that does not match how the case value is formed, and the difference would not be its difference.
+    auto check = [&](const std::vector<double>& v, const json& s, const std::string& name) {
+      const RepeatSummary rs = summarise_repeats(v);
+      const double value = number_or_nan(s.at("value"));
+      if (rs.n != n || !(std::fabs(rs.mean - value) <= 1e-9 * std::max(std::fabs(value), 1e-300)))
+        throw std::logic_error("paired difference: " + name + " (" + number_text(value) +
+                               ") is not the mean of the repeats' values (" + number_text(rs.mean) + ", " +
+                               std::to_string(rs.n) + " of " + std::to_string(n) + ")");
+    };
+    check(va, a, a_name);
+    check(vb, b, b_name);
+    out = repeat_summary_json(diff);
+  }
+  out["of"] = {a_name, b_name};
+  return out;
+}
+
+json paired_differences_summary(const json& repeats, const json& bottom, const json& plateau) {
+  const std::string preferred = bottom.at("preferred");
+  const std::string fits = "/fits/bottom/", est = "/estimates/";
+  const std::string janssen_sat = fits + "janssen" + est + "saturation_stress_Pa/value";
+  const std::string preferred_sat = fits + preferred + est + "saturation_stress_Pa/value";
+  const std::string plateau_value = "/analyses/saturation_model_free/plateau_stress_Pa";
+  const json& js = bottom.at("janssen").at("saturation_stress_Pa");
+  const json& ps = bottom.at("preferred_saturation_stress_Pa");
+  const std::string jn = "bottom/janssen/saturation_stress_Pa", pn = "bottom/preferred_saturation_stress_Pa",
+                    qn = "saturation_model_free/plateau_stress_Pa";
+  json out;
+  out["preferred_model"] = preferred;
+  out["saturation_stress_janssen_minus_preferred_Pa"] =
+      paired_difference_summary(repeats, js, janssen_sat, jn, ps, preferred_sat, pn);
+  out["saturation_stress_janssen_minus_plateau_Pa"] =
+      paired_difference_summary(repeats, js, janssen_sat, jn, plateau, plateau_value, qn);
+  out["saturation_stress_preferred_minus_plateau_Pa"] =
+      paired_difference_summary(repeats, ps, preferred_sat, pn, plateau, plateau_value, qn);
+  out["lambda_janssen_minus_preferred_m"] =
+      paired_difference_summary(repeats, bottom.at("janssen").at("lambda_m"), fits + "janssen" + est + "lambda_m/value",
+                                "bottom/janssen/lambda_m", bottom.at("preferred_lambda_m"),
+                                fits + preferred + est + "lambda_m/value", "bottom/preferred_lambda_m");
+  return out;
+}
+
 namespace {
 
 // Whether one repeat's k(s) fit gives usable estimates: its solver converged with a covariance and the decay
@@ -765,6 +837,7 @@ json case_summary(const json& repeats) {
   json& model_free = s["saturation_model_free"];
   model_free["plateau_stress_Pa"] = plateau_summary(repeats, model_free.at("last_third_gain"));
   s["saturation_estimates"] = saturation_estimates_json(repeats, s.at("bottom"), model_free.at("plateau_stress_Pa"));
+  s["paired_differences"] = paired_differences_summary(repeats, s.at("bottom"), model_free.at("plateau_stress_Pa"));
   return s;
 }
 

@@ -51,6 +51,24 @@ nlohmann::json stress_source_summary(const nlohmann::json& repeats, const std::s
 // interval of ell excludes 0 and lies in the profile); k_inf alone where every decay is at the slab bound.
 nlohmann::json stress_ratio_summary(const nlohmann::json& repeats, const std::string& ratio);
 
+// The paired difference a - b of two estimates of one quantity of a case (docs/fit.md "Paired differences"):
+// `a` and `b` are the two estimates' case summaries S, each the mean over the repeats of the per-repeat value at
+// JSON pointer `a_pointer` (`b_pointer`) of each repeat; the difference is the S of the per-repeat differences
+// a_i - b_i (mean +- sd/sqrt(n)), so that the noise the two estimates share in each repeat cancels. Not resolved
+// (value null, with `reason`) unless both S are resolved ("ok" or "one repeat": then every repeat gives both).
+// `of` names the two estimates (`a_name`, `b_name`). Throws std::logic_error where an S is not the mean of the
+// per-repeat values at its pointer (the difference would then not be the difference of the case's values).
+nlohmann::json paired_difference_summary(const nlohmann::json& repeats, const nlohmann::json& a, const std::string& a_pointer,
+                                         const std::string& a_name, const nlohmann::json& b, const std::string& b_pointer,
+                                         const std::string& b_name);
+
+// The case's paired differences of the bottom curve's estimates (summary/paired_differences): sigma_sat of Janssen
+// minus the preferred model's, of Janssen minus the measured plateau, of the preferred model minus the plateau, and
+// lambda of Janssen minus the preferred model's. `bottom` is stress_source_summary(repeats, "bottom"), `plateau`
+// the case's summary/saturation_model_free/plateau_stress_Pa.
+nlohmann::json paired_differences_summary(const nlohmann::json& repeats, const nlohmann::json& bottom,
+                                          const nlohmann::json& plateau);
+
 // The overshoot verdict of a case from the repeat summary S of its largest M_app/M_fill: "detected" when the
 // 95 % interval lies above 1 + overshoot_tolerance, "not detected" when below, else (or one repeat) "not resolved".
 std::string overshoot_verdict(const nlohmann::json& max_apparent_over_fill_mass);

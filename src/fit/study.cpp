@@ -342,6 +342,10 @@ struct Relation {
   bool against_diameter;  // else against the wall friction (1/mu_w, or mu_w for k)
   bool inverse_friction;
   bool bottom_only;       // the plateau is the bottom curve's; the preferred model's trends only the claims use
+  // A paired difference of two estimates (summary/paired_differences, docs/fit.md "Paired differences"): its slope is
+  // the difference of the two estimates' slopes with the error of the pair, for the claims' slope-size comparison
+  // (claims.py slope_sizes_text); in study.json only, not in the trend table or the macros.
+  bool paired = false;
 };
 const Relation relations[] = {
     {"saturation_stress_vs_diameter", "saturation_stress_Pa", "janssen/saturation_stress_Pa", "SatStressVsDiameter",
@@ -365,6 +369,32 @@ const Relation relations[] = {
      "PlateauStressVsDiameter", "\\sigma_\\mathrm{plateau}", true, false, true},
     {"plateau_stress_vs_inverse_wall_friction", "saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa",
      "PlateauStressVsInverseFriction", "\\sigma_\\mathrm{plateau}", false, true, true},
+    // The paired differences, a - b per repeat, of the estimates above (Janssen's, the preferred model's, the plateau).
+    {"saturation_stress_janssen_minus_preferred_vs_diameter", "saturation_stress_Pa",
+     "/paired_differences/saturation_stress_janssen_minus_preferred_Pa", "SatStressJanssenMinusPreferredVsDiameter",
+     "\\sigma_\\mathrm{sat}-\\sigma_\\mathrm{sat}^\\mathrm{pref}", true, false, true, true},
+    {"saturation_stress_janssen_minus_preferred_vs_inverse_wall_friction", "saturation_stress_Pa",
+     "/paired_differences/saturation_stress_janssen_minus_preferred_Pa",
+     "SatStressJanssenMinusPreferredVsInverseFriction", "\\sigma_\\mathrm{sat}-\\sigma_\\mathrm{sat}^\\mathrm{pref}",
+     false, true, true, true},
+    {"saturation_stress_janssen_minus_plateau_vs_diameter", "saturation_stress_Pa",
+     "/paired_differences/saturation_stress_janssen_minus_plateau_Pa", "SatStressJanssenMinusPlateauVsDiameter",
+     "\\sigma_\\mathrm{sat}-\\sigma_\\mathrm{plateau}", true, false, true, true},
+    {"saturation_stress_janssen_minus_plateau_vs_inverse_wall_friction", "saturation_stress_Pa",
+     "/paired_differences/saturation_stress_janssen_minus_plateau_Pa", "SatStressJanssenMinusPlateauVsInverseFriction",
+     "\\sigma_\\mathrm{sat}-\\sigma_\\mathrm{plateau}", false, true, true, true},
+    {"saturation_stress_preferred_minus_plateau_vs_diameter", "saturation_stress_Pa",
+     "/paired_differences/saturation_stress_preferred_minus_plateau_Pa", "SatStressPreferredMinusPlateauVsDiameter",
+     "\\sigma_\\mathrm{sat}^\\mathrm{pref}-\\sigma_\\mathrm{plateau}", true, false, true, true},
+    {"saturation_stress_preferred_minus_plateau_vs_inverse_wall_friction", "saturation_stress_Pa",
+     "/paired_differences/saturation_stress_preferred_minus_plateau_Pa",
+     "SatStressPreferredMinusPlateauVsInverseFriction", "\\sigma_\\mathrm{sat}^\\mathrm{pref}-\\sigma_\\mathrm{plateau}",
+     false, true, true, true},
+    {"lambda_janssen_minus_preferred_vs_diameter", "lambda_m", "/paired_differences/lambda_janssen_minus_preferred_m",
+     "LambdaJanssenMinusPreferredVsDiameter", "(\\lambda-\\lambda^\\mathrm{pref})/d", true, false, true, true},
+    {"lambda_janssen_minus_preferred_vs_inverse_wall_friction", "lambda_m",
+     "/paired_differences/lambda_janssen_minus_preferred_m", "LambdaJanssenMinusPreferredVsInverseFriction",
+     "(\\lambda-\\lambda^\\mathrm{pref})/d", false, true, true, true},
 };
 
 const Relation& relation_named(const std::string& key) {
@@ -688,6 +718,7 @@ std::string trend_table(const std::vector<Trend>& trends) {
     << "data & relation & group & $c_0$ & $c_0$ (95\\,\\%) & $c_1$ & $\\chi^2/\\nu$ & points \\\\\n\\hline\n";
   for (const Trend& tr : trends) {
     const Relation& rel = relation_named(tr.relation);
+    if (rel.paired) continue;  // the claims' paired differences (study.json only)
     const std::string y = rel.y_tex;
     const std::string x = rel.against_diameter ? "D/d" : rel.inverse_friction ? "1/\\mu_w" : "\\mu_w";
     const DisplayScale scale = display_scale(tr);
@@ -918,7 +949,8 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   macros.add("PlateauGainThresholdPercent", latex::significant(100.0 * plateau_gain_threshold, 1));
   macros.add("JanssenHydrostaticExtentOverLambda", latex::significant(janssen_hydrostatic_extent_over_lambda(), 2));
   for (const CaseRow& r : rows) add_case_macros(macros, r);
-  for (const Trend& t : trends) add_trend_macros(macros, t);
+  for (const Trend& t : trends)
+    if (!relation_named(t.relation).paired) add_trend_macros(macros, t);
   out.tables["table-saturation.tex"] = saturation_table(rows);
   out.tables["table-modified.tex"] = modified_table(rows);
   out.tables["table-saturation-estimates.tex"] = saturation_estimates_table(rows);

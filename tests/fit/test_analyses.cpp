@@ -315,6 +315,140 @@ TEST(CaseSummary, APlateauKeepsKInfAndABoundKInfDoesNot) {
   EXPECT_NEAR(z.at("decay_length_m").at("value").get<double>(), mean_of({0.03, 0.03, 0.031}), 1e-15);
 }
 
+// ---- paired differences (summary/paired_differences, docs/fit.md "Paired differences") ----
+
+// One repeat of bottom fits with Janssen's and the modified models' sigma_sat and lambda as given, the hydrostatic-top
+// model justified and its l resolved (so it is preferred with most repeats like it), and the repeat's measured
+// plateau. `modified_usable` false: the modified models' lambda is not usable in this repeat (the 10 % rule), so
+// the preferred model's sigma_sat and lambda are not resolved for the case.
+json estimates_repeat(double janssen_sat, double modified_sat, double janssen_lambda, double modified_lambda,
+                      json plateau, bool modified_usable = true) {
+  json r;
+  for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+    const bool modified = std::string(m) != "janssen";
+    const double lambda = modified ? modified_lambda : janssen_lambda;
+    json& f = r["fits"]["bottom"][m];
+    f["estimates"]["lambda_m"] = {{"value", lambda}, {"std_error", 0.001}};
+    f["estimates"]["saturation_stress_Pa"] = {{"value", modified ? modified_sat : janssen_sat}, {"std_error", 10.0}};
+    f["estimates"]["janssen_k"] = {{"value", 0.04 / (4.0 * 0.3 * lambda)}, {"std_error", 0.01}};
+    f["estimates"]["weight_density_Pa_m"] = {{"value", 8829.0}, {"std_error", 0.0}};
+    f["lambda_usable"] = modified ? modified_usable : true;
+    f["saturation"] = {{"extrapolated", false}, {"saturated", true}, {"max_measured_stress_Pa", janssen_sat}};
+    if (modified) {
+      f["hydrostatic_depth_resolved"] = true;
+      f["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
+      r["fits"]["bottom"]["selection"][m]["justified"] = std::string(m) == "modified_hydrostatic";
+    }
+  }
+  r["analyses"]["saturation_model_free"]["plateau_stress_Pa"] = plateau;
+  return r;
+}
+
+json paired_of(const json& repeats) {
+  const json bottom = stress_source_summary(repeats, "bottom");
+  return paired_differences_summary(repeats, bottom,
+                                    summary_over_repeats(repeats, "/analyses/saturation_model_free/plateau_stress_Pa"));
+}
+
+// Four repeats: each paired difference is the repeats' mean of their own differences a_i - b_i with the error
+// sd/sqrt(4) of those differences (not sqrt(se_a^2 + se_b^2)), and its mean is the difference of the case values.
+TEST(PairedDifference, IsTheSummaryOfTheRepeatsOwnDifferences) {
+  const double js[] = {1010, 955, 1040, 990}, ms[] = {905, 870, 925, 880}, jl[] = {0.110, 0.104, 0.116, 0.108},
+               ml[] = {0.098, 0.097, 0.101, 0.095}, pl[] = {860, 842, 871, 851};
+  json repeats = json::array();
+  for (int i = 0; i < 4; ++i) repeats.push_back(estimates_repeat(js[i], ms[i], jl[i], ml[i], pl[i]));
+  const json bottom = stress_source_summary(repeats, "bottom");
+  ASSERT_EQ(bottom.at("preferred"), "modified_hydrostatic");
+  const json p = paired_of(repeats);
+  EXPECT_EQ(p.at("preferred_model"), "modified_hydrostatic");
+  auto check = [&](const char* key, std::initializer_list<double> d, double a_value, double b_value) {
+    SCOPED_TRACE(key);
+    const json& s = p.at(key);
+    ASSERT_EQ(s.at("status"), "ok");
+    EXPECT_EQ(s.at("n"), 4);
+    EXPECT_NEAR(s.at("value").get<double>(), mean_of(d), 1e-9 * std::fabs(mean_of(d)));
+    EXPECT_NEAR(s.at("value").get<double>(), a_value - b_value, 1e-9 * std::fabs(a_value));
+    EXPECT_NEAR(s.at("std_error").get<double>(), standard_error_of(d), 1e-9 * standard_error_of(d));
+  };
+  const json& jsat = bottom.at("janssen").at("saturation_stress_Pa");
+  const json& psat = bottom.at("preferred_saturation_stress_Pa");
+  const double plateau = mean_of({860, 842, 871, 851});
+  check("saturation_stress_janssen_minus_preferred_Pa", {1010 - 905, 955 - 870, 1040 - 925, 990 - 880},
+        jsat.at("value"), psat.at("value"));
+  check("saturation_stress_janssen_minus_plateau_Pa", {1010 - 860, 955 - 842, 1040 - 871, 990 - 851},
+        jsat.at("value"), plateau);
+  check("saturation_stress_preferred_minus_plateau_Pa", {905 - 860, 870 - 842, 925 - 871, 880 - 851},
+        psat.at("value"), plateau);
+  check("lambda_janssen_minus_preferred_m", {0.110 - 0.098, 0.104 - 0.097, 0.116 - 0.101, 0.108 - 0.095},
+        bottom.at("janssen").at("lambda_m").at("value"), bottom.at("preferred_lambda_m").at("value"));
+  EXPECT_EQ(p.at("saturation_stress_janssen_minus_plateau_Pa").at("of"),
+            json({"bottom/janssen/saturation_stress_Pa", "saturation_model_free/plateau_stress_Pa"}));
+  // One repeat: that repeat's difference, without an error.
+  const json one = paired_of(json::array({repeats[0]}));
+  EXPECT_EQ(one.at("saturation_stress_janssen_minus_preferred_Pa").at("status"), "one repeat");
+  EXPECT_NEAR(one.at("saturation_stress_janssen_minus_preferred_Pa").at("value").get<double>(), 105.0, 1e-9);
+  EXPECT_FALSE(std::isfinite(number_or_nan(one.at("saturation_stress_janssen_minus_preferred_Pa").at("std_error"))));
+}
+
+// A repeat that does not resolve one estimate leaves every difference with that estimate not resolved (null, with
+// the reason), not the mean over the repeats that resolve both; the differences of the other estimates stand.
+TEST(PairedDifference, AnEstimateOneRepeatDoesNotResolveLeavesItsDifferencesNotResolved) {
+  json repeats = json::array({estimates_repeat(1010, 905, 0.110, 0.098, 860), estimates_repeat(955, 870, 0.104, 0.097, 842),
+                              estimates_repeat(1040, 925, 0.116, 0.101, 871, false)});
+  ASSERT_EQ(stress_source_summary(repeats, "bottom").at("preferred"), "modified_hydrostatic");
+  const json p = paired_of(repeats);
+  for (const char* key : {"saturation_stress_janssen_minus_preferred_Pa", "saturation_stress_preferred_minus_plateau_Pa",
+                          "lambda_janssen_minus_preferred_m"}) {
+    EXPECT_EQ(p.at(key).at("status"), "not resolved") << key;
+    EXPECT_TRUE(p.at(key).at("value").is_null()) << key;
+    EXPECT_TRUE(p.at(key).at("std_error").is_null()) << key;
+    EXPECT_NE(p.at(key).at("reason").get<std::string>().find("preferred"), std::string::npos) << key;
+  }
+  EXPECT_EQ(p.at("saturation_stress_janssen_minus_plateau_Pa").at("status"), "ok");
+  // A plateau missing in one repeat: the differences with the plateau are not resolved, Janssen - preferred stands.
+  json no_plateau = json::array({estimates_repeat(1010, 905, 0.110, 0.098, 860), estimates_repeat(955, 870, 0.104, 0.097, 842),
+                                 estimates_repeat(1040, 925, 0.116, 0.101, nullptr)});
+  const json q = paired_of(no_plateau);
+  EXPECT_EQ(q.at("saturation_stress_janssen_minus_plateau_Pa").at("status"), "not resolved");
+  EXPECT_EQ(q.at("saturation_stress_preferred_minus_plateau_Pa").at("status"), "not resolved");
+  EXPECT_EQ(q.at("saturation_stress_preferred_minus_plateau_Pa").at("reason"),
+            "saturation_model_free/plateau_stress_Pa is not resolved");
+  EXPECT_EQ(q.at("saturation_stress_janssen_minus_preferred_Pa").at("status"), "ok");
+}
+
+// Estimates that share each repeat's noise (a fill that packs looser raises all three): the repeats' common
+// shifts e_i = +30, -25, +40, -45 Pa on top of 1000, 900 and 850 Pa, with own noise of 1-2 Pa. Each estimate's error
+// is about 20 Pa; sqrt(se_a^2 + se_b^2) about 29 Pa; the paired difference's about 1 Pa, the own noise's alone.
+// A paired error computed as the independent one would fail the bound.
+TEST(PairedDifference, SharedNoiseCancelsInThePairedError) {
+  const double e[] = {30, -25, 40, -45}, own_a[] = {1, -2, 0.5, 0.5}, own_b[] = {-1, 1, 1.5, -1.5}, own_c[] = {0.5, 0.5, -1, 0};
+  json repeats = json::array();
+  for (int i = 0; i < 4; ++i)
+    repeats.push_back(estimates_repeat(1000 + e[i] + own_a[i], 900 + e[i] + own_b[i], 0.11, 0.10 + 0.001 * i,
+                                       850 + e[i] + own_c[i]));
+  const json bottom = stress_source_summary(repeats, "bottom");
+  const json p = paired_of(repeats);
+  const double se_a = bottom.at("janssen").at("saturation_stress_Pa").at("std_error");
+  const double se_b = bottom.at("preferred_saturation_stress_Pa").at("std_error");
+  const double se_c = summary_over_repeats(repeats, "/analyses/saturation_model_free/plateau_stress_Pa").at("std_error");
+  ASSERT_GT(se_a, 15.0);
+  ASSERT_GT(se_b, 15.0);
+  const double paired = p.at("saturation_stress_janssen_minus_preferred_Pa").at("std_error");
+  EXPECT_LT(paired, 0.1 * std::hypot(se_a, se_b));
+  EXPECT_NEAR(paired, standard_error_of({2, -3, -1, 2}), 1e-9);
+  EXPECT_LT(p.at("saturation_stress_janssen_minus_plateau_Pa").at("std_error").get<double>(), 0.1 * std::hypot(se_a, se_c));
+  EXPECT_LT(p.at("saturation_stress_preferred_minus_plateau_Pa").at("std_error").get<double>(), 0.1 * std::hypot(se_b, se_c));
+}
+
+// An S that is not the mean of the per-repeat values the difference is made of is a programming error, not a
+// difference: the pair's pointer does not match how that case value is formed.
+TEST(PairedDifference, ASummaryThatIsNotTheMeanOfItsPointerIsRefused) {
+  const json repeats = json::array({json{{"a", 2.0}, {"b", 1.0}}, json{{"a", 4.0}, {"b", 1.5}}});
+  const json a = summary_over_repeats(repeats, "/a"), b = summary_over_repeats(repeats, "/b");
+  EXPECT_NEAR(paired_difference_summary(repeats, a, "/a", "a", b, "/b", "b").at("value").get<double>(), 1.75, 1e-12);
+  EXPECT_THROW(paired_difference_summary(repeats, a, "/b", "a", b, "/b", "b"), std::logic_error);
+}
+
 // One repeat of one: that repeat's fit as reported (no repeat interval to judge on).
 TEST(CaseSummary, OneRepeatIsItsOwnFit) {
   const json s = stress_ratio_summary(json::array({ratio_repeat(true, 0.7, 0.03)}), "k_wall");

@@ -607,6 +607,103 @@ TEST_F(ProgramStudySaturated, ThePlateauAndThePreferredModelHaveTheirOwnTrends) 
   EXPECT_EQ(rows.find("n.r.", rows.find("\\begin{tabular}")), std::string::npos) << rows;  // past the comment's key
 }
 
+// The paired differences (docs/fit.md "Paired differences") through the program: every case's
+// summary/paired_differences entry is the difference of the two case values it names (the mean of the repeats'
+// differences is the difference of their means) with an error from the repeats' differences; their relations are
+// fitted to the bottom data only and stay out of the trend table and the macros. Where the case's preferred model
+// is Janssen's, Janssen minus preferred is 0 in every repeat (error 0), and its trends leave that case out as one
+// without scatter, never with infinite weight. Then, on case files edited to equal errors within each estimate
+// (equal weights: the weighted line is linear in y), the difference's slope and intercept are the differences of the
+// two estimates' own, in every group, and its error is the difference's own (here 4 Pa per case against 30 Pa).
+TEST_F(ProgramStudySaturated, APairedDifferencesSlopeIsTheDifferenceOfTheSlopes) {
+  using janssen::fit::CaseFile;
+  std::vector<CaseFile> cases;
+  for (const std::string& path : case_files) cases.push_back({path, read_json(path)});
+  const std::map<std::string, std::pair<std::string, std::string>> keys = {
+      {"saturation_stress_janssen_minus_preferred_Pa", {"/bottom/janssen/saturation_stress_Pa", "/bottom/preferred_saturation_stress_Pa"}},
+      {"saturation_stress_janssen_minus_plateau_Pa", {"/bottom/janssen/saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa"}},
+      {"saturation_stress_preferred_minus_plateau_Pa", {"/bottom/preferred_saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa"}},
+      {"lambda_janssen_minus_preferred_m", {"/bottom/janssen/lambda_m", "/bottom/preferred_lambda_m"}}};
+  std::size_t compared = 0;
+  std::set<std::string> janssen_preferred;
+  for (const CaseFile& c : cases) {
+    const json& s = c.json.at("summary");
+    const json& p = s.at("paired_differences");
+    for (const auto& [key, ab] : keys) {
+      SCOPED_TRACE(c.path + ": " + key);
+      const json& d = p.at(key);
+      const json &a = s.at(json::json_pointer(ab.first)), &b = s.at(json::json_pointer(ab.second));
+      EXPECT_EQ(d.at("of"), json({ab.first.substr(1), ab.second.substr(1)}));
+      if (a.at("status") != "ok" || b.at("status") != "ok") {
+        EXPECT_EQ(d.at("status"), "not resolved");
+        continue;
+      }
+      ASSERT_EQ(d.at("status"), "ok");
+      const double av = a.at("value"), bv = b.at("value");
+      EXPECT_NEAR(d.at("value").get<double>(), av - bv, 1e-9 * std::fabs(av));
+      ++compared;
+    }
+    if (s.at("bottom").at("preferred") == "janssen") {
+      janssen_preferred.insert(c.json.at("case").get<std::string>());
+      EXPECT_EQ(p.at("saturation_stress_janssen_minus_preferred_Pa").at("value").get<double>(), 0.0);
+      EXPECT_EQ(p.at("saturation_stress_janssen_minus_preferred_Pa").at("std_error").get<double>(), 0.0);
+    }
+  }
+  EXPECT_GE(compared, 12u);  // the plateau resolved in every case (8 lambda, three repeats)
+  const janssen::fit::StudyOutput as_run = janssen::fit::analyse_study(cases);
+  std::size_t paired = 0;
+  for (const char* list : {"trends", "trends_not_fitted"})
+    for (const json& t : as_run.json.at(list)) {
+      const std::string rel = t.at("relation");
+      if (rel.find("_minus_") == std::string::npos) continue;
+      ++paired;
+      EXPECT_EQ(t.at("source"), "bottom") << rel;
+      if (rel.rfind("saturation_stress_janssen_minus_preferred", 0) == 0)
+        for (const json& left : t.at("fit").at("cases_left_out"))
+          if (janssen_preferred.count(left.at("case")))
+            EXPECT_EQ(left.at("reason"), "no scatter over the repeats (error 0)") << rel;
+    }
+  EXPECT_EQ(paired, 8u);  // 4 differences x 2 series (mu_w = 0.3 in D, D/d = 20 in 1/mu_w)
+  EXPECT_EQ(as_run.tables.at("table-trends.tex").find("-\\sigma"), std::string::npos);
+  EXPECT_EQ(as_run.macros.find("Minus"), std::string::npos);
+
+  // Equal errors within each estimate: A_i, B_i +- 30 Pa, A_i - B_i +- 4 Pa (case i in file order).
+  auto summary = [](double value, double se) {
+    return json{{"n", 3}, {"value", value}, {"std_error", se}, {"sd", se * std::sqrt(3.0)}, {"status", "ok"}};
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const double a = 1000.0 + 55.0 * static_cast<double>(i) + 9.0 * static_cast<double>(i % 2),
+                 b = 900.0 + 20.0 * static_cast<double>(i) - 6.0 * static_cast<double>(i % 3);
+    json& s = cases[i].json["summary"];
+    s["bottom"]["janssen"]["saturation_stress_Pa"] = summary(a, 30.0);
+    s["bottom"]["preferred_saturation_stress_Pa"] = summary(b, 30.0);
+    s["paired_differences"]["saturation_stress_janssen_minus_preferred_Pa"] = summary(a - b, 4.0);
+  }
+  const json j = janssen::fit::analyse_study(cases).json;
+  auto line = [&](const std::string& relation, const std::string& group) {
+    for (const json& t : j.at("trends"))
+      if (t.at("relation") == relation && t.at("group") == group && t.at("source") == "bottom") return t.at("fit");
+    ADD_FAILURE() << relation << " " << group << " not fitted";
+    return json();
+  };
+  for (const auto& [x, group] : {std::pair<std::string, std::string>{"diameter", "0.3"}, {"inverse_wall_friction", "20"}}) {
+    SCOPED_TRACE(x);
+    const json fa = line("saturation_stress_vs_" + x, group), fb = line("preferred_saturation_stress_vs_" + x, group),
+               fd = line("saturation_stress_janssen_minus_preferred_vs_" + x, group);
+    if (fd.is_null() || fa.is_null() || fb.is_null()) continue;
+    EXPECT_EQ(fd.at("cases"), fa.at("cases"));
+    for (const char* coef : {"slope", "intercept"}) {
+      const double va = fa.at(coef).at("value"), vb = fb.at(coef).at("value"), vd = fd.at(coef).at("value");
+      EXPECT_NEAR(vd, va - vb, 1e-9 * (std::fabs(va) + std::fabs(vb))) << coef;
+    }
+    const double se_a = fa.at("slope").at("std_error"), se_b = fb.at("slope").at("std_error"),
+                 se_d = fd.at("slope").at("std_error");
+    // The difference's own error: 4/30 of an estimate's where the weights' covariance stands (the friction series'
+    // four cases may scatter beyond their errors and scale it up; never to the independent sqrt(se_a^2 + se_b^2)).
+    EXPECT_LT(se_d, std::hypot(se_a, se_b)) << x;
+  }
+}
+
 // The preferred model's lambda (summary/bottom/preferred_lambda_m) has its trends, bottom data only, fitted as
 // every trend is: a case whose preferred model is Janssen enters Janssen's lambda, so with every case's preferred
 // lambda Janssen's the line is Janssen's to the last digit; a case whose preferred lambda is not resolved is left
