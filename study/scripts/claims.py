@@ -323,39 +323,102 @@ def rule_proportional_estimates(fits, smallest, estimates=SAT_ESTIMATES):
     return _combined(per, estimates)
 
 
-def slope_sizes_text(fits, estimates=SAT_ESTIMATES):
+def paired_relation(relation, a, b):
+    """janssen-fit's relation of the paired difference a - b of two estimates (docs/fit.md "Paired differences") of
+    the quantity of `relation`, a relation of any of its estimates: "saturation_stress_vs_diameter" (or
+    "preferred_…", "plateau_stress_…"), "janssen", "preferred" -> "saturation_stress_janssen_minus_preferred_vs_diameter";
+    "lambda_vs_inverse_wall_friction", "janssen", "preferred" -> "lambda_janssen_minus_preferred_vs_inverse_wall_friction".
+    a and b in the order of SAT_ESTIMATES (LAMBDA_ESTIMATES), as janssen-fit names them."""
+    x = relation.split("_vs_", 1)[1]
+    quantity = "lambda" if relation.replace("preferred_", "", 1).startswith("lambda") else "saturation_stress"
+    return f"{quantity}_{a}_minus_{b}_vs_{x}"
+
+
+def bottom_trend(study, relation):
+    """The bottom data's trend entry of `relation` in study.json with the most cases (the claims' series), or None."""
+    out = [t for t in study.get("trends", []) if t["relation"] == relation and t["source"] == "bottom"]
+    return max(out, key=lambda t: t["fit"]["n_points"]) if out else None
+
+
+def paired_fits(study, relations, estimates):
+    """The paired differences' trend fits of the estimates' pairs (slope_sizes_text's `paired`): `relations` maps each
+    name of `estimates` to its relation; for each pair (a, b), a before b in `estimates`, the fit of
+    paired_relation(...) in the series (group) of both estimates' own lines (bottom_trend), or None where the study
+    has none there (an older study.json, or a difference with too few cases with errors: trends_not_fitted)."""
+    names = [name for name, _ in estimates]
+    out = {}
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            ta, tb = bottom_trend(study, relations[a]), bottom_trend(study, relations[b])
+            fit = None
+            if ta is not None and tb is not None and ta["group"] == tb["group"]:
+                rel = paired_relation(relations[a], a, b)
+                for t in study.get("trends", []):
+                    if t["relation"] == rel and t["source"] == "bottom" and t["group"] == ta["group"]:
+                        fit = t["fit"]
+            out[(a, b)] = fit
+    return out
+
+
+def _slope(fit):
+    """(value, se, quantile) of a fit's slope, or None without a slope with a positive error."""
+    if not fit or "slope" not in fit:
+        return None
+    v, se = _number(fit["slope"].get("value")), _number(fit["slope"].get("std_error"))
+    q = _number(fit["slope"].get("quantile_95"))
+    if not (math.isfinite(v) and se > 0 and math.isfinite(se)):
+        return None
+    return v, se, q if math.isfinite(q) else TREND_SIGNIFICANCE
+
+
+def slope_sizes_text(fits, estimates=SAT_ESTIMATES, paired=None):
     """Whether the estimates' slopes of a trend differ in size beyond their errors (the trend rule judges the sign
     only: the quick record's dsigma_sat/dD "held" on Janssen's 88 +- 12 Pa per d beside the preferred model's
     34 +- 4 and the plateau's 16 +- 9). `fits` maps the names of `estimates` (SAT_ESTIMATES, LAMBDA_ESTIMATES) to
-    trend fits (or None). Of the fitted pairs, the one whose difference is largest in units of its error, taken as
-    independent, sqrt(se_a^2 + se_b^2) (the estimates come from the same runs and correlate positively, so the
-    true error of the difference is smaller and the test conservative), is named where that difference exceeds
-    max(TREND_SIGNIFICANCE, either slope's quantile_95): 'Janssen's slope is 2.6 times the preferred model's
-    (their difference 4.4 s.e.): the verdict is on the sign, not the size'. Empty where no pair differs."""
+    trend fits (or None); `paired` maps each pair (a, b), a before b in `estimates`, to the trend fit of the paired
+    difference a - b (paired_fits; None or absent where there is none). Of the fitted pairs, the one whose
+    difference is largest in units of its error is named where that exceeds the threshold: 'Janssen's slope is
+    2.6 times the preferred model's (their difference 4.4 s.e., paired by repeat): the verdict is on the sign, not
+    the size'. The ratio is always the estimates' own slopes'. The difference and its error:
+    * paired (docs/fit.md "Paired differences"), where the pair's difference has a line over the same cases as both
+      estimates' lines: its slope, slope_a - slope_b of the repeats' paired differences, with its own error and
+      threshold max(TREND_SIGNIFICANCE, its quantile_95). Both estimates come from the same fills and share each
+      fill's noise, so this error is the pair's, smaller than the independent one where they correlate positively;
+    * otherwise (an older study.json without the paired relations, or a difference line over other cases than the
+      estimates' lines) the slopes' difference with their errors taken as independent, sqrt(se_a^2 + se_b^2), and
+      threshold max(TREND_SIGNIFICANCE, either slope's quantile_95): conservative, it can only miss a difference.
+    The text says which was used. Empty where no pair differs."""
     from texnumbers import significant
+    paired = paired or {}
     rows = []
     for name, label in estimates:
-        f = fits.get(name)
-        if not f or "slope" not in f:
-            continue
-        v, se = _number(f["slope"].get("value")), _number(f["slope"].get("std_error"))
-        q = _number(f["slope"].get("quantile_95"))
-        if math.isfinite(v) and se > 0:
-            rows.append((label, v, se, q if math.isfinite(q) else TREND_SIGNIFICANCE))
+        own = _slope(fits.get(name))
+        if own is not None:
+            rows.append((name, label) + own + (fits[name],))
     best = None
     for i, a in enumerate(rows):
         for b in rows[i + 1:]:
-            z = abs(a[1] - b[1]) / math.hypot(a[2], b[2])
-            if z > max(TREND_SIGNIFICANCE, a[3], b[3]) and (best is None or z > best[0]):
-                best = (z, a, b) if abs(a[1]) >= abs(b[1]) else (z, b, a)
+            pf = paired.get((a[0], b[0]))
+            ps = _slope(pf)
+            # The paired line's cases against the estimates' own (compared where the fits list them).
+            cases = [set(f["cases"]) if f and "cases" in f else None for f in (a[5], b[5], pf)]
+            same_cases = cases[2] is None or all(c is None or c == cases[2] for c in cases[:2])
+            if ps is not None and same_cases:
+                z, threshold, method = abs(ps[0]) / ps[1], max(TREND_SIGNIFICANCE, ps[2]), "paired"
+            else:
+                z = abs(a[2] - b[2]) / math.hypot(a[3], b[3])
+                threshold, method = max(TREND_SIGNIFICANCE, a[4], b[4]), "independent"
+            if z > threshold and (best is None or z > best[0]):
+                best = (z, a, b, method) if abs(a[2]) >= abs(b[2]) else (z, b, a, method)
     if best is None:
         return ""
-    z, big, small = best
+    z, big, small, method = best
     own = {"Janssen": "Janssen's", "preferred model": "the preferred model's", "measured plateau": "the measured plateau's"}
-    ratio = (f"{significant(big[1] / small[1], 2)} times {own[small[0]]}" if small[1] * big[1] > 0
-             else f"of the other sign from {own[small[0]]}")
-    return (f"{own[big[0]][0].upper() + own[big[0]][1:]} slope is {ratio} (their difference "
-            f"{significant(z, 2)} s.e.): the verdict is on the sign, not the size")
+    ratio = (f"{significant(big[2] / small[2], 2)} times {own[small[1]]}" if small[2] * big[2] > 0
+             else f"of the other sign from {own[small[1]]}")
+    how = "paired by repeat" if method == "paired" else "errors taken as independent"
+    return (f"{own[big[1]][0].upper() + own[big[1]][1:]} slope is {ratio} (their difference "
+            f"{significant(z, 2)} s.e., {how}): the verdict is on the sign, not the size")
 
 
 def _every_estimate(n):
@@ -821,8 +884,8 @@ def main(snakemake):
 
     # Trends with D and mu, of sigma_sat and of lambda (lambda does not contain phi).
     def trend(relation):
-        out = [t for t in study["trends"] if t["relation"] == relation and t["source"] == "bottom"]
-        return max(out, key=lambda t: t["fit"]["n_points"])["fit"] if out else None
+        entry = bottom_trend(study, relation)
+        return entry["fit"] if entry else None
 
     d_particle = float(by_case[snakemake.params.base_case]["particle_diameter_m"])
 
@@ -892,7 +955,7 @@ def main(snakemake):
             macros[f"{name}{est.capitalize()}Verdict"] = de["per_estimate"][est]["verdict"]
         macros[f"{name}EstimatesText"] = trend_estimates_text(de)
         measured += "; " + trend_estimates_text(de)
-        sizes = slope_sizes_text(others, estimates)
+        sizes = slope_sizes_text(others, estimates, paired_fits(study, relations, estimates))
         macros[f"{name}SlopeSizesText"] = sizes
         measured += ("; " + sizes) if sizes else ""
         add(findings, key, claim, measured, verdict, RULES["trend"] + "; " + RULES["trend_estimates"])

@@ -354,6 +354,122 @@ class SlopeSizes(unittest.TestCase):
                          "")
 
 
+def repeat_summary(values):
+    """(mean, sd/sqrt(n)) of a case's repeats, as janssen-fit's case summary S."""
+    n = len(values)
+    m = sum(values) / n
+    return m, math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1) / n)
+
+
+def correlated_study(shared_sd=20.0, own_sd=1.0, slope_a=40.0, slope_b=37.0, seed=5):
+    """Four cases (x = 16..28 d) of four repeats in which Janssen's and the preferred model's sigma_sat share each
+    fill's noise (shared_sd: a fill that packs looser raises both) on top of their own (own_sd): the two estimates'
+    lines, and the line of their paired difference a_i - b_i per repeat, each as janssen-fit fits them
+    (weighted_line, weights 1/se^2 from the repeats)."""
+    import random
+    rng = random.Random(seed)
+    x = [16.0, 20.0, 24.0, 28.0]
+    a, b, d = [], [], []
+    for xi in x:
+        shared = [rng.gauss(0.0, shared_sd) for _ in range(4)]
+        ar = [slope_a * xi + s + rng.gauss(0.0, own_sd) for s in shared]
+        br = [slope_b * xi + s + rng.gauss(0.0, own_sd) for s in shared]
+        a.append(repeat_summary(ar))
+        b.append(repeat_summary(br))
+        d.append(repeat_summary([u - v for u, v in zip(ar, br)]))
+    return tuple(weighted_line(x, [m for m, _ in s], [e for _, e in s]) for s in (a, b, d))
+
+
+class PairedSlopeSizes(unittest.TestCase):
+    """slope_sizes_text with the paired differences' lines (docs/fit.md "Paired differences"): the pair's own error
+    where the study has it, the independent one only without."""
+
+    @staticmethod
+    def fit(v, se, q=4.30, cases=None):
+        f = {"slope": {"value": v, "std_error": se, "quantile_95": q}, "n_points": 4}
+        if cases is not None:
+            f["cases"] = list(cases)
+        return f
+
+    def test_the_paired_rule_finds_a_difference_of_correlated_estimates_the_independent_rule_misses(self):
+        fa, fb, fd = correlated_study()
+        # the slopes 40 and 37 Pa per d, each with an error of about 1.7 from the shared noise: independent, the
+        # difference is about 1 s.e.; paired, the shared noise cancels and it is many.
+        independent = abs(fa["slope"]["value"] - fb["slope"]["value"]) / math.hypot(fa["slope"]["std_error"],
+                                                                                  fb["slope"]["std_error"])
+        self.assertLess(independent, 2.0)
+        self.assertLess(fd["slope"]["std_error"], 0.2 * math.hypot(fa["slope"]["std_error"], fb["slope"]["std_error"]))
+        self.assertAlmostEqual(fd["slope"]["value"], fa["slope"]["value"] - fb["slope"]["value"], delta=0.5)
+        fits = {"janssen": fa, "preferred": fb}
+        self.assertEqual(claims.slope_sizes_text(fits), "")  # no paired line: the independent rule, which misses it
+        text = claims.slope_sizes_text(fits, paired={("janssen", "preferred"): fd})
+        self.assertTrue(text.startswith("Janssen's slope is 1.1 times the preferred model's (their difference "), text)
+        self.assertIn("s.e., paired by repeat): the verdict is on the sign, not the size", text)
+        z = abs(fd["slope"]["value"]) / fd["slope"]["std_error"]
+        self.assertGreater(z, max(2.0, fd["slope"]["quantile_95"]))
+
+    def test_a_paired_slope_inside_its_interval_reports_none(self):
+        # 88 +- 3 against 60 +- 3: 6.6 s.e. apart taken as independent (> 4.30); the paired difference, 28 +- 8
+        # (estimates that correlate negatively), is 3.5 s.e. (< 4.30): no difference shown.
+        fits = {"janssen": self.fit(88.0, 3.0), "preferred": self.fit(60.0, 3.0)}
+        self.assertIn("errors taken as independent", claims.slope_sizes_text(fits))
+        self.assertEqual(claims.slope_sizes_text(fits, paired={("janssen", "preferred"): self.fit(28.0, 8.0)}), "")
+        # the paired line's own quantile is the threshold: 28 +- 5 is 5.6 s.e., beyond t = 4.30, inside t = 12.7
+        self.assertIn("paired by repeat",
+                      claims.slope_sizes_text(fits, paired={("janssen", "preferred"): self.fit(28.0, 5.0)}))
+        self.assertEqual(claims.slope_sizes_text(fits, paired={("janssen", "preferred"): self.fit(28.0, 5.0, 12.7)}), "")
+
+    def test_without_paired_lines_the_independent_rule_stands(self):
+        fits = {"janssen": self.fit(88.0, 12.0), "preferred": self.fit(33.6, 3.5), "plateau": self.fit(16.3, 8.8)}
+        old = claims.slope_sizes_text(fits)
+        self.assertTrue(old.startswith("Janssen's slope is 5.4 times the measured plateau's (their difference 4.8 s.e., "
+                                       "errors taken as independent)"), old)
+        # an older study.json: paired_fits finds no paired relation and gives None for every pair
+        self.assertEqual(claims.slope_sizes_text(fits, paired={("janssen", "preferred"): None,
+                                                               ("janssen", "plateau"): None,
+                                                               ("preferred", "plateau"): None}), old)
+        # a paired line over other cases than the estimates' lines is not their difference: the independent rule
+        fits = {"janssen": self.fit(88.0, 3.0, cases="ABCD"), "preferred": self.fit(60.0, 3.0, cases="ABCD")}
+        self.assertIn("errors taken as independent",
+                      claims.slope_sizes_text(fits, paired={("janssen", "preferred"): self.fit(28.0, 8.0, cases="ABC")}))
+        self.assertEqual(claims.slope_sizes_text(fits, paired={("janssen", "preferred"): self.fit(28.0, 8.0, cases="DCBA")}),
+                         "")
+
+    def test_the_ratio_is_the_estimates_own_slopes(self):
+        # paired slope 20 +- 2 (10 s.e.); the own slopes 90 and 60: "1.5 times", not anything of the paired line
+        text = claims.slope_sizes_text({"janssen": self.fit(90.0, 3.0), "preferred": self.fit(60.0, 3.0)},
+                                       paired={("janssen", "preferred"): self.fit(20.0, 2.0)})
+        self.assertTrue(text.startswith("Janssen's slope is 1.5 times the preferred model's (their difference 10 s.e., "
+                                        "paired by repeat)"), text)
+
+    def test_paired_fits_reads_the_pairs_lines_of_the_estimates_series(self):
+        def entry(relation, group, slope, n=4):
+            return {"source": "bottom", "relation": relation, "group": group,
+                    "fit": {"slope": {"value": slope, "std_error": 1.0, "quantile_95": 4.3}, "n_points": n}}
+        study = {"trends": [entry("saturation_stress_vs_diameter", "0.3", 88.0),
+                            entry("preferred_saturation_stress_vs_diameter", "0.3", 60.0),
+                            entry("plateau_stress_vs_diameter", "0.3", 50.0),
+                            entry("saturation_stress_vs_diameter", "0.5", 70.0, 2),
+                            entry("saturation_stress_janssen_minus_preferred_vs_diameter", "0.5", -1.0, 2),
+                            entry("saturation_stress_janssen_minus_preferred_vs_diameter", "0.3", 28.0),
+                            entry("saturation_stress_preferred_minus_plateau_vs_diameter", "0.3", 10.0),
+                            dict(entry("saturation_stress_janssen_minus_plateau_vs_diameter", "0.3", 38.0),
+                                 source="profile")]}
+        relations = {"janssen": "saturation_stress_vs_diameter", "preferred": "preferred_saturation_stress_vs_diameter",
+                     "plateau": "plateau_stress_vs_diameter"}
+        paired = claims.paired_fits(study, relations, claims.SAT_ESTIMATES)
+        self.assertEqual(set(paired), {("janssen", "preferred"), ("janssen", "plateau"), ("preferred", "plateau")})
+        self.assertEqual(paired[("janssen", "preferred")]["slope"]["value"], 28.0)  # the series of the most cases
+        self.assertIsNone(paired[("janssen", "plateau")])  # the bottom data's only
+        self.assertEqual(paired[("preferred", "plateau")]["slope"]["value"], 10.0)
+        self.assertEqual(claims.paired_relation("preferred_lambda_vs_inverse_wall_friction", "janssen", "preferred"),
+                         "lambda_janssen_minus_preferred_vs_inverse_wall_friction")
+        self.assertEqual(claims.paired_relation("plateau_stress_vs_diameter", "preferred", "plateau"),
+                         "saturation_stress_preferred_minus_plateau_vs_diameter")
+        self.assertEqual(claims.paired_fits({"trends": study["trends"][:3]}, relations, claims.SAT_ESTIMATES),
+                         {("janssen", "preferred"): None, ("janssen", "plateau"): None, ("preferred", "plateau"): None})
+
+
 class OvershootCounts(unittest.TestCase):
     """The Results' overshoot clause: each count with the largest ratio of its own cases (the quick record quoted
     D6's 1.161 +- 0.055, not resolved, beside "detected in 4")."""
