@@ -381,7 +381,8 @@ def slope_sizes_text(fits, estimates=SAT_ESTIMATES, paired=None):
     2.6 times the preferred model's (their difference 4.4 s.e., paired by repeat): the verdict is on the sign, not
     the size'. The ratio is always the estimates' own slopes'. The difference and its error:
     * paired (docs/fit.md "Paired differences"), where the pair's difference has a line over the same cases as both
-      estimates' lines: its slope, slope_a - slope_b of the repeats' paired differences, with its own error and
+      estimates' lines: the slope of the line of the repeats' paired differences a_i - b_i (slope_a - slope_b where
+      the cases' errors are equal; the difference as the pair's errors weigh it otherwise), with its own error and
       threshold max(TREND_SIGNIFICANCE, its quantile_95). Both estimates come from the same fills and share each
       fill's noise, so this error is the pair's, smaller than the independent one where they correlate positively;
     * otherwise (an older study.json without the paired relations, or a difference line over other cases than the
