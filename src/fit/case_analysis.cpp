@@ -561,7 +561,7 @@ json paired_difference_summary(const json& repeats, const json& a, const std::st
   return out;
 }
 
-json paired_differences_summary(const json& repeats, const json& bottom, const json& plateau) {
+json paired_differences_summary(const json& repeats, const json& bottom, const json& plateau, const json& stress_ratios) {
   const std::string preferred = bottom.at("preferred");
   const std::string fits = "/fits/bottom/", est = "/estimates/";
   const std::string janssen_sat = fits + "janssen" + est + "saturation_stress_Pa/value";
@@ -583,6 +583,14 @@ json paired_differences_summary(const json& repeats, const json& bottom, const j
       paired_difference_summary(repeats, bottom.at("janssen").at("lambda_m"), fits + "janssen" + est + "lambda_m/value",
                                 "bottom/janssen/lambda_m", bottom.at("preferred_lambda_m"),
                                 fits + preferred + est + "lambda_m/value", "bottom/preferred_lambda_m");
+  // Janssen's k implied by the bottom fit, D/(4 mu_w lambda), and the k measured at the wall come from the same fills
+  // too (a fill that packs looser changes lambda and the wall's stresses together): the record's rule (c),
+  // study/scripts/janssen_checks.py k_agreement, compares them with the error of their pair.
+  const std::string ratios = "/analyses/stress_ratios/";
+  out["k_from_bottom_fit_minus_k_wall_measured"] =
+      paired_difference_summary(repeats, stress_ratios.at("k_from_bottom_fit"), ratios + "k_from_bottom_fit",
+                                "stress_ratios/k_from_bottom_fit", stress_ratios.at("k_wall_measured"),
+                                ratios + "k_wall_measured", "stress_ratios/k_wall_measured");
   return out;
 }
 
@@ -837,7 +845,8 @@ json case_summary(const json& repeats) {
   json& model_free = s["saturation_model_free"];
   model_free["plateau_stress_Pa"] = plateau_summary(repeats, model_free.at("last_third_gain"));
   s["saturation_estimates"] = saturation_estimates_json(repeats, s.at("bottom"), model_free.at("plateau_stress_Pa"));
-  s["paired_differences"] = paired_differences_summary(repeats, s.at("bottom"), model_free.at("plateau_stress_Pa"));
+  s["paired_differences"] =
+      paired_differences_summary(repeats, s.at("bottom"), model_free.at("plateau_stress_Pa"), s.at("stress_ratios"));
   return s;
 }
 

@@ -64,10 +64,11 @@ nlohmann::json paired_difference_summary(const nlohmann::json& repeats, const nl
 
 // The case's paired differences of the bottom curve's estimates (summary/paired_differences): sigma_sat of Janssen
 // minus the preferred model's, of Janssen minus the measured plateau, of the preferred model minus the plateau, and
-// lambda of Janssen minus the preferred model's. `bottom` is stress_source_summary(repeats, "bottom"), `plateau`
-// the case's summary/saturation_model_free/plateau_stress_Pa.
+// lambda of Janssen minus the preferred model's, and the k of the bottom fit, D/(4 mu_w lambda), minus the k measured
+// at the wall. `bottom` is stress_source_summary(repeats, "bottom"), `plateau` the case's
+// summary/saturation_model_free/plateau_stress_Pa, `stress_ratios` the case's summary/stress_ratios.
 nlohmann::json paired_differences_summary(const nlohmann::json& repeats, const nlohmann::json& bottom,
-                                          const nlohmann::json& plateau);
+                                          const nlohmann::json& plateau, const nlohmann::json& stress_ratios);
 
 // The overshoot verdict of a case from the repeat summary S of its largest M_app/M_fill: "detected" when the
 // 95 % interval lies above 1 + overshoot_tolerance, "not detected" when below, else (or one repeat) "not resolved".

@@ -344,10 +344,18 @@ json estimates_repeat(double janssen_sat, double modified_sat, double janssen_la
   return r;
 }
 
+json stress_ratios_of(const json& repeats) {
+  json k;
+  for (const char* q : {"k_from_bottom_fit", "k_wall_measured"})
+    k[q] = summary_over_repeats(repeats, std::string("/analyses/stress_ratios/") + q);
+  return k;
+}
+
 json paired_of(const json& repeats) {
   const json bottom = stress_source_summary(repeats, "bottom");
   return paired_differences_summary(repeats, bottom,
-                                    summary_over_repeats(repeats, "/analyses/saturation_model_free/plateau_stress_Pa"));
+                                    summary_over_repeats(repeats, "/analyses/saturation_model_free/plateau_stress_Pa"),
+                                    stress_ratios_of(repeats));
 }
 
 // Four repeats: each paired difference is the repeats' mean of their own differences a_i - b_i with the error
@@ -438,6 +446,48 @@ TEST(PairedDifference, SharedNoiseCancelsInThePairedError) {
   EXPECT_NEAR(paired, standard_error_of({2, -3, -1, 2}), 1e-9);
   EXPECT_LT(p.at("saturation_stress_janssen_minus_plateau_Pa").at("std_error").get<double>(), 0.1 * std::hypot(se_a, se_c));
   EXPECT_LT(p.at("saturation_stress_preferred_minus_plateau_Pa").at("std_error").get<double>(), 0.1 * std::hypot(se_b, se_c));
+}
+
+// The k of the bottom fit, D/(4 mu_w lambda), against the k measured at the wall (the record's rule (c),
+// study/scripts/janssen_checks.py): both from the same fills, here with the repeats' common shifts e_i = +0.06, -0.05,
+// +0.08, -0.09 and own noise of 0.002-0.006. The pair is the S of the repeats' own differences k_fit,i - k_wall,i: its
+// value the difference of the case values, its error sd/sqrt(4) of the differences (about 0.003) with t(0.975, 3),
+// far below the independent sqrt(se_fit^2 + se_wall^2) (about 0.05). A repeat without a wall k leaves the pair not
+// resolved, with the reason naming it, as it leaves k_wall_measured.
+TEST(PairedDifference, TheBottomFitsKMinusTheWallKIsTheRepeatsOwnDifferences) {
+  const double e[] = {0.06, -0.05, 0.08, -0.09}, own_fit[] = {0.004, -0.006, 0.002, 0.0},
+               own_wall[] = {-0.002, 0.003, 0.005, -0.004};
+  json repeats = json::array();
+  std::vector<double> d;
+  for (int i = 0; i < 4; ++i) {
+    json r = estimates_repeat(1000, 900, 0.11, 0.10, 850);
+    const double k_fit = 0.62 + e[i] + own_fit[i], k_wall = 0.55 + e[i] + own_wall[i];
+    r["analyses"]["stress_ratios"] = {{"k_from_bottom_fit", k_fit}, {"k_wall_measured", k_wall}};
+    d.push_back(k_fit - k_wall);
+    repeats.push_back(r);
+  }
+  const json k = stress_ratios_of(repeats);
+  const json pair = paired_of(repeats).at("k_from_bottom_fit_minus_k_wall_measured");
+  ASSERT_EQ(pair.at("status"), "ok");
+  EXPECT_EQ(pair.at("n"), 4);
+  EXPECT_EQ(pair.at("of"), json({"stress_ratios/k_from_bottom_fit", "stress_ratios/k_wall_measured"}));
+  const double fit = k.at("k_from_bottom_fit").at("value"), wall = k.at("k_wall_measured").at("value");
+  EXPECT_NEAR(pair.at("value").get<double>(), fit - wall, 1e-12);
+  EXPECT_NEAR(pair.at("value").get<double>(), mean_of({d[0], d[1], d[2], d[3]}), 1e-12);
+  const double se = standard_error_of({d[0], d[1], d[2], d[3]});
+  EXPECT_NEAR(pair.at("std_error").get<double>(), se, 1e-9 * se);
+  EXPECT_NEAR(pair.at("t_quantile_95").get<double>(), 3.182446, 1e-5);  // t(0.975, 3)
+  const double independent =
+      std::hypot(k.at("k_from_bottom_fit").at("std_error").get<double>(), k.at("k_wall_measured").at("std_error").get<double>());
+  ASSERT_GT(independent, 0.04);
+  EXPECT_LT(pair.at("std_error").get<double>(), 0.1 * independent);
+
+  repeats[2]["analyses"]["stress_ratios"]["k_wall_measured"] = nullptr;
+  const json lost = paired_of(repeats).at("k_from_bottom_fit_minus_k_wall_measured");
+  EXPECT_EQ(lost.at("status"), "not resolved");
+  EXPECT_TRUE(lost.at("value").is_null());
+  EXPECT_TRUE(lost.at("std_error").is_null());
+  EXPECT_EQ(lost.at("reason"), "stress_ratios/k_wall_measured is not resolved");
 }
 
 // An S that is not the mean of the per-repeat values the difference is made of is a programming error, not a

@@ -609,7 +609,8 @@ TEST_F(ProgramStudySaturated, ThePlateauAndThePreferredModelHaveTheirOwnTrends) 
 
 // The paired differences (docs/fit.md "Paired differences") through the program: every case's
 // summary/paired_differences entry is the difference of the two case values it names (the mean of the repeats'
-// differences is the difference of their means) with an error from the repeats' differences; their relations are
+// differences is the difference of their means) with an error from the repeats' differences, k_fit - k_wall resolved
+// in every case of this fixture; their relations are
 // fitted to the bottom data only and stay out of the trend table and the macros. Where the case's preferred model
 // is Janssen's, Janssen minus preferred is 0 in every repeat (error 0), and its trends leave that case out as one
 // without scatter, never with infinite weight. Then, on case files edited to equal errors within each estimate
@@ -623,8 +624,9 @@ TEST_F(ProgramStudySaturated, APairedDifferencesSlopeIsTheDifferenceOfTheSlopes)
       {"saturation_stress_janssen_minus_preferred_Pa", {"/bottom/janssen/saturation_stress_Pa", "/bottom/preferred_saturation_stress_Pa"}},
       {"saturation_stress_janssen_minus_plateau_Pa", {"/bottom/janssen/saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa"}},
       {"saturation_stress_preferred_minus_plateau_Pa", {"/bottom/preferred_saturation_stress_Pa", "/saturation_model_free/plateau_stress_Pa"}},
-      {"lambda_janssen_minus_preferred_m", {"/bottom/janssen/lambda_m", "/bottom/preferred_lambda_m"}}};
-  std::size_t compared = 0;
+      {"lambda_janssen_minus_preferred_m", {"/bottom/janssen/lambda_m", "/bottom/preferred_lambda_m"}},
+      {"k_from_bottom_fit_minus_k_wall_measured", {"/stress_ratios/k_from_bottom_fit", "/stress_ratios/k_wall_measured"}}};
+  std::size_t compared = 0, k_compared = 0;
   std::set<std::string> janssen_preferred;
   for (const CaseFile& c : cases) {
     const json& s = c.json.at("summary");
@@ -642,6 +644,7 @@ TEST_F(ProgramStudySaturated, APairedDifferencesSlopeIsTheDifferenceOfTheSlopes)
       const double av = a.at("value"), bv = b.at("value");
       EXPECT_NEAR(d.at("value").get<double>(), av - bv, 1e-9 * std::fabs(av));
       ++compared;
+      k_compared += key.rfind("k_", 0) == 0 ? 1 : 0;
     }
     if (s.at("bottom").at("preferred") == "janssen") {
       janssen_preferred.insert(c.json.at("case").get<std::string>());
@@ -650,6 +653,7 @@ TEST_F(ProgramStudySaturated, APairedDifferencesSlopeIsTheDifferenceOfTheSlopes)
     }
   }
   EXPECT_GE(compared, 12u);  // the plateau resolved in every case (8 lambda, three repeats)
+  EXPECT_EQ(k_compared, cases.size()) << "k_fit - k_wall resolved in " << k_compared << " of " << cases.size();
   const janssen::fit::StudyOutput as_run = janssen::fit::analyse_study(cases);
   std::size_t paired = 0;
   for (const char* list : {"trends", "trends_not_fitted"})
