@@ -8,7 +8,10 @@ So at fixed k and mu_w
   (b) lambda is proportional to D (lambda/D constant);
   (c) the k implied by the bottom fit, k_fit = D/(4 mu_w lambda), equals the stress ratio measured at the
       wall, k_wall = sigma_rr/sigma_zz there (both are per-repeat values; their means and standard errors
-      come from janssen-fit's case summary, docs/fit.md).
+      come from janssen-fit's case summary, docs/fit.md). Both come from the same fills, so they are compared
+      on their difference paired by repeat (summary/paired_differences/k_from_bottom_fit_minus_k_wall_measured,
+      docs/fit.md "Paired differences"), whose error carries their correlation; only a case JSON without that
+      pair (older) takes the two errors as independent.
 Each rule returns one of the three verdicts of claims.py (holds / does not hold / not resolved) and the
 numbers it decided on; a verdict of "holds" for (a) and (b) needs a resolved positive slope, so a study that
 cannot see the trend cannot confirm the proportionality either. (a) and (b) are judged on every estimate the
@@ -72,28 +75,49 @@ def proportional(trend, units=("", "")):
     return HOLDS, text
 
 
+PAIRED, INDEPENDENT = "paired by repeat", "errors taken as independent"
+
+
 def k_agreement(cases):
-    """Rule (c): per case, k_fit - k_wall within t95 * sqrt(se_fit^2 + se_wall^2) (the two standard errors
-    added in quadrature: the repeats of one case give both, and their positive correlation would only narrow
-    the interval, so this is the lenient side); holds when most cases with both numbers agree, does not hold
-    when most disagree, not resolved when no case has both numbers with errors, or on a tie.
-    cases: [(name, k_fit_summary, k_wall_summary)] with janssen-fit's repeat summaries (value, std_error,
-    t_quantile_95). Returns (verdict, text, per-case rows (name, k_fit, k_wall, agrees))."""
-    rows, agree, disagree = [], 0, 0
-    for name, fit, wall in cases:
+    """Rule (c): per case, k_fit and k_wall agree when |d| <= t95 * se_d for d = k_fit - k_wall.
+    Where the case has the paired difference (janssen-fit's summary/paired_differences/
+    k_from_bottom_fit_minus_k_wall_measured: the S of the per-repeat differences) d and se_d are the pair's, t95 its
+    t_quantile_95 (1.96 where absent): the repeats of one case give both k, and a fill that packs differently moves
+    both, so their positive correlation makes sqrt(se_fit^2 + se_wall^2) too wide, leaning toward "agree". Only
+    where the pair is absent (a case JSON older than it) d = k_fit - k_wall with se_d = sqrt(se_fit^2 + se_wall^2)
+    and t95 the larger of the two t_quantile_95. A pair that is present but has no error (one repeat, or not
+    resolved) gives no test: the fallback is for older files, not for a pair that cannot decide.
+    Holds when most cases with a test agree, does not hold when most disagree, not resolved when no case has a
+    test, or on a tie; the text says which error each case was judged on.
+    cases: [(name, k_fit_summary, k_wall_summary[, paired_summary])] with janssen-fit's repeat summaries (value,
+    std_error, t_quantile_95); a missing or None fourth element is an absent pair. Returns (verdict, text,
+    per-case rows (name, k_fit, k_wall, agrees, PAIRED or INDEPENDENT))."""
+    rows, agree, disagree, how = [], 0, 0, {PAIRED: 0, INDEPENDENT: 0}
+    for name, fit, wall, *rest in cases:
+        pair = rest[0] if rest else None
         kf, sf = _value(fit)
         kw, sw = _value(wall)
-        if None in (kf, sf, kw, sw):
-            rows.append((name, kf, kw, None))
+        if isinstance(pair, dict):
+            method = PAIRED
+            d, sd = _value(pair)
+            t95 = pair.get("t_quantile_95") or 1.96
+        else:
+            method = INDEPENDENT
+            d = kf - kw if None not in (kf, kw) else None
+            sd = math.hypot(sf, sw) if None not in (sf, sw) else None
+            t95 = max((fit or {}).get("t_quantile_95") or 1.96, (wall or {}).get("t_quantile_95") or 1.96)
+        if None in (kf, kw, d, sd):
+            rows.append((name, kf, kw, None, method))
             continue
-        t95 = max((fit or {}).get("t_quantile_95") or 1.96, (wall or {}).get("t_quantile_95") or 1.96)
-        ok = abs(kf - kw) <= t95 * math.hypot(sf, sw)
-        rows.append((name, kf, kw, ok))
+        ok = abs(d) <= t95 * sd
+        rows.append((name, kf, kw, ok, method))
         agree += ok
         disagree += not ok
-    text = f"k_fit and k_wall agree in {agree} of {agree + disagree} cases"
+        how[method] += 1
     if agree + disagree == 0:
         return UNRESOLVED, "no case has both k with errors", rows
+    judged = [f"{m} in {n}" if how[PAIRED] and how[INDEPENDENT] else m for m, n in how.items() if n]
+    text = f"k_fit and k_wall agree in {agree} of {agree + disagree} cases ({', '.join(judged)})"
     if agree > disagree:
         return HOLDS, text, rows
     if disagree > agree:
@@ -167,10 +191,12 @@ def verdict_rows(study):
         ratios = c.get("summary", {}).get("stress_ratios", {})
         if c.get("case", "").startswith("periodic") or not ratios:
             continue
-        cases.append((c["case"], ratios.get("k_from_bottom_fit"), ratios.get("k_wall_measured")))
+        pair = c.get("summary", {}).get("paired_differences", {}).get("k_from_bottom_fit_minus_k_wall_measured")
+        cases.append((c["case"], ratios.get("k_from_bottom_fit"), ratios.get("k_wall_measured"), pair))
     verdict, text, _ = k_agreement(cases)
     rows.append(("λ = D/(4 μ_w k) with the k measured at the wall", text, verdict,
-                 "per case \\|k_fit − k_wall\\| within t₉₅ of the two standard errors in quadrature; holds in most cases"))
+                 "per case \\|k_fit − k_wall\\| within t₉₅ times the error of their difference paired by repeat "
+                 "(the two standard errors in quadrature only for a case file without the pair); holds in most cases"))
     return rows
 
 

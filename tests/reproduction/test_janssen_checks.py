@@ -157,9 +157,95 @@ class KAgreement(unittest.TestCase):
         self.assertEqual(jc.k_agreement(disagree[:1] + agree)[0], jc.HOLDS)
 
     def test_not_resolved_without_errors(self):
-        # One repeat per case: no standard errors, so no test.
+        # One repeat per case: no standard errors, so no test; a pair of one repeat (no error) gives none either.
         one = {"value": 0.5, "std_error": None, "n": 1, "status": "one repeat"}
         self.assertEqual(jc.k_agreement([("c", one, one)])[0], jc.UNRESOLVED)
+        self.assertEqual(jc.k_agreement([("c", one, one, one)])[0], jc.UNRESOLVED)
+
+
+def summary_of(values):
+    """janssen-fit's repeat summary S of per-repeat values: mean, sd/sqrt(n), t(0.975, n - 1)."""
+    n = len(values)
+    mean = sum(values) / n
+    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+    return {"value": mean, "std_error": sd / math.sqrt(n), "sd": sd, "n": n,
+            "t_quantile_95": {2: 12.706, 3: 4.303, 4: 3.182}[n], "status": "ok"}
+
+
+def correlated_case(name, offset, own_fit, own_wall):
+    """One case of four repeats whose k_fit and k_wall share each fill's shift e_i (a fill that packs differently
+    moves lambda and the wall stresses together): k_fit,i = 0.50 + offset + e_i + own_fit[i], k_wall,i = 0.50 + e_i +
+    own_wall[i]. Returns (name, S of k_fit, S of k_wall, S of the per-repeat differences)."""
+    shifts = (0.06, -0.05, 0.08, -0.09)
+    fit = [0.50 + offset + e + o for e, o in zip(shifts, own_fit)]
+    wall = [0.50 + e + o for e, o in zip(shifts, own_wall)]
+    return name, summary_of(fit), summary_of(wall), summary_of([f - w for f, w in zip(fit, wall)])
+
+
+class KAgreementPaired(unittest.TestCase):
+    """Rule (c) on the difference paired by repeat (summary/paired_differences/k_from_bottom_fit_minus_k_wall_measured):
+    the shared shifts (sd ~0.08, se ~0.04 per k) cancel in the pair, whose own noise is ~0.004 per repeat."""
+
+    OWN_FIT, OWN_WALL = (0.002, -0.003, 0.001, 0.0), (-0.001, 0.002, 0.002, -0.002)
+
+    def test_an_offset_the_independent_errors_hide_is_a_disagreement(self):
+        # k_fit 0.05 above k_wall in every repeat: hypot(se_fit, se_wall) ~0.059, so t95 * that ~0.19 would call it
+        # agreement; the pair's error is ~0.0018 (t95 * se ~0.0057), and 0.05 lies ~9 times beyond it.
+        cases = [correlated_case(f"c{i}", 0.05, self.OWN_FIT, self.OWN_WALL) for i in range(3)]
+        name, fit, wall, pair = cases[0]
+        independent = 3.182 * math.hypot(fit["std_error"], wall["std_error"])
+        self.assertLess(abs(fit["value"] - wall["value"]), independent)  # the old rule's "agree"
+        self.assertGreater(abs(pair["value"]), 5 * pair["t_quantile_95"] * pair["std_error"])
+        self.assertEqual(jc.k_agreement([c[:3] for c in cases])[0], jc.HOLDS)  # without the pair: lenient
+        verdict, text, rows = jc.k_agreement(cases)
+        self.assertEqual(verdict, jc.FAILS, text)
+        self.assertEqual([r[3] for r in rows], [False] * 3)
+        self.assertEqual([r[4] for r in rows], [jc.PAIRED] * 3)
+        self.assertIn("(paired by repeat)", text)
+
+    def test_a_pair_inside_its_interval_agrees(self):
+        # No offset: the per-repeat differences 0.003, -0.005, -0.001, 0.002 (mean -0.00025) are well inside
+        # t95 * se ~0.0057 of 0.
+        cases = [correlated_case(f"c{i}", 0.0, self.OWN_FIT, self.OWN_WALL) for i in range(3)]
+        verdict, text, rows = jc.k_agreement(cases)
+        self.assertEqual(verdict, jc.HOLDS, text)
+        self.assertEqual([r[3] for r in rows], [True] * 3)
+        # The pair's own t95 decides: at |d| = 2.5 se the pair's t(0.975, 3) = 3.18 agrees, the default 1.96 does not.
+        pair = {"value": 0.025, "std_error": 0.01, "t_quantile_95": 3.182}
+        k = k_summary(0.5, 0.05)
+        self.assertEqual(jc.k_agreement([("c", k, k, pair)])[0], jc.HOLDS)
+        self.assertEqual(jc.k_agreement([("c", k, k, dict(pair, t_quantile_95=None))])[0], jc.FAILS)
+
+    def test_without_the_pair_the_errors_are_taken_as_independent(self):
+        # An older case JSON: no pair (absent, or None from verdict_rows' .get): the quadrature rule and its name.
+        cases = [correlated_case(f"c{i}", 0.05, self.OWN_FIT, self.OWN_WALL) for i in range(3)]
+        for older in ([c[:3] for c in cases], [c[:3] + (None,) for c in cases]):
+            verdict, text, rows = jc.k_agreement(older)
+            self.assertEqual(verdict, jc.HOLDS, text)
+            self.assertIn("(errors taken as independent)", text)
+            self.assertEqual([r[4] for r in rows], [jc.INDEPENDENT] * 3)
+        # Mixed: each case on its own error, and the text counts both.
+        verdict, text, rows = jc.k_agreement(cases[:1] + [c[:3] for c in cases[1:]])
+        self.assertEqual([r[3] for r in rows], [False, True, True])
+        self.assertIn("paired by repeat in 1, errors taken as independent in 2", text)
+
+    def test_the_record_table_reads_the_pair_from_the_case_summary(self):
+        cases = [correlated_case(f"c{i}", 0.05, self.OWN_FIT, self.OWN_WALL) for i in range(3)]
+
+        def study(with_pair):
+            out = []
+            for name, fit, wall, pair in cases:
+                summary = {"stress_ratios": {"k_from_bottom_fit": fit, "k_wall_measured": wall}}
+                if with_pair:
+                    summary["paired_differences"] = {"k_from_bottom_fit_minus_k_wall_measured": pair}
+                out.append({"case": name, "summary": summary})
+            return {"trends": [], "cases": out}
+
+        paired, older = jc.verdict_rows(study(True))[2], jc.verdict_rows(study(False))[2]
+        self.assertEqual(paired[2], jc.FAILS, paired[1])
+        self.assertIn("paired by repeat", paired[1])
+        self.assertEqual(older[2], jc.HOLDS, older[1])
+        self.assertIn("errors taken as independent", older[1])
 
 
 class Table1(unittest.TestCase):
