@@ -715,27 +715,45 @@ def _disjoint(a, b):
     return a[1] < b[0] or b[1] < a[0]
 
 
-def three_k_sentence(bottom, wall, shear):
+def three_k_sentence(bottom, wall, shear, pair=None):
     r"""The Conclusions' sentence on the base case's three measures of k (janssen-fit's stress_ratios summaries:
     `bottom` D/(4 mu_w lambda) of the bottom fit, `wall` the measured k_wall, `shear` tau_w/(mu_w sigma_zz)).
     The text said "unless the three agree, the fitted k of the bottom curve is an effective value", a hedge beside
     numbers that settle it both ways (0.40, 0.69 and 0.37 in the paper record; 0.23, 0.79 and 0.19 in the quick
-    one). Two measures are called different where their 95 % intervals do not overlap (intervals of one mean
-    each: disjoint intervals exclude a zero difference, overlapping ones do not show agreement, so they are
-    "not told apart")."""
+    one). `pair` is the case's paired difference k_fit - k_wall (summary/paired_differences/
+    k_from_bottom_fit_minus_k_wall_measured, docs/fit.md "Paired differences"): both k come from the same fills,
+    so the two differ where the 95 % interval of their per-repeat difference excludes 0 (the rule of the record's
+    Janssen check (c)). Without it (an older case file) two measures are called different where their own 95 %
+    intervals do not overlap (intervals of one mean each: disjoint intervals exclude a zero difference,
+    overlapping ones do not show agreement, so they are "not told apart"); that is the lenient side, since the
+    positive correlation of the two over the repeats narrows the interval of their difference."""
     ib, iw, is_ = interval(bottom), interval(wall), interval(shear)
     kw = r"the measured $k_\mathrm{wall}$"
-    if ib is None or iw is None:
+    ip = interval(pair) if pair is not None else None
+    if pair is not None and ip is None:
+        # The pair's `reason` names JSON keys (underscores): the sentence goes into TeX, so it says it in words.
+        why = ("one repeat gives no interval" if pair.get("status") == "one repeat" else
+               "a repeat does not resolve one of the two")
+        return f"Whether the bottom fit's $k$ differs from {kw} is not resolved: {why}."
+    if pair is None and (ib is None or iw is None):
         return f"Whether the bottom fit's $k$ differs from {kw} is not resolved: one repeat gives no interval."
-    if not _disjoint(ib, iw):
+    if pair is not None:
+        if ip[0] <= 0.0 <= ip[1]:
+            return (f"The bottom fit's $k$ and {kw} are not told apart: the 95\\,\\% interval of their difference, "
+                    f"paired by repeat, contains zero, so the data do not show the fitted $k$ to be other than the "
+                    f"wall's stress ratio.")
+        text = (f"The bottom fit's $k$ differs from {kw} (the 95\\,\\% interval of their difference, paired by "
+                f"repeat, excludes zero): it is an effective value, not the wall's stress ratio")
+    elif not _disjoint(ib, iw):
         return (f"The bottom fit's $k$ and {kw} are not told apart by their 95\\,\\% intervals: the data do not "
                 f"show the fitted $k$ to be other than the wall's stress ratio.")
-    text = (f"The bottom fit's $k$ lies outside the 95\\,\\% interval of {kw}: it is an effective value, "
-            f"not the wall's stress ratio")
+    else:
+        text = (f"The bottom fit's $k$ lies outside the 95\\,\\% interval of {kw}: it is an effective value, "
+                f"not the wall's stress ratio")
     b, w = _number(bottom.get("value")), _number(wall.get("value"))
     if is_ is not None and abs(b - _number(shear.get("value"))) < abs(b - w):
         text += (r". It lies nearer $\tau_w/(\mu_w\sigma_{zz})$, $k_\mathrm{wall}$ times the wall's mobilisation" +
-                 (" (though outside that interval too)" if _disjoint(ib, is_) else "") +
+                 (" (though outside that interval too)" if ib is not None and _disjoint(ib, is_) else "") +
                  r": the wall friction, which Janssen assumes fully mobilised and which is not, accounts for most of "
                  r"the gap")
     return text + "."
@@ -1151,8 +1169,9 @@ def main(snakemake):
     aliases["AgreementConclusionSentence"] = agreement_conclusion(verdicts["agreement"]["verdict"], len(detected),
                                                                   len(unresolved_overshoot))
     k3 = base["stress_ratios"]
-    aliases["ThreeKConclusionSentence"] = three_k_sentence(k3["k_from_bottom_fit"], k3["k_wall_measured"],
-                                                           k3["k_from_wall_shear"])
+    aliases["ThreeKConclusionSentence"] = three_k_sentence(
+        k3["k_from_bottom_fit"], k3["k_wall_measured"], k3["k_from_wall_shear"],
+        base.get("paired_differences", {}).get("k_from_bottom_fit_minus_k_wall_measured"))
     aliases["LandryWallClause"] = landry_wall_clause(base["wall"]["mean_mobilisation"])
 
     def table(rows):

@@ -1051,6 +1051,59 @@ class ThreeKSentence(unittest.TestCase):
         self.assertNotIn("effective value", text)
 
 
+class ThreeKSentencePaired(unittest.TestCase):
+    """With the case's paired difference k_fit - k_wall (docs/fit.md "Paired differences") the sentence decides on
+    its 95 % interval, not on whether the two k's own intervals overlap: the two k share each fill's noise."""
+
+    # Four repeats whose fits and wall ratios move together (each fill shifts both by the same e_i, sd 0.05) while
+    # the fit sits 0.03 below the wall: each k's own interval (+- 3.18 * 0.05 / 2 = +- 0.08) overlaps the other's,
+    # but the per-repeat differences are -0.030 +- 0.002, whose interval (+- 0.003) excludes 0 by far.
+    SHIFTS = [-0.06, -0.01, 0.02, 0.05]
+    FIT = summary([0.40 + e for e in SHIFTS])
+    WALL = summary([0.43 + e + d for e, d in zip(SHIFTS, [0.001, -0.002, 0.002, -0.001])])
+    SHEAR = summary([0.10, 0.11, 0.12, 0.11])  # far from both: no "lies nearer" clause
+
+    def pair(self, fit_values, wall_values):
+        return summary([f - w for f, w in zip(fit_values, wall_values)])
+
+    def test_correlated_ks_are_told_apart_by_their_pair(self):
+        self.assertFalse(claims._disjoint(claims.interval(self.FIT), claims.interval(self.WALL)),
+                         "the construction needs overlapping own intervals")
+        unpaired = claims.three_k_sentence(self.FIT, self.WALL, self.SHEAR)
+        self.assertIn("not told apart", unpaired)
+        fit_values = [0.40 + e for e in self.SHIFTS]
+        wall_values = [0.43 + e + d for e, d in zip(self.SHIFTS, [0.001, -0.002, 0.002, -0.001])]
+        paired = claims.three_k_sentence(self.FIT, self.WALL, self.SHEAR, self.pair(fit_values, wall_values))
+        self.assertIn("differs from", paired)
+        self.assertIn("paired by", paired)
+        self.assertIn("effective value", paired)
+
+    def test_a_pair_whose_interval_holds_zero_is_not_told_apart(self):
+        # The same k's with differences that scatter about 0 (+-0.02, mean 0): far apart own means do not decide.
+        fit = summary([0.40, 0.42, 0.41, 0.39])
+        wall = summary([0.41, 0.40, 0.43, 0.38])
+        text = claims.three_k_sentence(fit, wall, self.SHEAR, self.pair([0.40, 0.42, 0.41, 0.39],
+                                                                        [0.41, 0.40, 0.43, 0.38]))
+        self.assertIn("not told apart", text)
+        self.assertIn("contains zero", text)
+        self.assertNotIn("effective value", text)
+
+    def test_separated_intervals_with_a_pair_still_differ(self):
+        text = claims.three_k_sentence(ThreeKSentence.FIT, ThreeKSentence.WALL, ThreeKSentence.SHEAR,
+                                       self.pair([0.395, 0.400, 0.405, 0.398], [0.690, 0.695, 0.700, 0.693]))
+        self.assertIn("differs from", text)
+        self.assertIn("lies nearer", text)  # 0.40 is nearer the shear k 0.37 than k_wall 0.70
+
+    def test_an_unresolved_pair_is_not_resolved_and_names_no_key(self):
+        unresolved = {"n": 4, "value": None, "std_error": None, "ci95": None, "status": "not resolved",
+                      "reason": "stress_ratios/k_wall_measured is not resolved"}
+        text = claims.three_k_sentence(self.FIT, self.WALL, self.SHEAR, unresolved)
+        self.assertIn("not resolved", text)
+        self.assertNotIn("stress_ratios", text)  # the sentence goes into TeX: no JSON key with its underscores
+        one = claims.three_k_sentence(summary([0.4]), summary([0.7]), self.SHEAR, summary([-0.3]))
+        self.assertIn("one repeat gives no interval", one)
+
+
 class HydrostaticExtentSentence(unittest.TestCase):
     """The sentence on the hydrostatic extent s_h/lambda against Janssen's own x = 0.1035: "deeper than the
     exponential allows" only for cases whose 95 % interval lies above x (the ci profile's base case, 0.13 +- 0.02
