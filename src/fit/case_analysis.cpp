@@ -44,6 +44,20 @@ std::string lambda_status(const StressFit& f) { return f.lambda_usable ? "usable
 // The deficit that determines lambda is twice the hydrostatic extent's band (fit.hpp min_hydrostatic_deficit).
 static_assert(min_hydrostatic_deficit == 2.0 * hydrostatic_band);
 
+// The profile-likelihood 95 % interval of one parameter (fit.hpp ProfileInterval; docs/fit.md). An end that does not
+// close inside the bounds is null, with its status saying so.
+json profile_interval_json(const ProfileInterval& p) {
+  if (!p.computed) return {{"lower", nullptr}, {"upper", nullptr}, {"status", p.status}, {"method", profile_method}};
+  return {{"lower", p.lower},
+          {"upper", p.upper},
+          {"lower_status", p.lower_status},
+          {"upper_status", p.upper_status},
+          {"bounds", {p.lower_bound, p.upper_bound}},
+          {"connected", p.connected},
+          {"threshold", p.threshold},
+          {"method", profile_method}};
+}
+
 json stress_fit_json(const StressFit& f) {
   json free = json::array({"lambda_m"});
   if (has_hydrostatic_depth(f.model)) free.push_back("hydrostatic_depth_m");
@@ -54,7 +68,7 @@ json stress_fit_json(const StressFit& f) {
                     {"saturation_stress_Pa", estimate_json(f.saturation_stress_Pa)},
                     {"janssen_k", estimate_json(f.janssen_k)}};
   if (has_hydrostatic_depth(f.model)) estimates["hydrostatic_depth_m"] = estimate_json(f.hydrostatic_depth_m);
-  return {{"model", model_key(f.model)},
+  json out = {{"model", model_key(f.model)},
           {"density", density_key(f.density)},
           {"free_parameters", free},
           {"solver", solver_json(f.solver)},
@@ -73,6 +87,9 @@ json stress_fit_json(const StressFit& f) {
           {"hydrostatic_deficit", f.hydrostatic_deficit},
           {"lambda_determined", f.lambda_determined},
           {"lambda_status", lambda_status(f)}};
+  if (f.model == StressModel::ModifiedHydrostatic)
+    out["profile_interval_95"] = {{"hydrostatic_depth_m", profile_interval_json(f.hydrostatic_depth_profile)}};
+  return out;
 }
 
 // An unresolved decay is reported as such: its k_0 and ell are null (they would be a number +- a huge

@@ -8,7 +8,10 @@
 #include <stdexcept>
 
 #include <ceres/ceres.h>
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_fit.h>
+#include <gsl/gsl_roots.h>
 #include <glog/logging.h>
 
 namespace janssen::fit {
@@ -91,7 +94,7 @@ namespace {
 
 template <class Model>
 Solution solve(const Curve& curve, double x_scale, double y_scale, const std::array<Parameter, max_parameters>& params,
-               const Model& model, int max_iterations) {
+               const Model& model, int max_iterations, bool with_covariance = true) {
   std::array<double, max_parameters> scaled{};
   for (std::size_t i = 0; i < max_parameters; ++i) scaled[i] = params[i].start / params[i].scale;
 
@@ -144,6 +147,8 @@ Solution solve(const Curve& curve, double x_scale, double y_scale, const std::ar
     residuals.push_back((model(curve.depth_m[k] / x_scale, p_ptr.data()) - curve.value[k] / y_scale) * y_scale);
   const std::size_t n_free = count_free(params);
   out.statistics = statistics_of_residuals(residuals, n_free);
+  for (auto& row : out.cov) row.fill(0.0);
+  if (!with_covariance) return out;  // a profile solve needs the cost only (covariance_ok stays false)
 
   // Covariance of the free parameters: Ceres gives (J^T J)^-1 for unit residual variance; scale by the
   // estimated variance SSR / (n - p) (in scaled units), then convert to physical units.
@@ -155,7 +160,6 @@ Solution solve(const Curve& curve, double x_scale, double y_scale, const std::ar
     for (std::size_t j = i; j < max_parameters; ++j)
       if (!params[i].fixed && !params[j].fixed) pairs.emplace_back(&scaled[i], &scaled[j]);
   const double scaled_variance = out.statistics.residual_variance / (y_scale * y_scale);
-  for (auto& row : out.cov) row.fill(0.0);
   {
     const QuietGlog quiet;
     out.report.covariance_ok = std::isfinite(scaled_variance) && covariance.Compute(pairs, &problem);
@@ -316,7 +320,131 @@ void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& 
                   fit.lambda_relative_error <= s.saturation.max_lambda_relative_error;  // false when NaN
 }
 
+// One solve of a stress model with l bounded to [l_low, l_high] (held at l_low when they are equal, or for Janssen).
+Solution solve_stress(const Curve& curve, StressModel model, const StressFitSettings& s, double z_max, double sigma_max,
+                      double l_low, double l_high, bool with_covariance) {
+  const double lambda_low = lambda_lower_bound_over_depth * z_max;  // lambda's (or e's) solver bounds
+  const double lambda_high = lambda_upper_bound_over_depth * z_max;
+  const bool depth_fixed = !has_hydrostatic_depth(model) || !(l_high > l_low);
+  const Start start = grid_start(curve, model, s, {depth_fixed ? l_low : 0.5 * (l_low + l_high)}, z_max);
+  std::array<Parameter, max_parameters> params{};
+  params[i_gamma] = {start.gamma, 1e-9 * sigma_max / z_max, HUGE_VAL, s.density == DensityMode::Fixed, sigma_max / z_max};
+  params[i_depth] = {start.depth, l_low, l_high, depth_fixed, z_max};
+  if (lambda_is_excess(model)) {
+    params[i_lambda] = {std::max(start.lambda - start.depth, 1e-3 * z_max), lambda_low, lambda_high, false, z_max};
+  } else {
+    params[i_lambda] = {start.lambda, lambda_low, lambda_high, false, z_max};
+  }
+  return solve(curve, z_max, sigma_max, params, StressModelFunctor{model}, s.max_iterations, with_covariance);
+}
+
+// ---- profile-likelihood interval of l (docs/fit.md, "Profile-likelihood interval of l") ----
+
+// D(l) = n ln(SSR_p(l) / SSR_ref) - threshold, the function whose roots are the interval's ends.
+struct ProfileProblem {
+  const Curve* curve;
+  StressModel model;
+  const StressFitSettings* settings;
+  double z_max, sigma_max, ssr_ref, threshold;
+  double l_hat, ssr_min;  // the fit's l and cost: the profile's minimum, not solved again
+  int* evaluations;
+  double ssr(double l) const {
+    if (l == l_hat) return ssr_min;
+    ++*evaluations;
+    return solve_stress(*curve, model, *settings, z_max, sigma_max, l, l, false).statistics.sum_squared_residuals;
+  }
+  double excess(double ssr_value) const {
+    const double n = static_cast<double>(curve->depth_m.size());
+    return n * std::log(std::max(ssr_value, ssr_ref) / ssr_ref) - threshold;
+  }
+};
+
+double profile_excess(double l, void* p) {
+  const auto* problem = static_cast<const ProfileProblem*>(p);
+  return problem->excess(problem->ssr(l));
+}
+
+// The root of D between a (inside, D <= 0) and b (outside, D > 0): GSL's Brent solver, to 1e-9 z_max. The grid
+// gave both signs and a profile solve is deterministic, so the bracket holds; checked again before GSL sees it
+// (its default handler aborts on a bracket that does not straddle the root): NaN if it does not.
+double profile_end(ProfileProblem& problem, double inside, double outside) {
+  if (!(profile_excess(inside, &problem) <= 0.0 && profile_excess(outside, &problem) > 0.0)) return not_available;
+  gsl_function f{&profile_excess, &problem};
+  gsl_root_fsolver* solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  const double lo = std::min(inside, outside), hi = std::max(inside, outside);
+  gsl_root_fsolver_set(solver, &f, lo, hi);
+  double root = 0.5 * (lo + hi);
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    if (gsl_root_fsolver_iterate(solver) != GSL_SUCCESS) break;
+    root = gsl_root_fsolver_root(solver);
+    if (gsl_root_test_interval(gsl_root_fsolver_x_lower(solver), gsl_root_fsolver_x_upper(solver), 1e-9 * problem.z_max,
+                               0.0) == GSL_SUCCESS)
+      break;
+  }
+  gsl_root_fsolver_free(solver);
+  return root;
+}
+
+// The profile is continuous in l (the model is: both branches give gamma l at z = l) but its slope jumps where l
+// crosses a data depth, and it need not be monotone away from the minimum. So it is first evaluated on a grid
+// holding 0, every data depth, the midpoints between them and l_hat; the outermost grid points below the
+// threshold on either side of l_hat, with their outer neighbours, bracket the ends, which Brent then refines
+// (the profile is smooth between two data depths). A side whose outermost accepted point is the bound (0 or z_max)
+// does not close: that end reaches the bound.
+ProfileInterval depth_profile_interval(const Curve& curve, StressModel model, const StressFitSettings& s, double z_max,
+                                       double sigma_max, double l_hat, double ssr_min) {
+  ProfileInterval out;
+  out.lower_bound = 0.0;
+  out.upper_bound = z_max;
+  out.threshold = profile_threshold_95();
+  std::vector<double> grid{l_hat};
+  for (const auto& [low, high] : depth_intervals(curve)) {
+    grid.push_back(low);
+    grid.push_back(0.5 * (low + high));
+    grid.push_back(high);
+  }
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  ProfileProblem problem{&curve, model, &s, z_max, sigma_max, ssr_min, out.threshold, l_hat, ssr_min, &out.evaluations};
+  std::vector<double> ssr;
+  for (double l : grid) ssr.push_back(problem.ssr(l));
+  // The reference is the least cost found (the fit's, unless a profile solve found a lower one), and no less than
+  // n (1e-9 sigma_max)^2: below that scatter per point (an exact curve) the ratio would measure the solver's
+  // roundoff, not the data. The grid point of least cost is inside (its excess is -threshold < 0).
+  const auto centre = static_cast<std::size_t>(std::min_element(ssr.begin(), ssr.end()) - ssr.begin());
+  const double ssr_floor = static_cast<double>(curve.depth_m.size()) * std::pow(1e-9 * sigma_max, 2);
+  problem.ssr_ref = std::max(std::min(ssr_min, ssr[centre]), ssr_floor);
+  std::vector<bool> inside;
+  for (std::size_t i = 0; i < grid.size(); ++i) inside.push_back(i == centre || problem.excess(ssr[i]) <= 0.0);
+  const auto first = static_cast<std::size_t>(std::find(inside.begin(), inside.end(), true) - inside.begin());
+  const std::size_t last = grid.size() - 1 - static_cast<std::size_t>(std::find(inside.rbegin(), inside.rend(), true) - inside.rbegin());
+  for (std::size_t i = first; i <= last; ++i) out.connected = out.connected && inside[i];
+  if (first == 0) {
+    out.lower_status = "reaches the bound";
+  } else {
+    out.lower = profile_end(problem, grid[first], grid[first - 1]);
+    out.lower_status = std::isfinite(out.lower) ? "closed" : "not resolved";
+  }
+  if (last == grid.size() - 1) {
+    out.upper_status = "reaches the bound";
+  } else {
+    out.upper = profile_end(problem, grid[last], grid[last + 1]);
+    out.upper_status = std::isfinite(out.upper) ? "closed" : "not resolved";
+  }
+  out.computed = true;
+  return out;
+}
+
 }  // namespace
+
+double profile_threshold_95() { return gsl_cdf_chisq_Pinv(0.95, 1.0); }
+
+double profile_ssr(const Curve& curve, StressModel model, const StressFitSettings& s, double hydrostatic_depth_m) {
+  if (!has_hydrostatic_depth(model)) throw std::invalid_argument("profile_ssr: " + model_key(model) + " has no l");
+  const double z_max = max_abs(curve.depth_m), sigma_max = max_abs(curve.value);
+  return solve_stress(curve, model, s, z_max, sigma_max, hydrostatic_depth_m, hydrostatic_depth_m, false)
+      .statistics.sum_squared_residuals;
+}
 
 void check_curve(const Curve& curve, std::size_t min_points, const std::string& what) {
   if (curve.depth_m.size() != curve.value.size())
@@ -338,20 +466,10 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   const double z_max = max_abs(curve.depth_m);
   const double sigma_max = max_abs(curve.value);
   if (!(z_max > 0.0) || !(sigma_max > 0.0)) throw std::invalid_argument("stress curve is identically zero");
-  const double lambda_low = lambda_lower_bound_over_depth * z_max;  // lambda's (or e's) solver bounds
-  const double lambda_high = lambda_upper_bound_over_depth * z_max;
   auto solve_with_depth_bounds = [&](double l_low, double l_high) {
-    const Start start = grid_start(curve, model, s, {0.5 * (l_low + l_high)}, z_max);
-    std::array<Parameter, max_parameters> params{};
-    params[i_gamma] = {start.gamma, 1e-9 * sigma_max / z_max, HUGE_VAL, s.density == DensityMode::Fixed, sigma_max / z_max};
-    params[i_depth] = {start.depth, l_low, l_high, !has_hydrostatic_depth(model), z_max};
-    if (lambda_is_excess(model)) {
-      params[i_lambda] = {std::max(start.lambda - start.depth, 1e-3 * z_max), lambda_low, lambda_high, false, z_max};
-    } else {
-      params[i_lambda] = {start.lambda, lambda_low, lambda_high, false, z_max};
-    }
-    return solve(curve, z_max, sigma_max, params, StressModelFunctor{model}, s.max_iterations);
+    return solve_stress(curve, model, s, z_max, sigma_max, l_low, l_high, true);
   };
+  const double lambda_low = lambda_lower_bound_over_depth * z_max;
   std::optional<Solution> best;
   if (!has_hydrostatic_depth(model)) {
     best = solve_with_depth_bounds(0.0, 0.0);
@@ -376,6 +494,14 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   const bool on_lower_bound = !lambda_is_excess(model) && sol.values[i_lambda] <= lambda_low * (1 + 1e-6);
   fit.lambda_usable = sol.report.converged && sol.report.covariance_ok && !on_lower_bound &&
                       fit.lambda_m.value < 1e3 * z_max && fit.lambda_determined;  // false when NaN
+  if (model == StressModel::ModifiedHydrostatic) {
+    if (sol.report.converged) {
+      fit.hydrostatic_depth_profile = depth_profile_interval(curve, model, s, z_max, sigma_max, sol.values[i_depth],
+                                                             sol.statistics.sum_squared_residuals);
+    } else {
+      fit.hydrostatic_depth_profile.status = "fit not converged";
+    }
+  }
   return fit;
 }
 

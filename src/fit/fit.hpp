@@ -67,6 +67,31 @@ struct StressFitSettings {
   int max_iterations = 1000;  // solver iterations before giving up (reported as not converged)
 };
 
+// Profile-likelihood 95 % interval of one parameter (docs/fit.md, "Profile-likelihood interval of l"): the set of
+// trial values theta at which the cost minimised over the other parameters, SSR_p(theta), satisfies
+// n ln(SSR_p(theta) / SSR_min) <= chi2_1(0.95) (the likelihood-ratio test for Gaussian errors of unknown variance).
+// An end that does not close inside the parameter's bounds is null (NaN) with the status "reaches the bound";
+// a computed end has the status "closed".
+struct ProfileInterval {
+  bool computed = false;  // false: not computed for this fit (`status` says why)
+  std::string status;     // why not computed; empty when computed
+  double lower = not_available;
+  double upper = not_available;
+  std::string lower_status;  // "closed" | "reaches the bound" | "not resolved" (the root bracket failed; never seen)
+  std::string upper_status;
+  double lower_bound = not_available;  // the parameter's bounds the profile is searched in
+  double upper_bound = not_available;
+  double threshold = not_available;    // chi2_1(0.95) = 3.841
+  // Whether every trial point of the search grid between the two ends lies below the threshold: false when the
+  // accepted set has a gap, and [lower, upper] is then its hull.
+  bool connected = true;
+  int evaluations = 0;  // profile solves
+};
+
+// The likelihood-ratio threshold of ProfileInterval, chi2_1(0.95) (gsl_cdf_chisq_Pinv), and the method's words.
+double profile_threshold_95();
+inline constexpr const char* profile_method = "profile likelihood: n ln(SSR_p/SSR_min) <= chi2_1(0.95)";
+
 struct StressFit {
   StressModel model = StressModel::Janssen;
   DensityMode density = DensityMode::Fixed;
@@ -106,6 +131,9 @@ struct StressFit {
   // through this deficit (docs/fit.md "Models", determined lambda).
   double hydrostatic_deficit = not_available;
   bool lambda_determined = false;
+  // modified_hydrostatic only (either density): the profile-likelihood 95 % interval of l, which covers where the
+  // linearised +-2 s.e. does not (docs/fit.md, "Limit"). Not computed for the other models.
+  ProfileInterval hydrostatic_depth_profile;
 };
 
 // The least deficit below the hydrostatic line at which a fit's lambda counts as determined (StressFit).
@@ -126,6 +154,11 @@ inline constexpr double lambda_lower_bound_over_depth = 1e-4;
 inline constexpr double lambda_upper_bound_over_depth = 1e4;
 
 StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFitSettings& settings);
+
+// The profile of l: the least sum of squared residuals of `model` (a modified one) over its other free parameters
+// with l held at `hydrostatic_depth_m`, solved as fit_stress_model solves (same start grid, bounds, solver).
+// Exposed for the tests; fit_stress_model's interval is built from it.
+double profile_ssr(const Curve& curve, StressModel model, const StressFitSettings& settings, double hydrostatic_depth_m);
 
 struct StressRatioFit {
   SolverReport solver;

@@ -30,11 +30,22 @@ constexpr std::size_t points_per_curve = 40;
 
 bool covers(const Estimate& e, double truth) { return std::fabs(e.value - truth) <= 2.0 * e.std_error; }
 
+// The profile interval covers when each end is either closed on the far side of the truth or reaches its bound
+// (then the interval extends to the bound, which the truth lies inside).
+bool covers(const ProfileInterval& p, double truth) {
+  if (!p.computed) return false;
+  const bool lower_ok = p.lower_status == "reaches the bound" ? true : p.lower <= truth;  // false if NaN
+  const bool upper_ok = p.upper_status == "reaches the bound" ? true : p.upper >= truth;
+  return lower_ok && upper_ok;
+}
+
 struct CoverageCount {
   int lambda = 0, depth = 0, gamma = 0, sat = 0, k = 0, converged = 0;
   // Fits whose l lies in the same interval between data depths as the true l (no point on the other branch),
   // and how many of those cover lambda and rho_b g.
   int l_in_true_interval = 0, lambda_in_true_interval = 0, gamma_in_true_interval = 0;
+  // The profile-likelihood interval of l (modified_hydrostatic only): covers, both ends closed, connected.
+  int profile_depth = 0, profile_closed = 0, profile_connected = 0;
 };
 
 // noise_fraction: the noise sd as a fraction of sigma_sat = gamma lambda (1 %, like a settled DEM curve, unless
@@ -60,6 +71,10 @@ CoverageCount count_coverage(StressModel model, DensityMode density, double l,
     if (std::isfinite(true_sat)) count.sat += covers(f.saturation_stress_Pa, true_sat) ? 1 : 0;
     if (has_hydrostatic_depth(model)) {
       count.depth += covers(f.hydrostatic_depth_m, l) ? 1 : 0;
+      const ProfileInterval& p = f.hydrostatic_depth_profile;
+      count.profile_depth += covers(p, l) ? 1 : 0;
+      count.profile_closed += p.lower_status == "closed" && p.upper_status == "closed" ? 1 : 0;
+      count.profile_connected += p.connected ? 1 : 0;
       if (std::floor(f.hydrostatic_depth_m.value / spacing) == true_interval) {
         ++count.l_in_true_interval;
         count.lambda_in_true_interval += lambda_covered ? 1 : 0;
@@ -102,6 +117,7 @@ TEST(Coverage, ModifiedHydrostatic) {
   EXPECT_EQ(n.converged, trials);
   expect_in_band(n.lambda, "lambda");
   expect_in_band(n.depth, "l");
+  expect_in_band(n.profile_depth, "l profile interval");
 }
 
 // With --density free the hydrostatic variant's first-order errors hold only while the fitted l stays between the
@@ -127,6 +143,19 @@ TEST(Coverage, ModifiedHydrostaticFreeDensityWhereTheLinearisationHolds) {
   expect_in_band(n.gamma, "rho_b g");
   expect_in_band(n.sat, "sigma_sat");
   expect_in_band(n.k, "k");
+  expect_in_band(n.profile_depth, "l profile interval");
+}
+
+// The 200 curves at 1 % noise with free density, fitted once per process for the two tests that read them (ctest
+// runs each test in a process of its own, so there each fits them).
+const CoverageCount& free_density_one_percent() {
+  static const CoverageCount count = [] {
+    const Silo silo;
+    const double l = 0.75 * silo.diameter_m;
+    return count_coverage(StressModel::ModifiedHydrostatic, DensityMode::Free, l,
+                          [&](double z) { return synthetic::modified_hydrostatic(z, silo.gamma(), l, silo.lambda()); });
+  }();
+  return count;
 }
 
 // At 1 % noise the limit shows: lambda and rho_b g cover fewer than the band's 180 of 200 (docs/fit.md gives the
@@ -137,10 +166,7 @@ TEST(Coverage, ModifiedHydrostaticFreeDensityWhereTheLinearisationHolds) {
 // (8 of 200, binomial sd 2.7); more than 20 crossings (4.4 sd above 8) is the branch switching the covariance
 // misses.
 TEST(Coverage, ModifiedHydrostaticFreeDensityMissesOnlyWhereLCrossesADataDepth) {
-  const Silo silo;
-  const double l = 0.75 * silo.diameter_m;
-  const auto n = count_coverage(StressModel::ModifiedHydrostatic, DensityMode::Free, l,
-                                [&](double z) { return synthetic::modified_hydrostatic(z, silo.gamma(), l, silo.lambda()); });
+  const auto& n = free_density_one_percent();
   EXPECT_EQ(n.converged, trials);
   ::testing::Test::RecordProperty("lambda", n.lambda);
   ::testing::Test::RecordProperty("rho_b g", n.gamma);
@@ -151,6 +177,25 @@ TEST(Coverage, ModifiedHydrostaticFreeDensityMissesOnlyWhereLCrossesADataDepth) 
   const double in = n.l_in_true_interval;
   EXPECT_GE(n.lambda_in_true_interval, 0.89 * in) << n.lambda_in_true_interval << " of " << in;
   EXPECT_GE(n.gamma_in_true_interval, 0.89 * in) << n.gamma_in_true_interval << " of " << in;
+}
+
+// The profile-likelihood interval of l (fit.hpp ProfileInterval, docs/fit.md "Profile-likelihood interval of l") on
+// the same 200 curves: where the linearised +-2 s.e. covers l fewer than 180 times (the test above), the profile
+// interval covers in the band 180..198. The band is the one above: a correct 95 % interval covers Binomial(200, 0.95)
+// times, mean 190, sd 3.1, and 180..198 leaves a correct one outside with probability < 1 %. The profile interval is
+// calibrated by Wilks' chi2_1 limit, not exactly, so it is held to the same band as the linearised errors, no tighter.
+// Mutants, run: a threshold of 1.0 instead of 3.84 (a 68 % interval) covers 133; dropping n from
+// n ln(SSR_p/SSR_min) (so SSR_p may reach 47 SSR_min) covers 200: both fall outside the band, and both fail
+// ProfileInterval's EndsSitOnTheLikelihoodRatioThreshold below, which checks the ends' likelihood ratio directly.
+TEST(Coverage, ModifiedHydrostaticFreeDensityProfileIntervalOfLCovers) {
+  const auto& n = free_density_one_percent();
+  EXPECT_EQ(n.converged, trials);
+  expect_in_band(n.profile_depth, "l profile interval");
+  EXPECT_LT(n.depth, min_covered) << "the linearised l covers in the band now: update docs/fit.md and this test";
+  // Every curve's l is identified by the data (true l = 0.75 D, between the fourth and fifth depths): both ends close.
+  EXPECT_EQ(n.profile_closed, trials);
+  ::testing::Test::RecordProperty("l linearised", n.depth);
+  ::testing::Test::RecordProperty("l profile connected", n.profile_connected);
 }
 
 TEST(Coverage, ModifiedSlope) {
@@ -260,6 +305,139 @@ TEST(RepeatCoverage, RepeatLevelIntervalsCoverOnCorrelatedFillsAndPooledOnesDoNo
   EXPECT_LT(n.pooled_lambda, min_covered) << "the pooled scheme covered " << n.pooled_lambda << "/" << trials;
   std::cout << "coverage of 200 studies: repeat-level sigma_sat " << n.repeat_sat << ", lambda " << n.repeat_lambda
             << "; pooled sigma_sat " << n.pooled_sat << ", lambda " << n.pooled_lambda << '\n';
+}
+
+}  // namespace
+
+
+// ---- the profile-likelihood interval of l on single curves (fit.hpp ProfileInterval) ----
+namespace {
+
+// The profile of l by brute force, written apart from the fitter: for l held, the cost of the hydrostatic variant
+// minimised over lambda in [l + 1e-4 z_max, l + 1e4 z_max] (the fitter's bounds on e = lambda - l) on a log grid of
+// 3000 points refined by golden section, gamma by linear least squares at each lambda (free density).
+double brute_force_profile(const Curve& c, double l) {
+  const double z_max = c.depth_m.back();
+  auto ssr_at = [&](double lambda) {
+    double ff = 0.0, fy = 0.0, yy = 0.0;
+    for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
+      const double f = synthetic::modified_hydrostatic(c.depth_m[k], 1.0, l, lambda);
+      ff += f * f;
+      fy += f * c.value[k];
+      yy += c.value[k] * c.value[k];
+    }
+    return yy - fy * fy / ff;
+  };
+  const double e_low = 1e-4 * z_max, e_high = 1e4 * z_max;
+  const int n = 3000;
+  int best = 0;
+  double best_ssr = HUGE_VAL;
+  auto e_at = [&](double i) { return e_low * std::pow(e_high / e_low, i / (n - 1)); };
+  for (int i = 0; i < n; ++i) {
+    const double v = ssr_at(l + e_at(i));
+    if (v < best_ssr) best_ssr = v, best = i;
+  }
+  double a = std::log(e_at(std::max(best - 1, 0))), b = std::log(e_at(std::min(best + 1, n - 1)));
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 100; ++it) {
+    const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    if (ssr_at(l + std::exp(x1)) < ssr_at(l + std::exp(x2))) b = x2; else a = x1;
+  }
+  return std::min(best_ssr, ssr_at(l + std::exp(0.5 * (a + b))));
+}
+
+Curve noisy_modified_curve(unsigned long seed, double l, double noise_fraction = 0.01) {
+  const Silo silo;
+  synthetic::Rng rng(seed);
+  return synthetic::curve(synthetic::depths(points_per_curve, 4.0 * silo.lambda()),
+                          [&](double z) { return synthetic::modified_hydrostatic(z, silo.gamma(), l, silo.lambda()); },
+                          noise_fraction * silo.gamma() * silo.lambda(), rng);
+}
+
+// The ends are where n ln(SSR_p(l)/SSR_min) = chi2_1(0.95) = 3.841 (gsl_cdf_chisq_Pinv), with SSR_p from the brute
+// force above and SSR_min the fit's. Tolerance 0.01 on 3.841: the brute force minimises to ~1e-9 relative, so
+// n ln(...) is off by ~1e-7; a threshold of 1.0 or an SSR ratio without n (ln ratio = 3.84, n ln = 154) is off by
+// ~3 or ~150. The fitter's own profile there (profile_ssr) agrees with the brute force to 1e-6 relative.
+TEST(ProfileInterval, EndsSitOnTheLikelihoodRatioThreshold) {
+  const Silo silo;
+  const double l = 0.75 * silo.diameter_m;
+  EXPECT_NEAR(profile_threshold_95(), 3.841459, 1e-6);
+  for (unsigned long seed = 1; seed <= 4; ++seed) {
+    const Curve c = noisy_modified_curve(seed, l);
+    const StressFit f = fit_stress_model(c, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free));
+    const ProfileInterval& p = f.hydrostatic_depth_profile;
+    ASSERT_TRUE(p.computed) << seed;
+    ASSERT_EQ(p.lower_status, "closed") << seed;
+    ASSERT_EQ(p.upper_status, "closed") << seed;
+    EXPECT_LT(p.lower, f.hydrostatic_depth_m.value) << seed;
+    EXPECT_GT(p.upper, f.hydrostatic_depth_m.value) << seed;
+    const double n = static_cast<double>(c.depth_m.size()), ssr_min = f.statistics.sum_squared_residuals;
+    for (double end : {p.lower, p.upper}) {
+      const double brute = brute_force_profile(c, end);
+      EXPECT_NEAR(n * std::log(brute / ssr_min), 3.841459, 0.01) << "seed " << seed << ", end " << end;
+      EXPECT_NEAR(profile_ssr(c, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free), end) / brute,
+                  1.0, 1e-6) << "seed " << seed << ", end " << end;
+    }
+  }
+}
+
+// Without noise the profile's minimum is ~0 and any other l costs more by a finite amount, so the interval shrinks
+// onto the true l: within 1e-6 of the point spacing (0.1 lambda), where the noisy curves' intervals span about
+// half of it.
+TEST(ProfileInterval, ShrinksOntoLForANoiselessCurve) {
+  const Silo silo;
+  const double l = 0.75 * silo.diameter_m, spacing = 0.1 * silo.lambda();
+  for (DensityMode d : {DensityMode::Free, DensityMode::Fixed}) {
+    const StressFit f = fit_stress_model(noisy_modified_curve(1, l, 0.0), StressModel::ModifiedHydrostatic, settings_for(silo, d));
+    const ProfileInterval& p = f.hydrostatic_depth_profile;
+    ASSERT_TRUE(p.computed);
+    ASSERT_EQ(p.lower_status, "closed");
+    ASSERT_EQ(p.upper_status, "closed");
+    EXPECT_LE(p.lower, l);
+    EXPECT_GE(p.upper, l);
+    EXPECT_LT(l - p.lower, 1e-6 * spacing) << density_key(d);
+    EXPECT_LT(p.upper - l, 1e-6 * spacing) << density_key(d);
+  }
+}
+
+// Where l is not identified the interval does not close, and the open end is null with its reason, never a number:
+// Janssen's law (l = 0) leaves the lower end at the bound 0; a curve hydrostatic to its deepest point (true l beyond
+// z_max) fits equally well with any l once lambda is large, so both ends reach the bounds [0, z_max].
+TEST(ProfileInterval, OpenEndsWhereLIsNotIdentified) {
+  const Silo silo;
+  synthetic::Rng rng(7);
+  const double z_max = 4.0 * silo.lambda(), noise = 0.01 * silo.gamma() * silo.lambda();
+  const Curve janssen_curve = synthetic::curve(synthetic::depths(points_per_curve, z_max),
+                                               [&](double z) { return synthetic::janssen(z, silo.gamma(), silo.lambda()); }, noise, rng);
+  const StressFit f = fit_stress_model(janssen_curve, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free));
+  const ProfileInterval& p = f.hydrostatic_depth_profile;
+  ASSERT_TRUE(p.computed);
+  EXPECT_EQ(p.lower_status, "reaches the bound");
+  EXPECT_TRUE(std::isnan(p.lower));
+  EXPECT_EQ(p.lower_bound, 0.0);
+  EXPECT_EQ(p.upper_status, "closed");
+  EXPECT_GT(p.upper, 0.0);
+  EXPECT_LT(p.upper, 0.25 * z_max);
+
+  const Curve line = synthetic::curve(synthetic::depths(points_per_curve, z_max),
+                                      [&](double z) { return silo.gamma() * z; }, noise, rng);
+  const StressFit g = fit_stress_model(line, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free));
+  const ProfileInterval& q = g.hydrostatic_depth_profile;
+  ASSERT_TRUE(q.computed);
+  EXPECT_EQ(q.upper_status, "reaches the bound");
+  EXPECT_TRUE(std::isnan(q.upper));
+  EXPECT_DOUBLE_EQ(q.upper_bound, z_max);
+  EXPECT_EQ(q.lower_status, "reaches the bound");
+  EXPECT_TRUE(std::isnan(q.lower));
+}
+
+// Only the hydrostatic variant has one; the others say so by computed = false.
+TEST(ProfileInterval, ComputedForTheHydrostaticVariantOnly) {
+  const Silo silo;
+  const Curve c = noisy_modified_curve(1, 0.75 * silo.diameter_m);
+  for (StressModel m : {StressModel::Janssen, StressModel::ModifiedSlope})
+    EXPECT_FALSE(fit_stress_model(c, m, settings_for(silo, DensityMode::Free)).hydrostatic_depth_profile.computed) << model_key(m);
+  EXPECT_TRUE(fit_stress_model(c, StressModel::ModifiedHydrostatic, settings_for(silo)).hydrostatic_depth_profile.computed);
 }
 
 }  // namespace
