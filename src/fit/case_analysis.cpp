@@ -54,6 +54,8 @@ json profile_interval_json(const ProfileInterval& p) {
           {"upper_status", p.upper_status},
           {"bounds", {p.lower_bound, p.upper_bound}},
           {"connected", p.connected},
+          {"profile_solves", p.evaluations},
+          {"unconverged_solves", p.unconverged_solves},
           {"threshold", p.threshold},
           {"method", profile_method}};
 }

@@ -348,10 +348,13 @@ struct ProfileProblem {
   double z_max, sigma_max, ssr_ref, threshold;
   double l_hat, ssr_min;  // the fit's l and cost: the profile's minimum, not solved again
   int* evaluations;
+  int* unconverged;
   double ssr(double l) const {
     if (l == l_hat) return ssr_min;
     ++*evaluations;
-    return solve_stress(*curve, model, *settings, z_max, sigma_max, l, l, false).statistics.sum_squared_residuals;
+    const Solution sol = solve_stress(*curve, model, *settings, z_max, sigma_max, l, l, false);
+    if (!sol.report.converged) ++*unconverged;
+    return sol.statistics.sum_squared_residuals;
   }
   double excess(double ssr_value) const {
     const double n = static_cast<double>(curve->depth_m.size());
@@ -405,7 +408,8 @@ ProfileInterval depth_profile_interval(const Curve& curve, StressModel model, co
   }
   std::sort(grid.begin(), grid.end());
   grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
-  ProfileProblem problem{&curve, model, &s, z_max, sigma_max, ssr_min, out.threshold, l_hat, ssr_min, &out.evaluations};
+  ProfileProblem problem{&curve, model, &s, z_max, sigma_max, ssr_min, out.threshold, l_hat, ssr_min, &out.evaluations,
+                         &out.unconverged_solves};
   std::vector<double> ssr;
   for (double l : grid) ssr.push_back(problem.ssr(l));
   // The reference is the least cost found (the fit's, unless a profile solve found a lower one), and no less than

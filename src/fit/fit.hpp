@@ -85,7 +85,8 @@ struct ProfileInterval {
   // Whether every trial point of the search grid between the two ends lies below the threshold: false when the
   // accepted set has a gap, and [lower, upper] is then its hull.
   bool connected = true;
-  int evaluations = 0;  // profile solves
+  int evaluations = 0;         // profile solves
+  int unconverged_solves = 0;  // of them, those Ceres ended without CONVERGENCE (their cost is an upper bound)
 };
 
 // The likelihood-ratio threshold of ProfileInterval, chi2_1(0.95) (gsl_cdf_chisq_Pinv), and the method's words.

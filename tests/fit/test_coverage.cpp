@@ -45,7 +45,7 @@ struct CoverageCount {
   // and how many of those cover lambda and rho_b g.
   int l_in_true_interval = 0, lambda_in_true_interval = 0, gamma_in_true_interval = 0;
   // The profile-likelihood interval of l (modified_hydrostatic only): covers, both ends closed, connected.
-  int profile_depth = 0, profile_closed = 0, profile_connected = 0;
+  int profile_depth = 0, profile_closed = 0, profile_connected = 0, profile_unconverged = 0;
 };
 
 // noise_fraction: the noise sd as a fraction of sigma_sat = gamma lambda (1 %, like a settled DEM curve, unless
@@ -75,6 +75,7 @@ CoverageCount count_coverage(StressModel model, DensityMode density, double l,
       count.profile_depth += covers(p, l) ? 1 : 0;
       count.profile_closed += p.lower_status == "closed" && p.upper_status == "closed" ? 1 : 0;
       count.profile_connected += p.connected ? 1 : 0;
+      count.profile_unconverged += p.unconverged_solves;
       if (std::floor(f.hydrostatic_depth_m.value / spacing) == true_interval) {
         ++count.l_in_true_interval;
         count.lambda_in_true_interval += lambda_covered ? 1 : 0;
@@ -196,6 +197,8 @@ TEST(Coverage, ModifiedHydrostaticFreeDensityProfileIntervalOfLCovers) {
   EXPECT_EQ(n.profile_closed, trials);
   ::testing::Test::RecordProperty("l linearised", n.depth);
   ::testing::Test::RecordProperty("l profile connected", n.profile_connected);
+  // Every profile solve (about 100 per curve) converged: no end rests on a cost that is only an upper bound.
+  EXPECT_EQ(n.profile_unconverged, 0);
 }
 
 TEST(Coverage, ModifiedSlope) {

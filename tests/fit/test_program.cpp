@@ -75,6 +75,33 @@ TEST_F(ProgramCase, FitsSchemaConformingRunFiles) {
     expect_within_errors(hydro.at("lambda_m"), lambda, std::string(source) + " lambda");
     expect_within_errors(hydro.at("janssen_k"), spec.silo.janssen_k, std::string(source) + " k");
     expect_within_errors(hydro.at("saturation_stress_Pa"), spec.silo.gamma() * lambda, std::string(source) + " sigma_sat");
+    // The profile-likelihood interval of l (docs/fit.md, "Profile-likelihood interval of l"): the hydrostatic
+    // variant's only, beside its estimates, with each end a number inside [0, z_max] that brackets l's estimate, or
+    // null where it reaches the bound.
+    const json& profile = fits.at("modified_hydrostatic").at("profile_interval_95").at("hydrostatic_depth_m");
+    EXPECT_EQ(profile.at("method"), "profile likelihood: n ln(SSR_p/SSR_min) <= chi2_1(0.95)") << source;
+    EXPECT_NEAR(profile.at("threshold").get<double>(), 3.8415, 1e-4) << source;
+    const double l_hat = hydro.at("hydrostatic_depth_m").at("value").get<double>();
+    const double z_max = profile.at("bounds").at(1).get<double>();
+    EXPECT_EQ(profile.at("bounds").at(0).get<double>(), 0.0) << source;
+    EXPECT_EQ(profile.at("unconverged_solves"), 0) << source;
+    EXPECT_GT(profile.at("profile_solves").get<int>(), 0) << source;
+    for (const char* end : {"lower", "upper"}) {
+      const std::string status = profile.at(std::string(end) + "_status");
+      if (status == "reaches the bound") {
+        EXPECT_TRUE(profile.at(end).is_null()) << source << " " << end;
+        continue;
+      }
+      ASSERT_EQ(status, "closed") << source << " " << end;
+      const double v = profile.at(end).get<double>();
+      EXPECT_GE(v, 0.0) << source << " " << end;
+      EXPECT_LE(v, z_max) << source << " " << end;
+      if (std::string(end) == "lower") EXPECT_LT(v, l_hat) << source;
+      else EXPECT_GT(v, l_hat) << source;
+    }
+    EXPECT_FALSE(fits.at("janssen").contains("profile_interval_95")) << source;
+    EXPECT_FALSE(fits.at("modified_slope").contains("profile_interval_95")) << source;
+    EXPECT_EQ(hydro.at("hydrostatic_depth_m").size(), 2u) << source << ": estimates keep {value, std_error}";
     EXPECT_NE(fits.at("selection").at("preferred"), "janssen") << source;
     EXPECT_TRUE(fits.at("selection").at("modified_hydrostatic").at("justified").get<bool>()) << source;
   }
