@@ -340,12 +340,12 @@ Solution solve_stress(const Curve& curve, StressModel model, const StressFitSett
 
 // ---- profile-likelihood interval of l (docs/fit.md, "Profile-likelihood interval of l") ----
 
-// D(l) = n ln(SSR_p(l) / SSR_ref) - threshold, the function whose roots are the interval's ends.
+// D(l) = (n - p) (SSR_p(l) / SSR_ref - 1) - threshold, the function whose roots are the interval's ends.
 struct ProfileProblem {
   const Curve* curve;
   StressModel model;
   const StressFitSettings* settings;
-  double z_max, sigma_max, ssr_ref, threshold;
+  double z_max, sigma_max, ssr_ref, threshold, dof;  // dof = n - p
   double l_hat, ssr_min;  // the fit's l and cost: the profile's minimum, not solved again
   int* evaluations;
   int* unconverged;
@@ -356,10 +356,7 @@ struct ProfileProblem {
     if (!sol.report.converged) ++*unconverged;
     return sol.statistics.sum_squared_residuals;
   }
-  double excess(double ssr_value) const {
-    const double n = static_cast<double>(curve->depth_m.size());
-    return n * std::log(std::max(ssr_value, ssr_ref) / ssr_ref) - threshold;
-  }
+  double excess(double ssr_value) const { return dof * (std::max(ssr_value, ssr_ref) / ssr_ref - 1.0) - threshold; }
 };
 
 double profile_excess(double l, void* p) {
@@ -395,11 +392,12 @@ double profile_end(ProfileProblem& problem, double inside, double outside) {
 // (the profile is smooth between two data depths). A side whose outermost accepted point is the bound (0 or z_max)
 // does not close: that end reaches the bound.
 ProfileInterval depth_profile_interval(const Curve& curve, StressModel model, const StressFitSettings& s, double z_max,
-                                       double sigma_max, double l_hat, double ssr_min) {
+                                       double sigma_max, double l_hat, double ssr_min, std::size_t p) {
   ProfileInterval out;
   out.lower_bound = 0.0;
   out.upper_bound = z_max;
-  out.threshold = profile_threshold_95();
+  const std::size_t n = curve.depth_m.size();
+  out.threshold = profile_threshold_95(n, p);
   std::vector<double> grid{l_hat};
   for (const auto& [low, high] : depth_intervals(curve)) {
     grid.push_back(low);
@@ -408,8 +406,8 @@ ProfileInterval depth_profile_interval(const Curve& curve, StressModel model, co
   }
   std::sort(grid.begin(), grid.end());
   grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
-  ProfileProblem problem{&curve, model, &s, z_max, sigma_max, ssr_min, out.threshold, l_hat, ssr_min, &out.evaluations,
-                         &out.unconverged_solves};
+  ProfileProblem problem{&curve, model, &s, z_max, sigma_max, ssr_min, out.threshold, static_cast<double>(n - p),
+                         l_hat, ssr_min, &out.evaluations, &out.unconverged_solves};
   std::vector<double> ssr;
   for (double l : grid) ssr.push_back(problem.ssr(l));
   // The reference is the least cost found (the fit's, unless a profile solve found a lower one), and no less than
@@ -441,7 +439,10 @@ ProfileInterval depth_profile_interval(const Curve& curve, StressModel model, co
 
 }  // namespace
 
-double profile_threshold_95() { return gsl_cdf_chisq_Pinv(0.95, 1.0); }
+double profile_threshold_95(std::size_t n_points, std::size_t n_free) {
+  if (n_points <= n_free) return not_available;
+  return gsl_cdf_fdist_Pinv(0.95, 1.0, static_cast<double>(n_points - n_free));
+}
 
 double profile_ssr(const Curve& curve, StressModel model, const StressFitSettings& s, double hydrostatic_depth_m) {
   if (!has_hydrostatic_depth(model)) throw std::invalid_argument("profile_ssr: " + model_key(model) + " has no l");
@@ -501,7 +502,8 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   if (model == StressModel::ModifiedHydrostatic) {
     if (sol.report.converged) {
       fit.hydrostatic_depth_profile = depth_profile_interval(curve, model, s, z_max, sigma_max, sol.values[i_depth],
-                                                             sol.statistics.sum_squared_residuals);
+                                                             sol.statistics.sum_squared_residuals,
+                                                             sol.statistics.n_free_parameters);
     } else {
       fit.hydrostatic_depth_profile.status = "fit not converged";
     }

@@ -69,7 +69,8 @@ struct StressFitSettings {
 
 // Profile-likelihood 95 % interval of one parameter (docs/fit.md, "Profile-likelihood interval of l"): the set of
 // trial values theta at which the cost minimised over the other parameters, SSR_p(theta), satisfies
-// n ln(SSR_p(theta) / SSR_min) <= chi2_1(0.95) (the likelihood-ratio test for Gaussian errors of unknown variance).
+// (n - p) (SSR_p(theta) / SSR_min - 1) <= F(1, n - p; 0.95), n points and p free parameters: the profile-t interval
+// of Bates & Watts (1988, §6.1), exact for a linear model; for large n it is Wilks' n ln(SSR_p/SSR_min) <= chi2_1(0.95).
 // An end that does not close inside the parameter's bounds is null (NaN) with the status "reaches the bound";
 // a computed end has the status "closed".
 struct ProfileInterval {
@@ -81,7 +82,7 @@ struct ProfileInterval {
   std::string upper_status;
   double lower_bound = not_available;  // the parameter's bounds the profile is searched in
   double upper_bound = not_available;
-  double threshold = not_available;    // chi2_1(0.95) = 3.841
+  double threshold = not_available;    // F(1, n - p; 0.95): 4.105 for 40 points and 3 free parameters
   // Whether every trial point of the search grid between the two ends lies below the threshold: false when the
   // accepted set has a gap, and [lower, upper] is then its hull.
   bool connected = true;
@@ -89,9 +90,9 @@ struct ProfileInterval {
   int unconverged_solves = 0;  // of them, those Ceres ended without CONVERGENCE (their cost is an upper bound)
 };
 
-// The likelihood-ratio threshold of ProfileInterval, chi2_1(0.95) (gsl_cdf_chisq_Pinv), and the method's words.
-double profile_threshold_95();
-inline constexpr const char* profile_method = "profile likelihood: n ln(SSR_p/SSR_min) <= chi2_1(0.95)";
+// The threshold of ProfileInterval, F(1, n - p; 0.95) (gsl_cdf_fdist_Pinv), and the method's words.
+double profile_threshold_95(std::size_t n_points, std::size_t n_free);
+inline constexpr const char* profile_method = "profile likelihood: (n-p)(SSR_p/SSR_min - 1) <= F(1, n-p; 0.95)";
 
 struct StressFit {
   StressModel model = StressModel::Janssen;

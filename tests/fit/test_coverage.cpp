@@ -183,11 +183,11 @@ TEST(Coverage, ModifiedHydrostaticFreeDensityMissesOnlyWhereLCrossesADataDepth) 
 // The profile-likelihood interval of l (fit.hpp ProfileInterval, docs/fit.md "Profile-likelihood interval of l") on
 // the same 200 curves: where the linearised +-2 s.e. covers l fewer than 180 times (the test above), the profile
 // interval covers in the band 180..198. The band is the one above: a correct 95 % interval covers Binomial(200, 0.95)
-// times, mean 190, sd 3.1, and 180..198 leaves a correct one outside with probability < 1 %. The profile interval is
-// calibrated by Wilks' chi2_1 limit, not exactly, so it is held to the same band as the linearised errors, no tighter.
-// Mutants, run: a threshold of 1.0 instead of 3.84 (a 68 % interval) covers 133; dropping n from
-// n ln(SSR_p/SSR_min) (so SSR_p may reach 47 SSR_min) covers 200: both fall outside the band, and both fail
-// ProfileInterval's EndsSitOnTheLikelihoodRatioThreshold below, which checks the ends' likelihood ratio directly.
+// times, mean 190, sd 3.1, and 180..198 leaves a correct one outside with probability < 1 %. The profile-t interval
+// is exact for a linear model only, so it is held to the same band as the linearised errors, no tighter.
+// Mutants, run: a threshold of 1.0 instead of F(1, 37; 0.95) = 4.1 covers 134 (fixed density: 116); dropping n - p from
+// (n - p)(SSR_p/SSR_min - 1) (so SSR_p may reach 5 SSR_min) covers 200: both fall outside the band, and both fail
+// ProfileInterval's EndsSitOnTheThreshold below, which checks the ends' cost ratio directly.
 TEST(Coverage, ModifiedHydrostaticFreeDensityProfileIntervalOfLCovers) {
   const auto& n = free_density_one_percent();
   EXPECT_EQ(n.converged, trials);
@@ -357,14 +357,16 @@ Curve noisy_modified_curve(unsigned long seed, double l, double noise_fraction =
                           noise_fraction * silo.gamma() * silo.lambda(), rng);
 }
 
-// The ends are where n ln(SSR_p(l)/SSR_min) = chi2_1(0.95) = 3.841 (gsl_cdf_chisq_Pinv), with SSR_p from the brute
-// force above and SSR_min the fit's. Tolerance 0.01 on 3.841: the brute force minimises to ~1e-9 relative, so
-// n ln(...) is off by ~1e-7; a threshold of 1.0 or an SSR ratio without n (ln ratio = 3.84, n ln = 154) is off by
-// ~3 or ~150. The fitter's own profile there (profile_ssr) agrees with the brute force to 1e-6 relative.
-TEST(ProfileInterval, EndsSitOnTheLikelihoodRatioThreshold) {
+// The ends are where (n - p)(SSR_p(l)/SSR_min - 1) = F(1, n - p; 0.95) (gsl_cdf_fdist_Pinv; 4.105 for n = 40, p = 3),
+// with SSR_p from the brute force above and SSR_min the fit's. Tolerance 0.01 on 4.105: the brute force minimises to
+// ~1e-9 relative, so the statistic is off by ~1e-7; a threshold of 1.0 or a ratio without n - p (SSR_p/SSR_min - 1 =
+// 4.1, statistic 152) is off by ~3 or ~150. The fitter's own profile there (profile_ssr) agrees with the brute force
+// to 1e-6 relative.
+TEST(ProfileInterval, EndsSitOnTheThreshold) {
   const Silo silo;
   const double l = 0.75 * silo.diameter_m;
-  EXPECT_NEAR(profile_threshold_95(), 3.841459, 1e-6);
+  const double f_quantile = 4.105456;  // F(1, 37; 0.95), from scipy.stats.f.ppf(0.95, 1, 37) = 4.1054559
+  EXPECT_NEAR(profile_threshold_95(40, 3), f_quantile, 1e-5);
   for (unsigned long seed = 1; seed <= 4; ++seed) {
     const Curve c = noisy_modified_curve(seed, l);
     const StressFit f = fit_stress_model(c, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free));
@@ -374,10 +376,12 @@ TEST(ProfileInterval, EndsSitOnTheLikelihoodRatioThreshold) {
     ASSERT_EQ(p.upper_status, "closed") << seed;
     EXPECT_LT(p.lower, f.hydrostatic_depth_m.value) << seed;
     EXPECT_GT(p.upper, f.hydrostatic_depth_m.value) << seed;
-    const double n = static_cast<double>(c.depth_m.size()), ssr_min = f.statistics.sum_squared_residuals;
+    ASSERT_EQ(c.depth_m.size(), 40u);
+    ASSERT_EQ(f.statistics.n_free_parameters, 3u);
+    const double ssr_min = f.statistics.sum_squared_residuals;
     for (double end : {p.lower, p.upper}) {
       const double brute = brute_force_profile(c, end);
-      EXPECT_NEAR(n * std::log(brute / ssr_min), 3.841459, 0.01) << "seed " << seed << ", end " << end;
+      EXPECT_NEAR(37.0 * (brute / ssr_min - 1.0), f_quantile, 0.01) << "seed " << seed << ", end " << end;
       EXPECT_NEAR(profile_ssr(c, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free), end) / brute,
                   1.0, 1e-6) << "seed " << seed << ", end " << end;
     }

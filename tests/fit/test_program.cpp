@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include <gsl/gsl_cdf.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -79,8 +80,10 @@ TEST_F(ProgramCase, FitsSchemaConformingRunFiles) {
     // variant's only, beside its estimates, with each end a number inside [0, z_max] that brackets l's estimate, or
     // null where it reaches the bound.
     const json& profile = fits.at("modified_hydrostatic").at("profile_interval_95").at("hydrostatic_depth_m");
-    EXPECT_EQ(profile.at("method"), "profile likelihood: n ln(SSR_p/SSR_min) <= chi2_1(0.95)") << source;
-    EXPECT_NEAR(profile.at("threshold").get<double>(), 3.8415, 1e-4) << source;
+    EXPECT_EQ(profile.at("method"), "profile likelihood: (n-p)(SSR_p/SSR_min - 1) <= F(1, n-p; 0.95)") << source;
+    const json& statistics = fits.at("modified_hydrostatic").at("statistics");
+    const double dof = statistics.at("n_points").get<double>() - statistics.at("n_free_parameters").get<double>();
+    EXPECT_NEAR(profile.at("threshold").get<double>(), gsl_cdf_fdist_Pinv(0.95, 1.0, dof), 1e-9) << source;
     const double l_hat = hydro.at("hydrostatic_depth_m").at("value").get<double>();
     const double z_max = profile.at("bounds").at(1).get<double>();
     EXPECT_EQ(profile.at("bounds").at(0).get<double>(), 0.0) << source;
