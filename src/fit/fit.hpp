@@ -69,8 +69,10 @@ struct StressFitSettings {
 
 // Profile-likelihood 95 % interval of one parameter (docs/fit.md, "Profile-likelihood interval of l"): the set of
 // trial values theta at which the cost minimised over the other parameters, SSR_p(theta), satisfies
-// (n - p) (SSR_p(theta) / SSR_min - 1) <= F(1, n - p; 0.95), n points and p free parameters: the profile-t interval
-// of Bates & Watts (1988, §6.1), exact for a linear model; for large n it is Wilks' n ln(SSR_p/SSR_min) <= chi2_1(0.95).
+// (n - p) (SSR_p(theta) / SSR_min - 1) <= F(1, n - p; 0.95), n points and p free parameters: the profile t statistic
+// of Bates & Watts (1988), Nonlinear Regression Analysis, ch. 6, squared (t^2 = F(1, nu)), exact for a linear model;
+// for large n it is Wilks' n ln(SSR_p/SSR_min) <= chi2_1(0.95).
+// The reference SSR_min is floored at n (1e-9 sigma_max)^2: an exact curve's roundoff is not a scatter.
 // An end that does not close inside the parameter's bounds is null (NaN) with the status "reaches the bound";
 // a computed end has the status "closed".
 struct ProfileInterval {
@@ -134,7 +136,7 @@ struct StressFit {
   double hydrostatic_deficit = not_available;
   bool lambda_determined = false;
   // modified_hydrostatic only (either density): the profile-likelihood 95 % interval of l, which covers where the
-  // linearised +-2 s.e. does not (docs/fit.md, "Limit"). Not computed for the other models.
+  // linearised +-2 s.e. does not with free density (docs/fit.md, "Standard errors"). Not computed for the other models.
   ProfileInterval hydrostatic_depth_profile;
 };
 
