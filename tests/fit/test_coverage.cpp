@@ -181,8 +181,8 @@ TEST(Coverage, ModifiedHydrostaticFreeDensityMissesOnlyWhereLCrossesADataDepth) 
 }
 
 // The profile-likelihood interval of l (fit.hpp ProfileInterval, docs/fit.md "Profile-likelihood interval of l") on
-// the same 200 curves: where the linearised +-2 s.e. covers l fewer than 180 times (the test above), the profile
-// interval covers in the band 180..198. The band is the one above: a correct 95 % interval covers Binomial(200, 0.95)
+// the same 200 curves: where the linearised +-2 s.e. covers l 173 times (held below the band here, as lambda and
+// rho_b g are in the test above), the profile interval covers in the band 180..198 (190). The band is the one above: a correct 95 % interval covers Binomial(200, 0.95)
 // times, mean 190, sd 3.1, and 180..198 leaves a correct one outside with probability < 1 %. The profile-t interval
 // is exact for a linear model only, so it is held to the same band as the linearised errors, no tighter.
 // Mutants, run: a threshold of 1.0 instead of F(1, 37; 0.95) = 4.1 covers 134 (fixed density: 116); dropping n - p from
