@@ -67,6 +67,35 @@ struct StressFitSettings {
   int max_iterations = 1000;  // solver iterations before giving up (reported as not converged)
 };
 
+// Profile-likelihood 95 % interval of one parameter (docs/fit.md, "Profile-likelihood interval of l"): the set of
+// trial values theta at which the cost minimised over the other parameters, SSR_p(theta), satisfies
+// (n - p) (SSR_p(theta) / SSR_min - 1) <= F(1, n - p; 0.95), n points and p free parameters: the profile t statistic
+// of Bates & Watts (1988), Nonlinear Regression Analysis, ch. 6, squared (t^2 = F(1, nu)), exact for a linear model;
+// for large n it is Wilks' n ln(SSR_p/SSR_min) <= chi2_1(0.95).
+// The reference SSR_min is floored at n (1e-9 sigma_max)^2: an exact curve's roundoff is not a scatter.
+// An end that does not close inside the parameter's bounds is null (NaN) with the status "reaches the bound";
+// a computed end has the status "closed".
+struct ProfileInterval {
+  bool computed = false;  // false: not computed for this fit (`status` says why)
+  std::string status;     // why not computed; empty when computed
+  double lower = not_available;
+  double upper = not_available;
+  std::string lower_status;  // "closed" | "reaches the bound" | "not resolved" (the root bracket failed; never seen)
+  std::string upper_status;
+  double lower_bound = not_available;  // the parameter's bounds the profile is searched in
+  double upper_bound = not_available;
+  double threshold = not_available;    // F(1, n - p; 0.95): 4.105 for 40 points and 3 free parameters
+  // Whether every trial point of the search grid between the two ends lies below the threshold: false when the
+  // accepted set has a gap, and [lower, upper] is then its hull.
+  bool connected = true;
+  int evaluations = 0;         // profile solves
+  int unconverged_solves = 0;  // of them, those Ceres ended without CONVERGENCE (their cost is an upper bound)
+};
+
+// The threshold of ProfileInterval, F(1, n - p; 0.95) (gsl_cdf_fdist_Pinv), and the method's words.
+double profile_threshold_95(std::size_t n_points, std::size_t n_free);
+inline constexpr const char* profile_method = "profile likelihood: (n-p)(SSR_p/SSR_min - 1) <= F(1, n-p; 0.95)";
+
 struct StressFit {
   StressModel model = StressModel::Janssen;
   DensityMode density = DensityMode::Fixed;
@@ -106,6 +135,9 @@ struct StressFit {
   // through this deficit (docs/fit.md "Models", determined lambda).
   double hydrostatic_deficit = not_available;
   bool lambda_determined = false;
+  // modified_hydrostatic only (either density): the profile-likelihood 95 % interval of l, which covers where the
+  // linearised +-2 s.e. does not with free density (docs/fit.md, "Standard errors"). Not computed for the other models.
+  ProfileInterval hydrostatic_depth_profile;
 };
 
 // The least deficit below the hydrostatic line at which a fit's lambda counts as determined (StressFit).
@@ -126,6 +158,11 @@ inline constexpr double lambda_lower_bound_over_depth = 1e-4;
 inline constexpr double lambda_upper_bound_over_depth = 1e4;
 
 StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFitSettings& settings);
+
+// The profile of l: the least sum of squared residuals of `model` (a modified one) over its other free parameters
+// with l held at `hydrostatic_depth_m`, solved as fit_stress_model solves (same start grid, bounds, solver).
+// Exposed for the tests; fit_stress_model's interval is built from it.
+double profile_ssr(const Curve& curve, StressModel model, const StressFitSettings& settings, double hydrostatic_depth_m);
 
 struct StressRatioFit {
   SolverReport solver;
