@@ -693,9 +693,11 @@ TEST_F(ProgramStudySaturated, APairedDifferencesSlopeIsTheDifferenceOfTheSlopes)
       ++paired;
       EXPECT_EQ(t.at("source"), "bottom") << rel;
       if (rel.rfind("saturation_stress_janssen_minus_preferred", 0) == 0)
-        for (const json& left : t.at("fit").at("cases_left_out"))
-          if (janssen_preferred.count(left.at("case")))
+        for (const json& left : t.at("fit").at("cases_left_out")) {
+          if (janssen_preferred.count(left.at("case"))) {
             EXPECT_EQ(left.at("reason"), "no scatter over the repeats (error 0)") << rel;
+          }
+        }
     }
   EXPECT_EQ(paired, 8u);  // 4 differences x 2 series (mu_w = 0.3 in D, D/d = 20 in 1/mu_w)
   EXPECT_EQ(as_run.tables.at("table-trends.tex").find("-\\sigma"), std::string::npos);
