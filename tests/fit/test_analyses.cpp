@@ -237,6 +237,33 @@ TEST(CaseSummary, TwoRepeatsOfFourAreNoMajorityAndThreeAre) {
   }
 }
 
+// One repeat of bottom fits with Janssen's and the modified models' sigma_sat and lambda as given, the hydrostatic-top
+// model justified and its l resolved (so it is preferred with most repeats like it; `l_resolved` false: not), and the
+// repeat's measured plateau (none where null). `modified_usable` false: the modified models' lambda is not usable in
+// this repeat (the 10 % rule), so the preferred model's sigma_sat and lambda are not resolved for the case.
+json estimates_repeat(double janssen_sat, double modified_sat, double janssen_lambda, double modified_lambda,
+                      json plateau, bool modified_usable = true, bool l_resolved = true) {
+  json r;
+  for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+    const bool modified = std::string(m) != "janssen";
+    const double lambda = modified ? modified_lambda : janssen_lambda;
+    json& f = r["fits"]["bottom"][m];
+    f["estimates"]["lambda_m"] = {{"value", lambda}, {"std_error", 0.001}};
+    f["estimates"]["saturation_stress_Pa"] = {{"value", modified ? modified_sat : janssen_sat}, {"std_error", 10.0}};
+    f["estimates"]["janssen_k"] = {{"value", 0.04 / (4.0 * 0.3 * lambda)}, {"std_error", 0.01}};
+    f["estimates"]["weight_density_Pa_m"] = {{"value", 8829.0}, {"std_error", 0.0}};
+    f["lambda_usable"] = modified ? modified_usable : true;
+    f["saturation"] = {{"extrapolated", false}, {"saturated", true}, {"max_measured_stress_Pa", janssen_sat}};
+    if (modified) {
+      f["hydrostatic_depth_resolved"] = l_resolved;
+      f["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
+      r["fits"]["bottom"]["selection"][m]["justified"] = std::string(m) == "modified_hydrostatic";
+    }
+  }
+  if (!plateau.is_null()) r["analyses"]["saturation_model_free"]["plateau_stress_Pa"] = plateau;
+  return r;
+}
+
 // The preferred model's Janssen length (summary/<source>/preferred_lambda_m): the preferred model's lambda_m S with
 // the model named, so that it keeps that S's not-resolved rules. Three repeats of bottom fits: Janssen's lambda
 // 0.060-0.064 m, the hydrostatic-top model's 0.050-0.054 m (its l resolved and the model justified in every
@@ -245,24 +272,9 @@ TEST(CaseSummary, TwoRepeatsOfFourAreNoMajorityAndThreeAre) {
 // other two, while Janssen's stays resolved. A modified model whose l is resolved in only one repeat of three is
 // not preferred: the preferred lambda is then Janssen's, the same number.
 json lambda_repeat(double janssen_lambda, double modified_lambda, bool modified_usable, bool l_resolved) {
-  json r;
-  for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
-    const bool modified = std::string(m) != "janssen";
-    const double lambda = modified ? modified_lambda : janssen_lambda;
-    json& f = r["fits"]["bottom"][m];
-    f["estimates"]["lambda_m"] = {{"value", lambda}, {"std_error", 0.001}};
-    f["estimates"]["saturation_stress_Pa"] = {{"value", 8829.0 * lambda}, {"std_error", 10.0}};
-    f["estimates"]["janssen_k"] = {{"value", 0.04 / (4.0 * 0.3 * lambda)}, {"std_error", 0.01}};
-    f["estimates"]["weight_density_Pa_m"] = {{"value", 8829.0}, {"std_error", 0.0}};
-    f["lambda_usable"] = modified ? modified_usable : true;
-    f["saturation"] = {{"extrapolated", false}, {"saturated", true}, {"max_measured_stress_Pa", 8829.0 * lambda}};
-    if (modified) {
-      f["hydrostatic_depth_resolved"] = l_resolved;
-      f["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
-      r["fits"]["bottom"]["selection"][m]["justified"] = std::string(m) == "modified_hydrostatic";
-    }
-  }
-  return r;
+  // sigma_sat = gamma lambda with gamma = 8829 Pa/m in every model; no measured plateau.
+  return estimates_repeat(8829.0 * janssen_lambda, 8829.0 * modified_lambda, janssen_lambda, modified_lambda, json(),
+                          modified_usable, l_resolved);
 }
 
 TEST(CaseSummary, ThePreferredLambdaIsThePreferredModelsWithItsNotResolvedRules) {
@@ -316,33 +328,6 @@ TEST(CaseSummary, APlateauKeepsKInfAndABoundKInfDoesNot) {
 }
 
 // ---- paired differences (summary/paired_differences, docs/fit.md "Paired differences") ----
-
-// One repeat of bottom fits with Janssen's and the modified models' sigma_sat and lambda as given, the hydrostatic-top
-// model justified and its l resolved (so it is preferred with most repeats like it), and the repeat's measured
-// plateau. `modified_usable` false: the modified models' lambda is not usable in this repeat (the 10 % rule), so
-// the preferred model's sigma_sat and lambda are not resolved for the case.
-json estimates_repeat(double janssen_sat, double modified_sat, double janssen_lambda, double modified_lambda,
-                      json plateau, bool modified_usable = true) {
-  json r;
-  for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
-    const bool modified = std::string(m) != "janssen";
-    const double lambda = modified ? modified_lambda : janssen_lambda;
-    json& f = r["fits"]["bottom"][m];
-    f["estimates"]["lambda_m"] = {{"value", lambda}, {"std_error", 0.001}};
-    f["estimates"]["saturation_stress_Pa"] = {{"value", modified ? modified_sat : janssen_sat}, {"std_error", 10.0}};
-    f["estimates"]["janssen_k"] = {{"value", 0.04 / (4.0 * 0.3 * lambda)}, {"std_error", 0.01}};
-    f["estimates"]["weight_density_Pa_m"] = {{"value", 8829.0}, {"std_error", 0.0}};
-    f["lambda_usable"] = modified ? modified_usable : true;
-    f["saturation"] = {{"extrapolated", false}, {"saturated", true}, {"max_measured_stress_Pa", janssen_sat}};
-    if (modified) {
-      f["hydrostatic_depth_resolved"] = true;
-      f["estimates"]["hydrostatic_depth_m"] = {{"value", 0.03}, {"std_error", 0.001}};
-      r["fits"]["bottom"]["selection"][m]["justified"] = std::string(m) == "modified_hydrostatic";
-    }
-  }
-  r["analyses"]["saturation_model_free"]["plateau_stress_Pa"] = plateau;
-  return r;
-}
 
 json stress_ratios_of(const json& repeats) {
   json k;
