@@ -2,6 +2,7 @@
 reference's, from a trade directory (docs/trade.md, "Why the error is not paired").
 
     /usr/bin/python3 study/scripts/trade_pairing.py results/paper/trade [--json OUT.json]
+    /usr/bin/python3 study/scripts/trade_pairing.py --rates     (Welch's rule against a paired one, Monte Carlo)
 
 Reads TRADE/trade.json (the cases' knobs and kinds, and the outputs the reference resolves: judged_outputs) and
 TRADE/fits/CASE.json (trade_fit.py's summaries: the seed of each run and janssen-fit's value per repeat, read
@@ -44,7 +45,7 @@ import numpy as np
 from scipy import special, stats
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from trade_table import repeat_values, rule  # noqa: E402
+from trade_table import repeat_values, rule, welch_scale  # noqa: E402
 
 GROUPS = {  # knob -> group (the module's docstring)
     "dt_over_rayleigh": "fill", "youngs_modulus_Pa": "fill", "fill_height_d": "fill",
@@ -130,6 +131,36 @@ def paired_verdict(case, ref, safe_sigma):
         return str(rule(e, float(np.std(d, ddof=1)) / math.sqrt(len(d)) / s_r, len(d) - 1, safe_sigma))
 
 
+def rates(repeats, rho, safe_sigma=2.0, trials=100000, seed=20261224):
+    """Welch's rule (the trade's) against the paired one on normal repeats whose case and reference correlate by
+    rho seed by seed, equal scatter, by Monte Carlo (fixed seed): P(safe) and P(not safe) at no shift and at a
+    shift of exactly safe_sigma. What pairing would buy at the measured correlation."""
+    rng = np.random.default_rng(seed)
+    out = {}
+    for shift in (0.0, safe_sigma):
+        r = rng.standard_normal((trials, repeats))
+        c = shift + rho * r + math.sqrt(1 - rho ** 2) * rng.standard_normal((trials, repeats))
+        s_r = r.std(axis=1, ddof=1)
+        e = np.abs(c.mean(axis=1) - r.mean(axis=1)) / s_r
+        g, nu = welch_scale(repeats, c.std(axis=1, ddof=1), repeats, s_r)
+        g_paired = (c - r).std(axis=1, ddof=1) / math.sqrt(repeats) / s_r
+        with np.errstate(divide="ignore"):
+            for name, v in (("welch", rule(e, g, nu, safe_sigma)), ("paired", rule(e, g_paired, repeats - 1, safe_sigma))):
+                out[(shift, name)] = {k: float(np.mean(v == k)) for k in ("safe", "not safe")}
+    return out
+
+
+def print_rates(out=sys.stdout):
+    out.write("Welch against paired, normal repeats, equal scatter, 1e5 trials: P(safe) / P(not safe)\n")
+    for repeats in (4, 3):
+        for rho in (-0.5, -0.3, 0.0, 0.3, 0.5, 0.9):
+            x = rates(repeats, rho)
+            out.write(f"  {repeats} repeats, rho {rho:.1f}: " + "; ".join(
+                f"shift {shift:g}: Welch {x[(shift, 'welch')]['safe']:.3f} / {x[(shift, 'welch')]['not safe']:.4f}, "
+                f"paired {x[(shift, 'paired')]['safe']:.3f} / {x[(shift, 'paired')]['not safe']:.4f}"
+                for shift in (0.0, 2.0)) + "\n")
+
+
 def analyse(trade_dir):
     with open(os.path.join(trade_dir, "trade.json")) as f:
         trade = json.load(f)
@@ -190,9 +221,15 @@ def print_table(result, out=sys.stdout):
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("trade_dir")
+    ap.add_argument("trade_dir", nargs="?")
     ap.add_argument("--json", help="also write the table as JSON")
+    ap.add_argument("--rates", action="store_true", help="print Welch's against the paired rule's rates instead")
     a = ap.parse_args(argv)
+    if a.rates:
+        print_rates()
+        return
+    if not a.trade_dir:
+        ap.error("a trade directory (results/PROFILE/trade) is needed")
     result = analyse(a.trade_dir)
     print_table(result)
     if a.json:

@@ -148,7 +148,9 @@ def sd(xs):
 # shift of exactly safe_sigma, four repeats each, "safe" comes out in 4.0 % of trials and "not safe" in 3.0 %.
 # Cases that reuse the reference's runs (slab height, assignment) or repeat them bitwise (a settling limit
 # that no batch reaches) are not independent of it: Welch's interval is then wider than it needs to be, which
-# can only turn a verdict into "not resolved", never into a wrong one.
+# can only turn a verdict into "not resolved", never into a wrong one. Why the error is not paired by seed
+# (measured: the cases with a fill of their own do not correlate with the reference seed by seed):
+# docs/trade.md, study/scripts/trade_pairing.py.
 CONFIDENCE = 0.95
 TAIL = (1 - CONFIDENCE) / 2
 

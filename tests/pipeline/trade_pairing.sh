@@ -4,8 +4,10 @@
 # * the exact density of Pearson's r that the pooling uses integrates to 1 and has the mean of simulated r
 #   (a density with a wrong exponent or argument fails one or the other);
 # * twelve "fill" cases of four seeds correlated with the reference at rho = 0.8: the pooled interval contains
-#   0.8 and lies above 0.3; the same cases independent of the reference: the interval contains 0; the pooled
-#   interval covers the true rho in about 95 % of simulated trades, for four seeds and for three;
+#   lies above 0.3, its estimate within 0.2 of 0.8; the same cases independent of the reference: the interval
+#   contains 0; the pooled interval covers rho = 0 in about 95 % of simulated trades that share one reference
+#   draw, and rho = 0.5 where each case has its own, for four seeds and for three; with a shared reference it
+#   covers rho = 0.8 in clearly less than 95 % (the limit docs/trade.md states);
 # * pairing is by seed: a case whose runs are listed in another order than the reference's gives the r of its
 #   seed-matched values (positional pairing would give another), and a repeat whose file names another seed
 #   than its run record is refused, naming the case;
@@ -137,6 +139,15 @@ for n, k in ((4, 12), (3, 8)):
             covered += q["lower"] <= rho <= q["upper"]
         check(f"coverage of rho={rho}, n={n}, {k} cases, shared reference {shared}: {covered}/300 (95 % nominal)",
               0.91 * 300 <= covered <= 0.99 * 300)
+
+# The limit docs/trade.md states: away from 0 the cases' shared reference draw makes the interval too narrow
+# (about 70 % coverage at rho = 0.8, twelve cases of four seeds); a pooling that counted it would fail here.
+covered = 0
+for trial in range(300):
+    y = rng.standard_normal(4)
+    q = tp.pooled([(float(np.corrcoef(0.8 * y + 0.6 * rng.standard_normal(4), y)[0, 1]), 4) for _ in range(12)])
+    covered += q["lower"] <= 0.8 <= q["upper"]
+check(f"shared reference, rho 0.8: coverage {covered}/300, documented as about 70 %", 0.55 * 300 <= covered <= 0.85 * 300)
 
 # --- Pairing by seed. ---
 case_sigma = {14: 904.0, 11: 901.0, 13: 903.5, 12: 901.5}  # listed out of order, increasing with the seed

@@ -12,6 +12,8 @@ changes them; the docs must follow, or a physicist acts on numbers no run gives.
 * §3's trade-study numbers: σ_sat, λ/d and φ at E/10, E×10 and the reference, the shifts in reference standard
   deviations (their integer parts) and the verdict "not safe" (reproduction/paper/trade/trade.json); §10's
   errors and verdicts of the trade's damping prefactor 1 and rolling friction 6 µm;
+* docs/trade.md "Why the error is not paired": which settling and same-runs cases are not safe on the paper
+  and quick records (reproduction/quick/trade/trade.json beside the paper record), and on which outputs;
 * docs/fit.md: how many of D8's repeats resolve k_wall's decay and its ℓ; D12's repeats that resolve it, their
   mean ℓ and that of all four (the value to one significant digit of its standard error).
 A statement that is no longer found fails too (name it here anew), so the check cannot pass by missing its text.
@@ -206,6 +208,32 @@ else:
     expect("docs/fit.md", "D12's repeats resolving k_wall's decay", m.group(1), WORDS[len(repeat_lengths(d12, True))])
     expect("docs/fit.md", "D12's l of k_wall over the resolving repeats", m.group(2), pm_one_digit(repeat_lengths(d12, True)))
     expect("docs/fit.md", "D12's l of k_wall over all repeats", m.group(3), pm_one_digit(repeat_lengths(d12, False)))
+
+# --- docs/trade.md "Why the error is not paired": the settling and same-runs cases' verdicts on both records
+# (the trade.json of reproduction/paper and reproduction/quick; the correlations themselves need the runs' fits,
+# which the record does not keep).
+SHARED_KNOBS = ("settle_kinetic_energy", "settle_max_time_s", "slab_height_d", "assignment")
+trade_doc = os.path.join(source, "docs", "trade.md")
+quick_path = os.path.join(os.path.dirname(record), "quick", "trade", "trade.json")
+if os.path.isfile(trade_doc) and os.path.isfile(trade_path) and os.path.isfile(quick_path):
+    flat = " ".join(read("docs/trade.md").split())
+    m = re.search(r"every such case is safe on both records except the quick's (\S+) \(not resolved on (\S+), whose r "
+                  r"is \S+, and on (\S+)\)", flat)
+    if not m:
+        errors.append("docs/trade.md: 'Why the error is not paired''s statement of the settling and same-runs "
+                      "cases' verdicts not found")
+    else:
+        symbols = {"φ": "phi", "Δ_b/i": "agreement", "σ_sat": "sigma_sat", "λ": "lambda"}
+        for profile, path, wanted in (("paper", trade_path, []), ("quick", quick_path, [m.group(1)])):
+            shared = {n: c for n, c in json.load(open(path, encoding="utf-8"))["cases"].items()
+                      if c["knob"] in SHARED_KNOBS}
+            expect("docs/trade.md", f"the {profile} record's settling and same-runs cases that are not safe",
+                   wanted, sorted(n for n, c in shared.items() if c["verdict"] != "safe"))
+            if profile == "quick" and m.group(1) in shared:
+                outputs = shared[m.group(1)]["outputs"]
+                expect("docs/trade.md", f"the quick {m.group(1)}'s outputs that are not resolved",
+                       sorted(symbols.get(x.rstrip(","), x) for x in (m.group(2), m.group(3))),
+                       sorted(k for k, o in outputs.items() if o["verdict"] == "not resolved"))
 
 for e in errors:
     print("FAIL:", e)
