@@ -13,7 +13,8 @@
 #   than its run record is refused, naming the case;
 # * a case identical to the reference is "identical" (no r), the repeats knob and an unstable case are left out;
 # * the paired verdict it prints for comparison: a case that tracks the reference seed by seed within a small
-#   fraction of its scatter is safe paired.
+#   fraction of its scatter is safe paired;
+# * the rates of Welch's rule against the paired one (--rates) are the figures docs/trade.md quotes.
 set -euo pipefail
 cd "$SOURCE_DIR"
 work="$WORK_DIR/trade-pairing"
@@ -178,6 +179,22 @@ shifted = {s: v + 20 + d for (s, v), d in zip(ref.items(), (0.1, -0.1, 0.05, -0.
 check("shifted tracking case: paired not safe", tp.paired_verdict(shifted, ref, 2.0) == "not safe")
 check("identical runs: no paired verdict", tp.paired_verdict(dict(ref), ref, 2.0) is None)
 check("other seeds: no paired verdict", tp.paired_verdict({11: 1.0, 12: 2.0}, ref, 2.0) is None)
+
+# --- Welch's rule against the paired one (--rates; docs/trade.md quotes these, fixed seed). ---
+quoted = {  # (repeats, rho, shift, rule, outcome): the figure docs/trade.md gives, to its decimals
+    (4, 0.0, 0.0, "paired", "safe"): 0.473, (4, 0.0, 0.0, "welch", "safe"): 0.475,
+    (4, 0.0, 2.0, "paired", "safe"): 0.045, (4, 0.0, 2.0, "welch", "safe"): 0.039,
+    (4, -0.5, 2.0, "welch", "safe"): 0.060, (4, -0.5, 2.0, "paired", "safe"): 0.035,
+    (4, -0.3, 2.0, "welch", "safe"): 0.053, (4, 0.3, 2.0, "welch", "safe"): 0.023}
+table = {rho: tp.rates(4, rho) for rho in (-0.5, -0.3, 0.0, 0.3)}
+for (n, rho, shift, which, outcome), want in quoted.items():
+    got = table[rho][(shift, which)][outcome]
+    check(f"rates: {which} P({outcome}) at rho {rho}, shift {shift}: {got:.4f}, docs/trade.md says {want}",
+          abs(got - want) <= 0.0005)
+# What the figures mean: a negative correlation makes Welch's boundary rate exceed 5 %, never the paired one's.
+check("rates: Welch's boundary 'safe' above 5 % at rho -0.5", table[-0.5][(2.0, "welch")]["safe"] > 0.05)
+check("rates: the paired boundary 'safe' below 5 % at every rho",
+      all(table[rho][(2.0, "paired")]["safe"] < 0.05 for rho in table))
 
 if fail:
     print("trade_pairing FAILED:\n  " + "\n  ".join(fail))
