@@ -89,8 +89,10 @@ json stress_fit_json(const StressFit& f) {
           {"hydrostatic_deficit", f.hydrostatic_deficit},
           {"lambda_determined", f.lambda_determined},
           {"lambda_status", lambda_status(f)}};
-  if (f.model == StressModel::ModifiedHydrostatic)
+  if (has_hydrostatic_depth(f.model)) {
+    out["hydrostatic_depth_beyond_two_se"] = f.hydrostatic_depth_beyond_two_se;  // the linearised rule, for reference
     out["profile_interval_95"] = {{"hydrostatic_depth_m", profile_interval_json(f.hydrostatic_depth_profile)}};
+  }
   return out;
 }
 

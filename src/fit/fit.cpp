@@ -304,9 +304,9 @@ void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& 
     fit.saturation_stress_Pa = {gamma * lambda, propagated_error(sol, {lambda, 0.0, gamma})};
   }
   fit.extrapolated = fit.saturation_stress_Pa.value > (1.0 + extrapolation_margin) * fit.max_measured_stress_Pa;
-  if (has_hydrostatic_depth(fit.model)) {
+  if (has_hydrostatic_depth(fit.model)) {  // the linearised verdict, kept for reference (the rule: resolve_depth)
     const Estimate& ld = fit.hydrostatic_depth_m;
-    fit.hydrostatic_depth_resolved = ld.value > fit.first_depth_m && ld.value > 2.0 * ld.std_error;  // false if NaN
+    fit.hydrostatic_depth_beyond_two_se = ld.value > fit.first_depth_m && ld.value > 2.0 * ld.std_error;  // false if NaN
   }
   // k = D / (4 mu_w lambda), docs/physics.md §5.1.
   const double k = s.diameter_m / (4.0 * s.wall_friction * lambda);
@@ -439,6 +439,13 @@ ProfileInterval depth_profile_interval(const Curve& curve, StressModel model, co
 
 }  // namespace
 
+// docs/fit.md "Resolved l": deeper than the first depth (a point on the hydrostatic line) and l = 0 outside the
+// profile interval (its lower end closed above 0). An open lower end, an unresolved bracket or an interval not
+// computed is not resolved.
+bool hydrostatic_depth_resolved(double l, double first_depth_m, const ProfileInterval& p) {
+  return p.computed && l > first_depth_m && p.lower_status == "closed" && p.lower > 0.0;  // false if NaN
+}
+
 double profile_threshold_95(std::size_t n_points, std::size_t n_free) {
   if (n_points <= n_free) return not_available;
   return gsl_cdf_fdist_Pinv(0.95, 1.0, static_cast<double>(n_points - n_free));
@@ -499,7 +506,7 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
   const bool on_lower_bound = !lambda_is_excess(model) && sol.values[i_lambda] <= lambda_low * (1 + 1e-6);
   fit.lambda_usable = sol.report.converged && sol.report.covariance_ok && !on_lower_bound &&
                       fit.lambda_m.value < 1e3 * z_max && fit.lambda_determined;  // false when NaN
-  if (model == StressModel::ModifiedHydrostatic) {
+  if (has_hydrostatic_depth(model)) {
     if (sol.report.converged) {
       fit.hydrostatic_depth_profile = depth_profile_interval(curve, model, s, z_max, sigma_max, sol.values[i_depth],
                                                              sol.statistics.sum_squared_residuals,
@@ -507,6 +514,8 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
     } else {
       fit.hydrostatic_depth_profile.status = "fit not converged";
     }
+    fit.hydrostatic_depth_resolved = hydrostatic_depth_resolved(fit.hydrostatic_depth_m.value, fit.first_depth_m,
+                                                                fit.hydrostatic_depth_profile);
   }
   return fit;
 }

@@ -96,6 +96,10 @@ struct ProfileInterval {
 double profile_threshold_95(std::size_t n_points, std::size_t n_free);
 inline constexpr const char* profile_method = "profile likelihood: (n-p)(SSR_p/SSR_min - 1) <= F(1, n-p; 0.95)";
 
+// The rule for a resolved l (StressFit::hydrostatic_depth_resolved, docs/fit.md "Resolved l"): l deeper than the
+// curve's first depth and the profile interval p computed with its lower end closed above 0. False if l is NaN.
+bool hydrostatic_depth_resolved(double l, double first_depth_m, const ProfileInterval& p);
+
 struct StressFit {
   StressModel model = StressModel::Janssen;
   DensityMode density = DensityMode::Fixed;
@@ -117,9 +121,14 @@ struct StressFit {
   double max_measured_stress_Pa = not_available;
   bool extrapolated = false;
   // Modified models: l is resolved when it lies deeper than the first data depth (at least one point in the
-  // hydrostatic part) and more than 2 standard errors from 0. Always false for Janssen.
+  // hydrostatic part) and its profile interval (hydrostatic_depth_profile) excludes l = 0: the lower end closes
+  // above 0 (hydrostatic_depth_resolved() below). Not resolved where the interval was not computed (fit not
+  // converged). Always false for Janssen. hydrostatic_depth_beyond_two_se is the earlier, linearised rule (deeper
+  // than the first depth and l > 2 s.e.), kept for reference only: on few points or with free density it calls l
+  // resolved where the data do not exclude l = 0 (docs/fit.md "Resolved l").
   double first_depth_m = not_available;
   bool hydrostatic_depth_resolved = false;
+  bool hydrostatic_depth_beyond_two_se = false;
   // lambda is usable when the fit gives it as an estimate: the solver converged with a covariance, and lambda
   // lies above its lower bound 1e-4 z_max (for the hydrostatic variant, whose excess e = lambda - l may sit on
   // its bound, lambda = l) and below 1e3 z_max, with
@@ -135,8 +144,8 @@ struct StressFit {
   // through this deficit (docs/fit.md "Models", determined lambda).
   double hydrostatic_deficit = not_available;
   bool lambda_determined = false;
-  // modified_hydrostatic only (either density): the profile-likelihood 95 % interval of l, which covers where the
-  // linearised +-2 s.e. does not with free density (docs/fit.md, "Standard errors"). Not computed for the other models.
+  // Modified models (either density): the profile-likelihood 95 % interval of l, which covers where the
+  // linearised +-2 s.e. does not with free density (docs/fit.md, "Standard errors"). Not computed for Janssen.
   ProfileInterval hydrostatic_depth_profile;
 };
 

@@ -600,7 +600,7 @@ TEST(ModifiedJanssen, HydrostaticVariantIsMonotone) {
   EXPECT_LE(f.hydrostatic_depth_m.value, f.max_depth_m);  // l < H
 }
 
-// l is resolved only when it lies below the first data depth and > 2 s.e. from 0: on Janssen data (l = 0) it
+// l is resolved only when it lies below the first data depth and its profile interval excludes 0: on Janssen data (l = 0) it
 // must not be in most of 20 noisy curves; on modified data with l = 0.75 D and 8 of 40 points above l it must.
 TEST(ModifiedJanssen, HydrostaticDepthIsResolvedOnlyWhereTheDataSeeIt) {
   const Silo silo;
@@ -618,7 +618,12 @@ TEST(ModifiedJanssen, HydrostaticDepthIsResolvedOnlyWhereTheDataSeeIt) {
     resolved_modified += fit_stress_model(modified, StressModel::ModifiedHydrostatic, synthetic::settings_for(silo))
                              .hydrostatic_depth_resolved;
   }
-  EXPECT_LE(resolved_janssen, 6);  // a chance "2 s.e." excursion of l in a few curves, never most
+  ::testing::Test::RecordProperty("resolved on Janssen data", resolved_janssen);
+  ::testing::Test::RecordProperty("resolved on modified data", resolved_modified);
+  // Measured: 0 of 20 on Janssen data, 20 of 20 on modified data (the old rule, l > 2 s.e.: 3 and 20). A 95 %
+  // interval's lower end lies above a true l = 0 by chance in about 2.5 % of curves: Binomial(20, 0.025), mean 0.5,
+  // P(> 2) = 1.3 %; the old rule's 3 fails the bound.
+  EXPECT_LE(resolved_janssen, 2);
   EXPECT_GE(resolved_modified, 18);
 }
 

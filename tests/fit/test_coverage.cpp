@@ -209,6 +209,23 @@ TEST(Coverage, ModifiedSlope) {
   EXPECT_EQ(n.converged, trials);
   expect_in_band(n.lambda, "lambda");
   expect_in_band(n.depth, "l");
+  // The slope variant's profile interval of l (the same machinery as the hydrostatic variant's), on the same curves.
+  expect_in_band(n.profile_depth, "l profile interval");
+  EXPECT_EQ(n.profile_unconverged, 0);
+}
+
+// With free density too (the slope variant's linearised errors cover in the band there, docs/fit.md), the profile
+// interval of l covers in the band, and every end closes (true l = 0.75 D lies between the fourth and fifth depths).
+TEST(Coverage, ModifiedSlopeFreeDensityProfileIntervalOfLCovers) {
+  const Silo silo;
+  const double l = 0.75 * silo.diameter_m;
+  const auto n = count_coverage(StressModel::ModifiedSlope, DensityMode::Free, l,
+                                [&](double z) { return synthetic::modified_slope(z, silo.gamma(), l, silo.lambda()); });
+  EXPECT_EQ(n.converged, trials);
+  expect_in_band(n.profile_depth, "l profile interval");
+  EXPECT_EQ(n.profile_closed, trials);
+  EXPECT_EQ(n.profile_unconverged, 0);
+  ::testing::Test::RecordProperty("l linearised", n.depth);
 }
 
 TEST(Coverage, StressRatioProfile) {
@@ -316,15 +333,19 @@ TEST(RepeatCoverage, RepeatLevelIntervalsCoverOnCorrelatedFillsAndPooledOnesDoNo
 // ---- the profile-likelihood interval of l on single curves (fit.hpp ProfileInterval) ----
 namespace {
 
-// The profile of l by brute force, written apart from the fitter: for l held, the cost of the hydrostatic variant
-// minimised over lambda in [l + 1e-4 z_max, l + 1e4 z_max] (the fitter's bounds on e = lambda - l) on a log grid of
-// 3000 points refined by golden section, gamma by linear least squares at each lambda (free density).
-double brute_force_profile(const Curve& c, double l) {
+// The profile of l by brute force, written apart from the fitter: for l held, the cost minimised over lambda on a
+// log grid of 3000 points refined by golden section, gamma by linear least squares at each lambda (free density).
+// The hydrostatic variant's lambda = l + e with e in [1e-4 z_max, 1e4 z_max] (the fitter's bounds on the excess),
+// the slope variant's lambda itself in those bounds (lambda_lower/upper_bound_over_depth).
+double brute_force_profile(const Curve& c, double l, StressModel model = StressModel::ModifiedHydrostatic) {
   const double z_max = c.depth_m.back();
+  const bool slope = model == StressModel::ModifiedSlope;
+  const double offset = slope ? 0.0 : l;  // lambda = offset + e
   auto ssr_at = [&](double lambda) {
     double ff = 0.0, fy = 0.0, yy = 0.0;
     for (std::size_t k = 0; k < c.depth_m.size(); ++k) {
-      const double f = synthetic::modified_hydrostatic(c.depth_m[k], 1.0, l, lambda);
+      const double f = slope ? synthetic::modified_slope(c.depth_m[k], 1.0, l, lambda)
+                             : synthetic::modified_hydrostatic(c.depth_m[k], 1.0, l, lambda);
       ff += f * f;
       fy += f * c.value[k];
       yy += c.value[k] * c.value[k];
@@ -337,23 +358,28 @@ double brute_force_profile(const Curve& c, double l) {
   double best_ssr = HUGE_VAL;
   auto e_at = [&](double i) { return e_low * std::pow(e_high / e_low, i / (n - 1)); };
   for (int i = 0; i < n; ++i) {
-    const double v = ssr_at(l + e_at(i));
+    const double v = ssr_at(offset + e_at(i));
     if (v < best_ssr) best_ssr = v, best = i;
   }
   double a = std::log(e_at(std::max(best - 1, 0))), b = std::log(e_at(std::min(best + 1, n - 1)));
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   for (int it = 0; it < 100; ++it) {
     const double x1 = b - g * (b - a), x2 = a + g * (b - a);
-    if (ssr_at(l + std::exp(x1)) < ssr_at(l + std::exp(x2))) b = x2; else a = x1;
+    if (ssr_at(offset + std::exp(x1)) < ssr_at(offset + std::exp(x2))) b = x2; else a = x1;
   }
-  return std::min(best_ssr, ssr_at(l + std::exp(0.5 * (a + b))));
+  return std::min(best_ssr, ssr_at(offset + std::exp(0.5 * (a + b))));
 }
 
-Curve noisy_modified_curve(unsigned long seed, double l, double noise_fraction = 0.01) {
+Curve noisy_modified_curve(unsigned long seed, double l, double noise_fraction = 0.01,
+                           StressModel model = StressModel::ModifiedHydrostatic) {
   const Silo silo;
   synthetic::Rng rng(seed);
   return synthetic::curve(synthetic::depths(points_per_curve, 4.0 * silo.lambda()),
-                          [&](double z) { return synthetic::modified_hydrostatic(z, silo.gamma(), l, silo.lambda()); },
+                          [&](double z) {
+                            return model == StressModel::ModifiedSlope
+                                       ? synthetic::modified_slope(z, silo.gamma(), l, silo.lambda())
+                                       : synthetic::modified_hydrostatic(z, silo.gamma(), l, silo.lambda());
+                          },
                           noise_fraction * silo.gamma() * silo.lambda(), rng);
 }
 
@@ -362,14 +388,17 @@ Curve noisy_modified_curve(unsigned long seed, double l, double noise_fraction =
 // ~1e-9 relative, so the statistic is off by ~1e-7; a threshold of 1.0 or a ratio without n - p (SSR_p/SSR_min - 1 =
 // 4.1, statistic 152) is off by ~3 or ~150. The fitter's own profile there (profile_ssr) agrees with the brute force
 // to 1e-6 relative.
+// Both modified models: the slope variant's profile is the same machinery, checked against its own brute force.
 TEST(ProfileInterval, EndsSitOnTheThreshold) {
   const Silo silo;
   const double l = 0.75 * silo.diameter_m;
   const double f_quantile = 4.105456;  // F(1, 37; 0.95), from scipy.stats.f.ppf(0.95, 1, 37) = 4.1054559
   EXPECT_NEAR(profile_threshold_95(40, 3), f_quantile, 1e-5);
+  for (StressModel model : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope})
   for (unsigned long seed = 1; seed <= 4; ++seed) {
-    const Curve c = noisy_modified_curve(seed, l);
-    const StressFit f = fit_stress_model(c, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free));
+    SCOPED_TRACE(model_key(model));
+    const Curve c = noisy_modified_curve(seed, l, 0.01, model);
+    const StressFit f = fit_stress_model(c, model, settings_for(silo, DensityMode::Free));
     const ProfileInterval& p = f.hydrostatic_depth_profile;
     ASSERT_TRUE(p.computed) << seed;
     ASSERT_EQ(p.lower_status, "closed") << seed;
@@ -380,9 +409,9 @@ TEST(ProfileInterval, EndsSitOnTheThreshold) {
     ASSERT_EQ(f.statistics.n_free_parameters, 3u);
     const double ssr_min = f.statistics.sum_squared_residuals;
     for (double end : {p.lower, p.upper}) {
-      const double brute = brute_force_profile(c, end);
+      const double brute = brute_force_profile(c, end, model);
       EXPECT_NEAR(37.0 * (brute / ssr_min - 1.0), f_quantile, 0.01) << "seed " << seed << ", end " << end;
-      EXPECT_NEAR(profile_ssr(c, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free), end) / brute,
+      EXPECT_NEAR(profile_ssr(c, model, settings_for(silo, DensityMode::Free), end) / brute,
                   1.0, 1e-6) << "seed " << seed << ", end " << end;
     }
   }
@@ -410,13 +439,17 @@ TEST(ProfileInterval, ShrinksOntoLForANoiselessCurve) {
 // Where l is not identified the interval does not close, and the open end is null with its reason, never a number:
 // Janssen's law (l = 0) leaves the lower end at the bound 0; a curve hydrostatic to its deepest point (true l beyond
 // z_max) fits equally well with any l once lambda is large, so both ends reach the bounds [0, z_max].
+// Both modified models (their l has the same role): Janssen data are the l = 0 member of either.
 TEST(ProfileInterval, OpenEndsWhereLIsNotIdentified) {
+  for (StressModel model : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
+  SCOPED_TRACE(model_key(model));
   const Silo silo;
   synthetic::Rng rng(7);
   const double z_max = 4.0 * silo.lambda(), noise = 0.01 * silo.gamma() * silo.lambda();
   const Curve janssen_curve = synthetic::curve(synthetic::depths(points_per_curve, z_max),
                                                [&](double z) { return synthetic::janssen(z, silo.gamma(), silo.lambda()); }, noise, rng);
-  const StressFit f = fit_stress_model(janssen_curve, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free));
+  const StressFit f = fit_stress_model(janssen_curve, model, settings_for(silo, DensityMode::Free));
+  EXPECT_FALSE(f.hydrostatic_depth_resolved);  // l = 0 inside the interval
   const ProfileInterval& p = f.hydrostatic_depth_profile;
   ASSERT_TRUE(p.computed);
   EXPECT_EQ(p.lower_status, "reaches the bound");
@@ -428,7 +461,7 @@ TEST(ProfileInterval, OpenEndsWhereLIsNotIdentified) {
 
   const Curve line = synthetic::curve(synthetic::depths(points_per_curve, z_max),
                                       [&](double z) { return silo.gamma() * z; }, noise, rng);
-  const StressFit g = fit_stress_model(line, StressModel::ModifiedHydrostatic, settings_for(silo, DensityMode::Free));
+  const StressFit g = fit_stress_model(line, model, settings_for(silo, DensityMode::Free));
   const ProfileInterval& q = g.hydrostatic_depth_profile;
   ASSERT_TRUE(q.computed);
   EXPECT_EQ(q.upper_status, "reaches the bound");
@@ -436,15 +469,18 @@ TEST(ProfileInterval, OpenEndsWhereLIsNotIdentified) {
   EXPECT_DOUBLE_EQ(q.upper_bound, z_max);
   EXPECT_EQ(q.lower_status, "reaches the bound");
   EXPECT_TRUE(std::isnan(q.lower));
+  EXPECT_FALSE(g.hydrostatic_depth_resolved);
+  }
 }
 
-// Only the hydrostatic variant has one; the others say so by computed = false.
-TEST(ProfileInterval, ComputedForTheHydrostaticVariantOnly) {
+// The two modified models have one; Janssen (no l) says so by computed = false.
+TEST(ProfileInterval, ComputedForTheModifiedModelsOnly) {
   const Silo silo;
   const Curve c = noisy_modified_curve(1, 0.75 * silo.diameter_m);
-  for (StressModel m : {StressModel::Janssen, StressModel::ModifiedSlope})
-    EXPECT_FALSE(fit_stress_model(c, m, settings_for(silo, DensityMode::Free)).hydrostatic_depth_profile.computed) << model_key(m);
-  EXPECT_TRUE(fit_stress_model(c, StressModel::ModifiedHydrostatic, settings_for(silo)).hydrostatic_depth_profile.computed);
+  EXPECT_FALSE(fit_stress_model(c, StressModel::Janssen, settings_for(silo, DensityMode::Free)).hydrostatic_depth_profile.computed);
+  for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope})
+    for (DensityMode d : {DensityMode::Free, DensityMode::Fixed})
+      EXPECT_TRUE(fit_stress_model(c, m, settings_for(silo, d)).hydrostatic_depth_profile.computed) << model_key(m);
 }
 
 }  // namespace

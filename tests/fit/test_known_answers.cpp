@@ -174,15 +174,17 @@ TEST(DerivedCoverage, ModifiedSlope) {
   expect_covers(n.k, "k");
 }
 
-// l is resolved only when it lies deeper than the first data point and more than 2 standard errors from 0
-// (docs/fit.md; the rule of the paper's hydrostatic claim). Noisy, sparse curves with l between the first two
-// depths (12 points to 4 lambda, l = 0.75 D, noise 10 % of sigma_sat) give fitted depths below the first point,
-// depths measured at > 2 s.e., and depths deeper than the first point but within 2 s.e. of 0: none of the last
-// may be called resolved, and the test needs some of them (else it checks nothing).
-TEST(HydrostaticDepth, ADepthWithinTwoStandardErrorsOfZeroIsNotResolved) {
+// l is resolved only when it lies deeper than the first data point and l = 0 lies outside its 95 % profile interval
+// (the lower end closes above 0; docs/fit.md "Resolved l"; the rule of the paper's hydrostatic claim). The earlier,
+// linearised rule (l > 2 s.e.) is kept as hydrostatic_depth_beyond_two_se. Noisy, sparse curves with l between the
+// first two depths (12 points to 4 lambda, l = 0.75 D, noise 10 % of sigma_sat) give fits whose l is more than
+// 2 s.e. from 0 while their profile interval reaches 0 (branch switching and few degrees of freedom, as on the
+// DEM curves): none of those may be called resolved, and the test needs some of them (else it checks nothing).
+// Under the old rule (mutant: resolved = beyond_two_se) each of them is resolved and this test fails.
+TEST(HydrostaticDepth, BeyondTwoStandardErrorsButZeroInsideTheProfileIntervalIsNotResolved) {
   const Silo silo;
   const double lambda = silo.lambda(), l = 0.75 * silo.diameter_m;
-  int deep_but_uncertain = 0;
+  int beyond_two_se_but_open = 0, resolved = 0;
   for (int seed = 1; seed <= 60; ++seed) {
     synthetic::Rng rng(static_cast<unsigned long>(500 + seed));
     const Curve c = synthetic::curve(synthetic::depths(12, 4.0 * lambda),
@@ -191,18 +193,82 @@ TEST(HydrostaticDepth, ADepthWithinTwoStandardErrorsOfZeroIsNotResolved) {
     for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
       const StressFit f = fit_stress_model(c, m, settings_for(silo));
       const Estimate& ld = f.hydrostatic_depth_m;
-      const bool within_two_se = !(ld.value > 2.0 * ld.std_error);
-      if (ld.value > f.first_depth_m && within_two_se) {
-        ++deep_but_uncertain;
-        EXPECT_FALSE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed << ": l = " << ld.value
-                                                   << " +- " << ld.std_error;
+      const ProfileInterval& p = f.hydrostatic_depth_profile;
+      ASSERT_TRUE(p.computed) << model_key(m) << " seed " << seed;
+      const bool zero_inside = p.lower_status != "closed" || !(p.lower > 0.0);
+      EXPECT_EQ(f.hydrostatic_depth_beyond_two_se, ld.value > f.first_depth_m && ld.value > 2.0 * ld.std_error);
+      if (f.hydrostatic_depth_beyond_two_se && zero_inside) {
+        ++beyond_two_se_but_open;
+        EXPECT_FALSE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed << ": l = " << ld.value << " +- "
+                                                   << ld.std_error << ", profile lower end " << p.lower_status;
       }
-      if (ld.value <= f.first_depth_m) {
+      if (ld.value <= f.first_depth_m || zero_inside) {
         EXPECT_FALSE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed;
+      } else {
+        EXPECT_TRUE(f.hydrostatic_depth_resolved) << model_key(m) << " seed " << seed;
+        ++resolved;
       }
     }
   }
-  EXPECT_GT(deep_but_uncertain, 0);
+  ::testing::Test::RecordProperty("beyond 2 s.e. but zero inside the profile interval", beyond_two_se_but_open);
+  ::testing::Test::RecordProperty("resolved", resolved);
+  EXPECT_GT(beyond_two_se_but_open, 0);
+}
+
+// The rule itself, on intervals built by hand: l deeper than the first depth and a lower end closed above 0.
+TEST(HydrostaticDepth, ResolvedRuleReadsTheProfileIntervalsLowerEnd) {
+  ProfileInterval p;
+  p.computed = true;
+  p.lower_status = "closed";
+  p.lower = 0.01;
+  p.upper_status = "closed";
+  p.upper = 0.05;
+  EXPECT_TRUE(hydrostatic_depth_resolved(0.03, 0.02, p));
+  EXPECT_FALSE(hydrostatic_depth_resolved(0.015, 0.02, p));  // above the first depth: no point on the hydrostatic line
+  EXPECT_FALSE(hydrostatic_depth_resolved(not_available, 0.02, p));
+  ProfileInterval at_zero = p;
+  at_zero.lower = 0.0;  // l = 0 on the interval's edge: not excluded
+  EXPECT_FALSE(hydrostatic_depth_resolved(0.03, 0.02, at_zero));
+  ProfileInterval open = p;
+  open.lower_status = "reaches the bound";
+  open.lower = not_available;
+  EXPECT_FALSE(hydrostatic_depth_resolved(0.03, 0.02, open));
+  ProfileInterval bracket_failed = p;
+  bracket_failed.lower_status = "not resolved";
+  bracket_failed.lower = not_available;
+  EXPECT_FALSE(hydrostatic_depth_resolved(0.03, 0.02, bracket_failed));
+  ProfileInterval not_computed;
+  not_computed.status = "fit not converged";
+  EXPECT_FALSE(hydrostatic_depth_resolved(0.03, 0.02, not_computed));
+  ProfileInterval upper_open = p;  // an open upper end (l beyond the data) does not matter
+  upper_open.upper_status = "reaches the bound";
+  upper_open.upper = not_available;
+  EXPECT_TRUE(hydrostatic_depth_resolved(0.03, 0.02, upper_open));
+}
+
+// A clear hydrostatic top (40 points to 4 lambda, l = 0.75 D: 7 points on the hydrostatic line, noise 0.3 % of
+// sigma_sat, where se(l) is a thirtieth of the point spacing) is resolved by both models with either density.
+TEST(HydrostaticDepth, AClearHydrostaticTopIsResolved) {
+  const Silo silo;
+  const double lambda = silo.lambda(), l = 0.75 * silo.diameter_m;
+  for (int seed = 1; seed <= 5; ++seed) {
+    synthetic::Rng rng(static_cast<unsigned long>(900 + seed));
+    for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
+      const Curve c = synthetic::curve(synthetic::depths(40, 4.0 * lambda),
+                                       [&](double x) {
+                                         return m == StressModel::ModifiedSlope ? synthetic::modified_slope(x, silo.gamma(), l, lambda)
+                                                                                : synthetic::modified_hydrostatic(x, silo.gamma(), l, lambda);
+                                       },
+                                       0.003 * silo.gamma() * lambda, rng);
+      for (DensityMode d : {DensityMode::Fixed, DensityMode::Free}) {
+        const StressFit f = fit_stress_model(c, m, settings_for(silo, d));
+        const ProfileInterval& p = f.hydrostatic_depth_profile;
+        EXPECT_TRUE(f.hydrostatic_depth_resolved) << model_key(m) << " " << density_key(d) << " seed " << seed
+                                                  << ": lower end " << p.lower_status << " " << p.lower;
+        EXPECT_GT(p.lower, 0.5 * l) << model_key(m) << " " << density_key(d) << " seed " << seed;
+      }
+    }
+  }
 }
 
 // A lambda on its solver bound is the bound, not an estimate, so it is not usable (and the case reports lambda

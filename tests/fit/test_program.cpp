@@ -76,34 +76,42 @@ TEST_F(ProgramCase, FitsSchemaConformingRunFiles) {
     expect_within_errors(hydro.at("lambda_m"), lambda, std::string(source) + " lambda");
     expect_within_errors(hydro.at("janssen_k"), spec.silo.janssen_k, std::string(source) + " k");
     expect_within_errors(hydro.at("saturation_stress_Pa"), spec.silo.gamma() * lambda, std::string(source) + " sigma_sat");
-    // The profile-likelihood interval of l (docs/fit.md, "Profile-likelihood interval of l"): the hydrostatic
-    // variant's only, beside its estimates, with each end a number inside [0, z_max] that brackets l's estimate, or
-    // null where it reaches the bound.
-    const json& profile = fits.at("modified_hydrostatic").at("profile_interval_95").at("hydrostatic_depth_m");
-    EXPECT_EQ(profile.at("method"), "profile likelihood: (n-p)(SSR_p/SSR_min - 1) <= F(1, n-p; 0.95)") << source;
-    const json& statistics = fits.at("modified_hydrostatic").at("statistics");
+    // The profile-likelihood interval of l (docs/fit.md, "Profile-likelihood interval of l"): each modified model's,
+    // beside its estimates, with each end a number inside [0, z_max] that brackets l's estimate, or null where it
+    // reaches the bound; l resolved exactly where the lower end closes above 0 (and l lies below the first depth).
+    for (const char* model : {"modified_hydrostatic", "modified_slope"}) {
+    const std::string where = std::string(source) + " " + model;
+    const json& m = fits.at(model);
+    const json& profile = m.at("profile_interval_95").at("hydrostatic_depth_m");
+    EXPECT_EQ(profile.at("method"), "profile likelihood: (n-p)(SSR_p/SSR_min - 1) <= F(1, n-p; 0.95)") << where;
+    const json& statistics = m.at("statistics");
     const double dof = statistics.at("n_points").get<double>() - statistics.at("n_free_parameters").get<double>();
-    EXPECT_NEAR(profile.at("threshold").get<double>(), gsl_cdf_fdist_Pinv(0.95, 1.0, dof), 1e-9) << source;
-    const double l_hat = hydro.at("hydrostatic_depth_m").at("value").get<double>();
+    EXPECT_NEAR(profile.at("threshold").get<double>(), gsl_cdf_fdist_Pinv(0.95, 1.0, dof), 1e-9) << where;
+    const double l_hat = m.at("estimates").at("hydrostatic_depth_m").at("value").get<double>();
     const double z_max = profile.at("bounds").at(1).get<double>();
-    EXPECT_EQ(profile.at("bounds").at(0).get<double>(), 0.0) << source;
-    EXPECT_EQ(profile.at("unconverged_solves"), 0) << source;
-    EXPECT_GT(profile.at("profile_solves").get<int>(), 0) << source;
+    EXPECT_EQ(profile.at("bounds").at(0).get<double>(), 0.0) << where;
+    EXPECT_EQ(profile.at("unconverged_solves"), 0) << where;
+    EXPECT_GT(profile.at("profile_solves").get<int>(), 0) << where;
     for (const char* end : {"lower", "upper"}) {
       const std::string status = profile.at(std::string(end) + "_status");
       if (status == "reaches the bound") {
-        EXPECT_TRUE(profile.at(end).is_null()) << source << " " << end;
+        EXPECT_TRUE(profile.at(end).is_null()) << where << " " << end;
         continue;
       }
-      ASSERT_EQ(status, "closed") << source << " " << end;
+      ASSERT_EQ(status, "closed") << where << " " << end;
       const double v = profile.at(end).get<double>();
-      EXPECT_GE(v, 0.0) << source << " " << end;
-      EXPECT_LE(v, z_max) << source << " " << end;
-      if (std::string(end) == "lower") EXPECT_LT(v, l_hat) << source;
-      else EXPECT_GT(v, l_hat) << source;
+      EXPECT_GE(v, 0.0) << where << " " << end;
+      EXPECT_LE(v, z_max) << where << " " << end;
+      if (std::string(end) == "lower") EXPECT_LT(v, l_hat) << where;
+      else EXPECT_GT(v, l_hat) << where;
+    }
+    const bool lower_above_zero = profile.at("lower_status") == "closed" && profile.at("lower").get<double>() > 0.0;
+    EXPECT_EQ(m.at("hydrostatic_depth_resolved").get<bool>(),
+              lower_above_zero && l_hat > m.at("first_depth_m").get<double>()) << where;
+    EXPECT_TRUE(m.at("hydrostatic_depth_beyond_two_se").is_boolean()) << where;
     }
     EXPECT_FALSE(fits.at("janssen").contains("profile_interval_95")) << source;
-    EXPECT_FALSE(fits.at("modified_slope").contains("profile_interval_95")) << source;
+    EXPECT_FALSE(fits.at("janssen").contains("hydrostatic_depth_beyond_two_se")) << source;
     EXPECT_EQ(hydro.at("hydrostatic_depth_m").size(), 2u) << source << ": estimates keep {value, std_error}";
     EXPECT_NE(fits.at("selection").at("preferred"), "janssen") << source;
     EXPECT_TRUE(fits.at("selection").at("modified_hydrostatic").at("justified").get<bool>()) << source;
