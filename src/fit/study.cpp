@@ -649,7 +649,8 @@ std::string saturation_estimates_table(const std::vector<CaseRow>& rows) {
 std::string modified_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
   t << "% Modified Janssen fits of each repeat (janssen-fit study): l and lambda in d, over repeats; l is given\n"
-    << "% only where it is resolved (deeper than the first data point and > 2 s.e. from 0) in most repeats;\n"
+    << "% only where it is resolved (deeper than the first data point, l = 0 outside its 95 % profile-likelihood\n"
+    << "% interval) in most repeats;\n"
     << "% J = repeats in which the model beats Janssen by the criterion margin.\n"
     << table_note << "\\begin{tabular}{ll|rrr|rrr|l}\n\\hline\n"
     << "case & data & \\multicolumn{3}{c|}{hydrostatic top} & \\multicolumn{3}{c|}{continuous slope} & preferred \\\\\n"

@@ -47,7 +47,8 @@ RULES = {
     "saturation": (r"per case, gain of the bottom stress over the last third of the fill below 10\,\% (95\,\% interval); "
                    r"holds in a majority of cases"),
     "hydrostatic": (r"per case, internal profile: a modified model beats Janssen (AICc) and its $l$ is resolved "
-                    r"(deeper than the first slab, $>2$ s.e.) in most repeats; holds in a majority of cases"),
+                    r"(deeper than the first slab, $l=0$ outside its 95\,\% profile-likelihood interval) in most repeats; "
+                    r"holds in a majority of cases"),
     "k_decrease": (r"per case, $k_\mathrm{wall}(s)$: decay resolved, $\ell < z_\mathrm{max}/3$, $k_0-k_\infty>0$ "
                    r"at 95\,\%, AICc better than a line in most repeats; holds in a majority of cases"),
     "trend": (r"sign of the slope outside its 95\,\% interval and at $\ge 2$ s.e. (covariance scaled by "
