@@ -304,7 +304,7 @@ void fill_derived(StressFit& fit, const Solution& sol, const StressFitSettings& 
     fit.saturation_stress_Pa = {gamma * lambda, propagated_error(sol, {lambda, 0.0, gamma})};
   }
   fit.extrapolated = fit.saturation_stress_Pa.value > (1.0 + extrapolation_margin) * fit.max_measured_stress_Pa;
-  if (has_hydrostatic_depth(fit.model)) {  // the linearised verdict, kept for reference (the rule: resolve_depth)
+  if (has_hydrostatic_depth(fit.model)) {  // the linearised verdict, for reference (the rule: hydrostatic_depth_resolved)
     const Estimate& ld = fit.hydrostatic_depth_m;
     fit.hydrostatic_depth_beyond_two_se = ld.value > fit.first_depth_m && ld.value > 2.0 * ld.std_error;  // false if NaN
   }

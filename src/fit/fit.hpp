@@ -122,8 +122,8 @@ struct StressFit {
   bool extrapolated = false;
   // Modified models: l is resolved when it lies deeper than the first data depth (at least one point in the
   // hydrostatic part) and its profile interval (hydrostatic_depth_profile) excludes l = 0: the lower end closes
-  // above 0 (hydrostatic_depth_resolved() below). Not resolved where the interval was not computed (fit not
-  // converged). Always false for Janssen. hydrostatic_depth_beyond_two_se is the earlier, linearised rule (deeper
+  // above 0 (the function hydrostatic_depth_resolved above). Not resolved where the interval was not computed
+  // (fit not converged). Always false for Janssen. hydrostatic_depth_beyond_two_se is the earlier, linearised rule (deeper
   // than the first depth and l > 2 s.e.), kept for reference only: on few points or with free density it calls l
   // resolved where the data do not exclude l = 0 (docs/fit.md "Resolved l").
   double first_depth_m = not_available;
