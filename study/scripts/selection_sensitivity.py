@@ -1,0 +1,212 @@
+"""How much the model-selection threshold decides: the preferred model and the claim "hydrostatic" of each case
+of a fits directory, recomputed for other thresholds from the deltas the case files keep.
+
+Usage: /usr/bin/python3 study/scripts/selection_sensitivity.py FITS_DIR [FITS_DIR ...] [--thresholds 0,2,4,6,10]
+e.g.   /usr/bin/python3 study/scripts/selection_sensitivity.py reproduction/ci/fits reproduction/quick/fits \
+           reproduction/paper/fits
+
+Each case file (janssen-fit case, docs/fit.md "Case JSON") keeps per repeat, for the bottom curve and the internal
+profile, `selection/<modified>/delta` = criterion(Janssen) - criterion(modified) and
+`<modified>/hydrostatic_depth_resolved`. From these, per threshold X:
+* a modified model is justified in a repeat when delta > X (compare_to_janssen, src/fit/fit.cpp; a NaN or null
+  delta is never justified);
+* the case's preferred model (per source) is the rule of case_summary_json's model loop, src/fit/case_analysis.cpp:
+  over modified_hydrostatic then modified_slope, a model justified in most repeats (2 j > n) and with l resolved in
+  most repeats (2 r > n) is preferred when its j exceeds the best j so far (strictly: at equal j the first,
+  modified_hydrostatic, stays), else janssen;
+* the case's verdict of the claim "hydrostatic" is claims.case_hydrostatic (study/scripts/claims.py; docs/fit.md
+  "Claims") on the profile's recomputed counts, and the claim over the cases is claims.rule_hydrostatic. Every
+  case file of a fits directory is a cylinder case (the pipeline fits only those), as the claim's cases are.
+
+At the threshold the files were fitted with (their settings/selection_threshold; 2 by default) the recomputation
+must give the records' own per-repeat `justified`, repeat counts and `preferred`: a mismatch means the mirror is
+wrong and the script stops (exit 1) naming the case, source and key. It prints per fits directory a table:
+threshold -> the cases whose preferred model (bottom, profile) differs from the reference threshold's, and the
+claim's count of cases with a region, without one, and its verdict.
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import claims  # noqa: E402  (the claim's rules; without Snakemake only the rules are defined)
+
+MODIFIED = ("modified_hydrostatic", "modified_slope")  # the order of case_summary_json's loop
+SOURCES = ("bottom", "profile")
+DEFAULT_THRESHOLDS = (0.0, 2.0, 4.0, 6.0, 10.0)
+
+
+class MirrorMismatch(Exception):
+    """The recomputation at the files' own threshold disagrees with what janssen-fit recorded."""
+
+
+def justified(delta, threshold):
+    """compare_to_janssen: delta > threshold; a missing (null) or NaN delta is never justified."""
+    return delta is not None and not math.isnan(float(delta)) and float(delta) > threshold
+
+
+def counts(case, source, threshold):
+    """{model: (repeats justified at threshold, repeats with l resolved)} for one source of one case."""
+    out = {}
+    for m in MODIFIED:
+        j = sum(justified(r["fits"][source]["selection"][m]["delta"], threshold) for r in case["repeats"])
+        res = sum(bool(r["fits"][source][m]["hydrostatic_depth_resolved"]) for r in case["repeats"])
+        out[m] = (j, res)
+    return out
+
+
+def case_preferred(model_counts, n):
+    """The case's preferred model from {model: (justified, resolved)} over n repeats (case_summary_json)."""
+    preferred, best = "janssen", 0
+    for m in MODIFIED:
+        j, r = model_counts[m]
+        if 2 * j > n and 2 * r > n and j > best:
+            preferred, best = m, j
+    return preferred
+
+
+def case_claim(model_counts, n):
+    """claims.case_hydrostatic on the profile's counts as janssen-fit's summary/profile would hold them."""
+    return claims.case_hydrostatic({m: {"repeats_justified": j, "repeats_resolved": r}
+                                    for m, (j, r) in model_counts.items()}, n)
+
+
+def check_reproduces(name, case):
+    """At the case's own threshold the mirror must give the recorded justified flags, counts and preferred."""
+    threshold = float(case["settings"]["selection_threshold"])
+    n = len(case["repeats"])
+    if n != case["summary"]["n_repeats"]:
+        raise MirrorMismatch(f"{name}: {n} repeats but summary/n_repeats is {case['summary']['n_repeats']}")
+    for source in SOURCES:
+        for i, r in enumerate(case["repeats"]):
+            for m in MODIFIED:
+                sel = r["fits"][source]["selection"][m]
+                if justified(sel["delta"], threshold) != bool(sel["justified"]):
+                    raise MirrorMismatch(f"{name}: repeats[{i}]/fits/{source}/selection/{m}: delta {sel['delta']} at "
+                                         f"threshold {threshold:g} gives justified "
+                                         f"{justified(sel['delta'], threshold)}, the record says {sel['justified']}")
+        c = counts(case, source, threshold)
+        summary = case["summary"][source]
+        for m in MODIFIED:
+            recorded = (summary[m]["repeats_justified"], summary[m]["repeats_resolved"])
+            if c[m] != recorded:
+                raise MirrorMismatch(f"{name}: summary/{source}/{m}: (repeats_justified, repeats_resolved) "
+                                     f"recomputed {c[m]}, recorded {recorded}")
+        mine = case_preferred(c, n)
+        if mine != summary["preferred"]:
+            raise MirrorMismatch(f"{name}: summary/{source}/preferred: the mirror gives {mine!r} at threshold "
+                                 f"{threshold:g}, the record says {summary['preferred']!r}")
+    return threshold
+
+
+def load(fits_dir):
+    """{case name: case JSON} of fits_dir/*.json; each must keep its repeats."""
+    paths = sorted(glob.glob(os.path.join(fits_dir, "*.json")))
+    if not paths:
+        raise SystemExit(f"{fits_dir}: no case files *.json")
+    cases = {}
+    for p in paths:
+        with open(p) as f:
+            case = json.load(f)
+        if not case.get("repeats"):
+            raise SystemExit(f"{p}: key 'repeats' is missing or empty; the thresholds are recomputed from the "
+                             f"repeats' deltas, so a case file without them cannot be used")
+        cases[os.path.splitext(os.path.basename(p))[0]] = case
+    return cases
+
+
+def study(cases, thresholds):
+    """Per threshold: {"preferred": {case: (bottom, profile)}, "claim": (verdict, details)}, and the reference
+    threshold (the files' own, checked to reproduce the records)."""
+    refs = {check_reproduces(name, case) for name, case in cases.items()}
+    if len(refs) != 1:
+        raise SystemExit(f"the case files were fitted with different thresholds {sorted(refs)}: no one reference")
+    out = {}
+    for x in sorted(set(thresholds) | refs):
+        preferred, per_case = {}, []
+        for name, case in cases.items():
+            n = len(case["repeats"])
+            preferred[name] = tuple(case_preferred(counts(case, s, x), n) for s in SOURCES)
+            per_case.append(case_claim(counts(case, "profile", x), n))
+        out[x] = {"preferred": preferred, "claim": claims.majority(per_case),
+                  "with_region": per_case.count(claims.HOLDS), "without": per_case.count(claims.FAILS),
+                  "cases": len(per_case)}
+    return out, refs.pop()
+
+
+def evaluate(cases, x):
+    """(per case (bottom, profile) preferred, claim verdict over the cases) at threshold x."""
+    preferred = {name: tuple(case_preferred(counts(c, s, x), len(c["repeats"])) for s in SOURCES)
+                 for name, c in cases.items()}
+    verdict = claims.majority([case_claim(counts(c, "profile", x), len(c["repeats"])) for c in cases.values()])
+    return preferred, verdict
+
+
+def first_moves(cases, reference):
+    """The smallest thresholds above the reference at which a preferred model moves and at which the claim's
+    verdict moves (None: no threshold does). Justified flags change only where the threshold passes a delta
+    (delta > X turns false at X = delta), so scanning the deltas above the reference finds both exactly."""
+    deltas = sorted({float(r["fits"][s]["selection"][m]["delta"]) for c in cases.values() for r in c["repeats"]
+                     for s in SOURCES for m in MODIFIED if justified(r["fits"][s]["selection"][m]["delta"], reference)})
+    ref_preferred, ref_verdict = evaluate(cases, reference)
+    model_move = claim_move = None
+    for d in deltas:
+        preferred, verdict = evaluate(cases, d)
+        if model_move is None and preferred != ref_preferred:
+            model_move = d
+        if claim_move is None and verdict != ref_verdict:
+            claim_move = d
+        if model_move is not None and claim_move is not None:
+            break
+    return model_move, claim_move
+
+
+SHORT = {"janssen": "J", "modified_hydrostatic": "MH", "modified_slope": "MS"}
+
+
+def table(fits_dir, result, reference):
+    lines = [f"{fits_dir} (reference threshold {reference:g}; preferred as bottom/profile, "
+             f"J janssen, MH modified_hydrostatic, MS modified_slope)",
+             "| threshold | cases whose preferred model differs from the reference's | hydrostatic: with / without "
+             "/ cases | verdict |", "|---|---|---|---|"]
+    ref = result[reference]["preferred"]
+    for x, r in result.items():
+        moved = [f"{c} {'/'.join(SHORT[m] for m in ref[c])} -> {'/'.join(SHORT[m] for m in p)}"
+                 for c, p in r["preferred"].items() if p != ref[c]]
+        lines.append(f"| {x:g} | {', '.join(moved) if moved else 'none'} | {r['with_region']} / {r['without']} / "
+                     f"{r['cases']} | {r['claim']} |")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("fits_dirs", nargs="+", help="folders of janssen-fit case files (results/<profile>/fits)")
+    ap.add_argument("--thresholds", default=",".join(f"{x:g}" for x in DEFAULT_THRESHOLDS),
+                    help="comma-separated thresholds (default %(default)s)")
+    args = ap.parse_args(argv)
+    try:
+        thresholds = [float(x) for x in args.thresholds.split(",")]
+    except ValueError:
+        raise SystemExit(f"--thresholds: {args.thresholds!r} is not a comma-separated list of numbers")
+    if any(not math.isfinite(x) for x in thresholds):
+        raise SystemExit(f"--thresholds: {args.thresholds!r} has a value that is not a finite number")
+    for d in args.fits_dirs:
+        try:
+            result, reference = study(load(d), thresholds)
+        except MirrorMismatch as e:
+            print(f"{d}: the recomputation does not reproduce the records: {e}", file=sys.stderr)
+            return 1
+        print(table(d, result, reference))
+        model_move, claim_move = first_moves(load(d), reference)
+        print(f"smallest threshold above {reference:g} that moves a preferred model: "
+              f"{'none' if model_move is None else f'{model_move:.3g}'}; that moves the claim's verdict: "
+              f"{'none' if claim_move is None else f'{claim_move:.3g}'}")
+        print()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
