@@ -20,7 +20,8 @@ profile, `selection/<modified>/delta` = criterion(Janssen) - criterion(modified)
 
 At the threshold the files were fitted with (their settings/selection_threshold; 2 by default) the recomputation
 must give the records' own per-repeat `justified`, repeat counts and `preferred`: a mismatch means the mirror is
-wrong and the script stops (exit 1) naming the case, source and key. It prints per fits directory a table:
+wrong and the script stops (exit 1) naming the case, source and key; where the folder's results keep
+generated/claims.json beside it, the claim's verdict there must be the recomputed one too. It prints per fits directory a table:
 threshold -> the cases whose preferred model (bottom, profile) differs from the reference threshold's, and the
 claim's count of cases with a region, without one, and its verdict.
 """
@@ -102,6 +103,20 @@ def check_reproduces(name, case):
     return threshold
 
 
+def check_claim(fits_dir, verdict):
+    """Where the fits folder has its results' generated/claims.json beside it (a results or record folder), the
+    claim's verdict at the reference threshold must be the one claims.py wrote; returns whether one was checked."""
+    path = os.path.join(os.path.dirname(os.path.abspath(fits_dir)), "generated", "claims.json")
+    if not os.path.exists(path):
+        return False
+    with open(path) as f:
+        recorded = json.load(f)["verdicts"]["hydrostatic"]["verdict"]
+    if recorded != verdict:
+        raise MirrorMismatch(f"{path}: verdicts/hydrostatic/verdict is {recorded!r}, the recomputation at the "
+                             f"reference threshold gives {verdict!r}")
+    return True
+
+
 def load(fits_dir):
     """{case name: case JSON} of fits_dir/*.json; each must keep its repeats."""
     paths = sorted(glob.glob(os.path.join(fits_dir, "*.json")))
@@ -146,8 +161,8 @@ def evaluate(cases, x):
 
 
 def first_moves(cases, reference):
-    """The smallest thresholds above the reference at which a preferred model moves and at which the claim's
-    verdict moves (None: no threshold does). Justified flags change only where the threshold passes a delta
+    """The smallest thresholds above the reference at which a preferred model moves (with the moves, as
+    moved_cases writes them) and at which the claim's verdict moves (None: no threshold does). Justified flags change only where the threshold passes a delta
     (delta > X turns false at X = delta), so scanning the deltas above the reference finds both exactly."""
     deltas = sorted({float(r["fits"][s]["selection"][m]["delta"]) for c in cases.values() for r in c["repeats"]
                      for s in SOURCES for m in MODIFIED if justified(r["fits"][s]["selection"][m]["delta"], reference)})
@@ -156,12 +171,18 @@ def first_moves(cases, reference):
     for d in deltas:
         preferred, verdict = evaluate(cases, d)
         if model_move is None and preferred != ref_preferred:
-            model_move = d
+            model_move = (d, moved_cases(ref_preferred, preferred))
         if claim_move is None and verdict != ref_verdict:
             claim_move = d
         if model_move is not None and claim_move is not None:
             break
     return model_move, claim_move
+
+
+def moved_cases(reference, preferred):
+    """"case B/P -> B'/P'" for each case whose (bottom, profile) preferred models differ from the reference's."""
+    return [f"{c} {'/'.join(SHORT[m] for m in reference[c])} -> {'/'.join(SHORT[m] for m in p)}"
+            for c, p in preferred.items() if p != reference[c]]
 
 
 SHORT = {"janssen": "J", "modified_hydrostatic": "MH", "modified_slope": "MS"}
@@ -174,8 +195,7 @@ def table(fits_dir, result, reference):
              "/ cases | verdict |", "|---|---|---|---|"]
     ref = result[reference]["preferred"]
     for x, r in result.items():
-        moved = [f"{c} {'/'.join(SHORT[m] for m in ref[c])} -> {'/'.join(SHORT[m] for m in p)}"
-                 for c, p in r["preferred"].items() if p != ref[c]]
+        moved = moved_cases(ref, r["preferred"])
         lines.append(f"| {x:g} | {', '.join(moved) if moved else 'none'} | {r['with_region']} / {r['without']} / "
                      f"{r['cases']} | {r['claim']} |")
     return "\n".join(lines)
@@ -195,14 +215,20 @@ def main(argv=None):
         raise SystemExit(f"--thresholds: {args.thresholds!r} has a value that is not a finite number")
     for d in args.fits_dirs:
         try:
-            result, reference = study(load(d), thresholds)
+            cases = load(d)
+            result, reference = study(cases, thresholds)
+            checked = check_claim(d, result[reference]["claim"])
         except MirrorMismatch as e:
             print(f"{d}: the recomputation does not reproduce the records: {e}", file=sys.stderr)
             return 1
         print(table(d, result, reference))
-        model_move, claim_move = first_moves(load(d), reference)
-        print(f"smallest threshold above {reference:g} that moves a preferred model: "
-              f"{'none' if model_move is None else f'{model_move:.3g}'}; that moves the claim's verdict: "
+        print(f"reproduces at threshold {reference:g}: every case's justified flags, counts and preferred models"
+              + (", and generated/claims.json's hydrostatic verdict" if checked else
+                 " (no generated/claims.json beside the folder: the claim's verdict not checked)"))
+        model_move, claim_move = first_moves(cases, reference)
+        moves = "none" if model_move is None else f"{model_move[0]:.3g} ({', '.join(model_move[1])})"
+        print(f"smallest threshold above {reference:g} that moves a preferred model: {moves}; "
+              f"that moves the claim's verdict: "
               f"{'none' if claim_move is None else f'{claim_move:.3g}'}")
         print()
     return 0

@@ -73,3 +73,8 @@ set_tests_properties(pipeline_config_problems PROPERTIES LABELS pipeline)
 # The paper's slab rules (study/scripts/slab_rules.py): deep k_wall leaves out the floor layer as janssen-fit does.
 add_test(NAME pipeline_slab_rules COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_slab_rules.py -v)
 set_tests_properties(pipeline_slab_rules PROPERTIES LABELS pipeline)
+# The selection threshold's study (study/scripts/selection_sensitivity.py): its mirror of the case rule for the
+# preferred model, the flips a threshold makes, and its check that it reproduces the records at their threshold.
+add_test(NAME pipeline_selection_sensitivity
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_selection_sensitivity.py -v)
+set_tests_properties(pipeline_selection_sensitivity PROPERTIES LABELS pipeline)
