@@ -1,6 +1,7 @@
 #include "fit.hpp"
 
 #include <algorithm>
+#include <map>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -349,12 +350,16 @@ struct ProfileProblem {
   double l_hat, ssr_min;  // the fit's l and cost: the profile's minimum, not solved again
   int* evaluations;
   int* unconverged;
+  // Every l solved so far: the bracket check and Brent's first step evaluate the grid points that bracket an end
+  // again, and a profile solve is deterministic, so each l is solved once.
+  std::map<double, double>* solved;
   double ssr(double l) const {
     if (l == l_hat) return ssr_min;
+    if (const auto it = solved->find(l); it != solved->end()) return it->second;
     ++*evaluations;
     const Solution sol = solve_stress(*curve, model, *settings, z_max, sigma_max, l, l, false);
     if (!sol.report.converged) ++*unconverged;
-    return sol.statistics.sum_squared_residuals;
+    return solved->emplace(l, sol.statistics.sum_squared_residuals).first->second;
   }
   double excess(double ssr_value) const { return dof * (std::max(ssr_value, ssr_ref) / ssr_ref - 1.0) - threshold; }
 };
@@ -406,8 +411,9 @@ ProfileInterval depth_profile_interval(const Curve& curve, StressModel model, co
   }
   std::sort(grid.begin(), grid.end());
   grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  std::map<double, double> solved;
   ProfileProblem problem{&curve, model, &s, z_max, sigma_max, ssr_min, out.threshold, static_cast<double>(n - p),
-                         l_hat, ssr_min, &out.evaluations, &out.unconverged_solves};
+                         l_hat, ssr_min, &out.evaluations, &out.unconverged_solves, &solved};
   std::vector<double> ssr;
   for (double l : grid) ssr.push_back(problem.ssr(l));
   // The reference is the least cost found (the fit's, unless a profile solve found a lower one), and no less than
