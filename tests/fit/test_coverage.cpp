@@ -197,7 +197,7 @@ TEST(Coverage, ModifiedHydrostaticFreeDensityProfileIntervalOfLCovers) {
   EXPECT_EQ(n.profile_closed, trials);
   ::testing::Test::RecordProperty("l linearised", n.depth);
   ::testing::Test::RecordProperty("l profile connected", n.profile_connected);
-  // Every profile solve (about 100 per curve) converged: no end rests on a cost that is only an upper bound.
+  // Every profile solve (about 90 per curve) converged: no end rests on a cost that is only an upper bound.
   EXPECT_EQ(n.profile_unconverged, 0);
 }
 
