@@ -434,6 +434,47 @@ json not_resolved_json(std::size_t n) {
           {"ci95", nullptr}, {"status", "not resolved"}};
 }
 
+// The mean over the case's repeats of selection/<model>/delta = criterion(Janssen) - criterion(model): null unless
+// every repeat has a finite delta (a mean over the repeats that have one would compare the two models on different
+// fills). The two modified models have the same free parameters (l, lambda, and gamma where free), so of two
+// models the larger mean delta is the lower mean criterion, the better fit on average.
+json mean_delta_over_repeats(const json& repeats, const std::string& source, StressModel m) {
+  double sum = 0.0;
+  for (const json& r : repeats) {
+    const double d = number_at(r, "/fits/" + source + "/selection/" + model_key(m) + "/delta");
+    if (!std::isfinite(d)) return nullptr;
+    sum += d;
+  }
+  return repeats.empty() ? json(nullptr) : json(sum / static_cast<double>(repeats.size()));
+}
+
+// The case's preferred model from its summary of one source (docs/fit.md, Case summary, `preferred`). A candidate is
+// a modified model justified in most repeats and with l resolved in most repeats; of two candidates the one justified
+// in more repeats, and at equal counts the one with the larger `mean_delta`: each repeat's own selection prefers the
+// larger delta, and the case follows its repeats rather than the order of a loop (that order kept the hydrostatic-top
+// model in every case of the paper profile, whose repeats' own selection preferred the continuous slope in all 36
+// bottom fits and 32 of the 36 profile fits). Only an exactly equal mean, or one not available (a repeat without a
+// finite delta), keeps modified_hydrostatic. None: Janssen.
+std::string preferred_over_repeats(const json& source_summary, std::size_t n) {
+  struct Candidate {
+    std::string key;
+    std::size_t justified;
+    double mean_delta;
+  };
+  std::vector<Candidate> candidates;
+  for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
+    const json& s = source_summary.at(model_key(m));
+    const std::size_t j = s.at("repeats_justified").get<std::size_t>(), r = s.at("repeats_resolved").get<std::size_t>();
+    if (majority(j, n) && majority(r, n))
+      candidates.push_back({model_key(m), j, s.contains("mean_delta") ? number_or_nan(s.at("mean_delta")) : not_available});
+  }
+  if (candidates.empty()) return model_key(StressModel::Janssen);
+  if (candidates.size() == 1) return candidates[0].key;
+  const Candidate &h = candidates[0], &sl = candidates[1];  // modified_hydrostatic, modified_slope
+  if (sl.justified != h.justified) return sl.justified > h.justified ? sl.key : h.key;
+  return sl.mean_delta > h.mean_delta ? sl.key : h.key;  // false for equal means and for NaN
+}
+
 }  // namespace
 
 // A case reports a repeat-level quantity only where every repeat gives one: the mean of the repeats that
@@ -508,17 +549,11 @@ json stress_source_summary(const json& repeats, const std::string& source) {
     }
     out[model_key(m)] = s;
   }
-  // Preferred over repeats: a modified model that is justified and has a resolved l in most repeats.
-  std::string preferred = model_key(StressModel::Janssen);
-  std::size_t best = 0;
-  for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope}) {
-    const json& s = out[model_key(m)];
-    const std::size_t j = s["repeats_justified"].get<std::size_t>(), r = s["repeats_resolved"].get<std::size_t>();
-    if (majority(j, n) && majority(r, n) && j > best) {
-      best = j;
-      preferred = model_key(m);
-    }
-  }
+  // Preferred over repeats (preferred_over_repeats): a modified model justified and with l resolved in most
+  // repeats; of two, the one justified more often, and at equal counts the larger mean delta.
+  for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope})
+    out[model_key(m)]["mean_delta"] = mean_delta_over_repeats(repeats, source, m);
+  const std::string preferred = preferred_over_repeats(out, n);
   out["preferred"] = preferred;
   // The preferred model's sigma_sat, the case's S of that model (the same object, with the model named): what the
   // criterion says the curve is, beside Janssen's.

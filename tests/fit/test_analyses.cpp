@@ -433,6 +433,97 @@ TEST(PairedDifference, SharedNoiseCancelsInThePairedError) {
   EXPECT_LT(p.at("saturation_stress_preferred_minus_plateau_Pa").at("std_error").get<double>(), 0.1 * std::hypot(se_b, se_c));
 }
 
+// ---- the case's preferred model when both modified models qualify (summary/<source>/preferred) ----
+
+// One repeat of bottom fits with both modified models' l resolved, each justified where its delta exceeds the
+// default threshold 2 (as compare_to_janssen decides), and each with its own sigma_sat and lambda: the hydrostatic-top
+// model 900 Pa and 0.050 m, the continuous-slope model 950 Pa and 0.030 m (sigma_sat = gamma (l + lambda)), Janssen
+// 1000 Pa and 0.110 m, so which model the case prefers shows in every number that follows it.
+json tie_repeat(double delta_hydrostatic, double delta_slope, double offset = 0.0) {
+  json r = estimates_repeat(1000.0 + offset, 900.0 + offset, 0.110, 0.050, 850.0 + offset);
+  json& b = r["fits"]["bottom"];
+  b["modified_slope"]["estimates"]["saturation_stress_Pa"]["value"] = 950.0 + 2.0 * offset;
+  b["modified_slope"]["estimates"]["lambda_m"]["value"] = 0.030 + 1e-4 * offset;
+  for (const auto& [m, d] : {std::pair{"modified_hydrostatic", delta_hydrostatic}, std::pair{"modified_slope", delta_slope}})
+    b["selection"][m] = {{"delta", d}, {"justified", d > 2.0}};
+  return r;
+}
+
+json tie_case(std::initializer_list<std::pair<double, double>> deltas) {
+  json repeats = json::array();
+  double offset = 0.0;
+  for (const auto& [h, s] : deltas) repeats.push_back(tie_repeat(h, s, offset += 3.0));
+  return repeats;
+}
+
+// Both justified in all three repeats: the larger mean delta decides (the same K, so the lower mean AICc), and the
+// preferred sigma_sat, lambda and the paired differences are the continuous-slope model's. The fixed order of before
+// (modified_hydrostatic at equal counts, whatever the deltas) fails here.
+TEST(PreferredModel, AtEqualCountsTheLargerMeanDeltaDecides) {
+  const json repeats = tie_case({{20.0, 30.0}, {25.0, 24.0}, {22.0, 35.0}});
+  const json s = stress_source_summary(repeats, "bottom");
+  ASSERT_EQ(s.at("modified_hydrostatic").at("repeats_justified"), 3);
+  ASSERT_EQ(s.at("modified_slope").at("repeats_justified"), 3);
+  EXPECT_NEAR(s.at("modified_hydrostatic").at("mean_delta").get<double>(), 67.0 / 3.0, 1e-12);
+  EXPECT_NEAR(s.at("modified_slope").at("mean_delta").get<double>(), 89.0 / 3.0, 1e-12);
+  EXPECT_EQ(s.at("preferred"), "modified_slope");
+  // sigma_sat and lambda of the preferred model are the continuous slope's S, named so.
+  const json& sat = s.at("preferred_saturation_stress_Pa");
+  EXPECT_EQ(sat.at("model"), "modified_slope");
+  EXPECT_NEAR(sat.at("value").get<double>(), mean_of({956, 962, 968}), 1e-9);
+  EXPECT_EQ(sat.at("value"), s.at("modified_slope").at("saturation_stress_Pa").at("value"));
+  EXPECT_EQ(sat.at("std_error"), s.at("modified_slope").at("saturation_stress_Pa").at("std_error"));
+  EXPECT_NE(sat.at("value"), s.at("modified_hydrostatic").at("saturation_stress_Pa").at("value"));
+  EXPECT_EQ(s.at("preferred_lambda_m").at("model"), "modified_slope");
+  EXPECT_NEAR(s.at("preferred_lambda_m").at("value").get<double>(), mean_of({0.0303, 0.0306, 0.0309}), 1e-12);
+  // The paired differences pair Janssen with the same model, repeat by repeat.
+  const json p = paired_of(repeats);
+  EXPECT_EQ(p.at("preferred_model"), "modified_slope");
+  EXPECT_NEAR(p.at("saturation_stress_janssen_minus_preferred_Pa").at("value").get<double>(),
+              mean_of({1003 - 956, 1006 - 962, 1009 - 968}), 1e-9);
+  EXPECT_NEAR(p.at("saturation_stress_preferred_minus_plateau_Pa").at("value").get<double>(),
+              mean_of({956 - 853, 962 - 856, 968 - 859}), 1e-9);
+  EXPECT_NEAR(p.at("lambda_janssen_minus_preferred_m").at("value").get<double>(),
+              mean_of({0.110 - 0.0303, 0.110 - 0.0306, 0.110 - 0.0309}), 1e-12);
+}
+
+// The mean, not the repeats' majority: the continuous slope has the larger delta in two repeats of three, the
+// hydrostatic top the larger mean (20 against 12): the hydrostatic top is preferred, and its sigma_sat reported.
+TEST(PreferredModel, AtEqualCountsTheLargerMeanDeltaOfTheHydrostaticTopKeepsIt) {
+  const json s = stress_source_summary(tie_case({{10.0, 12.0}, {10.0, 12.0}, {40.0, 12.0}}), "bottom");
+  EXPECT_EQ(s.at("preferred"), "modified_hydrostatic");
+  EXPECT_EQ(s.at("preferred_saturation_stress_Pa").at("model"), "modified_hydrostatic");
+  EXPECT_EQ(s.at("preferred_saturation_stress_Pa").at("value"),
+            s.at("modified_hydrostatic").at("saturation_stress_Pa").at("value"));
+}
+
+// A count is a majority of repeats before a mean is compared: the model justified in more repeats wins whatever its
+// mean delta (here the other's mean is far larger, from two large deltas and one below the threshold), both ways.
+TEST(PreferredModel, AHigherCountWinsOverALargerMeanDelta) {
+  const json h = stress_source_summary(tie_case({{5.0, 100.0}, {5.0, 100.0}, {5.0, 1.0}}), "bottom");
+  ASSERT_EQ(h.at("modified_hydrostatic").at("repeats_justified"), 3);
+  ASSERT_EQ(h.at("modified_slope").at("repeats_justified"), 2);
+  EXPECT_EQ(h.at("preferred"), "modified_hydrostatic");
+  const json s = stress_source_summary(tie_case({{100.0, 5.0}, {1.0, 5.0}, {100.0, 5.0}}), "bottom");
+  EXPECT_EQ(s.at("preferred"), "modified_slope");
+  EXPECT_EQ(s.at("preferred_saturation_stress_Pa").at("model"), "modified_slope");
+}
+
+// Only an exactly equal mean keeps modified_hydrostatic, as does a mean that is not available (a repeat whose delta
+// is null: the means would compare different fills), which the summary writes as null.
+TEST(PreferredModel, AnExactTieOrNoMeanKeepsTheHydrostaticTop) {
+  const json tie = stress_source_summary(tie_case({{10.0, 12.0}, {14.0, 11.0}, {9.0, 10.0}}), "bottom");
+  ASSERT_EQ(tie.at("modified_hydrostatic").at("mean_delta"), tie.at("modified_slope").at("mean_delta"));
+  EXPECT_EQ(tie.at("preferred"), "modified_hydrostatic");
+  json missing = tie_case({{3.0, 30.0}, {3.0, 30.0}, {1.0, 30.0}});
+  missing[2]["fits"]["bottom"]["selection"]["modified_slope"] = {{"delta", nullptr}, {"justified", false}};
+  const json m = stress_source_summary(missing, "bottom");
+  ASSERT_EQ(m.at("modified_slope").at("repeats_justified"), 2);
+  ASSERT_EQ(m.at("modified_hydrostatic").at("repeats_justified"), 2);
+  EXPECT_TRUE(m.at("modified_slope").at("mean_delta").is_null());
+  EXPECT_EQ(m.at("preferred"), "modified_hydrostatic");
+}
+
 // The k of the bottom fit, D/(4 mu_w lambda), against the k measured at the wall (the record's rule (c),
 // study/scripts/janssen_checks.py): both from the same fills, here with the repeats' common shifts e_i = +0.06, -0.05,
 // +0.08, -0.09 and own noise of 0.002-0.006. The pair is the S of the repeats' own differences k_fit,i - k_wall,i: its
