@@ -10,16 +10,18 @@ profile, `selection/<modified>/delta` = criterion(Janssen) - criterion(modified)
 `<modified>/hydrostatic_depth_resolved`. From these, per threshold X:
 * a modified model is justified in a repeat when delta > X (compare_to_janssen, src/fit/fit.cpp; a NaN or null
   delta is never justified);
-* the case's preferred model (per source) is the rule of case_summary_json's model loop, src/fit/case_analysis.cpp:
-  over modified_hydrostatic then modified_slope, a model justified in most repeats (2 j > n) and with l resolved in
-  most repeats (2 r > n) is preferred when its j exceeds the best j so far (strictly: at equal j the first,
-  modified_hydrostatic, stays), else janssen;
+* the case's preferred model (per source) is the rule of preferred_over_repeats, src/fit/case_analysis.cpp: a
+  modified model justified in most repeats (2 j > n) and with l resolved in most repeats (2 r > n) is a candidate;
+  of two candidates the one with the larger j, and at equal j the one with the larger mean delta over the case's
+  repeats (its `summary/<source>/<modified>/mean_delta`; None unless every repeat has a finite delta); an exactly
+  equal mean, or one that is None, keeps modified_hydrostatic; no candidate: janssen. The mean deltas do not
+  depend on X, so only the counts move with it;
 * the case's verdict of the claim "hydrostatic" is claims.case_hydrostatic (study/scripts/claims.py; docs/fit.md
   "Claims") on the profile's recomputed counts, and the claim over the cases is claims.rule_hydrostatic. Every
   case file of a fits directory is a cylinder case (the pipeline fits only those), as the claim's cases are.
 
 At the threshold the files were fitted with (their settings/selection_threshold; 2 by default) the recomputation
-must give the records' own per-repeat `justified`, repeat counts and `preferred`: a mismatch means the mirror is
+must give the records' own per-repeat `justified`, repeat counts, mean deltas and `preferred`: a mismatch means the mirror is
 wrong and the script stops (exit 1) naming the case, source and key; where the folder's results keep
 generated/claims.json beside it, the claim's verdict there must be the recomputed one too. It prints per fits directory a table:
 threshold -> the cases whose preferred model (bottom, profile) differs from the reference threshold's, and the
@@ -35,7 +37,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import claims  # noqa: E402  (the claim's rules; without Snakemake only the rules are defined)
 
-MODIFIED = ("modified_hydrostatic", "modified_slope")  # the order of case_summary_json's loop
+MODIFIED = ("modified_hydrostatic", "modified_slope")  # the order of preferred_over_repeats: the first keeps a tie
 SOURCES = ("bottom", "profile")
 DEFAULT_THRESHOLDS = (0.0, 2.0, 4.0, 6.0, 10.0)
 
@@ -59,14 +61,31 @@ def counts(case, source, threshold):
     return out
 
 
-def case_preferred(model_counts, n):
-    """The case's preferred model from {model: (justified, resolved)} over n repeats (case_summary_json)."""
-    preferred, best = "janssen", 0
+def mean_deltas(case, source):
+    """{model: the mean over the case's repeats of its delta}, None unless every repeat's delta is finite
+    (mean_delta_over_repeats: the sum in repeat order over n, as janssen-fit writes summary/<source>/<model>/mean_delta)."""
+    out = {}
     for m in MODIFIED:
-        j, r = model_counts[m]
-        if 2 * j > n and 2 * r > n and j > best:
-            preferred, best = m, j
-    return preferred
+        deltas = [r["fits"][source]["selection"][m]["delta"] for r in case["repeats"]]
+        finite = all(d is not None and math.isfinite(float(d)) for d in deltas)
+        out[m] = sum(float(d) for d in deltas) / len(deltas) if finite and deltas else None
+    return out
+
+
+def case_preferred(model_counts, n, mean_delta):
+    """The case's preferred model from {model: (justified, resolved)} over n repeats and {model: mean delta or None}
+    (preferred_over_repeats): the candidates are justified and have l resolved in most repeats; of two, the larger
+    count, at equal counts the larger mean delta; an equal or missing mean keeps modified_hydrostatic."""
+    candidates = [m for m in MODIFIED if 2 * model_counts[m][0] > n and 2 * model_counts[m][1] > n]
+    if not candidates:
+        return "janssen"
+    if len(candidates) == 1:
+        return candidates[0]
+    h, s = MODIFIED
+    if model_counts[h][0] != model_counts[s][0]:
+        return s if model_counts[s][0] > model_counts[h][0] else h
+    mh, ms = mean_delta[h], mean_delta[s]
+    return s if mh is not None and ms is not None and ms > mh else h
 
 
 def case_claim(model_counts, n):
@@ -90,13 +109,19 @@ def check_reproduces(name, case):
                                          f"threshold {threshold:g} gives justified "
                                          f"{justified(sel['delta'], threshold)}, the record says {sel['justified']}")
         c = counts(case, source, threshold)
+        md = mean_deltas(case, source)
         summary = case["summary"][source]
         for m in MODIFIED:
             recorded = (summary[m]["repeats_justified"], summary[m]["repeats_resolved"])
             if c[m] != recorded:
                 raise MirrorMismatch(f"{name}: summary/{source}/{m}: (repeats_justified, repeats_resolved) "
                                      f"recomputed {c[m]}, recorded {recorded}")
-        mine = case_preferred(c, n)
+            written = summary[m]["mean_delta"]
+            if (written is None) != (md[m] is None) or (
+                    written is not None and not math.isclose(float(written), md[m], rel_tol=1e-12, abs_tol=1e-12)):
+                raise MirrorMismatch(f"{name}: summary/{source}/{m}/mean_delta: recomputed {md[m]}, "
+                                     f"recorded {written}")
+        mine = case_preferred(c, n, md)
         if mine != summary["preferred"]:
             raise MirrorMismatch(f"{name}: summary/{source}/preferred: the mirror gives {mine!r} at threshold "
                                  f"{threshold:g}, the record says {summary['preferred']!r}")
@@ -118,7 +143,9 @@ def check_claim(fits_dir, verdict):
 
 
 def load(fits_dir):
-    """{case name: case JSON} of fits_dir/*.json; each must keep its repeats."""
+    """{case name: case JSON} of fits_dir/*.json; each must keep its repeats and, per source and modified model, the
+    summary's mean_delta (a file without it was written by a janssen-fit before the tie rule, whose `preferred` the
+    mirror of the present rule cannot reproduce: refit it)."""
     paths = sorted(glob.glob(os.path.join(fits_dir, "*.json")))
     if not paths:
         raise SystemExit(f"{fits_dir}: no case files *.json")
@@ -129,6 +156,12 @@ def load(fits_dir):
         if not case.get("repeats"):
             raise SystemExit(f"{p}: key 'repeats' is missing or empty; the thresholds are recomputed from the "
                              f"repeats' deltas, so a case file without them cannot be used")
+        for source in SOURCES:
+            for m in MODIFIED:
+                if "mean_delta" not in case.get("summary", {}).get(source, {}).get(m, {}):
+                    raise SystemExit(f"{p}: key 'summary/{source}/{m}/mean_delta' is missing; the file was written "
+                                     f"by a janssen-fit before the case rule broke equal counts by the mean delta "
+                                     f"(its 'preferred' follows the older rule): refit it with this janssen-fit")
         cases[os.path.splitext(os.path.basename(p))[0]] = case
     return cases
 
@@ -144,7 +177,7 @@ def study(cases, thresholds):
         preferred, per_case = {}, []
         for name, case in cases.items():
             n = len(case["repeats"])
-            preferred[name] = tuple(case_preferred(counts(case, s, x), n) for s in SOURCES)
+            preferred[name] = tuple(case_preferred(counts(case, s, x), n, mean_deltas(case, s)) for s in SOURCES)
             per_case.append(case_claim(counts(case, "profile", x), n))
         out[x] = {"preferred": preferred, "claim": claims.majority(per_case),
                   "with_region": per_case.count(claims.HOLDS), "without": per_case.count(claims.FAILS),
@@ -154,7 +187,7 @@ def study(cases, thresholds):
 
 def evaluate(cases, x):
     """(per case (bottom, profile) preferred, claim verdict over the cases) at threshold x."""
-    preferred = {name: tuple(case_preferred(counts(c, s, x), len(c["repeats"])) for s in SOURCES)
+    preferred = {name: tuple(case_preferred(counts(c, s, x), len(c["repeats"]), mean_deltas(c, s)) for s in SOURCES)
                  for name, c in cases.items()}
     verdict = claims.majority([case_claim(counts(c, "profile", x), len(c["repeats"])) for c in cases.values()])
     return preferred, verdict
@@ -162,8 +195,9 @@ def evaluate(cases, x):
 
 def first_moves(cases, reference):
     """The smallest thresholds above the reference at which a preferred model moves (with the moves, as
-    moved_cases writes them) and at which the claim's verdict moves (None: no threshold does). Justified flags change only where the threshold passes a delta
-    (delta > X turns false at X = delta), so scanning the deltas above the reference finds both exactly."""
+    moved_cases writes them) and at which the claim's verdict moves (None: no threshold does). Justified flags
+    change only where the threshold passes a delta (delta > X turns false at X = delta), and the mean deltas that
+    break equal counts do not depend on X, so scanning the deltas above the reference finds both exactly."""
     deltas = sorted({float(r["fits"][s]["selection"][m]["delta"]) for c in cases.values() for r in c["repeats"]
                      for s in SOURCES for m in MODIFIED if justified(r["fits"][s]["selection"][m]["delta"], reference)})
     ref_preferred, ref_verdict = evaluate(cases, reference)
