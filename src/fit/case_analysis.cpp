@@ -560,7 +560,8 @@ json stress_source_summary(const json& repeats, const std::string& source) {
   out["preferred_saturation_stress_Pa"] = out[preferred]["saturation_stress_Pa"];
   out["preferred_saturation_stress_Pa"]["model"] = preferred;
   // Its Janssen length lambda, likewise the same S with the model named: the exponential's decay length below the
-  // hydrostatic top (docs/physics.md §5.2), which a constant k puts at D/(4 mu_w k) as Janssen's. It keeps every
+  // hydrostatic region of either modified model (docs/physics.md §5.2), which a constant k puts at D/(4 mu_w k) as
+  // Janssen's (in the continuous-slope reading, k of the stress in excess of the top's gamma l). It keeps every
   // rule that S has: not resolved unless every repeat's lambda is usable (converged, off its bounds, and the curve
   // at least min_hydrostatic_deficit below the hydrostatic line: lambda_determined) and the repeats' interval
   // excludes 0. A modified model whose l is not resolved in most repeats is never the preferred one (above), so

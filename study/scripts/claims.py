@@ -266,8 +266,8 @@ def proportional_sentence(results):
     return text
 # The estimates a trend or a scaling is judged on (docs/fit.md "Claims"), as (name, label). The saturation stress
 # has three: Janssen's sigma_sat, the AICc-preferred model's and the measured plateau. The Janssen length has two:
-# Janssen's and the preferred model's, its exponential's decay length below the hydrostatic top (docs/physics.md
-# §5.2), which a constant k puts at D/(4 mu_w k) as Janssen's; the AICc prefers that model in every fit of the
+# Janssen's and the preferred model's, its exponential's decay length below the hydrostatic region of either modified
+# model (docs/physics.md §5.2), which a constant k puts at D/(4 mu_w k) as Janssen's; the AICc prefers that model in every fit of the
 # quick and paper records, so Janssen's lambda alone judged a curve the criterion says it is not.
 SAT_ESTIMATES = (("janssen", "Janssen"), ("preferred", "preferred model"), ("plateau", "measured plateau"))
 LAMBDA_ESTIMATES = (("janssen", "Janssen"), ("preferred", "preferred model"))
@@ -313,7 +313,8 @@ def rule_proportional_estimates(fits, smallest, estimates=SAT_ESTIMATES):
     quantity's trend (rule_trend_estimates): `fits` maps each name of `estimates` to its trend fit (None where none
     was fitted), `smallest` each to the smallest of its line's case values. A constant k puts every estimate of
     sigma_sat = rho_b g lambda and of lambda = D/(4 mu_w k) through the origin (the preferred model's lambda is its
-    exponential's, below the hydrostatic top; the plateau is sigma_sat where the fill saturates), so the scaling
+    exponential's, below the hydrostatic region; the continuous-slope model's sigma_sat, rho_b g (l + lambda), only
+    where l scales as lambda: docs/fit.md "Trends"; the plateau is sigma_sat where the fill saturates), so the scaling
     holds only where it holds for each fitted estimate: Janssen's extrapolated sigma_sat alone, with its wide
     intercept, cannot carry it against a preferred model or a plateau whose line misses the origin."""
     per = {}
