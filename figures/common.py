@@ -154,6 +154,15 @@ def mean_sd(arrays):
     return mean, sd
 
 
+def row_major(items, ncol):
+    """`items` reordered so that a legend of `ncol` columns reads them left to right, row by row: matplotlib
+    fills a legend's columns top to bottom (the first n % ncol columns one entry longer), so four cases in three
+    columns, given in order, read "0.25, 0.4, 0.5" on the first row and "0.3" below."""
+    n = len(items)
+    rows = -(-n // ncol) if ncol > 0 else 0
+    return [items[r * ncol + c] for c in range(ncol) for r in range(rows) if r * ncol + c < n]
+
+
 def save(fig, snakemake):
     """Writes the figure as vector PDF and PNG (the rule's outputs named pdf and png) and logs what it read."""
     # Provenance inside the files: the inputs the figure was drawn from (each run file holds its seed,

@@ -12,7 +12,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # figures/common.py
-from common import case_color, has_estimates, mean_sd, model_curve, plt, read_json, read_run, save, \
+from common import case_color, has_estimates, mean_sd, model_curve, plt, read_json, read_run, row_major, save, \
     weight_per_area
 
 snakemake = globals()["snakemake"]
@@ -99,6 +99,7 @@ styles = [ax.plot([], [], "-", color="0.4", lw=0.7)[0], ax.plot([], [], "k--", l
 ax.add_artist(ax.legend(styles, ["weight / floor area", "Janssen fit", "modified Janssen fit"], loc="lower right",
                         fontsize=6.5, framealpha=0.9))
 handles, _ = ax.get_legend_handles_labels()
-ax.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 1.01), ncol=3, fontsize=6.5, title=title,
-          title_fontsize=7, framealpha=0.9, columnspacing=1.0, handletextpad=0.4)
+# in the cases' order row by row (matplotlib fills columns: four frictions read 0.25, 0.4, 0.5 / 0.3)
+ax.legend(row_major(handles, 3), row_major(labels, 3), loc="lower center", bbox_to_anchor=(0.5, 1.01), ncol=3,
+          fontsize=6.5, title=title, title_fontsize=7, framealpha=0.9, columnspacing=1.0, handletextpad=0.4)
 save(fig, snakemake)

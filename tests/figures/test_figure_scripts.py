@@ -372,6 +372,36 @@ class BottomSeries(unittest.TestCase):
         self.assertEqual(labels, [r"$D = 6\,d$ (no modified fit)", r"$D = 8\,d$ (no modified fit)"])
 
 
+    def test_the_cases_legend_reads_in_order_row_by_row(self):
+        # Four frictions in the legend's three columns: matplotlib fills columns, so given in order they read
+        # 0.25, 0.4, 0.5 on the first row and 0.3 under 0.25 (the paper's Fig. 3 before the fix).
+        janssen = {"model": "janssen", "estimates": {"weight_density_Pa_m": estimate(9000.0, 10.0),
+                                                     "lambda_m": estimate(6 * D, 0.1 * D)}}
+        with tempfile.TemporaryDirectory() as tmp:
+            fit = os.path.join(tmp, "fit.json")
+            with open(fit, "w") as f:
+                json.dump({"pooled": {"fits": {"bottom": {"janssen": janssen}}}}, f)
+            runs = [write_run(os.path.join(tmp, f"r{i}.h5"), {"depth_m": [D]}) for i in (1, 2)]
+            cases = [figure_case(f"mu{m}", 20, m, runs, fit, base=(m == 0.3)) for m in (0.25, 0.3, 0.4, 0.5)]
+            fig = run_figure("fig_bottom_series.py", {}, {"cases": cases}, tmp)
+        texts = fig.axes[0].get_legend().get_texts()
+        renderer = fig.canvas.get_renderer()
+        placed = [(t.get_text(), t.get_window_extent(renderer)) for t in texts]
+        # reading order: rows from the top, left to right within a row
+        placed.sort(key=lambda p: (-round(p[1].y0), p[1].x0))
+        self.assertEqual([p[0] for p in placed], [rf"$\mu = {m:g}$ (no modified fit)" for m in (0.25, 0.3, 0.4, 0.5)])
+
+
+class RowMajor(unittest.TestCase):
+    def test_matches_matplotlibs_column_lengths(self):
+        # matplotlib's columns: the first n % ncol one entry longer; the reordering must fill exactly those
+        self.assertEqual(common.row_major(list(range(4)), 3), [0, 3, 1, 2])
+        self.assertEqual(common.row_major(list(range(6)), 3), [0, 3, 1, 4, 2, 5])
+        self.assertEqual(common.row_major(list(range(7)), 3), [0, 3, 6, 1, 4, 2, 5])
+        self.assertEqual(common.row_major(list(range(2)), 3), [0, 1])
+        self.assertEqual(common.row_major([], 3), [])
+
+
 class Mobilisation(unittest.TestCase):
     """The mobilisation figure: a case without a Coulomb fraction (null: no /contacts) says so in its label."""
 
