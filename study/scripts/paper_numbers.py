@@ -47,7 +47,7 @@ import numpy as np
 
 if "snakemake" in globals():
     sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
-from texnumbers import integer, not_available, plus_minus, significant  # noqa: E402
+from texnumbers import integer, not_available, plus_minus, rounded, significant  # noqa: E402
 from slab_rules import deep_k_wall_slabs  # noqa: E402
 from bulk_structure import bulk_coordination_and_phi  # noqa: E402
 
@@ -210,11 +210,18 @@ def sat_against_measured(janssen):
 
 def slab_mean_and_sd(values):
     """The text of the mean and of the sample standard deviation (n - 1 in the denominator: the slabs are a
-    sample of the column's k_wall) of a quantity over slabs, two significant digits each (Fig. 6's deep k_wall)."""
+    sample of the column's k_wall) of a quantity over slabs (Fig. 6's deep k_wall): the sd to two significant
+    digits and the mean to the sd's last digit, as every value +- error in the paper ("0.660 +- 0.052", not
+    "0.66 +- 0.052"); the mean alone to two significant digits where there is no sd."""
     values = np.asarray(values, dtype=float)
-    mean = significant(values.mean(), 2) if values.size else not_available("no slab deeper than D")
-    sd = significant(values.std(ddof=1), 2) if values.size > 1 else not_available("fewer than two slabs")
-    return mean, sd
+    if values.size == 0:
+        return not_available("no slab deeper than D"), not_available("fewer than two slabs")
+    if values.size == 1:
+        return significant(values.mean(), 2), not_available("fewer than two slabs")
+    sd = values.std(ddof=1)
+    if not sd > 0.0:
+        return significant(values.mean(), 2), significant(sd, 2)
+    return rounded(values.mean(), sd)
 
 
 def trend_sentence(diameter_clause, friction_clause):

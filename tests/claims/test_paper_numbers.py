@@ -201,6 +201,14 @@ class SlabMeanAndSd(unittest.TestCase):
         # k_wall 0.5 and 0.7 in two slabs: mean 0.6, sample sd 0.1 sqrt(2) = 0.14 (the n-denominator sd is 0.1).
         self.assertEqual(paper_numbers.slab_mean_and_sd([0.5, 0.7]), ("0.60", "0.14"))
 
+    def test_the_mean_has_the_digits_of_the_sd(self):
+        # The paper record's base case: mean 0.6600, sd 0.052. Both to two significant digits printed
+        # "0.66 +- 0.052", the mean one digit short of its error; the mean goes to the sd's last digit.
+        values = 0.66 + 0.052 * np.array([-1.0, 0.0, 1.0])  # sample sd exactly 0.052
+        self.assertEqual(paper_numbers.slab_mean_and_sd(values), ("0.660", "0.052"))
+        # A large sd: the mean is not given finer than the sd allows.
+        self.assertEqual(paper_numbers.slab_mean_and_sd([0.5, 0.9]), ("0.70", "0.28"))
+
     def test_too_few_slabs_say_so(self):
         mean, sd = paper_numbers.slab_mean_and_sd([0.5])
         self.assertEqual(mean, "0.50")
