@@ -128,7 +128,7 @@ with open(snakemake.output.profile, "w") as f:
                 f"scales sizes and counts, never the physics, relative to the paper profile: {items}.}}\n")
     elif name == "paper":
         f.write("\\newcommand{\\ProfileScaling}{This report was made with the \\emph{paper} profile: "
-                "the sizes and counts of the paper's Table 1.}\n")
+                "the sizes and counts of Table~\\ref{tab:parameters}.}\n")
     else:  # another name with the paper profile's sizes: the text named it "the paper profile"
         f.write(f"\\newcommand{{\\ProfileScaling}}{{This report was made with the \\emph{{{name}}} profile, which has "
-                "the sizes and counts of the paper profile (the paper's Table 1).}\n")
+                "the sizes and counts of the paper profile (Table~\\ref{tab:parameters}).}\n")
