@@ -60,6 +60,10 @@ set_tests_properties(pipeline_paper_checks PROPERTIES LABELS pipeline ENVIRONMEN
                      FIXTURES_REQUIRED ci_paper RUN_SERIAL TRUE TIMEOUT 600)
 add_test(NAME pipeline_paper_checks_selftest COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_checks_selftest.py)
 set_tests_properties(pipeline_paper_checks_selftest PROPERTIES LABELS pipeline)
+# The paper's layout at the recorded profiles' sizes (the paper profile's claims table ran into the page number,
+# which the ci paper above cannot show): LaTeX on paper.tex with each record's generated files.
+add_test(NAME pipeline_paper_record_layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_record_layout.py)
+set_tests_properties(pipeline_paper_record_layout PROPERTIES LABELS pipeline)
 add_test(NAME pipeline_number_format COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/study/scripts/texnumbers.py
          ${CMAKE_SOURCE_DIR}/tests/fit/number_format_cases.tsv)
 set_tests_properties(pipeline_number_format PROPERTIES LABELS pipeline)
