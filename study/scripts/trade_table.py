@@ -655,6 +655,12 @@ def deeper_verdicts(c, heading, judged_keys):
                      if c["outputs"][k]["verdict"] in ("not safe", "not resolved"))
 
 
+def number_cell(text):
+    """A number of the table as TeX reads it in a text cell: "-0.085" set in text is a hyphen, not a minus
+    (the reference's Delta_b/i in the paper profile's Table 7); \\ensuremath sets the minus in either mode."""
+    return f"\\ensuremath{{{text}}}" if text.startswith("-") else text
+
+
 def table(result):
     heads = " & ".join(h for _, h, _ in OUTPUTS)
     lines = [r"\begin{tabular}{llrrrr" + "l" * len(OUTPUTS) + "}", r"\hline",
@@ -662,7 +668,7 @@ def table(result):
     ref = result["reference"]
     lines.append(r"reference & -- & " + f"{significant(result['reference_particle_steps'] / 1e9, CPU_DIGITS)} & 1 & "
                  f"{significant(result['reference_cpu_s'], CPU_DIGITS)} & 1 & " +
-                 " & ".join(rounded(ref[k]['mean'], ref[k]['sd'])[0] for k, _, _ in OUTPUTS) + r" \\")
+                 " & ".join(number_cell(rounded(ref[k]['mean'], ref[k]['sd'])[0]) for k, _, _ in OUTPUTS) + r" \\")
     lines.append(r"repeat scatter $\sigma$ & & & & & & " +
                  " & ".join(rounded(ref[k]['mean'], ref[k]['sd'])[1] for k, _, _ in OUTPUTS) + r" \\")
     lines.append(r"\hline")

@@ -264,6 +264,10 @@ if not np.mean(far == "not safe") > 0.99:
     fail.append(f"a 6 sd shift at 20 repeats: not safe in only {np.mean(far == 'not safe')}")
 check("TradeFalseAlarm at this trade's three repeats", macros.get("TradeFalseAlarm"),
       trade_table.percent(trade_table.error_rates(3, 2.0)["no_effect"]["not safe"]))
+# A negative number in a text cell is set with a minus, not a hyphen (the reference's Delta_b/i, -0.085 in the
+# paper profile, printed "-0.085" with a hyphen).
+check("a negative cell", trade_table.number_cell("-0.085"), r"\ensuremath{-0.085}")
+check("a positive cell", trade_table.number_cell("0.085"), "0.085")
 print("\n".join(fail) if fail else "trade table: errors, intervals, verdicts, costs and macros as expected")
 sys.exit(1 if fail else 0)
 PY
