@@ -76,6 +76,12 @@ def repeat_sd(parts, edges):
     return np.std(np.array(densities), axis=0, ddof=1)
 
 
+def contact_count(n, repeats):
+    """The legend's count: the contacts pooled over the repeats, said so ("bulk (448463 contacts)" read as one
+    packing's, four times the base case's), with the paper's thousands separator."""
+    return f"{n:,} contacts" + (f" over {repeats} repeats" if repeats > 1 else "")
+
+
 fig, (ax_p, ax_f, ax_z) = plt.subplots(1, 3, figsize=(7.4, 2.7))
 pooled = {}
 for run in runs:
@@ -90,7 +96,7 @@ for k, (name, parts) in enumerate(pooled.items()):
         err = repeat_sd(parts, edges) if len(parts) > 1 else None
     if centres.size:
         ax_p.errorbar(centres, density, yerr=err, fmt="o-" if name == "bulk" else "s--", ms=2.5, lw=0.8,
-                      color=COLORS[k % len(COLORS)], label=f"{name} ({x.size} contacts)")
+                      color=COLORS[k % len(COLORS)], label=f"{name} ({contact_count(x.size, len(parts))})")
     else:  # too few for one bin: said in the legend, where the group was missing without a word
         ax_p.plot([], [], " ", label=f"{name}: {x.size} contacts, too few for P(f) (< {MIN_COUNT})")
 f = np.linspace(0, 6, 200)

@@ -194,6 +194,23 @@ class Contacts(unittest.TestCase):
         self.assertIn("bulk (300 contacts)", labels)
 
 
+    def test_pooled_count_names_its_repeats(self):
+        # Two repeats of 600 bulk contacts: the legend's count is pooled, and says so, with a thousands separator
+        # (the paper's "bulk (448463 contacts)" was four repeats' contacts, read as one packing's).
+        rng = np.random.default_rng(8)
+        n = 600
+        contacts = {"i": np.arange(n), "j": np.arange(n), "normal_force_N": rng.exponential(1e-3, n),
+                    "point_m": np.column_stack([np.zeros(n), np.zeros(n), rng.uniform(5 * D, 15 * D, n)])}
+        profile = {"surface_height_m": 20 * D, "depth_m": D * np.array([1.5, 4.5, 7.5]),
+                   "mean_normal_force_N": np.full(3, 1e-3), "pair_coordination": np.full(3, 5.5),
+                   "packing_fraction": np.full(3, 0.6)}
+        with tempfile.TemporaryDirectory() as tmp:
+            runs = [write_run(os.path.join(tmp, f"r{i}.h5"), profile, contacts) for i in (1, 2)]
+            fig = run_figure("fig7_contacts.py", {"runs": runs, "profiles": runs}, {}, tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertIn("bulk (1,200 contacts over 2 repeats)", labels)
+
+
 class ContactErrorBars(unittest.TestCase):
     """Fig. 7's P(f) error bars come from the repeats, not from counting the contacts of one fill as independent
     draws (force chains correlate them): the standard deviation over the repeats of each repeat's density."""
