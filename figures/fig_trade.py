@@ -7,6 +7,7 @@ threshold. Reads trade.json (study/scripts/trade_table.py)."""
 import math
 import sys
 
+from matplotlib.transforms import Bbox
 from matplotlib.ticker import FuncFormatter, MaxNLocator
 
 sys.path.insert(0, snakemake.scriptdir)  # noqa: F821 (Snakemake defines snakemake)
@@ -41,7 +42,8 @@ nrows = math.ceil((len(outputs) + 1) / ncols)
 fig, axes = plt.subplots(nrows, ncols, figsize=(10, 3.1 * nrows), squeeze=False)
 judged = trade.get("judged_outputs", [o["key"] for o in outputs])
 first_judged = None  # whose marks (band, reference, front) the legend shows
-annotations_to_separate = []  # per panel, moved apart once the axes are final (below)
+annotations_to_separate = []  # per panel: (axes, its marks as (x, y, size), its labels), moved apart below
+POINT_SIZE, STAR_SIZE = 5, 10  # the marks' sizes (points): the labels keep off them
 clipped_bars = False  # an interval that runs past the top of its panel's axis (the legend then says so)
 for ax, out in zip(axes.flat, outputs):
     key = out["key"]
@@ -106,7 +108,8 @@ for ax, out in zip(axes.flat, outputs):
         on_the_star = abs(x / points[0][0] - 1) < 0.15 and o["error"] < 0.3  # printed over the reference's star
         if (on_front and not on_the_star) or o["verdict"] == "not safe" or off_reference:
             annotations.append(ax.annotate(label(c), (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points"))
-    annotations_to_separate.append(annotations)
+    marks = [(points[0][0], 0.0, STAR_SIZE)] + [(x, y, POINT_SIZE) for _, x, y, _ in drawn]
+    annotations_to_separate.append((ax, marks, annotations))
     if no_error:  # a case without a mean or a scatter on this output was missing from the panel without a word
         ax.text(0.98, 0.97, "no error (no finite mean, or one value):\n" + "\n".join(no_error), transform=ax.transAxes,
                 ha="right", va="top", fontsize=5.5, color="0.3")
@@ -145,16 +148,32 @@ legend_ax.legend(handles=handles, loc="center", fontsize=7.5, frameon=False)
 for ax in list(axes.flat)[len(outputs) + 1:]:
     ax.axis("off")
 fig.tight_layout()
-# Point labels near the reference ran into each other ("repeats=3" over "E_k=0.001"): with the layout final,
-# each label that overlaps one already placed in its panel moves a line up (first: most of them sit at error
-# ~0, where a line down runs into the tick labels), then further up, then down.
+# Point labels near the reference ran into each other ("repeats=3" over "E_k=0.001"), and over the marks of
+# other points (the paper's "E=10^6 Pa" across the mark of H/d=30): with the layout final, each label that
+# overlaps a label already placed in its panel, or another point's mark, moves a line up (first: most of them
+# sit at error ~0, where a line down runs into the tick labels), then further up, then down.
 renderer = fig.canvas.get_renderer()
-for annotations in annotations_to_separate:
+
+
+def mark_boxes(ax, marks):
+    """Each mark's box in display coordinates, with its centre."""
+    boxes = []
+    for x, y, size in marks:
+        cx, cy = ax.transData.transform((x, y))
+        half = 0.5 * size * fig.dpi / 72
+        boxes.append(((cx, cy), Bbox.from_extents(cx - half, cy - half, cx + half, cy + half)))
+    return boxes
+
+
+for ax, marks, annotations in annotations_to_separate:
+    boxes = mark_boxes(ax, marks)
     placed = []
     for ann in annotations:
+        own = ax.transData.transform(ann.xy)
+        others = [b for c, b in boxes if abs(c[0] - own[0]) > 0.5 or abs(c[1] - own[1]) > 0.5]
         for offset in [(3, 9), (3, 16), (3, 23), (3, -5)]:
             box = ann.get_window_extent(renderer)
-            if not any(box.overlaps(p) for p in placed):
+            if not any(box.overlaps(p) for p in placed + others):
                 break
             ann.xyann = offset
         placed.append(ann.get_window_extent(renderer))

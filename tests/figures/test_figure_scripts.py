@@ -370,6 +370,22 @@ class Trade(unittest.TestCase):
         self.assertFalse([t.get_text() for t in fig.axes[1].get_legend().get_texts() if "bar's end" in t.get_text()])
 
 
+    def test_labels_keep_off_other_points_marks(self):
+        # Two not-safe points at the same error, the second just right of the first: the first's label, set to
+        # the right of its point, ran across the second's mark (the paper's "E=10^6 Pa" over H/d=30).
+        a = dict(self.case("fill_height_d", 30, 2.5, "not safe", lower=1.6, upper=3.0), particle_steps=1.0e9)
+        b = dict(self.case("batches", 5, 2.5, "not safe", lower=1.6, upper=3.0), particle_steps=1.08e9)
+        fig = self.draw({"h30": a, "b5": b})
+        ax = fig.axes[0]
+        renderer = fig.canvas.get_renderer()
+        label = next(t for t in ax.texts if t.get_text() == "H=30")
+        cx, cy = ax.transData.transform((1.08, 2.5))
+        half = 2.5 * fig.dpi / 72
+        from matplotlib.transforms import Bbox
+        self.assertFalse(label.get_window_extent(renderer).overlaps(
+            Bbox.from_extents(cx - half, cy - half, cx + half, cy + half)), "H=30 is drawn across the mark of b5")
+
+
 class BottomSeries(unittest.TestCase):
     """Figs. 2 and 4: a case whose pooled fit has no values (a failed fit: null estimates) says so in its label."""
 
