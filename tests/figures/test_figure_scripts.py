@@ -194,6 +194,23 @@ class Contacts(unittest.TestCase):
         self.assertIn("bulk (300 contacts)", labels)
 
 
+    def test_pooled_count_names_its_repeats(self):
+        # Two repeats of 600 bulk contacts: the legend's count is pooled, and says so, with a thousands separator
+        # (the paper's "bulk (448463 contacts)" was four repeats' contacts, read as one packing's).
+        rng = np.random.default_rng(8)
+        n = 600
+        contacts = {"i": np.arange(n), "j": np.arange(n), "normal_force_N": rng.exponential(1e-3, n),
+                    "point_m": np.column_stack([np.zeros(n), np.zeros(n), rng.uniform(5 * D, 15 * D, n)])}
+        profile = {"surface_height_m": 20 * D, "depth_m": D * np.array([1.5, 4.5, 7.5]),
+                   "mean_normal_force_N": np.full(3, 1e-3), "pair_coordination": np.full(3, 5.5),
+                   "packing_fraction": np.full(3, 0.6)}
+        with tempfile.TemporaryDirectory() as tmp:
+            runs = [write_run(os.path.join(tmp, f"r{i}.h5"), profile, contacts) for i in (1, 2)]
+            fig = run_figure("fig7_contacts.py", {"runs": runs, "profiles": runs}, {}, tmp)
+        labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        self.assertIn("bulk (1,200 contacts over 2 repeats)", labels)
+
+
 class ContactErrorBars(unittest.TestCase):
     """Fig. 7's P(f) error bars come from the repeats, not from counting the contacts of one fill as independent
     draws (force chains correlate them): the standard deviation over the repeats of each repeat's density."""
@@ -353,6 +370,22 @@ class Trade(unittest.TestCase):
         self.assertFalse([t.get_text() for t in fig.axes[1].get_legend().get_texts() if "bar's end" in t.get_text()])
 
 
+    def test_labels_keep_off_other_points_marks(self):
+        # Two not-safe points at the same error, the second just right of the first: the first's label, set to
+        # the right of its point, ran across the second's mark (the paper's "E=10^6 Pa" over H/d=30).
+        a = dict(self.case("fill_height_d", 30, 2.5, "not safe", lower=1.6, upper=3.0), particle_steps=1.0e9)
+        b = dict(self.case("batches", 5, 2.5, "not safe", lower=1.6, upper=3.0), particle_steps=1.08e9)
+        fig = self.draw({"h30": a, "b5": b})
+        ax = fig.axes[0]
+        renderer = fig.canvas.get_renderer()
+        label = next(t for t in ax.texts if t.get_text() == "H=30")
+        cx, cy = ax.transData.transform((1.08, 2.5))
+        half = 2.5 * fig.dpi / 72
+        from matplotlib.transforms import Bbox
+        self.assertFalse(label.get_window_extent(renderer).overlaps(
+            Bbox.from_extents(cx - half, cy - half, cx + half, cy + half)), "H=30 is drawn across the mark of b5")
+
+
 class BottomSeries(unittest.TestCase):
     """Figs. 2 and 4: a case whose pooled fit has no values (a failed fit: null estimates) says so in its label."""
 
@@ -370,6 +403,36 @@ class BottomSeries(unittest.TestCase):
             fig = run_figure("fig_bottom_series.py", {}, {"cases": cases}, tmp)
         labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
         self.assertEqual(labels, [r"$D = 6\,d$ (no modified fit)", r"$D = 8\,d$ (no modified fit)"])
+
+
+    def test_the_cases_legend_reads_in_order_row_by_row(self):
+        # Four frictions in the legend's three columns: matplotlib fills columns, so given in order they read
+        # 0.25, 0.4, 0.5 on the first row and 0.3 under 0.25 (the paper's Fig. 3 before the fix).
+        janssen = {"model": "janssen", "estimates": {"weight_density_Pa_m": estimate(9000.0, 10.0),
+                                                     "lambda_m": estimate(6 * D, 0.1 * D)}}
+        with tempfile.TemporaryDirectory() as tmp:
+            fit = os.path.join(tmp, "fit.json")
+            with open(fit, "w") as f:
+                json.dump({"pooled": {"fits": {"bottom": {"janssen": janssen}}}}, f)
+            runs = [write_run(os.path.join(tmp, f"r{i}.h5"), {"depth_m": [D]}) for i in (1, 2)]
+            cases = [figure_case(f"mu{m}", 20, m, runs, fit, base=(m == 0.3)) for m in (0.25, 0.3, 0.4, 0.5)]
+            fig = run_figure("fig_bottom_series.py", {}, {"cases": cases}, tmp)
+        texts = fig.axes[0].get_legend().get_texts()
+        renderer = fig.canvas.get_renderer()
+        placed = [(t.get_text(), t.get_window_extent(renderer)) for t in texts]
+        # reading order: rows from the top, left to right within a row
+        placed.sort(key=lambda p: (-round(p[1].y0), p[1].x0))
+        self.assertEqual([p[0] for p in placed], [rf"$\mu = {m:g}$ (no modified fit)" for m in (0.25, 0.3, 0.4, 0.5)])
+
+
+class RowMajor(unittest.TestCase):
+    def test_matches_matplotlibs_column_lengths(self):
+        # matplotlib's columns: the first n % ncol one entry longer; the reordering must fill exactly those
+        self.assertEqual(common.row_major(list(range(4)), 3), [0, 3, 1, 2])
+        self.assertEqual(common.row_major(list(range(6)), 3), [0, 3, 1, 4, 2, 5])
+        self.assertEqual(common.row_major(list(range(7)), 3), [0, 3, 6, 1, 4, 2, 5])
+        self.assertEqual(common.row_major(list(range(2)), 3), [0, 1])
+        self.assertEqual(common.row_major([], 3), [])
 
 
 class Mobilisation(unittest.TestCase):
