@@ -65,8 +65,8 @@ RULES = {
     "forces": (r"base case, depth bands wholly below its hydrostatic depth (upper 95\,\% bound): the largest "
                r"minus the smallest band's fraction of contacts below the mean force, paired by repeat; its 95\,\% "
                r"interval below 0.05 holds, above does not hold; else, or $<2$ bands or repeats, not resolved"),
-    "periodic": r"internal slope within 5\,\% of $\rho_p\phi g$ and bottom force within 1\,\% of the weight",
-    "balance": (r"rms residual of $d\sigma_{zz}/ds=\rho_p\phi g-4\tau_w/D$ over repeats: its 95\,\% interval below "
+    "periodic": r"internal slope within 5\,\% of $\rho_b g$ and bottom force within 1\,\% of the weight",
+    "balance": (r"rms residual of $d\sigma_{zz}/ds=\rho_b g-4\tau_w/D$ over repeats: its 95\,\% interval below "
                 r"10\,\% of $\rho_b g$ in every case; above in one: does not hold; else not resolved"),
 }
 
@@ -656,7 +656,7 @@ def periodic_sentences(verdict):
     validates the stress measurement" and "the periodic box is hydrostatic, as it must be" whatever the rule
     found; a box that fails its rule must say so, since the cylinders' stresses come from the same
     measurement."""
-    slope = r"internal slope over $\rho_p\phi g$: \ClaimPeriodicSlopeRatio"
+    slope = r"internal slope over $\rho_b g$: \ClaimPeriodicSlopeRatio"
     floor = r"floor force over the weight: \ClaimPeriodicBottomRatio"
     if verdict == HOLDS:
         return {"abstract": rf"In a laterally periodic box the stress is hydrostatic ({slope}).",
@@ -794,7 +794,7 @@ def landry_wall_clause(mobilisation):
         return ("whether the wall here is as close to incipient failure as theirs is not resolved: one repeat gives "
                 "no interval")
     if ci[1] < 1.0:
-        return ("unlike their walls, the wall here is on average over the depth further from incipient failure "
+        return ("unlike their walls, the wall here is on average over the depth farther from incipient failure than theirs "
                 "(the 95\\,\\% interval of its mean mobilisation lies below one)")
     return ("like their walls, the wall here is not told apart from incipient failure (the 95\\,\\% interval of "
             "its mean mobilisation reaches one)")
@@ -1102,7 +1102,7 @@ def main(snakemake):
     macros["PeriodicSlopeRatio"], macros["PeriodicBottomRatio"] = significant(slope_ratio, 4), significant(bottom_ratio, 5)
     verdict, _ = rule_periodic(slope_ratio, bottom_ratio)
     add(validations, "periodic", "Periodic box: the stress is hydrostatic (Fig.~\\ref{fig:periodic})",
-        f"internal slope / $\\rho_p\\phi g$ = {significant(slope_ratio, 4)}; bottom force / weight = {significant(bottom_ratio, 5)}",
+        f"internal slope / $\\rho_b g$ = {significant(slope_ratio, 4)}; bottom force / weight = {significant(bottom_ratio, 5)}",
         verdict, RULES["periodic"])
     verdict, d = rule_force_balance([summary[c]["force_balance"]["relative_rms_residual"] for c in cylinders])
     macros["ForceBalanceWorst"] = significant(d["worst"], 3) if math.isfinite(d["worst"]) else "n/a (no slab)"
