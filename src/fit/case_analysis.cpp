@@ -60,6 +60,8 @@ json profile_interval_json(const ProfileInterval& p) {
           {"method", profile_method}};
 }
 
+}  // namespace
+
 json stress_fit_json(const StressFit& f) {
   json free = json::array({"lambda_m"});
   if (has_hydrostatic_depth(f.model)) free.push_back("hydrostatic_depth_m");
@@ -92,9 +94,16 @@ json stress_fit_json(const StressFit& f) {
   if (has_hydrostatic_depth(f.model)) {
     out["hydrostatic_depth_beyond_two_se"] = f.hydrostatic_depth_beyond_two_se;  // the linearised rule, for reference
     out["profile_interval_95"] = {{"hydrostatic_depth_m", profile_interval_json(f.hydrostatic_depth_profile)}};
+    // l on a measured depth (fit.hpp MeasuredDepthMatch; docs/fit.md "l at a measured depth").
+    const MeasuredDepthMatch& at = f.hydrostatic_depth_match;
+    out["hydrostatic_depth_at_measured_depth"] = at.at_measured_depth;
+    out["hydrostatic_depth_nearest_measured_depth_m"] = at.nearest_depth_m;
+    out["hydrostatic_depth_offset_over_spacing"] = at.offset_over_spacing;
   }
   return out;
 }
+
+namespace {
 
 // An unresolved decay is reported as such: its k_0 and ell are null (they would be a number +- a huge
 // error), and k_inf is kept only where the decay sits at the slab-height bound (then k_inf is the plateau
@@ -498,6 +507,39 @@ json summary_over_repeats(const json& repeats, const std::string& pointer) {
   return repeat_summary_json(v);
 }
 
+json pinned_depth_summary(const json& repeats, const std::string& base, const json& scatter) {
+  const std::string st = scatter.value("status", "");
+  if (st != "ok" && st != "one repeat") return scatter;  // no value to report: as it is
+  json out = scatter;
+  for (const char* q : {"std_error", "sd", "t_quantile_95"}) out[q] = nullptr;
+  double lower = HUGE_VAL, upper = -HUGE_VAL;
+  bool lower_closed = true, upper_closed = true;
+  for (const json& r : repeats) {
+    const std::string p = base + "/profile_interval_95/hydrostatic_depth_m";
+    const double lo = number_at(r, p + "/lower"), hi = number_at(r, p + "/upper");
+    // An end that did not close reaches l's bound: 0 below, the deepest depth above.
+    if (std::isfinite(lo)) {
+      lower = std::min(lower, lo);
+    } else {
+      lower_closed = false;
+      lower = std::min(lower, 0.0);
+    }
+    if (std::isfinite(hi)) {
+      upper = std::max(upper, hi);
+    } else {
+      upper_closed = false;
+      const double bound = number_at(r, p + "/bounds/1");
+      upper = std::max(upper, std::isfinite(bound) ? bound : number_at(r, base + "/saturation/max_depth_m"));
+    }
+  }
+  out["ci95"] = {lower, upper};
+  out["ci95_ends"] = {lower_closed ? "closed" : "reaches the bound", upper_closed ? "closed" : "reaches the bound"};
+  out["interval"] = "hull of the repeats' profile-likelihood 95 % intervals";
+  out["status"] = "at a measured depth";
+  out["repeats_at_measured_depth"] = count_true(repeats, base + "/hydrostatic_depth_at_measured_depth");
+  return out;
+}
+
 json stress_source_summary(const json& repeats, const std::string& source) {
   const std::size_t n = repeats.size();
   json out;
@@ -546,6 +588,16 @@ json stress_source_summary(const json& repeats, const std::string& source) {
       s["hydrostatic_depth_m"] = majority(resolved, n) ? summary_over_repeats(repeats, base + "/estimates/hydrostatic_depth_m/value")
                                                         : not_resolved_json(n);
       s["hydrostatic_depth_status"] = majority(resolved, n) ? "resolved" : "not resolved";
+      // l on a measured depth in most repeats: the repeats' scatter is that of the depth l sits on, so the S keeps
+      // the mean and takes the hull of the repeats' profile intervals as its interval (pinned_depth_summary); the
+      // repeats' S stays beside it under a name that says what it is.
+      const std::size_t at_depth = count_true(repeats, base + "/hydrostatic_depth_at_measured_depth");
+      s["repeats_at_measured_depth"] = at_depth;
+      s["hydrostatic_depth_at_measured_depth"] = majority(at_depth, n);
+      if (majority(resolved, n) && majority(at_depth, n)) {
+        s["hydrostatic_depth_repeat_scatter_m"] = s["hydrostatic_depth_m"];
+        s["hydrostatic_depth_m"] = pinned_depth_summary(repeats, base, s["hydrostatic_depth_m"]);
+      }
     }
     out[model_key(m)] = s;
   }

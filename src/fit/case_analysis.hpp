@@ -41,6 +41,16 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
 // repeat: mean +- sd/sqrt(n) over the repeats; "not resolved" (value null) unless every repeat gives a value.
 nlohmann::json summary_over_repeats(const nlohmann::json& repeats, const std::string& pointer);
 
+// One stress fit as the case file holds it (repeats/<i>/fits/<source>/<model>; docs/fit.md).
+nlohmann::json stress_fit_json(const StressFit& f);
+
+// The case summary of l where it lies on a measured depth in most repeats (docs/fit.md "l at a measured depth"):
+// `scatter`, the repeats' S of l at <base>/estimates/hydrostatic_depth_m/value, with its mean kept, its errors null,
+// its ci95 the hull of the repeats' profile-likelihood 95 % intervals (lowest lower end to highest upper end; an end
+// that did not close is l's bound, and ci95_ends says so) and the status "at a measured depth". A `scatter` without
+// a value (not resolved, no value) is returned as it is.
+nlohmann::json pinned_depth_summary(const nlohmann::json& repeats, const std::string& base, const nlohmann::json& scatter);
+
 // The case summary of one stress-curve source ("bottom" or "profile"): per model, sigma_sat, lambda, k and the
 // weight density over the repeats; sigma_sat, lambda and k not resolved unless every repeat's fit gives lambda
 // (StressFit::lambda_usable), and lambda and k not unless the repeats' interval of lambda excludes 0 besides.

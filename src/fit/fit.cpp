@@ -452,6 +452,28 @@ bool hydrostatic_depth_resolved(double l, double first_depth_m, const ProfileInt
   return p.computed && l > first_depth_m && p.lower_status == "closed" && p.lower > 0.0;  // false if NaN
 }
 
+MeasuredDepthMatch measured_depth_match(double l, const std::vector<double>& depths_m) {
+  MeasuredDepthMatch out;
+  if (!std::isfinite(l) || depths_m.empty()) return out;
+  std::vector<double> edges{0.0};
+  edges.insert(edges.end(), depths_m.begin(), depths_m.end());
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  double spacing = HUGE_VAL;
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) spacing = std::min(spacing, edges[i + 1] - edges[i]);
+  double best = HUGE_VAL;
+  for (double z : depths_m) {
+    if (std::fabs(z - l) < best) {
+      best = std::fabs(z - l);
+      out.nearest_depth_m = z;
+    }
+  }
+  if (!(spacing > 0.0 && spacing < HUGE_VAL)) return out;  // a single depth at 0: no spacing
+  out.offset_over_spacing = best / spacing;
+  out.at_measured_depth = out.offset_over_spacing <= measured_depth_tolerance;
+  return out;
+}
+
 double profile_threshold_95(std::size_t n_points, std::size_t n_free) {
   if (n_points <= n_free) return not_available;
   return gsl_cdf_fdist_Pinv(0.95, 1.0, static_cast<double>(n_points - n_free));
@@ -522,6 +544,7 @@ StressFit fit_stress_model(const Curve& curve, StressModel model, const StressFi
     }
     fit.hydrostatic_depth_resolved = hydrostatic_depth_resolved(fit.hydrostatic_depth_m.value, fit.first_depth_m,
                                                                 fit.hydrostatic_depth_profile);
+    fit.hydrostatic_depth_match = measured_depth_match(fit.hydrostatic_depth_m.value, curve.depth_m);
   }
   return fit;
 }

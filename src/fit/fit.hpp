@@ -100,6 +100,23 @@ inline constexpr const char* profile_method = "profile likelihood: (n-p)(SSR_p/S
 // curve's first depth and the profile interval p computed with its lower end closed above 0. False if l is NaN.
 bool hydrostatic_depth_resolved(double l, double first_depth_m, const ProfileInterval& p);
 
+// Where l lies against the curve's measured depths (docs/fit.md "l at a measured depth"). The cost of a modified
+// model has a kink wherever l crosses a data depth (a point changes branch), and its least value can sit on the kink:
+// then l is a data depth to solver precision (each interval between two depths is solved with l bounded to it, and a
+// minimum on the kink is a bound of both; Ceres ends on it, to the roundoff of l's scaled units) and the repeats'
+// scatter of l is the scatter of that depth between fills, not what the data say about l.
+struct MeasuredDepthMatch {
+  double nearest_depth_m = not_available;  // the data depth closest to l
+  double offset_over_spacing = not_available;  // |l - nearest| / the smallest spacing of the depths (and 0)
+  bool at_measured_depth = false;              // offset_over_spacing <= measured_depth_tolerance
+};
+// 1e-6 of the smallest spacing: a bound is met to ~1e-16 of z_max, so a pinned l lies far inside; the paper records'
+// interior minima lie no closer than 2.4e-4 of a spacing (docs/fit.md), so none is taken for a kink.
+inline constexpr double measured_depth_tolerance = 1e-6;
+// The smallest spacing is that of the sorted distinct depths with 0 prepended (the edges of the intervals l is
+// solved in). NaN l, or no depth: not at a measured depth, NaN numbers.
+MeasuredDepthMatch measured_depth_match(double l, const std::vector<double>& depths_m);
+
 struct StressFit {
   StressModel model = StressModel::Janssen;
   DensityMode density = DensityMode::Fixed;
@@ -147,6 +164,8 @@ struct StressFit {
   // Modified models (either density): the profile-likelihood 95 % interval of l, which covers where the
   // linearised +-2 s.e. does not with free density (docs/fit.md, "Standard errors"). Not computed for Janssen.
   ProfileInterval hydrostatic_depth_profile;
+  // Modified models: whether l lies on a measured depth of the curve (MeasuredDepthMatch). Default for Janssen.
+  MeasuredDepthMatch hydrostatic_depth_match;
 };
 
 // The least deficit below the hydrostatic line at which a fit's lambda counts as determined (StressFit).

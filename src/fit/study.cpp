@@ -441,6 +441,19 @@ const char* model_text(const std::string& key) {
 }
 
 
+// An l at a measured depth in most repeats (case_analysis.hpp pinned_depth_summary): its mean and the hull of the
+// repeats' profile-likelihood intervals, "v\,[lo,\,hi]" (math, without the $), scaled.
+std::string value_and_hull(const Field& s, double scale) {
+  const Field ci = s.member_or_null("ci95");
+  const double v = summary_estimate(s).value * scale;
+  if (ci.raw().is_null() || !ci.raw().is_array() || ci.raw().size() != 2) return latex::significant(v, 3);
+  return latex::significant(v, 3) + "\\,[" + latex::significant(number_or_nan(ci.raw()[0]) * scale, 3) + ",\\," +
+         latex::significant(number_or_nan(ci.raw()[1]) * scale, 3) + "]";
+}
+
+// The mark of an l at a measured depth in the tables (the table's footnote, pinned_footnote, says what it is).
+constexpr const char* pinned_mark = "^\\ddagger";
+
 // A repeat summary as three macros <prefix><suffix>, <prefix>Err<suffix>, <prefix>PM<suffix>, scaled by
 // `scale` (1/d for lengths in particle diameters). Status "ok": value, s.e. (sd/sqrt(n)), v \pm e.
 // "one repeat": the value, and "n/a (one repeat)" for the error. "not resolved" and "no value": words.
@@ -450,6 +463,13 @@ void add_summary_macros(latex::MacroFile& m, const std::string& prefix, const st
   const Estimate e = summary_estimate(s);
   if (status == "ok") {
     m.add_with_error(prefix, suffix, e.value * scale, e.std_error * scale);
+  } else if (status == "at a measured depth") {  // no sd/sqrt(n): the hull of the repeats' profile intervals
+    const Field ci = s.member_or_null("ci95");
+    const std::string hull = "\\ensuremath{[" + latex::significant(number_or_nan(ci.raw()[0]) * scale, 3) + ",\\," +
+                             latex::significant(number_or_nan(ci.raw()[1]) * scale, 3) + "]}";
+    m.add(prefix + suffix, latex::significant(e.value * scale, 3));
+    m.add(prefix + "Err" + suffix, hull + "~(at a measured depth)");
+    m.add(prefix + "PM" + suffix, "\\ensuremath{" + value_and_hull(s, scale) + "}~(at a measured depth)");
   } else if (status == "one repeat") {
     const std::string v = latex::significant(e.value * scale, 3);
     m.add(prefix + suffix, v);
@@ -581,11 +601,13 @@ void add_trend_macros(latex::MacroFile& m, const Trend& t) {
 // ---- tables ----
 std::string pm(const Estimate& e) { return latex::plus_minus(e.value, e.std_error); }
 
-// A table cell of a repeat summary: $v \pm e$, $v$ (1) for one repeat, n.r. for not resolved, -- for none.
+// A table cell of a repeat summary: $v \pm e$, $v$ (1) for one repeat, n.r. for not resolved, -- for none; an l at a
+// measured depth in most repeats: $v\,[lo,\,hi]^\ddagger$ (value_and_hull), no sd/sqrt(n).
 std::string cell(const Field& s, double scale = 1.0) {
   const std::string status = summary_status(s);
   const Estimate e = summary_estimate(s);
   if (status == "ok") return pm({e.value * scale, e.std_error * scale});
+  if (status == "at a measured depth") return "\\ensuremath{" + value_and_hull(s, scale) + pinned_mark + "}";
   if (status == "one repeat") return latex::significant(e.value * scale, 3) + "\\,(1)";
   if (status == "not resolved") return "n.r.";
   return "--";
@@ -648,9 +670,11 @@ std::string saturation_estimates_table(const std::vector<CaseRow>& rows) {
 
 std::string modified_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
+  bool any_pinned = false;
   t << "% Modified Janssen fits of each repeat (janssen-fit study): l and lambda in d, over repeats; l is given\n"
     << "% only where it is resolved (deeper than the first data point, l = 0 outside its 95 % profile-likelihood\n"
-    << "% interval) in most repeats;\n"
+    << "% interval) in most repeats; a double dagger marks an l on a measured depth in most repeats (mean and the hull\n"
+    << "% of the repeats' profile intervals, no s.e.);\n"
     << "% J = repeats in which the model beats Janssen by the criterion margin.\n"
     << table_note << "\\begin{tabular}{ll|rrr|rrr|l}\n\\hline\n"
     << "case & data & \\multicolumn{3}{c|}{hydrostatic top} & \\multicolumn{3}{c|}{continuous slope} & preferred \\\\\n"
@@ -665,9 +689,16 @@ std::string modified_table(const std::vector<CaseRow>& rows) {
           << cell(f.at("lambda_m"), 1.0 / r.particle_diameter_m) << " & " << count_of(f.at("repeats_justified"), r.repeats);
       }
       t << " & " << model_text(sum.at("preferred").text()) << " \\\\\n";
+      for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope})
+        any_pinned = any_pinned || summary_status(sum.at(model_key(m)).at("hydrostatic_depth_m")) == "at a measured depth";
     }
   }
-  t << "\\hline\n\\end{tabular}\n";
+  t << "\\hline\n";
+  // The mark's footnote, only where a cell carries it (docs/fit.md "l at a measured depth").
+  if (any_pinned)
+    t << "\\multicolumn{9}{l}{$" << pinned_mark << "$\\,$l$ on a measured depth in most repeats: the mean, and the "
+      << "hull of the repeats' 95\\,\\% profile-likelihood intervals (no s.e.)} \\\\\n";
+  t << "\\end{tabular}\n";
   return t.str();
 }
 

@@ -1209,3 +1209,105 @@ TEST(ProgramAnalyses, TheHydrostaticExtentIsTheLawsToOneSlab) {
   EXPECT_GT(value(ht.at("extent_m")), spec.hydrostatic_depth_m - slab);
   EXPECT_EQ(top.at("repeats")[0].at("analyses").at("hydrostatic_extent").at("status"), "resolved");
 }
+
+// ---- l at a measured depth (docs/fit.md "l at a measured depth") ----
+
+// The rule itself: on a depth, within 1e-6 of the smallest spacing (the spacing of 0 and the depths), or not.
+TEST(MeasuredDepth, TheMatchIsWithinAMillionthOfTheSmallestSpacing) {
+  const std::vector<double> z{0.04, 0.01, 0.02, 0.03};  // unsorted on purpose; spacing 0.01 (0 to 0.01 included)
+  const MeasuredDepthMatch on = measured_depth_match(0.03, z);
+  EXPECT_TRUE(on.at_measured_depth);
+  EXPECT_EQ(on.nearest_depth_m, 0.03);
+  EXPECT_EQ(on.offset_over_spacing, 0.0);
+  EXPECT_TRUE(measured_depth_match(0.03 + 0.5e-8, z).at_measured_depth);  // 5e-7 of a spacing
+  const MeasuredDepthMatch off = measured_depth_match(0.03 + 2e-8, z);  // 2e-6 of a spacing
+  EXPECT_FALSE(off.at_measured_depth);
+  EXPECT_NEAR(off.offset_over_spacing, 2e-6, 1e-12);
+  EXPECT_FALSE(measured_depth_match(0.025, z).at_measured_depth);
+  EXPECT_NEAR(measured_depth_match(0.025, z).offset_over_spacing, 0.5, 1e-12);
+  EXPECT_FALSE(measured_depth_match(not_available, z).at_measured_depth);
+  EXPECT_TRUE(std::isnan(measured_depth_match(not_available, z).offset_over_spacing));
+}
+
+// Repeats of a hydrostatic-top curve sampled at seven depths 0.01 ... 0.07 m (gamma 14000 Pa/m fixed, lambda 0.04 m),
+// each with its own 1 Pa noise, fitted with the fitter and summarised as the case file does. `raised`: the point at
+// the true l = 0.03 m (a data depth) lies 30 Pa above the line, which a concave model cannot reach: the least cost is
+// then the kink at that depth in every repeat (the model's highest value there is gamma z), and the repeats' l agree
+// to roundoff whatever their noise. Otherwise l = 0.035 m, between two depths, and the noise moves it.
+json measured_depth_repeats(bool raised) {
+  const double gamma = 14000.0, lambda = 0.04, l = raised ? 0.028 : 0.035;
+  StressFitSettings fs;
+  fs.fixed_weight_density_Pa_m = gamma;
+  fs.diameter_m = 0.04;
+  fs.wall_friction = 0.3;
+  json repeats = json::array();
+  for (unsigned long seed = 1; seed <= 4; ++seed) {
+    synthetic::Rng rng(100 + seed);
+    Curve c;
+    for (int i = 1; i <= 7; ++i) {
+      const double z = 0.01 * i;
+      c.depth_m.push_back(z);
+      c.value.push_back(synthetic::modified_hydrostatic(z, gamma, l, lambda) + rng.gaussian(1.0) +
+                        (raised && i == 3 ? 30.0 : 0.0));
+    }
+    json r;
+    for (StressModel m : all_stress_models()) r["fits"]["bottom"][model_key(m)] = stress_fit_json(fit_stress_model(c, m, fs));
+    repeats.push_back(r);
+  }
+  return repeats;
+}
+
+TEST(MeasuredDepth, AnLOnAMeasuredDepthIsReportedWithTheRepeatsProfileIntervalsNotTheirScatter) {
+  const json repeats = measured_depth_repeats(true);
+  double lowest = HUGE_VAL, highest = -HUGE_VAL;
+  std::vector<double> ls;
+  for (const json& r : repeats) {
+    const json& f = r.at("fits").at("bottom").at("modified_hydrostatic");
+    ASSERT_TRUE(f.at("hydrostatic_depth_resolved").get<bool>());
+    EXPECT_TRUE(f.at("hydrostatic_depth_at_measured_depth").get<bool>()) << f.dump();
+    EXPECT_EQ(f.at("hydrostatic_depth_nearest_measured_depth_m").get<double>(), 0.03);
+    ls.push_back(f.at("estimates").at("hydrostatic_depth_m").at("value").get<double>());
+    EXPECT_NEAR(ls.back(), 0.03, 1e-12);
+    const json& p = f.at("profile_interval_95").at("hydrostatic_depth_m");
+    lowest = std::min(lowest, p.at("lower").get<double>());
+    highest = std::max(highest, p.at("upper").get<double>());
+  }
+  const json s = stress_source_summary(repeats, "bottom").at("modified_hydrostatic");
+  EXPECT_EQ(s.at("repeats_at_measured_depth"), 4);
+  EXPECT_TRUE(s.at("hydrostatic_depth_at_measured_depth").get<bool>());
+  EXPECT_EQ(s.at("hydrostatic_depth_status"), "resolved");
+  const json& l = s.at("hydrostatic_depth_m");
+  EXPECT_EQ(l.at("status"), "at a measured depth");
+  EXPECT_NEAR(l.at("value").get<double>(), 0.03, 1e-12);
+  EXPECT_TRUE(l.at("std_error").is_null());
+  EXPECT_EQ(l.at("ci95")[0].get<double>(), lowest);
+  EXPECT_EQ(l.at("ci95")[1].get<double>(), highest);
+  EXPECT_EQ(l.at("ci95_ends")[0], "closed");
+  // The repeats' own S stays, under its name: an error of roundoff, against a hull of several millimetres.
+  const json& scatter = s.at("hydrostatic_depth_repeat_scatter_m");
+  EXPECT_EQ(scatter.at("status"), "ok");
+  EXPECT_LT(scatter.at("std_error").get<double>(), 1e-9);
+  EXPECT_GT(highest - lowest, 1e-3);
+}
+
+TEST(MeasuredDepth, AnLBetweenDepthsKeepsTheRepeatsError) {
+  const json repeats = measured_depth_repeats(false);
+  std::vector<double> ls;
+  for (const json& r : repeats) {
+    const json& f = r.at("fits").at("bottom").at("modified_hydrostatic");
+    ASSERT_TRUE(f.at("hydrostatic_depth_resolved").get<bool>());
+    EXPECT_FALSE(f.at("hydrostatic_depth_at_measured_depth").get<bool>()) << f.dump();
+    EXPECT_GT(f.at("hydrostatic_depth_offset_over_spacing").get<double>(), 1e-3);
+    ls.push_back(f.at("estimates").at("hydrostatic_depth_m").at("value").get<double>());
+  }
+  const json s = stress_source_summary(repeats, "bottom").at("modified_hydrostatic");
+  EXPECT_EQ(s.at("repeats_at_measured_depth"), 0);
+  EXPECT_FALSE(s.at("hydrostatic_depth_at_measured_depth").get<bool>());
+  EXPECT_FALSE(s.contains("hydrostatic_depth_repeat_scatter_m"));
+  const json& l = s.at("hydrostatic_depth_m");
+  EXPECT_EQ(l.at("status"), "ok");
+  const RepeatSummary expected = summarise_repeats(ls);
+  EXPECT_NEAR(l.at("value").get<double>(), expected.mean, 1e-15);
+  EXPECT_NEAR(l.at("std_error").get<double>(), expected.std_error, 1e-15);
+  EXPECT_GT(expected.std_error, 0.0);
+}
