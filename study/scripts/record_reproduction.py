@@ -145,6 +145,11 @@ def summary_text(entry, scale=1.0, digits=3):
     if value is None:
         return entry.get("status", "n/a")
     text = f"{value * scale:.{digits}g}"
+    if entry.get("status") == "at a measured depth" and entry.get("ci95"):
+        # an l on a measured depth in most repeats (docs/fit.md "l at a measured depth"): no s.e., the hull of the
+        # repeats' profile intervals
+        low, high = entry["ci95"]
+        return text + f" [{low * scale:.{digits}g}, {high * scale:.{digits}g}] at a measured depth" + (f" ({n})" if n else "")
     if se is not None:
         text += f" ± {se * scale:.2g}"
     return text + (f" ({n})" if n else "")

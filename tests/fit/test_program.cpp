@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "h5file.hpp"
+#include "latex.hpp"
 #include "run_file.hpp"
 #include "study.hpp"
 #include "synthetic.hpp"
@@ -643,6 +644,48 @@ TEST_F(ProgramStudySaturated, ThePlateauAndThePreferredModelHaveTheirOwnTrends) 
   const std::string rows = table.str();
   EXPECT_NE(rows.find("D20\\_mu0.3 & 3 & "), std::string::npos) << rows;
   EXPECT_EQ(rows.find("n.r.", rows.find("\\begin{tabular}")), std::string::npos) << rows;  // past the comment's key
+}
+
+// Table 10 (table-modified.tex) and the macros of an l on a measured depth in most repeats (docs/fit.md "l at a
+// measured depth"): the case's cell gives the mean and the hull of the repeats' profile intervals with the double
+// dagger, no +-, and the table's footnote says what the mark is; the Depth macros say "at a measured depth". The
+// fixture's own cases (no such l) give neither mark nor footnote.
+TEST_F(ProgramStudy, AnLOnAMeasuredDepthIsMarkedInTheModifiedTableAndItsMacros) {
+  using janssen::fit::CaseFile;
+  std::vector<CaseFile> cases;
+  for (const std::string& path : case_files) cases.push_back({path, read_json(path)});
+  const janssen::fit::StudyOutput plain = janssen::fit::analyse_study(cases);
+  const std::string plain_table = plain.tables.at("table-modified.tex");
+  const std::size_t body = plain_table.find("\\begin{tabular}");
+  EXPECT_EQ(plain_table.find("\\ddagger", body), std::string::npos) << plain_table;
+  EXPECT_EQ(plain_table.find("on a measured depth", body), std::string::npos);
+  EXPECT_EQ(plain.macros.find("at a measured depth"), std::string::npos);
+
+  // Case 0's bottom l: 31.23 d in every repeat, the hull of their profile intervals 26.6 ... 32.5 d.
+  const double d = cases[0].json.at("geometry").at("particle_diameter_m").get<double>();
+  json& l = cases[0].json["summary"]["bottom"]["modified_hydrostatic"];
+  l["hydrostatic_depth_status"] = "resolved";
+  l["hydrostatic_depth_at_measured_depth"] = true;
+  l["hydrostatic_depth_m"] = {{"n", 2}, {"value", 31.23 * d}, {"std_error", nullptr}, {"sd", nullptr},
+                              {"ci95", {26.6 * d, 32.5 * d}}, {"status", "at a measured depth"}};
+  const janssen::fit::StudyOutput marked = janssen::fit::analyse_study(cases);
+  const std::string table = marked.tables.at("table-modified.tex");
+  const std::string name = cases[0].json.at("case").get<std::string>();
+  std::string escaped;
+  for (char ch : name) escaped += ch == '_' ? std::string("\\_") : std::string(1, ch);
+  const std::size_t row = table.find(escaped + " & bottom & ");
+  ASSERT_NE(row, std::string::npos) << table;
+  const std::string line = table.substr(row, table.find('\n', row) - row);
+  EXPECT_NE(line.find("\\ensuremath{31.2\\,[26.6,\\,32.5]^\\ddagger}"), std::string::npos) << line;
+  EXPECT_EQ(line.find("31.2 \\pm"), std::string::npos) << line;
+  const std::size_t footnote = table.find("$^\\ddagger$\\,$l$ on a measured depth in most repeats");
+  EXPECT_NE(footnote, std::string::npos) << table;
+  EXPECT_GT(footnote, table.rfind("\\hline")) << "the footnote follows the last rule";
+  const std::string letters = janssen::fit::latex::letters_only(name);
+  EXPECT_NE(marked.macros.find("\\newcommand{\\BottomModHydroDepthPMCase" + letters +
+                               "}{\\ensuremath{31.2\\,[26.6,\\,32.5]}~(at a measured depth)}"),
+            std::string::npos)
+      << marked.macros;
 }
 
 // The paired differences (docs/fit.md "Paired differences") through the program: every case's
