@@ -110,9 +110,15 @@ TEST_F(ProgramCase, FitsSchemaConformingRunFiles) {
     EXPECT_EQ(m.at("hydrostatic_depth_resolved").get<bool>(),
               lower_above_zero && l_hat > m.at("first_depth_m").get<double>()) << where;
     EXPECT_TRUE(m.at("hydrostatic_depth_beyond_two_se").is_boolean()) << where;
+    // l on a measured depth: the flag agrees with the offset and the tolerance (fit.hpp measured_depth_tolerance).
+    EXPECT_EQ(m.at("hydrostatic_depth_at_measured_depth").get<bool>(),
+              m.at("hydrostatic_depth_offset_over_spacing").get<double>() <= janssen::fit::measured_depth_tolerance)
+        << where;
+    EXPECT_LE(std::fabs(m.at("hydrostatic_depth_nearest_measured_depth_m").get<double>() - l_hat), z_max) << where;
     }
     EXPECT_FALSE(fits.at("janssen").contains("profile_interval_95")) << source;
     EXPECT_FALSE(fits.at("janssen").contains("hydrostatic_depth_beyond_two_se")) << source;
+    EXPECT_FALSE(fits.at("janssen").contains("hydrostatic_depth_at_measured_depth")) << source;
     EXPECT_EQ(hydro.at("hydrostatic_depth_m").size(), 2u) << source << ": estimates keep {value, std_error}";
     EXPECT_NE(fits.at("selection").at("preferred"), "janssen") << source;
     EXPECT_TRUE(fits.at("selection").at("modified_hydrostatic").at("justified").get<bool>()) << source;
