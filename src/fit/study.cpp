@@ -696,8 +696,8 @@ std::string modified_table(const std::vector<CaseRow>& rows) {
   t << "\\hline\n";
   // The mark's footnote, only where a cell carries it (docs/fit.md "l at a measured depth").
   if (any_pinned)
-    t << "\\multicolumn{9}{l}{$" << pinned_mark << "$\\,$l$ on a measured depth in most repeats: the mean, and the "
-      << "hull of the repeats' 95\\,\\% profile-likelihood intervals (no s.e.)} \\\\\n";
+    t << "\\multicolumn{9}{l}{$" << pinned_mark << "$\\,$l$ at a measured depth: mean [hull of the repeats' profile "
+      << "intervals]} \\\\\n";  // short: a wider line than the rows would shrink the whole table (the caption explains)
   t << "\\end{tabular}\n";
   return t.str();
 }

@@ -664,7 +664,7 @@ TEST_F(ProgramStudy, AnLOnAMeasuredDepthIsMarkedInTheModifiedTableAndItsMacros) 
   const std::string plain_table = plain.tables.at("table-modified.tex");
   const std::size_t body = plain_table.find("\\begin{tabular}");
   EXPECT_EQ(plain_table.find("\\ddagger", body), std::string::npos) << plain_table;
-  EXPECT_EQ(plain_table.find("on a measured depth", body), std::string::npos);
+  EXPECT_EQ(plain_table.find("at a measured depth", body), std::string::npos);
   EXPECT_EQ(plain.macros.find("at a measured depth"), std::string::npos);
 
   // Case 0's bottom l: 31.23 d in every repeat, the hull of their profile intervals 26.6 ... 32.5 d.
@@ -684,7 +684,7 @@ TEST_F(ProgramStudy, AnLOnAMeasuredDepthIsMarkedInTheModifiedTableAndItsMacros) 
   const std::string line = table.substr(row, table.find('\n', row) - row);
   EXPECT_NE(line.find("\\ensuremath{31.2\\,[26.6,\\,32.5]^\\ddagger}"), std::string::npos) << line;
   EXPECT_EQ(line.find("31.2 \\pm"), std::string::npos) << line;
-  const std::size_t footnote = table.find("$^\\ddagger$\\,$l$ on a measured depth in most repeats");
+  const std::size_t footnote = table.find("$^\\ddagger$\\,$l$ at a measured depth: mean [hull of the repeats' profile intervals]}");
   EXPECT_NE(footnote, std::string::npos) << table;
   EXPECT_GT(footnote, table.rfind("\\hline")) << "the footnote follows the last rule";
   const std::string letters = janssen::fit::latex::letters_only(name);
