@@ -252,10 +252,11 @@ class ReproductionCheck(unittest.TestCase):
         self.assertTrue(folders, "no reproduction/<profile>/fits in the repository")
         for folder in folders:
             with self.subTest(folder=folder):
+                # A record written before the tie rule has no mean_delta and its `preferred` is the old rule's:
+                # a stale record, which fails here (it must be refitted), not a reason to skip.
                 old = [p for p in glob.glob(os.path.join(folder, "*.json")) if not has_mean_delta(p)]
-                if old:  # written before the tie rule: its `preferred` is the old rule's until it is refitted
-                    self.skipTest(f"{len(old)} case file(s) in {folder} without summary/<source>/<model>/mean_delta: "
-                                  f"written before the tie rule, to be refitted")
+                self.assertEqual(old, [], f"case file(s) in {folder} without summary/<source>/<model>/mean_delta: "
+                                          f"written before the tie rule, to be refitted")
                 cases = ss.load(folder)
                 for name, c in cases.items():
                     self.assertEqual(ss.check_reproduces(name, c), 2.0)
