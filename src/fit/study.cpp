@@ -195,6 +195,9 @@ TrendPoint trend_point(const std::string& name, double x, const Field& s) {
   return {name, x, summary_estimate(s), n.raw().is_null() ? 0 : n.count(), summary_status(s)};
 }
 
+// Why a case is left out of the preferred model's l lines (case_point): its preferred model has no l.
+constexpr const char* janssen_preferred_reason = "preferred model Janssen's (no l)";
+
 }  // namespace
 
 // ---- trends ----
@@ -238,6 +241,8 @@ json weighted_line_json(const std::vector<TrendPoint>& points) {
                                  : p.status == "one repeat"          ? "one repeat (no error)"
                                  : p.status == "ok" && p.repeats < 2 ? "fewer than two repeats"
                                  : p.status == "ok"                  ? "no scatter over the repeats (error 0)"
+                                 : p.status == "at a measured depth" ? "at a measured depth (no repeat error)"
+                                 : p.status == janssen_preferred_reason ? janssen_preferred_reason
                                                                      : "no value";
       left_out.push_back({{"case", p.case_name}, {"reason", reason}});
     }
@@ -301,6 +306,20 @@ Field relation_estimate(const CaseRow& r, const std::string& source, const std::
   return r.summary.at(source).at_pointer("/" + estimate);
 }
 
+// The estimate of the case's preferred model's hydrostatic depth (preferred_depth_vs_*): l of summary/<source>/<preferred>
+// where the preferred model is a modified one; a case whose preferred model is Janssen's has no l and is left out
+// of the line with that reason (janssen_preferred_reason). l keeps every rule of its S: not resolved unless
+// resolved in most repeats, and an l at a measured depth in most repeats has no repeat error (its interval is the
+// hull of the profile intervals), so it is left out too (weighted_line_json).
+constexpr const char* preferred_depth_estimate = "preferred_hydrostatic_depth_m";
+
+TrendPoint case_point(const CaseRow& r, const std::string& source, const std::string& estimate, double x) {
+  if (estimate != preferred_depth_estimate) return trend_point(r.name, x, relation_estimate(r, source, estimate));
+  const std::string preferred = r.summary.at(source).at("preferred").text();
+  if (preferred == model_key(StressModel::Janssen)) return {r.name, x, {not_available, not_available}, 0, janssen_preferred_reason};
+  return trend_point(r.name, x, r.summary.at(source).at(preferred).at("hydrostatic_depth_m"));
+}
+
 template <class Key, class X>
 std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string& relation, const std::string& estimate,
                              bool bottom_only, Key key, X x, const std::string& group_prefix) {
@@ -309,7 +328,7 @@ std::vector<Trend> trends_by(const std::vector<CaseRow>& rows, const std::string
     if (bottom_only && std::string(source) != "bottom") continue;
     std::map<std::string, std::vector<TrendPoint>> groups;
     for (const CaseRow& r : rows)
-      groups[latex::compact(key(r))].push_back(trend_point(r.name, x(r), relation_estimate(r, source, estimate)));
+      groups[latex::compact(key(r))].push_back(case_point(r, source, estimate, x(r)));
     for (const auto& [label, points] : groups) {
       // A group of cases at one x is no series (a friction case alone in its D/d group); a series whose cases
       // with errors span fewer than two x has no line, and is kept (without a slope) to say which cases were
@@ -346,6 +365,9 @@ struct Relation {
   // the difference of the two estimates' slopes with the error of the pair, for the claims' slope-size comparison
   // (claims.py slope_sizes_text); in study.json only, not in the trend table or the macros.
   bool paired = false;
+  // In study.json only as well, but no paired difference: the preferred model's l (the claims' sentence on where
+  // that model carries the friction, claims.py friction_carrier_sentence).
+  bool study_only = false;
 };
 const Relation relations[] = {
     {"saturation_stress_vs_diameter", "saturation_stress_Pa", "janssen/saturation_stress_Pa", "SatStressVsDiameter",
@@ -395,7 +417,16 @@ const Relation relations[] = {
     {"lambda_janssen_minus_preferred_vs_inverse_wall_friction", "lambda_m",
      "/paired_differences/lambda_janssen_minus_preferred_m", "LambdaJanssenMinusPreferredVsInverseFriction",
      "(\\lambda-\\lambda^\\mathrm{pref})/d", false, true, true, true},
+    // The hydrostatic depth l of the case's preferred model where it is a modified one (case_point): in the
+    // continuous-slope reading sigma_sat = gamma (l + lambda), so a friction or a diameter can move sigma_sat
+    // through l at a constant lambda (docs/physics.md §5.2); these lines say whether it does.
+    {"preferred_depth_vs_diameter", "hydrostatic_depth_m", preferred_depth_estimate, "PreferredDepthVsDiameter",
+     "l^\\mathrm{pref}/d", true, false, true, false, true},
+    {"preferred_depth_vs_inverse_wall_friction", "hydrostatic_depth_m", preferred_depth_estimate,
+     "PreferredDepthVsInverseFriction", "l^\\mathrm{pref}/d", false, true, true, false, true},
 };
+
+bool only_in_study_json(const Relation& r) { return r.paired || r.study_only; }
 
 const Relation& relation_named(const std::string& key) {
   for (const Relation& r : relations)
@@ -574,7 +605,8 @@ struct DisplayScale {
 DisplayScale display_scale(const Trend& t) {
   const Relation& rel = relation_named(t.relation);
   const double d = t.particle_diameter_m;
-  const double y = std::string(rel.quantity) == "lambda_m" ? 1.0 / d : 1.0;
+  const std::string q = rel.quantity;
+  const double y = q == "lambda_m" || q == "hydrostatic_depth_m" ? 1.0 / d : 1.0;
   return {y, y * (rel.against_diameter ? d : 1.0)};
 }
 
@@ -750,7 +782,7 @@ std::string trend_table(const std::vector<Trend>& trends) {
     << "data & relation & group & $c_0$ & $c_0$ (95\\,\\%) & $c_1$ & $\\chi^2/\\nu$ & points \\\\\n\\hline\n";
   for (const Trend& tr : trends) {
     const Relation& rel = relation_named(tr.relation);
-    if (rel.paired) continue;  // the claims' paired differences (study.json only)
+    if (only_in_study_json(rel)) continue;  // the claims' paired differences and l's lines (study.json only)
     const std::string y = rel.y_tex;
     const std::string x = rel.against_diameter ? "D/d" : rel.inverse_friction ? "1/\\mu_w" : "\\mu_w";
     const DisplayScale scale = display_scale(tr);
@@ -982,7 +1014,7 @@ StudyOutput analyse_study(const std::vector<CaseFile>& cases, const std::set<std
   macros.add("JanssenHydrostaticExtentOverLambda", latex::significant(janssen_hydrostatic_extent_over_lambda(), 2));
   for (const CaseRow& r : rows) add_case_macros(macros, r);
   for (const Trend& t : trends)
-    if (!relation_named(t.relation).paired) add_trend_macros(macros, t);
+    if (!only_in_study_json(relation_named(t.relation))) add_trend_macros(macros, t);
   out.tables["table-saturation.tex"] = saturation_table(rows);
   out.tables["table-modified.tex"] = modified_table(rows);
   out.tables["table-saturation-estimates.tex"] = saturation_estimates_table(rows);

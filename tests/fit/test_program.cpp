@@ -860,6 +860,72 @@ TEST_F(ProgramStudy, ThePreferredLambdasTrendsLeaveOutWhatIsNotResolved) {
   EXPECT_EQ(series(two_out, "trends", "preferred_lambda_vs_inverse_wall_friction", "20").at("fit").at("n_points"), 3);
 }
 
+// The preferred model's hydrostatic depth l (preferred_depth_vs_*, bottom data only): where every case prefers the
+// continuous-slope model and its l is an exact l = a D + b/mu_w, the D line (mu_w = 0.3) has slope a and intercept
+// b/0.3 and the friction line (D = 20 d) slope b and intercept 20 d a, to round-off (the points lie on the line:
+// chi^2 = 0, so nothing scales the covariance). A case whose l is not resolved, whose l lies at a measured depth
+// (no repeat error) or whose preferred model is Janssen's (no l) is left out of the line and named with the reason;
+// the lines are in study.json only (no \Trend macro). The case files are edited here and given to the study
+// in-process.
+TEST_F(ProgramStudy, ThePreferredModelsDepthHasItsTrendsAndLeavesOutWhatIsNotResolved) {
+  using janssen::fit::CaseFile;
+  const double a = 0.4, b = 0.006;  // l = 0.4 D + 0.006 m / mu_w
+  std::vector<CaseFile> cases;
+  for (const std::string& path : case_files) {
+    cases.push_back({path, read_json(path)});
+    json& c = cases.back().json;
+    const double diameter = c["geometry"]["diameter_m"], mu = c["geometry"]["wall_friction"];
+    json& bottom = c["summary"]["bottom"];
+    bottom["preferred"] = "modified_slope";
+    const double l = a * diameter + b / mu, se = 1e-4;
+    bottom["modified_slope"]["hydrostatic_depth_m"] = {{"n", 2}, {"value", l}, {"std_error", se},
+                                                       {"sd", se * std::sqrt(2.0)}, {"t_quantile_95", 12.7},
+                                                       {"ci95", {l - 12.7 * se, l + 12.7 * se}}, {"status", "ok"}};
+  }
+  auto series = [](const json& study, const char* list, const std::string& relation, const std::string& group) {
+    for (const json& t : study.at(list))
+      if (t.at("relation") == relation && t.at("group") == group && t.at("source") == "bottom") return t;
+    return json();
+  };
+  const auto all = janssen::fit::analyse_study(cases);
+  const json d_line = series(all.json, "trends", "preferred_depth_vs_diameter", "0.3");
+  const json mu_line = series(all.json, "trends", "preferred_depth_vs_inverse_wall_friction", "20");
+  ASSERT_TRUE(d_line.is_object() && mu_line.is_object()) << all.json.at("trends_not_fitted").dump();
+  const double d20 = cases[1].json["geometry"]["diameter_m"];
+  EXPECT_NEAR(d_line.at("fit").at("slope").at("value").get<double>(), a, 1e-9);
+  EXPECT_NEAR(d_line.at("fit").at("intercept").at("value").get<double>(), b / 0.3, 1e-9);
+  EXPECT_NEAR(mu_line.at("fit").at("slope").at("value").get<double>(), b, 1e-9);
+  EXPECT_NEAR(mu_line.at("fit").at("intercept").at("value").get<double>(), a * d20, 1e-9);
+  EXPECT_EQ(d_line.at("fit").at("n_points"), 3);
+  EXPECT_EQ(mu_line.at("fit").at("n_points"), 4);
+  for (const json& t : all.json.at("trends"))
+    if (t.at("relation").get<std::string>().rfind("preferred_depth", 0) == 0) {
+      EXPECT_EQ(t.at("source"), "bottom");
+    }
+  EXPECT_EQ(all.macros.find("PreferredDepth"), std::string::npos);  // study.json only
+
+  // D16's l not resolved, D24 at a measured depth (no repeat error), a friction case preferring Janssen's model.
+  cases[0].json["summary"]["bottom"]["modified_slope"]["hydrostatic_depth_m"] = {
+      {"n", 2}, {"value", nullptr}, {"std_error", nullptr}, {"status", "not resolved"}};
+  json& pinned = cases[2].json["summary"]["bottom"]["modified_slope"]["hydrostatic_depth_m"];
+  pinned["std_error"] = nullptr;
+  pinned["status"] = "at a measured depth";
+  cases[3].json["summary"]["bottom"]["preferred"] = "janssen";
+  const json left = janssen::fit::analyse_study(cases).json;
+  EXPECT_TRUE(series(left, "trends", "preferred_depth_vs_diameter", "0.3").is_null());
+  const json missing = series(left, "trends_not_fitted", "preferred_depth_vs_diameter", "0.3");
+  ASSERT_TRUE(missing.is_object());
+  EXPECT_EQ(missing.at("fit").at("cases_left_out"),
+            json::array({{{"case", cases[0].json["case"]}, {"reason", "not resolved"}},
+                         {{"case", cases[2].json["case"]}, {"reason", "at a measured depth (no repeat error)"}}}));
+  const json mu_left = series(left, "trends", "preferred_depth_vs_inverse_wall_friction", "20");
+  ASSERT_TRUE(mu_left.is_object());
+  EXPECT_EQ(mu_left.at("fit").at("n_points"), 3);
+  EXPECT_EQ(mu_left.at("fit").at("cases_left_out"),
+            json::array({{{"case", cases[3].json["case"]}, {"reason", "preferred model Janssen's (no l)"}}}));
+  EXPECT_NEAR(mu_left.at("fit").at("slope").at("value").get<double>(), b, 1e-9);
+}
+
 // --trend-exclude leaves a case out of the trends but keeps it in the tables and macros; an unknown name is
 // bad input.
 TEST_F(ProgramStudy, TrendExcludeDropsACaseFromTheTrendsOnly) {
