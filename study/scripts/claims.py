@@ -424,6 +424,95 @@ def slope_sizes_text(fits, estimates=SAT_ESTIMATES, paired=None):
             f"{significant(z, 2)} s.e., {how}): the verdict is on the sign, not the size")
 
 
+# Where the continuous-slope model carries the wall friction (friction_carrier_sentence): lambda's slope against
+# 1/mu, resolved with Janssen's sign, counts as much smaller than l's where the far end of its 95 % interval lies
+# below a tenth of the near end of l's: then at least nine tenths of the friction's effect on sigma_sat =
+# rho_b g (l + lambda) goes through l, at 95 % on both.
+CARRIER_SMALL_FRACTION = 0.1
+
+_CARRIER_WORDS = {HOLDS: "resolved", UNRESOLVED: "not resolved", FAILS: "resolved, of the other sign"}
+
+
+def friction_carrier_sentence(depth_fit, lambda_fit, models, to_d=1.0):
+    """Where the case's preferred model puts the wall friction: in its hydrostatic depth l or in its decay length
+    lambda (docs/physics.md §5.2). `depth_fit` and `lambda_fit` are janssen-fit's bottom trend fits of
+    preferred_depth_vs_inverse_wall_friction and preferred_lambda_vs_inverse_wall_friction (or None: no line),
+    `models` the preferred models (bottom data) of the friction series' cases, `to_d` the factor from the fits'
+    SI slopes (m) to the paper's d. Each slope is judged by rule_trend with Janssen's sign (+1: a length that
+    grows with 1/mu). The sentence:
+    * every case prefers the continuous-slope model, sigma_sat = rho_b g (l + lambda): "through l" only where l's
+      slope holds and lambda's is not resolved; "chiefly through l" where lambda's holds too but is much smaller
+      (CARRIER_SMALL_FRACTION); otherwise what the two slopes do show (lambda carries it, both do, neither
+      resolves a trend);
+    * every case prefers the hydrostatic-top model, whose sigma_sat = rho_b g lambda has no l: the friction reaches
+      sigma_sat through lambda only, whatever l does; the sentence gives both slopes and says so;
+    * every case prefers Janssen's model (no l), or no case is named: empty (Janssen's lambda is the claim's own);
+    * the cases prefer different models: it says so, and attributes nothing (no one reading holds for the series)."""
+    from texnumbers import plus_minus
+    models = set(models)
+    if not models or models == {"janssen"}:
+        return ""
+    if len(models) > 1:
+        names = {"janssen": "Janssen's", "modified_hydrostatic": "the hydrostatic-top model",
+                 "modified_slope": "the continuous-slope model"}
+        named = [names.get(m, m) for m in sorted(models)]
+        listed = ", ".join(named[:-1]) + " and " + named[-1]
+        return (f"The cases of the friction series prefer different models ({listed}), so no one reading says "
+                f"whether the wall friction acts on $l$ or on $\\lambda$.")
+
+    def judged(fit, symbol):
+        verdict, _ = rule_trend(fit, +1)
+        if fit is None or "slope" not in fit:
+            return verdict, f"d${symbol}$/d$(1/\\mu)$: no line"
+        text = plus_minus(_number(fit["slope"]["value"]) * to_d, _number(fit["slope"]["std_error"]) * to_d)
+        return verdict, f"d${symbol}$/d$(1/\\mu)$\\,=\\,{text}~$d$, {_CARRIER_WORDS[verdict]}"
+
+    l_verdict, l_text = judged(depth_fit, "l")
+    lam_verdict, lam_text = judged(lambda_fit, "\\lambda")
+    depth, decay = "the depth of the hydrostatic region", "the decay length"
+    if models == {"modified_hydrostatic"}:
+        return (f"In the hydrostatic-top reading $\\sigma_\\mathrm{{sat}}=\\rho_b g\\lambda$ does not contain $l$: "
+                f"the wall friction reaches it through {decay} alone ({lam_text}), whatever it does to {depth} "
+                f"({l_text}).")
+    lead = "In the continuous-slope reading the wall friction"
+    sat = "$\\sigma_\\mathrm{sat}=\\rho_b g(l+\\lambda)$ falls with the friction"
+    if l_verdict == HOLDS and lam_verdict == UNRESOLVED:
+        return f"{lead} sets {depth} ({l_text}) and not {decay} ({lam_text}); {sat} through $l$."
+    if l_verdict == HOLDS and lam_verdict == HOLDS:
+        (lv, lse, lq), (mv, mse, mq) = _slope(depth_fit), _slope(lambda_fit)
+        near_l = lv - max(TREND_SIGNIFICANCE, lq) * lse
+        far_lam = mv + max(TREND_SIGNIFICANCE, mq) * mse
+        if far_lam < CARRIER_SMALL_FRACTION * near_l:
+            return (f"{lead} sets chiefly {depth} ({l_text}) and much less {decay} ({lam_text}; below a tenth of "
+                    f"$l$'s at 95\\,\\%); {sat} chiefly through $l$.")
+        return f"{lead} moves both {depth} ({l_text}) and {decay} ({lam_text}); {sat} through both."
+    if l_verdict == HOLDS:  # lambda's slope resolved against Janssen's sign
+        return (f"{lead} sets {depth} ({l_text}), while {decay} grows with the friction ({lam_text}): in "
+                f"$\\sigma_\\mathrm{{sat}}=\\rho_b g(l+\\lambda)$ the two pull against each other.")
+    if lam_verdict == HOLDS:
+        return f"{lead} sets {decay} ({lam_text}) and not {depth} ({l_text})."
+    return (f"{lead} resolves no trend of Janssen's sign in {depth} ({l_text}) or in {decay} ({lam_text}).")
+
+
+def friction_carrier_from_study(study, to_d):
+    """friction_carrier_sentence of a study.json: the preferred model's two lengths against 1/mu on the friction
+    series (the preferred lambda's bottom line with the most cases, and l's line of the same group), with the
+    preferred models (bottom) of the cases those lines name, used or left out."""
+    lambda_entry = bottom_trend(study, "preferred_lambda_vs_inverse_wall_friction")
+    depth_entries = [t for t in study.get("trends", []) + study.get("trends_not_fitted", [])
+                     if t["relation"] == "preferred_depth_vs_inverse_wall_friction" and t["source"] == "bottom"
+                     and (lambda_entry is None or t["group"] == lambda_entry["group"])]
+    depth_entry = max(depth_entries, key=lambda t: t["fit"]["n_points"]) if depth_entries else None
+    series = set()
+    for entry in (lambda_entry, depth_entry):
+        if entry is not None:
+            series.update(entry["fit"].get("cases", []) + entry["fit"].get("cases_without_uncertainty", []))
+    preferred = {c["case"]: c["summary"]["bottom"]["preferred"] for c in study.get("cases", [])}
+    return friction_carrier_sentence(depth_entry["fit"] if depth_entry else None,
+                                     lambda_entry["fit"] if lambda_entry else None,
+                                     [preferred[c] for c in sorted(series) if c in preferred], to_d)
+
+
 def _every_estimate(n):
     return "both estimates" if n == 2 else "all three estimates" if n == 3 else f"all {n} estimates"
 
@@ -980,6 +1069,10 @@ def main(snakemake):
         macros[f"{name}SlopeSizesText"] = sizes
         measured += ("; " + sizes) if sizes else ""
         add(findings, key, claim, measured, verdict, RULES["trend"] + "; " + RULES["trend_estimates"])
+
+    # Where the preferred model carries the wall friction, l or lambda (docs/fit.md "Claims", friction_carrier_sentence).
+    macros["FrictionCarrierSentence"] = friction_carrier_from_study(
+        study, slope_scale("preferred_lambda_vs_inverse_wall_friction"))
 
     # Proportionality: Janssen's law with a constant k puts sigma_sat and lambda through the origin.
     proportional = []

@@ -1216,5 +1216,113 @@ class Majority(unittest.TestCase):
         self.assertEqual(claims.majority([HOLDS, HOLDS, HOLDS, FAILS]), HOLDS)
 
 
+class FrictionCarrier(unittest.TestCase):
+    """friction_carrier_sentence: where the preferred model puts the wall friction, l or lambda. Slopes in m per unit
+    of 1/mu, d = 1 mm (to_d = 1000); two cases of two repeats (quantile 4.30)."""
+    D = 1e3
+    SLOPE = ("modified_slope",)
+
+    @staticmethod
+    def fit(slope, se, q=4.30, cases=("D20_mu0.25", "D20_mu0.5")):
+        return {"slope": {"value": slope, "std_error": se, "quantile_95": q}, "n_points": len(cases), "cases": list(cases)}
+
+    def sentence(self, l_fit, lam_fit, models=SLOPE):
+        return claims.friction_carrier_sentence(l_fit, lam_fit, models, self.D)
+
+    def test_l_carries_the_friction_and_lambda_is_constant(self):
+        # l = 15 d + 3 d / mu (slope 3 +- 0.2 d), lambda = 11 d at every mu (slope 0 +- 0.3 d).
+        s = self.sentence(self.fit(3e-3, 2e-4), self.fit(1e-5, 3e-4))
+        self.assertIn("sets the depth of the hydrostatic region", s)
+        self.assertIn("not the decay length", s)
+        self.assertIn("falls with the friction through $l$.", s)
+        self.assertIn("3.00 \\pm 0.20", s)  # the slope in d, from the fit (to_d applied)
+        self.assertIn("not resolved", s)
+
+    def test_lambda_carries_the_friction(self):
+        s = self.sentence(self.fit(1e-5, 3e-4), self.fit(3e-3, 2e-4))
+        self.assertNotIn("through $l$", s)
+        self.assertIn("sets the decay length", s)
+        self.assertIn("and not the depth of the hydrostatic region", s)
+
+    def test_an_unresolved_l_is_not_claimed(self):
+        # l's slope inside its interval (1 +- 0.5 d, q 4.30), lambda's too.
+        s = self.sentence(self.fit(1e-3, 5e-4), self.fit(1e-5, 3e-4))
+        self.assertNotIn("through $l$", s)
+        self.assertNotIn("sets", s)
+        self.assertIn("resolves no trend", s)
+        # No line for l at all (every case's l left out): not claimed either.
+        s = self.sentence({"n_points": 1, "cases": ["D20_mu0.3"]}, self.fit(1e-5, 3e-4))
+        self.assertIn("no line", s)
+        self.assertNotIn("through $l$", s)
+
+    def test_both_resolved_is_through_both(self):
+        s = self.sentence(self.fit(3e-3, 2e-4), self.fit(2e-3, 2e-4))
+        self.assertIn("moves both", s)
+        self.assertIn("through both", s)
+        self.assertNotIn("through $l$", s)
+
+    def test_a_mutant_that_ignores_lambdas_resolution_fails(self):
+        # The mutant judges l and takes lambda as not resolved whatever its slope: on data where lambda carries a
+        # resolved share of the friction it would say "through l", which test_both_resolved_is_through_both rejects.
+        real = claims.rule_trend
+
+        def mutant(fit, sign):
+            if fit is not None and fit.get("mutant_lambda"):
+                return UNRESOLVED, {"z": math.nan}
+            return real(fit, sign)
+        lam = dict(self.fit(2e-3, 2e-4), mutant_lambda=True)
+        claims.rule_trend = mutant
+        try:
+            s = self.sentence(self.fit(3e-3, 2e-4), lam)
+        finally:
+            claims.rule_trend = real
+        self.assertIn("through $l$.", s)  # what the mutant says ...
+        self.assertNotIn("through $l$.", self.sentence(self.fit(3e-3, 2e-4), lam))  # ... and the rule does not
+
+    def test_a_much_smaller_resolved_lambda_is_chiefly_l(self):
+        # lambda's slope 0.1 +- 0.01 d: its interval's far end 0.14 d, below a tenth of l's near end (3 - 0.43 d).
+        s = self.sentence(self.fit(3e-3, 1e-4), self.fit(1e-4, 1e-5))
+        self.assertIn("chiefly through $l$", s)
+        # The same lambda beside a smaller l (near end 1 - 0.43 d: a tenth is 0.057 d, below lambda's 0.14): both.
+        s = self.sentence(self.fit(1e-3, 1e-4), self.fit(1e-4, 1e-5))
+        self.assertIn("through both", s)
+        self.assertNotIn("chiefly", s)
+
+    def test_a_lambda_of_the_other_sign(self):
+        s = self.sentence(self.fit(3e-3, 2e-4), self.fit(-2e-3, 2e-4))
+        self.assertIn("grows with the friction", s)
+        self.assertIn("of the other sign", s)
+        self.assertIn("pull against each other", s)  # no direction of sigma_sat claimed: the sum is not judged
+        self.assertNotIn("through", s)
+
+    def test_other_preferred_models(self):
+        l_fit, lam_fit = self.fit(3e-3, 2e-4), self.fit(1e-5, 3e-4)
+        # Janssen's model preferred in every case: it has no l, and its lambda is the claim's own.
+        self.assertEqual(self.sentence(None, lam_fit, ["janssen"] * 4), "")
+        self.assertEqual(self.sentence(None, None, []), "")
+        # The hydrostatic-top model: sigma_sat = rho_b g lambda has no l, so never "through l".
+        s = self.sentence(l_fit, lam_fit, ["modified_hydrostatic"] * 4)
+        self.assertIn("does not contain $l$", s)
+        self.assertNotIn("through $l$", s)
+        # Different models in one series: no attribution.
+        s = self.sentence(l_fit, lam_fit, ["modified_slope", "modified_slope", "janssen"])
+        self.assertIn("prefer different models", s)
+        self.assertNotIn("through $l$", s)
+
+    def test_from_a_study(self):
+        cases = ["D20_mu0.25", "D20_mu0.3", "D20_mu0.5"]
+        study = {"cases": [{"case": c, "summary": {"bottom": {"preferred": "modified_slope"}}} for c in cases],
+                 "trends": [{"source": "bottom", "relation": "preferred_lambda_vs_inverse_wall_friction", "group": "20",
+                             "fit": self.fit(1e-5, 3e-4, cases=cases)},
+                            {"source": "bottom", "relation": "preferred_depth_vs_inverse_wall_friction", "group": "20",
+                             "fit": self.fit(3e-3, 2e-4, cases=cases)},
+                            # another group's l line is not the friction series'
+                            {"source": "bottom", "relation": "preferred_depth_vs_inverse_wall_friction", "group": "8",
+                             "fit": self.fit(-3e-3, 2e-4, cases=cases + ["x"])}]}
+        self.assertIn("through $l$.", claims.friction_carrier_from_study(study, self.D))
+        study["cases"][1]["summary"]["bottom"]["preferred"] = "janssen"
+        self.assertIn("prefer different models", claims.friction_carrier_from_study(study, self.D))
+
+
 if __name__ == "__main__":
     unittest.main()
