@@ -315,7 +315,11 @@ constexpr const char* preferred_depth_estimate = "preferred_hydrostatic_depth_m"
 
 TrendPoint case_point(const CaseRow& r, const std::string& source, const std::string& estimate, double x) {
   if (estimate != preferred_depth_estimate) return trend_point(r.name, x, relation_estimate(r, source, estimate));
-  const std::string preferred = r.summary.at(source).at("preferred").text();
+  const Field named = r.summary.at(source).at("preferred");
+  const std::string preferred = named.text();
+  bool known = false;
+  for (StressModel m : all_stress_models()) known = known || preferred == model_key(m);
+  named.require(known, "a model key (janssen, modified_hydrostatic or modified_slope)");
   if (preferred == model_key(StressModel::Janssen)) return {r.name, x, {not_available, not_available}, 0, janssen_preferred_reason};
   return trend_point(r.name, x, r.summary.at(source).at(preferred).at("hydrostatic_depth_m"));
 }

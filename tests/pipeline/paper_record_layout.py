@@ -39,7 +39,10 @@ def layout_failures(paper_tex, record):
         for path in glob.glob(os.path.join(record, "generated", "*.tex")) + \
                 glob.glob(os.path.join(record, "study", "*.tex")):
             shutil.copy(path, os.path.join(tmp, "generated"))
-        subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "-draftmode",
+        # No -halt-on-error: it made the first undefined control sequence (a macro newer than the record) fatal,
+        # and the check then failed where the docstring says it reports. Nonstop mode runs past it; a fatal error
+        # still ends the run, and is failed below.
+        subprocess.run(["pdflatex", "-interaction=nonstopmode", "-draftmode",
                         BLANK_FIGURES + r"\input{paper.tex}"], cwd=tmp, stdout=subprocess.DEVNULL,
                        stderr=subprocess.DEVNULL, timeout=300)
         log_path = os.path.join(tmp, "paper.log")
