@@ -469,12 +469,36 @@ def friction_carrier_sentence(depth_fit, lambda_fit, models, to_d=1.0):
 
     l_verdict, l_text = judged(depth_fit, "l")
     lam_verdict, lam_text = judged(lambda_fit, "\\lambda")
+    return _carrier_text(models, depth_fit, lambda_fit, l_verdict, l_text, lam_verdict, lam_text) + \
+        _carrier_cases_note(depth_fit, lambda_fit)
+
+
+def _carrier_cases_note(depth_fit, lambda_fit):
+    """A clause after friction_carrier_sentence where its two lines rest on different cases (one case's l resolved
+    and its lambda not, say: the quick record's D8_mu0.4): the slopes are then not of the same series, and the
+    reader is told which cases each leaves out. Empty where both lines name the same cases or one is missing."""
+    if not depth_fit or not lambda_fit or "cases" not in depth_fit or "cases" not in lambda_fit:
+        return ""
+    in_l, in_lam = set(depth_fit["cases"]), set(lambda_fit["cases"])
+    if in_l == in_lam:
+        return ""
+
+    def named(cases):
+        return ", ".join("\\texttt{" + c.replace("_", "\\_") + "}" for c in sorted(cases))
+    parts = [f"{named(in_l - in_lam)} only in $l$'s"] if in_l - in_lam else []
+    parts += [f"{named(in_lam - in_l)} only in $\\lambda$'s"] if in_lam - in_l else []
+    return (f" The two lines rest on different cases ({len(in_l)} for $l$, {len(in_lam)} for $\\lambda$; "
+            f"{'; '.join(parts)}), so their slopes are not of one series.")
+
+
+def _carrier_text(models, depth_fit, lambda_fit, l_verdict, l_text, lam_verdict, lam_text):
+    """friction_carrier_sentence's sentence itself, from the two lines' verdicts and texts."""
+    lead = "In the continuous-slope reading the wall friction"
     depth, decay = "the depth of the hydrostatic region", "the decay length"
     if models == {"modified_hydrostatic"}:
         return (f"In the hydrostatic-top reading $\\sigma_\\mathrm{{sat}}=\\rho_b g\\lambda$ does not contain $l$: "
                 f"the wall friction reaches it through {decay} alone ({lam_text}), whatever it does to {depth} "
                 f"({l_text}).")
-    lead = "In the continuous-slope reading the wall friction"
     sat = "$\\sigma_\\mathrm{sat}=\\rho_b g(l+\\lambda)$ falls with the friction"
     if l_verdict == HOLDS and lam_verdict == UNRESOLVED:
         return f"{lead} sets {depth} ({l_text}) and not {decay} ({lam_text}); {sat} through $l$."

@@ -1229,6 +1229,19 @@ class FrictionCarrier(unittest.TestCase):
     def sentence(self, l_fit, lam_fit, models=SLOPE):
         return claims.friction_carrier_sentence(l_fit, lam_fit, models, self.D)
 
+    def test_lines_over_different_cases_are_named(self):
+        # The quick record's shape: l resolved in all four friction cases, lambda in three (one case's lambda not
+        # resolved, so left out of its line): the sentence must say the slopes are not of one series, and which.
+        four = ("D8", "D8_mu0.25", "D8_mu0.4", "D8_mu0.5")
+        s = self.sentence(self.fit(2.5e-3, 3.6e-4, cases=four), self.fit(-8e-4, 2.3e-4, cases=four[:2] + four[3:]))
+        self.assertIn("The two lines rest on different cases (4 for $l$, 3 for $\\lambda$;", s)
+        self.assertIn("\\texttt{D8\\_mu0.4} only in $l$'s", s)
+        self.assertNotIn("only in $\\lambda$'s", s)
+
+    def test_lines_over_the_same_cases_have_no_case_note(self):
+        s = self.sentence(self.fit(3e-3, 2e-4), self.fit(1e-5, 3e-4))
+        self.assertNotIn("different cases", s)
+
     def test_l_carries_the_friction_and_lambda_is_constant(self):
         # l = 15 d + 3 d / mu (slope 3 +- 0.2 d), lambda = 11 d at every mu (slope 0 +- 0.3 d).
         s = self.sentence(self.fit(3e-3, 2e-4), self.fit(1e-5, 3e-4))
