@@ -478,12 +478,17 @@ const char* model_text(const std::string& key) {
 
 // An l at a measured depth in most repeats (case_analysis.hpp pinned_depth_summary): its mean and the hull of the
 // repeats' profile-likelihood intervals, "v\,[lo,\,hi]" (math, without the $), scaled.
-std::string value_and_hull(const Field& s, double scale) {
+// The hull alone, "[lo,\,hi]" (math, without the $), scaled; empty where the S has no two-number ci95.
+std::string hull_text(const Field& s, double scale) {
   const Field ci = s.member_or_null("ci95");
-  const double v = summary_estimate(s).value * scale;
-  if (ci.raw().is_null() || !ci.raw().is_array() || ci.raw().size() != 2) return latex::significant(v, 3);
-  return latex::significant(v, 3) + "\\,[" + latex::significant(number_or_nan(ci.raw()[0]) * scale, 3) + ",\\," +
+  if (ci.raw().is_null() || !ci.raw().is_array() || ci.raw().size() != 2) return "";
+  return "[" + latex::significant(number_or_nan(ci.raw()[0]) * scale, 3) + ",\\," +
          latex::significant(number_or_nan(ci.raw()[1]) * scale, 3) + "]";
+}
+
+std::string value_and_hull(const Field& s, double scale) {
+  const std::string v = latex::significant(summary_estimate(s).value * scale, 3), hull = hull_text(s, scale);
+  return hull.empty() ? v : v + "\\," + hull;
 }
 
 // The mark of an l at a measured depth in the tables (the table's footnote, pinned_footnote, says what it is).
@@ -499,11 +504,8 @@ void add_summary_macros(latex::MacroFile& m, const std::string& prefix, const st
   if (status == "ok") {
     m.add_with_error(prefix, suffix, e.value * scale, e.std_error * scale);
   } else if (status == "at a measured depth") {  // no sd/sqrt(n): the hull of the repeats' profile intervals
-    const Field ci = s.member_or_null("ci95");
-    const std::string hull = "\\ensuremath{[" + latex::significant(number_or_nan(ci.raw()[0]) * scale, 3) + ",\\," +
-                             latex::significant(number_or_nan(ci.raw()[1]) * scale, 3) + "]}";
     m.add(prefix + suffix, latex::significant(e.value * scale, 3));
-    m.add(prefix + "Err" + suffix, hull + "~(at a measured depth)");
+    m.add(prefix + "Err" + suffix, "\\ensuremath{" + hull_text(s, scale) + "}~(at a measured depth)");
     m.add(prefix + "PM" + suffix, "\\ensuremath{" + value_and_hull(s, scale) + "}~(at a measured depth)");
   } else if (status == "one repeat") {
     const std::string v = latex::significant(e.value * scale, 3);
