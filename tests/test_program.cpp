@@ -435,6 +435,28 @@ TEST(DemRun, V4_StaticOverlap) {
   EXPECT_NEAR(overlap[0] / expected, 1.0, 1e-6);
 }
 
+// dt = 4e-5 s is 0.463 Rayleigh times of the paper's material: below the stability limit (0.97 T_R), so accepted,
+// but above 0.3 T_R. dem check warned and dem run, which a user may run without dem check, said nothing; both warn
+// now, with exit 0.
+TEST(DemRun, StepAboveThreeTenthsOfTheRayleighTimeIsWarnedByRunAndCheck) {
+  RunPath out("coarse_step");
+  const std::vector<std::string> set = {"--set", "time.step=4e-5", "--set", "time.duration=0.001"};
+  std::vector<std::string> run = {"run", scene("v4_static_overlap.yaml"), "--out", out.path, "--quiet", "--no-xdmf"};
+  run.insert(run.end(), set.begin(), set.end());
+  std::vector<std::string> check = {"check", scene("v4_static_overlap.yaml"), "--quiet"};
+  check.insert(check.end(), set.begin(), set.end());
+  for (const auto& args : {run, check}) {
+    SCOPED_TRACE(args[0]);
+    const Result r = dem(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: time.step = 4e-05 s is 0.463"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("above 0.3 T_R contacts are poorly resolved"), std::string::npos) << r.err;
+  }
+  const Result fine = dem({"check", scene("v4_static_overlap.yaml"), "--quiet"});
+  EXPECT_EQ(fine.code, 0) << fine.err;
+  EXPECT_EQ(fine.err.find("Rayleigh times"), std::string::npos) << fine.err;
+}
+
 // Slide to roll from the samples: the slip v_x - R w_y falls linearly while sliding; a straight-line fit
 // over the samples with slip > 0.1 v0 extrapolated to zero gives t*, and the mean speed over the last third
 // of the run the rolling speed (5/7) v0. Tolerances 0.5% and 0.2% as the library test (samples every

@@ -483,6 +483,17 @@ TEST(Scene, SampleIntervalBelowTheStepIsWarned) {
   EXPECT_TRUE(scene_warnings(parse("time: {step: 1.0e-5}")).empty());
 }
 
+// A step above 0.3 Rayleigh times (T_R = 8.636e-5 s for the default material and spheres) is warned about by
+// scene_warnings, so by dem run too, not only by dem check: 4e-5 s is 0.463 T_R, 2.5e-5 s is 0.289 T_R.
+TEST(Scene, StepAboveThreeTenthsOfTheRayleighTimeIsWarned) {
+  const auto warnings = scene_warnings(parse("time: {step: 4.0e-5}"));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("time.step = 4e-05 s is 0.463"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("above 0.3 T_R"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("0.196 T_R, 1.6926"), std::string::npos) << warnings[0];
+  EXPECT_TRUE(scene_warnings(parse("time: {step: 2.5e-5}")).empty());
+}
+
 TEST(Scene, OverridesEditTheTree) {
   YAML::Node root = YAML::Load("time: {step: 1.0e-5}\nparticles: {list: [{position: [0, 0, 0.01]}]}");
   apply_override(root, "time.duration=0.5");

@@ -98,9 +98,6 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
                                      : std::string())
                 << "\n";
   }
-  if (scales.dt_over_rayleigh > 0.3)
-    std::cerr << "warning: time.step is " << scales.dt_over_rayleigh
-              << " Rayleigh times; above 0.3 T_R contacts are poorly resolved\n";
   for (const std::string& w : dem::scene_warnings(scene)) std::cerr << "warning: " << w << "\n";
   return 0;
 }

@@ -541,6 +541,16 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 
 std::vector<std::string> scene_warnings(const Scene& s) {
   std::vector<std::string> warnings;
+  const DerivedScales sc = derived_scales(s);
+  // A step below the stability limit but above 0.3 T_R resolves a contact in few steps. dem check alone said so,
+  // and dem run, which a user may run without dem check, took dt = 0.93 T_R silently (the demo silo cut to 1500
+  // spheres in 3 batches: no batch settled within 0.5 s, and the bottom stress came out 19% below dt = 0.196 T_R's).
+  if (sc.dt_over_rayleigh > kWarnStepOverRayleighTime)
+    warnings.push_back("time.step = " + fmt(s.system.dt_s) + " s is " + fmt(sc.dt_over_rayleigh) +
+                       " Rayleigh times (T_R = " + fmt(sc.rayleigh_time_s) + " s of the smallest spheres); above " +
+                       fmt(kWarnStepOverRayleighTime) + " T_R contacts are poorly resolved (the study's scenes step " +
+                       fmt(kStudyStepOverRayleighTime) + " T_R, " +
+                       fmt(kStudyStepOverRayleighTime * sc.rayleigh_time_s) + " s here)");
   // Snapshots are taken at whole steps, at least one step apart (docs/scene.md, output.sample_interval).
   if (!s.feeding.enabled && s.output.sample_interval_s > 0 && s.output.sample_interval_s < s.system.dt_s)
     warnings.push_back("output.sample_interval is " + fmt(s.output.sample_interval_s) + " s, below time.step = " +
@@ -564,7 +574,6 @@ std::vector<std::string> scene_warnings(const Scene& s) {
   // Hertz overlaps beyond System::max_overlap_fraction of the radius stop a run as a blow-up whatever the step:
   // particles this soft for check.impact_speed (a low Young's modulus, a large diameter at the same modulus)
   // cannot be run at that speed. A warning, not an error: the impacts may be slower than check.impact_speed.
-  const DerivedScales sc = derived_scales(s);
   const double radius = 2 * sc.particle_particle.radius_eff_m;  // the smallest
   const double overlap = std::max(sc.particle_particle.max_overlap_m, sc.particle_wall.max_overlap_m) / radius;
   if (overlap > System::max_overlap_fraction)

@@ -91,6 +91,9 @@ inline constexpr double kMinSlabHeightOverDiameter = 0.01;
 // for the refused scene's own spheres (check_time_step); the test Scene.StudyScenesStepTheQuotedFraction reads
 // every study scene and fails when one steps another fraction (a step or a material changed without this).
 inline constexpr double kStudyStepOverRayleighTime = 0.196;
+// Above this dt/T_R a scene is warned about (dem check and dem run; scene_warnings): a contact is resolved in too
+// few steps, though the step may still be below the stability limit (0.97 T_R for the paper's material).
+inline constexpr double kWarnStepOverRayleighTime = 0.3;
 
 struct OutputSettings {
   double sample_interval_s = 0;         // 0: no periodic snapshots
@@ -117,8 +120,9 @@ Scene parse_scene(const YAML::Node& root);
 // Reads a scene file, applies "key.path=value" overrides, parses and validates it.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 // What a valid scene does that it probably does not mean, one line each (dem check and dem run print them
-// as warnings): an output.sample_interval below time.step (a snapshot every step), a soft material for
-// check.impact_speed, a settling window that no batch can span before feeding.settle.max_time.
+// as warnings): a time.step above kWarnStepOverRayleighTime Rayleigh times, an output.sample_interval below
+// time.step (a snapshot every step), a soft material for check.impact_speed, a settling window that no batch can
+// span before feeding.settle.max_time.
 std::vector<std::string> scene_warnings(const Scene& scene);
 // The resolved scene as YAML (every key, defaults filled in; contact.tangential.lever_arm only where it is not
 // the default "radius", which is what every older dem's runs used): parse_scene(scene_to_yaml(s)) reproduces s.
