@@ -595,6 +595,29 @@ TEST(DemRun, OutNamingTheSceneOrADirectoryIsRefused) {
   fs::remove(scene_copy);
 }
 
+// `--out ''` ran the whole scene, wrote it as the hidden file .part (a feeding scene its checkpoint as .ckpt too) in
+// the working directory and failed only at the end ("cannot rename .part to : ..."); `--out new/`, a directory
+// that does not exist, failed as "cannot create file new/.part". Both name no file: refused before any work.
+TEST(DemRun, OutNamingNoFileIsRefused) {
+  fs::remove(".part");
+  fs::remove(".ckpt");
+  const fs::path missing_dir = fs::current_path() / "run_out_no_such_dir";
+  fs::remove_all(missing_dir);
+  for (const std::string& out : {std::string(), missing_dir.string() + "/"}) {
+    SCOPED_TRACE("--out '" + out + "'");
+    const Result r = dem({"run", scene("v4_static_overlap.yaml"), "--out", out, "--quiet", "--no-xdmf"});
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("--out '" + out + "' names no file (" +
+                         (out.empty() ? "it is empty" : "it ends with a directory separator") +
+                         "); expected the path of the run file to write, e.g. " + (fs::path(out) / "run.h5").string()),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_FALSE(fs::exists(".part"));
+  EXPECT_FALSE(fs::exists(".ckpt"));
+  EXPECT_FALSE(fs::exists(missing_dir));
+}
+
 // ------------------------------------------------------------------ dem profile
 
 // A plain run with a final packing and a cross-section: the V4 sphere resting on the floor of a cylinder.

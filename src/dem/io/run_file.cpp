@@ -197,6 +197,14 @@ namespace {
 // and wrote the file in its place with exit 0, and a full one gave "filesystem error: cannot remove: Directory
 // not empty" after the scene had been read.
 void refuse_directory(const std::string& out_path, const char* what) {
+  // No file name at all: `--out ''` ran the whole fill, wrote its checkpoint and run as the hidden files .ckpt
+  // and .part in the working directory, and failed at the end ("cannot rename .part to : No such file or
+  // directory", exit 1); `--out new/` (a directory that does not exist) failed as "cannot create file new/.part".
+  if (out_path.empty() || !fs::path(out_path).has_filename())
+    throw h5::Error("--out '" + out_path + "' names no file (" +
+                    (out_path.empty() ? std::string("it is empty") : "it ends with a directory separator") +
+                    "); expected the path of the " + what + " to write, e.g. " +
+                    (fs::path(out_path) / "run.h5").string());
   std::error_code ec;
   if (fs::is_directory(out_path, ec))
     throw h5::Error("--out " + out_path + " is a directory; expected the path of the " + what +
