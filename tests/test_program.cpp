@@ -240,7 +240,12 @@ TEST(DemCheck, BadScenesGetExitCodeOneAndNameTheKey) {
 TEST(DemCheck, MissingOrBrokenFilesAndBadOptions) {
   Result r = dem({"check", scene("does_not_exist.yaml")});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("does_not_exist.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("does_not_exist.yaml: cannot read the scene file (No such file or directory)"), std::string::npos)
+      << r.err;
+  // A directory read as nothing and was called "the scene is empty".
+  r = dem({"check", kScenes});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(kScenes + ": is a directory, not a scene file"), std::string::npos) << r.err;
   const fs::path broken = fs::current_path() / "broken_scene.yaml";
   std::ofstream(broken) << "time: {step: [1, 2\n";
   r = dem({"check", broken.string()});

@@ -1,7 +1,10 @@
 #include "scene/scene_reader.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -350,8 +353,15 @@ void reject_duplicates(const YAML::Node& n, const std::string& path, const std::
 }  // namespace
 
 YAML::Node load_yaml_file(const std::string& path) {
+  // A directory opened as a stream reads as nothing: `dem check DIR` said "the scene is empty".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(path + ": is a directory, not a scene file (expected a YAML file, docs/scene.md)");
+  errno = 0;
   std::ifstream in(path);
-  if (!in) throw SceneError(path + ": cannot read the scene file");
+  if (!in)
+    throw SceneError(path + ": cannot read the scene file" +
+                     (errno != 0 ? " (" + std::string(std::strerror(errno)) + ")" : std::string()));
   std::stringstream buffer;
   buffer << in.rdbuf();
   YAML::Node root;
