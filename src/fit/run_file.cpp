@@ -102,7 +102,12 @@ std::vector<std::int64_t> read_ints(const h5::Group& g, const std::string& name,
 
 void check_root(const h5::Group& root) {
   const std::string& file = root.file();
-  require_attribute(root, "schema_version");
+  // dem's checkpoint of an unfinished feeding run (RUN.h5.ckpt) has no schema_version: "missing attribute
+  // 'schema_version'" did not say what it is or what to give instead.
+  if (!root.has_attribute("schema_version") && root.has_attribute("batches_done"))
+    fail(file, "is the checkpoint of an unfinished feeding run (after batch " +
+                   std::to_string(root.attribute_int("batches_done")) + "), not a run file: finish the run with " +
+                   "dem run SCENE --out RUN.h5 --resume, then give RUN.h5");
   const std::int64_t version = root.attribute_int("schema_version");
   if (version != supported_schema_version)
     fail(file, "schema_version is " + std::to_string(version) + ", this janssen-fit reads only version " +

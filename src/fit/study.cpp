@@ -25,13 +25,28 @@ namespace janssen::fit {
 using nlohmann::json;
 
 CaseFile read_case_file(const std::string& path) {
-  std::ifstream in(path);
+  // A directory opened as a stream throws std::ios_base::failure when read, which escaped main: `janssen-fit
+  // study --out DIR SOMEDIR` aborted with "terminate called after throwing ... Is a directory" (exit 134).
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a case file (expected a case JSON written by janssen-fit case)");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open case file");
+  // A run file given to study was "not valid JSON (... last read: '\x89')": say what it is and what study reads.
+  char signature[8] = {};
+  in.read(signature, sizeof signature);
+  if (in.gcount() == sizeof signature && std::string(signature, sizeof signature) == "\x89HDF\r\n\x1a\n")
+    throw InputError(path + ": is an HDF5 file (a run file of dem run?), not a case file: janssen-fit study reads the " +
+                     "case JSON files that janssen-fit case --name NAME --out DIR RUN.h5... writes (DIR/NAME.json)");
+  in.clear();
+  in.seekg(0);
   CaseFile c{path, {}};
   try {
     c.json = json::parse(in);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  } catch (const std::ios_base::failure& e) {
+    throw InputError(path + ": cannot read case file (" + e.what() + ")");
   }
   if (!c.json.is_object() || !c.json.contains("schema") || c.json.at("schema") != case_schema)
     throw InputError(path + ": not a janssen-fit case file (schema must be '" + std::string(case_schema) + "')");

@@ -441,6 +441,47 @@ TEST(ProgramBadInputFiles, NotAnHdf5FileIsNamed) {
   EXPECT_EQ(r.standard_error.find("missing"), std::string::npos) << r.standard_error;  // it exists
 }
 
+// The study given what is not a case file: a directory aborted it ("terminate called after throwing an instance
+// of 'std::__ios_failure' ... Is a directory", exit 134), and a run file was "not valid JSON (... last read:
+// '\x89')". Each is bad input (exit 1) that says what the file is and what the study reads.
+TEST(ProgramStudyBadInput, ADirectoryOrARunFileIsNotACaseFile) {
+  const std::string dir = synthetic::temporary_directory("study_bad_input");
+  auto r = synthetic::run_program({"study", "--out", dir + "/out", dir});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(dir + ": is a directory, not a case file"), std::string::npos) << r.standard_error;
+  const std::string run = write_run(dir, "run", RunFileSpec{});
+  r = synthetic::run_program({"study", "--out", dir + "/out", run});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(run + ": is an HDF5 file (a run file of dem run?), not a case file: janssen-fit "
+                                  "study reads the case JSON files that janssen-fit case"),
+            std::string::npos)
+      << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/study.json"));
+}
+
+// dem's checkpoint of an unfinished feeding run (RUN.h5.ckpt: root attributes batches_done, time_s, steps,
+// wall_time_s, scene_yaml and no schema_version, docs/run-file.md) was refused as "missing attribute
+// 'schema_version' on '/'": it is named as a checkpoint, with how to finish the run.
+TEST(ProgramBadInputFiles, ACheckpointIsNamedAsOne) {
+  const std::string dir = synthetic::temporary_directory("checkpoint");
+  const std::string path = dir + "/run.h5.ckpt";
+  {
+    h5::File f(path, h5::Mode::Truncate);
+    h5::Group root = f.root();
+    root.set_attribute("batches_done", std::int64_t{3});
+    root.set_attribute("time_s", 0.6);
+    root.set_attribute("steps", std::int64_t{35990});
+    root.set_attribute("wall_time_s", 1.0);
+    root.set_attribute("scene_yaml", "seed: 7\n");
+  }
+  const auto r = synthetic::run_program({"case", "--name", "ckpt", "--out", dir, path});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": is the checkpoint of an unfinished feeding run (after batch 3), not a run "
+                                  "file: finish the run with dem run SCENE --out RUN.h5 --resume"),
+            std::string::npos)
+      << r.standard_error;
+}
+
 // ---- the study across cases ----
 class ProgramStudy : public ::testing::Test {
  protected:

@@ -676,4 +676,20 @@ TEST(BaseScenes, ProfileOfAMissingFileExitsOne) {
   EXPECT_NE(r.err.find("no-such-run.h5"), std::string::npos) << r.err;
 }
 
+// A killed run's checkpoint given to dem profile was refused as "run-file schema_version -1, expected 1": it says
+// now that the file is a checkpoint and how to finish the run.
+TEST(KillAndResume, ACheckpointGivenToProfileIsNamedAsOne) {
+  const std::string run = temp_path("checkpoint-to-profile");
+  const std::vector<std::string> args = small_feeding_args(run);
+  ASSERT_NO_FATAL_FAILURE(kill_after_first_checkpoint_of(args, run));
+  const Result r = run_dem({"profile", run + ".ckpt"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find(run + ".ckpt: is the checkpoint of an unfinished feeding run (after batch "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("finish the run with dem run SCENE --out RUN.h5 --resume"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("schema_version"), std::string::npos) << r.err;
+  fs::remove(run + ".ckpt");
+  fs::remove(run + ".part");
+}
+
 }  // namespace
