@@ -92,10 +92,27 @@ struct CaseOptions {
   std::string name;
   std::string out_dir;
   std::vector<std::string> run_files;
+  // --density and --criterion by name, turned into settings.density and settings.criterion by run_case. CLI11's
+  // CheckedTransformer took the enums' numbers too (--criterion 2 was bic, --density 0 fixed, both exit 0), and
+  // its --help and messages showed them: "ENUM:value in {aic->0,aicc->1,bic->2} OR {0,1,2}".
+  std::string density = "fixed";
+  std::string criterion = "aicc";
   CaseSettings settings;
 };
 
-int run_case(const CaseOptions& o) {
+const std::map<std::string, DensityMode>& density_modes() {
+  static const std::map<std::string, DensityMode> m{{"fixed", DensityMode::Fixed}, {"free", DensityMode::Free}};
+  return m;
+}
+const std::map<std::string, Criterion>& criteria() {
+  static const std::map<std::string, Criterion> m{
+      {"aic", Criterion::AIC}, {"aicc", Criterion::AICc}, {"bic", Criterion::BIC}};
+  return m;
+}
+
+int run_case(CaseOptions o) {
+  o.settings.density = density_modes().at(o.density);  // the names were checked when parsed
+  o.settings.criterion = criteria().at(o.criterion);
   if (o.name.find('/') != std::string::npos) throw CLI::ValidationError("--name", "a case name may not contain '/'");
   try {
     janssen::fit::latex::letters_only(o.name);  // the study needs a macro spelling; fail early
@@ -154,9 +171,6 @@ CLI::Validator at_least(double low, bool inclusive, const std::string& what, con
 }
 
 void add_case_options(CLI::App& cmd, CaseOptions& o) {
-  static const std::map<std::string, DensityMode> densities{{"fixed", DensityMode::Fixed}, {"free", DensityMode::Free}};
-  static const std::map<std::string, Criterion> criteria{
-      {"aic", Criterion::AIC}, {"aicc", Criterion::AICc}, {"bic", Criterion::BIC}};
   CaseSettings& s = o.settings;
   cmd.add_option("--name", o.name, "case name: letters, digits, '.', '+' and the separators '-', '_', ',', '=' and space (docs/fit.md); "
                  "output DIR/NAME.json")->required();
@@ -166,12 +180,12 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
   cmd.add_option("--assignment", s.assignment, "slab profile: branch (reference) or centre")
       ->check(CLI::IsMember({"branch", "centre"}))
       ->capture_default_str();
-  cmd.add_option("--density", s.density, "rho_b fixed from the measured packing fraction, or free")
-      ->transform(CLI::CheckedTransformer(densities))
-      ->default_str("fixed");
-  cmd.add_option("--criterion", s.criterion, "model-selection criterion: aicc, aic or bic")
-      ->transform(CLI::CheckedTransformer(criteria))
-      ->default_str("aicc");
+  cmd.add_option("--density", o.density, "rho_b fixed from the measured packing fraction, or free")
+      ->check(CLI::IsMember({"fixed", "free"}))
+      ->capture_default_str();
+  cmd.add_option("--criterion", o.criterion, "model-selection criterion: aicc, aic or bic")
+      ->check(CLI::IsMember({"aic", "aicc", "bic"}))
+      ->capture_default_str();
   cmd.add_option("--selection-threshold", s.selection_threshold,
                  "criterion margin by which a modified model must beat Janssen")
       ->check(at_least(0.0, true, "a number"))

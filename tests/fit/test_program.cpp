@@ -264,6 +264,31 @@ TEST_F(ProgramCase, BadNumericOptionsSayWhatIsExpected) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/opt.json"));
 }
 
+// --criterion and --density take their names only. CLI11's CheckedTransformer took the enums' numbers as well
+// (--criterion 2 ran as bic and --density 0 as fixed, exit 0) and showed them in --help and its messages
+// ("value in {aic->0,aicc->1,bic->2} OR {0,1,2}").
+TEST_F(ProgramCase, CriterionAndDensityTakeTheirNamesOnly) {
+  const std::pair<std::vector<std::string>, std::string> refused[] = {
+      {{"--criterion", "2"}, "--criterion: 2 not in {aic,aicc,bic}"},
+      {{"--criterion", "AICc"}, "--criterion: AICc not in {aic,aicc,bic}"},
+      {{"--density", "0"}, "--density: 0 not in {fixed,free}"}};
+  for (const auto& [option, message] : refused) {
+    const auto r = synthetic::run_program(case_args("opt", option));
+    EXPECT_EQ(r.exit_code, 2) << option[1] << ": " << r.standard_error;
+    EXPECT_NE(r.standard_error.find(message), std::string::npos) << r.standard_error;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/opt.json"));
+  const auto help = synthetic::run_program({"case", "--help"});
+  EXPECT_EQ(help.standard_output.find("->"), std::string::npos) << help.standard_output;
+  EXPECT_NE(help.standard_output.find("--criterion TEXT:{aic,aicc,bic}=aicc"), std::string::npos) << help.standard_output;
+  EXPECT_NE(help.standard_output.find("--density TEXT:{fixed,free}=fixed"), std::string::npos) << help.standard_output;
+  const auto r = synthetic::run_program(case_args("bic", {"--criterion", "bic", "--density", "fixed"}));
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json settings = read_json(dir + "/out/bic.json").at("settings");
+  EXPECT_EQ(settings.at("criterion"), "bic");
+  EXPECT_EQ(settings.at("density"), "fixed");
+}
+
 // The --name help lists every character a name may have (latex::letters_only spells them; docs/fit.md), and a
 // name with them all is accepted.
 TEST_F(ProgramCase, NameHelpListsTheAcceptedCharacters) {
