@@ -2,7 +2,8 @@
 """The command lines the docs show against the programs' own --help.
 
 * README.md's table of programs gives each `dem` subcommand's synopsis: every option it shows exists, and every
-  option the subcommand has is shown (a new option must reach the README).
+  option the subcommand has is shown (a new option must reach the README); it has a row for `janssen-fit case`
+  and for `janssen-fit study`, and every option they show exists.
 * docs/scene.md's synopsis of `dem check` and `dem run` shows only options that exist.
 * docs/fit.md's table of `janssen-fit case` options (with --name and --out of its synopsis) is every option of
   `case`, each with the default that --help gives; `study`'s options are named in its text.
@@ -54,6 +55,15 @@ for sub, synopsis in rows:
         errors.append(f"README.md shows `dem {sub} ... {o}`, which dem {sub} --help does not have")
     for o in sorted(have - shown(synopsis)):
         errors.append(f"dem {sub} has {o}, which README.md's table of programs does not show")
+
+# janssen-fit's rows in the same table (a user with only README.md must find the fitter): one for case and one for
+# study, and every option a row shows is one its --help has.
+fit_rows = re.findall(r"^\| `janssen-fit (case|study) ([^`]*)` \|", readme, re.M)
+if sorted(r[0] for r in fit_rows) != ["case", "study"]:
+    errors.append(f"README.md: the table of programs shows janssen-fit {sorted(r[0] for r in fit_rows)}, not case and study")
+for sub, synopsis in fit_rows:
+    for o in sorted(shown(synopsis) - set(help_options(fit, sub))):
+        errors.append(f"README.md shows `janssen-fit {sub} ... {o}`, which janssen-fit {sub} --help does not have")
 
 scene_doc = read("docs/scene.md")
 for sub, synopsis in re.findall(r"^dem (check|run)\s+(SCENE.*)$", scene_doc, re.M):
