@@ -16,3 +16,5 @@ target_compile_definitions(janssen_fit PRIVATE JANSSEN_VERSION_STRING="${JANSSEN
 
 add_executable(janssen-fit main.cpp)
 target_link_libraries(janssen-fit PRIVATE janssen_fit CLI11::CLI11)
+# --version prints the version the case and study JSON record (program_version), as dem --version does dem's.
+target_compile_definitions(janssen-fit PRIVATE JANSSEN_VERSION_STRING="${JANSSEN_VERSION_STRING}")

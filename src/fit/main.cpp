@@ -214,6 +214,7 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"janssen-fit: Janssen and modified Janssen fits of DEM silo runs (docs/fit.md)"};
+  app.set_version_flag("--version", std::string(JANSSEN_VERSION_STRING));
   app.require_subcommand(1);
   CaseOptions case_options;
   CLI::App* case_cmd = app.add_subcommand("case", "fit every repeat of one case and the pooled repeats");

@@ -289,6 +289,18 @@ TEST_F(ProgramCase, CriterionAndDensityTakeTheirNamesOnly) {
   EXPECT_EQ(settings.at("density"), "fixed");
 }
 
+// janssen-fit --version prints the version its case JSON records as program_version (dem had --version,
+// janssen-fit said "A subcommand is required", exit 2).
+TEST_F(ProgramCase, VersionIsTheOneTheCaseFileRecords) {
+  const auto version = synthetic::run_program({"--version"});
+  EXPECT_EQ(version.exit_code, 0) << version.standard_error;
+  const auto r = synthetic::run_program(case_args("version"));
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const std::string recorded = read_json(dir + "/out/version.json").at("program_version").get<std::string>();
+  EXPECT_FALSE(recorded.empty());
+  EXPECT_EQ(version.standard_output, recorded + "\n");
+}
+
 // The --name help lists every character a name may have (latex::letters_only spells them; docs/fit.md), and a
 // name with them all is accepted.
 TEST_F(ProgramCase, NameHelpListsTheAcceptedCharacters) {
