@@ -827,6 +827,27 @@ TEST(DemProfile, SlabHeightBelowAHundredthOfTheDiameterIsRefused) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// A slab taller than the packing (the V4 sphere: free surface about 2 mm above the floor) gives a profile with no
+// slab wholly below the surface, averaged over empty space: warned about, naming the option or the scene key, with
+// exit 0 (--slab-height 1 on a 5.6 cm fill printed one slab at depth -0.44 m with phi = 0.03 and no word). A slab
+// below the surface height is not warned about.
+TEST(DemProfile, SlabTallerThanThePackingIsWarned) {
+  RunPath run("profile_tall_slab"), prof("profile_tall_slab_out");
+  run_plain_cylinder(run);
+  Result r = dem({"profile", run.path, "--slab-height", "0.5", "--out", prof.path, "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("dem: warning: --slab-height = 0.5 m is taller than the packing (free surface at "),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no slab lies wholly below the surface"), std::string::npos) << r.err;
+  r = dem({"profile", run.path, "--quiet"});  // the scene's measure.slab_height, 6 mm: taller than one sphere
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("dem: warning: measure.slab_height = 0.006 m is taller than the packing"), std::string::npos)
+      << r.err;
+  r = dem({"profile", run.path, "--slab-height", "0.0005", "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("taller than the packing"), std::string::npos) << r.err;
+}
+
 // Without a side wall the cross-section is 0: the profile was inf and NaN, with exit 0.
 TEST(DemProfile, ContainerWithoutCrossSectionIsRefused) {
   RunPath run("profile_no_side"), prof("profile_no_side_out");

@@ -220,7 +220,8 @@ int profile_command(const std::string& run_path, double slab_height_m, const std
       return 1;
     }
   }
-  if (slab_height_m <= 0) slab_height_m = run.scene.measure.slab_height_m;
+  const bool slab_height_given = slab_height_m > 0;
+  if (!slab_height_given) slab_height_m = run.scene.measure.slab_height_m;
   const double thinnest = dem::kMinSlabHeightOverDiameter * run.scene.particle_diameter_m;
   if (slab_height_m < thinnest) {
     std::cerr << "dem: error: --slab-height: got " << slab_height_m << " m, expected a height >= the particle "
@@ -231,6 +232,15 @@ int profile_command(const std::string& run_path, double slab_height_m, const std
   const dem::PackingMeasurements measured =
       dem::packing_measurements(run.snapshot, slab_height_m, run.scene.particle_diameter_m);
   dem::write_profile_file(run_path, out_path, measured);
+  // A slab taller than the packing: the profile's one slab reaches above the free surface, and its packing
+  // fraction and stresses are averages over the empty space there too (--slab-height 1 on a fill of 5.6 cm printed
+  // one slab at depth -0.44 m with phi = 0.03, exit 0 and no word).
+  if (slab_height_m > measured.surface.height_m)
+    std::cerr << "dem: warning: " << (slab_height_given ? "--slab-height" : "measure.slab_height") << " = "
+              << slab_height_m << " m is taller than the packing (free surface at " << measured.surface.height_m
+              << " m): no slab lies wholly below the surface, so the profile's packing fraction and stresses are "
+              << "averages over empty space above the packing too (the paper's slabs are 3 d = "
+              << 3 * run.scene.particle_diameter_m << " m)\n";
   if (!quiet) {
     const dem::Surface& surface = measured.surface;
     const dem::SlabProfile& prof = measured.branch;
