@@ -506,6 +506,20 @@ TEST(Scene, OverridesEditTheTree) {
   EXPECT_THROW(apply_override(root, "no_equals_sign"), SceneError);
   EXPECT_THROW(apply_override(root, "time..step=1"), SceneError);
   EXPECT_THROW(apply_override(root, "particles.list.5.radius=1"), SceneError);
+  // An index into a list the scene does not have: a map with the key "0" was made, and the reader's message
+  // ("particles.list: got {0: {...}}, expected a list") did not say that the list was missing.
+  YAML::Node no_list = YAML::Load("time: {step: 1.0e-5}");
+  try {
+    apply_override(no_list, "particles.list.0.position=[0, 0, 0.01]");
+    ADD_FAILURE() << "an index into a missing list was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("0 indexes the list particles.list, which the scene does not have; give "
+                                         "the whole list, e.g. --set 'particles.list=[{...}]'"),
+              std::string::npos)
+        << e.what();
+  }
+  apply_override(no_list, "particles.list=[{position: [0, 0, 0.01]}]");  // the whole list is the way
+  EXPECT_EQ(parse_scene(no_list).particles.size(), 1u);
   // An override to a bad value is caught by the reader with the key path.
   YAML::Node bad = YAML::Load("{}");
   apply_override(bad, "particles.material.poisson_ratio=0.7");

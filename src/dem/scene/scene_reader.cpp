@@ -1,6 +1,7 @@
 #include "scene/scene_reader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -329,7 +330,19 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
       cur[part] = value;
       return;
     }
-    if (!cur[part].IsDefined() || cur[part].IsNull()) cur[part] = YAML::Node(YAML::NodeType::Map);
+    if (!cur[part].IsDefined() || cur[part].IsNull()) {
+      // A number after a missing key indexes a list that is not there: it was made a map with the key "0", and
+      // the reader said "scene key 'particles.list': got {0: {...}}, expected a list". No scene key is a number.
+      const std::string& following = parts[k + 1];
+      if (std::all_of(following.begin(), following.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
+        std::string missing;
+        for (std::size_t j = 0; j <= k; ++j) missing += (j > 0 ? "." : "") + parts[j];
+        throw SceneError("--set '" + assignment + "': " + following + " indexes the list " + missing +
+                         ", which the scene does not have; give the whole list, e.g. --set '" + missing +
+                         "=[{...}]'");
+      }
+      cur[part] = YAML::Node(YAML::NodeType::Map);
+    }
     YAML::Node next = cur[part];
     cur.reset(next);
   }
