@@ -170,11 +170,21 @@ CLI::Validator at_least(double low, bool inclusive, const std::string& what, con
   return CLI::Validator(check, inclusive && low == 0.0 ? "NONNEGATIVE" : "POSITIVE");
 }
 
+// --out '' was taken after the fits were done and failed as "cannot create output directory : Invalid argument"
+// (exit 4, an output error): it is a usage error, refused before any file is read.
+CLI::Validator output_directory_name() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        return text.empty() ? "got '', expected the output directory (created if missing)" : "";
+      },
+      "");
+}
+
 void add_case_options(CLI::App& cmd, CaseOptions& o) {
   CaseSettings& s = o.settings;
   cmd.add_option("--name", o.name, "case name: letters, digits, '.', '+' and the separators '-', '_', ',', '=' and space (docs/fit.md); "
                  "output DIR/NAME.json")->required();
-  cmd.add_option("--out", o.out_dir, "output directory")->required();
+  cmd.add_option("--out", o.out_dir, "output directory")->required()->check(output_directory_name());
   cmd.add_option("runs", o.run_files, "run files (HDF5, docs/run-file.md), one per repeat")
       ->required();  // missing files are reported by the reader (exit 1), not as a usage error
   cmd.add_option("--assignment", s.assignment, "slab profile: branch (reference) or centre")
@@ -222,7 +232,7 @@ int main(int argc, char** argv) {
   std::string study_out;
   std::vector<std::string> case_files;
   CLI::App* study_cmd = app.add_subcommand("study", "trends across cases, LaTeX tables and macros");
-  study_cmd->add_option("--out", study_out, "output directory")->required();
+  study_cmd->add_option("--out", study_out, "output directory")->required()->check(output_directory_name());
   study_cmd->add_option("cases", case_files, "case JSON files written by janssen-fit case")->required();
   std::vector<std::string> trend_exclude;
   study_cmd->add_option("--trend-exclude", trend_exclude,

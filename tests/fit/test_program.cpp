@@ -289,6 +289,19 @@ TEST_F(ProgramCase, CriterionAndDensityTakeTheirNamesOnly) {
   EXPECT_EQ(settings.at("density"), "fixed");
 }
 
+// --out '' was taken after the fits and failed as "cannot create output directory : Invalid argument" with exit 4
+// (an output error): a usage error now (exit 2), for case and study, before any file is read.
+TEST_F(ProgramCase, AnEmptyOutIsAUsageError) {
+  auto r = synthetic::run_program({"case", "--name", "empty", "--out", "", runs[0]});
+  EXPECT_EQ(r.exit_code, 2) << r.standard_error;
+  EXPECT_NE(r.standard_error.find("--out: got '', expected the output directory"), std::string::npos)
+      << r.standard_error;
+  r = synthetic::run_program({"study", "--out", "", dir + "/none.json"});  // refused before the file is looked for
+  EXPECT_EQ(r.exit_code, 2) << r.standard_error;
+  EXPECT_NE(r.standard_error.find("--out: got '', expected the output directory"), std::string::npos)
+      << r.standard_error;
+}
+
 // janssen-fit --version prints the version its case JSON records as program_version (dem had --version,
 // janssen-fit said "A subcommand is required", exit 2).
 TEST_F(ProgramCase, VersionIsTheOneTheCaseFileRecords) {
