@@ -108,6 +108,7 @@ void check_root(const h5::Group& root) {
     fail(file, "is the checkpoint of an unfinished feeding run (after batch " +
                    std::to_string(root.attribute_int("batches_done")) + "), not a run file: finish the run with " +
                    "dem run SCENE --out RUN.h5 --resume, then give RUN.h5");
+  require_attribute(root, "schema_version");
   const std::int64_t version = root.attribute_int("schema_version");
   if (version != supported_schema_version)
     fail(file, "schema_version is " + std::to_string(version) + ", this janssen-fit reads only version " +

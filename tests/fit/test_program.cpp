@@ -409,6 +409,16 @@ TEST(ProgramBadInputFiles, MissingRootAttributeIsNamed) {
   const auto r = synthetic::run_program({"case", "--name", "bad", "--out", dir, path});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.standard_error.find("missing attribute 'scene_yaml'"), std::string::npos) << r.standard_error;
+  // Without schema_version (and not a checkpoint, which is named as one: ACheckpointIsNamedAsOne).
+  const std::string unversioned = write_run(dir, "unversioned", RunFileSpec{});
+  {
+    h5::File f(unversioned, h5::Mode::ReadWrite);
+    H5Adelete(f.root().id(), "schema_version");
+  }
+  const auto u = synthetic::run_program({"case", "--name", "bad", "--out", dir, unversioned});
+  EXPECT_EQ(u.exit_code, 1) << u.standard_error;
+  EXPECT_NE(u.standard_error.find(unversioned + ": missing attribute 'schema_version' on '/'"), std::string::npos)
+      << u.standard_error;
 }
 
 // A negative bottom stress (a broken file: the fits ran to their bounds on it, sigma_sat ~ 0, with exit 0) is
