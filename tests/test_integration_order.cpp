@@ -8,6 +8,8 @@
 //                         restitution against the RK4 integration of the same law
 //   spin on the floor     model A's constant rolling torque: the angular velocity exact to rounding
 //   tangential spring     a sphere rocking on its sticking Mindlin spring: second order (history by the midpoint rule)
+//   its stability limit   that rocking mode, on the effective mass m*/3.5 (rotation counted), is unstable above
+//                         2/sqrt(3.5 k_t/m*), below the bound `dem check` takes
 //   many elastic bounces  the energy after each bounce stays bounded, no secular drift (symplectic)
 #include <gtest/gtest.h>
 
@@ -249,6 +251,99 @@ TEST(IntegrationOrder, TangentialSpringIsSecondOrder) {
       EXPECT_GT(order, 1.8);
       EXPECT_LT(order, 2.2);
     }
+}
+
+// The stability limit of a sticking tangential spring counts the rotation (docs/physics.md §3). While a
+// contact sticks, its slip s (the contact point's displacement, i's relative to the wall's) obeys
+//   ds/dt = u = v + w x R n,   m dv/dt = F_t,   I dw/dt = R n x F_t   =>   d2s/dt2 = F_t (1/m + R^2/I) = 3.5 F_t/m
+// for a sphere (I = (2/5) m R^2; the same 3.5/m* for a pair of any radii, R^2/I = 5/(2m) for every sphere):
+// a spring k_t on the effective mass m*/3.5, omega_rot = sqrt(3.5 k_t/m*), and velocity Verlet on it (the
+// history advances by u_t(n+1/2) dt, as x by v(n+1/2) dt) is stable for omega_rot dt < 2 and grows by the
+// factor |lambda| = ((w^2 - 2) + sqrt((w^2 - 2)^2 - 4))/2 a step above (1.63 at w = 2.06). The bound of
+// contact_mode_bound (law/scales.hpp; `dem check`) takes the tangential spring on m* alone, 2/sqrt(k_t/m*),
+// sqrt(3.5) = 1.87 times higher; for this contact (nu = 0.29) the normal mode's damped bound, 0.951 of
+// 2/omega_n = 1.62 of 2/omega_rot, is what it reports.
+// A sphere resting on the floor at its static overlap (delta = 5.84e-7 m; k_t = 8 G* sqrt(R delta) = 219 N/m),
+// rolling resistance off (so the rotation is free), gamma_t = 0, the paper's normal damping, both tangential
+// laws; started in the pure slip mode (angular momentum about the contact point m R v_x + I w_y = 0, so no
+// rolling: v_x = u0/3.5, w_y = -(5/2) v_x/R) at u0 = 1e-6 m/s, an amplitude ~5e-10 m, 2e-3 of delta_t,max.
+//   * dt = 0.97 x 2/omega_rot: the slip rings for 5000 steps at a constant amplitude (Verlet's ringing near
+//     w = 2 is 1/sin(theta) = 4.1 times the continuous k_t u0/omega_rot, sin(theta/2) = w/2; measured 4.1 in the
+//     first 200 steps and in the last 1000): asserted 0.5-10 times it, the last 1000 steps' largest force
+//     within 0.5-1.5 of the first 200's, and the contact never slides.
+//   * dt = 1.03 x 2/omega_rot, below both of contact_mode_bound's modes: within 200 steps the force grows past
+//     100 times the continuous amplitude (measured 545 times with Mindlin-Deresiewicz, 1200 with the linear
+//     spring, which then slides), or the contact slides, or the energy check stops the run.
+// What follows above the limit, measured over 20,000 steps (not asserted here): no blow-up and no alarm. The
+// Mindlin-Deresiewicz contact, whose tangent stiffness falls as |delta_t| grows, settles on a limit cycle at
+// 0.17 and 0.45 of its Coulomb force (dt = 1.01 and 1.03 of the limit) without sliding, slides in 1050 of the
+// steps at 1.1 and at every step from 1.3 on (a random walk on the floor, 0.2-0.3 mm after 20,000 steps); the
+// linear spring slides at every step from 1.01. The kinetic
+// energy stays at 1e-9 to 3e-7 m g d, below docs/physics.md §4's "at rest" (1e-6 m g d per particle), and the
+// energy check (System::check_energy_growth) fires only at 2.0 (5.4 T_R), where the normal mode goes.
+// Mutants (measured): an inertia of (1/2) m R^2 (3/m instead of 3.5/m: the onset 8 % later) and a wall contact's
+// slip without its w x R n term (1/m: sqrt(3.5) later) both leave 1.03 stable and fail the test. The study
+// steps at 0.196 T_R, far below: this contact's 2/omega_rot is 2.7 T_R.
+TEST(IntegrationOrder, StickingTangentialSpringsStabilityLimitCountsTheRotation) {
+  for (const char* law : {"mindlin_deresiewicz", "linear_spring"}) {
+    SCOPED_TRACE(law);
+    SystemSettings s;  // the paper's material and damping; rolling resistance off
+    s.container.floor = true;
+    s.contact.tangential = law;
+    s.contact.rolling = "none";
+    s.particle_material.rolling_friction_m = 0;
+    s.wall_material.rolling_friction_m = 0;
+    const double m = sphere_mass();
+    const PairCoefficients wall = mix(s.particle_material, s.wall_material, s.wall_material);
+    const double k = hertz_constant(wall, kRadius);
+    const double delta = std::pow(m * test::kGravity / k, 2.0 / 3.0);
+    const double k_t = 8 * wall.effective_shear_modulus_Pa * std::sqrt(kRadius * delta);
+    const double rotating_limit = 2.0 / std::sqrt(3.5 * k_t / m);
+    // What the bound of `dem check` gives for this contact: neither of its modes sees the rotation.
+    const ContactModeBound bound = contact_mode_bound(wall, kRadius, m, delta, s.contact);
+    EXPECT_NEAR(bound.tangential_stiffness_N_m / k_t, 1.0, 1e-12);
+    EXPECT_GT(bound.critical_dt_s, 1.5 * rotating_limit);
+    for (const double fraction : {0.97, 1.03}) {
+      SCOPED_TRACE("dt = " + std::to_string(fraction) + " x 2/omega_rot");
+      s.dt_s = fraction * rotating_limit;
+      System sys(s);
+      const double u0 = 1e-6, vx = u0 / 3.5;
+      sys.add_particle(Vec3(0, 0, kRadius - delta), Vec3(vx, 0, 0), Vec3(0, -2.5 * vx / kRadius, 0), kRadius,
+                       test::kDensity);
+      sys.prepare();
+      const double limit_N = wall.sliding_friction * m * test::kGravity;
+      // The continuous motion's force amplitude k_t u0/omega_rot (2e-8 N, 1e-5 of the Coulomb limit).
+      const double reference_N = u0 * std::sqrt(k_t * m / 3.5);
+      double early = 0, late = 0, largest = 0;
+      int sliding = 0, steps = 0;
+      bool stopped = false;
+      try {
+        for (; steps < (fraction < 1 ? 5000 : 200); ++steps) {
+          sys.step();
+          const double ft = sys.wall_contacts().tangential[WallContacts::Floor][0].norm();
+          sliding += sys.wall_contacts().sliding[WallContacts::Floor][0];
+          largest = std::max(largest, ft);
+          if (steps < 200) early = std::max(early, ft);
+          if (steps >= 4000) late = std::max(late, ft);
+        }
+      } catch (const SimulationError&) {
+        stopped = true;  // the energy check: the mode grew
+      }
+      if (fraction < 1) {
+        EXPECT_FALSE(stopped);
+        EXPECT_EQ(sliding, 0);
+        EXPECT_GT(early, 0.5 * reference_N);
+        EXPECT_LT(early, 10 * reference_N);
+        EXPECT_LE(late, 1.5 * early);
+        EXPECT_GT(late, 0.5 * early);
+        EXPECT_LT(largest, 1e-2 * limit_N);
+      } else {
+        EXPECT_TRUE(stopped || sliding > 0 || largest > 100 * reference_N)
+            << "steps " << steps << ", largest |F_t| " << largest << " N, " << largest / reference_N
+            << " times the continuous amplitude";
+      }
+    }
+  }
 }
 
 // Energy over many undamped collisions: a sphere bouncing along a diameter of a frictionless cylinder
