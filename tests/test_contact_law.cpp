@@ -155,6 +155,69 @@ TEST(TangentialLaw, MindlinDeresiewiczLoadingCurve) {
   EXPECT_GT(sliding_steps, 600);
 }
 
+// Unloading (docs/physics.md §2.4): the simplified Mindlin-Deresiewicz law is elastic below its cap, so a
+// reversal retraces the loading curve, F_t = -mu F_n [1 - (1 - |delta_t|/delta_t,max)^{3/2}] delta_t_hat, from
+// wherever the history stands; there is no Mindlin-Deresiewicz (Masing) unloading branch. Loaded past the cap
+// (1.5 delta_t,max: it slides, the history held at delta_t,max), then the slip reversed for 3 delta_t,max at
+// the same speed: the force after a reversal by D is mu F_n [1 - (D/delta_t,max)^{3/2}] (sign of the
+// history), 0 at D = delta_t,max, the opposite Coulomb force from D = 2 delta_t,max on, sliding again. After
+// D = 0.1 delta_t,max it is still 0.968 mu F_n, where Masing's branch, 2 mu F_n [1 - (1 - D/(2 delta_t,max))^{3/2}]
+// below the top, gives 0.852 mu F_n: the simplified law is far softer just after a slide (its tangent stiffness
+// there is 0, Masing's Mindlin's 8 G* sqrt(R* delta_n)), and its friction changes sign after delta_t,max
+// (Masing's after 0.74 delta_t,max). Then a cycle below the cap, 0 -> 0.6 -> -0.6 -> 0 delta_t,max: the force
+// at each displacement is the same on the way out and back, to round-off (1e-9 of mu F_n, as V6): no loop,
+// no dissipation below the cap. Round-off tolerance as V6 (the history is a sum of equal increments).
+TEST(TangentialLaw, MindlinDeresiewiczUnloadsAlongItsLoadingCurve) {
+  const PairCoefficients c = particle_pair();
+  const double delta_n = 1e-6, mu = c.sliding_friction, dt = 1e-6;
+  const ElasticMindlin law{{0, 1.5}, {0}, {}};
+  const double fn = hertz_constant(c, kRadius / 2) * std::pow(delta_n, 1.5);
+  const double delta_t_max = mu * c.effective_modulus_Pa / (4 * c.effective_shear_modulus_Pa) * delta_n;
+  const int per_max = 400;  // steps per delta_t,max
+  const double speed = delta_t_max / (per_max * dt);
+  // The force on i of the law's curve at a signed displacement along x (friction opposes the history).
+  auto curve = [&](double displacement) {
+    const double x = std::min(std::abs(displacement) / delta_t_max, 1.0);
+    return -std::copysign(mu * fn * (1 - std::pow(1 - x, 1.5)), displacement);
+  };
+  ContactHistory h;
+  ContactOutput out;
+  for (int s = 0; s < 3 * per_max / 2; ++s) out = law(c, pair_input(delta_n, Vec3(speed, 0, 0), dt), h);
+  ASSERT_TRUE(out.sliding);
+  ASSERT_NEAR(h.slot[0].x(), delta_t_max, 1e-12 * delta_t_max);
+  for (int s = 1; s <= 3 * per_max; ++s) {
+    out = law(c, pair_input(delta_n, Vec3(-speed, 0, 0), dt), h);
+    const double reversed = s * speed * dt;  // D
+    ASSERT_NEAR(out.tangential_force.x(), curve(delta_t_max - reversed), 1e-9 * mu * fn) << "D = " << reversed;
+    if (reversed > 1e-9 * delta_t_max && reversed < 2 * delta_t_max * (1 - 1e-9)) {
+      EXPECT_FALSE(out.sliding) << s;
+    }
+    if (reversed > 2 * delta_t_max * (1 + 1e-9)) {
+      EXPECT_TRUE(out.sliding) << s;
+    }
+    if (s == per_max / 10) {
+      EXPECT_NEAR(out.tangential_force.x() / (mu * fn), -(1 - std::pow(0.1, 1.5)), 1e-9);
+    }
+  }
+  EXPECT_NEAR(out.tangential_force.x(), mu * fn, 1e-9 * mu * fn);  // the opposite Coulomb force
+  // A cycle below the cap from an empty spring: out and back at the same displacements.
+  ContactHistory cycle;
+  std::vector<double> out_forces, back_forces;
+  const int quarter = 240;  // 0.6 delta_t,max
+  for (int s = 0; s < 4 * quarter; ++s) {
+    const double u = (s < quarter || s >= 3 * quarter) ? speed : -speed;
+    const ContactOutput o = law(c, pair_input(delta_n, Vec3(u, 0, 0), dt), cycle);
+    EXPECT_FALSE(o.sliding) << s;
+    if (s < quarter) out_forces.push_back(o.tangential_force.x());
+    if (s >= quarter && s < 2 * quarter) back_forces.push_back(o.tangential_force.x());
+  }
+  // Step s < quarter stands at (s + 1) units, step quarter + s at (quarter - 1 - s): the same point for
+  // s' = quarter - 2 - s.
+  for (int s = 0; s + 1 < quarter; ++s)
+    EXPECT_NEAR(back_forces[s], out_forces[quarter - 2 - s], 1e-9 * mu * fn) << s;
+  EXPECT_NEAR(cycle.slot[0].x(), 0.0, 1e-9 * delta_t_max);
+}
+
 // The tangential damping of both laws, one contact, against docs/physics.md's formulas computed here from E, nu
 // and mu (not from the law's coefficients). Sticking contact, delta_n = 1 um, history |delta_t| = 0.4 delta_t,max
 // along x, slip u_t in the tangent plane with a component across the history (so direction is tested too):
