@@ -195,12 +195,13 @@ TEST(Extremes, EnergyCheckNoFalseAlarmOnAStableRun) {
 // ------------------------------------------------------------------ the tangential spring's limit (nu < 0)
 
 // At nu = -0.9 Mindlin's tangential spring is stiffer than the normal one (k_t/k_n = 2(1 - nu)/(2 - nu) =
-// 1.31), and the stability limit counts it (docs/physics.md §3): sqrt(2.9/3.8) = 0.874 of the normal mode's
-// limit. 200 spheres poured into the D = 8 d cylinder (seed 1, one batch; ~1000 steps, impacts at up to
-// 0.4 m/s) blow up at 0.95 of the normal mode's limit (a pair overlap of 56% R at t = 0.045 s; the onset lies
-// between 0.85 and 0.87 of it, i.e. at 0.97-1.0 of the tangential mode's limit) and settle at 0.9 of that.
-// The normal mode's undamped limit, which passed dem check, is refused now. (With the paper's damping the damped
-// normal mode, 0.70 of the undamped one at nu = -0.9, is the lower bound and sets the limit; 0.9 of it runs.)
+// 1.31), and the stability limit counts it (docs/physics.md §3) on the sticking mode's mass m*/3.5 (the slip
+// turns the spheres too): sqrt(2.9/(3.5 x 3.8)) = 0.467 of the normal mode's undamped limit, below the paper's
+// damped normal mode (0.70 of it at nu = -0.9), so it sets the limit. 200 spheres poured into the D = 8 d
+// cylinder (seed 1, one batch; ~1000 steps at the old step, impacts at up to 0.4 m/s) blow up at 0.95 of the
+// normal mode's limit (a pair overlap of 56% R at t = 0.045 s; the onset of that blow-up lies between 0.85 and
+// 0.87 of it, at 0.97-1.0 of the tangential spring's limit on m* alone, the bound before the rotation was
+// counted) and settle at 0.9 of the limit. The normal mode's undamped limit, which passed dem check, is refused.
 TEST(Extremes, AuxeticSpheresRunStablyBelowTheTangentialLimit) {
   const std::string cylinder = std::string(JANSSEN_SOURCE_DIR) + "/study/scenes/cylinder.yaml";
   const std::vector<std::string> auxetic = {"particles.material.poisson_ratio=-0.9", "walls.material.poisson_ratio=-0.9",
@@ -211,8 +212,10 @@ TEST(Extremes, AuxeticSpheresRunStablyBelowTheTangentialLimit) {
   const dem::ContactScales& pp = sc.particle_particle;  // the smaller of the two limits
   ASSERT_EQ(sc.critical_dt_s, pp.critical_dt_s);
   const double normal_limit = 2.0 / std::sqrt(1.5 * pp.hertz_constant * std::sqrt(pp.max_overlap_m) / pp.mass_eff_kg);
-  // At most the tangential mode's undamped limit, sqrt(2.9/3.8) of the normal one (rounding: 1e-12).
-  ASSERT_LE(sc.critical_dt_s, normal_limit * std::sqrt(2.9 / 3.8) * (1 + 1e-12));
+  // The sticking tangential mode's undamped limit, sqrt(2.9/(3.5 x 3.8)) of the normal one (no tangential
+  // damping; only rounding separates the two sides).
+  ASSERT_TRUE(pp.tangential_mode_limits);
+  ASSERT_NEAR(sc.critical_dt_s / normal_limit, std::sqrt(2.9 / (3.5 * 3.8)), 1e-12);
   auto args = [&](const std::string& command, double dt, const std::vector<std::string>& more) {
     std::vector<std::string> a = {command, cylinder};
     std::ostringstream step;
@@ -248,10 +251,12 @@ TEST(Extremes, AuxeticSpheresRunStablyBelowTheTangentialLimit) {
 // ------------------------------------------------------------------ the damped limit
 
 // The limit counts the damping of each mode (docs/physics.md §3): with the paper's A = 2e-5 s the normal
-// mode's damping ratio is 0.197 at 1 m/s, and the limit 0.82 of the undamped 2/omega, which dem check gave
+// mode's damping ratio is 0.197 at 1 m/s, and its bound 0.82 of the undamped 2/omega, which dem check gave
 // before. 300 spheres poured into the D = 8 d cylinder (two batches) at 0.95 of 2/omega blew up at seeds 1-3
 // (a pair overlap > 25% R, or the energy check; the paper profile of the trade study found 1.0 T_R = 0.85 of
-// it unstable too), and now that step is refused; at 0.95 of the damped limit both batches settle.
+// it unstable too), and now that step is refused, as is 0.95 of the damped normal bound (0.78 of 2/omega =
+// 0.92 T_R, where settled packings chatter: docs/physics.md §3); the limit is the sticking tangential mode's
+// (0.587 of 2/omega, the rotation counted), and at 0.95 of it both batches settle.
 TEST(Extremes, DampedStepLimitIsStableAndTheUndampedOneIsNot) {
   const std::string cylinder = std::string(JANSSEN_SOURCE_DIR) + "/study/scenes/cylinder.yaml";
   const std::vector<std::string> pour = {"container.diameter=0.016", "feeding.particles=300", "feeding.batches=2"};
@@ -261,6 +266,10 @@ TEST(Extremes, DampedStepLimitIsStableAndTheUndampedOneIsNot) {
   const dem::ContactScales& pp = sc.particle_particle;
   const double undamped = 2.0 / std::sqrt(1.5 * pp.hertz_constant * std::sqrt(pp.max_overlap_m) / pp.mass_eff_kg);
   ASSERT_LT(sc.critical_dt_s, 0.85 * undamped);
+  ASSERT_TRUE(pp.tangential_mode_limits);
+  const double zeta = pp.normal_damping_ratio;
+  const double damped_normal = 2.0 * (std::sqrt(1 + zeta * zeta) - zeta) / std::sqrt(1.5 * pp.hertz_constant *
+                               std::sqrt(pp.max_overlap_m) / pp.mass_eff_kg);
   auto args = [&](const std::string& command, double dt, const std::vector<std::string>& more) {
     std::vector<std::string> a = {command, cylinder};
     std::ostringstream step;
@@ -274,6 +283,9 @@ TEST(Extremes, DampedStepLimitIsStableAndTheUndampedOneIsNot) {
   Result r = dem_exe(args("check", 0.95 * undamped, {}));
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("stability limit"), std::string::npos) << r.err;
+  r = dem_exe(args("check", 0.95 * damped_normal, {}));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("sticking tangential"), std::string::npos) << r.err;
   {
     Files f("undamped_limit", "");
     r = dem_exe(args("run", 0.95 * undamped, {"--set", "time.allow_unstable=true", "--out", f.run.string(), "--quiet"}));

@@ -9,7 +9,7 @@
 //   spin on the floor     model A's constant rolling torque: the angular velocity exact to rounding
 //   tangential spring     a sphere rocking on its sticking Mindlin spring: second order (history by the midpoint rule)
 //   its stability limit   that rocking mode, on the effective mass m*/3.5 (rotation counted), is unstable above
-//                         2/sqrt(3.5 k_t/m*), below the bound `dem check` takes
+//                         2/sqrt(3.5 k_t/m*), the bound `dem check` takes, within 3 %
 //   many elastic bounces  the energy after each bounce stays bounded, no secular drift (symplectic)
 #include <gtest/gtest.h>
 
@@ -260,9 +260,15 @@ TEST(IntegrationOrder, TangentialSpringIsSecondOrder) {
 // a spring k_t on the effective mass m*/3.5, omega_rot = sqrt(3.5 k_t/m*), and velocity Verlet on it (the
 // history advances by u_t(n+1/2) dt, as x by v(n+1/2) dt) is stable for omega_rot dt < 2 and grows by the
 // factor |lambda| = ((w^2 - 2) + sqrt((w^2 - 2)^2 - 4))/2 a step above (1.63 at w = 2.06). The bound of
-// contact_mode_bound (law/scales.hpp; `dem check`) takes the tangential spring on m* alone, 2/sqrt(k_t/m*),
-// sqrt(3.5) = 1.87 times higher; for this contact (nu = 0.29) the normal mode's damped bound, 0.951 of
-// 2/omega_n = 1.62 of 2/omega_rot, is what it reports.
+// contact_mode_bound (law/scales.hpp; `dem check`) counts the rotation (kStickingSlipMassFactor): for this contact
+// (nu = 0.29, gamma_t = 0) it is 2/omega_rot, below the normal mode's damped bound (0.951 of 2/omega_n = 1.62 of
+// 2/omega_rot), asserted equal to the 2/omega_rot written out here to rounding. (Before, it took the tangential
+// spring on m* alone, sqrt(3.5) = 1.87 times higher, and reported the normal mode's 1.62.) The measured onset
+// lies within 3 % of that bound: the steps tried are 0.97 and 1.03 of it. 3 %: the linear mode's boundary is
+// sharp at omega dt = 2 (at 1.03 the slip grows 1.63 times a step, past 100 times in 10 steps; at 0.97 it rings
+// at a bounded amplitude), and what could move it is well below: the Mindlin-Deresiewicz tangent stiffness at
+// this amplitude (2e-3 of delta_t,max) is sqrt(1 - 2e-3) of k_t, omega 5e-4 lower; the lever arm is R exactly
+// (contact.tangential.lever_arm's default); the normal mode (1.62 times higher) does not couple.
 // A sphere resting on the floor at its static overlap (delta = 5.84e-7 m; k_t = 8 G* sqrt(R delta) = 219 N/m),
 // rolling resistance off (so the rotation is free), gamma_t = 0, the paper's normal damping, both tangential
 // laws; started in the pure slip mode (angular momentum about the contact point m R v_x + I w_y = 0, so no
@@ -271,7 +277,7 @@ TEST(IntegrationOrder, TangentialSpringIsSecondOrder) {
 //     w = 2 is 1/sin(theta) = 4.1 times the continuous k_t u0/omega_rot, sin(theta/2) = w/2; measured 4.1 in the
 //     first 200 steps and in the last 1000): asserted 0.5-10 times it, the last 1000 steps' largest force
 //     within 0.5-1.5 of the first 200's, and the contact never slides.
-//   * dt = 1.03 x 2/omega_rot, below both of contact_mode_bound's modes: within 200 steps the force grows past
+//   * dt = 1.03 x 2/omega_rot, 1.03 of contact_mode_bound's bound: within 200 steps the force grows past
 //     100 times the continuous amplitude (measured 545 times with Mindlin-Deresiewicz, 1200 with the linear
 //     spring, which then slides), or the contact slides, or the energy check stops the run.
 // What follows above the limit, measured over 20,000 steps (not asserted here): no blow-up and no alarm. The
@@ -299,13 +305,14 @@ TEST(IntegrationOrder, StickingTangentialSpringsStabilityLimitCountsTheRotation)
     const double delta = std::pow(m * test::kGravity / k, 2.0 / 3.0);
     const double k_t = 8 * wall.effective_shear_modulus_Pa * std::sqrt(kRadius * delta);
     const double rotating_limit = 2.0 / std::sqrt(3.5 * k_t / m);
-    // What the bound of `dem check` gives for this contact: neither of its modes sees the rotation.
+    // What the bound of `dem check` gives for this contact: the sticking mode's, the rotation counted.
     const ContactModeBound bound = contact_mode_bound(wall, kRadius, m, delta, s.contact);
     EXPECT_NEAR(bound.tangential_stiffness_N_m / k_t, 1.0, 1e-12);
-    EXPECT_GT(bound.critical_dt_s, 1.5 * rotating_limit);
+    EXPECT_TRUE(bound.tangential_mode_limits);
+    EXPECT_NEAR(bound.critical_dt_s / rotating_limit, 1.0, 1e-12);
     for (const double fraction : {0.97, 1.03}) {
-      SCOPED_TRACE("dt = " + std::to_string(fraction) + " x 2/omega_rot");
-      s.dt_s = fraction * rotating_limit;
+      SCOPED_TRACE("dt = " + std::to_string(fraction) + " x the bound");
+      s.dt_s = fraction * bound.critical_dt_s;
       System sys(s);
       const double u0 = 1e-6, vx = u0 / 3.5;
       sys.add_particle(Vec3(0, 0, kRadius - delta), Vec3(vx, 0, 0), Vec3(0, -2.5 * vx / kRadius, 0), kRadius,

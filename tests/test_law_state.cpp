@@ -405,7 +405,9 @@ TEST(LawRegistry, TheStepBoundTakesEachNormalLawsOwnDampingRatio) {
 }
 
 // The tangential mode the step bound uses (contact_mode_bound) is each tangential law's own, k_t = dF_t/d(delta_t)
-// and zeta_t = c / (2 sqrt(k_t m*)), taken from the law's force for a slip u from an empty history: one
+// and its dashpot c, on the sticking mode's mass m*/3.5 (the slip turns the spheres too, law/scales.hpp):
+// omega_t = sqrt(3.5 k_t/m*) and zeta_t = c / (2 sqrt(k_t m*/3.5)), taken from the law's force for a slip u from
+// an empty history: one
 // evaluation moves the history by u dt, so F_t = -(k_t u dt + c u), and two steps dt tell k_t from c. For
 // every registered law, the test's two-spring law included (two springs in parallel, 2 k_t, undamped: the
 // bound once took 8 G* sqrt(R* delta) and the scene's gamma_t for any law).
@@ -451,9 +453,11 @@ TEST(LawRegistry, TheStepBoundTakesEachTangentialLawsOwnStiffnessAndDamping) {
       const double f1 = force(dt), f2 = force(2 * dt);
       const double stiffness = -(f2 - f1) / (u * dt);
       const double dashpot = -f1 / u - stiffness * dt;
-      const double zeta = dashpot / (2 * std::sqrt(stiffness * meff));
+      const double zeta = dashpot / (2 * std::sqrt(stiffness * meff / 3.5));
       const ContactModeBound bound = contact_mode_bound(c, reff, meff, overlap, s);
       EXPECT_NEAR(bound.tangential_stiffness_N_m / stiffness, 1.0, 1e-5) << entry.name << ", gamma_t " << gamma_t;
+      EXPECT_NEAR(bound.tangential_omega_rad_s / std::sqrt(3.5 * stiffness / meff), 1.0, 1e-5)
+          << entry.name << ", gamma_t " << gamma_t;
       EXPECT_NEAR(bound.tangential_damping_ratio, zeta, 1e-5) << entry.name << ", gamma_t " << gamma_t;
     }
     saw_test_law = saw_test_law || entry.name == TwoSpringLaw::kName;

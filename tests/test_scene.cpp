@@ -157,9 +157,10 @@ TEST(Scene, ParticleOutsideTheContainerIsRefused) {
 TEST(Scene, UnstableStepIsRefusedUnlessAllowed) {
   expect_error("time: {step: 2.0e-4}", "time.step", "stability limit");
   EXPECT_NO_THROW(parse("time: {step: 2.0e-4, allow_unstable: true}"));
-  // A higher impact speed lowers the limit: 8.0e-5 s passes at 1 m/s but not at 10 m/s (4.7e-5 s).
-  EXPECT_NO_THROW(parse("time: {step: 8.0e-5}"));
-  expect_error("time: {step: 8.0e-5}\ncheck: {impact_speed: 10}", "time.step");
+  // A higher impact speed lowers the limit: 5.5e-5 s passes at 1 m/s (5.95e-5 s) but not at 10 m/s (3.75e-5 s,
+  // the sticking tangential mode's, omega ~ v^{1/5}).
+  EXPECT_NO_THROW(parse("time: {step: 5.5e-5}"));
+  expect_error("time: {step: 5.5e-5}\ncheck: {impact_speed: 10}", "time.step");
 }
 
 // docs/scene.md, "Blow-up detection": at 2 m/s the Hertz maximum overlap (15 m* v^2/(16 E* sqrt(R*)))^(2/5) of the
@@ -172,51 +173,97 @@ TEST(Scene, ImpactOverlapsAtTwoMetresPerSecondAreHalfTheBlowUpThreshold) {
   EXPECT_NEAR(sc.particle_wall.max_overlap_m / 2e-3, 0.0695, 0.0005);
 }
 
-// The limit is the smaller of the normal and the tangential spring's bounds (docs/physics.md §3). Undamped
-// it is 2/omega; for nu >= 0 Mindlin's k_t = 8 G* sqrt(R* delta) is at most the normal 2 E* sqrt(R* delta),
-// so the undamped paper limit (A = 0) is the normal mode's, bit for bit the value dem check printed before
-// damping and the tangential mode were counted (0.0001014552534469444 s, `dem check --json` of
-// study/scenes/cylinder.yaml). At nu = -0.9, k_t/k_n = 2(1 - nu)/(2 - nu) = 3.8/2.9: the undamped limit is
-// sqrt(2.9/3.8) = 0.874 of the normal mode's, and 0.95 of the normal mode's limit (which passed, and blew
-// up a fill: tests/test_extremes.cpp) is refused.
-TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialSprings) {
-  const DerivedScales undamped = derived_scales(parse("time: {step: 1.0e-5}\ncontact: {normal: {dissipation_time: 0}}"));
-  EXPECT_EQ(undamped.critical_dt_s, 0.0001014552534469444);
-  for (const ContactScales* c : {&undamped.particle_particle, &undamped.particle_wall}) {
+// The limit is the smaller of the normal and the sticking tangential mode's bounds (docs/physics.md §3). Undamped
+// it is 2/omega. The sticking mode is Mindlin's k_t = 8 G* sqrt(R* delta) on the mass m*/3.5 (the slip also turns
+// the spheres: 1/m_i + R_i^2/I_i + 1/m_j + R_j^2/I_j = 3.5/m* with I = (2/5) m R^2, and 3.5/m on a wall), so
+// omega_t^2/omega_n^2 = 3.5 k_t/k_n = 3.5 * 2(1 - nu)/(2 - nu) for like materials: 2.906 at the paper's nu = 0.29,
+// whose undamped limit is sqrt((2 - nu)/(7(1 - nu))) = 0.5866 of the normal mode's, 4.586 at nu = -0.9 (0.4670).
+// Without friction there is no tangential mode and the limit is the normal 2/omega, bit for bit the value dem
+// check printed before damping and the tangential mode were counted (0.0001014552534469444 s, `dem check --json`
+// of study/scenes/cylinder.yaml at A = 0). A step between the new limit and the one that took the tangential spring
+// on m* alone (sqrt(3.5) higher; at nu = -0.9 0.95 of the normal mode's, which blew up a fill: tests/test_extremes.cpp)
+// is refused naming the tangential mode.
+TEST(Scene, StabilityLimitCountsTheStifferOfTheNormalAndTangentialModes) {
+  auto normal_limit = [](const ContactScales& c) {
+    return 2.0 / std::sqrt(1.5 * c.hertz_constant * std::sqrt(c.max_overlap_m) / c.mass_eff_kg);
+  };
+  const std::string frictionless = "particles: {material: {sliding_friction: 0}}\nwalls: {material: {sliding_friction: 0}}\n";
+  const DerivedScales normal_only =
+      derived_scales(parse("time: {step: 1.0e-5}\ncontact: {normal: {dissipation_time: 0}}\n" + frictionless));
+  EXPECT_EQ(normal_only.critical_dt_s, 0.0001014552534469444);
+  for (const ContactScales* c : {&normal_only.particle_particle, &normal_only.particle_wall}) {
+    EXPECT_FALSE(c->tangential_mode_limits);
     // The normal mode's 2/omega, omega^2 = (3/2) k_H sqrt(delta_max) / m* (docs/physics.md §3); only rounding
     // separates the two sides (a few ulp of each square root).
-    const double normal_limit = 2.0 / std::sqrt(1.5 * c->hertz_constant * std::sqrt(c->max_overlap_m) / c->mass_eff_kg);
-    EXPECT_NEAR(c->critical_dt_s / normal_limit, 1.0, 1e-13);
+    EXPECT_NEAR(c->critical_dt_s / normal_limit(*c), 1.0, 1e-13);
   }
-  EXPECT_EQ(undamped.critical_dt_s, std::min(undamped.particle_particle.critical_dt_s, undamped.particle_wall.critical_dt_s));
-  EXPECT_FALSE(undamped.particle_particle.tangential_mode_limits);
-  EXPECT_FALSE(undamped.particle_wall.tangential_mode_limits);
+  EXPECT_EQ(normal_only.critical_dt_s,
+            std::min(normal_only.particle_particle.critical_dt_s, normal_only.particle_wall.critical_dt_s));
 
-  const std::string auxetic = "particles: {material: {poisson_ratio: -0.9}}\ncontact: {normal: {dissipation_time: 0}}\n";
-  const DerivedScales sc = derived_scales(parse("time: {step: 1.0e-6}\n" + auxetic));
-  const double nu = -0.9;
-  for (const ContactScales* c : {&sc.particle_particle, &sc.particle_wall}) {
-    EXPECT_TRUE(c->tangential_mode_limits);
-    const double normal_limit = 2.0 / std::sqrt(1.5 * c->hertz_constant * std::sqrt(c->max_overlap_m) / c->mass_eff_kg);
-    // Only rounding separates the two sides (a few ulp of each square root).
-    EXPECT_NEAR(c->critical_dt_s / normal_limit, std::sqrt((2 - nu) / (2 * (1 - nu))), 1e-13);
-  }
-  const double normal_limit = 2.0 / std::sqrt(1.5 * sc.particle_particle.hertz_constant *
-                                              std::sqrt(sc.particle_particle.max_overlap_m) /
-                                              sc.particle_particle.mass_eff_kg);
   auto step = [](double dt) {
     std::ostringstream y;
     y.precision(17);
     y << "time: {step: " << dt << "}\n";
     return y.str();
   };
-  expect_error(step(0.95 * normal_limit) + auxetic, "time.step", "tangential");
-  EXPECT_NO_THROW(parse(step(0.9 * sc.critical_dt_s) + auxetic));
-  // Without friction there is no tangential spring: the normal mode's limit again.
-  const DerivedScales frictionless =
-      derived_scales(parse("time: {step: 1.0e-6}\nparticles: {material: {poisson_ratio: -0.9, sliding_friction: 0}}"));
-  EXPECT_FALSE(frictionless.particle_particle.tangential_mode_limits);
-  EXPECT_FALSE(frictionless.particle_wall.tangential_mode_limits);
+  for (const double nu : {0.29, -0.9}) {
+    SCOPED_TRACE("nu = " + std::to_string(nu));
+    auto material = [nu](double mu) {
+      std::ostringstream m;
+      m << "particles: {material: {poisson_ratio: " << nu << ", sliding_friction: " << mu
+        << "}}\nwalls: {material: {poisson_ratio: " << nu << ", sliding_friction: " << mu
+        << "}}\ncontact: {normal: {dissipation_time: 0}}\n";
+      return m.str();
+    };
+    const std::string frictional = material(0.3);
+    const DerivedScales sc = derived_scales(parse("time: {step: 1.0e-6}\n" + frictional));
+    const double ratio = std::sqrt((2 - nu) / (7 * (1 - nu)));  // 2/omega_t over 2/omega_n
+    for (const ContactScales* c : {&sc.particle_particle, &sc.particle_wall}) {
+      EXPECT_TRUE(c->tangential_mode_limits);
+      // Only rounding separates the two sides (a few ulp of each square root).
+      EXPECT_NEAR(c->critical_dt_s / normal_limit(*c), ratio, 1e-13);
+    }
+    // Between the rotation-aware limit and the one without the rotation (sqrt(3.5) above it): refused.
+    const double old_limit = std::min(std::sqrt(3.5) * sc.critical_dt_s, normal_limit(sc.particle_particle));
+    expect_error(step(0.5 * (sc.critical_dt_s + old_limit)) + frictional, "time.step", "tangential");
+    EXPECT_NO_THROW(parse(step(0.99 * sc.critical_dt_s) + frictional));
+    // Without friction there is no tangential mode: the normal mode's limit again.
+    const DerivedScales none = derived_scales(parse("time: {step: 1.0e-6}\n" + material(0)));
+    EXPECT_FALSE(none.particle_particle.tangential_mode_limits);
+    EXPECT_FALSE(none.particle_wall.tangential_mode_limits);
+    EXPECT_NEAR(none.critical_dt_s / normal_limit(none.particle_particle), 1.0, 1e-13);
+  }
+}
+
+// The paper's material at its damping (A = 2e-5 s, 1 m/s), written out from the material alone (E = 1e7 Pa,
+// nu = 0.29, rho = 2500 kg/m^3, R = 1 mm): for two spheres m* = m/2, R* = R/2, E* = E/(2(1 - nu^2)),
+// G* = G/(2(2 - nu)), delta_max = (15 m* v^2/(16 E* sqrt(R*)))^{2/5}, k_t = 8 G* sqrt(R* delta_max); the sticking
+// mode's 2/sqrt(3.5 k_t/m*) = 5.951e-5 s = 0.689 T_R is below the damped normal mode's 0.966 T_R (zeta_n = 0.197),
+// and the limit; T_R = pi R sqrt(rho/G)/(0.1631 nu + 0.8766). Tolerance 1e-9: rounding of the two evaluations.
+// The packings of bench/sticking_onset.py start chattering at 0.8 T_R (docs/physics.md §3), which the old limit
+// (0.966 T_R) accepted and this one refuses.
+TEST(Scene, StabilityLimitOfThePaperIsTheStickingModesFromTheMaterial) {
+  auto step_yaml = [](double dt) {
+    std::ostringstream y;
+    y.precision(17);
+    y << "time: {step: " << dt << "}";
+    return y.str();
+  };
+  const DerivedScales sc = derived_scales(parse("time: {step: 1.0e-5}"));
+  const double e = 1e7, nu = 0.29, rho = 2500, r = 1e-3, v = 1.0;
+  const double g = e / (2 * (1 + nu));
+  const double mass = rho * 4.0 / 3.0 * M_PI * r * r * r;
+  const double m_eff = mass / 2, r_eff = r / 2, e_eff = e / (2 * (1 - nu * nu)), g_eff = g / (2 * (2 - nu));
+  const double delta = std::pow(15 * m_eff * v * v / (16 * e_eff * std::sqrt(r_eff)), 0.4);
+  const double k_t = 8 * g_eff * std::sqrt(r_eff * delta);
+  const double limit = 2 / std::sqrt(3.5 * k_t / m_eff);
+  const double rayleigh = M_PI * r * std::sqrt(rho / g) / (0.1631 * nu + 0.8766);
+  EXPECT_NEAR(sc.critical_dt_s / limit, 1.0, 1e-9);
+  EXPECT_NEAR(sc.rayleigh_time_s / rayleigh, 1.0, 1e-12);
+  EXPECT_TRUE(sc.particle_particle.tangential_mode_limits);
+  EXPECT_NEAR(limit / rayleigh, 0.689, 0.0005);
+  expect_error(step_yaml(0.8 * rayleigh), "time.step", "sticking tangential");
+  EXPECT_NO_THROW(parse(step_yaml(0.68 * rayleigh)));
 }
 
 // Polydisperse scenes: the stability limit is that of the smallest spheres (docs/scene.md, "Stability limit").
@@ -330,8 +377,11 @@ TEST(Scene, SlabHeightBelowAHundredthOfTheDiameterIsRefused) {
 // Each mode's bound counts its damping: velocity Verlet with the dashpot on the half-step velocity is stable
 // for omega dt < 2 (sqrt(1 + zeta^2) - zeta) (docs/physics.md §3), the expected values below are that formula
 // written out from the scales' stiffness and the law's parameters. Without it the paper's limit was 2/omega =
-// 1.01e-4 s, and 300 spheres poured at 0.95 of it blew up at every seed (tests/test_extremes.cpp).
+// 1.01e-4 s, and 300 spheres poured at 0.95 of it blew up at every seed (tests/test_extremes.cpp). The normal
+// mode's damping is checked without friction (no tangential mode, which would set the limit at A = 2e-5 s).
 TEST(Scene, StabilityLimitCountsTheDamping) {
+  const std::string frictionless =
+      "\nparticles: {material: {sliding_friction: 0}}\nwalls: {material: {sliding_friction: 0}}";
   auto omega = [](const ContactScales& c) {
     return std::sqrt(1.5 * c.hertz_constant * std::sqrt(c.max_overlap_m) / c.mass_eff_kg);
   };
@@ -339,7 +389,8 @@ TEST(Scene, StabilityLimitCountsTheDamping) {
   // Viscoelastic: the dashpot k_H p A sqrt(delta) = (2/3) p A k_n, zeta_n = p A omega_n / 3.
   for (const double a : {2e-5, 1e-3}) {
     std::ostringstream y;
-    y << "time: {step: 1.0e-8}\ncontact: {normal: {dissipation_time: " << a << ", damping_prefactor: 1.5}}";
+    y << "time: {step: 1.0e-8}\ncontact: {normal: {dissipation_time: " << a << ", damping_prefactor: 1.5}}"
+      << frictionless;
     const DerivedScales sc = derived_scales(parse(y.str()));
     for (const ContactScales* c : {&sc.particle_particle, &sc.particle_wall}) {
       const double zeta = 1.5 * a * omega(*c) / 3;
@@ -348,8 +399,9 @@ TEST(Scene, StabilityLimitCountsTheDamping) {
       EXPECT_NEAR(c->critical_dt_s / bound(omega(*c), zeta), 1.0, 1e-9);
     }
   }
-  // The paper's: zeta_n = 0.197 for the particle pair at 1 m/s, a limit of 0.822 of 2/omega.
-  const DerivedScales paper = derived_scales(parse("time: {step: 1.0e-5}"));
+  // The paper's: zeta_n = 0.197 for the particle pair at 1 m/s, a normal limit of 0.822 of 2/omega (with friction
+  // the sticking tangential mode's 0.587 sets it: StabilityLimitOfThePaperIsTheStickingModesFromTheMaterial).
+  const DerivedScales paper = derived_scales(parse("time: {step: 1.0e-5}" + frictionless));
   EXPECT_NEAR(paper.particle_particle.normal_damping_ratio, 0.197, 0.001);
   EXPECT_NEAR(paper.critical_dt_s * omega(paper.particle_particle) / 2, 0.822, 0.001);
   EXPECT_EQ(paper.critical_dt_s, paper.particle_particle.critical_dt_s);
@@ -360,22 +412,24 @@ TEST(Scene, StabilityLimitCountsTheDamping) {
   // Restitution law: gamma_n = 2 sqrt(5/6) |beta| sqrt(k_n m*), zeta_n = sqrt(5/6) |beta|, at any overlap.
   for (const double e : {0.7, 1e-6}) {
     std::ostringstream y;
-    y << "time: {step: 1.0e-8}\ncontact: {normal: {model: restitution, restitution: " << e << "}}";
+    y << "time: {step: 1.0e-8}\ncontact: {normal: {model: restitution, restitution: " << e << "}}"
+      << frictionless;
     const DerivedScales sc = derived_scales(parse(y.str()));
     const double beta = -std::log(e) / std::sqrt(std::log(e) * std::log(e) + M_PI * M_PI);
     const ContactScales& c = sc.particle_particle;
     EXPECT_NEAR(c.normal_damping_ratio / (std::sqrt(5.0 / 6.0) * beta), 1.0, 1e-13);
     EXPECT_NEAR(c.critical_dt_s / bound(omega(c), std::sqrt(5.0 / 6.0) * beta), 1.0, 1e-9);
   }
-  // Tangential damping (gamma_t = zeta_t) lowers the tangential bound, which then sets the limit at nu = 0.29
-  // (undamped normal mode: k_t/k_n = 0.83, so 2/omega_t = 1.10 of 2/omega_n; gamma_t = 1: 0.41 of 2/omega_t).
+  // Tangential damping: the law's dashpot 2 gamma_t sqrt(k_t m*) on the sticking mode's mass m*/3.5 is the
+  // damping ratio zeta_t = sqrt(3.5) gamma_t, and omega_t = omega_n sqrt(3.5 * 2(1 - nu)/(2 - nu)) (k_t/k_n = 0.83
+  // at nu = 0.29); the undamped normal mode is far above (gamma_t = 1: 0.25 of 2/omega_t).
   const DerivedScales t = derived_scales(
       parse("time: {step: 1.0e-8}\ncontact: {normal: {dissipation_time: 0}, tangential: {damping_ratio: 1}}"));
   EXPECT_TRUE(t.particle_particle.tangential_mode_limits);
-  EXPECT_EQ(t.particle_particle.tangential_damping_ratio, 1.0);
+  EXPECT_NEAR(t.particle_particle.tangential_damping_ratio, std::sqrt(3.5), 1e-15);
   const double nu = 0.29;
-  const double omega_t = omega(t.particle_particle) * std::sqrt(2 * (1 - nu) / (2 - nu));
-  EXPECT_NEAR(t.particle_particle.critical_dt_s / bound(omega_t, 1.0), 1.0, 1e-9);
+  const double omega_t = omega(t.particle_particle) * std::sqrt(3.5 * 2 * (1 - nu) / (2 - nu));
+  EXPECT_NEAR(t.particle_particle.critical_dt_s / bound(omega_t, std::sqrt(3.5)), 1.0, 1e-9);
 }
 
 // A key the reader knows may be null (absent) even where it does not read it; an unknown one may not.

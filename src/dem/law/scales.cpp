@@ -36,16 +36,18 @@ ContactModeBound contact_mode_bound(const PairCoefficients& c, double reff, doub
                                     const ContactModelSettings& law) {
   ContactModeBound s;
   // The contact's two spring modes at the overlap delta (docs/physics.md §3): the normal one,
-  // dF_n/d delta = (3/2) k_H sqrt(delta) = 2 E* sqrt(R* delta), and, where there is friction, the tangential
-  // one, of the stiffness and damping ratio the scene's tangential law states (its mode_stiffness and
-  // mode_damping_ratio, law/contact_law.hpp): for both built-in laws Mindlin's k_t = 8 G* sqrt(R* delta) (their
-  // initial slope) and zeta_t = gamma_t; a law of another stiffness (tests/two_spring_law.hpp: two springs
-  // in parallel, 2 k_t) gets its own bound. For the built-in laws the ratio of the modes' stiffnesses is
-  // 4 G*/E* = 2(1 - nu)/(2 - nu) for like materials: at most 1 for nu >= 0, where undamped the normal mode
-  // gives the limit (2/omega_n, bit for bit as before the modes were compared), and up to 4/3 for nu -> -1.
-  // Each mode's bound counts its damping (damped_limit). The normal mode's damping ratio is the scene's normal
-  // law's (its damping_ratio, law/contact_law.hpp): the viscoelastic law's p A omega_n / 3 (0.197 for the
-  // paper's material at 1 m/s: 0.82 of 2/omega), the restitution law's sqrt(5/6) |beta|.
+  // dF_n/d delta = (3/2) k_H sqrt(delta) = 2 E* sqrt(R* delta) on m*, and, where there is friction, the sticking
+  // tangential one, of the stiffness and damping the scene's tangential law states (its mode_stiffness and
+  // mode_damping_ratio, law/contact_law.hpp: for both built-in laws Mindlin's k_t = 8 G* sqrt(R* delta), their
+  // initial slope, and the dashpot 2 gamma_t sqrt(k_t m*); a law of another stiffness, tests/two_spring_law.hpp:
+  // two springs in parallel, 2 k_t, gets its own bound) on the mass m*/3.5 (kStickingSlipMassFactor, scales.hpp:
+  // the slip turns the spheres too): omega_t = sqrt(3.5 k_t/m*) and zeta_t = sqrt(3.5) gamma_t (the same
+  // damping force on a mass 3.5 times smaller). For the built-in laws omega_t^2/omega_n^2 = 3.5 (4 G*/E*) =
+  // 7(1 - nu)/(2 - nu) for like materials, above 1 for every nu < 5/6 (2.91 at the paper's nu = 0.29, 2/omega_t
+  // = 0.587 of 2/omega_n; 4.59 at nu = -0.9): with friction and undamped the tangential mode limits. Each mode's
+  // bound counts its damping (damped_limit): the normal one's damping ratio is the scene's normal law's (its
+  // damping_ratio, law/contact_law.hpp): the viscoelastic law's p A omega_n / 3 (0.197 for the paper's material at
+  // 1 m/s: 0.82 of 2/omega, still above the tangential 0.587), the restitution law's sqrt(5/6) |beta|.
   const double normal_stiffness = 1.5 * hertz_constant(c, reff) * std::sqrt(overlap_m);
   const double normal_omega = std::sqrt(normal_stiffness / meff);
   s.normal_omega_rad_s = normal_omega;
@@ -55,8 +57,9 @@ ContactModeBound contact_mode_bound(const PairCoefficients& c, double reff, doub
     const auto tangential = tangential_law(law.tangential).make(law);
     const double tangential_stiffness = tangential->mode_stiffness(c, reff, overlap_m);
     s.tangential_stiffness_N_m = tangential_stiffness;
-    s.tangential_damping_ratio = tangential->mode_damping_ratio();
-    const double tangential_dt = damped_limit(std::sqrt(tangential_stiffness / meff), s.tangential_damping_ratio);
+    s.tangential_omega_rad_s = std::sqrt(kStickingSlipMassFactor * tangential_stiffness / meff);
+    s.tangential_damping_ratio = std::sqrt(kStickingSlipMassFactor) * tangential->mode_damping_ratio();
+    const double tangential_dt = damped_limit(s.tangential_omega_rad_s, s.tangential_damping_ratio);
     s.tangential_mode_limits = tangential_dt < s.critical_dt_s;
     if (s.tangential_mode_limits) s.critical_dt_s = tangential_dt;
   }
@@ -108,7 +111,7 @@ std::string describe_scales(const Scene& scene, const DerivedScales& s) {
     << "stability limit of dt        " << s.critical_dt_s << " s   (at impact speed " << s.impact_speed_m_s << " m/s"
     << "; damping ratio of the normal mode " << s.particle_particle.normal_damping_ratio
     << (s.particle_particle.tangential_mode_limits || s.particle_wall.tangential_mode_limits
-            ? "; the tangential spring is the stiffer mode"
+            ? "; the sticking tangential mode, spring and rotation, limits it"
             : "")
     << ")\n";
   auto line = [&](const char* name, const ContactScales& c) {

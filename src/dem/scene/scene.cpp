@@ -478,7 +478,8 @@ void check_time_step(const Scene& s) {
   if (!(s.system.dt_s < sc.critical_dt_s) && !s.allow_unstable_dt) {
     throw SceneError("scene key 'time.step': got " + fmt(s.system.dt_s) + " s, expected a step below the stability limit " +
                      fmt(sc.critical_dt_s) + " s (2/(omega (sqrt(1 + zeta^2) + zeta)) of the contact modes, normal and " +
-                     "tangential, with their stiffness and damping ratio zeta at " +
+                     "sticking tangential (on m*/3.5: the slip also turns the spheres), with their stiffness and " +
+                     "damping ratio zeta at " +
                      "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " +
                      fmt(sc.rayleigh_time_s) + " s of the smallest spheres, diameter " +
                      fmt(4 * sc.particle_particle.radius_eff_m) + " m; the study's scenes step " +
