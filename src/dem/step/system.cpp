@@ -369,10 +369,11 @@ void System::check_overlaps() const {
   const Container& c = settings_.container;
   const NeighborList& nl = neighbors_;
   // The message tells the two causes apart by the contact's own step bound at the overlap found
-  // (contact_mode_bound, with its damping): a step of more than half of it does not resolve the contact, and
-  // the overlap is the integration's (dt too large). Below half, the contact is integrated well and the overlap
-  // is the Hertz contact's own: the particles are too soft for their impact speed or load (a low Young's
-  // modulus, a large diameter or a large gravity with the same modulus), which no smaller step mends.
+  // (contact_mode_bound: its normal and sticking tangential modes, the rotation counted, with their damping): a
+  // step of more than half of it does not resolve the contact, and the overlap is the integration's (dt too
+  // large). Below half, the contact is integrated well and the overlap is the Hertz contact's own: the particles
+  // are too soft for their impact speed or load (a low Young's modulus, a large diameter or a large gravity with
+  // the same modulus), which no smaller step mends.
   auto fail = [&](std::size_t i, const std::string& with, double fraction, double overlap_m, double reff,
                   double meff, const PairCoefficients& pair) {
     std::ostringstream msg;
