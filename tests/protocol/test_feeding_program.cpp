@@ -2,6 +2,7 @@
 //   * a feeding run killed with SIGKILL after its first checkpoint and resumed with --resume writes the same
 //     run file, bit for bit, as an uninterrupted run (/batches, /profile, /particles, /contacts)
 //   * --resume refuses a checkpoint written by another version of dem (or one without the record), naming both
+//   * --resume refuses a checkpoint made under another force-sweep block size (DEM_SWEEP_BLOCK_PARTICLES)
 //   * --resume refuses a checkpoint made with another scene (or one without the record of its scene), naming the
 //     first changed key with its old and new values, and leaves the checkpoint as it was; a change only in
 //     keys no batch depends on resumes bitwise; --restart-if-changed starts such a run afresh
@@ -16,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <set>
 
 #include "../h5_damage.hpp"
@@ -371,6 +373,44 @@ TEST(KillAndResume, ResumeOfAnotherEnginesCheckpointIsRefused) {
   EXPECT_NE(unknown.err.find("no record of the dem that wrote it"), std::string::npos) << unknown.err;
   fs::copy_file(saved, checkpoint, fs::copy_options::overwrite_existing);
   expect_restarted_afresh(resume, checkpoint, reference, run);
+  fs::remove(run);
+  fs::remove(saved);
+}
+
+// The force sweep's largest block (DEM_SWEEP_BLOCK_PARTICLES, step/parallel.hpp) is part of the summation order:
+// a run killed under one block size and resumed under another would be neither size's run, bitwise. The run file
+// and the checkpoint record it; --resume under another refuses the checkpoint, naming both sizes and keeping it,
+// and under the recorded one gives the uninterrupted run bit for bit.
+TEST(KillAndResume, ResumeUnderAnotherSweepBlockIsRefused) {
+  ASSERT_EQ(std::getenv("DEM_SWEEP_BLOCK_PARTICLES"), nullptr) << "the test sets the variable itself";
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  {
+    const h5::File f(reference, h5::Mode::Read);
+    EXPECT_EQ(f.root().attribute_int("sweep_block_particles"), 8192) << "the documented default";
+  }
+  const std::string run = temp_path("other-block");
+  const std::string checkpoint = run + ".ckpt", saved = run + ".ckpt.saved";
+  const std::vector<std::string> args = small_feeding_args(run);
+  ASSERT_NO_FATAL_FAILURE(kill_after_first_checkpoint_of(args, run));
+  {
+    const h5::File ck(checkpoint, h5::Mode::Read);
+    EXPECT_EQ(ck.root().attribute_int("sweep_block_particles"), 8192);
+  }
+  fs::copy_file(checkpoint, saved, fs::copy_options::overwrite_existing);
+  const std::vector<std::string> resume = concat(args, {"--resume"});
+  ASSERT_EQ(::setenv("DEM_SWEEP_BLOCK_PARTICLES", "64", 1), 0);
+  const Result other = run_dem(resume);
+  ::unsetenv("DEM_SWEEP_BLOCK_PARTICLES");
+  EXPECT_EQ(other.code, 1) << other.err;
+  EXPECT_NE(other.err.find("cannot resume " + run + " from its checkpoint " + checkpoint +
+                           ": it was made with the force sweep's largest block of 8192 particles "
+                           "(DEM_SWEEP_BLOCK_PARTICLES), this run has 64"),
+            std::string::npos) << other.err;
+  EXPECT_EQ(read_text(checkpoint), read_text(saved)) << "a refused resume must leave the checkpoint as it was";
+  EXPECT_FALSE(fs::exists(run));
+  const Result same = run_dem(resume);
+  ASSERT_EQ(same.code, 0) << same.err;
+  expect_identical(reference, run);
   fs::remove(run);
   fs::remove(saved);
 }

@@ -7,6 +7,7 @@
 #include "h5file.hpp"
 #include "io/batch_table.hpp"
 #include "io/run_file.hpp"
+#include "step/parallel.hpp"
 #include "version.hpp"
 
 namespace dem {
@@ -152,6 +153,7 @@ void write_checkpoint(const std::string& out, const std::string& scene_yaml, con
     root.set_attribute("wall_time_s", st.wall_time_s);
     root.set_attribute("scene_yaml", scene_yaml);
     root.set_attribute("program_version", kProgramVersion);
+    root.set_attribute("sweep_block_particles", static_cast<std::int64_t>(sweep_block_particles()));
     write_system_state(root, system);
     const auto* bytes = static_cast<const unsigned char*>(gsl_rng_state(rng));
     std::vector<std::int64_t> state(bytes, bytes + gsl_rng_size(rng));
@@ -186,6 +188,13 @@ std::optional<std::string> checkpoint_program_version(const std::string& out) {
   const h5::Group root = f.root();
   if (!root.has_attribute("program_version")) return std::nullopt;
   return root.attribute_string("program_version");
+}
+
+std::optional<std::int64_t> checkpoint_sweep_block_particles(const std::string& out) {
+  const h5::File f(checkpoint_path(out), h5::Mode::Read);
+  const h5::Group root = f.root();
+  if (!root.has_attribute("sweep_block_particles")) return std::nullopt;
+  return root.attribute_int("sweep_block_particles");
 }
 
 ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng) {

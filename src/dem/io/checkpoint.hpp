@@ -38,6 +38,10 @@ std::optional<std::string> checkpoint_scene_yaml(const std::string& out);
 // The program_version of the dem that wrote the checkpoint of the run `out`; empty for a checkpoint written
 // before checkpoints recorded it. Throws h5::Error if the checkpoint cannot be read.
 std::optional<std::string> checkpoint_program_version(const std::string& out);
+// The largest sweep block (sweep_block_particles(), step/parallel.hpp: part of the force sweep's summation order)
+// the checkpoint of the run `out` was made with; empty for a checkpoint written before checkpoints recorded it.
+// Throws h5::Error if the checkpoint cannot be read.
+std::optional<std::int64_t> checkpoint_sweep_block_particles(const std::string& out);
 
 // Restores the checkpoint of the run `out` into an empty `system` and into `rng`; returns the progress.
 ProtocolState read_checkpoint(const std::string& out, System& system, gsl_rng* rng);

@@ -7,6 +7,7 @@
 #include "io/batch_table.hpp"
 #include "io/measurements.hpp"
 #include "io/xdmf.hpp"
+#include "step/parallel.hpp"
 #include "version.hpp"
 
 namespace dem {
@@ -330,6 +331,9 @@ void RunFile::write_header(const Scene& scene, int threads) {
   root.set_attribute("scene_yaml", scene_to_yaml(scene));
   root.set_attribute("seed", static_cast<std::int64_t>(scene.seed));
   root.set_attribute("threads", static_cast<std::int64_t>(threads));
+  // The force sweep's largest block is part of the summation order (step/parallel.hpp): another one changes the
+  // results' last bits. The default is 8192; DEM_SWEEP_BLOCK_PARTICLES sets another.
+  root.set_attribute("sweep_block_particles", static_cast<std::int64_t>(sweep_block_particles()));
   const Container& box = scene.system.container;
   h5::Group c = root.create_group("container");
   c.set_attribute("side", box.cylinder() ? "cylinder" : box.periodic() ? "periodic" : "none");

@@ -20,6 +20,7 @@
 #include "observe/measure.hpp"
 #include "protocol/insertion.hpp"
 #include "protocol/settling.hpp"
+#include "step/parallel.hpp"
 #include "observe/snapshot.hpp"
 #include "version.hpp"
 
@@ -198,6 +199,18 @@ std::string checkpoint_mismatch(const std::string& out_path, const std::string& 
   if (*version != kProgramVersion)
     return "it was made by another version of dem: " + *version + ", this is " + kProgramVersion +
            " (the batches after it would come from another engine)";
+  // The sweep's largest block is part of the summation order (step/parallel.hpp): batches after the checkpoint
+  // summed in other blocks would be neither block size's run, bitwise, of the scene.
+  const std::optional<std::int64_t> block = checkpoint_sweep_block_particles(out_path);
+  const auto ours = static_cast<std::int64_t>(sweep_block_particles());
+  if (!block)
+    return "it holds no record of the force sweep's block size it was made with (written by an older dem), so it "
+           "cannot be checked against this run's (" + std::to_string(ours) + ")";
+  if (*block != ours)
+    return "it was made with the force sweep's largest block of " + std::to_string(*block) +
+           " particles (DEM_SWEEP_BLOCK_PARTICLES), this run has " + std::to_string(ours) +
+           " (part of the summation order: the batches after it would differ in their last bits from either's "
+           "uninterrupted run; DEM_SWEEP_BLOCK_PARTICLES=" + std::to_string(*block) + " continues it)";
   std::vector<SceneChange> changes = scene_changes(*stored, scene_yaml);
   std::vector<SceneChange> harmless;
   for (auto it = changes.begin(); it != changes.end();)
