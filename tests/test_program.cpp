@@ -90,6 +90,19 @@ TEST(DemCheck, AcceptsTheTestScenes) {
   EXPECT_GE(count, 4);
 }
 
+// dem check states the container in particle diameters as well as in metres (the demo silo: D = 16 mm, d = 2 mm,
+// so 8 d; a periodic box of 10 mm x 12 mm is 5 d x 6 d), so that a mistyped diameter shows before a run.
+TEST(DemCheck, StatesTheContainerInParticleDiameters) {
+  Result r = dem({"check", std::string(JANSSEN_SOURCE_DIR) + "/scenes/demo-silo.yaml"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("container                    cylinder of diameter 0.016 m = 8 d, flat floor (d = 0.002 m"),
+            std::string::npos) << r.out;
+  r = dem({"check", std::string(JANSSEN_SOURCE_DIR) + "/scenes/demo-silo.yaml", "--set", "container.side=periodic",
+           "--set", "container.diameter=null", "--set", "container.box=[0.01, 0.012]"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("periodic box 0.01 m x 0.012 m = 5 d x 6 d, flat floor"), std::string::npos) << r.out;
+}
+
 // `dem check --json`: the derived scales as one JSON object, which the pipeline reads the Rayleigh time from
 // (docs/physics.md §3). T_R against the closed form pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = E/(2(1+nu)),
 // computed here from the base scene's values (d = 2 mm, rho = 2500 kg/m^3, E = 1e7 Pa, nu = 0.29, no spread):

@@ -85,6 +85,20 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
               << "SIMD level                   " << dem::simd_level_name(dem::simd_level()) << " (this CPU: up to "
               << dem::simd_level_name(dem::best_simd_level()) << "; DEM_SIMD lowers it)\n"
               << dem::describe_scales(scene, scales);
+    // The container in particle diameters too: a silo of a few d (or fewer) runs, and is valid DEM, but a user
+    // who mistyped a diameter should see the ratio before the run, not after it.
+    const dem::Container& box = scene.system.container;
+    const double d = scene.particle_diameter_m;
+    std::cout << "container                    ";
+    if (box.cylinder())
+      std::cout << "cylinder of diameter " << 2 * box.cylinder_radius_m << " m = " << 2 * box.cylinder_radius_m / d
+                << " d";
+    else if (box.periodic())
+      std::cout << "periodic box " << box.period_m.x() << " m x " << box.period_m.y() << " m = " << box.period_m.x() / d
+                << " d x " << box.period_m.y() / d << " d";
+    else
+      std::cout << "no side walls";
+    std::cout << (box.floor ? ", flat floor" : ", no floor") << " (d = " << d << " m, particles.diameter)\n";
     // How much is fed (docs/scene.md, feeding): a count in batches, or batches of a size up to a height.
     const dem::FeedingSettings& f = scene.feeding;
     if (f.enabled && f.by_fill_height())

@@ -638,7 +638,16 @@ TEST(FillHeight, TheBatchThatReachesTheHeightIsFedWholeAndTheRunStops) {
   r = run_dem(concat(args, sets({"feeding.max_batches=2"})));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(read_ints(path, "batches", "n_particles"), (std::vector<std::int64_t>{100, 200}));
-  EXPECT_NE(r.err.find("the fill height 0.01 m was not reached in feeding.max_batches = 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the fill height 0.01 m was not reached in feeding.max_batches = 2 batches (the packing reached "),
+            std::string::npos) << r.err;
+  {  // the height it names is the last batch's, as the run file records it
+    const auto reached = read_doubles(path, "batches", "fill_height_m");
+    ASSERT_FALSE(reached.empty());
+    std::ostringstream text;
+    text << "(the packing reached " << reached.back() << " m)";
+    EXPECT_LT(reached.back(), 0.01);
+    EXPECT_NE(r.err.find(text.str()), std::string::npos) << r.err;
+  }
   fs::remove(path);
   fs::remove(fs::path(path).replace_extension(".xdmf"));  // dem run's ParaView description beside the run file
 }

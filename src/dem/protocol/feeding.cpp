@@ -373,7 +373,8 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     }
     if (feed.by_fill_height() && !target_reached())
       std::cerr << "dem: warning: the fill height " << feed.fill_height_m << " m was not reached in feeding.max_batches = "
-                << feed.batches << " batches\n";
+                << feed.batches << " batches (the packing reached "
+                << (st.batches.empty() ? 0.0 : st.batches.back().fill_height_m) << " m)\n";
     // A signal that came after the last settling check (while the last batch was recorded and checkpointed, or
     // during the final measurements) stops the run here too, before the run file is renamed into place: it
     // ends "interrupted" with its last checkpoint, as the signal's sender expects, instead of a finished run
