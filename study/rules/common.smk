@@ -132,7 +132,17 @@ def fmt_mu(mu):
 def make_cases():
     cases = {}
     base_d = P["base_diameter_d"]
-    def cylinder(name, diameter_d, mu, n, batches, kind):
+    made_by = {}  # case name -> the configuration entry that made it
+
+    def cylinder(name, diameter_d, mu, n, batches, kind, entry):
+        # A case's name prints its D/d and mu with :g (six significant digits): two entries that the schema's
+        # uniqueItems tells apart but that print alike (6 and 6.0000001) made one name, and the second case replaced
+        # the first in this table without a word (one case fewer, its runs the other's).
+        if name in made_by:
+            raise ValueError(
+                f"study/config.yaml: {entry} makes case {name}, as {made_by[name]} does; expected values that differ "
+                "in the case's name (D/d and mu are printed to six significant digits there)")
+        made_by[name] = entry
         cases[name] = dict(
             scene="cylinder", kind=kind, diameter_d=diameter_d, friction=mu, particles=n, batches=batches,
             overrides={
@@ -156,15 +166,33 @@ def make_cases():
             "feeding.settle.max_time": P["settle_max_time_s"],
             **SLAB_OVERRIDES["periodic"],
         })
+    pre = f"profiles.{PROFILE}."
     for dd in P["diameters_d"]:
-        cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter")
+        cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter",
+                 f"{pre}diameters_d entry {dd!r}")
     for mu in P["frictions"]:
         if math.isclose(mu, BASE_FRICTION):
             continue  # the base case is already in the diameter series
+        if fmt_mu(mu) == fmt_mu(BASE_FRICTION):
+            raise ValueError(
+                f"study/config.yaml: {pre}frictions entry {mu!r} prints as the base friction {fmt_mu(BASE_FRICTION)} "
+                f"({SCENES['cylinder']}: particles.material.sliding_friction) but is not it; expected the base friction "
+                "itself or a friction that differs from it in its first six significant digits (its case would be "
+                "the base case again under another name)")
         cylinder(f"D{base_d:g}_mu{fmt_mu(mu)}", base_d, mu, particles_in_cylinder(base_d, P["fill_height_d"]),
-                 P["batches"], "friction")
+                 P["batches"], "friction", f"{pre}frictions entry {mu!r}")
+    # The deep fill repeats the base case deeper (its fill is what tells a saturated stress from one still rising):
+    # a deep fill no deeper than the base case's was run and called "deep" in the paper.
+    base_n = particles_in_cylinder(base_d, P["fill_height_d"])
     deep_n = P.get("deep_particles", particles_in_cylinder(base_d, P["deep_fill_height_d"]))
-    cylinder(f"D{base_d:g}_deep", base_d, BASE_FRICTION, deep_n, P["deep_batches"], "deep")
+    if deep_n <= base_n:
+        source = (f"{pre}deep_particles is {deep_n}" if "deep_particles" in P else
+                  f"{pre}deep_fill_height_d is {P['deep_fill_height_d']:g}, which makes {deep_n} spheres")
+        raise ValueError(
+            f"study/config.yaml: {source}, no more than the base case's {base_n} ({pre}fill_height_d: "
+            f"{P['fill_height_d']:g}); expected a deeper fill than the base case's (the deep fill repeats the base "
+            "case at a greater height)")
+    cylinder(f"D{base_d:g}_deep", base_d, BASE_FRICTION, deep_n, P["deep_batches"], "deep", f"{pre}deep_fill_height_d")
     return cases
 
 

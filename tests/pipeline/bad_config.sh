@@ -90,5 +90,28 @@ printf 'profiles:\n  mine:\n    description: "a new profile"\n    repeats: 2\n  
 check "a new profile without its trade entry" \
   "study/config.yaml: trade.profiles has no entry for profile 'mine'; expected one (keys diameter_d, fill_height_d, batches, settle_max_time_s, repeats and knobs" \
   profile=mine --configfile "$WORK_DIR/no-trade-entry.yaml"
+# Two entries that the schema tells apart but that print alike in a case's name (D/d and mu with :g) made one case:
+# the second replaced the first without a word (one case fewer). A friction that prints as the base's is the base
+# case again under another name. A deep fill no deeper than the base case's was run and called deep.
+printf 'profiles:\n  ci:\n    diameters_d: [6, 6.0000001, 8]\n' > "$WORK_DIR/diameters-alike.yaml"
+check "two diameters with one case name" \
+  "study/config.yaml: profiles.ci.diameters_d entry 6.0000001 makes case D6, as profiles.ci.diameters_d entry 6 does; expected values that differ in the case's name" \
+  profile=ci --configfile "$WORK_DIR/diameters-alike.yaml"
+printf 'profiles:\n  ci:\n    frictions: [0.3, 0.4, 0.4000001]\n' > "$WORK_DIR/frictions-alike.yaml"
+check "two frictions with one case name" \
+  "study/config.yaml: profiles.ci.frictions entry 0.4000001 makes case D6_mu0.4, as profiles.ci.frictions entry 0.4 does" \
+  profile=ci --configfile "$WORK_DIR/frictions-alike.yaml"
+printf 'profiles:\n  ci:\n    frictions: [0.3, 0.3000001, 0.5]\n' > "$WORK_DIR/friction-as-base.yaml"
+check "a friction printed as the base's" \
+  "study/config.yaml: profiles.ci.frictions entry 0.3000001 prints as the base friction 0.3 (study/scenes/cylinder.yaml: particles.material.sliding_friction) but is not it" \
+  profile=ci --configfile "$WORK_DIR/friction-as-base.yaml"
+printf 'profiles:\n  ci:\n    deep_fill_height_d: 20\n' > "$WORK_DIR/deep-not-deeper.yaml"
+check "a deep fill as deep as the base case" \
+  "study/config.yaml: profiles.ci.deep_fill_height_d is 20, which makes 648 spheres, no more than the base case's 648 (profiles.ci.fill_height_d: 20); expected a deeper fill" \
+  profile=ci --configfile "$WORK_DIR/deep-not-deeper.yaml"
+printf 'profiles:\n  ci:\n    deep_particles: 600\n' > "$WORK_DIR/deep-particles-fewer.yaml"
+check "deep_particles below the base case's" \
+  "study/config.yaml: profiles.ci.deep_particles is 600, no more than the base case's 648" \
+  profile=ci --configfile "$WORK_DIR/deep-particles-fewer.yaml"
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail
