@@ -96,16 +96,21 @@ def overshoot_sentence(detected, cases, worst_label, worst, unresolved=(), line=
     one = (worst.get("n") or 0) < 2
     how = "its one repeat's largest ratio" if one else "mean over the repeats of each repeat's largest ratio"
     reach = (f"{line}, the weight plus the periodic box's tolerance on its balance" if line else "the weight's line")
-    open_ = (f"; in {integer(len(unresolved))} more the repeats do not resolve whether it did (the 95\\,\\% "
-             f"interval of the largest ratio reaches {reach})" if unresolved else "")
+    # Why a case is not resolved: its interval reaches the line, or (one repeat a case) it has no interval. The
+    # sentence gave the first reason with one repeat too ("the 95 % interval ... reaches 1.01": there was none).
+    why = "one repeat gives no interval" if one else f"the 95\\,\\% interval of the largest ratio reaches {reach}"
+    open_ = (f"; in {integer(len(unresolved))} more the repeats do not resolve whether it did ({why})"
+             if unresolved else "")
     if detected:
         return (f"During filling the floor carried more than the weight (an overshoot) in {integer(len(detected))} of "
                 f"{integer(len(cases))} cylinder cases (largest ratio {text}, {worst_label}, {how}){open_}.")
     if unresolved:
+        # "in the others it did not" only where there are others (every case unresolved had none).
+        others = len(cases) - len(unresolved)
+        rest = "" if others <= 0 else (", in the other it did not" if others == 1 else ", in the others it did not")
         return (f"No case's overshoot of the floor force above the weight is detected: in {integer(len(unresolved))} "
                 f"of {integer(len(cases))} cylinder cases the repeats do not resolve whether the floor carried more "
-                f"than the weight (the 95\\,\\% interval of the largest ratio reaches {reach}; largest ratio "
-                f"{text}, {worst_label}, {how}), in the others it did not.")
+                f"than the weight ({why}; largest ratio {text}, {worst_label}, {how}){rest}.")
     below = "in its one repeat" if one else "the 95\\,\\% interval of each case lies below the line"
     return (f"No case showed an overshoot of the floor force above the weight ({below}; largest ratio {text}, "
             f"{worst_label}).")

@@ -179,6 +179,27 @@ class OvershootSentenceThirdState(unittest.TestCase):
         self.assertEqual(paper_numbers.overshoot_worst(level, ["D8", "D8_mu0.25"])[0], "D8_mu0.25")
         self.assertEqual(paper_numbers.overshoot_worst(level, [])[0], "D6")
 
+    def test_every_case_unresolved_has_no_others(self):
+        # The ci profile with repeats: 1 read "in 4 of 4 cylinder cases the repeats do not resolve ..., in the
+        # others it did not": there were no others.
+        text = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", self.D8, ["D8", "D12"], "1.01")
+        self.assertIn("in 2 of 2 cylinder cases", text)
+        self.assertNotIn("the others", text)
+        some = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", self.D8, ["D8"], "1.01")
+        self.assertIn("in the other it did not", some)
+        more = paper_numbers.overshoot_sentence([], ["D8", "D12", "D16"], "$D = 8\\,d$", self.D8, ["D8"], "1.01")
+        self.assertIn("in the others it did not", more)
+
+    def test_one_repeat_gives_no_interval_to_reach_the_line(self):
+        # With one repeat a case is not resolved because there is no interval, not because its interval reaches
+        # the line (the sentence said "the 95 % interval of the largest ratio reaches 1.01" with one repeat).
+        text = paper_numbers.overshoot_sentence([], ["D6", "D8"], "$D = 6\\,d$", ONE, ["D6", "D8"], "1.01")
+        self.assertNotIn("interval of the largest ratio reaches", text)
+        self.assertIn("one repeat gives no interval", text)
+        self.assertIn("1.20 (one repeat)", text)
+        with_detected = paper_numbers.overshoot_sentence(["D6"], ["D6", "D8"], "$D = 6\\,d$", ONE, ["D8"], "1.01")
+        self.assertNotIn("interval of the largest ratio reaches", with_detected)
+
     def test_none_detected_none_unresolved(self):
         below = dict(self.D8, value=0.97, ci95=[0.95, 0.99])
         text = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", below, [])
