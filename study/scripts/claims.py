@@ -898,6 +898,36 @@ def hydrostatic_extent_sentence(extents, janssen_x):
             "not told apart from Janssen's.")
 
 
+def base_hydrostatic_extent_clause(extent):
+    r"""The base case's hydrostatic extent in the text, after "stays less than 5 % below that line": its depth s_h
+    and s_h over the Janssen length of the same profile, each where its repeat summary has a value (janssen-fit's
+    summary/hydrostatic_extent, docs/fit.md "Analyses"), words where not. The ci record, whose base case's lambda is
+    not resolved, read "which is not resolved times the Janssen length of the same profile"."""
+    def has(key):
+        return ((extent or {}).get(key) or {}).get("value") is not None
+    if not has("extent_m"):
+        return "down to a depth $s_h$ that the data do not resolve"
+    depth = r"down to a depth $s_h={}$\BaseHydrostaticExtentPM~$d$"
+    if has("extent_over_janssen_lambda"):
+        return depth + r", which is \BaseHydrostaticExtentOverLambdaPM{} times the Janssen length of the same profile"
+    return depth + "; its ratio to the Janssen length of the same profile is not resolved"
+
+
+def hydrostatic_extent_range_sentence(n):
+    r"""The smallest and largest s_h/lambda over the `n` cylinder cases that resolve it (the macros
+    HydrostaticExtentOverLambdaMin/Max and their cases): a range over two or more, the one value for one, nothing
+    for none (hydrostatic_extent_sentence then says that no case resolves it). One case gave "lies between X (D8 deep)
+    and X (D8 deep", none "between not resolved (none) and not resolved (none"."""
+    if n == 0:
+        return ""
+    if n == 1:
+        return (r"Of the cylinder cases only \ClaimHydrostaticExtentOverLambdaMinCase{} resolves it, with "
+                r"$s_h/\lambda={}$\ClaimHydrostaticExtentOverLambdaMin{} (Table~\ref{tab:analyses}).")
+    return (r"Over the \ClaimHydrostaticExtentCases{} cylinder cases that resolve it, $s_h/\lambda$ lies between "
+            r"\ClaimHydrostaticExtentOverLambdaMin{} (\ClaimHydrostaticExtentOverLambdaMinCase) and "
+            r"\ClaimHydrostaticExtentOverLambdaMax{} (\ClaimHydrostaticExtentOverLambdaMaxCase; Table~\ref{tab:analyses}).")
+
+
 def landry_wall_clause(mobilisation):
     """The Discussion's comparison of the base case's wall with Landry et al.'s walls close to incipient failure
     (mobilisation one), from the mean mobilisation's repeat summary: the text put the two side by side ("to be
@@ -919,6 +949,8 @@ def extrapolation_note(janssen):
     extrapolation of the fit, and the reader is told so there, not only in Table 7's mark."""
     if not janssen.get("extrapolated"):
         return ""
+    if "saturation_stress_Pa" in janssen and (janssen["saturation_stress_Pa"] or {}).get("value") is None:
+        return ""  # no sigma_sat to call an extrapolation: the abstract says it is not resolved (paper_numbers.sat_clauses)
     if (janssen.get("lambda_m") or {}).get("value") is None:  # no Janssen length to count the fill in
         return r" (an extrapolation of the fit)"
     return r" (an extrapolation of the fit: the fill reaches only \BaseFillOverLambda{} Janssen lengths)"
@@ -1248,6 +1280,7 @@ def main(snakemake):
     janssen_x = next((summary[c]["hydrostatic_extent"]["janssen_extent_over_lambda"] for c in cylinders
                       if "hydrostatic_extent" in summary[c]), math.nan)
     macros["HydrostaticExtentSentence"] = hydrostatic_extent_sentence([e for _, e in extents], janssen_x)
+    macros["HydrostaticExtentRangeSentence"] = hydrostatic_extent_range_sentence(len(extents))
     if extents:
         low = min(extents, key=lambda ce: ce[1]["value"])
         high = max(extents, key=lambda ce: ce[1]["value"])
@@ -1280,6 +1313,7 @@ def main(snakemake):
 
     base = summary[snakemake.params.base_case]
     aliases["BaseSatExtrapolationNote"] = extrapolation_note(base["bottom"]["janssen"])
+    aliases["BaseHydrostaticExtentClause"] = base_hydrostatic_extent_clause(base.get("hydrostatic_extent"))
     aliases["BaseSatEstimatesSentence"] = saturation_estimates_sentence(
         base["saturation_estimates"], [(c, summary[c]["saturation_estimates"]) for c in cylinders])
     aliases["BaseKWallDecaySentence"] = decay_sentence(base["stress_ratio"]["k_wall"], base["n_repeats"], "in the base case")

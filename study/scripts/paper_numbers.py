@@ -13,8 +13,10 @@ Macros (all lengths in particle diameters d, stresses in Pa):
                           largest container of the diameter series (the fraction of the weight the floor carries)
   \\FinalWeightFractionLowMu/HighMu (+ Case) the same at the lowest and the highest friction
   \\BaseFillOverLambda     H/lambda of the base case (bottom Janssen fit): how far its fill reaches saturation
-  \\BaseLambdaOf, \\BaseLambdaReach, \\BaseLambdaConclusion  the abstract's, the Results' and the conclusions'
-                          clause on the base case's Janssen length (lambda_clauses): its value, or not resolved
+  \\BaseLambdaOf, \\BaseLambdaConclusion  the abstract's and the conclusions' clause on the base case's Janssen
+                          length (lambda_clauses): its value, or not resolved
+  \\BaseSatOf, \\BaseSatFit, \\DeepSatIs  the abstract's and the Results' clauses on the base and deep cases'
+                          Janssen sigma_sat (sat_clauses): its value in Pa, or not resolved
   \\BaseSatAgainstMeasured how far the base case's bottom Janssen sigma_sat lies above (or below) the largest bottom
                           stress measured ("15\\,\\% above"): the fit's saturation against the data's
   \\BottomInternalMedianDiff, \\BottomInternalMaxDiff  median and largest |sigma_int(z) - sigma_bottom(z)| /
@@ -124,6 +126,36 @@ def overshoot_worst(repeat_level, detected):
     return max(among, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
 
 
+def sat_clauses(base, deep, lambda_resolved):
+    r"""The text's clauses on the Janssen sigma_sat of the base and deep cases (janssen-fit's repeat summaries
+    summary/bottom/janssen, docs/fit.md): "a saturation stress of X Pa" where the repeats give a value, words where
+    they do not. Keys: BaseSatOf (the abstract), BaseSatFit (the Results: sigma_sat with the Janssen length, and
+    sigma_sat against the largest bottom stress measured), DeepSatIs (the deep fill's). A base case whose sigma_sat was
+    not resolved (the ci profile at base_diameter_d 8 and a fill of 18 d) read "a saturation stress of not resolved
+    Pa", "sigma_sat = not resolved Pa" and "its sigma_sat lies n/a (...) the largest bottom stress measured"."""
+    def has(janssen, key="saturation_stress_Pa"):
+        return ((janssen or {}).get(key) or {}).get("value") is not None
+
+    lam = (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$, so that its fill reaches \BaseFillOverLambda{} Janssen lengths"
+           if lambda_resolved else "a Janssen length that the data do not resolve")
+    if has(base):
+        sat = r"$\sigma_\mathrm{sat}={}$\BaseBottomJanssenSatStressPM{}~Pa"
+        against = r"$\sigma_\mathrm{sat}$ lies \BaseSatAgainstMeasured{} the largest bottom stress measured in the case"
+        fit = f"{sat} and {lam}, and that {against}" if lambda_resolved else f"{sat} and {lam}; its {against}"
+        of = r"a saturation stress of \BaseBottomJanssenSatStressPM{}~Pa"
+    else:
+        fit = (r"a $\sigma_\mathrm{sat}$ that the data do not resolve" if lambda_resolved
+               else r"a $\sigma_\mathrm{sat}$ and a Janssen length that the data do not resolve")
+        if lambda_resolved:
+            fit += f" and {lam}"
+        if has(base, "max_measured_stress_Pa"):
+            fit += f"; the largest bottom stress measured in the case is {repeat_text(base['max_measured_stress_Pa'], 4)}~Pa"
+        of = "a saturation stress that the data do not resolve"
+    deep_is = (r"$\sigma_\mathrm{sat}={}$\DeepBottomJanssenSatStressPM{}~Pa" if has(deep)
+               else r"a $\sigma_\mathrm{sat}$ that the data do not resolve")
+    return {"BaseSatOf": of, "BaseSatFit": fit, "DeepSatIs": deep_is}
+
+
 def lambda_clauses(resolved):
     r"""The text's clauses on the base case's bottom Janssen length: with a resolved lambda its value and how many
     Janssen lengths the fill reaches, without one (its repeats' interval reaches zero, docs/fit.md) a Janssen
@@ -131,12 +163,9 @@ def lambda_clauses(resolved):
     length) Janssen lengths) and a Janssen length of not resolved d"."""
     if resolved:
         return {"BaseLambdaOf": r"a Janssen length of \BaseBottomJanssenLambdaPM~$d$",
-                "BaseLambdaReach": (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$, so that its fill reaches "
-                                    r"\BaseFillOverLambda{} Janssen lengths, and that"),
-                "BaseLambdaConclusion": (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$ in the base case, whose fill "
+                        "BaseLambdaConclusion": (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$ in the base case, whose fill "
                                          r"reaches \BaseFillOverLambda{} Janssen lengths")}
     return {"BaseLambdaOf": "a Janssen length that the data do not resolve",
-            "BaseLambdaReach": "a Janssen length that the data do not resolve; its",
             "BaseLambdaConclusion": "in the base case a Janssen length that the data do not resolve"}
 
 
@@ -361,6 +390,9 @@ def main(snakemake):
     macros.update(lambda_clauses(bool(np.isfinite(lam) and lam > 0)))
     # the repeat summary: the top-level bottom/janssen entry has no max_measured_stress_Pa (it printed n/a)
     macros["BaseSatAgainstMeasured"] = sat_against_measured(base["summary"]["bottom"]["janssen"])
+    deep_names = [c["name"] for c in P.cylinder_cases if c["kind"] == "deep"]
+    deep_janssen = by_case[deep_names[0]]["summary"]["bottom"]["janssen"] if deep_names else None
+    macros.update(sat_clauses(base["summary"]["bottom"]["janssen"], deep_janssen, bool(np.isfinite(lam) and lam > 0)))
 
     # Fig. 3: bottom and internal stress at matched depth (the internal profile interpolated at each batch's fill).
     diffs = []

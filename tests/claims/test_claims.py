@@ -922,6 +922,14 @@ class ExtrapolationNote(unittest.TestCase):
         self.assertIn("an extrapolation of the fit", note)
         self.assertNotIn("BaseFillOverLambda", note)
 
+    def test_no_saturation_stress_gets_no_note(self):
+        # A base case whose sigma_sat the repeats do not resolve (the ci profile at base_diameter_d 8, fill 18 d):
+        # the abstract read "a saturation stress of not resolved Pa (an extrapolation of the fit)".
+        note = claims.extrapolation_note({"extrapolated": True, "repeats_extrapolated": 3,
+                                          "saturation_stress_Pa": {"value": None, "status": "not resolved"},
+                                          "lambda_m": {"value": None, "status": "not resolved"}})
+        self.assertEqual(note, "")
+
     def test_a_measured_saturation_gets_no_note(self):
         self.assertEqual(claims.extrapolation_note({"extrapolated": False, "repeats_extrapolated": 1}), "")
 
@@ -1130,6 +1138,43 @@ class HydrostaticExtentSentence(unittest.TestCase):
 
     def test_no_case_resolved(self):
         self.assertIn("No cylinder case", claims.hydrostatic_extent_sentence([], self.X))
+
+
+class HydrostaticExtentClauses(unittest.TestCase):
+    """The text around s_h and s_h/lambda: the base case's depth and its ratio to the Janssen length where the
+    repeats give them, words where not (the ci record read "which is not resolved times the Janssen length"); the
+    range over the cases that resolve it as a range only over two or more (the ci profile at base 8 d, fill 18 d:
+    "Over the 1 cylinder cases ..., lies between 0.387 +- 0.016 (D8 deep) and 0.387 +- 0.016 (D8 deep"; with none:
+    "between not resolved (none) and not resolved (none")."""
+    OK = {"value": 0.029, "std_error": 0.0001, "n": 2, "status": "ok"}
+    GONE = {"value": None, "status": "not resolved", "n": 2}
+
+    def test_the_base_case_with_both(self):
+        text = claims.base_hydrostatic_extent_clause({"extent_m": self.OK, "extent_over_janssen_lambda": self.OK})
+        self.assertIn("$s_h={}$\\BaseHydrostaticExtentPM~$d$", text)
+        self.assertIn("which is \\BaseHydrostaticExtentOverLambdaPM{} times the Janssen length", text)
+
+    def test_the_base_case_without_a_ratio_prints_no_times(self):
+        text = claims.base_hydrostatic_extent_clause({"extent_m": self.OK, "extent_over_janssen_lambda": self.GONE})
+        self.assertIn("\\BaseHydrostaticExtentPM~$d$", text)
+        self.assertNotIn("OverLambdaPM", text)
+        self.assertNotIn("times the Janssen length", text)
+        self.assertIn("not resolved", text)
+        none = claims.base_hydrostatic_extent_clause({"extent_m": self.GONE, "extent_over_janssen_lambda": self.GONE})
+        self.assertNotIn("PM", none)
+        self.assertNotIn("~$d$", none)
+        self.assertIn("do not resolve", none)
+
+    def test_a_range_needs_two_cases(self):
+        self.assertEqual(claims.hydrostatic_extent_range_sentence(0), "")
+        one = claims.hydrostatic_extent_range_sentence(1)
+        self.assertNotIn("between", one)
+        self.assertNotIn("Max", one)
+        self.assertIn("\\ClaimHydrostaticExtentOverLambdaMinCase", one)
+        self.assertIn("tab:analyses", one)
+        two = claims.hydrostatic_extent_range_sentence(2)
+        self.assertIn("lies between \\ClaimHydrostaticExtentOverLambdaMin{}", two)
+        self.assertIn("\\ClaimHydrostaticExtentOverLambdaMax{}", two)
 
 
 class LandryWallClause(unittest.TestCase):

@@ -107,6 +107,45 @@ class SatAgainstMeasured(unittest.TestCase):
         self.assertNotIn("nan", text)
 
 
+class SatClauses(unittest.TestCase):
+    """The base and deep cases' Janssen sigma_sat in the abstract and the Results: its value in Pa where the repeats
+    give one, and words where they do not. The ci profile at a fill of 18 d and base diameter 8 d read "a saturation
+    stress of not resolved Pa (an extrapolation of the fit)", "sigma_sat = not resolved Pa" and "its sigma_sat lies
+    n/a (no Janssen fit or no measured stress) the largest bottom stress measured in the case"."""
+    RESOLVED = {"saturation_stress_Pa": {"value": 1210.0, "std_error": 11.0, "n": 4},
+                "max_measured_stress_Pa": {"value": 1050.0, "std_error": 5.0, "n": 4}}
+    UNRESOLVED = {"saturation_stress_Pa": {"value": None, "status": "not resolved", "n": 3},
+                  "max_measured_stress_Pa": {"value": 463.5, "std_error": 8.6, "n": 3}}
+
+    def test_resolved_gives_the_value_in_pascal_and_its_distance_from_the_data(self):
+        for lam in (True, False):
+            c = paper_numbers.sat_clauses(self.RESOLVED, self.RESOLVED, lam)
+            self.assertIn("\\BaseBottomJanssenSatStressPM{}~Pa", c["BaseSatOf"])
+            self.assertIn("\\BaseBottomJanssenSatStressPM{}~Pa", c["BaseSatFit"])
+            self.assertIn("lies \\BaseSatAgainstMeasured{} the largest bottom stress measured", c["BaseSatFit"])
+            self.assertIn("\\DeepBottomJanssenSatStressPM{}~Pa", c["DeepSatIs"])
+        self.assertIn("\\BaseFillOverLambda", paper_numbers.sat_clauses(self.RESOLVED, self.RESOLVED, True)["BaseSatFit"])
+        self.assertIn("a Janssen length that the data do not resolve",
+                      paper_numbers.sat_clauses(self.RESOLVED, self.RESOLVED, False)["BaseSatFit"])
+
+    def test_not_resolved_says_so_with_no_unit_and_no_comparison(self):
+        c = paper_numbers.sat_clauses(self.UNRESOLVED, self.UNRESOLVED, False)
+        for key, text in c.items():
+            self.assertIn("do not resolve", text, key)
+            self.assertNotIn("SatStressPM", text, key)
+            self.assertNotIn("SatAgainstMeasured", text, key)
+            self.assertNotIn("n/a", text, key)
+        self.assertNotIn("Pa", c["BaseSatOf"])
+        self.assertNotIn("Pa", c["DeepSatIs"])
+        # the data's own largest stress stands instead of the fit's distance from it
+        self.assertIn("largest bottom stress measured in the case is \\ensuremath{463.5 \\pm 8.6}~Pa", c["BaseSatFit"])
+
+    def test_the_deep_case_is_judged_on_its_own(self):
+        c = paper_numbers.sat_clauses(self.RESOLVED, self.UNRESOLVED, True)
+        self.assertIn("\\BaseBottomJanssenSatStressPM", c["BaseSatOf"])
+        self.assertNotIn("SatStressPM", c["DeepSatIs"])
+
+
 class LambdaClauses(unittest.TestCase):
     """The base case's Janssen length in the abstract, the Results and the conclusions: its value where resolved,
     never "n/a (no Janssen length) Janssen lengths" or "a Janssen length of not resolved d" (the ci record)."""
@@ -114,7 +153,6 @@ class LambdaClauses(unittest.TestCase):
     def test_resolved_gives_the_value_and_the_reach(self):
         c = paper_numbers.lambda_clauses(True)
         self.assertIn("\\BaseBottomJanssenLambdaPM", c["BaseLambdaOf"])
-        self.assertIn("\\BaseFillOverLambda", c["BaseLambdaReach"])
         self.assertIn("\\BaseFillOverLambda", c["BaseLambdaConclusion"])
 
     def test_not_resolved_says_so_without_a_number(self):
