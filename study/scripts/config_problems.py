@@ -30,6 +30,15 @@ def number_like_strings(node, path=""):
         yield path, node, mantissa + (f"e{exponent}" if exponent else "")
 
 
+def reads_as_number(text):
+    """Whether YAML (PyYAML's safe loader, which reads the study's files) reads the text, unquoted, as a number."""
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return False
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def shown(value):
     """A configuration value as the YAML file spells it: 6, 0.3, [6, 8], 'text'."""
     if isinstance(value, bool):
@@ -76,6 +85,13 @@ def schema_problem(error):
             text = (f"{where}: YAML reads {number_text} as a string, not a number"
                     + (" (with an exponent, YAML 1.1 needs a dot and a signed exponent)" if "e" in number_text.lower() else "")
                     + f": write {fixed}")
+        if isinstance(value, str) and reads_as_number(value):
+            # Text that YAML reads as a number where it is not quoted: the file quoted it, or it came inside a
+            # --config mapping (Snakemake reads those values with YAML's BaseLoader, all text). The advice above
+            # ("write 0.5" for "0.5", "write 3.0" for an integer key's "3") was no advice.
+            text = (f"{where} is {value!r}, text, not a number (quoted in the file, or given inside a --config mapping, "
+                    f"whose values Snakemake passes as text); expected {expected}: write {value} unquoted in a YAML "
+                    "file (--configfile)")
     elif kind == "required":
         missing = [k for k in rule if k not in value]
         return [f"study/config.yaml: {key_path(path + [k])} is missing; expected it (a required key)" for k in missing]

@@ -90,6 +90,19 @@ class ConfigProblems(unittest.TestCase):
                          ["study/config.yaml: profiles.ci.settle_max_time_s: YAML reads 1e0 as a string, not a number "
                           "(with an exponent, YAML 1.1 needs a dot and a signed exponent): write 1.0e+0"])
 
+    def test_a_quoted_number(self):
+        # "0.5" quoted in the file, or 3 inside a --config mapping (Snakemake reads its values with YAML's
+        # BaseLoader: all text): YAML would read either as a number unquoted, so the advice is to unquote it. The
+        # message said "YAML reads 0.5 as a string, not a number: write 0.5" and, for an integer, "write 3.0".
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(frictions=[0.3, "0.5"])),
+                         ["study/config.yaml: profiles.ci.frictions[1] is '0.5', text, not a number (quoted in the file, "
+                          "or given inside a --config mapping, whose values Snakemake passes as text); expected a "
+                          "number: write 0.5 unquoted in a YAML file (--configfile)"])
+        [message] = problems(lambda c: c["profiles"]["ci"].update(repeats="3"))
+        self.assertIn("profiles.ci.repeats is '3', text, not a number", message)
+        self.assertIn("expected an integer: write 3 unquoted", message)
+        self.assertNotIn("3.0", message)
+
     def test_a_number_where_a_string_is_expected(self):
         # what Snakemake's --config source_version=9702963e0848 gives (a float, inf): the message says to quote it
         [message] = problems(lambda c: c.update(source_version=float("inf")))
