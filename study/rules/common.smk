@@ -566,3 +566,35 @@ def check_case_scenes():
 
 
 check_case_scenes()
+
+
+# janssen-fit fits each run's stress profile over its slabs, at least --min-points of them (5, its default; docs/fit.md)
+# and none within two d of the surface: a slab height that leaves a fill fewer slabs was run to the end and then
+# refused by the fitter ("/profile/branch/sigma_zz_Pa has 1 usable points, at least 5 needed", after every
+# simulation of the ci profile at slab_height_d: 25). Refused here instead, before any job, where the fill is fewer
+# than that many slab heights high (a fill just above it may still fall short: the top slabs are left out).
+MIN_PROFILE_SLABS = 5
+
+
+def check_slab_counts():
+    pre, tpre = f"profiles.{PROFILE}.", f"trade.profiles.{PROFILE}."
+    columns = [(P["fill_height_d"], SLAB_HEIGHT_D, f"{pre}fill_height_d: {P['fill_height_d']:g}", "slab_height_d",
+                "the study's cylinder cases"),
+               (TP["fill_height_d"], SLAB_HEIGHT_D, f"{tpre}fill_height_d: {TP['fill_height_d']:g}", "slab_height_d",
+                "the trade's reference")]
+    columns += [(v, SLAB_HEIGHT_D, f"{tpre}knobs.fill_height_d entry {v:g}", "slab_height_d", f"trade case {n}")
+                for n, c in TRADE_CASES.items() if c["knob"] == "fill_height_d" for v in [c["value"]]]
+    columns += [(TP["fill_height_d"], v, f"{tpre}fill_height_d: {TP['fill_height_d']:g}",
+                 f"{tpre}knobs.slab_height_d entry", f"trade case {n}")
+                for n, c in TRADE_CASES.items() if c["knob"] == "slab_height_d" for v in [c["value"]]]
+    for fill, slab, fill_key, slab_key, what in columns:
+        if fill < MIN_PROFILE_SLABS * slab:
+            slab_text = f"{slab_key}: {slab:g}" if slab_key == "slab_height_d" else f"{slab_key} {slab:g}"
+            raise ValueError(
+                f"study/config.yaml: {slab_text} and {fill_key} (the settings of {what}) make a fill "
+                f"{fill / slab:.3g} slab heights high; expected at least {MIN_PROFILE_SLABS} (janssen-fit fits the "
+                f"stress profile over at least {MIN_PROFILE_SLABS} slabs, its --min-points): lower the slab height "
+                "or raise the fill")
+
+
+check_slab_counts()

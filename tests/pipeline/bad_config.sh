@@ -113,5 +113,14 @@ printf 'profiles:\n  ci:\n    deep_particles: 600\n' > "$WORK_DIR/deep-particles
 check "deep_particles below the base case's" \
   "study/config.yaml: profiles.ci.deep_particles is 600, no more than the base case's 648" \
   profile=ci --configfile "$WORK_DIR/deep-particles-fewer.yaml"
+# A slab height that leaves a fill fewer slabs than janssen-fit fits (5) was run to the end and refused by the fitter
+# after every simulation ("has 1 usable points, at least 5 needed"): refused before any job, naming both keys.
+check "slabs taller than a fifth of the fill" \
+  "study/config.yaml: slab_height_d: 25 and profiles.ci.fill_height_d: 20 (the settings of the study's cylinder cases) make a fill 0.8 slab heights high; expected at least 5" \
+  profile=ci slab_height_d=25
+printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        slab_height_d: [5]\n' > "$WORK_DIR/trade-slab-tall.yaml"
+check "a trade slab height too tall for its fill" \
+  "study/config.yaml: trade.profiles.ci.knobs.slab_height_d entry 5 and trade.profiles.ci.fill_height_d: 20 (the settings of trade case slab5d) make a fill 4 slab heights high; expected at least 5" \
+  profile=ci --configfile "$WORK_DIR/trade-slab-tall.yaml"
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail
