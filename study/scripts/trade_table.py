@@ -507,6 +507,23 @@ def knobs_text(knobs):
     return "; ".join(f"{head}: {w}" for head, w in parts if w)
 
 
+def no_run_sentence(knobs):
+    """The knobs that need no new simulation, as the trade has them: the slab height (the reference runs
+    re-profiled), the assignment (refitted), the repeats (a subset of the reference's). The text named all three
+    whatever the profile's trade moved (the ci profile's has the slab height alone); "" where it has none."""
+    again = [(w, how) for k, w, how in (("slab_height_d", "slab height", "re-profiled"), ("assignment", "assignment", "refitted"))
+             if k in knobs]
+    parts = []
+    if again:
+        what = " and the ".join(w for w, _ in again)
+        parts.append(f"the {what} of the profile {'need' if len(again) > 1 else 'needs'} no new simulation (the "
+                     f"reference runs are {' or '.join(how for _, how in again)})")
+    if "repeats" in knobs:
+        parts.append("the repeats knob uses the first repeats of the reference")
+    text = "; ".join(parts)
+    return text[:1].upper() + text[1:] + "." if text else ""
+
+
 def subset_bound(n, r):
     """The largest distance, in sample sd of all n, of the mean of r of n values from the mean of all n."""
     return math.sqrt((n - 1) * (n - r) / (n * r))
@@ -550,6 +567,7 @@ def macros(result, params):
         "TradeCpuNoise": percent(result["cpu_noise"]) if math.isfinite(result["cpu_noise"]) else "n/a",
         "TradeVariations": integer(len(variations)),
         "TradeKnobsText": knobs_text({c["knob"] for c in variations.values()}),
+        "TradeNoRunSentence": no_run_sentence({c["knob"] for c in variations.values()}),
         "TradeJudgedCount": integer(len(variations) - len(by("unstable")) - len(by("not judged"))),
         "TradeSafeCount": integer(len(by("safe"))),
         "TradeSafeList": names(by("safe")),

@@ -237,6 +237,12 @@ if not macros.get("TradeDtSentence", "").startswith(r"The time step was tried at
     fail.append(f"TradeDtSentence: {macros.get('TradeDtSentence')!r}")
 slab = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", open(f"{work}/trade-slab.tex").read()))
 check("knobs text of a slab-only trade", slab.get("TradeKnobsText"), "a choice of the analysis: the slab height")
+# The sentence on the knobs that need no new run names only those the trade has (it named the slab height, the
+# assignment and the repeats knob in every profile: the ci profile's trade has the slab height alone).
+check("no-run sentence with the repeats knob alone", macros.get("TradeNoRunSentence"),
+      "The repeats knob uses the first repeats of the reference.")
+check("no-run sentence of a slab-only trade", slab.get("TradeNoRunSentence"),
+      "The slab height of the profile needs no new simulation (the reference runs are re-profiled).")
 check("dt sentence of a trade without the time-step knob", slab.get("TradeDtSentence"),
       r"The time step is not among this trade's knobs: every case runs the reference's $\Delta t/T_R=0.196$.")
 for needed in ("\\TradeTable", "not safe", "unstable", "n.r.", "n.j."):
