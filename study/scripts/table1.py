@@ -69,7 +69,19 @@ with open(snakemake.output.table, "w") as f:
         f.write(" & ".join((label, symbol, SEED[key][0], SEED[key][1], basic, rng)) + " \\\\\n")
     f.write("\\hline\n\\end{tabular}\n")
 
+def deep_fill_height(settings):
+    """The deep fill's height in d: deep_fill_height_d, or where deep_particles fixes its N (study/rules/common.smk)
+    the height of that N, N / (0.9 (D/d)^2) at the base diameter, to three digits. The text printed
+    deep_fill_height_d whatever N was (the ci profile at deep_particles 1296, a fill of 40 d, read 30 d)."""
+    if "deep_particles" not in settings:
+        return settings["deep_fill_height_d"]
+    h = float(f"{settings['deep_particles'] / (0.9 * settings['base_diameter_d'] ** 2):.3g}")
+    return int(h) if h == int(h) else h
+
+
 # What this profile scales relative to the paper's (sizes and counts only; the physics keys are the scene's).
+prof = dict(prof, deep_fill_height_d=deep_fill_height(prof))
+paper = dict(paper, deep_fill_height_d=deep_fill_height(paper)) if paper else paper
 changed = [k for k in ("repeats", "base_diameter_d", "diameters_d", "frictions", "fill_height_d", "deep_fill_height_d",
                        "periodic_box_d", "batches", "deep_batches", "settle_max_time_s") if paper and prof[k] != paper[k]]
 labels = {"repeats": "repeats per case", "base_diameter_d": "base diameter ($d$)", "diameters_d": "diameters ($d$)",
@@ -115,7 +127,10 @@ with open(snakemake.output.profile, "w") as f:
             + (", as in the seed paper" if float(snakemake.params.slab_height_d) == SEED_SLAB_HEIGHT_D
                else f" (the seed paper's are {SEED_SLAB_HEIGHT_D}~$d$ high)") + "}\n")
     f.write(f"\\newcommand{{\\ProfileFillHeight}}{{{plain(prof['fill_height_d'])}}}\n")
-    f.write(f"\\newcommand{{\\ProfileDeepFillHeight}}{{{plain(prof['deep_fill_height_d'])}}}\n")
+    # deep_particles, where given, fixes the deep fill's N (study/rules/common.smk): its height is then that of N,
+    # N / (0.9 (D/d)^2), not deep_fill_height_d (which the text printed whatever N was).
+    deep = next(c for c in cyl if c["kind"] == "deep")
+    f.write(f"\\newcommand{{\\ProfileDeepFillHeight}}{{{plain(deep_fill_height(prof))}}}\n")
     f.write(f"\\newcommand{{\\ProfileParticlesMin}}{{{integer(n_min)}}}\n")
     f.write(f"\\newcommand{{\\ProfileParticlesMax}}{{{integer(n_max)}}}\n")
     f.write(f"\\newcommand{{\\ProfileParticlesBase}}{{{integer(base_n)}}}\n")

@@ -29,5 +29,11 @@ for macro in '\newcommand{\ProfileRepeats}{3}' '\newcommand{\ProfileRuns}{15}' \
 done
 grep -q "Repeats per case & -- & 4 & -- & 3 & --" "$work/results/ci/generated/table1.tex" ||
   no "with the override, Table 1 does not give 3 repeats per case"
+# deep_particles fixes the deep fill's N over deep_fill_height_d (the paper profile's 80,000): the text's "the deep
+# fill to H d" printed deep_fill_height_d whatever N was (ci at deep_particles 1296, a fill of 40 d, read 30 d).
+printf 'profiles:\n  ci:\n    deep_particles: 1296\n' > "$work/deep-n.yaml"
+table --configfile "$work/deep-n.yaml"
+grep -qF '\newcommand{\ProfileDeepFillHeight}{40}' "$profile" ||
+  no "with deep_particles 1296 (N = 0.9 (6)^2 x 40), $profile does not give the deep fill 40 d: $(grep DeepFill "$profile")"
 [ $fail -eq 0 ] && echo "effective config: Table 1 and the profile statement follow a --configfile override"
 exit $fail
