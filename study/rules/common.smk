@@ -4,6 +4,7 @@ import importlib.util
 import json
 import math
 import os
+import re
 import shlex
 import subprocess
 
@@ -560,7 +561,15 @@ def check_case_scenes():
                                capture_output=True, text=True)
         if check.returncode != 0:
             message = check.stderr.strip().removeprefix("dem: error: ")
-            mentioned = [s for s in overrides if s in message] or list(overrides)
+            mentioned = [s for s in overrides if s in message]
+            # A key of the base scene that no case overrides (time.step too large for the material) is the scene's
+            # own: it was blamed on every key of this file that made the case ("profiles.ci.diameters_d entry 6,
+            # profiles.ci.fill_height_d: 20, ... make a scene that `dem check` refuses: ... 'time.step' ...").
+            refused = re.search(r"scene key '([^']+)'", message)
+            if not mentioned and refused and refused.group(1) not in overrides:
+                raise ValueError(f"{message} (the base scene of {what} and of every case made from it; no key of "
+                                 f"study/config.yaml sets {refused.group(1)}: change it in {scene})")
+            mentioned = mentioned or list(overrides)
             raise ValueError(f"study/config.yaml: {named(keys, mentioned)} (the settings of {what}) make a scene "
                              f"that `dem check` refuses: {message}")
 

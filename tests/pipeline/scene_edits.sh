@@ -28,5 +28,17 @@ grep -qF "study/scenes/cylinder.yaml: walls.material.sliding_friction is 0.5, bu
 cp "$work/cylinder.yaml" study/scenes/cylinder.yaml
 edit "walls:" "rolling_friction: 3.0e-6" "rolling_friction: 6.0e-6"
 out=$("$SNAKEMAKE" -n --cores 1 --config profile=ci results_dir="$work/results" -- "$work/results/ci/generated/profile.tex" 2>&1) || no "a wall rolling friction of its own was refused: $(tail -3 <<<"$out")"
-[ $fail -eq 0 ] && echo "scene edits: a wall friction the cases would override is refused, a rolling friction kept"
+# A time step above the stability limit (dem check, on every case's scene with this build's dem) is the scene's own
+# key: the message names the scene and its key, not the keys of study/config.yaml that made the case (it blamed
+# "profiles.ci.diameters_d entry 6, profiles.ci.fill_height_d: 20, ..."). dem check needs dem current against its
+# sources: the copy sees the tree's.
+cp "$work/cylinder.yaml" study/scenes/cylinder.yaml
+ln -s "$SOURCE_DIR/src" "$SOURCE_DIR/CMakeLists.txt" .
+edit "time:" "step: 1.69e-5" "step: 1.0e-3"
+out=$("$SNAKEMAKE" -n --cores 1 --config profile=ci results_dir="$work/results" build_dir="$BUILD_DIR" -- "$work/results/ci/generated/profile.tex" 2>&1) &&
+  no "a time step above the stability limit was accepted"
+grep -q "^study/scenes/cylinder.yaml: scene key 'time.step': got 0.001 s, expected a step below the stability limit.*(the base scene of case [^ ]* and of every case made from it; no key of study/config.yaml sets time.step: change it in study/scenes/cylinder.yaml)$" <<<"$out" ||
+  no "time step: $(grep -m1 "time.step" <<<"$out")"
+grep -q "profiles.ci.diameters_d entry" <<<"$out" && no "the scene's time step was blamed on the configuration's keys"
+[ $fail -eq 0 ] && echo "scene edits: a wall friction the cases would override is refused, a rolling friction kept, the scene's own time step named"
 exit $fail
