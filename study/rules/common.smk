@@ -579,7 +579,7 @@ check_case_scenes()
 
 # janssen-fit fits each run's stress profile over its slabs, at least --min-points of them (5, its default; docs/fit.md)
 # and none within two d of the surface: a slab height that leaves a fill fewer slabs was run to the end and then
-# refused by the fitter ("/profile/branch/sigma_zz_Pa has 1 usable points, at least 5 needed", after every
+# refused by the fitter (its profile "has 1 usable points, at least 5 needed", after every
 # simulation of the ci profile at slab_height_d: 25). Refused here instead, before any job, where the fill is fewer
 # than that many slab heights high (a fill just above it may still fall short: the top slabs are left out).
 MIN_PROFILE_SLABS = 5
