@@ -27,6 +27,7 @@ Macros (all lengths in particle diameters d, stresses in Pa):
   \\BaseKWallDeep, \\BaseKWallDeepSd   mean and sd over slabs of k_wall deeper than D (base case), the floor
                           layer left out as janssen-fit leaves it out of k(s) (slab_rules.py)
   \\KWallDeepMin, \\KWallDeepMax        its range over the cylinder cases
+  \\KWallDeepAbstract, \\KWallDeepResults  the abstract's and the Results' clauses on both (deep_k_wall_clauses)
   \\BulkCoordination, \\BulkPhi        coordination number (contacts with other particles per particle, the side
                           wall's left out) and packing fraction of the base case's bulk slabs (bulk_structure.py)
   \\WallSlidingFraction, \\FloorSlidingFraction  fraction of side-wall and floor contacts at the Coulomb limit
@@ -258,6 +259,33 @@ def slab_mean_and_sd(values):
     return rounded(values.mean(), sd)
 
 
+def deep_k_wall_clauses(base_values, cases):
+    r"""The abstract's and the Results' clauses on k_wall deeper than one container diameter D: `base_values` the
+    base case's k_wall in those slabs (all repeats), `cases` (name, values) per cylinder case. The base case's mean
+    +- sd over slabs in math where both are numbers (slab_mean_and_sd), the mean alone for one slab; the range of
+    the cases' means over two or more cases, the one case's mean for one. The text set
+    "$\BaseKWallDeep\pm\BaseKWallDeepSd$" whatever they were ("n/a (fewer than two slabs)" in math) and "between
+    \KWallDeepMin{} and \KWallDeepMax{}" over one case or none."""
+    deep = [(name, float(np.mean(v))) for name, v in cases if len(v)]
+    if not deep:
+        text = "no case has a slab deeper than one container diameter, so that $k_\mathrm{wall}$ there is not measured"
+        return {"KWallDeepAbstract": text, "KWallDeepResults": text[:1].upper() + text[1:]}
+    if len(deep) == 1:
+        name = "\texttt{" + deep[0][0].replace("_", "\_") + "}"
+        across = f"{significant(deep[0][1], 2)} in the only case with slabs that deep ({name})"
+    else:
+        means = [m for _, m in deep]
+        across = f"between {significant(min(means), 2)} and {significant(max(means), 2)} across cases"
+    mean, sd = slab_mean_and_sd(base_values)
+    n = len(base_values)
+    base = ("the base case has no slab that deep" if n == 0 else f"{mean} (one slab) in the base case" if n == 1
+            else f"${mean}\pm{sd}$ (mean and sd over slabs) in the base case")
+    return {"KWallDeepAbstract": f"deeper than one container diameter $k_\mathrm{{wall}}$ averages {across}",
+            "KWallDeepResults": (f"Deeper than one container diameter $D$, $k_\mathrm{{wall}}$ averages {base}, and "
+                                 f"{across}" if n else
+                                 f"Deeper than one container diameter $D$, {base}; $k_\mathrm{{wall}}$ averages {across}")}
+
+
 def trend_sentence(diameter_clause, friction_clause):
     text = f"{diameter_clause}; {friction_clause}."
     return text[0].upper() + text[1:]
@@ -463,8 +491,9 @@ def main(snakemake):
 
 
     macros["BaseKWallDeep"], macros["BaseKWallDeepSd"] = slab_mean_and_sd(deep_k_wall(P.base_case["name"]))
-    means = [deep_k_wall(c["name"]) for c in P.cylinder_cases]
-    means = [m.mean() for m in means if m.size]
+    per_case = [(c["name"], deep_k_wall(c["name"])) for c in P.cylinder_cases]
+    macros.update(deep_k_wall_clauses(deep_k_wall(P.base_case["name"]), per_case))
+    means = [m.mean() for _, m in per_case if m.size]
     macros["KWallDeepMin"] = significant(min(means), 2) if means else not_available("no slab deeper than D")
     macros["KWallDeepMax"] = significant(max(means), 2) if means else not_available("no slab deeper than D")
 

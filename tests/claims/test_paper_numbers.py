@@ -255,6 +255,39 @@ class WeightFraction(unittest.TestCase):
         np.testing.assert_allclose(paper_numbers.weight_fraction(run), [1.0, 0.8, 0.5], rtol=1e-12)
 
 
+class DeepKWallClauses(unittest.TestCase):
+    """k_wall deeper than one container diameter, in the abstract and the Results: the base case's mean and sd over
+    slabs in math only where both are numbers, the range across cases only over two or more. The text set
+    "$\\BaseKWallDeep\\pm\\BaseKWallDeepSd$" in math whatever they were ("0.66 +- n/a (fewer than two slabs)", its
+    spaces lost in math mode) and "between \\KWallDeepMin{} and \\KWallDeepMax{}" for one case or none."""
+    TWO = [("D6", [0.6, 0.7, 0.8]), ("D8", [0.5, 0.55])]
+
+    def test_the_usual_study(self):
+        c = paper_numbers.deep_k_wall_clauses([0.6, 0.7, 0.8], self.TWO)
+        self.assertIn("$0.70\\pm0.10$ (mean and sd over slabs) in the base case", c["KWallDeepResults"])
+        self.assertIn("between 0.53 and 0.70 across cases", c["KWallDeepResults"])
+        self.assertIn("averages between 0.53 and 0.70 across cases", c["KWallDeepAbstract"])
+
+    def test_one_base_slab_is_no_sd_in_math(self):
+        c = paper_numbers.deep_k_wall_clauses([0.66], self.TWO)
+        self.assertNotIn("\\pm", c["KWallDeepResults"])
+        self.assertNotIn("n/a", c["KWallDeepResults"])
+        self.assertIn("0.66 (one slab) in the base case", c["KWallDeepResults"])
+
+    def test_one_case_is_no_range(self):
+        c = paper_numbers.deep_k_wall_clauses([0.6, 0.7, 0.8], [("D6", [0.6, 0.7, 0.8]), ("D8", [])])
+        for text in c.values():
+            self.assertNotIn("between", text)
+        self.assertIn("the only case with slabs that deep", c["KWallDeepAbstract"])
+
+    def test_no_case_deep_enough(self):
+        c = paper_numbers.deep_k_wall_clauses([], [("D6", []), ("D8", [])])
+        for text in c.values():
+            self.assertNotIn("between", text)
+            self.assertNotIn("n/a", text)
+            self.assertIn("no case has a slab deeper than", text.lower())
+
+
 class SlabMeanAndSd(unittest.TestCase):
     def test_the_sd_is_the_sample_standard_deviation(self):
         # k_wall 0.5 and 0.7 in two slabs: mean 0.6, sample sd 0.1 sqrt(2) = 0.14 (the n-denominator sd is 0.1).
