@@ -1297,7 +1297,7 @@ def main(snakemake):
     for role, case in (("Base", snakemake.params.base_case), ("Deep", snakemake.params.deep_case)):
         letters = by_case[case]["macro_letters"]
         for src, Src in (("bottom", "Bottom"), ("profile", "Profile")):
-            for quantity in ("SatStressPM", "LambdaPM", "KPM"):
+            for quantity in ("SatStressPM", "LambdaPM", "KPM", "SatStress", "Lambda"):  # the bare values: one repeat
                 aliases[f"{role}{Src}Janssen{quantity}"] = f"\\{Src}Janssen{quantity}Case{letters}"
             aliases[f"{role}{Src}ModHydroDepthPM"] = f"\\{Src}ModHydroDepthPMCase{letters}"
             aliases[f"{role}{Src}Preferred"] = f"\\{Src}PreferredModelCase{letters}"

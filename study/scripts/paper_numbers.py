@@ -137,13 +137,16 @@ def sat_clauses(base, deep, lambda_resolved):
     def has(janssen, key="saturation_stress_Pa"):
         return ((janssen or {}).get(key) or {}).get("value") is not None
 
-    lam = (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$, so that its fill reaches \BaseFillOverLambda{} Janssen lengths"
-           if lambda_resolved else "a Janssen length that the data do not resolve")
+    def one(janssen, key="saturation_stress_Pa"):
+        return ((janssen or {}).get(key) or {}).get("status") == "one repeat"
+
+    lam = (rf"$\lambda={{}}${janssen_value('Base', 'Lambda', '$d$', one(base, 'lambda_m'))}, so that its fill reaches "
+           r"\BaseFillOverLambda{} Janssen lengths" if lambda_resolved else "a Janssen length that the data do not resolve")
     if has(base):
-        sat = r"$\sigma_\mathrm{sat}={}$\BaseBottomJanssenSatStressPM{}~Pa"
+        sat = rf"$\sigma_\mathrm{{sat}}={{}}${janssen_value('Base', 'SatStress', 'Pa', one(base))}"
         against = r"$\sigma_\mathrm{sat}$ lies \BaseSatAgainstMeasured{} the largest bottom stress measured in the case"
         fit = f"{sat} and {lam}, and that {against}" if lambda_resolved else f"{sat} and {lam}; its {against}"
-        of = r"a saturation stress of \BaseBottomJanssenSatStressPM{}~Pa"
+        of = f"a saturation stress of {janssen_value('Base', 'SatStress', 'Pa', one(base))}"
     else:
         fit = (r"a $\sigma_\mathrm{sat}$ that the data do not resolve" if lambda_resolved
                else r"a $\sigma_\mathrm{sat}$ and a Janssen length that the data do not resolve")
@@ -152,19 +155,29 @@ def sat_clauses(base, deep, lambda_resolved):
         if has(base, "max_measured_stress_Pa"):
             fit += f"; the largest bottom stress measured in the case is {repeat_text(base['max_measured_stress_Pa'], 4)}~Pa"
         of = "a saturation stress that the data do not resolve"
-    deep_is = (r"$\sigma_\mathrm{sat}={}$\DeepBottomJanssenSatStressPM{}~Pa" if has(deep)
+    deep_is = (rf"$\sigma_\mathrm{{sat}}={{}}${janssen_value('Deep', 'SatStress', 'Pa', one(deep))}" if has(deep)
                else r"a $\sigma_\mathrm{sat}$ that the data do not resolve")
     return {"BaseSatOf": of, "BaseSatFit": fit, "DeepSatIs": deep_is}
 
 
-def lambda_clauses(resolved):
+def janssen_value(role, quantity, unit, one):
+    r"""A Janssen fit's value with its unit in the text, from janssen-fit's macros (aliased by claims.py): "v +- e"
+    with the unit after it, or with one repeat the bare value, the unit, then "(one repeat)" (the PM macro ends in
+    "(one repeat)", which put the unit after the bracket: "1840 (one repeat) Pa", "68.6 (one repeat) d")."""
+    if one:
+        return rf"\{role}BottomJanssen{quantity}{{}}~{unit} (one repeat)"
+    return rf"\{role}BottomJanssen{quantity}PM{{}}~{unit}"
+
+
+def lambda_clauses(resolved, one=False):
     r"""The text's clauses on the base case's bottom Janssen length: with a resolved lambda its value and how many
     Janssen lengths the fill reaches, without one (its repeats' interval reaches zero, docs/fit.md) a Janssen
-    length that the data do not resolve. The ci record's abstract read "the fill reaches only n/a (no Janssen
-    length) Janssen lengths) and a Janssen length of not resolved d"."""
+    length that the data do not resolve; `one`: a single repeat (a value, no error). The ci record's abstract read
+    "the fill reaches only n/a (no Janssen length) Janssen lengths) and a Janssen length of not resolved d"."""
     if resolved:
-        return {"BaseLambdaOf": r"a Janssen length of \BaseBottomJanssenLambdaPM~$d$",
-                        "BaseLambdaConclusion": (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$ in the base case, whose fill "
+        lam = janssen_value("Base", "Lambda", "$d$", one)
+        return {"BaseLambdaOf": f"a Janssen length of {lam}",
+                "BaseLambdaConclusion": (rf"$\lambda={{}}${lam} in the base case, whose fill "
                                          r"reaches \BaseFillOverLambda{} Janssen lengths")}
     return {"BaseLambdaOf": "a Janssen length that the data do not resolve",
             "BaseLambdaConclusion": "in the base case a Janssen length that the data do not resolve"}
@@ -415,7 +428,8 @@ def main(snakemake):
     h_base = np.mean([r["batches"]["fill_height_m"][-1] for r in runs[P.base_case["name"]]])
     macros["BaseFillOverLambda"] = significant(h_base / lam, 2) if np.isfinite(lam) and lam > 0 else \
         not_available("no Janssen length")
-    macros.update(lambda_clauses(bool(np.isfinite(lam) and lam > 0)))
+    macros.update(lambda_clauses(bool(np.isfinite(lam) and lam > 0),
+                                 (base["summary"]["bottom"]["janssen"].get("lambda_m") or {}).get("status") == "one repeat"))
     # the repeat summary: the top-level bottom/janssen entry has no max_measured_stress_Pa (it printed n/a)
     macros["BaseSatAgainstMeasured"] = sat_against_measured(base["summary"]["bottom"]["janssen"])
     deep_names = [c["name"] for c in P.cylinder_cases if c["kind"] == "deep"]

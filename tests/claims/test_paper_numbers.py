@@ -140,6 +140,22 @@ class SatClauses(unittest.TestCase):
         # the data's own largest stress stands instead of the fit's distance from it
         self.assertIn("largest bottom stress measured in the case is \\ensuremath{463.5 \\pm 8.6}~Pa", c["BaseSatFit"])
 
+    def test_one_repeat_puts_the_unit_before_its_note(self):
+        # repeats: 1 read "a saturation stress of 1840 (one repeat) Pa" and "a Janssen length of 68.6 (one repeat) d"
+        one = {"saturation_stress_Pa": {"value": 1840.0, "status": "one repeat", "n": 1},
+               "lambda_m": {"value": 0.137, "status": "one repeat", "n": 1},
+               "max_measured_stress_Pa": {"value": 600.0, "status": "one repeat", "n": 1}}
+        c = paper_numbers.sat_clauses(one, one, True)
+        self.assertIn("\\BaseBottomJanssenSatStress{}~Pa (one repeat)", c["BaseSatOf"])
+        self.assertIn("\\BaseBottomJanssenSatStress{}~Pa (one repeat)", c["BaseSatFit"])
+        self.assertIn("\\BaseBottomJanssenLambda{}~$d$ (one repeat)", c["BaseSatFit"])
+        self.assertIn("\\DeepBottomJanssenSatStress{}~Pa (one repeat)", c["DeepSatIs"])
+        for text in c.values():
+            self.assertNotIn("PM", text)
+        lam = paper_numbers.lambda_clauses(True, one=True)
+        self.assertIn("\\BaseBottomJanssenLambda{}~$d$ (one repeat)", lam["BaseLambdaOf"])
+        self.assertNotIn("PM", lam["BaseLambdaConclusion"])
+
     def test_the_deep_case_is_judged_on_its_own(self):
         c = paper_numbers.sat_clauses(self.RESOLVED, self.UNRESOLVED, True)
         self.assertIn("\\BaseBottomJanssenSatStressPM", c["BaseSatOf"])
