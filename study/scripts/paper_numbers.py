@@ -281,10 +281,10 @@ def deep_k_wall_clauses(base_values, cases):
     \KWallDeepMin{} and \KWallDeepMax{}" over one case or none."""
     deep = [(name, float(np.mean(v))) for name, v in cases if len(v)]
     if not deep:
-        text = "no case has a slab deeper than one container diameter, so that $k_\mathrm{wall}$ there is not measured"
+        text = "no case has a slab deeper than one container diameter, so that $k_\\mathrm{wall}$ there is not measured"
         return {"KWallDeepAbstract": text, "KWallDeepResults": text[:1].upper() + text[1:]}
     if len(deep) == 1:
-        name = "\texttt{" + deep[0][0].replace("_", "\_") + "}"
+        name = "\\texttt{" + deep[0][0].replace("_", "\\_") + "}"
         across = f"{significant(deep[0][1], 2)} in the only case with slabs that deep ({name})"
     else:
         means = [m for _, m in deep]
@@ -292,11 +292,11 @@ def deep_k_wall_clauses(base_values, cases):
     mean, sd = slab_mean_and_sd(base_values)
     n = len(base_values)
     base = ("the base case has no slab that deep" if n == 0 else f"{mean} (one slab) in the base case" if n == 1
-            else f"${mean}\pm{sd}$ (mean and sd over slabs) in the base case")
-    return {"KWallDeepAbstract": f"deeper than one container diameter $k_\mathrm{{wall}}$ averages {across}",
-            "KWallDeepResults": (f"Deeper than one container diameter $D$, $k_\mathrm{{wall}}$ averages {base}, and "
+            else f"${mean}\\pm{sd}$ (mean and sd over slabs) in the base case")
+    return {"KWallDeepAbstract": f"deeper than one container diameter $k_\\mathrm{{wall}}$ averages {across}",
+            "KWallDeepResults": (f"Deeper than one container diameter $D$, $k_\\mathrm{{wall}}$ averages {base}, and "
                                  f"{across}" if n else
-                                 f"Deeper than one container diameter $D$, {base}; $k_\mathrm{{wall}}$ averages {across}")}
+                                 f"Deeper than one container diameter $D$, {base}; $k_\\mathrm{{wall}}$ averages {across}")}
 
 
 def trend_sentence(diameter_clause, friction_clause):

@@ -294,7 +294,11 @@ class DeepKWallClauses(unittest.TestCase):
         c = paper_numbers.deep_k_wall_clauses([0.6, 0.7, 0.8], [("D6", [0.6, 0.7, 0.8]), ("D8", [])])
         for text in c.values():
             self.assertNotIn("between", text)
-        self.assertIn("the only case with slabs that deep", c["KWallDeepAbstract"])
+        self.assertIn("the only case with slabs that deep (\\texttt{D6})", c["KWallDeepAbstract"])
+        self.assertNotIn("\t", "".join(c.values()))  # "\texttt" in a plain string is a tab and "exttt"
+        named = paper_numbers.deep_k_wall_clauses([0.6], [("D6_deep", [0.6]), ("D8", [])])
+        self.assertIn("(\\texttt{D6\\_deep})", named["KWallDeepAbstract"])
+        self.assertIn("$k_\\mathrm{wall}$ averages", named["KWallDeepAbstract"])
 
     def test_no_case_deep_enough(self):
         c = paper_numbers.deep_k_wall_clauses([], [("D6", []), ("D8", [])])
