@@ -524,6 +524,28 @@ def no_run_sentence(knobs):
     return text[:1].upper() + text[1:] + "." if text else ""
 
 
+def reference_values_text(reference):
+    r"""The reference's sigma_sat, lambda and phi as the text gives them, mean +- sd over its repeats: "+- sd" only
+    where there is one (the text set "$\lambda=\TradeRefLambda\pm\TradeRefLambdaSd\,d$" whatever they were, and
+    "10.0 +- n/a" came out in math); a value the repeats lack is named as missing."""
+    items, missing = [], []
+    for key, label, unit in (("sigma_sat", r"\sigma_\mathrm{sat}", "~Pa"), ("lambda", r"\lambda", r"\,d"),
+                             ("phi", r"\phi", "")):
+        r = reference[key]
+        v, e = rounded(r["mean"], r["sd"])
+        if v == "n/a":
+            missing.append(f"${label}$")
+        elif e == "n/a":
+            why = "the same in every repeat" if r["sd"] == 0 else "no sd"
+            items.append(f"${label}={v}${unit} ({why})")
+        else:
+            items.append(f"${label}={v}\\pm{e}${unit}")
+    text = ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else "".join(items)
+    if missing:
+        text += ("; " if text else "") + f"no {' or '.join(missing)} in every repeat"
+    return text
+
+
 def subset_bound(n, r):
     """The largest distance, in sample sd of all n, of the mean of r of n values from the mean of all n."""
     return math.sqrt((n - 1) * (n - r) / (n * r))
@@ -649,6 +671,7 @@ def macros(result, params):
         # The sd keeps two significant digits and the mean the same decimals: the paper's formatter
         # (texnumbers.rounded, the twin of janssen-fit's).
         m[f"TradeRef{name}"], m[f"TradeRef{name}Sd"] = rounded(r["mean"], r["sd"])
+    m["TradeRefValues"] = reference_values_text(result["reference"])
     # A small case's fill may not reach the saturation: then its sigma_sat is the fit's extrapolation, and the
     # text says so (the main cases reach about 3 lambda; Table 7 marks theirs the same way).
     m["TradeRefExtrapolationSentence"] = (

@@ -239,6 +239,11 @@ slab = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", open(f"{work}/t
 check("knobs text of a slab-only trade", slab.get("TradeKnobsText"), "a choice of the analysis: the slab height")
 # The sentence on the knobs that need no new run names only those the trade has (it named the slab height, the
 # assignment and the repeats knob in every profile: the ci profile's trade has the slab height alone).
+# The reference's values: "+- sd" only where there is an sd (its lambda and phi are the same in every repeat here:
+# the text set "$\lambda=10.0\pm n/a\,d$" in math).
+check("reference values", macros.get("TradeRefValues"),
+      r"$\sigma_\mathrm{sat}=102.0\pm2.0$~Pa, $\lambda=10.0$\,d (the same in every repeat) and "
+      r"$\phi=0.600$ (the same in every repeat)")
 check("no-run sentence with the repeats knob alone", macros.get("TradeNoRunSentence"),
       "The repeats knob uses the first repeats of the reference.")
 check("no-run sentence of a slab-only trade", slab.get("TradeNoRunSentence"),
