@@ -7,7 +7,7 @@ endif()
 set(PIPELINE_ENV "SNAKEMAKE=${SNAKEMAKE}" "SOURCE_DIR=${CMAKE_SOURCE_DIR}" "BUILD_DIR=${CMAKE_BINARY_DIR}"
     "WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}")
 foreach(name lint paper_dry_run bad_config slab_height ci_profile trade_table trade_scripts trade_pairing engine_version own_profile
-             dependencies effective_config paths_with_spaces xdmf_rule scene_edits source_version)
+             dependencies effective_config paths_with_spaces xdmf_rule scene_edits source_version interrupt_resume)
   add_test(NAME pipeline_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh)
   set_tests_properties(pipeline_${name} PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}")
 endforeach()
