@@ -4,6 +4,7 @@ import importlib.util
 import json
 import math
 import os
+import re
 import shlex
 import subprocess
 
@@ -132,7 +133,17 @@ def fmt_mu(mu):
 def make_cases():
     cases = {}
     base_d = P["base_diameter_d"]
-    def cylinder(name, diameter_d, mu, n, batches, kind):
+    made_by = {}  # case name -> the configuration entry that made it
+
+    def cylinder(name, diameter_d, mu, n, batches, kind, entry):
+        # A case's name prints its D/d and mu with :g (six significant digits): two entries that the schema's
+        # uniqueItems tells apart but that print alike (6 and 6.0000001) made one name, and the second case replaced
+        # the first in this table without a word (one case fewer, its runs the other's).
+        if name in made_by:
+            raise ValueError(
+                f"study/config.yaml: {entry} makes case {name}, as {made_by[name]} does; expected values that differ "
+                "in the case's name (D/d and mu are printed to six significant digits there)")
+        made_by[name] = entry
         cases[name] = dict(
             scene="cylinder", kind=kind, diameter_d=diameter_d, friction=mu, particles=n, batches=batches,
             overrides={
@@ -156,15 +167,33 @@ def make_cases():
             "feeding.settle.max_time": P["settle_max_time_s"],
             **SLAB_OVERRIDES["periodic"],
         })
+    pre = f"profiles.{PROFILE}."
     for dd in P["diameters_d"]:
-        cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter")
+        cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter",
+                 f"{pre}diameters_d entry {dd!r}")
     for mu in P["frictions"]:
         if math.isclose(mu, BASE_FRICTION):
             continue  # the base case is already in the diameter series
+        if fmt_mu(mu) == fmt_mu(BASE_FRICTION):
+            raise ValueError(
+                f"study/config.yaml: {pre}frictions entry {mu!r} prints as the base friction {fmt_mu(BASE_FRICTION)} "
+                f"({SCENES['cylinder']}: particles.material.sliding_friction) but is not it; expected the base friction "
+                "itself or a friction that differs from it in its first six significant digits (its case would be "
+                "the base case again under another name)")
         cylinder(f"D{base_d:g}_mu{fmt_mu(mu)}", base_d, mu, particles_in_cylinder(base_d, P["fill_height_d"]),
-                 P["batches"], "friction")
+                 P["batches"], "friction", f"{pre}frictions entry {mu!r}")
+    # The deep fill repeats the base case deeper (its fill is what tells a saturated stress from one still rising):
+    # a deep fill no deeper than the base case's was run and called "deep" in the paper.
+    base_n = particles_in_cylinder(base_d, P["fill_height_d"])
     deep_n = P.get("deep_particles", particles_in_cylinder(base_d, P["deep_fill_height_d"]))
-    cylinder(f"D{base_d:g}_deep", base_d, BASE_FRICTION, deep_n, P["deep_batches"], "deep")
+    if deep_n <= base_n:
+        source = (f"{pre}deep_particles is {deep_n}" if "deep_particles" in P else
+                  f"{pre}deep_fill_height_d is {P['deep_fill_height_d']:g}, which makes {deep_n} spheres")
+        raise ValueError(
+            f"study/config.yaml: {source}, no more than the base case's {base_n} ({pre}fill_height_d: "
+            f"{P['fill_height_d']:g}); expected a deeper fill than the base case's (the deep fill repeats the base "
+            "case at a greater height)")
+    cylinder(f"D{base_d:g}_deep", base_d, BASE_FRICTION, deep_n, P["deep_batches"], "deep", f"{pre}deep_fill_height_d")
     return cases
 
 
@@ -532,9 +561,49 @@ def check_case_scenes():
                                capture_output=True, text=True)
         if check.returncode != 0:
             message = check.stderr.strip().removeprefix("dem: error: ")
-            mentioned = [s for s in overrides if s in message] or list(overrides)
+            mentioned = [s for s in overrides if s in message]
+            # A key of the base scene that no case overrides (time.step too large for the material) is the scene's
+            # own: it was blamed on every key of this file that made the case ("profiles.ci.diameters_d entry 6,
+            # profiles.ci.fill_height_d: 20, ... make a scene that `dem check` refuses: ... 'time.step' ...").
+            refused = re.search(r"scene key '([^']+)'", message)
+            if not mentioned and refused and refused.group(1) not in overrides:
+                raise ValueError(f"{message} (the base scene of {what} and of every case made from it; no key of "
+                                 f"study/config.yaml sets {refused.group(1)}: change it in {scene})")
+            mentioned = mentioned or list(overrides)
             raise ValueError(f"study/config.yaml: {named(keys, mentioned)} (the settings of {what}) make a scene "
                              f"that `dem check` refuses: {message}")
 
 
 check_case_scenes()
+
+
+# janssen-fit fits each run's stress profile over its slabs, at least --min-points of them (5, its default; docs/fit.md)
+# and none within two d of the surface: a slab height that leaves a fill fewer slabs was run to the end and then
+# refused by the fitter (its profile "has 1 usable points, at least 5 needed", after every
+# simulation of the ci profile at slab_height_d: 25). Refused here instead, before any job, where the fill is fewer
+# than that many slab heights high (a fill just above it may still fall short: the top slabs are left out).
+MIN_PROFILE_SLABS = 5
+
+
+def check_slab_counts():
+    pre, tpre = f"profiles.{PROFILE}.", f"trade.profiles.{PROFILE}."
+    columns = [(P["fill_height_d"], SLAB_HEIGHT_D, f"{pre}fill_height_d: {P['fill_height_d']:g}", "slab_height_d",
+                "the study's cylinder cases"),
+               (TP["fill_height_d"], SLAB_HEIGHT_D, f"{tpre}fill_height_d: {TP['fill_height_d']:g}", "slab_height_d",
+                "the trade's reference")]
+    columns += [(v, SLAB_HEIGHT_D, f"{tpre}knobs.fill_height_d entry {v:g}", "slab_height_d", f"trade case {n}")
+                for n, c in TRADE_CASES.items() if c["knob"] == "fill_height_d" for v in [c["value"]]]
+    columns += [(TP["fill_height_d"], v, f"{tpre}fill_height_d: {TP['fill_height_d']:g}",
+                 f"{tpre}knobs.slab_height_d entry", f"trade case {n}")
+                for n, c in TRADE_CASES.items() if c["knob"] == "slab_height_d" for v in [c["value"]]]
+    for fill, slab, fill_key, slab_key, what in columns:
+        if fill < MIN_PROFILE_SLABS * slab:
+            slab_text = f"{slab_key}: {slab:g}" if slab_key == "slab_height_d" else f"{slab_key} {slab:g}"
+            raise ValueError(
+                f"study/config.yaml: {slab_text} and {fill_key} (the settings of {what}) make a fill "
+                f"{fill / slab:.3g} slab heights high; expected at least {MIN_PROFILE_SLABS} (janssen-fit fits the "
+                f"stress profile over at least {MIN_PROFILE_SLABS} slabs, its --min-points): lower the slab height "
+                "or raise the fill")
+
+
+check_slab_counts()

@@ -13,8 +13,10 @@ Macros (all lengths in particle diameters d, stresses in Pa):
                           largest container of the diameter series (the fraction of the weight the floor carries)
   \\FinalWeightFractionLowMu/HighMu (+ Case) the same at the lowest and the highest friction
   \\BaseFillOverLambda     H/lambda of the base case (bottom Janssen fit): how far its fill reaches saturation
-  \\BaseLambdaOf, \\BaseLambdaReach, \\BaseLambdaConclusion  the abstract's, the Results' and the conclusions'
-                          clause on the base case's Janssen length (lambda_clauses): its value, or not resolved
+  \\BaseLambdaOf, \\BaseLambdaConclusion  the abstract's and the conclusions' clause on the base case's Janssen
+                          length (lambda_clauses): its value, or not resolved
+  \\BaseSatOf, \\BaseSatFit, \\DeepSatIs  the abstract's and the Results' clauses on the base and deep cases'
+                          Janssen sigma_sat (sat_clauses): its value in Pa, or not resolved
   \\BaseSatAgainstMeasured how far the base case's bottom Janssen sigma_sat lies above (or below) the largest bottom
                           stress measured ("15\\,\\% above"): the fit's saturation against the data's
   \\BottomInternalMedianDiff, \\BottomInternalMaxDiff  median and largest |sigma_int(z) - sigma_bottom(z)| /
@@ -25,6 +27,7 @@ Macros (all lengths in particle diameters d, stresses in Pa):
   \\BaseKWallDeep, \\BaseKWallDeepSd   mean and sd over slabs of k_wall deeper than D (base case), the floor
                           layer left out as janssen-fit leaves it out of k(s) (slab_rules.py)
   \\KWallDeepMin, \\KWallDeepMax        its range over the cylinder cases
+  \\KWallDeepAbstract, \\KWallDeepResults  the abstract's and the Results' clauses on both (deep_k_wall_clauses)
   \\BulkCoordination, \\BulkPhi        coordination number (contacts with other particles per particle, the side
                           wall's left out) and packing fraction of the base case's bulk slabs (bulk_structure.py)
   \\WallSlidingFraction, \\FloorSlidingFraction  fraction of side-wall and floor contacts at the Coulomb limit
@@ -96,16 +99,21 @@ def overshoot_sentence(detected, cases, worst_label, worst, unresolved=(), line=
     one = (worst.get("n") or 0) < 2
     how = "its one repeat's largest ratio" if one else "mean over the repeats of each repeat's largest ratio"
     reach = (f"{line}, the weight plus the periodic box's tolerance on its balance" if line else "the weight's line")
-    open_ = (f"; in {integer(len(unresolved))} more the repeats do not resolve whether it did (the 95\\,\\% "
-             f"interval of the largest ratio reaches {reach})" if unresolved else "")
+    # Why a case is not resolved: its interval reaches the line, or (one repeat a case) it has no interval. The
+    # sentence gave the first reason with one repeat too ("the 95 % interval ... reaches 1.01": there was none).
+    why = "one repeat gives no interval" if one else f"the 95\\,\\% interval of the largest ratio reaches {reach}"
+    open_ = (f"; in {integer(len(unresolved))} more the repeats do not resolve whether it did ({why})"
+             if unresolved else "")
     if detected:
         return (f"During filling the floor carried more than the weight (an overshoot) in {integer(len(detected))} of "
                 f"{integer(len(cases))} cylinder cases (largest ratio {text}, {worst_label}, {how}){open_}.")
     if unresolved:
+        # "in the others it did not" only where there are others (every case unresolved had none).
+        others = len(cases) - len(unresolved)
+        rest = "" if others <= 0 else (", in the other it did not" if others == 1 else ", in the others it did not")
         return (f"No case's overshoot of the floor force above the weight is detected: in {integer(len(unresolved))} "
                 f"of {integer(len(cases))} cylinder cases the repeats do not resolve whether the floor carried more "
-                f"than the weight (the 95\\,\\% interval of the largest ratio reaches {reach}; largest ratio "
-                f"{text}, {worst_label}, {how}), in the others it did not.")
+                f"than the weight ({why}; largest ratio {text}, {worst_label}, {how}){rest}.")
     below = "in its one repeat" if one else "the 95\\,\\% interval of each case lies below the line"
     return (f"No case showed an overshoot of the floor force above the weight ({below}; largest ratio {text}, "
             f"{worst_label}).")
@@ -119,19 +127,59 @@ def overshoot_worst(repeat_level, detected):
     return max(among, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
 
 
-def lambda_clauses(resolved):
+def sat_clauses(base, deep, lambda_resolved):
+    r"""The text's clauses on the Janssen sigma_sat of the base and deep cases (janssen-fit's repeat summaries
+    summary/bottom/janssen, docs/fit.md): "a saturation stress of X Pa" where the repeats give a value, words where
+    they do not. Keys: BaseSatOf (the abstract), BaseSatFit (the Results: sigma_sat with the Janssen length, and
+    sigma_sat against the largest bottom stress measured), DeepSatIs (the deep fill's). A base case whose sigma_sat was
+    not resolved (the ci profile at base_diameter_d 8 and a fill of 18 d) read "a saturation stress of not resolved
+    Pa", "sigma_sat = not resolved Pa" and "its sigma_sat lies n/a (...) the largest bottom stress measured"."""
+    def has(janssen, key="saturation_stress_Pa"):
+        return ((janssen or {}).get(key) or {}).get("value") is not None
+
+    def one(janssen, key="saturation_stress_Pa"):
+        return ((janssen or {}).get(key) or {}).get("status") == "one repeat"
+
+    lam = (rf"$\lambda={{}}${janssen_value('Base', 'Lambda', '$d$', one(base, 'lambda_m'))}, so that its fill reaches "
+           r"\BaseFillOverLambda{} Janssen lengths" if lambda_resolved else "a Janssen length that the data do not resolve")
+    if has(base):
+        sat = rf"$\sigma_\mathrm{{sat}}={{}}${janssen_value('Base', 'SatStress', 'Pa', one(base))}"
+        against = r"$\sigma_\mathrm{sat}$ lies \BaseSatAgainstMeasured{} the largest bottom stress measured in the case"
+        fit = f"{sat} and {lam}, and that {against}" if lambda_resolved else f"{sat} and {lam}; its {against}"
+        of = f"a saturation stress of {janssen_value('Base', 'SatStress', 'Pa', one(base))}"
+    else:
+        fit = (r"a $\sigma_\mathrm{sat}$ that the data do not resolve" if lambda_resolved
+               else r"a $\sigma_\mathrm{sat}$ and a Janssen length that the data do not resolve")
+        if lambda_resolved:
+            fit += f" and {lam}"
+        if has(base, "max_measured_stress_Pa"):
+            fit += f"; the largest bottom stress measured in the case is {repeat_text(base['max_measured_stress_Pa'], 4)}~Pa"
+        of = "a saturation stress that the data do not resolve"
+    deep_is = (rf"$\sigma_\mathrm{{sat}}={{}}${janssen_value('Deep', 'SatStress', 'Pa', one(deep))}" if has(deep)
+               else r"a $\sigma_\mathrm{sat}$ that the data do not resolve")
+    return {"BaseSatOf": of, "BaseSatFit": fit, "DeepSatIs": deep_is}
+
+
+def janssen_value(role, quantity, unit, one):
+    r"""A Janssen fit's value with its unit in the text, from janssen-fit's macros (aliased by claims.py): "v +- e"
+    with the unit after it, or with one repeat the bare value, the unit, then "(one repeat)" (the PM macro ends in
+    "(one repeat)", which put the unit after the bracket: "1840 (one repeat) Pa", "68.6 (one repeat) d")."""
+    if one:
+        return rf"\{role}BottomJanssen{quantity}{{}}~{unit} (one repeat)"
+    return rf"\{role}BottomJanssen{quantity}PM{{}}~{unit}"
+
+
+def lambda_clauses(resolved, one=False):
     r"""The text's clauses on the base case's bottom Janssen length: with a resolved lambda its value and how many
     Janssen lengths the fill reaches, without one (its repeats' interval reaches zero, docs/fit.md) a Janssen
-    length that the data do not resolve. The ci record's abstract read "the fill reaches only n/a (no Janssen
-    length) Janssen lengths) and a Janssen length of not resolved d"."""
+    length that the data do not resolve; `one`: a single repeat (a value, no error). The ci record's abstract read
+    "the fill reaches only n/a (no Janssen length) Janssen lengths) and a Janssen length of not resolved d"."""
     if resolved:
-        return {"BaseLambdaOf": r"a Janssen length of \BaseBottomJanssenLambdaPM~$d$",
-                "BaseLambdaReach": (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$, so that its fill reaches "
-                                    r"\BaseFillOverLambda{} Janssen lengths, and that"),
-                "BaseLambdaConclusion": (r"$\lambda={}$\BaseBottomJanssenLambdaPM~$d$ in the base case, whose fill "
+        lam = janssen_value("Base", "Lambda", "$d$", one)
+        return {"BaseLambdaOf": f"a Janssen length of {lam}",
+                "BaseLambdaConclusion": (rf"$\lambda={{}}${lam} in the base case, whose fill "
                                          r"reaches \BaseFillOverLambda{} Janssen lengths")}
     return {"BaseLambdaOf": "a Janssen length that the data do not resolve",
-            "BaseLambdaReach": "a Janssen length that the data do not resolve; its",
             "BaseLambdaConclusion": "in the base case a Janssen length that the data do not resolve"}
 
 
@@ -222,6 +270,33 @@ def slab_mean_and_sd(values):
     if not sd > 0.0:
         return significant(values.mean(), 2), significant(sd, 2)
     return rounded(values.mean(), sd)
+
+
+def deep_k_wall_clauses(base_values, cases):
+    r"""The abstract's and the Results' clauses on k_wall deeper than one container diameter D: `base_values` the
+    base case's k_wall in those slabs (all repeats), `cases` (name, values) per cylinder case. The base case's mean
+    +- sd over slabs in math where both are numbers (slab_mean_and_sd), the mean alone for one slab; the range of
+    the cases' means over two or more cases, the one case's mean for one. The text set
+    "$\BaseKWallDeep\pm\BaseKWallDeepSd$" whatever they were ("n/a (fewer than two slabs)" in math) and "between
+    \KWallDeepMin{} and \KWallDeepMax{}" over one case or none."""
+    deep = [(name, float(np.mean(v))) for name, v in cases if len(v)]
+    if not deep:
+        text = "no case has a slab deeper than one container diameter, so that $k_\\mathrm{wall}$ there is not measured"
+        return {"KWallDeepAbstract": text, "KWallDeepResults": text[:1].upper() + text[1:]}
+    if len(deep) == 1:
+        name = "\\texttt{" + deep[0][0].replace("_", "\\_") + "}"
+        across = f"{significant(deep[0][1], 2)} in the only case with slabs that deep ({name})"
+    else:
+        means = [m for _, m in deep]
+        across = f"between {significant(min(means), 2)} and {significant(max(means), 2)} across cases"
+    mean, sd = slab_mean_and_sd(base_values)
+    n = len(base_values)
+    base = ("the base case has no slab that deep" if n == 0 else f"{mean} (one slab) in the base case" if n == 1
+            else f"${mean}\\pm{sd}$ (mean and sd over slabs) in the base case")
+    return {"KWallDeepAbstract": f"deeper than one container diameter $k_\\mathrm{{wall}}$ averages {across}",
+            "KWallDeepResults": (f"Deeper than one container diameter $D$, $k_\\mathrm{{wall}}$ averages {base}, and "
+                                 f"{across}" if n else
+                                 f"Deeper than one container diameter $D$, {base}; $k_\\mathrm{{wall}}$ averages {across}")}
 
 
 def trend_sentence(diameter_clause, friction_clause):
@@ -353,9 +428,13 @@ def main(snakemake):
     h_base = np.mean([r["batches"]["fill_height_m"][-1] for r in runs[P.base_case["name"]]])
     macros["BaseFillOverLambda"] = significant(h_base / lam, 2) if np.isfinite(lam) and lam > 0 else \
         not_available("no Janssen length")
-    macros.update(lambda_clauses(bool(np.isfinite(lam) and lam > 0)))
+    macros.update(lambda_clauses(bool(np.isfinite(lam) and lam > 0),
+                                 (base["summary"]["bottom"]["janssen"].get("lambda_m") or {}).get("status") == "one repeat"))
     # the repeat summary: the top-level bottom/janssen entry has no max_measured_stress_Pa (it printed n/a)
     macros["BaseSatAgainstMeasured"] = sat_against_measured(base["summary"]["bottom"]["janssen"])
+    deep_names = [c["name"] for c in P.cylinder_cases if c["kind"] == "deep"]
+    deep_janssen = by_case[deep_names[0]]["summary"]["bottom"]["janssen"] if deep_names else None
+    macros.update(sat_clauses(base["summary"]["bottom"]["janssen"], deep_janssen, bool(np.isfinite(lam) and lam > 0)))
 
     # Fig. 3: bottom and internal stress at matched depth (the internal profile interpolated at each batch's fill).
     diffs = []
@@ -426,8 +505,9 @@ def main(snakemake):
 
 
     macros["BaseKWallDeep"], macros["BaseKWallDeepSd"] = slab_mean_and_sd(deep_k_wall(P.base_case["name"]))
-    means = [deep_k_wall(c["name"]) for c in P.cylinder_cases]
-    means = [m.mean() for m in means if m.size]
+    per_case = [(c["name"], deep_k_wall(c["name"])) for c in P.cylinder_cases]
+    macros.update(deep_k_wall_clauses(deep_k_wall(P.base_case["name"]), per_case))
+    means = [m.mean() for _, m in per_case if m.size]
     macros["KWallDeepMin"] = significant(min(means), 2) if means else not_available("no slab deeper than D")
     macros["KWallDeepMax"] = significant(max(means), 2) if means else not_available("no slab deeper than D")
 

@@ -507,6 +507,45 @@ def knobs_text(knobs):
     return "; ".join(f"{head}: {w}" for head, w in parts if w)
 
 
+def no_run_sentence(knobs):
+    """The knobs that need no new simulation, as the trade has them: the slab height (the reference runs
+    re-profiled), the assignment (refitted), the repeats (a subset of the reference's). The text named all three
+    whatever the profile's trade moved (the ci profile's has the slab height alone); "" where it has none."""
+    again = [(w, how) for k, w, how in (("slab_height_d", "slab height", "re-profiled"), ("assignment", "assignment", "refitted"))
+             if k in knobs]
+    parts = []
+    if again:
+        what = " and the ".join(w for w, _ in again)
+        parts.append(f"the {what} of the profile {'need' if len(again) > 1 else 'needs'} no new simulation (the "
+                     f"reference runs are {' or '.join(how for _, how in again)})")
+    if "repeats" in knobs:
+        parts.append("the repeats knob uses the first repeats of the reference")
+    text = "; ".join(parts)
+    return text[:1].upper() + text[1:] + "." if text else ""
+
+
+def reference_values_text(reference):
+    r"""The reference's sigma_sat, lambda and phi as the text gives them, mean +- sd over its repeats: "+- sd" only
+    where there is one (the text set "$\lambda=\TradeRefLambda\pm\TradeRefLambdaSd\,d$" whatever they were, and
+    "10.0 +- n/a" came out in math); a value the repeats lack is named as missing."""
+    items, missing = [], []
+    for key, label, unit in (("sigma_sat", r"\sigma_\mathrm{sat}", "~Pa"), ("lambda", r"\lambda", r"\,d"),
+                             ("phi", r"\phi", "")):
+        r = reference[key]
+        v, e = rounded(r["mean"], r["sd"])
+        if v == "n/a":
+            missing.append(f"${label}$")
+        elif e == "n/a":
+            why = "the same in every repeat" if r["sd"] == 0 else "no sd"
+            items.append(f"${label}={v}${unit} ({why})")
+        else:
+            items.append(f"${label}={v}\\pm{e}${unit}")
+    text = ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else "".join(items)
+    if missing:
+        text += ("; " if text else "") + f"no {' or '.join(missing)} in every repeat"
+    return text
+
+
 def subset_bound(n, r):
     """The largest distance, in sample sd of all n, of the mean of r of n values from the mean of all n."""
     return math.sqrt((n - 1) * (n - r) / (n * r))
@@ -550,6 +589,7 @@ def macros(result, params):
         "TradeCpuNoise": percent(result["cpu_noise"]) if math.isfinite(result["cpu_noise"]) else "n/a",
         "TradeVariations": integer(len(variations)),
         "TradeKnobsText": knobs_text({c["knob"] for c in variations.values()}),
+        "TradeNoRunSentence": no_run_sentence({c["knob"] for c in variations.values()}),
         "TradeJudgedCount": integer(len(variations) - len(by("unstable")) - len(by("not judged"))),
         "TradeSafeCount": integer(len(by("safe"))),
         "TradeSafeList": names(by("safe")),
@@ -631,6 +671,7 @@ def macros(result, params):
         # The sd keeps two significant digits and the mean the same decimals: the paper's formatter
         # (texnumbers.rounded, the twin of janssen-fit's).
         m[f"TradeRef{name}"], m[f"TradeRef{name}Sd"] = rounded(r["mean"], r["sd"])
+    m["TradeRefValues"] = reference_values_text(result["reference"])
     # A small case's fill may not reach the saturation: then its sigma_sat is the fit's extrapolation, and the
     # text says so (the main cases reach about 3 lambda; Table 7 marks theirs the same way).
     m["TradeRefExtrapolationSentence"] = (

@@ -107,6 +107,61 @@ class SatAgainstMeasured(unittest.TestCase):
         self.assertNotIn("nan", text)
 
 
+class SatClauses(unittest.TestCase):
+    """The base and deep cases' Janssen sigma_sat in the abstract and the Results: its value in Pa where the repeats
+    give one, and words where they do not. The ci profile at a fill of 18 d and base diameter 8 d read "a saturation
+    stress of not resolved Pa (an extrapolation of the fit)", "sigma_sat = not resolved Pa" and "its sigma_sat lies
+    n/a (no Janssen fit or no measured stress) the largest bottom stress measured in the case"."""
+    RESOLVED = {"saturation_stress_Pa": {"value": 1210.0, "std_error": 11.0, "n": 4},
+                "max_measured_stress_Pa": {"value": 1050.0, "std_error": 5.0, "n": 4}}
+    UNRESOLVED = {"saturation_stress_Pa": {"value": None, "status": "not resolved", "n": 3},
+                  "max_measured_stress_Pa": {"value": 463.5, "std_error": 8.6, "n": 3}}
+
+    def test_resolved_gives_the_value_in_pascal_and_its_distance_from_the_data(self):
+        for lam in (True, False):
+            c = paper_numbers.sat_clauses(self.RESOLVED, self.RESOLVED, lam)
+            self.assertIn("\\BaseBottomJanssenSatStressPM{}~Pa", c["BaseSatOf"])
+            self.assertIn("\\BaseBottomJanssenSatStressPM{}~Pa", c["BaseSatFit"])
+            self.assertIn("lies \\BaseSatAgainstMeasured{} the largest bottom stress measured", c["BaseSatFit"])
+            self.assertIn("\\DeepBottomJanssenSatStressPM{}~Pa", c["DeepSatIs"])
+        self.assertIn("\\BaseFillOverLambda", paper_numbers.sat_clauses(self.RESOLVED, self.RESOLVED, True)["BaseSatFit"])
+        self.assertIn("a Janssen length that the data do not resolve",
+                      paper_numbers.sat_clauses(self.RESOLVED, self.RESOLVED, False)["BaseSatFit"])
+
+    def test_not_resolved_says_so_with_no_unit_and_no_comparison(self):
+        c = paper_numbers.sat_clauses(self.UNRESOLVED, self.UNRESOLVED, False)
+        for key, text in c.items():
+            self.assertIn("do not resolve", text, key)
+            self.assertNotIn("SatStressPM", text, key)
+            self.assertNotIn("SatAgainstMeasured", text, key)
+            self.assertNotIn("n/a", text, key)
+        self.assertNotIn("Pa", c["BaseSatOf"])
+        self.assertNotIn("Pa", c["DeepSatIs"])
+        # the data's own largest stress stands instead of the fit's distance from it
+        self.assertIn("largest bottom stress measured in the case is \\ensuremath{463.5 \\pm 8.6}~Pa", c["BaseSatFit"])
+
+    def test_one_repeat_puts_the_unit_before_its_note(self):
+        # repeats: 1 read "a saturation stress of 1840 (one repeat) Pa" and "a Janssen length of 68.6 (one repeat) d"
+        one = {"saturation_stress_Pa": {"value": 1840.0, "status": "one repeat", "n": 1},
+               "lambda_m": {"value": 0.137, "status": "one repeat", "n": 1},
+               "max_measured_stress_Pa": {"value": 600.0, "status": "one repeat", "n": 1}}
+        c = paper_numbers.sat_clauses(one, one, True)
+        self.assertIn("\\BaseBottomJanssenSatStress{}~Pa (one repeat)", c["BaseSatOf"])
+        self.assertIn("\\BaseBottomJanssenSatStress{}~Pa (one repeat)", c["BaseSatFit"])
+        self.assertIn("\\BaseBottomJanssenLambda{}~$d$ (one repeat)", c["BaseSatFit"])
+        self.assertIn("\\DeepBottomJanssenSatStress{}~Pa (one repeat)", c["DeepSatIs"])
+        for text in c.values():
+            self.assertNotIn("PM", text)
+        lam = paper_numbers.lambda_clauses(True, one=True)
+        self.assertIn("\\BaseBottomJanssenLambda{}~$d$ (one repeat)", lam["BaseLambdaOf"])
+        self.assertNotIn("PM", lam["BaseLambdaConclusion"])
+
+    def test_the_deep_case_is_judged_on_its_own(self):
+        c = paper_numbers.sat_clauses(self.RESOLVED, self.UNRESOLVED, True)
+        self.assertIn("\\BaseBottomJanssenSatStressPM", c["BaseSatOf"])
+        self.assertNotIn("SatStressPM", c["DeepSatIs"])
+
+
 class LambdaClauses(unittest.TestCase):
     """The base case's Janssen length in the abstract, the Results and the conclusions: its value where resolved,
     never "n/a (no Janssen length) Janssen lengths" or "a Janssen length of not resolved d" (the ci record)."""
@@ -114,7 +169,6 @@ class LambdaClauses(unittest.TestCase):
     def test_resolved_gives_the_value_and_the_reach(self):
         c = paper_numbers.lambda_clauses(True)
         self.assertIn("\\BaseBottomJanssenLambdaPM", c["BaseLambdaOf"])
-        self.assertIn("\\BaseFillOverLambda", c["BaseLambdaReach"])
         self.assertIn("\\BaseFillOverLambda", c["BaseLambdaConclusion"])
 
     def test_not_resolved_says_so_without_a_number(self):
@@ -179,6 +233,27 @@ class OvershootSentenceThirdState(unittest.TestCase):
         self.assertEqual(paper_numbers.overshoot_worst(level, ["D8", "D8_mu0.25"])[0], "D8_mu0.25")
         self.assertEqual(paper_numbers.overshoot_worst(level, [])[0], "D6")
 
+    def test_every_case_unresolved_has_no_others(self):
+        # The ci profile with repeats: 1 read "in 4 of 4 cylinder cases the repeats do not resolve ..., in the
+        # others it did not": there were no others.
+        text = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", self.D8, ["D8", "D12"], "1.01")
+        self.assertIn("in 2 of 2 cylinder cases", text)
+        self.assertNotIn("the others", text)
+        some = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", self.D8, ["D8"], "1.01")
+        self.assertIn("in the other it did not", some)
+        more = paper_numbers.overshoot_sentence([], ["D8", "D12", "D16"], "$D = 8\\,d$", self.D8, ["D8"], "1.01")
+        self.assertIn("in the others it did not", more)
+
+    def test_one_repeat_gives_no_interval_to_reach_the_line(self):
+        # With one repeat a case is not resolved because there is no interval, not because its interval reaches
+        # the line (the sentence said "the 95 % interval of the largest ratio reaches 1.01" with one repeat).
+        text = paper_numbers.overshoot_sentence([], ["D6", "D8"], "$D = 6\\,d$", ONE, ["D6", "D8"], "1.01")
+        self.assertNotIn("interval of the largest ratio reaches", text)
+        self.assertIn("one repeat gives no interval", text)
+        self.assertIn("1.20 (one repeat)", text)
+        with_detected = paper_numbers.overshoot_sentence(["D6"], ["D6", "D8"], "$D = 6\\,d$", ONE, ["D8"], "1.01")
+        self.assertNotIn("interval of the largest ratio reaches", with_detected)
+
     def test_none_detected_none_unresolved(self):
         below = dict(self.D8, value=0.97, ci95=[0.95, 0.99])
         text = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", below, [])
@@ -194,6 +269,43 @@ class WeightFraction(unittest.TestCase):
         run = {"batches": {"bottom_force_z_N": mass * g * np.array([1.0, 0.8, 0.5]), "mass_kg": mass},
                "material": {"gravity_m_s2": g}}
         np.testing.assert_allclose(paper_numbers.weight_fraction(run), [1.0, 0.8, 0.5], rtol=1e-12)
+
+
+class DeepKWallClauses(unittest.TestCase):
+    """k_wall deeper than one container diameter, in the abstract and the Results: the base case's mean and sd over
+    slabs in math only where both are numbers, the range across cases only over two or more. The text set
+    "$\\BaseKWallDeep\\pm\\BaseKWallDeepSd$" in math whatever they were ("0.66 +- n/a (fewer than two slabs)", its
+    spaces lost in math mode) and "between \\KWallDeepMin{} and \\KWallDeepMax{}" for one case or none."""
+    TWO = [("D6", [0.6, 0.7, 0.8]), ("D8", [0.5, 0.55])]
+
+    def test_the_usual_study(self):
+        c = paper_numbers.deep_k_wall_clauses([0.6, 0.7, 0.8], self.TWO)
+        self.assertIn("$0.70\\pm0.10$ (mean and sd over slabs) in the base case", c["KWallDeepResults"])
+        self.assertIn("between 0.53 and 0.70 across cases", c["KWallDeepResults"])
+        self.assertIn("averages between 0.53 and 0.70 across cases", c["KWallDeepAbstract"])
+
+    def test_one_base_slab_is_no_sd_in_math(self):
+        c = paper_numbers.deep_k_wall_clauses([0.66], self.TWO)
+        self.assertNotIn("\\pm", c["KWallDeepResults"])
+        self.assertNotIn("n/a", c["KWallDeepResults"])
+        self.assertIn("0.66 (one slab) in the base case", c["KWallDeepResults"])
+
+    def test_one_case_is_no_range(self):
+        c = paper_numbers.deep_k_wall_clauses([0.6, 0.7, 0.8], [("D6", [0.6, 0.7, 0.8]), ("D8", [])])
+        for text in c.values():
+            self.assertNotIn("between", text)
+        self.assertIn("the only case with slabs that deep (\\texttt{D6})", c["KWallDeepAbstract"])
+        self.assertNotIn("\t", "".join(c.values()))  # "\texttt" in a plain string is a tab and "exttt"
+        named = paper_numbers.deep_k_wall_clauses([0.6], [("D6_deep", [0.6]), ("D8", [])])
+        self.assertIn("(\\texttt{D6\\_deep})", named["KWallDeepAbstract"])
+        self.assertIn("$k_\\mathrm{wall}$ averages", named["KWallDeepAbstract"])
+
+    def test_no_case_deep_enough(self):
+        c = paper_numbers.deep_k_wall_clauses([], [("D6", []), ("D8", [])])
+        for text in c.values():
+            self.assertNotIn("between", text)
+            self.assertNotIn("n/a", text)
+            self.assertIn("no case has a slab deeper than", text.lower())
 
 
 class SlabMeanAndSd(unittest.TestCase):
