@@ -23,6 +23,8 @@ import h5py
 import numpy as np
 from scipy import stats
 
+from cli_args import seed_list  # bench/cli_args.py, beside this script
+
 SOURCE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(SOURCE, "study", "scenes", "cylinder.yaml")
 ARMS = ("radius", "radius_minus_half_overlap")
@@ -31,16 +33,6 @@ ARMS = ("radius", "radius_minus_half_overlap")
 CASE = ["container.diameter=0.012", "particles.material.sliding_friction=0.3",
         "walls.material.sliding_friction=0.3", "feeding.particles=648", "feeding.batches=5",
         "feeding.settle.max_time=0.6"]
-
-
-def seed_list(text):
-    try:
-        if "-" in text:
-            a, b = (int(x) for x in text.split("-"))
-            return list(range(a, b + 1))
-        return [int(x) for x in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--seeds: got '{text}', expected A-B or a comma list of whole numbers")
 
 
 def run(cmd):

@@ -30,6 +30,8 @@ import h5py
 import numpy as np
 import yaml
 
+from cli_args import seed_list  # bench/cli_args.py, beside this script
+
 SOURCE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(SOURCE, "study", "scenes", "cylinder.yaml")
 # The ci profile's base case (as bench/lever_arm_cost.py: study/config.yaml's ci profile).
@@ -38,16 +40,6 @@ CASE = ["container.diameter=0.012", "particles.material.sliding_friction=0.3",
         "feeding.settle.max_time=0.6"]
 DURATION_S = 0.2
 FRACTIONS = [0.196, 0.6, 0.7, 0.8, 0.85, 0.9, 1.0, 1.1, 1.2]
-
-
-def seed_list(text):
-    try:
-        if "-" in text:
-            a, b = (int(x) for x in text.split("-"))
-            return list(range(a, b + 1))
-        return [int(x) for x in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--seeds: got '{text}', expected A-B or a comma list of whole numbers")
 
 
 def fraction_list(text):
