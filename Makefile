@@ -8,6 +8,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 PROFILE ?= quick
 DEM = $(BUILD)/src/app/dem
+FIT = $(BUILD)/src/fit/janssen-fit
 
 RESULTS = results/$(PROFILE)
 RECORD = reproduction/$(PROFILE)
@@ -66,6 +67,7 @@ demo: build
 	$(DEM) check scenes/demo-silo.yaml
 	$(DEM) run scenes/demo-silo.yaml --out results/demo/silo.h5
 	$(DEM) profile results/demo/silo.h5
+	$(FIT) case results/demo/silo.h5 --name demo --out results/demo/fit
 
 # The unit, physics and program tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/);
 # the simulations run about 10 times slower there, hence the long per-test timeout.

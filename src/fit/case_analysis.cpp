@@ -1,6 +1,8 @@
 #include "case_analysis.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <sstream>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -1038,6 +1040,90 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
   j["summary"] = case_summary(repeats);
   j["converged"] = result.unconverged.empty();
   return result;
+}
+
+namespace {
+
+std::string g6(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// "V +- SE UNIT" of one fit estimate {value, std_error}; "no value" where the value is null.
+std::string estimate_text(const json& e, double scale, const std::string& unit) {
+  const double v = number_or_nan(e.value("value", json())), se = number_or_nan(e.value("std_error", json()));
+  if (!std::isfinite(v)) return "no value";
+  return g6(v / scale) + (std::isfinite(se) ? " +- " + g6(se / scale) : std::string(" (no s.e.)")) + " " + unit;
+}
+
+// Why an S of summary/bottom/<model> is not resolved: its `reason`, else what its counts say (stress_source_summary,
+// summary_over_repeats).
+std::string not_resolved_reason(const json& s, const json& model_summary, bool is_lambda) {
+  if (s.contains("reason") && s["reason"].is_string()) return s["reason"].get<std::string>();
+  const std::size_t n = s.value("n", std::size_t{0});
+  const std::string of_n = " of " + std::to_string(n) + " repeat" + (n == 1 ? "" : "s") + "; every repeat's is needed";
+  if (s.contains("repeats_lambda_usable") && s["repeats_lambda_usable"].get<std::size_t>() < n)
+    return "lambda usable in " + std::to_string(s["repeats_lambda_usable"].get<std::size_t>()) + of_n;
+  if (s.contains("repeats_with_value")) return "a value in " + std::to_string(s["repeats_with_value"].get<std::size_t>()) + of_n;
+  if (is_lambda && !model_summary.value("lambda_resolved", true))
+    return n == 1 ? "one repeat, whose lambda is within 2 s.e. of 0; repeat-level errors need two repeats"
+                  : "the repeats' 95 % interval of lambda includes 0";
+  return "see the case file";
+}
+
+// One S (docs/fit.md "Case summary") as text: "V +- SE UNIT (95 % CI [lo, hi], n repeats)", "V UNIT (error not
+// resolved: one repeat; ...)", "not resolved (REASON)" or "no value".
+std::string case_value_text(const json& s, const json& model_summary, double scale, const std::string& unit, bool is_lambda) {
+  const std::string status = s.value("status", "");
+  const double v = number_or_nan(s.value("value", json()));
+  if (status == "ok" && std::isfinite(v)) {
+    std::string t = g6(v / scale) + " +- " + g6(number_or_nan(s.value("std_error", json())) / scale) + " " + unit;
+    t += " (";
+    if (s.contains("ci95") && s["ci95"].is_array() && s["ci95"].size() == 2)
+      t += "95 % CI [" + g6(number_or_nan(s["ci95"][0]) / scale) + ", " + g6(number_or_nan(s["ci95"][1]) / scale) + "], ";
+    return t + std::to_string(s.value("n", std::size_t{0})) + " repeats)";
+  }
+  if (status == "one repeat" && std::isfinite(v))
+    return g6(v / scale) + " " + unit + " (error not resolved: one repeat; repeat-level errors need two repeats)";
+  if (status == "not resolved") return "not resolved (" + not_resolved_reason(s, model_summary, is_lambda) + ")";
+  return status.empty() ? "no value" : status;
+}
+
+}  // namespace
+
+std::string case_summary_text(const json& j, const std::string& path) {
+  const double d = j.at("geometry").at("particle_diameter_m").get<double>();
+  const json& repeats = j.at("repeats");
+  std::ostringstream out;
+  out << "janssen-fit: case " << j.at("case").get<std::string>() << ", " << repeats.size() << " repeat"
+      << (repeats.size() == 1 ? "" : "s") << "; bottom-stress curve, lambda in particle diameters d = " << g6(d) << " m\n";
+  for (std::size_t i = 0; i < repeats.size(); ++i) {
+    const json& r = repeats[i];
+    const json& bottom = r.at("fits").at("bottom");
+    const json& jf = bottom.at("janssen");
+    const json& est = jf.at("estimates");
+    out << "  repeat " << i + 1 << " (" << std::filesystem::path(r.at("file").get<std::string>()).filename().string()
+        << ", seed " << r.at("seed").dump() << "): Janssen sigma_sat = " << estimate_text(est.at("saturation_stress_Pa"), 1.0, "Pa")
+        << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d");
+    if (!jf.value("lambda_usable", true)) out << " (lambda " << jf.value("lambda_status", "not usable") << ")";
+    out << "; preferred " << bottom.at("selection").at("preferred").get<std::string>() << '\n';
+  }
+  out << "  (repeat errors: the fit's own s.e.; the case's below are over the repeats, docs/fit.md)\n";
+  const json& b = j.at("summary").at("bottom");
+  const json& js = b.at("janssen");
+  out << "  case Janssen sigma_sat: " << case_value_text(js.at("saturation_stress_Pa"), js, 1.0, "Pa", false) << '\n';
+  out << "  case Janssen lambda: " << case_value_text(js.at("lambda_m"), js, d, "d", true) << '\n';
+  const std::string preferred = b.at("preferred").get<std::string>();
+  out << "  case preferred model: " << preferred << '\n';
+  if (preferred != "janssen") {
+    const json& ps = b.at(preferred);
+    out << "  case " << preferred << " sigma_sat: " << case_value_text(b.at("preferred_saturation_stress_Pa"), ps, 1.0, "Pa", false) << '\n';
+    out << "  case " << preferred << " lambda: " << case_value_text(b.at("preferred_lambda_m"), ps, d, "d", true) << '\n';
+  }
+  if (!j.value("converged", true)) out << "  some fits did not converge (converged: false)\n";
+  out << "janssen-fit: wrote " << path << '\n';
+  return out.str();
 }
 
 }  // namespace janssen::fit

@@ -84,6 +84,13 @@ nlohmann::json paired_differences_summary(const nlohmann::json& repeats, const n
 // 95 % interval lies above 1 + overshoot_tolerance, "not detected" when below, else (or one repeat) "not resolved".
 std::string overshoot_verdict(const nlohmann::json& max_apparent_over_fill_mass);
 
+// The plain-text summary janssen-fit case prints after writing the case file at `path` (docs/fit.md "What case
+// prints"): per repeat (file, seed) the bottom curve's Janssen sigma_sat [Pa] and lambda [d] with the fit's own
+// standard errors and the preferred model; then the case's S of the bottom Janssen and preferred-model sigma_sat and
+// lambda as summary/bottom holds them ("not resolved" with the reason the JSON gives or implies); then the path.
+// Every number is the JSON's, formatted to 6 significant digits (lambda divided by geometry/particle_diameter_m).
+std::string case_summary_text(const nlohmann::json& case_json, const std::string& path);
+
 // JSON number, or NaN for null (nlohmann writes NaN as null).
 double number_or_nan(const nlohmann::json& j);
 

@@ -97,6 +97,7 @@ struct CaseOptions {
   // its --help and messages showed them: "ENUM:value in {aic->0,aicc->1,bic->2} OR {0,1,2}".
   std::string density = "fixed";
   std::string criterion = "aicc";
+  bool quiet = false;  // no summary on stdout
   CaseSettings settings;
 };
 
@@ -124,13 +125,14 @@ int run_case(CaseOptions o) {
   const CaseResult result = analyse_case(o.name, runs, o.settings);
   const auto path = output_directory(o.out_dir) / (o.name + ".json");
   write_text(path, result.json.dump(2) + "\n");
+  // The summary on stdout: the workflow's rules send it to their logs and nothing parses it (docs/fit.md).
+  if (!o.quiet) std::cout << janssen::fit::case_summary_text(result.json, path.string()) << std::flush;
   if (!result.unconverged.empty()) {
     std::cerr << "janssen-fit: " << result.unconverged.size() << " fit(s) did not converge (results in " << path.string()
               << " are marked converged: false):\n";
     for (const std::string& line : result.unconverged) std::cerr << "  " << line << '\n';
     return exit_not_converged;
   }
-  std::cout << "janssen-fit: wrote " << path.string() << '\n';
   return 0;
 }
 
@@ -187,6 +189,7 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
   cmd.add_option("--out", o.out_dir, "output directory")->required()->check(output_directory_name());
   cmd.add_option("runs", o.run_files, "run files (HDF5, docs/run-file.md), one per repeat")
       ->required();  // missing files are reported by the reader (exit 1), not as a usage error
+  cmd.add_flag("--quiet", o.quiet, "print nothing on stdout (the summary of what was fitted); errors still go to stderr");
   cmd.add_option("--assignment", s.assignment, "slab profile: branch (reference) or centre")
       ->check(CLI::IsMember({"branch", "centre"}))
       ->capture_default_str();
