@@ -153,6 +153,107 @@ TEST_F(ProgramCase, NonConvergenceIsReportedWithExitCode3) {
   EXPECT_FALSE(read_json(dir + "/out/capped.json").at("converged").get<bool>());
 }
 
+// What `case` prints (docs/fit.md "What case prints"): every number on stdout is the case file's, to the 6
+// significant digits it is printed with (relative 1e-5 covers the rounding; lambda in d = lambda_m / particle
+// diameter).
+void expect_printed(const std::string& text, const json& value, double scale, const std::string& what) {
+  ASSERT_TRUE(value.is_number()) << what << ": the case file has no number";
+  const double printed = std::stod(text), expected = value.get<double>() / scale;
+  EXPECT_NEAR(printed, expected, 1e-5 * std::fabs(expected)) << what << ": printed " << text << ", the case file " << expected;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+const std::string number_re = "([-+0-9.eE]+|nan|inf)";
+
+TEST_F(ProgramCase, CasePrintsTheFitsOfItsCaseFile) {
+  spec.seed = 4;
+  runs.push_back(write_run(dir, "repeat4", spec));
+  const auto r = synthetic::run_program(case_args("printed"));
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/out/printed.json");
+  const double d = j.at("geometry").at("particle_diameter_m").get<double>();
+  const auto lines = lines_of(r.standard_output);
+  EXPECT_LE(lines.size(), 15u) << r.standard_output;
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back(), "janssen-fit: wrote " + dir + "/out/printed.json");
+  const std::regex repeat_line("  repeat ([0-9]+) \\(([^,]+), seed ([0-9]+)\\): Janssen sigma_sat = " + number_re + " \\+- " +
+                               number_re + " Pa, lambda = " + number_re + " \\+- " + number_re + " d.*; preferred ([a-z_]+)");
+  std::size_t seen = 0;
+  for (const std::string& line : lines) {
+    std::smatch m;
+    if (!std::regex_match(line, m, repeat_line)) continue;
+    const std::size_t i = std::stoul(m[1]) - 1;
+    ASSERT_LT(i, j.at("repeats").size()) << line;
+    const json& rep = j.at("repeats")[i];
+    EXPECT_EQ(m[2].str(), std::filesystem::path(rep.at("file").get<std::string>()).filename().string()) << line;
+    EXPECT_EQ(std::stoul(m[3]), rep.at("seed").get<unsigned long>()) << line;
+    const json& est = rep.at("fits").at("bottom").at("janssen").at("estimates");
+    expect_printed(m[4], est.at("saturation_stress_Pa").at("value"), 1.0, line);
+    expect_printed(m[5], est.at("saturation_stress_Pa").at("std_error"), 1.0, line);
+    expect_printed(m[6], est.at("lambda_m").at("value"), d, line);
+    expect_printed(m[7], est.at("lambda_m").at("std_error"), d, line);
+    EXPECT_EQ(m[8].str(), rep.at("fits").at("bottom").at("selection").at("preferred").get<std::string>()) << line;
+    ++seen;
+  }
+  EXPECT_EQ(seen, 4u) << r.standard_output;
+  // The case's values, S over the four repeats: value +- std_error and the 95 % interval.
+  const json& bottom = j.at("summary").at("bottom");
+  const std::regex case_line("  case Janssen (sigma_sat|lambda): " + number_re + " \\+- " + number_re + " (Pa|d) \\(95 % CI \\[" +
+                             number_re + ", " + number_re + "\\], 4 repeats\\)");
+  std::size_t case_values = 0;
+  for (const std::string& line : lines) {
+    std::smatch m;
+    if (!std::regex_match(line, m, case_line)) continue;
+    const bool lambda = m[1] == "lambda";
+    const json& s = bottom.at("janssen").at(lambda ? "lambda_m" : "saturation_stress_Pa");
+    ASSERT_EQ(s.at("status"), "ok") << line;
+    const double scale = lambda ? d : 1.0;
+    expect_printed(m[2], s.at("value"), scale, line);
+    expect_printed(m[3], s.at("std_error"), scale, line);
+    expect_printed(m[5], s.at("ci95")[0], scale, line);
+    expect_printed(m[6], s.at("ci95")[1], scale, line);
+    ++case_values;
+  }
+  EXPECT_EQ(case_values, 2u) << r.standard_output;
+  EXPECT_NE(r.standard_output.find("  case preferred model: " + bottom.at("preferred").get<std::string>() + "\n"), std::string::npos)
+      << r.standard_output;
+}
+
+// One repeat: the case's errors are not resolved (repeat-level uncertainties need two repeats), and it says so.
+TEST_F(ProgramCase, CaseOfOneRepeatPrintsNotResolvedWithTheReason) {
+  const auto r = synthetic::run_program({"case", "--name", "single", "--out", dir + "/out", runs[0]});
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/out/single.json");
+  const json& s = j.at("summary").at("bottom").at("janssen").at("saturation_stress_Pa");
+  ASSERT_EQ(s.at("status"), "one repeat");
+  std::smatch m;
+  const std::regex line("  case Janssen sigma_sat: " + number_re +
+                        " Pa \\(error not resolved: one repeat; repeat-level errors need two repeats\\)\n");
+  ASSERT_TRUE(std::regex_search(r.standard_output, m, line)) << r.standard_output;
+  expect_printed(m[1], s.at("value"), 1.0, m[0]);
+  EXPECT_EQ(r.standard_output.find("+- nan"), std::string::npos) << r.standard_output;
+  EXPECT_NE(r.standard_output.find("  case Janssen lambda: "), std::string::npos) << r.standard_output;
+  for (const std::string& l : lines_of(r.standard_output)) {
+    if (l.rfind("  case Janssen lambda: ", 0) == 0) {
+      EXPECT_NE(l.find("not resolved"), std::string::npos) << l;
+    }
+  }
+}
+
+TEST_F(ProgramCase, QuietCasePrintsNothing) {
+  const auto r = synthetic::run_program(case_args("quiet", {"--quiet"}));
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  EXPECT_EQ(r.standard_output, "");
+  EXPECT_EQ(r.standard_error, "");
+  EXPECT_EQ(read_json(dir + "/out/quiet.json").at("case"), "quiet");
+}
+
 // One run counted as two repeats would give sd = 0 and a zero-width interval: the same file given twice, or a
 // copy of it (the same seed under another name), is refused, naming the files (and the seed).
 TEST_F(ProgramCase, RepeatedRunIsRefused) {
