@@ -194,10 +194,10 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
       ->check(CLI::IsMember({"branch", "centre"}))
       ->capture_default_str();
   cmd.add_option("--density", o.density, "rho_b fixed from the measured packing fraction, or free")
-      ->check(CLI::IsMember({"fixed", "free"}))
+      ->check(CLI::IsMember(density_modes()))
       ->capture_default_str();
   cmd.add_option("--criterion", o.criterion, "model-selection criterion: aicc, aic or bic")
-      ->check(CLI::IsMember({"aic", "aicc", "bic"}))
+      ->check(CLI::IsMember(criteria()))
       ->capture_default_str();
   cmd.add_option("--selection-threshold", s.selection_threshold,
                  "criterion margin by which a modified model must beat Janssen")

@@ -92,7 +92,7 @@ inline constexpr double kMinSlabHeightOverDiameter = 0.01;
 // every study scene and fails when one steps another fraction (a step or a material changed without this).
 inline constexpr double kStudyStepOverRayleighTime = 0.196;
 // Above this dt/T_R a scene is warned about (dem check and dem run; scene_warnings): a contact is resolved in too
-// few steps, though the step may still be below the stability limit (0.97 T_R for the paper's material).
+// few steps, though the step may still be below the stability limit (0.69 T_R for the paper's material, docs/scene.md).
 inline constexpr double kWarnStepOverRayleighTime = 0.3;
 
 struct OutputSettings {
