@@ -172,8 +172,12 @@ def make_cases():
         cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter",
                  f"{pre}diameters_d entry {dd!r}")
     for mu in P["frictions"]:
-        if math.isclose(mu, BASE_FRICTION):
-            continue  # the base case is already in the diameter series
+        # The base friction itself (the scene's, as YAML reads both) is the base case, already in the diameter series.
+        # Only that: a friction within math.isclose's 1e-9 of it (0.3000000001) was taken for it, so that its case
+        # ran the scene's 0.3 while the list said otherwise; it prints as the base's (:g) and is refused below with
+        # the other near-duplicates.
+        if mu == BASE_FRICTION:
+            continue
         if fmt_mu(mu) == fmt_mu(BASE_FRICTION):
             raise ValueError(
                 f"study/config.yaml: {pre}frictions entry {mu!r} prints as the base friction {fmt_mu(BASE_FRICTION)} "

@@ -105,6 +105,12 @@ printf 'profiles:\n  ci:\n    frictions: [0.3, 0.3000001, 0.5]\n' > "$WORK_DIR/f
 check "a friction printed as the base's" \
   "study/config.yaml: profiles.ci.frictions entry 0.3000001 prints as the base friction 0.3 (study/scenes/cylinder.yaml: particles.material.sliding_friction) but is not it" \
   profile=ci --configfile "$WORK_DIR/friction-as-base.yaml"
+# Within math.isclose's 1e-9 of the base friction it was taken for the base case without a word (its case ran the
+# scene's 0.3): a near-duplicate like any other.
+printf 'profiles:\n  ci:\n    frictions: [0.3000000001, 0.5]\n' > "$WORK_DIR/friction-near-base.yaml"
+check "a friction within 1e-9 of the base's" \
+  "study/config.yaml: profiles.ci.frictions entry 0.3000000001 prints as the base friction 0.3 (study/scenes/cylinder.yaml: particles.material.sliding_friction) but is not it" \
+  profile=ci --configfile "$WORK_DIR/friction-near-base.yaml"
 printf 'profiles:\n  ci:\n    deep_fill_height_d: 20\n' > "$WORK_DIR/deep-not-deeper.yaml"
 check "a deep fill as deep as the base case" \
   "study/config.yaml: profiles.ci.deep_fill_height_d is 20, which makes 648 spheres, no more than the base case's 648 (profiles.ci.fill_height_d: 20); expected a deeper fill" \
