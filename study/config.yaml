@@ -118,7 +118,7 @@ trade:
         youngs_modulus_Pa: [1.0e+6, 1.0e+8]
         settle_kinetic_energy: [1.0e-2]
         settle_max_time_s: [0.3]
-        fill_height_d: [15]
+        fill_height_d: [16]     # 15 d keeps 4 slabs of 3 d deeper than 2 d at its nominal surface: refused
         rolling_friction_m: [6.0e-6]
         damping_prefactor: [1.0]
         slab_height_d: [1, 2]

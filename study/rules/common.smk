@@ -582,11 +582,25 @@ check_case_scenes()
 
 
 # janssen-fit fits each run's stress profile over its slabs, at least --min-points of them (5, its default; docs/fit.md)
-# and none within two d of the surface: a slab height that leaves a fill fewer slabs was run to the end and then
-# refused by the fitter (its profile "has 1 usable points, at least 5 needed", after every
-# simulation of the ci profile at slab_height_d: 25). Refused here instead, before any job, where the fill is fewer
-# than that many slab heights high (a fill just above it may still fall short: the top slabs are left out).
+# and only those whose centre lies deeper than --min-profile-depth (2 d, its default) below the free surface: a slab
+# height that leaves a fill fewer slabs was run to the end and then refused by the fitter (its profile "has 1 usable
+# points, at least 5 needed", after every simulation of the ci profile at slab_height_d: 25). Refused here instead,
+# before any job. The count is the fitter's, on the fill height the cases are made for (fill_height_d: N fills the
+# cylinder to it at packing fraction 0.6): the slabs stand on the floor, slab i (from 0) has its centre at
+# (i + 1/2) h, and it is kept where H - (i + 1/2) h > 2 d. Counting slab heights (H / h >= 5) let a fill of 15.5 d in
+# slabs of 3 d through (5.17 slab heights, 4 slabs kept). A packing denser than 0.6 has its surface a little lower
+# than H and may keep one slab fewer than this expects.
 MIN_PROFILE_SLABS = 5
+FIT_MIN_PROFILE_DEPTH_D = 2.0
+
+
+def fitted_slab_count(fill_d, slab_d):
+    """The slabs of height slab_d (in d) from the floor whose centres lie deeper than FIT_MIN_PROFILE_DEPTH_D below a
+    surface at fill_d: the points of janssen-fit's profile fit."""
+    n = 0
+    while fill_d - (n + 0.5) * slab_d > FIT_MIN_PROFILE_DEPTH_D:
+        n += 1
+    return n
 
 
 def check_slab_counts():
@@ -601,13 +615,16 @@ def check_slab_counts():
                  f"{tpre}knobs.slab_height_d entry", f"trade case {n}")
                 for n, c in TRADE_CASES.items() if c["knob"] == "slab_height_d" for v in [c["value"]]]
     for fill, slab, fill_key, slab_key, what in columns:
-        if fill < MIN_PROFILE_SLABS * slab:
+        kept = fitted_slab_count(fill, slab)
+        if kept < MIN_PROFILE_SLABS:
             slab_text = f"{slab_key}: {slab:g}" if slab_key == "slab_height_d" else f"{slab_key} {slab:g}"
             raise ValueError(
                 f"study/config.yaml: {slab_text} and {fill_key} (the settings of {what}) make a fill "
-                f"{fill / slab:.3g} slab heights high; expected at least {MIN_PROFILE_SLABS} (janssen-fit fits the "
-                f"stress profile over at least {MIN_PROFILE_SLABS} slabs, its --min-points): lower the slab height "
-                "or raise the fill")
+                f"{fill / slab:.3g} slab heights high, of which {kept} slab{' lies' if kept == 1 else 's lie'} deeper than "
+                f"{FIT_MIN_PROFILE_DEPTH_D:g} d below the surface; expected at least {MIN_PROFILE_SLABS} (janssen-fit "
+                f"fits the stress profile over at least {MIN_PROFILE_SLABS} slabs, its --min-points, whose centres lie "
+                f"deeper than its --min-profile-depth, {FIT_MIN_PROFILE_DEPTH_D:g} d): lower the slab height or raise "
+                "the fill")
 
 
 check_slab_counts()

@@ -122,11 +122,22 @@ check "deep_particles below the base case's" \
 # A slab height that leaves a fill fewer slabs than janssen-fit fits (5) was run to the end and refused by the fitter
 # after every simulation ("has 1 usable points, at least 5 needed"): refused before any job, naming both keys.
 check "slabs taller than a fifth of the fill" \
-  "study/config.yaml: slab_height_d: 25 and profiles.ci.fill_height_d: 20 (the settings of the study's cylinder cases) make a fill 0.8 slab heights high; expected at least 5" \
+  "study/config.yaml: slab_height_d: 25 and profiles.ci.fill_height_d: 20 (the settings of the study's cylinder cases) make a fill 0.8 slab heights high, of which 1 slab lies deeper than 2 d below the surface; expected at least 5" \
   profile=ci slab_height_d=25
 printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        slab_height_d: [5]\n' > "$WORK_DIR/trade-slab-tall.yaml"
 check "a trade slab height too tall for its fill" \
-  "study/config.yaml: trade.profiles.ci.knobs.slab_height_d entry 5 and trade.profiles.ci.fill_height_d: 20 (the settings of trade case slab5d) make a fill 4 slab heights high; expected at least 5" \
+  "study/config.yaml: trade.profiles.ci.knobs.slab_height_d entry 5 and trade.profiles.ci.fill_height_d: 20 (the settings of trade case slab5d) make a fill 4 slab heights high, of which 4 slabs lie deeper than 2 d below the surface; expected at least 5" \
   profile=ci --configfile "$WORK_DIR/trade-slab-tall.yaml"
+# The count is the fitter's (slab centres deeper than 2 d below the surface the fill is made for), not fill / h: a
+# fill of 15.5 d in slabs of 3 d is 5.17 slab heights high and was let through, and its top slab's centre lies
+# 2 d deep, so the fitter keeps 4. At 15.6 d that centre lies 2.1 d deep: 5 slabs, accepted.
+printf 'profiles:\n  ci:\n    fill_height_d: 15.5\n' > "$WORK_DIR/fill-just-over-five-slabs.yaml"
+check "a fill just over 5 slab heights that the fitter keeps 4 of" \
+  "study/config.yaml: slab_height_d: 3 and profiles.ci.fill_height_d: 15.5 (the settings of the study's cylinder cases) make a fill 5.17 slab heights high, of which 4 slabs lie deeper than 2 d below the surface; expected at least 5 (janssen-fit fits the stress profile over at least 5 slabs" \
+  profile=ci --configfile "$WORK_DIR/fill-just-over-five-slabs.yaml"
+printf 'profiles:\n  ci:\n    fill_height_d: 15.6\n' > "$WORK_DIR/fill-five-slabs.yaml"
+out=$("$SNAKEMAKE" -n --config results_dir="$WORK_DIR/bad" profile=ci build_dir="$BUILD_DIR" \
+  --configfile "$WORK_DIR/fill-five-slabs.yaml" 2>&1) ||
+  { echo "bad config (a fill of 15.6 d, 5 slabs of 3 d kept): refused, expected accepted"; echo "$out" | tail -5; fail=1; }
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail
