@@ -882,16 +882,32 @@ json analyses_summary(const json& repeats) {
                {"coulomb_fraction", summary_over_repeats(repeats, a + "/wall/coulomb_fraction")}};
   s["force_balance"] = {{"relative_rms_residual", summary_over_repeats(repeats, a + "/force_balance/relative_rms_residual")},
                         {"rms_residual_Pa_m", summary_over_repeats(repeats, a + "/force_balance/rms_residual_Pa_m")}};
+  // k = D/(4 mu_w lambda) and s_h/lambda exist only where the repeat's Janssen fit gives lambda as an estimate
+  // (usable_lambda in case_analysis): with lambda resolved in no repeat they were "no value", which the paper printed
+  // "D/(4 mu_w lambda) = n/a (no estimate)"; they are not resolved, as that lambda is.
+  auto resolved_only_with_lambda = [&](json summary) {
+    if (summary.value("status", "") != "no value" || repeats.empty()) return summary;
+    json out = not_resolved_json(repeats.size());
+    out["repeats_with_value"] = 0;
+    out["reason"] = "lambda not resolved in any repeat";
+    return out;
+  };
   json k;
   for (const char* q : {"k_from_bottom_fit", "k_from_profile_fit", "k_wall_measured", "k_from_wall_shear",
                         "wall_shear_over_vertical_stress"})
     k[q] = summary_over_repeats(repeats, a + "/stress_ratios/" + q);
+  for (const char* q : {"k_from_bottom_fit", "k_from_profile_fit"}) k[q] = resolved_only_with_lambda(k[q]);
   s["stress_ratios"] = k;
   s["bottom_vs_internal"] = bottom_vs_internal_summary(repeats);
+  const json extent = summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_m");
+  json extent_over_lambda = summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_over_janssen_lambda");
+  const std::string extent_status = extent.value("status", "");
+  if (extent_status == "ok" || extent_status == "one repeat")  // an extent, but no lambda to measure it in
+    extent_over_lambda = resolved_only_with_lambda(extent_over_lambda);
   s["hydrostatic_extent"] = {
       {"band", hydrostatic_band},
-      {"extent_m", summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_m")},
-      {"extent_over_janssen_lambda", summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_over_janssen_lambda")},
+      {"extent_m", extent},
+      {"extent_over_janssen_lambda", extent_over_lambda},
       {"janssen_extent_over_lambda", janssen_hydrostatic_extent_over_lambda()}};
   return s;
 }

@@ -204,6 +204,12 @@ std::string summary_status(const Field& s) {
   return status.raw().is_null() ? "no value" : status.text();
 }
 
+// Repeats that resolve a value with no spread at all: status "ok" (n >= 2) and an sd, hence s.e., of exactly 0.
+bool identical_repeats(const Field& s) {
+  const Estimate e = summary_estimate(s);
+  return summary_status(s) == "ok" && std::isfinite(e.value) && e.std_error == 0.0;
+}
+
 // A case's point of a trend: its repeat summary, with the repeats it came from (the error's degrees of freedom).
 TrendPoint trend_point(const std::string& name, double x, const Field& s) {
   const Field n = s.member_or_null("n");
@@ -512,11 +518,20 @@ constexpr const char* pinned_mark = "^\\ddagger";
 // A repeat summary as three macros <prefix><suffix>, <prefix>Err<suffix>, <prefix>PM<suffix>, scaled by
 // `scale` (1/d for lengths in particle diameters). Status "ok": value, s.e. (sd/sqrt(n)), v \pm e.
 // "one repeat": the value, and "n/a (one repeat)" for the error. "not resolved" and "no value": words.
+// Repeats that all give the same value (sd 0: a fraction of wall contacts at the Coulomb limit that is 0 in every
+// repeat) have no spread to round to: the value, "0 (identical repeats)" and "v (the same in all n repeats)";
+// plus_minus read "0 (s.e.\ n/a)" there, as if an error were missing.
 void add_summary_macros(latex::MacroFile& m, const std::string& prefix, const std::string& suffix, const Field& s,
                         double scale = 1.0) {
   const std::string status = summary_status(s);
   const Estimate e = summary_estimate(s);
-  if (status == "ok") {
+  if (status == "ok" && identical_repeats(s)) {
+    const std::string v = latex::significant(e.value * scale, 3);
+    m.add(prefix + suffix, v);
+    m.add(prefix + "Err" + suffix, "0 (identical repeats)");
+    m.add(prefix + "PM" + suffix, "\\ensuremath{" + v + "}~(the same in all " + std::to_string(s.at("n").count()) +
+                                      " repeats)");
+  } else if (status == "ok") {
     m.add_with_error(prefix, suffix, e.value * scale, e.std_error * scale);
   } else if (status == "at a measured depth") {  // no sd/sqrt(n): the hull of the repeats' profile intervals
     m.add(prefix + suffix, latex::significant(e.value * scale, 3));
@@ -574,7 +589,8 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
       } else {
         const auto [mean, sd] = latex::rounded(rep.at("mean").number(), rep.at("sd").number());
         m.add(p + "SatStressRepMean" + suffix, mean);
-        m.add(p + "SatStressRepSd" + suffix, summary_status(rep) == "ok" ? sd : "n/a (one repeat)");
+        m.add(p + "SatStressRepSd" + suffix, summary_status(rep) != "ok" ? "n/a (one repeat)"
+                                             : rep.at("sd").number() == 0.0 ? "0 (identical repeats)" : sd);
       }
     }
     m.add(src + "PreferredModel" + suffix, model_text(sum.at(source).at("preferred").text()));
@@ -659,6 +675,8 @@ std::string pm(const Estimate& e) { return latex::plus_minus(e.value, e.std_erro
 std::string cell(const Field& s, double scale = 1.0) {
   const std::string status = summary_status(s);
   const Estimate e = summary_estimate(s);
+  // Identical repeats: their spread, 0, is the error ("v (s.e.\ n/a)" from pm() said it was missing).
+  if (status == "ok" && identical_repeats(s)) return "\\ensuremath{" + latex::significant(e.value * scale, 3) + " \\pm 0}";
   if (status == "ok") return pm({e.value * scale, e.std_error * scale});
   if (status == "at a measured depth") return "\\ensuremath{" + value_and_hull(s, scale) + pinned_mark + "}";
   if (status == "one repeat") return latex::significant(e.value * scale, 3) + "\\,(1)";

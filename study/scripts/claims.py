@@ -562,8 +562,10 @@ def trend_estimates_text(details):
 def _percent(summary):
     """|sigma_sat / plateau - 1| of a repeat summary in per cent, and what follows the sentence's "it": 'v \\pm e'
     and '' , or 'v' and ' (one repeat)'."""
-    from texnumbers import plus_minus, significant
+    from texnumbers import identical_repeats, integer, plus_minus, significant
     v = 100.0 * _number(summary.get("value"))
+    if identical_repeats(summary):
+        return significant(abs(v), 2), f" (the same in all {integer(summary['n'])} repeats)"
     if summary.get("status") == "ok":
         return plus_minus(abs(v), 100.0 * _number(summary.get("std_error"))), ""
     return significant(abs(v), 2), " (one repeat)"
@@ -943,6 +945,18 @@ def landry_wall_clause(mobilisation):
             "its mean mobilisation reaches one)")
 
 
+def k_bottom_and_wall_clause(k_from_bottom_fit):
+    r"""The abstract's clause on the base case's Janssen coefficient from the bottom fit against the one measured at
+    the wall (janssen-fit's summary/stress_ratios/k_from_bottom_fit). Where the repeats do not resolve the bottom
+    fit's lambda, k = D/(4 mu_w lambda) is not resolved either, and the text says so: "$D/(4\mu_w\lambda)={}$" followed
+    by the macro read "D/(4 mu_w lambda) = n/a (no estimate)"."""
+    if (k_from_bottom_fit or {}).get("value") is not None:
+        return (r"inferred from the bottom fit, $D/(4\mu_w\lambda)={}$\BaseKFromBottomFitPM, compares with "
+                r"\BaseKWallMeasuredPM{} measured at the wall")
+    return (r"inferred from the bottom fit, $D/(4\mu_w\lambda)$, is not resolved (the repeats' bottom fits do not "
+            r"resolve $\lambda$), while the one measured at the wall is \BaseKWallMeasuredPM")
+
+
 def extrapolation_note(janssen):
     """After the base case's sigma_sat in the abstract: where most repeats' bottom Janssen fits put sigma_sat
     more than 20 % above the largest measured stress (janssen-fit's `extrapolated`), the number is an
@@ -982,10 +996,12 @@ def overshoot_counts_text(over, total):
 def fmt(summary, digits=3):
     """A repeat summary as text through the paper's formatter (texnumbers.py): 'v +- e', 'v (one repeat)' or
     'not resolved'."""
-    from texnumbers import plus_minus, significant
+    from texnumbers import identical_repeats, plus_minus, same_in_repeats, significant
     if not summary or summary.get("value") is None:
         return summary.get("status", "n/a") if summary else "n/a"
     v = summary["value"]
+    if identical_repeats(summary):
+        return same_in_repeats(v, summary["n"], digits)
     if summary.get("status") == "ok":
         return plus_minus(v, summary["std_error"])
     return f"{significant(v, digits)} (one repeat)"
@@ -1326,6 +1342,7 @@ def main(snakemake):
         k3["k_from_bottom_fit"], k3["k_wall_measured"], k3["k_from_wall_shear"],
         base.get("paired_differences", {}).get("k_from_bottom_fit_minus_k_wall_measured"))
     aliases["LandryWallClause"] = landry_wall_clause(base["wall"]["mean_mobilisation"])
+    aliases["BaseKBottomAndWallClause"] = k_bottom_and_wall_clause(k3["k_from_bottom_fit"])
 
     def table(rows):
         # Ragged columns: justified text in narrow cells hyphenates badly ("not re-solved"). Figure numbers are

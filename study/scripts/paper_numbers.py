@@ -50,7 +50,8 @@ import numpy as np
 
 if "snakemake" in globals():
     sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
-from texnumbers import integer, not_available, plus_minus, rounded, significant  # noqa: E402
+from texnumbers import (identical_repeats, integer, not_available, plus_minus, rounded, same_in_repeats,  # noqa: E402
+                        significant)
 from slab_rules import deep_k_wall_slabs  # noqa: E402
 from bulk_structure import bulk_coordination_and_phi  # noqa: E402
 
@@ -81,6 +82,8 @@ def repeat_text(summary, digits=3):
         return not_available("no value")
     if (summary.get("n") or 0) < 2:
         return f"{significant(value, digits)} (one repeat)"
+    if identical_repeats(summary):
+        return same_in_repeats(value, summary["n"], digits)
     return plus_minus(value, summary.get("std_error"))
 
 

@@ -139,6 +139,20 @@ def integer(n):
     return _grouped(str(int(n)))
 
 
+def identical_repeats(summary):
+    """Whether a janssen-fit repeat summary (docs/fit.md) resolves its value with no spread: n >= 2 repeats that all
+    gave the same value (sd and s.e. exactly 0), e.g. a fraction of contacts at the Coulomb limit that is 0 in each."""
+    s = summary or {}
+    return (s.get("status") == "ok" and is_number(s.get("value")) and is_number(s.get("std_error"))
+            and float(s["std_error"]) == 0.0)
+
+
+def same_in_repeats(value, n, digits=3):
+    """A value the n repeats all gave (identical_repeats), as src/fit/study.cpp's macros write it: plus_minus printed
+    "0 (s.e.\\ n/a)" there, as if an error had been lost."""
+    return f"\\ensuremath{{{significant(value, digits)}}}~(the same in all {integer(n)} repeats)"
+
+
 def check_against(cases_path):
     """Returns the mismatches of this module against the shared case file (empty when all agree)."""
     bad = []

@@ -906,6 +906,32 @@ class DecaySentence(unittest.TestCase):
         self.assertNotIn("95", text)
         self.assertNotIn("1 of its 1 repeats", text)
 
+class IdenticalRepeatsAndUnresolvedK(unittest.TestCase):
+    """Numbers that cannot be given as v +- e are said in words: repeats that all gave one value (sd 0; fmt and
+    _percent printed "0 (s.e.\\ n/a)") and a k = D/(4 mu_w lambda) whose lambda the repeats do not resolve (the
+    abstract read "D/(4 mu_w lambda) = n/a (no estimate)")."""
+    SAME = {"n": 2, "value": 0.0, "std_error": 0.0, "sd": 0.0, "ci95": [0.0, 0.0], "status": "ok"}
+
+    def test_identical_repeats(self):
+        self.assertEqual(claims.fmt(self.SAME), "\\ensuremath{0}~(the same in all 2 repeats)")
+        self.assertEqual(claims._percent(dict(self.SAME, value=0.5)), ("50", " (the same in all 2 repeats)"))
+        self.assertEqual(claims.fmt(summary([0.4, 0.5])), "\\ensuremath{0.450 \\pm 0.050}")
+
+    def test_k_from_the_bottom_fit(self):
+        resolved = claims.k_bottom_and_wall_clause(summary([0.52, 0.54]))
+        self.assertEqual(resolved, r"inferred from the bottom fit, $D/(4\mu_w\lambda)={}$\BaseKFromBottomFitPM, "
+                                   r"compares with \BaseKWallMeasuredPM{} measured at the wall")
+        unresolved = claims.k_bottom_and_wall_clause({"n": 2, "value": None, "status": "not resolved"})
+        self.assertNotIn("={}", unresolved)
+        self.assertNotIn("KFromBottomFitPM", unresolved)
+        self.assertIn(r"$D/(4\mu_w\lambda)$, is not resolved", unresolved)
+        self.assertIn(r"\BaseKWallMeasuredPM", unresolved)
+        # the paper's sentence takes the clause whole
+        tex = open(os.path.join(HERE, "..", "..", "paper", "paper.tex")).read()
+        self.assertIn(r"In the base case the Janssen coefficient" + "\n" + r"\BaseKBottomAndWallClause, where", tex)
+        self.assertNotIn(r"$D/(4\mu_w\lambda)={}$\BaseKFromBottomFitPM", tex)
+
+
 class ExtrapolationNote(unittest.TestCase):
     """The abstract's note after the base case's sigma_sat: only where the fit extrapolates in most repeats."""
 

@@ -23,6 +23,20 @@ TWO = {"n": 2, "value": 1.2, "std_error": 0.05, "ci95": [0.56, 1.84], "status": 
 D = 2.0e-3  # the particle diameter of the scenes, m
 
 
+class RepeatText(unittest.TestCase):
+    """A repeat summary in words: with repeats that all gave one value (sd 0) plus_minus printed "0 (s.e.\\ n/a)",
+    as if an error had been lost."""
+
+    def test_identical_repeats_are_said_to_be_the_same(self):
+        same = {"n": 3, "value": 0.0, "std_error": 0.0, "sd": 0.0, "ci95": [0.0, 0.0], "status": "ok"}
+        text = paper_numbers.repeat_text(same)
+        self.assertEqual(text, "\\ensuremath{0}~(the same in all 3 repeats)")
+        self.assertNotIn("n/a", text)
+        spread = dict(same, value=0.4, std_error=0.012, sd=0.02)
+        self.assertEqual(paper_numbers.repeat_text(spread), "\\ensuremath{0.400 \\pm 0.012}")
+        self.assertEqual(paper_numbers.repeat_text({"n": 1, "value": 0.4, "status": "one repeat"}), "0.400 (one repeat)")
+
+
 class TrendSentence(unittest.TestCase):
     def test_one_repeat_says_why_there_is_no_trend(self):
         # janssen-fit fits no trend without repeat errors (study.json trends: []): both clauses give the reason.

@@ -942,12 +942,21 @@ TEST(ProgramAnalyses, ALambdaFarBeyondTheDataIsNotResolved) {
   EXPECT_FALSE(fit.at("lambda_determined").get<bool>());
   EXPECT_LT(fit.at("hydrostatic_deficit").get<double>(), min_hydrostatic_deficit);
   EXPECT_TRUE(j.at("summary").at("stress_ratios").at("k_from_bottom_fit").at("value").is_null());
+  // k = D/(4 mu_w lambda) is not resolved with that lambda, not "no value" (which the paper printed
+  // "D/(4 mu_w lambda) = n/a (no estimate)"), and says why.
+  for (const char* q : {"k_from_bottom_fit", "k_from_profile_fit"}) {
+    const json& k = j.at("summary").at("stress_ratios").at(q);
+    EXPECT_EQ(k.at("status"), "not resolved") << q;
+    EXPECT_EQ(k.at("repeats_with_value"), 0) << q;
+    EXPECT_EQ(k.at("reason"), "lambda not resolved in any repeat") << q;
+  }
 
   const json deep = run_case("saturating", repeats(RunFileSpec{}, 3));
   const json& b = deep.at("summary").at("bottom").at("janssen");
   EXPECT_EQ(b.at("saturation_stress_Pa").at("status"), "ok");
   EXPECT_EQ(b.at("lambda_m").at("status"), "ok");
   EXPECT_EQ(deep.at("repeats")[0].at("fits").at("bottom").at("janssen").at("lambda_status"), "usable");
+  EXPECT_EQ(deep.at("summary").at("stress_ratios").at("k_from_bottom_fit").at("status"), "ok");
 }
 
 // The overshoot verdict is judged on the repeats' 95 % interval of the largest M_app/M_fill, as every other claim:

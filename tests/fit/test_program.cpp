@@ -1293,6 +1293,42 @@ namespace {
 // max(1, chi^2/nu). Checked against the weighted least-squares formulas written out here: with w = 1/se^2,
 // var(slope) = S / (S Sxx - Sx^2) (S = sum w, Sx = sum w x, Sxx = sum w x^2). One case's sigma_sat is moved by
 // 10 of its errors, so that the cases scatter beyond their errors and the scale must exceed 1.
+// Repeats that all give one value (a fraction of wall contacts at the Coulomb limit that is 0 in both) have no spread
+// to round to: the macros read "0 (s.e.\ n/a)" there, as if an error were missing. They say the value is the same
+// in every repeat, and the table gives its spread, 0. A k = D/(4 mu_w lambda) whose lambda no repeat resolves is
+// "not resolved" in the macros and "n.r." in the table (it was "n/a (no estimate)", after "D/(4 mu_w lambda) =").
+TEST_F(ProgramStudy, IdenticalRepeatsAndAnUnresolvedKAreSaidInWords) {
+  std::vector<std::string> files = case_files;
+  json edited = read_json(case_files[1]);  // D20_mu0.3
+  edited["summary"]["wall"]["coulomb_fraction"] = {{"n", 2}, {"value", 0.0}, {"std_error", 0.0}, {"sd", 0.0},
+                                                   {"t_quantile_95", 12.706}, {"ci95", {0.0, 0.0}}, {"status", "ok"}};
+  edited["summary"]["stress_ratios"]["k_from_bottom_fit"] = {
+      {"n", 2}, {"value", nullptr}, {"std_error", nullptr}, {"sd", nullptr}, {"t_quantile_95", nullptr},
+      {"ci95", nullptr}, {"status", "not resolved"}, {"repeats_with_value", 0}, {"reason", "lambda not resolved in any repeat"}};
+  files[1] = dir + "/edited.json";
+  std::ofstream(files[1]) << edited.dump();
+  std::vector<std::string> args{"study", "--out", dir + "/edited-study"};
+  args.insert(args.end(), files.begin(), files.end());
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  std::stringstream macros, table;
+  macros << std::ifstream(dir + "/edited-study/macros.tex").rdbuf();
+  table << std::ifstream(dir + "/edited-study/table-analyses.tex").rdbuf();
+  const std::string text = macros.str(), rows = table.str();
+  EXPECT_EQ(text.find("s.e.\\ n/a"), std::string::npos) << text;
+  EXPECT_NE(text.find("\\newcommand{\\CoulombFractionPMCaseDTwoZeroMuZeroPointThree}{\\ensuremath{0}~(the same in all 2 "
+                      "repeats)}"), std::string::npos) << text;
+  EXPECT_NE(text.find("\\newcommand{\\CoulombFractionErrCaseDTwoZeroMuZeroPointThree}{0 (identical repeats)}"),
+            std::string::npos);
+  EXPECT_NE(text.find("\\newcommand{\\CoulombFractionCaseDTwoZeroMuZeroPointThree}{0}"), std::string::npos);
+  EXPECT_NE(text.find("\\newcommand{\\KFromBottomFitPMCaseDTwoZeroMuZeroPointThree}{not resolved}"), std::string::npos);
+  const std::size_t row = rows.find("D20\\_mu0.3 &");
+  ASSERT_NE(row, std::string::npos) << rows;
+  EXPECT_NE(rows.find("\\ensuremath{0 \\pm 0}", row), std::string::npos) << rows;
+  EXPECT_LT(rows.find("\\ensuremath{0 \\pm 0}", row), rows.find("\\\\", row)) << rows;  // in that row
+  EXPECT_EQ(rows.find("s.e.\\ n/a"), std::string::npos) << rows;
+}
+
 TEST_F(ProgramStudy, TrendCovarianceIsScaledByReducedChiSquare) {
   std::vector<std::string> moved_files = case_files;
   json moved = read_json(case_files[1]);  // D20_mu0.3, the middle of the D series
