@@ -622,8 +622,10 @@ def saturation_estimates_sentence(estimates, across, preferred_macro=r"\BaseBott
         which = ("the only case" if len(across) == 1 else
                  f"the only one of the {len(across)} cases that resolves its plateau" if len(resolved) == 1 else
                  f"of the {len(resolved)} of {len(across)} cases that resolve their plateau")
+        # One bracket: with one repeat the note's "(one repeat)" and this one stood side by side.
+        inner = f"{note.strip()[1:-1]}; {which}" if note else which
         text += (f"; across the cases Janssen's $\\sigma_\\mathrm{{sat}}$ lies furthest from the measured plateau "
-                 f"in \\texttt{{{name}}}, {number}\\,\\% {'above' if v > 0 else 'below'} it{note} ({which})")
+                 f"in \\texttt{{{name}}}, {number}\\,\\% {'above' if v > 0 else 'below'} it ({inner})")
     else:
         text += f"; none of the {len(across)} cases resolves its plateau"
     return text + "."
@@ -915,16 +917,25 @@ def base_hydrostatic_extent_clause(extent):
     return depth + "; its ratio to the Janssen length of the same profile is not resolved"
 
 
-def hydrostatic_extent_range_sentence(n):
+def hydrostatic_extent_range_sentence(n, one_repeat=False):
     r"""The smallest and largest s_h/lambda over the `n` cylinder cases that resolve it (the macros
     HydrostaticExtentOverLambdaMin/Max and their cases): a range over two or more, the one value for one, nothing
     for none (hydrostatic_extent_sentence then says that no case resolves it). One case gave "lies between X (D8 deep)
-    and X (D8 deep", none "between not resolved (none) and not resolved (none"."""
+    and X (D8 deep", none "between not resolved (none) and not resolved (none". With `one_repeat` the values end
+    in "(one repeat)" (fmt): the cases follow them with "in", not in a second bracket ("0.12 (one repeat) (D6 mu0.5)")."""
     if n == 0:
         return ""
     if n == 1:
+        if one_repeat:
+            return (r"Of the cylinder cases only \ClaimHydrostaticExtentOverLambdaMinCase{} resolves it "
+                    r"(Table~\ref{tab:analyses}), with $s_h/\lambda={}$\ClaimHydrostaticExtentOverLambdaMin.")
         return (r"Of the cylinder cases only \ClaimHydrostaticExtentOverLambdaMinCase{} resolves it, with "
                 r"$s_h/\lambda={}$\ClaimHydrostaticExtentOverLambdaMin{} (Table~\ref{tab:analyses}).")
+    if one_repeat:
+        return (r"Over the \ClaimHydrostaticExtentCases{} cylinder cases that resolve it (Table~\ref{tab:analyses}), "
+                r"$s_h/\lambda$ lies between \ClaimHydrostaticExtentOverLambdaMin{} in "
+                r"\ClaimHydrostaticExtentOverLambdaMinCase{} and \ClaimHydrostaticExtentOverLambdaMax{} in "
+                r"\ClaimHydrostaticExtentOverLambdaMaxCase.")
     return (r"Over the \ClaimHydrostaticExtentCases{} cylinder cases that resolve it, $s_h/\lambda$ lies between "
             r"\ClaimHydrostaticExtentOverLambdaMin{} (\ClaimHydrostaticExtentOverLambdaMinCase) and "
             r"\ClaimHydrostaticExtentOverLambdaMax{} (\ClaimHydrostaticExtentOverLambdaMaxCase; Table~\ref{tab:analyses}).")
@@ -965,9 +976,13 @@ def extrapolation_note(janssen):
         return ""
     if "saturation_stress_Pa" in janssen and (janssen["saturation_stress_Pa"] or {}).get("value") is None:
         return ""  # no sigma_sat to call an extrapolation: the abstract says it is not resolved (paper_numbers.sat_clauses)
+    # With one repeat the value before it ends in "(one repeat)" (paper_numbers.sat_clauses): a second bracket
+    # there read "1840 Pa (one repeat) (an extrapolation of the fit: ...)"; the note becomes a clause.
+    one = (janssen.get("saturation_stress_Pa") or {}).get("status") == "one repeat"
     if (janssen.get("lambda_m") or {}).get("value") is None:  # no Janssen length to count the fill in
-        return r" (an extrapolation of the fit)"
-    return r" (an extrapolation of the fit: the fill reaches only \BaseFillOverLambda{} Janssen lengths)"
+        return ", which is an extrapolation of the fit," if one else r" (an extrapolation of the fit)"
+    reach = r"the fill reaches only \BaseFillOverLambda{} Janssen lengths"
+    return (f", which is an extrapolation of the fit ({reach})," if one else f" (an extrapolation of the fit: {reach})")
 
 
 # ---- the pipeline's part ----
@@ -1296,7 +1311,8 @@ def main(snakemake):
     janssen_x = next((summary[c]["hydrostatic_extent"]["janssen_extent_over_lambda"] for c in cylinders
                       if "hydrostatic_extent" in summary[c]), math.nan)
     macros["HydrostaticExtentSentence"] = hydrostatic_extent_sentence([e for _, e in extents], janssen_x)
-    macros["HydrostaticExtentRangeSentence"] = hydrostatic_extent_range_sentence(len(extents))
+    macros["HydrostaticExtentRangeSentence"] = hydrostatic_extent_range_sentence(
+        len(extents), one_repeat=any((e.get("n") or 0) < 2 for _, e in extents))
     if extents:
         low = min(extents, key=lambda ce: ce[1]["value"])
         high = max(extents, key=lambda ce: ce[1]["value"])

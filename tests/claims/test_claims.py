@@ -32,6 +32,15 @@ def summary(values):
     return {"n": n, "value": mean, "std_error": se, "sd": sd, "ci95": [mean - hw, mean + hw], "status": "ok"}
 
 
+def two_brackets_in_a_row(text, values):
+    """The rendered text of a generated sentence, its macros replaced by the given texts (a one-repeat value reads
+    "0.12 (one repeat)"), searched for a closing bracket followed by an opening one: "(...) (...)"."""
+    import re
+    for macro, value in values.items():
+        text = text.replace(macro + "{}", value).replace(macro, value)
+    return re.search(r"\)\s*\(", text)
+
+
 def bottom_vs_internal(bottom, internal_by_repeat):
     """bottom[r][b], internal[r][b] per repeat r and batch b -> the case summary's bottom_vs_internal."""
     n_batches = len(bottom[0])
@@ -729,6 +738,18 @@ class SaturationEstimatesSentence(unittest.TestCase):
         text = claims.saturation_estimates_sentence(base, [("D20", base)])
         self.assertIn("lies 15\\,\\% above it (one repeat)", text)
 
+    def test_one_repeat_puts_no_bracket_after_its_own(self):
+        # The ci profile at repeats 1 read "in D6 deep, 94 % above it (one repeat) (the only one of the 4 cases that
+        # resolves its plateau)": one bracket now, "(one repeat; the only one ...)".
+        base = estimates(janssen=[0.94], pref=[0.01])
+        off = estimates(resolved=False)
+        text = claims.saturation_estimates_sentence(off, [("D6", off), ("D6_deep", base)])
+        self.assertIn("94\\,\\% above it (one repeat; the only one of the 2 cases that resolves its plateau)", text)
+        self.assertIsNone(two_brackets_in_a_row(text, {}), text)
+        # and with repeats it is as it was
+        two = claims.saturation_estimates_sentence(self.base, [("D20", self.base), ("D24", self.d24)])
+        self.assertIn("above it (of the 2 of 2 cases that resolve their plateau)", two)
+
 
 class TrendNotFitted(unittest.TestCase):
     def test_the_cases_left_out_are_named_with_their_reason(self):
@@ -958,6 +979,25 @@ class ExtrapolationNote(unittest.TestCase):
 
     def test_a_measured_saturation_gets_no_note(self):
         self.assertEqual(claims.extrapolation_note({"extrapolated": False, "repeats_extrapolated": 1}), "")
+
+    def test_one_repeat_makes_the_note_a_clause(self):
+        # The ci profile at repeats 1: the abstract read "a saturation stress of 1840 Pa (one repeat) (an
+        # extrapolation of the fit: the fill reaches only 0.32 Janssen lengths)".
+        one = {"extrapolated": True, "saturation_stress_Pa": {"n": 1, "value": 1840.0, "status": "one repeat"},
+               "lambda_m": {"n": 1, "value": 0.137, "status": "one repeat"}}
+        note = claims.extrapolation_note(one)
+        self.assertTrue(note.startswith(", which is an extrapolation of the fit ("), note)
+        self.assertIn("\\BaseFillOverLambda", note)
+        abstract = r"the Janssen fit gives \BaseSatOf" + note + r" and \BaseLambdaOf{}."
+        values = {r"\BaseSatOf": "a saturation stress of 1840 Pa (one repeat)", r"\BaseFillOverLambda": "0.32",
+                  r"\BaseLambdaOf": "a Janssen length of 68.6 d (one repeat)"}
+        self.assertIsNone(two_brackets_in_a_row(abstract, values), abstract)
+        self.assertIsNotNone(two_brackets_in_a_row(r"\BaseSatOf (an extrapolation of the fit)", values))  # the check
+        no_lambda = dict(one, lambda_m={"value": None, "status": "not resolved"})
+        self.assertEqual(claims.extrapolation_note(no_lambda), ", which is an extrapolation of the fit,")
+        # with repeats the note stays a bracket after "X Pa"
+        two = dict(one, saturation_stress_Pa={"n": 2, "value": 1840.0, "std_error": 10.0, "status": "ok"})
+        self.assertTrue(claims.extrapolation_note(two).startswith(" (an extrapolation of the fit: "))
 
 
 class PeriodicSentences(unittest.TestCase):
@@ -1201,6 +1241,21 @@ class HydrostaticExtentClauses(unittest.TestCase):
         two = claims.hydrostatic_extent_range_sentence(2)
         self.assertIn("lies between \\ClaimHydrostaticExtentOverLambdaMin{}", two)
         self.assertIn("\\ClaimHydrostaticExtentOverLambdaMax{}", two)
+
+    def test_one_repeat_values_take_their_cases_without_a_second_bracket(self):
+        # The ci profile at repeats 1: "lies between 0.12 (one repeat) (D6 mu0.5) and 0.45 (one repeat) (D6 deep;
+        # Table 13)". The values' own "(one repeat)" is followed by "in" and the case.
+        values = {"\\ClaimHydrostaticExtentCases": "2", "\\ClaimHydrostaticExtentOverLambdaMinCase": "D6 mu0.5",
+                  "\\ClaimHydrostaticExtentOverLambdaMaxCase": "D6 deep",
+                  "\\ClaimHydrostaticExtentOverLambdaMin": "0.12 (one repeat)",
+                  "\\ClaimHydrostaticExtentOverLambdaMax": "0.45 (one repeat)"}
+        self.assertIsNotNone(two_brackets_in_a_row(claims.hydrostatic_extent_range_sentence(2), values))  # as it was
+        for n in (1, 2):
+            text = claims.hydrostatic_extent_range_sentence(n, one_repeat=True)
+            self.assertIsNone(two_brackets_in_a_row(text, values), text)
+            self.assertIn("tab:analyses", text)
+        self.assertIn("\\ClaimHydrostaticExtentOverLambdaMin{} in \\ClaimHydrostaticExtentOverLambdaMinCase{} and",
+                      claims.hydrostatic_extent_range_sentence(2, one_repeat=True))
 
 
 class LandryWallClause(unittest.TestCase):
