@@ -3,7 +3,8 @@
 //     before max_time, and is then at rest on the floor: its floor force is its weight;
 //   * spheres still in free fall cannot meet it: settle stops at max_time and says so;
 //   * nor can a sphere at the top of a bounce (floor force steadily 0): floor and wall must carry half the
-//     weight;
+//     weight, whatever the batch's own support (each of the two support conditions refuses alone);
+//   * a floor force whose range over the window is exactly force_tolerance of its mean is steady ("at most");
 //   * the run loop's hook runs after every check interval, and an exception from it (how a SIGTERM stops a
 //     run) stops the settling at once, with no further steps.
 #include <gtest/gtest.h>
@@ -190,6 +191,56 @@ TEST(Settling, TheCriterionNeedsFloorAndWallToCarryHalfTheWeight) {
   EXPECT_TRUE(batch_after_window(0.2));    // resting on the packing
   EXPECT_TRUE(batch_after_window(0.1));    // half: the bound
   EXPECT_FALSE(batch_after_window(0.0999));
+}
+
+// The two support conditions are independent, and each alone refuses: the test above moves the packing's and
+// the batch's support together where the packing's fails (batch = packing), so a criterion without the
+// packing's condition passed it (the batch's condition refused those cases by itself; found by the mutation
+// audit, docs/physics.md §13). Here the batch's own contacts carry all of its weight (0.2 of the packing's 2.0)
+// while floor and wall carry a quarter of the packing's weight: the external forces on the packing then leave
+// 3/4 of its weight unbalanced, so its centre of mass accelerates downwards at 3/4 g, which is not rest (at the
+// turn of a bounce its kinetic energy may still be below the bound, as fed here). With half carried, it is
+// accepted: the bound itself.
+TEST(Settling, TheFloorAndWallMustCarryHalfTheWeightWhateverTheBatchsSupport) {
+  dem::SettleSettings s;
+  s.min_time_s = 0;
+  s.window_s = 0.01;
+  const double dt = 1e-5, weight = 2.0, batch_weight = 0.2;
+  auto after_window = [&](double supported_N) {
+    dem::SettleCriterion criterion(s, dt);
+    bool accepted = false;
+    for (int k = 0; k <= 10; ++k)
+      accepted = criterion.accepts(0.002 * k, 0.002 * k, 0.0, supported_N, supported_N, weight, batch_weight,
+                                   batch_weight);
+    return accepted;
+  };
+  EXPECT_FALSE(after_window(0.25 * weight));  // the batch supported, the packing not
+  EXPECT_TRUE(after_window(0.5 * weight));    // half: the bound
+}
+
+// "The floor force has varied by at most force_tolerance of its mean" (protocol/settling.hpp): a range of
+// exactly force_tolerance x mean is steady, the bound included (as min_time's, ACheckExactlyAtMinTimeMayAccept).
+// Exact in binary: tolerance 1/2, floor forces alternating 3 N and 5 N, so that the window's six samples (the
+// checks at 10..20 ms) have mean 4 N and range 2 N = 1/2 x 4 N to the last bit. A criterion testing range <
+// tolerance x mean refused it (found by the mutation audit, docs/physics.md §13); 5 N + 1e-9 N is past the
+// bound and refused.
+TEST(Settling, AFloorForceRangeOfExactlyTheToleranceIsSteady) {
+  dem::SettleSettings s;
+  s.min_time_s = 0;
+  s.window_s = 0.01;
+  s.force_tolerance = 0.5;
+  const double dt = 1e-5, weight = 4.0;
+  auto accepted_with_high = [&](double high_N) {
+    dem::SettleCriterion criterion(s, dt);
+    bool accepted = false;
+    for (int k = 0; k <= 10; ++k) {
+      const double floor_N = k % 2 == 0 ? high_N : 3.0;
+      accepted = criterion.accepts(0.002 * k, 0.002 * k, 0.0, floor_N, weight, weight, weight, weight);
+    }
+    return accepted;
+  };
+  EXPECT_TRUE(accepted_with_high(5.0));
+  EXPECT_FALSE(accepted_with_high(5.0 + 1e-9));
 }
 
 // The criterion's two other conditions, each alone (the tests above feed no kinetic energy and a constant floor
