@@ -87,6 +87,15 @@ class Agreement(unittest.TestCase):
         self.assertEqual(claims.rule_agreement([self.matched([True] * 8 + [False] * 2)])[0], HOLDS)
         self.assertEqual(claims.rule_agreement([self.matched([True] * 7 + [False] * 3)])[0], FAILS)
 
+    def test_intervals_wider_than_twenty_percent_are_not_resolved(self):
+        # The informative-width limit itself: a median half-width of 25 % of the stress is too wide to call any
+        # count of agreeing depths agreement (the test above used +-100 %, which a limit moved to 40 % still
+        # caught); 15 % is informative and the count decides (mutation audit, session 28).
+        wide = {"agree": [True] * 10, "relative_half_width_95": [0.25] * 10}
+        self.assertEqual(claims.rule_agreement([wide])[0], UNRESOLVED)
+        narrow = {"agree": [True] * 10, "relative_half_width_95": [0.15] * 10}
+        self.assertEqual(claims.rule_agreement([narrow])[0], HOLDS)
+
     def test_fewer_than_three_matched_depths_are_not_resolved(self):
         self.assertEqual(claims.rule_agreement([self.matched([True, True])])[0], UNRESOLVED)
         self.assertEqual(claims.rule_agreement([self.matched([True, True, True])])[0], HOLDS)
@@ -156,6 +165,14 @@ class Hydrostatic(unittest.TestCase):
     def test_justified_but_l_unresolved_is_not_resolved(self):
         # The case the issue names: a modified model wins by a misfit while l lies above the first data point.
         self.assertEqual(claims.rule_hydrostatic([(self.profile(4, 0), 4)] * 3)[0], UNRESOLVED)
+
+    def test_half_the_repeats_are_not_most(self):
+        # "In most repeats" is more than half: two of four repeats justified is Janssen's case (no model justified),
+        # and a model justified in all four with l resolved in two has no resolved region. A rule that let half
+        # count (>= for >) called both cases a hydrostatic region (mutation audit, session 28).
+        self.assertEqual(claims.case_hydrostatic(self.profile(2, 2), 4), FAILS)
+        self.assertEqual(claims.case_hydrostatic(self.profile(4, 2), 4), UNRESOLVED)
+        self.assertEqual(claims.case_hydrostatic(self.profile(3, 3), 4), HOLDS)
 
     def test_one_repeat_is_not_resolved(self):
         # One repeat justified and resolved is no majority of repeats to speak of: the rule asks for 2 or more.
@@ -832,6 +849,14 @@ class Validations(unittest.TestCase):
 
     def test_screened_box_fails(self):
         self.assertEqual(claims.rule_periodic(0.8, 0.9)[0], FAILS)
+
+    def test_periodic_tolerances_are_five_and_one_percent(self):
+        # Each tolerance on its own: a slope 4 % off with the bottom force on its weight holds, 6 % off fails; a
+        # bottom force 3 % off the weight fails though the slope is right (a 5 % tolerance on it let that hold).
+        self.assertEqual(claims.rule_periodic(1.04, 1.005)[0], HOLDS)
+        self.assertEqual(claims.rule_periodic(1.06, 1.005)[0], FAILS)
+        self.assertEqual(claims.rule_periodic(1.0, 1.03)[0], FAILS)
+        self.assertEqual(claims.rule_periodic(1.0, 0.97)[0], FAILS)
 
     def test_force_balance_closes(self):
         self.assertEqual(claims.rule_force_balance([summary([0.02, 0.025, 0.03]), summary([0.04, 0.045, 0.05])])[0],
