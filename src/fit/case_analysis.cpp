@@ -819,6 +819,8 @@ json per_index_summary(const json& repeats, const std::string& pointer) {
   return out;
 }
 
+}  // namespace
+
 // Bottom against internal stress at matched depth: per batch, the repeats' mean difference and its 95 %
 // interval; a batch agrees when the interval contains 0 (n >= 2). The relative half-width says how
 // informative the comparison is (an interval of +-100 % agrees with anything).
@@ -860,6 +862,8 @@ json bottom_vs_internal_summary(const json& repeats) {
           {"n_agree", agreeing},
           {"median_relative_half_width_95", median_width}};
 }
+
+namespace {
 
 json analyses_summary(const json& repeats) {
   const std::string a = "/analyses";

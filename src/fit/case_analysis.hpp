@@ -84,6 +84,10 @@ nlohmann::json paired_differences_summary(const nlohmann::json& repeats, const n
 // 95 % interval lies above 1 + overshoot_tolerance, "not detected" when below, else (or one repeat) "not resolved".
 std::string overshoot_verdict(const nlohmann::json& max_apparent_over_fill_mass);
 
+// Bottom against internal stress at matched depth (docs/fit.md "Analyses"), per batch over the repeats: the mean
+// difference, its 95 % interval, and whether it agrees (the interval contains 0; n >= 2). Exposed for the tests.
+nlohmann::json bottom_vs_internal_summary(const nlohmann::json& repeats);
+
 // The plain-text summary janssen-fit case prints after writing the case file at `path` (docs/fit.md "What case
 // prints"): per repeat (file, seed) the bottom curve's Janssen sigma_sat [Pa] and lambda [d] with the fit's own
 // standard errors and the preferred model; then the case's S of the bottom Janssen and preferred-model sigma_sat and

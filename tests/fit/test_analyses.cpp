@@ -232,6 +232,10 @@ TEST(CaseSummary, TwoRepeatsOfFourAreNoMajorityAndThreeAre) {
     for (const char* m : {"modified_hydrostatic", "modified_slope"}) {
       EXPECT_EQ(s.at(m).at("repeats_resolved"), holding) << m;
       EXPECT_EQ(s.at(m).at("hydrostatic_depth_status"), most ? "resolved" : "not resolved") << m;
+      // The case's l goes with its status: a number only where most repeats resolve it (a mutant that reported
+      // it where any repeat did kept the status right and gave two of four repeats' l as the case's).
+      EXPECT_EQ(s.at(m).at("hydrostatic_depth_m").at("status"), most ? "ok" : "not resolved") << m;
+      EXPECT_EQ(s.at(m).at("hydrostatic_depth_m").at("value").is_null(), !most) << m;
     }
     EXPECT_EQ(s.at("preferred"), most ? "modified_hydrostatic" : "janssen");
   }
@@ -1310,4 +1314,69 @@ TEST(MeasuredDepth, AnLBetweenDepthsKeepsTheRepeatsError) {
   EXPECT_NEAR(l.at("value").get<double>(), expected.mean, 1e-15);
   EXPECT_NEAR(l.at("std_error").get<double>(), expected.std_error, 1e-15);
   EXPECT_GT(expected.std_error, 0.0);
+}
+
+// ---- found by the mutation audit of session 28 (H2): each test below failed on a mutant the others let through ----
+
+// A decay not resolved keeps k_inf only where every repeat's decay sat at the slab-height bound (docs/fit.md,
+// "Resolved over repeats"): two of three at the bound and one whose decay ran beyond the 0.25 m profile (no plateau
+// to speak of there) is no k_inf. The rule with "most" in place of "every" reported the mean of the three.
+TEST(CaseSummary, KInfOfAnUnresolvedDecayNeedsEveryRepeatAtTheSlabBound) {
+  const json every = json::array({ratio_repeat(false, 0.80, 0.006, 1.5, true), ratio_repeat(false, 0.82, 0.006, 1.5, true),
+                                  ratio_repeat(false, 0.81, 0.006, 1.5, true)});
+  const json e = stress_ratio_summary(every, "k_wall");
+  EXPECT_EQ(e.at("status"), "not resolved");
+  EXPECT_NEAR(e.at("k_inf").at("value").get<double>(), 0.81, 1e-12);
+  const json most = json::array({ratio_repeat(false, 0.80, 0.006, 1.5, true), ratio_repeat(false, 0.82, 0.006, 1.5, true),
+                                 ratio_repeat(false, 0.60, 0.50, 1.0, false)});
+  const json m = stress_ratio_summary(most, "k_wall");
+  EXPECT_EQ(m.at("repeats_usable"), 0);
+  EXPECT_EQ(m.at("status"), "not resolved");
+  EXPECT_EQ(m.at("k_inf").at("status"), "not resolved");
+  EXPECT_TRUE(m.at("k_inf").at("value").is_null());
+}
+
+// Bottom against internal stress (docs/fit.md "Analyses"): a batch agrees when the 95 % interval of the repeats' mean
+// difference, mean +- t(0.975, 3) sd/2 over four repeats, contains 0. Worked out by hand: differences {1, 2, 3, 4} Pa
+// have mean 2.5 and half-width 3.182446 x 0.645497 = 2.054 Pa, so 0 lies outside (but inside twice the half-width,
+// where a rule "within 2 half-widths" let it agree); {-1, 0, 1, 2}: mean 0.5 inside; {10, 11, 12, 13}: outside.
+TEST(BottomVsInternal, ABatchAgreesWhenItsIntervalContainsZero) {
+  const double diff[4][3] = {{1, -1, 10}, {2, 0, 11}, {3, 1, 12}, {4, 2, 13}};
+  json repeats = json::array();
+  for (const auto& d : diff) {
+    json r;
+    r["analyses"]["bottom_vs_internal"] = {{"fill_height_m", {0.1, 0.2, 0.3}},
+                                           {"bottom_stress_Pa", {100.0, 100.0, 100.0}},
+                                           {"internal_stress_Pa", {100.0 - d[0], 100.0 - d[1], 100.0 - d[2]}},
+                                           {"difference_Pa", {d[0], d[1], d[2]}}};
+    repeats.push_back(r);
+  }
+  const json s = bottom_vs_internal_summary(repeats);
+  const double hw = 3.182446 * standard_error_of({1, 2, 3, 4});
+  ASSERT_GT(2.5, hw);
+  ASSERT_LT(2.5, 2.0 * hw);
+  EXPECT_NEAR(s.at("difference_Pa").at("half_width_95")[0].get<double>(), hw, 1e-5);
+  EXPECT_EQ(s.at("agree"), json::array({false, true, false}));
+  EXPECT_EQ(s.at("n_matched"), 3);
+  EXPECT_EQ(s.at("n_agree"), 1);
+  EXPECT_NEAR(s.at("relative_half_width_95")[1].get<double>(), hw / 100.0, 1e-7);
+}
+
+// The extrapolation mark at its margin (fit.hpp extrapolation_margin, 20 %): noise-free Janssen fills to x = z_max/lambda
+// give sigma_sat / sigma(z_max) = 1 / (1 - e^{-x}) exactly, 1.30 and 1.25 (x = ln(13/3), ln 5: marked) and 1.15 and
+// 1.10 (x = ln(23/3), ln 11: not). The test above (0.5 and 5 lambda: ratios 2.5 and 1.007) let the margin move to 40 %.
+TEST(Extrapolation, TheMarkStartsTwentyPercentAboveTheDeepestStress) {
+  const Silo silo;
+  const double lambda = silo.lambda();
+  for (const auto& [ratio, expected] : {std::pair{1.30, true}, std::pair{1.25, true}, std::pair{1.15, false},
+                                        std::pair{1.10, false}}) {
+    const double x = std::log(ratio / (ratio - 1.0));  // 1 / (1 - e^{-x}) = ratio
+    synthetic::Rng unused(1);  // noise 0: the curve is the law
+    const Curve c = synthetic::curve(synthetic::depths(40, x * lambda),
+                                     [&](double z) { return synthetic::janssen(z, silo.gamma(), lambda); }, 0.0, unused);
+    const StressFit f = fit_stress_model(c, StressModel::Janssen, synthetic::settings_for(silo));
+    ASSERT_TRUE(f.solver.converged) << f.solver.message;
+    EXPECT_NEAR(f.saturation_stress_Pa.value / f.max_measured_stress_Pa, ratio, 1e-6) << "x = " << x;
+    EXPECT_EQ(f.extrapolated, expected) << "sigma_sat / deepest stress " << ratio;
+  }
 }

@@ -287,4 +287,57 @@ TEST(LambdaUsable, ALambdaOnItsLowerBoundIsNotUsable) {
   EXPECT_FALSE(f.lambda_usable);
 }
 
+
+// ---- found by the mutation audit of session 28 (H2): each test below failed on a mutant the others let through ----
+
+// The selection rule of docs/fit.md, "justified when its criterion is lower than Janssen's by more than X": a delta
+// of exactly X is not more than X. Criteria of small integers (exact in binary), so the edge is met exactly; each
+// criterion is read from its own field. A rule with >= justified the modified model at delta = X.
+TEST(ModelSelection, ADeltaEqualToTheThresholdIsNotMoreThanIt) {
+  StressFit janssen_fit, modified;
+  janssen_fit.statistics.aic = 20.0;
+  janssen_fit.statistics.aicc = 10.0;
+  janssen_fit.statistics.bic = 30.0;
+  modified.statistics.aic = 21.0;   // AIC: delta -1, Janssen better
+  modified.statistics.aicc = 8.0;   // AICc: delta 2, exactly the threshold
+  modified.statistics.bic = 25.0;   // BIC: delta 5
+  const Selection at_edge = compare_to_janssen(janssen_fit, modified, Criterion::AICc, 2.0);
+  EXPECT_EQ(at_edge.delta, 2.0);
+  EXPECT_FALSE(at_edge.modified_justified);
+  modified.statistics.aicc = 7.75;  // delta 2.25
+  EXPECT_TRUE(compare_to_janssen(janssen_fit, modified, Criterion::AICc, 2.0).modified_justified);
+  const Selection aic = compare_to_janssen(janssen_fit, modified, Criterion::AIC, 2.0);
+  EXPECT_EQ(aic.delta, -1.0);
+  EXPECT_FALSE(aic.modified_justified);
+  const Selection bic = compare_to_janssen(janssen_fit, modified, Criterion::BIC, 2.0);
+  EXPECT_EQ(bic.delta, 5.0);
+  EXPECT_TRUE(bic.modified_justified);
+  EXPECT_FALSE(compare_to_janssen(janssen_fit, modified, Criterion::BIC, 5.0).modified_justified);
+  modified.statistics.aicc = not_available;  // no criterion (n = K + 1): never justified
+  EXPECT_FALSE(compare_to_janssen(janssen_fit, modified, Criterion::AICc, 2.0).modified_justified);
+}
+
+// k(s)'s decay is resolved only more than 2 standard errors from 0 (fit.hpp StressRatioFit::decay_resolved): a small
+// drop k_0 - k_inf = 0.08 under noise 0.02 on 20 points leaves ell poorly determined, and the 100 seeded fits land on
+// both sides of 2 s.e. (of the fits off their bounds, 51 between 1 and 2 s.e. and 17 beyond 2, in these seeds); each
+// must be resolved exactly when ell > 2 se(ell), and at least 10 must lie on either side for the rule's factor to be
+// tested (the rule with 1 s.e. survived every other test; the other tests' decays are many s.e. from 0 or at a bound).
+TEST(StressRatioResolved, ADecayIsResolvedOnlyBeyondTwoStandardErrors) {
+  const double k_inf = 0.5, k_0 = 0.58, ell = 0.03, noise = 0.02, depth = 0.25;
+  int between = 0, beyond = 0;
+  for (int seed = 1; seed <= 100; ++seed) {
+    synthetic::Rng rng(static_cast<unsigned long>(seed));
+    const Curve c = synthetic::curve(synthetic::depths(20, depth),
+                                     [&](double s) { return synthetic::stress_ratio(s, k_inf, k_0, ell); }, noise, rng);
+    const StressRatioFit f = fit_stress_ratio_profile(c, depth / 40.0);
+    const double e = f.decay_length_m.value, se = f.decay_length_m.std_error;
+    if (!f.solver.covariance_ok || f.decay_at_lower_bound || !(e < depth)) continue;
+    EXPECT_EQ(f.decay_resolved, e > 2.0 * se) << "seed " << seed << ": ell " << e << " +- " << se;
+    between += e > se && e <= 2.0 * se ? 1 : 0;
+    beyond += e > 2.0 * se ? 1 : 0;
+  }
+  EXPECT_GE(between, 10);
+  EXPECT_GE(beyond, 10);
+}
+
 }  // namespace

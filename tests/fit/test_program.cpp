@@ -896,6 +896,42 @@ TEST_F(ProgramStudy, AnLOnAMeasuredDepthIsMarkedInTheModifiedTableAndItsMacros) 
       << marked.macros;
 }
 
+// The saturation table's dagger marks an extrapolated sigma_sat value (table_note); a sigma_sat the case does not
+// resolve is "n.r." and carries none, even where most repeats' fits extrapolate (the summary's `extrapolated` counts
+// repeats whatever the case resolves). Case 0's bottom sigma_sat first as resolved and extrapolated (marked), then
+// not resolved (not marked). A mutant that dropped the value check printed "n.r.$^\dagger$".
+TEST_F(ProgramStudy, TheExtrapolationDaggerMarksOnlyAValue) {
+  using janssen::fit::CaseFile;
+  std::vector<CaseFile> cases;
+  for (const std::string& path : case_files) cases.push_back({path, read_json(path)});
+  json& janssen = cases[0].json["summary"]["bottom"]["janssen"];
+  janssen["extrapolated"] = true;
+  const std::string name = cases[0].json.at("case").get<std::string>();
+  std::string escaped;
+  for (char ch : name) escaped += ch == '_' ? std::string("\\_") : std::string(1, ch);
+  auto bottom_sat_cell = [&](const std::vector<CaseFile>& c) {
+    const std::string table = janssen::fit::analyse_study(c).tables.at("table-saturation.tex");
+    const std::size_t row = table.find(escaped + " & ");
+    EXPECT_NE(row, std::string::npos) << table;
+    const std::string line = table.substr(row, table.find('\n', row) - row);
+    std::vector<std::string> cells;
+    for (std::size_t from = 0;;) {
+      const std::size_t amp = line.find(" & ", from);
+      cells.push_back(line.substr(from, amp == std::string::npos ? std::string::npos : amp - from));
+      if (amp == std::string::npos) break;
+      from = amp + 3;
+    }
+    EXPECT_GE(cells.size(), 6u) << line;
+    return cells.size() > 5 ? cells[5] : std::string();  // case, D/d, mu_w, phi, n, bottom sigma_sat
+  };
+  const std::string marked = bottom_sat_cell(cases);
+  EXPECT_NE(marked.find("\\pm"), std::string::npos) << marked;
+  EXPECT_NE(marked.find("$^\\dagger$"), std::string::npos) << marked;
+  janssen["saturation_stress_Pa"] = {{"n", 2}, {"value", nullptr}, {"std_error", nullptr}, {"sd", nullptr},
+                                     {"t_quantile_95", nullptr}, {"ci95", nullptr}, {"status", "not resolved"}};
+  EXPECT_EQ(bottom_sat_cell(cases), "n.r.");
+}
+
 // The paired differences (docs/fit.md "Paired differences") through the program: every case's
 // summary/paired_differences entry is the difference of the two case values it names (the mean of the repeats'
 // differences is the difference of their means) with an error from the repeats' differences, k_fit - k_wall resolved
