@@ -290,8 +290,8 @@ TEST(LambdaUsable, ALambdaOnItsLowerBoundIsNotUsable) {
 
 // ---- found by the mutation audit of session 28 (H2): each test below failed on a mutant the others let through ----
 
-// The selection rule of docs/fit.md, "justified when its criterion is lower than Janssen's by more than X": a delta
-// of exactly X is not more than X. Criteria of small integers (exact in binary), so the edge is met exactly; each
+// The selection rule (docs/fit.md "Command line", --selection-threshold): a modified model is justified when its
+// criterion is lower than Janssen's by more than X, so a delta of exactly X is not more than X. Criteria of small integers (exact in binary), so the edge is met exactly; each
 // criterion is read from its own field. A rule with >= justified the modified model at delta = X.
 TEST(ModelSelection, ADeltaEqualToTheThresholdIsNotMoreThanIt) {
   StressFit janssen_fit, modified;
