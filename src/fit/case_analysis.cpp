@@ -1092,6 +1092,49 @@ std::string not_resolved_reason(const json& s, const json& model_summary, bool i
   return "see the case file";
 }
 
+// A percentage to 3 significant digits: what the extrapolation notes give (a share, not a value to recompute).
+std::string percent_text(double fraction) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", 100.0 * fraction);
+  return buf;
+}
+
+// A repeat's mark beside its sigma_sat where the fit's `saturation/extrapolated` is set (docs/fit.md, Statistics,
+// the extrapolated sigma_sat): how far sigma_sat lies above the curve's largest measured stress, and that stress;
+// "" otherwise.
+std::string repeat_extrapolation_text(const json& fit) {
+  const json& sat = fit.at("saturation");
+  if (!sat.value("extrapolated", false)) return "";
+  const double v = number_or_nan(fit.at("estimates").at("saturation_stress_Pa").value("value", json()));
+  const double measured = number_or_nan(sat.value("max_measured_stress_Pa", json()));
+  return " (extrapolated: " + percent_text(v / measured - 1.0) + " % above the largest measured stress, " + g6(measured) +
+         " Pa)";
+}
+
+// The case's note under a sigma_sat it reports as a value while some repeats mark it extrapolated: in how many, and
+// how far it lies from the measured plateau (summary/saturation_estimates/<which>_over_plateau, paired by repeat),
+// with the plateau (docs/fit.md "What case prints"); "" where no repeat is extrapolated or sigma_sat has no value
+// (a "not resolved" is no extrapolation of anything, as the tables' dagger).
+std::string case_extrapolation_text(const json& model_summary, const json& sat, const json& over_plateau,
+                                    const json& plateau) {
+  const std::size_t k = model_summary.value("repeats_extrapolated", std::size_t{0}), n = sat.value("n", std::size_t{0});
+  const std::string status = sat.value("status", "");
+  if (k == 0 || (status != "ok" && status != "one repeat")) return "";
+  std::string t = "    extrapolated in " + std::to_string(k) + " of " + std::to_string(n) + " repeat" + (n == 1 ? "" : "s");
+  const std::string ps = plateau.value("status", "");
+  if (ps != "ok" && ps != "one repeat") {
+    const std::string reason = plateau.contains("reason") && plateau["reason"].is_string() ? plateau["reason"].get<std::string>()
+                                                                                           : "see the case file";
+    return t + "; the measured plateau not resolved (" + reason + ")\n";
+  }
+  const double r = number_or_nan(over_plateau.value("value", json())), r_se = number_or_nan(over_plateau.value("std_error", json()));
+  const bool errors = over_plateau.value("status", "") == "ok" && ps == "ok";
+  t += ": " + percent_text(std::fabs(r)) + (errors ? " +- " + percent_text(r_se) : "") + " % " + (r < 0.0 ? "below" : "above") +
+       " the measured plateau, " + g6(number_or_nan(plateau.value("value", json())));
+  if (errors) t += " +- " + g6(number_or_nan(plateau.value("std_error", json())));
+  return t + " Pa\n";
+}
+
 // One S (docs/fit.md "Case summary") as text: "V +- SE UNIT (95 % CI [lo, hi], n repeats)", "V UNIT (error not
 // resolved: one repeat; ...)", "not resolved (REASON)" or "no value".
 std::string case_value_text(const json& s, const json& model_summary, double scale, const std::string& unit, bool is_lambda) {
@@ -1125,20 +1168,24 @@ std::string case_summary_text(const json& j, const std::string& path) {
     const json& est = jf.at("estimates");
     out << "  repeat " << i + 1 << " (" << std::filesystem::path(r.at("file").get<std::string>()).filename().string()
         << ", seed " << r.at("seed").dump() << "): Janssen sigma_sat = " << estimate_text(est.at("saturation_stress_Pa"), 1.0, "Pa")
-        << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d");
+        << repeat_extrapolation_text(jf) << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d");
     if (!jf.value("lambda_usable", true)) out << " (lambda " << jf.value("lambda_status", "not usable") << ")";
     out << "; preferred " << bottom.at("selection").at("preferred").get<std::string>() << '\n';
   }
   out << "  (repeat errors: the fit's own s.e.; the case's below are over the repeats, docs/fit.md)\n";
   const json& b = j.at("summary").at("bottom");
   const json& js = b.at("janssen");
+  const json& estimates = j.at("summary").at("saturation_estimates");
+  const json& plateau = estimates.at("plateau_stress_Pa");
   out << "  case Janssen sigma_sat: " << case_value_text(js.at("saturation_stress_Pa"), js, 1.0, "Pa", false) << '\n';
+  out << case_extrapolation_text(js, js.at("saturation_stress_Pa"), estimates.at("janssen_over_plateau"), plateau);
   out << "  case Janssen lambda: " << case_value_text(js.at("lambda_m"), js, d, "d", true) << '\n';
   const std::string preferred = b.at("preferred").get<std::string>();
   out << "  case preferred model: " << preferred << '\n';
   if (preferred != "janssen") {
     const json& ps = b.at(preferred);
     out << "  case " << preferred << " sigma_sat: " << case_value_text(b.at("preferred_saturation_stress_Pa"), ps, 1.0, "Pa", false) << '\n';
+    out << case_extrapolation_text(ps, b.at("preferred_saturation_stress_Pa"), estimates.at("preferred_over_plateau"), plateau);
     out << "  case " << preferred << " lambda: " << case_value_text(b.at("preferred_lambda_m"), ps, d, "d", true) << '\n';
   }
   if (!j.value("converged", true)) out << "  some fits did not converge (converged: false)\n";

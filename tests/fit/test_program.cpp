@@ -2,6 +2,7 @@
 // describes them: good files are fitted, bad ones give exit code 1 and a message naming the file and the
 // missing item. Then the study step on several cases.
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -13,6 +14,7 @@
 
 #include "h5file.hpp"
 #include "latex.hpp"
+#include "repeats.hpp"
 #include "run_file.hpp"
 #include "study.hpp"
 #include "synthetic.hpp"
@@ -183,7 +185,8 @@ TEST_F(ProgramCase, CasePrintsTheFitsOfItsCaseFile) {
   ASSERT_FALSE(lines.empty());
   EXPECT_EQ(lines.back(), "janssen-fit: wrote " + dir + "/out/printed.json");
   const std::regex repeat_line("  repeat ([0-9]+) \\(([^,]+), seed ([0-9]+)\\): Janssen sigma_sat = " + number_re + " \\+- " +
-                               number_re + " Pa, lambda = " + number_re + " \\+- " + number_re + " d.*; preferred ([a-z_]+)");
+                               number_re + " Pa(?: \\(extrapolated: [^)]*\\))?, lambda = " + number_re + " \\+- " + number_re +
+                               " d.*; preferred ([a-z_]+)");
   std::size_t seen = 0;
   for (const std::string& line : lines) {
     std::smatch m;
@@ -223,6 +226,111 @@ TEST_F(ProgramCase, CasePrintsTheFitsOfItsCaseFile) {
   EXPECT_EQ(case_values, 2u) << r.standard_output;
   EXPECT_NE(r.standard_output.find("  case preferred model: " + bottom.at("preferred").get<std::string>() + "\n"), std::string::npos)
       << r.standard_output;
+}
+
+// A printed percentage (case_analysis.cpp percent_text: 3 significant digits) is the case file's share to its
+// rounding: within half a unit of its third digit.
+void expect_percent(const std::string& text, double fraction, const std::string& what) {
+  const double printed = std::stod(text), expected = 100.0 * fraction;
+  ASSERT_TRUE(std::isfinite(expected)) << what;
+  const double unit = std::pow(10.0, std::floor(std::log10(std::fabs(printed))) - 2.0);
+  EXPECT_LE(std::fabs(printed - expected), 0.5 * unit * (1.0 + 1e-9)) << what << ": printed " << text << " %, the case file "
+                                                                       << expected << " %";
+}
+
+// A sigma_sat beyond the data is said to be so where it is printed (docs/fit.md "What case prints"): each repeat's
+// extrapolated Janssen sigma_sat with how far it lies above that curve's largest measured stress (the mark's rule,
+// fit.hpp extrapolation_margin) and that stress, and the case's with the repeats it holds in and how far it lies from
+// the measured plateau (summary/saturation_estimates/janssen_over_plateau, paired by repeat) and the plateau, under
+// the case's Janssen sigma_sat line. The data are the make demo silo's shape: hydrostatic down to l = 0.4 H, then
+// flat (the law with l = lambda), whose Janssen fit puts sigma_sat some 38 % above the plateau it never reaches; the
+// modified models fit the corner, so the preferred model's sigma_sat is the plateau and carries no mark.
+TEST(ProgramCasePrints, AnExtrapolatedSigmaSatIsMarkedWithTheLargestStressAndThePlateau) {
+  const std::string dir = synthetic::temporary_directory("extrapolated");
+  RunFileSpec spec;
+  spec.silo.janssen_k = spec.silo.diameter_m / (4.0 * spec.silo.wall_friction * 0.4 * spec.max_fill_m);  // lambda = 0.4 H
+  spec.hydrostatic_depth_m = spec.silo.lambda();
+  std::vector<std::string> args{"case", "--name", "corner", "--out", dir + "/out"};
+  for (unsigned long seed = 1; seed <= 3; ++seed) {
+    spec.seed = seed;
+    args.push_back(write_run(dir, "corner" + std::to_string(seed), spec));
+  }
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/out/corner.json");
+  const json& bottom = j.at("summary").at("bottom");
+  const json& estimates = j.at("summary").at("saturation_estimates");
+  // What the data must make of it (else the test shows nothing): every repeat's Janssen sigma_sat extrapolated, the
+  // plateau resolved, a modified model preferred whose sigma_sat is not.
+  ASSERT_EQ(bottom.at("janssen").at("repeats_extrapolated"), 3) << r.standard_output;
+  ASSERT_EQ(estimates.at("plateau_stress_Pa").at("status"), "ok");
+  ASSERT_EQ(estimates.at("janssen_over_plateau").at("status"), "ok");
+  const std::string preferred = bottom.at("preferred").get<std::string>();
+  ASSERT_NE(preferred, "janssen");
+  ASSERT_EQ(bottom.at(preferred).at("repeats_extrapolated"), 0);
+  ASSERT_EQ(bottom.at("preferred_saturation_stress_Pa").at("status"), "ok");
+
+  const auto lines = lines_of(r.standard_output);
+  const std::regex repeat_line("  repeat ([0-9]+) \\([^)]*\\): Janssen sigma_sat = " + number_re + " \\+- " + number_re +
+                               " Pa \\(extrapolated: " + number_re + " % above the largest measured stress, " + number_re +
+                               " Pa\\), lambda = .*");
+  std::size_t repeats_marked = 0;
+  for (const std::string& line : lines) {
+    std::smatch m;
+    if (!std::regex_match(line, m, repeat_line)) continue;
+    const json& fit = j.at("repeats").at(std::stoul(m[1]) - 1).at("fits").at("bottom").at("janssen");
+    const double sat = fit.at("estimates").at("saturation_stress_Pa").at("value").get<double>();
+    const double measured = fit.at("saturation").at("max_measured_stress_Pa").get<double>();
+    expect_printed(m[2], fit.at("estimates").at("saturation_stress_Pa").at("value"), 1.0, line);
+    expect_percent(m[4], sat / measured - 1.0, line);
+    EXPECT_GT(std::stod(m[4]), 20.0) << line << ": the mark's rule is sigma_sat more than 20 % above that stress";
+    expect_printed(m[5], fit.at("saturation").at("max_measured_stress_Pa"), 1.0, line);
+    ++repeats_marked;
+  }
+  EXPECT_EQ(repeats_marked, 3u) << r.standard_output;
+
+  // The case's note: the line right under the case's Janssen sigma_sat, and the only one (the preferred model's
+  // sigma_sat is no extrapolation).
+  const std::regex note("    extrapolated in 3 of 3 repeats: " + number_re + " \\+- " + number_re +
+                        " % above the measured plateau, " + number_re + " \\+- " + number_re + " Pa");
+  std::size_t notes = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].find("extrapolated in") == std::string::npos) continue;
+    ++notes;
+    ASSERT_GT(i, 0u);
+    EXPECT_EQ(lines[i - 1].rfind("  case Janssen sigma_sat: ", 0), 0u) << r.standard_output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(lines[i], m, note)) << lines[i];
+    const json& over = estimates.at("janssen_over_plateau");
+    expect_percent(m[1], over.at("value").get<double>(), lines[i]);
+    expect_percent(m[2], over.at("std_error").get<double>(), lines[i]);
+    expect_printed(m[3], estimates.at("plateau_stress_Pa").at("value"), 1.0, lines[i]);
+    expect_printed(m[4], estimates.at("plateau_stress_Pa").at("std_error"), 1.0, lines[i]);
+  }
+  EXPECT_EQ(notes, 1u) << r.standard_output;
+}
+
+// A saturated fill (the Janssen law to 7.5 lambda: sigma_sat 0.06 % above the deepest stress, the last third's gain
+// 0.6 %) carries no mark: nothing on stdout says "extrapolated", where the case file marks no repeat of any model.
+TEST(ProgramCasePrints, ASaturatedFillCarriesNoExtrapolationMark) {
+  const std::string dir = synthetic::temporary_directory("saturated");
+  RunFileSpec spec;
+  spec.max_fill_m = 7.5 * spec.silo.lambda();
+  std::vector<std::string> args{"case", "--name", "saturated", "--out", dir + "/out"};
+  for (unsigned long seed = 1; seed <= 3; ++seed) {
+    spec.seed = seed;
+    args.push_back(write_run(dir, "saturated" + std::to_string(seed), spec));
+  }
+  const auto r = synthetic::run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/out/saturated.json");
+  const json& bottom = j.at("summary").at("bottom");
+  for (const char* model : {"janssen", "modified_hydrostatic", "modified_slope"})
+    ASSERT_EQ(bottom.at(model).at("repeats_extrapolated"), 0) << model;
+  ASSERT_EQ(j.at("summary").at("saturation_estimates").at("plateau_stress_Pa").at("status"), "ok");
+  ASSERT_GE(bottom.at("janssen").at("repeats_saturated"), 2);  // the fitter's own word: saturated
+  EXPECT_EQ(r.standard_output.find("extrapolated"), std::string::npos) << r.standard_output;
+  EXPECT_NE(r.standard_output.find("  case Janssen sigma_sat: "), std::string::npos) << r.standard_output;
 }
 
 // One repeat: the case's errors are not resolved (repeat-level uncertainties need two repeats), and it says so.
@@ -894,6 +1002,163 @@ TEST_F(ProgramStudy, AnLOnAMeasuredDepthIsMarkedInTheModifiedTableAndItsMacros) 
                                "}{\\ensuremath{31.2\\,[26.6,\\,32.5]}~(at a measured depth)}"),
             std::string::npos)
       << marked.macros;
+}
+
+// The value of \NAME in macros.tex ("" where there is no such macro).
+std::string macro_value(const std::string& macros, const std::string& name) {
+  const std::string head = "\\newcommand{\\" + name + "}{";
+  const std::size_t at = macros.find(head);
+  if (at == std::string::npos) return "";
+  const std::size_t from = at + head.size(), end = macros.find('\n', from);
+  return macros.substr(from, end - from - 1);  // without the closing brace
+}
+
+// The cells of a table row that starts with `head` ("" where there is none).
+std::vector<std::string> row_cells(const std::string& table, const std::string& head) {
+  const std::size_t row = table.find(head);
+  if (row == std::string::npos) return {};
+  std::string line = table.substr(row, table.find('\n', row) - row);
+  if (line.size() > 3 && line.compare(line.size() - 3, 3, " \\\\") == 0) line.resize(line.size() - 3);
+  std::vector<std::string> cells;
+  for (std::size_t from = 0;;) {
+    const std::size_t amp = line.find(" & ", from);
+    cells.push_back(line.substr(from, amp == std::string::npos ? std::string::npos : amp - from));
+    if (amp == std::string::npos) break;
+    from = amp + 3;
+  }
+  return cells;
+}
+
+// A fit whose covariance failed (docs/fit.md "Standard errors": rank-deficient, standard errors null) with a resolved
+// l (the profile-likelihood interval needs no covariance: "Resolved l"). The data: hydrostatic to l = lambda, then flat
+// (2 Pa noise), where the continuous-slope model's turn is sharper than the fill heights' spacing, so that only l +
+// lambda enters the points below l and its Jacobian has rank 1 in (l, lambda) for some fills (the ci record's
+// D6_deep bottom fit, repeat 1, is one). What each output must then say, of such a fit and of a case that has it:
+// * the fit: l, lambda, sigma_sat and k with null standard errors (a fixed gamma's is 0, as documented), lambda not
+//   usable, l resolved on its closed profile interval (lower end above 0, l inside it), the linearised l > 2 s.e.
+//   verdict false;
+// * the case of eight repeats, some of them such fits: l resolved, its S the mean and sd/sqrt(n) of every repeat's l;
+//   sigma_sat, lambda and k "not resolved" (null, never 0 +- something), with the repeats whose lambda is usable;
+// * one such repeat alone: l "one repeat" (its value, no error), the rest "not resolved";
+// * the study: table-modified's l cell a value (+- for eight repeats, (1) for one) and lambda's n.r.; the macros of l
+//   numbers, those of sigma_sat, lambda and k "not resolved", no nan; the claims' hydrostatic rule (claims.py
+//   case_hydrostatic) holds on this summary, and the forces claim's depth (hydrostatic_depth_bound) is l's interval's
+//   upper end, as for any resolved l.
+TEST(CovarianceFailure, LIsResolvedOnItsProfileIntervalAndTheRestIsNotResolved) {
+  const std::string dir = synthetic::temporary_directory("covariance");
+  RunFileSpec spec;
+  spec.hydrostatic_depth_m = spec.silo.lambda();
+  std::vector<std::string> runs;
+  for (unsigned long seed = 1; seed <= 8; ++seed) {
+    spec.seed = seed;
+    runs.push_back(write_run(dir, "corner" + std::to_string(seed), spec));
+  }
+  auto run_case = [&](const std::string& name, const std::vector<std::string>& files) {
+    std::vector<std::string> args{"case", "--name", name, "--out", dir + "/out"};
+    args.insert(args.end(), files.begin(), files.end());
+    const auto r = synthetic::run_program(args);
+    EXPECT_EQ(r.exit_code, 0) << r.standard_error;
+    return read_json(dir + "/out/" + name + ".json");
+  };
+  const json mixed = run_case("mixed", runs);
+  const std::string slope = "/fits/bottom/modified_slope";
+  std::vector<std::size_t> failed;
+  std::size_t usable = 0;
+  std::vector<double> depths;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const json& f = mixed.at("repeats")[i].at(json::json_pointer(slope));
+    depths.push_back(f.at("estimates").at("hydrostatic_depth_m").at("value").get<double>());
+    usable += f.at("lambda_usable").get<bool>() ? 1 : 0;
+    ASSERT_TRUE(f.at("solver").at("converged").get<bool>()) << i;
+    if (f.at("solver").at("covariance_ok").get<bool>()) continue;
+    failed.push_back(i);
+    const std::string where = "repeat " + std::to_string(i + 1);
+    for (const char* q : {"hydrostatic_depth_m", "lambda_m", "saturation_stress_Pa", "janssen_k"}) {
+      EXPECT_TRUE(f.at("estimates").at(q).at("value").is_number()) << where << " " << q;
+      EXPECT_TRUE(f.at("estimates").at(q).at("std_error").is_null()) << where << " " << q;
+    }
+    EXPECT_EQ(f.at("estimates").at("weight_density_Pa_m").at("std_error").get<double>(), 0.0) << where << ": gamma is fixed";
+    EXPECT_FALSE(f.at("lambda_usable").get<bool>()) << where;
+    EXPECT_EQ(f.at("lambda_status"), "not resolved") << where;
+    EXPECT_FALSE(f.at("hydrostatic_depth_beyond_two_se").get<bool>()) << where;
+    const json& interval = f.at("profile_interval_95").at("hydrostatic_depth_m");
+    ASSERT_EQ(interval.at("lower_status"), "closed") << where;
+    ASSERT_EQ(interval.at("upper_status"), "closed") << where;
+    EXPECT_GT(interval.at("lower").get<double>(), 0.0) << where;
+    EXPECT_LT(interval.at("lower").get<double>(), depths.back()) << where;
+    EXPECT_GT(interval.at("upper").get<double>(), depths.back()) << where;
+    EXPECT_TRUE(f.at("hydrostatic_depth_resolved").get<bool>()) << where;
+  }
+  // Some fills of each kind (seeds 1, 2, 4, 8 of these eight had the rank-1 Jacobian when written): else the case
+  // below is not the one this test is about.
+  ASSERT_GE(failed.size(), 2u);
+  ASSERT_LT(failed.size(), runs.size());
+  ASSERT_EQ(mixed.at("summary").at("bottom").at("modified_slope").at("repeats_resolved"), runs.size());
+
+  const json& s = mixed.at("summary").at("bottom").at("modified_slope");
+  EXPECT_EQ(s.at("hydrostatic_depth_status"), "resolved");
+  const json& l = s.at("hydrostatic_depth_m");
+  ASSERT_EQ(l.at("status"), "ok") << l.dump();
+  const janssen::fit::RepeatSummary expected = janssen::fit::summarise_repeats(depths);
+  EXPECT_NEAR(l.at("value").get<double>(), expected.mean, 1e-12 * expected.mean);
+  EXPECT_NEAR(l.at("std_error").get<double>(), expected.std_error, 1e-9 * expected.std_error);
+  EXPECT_GT(l.at("std_error").get<double>(), 0.0);
+  for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
+    EXPECT_EQ(s.at(q).at("status"), "not resolved") << q;
+    EXPECT_TRUE(s.at(q).at("value").is_null()) << q;
+    EXPECT_TRUE(s.at(q).at("std_error").is_null()) << q;
+    EXPECT_EQ(s.at(q).at("repeats_lambda_usable"), usable) << q;
+  }
+
+  const json single = run_case("single", {runs[failed.front()]});
+  const json& one = single.at("summary").at("bottom").at("modified_slope");
+  EXPECT_EQ(one.at("hydrostatic_depth_status"), "resolved");
+  EXPECT_EQ(one.at("hydrostatic_depth_m").at("status"), "one repeat");
+  EXPECT_DOUBLE_EQ(one.at("hydrostatic_depth_m").at("value").get<double>(), depths[failed.front()]);
+  EXPECT_TRUE(one.at("hydrostatic_depth_m").at("std_error").is_null());
+  for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
+    EXPECT_EQ(one.at(q).at("status"), "not resolved") << q;
+    EXPECT_TRUE(one.at(q).at("value").is_null()) << q;
+  }
+
+  const janssen::fit::StudyOutput study =
+      janssen::fit::analyse_study({{dir + "/out/mixed.json", mixed}, {dir + "/out/single.json", single}});
+  const std::string table = study.tables.at("table-modified.tex");
+  // case, data, then l/d, lambda/d and J of the hydrostatic top and of the continuous slope, then the preferred model
+  const std::vector<std::string> mixed_row = row_cells(table, "mixed & bottom & "), single_row = row_cells(table, "single & bottom & ");
+  ASSERT_EQ(mixed_row.size(), 9u) << table;
+  ASSERT_EQ(single_row.size(), 9u) << table;
+  EXPECT_NE(mixed_row[5].find("\\pm"), std::string::npos) << mixed_row[5];
+  EXPECT_EQ(mixed_row[6], "n.r.");
+  EXPECT_NE(single_row[5].find("\\,(1)"), std::string::npos) << single_row[5];
+  EXPECT_EQ(single_row[6], "n.r.");
+  EXPECT_EQ(study.macros.find("nan"), std::string::npos);
+  for (const char* c : {"Mixed", "Single"}) {
+    const std::string depth = macro_value(study.macros, std::string("BottomModSlopeDepthPMCase") + c);
+    EXPECT_NE(depth.find(std::string(c) == "Mixed" ? "\\pm" : "(one repeat)"), std::string::npos) << c << ": " << depth;
+    EXPECT_EQ(macro_value(study.macros, std::string("BottomModSlopeDepthStatusCase") + c), "resolved") << c;
+    for (const char* q : {"SatStress", "Lambda", "K"})
+      EXPECT_EQ(macro_value(study.macros, std::string("BottomModSlope") + q + "Case" + c), "not resolved") << c << " " << q;
+  }
+
+  // The claims read the same summary (study/scripts/claims.py), fed it as the pipeline feeds them summary/profile.
+  const std::string script = dir + "/claims_check.py", out = dir + "/claims_check.txt";
+  std::ofstream(script) << "import importlib.util, json, sys\n"
+                           "spec = importlib.util.spec_from_file_location('claims', sys.argv[1])\n"
+                           "claims = importlib.util.module_from_spec(spec)\n"
+                           "spec.loader.exec_module(claims)\n"
+                           "summary = json.load(open(sys.argv[2]))['summary']['bottom']\n"
+                           "summary['preferred'] = 'modified_slope'\n"
+                           "print(claims.case_hydrostatic(summary, 8), repr(claims.hydrostatic_depth_bound(summary)), "
+                           "file=open(sys.argv[3], 'w'))\n";
+  ASSERT_EQ(std::system(("/usr/bin/python3 '" + script + "' '" + JANSSEN_CLAIMS_PY + "' '" + dir + "/out/mixed.json' '" + out + "'")
+                            .c_str()),
+            0);
+  std::ifstream in(out);
+  std::string verdict, bound;
+  in >> verdict >> bound;
+  EXPECT_EQ(verdict, "holds");
+  EXPECT_NEAR(std::stod(bound), l.at("ci95")[1].get<double>(), 1e-12) << bound;
 }
 
 // The saturation table's dagger marks an extrapolated sigma_sat value (table_note); a sigma_sat the case does not
