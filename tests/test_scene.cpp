@@ -580,6 +580,47 @@ TEST(Scene, OverridesEditTheTree) {
   EXPECT_THROW(parse_scene(bad), SceneError);
 }
 
+// The mutation audit of the input layer (docs/physics.md §13) found these refusals untested: `--set '=3'` (no key
+// path: an empty path edited nothing and the run went on with the scene unchanged) and an index one past a list's
+// last element (the first index that is not there; only indices well past the end were tried).
+TEST(Scene, OverridesRefuseAnEmptyKeyPathAndTheIndexJustPastAListsEnd) {
+  YAML::Node root = YAML::Load("time: {step: 1.0e-5}\nparticles: {list: [{position: [0, 0, 0.01]}]}");
+  auto expect_refused = [&](const std::string& assignment, const std::string& also) {
+    try {
+      apply_override(root, assignment);
+      ADD_FAILURE() << "--set '" << assignment << "' was accepted";
+    } catch (const SceneError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("--set '" + assignment + "'"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(also), std::string::npos) << msg;
+    }
+  };
+  expect_refused("=3", "expected key.path=value");
+  expect_refused("particles.list.1=[{position: [0, 0, 0.02]}]", "index 1 is past the end of the list");
+  expect_refused("particles.list.1.radius=1e-3", "index 1 is past the end of the list");
+  EXPECT_EQ(parse_scene(root).particles.size(), 1u);  // nothing was appended
+  apply_override(root, "particles.list.0.radius=1e-3");  // the last element itself is there
+  EXPECT_EQ(parse_scene(root).particles[0].radius_m, 1e-3);
+}
+
+// A vector key takes exactly three numbers: a fourth was not silently dropped (only two were tried).
+TEST(Scene, AVectorOfFourNumbersIsRefused) {
+  expect_error("particles: {list: [{position: [0, 0, 0.01, 0.02]}]}", "particles.list[0].position",
+               "got [0, 0, 0.01, 0.02], expected a list of 3 finite numbers (m)");
+  expect_error("gravity: [0, 0, -9.81, 0]", "gravity", "expected a list of 3 finite numbers (m/s^2)");
+}
+
+// docs/scene.md: container.diameter > the largest particle diameter, strictly: a cylinder exactly as wide as the
+// largest sphere (2 mm, the default particles.diameter; and 2 mm of an explicit particle's radius 1 mm) is refused.
+TEST(Scene, ACylinderExactlyAsWideAsTheLargestParticleIsRefused) {
+  expect_error("container: {side: cylinder, diameter: 0.002}", "container.diameter",
+               "got 0.002 m, expected a diameter larger than the largest particle (0.002 m)");
+  expect_error("particles: {diameter: 0.001, list: [{position: [0, 0, 0.01], radius: 0.001}]}\n"
+               "container: {side: cylinder, diameter: 0.002}",
+               "container.diameter", "larger than the largest particle (0.002 m)");
+  EXPECT_NO_THROW(parse("container: {side: cylinder, diameter: 0.0021}"));
+}
+
 // A feeding map without feeding.particles or feeding.fill_height (deleted, or misspelt and nulled) made a plain
 // run: `dem run` wrote 0 particles after 0 steps with exit 0, every feeding key unused. Refused, naming the first
 // such key, its value and the two keys that were expected; an empty or null feeding map is still no feeding.
