@@ -337,6 +337,23 @@ TEST(Checkpoint, ADatasetThatDoesNotFitTheParticlesIsRefusedNamingIt) {
   EXPECT_TRUE(contains(e, "/neighbors/partner[" + std::to_string(a.neighbors().pair_count() - 1) + "] = " +
                               std::to_string(n + 5)))
       << e;
+  // A particle paired with itself (its own index in its row: the rows list each pair once, at its lower index,
+  // so a partner is above the row's particle). The mutation audit (docs/physics.md §13) found this bound untested:
+  // a check of j < i in place of j <= i let the self-pair through.
+  {
+    const std::size_t k = a.neighbors().pair_count() - 1;
+    std::size_t row = 0;
+    while (a.neighbors().row_start[row + 1] <= k) ++row;
+    e = read_spoilt([&](h5::Group& root) {
+      std::vector<std::int64_t> partners(a.neighbors().partner.begin(), a.neighbors().partner.end());
+      partners[k] = static_cast<std::int64_t>(row);
+      root.open_group("neighbors").write("partner", partners);
+    });
+    EXPECT_TRUE(contains(e, "/neighbors/partner[" + std::to_string(k) + "] = " + std::to_string(row) +
+                                " in the row of particle " + std::to_string(row) + ", expected a particle index in (" +
+                                std::to_string(row) + ", " + std::to_string(n) + ")"))
+        << e;
+  }
   // Rows for one particle fewer.
   e = read_spoilt([&](h5::Group& root) {
     std::vector<std::int64_t> rows(a.neighbors().row_start.begin(), a.neighbors().row_start.end() - 1);
