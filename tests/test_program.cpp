@@ -378,6 +378,24 @@ TEST(DemCheck, OverridesAreAppliedAndValidated) {
 
 // ------------------------------------------------------------------ dem run: V1, V2, V4, V7
 
+// output.sample_times are taken at the nearest whole step (docs/scene.md): 2.1e-5 s and 7.5e-5 s at dt = 3e-6 s
+// are steps 7 and 25, though 2.1e-5 / 3e-6 is 6.999999999999999 in floating point. The mutation audit
+// (docs/physics.md §13) found the rounding untested: a truncation took steps 6 and 24, one step early.
+TEST(DemRun, SampleTimesAreTakenAtTheNearestStep) {
+  RunPath out("sample_times");
+  h5::File f = run_scene(out, scene("v1_elastic_collision.yaml"),
+                         {"--set", "time.step=3e-6", "--set", "output.sample_interval=0", "--set",
+                          "output.sample_times=[2.1e-5, 7.5e-5]"});
+  const h5::Group samples = f.root().open_group("samples");
+  ASSERT_EQ(samples.attribute_int("count"), 2);
+  const double expected[] = {7 * 3e-6, 25 * 3e-6};
+  for (int k = 0; k < 2; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d", k);
+    EXPECT_NEAR(samples.open_group(name).attribute_double("time_s"), expected[k], 1e-3 * 3e-6) << "sample " << k;
+  }
+}
+
 // Relative speed and contact time from the per-step samples of a two-sphere collision along x.
 TEST(DemRun, V1_ElasticCollision) {
   RunPath out("v1");
