@@ -116,6 +116,65 @@ TEST(KillAndResume, ResumedRunIsBitwiseTheUninterruptedRun) {
   fs::remove(err);
 }
 
+// docs/run-file.md: a killed run leaves RUN.h5.part "readable for diagnosis", its /batches flushed after each batch
+// (RunFile::write_batches). Killed 100 ms after the checkpoint holds two batches (the rows of batch 2 are written
+// just after it, in well under that; each batch of this run settles for at least 0.1 s of simulated time, several
+// hundred ms), the file holds at least the checkpoint's batches but its last (a kill between the checkpoint and
+// the run file's rows leaves it one behind; a kill while the rows are rewritten is not what this tests).
+// The mutation audit (docs/physics.md §13) found the flush untested: without it the rows stayed in HDF5's cache
+// and a kill took them, and the test above, killing at the first checkpoint, needs none.
+void kill_and_read_rows(int attempt) {
+  const std::string run = temp_path("killed-rows");
+  const fs::path out = run + ".stdout", err = run + ".stderr";
+  constexpr std::int64_t kBatches = 6;
+  std::vector<std::string> args = {"run", kCylinderScene, "--out", run, "--threads", "1", "--quiet"};
+  const auto overrides = small_feeding({"feeding.batches=" + std::to_string(kBatches), "feeding.settle.min_time=0.1",
+                                        "feeding.settle.max_time=0.2"});
+  args.insert(args.end(), overrides.begin(), overrides.end());
+  const pid_t pid = spawn_dem(args, out, err);
+  const auto start = std::chrono::steady_clock::now();
+  auto checkpointed = [&]() -> std::int64_t {
+    if (!fs::exists(run + ".ckpt")) return 0;
+    try {
+      const h5::File ck(run + ".ckpt", h5::Mode::Read);
+      return ck.root().attribute_int("batches_done");
+    } catch (const h5::Error&) {
+      return 0;  // renamed over while opened: read the next one
+    }
+  };
+  while (checkpointed() < 2) {
+    int status = 0;
+    ASSERT_NE(::waitpid(pid, &status, WNOHANG), pid) << "dem exited before its second checkpoint: " << read_text(err);
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(240)) << "no second checkpoint appeared";
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(wait_code(pid), -SIGKILL);
+  const std::int64_t done = checkpointed();
+  ASSERT_GE(done, 2);
+  ASSERT_LT(done, kBatches) << "the run finished its batches before the kill";
+  EXPECT_EQ(status_of(run + ".part"), "running");
+  std::vector<std::int64_t> index;
+  try {
+    const h5::File part(run + ".part", h5::Mode::Read);
+    index = part.root().open_group("batches").read_ints("index");
+  } catch (const h5::Error& e) {
+    // The one kill this test does not judge: one that landed while the rows were rewritten (under 1 ms of each
+    // batch's several tens): run again. A group or rows that never reached the file fail below.
+    if (std::string(e.what()).find("cannot read '/batches/") != std::string::npos && attempt < 3) {
+      for (const std::string& f : {run + ".part", run + ".ckpt", out.string(), err.string()}) fs::remove(f);
+      return kill_and_read_rows(attempt + 1);
+    }
+    ADD_FAILURE() << "the killed run's " << run << ".part cannot be read: " << e.what();
+  }
+  EXPECT_GE(static_cast<std::int64_t>(index.size()), done - 1)
+      << "the killed run's /batches has " << index.size() << " rows, its checkpoint " << done << " batches";
+  for (const std::string& f : {run + ".part", run + ".ckpt", out.string(), err.string()}) fs::remove(f);
+}
+
+TEST(KillAndResume, AKilledRunsPartFileHoldsItsBatchesUpToTheCheckpoint) { kill_and_read_rows(1); }
+
 // Starts `dem ARGS` and kills it with SIGKILL as soon as its first checkpoint is in place (mid-run).
 void kill_after_first_checkpoint(const std::vector<std::string>& args, const std::string& run) {
   const fs::path out = run + ".stdout", err = run + ".stderr";
@@ -323,6 +382,36 @@ TEST(KillAndResume, ADamagedFinishedRunIsRefusedOrWithRestartRerunSaying) {
     EXPECT_NE(restarted.err.find("running it afresh"), std::string::npos) << restarted.err;
     expect_identical(reference, run);
   }
+  fs::remove(run);
+}
+
+// A file at --out whose status is not "finished" (RunFile renames only finished runs there, so another program
+// or an edit put it there) is no result: a resume refuses it, naming why, and leaves it as it was; with
+// --restart-if-changed it is run afresh. The mutation audit (docs/physics.md §13) found this untested: a status
+// check that took every readable file of this scene for finished let the resume say "nothing to resume", exit 0.
+TEST(KillAndResume, AFileThatIsNotAFinishedRunIsRefusedOrWithRestartRerunSaying) {
+  const std::string reference = cached_run("small-feeding", kCylinderScene, small_feeding());
+  const std::string run = temp_path("not-finished");
+  const std::vector<std::string> resume = concat(small_feeding_args(run), {"--resume"});
+  fs::copy_file(reference, run, fs::copy_options::overwrite_existing);
+  {
+    h5::File f(run, h5::Mode::ReadWrite);
+    f.root().set_attribute("status", "interrupted");
+  }
+  const std::string edited = read_text(run);
+  const Result refused = run_dem(resume);
+  EXPECT_EQ(refused.code, 1) << refused.err;
+  EXPECT_NE(refused.err.find("cannot resume " + run + ": the file there is not this run's result: it is not a "
+                             "finished run (its status is not 'finished')"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_EQ(read_text(run), edited) << "a refused resume must leave the file as it was";
+  const Result restarted = run_dem(concat(resume, {"--restart-if-changed"}));
+  ASSERT_EQ(restarted.code, 0) << restarted.err;
+  EXPECT_NE(restarted.err.find(run + " is not a finished run (its status is not 'finished'); running it afresh"),
+            std::string::npos)
+      << restarted.err;
+  expect_identical(reference, run);
   fs::remove(run);
 }
 
