@@ -139,5 +139,10 @@ printf 'profiles:\n  ci:\n    fill_height_d: 15.6\n' > "$WORK_DIR/fill-five-slab
 out=$("$SNAKEMAKE" -n --config results_dir="$WORK_DIR/bad" profile=ci build_dir="$BUILD_DIR" \
   --configfile "$WORK_DIR/fill-five-slabs.yaml" 2>&1) ||
   { echo "bad config (a fill of 15.6 d, 5 slabs of 3 d kept): refused, expected accepted"; echo "$out" | tail -5; fail=1; }
+# More repeats than seeds: the profile ran as many repeats as there were seeds, one fewer than it asked for, without a
+# word (the mutation audit, docs/physics.md §13, found the check untested).
+printf 'profiles:\n  ci:\n    repeats: 5\n' > "$WORK_DIR/more-repeats-than-seeds.yaml"
+check "more repeats than seeds" "study/config.yaml: profile 'ci' asks for 5 repeats but only 4 seeds are listed" \
+  profile=ci --configfile "$WORK_DIR/more-repeats-than-seeds.yaml"
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail

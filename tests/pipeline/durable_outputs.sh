@@ -4,7 +4,7 @@
 # description, a `dem profile --out` file and janssen-fit's case file. A rename without them survives a kill
 # but not a machine crash, after which the final name may hold an empty file that the pipeline takes as done.
 # strace (Debian package, scripts/install-deps.sh pipeline) records the calls; the check reads their order:
-# fsync(FROM), rename(FROM, TO), fsync(directory of TO), with no other rename or write target between.
+# fsync(FROM), rename(FROM, TO), fsync(directory of TO), with no other rename or write target between, FROM not TO.
 set -uo pipefail
 cd "$SOURCE_DIR"
 command -v strace > /dev/null || { echo "strace is missing: scripts/install-deps.sh pipeline installs it"; exit 1; }
@@ -42,6 +42,11 @@ def check(name, expected):
         if kind != "rename":
             continue
         seen.add(os.path.basename(b))
+        # A rename onto itself is a file written in place, under its final name, that a kill leaves there half
+        # written (the mutation audit, docs/physics.md §13: `dem profile --out` writing OUT, not OUT.part).
+        if a == b:
+            fail.append(f"{name}: {b} renamed onto itself: written under its final name, not as a temporary "
+                        "file renamed into place when complete")
         before = seq[i - 1] if i > 0 else None
         after = seq[i + 1] if i + 1 < len(seq) else None
         if not (before and before[0] == "fsync" and before[1] == a and before[3] == 0):
