@@ -50,8 +50,9 @@ if PROFILE not in config["profiles"]:
 P = config["profiles"][PROFILE]
 D_PARTICLE = config["particle_diameter_m"]
 if P["repeats"] > len(config["seeds"]):
-    raise ValueError(f"study/config.yaml: profile '{PROFILE}' asks for {P['repeats']} repeats "
-                     f"but only {len(config['seeds'])} seeds are listed")
+    raise ValueError(f"study/config.yaml: profiles.{PROFILE}.repeats is {P['repeats']}, but only "
+                     f"{len(config['seeds'])} seeds are listed (seeds: {config['seeds']}); expected at most "
+                     f"{len(config['seeds'])}, one seed a repeat: lower the repeats or add seeds")
 SEEDS = config["seeds"][: P["repeats"]]
 BUILD = config.get("build_dir", "build")
 DEM = f"{BUILD}/src/app/dem"
@@ -319,8 +320,9 @@ if PROFILE not in config["trade"]["profiles"]:
         "profile's paper has its speed-accuracy trade")
 TP = config["trade"]["profiles"][PROFILE]
 if TP["repeats"] > len(config["seeds"]):
-    raise ValueError(f"study/config.yaml: trade profile '{PROFILE}' asks for {TP['repeats']} repeats "
-                     f"but only {len(config['seeds'])} seeds are listed")
+    raise ValueError(f"study/config.yaml: trade.profiles.{PROFILE}.repeats is {TP['repeats']}, but only "
+                     f"{len(config['seeds'])} seeds are listed (seeds: {config['seeds']}); expected at most "
+                     f"{len(config['seeds'])}, one seed a repeat: lower the repeats or add seeds")
 TRADE_SEEDS = config["seeds"][: TP["repeats"]]
 with open(SCENES["cylinder"]) as f:
     TRADE_SCENE = yaml.safe_load(f)

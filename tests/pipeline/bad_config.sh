@@ -142,7 +142,10 @@ out=$("$SNAKEMAKE" -n --config results_dir="$WORK_DIR/bad" profile=ci build_dir=
 # More repeats than seeds: the profile ran as many repeats as there were seeds, one fewer than it asked for, without a
 # word (the mutation audit, docs/physics.md §13, found the check untested).
 printf 'profiles:\n  ci:\n    repeats: 5\n' > "$WORK_DIR/more-repeats-than-seeds.yaml"
-check "more repeats than seeds" "study/config.yaml: profile 'ci' asks for 5 repeats but only 4 seeds are listed" \
+check "more repeats than seeds" "study/config.yaml: profiles.ci.repeats is 5, but only 4 seeds are listed (seeds: \[11, 12, 13, 14\]); expected at most 4" \
   profile=ci --configfile "$WORK_DIR/more-repeats-than-seeds.yaml"
+printf 'trade:\n  profiles:\n    ci:\n      repeats: 5\n' > "$WORK_DIR/more-trade-repeats-than-seeds.yaml"
+check "more trade repeats than seeds" "study/config.yaml: trade.profiles.ci.repeats is 5, but only 4 seeds are listed (seeds: \[11, 12, 13, 14\]); expected at most 4" \
+  profile=ci --configfile "$WORK_DIR/more-trade-repeats-than-seeds.yaml"
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail
