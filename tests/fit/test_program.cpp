@@ -35,6 +35,16 @@ std::string write_run(const std::string& dir, const std::string& name, const Run
   return path;
 }
 
+// Three repeats of one silo (seeds 1 to 3, files NAME1.h5 to NAME3.h5 in dir): `janssen-fit case`'s arguments for them.
+std::vector<std::string> three_repeat_case_args(const std::string& dir, const std::string& name, RunFileSpec spec) {
+  std::vector<std::string> args{"case", "--name", name, "--out", dir + "/out"};
+  for (unsigned long seed = 1; seed <= 3; ++seed) {
+    spec.seed = seed;
+    args.push_back(write_run(dir, name + std::to_string(seed), spec));
+  }
+  return args;
+}
+
 // |estimate - truth| <= 4 standard errors: a correct fit fails this with probability 6e-5 per check.
 void expect_within_errors(const json& estimate, double truth, const std::string& what) {
   const double value = estimate.at("value").get<double>(), se = estimate.at("std_error").get<double>();
@@ -250,12 +260,7 @@ TEST(ProgramCasePrints, AnExtrapolatedSigmaSatIsMarkedWithTheLargestStressAndThe
   RunFileSpec spec;
   spec.silo.janssen_k = spec.silo.diameter_m / (4.0 * spec.silo.wall_friction * 0.4 * spec.max_fill_m);  // lambda = 0.4 H
   spec.hydrostatic_depth_m = spec.silo.lambda();
-  std::vector<std::string> args{"case", "--name", "corner", "--out", dir + "/out"};
-  for (unsigned long seed = 1; seed <= 3; ++seed) {
-    spec.seed = seed;
-    args.push_back(write_run(dir, "corner" + std::to_string(seed), spec));
-  }
-  const auto r = synthetic::run_program(args);
+  const auto r = synthetic::run_program(three_repeat_case_args(dir, "corner", spec));
   ASSERT_EQ(r.exit_code, 0) << r.standard_error;
   const json j = read_json(dir + "/out/corner.json");
   const json& bottom = j.at("summary").at("bottom");
@@ -316,12 +321,7 @@ TEST(ProgramCasePrints, ASaturatedFillCarriesNoExtrapolationMark) {
   const std::string dir = synthetic::temporary_directory("saturated");
   RunFileSpec spec;
   spec.max_fill_m = 7.5 * spec.silo.lambda();
-  std::vector<std::string> args{"case", "--name", "saturated", "--out", dir + "/out"};
-  for (unsigned long seed = 1; seed <= 3; ++seed) {
-    spec.seed = seed;
-    args.push_back(write_run(dir, "saturated" + std::to_string(seed), spec));
-  }
-  const auto r = synthetic::run_program(args);
+  const auto r = synthetic::run_program(three_repeat_case_args(dir, "saturated", spec));
   ASSERT_EQ(r.exit_code, 0) << r.standard_error;
   const json j = read_json(dir + "/out/saturated.json");
   const json& bottom = j.at("summary").at("bottom");
