@@ -1176,17 +1176,8 @@ TEST_F(ProgramStudy, TheExtrapolationDaggerMarksOnlyAValue) {
   for (char ch : name) escaped += ch == '_' ? std::string("\\_") : std::string(1, ch);
   auto bottom_sat_cell = [&](const std::vector<CaseFile>& c) {
     const std::string table = janssen::fit::analyse_study(c).tables.at("table-saturation.tex");
-    const std::size_t row = table.find(escaped + " & ");
-    EXPECT_NE(row, std::string::npos) << table;
-    const std::string line = table.substr(row, table.find('\n', row) - row);
-    std::vector<std::string> cells;
-    for (std::size_t from = 0;;) {
-      const std::size_t amp = line.find(" & ", from);
-      cells.push_back(line.substr(from, amp == std::string::npos ? std::string::npos : amp - from));
-      if (amp == std::string::npos) break;
-      from = amp + 3;
-    }
-    EXPECT_GE(cells.size(), 6u) << line;
+    const std::vector<std::string> cells = row_cells(table, escaped + " & ");
+    EXPECT_GE(cells.size(), 6u) << table;
     return cells.size() > 5 ? cells[5] : std::string();  // case, D/d, mu_w, phi, n, bottom sigma_sat
   };
   const std::string marked = bottom_sat_cell(cases);
