@@ -1064,11 +1064,14 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
 
 namespace {
 
-std::string g6(double v) {
+// v to `digits` significant digits (%g): the summary's numbers to 6, its shares (the extrapolation notes' percentages,
+// not values to recompute) to 3.
+std::string significant_text(double v, int digits) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
+std::string g6(double v) { return significant_text(v, 6); }
 
 // "V +- SE UNIT" of one fit estimate {value, std_error}; "no value" where the value is null.
 std::string estimate_text(const json& e, double scale, const std::string& unit) {
@@ -1092,12 +1095,7 @@ std::string not_resolved_reason(const json& s, const json& model_summary, bool i
   return "see the case file";
 }
 
-// A percentage to 3 significant digits: what the extrapolation notes give (a share, not a value to recompute).
-std::string percent_text(double fraction) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", 100.0 * fraction);
-  return buf;
-}
+std::string percent_text(double fraction) { return significant_text(100.0 * fraction, 3); }
 
 // A repeat's mark beside its sigma_sat where the fit's `saturation/extrapolated` is set (docs/fit.md, Statistics,
 // the extrapolated sigma_sat): how far sigma_sat lies above the curve's largest measured stress, and that stress;
