@@ -165,16 +165,37 @@ def mark_boxes(ax, marks):
     return boxes
 
 
+# A label keeps inside its panel: moved up past the axes' top, the paper's "H/d=30" of the Janssen-length panel
+# (a point drawn at the top edge) stood over the panel's title. Where no place to the right is free and inside, the
+# label goes to the left of its point; where none is free at all, it takes the first place inside the panel.
+PLACES = [((3, 2), "left"), ((3, 9), "left"), ((3, 16), "left"), ((3, 23), "left"), ((3, -5), "left"),
+          ((-3, 2), "right"), ((-3, 9), "right"), ((-3, -5), "right"), ((3, -12), "left"), ((-3, -12), "right")]
+
+
+def inside(box, frame):
+    return box.x0 >= frame.x0 and box.x1 <= frame.x1 and box.y0 >= frame.y0 and box.y1 <= frame.y1
+
+
 for ax, marks, annotations in annotations_to_separate:
     boxes = mark_boxes(ax, marks)
+    frame = ax.get_window_extent(renderer)
     placed = []
     for ann in annotations:
         own = ax.transData.transform(ann.xy)
         others = [b for c, b in boxes if abs(c[0] - own[0]) > 0.5 or abs(c[1] - own[1]) > 0.5]
-        for offset in [(3, 9), (3, 16), (3, 23), (3, -5)]:
+        fallback = None
+        for offset, align in PLACES:
+            ann.xyann = offset
+            ann.set_horizontalalignment(align)
             box = ann.get_window_extent(renderer)
+            if not inside(box, frame):
+                continue
+            fallback = fallback or (offset, align)
             if not any(box.overlaps(p) for p in placed + others):
                 break
+        else:
+            offset, align = fallback or PLACES[0]
             ann.xyann = offset
+            ann.set_horizontalalignment(align)
         placed.append(ann.get_window_extent(renderer))
 save(fig, snakemake)

@@ -385,6 +385,24 @@ class Trade(unittest.TestCase):
         self.assertFalse(label.get_window_extent(renderer).overlaps(
             Bbox.from_extents(cx - half, cy - half, cx + half, cy + half)), "H=30 is drawn across the mark of b5")
 
+    def test_labels_stay_inside_their_panel(self):
+        # Three not-safe points far above the axis, drawn at its top edge close together, and one at the right
+        # edge: moved up to keep off each other, labels stood above the axes, over the panel's title (the paper's
+        # "H/d=30" in the Janssen-length panel), or ran past the right edge.
+        cases = {f"h{i}": dict(self.case("fill_height_d", 30 + i, 30.0, "not safe", lower=20.0, upper=40.0),
+                               particle_steps=(1.0 + 0.06 * i) * 1e9) for i in range(3)}
+        cases["b5"] = dict(self.case("batches", 5, 30.0, "not safe", lower=20.0, upper=40.0), particle_steps=9e9)
+        fig = self.draw(cases)
+        ax = fig.axes[0]
+        renderer = fig.canvas.get_renderer()
+        frame = ax.get_window_extent(renderer)
+        labels = [t for t in ax.texts if t.get_text() in ("H=30", "H=31", "H=32", "batches=5")]
+        self.assertEqual(len(labels), 4, [t.get_text() for t in ax.texts])
+        for t in labels:
+            box = t.get_window_extent(renderer)
+            self.assertTrue(frame.y0 <= box.y0 and box.y1 <= frame.y1 and frame.x0 <= box.x0 and box.x1 <= frame.x1,
+                            f"{t.get_text()} drawn outside its panel: {box} not in {frame}")
+
 
 class BottomSeries(unittest.TestCase):
     """Figs. 2 and 4: a case whose pooled fit has no values (a failed fit: null estimates) says so in its label."""
