@@ -17,12 +17,14 @@ contact = scene["contact"]
 
 
 sys.path.insert(0, globals()["snakemake"].scriptdir)  # study/scripts/texnumbers.py
-from texnumbers import integer, significant  # noqa: E402
+from texnumbers import given, integer  # noqa: E402
 
 
-def tex_number(x, digits=3):
-    """A scene value through the paper's formatter (PyYAML reads 1.0e7, without an exponent sign, as a string)."""
-    return significant(float(x), digits)
+def tex_number(x):
+    """A scene value as typed, in its shortest form (PyYAML reads 1.0e7, without an exponent sign, as a string):
+    three significant digits printed E as 1.00e7 beside the seed paper's 10^7 and the settling threshold as
+    0.000100 mgd, digits that a configured value does not have."""
+    return given(float(x))
 
 
 def plain(x):

@@ -134,6 +134,29 @@ def plus_minus(value, std_error):
             f"\\times10^{{{exponent}}}}}")
 
 
+def given(value):
+    """A configured value (a scene's or the configuration's, exact as typed) in its shortest form, without the
+    padding zeros of significant(): 1e-4 -> "0.0001", 1e7 -> 10^{7}, 2e-5 -> 2\times10^{-5}, 1.69e-5 ->
+    1.69\times10^{-5}. significant(x, 3) printed Table 1's E as 1.00\times10^{7} beside the seed paper's 10^{7}
+    and the settling threshold as "0.000100 mgd", digits the value does not have. Python only: janssen-fit
+    prints no configured value (so no case of tests/fit/number_format_cases.tsv)."""
+    if value is None or not is_number(float(value)):
+        return "n/a"
+    value = float(value)
+    if value == 0.0:
+        return "0"
+    if _needs_scientific(value):
+        e = _exponent(value)
+        mantissa = float(f"{value / 10.0 ** e:.12g}")
+        if abs(mantissa) >= 10.0:  # 9.9999999999999995e6 / 10^6 reads 10
+            e, mantissa = e + 1, mantissa / 10.0
+        m = f"{mantissa:.12g}"
+        if m in ("1", "-1"):
+            return f"\\ensuremath{{{m[:-1]}10^{{{e}}}}}"
+        return f"\\ensuremath{{{m}\\times10^{{{e}}}}}"
+    return _grouped(f"{value:.12g}")
+
+
 def integer(n):
     """A count: grouped like the other numbers ("45{,}000", "5000")."""
     return _grouped(str(int(n)))

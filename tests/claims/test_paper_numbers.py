@@ -364,5 +364,23 @@ class DeepSharedBatches(unittest.TestCase):
         self.assertIn("separate fills", paper_numbers.deep_shared_sentence(0, 3))
 
 
+class GivenValues(unittest.TestCase):
+    """texnumbers.given, the form of a configured value (Table 1, the feeding protocol's thresholds): the digits
+    the value has, no more. significant(x, 3) printed the seed paper's E = 10^7 Pa as 1.00e7 and the settling
+    threshold 1e-4 as "0.000100"."""
+
+    def test_configured_values_keep_only_their_digits(self):
+        from texnumbers import given
+        self.assertEqual(given(1e-4), "0.0001")
+        self.assertEqual(given(0.001), "0.001")
+        self.assertEqual(given(1.0e7), "\\ensuremath{10^{7}}")
+        self.assertEqual(given(2.0e-5), "\\ensuremath{2\\times10^{-5}}")
+        self.assertEqual(given(1.69e-5), "\\ensuremath{1.69\\times10^{-5}}")
+        self.assertEqual(given(45000), "45{,}000")
+        self.assertEqual(given(0.29), "0.29")
+        self.assertEqual(given(0.0), "0")
+        self.assertEqual(given(float("nan")), "n/a")
+
+
 if __name__ == "__main__":
     unittest.main()
