@@ -49,7 +49,7 @@ RULES = {
     "hydrostatic": (r"per case, internal profile: a modified model beats Janssen (AICc) and its $l$ is resolved "
                     r"(deeper than the first slab, $l=0$ outside its 95\,\% profile-likelihood interval) in most repeats; "
                     r"holds in a majority of cases"),
-    "k_decrease": (r"per case, $k_\mathrm{wall}(s)$: decay resolved, $\ell < z_\mathrm{max}/3$, $k_0-k_\infty>0$ "
+    "k_decrease": (r"per case, $k_\mathrm{wall}(s)$: decay resolved, $\ell < s_\mathrm{max}/3$, $k_0-k_\infty>0$ "
                    r"at 95\,\%, AICc better than a line in most repeats; holds in a majority of cases"),
     "trend": (r"sign of the slope outside its 95\,\% interval and at $\ge 2$ s.e. (covariance scaled by "
               r"$\max(1,\chi^2/\nu)$, then Student's $t_\nu$; unscaled, $t$ with the repeats' degrees of freedom); "
@@ -950,7 +950,7 @@ def landry_wall_clause(mobilisation):
         return ("whether the wall here is as close to incipient failure as theirs is not resolved: one repeat gives "
                 "no interval")
     if ci[1] < 1.0:
-        return ("unlike their walls, the wall here is on average over the depth farther from incipient failure than theirs "
+        return ("unlike their walls, the wall here is on average over the depth far from incipient failure "
                 "(the 95\\,\\% interval of its mean mobilisation lies below one)")
     return ("like their walls, the wall here is not told apart from incipient failure (the 95\\,\\% interval of "
             "its mean mobilisation reaches one)")
@@ -1252,11 +1252,12 @@ def main(snakemake):
     if not math.isfinite(depth):
         measured = "the base case's hydrostatic depth is not resolved"
     elif d["bands_beyond"] < 2:
-        measured = (f"{integer(d['bands_beyond'])} depth band(s) below the hydrostatic depth "
+        measured = (f"{integer(d['bands_beyond'])} depth band(s) below the hydrostatic depth's upper 95\\,\\% bound "
                     f"({significant(depth / d_particle, 2)}\\,$d$); fewer than two to compare")
     else:
         upper = d["ci95"][1]
-        where = (f"below the hydrostatic depth ({significant(depth / d_particle, 2)}\\,$d$)" if depth > 0 else
+        where = (f"below the hydrostatic depth's upper 95\\,\\% bound ({significant(depth / d_particle, 2)}\\,$d$)"
+                 if depth > 0 else
                  "(Janssen's model preferred: no hydrostatic region)")
         measured = (f"{integer(d['bands_beyond'])} depth bands {where}: fractions below the mean force differ by "
                     f"{macros['ForceFractionSpread']}"
