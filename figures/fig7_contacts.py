@@ -104,12 +104,11 @@ f = np.linspace(0, 6, 200)
 ax_p.plot(f, 3.0 * (1 - 0.75 * np.exp(-f ** 2)) * np.exp(-1.5 * f), "k:", lw=1, label="Mueth et al. (1998)")
 ax_p.set_yscale("log")
 ax_p.set_xlim(0, None)
-# A decade and more above the densest bin for the legend; no bin reaches it (a bin is at least BIN_WIDTH wide and
-# holds at most all the values: its density is at most 1 / BIN_WIDTH = 10).
-ax_p.set_ylim(None, 30)
 ax_p.set_xlabel(r"$f/\langle f\rangle$")
 ax_p.set_ylabel(r"$P(f/\langle f\rangle)$")
-ax_p.legend(fontsize=5.5, loc="upper right")
+# Above the axes, as the right panel's: inside ("upper right", over a decade of room kept above the densest bin),
+# the box of four entries was wider than the panel and covered the densest bins and the top tick labels.
+ax_p.legend(fontsize=5.5, loc="lower center", bbox_to_anchor=(0.5, 1.04), frameon=False)  # clear of the top tick label
 depth, _ = mean_sd([r["profile"]["branch"]["depth_m"] for r in runs])
 keep = depth > 0
 sd_or_none = (lambda a: a[keep]) if len(runs) > 1 else (lambda a: None)

@@ -210,6 +210,33 @@ class Contacts(unittest.TestCase):
         labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
         self.assertIn("bulk (1,200 contacts over 2 repeats)", labels)
 
+    def test_legend_covers_neither_the_data_nor_the_tick_labels(self):
+        # Four groups with the paper's long labels: inside the axes the legend box ran over the densest bins and
+        # past the panel's left edge, over its tick labels (the paper record's Fig. 9).
+        rng = np.random.default_rng(9)
+        n_bulk, n_wall, n_floor = 400, 200, 100
+        j = np.concatenate([np.arange(n_bulk), np.full(n_wall, -2), np.full(n_floor, -1)])
+        z = np.concatenate([rng.uniform(5 * D, 15 * D, n_bulk), rng.uniform(0, 20 * D, n_wall), np.zeros(n_floor)])
+        contacts = {"i": np.arange(j.size), "j": j, "normal_force_N": rng.exponential(1e-3, j.size),
+                    "point_m": np.column_stack([np.zeros(j.size), np.zeros(j.size), z])}
+        profile = {"surface_height_m": 20 * D, "depth_m": D * np.array([1.5, 4.5, 7.5]),
+                   "mean_normal_force_N": np.full(3, 1e-3), "pair_coordination": np.full(3, 5.5),
+                   "packing_fraction": np.full(3, 0.6)}
+        with tempfile.TemporaryDirectory() as tmp:
+            runs = [write_run(os.path.join(tmp, f"r{i}.h5"), profile, contacts) for i in range(4)]
+            fig = run_figure("fig7_contacts.py", {"runs": runs, "profiles": runs}, {}, tmp)
+        renderer = fig.canvas.get_renderer()
+        ax = fig.axes[0]
+        legend = ax.get_legend().get_window_extent(renderer)
+        self.assertFalse(legend.overlaps(ax.get_window_extent(renderer)), "the legend lies over the P(f) data")
+        (y0, y1), (x0, x1) = ax.get_ylim(), ax.get_xlim()
+        shown = ([t for v, t in zip(ax.get_yticks(), ax.get_yticklabels()) if y0 <= v <= y1]
+                 + [t for v, t in zip(ax.get_xticks(), ax.get_xticklabels()) if x0 <= v <= x1])
+        self.assertTrue(shown)
+        for t in shown + [ax.yaxis.label]:
+            if t.get_text():
+                self.assertFalse(legend.overlaps(t.get_window_extent(renderer)), f"the legend covers {t.get_text()}")
+
 
 class ContactErrorBars(unittest.TestCase):
     """Fig. 7's P(f) error bars come from the repeats, not from counting the contacts of one fill as independent
