@@ -67,6 +67,11 @@ log="$out/ci/paper/build/paper.log"
 if grep -q "Undefined control sequence\|There were undefined references" "$log"; then
   echo "paper: undefined macros or references"; grep -A2 "Undefined control sequence" "$log" | head; status=1
 fi
+# The rebuild command of the Reproducibility section names this report's profile (it read "make all (profile
+# quick) or snakemake ... profile=paper" in every profile's paper).
+rebuild=$(pdftotext "$pdf" - | tr -s ' \n' '  ' | grep -o "Rebuild it with [^)]*)" || true)
+grep -q "make paper PROFILE=ci (or snakemake --cores all --config profile=ci)" <<< "$rebuild" || {
+  echo "paper: the rebuild command does not name the ci profile: ${rebuild:-no rebuild sentence}"; status=1; }
 pages=$(pdfinfo "$pdf" | awk '/^Pages:/ {print $2}')
 [ "$pages" -ge 4 ] || { echo "paper has only $pages pages"; status=1; }
 # A second run has nothing to do: the pipeline reruns only what is not finished (on the snapshot, whatever was
