@@ -688,6 +688,10 @@ const char* table_note =
     "% Repeat-level results: mean over the n repeats +- sd/sqrt(n); (1) = one repeat, no error; n.r. = not resolved;\n"
     "% a dagger marks a sigma_sat more than 20 % above the largest measured stress (an extrapolation).\n";
 
+// A case's configured D/d and mu_w in the tables, with the digits they were given: three significant digits printed
+// D = 8 d and mu_w = 0.3 as "8.00" and "0.300" (Tables 5, 8 and 11 of the paper), beside Table 2's "8" and "0.3".
+std::string configured(double value) { return latex::compact(value); }
+
 std::string saturation_table(const std::vector<CaseRow>& rows) {
   std::ostringstream t;
   t << "% Janssen fits of each repeat, summarised over repeats (janssen-fit study). sigma_sat in Pa, lambda in d.\n"
@@ -695,8 +699,8 @@ std::string saturation_table(const std::vector<CaseRow>& rows) {
     << "case & $D/d$ & $\\mu_w$ & $\\phi$ & $n$ & \\multicolumn{3}{c|}{bottom} & \\multicolumn{3}{c}{profile} \\\\\n"
     << " & & & & & $\\sigma_\\mathrm{sat}$ (Pa) & $\\lambda/d$ & $k$ & $\\sigma_\\mathrm{sat}$ (Pa) & $\\lambda/d$ & $k$ \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
-    t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
-      << latex::significant(r.wall_friction, 3) << " & " << latex::significant(r.packing_fraction, 3) << " & " << r.repeats;
+    t << latex::escape_text(r.name) << " & " << configured(r.diameter_m / r.particle_diameter_m) << " & "
+      << configured(r.wall_friction) << " & " << latex::significant(r.packing_fraction, 3) << " & " << r.repeats;
     for (const char* source : sources) {
       const Field f = r.summary.at(source).at("janssen");
       // The dagger marks a value: a sigma_sat not resolved (n.r.) is no extrapolation of anything.
@@ -784,8 +788,8 @@ std::string stress_ratio_table(const std::vector<CaseRow>& rows) {
        "\\multicolumn{3}{c}{$k_\\mathrm{wall}$} \\\\\n"
     << " & & & $k_\\infty$ & $k_0$ & $\\ell/d$ & $k_\\infty$ & $k_0$ & $\\ell/d$ & $k_\\infty$ & $k_0$ & $\\ell/d$ \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
-    t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
-      << latex::significant(r.wall_friction, 3);
+    t << latex::escape_text(r.name) << " & " << configured(r.diameter_m / r.particle_diameter_m) << " & "
+      << configured(r.wall_friction);
     for (const char* ratio : ratios) {
       const Field f = r.summary.at("stress_ratio").at(ratio);
       t << " & " << cell(f.at("k_inf")) << " & " << cell(f.at("k_0")) << " & "
@@ -876,8 +880,8 @@ std::string three_k_table(const std::vector<CaseRow>& rows) {
        "$\\tau_w/(\\mu_w\\sigma_{zz})$ \\\\\n\\hline\n";
   for (const CaseRow& r : rows) {
     const Field k = r.summary.at("stress_ratios");
-    t << latex::escape_text(r.name) << " & " << latex::significant(r.diameter_m / r.particle_diameter_m, 3) << " & "
-      << latex::significant(r.wall_friction, 3) << " & " << cell(k.at("k_from_bottom_fit")) << " & "
+    t << latex::escape_text(r.name) << " & " << configured(r.diameter_m / r.particle_diameter_m) << " & "
+      << configured(r.wall_friction) << " & " << cell(k.at("k_from_bottom_fit")) << " & "
       << cell(k.at("k_from_profile_fit")) << " & " << cell(k.at("k_wall_measured")) << " & "
       << cell(k.at("k_from_wall_shear")) << " \\\\\n";
   }

@@ -7,6 +7,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <gsl/gsl_cdf.h>
 #include <gtest/gtest.h>
@@ -1186,6 +1187,26 @@ TEST_F(ProgramStudy, TheExtrapolationDaggerMarksOnlyAValue) {
   janssen["saturation_stress_Pa"] = {{"n", 2}, {"value", nullptr}, {"std_error", nullptr}, {"sd", nullptr},
                                      {"t_quantile_95", nullptr}, {"ci95", nullptr}, {"status", "not resolved"}};
   EXPECT_EQ(bottom_sat_cell(cases), "n.r.");
+}
+
+// The per-case tables print a case's configured D/d and mu_w with the digits they were given ("16", "0.25"), as the
+// cases table does: three significant digits printed "16.0" and "0.250" beside it (the paper's Tables 5, 8 and 11).
+// A mutant back to latex::significant(x, 3) gives "16.0" and fails.
+TEST_F(ProgramStudy, TheTablesPrintTheConfiguredDiameterAndFrictionAsGiven) {
+  using janssen::fit::CaseFile;
+  std::vector<CaseFile> cases;
+  for (const std::string& path : case_files) cases.push_back({path, read_json(path)});
+  const auto tables = janssen::fit::analyse_study(cases).tables;
+  for (const char* name : {"table-saturation.tex", "table-stress-ratio.tex", "table-three-k.tex"}) {
+    const std::string& table = tables.at(name);
+    for (const auto& [head, d_over_d, mu] : {std::tuple<std::string, std::string, std::string>{"D16\\_mu0.3 & ", "16", "0.3"},
+                                             {"D20\\_mu0.25 & ", "20", "0.25"}}) {
+      const std::vector<std::string> cells = row_cells(table, head);
+      ASSERT_GE(cells.size(), 3u) << name << "\n" << table;
+      EXPECT_EQ(cells[1], d_over_d) << name;
+      EXPECT_EQ(cells[2], mu) << name;
+    }
+  }
 }
 
 // The paired differences (docs/fit.md "Paired differences") through the program: every case's
