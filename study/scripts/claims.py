@@ -553,10 +553,12 @@ def trend_estimates_text(details):
     if not fitted:
         return "no estimate has a fitted trend"
     if len({v for _, v in fitted}) == 1:
-        return (f"the verdict is the same for the estimates with a fitted trend ({', '.join(l for l, _ in fitted)}); "
+        return (f"the verdict is the same for the estimates with a fitted trend, {' and '.join(l for l, _ in fitted)}; "
                 f"no trend fitted: {', '.join(left)}")
     parts = [f"{label}: {v}" for label, v in fitted] + [f"{label}: no trend fitted" for label in left]
-    return "the verdict depends on the estimate (" + "; ".join(parts) + ")"
+    # commas, not brackets: the Discussion gives this text in brackets, and read "(the verdict depends on the
+    # estimate (Janssen: holds; preferred model: not resolved))"
+    return "the verdict depends on the estimate, " + ", ".join(parts)
 
 
 def _percent(summary):

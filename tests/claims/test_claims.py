@@ -595,7 +595,8 @@ class TrendEstimates(unittest.TestCase):
         self.assertFalse(d["same"])
         self.assertEqual(d["left_out"], ["plateau"])
         text = claims.trend_estimates_text(d)
-        self.assertIn("the same for the estimates with a fitted trend (Janssen, preferred model)", text)
+        self.assertIn("the same for the estimates with a fitted trend, Janssen and preferred model", text)
+        self.assertNotIn("(", text)  # given in brackets by the Discussion: no brackets of its own
         self.assertIn("no trend fitted: measured plateau", text)
         self.assertNotIn("depends", text)
 
@@ -650,6 +651,7 @@ class LambdaEstimates(unittest.TestCase):
         self.assertIn("depends on the estimate", text)
         self.assertIn("Janssen: holds", text)
         self.assertIn("preferred model: does not hold", text)
+        self.assertNotIn("(", text)  # given in brackets by the Discussion: no brackets of its own
         self.assertNotIn("plateau", text)
         # inside its interval (-3 s.e. against 4.30) it does not fail the claim, it leaves it not resolved
         self.assertEqual(claims.rule_trend_estimates({"janssen": self.fit(6.0), "preferred": self.fit(-3.0)}, +1,
