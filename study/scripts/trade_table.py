@@ -15,8 +15,11 @@ true scatter inverts the noncentral t distribution of Welch's statistic e/g (g =
 s_r; noncentrality delta/g), so that the scatter of s_r itself is counted too. A setting is *safe* for an
 output when the interval's upper end lies below safe_sigma (study/config.yaml, trade.safe_sigma), *not safe*
 when its lower end lies above it, and *not resolved* otherwise (an error equal to safe_sigma is never
-resolved); *unstable* when a run of the case blew up, and n/a when the fitter gave no value or the case has
-fewer than two repeats. With four repeats each and no effect, the rule says "not safe" in 0.05 % of trials
+resolved); *unstable* when a run of the case blew up; *not resolved*, with no number and its reason (the
+table's pilcrow), when the case lost the output in a repeat: the fitter wrote null there, or the Janssen
+lambda the output is made of (sigma_sat, lambda: the bottom fit's; the agreement: both fits') is not usable
+there (janssen-fit's lambda_usable: at a solver bound or not determined by the data, whose sigma_sat and
+lambda are the bound's numbers, not estimates); n/a when the case has fewer than two repeats. With four repeats each and no effect, the rule says "not safe" in 0.05 % of trials
 (the former point rule, not safe when e >= safe_sigma, in 6.6 %) and "safe" in 48 %; a true shift of exactly
 safe_sigma is called safe in 4.0 % and not safe in 3.0 % (Monte Carlo, normal repeats of equal scatter, 4 x 10^5
 trials; the macros TradeFalseAlarm, TradeNoEffectSafe and TradeBoundarySafe recompute them for the profile's
@@ -98,11 +101,34 @@ def estimate(fits, *path):
     return number(e.get("value")) if isinstance(e, dict) else number(e)
 
 
+# The outputs made of a Janssen fit's lambda, and the sources whose fits they need: sigma_sat = gamma lambda and
+# lambda of the bottom curve, and the agreement from both curves' sigma_sat.
+LAMBDA_SOURCES = {"sigma_sat": ("bottom",), "lambda": ("bottom",), "agreement": ("bottom", "profile")}
+NOT_USABLE = "lambda not usable"  # the reason's words (janssen-fit's lambda_usable false)
+
+
+def lambda_usable(f, source):
+    """janssen-fit's verdict on a repeat's Janssen fit of one source (lambda_usable, docs/fit.md "Usable lambda"):
+    converged with a covariance, lambda off its solver bounds and determined by the data. Where it is false the
+    estimates are the solver's numbers at (or near) a bound, not estimates: a hydrostatic curve's lambda is
+    10^4 z_max and its sigma_sat gamma times that. A fit without the flag is not janssen-fit's case JSON."""
+    fit = (f.get(source) or {}).get("janssen")
+    if not isinstance(fit, dict):
+        return True  # no fit at all: its estimates are missing (NaN), which says so by itself
+    if not isinstance(fit.get("lambda_usable"), bool):
+        raise SystemExit(f"trade: fits/{source}/janssen/lambda_usable is {fit.get('lambda_usable')!r}, expected true "
+                         "or false (janssen-fit's case JSON, docs/fit.md)")
+    return fit["lambda_usable"]
+
+
 def repeat_values(fit, particle_diameter):
-    """Per repeat of a janssen-fit case JSON: the five outputs (NaN where the fitter wrote null)."""
+    """Per repeat of a janssen-fit case JSON: the five outputs, NaN where the fitter wrote null and, for the
+    outputs made of a Janssen lambda (LAMBDA_SOURCES), where that repeat's lambda is not usable (the fitter's
+    own rule: its case summary reports sigma_sat, lambda and k only where every repeat's is)."""
     out = {k: [] for k, _, _ in OUTPUTS}
     for rep in fit["repeats"]:
         f = rep["fits"]
+        usable = {source: lambda_usable(f, source) for source in ("bottom", "profile")}
         bottom = estimate(f, "bottom", "janssen", "estimates", "saturation_stress_Pa")
         profile = estimate(f, "profile", "janssen", "estimates", "saturation_stress_Pa")
         out["sigma_sat"].append(bottom)
@@ -110,7 +136,33 @@ def repeat_values(fit, particle_diameter):
         out["k_inf"].append(estimate(f, "stress_ratio", "k_wall", "estimates", "k_inf"))
         out["phi"].append(number(rep.get("bulk_packing_fraction")))
         out["agreement"].append((profile - bottom) / bottom if bottom else math.nan)
+        for key, sources in LAMBDA_SOURCES.items():
+            if not all(usable[s] for s in sources):
+                out[key][-1] = math.nan
     return out
+
+
+def not_usable_counts(fit):
+    """Per output: how many repeats lost it because a Janssen lambda it is made of is not usable."""
+    counts = {k: 0 for k, _, _ in OUTPUTS}
+    for rep in fit["repeats"]:
+        for key, sources in LAMBDA_SOURCES.items():
+            counts[key] += 0 if all(lambda_usable(rep["fits"], s) for s in sources) else 1
+    return counts
+
+
+def missing_reason(values, not_usable, whose=""):
+    """Why an output has no value in some repeat: the Janssen lambda it is made of is not usable there (at a
+    solver bound, or not determined by the data), or the fitter wrote null. "" where every repeat has one."""
+    missing = sum(1 for v in values if not math.isfinite(v))
+    if not missing:
+        return ""
+    of = f"of {whose}{len(values)} repeats"
+    if not_usable == missing:
+        return f"{NOT_USABLE} in {missing} {of}"
+    if not_usable:
+        return f"no value in {missing} {of} ({NOT_USABLE} in {not_usable})"
+    return f"no value in {missing} {of}"
 
 
 def reference_extrapolation(fit):
@@ -121,8 +173,10 @@ def reference_extrapolation(fit):
     janssen = ((fit.get("summary") or {}).get("bottom") or {}).get("janssen") or {}
     sat = number((janssen.get("saturation_stress_Pa") or {}).get("value"))
     measured = number((janssen.get("max_measured_stress_Pa") or {}).get("value"))
+    # H/lambda of a lambda that is not usable is the bound's (10^-4 for a hydrostatic curve): no reach (NaN).
     reach = [number((((rep["fits"].get("bottom") or {}).get("janssen") or {}).get("saturation") or {})
-                    .get("depth_over_lambda")) for rep in fit["repeats"]]
+                    .get("depth_over_lambda")) if lambda_usable(rep["fits"], "bottom") else math.nan
+             for rep in fit["repeats"]]
     return dict(extrapolated=bool(janssen.get("extrapolated")), depth_over_lambda=mean(reach),
                 sat_over_measured=sat / measured if measured > 0 else math.nan)
 
@@ -195,12 +249,21 @@ def interval(error, g, nu):
     return optimize.brentq(lambda d: cdf(d, t, nu, g) - (1 - TAIL), 0.0, upper, xtol=1e-10), upper
 
 
-def compare(case_values, ref, safe_sigma):
-    """One output of one case against the reference (ref: mean, sd, values): error, interval, verdict."""
+def compare(case_values, ref, safe_sigma, not_usable=0):
+    """One output of one case against the reference (ref: mean, sd, values): error, interval, verdict.
+    A case that lost the output in a repeat (the fitter wrote null, or not_usable of its repeats' Janssen lambda
+    is not usable) is "not resolved", with no number and its reason: the mean of the repeats that kept a value
+    is a selection, and a lambda at its bound is no value (the fitter's rule, docs/fit.md "Case summary").
+    (Before, the NaN mean gave "n/a" and the case "not resolved" without a reason.) One repeat: n/a."""
     n_c, n_r = len(case_values), len(ref["values"])
     m = mean(case_values)
+    missing = missing_reason(case_values, not_usable)
+    if missing:
+        return dict(mean=math.nan, error=math.nan, lower=math.nan, upper=math.nan, verdict="not resolved",
+                    reason=missing)
     if not math.isfinite(m) or n_c < 2:
-        return dict(mean=m, error=math.nan, lower=math.nan, upper=math.nan, verdict="n/a")
+        return dict(mean=m, error=math.nan, lower=math.nan, upper=math.nan, verdict="n/a",
+                    reason="one repeat: no scatter" if n_c < 2 else "no finite mean")
     e = abs(m - ref["mean"]) / ref["sd"]
     g, nu = welch_scale(n_c, sd(case_values), n_r, ref["sd"])
     g, nu = float(g), float(nu)
@@ -236,11 +299,11 @@ def judged(ref_output):
     return math.isfinite(ref_output["mean"]) and math.isfinite(ref_output["sd"]) and ref_output["sd"] > 0
 
 
-def unresolved_reason(values):
+def unresolved_reason(values, not_usable=0):
     """Why the reference's repeats do not resolve an output (judged() is false), for the text and the figure."""
-    missing = sum(1 for v in values if not math.isfinite(v))
+    missing = missing_reason(values, not_usable, whose="its ")
     if missing:
-        return f"no value in {missing} of its {len(values)} repeats"
+        return missing
     if len(values) < 2:
         return "one repeat: no scatter"
     return "the same value in every repeat: no scatter to measure errors in"
@@ -319,6 +382,7 @@ def analyse(summaries, cases, safe_sigma, particle_diameter, particles):
         raise SystemExit("trade: the reference case did not run to the end: " +
                          "; ".join(str(r.get("failure")) for r in ref["runs"]))
     ref_values = repeat_values(ref["fit"], particle_diameter)
+    ref_not_usable = not_usable_counts(ref["fit"])
     reference = {k: dict(mean=mean(v), sd=sd(v), values=v) for k, v in ref_values.items()}
     ref_cost = cost(ref, cases["ref"].get("particles", particles))
     noise, noise_dof = cpu_noise(summaries, cases)
@@ -331,7 +395,7 @@ def analyse(summaries, cases, safe_sigma, particle_diameter, particles):
                   cpu_noise=noise, cpu_noise_dof=noise_dof, judged_outputs=judged_keys,
                   error_rates=error_rates(len(ref["runs"]), safe_sigma),
                   reference_extrapolation=reference_extrapolation(ref["fit"]),
-                  unresolved={k: unresolved_reason(reference[k]["values"]) for k, _, _ in OUTPUTS
+                  unresolved={k: unresolved_reason(reference[k]["values"], ref_not_usable[k]) for k, _, _ in OUTPUTS
                               if k not in judged_keys},
                   cases={})
     for name, info in cases.items():
@@ -355,6 +419,7 @@ def analyse(summaries, cases, safe_sigma, particle_diameter, particles):
         c["cpu_gain"] = (None if not math.isfinite(c["cpu_saving_lower"]) else
                          "gain" if c["cpu_saving_lower"] > 1 else "loss" if c["cpu_saving_upper"] < 1 else "within noise")
         values = repeat_values(s["fit"], particle_diameter) if ok else None
+        not_usable = not_usable_counts(s["fit"]) if ok else None
         for key, _, _ in OUTPUTS:
             if values is None:
                 c["outputs"][key] = dict(mean=math.nan, error=math.nan, lower=math.nan, upper=math.nan,
@@ -369,8 +434,10 @@ def analyse(summaries, cases, safe_sigma, particle_diameter, particles):
                 e = abs(m - reference[key]["mean"]) / reference[key]["sd"]
                 c["outputs"][key] = dict(mean=m, error=e, lower=math.nan, upper=math.nan,
                                          verdict="not judged" if math.isfinite(e) else "n/a")
+                if not math.isfinite(e):
+                    c["outputs"][key]["reason"] = missing_reason(values[key], not_usable[key]) or "no finite mean"
             else:
-                c["outputs"][key] = compare(values[key], reference[key], safe_sigma)
+                c["outputs"][key] = compare(values[key], reference[key], safe_sigma, not_usable[key])
         c["verdict"] = case_verdict(c, judged_keys)
         c["safe_for_judged"] = c["verdict"] == "safe"
         c["safe_for_all"] = c["safe_for_judged"] and all(o["verdict"] == "safe" for o in c["outputs"].values())
@@ -410,9 +477,12 @@ def interval_text(o):
 
 
 CELL_WORDS = {"safe": " safe", "not safe": r" \textbf{not safe}", "not resolved": " n.r.", "not judged": " n.j."}
+LOST_MARK = r"$^\P$"  # a case that lost the output in a repeat: n.r. without a number; the table's last row says why
 
 
 def cell(o):
+    if o["verdict"] == "not resolved" and o.get("reason"):
+        return "n.r." + LOST_MARK
     if o["verdict"] in ("unstable", "n/a"):
         return o["verdict"]
     if o["verdict"] == "not judged":
@@ -728,7 +798,16 @@ def table(result):
         cpu = significant(c["cpu_s"], CPU_DIGITS) + (r"$^\S$" if c["resumed_runs"] else "")
         lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {particle_steps} & {saving} & {cpu} & "
                      f"{cpu_saving} & " + " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")
-    lines += [r"\hline", r"\end{tabular}"]
+    lines.append(r"\hline")
+    # The mark's footnote, only where a cell carries it: which case lost which output, and why.
+    lost = [f"{name_of(c)}: " + "; ".join(f"{head} ({c['outputs'][k]['reason']})" for k, head, _ in OUTPUTS
+                                          if c["outputs"][k]["verdict"] == "not resolved" and c["outputs"][k].get("reason"))
+            for c in result["cases"].values() if c["knob"] != "reference"
+            and any(o["verdict"] == "not resolved" and o.get("reason") for o in c["outputs"].values())]
+    if lost:
+        lines.append(rf"\multicolumn{{{6 + len(OUTPUTS)}}}{{l}}{{{LOST_MARK}\,no value in every repeat, so no error: "
+                     + "; ".join(lost) + r"} \\")
+    lines.append(r"\end{tabular}")
     return "\n".join(lines)
 
 

@@ -54,8 +54,9 @@ for n in (3, 4, 6):
 def repeat(seed, v, phi, folder):
     est = lambda x: {"value": x}
     return {"file": f"results/x/runs/{folder}/seed{seed}.h5", "bulk_packing_fraction": phi,
-            "fits": {"bottom": {"janssen": {"estimates": {"saturation_stress_Pa": est(v), "lambda_m": est(v / 30)}}},
-                     "profile": {"janssen": {"estimates": {"saturation_stress_Pa": est(1.05 * v)}}},
+            "fits": {"bottom": {"janssen": {"estimates": {"saturation_stress_Pa": est(v), "lambda_m": est(v / 30)},
+                                            "lambda_usable": True}},
+                     "profile": {"janssen": {"estimates": {"saturation_stress_Pa": est(1.05 * v)}, "lambda_usable": True}},
                      "stress_ratio": {"k_wall": {"estimates": {"k_inf": est(0.5)}}}}}
 
 

@@ -29,20 +29,21 @@ work = sys.argv[1]
 d = 2e-3
 
 
-def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, reach=None):
+def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, reach=None, usable=(True, True)):
     est = lambda v: {"value": v, "std_error": 0.1}
     # reach: (depth over lambda, sigma_sat over the largest measured stress) of an extrapolated fit.
     saturation = ({"extrapolated": reach[1] > 1.2, "depth_over_lambda": reach[0],
                    "max_measured_stress_Pa": sigma / reach[1]} if reach else {})
+    # usable: janssen-fit's lambda_usable of the bottom and the profile fit (false: lambda at a solver bound).
     fits = {"bottom": {"janssen": {"estimates": {"saturation_stress_Pa": est(sigma), "lambda_m": est(lam)},
-                                   "saturation": saturation}},
-            "profile": {"janssen": {"estimates": {"saturation_stress_Pa": est(sigma)}}},
+                                   "saturation": saturation, "lambda_usable": usable[0]}},
+            "profile": {"janssen": {"estimates": {"saturation_stress_Pa": est(sigma)}, "lambda_usable": usable[1]}},
             "stress_ratio": {"k_wall": {"estimates": {"k_inf": est(k_inf) if k_inf is not None else None}}}}
     return {"bulk_packing_fraction": phi, "fits": fits}
 
 
 def summary(name, sigmas, cpu=(9.0, 10.0, 11.0), steps=1000, status="ok", unsettled=(), folder="", k_infs=None,
-            extra=None, **kw):
+            extra=None, usable=None, lams=None, **kw):
     n = len(sigmas)
     runs = [{"seed": 11 + i, "status": "finished" if status == "ok" else "unstable", "cpu_s": cpu[i % len(cpu)],
              "wall_s": cpu[i % len(cpu)], "run_wall_time_s": cpu[i % len(cpu)],
@@ -53,7 +54,10 @@ def summary(name, sigmas, cpu=(9.0, 10.0, 11.0), steps=1000, status="ok", unsett
         runs[i].update(e)
         runs[i] = {k: v for k, v in runs[i].items() if v != "drop"}
     k_infs = k_infs or [0.5] * n
-    fit = ({"converged": True, "repeats": [repeat(s, k_inf=k, **kw) for s, k in zip(sigmas, k_infs)]}
+    usable = usable or [(True, True)] * n
+    lams = lams or [10 * d] * n
+    fit = ({"converged": True, "repeats": [repeat(s, k_inf=k, usable=u, lam=lam, **kw)
+                                           for s, k, u, lam in zip(sigmas, k_infs, usable, lams)]}
            if status == "ok" else None)
     reach = kw.get("reach")
     if fit and reach and None not in sigmas:  # janssen-fit's case summary of the bottom Janssen fit
@@ -105,10 +109,40 @@ json.dump(spec, open(os.path.join(work, "spec-saturated.json"), "w"))
 spec_slab = dict(spec, fits=[spec["fits"][0], summary("slab2d", [101, 102, 103], folder="slab")],
                  cases={"ref": cases["ref"], "slab2d": info("slab_height_d", 2, kind="reslab", ref=3)})
 json.dump(spec_slab, open(os.path.join(work, "spec-slab.json"), "w"))
+# Janssen lambdas that are not usable (janssen-fit's lambda_usable false: at a solver bound, or not determined by
+# the data). The reference's profile fit is not usable in its second repeat: its agreement is not resolved, so no
+# case is judged on it. damp1: every repeat's bottom lambda sits at the bound 10^4 z_max, sigma_sat gamma times
+# that (3.5e6 Pa): the former reader called it "not safe" on those numbers, a verdict built on a bound. mur6e-6:
+# one repeat's bottom lambda is not usable while its numbers look like the reference's: the former reader called
+# sigma_sat and lambda safe and the case safe.
+ok, bottom_off, profile_off = (True, True), (False, True), (True, False)
+spec_bound = dict(spec, fits=[summary("ref", [100, 102, 104], folder="bound", k_infs=[0.5, 0.51, 0.52],
+                                      lams=[9 * d, 10 * d, 11 * d], usable=[ok, profile_off, ok]),
+                              summary("damp1", [3.5e6] * 3, folder="bound", lams=[1e4 * 0.1] * 3, k_infs=[0.5, 0.51, 0.52],
+                                      usable=[bottom_off] * 3),
+                              summary("mur6e-6", [101.9, 102, 102.1], folder="bound", k_infs=[0.5, 0.51, 0.52],
+                                      lams=[9.9 * d, 10 * d, 10.1 * d], usable=[ok, bottom_off, ok])],
+                  cases={"ref": cases["ref"], "damp1": info("damping_prefactor", 1, ref=0.5),
+                         "mur6e-6": info("rolling_friction_m", 6e-6, ref=0)})
+json.dump(spec_bound, open(os.path.join(work, "spec-bound.json"), "w"))
+# A case JSON without lambda_usable is not janssen-fit's: refused, naming the key.
+spec_bad = dict(spec_bound, fits=[spec_bound["fits"][0], summary("damp1", [102] * 3, folder="bad")],
+                cases={"ref": cases["ref"], "damp1": info("damping_prefactor", 1, ref=0.5)})
+bad = json.load(open(spec_bad["fits"][1]))
+del bad["fit"]["repeats"][1]["fits"]["bottom"]["janssen"]["lambda_usable"]
+json.dump(bad, open(spec_bad["fits"][1], "w"))
+json.dump(spec_bad, open(os.path.join(work, "spec-bad.json"), "w"))
 PY
 /usr/bin/python3 study/scripts/trade_table.py "$work/spec.json" "$work/trade.tex" "$work/trade.json"
 /usr/bin/python3 study/scripts/trade_table.py "$work/spec-saturated.json" "$work/trade-saturated.tex" "$work/trade-saturated.json"
 /usr/bin/python3 study/scripts/trade_table.py "$work/spec-slab.json" "$work/trade-slab.tex" "$work/trade-slab.json"
+/usr/bin/python3 study/scripts/trade_table.py "$work/spec-bound.json" "$work/trade-bound.tex" "$work/trade-bound.json"
+if /usr/bin/python3 study/scripts/trade_table.py "$work/spec-bad.json" "$work/trade-bad.tex" "$work/trade-bad.json" \
+    2>"$work/bad.err"; then
+  echo "trade_table.py accepted a repeat without lambda_usable"; exit 1
+fi
+grep -q "fits/bottom/janssen/lambda_usable is None, expected true or false" "$work/bad.err" \
+  || { echo "trade_table.py: no clear error for a missing lambda_usable:"; cat "$work/bad.err"; exit 1; }
 /usr/bin/python3 - "$work" <<'PY'
 import json, math, re, sys
 sys.path.insert(0, "study/scripts")
@@ -167,7 +201,10 @@ check("phi verdict (no scatter in the reference)", out("dt0.3", "phi")["verdict"
 check("phi error is null", out("dt0.3", "phi")["error"], None)
 check("dt0.3 safe for judged", c["dt0.3"]["safe_for_judged"], True)
 check("dt0.3 safe for all (strict)", c["dt0.3"]["safe_for_all"], False)
-check("fill30 verdict (a repeat lost sigma_sat)", out("fill30")["verdict"], "n/a")
+# A repeat without a value: not resolved with its reason, no number (it was "n/a" without one).
+check("fill30 verdict (a repeat lost sigma_sat)", out("fill30")["verdict"], "not resolved")
+check("fill30 reason", out("fill30").get("reason"), "no value in 1 of 3 repeats")
+check("fill30 mean (none: a selection of the repeats)", out("fill30")["mean"], None)
 check("fill30 case", c["fill30"]["verdict"], "not resolved")
 check("dt0.4 case", c["dt0.4"]["verdict"], "unsettled")
 check("dt0.4 unsettled batches", c["dt0.4"]["unsettled_batches"], 2)
@@ -279,6 +316,33 @@ check("TradeFalseAlarm at this trade's three repeats", macros.get("TradeFalseAla
 # paper profile, printed "-0.085" with a hyphen).
 check("a negative cell", trade_table.number_cell("-0.085"), r"\ensuremath{-0.085}")
 check("a positive cell", trade_table.number_cell("0.085"), "0.085")
+# Lambdas that are not usable (spec-bound): no value, never a verdict built on the bound.
+b = json.load(open(f"{work}/trade-bound.json"))
+bc = b["cases"]
+check("reference: the agreement is not judged", "agreement" in b["judged_outputs"], False)
+check("why the agreement is not judged", b["unresolved"].get("agreement"), "lambda not usable in 1 of its 3 repeats")
+check("reference: sigma_sat is judged (every bottom fit usable)", "sigma_sat" in b["judged_outputs"], True)
+for key in ("sigma_sat", "lambda"):
+    check(f"damp1 {key} (bottom lambda at the bound in every repeat)", bc["damp1"]["outputs"][key]["verdict"], "not resolved")
+    check(f"damp1 {key} reason", bc["damp1"]["outputs"][key].get("reason"), "lambda not usable in 3 of 3 repeats")
+    check(f"damp1 {key} mean (none)", bc["damp1"]["outputs"][key]["mean"], None)
+    check(f"mur6e-6 {key} (one repeat's lambda not usable)", bc["mur6e-6"]["outputs"][key]["verdict"], "not resolved")
+    check(f"mur6e-6 {key} reason", bc["mur6e-6"]["outputs"][key].get("reason"), "lambda not usable in 1 of 3 repeats")
+check("damp1 k_inf still judged", bc["damp1"]["outputs"]["k_inf"]["verdict"], "safe")
+check("damp1 case (not 'not safe' on the bound's numbers)", bc["damp1"]["verdict"], "not resolved")
+check("mur6e-6 case (not safe for every judged output)", bc["mur6e-6"]["verdict"], "not resolved")
+bound_tex = open(f"{work}/trade-bound.tex").read()
+LOST = r"n.r.$^\P$"
+if bound_tex.count(LOST) != 4:
+    fail.append(f"trade-bound.tex: {bound_tex.count(LOST)} marked n.r. cells, expected 4")
+if not re.search(r"\\multicolumn\{11\}\{l\}\{\$\^\\P\$\\,no value in every repeat, so no error: "
+                 r"damping prefactor \$p\$ = 1: \$\\sigma_\\mathrm\{sat\}\$ \(lambda not usable in 3 of 3 repeats\)", bound_tex):
+    fail.append("trade-bound.tex: the pilcrow's footnote does not name damp1's sigma_sat and its reason")
+if r"\multicolumn{11}{l}{$^\P$\,no value in every repeat, so no error: fill height $H/d$ = 30: $\sigma_\mathrm{sat}$ (no value in 1 of 3 repeats)" not in tex:
+    fail.append("trade.tex: no pilcrow footnote for fill30's lost sigma_sat")
+bound_macros = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", bound_tex))
+if "lambda not usable in 1 of its 3 repeats" not in bound_macros.get("TradeUnresolvedSentence", ""):
+    fail.append(f"TradeUnresolvedSentence lacks the agreement's reason: {bound_macros.get('TradeUnresolvedSentence')!r}")
 print("\n".join(fail) if fail else "trade table: errors, intervals, verdicts, costs and macros as expected")
 sys.exit(1 if fail else 0)
 PY
