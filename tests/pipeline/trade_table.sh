@@ -111,14 +111,16 @@ spec_slab = dict(spec, fits=[spec["fits"][0], summary("slab2d", [101, 102, 103],
 json.dump(spec_slab, open(os.path.join(work, "spec-slab.json"), "w"))
 # Janssen lambdas that are not usable (janssen-fit's lambda_usable false: at a solver bound, or not determined by
 # the data). The reference's profile fit is not usable in its second repeat: its agreement is not resolved, so no
-# case is judged on it. damp1: every repeat's bottom lambda sits at the bound 10^4 z_max, sigma_sat gamma times
-# that (3.5e6 Pa): the former reader called it "not safe" on those numbers, a verdict built on a bound. mur6e-6:
+# case is judged on it. damp1: no repeat's bottom lambda is determined by the data (a curve within 10 % of the
+# hydrostatic line: lambda and sigma_sat three times the reference's): the former reader called it "not safe" on
+# those numbers, a verdict built on what the data do not fix (on a lambda at the bound 10^4 z_max, sigma_sat
+# 3.5e6 Pa, the former reader aborted in scipy's noncentral t with an error of 1.7e6 sd). mur6e-6:
 # one repeat's bottom lambda is not usable while its numbers look like the reference's: the former reader called
 # sigma_sat and lambda safe and the case safe.
 ok, bottom_off, profile_off = (True, True), (False, True), (True, False)
 spec_bound = dict(spec, fits=[summary("ref", [100, 102, 104], folder="bound", k_infs=[0.5, 0.51, 0.52],
                                       lams=[9 * d, 10 * d, 11 * d], usable=[ok, profile_off, ok]),
-                              summary("damp1", [3.5e6] * 3, folder="bound", lams=[1e4 * 0.1] * 3, k_infs=[0.5, 0.51, 0.52],
+                              summary("damp1", [300, 310, 320], folder="bound", lams=[30 * d, 31 * d, 32 * d], k_infs=[0.5, 0.51, 0.52],
                                       usable=[bottom_off] * 3),
                               summary("mur6e-6", [101.9, 102, 102.1], folder="bound", k_infs=[0.5, 0.51, 0.52],
                                       lams=[9.9 * d, 10 * d, 10.1 * d], usable=[ok, bottom_off, ok])],
@@ -323,13 +325,13 @@ check("reference: the agreement is not judged", "agreement" in b["judged_outputs
 check("why the agreement is not judged", b["unresolved"].get("agreement"), "lambda not usable in 1 of its 3 repeats")
 check("reference: sigma_sat is judged (every bottom fit usable)", "sigma_sat" in b["judged_outputs"], True)
 for key in ("sigma_sat", "lambda"):
-    check(f"damp1 {key} (bottom lambda at the bound in every repeat)", bc["damp1"]["outputs"][key]["verdict"], "not resolved")
+    check(f"damp1 {key} (no bottom lambda usable)", bc["damp1"]["outputs"][key]["verdict"], "not resolved")
     check(f"damp1 {key} reason", bc["damp1"]["outputs"][key].get("reason"), "lambda not usable in 3 of 3 repeats")
     check(f"damp1 {key} mean (none)", bc["damp1"]["outputs"][key]["mean"], None)
     check(f"mur6e-6 {key} (one repeat's lambda not usable)", bc["mur6e-6"]["outputs"][key]["verdict"], "not resolved")
     check(f"mur6e-6 {key} reason", bc["mur6e-6"]["outputs"][key].get("reason"), "lambda not usable in 1 of 3 repeats")
 check("damp1 k_inf still judged", bc["damp1"]["outputs"]["k_inf"]["verdict"], "safe")
-check("damp1 case (not 'not safe' on the bound's numbers)", bc["damp1"]["verdict"], "not resolved")
+check("damp1 case (not 'not safe' on numbers the data do not fix)", bc["damp1"]["verdict"], "not resolved")
 check("mur6e-6 case (not safe for every judged output)", bc["mur6e-6"]["verdict"], "not resolved")
 bound_tex = open(f"{work}/trade-bound.tex").read()
 LOST = r"n.r.$^\P$"
