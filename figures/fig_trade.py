@@ -67,13 +67,13 @@ for ax, out in zip(axes.flat, outputs):
     points = [(trade["reference_particle_steps"] / 1e9, 0.0)]
     ax.plot(points[0][0], 0, "k*", ms=10, zorder=5, label="reference")
     drawn = []
-    no_error = []  # cases that ran but have no error on this output (verdict n/a): named in the panel
+    no_error = []  # cases that ran but have no error on this output (n/a, or lost in a repeat): named in the panel
     for c in cases.values():
         o = c["outputs"][key]
         if c["knob"] == "reference" or o["verdict"] == "unstable":
             continue  # unstable cases have no outputs: they are listed in the legend panel
-        if o["error"] is None:
-            no_error.append(label(c))
+        if o["error"] is None:  # with trade_table.py's reason where it gives one (e.g. "lambda not usable in 1 of 3 repeats")
+            no_error.append(label(c) + (f" ({o['reason']})" if o.get("reason") else ""))
             continue
         x, y = c["particle_steps"] / 1e9, min(o["error"], top)
         points.append((x, o["error"]))
@@ -111,7 +111,7 @@ for ax, out in zip(axes.flat, outputs):
     marks = [(points[0][0], 0.0, STAR_SIZE)] + [(x, y, POINT_SIZE) for _, x, y, _ in drawn]
     annotations_to_separate.append((ax, marks, annotations))
     if no_error:  # a case without a mean or a scatter on this output was missing from the panel without a word
-        ax.text(0.98, 0.97, "no error (no finite mean, or one value):\n" + "\n".join(no_error), transform=ax.transAxes,
+        ax.text(0.98, 0.97, "no error (no value in every repeat, or one repeat):\n" + "\n".join(no_error), transform=ax.transAxes,
                 ha="right", va="top", fontsize=5.5, color="0.3")
     # A log axis only where the costs span a decade; a narrower range on a log axis shows a single tick label.
     costs = [p[0] for p in points if p[0] and p[0] > 0]

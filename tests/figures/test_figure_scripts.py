@@ -321,14 +321,15 @@ class PackingCut(unittest.TestCase):
 
 
 class Trade(unittest.TestCase):
-    """The trade figure: a case that ran but has no error on an output (trade_table.py's verdict n/a: a mean that
-    is not finite, or fewer than two values) is named in that output's panel; an error bar that runs past the top
+    """The trade figure: a case that ran but has no error on an output (trade_table.py's verdict n/a, one repeat,
+    or not resolved with a reason, a value lost in a repeat) is named in that output's panel, with the reason; an error bar that runs past the top
     of the axis ends in a mark, which the legend explains."""
 
     @staticmethod
-    def case(knob, v, error, verdict, lower=None, upper=None):
+    def case(knob, v, error, verdict, lower=None, upper=None, reason=None):
+        o = {"error": error, "lower": lower, "upper": upper, "verdict": verdict}
         return {"knob": knob, "value": v, "kind": "run", "particle_steps": 2e9, "status": "ok",
-                "outputs": {"sat": {"error": error, "lower": lower, "upper": upper, "verdict": verdict}}}
+                "outputs": {"sat": dict(o, reason=reason) if reason else o}}
 
     def draw(self, cases):
         trade = {"safe_sigma": 1.5, "reference_particle_steps": 4e9, "judged_outputs": ["sat"], "unresolved": {},
@@ -345,7 +346,16 @@ class Trade(unittest.TestCase):
         fig = self.draw({"h10": self.case("fill_height_d", 10, None, "n/a"),
                          "b5": self.case("batches", 5, 0.4, "not resolved")})
         notes = [t.get_text() for t in fig.axes[0].texts if "no error" in t.get_text()]
-        self.assertEqual(notes, ["no error (no finite mean, or one value):\nH=10"])
+        self.assertEqual(notes, ["no error (no value in every repeat, or one repeat):\nH=10"])
+
+    def test_case_that_lost_a_value_is_named_with_its_reason(self):
+        # trade_table.py: a case whose Janssen lambda is not usable in a repeat is not resolved, with no number
+        # and its reason, which the panel gives beside the case's name.
+        fig = self.draw({"h10": self.case("fill_height_d", 10, None, "not resolved",
+                                          reason="lambda not usable in 3 of 3 repeats")})
+        notes = [t.get_text() for t in fig.axes[0].texts if "no error" in t.get_text()]
+        self.assertEqual(notes, ["no error (no value in every repeat, or one repeat):\nH=10 "
+                                 "(lambda not usable in 3 of 3 repeats)"])
 
     def test_bar_past_the_axis_is_marked(self):
         # H=10: error 2 inside the axis, its interval up to 40 (a case of few repeats), far above any axis that
