@@ -22,6 +22,18 @@ mean over repeats with the record's. The rule (docs/reproduction.md gives its re
   the record gives a status for ("not resolved" in every repeat, or resolved in only some) is compared as
   that status: the new run must give the same one.
 
+  A repeat resolves a number where the fitter wrote one (not null) and, for the Janssen sigma_sat and lambda
+  (bottom and internal), where that fit's lambda is usable (janssen-fit's lambda_usable, docs/fit.md "Usable
+  lambda": converged, off the solver's bounds and determined by the data). A lambda that is not usable is the
+  bound's number (10^4 z_max for a hydrostatic curve) or one the data do not fix, with sigma_sat = gamma lambda:
+  compared as a number it would pass as "identical" or fail on the bound's scatter, and its log would enter the
+  pooled scatter s_q. It is skipped as a number and compared as a status; the report says so and why. A number
+  usable in every repeat of one run and not in some repeat of the other fails the check (status changed): the
+  reproduction lost or gained a resolution, and the case summary's sigma_sat and lambda, reported only where every
+  repeat's lambda is usable, changed with it. Not usable in some repeats of both runs passes, whichever repeats
+  (their counts may differ): the case reports "not resolved" in both, and which marginal fill resolves lambda is
+  itself a realisation, as the numbers are.
+
 Exit status: 0 every number is within the record's scatter; 1 at least one is outside it, changed status,
 or a case is missing on one side; 2 bad input (a missing directory or file, a file that is not a case JSON,
 a key number missing from a file, a record without repeat scatter).
@@ -49,18 +61,20 @@ def matched_relative_difference(repeat, where):
     return sum(ratios) / len(ratios) if ratios else None
 
 
-KEY_NUMBERS = {
+BOTTOM_USABLE = ["fits", "bottom", "janssen", "lambda_usable"]
+PROFILE_USABLE = ["fits", "profile", "janssen", "lambda_usable"]
+KEY_NUMBERS = {  # usable: the flag without which the repeat's value is no value (NOT_USABLE)
     "sigma_sat_bottom_Pa": dict(
-        what="Janssen saturation stress of the bottom-gauged curve", scale="log",
+        what="Janssen saturation stress of the bottom-gauged curve", scale="log", usable=BOTTOM_USABLE,
         path=["fits", "bottom", "janssen", "estimates", "saturation_stress_Pa", "value"]),
     "sigma_sat_internal_Pa": dict(
-        what="Janssen saturation stress of the internal slab profile", scale="log",
+        what="Janssen saturation stress of the internal slab profile", scale="log", usable=PROFILE_USABLE,
         path=["fits", "profile", "janssen", "estimates", "saturation_stress_Pa", "value"]),
     "lambda_bottom_m": dict(
-        what="Janssen length of the bottom-gauged curve", scale="log",
+        what="Janssen length of the bottom-gauged curve", scale="log", usable=BOTTOM_USABLE,
         path=["fits", "bottom", "janssen", "estimates", "lambda_m", "value"]),
     "lambda_internal_m": dict(
-        what="Janssen length of the internal slab profile", scale="log",
+        what="Janssen length of the internal slab profile", scale="log", usable=PROFILE_USABLE,
         path=["fits", "profile", "janssen", "estimates", "lambda_m", "value"]),
     "k_inf_wall": dict(
         what="asymptotic stress ratio k_inf of the k_wall(s) fit (null where the decay is not resolved)",
@@ -80,6 +94,22 @@ FLOOR = 1e-6          # least standard error on a key's scale (only matters wher
 NOT_RESOLVED = "not resolved"
 
 
+class _NotUsable:
+    """A repeat's value of a Janssen key number whose lambda the fitter marks not usable (lambda_usable false):
+    not resolved, as a null is, and counted apart so that the report can say why."""
+
+    def __repr__(self):
+        return "NOT_USABLE"
+
+
+NOT_USABLE = _NotUsable()
+NOT_USABLE_WHY = "lambda not usable"
+
+
+def has_value(v):
+    return v is not None and v is not NOT_USABLE
+
+
 class BadInput(Exception):
     pass
 
@@ -95,8 +125,15 @@ def lookup(document, path, where):
 
 
 def repeat_value(repeat, name, where):
-    """One repeat's value of a key number (a float), or None when that repeat does not resolve it."""
+    """One repeat's value of a key number (a float), None when that repeat does not resolve it (null), or
+    NOT_USABLE where its Janssen lambda is not usable (the key's `usable` flag false)."""
     spec = KEY_NUMBERS[name]
+    if "usable" in spec:
+        usable = lookup(repeat, spec["usable"], where)
+        if not isinstance(usable, bool):
+            raise BadInput(f"{where}: {'.'.join(spec['usable'])} is {usable!r}, expected true or false")
+        if not usable:
+            return NOT_USABLE
     value = spec["compute"](repeat, where) if "compute" in spec else lookup(repeat, spec["path"], where)
     if value is None:
         return None
@@ -168,17 +205,20 @@ def on_scale(name, value, where):
 
 
 def status(values):
-    resolved = sum(v is not None for v in values)
+    """"resolved" (a number in every repeat), else how many repeats resolve it and, where some of them lost it to
+    a lambda that is not usable, how many: "not resolved: lambda not usable in 2 of 2 repeats"."""
+    resolved = sum(has_value(v) for v in values)
     if resolved == len(values):
         return "resolved"
+    not_usable = sum(v is NOT_USABLE for v in values)
     if resolved == 0:
-        return NOT_RESOLVED
-    return f"resolved in {resolved} of {len(values)} repeats"
+        return NOT_RESOLVED + (f": {NOT_USABLE_WHY} in {not_usable} of {len(values)} repeats" if not_usable else "")
+    return f"resolved in {resolved} of {len(values)} repeats" + (f": {NOT_USABLE_WHY} in {not_usable}" if not_usable else "")
 
 
 def status_class(values):
     """What is compared of a status: resolved in every repeat, in none, or in some (how many may vary)."""
-    resolved = sum(v is not None for v in values)
+    resolved = sum(has_value(v) for v in values)
     return "all" if resolved == len(values) else "none" if resolved == 0 else "some"
 
 
@@ -285,6 +325,12 @@ def report(rows, alpha=ALPHA):
                          f"{r['f_low']:>6.3g}-{r['f_high']:<6.3g}  {r['verdict']}")
         else:
             lines.append(f"{r['case']:<12} {r['key']:<26} {'':>12} {'':>12} {'':>9} {'':>13}  {r['verdict']}")
+    skipped = [r for r in rows if NOT_USABLE_WHY in r.get("record_status", "") + r.get("new_status", "")]
+    if skipped:
+        lines.append(f"{len(skipped)} key numbers compared as statuses, not numbers, because a Janssen lambda is not "
+                     "usable in some repeat (janssen-fit's lambda_usable false: at a solver bound or not determined "
+                     "by the data, so its lambda and sigma_sat are no estimates): "
+                     + ", ".join(f"{r['case']} {r['key']}" for r in skipped))
     failed = [r for r in rows if r["failed"]]
     identical = sum(1 for r in values if r["identical"])
     lines.append(f"{len(rows)} comparisons ({len(values)} values, {len(scatters)} scatters, "

@@ -7,7 +7,8 @@ Run: SOURCE_DIR=. /usr/bin/python3 -m unittest tests/pipeline/test_check_reprodu
    it nearly always.
 2. The committed ci record (reproduction/ci/): against itself the check passes with every value identical;
    with a recorded number moved beyond the detection threshold it fails and names that number; moved
-   within the threshold it passes; a resolved number that becomes "not resolved" fails as a changed status;
+   within the threshold it passes; a resolved number that becomes "not resolved" fails as a changed status, and
+   so does a Janssen lambda (and sigma_sat) whose lambda_usable flag changes, the numbers unchanged;
    bad input exits 2 with the file and key named.
 """
 import glob
@@ -129,6 +130,25 @@ class Statuses(unittest.TestCase):
         self.assertFalse(self.verdict(self.study([None, 0.4]), self.study([0.3, None]))["failed"])
         self.assertTrue(self.verdict(self.study([None, 0.4]), self.study([None, None]))["failed"])
 
+    def test_lambda_not_usable_is_a_status_not_a_number(self):
+        # A repeat whose Janssen lambda is not usable (janssen-fit's lambda_usable false) is not resolved: usable in
+        # every repeat of the record and not in one of the new run's is a changed status, and the report says why.
+        usable = self.study([0.4, 0.41])
+        lost = self.study([0.4, 0.41])
+        lost["A"]["lambda_bottom_m"] = [1.0, cr.NOT_USABLE]
+        row = next(r for r in cr.compare(usable, lost) if (r["case"], r["key"]) == ("A", "lambda_bottom_m"))
+        self.assertTrue(row["failed"])
+        self.assertEqual(row["verdict"], "status changed: resolved -> resolved in 1 of 2 repeats: lambda not usable in 1")
+        # Not usable in every repeat of both: the status is kept, with its reason.
+        none = self.study([0.4, 0.41])
+        none["A"]["lambda_bottom_m"] = [cr.NOT_USABLE, cr.NOT_USABLE]
+        row = next(r for r in cr.compare(none, none) if (r["case"], r["key"]) == ("A", "lambda_bottom_m"))
+        self.assertFalse(row["failed"])
+        self.assertEqual(row["verdict"], "status kept (not resolved: lambda not usable in 2 of 2 repeats)")
+        text, _ = cr.report(cr.compare(none, none))
+        self.assertIn("compared as statuses, not numbers, because a Janssen lambda is not usable in some repeat", text)
+        self.assertIn("A lambda_bottom_m", text)
+
     def test_missing_case_fails(self):
         record = self.study([1.0, 1.1])
         new = {"A": record["A"]}
@@ -235,6 +255,53 @@ class CommittedRecord(unittest.TestCase):
         result = self.run_check(self.moved)
         self.assertEqual(result.returncode, 1, result.stdout)
         self.assertIn(f"{case} {key}: status changed", result.stdout)
+
+    def set_usable(self, case, source, flags):
+        """Sets the Janssen fit's lambda_usable of one source in the copy's repeats of one case."""
+        path = os.path.join(self.moved, "fits", f"{case}.json")
+        with open(path) as f:
+            doc = json.load(f)
+        for repeat, flag in zip(doc["repeats"], flags):
+            repeat["fits"][source]["janssen"]["lambda_usable"] = flag
+        with open(path, "w") as f:
+            json.dump(doc, f)
+
+    def test_lambda_that_loses_its_usable_flag_fails(self):
+        # The copy's numbers are the record's, but one repeat's bottom lambda is not usable in it (a lambda at its
+        # solver bound, say): sigma_sat and lambda of the bottom fit lost a resolution. The former check compared
+        # the numbers and called them identical.
+        key = "lambda_bottom_m"
+        case = self.resolved_case(key)
+        self.set_usable(case, "bottom", [True, False])
+        result = self.run_check(self.moved)
+        self.assertEqual(result.returncode, 1, result.stdout)
+        for lost in ("sigma_sat_bottom_Pa", "lambda_bottom_m"):
+            self.assertIn(f"{case} {lost}: status changed: resolved -> resolved in 1 of 2 repeats: lambda not usable "
+                          "in 1", result.stdout)
+
+    def test_lambda_that_gains_its_usable_flag_fails(self):
+        # The other way: a case whose internal lambda the record does not resolve in any repeat (not usable: the ci
+        # record's D8, within 10 % of the hydrostatic line) and the copy calls usable. The former check compared
+        # the unusable numbers and called them identical.
+        case = next((c for c in sorted(self.record) if all(v is cr.NOT_USABLE for v in self.record[c]["lambda_internal_m"])),
+                    None)
+        self.assertIsNotNone(case, "the ci record has no case whose internal lambda is not usable in every repeat")
+        self.assertIn("not resolved: lambda not usable in", self.rows[(case, "lambda_internal_m")]["verdict"])
+        self.set_usable(case, "profile", [True] * len(self.record[case]["lambda_internal_m"]))
+        result = self.run_check(self.moved)
+        self.assertEqual(result.returncode, 1, result.stdout)
+        self.assertIn(f"{case} lambda_internal_m: status changed: not resolved: lambda not usable", result.stdout)
+
+    def test_missing_usable_flag_is_bad_input(self):
+        path = sorted(glob.glob(os.path.join(self.moved, "fits", "*.json")))[0]
+        with open(path) as f:
+            doc = json.load(f)
+        del doc["repeats"][0]["fits"]["bottom"]["janssen"]["lambda_usable"]
+        with open(path, "w") as f:
+            json.dump(doc, f)
+        result = self.run_check(self.moved)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("fits.bottom.janssen.lambda_usable", result.stderr)
 
     def test_missing_key_is_bad_input(self):
         path = sorted(glob.glob(os.path.join(self.moved, "fits", "*.json")))[0]
