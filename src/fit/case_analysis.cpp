@@ -380,21 +380,44 @@ json mean_sd_json(const std::vector<double>& values) {
   return j;
 }
 
-// Mean and standard deviation over repeats of every estimate, keyed like the fits themselves.
+}  // namespace
+
+// Mean and standard deviation over repeats of every estimate, keyed like the fits themselves: over the repeats
+// that give a value (n of them). sigma_sat, lambda and k of a stress fit whose lambda is not usable
+// (StressFit::lambda_usable: at a solver bound, or not determined by the data) are the solver's numbers, not
+// estimates: such a repeat gives no value for them (a hydrostatic curve's gamma 10^4 z_max entered the mean as
+// 3.5e6 Pa with status "ok"), the entry counts the repeats that do (`repeats_lambda_usable`), and with none it is
+// "not resolved" (value null). This is a diagnostic: what is reported is the case summary, which needs every repeat.
 json over_repeats_json(const json& repeats) {
   json out = {{"n_repeats", repeats.size()}};
-  auto summarise = [&](const std::string& source, const std::string& fit_key) {
+  auto summarise = [&](const std::string& source, const std::string& fit_key, bool stress_model) {
     json summary;
     const json& first = repeats.front()["fits"][source][fit_key]["estimates"];
+    auto lambda_usable = [](const json& fit) { return fit.value("lambda_usable", false); };
+    std::size_t usable = 0;
+    if (stress_model)
+      for (const json& r : repeats) usable += lambda_usable(r["fits"][source][fit_key]) ? 1 : 0;
     for (const auto& [name, unused] : first.items()) {
+      const bool made_of_lambda = stress_model && (name == "saturation_stress_Pa" || name == "lambda_m" || name == "janssen_k");
       std::vector<double> values;
-      for (const json& r : repeats) values.push_back(number_or_nan(r["fits"][source][fit_key]["estimates"][name]["value"]));
-      summary[name] = mean_sd_json(values);
+      for (const json& r : repeats) {
+        const json& f = r["fits"][source][fit_key];
+        values.push_back(made_of_lambda && !lambda_usable(f) ? not_available : number_or_nan(f["estimates"][name]["value"]));
+      }
+      json e = mean_sd_json(values);
+      if (made_of_lambda) {
+        e["repeats_lambda_usable"] = usable;
+        if (usable == 0) {
+          for (const char* q : {"value", "mean", "std_error", "sd", "t_quantile_95", "ci95"}) e[q] = nullptr;
+          e["status"] = "not resolved";
+        }
+      }
+      summary[name] = e;
     }
     return summary;
   };
   for (const char* source : {"bottom", "profile"}) {
-    for (StressModel m : all_stress_models()) out[source][model_key(m)] = summarise(source, model_key(m));
+    for (StressModel m : all_stress_models()) out[source][model_key(m)] = summarise(source, model_key(m), true);
     for (StressModel m : all_stress_models()) {
       if (m == StressModel::Janssen) continue;
       std::size_t justified = 0;
@@ -402,9 +425,11 @@ json over_repeats_json(const json& repeats) {
       out[source]["selection"][model_key(m)]["repeats_justified"] = justified;
     }
   }
-  for (const char* ratio : {"k_mean", "k_rr", "k_wall"}) out["stress_ratio"][ratio] = summarise("stress_ratio", ratio);
+  for (const char* ratio : {"k_mean", "k_rr", "k_wall"}) out["stress_ratio"][ratio] = summarise("stress_ratio", ratio, false);
   return out;
 }
+
+namespace {
 
 json settings_json(const CaseSettings& cs) {
   return {{"profile_assignment", cs.assignment},

@@ -580,8 +580,10 @@ void add_case_macros(latex::MacroFile& m, const CaseRow& r) {
       }
       m.add(p + "Saturated" + suffix, f.at("repeats_saturated").count() * 2 > r.repeats ? "yes" : "no");
       m.add(p + "Extrapolated" + suffix, f.at("extrapolated").flag() ? "yes" : "no");
-      // Mean and sd of the repeats' sigma_sat, where the summary resolves it: over_repeats averages every
-      // repeat's solver value, the bound's gamma lambda too (3.5e6 Pa for a hydrostatic fill).
+      // Mean and sd of the repeats' sigma_sat, where the summary resolves it (every repeat's lambda usable): there
+      // over_repeats' mean is over every repeat. Elsewhere over_repeats averages only the usable repeats (a
+      // selection, and none where no repeat's lambda is usable: before, the bound's gamma lambda, 3.5e6 Pa for
+      // a hydrostatic fill, entered it), which the macros must not report.
       const Field rep = r.over_repeats.at(source).at(model_key(model)).at("saturation_stress_Pa");
       if (summary_status(f.at("saturation_stress_Pa")) == "not resolved") {
         m.add(p + "SatStressRepMean" + suffix, "not resolved");

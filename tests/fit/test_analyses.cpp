@@ -941,6 +941,14 @@ TEST(ProgramAnalyses, ALambdaFarBeyondTheDataIsNotResolved) {
     EXPECT_TRUE(bottom.at(q).at("value").is_null()) << q;
   }
   EXPECT_EQ(bottom.at("repeats_lambda_usable"), 0);
+  // The diagnostic over_repeats says so too: it read "ok" with the mean of the three solver numbers.
+  for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
+    const json& o = j.at("over_repeats").at("bottom").at("janssen").at(q);
+    EXPECT_EQ(o.at("status"), "not resolved") << q;
+    EXPECT_TRUE(o.at("value").is_null()) << q;
+    EXPECT_EQ(o.at("n"), 0) << q;
+    EXPECT_EQ(o.at("repeats_lambda_usable"), 0) << q;
+  }
   const json& fit = j.at("repeats")[0].at("fits").at("bottom").at("janssen");
   EXPECT_EQ(fit.at("lambda_status"), "not resolved");
   EXPECT_FALSE(fit.at("lambda_determined").get<bool>());
@@ -961,6 +969,58 @@ TEST(ProgramAnalyses, ALambdaFarBeyondTheDataIsNotResolved) {
   EXPECT_EQ(b.at("lambda_m").at("status"), "ok");
   EXPECT_EQ(deep.at("repeats")[0].at("fits").at("bottom").at("janssen").at("lambda_status"), "usable");
   EXPECT_EQ(deep.at("summary").at("stress_ratios").at("k_from_bottom_fit").at("status"), "ok");
+  const json& o = deep.at("over_repeats").at("bottom").at("janssen").at("lambda_m");
+  EXPECT_EQ(o.at("status"), "ok");
+  EXPECT_EQ(o.at("n"), 3);
+  EXPECT_EQ(o.at("repeats_lambda_usable"), 3);
+}
+
+// over_repeats (the case's diagnostic mean and sd of every estimate): a repeat whose lambda is not usable gives no
+// sigma_sat, lambda or k there (its numbers are the solver's at the bound: lambda 10^4 z_max, sigma_sat gamma times
+// that), so the entry is the mean over the usable repeats with their count; gamma, which does not depend on lambda,
+// keeps every repeat. Three repeats of every model and source; the bottom Janssen fit of the second sits at the
+// bound (lambda 2500 m); the profile Janssen fits are not usable in any repeat.
+TEST(OverRepeats, ALambdaThatIsNotUsableEntersNoMean) {
+  auto repeat = [](double lambda, bool bottom_usable) {
+    json r;
+    for (const char* source : {"bottom", "profile"}) {
+      for (const char* m : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+        json& f = r["fits"][source][m];
+        const bool janssen = std::string(m) == "janssen";
+        const double l = janssen ? lambda : 0.06;
+        f["estimates"]["lambda_m"] = {{"value", l}, {"std_error", 0.001}};
+        f["estimates"]["saturation_stress_Pa"] = {{"value", 8829.0 * l}, {"std_error", 10.0}};
+        f["estimates"]["janssen_k"] = {{"value", 0.04 / (4.0 * 0.3 * l)}, {"std_error", 0.01}};
+        f["estimates"]["weight_density_Pa_m"] = {{"value", 8829.0}, {"std_error", 0.0}};
+        f["lambda_usable"] = !janssen || (std::string(source) == "bottom" && bottom_usable);
+        if (!janssen) r["fits"][source]["selection"][m]["justified"] = false;
+      }
+    }
+    for (const char* ratio : {"k_mean", "k_rr", "k_wall"})
+      r["fits"]["stress_ratio"][ratio]["estimates"]["k_inf"] = {{"value", 0.5}, {"std_error", 0.01}};
+    return r;
+  };
+  const json repeats = json::array({repeat(0.05, true), repeat(2500.0, false), repeat(0.07, true)});
+  const json o = over_repeats_json(repeats);
+  const json& bottom = o.at("bottom").at("janssen");
+  EXPECT_EQ(bottom.at("lambda_m").at("n"), 2);
+  EXPECT_EQ(bottom.at("lambda_m").at("repeats_lambda_usable"), 2);
+  EXPECT_NEAR(bottom.at("lambda_m").at("value").get<double>(), 0.06, 1e-12);  // not (0.05 + 2500 + 0.07) / 3
+  EXPECT_NEAR(bottom.at("lambda_m").at("sd").get<double>(), std::sqrt(2.0) * 0.01, 1e-12);
+  EXPECT_EQ(bottom.at("lambda_m").at("status"), "ok");
+  EXPECT_NEAR(bottom.at("saturation_stress_Pa").at("mean").get<double>(), 8829.0 * 0.06, 1e-9);
+  EXPECT_EQ(bottom.at("janssen_k").at("n"), 2);
+  EXPECT_EQ(bottom.at("weight_density_Pa_m").at("n"), 3);  // gamma: every repeat
+  EXPECT_FALSE(bottom.at("weight_density_Pa_m").contains("repeats_lambda_usable"));
+  for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
+    const json& p = o.at("profile").at("janssen").at(q);
+    EXPECT_EQ(p.at("status"), "not resolved") << q;
+    EXPECT_TRUE(p.at("value").is_null()) << q;
+    EXPECT_EQ(p.at("repeats_lambda_usable"), 0) << q;
+  }
+  EXPECT_EQ(o.at("bottom").at("modified_slope").at("lambda_m").at("n"), 3);
+  EXPECT_EQ(o.at("stress_ratio").at("k_wall").at("k_inf").at("n"), 3);
+  EXPECT_FALSE(o.at("stress_ratio").at("k_wall").at("k_inf").contains("repeats_lambda_usable"));
 }
 
 // The overshoot verdict is judged on the repeats' 95 % interval of the largest M_app/M_fill, as every other claim:
