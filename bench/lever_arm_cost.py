@@ -56,12 +56,17 @@ def measure(build, work, seeds):
         run([fit, "case", "--name", "D6", "--out", os.path.join(work, f"fit_{arm}")] + files)
         fitted = json.load(open(os.path.join(work, f"fit_{arm}", "D6.json")))
 
-        def per_repeat(*keys):
+        def per_repeat(*keys, needs_usable_lambda=False):
+            """One value per repeat, NaN where null and, for k and sigma_sat of the bottom Janssen fit, where that
+            fit's lambda is not usable (janssen-fit's lambda_usable: at a solver bound or not determined by the
+            data, so k and sigma_sat are the bound's numbers; docs/fit.md "Usable lambda")."""
             values = []
             for r in fitted["repeats"]:
                 v = r
                 for k in keys:
                     v = v.get(k) if isinstance(v, dict) else None
+                if needs_usable_lambda and not r["fits"]["bottom"]["janssen"]["lambda_usable"]:
+                    v = None
                 values.append(np.nan if v is None else v)
             return np.array(values, float)
 
@@ -72,8 +77,9 @@ def measure(build, work, seeds):
                 steps.append(f.attrs["steps"])
         janssen = ("fits", "bottom", "janssen", "estimates")
         out[arm] = {"final floor stress (Pa)": np.array(final, float), "steps": np.array(steps, float),
-                    "bottom Janssen k": per_repeat(*janssen, "janssen_k", "value"),
-                    "bottom Janssen sigma_sat (Pa)": per_repeat(*janssen, "saturation_stress_Pa", "value"),
+                    "bottom Janssen k": per_repeat(*janssen, "janssen_k", "value", needs_usable_lambda=True),
+                    "bottom Janssen sigma_sat (Pa)": per_repeat(*janssen, "saturation_stress_Pa", "value",
+                                                                needs_usable_lambda=True),
                     "bulk packing fraction": per_repeat("bulk_packing_fraction")}
     return out
 
