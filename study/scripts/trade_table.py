@@ -151,6 +151,11 @@ def not_usable_counts(fit):
     return counts
 
 
+def tex_reason(why):
+    """A reason as the paper sets it: "lambda not usable" with the symbol."""
+    return why.replace(NOT_USABLE, r"$\lambda$ not usable")
+
+
 def missing_reason(values, not_usable, whose=""):
     """Why an output has no value in some repeat: the Janssen lambda it is made of is not usable there (at a
     solver bound, or not determined by the data), or the fitter wrote null. "" where every repeat has one."""
@@ -632,7 +637,7 @@ def macros(result, params):
     heading = {key: head for key, head, _ in OUTPUTS}
     judged_keys = result["judged_outputs"]
     unresolved = [heading[k] for k in result["unresolved"]]
-    unresolved_why = [f"{heading[k]} ({why})" for k, why in result["unresolved"].items()]
+    unresolved_why = [f"{heading[k]} ({tex_reason(why)})" for k, why in result["unresolved"].items()]
     # Savings are read only where they are measured gains (gains()); the repeats knob has no verdict.
     saving = [c for c in by("safe") if c["kind"] == "run" and gains(c)]
     best = max(saving, key=lambda c: c["saving"]) if saving else None
@@ -799,14 +804,19 @@ def table(result):
         lines.append(f"{knob} & {fmt_value(c['knob'], c['value'])}{mark} & {particle_steps} & {saving} & {cpu} & "
                      f"{cpu_saving} & " + " & ".join(cell(c["outputs"][k]) for k, _, _ in OUTPUTS) + r" \\")
     lines.append(r"\hline")
-    # The mark's footnote, only where a cell carries it: which case lost which output, and why.
-    lost = [f"{name_of(c)}: " + "; ".join(f"{head} ({c['outputs'][k]['reason']})" for k, head, _ in OUTPUTS
-                                          if c["outputs"][k]["verdict"] == "not resolved" and c["outputs"][k].get("reason"))
-            for c in result["cases"].values() if c["knob"] != "reference"
-            and any(o["verdict"] == "not resolved" and o.get("reason") for o in c["outputs"].values())]
-    if lost:
-        lines.append(rf"\multicolumn{{{6 + len(OUTPUTS)}}}{{l}}{{{LOST_MARK}\,no value in every repeat, so no error: "
-                     + "; ".join(lost) + r"} \\")
+    # The mark's footnote, only where a cell carries it: one row per case that lost an output in a repeat, its
+    # outputs grouped by the reason (one long row would widen the table, which the paper scales to the page).
+    for c in result["cases"].values():
+        if c["knob"] == "reference":
+            continue
+        reasons = {}
+        for k, head, _ in OUTPUTS:
+            o = c["outputs"][k]
+            if o["verdict"] == "not resolved" and o.get("reason"):
+                reasons.setdefault(o["reason"], []).append(head)
+        if reasons:
+            lines.append(rf"\multicolumn{{{6 + len(OUTPUTS)}}}{{l}}{{{LOST_MARK}\,{name_of(c)}: no error, "
+                         + "; ".join(f"{', '.join(heads)}: {tex_reason(why)}" for why, heads in reasons.items()) + r"} \\")
     lines.append(r"\end{tabular}")
     return "\n".join(lines)
 

@@ -337,13 +337,16 @@ bound_tex = open(f"{work}/trade-bound.tex").read()
 LOST = r"n.r.$^\P$"
 if bound_tex.count(LOST) != 4:
     fail.append(f"trade-bound.tex: {bound_tex.count(LOST)} marked n.r. cells, expected 4")
-if not re.search(r"\\multicolumn\{11\}\{l\}\{\$\^\\P\$\\,no value in every repeat, so no error: "
-                 r"damping prefactor \$p\$ = 1: \$\\sigma_\\mathrm\{sat\}\$ \(lambda not usable in 3 of 3 repeats\)", bound_tex):
-    fail.append("trade-bound.tex: the pilcrow's footnote does not name damp1's sigma_sat and its reason")
-if r"\multicolumn{11}{l}{$^\P$\,no value in every repeat, so no error: fill height $H/d$ = 30: $\sigma_\mathrm{sat}$ (no value in 1 of 3 repeats)" not in tex:
+for row in (r"\multicolumn{11}{l}{$^\P$\,damping prefactor $p$ = 1: no error, $\sigma_\mathrm{sat}$, $\lambda$: "
+            r"$\lambda$ not usable in 3 of 3 repeats} \\",
+            r"\multicolumn{11}{l}{$^\P$\,$\mu_r$ ($\mu$m) = 6: no error, $\sigma_\mathrm{sat}$, $\lambda$: "
+            r"$\lambda$ not usable in 1 of 3 repeats} \\"):
+    if row not in bound_tex:
+        fail.append(f"trade-bound.tex: no footnote row {row!r}")
+if r"\multicolumn{11}{l}{$^\P$\,fill height $H/d$ = 30: no error, $\sigma_\mathrm{sat}$: no value in 1 of 3 repeats} \\" not in tex:
     fail.append("trade.tex: no pilcrow footnote for fill30's lost sigma_sat")
 bound_macros = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", bound_tex))
-if "lambda not usable in 1 of its 3 repeats" not in bound_macros.get("TradeUnresolvedSentence", ""):
+if r"$\Delta_{b/i}$ ($\lambda$ not usable in 1 of its 3 repeats)" not in bound_macros.get("TradeUnresolvedSentence", ""):
     fail.append(f"TradeUnresolvedSentence lacks the agreement's reason: {bound_macros.get('TradeUnresolvedSentence')!r}")
 print("\n".join(fail) if fail else "trade table: errors, intervals, verdicts, costs and macros as expected")
 sys.exit(1 if fail else 0)
