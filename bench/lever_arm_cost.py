@@ -59,7 +59,7 @@ def measure(build, work, seeds):
         def per_repeat(*keys, needs_usable_lambda=False):
             """One value per repeat, NaN where null and, for k and sigma_sat of the bottom Janssen fit, where that
             fit's lambda is not usable (janssen-fit's lambda_usable: at a solver bound or not determined by the
-            data, so k and sigma_sat are the bound's numbers; docs/fit.md "Usable lambda")."""
+            data, so k and sigma_sat are the bound's numbers; docs/fit.md "Usable λ")."""
             values = []
             for r in fitted["repeats"]:
                 v = r

@@ -37,7 +37,7 @@ struct CaseResult {
 // Throws InputError when the repeats disagree on geometry or friction, or a curve has too few points.
 CaseResult analyse_case(const std::string& name, const std::vector<RunData>& runs, const CaseSettings& settings);
 
-// The case's over_repeats (docs/fit.md "Case output"): per source, model and estimate the mean and sd over the
+// The case's over_repeats (docs/fit.md "Case JSON"): per source, model and estimate the mean and sd over the
 // repeats that give a value; a repeat whose lambda is not usable gives none for sigma_sat, lambda and k, which
 // count the repeats that do (repeats_lambda_usable) and are "not resolved" where none does.
 nlohmann::json over_repeats_json(const nlohmann::json& repeats);

@@ -23,8 +23,8 @@ mean over repeats with the record's. The rule (docs/reproduction.md gives its re
   that status: the new run must give the same one.
 
   A repeat resolves a number where the fitter wrote one (not null) and, for the Janssen sigma_sat and lambda
-  (bottom and internal), where that fit's lambda is usable (janssen-fit's lambda_usable, docs/fit.md "Usable
-  lambda": converged, off the solver's bounds and determined by the data). A lambda that is not usable is the
+  (bottom and internal), where that fit's lambda is usable (janssen-fit's lambda_usable, docs/fit.md
+  "Usable λ": converged, off the solver's bounds and determined by the data). A lambda that is not usable is the
   bound's number (10^4 z_max for a hydrostatic curve) or one the data do not fix, with sigma_sat = gamma lambda:
   compared as a number it would pass as "identical" or fail on the bound's scatter, and its log would enter the
   pooled scatter s_q. It is skipped as a number and compared as a status; the report says so and why. A number

@@ -108,7 +108,7 @@ NOT_USABLE = "lambda not usable"  # the reason's words (janssen-fit's lambda_usa
 
 
 def lambda_usable(f, source):
-    """janssen-fit's verdict on a repeat's Janssen fit of one source (lambda_usable, docs/fit.md "Usable lambda"):
+    """janssen-fit's verdict on a repeat's Janssen fit of one source (lambda_usable, docs/fit.md "Usable λ"):
     converged with a covariance, lambda off its solver bounds and determined by the data. Where it is false the
     estimates are the solver's numbers at (or near) a bound, not estimates: a hydrostatic curve's lambda is
     10^4 z_max and its sigma_sat gamma times that. A fit without the flag is not janssen-fit's case JSON."""
