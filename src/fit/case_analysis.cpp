@@ -265,14 +265,61 @@ void require_distinct_depths(const Curve& c, std::size_t n_free, const std::stri
                    ", one per free parameter of the largest model");
 }
 
-json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSettings& cs, const ConvergenceLog& log) {
+// The stress fits of a slab profile that keeps too few slabs (fits_json): every model in the shape of a fit, its
+// estimates null (NaN), not converged ("not fitted: " and the reason in the solver's message: there was no fit),
+// lambda not usable, l not resolved, no model justified; so that the case summary reports the profile's
+// sigma_sat, lambda, k and l "not resolved" (stress_source_summary) rather than numbers from a fit of too few points.
+json unfitted_stress_curve_json(const Curve& curve, const StressFitSettings& fs, const CaseSettings& cs,
+                                const std::string& reason) {
+  json out;
+  for (StressModel m : all_stress_models()) {
+    StressFit f;
+    f.model = m;
+    f.density = fs.density;
+    f.solver.message = "not fitted: " + reason;
+    f.statistics.n_points = curve.depth_m.size();
+    if (!curve.depth_m.empty()) {
+      f.max_depth_m = *std::max_element(curve.depth_m.begin(), curve.depth_m.end());
+      f.first_depth_m = *std::min_element(curve.depth_m.begin(), curve.depth_m.end());
+    }
+    f.hydrostatic_depth_profile.status = "not fitted";
+    out[model_key(m)] = stress_fit_json(f);
+  }
+  json selection = {{"criterion", criterion_key(cs.criterion)}, {"threshold", cs.selection_threshold},
+                    {"preferred", nullptr}};
+  for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope})
+    selection[model_key(m)] = {{"delta", nullptr}, {"justified", false}};
+  out["selection"] = selection;
+  out["n_points"] = curve.depth_m.size();
+  return out;
+}
+
+// Why a slab profile is too short for the stress fits, or empty where it is not: the slabs it keeps (deeper than
+// --min-profile-depth below the free surface the run file measured, depth_m, with a stress of their own) against
+// --min-points. The study counts them before it simulates, on the fill height it asks for at the nominal packing
+// fraction (study/rules/common.smk, check_slab_counts); a denser packing puts the surface lower and can keep one
+// slab fewer than counted there, so the fitter counts them again on the measured surface.
+std::string too_few_slabs(const Curve& profile, const CaseSettings& cs, const std::string& profile_name) {
+  const std::size_t kept = profile.depth_m.size();
+  if (kept >= cs.min_points) return {};
+  return profile_name + " keeps " + std::to_string(kept) + " slab" + (kept == 1 ? "" : "s") + " deeper than " +
+         number_text(cs.min_profile_depth_m) + " m (--min-profile-depth) below its measured surface; at least " +
+         std::to_string(cs.min_points) + " needed (--min-points)";
+}
+
+// The fits of one repeat's curves, or of the pooled curves. `profile_refused`: a reason not to fit the profile
+// (the pooled profile of repeats one of which keeps too few slabs); otherwise too_few_slabs decides.
+json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSettings& cs, const ConvergenceLog& log,
+               const std::string& profile_refused = "") {
   const std::string profile_name = "/profile/" + cs.assignment;
   require_points(c.bottom, cs.min_points, log.where, "/batches (bottom stress against fill height)");
-  require_points(c.profile, cs.min_points, log.where, profile_name + "/sigma_zz_Pa");
+  const std::string profile_reason =
+      profile_refused.empty() ? too_few_slabs(c.profile, cs, profile_name + "/sigma_zz_Pa") : profile_refused;
   // The modified models: l and lambda, and gamma with --density free.
   const std::size_t stress_free = 2 + (cs.density == DensityMode::Free ? 1 : 0);
   require_distinct_depths(c.bottom, stress_free, log.where, "/batches/fill_height_m", "fill heights");
-  require_distinct_depths(c.profile, stress_free, log.where, profile_name + "/depth_m", "slab depths");
+  if (profile_reason.empty())
+    require_distinct_depths(c.profile, stress_free, log.where, profile_name + "/depth_m", "slab depths");
   // fit.cpp refuses a curve it cannot fit with std::invalid_argument (one that is identically zero, e.g.): bad
   // input, named here with the dataset it came from (uncaught, it aborted the program).
   auto fitted = [&](const std::string& dataset, auto fit) {
@@ -284,8 +331,14 @@ json fits_json(const CaseCurves& c, const StressFitSettings& fs, const CaseSetti
   };
   json out;
   out["bottom"] = fitted("/batches/bottom_stress_Pa", [&] { return stress_curve_json(c.bottom, fs, cs, log, "bottom"); });
-  out["profile"] =
-      fitted(profile_name + "/sigma_zz_Pa", [&] { return stress_curve_json(c.profile, fs, cs, log, "profile"); });
+  out["profile"] = profile_reason.empty() ? fitted(profile_name + "/sigma_zz_Pa",
+                                                   [&] { return stress_curve_json(c.profile, fs, cs, log, "profile"); })
+                                          : unfitted_stress_curve_json(c.profile, fs, cs, profile_reason);
+  // What the profile kept and needed, and whether it was fitted (docs/fit.md "Too few slabs").
+  out["profile"]["slabs_kept"] = c.profile.depth_m.size();
+  out["profile"]["slabs_needed"] = cs.min_points;
+  out["profile"]["status"] = profile_reason.empty() ? "fitted" : "not resolved";
+  if (!profile_reason.empty()) out["profile"]["reason"] = profile_reason;
   json ratios;
   for (const auto& [key, curve] : {std::pair{"k_mean", &c.k_mean}, {"k_rr", &c.k_rr}, {"k_wall", &c.k_wall}}) {
     // A k(s) curve with fewer points than --min-points, or fewer distinct depths than its three parameters
@@ -544,6 +597,11 @@ json pinned_depth_summary(const json& repeats, const std::string& base, const js
 
 json stress_source_summary(const json& repeats, const std::string& source) {
   const std::size_t n = repeats.size();
+  std::size_t unfitted = 0;  // repeats whose curve was not fitted (a profile that keeps too few slabs)
+  for (const json& r : repeats) {
+    const json::json_pointer status("/fits/" + source + "/status");
+    unfitted += r.contains(status) && r.at(status) == "not resolved" ? 1 : 0;
+  }
   json out;
   for (StressModel m : all_stress_models()) {
     const std::string base = "/fits/" + source + "/" + model_key(m);
@@ -601,8 +659,15 @@ json stress_source_summary(const json& repeats, const std::string& source) {
         s["hydrostatic_depth_m"] = pinned_depth_summary(repeats, base, s["hydrostatic_depth_m"]);
       }
     }
+    // A profile too short to fit in some repeat (fits_json, too_few_slabs): its S that are not resolved say why.
+    if (unfitted > 0)
+      for (auto& [key, q] : s.items())
+        if (q.is_object() && q.value("status", "") == "not resolved" && !q.contains("reason"))
+          q["reason"] = std::to_string(unfitted) + " of " + std::to_string(n) + " repeat" + (n == 1 ? "" : "s") +
+                        " keep too few slabs to fit (repeats/<i>/fits/" + source + "/reason)";
     out[model_key(m)] = s;
   }
+  if (source == "profile") out["repeats_too_few_slabs"] = unfitted;
   // Preferred over repeats (preferred_over_repeats): a modified model justified and with l resolved in most
   // repeats; of two, the one justified more often, and at equal counts the larger mean delta.
   for (StressModel m : {StressModel::ModifiedHydrostatic, StressModel::ModifiedSlope})
@@ -981,6 +1046,19 @@ json case_summary(const json& repeats) {
   return s;
 }
 
+// The pooled profile pools the repeats' slabs: where a repeat keeps too few, the pooled curve has its few depths
+// (the repeats' slabs lie at nearly the same depths) and is not fitted either; the reason names those repeats.
+std::string pooled_profile_refused(const std::vector<std::string>& short_profiles, std::size_t n_repeats,
+                                   const CaseSettings& cs) {
+  if (short_profiles.empty()) return {};
+  std::string files;
+  for (const std::string& f : short_profiles) files += (files.empty() ? "" : ", ") + f;
+  return "the profile of " + std::to_string(short_profiles.size()) + " of " + std::to_string(n_repeats) + " repeat" +
+         (n_repeats == 1 ? "" : "s") + " (" + files + ") keeps fewer than " + std::to_string(cs.min_points) +
+         " slabs deeper than " + number_text(cs.min_profile_depth_m) +
+         " m below its measured surface (--min-points, --min-profile-depth)";
+}
+
 }  // namespace
 
 CaseResult analyse_case(const std::string& name, const std::vector<RunData>& runs, const CaseSettings& cs) {
@@ -997,6 +1075,7 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
   json repeats = json::array();
   CaseCurves pooled;
   std::vector<double> weight_densities, packing_fractions;
+  std::vector<std::string> short_profiles;  // the repeats whose profile keeps too few slabs to fit
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunData& run = runs[i];
     const double gamma = measured_weight_density(run);
@@ -1012,7 +1091,8 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
               {"n_batches", run.batches.fill_height_m.size()},
               {"n_unsettled_batches",
                std::count(run.batches.settled.begin(), run.batches.settled.end(), std::int64_t{0})}};
-    r["fits"] = fits_json(curves, stress_settings(run, gamma, cs), cs, log);
+    r["fits"] = fits_json(curves, stress_settings(run, gamma, settings), settings, log);
+    if (r["fits"]["profile"]["status"] != "fitted") short_profiles.push_back(run.file);
     RepeatAnalysisInput in;
     in.run = &run;
     in.weight_density_Pa_m = gamma;
@@ -1055,7 +1135,8 @@ CaseResult analyse_case(const std::string& name, const std::vector<RunData>& run
                    {"bulk_packing_fraction", mean_sd_json(packing_fractions)}};
   j["repeats"] = repeats;
   j["pooled"] = {{"measured_weight_density_Pa_m", pooled_gamma},
-                 {"fits", fits_json(pooled, stress_settings(first, pooled_gamma, cs), cs, pooled_log)}};
+                 {"fits", fits_json(pooled, stress_settings(first, pooled_gamma, settings), settings, pooled_log,
+                                    pooled_profile_refused(short_profiles, runs.size(), settings))}};
   j["over_repeats"] = over_repeats_json(repeats);
   j["summary"] = case_summary(repeats);
   j["converged"] = result.unconverged.empty();

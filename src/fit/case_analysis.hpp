@@ -3,6 +3,7 @@
 // summarises the repeats (mean and standard deviation). The result is the case JSON (docs/fit.md).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,14 @@ namespace janssen::fit {
 
 inline constexpr const char* case_schema = "janssen-fit/case/1";
 inline constexpr double default_min_profile_depth_d = 2.0;  // particle diameters
+// The fewest points of a fitted curve (--min-points' default and its least value): the modified models' free
+// parameters (l, lambda; and gamma with --density free) and the degrees of freedom left for the scatter and the
+// profile-likelihood interval of l, whose threshold F(1, n - p; 0.95) is 10.1 at n - p = 3, 18.5 at 2 and 161 at 1
+// (docs/fit.md). A slab profile that keeps fewer slabs deeper than --min-profile-depth below its measured surface
+// is not fitted: its stress fits are "not resolved", with the slabs kept and this minimum named (fits_json). The
+// study's config check (study/rules/common.smk, check_slab_counts) reads this constant and
+// default_min_profile_depth_d from this file, so that the study and the fitter count with the same numbers.
+inline constexpr std::size_t default_min_points = 5;
 
 struct CaseSettings {
   std::string assignment = "branch";
@@ -22,7 +31,7 @@ struct CaseSettings {
   SaturationCriterion saturation;
   Criterion criterion = Criterion::AICc;
   double selection_threshold = 2.0;
-  std::size_t min_points = 5;        // fewest points of any fitted curve
+  std::size_t min_points = default_min_points;  // fewest points of any fitted curve
   // Slabs with depth <= this [m] are left out of the profile, k(s) and slab analyses. NaN (the default)
   // means two particle diameters: the top slabs, where sigma_zz -> 0 and the ratios are noise over noise.
   double min_profile_depth_m = not_available;

@@ -204,7 +204,7 @@ void add_case_options(CLI::App& cmd, CaseOptions& o) {
       ->check(at_least(0.0, true, "a number"))
       ->capture_default_str();
   cmd.add_option("--min-points", s.min_points, "fewest points of any fitted curve")
-      ->check(CLI::Range(5, 1000000))
+      ->check(CLI::Range(default_min_points, std::size_t{1000000}))
       ->capture_default_str();
   cmd.add_option("--min-profile-depth", s.min_profile_depth_m,
                  "leave out slabs with depth <= this [m] (default: two particle diameters)")

@@ -591,9 +591,21 @@ check_case_scenes()
 # cylinder to it at packing fraction 0.6): the slabs stand on the floor, slab i (from 0) has its centre at
 # (i + 1/2) h, and it is kept where H - (i + 1/2) h > 2 d. Counting slab heights (H / h >= 5) let a fill of 15.5 d in
 # slabs of 3 d through (5.17 slab heights, 4 slabs kept). A packing denser than 0.6 has its surface a little lower
-# than H and may keep one slab fewer than this expects.
-MIN_PROFILE_SLABS = 5
-FIT_MIN_PROFILE_DEPTH_D = 2.0
+# than H and may keep one slab fewer than this expects: janssen-fit counts the slabs again on the surface the run
+# measured and reports such a repeat's profile fits "not resolved", naming the slabs kept and needed (docs/fit.md,
+# "Too few slabs"). The two numbers are the fitter's defaults, read from its header (one definition).
+def fitter_default(name):
+    """A default of janssen-fit, `inline constexpr <type> NAME = VALUE;` in src/fit/case_analysis.hpp."""
+    header = "src/fit/case_analysis.hpp"
+    with open(header, encoding="utf-8") as f:
+        found = re.search(rf"inline constexpr [\w:]+ {name} = ([0-9.]+);", f.read())
+    if not found:
+        raise ValueError(f"{header}: no 'inline constexpr ... {name} = <number>;' (the study's slab count reads it)")
+    return float(found.group(1))
+
+
+MIN_PROFILE_SLABS = int(fitter_default("default_min_points"))
+FIT_MIN_PROFILE_DEPTH_D = fitter_default("default_min_profile_depth_d")
 
 
 def fitted_slab_count(fill_d, slab_d):

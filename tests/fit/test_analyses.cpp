@@ -1137,6 +1137,114 @@ TEST(ProgramAnalyses, AStressRatioCurveTooShortToFitIsNotResolvedAndTheCaseIsKep
   }
 }
 
+// The study counts a fill's slabs before it simulates, on the surface its fill height would have at the nominal
+// packing fraction (study/rules/common.smk, check_slab_counts: slab i kept where H - (i + 1/2) h > 2 d, at least 5).
+// Here 5 slabs of h = H/5 = 50 mm, the study's count on the nominal surface H: the top slab's centre 25 mm below it,
+// deeper than 2 d = 4 mm, so 5 kept. The measured surface lies 22 mm lower (a denser packing): the top slab's centre
+// is 3 mm below it, and the fitter keeps 4. Their stress fits are not made on 4 points: each model's estimates are
+// null, the profile says "not resolved" with the slabs kept (4) and needed (5), the pooled profile likewise, the
+// case's profile S are "not resolved" with a reason; the bottom fits and the exit code (0) are untouched. Without
+// the check the profile was fitted on 4 points (status "fitted") or, before that, the case refused with exit 1.
+RunFileSpec shallow_slabs(double surface_offset_m) {
+  RunFileSpec spec;
+  spec.n_slabs = 5;
+  spec.surface_offset_m = surface_offset_m;
+  return spec;
+}
+
+void expect_profile_not_fitted(const json& profile, std::size_t kept) {
+  EXPECT_EQ(profile.at("status"), "not resolved") << profile.dump();
+  EXPECT_EQ(profile.at("slabs_kept"), kept);
+  EXPECT_EQ(profile.at("slabs_needed"), 5);
+  EXPECT_EQ(profile.at("n_points"), kept);
+  for (const char* model : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+    const json& m = profile.at(model);
+    EXPECT_TRUE(m.at("estimates").at("saturation_stress_Pa").at("value").is_null()) << model;
+    EXPECT_TRUE(m.at("estimates").at("lambda_m").at("value").is_null()) << model;
+    EXPECT_FALSE(m.at("lambda_usable").get<bool>()) << model;
+    EXPECT_FALSE(m.at("hydrostatic_depth_resolved").get<bool>()) << model;
+    EXPECT_FALSE(m.at("solver").at("converged").get<bool>()) << model;
+    EXPECT_EQ(m.at("solver").at("message").get<std::string>().rfind("not fitted: ", 0), 0u) << m.dump();
+  }
+  for (const char* model : {"modified_hydrostatic", "modified_slope"})
+    EXPECT_FALSE(profile.at("selection").at(model).at("justified").get<bool>()) << model;
+}
+
+TEST(ProgramAnalyses, AProfileWhoseSurfaceLiesLowerKeepsTooFewSlabsAndIsNotResolved) {
+  // On the nominal surface: 5 slabs kept, fitted.
+  const json nominal = run_case("nominalsurface", repeats(shallow_slabs(0.0), 2));
+  for (const json& r : nominal.at("repeats")) {
+    EXPECT_EQ(r.at("fits").at("profile").at("status"), "fitted");
+    EXPECT_EQ(r.at("fits").at("profile").at("slabs_kept"), 5);
+    EXPECT_FALSE(r.at("fits").at("profile").contains("reason"));
+    EXPECT_TRUE(r.at("fits").at("profile").at("janssen").at("solver").at("converged").get<bool>());
+  }
+  EXPECT_EQ(nominal.at("pooled").at("fits").at("profile").at("status"), "fitted");
+  EXPECT_EQ(nominal.at("summary").at("profile").at("repeats_too_few_slabs"), 0);
+
+  // The measured surface 22 mm lower: 4 kept.
+  const json low = run_case("lowsurface", repeats(shallow_slabs(-0.022), 2));
+  ASSERT_TRUE(low.contains("repeats")) << low.dump();
+  EXPECT_TRUE(low.at("converged").get<bool>());  // a fit not made is not a fit that did not converge
+  for (const json& r : low.at("repeats")) {
+    const json& profile = r.at("fits").at("profile");
+    expect_profile_not_fitted(profile, 4);
+    const std::string reason = profile.at("reason");
+    EXPECT_NE(reason.find("/profile/branch/sigma_zz_Pa keeps 4 slabs deeper than 0.004 m (--min-profile-depth) below "
+                          "its measured surface; at least 5 needed (--min-points)"),
+              std::string::npos)
+        << reason;
+    EXPECT_TRUE(r.at("fits").at("bottom").at("janssen").at("lambda_usable").get<bool>());
+  }
+  const json& pooled = low.at("pooled").at("fits").at("profile");
+  expect_profile_not_fitted(pooled, 8);
+  EXPECT_NE(pooled.at("reason").get<std::string>().find("the profile of 2 of 2 repeats"), std::string::npos)
+      << pooled.at("reason");
+  const json& summary = low.at("summary").at("profile");
+  EXPECT_EQ(summary.at("repeats_too_few_slabs"), 2);
+  for (const char* model : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+    const json& s = summary.at(model).at("saturation_stress_Pa");
+    EXPECT_EQ(s.at("status"), "not resolved") << model;
+    EXPECT_EQ(s.at("reason"), "2 of 2 repeats keep too few slabs to fit (repeats/<i>/fits/profile/reason)") << model;
+  }
+  EXPECT_EQ(summary.at("preferred"), "janssen");  // no modified model justified: Janssen, not resolved
+  EXPECT_EQ(low.at("summary").at("bottom").at("janssen").at("saturation_stress_Pa").at("status"), "ok");
+}
+
+// One repeat of two keeps too few slabs: its profile is not fitted, the other's is; the pooled profile is not (its
+// curve would lean on the other repeat's slabs) and the case's profile S are not resolved (a value needs every repeat).
+TEST(ProgramAnalyses, OneRepeatWithTooFewSlabsLeavesTheCasesProfileNotResolved) {
+  std::vector<RunFileSpec> specs = repeats(shallow_slabs(0.0), 2);
+  specs[1].surface_offset_m = -0.022;
+  const json j = run_case("onelow", specs);
+  EXPECT_EQ(j.at("repeats")[0].at("fits").at("profile").at("status"), "fitted");
+  expect_profile_not_fitted(j.at("repeats")[1].at("fits").at("profile"), 4);
+  const json& pooled = j.at("pooled").at("fits").at("profile");
+  expect_profile_not_fitted(pooled, 9);
+  EXPECT_NE(pooled.at("reason").get<std::string>().find("the profile of 1 of 2 repeats ("), std::string::npos)
+      << pooled.at("reason");
+  EXPECT_NE(pooled.at("reason").get<std::string>().find("repeat1.h5) keeps fewer than 5 slabs"), std::string::npos)
+      << pooled.at("reason");
+  const json& summary = j.at("summary").at("profile");
+  EXPECT_EQ(summary.at("repeats_too_few_slabs"), 1);
+  EXPECT_EQ(summary.at("janssen").at("saturation_stress_Pa").at("status"), "not resolved");
+  EXPECT_EQ(summary.at("janssen").at("saturation_stress_Pa").at("reason"),
+            "1 of 2 repeats keep too few slabs to fit (repeats/<i>/fits/profile/reason)");
+}
+
+// A profile of 3 slabs (it was refused, exit 1, "has 3 usable points, at least 5 needed"), and --min-points 6 on the
+// nominal 5: not fitted, the case kept, the minimum the one asked for.
+TEST(ProgramAnalyses, ThreeSlabsOrAHigherMinimumAreNotResolved) {
+  RunFileSpec three;
+  three.n_slabs = 3;
+  expect_profile_not_fitted(run_case("threeslabs", repeats(three, 2)).at("repeats")[0].at("fits").at("profile"), 3);
+  const json six = run_case("minsix", repeats(shallow_slabs(0.0), 2), {"--min-points", "6"});
+  const json& profile = six.at("repeats")[0].at("fits").at("profile");
+  EXPECT_EQ(profile.at("status"), "not resolved");
+  EXPECT_EQ(profile.at("slabs_kept"), 5);
+  EXPECT_EQ(profile.at("slabs_needed"), 6);
+}
+
 // Repeats whose profiles' surfaces are offset by 0.3 slab (through the program): the pooled k(s) fits keep the
 // slab height as the decay bound, and the k_wall decay of the synthetic law (20 mm, 3.2 slabs) is resolved.
 TEST(ProgramAnalyses, OffsetSurfaceHeightsKeepTheDecayBound) {

@@ -572,7 +572,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"failed", with([](RunFileSpec& s) { s.status = "failed"; }), "synthetic failure"},
                       BadInput{"schema2", with([](RunFileSpec& s) { s.schema_version = 2; }), "schema_version is 2"},
                       BadInput{"three_batches", with([](RunFileSpec& s) { s.n_batches = 3; }), "too few points"},
-                      BadInput{"three_slabs", with([](RunFileSpec& s) { s.n_slabs = 3; }), "too few points"},
+                      // (A profile of 3 slabs is not refused: its stress fits are "not resolved" and the case is
+                      // kept, test_analyses.cpp ProgramAnalyses.AProfileWhoseSurfaceLiesLowerKeepsTooFewSlabs...)
                       BadInput{"no_units", with([](RunFileSpec& s) { s.with_units = false; }), "no 'unit' attribute"},
                       // A `dem profile --out` file given as a run: said so, naming the run it came from (it
                       // has no scene_yaml, which was all the message said).

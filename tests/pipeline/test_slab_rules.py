@@ -74,5 +74,22 @@ class PaperNumbersUsesThem(unittest.TestCase):
         self.assertEqual(re.findall(r'\["z_(?:bottom|top)_m"\]', source), [])
 
 
+class StudyCountUsesTheFittersNumbers(unittest.TestCase):
+    def test_one_definition_in_the_fitters_header(self):
+        # study/rules/common.smk counts a fill's slabs (check_slab_counts) with janssen-fit's --min-points default
+        # and --min-profile-depth default (in d), read from src/fit/case_analysis.hpp, not numbers of its own: the
+        # fitter checks the same count again on the measured surface (docs/fit.md "Too few slabs").
+        smk = open(os.path.join(HERE, "..", "..", "study", "rules", "common.smk"), encoding="utf-8").read()
+        self.assertIn('MIN_PROFILE_SLABS = int(fitter_default("default_min_points"))', smk)
+        self.assertIn('FIT_MIN_PROFILE_DEPTH_D = fitter_default("default_min_profile_depth_d")', smk)
+        header = open(os.path.join(HERE, "..", "..", "src", "fit", "case_analysis.hpp"), encoding="utf-8").read()
+        pattern = re.search(r'rf"(inline constexpr [^"]+)"', smk).group(1)
+        for name, value in (("default_min_points", 5.0), ("default_min_profile_depth_d", 2.0)):
+            found = re.search(pattern.replace("{name}", name), header)
+            self.assertIsNotNone(found, name)
+            self.assertEqual(float(found.group(1)), value, name)
+        self.assertIn("min_points = default_min_points", header)
+
+
 if __name__ == "__main__":
     unittest.main()
