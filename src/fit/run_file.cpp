@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "h5file.hpp"
+#include "run_file_kind.hpp"
 
 namespace janssen::fit {
 
@@ -103,11 +104,10 @@ std::vector<std::int64_t> read_ints(const h5::Group& g, const std::string& name,
 void check_root(const h5::Group& root) {
   const std::string& file = root.file();
   // dem's checkpoint of an unfinished feeding run (RUN.h5.ckpt) has no schema_version: "missing attribute
-  // 'schema_version'" did not say what it is or what to give instead.
-  if (!root.has_attribute("schema_version") && root.has_attribute("batches_done"))
-    fail(file, "is the checkpoint of an unfinished feeding run (after batch " +
-                   std::to_string(root.attribute_int("batches_done")) + "), not a run file: finish the run with " +
-                   "dem run SCENE --out RUN.h5 --resume, then give RUN.h5");
+  // 'schema_version'" did not say what it is or what to give instead. The wording is dem's too (run_file_kind.hpp),
+  // without fail()'s pointer to the schema: the file is no run file of any schema.
+  if (h5::is_feeding_checkpoint(root))
+    throw InputError(h5::checkpoint_given_as_run_file(file, root.attribute_int("batches_done")));
   require_attribute(root, "schema_version");
   const std::int64_t version = root.attribute_int("schema_version");
   if (version != supported_schema_version)

@@ -744,12 +744,22 @@ TEST(ProgramBadInputFiles, ACheckpointIsNamedAsOne) {
     root.set_attribute("wall_time_s", 1.0);
     root.set_attribute("scene_yaml", "seed: 7\n");
   }
+  // The whole message, dem's words too (src/h5/run_file_kind.hpp; dem profile's test is
+  // KillAndResume.ACheckpointGivenToProfileIsNamedAsOne): the file, that it is a checkpoint, and the run to finish and
+  // give instead, here the run beside it (dem names a run's checkpoint RUN.h5.ckpt).
   const auto r = synthetic::run_program({"case", "--name", "ckpt", "--out", dir, path});
   EXPECT_EQ(r.exit_code, 1) << r.standard_error;
-  EXPECT_NE(r.standard_error.find(path + ": is the checkpoint of an unfinished feeding run (after batch 3), not a run "
-                                  "file: finish the run with dem run SCENE --out RUN.h5 --resume"),
-            std::string::npos)
-      << r.standard_error;
+  EXPECT_EQ(r.standard_error, "janssen-fit: error: " + path + ": is the checkpoint of an unfinished feeding run (after "
+                              "batch 3), not a run file: finish the run with dem run SCENE --out " + dir + "/run.h5 "
+                              "--resume, then give " + dir + "/run.h5\n");
+  // Renamed (no .ckpt at the end), the run's name is not known: the placeholder RUN.h5.
+  const std::string renamed = dir + "/renamed.h5";
+  std::filesystem::copy_file(path, renamed);
+  const auto g = synthetic::run_program({"case", "--name", "ckpt", "--out", dir, renamed});
+  EXPECT_EQ(g.exit_code, 1) << g.standard_error;
+  EXPECT_EQ(g.standard_error, "janssen-fit: error: " + renamed + ": is the checkpoint of an unfinished feeding run "
+                              "(after batch 3), not a run file: finish the run with dem run SCENE --out RUN.h5 "
+                              "--resume, then give RUN.h5\n");
 }
 
 // ---- the study across cases ----

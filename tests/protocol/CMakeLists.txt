@@ -42,5 +42,10 @@ add_executable(protocol_program_tests test_feeding_program.cpp)
 target_link_libraries(protocol_program_tests PRIVATE janssen_dem janssen_h5 GTest::gtest_main)
 target_compile_definitions(protocol_program_tests PRIVATE ${_protocol_defs})
 add_dependencies(protocol_program_tests dem)
+# janssen-fit's words for a checkpoint are dem's (src/h5/run_file_kind.hpp): one test gives both the same file.
+if(TARGET janssen-fit)
+  target_compile_definitions(protocol_program_tests PRIVATE JANSSEN_FIT_EXE="$<TARGET_FILE:janssen-fit>")
+  add_dependencies(protocol_program_tests janssen-fit)
+endif()
 gtest_discover_tests(protocol_program_tests PROPERTIES LABELS "program" ENVIRONMENT "OMP_NUM_THREADS=1"
                      TIMEOUT ${_protocol_timeout} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

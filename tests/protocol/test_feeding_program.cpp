@@ -815,17 +815,35 @@ TEST(BaseScenes, ProfileOfAMissingFileExitsOne) {
 }
 
 // A killed run's checkpoint given to dem profile was refused as "run-file schema_version -1, expected 1": it says
-// now that the file is a checkpoint and how to finish the run.
+// now that the file is a checkpoint, after which batch, and which run to finish and give instead (the run the
+// checkpoint is beside). janssen-fit, given the same checkpoint, says the same words (src/h5/run_file_kind.hpp:
+// one wording for both readers; the two had each spelled it).
 TEST(KillAndResume, ACheckpointGivenToProfileIsNamedAsOne) {
   const std::string run = temp_path("checkpoint-to-profile");
   const std::vector<std::string> args = small_feeding_args(run);
   ASSERT_NO_FATAL_FAILURE(kill_after_first_checkpoint_of(args, run));
   const Result r = run_dem({"profile", run + ".ckpt"});
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find(run + ".ckpt: is the checkpoint of an unfinished feeding run (after batch "), std::string::npos)
-      << r.err;
-  EXPECT_NE(r.err.find("finish the run with dem run SCENE --out RUN.h5 --resume"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("schema_version"), std::string::npos) << r.err;
+  const std::string prefix = "dem: error: " + run + ".ckpt: is the checkpoint of an unfinished feeding run (after batch ";
+  ASSERT_EQ(r.err.rfind(prefix, 0), 0u) << r.err;
+  const std::size_t batch_end = r.err.find(')', prefix.size());
+  ASSERT_NE(batch_end, std::string::npos) << r.err;
+  const std::string batch = r.err.substr(prefix.size(), batch_end - prefix.size());
+  EXPECT_GE(std::stoi(batch), 1) << r.err;
+  const std::string message = run + ".ckpt: is the checkpoint of an unfinished feeding run (after batch " + batch +
+                              "), not a run file: finish the run with dem run SCENE --out " + run +
+                              " --resume, then give " + run;
+  EXPECT_EQ(r.err, "dem: error: " + message + "\n");
+#ifdef JANSSEN_FIT_EXE
+  const fs::path fit_err = fs::path(run).replace_extension(".fit-stderr");
+  const std::string command = std::string("'") + JANSSEN_FIT_EXE + "' case --name ckpt --out '" +
+                              fs::path(run).parent_path().string() + "/ckpt-fit' '" + run + ".ckpt' 2>'" +
+                              fit_err.string() + "' >/dev/null";
+  const int status = std::system(command.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << command;
+  EXPECT_EQ(read_text(fit_err), "janssen-fit: error: " + message + "\n");
+  fs::remove(fit_err);
+#endif
   fs::remove(run + ".ckpt");
   fs::remove(run + ".part");
 }

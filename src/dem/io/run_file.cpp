@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "durable_rename.hpp"
+#include "run_file_kind.hpp"
 #include "io/batch_table.hpp"
 #include "io/measurements.hpp"
 #include "io/xdmf.hpp"
@@ -171,11 +172,10 @@ FinishedRun read_finished_run(const std::string& path) {
   const h5::File file(path, h5::Mode::Read);
   const h5::Group root = file.root();
   // A feeding run's checkpoint (RUN.h5.ckpt, docs/run-file.md) has no schema_version: it was refused as
-  // "run-file schema_version -1", which did not say what it is or what to do.
-  if (!root.has_attribute("schema_version") && root.has_attribute("batches_done"))
-    throw h5::Error(path + ": is the checkpoint of an unfinished feeding run (after batch " +
-                    std::to_string(root.attribute_int("batches_done")) + "), not a run file: finish the run with " +
-                    "dem run SCENE --out RUN.h5 --resume, then give RUN.h5");
+  // "run-file schema_version -1", which did not say what it is or what to do. The wording is janssen-fit's too
+  // (run_file_kind.hpp).
+  if (h5::is_feeding_checkpoint(root))
+    throw h5::Error(h5::checkpoint_given_as_run_file(path, root.attribute_int("batches_done")));
   const std::int64_t version = root.has_attribute("schema_version") ? root.attribute_int("schema_version") : -1;
   if (version != kRunFileSchemaVersion)
     throw h5::Error(path + ": run-file schema_version " + std::to_string(version) + ", expected " +
