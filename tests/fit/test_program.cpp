@@ -904,6 +904,44 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
 // alone puts it near 3 %), c gamma lambda with c = 0.9986 the sampled law's mean over the last third (the batches at
 // 14/20 .. 20/20 of H, the same in units of lambda for every case), so its trends are Janssen's slopes times c. The
 // preferred model's sigma_sat (Janssen data: gamma lambda whichever model the criterion picks) gives Janssen's.
+// A case whose repeats' profiles keep too few slabs (docs/fit.md "Too few slabs": 5 slabs, the measured surface so
+// low that the top slab's centre lies 1.5 d below it, inside the 2 d cut) goes through the study: exit 0, its
+// profile values not resolved (null, never a number from a fit of 4 points), its bottom values and the trends kept.
+TEST_F(ProgramStudy, ACaseWhoseProfileKeepsTooFewSlabsIsTabulatedNotResolved) {
+  RunFileSpec s;
+  s.silo.diameter_m = 20 * s.silo.particle_diameter_m;
+  s.silo.wall_friction = 0.3;
+  s.max_fill_m = 5.0 * s.silo.lambda();
+  s.n_slabs = 5;
+  const double slab = s.max_fill_m / 5.0, d = s.silo.particle_diameter_m;
+  s.surface_offset_m = -(0.5 * slab - 1.5 * d);
+  std::vector<std::string> args{"case", "--name", "shallow", "--out", dir + "/cases"};
+  for (unsigned long seed = 1; seed <= 2; ++seed) {
+    s.seed = 900 + seed;
+    args.push_back(write_run(dir, "shallow_" + std::to_string(seed), s));
+  }
+  const auto c = synthetic::run_program(args);
+  ASSERT_EQ(c.exit_code, 0) << c.standard_error;
+  std::vector<std::string> study{"study", "--out", dir + "/study", "--trend-exclude", "shallow"};
+  study.insert(study.end(), case_files.begin(), case_files.end());
+  study.push_back(dir + "/cases/shallow.json");
+  const auto r = synthetic::run_program(study);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/study/study.json");
+  ASSERT_EQ(j.at("cases").size(), 7u);
+  bool seen = false;
+  for (const json& k : j.at("cases")) {
+    if (k.at("case") != "shallow") continue;
+    seen = true;
+    EXPECT_EQ(k.at("summary").at("profile").at("repeats_too_few_slabs"), 2);
+    EXPECT_TRUE(k.at("profile").at("janssen").at("saturation_stress_Pa").at("value").is_null()) << k.dump();
+    EXPECT_TRUE(k.at("pooled").at("profile").at("janssen").at("saturation_stress_Pa").is_null()) << k.dump();
+    EXPECT_TRUE(k.at("bottom").at("janssen").at("saturation_stress_Pa").at("value").is_number()) << k.dump();
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_FALSE(j.at("trends").empty());
+}
+
 class ProgramStudySaturated : public ProgramStudy {
  protected:
   void SetUp() override {
