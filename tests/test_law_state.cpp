@@ -576,6 +576,46 @@ TEST(LawRegistry, GenericKernelIsBitwiseTheCompiledOneForTheLiggghtsLaw) {
   expect_generic_is_compiled(s);
 }
 
+// The kernel follows the three model names, never a friction value (docs/scene.md "Model only what a scene
+// requires"): without sliding friction on particles and walls, a scene naming linear_spring runs the generic kernel
+// and one naming mindlin_deresiewicz the compiled one, though neither has a tangential force. That is only speed:
+// the tangential force (and its history) is computed and selected to 0 where the friction is 0 (law/contact_law.hpp
+// evaluate_advanced), so the two give the same bits, rolling resistance and walls included. A friction sweep through
+// 0 thus keeps its law and kernel, and the name a scene states is the law it runs.
+TEST(LawRegistry, WithoutSlidingFrictionTheTangentialModelPicksTheKernelButNoBit) {
+  SystemSettings md = cylinder_settings("mindlin_deresiewicz");
+  md.particle_material.sliding_friction = 0.0;
+  md.particle_material.rolling_friction_m = 1e-5;
+  md.wall_material = md.particle_material;
+  SystemSettings ls = md;
+  ls.contact.tangential = "linear_spring";
+  System compiled = packing(md, 5), generic = packing(ls, 5);
+  ASSERT_EQ(compiled.force_kernel(), ForceKernel::Compiled);
+  ASSERT_EQ(generic.force_kernel(), ForceKernel::Generic);
+  EXPECT_NE(compiled.force_model_name(), generic.force_model_name());  // the names say which law the scene named
+  long contacts = 0;
+  for (int k = 0; k < 200; ++k) {
+    compiled.step(), generic.step();
+    for (std::size_t q = 0; q < compiled.pair_forces().in_contact.size(); ++q) contacts += compiled.pair_forces().in_contact[q];
+  }
+  EXPECT_GT(contacts, 0);
+  for (std::size_t i = 0; i < compiled.particles().size(); ++i) {
+    SCOPED_TRACE("particle " + std::to_string(i));
+    EXPECT_EQ(compiled.particles().position[i], generic.particles().position[i]);
+    EXPECT_EQ(compiled.particles().velocity[i], generic.particles().velocity[i]);
+    EXPECT_EQ(compiled.particles().angular_velocity[i], generic.particles().angular_velocity[i]);
+  }
+  // With friction the two tangential laws differ: the same comparison tells them apart (the test can fail).
+  md.particle_material.sliding_friction = ls.particle_material.sliding_friction = 0.5;
+  md.wall_material = md.particle_material;
+  ls.wall_material = ls.particle_material;
+  System a = packing(md, 5), b = packing(ls, 5);
+  for (int k = 0; k < 200; ++k) a.step(), b.step();
+  bool differ = false;
+  for (std::size_t i = 0; i < a.particles().size(); ++i) differ |= a.particles().velocity[i] != b.particles().velocity[i];
+  EXPECT_TRUE(differ);
+}
+
 // Combinations off the whitelist (the generic kernel) against the reference stepper: one sweep block (27
 // particles), so the same operations in the same order: bitwise over 200 steps, neighbour rebuilds included.
 void expect_generic_is_reference(const SystemSettings& s) {

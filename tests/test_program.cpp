@@ -162,6 +162,28 @@ TEST(DemCheck, SaysWhichForceKernelTheSceneGets) {
                   "'own_omgea', expected one of: none, own_omega, relative_omega");
 }
 
+// Without sliding friction on particles and walls the tangential model still names the law and picks the kernel
+// (docs/scene.md "Model only what a scene requires"): linear_spring on the frictionless V1 scene is generic,
+// mindlin_deresiewicz compiled, with the same bits (LawRegistry.WithoutSlidingFrictionTheTangentialModelPicksTheKernelButNoBit).
+// dem check says so on a line of its own, and not where a material has friction.
+TEST(DemCheck, SaysThatAFrictionlessScenesTangentialLawGivesNoForce) {
+  const std::string v1 = (fs::path(JANSSEN_SOURCE_DIR) / "tests/scenes/v1_elastic_collision.yaml").string();
+  const std::string note = "tangential force             none (sliding_friction 0 on particles and walls): the named "
+                           "law linear_spring gives no force and changes no result; it only picks the kernel\n";
+  Result r = dem({"check", v1, "--set", "contact.tangential.model=linear_spring"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("force kernel                 generic"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(note), std::string::npos) << r.out;
+  r = dem({"check", v1});
+  EXPECT_NE(r.out.find("force kernel                 compiled"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the named law mindlin_deresiewicz gives no force"), std::string::npos) << r.out;
+  r = dem({"check", v1, "--set", "particles.material.sliding_friction=0.3"});  // pair contacts have one
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("tangential force "), std::string::npos) << r.out;
+  r = dem({"check", (fs::path(JANSSEN_SOURCE_DIR) / "study/scenes/cylinder.yaml").string()});
+  EXPECT_EQ(r.out.find("tangential force "), std::string::npos) << r.out;
+}
+
 // Every scene shipped elsewhere in the repository (scenes/, study/scenes/) must pass `dem check`.
 TEST(DemCheck, AcceptsTheRepositoryScenes) {
   for (const char* dir : {"scenes", "study/scenes"}) {

@@ -81,8 +81,14 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
               << "force kernel                 " << dem::force_kernel_name(system.force_kernel())
               << (system.force_kernel() == dem::ForceKernel::Compiled
                       ? " (this combination of laws is compiled in)\n"
-                      : " (this combination is not on the compiled whitelist: correct, slower)\n")
-              << "SIMD level                   " << dem::simd_level_name(dem::simd_level()) << " (this CPU: up to "
+                      : " (this combination is not on the compiled whitelist: correct, slower)\n");
+    // The kernel follows the model names only (docs/scene.md "Model only what a scene requires"): without sliding
+    // friction the named tangential law still picks it, though it gives no force (tests/test_law_state.cpp,
+    // LawRegistry.WithoutSlidingFrictionTheTangentialModelPicksTheKernelButNoBit).
+    if (scene.system.particle_material.sliding_friction == 0 && scene.system.wall_material.sliding_friction == 0)
+      std::cout << "tangential force             none (sliding_friction 0 on particles and walls): the named law "
+                << scene.system.contact.tangential << " gives no force and changes no result; it only picks the kernel\n";
+    std::cout << "SIMD level                   " << dem::simd_level_name(dem::simd_level()) << " (this CPU: up to "
               << dem::simd_level_name(dem::best_simd_level()) << "; DEM_SIMD lowers it)\n"
               << dem::describe_scales(scene, scales);
     // The container in particle diameters too: a silo of a few d (or fewer) runs, and is valid DEM, but a user
