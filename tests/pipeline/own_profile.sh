@@ -7,6 +7,8 @@ set -uo pipefail
 work="$WORK_DIR/own-profile"
 rm -rf "$work" && mkdir -p "$work/copy"
 cp -r "$SOURCE_DIR/Snakefile" "$SOURCE_DIR/study" "$work/copy/"
+# The study's slab count reads janssen-fit's defaults from src/fit/case_analysis.hpp (common.smk, fitter_default).
+ln -s "$SOURCE_DIR/src" "$work/copy/src"
 fail=0
 no() { echo "own profile: $*"; fail=1; }
 /usr/bin/python3 - "$work/copy/study/config.yaml" <<'PY' || exit 1

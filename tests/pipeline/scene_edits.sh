@@ -7,6 +7,8 @@ set -uo pipefail
 work="$WORK_DIR/scene-edits"
 rm -rf "$work" && mkdir -p "$work/copy"
 cp -r "$SOURCE_DIR/Snakefile" "$SOURCE_DIR/study" "$work/copy/"
+# The study's slab count reads janssen-fit's defaults from src/fit/case_analysis.hpp (common.smk, fitter_default).
+ln -s "$SOURCE_DIR/src" "$work/copy/src"
 fail=0
 no() { echo "scene edits: $*"; fail=1; }
 edit() {  # $1: the scene's section (particles: or walls:), $2: the line to replace after it, $3: its replacement
@@ -33,7 +35,7 @@ out=$("$SNAKEMAKE" -n --cores 1 --config profile=ci results_dir="$work/results" 
 # "profiles.ci.diameters_d entry 6, profiles.ci.fill_height_d: 20, ..."). dem check needs dem current against its
 # sources: the copy sees the tree's.
 cp "$work/cylinder.yaml" study/scenes/cylinder.yaml
-ln -s "$SOURCE_DIR/src" "$SOURCE_DIR/CMakeLists.txt" .
+ln -s "$SOURCE_DIR/CMakeLists.txt" .
 edit "time:" "step: 1.69e-5" "step: 1.0e-3"
 out=$("$SNAKEMAKE" -n --cores 1 --config profile=ci results_dir="$work/results" build_dir="$BUILD_DIR" -- "$work/results/ci/generated/profile.tex" 2>&1) &&
   no "a time step above the stability limit was accepted"
