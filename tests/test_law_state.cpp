@@ -576,10 +576,10 @@ TEST(LawRegistry, GenericKernelIsBitwiseTheCompiledOneForTheLiggghtsLaw) {
   expect_generic_is_compiled(s);
 }
 
-// The kernel follows the three model names, never a friction value (docs/scene.md "Model only what a scene
-// requires"): without sliding friction on particles and walls, a scene naming linear_spring runs the generic kernel
-// and one naming mindlin_deresiewicz the compiled one, though neither has a tangential force. That is only speed:
-// the tangential force (and its history) is computed and selected to 0 where the friction is 0 (law/contact_law.hpp
+// The kernel follows the three model names, never a friction value (docs/scene.md, under container): without
+// sliding friction on particles and walls, a scene naming linear_spring runs the generic kernel and one naming
+// mindlin_deresiewicz the compiled one, though neither has a tangential force. That is only speed: the tangential
+// force (and its history) is computed and selected to 0 where the friction is 0 (law/contact_law.hpp
 // evaluate_advanced), so the two give the same bits, rolling resistance and walls included. A friction sweep through
 // 0 thus keeps its law and kernel, and the name a scene states is the law it runs.
 TEST(LawRegistry, WithoutSlidingFrictionTheTangentialModelPicksTheKernelButNoBit) {

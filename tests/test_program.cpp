@@ -163,7 +163,7 @@ TEST(DemCheck, SaysWhichForceKernelTheSceneGets) {
 }
 
 // Without sliding friction on particles and walls the tangential model still names the law and picks the kernel
-// (docs/scene.md "Model only what a scene requires"): linear_spring on the frictionless V1 scene is generic,
+// (docs/scene.md, under container): linear_spring on the frictionless V1 scene is generic,
 // mindlin_deresiewicz compiled, with the same bits (LawRegistry.WithoutSlidingFrictionTheTangentialModelPicksTheKernelButNoBit).
 // dem check says so on a line of its own, and not where a material has friction.
 TEST(DemCheck, SaysThatAFrictionlessScenesTangentialLawGivesNoForce) {

@@ -82,7 +82,7 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
               << (system.force_kernel() == dem::ForceKernel::Compiled
                       ? " (this combination of laws is compiled in)\n"
                       : " (this combination is not on the compiled whitelist: correct, slower)\n");
-    // The kernel follows the model names only (docs/scene.md "Model only what a scene requires"): without sliding
+    // The kernel follows the model names only (docs/scene.md, under container): without sliding
     // friction the named tangential law still picks it, though it gives no force (tests/test_law_state.cpp,
     // LawRegistry.WithoutSlidingFrictionTheTangentialModelPicksTheKernelButNoBit).
     if (scene.system.particle_material.sliding_friction == 0 && scene.system.wall_material.sliding_friction == 0)
