@@ -573,7 +573,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"failed", with([](RunFileSpec& s) { s.status = "failed"; }), "synthetic failure"},
                       BadInput{"schema2", with([](RunFileSpec& s) { s.schema_version = 2; }), "schema_version is 2"},
                       BadInput{"three_batches", with([](RunFileSpec& s) { s.n_batches = 3; }), "too few points"},
-                      BadInput{"three_slabs", with([](RunFileSpec& s) { s.n_slabs = 3; }), "too few points"},
+                      // (A profile of 3 slabs is not refused: its stress fits are "not resolved" and the case is
+                      // kept, test_analyses.cpp ProgramAnalyses.AProfileWhoseSurfaceLiesLowerKeepsTooFewSlabs...)
                       BadInput{"no_units", with([](RunFileSpec& s) { s.with_units = false; }), "no 'unit' attribute"},
                       // A `dem profile --out` file given as a run: said so, naming the run it came from (it
                       // has no scene_yaml, which was all the message said).
@@ -744,12 +745,22 @@ TEST(ProgramBadInputFiles, ACheckpointIsNamedAsOne) {
     root.set_attribute("wall_time_s", 1.0);
     root.set_attribute("scene_yaml", "seed: 7\n");
   }
+  // The whole message, dem's words too (src/h5/run_file_kind.hpp; dem profile's test is
+  // KillAndResume.ACheckpointGivenToProfileIsNamedAsOne): the file, that it is a checkpoint, and the run to finish and
+  // give instead, here the run beside it (dem names a run's checkpoint RUN.h5.ckpt).
   const auto r = synthetic::run_program({"case", "--name", "ckpt", "--out", dir, path});
   EXPECT_EQ(r.exit_code, 1) << r.standard_error;
-  EXPECT_NE(r.standard_error.find(path + ": is the checkpoint of an unfinished feeding run (after batch 3), not a run "
-                                  "file: finish the run with dem run SCENE --out RUN.h5 --resume"),
-            std::string::npos)
-      << r.standard_error;
+  EXPECT_EQ(r.standard_error, "janssen-fit: error: " + path + ": is the checkpoint of an unfinished feeding run (after "
+                              "batch 3), not a run file: finish the run with dem run SCENE --out " + dir + "/run.h5 "
+                              "--resume, then give " + dir + "/run.h5\n");
+  // Renamed (no .ckpt at the end), the run's name is not known: the placeholder RUN.h5.
+  const std::string renamed = dir + "/renamed.h5";
+  std::filesystem::copy_file(path, renamed);
+  const auto g = synthetic::run_program({"case", "--name", "ckpt", "--out", dir, renamed});
+  EXPECT_EQ(g.exit_code, 1) << g.standard_error;
+  EXPECT_EQ(g.standard_error, "janssen-fit: error: " + renamed + ": is the checkpoint of an unfinished feeding run "
+                              "(after batch 3), not a run file: finish the run with dem run SCENE --out RUN.h5 "
+                              "--resume, then give RUN.h5\n");
 }
 
 // ---- the study across cases ----
@@ -894,6 +905,44 @@ TEST_F(ProgramStudy, TrendsTablesAndMacros) {
 // alone puts it near 3 %), c gamma lambda with c = 0.9986 the sampled law's mean over the last third (the batches at
 // 14/20 .. 20/20 of H, the same in units of lambda for every case), so its trends are Janssen's slopes times c. The
 // preferred model's sigma_sat (Janssen data: gamma lambda whichever model the criterion picks) gives Janssen's.
+// A case whose repeats' profiles keep too few slabs (docs/fit.md "Too few slabs": 5 slabs, the measured surface so
+// low that the top slab's centre lies 1.5 d below it, inside the 2 d cut) goes through the study: exit 0, its
+// profile values not resolved (null, never a number from a fit of 4 points), its bottom values and the trends kept.
+TEST_F(ProgramStudy, ACaseWhoseProfileKeepsTooFewSlabsIsTabulatedNotResolved) {
+  RunFileSpec s;
+  s.silo.diameter_m = 20 * s.silo.particle_diameter_m;
+  s.silo.wall_friction = 0.3;
+  s.max_fill_m = 5.0 * s.silo.lambda();
+  s.n_slabs = 5;
+  const double slab = s.max_fill_m / 5.0, d = s.silo.particle_diameter_m;
+  s.surface_offset_m = -(0.5 * slab - 1.5 * d);
+  std::vector<std::string> args{"case", "--name", "shallow", "--out", dir + "/cases"};
+  for (unsigned long seed = 1; seed <= 2; ++seed) {
+    s.seed = 900 + seed;
+    args.push_back(write_run(dir, "shallow_" + std::to_string(seed), s));
+  }
+  const auto c = synthetic::run_program(args);
+  ASSERT_EQ(c.exit_code, 0) << c.standard_error;
+  std::vector<std::string> study{"study", "--out", dir + "/study", "--trend-exclude", "shallow"};
+  study.insert(study.end(), case_files.begin(), case_files.end());
+  study.push_back(dir + "/cases/shallow.json");
+  const auto r = synthetic::run_program(study);
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/study/study.json");
+  ASSERT_EQ(j.at("cases").size(), 7u);
+  bool seen = false;
+  for (const json& k : j.at("cases")) {
+    if (k.at("case") != "shallow") continue;
+    seen = true;
+    EXPECT_EQ(k.at("summary").at("profile").at("repeats_too_few_slabs"), 2);
+    EXPECT_TRUE(k.at("profile").at("janssen").at("saturation_stress_Pa").at("value").is_null()) << k.dump();
+    EXPECT_TRUE(k.at("pooled").at("profile").at("janssen").at("saturation_stress_Pa").is_null()) << k.dump();
+    EXPECT_TRUE(k.at("bottom").at("janssen").at("saturation_stress_Pa").at("value").is_number()) << k.dump();
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_FALSE(j.at("trends").empty());
+}
+
 class ProgramStudySaturated : public ProgramStudy {
  protected:
   void SetUp() override {
