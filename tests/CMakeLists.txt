@@ -68,6 +68,13 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/reproduction -v)
   set_tests_properties(reproduction_janssen_rules PROPERTIES LABELS unit)
 endif()
+# The mutation runner (tests/mutation/run.py, which replays the audits of docs/physics.md §13 and docs/fit.md)
+# on three Python mutants of a copy of claims.py: two killed by their tests, one argued equivalent wrongly on
+# purpose and reported as a disagreement, the file restored byte for byte, also after a SIGTERM; no C++ is built.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME mutation.runner_selftest COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mutation/selftest.py -v)
+  set_tests_properties(mutation.runner_selftest PROPERTIES LABELS "unit;mutation_fast" TIMEOUT 120)
+endif()
 
 # The repository stands alone: no tracked file may refer to a file outside it (docs/physics.md is the spec).
 # A tangential law's advance() with the wrong signature is refused at compile time (law/contact_law.hpp's
