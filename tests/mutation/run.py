@@ -5,7 +5,7 @@ targets it touches are rebuilt, the tests that should kill it are run, and the f
 A mutant list (tests/mutation/*.yaml; one list per audit) holds, per mutant: its id, the file, the exact
 original text (it must occur exactly once in the file), its replacement, the build targets to rebuild (none
 for a Python mutant), the tests expected to kill it (`ctest`: a regex for `ctest -R`; or `python`: a test file
-run with `python3 -m unittest`, optionally narrowed with `k`, unittest's -k pattern), and a one-line `why`.
+run with `python3 -m unittest`, optionally narrowed with `k`: unittest's -k pattern, or a list of them), and a one-line `why`.
 An argued equivalent carries `equivalent: <reason>` instead of the expectation that a test kills it.
 
 For each selected mutant the runner records `killed` (with the tests that failed), `survived` or
@@ -72,8 +72,8 @@ def load_lists(paths):
                 raise ListError(f"{where}: unknown key(s) {', '.join(sorted(unknown))}")
             if ("ctest" in m) == ("python" in m):
                 raise ListError(f"{where}: give exactly one of 'ctest' (a regex) and 'python' (a test file)")
-            if "ctest" in m and not m.get("build"):
-                raise ListError(f"{where}: a ctest mutant needs 'build', the targets to rebuild")
+            if "ctest" in m and not isinstance(m.get("build"), list):
+                raise ListError(f"{where}: a ctest mutant needs 'build', the list of targets to rebuild ([] for none)")
             if m["original"] == m["replacement"]:
                 raise ListError(f"{where}: the replacement is the original text")
             if m["id"] in seen:
@@ -121,8 +121,9 @@ def run_tests(m, root, build_dir, timeout, log):
         test = os.path.join(root, m["python"])
         cmd = [PYTHON, "-m", "unittest", "discover", "-s", os.path.dirname(test), "-p",
                os.path.basename(test), "-v"]
-        if m.get("k"):
-            cmd += ["-k", str(m["k"])]
+        ks = m.get("k") or []
+        for k in ([ks] if isinstance(ks, str) else ks):
+            cmd += ["-k", str(k)]
         cwd = os.path.dirname(test)
     try:
         r = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -213,7 +214,7 @@ def main(argv=None):
             print(f"{m['id']}\t{m['audit']}\t{m['file']}\t{expect}\t{m['why']}")
         return 0
     if any("ctest" in m for m in mutants) and not a.build:
-        print("error: --build is needed: the selected mutants include C++ ones run through ctest", file=sys.stderr)
+        print("error: --build is needed: the selected mutants include ones run through ctest", file=sys.stderr)
         return 2
     build_dir = os.path.abspath(a.build) if a.build else None
     try:
@@ -237,7 +238,7 @@ def main(argv=None):
             if not a.no_baseline:
                 done = set()
                 for m in mutants:
-                    key = (m.get("ctest"), m.get("python"), m.get("k"))
+                    key = (m.get("ctest"), m.get("python"), str(m.get("k")))
                     if key in done:
                         continue
                     done.add(key)
