@@ -322,6 +322,40 @@ TEST(LoveWeberStress, TheCentreRuleFilesEachHalfInItsOwnCentresSlab) {
   EXPECT_NEAR(branch.sigma_zz[1], 1.5 * F * r / v, 1e-12 * F * r / v);
 }
 
+// The same rule for the other sphere of the pair: above, only i's centre (slab 0) lay in another slab than the
+// contact point, so j's half filed by the contact point's slab passed it (found by the mutation audit,
+// tests/mutation/engine.yaml, E09). Here the contact point lies in i's slab and j's centre above the face: the
+// lower centre at 4.5 mm and the contact point at 5.5 mm (slab 0), the upper centre at 6.5 mm (slab 1). The
+// centre rule gives F r / V in both slabs (filed by the contact point: 2 F r / V in slab 0 and 0 in slab 1); the
+// branch rule 3/4 of F 2r below the face and 1/4 above. Tolerance as above.
+TEST(LoveWeberStress, TheCentreRuleFilesTheSecondSpheresHalfInItsOwnCentresSlab) {
+  const double h = 0.006, r = 1e-3, Rc = 5e-3, F = 2.0;
+  dem::Snapshot s;
+  s.container.floor = true;
+  s.container.side = dem::SideWall::Cylinder;
+  s.container.cylinder_radius_m = Rc;
+  s.position = {dem::Vec3(0, 0, 0.0045), dem::Vec3(0, 0, 0.0065)};
+  s.radius = {r, r};
+  dem::ContactRecord k;
+  k.i = 0;
+  k.j = 1;
+  k.normal = dem::Vec3(0, 0, 1);
+  k.overlap_m = 0;
+  k.point = s.position[0] + r * k.normal;
+  k.force = dem::Vec3(0, 0, -F);  // on the lower sphere: pushed down
+  k.normal_force_N = F;
+  s.contacts.push_back(k);
+  const double v = M_PI * Rc * Rc * h;
+  const dem::SlabProfile centre = dem::stress_profile(s, h, dem::Surface{}, dem::SlabAssignment::Centre);
+  ASSERT_EQ(centre.sigma_zz.size(), 2u);
+  EXPECT_NEAR(centre.sigma_zz[0], F * r / v, 1e-12 * F * r / v);
+  EXPECT_NEAR(centre.sigma_zz[1], F * r / v, 1e-12 * F * r / v);
+  const dem::SlabProfile branch = dem::stress_profile(s, h, dem::Surface{}, dem::SlabAssignment::Branch);
+  ASSERT_EQ(branch.sigma_zz.size(), 2u);
+  EXPECT_NEAR(branch.sigma_zz[0], 1.5 * F * r / v, 1e-12 * F * r / v);
+  EXPECT_NEAR(branch.sigma_zz[1], 0.5 * F * r / v, 1e-12 * F * r / v);
+}
+
 // Branch slabs share each branch among the slabs it crosses and so sum, over all slabs, to the whole packing's
 // virial sum_c f (x) l (docs/physics.md V13). Hand-made contacts in a cylinder (R_c = 5 mm, slabs of 6 mm):
 // a pair side by side (a horizontal branch) and its right sphere on the side wall (a wall branch, horizontal

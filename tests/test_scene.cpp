@@ -596,6 +596,10 @@ TEST(Scene, OverridesRefuseAnEmptyKeyPathAndTheIndexJustPastAListsEnd) {
     }
   };
   expect_refused("=3", "expected key.path=value");
+  // An empty component is refused by name, not left to the reader as an unknown key '' (found by the mutation
+  // audit, tests/mutation/io.yaml, I07: without the check `time..step` became a key '' under time).
+  expect_refused("time..step=1e-5", "empty component in key path 'time..step'");
+  expect_refused(".time.step=1e-5", "empty component in key path '.time.step'");
   expect_refused("particles.list.1=[{position: [0, 0, 0.02]}]", "index 1 is past the end of the list");
   expect_refused("particles.list.1.radius=1e-3", "index 1 is past the end of the list");
   EXPECT_EQ(parse_scene(root).particles.size(), 1u);  // nothing was appended

@@ -92,6 +92,24 @@ TEST(RepeatSummary, FourRepeatsGiveStudentsIntervalWithThreeDegreesOfFreedom) {
   EXPECT_NEAR(summarise_repeats({1.0, 2.0}).t_quantile, 12.706205, 1e-5);
 }
 
+// "Significantly above/below a threshold" is the whole 95 % interval on that side (the rule for lambda and for
+// k(s)'s decay length against 0, case_analysis.cpp), not the mean alone: found by the mutation audit
+// (tests/mutation/fit.yaml, F12), whose mean-only mutant no test saw. Repeats {1, 3}: mean 2, s.e. 1, half-width
+// 12.706, so the interval (-10.7, 14.7) reaches across 0 and across 4; {1.9, 2.0, 2.1}: half-width 4.303 x 0.0577
+// = 0.248, the interval (1.75, 2.25) above 1 and below 3. One repeat has no interval: neither.
+TEST(RepeatSummary, SignificantlyAboveOrBelowNeedsTheWholeIntervalOnThatSide) {
+  const RepeatSummary wide = summarise_repeats({1.0, 3.0});
+  EXPECT_FALSE(significantly_above(wide, 0.0));
+  EXPECT_FALSE(significantly_below(wide, 4.0));
+  const RepeatSummary narrow = summarise_repeats({1.9, 2.0, 2.1});
+  EXPECT_TRUE(significantly_above(narrow, 1.0));
+  EXPECT_TRUE(significantly_below(narrow, 3.0));
+  EXPECT_FALSE(significantly_above(narrow, 1.8));
+  EXPECT_FALSE(significantly_below(narrow, 2.2));
+  EXPECT_FALSE(significantly_above(summarise_repeats({5.0}), 0.0));
+  EXPECT_FALSE(significantly_below(summarise_repeats({5.0}), 10.0));
+}
+
 // The interval mean +- t(0.975, n - 1) sd/sqrt(n) of n normal values covers their true mean with probability 0.95
 // exactly, for every n (Student 1908). 4000 samples for each n = 2, 3, 4: covered ~ Binomial(4000, 0.95), sd
 // 0.34 %; the band 93.8 %..96.2 % is 3.5 sd each side. A t with n degrees of freedom instead of n - 1 covers

@@ -88,6 +88,23 @@ TEST(TrendCoverage, TwoCasesOfTwoRepeatsTakeStudentsTWithTwoDegreesOfFreedom) {
   // slope / se = 4.24 < 4.30: at 95 % this slope's sign is not shown, though it lies 4 s.e. from 0.
 }
 
+// Three cases that scatter far more than their errors: the covariance is scaled by chi^2/nu with nu = points - 2
+// = 1, and the quantile is Student's t with that one degree of freedom (found by the mutation audit,
+// tests/mutation/fit.yaml, F17: nu = points - 1 passed every test, the program's scaling test reading the scale
+// it checks from the output). Points (0, 0), (1, 1), (2, 0) with errors 0.1: the line y = 1/3, residuals
+// -1/3, 2/3, -1/3, chi^2 = (6/9)/0.01 = 200/3; the scaled slope error is then the unweighted least-squares one,
+// sqrt(SSR/(n - 2) / Sxx) = sqrt((2/3)/2) = sqrt(1/3); t(0.975, 1) = 12.706204736. Tolerances: rounding.
+TEST(TrendCoverage, ThreeScatteredCasesLeaveOneDegreeOfFreedom) {
+  const json fit = weighted_line_json({{"a", 0.0, {0.0, 0.1}, 3, "ok"}, {"b", 1.0, {1.0, 0.1}, 3, "ok"},
+                                       {"c", 2.0, {0.0, 0.1}, 3, "ok"}});
+  EXPECT_EQ(fit.at("dof").get<int>(), 1);
+  EXPECT_NEAR(fit.at("chi2").get<double>(), 200.0 / 3.0, 1e-9);
+  EXPECT_NEAR(fit.at("reduced_chi2").get<double>(), 200.0 / 3.0, 1e-9);
+  EXPECT_NEAR(fit.at("slope").at("value").get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(fit.at("slope").at("std_error").get<double>(), std::sqrt(1.0 / 3.0), 1e-12);
+  EXPECT_NEAR(fit.at("slope").at("quantile_95").get<double>(), 12.706204736174705, 1e-9);  // t(0.975, 1)
+}
+
 // A case whose value is not resolved (null, as the case summary writes it) is left out, named with its reason;
 // the line through the others is the one without it, not one through a 0.
 TEST(TrendLeftOut, NotResolvedAndOneRepeatCasesAreNamedAndNotFitted) {
