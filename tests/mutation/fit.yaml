@@ -1,0 +1,225 @@
+# The fitter and verdict audit (docs/fit.md's mutation audit): one-edit mutants of src/fit (criteria, the
+# selection threshold, the profile interval's F level, the repeat summary, the trends' degrees of freedom,
+# Welch quantile and chi2/nu scaling, the k(s) verdict, the majority, overshoot and agreement rules, the
+# extrapolation mark) and of study/scripts/claims.py's verdict rules and thresholds. Replayed by
+# tests/mutation/run.py (its docstring gives the keys).
+audit: fit
+mutants:
+  - id: F01
+    file: src/fit/fit.cpp
+    original: 's.aicc = s.aic + 2.0 * k * (k + 1.0) / (n - k - 1.0);'
+    replacement: 's.aicc = s.aic + 2.0 * k * (k + 1.0) / (n - k);'
+    build: [fit_tests]
+    ctest: 'FitStatistics\.AICcAddsTheSmallSampleTermWorkedOutByHand'
+    why: 'AICc''s correction over n - K instead of n - K - 1'
+  - id: F02
+    file: src/fit/fit.cpp
+    original: 'if (s.n_points > n_free) s.residual_variance = ssr / (n - static_cast<double>(n_free));'
+    replacement: 'if (s.n_points > n_free) s.residual_variance = ssr / n;'
+    build: [fit_tests]
+    ctest: 'FitStatistics\.'
+    why: 'the residual variance over n, not its degrees of freedom n - p'
+  - id: F03
+    file: src/fit/fit.cpp
+    original: 's.aic = log_likelihood_term + 2.0 * k;'
+    replacement: 's.aic = log_likelihood_term + k;'
+    build: [fit_tests]
+    ctest: 'FitStatistics\.KnownResidualsGiveTheTextbookCriteria'
+    why: 'a factor 2 dropped from AIC''s penalty'
+  - id: F04
+    file: src/fit/fit.cpp
+    original: 's.bic = log_likelihood_term + k * std::log(n);'
+    replacement: 's.bic = log_likelihood_term + 2.0 * k;'
+    build: [fit_tests]
+    ctest: 'FitStatistics\.KnownResidualsGiveTheTextbookCriteria'
+    why: 'BIC given AIC''s penalty'
+  - id: F05
+    file: src/fit/fit.cpp
+    original: 'fit.extrapolated = fit.saturation_stress_Pa.value > (1.0 + extrapolation_margin) * fit.max_measured_stress_Pa;'
+    replacement: 'fit.extrapolated = fit.saturation_stress_Pa.value > (1.0 + 2 * extrapolation_margin) * fit.max_measured_stress_Pa;'
+    build: [fit_tests]
+    ctest: 'Extrapolation\.TheMarkStartsTwentyPercentAboveTheDeepestStress'
+    why: 'the 20 % extrapolation margin moved to 40 %'
+  - id: F06
+    file: src/fit/fit.cpp
+    original: 'return gsl_cdf_fdist_Pinv(0.95, 1.0, static_cast<double>(n_points - n_free));'
+    replacement: 'return gsl_cdf_fdist_Pinv(0.90, 1.0, static_cast<double>(n_points - n_free));'
+    build: [fit_tests]
+    ctest: 'ProfileInterval\.EndsSitOnTheThreshold'
+    why: 'the profile interval''s F level 90 % instead of 95 %'
+  - id: F07
+    file: src/fit/fit.cpp
+    original: 'ell > 2.0 * fit.decay_length_m.std_error;  // false when NaN'
+    replacement: 'ell > 1.0 * fit.decay_length_m.std_error;  // false when NaN'
+    build: [fit_tests]
+    ctest: 'StressRatioResolved\.ADecayIsResolvedOnlyBeyondTwoStandardErrors'
+    why: 'a k(s) decay resolved at 1 s.e. instead of 2'
+  - id: F08
+    file: src/fit/fit.cpp
+    original: 'sel.modified_justified = sel.delta > threshold;  // false when NaN'
+    replacement: 'sel.modified_justified = sel.delta >= threshold;  // false when NaN'
+    build: [fit_tests]
+    ctest: 'ModelSelection\.ADeltaEqualToTheThresholdIsNotMoreThanIt'
+    why: '`>=` for `>`: a selection delta equal to the threshold counted as justified'
+  - id: F09
+    file: src/fit/fit.cpp
+    original: 'fit.lambda_m.value < 1e3 * z_max && fit.lambda_determined;  // false when NaN'
+    replacement: 'fit.lambda_determined;  // false when NaN'
+    build: [fit_tests]
+    ctest: 'LambdaUsable\.|LambdaDetermined\.|LambdaResolved\.|ProgramAnalyses\.ALambdaFarBeyondTheDataIsNotResolved'
+    why: 'lambda_usable''s bound lambda < 10^3 z_max dropped'
+    equivalent: 'lambda_determined already needs a deficit of at least 0.10, and every model''s deficit is at most z_max/lambda, so lambda <= 10 z_max (docs/fit.md''s mutation audit)'
+  - id: F10
+    file: src/fit/repeats.cpp
+    original: 's.t_quantile = gsl_cdf_tdist_Pinv(0.975, static_cast<double>(s.n - 1));'
+    replacement: 's.t_quantile = gsl_cdf_tdist_Pinv(0.975, static_cast<double>(s.n));'
+    build: [fit_tests]
+    ctest: 'RepeatSummary\.FourRepeatsGiveStudentsIntervalWithThreeDegreesOfFreedom'
+    why: 'the repeats'' t quantile with n degrees of freedom instead of n - 1'
+  - id: F11
+    file: src/fit/repeats.cpp
+    original: 's.std_error = s.sd / std::sqrt(static_cast<double>(s.n));'
+    replacement: 's.std_error = s.sd / std::sqrt(static_cast<double>(s.n - 1));'
+    build: [fit_tests]
+    ctest: 'RepeatSummary\.FourRepeatsGiveStudentsIntervalWithThreeDegreesOfFreedom'
+    why: 'the standard error over sqrt(n - 1)'
+  - id: F12
+    file: src/fit/repeats.cpp
+    original: 'return s.has_error() && s.mean - s.half_width_95 > threshold;'
+    replacement: 'return s.has_error() && s.mean > threshold;'
+    build: [fit_tests]
+    ctest: 'RepeatSummary\.SignificantlyAboveOrBelowNeedsTheWholeIntervalOnThatSide'
+    why: 'a dropped term: "significantly above" (lambda and the k(s) decay against 0) judged on the mean, not its interval (survived the case-summary tests; killed by the test written for it)'
+  - id: F13
+    file: src/fit/case_analysis.cpp
+    original: 'bool majority(std::size_t count, std::size_t n) { return 2 * count > n; }'
+    replacement: 'bool majority(std::size_t count, std::size_t n) { return 2 * count >= n; }'
+    build: [fit_tests]
+    ctest: 'CaseSummary\.OneRepeatOfTwoIsNotAMajority|CaseSummary\.TwoRepeatsOfFourAreNoMajorityAndThreeAre'
+    why: 'a tie counted as a majority'
+  - id: F14
+    file: src/fit/case_analysis.cpp
+    original: 'const bool a = std::fabs(d) <= hw;'
+    replacement: 'const bool a = std::fabs(d) <= 2 * hw;'
+    build: [fit_tests]
+    ctest: 'BottomVsInternal\.ABatchAgreesWhenItsIntervalContainsZero'
+    why: 'a batch agreeing within twice its half-width'
+  - id: F15
+    file: src/fit/study.cpp
+    original: 'sum_sq += v * v / static_cast<double>(n[i] - 1);'
+    replacement: 'sum_sq += v * v / static_cast<double>(n[i]);'
+    build: [fit_tests]
+    ctest: 'TrendCoverage\.TwoCasesOfTwoRepeatsTakeStudentsTWithTwoDegreesOfFreedom'
+    why: 'the Welch-Satterthwaite degrees of freedom with n_i instead of n_i - 1'
+  - id: F16
+    file: src/fit/study.cpp
+    original: 'const double scale = std::isfinite(reduced) ? std::max(1.0, reduced) : 1.0;'
+    replacement: 'const double scale = 1.0;'
+    build: [fit_tests]
+    ctest: 'ProgramStudy\.TrendCovarianceIsScaledByReducedChiSquare'
+    why: 'the trend covariance never scaled by chi2/nu'
+  - id: F17
+    file: src/fit/study.cpp
+    original: 'const std::size_t dof = x.size() - 2;'
+    replacement: 'const std::size_t dof = x.size() - 1;'
+    build: [fit_tests]
+    ctest: 'TrendCoverage\.ThreeScatteredCasesLeaveOneDegreeOfFreedom'
+    why: 'the trend''s degrees of freedom points - 1 instead of points - 2 (survived ProgramStudy.TrendCovarianceIsScaledByReducedChiSquare, which reads the scale it checks from the output; killed by the test written for it)'
+  - id: F18
+    file: src/fit/study.cpp
+    original: 'p.y.std_error > 0.0 && p.repeats >= 2) {'
+    replacement: 'p.y.std_error > 0.0) {'
+    build: [fit_tests]
+    ctest: 'TrendLeftOut\.NotResolvedAndOneRepeatCasesAreNamedAndNotFitted'
+    why: 'a trend point''s "at least two repeats" dropped. Argued equivalent in session 28 (a case value with a finite standard error has n >= 2, repeats.cpp), but a case summary without its repeat count reads n = 0 (study.cpp, /over_repeats/n_repeats) with its error, and the test holds such a point out ("fewer than two repeats"): not equivalent'
+  - id: P01
+    file: study/scripts/claims.py
+    original: "AGREEMENT_MAX_WIDTH = 0.2\n"
+    replacement: "AGREEMENT_MAX_WIDTH = 0.4\n"
+    python: tests/claims/test_claims.py
+    k: Agreement
+    why: 'the agreement rule''s 20 % width limit doubled'
+  - id: P02
+    file: study/scripts/claims.py
+    original: 'abs(bottom_ratio - 1) < 0.01'
+    replacement: 'abs(bottom_ratio - 1) < 0.05'
+    python: tests/claims/test_claims.py
+    k: Validations
+    why: 'the periodic check''s 1 % bottom tolerance widened to 5 %'
+  - id: P03
+    file: study/scripts/claims.py
+    original: 'abs(slope_ratio - 1) < 0.05'
+    replacement: 'abs(slope_ratio - 1) < 0.10'
+    python: tests/claims/test_claims.py
+    k: Validations
+    why: 'the periodic check''s 5 % slope tolerance widened to 10 %'
+  - id: P04
+    file: study/scripts/claims.py
+    original: "    if 2 * holding > n:\n"
+    replacement: "    if 2 * holding >= n:\n"
+    python: tests/claims/test_claims.py
+    k: [Majority, Saturation]
+    why: 'a tie of the cases counted as holding'
+  - id: P05
+    file: study/scripts/claims.py
+    original: "    if 2 * (holding + unresolved) <= n:\n"
+    replacement: "    if 2 * (holding + unresolved) < n:\n"
+    python: tests/claims/test_claims.py
+    k: [Majority, Saturation]
+    why: '`<` for `<=`: a tie counted as not failing'
+  - id: P06
+    file: study/scripts/claims.py
+    original: "SATURATION_GAIN = 0.10\n"
+    replacement: "SATURATION_GAIN = 0.40\n"
+    python: tests/claims/test_claims.py
+    k: Saturation
+    why: 'the saturation threshold 10 % moved to 40 % (a hydrostatic fill gains 33 %)'
+  - id: P07
+    file: study/scripts/claims.py
+    original: 'if 2 * profile_summary[m]["repeats_justified"] > n_repeats]'
+    replacement: 'if 2 * profile_summary[m]["repeats_justified"] >= n_repeats]'
+    python: tests/claims/test_claims.py
+    k: Hydrostatic
+    why: 'half the repeats counted as most in the hydrostatic rule''s selection'
+  - id: P08
+    file: study/scripts/claims.py
+    original: 'if any(2 * profile_summary[m]["repeats_resolved"] > n_repeats for m in justified_models):'
+    replacement: 'if any(2 * profile_summary[m]["repeats_resolved"] >= n_repeats for m in justified_models):'
+    python: tests/claims/test_claims.py
+    k: Hydrostatic
+    why: 'l resolved in half the repeats counted as most'
+  - id: P09
+    file: study/scripts/claims.py
+    original: "DECAY_DEPTH_FRACTION = 1.0 / 3.0\n"
+    replacement: "DECAY_DEPTH_FRACTION = 1.0 / 2.0\n"
+    python: tests/claims/test_claims.py
+    k: KDecrease
+    why: 'the k(s) decay allowed to half the profile instead of a third'
+  - id: P10
+    file: study/scripts/claims.py
+    original: 'better = 2 * k_summary["repeats_exponential_better_than_line"] > n_repeats'
+    replacement: 'better = 2 * k_summary["repeats_exponential_better_than_line"] >= n_repeats'
+    python: tests/claims/test_claims.py
+    k: KDecrease
+    why: 'half the repeats better than a line counted as most'
+  - id: P11
+    file: study/scripts/claims.py
+    original: "TREND_SIGNIFICANCE = 2.0\n"
+    replacement: "TREND_SIGNIFICANCE = 1.0\n"
+    python: tests/claims/test_claims.py
+    k: Trend
+    why: 'a trend''s sign counted at 1 s.e. instead of 2'
+  - id: P12
+    file: study/scripts/claims.py
+    original: "    if z < -threshold:\n"
+    replacement: "    if z < threshold:\n"
+    python: tests/claims/test_claims.py
+    k: Trend
+    why: 'a sign: a slope inside its interval judged as failing'
+  - id: P13
+    file: study/scripts/claims.py
+    original: "FORCE_FRACTION_SPREAD = 0.05\n"
+    replacement: "FORCE_FRACTION_SPREAD = 0.10\n"
+    python: tests/claims/test_claims.py
+    k: ContactForces
+    why: 'the contact-force rule''s spread limit 0.05 doubled'
