@@ -9,6 +9,8 @@ Macros (all lengths in particle diameters d, stresses in Pa):
   \\OvershootMax, \\OvershootCase, \\OvershootFill
                           largest bottom stress over the weight per floor area at any batch of a cylinder case
                           (> 1: the floor carries more than the weight, the overshoot) and where it happens
+  \\OvershootSentence      the abstract's and the conclusions' one-clause statement of the overshoot's verdicts
+                          (cases detected, not resolved); the ratios are the Results' (claims.py)
   \\FinalWeightFractionSmall/Large (+ Case)  final bottom stress / (weight / floor area) of the smallest and
                           largest container of the diameter series (the fraction of the weight the floor carries)
   \\FinalWeightFractionLowMu/HighMu (+ Case) the same at the lowest and the highest friction
@@ -87,47 +89,27 @@ def repeat_text(summary, digits=3):
     return plus_minus(value, summary.get("std_error"))
 
 
-def overshoot_sentence(detected, cases, worst_label, worst, unresolved=(), line=None):
-    """The abstract's and conclusions' sentence on the overshoot, from janssen-fit's repeat-level apparent-mass
-    analysis: `detected` the cases whose overshoot is detected (the 95 % interval of the largest M_app/M_fill above
+def overshoot_sentence(detected, cases, unresolved=(), one_repeat=False):
+    """The abstract's sentence on the overshoot, one short statement of janssen-fit's repeat-level apparent-mass
+    verdicts: `detected` the cases whose overshoot is detected (the 95 % interval of the largest M_app/M_fill above
     1 + tolerance), `unresolved` those where it is not resolved (the interval reaches the line, or one repeat),
-    `cases` all cylinder cases, `worst` the largest M_app/M_fill summary (mean over the repeats of each repeat's
-    largest ratio) and `worst_label` its case: the largest of the detected cases where there are any (the
-    caller's choice), so that the ratio quoted beside "an overshoot in n cases" is one of them; `line` the
-    printed 1 + tolerance. A majority of repeats above the line was called detected before: the paper record's D8
-    (1.067 +- 0.038, interval reaching below 1) made "an overshoot in 1 of 9 cases". The quick record's sentence
-    then read "in 4 of 8 cases; in 4 more ... not resolved (...) (largest ratio 1.161 +- 0.055, D6 ...)": two
-    brackets in a row, and the ratio quoted was that of D6, one of the cases not resolved."""
-    text = repeat_text(worst)
-    one = (worst.get("n") or 0) < 2
-    how = "its one repeat's largest ratio" if one else "mean over the repeats of each repeat's largest ratio"
-    reach = (f"{line}, the weight plus the periodic box's tolerance on its balance" if line else "the weight's line")
-    # Why a case is not resolved: its interval reaches the line, or (one repeat a case) it has no interval. The
-    # sentence gave the first reason with one repeat too ("the 95 % interval ... reaches 1.01": there was none).
-    why = "one repeat gives no interval" if one else f"the 95\\,\\% interval of the largest ratio reaches {reach}"
-    open_ = (f"; in {integer(len(unresolved))} more the repeats do not resolve whether it did ({why})"
-             if unresolved else "")
+    `cases` all cylinder cases, `one_repeat` whether a case has one repeat (then "not resolved" is for want of an
+    interval). The numbers (the largest ratios, the line) are stated once, in the Results' apparent-mass section
+    (claims.py's \\ClaimOvershootCountsText); the Discussion refers to that section. The same long sentence, with the
+    largest ratio, the line and how the ratio is averaged, stood verbatim in the abstract, the Discussion and the
+    Conclusions (session 29's referee read)."""
+    n = integer(len(cases))
+    open_ = ""
+    if unresolved:
+        why = " (one repeat gives no interval)" if one_repeat else ""
+        open_ = (f"; in {integer(len(unresolved))} more the repeats do not resolve whether it did{why}" if detected else
+                 f"; in {integer(len(unresolved))} of {n} cylinder cases the repeats do not resolve it{why}")
     if detected:
         return (f"During filling the floor carried more than the weight (an overshoot) in {integer(len(detected))} of "
-                f"{integer(len(cases))} cylinder cases (largest ratio {text}, {worst_label}, {how}){open_}.")
+                f"{n} cylinder cases{open_}.")
     if unresolved:
-        # "in the others it did not" only where there are others (every case unresolved had none).
-        others = len(cases) - len(unresolved)
-        rest = "" if others <= 0 else (", in the other it did not" if others == 1 else ", in the others it did not")
-        return (f"No case's overshoot of the floor force above the weight is detected: in {integer(len(unresolved))} "
-                f"of {integer(len(cases))} cylinder cases the repeats do not resolve whether the floor carried more "
-                f"than the weight ({why}; largest ratio {text}, {worst_label}, {how}){rest}.")
-    below = "in its one repeat" if one else "the 95\\,\\% interval of each case lies below the line"
-    return (f"No case showed an overshoot of the floor force above the weight ({below}; largest ratio {text}, "
-            f"{worst_label}).")
-
-
-def overshoot_worst(repeat_level, detected):
-    """(case, summary) of the largest mean M_app/M_fill that the overshoot sentence quotes: among the `detected`
-    cases where there are any (the ratio stands beside their count), else among all (`repeat_level`: (case,
-    max_apparent_over_fill_mass summary) per cylinder case)."""
-    among = [x for x in repeat_level if x[0] in detected] or list(repeat_level)
-    return max(among, key=lambda x: -math.inf if x[1].get("value") is None else x[1]["value"])
+        return f"No case's overshoot of the floor force above the weight is detected{open_}."
+    return "No case showed an overshoot of the floor force above the weight."
 
 
 def sat_clauses(base, deep, lambda_resolved):
@@ -364,7 +346,7 @@ def main(snakemake):
     macros["OvershootMax"] = significant(best[0], 3)
     macros["OvershootCase"] = label.get(best[1], not_available("no cylinder case"))
     macros["OvershootFill"] = significant(best[2], 2) if best[2] is not None else not_available("no cylinder case")
-    # The sentence the abstract and the conclusions use: an overshoot is stated only where the data show one. Where
+    # The sentence the abstract uses: an overshoot is stated only where the data show one. Where
     # janssen-fit's repeat-level apparent-mass analysis is in study.json (summary/apparent_mass: the overshoot
     # detected, not detected or not resolved by the 95 % interval of the per-repeat largest M_app/M_fill), its
     # verdict and numbers decide; otherwise the largest single-batch ratio above.
@@ -378,11 +360,8 @@ def main(snakemake):
             elif am.get("overshoot") == "not resolved":
                 unresolved.append(c["name"])
     if repeat_level:
-        worst_name, worst = overshoot_worst(repeat_level, detected)
-        tolerance = by_case[worst_name]["summary"]["apparent_mass"].get("overshoot_tolerance")
-        macros["OvershootSentence"] = overshoot_sentence(
-            detected, P.cylinder_cases, label[worst_name], worst, unresolved,
-            significant(1.0 + float(tolerance), 3) if tolerance is not None else None)
+        one = any((summary.get("n") or 0) < 2 for _, summary in repeat_level)
+        macros["OvershootSentence"] = overshoot_sentence(detected, P.cylinder_cases, unresolved, one)
     elif best[1] is None:
         macros["OvershootSentence"] = "No cylinder case was run."
     elif best[0] > 1.0:

@@ -18,8 +18,6 @@ spec = importlib.util.spec_from_file_location("paper_numbers",
 paper_numbers = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(paper_numbers)  # no snakemake global: only the functions are defined
 
-ONE = {"n": 1, "value": 1.2, "std_error": None, "ci95": None, "status": "one repeat"}
-TWO = {"n": 2, "value": 1.2, "std_error": 0.05, "ci95": [0.56, 1.84], "status": "ok"}
 D = 2.0e-3  # the particle diameter of the scenes, m
 
 
@@ -192,87 +190,41 @@ class LambdaClauses(unittest.TestCase):
 
 
 class OvershootSentence(unittest.TestCase):
-    def test_one_repeat_is_named_not_an_error_lost(self):
-        text = paper_numbers.overshoot_sentence(["D6"], ["D6", "D8"], "$D = 6\\,d$", ONE)
-        self.assertIn("1.20 (one repeat)", text)
-        self.assertNotIn("s.e.", text)
-        self.assertNotIn("mean over the repeats", text)  # one repeat has no mean over repeats
-        self.assertIn("in 1 of 2 cylinder cases", text)
+    """The abstract's overshoot sentence is one short statement of the verdicts' counts; the numbers (largest ratio,
+    the line, how it is averaged) are the Results' (\\ClaimOvershootCountsText), stated there once."""
 
-    def test_several_repeats_give_the_error(self):
-        text = paper_numbers.overshoot_sentence(["D6"], ["D6", "D8"], "$D = 6\\,d$", TWO)
-        self.assertIn("\\pm", text)
-        self.assertIn("mean over the repeats of each repeat's largest ratio", text)
+    def test_detected_cases_are_counted_without_the_results_numbers(self):
+        text = paper_numbers.overshoot_sentence(["D6"], ["D6", "D8"])
+        self.assertIn("(an overshoot) in 1 of 2 cylinder cases.", text)
+        for number in ("largest ratio", "mean over the repeats", "\\pm", "1.01"):
+            self.assertNotIn(number, text)
 
-    def test_no_overshoot_with_one_repeat(self):
-        text = paper_numbers.overshoot_sentence([], ["D6", "D8"], "$D = 6\\,d$", dict(ONE, value=0.9))
-        self.assertIn("in its one repeat", text)
-        self.assertIn("0.900 (one repeat)", text)
+    def test_one_repeat_names_why_a_case_is_not_resolved(self):
+        text = paper_numbers.overshoot_sentence([], ["D6", "D8"], ["D6", "D8"], one_repeat=True)
+        self.assertIn("one repeat gives no interval", text)
+        several = paper_numbers.overshoot_sentence([], ["D6", "D8"], ["D6", "D8"])
+        self.assertNotIn("one repeat", several)
 
 
 class OvershootSentenceThirdState(unittest.TestCase):
     """The overshoot verdict has three states (janssen-fit: the 95 % interval of the largest M_app/M_fill above
     1 + tolerance, below it, or reaching it): a case not resolved is not counted as an overshoot."""
-    D8 = {"n": 4, "value": 1.067, "std_error": 0.038, "ci95": [0.946, 1.188], "status": "ok"}
 
     def test_only_unresolved_cases_claim_no_overshoot_and_no_absence(self):
-        text = paper_numbers.overshoot_sentence([], ["D8", "D12", "D16"], "$D = 8\\,d$", self.D8, ["D8", "D12"])
+        text = paper_numbers.overshoot_sentence([], ["D8", "D12", "D16"], ["D8", "D12"])
         self.assertIn("No case's overshoot", text)
-        self.assertIn("in 2 of 3 cylinder cases the repeats do not resolve", text)
+        self.assertIn("in 2 of 3 cylinder cases the repeats do not resolve it", text)
         self.assertNotIn("No case showed", text)
         self.assertNotIn("carried more than the weight (an overshoot) in", text)
 
     def test_detected_and_unresolved_are_both_counted(self):
-        text = paper_numbers.overshoot_sentence(["D12"], ["D8", "D12", "D16"], "$D = 8\\,d$", self.D8, ["D8"])
+        text = paper_numbers.overshoot_sentence(["D12"], ["D8", "D12", "D16"], ["D8"])
         self.assertIn("in 1 of 3 cylinder cases", text)
         self.assertIn("in 1 more the repeats do not resolve", text)
 
-    def test_the_quoted_ratio_follows_its_count_in_one_bracket(self):
-        # The quick record's sentence put two brackets in a row, the unresolved clause between the count and the
-        # ratio; the line it names is 1 + tolerance, printed, not "the weight's line" beside a rule against 1.01.
-        text = paper_numbers.overshoot_sentence(["D12"], ["D8", "D12", "D16"], "$D = 12\\,d$", self.D8, ["D8"],
-                                                "1.01")
-        self.assertNotIn(") (", text)
-        self.assertLess(text.index("largest ratio"), text.index("more the repeats do not resolve"))
-        self.assertIn("reaches 1.01, the weight plus", text)
-        self.assertNotIn("weight's line", text)
-        unresolved = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", self.D8, ["D8"], "1.01")
-        self.assertIn("reaches 1.01", unresolved)
-
-    def test_the_quoted_ratio_is_a_detected_case(self):
-        # The quick record: D6's 1.161 +- 0.055 (not resolved) is the largest mean, D8_mu0.25's 1.135 the largest
-        # detected one.
-        level = [("D6", {"value": 1.161}), ("D8", {"value": 1.106}), ("D8_mu0.25", {"value": 1.135}),
-                 ("D8_deep", {"value": None})]
-        self.assertEqual(paper_numbers.overshoot_worst(level, ["D8", "D8_mu0.25"])[0], "D8_mu0.25")
-        self.assertEqual(paper_numbers.overshoot_worst(level, [])[0], "D6")
-
-    def test_every_case_unresolved_has_no_others(self):
-        # The ci profile with repeats: 1 read "in 4 of 4 cylinder cases the repeats do not resolve ..., in the
-        # others it did not": there were no others.
-        text = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", self.D8, ["D8", "D12"], "1.01")
-        self.assertIn("in 2 of 2 cylinder cases", text)
-        self.assertNotIn("the others", text)
-        some = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", self.D8, ["D8"], "1.01")
-        self.assertIn("in the other it did not", some)
-        more = paper_numbers.overshoot_sentence([], ["D8", "D12", "D16"], "$D = 8\\,d$", self.D8, ["D8"], "1.01")
-        self.assertIn("in the others it did not", more)
-
-    def test_one_repeat_gives_no_interval_to_reach_the_line(self):
-        # With one repeat a case is not resolved because there is no interval, not because its interval reaches
-        # the line (the sentence said "the 95 % interval of the largest ratio reaches 1.01" with one repeat).
-        text = paper_numbers.overshoot_sentence([], ["D6", "D8"], "$D = 6\\,d$", ONE, ["D6", "D8"], "1.01")
-        self.assertNotIn("interval of the largest ratio reaches", text)
-        self.assertIn("one repeat gives no interval", text)
-        self.assertIn("1.20 (one repeat)", text)
-        with_detected = paper_numbers.overshoot_sentence(["D6"], ["D6", "D8"], "$D = 6\\,d$", ONE, ["D8"], "1.01")
-        self.assertNotIn("interval of the largest ratio reaches", with_detected)
-
     def test_none_detected_none_unresolved(self):
-        below = dict(self.D8, value=0.97, ci95=[0.95, 0.99])
-        text = paper_numbers.overshoot_sentence([], ["D8", "D12"], "$D = 8\\,d$", below, [])
-        self.assertIn("No case showed an overshoot", text)
-        self.assertIn("lies below the line", text)
+        text = paper_numbers.overshoot_sentence([], ["D8", "D12"], [])
+        self.assertEqual(text, "No case showed an overshoot of the floor force above the weight.")
 
 
 class WeightFraction(unittest.TestCase):
