@@ -229,31 +229,75 @@ def _listed(items):
     return items[0] if len(items) == 1 else ", of ".join(items[:-1]) + " and of " + items[-1]
 
 
+def _intercept_range(lines):
+    """'lie between A (x) and B (y)' over `lines` (value, c0 text, what) of one quantity, or 'is A (x)' for one."""
+    lines = sorted(lines, key=lambda line: line[0])
+    if len(lines) == 1:
+        return f"is {lines[0][1]} ({lines[0][2]})"
+    return f"lie between {lines[0][1]} ({lines[0][2]}) and {lines[-1][1]} ({lines[-1][2]})"
+
+
 def proportional_sentence(results):
-    r"""The text's sentence on whether the bottom data's trend lines pass through the origin, as Eq. (4) with a
-    constant k has them (rule_proportional). `results`: (what, verdict, intercept text) per relation, in the
-    order sigma_sat(D), sigma_sat(1/mu), lambda(D), lambda(1/mu); `what` names the line ("$\sigma_\mathrm{sat}$
-    against $D$"), the intercept text is "c0 = ... (95 % interval ...)" in the table's units. A line y = c0 + c1 x
-    gives k_eff = D/(4 mu_w lambda) (or gamma D/(4 mu_w sigma_sat)) proportional to x/(c0 + c1 x), which grows with
-    x where c0 > 0 and falls where c0 < 0 (c1 > 0): a nonzero intercept is a k that changes along the line."""
+    r"""The Results' sentence on whether the bottom data's trend lines pass through the origin, as Eq. (4) with a
+    constant k has them (rule_proportional). `results`: (what, verdict, intercept text, sign[, c0, value, quantity])
+    per line, in the order sigma_sat(D), sigma_sat(1/mu), lambda(D), lambda(1/mu), each on its estimates; `what`
+    names the line ("Janssen's $\sigma_\mathrm{sat}$ against $D$"), the intercept text is "c0 = ... (95 % interval
+    ...)" in the table's units, `c0` the intercept alone ("$c_0$ = 260 \pm 20 Pa"), `value` its number in those
+    units and `quantity` "sat" or "lambda". The lines that miss the origin are summed up, not listed: the range of
+    their intercepts per quantity, which of them differs in sign from the rest, and what that means for k; each
+    intercept with its interval is in Table~\ref{tab:scalings} (the sentence listed all ten intercepts of the paper
+    record, with their intervals, beside the table that gives them). A line y = c0 + c1 x gives k_eff = D/(4 mu_w
+    lambda) (or gamma D/(4 mu_w sigma_sat)) proportional to x/(c0 + c1 x), which grows with x where c0 > 0 and falls
+    where c0 < 0 (c1 > 0): a nonzero intercept is a k that changes along the line."""
+    from texnumbers import integer
     text = (r"Equation~\eqref{eq:janssen} with a constant $k$ also puts these lines through the origin: "
             r"$\sigma_\mathrm{sat}$ and $\lambda$ proportional to $D$ and to $1/\mu_w$.")
-    failed = [(w, c, sign) for w, v, c, sign in results if v == FAILS]
-    held = [(w, c) for w, v, c, _ in results if v == HOLDS]
-    unresolved = [w for w, v, _, _ in results if v == UNRESOLVED]
+    rows = []
+    for r in results:
+        what, verdict, c, sign = r[:4]
+        c0, value, quantity = (r[4], r[5], r[6]) if len(r) > 4 else (c, math.nan, None)
+        quantity = quantity or ("lambda" if "lambda" in what else "sat")
+        rows.append({"what": what, "verdict": verdict, "text": c, "sign": sign, "c0": c0, "value": value,
+                     "quantity": quantity})
+    failed = [r for r in rows if r["verdict"] == FAILS]
+    held = [(r["what"], r["text"]) for r in rows if r["verdict"] == HOLDS]
+    unresolved = [r["what"] for r in rows if r["verdict"] == UNRESOLVED]
+    table = r"Table~\ref{tab:scalings} gives each intercept with its 95\,\% interval"
     if failed:
-        text += ((" The bottom data's line of " if len(failed) == 1 else " The bottom data's lines of ") +
-                 _listed([f"{w} ({c})" for w, c, _ in failed]) +
-                 (" does" if len(failed) == 1 else " do") + r" not pass through it (Table~\ref{tab:scalings}): ")
-        signs = {sign for _, _, sign in failed}
+        if len(failed) == len(rows) and len(rows) > 1:
+            text += f" None of the {integer(len(rows))} lines passes through it ({table})"
+        elif len(failed) == 1:
+            text += f" The line of {failed[0]['what']} ({failed[0]['c0']}) does not pass through it ({table})"
+        else:
+            text += (f" Of the {integer(len(rows))} lines, {integer(len(failed))} do not pass through it "
+                     f"({table})")
+        if len(failed) > 1:
+            ranges = []
+            for quantity, name in (("sat", r"$\sigma_\mathrm{sat}$"), ("lambda", r"$\lambda$")):
+                lines = [(r["value"], r["c0"], r["what"]) for r in failed
+                         if r["quantity"] == quantity and math.isfinite(_number(r["value"]))]
+                if lines:
+                    ranges.append((f"the intercepts of {name} " if len(lines) > 1 else f"that of {name} ")
+                                  + _intercept_range(lines))
+            if ranges:
+                text += ": " + ", ".join(ranges[:1] + [r.replace("the intercepts of", "those of", 1) for r in ranges[1:]])
+            positive = [r for r in failed if r["sign"] > 0]
+            negative = [r for r in failed if r["sign"] < 0]
+            if positive and negative:
+                few, word = (negative, "positive") if len(negative) < len(positive) else (positive, "negative")
+                if len(few) < len(failed) - len(few):
+                    text += (f"; all {word} but that of " if len(few) == 1 else f"; all {word} but those of ") + \
+                        _listed([r["what"] for r in few])
+        text += ". "
+        signs = {r["sign"] for r in failed}
         if signs == {+1}:
-            text += (r"a positive intercept makes the effective $k=D/(4\mu_w\lambda)$ grow along the line, with $D$ "
+            text += (r"A positive intercept makes the effective $k=D/(4\mu_w\lambda)$ grow along the line, with $D$ "
                      r"or with $1/\mu_w$, so these cases do not share one $k$, whatever the sign of the slope.")
         elif signs == {-1}:
-            text += (r"a negative intercept makes the effective $k=D/(4\mu_w\lambda)$ fall along the line, with $D$ "
+            text += (r"A negative intercept makes the effective $k=D/(4\mu_w\lambda)$ fall along the line, with $D$ "
                      r"or with $1/\mu_w$, so these cases do not share one $k$, whatever the sign of the slope.")
         else:
-            text += (r"a nonzero intercept makes the effective $k=D/(4\mu_w\lambda)$ change along the line (grow "
+            text += (r"A nonzero intercept makes the effective $k=D/(4\mu_w\lambda)$ change along the line (grow "
                      r"where it is positive, fall where negative), so these cases do not share one $k$.")
     if held:
         text += ((" The line of " if len(held) == 1 else " The lines of ") + _listed([f"{w} ({c})" for w, c in held])
@@ -264,6 +308,8 @@ def proportional_sentence(results):
                  + (" passes" if len(unresolved) == 1 else " pass") + " through the origin is not resolved (no line, "
                  "no error of the intercept, or a half-width as large as the smallest case's value).")
     return text
+
+
 # The estimates a trend or a scaling is judged on (docs/fit.md "Claims"), as (name, label). The saturation stress
 # has three: Janssen's sigma_sat, the AICc-preferred model's and the measured plateau. The Janssen length has two:
 # Janssen's and the preferred model's, its exponential's decay length below the hydrostatic region of either modified
@@ -633,6 +679,27 @@ def saturation_estimates_sentence(estimates, across, preferred_macro=r"\BaseBott
     return text + "."
 
 
+def saturation_estimates_clause(estimates, preferred_macro=r"\BaseBottomPreferred{}"):
+    r"""The abstract's short statement on the base case's estimates of the saturation stress: the model the AICc
+    prefers and how far Janssen's and the preferred model's sigma_sat lie from the measured plateau (as
+    saturation_estimates_sentence judges it). The values of sigma_sat and of the plateau and the case furthest from
+    it are the Results' (saturation_estimates_sentence); the abstract gave that whole sentence, verbatim."""
+    preferred = estimates.get("preferred_model")
+    plateau = estimates.get("plateau_stress_Pa") or {}
+    text = ("The AICc prefers Janssen's model itself for the base case" if preferred == "janssen" else
+            f"The AICc prefers the {preferred_macro} model for the base case")
+    if not plateau.get("resolved"):
+        return text + "; the floor's measured plateau is not resolved."
+    j = estimates.get("janssen_over_plateau") or {}
+    p = estimates.get("preferred_over_plateau") or {}
+    text += (r"; against the floor's measured plateau, Janssen's $\sigma_\mathrm{sat}$ " +
+             (_against_plateau(j) if j.get("value") is not None else "is not resolved"))
+    if preferred != "janssen":
+        text += " and the preferred model's " + (_against_plateau(p) if p.get("value") is not None else
+                                                  "is not resolved")
+    return text + "."
+
+
 def not_fitted_text(study, relation):
     """Why a bottom-data trend has no line: the cases its largest series left out, each with janssen-fit's reason
     (study.json trends_not_fitted, docs/fit.md "Trends"), e.g. "no trend could be fitted: D6 not resolved"."""
@@ -798,30 +865,29 @@ def periodic_sentences(verdict):
                            r"of the cylinders are not validated by it.")}
 
 
-def agreement_conclusion(verdict, overshoot_cases, unresolved_overshoot_cases=0):
+def agreement_conclusion(verdict, overshoot_cases):
     r"""The Conclusions' sentence on whether the bottom stress predicts the inside, by the agreement verdict
     (rule_agreement) and the number of cylinder cases whose apparent mass overshoots the filling mass (the
-    sentence before it, \OvershootSentence, gives that count). It said, whatever the verdict, that the
-    overshoot "limits how well a bottom measurement predicts the inside": an agreement that holds contradicts
-    that, and without an overshoot it has no cause to name. `overshoot_cases` counts the cases whose overshoot
-    is detected (janssen-fit: the 95 % interval of the largest M_app/M_fill above 1 + tolerance),
-    `unresolved_overshoot_cases` those whose interval reaches that line: an overshoot not resolved is named as
-    not resolved, never as a cause."""
-    diff = r"(median difference at matched depth \BottomInternalMedianDiff\,\%)"
+    sentence before it, \OvershootSentence, states the overshoot's counts; its numbers are the Results'). It said,
+    whatever the verdict, that the overshoot "limits how well a bottom measurement predicts the inside": an
+    agreement that holds contradicts that, and without an overshoot it has no cause to name. `overshoot_cases`
+    counts the cases whose overshoot is detected (janssen-fit: the 95 % interval of the largest M_app/M_fill above
+    1 + tolerance): an overshoot not resolved is never named as a cause. The sentence gave the median difference
+    at matched depth, which the abstract and the Results give, and said again that no overshoot was detected,
+    right after \OvershootSentence had said so: it now points to the Results section instead."""
+    where = r"(Section~\ref{sec:bottom-internal})"
     rule = r"by the rule of Table~\ref{tab:claims}"
     if verdict == HOLDS:
-        return (f"Bottom and internal stress agree at matched depth {rule} {diff}: a bottom measurement predicts the "
+        return (f"Bottom and internal stress agree at matched depth {rule} {where}: a bottom measurement predicts the "
                 f"inside within the repeats' scatter" +
                 (", even where the floor force overshoots the weight during filling." if overshoot_cases else "."))
     if verdict == FAILS:
-        return (f"Bottom and internal stress do not agree at matched depth {rule} {diff}: a bottom measurement does "
+        return (f"Bottom and internal stress do not agree at matched depth {rule} {where}: a bottom measurement does "
                 f"not predict the inside within the repeats' scatter" +
                 ("; where the floor force overshoots the weight, the bottom stress of a column depends on how it was "
                  r"built, as \citet{vanel1999} and \citet{ovarlez2003} found in experiments." if overshoot_cases
-                 else "; an overshoot of the floor force above the weight during filling, which would make the "
-                      "bottom stress depend on how the column was built, is detected in no case and not resolved in "
-                      "some." if unresolved_overshoot_cases else "."))
-    return f"Whether bottom and internal stress agree at matched depth is not resolved {rule} {diff}."
+                 else "."))
+    return f"Whether bottom and internal stress agree at matched depth is not resolved {rule} {where}."
 
 
 def overshoot_cases(over):
@@ -1179,9 +1245,11 @@ def main(snakemake):
         scale = 1.0 / d_particle if is_lambda(relation) else 1.0
         unit = "$d$" if is_lambda(relation) else "Pa"
 
+        def intercept_c0(d):
+            return f"$c_0$\\,=\\,{plus_minus(d['value'] * scale, d['std_error'] * scale)}~{unit}"
+
         def intercept_text(d):
-            c0 = f"$c_0$\\,=\\,{plus_minus(d['value'] * scale, d['std_error'] * scale)}~{unit}"
-            return (f"{c0}, 95\\,\\% interval $[{significant(d['low'] * scale, 3)}, "
+            return (f"{intercept_c0(d)}, 95\\,\\% interval $[{significant(d['low'] * scale, 3)}, "
                     f"{significant(d['high'] * scale, 3)}]$~{unit}")
 
         def smallest(f, value):
@@ -1225,7 +1293,11 @@ def main(snakemake):
             if pe["fitted"]:
                 line = {"janssen": f"Janssen's {what}", "preferred": f"the preferred model's {what}",
                         "plateau": what.replace("$\\sigma_\\mathrm{sat}$", "the measured plateau")}[est]
-                sentence.append((line, pe["verdict"], text, 1 if _number(d["value"]) > 0 else -1))
+                finite = math.isfinite(d["low"])
+                sentence.append((line, pe["verdict"], text, 1 if _number(d["value"]) > 0 else -1,
+                                 intercept_c0(d) if finite else text,
+                                 _number(d["value"]) * scale if finite else math.nan,
+                                 "lambda" if is_lambda(relation) else "sat"))
         if not sentence:  # no estimate has a line: the sentence says the scaling is not resolved
             sentence.append((what, UNRESOLVED, "not resolved", +1))
         macros[f"{name}EstimatesText"] = trend_estimates_text(de)
@@ -1349,13 +1421,13 @@ def main(snakemake):
     base = summary[snakemake.params.base_case]
     aliases["BaseSatExtrapolationNote"] = extrapolation_note(base["bottom"]["janssen"])
     aliases["BaseHydrostaticExtentClause"] = base_hydrostatic_extent_clause(base.get("hydrostatic_extent"))
+    aliases["BaseSatEstimatesClause"] = saturation_estimates_clause(base["saturation_estimates"])
     aliases["BaseSatEstimatesSentence"] = saturation_estimates_sentence(
         base["saturation_estimates"], [(c, summary[c]["saturation_estimates"]) for c in cylinders])
     aliases["BaseKWallDecaySentence"] = decay_sentence(base["stress_ratio"]["k_wall"], base["n_repeats"], "in the base case")
     for where, sentence in periodic_sentences(verdicts["periodic"]["verdict"]).items():
         aliases[f"Periodic{where.capitalize()}Sentence"] = sentence
-    aliases["AgreementConclusionSentence"] = agreement_conclusion(verdicts["agreement"]["verdict"], len(detected),
-                                                                  len(unresolved_overshoot))
+    aliases["AgreementConclusionSentence"] = agreement_conclusion(verdicts["agreement"]["verdict"], len(detected))
     k3 = base["stress_ratios"]
     aliases["ThreeKConclusionSentence"] = three_k_sentence(
         k3["k_from_bottom_fit"], k3["k_wall_measured"], k3["k_from_wall_shear"],

@@ -343,10 +343,9 @@ class Proportional(unittest.TestCase):
                                              ("$\\sigma_\\mathrm{sat}$ against $1/\\mu$", HOLDS, "$c_0={}$5 \\pm 9~Pa", +1),
                                              ("$\\lambda$ against $D$", FAILS, "$c_0={}$10.4 \\pm 0.8~$d$", +1),
                                              ("$\\lambda$ against $1/\\mu$", UNRESOLVED, "not resolved", -1)])
-        self.assertIn("lines of", text)
-        self.assertIn("do not pass through it", text)
+        self.assertIn("Of the 4 lines, 2 do not pass through it", text)
+        self.assertIn("tab:scalings", text)
         self.assertNotIn("\r", text)  # a "\ref" in a plain string was a carriage return
-        self.assertIn("260", text)
         self.assertIn("grow along the line", text)
         self.assertIn("do not share one $k$", text)
         self.assertIn("passes through the origin within its 95", text)
@@ -356,6 +355,42 @@ class Proportional(unittest.TestCase):
         self.assertNotIn("not pass", held)
         negative = claims.proportional_sentence([("x", FAILS, "c", -1)])
         self.assertIn("fall along the line", negative)
+
+    # The paper record's ten lines (session 29): every one misses the origin, the preferred model's lambda(D) alone
+    # below it. (what, verdict, intercept with its interval, sign, c0, value, quantity)
+    PAPER = [(w, FAILS, f"{c0}, 95 % interval [{v - 1:g}, {v + 1:g}]", 1 if v > 0 else -1, c0, v, q)
+             for w, c0, v, q in (("Janssen's S against D", "c0 = 260 +- 20 Pa", 260.0, "sat"),
+                                 ("the preferred model's S against D", "c0 = 356.0 +- 8.2 Pa", 356.0, "sat"),
+                                 ("the measured plateau against D", "c0 = 360.6 +- 7.9 Pa", 360.6, "sat"),
+                                 ("Janssen's S against 1/mu", "c0 = 643 +- 22 Pa", 643.0, "sat"),
+                                 ("the preferred model's S against 1/mu", "c0 = 661 +- 15 Pa", 661.0, "sat"),
+                                 ("the measured plateau against 1/mu", "c0 = 657 +- 15 Pa", 657.0, "sat"),
+                                 ("Janssen's L against D", "c0 = 10.44 +- 0.76 d", 10.44, "lambda"),
+                                 ("the preferred model's L against D", "c0 = -3.37 +- 0.67 d", -3.37, "lambda"),
+                                 ("Janssen's L against 1/mu", "c0 = 23.83 +- 0.75 d", 23.83, "lambda"),
+                                 ("the preferred model's L against 1/mu", "c0 = 11.49 +- 0.37 d", 11.49, "lambda"))]
+
+    def test_the_intercepts_are_summed_up_not_listed(self):
+        # The Results listed all ten intercepts with their intervals beside Table 4, which gives them: the sentence
+        # now gives each quantity's range, the one of the other sign, and points to the table.
+        text = claims.proportional_sentence(self.PAPER)
+        self.assertIn("None of the 10 lines passes through it", text)
+        self.assertIn("tab:scalings", text)
+        self.assertIn("lie between c0 = 260 +- 20 Pa (Janssen's S against D) and c0 = 661 +- 15 Pa", text)
+        self.assertIn("between c0 = -3.37 +- 0.67 d (the preferred model's L against D) and c0 = 23.83", text)
+        self.assertIn("all positive but that of the preferred model's L against D", text)
+        for middle in ("356.0", "360.6", "643", "657", "10.44", "11.49", "interval ["):
+            self.assertNotIn(middle, text)  # neither the inner intercepts nor any interval: Table 4 gives them
+        self.assertIn("change along the line", text)
+
+    def test_one_sign_has_no_odd_one_out(self):
+        same = [r for r in self.PAPER if r[3] > 0]
+        text = claims.proportional_sentence(same)
+        self.assertNotIn("all positive but", text)
+        self.assertIn("None of the 9 lines", text)
+        self.assertIn("grow along the line", text)
+
+
 class SlopeSizes(unittest.TestCase):
     """A sigma_sat trend whose estimates agree in sign but not in size says so (slope_sizes_text)."""
 
@@ -706,6 +741,27 @@ def estimates(preferred="modified_hydrostatic", janssen=None, pref=None, resolve
     return {"preferred_model": preferred, "plateau_stress_Pa": plateau,
             "janssen_over_plateau": summary(janssen) if resolved and janssen else unresolved,
             "preferred_over_plateau": summary(pref) if resolved and pref else unresolved}
+
+
+class SaturationEstimatesClause(unittest.TestCase):
+    """The abstract's short form: the preferred model and how far the two fits lie from the plateau, without the
+    values the Results give (the abstract repeated the Results' whole sentence)."""
+    base = estimates(janssen=[0.14, 0.15, 0.16, 0.15], pref=[0.010, 0.012, 0.014, 0.012])
+
+    def test_states_the_comparison_without_the_results_values(self):
+        text = claims.saturation_estimates_clause(self.base)
+        self.assertIn(r"prefers the \BaseBottomPreferred{} model", text)
+        self.assertIn(r"Janssen's $\sigma_\mathrm{sat}$ lies \ensuremath{15.00 \pm 0.41}\,\% above it", text)
+        self.assertIn(r"the preferred model's lies \ensuremath{1.200 \pm 0.082}\,\% above it", text)
+        for results in (r"\BaseBottomPreferredSatStressPM", r"\BasePlateauStressPM", "furthest", "texttt"):
+            self.assertNotIn(results, text)
+        self.assertLess(len(text), len(claims.saturation_estimates_sentence(self.base, [("D20", self.base)])) * 0.8)
+
+    def test_janssen_preferred_and_plateau_not_resolved(self):
+        text = claims.saturation_estimates_clause(estimates(preferred="janssen", resolved=False))
+        self.assertIn("Janssen's model itself", text)
+        self.assertIn("plateau is not resolved", text)
+        self.assertNotIn("preferred model's", text)
 
 
 class SaturationEstimatesSentence(unittest.TestCase):
@@ -1093,13 +1149,19 @@ class AgreementConclusion(unittest.TestCase):
             self.assertNotIn("overshoot", text)
             self.assertNotIn("vanel1999", text)
 
-    def test_an_overshoot_not_resolved_is_named_as_such_never_as_a_cause(self):
-        # The paper record under the interval rule: no case detected, three not resolved (D8, D12, D20_mu0.4).
-        text = claims.agreement_conclusion(FAILS, 0, 3)
-        self.assertIn("detected in no case and not resolved in some", text)
+    def test_an_overshoot_not_resolved_is_never_a_cause_nor_said_twice(self):
+        # The paper record under the interval rule: no case detected, three not resolved (D8, D12, D20_mu0.4). The
+        # sentence said so again ("detected in no case and not resolved in some") right after \OvershootSentence.
+        text = claims.agreement_conclusion(FAILS, 0)
+        self.assertNotIn("overshoot", text)
         self.assertNotIn("vanel1999", text)
-        self.assertNotIn("where the floor force overshoots", text)
-        self.assertNotIn("even where", claims.agreement_conclusion(HOLDS, 0, 3))
+        self.assertNotIn("even where", claims.agreement_conclusion(HOLDS, 0))
+
+    def test_the_numbers_are_the_results_not_the_conclusions(self):
+        for verdict in (HOLDS, FAILS, UNRESOLVED):
+            text = claims.agreement_conclusion(verdict, 1)
+            self.assertNotIn("BottomInternalMedianDiff", text)
+            self.assertIn("Section~\\ref{sec:bottom-internal}", text)
 
     def test_unresolved_agreement_claims_neither(self):
         text = claims.agreement_conclusion(UNRESOLVED, 8)
