@@ -6,13 +6,17 @@
   prose      no number is typed into the prose of paper.tex (prose_numbers.py, with its allow-list)
   figures    every figure file the pipeline made is included in the paper, inside a figure with a \\label,
              and that label is \\ref'd from the text outside the figure itself
+  repeats    no long sentence stands twice in the built PDF (pdftotext): a result is stated with its numbers
+             once, in the Results; the abstract and the Conclusions state it in a short clause
 
 Usage: paper_checks.py BUILD_DIR FIGURES_DIR [ALLOW_LIST]
 Prints one line per failure and exits 1 if any check failed (0 when all pass).
 """
+import collections
 import glob
 import os
 import re
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -106,14 +110,45 @@ def check_figures(build, figures_dir):
     return failures
 
 
+# A sentence this long is a statement with its numbers, made once, in the Results; the short clauses that the
+# abstract and the Conclusions both give are below it (the overshoot's: 28 words in the ci paper, 34 at most, with
+# a reason for one repeat). The records of session 29 had the overshoot sentence (69-78 words) two or three times
+# and the saturation estimates' (93-103) twice; all three fail this check, the ci paper of the fix passes it.
+REPEAT_MIN_WORDS = 40
+
+
+def repeated_sentences(text, min_words=REPEAT_MIN_WORDS):
+    """[(count, sentence)] of the sentences of at least `min_words` words that stand more than once in `text`
+    (a PDF's text: words hyphenated at a line end joined, white space collapsed, split after a full stop)."""
+    text = re.sub(r"-\n(?=[a-z])", "", text)
+    text = re.sub(r"\s+", " ", text)
+    counts = collections.Counter(s.strip() for s in re.split(r"(?<=\.)\s+(?=[A-Z])", text)
+                                 if len(s.split()) >= min_words)
+    return [(n, s) for s, n in counts.items() if n > 1]
+
+
+def check_repeats(build):
+    pdf = os.path.join(build, "paper.pdf")
+    if not os.path.exists(pdf):
+        return [f"repeats: no {pdf}"]
+    try:
+        text = subprocess.run(["pdftotext", pdf, "-"], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError) as e:
+        return [f"repeats: pdftotext {pdf} failed: {e}"]
+    return [f"repeats: a sentence of {len(s.split())} words stands {n} times in the paper: {s[:160]}"
+            for n, s in repeated_sentences(text)]
+
+
 def main(argv):
     if len(argv) not in (3, 4):
         print(__doc__, file=sys.stderr)
         return 2
     build, figures_dir = argv[1], argv[2]
     allow = argv[3] if len(argv) == 4 else None
-    failures = check_log(build) + check_nonfinite(build) + check_prose(build, allow) + check_figures(build, figures_dir)
-    print("\n".join(failures) if failures else "paper checks: log, non-finite numbers, typed numbers and figure references pass")
+    failures = (check_log(build) + check_nonfinite(build) + check_prose(build, allow) + check_figures(build, figures_dir)
+                + check_repeats(build))
+    print("\n".join(failures) if failures else
+          "paper checks: log, non-finite numbers, typed numbers, figure references and repeated sentences pass")
     return 1 if failures else 0
 
 

@@ -93,6 +93,24 @@ def main():
     b, f = make(root, tex=GOOD_TEX.replace(r"\label{fig:a}", ""))
     expect("figures, no label", pc.check_figures, (b, f), False)
 
+    # Repeated sentences (on a PDF's text): the session-29 paper record's overshoot sentence, typed three times
+    # (abstract, Discussion, Conclusions), fails; once, with the short clause twice, it passes.
+    long_ = ("No case's overshoot of the floor force above the weight is detected: in 3 of 9 cylinder cases the "
+             "repeats do not resolve whether the floor carried more than the weight (the 95 % interval of the largest "
+             "ratio reaches 1.01, the weight plus the periodic box's tolerance on its balance; largest ratio 1.067 +- "
+             "0.038, D = 8 d, mu = 0.3, mean over the repeats of each repeat's largest ratio), in the others it did not.")
+    short = "No case's overshoot of the floor force above the weight is detected; in 3 of 9 cylinder cases the repeats do not resolve it."
+    text = f"Abstract. {long_} More.\nDiscussion. {long_}\nConclusions. {long_} End."
+    expect("repeats, the long sentence three times", lambda: [str(r) for r in pc.repeated_sentences(text)], (), False)
+    expect("repeats, a count of three", lambda: [] if pc.repeated_sentences(text)[0][0] == 3 else ["count"], (), True)
+    # twice, once hyphenated at a line end in the PDF's text
+    wrapped = f"Abstract. {long_.replace('overshoot of the floor', 'over-' + chr(10) + 'shoot of the floor')}\n{long_}"
+    expect("repeats, hyphenated at a line end", lambda: [str(r) for r in pc.repeated_sentences(wrapped)], (), False)
+    once = f"Abstract. {short} Results. {long_}\nConclusions. {short} End."
+    expect("repeats, once with the short clause twice", lambda: [str(r) for r in pc.repeated_sentences(once)], (), True)
+    b, f = make(root)
+    expect("repeats, no PDF", pc.check_repeats, (b,), False)
+
     # SOURCE_DATE_EPOCH: same epoch, same bytes (built a second apart); another epoch, other bytes.
     if shutil.which("pdflatex"):
         doc = os.path.join(root, "date")
