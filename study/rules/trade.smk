@@ -77,6 +77,7 @@ rule trade_table:
         safe_sigma=config["trade"]["safe_sigma"],
         seeds=TRADE_SEEDS,
         diameter_d=TP["diameter_d"],
+        fill_height_d=TP["fill_height_d"],
         particles=TRADE_CASES["ref"]["overrides"]["feeding.particles"],
         particle_diameter_m=D_PARTICLE,
     script:

@@ -656,6 +656,9 @@ def macros(result, params):
         "TradeSafeSigma": f"{result['safe_sigma']:g}",
         "TradeConfidence": f"{100 * result['confidence']:g}",
         "TradeCaseDiameter": f"{params['diameter_d']:g}",
+        # The reference's fill height in d, as the configuration gives it (trade.profiles.<profile>.fill_height_d,
+        # the value the fill-height knob's cases are named against): Section 5 gave only its H/lambda.
+        "TradeCaseFillHeight": f"{params['fill_height_d']:g}",
         "TradeCaseParticles": integer(params["particles"]),
         "TradeRepeats": integer(len(params["seeds"])),
         "TradeSeeds": ", ".join(str(s) for s in params["seeds"]),
@@ -844,6 +847,10 @@ def write(result, params, tex_path, json_path):
 
 
 def main(fit_paths, cases, params, tex_path, json_path):
+    fill = params.get("fill_height_d")
+    if isinstance(fill, bool) or not isinstance(fill, (int, float)) or not math.isfinite(fill) or fill <= 0:
+        sys.exit(f"trade_table.py: fill_height_d is {fill!r}, expected the reference's fill height in d "
+                 "(trade.profiles.<profile>.fill_height_d of study/config.yaml), a number > 0")
     summaries = {}
     for p in fit_paths:
         with open(p) as f:
@@ -868,6 +875,7 @@ if "snakemake" in globals():
     reference_dt_over_rayleigh = engine_scales(sm.input.dem, sm.input.scene)["dt_over_rayleigh"]
     main(list(sm.input.fits), dict(sm.params.cases),
          dict(safe_sigma=sm.params.safe_sigma, seeds=list(sm.params.seeds), diameter_d=sm.params.diameter_d,
+              fill_height_d=sm.params.fill_height_d,
               particles=sm.params.particles, particle_diameter_m=sm.params.particle_diameter_m,
               reference_dt_over_rayleigh=reference_dt_over_rayleigh),
          sm.output.tex, sm.output.json)

@@ -99,7 +99,8 @@ cases = {"ref": {"knob": "reference", "value": "", "kind": "run", "repeats": 3, 
          "fill90": info("fill_height_d", 90, particles=975, ref=60),
          "mur6e-6": info("rolling_friction_m", 6e-6, ref=0), "ke0.01": info("settle_kinetic_energy", 0.01, ref=0.001),
          "maxt0.5": info("settle_max_time_s", 0.5, ref=2), "maxt1": info("settle_max_time_s", 1, ref=2)}
-spec = {"fits": fits, "cases": cases, "safe_sigma": 2.0, "seeds": [11, 12, 13], "diameter_d": 6, "particles": 650,
+spec = {"fits": fits, "cases": cases, "safe_sigma": 2.0, "seeds": [11, 12, 13], "diameter_d": 6, "fill_height_d": 60,
+        "particles": 650,
         "particle_diameter_m": d, "reference_dt_over_rayleigh": 0.196}
 json.dump(spec, open(os.path.join(work, "spec.json"), "w"))
 # The same trade with a reference whose fill reaches its saturation (sigma_sat 5 % above the floor's largest).
@@ -145,6 +146,15 @@ if /usr/bin/python3 study/scripts/trade_table.py "$work/spec-bad.json" "$work/tr
 fi
 grep -q "fits/bottom/janssen/lambda_usable is None, expected true or false" "$work/bad.err" \
   || { echo "trade_table.py: no clear error for a missing lambda_usable:"; cat "$work/bad.err"; exit 1; }
+# A spec without the reference's fill height (Section 5 states it from there): refused, naming the key.
+/usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); del s["fill_height_d"]; json.dump(s, open(sys.argv[2], "w"))' \
+  "$work/spec.json" "$work/spec-nofill.json"
+if /usr/bin/python3 study/scripts/trade_table.py "$work/spec-nofill.json" "$work/trade-nofill.tex" "$work/trade-nofill.json" \
+    2>"$work/nofill.err"; then
+  echo "trade_table.py accepted a spec without fill_height_d"; exit 1
+fi
+grep -q "fill_height_d is None, expected the reference's fill height in d" "$work/nofill.err" \
+  || { echo "trade_table.py: no clear error for a missing fill_height_d:"; cat "$work/nofill.err"; exit 1; }
 /usr/bin/python3 - "$work" <<'PY'
 import json, math, re, sys
 sys.path.insert(0, "study/scripts")
@@ -218,6 +228,8 @@ check("maxt0.5 no CPU saving", c["maxt0.5"]["cpu_saving"], None)
 tex = open(f"{work}/trade.tex").read()
 macros = dict(re.findall(r"\\newcommand\{\\(\w+)\}\{([^\n]*)\}\n", tex))
 check("largest stable dt", macros.get("TradeLargestStableDt"), "0.6")
+check("the reference's fill height (the spec's fill_height_d, which the fill knob's ref = 60 names)",
+      macros.get("TradeCaseFillHeight"), "60")
 check("smallest unstable dt", macros.get("TradeSmallestUnstableDt"), "1.5")
 check("largest safe dt", macros.get("TradeLargestSafeDt"), "0.3")
 check("cheapest safe dt sentence", macros.get("TradeCheapestSafeDtSentence"),
