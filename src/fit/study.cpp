@@ -979,10 +979,17 @@ json case_summary_json(const CaseRow& r) {
                 {"extrapolated", f.at("extrapolated").raw()}};
       if (has_hydrostatic_depth(m)) e["hydrostatic_depth_m"] = f.at("hydrostatic_depth_m").raw();
       s[source][model_key(m)] = e;
-      const Field p = r.fits.at(source).at(model_key(m)).at("estimates");
-      s["pooled"][source][model_key(m)] = {{"saturation_stress_Pa", p.at("saturation_stress_Pa").at("value").raw()},
-                                           {"lambda_m", p.at("lambda_m").at("value").raw()},
-                                           {"janssen_k", p.at("janssen_k").at("value").raw()}};
+      // The pooled fit's point estimates, under the rule of the repeats' (stress_source_summary): sigma_sat,
+      // lambda and k only where the pooled fit gives lambda as an estimate (lambda_usable), null otherwise, with
+      // `lambda_status` saying which (the pooled slope fit of the paper profile's D8 bottom gave a lambda there).
+      const Field pf = r.fits.at(source).at(model_key(m));
+      const bool lambda_usable = pf.at("lambda_usable").flag();
+      const Field p = pf.at("estimates");
+      const auto point = [&](const char* q) { return lambda_usable ? p.at(q).at("value").raw() : json(nullptr); };
+      s["pooled"][source][model_key(m)] = {{"saturation_stress_Pa", point("saturation_stress_Pa")},
+                                           {"lambda_m", point("lambda_m")},
+                                           {"janssen_k", point("janssen_k")},
+                                           {"lambda_status", lambda_usable ? "usable" : "not resolved"}};
     }
     s[source]["preferred"] = r.summary.at(source).at("preferred").raw();
   }

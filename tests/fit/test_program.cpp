@@ -1424,6 +1424,60 @@ TEST_F(ProgramStudy, ThePreferredLambdasTrendsLeaveOutWhatIsNotResolved) {
   EXPECT_EQ(series(two_out, "trends", "preferred_lambda_vs_inverse_wall_friction", "20").at("fit").at("n_points"), 3);
 }
 
+// study.json's cases[].pooled: the pooled fit's point estimates of sigma_sat, lambda and k follow the repeats'
+// rule (docs/fit.md "Study outputs"): where the pooled fit's lambda is not usable (lambda_usable false: at the
+// solver's bound, or a curve too close to the hydrostatic line) all three are null with lambda_status "not
+// resolved"; the other models and cases keep the case file's numbers with "usable". A pooled fit without
+// lambda_usable is not janssen-fit's: bad input naming the key.
+TEST_F(ProgramStudy, APooledLambdaThatIsNotUsableGivesNoPooledEstimates) {
+  using janssen::fit::CaseFile;
+  std::vector<CaseFile> cases;
+  for (const std::string& path : case_files) cases.push_back({path, read_json(path)});
+  json& slope = cases[0].json["pooled"]["fits"]["bottom"]["modified_slope"];
+  ASSERT_TRUE(slope.at("lambda_usable").get<bool>());
+  ASSERT_TRUE(slope.at("estimates").at("lambda_m").at("value").is_number());
+  slope["lambda_usable"] = false;
+  const json study = janssen::fit::analyse_study(cases).json;
+  const std::string name = cases[0].json.at("case").get<std::string>();
+  std::size_t seen = 0, unusable = 0;
+  for (const json& c : study.at("cases")) {
+    const CaseFile* file = nullptr;
+    for (const CaseFile& f : cases)
+      if (f.json.at("case") == c.at("case")) file = &f;
+    ASSERT_NE(file, nullptr) << c.at("case");
+    for (const char* source : {"bottom", "profile"})
+      for (const char* model : {"janssen", "modified_hydrostatic", "modified_slope"}) {
+        const json& p = c.at("pooled").at(source).at(model);
+        const json& fit = file->json.at("pooled").at("fits").at(source).at(model);
+        const bool edited = c.at("case") == name && std::string(source) == "bottom" && std::string(model) == "modified_slope";
+        const bool off = !fit.at("lambda_usable").get<bool>();  // the edited fit, and any the fixture's data give
+        EXPECT_TRUE(!edited || off);
+        unusable += off ? 1 : 0;
+        EXPECT_EQ(p.at("lambda_status"), off ? "not resolved" : "usable") << c.at("case") << " " << source << " " << model;
+        for (const char* q : {"saturation_stress_Pa", "lambda_m", "janssen_k"}) {
+          if (off) {
+            EXPECT_TRUE(p.at(q).is_null()) << q << ": " << p.at(q);
+          } else {
+            EXPECT_EQ(p.at(q), fit.at("estimates").at(q).at("value"))
+                << c.at("case") << " " << source << " " << model << " " << q;
+          }
+        }
+        ++seen;
+      }
+  }
+  EXPECT_EQ(seen, 6 * cases.size());
+  EXPECT_LT(unusable, seen);  // both kinds are checked
+
+  cases[0].json["pooled"]["fits"]["bottom"]["modified_slope"].erase("lambda_usable");
+  try {
+    janssen::fit::analyse_study(cases);
+    ADD_FAILURE() << "a pooled fit without lambda_usable was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("missing '/pooled/fits/bottom/modified_slope/lambda_usable'"), std::string::npos)
+        << e.what();
+  }
+}
+
 // The preferred model's hydrostatic depth l (preferred_depth_vs_*, bottom data only): where every case prefers the
 // continuous-slope model and its l is an exact l = a D + b/mu_w, the D line (mu_w = 0.3) has slope a and intercept
 // b/0.3 and the friction line (D = 20 d) slope b and intercept 20 d a, to round-off (the points lie on the line:
