@@ -29,6 +29,7 @@ HydrostaticExtent hydrostatic_extent(const std::vector<double>& depth_m, const s
       e.status = "below the first slab";
     } else {
       e.depth_m = depth_m[i - 1];
+      e.below_depth_m = depth_m[i];
       e.status = "resolved";
     }
     return e;
@@ -276,6 +277,10 @@ json bottom_vs_internal_json(const RunData& run) {
 // profile fits, and that depth over the Janssen length of the same profile's fit, to set beside Janssen's own
 // value janssen_hydrostatic_extent_over_lambda(): a modified-model fit with l close to lambda is a profile
 // hydrostatic down to about lambda, where Janssen's law has left the line at a tenth of it.
+// The slabs place the end of the region only between the last slab within the band and the first one below it
+// (docs/fit.md "Quantities read on a grid"): `extent_m` is the midpoint of the two, `resolution_m` their
+// distance (one slab height where no slab between them was left out), which the case's summary turns into the
+// resolution term of its uncertainty (resolution_limited_summary_json); the two slab depths are kept beside it.
 json hydrostatic_extent_json(const RepeatAnalysisInput& in) {
   const RunData& run = *in.run;
   const SlabProfile& p = run.profile;
@@ -286,11 +291,17 @@ json hydrostatic_extent_json(const RepeatAnalysisInput& in) {
   }
   const HydrostaticExtent e = hydrostatic_extent(depth, sigma, in.weight_density_Pa_m);
   const double lambda = in.profile_fit_lambda_m;
+  const double extent = 0.5 * (e.depth_m + e.below_depth_m), width = e.below_depth_m - e.depth_m;
+  const bool per_lambda = std::isfinite(lambda) && lambda > 0.0;
   return {{"band", hydrostatic_band},
           {"status", e.status},
-          {"extent_m", e.depth_m},
+          {"extent_m", extent},
+          {"last_in_band_depth_m", e.depth_m},
+          {"first_below_band_depth_m", e.below_depth_m},
+          {"resolution_m", width},
           {"slab_height_m", p.slab_height_m},
-          {"extent_over_janssen_lambda", std::isfinite(lambda) && lambda > 0.0 ? e.depth_m / lambda : not_available},
+          {"extent_over_janssen_lambda", per_lambda ? extent / lambda : not_available},
+          {"resolution_over_janssen_lambda", per_lambda ? width / lambda : not_available},
           {"janssen_extent_over_lambda", janssen_hydrostatic_extent_over_lambda()}};
 }
 

@@ -56,7 +56,8 @@ struct RepeatAnalysisInput {
 inline constexpr double hydrostatic_band = 0.05;
 
 struct HydrostaticExtent {
-  double depth_m = not_available;  // the deepest slab of the region; NaN unless status is "resolved"
+  double depth_m = not_available;        // the deepest slab of the region; NaN unless status is "resolved"
+  double below_depth_m = not_available;  // the first slab below the band: the region ends between the two
   std::string status;              // "resolved", "hydrostatic throughout" or "below the first slab"
 };
 

@@ -587,6 +587,22 @@ json summary_over_repeats(const json& repeats, const std::string& pointer) {
   return repeat_summary_json(v);
 }
 
+json grid_summary_over_repeats(const json& repeats, const std::string& pointer, const std::string& width_pointer) {
+  std::vector<double> v, w;
+  std::size_t with_value = 0;
+  for (const json& r : repeats) {
+    v.push_back(number_at(r, pointer));
+    w.push_back(number_at(r, width_pointer));
+    with_value += std::isfinite(v.back()) ? 1 : 0;
+  }
+  if (with_value > 0 && with_value < repeats.size()) {
+    json s = not_resolved_json(repeats.size());
+    s["repeats_with_value"] = with_value;
+    return s;
+  }
+  return resolution_limited_summary_json(v, w);
+}
+
 json pinned_depth_summary(const json& repeats, const std::string& base, const json& scatter) {
   const std::string st = scatter.value("status", "");
   if (st != "ok" && st != "one repeat") return scatter;  // no value to report: as it is
@@ -993,8 +1009,14 @@ json analyses_summary(const json& repeats) {
   for (const char* q : {"k_from_bottom_fit", "k_from_profile_fit"}) k[q] = resolved_only_with_lambda(k[q]);
   s["stress_ratios"] = k;
   s["bottom_vs_internal"] = bottom_vs_internal_summary(repeats);
-  const json extent = summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_m");
-  json extent_over_lambda = summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_over_janssen_lambda");
+  // The extent is read on the slabs: each repeat places it within one slab spacing, the same spacing in every
+  // repeat, so the case's uncertainty combines the repeats' scatter with that resolution (docs/fit.md
+  // "Quantities read on a grid"); the repeats' s.e. alone gave D12 of the paper profile 23.700 +- 0.090 d on
+  // 3 d slabs, its four repeats ending the region in the same slab.
+  const json extent = grid_summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_m",
+                                                a + "/hydrostatic_extent/resolution_m");
+  json extent_over_lambda = grid_summary_over_repeats(repeats, a + "/hydrostatic_extent/extent_over_janssen_lambda",
+                                                      a + "/hydrostatic_extent/resolution_over_janssen_lambda");
   const std::string extent_status = extent.value("status", "");
   if (extent_status == "ok" || extent_status == "one repeat")  // an extent, but no lambda to measure it in
     extent_over_lambda = resolved_only_with_lambda(extent_over_lambda);

@@ -55,6 +55,11 @@ nlohmann::json over_repeats_json(const nlohmann::json& repeats);
 // repeat: mean +- sd/sqrt(n) over the repeats; "not resolved" (value null) unless every repeat gives a value.
 nlohmann::json summary_over_repeats(const nlohmann::json& repeats, const std::string& pointer);
 
+// summary_over_repeats of a quantity each repeat reads on a grid, `width_pointer` its interval's width in the same
+// unit: resolution_limited_summary_json (repeats.hpp) where every repeat gives a value, else as summary_over_repeats.
+nlohmann::json grid_summary_over_repeats(const nlohmann::json& repeats, const std::string& pointer,
+                                         const std::string& width_pointer);
+
 // One stress fit as the case file holds it (repeats/<i>/fits/<source>/<model>; docs/fit.md).
 nlohmann::json stress_fit_json(const StressFit& f);
 

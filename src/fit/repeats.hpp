@@ -40,4 +40,16 @@ bool significantly_below(const RepeatSummary& s, double threshold);
 nlohmann::json repeat_summary_json(const RepeatSummary& s);
 nlohmann::json repeat_summary_json(const std::vector<double>& values);
 
+// A quantity that each repeat can only place within an interval of the grid it is read on (docs/fit.md
+// "Quantities read on a grid"): `values` are the repeats' interval midpoints, `widths` the interval widths. The
+// true value is taken uniform over its interval (GUM, JCGM 100:2008, 4.3.7 and F.2.2.1: standard uncertainty
+// width / sqrt(12)); when the repeats fall into the same interval that error is common to all of them and does
+// not average out, so the case's standard uncertainty is sqrt(sd^2/n + (mean width)^2/12), and its 95 % interval
+// value +- t(0.975, nu_eff) u with nu_eff from Welch-Satterthwaite (GUM G.4.1, the resolution term with infinite
+// degrees of freedom; nu_eff truncated to an integer, infinite when the repeats agree exactly). The JSON is
+// repeat_summary_json's with std_error the combined uncertainty and t_quantile_95 that of nu_eff, plus
+// repeat_std_error (sd/sqrt(n)), resolution_m (the mean width), resolution_std_uncertainty (width/sqrt(12)),
+// effective_dof (null for infinite) and `uncertainty` saying what std_error is. One repeat: "one repeat", no error.
+nlohmann::json resolution_limited_summary_json(const std::vector<double>& values, const std::vector<double>& widths);
+
 }  // namespace janssen::fit

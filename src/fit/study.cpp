@@ -851,7 +851,8 @@ std::string analyses_table(const std::vector<CaseRow>& rows) {
     << "% gain = relative rise of the bottom stress over the last third of the fill; mobilisation = mean over slabs of\n"
     << "% tau_w/(mu_w p_w); Coulomb = fraction of wall contacts at the Coulomb limit; balance = rms residual of\n"
     << "% d sigma_zz/ds = rho_p phi g - 4 tau_w/D over rho_b g; s_h = hydrostatic extent (sigma_zz within the band\n"
-    << "% below rho_b g s), in d and over the profile's Janssen lambda.\n"
+    << "% below rho_b g s), in d and over the profile's Janssen lambda: the midpoint of the last slab within the band\n"
+    << "% and the first below it, +- the repeats' s.e. combined with that slab spacing over sqrt(12) (docs/fit.md).\n"
     << table_note << "\\begin{tabular}{lr|rrrr|rrr|rr}\n\\hline\n"
     << "case & $n$ & $M_\\mathrm{app}/M_\\mathrm{fill}$ & max & $M_s/M_\\mathrm{fill}$ & gain & mobilisation & Coulomb & "
        "balance & $s_h/d$ & $s_h/\\lambda$ \\\\\n\\hline\n";

@@ -1389,6 +1389,82 @@ TEST(ProgramAnalyses, TheHydrostaticExtentIsTheLawsToOneSlab) {
   EXPECT_NEAR(value(ht.at("extent_m")), lo, slab);
   EXPECT_GT(value(ht.at("extent_m")), spec.hydrostatic_depth_m - slab);
   EXPECT_EQ(top.at("repeats")[0].at("analyses").at("hydrostatic_extent").at("status"), "resolved");
+  // Each repeat places the end between two slabs one slab height apart and reports their midpoint. The case's
+  // uncertainty is never below the resolution's, slab/sqrt(12), nor below the repeats' s.e.; where the repeats end
+  // in the same slab (here the hydrostatic top's three; Janssen's end in two neighbouring slabs) its 95 % interval
+  // covers both slabs of every repeat (docs/fit.md "Quantities read on a grid"), where the repeats' s.e. alone
+  // gave an interval a fraction of a slab wide.
+  std::size_t single_slab_cases = 0;
+  for (const json* c : {&janssen, &top}) {
+    const json& summary = c->at("summary").at("hydrostatic_extent").at("extent_m");
+    ASSERT_EQ(summary.at("status"), "ok");
+    const double low = summary.at("ci95")[0].get<double>(), high = summary.at("ci95")[1].get<double>();
+    const double u = summary.at("std_error").get<double>();
+    EXPECT_NEAR(summary.at("resolution_std_uncertainty").get<double>(), slab / std::sqrt(12.0), 1e-12);
+    EXPECT_GE(u * (1.0 + 1e-12), slab / std::sqrt(12.0));
+    EXPECT_GE(u * (1.0 + 1e-12), summary.at("repeat_std_error").get<double>());
+    double scatter = 0.0;
+    for (const json& r : c->at("repeats")) {
+      const json& e = r.at("analyses").at("hydrostatic_extent");
+      const double in = e.at("last_in_band_depth_m").get<double>(), below = e.at("first_below_band_depth_m").get<double>();
+      EXPECT_NEAR(below - in, slab, 1e-9);
+      EXPECT_NEAR(e.at("resolution_m").get<double>(), below - in, 1e-15);
+      EXPECT_NEAR(e.at("extent_m").get<double>(), 0.5 * (in + below), 1e-15);
+      scatter = std::max(scatter, std::abs(e.at("extent_m").get<double>() - value(summary)));
+    }
+    if (scatter > 0.25 * slab) continue;  // not one slab in every repeat
+    ++single_slab_cases;
+    for (const json& r : c->at("repeats")) {
+      const json& e = r.at("analyses").at("hydrostatic_extent");
+      EXPECT_LE(low, e.at("last_in_band_depth_m").get<double>());
+      EXPECT_GE(high, e.at("first_below_band_depth_m").get<double>());
+    }
+  }
+  EXPECT_GE(single_slab_cases, 1u);  // the case this rule is for is exercised
+}
+
+// The rule on its own (repeats.hpp resolution_limited_summary_json): repeats that all read the same grid interval
+// (no scatter at all) get the resolution's uncertainty, width/sqrt(12), and a 95 % interval of 1.96 of it each
+// side, which covers the interval's two ends (0.566 widths > 0.5); the repeats' s.e. alone gives an interval of
+// zero width. Where the repeats scatter far more than the grid, the interval is theirs (Student's t with n - 1
+// degrees of freedom) to within the resolution's share; in between, Welch-Satterthwaite's degrees of freedom:
+// a resolution term equal to the repeats' s.e. makes u^4 / s.e.^4 = 4, so nu_eff = 4 (n - 1).
+TEST(QuantitiesOnAGrid, TheIntervalIsNeverNarrowerThanTheGridItIsReadOn) {
+  const double h = 0.006, z = 0.05;
+  const json same = resolution_limited_summary_json({z + h / 2, z + h / 2, z + h / 2, z + h / 2}, {h, h, h, h});
+  ASSERT_EQ(same.at("status"), "ok");
+  EXPECT_DOUBLE_EQ(same.at("value").get<double>(), z + h / 2);
+  EXPECT_EQ(same.at("repeat_std_error").get<double>(), 0.0);
+  EXPECT_NEAR(same.at("std_error").get<double>(), h / std::sqrt(12.0), 1e-15);
+  EXPECT_TRUE(same.at("effective_dof").is_null());  // infinite
+  EXPECT_NEAR(same.at("t_quantile_95").get<double>(), 1.959964, 1e-6);
+  EXPECT_LE(same.at("ci95")[0].get<double>(), z);
+  EXPECT_GE(same.at("ci95")[1].get<double>(), z + h);
+
+  std::vector<double> wide{0.0, 0.3, 0.1, 0.2};
+  const RepeatSummary alone = summarise_repeats(wide);
+  const json scattered = resolution_limited_summary_json(wide, {h, h, h, h});
+  EXPECT_NEAR(scattered.at("repeat_std_error").get<double>(), alone.std_error, 1e-15);
+  EXPECT_NEAR(scattered.at("std_error").get<double>(), alone.std_error, 1e-3 * alone.std_error);
+  EXPECT_NEAR(scattered.at("ci95")[1].get<double>() - scattered.at("value").get<double>(), alone.half_width_95,
+              2e-3 * alone.half_width_95);
+  EXPECT_LE(scattered.at("ci95")[0].get<double>(), alone.mean - alone.half_width_95);
+
+  // A pair {z, z + 2a} has s.e. a (sd = sqrt(2) a); a width of a sqrt(12) puts the resolution term at a too.
+  const double a = 0.01;
+  const json matched = resolution_limited_summary_json({z, z + 2 * a}, {a * std::sqrt(12.0), a * std::sqrt(12.0)});
+  EXPECT_NEAR(matched.at("repeat_std_error").get<double>(), a, 1e-15);
+  EXPECT_NEAR(matched.at("std_error").get<double>(), std::sqrt(2.0) * a, 1e-15);
+  EXPECT_EQ(matched.at("effective_dof").get<double>(), 4.0);
+  EXPECT_NEAR(matched.at("t_quantile_95").get<double>(), 2.776445, 1e-6);  // t(0.975, 4)
+
+  // One repeat: no scatter to combine with, so no error (the project's rule), but the resolution is kept.
+  const json one = resolution_limited_summary_json({z}, {h});
+  EXPECT_EQ(one.at("status"), "one repeat");
+  EXPECT_TRUE(one.at("ci95").is_null());
+  EXPECT_NEAR(one.at("resolution_m").get<double>(), h, 1e-15);
+  EXPECT_THROW(resolution_limited_summary_json({z, z}, {h}), std::invalid_argument);
+  EXPECT_THROW(resolution_limited_summary_json({z, z}, {h, -h}), std::invalid_argument);
 }
 
 // ---- l at a measured depth (docs/fit.md "l at a measured depth") ----
