@@ -851,7 +851,8 @@ std::string analyses_table(const std::vector<CaseRow>& rows) {
     << "% gain = relative rise of the bottom stress over the last third of the fill; mobilisation = mean over slabs of\n"
     << "% tau_w/(mu_w p_w); Coulomb = fraction of wall contacts at the Coulomb limit; balance = rms residual of\n"
     << "% d sigma_zz/ds = rho_p phi g - 4 tau_w/D over rho_b g; s_h = hydrostatic extent (sigma_zz within the band\n"
-    << "% below rho_b g s), in d and over the profile's Janssen lambda.\n"
+    << "% below rho_b g s), in d and over the profile's Janssen lambda: the midpoint of the last slab within the band\n"
+    << "% and the first below it, +- the repeats' s.e. combined with that slab spacing over sqrt(12) (docs/fit.md).\n"
     << table_note << "\\begin{tabular}{lr|rrrr|rrr|rr}\n\\hline\n"
     << "case & $n$ & $M_\\mathrm{app}/M_\\mathrm{fill}$ & max & $M_s/M_\\mathrm{fill}$ & gain & mobilisation & Coulomb & "
        "balance & $s_h/d$ & $s_h/\\lambda$ \\\\\n\\hline\n";
@@ -979,10 +980,17 @@ json case_summary_json(const CaseRow& r) {
                 {"extrapolated", f.at("extrapolated").raw()}};
       if (has_hydrostatic_depth(m)) e["hydrostatic_depth_m"] = f.at("hydrostatic_depth_m").raw();
       s[source][model_key(m)] = e;
-      const Field p = r.fits.at(source).at(model_key(m)).at("estimates");
-      s["pooled"][source][model_key(m)] = {{"saturation_stress_Pa", p.at("saturation_stress_Pa").at("value").raw()},
-                                           {"lambda_m", p.at("lambda_m").at("value").raw()},
-                                           {"janssen_k", p.at("janssen_k").at("value").raw()}};
+      // The pooled fit's point estimates, under the rule of the repeats' (stress_source_summary): sigma_sat,
+      // lambda and k only where the pooled fit gives lambda as an estimate (lambda_usable), null otherwise, with
+      // `lambda_status` saying which (the pooled slope fit of the paper profile's D8 bottom gave a lambda there).
+      const Field pf = r.fits.at(source).at(model_key(m));
+      const bool lambda_usable = pf.at("lambda_usable").flag();
+      const Field p = pf.at("estimates");
+      const auto point = [&](const char* q) { return lambda_usable ? p.at(q).at("value").raw() : json(nullptr); };
+      s["pooled"][source][model_key(m)] = {{"saturation_stress_Pa", point("saturation_stress_Pa")},
+                                           {"lambda_m", point("lambda_m")},
+                                           {"janssen_k", point("janssen_k")},
+                                           {"lambda_status", lambda_usable ? "usable" : "not resolved"}};
     }
     s[source]["preferred"] = r.summary.at(source).at("preferred").raw();
   }
