@@ -5,7 +5,10 @@ targets it touches are rebuilt, the tests that should kill it are run, and the f
 A mutant list (tests/mutation/*.yaml; one list per audit) holds, per mutant: its id, the file, the exact
 original text (it must occur exactly once in the file), its replacement, the build targets to rebuild (none
 for a Python mutant), the tests expected to kill it (`ctest`: a regex for `ctest -R`; or `python`: a test file
-run with `python3 -m unittest`, optionally narrowed with `k`: unittest's -k pattern, or a list of them), and a one-line `why`.
+run with `python3 -m unittest`, optionally narrowed with `k`: unittest's -k pattern, or a list of them),
+optionally `env`: a mapping of environment variables set for its tests (e.g. DEM_SIMD: baseline, for a mutant
+of the scalar path that the run-time dispatch would not take; the baseline run of those tests gets the same
+environment), and a one-line `why`.
 An argued equivalent carries `equivalent: <reason>` instead of the expectation that a test kills it.
 
 For each selected mutant the runner records `killed` (with the tests that failed), `survived` or
@@ -67,19 +70,24 @@ def load_lists(paths):
             missing = [k for k in REQUIRED if k not in m]
             if missing:
                 raise ListError(f"{where}: missing key(s) {', '.join(missing)}")
-            unknown = set(m) - set(REQUIRED) - {"build", "ctest", "python", "k", "equivalent"}
+            unknown = set(m) - set(REQUIRED) - {"build", "ctest", "python", "k", "env", "equivalent"}
             if unknown:
                 raise ListError(f"{where}: unknown key(s) {', '.join(sorted(unknown))}")
             if ("ctest" in m) == ("python" in m):
                 raise ListError(f"{where}: give exactly one of 'ctest' (a regex) and 'python' (a test file)")
             if "ctest" in m and not isinstance(m.get("build"), list):
                 raise ListError(f"{where}: a ctest mutant needs 'build', the list of targets to rebuild ([] for none)")
+            env = m.get("env", {})
+            if not isinstance(env, dict) or not all(isinstance(k, str) and isinstance(v, (str, int, float))
+                                                    and not isinstance(v, bool) for k, v in env.items()):
+                raise ListError(f"{where}: 'env' must map variable names to strings or numbers, got {env!r}")
             if m["original"] == m["replacement"]:
                 raise ListError(f"{where}: the replacement is the original text")
             if m["id"] in seen:
                 raise ListError(f"{where}: id {m['id']} already used in {seen[m['id']]}")
             seen[m["id"]] = path
-            mutants.append(dict(m, audit=str(doc["audit"]), list=path, build=list(m.get("build") or [])))
+            mutants.append(dict(m, audit=str(doc["audit"]), list=path, build=list(m.get("build") or []),
+                                env={k: str(v) for k, v in env.items()}))
     return mutants
 
 
@@ -127,7 +135,7 @@ def run_tests(m, root, build_dir, timeout, log):
         cwd = os.path.dirname(test)
     try:
         r = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           timeout=timeout * 4)
+                           timeout=timeout * 4, env=dict(os.environ, **m.get("env", {})))
     except subprocess.TimeoutExpired as e:
         log.write(str(e.stdout or ""))
         return False, ["(timed out)"], True
@@ -157,7 +165,7 @@ def apply_and_test(m, root, build_dir, timeout, log):
     try:
         with open(path, "wb") as f:
             f.write(mutated)
-        log.write(f"\n===== {m['id']} ({m['file']}) =====\n")
+        log.write(f"\n===== {m['id']} ({m['file']}){''.join(f' {k}={v}' for k, v in m['env'].items())} =====\n")
         if not build(build_dir, m["build"], log):
             return "build-failed", []
         passed, failed, ran = run_tests(m, root, build_dir, timeout, log)
@@ -211,7 +219,8 @@ def main(argv=None):
         for m in mutants:
             expect = f"equivalent: {m['equivalent']}" if "equivalent" in m else \
                 f"killed by {m.get('ctest') or m['python'] + (' -k ' + str(m['k']) if m.get('k') else '')}"
-            print(f"{m['id']}\t{m['audit']}\t{m['file']}\t{expect}\t{m['why']}")
+            env = "".join(f" with {k}={v}" for k, v in m["env"].items())
+            print(f"{m['id']}\t{m['audit']}\t{m['file']}\t{expect}{env}\t{m['why']}")
         return 0
     if any("ctest" in m for m in mutants) and not a.build:
         print("error: --build is needed: the selected mutants include ones run through ctest", file=sys.stderr)
@@ -238,7 +247,7 @@ def main(argv=None):
             if not a.no_baseline:
                 done = set()
                 for m in mutants:
-                    key = (m.get("ctest"), m.get("python"), str(m.get("k")))
+                    key = (m.get("ctest"), m.get("python"), str(m.get("k")), tuple(sorted(m["env"].items())))
                     if key in done:
                         continue
                     done.add(key)

@@ -6,6 +6,8 @@ temporary git repository it runs the test-only lists in tests/mutation/selftest/
   with exit 1, in the printed lines, the summary and the TSV;
 - claims.py is restored byte for byte after the run, and after a run interrupted by SIGTERM while a mutant is
   applied (exit 130);
+- a mutant's `env` reaches its tests (a fixture test that sees the mutant only under that environment kills
+  it with the key and not without it), and a malformed `env` is refused naming the mutant;
 - a file with uncommitted changes, and an original text that does not occur exactly once, are refused before
   anything is applied (exit 2, naming the mutant and the file).
 
@@ -91,6 +93,25 @@ class Runner(unittest.TestCase):
         self.assertEqual(p.returncode, 130, stdout + stderr)
         self.assertIn("the file is restored", stderr)
         self.assertEqual(self.claims_now(), self.claims_bytes)
+
+    def test_the_env_key_sets_the_environment_of_the_mutants_tests(self):
+        r = self.run_runner("--lists", os.path.join(FIXTURES, "env.yaml"), "--out", os.path.join(self.tree, "e.tsv"))
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        lines = {line.split("\t")[0]: line for line in r.stdout.splitlines() if line.startswith("ENV")}
+        self.assertRegex(lines["ENV1"], r"^ENV1\tkilled\t[^\t]*Lane\.test_the_threshold_is_checked_on_the_scalar")
+        self.assertRegex(lines["ENV2"], r"^ENV2\tsurvived\t")
+        self.assertNotIn("DISAGREES", r.stdout)
+        self.assertEqual(self.claims_now(), self.claims_bytes)
+        listed = self.run_runner("--lists", os.path.join(FIXTURES, "env.yaml"), "--list")
+        self.assertIn("with MUTATION_SELFTEST_LANE=scalar", listed.stdout)
+        bad = os.path.join(self.tree, "badenv.yaml")
+        with open(bad, "w") as f:
+            f.write("audit: bad\nmutants:\n"
+                    "  - {id: B3, file: study/scripts/claims.py, original: 'SATURATION_GAIN = 0.10', replacement: x,"
+                    " python: tests/claims/test_claims.py, env: [DEM_SIMD], why: fixture}\n")
+        r = self.run_runner("--lists", bad)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("mutant #1 (B3): 'env' must map variable names to strings or numbers", r.stderr)
 
     def test_a_dirty_file_is_refused_naming_the_mutant_and_the_file(self):
         with open(os.path.join(self.tree, CLAIMS), "ab") as f:
