@@ -61,6 +61,19 @@ class Proportional(unittest.TestCase):
         trend = line_fit([(D, 500 + 2.5e4 * D) for D in DIAMETERS[:2]], sigma=1.0)
         self.assertEqual(jc.proportional(trend)[0], jc.UNRESOLVED)
 
+    def test_the_level_is_two_standard_errors_without_a_quantile(self):
+        # No quantile_95 in the fit: the level is SIGMAS = 2 s.e. (the docstring's "at least two standard errors").
+        # A slope 1.5 s.e. above 0 is not resolved, and an intercept 1.5 s.e. from 0 is 0 at that level: a rule
+        # read at 1 s.e. would call the first resolved and the second "does not hold".
+        slope = line_fit([(D, 2.5e4 * D) for D in DIAMETERS], sigma=10.0)
+        slope["fit"]["slope"]["value"] = 1.5 * slope["fit"]["slope"]["std_error"]
+        verdict, text = jc.proportional(slope)
+        self.assertEqual(verdict, jc.UNRESOLVED, text)
+        self.assertIn("within 2 s.e. of 0", text)
+        offset = line_fit([(D, 2.5e4 * D) for D in DIAMETERS], sigma=10.0)
+        offset["fit"]["intercept"]["value"] = 1.5 * offset["fit"]["intercept"]["std_error"]
+        self.assertEqual(jc.proportional(offset)[0], jc.HOLDS)
+
     def test_the_fits_quantile_sets_the_level(self):
         # Four cases whose scatter set the errors (nu = 2, t(0.975, 2) = 4.30): a slope 3 s.e. above 0 does not
         # show its sign at 95 %, and an intercept 3 s.e. from 0 is not shown to be off 0. Read at a fixed 2 s.e.,
@@ -155,6 +168,15 @@ class KAgreement(unittest.TestCase):
         disagree = [(f"d{i}", k_summary(0.2, 0.001), k_summary(0.5, 0.001)) for i in range(3)]
         self.assertEqual(jc.k_agreement(agree + disagree)[0], jc.FAILS)
         self.assertEqual(jc.k_agreement(disagree[:1] + agree)[0], jc.HOLDS)
+
+    def test_a_tie_is_not_resolved(self):
+        # Two cases agree, two disagree: neither most agree nor most disagree (the rule's "on a tie").
+        agree = [(f"a{i}", k_summary(0.5, 0.01), k_summary(0.5, 0.01)) for i in range(2)]
+        disagree = [(f"d{i}", k_summary(0.2, 0.001), k_summary(0.5, 0.001)) for i in range(2)]
+        verdict, text, _ = jc.k_agreement(agree + disagree)
+        self.assertEqual(verdict, jc.UNRESOLVED, text)
+        self.assertIn("agree in 2 of 4 cases", text)
+        self.assertIn("(a tie)", text)
 
     def test_not_resolved_without_errors(self):
         # One repeat per case: no standard errors, so no test; a pair of one repeat (no error) gives none either.
