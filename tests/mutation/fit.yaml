@@ -223,3 +223,103 @@ mutants:
     python: tests/claims/test_claims.py
     k: ContactForces
     why: 'the contact-force rule''s spread limit 0.05 doubled'
+  # Session 29, second round: the Python verdict code the hand audit covered beside claims.py (the record's
+  # Janssen checks, the trade's verdict rule, check_reproduction.py's calibration).
+  - id: J01
+    file: study/scripts/janssen_checks.py
+    original: "SIGMAS = 2.0\n"
+    replacement: "SIGMAS = 1.0\n"
+    python: tests/reproduction/test_janssen_checks.py
+    k: Proportional
+    why: 'Janssen''s proportionality judged at 1 s.e. instead of 2'
+  - id: J02
+    file: study/scripts/janssen_checks.py
+    original: "    if n < 3:\n"
+    replacement: "    if n < 2:\n"
+    python: tests/reproduction/test_janssen_checks.py
+    k: Proportional
+    why: 'a line through two cases taken as a test of its intercept'
+  - id: J03
+    file: study/scripts/janssen_checks.py
+    original: "    if abs(intercept) > q_intercept * intercept_se:\n"
+    replacement: "    if False:\n"
+    python: tests/reproduction/test_janssen_checks.py
+    k: Proportional
+    why: 'a dropped condition: a line that misses the origin counted as proportional'
+  - id: J04
+    file: study/scripts/janssen_checks.py
+    original: "return max(SIGMAS, q) if isinstance(q, (int, float))"
+    replacement: "return SIGMAS if isinstance(q, (int, float))"
+    python: tests/reproduction/test_janssen_checks.py
+    k: Proportional
+    why: 'the fit''s Student quantile ignored: a slope resolved at 2.1 s.e. where t(0.975, 2) = 4.30'
+  - id: J05
+    file: study/scripts/janssen_checks.py
+    original: "HOLDS if all(v == HOLDS for v in verdicts)"
+    replacement: "HOLDS if any(v == HOLDS for v in verdicts)"
+    python: tests/reproduction/test_janssen_checks.py
+    k: ProportionalOnEveryEstimate
+    why: 'the proportionality held where one estimate holds and another cannot decide'
+  - id: J06
+    file: study/scripts/janssen_checks.py
+    original: "        ok = abs(d) <= t95 * sd\n"
+    replacement: "        ok = abs(d) <= 2 * t95 * sd\n"
+    python: tests/reproduction/test_janssen_checks.py
+    k: KAgreement
+    why: 'k_fit and k_wall agreeing within twice their interval'
+  - id: J07
+    file: study/scripts/janssen_checks.py
+    original: "    if agree > disagree:\n"
+    replacement: "    if agree >= disagree:\n"
+    python: tests/reproduction/test_janssen_checks.py
+    k: KAgreement
+    why: 'a tie of agreeing and disagreeing cases counted as holding'
+  - id: C01
+    file: study/scripts/check_reproduction.py
+    original: 'row["t_crit"] = float(stats.t.ppf(1 - alpha / (2 * m), row["dof"]))'
+    replacement: 'row["t_crit"] = float(stats.t.ppf(1 - alpha / 2, row["dof"]))'
+    python: tests/pipeline/test_check_reproduction.py
+    k: RuleCalibration
+    why: 'the Bonferroni division by M dropped from the value test: a rerun of the same physics fails more often than alpha'
+  - id: C02
+    file: study/scripts/check_reproduction.py
+    original: 'se = max(p["s"] * math.sqrt(1 / len(xs) + 1 / len(ys)), floor)'
+    replacement: 'se = max(p["s"] * math.sqrt(1 / len(xs)), floor)'
+    python: tests/pipeline/test_check_reproduction.py
+    k: RuleCalibration
+    why: 'a dropped term: the standard error of the difference without the new run''s 1/m'
+  - id: C03
+    file: study/scripts/check_reproduction.py
+    original: "        dof += len(xs) - 1\n"
+    replacement: "        dof += len(xs)\n"
+    python: tests/pipeline/test_check_reproduction.py
+    k: RuleCalibration
+    why: 'the pooled scatter''s degrees of freedom n instead of n - 1 per case'
+  - id: C04
+    file: study/scripts/check_reproduction.py
+    original: 'row["failed"] = not (row["f_low"] <= row["f"] <= row["f_high"])'
+    replacement: 'row["failed"] = not (row["f"] <= row["f_high"])'
+    python: tests/pipeline/test_check_reproduction.py
+    k: RuleCalibration
+    why: 'the scatter''s F test one-sided: a rerun whose repeats do not scatter (identical) passes'
+  - id: T01
+    file: study/scripts/trade_table.py
+    original: "TAIL = (1 - CONFIDENCE) / 2\n"
+    replacement: "TAIL = 1 - CONFIDENCE\n"
+    build: []
+    ctest: '^pipeline_trade_table$'
+    why: 'each end of the trade''s 95 % interval a 95 % bound instead of 97.5 % (a 90 % interval)'
+  - id: T02
+    file: study/scripts/trade_table.py
+    original: "(a ** 2 / (n_c - 1) + b ** 2 / (n_r - 1))"
+    replacement: "(a ** 2 / n_c + b ** 2 / (n_r - 1))"
+    build: []
+    ctest: '^pipeline_trade_table$'
+    why: 'Welch-Satterthwaite degrees of freedom with n_c instead of n_c - 1'
+  - id: T03
+    file: study/scripts/trade_table.py
+    original: 'np.where(p > 1 - TAIL, "not safe", "not resolved")'
+    replacement: 'np.where(p > 0.5, "not safe", "not resolved")'
+    build: []
+    ctest: '^pipeline_trade_table$'
+    why: '"not safe" given where the interval still reaches below the threshold (the former point rule''s side)'
