@@ -142,7 +142,8 @@ def run_tests(m, root, build_dir, timeout, log):
     log.write(r.stdout)
     if "ctest" in m:
         ran = not re.search(r"No tests were found", r.stdout)
-        failed = re.findall(r"^\s*\d+ - (\S+) \(", r.stdout.split("The following tests FAILED:")[-1], re.M) \
+        # "  460 - Suite.Test/param  # GetParam() = param (Failed)": the name is the first word after the number
+        failed = re.findall(r"^\s*\d+ - (\S+)", r.stdout.split("The following tests FAILED:")[-1], re.M) \
             if "The following tests FAILED:" in r.stdout else []
     else:
         ran = bool(re.search(r"^Ran [1-9]\d* tests?", r.stdout, re.M))
