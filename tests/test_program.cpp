@@ -951,6 +951,23 @@ TEST(DemProfile, ParticlesBelowTheFloorPlaneAreRefusedNotLeftOut) {
 }
 
 // A blown-up run: resuming repeats the same steps (bitwise) and fails again, so the advice is a smaller step.
+// A run file of another schema version (docs/run-file.md: the reader takes version 1 only) is refused with exit 1
+// naming the file, the version found and the one expected, and left as it was: read as version 1, its datasets
+// would be taken for ones they may not be.
+TEST(DemProfile, ARunFileOfAnotherSchemaVersionIsRefusedNamingIt) {
+  RunPath run("profile_other_schema");
+  run_plain_cylinder(run);
+  {
+    h5::File f(run.path, h5::Mode::ReadWrite);
+    f.root().set_attribute("schema_version", static_cast<std::int64_t>(2));
+  }
+  const std::string before = read_text(run.path);
+  const Result r = dem({"profile", run.path, "--quiet"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find(run.path + ": run-file schema_version 2, expected 1"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(run.path), before) << "a refused profile changed the run";
+}
+
 TEST(DemProfile, FailedRunAdvisesASmallerTimeStepNotResume) {
   const fs::path scene_path = fs::current_path() / "profile_blow_up.yaml";
   {
