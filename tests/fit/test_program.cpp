@@ -512,6 +512,16 @@ TEST_F(ProgramCase, AnEmptyOutIsAUsageError) {
       << r.standard_error;
 }
 
+// A case name that cannot be a file name and a macro spelling is a usage error (exit 2, the option named), not bad
+// input (exit 1, which says a run file is at fault), and nothing is written.
+TEST_F(ProgramCase, ACaseNameWithASlashIsAUsageError) {
+  const auto r = synthetic::run_program({"case", "--name", "deep/fill", "--out", dir + "/slash", runs[0]});
+  EXPECT_EQ(r.exit_code, 2) << r.standard_error;
+  EXPECT_NE(r.standard_error.find("--name"), std::string::npos) << r.standard_error;
+  EXPECT_NE(r.standard_error.find("a case name may not contain '/'"), std::string::npos) << r.standard_error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/slash")) << "a refused case wrote its output directory";
+}
+
 // janssen-fit --version prints the version its case JSON records as program_version (dem had --version,
 // janssen-fit said "A subcommand is required", exit 2).
 TEST_F(ProgramCase, VersionIsTheOneTheCaseFileRecords) {
