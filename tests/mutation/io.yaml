@@ -122,3 +122,117 @@ mutants:
     build: []
     ctest: '^pipeline_bad_config$'
     why: 'more repeats than seeds run as fewer repeats without a word'
+  # Session 29, second round: the checkpoint's restore, dem's run file and janssen-fit's exit codes and
+  # refusals (the sixth round's io/checkpoint.cpp, io/run_file.cpp, src/fit/main.cpp, src/fit/run_file.cpp).
+  - id: I18
+    file: src/dem/io/checkpoint.cpp
+    original: '  p.angular_velocity = unflatten(read_per_particle(pg, "angular_velocity", 3, n));'
+    replacement: '  (void)read_per_particle(pg, "angular_velocity", 3, n);'
+    build: [dem_physics_tests, protocol_program_tests]
+    ctest: 'KillAndResume\.|Checkpoint\.|LawState\.BothSlotsSurviveACheckpointRoundTrip'
+    why: 'the checkpoint''s angular velocities not restored (a resumed pile starts without spin)'
+  - id: I19
+    file: src/dem/io/checkpoint.cpp
+    original: 'for (std::size_t k = 0; k < state.size(); ++k) bytes[k] = static_cast<unsigned char>(state[k]);'
+    replacement: '(void)bytes;'
+    build: [dem_physics_tests, protocol_program_tests]
+    ctest: 'KillAndResume\.|Checkpoint\.|LawState\.BothSlotsSurviveACheckpointRoundTrip'
+    why: 'the random generator''s state not restored (the next batches are drawn from the seed again)'
+  - id: I20
+    file: src/dem/io/checkpoint.cpp
+    original: 'system.set_clock(root.attribute_double("time_s"), static_cast<std::uint64_t>(root.attribute_int("steps")));'
+    replacement: 'system.set_clock(0.0, static_cast<std::uint64_t>(root.attribute_int("steps")));'
+    build: [dem_physics_tests, protocol_program_tests]
+    ctest: 'KillAndResume\.|Checkpoint\.|LawState\.BothSlotsSurviveACheckpointRoundTrip'
+    why: 'the clock not restored: a resumed run starts again at t = 0'
+  - id: I21
+    file: src/dem/io/checkpoint.cpp
+    original: '  st.batches_done = root.attribute_int("batches_done");'
+    replacement: '  st.batches_done = 0;'
+    build: [dem_physics_tests, protocol_program_tests]
+    ctest: 'KillAndResume\.|Checkpoint\.|LawState\.BothSlotsSurviveACheckpointRoundTrip'
+    why: 'the batch counter not restored: a resume pours every batch again onto the pile'
+  - id: I22
+    file: src/dem/io/checkpoint.cpp
+    original: '  st.batches = read_batches(root.open_group("batches"));'
+    replacement: '  (void)root;'
+    build: [dem_physics_tests, protocol_program_tests]
+    ctest: 'KillAndResume\.|Checkpoint\.|LawState\.BothSlotsSurviveACheckpointRoundTrip'
+    why: 'the batch table not restored: the resumed run file lists only the batches after the checkpoint'
+  - id: I23
+    file: src/dem/io/checkpoint.cpp
+    original: '  wc.history[WallContacts::Cylinder] = read_histories(wg, "cylinder_history", layout, p.size());'
+    replacement: '  (void)wg;'
+    build: [dem_physics_tests, protocol_program_tests]
+    ctest: 'KillAndResume\.|Checkpoint\.|LawState\.BothSlotsSurviveACheckpointRoundTrip'
+    why: 'the cylinder wall''s tangential springs not restored (a resume forgets the wall''s friction history)'
+  - id: I24
+    file: src/dem/io/checkpoint.cpp
+    original: '  check_neighbor_rows(rows, partners, n);'
+    replacement: ''
+    build: [dem_physics_tests, protocol_program_tests]
+    ctest: 'Checkpoint\.ADatasetThatDoesNotFitTheParticlesIsRefusedNamingIt'
+    why: 'a checkpoint''s neighbour rows unchecked (a self-pair or a row past the particles reaches the neighbour list)'
+  - id: I25
+    file: src/dem/io/run_file.cpp
+    original: "  dem::write_batches(g, rows);\n  file_.flush();"
+    replacement: "  dem::write_batches(g, rows);"
+    build: [protocol_program_tests]
+    ctest: 'KillAndResume\.AKilledRunsPartFileHoldsItsBatchesUpToTheCheckpoint'
+    why: '/batches not flushed after a batch: a killed run''s RUN.h5.part without its rows'
+  - id: I26
+    file: src/dem/io/run_file.cpp
+    original: '  if (status == "failed") {'
+    replacement: '  if (false) {'
+    build: [dem_program_tests]
+    ctest: 'DemProfile\.FailedRunAdvisesASmallerTimeStepNotResume'
+    why: 'a failed run''s status unread: dem profile advises a resume that repeats the same failure'
+  - id: I27
+    file: src/dem/io/run_file.cpp
+    original: "  if (version != kRunFileSchemaVersion)\n"
+    replacement: "  if (false)\n"
+    build: [dem_program_tests]
+    ctest: 'DemProfile\.ARunFileOfAnotherSchemaVersionIsRefusedNamingIt'
+    why: 'a run file of another schema read by dem profile (survived DemProfile.* and KillAndResume.ACheckpointGivenToProfileIsNamedAsOne, where the checkpoint is named before the version is read; killed by the test written for it)'
+  - id: I28
+    file: src/dem/io/run_file.cpp
+    original: '  root.set_attribute("seed", static_cast<std::int64_t>(scene.seed));'
+    replacement: ''
+    build: [protocol_program_tests]
+    ctest: 'KillAndResume\.|Seeds?\.'
+    why: 'the seed attribute not written to the run file (docs/run-file.md lists it; janssen-fit requires it)'
+  - id: I29
+    file: src/fit/main.cpp
+    original: "    return exit_bad_input;\n"
+    replacement: "    return exit_usage;\n"
+    build: [fit_tests]
+    ctest: 'ProgramBadInput'
+    why: 'janssen-fit''s exit 1 for a bad run file given as 2 (a usage error)'
+  - id: I30
+    file: src/fit/main.cpp
+    original: "    return exit_not_converged;\n"
+    replacement: "    return 0;\n"
+    build: [fit_tests]
+    ctest: 'ProgramCase\.NonConvergenceIsReportedWithExitCode3'
+    why: 'janssen-fit''s exit 3 for a fit that did not converge given as 0'
+  - id: I31
+    file: src/fit/main.cpp
+    original: "    return exit_usage;\n  } catch (const OutputError& e) {"
+    replacement: "    return exit_bad_input;\n  } catch (const OutputError& e) {"
+    build: [fit_tests]
+    ctest: 'ProgramCase\.ACaseNameWithASlashIsAUsageError'
+    why: 'janssen-fit''s exit 2 for a refused --name given as 1 (bad input; survived ProgramCase''s exit-2 tests, whose options CLI11 refuses while parsing, before this catch; killed by the test written for it)'
+  - id: I32
+    file: src/fit/run_file.cpp
+    original: '  if (status != "finished") {'
+    replacement: '  if (false) {'
+    build: [fit_tests]
+    ctest: 'ProgramBadInput'
+    why: 'an unfinished (running or failed) run file fitted as a result'
+  - id: I33
+    file: src/fit/run_file.cpp
+    original: '  if (version != supported_schema_version)'
+    replacement: '  if (false)'
+    build: [fit_tests]
+    ctest: 'ProgramBadInput'
+    why: 'a run file of another schema version read as version 1'
