@@ -1006,6 +1006,8 @@ json analyses_summary(const json& repeats) {
   return s;
 }
 
+}  // namespace
+
 // The measured plateau of the case (docs/fit.md "The measured plateau"): the repeats' mean of their last-third mean bottom
 // stress, reported where the case's last-third gain shows the curve to have stopped rising (the upper end of the
 // gain's 95 % interval, one repeat: its gain, below plateau_gain_threshold), else "not resolved" with the reason.
@@ -1031,6 +1033,8 @@ json plateau_summary(const json& repeats, const json& gain) {
   s["gain_upper"] = upper;
   return s;
 }
+
+namespace {
 
 // Janssen's and the preferred model's sigma_sat against the measured plateau, each as the repeats' S of
 // sigma_sat / plateau - 1 (paired by repeat: one fill gives both); not resolved where the plateau or that

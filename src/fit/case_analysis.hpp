@@ -98,6 +98,11 @@ nlohmann::json paired_differences_summary(const nlohmann::json& repeats, const n
 // 95 % interval lies above 1 + overshoot_tolerance, "not detected" when below, else (or one repeat) "not resolved".
 std::string overshoot_verdict(const nlohmann::json& max_apparent_over_fill_mass);
 
+// The case's measured plateau (docs/fit.md "The measured plateau") from its repeats and the repeat summary S of
+// their last-third gain: resolved where the gain's 95 % interval (one repeat: its gain) lies below
+// plateau_gain_threshold, judged on the interval's upper end.
+nlohmann::json plateau_summary(const nlohmann::json& repeats, const nlohmann::json& last_third_gain);
+
 // Bottom against internal stress at matched depth (docs/fit.md "Analyses"), per batch over the repeats: the mean
 // difference, its 95 % interval, and whether it agrees (the interval contains 0; n >= 2). Exposed for the tests.
 nlohmann::json bottom_vs_internal_summary(const nlohmann::json& repeats);

@@ -1023,6 +1023,27 @@ TEST(OverRepeats, ALambdaThatIsNotUsableEntersNoMean) {
   EXPECT_FALSE(o.at("stress_ratio").at("k_wall").at("k_inf").contains("repeats_lambda_usable"));
 }
 
+// The measured plateau is resolved only where the whole 95 % interval of the last-third gain lies below the
+// threshold (0.02), i.e. on its upper end: gains 0, 0.01, 0.02 (mean 0.01, interval 0.01 +- 4.30 x 0.0058, to 0.035)
+// may still rise and are not resolved, though the mean and the lower end are below; gains 0.004 to 0.006 (upper
+// end 0.0075) are, with the repeats' mean plateau.
+TEST(PlateauSummary, IsResolvedOnlyWhereTheGainsUpperEndIsBelowTheThreshold) {
+  json repeats = json::array();
+  for (double p : {980.0, 982.0, 984.0}) {
+    json r;
+    r["analyses"]["saturation_model_free"]["plateau_stress_Pa"] = p;
+    repeats.push_back(r);
+  }
+  const json rising = plateau_summary(repeats, repeat_summary_json(std::vector<double>{0.0, 0.01, 0.02}));
+  EXPECT_FALSE(rising.at("resolved").get<bool>()) << rising.dump();
+  EXPECT_TRUE(rising.at("value").is_null()) << rising.dump();
+  EXPECT_GT(rising.at("gain_upper").get<double>(), plateau_gain_threshold);
+  const json flat = plateau_summary(repeats, repeat_summary_json(std::vector<double>{0.004, 0.005, 0.006}));
+  EXPECT_TRUE(flat.at("resolved").get<bool>()) << flat.dump();
+  EXPECT_NEAR(flat.at("value").get<double>(), 982.0, 1e-9);
+  EXPECT_LT(flat.at("gain_upper").get<double>(), plateau_gain_threshold);
+}
+
 // The overshoot verdict is judged on the repeats' 95 % interval of the largest M_app/M_fill, as every other claim:
 // D8-like data of the paper record (mean 1.067 over four repeats, three of them above 1 + tolerance, the interval
 // reaching below 1) is not resolved, where the majority rule of before said detected; an interval wholly above
