@@ -323,3 +323,24 @@ mutants:
     build: []
     ctest: '^pipeline_trade_table$'
     why: '"not safe" given where the interval still reaches below the threshold (the former point rule''s side)'
+  - id: F19
+    file: src/fit/case_analysis.cpp
+    original: '  if (ci[0].get<double>() > line) return "detected";'
+    replacement: '  if (ci[1].get<double>() > line) return "detected";'
+    build: [fit_tests]
+    ctest: 'OvershootVerdict\.|ProgramAnalyses\.Overshoot'
+    why: 'an overshoot detected where the interval''s upper end passes the line, not its lower end'
+  - id: F20
+    file: src/fit/case_analysis.cpp
+    original: '  const double line = 1.0 + overshoot_tolerance;'
+    replacement: '  const double line = 1.0;'
+    build: [fit_tests]
+    ctest: 'OvershootVerdict\.|ProgramAnalyses\.Overshoot|ProgramAnalyses\.ScreeningMass'
+    why: 'a dropped term: the overshoot line M_app/M_fill = 1 without its tolerance'
+  - id: F21
+    file: src/fit/case_analysis.cpp
+    original: '  if (status == "ok") upper = number_or_nan(gain.at("ci95").at(1));'
+    replacement: '  if (status == "ok") upper = number_or_nan(gain.at("ci95").at(0));'
+    build: [fit_tests]
+    ctest: 'PlateauSummary\.IsResolvedOnlyWhereTheGainsUpperEndIsBelowTheThreshold'
+    why: 'the measured plateau judged on the lower end of the last-third gain''s interval, not its upper end (survived ProgramAnalyses.* and CaseSummary.*, whose gains lie wholly on one side of the threshold; killed by the test written for it)'
