@@ -87,6 +87,27 @@ TEST(IntegrationOrder, FreeFallIsExactForAConstantForce) {
   }
 }
 
+// (a') The same free fall through System::advance, which folds each step's first half kick and drift into the
+// previous step's second pass (step/forces.cpp, kick_particles; at avx2 and avx512 in lanes, at DEM_SIMD=baseline in
+// the scalar loop): the same exactness, the same tolerances. step() alone never takes that fold.
+TEST(IntegrationOrder, FreeFallThroughAdvanceIsExactForAConstantForce) {
+  SystemSettings s = test::free_space_settings();
+  s.gravity_m_s2 = Vec3(0, 0, -test::kGravity);
+  const Vec3 x0(0.01, -0.02, 0.03), v0(0.1, 0, 0.5);
+  for (const double dt : {1e-5, 5e-6}) {
+    SCOPED_TRACE("dt = " + std::to_string(dt));
+    s.dt_s = dt;
+    System sys(s);
+    sys.add_particle(x0, v0, Vec3::Zero(), kRadius, test::kDensity);
+    sys.prepare();
+    const int n = static_cast<int>(std::lround(0.05 / dt));
+    sys.advance(static_cast<std::uint64_t>(n));
+    const double t = n * dt;
+    EXPECT_LT((sys.particles().position[0] - (x0 + t * v0 + 0.5 * t * t * s.gravity_m_s2)).norm(), 1e-12);
+    EXPECT_LT((sys.particles().velocity[0] - (v0 + t * s.gravity_m_s2)).norm(), 1e-11);
+  }
+}
+
 // (b) Undamped Hertz pair (V1), dt = t_c/50, /100, /200. The contact time against the analytic
 // t_c = 3.2181 (m*/k_H)^{2/5} v^{-1/5} (docs/physics.md §3; hertz_collision_time, checked against RK4 to 1e-6
 // in V1): velocity Verlet is second order, so the error falls by 4 when dt halves. Measured (the Hertz law is
