@@ -193,6 +193,31 @@ TEST(Settling, TheCriterionNeedsFloorAndWallToCarryHalfTheWeight) {
   EXPECT_FALSE(batch_after_window(0.0999));
 }
 
+// settle() counts the wall's vertical force as support, as a Janssen pile hangs on its wall: one sphere pressed
+// against the cylinder by a horizontal gravity of 40 m/s^2 (mu_w g_x = 12 > g_z = 9.81 m/s^2, and a wall rolling
+// friction of r holds its spin: mu_r g_x = 0.04 m/s^2 x m > r g_z = 0.0098, per unit mass and metre) and 10 mm
+// above the floor comes to rest with the floor carrying nothing and the wall its weight, and is settled. With the
+// floor's force alone as support it would fall to the time limit unsettled.
+TEST(Settling, ASphereHeldByTheWallsFrictionIsSettled) {
+  const dem::Scene scene = base_cylinder({"gravity=[40, 0, -9.81]", "walls.material.rolling_friction=1.0e-3",
+                                          "feeding.settle.min_time=0.05", "feeding.settle.max_time=1.0"});
+  dem::System system = dem::make_system(scene);
+  system.prepare();
+  const double r = 0.5 * scene.particle_diameter_m, R = scene.system.container.cylinder_radius_m;
+  system.add_particle(dem::Vec3(R - r, 0, 0.01), dem::Vec3::Zero(), dem::Vec3::Zero(), r,
+                      scene.particle_density_kg_m3);
+  system.prepare();
+  const dem::SettleResult result = dem::settle(system, scene, [] {});
+  ASSERT_TRUE(result.settled) << "not settled after " << result.time_s << " s";
+  const dem::BoundaryForces b = dem::boundary_forces(system);
+  const double weight = system.particles().mass[0] * 9.81;
+  EXPECT_EQ(b.floor_force_z_N, 0.0);
+  // At one instant: the tangential spring is undamped (damping_ratio 0) and still rings, 1.1 % at the check
+  // measured; the criterion bounds the floor force's range, not the wall's.
+  EXPECT_NEAR(b.wall_force_z_N, weight, 0.05 * weight) << "the wall carries the weight";
+  EXPECT_GT(system.particles().position[0].z(), 0.009) << "the sphere slid down the wall";
+}
+
 // The two support conditions are independent, and each alone refuses: the test above moves the packing's and
 // the batch's support together where the packing's fails (batch = packing), so a criterion without the
 // packing's condition passed it (the batch's condition refused those cases by itself; found by the mutation
