@@ -216,3 +216,132 @@ mutants:
     build: [protocol_physics_tests]
     ctest: 'InsertionProperties\.|InsertionDraws\.CylinderCentres'
     why: 'a dropped term: the centres'' heights without their own radius (a sphere may overlap the pile)'
+  # Session 29, second round: the integrator's scalar kicks, drift and model A's rolling torque at
+  # DEM_SIMD=baseline (the lane kernels replace those loops at avx2 and avx512, chosen at run time, so a mutant
+  # there is seen only with `env`), the settling criterion's remaining conditions, the insertion's draws, the
+  # cylinder wall's shortcut, and two mutants in law headers (each rebuilds most of the engine: see the cost in
+  # docs/physics.md §13).
+  - id: E31
+    file: src/dem/step/forces.cpp
+    original: "      if (drift) {\n        System::half_kick(p, i, half_dt);\n        System::drift_particle(p, i, dt);"
+    replacement: "      if (drift) {\n        System::drift_particle(p, i, dt);"
+    build: [dem_physics_tests]
+    ctest: 'IntegrationOrder\.FreeFallThroughAdvanceIsExactForAConstantForce'
+    env: {DEM_SIMD: baseline}
+    why: 'the scalar second pass drops the next step''s first half kick before the drift (seen only at DEM_SIMD=baseline; survived IntegrationOrder.*, whose systems step with step() and never take the fold of advance(); killed by the test written for it)'
+  - id: E32
+    file: src/dem/step/forces.cpp
+    original: '        System::drift_particle(p, i, dt);'
+    replacement: '        System::drift_particle(p, i, 0.5 * dt);'
+    build: [dem_physics_tests]
+    ctest: 'IntegrationOrder\.FreeFallThroughAdvanceIsExactForAConstantForce'
+    env: {DEM_SIMD: baseline}
+    why: 'the scalar drift over half the step (seen only at DEM_SIMD=baseline; survived IntegrationOrder.*, whose systems step with step() and never take the fold of advance(); killed by the test written for it)'
+  - id: E33
+    file: src/dem/step/forces.cpp
+    original: "    for (std::size_t i = from; i < to; ++i) {\n      System::half_kick(p, i, half_dt);"
+    replacement: "    for (std::size_t i = from; i < to; ++i) {\n      System::half_kick(p, i, 2 * half_dt);"
+    build: [dem_physics_tests]
+    ctest: 'IntegrationOrder\.'
+    env: {DEM_SIMD: baseline}
+    why: 'the scalar second half kick a full kick (seen only at DEM_SIMD=baseline)'
+  - id: E34
+    file: src/dem/step/forces.cpp
+    original: 'p.torque[i] = (torque + rolling_torque_on_particle(resistance'
+    replacement: 'p.torque[i] = (torque - rolling_torque_on_particle(resistance'
+    build: [dem_physics_tests, dem_unit_tests]
+    ctest: 'IntegrationOrder\.ConstantRollingTorque|RollingLimiter|RollingModels|V9|V7_SlideToRoll\.|CylinderWallMechanics\.'
+    env: {DEM_SIMD: baseline}
+    why: 'a sign: model A''s scalar rolling torque drives the spin instead of resisting it (seen only at DEM_SIMD=baseline)'
+  - id: E35
+    file: src/dem/step/forces.cpp
+    original: 'const double reach = equal.all_equal ? equal.reach_m : ri + radius[j];'
+    replacement: 'const double reach = equal.all_equal ? equal.reach_m : ri + ri;'
+    build: [dem_physics_tests]
+    ctest: 'V1_ElasticCollision\.UnequalSpheresUseThePairsReducedRadiusAndMass'
+    env: {DEM_SIMD: baseline}
+    why: 'the scalar pair sweep''s contact test with 2 R_i for R_i + R_j among unequal spheres'
+  - id: E36
+    file: src/dem/step/forces.cpp
+    original: 'rho_sq < inner * inner * (1 - 1e-6)'
+    replacement: 'rho_sq < inner * inner * (1 + 1e-2)'
+    build: [dem_physics_tests]
+    ctest: 'CylinderWallMechanics\.'
+    why: 'the cylinder''s far-from-the-wall shortcut taken inside 1 % of (R - r)^2 past the wall: overlapping spheres missed'
+  - id: E37
+    file: src/dem/protocol/settling.cpp
+    original: 'return elapsed_s >= c.min_time_s &&'
+    replacement: 'return elapsed_s > c.min_time_s &&'
+    build: [protocol_physics_tests]
+    ctest: 'Settling\.ACheckExactlyAtMinTimeMayAccept'
+    why: '`>` for `>=`: a check exactly at min_time refused'
+  - id: E38
+    file: src/dem/protocol/settling.cpp
+    original: "supported_force_N >= kSupportedWeightFraction * weight_N &&\n                         batch_supported_N >= kSupportedWeightFraction * batch_weight_N;"
+    replacement: "supported_force_N >= kSupportedWeightFraction * weight_N;"
+    build: [protocol_physics_tests]
+    ctest: 'Settling\.'
+    why: 'a dropped condition: the batch need not carry half its weight on what lies below it'
+  - id: E39
+    file: src/dem/protocol/settling.cpp
+    original: 'const double supported = boundary.floor_force_z_N + boundary.wall_force_z_N;'
+    replacement: 'const double supported = boundary.floor_force_z_N;'
+    build: [protocol_physics_tests]
+    ctest: 'Settling\.ASphereHeldByTheWallsFrictionIsSettled'
+    why: 'a dropped term: the wall''s share of the weight not counted as support (a Janssen pile hangs on its wall; survived Settling.*, which feed the criterion its support or settle on the floor; killed by the test written for it)'
+  - id: E40
+    file: src/dem/protocol/insertion.cpp
+    original: 'const double rho = reach * std::sqrt(gsl_rng_uniform(rng));'
+    replacement: 'const double rho = reach * gsl_rng_uniform(rng);'
+    build: [protocol_physics_tests]
+    ctest: 'InsertionDraws\.CylinderCentres'
+    why: 'the centres'' radius drawn uniform in rho, not in the disc''s area (crowded at the axis)'
+  - id: E41
+    file: src/dem/protocol/insertion.cpp
+    original: 'const double theta = 2 * M_PI * gsl_rng_uniform(rng);'
+    replacement: 'const double theta = M_PI * gsl_rng_uniform(rng);'
+    build: [protocol_physics_tests]
+    ctest: 'InsertionDraws\.CylinderCentres'
+    why: 'the centres'' angle over half a turn: half the disc never filled'
+  - id: E42
+    file: src/dem/protocol/insertion.cpp
+    original: 'const double r = 0.5 * d * (1 + spread * (2 * gsl_rng_uniform(rng) - 1));'
+    replacement: 'const double r = 0.5 * d * (1 + spread * gsl_rng_uniform(rng));'
+    build: [protocol_physics_tests]
+    ctest: 'Insertion\.Polydisperse'
+    why: 'the diameters drawn in [d, d (1 + s)] instead of d (1 +- s): the mean diameter moved'
+  - id: E43
+    file: src/dem/protocol/insertion.cpp
+    original: 'const double base = max_particle_top(system) + scene.feeding.insertion_gap_m;'
+    replacement: 'const double base = max_particle_top(system);'
+    build: [protocol_physics_tests]
+    ctest: 'InsertionProperties\.'
+    why: 'a dropped term: the batch inserted without the gap above the pile'
+  - id: E44
+    file: src/dem/protocol/insertion.cpp
+    original: 'const double mean_volume = M_PI / 6.0 * d * d * d * (1 + spread * spread);'
+    replacement: 'const double mean_volume = M_PI / 6.0 * d * d * d * (1 + 3 * spread * spread);'
+    build: [protocol_physics_tests]
+    ctest: 'Insertion\.PolydisperseCloudHasTheScenesInsertionPacking|InsertionEdges\.'
+    why: 'the mean sphere volume with 3 s^2 for <(1 + s U)^3> = 1 + s^2 (U uniform in [-1, 1]): the cloud too dilute'
+  - id: E45
+    file: src/dem/protocol/insertion.cpp
+    original: 'x = Vec3((gsl_rng_uniform(rng) - 0.5) * box.period_m.x(),'
+    replacement: 'x = Vec3(gsl_rng_uniform(rng) * box.period_m.x(),'
+    build: [protocol_physics_tests]
+    ctest: 'InsertionDraws\.PeriodicBoxCentres'
+    why: 'the periodic box''s x drawn over [0, L] instead of [-L/2, L/2]'
+  - id: E46
+    file: src/dem/law/contact_law.hpp
+    original: '    const double limit_N = mu * fn.elastic_N;'
+    replacement: '    const double limit_N = 0.5 * mu * fn.elastic_N;'
+    build: [dem_unit_tests, dem_physics_tests]
+    ctest: 'TangentialLaw\.|V7_SlideToRoll\.|CylinderWallMechanics\.'
+    why: 'a header mutant (rebuilds most of the engine): the Mindlin-Deresiewicz Coulomb limit mu F_cn halved'
+  - id: E47
+    file: src/dem/particles.hpp
+    original: 'inertia.push_back(0.4 * m * radius_m * radius_m);'
+    replacement: 'inertia.push_back(0.5 * m * radius_m * radius_m);'
+    build: [dem_physics_tests]
+    ctest: 'V7_SlideToRoll\.|CylinderWallMechanics\.SlidingAroundTheWallStopsSlippingAtFiveSevenths'
+    why: 'a header mutant (rebuilds the whole engine): a sphere''s inertia (1/2) m R^2, a cylinder''s, for (2/5) m R^2'
