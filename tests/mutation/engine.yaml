@@ -1,8 +1,8 @@
 # The engine-physics audit (docs/physics.md §13, "Fifth round"): one-edit mutants of the contact scales, the
 # integrator's energies, gravity, the walls, the Love-Weber slabs, the bottom stress, the settling criterion
 # and the insertion, each with the targets to rebuild and the tests that must kill it (ctest -R). Replayed by
-# tests/mutation/run.py (its docstring gives the keys). Only .cpp files are mutated: a header would rebuild
-# most of the engine for one mutant.
+# tests/mutation/run.py (its docstring gives the keys). Mostly .cpp files: a header mutant rebuilds most of the
+# engine, so one is listed only where the formula lives in the header (E46, E47; their cost in docs/physics.md §13).
 audit: engine
 mutants:
   - id: E01
