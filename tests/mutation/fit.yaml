@@ -132,14 +132,14 @@ mutants:
     build: [fit_tests]
     ctest: 'TrendLeftOut\.NotResolvedAndOneRepeatCasesAreNamedAndNotFitted'
     why: 'a trend point''s "at least two repeats" dropped. Argued equivalent in session 28 (a case value with a finite standard error has n >= 2, repeats.cpp), but a case summary without its repeat count reads n = 0 (study.cpp, /over_repeats/n_repeats) with its error, and the test holds such a point out ("fewer than two repeats"): not equivalent'
-  - id: F19
+  - id: F22
     file: src/fit/repeats.cpp
     original: '  const double u = std::hypot(s.std_error, u_q);'
     replacement: '  const double u = s.std_error + 0.0 * u_q;'
     build: [fit_tests]
     ctest: 'QuantitiesOnAGrid\.TheIntervalIsNeverNarrowerThanTheGridItIsReadOn|ProgramAnalyses\.TheHydrostaticExtentIsTheLawsToOneSlab'
     why: 'the hydrostatic extent''s slab resolution left out of its uncertainty: repeats that end in one slab get an interval a fraction of a slab wide (session 29, docs/fit.md "Quantities read on a grid")'
-  - id: F20
+  - id: F23
     file: src/fit/study.cpp
     original: 'return lambda_usable ? p.at(q).at("value").raw() : json(nullptr);'
     replacement: 'return true ? p.at(q).at("value").raw() : json(nullptr);'
