@@ -64,48 +64,41 @@ std::vector<double> orders(const std::vector<double>& errors) {
   return out;
 }
 
-// (a) Free fall. Velocity Verlet integrates a constant force exactly: v(n+1/2) = v(n) + (dt/2) g and
-// x(n+1) = x(n) + dt v(n) + (dt^2/2) g are Taylor's series, which ends there. So the error is rounding only,
-// at any dt: ~N eps (|x| + |v| T) over N steps, 2e4 x 1.1e-16 x 0.1 ~ 2e-13 m and likewise 2e4 x 1.1e-16 x 1 ~ 2e-12
-// m/s (|v| <= 1 m/s); tolerances 1e-12 m and 1e-11 m/s. A first-order scheme (the force read at the wrong
-// half step, e.g. x += dt v before the kick) would err by g dt T / 2 = 2.5e-6 m at dt = 1e-5 s, T = 0.05 s.
-TEST(IntegrationOrder, FreeFallIsExactForAConstantForce) {
+// One sphere falling from x0 with v0 for 0.05 s at each step dt, by step() or by one System::advance; its position and
+// velocity against the closed form, to the tolerances argued below.
+void expect_exact_free_fall(const std::vector<double>& steps, bool through_advance) {
   SystemSettings s = test::free_space_settings();
   s.gravity_m_s2 = Vec3(0, 0, -test::kGravity);
   const Vec3 x0(0.01, -0.02, 0.03), v0(0.1, 0, 0.5);
-  for (const double dt : {1e-5, 5e-6, 2.5e-6}) {
+  for (const double dt : steps) {
     SCOPED_TRACE("dt = " + std::to_string(dt));
     s.dt_s = dt;
     System sys(s);
     sys.add_particle(x0, v0, Vec3::Zero(), kRadius, test::kDensity);
     sys.prepare();
     const int n = static_cast<int>(std::lround(0.05 / dt));
-    for (int i = 0; i < n; ++i) sys.step();
+    if (through_advance)
+      sys.advance(static_cast<std::uint64_t>(n));
+    else
+      for (int i = 0; i < n; ++i) sys.step();
     const double t = n * dt;
     EXPECT_LT((sys.particles().position[0] - (x0 + t * v0 + 0.5 * t * t * s.gravity_m_s2)).norm(), 1e-12);
     EXPECT_LT((sys.particles().velocity[0] - (v0 + t * s.gravity_m_s2)).norm(), 1e-11);
   }
 }
 
+// (a) Free fall. Velocity Verlet integrates a constant force exactly: v(n+1/2) = v(n) + (dt/2) g and
+// x(n+1) = x(n) + dt v(n) + (dt^2/2) g are Taylor's series, which ends there. So the error is rounding only,
+// at any dt: ~N eps (|x| + |v| T) over N steps, 2e4 x 1.1e-16 x 0.1 ~ 2e-13 m and likewise 2e4 x 1.1e-16 x 1 ~ 2e-12
+// m/s (|v| <= 1 m/s); tolerances 1e-12 m and 1e-11 m/s. A first-order scheme (the force read at the wrong
+// half step, e.g. x += dt v before the kick) would err by g dt T / 2 = 2.5e-6 m at dt = 1e-5 s, T = 0.05 s.
+TEST(IntegrationOrder, FreeFallIsExactForAConstantForce) { expect_exact_free_fall({1e-5, 5e-6, 2.5e-6}, false); }
+
 // (a') The same free fall through System::advance, which folds each step's first half kick and drift into the
 // previous step's second pass (step/forces.cpp, kick_particles; at avx2 and avx512 in lanes, at DEM_SIMD=baseline in
 // the scalar loop): the same exactness, the same tolerances. step() alone never takes that fold.
 TEST(IntegrationOrder, FreeFallThroughAdvanceIsExactForAConstantForce) {
-  SystemSettings s = test::free_space_settings();
-  s.gravity_m_s2 = Vec3(0, 0, -test::kGravity);
-  const Vec3 x0(0.01, -0.02, 0.03), v0(0.1, 0, 0.5);
-  for (const double dt : {1e-5, 5e-6}) {
-    SCOPED_TRACE("dt = " + std::to_string(dt));
-    s.dt_s = dt;
-    System sys(s);
-    sys.add_particle(x0, v0, Vec3::Zero(), kRadius, test::kDensity);
-    sys.prepare();
-    const int n = static_cast<int>(std::lround(0.05 / dt));
-    sys.advance(static_cast<std::uint64_t>(n));
-    const double t = n * dt;
-    EXPECT_LT((sys.particles().position[0] - (x0 + t * v0 + 0.5 * t * t * s.gravity_m_s2)).norm(), 1e-12);
-    EXPECT_LT((sys.particles().velocity[0] - (v0 + t * s.gravity_m_s2)).norm(), 1e-11);
-  }
+  expect_exact_free_fall({1e-5, 5e-6}, true);
 }
 
 // (b) Undamped Hertz pair (V1), dt = t_c/50, /100, /200. The contact time against the analytic

@@ -287,20 +287,14 @@ TEST(LoveWeberStress, ABranchThroughThePeriodicSidesIsTheMinimumImage) {
   measure(dem::Vec3(0, 0, 3 * R));
 }
 
-// The centre rule (docs/physics.md §6.3): each sphere's half of a pair contact, f (x) (x_i - x_c), goes to the
-// slab of that sphere's centre, not to the slab of the contact point. A vertical pair (r = 1 mm, slabs of
-// h = 6 mm in a cylinder of R_c = 5 mm) with the lower centre at 5.5 mm (slab 0), the upper at 7.5 mm (slab 1)
-// and the contact point at 6.5 mm (slab 1), pressed by F = 2 N: each half is F r in zz, so sigma_zz = F r / V in
-// both slabs (V = pi R_c^2 h). Filed by the contact point, slab 0 would read 0 and slab 1 twice as much. The
-// branch rule splits the branch at the face 6 mm by length (1/4 below, 3/4 above) of F 2r: F r/2 and 3 F r/2.
-// Tolerance 1e-12 relative (a few products).
-TEST(LoveWeberStress, TheCentreRuleFilesEachHalfInItsOwnCentresSlab) {
-  const double h = 0.006, r = 1e-3, Rc = 5e-3, F = 2.0;
+// A vertical pair of spheres (r = 1 mm) in a cylinder of R_c = 5 mm, the lower centre at z_lower and the upper one
+// 2r above, touching, pressed together by F = 2 N (the contact point r above the lower centre).
+dem::Snapshot pressed_vertical_pair(double z_lower, double r, double Rc, double F) {
   dem::Snapshot s;
   s.container.floor = true;
   s.container.side = dem::SideWall::Cylinder;
   s.container.cylinder_radius_m = Rc;
-  s.position = {dem::Vec3(0, 0, 0.0055), dem::Vec3(0, 0, 0.0075)};
+  s.position = {dem::Vec3(0, 0, z_lower), dem::Vec3(0, 0, z_lower + 2 * r)};
   s.radius = {r, r};
   dem::ContactRecord k;
   k.i = 0;
@@ -311,6 +305,19 @@ TEST(LoveWeberStress, TheCentreRuleFilesEachHalfInItsOwnCentresSlab) {
   k.force = dem::Vec3(0, 0, -F);  // on the lower sphere: pushed down
   k.normal_force_N = F;
   s.contacts.push_back(k);
+  return s;
+}
+
+// The centre rule (docs/physics.md §6.3): each sphere's half of a pair contact, f (x) (x_i - x_c), goes to the
+// slab of that sphere's centre, not to the slab of the contact point. A vertical pair (r = 1 mm, slabs of
+// h = 6 mm in a cylinder of R_c = 5 mm) with the lower centre at 5.5 mm (slab 0), the upper at 7.5 mm (slab 1)
+// and the contact point at 6.5 mm (slab 1), pressed by F = 2 N: each half is F r in zz, so sigma_zz = F r / V in
+// both slabs (V = pi R_c^2 h). Filed by the contact point, slab 0 would read 0 and slab 1 twice as much. The
+// branch rule splits the branch at the face 6 mm by length (1/4 below, 3/4 above) of F 2r: F r/2 and 3 F r/2.
+// Tolerance 1e-12 relative (a few products).
+TEST(LoveWeberStress, TheCentreRuleFilesEachHalfInItsOwnCentresSlab) {
+  const double h = 0.006, r = 1e-3, Rc = 5e-3, F = 2.0;
+  const dem::Snapshot s = pressed_vertical_pair(0.0055, r, Rc, F);
   const double v = M_PI * Rc * Rc * h;
   const dem::SlabProfile centre = dem::stress_profile(s, h, dem::Surface{}, dem::SlabAssignment::Centre);
   ASSERT_EQ(centre.sigma_zz.size(), 2u);
@@ -330,21 +337,7 @@ TEST(LoveWeberStress, TheCentreRuleFilesEachHalfInItsOwnCentresSlab) {
 // branch rule 3/4 of F 2r below the face and 1/4 above. Tolerance as above.
 TEST(LoveWeberStress, TheCentreRuleFilesTheSecondSpheresHalfInItsOwnCentresSlab) {
   const double h = 0.006, r = 1e-3, Rc = 5e-3, F = 2.0;
-  dem::Snapshot s;
-  s.container.floor = true;
-  s.container.side = dem::SideWall::Cylinder;
-  s.container.cylinder_radius_m = Rc;
-  s.position = {dem::Vec3(0, 0, 0.0045), dem::Vec3(0, 0, 0.0065)};
-  s.radius = {r, r};
-  dem::ContactRecord k;
-  k.i = 0;
-  k.j = 1;
-  k.normal = dem::Vec3(0, 0, 1);
-  k.overlap_m = 0;
-  k.point = s.position[0] + r * k.normal;
-  k.force = dem::Vec3(0, 0, -F);  // on the lower sphere: pushed down
-  k.normal_force_N = F;
-  s.contacts.push_back(k);
+  const dem::Snapshot s = pressed_vertical_pair(0.0045, r, Rc, F);
   const double v = M_PI * Rc * Rc * h;
   const dem::SlabProfile centre = dem::stress_profile(s, h, dem::Surface{}, dem::SlabAssignment::Centre);
   ASSERT_EQ(centre.sigma_zz.size(), 2u);
