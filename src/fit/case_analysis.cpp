@@ -572,35 +572,38 @@ std::string preferred_over_repeats(const json& source_summary, std::size_t n) {
 // the three repeats whose own fits resolved it, where the four repeats' estimates give 16 +- 3 d). Otherwise
 // the value is null and the status "not resolved", with `repeats_with_value` saying how many gave one. None at
 // all stays "no value" (nothing to resolve, e.g. no contact data).
-json summary_over_repeats(const json& repeats, const std::string& pointer) {
+namespace {
+
+// Each repeat's number at `pointer` (NaN where it has none).
+std::vector<double> values_over_repeats(const json& repeats, const std::string& pointer) {
   std::vector<double> v;
-  std::size_t with_value = 0;
-  for (const json& r : repeats) {
-    v.push_back(number_at(r, pointer));
-    with_value += std::isfinite(v.back()) ? 1 : 0;
-  }
-  if (with_value > 0 && with_value < repeats.size()) {
-    json s = not_resolved_json(repeats.size());
-    s["repeats_with_value"] = with_value;
-    return s;
-  }
+  for (const json& r : repeats) v.push_back(number_at(r, pointer));
+  return v;
+}
+
+// The rule above: "not resolved" with `repeats_with_value` where some but not all repeats give a value; null otherwise.
+json partly_given(const std::vector<double>& v) {
+  const auto with_value = static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); }));
+  if (with_value == 0 || with_value == v.size()) return nullptr;
+  json s = not_resolved_json(v.size());
+  s["repeats_with_value"] = with_value;
+  return s;
+}
+
+}  // namespace
+
+json summary_over_repeats(const json& repeats, const std::string& pointer) {
+  const std::vector<double> v = values_over_repeats(repeats, pointer);
+  if (json s = partly_given(v); !s.is_null()) return s;
   return repeat_summary_json(v);
 }
 
+// The same for a quantity read on a grid (docs/fit.md "Quantities read on a grid"): each repeat's resolution at
+// `width_pointer` enters the case's uncertainty.
 json grid_summary_over_repeats(const json& repeats, const std::string& pointer, const std::string& width_pointer) {
-  std::vector<double> v, w;
-  std::size_t with_value = 0;
-  for (const json& r : repeats) {
-    v.push_back(number_at(r, pointer));
-    w.push_back(number_at(r, width_pointer));
-    with_value += std::isfinite(v.back()) ? 1 : 0;
-  }
-  if (with_value > 0 && with_value < repeats.size()) {
-    json s = not_resolved_json(repeats.size());
-    s["repeats_with_value"] = with_value;
-    return s;
-  }
-  return resolution_limited_summary_json(v, w);
+  const std::vector<double> v = values_over_repeats(repeats, pointer);
+  if (json s = partly_given(v); !s.is_null()) return s;
+  return resolution_limited_summary_json(v, values_over_repeats(repeats, width_pointer));
 }
 
 json pinned_depth_summary(const json& repeats, const std::string& base, const json& scatter) {

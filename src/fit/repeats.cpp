@@ -73,14 +73,14 @@ nlohmann::json resolution_limited_summary_json(const std::vector<double>& values
   const RepeatSummary s = summarise_repeats(v);
   nlohmann::json j = repeat_summary_json(s);
   const double width = w.empty() ? not_available : gsl_stats_mean(w.data(), 1, w.size());
+  const double u_q = width / std::sqrt(12.0);  // a position uniform over one cell (GUM 4.3.7)
   j["resolution_m"] = width;
-  j["resolution_std_uncertainty"] = width / std::sqrt(12.0);
+  j["resolution_std_uncertainty"] = u_q;
   j["repeat_std_error"] = s.std_error;
   if (!s.has_error()) {
     j["effective_dof"] = nullptr;
     return j;
   }
-  const double u_q = width / std::sqrt(12.0);
   const double u = std::hypot(s.std_error, u_q);
   // Welch-Satterthwaite: nu_eff = u^4 / (u_repeat^4 / (n - 1) + u_q^4 / infinity), truncated (GUM G.4.1); the
   // factor 1 + 1e-12 keeps a round-off below an integer from costing a whole degree of freedom.
