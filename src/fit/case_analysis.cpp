@@ -299,12 +299,16 @@ json unfitted_stress_curve_json(const Curve& curve, const StressFitSettings& fs,
 // --min-points. The study counts them before it simulates, on the fill height it asks for at the nominal packing
 // fraction (study/rules/common.smk, check_slab_counts); a denser packing puts the surface lower and can keep one
 // slab fewer than counted there, so the fitter counts them again on the measured surface.
+// The rule both refusals below state, in one wording: which slabs count.
+std::string counted_slabs_rule(const CaseSettings& cs) {
+  return "deeper than " + number_text(cs.min_profile_depth_m) + " m (--min-profile-depth) below its measured surface";
+}
+
 std::string too_few_slabs(const Curve& profile, const CaseSettings& cs, const std::string& profile_name) {
   const std::size_t kept = profile.depth_m.size();
   if (kept >= cs.min_points) return {};
-  return profile_name + " keeps " + std::to_string(kept) + " slab" + (kept == 1 ? "" : "s") + " deeper than " +
-         number_text(cs.min_profile_depth_m) + " m (--min-profile-depth) below its measured surface; at least " +
-         std::to_string(cs.min_points) + " needed (--min-points)";
+  return profile_name + " keeps " + std::to_string(kept) + " slab" + (kept == 1 ? "" : "s") + " " +
+         counted_slabs_rule(cs) + "; at least " + std::to_string(cs.min_points) + " needed (--min-points)";
 }
 
 // The fits of one repeat's curves, or of the pooled curves. `profile_refused`: a reason not to fit the profile
@@ -1109,8 +1113,7 @@ std::string pooled_profile_refused(const std::vector<std::string>& short_profile
   for (const std::string& f : short_profiles) files += (files.empty() ? "" : ", ") + f;
   return "the profile of " + std::to_string(short_profiles.size()) + " of " + std::to_string(n_repeats) + " repeat" +
          (n_repeats == 1 ? "" : "s") + " (" + files + ") keeps fewer than " + std::to_string(cs.min_points) +
-         " slabs deeper than " + number_text(cs.min_profile_depth_m) +
-         " m below its measured surface (--min-points, --min-profile-depth)";
+         " slabs (--min-points) " + counted_slabs_rule(cs);
 }
 
 }  // namespace

@@ -62,12 +62,19 @@ def not_available(reason):
     return f"n/a ({reason})"
 
 
-def significant(value, digits=3):
+def _missing_or_zero(value):
+    """What significant() and given() print without formatting: "n/a" for a missing or non-finite value, "0" for
+    zero; None for any other number."""
     if value is None or not is_number(float(value)):
         return "n/a"
+    return "0" if float(value) == 0.0 else None
+
+
+def significant(value, digits=3):
+    special = _missing_or_zero(value)
+    if special is not None:
+        return special
     value = float(value)
-    if value == 0.0:
-        return "0"
     if _needs_scientific(value):
         return _scientific(value, digits)
     e = _exponent(value)
@@ -140,11 +147,10 @@ def given(value):
     1.69\times10^{-5}. significant(x, 3) printed Table 1's E as 1.00\times10^{7} beside the seed paper's 10^{7}
     and the settling threshold as "0.000100 mgd", digits the value does not have. Python only: janssen-fit
     prints no configured value (so no case of tests/fit/number_format_cases.tsv)."""
-    if value is None or not is_number(float(value)):
-        return "n/a"
+    special = _missing_or_zero(value)
+    if special is not None:
+        return special
     value = float(value)
-    if value == 0.0:
-        return "0"
     if _needs_scientific(value):
         e = _exponent(value)
         mantissa = float(f"{value / 10.0 ** e:.12g}")
