@@ -106,11 +106,20 @@ rule paper_numbers:
 # The PDF depends only on its inputs: SOURCE_DATE_EPOCH is the date of the newest run file (generated/
 # source_date_epoch) and FORCE_SOURCE_DATE makes pdfTeX use it for \today, the creation date and the trailer
 # ID, so a rebuild from the same results gives the same bytes (tests/pipeline/paper_checks.sh checks it).
-# latexmk runs BibTeX on paper/references.bib and reruns LaTeX until the references are settled.
+# latexmk runs BibTeX on paper/references.bib and reruns LaTeX until the references are settled, with the settings
+# of paper/latexmkrc alone (-norc: no system or user rc file). The paper takes four pdflatex passes: the first
+# writes the citations, BibTeX the bibliography, the second the citation numbers (its text still shows [?]), the
+# third sets them, which moves four labels (tab:parameters, sec:apparent, sec:saturation, sec:mobilisation) a
+# page on at the same size of paper.aux, and the fourth confirms. A pass takes about half a second, and latexmk
+# trusts a file whose time in whole seconds and size are unchanged: where the second and third passes wrote
+# paper.aux in one second it stopped after three passes, exit 0, with "Label(s) may have changed" in the log
+# (pipeline_paper_checks failed once; 13 of 100 perturbed rebuilds). The rc file ends each pass in a second of its
+# own; tests/pipeline/latexmk_settles.py makes the same-second case on purpose and checks that it settles.
 rule paper:
     input:
         tex="paper/paper.tex",
         bib="paper/references.bib",
+        latexmkrc="paper/latexmkrc",
         figures=expand(f"{FIG}/{{fig}}.pdf", fig=FIGURES),
         study=rules.fit_study.output,
         epoch=f"{GEN}/source_date_epoch",
@@ -124,8 +133,9 @@ rule paper:
         build=f"{OUT}/paper/build",
     shell:
         "rm -rf {params.build:q} && mkdir -p {params.build:q}/figures {params.build:q}/generated && "
-        "cp {input.tex:q} {input.bib:q} {params.build:q}/ && cp {input.figures:q} {params.build:q}/figures/ && "
+        "cp {input.tex:q} {input.bib:q} {input.latexmkrc:q} {params.build:q}/ && "
+        "cp {input.figures:q} {params.build:q}/figures/ && "
         "cp {input.generated:q} {input.study:q} {params.build:q}/generated/ && "
         "epoch=$(cat {input.epoch:q}) && (cd {params.build:q} && SOURCE_DATE_EPOCH=$epoch FORCE_SOURCE_DATE=1 "
-        "latexmk -pdf -bibtex -interaction=nonstopmode -halt-on-error paper.tex) > {log:q} 2>&1 && "
+        "latexmk -norc -r latexmkrc paper.tex) > {log:q} 2>&1 && "
         "cp {params.build:q}/paper.pdf {output:q}"

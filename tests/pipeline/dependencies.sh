@@ -59,6 +59,7 @@ expect study/scripts/bulk_structure.py paper_numbers paper
 expect figures/common.py "${figures[@]}" paper
 expect paper/paper.tex paper
 expect paper/references.bib paper
+expect paper/latexmkrc paper
 # The periodic box: its runs, and what reads them (fig1, the hydrostatic claim, the text's numbers, the counts
 # of runs and of unsettled batches); no profile of it is drawn.
 expect study/scenes/periodic.yaml simulate fig1_periodic claims paper_numbers study_info settling_report paper manifest
