@@ -60,6 +60,10 @@ set_tests_properties(pipeline_paper_checks PROPERTIES LABELS pipeline ENVIRONMEN
                      FIXTURES_REQUIRED ci_paper RUN_SERIAL TRUE TIMEOUT 600)
 add_test(NAME pipeline_paper_checks_selftest COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_checks_selftest.py)
 set_tests_properties(pipeline_paper_checks_selftest PROPERTIES LABELS pipeline)
+# The rule's latexmk call (paper/latexmkrc) settles a document whose label moves at the same .aux size when two
+# passes fall into one second; the old call stopped a pass early there (about 10 s, two short LaTeX builds).
+add_test(NAME pipeline_latexmk_settles COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/latexmk_settles.py)
+set_tests_properties(pipeline_latexmk_settles PROPERTIES LABELS pipeline)
 # The paper's layout at the recorded profiles' sizes (the paper profile's claims table ran into the page number,
 # which the ci paper above cannot show): LaTeX on paper.tex with each record's generated files.
 add_test(NAME pipeline_paper_record_layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_record_layout.py)
