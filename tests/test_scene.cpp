@@ -297,7 +297,8 @@ TEST(Scene, StabilityLimitIsTheSmallestSpheres) {
   // constant StudyScenesStepTheQuotedFraction checks against the study's scenes.
   std::ostringstream tr;
   tr.precision(10);
-  tr << "Rayleigh time " << spread.rayleigh_time_s << " s of the smallest spheres, diameter 0.001 m; the study's "
+  tr << "Rayleigh time " << spread.rayleigh_time_s << " s of the smallest spheres, diameter 0.001 m = "
+     << "particles.diameter 0.002 m x (1 - particles.diameter_spread 0.5), the stability limit falling with it; the study's "
      << "scenes step " << kStudyStepOverRayleighTime << " Rayleigh times, "
      << kStudyStepOverRayleighTime * spread.rayleigh_time_s << " s here";
   expect_error(between.str() + fed + "particles: {diameter_spread: 0.5}", "time.step", tr.str());
@@ -548,6 +549,60 @@ TEST(Scene, StepAboveThreeTenthsOfTheRayleighTimeIsWarned) {
   EXPECT_TRUE(scene_warnings(parse("time: {step: 2.5e-5}")).empty());
 }
 
+// A step that time.allow_unstable lets through at or above the stability limit (5.95e-5 s for the default material)
+// is warned about as such, not only as a step above 0.3 T_R: 1e-4 s is 1.68 times the limit. Below it, not.
+TEST(Scene, AStepAboveTheLimitThatAllowUnstableAcceptsIsWarned) {
+  const auto warnings = scene_warnings(parse("time: {step: 1.0e-4, allow_unstable: true}"));
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[1].find("time.step = 0.0001 s is at or above the stability limit 5.95"), std::string::npos)
+      << warnings[1];
+  EXPECT_NE(warnings[1].find("(1.68"), std::string::npos) << warnings[1];
+  EXPECT_NE(warnings[1].find("time.allow_unstable is true"), std::string::npos) << warnings[1];
+  const auto below = scene_warnings(parse("time: {step: 5.0e-5, allow_unstable: true}"));  // 0.58 T_R, below the limit
+  ASSERT_EQ(below.size(), 1u);
+  EXPECT_EQ(below[0].find("stability limit"), std::string::npos) << below[0];
+}
+
+// A refused step says which mode sets the limit and where a low limit comes from: a wider diameter_spread (the
+// smallest spheres, named with the key) or the damping (dissipation_time = 1e-2 s puts the limit at 0.006 T_R,
+// below the study's fraction itself, and the message said only that the step was too large).
+TEST(Scene, ARefusedStepNamesWhatSetsTheLimit) {
+  expect_error("time: {step: 1.0e-3}", "time.step",
+               "the limit is 0.689");  // the paper's material: 0.69 T_R (docs/scene.md)
+  expect_error("time: {step: 1.0e-3}", "time.step", "particle-particle contact's sticking tangential mode");
+  expect_error("time: {step: 1.69e-5}\nparticles: {diameter_spread: 0.9}\nfeeding: {particles: 10}\n"
+               "container: {side: cylinder, diameter: 0.04}",
+               "time.step", "diameter 0.0002 m = particles.diameter 0.002 m x (1 - particles.diameter_spread 0.9)");
+  expect_error("time: {step: 1.69e-5}\ncontact: {normal: {dissipation_time: 1.0e-2}}", "time.step",
+               "which is not below the limit either: a limit under that fraction comes from the damping ratios");
+  expect_error("time: {step: 1.69e-5}\ncontact: {normal: {dissipation_time: 1.0e-2}}", "time.step",
+               "normal mode (damping ratio of the normal mode 98.5");
+}
+
+// A rolling-resistance length above the smallest radius is warned about (a unit slip: the paper's "0.003" is mm):
+// 3e-3 m on spheres of R = 1 mm is 3 R. The paper's 3e-6 m and a length of R itself are not. The walls' value,
+// when it is the particles' (their default), is not warned twice.
+TEST(Scene, ARollingFrictionAboveTheRadiusIsWarned) {
+  auto rolling_warnings = [](const std::string& yaml) {
+    std::vector<std::string> found;
+    for (const std::string& w : scene_warnings(parse(yaml)))
+      if (w.find("rolling_friction") != std::string::npos) found.push_back(w);
+    return found;
+  };
+  const auto w = rolling_warnings("particles: {material: {rolling_friction: 3.0e-3}}");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("particles.material.rolling_friction = 0.003 m is 3 times the smallest radius 0.001 m"),
+            std::string::npos)
+      << w[0];
+  EXPECT_NE(w[0].find("3e-6 m"), std::string::npos) << w[0];
+  EXPECT_TRUE(rolling_warnings("particles: {material: {rolling_friction: 3.0e-6}}").empty());
+  EXPECT_TRUE(rolling_warnings("particles: {material: {rolling_friction: 1.0e-3}}").empty());
+  const auto wall = rolling_warnings("particles: {material: {rolling_friction: 3.0e-6}}\n"
+                                     "walls: {material: {rolling_friction: 2.0e-3}}\ncontainer: {floor: true}");
+  ASSERT_EQ(wall.size(), 1u);
+  EXPECT_NE(wall[0].find("walls.material.rolling_friction = 0.002 m"), std::string::npos) << wall[0];
+}
+
 TEST(Scene, OverridesEditTheTree) {
   YAML::Node root = YAML::Load("time: {step: 1.0e-5}\nparticles: {list: [{position: [0, 0, 0.01]}]}");
   apply_override(root, "time.duration=0.5");
@@ -596,6 +651,9 @@ TEST(Scene, OverridesRefuseAnEmptyKeyPathAndTheIndexJustPastAListsEnd) {
     }
   };
   expect_refused("=3", "expected key.path=value");
+  // An empty value (an unset shell variable, `--set time.step=$DT`) was YAML's null and took the default step.
+  expect_refused("time.step=", "got an empty value");
+  expect_refused("time.step= ", "'time.step=null' for the key's default");
   // An empty component is refused by name, not left to the reader as an unknown key '' (found by the mutation
   // audit, tests/mutation/io.yaml, I07: without the check `time..step` became a key '' under time).
   expect_refused("time..step=1e-5", "empty component in key path 'time..step'");

@@ -469,6 +469,35 @@ void check_derived_scales(const Scene& s, const DerivedScales& sc) {
       "finite numbers > 0: " + bad + "; expected inputs whose derived scales (docs/physics.md §3) are finite");
 }
 
+// Which contact and mode set the stability limit, with the damping ratios that lower it and the limit in Rayleigh
+// times (0.689 for the paper's material): a step refused after a change of the damping (contact.normal.
+// dissipation_time = 1e-2 s gave a limit of 0.006 T_R) said only that the step was too large.
+std::string limiting_mode_text(const Scene& s, const DerivedScales& sc) {
+  const bool wall = sc.particle_wall.critical_dt_s < sc.particle_particle.critical_dt_s;
+  const ContactScales& c = wall ? sc.particle_wall : sc.particle_particle;
+  const bool friction = (wall ? s.system.wall_material : s.system.particle_material).sliding_friction > 0;
+  return std::string("the limit is ") + fmt(sc.critical_dt_s / sc.rayleigh_time_s) + " Rayleigh times, set by the " +
+         (wall ? "particle-wall" : "particle-particle") + " contact's " +
+         (c.tangential_mode_limits ? "sticking tangential" : "normal") + " mode (damping ratio of the normal mode " +
+         fmt(c.normal_damping_ratio) +
+         (friction ? ", of the tangential mode " + fmt(c.tangential_damping_ratio) : std::string()) + ")";
+}
+
+// The smallest diameter the limit is taken at, and where it comes from: particles.diameter_spread (d (1 - spread))
+// or a listed particle's radius. A spread of 0.9 gave a limit ten times lower, and the message named only
+// time.step and a diameter of 0.0002 m.
+std::string smallest_diameter_text(const Scene& s, const DerivedScales& sc) {
+  const double smallest = 4 * sc.particle_particle.radius_eff_m;
+  std::string t = "diameter " + fmt(smallest) + " m";
+  const double fed = s.particle_diameter_m * (1 - s.diameter_spread);
+  if (s.diameter_spread > 0 && smallest == fed)
+    t += " = particles.diameter " + fmt(s.particle_diameter_m) + " m x (1 - particles.diameter_spread " +
+         fmt(s.diameter_spread) + "), the stability limit falling with it";
+  else if (smallest < s.particle_diameter_m)
+    t += ", twice the smallest particles.list radius";
+  return t;
+}
+
 // Time step: refuse one that cannot be stable for the stiffest expected contact, unless forced. Written as
 // !(dt < limit) so that a limit that is not a number refuses every step (derived scales that are not finite
 // are refused before).
@@ -476,16 +505,21 @@ void check_time_step(const Scene& s) {
   const DerivedScales sc = derived_scales(s);
   check_derived_scales(s, sc);
   if (!(s.system.dt_s < sc.critical_dt_s) && !s.allow_unstable_dt) {
+    const double study_dt = kStudyStepOverRayleighTime * sc.rayleigh_time_s;
     throw SceneError("scene key 'time.step': got " + fmt(s.system.dt_s) + " s, expected a step below the stability limit " +
                      fmt(sc.critical_dt_s) + " s (2/(omega (sqrt(1 + zeta^2) + zeta)) of the contact modes, normal and " +
                      "sticking tangential (on m*/3.5: the slip also turns the spheres), with their stiffness and " +
                      "damping ratio zeta at " +
-                     "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; Rayleigh time " +
-                     fmt(sc.rayleigh_time_s) + " s of the smallest spheres, diameter " +
-                     fmt(4 * sc.particle_particle.radius_eff_m) + " m; the study's scenes step " +
-                     fmt(kStudyStepOverRayleighTime) + " Rayleigh times, " +
-                     fmt(kStudyStepOverRayleighTime * sc.rayleigh_time_s) +
-                     " s here); set time.allow_unstable: true to run anyway");
+                     "check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s; " + limiting_mode_text(s, sc) +
+                     "; Rayleigh time " + fmt(sc.rayleigh_time_s) + " s of the smallest spheres, " +
+                     smallest_diameter_text(s, sc) + "; the study's scenes step " +
+                     fmt(kStudyStepOverRayleighTime) + " Rayleigh times, " + fmt(study_dt) + " s here" +
+                     (study_dt < sc.critical_dt_s
+                          ? std::string()
+                          : ", which is not below the limit either: a limit under that fraction comes from the damping "
+                            "ratios (contact.normal.dissipation_time or restitution, contact.tangential.damping_ratio) "
+                            "or a fast check.impact_speed, not from the step") +
+                     "); set time.allow_unstable: true to run anyway");
   }
 }
 }  // namespace
@@ -552,6 +586,56 @@ std::vector<std::string> scene_warnings(const Scene& s) {
                        fmt(kWarnStepOverRayleighTime) + " T_R contacts are poorly resolved (the study's scenes step " +
                        fmt(kStudyStepOverRayleighTime) + " T_R, " +
                        fmt(kStudyStepOverRayleighTime * sc.rayleigh_time_s) + " s here)");
+  // A step at or above the stability limit that time.allow_unstable lets through: the 0.3 T_R warning above said
+  // only that contacts were poorly resolved (dt = 11.6 T_R ran with that word alone and blew up in its first batch).
+  if (s.allow_unstable_dt && !(s.system.dt_s < sc.critical_dt_s))
+    warnings.push_back("time.step = " + fmt(s.system.dt_s) + " s is at or above the stability limit " +
+                       fmt(sc.critical_dt_s) + " s (" + fmt(s.system.dt_s / sc.critical_dt_s) +
+                       " times it), run only because time.allow_unstable is true: a contact's integration grows " +
+                       "without bound, and the run is likely to stop as a blow-up (exit 2)");
+  // A rolling-resistance length beyond the smallest radius: a sphere then rests on any incline up to
+  // tan(theta) = mu_r / R > 1 (docs/physics.md §2.5, V9), a resistance no rolling sphere has; most likely a value in
+  // mm or a coefficient mu_r / R written as the length. rolling_friction = 1 m ran with no word.
+  {
+    double smallest_radius = 0.5 * s.particle_diameter_m * (1 - s.diameter_spread);
+    for (const auto& q : s.particles) smallest_radius = std::min(smallest_radius, q.radius_m);
+    const std::pair<const char*, double> lengths[] = {
+        {"particles.material.rolling_friction", s.system.particle_material.rolling_friction_m},
+        {"walls.material.rolling_friction", s.system.wall_material.rolling_friction_m}};
+    for (const auto& [key, mu_r] : lengths)
+      if (mu_r > smallest_radius && (key == lengths[0].first || mu_r != lengths[0].second))  // the wall's once
+        warnings.push_back(std::string(key) + " = " + fmt(mu_r) + " m is " + fmt(mu_r / smallest_radius) +
+                           " times the smallest radius " + fmt(smallest_radius) + " m: a rolling-resistance length " +
+                           "above the radius holds a sphere on inclines steeper than 45 degrees (tan theta = mu_r/R, " +
+                           "docs/physics.md §2.5); it is a length in m (the paper's \"0.003\" is 0.003 mm = 3e-6 m)");
+  }
+  // A fill height that max_batches batches cannot reach: the run fed every batch and only then warned that the
+  // height was not reached (fill_height = 100 m in D = 8 d with batches of 100). The reach is taken generously: the
+  // column of the most spheres at a mean packing fraction of 0.35, below every poured packing of the study's
+  // containers (600 spheres in D = 8 d: 0.57 over the whole column, its floor and surface layers included); a container narrower than
+  // 3 largest diameters, where a column can be looser still (single file: 2/3 (d/D)^2), takes one largest diameter
+  // per sphere, the tallest a resting pile can be.
+  if (s.feeding.enabled && s.feeding.by_fill_height() && s.system.container.cross_section_m2() > 0) {
+    constexpr double kLoosestPouredPacking = 0.35;
+    const Container& box = s.system.container;
+    const double d = s.particle_diameter_m, d_max = d * (1 + s.diameter_spread);
+    const double narrowest = box.cylinder() ? 2 * box.cylinder_radius_m : std::min(box.period_m.x(), box.period_m.y());
+    const double most = static_cast<double>(s.feeding.batches) * static_cast<double>(s.feeding.batch_size);
+    const double mean_volume = M_PI / 6 * d * d * d * (1 + s.diameter_spread * s.diameter_spread);
+    const bool wide = narrowest >= 3 * d_max;
+    const double reach = wide ? most * mean_volume / (box.cross_section_m2() * kLoosestPouredPacking) + d_max
+                              : most * d_max;
+    if (s.feeding.fill_height_m > reach)
+      warnings.push_back("feeding.fill_height = " + fmt(s.feeding.fill_height_m) + " m cannot be reached: " +
+                         "feeding.max_batches = " + std::to_string(s.feeding.batches) + " batches of " +
+                         "feeding.batch_size = " + std::to_string(s.feeding.batch_size) + " spheres fill at most " +
+                         "about " + fmt(reach) + " m of this container (" +
+                         (wide ? "at a packing fraction of 0.35, looser than a poured packing of spheres, plus one largest "
+                                 "diameter"
+                               : "one largest diameter per sphere") +
+                         "); the run will feed every batch and end below the height (raise max_batches or " +
+                         "batch_size)");
+  }
   // Snapshots are taken at whole steps, at least one step apart (docs/scene.md, output.sample_interval).
   if (!s.feeding.enabled && s.output.sample_interval_s > 0 && s.output.sample_interval_s < s.system.dt_s)
     warnings.push_back("output.sample_interval is " + fmt(s.output.sample_interval_s) + " s, below time.step = " +

@@ -291,6 +291,11 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     throw SceneError("--set '" + assignment + "': expected key.path=value");
   const std::string path = assignment.substr(0, eq);
+  // An empty value is YAML's null, which takes the key's default: `--set time.step=$DT` with DT unset ran the
+  // default step with exit 0 and no word. The default is asked for by name (`key=null`), never by an empty value.
+  if (assignment.find_first_not_of(" \t", eq + 1) == std::string::npos)
+    throw SceneError("--set '" + assignment + "': got an empty value, expected a value after '=' (write '" + path +
+                     "=null' for the key's default)");
   YAML::Node value;
   try {
     value = YAML::Load(assignment.substr(eq + 1));
