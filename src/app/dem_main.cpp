@@ -255,12 +255,10 @@ int profile_command(const std::string& run_path, double slab_height_m, const std
   // A slab taller than the packing: the profile's one slab reaches above the free surface, and its packing
   // fraction and stresses are averages over the empty space there too (--slab-height 1 on a fill of 5.6 cm printed
   // one slab at depth -0.44 m with phi = 0.03, exit 0 and no word).
-  if (slab_height_m > measured.surface.height_m)
-    std::cerr << "dem: warning: " << (slab_height_given ? "--slab-height" : "measure.slab_height") << " = "
-              << slab_height_m << " m is taller than the packing (free surface at " << measured.surface.height_m
-              << " m): no slab lies wholly below the surface, so the profile's packing fraction and stresses are "
-              << "averages over empty space above the packing too (the paper's slabs are 3 d = "
-              << 3 * run.scene.particle_diameter_m << " m)\n";
+  const std::string taller = dem::slab_taller_than_packing_warning(
+      slab_height_given ? "--slab-height" : "measure.slab_height", slab_height_m, measured.surface.height_m,
+      run.scene.particle_diameter_m);
+  if (!taller.empty()) std::cerr << "dem: warning: " << taller << "\n";
   if (!quiet) {
     const dem::Surface& surface = measured.surface;
     const dem::SlabProfile& prof = measured.branch;

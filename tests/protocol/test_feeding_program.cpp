@@ -741,6 +741,51 @@ TEST(FillHeight, TheBatchThatReachesTheHeightIsFedWholeAndTheRunStops) {
   fs::remove(fs::path(path).replace_extension(".xdmf"));  // dem run's ParaView description beside the run file
 }
 
+// A fill height that max_batches batches of batch_size cannot reach is warned about before the run (dem check and
+// dem run, exit 0): 2 batches of 100 spheres in D = 8 d fill at most 13.9 mm at a packing fraction of 0.35 (plus one
+// diameter), so 0.05 m is warned and the test's 0.01 m (reached in the third batch above) is not. Before, the run fed
+// every batch and warned only at its end.
+TEST(FillHeight, AHeightTheBatchesCannotReachIsWarnedBeforeTheRun) {
+  const std::vector<std::string> mode = sets({"container.diameter=0.016", "feeding.particles=null",
+                                              "feeding.batches=null", "feeding.batch_size=100",
+                                              "feeding.max_batches=2"});
+  Result r = run_dem(concat({"check", kCylinderScene, "--quiet"}, concat(mode, sets({"feeding.fill_height=0.05"}))));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("feeding.fill_height = 0.05 m cannot be reached: feeding.max_batches = 2 batches of "
+                       "feeding.batch_size = 100 spheres fill at most about 0.0139"),
+            std::string::npos)
+      << r.err;
+  r = run_dem(concat({"check", kCylinderScene, "--quiet"}, concat(mode, sets({"feeding.fill_height=0.01"}))));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("cannot be reached"), std::string::npos) << r.err;
+  // A cylinder narrower than 3 largest diameters takes one diameter per sphere: 200 spheres reach at most 0.4 m.
+  r = run_dem(concat({"check", kCylinderScene, "--quiet"},
+                     concat(mode, sets({"container.diameter=0.005", "feeding.fill_height=0.41"}))));
+  EXPECT_NE(r.err.find("fill at most about 0.4 m of this container (one largest diameter per sphere)"), std::string::npos)
+      << r.err;
+  r = run_dem(concat({"check", kCylinderScene, "--quiet"},
+                     concat(mode, sets({"container.diameter=0.005", "feeding.fill_height=0.39"}))));
+  EXPECT_EQ(r.err.find("cannot be reached"), std::string::npos) << r.err;
+}
+
+// dem run writes the slab profile of the final packing, and warns, as dem profile does, of a measure.slab_height
+// taller than the packing (no slab wholly below the free surface): the run of 240 spheres in D = 6 d (about 2 cm
+// tall) with slabs of 0.1 m gave one slab averaged over empty space with no word. The scene's 6 mm is not warned.
+TEST(BaseScenes, RunWarnsOfASlabTallerThanThePacking) {
+  const std::string path = temp_path("tall-slab");
+  Result r = run_dem(concat({"run", kCylinderScene, "--out", path, "--threads", "1", "--quiet", "--no-xdmf"},
+                            small_feeding({"measure.slab_height=0.1"})));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("dem: warning: measure.slab_height = 0.1 m is taller than the packing (free surface at "),
+            std::string::npos)
+      << r.err;
+  fs::remove(path);
+  r = run_dem(concat({"run", kCylinderScene, "--out", path, "--threads", "1", "--quiet", "--no-xdmf"}, small_feeding()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("taller than the packing"), std::string::npos) << r.err;
+  fs::remove(path);
+}
+
 // The documented datasets of a slab profile (docs/run-file.md, /profile/<assignment>).
 const std::vector<std::string> kProfileDatasets = {
     "z_bottom_m", "z_top_m", "z_centre_m", "depth_m", "sigma_zz_Pa", "sigma_rr_Pa", "sigma_tt_Pa", "sigma_rz_Pa",

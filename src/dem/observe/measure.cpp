@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_histogram.h>
@@ -361,6 +362,16 @@ PackingMeasurements packing_measurements(const Snapshot& snapshot, double slab_h
   m.branch = stress_profile(snapshot, slab_height_m, m.surface, SlabAssignment::Branch);
   m.statistics = contact_statistics(snapshot, m.surface, d);
   return m;
+}
+
+std::string slab_taller_than_packing_warning(const std::string& key, double slab_height_m, double surface_height_m,
+                                             double particle_diameter_m) {
+  if (!(slab_height_m > surface_height_m)) return {};
+  std::ostringstream o;
+  o << key << " = " << slab_height_m << " m is taller than the packing (free surface at " << surface_height_m
+    << " m): no slab lies wholly below the surface, so the profile's packing fraction and stresses are averages over "
+    << "empty space above the packing too (the paper's slabs are 3 d = " << 3 * particle_diameter_m << " m)";
+  return o.str();
 }
 
 }  // namespace dem

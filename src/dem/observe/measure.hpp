@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "observe/snapshot.hpp"
@@ -112,5 +113,11 @@ struct PackingMeasurements {
   ContactStatistics statistics;
 };
 PackingMeasurements packing_measurements(const Snapshot& snapshot, double slab_height_m, double particle_diameter_m);
+
+// The warning of a slab taller than the packing (no slab lies wholly below the free surface, so every slab's packing
+// fraction and stresses average over empty space too), naming `key` (measure.slab_height or --slab-height); empty
+// when the slab height is at most the surface height. dem profile and dem run's final measurement give it.
+std::string slab_taller_than_packing_warning(const std::string& key, double slab_height_m, double surface_height_m,
+                                             double particle_diameter_m);
 
 }  // namespace dem

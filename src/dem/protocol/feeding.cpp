@@ -314,7 +314,13 @@ void write_final_measurements(RunFile& out, System& system, const Scene& scene) 
   // Refresh the per-contact forces the observers read (same call in a resumed run: results stay identical).
   system.prepare();
   const Snapshot snapshot = take_snapshot(system);
-  out.write_packing_measurements(packing_measurements(snapshot, scene.measure.slab_height_m, scene.particle_diameter_m));
+  const PackingMeasurements measured =
+      packing_measurements(snapshot, scene.measure.slab_height_m, scene.particle_diameter_m);
+  out.write_packing_measurements(measured);
+  // dem profile warned of a slab taller than the packing, and dem run, which writes the same profile, did not.
+  const std::string taller = slab_taller_than_packing_warning("measure.slab_height", scene.measure.slab_height_m,
+                                                              measured.surface.height_m, scene.particle_diameter_m);
+  if (!taller.empty()) std::cerr << "dem: warning: " << taller << "\n";
   out.write_final_state(system.particles(), snapshot, particle_stress(snapshot));
 }
 
