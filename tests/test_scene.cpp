@@ -549,6 +549,19 @@ TEST(Scene, StepAboveThreeTenthsOfTheRayleighTimeIsWarned) {
   EXPECT_TRUE(scene_warnings(parse("time: {step: 2.5e-5}")).empty());
 }
 
+// A feeding scene stepped below 0.01 T_R (here 1e-9 s, 1.16e-5 T_R) is warned about with the steps a batch takes
+// (min_time 0.05 s: 5e7 steps); a plain run at that step (a validation case may want it) and a feeding scene at
+// 1e-6 s (0.0116 T_R) are not.
+TEST(Scene, AFeedingStepFarBelowTheStudysIsWarned) {
+  const std::string fed = "container: {side: cylinder, diameter: 0.04}\nfeeding: {particles: 10}\n";
+  const auto warnings = scene_warnings(parse("time: {step: 1.0e-9}\n" + fed));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("time.step = 1e-09 s is 1.1579"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("at least 50000000 and at most 2000000000 steps"), std::string::npos) << warnings[0];
+  EXPECT_TRUE(scene_warnings(parse("time: {step: 1.0e-9}")).empty());
+  EXPECT_TRUE(scene_warnings(parse("time: {step: 1.0e-6}\n" + fed)).empty());
+}
+
 // A step that time.allow_unstable lets through at or above the stability limit (5.95e-5 s for the default material)
 // is warned about as such, not only as a step above 0.3 T_R: 1e-4 s is 1.68 times the limit. Below it, not.
 TEST(Scene, AStepAboveTheLimitThatAllowUnstableAcceptsIsWarned) {

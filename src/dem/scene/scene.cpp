@@ -586,6 +586,17 @@ std::vector<std::string> scene_warnings(const Scene& s) {
                        fmt(kWarnStepOverRayleighTime) + " T_R contacts are poorly resolved (the study's scenes step " +
                        fmt(kStudyStepOverRayleighTime) + " T_R, " +
                        fmt(kStudyStepOverRayleighTime * sc.rayleigh_time_s) + " s here)");
+  // A feeding scene stepped far below the study's fraction: each batch takes at least feeding.settle.min_time and
+  // perhaps max_time in steps of it, and nothing is printed before the first batch ends (time.step = 1e-9 s, a
+  // step in ms read as s or a typo, ran the base cylinder for minutes without a word, 2.4e8 steps to its first batch).
+  if (s.feeding.enabled && sc.dt_over_rayleigh < kWarnFeedingStepBelowRayleighTime)
+    warnings.push_back("time.step = " + fmt(s.system.dt_s) + " s is " + fmt(sc.dt_over_rayleigh) +
+                       " Rayleigh times (T_R = " + fmt(sc.rayleigh_time_s) + " s), " +
+                       fmt(kStudyStepOverRayleighTime / sc.dt_over_rayleigh) + " times smaller than the study's " +
+                       fmt(kStudyStepOverRayleighTime) + " T_R: each batch settles for at least " +
+                       fmt(std::ceil(s.feeding.settle.min_time_s / s.system.dt_s)) + " and at most " +
+                       fmt(std::ceil(s.feeding.settle.max_time_s / s.system.dt_s)) +
+                       " steps (feeding.settle.min_time, max_time), and progress is printed only when a batch ends");
   // A step at or above the stability limit that time.allow_unstable lets through: the 0.3 T_R warning above said
   // only that contacts were poorly resolved (dt = 11.6 T_R ran with that word alone and blew up in its first batch).
   if (s.allow_unstable_dt && !(s.system.dt_s < sc.critical_dt_s))

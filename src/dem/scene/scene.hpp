@@ -94,6 +94,9 @@ inline constexpr double kStudyStepOverRayleighTime = 0.196;
 // Above this dt/T_R a scene is warned about (dem check and dem run; scene_warnings): a contact is resolved in too
 // few steps, though the step may still be below the stability limit (0.69 T_R for the paper's material, docs/scene.md).
 inline constexpr double kWarnStepOverRayleighTime = 0.3;
+// A feeding scene stepped below this many Rayleigh times (a twentieth of the study's 0.196) is warned about: its
+// batches take 20 times the study's steps or more (docs/scene.md, "Stability limit").
+inline constexpr double kWarnFeedingStepBelowRayleighTime = 0.01;
 
 struct OutputSettings {
   double sample_interval_s = 0;         // 0: no periodic snapshots
