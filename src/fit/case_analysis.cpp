@@ -1300,9 +1300,17 @@ std::string case_summary_text(const json& j, const std::string& path) {
     const json& jf = bottom.at("janssen");
     const json& est = jf.at("estimates");
     out << "  repeat " << i + 1 << " (" << std::filesystem::path(r.at("file").get<std::string>()).filename().string()
-        << ", seed " << r.at("seed").dump() << "): Janssen sigma_sat = " << estimate_text(est.at("saturation_stress_Pa"), 1.0, "Pa")
-        << repeat_extrapolation_text(jf) << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d");
-    if (!jf.value("lambda_usable", true)) out << " (lambda " << jf.value("lambda_status", "not usable") << ")";
+        << ", seed " << r.at("seed").dump() << "): ";
+    // A lambda the fit does not resolve leaves sigma_sat = gamma lambda unresolved too: the line said "Janssen
+    // sigma_sat = 3.08778e+06 +- 1.79151e+09 Pa (extrapolated: 9.28e+05 % above ...)" for a hydrostatic fill and
+    // marked only lambda. It now says so first, with the fit's numbers after (the case file's, as before).
+    if (jf.value("lambda_usable", true))
+      out << "Janssen sigma_sat = " << estimate_text(est.at("saturation_stress_Pa"), 1.0, "Pa") << repeat_extrapolation_text(jf)
+          << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d");
+    else
+      out << "Janssen sigma_sat and lambda not resolved (lambda " << jf.value("lambda_status", "not usable")
+          << "; the fit's sigma_sat = " << estimate_text(est.at("saturation_stress_Pa"), 1.0, "Pa")
+          << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d") << ")";
     out << "; preferred " << bottom.at("selection").at("preferred").get<std::string>() << '\n';
   }
   out << "  (repeat errors: the fit's own s.e.; the case's below are over the repeats, docs/fit.md)\n";

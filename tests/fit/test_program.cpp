@@ -334,6 +334,32 @@ TEST(ProgramCasePrints, ASaturatedFillCarriesNoExtrapolationMark) {
   EXPECT_NE(r.standard_output.find("  case Janssen sigma_sat: "), std::string::npos) << r.standard_output;
 }
 
+// A fill far shallower than lambda (H = 0.05 lambda: hydrostatic throughout) leaves each repeat's Janssen lambda
+// unusable, and with it sigma_sat = gamma lambda: the repeat line says both are not resolved before the fit's numbers
+// (it printed "Janssen sigma_sat = 3.08778e+06 +- 1.79151e+09 Pa (extrapolated: 9.28e+05 % ...)" with only lambda
+// marked, on a 600-sphere fill of D = 8 d), and never starts with the unresolved sigma_sat.
+TEST(ProgramCasePrints, AnUnresolvedLambdaLeavesTheRepeatsSigmaSatNotResolvedToo) {
+  const std::string dir = synthetic::temporary_directory("hydrostatic-fill");
+  RunFileSpec spec;
+  spec.max_fill_m = 0.05 * spec.silo.lambda();
+  spec.noise_Pa = 0.02;  // the stresses of so shallow a fill are small: noise of 2 Pa made them negative
+  const auto r = synthetic::run_program(three_repeat_case_args(dir, "shallow", spec));
+  ASSERT_EQ(r.exit_code, 0) << r.standard_error;
+  const json j = read_json(dir + "/out/shallow.json");
+  std::size_t unresolved = 0;
+  for (const std::string& line : lines_of(r.standard_output)) {
+    if (line.rfind("  repeat ", 0) != 0) continue;
+    const json& fit = j.at("repeats").at(std::stoul(line.substr(9)) - 1).at("fits").at("bottom").at("janssen");
+    ASSERT_FALSE(fit.at("lambda_usable").get<bool>()) << line << ": the data must leave lambda unresolved";
+    EXPECT_NE(line.find("): Janssen sigma_sat and lambda not resolved (lambda not resolved; the fit's sigma_sat = "),
+              std::string::npos)
+        << line;
+    EXPECT_EQ(line.find("): Janssen sigma_sat = "), std::string::npos) << line;
+    ++unresolved;
+  }
+  EXPECT_EQ(unresolved, 3u) << r.standard_output;
+}
+
 // One repeat: the case's errors are not resolved (repeat-level uncertainties need two repeats), and it says so.
 TEST_F(ProgramCase, CaseOfOneRepeatPrintsNotResolvedWithTheReason) {
   const auto r = synthetic::run_program({"case", "--name", "single", "--out", dir + "/out", runs[0]});
