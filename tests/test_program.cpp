@@ -507,7 +507,8 @@ TEST(DemRun, StepAboveThreeTenthsOfTheRayleighTimeIsWarnedByRunAndCheck) {
     SCOPED_TRACE(args[0]);
     const Result r = dem(args);
     EXPECT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.err.find("warning: time.step = 4e-05 s is 0.463"), std::string::npos) << r.err;
+    // Both with the program's name, as their errors: dem check's warnings began "warning:" alone.
+    EXPECT_EQ(r.err.rfind("dem: warning: time.step = 4e-05 s is 0.463", 0), 0u) << r.err;
     EXPECT_NE(r.err.find("above 0.3 T_R contacts are poorly resolved"), std::string::npos) << r.err;
   }
   const Result fine = dem({"check", scene("v4_static_overlap.yaml"), "--quiet"});

@@ -118,7 +118,7 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
                                      : std::string())
                 << "\n";
   }
-  for (const std::string& w : dem::scene_warnings(scene)) std::cerr << "warning: " << w << "\n";
+  for (const std::string& w : dem::scene_warnings(scene)) std::cerr << "dem: warning: " << w << "\n";
   return 0;
 }
 
