@@ -562,6 +562,27 @@ TEST(Scene, AFeedingStepFarBelowTheStudysIsWarned) {
   EXPECT_TRUE(scene_warnings(parse("time: {step: 1.0e-6}\n" + fed)).empty());
 }
 
+// Fed spheres launched faster than check.impact_speed are warned about (the limit and the overlaps are checked at
+// that speed): 5 m/s against the default 1 m/s; 0.5 m/s (the docs' feeding example) and 5 m/s with
+// check.impact_speed = 6 m/s are not.
+TEST(Scene, AnInitialVelocityAboveTheImpactSpeedIsWarned) {
+  const std::string fed = "container: {side: cylinder, diameter: 0.04}\n";
+  auto speed_warnings = [&](const std::string& yaml) {
+    std::vector<std::string> found;
+    for (const std::string& w : scene_warnings(parse(fed + yaml)))
+      if (w.find("feeding.initial_velocity") != std::string::npos) found.push_back(w);
+    return found;
+  };
+  const auto w = speed_warnings("feeding: {particles: 10, initial_velocity: [0, 3, -4]}");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("feeding.initial_velocity has speed 5 m/s, above check.impact_speed = 1 m/s"), std::string::npos)
+      << w[0];
+  EXPECT_TRUE(speed_warnings("feeding: {particles: 10, initial_velocity: [0, 0, -0.5]}").empty());
+  EXPECT_TRUE(speed_warnings("time: {step: 1.0e-5}\ncheck: {impact_speed: 6}\n"
+                             "feeding: {particles: 10, initial_velocity: [0, 3, -4]}")
+                  .empty());
+}
+
 // A step that time.allow_unstable lets through at or above the stability limit (5.95e-5 s for the default material)
 // is warned about as such, not only as a step above 0.3 T_R: 1e-4 s is 1.68 times the limit. Below it, not.
 TEST(Scene, AStepAboveTheLimitThatAllowUnstableAcceptsIsWarned) {

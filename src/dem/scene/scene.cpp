@@ -597,6 +597,14 @@ std::vector<std::string> scene_warnings(const Scene& s) {
                        fmt(std::ceil(s.feeding.settle.min_time_s / s.system.dt_s)) + " and at most " +
                        fmt(std::ceil(s.feeding.settle.max_time_s / s.system.dt_s)) +
                        " steps (feeding.settle.min_time, max_time), and progress is printed only when a batch ends");
+  // Fed spheres launched faster than check.impact_speed: the stability limit and the maximum overlap were checked
+  // at a speed the first batch exceeds before it falls (initial_velocity [0, 0, -50] m/s passed dem check and blew
+  // up at t = 1e-4 s with an overlap of 87 % of the radius).
+  if (s.feeding.enabled && s.feeding.initial_velocity_m_s.norm() > s.impact_speed_m_s)
+    warnings.push_back("feeding.initial_velocity has speed " + fmt(s.feeding.initial_velocity_m_s.norm()) +
+                       " m/s, above check.impact_speed = " + fmt(s.impact_speed_m_s) + " m/s, the speed the stability " +
+                       "limit and the maximum overlap are checked at: set check.impact_speed to the fed spheres' " +
+                       "impact speed at least (docs/scene.md, feeding)");
   // A step at or above the stability limit that time.allow_unstable lets through: the 0.3 T_R warning above said
   // only that contacts were poorly resolved (dt = 11.6 T_R ran with that word alone and blew up in its first batch).
   if (s.allow_unstable_dt && !(s.system.dt_s < sc.critical_dt_s))
