@@ -14,8 +14,11 @@
 //   * the two base scenes of the study (scaled down) run through `dem run` and `dem profile`; the profile file
 //     has the documented datasets and kind "profile" (the run kind "run"); `dem profile` on an unfinished or a
 //     missing file exits 1 with a message
+//   * dem run warns before a fill height the batches cannot reach and after a slab taller than the packing, and its
+//     last line counts the batches that settled
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -770,7 +773,8 @@ TEST(FillHeight, AHeightTheBatchesCannotReachIsWarnedBeforeTheRun) {
 
 // dem run writes the slab profile of the final packing, and warns, as dem profile does, of a measure.slab_height
 // taller than the packing (no slab wholly below the free surface): the run of 240 spheres in D = 6 d (about 2 cm
-// tall) with slabs of 0.1 m gave one slab averaged over empty space with no word. The scene's 6 mm is not warned.
+// tall) with slabs of 0.1 m gave one slab averaged over empty space with no word. The scene's 6 mm is not warned;
+// that run's last line says how many of its batches settled.
 TEST(BaseScenes, RunWarnsOfASlabTallerThanThePacking) {
   const std::string path = temp_path("tall-slab");
   Result r = run_dem(concat({"run", kCylinderScene, "--out", path, "--threads", "1", "--quiet", "--no-xdmf"},
@@ -780,9 +784,17 @@ TEST(BaseScenes, RunWarnsOfASlabTallerThanThePacking) {
             std::string::npos)
       << r.err;
   fs::remove(path);
-  r = run_dem(concat({"run", kCylinderScene, "--out", path, "--threads", "1", "--quiet", "--no-xdmf"}, small_feeding()));
+  r = run_dem(concat({"run", kCylinderScene, "--out", path, "--threads", "1", "--no-xdmf"}, small_feeding()));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("taller than the packing"), std::string::npos) << r.err;
+  // The last line counts the batches that settled (/batches/settled), the others' warnings having scrolled away.
+  const auto settled = read_ints(path, "batches", "settled");
+  ASSERT_EQ(settled.size(), 4u);
+  const auto n = std::count(settled.begin(), settled.end(), 1);
+  EXPECT_NE(r.err.find("; " + std::to_string(n) + " of 4 batches settled" +
+                       (n < 4 ? " (the others ran to feeding.settle.max_time)\n" : "\n")),
+            std::string::npos)
+      << r.err;
   fs::remove(path);
 }
 

@@ -404,9 +404,16 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     out.finish(system, st.wall_time_s);
   }
   std::filesystem::remove(checkpoint_path(out_path));
-  if (!quiet)
+  if (!quiet) {
+    // How many batches settled, where the warnings of the unsettled ones have scrolled away (a frictionless fill
+    // had 2 of 6 batches run to max_time and ended with "finished" alone).
+    std::size_t settled = 0;
+    for (const BatchRecord& r : st.batches) settled += r.settled != 0 ? 1 : 0;
     std::cerr << "dem: finished " << out_path << ": " << system.particles().size() << " particles, "
-              << system.step_count() << " steps, " << format_duration(st.wall_time_s) << "\n";
+              << system.step_count() << " steps, " << format_duration(st.wall_time_s) << "; " << settled << " of "
+              << st.batches.size() << " batches settled"
+              << (settled < st.batches.size() ? " (the others ran to feeding.settle.max_time)" : "") << "\n";
+  }
   return 0;
 }
 
