@@ -2,6 +2,7 @@
 (the source of the rules: this module only words them), one line each, naming the key path, the value and what
 the schema expects. Read by study/rules/common.smk when the workflow is parsed (not by a rule: an edit of it
 reruns nothing); importable without Snakemake (tests/pipeline/test_config_problems.py)."""
+import difflib
 import math
 
 import yaml
@@ -98,8 +99,13 @@ def schema_problem(error):
     elif kind == "additionalProperties":
         known = sorted(error.schema.get("properties", {}))
         extra = [k for k in value if k not in known]
+        # The nearest known key for a likely misspelling, as dem's scene reader gives (profiles.ci.fill_heigth_d
+        # listed the twelve keys and left the reader to find fill_height_d among them).
+        def nearest(k):
+            close = difflib.get_close_matches(str(k), known, n=1, cutoff=0.8)
+            return f" (did you mean '{close[0]}'?)" if close else ""
         return [f"study/config.yaml: {key_path(path + [k])} is not a key of the configuration; expected one of "
-                f"{', '.join(known)}" for k in extra]
+                f"{', '.join(known)}{nearest(k)}" for k in extra]
     elif kind in ("minItems", "maxItems"):
         text = (f"{where} is {shown(value)}, {len(value)} entr{'y' if len(value) == 1 else 'ies'}; expected at "
                 f"{'least' if kind == 'minItems' else 'most'} {rule}")

@@ -75,6 +75,16 @@ class ConfigProblems(unittest.TestCase):
         self.assertRegex(lines[2], r"^study/config.yaml: profiles.ci.flavour is not a key of the configuration; "
                                    r"expected one of base_diameter_d, [a-z_, ]*$")
 
+    def test_a_misspelt_key_names_the_nearest_one(self):
+        # profiles.ci.fill_heigth_d listed the profile's keys only; the nearest is named, as dem's scene reader does,
+        # and a key near none (flavour, above) gets no guess
+        def edit(c):
+            c["profiles"]["ci"]["fill_heigth_d"] = 20
+        lines = problems(edit)
+        self.assertEqual(len(lines), 1, lines)
+        self.assertRegex(lines[0], r"^study/config.yaml: profiles.ci.fill_heigth_d is not a key of the configuration; "
+                                   r"expected one of base_diameter_d, [a-z_, ]* \(did you mean 'fill_height_d'\?\)$")
+
     def test_missing_and_wrong_together(self):
         # a missing key does not hide another problem, and each names its own key
         def edit(c):
