@@ -401,8 +401,10 @@ void check_distinct_runs(const std::vector<RunData>& runs) {
 // wrong unit without a word. And the size spread: repeats of a monodisperse and a polydisperse packing are
 // different cases (another packing fraction, another lambda), pooled without a word before the run file
 // recorded the spread (the value of a file written before that is its scene_yaml's, RunData).
+//
+// The parameters first, then the seeds: two runs of different cases under one seed (a D = 6 d and a D = 8 d fill,
+// both seed 1) were told "the repeats of one case must have distinct seeds", as if one run had been given twice.
 void check_same_case(const std::vector<RunData>& runs) {
-  check_distinct_runs(runs);
   struct Shared {
     const char* group;
     const char* attribute;
@@ -423,6 +425,7 @@ void check_same_case(const std::vector<RunData>& runs) {
         throw InputError(r.file + ": attribute '" + s.attribute + "' on '" + s.group + "' is " + number_text(r.*s.value) +
                          ", but " + number_text(first.*s.value) + " in " + first.file +
                          "; the repeats of one case must share it");
+  check_distinct_runs(runs);
 }
 
 // {n, mean, sd} (kept for older readers) and the repeat summary of repeats.hpp (value, std_error, ci95, status).

@@ -416,6 +416,21 @@ TEST_F(ProgramCase, DisagreeingRepeatsNameTheAttributeAndBothValues) {
       << r.standard_error;
 }
 
+// Runs of two cases under one seed are told apart by the parameter that differs, not by the seed: a repeat of
+// another gravity with the first run's seed was refused as "the repeats of one case must have distinct seeds".
+TEST_F(ProgramCase, RunsOfAnotherCaseUnderTheSameSeedNameTheParameterNotTheSeed) {
+  RunFileSpec other = spec;
+  other.seed = 1;  // runs[0]'s seed
+  other.silo.gravity_m_s2 = 9.5;
+  const std::string path = write_run(dir, "other_gravity_same_seed", other);
+  const auto r = synthetic::run_program({"case", "--name", "mixed_seed", "--out", dir + "/out", runs[0], path});
+  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+  EXPECT_NE(r.standard_error.find(path + ": attribute 'gravity_m_s2' on '/material' is 9.5, but 9.81 in " + runs[0]),
+            std::string::npos)
+      << r.standard_error;
+  EXPECT_EQ(r.standard_error.find("distinct seeds"), std::string::npos) << r.standard_error;
+}
+
 // The case's lengths are in units of the particle diameter d (lambda/d, D/d): repeats of another d are
 // refused like any other parameter, naming it (they were pooled and reported in the first run's d).
 TEST_F(ProgramCase, RepeatsOfAnotherParticleDiameterAreRefused) {
