@@ -405,8 +405,10 @@ void check_distinct_runs(const std::vector<RunData>& runs) {
 // wrong unit without a word. And the size spread: repeats of a monodisperse and a polydisperse packing are
 // different cases (another packing fraction, another lambda), pooled without a word before the run file
 // recorded the spread (the value of a file written before that is its scene_yaml's, RunData).
+//
+// The parameters first, then the seeds: two runs of different cases under one seed (a D = 6 d and a D = 8 d fill,
+// both seed 1) were told "the repeats of one case must have distinct seeds", as if one run had been given twice.
 void check_same_case(const std::vector<RunData>& runs) {
-  check_distinct_runs(runs);
   struct Shared {
     const char* group;
     const char* attribute;
@@ -427,6 +429,7 @@ void check_same_case(const std::vector<RunData>& runs) {
         throw InputError(r.file + ": attribute '" + s.attribute + "' on '" + s.group + "' is " + number_text(r.*s.value) +
                          ", but " + number_text(first.*s.value) + " in " + first.file +
                          "; the repeats of one case must share it");
+  check_distinct_runs(runs);
 }
 
 // {n, mean, sd} (kept for older readers) and the repeat summary of repeats.hpp (value, std_error, ci95, status).
@@ -1303,9 +1306,17 @@ std::string case_summary_text(const json& j, const std::string& path) {
     const json& jf = bottom.at("janssen");
     const json& est = jf.at("estimates");
     out << "  repeat " << i + 1 << " (" << std::filesystem::path(r.at("file").get<std::string>()).filename().string()
-        << ", seed " << r.at("seed").dump() << "): Janssen sigma_sat = " << estimate_text(est.at("saturation_stress_Pa"), 1.0, "Pa")
-        << repeat_extrapolation_text(jf) << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d");
-    if (!jf.value("lambda_usable", true)) out << " (lambda " << jf.value("lambda_status", "not usable") << ")";
+        << ", seed " << r.at("seed").dump() << "): ";
+    // A lambda the fit does not resolve leaves sigma_sat = gamma lambda unresolved too: the line said "Janssen
+    // sigma_sat = 3.08778e+06 +- 1.79151e+09 Pa (extrapolated: 9.28e+05 % above ...)" for a hydrostatic fill and
+    // marked only lambda. It now says so first, with the fit's numbers after (the case file's, as before).
+    if (jf.value("lambda_usable", true))
+      out << "Janssen sigma_sat = " << estimate_text(est.at("saturation_stress_Pa"), 1.0, "Pa") << repeat_extrapolation_text(jf)
+          << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d");
+    else
+      out << "Janssen sigma_sat and lambda not resolved (lambda " << jf.value("lambda_status", "not usable")
+          << "; the fit's sigma_sat = " << estimate_text(est.at("saturation_stress_Pa"), 1.0, "Pa")
+          << ", lambda = " << estimate_text(est.at("lambda_m"), d, "d") << ")";
     out << "; preferred " << bottom.at("selection").at("preferred").get<std::string>() << '\n';
   }
   out << "  (repeat errors: the fit's own s.e.; the case's below are over the repeats, docs/fit.md)\n";

@@ -314,7 +314,13 @@ void write_final_measurements(RunFile& out, System& system, const Scene& scene) 
   // Refresh the per-contact forces the observers read (same call in a resumed run: results stay identical).
   system.prepare();
   const Snapshot snapshot = take_snapshot(system);
-  out.write_packing_measurements(packing_measurements(snapshot, scene.measure.slab_height_m, scene.particle_diameter_m));
+  const PackingMeasurements measured =
+      packing_measurements(snapshot, scene.measure.slab_height_m, scene.particle_diameter_m);
+  out.write_packing_measurements(measured);
+  // dem profile warned of a slab taller than the packing, and dem run, which writes the same profile, did not.
+  const std::string taller = slab_taller_than_packing_warning("measure.slab_height", scene.measure.slab_height_m,
+                                                              measured.surface.height_m, scene.particle_diameter_m);
+  if (!taller.empty()) std::cerr << "dem: warning: " << taller << "\n";
   out.write_final_state(system.particles(), snapshot, particle_stress(snapshot));
 }
 
@@ -398,9 +404,16 @@ int run_feeding(const Scene& scene, const std::string& out_path, int threads, bo
     out.finish(system, st.wall_time_s);
   }
   std::filesystem::remove(checkpoint_path(out_path));
-  if (!quiet)
+  if (!quiet) {
+    // How many batches settled, where the warnings of the unsettled ones have scrolled away (a frictionless fill
+    // had 2 of 6 batches run to max_time and ended with "finished" alone).
+    std::size_t settled = 0;
+    for (const BatchRecord& r : st.batches) settled += r.settled != 0 ? 1 : 0;
     std::cerr << "dem: finished " << out_path << ": " << system.particles().size() << " particles, "
-              << system.step_count() << " steps, " << format_duration(st.wall_time_s) << "\n";
+              << system.step_count() << " steps, " << format_duration(st.wall_time_s) << "; " << settled << " of "
+              << st.batches.size() << " batches settled"
+              << (settled < st.batches.size() ? " (the others ran to feeding.settle.max_time)" : "") << "\n";
+  }
   return 0;
 }
 
