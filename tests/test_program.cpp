@@ -216,6 +216,11 @@ TEST(DemCheck, SaysHowMuchAFeedingSceneFeeds) {
             std::string::npos)
       << r.out;
   EXPECT_EQ(r.out.find("feeding                      0 particles"), std::string::npos) << r.out;
+  // One batch is one batch: a batch_size above the count read "3000 particles in 1 batches of 5000 (the last 3000)".
+  r = dem({"check", silo, "--set", "feeding.batches=null", "--set", "feeding.batch_size=5000"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("3000 particles in 1 batch (feeding.batch_size = 5000 holds them all)\n"), std::string::npos)
+      << r.out;
 }
 
 // A bad scene: exit code 1, nothing on stdout, and stderr names the key path and the problem.

@@ -110,10 +110,13 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
     if (f.enabled && f.by_fill_height())
       std::cout << "feeding                      batches of " << f.batch_size
                 << " particles until the free surface reaches " << f.fill_height_m << " m (at most " << f.batches
-                << " batches)\n";
+                << (f.batches == 1 ? " batch)\n" : " batches)\n");
     else if (f.enabled)
-      std::cout << "feeding                      " << f.total_particles << " particles in " << f.batches << " batches"
-                << (f.batch_size > 0 ? " of " + std::to_string(f.batch_size) + " (the last " +
+      std::cout << "feeding                      " << f.total_particles << " particles in " << f.batches
+                << (f.batches == 1 ? " batch" : " batches")
+                << (f.batch_size > 0 && f.batches == 1
+                        ? " (feeding.batch_size = " + std::to_string(f.batch_size) + " holds them all)"
+                    : f.batch_size > 0 ? " of " + std::to_string(f.batch_size) + " (the last " +
                                            std::to_string(f.batch_particles(f.batches - 1)) + ")"
                                      : std::string())
                 << "\n";
