@@ -310,6 +310,15 @@ class DeepSharedBatches(unittest.TestCase):
         self.assertIn("its first batch is", paper_numbers.deep_shared_sentence(1, 3))
         self.assertIn("its first 2 batches are", paper_numbers.deep_shared_sentence(2, 3))
 
+    def test_a_deep_fill_holding_the_whole_base_fill_says_so(self):
+        # Shared batches as many as the base case has (the paper record's deep fill continues the base fill): the
+        # sentence says the deep fill holds the base case's whole fill, not "its first 3 batches" (the mutation
+        # audit, docs/physics.md §13: ">" for ">=" went unseen, the tests giving the count below the base's only).
+        whole = paper_numbers.deep_shared_sentence(3, 3)
+        self.assertIn("the base case's whole fill", whole)
+        self.assertNotIn("first 3 batches", whole)
+        self.assertNotIn("whole fill", paper_numbers.deep_shared_sentence(2, 3))
+
     def test_other_batches_share_none(self):
         deep = [[300.0, 600.0, 800.0, 900.0], [301.0, 602.0, 790.0, 905.0]]
         self.assertEqual(paper_numbers.shared_leading_batches(self.BASE, deep), 0)

@@ -576,6 +576,28 @@ class Saturation(unittest.TestCase):
         self.assertIn("linear trend (bottom)", labels)
         self.assertNotIn("linear trend (internal)", labels)
 
+    def test_a_trend_is_drawn_over_the_cases_it_was_fitted_on(self):
+        # A trend fitted on D6 and D8 in a series that also holds D10 (one whose sigma_sat the fit left out, or a
+        # case named in --trend-exclude): its line spans D/d = 6 to 8, not the whole series' 6 to 10 (the mutation
+        # audit, docs/physics.md §13: the fitted cases' filter dropped went unseen, the series being the fit's).
+        cases = [study_case("D6", 1800, 2700, 50.0), study_case("D8", 2000, 4300, 50.0),
+                 study_case("D10", 2600, 5000, 50.0), study_case("D6_mu0.5", 700, 680, 50.0)]
+        trend = {"relation": "saturation_stress_vs_diameter", "source": "bottom",
+                 "fit": {"cases": ["D6", "D8"], "intercept": estimate(1000.0, 10.0), "slope": estimate(5.0e4, 1.0e3),
+                         "n_points": 2}}
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "study.json")
+            with open(path, "w") as f:
+                json.dump({"cases": cases, "trends": [trend]}, f)
+            fig = run_figure("fig5_saturation.py", {"study": path},
+                             {"diameter_series": [series_case("D6", 6, 0.3), series_case("D8", 8, 0.3),
+                                                  series_case("D10", 10, 0.3)],
+                              "friction_series": [series_case("D6", 6, 0.3), series_case("D6_mu0.5", 6, 0.5)],
+                              "particle_diameter_m": D}, tmp)
+        lines = [l for l in fig.axes[0].get_lines() if len(l.get_xdata()) > 0 and l.get_color() == "gray"]
+        self.assertEqual(len(lines), 1)
+        self.assertEqual((min(lines[0].get_xdata()), max(lines[0].get_xdata())), (6.0, 8.0))
+
 
 if __name__ == "__main__":
     unittest.main()
