@@ -156,7 +156,7 @@ mutants:
     replacement: "mark = \"\" if c[\"converged\"] in (True, None, False) else"
     build: []
     ctest: '^pipeline_trade_table$'
-    why: 'a case whose fits did not converge printed without its dagger'
+    why: 'a case whose fits did not converge printed without its dagger (survived until trade_table.sh gave mur6e-6 an unconverged fit)'
   - id: M03
     file: study/scripts/trade_table.py
     original: "mark += r\"$^\\ddagger$\" if c[\"unsettled_batches\"] else \"\""
@@ -184,7 +184,7 @@ mutants:
     replacement: '"not resolved": " safe",'
     build: []
     ctest: '^pipeline_trade_table$'
-    why: 'a "not resolved" verdict printed as safe in its cell'
+    why: 'a "not resolved" verdict printed as safe in its cell (survived until trade_table.sh counted each verdict''s cells: its n.r. check was met by the lost outputs'' cells)'
   # The study configuration's checks (study/rules/common.smk; tests/pipeline/bad_config.sh, scene_edits.sh).
   - id: S01
     file: study/rules/common.smk

@@ -10,7 +10,8 @@
 # * rep1, rep2 (the first repeats of the reference): not judged (bounded by construction), their precision loss;
 # * dt0.4: within the scatter but two batches did not settle: "unsettled", marked, never safe;
 # * fill30: one repeat lost sigma_sat (n/a on a judged output): not resolved;
-# * fill90 (deeper than the reference, more particles: costlier) and mur6e-6 (a physical parameter);
+# * fill90 (deeper than the reference, more particles: costlier) and mur6e-6 (a physical parameter, whose fits did
+#   not all converge: marked with a dagger);
 # * ke0.01: safe and one percent fewer particle-steps, but a CPU saving within the CPU scatter: no gain;
 # * maxt0.5: a run resumed from a checkpoint (its status says so) and maxt1 one whose engine wall time
 #   exceeds the job's (an older status file): both flagged, no CPU saving.
@@ -43,7 +44,7 @@ def repeat(sigma, phi=0.6, k_inf=0.5, lam=10 * d, reach=None, usable=(True, True
 
 
 def summary(name, sigmas, cpu=(9.0, 10.0, 11.0), steps=1000, status="ok", unsettled=(), folder="", k_infs=None,
-            extra=None, usable=None, lams=None, **kw):
+            extra=None, usable=None, lams=None, converged=True, **kw):
     n = len(sigmas)
     runs = [{"seed": 11 + i, "status": "finished" if status == "ok" else "unstable", "cpu_s": cpu[i % len(cpu)],
              "wall_s": cpu[i % len(cpu)], "run_wall_time_s": cpu[i % len(cpu)],
@@ -56,7 +57,7 @@ def summary(name, sigmas, cpu=(9.0, 10.0, 11.0), steps=1000, status="ok", unsett
     k_infs = k_infs or [0.5] * n
     usable = usable or [(True, True)] * n
     lams = lams or [10 * d] * n
-    fit = ({"converged": True, "repeats": [repeat(s, k_inf=k, usable=u, lam=lam, **kw)
+    fit = ({"converged": converged, "repeats": [repeat(s, k_inf=k, usable=u, lam=lam, **kw)
                                            for s, k, u, lam in zip(sigmas, k_infs, usable, lams)]}
            if status == "ok" else None)
     reach = kw.get("reach")
@@ -83,7 +84,7 @@ fits = [summary("ref", [100, 102, 104], reach=(1.9, 1.3), k_infs=ref_k),
         summary("dt0.4", [101.9, 102, 102.1], cpu=(3.6, 4.0, 4.4), steps=400, unsettled=(2, 3)),
         summary("fill30", [None, 102, 102.1], cpu=(4.5, 5.0, 5.5), steps=1000),
         summary("fill90", [110, 111, 112], cpu=(13.5, 15, 16.5), steps=1000),
-        summary("mur6e-6", [101.9, 102, 102.1], steps=1100, cpu=(9.9, 11, 12.1)),
+        summary("mur6e-6", [101.9, 102, 102.1], steps=1100, cpu=(9.9, 11, 12.1), converged=False),
         summary("ke0.01", [101.9, 102, 102.1], steps=990, cpu=(8.91, 9.9, 10.89)),
         summary("maxt0.5", [101.9, 102, 102.1], steps=800, cpu=(7.2, 8.0, 8.8), extra={0: {"resumed": True}}),
         summary("maxt1", [101.9, 102, 102.1], steps=800, cpu=(7.2, 8.0, 8.8),
@@ -265,6 +266,19 @@ check("unstable runs", macros.get("TradeUnstableRuns"), "3")
 check("unsettled list", macros.get("TradeUnsettledList"), r"$\Delta t/T_R$ = 0.4 (2 batches)")
 if not re.search(r"& 0\.4\$\^\\ddagger\$ &", tex):
     fail.append("trade.tex: the dt 0.4 row lacks its double dagger")
+# A case whose fits did not all converge (janssen-fit's fit/converged false: mur6e-6) carries the dagger, and only
+# it (the mutation audit, docs/physics.md §13: the mark dropped went unseen, every synthetic case converging).
+daggered = re.findall(r"\n[^\n]*& ([^&]*)\$\^\\dagger\$ &", tex)
+if daggered != ["6"]:
+    fail.append(f"trade.tex: the single dagger marks the values {daggered}, expected the unconverged mur6e-6's alone (6)")
+# Each judged cell's word is its verdict's: as many "] n.r." cells (an interval, not resolved) as verdicts "not
+# resolved" with a number, as many "] safe" as "safe" (the mutation audit: "not resolved" printed " safe" went
+# unseen, the table's n.r. being found in the lost outputs' cells too).
+verdicts = [o for name, case in c.items() if case["knob"] != "reference" for o in case["outputs"].values()]
+for word, verdict in (("] n.r.", "not resolved"), ("] safe", "safe"), (r"] \textbf{not safe}", "not safe")):
+    want = sum(1 for o in verdicts if o["verdict"] == verdict and not (verdict == "not resolved" and o.get("reason")))
+    if tex.count(word) != want or want == 0:
+        fail.append(f"trade.tex: {tex.count(word)} cells read '{word}', expected {want} (the verdicts '{verdict}')")
 # The unstable row: no particle-steps, no saving (--), its CPU time as measured.
 if not re.search(r"\n & 1\.5 & -- & -- & 3\.00 & -- & unstable", tex):
     fail.append("trade.tex: the dt 1.5 row does not read '-- & -- & 3.00 & --'")
