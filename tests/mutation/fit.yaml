@@ -358,3 +358,47 @@ mutants:
     build: [fit_tests]
     ctest: 'PlateauSummary\.IsResolvedOnlyWhereTheGainsUpperEndIsBelowTheThreshold'
     why: 'the measured plateau judged on the lower end of the last-third gain''s interval, not its upper end (survived ProgramAnalyses.* and CaseSummary.*, whose gains lie wholly on one side of the threshold; killed by the test written for it)'
+  # Session 30: the marks of janssen-fit study's tables (src/fit/study.cpp): n.r., (1), the extrapolation's dagger
+  # and the double dagger of an l at a measured depth with its footnote.
+  - id: F24
+    file: src/fit/study.cpp
+    original: '  if (status == "not resolved") return "n.r.";'
+    replacement: '  if (status == "not resolved") return "--";'
+    build: [fit_tests]
+    ctest: 'ProgramStudy\.TrendsTablesAndMacros|ProgramStudy\.TheExtrapolationDaggerMarksOnlyAValue|CovarianceFailure\.'
+    why: 'a summary the repeats do not resolve printed "--" (no estimate at all), not n.r.'
+  - id: F25
+    file: src/fit/study.cpp
+    original: '  if (status == "one repeat") return latex::significant(e.value * scale, 3) + "\\,(1)";'
+    replacement: '  if (status == "one repeat") return latex::significant(e.value * scale, 3);'
+    build: [fit_tests]
+    ctest: 'CovarianceFailure\.|ProgramStudy\.'
+    why: 'a one-repeat value printed without its (1), as if it were a mean with no error'
+  - id: F26
+    file: src/fit/study.cpp
+    original: '(has_value && f.at("extrapolated").flag() ? "$^\\dagger$" : "")'
+    replacement: '(f.at("extrapolated").flag() ? "$^\\dagger$" : "")'
+    build: [fit_tests]
+    ctest: 'ProgramStudy\.TheExtrapolationDaggerMarksOnlyAValue'
+    why: 'the extrapolation dagger set on a sigma_sat that is not resolved ("n.r.$^\dagger$")'
+  - id: F27
+    file: src/fit/study.cpp
+    original: '(has_value && f.at("extrapolated").flag() ? "$^\\dagger$" : "")'
+    replacement: '(has_value ? "$^\\dagger$" : "")'
+    build: [fit_tests]
+    ctest: 'ProgramStudy\.'
+    why: 'every sigma_sat value marked as an extrapolation'
+  - id: F28
+    file: src/fit/study.cpp
+    original: 'return "\\ensuremath{" + value_and_hull(s, scale) + pinned_mark + "}";'
+    replacement: 'return "\\ensuremath{" + value_and_hull(s, scale) + "}";'
+    build: [fit_tests]
+    ctest: 'ProgramStudy\.AnLOnAMeasuredDepthIsMarkedInTheModifiedTableAndItsMacros'
+    why: 'an l at a measured depth (mean and hull, no s.e.) printed without its double dagger'
+  - id: F29
+    file: src/fit/study.cpp
+    original: "  if (any_pinned)\n"
+    replacement: "  if (true)\n"
+    build: [fit_tests]
+    ctest: 'ProgramStudy\.AnLOnAMeasuredDepthIsMarkedInTheModifiedTableAndItsMacros'
+    why: 'the double dagger''s footnote printed under a table where no cell carries the mark'

@@ -236,3 +236,97 @@ mutants:
     build: [fit_tests]
     ctest: 'ProgramBadInput'
     why: 'a run file of another schema version read as version 1'
+  # Session 30: the profile file's writing and the run file's sweep-block attribute (io/run_file.cpp), dem's
+  # 128 + signal (protocol/feeding.cpp) and janssen-fit's exit 4 (src/fit/main.cpp): the sixth round's mutants
+  # that the lists had left out.
+  - id: I34
+    file: src/dem/io/run_file.cpp
+    original: '  const std::string part = RunFile::partial_path(out_path);'
+    replacement: '  const std::string part = out_path;'
+    build: [dem, dem_program_tests]
+    ctest: 'DemProfile\.|^program_durable_outputs$'
+    why: '`dem profile --out` writes OUT under its final name, where a kill leaves it half written (renamed onto itself)'
+  - id: I35
+    file: src/dem/io/run_file.cpp
+    original: "      write_packing_measurements(root, m);\n      root.set_attribute(\"status\", status);\n"
+    replacement: "      write_packing_measurements(root, m);\n"
+    build: [dem, dem_program_tests]
+    ctest: 'DemProfile\.'
+    why: 'the in-place profile leaves the run''s status "running" (the copy''s marker) instead of giving back its own'
+  - id: I36
+    file: src/dem/io/run_file.cpp
+    original: "  if (same_file(run_path, out_path))\n    throw h5::Error(\"--out \" + out_path + \" is the run file \""
+    replacement: "  if (false)\n    throw h5::Error(\"--out \" + out_path + \" is the run file \""
+    build: [dem, dem_program_tests]
+    ctest: 'DemProfile\.OutNamingTheRunItselfIsRefused'
+    why: '`dem profile RUN --out RUN` replaces the run by its profile'
+  - id: I37
+    file: src/dem/io/run_file.cpp
+    original: '  if (kind == kProfileFileKind) return;'
+    replacement: '  if (kind == kRunFileKind) return;'
+    build: [dem, dem_program_tests]
+    ctest: 'DemProfile\.'
+    why: '`dem profile --out` replaces another run''s file and refuses its own earlier profile'
+  - id: I38
+    file: src/dem/io/run_file.cpp
+    original: "  if (!has_kind)\n"
+    replacement: "  if (false)\n"
+    build: [dem, dem_program_tests]
+    ctest: 'DemProfile\.OutNamingAFileDemDidNotWriteIsRefused'
+    why: 'an HDF5 file dem did not write refused as "a run file (kind ''run'')", which it is not'
+  - id: I39
+    file: src/dem/io/run_file.cpp
+    original: '  root.set_attribute("sweep_block_particles", static_cast<std::int64_t>(sweep_block_particles()));'
+    replacement: '  root.set_attribute("sweep_block_particles", static_cast<std::int64_t>(sweep_block_particles() / 2));'
+    build: [protocol_program_tests]
+    ctest: 'KillAndResume\.ResumeUnderAnotherSweepBlockIsRefused|^repo\.run_file_doc_matches_dem$'
+    why: 'the run file records a sweep block other than the one its forces were summed in'
+  - id: I40
+    file: src/dem/io/checkpoint.cpp
+    original: 'root.set_attribute("sweep_block_particles", static_cast<std::int64_t>(sweep_block_particles()));'
+    replacement: 'root.set_attribute("sweep_block_particles", static_cast<std::int64_t>(sweep_block_particles() / 2));'
+    build: [protocol_program_tests]
+    ctest: 'KillAndResume\.ResumeUnderAnotherSweepBlockIsRefused'
+    why: 'the checkpoint records another sweep block: every resume refused, or (had the check been the record''s) one continued in another summation order'
+  - id: I41
+    file: src/dem/protocol/feeding.cpp
+    original: '  return 128 + signal;'
+    replacement: '  return 128;'
+    build: [protocol_physics_tests]
+    ctest: 'StopSignals\.'
+    why: 'dem''s exit on a signal 128, not 128 + the signal (Snakemake and SLURM read which signal stopped it)'
+  - id: I42
+    file: src/dem/protocol/feeding.cpp
+    original: "      write_final_measurements(out, system, scene);\n    }\n    stop_if_signalled();\n"
+    replacement: "      write_final_measurements(out, system, scene);\n    }\n"
+    build: [protocol_physics_tests]
+    ctest: 'StopSignals\.'
+    why: 'a signal during the final measurements lets the run finish with exit 0 (its sender deletes the output it counts incomplete, the checkpoint gone)'
+  - id: I43
+    file: src/dem/protocol/feeding.cpp
+    original: "    sigaction(SIGINT, &action, &old_int_);\n"
+    replacement: "\n"
+    build: [protocol_physics_tests]
+    ctest: 'StopSignals\.'
+    why: 'SIGINT (Ctrl-C) not caught: dem dies at once, no "interrupted" file, no exit 130'
+  - id: I44
+    file: src/fit/main.cpp
+    original: "    return exit_output;\n"
+    replacement: "    return exit_bad_input;\n"
+    build: [fit_tests]
+    ctest: 'ProgramStudy\.AFailedOutputLeavesTheOlderSetWhole'
+    why: 'janssen-fit''s exit 4 for an output it cannot write given as 1 (bad input)'
+  - id: I45
+    file: src/fit/main.cpp
+    original: '  if (ec) throw OutputError("cannot create output directory "'
+    replacement: '  if (ec) throw InputError("cannot create output directory "'
+    build: [fit_tests]
+    ctest: 'ProgramCase\.|ProgramStudy\.AFailedOutputLeavesTheOlderSetWhole'
+    why: 'an output directory that cannot be made reported as bad input (exit 1), not as an output error (exit 4)'
+  - id: I46
+    file: src/fit/main.cpp
+    original: "    if (std::filesystem::is_directory(path, ignored))\n      throw OutputError("
+    replacement: "    if (false)\n      throw OutputError("
+    build: [fit_tests]
+    ctest: 'ProgramStudy\.AFailedOutputLeavesTheOlderSetWhole'
+    why: 'a directory in an output''s place found only at its rename, after the others were renamed'
