@@ -249,3 +249,17 @@ mutants:
     build: []
     ctest: '^pipeline_scene_edits$'
     why: 'a scene wall friction apart from the particles'' accepted, and overridden by the case''s in every run'
+  - id: S10
+    file: study/rules/common.smk
+    original: "        if kept < MIN_PROFILE_SLABS:\n"
+    replacement: "        if kept < MIN_PROFILE_SLABS - 1:\n"
+    build: []
+    ctest: '^pipeline_bad_config$'
+    why: 'a fill that leaves janssen-fit one slab fewer than it fits run to the end and refused by the fitter after every simulation'
+  - id: S11
+    file: study/rules/common.smk
+    original: "if ref_v is not None and knob != \"repeats\" and ("
+    replacement: "if False and ("
+    build: []
+    ctest: '^pipeline_bad_config$'
+    why: 'a trade knob at the reference''s own value run as a case and judged "safe", saving nothing'

@@ -2,7 +2,9 @@
 """Replays the project's mutation audits: each listed one-edit mutant is applied to the working tree, the
 targets it touches are rebuilt, the tests that should kill it are run, and the file is restored.
 
-A mutant list (tests/mutation/*.yaml; one list per audit) holds, per mutant: its id, the file, the exact
+A mutant list (tests/mutation/*.yaml; one list per audit: engine.yaml the engine's physics, io.yaml input, output,
+resume and the exit codes, fit.yaml the fitter and its verdict scripts, pipeline.yaml the paper's wording, the
+figures' selection, the trade table's marks and the study configuration's checks) holds, per mutant: its id, the file, the exact
 original text (it must occur exactly once in the file), its replacement, the build targets to rebuild (none
 for a Python mutant), the tests expected to kill it (`ctest`: a regex for `ctest -R`; or `python`: a test file
 run with `python3 -m unittest`, optionally narrowed with `k`: unittest's -k pattern, or a list of them),
@@ -21,7 +23,7 @@ targets are rebuilt from the restored sources at the end, so the build directory
 
 Run (from anywhere):
   /usr/bin/python3 tests/mutation/run.py --build build                 # every list
-  /usr/bin/python3 tests/mutation/run.py --build build --audit engine  # one audit
+  /usr/bin/python3 tests/mutation/run.py --build build --audit engine  # one audit (engine, io, fit, pipeline)
   /usr/bin/python3 tests/mutation/run.py --build build --only E03      # one mutant
   /usr/bin/python3 tests/mutation/run.py --list                        # what the lists hold
 Results: a TSV (--out, default BUILD/mutation/results.tsv) and one summary line per audit.
