@@ -522,6 +522,18 @@ TEST_F(ProgramCase, ACaseNameWithASlashIsAUsageError) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/slash")) << "a refused case wrote its output directory";
 }
 
+// An output directory that cannot be made (--out below a regular file) is an output error, exit 4 (docs/fit.md),
+// not bad input: the run files were read and fitted (the mutation audit, docs/physics.md §13: exit 1 there went
+// unseen, exit 4 being tested only for a directory in an output's place).
+TEST_F(ProgramCase, AnOutputDirectoryThatCannotBeMadeIsExit4) {
+  const std::string blocker = dir + "/a-file";
+  std::ofstream(blocker) << "not a directory\n";
+  const auto r = synthetic::run_program({"case", "--name", "blocked", "--out", blocker + "/out", runs[0]});
+  EXPECT_EQ(r.exit_code, 4) << r.standard_error;
+  EXPECT_NE(r.standard_error.find("cannot create output directory " + blocker + "/out"), std::string::npos)
+      << r.standard_error;
+}
+
 // janssen-fit --version prints the version its case JSON records as program_version (dem had --version,
 // janssen-fit said "A subcommand is required", exit 2).
 TEST_F(ProgramCase, VersionIsTheOneTheCaseFileRecords) {
@@ -1223,14 +1235,14 @@ TEST(CovarianceFailure, LIsResolvedOnItsProfileIntervalAndTheRestIsNotResolved) 
 
 // The saturation table's dagger marks an extrapolated sigma_sat value (table_note); a sigma_sat the case does not
 // resolve is "n.r." and carries none, even where most repeats' fits extrapolate (the summary's `extrapolated` counts
-// repeats whatever the case resolves). Case 0's bottom sigma_sat first as resolved and extrapolated (marked), then
-// not resolved (not marked). A mutant that dropped the value check printed "n.r.$^\dagger$".
+// repeats whatever the case resolves). Case 0's bottom sigma_sat as resolved and not extrapolated (no mark: a
+// dagger on every value went unseen, the mutation audit, docs/fit.md), resolved and extrapolated (marked), then not
+// resolved (not marked). A mutant that dropped the value check printed "n.r.$^\dagger$".
 TEST_F(ProgramStudy, TheExtrapolationDaggerMarksOnlyAValue) {
   using janssen::fit::CaseFile;
   std::vector<CaseFile> cases;
   for (const std::string& path : case_files) cases.push_back({path, read_json(path)});
   json& janssen = cases[0].json["summary"]["bottom"]["janssen"];
-  janssen["extrapolated"] = true;
   const std::string name = cases[0].json.at("case").get<std::string>();
   std::string escaped;
   for (char ch : name) escaped += ch == '_' ? std::string("\\_") : std::string(1, ch);
@@ -1240,6 +1252,11 @@ TEST_F(ProgramStudy, TheExtrapolationDaggerMarksOnlyAValue) {
     EXPECT_GE(cells.size(), 6u) << table;
     return cells.size() > 5 ? cells[5] : std::string();  // case, D/d, mu_w, phi, n, bottom sigma_sat
   };
+  janssen["extrapolated"] = false;
+  const std::string plain = bottom_sat_cell(cases);
+  EXPECT_NE(plain.find("\\pm"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find("dagger"), std::string::npos) << plain;
+  janssen["extrapolated"] = true;
   const std::string marked = bottom_sat_cell(cases);
   EXPECT_NE(marked.find("\\pm"), std::string::npos) << marked;
   EXPECT_NE(marked.find("$^\\dagger$"), std::string::npos) << marked;

@@ -386,8 +386,8 @@ mutants:
     original: '(has_value && f.at("extrapolated").flag() ? "$^\\dagger$" : "")'
     replacement: '(has_value ? "$^\\dagger$" : "")'
     build: [fit_tests]
-    ctest: 'ProgramStudy\.'
-    why: 'every sigma_sat value marked as an extrapolation'
+    ctest: 'ProgramStudy\.TheExtrapolationDaggerMarksOnlyAValue'
+    why: 'every sigma_sat value marked as an extrapolation (survived ProgramStudy.*, none of which read an unmarked value''s cell, until TheExtrapolationDaggerMarksOnlyAValue read one)'
   - id: F28
     file: src/fit/study.cpp
     original: 'return "\\ensuremath{" + value_and_hull(s, scale) + pinned_mark + "}";'

@@ -321,8 +321,8 @@ mutants:
     original: '  if (ec) throw OutputError("cannot create output directory "'
     replacement: '  if (ec) throw InputError("cannot create output directory "'
     build: [fit_tests]
-    ctest: 'ProgramCase\.|ProgramStudy\.AFailedOutputLeavesTheOlderSetWhole'
-    why: 'an output directory that cannot be made reported as bad input (exit 1), not as an output error (exit 4)'
+    ctest: 'ProgramCase\.AnOutputDirectoryThatCannotBeMadeIsExit4'
+    why: 'an output directory that cannot be made reported as bad input (exit 1), not as an output error (exit 4) (survived ProgramCase.* and ProgramStudy.AFailedOutputLeavesTheOlderSetWhole, whose exit 4 is a directory in an output''s place; killed by the test written for it)'
   - id: I46
     file: src/fit/main.cpp
     original: "    if (std::filesystem::is_directory(path, ignored))\n      throw OutputError("
