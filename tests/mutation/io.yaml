@@ -330,3 +330,24 @@ mutants:
     build: [fit_tests]
     ctest: 'ProgramStudy\.AFailedOutputLeavesTheOlderSetWhole'
     why: 'a directory in an output''s place found only at its rename, after the others were renamed'
+  - id: I47
+    file: src/app/dem_main.cpp
+    original: '    return app.exit(e) == 0 ? 0 : 1;'
+    replacement: '    return app.exit(e) == 0 ? 0 : 2;'
+    build: [dem_program_tests]
+    ctest: 'DemCheck\.'
+    why: 'dem''s exit 1 for a bad option or a missing argument given as 2 (dem''s 2 is a failed simulation)'
+  - id: I48
+    file: src/app/dem_main.cpp
+    original: '    if (*run && threads == 0 && omp_get_max_threads() > max_threads()) {'
+    replacement: '    if (false) {'
+    build: [dem_program_tests]
+    ctest: 'DemCheck\.'
+    why: 'the thread bound not applied to OMP_NUM_THREADS under --threads 0 (ten thousand threads queued on the cores)'
+  - id: I49
+    file: src/app/dem_main.cpp
+    original: "  } catch (const h5::Error& e) {\n    std::cerr << \"dem: error: \" << e.what() << \"\\n\";\n    return 1;"
+    replacement: "  } catch (const h5::Error& e) {\n    std::cerr << \"dem: error: \" << e.what() << \"\\n\";\n    return 2;"
+    build: [dem_program_tests]
+    ctest: 'DemProfile\.'
+    why: 'dem''s exit 1 for an HDF5 error (a file it cannot read or write) given as 2, a failed simulation, whose advice (a smaller time step) does not apply'
