@@ -74,6 +74,10 @@ endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME mutation.runner_selftest COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mutation/selftest.py -v)
   set_tests_properties(mutation.runner_selftest PROPERTIES LABELS "unit;mutation_fast" TIMEOUT 120)
+  # The project's lists still apply: each listed file exists and holds its original text exactly once (an edit
+  # that moves a listed text would otherwise be found only at the next replay).
+  add_test(NAME mutation.lists_apply COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mutation/run.py --check)
+  set_tests_properties(mutation.lists_apply PROPERTIES LABELS "unit;mutation_fast")
 endif()
 
 # The repository stands alone: no tracked file may refer to a file outside it (docs/physics.md is the spec).

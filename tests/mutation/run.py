@@ -26,6 +26,10 @@ Run (from anywhere):
   /usr/bin/python3 tests/mutation/run.py --build build --audit engine  # one audit (engine, io, fit, pipeline)
   /usr/bin/python3 tests/mutation/run.py --build build --only E03      # one mutant
   /usr/bin/python3 tests/mutation/run.py --list                        # what the lists hold
+  /usr/bin/python3 tests/mutation/run.py --check                       # do the lists still apply to the tree?
+(--check: every file exists, every original text occurs exactly once and every Python test file exists; nothing
+is built, run or edited. The ctest mutation.lists_apply runs it, so an edit that moves a listed text is found
+when it is made, not at the next replay.)
 Results: a TSV (--out, default BUILD/mutation/results.tsv) and one summary line per audit.
 """
 import argparse
@@ -192,6 +196,9 @@ def main(argv=None):
     p.add_argument("--audit", action="append", help="run only this audit (repeatable)")
     p.add_argument("--only", action="append", help="run only this mutant id (repeatable)")
     p.add_argument("--list", action="store_true", help="print the selected mutants and exit")
+    p.add_argument("--check", action="store_true",
+                   help="check that the selected mutants apply to the tree (files, original texts, Python test "
+                        "files) and exit; edits and builds nothing")
     p.add_argument("--out", help="results TSV (default BUILD/mutation/results.tsv, or ./mutation-results.tsv)")
     p.add_argument("--timeout", type=int, default=600, help="ctest's per-test timeout in seconds (default 600)")
     p.add_argument("--no-baseline", action="store_true", help="skip the run of the tests on the unmutated tree")
@@ -224,6 +231,17 @@ def main(argv=None):
                 f"killed by {m.get('ctest') or m['python'] + (' -k ' + str(m['k']) if m.get('k') else '')}"
             env = "".join(f" with {k}={v}" for k, v in m["env"].items())
             print(f"{m['id']}\t{m['audit']}\t{m['file']}\t{expect}{env}\t{m['why']}")
+        return 0
+    if a.check:
+        try:
+            check_applicable(root, mutants, use_git=False)
+            for m in mutants:
+                if m.get("python") and not os.path.isfile(os.path.join(root, m["python"])):
+                    raise ListError(f"mutant {m['id']}: its Python test file {m['python']} does not exist")
+        except ListError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+        print(f"{len(mutants)} mutants of {len({m['audit'] for m in mutants})} audits apply to {root}")
         return 0
     if any("ctest" in m for m in mutants) and not a.build:
         print("error: --build is needed: the selected mutants include ones run through ctest", file=sys.stderr)

@@ -22,6 +22,8 @@ import tempfile
 import time
 import unittest
 
+import yaml
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 RUNNER = os.path.join(HERE, "run.py")
@@ -136,6 +138,32 @@ class Runner(unittest.TestCase):
             self.assertRegex(r.stderr, rf"mutant {only}: its original text occurs {count} times in "
                                        r"study/scripts/claims.py \(expected exactly once\)")
         self.assertEqual(self.claims_now(), self.claims_bytes)
+
+    def test_check_passes_on_lists_that_apply_and_names_the_first_that_does_not(self):
+        good = self.run_runner("--lists", os.path.join(FIXTURES, "mutants.yaml"), "--check")
+        self.assertEqual(good.returncode, 0, good.stdout + good.stderr)
+        self.assertRegex(good.stdout, r"^\d+ mutants of 1 audits apply to ")
+        # An edit that moves a listed text (here: the text of the fixture's first mutant removed from the file).
+        first = yaml.safe_load(open(os.path.join(FIXTURES, "mutants.yaml")))["mutants"][0]
+        with open(os.path.join(self.tree, first["file"]), "r+", encoding="utf-8") as f:
+            text = f.read().replace(first["original"], "")
+            f.seek(0)
+            f.truncate()
+            f.write(text)
+        moved = self.run_runner("--lists", os.path.join(FIXTURES, "mutants.yaml"), "--check")
+        self.assertEqual(moved.returncode, 2, moved.stdout + moved.stderr)
+        self.assertIn(f"mutant {first['id']}: its original text occurs 0 times", moved.stderr)
+        # A Python test file that is gone (its mutant's text occurs once, so the refusal is the test file's).
+        bad = os.path.join(self.tree, "gone.yaml")
+        text = open(os.path.join(self.tree, CLAIMS)).read()
+        unique = next(line for line in text.splitlines() if line.startswith("def ") and text.count(line) == 1)
+        with open(bad, "w") as f:
+            f.write("audit: gone\nmutants:\n"
+                    f"  - {{id: P1, file: study/scripts/claims.py, original: {unique!r}, replacement: x,"
+                    " python: tests/claims/no_such_test.py, why: fixture}\n")
+        gone = self.run_runner("--lists", bad, "--check")
+        self.assertEqual(gone.returncode, 2, gone.stdout + gone.stderr)
+        self.assertIn("mutant P1: its Python test file tests/claims/no_such_test.py does not exist", gone.stderr)
 
 
 if __name__ == "__main__":
