@@ -85,6 +85,11 @@ def schema_problem(error):
             text = (f"{where}: YAML reads {number_text} as a string, not a number"
                     + (" (with an exponent, YAML 1.1 needs a dot and a signed exponent)" if "e" in number_text.lower() else "")
                     + f": write {fixed}")
+        if isinstance(value, float) and value.is_integer() and "integer" in ([rule] if isinstance(rule, str) else rule):
+            # A whole number written with a decimal point (2.0): jsonschema's own "integer" takes it (JSON has one
+            # number type), the study does not (schema_problems' type checker): repeats: 2.0 slices the seeds (a
+            # TypeError), batches: 6.0 reaches dem check as '6.0'. Printed as written, not as :g's "2".
+            text = f"{where} is {value!r}, a number with a decimal point; expected {expected}: write {int(value)}"
         if isinstance(value, str) and reads_as_number(value):
             # Text that YAML reads as a number where it is not quoted: the file quoted it, or it came inside a
             # --config mapping (Snakemake reads those values with YAML's BaseLoader, all text). The advice above
@@ -129,7 +134,13 @@ def schema_problems(config, schema_path):
     import jsonschema
     with open(schema_path) as f:
         schema = yaml.safe_load(f)
-    errors = jsonschema.validators.validator_for(schema)(schema).iter_errors(config)
+    # The schema's "integer" is Python's int here: jsonschema takes a float with no fractional part (2.0) for one,
+    # which the study's code uses as a count or an index (a slice of the seeds, a --set feeding.batches=) and the
+    # engine refuses, or Python with a TypeError.
+    base = jsonschema.validators.validator_for(schema)
+    checker = base.TYPE_CHECKER.redefine(
+        "integer", lambda _, value: isinstance(value, int) and not isinstance(value, bool))
+    errors = jsonschema.validators.extend(base, type_checker=checker)(schema).iter_errors(config)
     # jsonschema gives one "required" error per missing key, each with the whole list of the mapping's required
     # keys: each error names every missing key of its mapping (there is no other way to tell which key it is
     # about), and the repeats are dropped here (two keys missing were once two lines, each naming both).

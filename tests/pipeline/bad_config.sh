@@ -147,5 +147,14 @@ check "more repeats than seeds" "study/config.yaml: profiles.ci.repeats is 5, bu
 printf 'trade:\n  profiles:\n    ci:\n      repeats: 5\n' > "$WORK_DIR/more-trade-repeats-than-seeds.yaml"
 check "more trade repeats than seeds" "study/config.yaml: trade.profiles.ci.repeats is 5, but only 4 seeds are listed (seeds: \[11, 12, 13, 14\]); expected at most 4" \
   profile=ci --configfile "$WORK_DIR/more-trade-repeats-than-seeds.yaml"
+# A whole number with a decimal point where the schema asks for an integer: jsonschema took it, and repeats: 2.0 then
+# stopped the workflow with a TypeError traceback ("slice indices must be integers"), batches: 6.0 reached dem check.
+printf 'profiles:\n  ci:\n    repeats: 2.0\n' > "$WORK_DIR/repeats-float.yaml"
+check "repeats written 2.0" \
+  "study/config.yaml: profiles.ci.repeats is 2.0, a number with a decimal point; expected an integer: write 2$" \
+  profile=ci --configfile "$WORK_DIR/repeats-float.yaml"
+check "threads_per_run=2.0 on the command line" \
+  "study/config.yaml: threads_per_run is 2.0, a number with a decimal point; expected an integer: write 2$" \
+  profile=ci threads_per_run=2.0
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail

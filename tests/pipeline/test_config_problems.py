@@ -111,6 +111,24 @@ class ConfigProblems(unittest.TestCase):
             "source_version=V is read as a number where V looks like one: quote it, source_version=\"'V'\")"),
             message)
 
+    def test_a_whole_float_where_an_integer_is_expected(self):
+        # jsonschema's "integer" takes 2.0 (JSON has one number type), but the study does not: repeats: 2.0 slices
+        # the seeds (a TypeError traceback, "slice indices must be integers"), batches: 6.0 reached dem check as
+        # "got '6.0'" under the words "profiles.ci.batches: 6", and --config threads_per_run=2.0 (a float on the
+        # command line) was let through. Refused with the number as written and the integer to write instead.
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(repeats=2.0)),
+                         ["study/config.yaml: profiles.ci.repeats is 2.0, a number with a decimal point; expected an "
+                          "integer: write 2"])
+        self.assertEqual(problems(lambda c: c.update(seeds=[11, 12.0])),
+                         ["study/config.yaml: seeds[1] is 12.0, a number with a decimal point; expected an integer: "
+                          "write 12"])
+        [message] = problems(lambda c: c["trade"]["profiles"]["ci"]["knobs"].update(repeats=[1.0]))
+        self.assertEqual(message, "study/config.yaml: trade.profiles.ci.knobs.repeats[0] is 1.0, a number with a "
+                                  "decimal point; expected an integer: write 1")
+        # a fraction is not an integer either, and still says so without advice
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(batches=5.5)),
+                         ["study/config.yaml: profiles.ci.batches is 5.5; expected an integer"])
+
 
 if __name__ == "__main__":
     unittest.main()
