@@ -409,6 +409,7 @@ def make_trade_cases():
     refit: the reference runs fitted otherwise), the run overrides and the fit's options."""
     base = trade_geometry(TP["fill_height_d"])
     cases = {"ref": dict(knob="reference", value="", kind="run", overrides=base, seeds=TRADE_SEEDS)}
+    made_by = {}  # trade case name -> the knob entry that made it
     for knob, values in TP["knobs"].items():
         for v in values:
             # A knob set to the reference's own value is the reference again (the same runs, or copies of them):
@@ -426,6 +427,15 @@ def make_trade_cases():
                     f"value ({source}: {show(ref_v)}); expected values other than the reference's (a knob moves one setting away "
                     "from the reference: remove the entry, or the knob)")
             name = f"{TRADE_PREFIX[knob]}{trade_value_name(knob, v)}"
+            # The name prints the value with :g (six significant digits), as a study case's does: two entries that
+            # the schema's uniqueItems tells apart (0.4 and 0.40000001) made one name, and the second case replaced
+            # the first without a word (one row fewer in the trade's table, its runs the other's settings).
+            entry = f"trade.profiles.{PROFILE}.knobs.{knob} entry {v if isinstance(v, str) else f'{v!r}'}"
+            if name in made_by:
+                raise ValueError(
+                    f"study/config.yaml: {entry} makes trade case {name}, as {made_by[name]} does; expected values that "
+                    "differ in the case's name (a knob's value is printed to six significant digits there)")
+            made_by[name] = entry
             case = dict(knob=knob, value=v, kind="run", seeds=TRADE_SEEDS, overrides=None)
             extra = trade_knob_overrides(knob, v)
             if extra is not None:
@@ -436,7 +446,10 @@ def make_trade_cases():
                 case["kind"] = "refit"
                 if knob == "repeats":
                     if v >= TP["repeats"]:
-                        raise ValueError(f"study/config.yaml: trade knob repeats {v} is not below the reference's {TP['repeats']}")
+                        raise ValueError(
+                            f"study/config.yaml: {entry} is not below trade.profiles.{PROFILE}.repeats: {TP['repeats']}; "
+                            "expected fewer repeats than the reference's (the knob fits the first r of the reference's "
+                            "repeats: lower the entry, or raise the reference's repeats)")
                     case["seeds"] = TRADE_SEEDS[:v]
             cases[name] = case
     return cases

@@ -156,5 +156,16 @@ check "repeats written 2.0" \
 check "threads_per_run=2.0 on the command line" \
   "study/config.yaml: threads_per_run is 2.0, a number with a decimal point; expected an integer: write 2$" \
   profile=ci threads_per_run=2.0
+# Two knob values that print alike in a trade case's name (:g) made one case: the second replaced the first without a
+# word (dt0.4 ran 0.40000001 and the table had one row), as two diameters did in the study before make_cases refused it.
+printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        dt_over_rayleigh: [0.4, 0.40000001]\n' > "$WORK_DIR/trade-knobs-alike.yaml"
+check "two trade knob values with one case name" \
+  "study/config.yaml: trade.profiles.ci.knobs.dt_over_rayleigh entry 0.40000001 makes trade case dt0.4, as trade.profiles.ci.knobs.dt_over_rayleigh entry 0.4 does; expected values that differ in the case's name" \
+  profile=ci --configfile "$WORK_DIR/trade-knobs-alike.yaml"
+# The repeats knob at or above the reference's repeats: the message named neither the key path nor what was expected.
+printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        repeats: [1, 2]\n' > "$WORK_DIR/trade-repeats-knob.yaml"
+check "a repeats knob not below the reference's" \
+  "study/config.yaml: trade.profiles.ci.knobs.repeats entry 2 is not below trade.profiles.ci.repeats: 2; expected fewer repeats than the reference's" \
+  profile=ci --configfile "$WORK_DIR/trade-repeats-knob.yaml"
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail
