@@ -49,8 +49,8 @@ properties:
           # default skin (0.2 d; docs/scene.md container.box); dem check, run on every case's scene before any
           # job, is the authority where the scenes differ.
           {type: number, exclusiveMinimum: 2.4}
-        batches: {type: integer, minimum: 5}
-        deep_batches: {type: integer, minimum: 5}
+        batches: {type: integer, minimum: 5, description: "one point a batch in the fit of the bottom stress against the fill height: at least janssen-fit's --min-points (5, default_min_points in src/fit/case_analysis.hpp)"}
+        deep_batches: {type: integer, minimum: 5, description: "one point a batch in the fit of the bottom stress against the fill height: at least janssen-fit's --min-points (5, default_min_points in src/fit/case_analysis.hpp)"}
         settle_max_time_s: {type: number, exclusiveMinimum: 0}
   trade:
     description: "the speed-accuracy trade (study/rules/trade.smk): a reference case per profile and its knobs"
@@ -69,7 +69,7 @@ properties:
           properties:
             diameter_d: {type: number, exclusiveMinimum: 1}
             fill_height_d: {type: number, exclusiveMinimum: 0}
-            batches: {type: integer, minimum: 5}
+            batches: {type: integer, minimum: 5, description: "one point a batch in the fit of the bottom stress against the fill height: at least janssen-fit's --min-points (5, default_min_points in src/fit/case_analysis.hpp)"}
             settle_max_time_s: {type: number, exclusiveMinimum: 0}
             repeats: {type: integer, minimum: 2, description: "at least two: the error is in units of their scatter"}
             knobs:

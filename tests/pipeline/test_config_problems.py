@@ -126,8 +126,31 @@ class ConfigProblems(unittest.TestCase):
         self.assertEqual(message, "study/config.yaml: trade.profiles.ci.knobs.repeats[0] is 1.0, a number with a "
                                   "decimal point; expected an integer: write 1")
         # a fraction is not an integer either, and still says so without advice
-        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(batches=5.5)),
-                         ["study/config.yaml: profiles.ci.batches is 5.5; expected an integer"])
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(repeats=2.5)),
+                         ["study/config.yaml: profiles.ci.repeats is 2.5; expected an integer"])
+
+    def test_too_few_batches_for_the_bottom_fit(self):
+        # The bottom stress is fitted over the batches, one point each, and janssen-fit fits no curve of fewer than
+        # its --min-points: the refusal says why 5, not only "expected a value at least 5".
+        [message] = problems(lambda c: c["profiles"]["ci"].update(batches=4))
+        self.assertEqual(message, "study/config.yaml: profiles.ci.batches is 4; expected a value at least 5 (one point "
+                                  "a batch in the fit of the bottom stress against the fill height: at least "
+                                  "janssen-fit's --min-points (5, default_min_points in src/fit/case_analysis.hpp))")
+
+    def test_batch_minimum_is_the_fitters(self):
+        # The schema's minimum is a copy of the fitter's constant (YAML cannot read the header): the two must agree, or
+        # the schema lets through a case the fitter refuses after every run (or refuses one it could fit).
+        import re
+        with open(os.path.join(HERE, "..", "..", "src", "fit", "case_analysis.hpp")) as f:
+            fitter = int(re.search(r"inline constexpr std::size_t default_min_points = (\d+);", f.read()).group(1))
+        with open(SCHEMA) as f:
+            schema = yaml.safe_load(f)
+        profile = schema["properties"]["profiles"]["additionalProperties"]["properties"]
+        trade = schema["properties"]["trade"]["properties"]["profiles"]["additionalProperties"]["properties"]
+        for where, rule in (("profiles batches", profile["batches"]), ("profiles deep_batches", profile["deep_batches"]),
+                            ("trade batches", trade["batches"])):
+            self.assertEqual(rule["minimum"], fitter, where)
+            self.assertIn(f"--min-points ({fitter},", rule["description"], where)
 
 
 if __name__ == "__main__":
