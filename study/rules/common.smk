@@ -51,7 +51,7 @@ P = config["profiles"][PROFILE]
 D_PARTICLE = config["particle_diameter_m"]
 if P["repeats"] > len(config["seeds"]):
     raise ValueError(f"study/config.yaml: profiles.{PROFILE}.repeats is {P['repeats']}, but only "
-                     f"{len(config['seeds'])} seeds are listed (seeds: {config['seeds']}); expected at most "
+                     f"{len(config['seeds'])} seed{' is' if len(config['seeds']) == 1 else 's are'} listed (seeds: {config['seeds']}); expected at most "
                      f"{len(config['seeds'])}, one seed a repeat: lower the repeats or add seeds")
 SEEDS = config["seeds"][: P["repeats"]]
 BUILD = config.get("build_dir", "build")
@@ -321,7 +321,7 @@ if PROFILE not in config["trade"]["profiles"]:
 TP = config["trade"]["profiles"][PROFILE]
 if TP["repeats"] > len(config["seeds"]):
     raise ValueError(f"study/config.yaml: trade.profiles.{PROFILE}.repeats is {TP['repeats']}, but only "
-                     f"{len(config['seeds'])} seeds are listed (seeds: {config['seeds']}); expected at most "
+                     f"{len(config['seeds'])} seed{' is' if len(config['seeds']) == 1 else 's are'} listed (seeds: {config['seeds']}); expected at most "
                      f"{len(config['seeds'])}, one seed a repeat: lower the repeats or add seeds")
 TRADE_SEEDS = config["seeds"][: TP["repeats"]]
 with open(SCENES["cylinder"]) as f:

@@ -156,6 +156,9 @@ check "repeats written 2.0" \
 check "threads_per_run=2.0 on the command line" \
   "study/config.yaml: threads_per_run is 2.0, a number with a decimal point; expected an integer: write 2$" \
   profile=ci threads_per_run=2.0
+printf 'seeds: [11]\n' > "$WORK_DIR/one-seed.yaml"
+check "one seed for two repeats" "study/config.yaml: profiles.ci.repeats is 2, but only 1 seed is listed (seeds: \[11\]); expected at most 1" \
+  profile=ci --configfile "$WORK_DIR/one-seed.yaml"
 # Two knob values that print alike in a trade case's name (:g) made one case: the second replaced the first without a
 # word (dt0.4 ran 0.40000001 and the table had one row), as two diameters did in the study before make_cases refused it.
 printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        dt_over_rayleigh: [0.4, 0.40000001]\n' > "$WORK_DIR/trade-knobs-alike.yaml"
