@@ -152,6 +152,22 @@ class ConfigProblems(unittest.TestCase):
             self.assertEqual(rule["minimum"], fitter, where)
             self.assertIn(f"--min-points ({fitter},", rule["description"], where)
 
+class ConfigDocumented(unittest.TestCase):
+    def test_every_profile_key_is_named_in_the_readme(self):
+        # The README's "Changing the study" names the keys a user edits: deep_batches, deep_particles, base_diameter_d,
+        # description and threads_per_run were keys of the schema that it did not name.
+        with open(os.path.join(HERE, "..", "..", "README.md"), encoding="utf-8") as f:
+            readme = f.read()
+        start = readme.index("**Changing the study.**")
+        paragraph = readme[start:readme.index("\n\n", start)]
+        with open(SCHEMA) as f:
+            schema = yaml.safe_load(f)
+        profile = schema["properties"]["profiles"]["additionalProperties"]["properties"]
+        top = [k for k in schema["properties"] if k not in ("profile", "profiles", "trade", "results_dir", "build_dir",
+                                                             "source_version")]  # the last three: README's programs part
+        missing = [k for k in list(profile) + top if f"`{k}`" not in paragraph]
+        self.assertEqual(missing, [], "keys of study/config.schema.yaml that README.md's 'Changing the study' does not name")
+
 
 if __name__ == "__main__":
     unittest.main()
