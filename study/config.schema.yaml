@@ -31,6 +31,7 @@ properties:
         diameters_d:
           type: array
           minItems: 2
+          description: "the diameter series, two cases at least, each D once: the trends against D are straight lines through them (docs/fit.md, Trends)"
           uniqueItems: true
           items: {type: number, exclusiveMinimum: 1}
         frictions:
@@ -40,6 +41,7 @@ properties:
           type: array
           minItems: 2
           uniqueItems: true
+          description: "the friction series, the base friction among them, two cases at least, each mu once: the trends against 1/mu_w are straight lines through them (docs/fit.md, Trends)"
           items: {type: number, exclusiveMinimum: 0}
         fill_height_d: {type: number, exclusiveMinimum: 0}
         deep_fill_height_d: {type: number, exclusiveMinimum: 0}

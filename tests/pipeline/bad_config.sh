@@ -19,11 +19,11 @@ check "threads not a number" "study/config.yaml: threads_per_run is 'two'; expec
 check "unknown key" "study/config.yaml: colour is not a key of the configuration; expected one of build_dir, .*trade$" \
   colour=blue
 printf 'profiles:\n  ci:\n    diameters_d: [6]\n' > "$WORK_DIR/one-diameter.yaml"
-check "a single diameter" "study/config.yaml: profiles.ci.diameters_d is \[6\], 1 entry; expected at least 2$" \
+check "a single diameter" "study/config.yaml: profiles.ci.diameters_d is \[6\], 1 entry; expected at least 2 (the diameter series, two cases at least" \
   profile=ci --configfile "$WORK_DIR/one-diameter.yaml"
 printf 'profiles:\n  ci:\n    diameters_d: [6, 8, 6]\n' > "$WORK_DIR/repeated-diameter.yaml"
 check "a diameter twice" \
-  "study/config.yaml: profiles.ci.diameters_d is \[6, 8, 6\], which lists 6 more than once; expected each once$" \
+  "study/config.yaml: profiles.ci.diameters_d is \[6, 8, 6\], which lists 6 more than once; expected each once (the diameter series" \
   profile=ci --configfile "$WORK_DIR/repeated-diameter.yaml"
 printf 'trade:\n  profiles:\n    ci:\n      repeats: 1\n      knobs:\n        assignment: [branch, corner]\n' \
   > "$WORK_DIR/trade-bad.yaml"

@@ -152,6 +152,18 @@ class ConfigProblems(unittest.TestCase):
             self.assertEqual(rule["minimum"], fitter, where)
             self.assertIn(f"--min-points ({fitter},", rule["description"], where)
 
+    def test_a_single_diameter_or_friction_says_why_two(self):
+        # "expected at least 2" alone left a user who wanted one friction to guess why.
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(frictions=[0.3])),
+                         ["study/config.yaml: profiles.ci.frictions is [0.3], 1 entry; expected at least 2 (the "
+                          "friction series, the base friction among them, two cases at least, each mu once: the trends "
+                          "against 1/mu_w are straight lines through them (docs/fit.md, Trends))"])
+        [message] = problems(lambda c: c["profiles"]["ci"].update(diameters_d=[6]))
+        self.assertTrue(message.endswith("expected at least 2 (the diameter series, two cases at least, each D once: the "
+                                         "trends against D are straight lines through them (docs/fit.md, Trends))"),
+                        message)
+
+
 class ConfigDocumented(unittest.TestCase):
     def test_every_profile_key_is_named_in_the_readme(self):
         # The README's "Changing the study" names the keys a user edits: deep_batches, deep_particles, base_diameter_d,
