@@ -14,7 +14,7 @@ run_wall_time_s (the run file's wall_time_s), resumed.
 cpu_s and wall_s time this job's `dem run` only. A job that resumes an interrupted run (--resume, from the
 checkpoint an earlier job left) measures only the last segment, while the run file's wall_time_s counts every
 segment (docs/run-file.md): such a run is flagged `resumed` (a checkpoint was there when the job started, and
-the engine's wall time exceeds the job's, or the run blew up), and study/scripts/trade_table.py gives its case
+dem's log says it resumed from it, or the run blew up), and study/scripts/trade_table.py gives its case
 no CPU saving. The getrusage counters of earlier jobs are gone with them, so the CPU time cannot be summed.
 
 Outside Snakemake (tests/pipeline/trade_scripts.sh) the script runs under runpy with a stand-in `snakemake`
@@ -97,8 +97,13 @@ if rc == 0:
         record.update(steps=int(f.attrs["steps"]), run_wall_time_s=float(f.attrs["wall_time_s"]),
                       dt_s=float(yaml.safe_load(text(f.attrs["scene_yaml"]))["time"]["step"]),
                       batches=len(settled), unsettled_batches=[i for i, s in enumerate(settled) if not s])
-        # --restart-if-changed may have discarded the checkpoint and run afresh: then the job timed it all.
-        record["resumed"] = checkpoint_at_start and record["run_wall_time_s"] > 1.02 * wall + 0.5
+        # --restart-if-changed may have discarded the checkpoint and run afresh: then the job timed it all. Whether
+        # it resumed is dem's word in the log ("dem: resuming RUN after batch k of n", src/dem/protocol/feeding.cpp),
+        # not a comparison of wall times: the engine's exceeding the job's by half a second missed every resume
+        # whose earlier segment was shorter than that (the ci profile's runs take about a second).
+        with open(snakemake.log[0]) as log:
+            said_resuming = any(line.startswith(f"dem: resuming {out_run} ") for line in log)
+        record["resumed"] = checkpoint_at_start and said_resuming
 else:
     with open(snakemake.log[0]) as log:
         messages = [line.strip() for line in log if line.startswith("dem: simulation failed")]

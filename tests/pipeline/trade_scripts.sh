@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # The trade's job scripts on their own, with stand-ins for the programs they call:
 # * study/scripts/trade_run.py with a stub `dem`: exit 0 and a finished run file -> status "finished" (steps,
-#   unsettled batches, and `resumed` only where a checkpoint was there and the engine's wall time exceeds the
-#   job's); exit 2 -> status "unstable" with dem's message, and the job succeeds; exit 0 with a run file that did
+#   unsettled batches, and `resumed` only where a checkpoint was there and dem says it resumed from it); exit 2 -> status "unstable" with dem's message, and the job succeeds; exit 0 with a run file that did
 #   not finish -> the job fails, no status; any other exit -> the job fails, no status; a time step in Rayleigh
 #   times is resolved with the engine's T_R (`dem check --json`).
 # * study/scripts/trade_fit.py with a stub `janssen-fit`: a case one of whose runs blew up is not fitted (the
@@ -51,8 +50,10 @@ if mode == "refused":
 if mode == "unstable":
     print("dem: simulation failed: blow-up at step 1234 (particle 7 left the container)", file=sys.stderr)
     sys.exit(2)
+if mode.startswith("resumed"):
+    print(f"dem: resuming {out} after batch 1 of 3", file=sys.stderr)  # the engine's words (src/dem/protocol/feeding.cpp)
 with h5py.File(out, "w") as f:
-    f.attrs["status"] = "finished" if mode in ("finished", "resumed") else "interrupted"
+    f.attrs["status"] = "finished" if mode in ("finished", "resumed", "resumed-short") else "interrupted"
     f.attrs["steps"] = 5000
     f.attrs["wall_time_s"] = 100.0 if mode == "resumed" else 0.01  # the engine's: every segment of the run
     f.attrs["scene_yaml"] = "time:\n  step: 4.0e-05\n"
@@ -118,6 +119,11 @@ check("finished: dem run --no-xdmf", "--no-xdmf" in (args or []), True)
 p, s, _ = trade_run("resumed", "resumed", checkpoint=True)
 check("resumed: exit", p.returncode, 0)
 check("resumed: flagged", s and s["resumed"], True)
+# A resume whose earlier segment was short (the ci profile's trade runs take about a second): the engine's wall time
+# then exceeds the job's by less than the half second the flag once required, and a run resumed after 2 of 5
+# batches was recorded "resumed": false, its CPU time that of its last 3 batches only (seen in a killed ci run).
+p, s, _ = trade_run("resumed-short", "resumed-short", checkpoint=True)
+check("resumed after a short segment: flagged", s and s["resumed"], True)
 # A checkpoint that --restart-if-changed threw away: the engine's wall time is the job's, not resumed.
 p, s, _ = trade_run("restarted", "finished", checkpoint=True)
 check("restarted afresh: not flagged", s and s["resumed"], False)
