@@ -41,12 +41,14 @@ def reads_as_number(text):
 
 def shown(value):
     """A configuration value as the YAML file spells it: 6, 0.3, [6, 8], 'text'."""
+    if value is None:  # "key:" with nothing after it: YAML's null, which Python would print as None
+        return "empty (the key is given without a value, YAML's null)"
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
         return f"{value:g}"
     if isinstance(value, list):
-        return "[" + ", ".join(shown(v) for v in value) + "]"
+        return "[" + ", ".join("null" if v is None else shown(v) for v in value) + "]"
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k}: {shown(v)}" for k, v in value.items()) + "}"
     return repr(value) if isinstance(value, str) else str(value)

@@ -162,6 +162,12 @@ class ConfigProblems(unittest.TestCase):
         self.assertTrue(message.endswith("expected at least 2 (the diameter series, two cases at least, each D once: the "
                                          "trends against D are straight lines through them (docs/fit.md, Trends))"),
                         message)
+    def test_a_key_without_a_value(self):
+        # "deep_particles:" with nothing after it is YAML's null, which Python prints as None: the message said
+        # "profiles.ci.deep_particles is None", a word the file does not have.
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(deep_particles=None)),
+                         ["study/config.yaml: profiles.ci.deep_particles is empty (the key is given without a value, "
+                          "YAML's null); expected an integer"])
 
 
 class ConfigDocumented(unittest.TestCase):
