@@ -19,11 +19,11 @@ check "threads not a number" "study/config.yaml: threads_per_run is 'two'; expec
 check "unknown key" "study/config.yaml: colour is not a key of the configuration; expected one of build_dir, .*trade$" \
   colour=blue
 printf 'profiles:\n  ci:\n    diameters_d: [6]\n' > "$WORK_DIR/one-diameter.yaml"
-check "a single diameter" "study/config.yaml: profiles.ci.diameters_d is \[6\], 1 entry; expected at least 2$" \
+check "a single diameter" "study/config.yaml: profiles.ci.diameters_d is \[6\], 1 entry; expected at least 2 (the diameter series, two cases at least" \
   profile=ci --configfile "$WORK_DIR/one-diameter.yaml"
 printf 'profiles:\n  ci:\n    diameters_d: [6, 8, 6]\n' > "$WORK_DIR/repeated-diameter.yaml"
 check "a diameter twice" \
-  "study/config.yaml: profiles.ci.diameters_d is \[6, 8, 6\], which lists 6 more than once; expected each once$" \
+  "study/config.yaml: profiles.ci.diameters_d is \[6, 8, 6\], which lists 6 more than once; expected each once (the diameter series" \
   profile=ci --configfile "$WORK_DIR/repeated-diameter.yaml"
 printf 'trade:\n  profiles:\n    ci:\n      repeats: 1\n      knobs:\n        assignment: [branch, corner]\n' \
   > "$WORK_DIR/trade-bad.yaml"
@@ -147,5 +147,28 @@ check "more repeats than seeds" "study/config.yaml: profiles.ci.repeats is 5, bu
 printf 'trade:\n  profiles:\n    ci:\n      repeats: 5\n' > "$WORK_DIR/more-trade-repeats-than-seeds.yaml"
 check "more trade repeats than seeds" "study/config.yaml: trade.profiles.ci.repeats is 5, but only 4 seeds are listed (seeds: \[11, 12, 13, 14\]); expected at most 4" \
   profile=ci --configfile "$WORK_DIR/more-trade-repeats-than-seeds.yaml"
+# A whole number with a decimal point where the schema asks for an integer: jsonschema took it, and repeats: 2.0 then
+# stopped the workflow with a TypeError traceback ("slice indices must be integers"), batches: 6.0 reached dem check.
+printf 'profiles:\n  ci:\n    repeats: 2.0\n' > "$WORK_DIR/repeats-float.yaml"
+check "repeats written 2.0" \
+  "study/config.yaml: profiles.ci.repeats is 2.0, a number with a decimal point; expected an integer: write 2$" \
+  profile=ci --configfile "$WORK_DIR/repeats-float.yaml"
+check "threads_per_run=2.0 on the command line" \
+  "study/config.yaml: threads_per_run is 2.0, a number with a decimal point; expected an integer: write 2$" \
+  profile=ci threads_per_run=2.0
+printf 'seeds: [11]\n' > "$WORK_DIR/one-seed.yaml"
+check "one seed for two repeats" "study/config.yaml: profiles.ci.repeats is 2, but only 1 seed is listed (seeds: \[11\]); expected at most 1" \
+  profile=ci --configfile "$WORK_DIR/one-seed.yaml"
+# Two knob values that print alike in a trade case's name (:g) made one case: the second replaced the first without a
+# word (dt0.4 ran 0.40000001 and the table had one row), as two diameters did in the study before make_cases refused it.
+printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        dt_over_rayleigh: [0.4, 0.40000001]\n' > "$WORK_DIR/trade-knobs-alike.yaml"
+check "two trade knob values with one case name" \
+  "study/config.yaml: trade.profiles.ci.knobs.dt_over_rayleigh entry 0.40000001 makes trade case dt0.4, as trade.profiles.ci.knobs.dt_over_rayleigh entry 0.4 does; expected values that differ in the case's name" \
+  profile=ci --configfile "$WORK_DIR/trade-knobs-alike.yaml"
+# The repeats knob at or above the reference's repeats: the message named neither the key path nor what was expected.
+printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        repeats: [1, 2]\n' > "$WORK_DIR/trade-repeats-knob.yaml"
+check "a repeats knob not below the reference's" \
+  "study/config.yaml: trade.profiles.ci.knobs.repeats entry 2 is not below trade.profiles.ci.repeats: 2; expected fewer repeats than the reference's" \
+  profile=ci --configfile "$WORK_DIR/trade-repeats-knob.yaml"
 [ $fail -eq 0 ] && echo "bad configurations refused"
 exit $fail

@@ -121,6 +121,81 @@ class ConfigProblems(unittest.TestCase):
             "source_version=V is read as a number where V looks like one: quote it, source_version=\"'V'\")"),
             message)
 
+    def test_a_whole_float_where_an_integer_is_expected(self):
+        # jsonschema's "integer" takes 2.0 (JSON has one number type), but the study does not: repeats: 2.0 slices
+        # the seeds (a TypeError traceback, "slice indices must be integers"), batches: 6.0 reached dem check as
+        # "got '6.0'" under the words "profiles.ci.batches: 6", and --config threads_per_run=2.0 (a float on the
+        # command line) was let through. Refused with the number as written and the integer to write instead.
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(repeats=2.0)),
+                         ["study/config.yaml: profiles.ci.repeats is 2.0, a number with a decimal point; expected an "
+                          "integer: write 2"])
+        self.assertEqual(problems(lambda c: c.update(seeds=[11, 12.0])),
+                         ["study/config.yaml: seeds[1] is 12.0, a number with a decimal point; expected an integer: "
+                          "write 12"])
+        [message] = problems(lambda c: c["trade"]["profiles"]["ci"]["knobs"].update(repeats=[1.0]))
+        self.assertEqual(message, "study/config.yaml: trade.profiles.ci.knobs.repeats[0] is 1.0, a number with a "
+                                  "decimal point; expected an integer: write 1")
+        # a fraction is not an integer either, and still says so without advice
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(repeats=2.5)),
+                         ["study/config.yaml: profiles.ci.repeats is 2.5; expected an integer"])
+
+    def test_too_few_batches_for_the_bottom_fit(self):
+        # The bottom stress is fitted over the batches, one point each, and janssen-fit fits no curve of fewer than
+        # its --min-points: the refusal says why 5, not only "expected a value at least 5".
+        [message] = problems(lambda c: c["profiles"]["ci"].update(batches=4))
+        self.assertEqual(message, "study/config.yaml: profiles.ci.batches is 4; expected a value at least 5 (one point "
+                                  "a batch in the fit of the bottom stress against the fill height: at least "
+                                  "janssen-fit's --min-points (5, default_min_points in src/fit/case_analysis.hpp))")
+
+    def test_batch_minimum_is_the_fitters(self):
+        # The schema's minimum is a copy of the fitter's constant (YAML cannot read the header): the two must agree, or
+        # the schema lets through a case the fitter refuses after every run (or refuses one it could fit).
+        import re
+        with open(os.path.join(HERE, "..", "..", "src", "fit", "case_analysis.hpp")) as f:
+            fitter = int(re.search(r"inline constexpr std::size_t default_min_points = (\d+);", f.read()).group(1))
+        with open(SCHEMA) as f:
+            schema = yaml.safe_load(f)
+        profile = schema["properties"]["profiles"]["additionalProperties"]["properties"]
+        trade = schema["properties"]["trade"]["properties"]["profiles"]["additionalProperties"]["properties"]
+        for where, rule in (("profiles batches", profile["batches"]), ("profiles deep_batches", profile["deep_batches"]),
+                            ("trade batches", trade["batches"])):
+            self.assertEqual(rule["minimum"], fitter, where)
+            self.assertIn(f"--min-points ({fitter},", rule["description"], where)
+
+    def test_a_single_diameter_or_friction_says_why_two(self):
+        # "expected at least 2" alone left a user who wanted one friction to guess why.
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(frictions=[0.3])),
+                         ["study/config.yaml: profiles.ci.frictions is [0.3], 1 entry; expected at least 2 (the "
+                          "friction series, the base friction among them, two cases at least, each mu once: the trends "
+                          "against 1/mu_w are straight lines through them (docs/fit.md, Trends))"])
+        [message] = problems(lambda c: c["profiles"]["ci"].update(diameters_d=[6]))
+        self.assertTrue(message.endswith("expected at least 2 (the diameter series, two cases at least, each D once: the "
+                                         "trends against D are straight lines through them (docs/fit.md, Trends))"),
+                        message)
+    def test_a_key_without_a_value(self):
+        # "deep_particles:" with nothing after it is YAML's null, which Python prints as None: the message said
+        # "profiles.ci.deep_particles is None", a word the file does not have.
+        self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(deep_particles=None)),
+                         ["study/config.yaml: profiles.ci.deep_particles is empty (the key is given without a value, "
+                          "YAML's null); expected an integer"])
+
+
+class ConfigDocumented(unittest.TestCase):
+    def test_every_profile_key_is_named_in_the_readme(self):
+        # The README's "Changing the study" names the keys a user edits: deep_batches, deep_particles, base_diameter_d,
+        # description and threads_per_run were keys of the schema that it did not name.
+        with open(os.path.join(HERE, "..", "..", "README.md"), encoding="utf-8") as f:
+            readme = f.read()
+        start = readme.index("**Changing the study.**")
+        paragraph = readme[start:readme.index("\n\n", start)]
+        with open(SCHEMA) as f:
+            schema = yaml.safe_load(f)
+        profile = schema["properties"]["profiles"]["additionalProperties"]["properties"]
+        top = [k for k in schema["properties"] if k not in ("profile", "profiles", "trade", "results_dir", "build_dir",
+                                                             "source_version")]  # the last three: README's programs part
+        missing = [k for k in list(profile) + top if f"`{k}`" not in paragraph]
+        self.assertEqual(missing, [], "keys of study/config.schema.yaml that README.md's 'Changing the study' does not name")
+
 
 if __name__ == "__main__":
     unittest.main()
