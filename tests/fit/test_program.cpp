@@ -69,6 +69,20 @@ class ProgramCase : public ::testing::Test {
     args.insert(args.end(), runs.begin(), runs.end());
     return args;
   }
+  // runs[0] beside a run of gravity 9.5 m/s^2 (runs[0]: 9.81) under `seed`: exit 1, the message naming the
+  // attribute, both values and both files. Returns the program's standard error.
+  std::string refused_other_gravity(unsigned long seed, const std::string& name) const {
+    RunFileSpec other = spec;
+    other.seed = seed;
+    other.silo.gravity_m_s2 = 9.5;
+    const std::string path = write_run(dir, name, other);
+    const auto r = synthetic::run_program({"case", "--name", name, "--out", dir + "/out", runs[0], path});
+    EXPECT_EQ(r.exit_code, 1) << r.standard_error;
+    EXPECT_NE(r.standard_error.find(path + ": attribute 'gravity_m_s2' on '/material' is 9.5, but 9.81 in " + runs[0]),
+              std::string::npos)
+        << r.standard_error;
+    return r.standard_error;
+  }
   std::string dir;
   RunFileSpec spec;
   std::vector<std::string> runs;
@@ -404,31 +418,13 @@ TEST_F(ProgramCase, RepeatedRunIsRefused) {
 }
 
 // Repeats that disagree: the message names the attribute that differs, both values and both files.
-TEST_F(ProgramCase, DisagreeingRepeatsNameTheAttributeAndBothValues) {
-  RunFileSpec other = spec;
-  other.seed = 4;
-  other.silo.gravity_m_s2 = 9.5;
-  const std::string path = write_run(dir, "other_gravity", other);
-  const auto r = synthetic::run_program({"case", "--name", "mixed", "--out", dir + "/out", runs[0], path});
-  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
-  EXPECT_NE(r.standard_error.find(path + ": attribute 'gravity_m_s2' on '/material' is 9.5, but 9.81 in " + runs[0]),
-            std::string::npos)
-      << r.standard_error;
-}
+TEST_F(ProgramCase, DisagreeingRepeatsNameTheAttributeAndBothValues) { refused_other_gravity(4, "other_gravity"); }
 
 // Runs of two cases under one seed are told apart by the parameter that differs, not by the seed: a repeat of
 // another gravity with the first run's seed was refused as "the repeats of one case must have distinct seeds".
 TEST_F(ProgramCase, RunsOfAnotherCaseUnderTheSameSeedNameTheParameterNotTheSeed) {
-  RunFileSpec other = spec;
-  other.seed = 1;  // runs[0]'s seed
-  other.silo.gravity_m_s2 = 9.5;
-  const std::string path = write_run(dir, "other_gravity_same_seed", other);
-  const auto r = synthetic::run_program({"case", "--name", "mixed_seed", "--out", dir + "/out", runs[0], path});
-  EXPECT_EQ(r.exit_code, 1) << r.standard_error;
-  EXPECT_NE(r.standard_error.find(path + ": attribute 'gravity_m_s2' on '/material' is 9.5, but 9.81 in " + runs[0]),
-            std::string::npos)
-      << r.standard_error;
-  EXPECT_EQ(r.standard_error.find("distinct seeds"), std::string::npos) << r.standard_error;
+  const std::string err = refused_other_gravity(1, "other_gravity_same_seed");  // runs[0]'s seed
+  EXPECT_EQ(err.find("distinct seeds"), std::string::npos) << err;
 }
 
 // The case's lengths are in units of the particle diameter d (lambda/d, D/d): repeats of another d are
