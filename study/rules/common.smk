@@ -101,20 +101,23 @@ if not any(math.isclose(mu, BASE_FRICTION) for mu in P["frictions"]):
         f"{BASE_FRICTION:g} ({SCENES['cylinder']}: particles.material.sliding_friction); expected it among them (the "
         "friction series holds the base case, which has the scene's friction: list it, or change the scene's)")
 
-# The slab height reaches the runs (dem run measures the final profile, which the fits read) as an override,
-# given only where it differs from the scene's own, so that the runs of the paper's 3 d keep their command lines.
+# The slab height is read only by the final profile measurement, which the fits and the figures read from the run
+# files: the runs keep their scene's own measure.slab_height (no override, so that a change of slab_height_d
+# simulates nothing again), and where slab_height_d differs from it, rule reslab makes a copy of each run with its
+# profile recomputed at slab_height_d (`dem profile RUN --slab-height H`), which is read instead of the run file.
+# At the scenes' own height (the paper's 3 d) nothing is copied: the fits read the run files, as they always did.
 SLAB_HEIGHT_D = config["slab_height_d"]
 
 
-def slab_override(scene):
+def scene_slab_height_m(scene):
     with open(SCENES[scene]) as f:
         s = yaml.safe_load(f)
-    own = float(s.get("measure", {}).get("slab_height", 3 * float(s["particles"]["diameter"])))  # docs/scene.md
-    wanted = SLAB_HEIGHT_D * D_PARTICLE
-    return {} if math.isclose(own, wanted, rel_tol=1e-12) else {"measure.slab_height": f"{wanted:.12g}"}
+    return float(s.get("measure", {}).get("slab_height", 3 * float(s["particles"]["diameter"])))  # docs/scene.md
 
 
-SLAB_OVERRIDES = {scene: slab_override(scene) for scene in SCENES}
+# scene -> whether its runs' own profiles are at another height than slab_height_d (then they are re-profiled).
+RESLAB = {scene: not math.isclose(scene_slab_height_m(scene), SLAB_HEIGHT_D * D_PARTICLE, rel_tol=1e-12)
+          for scene in SCENES}
 
 
 def particles_in_cylinder(diameter_d, fill_height_d):
@@ -154,7 +157,6 @@ def make_cases():
                 "feeding.particles": n,
                 "feeding.batches": batches,
                 "feeding.settle.max_time": P["settle_max_time_s"],
-                **SLAB_OVERRIDES["cylinder"],
             })
     side = P["periodic_box_d"]
     n_box = particles_in_box(side, P["fill_height_d"])
@@ -166,7 +168,6 @@ def make_cases():
             "feeding.particles": n_box,
             "feeding.batches": P["batches"],
             "feeding.settle.max_time": P["settle_max_time_s"],
-            **SLAB_OVERRIDES["periodic"],
         })
     pre = f"profiles.{PROFILE}."
     for dd in P["diameters_d"]:
@@ -216,8 +217,16 @@ def case_scene(wildcards):
     return SCENES[CASES[wildcards.case]["scene"]]
 
 
+def profiled_runs(case):
+    """The run files of a case whose final profile is at slab_height_d, which the fits and figures read: the runs
+    themselves, or where the scene's own slab height is another, their re-profiled copies (rule reslab)."""
+    if RESLAB[CASES[case]["scene"]]:
+        return [f"{OUT}/reslab/{case}/seed{s}-h{SLAB_HEIGHT_D:g}d.h5" for s in SEEDS]
+    return [f"{OUT}/runs/{case}/seed{s}.h5" for s in SEEDS]
+
+
 def case_runs(wildcards):
-    return expand(f"{OUT}/runs/{wildcards.case}/seed{{seed}}.h5", seed=SEEDS)
+    return profiled_runs(wildcards.case)
 
 
 def case_fits():
@@ -226,6 +235,11 @@ def case_fits():
 
 def all_runs():
     return expand(f"{OUT}/runs/{{case}}/seed{{seed}}.h5", case=list(CASES), seed=SEEDS)
+
+
+def all_profiled_runs():
+    """all_runs() with each run's profile at slab_height_d (profiled_runs): the run files at the scenes' own height."""
+    return [path for case in CASES for path in profiled_runs(case)]
 
 
 def sources(*directories):
@@ -260,7 +274,7 @@ def case_info(name):
              else f"D = {c['diameter_d']:g} d, μ = {c['friction']:g}" + (", deep" if c["kind"] == "deep" else ""))
     return dict(name=name, label=label, kind=c["kind"], diameter_d=c["diameter_d"], friction=c["friction"],
                 particles=c["particles"], base=(name == f"D{P['base_diameter_d']:g}"),
-                runs=[f"{OUT}/runs/{name}/seed{s}.h5" for s in SEEDS],
+                runs=profiled_runs(name),
                 profiles=[f"{OUT}/profiles/{name}/seed{s}-h{SLAB_HEIGHT_D:g}d.h5" for s in SEEDS],
                 fit=f"{OUT}/fits/{name}.json")
 
@@ -348,8 +362,7 @@ TRADE_REF = trade_reference()
 def trade_geometry(fill_height_d):
     n = particles_in_cylinder(TP["diameter_d"], fill_height_d)
     return {"container.diameter": TP["diameter_d"] * D_PARTICLE, "feeding.particles": n,
-            "feeding.batches": TP["batches"], "feeding.settle.max_time": TP["settle_max_time_s"],
-            **SLAB_OVERRIDES["cylinder"]}
+            "feeding.batches": TP["batches"], "feeding.settle.max_time": TP["settle_max_time_s"]}
 
 
 def trade_knob_overrides(knob, v):
@@ -484,6 +497,16 @@ def trade_reslab_runs(wildcards):
     return trade_fit_runs(wildcards) if TRADE_CASES[wildcards.tcase]["kind"] == "reslab" else []
 
 
+def trade_reprofile_height(wildcards):
+    """The slab height (m) at which trade_fit.py re-profiles copies of a case's runs before fitting them: the study's,
+    where it is not the scene's own (RESLAB), for every case but the slab-height knob's (whose copies rule
+    trade_reslab made at the knob's height); None otherwise. Done in the fit job, not by a rule of copies as for
+    the study's runs: a trade run that blew up leaves no run file to copy, only its status."""
+    if not RESLAB["cylinder"] or TRADE_CASES[wildcards.tcase]["kind"] == "reslab":
+        return None
+    return SLAB_HEIGHT_D * D_PARTICLE
+
+
 def trade_fit_options(wildcards):
     case = TRADE_CASES[wildcards.tcase]
     return ["--assignment", case["value"]] if case["knob"] == "assignment" else []
@@ -526,16 +549,14 @@ def study_case_keys(name):
     return {"container.diameter": [size], "container.box": [size], "feeding.particles": [fill, size],
             "feeding.batches": [own("deep_batches" if c["kind"] == "deep" else "batches")],
             "feeding.settle.max_time": [own("settle_max_time_s")],
-            "particles.material.sliding_friction": friction, "walls.material.sliding_friction": friction,
-            "measure.slab_height": [key_text("slab_height_d", SLAB_HEIGHT_D)]}
+            "particles.material.sliding_friction": friction, "walls.material.sliding_friction": friction}
 
 
 def trade_case_keys(name):
     c, pre = TRADE_CASES[name], f"trade.profiles.{PROFILE}."
     own = lambda key: key_text(f"{pre}{key}", TP[key])
     keys = {"container.diameter": [own("diameter_d")], "feeding.particles": [own("fill_height_d"), own("diameter_d")],
-            "feeding.batches": [own("batches")], "feeding.settle.max_time": [own("settle_max_time_s")],
-            "measure.slab_height": [key_text("slab_height_d", SLAB_HEIGHT_D)]}
+            "feeding.batches": [own("batches")], "feeding.settle.max_time": [own("settle_max_time_s")]}
     for key in trade_knob_overrides(c["knob"], c["value"]) or {}:
         keys[key] = [key_text(f"{pre}knobs.{c['knob']}", c["value"], entry=True)]
     return keys

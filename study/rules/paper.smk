@@ -83,7 +83,7 @@ rule paper_numbers:
         f"{OUT}/logs/generated/paper_numbers.log",
     input:
         study=f"{OUT}/study/study.json",
-        runs=all_runs(),
+        runs=all_profiled_runs(),
         texnumbers=TEXNUMBERS,
         slab_rules=SLAB_RULES,
         bulk_structure="study/scripts/bulk_structure.py",

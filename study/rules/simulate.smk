@@ -89,3 +89,20 @@ rule profile:
         slab_height=lambda w: float(w.slab) * D_PARTICLE,
     shell:
         "{input.dem:q} profile {input.run:q} --slab-height {params.slab_height} --out {output:q} > {log:q} 2>&1"
+
+
+# A run whose scene measured its final profile at another slab height than the study's slab_height_d: a copy with
+# the profile recomputed at slab_height_d, read by the fits and figures instead of the run (common.smk,
+# profiled_runs). No new simulation: changing slab_height_d re-profiles and refits only.
+rule reslab:
+    input:
+        dem=DEM,
+        run=f"{OUT}/runs/{{case}}/seed{{seed}}.h5",
+    output:
+        f"{OUT}/reslab/{{case}}/seed{{seed}}-h{{slab}}d.h5",
+    log:
+        f"{OUT}/logs/reslab/{{case}}/seed{{seed}}-h{{slab}}d.log",
+    params:
+        slab_height=lambda w: float(w.slab) * D_PARTICLE,
+    shell:
+        "cp {input.run:q} {output:q} && {input.dem:q} profile {output:q} --slab-height {params.slab_height} > {log:q} 2>&1"

@@ -50,6 +50,9 @@ rule trade_fit:
         fit=FIT,
         statuses=trade_statuses,
         reslab=trade_reslab_runs,
+        # At a study slab height other than the scene's own, the job re-profiles copies of the runs (dem profile):
+        # the input and param exist only then, so that at the scene's own nothing of the job changes.
+        **({"dem": DEM} if RESLAB["cylinder"] else {}),
     output:
         f"{TRADE}/fits/{{tcase}}.json",
     log:
@@ -57,6 +60,7 @@ rule trade_fit:
     params:
         runs=trade_fit_runs,
         options=trade_fit_options,
+        **({"reprofile_slab_height_m": trade_reprofile_height} if RESLAB["cylinder"] else {}),
     script:
         "../scripts/trade_fit.py"
 
