@@ -6,7 +6,8 @@
 #   times is resolved with the engine's T_R (`dem check --json`).
 # * study/scripts/trade_fit.py with a stub `janssen-fit`: a case one of whose runs blew up is not fitted (the
 #   fitter is never called) and is "unstable"; a case whose runs all finished is fitted, a fit that did not
-#   converge (exit 3) kept; any other exit of the fitter fails the job.
+#   converge (exit 3) kept; any other exit of the fitter fails the job; at a study slab height other than the
+#   scene's own (params.reprofile_slab_height_m) it fits copies re-profiled by a stub `dem profile`, not the runs.
 set -euo pipefail
 cd "$SOURCE_DIR"
 work="$WORK_DIR/trade-scripts"
@@ -176,6 +177,49 @@ p, s, called = trade_fit("unconverged", ["finished", "finished"], "unconverged")
 check("exit 3: the fit is kept, not converged", (p.returncode, s and s["fit"]["converged"]), (0, False))
 p, s, called = trade_fit("broken", ["finished", "finished"], "broken")
 check("fitter exit 1: the job fails", p.returncode != 0 and s is None, True)
+
+# At a study slab height other than the scene's own (params.reprofile_slab_height_m, common.smk's RESLAB), each run
+# is copied and the copy re-profiled by `dem profile COPY --slab-height H` before the fit, which reads the copies;
+# the run files themselves are left as they were, and the summary's repeats name the runs, not the gone copies.
+d = os.path.join(work, "fit-reprofiled")
+os.makedirs(d)
+runs = [os.path.join(d, f"seed{s}.h5") for s in (11, 12)]
+for r in runs:
+    open(r, "w").write("run\n")
+json.dump([], open(os.path.join(d, "profiled.json"), "w"))
+with open(os.path.join(d, "dem"), "w") as f:
+    f.write("#!/usr/bin/python3\nimport json, sys\nlog = sys.argv[0] + '.calls'\ntry:\n    calls = json.load(open(log))\n"
+            "except OSError:\n    calls = []\ncalls.append(sys.argv[1:])\njson.dump(calls, open(log, 'w'))\n"
+            "open(sys.argv[2], 'a').write('reprofiled\\n')\n")
+os.chmod(os.path.join(d, "dem"), 0o755)
+with open(os.path.join(d, "janssen-fit"), "w") as f:
+    f.write("#!/usr/bin/python3\nimport json, os, sys\na = sys.argv[1:]\nname, out = a[a.index('--name') + 1], a[a.index('--out') + 1]\n"
+            "runs = a[a.index('--out') + 2:]\njson.dump({'case': name, 'converged': True, 'repeats': [{'file': r, "
+            "'content': open(r).read()} for r in runs]}, open(os.path.join(out, name + '.json'), 'w'))\n")
+os.chmod(os.path.join(d, "janssen-fit"), 0o755)
+statuses = []
+for s_ in (11, 12):
+    statuses.append(os.path.join(d, f"seed{s_}.json"))
+    json.dump({"seed": s_, "status": "finished", "failure": None, "cpu_s": 1.0, "steps": 10}, open(statuses[-1], "w"))
+spec = {"input": {"fit": os.path.join(d, "janssen-fit"), "statuses": statuses, "dem": os.path.join(d, "dem")},
+        "output": {"summary": os.path.join(d, "summary.json")},
+        "params": {"runs": runs, "options": [], "reprofile_slab_height_m": 0.004},
+        "log": os.path.join(d, "fit.log"), "wildcards": {"tcase": "ref"}}
+json.dump(spec, open(os.path.join(d, "spec.json"), "w"))
+p = subprocess.run(["/usr/bin/python3", os.path.join(work, "run_script.py"), "study/scripts/trade_fit.py",
+                    os.path.join(d, "spec.json")], capture_output=True, text=True)
+check("re-profiled: exit", (p.returncode, p.stderr[-300:]), (0, ""))
+calls = json.load(open(os.path.join(d, "dem.calls"))) if os.path.exists(os.path.join(d, "dem.calls")) else []
+check("re-profiled: dem profile on a copy of each run at 0.004 m",
+      [(c[0], os.path.basename(c[1]), c[2:]) for c in calls],
+      [("profile", "seed11.h5", ["--slab-height", "0.004"]), ("profile", "seed12.h5", ["--slab-height", "0.004"])])
+check("re-profiled: the copies are not the runs", any(c[1] in runs for c in calls), False)
+check("re-profiled: the runs are left as they were", [open(r).read() for r in runs], ["run\n", "run\n"])
+s = json.load(open(spec["output"]["summary"])) if os.path.exists(spec["output"]["summary"]) else None
+reps = s["fit"]["repeats"] if s and s["fit"] else []
+check("re-profiled: the fitter read the re-profiled copies", [r["content"] for r in reps], ["run\nreprofiled\n"] * 2)
+check("re-profiled: the repeats name the runs and the height",
+      [(r["file"], r["reprofiled_slab_height_m"]) for r in reps], [(r, 0.004) for r in runs])
 print("\n".join(fail) if fail else "trade scripts: trade_run.py's exits and trade_fit.py's unstable rule as expected")
 sys.exit(1 if fail else 0)
 PY
