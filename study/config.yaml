@@ -60,10 +60,11 @@ profiles:
 
 seeds: [11, 12, 13, 14]    # repeat r of every case uses seeds[r]; the paper uses four
 
-# Slab height of the stress profiles, in d (3 d is the paper's). Every run measures its final profile at this
-# height (measure.slab_height, set on the runs where it differs from the scenes'), so the fits, the figures and
-# Table 1 use it; changing it reruns the simulations. The trade's slab_height_d knob below compares other
-# heights without new runs (dem profile on copies of the reference runs).
+# Slab height of the stress profiles, in d (3 d is the paper's): the fits, the figures and Table 1 use it. The
+# runs measure their final profile at their scenes' own measure.slab_height (3 d); at another height here, each
+# run's copy is re-profiled at it (rule reslab, dem profile --slab-height; the trade's fits likewise) and read
+# instead, so changing it re-profiles and refits only, simulating nothing again. The trade's slab_height_d knob
+# below compares other heights in the same way (dem profile on copies of the reference runs).
 slab_height_d: 3
 
 threads_per_run: 1         # runs are independent: Snakemake runs one per core
