@@ -676,3 +676,29 @@ def check_slab_counts():
 
 
 check_slab_counts()
+
+
+# The thinnest slab dem profile accepts, src/dem/scene/scene.hpp (one definition). The study's height reaches no run
+# (only dem profile in the reslab jobs, after every simulation), so it is checked here, before any job starts.
+def min_slab_height_d():
+    header = "src/dem/scene/scene.hpp"
+    with open(header, encoding="utf-8") as f:
+        found = re.search(r"inline constexpr double kMinSlabHeightOverDiameter = ([0-9.eE+-]+);", f.read())
+    if not found:
+        raise ValueError(f"{header}: no 'inline constexpr double kMinSlabHeightOverDiameter = <number>;' (the study's "
+                         "slab height check reads it)")
+    return float(found.group(1))
+
+
+def check_thin_slabs():
+    thinnest = min_slab_height_d()
+    heights = [("slab_height_d: ", SLAB_HEIGHT_D)] + [(f"trade.profiles.{PROFILE}.knobs.slab_height_d entry ", c["value"])
+                                                      for c in TRADE_CASES.values() if c["knob"] == "slab_height_d"]
+    for key, h in heights:
+        if h < thinnest:
+            raise ValueError(
+                f"study/config.yaml: {key}{h:g} is below {thinnest:g}; expected a slab height of at least {thinnest:g} d "
+                "(the thinnest slab dem profile accepts, docs/scene.md measure.slab_height)")
+
+
+check_thin_slabs()

@@ -124,6 +124,11 @@ check "deep_particles below the base case's" \
 check "slabs taller than a fifth of the fill" \
   "study/config.yaml: slab_height_d: 25 and profiles.ci.fill_height_d: 20 (the settings of the study's cylinder cases) make a fill 0.8 slab heights high, of which 1 slab lies deeper than 2 d below the surface; expected at least 5" \
   profile=ci slab_height_d=25
+# The study's slab height reaches no run (only dem profile, after every simulation): a height dem profile refuses
+# is refused before any job, as measure.slab_height on the runs was by dem check.
+check "slabs thinner than d/100" \
+  "study/config.yaml: slab_height_d: 0.005 is below 0.01; expected a slab height of at least 0.01 d" \
+  profile=ci slab_height_d=0.005
 printf 'trade:\n  profiles:\n    ci:\n      knobs:\n        slab_height_d: [5]\n' > "$WORK_DIR/trade-slab-tall.yaml"
 check "a trade slab height too tall for its fill" \
   "study/config.yaml: trade.profiles.ci.knobs.slab_height_d entry 5 and trade.profiles.ci.fill_height_d: 20 (the settings of trade case slab5d) make a fill 4 slab heights high, of which 4 slabs lie deeper than 2 d below the surface; expected at least 5" \
