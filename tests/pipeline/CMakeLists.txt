@@ -31,7 +31,7 @@ set_tests_properties(program_sigterm_resume PROPERTIES LABELS program ENVIRONMEN
 add_test(NAME pipeline_programs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/programs.sh)
 set_tests_properties(pipeline_programs PROPERTIES LABELS pipeline ENVIRONMENT "${PIPELINE_ENV}" RUN_SERIAL TRUE
                      TIMEOUT 900 FIXTURES_SETUP pipeline_programs)
-set_tests_properties(pipeline_paths_with_spaces pipeline_interrupt_resume PROPERTIES FIXTURES_REQUIRED pipeline_programs)
+set_tests_properties(pipeline_paths_with_spaces pipeline_interrupt_resume pipeline_slab_height PROPERTIES FIXTURES_REQUIRED pipeline_programs)
 add_test(NAME pipeline_shared_tree_builds
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/shared_tree_builds.py ${CMAKE_BINARY_DIR})
 set_tests_properties(pipeline_shared_tree_builds PROPERTIES LABELS pipeline)
