@@ -22,12 +22,6 @@ SLAB_RULES = "study/scripts/slab_rules.py"
 CONFIG_PROBLEMS = "study/scripts/config_problems.py"
 
 
-if "slab_heights_d" in config:
-    raise ValueError(
-        f"study/config.yaml: slab_heights_d ({config['slab_heights_d']}) is no longer read; expected slab_height_d, "
-        "one number in d (the runs measure their profiles at it, and the fits read those; "
-        "the trade's slab_height_d knob compares other heights without new runs)")
-
 # The schema and CONFIG_PROBLEMS are found beside this file, as validate() finds the schema (workflow.basedir is the
 # main Snakefile's folder, which a workflow that includes the Snakefile from elsewhere moves). The module is loaded
 # by its path, not by putting study/scripts on Snakemake's sys.path (where its other scripts' names would be).
@@ -36,8 +30,19 @@ _spec = importlib.util.spec_from_file_location(
     workflow.current_basedir.join(f"../scripts/{os.path.basename(CONFIG_PROBLEMS)}").get_path_or_uri())
 config_problems = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(config_problems)
+
+# Where each value came from (study/config.yaml, a --configfile, a --config KEY=VALUE): every refusal of the
+# configuration begins with it (SOURCES.prefix(key path, ...)), as the schema's do; one of a missing key names the
+# files read (SOURCES.missing()).
+SOURCES = config_problems.workflow_sources(workflow, config)
+if "slab_heights_d" in config:
+    raise ValueError(
+        f"{SOURCES.prefix('slab_heights_d')}slab_heights_d ({config['slab_heights_d']}) is no longer read; expected "
+        "slab_height_d, one number in d (the runs measure their profiles at it, and the fits read those; "
+        "the trade's slab_height_d knob compares other heights without new runs)")
+
 problems = config_problems.schema_problems(
-    config, workflow.current_basedir.join("../config.schema.yaml").get_path_or_uri())
+    config, workflow.current_basedir.join("../config.schema.yaml").get_path_or_uri(), SOURCES)
 if problems:
     raise ValueError("\n".join(problems))
 validate(config, schema="../config.schema.yaml")  # what it adds is the schema's defaults
@@ -45,12 +50,13 @@ validate(config, schema="../config.schema.yaml")  # what it adds is the schema's
 PROFILE = config["profile"]
 if PROFILE not in config["profiles"]:
     raise ValueError(
-        f"study/config.yaml: profile '{PROFILE}' is not one of {sorted(config['profiles'])} "
+        f"{SOURCES.prefix('profile')}profile '{PROFILE}' is not one of {sorted(config['profiles'])} "
         "(choose with --config profile=NAME)")
 P = config["profiles"][PROFILE]
 D_PARTICLE = config["particle_diameter_m"]
 if P["repeats"] > len(config["seeds"]):
-    raise ValueError(f"study/config.yaml: profiles.{PROFILE}.repeats is {P['repeats']}, but only "
+    raise ValueError(f"{SOURCES.prefix(f'profiles.{PROFILE}.repeats', 'seeds')}"
+                     f"profiles.{PROFILE}.repeats is {P['repeats']}, but only "
                      f"{len(config['seeds'])} seed{' is' if len(config['seeds']) == 1 else 's are'} listed (seeds: {config['seeds']}); expected at most "
                      f"{len(config['seeds'])}, one seed a repeat: lower the repeats or add seeds")
 SEEDS = config["seeds"][: P["repeats"]]
@@ -69,12 +75,14 @@ for scene_name, scene_path in SCENES.items():
         scene_d = float(yaml.safe_load(f)["particles"]["diameter"])
     if not math.isclose(D_PARTICLE, scene_d, rel_tol=1e-12):
         raise ValueError(
-            f"study/config.yaml: particle_diameter_m is {D_PARTICLE:g} m, but {scene_path} has particles.diameter: "
+            f"{SOURCES.prefix('particle_diameter_m')}"
+            f"particle_diameter_m is {D_PARTICLE:g} m, but {scene_path} has particles.diameter: "
             f"{scene_d:g} m; expected the same d (the cases' sizes are multiples of particle_diameter_m, the spheres "
             "are the scene's): change both, and the scenes' lengths given in metres with them")
 if P["base_diameter_d"] not in P["diameters_d"]:
     raise ValueError(
-        f"study/config.yaml: profiles.{PROFILE}.base_diameter_d is {P['base_diameter_d']:g}, which is not one of "
+        f"{SOURCES.prefix(f'profiles.{PROFILE}.base_diameter_d', f'profiles.{PROFILE}.diameters_d')}"
+        f"profiles.{PROFILE}.base_diameter_d is {P['base_diameter_d']:g}, which is not one of "
         f"profiles.{PROFILE}.diameters_d {P['diameters_d']}; expected one of them (the base case is the diameter "
         "series' case at base_diameter_d: the friction series and the deep fill are set beside it)")
 
@@ -97,7 +105,8 @@ if not math.isclose(_scene_wall_friction, float(BASE_FRICTION)):
 # list ("friction coefficients: 0.4, 0.5") and Table 1 the range the cases had (0.3-0.5).
 if not any(math.isclose(mu, BASE_FRICTION) for mu in P["frictions"]):
     raise ValueError(
-        f"study/config.yaml: profiles.{PROFILE}.frictions is {P['frictions']}, which does not list the base friction "
+        f"{SOURCES.prefix(f'profiles.{PROFILE}.frictions')}"
+        f"profiles.{PROFILE}.frictions is {P['frictions']}, which does not list the base friction "
         f"{BASE_FRICTION:g} ({SCENES['cylinder']}: particles.material.sliding_friction); expected it among them (the "
         "friction series holds the base case, which has the scene's friction: list it, or change the scene's)")
 
@@ -139,15 +148,15 @@ def make_cases():
     base_d = P["base_diameter_d"]
     made_by = {}  # case name -> the configuration entry that made it
 
-    def cylinder(name, diameter_d, mu, n, batches, kind, entry):
+    def cylinder(name, diameter_d, mu, n, batches, kind, entry, key):
         # A case's name prints its D/d and mu with :g (six significant digits): two entries that the schema's
         # uniqueItems tells apart but that print alike (6 and 6.0000001) made one name, and the second case replaced
         # the first in this table without a word (one case fewer, its runs the other's).
         if name in made_by:
             raise ValueError(
-                f"study/config.yaml: {entry} makes case {name}, as {made_by[name]} does; expected values that differ "
-                "in the case's name (D/d and mu are printed to six significant digits there)")
-        made_by[name] = entry
+                f"{SOURCES.prefix(key, made_by[name][1])}{entry} makes case {name}, as {made_by[name][0]} does; "
+                "expected values that differ in the case's name (D/d and mu are printed to six significant digits there)")
+        made_by[name] = (entry, key)
         cases[name] = dict(
             scene="cylinder", kind=kind, diameter_d=diameter_d, friction=mu, particles=n, batches=batches,
             overrides={
@@ -172,7 +181,7 @@ def make_cases():
     pre = f"profiles.{PROFILE}."
     for dd in P["diameters_d"]:
         cylinder(f"D{dd:g}", dd, BASE_FRICTION, particles_in_cylinder(dd, P["fill_height_d"]), P["batches"], "diameter",
-                 f"{pre}diameters_d entry {dd!r}")
+                 f"{pre}diameters_d entry {dd!r}", f"{pre}diameters_d")
     for mu in P["frictions"]:
         # The base friction itself (the scene's, as YAML reads both) is the base case, already in the diameter series.
         # Only that: a friction within math.isclose's 1e-9 of it (0.3000000001) was taken for it, so that its case
@@ -182,24 +191,28 @@ def make_cases():
             continue
         if fmt_mu(mu) == fmt_mu(BASE_FRICTION):
             raise ValueError(
-                f"study/config.yaml: {pre}frictions entry {mu!r} prints as the base friction {fmt_mu(BASE_FRICTION)} "
+                f"{SOURCES.prefix(f'{pre}frictions')}"
+                f"{pre}frictions entry {mu!r} prints as the base friction {fmt_mu(BASE_FRICTION)} "
                 f"({SCENES['cylinder']}: particles.material.sliding_friction) but is not it; expected the base friction "
                 "itself or a friction that differs from it in its first six significant digits (its case would be "
                 "the base case again under another name)")
         cylinder(f"D{base_d:g}_mu{fmt_mu(mu)}", base_d, mu, particles_in_cylinder(base_d, P["fill_height_d"]),
-                 P["batches"], "friction", f"{pre}frictions entry {mu!r}")
+                 P["batches"], "friction", f"{pre}frictions entry {mu!r}", f"{pre}frictions")
     # The deep fill repeats the base case deeper (its fill is what tells a saturated stress from one still rising):
     # a deep fill no deeper than the base case's was run and called "deep" in the paper.
     base_n = particles_in_cylinder(base_d, P["fill_height_d"])
     deep_n = P.get("deep_particles", particles_in_cylinder(base_d, P["deep_fill_height_d"]))
     if deep_n <= base_n:
+        deep_key = f"{pre}deep_particles" if "deep_particles" in P else f"{pre}deep_fill_height_d"
         source = (f"{pre}deep_particles is {deep_n}" if "deep_particles" in P else
                   f"{pre}deep_fill_height_d is {P['deep_fill_height_d']:g}, which makes {deep_n} spheres")
         raise ValueError(
-            f"study/config.yaml: {source}, no more than the base case's {base_n} ({pre}fill_height_d: "
+            f"{SOURCES.prefix(deep_key, f'{pre}fill_height_d')}"
+            f"{source}, no more than the base case's {base_n} ({pre}fill_height_d: "
             f"{P['fill_height_d']:g}); expected a deeper fill than the base case's (the deep fill repeats the base "
             "case at a greater height)")
-    cylinder(f"D{base_d:g}_deep", base_d, BASE_FRICTION, deep_n, P["deep_batches"], "deep", f"{pre}deep_fill_height_d")
+    cylinder(f"D{base_d:g}_deep", base_d, BASE_FRICTION, deep_n, P["deep_batches"], "deep", f"{pre}deep_fill_height_d",
+             f"{pre}deep_fill_height_d")
     return cases
 
 
@@ -329,12 +342,13 @@ def inputs_of(infos, *keys):
 TRADE = f"{OUT}/trade"
 if PROFILE not in config["trade"]["profiles"]:
     raise ValueError(
-        f"study/config.yaml: trade.profiles has no entry for profile '{PROFILE}'; expected one (keys diameter_d, "
+        f"{SOURCES.missing()}trade.profiles has no entry for profile '{PROFILE}'; expected one (keys diameter_d, "
         "fill_height_d, batches, settle_max_time_s, repeats and knobs, as trade.profiles.ci's, the smallest): every "
         "profile's paper has its speed-accuracy trade")
 TP = config["trade"]["profiles"][PROFILE]
 if TP["repeats"] > len(config["seeds"]):
-    raise ValueError(f"study/config.yaml: trade.profiles.{PROFILE}.repeats is {TP['repeats']}, but only "
+    raise ValueError(f"{SOURCES.prefix(f'trade.profiles.{PROFILE}.repeats', 'seeds')}"
+                     f"trade.profiles.{PROFILE}.repeats is {TP['repeats']}, but only "
                      f"{len(config['seeds'])} seed{' is' if len(config['seeds']) == 1 else 's are'} listed (seeds: {config['seeds']}); expected at most "
                      f"{len(config['seeds'])}, one seed a repeat: lower the repeats or add seeds")
 TRADE_SEEDS = config["seeds"][: TP["repeats"]]
@@ -435,8 +449,11 @@ def make_trade_cases():
                           "fill_height_d": f"trade.profiles.{PROFILE}.fill_height_d",
                           "assignment": "the fitter's default"}.get(knob, SCENES["cylinder"])
                 show = lambda x: x if isinstance(x, str) else f"{x:g}"  # noqa: E731
+                # the reference's value is a key of the configuration for these three (the others are a scene's)
+                keys = [f"trade.profiles.{PROFILE}.knobs.{knob}"] + ([source] if knob in (
+                    "slab_height_d", "settle_max_time_s", "fill_height_d") else [])
                 raise ValueError(
-                    f"study/config.yaml: trade.profiles.{PROFILE}.knobs.{knob} entry {show(v)} is the reference's own "
+                    f"{SOURCES.prefix(*keys)}trade.profiles.{PROFILE}.knobs.{knob} entry {show(v)} is the reference's own "
                     f"value ({source}: {show(ref_v)}); expected values other than the reference's (a knob moves one setting away "
                     "from the reference: remove the entry, or the knob)")
             name = f"{TRADE_PREFIX[knob]}{trade_value_name(knob, v)}"
@@ -446,7 +463,8 @@ def make_trade_cases():
             entry = f"trade.profiles.{PROFILE}.knobs.{knob} entry {v if isinstance(v, str) else f'{v!r}'}"
             if name in made_by:
                 raise ValueError(
-                    f"study/config.yaml: {entry} makes trade case {name}, as {made_by[name]} does; expected values that "
+                    f"{SOURCES.prefix(f'trade.profiles.{PROFILE}.knobs.{knob}')}"
+                    f"{entry} makes trade case {name}, as {made_by[name]} does; expected values that "
                     "differ in the case's name (a knob's value is printed to six significant digits there)")
             made_by[name] = entry
             case = dict(knob=knob, value=v, kind="run", seeds=TRADE_SEEDS, overrides=None)
@@ -460,7 +478,8 @@ def make_trade_cases():
                 if knob == "repeats":
                     if v >= TP["repeats"]:
                         raise ValueError(
-                            f"study/config.yaml: {entry} is not below trade.profiles.{PROFILE}.repeats: {TP['repeats']}; "
+                            f"{SOURCES.prefix(f'trade.profiles.{PROFILE}.knobs.repeats', f'trade.profiles.{PROFILE}.repeats')}"
+                            f"{entry} is not below trade.profiles.{PROFILE}.repeats: {TP['repeats']}; "
                             "expected fewer repeats than the reference's (the knob fits the first r of the reference's "
                             "repeats: lower the entry, or raise the reference's repeats)")
                     case["seeds"] = TRADE_SEEDS[:v]
@@ -533,7 +552,8 @@ def trade_cases_info():
 
 # --- Every scene a run of this profile gets, checked before any job starts. ---
 def key_text(path, value, entry=False):
-    return f"{path} entry {value:g}" if entry else f"{path}: {value:g}"
+    """A key of the configuration as a refusal names it, with its value, and its key path (for SOURCES.prefix)."""
+    return path, (f"{path} entry {value:g}" if entry else f"{path}: {value:g}")
 
 
 def study_case_keys(name):
@@ -581,13 +601,16 @@ def check_case_scenes():
                for n in TRADE_RUN_CASES]
 
     def named(keys, scene_keys):
-        return ", ".join(dict.fromkeys(k for s in scene_keys for k in keys.get(s, [])))
+        """The keys of the configuration that set these scene keys, after where their values came from."""
+        named_keys = dict.fromkeys(k for s in scene_keys for k in keys.get(s, []))
+        return (SOURCES.prefix(*dict.fromkeys(path for path, _ in named_keys))
+                + ", ".join(text for _, text in named_keys))
 
     for what, scene, overrides, keys in scenes:
         n, batches = int(overrides["feeding.particles"]), int(overrides["feeding.batches"])
         if n < batches:
             raise ValueError(
-                f"study/config.yaml: {named(keys, ['feeding.particles', 'feeding.batches'])} (the settings of "
+                f"{named(keys, ['feeding.particles', 'feeding.batches'])} (the settings of "
                 f"{what}) make {n} spheres in {batches} batches; expected at least one sphere a batch (N = 0.9 (D/d)^2 x fill height "
                 "for a cylinder: raise the fill height or lower the batches)")
     if not dem_is_current():
@@ -610,7 +633,7 @@ def check_case_scenes():
                 raise ValueError(f"{message} (the base scene of {what} and of every case made from it; no key of "
                                  f"study/config.yaml sets {refused.group(1)}: change it in {scene})")
             mentioned = mentioned or list(overrides)
-            raise ValueError(f"study/config.yaml: {named(keys, mentioned)} (the settings of {what}) make a scene "
+            raise ValueError(f"{named(keys, mentioned)} (the settings of {what}) make a scene "
                              f"that `dem check` refuses: {message}")
 
 
@@ -653,21 +676,22 @@ def fitted_slab_count(fill_d, slab_d):
 
 def check_slab_counts():
     pre, tpre = f"profiles.{PROFILE}.", f"trade.profiles.{PROFILE}."
-    columns = [(P["fill_height_d"], SLAB_HEIGHT_D, f"{pre}fill_height_d: {P['fill_height_d']:g}", "slab_height_d",
-                "the study's cylinder cases"),
-               (TP["fill_height_d"], SLAB_HEIGHT_D, f"{tpre}fill_height_d: {TP['fill_height_d']:g}", "slab_height_d",
-                "the trade's reference")]
-    columns += [(v, SLAB_HEIGHT_D, f"{tpre}knobs.fill_height_d entry {v:g}", "slab_height_d", f"trade case {n}")
+    # (fill, slab, the fill's key path and text, the slab's key path and text, whose settings they are)
+    columns = [(P["fill_height_d"], SLAB_HEIGHT_D, key_text(f"{pre}fill_height_d", P["fill_height_d"]),
+                key_text("slab_height_d", SLAB_HEIGHT_D), "the study's cylinder cases"),
+               (TP["fill_height_d"], SLAB_HEIGHT_D, key_text(f"{tpre}fill_height_d", TP["fill_height_d"]),
+                key_text("slab_height_d", SLAB_HEIGHT_D), "the trade's reference")]
+    columns += [(v, SLAB_HEIGHT_D, key_text(f"{tpre}knobs.fill_height_d", v, entry=True),
+                 key_text("slab_height_d", SLAB_HEIGHT_D), f"trade case {n}")
                 for n, c in TRADE_CASES.items() if c["knob"] == "fill_height_d" for v in [c["value"]]]
-    columns += [(TP["fill_height_d"], v, f"{tpre}fill_height_d: {TP['fill_height_d']:g}",
-                 f"{tpre}knobs.slab_height_d entry", f"trade case {n}")
+    columns += [(TP["fill_height_d"], v, key_text(f"{tpre}fill_height_d", TP["fill_height_d"]),
+                 key_text(f"{tpre}knobs.slab_height_d", v, entry=True), f"trade case {n}")
                 for n, c in TRADE_CASES.items() if c["knob"] == "slab_height_d" for v in [c["value"]]]
-    for fill, slab, fill_key, slab_key, what in columns:
+    for fill, slab, (fill_path, fill_key), (slab_path, slab_text), what in columns:
         kept = fitted_slab_count(fill, slab)
         if kept < MIN_PROFILE_SLABS:
-            slab_text = f"{slab_key}: {slab:g}" if slab_key == "slab_height_d" else f"{slab_key} {slab:g}"
             raise ValueError(
-                f"study/config.yaml: {slab_text} and {fill_key} (the settings of {what}) make a fill "
+                f"{SOURCES.prefix(slab_path, fill_path)}{slab_text} and {fill_key} (the settings of {what}) make a fill "
                 f"{fill / slab:.3g} slab heights high, of which {kept} slab{' lies' if kept == 1 else 's lie'} deeper than "
                 f"{FIT_MIN_PROFILE_DEPTH_D:g} d below the surface; expected at least {MIN_PROFILE_SLABS} (janssen-fit "
                 f"fits the stress profile over at least {MIN_PROFILE_SLABS} slabs, its --min-points, whose centres lie "
@@ -692,12 +716,14 @@ def min_slab_height_d():
 
 def check_thin_slabs():
     thinnest = min_slab_height_d()
-    heights = [("slab_height_d: ", SLAB_HEIGHT_D)] + [(f"trade.profiles.{PROFILE}.knobs.slab_height_d entry ", c["value"])
-                                                      for c in TRADE_CASES.values() if c["knob"] == "slab_height_d"]
-    for key, h in heights:
+    heights = [("slab_height_d", SLAB_HEIGHT_D, False)]
+    heights += [(f"trade.profiles.{PROFILE}.knobs.slab_height_d", c["value"], True)
+                for c in TRADE_CASES.values() if c["knob"] == "slab_height_d"]
+    for key, h, entry in heights:
         if h < thinnest:
+            path, text = key_text(key, h, entry)
             raise ValueError(
-                f"study/config.yaml: {key}{h:g} is below {thinnest:g}; expected a slab height of at least {thinnest:g} d "
+                f"{SOURCES.prefix(path)}{text} is below {thinnest:g}; expected a slab height of at least {thinnest:g} d "
                 "(the thinnest slab dem profile accepts, docs/scene.md measure.slab_height)")
 
 

@@ -1,9 +1,14 @@
-"""The messages of the study's configuration check: every way study/config.yaml breaks study/config.schema.yaml
-(the source of the rules: this module only words them), one line each, naming the key path, the value and what
-the schema expects. Read by study/rules/common.smk when the workflow is parsed (not by a rule: an edit of it
-reruns nothing); importable without Snakemake (tests/pipeline/test_config_problems.py)."""
+"""The messages of the study's configuration check: every way the configuration (study/config.yaml, with any
+--configfile and --config on top) breaks study/config.schema.yaml (the source of the rules: this module only words
+them), one line each, naming the key path, the value and what the schema expects; and where each value came from
+(ConfigSources), which begins every refusal of the configuration, here and in study/rules/common.smk. Read by
+study/rules/common.smk when the workflow is parsed (not by a rule: an edit of it reruns nothing); importable
+without Snakemake (tests/pipeline/test_config_problems.py)."""
 import difflib
 import math
+import os
+import re
+import sys
 
 import yaml
 
@@ -67,7 +72,115 @@ SCHEMA_TYPES = {"number": "a number", "integer": "an integer", "string": "a stri
                 "object": "a mapping", "boolean": "true or false"}
 
 
-def schema_problem(error):
+def key_parts(path):
+    """('profiles', 'ci', 'diameters_d', 0) from 'profiles.ci.diameters_d[0]' (key_path's text) or from such a tuple."""
+    if isinstance(path, str):
+        return tuple(int(index) if index else key for key, index in re.findall(r"([^.\[\]]+)|\[(\d+)\]", path))
+    return tuple(path)
+
+
+class ConfigSources:
+    """Where each value of the configuration came from, for the front of a refusal: the layers Snakemake merges, in
+    its order, the last on top (study/config.yaml, the configfile: of the Snakefile; each --configfile FILE in the
+    order given; each --config KEY=VALUE in the order given), each as (label, mapping, whether it is a file read).
+    Snakemake's merge (snakemake.utils.update_config) descends into a mapping key by key and replaces anything else
+    whole (a list, a number): a value at a key path is the topmost layer's that sets it, either at the path itself or
+    by a value other than a mapping above it (profiles.ci.diameters_d[0] is the element of the topmost list given for
+    profiles.ci.diameters_d); a mapping at the path is the union of every layer's down to one that replaced it."""
+
+    def __init__(self, layers):
+        self.layers = list(layers)
+
+    @classmethod
+    def single_file(cls, config, label="study/config.yaml"):
+        """The whole configuration from one file (what the check reads without Snakemake, and the tests)."""
+        return cls([(label, config, True)])
+
+    def labels(self, path):
+        """The labels of the layers whose values make the configuration's value at the key path, bottom first: one
+        for a leaf; for a mapping, each layer that gives some of it; none where no layer gives it."""
+        found = []
+        for label, data, _ in reversed(self.layers):
+            node = data
+            for part in key_parts(path):
+                if not isinstance(node, dict) or part not in node:
+                    break
+                node = node[part]
+            else:  # the layer gives the path: a leaf replaces what lies below it, a mapping is merged with it
+                found.append(label)
+                if isinstance(node, dict):
+                    continue
+                break
+            if not isinstance(node, dict):  # a list or a value above the path: this layer replaced it whole
+                found.append(label)
+                break
+        return list(reversed(found))
+
+    def files(self):
+        """The files read, in the order they are merged: what a refusal of a missing key names."""
+        return ", ".join(label for label, _, is_file in self.layers if is_file) or "the configuration"
+
+    def of(self, path):
+        """Where the value at the key path came from: its layers' labels; the files read where no layer gives it."""
+        return " and ".join(self.labels(path)) or self.files()
+
+    def prefix(self, *paths):
+        """The front of a refusal about the values at these key paths: "SOURCE: " where one source gave them all, else
+        "SOURCE (key path, ...), SOURCE (key path): ", in the order of the paths."""
+        groups = {}
+        for path in paths:
+            groups.setdefault(self.of(path), []).append(path if isinstance(path, str) else key_path(path))
+        if len(groups) == 1:
+            return f"{next(iter(groups))}: "
+        return ", ".join(f"{label} ({', '.join(dict.fromkeys(keys))})" for label, keys in groups.items()) + ": "
+
+    def missing(self):
+        """The front of a refusal about a key that no layer gives: the files read."""
+        return f"{self.files()}: "
+
+
+def given_path(path, argv=None):
+    """A --configfile's path as the command line gave it (Snakemake keeps only its absolute path): the argument of
+    sys.argv that names it, else the path relative to the working directory where it lies below it, else as kept."""
+    for arg in sys.argv[1:] if argv is None else argv:
+        for text in (arg, arg.partition("=")[2] if arg.startswith("--configfile") else ""):
+            if text and os.path.abspath(text) == path:
+                return text
+    relative = os.path.relpath(path)
+    return path if relative.startswith("..") else relative
+
+
+def workflow_sources(workflow, config):
+    """The layers of a Snakemake 7 workflow's configuration (ConfigSources), read again from what the workflow keeps:
+    workflow.configfiles (the --configfile paths, made absolute, then each configfile: of the Snakefile that
+    exists), workflow.overwrite_configfiles (the --configfile paths) and workflow.config_args (each --config
+    KEY=VALUE as given, read again with Snakemake's own parse_config). Where their merge is not the configuration
+    the workflow has (another Snakemake that merges otherwise), one layer that names them all."""
+    import copy
+    import types
+
+    cli_files = list(getattr(workflow, "overwrite_configfiles", None) or [])
+    own_files = list(getattr(workflow, "configfiles", None) or [])[len(cli_files):]
+    config_args = list(getattr(workflow, "config_args", None) or [])
+    try:
+        from snakemake import parse_config
+        from snakemake.io import load_configfile
+        from snakemake.utils import update_config
+        layers = [(path, load_configfile(path), True) for path in own_files]
+        layers += [(given_path(path), load_configfile(path), True) for path in cli_files]
+        layers += [(f"--config {arg}", parse_config(types.SimpleNamespace(config=[arg])), False) for arg in config_args]
+        merged = {}
+        for _, data, _ in layers:
+            update_config(merged, copy.deepcopy(data))
+    except Exception:  # a Snakemake without these (another version): the one layer below
+        layers, merged = [], None
+    if merged != config:
+        names = own_files + [given_path(path) for path in cli_files] + [f"--config {arg}" for arg in config_args]
+        return ConfigSources([(f"the configuration ({', '.join(names or ['study/config.yaml'])})", config, True)])
+    return ConfigSources(layers)
+
+
+def schema_problem(error, sources):
     """The lines for one way the configuration breaks study/config.schema.yaml (a jsonschema ValidationError): the
     key path, the value and what the schema expects, in the schema's own numbers, then the rule's description
     where the schema gives one; one line per key where the error is about several (keys missing from a mapping,
@@ -102,7 +215,7 @@ def schema_problem(error):
                     "file (--configfile)")
     elif kind == "required":
         missing = [k for k in rule if k not in value]
-        return [f"study/config.yaml: {key_path(path + [k])} is missing; expected it (a required key)" for k in missing]
+        return [f"{sources.missing()}{key_path(path + [k])} is missing; expected it (a required key)" for k in missing]
     elif kind == "additionalProperties":
         known = sorted(error.schema.get("properties", {}))
         extra = [k for k in value if k not in known]
@@ -111,7 +224,7 @@ def schema_problem(error):
         def nearest(k):
             close = difflib.get_close_matches(str(k), known, n=1, cutoff=0.8)
             return f" (did you mean '{close[0]}'?)" if close else ""
-        return [f"study/config.yaml: {key_path(path + [k])} is not a key of the configuration; expected one of "
+        return [f"{sources.prefix(path + [k])}{key_path(path + [k])} is not a key of the configuration; expected one of "
                 f"{', '.join(known)}{nearest(k)}" for k in extra]
     elif kind in ("minItems", "maxItems"):
         text = (f"{where} is {shown(value)}, {len(value)} entr{'y' if len(value) == 1 else 'ies'}; expected at "
@@ -133,12 +246,14 @@ def schema_problem(error):
     description = error.schema.get("description") if isinstance(error.schema, dict) else None
     if description:
         text += f" ({description})"
-    return [f"study/config.yaml: {text}"]
+    return [f"{sources.prefix(path) if path else sources.missing()}{text}"]
 
 
-def schema_problems(config, schema_path):
+def schema_problems(config, schema_path, sources=None):
     """Every problem of the configuration against the schema (the source of its rules), one line each, in the
-    order of their key paths."""
+    order of their key paths, each beginning with where its value came from (sources, a ConfigSources: by default
+    the whole configuration is study/config.yaml's)."""
+    sources = sources or ConfigSources.single_file(config)
     import jsonschema
     with open(schema_path) as f:
         schema = yaml.safe_load(f)
@@ -153,4 +268,4 @@ def schema_problems(config, schema_path):
     # keys: each error names every missing key of its mapping (there is no other way to tell which key it is
     # about), and the repeats are dropped here (two keys missing were once two lines, each naming both).
     return list(dict.fromkeys(line for e in sorted(errors, key=lambda e: (key_path(e.absolute_path), e.validator))
-                              for line in schema_problem(e)))
+                              for line in schema_problem(e, sources)))

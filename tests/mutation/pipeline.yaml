@@ -209,8 +209,8 @@ mutants:
     why: 'a friction series without the base friction accepted (the base case run in it unlisted)'
   - id: S04
     file: study/rules/common.smk
-    original: "        if name in made_by:\n            raise ValueError(\n                f\"study/config.yaml: {entry} makes case"
-    replacement: "        if False:\n            raise ValueError(\n                f\"study/config.yaml: {entry} makes case"
+    original: "        if name in made_by:\n            raise ValueError(\n                f\"{SOURCES.prefix(key, made_by[name][1])}{entry} makes case"
+    replacement: "        if False:\n            raise ValueError(\n                f\"{SOURCES.prefix(key, made_by[name][1])}{entry} makes case"
     build: []
     ctest: '^pipeline_bad_config$'
     why: 'two entries that print as one case name made one case, the second replacing the first'
