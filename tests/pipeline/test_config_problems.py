@@ -4,7 +4,9 @@
 
 tests/pipeline/bad_config.sh checks the messages through Snakemake, but only for what a --config or --configfile
 merge can do to the file: add or change a key. A missing required key (a key deleted from study/config.yaml, or a
-profile of one's own that leaves one out) cannot be made that way, so its message is checked here.
+profile of one's own that leaves one out) cannot be made that way, so its message is checked here; so is how
+ConfigSources tells which layer (study/config.yaml, a --configfile, a --config KEY=VALUE) gave a value, on layers
+and on a stand-in for Snakemake's workflow object, whose merge is Snakemake's own.
 """
 import copy
 import os
@@ -16,7 +18,7 @@ import yaml
 HERE = os.path.dirname(os.path.abspath(__file__))
 STUDY = os.path.join(HERE, "..", "..", "study")
 sys.path.insert(0, os.path.join(STUDY, "scripts"))
-from config_problems import schema_problems  # noqa: E402
+from config_problems import ConfigSources, given_path, schema_problems, workflow_sources  # noqa: E402
 
 SCHEMA = os.path.join(STUDY, "config.schema.yaml")
 with open(os.path.join(STUDY, "config.yaml")) as f:
@@ -178,6 +180,119 @@ class ConfigProblems(unittest.TestCase):
         self.assertEqual(problems(lambda c: c["profiles"]["ci"].update(deep_particles=None)),
                          ["study/config.yaml: profiles.ci.deep_particles is empty (the key is given without a value, "
                           "YAML's null); expected an integer"])
+
+
+class Sources(unittest.TestCase):
+    """ConfigSources: the front of a refusal names the layer that gave the value (Snakemake's merge: a mapping key
+    by key, anything else whole, the later layer on top)."""
+    LAYERS = [("study/config.yaml", {"threads_per_run": 2, "seeds": [11, 12],
+                                     "profiles": {"ci": {"repeats": 2, "frictions": [0.3, 0.5]}}}, True),
+              ("my.yaml", {"profiles": {"ci": {"frictions": [0, 0.5]}}}, True),
+              ("--config profiles={ci: {repeats: 3}}", {"profiles": {"ci": {"repeats": "3"}}}, False)]
+
+    def test_a_leaf_is_the_topmost_layers_that_sets_it(self):
+        sources = ConfigSources(self.LAYERS)
+        self.assertEqual(sources.of("profiles.ci.repeats"), "--config profiles={ci: {repeats: 3}}")
+        self.assertEqual(sources.of("threads_per_run"), "study/config.yaml")
+        # the --config mapping sets another key of profiles.ci: the frictions stay my.yaml's
+        self.assertEqual(sources.of("profiles.ci.frictions"), "my.yaml")
+
+    def test_an_element_of_a_list_is_the_layer_that_gave_the_list(self):
+        # my.yaml's list replaced study/config.yaml's whole (Snakemake merges no list element by element)
+        self.assertEqual(ConfigSources(self.LAYERS).of(("profiles", "ci", "frictions", 0)), "my.yaml")
+        self.assertEqual(ConfigSources(self.LAYERS).of("profiles.ci.frictions[1]"), "my.yaml")
+        self.assertEqual(ConfigSources(self.LAYERS).of("seeds[0]"), "study/config.yaml")
+
+    def test_a_mapping_is_every_layer_that_gives_some_of_it(self):
+        self.assertEqual(ConfigSources(self.LAYERS).of("profiles.ci"),
+                         "study/config.yaml and my.yaml and --config profiles={ci: {repeats: 3}}")
+        # down to a layer that replaced it whole: below that nothing of the lower layers is left
+        layers = self.LAYERS + [("--config profiles=none", {"profiles": "none"}, False)]
+        self.assertEqual(ConfigSources(layers).of("profiles.ci.repeats"), "--config profiles=none")
+
+    def test_a_key_no_layer_gives_names_the_files_read(self):
+        sources = ConfigSources(self.LAYERS)
+        self.assertEqual(sources.of("profiles.ci.batches"), "study/config.yaml, my.yaml")
+        self.assertEqual(sources.missing(), "study/config.yaml, my.yaml: ")
+
+    def test_a_refusal_about_keys_of_two_sources_names_each(self):
+        sources = ConfigSources(self.LAYERS)
+        self.assertEqual(sources.prefix("profiles.ci.repeats", "seeds"),
+                         "--config profiles={ci: {repeats: 3}} (profiles.ci.repeats), study/config.yaml (seeds): ")
+        self.assertEqual(sources.prefix("seeds", "threads_per_run"), "study/config.yaml: ")
+
+    def test_the_schemas_refusals_name_the_source(self):
+        config = copy.deepcopy(CONFIG)
+        config["profiles"]["ci"]["frictions"] = [0, 0.5]
+        layers = [("study/config.yaml", CONFIG, True), ("my.yaml", {"profiles": {"ci": {"frictions": [0, 0.5]}}}, True)]
+        self.assertEqual(schema_problems(config, SCHEMA, ConfigSources(layers)),
+                         ["my.yaml: profiles.ci.frictions[0] is 0; expected a value above 0"])
+        # a key in no layer (a required key the files leave out): the files read
+        config = copy.deepcopy(CONFIG)
+        del config["seeds"]
+        base = {k: v for k, v in CONFIG.items() if k != "seeds"}
+        layers = [("study/config.yaml", base, True), ("my.yaml", {}, True), ("--config profile=ci", {"profile": "ci"}, False)]
+        self.assertEqual(schema_problems(config, SCHEMA, ConfigSources(layers)),
+                         ["study/config.yaml, my.yaml: seeds is missing; expected it (a required key)"])
+        # a key the schema does not know: the layer that added it
+        config = copy.deepcopy(CONFIG)
+        config["colour"] = "blue"
+        layers = [("study/config.yaml", CONFIG, True), ("--config colour=blue", {"colour": "blue"}, False)]
+        [line] = schema_problems(config, SCHEMA, ConfigSources(layers))
+        self.assertTrue(line.startswith("--config colour=blue: colour is not a key of the configuration"), line)
+
+
+class WorkflowSources(unittest.TestCase):
+    """workflow_sources reads the layers again from what Snakemake 7's workflow keeps (configfiles,
+    overwrite_configfiles, config_args) with Snakemake's own readers; a stand-in workflow here."""
+
+    def setUp(self):
+        import tempfile
+        self.dir = tempfile.mkdtemp()
+        self.study = os.path.join(self.dir, "study.yaml")
+        self.mine = os.path.join(self.dir, "mine.yaml")
+        with open(self.study, "w") as f:
+            f.write("threads_per_run: 2\nprofiles:\n  ci:\n    repeats: 2\n    frictions: [0.3, 0.5]\n")
+        with open(self.mine, "w") as f:
+            f.write("profiles:\n  ci:\n    frictions: [0, 0.5]\n")
+
+    def tearDown(self):
+        import shutil
+        shutil.rmtree(self.dir)
+
+    def workflow(self, config_args):
+        import types
+        # Snakemake keeps the --configfile paths absolute, first in configfiles, then the Snakefile's configfile:
+        return types.SimpleNamespace(configfiles=[self.mine, self.study], overwrite_configfiles=[self.mine],
+                                     config_args=config_args)
+
+    def test_each_layer_named(self):
+        config = {"threads_per_run": 0, "profiles": {"ci": {"repeats": "3", "frictions": [0, 0.5]}}}
+        sources = workflow_sources(self.workflow(["threads_per_run=0", "profiles={ci: {repeats: 3}}"]), config)
+        self.assertEqual(sources.of("threads_per_run"), "--config threads_per_run=0")
+        self.assertEqual(sources.of("profiles.ci.repeats"), "--config profiles={ci: {repeats: 3}}")
+        self.assertEqual(sources.of("profiles.ci.frictions[0]"), given_path(self.mine))
+        self.assertEqual(sources.missing(), f"{self.study}, {given_path(self.mine)}: ")
+
+    def test_a_merge_that_is_not_the_configuration_names_every_layer(self):
+        # (another Snakemake that merges otherwise): no layer is blamed for a value it may not have given
+        config = {"threads_per_run": 5, "profiles": {"ci": {"repeats": 2, "frictions": [0, 0.5]}}}
+        sources = workflow_sources(self.workflow(["threads_per_run=0"]), config)
+        self.assertEqual(sources.prefix("threads_per_run"),
+                         f"the configuration ({self.study}, {given_path(self.mine)}, --config threads_per_run=0): ")
+
+    def test_a_configfile_as_the_command_line_gave_it(self):
+        here = os.getcwd()
+        try:
+            os.chdir(self.dir)
+            self.assertEqual(given_path(self.mine, ["--configfile", "./mine.yaml"]), "./mine.yaml")
+            self.assertEqual(given_path(self.mine, ["--configfile=mine.yaml"]), "mine.yaml")
+            self.assertEqual(given_path(self.mine, []), "mine.yaml")  # not on the command line: relative to here
+            os.mkdir("elsewhere")
+            os.chdir("elsewhere")
+            self.assertEqual(given_path(self.mine, []), self.mine)  # not below here: the absolute path
+        finally:
+            os.chdir(here)
 
 
 class ConfigDocumented(unittest.TestCase):
