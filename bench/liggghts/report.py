@@ -1,6 +1,10 @@
 #!/usr/bin/python3
 """Summary of bench/liggghts/compare.sh: reads its results.txt and the logs it names, checks that both codes
-simulated the same thing, prints the figures and, last, the ratio ours/LIGGGHTS. Exit code 1 if a check fails."""
+simulated the same thing, prints the figures and, last, the ratio ours/LIGGGHTS. Exit code 1 if a check fails.
+Also writes ratios.tsv beside RESULTS.txt, the last lines in machine-readable form (bench/issue19-avx2.sh reads
+it): a header, then per thread/rank count "threads ours_ns liggghts_ns liggghts_over_ours checks" (tab
+separated; ns per particle-step of the lowest repetition; checks: ok or failed, the agreement checks above)."""
+import os
 import re
 import sys
 
@@ -125,4 +129,10 @@ if ("liggghts", 1) in best:
             print(f"ratio ours/LIGGGHTS, {t} thread(s)/rank(s): {o['ns']:.1f} / {lg['ns']:.1f} ns per particle-step "
                   f"= {o['ns'] / lg['ns']:.3f}  (LIGGGHTS {lg['ns'] / o['ns']:.2f}x the time; CPU time ratio "
                   f"{cpu_ratio})")
+with open(os.path.join(os.path.dirname(os.path.abspath(sys.argv[1])), "ratios.tsv"), "w") as f:
+    f.write("threads\tours_ns\tliggghts_ns\tliggghts_over_ours\tchecks\n")
+    for t in (1, 2):
+        if ("ours-matched", t) in best and ("liggghts", t) in best:
+            o, lg = best[("ours-matched", t)], best[("liggghts", t)]
+            f.write(f"{t}\t{o['ns']:.6g}\t{lg['ns']:.6g}\t{lg['ns'] / o['ns']:.6g}\t{'ok' if ok else 'failed'}\n")
 sys.exit(0 if ok else 1)

@@ -60,7 +60,7 @@ class ReportArithmetic(unittest.TestCase):
     def run_report(self, liggghts_floor_force=0.5):
         tmp = tempfile.TemporaryDirectory(prefix="report-test-")
         self.addCleanup(tmp.cleanup)
-        d = tmp.name
+        d = self.dir = tmp.name
         ours_log(f"{d}/o1a.log", 50.0, 50.0)
         ours_log(f"{d}/o1b.log", 40.0, 40.0)
         ours_log(f"{d}/o2.log", 25.0, 48.0)
@@ -88,11 +88,17 @@ class ReportArithmetic(unittest.TestCase):
         self.assertIn("SIMD level avx2", out.stdout)
         # The table's figure is the lowest repetition, and each repetition is listed.
         self.assertRegex(out.stdout, r"ours-matched\s+1\s+40\.0\s+\[50 \(load 0\.1\), 40 \(load 0\.1\)\]")
+        # The same ratios, machine-readable beside results.txt (bench/issue19-avx2.sh's draft reads them).
+        with open(os.path.join(self.dir, "ratios.tsv")) as f:
+            self.assertEqual(f.read(), "threads\tours_ns\tliggghts_ns\tliggghts_over_ours\tchecks\n"
+                                       "1\t40\t160\t4\tok\n2\t25\t90\t3.6\tok\n")
 
     def test_a_floor_force_two_percent_off_fails_the_agreement(self):
         out = self.run_report(liggghts_floor_force=0.51)
         self.assertEqual(out.returncode, 1, out.stdout + out.stderr)
         self.assertIn("FAILED (1 % in force", out.stdout)
+        with open(os.path.join(self.dir, "ratios.tsv")) as f:
+            self.assertEqual([line.split("\t")[-1] for line in f.read().splitlines()[1:]], ["failed", "failed"])
 
 
 if __name__ == "__main__":
