@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Where a profile run's time went, per case: the table of BENCHMARKS.md "The paper profile, measured".
 
-    /usr/bin/python3 bench/paper_profile_times.py results/paper [--markdown]
+    /usr/bin/python3 bench/paper_profile_times.py results/paper [--markdown] [--json FILE]
 
 Reads, from a finished (or partly finished) profile run:
   RESULTS/runs/<case>/seed<s>.h5        the study's run files: wall_time_s, steps, /batches (settled, settle_time_s)
@@ -13,7 +13,10 @@ and prints, per case: runs, spheres, batches, the batches that ran to settle.max
 not the settling criterion), minutes of wall time per run (min-max), and the case's CPU minutes and share of
 all simulation time. Each run is one thread (config threads_per_run), so its wall time is its CPU time.
 The trade's slab-height cases (RESULTS/trade/reslab/) are copies of the reference runs, not simulations,
-and are not counted.
+and are not counted. --json FILE also writes the same figures machine-readable (bench/issue19-avx2.sh reads
+them): {"cases": [{"part", "case", "runs", "blew_up", "wall_s": [per run], "cpu_s"}], "study_cpu_s",
+"trade_cpu_s", "cpu_s", "invocations": [{"start", "end", "seconds", "cores", "rc", "dem_simd"}]} (dem_simd null
+for the lines of older Makefiles that had no sixth column).
 """
 import argparse
 import glob
@@ -76,10 +79,25 @@ def summarise(results):
     return table, sum(cpu for *_, cpu in table)
 
 
+def invocations(results):
+    """The `make paper` invocations of RESULTS/pipeline-times.tsv, oldest first ([] if it has none)."""
+    times = os.path.join(results, "pipeline-times.tsv")
+    rows = []
+    if os.path.exists(times):
+        with open(times) as f:
+            for line in f:
+                if line.strip() and not line.startswith("#"):
+                    start, end, seconds, cores, rc, *simd = line.rstrip("\n").split("\t")
+                    rows.append(dict(start=start, end=end, seconds=int(seconds), cores=int(cores), rc=int(rc),
+                                     dem_simd=simd[0] if simd else None))  # the sixth column of newer Makefiles
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("results", help="a profile's results folder, e.g. results/paper")
     ap.add_argument("--markdown", action="store_true", help="print the table as Markdown")
+    ap.add_argument("--json", metavar="FILE", help="also write the figures to FILE as JSON")
     args = ap.parse_args()
 
     table, total = summarise(args.results)
@@ -103,15 +121,19 @@ def main():
         print(("| " + " | ".join(cells) + " |") if args.markdown else sep.join(f"{c:>11}" for c in cells))
     print(f"\nsimulation CPU time: study {sums['study'] / 60:.1f} min, trade {sums['trade'] / 60:.1f} min, "
           f"all {total / 60:.1f} min (one thread a run)")
-    times = os.path.join(args.results, "pipeline-times.tsv")
-    if os.path.exists(times):
-        print(f"\n{times} (start, end, seconds, cores, exit status):")
-        with open(times) as f:
-            for line in f:
-                if line.strip() and not line.startswith("#"):
-                    start, end, seconds, cores, rc, *simd = line.rstrip("\n").split("\t")
-                    simd = f", DEM_SIMD {simd[0]}" if simd else ""  # the sixth column of newer Makefiles
-                    print(f"  {start} .. {end}: {int(seconds) / 60:.1f} min on {cores} cores, exit {rc}{simd}")
+    calls = invocations(args.results)
+    if calls:
+        print(f"\n{os.path.join(args.results, 'pipeline-times.tsv')} (start, end, seconds, cores, exit status):")
+        for c in calls:
+            simd = f", DEM_SIMD {c['dem_simd']}" if c["dem_simd"] is not None else ""
+            print(f"  {c['start']} .. {c['end']}: {c['seconds'] / 60:.1f} min on {c['cores']} cores, exit {c['rc']}{simd}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(dict(cases=[dict(part=part, case=case, runs=len(runs),
+                                       blew_up=sum(x["status"] != "finished" for x in runs),
+                                       wall_s=[x["wall_s"] for x in runs], cpu_s=cpu) for part, case, runs, cpu in table],
+                           study_cpu_s=sums["study"], trade_cpu_s=sums["trade"], cpu_s=total, invocations=calls),
+                      f, indent=1)
 
 
 if __name__ == "__main__":

@@ -105,6 +105,25 @@ class PipelineTimesSimdColumn(unittest.TestCase):
             self.assertIn("126.2 min on 2 cores, exit 0, DEM_SIMD avx2", lines[1])  # 7573 s = 126.2 min
             self.assertTrue(lines[2].endswith("exit 1, DEM_SIMD best"))
 
+    def test_json_has_the_tables_figures_and_every_invocation(self):
+        with tempfile.TemporaryDirectory() as results:
+            with open(os.path.join(results, "pipeline-times.tsv"), "w") as f:
+                f.write(self.LINES)
+            write_run(results, "D8", 11, 30.0, [1], 7200)
+            write_run(results, "D8", 12, 45.0, [1], 7200)
+            write_status(results, "dt1.5", 11, 0.5, status="unstable")
+            sys.argv = ["paper_profile_times.py", results, "--json", os.path.join(results, "t.json")]
+            with contextlib.redirect_stdout(io.StringIO()):
+                ppt.main()
+            with open(os.path.join(results, "t.json")) as f:
+                j = json.load(f)
+            self.assertEqual([(c["part"], c["case"], c["runs"], c["blew_up"], c["wall_s"], c["cpu_s"]) for c in j["cases"]],
+                             [("study", "D8", 2, 0, [30.0, 45.0], 75.0), ("trade", "dt1.5", 1, 1, [0.5], 0.5)])
+            self.assertEqual((j["study_cpu_s"], j["trade_cpu_s"], j["cpu_s"]), (75.0, 0.5, 75.5))
+            self.assertEqual([(c["seconds"], c["rc"], c["dem_simd"]) for c in j["invocations"]],
+                             [(4743, 0, None), (7573, 0, "avx2"), (3600, 1, "best")])
+            self.assertEqual(j["invocations"][1]["start"], "2026-12-18 02:53:47 UTC")
+
 
 if __name__ == "__main__":
     unittest.main()
