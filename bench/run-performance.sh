@@ -21,6 +21,10 @@
 # openmpi-bin), /usr/bin/python3 with h5py, numpy, yaml (all checked before the first run). 9-10 min on the
 # 2-core Zen 5 VM of bench/BENCHMARKS.md (2026-12-24), 16-20 min on the Zen 3 VM before it.
 # Figures go to OUT/*.log; copy them, with the machine and the load printed in them, into bench/BENCHMARKS.md.
+# The summary's figures are also written, last, to OUT/summary.tsv (one "key<TAB>value" a line: the CPU's SIMD
+# flags, the level in use, the base case's size and seconds, the profile and its seconds, and ratios_file, the
+# LIGGGHTS comparison's bench/liggghts/report.py ratios.tsv); it exists only once every step has finished
+# (bench/issue19-avx2.sh reads it).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/.." && pwd)
@@ -34,7 +38,7 @@ while [ $# -gt 0 ]; do
     --steps) steps=$2; shift 2 ;;
     --reps) reps=$2; shift 2 ;;
     --profile) profile=$2; shift 2 ;;
-    -h|--help) sed -n 2,23p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,27p "$0"; exit 0 ;;
     *) echo "run-performance: unknown argument '$1' (see --help)" >&2; exit 1 ;;
   esac
 done
@@ -62,6 +66,7 @@ done
     "import sys, yaml; print(', '.join(yaml.safe_load(open(sys.argv[1]))['profiles']))" "$src/study/config.yaml"))" >&2; exit 1; }
 source "$here/common.sh"
 mkdir -p "$out"
+rm -f "$out/summary.tsv"  # an earlier invocation's: the file says this one finished
 scene="$src/study/scenes/cylinder.yaml"
 stamp() { echo "# $(date -u +%H:%M:%S) load $(cut -d' ' -f1-3 /proc/loadavg): $*"; }
 fill() {  # fill NAME PARTICLES BATCHES THREADS
@@ -130,4 +135,14 @@ echo "base case end to end ($particles particles in $batches batches, 2 threads)
 grep -E '^ratio ours/LIGGGHTS' "$out/compare.log" || echo "ratio ours/LIGGGHTS: not in $out/compare.log"
 echo "$kernel_line"
 echo "study pipeline, profile $profile, end to end on 2 cores: $(minsec "$pipeline_s")"
-echo "# all figures in $out"
+{ printf 'key\tvalue\n'
+  printf 'date\t%s\n' "$(date -u '+%Y-%m-%d %H:%M UTC')"
+  printf 'cpu_simd_flags\t%s\n' "$simd_flags"
+  printf 'dem_simd\t%s\n' "${DEM_SIMD:-unset}"
+  printf 'simd_level\t%s\n' "$simd_level"
+  printf 'base_particles\t%s\nbase_batches\t%s\n' "$particles" "$batches"
+  printf 'base_case_s\t%s\n' "$(elapsed_s "$out/base.log")"
+  printf 'profile\t%s\nprofile_s\t%s\n' "$profile" "$pipeline_s"
+  printf 'ratios_file\t%s\n' "$out/compare/ratios.tsv"
+} > "$out/summary.tsv.tmp" && mv "$out/summary.tsv.tmp" "$out/summary.tsv"
+echo "# all figures in $out (the summary's also in $out/summary.tsv)"
