@@ -3,6 +3,11 @@
 #   make test   build and pass the whole test suite (it includes the ci profile of the pipeline, end to end)
 #   make check-reproduction PROFILE=ci    a run of a profile against its record in reproduction/PROFILE/
 #   make record-reproduction PROFILE=paper   writes that record from a run of the profile
+#   make performance   every benchmark of the performance issues, ending with a summary (about 10-20 min)
+#   make issue19   issue 19's measurements on an AVX2-only machine, unattended and resumable: make performance,
+#                  make paper PROFILE=paper JOBS=2, the analyses and a BENCHMARKS.md draft in results/issue19/
+#                  (about 3 h; ISSUE19_FLAGS="--allow-avx512 ..." passes options, bench/issue19-avx2.sh --help)
+#   make help      this list
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -13,9 +18,12 @@ FIT = $(BUILD)/src/fit/janssen-fit
 RESULTS = results/$(PROFILE)
 RECORD = reproduction/$(PROFILE)
 PYTHON = /usr/bin/python3
+PERFORMANCE_OUT ?= /tmp/janssen-performance
+ISSUE19_OUT ?= results/issue19
+ISSUE19_FLAGS ?=
 
 .PHONY: all paper test build programs deps deps-pipeline demo bench performance sanitize slurm-test clean \
-        check-reproduction record-reproduction
+        check-reproduction record-reproduction issue19 help
 
 all: paper
 
@@ -90,7 +98,16 @@ bench: build
 # Every benchmark of the performance issue: the base case end to end, ours against LIGGGHTS, cost against size
 # (needs liggghts and openmpi-bin; about 10 min on 2 idle cores with a warm compiler cache; figures in /tmp/janssen-performance).
 performance: build
-	bench/run-performance.sh --build $(BUILD)
+	bench/run-performance.sh --build $(BUILD) --out $(PERFORMANCE_OUT)
+
+# Issue 19's AVX2-only measurements in one unattended command; given again after a stop it resumes (a finished
+# step is not redone). It runs `make performance` and `make paper` itself; it refuses an AVX-512 CPU unless
+# ISSUE19_FLAGS=--allow-avx512 (bench/issue19-avx2.sh --help says what each step takes).
+issue19:
+	bench/issue19-avx2.sh --build $(BUILD) --out $(ISSUE19_OUT) $(ISSUE19_FLAGS)
+
+help:
+	@sed -n '/^# The two commands/,/^[^#]/p' $(firstword $(MAKEFILE_LIST)) | sed '$$d'
 
 clean:
 	rm -rf $(BUILD)

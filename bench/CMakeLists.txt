@@ -105,6 +105,16 @@ if(JANSSEN_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/common-test)
   set_tests_properties(bench_common_helpers PROPERTIES LABELS unit)
 endif()
+if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
+  # bench/issue19-avx2.sh with stand-ins for make, snakemake and pgrep and fake /proc/cpuinfo files (so not this
+  # machine's flags): the refusals (no avx2, AVX-512 without --allow-avx512, DEM_SIMD=baseline, runs it did not
+  # start, another machine), the draft's verdicts both ways, a finished step not run again, an unfinished one
+  # resumed, the unlock after a kill, the stand-in label. A few seconds.
+  add_test(NAME bench_issue19_command_on_stand_ins
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/issue19.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/issue19-test)
+  set_tests_properties(bench_issue19_command_on_stand_ins PROPERTIES LABELS unit TIMEOUT 120)
+endif()
 if(JANSSEN_BUILD_TESTS)
   # bench/liggghts/compare.sh with paths that contain spaces, beside stand-ins: each reaches convert.py whole.
   add_test(NAME bench_compare_paths_with_spaces
@@ -120,8 +130,9 @@ if(JANSSEN_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "--steps: Value abc not in range 1 to")
 endif()
 if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
-  # bench/liggghts/report.py's ratios, lowest repetitions and agreement check, and floor_ringing.py's
-  # end_range, on inputs with hand-worked figures (tests/bench/test_*.py).
+  # bench/liggghts/report.py's ratios (printed and in its ratios.tsv), lowest repetitions and agreement check,
+  # floor_ringing.py's end_range, and the verdicts of bench/issue19_draft.py at and past each goal, on inputs
+  # with hand-worked figures (tests/bench/test_*.py).
   add_test(NAME bench_python_tools_on_hand_worked_inputs
            COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/bench -p "test_*.py" -v)
   set_tests_properties(bench_python_tools_on_hand_worked_inputs PROPERTIES LABELS unit)
