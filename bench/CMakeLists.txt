@@ -108,8 +108,8 @@ endif()
 if(JANSSEN_BUILD_TESTS AND EXISTS /usr/bin/python3)
   # bench/issue19-avx2.sh with stand-ins for make, snakemake and pgrep and fake /proc/cpuinfo files (so not this
   # machine's flags): the refusals (no avx2, AVX-512 without --allow-avx512, DEM_SIMD=baseline, runs it did not
-  # start, another machine), the draft's verdicts both ways, a finished step not run again, an unfinished one
-  # resumed, the unlock after a kill, the stand-in label. A few seconds.
+  # start, another machine or DEM_SIMD), the draft's verdicts both ways, a finished step not run again, an
+  # unfinished one resumed, a SIGTERM reaching the whole step, the unlock after a kill, the stand-in label. ~20 s.
   add_test(NAME bench_issue19_command_on_stand_ins
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/issue19.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/issue19-test)

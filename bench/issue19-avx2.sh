@@ -43,7 +43,7 @@
 # Refused before any step (exit 2): a CPU without avx2 and fma; avx512f without --allow-avx512; DEM_SIMD other
 # than unset or avx2; results/paper holding runs that this command did not start (the issue's wall time is
 # from nothing: move them away); a resume on another machine than the one of the steps done (model, cores,
-# flags); a resume while a Snakemake runs after this command was killed during the paper step.
+# flags) or with another DEM_SIMD; a resume while a Snakemake runs after this command was killed during the paper step.
 # For tests (tests/bench/issue19.sh) ISSUE19_CPUINFO (default /proc/cpuinfo), ISSUE19_MAKE (make),
 # ISSUE19_SNAKEMAKE (snakemake), ISSUE19_RESULTS (results/paper) and ISSUE19_RECORD
 # (reproduction/paper/runs.csv) replace the file, the programs and the folders it uses.
@@ -104,11 +104,11 @@ case "${DEM_SIMD:-}" in
 esac
 
 steps_tsv="$out/steps.tsv"; machine_tsv="$out/machine.tsv"
-signature="$model | $cores cores | $flags"
+signature="$model | $cores cores | $flags | DEM_SIMD=${DEM_SIMD:-unset}"
 if [ -f "$machine_tsv" ]; then
   was=$(awk -F'\t' '$1 == "signature" {print $2}' "$machine_tsv")
   if [ "$was" != "$signature" ] && ls "$out/done/"* > /dev/null 2>&1; then
-    echo "issue19: $out holds steps done on another machine ('$was'; this one: '$signature'): give another --out, or move it away" >&2
+    echo "issue19: $out holds steps done on another machine or with another DEM_SIMD ('$was'; now: '$signature'): give another --out, or move it away" >&2
     exit 2
   fi
 fi

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # bench/issue19-avx2.sh with stand-ins for `make`, snakemake and pgrep, and fake /proc/cpuinfo files, so that
-# nothing depends on this machine's flags and no hour-long step runs (a few seconds in all):
+# nothing depends on this machine's flags and no hour-long step runs (about 20 s in all):
 #   refusals: a CPU without avx2, one with avx512f and no --allow-avx512 (nothing run, no output folder),
-#     DEM_SIMD=baseline, a results folder with runs the command did not start, a resume on another machine,
-#     a resume after a kill while a Snakemake runs;
+#     DEM_SIMD=baseline, a results folder with runs the command did not start, a resume on another machine
+#     or with another DEM_SIMD, a resume after a kill while a Snakemake runs;
 #   the draft's verdicts from the stand-ins' figures: under the goals "met", over them "not met", through the
 #     real bench/against_record.py and bench/paper_profile_times.py on stand-in run files;
 #   resume: a finished step is not run again; an unfinished one (the paper profile, failed) is, and its
 #     pieces are summed; after a kill (a start without an end) `snakemake --unlock` comes first and the draft
-#     says the lost piece's time is not known;
+#     says the lost piece's time is not known; SIGTERM to the command stops its step's whole process group at
+#     once and records the step's end (exit 143), so the rerun sums the two pieces;
 #   --allow-avx512 with DEM_SIMD=avx2: every verdict labelled a stand-in.
 # Usage: issue19.sh SOURCE_DIR WORK_DIR
 set -uo pipefail
@@ -105,6 +106,8 @@ run good avx2 --redo performance
 # On another machine, the steps done are not mixed with new ones.
 run good avx512 --allow-avx512
 [ $rc = 2 ] && grep -q "another machine" "$work/good.log" || no "a resume on another CPU should be refused: rc $rc"
+DEM_SIMD=avx2 run good avx2
+[ $rc = 2 ] && grep -q "another DEM_SIMD" "$work/good.log" || no "a resume with another DEM_SIMD should be refused: rc $rc"
 
 # Over the goals: not met.
 FAKE_RATIO1=3.6 FAKE_RATIO2=3.99 FAKE_BASE_S=151 run slow avx2
