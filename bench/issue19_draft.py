@@ -206,9 +206,9 @@ def main():
               "reproduction/paper/runs.csv` and `/usr/bin/python3 bench/paper_profile_times.py results/paper`.", "",
               "| measure | measured here | goal (issue 19) | verdict |", "|---|---|---|---|"]
     lines += [f"| {r['measure']} | {r['measured']} | {r['goal']} | {r['verdict']} |" for r in table]
-    lines += ["", "Verdict rules (bench/issue19_draft.py): the ratios met at >= 4x with the comparison's agreement "
-              "checks passed; the base case at <= 2 min 30 s, at its scene's own size; the paper profile at <= 2 h, "
-              "the sum of its pieces' `make paper` wall times; \"not measured\" where the step has not finished.",
+    lines += ["", "Verdict rules (bench/issue19_draft.py): the ratios met at >= 4x on the base packing, with the "
+              "comparison's agreement checks passed; the base case at <= 2 min 30 s, at its scene's own size; the "
+              "paper profile at <= 2 h, the sum of its pieces' `make paper` wall times; \"not measured\" where the step has not finished.",
               "", "### The steps", "", "| step | start | end | wall | exit |", "|---|---|---|---:|---|"]
     starts = {}
     for e in events:
