@@ -351,3 +351,98 @@ mutants:
     build: [dem_program_tests]
     ctest: 'DemProfile\.'
     why: 'dem''s exit 1 for an HDF5 error (a file it cannot read or write) given as 2, a failed simulation, whose advice (a smaller time step) does not apply'
+  # Session 31: the sixth round's mutants that docs/physics.md §13 named as not listed (the reader's required key,
+  # finiteness, null typo, duplicate keys and quoted numbers; the batch count; the seed in the resolved scene and
+  # in the keys a batch depends on; the checkpoint's temporary file and dataset lengths; a finished run's
+  # checksums and status at a resume; dem's sample times).
+  - id: I50
+    file: src/dem/scene/scene.cpp
+    original: 'const double d = c.required_number("diameter", positive(), "m");'
+    replacement: 'const double d = c.number("diameter", 0.02, positive(), "m");'
+    build: [dem_unit_tests]
+    ctest: 'Scene\.ErrorsNameTheKeyPath'
+    why: 'a required key made optional: a cylinder without container.diameter run at a default diameter'
+  - id: I51
+    file: src/dem/scene/scene_reader.cpp
+    original: '  if (!std::isfinite(v)) fail(key, yaml_value_text(n), "a finite number" + units);'
+    replacement: ''
+    build: [dem_unit_tests, bad_scene_tests]
+    ctest: 'Table/BadScenes\.'
+    why: 'the finiteness check dropped: .inf passes a positive key (inf > 0), .nan is told "a number > 0" instead of "finite"'
+  - id: I52
+    file: src/dem/scene/scene_reader.cpp
+    original: '    if (kv.second.IsNull() && asked_.count(key)) continue;'
+    replacement: '    if (kv.second.IsNull()) continue;'
+    build: [dem_unit_tests, bad_scene_tests, dem_program_tests]
+    ctest: 'Scene\.NullCountsAsAbsentOnlyForKnownKeys|Table/BadScenes\.|DemCheck\.BadScenesGetExitCodeOneAndNameTheKey'
+    why: 'a typo with a null value (`duraton:`) taken for an absent key and passed without a word'
+  - id: I53
+    file: src/dem/scene/scene_reader.cpp
+    original: "      if (!seen.insert(key).second) throw SceneError(file + \": scene key '\""
+    replacement: "      if (!seen.insert(key).second && false) throw SceneError(file + \": scene key '\""
+    build: [bad_scene_tests, dem_program_tests]
+    ctest: 'Table/BadScenes\.|DemCheck\.BadScenesGetExitCodeOneAndNameTheKey'
+    why: 'duplicate keys accepted (yaml-cpp keeps the last one silently)'
+  - id: I54
+    file: src/dem/scene/scene_reader.cpp
+    original: '  if (!n.IsScalar() || is_string_scalar(n)) return false;  // "1e-5" is a string (docs/scene.md)'
+    replacement: '  if (!n.IsScalar()) return false;  // "1e-5" is a string (docs/scene.md)'
+    build: [dem_unit_tests, bad_scene_tests, dem_program_tests]
+    ctest: 'Scene\.QuotedScalarsAreStrings|Table/BadScenes\.|DemCheck\.BadScenesGetExitCodeOneAndNameTheKey'
+    why: 'a quoted number ("1e-5") read as a number where docs/scene.md refuses a string'
+  - id: I55
+    file: src/dem/scene/scene.cpp
+    original: '      fd.batches = (fd.total_particles + fd.batch_size - 1) / fd.batch_size;'
+    replacement: '      fd.batches = fd.total_particles / fd.batch_size;'
+    build: [dem_program_tests]
+    ctest: 'DemCheck\.SaysHowMuchAFeedingSceneFeeds'
+    why: 'the batch count of feeding.batch_size rounded down: the remainder batch never fed (3000 in batches of 700 fed as 4 batches, 2800 particles)'
+  - id: I56
+    file: src/dem/scene/scene.cpp
+    original: "  root[\"seed\"] = s.seed;\n  root[\"time\"][\"step\"] = s.system.dt_s;"
+    replacement: "  root[\"time\"][\"step\"] = s.system.dt_s;"
+    build: [protocol_program_tests]
+    ctest: 'KillAndResume\.ResumeWithAnotherSceneIsRefusedAndNamesTheKey'
+    why: 'the seed left out of the resolved scene: a checkpoint or finished run of another seed resumed as this run'
+  - id: I57
+    file: src/dem/scene/scene.cpp
+    original: '  static const std::vector<std::string> kNot = {"time.duration", "time.allow_unstable", "check.impact_speed",'
+    replacement: '  static const std::vector<std::string> kNot = {"seed", "time.duration", "time.allow_unstable", "check.impact_speed",'
+    build: [protocol_program_tests]
+    ctest: 'KillAndResume\.ResumeWithAnotherSceneIsRefusedAndNamesTheKey'
+    why: 'the seed among the keys no batch depends on: a checkpoint continued under another seed (its later batches drawn from another stream)'
+  - id: I58
+    file: src/dem/io/checkpoint.cpp
+    original: '  const std::string tmp = final_path + ".tmp";'
+    replacement: '  const std::string tmp = final_path;'
+    build: [dem]
+    ctest: '^program_durable_outputs$'
+    why: 'the checkpoint written in place under its final name (renamed onto itself), where a kill leaves it half written and the previous one gone'
+  - id: I59
+    file: src/dem/io/checkpoint.cpp
+    original: "  if (v.size() != per_particle * n)\n    throw SimulationError(\"resume: checkpoint dataset '\""
+    replacement: "  if (false)\n    throw SimulationError(\"resume: checkpoint dataset '\""
+    build: [dem_physics_tests]
+    ctest: 'Checkpoint\.ADatasetThatDoesNotFitTheParticlesIsRefusedNamingIt'
+    why: 'a checkpoint dataset''s length unchecked: a dataset of other particles read past its end'
+  - id: I60
+    file: src/dem/protocol/feeding.cpp
+    original: '    (void)h5::File(out_path, h5::Mode::Read).verify_datasets();'
+    replacement: '    (void)out_path;'
+    build: [protocol_program_tests]
+    ctest: 'KillAndResume\.ADamagedFinishedRunIsRefusedOrWithRestartRerunSaying'
+    why: 'a finished run''s dataset checksums unread at a resume: a run with a flipped byte in /profile taken as done'
+  - id: I61
+    file: src/dem/protocol/feeding.cpp
+    original: "    if (!RunFile::is_finished(out_path))\n      return not_this_result("
+    replacement: "    if (false)\n      return not_this_result("
+    build: [protocol_program_tests]
+    ctest: 'KillAndResume\.AFileThatIsNotAFinishedRunIsRefusedOrWithRestartRerunSaying'
+    why: 'a file at --out that is not a finished run (its status running or failed) taken for one: "nothing to resume", exit 0'
+  - id: I62
+    file: src/app/dem_main.cpp
+    original: '    const auto s = static_cast<std::uint64_t>(std::llround(t / dt));'
+    replacement: '    const auto s = static_cast<std::uint64_t>(t / dt);'
+    build: [dem_program_tests]
+    ctest: 'DemRun\.SampleTimesAreTakenAtTheNearestStep'
+    why: 'a sample time truncated to the step before it, not taken at the nearest (2.1e-5 / 3e-6 is 6.999999999999999)'
