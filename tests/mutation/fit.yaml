@@ -402,3 +402,55 @@ mutants:
     build: [fit_tests]
     ctest: 'ProgramStudy\.AnLOnAMeasuredDepthIsMarkedInTheModifiedTableAndItsMacros'
     why: 'the double dagger''s footnote printed under a table where no cell carries the mark'
+  # Session 31: the hand audit's rules that docs/fit.md named as not listed: the covariance's scaling and the
+  # propagated errors of one fit, the k(s) fit's bounds, the surface slabs' drop, k_inf of an unresolved decay at
+  # the slab bound and the case's l where any repeat resolves it.
+  - id: F30
+    file: src/fit/fit.cpp
+    original: 'out.cov[i][j] = out.cov[j][i] = c * scaled_variance * params[i].scale * params[j].scale;'
+    replacement: 'out.cov[i][j] = out.cov[j][i] = c * params[i].scale * params[j].scale;'
+    build: [fit_tests]
+    ctest: 'Coverage\.|DerivedCoverage\.'
+    why: 'a fit''s covariance not scaled by the residual variance SSR / (n - p): (J^T J)^-1 of unit residuals, whatever the noise'
+  - id: F31
+    file: src/fit/fit.cpp
+    original: 'for (std::size_t j = 0; j < max_parameters; ++j) var += gradient[i] * s.cov[i][j] * gradient[j];'
+    replacement: 'for (std::size_t j = 0; j < max_parameters; ++j) var += i == j ? gradient[i] * s.cov[i][j] * gradient[j] : 0.0;'
+    build: [fit_tests]
+    ctest: 'DerivedCoverage\.'
+    why: 'a propagated error without the covariances: sqrt(g^T diag(C) g) for sqrt(g^T C g)'
+  - id: F32
+    file: src/fit/fit.cpp
+    original: 'const double ell_min = std::max(1e-4 * z_max, min_decay_length_m > 0.0 ? min_decay_length_m : 0.0);'
+    replacement: 'const double ell_min = 1e-4 * z_max;'
+    build: [fit_tests]
+    ctest: 'StressRatioBound\.|StressRatioDecayShorterThanSpacing\.|ProgramAnalyses\.OffsetSurfaceHeightsKeepTheDecayBound'
+    why: 'the k(s) decay length''s lower bound not the slab height: a decay shorter than a slab fitted as if measured'
+  - id: F33
+    file: src/fit/fit.cpp
+    original: 'params[i_k_inf] = {start[i_k_inf], 0.0, HUGE_VAL, false, k_scale};'
+    replacement: 'params[i_k_inf] = {start[i_k_inf], -HUGE_VAL, HUGE_VAL, false, k_scale};'
+    build: [fit_tests]
+    ctest: 'StressRatioBound\.KInfIsBoundedAtZeroAndFlagged'
+    why: 'k_inf''s bound 0 dropped: a negative stress ratio fitted'
+  - id: F34
+    file: src/fit/case_analysis.cpp
+    original: '    if (depth[k] <= min_depth || !std::isfinite(value[k]) || !slab_has_estimate(p, k)) continue;'
+    replacement: '    if (!std::isfinite(value[k]) || !slab_has_estimate(p, k)) continue;'
+    build: [fit_tests]
+    ctest: 'ProgramAnalyses\.MinProfileDepthDefaultsToTwoDiameters'
+    why: 'the surface slabs (depth <= --min-profile-depth) kept in the profile and k(s) fits'
+  - id: F35
+    file: src/fit/case_analysis.cpp
+    original: '      if (at_slab_bound == n && k_inf_at_bound == 0) s["k_inf"]'
+    replacement: '      if (2 * at_slab_bound > n && k_inf_at_bound == 0) s["k_inf"]'
+    build: [fit_tests]
+    ctest: 'CaseSummary\.KInfOfAnUnresolvedDecayNeedsEveryRepeatAtTheSlabBound'
+    why: 'k_inf of an unresolved decay kept where most, not all, repeats'' decays sit at the slab bound'
+  - id: F36
+    file: src/fit/case_analysis.cpp
+    original: '      s["hydrostatic_depth_m"] = majority(resolved, n) ? summary_over_repeats('
+    replacement: '      s["hydrostatic_depth_m"] = resolved > 0 ? summary_over_repeats('
+    build: [fit_tests]
+    ctest: 'CaseSummary\.TwoRepeatsOfFourAreNoMajorityAndThreeAre'
+    why: 'the case''s l given as a number where any repeat resolves it (its status still the majority''s)'
