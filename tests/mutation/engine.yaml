@@ -345,3 +345,77 @@ mutants:
     build: [dem_physics_tests]
     ctest: 'V7_SlideToRoll\.|CylinderWallMechanics\.SlidingAroundTheWallStopsSlippingAtFiveSevenths'
     why: 'a header mutant (rebuilds the whole engine): a sphere''s inertia (1/2) m R^2, a cylinder''s, for (2/5) m R^2'
+  # Session 31: rules of the fifth round that its description names but does not single out (docs/physics.md
+  # §13): the mixing rules of E* and G*, the Hertz constant, the viscoelastic clamp, the restitution law's beta and
+  # stiffness, the Mindlin-Deresiewicz history's rescaling, model A's elastic F_cn, the snapshot's contact point
+  # and the bottom stress's area. Eight are in law headers (each rebuilds most of the engine: docs/physics.md §13).
+  - id: E48
+    file: src/dem/law/material.hpp
+    original: '  c.effective_modulus_Pa = 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus_Pa +'
+    replacement: '  c.effective_modulus_Pa = 1.0 / ((1 - a.poisson_ratio) / a.youngs_modulus_Pa +'
+    build: [dem_unit_tests]
+    ctest: 'MixingRule\.LikeMaterialsGiveTheClosedForms'
+    why: 'a header mutant: the effective modulus''s mixing rule with (1 - nu_i) for (1 - nu_i^2)'
+  - id: E49
+    file: src/dem/law/material.hpp
+    original: '      1.0 / (2 * (2 - a.poisson_ratio) * (1 + a.poisson_ratio) / a.youngs_modulus_Pa +'
+    replacement: '      1.0 / ((2 - a.poisson_ratio) * (1 + a.poisson_ratio) / a.youngs_modulus_Pa +'
+    build: [dem_unit_tests]
+    ctest: 'MixingRule\.LikeMaterialsGiveTheClosedForms'
+    why: 'a header mutant: the effective shear modulus''s mixing rule without the factor 2 of i''s term (1/G* = 2(2-nu)(1+nu)/E per side)'
+  - id: E50
+    file: src/dem/law/contact_law.hpp
+    original: '  return 4.0 / 3.0 * c.effective_modulus_Pa * sqrt_radius_eff;'
+    replacement: '  return 2.0 / 3.0 * c.effective_modulus_Pa * sqrt_radius_eff;'
+    build: [dem_unit_tests, dem_physics_tests]
+    ctest: 'MixingRule\.LikeMaterialsGiveTheClosedForms|V1_ElasticCollision\.ContactTimeAndEnergy|V4_StaticOverlap\.'
+    why: 'a header mutant: the Hertz constant (2/3) E* sqrt(R*) for (4/3) E* sqrt(R*)'
+  - id: E51
+    file: src/dem/law/contact_law.hpp
+    original: '    f.total_N = std::max(0.0, f.elastic_N + k * prefactor * dissipation_time_s * sqrt_delta * overlap_rate);'
+    replacement: '    f.total_N = f.elastic_N + k * prefactor * dissipation_time_s * sqrt_delta * overlap_rate;'
+    build: [dem_unit_tests, dem_physics_tests]
+    ctest: 'NormalLaw\.ViscoelasticForceAndClamp|V2_ViscoelasticCollision\.'
+    why: 'a header mutant: a dropped condition, the viscoelastic force not clamped at 0 (separating spheres attract)'
+  - id: E52
+    file: src/dem/law/contact_law.hpp
+    original: '    return std::abs(log_e) / std::sqrt(log_e * log_e + M_PI * M_PI);'
+    replacement: '    return std::abs(log_e) / M_PI;'
+    build: [dem_unit_tests, dem_physics_tests]
+    ctest: 'NormalLaw\.RestitutionModelBeta|RestitutionLaw\.'
+    why: 'a header mutant: a dropped term, the restitution law''s beta = |ln e| / pi without ln^2 e under the root'
+  - id: E53
+    file: src/dem/law/contact_law.hpp
+    original: '    const double stiffness = 2.0 * c.effective_modulus_Pa * in.sqrt_radius_eff * sqrt_delta;  // S_n'
+    replacement: '    const double stiffness = c.effective_modulus_Pa * in.sqrt_radius_eff * sqrt_delta;  // S_n'
+    build: [dem_physics_tests]
+    ctest: 'RestitutionLaw\.'
+    why: 'a header mutant: the restitution law''s S_n = E* sqrt(R* delta) without its factor 2 (the damping too weak)'
+  - id: E54
+    file: src/dem/law/contact_law.hpp
+    original: '  const PlainVec3 rotated = select(projected_sq > 0, projected * std::sqrt(length_sq / projected_sq), PlainVec3{});'
+    replacement: '  const PlainVec3 rotated = select(projected_sq > 0, projected, PlainVec3{});'
+    build: [dem_physics_tests]
+    ctest: 'HistoryObjectivity\.MindlinDeresiewiczKeepsTheSpringsLengthAndTurnsItWithThePair'
+    why: 'a header mutant: the Mindlin-Deresiewicz history projected on the tangent plane without its rescaling (the spring shrinks as the pair turns)'
+  - id: E55
+    file: src/dem/law/contact_law.hpp
+    original: '    return c.rolling_friction_m * fn.elastic_N;'
+    replacement: '    return c.rolling_friction_m * fn.total_N;'
+    build: [dem_unit_tests]
+    ctest: 'RollingLaw\.OwnOmegaGivesEachContactsResistance'
+    why: 'a header mutant: model A''s rolling resistance mu_r F_n with the damped force, not the elastic F_cn'
+  - id: E56
+    file: src/dem/observe/snapshot.cpp
+    original: '      c.point = p.position[i] + (p.radius[i] - 0.5 * c.overlap_m) * c.normal;'
+    replacement: '      c.point = p.position[i] + p.radius[i] * c.normal;'
+    build: [dem_unit_tests]
+    ctest: 'LoveWeberStress\.|ParticleStress\.|PackingStructure\.'
+    why: 'a dropped term: a pair''s contact point on i''s surface, not half the overlap inside it'
+  - id: E57
+    file: src/dem/observe/batch_record.cpp
+    original: '  r.bottom_stress_Pa = b.floor_force_z_N / system.container().cross_section_m2();'
+    replacement: '  r.bottom_stress_Pa = b.floor_force_z_N / (4.0 / M_PI * system.container().cross_section_m2());'
+    build: [protocol_physics_tests]
+    ctest: 'Settling\.TheRecordedBottomStressIsTheFloorForceOverTheCylindersCrossSection'
+    why: 'the bottom stress over D^2, not the cylinder''s cross-section pi D^2 / 4'
