@@ -419,3 +419,38 @@ mutants:
     build: [protocol_physics_tests]
     ctest: 'Settling\.TheRecordedBottomStressIsTheFloorForceOverTheCylindersCrossSection'
     why: 'the bottom stress over D^2, not the cylinder''s cross-section pi D^2 / 4'
+  - id: E58
+    file: src/dem/law/contact_law.hpp
+    original: '(-limit_N * (1.0 - xi * std::sqrt(xi)) * (1.0 / displacement)) * d'
+    replacement: '(-limit_N * (1.0 - xi) * (1.0 / displacement)) * d'
+    build: [dem_unit_tests]
+    ctest: 'TangentialLaw\.'
+    why: 'a header mutant: the Mindlin-Deresiewicz sticking force mu F_cn (1 - xi) t_hat, linear in |delta_t|, for mu F_cn (1 - xi^(3/2))'
+  - id: E59
+    file: src/dem/law/contact_law.hpp
+    original: '      const PlainVec3 damped = force - 2.0 * damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;'
+    replacement: '      const PlainVec3 damped = force - damping_ratio * std::sqrt(in.mass_eff_kg * tangent_stiffness) * slip_t;'
+    build: [dem_unit_tests]
+    ctest: 'TangentialLaw\.DampingForceFollowsTheSpec'
+    why: 'a header mutant: the Mindlin-Deresiewicz tangential damping gamma_t sqrt(m* k_t) without its factor 2'
+  - id: E60
+    file: src/dem/law/contact_law.hpp
+    original: '    const double limit_N = c.sliding_friction * std::abs(fn.total_N);'
+    replacement: '    const double limit_N = c.sliding_friction * fn.elastic_N;'
+    build: [dem_unit_tests]
+    ctest: 'TangentialLaw\.DampingForceFollowsTheSpec'
+    why: 'a header mutant: the linear spring''s Coulomb cap mu F_cn (Mindlin-Deresiewicz''s) for LIGGGHTS'' mu |F_n| with the damping'
+  - id: E61
+    file: src/dem/law/contact_law.hpp
+    original: '    const double stiffness = 8.0 * c.effective_shear_modulus_Pa * std::sqrt(in.radius_eff_m * in.overlap_m);'
+    replacement: '    const double stiffness = 4.0 * c.effective_shear_modulus_Pa * std::sqrt(in.radius_eff_m * in.overlap_m);'
+    build: [dem_unit_tests]
+    ctest: 'TangentialLaw\.DampingForceFollowsTheSpec'
+    why: 'a header mutant: the linear spring''s k_t = 4 G* sqrt(R* delta_n) for Mindlin''s 8 G* sqrt(R* delta_n)'
+  - id: E62
+    file: src/dem/law/contact_law.hpp
+    original: '    const PlainVec3 rolling = scaled - dot(scaled, in.normal) * in.normal;'
+    replacement: '    const PlainVec3 rolling = scaled;'
+    build: [dem_unit_tests]
+    ctest: 'RollingLaw\.RelativeOmegaIsEqualAndOppositeAndIgnoresTorsion'
+    why: 'a header mutant: a dropped term, the relative rolling torque keeps its torsion (normal) part'
