@@ -1,8 +1,9 @@
-# The engine-physics audit (docs/physics.md §13, "Fifth round"): one-edit mutants of the contact scales, the
-# integrator's energies, gravity, the walls, the Love-Weber slabs, the bottom stress, the settling criterion
-# and the insertion, each with the targets to rebuild and the tests that must kill it (ctest -R). Replayed by
-# tests/mutation/run.py (its docstring gives the keys). Mostly .cpp files: a header mutant rebuilds most of the
-# engine, so one is listed only where the formula lives in the header (E46, E47; their cost in docs/physics.md §13).
+# The engine-physics audit (docs/physics.md §13, "Fifth round"): one-edit mutants of the contact laws and
+# scales, the mixing rules, the integrator's energies, gravity, the walls, the Love-Weber slabs, the snapshot,
+# the bottom stress, the settling criterion and the insertion, each with the targets to rebuild and the tests
+# that must kill it (ctest -R). Replayed by tests/mutation/run.py (its docstring gives the keys). A header
+# mutant rebuilds most of the engine, so one is listed only where the formula lives in the header (E46, E47,
+# E48-E55, E58-E62; their cost in docs/physics.md §13).
 audit: engine
 mutants:
   - id: E01
