@@ -368,7 +368,7 @@ mutants:
     replacement: ''
     build: [dem_unit_tests, bad_scene_tests]
     ctest: 'Table/BadScenes\.'
-    why: 'the finiteness check dropped: .inf passes a positive key (inf > 0), .nan is told "a number > 0" instead of "finite"'
+    why: 'the finiteness check dropped: .nan is told "expected a number > 0", not that it must be finite (killed by the nan case; .inf passes the reader, inf > 0, and the infinity case still passes: the derived scales'' check refuses it naming the key and "finite")'
   - id: I52
     file: src/dem/scene/scene_reader.cpp
     original: '    if (kv.second.IsNull() && asked_.count(key)) continue;'
